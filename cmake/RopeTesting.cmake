@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# rope_add_test(<name> SOURCES ... DEPS ... [LABELS ...] [TIMEOUT s])
+# A gtest binary whose cases are registered with ctest one by one.
+# Tests run in <build>/test_output/<name> so that they write only under the build tree.
+function(rope_add_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  rope_target_defaults(${name})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE
+    ROPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    ROPE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 600)
+  endif()
+  set(workdir ${PROJECT_BINARY_DIR}/test_output/${name})
+  file(MAKE_DIRECTORY ${workdir})
+  gtest_discover_tests(${name}
+    WORKING_DIRECTORY ${workdir}
+    DISCOVERY_MODE PRE_TEST
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+endfunction()

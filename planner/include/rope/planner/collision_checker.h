@@ -1,0 +1,53 @@
+#pragma once
+/// @file
+/// The narrow interface through which every planner sees the world.
+///
+/// The planner library knows nothing of Bullet, OctoMap, PCL or GL: the simulation adapts its maps
+/// to this interface, and tests use analytic worlds.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <limits>
+
+namespace rope::planner {
+
+using Vec3 = Eigen::Vector3d;
+
+/// Axis-aligned world bounds in metres. Samples are drawn inside; points outside are never free.
+struct Bounds {
+  Vec3 min_m = Vec3::Zero();
+  Vec3 max_m = Vec3::Zero();
+
+  /// True when every side is positive and every coordinate finite.
+  [[nodiscard]] bool valid() const;
+  [[nodiscard]] bool contains(const Vec3& p) const;
+  [[nodiscard]] Vec3 size_m() const { return max_m - min_m; }
+};
+
+/// Collision checker for a point robot in R^3 (the UAV after obstacle inflation).
+///
+/// All methods are const and must be safe to call concurrently from several threads.
+class CollisionChecker {
+ public:
+  virtual ~CollisionChecker() = default;
+
+  /// World bounds; points outside are blocked.
+  [[nodiscard]] virtual Bounds bounds() const = 0;
+
+  /// Whether the point is in free space (inside bounds, not in an inflated obstacle).
+  [[nodiscard]] virtual bool isFree(const Vec3& p) const = 0;
+
+  /// Whether every point of the closed segment [a, b] is free. Implementations must be exact or
+  /// conservative (never report free a segment that touches blocked space), not a sampling at a
+  /// resolution.
+  [[nodiscard]] virtual bool isSegmentFree(const Vec3& a, const Vec3& b) const = 0;
+
+  /// A lower bound, in metres, on the distance from p to the nearest blocked point; 0 (or less)
+  /// when p is blocked. Returns NaN when the checker offers no clearance.
+  [[nodiscard]] virtual double clearance_m(const Vec3& /*p*/) const {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+};
+
+}  // namespace rope::planner

@@ -1,0 +1,1 @@
+rope_add_test(planner_collision_checker_test SOURCES collision_checker_test.cc DEPS rope::planner)

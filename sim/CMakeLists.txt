@@ -1,0 +1,26 @@
+# rope::sim: the stope in Bullet, the lidar, clouds, OctoMaps, and the adapters that give the
+# planner its collision checker. Depends on rope::planner (never the other way round).
+#
+# Sections: each adds its sources to the lists below. Keep the lists explicit.
+
+set(ROPE_SIM_SOURCES
+  src/errors.cc
+  src/cli.cc
+)
+set(ROPE_SIM_PUBLIC_DEPS rope::planner Eigen3::Eigen)
+set(ROPE_SIM_PRIVATE_DEPS Threads::Threads)
+
+# --- worlds: scenario files, loader, world generator ----------------------------------------
+
+# --- perception: mesh world, lidar, clouds, mapping, planning map ----------------------------
+
+# ---------------------------------------------------------------------------------------------
+rope_add_library(sim
+  SOURCES ${ROPE_SIM_SOURCES}
+  PUBLIC_DEPS ${ROPE_SIM_PUBLIC_DEPS}
+  PRIVATE_DEPS ${ROPE_SIM_PRIVATE_DEPS})
+
+add_subdirectory(apps)
+if(ROPE_BUILD_TESTS)
+  add_subdirectory(test)
+endif()

@@ -1,0 +1,1 @@
+# Cross-module scenario regressions (worlds flown end to end).
