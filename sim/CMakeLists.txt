@@ -11,6 +11,14 @@ set(ROPE_SIM_PUBLIC_DEPS rope::planner Eigen3::Eigen)
 set(ROPE_SIM_PRIVATE_DEPS Threads::Threads)
 
 # --- worlds: scenario files, loader, world generator ----------------------------------------
+list(APPEND ROPE_SIM_SOURCES
+  src/mesh.cc
+  src/mesh_world.cc
+  src/triangle_bvh.cc
+)
+# mesh_world.h exposes Bullet types (collisionWorld(), shape()).
+list(APPEND ROPE_SIM_PUBLIC_DEPS rope_dep::bullet)
+list(APPEND ROPE_SIM_PRIVATE_DEPS assimp::assimp)
 
 # --- perception: mesh world, lidar, clouds, mapping, planning map ----------------------------
 

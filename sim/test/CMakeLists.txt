@@ -1,5 +1,6 @@
 rope_add_test(sim_cli_test SOURCES cli_test.cc DEPS rope::sim)
 
 # --- worlds ------------------------------------------------------------------------------------
+rope_add_test(sim_mesh_world_test SOURCES mesh_world_test.cc DEPS rope::sim)
 
 # --- perception --------------------------------------------------------------------------------
