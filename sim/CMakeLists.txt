@@ -22,6 +22,11 @@ list(APPEND ROPE_SIM_PRIVATE_DEPS assimp::assimp)
 
 # --- perception: mesh world, lidar, clouds, mapping, planning map ----------------------------
 
+# --- flight: point-UAV model and closed-loop scenario (lead) ----------------------------------
+list(APPEND ROPE_SIM_SOURCES
+  src/path_follower.cc
+)
+
 # ---------------------------------------------------------------------------------------------
 rope_add_library(sim
   SOURCES ${ROPE_SIM_SOURCES}
