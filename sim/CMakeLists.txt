@@ -21,6 +21,13 @@ list(APPEND ROPE_SIM_PUBLIC_DEPS rope_dep::bullet)
 list(APPEND ROPE_SIM_PRIVATE_DEPS assimp::assimp)
 
 # --- perception: mesh world, lidar, clouds, mapping, planning map ----------------------------
+list(APPEND ROPE_SIM_SOURCES
+  src/lidar.cc
+  src/mapper.cc
+)
+# mapper.h exposes octomap::OcTree; the lidar casts through Bullet; TBB runs rays in parallel.
+list(APPEND ROPE_SIM_PUBLIC_DEPS rope_dep::octomap)
+list(APPEND ROPE_SIM_PRIVATE_DEPS rope_dep::bullet TBB::tbb)
 
 # --- flight: point-UAV model and closed-loop scenario (lead) ----------------------------------
 list(APPEND ROPE_SIM_SOURCES

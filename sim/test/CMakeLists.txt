@@ -4,6 +4,7 @@ rope_add_test(sim_cli_test SOURCES cli_test.cc DEPS rope::sim)
 rope_add_test(sim_mesh_world_test SOURCES mesh_world_test.cc DEPS rope::sim)
 
 # --- perception --------------------------------------------------------------------------------
+rope_add_test(sim_lidar_test SOURCES lidar_test.cc DEPS rope::sim rope_dep::bullet TIMEOUT 120)
 
 # --- flight (lead) -----------------------------------------------------------------------------
 rope_add_test(sim_path_follower_test SOURCES path_follower_test.cc DEPS rope::sim)

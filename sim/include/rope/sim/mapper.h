@@ -1,0 +1,75 @@
+#pragma once
+/// @file
+/// Occupancy mapping of lidar sweeps into an OctoMap (Hornung et al., Autonomous Robots 2013, the
+/// map the paper plans in), with a parallel, deduplicated, ordered update.
+
+#include "rope/sim/sweep.h"
+
+#include <octomap/OcTree.h>
+
+#include <cstddef>
+#include <memory>
+#include <string>
+
+namespace rope::sim {
+
+/// Options of the Mapper. Log-odds parameters are octomap's defaults (hit 0.7, miss 0.4, clamping
+/// 0.12 / 0.97, threshold 0.5).
+struct MapperOptions {
+  double resolution_m = 0.1;        ///< leaf size, metres
+  double max_clear_range_m = 10.0;  ///< rays without a return clear free space up to this distance
+  /// Free space is not cleared within this distance (metres) before a hit; negative: one voxel.
+  double end_margin_m = -1.0;
+  /// Voxels within this many voxels (Chebyshev) of a hit of the same sweep are not cleared: rays
+  /// that graze a wall would otherwise clear the voxels the wall cuts through.
+  int protect_voxels = 1;
+  int threads = 0;  ///< 0: all cores
+
+  /// @throws InputError (file `where`, field "map.<name>") on a non-positive resolution or clear
+  ///         range, or a negative protect_voxels.
+  void validate(const std::string& where = {}) const;
+};
+
+/// What one insert() did.
+struct InsertStats {
+  std::size_t rays = 0;
+  std::size_t occupied_updates = 0;  ///< distinct voxels updated as hit
+  std::size_t free_updates = 0;      ///< distinct voxels updated as miss
+};
+
+/// Builds an octomap::OcTree from sweeps. Each insert() casts every ray from its column's sensor
+/// origin: the voxels it crosses are misses, the end voxel a hit (rays without a return clear up to
+/// max_clear_range_m). Key rays are computed in parallel into per-thread bit sets, merged, and
+/// applied in one pass in octree (Morton) order: each distinct voxel gets one update per sweep,
+/// a voxel both hit and crossed counts as hit (as OcTree::insertPointCloud does), and the pass
+/// walks the tree once, updating inner nodes and pruning as it leaves each subtree. The result does
+/// not depend on the thread count. Not copyable.
+class Mapper {
+ public:
+  /// @throws InputError as MapperOptions::validate.
+  explicit Mapper(MapperOptions options);
+  ~Mapper();
+  Mapper(const Mapper&) = delete;
+  Mapper& operator=(const Mapper&) = delete;
+
+  InsertStats insert(const Sweep& sweep);
+
+  [[nodiscard]] const octomap::OcTree& tree() const;
+  [[nodiscard]] const MapperOptions& options() const { return options_; }
+
+  /// Writes the tree as a binary OctoMap (.bt). @throws InputError when the file cannot be written.
+  void save(const std::string& bt_path) const;
+
+ private:
+  MapperOptions options_;
+  std::unique_ptr<octomap::OcTree> tree_;
+};
+
+/// Volumes of a map's leaves, cubic metres.
+struct MapVolumes {
+  double occupied_m3 = 0.0;
+  double free_m3 = 0.0;
+};
+MapVolumes mapVolumes(const octomap::OcTree& tree);
+
+}  // namespace rope::sim

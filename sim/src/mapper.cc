@@ -1,0 +1,320 @@
+#include "rope/sim/mapper.h"
+
+#include "rope/sim/errors.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+namespace rope::sim {
+namespace {
+
+// Morton code of an octomap key: bit 3i holds bit i of k[0], 3i+1 of k[1], 3i+2 of k[2], so the
+// three bits of level i are octomap's child index at that level and ascending codes visit the tree
+// depth first.
+struct MortonTable {
+  std::array<std::uint64_t, 256> spread{};
+  MortonTable() {
+    for (std::uint64_t v = 0; v < 256; ++v) {
+      std::uint64_t s = 0;
+      for (int b = 0; b < 8; ++b) s |= ((v >> b) & 1u) << (3 * b);
+      spread[v] = s;
+    }
+  }
+};
+const MortonTable kMorton;
+
+inline std::uint64_t spread16(std::uint16_t v) {
+  return kMorton.spread[v & 0xFF] | (kMorton.spread[v >> 8] << 24);
+}
+inline std::uint64_t morton(const octomap::OcTreeKey& k) {
+  return spread16(k[0]) | (spread16(k[1]) << 1) | (spread16(k[2]) << 2);
+}
+inline std::uint16_t compact16(std::uint64_t m) {
+  std::uint16_t v = 0;
+  for (int b = 0; b < 16; ++b) v |= static_cast<std::uint16_t>(((m >> (3 * b)) & 1u) << b);
+  return v;
+}
+inline octomap::OcTreeKey unmorton(std::uint64_t m) {
+  return octomap::OcTreeKey(compact16(m), compact16(m >> 1), compact16(m >> 2));
+}
+
+// 16^3 voxels, one bit each, indexed by the low 12 Morton bits: an aligned subtree of depth 4.
+struct Block {
+  std::array<std::uint64_t, 64> bits{};
+};
+
+// The free voxels one thread found: blocks keyed by the Morton code's upper 36 bits.
+struct BlockSet {
+  std::unordered_map<std::uint64_t, std::uint32_t> index;
+  std::vector<Block> blocks;
+  std::vector<std::uint64_t> keys;
+  std::uint64_t cached_key = ~0ull;
+  Block* cached = nullptr;
+  octomap::KeyRay ray;
+
+  void set(std::uint64_t m) {
+    const std::uint64_t bk = m >> 12;
+    if (bk != cached_key) {
+      auto [it, fresh] = index.try_emplace(bk, static_cast<std::uint32_t>(blocks.size()));
+      if (fresh) {
+        blocks.emplace_back();
+        keys.push_back(bk);
+      }
+      cached_key = bk;
+      cached = &blocks[it->second];
+    }
+    const std::uint64_t local = m & 0xFFF;
+    cached->bits[local >> 6] |= 1ull << (local & 63);
+  }
+};
+
+// Grants the mapper the one protected step octomap lacks in its public API: creating the root.
+class MapTree final : public octomap::OcTree {
+ public:
+  using octomap::OcTree::OcTree;
+  octomap::OcTreeNode* ensureRoot(bool& created) {
+    created = root == nullptr;
+    if (created) {
+      root = new octomap::OcTreeNode();
+      ++tree_size;
+      size_changed = true;
+    }
+    return root;
+  }
+};
+
+// Applies one log-odds change per key, keys in ascending Morton order, walking the tree once.
+class OrderedUpdater {
+ public:
+  explicit OrderedUpdater(MapTree& tree) : tree_(tree) {}
+
+  void apply(std::uint64_t m, float delta) {
+    int from = 0;
+    if (have_path_) {
+      const std::uint64_t x = m ^ prev_;
+      const int level = (63 - std::countl_zero(x)) / 3;  // highest level where the paths split
+      from = 15 - level;
+      for (int d = 15; d > from; --d) finish(nodes_[d]);
+    } else {
+      nodes_[0] = tree_.ensureRoot(created_[0]);
+    }
+    for (int d = from; d < 16; ++d) {
+      octomap::OcTreeNode* node = nodes_[d];
+      const unsigned pos = static_cast<unsigned>((m >> (3 * (15 - d))) & 7u);
+      created_[d + 1] = false;
+      if (!tree_.nodeChildExists(node, pos)) {
+        if (!tree_.nodeHasChildren(node) && !created_[d]) {
+          tree_.expandNode(node);  // a pruned leaf: split it into eight equal children
+        } else {
+          tree_.createNodeChild(node, pos);
+          created_[d + 1] = true;
+        }
+      }
+      nodes_[d + 1] = tree_.getNodeChild(node, pos);
+    }
+    octomap::OcTreeNode* leaf = nodes_[16];
+    const float v = std::clamp(leaf->getLogOdds() + delta, tree_.getClampingThresMinLog(),
+                               tree_.getClampingThresMaxLog());
+    leaf->setLogOdds(v);
+    prev_ = m;
+    have_path_ = true;
+  }
+
+  void close() {
+    if (!have_path_) return;
+    for (int d = 15; d >= 0; --d) finish(nodes_[d]);
+    have_path_ = false;
+  }
+
+ private:
+  void finish(octomap::OcTreeNode* node) {
+    if (!tree_.pruneNode(node)) node->updateOccupancyChildren();
+  }
+
+  MapTree& tree_;
+  std::array<octomap::OcTreeNode*, 17> nodes_{};
+  std::array<bool, 17> created_{};
+  std::uint64_t prev_ = 0;
+  bool have_path_ = false;
+};
+
+}  // namespace
+
+void MapperOptions::validate(const std::string& where) const {
+  if (!std::isfinite(resolution_m) || resolution_m <= 0.0) {
+    throw InputError(where, "map.resolution_m", std::to_string(resolution_m), "must be positive");
+  }
+  if (!std::isfinite(max_clear_range_m) || max_clear_range_m <= 0.0) {
+    throw InputError(where, "map.max_clear_range_m", std::to_string(max_clear_range_m),
+                     "must be positive");
+  }
+  if (!std::isfinite(end_margin_m)) {
+    throw InputError(where, "map.end_margin_m", std::to_string(end_margin_m), "must be finite");
+  }
+  if (protect_voxels < 0 || protect_voxels > 4) {
+    throw InputError(where, "map.protect_voxels", std::to_string(protect_voxels),
+                     "must be in [0, 4]");
+  }
+}
+
+Mapper::Mapper(MapperOptions options) : options_(options) {
+  options_.validate();
+  tree_ = std::make_unique<MapTree>(options_.resolution_m);
+}
+
+Mapper::~Mapper() = default;
+
+const octomap::OcTree& Mapper::tree() const { return *tree_; }
+
+void Mapper::save(const std::string& bt_path) const {
+  std::ofstream out(bt_path, std::ios::binary);
+  if (!out || !tree_->writeBinaryConst(out)) {
+    throw InputError(bt_path, "map", "", "cannot write the OctoMap file");
+  }
+}
+
+InsertStats Mapper::insert(const Sweep& sweep) {
+  InsertStats stats;
+  stats.rays = sweep.rays();
+  const octomap::OcTree& tree = *tree_;
+  const double margin = options_.end_margin_m < 0.0 ? options_.resolution_m : options_.end_margin_m;
+  constexpr std::uint64_t kNone = ~0ull;
+  std::vector<std::uint64_t> hits(sweep.rays(), kNone);
+  tbb::enumerable_thread_specific<BlockSet> locals;
+
+  auto trace = [&](const tbb::blocked_range<std::size_t>& r) {
+    BlockSet& local = locals.local();
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      const Eigen::Vector3f& o = sweep.origin(i);
+      const Eigen::Vector3f& d = sweep.directions[i];
+      float clear_to = static_cast<float>(options_.max_clear_range_m);
+      if (sweep.hasReturn(i)) {
+        const Eigen::Vector3f p = sweep.point(i);
+        octomap::OcTreeKey k;
+        if (tree.coordToKeyChecked(octomap::point3d(p.x(), p.y(), p.z()), k)) hits[i] = morton(k);
+        clear_to = sweep.ranges_m[i] - static_cast<float>(margin);
+      }
+      if (clear_to <= 0.0f) continue;
+      const Eigen::Vector3f e = o + clear_to * d;
+      if (!tree.computeRayKeys(octomap::point3d(o.x(), o.y(), o.z()),
+                               octomap::point3d(e.x(), e.y(), e.z()), local.ray)) {
+        continue;
+      }
+      for (const octomap::OcTreeKey& k : local.ray) local.set(morton(k));
+    }
+  };
+  const tbb::blocked_range<std::size_t> all(0, sweep.rays(), 512);
+  if (options_.threads > 0) {
+    tbb::task_arena arena(options_.threads);
+    arena.execute([&] { tbb::parallel_for(all, trace); });
+  } else {
+    tbb::parallel_for(all, trace);
+  }
+
+  // Hits: sorted, distinct.
+  std::sort(hits.begin(), hits.end());
+  hits.erase(std::unique(hits.begin(), hits.end()), hits.end());
+  if (!hits.empty() && hits.back() == kNone) hits.pop_back();
+
+  // Free blocks of every thread, merged by OR in ascending block order.
+  std::vector<std::pair<std::uint64_t, const Block*>> parts;
+  for (const BlockSet& local : locals) {
+    for (std::size_t b = 0; b < local.keys.size(); ++b) parts.emplace_back(local.keys[b], &local.blocks[b]);
+  }
+  std::sort(parts.begin(), parts.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::uint64_t> block_keys;
+  std::vector<Block> merged;
+  for (const auto& [key, block] : parts) {
+    if (block_keys.empty() || block_keys.back() != key) {
+      block_keys.push_back(key);
+      merged.push_back(*block);
+    } else {
+      for (int w = 0; w < 64; ++w) merged.back().bits[w] |= block->bits[w];
+    }
+  }
+  auto find_block = [&](std::uint64_t key) -> Block* {
+    const auto it = std::lower_bound(block_keys.begin(), block_keys.end(), key);
+    if (it == block_keys.end() || *it != key) return nullptr;
+    return &merged[static_cast<std::size_t>(it - block_keys.begin())];
+  };
+
+  // A hit voxel is never a miss; with protect_voxels, neither are its neighbours.
+  const int p = options_.protect_voxels;
+  std::uint64_t cached_key = kNone;
+  Block* cached = nullptr;
+  for (const std::uint64_t m : hits) {
+    const octomap::OcTreeKey k = unmorton(m);
+    for (int dz = -p; dz <= p; ++dz) {
+      for (int dy = -p; dy <= p; ++dy) {
+        for (int dx = -p; dx <= p; ++dx) {
+          const octomap::OcTreeKey n(static_cast<std::uint16_t>(k[0] + dx),
+                                     static_cast<std::uint16_t>(k[1] + dy),
+                                     static_cast<std::uint16_t>(k[2] + dz));
+          const std::uint64_t nm = morton(n);
+          if ((nm >> 12) != cached_key) {
+            cached_key = nm >> 12;
+            cached = find_block(cached_key);
+          }
+          if (cached != nullptr) cached->bits[(nm & 0xFFF) >> 6] &= ~(1ull << (nm & 63));
+        }
+      }
+    }
+  }
+
+  // One ordered pass over the union of hits and misses.
+  OrderedUpdater updater(*static_cast<MapTree*>(tree_.get()));
+  const float hit = tree.getProbHitLog();
+  const float miss = tree.getProbMissLog();
+  std::size_t h = 0;
+  for (std::size_t b = 0; b < block_keys.size(); ++b) {
+    const std::uint64_t base = block_keys[b] << 12;
+    for (int w = 0; w < 64; ++w) {
+      std::uint64_t bits = merged[b].bits[w];
+      while (bits != 0) {
+        const std::uint64_t m = base | (static_cast<std::uint64_t>(w) << 6) |
+                                static_cast<std::uint64_t>(std::countr_zero(bits));
+        bits &= bits - 1;
+        while (h < hits.size() && hits[h] < m) {
+          updater.apply(hits[h++], hit);
+          ++stats.occupied_updates;
+        }
+        updater.apply(m, miss);
+        ++stats.free_updates;
+      }
+    }
+  }
+  while (h < hits.size()) {
+    updater.apply(hits[h++], hit);
+    ++stats.occupied_updates;
+  }
+  updater.close();
+  return stats;
+}
+
+MapVolumes mapVolumes(const octomap::OcTree& tree) {
+  MapVolumes v;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    const double s = it.getSize();
+    if (tree.isNodeOccupied(*it)) {
+      v.occupied_m3 += s * s * s;
+    } else {
+      v.free_m3 += s * s * s;
+    }
+  }
+  return v;
+}
+
+}  // namespace rope::sim
