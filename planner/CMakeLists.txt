@@ -2,7 +2,16 @@
 # no Bullet, OctoMap, PCL or GL header may be included here.
 rope_add_library(planner
   SOURCES
+    src/analytic_world.cc
+    src/certify.cc
     src/collision_checker.cc
+    src/nearest_neighbors.cc
+    src/plan_result.cc
+    src/rope_shortener.cc
+    src/rrt_connect.cc
+    src/rrt_rope.cc
+    src/termination.cc
+    src/tree.cc
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS nanoflann::nanoflann)
 

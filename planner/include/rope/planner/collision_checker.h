@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <functional>
 #include <limits>
 
 namespace rope::planner {
@@ -48,6 +49,33 @@ class CollisionChecker {
   [[nodiscard]] virtual double clearance_m(const Vec3& /*p*/) const {
     return std::numeric_limits<double>::quiet_NaN();
   }
+};
+
+/// A checker assembled from functions, for tests and small analytic worlds.
+///
+/// `is_free` is required. When `segment_free` is empty, segments are checked by stepping along
+/// them by `clearance` (see certifySegmentByClearance), which then must be given. When
+/// `clearance` is empty, clearance_m() returns NaN. Points outside `bounds` are never free.
+/// @throws std::invalid_argument if bounds are invalid, `is_free` is empty, or both
+///         `segment_free` and `clearance` are empty.
+class LambdaChecker final : public CollisionChecker {
+ public:
+  using PointFn = std::function<bool(const Vec3&)>;
+  using SegmentFn = std::function<bool(const Vec3&, const Vec3&)>;
+  using ClearanceFn = std::function<double(const Vec3&)>;
+
+  LambdaChecker(Bounds bounds, PointFn is_free, SegmentFn segment_free, ClearanceFn clearance);
+
+  [[nodiscard]] Bounds bounds() const override { return bounds_; }
+  [[nodiscard]] bool isFree(const Vec3& p) const override;
+  [[nodiscard]] bool isSegmentFree(const Vec3& a, const Vec3& b) const override;
+  [[nodiscard]] double clearance_m(const Vec3& p) const override;
+
+ private:
+  Bounds bounds_;
+  PointFn is_free_;
+  SegmentFn segment_free_;
+  ClearanceFn clearance_;
 };
 
 }  // namespace rope::planner

@@ -1,0 +1,37 @@
+#pragma once
+/// @file
+/// Exact (conservative) certification of segments and paths, independent of how a checker
+/// implements isSegmentFree.
+
+#include "rope/planner/collision_checker.h"
+
+#include <cstddef>
+#include <vector>
+
+namespace rope::planner {
+
+/// Outcome of a certification.
+enum class [[nodiscard]] Certification {
+  kFree,         ///< every point of the closed segment is proven free
+  kBlocked,      ///< a point is blocked, or freedom could not be proven (clearance too small)
+  kUnavailable,  ///< the checker offers no clearance (clearance_m returned NaN)
+};
+
+/// Certifies the closed segment [a, b] by stepping along it by the clearance: at a point p with
+/// clearance c the ball of radius c around p is free, so the walk advances by c. Exact when
+/// clearance_m is a true lower bound on the distance to blocked space; it never samples at a
+/// fixed resolution, so a taut segment grazing an obstacle between samples is still caught.
+/// @param min_clearance_m a point whose clearance is at or below this is treated as blocked
+///        (makes the walk finite near contact; default 1 micrometre).
+/// @param max_steps the walk gives up (kBlocked, conservative) after this many steps.
+Certification certifySegmentByClearance(const CollisionChecker& checker, const Vec3& a,
+                                        const Vec3& b, double min_clearance_m = 1e-6,
+                                        std::size_t max_steps = 1'000'000);
+
+/// Certifies every segment of a polyline: by clearance stepping when the checker offers a
+/// clearance, else by its (exact or conservative) isSegmentFree. Returns the index of the first
+/// segment that fails ([i, i+1]), or -1 when all are free. Every waypoint must also be free.
+[[nodiscard]] long firstUncertifiedSegment(const CollisionChecker& checker,
+                                           const std::vector<Vec3>& path);
+
+}  // namespace rope::planner

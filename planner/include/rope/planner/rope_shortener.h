@@ -1,0 +1,86 @@
+#pragma once
+/// @file
+/// Rope shortening of RRT-Rope (Algorithms 1-2, Petit & Lussier Desbiens, SMC 2021): on the two
+/// trees of a bidirectional search, or on any given path.
+///
+/// @par What is kept from the paper
+/// For each path node i, taken from the start, the nodes j are tried from the goal end back
+/// towards i, farthest first. The first j whose segment (q_i, q_j) is free and whose shortcut
+/// lowers the cost (betterPathCost, Algorithm 2) is taken: intermediate nodes are inserted on
+/// (q_i, q_j) every delta at most, and the subpath between i and j is replaced by them. On the
+/// trees, a shortcut inside A re-parents q_j onto the new chain hanging from q_i (lines 9-12);
+/// inside B it re-parents q_i onto a chain hanging from q_j; from A to B the chain is added to B
+/// from q_j and ends in a new B node at q_i, which becomes the connection node (lines 13-15).
+/// Pairs whose subpath is already straight are skipped without a collision check.
+///
+/// @par Where this departs from the pseudo-code, and why
+/// - Line 5 adds tau_raw[j] before j is defined; here the output is the path itself, so nothing
+///   is added there.
+/// - Algorithm 2 compares tree costs. Along the path, cost_A(q_j) - cost_A(q_i) (inside A),
+///   cost_B(q_i) - cost_B(q_j) (inside B, whose costs run from the goal) and
+///   tau_raw.cost - cost_A(q_i) - cost_B(q_j) (across) are all the length of the subpath from i
+///   to j, so the three tests are the single test dist(q_i, q_j) < length(i..j) - min_gain_m.
+///   The literal inside-B test of line 2 (dist + cost(q_i) < cost(q_j)) would compare costs
+///   measured from different ends and is not used.
+/// - Line 16 restarts from i = 0 after every shortcut, which costs O(m^2) checks per shortcut.
+///   Here the scan continues at i + 1 (as the paper's text says), and whole passes are repeated
+///   until none improves (options.converge), which reaches the same fixed point or a better one.
+///   Blocked pairs are remembered (node positions never move), so a later pass re-checks only
+///   pairs with a new node.
+/// - A published port of this shortener reads a stale index after erasing states and misses the
+///   final shortcut into the goal; here indices are recomputed after each splice and j runs to
+///   the last node.
+/// - Optional corner refinement (options.refine_corners) runs after convergence: each remaining
+///   corner k is cut by the chord between points of its two segments, the largest of the
+///   fractions 1/2, 1/4, ... of the shorter neighbouring segment whose chord is free; repeated
+///   until no corner improves by more than min_gain_m. It only ever lowers the cost.
+/// Every accepted segment was checked with isSegmentFree (and, by default, certified), so the output is free whenever the
+/// checker is exact or conservative; the cost never increases.
+
+#include "rope/planner/collision_checker.h"
+#include "rope/planner/rrt_connect.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace rope::planner {
+
+/// Options of the shortener.
+struct ShortenOptions {
+  double delta_m = 0.6;           ///< spacing of intermediate nodes on new segments, > 0
+  bool converge = true;           ///< repeat passes until a pass finds no shortcut
+  std::uint32_t max_passes = 64;  ///< cap on passes (>= 1)
+  double min_gain_m = 1e-9;       ///< a shortcut must shorten the path by more than this, >= 0
+  bool refine_corners = true;     ///< final corner cutting (see file comment)
+  std::uint32_t max_refine_rounds = 64;  ///< cap on corner-refinement rounds
+  /// Accept a shortcut only if, besides isSegmentFree, the clearance walk of certify.h (when the
+  /// checker offers a clearance) proves it free; costs one walk per accepted shortcut.
+  bool certify_shortcuts = true;
+  /// @throws std::invalid_argument naming the field and value on a bad value.
+  void validate() const;
+};
+
+/// Counters of one shortening.
+struct ShortenStats {
+  std::uint64_t segment_checks = 0;        ///< isSegmentFree calls
+  std::uint64_t cached_blocked_hits = 0;   ///< blocked pairs answered from memory
+  std::uint64_t shortcuts = 0;             ///< shortcuts applied
+  std::uint64_t passes = 0;                ///< passes over the path
+  std::vector<double> cost_after_pass_m;   ///< cost after each pass, then after refinement
+};
+
+/// Shortens the path of `forest` (Algorithm 1, lines 2-18) and rewires the trees as it goes;
+/// tree costs are recomputed at the end. @pre forest is connected (growRrtConnect returned
+/// kExact). @throws std::invalid_argument on bad options.
+[[nodiscard]] std::vector<Vec3> shortenTrees(const CollisionChecker& checker, Forest& forest,
+                                             const ShortenOptions& options,
+                                             ShortenStats* stats = nullptr);
+
+/// The path-only form: shortens any path (from A*, OMPL, ...) with the same rules.
+/// @pre every segment of `path` is free. @throws std::invalid_argument on bad options.
+[[nodiscard]] std::vector<Vec3> shortenPath(const CollisionChecker& checker,
+                                            const std::vector<Vec3>& path,
+                                            const ShortenOptions& options,
+                                            ShortenStats* stats = nullptr);
+
+}  // namespace rope::planner

@@ -1,0 +1,46 @@
+#pragma once
+/// @file
+/// RRT-Rope (Petit & Lussier Desbiens, SMC 2021, Algorithm 1): RRT-Connect without epsilon and
+/// with intermediate nodes every delta, then rope shortening on the two trees, then an exact
+/// certification of every returned segment.
+
+#include "rope/planner/planner.h"
+#include "rope/planner/rope_shortener.h"
+#include "rope/planner/rrt_connect.h"
+
+#include <cstdint>
+#include <string>
+
+namespace rope::planner {
+
+/// Options of RRT-Rope. delta_m is used both by the search and by the shortener.
+struct RrtRopeOptions {
+  double delta_m = 0.6;       ///< delta: intermediate-node spacing, > 0
+  std::uint64_t seed = 1;     ///< seed of the planner's own engine
+  bool use_epsilon = false;   ///< classic epsilon steps in the search (a baseline)
+  double epsilon_m = 0.6;     ///< the classic step
+  bool shorten = true;        ///< false: return the first path found (plain RRT-Connect)
+  bool certify = true;        ///< re-check every returned segment (certify.h)
+  ShortenOptions shortening;  ///< its delta_m is overwritten by delta_m
+  /// @throws std::invalid_argument naming the field and value.
+  void validate() const;
+};
+
+/// The RRT-Rope planner. Stats: find_s covers the search, shorten_s the shortening and the
+/// certification; waypoints_found is m (eq. 3), waypoints m_rope (eq. 4).
+class RrtRope final : public Planner {
+ public:
+  /// @throws std::invalid_argument on bad options (e.g. delta_m <= 0).
+  explicit RrtRope(RrtRopeOptions options, std::string name = "rrt-rope");
+  [[nodiscard]] std::string name() const override { return name_; }
+  [[nodiscard]] PlanResult solve(const CollisionChecker& checker, const Vec3& start,
+                                 const Vec3& goal,
+                                 const TerminationCondition& termination) override;
+
+ private:
+  RrtRopeOptions options_;
+  std::string name_;
+  SplitMix64 rng_;
+};
+
+}  // namespace rope::planner

@@ -1,0 +1,81 @@
+#include "rope/planner/rrt_rope.h"
+
+#include "counting_checker.h"
+#include "rope/planner/certify.h"
+
+#include <chrono>
+
+namespace rope::planner {
+namespace {
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+void RrtRopeOptions::validate() const {
+  RrtConnectOptions{delta_m, use_epsilon, epsilon_m}.validate();
+  ShortenOptions s = shortening;
+  s.delta_m = delta_m;
+  s.validate();
+}
+
+RrtRope::RrtRope(RrtRopeOptions options, std::string name)
+    : options_(options), name_(std::move(name)), rng_(options.seed) {
+  options_.validate();
+  options_.shortening.delta_m = options_.delta_m;
+}
+
+PlanResult RrtRope::solve(const CollisionChecker& checker, const Vec3& start, const Vec3& goal,
+                          const TerminationCondition& termination) {
+  PlanResult result;
+  rng_ = SplitMix64(options_.seed);
+  detail::CountingChecker counted(checker);
+  result.status = checkEndpoints(counted, start, goal);
+  auto finish = [&] {
+    result.stats.point_checks = counted.point_checks;
+    result.stats.segment_checks = counted.segment_checks;
+    return result;
+  };
+  if (result.status != PlannerStatus::kExact) return finish();
+
+  const auto t0 = std::chrono::steady_clock::now();
+  Forest forest(start, goal);
+  result.status = growRrtConnect(counted, {options_.delta_m, options_.use_epsilon,
+                                           options_.epsilon_m},
+                                 termination, rng_, forest, result.stats);
+  result.stats.find_s = secondsSince(t0);
+  result.stats.nodes_a_found = forest.a.size();
+  result.stats.nodes_b_found = forest.b.size();
+  if (result.status != PlannerStatus::kExact) {
+    result.stats.nodes_a = forest.a.size();
+    result.stats.nodes_b = forest.b.size();
+    return finish();
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+  std::vector<Vec3> path = rawPath(forest);
+  result.stats.waypoints_found = path.size();
+  result.stats.cost_found_m = pathCost_m(path);
+  if (options_.shorten) {
+    ShortenStats shorten_stats;
+    const std::uint64_t before = counted.segment_checks;
+    path = shortenTrees(counted, forest, options_.shortening, &shorten_stats);
+    result.stats.shorten_segment_checks = counted.segment_checks - before;
+    result.stats.shortcuts = shorten_stats.shortcuts;
+    result.stats.shorten_passes = shorten_stats.passes;
+  }
+  if (options_.certify && firstUncertifiedSegment(checker, path) >= 0) {
+    result.status = PlannerStatus::kUncertified;
+    path.clear();
+  }
+  result.stats.shorten_s = secondsSince(t1);
+  result.stats.nodes_a = forest.a.size();
+  result.stats.nodes_b = forest.b.size();
+  result.stats.waypoints = path.size();
+  result.stats.cost_m = pathCost_m(path);
+  result.path = std::move(path);
+  return finish();
+}
+
+}  // namespace rope::planner

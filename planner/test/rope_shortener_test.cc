@@ -1,0 +1,109 @@
+#include "rope/planner/rope_shortener.h"
+
+#include "rope/planner/plan_result.h"
+#include "test_worlds.h"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+namespace rope::planner {
+namespace {
+
+ShortenOptions withDelta(double delta_m) {
+  ShortenOptions o;
+  o.delta_m = delta_m;
+  return o;
+}
+
+void expectNonIncreasing(const std::vector<double>& costs, double start_cost) {
+  double prev = start_cost;
+  for (const double c : costs) {
+    EXPECT_LE(c, prev + 1e-12);
+    prev = c;
+  }
+}
+
+TEST(ShortenPath, ZigZagInEmptyBoxBecomesTheStraightLine) {
+  const test::Scene s = test::emptyBox();
+  const std::vector<Vec3> zigzag{s.start, Vec3(8, 2, 2), Vec3(2, 7, 3), Vec3(9, 9, 9), s.goal};
+  ShortenStats stats;
+  const auto out = shortenPath(*s.world, zigzag, withDelta(0.5), &stats);
+  EXPECT_NEAR(pathCost_m(out), s.optimum_m, 1e-9);
+  EXPECT_EQ(out.front(), s.start);
+  EXPECT_EQ(out.back(), s.goal);
+  for (std::size_t i = 0; i + 1 < out.size(); ++i) {
+    EXPECT_LE((out[i + 1] - out[i]).norm(), 0.5 + 1e-9);
+  }
+  expectNonIncreasing(stats.cost_after_pass_m, pathCost_m(zigzag));
+}
+
+TEST(ShortenPath, DetourAroundPillarReachesTheOptimum) {
+  const test::Scene s = test::pillar();
+  const std::vector<Vec3> detour{s.start, Vec3(-5, 5, 2.5), Vec3(0, 5, 0.5), Vec3(5, 5, 2.5),
+                                 s.goal};
+  ShortenStats stats;
+  const auto out = shortenPath(*s.world, detour, withDelta(0.1), &stats);
+  EXPECT_LE(pathCost_m(out), s.optimum_m * 1.01);
+  EXPECT_GE(pathCost_m(out), s.optimum_m - 1e-9);
+  for (std::size_t i = 0; i + 1 < out.size(); ++i) {
+    ASSERT_TRUE(s.world->isSegmentFree(out[i], out[i + 1]));
+  }
+  expectNonIncreasing(stats.cost_after_pass_m, pathCost_m(detour));
+  EXPECT_GT(stats.shortcuts, 0u);
+}
+
+TEST(ShortenPath, WithoutConvergenceDoesOnePass) {
+  const test::Scene s = test::lCorridor();
+  const std::vector<Vec3> p{s.start, Vec3(1, 1, 1), s.goal};
+  ShortenOptions o = withDelta(0.5);
+  o.converge = false;
+  ShortenStats stats;
+  const auto out = shortenPath(*s.world, p, o, &stats);
+  EXPECT_EQ(stats.passes, 1u);
+  EXPECT_LE(pathCost_m(out), pathCost_m(p));
+}
+
+TEST(ShortenTrees, RewiredTreesHoldTheShortenedPath) {
+  for (auto make : {test::lCorridor, test::pillar, test::wallWithHole}) {
+    const test::Scene s = make();
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      Forest forest(s.start, s.goal);
+      SplitMix64 rng(seed);
+      PlannerStats ps;
+      ASSERT_EQ(growRrtConnect(*s.world, RrtConnectOptions{0.3, false, 0.3},
+                               TerminationCondition::afterIterations(20000), rng, forest, ps),
+                PlannerStatus::kExact);
+      const auto raw = rawPath(forest);
+      const std::size_t n_a = forest.a.size();
+      const std::size_t n_b = forest.b.size();
+      ShortenStats stats;
+      const auto out = shortenTrees(*s.world, forest, withDelta(0.3), &stats);
+      // The trees were rewired so that tree-to-path gives back the shortened path (Alg. 1).
+      EXPECT_EQ(rawPath(forest), out);
+      const double cost = pathCost_m(out);
+      EXPECT_NEAR(forest.a.node(forest.connect_a).cost_m + forest.b.node(forest.connect_b).cost_m,
+                  cost, 1e-9);
+      expectNonIncreasing(stats.cost_after_pass_m, pathCost_m(raw));
+      EXPECT_GE(forest.a.size(), n_a);  // eq. 5: n' <= n_rope
+      EXPECT_GE(forest.b.size(), n_b);
+      EXPECT_LE(cost, s.optimum_m * 1.02);
+    }
+  }
+}
+
+TEST(ShortenOptions, RejectsBadValues) {
+  const test::Scene s = test::emptyBox();
+  const std::vector<Vec3> p{s.start, Vec3(5, 5, 5), s.goal};
+  EXPECT_THROW((void)shortenPath(*s.world, p, withDelta(0.0)), std::invalid_argument);
+  EXPECT_THROW((void)shortenPath(*s.world, p, withDelta(-0.3)), std::invalid_argument);
+  ShortenOptions o;
+  o.max_passes = 0;
+  EXPECT_THROW((void)shortenPath(*s.world, p, o), std::invalid_argument);
+  o = ShortenOptions{};
+  o.min_gain_m = -1.0;
+  EXPECT_THROW((void)shortenPath(*s.world, p, o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rope::planner

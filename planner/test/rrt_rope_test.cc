@@ -1,0 +1,133 @@
+#include "rope/planner/rrt_rope.h"
+
+#include "rope/planner/certify.h"
+#include "test_worlds.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace rope::planner {
+namespace {
+
+PlanResult plan(const test::Scene& s, double delta_m, std::uint64_t seed,
+                std::uint64_t iterations = 20000) {
+  RrtRopeOptions o;
+  o.delta_m = delta_m;
+  o.seed = seed;
+  RrtRope planner(o);
+  return planner.solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(iterations));
+}
+
+TEST(RrtRope, EmptyBoxGivesTheStraightLine) {
+  const test::Scene s = test::emptyBox();
+  const PlanResult r = plan(s, 0.6, 1);
+  ASSERT_EQ(r.status, PlannerStatus::kExact);
+  EXPECT_NEAR(r.stats.cost_m, s.optimum_m, 1e-9);
+  EXPECT_EQ(r.path.front(), s.start);
+  EXPECT_EQ(r.path.back(), s.goal);
+  // m_rope (eq. 4): the straight line carries a node every delta at most.
+  EXPECT_EQ(r.stats.waypoints, r.path.size());
+  EXPECT_GE(r.path.size(), static_cast<std::size_t>(std::ceil(s.optimum_m / 0.6)) + 1);
+}
+
+TEST(RrtRope, WithinOnePercentOfTheAnalyticOptimumAtDeltaOneTenth) {
+  struct Case {
+    const char* name;
+    test::Scene (*make)();
+  };
+  for (const Case c : {Case{"wall-with-hole", test::wallWithHole}, Case{"l-corridor", test::lCorridor},
+                       Case{"pillar", test::pillar}}) {
+    const test::Scene s = c.make();
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      const PlanResult r = plan(s, 0.1, seed);
+      ASSERT_EQ(r.status, PlannerStatus::kExact) << c.name;
+      EXPECT_LE(r.stats.cost_m, s.optimum_m * 1.01) << c.name << " seed " << seed;
+      EXPECT_GE(r.stats.cost_m, s.optimum_m - 1e-9) << c.name;
+      EXPECT_LE(r.stats.cost_m, r.stats.cost_found_m) << c.name;
+      EXPECT_EQ(firstUncertifiedSegment(*s.world, r.path), -1) << c.name;
+      EXPECT_EQ(r.stats.waypoints, r.path.size());
+      EXPECT_GE(r.stats.nodes_a, r.stats.nodes_a_found);
+    }
+  }
+}
+
+TEST(RrtRope, SameSeedSamePathBitForBit) {
+  const test::Scene s = test::pillar();
+  const PlanResult a = plan(s, 0.3, 11);
+  const PlanResult b = plan(s, 0.3, 11);
+  ASSERT_EQ(a.status, PlannerStatus::kExact);
+  ASSERT_EQ(a.path.size(), b.path.size());
+  for (std::size_t i = 0; i < a.path.size(); ++i) {
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(a.path[i][k], b.path[i][k]);
+  }
+  EXPECT_EQ(a.stats.segment_checks, b.stats.segment_checks);
+  // The same planner object solving twice also repeats itself.
+  RrtRopeOptions o;
+  o.delta_m = 0.3;
+  o.seed = 11;
+  RrtRope planner(o);
+  const auto t = TerminationCondition::afterIterations(20000);
+  const PlanResult c = planner.solve(*s.world, s.start, s.goal, t);
+  const PlanResult d = planner.solve(*s.world, s.start, s.goal, t);
+  EXPECT_EQ(c.path, a.path);
+  EXPECT_EQ(d.path, a.path);
+  // Another seed gives another search.
+  EXPECT_NE(plan(s, 0.3, 12).stats.cost_found_m, a.stats.cost_found_m);
+}
+
+TEST(RrtRope, InvalidStartAndGoal) {
+  const test::Scene s = test::pillar();
+  RrtRope planner(RrtRopeOptions{});
+  const auto t = TerminationCondition::afterIterations(100);
+  const double nan = std::nan("");
+  EXPECT_EQ(planner.solve(*s.world, Vec3(nan, 0, 1), s.goal, t).status, PlannerStatus::kInvalidStart);
+  EXPECT_EQ(planner.solve(*s.world, Vec3(-50, 0, 1), s.goal, t).status, PlannerStatus::kInvalidStart);
+  EXPECT_EQ(planner.solve(*s.world, Vec3(0, 0, 1.5), s.goal, t).status, PlannerStatus::kInvalidStart);
+  EXPECT_EQ(planner.solve(*s.world, s.start, Vec3(0, nan, 1), t).status, PlannerStatus::kInvalidGoal);
+  EXPECT_EQ(planner.solve(*s.world, s.start, Vec3(5, 0, 30), t).status, PlannerStatus::kInvalidGoal);
+  const PlanResult r = planner.solve(*s.world, s.start, Vec3(0.2, 0.2, 1), t);
+  EXPECT_EQ(r.status, PlannerStatus::kInvalidGoal);
+  EXPECT_TRUE(r.path.empty());
+}
+
+TEST(RrtRope, BadDeltaThrows) {
+  RrtRopeOptions o;
+  o.delta_m = 0.0;
+  EXPECT_THROW(RrtRope{o}, std::invalid_argument);
+  o.delta_m = -0.6;
+  EXPECT_THROW(RrtRope{o}, std::invalid_argument);
+  o.delta_m = std::nan("");
+  EXPECT_THROW(RrtRope{o}, std::invalid_argument);
+}
+
+TEST(RrtRope, SealedWallTimesOutWithoutHanging) {
+  const test::Scene s = test::sealedWall();
+  const PlanResult r = plan(s, 0.6, 1, 5000);
+  EXPECT_EQ(r.status, PlannerStatus::kTimeout);
+  EXPECT_TRUE(r.path.empty());
+  EXPECT_EQ(r.stats.iterations, 5000u);
+}
+
+TEST(RrtRope, EpsilonBaselineAndUnshortenedModes) {
+  const test::Scene s = test::lCorridor();
+  RrtRopeOptions o;
+  o.use_epsilon = true;
+  o.epsilon_m = 0.5;
+  o.seed = 2;
+  RrtRope eps(o, "rrt-rope-eps");
+  const PlanResult r = eps.solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(50000));
+  ASSERT_EQ(r.status, PlannerStatus::kExact);
+  EXPECT_LE(r.stats.cost_m, s.optimum_m * 1.02);
+  o.shorten = false;
+  o.use_epsilon = false;
+  RrtRope raw(o, "rrt-connect-noeps");
+  const PlanResult q = raw.solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(50000));
+  ASSERT_EQ(q.status, PlannerStatus::kExact);
+  EXPECT_DOUBLE_EQ(q.stats.cost_m, q.stats.cost_found_m);
+  EXPECT_EQ(eps.name(), "rrt-rope-eps");
+}
+
+}  // namespace
+}  // namespace rope::planner
