@@ -1,0 +1,1 @@
+# rope_bench_render: render time per frame.

@@ -1,0 +1,71 @@
+#pragma once
+/// @file
+/// The report sheet: a title, rendered views in a grid, and a text panel of key figures, laid out
+/// with cairo (DejaVu Sans through fontconfig, grey anti-aliasing, no hinting, so the text pixels
+/// are deterministic on one machine).
+
+#include "rope/render/image.h"
+
+#include <string>
+#include <vector>
+
+namespace rope::render {
+
+/// One line of the text panel, e.g. {"path cost", "41.23 m"}.
+struct ReportLine {
+  std::string label;
+  std::string value;
+};
+
+/// One view of the grid with its caption, e.g. {"oblique", renderer.render(...)}.
+struct ReportView {
+  std::string caption;
+  Image image;
+};
+
+/// Layout of the sheet. Views are scaled, keeping their aspect ratio, into cells of
+/// cell_width_px x cell_height_px arranged in `columns` columns; the text panel sits to the right
+/// of the grid; the title runs across the top.
+struct ReportOptions {
+  int columns = 2;
+  int cell_width_px = 800;
+  int cell_height_px = 600;
+  int panel_width_px = 720;
+  int title_height_px = 90;
+  int margin_px = 20;
+  double title_size_px = 40.0;
+  double caption_size_px = 22.0;
+  double text_size_px = 24.0;
+
+  /// @throws InputError naming the field when a size is not positive (margin_px may be 0).
+  void validate() const;
+};
+
+/// Composes the sheet as an RGB image. At least one view or one line is needed.
+/// @throws InputError naming "views[i]" for an empty view image, "report" when there is neither
+///         a view nor a line, or a field of `options`; RenderError when cairo fails.
+[[nodiscard]] Image composeReport(const std::string& title, const std::vector<ReportView>& views,
+                                  const std::vector<ReportLine>& lines,
+                                  const ReportOptions& options = {});
+
+/// Where composeReport puts things, for callers and tests: pixel rectangles in the sheet.
+struct ReportLayout {
+  struct Rect {
+    int x = 0;
+    int y = 0;
+    int width = 0;
+    int height = 0;
+  };
+  int width_px = 0;
+  int height_px = 0;
+  Rect title;
+  std::vector<Rect> cells;  ///< one per view, row-major
+  Rect panel;
+};
+
+/// The layout composeReport uses for `view_count` views and `line_count` text lines.
+/// @throws InputError as composeReport.
+[[nodiscard]] ReportLayout reportLayout(int view_count, int line_count,
+                                        const ReportOptions& options = {});
+
+}  // namespace rope::render

@@ -1,0 +1,160 @@
+#pragma once
+/// @file
+/// The plain geometry rope::render draws: a triangle mesh (the stope), voxel sets (OctoMap
+/// occupied cells), line sets (tree edges), polylines (paths) and markers (home, mission end).
+/// Every layer has a name and can be toggled. Nothing here knows about Bullet, OctoMap or the
+/// planner: the binaries adapt their types to these.
+
+#include <Eigen/Core>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace rope::render {
+
+/// A linear RGB colour, each channel in [0, 1].
+struct Color {
+  float r = 0.0F;
+  float g = 0.0F;
+  float b = 0.0F;
+
+  friend bool operator==(const Color&, const Color&) = default;
+};
+
+/// The named colours of the paper's Fig. 4 and of our report.
+namespace colors {
+inline constexpr Color kBackground{0.07F, 0.08F, 0.11F};  ///< dark blue-black
+inline constexpr Color kStope{0.66F, 0.60F, 0.52F};       ///< rock, shaded by the headlight
+inline constexpr Color kVoxel{0.42F, 0.56F, 0.78F};       ///< OctoMap occupied cells
+inline constexpr Color kTreeA{0.10F, 0.80F, 0.20F};       ///< tree A edges (green)
+inline constexpr Color kTreeAShortcut{0.62F, 1.00F, 0.55F};  ///< rope shortcuts of tree A
+inline constexpr Color kTreeB{1.00F, 0.35F, 0.70F};       ///< tree B edges (pink)
+inline constexpr Color kRawPath{0.62F, 0.62F, 0.62F};     ///< first feasible path (dim white)
+inline constexpr Color kRopePath{1.00F, 1.00F, 1.00F};    ///< RRT-Rope shortened path (white)
+inline constexpr Color kHome{1.00F, 0.82F, 0.00F};        ///< home, the goal q_G (yellow)
+inline constexpr Color kMissionEnd{0.70F, 0.05F, 0.20F};  ///< mission end, the start q_I
+inline constexpr Color kText{0.92F, 0.92F, 0.92F};        ///< report text
+}  // namespace colors
+
+/// An axis-aligned box in metres. Empty when min > max on any axis.
+struct Box {
+  Eigen::Vector3d min{1e300, 1e300, 1e300};
+  Eigen::Vector3d max{-1e300, -1e300, -1e300};
+
+  [[nodiscard]] bool empty() const { return (min.array() > max.array()).any(); }
+  void extend(const Eigen::Vector3d& p) {
+    min = min.cwiseMin(p);
+    max = max.cwiseMax(p);
+  }
+  void extend(const Box& b) {
+    if (!b.empty()) {
+      extend(b.min);
+      extend(b.max);
+    }
+  }
+  [[nodiscard]] Eigen::Vector3d center() const { return 0.5 * (min + max); }
+  [[nodiscard]] Eigen::Vector3d size() const { return max - min; }
+};
+
+/// A triangle mesh, e.g. the stope.
+/// @pre Triangles are wound counter-clockwise when seen from the free space, so that the face
+///      normal (b - a) x (c - a) points into the free space (into the cavity of a stope). Use
+///      flipWinding() on a mesh wound the other way.
+struct TriangleMesh {
+  std::string name = "mesh";
+  std::vector<Eigen::Vector3f> vertices;  ///< metres
+  std::vector<Eigen::Vector3i> triangles;  ///< indices into vertices
+  /// Per-vertex unit normals for smooth shading; computed by computeNormals() (or by the
+  /// renderer when left empty).
+  std::vector<Eigen::Vector3f> normals;
+  Color color = colors::kStope;
+  bool visible = true;
+
+  /// Area-weighted per-vertex normals from the face normals. @throws InputError as validate().
+  void computeNormals();
+  /// Reverses every triangle's winding (and the normals, when present).
+  void flipWinding();
+  /// @throws InputError naming the field ("<name>.vertices[i]", "<name>.triangles[i]") and value
+  ///         for a non-finite vertex, an index out of range, or normals of the wrong count.
+  void validate() const;
+  [[nodiscard]] Box bounds() const;
+};
+
+/// Axis-aligned cubes of one edge length, e.g. OctoMap occupied voxels at one depth. Drawn as
+/// lit cubes; faces shared by two voxels of the set are not drawn.
+struct VoxelSet {
+  std::string name = "voxels";
+  std::vector<Eigen::Vector3d> centers;  ///< metres
+  double size_m = 0.1;                   ///< cube edge
+  Color color = colors::kVoxel;
+  /// Per-voxel colours; empty means `color` for all, else one per centre.
+  std::vector<Color> colors;
+  bool visible = true;
+
+  /// @throws InputError for size_m <= 0 or non-finite, a non-finite centre, or a colour count
+  ///         that is neither 0 nor the centre count.
+  void validate() const;
+  [[nodiscard]] Box bounds() const;
+};
+
+/// Independent segments, e.g. the edges of an RRT tree.
+struct LineSet {
+  std::string name = "lines";
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> segments;  ///< metres
+  Color color = colors::kTreeA;
+  float width_px = 2.0F;  ///< in output image pixels
+  bool visible = true;
+
+  /// @throws InputError for width_px <= 0 or non-finite, or a non-finite end point.
+  void validate() const;
+  [[nodiscard]] Box bounds() const;
+};
+
+/// A connected path through its waypoints.
+struct Polyline {
+  std::string name = "path";
+  std::vector<Eigen::Vector3d> points;  ///< metres
+  Color color = colors::kRopePath;
+  float width_px = 4.0F;  ///< in output image pixels
+  bool visible = true;
+
+  /// @throws InputError for width_px <= 0 or non-finite, or a non-finite point.
+  void validate() const;
+  [[nodiscard]] Box bounds() const;
+};
+
+/// Points drawn as lit spheres, e.g. home and mission end.
+struct MarkerSet {
+  std::string name = "markers";
+  std::vector<Eigen::Vector3d> points;  ///< metres
+  double radius_m = 0.5;
+  Color color = colors::kHome;
+  bool visible = true;
+
+  /// @throws InputError for radius_m <= 0 or non-finite, or a non-finite point.
+  void validate() const;
+  [[nodiscard]] Box bounds() const;
+};
+
+/// Everything to draw. Layers are drawn in this order: meshes, voxels, lines, polylines, markers.
+struct Scene {
+  std::vector<TriangleMesh> meshes;
+  std::vector<VoxelSet> voxels;
+  std::vector<LineSet> lines;
+  std::vector<Polyline> polylines;
+  std::vector<MarkerSet> markers;
+
+  /// Shows or hides every layer called `name`.
+  /// @throws InputError naming "layer" and `name` when no layer has that name.
+  void setVisible(const std::string& name, bool visible);
+  /// Shows only the layers called `name` (hides all others).
+  /// @throws InputError naming "layer" and `name` when no layer has that name.
+  void showOnly(const std::string& name);
+  /// Validates every layer (see each layer's validate()).
+  void validate() const;
+  /// Bounds of the visible layers (empty box when nothing is visible).
+  [[nodiscard]] Box bounds() const;
+};
+
+}  // namespace rope::render

@@ -1,0 +1,508 @@
+#include "rope/render/renderer.h"
+
+#include "rope/render/errors.h"
+
+#include <GL/osmesa.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <sstream>
+#include <unordered_set>
+
+namespace rope::render {
+namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+std::uint8_t toByte(float c) {
+  return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0F, 1.0F) * 255.0F));
+}
+
+// Column-major 4x4 matrices, as glLoadMatrixd expects.
+Eigen::Matrix4d lookAt(const Camera& cam) {
+  const Eigen::Vector3d f = cam.forward();
+  const Eigen::Vector3d s = f.cross(cam.up).normalized();
+  const Eigen::Vector3d u = s.cross(f);
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  m.block<1, 3>(0, 0) = s.transpose();
+  m.block<1, 3>(1, 0) = u.transpose();
+  m.block<1, 3>(2, 0) = -f.transpose();
+  m(0, 3) = -s.dot(cam.eye);
+  m(1, 3) = -u.dot(cam.eye);
+  m(2, 3) = f.dot(cam.eye);
+  return m;
+}
+
+Eigen::Matrix4d perspective(const Camera& cam, double aspect) {
+  const double t = 1.0 / std::tan(cam.fov_y_deg * std::numbers::pi / 360.0);
+  const double n = cam.near_m;
+  const double f = cam.far_m;
+  Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
+  m(0, 0) = t / aspect;
+  m(1, 1) = t;
+  m(2, 2) = (f + n) / (n - f);
+  m(2, 3) = 2.0 * f * n / (n - f);
+  m(3, 2) = -1.0;
+  return m;
+}
+
+struct VoxelKey {
+  std::int64_t x;
+  std::int64_t y;
+  std::int64_t z;
+  friend bool operator==(const VoxelKey&, const VoxelKey&) = default;
+};
+
+struct VoxelKeyHash {
+  std::size_t operator()(const VoxelKey& k) const {
+    std::uint64_t h = static_cast<std::uint64_t>(k.x) * 0x9E3779B97F4A7C15ULL;
+    h ^= static_cast<std::uint64_t>(k.y) * 0xC2B2AE3D27D4EB4FULL + (h << 6) + (h >> 2);
+    h ^= static_cast<std::uint64_t>(k.z) * 0x165667B19E3779F9ULL + (h << 6) + (h >> 2);
+    return static_cast<std::size_t>(h);
+  }
+};
+
+// Interleaved quad vertices for the exposed, camera-facing faces of a voxel set.
+struct VoxelVertex {
+  float p[3];
+  float n[3];
+  std::uint8_t c[4];
+};
+
+std::vector<VoxelVertex> voxelFaces(const VoxelSet& set, const Eigen::Vector3d& eye) {
+  const double s = set.size_m;
+  auto keyOf = [s](const Eigen::Vector3d& c) {
+    return VoxelKey{static_cast<std::int64_t>(std::floor(c.x() / s)),
+                    static_cast<std::int64_t>(std::floor(c.y() / s)),
+                    static_cast<std::int64_t>(std::floor(c.z() / s))};
+  };
+  std::unordered_set<VoxelKey, VoxelKeyHash> occupied;
+  occupied.reserve(set.centers.size() * 2);
+  for (const Eigen::Vector3d& c : set.centers) occupied.insert(keyOf(c));
+
+  // Face k: axis k / 2, sign + for even k. Corners counter-clockwise seen from outside.
+  static constexpr std::array<std::array<std::array<int, 3>, 4>, 6> kCorners = {{
+      {{{1, -1, -1}, {1, 1, -1}, {1, 1, 1}, {1, -1, 1}}},
+      {{{-1, -1, -1}, {-1, -1, 1}, {-1, 1, 1}, {-1, 1, -1}}},
+      {{{-1, 1, -1}, {-1, 1, 1}, {1, 1, 1}, {1, 1, -1}}},
+      {{{-1, -1, -1}, {1, -1, -1}, {1, -1, 1}, {-1, -1, 1}}},
+      {{{-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}}},
+      {{{-1, -1, -1}, {-1, 1, -1}, {1, 1, -1}, {1, -1, -1}}},
+  }};
+  std::vector<VoxelVertex> out;
+  out.reserve(set.centers.size() * 8);
+  const double h = 0.5 * s;
+  for (std::size_t i = 0; i < set.centers.size(); ++i) {
+    const Eigen::Vector3d& c = set.centers[i];
+    const VoxelKey key = keyOf(c);
+    const Color col = set.colors.empty() ? set.color : set.colors[i];
+    const std::uint8_t rgb[4] = {toByte(col.r), toByte(col.g), toByte(col.b), 255};
+    for (int k = 0; k < 6; ++k) {
+      const int axis = k / 2;
+      const int sign = (k % 2 == 0) ? 1 : -1;
+      Eigen::Vector3d n = Eigen::Vector3d::Zero();
+      n[axis] = sign;
+      if ((eye - (c + h * n)).dot(n) <= 0.0) continue;  // faces away from the camera
+      VoxelKey nb = key;
+      (axis == 0 ? nb.x : axis == 1 ? nb.y : nb.z) += sign;
+      if (occupied.contains(nb)) continue;  // hidden by the neighbour
+      for (const auto& corner : kCorners[k]) {
+        VoxelVertex v{};
+        for (int d = 0; d < 3; ++d) {
+          v.p[d] = static_cast<float>(c[d] + h * corner[d]);
+          v.n[d] = static_cast<float>(n[d]);
+        }
+        std::copy(rgb, rgb + 4, v.c);
+        out.push_back(v);
+      }
+    }
+  }
+  return out;
+}
+
+// A unit UV sphere as indexed triangles (positions double as normals).
+struct SphereMesh {
+  std::vector<float> vertices;
+  std::vector<unsigned> indices;
+};
+
+SphereMesh unitSphere(int slices, int stacks) {
+  SphereMesh m;
+  for (int i = 0; i <= stacks; ++i) {
+    const double theta = std::numbers::pi * i / stacks;
+    for (int j = 0; j <= slices; ++j) {
+      const double phi = 2.0 * std::numbers::pi * j / slices;
+      m.vertices.push_back(static_cast<float>(std::sin(theta) * std::cos(phi)));
+      m.vertices.push_back(static_cast<float>(std::sin(theta) * std::sin(phi)));
+      m.vertices.push_back(static_cast<float>(std::cos(theta)));
+    }
+  }
+  const auto row = static_cast<unsigned>(slices + 1);
+  for (int i = 0; i < stacks; ++i) {
+    for (int j = 0; j < slices; ++j) {
+      const unsigned a = static_cast<unsigned>(i) * row + static_cast<unsigned>(j);
+      const unsigned b = a + row;
+      // Counter-clockwise seen from outside.
+      m.indices.insert(m.indices.end(), {a, b, a + 1, a + 1, b, b + 1});
+    }
+  }
+  return m;
+}
+
+}  // namespace
+
+void RenderOptions::validate() const {
+  if (width_px <= 0) throw InputError("", "width_px", std::to_string(width_px), "must be positive");
+  if (height_px <= 0) {
+    throw InputError("", "height_px", std::to_string(height_px), "must be positive");
+  }
+  if (supersample < 1 || supersample > 4) {
+    throw InputError("", "supersample", std::to_string(supersample), "must be in [1, 4]");
+  }
+  if (!std::isfinite(clip_depth_fraction) || clip_depth_fraction < 0.0 ||
+      clip_depth_fraction > 1.0) {
+    throw InputError("", "clip_depth_fraction", num(clip_depth_fraction), "must be in [0, 1]");
+  }
+  if (!std::isfinite(ambient) || ambient < 0.0F) {
+    throw InputError("", "ambient", num(ambient), "must be finite and non-negative");
+  }
+  if (!std::isfinite(headlight) || headlight < 0.0F) {
+    throw InputError("", "headlight", num(headlight), "must be finite and non-negative");
+  }
+}
+
+struct Renderer::Impl {
+  RenderOptions options;
+  OSMesaContext context = nullptr;
+  int buffer_width = 0;
+  int buffer_height = 0;
+  std::vector<std::uint8_t> buffer;  // RGBA, bottom row first
+  SphereMesh sphere = unitSphere(32, 20);
+  float max_line_width = 1.0F;
+  float max_point_size = 1.0F;
+
+  Impl() = default;
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+  ~Impl() {
+    if (context != nullptr) OSMesaDestroyContext(context);
+  }
+
+  void makeCurrent() {
+    if (OSMesaMakeCurrent(context, buffer.data(), GL_UNSIGNED_BYTE, buffer_width,
+                          buffer_height) == 0) {
+      throw RenderError("OSMesaMakeCurrent failed for a " + std::to_string(buffer_width) + "x" +
+                        std::to_string(buffer_height) + " buffer");
+    }
+  }
+
+  void drawMesh(const TriangleMesh& mesh, bool cull, bool clip) const;
+  void drawVoxels(const VoxelSet& set, const Eigen::Vector3d& eye, bool clip) const;
+  void drawLines(const LineSet& set) const;
+  void drawPolyline(const Polyline& line) const;
+  void drawMarkers(const MarkerSet& set) const;
+};
+
+Renderer::Renderer(const RenderOptions& options) : impl_(std::make_unique<Impl>()) {
+  options.validate();
+  impl_->options = options;
+  impl_->buffer_width = options.width_px * options.supersample;
+  impl_->buffer_height = options.height_px * options.supersample;
+  const int attribs[] = {OSMESA_FORMAT,     OSMESA_RGBA,           OSMESA_DEPTH_BITS, 24,
+                         OSMESA_STENCIL_BITS, 0,                   OSMESA_ACCUM_BITS, 0,
+                         OSMESA_PROFILE,    OSMESA_COMPAT_PROFILE, 0};
+  impl_->context = OSMesaCreateContextAttribs(attribs, nullptr);
+  if (impl_->context == nullptr) {
+    throw RenderError("OSMesaCreateContextAttribs failed (compat profile, RGBA, 24-bit depth)");
+  }
+  int max_w = 0;
+  int max_h = 0;
+  // The limits can be queried before a buffer is bound only through a current context: bind a
+  // 1x1 buffer first.
+  impl_->buffer.assign(4, 0);
+  const int w = impl_->buffer_width;
+  const int h = impl_->buffer_height;
+  impl_->buffer_width = 1;
+  impl_->buffer_height = 1;
+  impl_->makeCurrent();
+  OSMesaGetIntegerv(OSMESA_MAX_WIDTH, &max_w);
+  OSMesaGetIntegerv(OSMESA_MAX_HEIGHT, &max_h);
+  if (w > max_w) {
+    throw InputError("", "width_px", std::to_string(options.width_px),
+                     "width x supersample exceeds OSMesa's maximum of " + std::to_string(max_w));
+  }
+  if (h > max_h) {
+    throw InputError("", "height_px", std::to_string(options.height_px),
+                     "height x supersample exceeds OSMesa's maximum of " + std::to_string(max_h));
+  }
+  impl_->buffer_width = w;
+  impl_->buffer_height = h;
+  impl_->buffer.assign(static_cast<std::size_t>(w) * h * 4, 0);
+  impl_->makeCurrent();
+  GLfloat range[2] = {1.0F, 1.0F};
+  glGetFloatv(GL_ALIASED_LINE_WIDTH_RANGE, range);
+  impl_->max_line_width = range[1];
+  glGetFloatv(GL_ALIASED_POINT_SIZE_RANGE, range);
+  impl_->max_point_size = range[1];
+}
+
+Renderer::~Renderer() = default;
+
+const RenderOptions& Renderer::options() const { return impl_->options; }
+
+std::string Renderer::glRenderer() {
+  impl_->makeCurrent();
+  const auto* s = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  return s != nullptr ? s : "";
+}
+
+Image Renderer::render(const Scene& scene, CameraPreset preset) {
+  const RenderOptions& o = impl_->options;
+  return render(scene, fitCamera(preset, scene.bounds(),
+                                 static_cast<double>(o.width_px) / o.height_px));
+}
+
+void Renderer::Impl::drawMesh(const TriangleMesh& mesh, bool cull, bool clip) const {
+  if (mesh.triangles.empty()) return;
+  std::vector<Eigen::Vector3f> computed;
+  const std::vector<Eigen::Vector3f>* normals = &mesh.normals;
+  if (mesh.normals.empty()) {
+    TriangleMesh copy;
+    copy.vertices = mesh.vertices;
+    copy.triangles = mesh.triangles;
+    copy.computeNormals();
+    computed = std::move(copy.normals);
+    normals = &computed;
+  }
+  if (cull) {
+    glEnable(GL_CULL_FACE);
+    glCullFace(GL_BACK);
+  }
+  if (clip) glEnable(GL_CLIP_PLANE0);
+  glEnable(GL_LIGHTING);
+  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
+  // Push the walls back a little so that lines lying on them win the depth test.
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(1.0F, 2.0F);
+  glColor3f(mesh.color.r, mesh.color.g, mesh.color.b);
+  glEnableClientState(GL_VERTEX_ARRAY);
+  glEnableClientState(GL_NORMAL_ARRAY);
+  glVertexPointer(3, GL_FLOAT, sizeof(Eigen::Vector3f), mesh.vertices.data());
+  glNormalPointer(GL_FLOAT, sizeof(Eigen::Vector3f), normals->data());
+  static_assert(sizeof(Eigen::Vector3i) == 3 * sizeof(GLuint));
+  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.triangles.size() * 3), GL_UNSIGNED_INT,
+                 mesh.triangles.data());
+  glDisableClientState(GL_NORMAL_ARRAY);
+  glDisableClientState(GL_VERTEX_ARRAY);
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_FALSE);
+  glDisable(GL_LIGHTING);
+  glDisable(GL_CLIP_PLANE0);
+  glDisable(GL_CULL_FACE);
+}
+
+void Renderer::Impl::drawVoxels(const VoxelSet& set, const Eigen::Vector3d& eye,
+                                bool clip) const {
+  const std::vector<VoxelVertex> quads = voxelFaces(set, eye);
+  if (quads.empty()) return;
+  if (clip) glEnable(GL_CLIP_PLANE0);
+  glEnable(GL_LIGHTING);
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(1.0F, 2.0F);
+  glEnableClientState(GL_VERTEX_ARRAY);
+  glEnableClientState(GL_NORMAL_ARRAY);
+  glEnableClientState(GL_COLOR_ARRAY);
+  glVertexPointer(3, GL_FLOAT, sizeof(VoxelVertex), quads.front().p);
+  glNormalPointer(GL_FLOAT, sizeof(VoxelVertex), quads.front().n);
+  glColorPointer(4, GL_UNSIGNED_BYTE, sizeof(VoxelVertex), quads.front().c);
+  glDrawArrays(GL_QUADS, 0, static_cast<GLsizei>(quads.size()));
+  glDisableClientState(GL_COLOR_ARRAY);
+  glDisableClientState(GL_NORMAL_ARRAY);
+  glDisableClientState(GL_VERTEX_ARRAY);
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  glDisable(GL_LIGHTING);
+  glDisable(GL_CLIP_PLANE0);
+}
+
+void Renderer::Impl::drawLines(const LineSet& set) const {
+  if (set.segments.empty()) return;
+  std::vector<float> v;
+  v.reserve(set.segments.size() * 6);
+  for (const auto& [a, b] : set.segments) {
+    for (int d = 0; d < 3; ++d) v.push_back(static_cast<float>(a[d]));
+    for (int d = 0; d < 3; ++d) v.push_back(static_cast<float>(b[d]));
+  }
+  glLineWidth(std::min(set.width_px * static_cast<float>(options.supersample), max_line_width));
+  glColor3f(set.color.r, set.color.g, set.color.b);
+  glEnableClientState(GL_VERTEX_ARRAY);
+  glVertexPointer(3, GL_FLOAT, 0, v.data());
+  glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(v.size() / 3));
+  glDisableClientState(GL_VERTEX_ARRAY);
+}
+
+void Renderer::Impl::drawPolyline(const Polyline& line) const {
+  if (line.points.empty()) return;
+  std::vector<float> v;
+  v.reserve(line.points.size() * 3);
+  for (const Eigen::Vector3d& p : line.points) {
+    for (int d = 0; d < 3; ++d) v.push_back(static_cast<float>(p[d]));
+  }
+  const float w = line.width_px * static_cast<float>(options.supersample);
+  glColor3f(line.color.r, line.color.g, line.color.b);
+  glEnableClientState(GL_VERTEX_ARRAY);
+  glVertexPointer(3, GL_FLOAT, 0, v.data());
+  glLineWidth(std::min(w, max_line_width));
+  if (line.points.size() >= 2) glDrawArrays(GL_LINE_STRIP, 0, static_cast<GLsizei>(v.size() / 3));
+  // Fill the gaps that wide line segments leave at the joints.
+  glPointSize(std::min(w, max_point_size));
+  glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(v.size() / 3));
+  glDisableClientState(GL_VERTEX_ARRAY);
+}
+
+void Renderer::Impl::drawMarkers(const MarkerSet& set) const {
+  if (set.points.empty()) return;
+  glEnable(GL_LIGHTING);
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glColor3f(set.color.r, set.color.g, set.color.b);
+  glEnableClientState(GL_VERTEX_ARRAY);
+  glEnableClientState(GL_NORMAL_ARRAY);
+  glVertexPointer(3, GL_FLOAT, 0, sphere.vertices.data());
+  glNormalPointer(GL_FLOAT, 0, sphere.vertices.data());
+  for (const Eigen::Vector3d& p : set.points) {
+    glPushMatrix();
+    glTranslated(p.x(), p.y(), p.z());
+    glScaled(set.radius_m, set.radius_m, set.radius_m);
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(sphere.indices.size()), GL_UNSIGNED_INT,
+                   sphere.indices.data());
+    glPopMatrix();
+  }
+  glDisableClientState(GL_NORMAL_ARRAY);
+  glDisableClientState(GL_VERTEX_ARRAY);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_LIGHTING);
+}
+
+Image Renderer::render(const Scene& scene, const Camera& camera) {
+  scene.validate();
+  camera.validate();
+  Impl& im = *impl_;
+  const RenderOptions& o = im.options;
+  im.makeCurrent();
+
+  glViewport(0, 0, im.buffer_width, im.buffer_height);
+  glClearColor(o.background.r, o.background.g, o.background.b, 1.0F);
+  glClearDepth(1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);  // at equal depth, later layers (paths over trees) win
+  glDisable(GL_BLEND);
+  glDisable(GL_DITHER);
+  glShadeModel(GL_SMOOTH);
+  glFrontFace(GL_CCW);
+  glEnable(GL_NORMALIZE);
+
+  glMatrixMode(GL_PROJECTION);
+  const Eigen::Matrix4d proj = perspective(camera, static_cast<double>(o.width_px) / o.height_px);
+  glLoadMatrixd(proj.data());
+  glMatrixMode(GL_MODELVIEW);
+  glLoadIdentity();
+
+  // Headlight: a directional light from the camera, tilted a little up and to the left so that
+  // faces at equal angles to the view axis still shade differently. Set in eye coordinates.
+  const GLfloat zero[4] = {0.0F, 0.0F, 0.0F, 1.0F};
+  const Eigen::Vector3f to_light = Eigen::Vector3f(-0.3F, 0.45F, 1.0F).normalized();
+  const GLfloat light_dir[4] = {to_light.x(), to_light.y(), to_light.z(), 0.0F};
+  const GLfloat diffuse[4] = {o.headlight, o.headlight, o.headlight, 1.0F};
+  const GLfloat ambient[4] = {o.ambient, o.ambient, o.ambient, 1.0F};
+  glLightfv(GL_LIGHT0, GL_POSITION, light_dir);
+  glLightfv(GL_LIGHT0, GL_DIFFUSE, diffuse);
+  glLightfv(GL_LIGHT0, GL_AMBIENT, zero);
+  glLightfv(GL_LIGHT0, GL_SPECULAR, zero);
+  glLightModelfv(GL_LIGHT_MODEL_AMBIENT, ambient);
+  glEnable(GL_LIGHT0);
+  glEnable(GL_COLOR_MATERIAL);
+  glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+  const GLfloat no_specular[4] = {0.0F, 0.0F, 0.0F, 1.0F};
+  glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, no_specular);
+
+  const Eigen::Matrix4d view = lookAt(camera);
+  glLoadMatrixd(view.data());
+
+  // The cut-away plane: perpendicular to the view axis, at clip_depth_fraction of the visible
+  // box's depth; it keeps what lies beyond it. Given in world coordinates (the modelview is the
+  // view matrix while it is set).
+  const Box box = scene.bounds();
+  const Eigen::Vector3d fwd = camera.forward();
+  if (!box.empty()) {
+    double near_depth = 1e300;
+    double far_depth = -1e300;
+    for (int i = 0; i < 8; ++i) {
+      const Eigen::Vector3d corner((i & 1) ? box.max.x() : box.min.x(),
+                                   (i & 2) ? box.max.y() : box.min.y(),
+                                   (i & 4) ? box.max.z() : box.min.z());
+      const double d = (corner - camera.eye).dot(fwd);
+      near_depth = std::min(near_depth, d);
+      far_depth = std::max(far_depth, d);
+    }
+    const double depth = near_depth + o.clip_depth_fraction * (far_depth - near_depth);
+    const GLdouble plane[4] = {fwd.x(), fwd.y(), fwd.z(), -(fwd.dot(camera.eye) + depth)};
+    glClipPlane(GL_CLIP_PLANE0, plane);
+  }
+
+  const bool cull_mesh = o.cut_away == CutAway::kBackFaces;
+  const bool clip_mesh = o.cut_away == CutAway::kNearHalf;
+  const bool clip_voxels = o.cut_away != CutAway::kNone;
+  for (const auto& l : scene.meshes) {
+    if (l.visible) im.drawMesh(l, cull_mesh, clip_mesh);
+  }
+  for (const auto& l : scene.voxels) {
+    if (l.visible) im.drawVoxels(l, camera.eye, clip_voxels);
+  }
+  for (const auto& l : scene.lines) {
+    if (l.visible) im.drawLines(l);
+  }
+  for (const auto& l : scene.polylines) {
+    if (l.visible) im.drawPolyline(l);
+  }
+  for (const auto& l : scene.markers) {
+    if (l.visible) im.drawMarkers(l);
+  }
+  glFinish();
+  const GLenum err = glGetError();
+  if (err != GL_NO_ERROR) {
+    throw RenderError("OpenGL error " + std::to_string(err) + " while rendering");
+  }
+
+  // Box-filter the supersampled buffer (bottom row first) into the top-down RGB image.
+  const int s = o.supersample;
+  const int n = s * s;
+  Image image(o.width_px, o.height_px, 3);
+  for (int y = 0; y < o.height_px; ++y) {
+    for (int x = 0; x < o.width_px; ++x) {
+      int sum[3] = {0, 0, 0};
+      for (int j = 0; j < s; ++j) {
+        const int row = im.buffer_height - 1 - (y * s + j);
+        const std::uint8_t* src =
+            im.buffer.data() + (static_cast<std::size_t>(row) * im.buffer_width + x * s) * 4;
+        for (int i = 0; i < s; ++i) {
+          for (int c = 0; c < 3; ++c) sum[c] += src[i * 4 + c];
+        }
+      }
+      std::uint8_t* dst = image.at(x, y);
+      for (int c = 0; c < 3; ++c) dst[c] = static_cast<std::uint8_t>((sum[c] + n / 2) / n);
+    }
+  }
+  return image;
+}
+
+}  // namespace rope::render

@@ -1,0 +1,216 @@
+#include "rope/render/report.h"
+
+#include "rope/render/errors.h"
+#include "rope/render/scene.h"
+
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <memory>
+
+namespace rope::render {
+namespace {
+
+constexpr Color kSheet{0.05F, 0.06F, 0.08F};
+constexpr Color kPanel{0.12F, 0.13F, 0.17F};
+constexpr Color kLabel{0.65F, 0.68F, 0.75F};
+
+struct CairoDeleter {
+  void operator()(cairo_t* cr) const { cairo_destroy(cr); }
+  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
+  void operator()(cairo_font_options_t* f) const { cairo_font_options_destroy(f); }
+};
+using Context = std::unique_ptr<cairo_t, CairoDeleter>;
+using Surface = std::unique_ptr<cairo_surface_t, CairoDeleter>;
+using FontOptions = std::unique_ptr<cairo_font_options_t, CairoDeleter>;
+
+void setColor(cairo_t* cr, const Color& c) { cairo_set_source_rgb(cr, c.r, c.g, c.b); }
+
+void checkPositive(const char* field, double v) {
+  if (!std::isfinite(v) || v <= 0.0) {
+    throw InputError("", field, std::to_string(v), "must be positive");
+  }
+}
+
+double lineHeight(const ReportOptions& o) { return std::ceil(1.6 * o.text_size_px); }
+
+// An Image as a cairo ARGB32 surface (opaque). `storage` keeps the pixels alive.
+Surface toSurface(const Image& image, std::vector<std::uint32_t>& storage) {
+  const int w = image.width();
+  const int h = image.height();
+  storage.assign(static_cast<std::size_t>(w) * h, 0);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::uint8_t* p = image.at(x, y);
+      storage[static_cast<std::size_t>(y) * w + x] =
+          0xFF000000U | (std::uint32_t{p[0]} << 16) | (std::uint32_t{p[1]} << 8) | p[2];
+    }
+  }
+  return Surface(cairo_image_surface_create_for_data(reinterpret_cast<unsigned char*>(storage.data()),
+                                                     CAIRO_FORMAT_ARGB32, w, h,
+                                                     w * static_cast<int>(sizeof(std::uint32_t))));
+}
+
+}  // namespace
+
+void ReportOptions::validate() const {
+  if (columns <= 0) throw InputError("", "columns", std::to_string(columns), "must be positive");
+  checkPositive("cell_width_px", cell_width_px);
+  checkPositive("cell_height_px", cell_height_px);
+  checkPositive("panel_width_px", panel_width_px);
+  checkPositive("title_height_px", title_height_px);
+  if (margin_px < 0) {
+    throw InputError("", "margin_px", std::to_string(margin_px), "must not be negative");
+  }
+  checkPositive("title_size_px", title_size_px);
+  checkPositive("caption_size_px", caption_size_px);
+  checkPositive("text_size_px", text_size_px);
+}
+
+ReportLayout reportLayout(int view_count, int line_count, const ReportOptions& o) {
+  o.validate();
+  if (view_count < 0) {
+    throw InputError("", "views", std::to_string(view_count), "count must not be negative");
+  }
+  if (line_count < 0) {
+    throw InputError("", "lines", std::to_string(line_count), "count must not be negative");
+  }
+  if (view_count == 0 && line_count == 0) {
+    throw InputError("", "report", "", "need at least one view or one text line");
+  }
+  ReportLayout l;
+  const int cols = std::min(o.columns, view_count);
+  const int rows = cols == 0 ? 0 : (view_count + cols - 1) / cols;
+  const int m = o.margin_px;
+  const int grid_w = cols * (o.cell_width_px + m);
+  const int grid_h = rows * (o.cell_height_px + m) - (rows > 0 ? m : 0);
+  const int text_h = static_cast<int>(lineHeight(o) * (line_count + 1));
+  l.width_px = m + grid_w + o.panel_width_px + m;
+  l.title = {m, 0, l.width_px - 2 * m, o.title_height_px};
+  for (int i = 0; i < view_count; ++i) {
+    l.cells.push_back({m + (i % cols) * (o.cell_width_px + m),
+                       o.title_height_px + (i / cols) * (o.cell_height_px + m), o.cell_width_px,
+                       o.cell_height_px});
+  }
+  l.panel = {m + grid_w, o.title_height_px, o.panel_width_px, std::max(grid_h, text_h)};
+  l.height_px = o.title_height_px + l.panel.height + m;
+  return l;
+}
+
+Image composeReport(const std::string& title, const std::vector<ReportView>& views,
+                    const std::vector<ReportLine>& lines, const ReportOptions& o) {
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    if (views[i].image.empty()) {
+      throw InputError("", "views[" + std::to_string(i) + "]", views[i].caption,
+                       "view image is empty");
+    }
+  }
+  const ReportLayout l =
+      reportLayout(static_cast<int>(views.size()), static_cast<int>(lines.size()), o);
+
+  Surface sheet(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, l.width_px, l.height_px));
+  if (cairo_surface_status(sheet.get()) != CAIRO_STATUS_SUCCESS) {
+    throw RenderError("cairo cannot create a " + std::to_string(l.width_px) + "x" +
+                      std::to_string(l.height_px) + " surface");
+  }
+  Context cr(cairo_create(sheet.get()));
+  // Grey anti-aliasing without hinting: glyph pixels depend on the font and cairo only.
+  FontOptions fo(cairo_font_options_create());
+  cairo_font_options_set_antialias(fo.get(), CAIRO_ANTIALIAS_GRAY);
+  cairo_font_options_set_hint_style(fo.get(), CAIRO_HINT_STYLE_NONE);
+  cairo_font_options_set_hint_metrics(fo.get(), CAIRO_HINT_METRICS_OFF);
+  cairo_set_font_options(cr.get(), fo.get());
+
+  setColor(cr.get(), kSheet);
+  cairo_paint(cr.get());
+
+  // Title.
+  cairo_select_font_face(cr.get(), "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
+  cairo_set_font_size(cr.get(), o.title_size_px);
+  setColor(cr.get(), colors::kText);
+  cairo_move_to(cr.get(), l.title.x, l.title.y + 0.5 * l.title.height + 0.35 * o.title_size_px);
+  cairo_show_text(cr.get(), title.c_str());
+
+  // Views, scaled to fit their cell, centred, each with a caption in its top-left corner.
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    const ReportLayout::Rect& c = l.cells[i];
+    const Image& img = views[i].image;
+    std::vector<std::uint32_t> storage;
+    Surface src = toSurface(img, storage);
+    const double scale = std::min(static_cast<double>(c.width) / img.width(),
+                                  static_cast<double>(c.height) / img.height());
+    const double w = img.width() * scale;
+    const double h = img.height() * scale;
+    cairo_save(cr.get());
+    cairo_rectangle(cr.get(), c.x, c.y, c.width, c.height);
+    cairo_clip(cr.get());
+    cairo_translate(cr.get(), c.x + 0.5 * (c.width - w), c.y + 0.5 * (c.height - h));
+    cairo_scale(cr.get(), scale, scale);
+    cairo_set_source_surface(cr.get(), src.get(), 0.0, 0.0);
+    cairo_pattern_set_filter(cairo_get_source(cr.get()), CAIRO_FILTER_GOOD);
+    cairo_paint(cr.get());
+    cairo_restore(cr.get());
+    if (!views[i].caption.empty()) {
+      cairo_select_font_face(cr.get(), "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+                             CAIRO_FONT_WEIGHT_BOLD);
+      cairo_set_font_size(cr.get(), o.caption_size_px);
+      cairo_text_extents_t ext;
+      cairo_text_extents(cr.get(), views[i].caption.c_str(), &ext);
+      const double pad = 0.4 * o.caption_size_px;
+      cairo_set_source_rgba(cr.get(), 0.0, 0.0, 0.0, 0.6);
+      cairo_rectangle(cr.get(), c.x, c.y, ext.x_advance + 2 * pad, o.caption_size_px + 2 * pad);
+      cairo_fill(cr.get());
+      setColor(cr.get(), colors::kText);
+      cairo_move_to(cr.get(), c.x + pad, c.y + pad + 0.85 * o.caption_size_px);
+      cairo_show_text(cr.get(), views[i].caption.c_str());
+    }
+  }
+
+  // Text panel: labels on the left, values right-aligned.
+  const ReportLayout::Rect& p = l.panel;
+  setColor(cr.get(), kPanel);
+  cairo_rectangle(cr.get(), p.x, p.y, p.width, p.height);
+  cairo_fill(cr.get());
+  const double pad = o.text_size_px;
+  const double lh = lineHeight(o);
+  cairo_set_font_size(cr.get(), o.text_size_px);
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const double baseline = p.y + lh * (static_cast<double>(i) + 1.0);
+    cairo_select_font_face(cr.get(), "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+                           CAIRO_FONT_WEIGHT_NORMAL);
+    setColor(cr.get(), kLabel);
+    cairo_move_to(cr.get(), p.x + pad, baseline);
+    cairo_show_text(cr.get(), lines[i].label.c_str());
+    cairo_select_font_face(cr.get(), "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+                           CAIRO_FONT_WEIGHT_BOLD);
+    cairo_text_extents_t ext;
+    cairo_text_extents(cr.get(), lines[i].value.c_str(), &ext);
+    setColor(cr.get(), colors::kText);
+    cairo_move_to(cr.get(), p.x + p.width - pad - ext.x_advance, baseline);
+    cairo_show_text(cr.get(), lines[i].value.c_str());
+  }
+
+  cairo_surface_flush(sheet.get());
+  if (cairo_status(cr.get()) != CAIRO_STATUS_SUCCESS) {
+    throw RenderError(std::string("cairo failed: ") + cairo_status_to_string(cairo_status(cr.get())));
+  }
+  Image out(l.width_px, l.height_px, 3);
+  const unsigned char* data = cairo_image_surface_get_data(sheet.get());
+  const int stride = cairo_image_surface_get_stride(sheet.get());
+  for (int y = 0; y < l.height_px; ++y) {
+    for (int x = 0; x < l.width_px; ++x) {
+      std::uint32_t px;
+      std::memcpy(&px, data + static_cast<std::size_t>(y) * stride + 4 * x, sizeof(px));
+      std::uint8_t* dst = out.at(x, y);
+      dst[0] = static_cast<std::uint8_t>((px >> 16) & 0xFF);
+      dst[1] = static_cast<std::uint8_t>((px >> 8) & 0xFF);
+      dst[2] = static_cast<std::uint8_t>(px & 0xFF);
+    }
+  }
+  return out;
+}
+
+}  // namespace rope::render

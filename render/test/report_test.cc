@@ -1,0 +1,166 @@
+#include "rope/render/report.h"
+
+#include "rope/render/errors.h"
+#include "golden.h"
+#include "test_scenes.h"
+
+#include <gtest/gtest.h>
+
+namespace rope::render {
+namespace {
+
+using test::expectInputError;
+
+Image solid(int w, int h, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+  Image im(w, h, 3);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      im.at(x, y)[0] = r;
+      im.at(x, y)[1] = g;
+      im.at(x, y)[2] = b;
+    }
+  }
+  return im;
+}
+
+ReportOptions smallLayout() {
+  ReportOptions o;
+  o.cell_width_px = 200;
+  o.cell_height_px = 150;
+  o.panel_width_px = 260;
+  o.title_height_px = 40;
+  o.margin_px = 10;
+  o.title_size_px = 20;
+  o.caption_size_px = 12;
+  o.text_size_px = 13;
+  return o;
+}
+
+std::vector<ReportView> threeViews() {
+  return {{"red", solid(400, 300, 255, 0, 0)},
+          {"green", solid(160, 120, 0, 255, 0)},
+          {"blue", solid(300, 300, 0, 0, 255)}};
+}
+
+const std::vector<ReportLine> kLines = {{"world", "stope_a"},
+                                        {"seed", "42"},
+                                        {"delta", "0.60 m"},
+                                        {"path cost", "41.23 m"},
+                                        {"success", "yes"}};
+
+// Pixels in the rectangle much brighter than the panel background: text.
+int brightPixels(const Image& im, const ReportLayout::Rect& r) {
+  int n = 0;
+  for (int y = r.y; y < r.y + r.height; ++y) {
+    for (int x = r.x; x < r.x + r.width; ++x) {
+      const std::uint8_t* p = im.at(x, y);
+      n += (p[0] + p[1] + p[2]) > 3 * 120 ? 1 : 0;
+    }
+  }
+  return n;
+}
+
+TEST(RenderReport, LayoutPlacesCellsInAGridAndThePanelOnTheRight) {
+  const ReportOptions o = smallLayout();
+  const ReportLayout l = reportLayout(3, 5, o);
+  ASSERT_EQ(l.cells.size(), 3U);
+  EXPECT_EQ(l.cells[0].x, 10);
+  EXPECT_EQ(l.cells[0].y, 40);
+  EXPECT_EQ(l.cells[1].x, 220);
+  EXPECT_EQ(l.cells[1].y, 40);
+  EXPECT_EQ(l.cells[2].x, 10);
+  EXPECT_EQ(l.cells[2].y, 200);
+  EXPECT_EQ(l.panel.x, 430);
+  EXPECT_EQ(l.width_px, 430 + 260 + 10);
+  EXPECT_GE(l.height_px, 200 + 150 + 10);
+}
+
+TEST(RenderReport, ViewsArePlacedInTheirCells) {
+  const ReportOptions o = smallLayout();
+  const Image sheet = composeReport("RRT-Rope report", threeViews(), kLines, o);
+  const ReportLayout l = reportLayout(3, static_cast<int>(kLines.size()), o);
+  ASSERT_EQ(sheet.width(), l.width_px);
+  ASSERT_EQ(sheet.height(), l.height_px);
+  const std::uint8_t expected[3][3] = {{255, 0, 0}, {0, 255, 0}, {0, 0, 255}};
+  for (int i = 0; i < 3; ++i) {
+    const ReportLayout::Rect& c = l.cells[i];
+    // Below the caption band, at the cell centre and a bit off it.
+    for (const auto& [dx, dy] : {std::pair{0, 0}, std::pair{40, 30}, std::pair{-40, 30}}) {
+      const std::uint8_t* p = sheet.at(c.x + c.width / 2 + dx, c.y + c.height / 2 + dy);
+      for (int k = 0; k < 3; ++k) EXPECT_EQ(p[k], expected[i][k]) << "cell " << i;
+    }
+  }
+  // The 4:3 red view fills its 4:3 cell; the square blue one is letterboxed (sheet colour at the
+  // cell's left edge).
+  const std::uint8_t* left_blue = sheet.at(l.cells[2].x + 5, l.cells[2].y + l.cells[2].height / 2);
+  EXPECT_LT(left_blue[2], 100);
+  const std::uint8_t* left_red = sheet.at(l.cells[0].x + 5, l.cells[0].y + l.cells[0].height / 2);
+  EXPECT_EQ(left_red[0], 255);
+}
+
+TEST(RenderReport, TitleCaptionsAndEveryTextLineHaveTextPixels) {
+  const ReportOptions o = smallLayout();
+  const Image sheet = composeReport("RRT-Rope report", threeViews(), kLines, o);
+  const ReportLayout l = reportLayout(3, static_cast<int>(kLines.size()), o);
+  EXPECT_GT(brightPixels(sheet, l.title), 100);
+  const double lh = std::ceil(1.6 * o.text_size_px);
+  for (std::size_t i = 0; i < kLines.size(); ++i) {
+    const int baseline = l.panel.y + static_cast<int>(lh * (i + 1));
+    const int top = baseline - static_cast<int>(o.text_size_px);
+    const ReportLayout::Rect label{l.panel.x, top, l.panel.width / 2, static_cast<int>(lh)};
+    const ReportLayout::Rect value{l.panel.x + l.panel.width / 2, top, l.panel.width / 2,
+                                   static_cast<int>(lh)};
+    EXPECT_GT(brightPixels(sheet, label), 10) << "label " << i;
+    EXPECT_GT(brightPixels(sheet, value), 10) << "value " << i;
+  }
+  // Below the last line the panel is empty.
+  const int below = l.panel.y + static_cast<int>(lh * (kLines.size() + 1));
+  EXPECT_EQ(brightPixels(sheet, {l.panel.x, below, l.panel.width, l.panel.y + l.panel.height - below}),
+            0);
+  // The green view's caption writes light text on a dark band over the green image.
+  const ReportLayout::Rect caption{l.cells[1].x, l.cells[1].y, 60, 20};
+  int text = 0;
+  for (int y = caption.y; y < caption.y + caption.height; ++y) {
+    for (int x = caption.x; x < caption.x + caption.width; ++x) {
+      const std::uint8_t* p = sheet.at(x, y);
+      text += (p[0] > 150 && p[2] > 150) ? 1 : 0;  // not green: text
+    }
+  }
+  EXPECT_GT(text, 10);
+}
+
+TEST(RenderReport, IsDeterministicAndMatchesItsGolden) {
+  const Image a = composeReport("RRT-Rope report", threeViews(), kLines, smallLayout());
+  const Image b = composeReport("RRT-Rope report", threeViews(), kLines, smallLayout());
+  EXPECT_EQ(a, b);
+  EXPECT_TRUE(test::compareToGolden(a, "report_small"));
+}
+
+TEST(RenderReport, TextOnlyAndViewsOnlyWork) {
+  const Image text_only = composeReport("t", {}, kLines, smallLayout());
+  EXPECT_EQ(text_only.width(), 10 + 260 + 10);
+  const Image views_only = composeReport("t", threeViews(), {}, smallLayout());
+  EXPECT_EQ(views_only.width(), reportLayout(3, 0, smallLayout()).width_px);
+}
+
+TEST(RenderReport, BadInputNamesTheField) {
+  EXPECT_EQ(expectInputError([] { (void)composeReport("t", {}, {}); }).field(), "report");
+  std::vector<ReportView> views = threeViews();
+  views[1].image = Image();
+  const InputError e = expectInputError([&] { (void)composeReport("t", views, kLines); });
+  EXPECT_EQ(e.field(), "views[1]");
+  EXPECT_EQ(e.value(), "green");
+  ReportOptions o = smallLayout();
+  o.columns = 0;
+  EXPECT_EQ(expectInputError([&] { (void)composeReport("t", threeViews(), kLines, o); }).field(),
+            "columns");
+  o = smallLayout();
+  o.cell_width_px = -1;
+  EXPECT_EQ(expectInputError([&] { (void)reportLayout(1, 1, o); }).field(), "cell_width_px");
+  o = smallLayout();
+  o.text_size_px = 0.0;
+  EXPECT_EQ(expectInputError([&] { (void)reportLayout(1, 1, o); }).field(), "text_size_px");
+}
+
+}  // namespace
+}  // namespace rope::render

@@ -1,0 +1,151 @@
+#include "rope/render/scene.h"
+
+#include "rope/render/errors.h"
+#include "test_scenes.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace rope::render {
+namespace {
+
+using test::expectInputError;
+
+TEST(RenderTriangleMesh, NormalsPointIntoTheRoom) {
+  const TriangleMesh room = test::boxRoom();
+  ASSERT_EQ(room.normals.size(), room.vertices.size());
+  const Eigen::Vector3f center(10, 5, 4);
+  for (std::size_t i = 0; i < room.vertices.size(); ++i) {
+    EXPECT_NEAR(room.normals[i].norm(), 1.0F, 1e-5F);
+    // Each face has its own vertices, so a vertex normal is its face's normal, pointing inwards.
+    EXPECT_GT(room.normals[i].dot(center - room.vertices[i]), 0.0F) << i;
+  }
+}
+
+TEST(RenderTriangleMesh, NormalsAreAreaWeighted) {
+  TriangleMesh m;
+  m.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 3}};
+  // A unit triangle in z = 0 (normal +z, area 0.5) and a bigger one in x = 0 (normal +x, area 1.5)
+  // sharing the edge (0, 2).
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  m.computeNormals();
+  const Eigen::Vector3f expected = Eigen::Vector3f(1.5F, 0.0F, 0.5F).normalized();
+  EXPECT_TRUE(m.normals[0].isApprox(expected, 1e-5F));
+  EXPECT_TRUE(m.normals[1].isApprox(Eigen::Vector3f::UnitZ(), 1e-5F));
+  EXPECT_TRUE(m.normals[3].isApprox(Eigen::Vector3f::UnitX(), 1e-5F));
+}
+
+TEST(RenderTriangleMesh, FlipWindingReversesNormals) {
+  TriangleMesh room = test::boxRoom();
+  const std::vector<Eigen::Vector3f> before = room.normals;
+  room.flipWinding();
+  room.computeNormals();
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    EXPECT_TRUE(room.normals[i].isApprox(-before[i], 1e-5F)) << i;
+  }
+}
+
+TEST(RenderTriangleMesh, BadInputNamesFieldAndValue) {
+  TriangleMesh m;
+  m.name = "stope";
+  m.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  m.triangles = {{0, 1, 2}, {0, 1, 3}};
+  InputError e = expectInputError([&] { m.validate(); });
+  EXPECT_EQ(e.field(), "stope.triangles[1]");
+  EXPECT_EQ(e.value(), "0,1,3");
+  m.triangles = {{0, -1, 2}};
+  EXPECT_EQ(expectInputError([&] { m.computeNormals(); }).field(), "stope.triangles[0]");
+  m.triangles = {{0, 1, 2}};
+  m.vertices[2].y() = std::numeric_limits<float>::quiet_NaN();
+  e = expectInputError([&] { m.validate(); });
+  EXPECT_EQ(e.field(), "stope.vertices[2]");
+  EXPECT_NE(e.value().find("nan"), std::string::npos);
+  m.vertices[2].y() = 1.0F;
+  m.normals = {{0, 0, 1}};
+  EXPECT_EQ(expectInputError([&] { m.validate(); }).field(), "stope.normals");
+}
+
+TEST(RenderLayers, BadSizesNameFieldAndValue) {
+  VoxelSet v;
+  v.centers = {{0, 0, 0}};
+  v.size_m = 0.0;
+  InputError e = expectInputError([&] { v.validate(); });
+  EXPECT_EQ(e.field(), "voxels.size_m");
+  EXPECT_EQ(e.value(), "0");
+  v.size_m = -0.2;
+  EXPECT_EQ(expectInputError([&] { v.validate(); }).value(), "-0.2");
+  v.size_m = 0.2;
+  v.colors = {colors::kVoxel, colors::kVoxel};
+  EXPECT_EQ(expectInputError([&] { v.validate(); }).field(), "voxels.colors");
+
+  LineSet l;
+  l.segments = {{{0, 0, 0}, {1, 1, 1}}};
+  l.width_px = 0.0F;
+  EXPECT_EQ(expectInputError([&] { l.validate(); }).field(), "lines.width_px");
+  l.width_px = 1.0F;
+  l.segments[0].second.z() = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(expectInputError([&] { l.validate(); }).field(), "lines.segments[0]");
+
+  Polyline p;
+  p.points = {{0, 0, 0}, {std::nan(""), 0, 0}};
+  EXPECT_EQ(expectInputError([&] { p.validate(); }).field(), "path.points[1]");
+  p.points.pop_back();
+  p.width_px = -3.0F;
+  EXPECT_EQ(expectInputError([&] { p.validate(); }).field(), "path.width_px");
+
+  MarkerSet m;
+  m.points = {{0, 0, 0}};
+  m.radius_m = -1.0;
+  EXPECT_EQ(expectInputError([&] { m.validate(); }).field(), "markers.radius_m");
+}
+
+TEST(RenderScene, BoundsCoverVisibleLayersOnly) {
+  Scene s = test::roomScene();
+  Box b = s.bounds();
+  EXPECT_TRUE(b.min.isApprox(Eigen::Vector3d(0, 0, 0)));
+  EXPECT_TRUE(b.max.isApprox(Eigen::Vector3d(20, 10, 8)));
+  s.showOnly("home");
+  b = s.bounds();
+  EXPECT_TRUE(b.min.isApprox(Eigen::Vector3d(17.4, 4.4, 5.9)));
+  EXPECT_TRUE(b.max.isApprox(Eigen::Vector3d(18.6, 5.6, 7.1)));
+  s.setVisible("home", false);
+  EXPECT_TRUE(s.bounds().empty());
+  VoxelSet v;
+  v.size_m = 2.0;
+  v.centers = {{1, 1, 1}};
+  EXPECT_TRUE(v.bounds().min.isApprox(Eigen::Vector3d(0, 0, 0)));
+  EXPECT_TRUE(v.bounds().max.isApprox(Eigen::Vector3d(2, 2, 2)));
+}
+
+TEST(RenderScene, TogglesLayersByName) {
+  Scene s = test::roomScene();
+  s.showOnly("tree_b");
+  EXPECT_FALSE(s.meshes[0].visible);
+  EXPECT_FALSE(s.lines[0].visible);
+  EXPECT_TRUE(s.lines[1].visible);
+  EXPECT_FALSE(s.polylines[1].visible);
+  s.setVisible("stope", true);
+  EXPECT_TRUE(s.meshes[0].visible);
+}
+
+TEST(RenderScene, UnknownLayerNameThrowsAndChangesNothing) {
+  Scene s = test::roomScene();
+  InputError e = expectInputError([&] { s.setVisible("tree_c", false); });
+  EXPECT_EQ(e.field(), "layer");
+  EXPECT_EQ(e.value(), "tree_c");
+  EXPECT_EQ(expectInputError([&] { s.showOnly("nope"); }).value(), "nope");
+  EXPECT_TRUE(s.meshes[0].visible);
+  EXPECT_TRUE(s.lines[0].visible);
+}
+
+TEST(RenderScene, ValidateReachesEveryLayer) {
+  Scene s = test::roomScene();
+  EXPECT_NO_THROW(s.validate());
+  s.markers[1].radius_m = 0.0;
+  EXPECT_EQ(expectInputError([&] { s.validate(); }).field(), "home.radius_m");
+}
+
+}  // namespace
+}  // namespace rope::render
