@@ -15,6 +15,8 @@ rope_add_library(planner
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS nanoflann::nanoflann)
 
+add_subdirectory(ompl)
+
 if(ROPE_BUILD_TESTS)
   add_subdirectory(test)
 endif()

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace rope::planner {
 
@@ -40,6 +41,14 @@ double LambdaChecker::clearance_m(const Vec3& p) const {
   if (!clearance_) return std::numeric_limits<double>::quiet_NaN();
   if (!bounds_.contains(p)) return 0.0;
   return clearance_(p);
+}
+
+ClearanceOffsetChecker::ClearanceOffsetChecker(const CollisionChecker& inner, double offset_m)
+    : inner_(inner), offset_m_(offset_m) {
+  if (!std::isfinite(offset_m) || offset_m < 0.0) {
+    throw std::invalid_argument("ClearanceOffsetChecker: offset_m: must be >= 0 and finite (got " +
+                                std::to_string(offset_m) + ")");
+  }
 }
 
 }  // namespace rope::planner

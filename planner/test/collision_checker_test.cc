@@ -61,3 +61,20 @@ TEST(LambdaChecker, RejectsMissingFunctions) {
 
 }  // namespace
 }  // namespace rope::planner
+
+namespace rope::planner {
+namespace {
+
+TEST(ClearanceOffsetChecker, SubtractsTheInflation) {
+  const Bounds b{Vec3(0, 0, 0), Vec3(4, 4, 4)};
+  const auto raw = [](const Vec3& p) { return p.x(); };  // distance to the plane x = 0
+  const LambdaChecker inner(b, [](const Vec3& p) { return p.x() > 0.5; }, nullptr, raw);
+  const ClearanceOffsetChecker view(inner, 0.5);
+  EXPECT_NEAR(view.clearance_m(Vec3(2, 1, 1)), 1.5, 1e-12);
+  EXPECT_EQ(view.isFree(Vec3(0.4, 1, 1)), inner.isFree(Vec3(0.4, 1, 1)));
+  EXPECT_EQ(view.bounds().max_m, b.max_m);
+  EXPECT_THROW(ClearanceOffsetChecker(inner, -0.1), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rope::planner

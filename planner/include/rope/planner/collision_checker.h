@@ -78,4 +78,25 @@ class LambdaChecker final : public CollisionChecker {
   ClearanceFn clearance_;
 };
 
+/// A view of a checker whose clearance_m is measured to the raw obstacles (before inflation by
+/// the UAV radius and margin) as a checker honouring this interface: clearance_m(p) is the
+/// inner clearance minus `offset_m`. Everything else is forwarded. Holds `inner` by reference.
+/// @throws std::invalid_argument if offset_m is negative or not finite.
+class ClearanceOffsetChecker final : public CollisionChecker {
+ public:
+  ClearanceOffsetChecker(const CollisionChecker& inner, double offset_m);
+  [[nodiscard]] Bounds bounds() const override { return inner_.bounds(); }
+  [[nodiscard]] bool isFree(const Vec3& p) const override { return inner_.isFree(p); }
+  [[nodiscard]] bool isSegmentFree(const Vec3& a, const Vec3& b) const override {
+    return inner_.isSegmentFree(a, b);
+  }
+  [[nodiscard]] double clearance_m(const Vec3& p) const override {
+    return inner_.clearance_m(p) - offset_m_;
+  }
+
+ private:
+  const CollisionChecker& inner_;
+  double offset_m_;
+};
+
 }  // namespace rope::planner

@@ -1,0 +1,57 @@
+#include "rope/planner/ompl_peer.h"
+
+#include "rope/planner/certify.h"
+#include "test_worlds.h"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+namespace rope::planner {
+namespace {
+
+TEST(OmplPeer, EveryPeerSolvesThePillarWithACertifiedPath) {
+  const test::Scene s = test::pillar();
+  for (const auto& name : plannerNames()) {
+    auto planner = makePlanner(name, PlannerConfig{0.3, 3});
+    EXPECT_EQ(planner->name(), name);
+    const bool anytime = name == "ompl-informedrrtstar" || name == "ompl-bitstar";
+    // Anytime planners run until the limit; OMPL counts one iteration per termination check.
+    const auto t = TerminationCondition::afterIterations(anytime ? 3000 : 200000);
+    const PlanResult r = planner->solve(*s.world, s.start, s.goal, t);
+    ASSERT_EQ(r.status, PlannerStatus::kExact) << name;
+    EXPECT_EQ(firstUncertifiedSegment(*s.world, r.path), -1) << name;
+    EXPECT_NEAR(r.path.front().x(), s.start.x(), 1e-12) << name;
+    EXPECT_NEAR(r.path.back().x(), s.goal.x(), 1e-12) << name;
+    EXPECT_GE(r.stats.cost_m, s.optimum_m - 1e-9) << name;
+    EXPECT_LE(r.stats.cost_m, r.stats.cost_found_m + 1e-9) << name;
+    EXPECT_GT(r.stats.segment_checks, 0u) << name;
+  }
+  ASSERT_TRUE(fixedOmplSeed().has_value());
+  EXPECT_EQ(*fixedOmplSeed(), 3u);
+}
+
+TEST(OmplPeer, InvalidEndpointsAndUnknownNames) {
+  const test::Scene s = test::pillar();
+  auto planner = makePlanner("ompl-rrtconnect-simplifymax", PlannerConfig{});
+  const auto t = TerminationCondition::afterIterations(100);
+  EXPECT_EQ(planner->solve(*s.world, Vec3(0, 0, 1.5), s.goal, t).status,
+            PlannerStatus::kInvalidStart);
+  EXPECT_EQ(planner->solve(*s.world, s.start, Vec3(0, 0, 99), t).status,
+            PlannerStatus::kInvalidGoal);
+  EXPECT_THROW((void)makePlanner("rrt-nope", PlannerConfig{}), std::invalid_argument);
+  EXPECT_THROW((void)makePlanner("rrt-rope", PlannerConfig{0.0, 1}), std::invalid_argument);
+  EXPECT_FALSE(omplPeerKind("rrt-rope").has_value());
+}
+
+TEST(OmplPeer, SealedWallTimesOut) {
+  const test::Scene s = test::sealedWall();
+  auto planner = makePlanner("ompl-rrtconnect-shortcut", PlannerConfig{});
+  const PlanResult r =
+      planner->solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(2000));
+  EXPECT_EQ(r.status, PlannerStatus::kTimeout);
+  EXPECT_TRUE(r.path.empty());
+}
+
+}  // namespace
+}  // namespace rope::planner
