@@ -1,0 +1,86 @@
+#pragma once
+/// @file
+/// The planner's view of an OctoMap: obstacles and (by default) unknown space enlarged by the UAV
+/// radius plus a safety margin, as the paper's section II-A prescribes ("the obstacles in the
+/// environment are enlarged offline by the drone radius and a safety factor"), so that the UAV can
+/// be planned as a point.
+
+#include "rope/planner/collision_checker.h"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace octomap {
+class OcTree;
+}
+
+namespace rope::sim {
+
+/// Options of the PlanningMap.
+struct PlanningMapOptions {
+  double radius_m = 0.4;          ///< UAV radius
+  double margin_m = 0.2;          ///< safety margin added to the radius
+  bool unknown_is_blocked = true;  ///< unknown space counts as an obstacle
+
+  /// @throws InputError (field "planning_map.<name>") on a negative or non-finite radius or margin.
+  void validate(const std::string& where = {}) const;
+};
+
+/// A planner::CollisionChecker over an OcTree. At construction the map's bounding box is rasterised
+/// at the map resolution (occupied, free, unknown), and an exact Euclidean distance transform
+/// (Felzenszwalb and Huttenlocher, "Distance transforms of sampled functions", 2012) gives, for every
+/// cell centre, the distance to the nearest blocked cell centre. From it clearance_m(p) is a lower
+/// bound on the distance from p to the nearest blocked voxel box (the cell's distance minus the
+/// half-diagonals of two voxels), and a point is free when that bound exceeds radius + margin.
+/// isSegmentFree() steps along the segment by the clearance in excess of radius + margin, so it is
+/// conservative: it never reports free a segment with a point within radius + margin of a blocked
+/// voxel box, and it takes few steps in open space. Outside bounds() nothing is free; with
+/// unknown_is_blocked, the space just outside the bounds counts as blocked too.
+///
+/// The margin should cover the map's discretisation (a wall lies anywhere inside its occupied
+/// voxels): take margin_m >= sqrt(3) * resolution. Immutable after construction: every const
+/// method is safe to call from many threads. Not copyable.
+class PlanningMap final : public planner::CollisionChecker {
+ public:
+  /// Copies what it needs from the tree (the tree may be destroyed afterwards).
+  /// @throws InputError on bad options, an empty tree, or a bounding box too large to rasterise
+  ///         (more than 2^31 cells).
+  PlanningMap(const octomap::OcTree& tree, PlanningMapOptions options);
+  ~PlanningMap() override;
+  PlanningMap(const PlanningMap&) = delete;
+  PlanningMap& operator=(const PlanningMap&) = delete;
+
+  /// Reads a binary OctoMap (.bt).
+  /// @throws InputError (naming the file) when it is missing, unreadable, not a binary OcTree or
+  ///         empty, or on bad options.
+  static std::unique_ptr<PlanningMap> load(const std::string& bt_path, PlanningMapOptions options);
+
+  [[nodiscard]] planner::Bounds bounds() const override;
+  [[nodiscard]] bool isFree(const planner::Vec3& p) const override;
+  [[nodiscard]] bool isSegmentFree(const planner::Vec3& a, const planner::Vec3& b) const override;
+  /// Lower bound (metres) on the distance from p to the nearest blocked voxel box, before
+  /// inflation; 0 outside bounds().
+  [[nodiscard]] double clearance_m(const planner::Vec3& p) const override;
+
+  [[nodiscard]] double resolution_m() const { return resolution_m_; }
+  [[nodiscard]] const PlanningMapOptions& options() const { return options_; }
+  /// Whether the cell containing p was rasterised as blocked (occupied, or unknown when unknown is
+  /// blocked). @pre bounds().contains(p).
+  [[nodiscard]] bool cellBlocked(const planner::Vec3& p) const;
+
+ private:
+  [[nodiscard]] std::size_t cellIndex(const planner::Vec3& p, Eigen::Vector3d* centre) const;
+
+  PlanningMapOptions options_;
+  double resolution_m_ = 0.0;
+  double inflation_m_ = 0.0;
+  planner::Bounds bounds_;
+  Eigen::Vector3d grid_min_m_;           ///< corner of cell (0, 0, 0), padding included
+  Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();
+  int pad_ = 0;
+  std::vector<float> distance_m_;        ///< per cell: distance between centres to nearest blocked
+  std::vector<unsigned char> blocked_;   ///< per cell
+};
+
+}  // namespace rope::sim
