@@ -12,7 +12,6 @@
 #include <cstdint>
 #include <numbers>
 #include <sstream>
-#include <unordered_set>
 
 namespace rope::render {
 namespace {
@@ -55,20 +54,42 @@ Eigen::Matrix4d perspective(const Camera& cam, double aspect) {
   return m;
 }
 
-struct VoxelKey {
-  std::int64_t x;
-  std::int64_t y;
-  std::int64_t z;
-  friend bool operator==(const VoxelKey&, const VoxelKey&) = default;
-};
-
-struct VoxelKeyHash {
-  std::size_t operator()(const VoxelKey& k) const {
-    std::uint64_t h = static_cast<std::uint64_t>(k.x) * 0x9E3779B97F4A7C15ULL;
-    h ^= static_cast<std::uint64_t>(k.y) * 0xC2B2AE3D27D4EB4FULL + (h << 6) + (h >> 2);
-    h ^= static_cast<std::uint64_t>(k.z) * 0x165667B19E3779F9ULL + (h << 6) + (h >> 2);
-    return static_cast<std::size_t>(h);
+// An open-addressing hash set of voxel cells packed into 64-bit keys (21 bits per axis, relative
+// to the set's lowest cell): a few times faster than std::unordered_set here.
+class CellSet {
+ public:
+  explicit CellSet(std::size_t n) {
+    std::size_t cap = 16;
+    while (cap < 2 * n + 1) cap *= 2;
+    slots_.assign(cap, kEmpty);
+    mask_ = cap - 1;
   }
+  void insert(std::uint64_t key) {
+    std::size_t i = hash(key) & mask_;
+    while (slots_[i] != kEmpty && slots_[i] != key) i = (i + 1) & mask_;
+    slots_[i] = key;
+  }
+  [[nodiscard]] bool contains(std::uint64_t key) const {
+    std::size_t i = hash(key) & mask_;
+    while (slots_[i] != kEmpty) {
+      if (slots_[i] == key) return true;
+      i = (i + 1) & mask_;
+    }
+    return false;
+  }
+
+ private:
+  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+  static std::size_t hash(std::uint64_t x) {  // splitmix64 finaliser
+    x ^= x >> 30;
+    x *= 0xBF58476D1CE4E5B9ULL;
+    x ^= x >> 27;
+    x *= 0x94D049BB133111EBULL;
+    x ^= x >> 31;
+    return static_cast<std::size_t>(x);
+  }
+  std::vector<std::uint64_t> slots_;
+  std::size_t mask_ = 0;
 };
 
 // Interleaved quad vertices for the exposed, camera-facing faces of a voxel set.
@@ -79,15 +100,36 @@ struct VoxelVertex {
 };
 
 std::vector<VoxelVertex> voxelFaces(const VoxelSet& set, const Eigen::Vector3d& eye) {
+  if (set.centers.empty()) return {};
   const double s = set.size_m;
-  auto keyOf = [s](const Eigen::Vector3d& c) {
-    return VoxelKey{static_cast<std::int64_t>(std::floor(c.x() / s)),
-                    static_cast<std::int64_t>(std::floor(c.y() / s)),
-                    static_cast<std::int64_t>(std::floor(c.z() / s))};
+  // Cells are floor(centre / size); keys are packed relative to the lowest cell minus one, so
+  // that the neighbours of every cell are representable too.
+  std::vector<Eigen::Array3i> cells;
+  cells.reserve(set.centers.size());
+  Eigen::Array3d lo = Eigen::Array3d::Constant(1e300);
+  Eigen::Array3d hi = Eigen::Array3d::Constant(-1e300);
+  for (const Eigen::Vector3d& c : set.centers) {
+    const Eigen::Array3d f = (c.array() / s).floor();
+    lo = lo.min(f);
+    hi = hi.max(f);
+  }
+  constexpr double kSpan = (1 << 21) - 3;
+  if (((hi - lo) > kSpan).any()) {
+    std::ostringstream v;
+    v << s;
+    throw InputError("", set.name + ".size_m", v.str(),
+                     "the voxel set spans more than 2^21 voxels along an axis");
+  }
+  const Eigen::Array3d origin = lo - 1.0;
+  for (const Eigen::Vector3d& c : set.centers) {
+    cells.push_back(((c.array() / s).floor() - origin).cast<int>());
+  }
+  auto pack = [](const Eigen::Array3i& k) {
+    return (static_cast<std::uint64_t>(k.x()) << 42) | (static_cast<std::uint64_t>(k.y()) << 21) |
+           static_cast<std::uint64_t>(k.z());
   };
-  std::unordered_set<VoxelKey, VoxelKeyHash> occupied;
-  occupied.reserve(set.centers.size() * 2);
-  for (const Eigen::Vector3d& c : set.centers) occupied.insert(keyOf(c));
+  CellSet occupied(cells.size());
+  for (const Eigen::Array3i& k : cells) occupied.insert(pack(k));
 
   // Face k: axis k / 2, sign + for even k. Corners counter-clockwise seen from outside.
   static constexpr std::array<std::array<std::array<int, 3>, 4>, 6> kCorners = {{
@@ -103,7 +145,7 @@ std::vector<VoxelVertex> voxelFaces(const VoxelSet& set, const Eigen::Vector3d& 
   const double h = 0.5 * s;
   for (std::size_t i = 0; i < set.centers.size(); ++i) {
     const Eigen::Vector3d& c = set.centers[i];
-    const VoxelKey key = keyOf(c);
+    const Eigen::Array3i& key = cells[i];
     const Color col = set.colors.empty() ? set.color : set.colors[i];
     const std::uint8_t rgb[4] = {toByte(col.r), toByte(col.g), toByte(col.b), 255};
     for (int k = 0; k < 6; ++k) {
@@ -112,9 +154,9 @@ std::vector<VoxelVertex> voxelFaces(const VoxelSet& set, const Eigen::Vector3d& 
       Eigen::Vector3d n = Eigen::Vector3d::Zero();
       n[axis] = sign;
       if ((eye - (c + h * n)).dot(n) <= 0.0) continue;  // faces away from the camera
-      VoxelKey nb = key;
-      (axis == 0 ? nb.x : axis == 1 ? nb.y : nb.z) += sign;
-      if (occupied.contains(nb)) continue;  // hidden by the neighbour
+      Eigen::Array3i nb = key;
+      nb[axis] += sign;
+      if (occupied.contains(pack(nb))) continue;  // hidden by the neighbour
       for (const auto& corner : kCorners[k]) {
         VoxelVertex v{};
         for (int d = 0; d < 3; ++d) {

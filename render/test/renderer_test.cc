@@ -6,7 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace rope::render {
 namespace {
@@ -264,6 +268,42 @@ TEST(Renderer, SameSceneGivesTheSameBytes) {
   const Image c = r2.render(s, CameraPreset::kOblique);
   EXPECT_EQ(a, b);
   EXPECT_EQ(a, c);
+}
+
+TEST(Renderer, SameBytesWhateverLlvmpipesThreadCount) {
+  // llvmpipe reads LP_NUM_THREADS when the first context of a process is made: render in child
+  // processes with 1 and 3 rasteriser threads and compare the files byte for byte.
+  for (const char* threads : {"1", "3"}) {
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      setenv("LP_NUM_THREADS", threads, 1);
+      Scene s = test::roomScene();
+      s.voxels.push_back(test::voxelShell());
+      Renderer r(smallOptions());
+      savePng(r.render(s, CameraPreset::kOblique), std::string("threads_") + threads + ".png");
+      _exit(0);
+    }
+    int status = 0;
+    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  }
+  const Image one = loadPng("threads_1.png");
+  const Image three = loadPng("threads_3.png");
+  EXPECT_EQ(one, three);
+}
+
+TEST(Renderer, VoxelSetTooWideForItsSizeIsRefused) {
+  Scene s;
+  VoxelSet v;
+  v.name = "map";
+  v.size_m = 0.1;
+  v.centers = {{0, 0, 0}, {1e6, 0, 0}};
+  s.voxels.push_back(v);
+  Renderer r(smallOptions());
+  const InputError e = expectInputError([&] { (void)r.render(s, CameraPreset::kTop); });
+  EXPECT_EQ(e.field(), "map.size_m");
+  EXPECT_EQ(e.value(), "0.1");
 }
 
 TEST(Renderer, BadOptionsNameTheField) {
