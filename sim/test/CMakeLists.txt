@@ -6,6 +6,7 @@ rope_add_test(sim_mesh_world_test SOURCES mesh_world_test.cc DEPS rope::sim)
 # --- perception --------------------------------------------------------------------------------
 rope_add_test(sim_lidar_test SOURCES lidar_test.cc DEPS rope::sim rope_dep::bullet TIMEOUT 120)
 rope_add_test(sim_planning_map_test SOURCES planning_map_test.cc DEPS rope::sim TIMEOUT 120)
+rope_add_test(sim_mapper_test SOURCES mapper_test.cc DEPS rope::sim rope_dep::bullet TIMEOUT 120)
 
 # --- flight (lead) -----------------------------------------------------------------------------
 rope_add_test(sim_path_follower_test SOURCES path_follower_test.cc DEPS rope::sim)

@@ -4,6 +4,7 @@
 #include <BulletCollision/CollisionShapes/btBvhTriangleMeshShape.h>
 #include <BulletCollision/CollisionShapes/btTriangleIndexVertexArray.h>
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <cmath>
 #include <limits>
@@ -40,8 +41,9 @@ struct Scene {
   }
 };
 
-// Closed box [-h, h] with each face split into n x n quads.
-inline std::unique_ptr<Scene> boxRoom(const Eigen::Vector3d& h, int n = 4) {
+// Closed box [-h, h] with each face split into n x n quads, turned by yaw_rad about z.
+inline std::unique_ptr<Scene> boxRoom(const Eigen::Vector3d& h, int n = 4, double yaw_rad = 0.0) {
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   auto s = std::make_unique<Scene>();
   for (int axis = 0; axis < 3; ++axis) {
     for (int side = -1; side <= 1; side += 2) {
@@ -53,7 +55,7 @@ inline std::unique_ptr<Scene> boxRoom(const Eigen::Vector3d& h, int n = 4) {
           p[axis] = side * h[axis];
           p[u] = -h[u] + 2.0 * h[u] * i / n;
           p[v] = -h[v] + 2.0 * h[v] * j / n;
-          grid.push_back(s->addVertex(p));
+          grid.push_back(s->addVertex(turn * p));
         }
       }
       for (int j = 0; j < n; ++j) {

@@ -1,0 +1,227 @@
+#include "rope/sim/mapper.h"
+
+#include "perception_scenes.h"
+#include "rope/sim/errors.h"
+#include "rope/sim/lidar.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <sstream>
+#include <tuple>
+
+namespace rope::sim {
+namespace {
+
+PoseAtTime fixedPose(const Eigen::Vector3d& p) {
+  return [p](double) {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.translation() = p;
+    return t;
+  };
+}
+
+Lidar testLidar(int columns = 512) {
+  LidarSpec spec = lidarPreset("os1-64");
+  spec.columns = columns;
+  LidarMount mount;
+  mount.tilt_deg = 60.0;
+  mount.spin_rate_hz = 1.0;
+  return Lidar(spec, mount, 5);
+}
+
+using LeafMap = std::map<std::tuple<std::uint16_t, std::uint16_t, std::uint16_t, unsigned>, float>;
+LeafMap leaves(const octomap::OcTree& t) {
+  LeafMap m;
+  for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it) {
+    const octomap::OcTreeKey k = it.getKey();
+    m[{k[0], k[1], k[2], it.getDepth()}] = it->getLogOdds();
+  }
+  return m;
+}
+
+// Finest-level keys of the occupied leaves.
+std::set<std::tuple<int, int, int>> occupiedKeys(const octomap::OcTree& t) {
+  std::set<std::tuple<int, int, int>> s;
+  for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it) {
+    if (!t.isNodeOccupied(*it)) continue;
+    const int span = 1 << (t.getTreeDepth() - it.getDepth());
+    const octomap::OcTreeKey k = t.coordToKey(it.getCoordinate() -
+                                              octomap::point3d(1, 1, 1) * (0.5f * it.getSize() - 0.5f * t.getResolution()));
+    for (int z = 0; z < span; ++z)
+      for (int y = 0; y < span; ++y)
+        for (int x = 0; x < span; ++x) s.insert({k[0] + x, k[1] + y, k[2] + z});
+  }
+  return s;
+}
+
+// With no end margin and no protection, the mapper must give exactly the tree octomap's own
+// insertPointCloud gives (same keys, same log-odds, same pruning), sweep after sweep.
+TEST(Mapper, SameTreeAsInsertPointCloudWithoutGrazingGuards) {
+  auto scene = test::boxRoom({5.0, 4.0, 3.0});
+  const Lidar lidar = testLidar(256);
+  MapperOptions o;
+  o.resolution_m = 0.2;
+  o.end_margin_m = 0.0;
+  o.protect_voxels = 0;
+  Mapper mapper(o);
+  octomap::OcTree reference(0.2);
+  const Eigen::Vector3d stops[] = {{0, 0, 0}, {1.5, -1.0, 0.5}, {-2.0, 2.0, -1.0}, {0, 0, 0}};
+  for (int k = 0; k < 4; ++k) {
+    const Sweep s = lidar.scan(*scene->shape, fixedPose(stops[k]), 0.1 * k, k);
+    ASSERT_EQ(s.returns(), s.rays());
+    mapper.insert(s);
+    octomap::Pointcloud cloud;
+    for (std::size_t i = 0; i < s.rays(); ++i) {
+      const Eigen::Vector3f p = s.point(i);
+      cloud.push_back(p.x(), p.y(), p.z());
+    }
+    const Eigen::Vector3f o3 = s.origins[0];
+    reference.insertPointCloud(cloud, octomap::point3d(o3.x(), o3.y(), o3.z()));
+    ASSERT_EQ(leaves(mapper.tree()), leaves(reference)) << "after sweep " << k;
+  }
+  EXPECT_EQ(mapper.tree().size(), reference.size());
+}
+
+TEST(Mapper, IdenticalWhateverTheThreadCount) {
+  auto scene = test::cylinder(6.0, -10, 10);
+  const Lidar lidar = testLidar();
+  std::string bytes[3];
+  const int threads[] = {1, 2, 4};
+  for (int t = 0; t < 3; ++t) {
+    MapperOptions o;
+    o.threads = threads[t];
+    Mapper mapper(o);
+    for (int k = 0; k < 2; ++k) {
+      mapper.insert(lidar.scan(*scene->shape, fixedPose({0.5 * k, 0, 2.0 * k}), 0.1 * k, k));
+    }
+    std::ostringstream out;
+    mapper.tree().writeBinaryConst(out);
+    bytes[t] = out.str();
+  }
+  EXPECT_EQ(bytes[0], bytes[1]);
+  EXPECT_EQ(bytes[0], bytes[2]);
+}
+
+// Occupied voxels of one sweep agree with insertPointCloud's (the guards change only free space),
+// and with the guards on, little of the free volume lies behind the walls.
+TEST(Mapper, GrazingGuardsKeepFreeSpaceOutOfTheRock) {
+  const double yaw = 0.35;  // walls across the voxel grid
+  auto scene = test::boxRoom({5.0, 4.0, 3.0}, 4, yaw);
+  const Lidar lidar = testLidar();
+  for (const double res : {0.1, 0.2}) {
+    MapperOptions o;
+    o.resolution_m = res;
+    Mapper mapper(o);
+    octomap::OcTree plain(res);
+    const Eigen::Vector3d stops[] = {{0, 0, 0}, {3.0, -2.0, 1.0}, {-3.5, 2.5, -1.5}};
+    for (int k = 0; k < 3; ++k) {
+      const Sweep s = lidar.scan(*scene->shape, fixedPose(stops[k]), 0.1 * k, k);
+      mapper.insert(s);
+      octomap::Pointcloud cloud;
+      for (std::size_t i = 0; i < s.rays(); ++i) cloud.push_back(s.point(i).x(), s.point(i).y(), s.point(i).z());
+      plain.insertPointCloud(cloud, octomap::point3d(s.origins[0].x(), s.origins[0].y(), s.origins[0].z()));
+      if (k == 0) {
+        const auto a = occupiedKeys(mapper.tree());
+        const auto b = occupiedKeys(plain);
+        std::size_t common = 0;
+        for (const auto& key : a) common += b.count(key);
+        EXPECT_GT(static_cast<double>(common) / static_cast<double>(a.size() + b.size() - common), 0.99);
+      }
+    }
+    auto rock_fraction = [&](const octomap::OcTree& t) {
+      double free = 0, rock = 0;
+      for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it) {
+        if (t.isNodeOccupied(*it)) continue;
+        const double v = std::pow(it.getSize(), 3);
+        free += v;
+        const octomap::point3d w = it.getCoordinate();
+        const Eigen::Vector3d c = Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()) *
+                                  Eigen::Vector3d(w.x(), w.y(), w.z());
+        if (std::abs(c.x()) > 5.0 || std::abs(c.y()) > 4.0 || std::abs(c.z()) > 3.0) rock += v;
+      }
+      return rock / free;
+    };
+    const double ours = rock_fraction(mapper.tree());
+    const double theirs = rock_fraction(plain);
+    EXPECT_LT(ours, 0.005) << "resolution " << res;
+    EXPECT_LT(ours, theirs) << "resolution " << res;
+    std::printf("resolution %.1f: free volume in rock %.3f%% (plain insertPointCloud %.3f%%)\n", res,
+                100 * ours, 100 * theirs);
+    const MapVolumes v = mapVolumes(mapper.tree());
+    EXPECT_GT(v.free_m3, 0.3 * 10 * 8 * 6);
+    EXPECT_LT(v.free_m3, 10 * 8 * 6);
+  }
+}
+
+TEST(Mapper, RaysWithoutReturnClearUpToTheConfiguredRange) {
+  // A floor only: upward rays return nothing.
+  test::Scene floor;
+  const int a = floor.addVertex({-50, -50, -2}), b = floor.addVertex({50, -50, -2}),
+            c = floor.addVertex({50, 50, -2}), d = floor.addVertex({-50, 50, -2});
+  floor.addQuad(a, b, c, d);
+  floor.build();
+  LidarSpec spec = lidarPreset("os1-64");
+  spec.columns = 128;
+  const Sweep s = Lidar(spec, {}, 1).scan(*floor.shape, fixedPose({0, 0, 0}), 0, 0);
+  ASSERT_GT(s.returns(), 0u);
+  ASSERT_LT(s.returns(), s.rays());
+  MapperOptions o;
+  o.resolution_m = 0.2;
+  o.max_clear_range_m = 6.0;
+  Mapper mapper(o);
+  mapper.insert(s);
+  // The top beam (+16.6 deg) of column 0 has no return.
+  const std::size_t top = static_cast<std::size_t>(s.beams - 1);
+  ASSERT_FALSE(s.hasReturn(top));
+  const Eigen::Vector3f dir = s.directions[top];
+  auto at = [&](double r) {
+    const Eigen::Vector3f p = r * dir;
+    return mapper.tree().search(p.x(), p.y(), p.z());
+  };
+  ASSERT_NE(at(5.0), nullptr);
+  EXPECT_FALSE(mapper.tree().isNodeOccupied(at(5.0)));
+  EXPECT_EQ(at(7.0), nullptr);
+}
+
+TEST(Mapper, SaveWritesAReadableBinaryOctoMap) {
+  auto scene = test::sphere(5.0);
+  Mapper mapper({});
+  mapper.insert(testLidar(128).scan(*scene->shape, fixedPose({0, 0, 0}), 0, 0));
+  mapper.save("sphere.bt");
+  octomap::OcTree back(0.5);
+  ASSERT_TRUE(back.readBinary("sphere.bt"));
+  EXPECT_DOUBLE_EQ(back.getResolution(), 0.1);
+  auto classes = [](const octomap::OcTree& t) {
+    std::map<std::tuple<std::uint16_t, std::uint16_t, std::uint16_t, unsigned>, bool> m;
+    for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it) {
+      const octomap::OcTreeKey k = it.getKey();
+      m[{k[0], k[1], k[2], it.getDepth()}] = t.isNodeOccupied(*it);
+    }
+    return m;
+  };
+  EXPECT_EQ(classes(back), classes(mapper.tree()));
+  EXPECT_THROW(mapper.save("no_such_dir/x.bt"), InputError);
+}
+
+TEST(Mapper, BadOptionsThrow) {
+  MapperOptions o;
+  o.resolution_m = 0.0;
+  EXPECT_THROW(Mapper{o}, InputError);
+  o.resolution_m = -0.1;
+  EXPECT_THROW(Mapper{o}, InputError);
+  o.resolution_m = std::nan("");
+  EXPECT_THROW(Mapper{o}, InputError);
+  o = {};
+  o.max_clear_range_m = 0;
+  EXPECT_THROW(Mapper{o}, InputError);
+  o = {};
+  o.protect_voxels = -1;
+  EXPECT_THROW(Mapper{o}, InputError);
+}
+
+}  // namespace
+}  // namespace rope::sim
