@@ -70,16 +70,20 @@ void ReportOptions::validate() const {
   checkPositive("text_size_px", text_size_px);
 }
 
-ReportLayout reportLayout(int view_count, int line_count, const ReportOptions& o) {
+std::vector<LegendEntry> fig4Legend() {
+  return {{"tree A", colors::kTreeA},          {"tree A rope shortcuts", colors::kTreeAShortcut},
+          {"tree B", colors::kTreeB},          {"first path", colors::kRawPath},
+          {"RRT-Rope path", colors::kRopePath}, {"home", colors::kHome},
+          {"mission end", colors::kMissionEnd}};
+}
+
+ReportLayout reportLayout(const Report& report, const ReportOptions& o) {
   o.validate();
-  if (view_count < 0) {
-    throw InputError("", "views", std::to_string(view_count), "count must not be negative");
-  }
-  if (line_count < 0) {
-    throw InputError("", "lines", std::to_string(line_count), "count must not be negative");
-  }
-  if (view_count == 0 && line_count == 0) {
-    throw InputError("", "report", "", "need at least one view or one text line");
+  const int view_count = static_cast<int>(report.views.size());
+  const int line_count = static_cast<int>(report.lines.size());
+  const int legend_count = static_cast<int>(report.legend.size());
+  if (view_count == 0 && line_count == 0 && legend_count == 0) {
+    throw InputError("", "report", "", "need at least one view, text line or legend entry");
   }
   ReportLayout l;
   const int cols = std::min(o.columns, view_count);
@@ -87,7 +91,13 @@ ReportLayout reportLayout(int view_count, int line_count, const ReportOptions& o
   const int m = o.margin_px;
   const int grid_w = cols * (o.cell_width_px + m);
   const int grid_h = rows * (o.cell_height_px + m) - (rows > 0 ? m : 0);
-  const int text_h = static_cast<int>(lineHeight(o) * (line_count + 1));
+  const double lh = lineHeight(o);
+  for (int i = 0; i < line_count; ++i) l.row_baselines.push_back(static_cast<int>(lh * (i + 1)));
+  const int legend_start = line_count + (line_count > 0 && legend_count > 0 ? 1 : 0);
+  for (int i = 0; i < legend_count; ++i) {
+    l.row_baselines.push_back(static_cast<int>(lh * (legend_start + i + 1)));
+  }
+  const int text_h = static_cast<int>(lh * (legend_start + legend_count + 1));
   l.width_px = m + grid_w + o.panel_width_px + m;
   l.title = {m, 0, l.width_px - 2 * m, o.title_height_px};
   for (int i = 0; i < view_count; ++i) {
@@ -96,20 +106,21 @@ ReportLayout reportLayout(int view_count, int line_count, const ReportOptions& o
                        o.cell_height_px});
   }
   l.panel = {m + grid_w, o.title_height_px, o.panel_width_px, std::max(grid_h, text_h)};
+  for (int& b : l.row_baselines) b += l.panel.y;
   l.height_px = o.title_height_px + l.panel.height + m;
   return l;
 }
 
-Image composeReport(const std::string& title, const std::vector<ReportView>& views,
-                    const std::vector<ReportLine>& lines, const ReportOptions& o) {
+Image composeReport(const Report& report, const ReportOptions& o) {
+  const std::vector<ReportView>& views = report.views;
+  const std::vector<ReportLine>& lines = report.lines;
   for (std::size_t i = 0; i < views.size(); ++i) {
     if (views[i].image.empty()) {
       throw InputError("", "views[" + std::to_string(i) + "]", views[i].caption,
                        "view image is empty");
     }
   }
-  const ReportLayout l =
-      reportLayout(static_cast<int>(views.size()), static_cast<int>(lines.size()), o);
+  const ReportLayout l = reportLayout(report, o);
 
   Surface sheet(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, l.width_px, l.height_px));
   if (cairo_surface_status(sheet.get()) != CAIRO_STATUS_SUCCESS) {
@@ -132,7 +143,7 @@ Image composeReport(const std::string& title, const std::vector<ReportView>& vie
   cairo_set_font_size(cr.get(), o.title_size_px);
   setColor(cr.get(), colors::kText);
   cairo_move_to(cr.get(), l.title.x, l.title.y + 0.5 * l.title.height + 0.35 * o.title_size_px);
-  cairo_show_text(cr.get(), title.c_str());
+  cairo_show_text(cr.get(), report.title.c_str());
 
   // Views, scaled to fit their cell, centred, each with a caption in its top-left corner.
   for (std::size_t i = 0; i < views.size(); ++i) {
@@ -175,10 +186,9 @@ Image composeReport(const std::string& title, const std::vector<ReportView>& vie
   cairo_rectangle(cr.get(), p.x, p.y, p.width, p.height);
   cairo_fill(cr.get());
   const double pad = o.text_size_px;
-  const double lh = lineHeight(o);
   cairo_set_font_size(cr.get(), o.text_size_px);
   for (std::size_t i = 0; i < lines.size(); ++i) {
-    const double baseline = p.y + lh * (static_cast<double>(i) + 1.0);
+    const double baseline = l.row_baselines[i];
     cairo_select_font_face(cr.get(), "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
                            CAIRO_FONT_WEIGHT_NORMAL);
     setColor(cr.get(), kLabel);
@@ -191,6 +201,20 @@ Image composeReport(const std::string& title, const std::vector<ReportView>& vie
     setColor(cr.get(), colors::kText);
     cairo_move_to(cr.get(), p.x + p.width - pad - ext.x_advance, baseline);
     cairo_show_text(cr.get(), lines[i].value.c_str());
+  }
+  // Legend: a swatch (a thick stroke, like the lines it stands for) and the label.
+  cairo_select_font_face(cr.get(), "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+                         CAIRO_FONT_WEIGHT_NORMAL);
+  for (std::size_t i = 0; i < report.legend.size(); ++i) {
+    const double baseline = l.row_baselines[lines.size() + i];
+    const double mid = baseline - 0.35 * o.text_size_px;
+    setColor(cr.get(), report.legend[i].color);
+    cairo_rectangle(cr.get(), p.x + pad, mid - 0.25 * o.text_size_px, 2.0 * o.text_size_px,
+                    0.5 * o.text_size_px);
+    cairo_fill(cr.get());
+    setColor(cr.get(), colors::kText);
+    cairo_move_to(cr.get(), p.x + pad + 2.6 * o.text_size_px, baseline);
+    cairo_show_text(cr.get(), report.legend[i].label.c_str());
   }
 
   cairo_surface_flush(sheet.get());

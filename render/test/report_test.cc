@@ -60,9 +60,18 @@ int brightPixels(const Image& im, const ReportLayout::Rect& r) {
   return n;
 }
 
+Report sampleReport(bool legend = false) {
+  Report r;
+  r.title = "RRT-Rope report";
+  r.views = threeViews();
+  r.lines = kLines;
+  if (legend) r.legend = fig4Legend();
+  return r;
+}
+
 TEST(RenderReport, LayoutPlacesCellsInAGridAndThePanelOnTheRight) {
   const ReportOptions o = smallLayout();
-  const ReportLayout l = reportLayout(3, 5, o);
+  const ReportLayout l = reportLayout(sampleReport(), o);
   ASSERT_EQ(l.cells.size(), 3U);
   EXPECT_EQ(l.cells[0].x, 10);
   EXPECT_EQ(l.cells[0].y, 40);
@@ -77,8 +86,8 @@ TEST(RenderReport, LayoutPlacesCellsInAGridAndThePanelOnTheRight) {
 
 TEST(RenderReport, ViewsArePlacedInTheirCells) {
   const ReportOptions o = smallLayout();
-  const Image sheet = composeReport("RRT-Rope report", threeViews(), kLines, o);
-  const ReportLayout l = reportLayout(3, static_cast<int>(kLines.size()), o);
+  const Image sheet = composeReport(sampleReport(), o);
+  const ReportLayout l = reportLayout(sampleReport(), o);
   ASSERT_EQ(sheet.width(), l.width_px);
   ASSERT_EQ(sheet.height(), l.height_px);
   const std::uint8_t expected[3][3] = {{255, 0, 0}, {0, 255, 0}, {0, 0, 255}};
@@ -100,21 +109,20 @@ TEST(RenderReport, ViewsArePlacedInTheirCells) {
 
 TEST(RenderReport, TitleCaptionsAndEveryTextLineHaveTextPixels) {
   const ReportOptions o = smallLayout();
-  const Image sheet = composeReport("RRT-Rope report", threeViews(), kLines, o);
-  const ReportLayout l = reportLayout(3, static_cast<int>(kLines.size()), o);
+  const Image sheet = composeReport(sampleReport(), o);
+  const ReportLayout l = reportLayout(sampleReport(), o);
   EXPECT_GT(brightPixels(sheet, l.title), 100);
-  const double lh = std::ceil(1.6 * o.text_size_px);
+  const int lh = static_cast<int>(std::ceil(1.6 * o.text_size_px));
+  ASSERT_EQ(l.row_baselines.size(), kLines.size());
   for (std::size_t i = 0; i < kLines.size(); ++i) {
-    const int baseline = l.panel.y + static_cast<int>(lh * (i + 1));
-    const int top = baseline - static_cast<int>(o.text_size_px);
-    const ReportLayout::Rect label{l.panel.x, top, l.panel.width / 2, static_cast<int>(lh)};
-    const ReportLayout::Rect value{l.panel.x + l.panel.width / 2, top, l.panel.width / 2,
-                                   static_cast<int>(lh)};
+    const int top = l.row_baselines[i] - static_cast<int>(o.text_size_px);
+    const ReportLayout::Rect label{l.panel.x, top, l.panel.width / 2, lh};
+    const ReportLayout::Rect value{l.panel.x + l.panel.width / 2, top, l.panel.width / 2, lh};
     EXPECT_GT(brightPixels(sheet, label), 10) << "label " << i;
     EXPECT_GT(brightPixels(sheet, value), 10) << "value " << i;
   }
   // Below the last line the panel is empty.
-  const int below = l.panel.y + static_cast<int>(lh * (kLines.size() + 1));
+  const int below = l.row_baselines.back() + lh;
   EXPECT_EQ(brightPixels(sheet, {l.panel.x, below, l.panel.width, l.panel.y + l.panel.height - below}),
             0);
   // The green view's caption writes light text on a dark band over the green image.
@@ -129,37 +137,59 @@ TEST(RenderReport, TitleCaptionsAndEveryTextLineHaveTextPixels) {
   EXPECT_GT(text, 10);
 }
 
+TEST(RenderReport, LegendShowsASwatchOfEachColour) {
+  const ReportOptions o = smallLayout();
+  const Report report = sampleReport(true);
+  const Image sheet = composeReport(report, o);
+  const ReportLayout l = reportLayout(report, o);
+  ASSERT_EQ(l.row_baselines.size(), kLines.size() + report.legend.size());
+  for (std::size_t i = 0; i < report.legend.size(); ++i) {
+    const int y = l.row_baselines[kLines.size() + i] - static_cast<int>(0.35 * o.text_size_px);
+    const int x = l.panel.x + static_cast<int>(2.0 * o.text_size_px);  // middle of the swatch
+    EXPECT_LE(test::colorDistance(test::pixel(sheet, x, y), report.legend[i].color), 1.0F / 255.0F)
+        << report.legend[i].label;
+    const ReportLayout::Rect label{x + static_cast<int>(1.6 * o.text_size_px),
+                                   y - static_cast<int>(0.6 * o.text_size_px), 100,
+                                   static_cast<int>(o.text_size_px)};
+    EXPECT_GT(brightPixels(sheet, label), 10) << report.legend[i].label;
+  }
+}
+
 TEST(RenderReport, IsDeterministicAndMatchesItsGolden) {
-  const Image a = composeReport("RRT-Rope report", threeViews(), kLines, smallLayout());
-  const Image b = composeReport("RRT-Rope report", threeViews(), kLines, smallLayout());
+  const Image a = composeReport(sampleReport(true), smallLayout());
+  const Image b = composeReport(sampleReport(true), smallLayout());
   EXPECT_EQ(a, b);
   EXPECT_TRUE(test::compareToGolden(a, "report_small"));
 }
 
 TEST(RenderReport, TextOnlyAndViewsOnlyWork) {
-  const Image text_only = composeReport("t", {}, kLines, smallLayout());
-  EXPECT_EQ(text_only.width(), 10 + 260 + 10);
-  const Image views_only = composeReport("t", threeViews(), {}, smallLayout());
-  EXPECT_EQ(views_only.width(), reportLayout(3, 0, smallLayout()).width_px);
+  Report text_only = sampleReport();
+  text_only.views.clear();
+  EXPECT_EQ(composeReport(text_only, smallLayout()).width(), 10 + 260 + 10);
+  Report views_only = sampleReport();
+  views_only.lines.clear();
+  EXPECT_EQ(composeReport(views_only, smallLayout()).width(),
+            reportLayout(views_only, smallLayout()).width_px);
 }
 
 TEST(RenderReport, BadInputNamesTheField) {
-  EXPECT_EQ(expectInputError([] { (void)composeReport("t", {}, {}); }).field(), "report");
-  std::vector<ReportView> views = threeViews();
-  views[1].image = Image();
-  const InputError e = expectInputError([&] { (void)composeReport("t", views, kLines); });
+  EXPECT_EQ(expectInputError([] { (void)composeReport(Report{}); }).field(), "report");
+  Report r = sampleReport();
+  r.views[1].image = Image();
+  const InputError e = expectInputError([&] { (void)composeReport(r); });
   EXPECT_EQ(e.field(), "views[1]");
   EXPECT_EQ(e.value(), "green");
   ReportOptions o = smallLayout();
   o.columns = 0;
-  EXPECT_EQ(expectInputError([&] { (void)composeReport("t", threeViews(), kLines, o); }).field(),
-            "columns");
+  EXPECT_EQ(expectInputError([&] { (void)composeReport(sampleReport(), o); }).field(), "columns");
   o = smallLayout();
   o.cell_width_px = -1;
-  EXPECT_EQ(expectInputError([&] { (void)reportLayout(1, 1, o); }).field(), "cell_width_px");
+  EXPECT_EQ(expectInputError([&] { (void)reportLayout(sampleReport(), o); }).field(),
+            "cell_width_px");
   o = smallLayout();
   o.text_size_px = 0.0;
-  EXPECT_EQ(expectInputError([&] { (void)reportLayout(1, 1, o); }).field(), "text_size_px");
+  EXPECT_EQ(expectInputError([&] { (void)reportLayout(sampleReport(), o); }).field(),
+            "text_size_px");
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 /// are deterministic on one machine).
 
 #include "rope/render/image.h"
+#include "rope/render/scene.h"
 
 #include <string>
 #include <vector>
@@ -41,12 +42,29 @@ struct ReportOptions {
   void validate() const;
 };
 
-/// Composes the sheet as an RGB image. At least one view or one line is needed.
-/// @throws InputError naming "views[i]" for an empty view image, "report" when there is neither
-///         a view nor a line, or a field of `options`; RenderError when cairo fails.
-[[nodiscard]] Image composeReport(const std::string& title, const std::vector<ReportView>& views,
-                                  const std::vector<ReportLine>& lines,
-                                  const ReportOptions& options = {});
+/// One legend entry of the text panel: a colour swatch and its label.
+struct LegendEntry {
+  std::string label;
+  Color color;
+};
+
+/// The legend of the paper's Fig. 4 with our colours: tree A, its rope shortcuts, tree B, the
+/// raw and the rope-shortened paths, home and mission end.
+[[nodiscard]] std::vector<LegendEntry> fig4Legend();
+
+/// What goes on the sheet.
+struct Report {
+  std::string title;
+  std::vector<ReportView> views;  ///< in the grid, row-major
+  std::vector<ReportLine> lines;  ///< key figures, in the panel
+  std::vector<LegendEntry> legend;  ///< below the figures; may be empty
+};
+
+/// Composes the sheet as an RGB image (write it with savePng). At least one view, line or legend
+/// entry is needed.
+/// @throws InputError naming "views[i]" for an empty view image, "report" when there is nothing
+///         to show, or a field of `options`; RenderError when cairo fails.
+[[nodiscard]] Image composeReport(const Report& report, const ReportOptions& options = {});
 
 /// Where composeReport puts things, for callers and tests: pixel rectangles in the sheet.
 struct ReportLayout {
@@ -61,11 +79,12 @@ struct ReportLayout {
   Rect title;
   std::vector<Rect> cells;  ///< one per view, row-major
   Rect panel;
+  /// Baseline y of text row i of the panel (lines first, then a blank row and the legend).
+  std::vector<int> row_baselines;
 };
 
-/// The layout composeReport uses for `view_count` views and `line_count` text lines.
-/// @throws InputError as composeReport.
-[[nodiscard]] ReportLayout reportLayout(int view_count, int line_count,
-                                        const ReportOptions& options = {});
+/// The layout composeReport uses for `report` (only the counts of views, lines and legend
+/// entries matter). @throws InputError as composeReport.
+[[nodiscard]] ReportLayout reportLayout(const Report& report, const ReportOptions& options = {});
 
 }  // namespace rope::render
