@@ -15,10 +15,19 @@ list(APPEND ROPE_SIM_SOURCES
   src/mesh.cc
   src/mesh_world.cc
   src/triangle_bvh.cc
+  src/grid_path.cc
+  src/scenario.cc
 )
 # mesh_world.h exposes Bullet types (collisionWorld(), shape()).
 list(APPEND ROPE_SIM_PUBLIC_DEPS rope_dep::bullet)
-list(APPEND ROPE_SIM_PRIVATE_DEPS assimp::assimp)
+list(APPEND ROPE_SIM_PRIVATE_DEPS assimp::assimp yaml-cpp)
+# The world generator is a library of its own so that only it links VTK (privately).
+rope_add_library(sim_worldgen
+  SOURCES src/world_generator.cc src/vtk_smp_sequential.cc
+  PUBLIC_DEPS rope_sim
+  PRIVATE_DEPS VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore)
+# VTK 9.1's vtkSMPTools.h is not valid C++20: this one file is compiled as C++17.
+set_source_files_properties(src/vtk_smp_sequential.cc PROPERTIES COMPILE_OPTIONS -std=c++17)
 
 # --- perception: mesh world, lidar, clouds, mapping, planning map ----------------------------
 list(APPEND ROPE_SIM_SOURCES

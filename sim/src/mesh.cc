@@ -6,6 +6,7 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -13,6 +14,8 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace rope::sim {
 namespace {
@@ -68,6 +71,53 @@ Eigen::AlignedBox3d TriangleMesh::bounds() const {
   Eigen::AlignedBox3d box;
   for (const auto& v : vertices) box.extend(v.cast<double>());
   return box;
+}
+
+MeshTopology analyseTopology(const TriangleMesh& mesh) {
+  MeshTopology topo;
+  // Key: (min, max) vertex pair; value: uses in the min->max direction, uses in the other.
+  std::vector<std::pair<std::uint64_t, int>> directed;
+  directed.reserve(mesh.triangles.size() * 3);
+  for (const auto& t : mesh.triangles) {
+    if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) {
+      ++topo.degenerate_triangles;
+      continue;
+    }
+    for (int k = 0; k < 3; ++k) {
+      const auto a = static_cast<std::uint32_t>(t[k]);
+      const auto b = static_cast<std::uint32_t>(t[(k + 1) % 3]);
+      const std::uint64_t key = (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
+      directed.emplace_back(key, a < b ? 1 : -1);
+    }
+  }
+  std::sort(directed.begin(), directed.end());
+  for (std::size_t i = 0; i < directed.size();) {
+    std::size_t j = i;
+    int forward = 0;
+    int backward = 0;
+    while (j < directed.size() && directed[j].first == directed[i].first) {
+      (directed[j].second > 0 ? forward : backward) += 1;
+      ++j;
+    }
+    ++topo.edges;
+    const int uses = forward + backward;
+    if (uses == 1) ++topo.boundary_edges;
+    if (uses > 2) ++topo.nonmanifold_edges;
+    if (uses == 2 && forward != 1) ++topo.inconsistent_edges;
+    i = j;
+  }
+  return topo;
+}
+
+double enclosedVolume_m3(const TriangleMesh& mesh) {
+  double six_v = 0.0;
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3d a = mesh.vertices[t[0]].cast<double>();
+    const Eigen::Vector3d b = mesh.vertices[t[1]].cast<double>();
+    const Eigen::Vector3d c = mesh.vertices[t[2]].cast<double>();
+    six_v += a.dot(b.cross(c));
+  }
+  return -six_v / 6.0;  // outward-facing triangles give a positive sum
 }
 
 TriangleMesh loadMesh(const std::string& path) {

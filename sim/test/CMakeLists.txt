@@ -2,6 +2,9 @@ rope_add_test(sim_cli_test SOURCES cli_test.cc DEPS rope::sim)
 
 # --- worlds ------------------------------------------------------------------------------------
 rope_add_test(sim_mesh_world_test SOURCES mesh_world_test.cc DEPS rope::sim)
+rope_add_test(sim_worlds_test SOURCES worlds_test.cc DEPS rope::sim)
+rope_add_test(sim_world_generator_test SOURCES world_generator_test.cc DEPS rope::sim_worldgen)
+add_dependencies(sim_world_generator_test rope_world)
 
 # --- perception --------------------------------------------------------------------------------
 rope_add_test(sim_lidar_test SOURCES lidar_test.cc DEPS rope::sim rope_dep::bullet TIMEOUT 120)

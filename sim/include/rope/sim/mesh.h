@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,29 @@ struct TriangleMesh {
   /// Axis-aligned bounds of the vertices (empty box when there are none).
   [[nodiscard]] Eigen::AlignedBox3d bounds() const;
 };
+
+/// Edge statistics of a triangle mesh: a closed, consistently wound surface has every (undirected)
+/// edge in exactly two triangles, once in each direction.
+struct MeshTopology {
+  std::size_t edges = 0;                ///< distinct undirected edges
+  std::size_t boundary_edges = 0;       ///< edges in one triangle only (holes)
+  std::size_t nonmanifold_edges = 0;    ///< edges in three or more triangles
+  std::size_t inconsistent_edges = 0;   ///< edges in two triangles that run the same direction
+  std::size_t degenerate_triangles = 0; ///< triangles with a repeated vertex index
+
+  /// Closed and consistently wound.
+  [[nodiscard]] bool closed() const {
+    return edges > 0 && boundary_edges == 0 && nonmanifold_edges == 0 &&
+           inconsistent_edges == 0 && degenerate_triangles == 0;
+  }
+};
+
+/// Counts the edges of the mesh by how many triangles use them and in which direction.
+[[nodiscard]] MeshTopology analyseTopology(const TriangleMesh& mesh);
+
+/// Volume enclosed by a closed mesh, m^3 (divergence theorem), signed so that it is positive when
+/// the triangles face inwards, i.e. towards an enclosed free space as TriangleMesh requires.
+[[nodiscard]] double enclosedVolume_m3(const TriangleMesh& mesh);
 
 /// Loads any mesh assimp reads (PLY, OBJ, STL, DAE, ...), merging all meshes with their node
 /// transforms and joining identical vertices. The file's unit scale and up axis are honoured:

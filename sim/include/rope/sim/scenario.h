@@ -1,0 +1,115 @@
+#pragma once
+/// @file
+/// Scenario files (`worlds/<name>.yaml`): the world mesh, the mission's key points, and the
+/// options of the lidar, the UAV, the map and the planner.
+///
+/// Schema (every key below is required unless marked optional; unknown keys are errors):
+/// @code{.yaml}
+/// mesh: ../meshes/env2.ply       # relative to the yaml file
+/// home: [x, y, z]                # take-off point, where the return ends (metres)
+/// mission_end: [x, y, z]         # deepest point; the return starts here
+/// route:                         # optional: exploration waypoints flown home -> route -> mission_end
+///   - [x, y, z]
+/// lidar:
+///   preset: os1-64               # os1-64 | os1-128 | vlp-16
+///   mount_tilt_deg: 45           # spin axis tilt from the vertical, degrees, in [0, 90]
+///   mount_spin_rate_hz: 0.5      # optional (0): mount rotation about the UAV's vertical axis
+///   noise_sigma_m: 0.01          # range noise standard deviation, >= 0
+///   dropout_probability: 0.0     # in [0, 1]
+/// uav: {radius_m: 0.4, safety_margin_m: 0.2, speed_mps: 1.5, max_speed_mps: 2.0, max_accel_mps2: 1.0}
+/// map: {resolution_m: 0.2, unknown_is_blocked: true, max_clear_range_m: 20}
+/// planner: {delta_m: 0.6, seed: 1, time_limit_s: 5}
+/// best_known: {cost_m: 27.3, how: "..."}   # optional
+/// @endcode
+///
+/// Lidar mount convention: the sensor spins about its own axis; that axis is tilted by
+/// mount_tilt_deg from the UAV's vertical (+Z) towards its forward (+X) axis (0 = an upright
+/// spinning lidar, 90 = spin axis forward). With mount_spin_rate_hz > 0 the whole tilted mount
+/// turns about the UAV's vertical axis at that rate, sweeping the scan pattern around.
+
+#include "rope/sim/mesh_world.h"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace rope::sim {
+
+struct LidarOptions {
+  std::string preset;                ///< "os1-64", "os1-128" or "vlp-16"
+  double mount_tilt_deg = 0.0;       ///< spin axis tilt from vertical towards forward, [0, 90]
+  double mount_spin_rate_hz = 0.0;   ///< mount rotation about the vertical, >= 0
+  double noise_sigma_m = 0.0;        ///< range noise sigma, >= 0
+  double dropout_probability = 0.0;  ///< in [0, 1]
+};
+
+struct UavOptions {
+  double radius_m = 0.0;         ///< > 0
+  double safety_margin_m = 0.0;  ///< >= 0; obstacles are inflated by radius_m + safety_margin_m
+  double speed_mps = 0.0;        ///< cruise speed while exploring, > 0
+  double max_speed_mps = 0.0;    ///< >= speed_mps
+  double max_accel_mps2 = 0.0;   ///< > 0
+};
+
+struct MapOptions {
+  double resolution_m = 0.0;       ///< OctoMap leaf size, > 0
+  bool unknown_is_blocked = true;  ///< unknown space counts as an obstacle for planning
+  double max_clear_range_m = 0.0;  ///< no-return rays clear free space up to this range, > 0
+};
+
+struct PlannerOptions {
+  double delta_m = 0.0;       ///< RRT-Rope intermediate node spacing, > 0
+  std::uint64_t seed = 0;     ///< planner random seed
+  double time_limit_s = 0.0;  ///< > 0
+};
+
+struct BestKnown {
+  double cost_m = 0.0;  ///< best known return path length, > 0
+  std::string how;      ///< how it was found
+};
+
+/// A loaded, validated scenario.
+struct Scenario {
+  std::string file;  ///< the yaml file, absolute
+  std::string mesh;  ///< the mesh file, absolute
+  Eigen::Vector3d home = Eigen::Vector3d::Zero();
+  Eigen::Vector3d mission_end = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> route;
+  LidarOptions lidar;
+  UavOptions uav;
+  MapOptions map;
+  PlannerOptions planner;
+  std::optional<BestKnown> best_known;
+
+  /// Distance the UAV centre keeps from the rock: uav.radius_m + uav.safety_margin_m.
+  [[nodiscard]] double clearance_m() const { return uav.radius_m + uav.safety_margin_m; }
+};
+
+/// Parses and checks a scenario file without opening its mesh (syntax, types, ranges, mesh file
+/// existence only).
+/// @throws InputError naming the file, the field (dotted path such as `uav.radius_m`, `route[2]`)
+///         and the value, for unknown keys, missing fields, wrong types, NaN/inf, out-of-range
+///         values, an unknown lidar preset or a missing mesh file.
+[[nodiscard]] Scenario parseScenario(const std::string& yaml_path);
+
+/// parseScenario, then checks the points against the world: home, mission_end and every route
+/// point inside the mesh bounds, in free space, with clearance >= clearance_m(); every route
+/// segment (home -> route -> mission_end) sweep-free for a sphere of uav.radius_m.
+/// @throws InputError as parseScenario, and for each point or segment that fails (field `home`,
+///         `mission_end`, `route[i]`).
+[[nodiscard]] Scenario loadScenario(const std::string& yaml_path, const MeshWorld& world);
+
+/// Loads the scenario's mesh into a MeshWorld and checks the scenario against it.
+[[nodiscard]] Scenario loadScenario(const std::string& yaml_path);
+
+/// A scenario with its world, for callers that need both (the mesh is loaded once).
+struct LoadedScenario {
+  Scenario scenario;
+  MeshWorld world;
+};
+[[nodiscard]] LoadedScenario loadScenarioWithWorld(const std::string& yaml_path);
+
+}  // namespace rope::sim

@@ -1,0 +1,42 @@
+# The env2 stope 120 m deep, for growth of planning cost with path length.
+# Generated mesh: rope_world --env stope-depth-120 --seed 1 --out meshes/stope-depth-120.ply
+mesh: ../meshes/stope-depth-120.ply
+home: [12.5, 0, 115.5]
+mission_end: [0.5, -0.5, 3.5]
+route:
+  - [8, 0, 115.5]
+  - [2, 0, 114]
+  - [3.5, 0, 110]
+  - [-1.77, 3.02, 102]
+  - [-1.72, -3.05, 94]
+  - [3.5, 0.06, 86]
+  - [-1.82, 2.99, 78]
+  - [-1.66, -3.08, 70]
+  - [3.5, 0.12, 62]
+  - [-1.87, 2.96, 54]
+  - [-1.61, -3.11, 46]
+  - [3.5, 0.18, 38]
+  - [-1.92, 2.93, 30]
+  - [-1.56, -3.13, 22]
+  - [3.49, 0.24, 14]
+  - [-1.97, 2.9, 6]
+lidar:
+  preset: os1-64
+  mount_tilt_deg: 45
+  mount_spin_rate_hz: 0.5
+  noise_sigma_m: 0.01
+  dropout_probability: 0.0
+uav:
+  radius_m: 0.4
+  safety_margin_m: 0.2
+  speed_mps: 1.5
+  max_speed_mps: 2.0
+  max_accel_mps2: 1.0
+map:
+  resolution_m: 0.2
+  unknown_is_blocked: true
+  max_clear_range_m: 20
+planner:
+  delta_m: 0.6
+  seed: 1
+  time_limit_s: 5

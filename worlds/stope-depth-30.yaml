@@ -1,0 +1,30 @@
+# The env2 stope 30 m deep, for growth of planning cost with path length.
+# Generated mesh: rope_world --env stope-depth-30 --seed 1 --out meshes/stope-depth-30.ply
+mesh: ../meshes/stope-depth-30.ply
+home: [12.5, 0, 25.5]
+mission_end: [0.5, -0.5, 3.5]
+route:
+  - [8, 0, 25.5]
+  - [2, 0, 24]
+  - [3.5, 0, 20]
+  - [-1.77, 3.02, 12]
+lidar:
+  preset: os1-64
+  mount_tilt_deg: 45
+  mount_spin_rate_hz: 0.5
+  noise_sigma_m: 0.01
+  dropout_probability: 0.0
+uav:
+  radius_m: 0.4
+  safety_margin_m: 0.2
+  speed_mps: 1.5
+  max_speed_mps: 2.0
+  max_accel_mps2: 1.0
+map:
+  resolution_m: 0.2
+  unknown_is_blocked: true
+  max_clear_range_m: 20
+planner:
+  delta_m: 0.6
+  seed: 1
+  time_limit_s: 5

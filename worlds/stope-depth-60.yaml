@@ -1,0 +1,34 @@
+# The env2 stope 60 m deep, for growth of planning cost with path length.
+# Generated mesh: rope_world --env stope-depth-60 --seed 1 --out meshes/stope-depth-60.ply
+mesh: ../meshes/stope-depth-60.ply
+home: [12.5, 0, 55.5]
+mission_end: [0.5, -0.5, 3.5]
+route:
+  - [8, 0, 55.5]
+  - [2, 0, 54]
+  - [3.5, 0, 50]
+  - [-1.77, 3.02, 42]
+  - [-1.72, -3.05, 34]
+  - [3.5, 0.06, 26]
+  - [-1.82, 2.99, 18]
+  - [-1.66, -3.08, 10]
+lidar:
+  preset: os1-64
+  mount_tilt_deg: 45
+  mount_spin_rate_hz: 0.5
+  noise_sigma_m: 0.01
+  dropout_probability: 0.0
+uav:
+  radius_m: 0.4
+  safety_margin_m: 0.2
+  speed_mps: 1.5
+  max_speed_mps: 2.0
+  max_accel_mps2: 1.0
+map:
+  resolution_m: 0.2
+  unknown_is_blocked: true
+  max_clear_range_m: 20
+planner:
+  delta_m: 0.6
+  seed: 1
+  time_limit_s: 5
