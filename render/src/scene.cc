@@ -117,6 +117,24 @@ void TriangleMesh::flipWinding() {
   for (Eigen::Vector3f& n : normals) n = -n;
 }
 
+double TriangleMesh::signedVolume() const {
+  double six_v = 0.0;
+  for (const Eigen::Vector3i& t : triangles) {
+    const Eigen::Vector3d a = vertices[t[0]].cast<double>();
+    const Eigen::Vector3d b = vertices[t[1]].cast<double>();
+    const Eigen::Vector3d c = vertices[t[2]].cast<double>();
+    six_v += a.dot(b.cross(c));
+  }
+  return six_v / 6.0;
+}
+
+bool TriangleMesh::orientIntoCavity() {
+  validate();
+  if (signedVolume() <= 0.0) return false;
+  flipWinding();
+  return true;
+}
+
 Box TriangleMesh::bounds() const { return boxOf(vertices); }
 
 void VoxelSet::validate() const {

@@ -47,6 +47,20 @@ TEST(RenderTriangleMesh, FlipWindingReversesNormals) {
   }
 }
 
+TEST(RenderTriangleMesh, SignedVolumeAndOrientationIntoTheCavity) {
+  TriangleMesh room = test::boxRoom();
+  EXPECT_NEAR(room.signedVolume(), -20.0 * 10.0 * 8.0, 1e-3);  // normals point inwards
+  EXPECT_FALSE(room.orientIntoCavity());
+  room.flipWinding();
+  EXPECT_NEAR(room.signedVolume(), 1600.0, 1e-3);
+  EXPECT_TRUE(room.orientIntoCavity());
+  EXPECT_NEAR(room.signedVolume(), -1600.0, 1e-3);
+  const TriangleMesh reference = test::boxRoom();
+  for (std::size_t i = 0; i < room.normals.size(); ++i) {
+    EXPECT_TRUE(room.normals[i].isApprox(reference.normals[i], 1e-5F)) << i;
+  }
+}
+
 TEST(RenderTriangleMesh, BadInputNamesFieldAndValue) {
   TriangleMesh m;
   m.name = "stope";

@@ -75,6 +75,14 @@ struct TriangleMesh {
   void computeNormals();
   /// Reverses every triangle's winding (and the normals, when present).
   void flipWinding();
+  /// Signed volume enclosed by the triangles, m^3 (sum of a . (b x c) / 6): positive when the
+  /// face normals point out of the enclosed volume, negative when they point into it.
+  /// @pre The mesh is closed (watertight) for the value to be a volume.
+  [[nodiscard]] double signedVolume() const;
+  /// For a closed mesh bounding a cavity (a stope, seen from inside): flips the winding when the
+  /// normals point out of the enclosed volume, so that they point into the free space as
+  /// required. Returns true when it flipped. @throws InputError as validate().
+  bool orientIntoCavity();
   /// @throws InputError naming the field ("<name>.vertices[i]", "<name>.triangles[i]") and value
   ///         for a non-finite vertex, an index out of range, or normals of the wrong count.
   void validate() const;
