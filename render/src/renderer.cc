@@ -217,6 +217,9 @@ void RenderOptions::validate() const {
   if (!std::isfinite(ambient) || ambient < 0.0F) {
     throw InputError("", "ambient", num(ambient), "must be finite and non-negative");
   }
+  if (!std::isfinite(depth_cue) || depth_cue < 0.0F || depth_cue >= 1.0F) {
+    throw InputError("", "depth_cue", num(depth_cue), "must be in [0, 1)");
+  }
   if (!std::isfinite(headlight) || headlight < 0.0F) {
     throw InputError("", "headlight", num(headlight), "must be finite and non-negative");
   }
@@ -497,6 +500,17 @@ Image Renderer::render(const Scene& scene, const Camera& camera) {
       far_depth = std::max(far_depth, d);
     }
     const double depth = near_depth + o.clip_depth_fraction * (far_depth - near_depth);
+    if (o.depth_cue > 0.0F) {
+      // Linear fog towards the background: factor 1 at the box's nearest corner, 1 - depth_cue
+      // at its farthest.
+      const GLfloat fog_color[4] = {o.background.r, o.background.g, o.background.b, 1.0F};
+      glFogi(GL_FOG_MODE, GL_LINEAR);
+      glFogfv(GL_FOG_COLOR, fog_color);
+      glFogf(GL_FOG_START, static_cast<GLfloat>(near_depth));
+      glFogf(GL_FOG_END, static_cast<GLfloat>(near_depth + std::max(far_depth - near_depth, 1e-6) /
+                                                                  o.depth_cue));
+      glHint(GL_FOG_HINT, GL_NICEST);
+    }
     const GLdouble plane[4] = {fwd.x(), fwd.y(), fwd.z(), -(fwd.dot(camera.eye) + depth)};
     glClipPlane(GL_CLIP_PLANE0, plane);
   }
@@ -504,12 +518,14 @@ Image Renderer::render(const Scene& scene, const Camera& camera) {
   const bool cull_mesh = o.cut_away == CutAway::kBackFaces;
   const bool clip_mesh = o.cut_away == CutAway::kNearHalf;
   const bool clip_voxels = o.cut_away != CutAway::kNone;
+  if (o.depth_cue > 0.0F && !box.empty()) glEnable(GL_FOG);
   for (const auto& l : scene.meshes) {
     if (l.visible) im.drawMesh(l, cull_mesh, clip_mesh);
   }
   for (const auto& l : scene.voxels) {
     if (l.visible) im.drawVoxels(l, camera.eye, clip_voxels);
   }
+  glDisable(GL_FOG);
   for (const auto& l : scene.lines) {
     if (l.visible) im.drawLines(l);
   }

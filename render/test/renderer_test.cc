@@ -77,6 +77,9 @@ void expectBackgroundAwayFrom(const Image& im, const Camera& c,
   EXPECT_EQ(wrong, 0) << "pixels drawn away from the layer";
 }
 
+// A point of the rope path away from other layers.
+const Eigen::Vector3d kRopePoint(2 + 16 * 0.3, 5, 1.5 + 5 * 0.3);
+
 TEST(Renderer, DefaultImageIsAtLeast1600x1200) {
   const RenderOptions o;
   EXPECT_GE(o.width_px, 1600);
@@ -110,6 +113,23 @@ TEST(Renderer, MeshAloneIsVisibleAndShaded) {
   for (const Color& c : {colors::kTreeA, colors::kTreeB, colors::kRopePath, colors::kHome}) {
     EXPECT_EQ(countNear(im, c, 0.05F), 0);
   }
+}
+
+TEST(Renderer, DepthCueFadesFarWallsButNotLines) {
+  const Camera cam = sideCamera();
+  const Scene s = test::roomScene();
+  RenderOptions flat = smallOptions();
+  flat.depth_cue = 0.0F;
+  RenderOptions cued = smallOptions();
+  cued.depth_cue = 0.6F;
+  Renderer r_flat(flat);
+  Renderer r_cued(cued);
+  const Image a = r_flat.render(s, cam);
+  const Image b = r_cued.render(s, cam);
+  const Eigen::Vector2d far_wall = at(cam, {4, 10, 6.5});
+  EXPECT_GT(colorDistance(pixelAt(a, far_wall), colors::kBackground),
+            colorDistance(pixelAt(b, far_wall), colors::kBackground) + 0.05F);
+  EXPECT_LE(colorDistance(pixelAt(b, at(cam, kRopePoint)), colors::kRopePath), 0.02F);
 }
 
 TEST(Renderer, EachLineLayerAloneHasItsColourWhereExpectedOnly) {
@@ -196,9 +216,6 @@ TEST(Renderer, MarkersAreLitSpheresOfTheirColour) {
   EXPECT_LE(colorDistance(pixelAt(both, at(cam, s.markers[1].points[0])), colors::kHome), 0.1F);
 }
 
-// A point of the rope path away from other layers.
-const Eigen::Vector3d kRopePoint(2 + 16 * 0.3, 5, 1.5 + 5 * 0.3);
-
 TEST(Renderer, CutAwayShowsThePathInsideTheStope) {
   const Camera cam = sideCamera();
   const Scene s = test::roomScene();
@@ -255,7 +272,7 @@ TEST(Renderer, VoxelsAreShadedCubesCutByTheClipPlane) {
   const Image red = r.render(s, cam);
   const Color rc = pixelAt(red, at(cam, {4, 10, 6.5}));
   EXPECT_GT(rc.r, 0.3F);
-  EXPECT_LT(rc.g + rc.b, 0.01F);
+  EXPECT_GT(rc.r, 4.0F * std::max(rc.g, rc.b));  // red, with a little depth-cue fog
 }
 
 TEST(Renderer, SameSceneGivesTheSameBytes) {
@@ -319,6 +336,8 @@ TEST(Renderer, BadOptionsNameTheField) {
   EXPECT_EQ(fieldOf([](RenderOptions& o) { o.clip_depth_fraction = 1.5; }),
             "clip_depth_fraction");
   EXPECT_EQ(fieldOf([](RenderOptions& o) { o.ambient = std::nanf(""); }), "ambient");
+  EXPECT_EQ(fieldOf([](RenderOptions& o) { o.depth_cue = 1.0F; }), "depth_cue");
+  EXPECT_EQ(fieldOf([](RenderOptions& o) { o.headlight = -1.0F; }), "headlight");
   // Larger than OSMesa can draw: refused before any allocation.
   EXPECT_EQ(fieldOf([](RenderOptions& o) {
               o.width_px = 100000;

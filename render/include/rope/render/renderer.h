@@ -41,9 +41,14 @@ struct RenderOptions {
   double clip_depth_fraction = 0.5;
   float ambient = 0.30F;    ///< ambient light intensity
   float headlight = 0.75F;  ///< diffuse intensity of the light at the eye
+  /// Depth cue on meshes and voxels: linear fog towards the background colour, none at the
+  /// nearest corner of the visible box and this fraction at its farthest; 0 turns it off. Lines,
+  /// paths and markers keep their exact colour.
+  float depth_cue = 0.3F;
 
   /// @throws InputError naming the field for sizes <= 0, supersample outside [1, 4],
-  ///         clip_depth_fraction outside [0, 1] or non-finite light intensities.
+  ///         clip_depth_fraction outside [0, 1], depth_cue outside [0, 1) or negative or
+  ///         non-finite light intensities.
   void validate() const;
 };
 
