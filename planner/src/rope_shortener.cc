@@ -95,25 +95,44 @@ class Shortener {
     return (static_cast<std::uint64_t>(a.uid) << 32) | b.uid;
   }
 
-  bool segmentFree(const Elem& a, const Elem& b) {
+  // Whether the shortcut a -> between... -> b may be taken. The whole segment a-b is checked
+  // first (a blocked one, the common case, exits early; blocked pairs are remembered); a free
+  // one is then checked piece by piece, each piece with isSegmentFree and, when the checker
+  // offers a clearance, the clearance walk of certify.h, so that every segment the path will
+  // hold passes the final certification on its own (a checker's clearance is only a lower
+  // bound, so a piece of a free segment is not always proven free by itself).
+  bool shortcutFree(const Elem& a, const Elem& b, const std::vector<Vec3>& between) {
     const std::uint64_t k = key(a, b);
     if (blocked_.count(k) != 0) {
       ++stats_.cached_blocked_hits;
       return false;
     }
-    if (acceptable(a.p, b.p)) return true;
-    blocked_.insert(k);
-    return false;
+    ++stats_.segment_checks;
+    if (!checker_.isSegmentFree(a.p, b.p) || !chainFree(a.p, between, b.p, between.empty())) {
+      blocked_.insert(k);
+      return false;
+    }
+    return true;
   }
 
-  // isSegmentFree, then (for accepted segments only, when the checker offers a clearance) the
-  // clearance walk of certify.h, so that a taut shortcut grazing an obstacle closer than the
-  // walk can prove is refused here rather than failing the final certification.
-  bool acceptable(const Vec3& a, const Vec3& b) {
-    ++stats_.segment_checks;
-    if (!checker_.isSegmentFree(a, b)) return false;
-    if (!opt_.certify_shortcuts) return true;
-    return certifySegmentByClearance(checker_, a, b) != Certification::kBlocked;
+  // Every piece of from -> via... -> to; `whole_checked` when the single piece from -> to has
+  // already passed isSegmentFree.
+  bool chainFree(const Vec3& from, const std::vector<Vec3>& via, const Vec3& to,
+                 bool whole_checked) {
+    Vec3 prev = from;
+    for (std::size_t k = 0; k <= via.size(); ++k) {
+      const Vec3& next = k < via.size() ? via[k] : to;
+      if (!whole_checked) {
+        ++stats_.segment_checks;
+        if (!checker_.isSegmentFree(prev, next)) return false;
+      }
+      if (opt_.certify_shortcuts &&
+          certifySegmentByClearance(checker_, prev, next) == Certification::kBlocked) {
+        return false;
+      }
+      prev = next;
+    }
+    return true;
   }
 
   // One pass of Algorithm 1's loop: for each i from the start, the farthest j that is visible
@@ -126,7 +145,6 @@ class Shortener {
         // The gain is non-decreasing in j (triangle inequality): once the subpath from i is
         // straight up to j, it is straight for every nearer j too.
         if (len_[j] - len_[i] - dist <= opt_.min_gain_m) break;
-        if (!segmentFree(path_[i], path_[j])) continue;
         std::vector<Vec3> between;
         const auto pieces =
             std::max<long>(1, static_cast<long>(std::ceil(dist / opt_.delta_m)));
@@ -134,6 +152,7 @@ class Shortener {
           between.push_back(path_[i].p + (path_[j].p - path_[i].p) *
                                              (static_cast<double>(k) / static_cast<double>(pieces)));
         }
+        if (!shortcutFree(path_[i], path_[j], between)) continue;
         splice(i, j, between);
         improved = true;
         break;
@@ -154,12 +173,16 @@ class Shortener {
       const double s2 = (next - cur).norm();
       if (len_[k + 1] - len_[k - 1] - (next - prev).norm() <= opt_.min_gain_m) continue;
       const double s = std::min(s1, s2);
+      if (opt_.slide_corners && slideCorner(k, prev, cur, next, s)) {
+        improved = true;
+        continue;
+      }
       for (double f = 0.5; f * s > 1e-4; f *= 0.5) {
         const Vec3 u = cur + (prev - cur) * (f * s / s1);
         const Vec3 w = cur + (next - cur) * (f * s / s2);
         const double gain = (u - cur).norm() + (w - cur).norm() - (w - u).norm();
         if (gain <= opt_.min_gain_m) break;
-        if (acceptable(u, w)) {
+        if (chainFree(prev, {u, w}, next, false)) {
           splice(k - 1, k + 1, {u, w});
           ++k;  // the new w is at k + 1; continue after it
           improved = true;
@@ -168,6 +191,40 @@ class Shortener {
       }
     }
     return improved;
+  }
+
+  // Moves corner k along the obstacle: down the gradient of |x - prev| + |x - next| with the
+  // component into the obstacle (along the clearance gradient) removed, by the largest of
+  // s/2, s/4, ... that keeps both segments free and shortens the path. A corner held on an
+  // obstacle's edge can so slide along the edge, which shortcuts between nodes cannot do.
+  bool slideCorner(std::size_t k, const Vec3& prev, const Vec3& cur, const Vec3& next, double s) {
+    const double c0 = checker_.clearance_m(cur);
+    if (std::isnan(c0)) return false;
+    const Vec3 g = (cur - prev).normalized() + (cur - next).normalized();
+    const double h = std::min(0.1, 0.25 * s);
+    Vec3 n;
+    for (int a = 0; a < 3; ++a) {
+      const Vec3 e = Vec3::Unit(a) * h;
+      n[a] = checker_.clearance_m(cur + e) - checker_.clearance_m(cur - e);
+    }
+    Vec3 d = -g;
+    if (n.norm() > 1e-12) {
+      n.normalize();
+      const double into = d.dot(n);
+      if (into < 0.0) d -= into * n;
+    }
+    if (d.norm() < 1e-9) return false;
+    d.normalize();
+    const double f0 = (cur - prev).norm() + (next - cur).norm();
+    for (double step = 0.5 * s; step > 1e-4; step *= 0.5) {
+      const Vec3 x = cur + step * d;
+      if ((x - prev).norm() + (next - x).norm() >= f0 - opt_.min_gain_m) continue;
+      if (chainFree(prev, {x}, next, false)) {
+        splice(k - 1, k + 1, {x});
+        return true;
+      }
+    }
+    return false;
   }
 
   // Replaces the elements strictly between i and j by new points, rewiring the trees.

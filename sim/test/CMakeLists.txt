@@ -13,3 +13,8 @@ rope_add_test(sim_mapper_test SOURCES mapper_test.cc DEPS rope::sim rope_dep::bu
 
 # --- flight (lead) -----------------------------------------------------------------------------
 rope_add_test(sim_path_follower_test SOURCES path_follower_test.cc DEPS rope::sim)
+
+# --- planning ----------------------------------------------------------------------------------
+rope_add_test(sim_rope_plan_test SOURCES rope_plan_test.cc
+  DEPS rope::sim nlohmann_json::nlohmann_json TIMEOUT 120)
+add_dependencies(sim_rope_plan_test rope_plan)

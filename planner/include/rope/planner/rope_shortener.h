@@ -33,7 +33,12 @@
 /// - Optional corner refinement (options.refine_corners) runs after convergence: each remaining
 ///   corner k is cut by the chord between points of its two segments, the largest of the
 ///   fractions 1/2, 1/4, ... of the shorter neighbouring segment whose chord is free; repeated
-///   until no corner improves by more than min_gain_m. It only ever lowers the cost.
+///   until no corner improves by more than min_gain_m. Before cutting, a corner is slid along the
+///   obstacle (options.slide_corners, when the checker offers clearance_m): moved down the
+///   gradient of its two segments' length with the part pointing into the obstacle (along the
+///   clearance gradient) removed, so that a rope held on an edge at the wrong height can slide
+///   along it, which shortcuts between existing nodes cannot do. Rope passes then run again, and
+///   so on until nothing improves. All of this only ever lowers the cost.
 /// Every accepted segment was checked with isSegmentFree (and, by default, certified), so the output is free whenever the
 /// checker is exact or conservative; the cost never increases.
 
@@ -52,9 +57,14 @@ struct ShortenOptions {
   std::uint32_t max_passes = 64;  ///< cap on passes (>= 1)
   double min_gain_m = 1e-9;       ///< a shortcut must shorten the path by more than this, >= 0
   bool refine_corners = true;     ///< final corner cutting (see file comment)
+  /// In corner refinement, first try sliding the corner along the obstacle (needs clearance_m).
+  bool slide_corners = true;
   std::uint32_t max_refine_rounds = 64;  ///< cap on corner-refinement rounds
-  /// Accept a shortcut only if, besides isSegmentFree, the clearance walk of certify.h (when the
-  /// checker offers a clearance) proves it free; costs one walk per accepted shortcut.
+  /// Accept a shortcut only if each of its pieces (between consecutive intermediate nodes) also
+  /// passes isSegmentFree and, when the checker offers a clearance, the clearance walk of
+  /// certify.h. A checker's clearance is only a lower bound, so a piece of a free segment is not
+  /// always proven free on its own; this keeps every returned segment certifiable. Costs a walk
+  /// per piece of each accepted shortcut (blocked ones exit on the whole-segment check).
   bool certify_shortcuts = true;
   /// @throws std::invalid_argument naming the field and value on a bad value.
   void validate() const;

@@ -1,0 +1,359 @@
+// rope_bench_planner: RRT-Rope against its OMPL peers on the lidar-built maps of the worlds, on
+// one and the same checker (PlanningMap). Prints a table of medians and quartiles on stdout,
+// writes one CSV line per run, and can update worlds/best_known/<world>.json.
+#include "rope/planner/ompl_peer.h"
+#include "rope/planner/rrt_rope.h"
+#include "rope/sim/cli.h"
+#include "rope/sim/errors.h"
+#include "rope/sim/planning_map.h"
+#include "rope/sim/scenario.h"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using rope::planner::PlannerStatus;
+using rope::planner::Vec3;
+using rope::sim::InputError;
+
+struct Method {
+  std::string label;    // as printed: "rrt-rope d=0.6"
+  std::string planner;  // registry name
+  double delta_m;
+  bool anytime;
+};
+
+struct Run {
+  std::string world;
+  std::string method;
+  std::uint64_t seed;
+  PlannerStatus status;
+  rope::planner::PlannerStats stats;
+};
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const auto hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (v[hi] - v[lo]) * (pos - static_cast<double>(lo));
+}
+
+std::vector<std::string> splitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+struct WorldSetup {
+  std::string name;
+  rope::sim::Scenario scenario;
+  std::unique_ptr<rope::sim::PlanningMap> map;
+  std::unique_ptr<rope::planner::ClearanceOffsetChecker> checker;
+};
+
+// Loads worlds/<name>.yaml and <map_dir>/<name>/map.bt; builds the map with rope_map (the sibling
+// binary) when it is missing.
+WorldSetup loadWorld(const std::string& name, const fs::path& worlds_dir, const fs::path& map_dir,
+                     const fs::path& bin_dir) {
+  WorldSetup w;
+  w.name = name;
+  const fs::path yaml = worlds_dir / (name + ".yaml");
+  w.scenario = rope::sim::parseScenario(yaml.string());
+  const fs::path bt = map_dir / name / "map.bt";
+  if (!fs::exists(bt)) {
+    const fs::path rope_map = bin_dir / "rope_map";
+    if (!fs::exists(rope_map)) {
+      throw InputError(bt.string(), "--map-dir", map_dir.string(),
+                       "map missing and no rope_map binary next to this one to build it");
+    }
+    std::cerr << "rope_bench_planner: building " << bt << " with rope_map\n";
+    const std::string cmd = rope_map.string() + " --world " + yaml.string() + " --out " +
+                            (map_dir / name).string() + " >/dev/null";
+    if (std::system(cmd.c_str()) != 0 || !fs::exists(bt)) {
+      throw InputError(bt.string(), "--map-dir", map_dir.string(), "rope_map failed");
+    }
+  }
+  rope::sim::PlanningMapOptions mo;
+  mo.radius_m = w.scenario.uav.radius_m;
+  mo.margin_m = w.scenario.uav.safety_margin_m;
+  mo.unknown_is_blocked = w.scenario.map.unknown_is_blocked;
+  w.map = rope::sim::PlanningMap::load(bt.string(), mo);
+  // PlanningMap::clearance_m is measured before inflation (see rope_plan.cc).
+  w.checker = std::make_unique<rope::planner::ClearanceOffsetChecker>(*w.map, mo.radius_m + mo.margin_m);
+  return w;
+}
+
+std::optional<double> readBestKnown(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) return std::nullopt;
+  try {
+    const auto j = nlohmann::json::parse(in);
+    const double c = j.at("cost_m").get<double>();
+    if (!std::isfinite(c) || c <= 0.0) throw InputError(file.string(), "cost_m", std::to_string(c), "must be positive");
+    return c;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file.string(), "cost_m", "", std::string("unreadable best-known file: ") + e.what());
+  }
+}
+
+rope::planner::PlanResult runOne(const WorldSetup& w, const Method& m, std::uint64_t seed,
+                                 double time_limit_s, double anytime_budget_s) {
+  auto planner = rope::planner::makePlanner(m.planner, {m.delta_m, seed});
+  const auto termination = rope::planner::TerminationCondition::afterSeconds(
+      m.anytime ? anytime_budget_s : time_limit_s);
+  // The return flight: from the mission's end back home.
+  return planner->solve(*w.checker, w.scenario.mission_end, w.scenario.home, termination);
+}
+
+// Least-squares slope of log(y) against log(x).
+double logLogSlope(const std::vector<double>& x, const std::vector<double>& y) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double n = static_cast<double>(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double lx = std::log(x[i]);
+    const double ly = std::log(y[i]);
+    sx += lx; sy += ly; sxx += lx * lx; sxy += lx * ly;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace rope::sim;
+  CLI::App app{
+      "Benchmarks RRT-Rope (several delta) against OMPL peers on the same PlanningMap checker, "
+      "for the return flight mission_end -> home of each world. Maps are read from "
+      "MAP_DIR/<world>/map.bt; a missing map is built by running rope_map (next to this binary)."};
+  std::string worlds_text = "env1,env2,env3";
+  std::string worlds_dir = std::string(ROPE_SOURCE_DIR) + "/worlds";
+  std::string map_dir = "maps";
+  std::string best_dir = std::string(ROPE_SOURCE_DIR) + "/worlds/best_known";
+  std::size_t seeds = 50;
+  std::string deltas_text = "0.3,0.6,1.0";
+  std::string peers_text =
+      "ompl-rrtconnect-simplifymax,ompl-rrtconnect-shortcut,ompl-rrtconnect-rope,"
+      "ompl-informedrrtstar,ompl-bitstar";
+  double time_limit_s = 5.0;
+  double anytime_budget_s = 1.0;
+  std::string csv_path;
+  bool update_best = false;
+  std::size_t long_runs = 0;
+  double long_budget_s = 30.0;
+  bool growth = false;
+  std::string growth_text = "stope-depth-30,stope-depth-60,stope-depth-120,stope-depth-200";
+  app.add_option("--worlds", worlds_text, "comma-separated world names")->capture_default_str();
+  app.add_option("--worlds-dir", worlds_dir, "directory of the scenario files")->capture_default_str();
+  app.add_option("--map-dir", map_dir, "directory of the maps, MAP_DIR/<world>/map.bt")->capture_default_str();
+  app.add_option("--best-known-dir", best_dir, "directory of <world>.json best-known costs")->capture_default_str();
+  app.add_option("--seeds", seeds, "seeds per method and world (1..N)")->capture_default_str();
+  app.add_option("--deltas", deltas_text, "RRT-Rope delta values, metres")->capture_default_str();
+  app.add_option("--peers", peers_text, "other planners (see rope_plan --help); empty for none")->capture_default_str();
+  app.add_option("--time-limit", time_limit_s, "deadline of each non-anytime run, seconds")->capture_default_str();
+  app.add_option("--anytime-budget", anytime_budget_s, "budget of InformedRRT* and BIT*, seconds")->capture_default_str();
+  app.add_option("--csv", csv_path, "write one line per run here");
+  app.add_flag("--update-best-known", update_best,
+               "lower BEST_KNOWN_DIR/<world>.json to the best cost of this run");
+  app.add_option("--long-runs", long_runs, "extra InformedRRT* runs per world for the best-known")->capture_default_str();
+  app.add_option("--long-budget", long_budget_s, "budget of each extra InformedRRT* run, seconds")->capture_default_str();
+  app.add_flag("--growth", growth, "growth mode: RRT-Rope over the depth worlds, fitted exponents");
+  app.add_option("--growth-worlds", growth_text, "worlds of the growth mode")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  return runMain("rope_bench_planner", [&]() {
+    if (seeds == 0) throw InputError("", "--seeds", "0", "must be at least 1");
+    if (!std::isfinite(time_limit_s) || time_limit_s <= 0) {
+      throw InputError("", "--time-limit", std::to_string(time_limit_s), "must be positive");
+    }
+    if (!std::isfinite(anytime_budget_s) || anytime_budget_s <= 0) {
+      throw InputError("", "--anytime-budget", std::to_string(anytime_budget_s), "must be positive");
+    }
+    std::vector<Method> methods;
+    std::vector<double> deltas;
+    for (const auto& d : splitList(deltas_text)) {
+      char* end = nullptr;
+      const double v = std::strtod(d.c_str(), &end);
+      if (end == d.c_str() || *end != '\0' || !std::isfinite(v) || v <= 0) {
+        throw InputError("", "--deltas", d, "must be positive numbers");
+      }
+      deltas.push_back(v);
+    }
+    std::vector<std::string> peers = splitList(peers_text);
+    if (growth) peers.clear();
+    const auto known = rope::planner::plannerNames();
+    for (const double d : deltas) {
+      std::ostringstream label;
+      label << "rrt-rope d=" << d;
+      methods.push_back({label.str(), "rrt-rope", d, false});
+    }
+    for (const auto& p : peers) {
+      if (std::find(known.begin(), known.end(), p) == known.end()) {
+        throw InputError("", "--peers", p, "unknown planner");
+      }
+      const bool anytime = p == "ompl-informedrrtstar" || p == "ompl-bitstar";
+      methods.push_back({p, p, 0.6, anytime});
+    }
+    const fs::path bin_dir = fs::canonical("/proc/self/exe").parent_path();
+    const auto world_names = splitList(growth ? growth_text : worlds_text);
+
+    std::ofstream csv;
+    if (!csv_path.empty()) {
+      csv.open(csv_path);
+      if (!csv) throw InputError(csv_path, "--csv", csv_path, "cannot write");
+      csv << "world,method,planner,delta_m,seed,status,cost_m,cost_found_m,find_s,shorten_s,"
+             "total_s,segment_checks,shorten_segment_checks,point_checks,samples,waypoints_found,"
+             "waypoints,nodes_a_found,nodes_b_found,nodes_a,nodes_b,shortcuts,passes\n";
+      csv << std::setprecision(10);
+    }
+
+    std::vector<Run> runs;
+    std::map<std::string, double> best_cost;
+    std::map<std::string, std::string> best_how;
+    std::map<std::string, double> prior_best;
+    std::map<std::string, double> median_cost_growth;
+    const double total_runs =
+        static_cast<double>(world_names.size() * (seeds * methods.size() + long_runs));
+    Progress progress("rope_bench_planner", total_runs);
+    double done = 0;
+    for (const auto& name : world_names) {
+      const WorldSetup w = loadWorld(name, worlds_dir, map_dir, bin_dir);
+      if (auto b = readBestKnown(fs::path(best_dir) / (name + ".json"))) prior_best[name] = *b;
+      best_cost[name] = std::numeric_limits<double>::infinity();
+      for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+        // Methods interleaved per seed, so that machine load affects all of them alike.
+        for (const auto& m : methods) {
+          const auto r = runOne(w, m, seed, time_limit_s, anytime_budget_s);
+          runs.push_back({name, m.label, seed, r.status, r.stats});
+          const auto& s = r.stats;
+          if (r.status == PlannerStatus::kExact && s.cost_m < best_cost[name]) {
+            best_cost[name] = s.cost_m;
+            std::ostringstream how;
+            how << m.label << " seed " << seed;
+            best_how[name] = how.str();
+          }
+          if (csv.is_open()) {
+            csv << name << "," << m.label << "," << m.planner << "," << m.delta_m << "," << seed
+                << "," << rope::planner::toString(r.status) << "," << s.cost_m << ","
+                << s.cost_found_m << "," << s.find_s << "," << s.shorten_s << ","
+                << s.find_s + s.shorten_s << "," << s.segment_checks << ","
+                << s.shorten_segment_checks << "," << s.point_checks << "," << s.samples << ","
+                << s.waypoints_found << "," << s.waypoints << "," << s.nodes_a_found << ","
+                << s.nodes_b_found << "," << s.nodes_a << "," << s.nodes_b << "," << s.shortcuts
+                << "," << s.shorten_passes << "\n";
+          }
+          progress.update(++done, name + " " + m.label);
+        }
+      }
+      for (std::size_t k = 0; k < long_runs; ++k) {
+        const Method m{"ompl-informedrrtstar long", "ompl-informedrrtstar", 0.6, true};
+        const auto r = runOne(w, m, 1000 + k, time_limit_s, long_budget_s);
+        if (r.status == PlannerStatus::kExact && r.stats.cost_m < best_cost[name]) {
+          best_cost[name] = r.stats.cost_m;
+          std::ostringstream how;
+          how << "ompl-informedrrtstar " << long_budget_s << " s run " << k;
+          best_how[name] = how.str();
+        }
+        progress.update(++done, name + " long InformedRRT*");
+      }
+    }
+    progress.finish();
+
+    // The table.
+    std::cout << std::fixed;
+    for (const auto& name : world_names) {
+      double best = best_cost[name];
+      std::string how = best_how[name];
+      if (prior_best.count(name) != 0 && prior_best[name] < best) {
+        best = prior_best[name];
+        how = "worlds/best_known/" + name + ".json";
+      }
+      std::cout << "\n== " << name << ": best-known cost " << std::setprecision(4) << best
+                << " m (" << how << "), " << seeds << " seeds ==\n";
+      std::cout << std::left << std::setw(30) << "method" << std::right << std::setw(6) << "ok"
+                << std::setw(22) << "cost m [q1,q3]" << std::setw(20) << "above best % [q3]"
+                << std::setw(12) << "find ms" << std::setw(12) << "short ms" << std::setw(26)
+                << "total ms [q1,q3]" << std::setw(11) << "seg chk" << std::setw(11) << "pt chk"
+                << "\n";
+      for (const auto& m : methods) {
+        std::vector<double> cost, above, find, shorten, total, seg, pt;
+        std::size_t ok = 0;
+        for (const auto& r : runs) {
+          if (r.world != name || r.method != m.label) continue;
+          if (r.status != PlannerStatus::kExact) continue;
+          ++ok;
+          cost.push_back(r.stats.cost_m);
+          above.push_back(100.0 * (r.stats.cost_m / best - 1.0));
+          find.push_back(1e3 * r.stats.find_s);
+          shorten.push_back(1e3 * r.stats.shorten_s);
+          total.push_back(1e3 * (r.stats.find_s + r.stats.shorten_s));
+          seg.push_back(static_cast<double>(r.stats.segment_checks));
+          pt.push_back(static_cast<double>(r.stats.point_checks));
+        }
+        std::ostringstream c, a, t;
+        c << std::fixed << std::setprecision(3) << quantile(cost, 0.5) << " [" << quantile(cost, 0.25)
+          << "," << quantile(cost, 0.75) << "]";
+        a << std::fixed << std::setprecision(3) << quantile(above, 0.5) << " [" << quantile(above, 0.75) << "]";
+        t << std::fixed << std::setprecision(3) << quantile(total, 0.5) << " [" << quantile(total, 0.25)
+          << "," << quantile(total, 0.75) << "]";
+        std::cout << std::left << std::setw(30) << m.label << std::right << std::setw(3) << ok << "/"
+                  << std::setw(2) << seeds << std::setw(22) << c.str() << std::setw(20) << a.str()
+                  << std::setw(12) << std::setprecision(3) << quantile(find, 0.5) << std::setw(12)
+                  << quantile(shorten, 0.5) << std::setw(26) << t.str() << std::setw(11)
+                  << std::setprecision(0) << quantile(seg, 0.5) << std::setw(11) << quantile(pt, 0.5)
+                  << "\n";
+        if (growth && &m == &methods.front()) {
+          median_cost_growth[name + "|cost"] = quantile(cost, 0.5);
+          median_cost_growth[name + "|total"] = quantile(total, 0.5);
+          median_cost_growth[name + "|seg"] = quantile(seg, 0.5);
+        }
+      }
+      if (update_best && std::isfinite(best_cost[name]) &&
+          (prior_best.count(name) == 0 || best_cost[name] < prior_best[name])) {
+        nlohmann::json j;
+        j["world"] = name;
+        j["cost_m"] = best_cost[name];
+        j["how"] = "minimum over all methods of one rope_bench_planner run (" +
+                   std::to_string(seeds) + " seeds, map " + (fs::path(map_dir) / name / "map.bt").string() +
+                   ", PlanningMap radius+margin from the scenario); best: " + best_how[name];
+        j["query"] = "mission_end -> home";
+        fs::create_directories(best_dir);
+        std::ofstream(fs::path(best_dir) / (name + ".json")) << j.dump(2) << "\n";
+        std::cout << "best-known updated: " << (fs::path(best_dir) / (name + ".json")).string() << "\n";
+      }
+    }
+    if (growth && world_names.size() >= 2) {
+      std::vector<double> len, tot, seg;
+      for (const auto& name : world_names) {
+        len.push_back(median_cost_growth[name + "|cost"]);
+        tot.push_back(median_cost_growth[name + "|total"]);
+        seg.push_back(median_cost_growth[name + "|seg"]);
+      }
+      std::cout << std::setprecision(3) << "\ngrowth (" << methods.front().label
+                << ", medians): total time ~ length^" << logLogSlope(len, tot)
+                << ", segment checks ~ length^" << logLogSlope(len, seg) << "\n";
+    }
+    return int{kExitOk};
+  });
+}

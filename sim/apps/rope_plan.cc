@@ -1,0 +1,188 @@
+// rope_plan: plans a path on a binary OctoMap with RRT-Rope or one of its peers, and writes
+// DIR/path.csv (x,y,z) and DIR/plan.json.
+#include "rope/planner/ompl_peer.h"
+#include "rope/sim/cli.h"
+#include "rope/sim/errors.h"
+#include "rope/sim/planning_map.h"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <sstream>
+#include <string>
+
+namespace {
+
+using rope::planner::PlannerStatus;
+using rope::planner::Vec3;
+using rope::sim::InputError;
+
+std::string text(const Vec3& p) {
+  std::ostringstream s;
+  s << p.x() << "," << p.y() << "," << p.z();
+  return s.str();
+}
+
+nlohmann::json vec(const Vec3& p) { return {p.x(), p.y(), p.z()}; }
+
+// Why an endpoint is invalid, in words.
+std::string whyInvalid(const rope::planner::CollisionChecker& map, const Vec3& p) {
+  if (!map.bounds().contains(p)) {
+    return "is outside the map bounds [" + text(map.bounds().min_m) + "] - [" +
+           text(map.bounds().max_m) + "]";
+  }
+  return "is in collision (within radius + margin of an obstacle, or in unknown space)";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace rope::sim;
+  CLI::App app{
+      "Plans a collision-free path for a point UAV (obstacles inflated by radius + margin) on a "
+      "binary OctoMap. Writes DIR/path.csv and DIR/plan.json; prints the figures on stdout."};
+  std::string map_path;
+  std::string start_text;
+  std::string goal_text;
+  double radius_m = 0.4;
+  double margin_m = 0.2;
+  double delta_m = 0.6;
+  std::uint64_t seed = 1;
+  std::string planner_name = "rrt-rope";
+  double time_limit_s = 5.0;
+  std::string out_dir;
+  bool unknown_free = false;
+  std::string names;
+  for (const auto& n : rope::planner::plannerNames()) names += (names.empty() ? "" : ", ") + n;
+  app.add_option("--map", map_path, "binary OctoMap (.bt)")->required();
+  app.add_option("--start", start_text, "start x,y,z in metres")->required();
+  app.add_option("--goal", goal_text, "goal x,y,z in metres")->required();
+  app.add_option("--radius", radius_m, "UAV radius in metres")->capture_default_str();
+  app.add_option("--margin", margin_m, "safety margin in metres")->capture_default_str();
+  app.add_option("--delta", delta_m, "RRT-Rope intermediate node spacing in metres")
+      ->capture_default_str();
+  app.add_option("--seed", seed, "planner seed")->capture_default_str();
+  app.add_option("--planner", planner_name, "one of: " + names)->capture_default_str();
+  app.add_option("--time-limit", time_limit_s,
+                 "deadline in seconds (the budget of the anytime OMPL planners)")
+      ->capture_default_str();
+  app.add_flag("--unknown-free", unknown_free, "treat unknown map space as free");
+  app.add_option("--out", out_dir, "output directory")->required();
+  CLI11_PARSE(app, argc, argv);
+
+  return runMain("rope_plan", [&]() {
+    const Vec3 start = parseVec3(start_text, "--start");
+    const Vec3 goal = parseVec3(goal_text, "--goal");
+    if (!std::isfinite(delta_m) || delta_m <= 0.0) {
+      throw InputError("", "--delta", std::to_string(delta_m), "must be positive and finite");
+    }
+    if (!std::isfinite(time_limit_s) || time_limit_s <= 0.0) {
+      throw InputError("", "--time-limit", std::to_string(time_limit_s),
+                       "must be positive and finite");
+    }
+    if (!std::isfinite(radius_m) || radius_m <= 0.0) {
+      throw InputError("", "--radius", std::to_string(radius_m), "must be positive and finite");
+    }
+    if (!std::isfinite(margin_m) || margin_m < 0.0) {
+      throw InputError("", "--margin", std::to_string(margin_m), "must be >= 0 and finite");
+    }
+    std::unique_ptr<rope::planner::Planner> planner;
+    try {
+      planner = rope::planner::makePlanner(planner_name, {delta_m, seed});
+    } catch (const std::invalid_argument&) {
+      throw InputError("", "--planner", planner_name, "unknown planner (known: " + names + ")");
+    }
+    std::error_code ec;
+    std::filesystem::create_directories(out_dir, ec);
+    if (ec || !std::filesystem::is_directory(out_dir)) {
+      throw InputError("", "--out", out_dir, "cannot create the directory");
+    }
+
+    PlanningMapOptions map_options;
+    map_options.radius_m = radius_m;
+    map_options.margin_m = margin_m;
+    map_options.unknown_is_blocked = !unknown_free;
+    const auto map = PlanningMap::load(map_path, map_options);
+    // PlanningMap::clearance_m is measured before inflation; the planner's certification wants
+    // the clearance in the inflated space.
+    const rope::planner::ClearanceOffsetChecker checker(*map, radius_m + margin_m);
+
+    const auto termination = rope::planner::TerminationCondition::afterSeconds(time_limit_s);
+    const rope::planner::PlanResult r = planner->solve(checker, start, goal, termination);
+    const auto& s = r.stats;
+
+    nlohmann::json j;
+    j["status"] = rope::planner::toString(r.status);
+    j["planner"] = planner_name;
+    j["map"] = map_path;
+    j["start"] = vec(start);
+    j["goal"] = vec(goal);
+    j["radius_m"] = radius_m;
+    j["margin_m"] = margin_m;
+    j["delta_m"] = delta_m;
+    j["seed"] = seed;
+    j["time_limit_s"] = time_limit_s;
+    j["cost_m"] = r.status == PlannerStatus::kExact ? s.cost_m : 0.0;
+    j["cost_found_m"] = s.cost_found_m;
+    j["find_s"] = s.find_s;
+    j["shorten_s"] = s.shorten_s;
+    j["total_s"] = s.find_s + s.shorten_s;
+    j["waypoints"] = s.waypoints;
+    j["waypoints_found"] = s.waypoints_found;
+    j["nodes_a"] = s.nodes_a;
+    j["nodes_b"] = s.nodes_b;
+    j["nodes_a_found"] = s.nodes_a_found;
+    j["nodes_b_found"] = s.nodes_b_found;
+    j["segment_checks"] = s.segment_checks;
+    j["shorten_segment_checks"] = s.shorten_segment_checks;
+    j["point_checks"] = s.point_checks;
+    j["samples"] = s.samples;
+    j["iterations"] = s.iterations;
+    j["shortcuts"] = s.shortcuts;
+    j["shorten_passes"] = s.shorten_passes;
+    j["map_resolution_m"] = map->resolution_m();
+    if (const auto ompl_seed = rope::planner::fixedOmplSeed()) j["ompl_global_seed"] = *ompl_seed;
+    std::ofstream(std::filesystem::path(out_dir) / "plan.json") << j.dump(2) << "\n";
+
+    std::cout << "planner: " << planner_name << "\nstatus: " << j["status"].get<std::string>()
+              << "\n";
+    switch (r.status) {
+      case PlannerStatus::kExact: break;
+      case PlannerStatus::kInvalidStart:
+        std::cerr << "rope_plan: error: --start " << text(start) << " " << whyInvalid(checker, start)
+                  << "\n";
+        return int{kExitInvalidStart};
+      case PlannerStatus::kInvalidGoal:
+        std::cerr << "rope_plan: error: --goal " << text(goal) << " " << whyInvalid(checker, goal)
+                  << "\n";
+        return int{kExitInvalidGoal};
+      case PlannerStatus::kTimeout:
+        std::cerr << "rope_plan: error: no path found within --time-limit " << time_limit_s
+                  << " s\n";
+        return int{kExitNoPath};
+      case PlannerStatus::kUncertified:
+        std::cerr << "rope_plan: error: the path found failed the exact segment re-check\n";
+        return int{kExitFailure};
+    }
+    {
+      std::ofstream csv(std::filesystem::path(out_dir) / "path.csv");
+      csv << "x,y,z\n" << std::setprecision(std::numeric_limits<double>::max_digits10);
+      for (const auto& p : r.path) csv << p.x() << "," << p.y() << "," << p.z() << "\n";
+      if (!csv) throw InputError("", "--out", out_dir, "cannot write path.csv");
+    }
+    std::cout << std::setprecision(6) << "cost_m: " << s.cost_m << "\ncost_found_m: "
+              << s.cost_found_m << "\nfind_s: " << s.find_s << "\nshorten_s: " << s.shorten_s
+              << "\nwaypoints: " << s.waypoints << "\nwaypoints_found: " << s.waypoints_found
+              << "\nnodes_a: " << s.nodes_a << "\nnodes_b: " << s.nodes_b
+              << "\nsegment_checks: " << s.segment_checks << "\npoint_checks: " << s.point_checks
+              << "\nout: " << out_dir << "\n";
+    return int{kExitOk};
+  });
+}

@@ -1,0 +1,120 @@
+// rope_plan end to end on a small OctoMap: outputs, exit codes, determinism.
+#include "rope/sim/cli.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// A 10 x 6 x 4 m room at 0.2 m, with a wall at x in [4.8, 5.2] except for a door y in [2.6, 6].
+// With `sealed`, the door is closed too.
+void writeRoom(const std::string& path, bool sealed) {
+  octomap::OcTree tree(0.2);
+  for (double x = 0.1; x < 10.0; x += 0.2) {
+    for (double y = 0.1; y < 6.0; y += 0.2) {
+      for (double z = 0.1; z < 4.0; z += 0.2) {
+        const bool wall = x > 4.8 && x < 5.2 && (sealed || y < 2.6);
+        tree.updateNode(x, y, z, wall, true);
+      }
+    }
+  }
+  tree.updateInnerOccupancy();
+  ASSERT_TRUE(tree.writeBinaryConst(path));
+}
+
+int run(const std::string& args) {
+  const std::string cmd = std::string(ROPE_BINARY_DIR) + "/bin/rope_plan " + args + " >out.txt 2>err.txt";
+  const int raw = std::system(cmd.c_str());
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class RopePlanCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    writeRoom("room.bt", false);
+    writeRoom("sealed.bt", true);
+  }
+};
+
+TEST_F(RopePlanCli, WritesPathAndPlan) {
+  fs::remove_all("ok");
+  ASSERT_EQ(run("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --seed 3 --out ok"), 0)
+      << slurp("err.txt");
+  const std::string csv = slurp("ok/path.csv");
+  EXPECT_EQ(csv.rfind("x,y,z\n", 0), 0u);
+  const auto j = nlohmann::json::parse(slurp("ok/plan.json"));
+  EXPECT_EQ(j["status"], "exact");
+  EXPECT_EQ(j["planner"], "rrt-rope");
+  EXPECT_EQ(j["seed"], 3);
+  EXPECT_DOUBLE_EQ(j["delta_m"].get<double>(), 0.6);
+  // Through the door: longer than the straight 7 m.
+  EXPECT_GT(j["cost_m"].get<double>(), 7.5);
+  EXPECT_LT(j["cost_m"].get<double>(), 11.0);
+  for (const char* k : {"find_s", "shorten_s", "waypoints", "nodes_a", "nodes_b",
+                        "segment_checks", "point_checks"}) {
+    EXPECT_TRUE(j.contains(k)) << k;
+  }
+  // Same seed, same bytes.
+  fs::remove_all("again");
+  ASSERT_EQ(run("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --seed 3 --out again"), 0);
+  EXPECT_EQ(slurp("again/path.csv"), csv);
+}
+
+TEST_F(RopePlanCli, OmplPeerByName) {
+  fs::remove_all("peer");
+  ASSERT_EQ(run("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --planner ompl-rrtconnect-simplifymax "
+                "--out peer"),
+            0)
+      << slurp("err.txt");
+  EXPECT_EQ(nlohmann::json::parse(slurp("peer/plan.json"))["status"], "exact");
+}
+
+TEST_F(RopePlanCli, DistinctExitCodesAndNoPathFile) {
+  using namespace rope::sim;
+  fs::remove_all("bad");
+  EXPECT_EQ(run("--map room.bt --start 5,1.5,2 --goal 8.5,1.5,2 --out bad"), kExitInvalidStart);
+  EXPECT_NE(slurp("err.txt").find("--start"), std::string::npos);
+  EXPECT_FALSE(fs::exists("bad/path.csv"));
+  EXPECT_EQ(run("--map room.bt --start 1.5,1.5,2 --goal 50,1.5,2 --out bad"), kExitInvalidGoal);
+  EXPECT_NE(slurp("err.txt").find("outside"), std::string::npos);
+  EXPECT_EQ(run("--map missing.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --out bad"), kExitBadInput);
+  EXPECT_NE(slurp("err.txt").find("missing.bt"), std::string::npos);
+  EXPECT_EQ(run("--map room.bt --start 1.5,nan,2 --goal 8.5,1.5,2 --out bad"), kExitBadInput);
+  EXPECT_EQ(run("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --delta 0 --out bad"),
+            kExitBadInput);
+  EXPECT_EQ(run("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --delta -1 --out bad"),
+            kExitBadInput);
+  EXPECT_EQ(run("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --radius 0 --out bad"),
+            kExitBadInput);
+  EXPECT_EQ(run("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --planner nope --out bad"),
+            kExitBadInput);
+  EXPECT_NE(slurp("err.txt").find("nope"), std::string::npos);
+  EXPECT_EQ(run("--map sealed.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --time-limit 0.3 --out bad"),
+            kExitNoPath);
+  EXPECT_FALSE(fs::exists("bad/path.csv"));
+  // Every failure is one line of ours on stderr (OctoMap itself prints a "Reading" line).
+  std::istringstream err(slurp("err.txt"));
+  int ours = 0;
+  for (std::string line; std::getline(err, line);) ours += line.rfind("rope_plan:", 0) == 0;
+  EXPECT_EQ(ours, 1);
+}
+
+}  // namespace
