@@ -16,6 +16,31 @@
 namespace rope::render {
 namespace {
 
+// The GL entry points, fetched from OSMesa itself: if another libGL is linked into the process
+// (e.g. through VTK's rendering modules), the gl* symbols would dispatch to it instead.
+#define ROPE_GL_FUNCTIONS(X)                                                                    \
+  X(Clear) X(ClearColor) X(ClearDepth) X(ClipPlane) X(Color3f) X(ColorMaterial) X(ColorPointer) \
+  X(CullFace) X(DepthFunc) X(Disable) X(DisableClientState) X(DrawArrays) X(DrawElements)       \
+  X(Enable) X(EnableClientState) X(Finish) X(Fogf) X(Fogfv) X(Fogi) X(FrontFace) X(GetError)    \
+  X(GetFloatv) X(GetString) X(Hint) X(LightModelfv) X(LightModeli) X(Lightfv) X(LineWidth)      \
+  X(LoadIdentity) X(LoadMatrixd) X(Materialfv) X(MatrixMode) X(NormalPointer) X(PointSize)      \
+  X(PolygonOffset) X(PopMatrix) X(PushMatrix) X(Scaled) X(ShadeModel) X(Translated)             \
+  X(VertexPointer) X(Viewport)
+
+struct Gl {
+#define ROPE_GL_DECLARE(name) decltype(&::gl##name) name = nullptr;
+  ROPE_GL_FUNCTIONS(ROPE_GL_DECLARE)
+#undef ROPE_GL_DECLARE
+
+  void load() {
+#define ROPE_GL_LOAD(name)                                                              \
+  name = reinterpret_cast<decltype(&::gl##name)>(OSMesaGetProcAddress("gl" #name)); \
+  if (name == nullptr) throw RenderError("OSMesaGetProcAddress found no gl" #name);
+    ROPE_GL_FUNCTIONS(ROPE_GL_LOAD)
+#undef ROPE_GL_LOAD
+  }
+};
+
 std::string num(double v) {
   std::ostringstream s;
   s << v;
@@ -227,6 +252,7 @@ void RenderOptions::validate() const {
 
 struct Renderer::Impl {
   RenderOptions options;
+  Gl gl;
   OSMesaContext context = nullptr;
   int buffer_width = 0;
   int buffer_height = 0;
@@ -269,6 +295,8 @@ Renderer::Renderer(const RenderOptions& options) : impl_(std::make_unique<Impl>(
   if (impl_->context == nullptr) {
     throw RenderError("OSMesaCreateContextAttribs failed (compat profile, RGBA, 24-bit depth)");
   }
+  impl_->gl.load();
+  const Gl& gl = impl_->gl;
   int max_w = 0;
   int max_h = 0;
   // The limits can be queried before a buffer is bound only through a current context: bind a
@@ -279,6 +307,9 @@ Renderer::Renderer(const RenderOptions& options) : impl_(std::make_unique<Impl>(
   impl_->buffer_width = 1;
   impl_->buffer_height = 1;
   impl_->makeCurrent();
+  if (gl.GetString(GL_RENDERER) == nullptr) {
+    throw RenderError("OSMesa's context answers no GL_RENDERER");
+  }
   OSMesaGetIntegerv(OSMESA_MAX_WIDTH, &max_w);
   OSMesaGetIntegerv(OSMESA_MAX_HEIGHT, &max_h);
   if (w > max_w) {
@@ -294,9 +325,9 @@ Renderer::Renderer(const RenderOptions& options) : impl_(std::make_unique<Impl>(
   impl_->buffer.assign(static_cast<std::size_t>(w) * h * 4, 0);
   impl_->makeCurrent();
   GLfloat range[2] = {1.0F, 1.0F};
-  glGetFloatv(GL_ALIASED_LINE_WIDTH_RANGE, range);
+  gl.GetFloatv(GL_ALIASED_LINE_WIDTH_RANGE, range);
   impl_->max_line_width = range[1];
-  glGetFloatv(GL_ALIASED_POINT_SIZE_RANGE, range);
+  gl.GetFloatv(GL_ALIASED_POINT_SIZE_RANGE, range);
   impl_->max_point_size = range[1];
 }
 
@@ -306,7 +337,7 @@ const RenderOptions& Renderer::options() const { return impl_->options; }
 
 std::string Renderer::glRenderer() {
   impl_->makeCurrent();
-  const auto* s = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  const auto* s = reinterpret_cast<const char*>(impl_->gl.GetString(GL_RENDERER));
   return s != nullptr ? s : "";
 }
 
@@ -329,53 +360,53 @@ void Renderer::Impl::drawMesh(const TriangleMesh& mesh, bool cull, bool clip) co
     normals = &computed;
   }
   if (cull) {
-    glEnable(GL_CULL_FACE);
-    glCullFace(GL_BACK);
+    gl.Enable(GL_CULL_FACE);
+    gl.CullFace(GL_BACK);
   }
-  if (clip) glEnable(GL_CLIP_PLANE0);
-  glEnable(GL_LIGHTING);
-  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
+  if (clip) gl.Enable(GL_CLIP_PLANE0);
+  gl.Enable(GL_LIGHTING);
+  gl.LightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
   // Push the walls back a little so that lines lying on them win the depth test.
-  glEnable(GL_POLYGON_OFFSET_FILL);
-  glPolygonOffset(1.0F, 2.0F);
-  glColor3f(mesh.color.r, mesh.color.g, mesh.color.b);
-  glEnableClientState(GL_VERTEX_ARRAY);
-  glEnableClientState(GL_NORMAL_ARRAY);
-  glVertexPointer(3, GL_FLOAT, sizeof(Eigen::Vector3f), mesh.vertices.data());
-  glNormalPointer(GL_FLOAT, sizeof(Eigen::Vector3f), normals->data());
+  gl.Enable(GL_POLYGON_OFFSET_FILL);
+  gl.PolygonOffset(1.0F, 2.0F);
+  gl.Color3f(mesh.color.r, mesh.color.g, mesh.color.b);
+  gl.EnableClientState(GL_VERTEX_ARRAY);
+  gl.EnableClientState(GL_NORMAL_ARRAY);
+  gl.VertexPointer(3, GL_FLOAT, sizeof(Eigen::Vector3f), mesh.vertices.data());
+  gl.NormalPointer(GL_FLOAT, sizeof(Eigen::Vector3f), normals->data());
   static_assert(sizeof(Eigen::Vector3i) == 3 * sizeof(GLuint));
-  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.triangles.size() * 3), GL_UNSIGNED_INT,
+  gl.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.triangles.size() * 3), GL_UNSIGNED_INT,
                  mesh.triangles.data());
-  glDisableClientState(GL_NORMAL_ARRAY);
-  glDisableClientState(GL_VERTEX_ARRAY);
-  glDisable(GL_POLYGON_OFFSET_FILL);
-  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_FALSE);
-  glDisable(GL_LIGHTING);
-  glDisable(GL_CLIP_PLANE0);
-  glDisable(GL_CULL_FACE);
+  gl.DisableClientState(GL_NORMAL_ARRAY);
+  gl.DisableClientState(GL_VERTEX_ARRAY);
+  gl.Disable(GL_POLYGON_OFFSET_FILL);
+  gl.LightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_FALSE);
+  gl.Disable(GL_LIGHTING);
+  gl.Disable(GL_CLIP_PLANE0);
+  gl.Disable(GL_CULL_FACE);
 }
 
 void Renderer::Impl::drawVoxels(const VoxelSet& set, const Eigen::Vector3d& eye,
                                 bool clip) const {
   const std::vector<VoxelVertex> quads = voxelFaces(set, eye);
   if (quads.empty()) return;
-  if (clip) glEnable(GL_CLIP_PLANE0);
-  glEnable(GL_LIGHTING);
-  glEnable(GL_POLYGON_OFFSET_FILL);
-  glPolygonOffset(1.0F, 2.0F);
-  glEnableClientState(GL_VERTEX_ARRAY);
-  glEnableClientState(GL_NORMAL_ARRAY);
-  glEnableClientState(GL_COLOR_ARRAY);
-  glVertexPointer(3, GL_FLOAT, sizeof(VoxelVertex), quads.front().p);
-  glNormalPointer(GL_FLOAT, sizeof(VoxelVertex), quads.front().n);
-  glColorPointer(4, GL_UNSIGNED_BYTE, sizeof(VoxelVertex), quads.front().c);
-  glDrawArrays(GL_QUADS, 0, static_cast<GLsizei>(quads.size()));
-  glDisableClientState(GL_COLOR_ARRAY);
-  glDisableClientState(GL_NORMAL_ARRAY);
-  glDisableClientState(GL_VERTEX_ARRAY);
-  glDisable(GL_POLYGON_OFFSET_FILL);
-  glDisable(GL_LIGHTING);
-  glDisable(GL_CLIP_PLANE0);
+  if (clip) gl.Enable(GL_CLIP_PLANE0);
+  gl.Enable(GL_LIGHTING);
+  gl.Enable(GL_POLYGON_OFFSET_FILL);
+  gl.PolygonOffset(1.0F, 2.0F);
+  gl.EnableClientState(GL_VERTEX_ARRAY);
+  gl.EnableClientState(GL_NORMAL_ARRAY);
+  gl.EnableClientState(GL_COLOR_ARRAY);
+  gl.VertexPointer(3, GL_FLOAT, sizeof(VoxelVertex), quads.front().p);
+  gl.NormalPointer(GL_FLOAT, sizeof(VoxelVertex), quads.front().n);
+  gl.ColorPointer(4, GL_UNSIGNED_BYTE, sizeof(VoxelVertex), quads.front().c);
+  gl.DrawArrays(GL_QUADS, 0, static_cast<GLsizei>(quads.size()));
+  gl.DisableClientState(GL_COLOR_ARRAY);
+  gl.DisableClientState(GL_NORMAL_ARRAY);
+  gl.DisableClientState(GL_VERTEX_ARRAY);
+  gl.Disable(GL_POLYGON_OFFSET_FILL);
+  gl.Disable(GL_LIGHTING);
+  gl.Disable(GL_CLIP_PLANE0);
 }
 
 void Renderer::Impl::drawLines(const LineSet& set) const {
@@ -386,12 +417,12 @@ void Renderer::Impl::drawLines(const LineSet& set) const {
     for (int d = 0; d < 3; ++d) v.push_back(static_cast<float>(a[d]));
     for (int d = 0; d < 3; ++d) v.push_back(static_cast<float>(b[d]));
   }
-  glLineWidth(std::min(set.width_px * static_cast<float>(options.supersample), max_line_width));
-  glColor3f(set.color.r, set.color.g, set.color.b);
-  glEnableClientState(GL_VERTEX_ARRAY);
-  glVertexPointer(3, GL_FLOAT, 0, v.data());
-  glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(v.size() / 3));
-  glDisableClientState(GL_VERTEX_ARRAY);
+  gl.LineWidth(std::min(set.width_px * static_cast<float>(options.supersample), max_line_width));
+  gl.Color3f(set.color.r, set.color.g, set.color.b);
+  gl.EnableClientState(GL_VERTEX_ARRAY);
+  gl.VertexPointer(3, GL_FLOAT, 0, v.data());
+  gl.DrawArrays(GL_LINES, 0, static_cast<GLsizei>(v.size() / 3));
+  gl.DisableClientState(GL_VERTEX_ARRAY);
 }
 
 void Renderer::Impl::drawPolyline(const Polyline& line) const {
@@ -402,39 +433,39 @@ void Renderer::Impl::drawPolyline(const Polyline& line) const {
     for (int d = 0; d < 3; ++d) v.push_back(static_cast<float>(p[d]));
   }
   const float w = line.width_px * static_cast<float>(options.supersample);
-  glColor3f(line.color.r, line.color.g, line.color.b);
-  glEnableClientState(GL_VERTEX_ARRAY);
-  glVertexPointer(3, GL_FLOAT, 0, v.data());
-  glLineWidth(std::min(w, max_line_width));
-  if (line.points.size() >= 2) glDrawArrays(GL_LINE_STRIP, 0, static_cast<GLsizei>(v.size() / 3));
+  gl.Color3f(line.color.r, line.color.g, line.color.b);
+  gl.EnableClientState(GL_VERTEX_ARRAY);
+  gl.VertexPointer(3, GL_FLOAT, 0, v.data());
+  gl.LineWidth(std::min(w, max_line_width));
+  if (line.points.size() >= 2) gl.DrawArrays(GL_LINE_STRIP, 0, static_cast<GLsizei>(v.size() / 3));
   // Fill the gaps that wide line segments leave at the joints.
-  glPointSize(std::min(w, max_point_size));
-  glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(v.size() / 3));
-  glDisableClientState(GL_VERTEX_ARRAY);
+  gl.PointSize(std::min(w, max_point_size));
+  gl.DrawArrays(GL_POINTS, 0, static_cast<GLsizei>(v.size() / 3));
+  gl.DisableClientState(GL_VERTEX_ARRAY);
 }
 
 void Renderer::Impl::drawMarkers(const MarkerSet& set) const {
   if (set.points.empty()) return;
-  glEnable(GL_LIGHTING);
-  glEnable(GL_CULL_FACE);
-  glCullFace(GL_BACK);
-  glColor3f(set.color.r, set.color.g, set.color.b);
-  glEnableClientState(GL_VERTEX_ARRAY);
-  glEnableClientState(GL_NORMAL_ARRAY);
-  glVertexPointer(3, GL_FLOAT, 0, sphere.vertices.data());
-  glNormalPointer(GL_FLOAT, 0, sphere.vertices.data());
+  gl.Enable(GL_LIGHTING);
+  gl.Enable(GL_CULL_FACE);
+  gl.CullFace(GL_BACK);
+  gl.Color3f(set.color.r, set.color.g, set.color.b);
+  gl.EnableClientState(GL_VERTEX_ARRAY);
+  gl.EnableClientState(GL_NORMAL_ARRAY);
+  gl.VertexPointer(3, GL_FLOAT, 0, sphere.vertices.data());
+  gl.NormalPointer(GL_FLOAT, 0, sphere.vertices.data());
   for (const Eigen::Vector3d& p : set.points) {
-    glPushMatrix();
-    glTranslated(p.x(), p.y(), p.z());
-    glScaled(set.radius_m, set.radius_m, set.radius_m);
-    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(sphere.indices.size()), GL_UNSIGNED_INT,
+    gl.PushMatrix();
+    gl.Translated(p.x(), p.y(), p.z());
+    gl.Scaled(set.radius_m, set.radius_m, set.radius_m);
+    gl.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(sphere.indices.size()), GL_UNSIGNED_INT,
                    sphere.indices.data());
-    glPopMatrix();
+    gl.PopMatrix();
   }
-  glDisableClientState(GL_NORMAL_ARRAY);
-  glDisableClientState(GL_VERTEX_ARRAY);
-  glDisable(GL_CULL_FACE);
-  glDisable(GL_LIGHTING);
+  gl.DisableClientState(GL_NORMAL_ARRAY);
+  gl.DisableClientState(GL_VERTEX_ARRAY);
+  gl.Disable(GL_CULL_FACE);
+  gl.Disable(GL_LIGHTING);
 }
 
 Image Renderer::render(const Scene& scene, const Camera& camera) {
@@ -442,25 +473,40 @@ Image Renderer::render(const Scene& scene, const Camera& camera) {
   camera.validate();
   Impl& im = *impl_;
   const RenderOptions& o = im.options;
+  const Gl& gl = im.gl;
   im.makeCurrent();
 
-  glViewport(0, 0, im.buffer_width, im.buffer_height);
-  glClearColor(o.background.r, o.background.g, o.background.b, 1.0F);
-  glClearDepth(1.0);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LEQUAL);  // at equal depth, later layers (paths over trees) win
-  glDisable(GL_BLEND);
-  glDisable(GL_DITHER);
-  glShadeModel(GL_SMOOTH);
-  glFrontFace(GL_CCW);
-  glEnable(GL_NORMALIZE);
+  // A clean state whatever an earlier call left (drawing ends by undoing its changes, but an
+  // exception may have cut it short).
+  gl.Disable(GL_CULL_FACE);
+  gl.Disable(GL_LIGHTING);
+  gl.Disable(GL_CLIP_PLANE0);
+  gl.Disable(GL_FOG);
+  gl.Disable(GL_POLYGON_OFFSET_FILL);
+  gl.DisableClientState(GL_VERTEX_ARRAY);
+  gl.DisableClientState(GL_NORMAL_ARRAY);
+  gl.DisableClientState(GL_COLOR_ARRAY);
+  gl.MatrixMode(GL_MODELVIEW);
+  gl.LoadIdentity();
+  (void)gl.GetError();
 
-  glMatrixMode(GL_PROJECTION);
+  gl.Viewport(0, 0, im.buffer_width, im.buffer_height);
+  gl.ClearColor(o.background.r, o.background.g, o.background.b, 1.0F);
+  gl.ClearDepth(1.0);
+  gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  gl.Enable(GL_DEPTH_TEST);
+  gl.DepthFunc(GL_LEQUAL);  // at equal depth, later layers (paths over trees) win
+  gl.Disable(GL_BLEND);
+  gl.Disable(GL_DITHER);
+  gl.ShadeModel(GL_SMOOTH);
+  gl.FrontFace(GL_CCW);
+  gl.Enable(GL_NORMALIZE);
+
+  gl.MatrixMode(GL_PROJECTION);
   const Eigen::Matrix4d proj = perspective(camera, static_cast<double>(o.width_px) / o.height_px);
-  glLoadMatrixd(proj.data());
-  glMatrixMode(GL_MODELVIEW);
-  glLoadIdentity();
+  gl.LoadMatrixd(proj.data());
+  gl.MatrixMode(GL_MODELVIEW);
+  gl.LoadIdentity();
 
   // Headlight: a directional light from the camera, tilted a little up and to the left so that
   // faces at equal angles to the view axis still shade differently. Set in eye coordinates.
@@ -469,19 +515,19 @@ Image Renderer::render(const Scene& scene, const Camera& camera) {
   const GLfloat light_dir[4] = {to_light.x(), to_light.y(), to_light.z(), 0.0F};
   const GLfloat diffuse[4] = {o.headlight, o.headlight, o.headlight, 1.0F};
   const GLfloat ambient[4] = {o.ambient, o.ambient, o.ambient, 1.0F};
-  glLightfv(GL_LIGHT0, GL_POSITION, light_dir);
-  glLightfv(GL_LIGHT0, GL_DIFFUSE, diffuse);
-  glLightfv(GL_LIGHT0, GL_AMBIENT, zero);
-  glLightfv(GL_LIGHT0, GL_SPECULAR, zero);
-  glLightModelfv(GL_LIGHT_MODEL_AMBIENT, ambient);
-  glEnable(GL_LIGHT0);
-  glEnable(GL_COLOR_MATERIAL);
-  glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+  gl.Lightfv(GL_LIGHT0, GL_POSITION, light_dir);
+  gl.Lightfv(GL_LIGHT0, GL_DIFFUSE, diffuse);
+  gl.Lightfv(GL_LIGHT0, GL_AMBIENT, zero);
+  gl.Lightfv(GL_LIGHT0, GL_SPECULAR, zero);
+  gl.LightModelfv(GL_LIGHT_MODEL_AMBIENT, ambient);
+  gl.Enable(GL_LIGHT0);
+  gl.Enable(GL_COLOR_MATERIAL);
+  gl.ColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
   const GLfloat no_specular[4] = {0.0F, 0.0F, 0.0F, 1.0F};
-  glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, no_specular);
+  gl.Materialfv(GL_FRONT_AND_BACK, GL_SPECULAR, no_specular);
 
   const Eigen::Matrix4d view = lookAt(camera);
-  glLoadMatrixd(view.data());
+  gl.LoadMatrixd(view.data());
 
   // The cut-away plane: perpendicular to the view axis, at clip_depth_fraction of the visible
   // box's depth; it keeps what lies beyond it. Given in world coordinates (the modelview is the
@@ -504,28 +550,28 @@ Image Renderer::render(const Scene& scene, const Camera& camera) {
       // Linear fog towards the background: factor 1 at the box's nearest corner, 1 - depth_cue
       // at its farthest.
       const GLfloat fog_color[4] = {o.background.r, o.background.g, o.background.b, 1.0F};
-      glFogi(GL_FOG_MODE, GL_LINEAR);
-      glFogfv(GL_FOG_COLOR, fog_color);
-      glFogf(GL_FOG_START, static_cast<GLfloat>(near_depth));
-      glFogf(GL_FOG_END, static_cast<GLfloat>(near_depth + std::max(far_depth - near_depth, 1e-6) /
+      gl.Fogi(GL_FOG_MODE, GL_LINEAR);
+      gl.Fogfv(GL_FOG_COLOR, fog_color);
+      gl.Fogf(GL_FOG_START, static_cast<GLfloat>(near_depth));
+      gl.Fogf(GL_FOG_END, static_cast<GLfloat>(near_depth + std::max(far_depth - near_depth, 1e-6) /
                                                                   o.depth_cue));
-      glHint(GL_FOG_HINT, GL_NICEST);
+      gl.Hint(GL_FOG_HINT, GL_NICEST);
     }
     const GLdouble plane[4] = {fwd.x(), fwd.y(), fwd.z(), -(fwd.dot(camera.eye) + depth)};
-    glClipPlane(GL_CLIP_PLANE0, plane);
+    gl.ClipPlane(GL_CLIP_PLANE0, plane);
   }
 
   const bool cull_mesh = o.cut_away == CutAway::kBackFaces;
   const bool clip_mesh = o.cut_away == CutAway::kNearHalf;
   const bool clip_voxels = o.cut_away != CutAway::kNone;
-  if (o.depth_cue > 0.0F && !box.empty()) glEnable(GL_FOG);
+  if (o.depth_cue > 0.0F && !box.empty()) gl.Enable(GL_FOG);
   for (const auto& l : scene.meshes) {
     if (l.visible) im.drawMesh(l, cull_mesh, clip_mesh);
   }
   for (const auto& l : scene.voxels) {
     if (l.visible) im.drawVoxels(l, camera.eye, clip_voxels);
   }
-  glDisable(GL_FOG);
+  gl.Disable(GL_FOG);
   for (const auto& l : scene.lines) {
     if (l.visible) im.drawLines(l);
   }
@@ -535,8 +581,8 @@ Image Renderer::render(const Scene& scene, const Camera& camera) {
   for (const auto& l : scene.markers) {
     if (l.visible) im.drawMarkers(l);
   }
-  glFinish();
-  const GLenum err = glGetError();
+  gl.Finish();
+  const GLenum err = gl.GetError();
   if (err != GL_NO_ERROR) {
     throw RenderError("OpenGL error " + std::to_string(err) + " while rendering");
   }

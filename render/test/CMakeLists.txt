@@ -3,3 +3,10 @@
 foreach(t errors image scene camera renderer renderer_golden report)
   rope_add_test(render_${t}_test SOURCES ${t}_test.cc DEPS rope::render TIMEOUT 120)
 endforeach()
+
+# The renderer next to the system libGL, linked first (the VTK hazard).
+find_package(OpenGL QUIET)
+if(TARGET OpenGL::GL)
+  rope_add_test(render_renderer_libgl_test SOURCES renderer_libgl_test.cc
+    DEPS OpenGL::GL rope::render TIMEOUT 120)
+endif()

@@ -57,6 +57,9 @@ struct RenderOptions {
 /// two-sided on meshes. Lines and paths are unlit (drawn in their exact colour). Drawing is deterministic: the same scene, camera and options give the same bytes on
 /// one machine.
 ///
+/// GL entry points are taken from OSMesaGetProcAddress, so the renderer works even when another
+/// libGL (glvnd, e.g. pulled in by VTK's rendering modules) is linked into the process.
+///
 /// Threads: an OSMesa context is current on one thread at a time. A Renderer must be used from a
 /// single thread (one Renderer per thread is fine). Not copyable.
 class Renderer {
