@@ -111,17 +111,62 @@ std::size_t attach(const MeshWorld& world, const Grid& g, const V3& p, double cl
   return std::numeric_limits<std::size_t>::max();
 }
 
-// Greedy farthest-first shortcuts: from each kept point, jump to the farthest point it sees.
+// Greedy shortcuts: from each kept point, jump as far along the path as a sweep-free segment
+// reaches (the last point if it is in sight, else a visibility boundary found by bisection).
 // Consecutive input points must already be joined by sweep-free segments.
 std::vector<V3> shortcut(const MeshWorld& world, const std::vector<V3>& pts, double clearance_m) {
   std::vector<V3> out{pts.front()};
   std::size_t i = 0;
-  while (i + 1 < pts.size()) {
-    std::size_t j = pts.size() - 1;
-    while (j > i + 1 && !world.sphereSweepFree(pts[i], pts[j], clearance_m)) --j;
+  const std::size_t last = pts.size() - 1;
+  while (i < last) {
+    std::size_t j = last;
+    if (!world.sphereSweepFree(pts[i], pts[last], clearance_m)) {
+      std::size_t lo = i + 1;  // in sight by construction
+      std::size_t hi = last;   // not in sight
+      while (hi - lo > 1) {
+        const std::size_t mid = lo + (hi - lo) / 2;
+        if (world.sphereSweepFree(pts[i], pts[mid], clearance_m)) {
+          lo = mid;
+        } else {
+          hi = mid;
+        }
+      }
+      j = lo;
+    }
     out.push_back(pts[j]);
     i = j;
   }
+  return out;
+}
+
+// Cuts each interior corner V (between A and B) by the widest sweep-free chord V1-V2, with V1 on
+// VA and V2 on VB at the same distance from V. A polygon wrapped round a curved wall has its
+// vertices outside the clearance surface; cutting them brings it closer to the curve. Only the
+// new chord needs a check: A-V1 and V2-B lie on segments already sweep-free.
+std::vector<V3> cutCorners(const MeshWorld& world, const std::vector<V3>& pts, double clearance_m) {
+  if (pts.size() < 3) return pts;
+  std::vector<V3> out{pts.front()};
+  for (std::size_t k = 1; k + 1 < pts.size(); ++k) {
+    const V3& a = out.back();  // the previous kept point (the path so far stays sweep-free)
+    const V3& v = pts[k];
+    const V3& b = pts[k + 1];
+    const double la = (a - v).norm();
+    const double lb = (b - v).norm();
+    double d = 0.5 * std::min(la, lb);
+    bool cut = false;
+    for (int tries = 0; tries < 8 && d > 1e-3; ++tries, d *= 0.5) {
+      const V3 v1 = v + (a - v) * (d / la);
+      const V3 v2 = v + (b - v) * (d / lb);
+      if (world.sphereSweepFree(v1, v2, clearance_m)) {
+        out.push_back(v1);
+        out.push_back(v2);
+        cut = true;
+        break;
+      }
+    }
+    if (!cut) out.push_back(v);
+  }
+  out.push_back(pts.back());
   return out;
 }
 
@@ -257,13 +302,29 @@ GridPath shortestPath(const MeshWorld& world, const V3& start, const V3& goal, d
   std::reverse(pts.begin(), pts.end());
   result.grid_length_m = pathLength(pts);
 
-  // Pull the path taut; every kept segment is sweep-free on the true mesh.
+  // Pull the path taut; every kept segment is sweep-free on the true mesh. Each round densifies
+  // the path (finer and finer) and shortcuts it again; a round never lengthens the path.
   std::vector<V3> best = shortcut(world, pts, clearance_m);
   double best_len = pathLength(best);
-  for (int round = 0; round < 6; ++round) {
-    std::vector<V3> next = shortcut(world, densify(best, cell_m / 2.0), clearance_m);
+  double spacing = cell_m / 2.0;
+  for (int round = 0; round < 12; ++round) {
+    std::vector<V3> next = shortcut(world, densify(best, spacing), clearance_m);
     const double len = pathLength(next);
-    if (len >= best_len - 1e-4) break;
+    const bool improved = len < best_len - 1e-4;
+    if (len < best_len) {
+      best = std::move(next);
+      best_len = len;
+    }
+    if (!improved) {
+      if (spacing < 0.02) break;
+      spacing /= 2.0;
+    }
+  }
+  // Then round off the corners against curved clearance surfaces, re-pulling after each pass.
+  for (int pass = 0; pass < 8; ++pass) {
+    std::vector<V3> next = shortcut(world, cutCorners(world, best, clearance_m), clearance_m);
+    const double len = pathLength(next);
+    if (len >= best_len - 1e-5) break;
     best = std::move(next);
     best_len = len;
   }

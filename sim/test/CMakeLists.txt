@@ -3,6 +3,8 @@ rope_add_test(sim_cli_test SOURCES cli_test.cc DEPS rope::sim)
 # --- worlds ------------------------------------------------------------------------------------
 rope_add_test(sim_mesh_world_test SOURCES mesh_world_test.cc DEPS rope::sim)
 rope_add_test(sim_worlds_test SOURCES worlds_test.cc DEPS rope::sim)
+rope_add_test(sim_scenario_test SOURCES scenario_test.cc DEPS rope::sim)
+rope_add_test(sim_grid_path_test SOURCES grid_path_test.cc DEPS rope::sim)
 rope_add_test(sim_world_generator_test SOURCES world_generator_test.cc DEPS rope::sim_worldgen)
 add_dependencies(sim_world_generator_test rope_world)
 

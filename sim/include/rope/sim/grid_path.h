@@ -26,10 +26,12 @@ struct GridPath {
 /// The mesh bounds are cut into cubic cells of cell_m; a cell is usable when the exact distance
 /// from its centre to the mesh is at least clearance_m (found by rasterising every triangle into
 /// the cells of its box grown by clearance_m). A* over the 26-connected usable cells gives a grid
-/// path, which is then pulled taut: greedy farthest-first shortcuts checked with
-/// MeshWorld::sphereSweepFree(.., clearance_m), repeated on the densified path until the length
-/// stops improving. Every segment of the result is sweep-free, so its length is an upper bound on
-/// the true shortest length; it is within a few per cent of it (any-angle, not grid-bound).
+/// path, which is then pulled taut: greedy longest-reach shortcuts checked with
+/// MeshWorld::sphereSweepFree(.., clearance_m), repeated on ever finer densified paths, then
+/// corner cutting (each vertex replaced by the widest sweep-free chord across it) so the path
+/// wraps curved clearance surfaces. Every segment of the result is sweep-free, so its length is an
+/// upper bound on the true shortest length; on an L-shaped corridor it is within 0.05% of the
+/// analytic optimum (grid_path_test).
 /// @pre start and goal have clearance >= clearance_m and are in free space.
 /// @throws InputError if start or goal violates that (field "start" / "goal"), or cell_m or
 ///         clearance_m is not positive and finite.

@@ -1,0 +1,284 @@
+#include "rope/sim/scenario.h"
+
+#include "rope/sim/errors.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace rope::sim {
+namespace {
+
+const std::string kMesh = std::string(ROPE_SOURCE_DIR) + "/meshes/env2.ply";
+
+std::string baseYaml() {
+  return "mesh: " + kMesh + R"(
+home: [12.5, 0, 25.5]
+mission_end: [0.5, -0.5, 3.5]
+route:
+  - [8, 0, 25.5]
+  - [2, 0, 24]
+lidar:
+  preset: os1-64
+  mount_tilt_deg: 45
+  mount_spin_rate_hz: 0.5
+  noise_sigma_m: 0.01
+  dropout_probability: 0.0
+uav:
+  radius_m: 0.4
+  safety_margin_m: 0.2
+  speed_mps: 1.5
+  max_speed_mps: 2.0
+  max_accel_mps2: 1.0
+map:
+  resolution_m: 0.2
+  unknown_is_blocked: true
+  max_clear_range_m: 20
+planner:
+  delta_m: 0.6
+  seed: 7
+  time_limit_s: 5
+best_known:
+  cost_m: 27.3
+  how: "grid search"
+)";
+}
+
+std::string write(const std::string& name, const std::string& text) {
+  std::ofstream(name) << text;
+  return name;
+}
+
+// Replaces the first occurrence of `from` (which must exist).
+std::string edit(const std::string& from, const std::string& to) {
+  std::string s = baseYaml();
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) s.replace(at, from.size(), to);
+  return s;
+}
+
+const MeshWorld& env2() {
+  static const MeshWorld world = MeshWorld::load(kMesh);
+  return world;
+}
+
+// Loading `text` fails with an InputError naming the file, the field and the value.
+void expectError(const std::string& name, const std::string& text, const std::string& field,
+                 const std::string& value, const std::string& problem) {
+  const std::string file = write(name + ".yaml", text);
+  try {
+    (void)loadScenario(file, env2());
+    ADD_FAILURE() << name << ": no error";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(e.file(), file) << what;
+    EXPECT_EQ(e.field(), field) << what;
+    EXPECT_NE(what.find(file), std::string::npos) << what;
+    EXPECT_NE(what.find(value), std::string::npos) << name << ": " << what;
+    EXPECT_NE(what.find(problem), std::string::npos) << name << ": " << what;
+  }
+}
+
+TEST(Scenario, LoadsEveryField) {
+  const std::string file = write("good.yaml", baseYaml());
+  const Scenario s = loadScenario(file);
+  EXPECT_EQ(s.mesh, kMesh);
+  EXPECT_TRUE(std::filesystem::path(s.file).is_absolute());
+  EXPECT_EQ(s.home, Eigen::Vector3d(12.5, 0, 25.5));
+  EXPECT_EQ(s.mission_end, Eigen::Vector3d(0.5, -0.5, 3.5));
+  ASSERT_EQ(s.route.size(), 2U);
+  EXPECT_EQ(s.route[1], Eigen::Vector3d(2, 0, 24));
+  EXPECT_EQ(s.lidar.preset, "os1-64");
+  EXPECT_DOUBLE_EQ(s.lidar.mount_tilt_deg, 45.0);
+  EXPECT_DOUBLE_EQ(s.lidar.mount_spin_rate_hz, 0.5);
+  EXPECT_DOUBLE_EQ(s.lidar.noise_sigma_m, 0.01);
+  EXPECT_DOUBLE_EQ(s.lidar.dropout_probability, 0.0);
+  EXPECT_DOUBLE_EQ(s.uav.radius_m, 0.4);
+  EXPECT_DOUBLE_EQ(s.uav.safety_margin_m, 0.2);
+  EXPECT_DOUBLE_EQ(s.clearance_m(), 0.6);
+  EXPECT_DOUBLE_EQ(s.uav.speed_mps, 1.5);
+  EXPECT_DOUBLE_EQ(s.uav.max_speed_mps, 2.0);
+  EXPECT_DOUBLE_EQ(s.uav.max_accel_mps2, 1.0);
+  EXPECT_DOUBLE_EQ(s.map.resolution_m, 0.2);
+  EXPECT_TRUE(s.map.unknown_is_blocked);
+  EXPECT_DOUBLE_EQ(s.map.max_clear_range_m, 20.0);
+  EXPECT_DOUBLE_EQ(s.planner.delta_m, 0.6);
+  EXPECT_EQ(s.planner.seed, 7U);
+  EXPECT_DOUBLE_EQ(s.planner.time_limit_s, 5.0);
+  ASSERT_TRUE(s.best_known.has_value());
+  EXPECT_DOUBLE_EQ(s.best_known->cost_m, 27.3);
+  EXPECT_EQ(s.best_known->how, "grid search");
+
+  // The same through the overload that takes the world, and with its world.
+  const Scenario t = loadScenario(file, env2());
+  EXPECT_EQ(t.route, s.route);
+  const LoadedScenario both = loadScenarioWithWorld(file);
+  EXPECT_EQ(both.world.mesh().triangles.size(), env2().mesh().triangles.size());
+}
+
+TEST(Scenario, OptionalFieldsAndRelativeMesh) {
+  std::filesystem::create_directories("sub/meshes");
+  std::filesystem::copy_file(kMesh, "sub/meshes/w.ply",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::string text = edit("mesh: " + kMesh, "mesh: meshes/w.ply");
+  text = text.substr(0, text.find("best_known:"));
+  // Without a route the UAV flies home -> mission_end straight: pick a mission end in sight.
+  text.replace(text.find("mission_end: [0.5, -0.5, 3.5]"), 29, "mission_end: [5, 0, 25]");
+  for (const std::string cut : {"  mount_spin_rate_hz: 0.5\n",
+                                "route:\n  - [8, 0, 25.5]\n  - [2, 0, 24]\n"}) {
+    text.erase(text.find(cut), cut.size());
+  }
+  const std::string file = write("sub/relative.yaml", text);
+  const Scenario s = loadScenario(file);
+  EXPECT_EQ(s.mesh, std::filesystem::absolute("sub/meshes/w.ply").lexically_normal().string());
+  EXPECT_TRUE(s.route.empty());
+  EXPECT_DOUBLE_EQ(s.lidar.mount_spin_rate_hz, 0.0);
+  EXPECT_FALSE(s.best_known.has_value());
+}
+
+TEST(Scenario, FileErrors) {
+  try {
+    (void)loadScenario("missing.yaml");
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.yaml: scenario file not found"),
+              std::string::npos)
+        << e.what();
+  }
+  expectError("bad_syntax", "home: [1, 2\nmesh: x\n", "", "", "not valid YAML");
+  expectError("not_a_map", "- 1\n- 2\n", "", "", "expected a mapping");
+  expectError("empty", "", "", "", "expected a mapping");
+  expectError("missing_mesh", edit("mesh: " + kMesh, "mesh: nowhere.ply"), "mesh", "nowhere.ply",
+              "mesh file not found");
+  write("broken_mesh.ply", "ply\nnonsense\n");
+  try {
+    (void)loadScenario(write("broken_mesh.yaml", edit("mesh: " + kMesh, "mesh: broken_mesh.ply")));
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "mesh");
+    EXPECT_NE(std::string(e.what()).find("broken_mesh.yaml"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Scenario, UnknownKeysAtEveryLevel) {
+  expectError("unknown_top", baseYaml() + "colour: red\n", "colour", "red", "unknown key");
+  expectError("unknown_lidar", edit("  preset: os1-64\n", "  preset: os1-64\n  fov_deg: 90\n"),
+              "lidar.fov_deg", "90", "unknown key");
+  expectError("unknown_uav", edit("  radius_m: 0.4\n", "  radius_m: 0.4\n  wingspan_m: 1\n"),
+              "uav.wingspan_m", "1", "unknown key");
+  expectError("unknown_map", edit("  resolution_m: 0.2\n", "  resolution_m: 0.2\n  depth: 16\n"),
+              "map.depth", "16", "unknown key");
+  expectError("unknown_planner", edit("  delta_m: 0.6\n", "  delta_m: 0.6\n  goal_bias: 0.1\n"),
+              "planner.goal_bias", "0.1", "unknown key");
+  expectError("unknown_best", edit("  how: \"grid search\"\n", "  how: x\n  when: today\n"),
+              "best_known.when", "today", "unknown key");
+}
+
+TEST(Scenario, MissingFields) {
+  expectError("no_home", edit("home: [12.5, 0, 25.5]\n", ""), "home", "", "missing field");
+  expectError("no_lidar_section",
+              edit("lidar:\n  preset: os1-64\n  mount_tilt_deg: 45\n  mount_spin_rate_hz: 0.5\n"
+                   "  noise_sigma_m: 0.01\n  dropout_probability: 0.0\n",
+                   ""),
+              "lidar", "", "missing field");
+  expectError("no_speed", edit("  speed_mps: 1.5\n", ""), "uav.speed_mps", "", "missing field");
+  expectError("no_resolution", edit("  resolution_m: 0.2\n", ""), "map.resolution_m", "",
+              "missing field");
+  expectError("no_seed", edit("  seed: 7\n", ""), "planner.seed", "", "missing field");
+  expectError("no_preset", edit("  preset: os1-64\n", ""), "lidar.preset", "", "missing field");
+  expectError("no_how", edit("  how: \"grid search\"\n", ""), "best_known.how", "",
+              "missing field");
+}
+
+TEST(Scenario, WrongTypesAndNonFinite) {
+  expectError("radius_text", edit("radius_m: 0.4", "radius_m: big"), "uav.radius_m", "big",
+              "expected a number");
+  expectError("radius_list", edit("radius_m: 0.4", "radius_m: [1, 2]"), "uav.radius_m", "1",
+              "expected a number");
+  expectError("radius_nan", edit("radius_m: 0.4", "radius_m: .nan"), "uav.radius_m", ".nan",
+              "must be finite");
+  expectError("range_inf", edit("max_clear_range_m: 20", "max_clear_range_m: .inf"),
+              "map.max_clear_range_m", ".inf", "must be finite");
+  expectError("home_short", edit("home: [12.5, 0, 25.5]", "home: [12.5, 0]"), "home", "12.5",
+              "expected [x, y, z]");
+  expectError("home_text", edit("home: [12.5, 0, 25.5]", "home: [12.5, zero, 25.5]"), "home[1]",
+              "zero", "expected a number");
+  expectError("end_nan", edit("mission_end: [0.5, -0.5, 3.5]", "mission_end: [.nan, -0.5, 3.5]"),
+              "mission_end[0]", ".nan", "must be finite");
+  expectError("route_scalar", edit("route:\n  - [8, 0, 25.5]\n  - [2, 0, 24]\n", "route: 3\n"),
+              "route", "3", "expected a list");
+  expectError("route_point", edit("  - [2, 0, 24]\n", "  - [2, 0]\n"), "route[1]", "2",
+              "expected [x, y, z]");
+  expectError("blocked_text", edit("unknown_is_blocked: true", "unknown_is_blocked: maybe"),
+              "map.unknown_is_blocked", "maybe", "expected true or false");
+  expectError("seed_negative", edit("seed: 7", "seed: -3"), "planner.seed", "-3",
+              "non-negative integer");
+  expectError("seed_fraction", edit("seed: 7", "seed: 1.5"), "planner.seed", "1.5",
+              "non-negative integer");
+  expectError("uav_scalar",
+              edit("uav:\n  radius_m: 0.4\n  safety_margin_m: 0.2\n  speed_mps: 1.5\n"
+                   "  max_speed_mps: 2.0\n  max_accel_mps2: 1.0\n",
+                   "uav: fast\n"),
+              "uav", "fast", "expected a mapping");
+}
+
+TEST(Scenario, OutOfRangeValues) {
+  expectError("radius_zero", edit("radius_m: 0.4", "radius_m: 0"), "uav.radius_m", "0",
+              "must be positive");
+  expectError("margin_negative", edit("safety_margin_m: 0.2", "safety_margin_m: -0.1"),
+              "uav.safety_margin_m", "-0.1", "must not be negative");
+  expectError("speed_negative", edit("speed_mps: 1.5", "speed_mps: -1"), "uav.speed_mps", "-1",
+              "must be positive");
+  expectError("max_below_cruise", edit("max_speed_mps: 2.0", "max_speed_mps: 1.0"),
+              "uav.max_speed_mps", "1", "must not be below uav.speed_mps");
+  expectError("accel_zero", edit("max_accel_mps2: 1.0", "max_accel_mps2: 0"),
+              "uav.max_accel_mps2", "0", "must be positive");
+  expectError("resolution_zero", edit("resolution_m: 0.2", "resolution_m: 0"),
+              "map.resolution_m", "0", "must be positive");
+  expectError("delta_negative", edit("delta_m: 0.6", "delta_m: -0.6"), "planner.delta_m",
+              "-0.6", "must be positive");
+  expectError("time_zero", edit("time_limit_s: 5", "time_limit_s: 0"), "planner.time_limit_s",
+              "0", "must be positive");
+  expectError("dropout_high", edit("dropout_probability: 0.0", "dropout_probability: 1.5"),
+              "lidar.dropout_probability", "1.5", "probability in [0, 1]");
+  expectError("dropout_low", edit("dropout_probability: 0.0", "dropout_probability: -0.1"),
+              "lidar.dropout_probability", "-0.1", "probability in [0, 1]");
+  expectError("noise_negative", edit("noise_sigma_m: 0.01", "noise_sigma_m: -0.01"),
+              "lidar.noise_sigma_m", "-0.01", "must not be negative");
+  expectError("tilt_high", edit("mount_tilt_deg: 45", "mount_tilt_deg: 120"),
+              "lidar.mount_tilt_deg", "120", "[0, 90]");
+  expectError("spin_negative", edit("mount_spin_rate_hz: 0.5", "mount_spin_rate_hz: -2"),
+              "lidar.mount_spin_rate_hz", "-2", "must not be negative");
+  expectError("preset", edit("preset: os1-64", "preset: hdl-64"), "lidar.preset", "hdl-64",
+              "unknown lidar preset");
+  expectError("best_cost", edit("cost_m: 27.3", "cost_m: -1"), "best_known.cost_m", "-1",
+              "must be positive");
+}
+
+TEST(Scenario, PointsAgainstTheMesh) {
+  expectError("home_outside", edit("home: [12.5, 0, 25.5]", "home: [12.5, 0, 95]"), "home",
+              "[12.5, 0, 95]", "outside the mesh bounds");
+  expectError("home_rock", edit("home: [12.5, 0, 25.5]", "home: [15, 6, 5]"), "home",
+              "[15, 6, 5]", "inside the rock");
+  // A free point 0.3 m above the floor: closer than radius + margin = 0.6 m.
+  const auto hit = env2().castRay({0.5, -0.5, 3.5}, {0.5, -0.5, -5.0});
+  ASSERT_TRUE(hit);
+  const Eigen::Vector3d low = hit->point + Eigen::Vector3d(0, 0, 0.3);
+  ASSERT_TRUE(env2().inFreeSpace(low));
+  std::ostringstream p;
+  p << "[" << low.x() << ", " << low.y() << ", " << low.z() << "]";
+  expectError("end_close", edit("mission_end: [0.5, -0.5, 3.5]", "mission_end: " + p.str()),
+              "mission_end", p.str(), "closer than uav.radius_m + uav.safety_margin_m");
+  expectError("route_rock", edit("  - [2, 0, 24]\n", "  - [15, 6, 5]\n"), "route[1]",
+              "[15, 6, 5]", "inside the rock");
+  // Both ends are fine, the straight segment from the drift down into the stope cuts the rock.
+  expectError("route_segment", edit("  - [8, 0, 25.5]\n  - [2, 0, 24]\n", "  - [0, 0, 10]\n"),
+              "route[0]", "[0, 0, 10]", "segment home -> route[0] is not collision-free");
+}
+
+}  // namespace
+}  // namespace rope::sim
