@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -147,6 +148,22 @@ void VoxelSet::validate() const {
 }
 
 Box VoxelSet::bounds() const { return boxOf(centers, 0.5 * size_m); }
+
+void VoxelSet::colorByHeight(const Color& low, const Color& high) {
+  double z_min = 1e300;
+  double z_max = -1e300;
+  for (const Eigen::Vector3d& c : centers) {
+    z_min = std::min(z_min, c.z());
+    z_max = std::max(z_max, c.z());
+  }
+  colors.resize(centers.size());
+  for (std::size_t i = 0; i < centers.size(); ++i) {
+    const auto t =
+        z_max > z_min ? static_cast<float>((centers[i].z() - z_min) / (z_max - z_min)) : 0.0F;
+    colors[i] = {low.r + t * (high.r - low.r), low.g + t * (high.g - low.g),
+                 low.b + t * (high.b - low.b)};
+  }
+}
 
 void LineSet::validate() const {
   checkPositive(name, "width_px", width_px);

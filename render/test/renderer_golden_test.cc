@@ -8,7 +8,13 @@
 
 #include <gtest/gtest.h>
 
+#include <ostream>
+
 namespace rope::render {
+
+// Names the preset in gtest's messages.
+inline void PrintTo(CameraPreset p, std::ostream* os) { *os << toString(p); }
+
 namespace {
 
 class RendererGolden : public ::testing::TestWithParam<CameraPreset> {};

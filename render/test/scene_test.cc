@@ -115,6 +115,20 @@ TEST(RenderLayers, BadSizesNameFieldAndValue) {
   EXPECT_EQ(expectInputError([&] { m.validate(); }).field(), "markers.radius_m");
 }
 
+TEST(RenderLayers, ColorByHeightRampsFromLowToHigh) {
+  VoxelSet v;
+  v.centers = {{0, 0, 1}, {5, 0, 3}, {0, 2, 2}};
+  v.colorByHeight({0, 0, 1}, {1, 0.5F, 0});
+  ASSERT_EQ(v.colors.size(), 3U);
+  EXPECT_EQ(v.colors[0], (Color{0, 0, 1}));
+  EXPECT_EQ(v.colors[1], (Color{1, 0.5F, 0}));
+  EXPECT_EQ(v.colors[2], (Color{0.5F, 0.25F, 0.5F}));
+  EXPECT_NO_THROW(v.validate());
+  v.centers = {{0, 0, 4}, {1, 0, 4}};
+  v.colorByHeight({0.2F, 0.2F, 0.2F}, {1, 1, 1});
+  EXPECT_EQ(v.colors[1], (Color{0.2F, 0.2F, 0.2F}));
+}
+
 TEST(RenderScene, BoundsCoverVisibleLayersOnly) {
   Scene s = test::roomScene();
   Box b = s.bounds();

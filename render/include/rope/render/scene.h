@@ -89,8 +89,10 @@ struct TriangleMesh {
   [[nodiscard]] Box bounds() const;
 };
 
-/// Axis-aligned cubes of one edge length, e.g. OctoMap occupied voxels at one depth. Drawn as
-/// lit cubes; faces shared by two voxels of the set are not drawn.
+/// Axis-aligned cubes of one edge length, e.g. OctoMap occupied voxels at one depth (for a pruned
+/// tree, one set per depth, all with the same name so that they toggle together). Drawn as lit
+/// cubes; faces shared by two voxels of the set and faces turned away from the camera are not
+/// drawn. Memory while drawing: at most 336 bytes per voxel (isolated voxels).
 struct VoxelSet {
   std::string name = "voxels";
   std::vector<Eigen::Vector3d> centers;  ///< metres
@@ -104,6 +106,9 @@ struct VoxelSet {
   ///         that is neither 0 nor the centre count.
   void validate() const;
   [[nodiscard]] Box bounds() const;
+  /// Sets per-voxel colours ramping linearly from `low` at the lowest centre to `high` at the
+  /// highest (all `low` when they are level), as OctoMap viewers colour by height.
+  void colorByHeight(const Color& low, const Color& high);
 };
 
 /// Independent segments, e.g. the edges of an RRT tree.
