@@ -42,6 +42,7 @@ list(APPEND ROPE_SIM_PRIVATE_DEPS rope_dep::bullet TBB::tbb)
 # --- flight: point-UAV model and closed-loop scenario (lead) ----------------------------------
 list(APPEND ROPE_SIM_SOURCES
   src/path_follower.cc
+  src/flight.cc
 )
 
 # ---------------------------------------------------------------------------------------------

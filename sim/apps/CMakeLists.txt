@@ -11,3 +11,14 @@ rope_add_executable(rope_plan SOURCES rope_plan.cc
 rope_add_executable(rope_bench_planner SOURCES rope_bench_planner.cc
   DEPS rope::sim rope::planner_ompl CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(rope_bench_planner PRIVATE ROPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# --- flight (lead) -----------------------------------------------------------------------------
+# The closed-loop scenario: rope_fly and the output writer it shares with tests/.
+add_library(rope_fly_outputs STATIC fly_outputs.cc)
+rope_target_defaults(rope_fly_outputs)
+target_include_directories(rope_fly_outputs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rope_fly_outputs
+  PUBLIC rope::sim rope::render nlohmann_json::nlohmann_json
+  PRIVATE rope_dep::pcl rope_dep::octomap)
+rope_add_executable(rope_fly SOURCES rope_fly.cc
+  DEPS rope_fly_outputs rope::planner_ompl CLI11::CLI11)

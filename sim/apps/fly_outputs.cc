@@ -1,0 +1,319 @@
+#include "fly_outputs.h"
+
+#include "rope/render/camera.h"
+#include "rope/render/image.h"
+#include "rope/render/renderer.h"
+#include "rope/render/report.h"
+#include "rope/sim/errors.h"
+
+#include <octomap/OcTree.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+namespace rope::sim {
+namespace {
+
+std::string join(const std::string& dir, const std::string& name) {
+  return (std::filesystem::path(dir) / name).string();
+}
+
+std::string fixed(double v, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << v;
+  return s.str();
+}
+
+std::string xyz(const Eigen::Vector3d& p) {
+  return fixed(p.x(), 2) + ", " + fixed(p.y(), 2) + ", " + fixed(p.z(), 2);
+}
+
+void writeCsv(const std::string& path, const std::string& header,
+              const std::function<void(std::ofstream&)>& rows) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path, "", "", "cannot write the file");
+  out << header << '\n' << std::setprecision(9);
+  rows(out);
+  if (!out) throw InputError(path, "", "", "write failed");
+}
+
+const PlanAttempt* firstPlan(const FlightReport& report) {
+  return report.plans.empty() ? nullptr : &report.plans.front();
+}
+
+render::TriangleMesh renderMesh(const TriangleMesh& mesh) {
+  render::TriangleMesh m;
+  m.name = "stope";
+  m.vertices = mesh.vertices;
+  m.triangles = mesh.triangles;
+  m.computeNormals();
+  return m;
+}
+
+}  // namespace
+
+void checkHomeOverride(const MeshWorld& world, const Scenario& scenario,
+                       const Eigen::Vector3d& home) {
+  const std::string value = xyz(home);
+  if (!world.bounds().contains(home)) {
+    throw InputError("", "--home", value, "is outside the mesh bounds");
+  }
+  if (!world.inFreeSpace(home)) throw InputError("", "--home", value, "is inside the rock");
+  const double c = world.clearance_m(home);
+  if (c < scenario.clearance_m()) {
+    throw InputError("", "--home", value,
+                     "is " + fixed(c, 3) + " m from the mesh, closer than the UAV radius plus "
+                     "margin (" + fixed(scenario.clearance_m(), 3) + " m)");
+  }
+}
+
+nlohmann::json flightMetrics(const FlyRun& run) {
+  const FlightReport& r = run.report;
+  const PlanAttempt* plan = firstPlan(r);
+  const bool planned = plan != nullptr && plan->result.status == planner::PlannerStatus::kExact;
+  nlohmann::json j;
+  j["success"] = r.success;
+  j["failure"] = r.failure;
+  j["exit_code"] = r.exit_code;
+  j["collisions"] = r.collisions;
+  j["min_clearance_m"] = std::isfinite(r.min_clearance_m) ? r.min_clearance_m : -1.0;
+  j["min_clearance_at"] = {r.min_clearance_at.x(), r.min_clearance_at.y(), r.min_clearance_at.z()};
+  j["path_cost_m"] = planned ? plan->result.stats.cost_m : 0.0;
+  j["path_cost_found_m"] = planned ? plan->result.stats.cost_found_m : 0.0;
+  j["flown_length_m"] = r.return_length_m;
+  j["explore_length_m"] = r.explore_length_m;
+  j["flight_time_s"] = r.flight_time_s;
+  j["explore_time_s"] = r.explore_time_s;
+  j["wall_time_s"] = r.timing.wall_s;
+  j["plan_find_s"] = plan ? plan->result.stats.find_s : 0.0;
+  j["plan_shorten_s"] = plan ? plan->result.stats.shorten_s : 0.0;
+  j["plan_status"] = plan ? planner::toString(plan->result.status) : "not planned";
+  j["replans"] = r.replans;
+  j["seed"] = run.scenario.planner.seed;
+  j["delta_m"] = run.scenario.planner.delta_m;
+  j["planner"] = run.planner_name;
+  j["world"] = std::filesystem::path(run.world_path).stem().string();
+  j["world_file"] = run.scenario.file;
+  j["uav_radius_m"] = run.scenario.uav.radius_m;
+  j["safety_margin_m"] = run.scenario.uav.safety_margin_m;
+  if (run.scenario.best_known) {
+    j["best_known_cost_m"] = run.scenario.best_known->cost_m;
+    if (planned) {
+      j["cost_above_best_known"] = plan->result.stats.cost_m / run.scenario.best_known->cost_m - 1.0;
+    }
+  }
+  if (plan) {
+    const auto& s = plan->result.stats;
+    j["plan"] = {{"nodes_a", s.nodes_a},
+                 {"nodes_b", s.nodes_b},
+                 {"waypoints", s.waypoints},
+                 {"waypoints_found", s.waypoints_found},
+                 {"segment_checks", s.segment_checks},
+                 {"point_checks", s.point_checks},
+                 {"samples", s.samples}};
+  }
+  const octomap::OcTree& tree = run.flight.mapper().tree();
+  const MapVolumes vol = mapVolumes(tree);
+  j["map"] = {{"resolution_m", tree.getResolution()},
+              {"occupied_m3", vol.occupied_m3},
+              {"free_m3", vol.free_m3},
+              {"leaves", tree.getNumLeafNodes()},
+              {"sweeps", r.sweeps},
+              {"rays", r.rays}};
+  j["timing_s"] = {{"lidar", r.timing.lidar_s},
+                   {"mapping", r.timing.mapping_s},
+                   {"planning_map", r.timing.planning_map_s},
+                   {"planning", r.timing.planning_s},
+                   {"truth", r.timing.truth_s},
+                   {"mission", r.timing.wall_s}};
+  j["real_time_factor"] = r.timing.wall_s > 0.0 ? r.flight_time_s / r.timing.wall_s : 0.0;
+  return j;
+}
+
+render::Scene flightScene(const FlyRun& run, bool voxels) {
+  render::Scene scene;
+  scene.meshes.push_back(renderMesh(run.world.mesh()));
+  if (voxels) {
+    render::VoxelSet v;
+    v.name = "map";
+    const octomap::OcTree& tree = run.flight.mapper().tree();
+    for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+      if (!tree.isNodeOccupied(*it)) continue;
+      const octomap::point3d c = it.getCoordinate();
+      v.centers.emplace_back(c.x(), c.y(), c.z());
+      v.size_m = it.getSize();
+    }
+    v.size_m = tree.getResolution();
+    scene.voxels.push_back(std::move(v));
+  }
+  if (const PlanAttempt* plan = firstPlan(run.report)) {
+    render::LineSet a;
+    a.name = "tree_a";
+    a.segments = plan->tree_a_edges;
+    a.color = render::colors::kTreeA;
+    render::LineSet b;
+    b.name = "tree_b";
+    b.segments = plan->tree_b_edges;
+    b.color = render::colors::kTreeB;
+    if (!a.segments.empty()) scene.lines.push_back(std::move(a));
+    if (!b.segments.empty()) scene.lines.push_back(std::move(b));
+    if (plan->raw_path.size() >= 2) {
+      render::Polyline raw;
+      raw.name = "raw_path";
+      raw.points = plan->raw_path;
+      raw.color = render::colors::kRawPath;
+      raw.width_px = 3.0F;
+      scene.polylines.push_back(std::move(raw));
+    }
+    if (plan->result.path.size() >= 2) {
+      render::Polyline rope;
+      rope.name = "rope_path";
+      rope.points = plan->result.path;
+      rope.color = render::colors::kRopePath;
+      rope.width_px = 5.0F;
+      scene.polylines.push_back(std::move(rope));
+    }
+  }
+  const double marker_m = std::max(0.4, run.scenario.uav.radius_m * 1.5);
+  render::MarkerSet home;
+  home.name = "home";
+  home.points = {run.scenario.home};
+  home.radius_m = marker_m;
+  home.color = render::colors::kHome;
+  render::MarkerSet end;
+  end.name = "mission_end";
+  end.points = {run.scenario.mission_end};
+  end.radius_m = marker_m;
+  end.color = render::colors::kMissionEnd;
+  scene.markers.push_back(std::move(home));
+  scene.markers.push_back(std::move(end));
+  return scene;
+}
+
+void writeFlightOutputs(const FlyRun& run, bool render_images) {
+  const FlightReport& r = run.report;
+  writeCsv(join(run.out_dir, "trajectory.csv"), "t,x,y,z", [&](std::ofstream& out) {
+    for (const auto& s : r.trajectory) {
+      out << s.time_s << ',' << s.position.x() << ',' << s.position.y() << ',' << s.position.z()
+          << '\n';
+    }
+  });
+  const PlanAttempt* plan = firstPlan(r);
+  const std::string path_csv = join(run.out_dir, "path.csv");
+  if (plan != nullptr && plan->result.status == planner::PlannerStatus::kExact) {
+    writeCsv(path_csv, "x,y,z", [&](std::ofstream& out) {
+      for (const auto& p : plan->result.path) out << p.x() << ',' << p.y() << ',' << p.z() << '\n';
+    });
+  } else {
+    std::filesystem::remove(path_csv);
+  }
+  run.flight.mapper().save(join(run.out_dir, "map.bt"));
+
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  for (const auto& p : run.flight.returns()) cloud.push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+  if (!cloud.empty()) {
+    const std::string pcd = join(run.out_dir, "cloud.pcd");
+    if (pcl::io::savePCDFileBinary(pcd, cloud) != 0) {
+      throw InputError(pcd, "", "", "cannot write the point cloud");
+    }
+  }
+
+  nlohmann::json metrics = flightMetrics(run);
+  const auto write_metrics = [&] {
+    const std::string path = join(run.out_dir, "metrics.json");
+    std::ofstream out(path);
+    if (!out) throw InputError(path, "", "", "cannot write the file");
+    out << metrics.dump(2) << '\n';
+  };
+  write_metrics();
+  if (!render_images) return;
+
+  const auto t0 = std::chrono::steady_clock::now();
+  render::Renderer renderer;
+  std::vector<render::ReportView> views;
+  const render::Scene scene = flightScene(run, false);
+  for (const auto preset :
+       {render::CameraPreset::kSide, render::CameraPreset::kTop, render::CameraPreset::kOblique}) {
+    render::Image image = renderer.render(scene, preset);
+    const std::string name = render::toString(preset);
+    render::savePng(image, join(run.out_dir, "render_" + name + ".png"));
+    views.push_back({name + " view", std::move(image)});
+  }
+  render::Scene map_scene = flightScene(run, true);
+  map_scene.setVisible("stope", false);
+  render::Image map_image = renderer.render(map_scene, render::CameraPreset::kOblique);
+  render::savePng(map_image, join(run.out_dir, "render_map.png"));
+  views.push_back({"OctoMap built in flight (occupied cells)", std::move(map_image)});
+
+  std::vector<render::ReportLine> lines;
+  const auto& j = metrics;
+  lines.push_back({"world", j["world"].get<std::string>()});
+  lines.push_back({"result", r.success ? "landed at home" : "FAILED (metrics.json: failure)"});
+  lines.push_back({"planner", run.planner_name});
+  lines.push_back({"seed", std::to_string(run.scenario.planner.seed)});
+  lines.push_back({"delta", fixed(run.scenario.planner.delta_m, 2) + " m"});
+  lines.push_back({"return path cost", fixed(j["path_cost_m"].get<double>(), 2) + " m"});
+  if (j.contains("cost_above_best_known")) {
+    lines.push_back({"above best known",
+                     fixed(100.0 * j["cost_above_best_known"].get<double>(), 2) + " %"});
+  }
+  lines.push_back({"first path cost", fixed(j["path_cost_found_m"].get<double>(), 2) + " m"});
+  lines.push_back({"find / shorten", fixed(1e3 * j["plan_find_s"].get<double>(), 2) + " / " +
+                                         fixed(1e3 * j["plan_shorten_s"].get<double>(), 2) + " ms"});
+  lines.push_back({"replans", std::to_string(r.replans)});
+  lines.push_back({"min clearance", fixed(j["min_clearance_m"].get<double>(), 3) + " m (radius " +
+                                        fixed(run.scenario.uav.radius_m, 2) + " m)"});
+  lines.push_back({"contacts", std::to_string(r.collisions)});
+  lines.push_back({"flown home", fixed(r.return_length_m, 2) + " m"});
+  lines.push_back({"mission time", fixed(r.flight_time_s, 1) + " s simulated, " +
+                                       fixed(r.timing.wall_s, 1) + " s wall"});
+  lines.push_back({"map", fixed(j["map"]["resolution_m"].get<double>(), 2) + " m, " +
+                              std::to_string(r.sweeps) + " sweeps"});
+  const double render_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  lines.push_back({"wall: lidar / map", fixed(r.timing.lidar_s, 1) + " / " +
+                                            fixed(r.timing.mapping_s, 1) + " s"});
+  lines.push_back({"wall: plan / render",
+                   fixed(r.timing.planning_s + r.timing.planning_map_s, 2) + " / " +
+                       fixed(render_s, 1) + " s"});
+  render::Report sheet;
+  sheet.title = "rope: return to home, " + j["world"].get<std::string>();
+  sheet.views = std::move(views);
+  sheet.lines = std::move(lines);
+  sheet.legend = render::fig4Legend();
+  const render::Image report = render::composeReport(sheet);
+  render::savePng(report, join(run.out_dir, "report.png"));
+  metrics["timing_s"]["render"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  write_metrics();
+}
+
+void printSummary(const FlyRun& run, std::ostream& out) {
+  const FlightReport& r = run.report;
+  const nlohmann::json j = flightMetrics(run);
+  out << "world " << j["world"].get<std::string>() << ", planner " << run.planner_name << ", seed "
+      << run.scenario.planner.seed << ", delta " << run.scenario.planner.delta_m << " m\n";
+  out << (r.success ? "success" : "FAILED: " + r.failure) << '\n';
+  out << "return path cost " << fixed(j["path_cost_m"].get<double>(), 3) << " m, flown "
+      << fixed(r.return_length_m, 3) << " m, replans " << r.replans << '\n';
+  out << "find " << fixed(1e3 * j["plan_find_s"].get<double>(), 3) << " ms, shorten "
+      << fixed(1e3 * j["plan_shorten_s"].get<double>(), 3) << " ms\n";
+  out << "min clearance " << fixed(j["min_clearance_m"].get<double>(), 3) << " m, contacts "
+      << r.collisions << '\n';
+  out << "mission " << fixed(r.flight_time_s, 1) << " s simulated in " << fixed(r.timing.wall_s, 2)
+      << " s wall (" << fixed(j["real_time_factor"].get<double>(), 2)
+      << "x real time): lidar " << fixed(r.timing.lidar_s, 2) << " s, mapping "
+      << fixed(r.timing.mapping_s, 2) << " s, planning map " << fixed(r.timing.planning_map_s, 2)
+      << " s, planning " << fixed(r.timing.planning_s, 3) << " s, truth "
+      << fixed(r.timing.truth_s, 2) << " s\n";
+  out << "outputs in " << run.out_dir << '\n';
+}
+
+}  // namespace rope::sim

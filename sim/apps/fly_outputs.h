@@ -1,0 +1,49 @@
+#pragma once
+// What rope_fly writes: CSVs, metrics.json, the map and cloud, the renders and report.png.
+// Kept apart from rope_fly.cc so that the scenario regression tests write the same files.
+
+#include "rope/planner/planner.h"
+#include "rope/render/scene.h"
+#include "rope/sim/flight.h"
+#include "rope/sim/mesh_world.h"
+#include "rope/sim/scenario.h"
+
+#include <nlohmann/json.hpp>
+
+#include <ostream>
+#include <string>
+
+namespace rope::sim {
+
+/// Everything a finished (or failed) mission produced.
+struct FlyRun {
+  const Scenario& scenario;
+  const MeshWorld& world;
+  const planner::Planner& planner;
+  const Flight& flight;
+  const FlightReport& report;
+  std::string out_dir;
+  std::string planner_name;
+  std::string world_path;
+};
+
+/// @throws InputError when `home` is outside the mesh bounds, in rock, or closer to the mesh than
+/// the UAV radius plus margin (field "--home").
+void checkHomeOverride(const MeshWorld& world, const Scenario& scenario, const Eigen::Vector3d& home);
+
+/// The metrics.json document.
+[[nodiscard]] nlohmann::json flightMetrics(const FlyRun& run);
+
+/// The scene of the paper's Fig. 4: the stope, tree A (green), tree B (pink), the raw path (grey),
+/// the rope path (white), home and mission end; with `voxels`, the occupied OctoMap cells too.
+[[nodiscard]] render::Scene flightScene(const FlyRun& run, bool voxels);
+
+/// Writes trajectory.csv, path.csv (when a plan succeeded), map.bt, cloud.pcd, metrics.json and,
+/// with `render`, render_{side,top,oblique,map}.png and report.png, in run.out_dir. Every file that
+/// can be written is written, also for a failed mission.
+void writeFlightOutputs(const FlyRun& run, bool render);
+
+/// A few lines of figures on `out`.
+void printSummary(const FlyRun& run, std::ostream& out);
+
+}  // namespace rope::sim

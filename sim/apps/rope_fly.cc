@@ -1,0 +1,122 @@
+// rope_fly: the closed-loop return-to-home scenario. Explores, maps, plans home with RRT-Rope on
+// the live map, flies home while scanning, checks every step against the true mesh, and writes
+// metrics.json, path.csv, trajectory.csv, map.bt, cloud.pcd, the renders and report.png in DIR.
+#include "fly_outputs.h"
+
+#include "rope/planner/ompl_peer.h"
+#include "rope/sim/cli.h"
+#include "rope/sim/errors.h"
+#include "rope/sim/flight.h"
+#include "rope/sim/scenario.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+int main(int argc, char** argv) {
+  using namespace rope::sim;
+  CLI::App app{
+      "Flies a stope scenario in closed loop: explore from home to mission_end while the lidar "
+      "maps, plan home on the live map, fly home while scanning (replanning when the map blocks "
+      "the path), every step checked against the true mesh. Writes metrics.json, path.csv, "
+      "trajectory.csv, map.bt, cloud.pcd, render_*.png and report.png in --out."};
+  std::string world_path;
+  std::string out_dir;
+  std::optional<std::uint64_t> seed;
+  std::string planner_name = "rrt-rope";
+  std::optional<double> delta_m;
+  std::optional<double> time_limit_s;
+  std::string home_text;
+  int threads = 0;
+  bool no_render = false;
+  double dt_s = 0.05;
+  std::string names;
+  for (const auto& n : rope::planner::plannerNames()) names += (names.empty() ? "" : ", ") + n;
+  app.add_option("--world", world_path, "scenario file (worlds/*.yaml)")->required();
+  app.add_option("--out", out_dir, "output directory")->required();
+  app.add_option("--seed", seed, "seed of the planner and the lidar noise (default: scenario's)");
+  app.add_option("--planner", planner_name, "one of: " + names)->capture_default_str();
+  app.add_option("--delta", delta_m, "RRT-Rope node spacing in metres (default: scenario's)");
+  app.add_option("--time-limit", time_limit_s,
+                 "planning deadline per query in seconds (default: scenario's)");
+  app.add_option("--home", home_text, "return to x,y,z instead of the scenario's home");
+  app.add_option("--threads", threads, "lidar and mapping threads, 0 = all cores")
+      ->capture_default_str();
+  app.add_option("--dt", dt_s, "control step in simulated seconds")->capture_default_str();
+  app.add_flag("--no-render", no_render, "skip the renders and report.png");
+  CLI11_PARSE(app, argc, argv);
+
+  return runMain("rope_fly", [&]() {
+    LoadedScenario loaded = loadScenarioWithWorld(world_path);
+    Scenario& scenario = loaded.scenario;
+    const MeshWorld& world = loaded.world;
+    if (seed) scenario.planner.seed = *seed;
+    if (delta_m) {
+      if (!std::isfinite(*delta_m) || *delta_m <= 0.0) {
+        throw InputError("", "--delta", std::to_string(*delta_m), "must be positive and finite");
+      }
+      scenario.planner.delta_m = *delta_m;
+    }
+    if (time_limit_s) {
+      if (!std::isfinite(*time_limit_s) || *time_limit_s <= 0.0) {
+        throw InputError("", "--time-limit", std::to_string(*time_limit_s),
+                         "must be positive and finite");
+      }
+      scenario.planner.time_limit_s = *time_limit_s;
+    }
+    if (!home_text.empty()) {
+      const Eigen::Vector3d home = parseVec3(home_text, "--home");
+      checkHomeOverride(world, scenario, home);
+      scenario.home = home;
+    }
+    std::unique_ptr<rope::planner::Planner> planner;
+    try {
+      planner = rope::planner::makePlanner(planner_name,
+                                           {scenario.planner.delta_m, scenario.planner.seed});
+    } catch (const std::invalid_argument&) {
+      throw InputError("", "--planner", planner_name, "unknown planner (known: " + names + ")");
+    }
+    std::error_code ec;
+    std::filesystem::create_directories(out_dir, ec);
+    if (ec || !std::filesystem::is_directory(out_dir)) {
+      throw InputError("", "--out", out_dir, "cannot create the directory");
+    }
+
+    FlightOptions options;
+    options.seed = scenario.planner.seed;
+    options.plan_time_limit_s = scenario.planner.time_limit_s;
+    options.control_dt_s = dt_s;
+    options.threads = threads;
+    Flight flight(scenario, world, *planner, options);
+
+    FlightReport report;
+    {
+      Progress progress("rope_fly " + std::filesystem::path(world_path).stem().string(), 1.0);
+      std::string phase;
+      report = flight.run([&](const FlightProgress& p) {
+        // Exploration is the first half of the bar, the return the second.
+        const double overall = p.phase == "explore" ? 0.5 * p.fraction
+                               : p.phase == "return" ? 0.5 + 0.5 * p.fraction
+                               : p.phase == "done"   ? 1.0
+                                                     : 0.5;
+        char note[96];
+        std::snprintf(note, sizeof note, "%s, t = %.1f s simulated", p.phase.c_str(), p.sim_time_s);
+        progress.update(overall, note);
+      });
+    }
+
+    FlyRun run{scenario, world, *planner, flight, report, out_dir, planner_name, world_path};
+    writeFlightOutputs(run, !no_render);
+    printSummary(run, std::cout);
+    if (!report.success) {
+      std::cerr << "rope_fly: error: " << report.failure << '\n';
+    }
+    return report.exit_code;
+  });
+}

@@ -1,0 +1,129 @@
+#pragma once
+/// @file
+/// The closed-loop return-to-home mission of the paper, on a simulated clock: take off at home,
+/// fly the exploration route to mission_end while the lidar scans and the map grows, plan home on
+/// the live map, fly the path while still scanning, replan when a map update blocks the rest of
+/// the path, land at home. Every control step is checked against the true mesh.
+
+#include "rope/planner/plan_result.h"
+#include "rope/planner/planner.h"
+#include "rope/sim/lidar.h"
+#include "rope/sim/mapper.h"
+#include "rope/sim/mesh_world.h"
+#include "rope/sim/scenario.h"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace rope::sim {
+
+/// Settings of a mission that the scenario file does not hold.
+struct FlightOptions {
+  std::uint64_t seed = 1;              ///< seeds the lidar noise (the planner has its own seed)
+  double control_dt_s = 0.05;          ///< control and ground-truth step, simulated seconds
+  double replan_check_period_s = 1.0;  ///< how often the rest of the path is re-checked
+  /// Hover time at take-off and at mission_end before planning, so that the spinning mount
+  /// completes its coverage around the UAV. Negative: one turn of the mount (one lidar revolution
+  /// for a fixed mount).
+  double survey_s = -1.0;
+  double plan_time_limit_s = 5.0;      ///< wall-clock budget of each planning query
+  int max_replans = 20;                ///< more than this many replans fails the mission
+  double max_mission_time_s = 3600.0;  ///< simulated-time guard against a flight that never ends
+  int threads = 0;                     ///< lidar and mapping threads, 0 = all cores
+
+  /// @throws InputError when a value is out of range.
+  void validate() const;
+};
+
+/// A sample of the flown trajectory.
+struct TrajectorySample {
+  double time_s = 0.0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
+/// One planning query of the mission and what it produced.
+struct PlanAttempt {
+  double sim_time_s = 0.0;  ///< simulated time of the query
+  Eigen::Vector3d start = Eigen::Vector3d::Zero();
+  Eigen::Vector3d goal = Eigen::Vector3d::Zero();
+  planner::PlanResult result;
+  /// For the renders, when the planner exposes its trees: the first path found (tau_raw) and the
+  /// edges of tree A and tree B after shortening.
+  std::vector<Eigen::Vector3d> raw_path;
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> tree_a_edges;
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> tree_b_edges;
+};
+
+/// Where the wall-clock time of a mission went.
+struct FlightTiming {
+  double lidar_s = 0.0;         ///< ray casting
+  double mapping_s = 0.0;       ///< OctoMap insertion
+  double planning_map_s = 0.0;  ///< building the inflated planning map (EDT)
+  double planning_s = 0.0;      ///< path finding and shortening
+  double truth_s = 0.0;         ///< ground-truth clearance checks
+  double wall_s = 0.0;          ///< the whole mission
+};
+
+/// The outcome of a mission.
+struct FlightReport {
+  bool success = false;
+  std::string failure;          ///< why the mission failed; empty on success
+  int exit_code = 0;            ///< the rope_* exit code that fits the failure (cli.h)
+  int collisions = 0;           ///< contact episodes with the true mesh
+  double min_clearance_m = 0.0; ///< minimum distance of the UAV centre to the true mesh
+  Eigen::Vector3d min_clearance_at = Eigen::Vector3d::Zero();
+  std::vector<TrajectorySample> trajectory;
+  std::vector<PlanAttempt> plans;  ///< the first is the return plan from mission_end
+  double explore_length_m = 0.0;   ///< flown from home to mission_end
+  double return_length_m = 0.0;    ///< flown from mission_end back home
+  double explore_time_s = 0.0;     ///< simulated
+  double flight_time_s = 0.0;      ///< simulated, the whole mission
+  int replans = 0;
+  std::size_t sweeps = 0;
+  std::size_t rays = 0;
+  FlightTiming timing;
+};
+
+/// What a progress callback is told.
+struct FlightProgress {
+  double sim_time_s = 0.0;
+  std::string phase;       ///< "explore", "plan", "return", "done"
+  double fraction = 0.0;   ///< of the current phase's path
+};
+
+/// Runs one mission. Not copyable; holds the map, which callers read afterwards.
+///
+/// Determinism: the simulated clock does not advance while planning, the lidar noise is keyed by
+/// the seed, and the mapper's updates are ordered, so the same seed gives the same flight whatever
+/// the thread count (the planner's wall-clock budget is the one exception: a query that ends on
+/// its deadline may differ from run to run).
+class Flight {
+ public:
+  /// The world is the ground truth; the planner plans on the UAV's own map.
+  /// @throws InputError when the scenario or the options are invalid.
+  Flight(const Scenario& scenario, const MeshWorld& world, planner::Planner& planner,
+         FlightOptions options);
+  ~Flight();
+  Flight(const Flight&) = delete;
+  Flight& operator=(const Flight&) = delete;
+
+  /// Flies the mission. A failure (contact, no path, too many replans) is reported, not thrown.
+  FlightReport run(const std::function<void(const FlightProgress&)>& progress = {});
+
+  /// The map built so far.
+  [[nodiscard]] const Mapper& mapper() const;
+  /// Every lidar return of the mission, world frame (for the accumulated cloud).
+  [[nodiscard]] const std::vector<Eigen::Vector3f>& returns() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rope::sim

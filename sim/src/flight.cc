@@ -1,0 +1,405 @@
+#include "rope/sim/flight.h"
+
+#include "rope/planner/termination.h"
+#include "rope/sim/cli.h"
+#include "rope/sim/errors.h"
+#include "rope/sim/path_follower.h"
+#include "rope/sim/planning_map.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+#include <unordered_map>
+
+namespace rope::sim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+void requirePositive(double v, const char* field) {
+  if (!std::isfinite(v) || v <= 0.0) {
+    throw InputError("", field, std::to_string(v), "must be a positive finite number");
+  }
+}
+
+// Removes consecutive duplicates so that the follower gets distinct waypoints.
+std::vector<Eigen::Vector3d> distinctPoints(const std::vector<Eigen::Vector3d>& points) {
+  std::vector<Eigen::Vector3d> out;
+  for (const auto& p : points) {
+    if (out.empty() || (p - out.back()).norm() > 1e-9) out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace
+
+void FlightOptions::validate() const {
+  requirePositive(control_dt_s, "control_dt_s");
+  requirePositive(replan_check_period_s, "replan_check_period_s");
+  requirePositive(plan_time_limit_s, "time_limit_s");
+  requirePositive(max_mission_time_s, "max_mission_time_s");
+  if (!std::isfinite(survey_s)) throw InputError("", "survey_s", "nan", "must be finite");
+  if (max_replans < 0) {
+    throw InputError("", "max_replans", std::to_string(max_replans), "must be >= 0");
+  }
+  if (threads < 0) throw InputError("", "threads", std::to_string(threads), "must be >= 0");
+}
+
+struct Flight::Impl {
+  Impl(const Scenario& s, const MeshWorld& w, planner::Planner& p, FlightOptions o)
+      : scenario(s),
+        world(w),
+        planner(p),
+        options(o),
+        lidar(makeLidar(s, o.seed)),
+        mapper(makeMapperOptions(s, o)) {}
+
+  static Lidar makeLidar(const Scenario& s, std::uint64_t seed) {
+    LidarSpec spec = lidarPreset(s.lidar.preset);
+    spec.noise_sigma_m = s.lidar.noise_sigma_m;
+    spec.dropout_probability = s.lidar.dropout_probability;
+    LidarMount mount;
+    mount.tilt_deg = s.lidar.mount_tilt_deg;
+    mount.spin_rate_hz = s.lidar.mount_spin_rate_hz;
+    return Lidar(spec, mount, seed);
+  }
+
+  static MapperOptions makeMapperOptions(const Scenario& s, const FlightOptions& o) {
+    MapperOptions m;
+    m.resolution_m = s.map.resolution_m;
+    m.max_clear_range_m = s.map.max_clear_range_m;
+    m.threads = o.threads;
+    return m;
+  }
+
+  [[nodiscard]] PlanningMapOptions planningMapOptions() const {
+    PlanningMapOptions p;
+    p.radius_m = scenario.uav.radius_m;
+    p.margin_m = scenario.uav.safety_margin_m;
+    p.unknown_is_blocked = scenario.map.unknown_is_blocked;
+    return p;
+  }
+
+  // Body position at time t, interpolated over the recorded trajectory (yaw fixed at zero: the
+  // spinning mount gives the lidar its coverage).
+  [[nodiscard]] Eigen::Isometry3d poseAt(double t) const {
+    const auto& traj = report.trajectory;
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    if (traj.empty()) return pose;
+    auto it = std::lower_bound(traj.begin(), traj.end(), t,
+                               [](const TrajectorySample& s, double v) { return s.time_s < v; });
+    if (it == traj.begin()) {
+      pose.translation() = traj.front().position;
+    } else if (it == traj.end()) {
+      pose.translation() = traj.back().position;
+    } else {
+      const auto& b = *it;
+      const auto& a = *(it - 1);
+      const double u = (t - a.time_s) / std::max(b.time_s - a.time_s, 1e-12);
+      pose.translation() = a.position + u * (b.position - a.position);
+    }
+    return pose;
+  }
+
+  // Records a control step: trajectory sample and the ground-truth check of the motion from the
+  // previous sample, a sphere of the UAV radius swept against the true mesh.
+  void record(double t, const Eigen::Vector3d& p) {
+    const auto t0 = Clock::now();
+    const double r = scenario.uav.radius_m;
+    const double c = world.clearance_m(p);
+    if (c < report.min_clearance_m) {
+      report.min_clearance_m = c;
+      report.min_clearance_at = p;
+    }
+    bool contact = c < r;
+    if (!report.trajectory.empty() && !contact) {
+      const Eigen::Vector3d& q = report.trajectory.back().position;
+      if ((p - q).norm() > 0.0) contact = !world.sphereSweepFree(q, p, r);
+    }
+    if (contact && !in_contact) ++report.collisions;
+    in_contact = contact;
+    report.trajectory.push_back({t, p});
+    report.timing.truth_s += secondsSince(t0);
+  }
+
+  // Casts and maps every sweep that ended by time t.
+  void scanUntil(double t) {
+    const double period = lidar.period_s();
+    while (next_sweep_start + period <= t + 1e-12) {
+      auto t0 = Clock::now();
+      const Sweep sweep =
+          lidar.scan(world.shape(), [this](double tt) { return poseAt(tt); }, next_sweep_start,
+                     report.sweeps, options.threads);
+      report.timing.lidar_s += secondsSince(t0);
+      t0 = Clock::now();
+      mapper.insert(sweep);
+      accumulate(sweep);
+      report.timing.mapping_s += secondsSince(t0);
+      report.rays += sweep.rays();
+      ++report.sweeps;
+      next_sweep_start += period;
+    }
+  }
+
+  // Voxel-filtered accumulation of the returns: one centroid per cell of the map resolution.
+  void accumulate(const Sweep& sweep) {
+    const double inv = 1.0 / scenario.map.resolution_m;
+    for (std::size_t i = 0; i < sweep.rays(); ++i) {
+      if (!sweep.hasReturn(i)) continue;
+      const Eigen::Vector3f p = sweep.point(i);
+      const auto key = [&](float v) {
+        return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v * inv)) + (1 << 20)) &
+               0x1FFFFF;
+      };
+      const std::uint64_t k = (key(p.x()) << 42) | (key(p.y()) << 21) | key(p.z());
+      auto& cell = cloud[k];
+      cell.sum += p.cast<double>();
+      ++cell.count;
+    }
+  }
+
+  // One planning query on the live map from `start` to home.
+  std::optional<std::vector<Eigen::Vector3d>> plan(const Eigen::Vector3d& start, double t) {
+    auto t0 = Clock::now();
+    const PlanningMap map(mapper.tree(), planningMapOptions());
+    report.timing.planning_map_s += secondsSince(t0);
+    t0 = Clock::now();
+    PlanAttempt attempt;
+    attempt.sim_time_s = t;
+    attempt.start = start;
+    attempt.goal = scenario.home;
+    const planner::ClearanceOffsetChecker checker(map, scenario.clearance_m());
+    attempt.result = planner.solve(checker, start, scenario.home,
+                                   planner::TerminationCondition::afterSeconds(options.plan_time_limit_s));
+    report.timing.planning_s += secondsSince(t0);
+    const planner::PlannerStatus status = attempt.result.status;
+    std::vector<Eigen::Vector3d> path = attempt.result.path;
+    report.plans.push_back(std::move(attempt));
+    switch (status) {
+      case planner::PlannerStatus::kExact:
+        return distinctPoints(path);
+      case planner::PlannerStatus::kInvalidStart:
+        fail(kExitInvalidStart, "the UAV's position is not free in its own map (start blocked)");
+        break;
+      case planner::PlannerStatus::kInvalidGoal:
+        fail(kExitInvalidGoal, "home is not free in the UAV's map (unknown or blocked)");
+        break;
+      case planner::PlannerStatus::kTimeout:
+        fail(kExitNoPath, "no path home within the " + std::to_string(options.plan_time_limit_s) +
+                              " s planning deadline");
+        break;
+      case planner::PlannerStatus::kUncertified:
+        fail(kExitNoPath, "the planner's path failed the exact segment re-check");
+        break;
+    }
+    return std::nullopt;
+  }
+
+  void fail(int code, const std::string& why) {
+    report.success = false;
+    report.exit_code = code;
+    if (report.failure.empty()) report.failure = why;
+  }
+
+  // Whether the rest of the path, from the UAV's position, is still free in the live map.
+  bool restIsFree(const PathFollower& follower) {
+    const auto t0 = Clock::now();
+    const PlanningMap map(mapper.tree(), planningMapOptions());
+    report.timing.planning_map_s += secondsSince(t0);
+    const auto& path = follower.path();
+    Eigen::Vector3d from = follower.state().position;
+    for (std::size_t k = follower.segment() + 1; k < path.size(); ++k) {
+      if (!map.isSegmentFree(from, path[k])) return false;
+      from = path[k];
+    }
+    return true;
+  }
+
+  const Scenario& scenario;
+  const MeshWorld& world;
+  planner::Planner& planner;
+  FlightOptions options;
+  Lidar lidar;
+  Mapper mapper;
+  FlightReport report;
+  bool in_contact = false;
+  double next_sweep_start = 0.0;
+  struct Cell {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    std::uint32_t count = 0;
+  };
+  std::unordered_map<std::uint64_t, Cell> cloud;
+  std::vector<Eigen::Vector3f> cloud_points;
+};
+
+Flight::Flight(const Scenario& scenario, const MeshWorld& world, planner::Planner& planner,
+               FlightOptions options) {
+  options.validate();
+  impl_ = std::make_unique<Impl>(scenario, world, planner, options);
+}
+
+Flight::~Flight() = default;
+
+const Mapper& Flight::mapper() const { return impl_->mapper; }
+
+const std::vector<Eigen::Vector3f>& Flight::returns() const {
+  auto& impl = *impl_;
+  if (impl.cloud_points.empty() && !impl.cloud.empty()) {
+    std::vector<std::uint64_t> keys;
+    keys.reserve(impl.cloud.size());
+    for (const auto& [k, cell] : impl.cloud) keys.push_back(k);
+    std::sort(keys.begin(), keys.end());
+    impl.cloud_points.reserve(keys.size());
+    for (const auto k : keys) {
+      const auto& cell = impl.cloud.at(k);
+      impl.cloud_points.push_back((cell.sum / cell.count).cast<float>());
+    }
+  }
+  return impl.cloud_points;
+}
+
+FlightReport Flight::run(const std::function<void(const FlightProgress&)>& progress) {
+  Impl& m = *impl_;
+  const auto wall0 = Clock::now();
+  const Scenario& s = m.scenario;
+  const double dt = m.options.control_dt_s;
+  m.report = FlightReport{};
+  m.report.min_clearance_m = std::numeric_limits<double>::infinity();
+  m.cloud.clear();
+  m.cloud_points.clear();
+  m.next_sweep_start = 0.0;
+  m.in_contact = false;
+
+  const auto notify = [&](double t, const char* phase, double fraction) {
+    if (progress) progress(FlightProgress{t, phase, fraction});
+  };
+
+  // Take off: hover while the mount turns once at home, then fly the exploration route.
+  double t = 0.0;
+  m.record(t, s.home);
+  const double survey_s =
+      m.options.survey_s >= 0.0
+          ? m.options.survey_s
+          : std::max(m.lidar.period_s(),
+                     s.lidar.mount_spin_rate_hz > 0.0 ? 1.0 / s.lidar.mount_spin_rate_hz : 0.0);
+  const auto hover = [&](const Eigen::Vector3d& p, const char* phase) {
+    const double until = t + survey_s;
+    while (t + 1e-12 < until) {
+      t += dt;
+      m.record(t, p);
+      m.scanUntil(t);
+      notify(t, phase, 0.0);
+    }
+  };
+  hover(s.home, "explore");
+
+  std::vector<Eigen::Vector3d> route{s.home};
+  route.insert(route.end(), s.route.begin(), s.route.end());
+  route.push_back(s.mission_end);
+  route = distinctPoints(route);
+
+  UavLimits explore_limits{s.uav.speed_mps, s.uav.max_accel_mps2};
+  UavLimits return_limits{s.uav.max_speed_mps, s.uav.max_accel_mps2};
+  bool timed_out = false;
+  if (route.size() >= 2) {
+    PathFollower follower(route, explore_limits);
+    while (!follower.finished()) {
+      if (t > m.options.max_mission_time_s) {
+        timed_out = true;
+        break;
+      }
+      const UavState st = follower.step(dt);
+      t += dt;
+      m.record(t, st.position);
+      m.scanUntil(t);
+      notify(t, "explore", st.arc_m / follower.length_m());
+    }
+    m.report.explore_length_m = follower.state().arc_m;
+  }
+  m.report.explore_time_s = t;
+
+  // Survey at mission_end, then plan home on the map the UAV built.
+  bool landed = false;
+  if (!timed_out) {
+    hover(m.report.trajectory.back().position, "survey");
+    notify(t, "plan", 0.0);
+    auto path = m.plan(m.report.trajectory.back().position, t);
+    if (path && path->size() >= 2) {
+      auto follower = std::make_unique<PathFollower>(*path, return_limits);
+      double next_check = t + m.options.replan_check_period_s;
+      double flown_before = 0.0;
+      while (true) {
+        if (t > m.options.max_mission_time_s) {
+          timed_out = true;
+          break;
+        }
+        const UavState st = follower->step(dt);
+        t += dt;
+        m.record(t, st.position);
+        m.scanUntil(t);
+        notify(t, "return", st.arc_m / follower->length_m());
+        if (follower->finished()) {
+          landed = true;
+          break;
+        }
+        if (t >= next_check) {
+          next_check = t + m.options.replan_check_period_s;
+          if (!m.restIsFree(*follower)) {
+            if (m.report.replans >= m.options.max_replans) {
+              m.fail(kExitNoPath, "more than " + std::to_string(m.options.max_replans) +
+                                      " replans: the map keeps blocking the path");
+              break;
+            }
+            ++m.report.replans;
+            const Eigen::Vector3d here = st.position;
+            const Eigen::Vector3d v = st.velocity;
+            auto replanned = m.plan(here, t);
+            if (!replanned) break;
+            flown_before += follower->state().arc_m;
+            if (replanned->size() < 2) {
+              landed = true;
+              break;
+            }
+            const Eigen::Vector3d dir = ((*replanned)[1] - (*replanned)[0]).normalized();
+            follower = std::make_unique<PathFollower>(*replanned, return_limits,
+                                                      std::max(0.0, v.dot(dir)));
+          }
+        }
+      }
+      m.report.return_length_m = flown_before + follower->state().arc_m;
+    } else if (path) {
+      landed = true;  // mission_end is home
+    }
+  }
+  if (timed_out) {
+    m.fail(kExitFailure, "the mission exceeded " + std::to_string(m.options.max_mission_time_s) +
+                             " s of simulated time");
+  }
+  m.report.flight_time_s = t;
+  if (m.report.collisions > 0) {
+    m.fail(kExitFailure, "the UAV touched the true mesh (" + std::to_string(m.report.collisions) +
+                             " contact episodes, minimum clearance " +
+                             std::to_string(m.report.min_clearance_m) + " m)");
+  }
+  if (landed && m.report.failure.empty()) {
+    const double miss = (m.report.trajectory.back().position - s.home).norm();
+    if (miss > 1e-6) {
+      m.fail(kExitFailure, "landed " + std::to_string(miss) + " m away from home");
+    } else {
+      m.report.success = true;
+      m.report.exit_code = kExitOk;
+    }
+  }
+  notify(t, "done", 1.0);
+  m.report.timing.wall_s = secondsSince(wall0);
+  return m.report;
+}
+
+}  // namespace rope::sim
