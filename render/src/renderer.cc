@@ -572,14 +572,18 @@ Image Renderer::render(const Scene& scene, const Camera& camera) {
     if (l.visible) im.drawVoxels(l, camera.eye, clip_voxels);
   }
   gl.Disable(GL_FOG);
-  for (const auto& l : scene.lines) {
-    if (l.visible) im.drawLines(l);
-  }
-  for (const auto& l : scene.polylines) {
-    if (l.visible) im.drawPolyline(l);
-  }
-  for (const auto& l : scene.markers) {
-    if (l.visible) im.drawMarkers(l);
+  // Depth-tested layers first, then the on_top ones over everything, in the same order.
+  for (const bool on_top : {false, true}) {
+    if (on_top) gl.Disable(GL_DEPTH_TEST);
+    for (const auto& l : scene.lines) {
+      if (l.visible && l.on_top == on_top) im.drawLines(l);
+    }
+    for (const auto& l : scene.polylines) {
+      if (l.visible && l.on_top == on_top) im.drawPolyline(l);
+    }
+    for (const auto& l : scene.markers) {
+      if (l.visible && l.on_top == on_top) im.drawMarkers(l);
+    }
   }
   gl.Finish();
   const GLenum err = gl.GetError();

@@ -236,6 +236,21 @@ TEST(Renderer, CutAwayShowsThePathInsideTheStope) {
   EXPECT_EQ(countNear(closed, colors::kTreeB, 0.05F), 0);
 }
 
+TEST(Renderer, OnTopLayersShowThroughClosedWalls) {
+  const Camera cam = sideCamera();
+  Scene s = test::roomScene();
+  s.polylines[1].on_top = true;
+  s.markers[1].on_top = true;
+  Renderer r(smallOptions(CutAway::kNone));
+  const Image im = r.render(s, cam);
+  EXPECT_LE(colorDistance(pixelAt(im, at(cam, kRopePoint)), colors::kRopePath), 0.02F);
+  EXPECT_LE(colorDistance(pixelAt(im, at(cam, s.markers[1].points[0])), colors::kHome), 0.1F);
+  // The others stay behind the near wall.
+  EXPECT_EQ(countNear(im, colors::kTreeA, 0.05F), 0);
+  EXPECT_GT(colorDistance(pixelAt(im, at(cam, s.markers[0].points[0])), colors::kMissionEnd),
+            0.3F);
+}
+
 TEST(Renderer, CutAwayWorksWhateverTheWindingWithTheClipPlane) {
   const Camera cam = sideCamera();
   Scene s = test::roomScene();

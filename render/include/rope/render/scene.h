@@ -118,6 +118,8 @@ struct LineSet {
   Color color = colors::kTreeA;
   float width_px = 2.0F;  ///< in output image pixels
   bool visible = true;
+  /// Drawn after everything else without depth test: never hidden by walls or voxels.
+  bool on_top = false;
 
   /// @throws InputError for width_px <= 0 or non-finite, or a non-finite end point.
   void validate() const;
@@ -131,6 +133,8 @@ struct Polyline {
   Color color = colors::kRopePath;
   float width_px = 4.0F;  ///< in output image pixels
   bool visible = true;
+  /// Drawn after everything else without depth test: never hidden by walls or voxels.
+  bool on_top = false;
 
   /// @throws InputError for width_px <= 0 or non-finite, or a non-finite point.
   void validate() const;
@@ -144,13 +148,16 @@ struct MarkerSet {
   double radius_m = 0.5;
   Color color = colors::kHome;
   bool visible = true;
+  /// Drawn after everything else without depth test: never hidden by walls or voxels.
+  bool on_top = false;
 
   /// @throws InputError for radius_m <= 0 or non-finite, or a non-finite point.
   void validate() const;
   [[nodiscard]] Box bounds() const;
 };
 
-/// Everything to draw. Layers are drawn in this order: meshes, voxels, lines, polylines, markers.
+/// Everything to draw. Layers are drawn in this order: meshes, voxels, lines, polylines, markers;
+/// then the layers marked on_top (lines, polylines, markers) without depth test.
 struct Scene {
   std::vector<TriangleMesh> meshes;
   std::vector<VoxelSet> voxels;
