@@ -1,7 +1,9 @@
 #pragma once
 // Golden-image comparison for the render tests (test-only header).
 //
-// compareToGolden(actual, "name") compares `actual` with render/test/golden/name.png. On a
+// compareToGolden(actual, "name") compares `actual` with render/test/golden/name.png (or with
+// name.png in the golden_dir given as the last argument: the scenario tests keep theirs in
+// tests/golden). On a
 // mismatch it writes <build>/test_output/render_golden/name.actual.png and name.diff.png and
 // returns a failure naming them. With ROPE_UPDATE_GOLDEN=1 in the environment it rewrites the
 // golden instead (then review and commit the new PNG).
@@ -27,13 +29,12 @@ struct GoldenTolerance {
   double max_differing_fraction = 0.005;  // fraction of such pixels allowed
 };
 
-inline std::string goldenPath(const std::string& name) {
-  return std::string(ROPE_SOURCE_DIR) + "/render/test/golden/" + name + ".png";
-}
+inline std::string defaultGoldenDir() { return std::string(ROPE_SOURCE_DIR) + "/render/test/golden"; }
 
 inline ::testing::AssertionResult compareToGolden(const Image& actual, const std::string& name,
-                                                  const GoldenTolerance& tol = {}) {
-  const std::string golden_path = goldenPath(name);
+                                                  const GoldenTolerance& tol = {},
+                                                  const std::string& golden_dir = defaultGoldenDir()) {
+  const std::string golden_path = golden_dir + "/" + name + ".png";
   const char* update = std::getenv("ROPE_UPDATE_GOLDEN");
   if (update != nullptr && std::string(update) == "1") {
     savePng(actual, golden_path);
