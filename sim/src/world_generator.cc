@@ -192,6 +192,7 @@ WorldField env3(std::uint64_t seed) {
   cavities.push_back(doorY(13.6, wy));           // room (1,0) -> (1,1), left side
   cavities.push_back(doorX(wx2, 17.6));          // room (1,1) -> (2,1), far side
   cavities.push_back(doorY(32.6, wy));           // room (2,1) -> (2,0), right side
+  cavities.push_back(doorY(3.0, wy));            // room (0,0) -> (0,1), a dead-end side room
   const std::vector<Box> columns = {
       {V3(6.0, 4.5, 2.0), V3(0.4, 0.4, 2.5)},   {V3(17.5, 3.5, 2.0), V3(0.4, 0.4, 2.5)},
       {V3(18.0, 14.0, 2.0), V3(0.4, 0.4, 2.5)}, {V3(28.5, 15.0, 2.0), V3(0.4, 0.4, 2.5)},
