@@ -124,7 +124,10 @@ struct VoxelVertex {
   std::uint8_t c[4];
 };
 
-std::vector<VoxelVertex> voxelFaces(const VoxelSet& set, const Eigen::Vector3d& eye) {
+// `keep`, when given, is the cut-away plane (a, b, c, d): voxels entirely where
+// a x + b y + c z + d < 0 are left out (GL's clip plane trims the ones it crosses).
+std::vector<VoxelVertex> voxelFaces(const VoxelSet& set, const Eigen::Vector3d& eye,
+                                    const Eigen::Vector4d* keep) {
   if (set.centers.empty()) return {};
   const double s = set.size_m;
   // Cells are floor(centre / size); keys are packed relative to the lowest cell minus one, so
@@ -168,8 +171,10 @@ std::vector<VoxelVertex> voxelFaces(const VoxelSet& set, const Eigen::Vector3d& 
   std::vector<VoxelVertex> out;
   out.reserve(set.centers.size() * 8);
   const double h = 0.5 * s;
+  const double reach = keep != nullptr ? h * keep->head<3>().cwiseAbs().sum() : 0.0;
   for (std::size_t i = 0; i < set.centers.size(); ++i) {
     const Eigen::Vector3d& c = set.centers[i];
+    if (keep != nullptr && keep->head<3>().dot(c) + (*keep)[3] + reach < 0.0) continue;
     const Eigen::Array3i& key = cells[i];
     const Color col = set.colors.empty() ? set.color : set.colors[i];
     const std::uint8_t rgb[4] = {toByte(col.r), toByte(col.g), toByte(col.b), 255};
@@ -277,7 +282,8 @@ struct Renderer::Impl {
   }
 
   void drawMesh(const TriangleMesh& mesh, bool cull, bool clip) const;
-  void drawVoxels(const VoxelSet& set, const Eigen::Vector3d& eye, bool clip) const;
+  void drawVoxels(const VoxelSet& set, const Eigen::Vector3d& eye,
+                  const Eigen::Vector4d* clip) const;
   void drawLines(const LineSet& set) const;
   void drawPolyline(const Polyline& line) const;
   void drawMarkers(const MarkerSet& set) const;
@@ -387,10 +393,10 @@ void Renderer::Impl::drawMesh(const TriangleMesh& mesh, bool cull, bool clip) co
 }
 
 void Renderer::Impl::drawVoxels(const VoxelSet& set, const Eigen::Vector3d& eye,
-                                bool clip) const {
-  const std::vector<VoxelVertex> quads = voxelFaces(set, eye);
+                                const Eigen::Vector4d* clip) const {
+  const std::vector<VoxelVertex> quads = voxelFaces(set, eye, clip);
   if (quads.empty()) return;
-  if (clip) gl.Enable(GL_CLIP_PLANE0);
+  if (clip != nullptr) gl.Enable(GL_CLIP_PLANE0);
   gl.Enable(GL_LIGHTING);
   gl.Enable(GL_POLYGON_OFFSET_FILL);
   gl.PolygonOffset(1.0F, 2.0F);
@@ -534,6 +540,7 @@ Image Renderer::render(const Scene& scene, const Camera& camera) {
   // view matrix while it is set).
   const Box box = scene.bounds();
   const Eigen::Vector3d fwd = camera.forward();
+  Eigen::Vector4d clip_plane = Eigen::Vector4d::Zero();
   if (!box.empty()) {
     double near_depth = 1e300;
     double far_depth = -1e300;
@@ -557,8 +564,8 @@ Image Renderer::render(const Scene& scene, const Camera& camera) {
                                                                   o.depth_cue));
       gl.Hint(GL_FOG_HINT, GL_NICEST);
     }
-    const GLdouble plane[4] = {fwd.x(), fwd.y(), fwd.z(), -(fwd.dot(camera.eye) + depth)};
-    gl.ClipPlane(GL_CLIP_PLANE0, plane);
+    clip_plane = Eigen::Vector4d(fwd.x(), fwd.y(), fwd.z(), -(fwd.dot(camera.eye) + depth));
+    gl.ClipPlane(GL_CLIP_PLANE0, clip_plane.data());
   }
 
   const bool cull_mesh = o.cut_away == CutAway::kBackFaces;
@@ -569,7 +576,9 @@ Image Renderer::render(const Scene& scene, const Camera& camera) {
     if (l.visible) im.drawMesh(l, cull_mesh, clip_mesh);
   }
   for (const auto& l : scene.voxels) {
-    if (l.visible) im.drawVoxels(l, camera.eye, clip_voxels);
+    if (l.visible) {
+      im.drawVoxels(l, camera.eye, clip_voxels && !box.empty() ? &clip_plane : nullptr);
+    }
   }
   gl.Disable(GL_FOG);
   // Depth-tested layers first, then the on_top ones over everything, in the same order.
