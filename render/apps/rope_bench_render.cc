@@ -36,8 +36,8 @@ rope::render::TriangleMesh stopeMesh(int target_triangles) {
     for (int i = 0; i < slices; ++i) {
       const double t = 2.0 * std::numbers::pi * i / slices;
       const double r = wallRadius(t, z);
-      m.vertices.emplace_back(static_cast<float>(r * std::cos(t)), static_cast<float>(r * std::sin(t)),
-                              static_cast<float>(z));
+      m.vertices.emplace_back(static_cast<float>(r * std::cos(t)),
+                              static_cast<float>(r * std::sin(t)), static_cast<float>(z));
     }
   }
   for (int j = 0; j < stacks; ++j) {
@@ -136,7 +136,9 @@ int main(int argc, char** argv) {
   std::string out_png;
   app.add_option("--width", width, "image width, px")->capture_default_str();
   app.add_option("--height", height, "image height, px")->capture_default_str();
-  app.add_option("--runs", runs, "timed runs per case")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--runs", runs, "timed runs per case")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_option("--triangles", triangles, "approximate mesh triangle count")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);

@@ -49,8 +49,8 @@ Surface toSurface(const Image& image, std::vector<std::uint32_t>& storage) {
           0xFF000000U | (std::uint32_t{p[0]} << 16) | (std::uint32_t{p[1]} << 8) | p[2];
     }
   }
-  return Surface(cairo_image_surface_create_for_data(reinterpret_cast<unsigned char*>(storage.data()),
-                                                     CAIRO_FORMAT_ARGB32, w, h,
+  auto* bytes = reinterpret_cast<unsigned char*>(storage.data());
+  return Surface(cairo_image_surface_create_for_data(bytes, CAIRO_FORMAT_ARGB32, w, h,
                                                      w * static_cast<int>(sizeof(std::uint32_t))));
 }
 
@@ -219,7 +219,8 @@ Image composeReport(const Report& report, const ReportOptions& o) {
 
   cairo_surface_flush(sheet.get());
   if (cairo_status(cr.get()) != CAIRO_STATUS_SUCCESS) {
-    throw RenderError(std::string("cairo failed: ") + cairo_status_to_string(cairo_status(cr.get())));
+    throw RenderError(std::string("cairo failed: ") +
+                      cairo_status_to_string(cairo_status(cr.get())));
   }
   Image out(l.width_px, l.height_px, 3);
   const unsigned char* data = cairo_image_surface_get_data(sheet.get());

@@ -88,8 +88,9 @@ void TriangleMesh::validate() const {
     }
   }
   if (!normals.empty() && normals.size() != vertices.size()) {
-    throw InputError("", name + ".normals", std::to_string(normals.size()),
-                     "need one normal per vertex (" + std::to_string(vertices.size()) + ") or none");
+    throw InputError(
+        "", name + ".normals", std::to_string(normals.size()),
+        "need one normal per vertex (" + std::to_string(vertices.size()) + ") or none");
   }
   checkFinite(name, "normals", normals);
 }

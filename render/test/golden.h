@@ -29,11 +29,13 @@ struct GoldenTolerance {
   double max_differing_fraction = 0.005;  // fraction of such pixels allowed
 };
 
-inline std::string defaultGoldenDir() { return std::string(ROPE_SOURCE_DIR) + "/render/test/golden"; }
+inline std::string defaultGoldenDir() {
+  return std::string(ROPE_SOURCE_DIR) + "/render/test/golden";
+}
 
-inline ::testing::AssertionResult compareToGolden(const Image& actual, const std::string& name,
-                                                  const GoldenTolerance& tol = {},
-                                                  const std::string& golden_dir = defaultGoldenDir()) {
+inline ::testing::AssertionResult compareToGolden(
+    const Image& actual, const std::string& name, const GoldenTolerance& tol = {},
+    const std::string& golden_dir = defaultGoldenDir()) {
   const std::string golden_path = golden_dir + "/" + name + ".png";
   const char* update = std::getenv("ROPE_UPDATE_GOLDEN");
   if (update != nullptr && std::string(update) == "1") {

@@ -180,10 +180,13 @@ TEST(Renderer, RopePathIsThickerThanRawPath) {
     s.showOnly(name);
     const Image im = r.render(s, cam);
     // raw path: the horizontal (6,5,4)-(14,5,4) piece; rope path: crossing x = 12.
-    const Eigen::Vector2d p = at(cam, name == "raw_path" ? Eigen::Vector3d(10, 5, 4)
-                                                          : Eigen::Vector3d(12, 5, 1.5 + 5 * 0.625));
+    const Eigen::Vector3d crossing = name == "raw_path" ? Eigen::Vector3d(10, 5, 4)
+                                                        : Eigen::Vector3d(12, 5, 1.5 + 5 * 0.625);
+    const Eigen::Vector2d p = at(cam, crossing);
     int n = 0;
-    for (int y = 0; y < kH; ++y) n += colorDistance(pixel(im, static_cast<int>(p.x()), y), color) < 0.1F;
+    for (int y = 0; y < kH; ++y) {
+      n += colorDistance(pixel(im, static_cast<int>(p.x()), y), color) < 0.1F ? 1 : 0;
+    }
     return n;
   };
   EXPECT_GT(thickness("rope_path", colors::kRopePath), thickness("raw_path", colors::kRawPath));

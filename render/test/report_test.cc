@@ -123,8 +123,9 @@ TEST(RenderReport, TitleCaptionsAndEveryTextLineHaveTextPixels) {
   }
   // Below the last line the panel is empty.
   const int below = l.row_baselines.back() + lh;
-  EXPECT_EQ(brightPixels(sheet, {l.panel.x, below, l.panel.width, l.panel.y + l.panel.height - below}),
-            0);
+  const ReportLayout::Rect rest{l.panel.x, below, l.panel.width,
+                                l.panel.y + l.panel.height - below};
+  EXPECT_EQ(brightPixels(sheet, rest), 0);
   // The green view's caption writes light text on a dark band over the green image.
   const ReportLayout::Rect caption{l.cells[1].x, l.cells[1].y, 60, 20};
   int text = 0;

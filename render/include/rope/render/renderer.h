@@ -54,8 +54,9 @@ struct RenderOptions {
 
 /// Draws scenes into images with its own OSMesa context. Lighting: ambient plus a directional
 /// headlight coming from the camera, tilted about 28 deg up and to the left of the view axis;
-/// two-sided on meshes. Lines and paths are unlit (drawn in their exact colour). Drawing is deterministic: the same scene, camera and options give the same bytes on
-/// one machine.
+/// two-sided on meshes. Lines and paths are unlit (drawn in their exact colour). Drawing is
+/// deterministic: the same scene, camera and options give the same bytes on one machine,
+/// whatever llvmpipe's thread count.
 ///
 /// GL entry points are taken from OSMesaGetProcAddress, so the renderer works even when another
 /// libGL (glvnd, e.g. pulled in by VTK's rendering modules) is linked into the process.
