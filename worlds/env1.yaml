@@ -11,8 +11,12 @@ route:
   - [37.94, -4, 12.67]
   - [37.94, 4, 12.67]
 lidar:
+  # Spin axis horizontal (tilt 90), the mount turning about the vertical: the OS1's +-16.6 deg
+  # fan is a vertical plane through the UAV, so it sees straight up and down, and half a turn of
+  # the mount (1 s at 0.5 Hz) sweeps that plane over every direction. An upright or 45 deg mount
+  # leaves a blind cone above and below the UAV (unknown space under it after a descent).
   preset: os1-64
-  mount_tilt_deg: 45
+  mount_tilt_deg: 90
   mount_spin_rate_hz: 0.5
   noise_sigma_m: 0.01
   dropout_probability: 0.0
