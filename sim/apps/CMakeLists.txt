@@ -22,3 +22,11 @@ target_link_libraries(rope_fly_outputs
   PRIVATE rope_dep::pcl rope_dep::octomap)
 rope_add_executable(rope_fly SOURCES rope_fly.cc
   DEPS rope_fly_outputs rope::planner_ompl CLI11::CLI11)
+
+# --- flybench ----------------------------------------------------------------------------------
+if(ROPE_BUILD_BENCHMARKS)
+  rope_add_executable(rope_bench_fly SOURCES rope_bench_fly.cc
+    DEPS rope_fly_outputs rope::planner_ompl CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_compile_definitions(rope_bench_fly PRIVATE ROPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    ROPE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+endif()

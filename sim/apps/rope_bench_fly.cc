@@ -1,0 +1,564 @@
+// rope_bench_fly: measures the closed-loop mission (rope::sim::Flight) end to end.
+//   --speed (default): one world (env2) with exploration, OS1-64, at the world's map resolution
+//     and at other resolutions (0.1 m), N repeats: median wall time, simulated time, real-time
+//     factor, the wall-time split, and the time to write the outputs and render the report.
+//   --seeds N: flies each of --worlds for seeds 1..N without renders: successes, contacts,
+//     minimum clearance, return cost against the best-known, planning times, failing seeds.
+// Prints tables on stdout and writes one CSV line per run (--csv) with its parameters.
+#include "fly_outputs.h"
+
+#include "rope/planner/ompl_peer.h"
+#include "rope/sim/cli.h"
+#include "rope/sim/errors.h"
+#include "rope/sim/flight.h"
+#include "rope/sim/scenario.h"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using rope::sim::InputError;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct Settings {
+  std::string worlds_dir;
+  std::string best_dir;
+  std::string planner = "rrt-rope";
+  int threads = 0;
+  std::string out_dir;  // speed mode: outputs and renders, one subdirectory per run
+};
+
+// One flight and what the benchmark keeps of it.
+struct Run {
+  std::string mode;  // "speed" or "seeds"
+  std::string world;
+  double resolution_m = 0.0;
+  std::uint64_t seed = 0;
+  int repeat = 0;
+  double delta_m = 0.0;
+  double time_limit_s = 0.0;
+  std::string preset;
+  double tilt_deg = 0.0;
+  double spin_rate_hz = 0.0;
+  bool success = false;
+  std::string failure;
+  int exit_code = 0;
+  int collisions = 0;
+  double min_clearance_m = kNaN;
+  std::string plan_status = "not planned";
+  double cost_m = kNaN;        // the return plan (first plan), when exact
+  double cost_found_m = kNaN;
+  double find_s = kNaN;
+  double shorten_s = kNaN;
+  int plans = 0;
+  int replans = 0;
+  double return_length_m = 0.0;
+  double flight_time_s = 0.0;  // simulated
+  std::size_t sweeps = 0;
+  std::size_t rays = 0;
+  rope::sim::FlightTiming timing;
+  double render_s = kNaN;   // renders and report.png (metrics.json timing_s.render)
+  double outputs_s = kNaN;  // everything writeFlightOutputs does, renders included
+};
+
+double quantile(std::vector<double> v, double q) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.empty()) return kNaN;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const auto hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (v[hi] - v[lo]) * (pos - static_cast<double>(lo));
+}
+
+double median(const std::vector<double>& v) { return quantile(v, 0.5); }
+
+std::vector<std::string> splitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+std::string fmt(double v, int digits) {
+  if (!std::isfinite(v)) return "n/a";
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << v;
+  return s.str();
+}
+
+// Quotes a CSV field when it holds a comma, a quote or a line break.
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (const char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::optional<double> readBestKnown(const fs::path& file) {
+  if (!fs::exists(file)) return std::nullopt;
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string(), "", "", "cannot read the best-known file");
+  try {
+    const auto j = nlohmann::json::parse(in);
+    const double c = j.at("cost_m").get<double>();
+    if (!std::isfinite(c) || c <= 0.0) {
+      throw InputError(file.string(), "cost_m", std::to_string(c), "must be positive and finite");
+    }
+    return c;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file.string(), "cost_m", "", std::string("unreadable: ") + e.what());
+  }
+}
+
+// Flies one mission. In speed mode (out_dir not empty) also writes the outputs with renders.
+// An exception other than InputError inside the flight is recorded as the run's failure, so
+// that one broken seed does not hide the others.
+Run flyOnce(const Settings& settings, rope::sim::Scenario scenario,
+            const rope::sim::MeshWorld& world, const std::string& world_name, Run run,
+            const std::string& out_dir, rope::sim::Progress& progress, double progress_base) {
+  using namespace rope::sim;
+  scenario.planner.seed = run.seed;
+  run.resolution_m = scenario.map.resolution_m;
+  run.delta_m = scenario.planner.delta_m;
+  run.time_limit_s = scenario.planner.time_limit_s;
+  run.preset = scenario.lidar.preset;
+  run.tilt_deg = scenario.lidar.mount_tilt_deg;
+  run.spin_rate_hz = scenario.lidar.mount_spin_rate_hz;
+  run.world = world_name;
+
+  std::unique_ptr<rope::planner::Planner> planner;
+  try {
+    planner = rope::planner::makePlanner(settings.planner, {scenario.planner.delta_m, run.seed});
+  } catch (const std::invalid_argument&) {
+    throw InputError("", "--planner", settings.planner, "unknown planner");
+  }
+  FlightOptions options;
+  options.seed = run.seed;
+  options.plan_time_limit_s = scenario.planner.time_limit_s;
+  options.threads = settings.threads;
+  Flight flight(scenario, world, *planner, options);
+
+  FlightReport report;
+  try {
+    report = flight.run([&](const FlightProgress& p) {
+      const double f = p.phase == "explore"  ? 0.5 * p.fraction
+                       : p.phase == "return" ? 0.5 + 0.5 * p.fraction
+                       : p.phase == "done"   ? 1.0
+                                             : 0.5;
+      std::ostringstream note;
+      note << world_name << " res " << scenario.map.resolution_m << " seed " << run.seed << ": "
+           << p.phase << ", t = " << std::fixed << std::setprecision(1) << p.sim_time_s << " s";
+      progress.update(progress_base + f, note.str());
+    });
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    run.success = false;
+    run.failure = std::string("exception in Flight::run: ") + e.what();
+    run.exit_code = kExitInternal;
+    return run;
+  }
+
+  run.success = report.success;
+  run.failure = report.failure;
+  run.exit_code = report.exit_code;
+  run.collisions = report.collisions;
+  run.min_clearance_m = report.min_clearance_m;
+  run.plans = static_cast<int>(report.plans.size());
+  run.replans = report.replans;
+  run.return_length_m = report.return_length_m;
+  run.flight_time_s = report.flight_time_s;
+  run.sweeps = report.sweeps;
+  run.rays = report.rays;
+  run.timing = report.timing;
+  if (!report.plans.empty()) {
+    const auto& r = report.plans.front().result;
+    run.plan_status = rope::planner::toString(r.status);
+    run.find_s = r.stats.find_s;
+    run.shorten_s = r.stats.shorten_s;
+    if (r.status == rope::planner::PlannerStatus::kExact) {
+      run.cost_m = r.stats.cost_m;
+      run.cost_found_m = r.stats.cost_found_m;
+    }
+  }
+
+  if (!out_dir.empty()) {
+    std::error_code ec;
+    fs::create_directories(out_dir, ec);
+    if (ec || !fs::is_directory(out_dir)) {
+      throw InputError("", "--out", out_dir, "cannot create the directory");
+    }
+    const std::string world_path = (fs::path(settings.worlds_dir) / (world_name + ".yaml")).string();
+    FlyRun fly{scenario, world, *planner, flight, report, out_dir, settings.planner, world_path};
+    const auto t0 = std::chrono::steady_clock::now();
+    writeFlightOutputs(fly, true);
+    run.outputs_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::ifstream in(fs::path(out_dir) / "metrics.json");
+    const auto j = nlohmann::json::parse(in, nullptr, false);
+    if (!j.is_discarded() && j.contains("timing_s") && j["timing_s"].contains("render")) {
+      run.render_s = j["timing_s"]["render"].get<double>();
+    }
+  }
+  return run;
+}
+
+void writeCsvHeader(std::ostream& csv) {
+  csv << "mode,world,planner,preset,mount_tilt_deg,mount_spin_rate_hz,resolution_m,delta_m,"
+         "time_limit_s,threads,seed,repeat,success,exit_code,collisions,min_clearance_m,"
+         "plan_status,cost_m,cost_found_m,find_s,shorten_s,plans,replans,return_length_m,"
+         "flight_time_s,wall_s,real_time_factor,lidar_s,mapping_s,planning_map_s,planning_s,"
+         "truth_s,render_s,outputs_s,sweeps,rays,failure\n";
+}
+
+void writeCsvLine(std::ostream& csv, const Run& r, const Settings& s) {
+  const auto num = [](double v) { return std::isfinite(v) ? fmt(v, 6) : std::string(); };
+  csv << r.mode << ',' << r.world << ',' << s.planner << ',' << r.preset << ',' << r.tilt_deg << ','
+      << r.spin_rate_hz << ',' << r.resolution_m << ',' << r.delta_m << ',' << r.time_limit_s << ','
+      << s.threads << ',' << r.seed << ',' << r.repeat << ',' << (r.success ? 1 : 0) << ','
+      << r.exit_code << ',' << r.collisions << ',' << num(r.min_clearance_m) << ','
+      << r.plan_status << ',' << num(r.cost_m) << ',' << num(r.cost_found_m) << ','
+      << num(r.find_s) << ',' << num(r.shorten_s) << ',' << r.plans << ',' << r.replans << ','
+      << num(r.return_length_m) << ',' << num(r.flight_time_s) << ',' << num(r.timing.wall_s)
+      << ',' << num(r.timing.wall_s > 0.0 ? r.flight_time_s / r.timing.wall_s : kNaN) << ','
+      << num(r.timing.lidar_s) << ',' << num(r.timing.mapping_s) << ','
+      << num(r.timing.planning_map_s) << ',' << num(r.timing.planning_s) << ','
+      << num(r.timing.truth_s) << ',' << num(r.render_s) << ',' << num(r.outputs_s) << ','
+      << r.sweeps << ',' << r.rays << ',' << csvField(r.failure) << '\n';
+  csv.flush();
+}
+
+std::string shortFailure(const Run& r) {
+  std::string s = r.failure.empty() ? "(no failure text)" : r.failure;
+  s += " [exit " + std::to_string(r.exit_code) + ", plan " + r.plan_status + ", " +
+       std::to_string(r.collisions) + " contacts]";
+  return s;
+}
+
+void printSpeedTable(const std::vector<Run>& runs, const std::vector<double>& resolutions,
+                     const std::string& world, std::ostream& out) {
+  out << "\n== speed: " << world << ", exploration + return, "
+      << (runs.empty() ? std::string() : runs.front().preset) << ", medians over "
+      << (runs.empty() ? 0 : runs.size() / resolutions.size()) << " repeats ==\n";
+  out << std::left << std::setw(8) << "res m" << std::right << std::setw(5) << "ok" << std::setw(10)
+      << "wall s" << std::setw(10) << "sim s" << std::setw(8) << "RTF" << std::setw(9) << "lidar s"
+      << std::setw(9) << "map s" << std::setw(10) << "plmap s" << std::setw(9) << "plan s"
+      << std::setw(9) << "truth s" << std::setw(10) << "render s" << std::setw(11) << "outputs s"
+      << std::setw(9) << "sweeps" << std::setw(11) << "rays" << std::setw(10) << "cost m"
+      << "  same flight each repeat\n";
+  for (const double res : resolutions) {
+    std::vector<double> wall, sim, rtf, lidar, mapping, plmap, plan, truth, render, outputs, sweeps,
+        rays, cost;
+    int ok = 0;
+    int n = 0;
+    bool same = true;
+    const Run* first = nullptr;
+    for (const auto& r : runs) {
+      if (r.resolution_m != res) continue;
+      ++n;
+      ok += r.success ? 1 : 0;
+      wall.push_back(r.timing.wall_s);
+      sim.push_back(r.flight_time_s);
+      rtf.push_back(r.timing.wall_s > 0.0 ? r.flight_time_s / r.timing.wall_s : kNaN);
+      lidar.push_back(r.timing.lidar_s);
+      mapping.push_back(r.timing.mapping_s);
+      plmap.push_back(r.timing.planning_map_s);
+      plan.push_back(r.timing.planning_s);
+      truth.push_back(r.timing.truth_s);
+      render.push_back(r.render_s);
+      outputs.push_back(r.outputs_s);
+      sweeps.push_back(static_cast<double>(r.sweeps));
+      rays.push_back(static_cast<double>(r.rays));
+      cost.push_back(r.cost_m);
+      if (first == nullptr) {
+        first = &r;
+      } else if (r.flight_time_s != first->flight_time_s || r.rays != first->rays ||
+                 r.success != first->success || r.collisions != first->collisions ||
+                 !(r.cost_m == first->cost_m ||
+                   (!std::isfinite(r.cost_m) && !std::isfinite(first->cost_m)))) {
+        same = false;
+      }
+    }
+    out << std::left << std::setw(8) << fmt(res, 3) << std::right << std::setw(3) << ok << "/"
+        << std::setw(1) << n << std::setw(10) << fmt(median(wall), 2) << std::setw(10)
+        << fmt(median(sim), 1) << std::setw(8) << fmt(median(rtf), 3) << std::setw(9)
+        << fmt(median(lidar), 2) << std::setw(9) << fmt(median(mapping), 2) << std::setw(10)
+        << fmt(median(plmap), 2) << std::setw(9) << fmt(median(plan), 3) << std::setw(9)
+        << fmt(median(truth), 2) << std::setw(10) << fmt(median(render), 2) << std::setw(11)
+        << fmt(median(outputs), 2) << std::setw(9) << fmt(median(sweeps), 0) << std::setw(11)
+        << fmt(median(rays), 0) << std::setw(10) << fmt(median(cost), 3) << "  "
+        << (same ? "yes" : "NO") << "\n";
+  }
+  for (const auto& r : runs) {
+    if (!r.success) {
+      out << "  failed: res " << fmt(r.resolution_m, 3) << " seed " << r.seed << " repeat "
+          << r.repeat << ": " << shortFailure(r) << "\n";
+    }
+  }
+}
+
+void printSeedsTable(const std::vector<Run>& runs, const std::vector<std::string>& worlds,
+                     const std::vector<std::optional<double>>& best,
+                     const std::vector<std::string>& best_source, std::size_t seeds,
+                     std::ostream& out) {
+  out << "\n== seeds 1.." << seeds << ", exploration + return, no renders ==\n";
+  out << std::left << std::setw(8) << "world" << std::right << std::setw(8) << "success"
+      << std::setw(10) << "contacts" << std::setw(14) << "min clear m" << std::setw(12)
+      << "cost med m" << std::setw(12) << "cost max m" << std::setw(11) << "best m" << std::setw(13)
+      << "above best %" << std::setw(10) << "find ms" << std::setw(12) << "shorten ms"
+      << std::setw(9) << "replans" << std::setw(10) << "wall s" << "\n";
+  for (std::size_t w = 0; w < worlds.size(); ++w) {
+    std::vector<double> cost, above, find, shorten, replans, wall;
+    int ok = 0;
+    int contacts = 0;
+    double min_clear = std::numeric_limits<double>::infinity();
+    for (const auto& r : runs) {
+      if (r.world != worlds[w]) continue;
+      ok += r.success ? 1 : 0;
+      contacts += r.collisions;
+      if (std::isfinite(r.min_clearance_m)) min_clear = std::min(min_clear, r.min_clearance_m);
+      cost.push_back(r.cost_m);
+      if (best[w] && std::isfinite(r.cost_m)) above.push_back(100.0 * (r.cost_m / *best[w] - 1.0));
+      if (std::isfinite(r.cost_m)) {
+        find.push_back(1e3 * r.find_s);
+        shorten.push_back(1e3 * r.shorten_s);
+      }
+      replans.push_back(r.replans);
+      wall.push_back(r.timing.wall_s);
+    }
+    std::ostringstream succ;
+    succ << ok << "/" << seeds;
+    out << std::left << std::setw(8) << worlds[w] << std::right << std::setw(8) << succ.str()
+        << std::setw(10) << contacts << std::setw(14) << fmt(min_clear, 3) << std::setw(12)
+        << fmt(median(cost), 3) << std::setw(12) << fmt(quantile(cost, 1.0), 3) << std::setw(11)
+        << (best[w] ? fmt(*best[w], 3) : std::string("n/a")) << std::setw(13)
+        << fmt(median(above), 2) << std::setw(10) << fmt(median(find), 2) << std::setw(12)
+        << fmt(median(shorten), 2) << std::setw(9) << fmt(median(replans), 0) << std::setw(10)
+        << fmt(median(wall), 1) << "\n";
+  }
+  out << "cost: the return plan from mission_end (first plan), over runs where it is exact; "
+         "find/shorten: the same plans; min clear: centre to true mesh over all runs\n";
+  for (std::size_t w = 0; w < worlds.size(); ++w) {
+    out << worlds[w] << " best-known: " << best_source[w] << "\n";
+  }
+  for (std::size_t w = 0; w < worlds.size(); ++w) {
+    for (const auto& r : runs) {
+      if (r.world == worlds[w] && !r.success) {
+        out << "  " << worlds[w] << " seed " << r.seed << " FAILED: " << shortFailure(r) << "\n";
+      }
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace rope::sim;
+  CLI::App app{
+      "Benchmarks the closed-loop mission (explore, map, plan home, fly home, every step checked "
+      "on the true mesh). --speed (default): median wall time, simulated time, real-time factor, "
+      "the wall-time split and the report rendering time of one world at several map "
+      "resolutions. --seeds N: successes, contacts, clearance and return cost per world over "
+      "seeds 1..N. Tables on stdout, one CSV line per run with --csv."};
+  Settings settings;
+  settings.worlds_dir = std::string(ROPE_SOURCE_DIR) + "/worlds";
+  settings.best_dir = std::string(ROPE_SOURCE_DIR) + "/worlds/best_known";
+  settings.out_dir = std::string(ROPE_BINARY_DIR) + "/bench_fly";
+  bool speed = false;
+  std::size_t seeds = 0;
+  std::string worlds_text = "env1,env2,env3";
+  std::string speed_world = "env2";
+  std::string resolutions_text = "world,0.1";
+  std::string preset = "os1-64";
+  int repeats = 3;
+  std::string csv_path;
+  double budget_s = 0.0;
+  std::string names;
+  for (const auto& n : rope::planner::plannerNames()) names += (names.empty() ? "" : ", ") + n;
+  app.add_flag("--speed", speed, "speed mode (the default when --seeds is not given)");
+  app.add_option("--seeds", seeds, "seeds mode: fly every world of --worlds for seeds 1..N");
+  app.add_option("--worlds", worlds_text, "seeds mode: comma-separated world names")
+      ->capture_default_str();
+  app.add_option("--speed-world", speed_world, "speed mode: the world")->capture_default_str();
+  app.add_option("--resolutions", resolutions_text,
+                 "speed mode: map resolutions in metres, 'world' = the scenario's")
+      ->capture_default_str();
+  app.add_option("--repeats", repeats, "speed mode: flights per resolution")->capture_default_str();
+  app.add_option("--preset", preset, "speed mode: lidar preset (os1-64, os1-128, vlp-16)")
+      ->capture_default_str();
+  app.add_option("--worlds-dir", settings.worlds_dir, "directory of the scenario files")
+      ->capture_default_str();
+  app.add_option("--best-known-dir", settings.best_dir, "directory of <world>.json best-known costs")
+      ->capture_default_str();
+  app.add_option("--planner", settings.planner, "one of: " + names)->capture_default_str();
+  app.add_option("--threads", settings.threads, "lidar and mapping threads, 0 = all cores")
+      ->capture_default_str();
+  app.add_option("--out", settings.out_dir,
+                 "speed mode: outputs and renders, OUT/<world>_res<r>_rep<k>/")
+      ->capture_default_str();
+  app.add_option("--csv", csv_path, "write one line per run here");
+  app.add_option("--budget", budget_s,
+                 "wall-clock budget in seconds: no flight starts after it (0 = none); the tables "
+                 "cover the flights flown and say so")
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  return runMain("rope_bench_fly", [&]() {
+    if (speed && seeds > 0) {
+      throw InputError("", "--speed", "with --seeds " + std::to_string(seeds),
+                       "choose one mode");
+    }
+    if (app.count("--seeds") > 0 && seeds == 0) {
+      throw InputError("", "--seeds", "0", "must be at least 1");
+    }
+    if (repeats < 1) throw InputError("", "--repeats", std::to_string(repeats), "must be >= 1");
+    if (settings.threads < 0) {
+      throw InputError("", "--threads", std::to_string(settings.threads), "must be >= 0");
+    }
+    {
+      const auto known = rope::planner::plannerNames();
+      if (std::find(known.begin(), known.end(), settings.planner) == known.end()) {
+        throw InputError("", "--planner", settings.planner, "unknown planner (known: " + names + ")");
+      }
+    }
+    if (!std::isfinite(budget_s) || budget_s < 0.0) {
+      throw InputError("", "--budget", std::to_string(budget_s), "must be >= 0 and finite");
+    }
+    const bool speed_mode = seeds == 0;
+    const auto bench_start = std::chrono::steady_clock::now();
+    const auto overBudget = [&] {
+      return budget_s > 0.0 &&
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - bench_start).count() >=
+                 budget_s;
+    };
+
+    std::ofstream csv;
+    if (!csv_path.empty()) {
+      csv.open(csv_path);
+      if (!csv) throw InputError(csv_path, "--csv", csv_path, "cannot write the file");
+      writeCsvHeader(csv);
+    }
+    const auto yamlOf = [&](const std::string& name) {
+      const fs::path p = fs::path(settings.worlds_dir) / (name + ".yaml");
+      if (!fs::exists(p)) throw InputError(p.string(), "--worlds", name, "no such scenario file");
+      return p.string();
+    };
+
+    if (speed_mode) {
+      LoadedScenario loaded = loadScenarioWithWorld(yamlOf(speed_world));
+      std::vector<double> resolutions;
+      for (const auto& t : splitList(resolutions_text)) {
+        if (t == "world") {
+          resolutions.push_back(loaded.scenario.map.resolution_m);
+          continue;
+        }
+        char* end = nullptr;
+        const double v = std::strtod(t.c_str(), &end);
+        if (end == t.c_str() || *end != '\0' || !std::isfinite(v) || v <= 0.0) {
+          throw InputError("", "--resolutions", t, "must be 'world' or a positive number");
+        }
+        resolutions.push_back(v);
+      }
+      if (resolutions.empty()) throw InputError("", "--resolutions", resolutions_text, "is empty");
+      std::sort(resolutions.begin(), resolutions.end(), std::greater<>());
+      resolutions.erase(std::unique(resolutions.begin(), resolutions.end()), resolutions.end());
+      try {
+        (void)rope::sim::lidarPreset(preset);
+      } catch (const std::exception& e) {
+        throw InputError("", "--preset", preset, e.what());
+      }
+
+      std::vector<Run> runs;
+      Progress progress("rope_bench_fly speed", static_cast<double>(resolutions.size()) * repeats);
+      double done = 0.0;
+      int flown_repeats = 0;
+      for (int k = 1; k <= repeats && !overBudget(); ++k) {
+        ++flown_repeats;
+        // Resolutions interleaved per repeat, so that machine load affects them alike.
+        for (const double res : resolutions) {
+          Scenario s = loaded.scenario;
+          s.map.resolution_m = res;
+          s.lidar.preset = preset;
+          Run r;
+          r.mode = "speed";
+          r.seed = s.planner.seed;
+          r.repeat = k;
+          std::ostringstream dir;
+          dir << speed_world << "_res" << res << "_rep" << k;
+          r = flyOnce(settings, s, loaded.world, speed_world, r,
+                      (fs::path(settings.out_dir) / dir.str()).string(), progress, done);
+          runs.push_back(r);
+          if (csv.is_open()) writeCsvLine(csv, r, settings);
+          done += 1.0;
+          progress.update(done);
+        }
+      }
+      progress.finish();
+      if (flown_repeats < repeats) {
+        std::cout << "budget of " << budget_s << " s reached: " << flown_repeats << " of "
+                  << repeats << " repeats flown\n";
+      }
+      printSpeedTable(runs, resolutions, speed_world, std::cout);
+      std::cout << "outputs and renders in " << settings.out_dir << "\n";
+      return int{kExitOk};
+    }
+
+    const auto worlds = splitList(worlds_text);
+    if (worlds.empty()) throw InputError("", "--worlds", worlds_text, "is empty");
+    std::vector<LoadedScenario> loaded;
+    std::vector<std::optional<double>> best;
+    std::vector<std::string> best_source;
+    for (const auto& w : worlds) {
+      loaded.push_back(loadScenarioWithWorld(yamlOf(w)));
+      const fs::path file = fs::path(settings.best_dir) / (w + ".json");
+      best.push_back(readBestKnown(file));
+      best_source.push_back(best.back() ? file.string() + " (cost_m)" : "none (" + file.string() + " missing)");
+    }
+    std::vector<Run> runs;
+    Progress progress("rope_bench_fly seeds", static_cast<double>(worlds.size() * seeds));
+    double done = 0.0;
+    // Worlds interleaved per seed, so that a budget cut leaves every world the same seeds.
+    std::size_t flown_seeds = 0;
+    for (std::uint64_t seed = 1; seed <= seeds && !overBudget(); ++seed) {
+      ++flown_seeds;
+      for (std::size_t w = 0; w < worlds.size(); ++w) {
+        Run r;
+        r.mode = "seeds";
+        r.seed = seed;
+        r = flyOnce(settings, loaded[w].scenario, loaded[w].world, worlds[w], r, "", progress, done);
+        runs.push_back(r);
+        if (csv.is_open()) writeCsvLine(csv, r, settings);
+        done += 1.0;
+        progress.update(done);
+      }
+    }
+    progress.finish();
+    if (flown_seeds < seeds) {
+      std::cout << "budget of " << budget_s << " s reached: seeds 1.." << flown_seeds << " of "
+                << seeds << " flown\n";
+    }
+    printSeedsTable(runs, worlds, best, best_source, flown_seeds, std::cout);
+    return int{kExitOk};
+  });
+}
