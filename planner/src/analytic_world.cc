@@ -8,8 +8,9 @@ namespace rope::planner {
 namespace {
 
 // Segments are tested against obstacles grown by this much, so that rounding can only make the
-// answer conservative.
-constexpr double kPad_m = 1e-9;
+// answer conservative, and so that every free segment also passes certifySegmentByClearance
+// (whose default treats clearances below 1e-6 m as blocked).
+constexpr double kPad_m = 1e-6;
 
 bool segmentHitsBox(const Vec3& a, const Vec3& b, const Vec3& lo, const Vec3& hi) {
   const Vec3 d = b - a;

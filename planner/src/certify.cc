@@ -43,4 +43,48 @@ long firstUncertifiedSegment(const CollisionChecker& checker, const std::vector<
   return -1;
 }
 
+namespace {
+
+bool certified(const CollisionChecker& checker, bool has_clearance, const Vec3& a, const Vec3& b) {
+  return has_clearance ? certifySegmentByClearance(checker, a, b) == Certification::kFree
+                       : checker.isSegmentFree(a, b);
+}
+
+}  // namespace
+
+bool certifyPathRepairing(const CollisionChecker& checker, std::vector<Vec3>& path) {
+  if (path.empty()) return false;
+  const bool has_clearance = !std::isnan(checker.clearance_m(path.front()));
+  if (!checker.isFree(path.front()) || !checker.isFree(path.back())) return false;
+  const auto ok = [&](std::size_t i, std::size_t j) {
+    return certified(checker, has_clearance, path[i], path[j]);
+  };
+  const auto erase = [&](std::size_t i, std::size_t n) {
+    path.erase(path.begin() + static_cast<long>(i), path.begin() + static_cast<long>(i + n));
+  };
+  std::size_t k = 0;
+  while (k + 1 < path.size()) {
+    if (ok(k, k + 1)) {
+      ++k;
+      continue;
+    }
+    // Drop up to four waypoints around the failing piece when the merged segment certifies
+    // (the triangle inequality: the path only gets shorter); the smallest repair first.
+    bool repaired = false;
+    for (std::size_t span = 2; span <= 5 && !repaired; ++span) {
+      for (std::size_t lo = k + 1 >= span ? k + 1 - span : 0; lo <= k && !repaired; ++lo) {
+        const std::size_t hi = lo + span;
+        if (hi >= path.size() || hi < k + 1) continue;
+        if (ok(lo, hi)) {
+          erase(lo + 1, span - 1);
+          k = lo;
+          repaired = true;
+        }
+      }
+    }
+    if (!repaired) return false;
+  }
+  return true;
+}
+
 }  // namespace rope::planner

@@ -17,6 +17,10 @@ void ShortenOptions::validate() const {
                                 std::to_string(delta_m) + ")");
   }
   if (max_passes == 0) throw std::invalid_argument("ShortenOptions: max_passes: must be >= 1");
+  if (!(convergence_ratio >= 0.0 && convergence_ratio < 1.0)) {
+    throw std::invalid_argument("ShortenOptions: convergence_ratio: must be in [0, 1) (got " +
+                                std::to_string(convergence_ratio) + ")");
+  }
   if (!std::isfinite(min_gain_m) || min_gain_m < 0.0) {
     throw std::invalid_argument("ShortenOptions: min_gain_m: must be >= 0 and finite (got " +
                                 std::to_string(min_gain_m) + ")");
@@ -58,16 +62,21 @@ class Shortener {
 
   std::vector<Vec3> run() {
     recomputeLengths(0);
+    // A pass or a round that gains less than this has converged.
+    const double tol = opt_.convergence_ratio * len_.back();
     for (std::uint32_t round = 0; round <= opt_.max_refine_rounds; ++round) {
       for (std::uint32_t pass = 0; pass < opt_.max_passes; ++pass) {
         ++stats_.passes;
+        const double before = len_.back();
         const bool improved = ropePass();
         stats_.cost_after_pass_m.push_back(len_.back());
-        if (!improved || !opt_.converge) break;
+        if (!improved || !opt_.converge || before - len_.back() <= tol) break;
       }
       if (!opt_.refine_corners || !opt_.converge) break;
-      if (!refineCorners()) break;
+      const double before = len_.back();
+      const bool improved = refineCorners();
       stats_.cost_after_pass_m.push_back(len_.back());
+      if (!improved || before - len_.back() <= tol) break;
     }
     if (forest_ != nullptr) {
       forest_->a.recomputeCosts();
@@ -95,38 +104,80 @@ class Shortener {
     return (static_cast<std::uint64_t>(a.uid) << 32) | b.uid;
   }
 
-  // Whether the shortcut a -> between... -> b may be taken. The whole segment a-b is checked
-  // first (a blocked one, the common case, exits early; blocked pairs are remembered); a free
-  // one is then checked piece by piece, each piece with isSegmentFree and, when the checker
-  // offers a clearance, the clearance walk of certify.h, so that every segment the path will
-  // hold passes the final certification on its own (a checker's clearance is only a lower
-  // bound, so a piece of a free segment is not always proven free by itself).
-  bool shortcutFree(const Elem& a, const Elem& b, const std::vector<Vec3>& between) {
+  // Early exit for blocked segments: isFree at the midpoint, then the quarter points, then the
+  // eighths (at most 7 points, no closer than 0.25 m). One blocked point proves the segment blocked,
+  // for a few lookups instead of a clearance walk; when all are free the exact check decides.
+  bool probedBlocked(const Vec3& a, const Vec3& b) {
+    if (!opt_.probe_blocked) return false;
+    const double length = (b - a).norm();
+    for (int level = 1; level <= 3; ++level) {
+      const int n = 1 << level;
+      if (level > 1 && length / n < 0.25) break;
+      for (int k = 1; k < n; k += 2) {
+        ++stats_.probe_points;
+        if (!checker_.isFree(a + (b - a) * (static_cast<double>(k) / n))) return true;
+      }
+    }
+    return false;
+  }
+
+  bool segmentFree(const Vec3& a, const Vec3& b) {
+    if (probedBlocked(a, b)) return false;
+    ++stats_.segment_checks;
+    return checker_.isSegmentFree(a, b);
+  }
+
+  // The pieces a shortcut will leave in the path, each certified on its own (see
+  // ShortenOptions::certify_pieces).
+  bool piecesCertified(const Vec3& from, const std::vector<Vec3>& via, const Vec3& to) {
+    // Cheap guard first: every intermediate node must itself be free.
+    for (const auto& p : via) {
+      ++stats_.probe_points;
+      if (!checker_.isFree(p)) return false;
+    }
+    if (!opt_.certify_pieces || via.empty()) return true;
+    Vec3 prev = from;
+    for (std::size_t k = 0; k <= via.size(); ++k) {
+      const Vec3& next = k < via.size() ? via[k] : to;
+      ++stats_.piece_certifications;
+      if (certifySegmentByClearance(checker_, prev, next) == Certification::kBlocked) return false;
+      prev = next;
+    }
+    return true;
+  }
+
+  // Whether the shortcut between path elements a and b may be taken (blocked pairs are
+  // remembered: node positions never move).
+  // The probe runs first: it is about as cheap as the memory lookup and settles most pairs;
+  // only pairs that needed the exact check are remembered.
+  bool shortcutFree(const Elem& a, const Elem& b, std::vector<Vec3>& between) {
+    if (probedBlocked(a.p, b.p)) return false;
     const std::uint64_t k = key(a, b);
     if (blocked_.count(k) != 0) {
       ++stats_.cached_blocked_hits;
       return false;
     }
     ++stats_.segment_checks;
-    if (!checker_.isSegmentFree(a.p, b.p) || !chainFree(a.p, between, b.p, between.empty())) {
-      blocked_.insert(k);
-      return false;
+    if (checker_.isSegmentFree(a.p, b.p)) {
+      const double dist = (b.p - a.p).norm();
+      const auto pieces = std::max<long>(1, static_cast<long>(std::ceil(dist / opt_.delta_m)));
+      between.clear();
+      for (long n = 1; n < pieces; ++n) {
+        between.push_back(a.p + (b.p - a.p) * (static_cast<double>(n) / static_cast<double>(pieces)));
+      }
+      if (piecesCertified(a.p, between, b.p)) return true;
     }
-    return true;
+    blocked_.insert(k);
+    return false;
   }
 
-  // Every piece of from -> via... -> to; `whole_checked` when the single piece from -> to has
-  // already passed isSegmentFree.
-  bool chainFree(const Vec3& from, const std::vector<Vec3>& via, const Vec3& to,
-                 bool whole_checked) {
+  // Every piece of from -> via... -> to.
+  bool chainFree(const Vec3& from, const std::vector<Vec3>& via, const Vec3& to) {
     Vec3 prev = from;
     for (std::size_t k = 0; k <= via.size(); ++k) {
       const Vec3& next = k < via.size() ? via[k] : to;
-      if (!whole_checked) {
-        ++stats_.segment_checks;
-        if (!checker_.isSegmentFree(prev, next)) return false;
-      }
-      if (opt_.certify_shortcuts &&
+      if (!segmentFree(prev, next)) return false;
+      if (opt_.certify_pieces && !std::isnan(checker_.clearance_m(prev)) &&
           certifySegmentByClearance(checker_, prev, next) == Certification::kBlocked) {
         return false;
       }
@@ -145,14 +196,8 @@ class Shortener {
         // The gain is non-decreasing in j (triangle inequality): once the subpath from i is
         // straight up to j, it is straight for every nearer j too.
         if (len_[j] - len_[i] - dist <= opt_.min_gain_m) break;
-        std::vector<Vec3> between;
-        const auto pieces =
-            std::max<long>(1, static_cast<long>(std::ceil(dist / opt_.delta_m)));
-        for (long k = 1; k < pieces; ++k) {
-          between.push_back(path_[i].p + (path_[j].p - path_[i].p) *
-                                             (static_cast<double>(k) / static_cast<double>(pieces)));
-        }
-        if (!shortcutFree(path_[i], path_[j], between)) continue;
+        if (!shortcutFree(path_[i], path_[j], between_)) continue;
+        const std::vector<Vec3> between = between_;
         splice(i, j, between);
         improved = true;
         break;
@@ -182,7 +227,7 @@ class Shortener {
         const Vec3 w = cur + (next - cur) * (f * s / s2);
         const double gain = (u - cur).norm() + (w - cur).norm() - (w - u).norm();
         if (gain <= opt_.min_gain_m) break;
-        if (chainFree(prev, {u, w}, next, false)) {
+        if (chainFree(prev, {u, w}, next)) {
           splice(k - 1, k + 1, {u, w});
           ++k;  // the new w is at k + 1; continue after it
           improved = true;
@@ -219,7 +264,7 @@ class Shortener {
     for (double step = 0.5 * s; step > 1e-4; step *= 0.5) {
       const Vec3 x = cur + step * d;
       if ((x - prev).norm() + (next - x).norm() >= f0 - opt_.min_gain_m) continue;
-      if (chainFree(prev, {x}, next, false)) {
+      if (chainFree(prev, {x}, next)) {
         splice(k - 1, k + 1, {x});
         return true;
       }
@@ -271,6 +316,7 @@ class Shortener {
   std::vector<Elem> path_;
   std::vector<double> len_;
   std::unordered_set<std::uint64_t> blocked_;
+  std::vector<Vec3> between_;
   std::uint32_t uid_ = 0;
 };
 

@@ -65,7 +65,7 @@ PlanResult RrtRope::solve(const CollisionChecker& checker, const Vec3& start, co
     result.stats.shortcuts = shorten_stats.shortcuts;
     result.stats.shorten_passes = shorten_stats.passes;
   }
-  if (options_.certify && firstUncertifiedSegment(checker, path) >= 0) {
+  if (options_.certify && !certifyPathRepairing(checker, path)) {
     result.status = PlannerStatus::kUncertified;
     path.clear();
   }

@@ -66,8 +66,34 @@ std::vector<std::string> splitList(const std::string& s) {
   return out;
 }
 
+// The point nearest to p on a 0.1 m grid around it, within max_m, with a clearance of at least
+// 0.1 m (in the inflated space: a lone free cell may be an isolated pocket of the conservative
+// map); p itself when free.
+std::optional<Vec3> nearestFree(const rope::planner::CollisionChecker& c, const Vec3& p,
+                                double max_m) {
+  if (c.isFree(p)) return p;
+  const int n = static_cast<int>(std::ceil(max_m / 0.1));
+  std::optional<Vec3> best;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int i = -n; i <= n; ++i) {
+    for (int j = -n; j <= n; ++j) {
+      for (int k = -n; k <= n; ++k) {
+        const Vec3 q = p + 0.1 * Vec3(i, j, k);
+        const double d = (q - p).norm();
+        if (d <= max_m && d < best_d && c.isFree(q) && c.clearance_m(q) >= 0.1) {
+          best = q;
+          best_d = d;
+        }
+      }
+    }
+  }
+  return best;
+}
+
 struct WorldSetup {
   std::string name;
+  Vec3 start;  // mission_end, or the nearest free point of the map to it
+  Vec3 goal;   // home, likewise
   rope::sim::Scenario scenario;
   std::unique_ptr<rope::sim::PlanningMap> map;
   std::unique_ptr<rope::planner::ClearanceOffsetChecker> checker;
@@ -102,6 +128,22 @@ WorldSetup loadWorld(const std::string& name, const fs::path& worlds_dir, const 
   w.map = rope::sim::PlanningMap::load(bt.string(), mo);
   // PlanningMap::clearance_m is measured before inflation (see rope_plan.cc).
   w.checker = std::make_unique<rope::planner::ClearanceOffsetChecker>(*w.map, mo.radius_m + mo.margin_m);
+  // The map is more conservative than the mesh (voxels, unknown space): an endpoint that the
+  // scenario checks on the mesh may be blocked in the map. Then the nearest free point within
+  // 1 m is used, and said so.
+  const auto snap = [&](const Vec3& p, const char* field) {
+    const auto q = nearestFree(*w.checker, p, 1.0);
+    if (!q) {
+      throw InputError(yaml.string(), field, "", "blocked in the map, no free point within 1 m");
+    }
+    if (*q != p) {
+      std::cout << name << ": " << field << " (" << p.transpose() << ") is blocked in the map; using ("
+                << q->transpose() << "), " << (*q - p).norm() << " m away\n";
+    }
+    return *q;
+  };
+  w.start = snap(w.scenario.mission_end, "mission_end");
+  w.goal = snap(w.scenario.home, "home");
   return w;
 }
 
@@ -124,7 +166,7 @@ rope::planner::PlanResult runOne(const WorldSetup& w, const Method& m, std::uint
   const auto termination = rope::planner::TerminationCondition::afterSeconds(
       m.anytime ? anytime_budget_s : time_limit_s);
   // The return flight: from the mission's end back home.
-  return planner->solve(*w.checker, w.scenario.mission_end, w.scenario.home, termination);
+  return planner->solve(*w.checker, w.start, w.goal, termination);
 }
 
 // Least-squares slope of log(y) against log(x).

@@ -11,7 +11,8 @@ namespace rope::planner {
 
 /// Free space = bounds minus closed obstacles (boxes and balls). Exact: isSegmentFree is a
 /// segment/box slab test and a segment/ball distance test; clearance_m is the exact Euclidean
-/// distance to the nearest obstacle or to the bounds' faces.
+/// distance to the nearest obstacle or to the bounds' faces. Segments passing closer than 1e-6 m
+/// to an obstacle count as blocked (conservative, and consistent with certify.h's default).
 class AnalyticWorld final : public CollisionChecker {
  public:
   /// @throws std::invalid_argument if bounds are not valid().

@@ -34,4 +34,13 @@ Certification certifySegmentByClearance(const CollisionChecker& checker, const V
 [[nodiscard]] long firstUncertifiedSegment(const CollisionChecker& checker,
                                            const std::vector<Vec3>& path);
 
+/// Certifies `path` like firstUncertifiedSegment, repairing what a lower-bound clearance cannot
+/// prove piecewise: a checker's clearance_m is only a lower bound and need not be continuous, so
+/// a piece of a segment that was proven free as a whole may fail on its own (its end may sit
+/// where the bound is loose). For a failing piece [k, k+1], the fewest waypoints around it (at
+/// most four, waypoints k and k+1 among them unless they are the path's ends) are dropped such
+/// that the merged segment certifies (which only shortens the path, by the triangle
+/// inequality). Returns true when every segment of the (possibly thinned) path is certified.
+[[nodiscard]] bool certifyPathRepairing(const CollisionChecker& checker, std::vector<Vec3>& path);
+
 }  // namespace rope::planner

@@ -39,7 +39,7 @@
 ///   clearance gradient) removed, so that a rope held on an edge at the wrong height can slide
 ///   along it, which shortcuts between existing nodes cannot do. Rope passes then run again, and
 ///   so on until nothing improves. All of this only ever lowers the cost.
-/// Every accepted segment was checked with isSegmentFree (and, by default, certified), so the output is free whenever the
+/// Every accepted segment was checked with isSegmentFree, so the output is free whenever the
 /// checker is exact or conservative; the cost never increases.
 
 #include "rope/planner/collision_checker.h"
@@ -56,16 +56,25 @@ struct ShortenOptions {
   bool converge = true;           ///< repeat passes until a pass finds no shortcut
   std::uint32_t max_passes = 64;  ///< cap on passes (>= 1)
   double min_gain_m = 1e-9;       ///< a shortcut must shorten the path by more than this, >= 0
+  /// Passes (and refinement rounds) stop once one gains at most this fraction of the cost of the
+  /// path given to the shortener, in [0, 1).
+  double convergence_ratio = 1e-3;
   bool refine_corners = true;     ///< final corner cutting (see file comment)
   /// In corner refinement, first try sliding the corner along the obstacle (needs clearance_m).
-  bool slide_corners = true;
+  /// Off by default: on the env2 map it cost time and did not lower the median cost.
+  bool slide_corners = false;
   std::uint32_t max_refine_rounds = 64;  ///< cap on corner-refinement rounds
-  /// Accept a shortcut only if each of its pieces (between consecutive intermediate nodes) also
-  /// passes isSegmentFree and, when the checker offers a clearance, the clearance walk of
-  /// certify.h. A checker's clearance is only a lower bound, so a piece of a free segment is not
-  /// always proven free on its own; this keeps every returned segment certifiable. Costs a walk
-  /// per piece of each accepted shortcut (blocked ones exit on the whole-segment check).
-  bool certify_shortcuts = true;
+  /// Before the exact isSegmentFree, probe up to 7 points of the segment (midpoint first) with
+  /// isFree: one blocked point proves the segment blocked, at the cost of a few lookups instead
+  /// of a clearance walk. Exact either way; only speed changes.
+  bool probe_blocked = true;
+  /// Take a shortcut only if each piece it leaves (between consecutive intermediate nodes) is
+  /// also certified on its own by certifySegmentByClearance (when the checker offers a
+  /// clearance). A checker's clearance is a lower bound that need not be continuous, so a piece
+  /// of a segment proven free as a whole is not always provable by itself; this keeps the
+  /// returned path certifiable segment by segment. Costs a short walk per piece of each
+  /// accepted shortcut.
+  bool certify_pieces = true;
   /// @throws std::invalid_argument naming the field and value on a bad value.
   void validate() const;
 };
@@ -73,6 +82,8 @@ struct ShortenOptions {
 /// Counters of one shortening.
 struct ShortenStats {
   std::uint64_t segment_checks = 0;        ///< isSegmentFree calls
+  std::uint64_t probe_points = 0;          ///< isFree calls of the blocked-segment probe
+  std::uint64_t piece_certifications = 0;  ///< clearance walks over pieces of shortcuts
   std::uint64_t cached_blocked_hits = 0;   ///< blocked pairs answered from memory
   std::uint64_t shortcuts = 0;             ///< shortcuts applied
   std::uint64_t passes = 0;                ///< passes over the path
