@@ -34,10 +34,14 @@ list(APPEND ROPE_SIM_SOURCES
   src/lidar.cc
   src/mapper.cc
   src/planning_map.cc
+  src/explorer.cc
 )
 # mapper.h exposes octomap::OcTree; the lidar casts through Bullet; TBB runs rays in parallel.
 list(APPEND ROPE_SIM_PUBLIC_DEPS rope_dep::octomap)
 list(APPEND ROPE_SIM_PRIVATE_DEPS rope_dep::bullet TBB::tbb)
+# PCL stays in a library of its own (it compiles slowly and pulls VTK): only what writes clouds
+# links it.
+rope_add_library(sim_cloud SOURCES src/cloud.cc PUBLIC_DEPS rope_sim rope_dep::pcl)
 
 # --- flight: point-UAV model and closed-loop scenario (lead) ----------------------------------
 list(APPEND ROPE_SIM_SOURCES

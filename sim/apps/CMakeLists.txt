@@ -4,6 +4,14 @@
 rope_add_executable(rope_world SOURCES rope_world.cc DEPS rope::sim_worldgen CLI11::CLI11)
 
 # --- perception --------------------------------------------------------------------------------
+rope_add_executable(rope_scan SOURCES rope_scan.cc DEPS rope::sim_cloud CLI11::CLI11)
+rope_add_executable(rope_map SOURCES rope_map.cc
+  DEPS rope::sim_cloud CLI11::CLI11 nlohmann_json::nlohmann_json)
+if(ROPE_BUILD_BENCHMARKS)
+  rope_add_executable(rope_bench_perception SOURCES rope_bench_perception.cc
+    DEPS rope::sim rope_dep::bullet TBB::tbb CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_compile_definitions(rope_bench_perception PRIVATE ROPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 
 # --- planning ----------------------------------------------------------------------------------
 rope_add_executable(rope_plan SOURCES rope_plan.cc

@@ -62,21 +62,18 @@ btVector3 bt(const Eigen::Vector3d& v) {
 }
 
 // First hit within [0, max_m], trying the short segment [0, guess_m] first: the BVH traversal
-// visits every node along the segment, so a segment that stops near the wall is much cheaper.
+// visits every node the segment overlaps, so a segment that stops just past the wall is cheaper.
 double castRange(const btBvhTriangleMeshShape& shape, const Eigen::Vector3d& o,
                  const Eigen::Vector3d& d, double guess_m, double max_m) {
-  auto* mesh_shape = const_cast<btBvhTriangleMeshShape*>(&shape);  // performRaycast is const in use
-  if (guess_m < max_m) {
-    ClosestHit near(o, d, guess_m);
-    mesh_shape->performRaycast(&near, bt(o), bt(o + guess_m * d));
-    if (near.best() <= guess_m) return near.best();
-    ClosestHit far(o, d, max_m);
-    mesh_shape->performRaycast(&far, bt(o + 0.999 * guess_m * d), bt(o + max_m * d));
-    return far.best();
-  }
-  ClosestHit all(o, d, max_m);
-  mesh_shape->performRaycast(&all, bt(o), bt(o + max_m * d));
-  return all.best();
+  // performRaycast only reads the shape; Bullet just does not declare it const.
+  auto* mesh_shape = const_cast<btBvhTriangleMeshShape*>(&shape);
+  const double near_m = std::min(max_m, guess_m);
+  ClosestHit near(o, d, near_m);
+  mesh_shape->performRaycast(&near, bt(o), bt(o + near_m * d));
+  if (near.best() <= near_m || near_m >= max_m) return near.best();
+  ClosestHit far(o, d, max_m);
+  mesh_shape->performRaycast(&far, bt(o + (near_m - 1e-3) * d), bt(o + max_m * d));
+  return far.best();
 }
 
 }  // namespace
@@ -111,12 +108,10 @@ void LidarSpec::validate(const std::string& where) const {
     bad("max_range_m", max_range_m, "must be finite and above min_range_m");
   }
   if (!std::isfinite(noise_sigma_m) || noise_sigma_m < 0.0) bad("noise_sigma_m", noise_sigma_m, "must be >= 0");
-  if (!(dropout_probability >= 0.0 && dropout_probability < 1.0)) {
-    bad("dropout_probability", dropout_probability, "must be in [0, 1)");
+  if (!(dropout_probability >= 0.0 && dropout_probability <= 1.0)) {
+    bad("dropout_probability", dropout_probability, "must be in [0, 1]");
   }
 }
-
-std::vector<std::string> lidarPresetNames() { return {"os1-64", "os1-128", "vlp-16"}; }
 
 LidarSpec lidarPreset(const std::string& name) {
   LidarSpec s;
@@ -188,7 +183,11 @@ Sweep Lidar::scan(const btBvhTriangleMeshShape& shape, const PoseAtTime& body_po
     sensor_pose[c] = body_pose(t) * mount_.sensorInBody(t);
   }
 
+  // The first hit is searched for on a short segment first (castRange), its length guessed from
+  // the same beam in the previous column of this task, or else the previous beam. Ranges do not
+  // depend on the guess, so neither do the results on how the columns are split among threads.
   auto cast_columns = [&](const tbb::blocked_range<int>& r) {
+    std::vector<double> previous_column(s.beams, -1.0);
     for (int c = r.begin(); c != r.end(); ++c) {
       const Eigen::Isometry3d& pose = sensor_pose[c];
       const Eigen::Vector3d o = pose.translation();
@@ -204,9 +203,12 @@ Sweep Lidar::scan(const btBvhTriangleMeshShape& shape, const PoseAtTime& body_po
           s.ranges_m[i] = std::numeric_limits<float>::quiet_NaN();
           continue;
         }
-        const double guess = previous_m > 0.0 ? 1.25 * previous_m + 1.0 : 16.0;
+        const double guess = previous_column[b] > 0.0 ? 1.02 * previous_column[b] + 0.15
+                             : previous_m > 0.0       ? 1.25 * previous_m + 1.0
+                                                      : 16.0;
         const double r_m = castRange(shape, o, d, guess, spec_.max_range_m);
         previous_m = std::isfinite(r_m) ? r_m : -1.0;
+        previous_column[b] = previous_m;
         if (!std::isfinite(r_m) || r_m < spec_.min_range_m) {
           s.ranges_m[i] = std::numeric_limits<float>::quiet_NaN();
           continue;

@@ -191,42 +191,76 @@ InsertStats Mapper::insert(const Sweep& sweep) {
   const octomap::OcTree& tree = *tree_;
   const double margin = options_.end_margin_m < 0.0 ? options_.resolution_m : options_.end_margin_m;
   constexpr std::uint64_t kNone = ~0ull;
-  std::vector<std::uint64_t> hits(sweep.rays(), kNone);
-  tbb::enumerable_thread_specific<BlockSet> locals;
+  const std::size_t n = sweep.rays();
+  auto parallel = [&](std::size_t count, std::size_t grain, const auto& body) {
+    const tbb::blocked_range<std::size_t> all(0, count, grain);
+    if (options_.threads > 0) {
+      tbb::task_arena arena(options_.threads);
+      arena.execute([&] { tbb::parallel_for(all, body); });
+    } else {
+      tbb::parallel_for(all, body);
+    }
+  };
 
-  auto trace = [&](const tbb::blocked_range<std::size_t>& r) {
-    BlockSet& local = locals.local();
+  // End voxel of every return.
+  std::vector<std::uint64_t> end_key(n, kNone);
+  parallel(n, 2048, [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      if (!sweep.hasReturn(i)) continue;
+      const Eigen::Vector3f p = sweep.point(i);
+      octomap::OcTreeKey k;
+      if (tree.coordToKeyChecked(octomap::point3d(p.x(), p.y(), p.z()), k)) end_key[i] = morton(k);
+    }
+  });
+
+  // Hits, sorted and distinct; and the rays that clear free space: every ray without a return,
+  // and every return (or, with discretize, the first return of each end voxel).
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> by_key;
+  by_key.reserve(n);
+  std::vector<std::uint32_t> casts;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (end_key[i] != kNone) {
+      by_key.emplace_back(end_key[i], static_cast<std::uint32_t>(i));
+    } else if (!sweep.hasReturn(i)) {
+      casts.push_back(static_cast<std::uint32_t>(i));
+    }
+  }
+  std::sort(by_key.begin(), by_key.end());
+  std::vector<std::uint64_t> hits;
+  for (std::size_t j = 0; j < by_key.size(); ++j) {
+    const bool first = j == 0 || by_key[j].first != by_key[j - 1].first;
+    if (first) hits.push_back(by_key[j].first);
+    if (first || !options_.discretize) casts.push_back(by_key[j].second);
+  }
+
+  tbb::enumerable_thread_specific<BlockSet> locals;
+  parallel(casts.size(), 256, [&](const tbb::blocked_range<std::size_t>& r) {
+    BlockSet& local = locals.local();
+    for (std::size_t c = r.begin(); c != r.end(); ++c) {
+      const std::size_t i = casts[c];
       const Eigen::Vector3f& o = sweep.origin(i);
-      const Eigen::Vector3f& d = sweep.directions[i];
-      float clear_to = static_cast<float>(options_.max_clear_range_m);
-      if (sweep.hasReturn(i)) {
-        const Eigen::Vector3f p = sweep.point(i);
-        octomap::OcTreeKey k;
-        if (tree.coordToKeyChecked(octomap::point3d(p.x(), p.y(), p.z()), k)) hits[i] = morton(k);
-        clear_to = sweep.ranges_m[i] - static_cast<float>(margin);
+      Eigen::Vector3f e;
+      if (end_key[i] == kNone) {
+        e = o + static_cast<float>(options_.max_clear_range_m) * sweep.directions[i];
+      } else {
+        Eigen::Vector3f target = sweep.point(i);
+        if (options_.discretize) {
+          const octomap::point3d centre = tree.keyToCoord(unmorton(end_key[i]));
+          target = Eigen::Vector3f(centre.x(), centre.y(), centre.z());
+        }
+        const Eigen::Vector3f ray = target - o;
+        const float length = ray.norm();
+        const float clear_to = length - static_cast<float>(margin);
+        if (clear_to <= 0.0f) continue;
+        e = o + (clear_to / length) * ray;
       }
-      if (clear_to <= 0.0f) continue;
-      const Eigen::Vector3f e = o + clear_to * d;
       if (!tree.computeRayKeys(octomap::point3d(o.x(), o.y(), o.z()),
                                octomap::point3d(e.x(), e.y(), e.z()), local.ray)) {
         continue;
       }
       for (const octomap::OcTreeKey& k : local.ray) local.set(morton(k));
     }
-  };
-  const tbb::blocked_range<std::size_t> all(0, sweep.rays(), 512);
-  if (options_.threads > 0) {
-    tbb::task_arena arena(options_.threads);
-    arena.execute([&] { tbb::parallel_for(all, trace); });
-  } else {
-    tbb::parallel_for(all, trace);
-  }
-
-  // Hits: sorted, distinct.
-  std::sort(hits.begin(), hits.end());
-  hits.erase(std::unique(hits.begin(), hits.end()), hits.end());
-  if (!hits.empty() && hits.back() == kNone) hits.pop_back();
+  });
 
   // Free blocks of every thread, merged by OR in ascending block order.
   std::vector<std::pair<std::uint64_t, const Block*>> parts;

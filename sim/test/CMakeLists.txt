@@ -12,6 +12,8 @@ add_dependencies(sim_world_generator_test rope_world)
 rope_add_test(sim_lidar_test SOURCES lidar_test.cc DEPS rope::sim rope_dep::bullet TIMEOUT 120)
 rope_add_test(sim_planning_map_test SOURCES planning_map_test.cc DEPS rope::sim TIMEOUT 120)
 rope_add_test(sim_mapper_test SOURCES mapper_test.cc DEPS rope::sim rope_dep::bullet TIMEOUT 120)
+rope_add_test(sim_cloud_test SOURCES cloud_test.cc DEPS rope::sim_cloud rope_dep::bullet TIMEOUT 120)
+rope_add_test(sim_explorer_test SOURCES explorer_test.cc DEPS rope::sim TIMEOUT 300)
 
 # --- flight (lead) -----------------------------------------------------------------------------
 rope_add_test(sim_path_follower_test SOURCES path_follower_test.cc DEPS rope::sim)

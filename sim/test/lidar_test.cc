@@ -66,7 +66,7 @@ TEST(LidarSpec, BadValuesThrow) {
   s.noise_sigma_m = std::nan("");
   EXPECT_THROW(s.validate(), InputError);
   s = smallSpec();
-  s.dropout_probability = 1.0;
+  s.dropout_probability = 1.5;
   EXPECT_THROW(s.validate(), InputError);
   s = smallSpec();
   s.min_range_m = 200;
@@ -78,7 +78,7 @@ TEST(LidarSpec, BadValuesThrow) {
 
 // Every ray's range against the brute-force intersection of the same triangles.
 void expectExactRanges(const test::Scene& scene, const Lidar& lidar, const Eigen::Vector3d& at) {
-  const Sweep s = lidar.scan(*scene.shape, fixedPose(at), 0.0, 0);
+  const Sweep s = lidar.scan(scene.target(), fixedPose(at), 0.0, 0);
   ASSERT_EQ(s.rays(), lidar.raysPerSweep());
   double worst = 0.0;
   for (std::size_t i = 0; i < s.rays(); ++i) {
@@ -113,7 +113,7 @@ TEST(LidarOracle, CylinderRangesExactAndNearAnalytic) {
   expectExactRanges(*scene, lidar, {0.0, 0.0, 0.0});
   // From the axis, rays that meet the side wall travel 7 m horizontally, up to the chord sag of the
   // 256-gon (r (1 - cos(pi/256)) = 0.53 mm).
-  const Sweep s = lidar.scan(*scene->shape, fixedPose({0, 0, 0}), 0.0, 0);
+  const Sweep s = lidar.scan(scene->target(), fixedPose({0, 0, 0}), 0.0, 0);
   int side = 0;
   for (std::size_t i = 0; i < s.rays(); ++i) {
     const Eigen::Vector3f p = s.point(i);
@@ -131,7 +131,7 @@ TEST(LidarOracle, MaxAndMinRange) {
   LidarSpec spec = smallSpec();
   spec.max_range_m = 6.5;  // only rays near the face normals reach a wall
   spec.min_range_m = 0.3;
-  const Sweep s = Lidar(spec, {}, 1).scan(*scene->shape, fixedPose({0, 0, 0}), 0.0, 0);
+  const Sweep s = Lidar(spec, {}, 1).scan(scene->target(), fixedPose({0, 0, 0}), 0.0, 0);
   std::size_t seen = 0;
   for (std::size_t i = 0; i < s.rays(); ++i) {
     const double truth = test::bruteForceRange(*scene, s.origin(i).cast<double>(),
@@ -143,15 +143,15 @@ TEST(LidarOracle, MaxAndMinRange) {
   EXPECT_LT(seen, s.rays());
   spec.max_range_m = 50;
   spec.min_range_m = 20;  // every wall is closer than the minimum range
-  EXPECT_EQ(Lidar(spec, {}, 1).scan(*scene->shape, fixedPose({0, 0, 0}), 0.0, 0).returns(), 0u);
+  EXPECT_EQ(Lidar(spec, {}, 1).scan(scene->target(), fixedPose({0, 0, 0}), 0.0, 0).returns(), 0u);
 }
 
 TEST(LidarNoise, MeanAndSigmaMatch) {
   auto scene = test::sphere(10.0);
   LidarSpec spec = smallSpec();
   spec.noise_sigma_m = 0.03;
-  const Sweep clean = Lidar(smallSpec(), {}, 7).scan(*scene->shape, fixedPose({0, 0, 0}), 0, 3);
-  const Sweep noisy = Lidar(spec, {}, 7).scan(*scene->shape, fixedPose({0, 0, 0}), 0, 3);
+  const Sweep clean = Lidar(smallSpec(), {}, 7).scan(scene->target(), fixedPose({0, 0, 0}), 0, 3);
+  const Sweep noisy = Lidar(spec, {}, 7).scan(scene->target(), fixedPose({0, 0, 0}), 0, 3);
   double sum = 0, sum2 = 0;
   const double n = static_cast<double>(noisy.rays());
   for (std::size_t i = 0; i < noisy.rays(); ++i) {
@@ -165,7 +165,7 @@ TEST(LidarNoise, MeanAndSigmaMatch) {
   EXPECT_NEAR(mean, 0.0, 1e-3);
   EXPECT_NEAR(sd, 0.03, 0.001);
   // Another sweep index draws other noise.
-  const Sweep next = Lidar(spec, {}, 7).scan(*scene->shape, fixedPose({0, 0, 0}), 0, 4);
+  const Sweep next = Lidar(spec, {}, 7).scan(scene->target(), fixedPose({0, 0, 0}), 0, 4);
   EXPECT_NE(std::memcmp(next.ranges_m.data(), noisy.ranges_m.data(), 4 * noisy.rays()), 0);
 }
 
@@ -173,7 +173,7 @@ TEST(LidarNoise, DropoutFractionMatches) {
   auto scene = test::sphere(10.0);
   LidarSpec spec = smallSpec();
   spec.dropout_probability = 0.2;
-  const Sweep s = Lidar(spec, {}, 11).scan(*scene->shape, fixedPose({0, 0, 0}), 0, 0);
+  const Sweep s = Lidar(spec, {}, 11).scan(scene->target(), fixedPose({0, 0, 0}), 0, 0);
   const double lost = 1.0 - static_cast<double>(s.returns()) / static_cast<double>(s.rays());
   EXPECT_NEAR(lost, 0.2, 0.01);  // standard error 0.003
 }
@@ -193,9 +193,9 @@ TEST(LidarDeterminism, BitIdenticalAcrossThreadCounts) {
     p.linear() = Eigen::AngleAxisd(0.3 * t, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     return p;
   };
-  const Sweep one = lidar.scan(*scene->shape, moving, 1.0, 10, 1);
+  const Sweep one = lidar.scan(scene->target(), moving, 1.0, 10, 1);
   for (int threads : {2, 4, 0}) {
-    const Sweep other = lidar.scan(*scene->shape, moving, 1.0, 10, threads);
+    const Sweep other = lidar.scan(scene->target(), moving, 1.0, 10, threads);
     ASSERT_EQ(other.rays(), one.rays());
     EXPECT_EQ(std::memcmp(other.ranges_m.data(), one.ranges_m.data(), 4 * one.rays()), 0);
     EXPECT_EQ(std::memcmp(other.directions.data(), one.directions.data(), 12 * one.rays()), 0);
@@ -212,7 +212,7 @@ TEST(LidarMotion, EachColumnUsesItsOwnTime) {
     p.translation() = Eigen::Vector3d(10.0 * t, 0, 0);
     return p;
   };
-  const Sweep s = lidar.scan(*scene->shape, moving, 2.0, 0);
+  const Sweep s = lidar.scan(scene->target(), moving, 2.0, 0);
   for (int c = 0; c < s.columns; ++c) {
     const double t = 2.0 + c * (0.1 / s.columns);
     EXPECT_NEAR(s.origins[c].x(), 10.0 * t, 1e-5);

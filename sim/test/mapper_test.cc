@@ -59,19 +59,24 @@ std::set<std::tuple<int, int, int>> occupiedKeys(const octomap::OcTree& t) {
 }
 
 // With no end margin and no protection, the mapper must give exactly the tree octomap's own
-// insertPointCloud gives (same keys, same log-odds, same pruning), sweep after sweep.
-TEST(Mapper, SameTreeAsInsertPointCloudWithoutGrazingGuards) {
+// insertPointCloud gives (same keys, same log-odds, same pruning), sweep after sweep, with and
+// without discretisation.
+class MapperVsOctomap : public ::testing::TestWithParam<bool> {};
+
+TEST_P(MapperVsOctomap, SameTreeAsInsertPointCloudWithoutGrazingGuards) {
+  const bool discretize = GetParam();
   auto scene = test::boxRoom({5.0, 4.0, 3.0});
   const Lidar lidar = testLidar(256);
   MapperOptions o;
   o.resolution_m = 0.2;
   o.end_margin_m = 0.0;
   o.protect_voxels = 0;
+  o.discretize = discretize;
   Mapper mapper(o);
   octomap::OcTree reference(0.2);
   const Eigen::Vector3d stops[] = {{0, 0, 0}, {1.5, -1.0, 0.5}, {-2.0, 2.0, -1.0}, {0, 0, 0}};
   for (int k = 0; k < 4; ++k) {
-    const Sweep s = lidar.scan(*scene->shape, fixedPose(stops[k]), 0.1 * k, k);
+    const Sweep s = lidar.scan(scene->target(), fixedPose(stops[k]), 0.1 * k, k);
     ASSERT_EQ(s.returns(), s.rays());
     mapper.insert(s);
     octomap::Pointcloud cloud;
@@ -80,11 +85,14 @@ TEST(Mapper, SameTreeAsInsertPointCloudWithoutGrazingGuards) {
       cloud.push_back(p.x(), p.y(), p.z());
     }
     const Eigen::Vector3f o3 = s.origins[0];
-    reference.insertPointCloud(cloud, octomap::point3d(o3.x(), o3.y(), o3.z()));
+    reference.insertPointCloud(cloud, octomap::point3d(o3.x(), o3.y(), o3.z()), -1.0, false,
+                               discretize);
     ASSERT_EQ(leaves(mapper.tree()), leaves(reference)) << "after sweep " << k;
   }
   EXPECT_EQ(mapper.tree().size(), reference.size());
 }
+
+INSTANTIATE_TEST_SUITE_P(Discretize, MapperVsOctomap, ::testing::Bool());
 
 TEST(Mapper, IdenticalWhateverTheThreadCount) {
   auto scene = test::cylinder(6.0, -10, 10);
@@ -96,7 +104,7 @@ TEST(Mapper, IdenticalWhateverTheThreadCount) {
     o.threads = threads[t];
     Mapper mapper(o);
     for (int k = 0; k < 2; ++k) {
-      mapper.insert(lidar.scan(*scene->shape, fixedPose({0.5 * k, 0, 2.0 * k}), 0.1 * k, k));
+      mapper.insert(lidar.scan(scene->target(), fixedPose({0.5 * k, 0, 2.0 * k}), 0.1 * k, k));
     }
     std::ostringstream out;
     mapper.tree().writeBinaryConst(out);
@@ -119,7 +127,7 @@ TEST(Mapper, GrazingGuardsKeepFreeSpaceOutOfTheRock) {
     octomap::OcTree plain(res);
     const Eigen::Vector3d stops[] = {{0, 0, 0}, {3.0, -2.0, 1.0}, {-3.5, 2.5, -1.5}};
     for (int k = 0; k < 3; ++k) {
-      const Sweep s = lidar.scan(*scene->shape, fixedPose(stops[k]), 0.1 * k, k);
+      const Sweep s = lidar.scan(scene->target(), fixedPose(stops[k]), 0.1 * k, k);
       mapper.insert(s);
       octomap::Pointcloud cloud;
       for (std::size_t i = 0; i < s.rays(); ++i) cloud.push_back(s.point(i).x(), s.point(i).y(), s.point(i).z());
@@ -166,7 +174,7 @@ TEST(Mapper, RaysWithoutReturnClearUpToTheConfiguredRange) {
   floor.build();
   LidarSpec spec = lidarPreset("os1-64");
   spec.columns = 128;
-  const Sweep s = Lidar(spec, {}, 1).scan(*floor.shape, fixedPose({0, 0, 0}), 0, 0);
+  const Sweep s = Lidar(spec, {}, 1).scan(floor.target(), fixedPose({0, 0, 0}), 0, 0);
   ASSERT_GT(s.returns(), 0u);
   ASSERT_LT(s.returns(), s.rays());
   MapperOptions o;
@@ -190,7 +198,7 @@ TEST(Mapper, RaysWithoutReturnClearUpToTheConfiguredRange) {
 TEST(Mapper, SaveWritesAReadableBinaryOctoMap) {
   auto scene = test::sphere(5.0);
   Mapper mapper({});
-  mapper.insert(testLidar(128).scan(*scene->shape, fixedPose({0, 0, 0}), 0, 0));
+  mapper.insert(testLidar(128).scan(scene->target(), fixedPose({0, 0, 0}), 0, 0));
   mapper.save("sphere.bt");
   octomap::OcTree back(0.5);
   ASSERT_TRUE(back.readBinary("sphere.bt"));

@@ -1,6 +1,9 @@
 #pragma once
 // Analytic test scenes as triangle meshes in a Bullet BVH shape, with exact ray oracles.
 
+#include "rope/sim/lidar.h"
+#include "rope/sim/mesh.h"
+
 #include <BulletCollision/CollisionShapes/btBvhTriangleMeshShape.h>
 #include <BulletCollision/CollisionShapes/btTriangleIndexVertexArray.h>
 #include <Eigen/Core>
@@ -32,6 +35,17 @@ struct Scene {
   void addQuad(int a, int b, int c, int d) {
     addTriangle(a, b, c);
     addTriangle(a, c, d);
+  }
+  [[nodiscard]] const btBvhTriangleMeshShape& target() const { return *shape; }
+  [[nodiscard]] TriangleMesh mesh() const {
+    TriangleMesh m;
+    for (std::size_t i = 0; i < vertices.size(); i += 3) {
+      m.vertices.emplace_back(vertices[i], vertices[i + 1], vertices[i + 2]);
+    }
+    for (std::size_t i = 0; i < indices.size(); i += 3) {
+      m.triangles.emplace_back(indices[i], indices[i + 1], indices[i + 2]);
+    }
+    return m;
   }
   void build() {
     array = std::make_unique<btTriangleIndexVertexArray>(

@@ -27,13 +27,13 @@ struct LidarSpec {
   double min_range_m = 0.3;                ///< returns closer than this are dropped
   double max_range_m = 120.0;              ///< nothing is seen farther than this
   double noise_sigma_m = 0.0;              ///< standard deviation of Gaussian range noise
-  double dropout_probability = 0.0;        ///< chance that a ray returns nothing, in [0, 1)
+  double dropout_probability = 0.0;        ///< chance that a ray returns nothing, in [0, 1]
 
   [[nodiscard]] int beams() const { return static_cast<int>(beam_elevation_deg.size()); }
   /// Sets `beams` elevations spread evenly over [-fov/2, +fov/2] degrees (one beam: 0).
   void setUniformBeams(int beams, double vertical_fov_deg);
   /// @throws InputError (file `where`, field "lidar.<name>") on a non-positive count, size or rate,
-  ///         min_range_m >= max_range_m, a negative sigma, a probability outside [0, 1), or an
+  ///         min_range_m >= max_range_m, a negative sigma, a probability outside [0, 1], or an
   ///         elevation outside [-90, 90] degrees or not finite.
   void validate(const std::string& where = {}) const;
 };
@@ -43,9 +43,6 @@ struct LidarSpec {
 /// over +-15 deg, 1800 columns at 10 Hz, 100 m). Noise and dropout are zero; set them after.
 /// @throws InputError (field "lidar.preset") for any other name.
 LidarSpec lidarPreset(const std::string& name);
-
-/// Names accepted by lidarPreset().
-std::vector<std::string> lidarPresetNames();
 
 /// How the lidar sits on the UAV: first tilted by tilt_deg about the body y axis (90 deg puts the
 /// rotation axis horizontal, so the head sweeps floor and roof), then the tilted sensor turns about

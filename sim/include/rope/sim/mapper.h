@@ -23,6 +23,10 @@ struct MapperOptions {
   /// Voxels within this many voxels (Chebyshev) of a hit of the same sweep are not cleared: rays
   /// that graze a wall would otherwise clear the voxels the wall cuts through.
   int protect_voxels = 1;
+  /// Cast one free-space ray per distinct end voxel (to its centre, from the origin of the first
+  /// ray that ends there), as OcTree::insertPointCloud(..., discretize = true) does: many returns
+  /// share an end voxel, so this saves most of the ray traversal. Hits are unaffected.
+  bool discretize = true;
   int threads = 0;  ///< 0: all cores
 
   /// @throws InputError (file `where`, field "map.<name>") on a non-positive resolution or clear

@@ -1,0 +1,99 @@
+// rope_map: flies a scenario's exploration route, scanning and mapping; writes DIR/map.bt,
+// DIR/cloud.pcd (accumulated, voxel-filtered) and DIR/map.json.
+#include "rope/sim/cli.h"
+#include "rope/sim/cloud.h"
+#include "rope/sim/errors.h"
+#include "rope/sim/explorer.h"
+#include "rope/sim/scenario.h"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+int main(int argc, char** argv) {
+  using namespace rope::sim;
+  CLI::App app{"Flies a scenario's exploration route (home -> route -> mission_end) at its speed, "
+               "scans at the lidar's rate and maps every sweep. Writes DIR/map.bt, DIR/cloud.pcd "
+               "and DIR/map.json; prints the figures on stdout."};
+  std::string world_path, out_dir;
+  int threads = 0;
+  std::size_t max_sweeps = 0;
+  std::size_t samples = 200'000;
+  bool audit = true;
+  app.add_option("--world", world_path, "scenario file (worlds/*.yaml)")->required();
+  app.add_option("--out", out_dir, "output directory")->required();
+  app.add_option("--threads", threads, "worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
+  app.add_option("--max-sweeps", max_sweeps, "stop after this many sweeps (0: the whole route)");
+  app.add_option("--surface-samples", samples, "mesh surface samples for surface_coverage");
+  app.add_flag("!--no-audit", audit, "skip the audit against the true mesh");
+  CLI11_PARSE(app, argc, argv);
+
+  return runMain("rope_map", [&] {
+    LoadedScenario loaded = loadScenarioWithWorld(world_path);
+    const Scenario& scenario = loaded.scenario;
+    ExplorerOptions options = explorerOptions(scenario);
+    options.threads = threads;
+    std::filesystem::create_directories(out_dir);
+    const std::filesystem::path dir(out_dir);
+    Explorer explorer(loaded.world, options);
+    CloudAccumulator cloud(scenario.map.resolution_m);
+    ExplorationStats stats;
+    {
+      Progress progress("rope_map", 1.0);
+      stats = explorer.run([&](const Sweep& s) { cloud.add(s); },
+                           [&](double f) { progress.update(f, "flying"); }, max_sweeps);
+      progress.finish();
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    explorer.mapper().save((dir / "map.bt").string());
+    const LidarCloud filtered = cloud.result();
+    savePcd(filtered, (dir / "cloud.pcd").string());
+    const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const MapVolumes volumes = mapVolumes(explorer.mapper().tree());
+
+    nlohmann::json j;
+    j["world"] = scenario.file;
+    j["lidar"] = options.lidar.name;
+    j["resolution_m"] = scenario.map.resolution_m;
+    j["occupied_m3"] = volumes.occupied_m3;
+    j["free_m3"] = volumes.free_m3;
+    j["sweeps"] = stats.sweeps;
+    j["rays"] = stats.rays;
+    j["returns"] = stats.returns;
+    j["route_length_m"] = stats.route_length_m;
+    j["sim_time_s"] = stats.sim_time_s;
+    j["wall_time_s"] = stats.wall_time_s;
+    j["scan_wall_s"] = stats.scan_wall_s;
+    j["map_wall_s"] = stats.map_wall_s;
+    j["real_time_factor"] = stats.sim_time_s / stats.wall_time_s;
+    j["write_wall_s"] = write_s;
+    j["cloud_points"] = filtered.size();
+    j["threads"] = threads;
+    if (audit) {
+      const MapAudit a = auditMap(explorer.mapper().tree(), loaded.world, samples, 1);
+      j["unknown_m3"] = a.unknown_m3;
+      j["cavity_m3"] = a.cavity_m3;
+      j["surface_coverage"] = a.surface_coverage;
+      j["surface_samples"] = a.surface_samples;
+      j["free_in_rock_m3"] = a.free_in_rock_m3;
+      j["free_in_rock_fraction"] = a.free_in_rock_fraction;
+      j["free_leaves"] = a.free_leaves;
+      j["free_leaves_crossing_wall"] = a.free_leaves_crossing_wall;
+      j["free_leaves_crossing_wall_fraction"] =
+          a.free_leaves > 0 ? static_cast<double>(a.free_leaves_crossing_wall) / a.free_leaves : 0.0;
+    } else {
+      j["unknown_m3"] = nullptr;
+      j["surface_coverage"] = nullptr;
+    }
+    std::ofstream((dir / "map.json").string()) << j.dump(2) << '\n';
+    for (const auto& [key, value] : j.items()) {
+      std::printf("%s: %s\n", key.c_str(), value.dump().c_str());
+    }
+    return static_cast<int>(kExitOk);
+  });
+}

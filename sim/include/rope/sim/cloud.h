@@ -1,0 +1,65 @@
+#pragma once
+/// @file
+/// Lidar sweeps as PCL point clouds, with binary PCD output and voxel filtering (pcl::VoxelGrid).
+/// This header pulls PCL in: include it only where clouds are built or written.
+
+#define PCL_NO_PRECOMPILE
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/register_point_struct.h>
+
+#include "rope/sim/sweep.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace rope::sim {
+
+/// A lidar return in the world frame: position (metres), measured range (metres), beam index
+/// ("ring", 0 = lowest beam, as the Ouster and Velodyne drivers number them).
+struct EIGEN_ALIGN16 LidarPoint {
+  PCL_ADD_POINT4D;
+  float range;
+  std::uint16_t ring;
+  PCL_MAKE_ALIGNED_OPERATOR_NEW
+};
+
+using LidarCloud = pcl::PointCloud<LidarPoint>;
+
+/// The returns of a sweep (rays without a return are left out), in ray order.
+LidarCloud toCloud(const Sweep& sweep);
+/// Appends the returns of a sweep to `cloud`.
+void appendCloud(const Sweep& sweep, LidarCloud& cloud);
+
+/// pcl::VoxelGrid with cubic leaves of leaf_m metres: one point per occupied leaf, the centroid of
+/// its points (range and ring averaged too). @throws InputError when leaf_m is not positive.
+LidarCloud voxelFilter(const LidarCloud& cloud, double leaf_m);
+
+/// Writes the cloud as binary PCD. @throws InputError (naming the file) when it cannot be written.
+void savePcd(const LidarCloud& cloud, const std::string& path);
+/// Reads a PCD written by savePcd. @throws InputError when it is missing or unreadable.
+LidarCloud loadPcd(const std::string& path);
+
+/// Accumulates sweeps into one voxel-filtered cloud with bounded memory: the raw points are
+/// filtered into the running cloud whenever they exceed flush_points.
+class CloudAccumulator {
+ public:
+  explicit CloudAccumulator(double leaf_m, std::size_t flush_points = 2'000'000);
+  void add(const Sweep& sweep);
+  /// The filtered cloud of everything added so far.
+  [[nodiscard]] LidarCloud result();
+
+ private:
+  void flush();
+  double leaf_m_;
+  std::size_t flush_points_;
+  LidarCloud pending_;
+  LidarCloud filtered_;
+};
+
+}  // namespace rope::sim
+
+POINT_CLOUD_REGISTER_POINT_STRUCT(rope::sim::LidarPoint,
+                                  (float, x, x)(float, y, y)(float, z, z)(float, range, range)(
+                                      std::uint16_t, ring, ring))
