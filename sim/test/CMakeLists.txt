@@ -14,6 +14,9 @@ rope_add_test(sim_planning_map_test SOURCES planning_map_test.cc DEPS rope::sim 
 rope_add_test(sim_mapper_test SOURCES mapper_test.cc DEPS rope::sim rope_dep::bullet TIMEOUT 120)
 rope_add_test(sim_cloud_test SOURCES cloud_test.cc DEPS rope::sim_cloud rope_dep::bullet TIMEOUT 120)
 rope_add_test(sim_explorer_test SOURCES explorer_test.cc DEPS rope::sim TIMEOUT 300)
+rope_add_test(sim_perception_cli_test SOURCES perception_cli_test.cc
+  DEPS rope::sim nlohmann_json::nlohmann_json TIMEOUT 300)
+add_dependencies(sim_perception_cli_test rope_scan rope_map)
 
 # --- flight (lead) -----------------------------------------------------------------------------
 rope_add_test(sim_path_follower_test SOURCES path_follower_test.cc DEPS rope::sim)
