@@ -7,7 +7,10 @@
 #include <pcl/exceptions.h>
 #include <pcl/io/pcd_io.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 #include <filesystem>
 
 namespace rope::sim {
@@ -78,28 +81,54 @@ LidarCloud loadPcd(const std::string& path) {
   return cloud;
 }
 
-CloudAccumulator::CloudAccumulator(double leaf_m, std::size_t flush_points)
-    : leaf_m_(leaf_m), flush_points_(flush_points) {
+CloudAccumulator::CloudAccumulator(double leaf_m) : leaf_m_(leaf_m) {
   if (!std::isfinite(leaf_m) || leaf_m <= 0.0) {
     throw InputError("", "cloud.leaf_m", std::to_string(leaf_m), "must be positive");
   }
 }
 
 void CloudAccumulator::add(const Sweep& sweep) {
-  appendCloud(sweep, pending_);
-  if (pending_.size() >= flush_points_) flush();
+  // pcl::VoxelGrid's leaf of a coordinate is floor(c * (1 / leaf)) in float.
+  const float inverse = 1.0f / static_cast<float>(leaf_m_);
+  constexpr std::int64_t kOffset = 1 << 20;
+  for (std::size_t i = 0; i < sweep.rays(); ++i) {
+    if (!sweep.hasReturn(i)) continue;
+    const Eigen::Vector3f p = sweep.point(i);
+    std::uint64_t key = 0;
+    for (int a = 0; a < 3; ++a) {
+      const std::int64_t c = static_cast<std::int64_t>(std::floor(p[a] * inverse)) + kOffset;
+      key |= static_cast<std::uint64_t>(c & 0x1FFFFF) << (21 * a);
+    }
+    Sum& s = sums_[key];
+    s.x += p.x();
+    s.y += p.y();
+    s.z += p.z();
+    s.range += sweep.ranges_m[i];
+    s.ring += sweep.beam(i);
+    ++s.count;
+  }
 }
 
-void CloudAccumulator::flush() {
-  if (pending_.empty()) return;
-  pending_ += filtered_;
-  filtered_ = voxelFilter(pending_, leaf_m_);
-  pending_.clear();
-}
-
-LidarCloud CloudAccumulator::result() {
-  flush();
-  return filtered_;
+LidarCloud CloudAccumulator::result() const {
+  std::vector<std::uint64_t> keys;
+  keys.reserve(sums_.size());
+  for (const auto& [key, sum] : sums_) keys.push_back(key);
+  std::sort(keys.begin(), keys.end());
+  LidarCloud centroids;
+  centroids.reserve(keys.size());
+  for (const std::uint64_t key : keys) {
+    const Sum& s = sums_.at(key);
+    const double n = static_cast<double>(s.count);
+    LidarPoint p;
+    p.x = static_cast<float>(s.x / n);
+    p.y = static_cast<float>(s.y / n);
+    p.z = static_cast<float>(s.z / n);
+    p.data[3] = 1.0f;
+    p.range = static_cast<float>(s.range / n);
+    p.ring = static_cast<std::uint16_t>(std::lround(s.ring / n));
+    centroids.push_back(p);
+  }
+  return voxelFilter(centroids, leaf_m_);
 }
 
 }  // namespace rope::sim

@@ -96,27 +96,37 @@ class MapTree final : public octomap::OcTree {
 };
 
 // Applies one log-odds change per key, keys in ascending Morton order, walking the tree once.
+// Like OccupancyOcTreeBase::updateNode, a change that clamping would undo (a miss on a voxel, or a
+// pruned leaf, already at the lower clamp; a hit at the upper one) is skipped without expanding
+// anything. Inner nodes are updated, and pruned when their children are equal leaves, as the walk
+// leaves them.
 class OrderedUpdater {
  public:
-  explicit OrderedUpdater(MapTree& tree) : tree_(tree) {}
+  explicit OrderedUpdater(MapTree& tree)
+      : tree_(tree), lo_(tree.getClampingThresMinLog()), hi_(tree.getClampingThresMaxLog()) {}
 
   void apply(std::uint64_t m, float delta) {
     int from = 0;
-    if (have_path_) {
+    if (depth_ >= 0) {
       const std::uint64_t x = m ^ prev_;
       const int level = (63 - std::countl_zero(x)) / 3;  // highest level where the paths split
-      from = 15 - level;
-      for (int d = 15; d > from; --d) finish(nodes_[d]);
+      from = std::min(15 - level, depth_);
+      for (int d = depth_ - 1; d > from; --d) finish(nodes_[d]);
     } else {
       nodes_[0] = tree_.ensureRoot(created_[0]);
     }
+    prev_ = m;
     for (int d = from; d < 16; ++d) {
       octomap::OcTreeNode* node = nodes_[d];
       const unsigned pos = static_cast<unsigned>((m >> (3 * (15 - d))) & 7u);
       created_[d + 1] = false;
       if (!tree_.nodeChildExists(node, pos)) {
         if (!tree_.nodeHasChildren(node) && !created_[d]) {
-          tree_.expandNode(node);  // a pruned leaf: split it into eight equal children
+          if (saturated(node, delta)) {  // a pruned leaf the change cannot alter
+            depth_ = d;
+            return;
+          }
+          tree_.expandNode(node);  // split the pruned leaf into eight equal children
         } else {
           tree_.createNodeChild(node, pos);
           created_[d + 1] = true;
@@ -124,30 +134,31 @@ class OrderedUpdater {
       }
       nodes_[d + 1] = tree_.getNodeChild(node, pos);
     }
+    depth_ = 16;
     octomap::OcTreeNode* leaf = nodes_[16];
-    const float v = std::clamp(leaf->getLogOdds() + delta, tree_.getClampingThresMinLog(),
-                               tree_.getClampingThresMaxLog());
-    leaf->setLogOdds(v);
-    prev_ = m;
-    have_path_ = true;
+    if (!created_[16] && saturated(leaf, delta)) return;
+    leaf->setLogOdds(std::clamp(leaf->getLogOdds() + delta, lo_, hi_));
   }
 
   void close() {
-    if (!have_path_) return;
-    for (int d = 15; d >= 0; --d) finish(nodes_[d]);
-    have_path_ = false;
+    for (int d = depth_ - 1; d >= 0; --d) finish(nodes_[d]);
+    depth_ = -1;
   }
 
  private:
+  [[nodiscard]] bool saturated(const octomap::OcTreeNode* node, float delta) const {
+    return (delta < 0.0f && node->getLogOdds() <= lo_) || (delta > 0.0f && node->getLogOdds() >= hi_);
+  }
   void finish(octomap::OcTreeNode* node) {
     if (!tree_.pruneNode(node)) node->updateOccupancyChildren();
   }
 
   MapTree& tree_;
+  float lo_, hi_;
   std::array<octomap::OcTreeNode*, 17> nodes_{};
   std::array<bool, 17> created_{};
   std::uint64_t prev_ = 0;
-  bool have_path_ = false;
+  int depth_ = -1;  // nodes_[0..depth_] hold the path of the previous key; -1 before the first
 };
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <set>
 #include <tuple>
 
@@ -64,10 +65,29 @@ TEST(Cloud, VoxelFilterKeepsOnePointPerLeaf) {
   }
   EXPECT_EQ(f.size(), leaves.size());
   EXPECT_THROW((void)voxelFilter(c, 0.0), InputError);
-  CloudAccumulator acc(0.5, 1000);  // flushes several times
+  CloudAccumulator acc(0.5);
   acc.add(sphereSweep());
   acc.add(sphereSweep());
-  EXPECT_EQ(acc.result().size(), leaves.size());
+  EXPECT_EQ(acc.leaves(), leaves.size());
+  const LidarCloud r = acc.result();
+  ASSERT_EQ(r.size(), leaves.size());
+  // The same centroids as one VoxelGrid over every point (up to float rounding of the sums).
+  LidarCloud all = c;
+  all += c;
+  const LidarCloud f2 = voxelFilter(all, 0.5);
+  ASSERT_EQ(f2.size(), r.size());
+  auto key = [](const LidarPoint& p) {
+    return std::make_tuple(static_cast<int>(std::floor(p.x / 0.5)), static_cast<int>(std::floor(p.y / 0.5)),
+                           static_cast<int>(std::floor(p.z / 0.5)));
+  };
+  std::map<std::tuple<int, int, int>, LidarPoint> by_leaf;
+  for (const LidarPoint& p : f2) by_leaf[key(p)] = p;
+  for (const LidarPoint& p : r) {
+    const LidarPoint& q = by_leaf.at(key(p));
+    EXPECT_NEAR(p.x, q.x, 1e-4);
+    EXPECT_NEAR(p.z, q.z, 1e-4);
+    EXPECT_NEAR(p.range, q.range, 1e-4);
+  }
 }
 
 }  // namespace

@@ -74,9 +74,11 @@ TEST_P(MapperVsOctomap, SameTreeAsInsertPointCloudWithoutGrazingGuards) {
   o.discretize = discretize;
   Mapper mapper(o);
   octomap::OcTree reference(0.2);
-  const Eigen::Vector3d stops[] = {{0, 0, 0}, {1.5, -1.0, 0.5}, {-2.0, 2.0, -1.0}, {0, 0, 0}};
-  for (int k = 0; k < 4; ++k) {
-    const Sweep s = lidar.scan(scene->target(), fixedPose(stops[k]), 0.1 * k, k);
+  // Eight sweeps: voxels seen from every stop reach the clamping bounds (five misses), so the
+  // skipped saturated updates and the pruning of clamped free space are exercised too.
+  const Eigen::Vector3d stops[] = {{0, 0, 0}, {1.5, -1.0, 0.5}, {-2.0, 2.0, -1.0}, {0.2, 0, 0}};
+  for (int k = 0; k < 8; ++k) {
+    const Sweep s = lidar.scan(scene->target(), fixedPose(stops[k % 4]), 0.1 * k, k);
     ASSERT_EQ(s.returns(), s.rays());
     mapper.insert(s);
     octomap::Pointcloud cloud;
@@ -90,6 +92,11 @@ TEST_P(MapperVsOctomap, SameTreeAsInsertPointCloudWithoutGrazingGuards) {
     ASSERT_EQ(leaves(mapper.tree()), leaves(reference)) << "after sweep " << k;
   }
   EXPECT_EQ(mapper.tree().size(), reference.size());
+  std::size_t clamped = 0;
+  for (auto it = reference.begin_leafs(), end = reference.end_leafs(); it != end; ++it) {
+    clamped += it->getLogOdds() <= reference.getClampingThresMinLog() && it.getDepth() < 16;
+  }
+  EXPECT_GT(clamped, 10u);  // pruned leaves of clamped free space exist
 }
 
 INSTANTIATE_TEST_SUITE_P(Discretize, MapperVsOctomap, ::testing::Bool());

@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <unordered_map>
 
 namespace rope::sim {
 
@@ -41,21 +42,26 @@ void savePcd(const LidarCloud& cloud, const std::string& path);
 /// Reads a PCD written by savePcd. @throws InputError when it is missing or unreadable.
 LidarCloud loadPcd(const std::string& path);
 
-/// Accumulates sweeps into one voxel-filtered cloud with bounded memory: the raw points are
-/// filtered into the running cloud whenever they exceed flush_points.
+/// Accumulates sweeps into one voxel-filtered cloud in memory proportional to the leaves: each
+/// point is summed into its leaf (the leaves of pcl::VoxelGrid: floor(coordinate / leaf_m)) as it
+/// arrives; result() makes the leaf centroids (range and ring averaged too) and passes them
+/// through pcl::VoxelGrid, which leaves one point per leaf. The same cloud as one VoxelGrid over
+/// every point, without holding the points; leaves in a fixed order, so deterministic.
 class CloudAccumulator {
  public:
-  explicit CloudAccumulator(double leaf_m, std::size_t flush_points = 2'000'000);
+  /// @throws InputError when leaf_m is not positive.
+  explicit CloudAccumulator(double leaf_m);
   void add(const Sweep& sweep);
-  /// The filtered cloud of everything added so far.
-  [[nodiscard]] LidarCloud result();
+  [[nodiscard]] LidarCloud result() const;
+  [[nodiscard]] std::size_t leaves() const { return sums_.size(); }
 
  private:
-  void flush();
+  struct Sum {
+    double x = 0, y = 0, z = 0, range = 0, ring = 0;
+    std::uint64_t count = 0;
+  };
   double leaf_m_;
-  std::size_t flush_points_;
-  LidarCloud pending_;
-  LidarCloud filtered_;
+  std::unordered_map<std::uint64_t, Sum> sums_;
 };
 
 }  // namespace rope::sim
