@@ -54,6 +54,12 @@ double threadCpu_s() {
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
+// CPU time of the whole process (every thread).
+double processCpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 double cpuTimeIt(const std::function<void()>& f) {
   const double t0 = threadCpu_s();
   f();
@@ -189,31 +195,38 @@ int main(int argc, char** argv) {
     const octomap::point3d origin(sweep.origins[0].x(), sweep.origins[0].y(), sweep.origins[0].z());
     std::printf("\n(b) map insertion, one OS1-64 sweep (%zu returns) into an empty map (median of %d)\n",
                 cloud.size(), repeats);
-    std::printf("  %-6s %22s %14s %8s %18s\n", "res m", "insertPointCloud ms", "ours ms", "speedup",
-                "occupied agree %");
+    std::printf("  %-6s %22s %14s %8s %18s %18s\n", "res m", "insertPointCloud ms", "ours ms",
+                "speedup", "occupied agree %", "CPU ms base/ours");
     for (const double res : {0.1, 0.2}) {
-      std::vector<double> t_base, t_ours;
+      std::vector<double> t_base, t_ours, c_base, c_ours;
       std::unique_ptr<octomap::OcTree> plain;
       std::unique_ptr<Mapper> mapper;
       for (int r = 0; r < repeats; ++r) {
         plain = std::make_unique<octomap::OcTree>(res);
+        double cpu0 = processCpu_s();
         t_base.push_back(timeIt([&] { plain->insertPointCloud(cloud, origin); }));
+        c_base.push_back(processCpu_s() - cpu0);
         MapperOptions o = base.map;
         o.resolution_m = res;
         mapper = std::make_unique<Mapper>(o);
+        cpu0 = processCpu_s();
         t_ours.push_back(timeIt([&] { mapper->insert(sweep); }));
+        c_ours.push_back(processCpu_s() - cpu0);
       }
       const auto a = occupiedKeys(*plain), b = occupiedKeys(mapper->tree());
       std::size_t common = 0;
       for (const auto& k : a) common += b.count(k);
       const double agree = 100.0 * common / static_cast<double>(a.size() + b.size() - common);
-      std::printf("  %-6.1f %22.1f %14.1f %7.2fx %18.2f\n", res, 1e3 * median(t_base),
-                  1e3 * median(t_ours), median(t_base) / median(t_ours), agree);
+      std::printf("  %-6.1f %22.1f %14.1f %7.2fx %18.2f %9.0f / %.0f\n", res, 1e3 * median(t_base),
+                  1e3 * median(t_ours), median(t_base) / median(t_ours), agree,
+                  1e3 * median(c_base), 1e3 * median(c_ours));
       char key[16];
       std::snprintf(key, sizeof key, "%.1f", res);
       log["insert_ms"][key] = {{"insertPointCloud", 1e3 * median(t_base)},
                                {"ours", 1e3 * median(t_ours)},
                                {"speedup", median(t_base) / median(t_ours)},
+                               {"cpu_ms_insertPointCloud", 1e3 * median(c_base)},
+                               {"cpu_ms_ours", 1e3 * median(c_ours)},
                                {"occupied_agreement_pct", agree},
                                {"occupied_voxels_plain", a.size()},
                                {"occupied_voxels_ours", b.size()}};
@@ -225,16 +238,21 @@ int main(int argc, char** argv) {
                 scenario.map.resolution_m, quick ? " (first 40 sweeps)" : "");
     Explorer explorer(world, base);
     ExplorationStats s;
+    const double flight_cpu0 = processCpu_s();
     {
       Progress progress("flight", 1.0);
       s = explorer.run({}, [&](double f) { progress.update(f); }, max_sweeps);
     }
+    const double flight_cpu = processCpu_s() - flight_cpu0;
     std::printf("  sweeps %zu, simulated %.1f s, wall %.1f s (scan %.1f s, map %.1f s): %.2fx real time\n",
                 s.sweeps, s.sim_time_s, s.wall_time_s, s.scan_wall_s, s.map_wall_s,
                 s.sim_time_s / s.wall_time_s);
+    std::printf("  CPU time %.1f s (all threads): simulated time over CPU time %.2f\n", flight_cpu,
+                s.sim_time_s / flight_cpu);
     log["flight"] = {{"sweeps", s.sweeps},          {"sim_time_s", s.sim_time_s},
                      {"wall_time_s", s.wall_time_s}, {"scan_wall_s", s.scan_wall_s},
-                     {"map_wall_s", s.map_wall_s},   {"real_time_factor", s.sim_time_s / s.wall_time_s}};
+                     {"map_wall_s", s.map_wall_s},   {"real_time_factor", s.sim_time_s / s.wall_time_s},
+                     {"cpu_s", flight_cpu}};
     log["load_after"] = loadAverage();
     std::printf("\nload average after: %s\n", loadAverage().c_str());
     std::printf("log: %s\n", log.dump().c_str());

@@ -190,12 +190,15 @@ Sweep Lidar::scan(const btBvhTriangleMeshShape& shape, const PoseAtTime& body_po
     std::vector<double> previous_column(s.beams, -1.0);
     for (int c = r.begin(); c != r.end(); ++c) {
       const Eigen::Isometry3d& pose = sensor_pose[c];
+      const double az = 2.0 * std::numbers::pi * c / spec_.columns;
+      const double cos_az = std::cos(az), sin_az = std::sin(az);
       const Eigen::Vector3d o = pose.translation();
       s.origins[c] = o.cast<float>();
       double previous_m = -1.0;
       for (int b = 0; b < s.beams; ++b) {
         const std::size_t i = static_cast<std::size_t>(c) * s.beams + b;
-        const Eigen::Vector3d d = (pose.linear() * sensorDirection(c, b)).normalized();
+        const Eigen::Vector3d local(cos_el_[b] * cos_az, cos_el_[b] * sin_az, sin_el_[b]);
+        const Eigen::Vector3d d = (pose.linear() * local).normalized();
         s.directions[i] = d.cast<float>();
         const std::uint64_t key = detail::rayKey(seed_, sweep_index, c, b);
         if (spec_.dropout_probability > 0.0 &&
@@ -203,9 +206,8 @@ Sweep Lidar::scan(const btBvhTriangleMeshShape& shape, const PoseAtTime& body_po
           s.ranges_m[i] = std::numeric_limits<float>::quiet_NaN();
           continue;
         }
-        const double guess = previous_column[b] > 0.0 ? 1.02 * previous_column[b] + 0.15
-                             : previous_m > 0.0       ? 1.25 * previous_m + 1.0
-                                                      : 16.0;
+        const double neighbour = std::max(previous_column[b], previous_m);
+        const double guess = neighbour > 0.0 ? 1.05 * neighbour + 0.3 : 16.0;
         const double r_m = castRange(shape, o, d, guess, spec_.max_range_m);
         previous_m = std::isfinite(r_m) ? r_m : -1.0;
         previous_column[b] = previous_m;
