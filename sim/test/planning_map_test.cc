@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <fstream>
 #include <random>
+#include <thread>
 #include <vector>
 
 namespace rope::sim {
@@ -196,6 +197,29 @@ TEST(PlanningMapSegments, UnknownIsBlockedOrNotAsConfigured) {
   EXPECT_FALSE(PlanningMap(tree, o).isSegmentFree({-1.5, 0, 0}, {1.5, 0, 0}));
   o.unknown_is_blocked = false;
   EXPECT_TRUE(PlanningMap(tree, o).isSegmentFree({-1.5, 0, 0}, {1.5, 0, 0}));
+}
+
+// Const queries from many threads at once give the answers of a sequential run.
+TEST(PlanningMapThreads, ConcurrentQueriesMatchSequentialOnes) {
+  RandomMap m(7, true);
+  const PlanningMap map(m.tree, {0.15, 0.05, true});
+  const int n = 20000;
+  auto point = [&](int i) {
+    const Eigen::Vector3d f((i * 0.6180339887) - std::floor(i * 0.6180339887),
+                            (i * 0.7548776662) - std::floor(i * 0.7548776662),
+                            (i * 0.5698402910) - std::floor(i * 0.5698402910));
+    return Eigen::Vector3d(m.lo + f.cwiseProduct(m.hi - m.lo));
+  };
+  std::vector<char> seq(n), par(n);
+  for (int i = 0; i < n; ++i) seq[i] = map.isSegmentFree(point(i), point(i + 1)) ? 1 : 0;
+  std::vector<std::thread> workers;
+  for (int t = 0; t < 4; ++t) {
+    workers.emplace_back([&, t] {
+      for (int i = t; i < n; i += 4) par[i] = map.isSegmentFree(point(i), point(i + 1)) ? 1 : 0;
+    });
+  }
+  for (auto& w : workers) w.join();
+  EXPECT_EQ(seq, par);
 }
 
 TEST(PlanningMapLoad, RoundTripAndBadFiles) {
