@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <iomanip>
 #include <sstream>
 
@@ -141,17 +142,19 @@ render::Scene flightScene(const FlyRun& run, bool voxels) {
   render::Scene scene;
   scene.meshes.push_back(renderMesh(run.world.mesh()));
   if (voxels) {
-    render::VoxelSet v;
-    v.name = "map";
+    // One set per leaf size: pruned leaves are larger than the resolution. All are named "map" so
+    // that they toggle together.
     const octomap::OcTree& tree = run.flight.mapper().tree();
+    std::map<double, render::VoxelSet> by_size;
     for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
       if (!tree.isNodeOccupied(*it)) continue;
+      render::VoxelSet& v = by_size[it.getSize()];
+      v.name = "map";
+      v.size_m = it.getSize();
       const octomap::point3d c = it.getCoordinate();
       v.centers.emplace_back(c.x(), c.y(), c.z());
-      v.size_m = it.getSize();
     }
-    v.size_m = tree.getResolution();
-    scene.voxels.push_back(std::move(v));
+    for (auto& [size, v] : by_size) scene.voxels.push_back(std::move(v));
   }
   if (const PlanAttempt* plan = firstPlan(run.report)) {
     render::LineSet a;
@@ -184,7 +187,9 @@ render::Scene flightScene(const FlyRun& run, bool voxels) {
   const double marker_m = std::max(0.4, run.scenario.uav.radius_m * 1.5);
   render::MarkerSet home;
   home.name = "home";
-  home.points = {run.scenario.home};
+  // The return goal (the scenario's home unless rope_fly was given --home).
+  const PlanAttempt* first = firstPlan(run.report);
+  home.points = {first != nullptr ? first->goal : run.scenario.home};
   home.radius_m = marker_m;
   home.color = render::colors::kHome;
   render::MarkerSet end;

@@ -45,7 +45,8 @@ int main(int argc, char** argv) {
   app.add_option("--delta", delta_m, "RRT-Rope node spacing in metres (default: scenario's)");
   app.add_option("--time-limit", time_limit_s,
                  "planning deadline per query in seconds (default: scenario's)");
-  app.add_option("--home", home_text, "return to x,y,z instead of the scenario's home");
+  app.add_option("--home", home_text,
+                 "return to x,y,z instead of the scenario's home (take-off stays at home)");
   app.add_option("--threads", threads, "lidar and mapping threads, 0 = all cores")
       ->capture_default_str();
   app.add_option("--dt", dt_s, "control step in simulated seconds")->capture_default_str();
@@ -70,10 +71,10 @@ int main(int argc, char** argv) {
       }
       scenario.planner.time_limit_s = *time_limit_s;
     }
+    std::optional<Eigen::Vector3d> return_goal;
     if (!home_text.empty()) {
-      const Eigen::Vector3d home = parseVec3(home_text, "--home");
-      checkHomeOverride(world, scenario, home);
-      scenario.home = home;
+      return_goal = parseVec3(home_text, "--home");
+      checkHomeOverride(world, scenario, *return_goal);
     }
     std::unique_ptr<rope::planner::Planner> planner;
     try {
@@ -93,6 +94,7 @@ int main(int argc, char** argv) {
     options.plan_time_limit_s = scenario.planner.time_limit_s;
     options.control_dt_s = dt_s;
     options.threads = threads;
+    options.return_goal = return_goal;
     Flight flight(scenario, world, *planner, options);
 
     FlightReport report;

@@ -45,6 +45,9 @@ void FlightOptions::validate() const {
   requirePositive(replan_check_period_s, "replan_check_period_s");
   requirePositive(plan_time_limit_s, "time_limit_s");
   requirePositive(max_mission_time_s, "max_mission_time_s");
+  if (return_goal && !return_goal->allFinite()) {
+    throw InputError("", "return_goal", "", "coordinates must be finite");
+  }
   if (!std::isfinite(survey_s)) throw InputError("", "survey_s", "nan", "must be finite");
   if (max_replans < 0) {
     throw InputError("", "max_replans", std::to_string(max_replans), "must be >= 0");
@@ -77,6 +80,10 @@ struct Flight::Impl {
     m.max_clear_range_m = s.map.max_clear_range_m;
     m.threads = o.threads;
     return m;
+  }
+
+  [[nodiscard]] Eigen::Vector3d goal() const {
+    return options.return_goal ? *options.return_goal : scenario.home;
   }
 
   [[nodiscard]] PlanningMapOptions planningMapOptions() const {
@@ -174,9 +181,9 @@ struct Flight::Impl {
     PlanAttempt attempt;
     attempt.sim_time_s = t;
     attempt.start = start;
-    attempt.goal = scenario.home;
+    attempt.goal = goal();
     const planner::ClearanceOffsetChecker checker(map, scenario.clearance_m());
-    attempt.result = planner.solve(checker, start, scenario.home,
+    attempt.result = planner.solve(checker, start, goal(),
                                    planner::TerminationCondition::afterSeconds(options.plan_time_limit_s));
     report.timing.planning_s += secondsSince(t0);
     const planner::PlannerStatus status = attempt.result.status;
@@ -389,7 +396,7 @@ FlightReport Flight::run(const std::function<void(const FlightProgress&)>& progr
                              std::to_string(m.report.min_clearance_m) + " m)");
   }
   if (landed && m.report.failure.empty()) {
-    const double miss = (m.report.trajectory.back().position - s.home).norm();
+    const double miss = (m.report.trajectory.back().position - m.goal()).norm();
     if (miss > 1e-6) {
       m.fail(kExitFailure, "landed " + std::to_string(miss) + " m away from home");
     } else {

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -36,6 +37,8 @@ struct FlightOptions {
   int max_replans = 20;                ///< more than this many replans fails the mission
   double max_mission_time_s = 3600.0;  ///< simulated-time guard against a flight that never ends
   int threads = 0;                     ///< lidar and mapping threads, 0 = all cores
+  /// Where the return leg goes; unset: the scenario's home. The UAV always takes off at home.
+  std::optional<Eigen::Vector3d> return_goal;
 
   /// @throws InputError when a value is out of range.
   void validate() const;

@@ -1,0 +1,216 @@
+// rope_fly end to end on a small analytic world (a room with a pillar, and a sealed chamber), and
+// its bad-input cases: each ends with one clear line, a distinct non-zero exit code, and the
+// outputs that were complete.
+#include "rope/sim/cli.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct FlyResult {
+  int exit_code = -1;
+  std::string err;
+  std::string out;
+};
+
+// A closed box as OBJ faces; inward = true winds the faces towards the inside (a cavity).
+void writeBox(std::ofstream& obj, int& base, const std::array<double, 3>& lo,
+              const std::array<double, 3>& hi, bool inward) {
+  for (int i = 0; i < 8; ++i) {
+    obj << "v " << (i & 1 ? hi[0] : lo[0]) << ' ' << (i & 2 ? hi[1] : lo[1]) << ' '
+        << (i & 4 ? hi[2] : lo[2]) << '\n';
+  }
+  // Outward-facing quads (counter-clockwise seen from outside), vertex ids 0..7 as bits xyz.
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& q : quads) {
+    int a = q[0], b = q[1], c = q[2], d = q[3];
+    if (inward) std::swap(b, d);
+    obj << "f " << base + a << ' ' << base + b << ' ' << base + c << '\n';
+    obj << "f " << base + a << ' ' << base + c << ' ' << base + d << '\n';
+  }
+  base += 8;
+}
+
+class FlyCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::current_path() / ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::ofstream obj(dir_ / "room.obj");
+    obj << "# room 12 x 8 x 4 m with a pillar; a sealed chamber beside it\n";
+    int base = 1;
+    writeBox(obj, base, {0, 0, 0}, {12, 8, 4}, true);
+    writeBox(obj, base, {5, 2, 0.6}, {7, 6, 3.4}, false);
+    writeBox(obj, base, {20, 0, 0}, {23, 3, 3}, true);
+  }
+
+  void writeScenario(const std::string& mission_end = "[11, 4, 2]") {
+    std::ofstream y(dir_ / "room.yaml");
+    y << "mesh: room.obj\n"
+         "home: [1, 4, 2]\n"
+         "mission_end: " << mission_end << "\n"
+         "route:\n  - [3, 1, 2]\n  - [9, 1, 2]\n"
+         "lidar:\n  preset: vlp-16\n  mount_tilt_deg: 90\n  mount_spin_rate_hz: 1.0\n"
+         "  noise_sigma_m: 0.0\n  dropout_probability: 0.0\n"
+         "uav:\n  radius_m: 0.2\n  safety_margin_m: 0.15\n  speed_mps: 2.0\n"
+         "  max_speed_mps: 2.0\n  max_accel_mps2: 2.0\n"
+         "map:\n  resolution_m: 0.1\n  unknown_is_blocked: true\n  max_clear_range_m: 15\n"
+         "planner:\n  delta_m: 0.3\n  seed: 3\n  time_limit_s: 5\n";
+  }
+
+  FlyResult fly(const std::string& args) {
+    const fs::path err = dir_ / "stderr.txt";
+    const fs::path out = dir_ / "stdout.txt";
+    const std::string cmd = std::string(ROPE_BINARY_DIR) + "/bin/rope_fly " + args + " > " +
+                            out.string() + " 2> " + err.string();
+    const int status = std::system(cmd.c_str());
+    FlyResult r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.err = slurp(err);
+    r.out = slurp(out);
+    return r;
+  }
+
+  static std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+
+  // The last line of stderr (progress lines come before it).
+  static std::string lastLine(const std::string& text) {
+    std::string t = text;
+    while (!t.empty() && t.back() == '\n') t.pop_back();
+    const auto nl = t.rfind('\n');
+    return nl == std::string::npos ? t : t.substr(nl + 1);
+  }
+
+  nlohmann::json metrics(const fs::path& out) {
+    std::ifstream in(out / "metrics.json");
+    return nlohmann::json::parse(in);
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(FlyCli, FliesTheRoomHome) {
+  writeScenario();
+  const fs::path out = dir_ / "out";
+  const FlyResult r = fly("--world " + (dir_ / "room.yaml").string() + " --out " + out.string());
+  ASSERT_EQ(r.exit_code, rope::sim::kExitOk) << r.err;
+  const auto m = metrics(out);
+  EXPECT_TRUE(m["success"].get<bool>());
+  EXPECT_EQ(m["collisions"].get<int>(), 0);
+  EXPECT_GE(m["min_clearance_m"].get<double>(), 0.2);
+  // Around the pillar: longer than the straight 10 m, shorter than the 13.9 m route.
+  EXPECT_GT(m["path_cost_m"].get<double>(), 10.0);
+  EXPECT_LT(m["path_cost_m"].get<double>(), 12.5);
+  for (const char* key : {"success", "collisions", "min_clearance_m", "path_cost_m",
+                          "flown_length_m", "flight_time_s", "wall_time_s", "plan_find_s",
+                          "plan_shorten_s", "replans", "seed", "delta_m", "world", "map"}) {
+    EXPECT_TRUE(m.contains(key)) << key;
+  }
+  EXPECT_EQ(m["seed"].get<int>(), 3);
+  for (const char* f : {"path.csv", "trajectory.csv", "map.bt", "cloud.pcd", "report.png",
+                        "render_side.png", "render_top.png", "render_oblique.png"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  std::ifstream path(out / "path.csv");
+  std::string header;
+  std::getline(path, header);
+  EXPECT_EQ(header, "x,y,z");
+  std::ifstream traj(out / "trajectory.csv");
+  std::getline(traj, header);
+  EXPECT_EQ(header, "t,x,y,z");
+}
+
+TEST_F(FlyCli, SameSeedSameFlight) {
+  writeScenario();
+  const std::string world = (dir_ / "room.yaml").string();
+  ASSERT_EQ(fly("--world " + world + " --no-render --threads 1 --out " + (dir_ / "a").string())
+                .exit_code,
+            0);
+  ASSERT_EQ(fly("--world " + world + " --no-render --threads 2 --out " + (dir_ / "b").string())
+                .exit_code,
+            0);
+  EXPECT_EQ(slurp(dir_ / "a" / "trajectory.csv"), slurp(dir_ / "b" / "trajectory.csv"));
+  EXPECT_EQ(slurp(dir_ / "a" / "path.csv"), slurp(dir_ / "b" / "path.csv"));
+}
+
+TEST_F(FlyCli, UnknownWorldIsOneClearLine) {
+  const FlyResult r = fly("--world " + (dir_ / "nope.yaml").string() + " --out " +
+                    (dir_ / "out").string());
+  EXPECT_EQ(r.exit_code, rope::sim::kExitBadInput);
+  EXPECT_NE(r.err.find("nope.yaml"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("terminate"), std::string::npos) << r.err;
+}
+
+TEST_F(FlyCli, MissionEndInRockIsRejected) {
+  writeScenario("[6, 4, 2]");  // inside the pillar
+  const FlyResult r = fly("--world " + (dir_ / "room.yaml").string() + " --out " +
+                    (dir_ / "out").string());
+  EXPECT_EQ(r.exit_code, rope::sim::kExitBadInput);
+  EXPECT_NE(lastLine(r.err).find("mission_end"), std::string::npos) << r.err;
+}
+
+TEST_F(FlyCli, UnreachableHomeFailsWithOutputsSoFar) {
+  writeScenario();
+  const fs::path out = dir_ / "out";
+  // Free space, with clearance, but in the sealed chamber: never seen, never reachable.
+  const FlyResult r = fly("--world " + (dir_ / "room.yaml").string() +
+                    " --home 21.5,1.5,1.5 --no-render --out " + out.string());
+  EXPECT_EQ(r.exit_code, rope::sim::kExitInvalidGoal) << r.err;
+  EXPECT_NE(lastLine(r.err).find("home"), std::string::npos) << r.err;
+  const auto m = metrics(out);
+  EXPECT_FALSE(m["success"].get<bool>());
+  EXPECT_TRUE(fs::exists(out / "trajectory.csv"));
+  EXPECT_TRUE(fs::exists(out / "map.bt"));
+  EXPECT_FALSE(fs::exists(out / "path.csv"));
+}
+
+TEST_F(FlyCli, HomeOverrideInRockIsRejected) {
+  writeScenario();
+  const FlyResult r = fly("--world " + (dir_ / "room.yaml").string() + " --home 6,4,2 --out " +
+                    (dir_ / "out").string());
+  EXPECT_EQ(r.exit_code, rope::sim::kExitBadInput);
+  EXPECT_NE(lastLine(r.err).find("--home"), std::string::npos) << r.err;
+}
+
+TEST_F(FlyCli, DeadlineTooShortIsNoPath) {
+  writeScenario();
+  const fs::path out = dir_ / "out";
+  const FlyResult r = fly("--world " + (dir_ / "room.yaml").string() +
+                    " --time-limit 1e-7 --no-render --out " + out.string());
+  EXPECT_EQ(r.exit_code, rope::sim::kExitNoPath) << r.err;
+  EXPECT_NE(lastLine(r.err).find("deadline"), std::string::npos) << r.err;
+  EXPECT_FALSE(metrics(out)["success"].get<bool>());
+  EXPECT_FALSE(fs::exists(out / "path.csv"));
+}
+
+TEST_F(FlyCli, BadFlagsAreRejected) {
+  writeScenario();
+  const std::string world = (dir_ / "room.yaml").string();
+  for (const std::string bad : {"--delta 0", "--delta -1", "--time-limit 0", "--home 1,2",
+                                "--planner nonsense"}) {
+    const FlyResult r = fly("--world " + world + " " + bad + " --out " + (dir_ / "out").string());
+    EXPECT_NE(r.exit_code, 0) << bad;
+    EXPECT_NE(r.exit_code, rope::sim::kExitInternal) << bad << ": " << r.err;
+  }
+}
+
+}  // namespace
