@@ -79,7 +79,13 @@ class Lidar {
   }
 
   /// Casts one revolution against `shape` (vertices in world coordinates, identity transform, as
-  /// MeshWorld::shape()). Ranges are exact to double precision on the hit triangle before noise.
+  /// MeshWorld::shape()), both triangle faces counting. Bullet's BVH finds the candidate
+  /// triangles (btBvhTriangleMeshShape::performRaycast, first over a short stretch guessed from
+  /// the neighbouring rays, then over the rest), and the range is computed on them in double
+  /// precision, so it does not depend on the guess. A ray returns nothing when it drops out (drawn
+  /// before casting), meets nothing within max_range_m, or first meets the mesh closer than
+  /// min_range_m; otherwise its range is the exact one plus N(0, noise_sigma_m), floored at 0.
+  /// body_pose is called once per column, in column order, from the calling thread.
   /// @param threads 0 for all cores, else the number of worker threads.
   [[nodiscard]] Sweep scan(const btBvhTriangleMeshShape& shape, const PoseAtTime& body_pose,
                            double start_time_s, std::uint64_t sweep_index, int threads = 0) const;

@@ -41,9 +41,13 @@ struct InsertStats {
   std::size_t free_updates = 0;      ///< distinct voxels updated as miss
 };
 
-/// Builds an octomap::OcTree from sweeps. Each insert() casts every ray from its column's sensor
-/// origin: the voxels it crosses are misses, the end voxel a hit (rays without a return clear up to
-/// max_clear_range_m). Key rays are computed in parallel into per-thread bit sets, merged, and
+/// Builds an octomap::OcTree from sweeps. Each insert() casts the rays from their column's sensor
+/// origin (one per distinct end voxel with discretize): the voxels a ray crosses are misses, its
+/// end voxel a hit; rays without a return clear up to max_clear_range_m; the grazing guards
+/// (end_margin_m, protect_voxels) keep misses off the voxels next to the sweep's hits. With both
+/// guards off, the tree is the one OcTree::insertPointCloud(cloud, origin, -1, false, discretize)
+/// gives for a sweep from one origin (tested leaf by leaf). Key rays (OcTree::computeRayKeys) are
+/// computed in parallel into per-thread bit sets, merged, and
 /// applied in one pass in octree (Morton) order: each distinct voxel gets one update per sweep,
 /// a voxel both hit and crossed counts as hit (as OcTree::insertPointCloud does), and the pass
 /// walks the tree once, updating inner nodes and pruning as it leaves each subtree. The result does
