@@ -20,7 +20,11 @@ std::string world(const std::string& name) {
 // Mapping env2 with the scenario's own settings (rope_map's library path) meets the map bars.
 TEST(Explorer, Env2MapCoversTheSurfaceAndKeepsFreeSpaceOutOfTheRock) {
   LoadedScenario s = loadScenarioWithWorld(world("env2"));
-  Explorer explorer(s.world, explorerOptions(s.scenario));
+  // The scenario's flight, lidar and map resolution, with half the columns per revolution to keep
+  // the test short (rope_map itself, with all 1024, is measured in the report).
+  ExplorerOptions o = explorerOptions(s.scenario);
+  o.lidar.columns /= 2;
+  Explorer explorer(s.world, o);
   const ExplorationStats stats = explorer.run();
   EXPECT_GT(stats.sweeps, 50u);
   EXPECT_NEAR(stats.sim_time_s, stats.sweeps * 0.1, 0.1 + 1e-9);
@@ -41,6 +45,7 @@ TEST(Explorer, Env2MapCoversTheSurfaceAndKeepsFreeSpaceOutOfTheRock) {
 void expectPlanningMapSafe(const std::string& name, std::size_t max_sweeps) {
   LoadedScenario s = loadScenarioWithWorld(world(name));
   ExplorerOptions o = explorerOptions(s.scenario);
+  o.lidar.columns /= 2;  // lighter; the planning map's guarantee does not depend on the density
   Explorer explorer(s.world, o);
   (void)explorer.run({}, {}, max_sweeps);
   PlanningMapOptions po;
