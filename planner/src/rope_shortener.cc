@@ -17,6 +17,13 @@ void ShortenOptions::validate() const {
                                 std::to_string(delta_m) + ")");
   }
   if (max_passes == 0) throw std::invalid_argument("ShortenOptions: max_passes: must be >= 1");
+  if (refine_rounds_per_pass == 0) {
+    throw std::invalid_argument("ShortenOptions: refine_rounds_per_pass: must be >= 1");
+  }
+  if (!(refine_convergence_ratio >= 0.0 && refine_convergence_ratio < 1.0)) {
+    throw std::invalid_argument("ShortenOptions: refine_convergence_ratio: must be in [0, 1) (got " +
+                                std::to_string(refine_convergence_ratio) + ")");
+  }
   if (!(convergence_ratio >= 0.0 && convergence_ratio < 1.0)) {
     throw std::invalid_argument("ShortenOptions: convergence_ratio: must be in [0, 1) (got " +
                                 std::to_string(convergence_ratio) + ")");
@@ -64,6 +71,7 @@ class Shortener {
     recomputeLengths(0);
     // A pass or a round that gains less than this has converged.
     const double tol = opt_.convergence_ratio * len_.back();
+    const double refine_tol = opt_.refine_convergence_ratio * len_.back();
     for (std::uint32_t round = 0; round <= opt_.max_refine_rounds; ++round) {
       for (std::uint32_t pass = 0; pass < opt_.max_passes; ++pass) {
         ++stats_.passes;
@@ -73,10 +81,16 @@ class Shortener {
         if (!improved || !opt_.converge || before - len_.back() <= tol) break;
       }
       if (!opt_.refine_corners || !opt_.converge) break;
-      const double before = len_.back();
-      const bool improved = refineCorners();
-      stats_.cost_after_pass_m.push_back(len_.back());
-      if (!improved || before - len_.back() <= tol) break;
+      // Corner refinement is local and cheap: it runs to a tighter tolerance.
+      const double before_refine = len_.back();
+      for (std::uint32_t r = 0; r < opt_.refine_rounds_per_pass; ++r) {
+        const double before = len_.back();
+        const bool improved = refineCorners();
+        stats_.cost_after_pass_m.push_back(len_.back());
+        if (!improved || before - len_.back() <= refine_tol) break;
+      }
+      // More rope passes only if the refinement moved the path by more than the tolerance.
+      if (before_refine - len_.back() <= tol) break;
     }
     if (forest_ != nullptr) {
       forest_->a.recomputeCosts();

@@ -18,6 +18,20 @@ void requirePositive(const char* where, const char* field, double v) {
   }
 }
 
+// A branch from -> to is usable when the segment is free and so is each intermediate node it will
+// get: a checker's clearance is only a lower bound, so a point of a free segment may still fail
+// isFree, and such a node would make the path fail its final certification.
+bool branchFree(const CollisionChecker& checker, const Vec3& from, const Vec3& to, double delta) {
+  if (!checker.isSegmentFree(from, to)) return false;
+  const auto pieces = std::max<long>(1, static_cast<long>(std::ceil((to - from).norm() / delta)));
+  for (long k = 1; k < pieces; ++k) {
+    if (!checker.isFree(from + (to - from) * (static_cast<double>(k) / static_cast<double>(pieces)))) {
+      return false;
+    }
+  }
+  return true;
+}
+
 Vec3 sampleIn(const Bounds& b, SplitMix64& rng) {
   return {rng.uniform(b.min_m.x(), b.max_m.x()), rng.uniform(b.min_m.y(), b.max_m.y()),
           rng.uniform(b.min_m.z(), b.max_m.z())};
@@ -59,10 +73,10 @@ PlannerStatus growRrtConnect(const CollisionChecker& checker, const RrtConnectOp
     if (!options.use_epsilon) {
       if (checker.isFree(q)) {
         const std::int32_t near = grow->nearest(q);
-        if (checker.isSegmentFree(grow->node(near).position_m, q)) {
+        if (branchFree(checker, grow->node(near).position_m, q, delta)) {
           const std::int32_t added = grow->addBranch(near, q, delta);
           const std::int32_t near_other = other->nearest(q);
-          if (checker.isSegmentFree(other->node(near_other).position_m, q)) {
+          if (branchFree(checker, other->node(near_other).position_m, q, delta)) {
             joined_grow = added;
             joined_other = other->addBranch(near_other, q, delta);
           }
@@ -74,7 +88,7 @@ PlannerStatus growRrtConnect(const CollisionChecker& checker, const RrtConnectOp
       const Vec3 from = grow->node(near).position_m;
       const double d = (q - from).norm();
       const Vec3 target = d > eps ? Vec3(from + (q - from) * (eps / d)) : q;
-      if (d > 0.0 && checker.isSegmentFree(from, target)) {
+      if (d > 0.0 && branchFree(checker, from, target, delta)) {
         const std::int32_t added = grow->addBranch(near, target, delta);
         // Connect: repeated epsilon steps from the other tree's nearest node to the new node.
         std::int32_t cur = other->nearest(target);
@@ -82,7 +96,7 @@ PlannerStatus growRrtConnect(const CollisionChecker& checker, const RrtConnectOp
           const Vec3 at = other->node(cur).position_m;
           const double left = (target - at).norm();
           const Vec3 next = left > eps ? Vec3(at + (target - at) * (eps / left)) : target;
-          if (!checker.isSegmentFree(at, next)) break;
+          if (!branchFree(checker, at, next, delta)) break;
           cur = other->addBranch(cur, next, delta);
           if (left <= eps) {
             joined_grow = added;

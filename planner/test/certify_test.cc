@@ -1,6 +1,7 @@
 #include "rope/planner/certify.h"
 
 #include "rope/planner/analytic_world.h"
+#include "rope/planner/plan_result.h"
 #include "rope/planner/rrt_rope.h"
 #include "test_worlds.h"
 
@@ -105,6 +106,36 @@ TEST(CertifyPlanner, EveryReturnedSegmentIsCertifiedOnTautPaths) {
       }
     }
   }
+}
+
+}  // namespace
+}  // namespace rope::planner
+
+namespace rope::planner {
+namespace {
+
+TEST(CertifyPathRepairing, DropsAWaypointWhereTheClearanceBoundIsLoose) {
+  // Free space: z < 1 blocked; the true clearance is z - 1. Around q the checker's bound drops
+  // to 0 (a loose lower bound, as voxel maps have), so q itself and the pieces touching it
+  // cannot be certified, while the straight segment over it can (its walk steps past q).
+  const Bounds b{Vec3(-10, -10, 0), Vec3(10, 10, 10)};
+  const Vec3 q(0, 0, 3.5);
+  const auto bound = [q](const Vec3& p) { return (p - q).norm() < 0.05 ? 0.0 : p.z() - 1.0; };
+  const LambdaChecker checker(
+      b, [bound](const Vec3& p) { return bound(p) > 0.0; }, nullptr, bound);
+  std::vector<Vec3> path{Vec3(-4, 0, 3.5), Vec3(-2, 0, 3.5), q, Vec3(2, 0, 3.5), Vec3(4, 0, 3.5)};
+  EXPECT_EQ(firstUncertifiedSegment(checker, path), 1);
+  ASSERT_TRUE(certifyPathRepairing(checker, path));
+  EXPECT_EQ(path.size(), 4u);
+  EXPECT_EQ(firstUncertifiedSegment(checker, path), -1);
+  EXPECT_NEAR(pathCost_m(path), 8.0, 1e-12);
+  // A waypoint in blocked space that cannot be dropped is not repaired...
+  std::vector<Vec3> to_q{Vec3(-2, 0, 3.5), q};
+  EXPECT_FALSE(certifyPathRepairing(checker, to_q));
+  // ...while one that can is dropped, and the path only gets shorter.
+  std::vector<Vec3> through{Vec3(-4, 0, 3.5), Vec3(0, 0, 0.5), Vec3(4, 0, 3.5)};
+  ASSERT_TRUE(certifyPathRepairing(checker, through));
+  EXPECT_EQ(through.size(), 2u);
 }
 
 }  // namespace

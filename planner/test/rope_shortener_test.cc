@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <stdexcept>
 
 namespace rope::planner {
@@ -102,6 +103,11 @@ TEST(ShortenOptions, RejectsBadValues) {
   EXPECT_THROW((void)shortenPath(*s.world, p, o), std::invalid_argument);
   o = ShortenOptions{};
   o.min_gain_m = -1.0;
+  EXPECT_THROW((void)shortenPath(*s.world, p, o), std::invalid_argument);
+  o = ShortenOptions{};
+  o.convergence_ratio = 1.0;
+  EXPECT_THROW((void)shortenPath(*s.world, p, o), std::invalid_argument);
+  o.convergence_ratio = std::nan("");
   EXPECT_THROW((void)shortenPath(*s.world, p, o), std::invalid_argument);
 }
 

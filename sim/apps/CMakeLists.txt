@@ -16,9 +16,11 @@ endif()
 # --- planning ----------------------------------------------------------------------------------
 rope_add_executable(rope_plan SOURCES rope_plan.cc
   DEPS rope::sim rope::planner_ompl CLI11::CLI11 nlohmann_json::nlohmann_json)
-rope_add_executable(rope_bench_planner SOURCES rope_bench_planner.cc
-  DEPS rope::sim rope::planner_ompl CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_compile_definitions(rope_bench_planner PRIVATE ROPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(ROPE_BUILD_BENCHMARKS)
+  rope_add_executable(rope_bench_planner SOURCES rope_bench_planner.cc
+    DEPS rope::sim rope::planner_ompl CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_compile_definitions(rope_bench_planner PRIVATE ROPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 
 # --- flight (lead) -----------------------------------------------------------------------------
 # The closed-loop scenario: rope_fly and the output writer it shares with tests/.

@@ -275,12 +275,16 @@ int main(int argc, char** argv) {
     std::map<std::string, std::string> best_how;
     std::map<std::string, double> prior_best;
     std::map<std::string, double> median_cost_growth;
+    std::map<std::string, Vec3> w_start;
+    std::map<std::string, Vec3> w_goal;
     const double total_runs =
         static_cast<double>(world_names.size() * (seeds * methods.size() + long_runs));
     Progress progress("rope_bench_planner", total_runs);
     double done = 0;
     for (const auto& name : world_names) {
       const WorldSetup w = loadWorld(name, worlds_dir, map_dir, bin_dir);
+      w_start[name] = w.start;
+      w_goal[name] = w.goal;
       if (auto b = readBestKnown(fs::path(best_dir) / (name + ".json"))) prior_best[name] = *b;
       best_cost[name] = std::numeric_limits<double>::infinity();
       for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
@@ -334,8 +338,8 @@ int main(int argc, char** argv) {
       std::cout << "\n== " << name << ": best-known cost " << std::setprecision(4) << best
                 << " m (" << how << "), " << seeds << " seeds ==\n";
       std::cout << std::left << std::setw(30) << "method" << std::right << std::setw(6) << "ok"
-                << std::setw(22) << "cost m [q1,q3]" << std::setw(20) << "above best % [q3]"
-                << std::setw(12) << "find ms" << std::setw(12) << "short ms" << std::setw(26)
+                << std::setw(25) << "cost m [q1,q3]" << std::setw(20) << "above best % [q3]"
+                << std::setw(12) << "find ms" << std::setw(12) << "short ms" << std::setw(30)
                 << "total ms [q1,q3]" << std::setw(11) << "seg chk" << std::setw(11) << "pt chk"
                 << "\n";
       for (const auto& m : methods) {
@@ -360,9 +364,9 @@ int main(int argc, char** argv) {
         t << std::fixed << std::setprecision(3) << quantile(total, 0.5) << " [" << quantile(total, 0.25)
           << "," << quantile(total, 0.75) << "]";
         std::cout << std::left << std::setw(30) << m.label << std::right << std::setw(3) << ok << "/"
-                  << std::setw(2) << seeds << std::setw(22) << c.str() << std::setw(20) << a.str()
+                  << std::left << std::setw(3) << seeds << std::right << std::setw(25) << c.str() << std::setw(20) << a.str()
                   << std::setw(12) << std::setprecision(3) << quantile(find, 0.5) << std::setw(12)
-                  << quantile(shorten, 0.5) << std::setw(26) << t.str() << std::setw(11)
+                  << quantile(shorten, 0.5) << std::setw(30) << t.str() << std::setw(11)
                   << std::setprecision(0) << quantile(seg, 0.5) << std::setw(11) << quantile(pt, 0.5)
                   << "\n";
         if (growth && &m == &methods.front()) {
@@ -376,9 +380,14 @@ int main(int argc, char** argv) {
         nlohmann::json j;
         j["world"] = name;
         j["cost_m"] = best_cost[name];
-        j["how"] = "minimum over all methods of one rope_bench_planner run (" +
-                   std::to_string(seeds) + " seeds, map " + (fs::path(map_dir) / name / "map.bt").string() +
-                   ", PlanningMap radius+margin from the scenario); best: " + best_how[name];
+        std::ostringstream how;
+        how << "minimum over all methods of one rope_bench_planner run (" << seeds
+            << " seeds; plus " << long_runs << " InformedRRT* runs of " << long_budget_s
+            << " s; map " << (fs::path(map_dir) / name / "map.bt").string()
+            << ", PlanningMap with the scenario's radius + margin); best: " << best_how[name];
+        j["how"] = how.str();
+        j["start"] = {w_start[name].x(), w_start[name].y(), w_start[name].z()};
+        j["goal"] = {w_goal[name].x(), w_goal[name].y(), w_goal[name].z()};
         j["query"] = "mission_end -> home";
         fs::create_directories(best_dir);
         std::ofstream(fs::path(best_dir) / (name + ".json")) << j.dump(2) << "\n";

@@ -10,8 +10,9 @@
 
 namespace rope::planner {
 
-/// A single-query planner. Each owns its random engine, re-seeded from its options at the start
-/// of every solve(), so that one query with one seed always gives the same path.
+/// A single-query planner. Each owns its random engine, seeded from its options (RrtRope re-seeds
+/// at the start of every solve(), so one query with one seed always gives the same path; for the
+/// OMPL peers see ompl_peer.h).
 class Planner {
  public:
   virtual ~Planner() = default;

@@ -59,6 +59,10 @@ struct ShortenOptions {
   /// Passes (and refinement rounds) stop once one gains at most this fraction of the cost of the
   /// path given to the shortener, in [0, 1).
   double convergence_ratio = 1e-3;
+  /// The same for the rounds of corner refinement, which are local and cheap, in [0, 1).
+  double refine_convergence_ratio = 1e-4;
+  /// Cap on corner-refinement rounds between two series of rope passes (>= 1).
+  std::uint32_t refine_rounds_per_pass = 4;
   bool refine_corners = true;     ///< final corner cutting (see file comment)
   /// In corner refinement, first try sliding the corner along the obstacle (needs clearance_m).
   /// Off by default: on the env2 map it cost time and did not lower the median cost.
