@@ -61,8 +61,9 @@ btVector3 bt(const Eigen::Vector3d& v) {
           static_cast<btScalar>(v.z())};
 }
 
-// First hit within [0, max_m], trying the short segment [0, guess_m] first: the BVH traversal
-// visits every node the segment overlaps, so a segment that stops just past the wall is cheaper.
+// First hit within [0, max_m], trying the short segment [0, guess_m] first, then a little farther,
+// then the rest: the BVH traversal visits every node the segment overlaps, so a segment that stops
+// just past the wall is cheaper.
 double castRange(const btBvhTriangleMeshShape& shape, const Eigen::Vector3d& o,
                  const Eigen::Vector3d& d, double guess_m, double max_m) {
   // performRaycast only reads the shape; Bullet just does not declare it const.
@@ -71,8 +72,12 @@ double castRange(const btBvhTriangleMeshShape& shape, const Eigen::Vector3d& o,
   ClosestHit near(o, d, near_m);
   mesh_shape->performRaycast(&near, bt(o), bt(o + near_m * d));
   if (near.best() <= near_m || near_m >= max_m) return near.best();
+  const double mid_m = std::min(max_m, 1.2 * near_m + 1.0);
+  ClosestHit mid(o, d, mid_m);
+  mesh_shape->performRaycast(&mid, bt(o + (near_m - 1e-3) * d), bt(o + mid_m * d));
+  if (mid.best() <= mid_m || mid_m >= max_m) return mid.best();
   ClosestHit far(o, d, max_m);
-  mesh_shape->performRaycast(&far, bt(o + (near_m - 1e-3) * d), bt(o + max_m * d));
+  mesh_shape->performRaycast(&far, bt(o + (mid_m - 1e-3) * d), bt(o + max_m * d));
   return far.best();
 }
 
@@ -206,8 +211,8 @@ Sweep Lidar::scan(const btBvhTriangleMeshShape& shape, const PoseAtTime& body_po
           s.ranges_m[i] = std::numeric_limits<float>::quiet_NaN();
           continue;
         }
-        const double neighbour = std::max(previous_column[b], previous_m);
-        const double guess = neighbour > 0.0 ? 1.05 * neighbour + 0.3 : 16.0;
+        const double neighbour = previous_column[b] > 0.0 ? previous_column[b] : previous_m;
+        const double guess = neighbour > 0.0 ? 1.01 * neighbour + 0.05 : 16.0;
         const double r_m = castRange(shape, o, d, guess, spec_.max_range_m);
         previous_m = std::isfinite(r_m) ? r_m : -1.0;
         previous_column[b] = previous_m;
