@@ -28,29 +28,39 @@ Certification certifySegmentByClearance(const CollisionChecker& checker, const V
   return Certification::kBlocked;
 }
 
+namespace {
+
+// A walk from either end is a proof; failing both, the two halves are tried (to depth 3), since
+// a walk that lands where a loose bound is zero proves nothing about its neighbourhood.
+bool walkEitherWay(const CollisionChecker& checker, const Vec3& a, const Vec3& b, int depth) {
+  if (certifySegmentByClearance(checker, a, b) == Certification::kFree ||
+      certifySegmentByClearance(checker, b, a) == Certification::kFree) {
+    return true;
+  }
+  if (depth == 0) return false;
+  const Vec3 m = 0.5 * (a + b);
+  return checker.isFree(m) && walkEitherWay(checker, a, m, depth - 1) &&
+         walkEitherWay(checker, m, b, depth - 1);
+}
+
+bool certified(const CollisionChecker& checker, bool has_clearance, const Vec3& a, const Vec3& b) {
+  return has_clearance ? walkEitherWay(checker, a, b, 3) : checker.isSegmentFree(a, b);
+}
+
+}  // namespace
+
 long firstUncertifiedSegment(const CollisionChecker& checker, const std::vector<Vec3>& path) {
   for (std::size_t i = 0; i < path.size(); ++i) {
     if (!checker.isFree(path[i])) return i == 0 ? 0 : static_cast<long>(i - 1);
   }
   const bool has_clearance = !path.empty() && !std::isnan(checker.clearance_m(path.front()));
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-    const bool ok = has_clearance
-                        ? certifySegmentByClearance(checker, path[i], path[i + 1]) ==
-                              Certification::kFree
-                        : checker.isSegmentFree(path[i], path[i + 1]);
+    const bool ok = certified(checker, has_clearance, path[i], path[i + 1]);
     if (!ok) return static_cast<long>(i);
   }
   return -1;
 }
 
-namespace {
-
-bool certified(const CollisionChecker& checker, bool has_clearance, const Vec3& a, const Vec3& b) {
-  return has_clearance ? certifySegmentByClearance(checker, a, b) == Certification::kFree
-                       : checker.isSegmentFree(a, b);
-}
-
-}  // namespace
 
 bool certifyPathRepairing(const CollisionChecker& checker, std::vector<Vec3>& path) {
   if (path.empty()) return false;

@@ -29,7 +29,8 @@ Certification certifySegmentByClearance(const CollisionChecker& checker, const V
                                         std::size_t max_steps = 1'000'000);
 
 /// Certifies every segment of a polyline: by clearance stepping when the checker offers a
-/// clearance, else by its (exact or conservative) isSegmentFree. Returns the index of the first
+/// clearance (a walk from either end is a proof; failing both, the halves are tried, to depth 3),
+/// else by its (exact or conservative) isSegmentFree. Returns the index of the first
 /// segment that fails ([i, i+1]), or -1 when all are free. Every waypoint must also be free.
 [[nodiscard]] long firstUncertifiedSegment(const CollisionChecker& checker,
                                            const std::vector<Vec3>& path);
