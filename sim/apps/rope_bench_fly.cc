@@ -26,6 +26,7 @@
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <malloc.h>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -78,7 +79,17 @@ struct Run {
   rope::sim::FlightTiming timing;
   double render_s = kNaN;   // renders and report.png (metrics.json timing_s.render)
   double outputs_s = kNaN;  // everything writeFlightOutputs does, renders included
+  double rss_mb = kNaN;     // resident set of this process after the flight, freed memory trimmed
 };
+
+// Resident set size of this process in MiB (Linux), NaN when unreadable.
+double residentMiB() {
+  std::ifstream statm("/proc/self/statm");
+  long pages_total = 0;
+  long pages_resident = 0;
+  if (!(statm >> pages_total >> pages_resident)) return kNaN;
+  return static_cast<double>(pages_resident) * 4096.0 / (1024.0 * 1024.0);
+}
 
 double quantile(std::vector<double> v, double q) {
   v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
@@ -229,7 +240,7 @@ void writeCsvHeader(std::ostream& csv) {
          "time_limit_s,threads,seed,repeat,success,exit_code,collisions,min_clearance_m,"
          "plan_status,cost_m,cost_found_m,find_s,shorten_s,plans,replans,return_length_m,"
          "flight_time_s,wall_s,real_time_factor,lidar_s,mapping_s,planning_map_s,planning_s,"
-         "truth_s,render_s,outputs_s,sweeps,rays,failure\n";
+         "truth_s,render_s,outputs_s,sweeps,rays,rss_mb,failure\n";
 }
 
 void writeCsvLine(std::ostream& csv, const Run& r, const Settings& s) {
@@ -245,8 +256,16 @@ void writeCsvLine(std::ostream& csv, const Run& r, const Settings& s) {
       << num(r.timing.lidar_s) << ',' << num(r.timing.mapping_s) << ','
       << num(r.timing.planning_map_s) << ',' << num(r.timing.planning_s) << ','
       << num(r.timing.truth_s) << ',' << num(r.render_s) << ',' << num(r.outputs_s) << ','
-      << r.sweeps << ',' << r.rays << ',' << csvField(r.failure) << '\n';
+      << r.sweeps << ',' << r.rays << ',' << fmt(r.rss_mb, 0) << ',' << csvField(r.failure)
+      << '\n';
   csv.flush();
+}
+
+// After a flight: gives the freed heap back to the system (glibc keeps it otherwise, and a long
+// series of flights then runs out of memory), and reports what stays resident.
+double trimmedResidentMiB() {
+  malloc_trim(0);
+  return residentMiB();
 }
 
 std::string shortFailure(const Run& r) {
@@ -508,6 +527,7 @@ int main(int argc, char** argv) {
           dir << speed_world << "_res" << res << "_rep" << k;
           r = flyOnce(settings, s, loaded.world, speed_world, r,
                       (fs::path(settings.out_dir) / dir.str()).string(), progress, done);
+          r.rss_mb = trimmedResidentMiB();
           runs.push_back(r);
           if (csv.is_open()) writeCsvLine(csv, r, settings);
           done += 1.0;
@@ -547,6 +567,7 @@ int main(int argc, char** argv) {
         r.mode = "seeds";
         r.seed = seed;
         r = flyOnce(settings, loaded[w].scenario, loaded[w].world, worlds[w], r, "", progress, done);
+        r.rss_mb = trimmedResidentMiB();
         runs.push_back(r);
         if (csv.is_open()) writeCsvLine(csv, r, settings);
         done += 1.0;
