@@ -33,8 +33,15 @@ void writeRoom(const std::string& path, bool sealed) {
   ASSERT_TRUE(tree.writeBinaryConst(path));
 }
 
+// ctest runs the cases of this file in parallel in one directory: each case uses files named
+// after itself.
+std::string prefix() {
+  return std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_";
+}
+
 int run(const std::string& args) {
-  const std::string cmd = std::string(ROPE_BINARY_DIR) + "/bin/rope_plan " + args + " >out.txt 2>err.txt";
+  const std::string cmd = std::string(ROPE_BINARY_DIR) + "/bin/rope_plan " + args + " >" +
+                          prefix() + "out.txt 2>" + prefix() + "err.txt";
   const int raw = std::system(cmd.c_str());
   return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
 }
@@ -48,19 +55,31 @@ std::string slurp(const std::string& path) {
 
 class RopePlanCli : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    writeRoom("room.bt", false);
-    writeRoom("sealed.bt", true);
+  void SetUp() override {
+    writeRoom(prefix() + "room.bt", false);
+    writeRoom(prefix() + "sealed.bt", true);
   }
+  // The command line with this case's file names.
+  static std::string args(std::string a) {
+    for (const std::string name : {"room.bt", "sealed.bt"}) {
+      const auto at = a.find(name);
+      if (at != std::string::npos) a.replace(at, name.size(), prefix() + name);
+    }
+    const auto out = a.find("--out ");
+    if (out != std::string::npos) a.insert(out + 6, prefix());
+    return a;
+  }
+  static std::string err() { return slurp(prefix() + "err.txt"); }
+  static std::string outDir(const std::string& d) { return prefix() + d; }
 };
 
 TEST_F(RopePlanCli, WritesPathAndPlan) {
-  fs::remove_all("ok");
-  ASSERT_EQ(run("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --seed 3 --out ok"), 0)
-      << slurp("err.txt");
-  const std::string csv = slurp("ok/path.csv");
+  fs::remove_all(outDir("ok"));
+  ASSERT_EQ(run(args("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --seed 3 --out ok")), 0)
+      << err();
+  const std::string csv = slurp(outDir("ok") + "/path.csv");
   EXPECT_EQ(csv.rfind("x,y,z\n", 0), 0u);
-  const auto j = nlohmann::json::parse(slurp("ok/plan.json"));
+  const auto j = nlohmann::json::parse(slurp(outDir("ok") + "/plan.json"));
   EXPECT_EQ(j["status"], "exact");
   EXPECT_EQ(j["planner"], "rrt-rope");
   EXPECT_EQ(j["seed"], 3);
@@ -73,47 +92,48 @@ TEST_F(RopePlanCli, WritesPathAndPlan) {
     EXPECT_TRUE(j.contains(k)) << k;
   }
   // Same seed, same bytes.
-  fs::remove_all("again");
-  ASSERT_EQ(run("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --seed 3 --out again"), 0);
-  EXPECT_EQ(slurp("again/path.csv"), csv);
+  fs::remove_all(outDir("again"));
+  ASSERT_EQ(run(args("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --seed 3 --out again")), 0);
+  EXPECT_EQ(slurp(outDir("again") + "/path.csv"), csv);
 }
 
 TEST_F(RopePlanCli, OmplPeerByName) {
-  fs::remove_all("peer");
-  ASSERT_EQ(run("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --planner ompl-rrtconnect-simplifymax "
-                "--out peer"),
+  fs::remove_all(outDir("peer"));
+  ASSERT_EQ(run(args("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 "
+                     "--planner ompl-rrtconnect-simplifymax --out peer")),
             0)
-      << slurp("err.txt");
-  EXPECT_EQ(nlohmann::json::parse(slurp("peer/plan.json"))["status"], "exact");
+      << err();
+  EXPECT_EQ(nlohmann::json::parse(slurp(outDir("peer") + "/plan.json"))["status"], "exact");
 }
 
 TEST_F(RopePlanCli, DistinctExitCodesAndNoPathFile) {
   using namespace rope::sim;
-  fs::remove_all("bad");
-  EXPECT_EQ(run("--map room.bt --start 5,1.5,2 --goal 8.5,1.5,2 --out bad"), kExitInvalidStart);
-  EXPECT_NE(slurp("err.txt").find("--start"), std::string::npos);
-  EXPECT_FALSE(fs::exists("bad/path.csv"));
-  EXPECT_EQ(run("--map room.bt --start 1.5,1.5,2 --goal 50,1.5,2 --out bad"), kExitInvalidGoal);
-  EXPECT_NE(slurp("err.txt").find("outside"), std::string::npos);
-  EXPECT_EQ(run("--map missing.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --out bad"), kExitBadInput);
-  EXPECT_NE(slurp("err.txt").find("missing.bt"), std::string::npos);
-  EXPECT_EQ(run("--map room.bt --start 1.5,nan,2 --goal 8.5,1.5,2 --out bad"), kExitBadInput);
-  EXPECT_EQ(run("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --delta 0 --out bad"),
+  fs::remove_all(outDir("bad"));
+  EXPECT_EQ(run(args("--map room.bt --start 5,1.5,2 --goal 8.5,1.5,2 --out bad")), kExitInvalidStart);
+  EXPECT_NE(err().find("--start"), std::string::npos);
+  EXPECT_FALSE(fs::exists(outDir("bad") + "/path.csv"));
+  EXPECT_EQ(run(args("--map room.bt --start 1.5,1.5,2 --goal 50,1.5,2 --out bad")), kExitInvalidGoal);
+  EXPECT_NE(err().find("outside"), std::string::npos);
+  EXPECT_EQ(run(args("--map missing.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --out bad")), kExitBadInput);
+  EXPECT_NE(err().find("missing.bt"), std::string::npos);
+  EXPECT_EQ(run(args("--map room.bt --start 1.5,nan,2 --goal 8.5,1.5,2 --out bad")), kExitBadInput);
+  EXPECT_EQ(run(args("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --delta 0 --out bad")),
             kExitBadInput);
-  EXPECT_EQ(run("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --delta -1 --out bad"),
+  EXPECT_EQ(run(args("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --delta -1 --out bad")),
             kExitBadInput);
-  EXPECT_EQ(run("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --radius 0 --out bad"),
+  EXPECT_EQ(run(args("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --radius 0 --out bad")),
             kExitBadInput);
-  EXPECT_EQ(run("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --planner nope --out bad"),
+  EXPECT_EQ(run(args("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --planner nope --out bad")),
             kExitBadInput);
-  EXPECT_NE(slurp("err.txt").find("nope"), std::string::npos);
-  EXPECT_EQ(run("--map sealed.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --time-limit 0.3 --out bad"),
+  EXPECT_NE(err().find("nope"), std::string::npos);
+  EXPECT_EQ(run(args("--map sealed.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --time-limit 0.3 "
+                     "--out bad")),
             kExitNoPath);
-  EXPECT_FALSE(fs::exists("bad/path.csv"));
+  EXPECT_FALSE(fs::exists(outDir("bad") + "/path.csv"));
   // Every failure is one line of ours on stderr (OctoMap itself prints a "Reading" line).
-  std::istringstream err(slurp("err.txt"));
+  std::istringstream lines(err());
   int ours = 0;
-  for (std::string line; std::getline(err, line);) ours += line.rfind("rope_plan:", 0) == 0;
+  for (std::string line; std::getline(lines, line);) ours += line.rfind("rope_plan:", 0) == 0;
   EXPECT_EQ(ours, 1);
 }
 
