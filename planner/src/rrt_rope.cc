@@ -31,6 +31,8 @@ PlanResult RrtRope::solve(const CollisionChecker& checker, const Vec3& start, co
                           const TerminationCondition& termination) {
   PlanResult result;
   rng_ = SplitMix64(options_.seed);
+  last_forest_.reset();
+  last_raw_path_.clear();
   detail::CountingChecker counted(checker);
   result.status = checkEndpoints(counted, start, goal);
   auto finish = [&] {
@@ -41,7 +43,8 @@ PlanResult RrtRope::solve(const CollisionChecker& checker, const Vec3& start, co
   if (result.status != PlannerStatus::kExact) return finish();
 
   const auto t0 = std::chrono::steady_clock::now();
-  Forest forest(start, goal);
+  last_forest_ = std::make_unique<Forest>(start, goal);
+  Forest& forest = *last_forest_;
   result.status = growRrtConnect(counted, {options_.delta_m, options_.use_epsilon,
                                            options_.epsilon_m},
                                  termination, rng_, forest, result.stats);
@@ -55,6 +58,7 @@ PlanResult RrtRope::solve(const CollisionChecker& checker, const Vec3& start, co
   }
   const auto t1 = std::chrono::steady_clock::now();
   std::vector<Vec3> path = rawPath(forest);
+  last_raw_path_ = path;
   result.stats.waypoints_found = path.size();
   result.stats.cost_found_m = pathCost_m(path);
   if (options_.shorten) {

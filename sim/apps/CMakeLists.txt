@@ -28,8 +28,8 @@ add_library(rope_fly_outputs STATIC fly_outputs.cc)
 rope_target_defaults(rope_fly_outputs)
 target_include_directories(rope_fly_outputs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rope_fly_outputs
-  PUBLIC rope::sim rope::render nlohmann_json::nlohmann_json
-  PRIVATE rope_dep::pcl rope_dep::octomap)
+  PUBLIC rope::sim rope::sim_cloud rope::render nlohmann_json::nlohmann_json
+  PRIVATE rope_dep::octomap)
 rope_add_executable(rope_fly SOURCES rope_fly.cc
   DEPS rope_fly_outputs rope::planner_ompl CLI11::CLI11)
 

@@ -7,9 +7,6 @@
 #include "rope/sim/errors.h"
 
 #include <octomap/OcTree.h>
-#include <pcl/io/pcd_io.h>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
 
 #include <chrono>
 #include <cstdio>
@@ -221,14 +218,7 @@ void writeFlightOutputs(const FlyRun& run, bool render_images) {
   }
   run.flight.mapper().save(join(run.out_dir, "map.bt"));
 
-  pcl::PointCloud<pcl::PointXYZ> cloud;
-  for (const auto& p : run.flight.returns()) cloud.push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
-  if (!cloud.empty()) {
-    const std::string pcd = join(run.out_dir, "cloud.pcd");
-    if (pcl::io::savePCDFileBinary(pcd, cloud) != 0) {
-      throw InputError(pcd, "", "", "cannot write the point cloud");
-    }
-  }
+  if (!run.cloud.empty()) savePcd(run.cloud, join(run.out_dir, "cloud.pcd"));
 
   nlohmann::json metrics = flightMetrics(run);
   const auto write_metrics = [&] {

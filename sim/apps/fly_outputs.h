@@ -4,6 +4,7 @@
 
 #include "rope/planner/planner.h"
 #include "rope/render/scene.h"
+#include "rope/sim/cloud.h"
 #include "rope/sim/flight.h"
 #include "rope/sim/mesh_world.h"
 #include "rope/sim/scenario.h"
@@ -22,6 +23,7 @@ struct FlyRun {
   const planner::Planner& planner;
   const Flight& flight;
   const FlightReport& report;
+  const LidarCloud& cloud;  ///< accumulated, voxel-filtered returns
   std::string out_dir;
   std::string planner_name;
   std::string world_path;

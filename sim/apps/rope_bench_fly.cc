@@ -11,6 +11,7 @@
 #include "rope/sim/cli.h"
 #include "rope/sim/errors.h"
 #include "rope/sim/flight.h"
+#include "rope/sim/lidar.h"
 #include "rope/sim/scenario.h"
 
 #include <CLI/CLI.hpp>
@@ -172,6 +173,10 @@ Run flyOnce(const Settings& settings, rope::sim::Scenario scenario,
   Flight flight(scenario, world, *planner, options);
 
   FlightReport report;
+  // The cloud is accumulated as rope_fly does, only when the outputs are written.
+  CloudAccumulator cloud(scenario.map.resolution_m);
+  std::function<void(const Sweep&)> on_sweep;
+  if (!out_dir.empty()) on_sweep = [&](const Sweep& sweep) { cloud.add(sweep); };
   try {
     report = flight.run([&](const FlightProgress& p) {
       const double f = p.phase == "explore"  ? 0.5 * p.fraction
@@ -182,7 +187,7 @@ Run flyOnce(const Settings& settings, rope::sim::Scenario scenario,
       note << world_name << " res " << scenario.map.resolution_m << " seed " << run.seed << ": "
            << p.phase << ", t = " << std::fixed << std::setprecision(1) << p.sim_time_s << " s";
       progress.update(progress_base + f, note.str());
-    });
+    }, on_sweep);
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {
@@ -222,7 +227,9 @@ Run flyOnce(const Settings& settings, rope::sim::Scenario scenario,
       throw InputError("", "--out", out_dir, "cannot create the directory");
     }
     const std::string world_path = (fs::path(settings.worlds_dir) / (world_name + ".yaml")).string();
-    FlyRun fly{scenario, world, *planner, flight, report, out_dir, settings.planner, world_path};
+    const LidarCloud accumulated = cloud.result();
+    FlyRun fly{scenario, world,   *planner, flight,          report,
+               accumulated, out_dir, settings.planner, world_path};
     const auto t0 = std::chrono::steady_clock::now();
     writeFlightOutputs(fly, true);
     run.outputs_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -98,6 +98,7 @@ int main(int argc, char** argv) {
     Flight flight(scenario, world, *planner, options);
 
     FlightReport report;
+    CloudAccumulator cloud(scenario.map.resolution_m);
     {
       Progress progress("rope_fly " + std::filesystem::path(world_path).stem().string(), 1.0);
       std::string phase;
@@ -110,10 +111,12 @@ int main(int argc, char** argv) {
         char note[96];
         std::snprintf(note, sizeof note, "%s, t = %.1f s simulated", p.phase.c_str(), p.sim_time_s);
         progress.update(overall, note);
-      });
+      }, [&](const Sweep& sweep) { cloud.add(sweep); });
     }
 
-    FlyRun run{scenario, world, *planner, flight, report, out_dir, planner_name, world_path};
+    const LidarCloud accumulated = cloud.result();
+    FlyRun run{scenario, world,  *planner,    flight,
+               report,   accumulated, out_dir, planner_name, world_path};
     writeFlightOutputs(run, !no_render);
     printSummary(run, std::cout);
     if (!report.success) {

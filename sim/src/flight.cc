@@ -1,8 +1,10 @@
 #include "rope/sim/flight.h"
 
+#include "rope/planner/rrt_rope.h"
 #include "rope/planner/termination.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/errors.h"
+#include "rope/sim/explorer.h"
 #include "rope/sim/path_follower.h"
 #include "rope/sim/planning_map.h"
 
@@ -12,7 +14,6 @@
 #include <limits>
 #include <optional>
 #include <string>
-#include <unordered_map>
 
 namespace rope::sim {
 namespace {
@@ -57,29 +58,13 @@ void FlightOptions::validate() const {
 
 struct Flight::Impl {
   Impl(const Scenario& s, const MeshWorld& w, planner::Planner& p, FlightOptions o)
-      : scenario(s),
-        world(w),
-        planner(p),
-        options(o),
-        lidar(makeLidar(s, o.seed)),
-        mapper(makeMapperOptions(s, o)) {}
+      : scenario(s), world(w), planner(p), options(o), explorer(w, makeExplorerOptions(s, o)) {}
 
-  static Lidar makeLidar(const Scenario& s, std::uint64_t seed) {
-    LidarSpec spec = lidarPreset(s.lidar.preset);
-    spec.noise_sigma_m = s.lidar.noise_sigma_m;
-    spec.dropout_probability = s.lidar.dropout_probability;
-    LidarMount mount;
-    mount.tilt_deg = s.lidar.mount_tilt_deg;
-    mount.spin_rate_hz = s.lidar.mount_spin_rate_hz;
-    return Lidar(spec, mount, seed);
-  }
-
-  static MapperOptions makeMapperOptions(const Scenario& s, const FlightOptions& o) {
-    MapperOptions m;
-    m.resolution_m = s.map.resolution_m;
-    m.max_clear_range_m = s.map.max_clear_range_m;
-    m.threads = o.threads;
-    return m;
+  static ExplorerOptions makeExplorerOptions(const Scenario& s, const FlightOptions& o) {
+    ExplorerOptions e = explorerOptions(s);
+    e.seed = o.seed;
+    e.threads = o.threads;
+    return e;
   }
 
   [[nodiscard]] Eigen::Vector3d goal() const {
@@ -138,44 +123,23 @@ struct Flight::Impl {
 
   // Casts and maps every sweep that ended by time t.
   void scanUntil(double t) {
-    const double period = lidar.period_s();
+    const double period = explorer.lidar().period_s();
     while (next_sweep_start + period <= t + 1e-12) {
-      auto t0 = Clock::now();
       const Sweep sweep =
-          lidar.scan(world.shape(), [this](double tt) { return poseAt(tt); }, next_sweep_start,
-                     report.sweeps, options.threads);
-      report.timing.lidar_s += secondsSince(t0);
-      t0 = Clock::now();
-      mapper.insert(sweep);
-      accumulate(sweep);
-      report.timing.mapping_s += secondsSince(t0);
+          explorer.scanAndMap([this](double tt) { return poseAt(tt); }, next_sweep_start);
+      if (on_sweep) on_sweep(sweep);
       report.rays += sweep.rays();
       ++report.sweeps;
       next_sweep_start += period;
     }
-  }
-
-  // Voxel-filtered accumulation of the returns: one centroid per cell of the map resolution.
-  void accumulate(const Sweep& sweep) {
-    const double inv = 1.0 / scenario.map.resolution_m;
-    for (std::size_t i = 0; i < sweep.rays(); ++i) {
-      if (!sweep.hasReturn(i)) continue;
-      const Eigen::Vector3f p = sweep.point(i);
-      const auto key = [&](float v) {
-        return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v * inv)) + (1 << 20)) &
-               0x1FFFFF;
-      };
-      const std::uint64_t k = (key(p.x()) << 42) | (key(p.y()) << 21) | key(p.z());
-      auto& cell = cloud[k];
-      cell.sum += p.cast<double>();
-      ++cell.count;
-    }
+    report.timing.lidar_s = explorer.scanWall_s() - scan_wall0;
+    report.timing.mapping_s = explorer.mapWall_s() - map_wall0;
   }
 
   // One planning query on the live map from `start` to home.
   std::optional<std::vector<Eigen::Vector3d>> plan(const Eigen::Vector3d& start, double t) {
     auto t0 = Clock::now();
-    const PlanningMap map(mapper.tree(), planningMapOptions());
+    const PlanningMap map(explorer.mapper().tree(), planningMapOptions());
     report.timing.planning_map_s += secondsSince(t0);
     t0 = Clock::now();
     PlanAttempt attempt;
@@ -186,6 +150,9 @@ struct Flight::Impl {
     attempt.result = planner.solve(checker, start, goal(),
                                    planner::TerminationCondition::afterSeconds(options.plan_time_limit_s));
     report.timing.planning_s += secondsSince(t0);
+    if (const auto* rope = dynamic_cast<const planner::RrtRope*>(&planner)) {
+      captureTrees(*rope, attempt);
+    }
     const planner::PlannerStatus status = attempt.result.status;
     std::vector<Eigen::Vector3d> path = attempt.result.path;
     report.plans.push_back(std::move(attempt));
@@ -209,6 +176,21 @@ struct Flight::Impl {
     return std::nullopt;
   }
 
+  // The trees and the first path of an RRT-Rope query, for the renders.
+  static void captureTrees(const planner::RrtRope& rope, PlanAttempt& attempt) {
+    const planner::Forest* forest = rope.lastForest();
+    if (forest == nullptr) return;
+    attempt.raw_path = rope.lastRawPath();
+    const auto edges = [](const planner::Tree& tree, auto& out) {
+      for (std::size_t i = 0; i < tree.size(); ++i) {
+        const planner::TreeNode& n = tree.node(i);
+        if (n.parent >= 0) out.emplace_back(tree.node(n.parent).position_m, n.position_m);
+      }
+    };
+    edges(forest->a, attempt.tree_a_edges);
+    edges(forest->b, attempt.tree_b_edges);
+  }
+
   void fail(int code, const std::string& why) {
     report.success = false;
     report.exit_code = code;
@@ -218,7 +200,7 @@ struct Flight::Impl {
   // Whether the rest of the path, from the UAV's position, is still free in the live map.
   bool restIsFree(const PathFollower& follower) {
     const auto t0 = Clock::now();
-    const PlanningMap map(mapper.tree(), planningMapOptions());
+    const PlanningMap map(explorer.mapper().tree(), planningMapOptions());
     report.timing.planning_map_s += secondsSince(t0);
     const auto& path = follower.path();
     Eigen::Vector3d from = follower.state().position;
@@ -233,17 +215,13 @@ struct Flight::Impl {
   const MeshWorld& world;
   planner::Planner& planner;
   FlightOptions options;
-  Lidar lidar;
-  Mapper mapper;
+  Explorer explorer;
   FlightReport report;
   bool in_contact = false;
   double next_sweep_start = 0.0;
-  struct Cell {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    std::uint32_t count = 0;
-  };
-  std::unordered_map<std::uint64_t, Cell> cloud;
-  std::vector<Eigen::Vector3f> cloud_points;
+  double scan_wall0 = 0.0;
+  double map_wall0 = 0.0;
+  std::function<void(const Sweep&)> on_sweep;
 };
 
 Flight::Flight(const Scenario& scenario, const MeshWorld& world, planner::Planner& planner,
@@ -254,33 +232,19 @@ Flight::Flight(const Scenario& scenario, const MeshWorld& world, planner::Planne
 
 Flight::~Flight() = default;
 
-const Mapper& Flight::mapper() const { return impl_->mapper; }
+const Mapper& Flight::mapper() const { return impl_->explorer.mapper(); }
 
-const std::vector<Eigen::Vector3f>& Flight::returns() const {
-  auto& impl = *impl_;
-  if (impl.cloud_points.empty() && !impl.cloud.empty()) {
-    std::vector<std::uint64_t> keys;
-    keys.reserve(impl.cloud.size());
-    for (const auto& [k, cell] : impl.cloud) keys.push_back(k);
-    std::sort(keys.begin(), keys.end());
-    impl.cloud_points.reserve(keys.size());
-    for (const auto k : keys) {
-      const auto& cell = impl.cloud.at(k);
-      impl.cloud_points.push_back((cell.sum / cell.count).cast<float>());
-    }
-  }
-  return impl.cloud_points;
-}
-
-FlightReport Flight::run(const std::function<void(const FlightProgress&)>& progress) {
+FlightReport Flight::run(const std::function<void(const FlightProgress&)>& progress,
+                         const std::function<void(const Sweep&)>& on_sweep) {
   Impl& m = *impl_;
   const auto wall0 = Clock::now();
   const Scenario& s = m.scenario;
   const double dt = m.options.control_dt_s;
   m.report = FlightReport{};
   m.report.min_clearance_m = std::numeric_limits<double>::infinity();
-  m.cloud.clear();
-  m.cloud_points.clear();
+  m.on_sweep = on_sweep;
+  m.scan_wall0 = m.explorer.scanWall_s();
+  m.map_wall0 = m.explorer.mapWall_s();
   m.next_sweep_start = 0.0;
   m.in_contact = false;
 
@@ -294,7 +258,7 @@ FlightReport Flight::run(const std::function<void(const FlightProgress&)>& progr
   const double survey_s =
       m.options.survey_s >= 0.0
           ? m.options.survey_s
-          : std::max(m.lidar.period_s(),
+          : std::max(m.explorer.lidar().period_s(),
                      s.lidar.mount_spin_rate_hz > 0.0 ? 1.0 / s.lidar.mount_spin_rate_hz : 0.0);
   const auto hover = [&](const Eigen::Vector3d& p, const char* phase) {
     const double until = t + survey_s;

@@ -9,7 +9,9 @@
 #include "rope/planner/rrt_connect.h"
 
 #include <cstdint>
+#include <memory>
 #include <string>
+#include <vector>
 
 namespace rope::planner {
 
@@ -37,10 +39,19 @@ class RrtRope final : public Planner {
                                  const Vec3& goal,
                                  const TerminationCondition& termination) override;
 
+  /// The two trees of the last solve() after shortening (for renders and analysis); nullptr
+  /// before the first solve() or when the endpoints were invalid.
+  [[nodiscard]] const Forest* lastForest() const { return last_forest_.get(); }
+  /// The first path found by the last solve() (tau_raw of Algorithm 1, lines 2-3); empty when
+  /// the search found none.
+  [[nodiscard]] const std::vector<Vec3>& lastRawPath() const { return last_raw_path_; }
+
  private:
   RrtRopeOptions options_;
   std::string name_;
   SplitMix64 rng_;
+  std::unique_ptr<Forest> last_forest_;
+  std::vector<Vec3> last_raw_path_;
 };
 
 }  // namespace rope::planner

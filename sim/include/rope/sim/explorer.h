@@ -71,6 +71,9 @@ class Explorer {
   Sweep scanAndMap(const PoseAtTime& body_pose, double start_time_s);
 
   [[nodiscard]] const Mapper& mapper() const { return mapper_; }
+  /// Wall time spent so far casting rays and inserting sweeps (all scanAndMap calls).
+  [[nodiscard]] double scanWall_s() const { return scan_wall_s_; }
+  [[nodiscard]] double mapWall_s() const { return map_wall_s_; }
   [[nodiscard]] const Lidar& lidar() const { return lidar_; }
   [[nodiscard]] const ExplorerOptions& options() const { return options_; }
 

@@ -7,10 +7,10 @@
 
 #include "rope/planner/plan_result.h"
 #include "rope/planner/planner.h"
-#include "rope/sim/lidar.h"
 #include "rope/sim/mapper.h"
 #include "rope/sim/mesh_world.h"
 #include "rope/sim/scenario.h"
+#include "rope/sim/sweep.h"
 
 #include <Eigen/Core>
 
@@ -117,12 +117,12 @@ class Flight {
   Flight& operator=(const Flight&) = delete;
 
   /// Flies the mission. A failure (contact, no path, too many replans) is reported, not thrown.
-  FlightReport run(const std::function<void(const FlightProgress&)>& progress = {});
+  /// `on_sweep` sees every lidar sweep after it was mapped (e.g. to accumulate the cloud).
+  FlightReport run(const std::function<void(const FlightProgress&)>& progress = {},
+                   const std::function<void(const Sweep&)>& on_sweep = {});
 
   /// The map built so far.
   [[nodiscard]] const Mapper& mapper() const;
-  /// Every lidar return of the mission, world frame (for the accumulated cloud).
-  [[nodiscard]] const std::vector<Eigen::Vector3f>& returns() const;
 
  private:
   struct Impl;
