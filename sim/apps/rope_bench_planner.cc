@@ -96,7 +96,7 @@ struct WorldSetup {
   Vec3 goal;   // home, likewise
   rope::sim::Scenario scenario;
   std::unique_ptr<rope::sim::PlanningMap> map;
-  std::unique_ptr<rope::planner::ClearanceOffsetChecker> checker;
+  const rope::planner::CollisionChecker* checker = nullptr;  // the map
 };
 
 // Loads worlds/<name>.yaml and <map_dir>/<name>/map.bt; builds the map with rope_map (the sibling
@@ -126,8 +126,7 @@ WorldSetup loadWorld(const std::string& name, const fs::path& worlds_dir, const 
   mo.margin_m = w.scenario.uav.safety_margin_m;
   mo.unknown_is_blocked = w.scenario.map.unknown_is_blocked;
   w.map = rope::sim::PlanningMap::load(bt.string(), mo);
-  // PlanningMap::clearance_m is measured before inflation (see rope_plan.cc).
-  w.checker = std::make_unique<rope::planner::ClearanceOffsetChecker>(*w.map, mo.radius_m + mo.margin_m);
+  w.checker = w.map.get();
   // The map is more conservative than the mesh (voxels, unknown space): an endpoint that the
   // scenario checks on the mesh may be blocked in the map. Then the nearest free point within
   // 1 m is used, and said so.

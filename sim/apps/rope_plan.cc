@@ -110,9 +110,7 @@ int main(int argc, char** argv) {
     map_options.margin_m = margin_m;
     map_options.unknown_is_blocked = !unknown_free;
     const auto map = PlanningMap::load(map_path, map_options);
-    // PlanningMap::clearance_m is measured before inflation; the planner's certification wants
-    // the clearance in the inflated space.
-    const rope::planner::ClearanceOffsetChecker checker(*map, radius_m + margin_m);
+    const rope::planner::CollisionChecker& checker = *map;
 
     const auto termination = rope::planner::TerminationCondition::afterSeconds(time_limit_s);
     const rope::planner::PlanResult r = planner->solve(checker, start, goal, termination);

@@ -146,8 +146,7 @@ struct Flight::Impl {
     attempt.sim_time_s = t;
     attempt.start = start;
     attempt.goal = goal();
-    const planner::ClearanceOffsetChecker checker(map, scenario.clearance_m());
-    attempt.result = planner.solve(checker, start, goal(),
+    attempt.result = planner.solve(map, start, goal(),
                                    planner::TerminationCondition::afterSeconds(options.plan_time_limit_s));
     report.timing.planning_s += secondsSince(t0);
     if (const auto* rope = dynamic_cast<const planner::RrtRope*>(&planner)) {

@@ -187,6 +187,10 @@ bool PlanningMap::cellBlocked(const planner::Vec3& p) const {
 }
 
 double PlanningMap::clearance_m(const planner::Vec3& p) const {
+  return obstacleDistance_m(p) - inflation_m_;
+}
+
+double PlanningMap::obstacleDistance_m(const planner::Vec3& p) const {
   if (!p.allFinite() || !bounds_.contains(p)) return 0.0;
   Eigen::Vector3d centre;
   const std::size_t i = cellIndex(p, &centre);
@@ -203,7 +207,7 @@ double minStep(double resolution_m) { return 1e-4 * resolution_m; }
 }  // namespace
 
 bool PlanningMap::isFree(const planner::Vec3& p) const {
-  return clearance_m(p) - inflation_m_ > minStep(resolution_m_);
+  return clearance_m(p) > minStep(resolution_m_);
 }
 
 bool PlanningMap::isSegmentFree(const planner::Vec3& a, const planner::Vec3& b) const {
@@ -213,7 +217,7 @@ bool PlanningMap::isSegmentFree(const planner::Vec3& a, const planner::Vec3& b) 
   const double eps = minStep(resolution_m_);
   double t = 0.0;
   while (true) {
-    const double excess = clearance_m(a + t * u) - inflation_m_;
+    const double excess = clearance_m(a + t * u);
     if (excess <= eps) return false;
     if (t >= length) return true;
     // Every point within `excess` of a + t u keeps a clearance above the inflation.

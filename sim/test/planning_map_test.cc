@@ -1,5 +1,7 @@
 #include "rope/sim/planning_map.h"
 
+#include "rope/planner/certify.h"
+
 #include "rope/sim/errors.h"
 
 #include <gtest/gtest.h>
@@ -104,7 +106,9 @@ TEST_P(PlanningMapProperty, NeverFreeNearBlockedSpace) {
   for (int t = 0; t < 3000; ++t) {
     const Eigen::Vector3d p = sample();
     const double truth = m.distance(p, unknown_blocked);
-    ASSERT_LE(map.clearance_m(p), truth + 1e-9) << p.transpose();
+    ASSERT_LE(map.obstacleDistance_m(p), truth + 1e-9) << p.transpose();
+    // CollisionChecker's contract: the clearance is measured to the inflated obstacles.
+    ASSERT_DOUBLE_EQ(map.clearance_m(p), map.obstacleDistance_m(p) - (o.radius_m + o.margin_m)) << p.transpose();
     if (map.isFree(p)) {
       ++free;
       ASSERT_GE(truth, 0.2) << p.transpose();
@@ -166,6 +170,12 @@ TEST(PlanningMapSegments, GrazingAnInflatedCornerIsRejected) {
   const Eigen::Vector3d far = corner + (0.6 + 0.2) * out;
   EXPECT_TRUE(map.isSegmentFree(far - 1.5 * along, far + 1.5 * along));
   EXPECT_TRUE(map.isFree(far));
+  // The planner's exact certification, on the bare map (its clearance is to the inflated
+  // obstacles), agrees on both.
+  EXPECT_EQ(planner::certifySegmentByClearance(map, mid - 2.5 * along, mid + 2.5 * along),
+            planner::Certification::kBlocked);
+  EXPECT_EQ(planner::certifySegmentByClearance(map, far - 1.5 * along, far + 1.5 * along),
+            planner::Certification::kFree);
   EXPECT_FALSE(map.isFree(mid));
   EXPECT_FALSE(map.isSegmentFree(mid, mid));
 }
@@ -176,7 +186,8 @@ TEST(PlanningMapSegments, OutsideBoundsIsBlocked) {
   EXPECT_FALSE(map.isFree({10, 0, 0}));
   EXPECT_FALSE(map.isSegmentFree({2, 2, 2}, {10, 2, 2}));
   EXPECT_FALSE(map.isFree({std::nan(""), 0, 0}));
-  EXPECT_DOUBLE_EQ(map.clearance_m({10, 0, 0}), 0.0);
+  EXPECT_DOUBLE_EQ(map.obstacleDistance_m({10, 0, 0}), 0.0);
+  EXPECT_LE(map.clearance_m({10, 0, 0}), 0.0);
   // Unknown space just outside the bounds counts as blocked: the inflated border is not free.
   EXPECT_FALSE(map.isFree({2.9, 2, 2}));
   EXPECT_TRUE(map.isFree({2.0, 2, 2}));

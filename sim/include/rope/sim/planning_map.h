@@ -30,10 +30,11 @@ struct PlanningMapOptions {
 /// A planner::CollisionChecker over an OcTree. At construction the map's bounding box is rasterised
 /// at the map resolution (occupied, free, unknown), and an exact Euclidean distance transform
 /// (Felzenszwalb and Huttenlocher, "Distance transforms of sampled functions", 2012) gives, for every
-/// cell centre, the distance to the nearest blocked cell centre. From it clearance_m(p) is a lower
-/// bound on the distance from p to the nearest blocked voxel box (the cell's distance minus the
-/// half-diagonals of two voxels), and a point is free when that bound exceeds radius + margin.
-/// isSegmentFree() steps along the segment by the clearance in excess of radius + margin, so it is
+/// cell centre, the distance to the nearest blocked cell centre. From it obstacleDistance_m(p) is a
+/// lower bound on the distance from p to the nearest blocked voxel box (the cell's distance minus
+/// the half-diagonals of two voxels); clearance_m(p), as CollisionChecker asks, is that bound minus
+/// radius + margin (the distance to the inflated obstacles), and a point is free when it is
+/// positive. isSegmentFree() steps along the segment by the clearance, so it is
 /// conservative: it never reports free a segment with a point within radius + margin of a blocked
 /// voxel box, and it takes few steps in open space. Outside bounds() nothing is free; with
 /// unknown_is_blocked, the space just outside the bounds counts as blocked too.
@@ -59,9 +60,12 @@ class PlanningMap final : public planner::CollisionChecker {
   [[nodiscard]] planner::Bounds bounds() const override;
   [[nodiscard]] bool isFree(const planner::Vec3& p) const override;
   [[nodiscard]] bool isSegmentFree(const planner::Vec3& a, const planner::Vec3& b) const override;
+  /// Lower bound (metres) on the distance from p to the inflated obstacles: obstacleDistance_m(p)
+  /// minus radius + margin; at most 0 where p is blocked (and outside bounds()).
+  [[nodiscard]] double clearance_m(const planner::Vec3& p) const override;
   /// Lower bound (metres) on the distance from p to the nearest blocked voxel box, before
   /// inflation; 0 outside bounds().
-  [[nodiscard]] double clearance_m(const planner::Vec3& p) const override;
+  [[nodiscard]] double obstacleDistance_m(const planner::Vec3& p) const;
 
   [[nodiscard]] double resolution_m() const { return resolution_m_; }
   [[nodiscard]] const PlanningMapOptions& options() const { return options_; }
