@@ -94,6 +94,7 @@ nlohmann::json flightMetrics(const FlyRun& run) {
   j["plan_shorten_s"] = plan ? plan->result.stats.shorten_s : 0.0;
   j["plan_status"] = plan ? planner::toString(plan->result.status) : "not planned";
   j["replans"] = r.replans;
+  j["margin_fallbacks"] = r.margin_fallbacks;
   j["seed"] = run.scenario.planner.seed;
   j["delta_m"] = run.scenario.planner.delta_m;
   j["planner"] = run.planner_name;

@@ -136,19 +136,31 @@ struct Flight::Impl {
     report.timing.mapping_s = explorer.mapWall_s() - map_wall0;
   }
 
-  // One planning query on the live map from `start` to home.
+  // One planning query on the live map from `start` to home. When the UAV's own position lies
+  // within the safety margin of the map's obstacles (a map update grew a wall next to it), the
+  // query is repeated once with the margin dropped, the UAV radius still kept, and counted.
   std::optional<std::vector<Eigen::Vector3d>> plan(const Eigen::Vector3d& start, double t) {
-    auto t0 = Clock::now();
-    const PlanningMap map(explorer.mapper().tree(), planningMapOptions());
-    report.timing.planning_map_s += secondsSince(t0);
-    t0 = Clock::now();
     PlanAttempt attempt;
     attempt.sim_time_s = t;
     attempt.start = start;
     attempt.goal = goal();
-    attempt.result = planner.solve(map, start, goal(),
-                                   planner::TerminationCondition::afterSeconds(options.plan_time_limit_s));
-    report.timing.planning_s += secondsSince(t0);
+    PlanningMapOptions map_options = planningMapOptions();
+    for (int tries = 0; tries < 2; ++tries) {
+      auto t0 = Clock::now();
+      const PlanningMap map(explorer.mapper().tree(), map_options);
+      report.timing.planning_map_s += secondsSince(t0);
+      t0 = Clock::now();
+      attempt.result = planner.solve(
+          map, start, goal(), planner::TerminationCondition::afterSeconds(options.plan_time_limit_s));
+      report.timing.planning_s += secondsSince(t0);
+      if (attempt.result.status != planner::PlannerStatus::kInvalidStart ||
+          map_options.margin_m <= 0.0 || report.plans.empty()) {
+        break;
+      }
+      map_options.margin_m = 0.0;
+      ++report.margin_fallbacks;
+    }
+    attempt.margin_m = map_options.margin_m;
     if (const auto* rope = dynamic_cast<const planner::RrtRope*>(&planner)) {
       captureTrees(*rope, attempt);
     }

@@ -177,7 +177,9 @@ WorldField env3(std::uint64_t seed) {
                           V3(room_x / 2, room_y / 2, height / 2)});
     }
   }
-  const double door_w = 1.8;
+  // 2.4 m: the UAV (0.4 m radius, 0.2 m margin) must fit through on the voxel map too, whose
+  // conservative distance bound loses up to sqrt(3) x 0.2 m on each side.
+  const double door_w = 2.4;
   const double door_h = 2.8;
   auto doorX = [&](double x_wall, double y_mid) {  // through a wall normal to x
     return Box{V3(x_wall, y_mid, door_h / 2), V3(wall, door_w / 2, door_h / 2)};

@@ -56,6 +56,7 @@ struct PlanAttempt {
   Eigen::Vector3d start = Eigen::Vector3d::Zero();
   Eigen::Vector3d goal = Eigen::Vector3d::Zero();
   planner::PlanResult result;
+  double margin_m = 0.0;  ///< safety margin the query was planned with
   /// For the renders, when the planner exposes its trees: the first path found (tau_raw) and the
   /// edges of tree A and tree B after shortening.
   std::vector<Eigen::Vector3d> raw_path;
@@ -88,6 +89,9 @@ struct FlightReport {
   double explore_time_s = 0.0;     ///< simulated
   double flight_time_s = 0.0;      ///< simulated, the whole mission
   int replans = 0;
+  /// Replans whose start lay within the safety margin in the map and that were planned with the
+  /// UAV radius alone (the ground-truth check still applies).
+  int margin_fallbacks = 0;
   std::size_t sweeps = 0;
   std::size_t rays = 0;
   FlightTiming timing;
