@@ -346,9 +346,10 @@ void printSpeedTable(const std::vector<Run>& runs, const std::vector<double>& re
 
 void printSeedsTable(const std::vector<Run>& runs, const std::vector<std::string>& worlds,
                      const std::vector<std::optional<double>>& best,
-                     const std::vector<std::string>& best_source, std::size_t seeds,
-                     std::ostream& out) {
-  out << "\n== seeds 1.." << seeds << ", exploration + return, no renders ==\n";
+                     const std::vector<std::string>& best_source, std::uint64_t first_seed,
+                     std::size_t seeds, std::ostream& out) {
+  out << "\n== seeds " << first_seed << ".." << first_seed + seeds - 1
+      << ", exploration + return, no renders ==\n";
   out << std::left << std::setw(8) << "world" << std::right << std::setw(8) << "success"
       << std::setw(10) << "contacts" << std::setw(14) << "min clear m" << std::setw(12)
       << "cost med m" << std::setw(12) << "cost max m" << std::setw(11) << "best m" << std::setw(13)
@@ -413,6 +414,7 @@ int main(int argc, char** argv) {
   settings.out_dir = std::string(ROPE_BINARY_DIR) + "/bench_fly";
   bool speed = false;
   std::size_t seeds = 0;
+  std::uint64_t first_seed = 1;
   std::string worlds_text = "env1,env2,env3";
   std::string speed_world = "env2";
   std::string resolutions_text = "world,0.1";
@@ -424,6 +426,8 @@ int main(int argc, char** argv) {
   for (const auto& n : rope::planner::plannerNames()) names += (names.empty() ? "" : ", ") + n;
   app.add_flag("--speed", speed, "speed mode (the default when --seeds is not given)");
   app.add_option("--seeds", seeds, "seeds mode: fly every world of --worlds for seeds 1..N");
+  app.add_option("--first-seed", first_seed, "seeds mode: fly seeds FIRST..FIRST+N-1")
+      ->capture_default_str();
   app.add_option("--worlds", worlds_text, "seeds mode: comma-separated world names")
       ->capture_default_str();
   app.add_option("--speed-world", speed_world, "speed mode: the world")->capture_default_str();
@@ -567,7 +571,7 @@ int main(int argc, char** argv) {
     double done = 0.0;
     // Worlds interleaved per seed, so that a budget cut leaves every world the same seeds.
     std::size_t flown_seeds = 0;
-    for (std::uint64_t seed = 1; seed <= seeds && !overBudget(); ++seed) {
+    for (std::uint64_t seed = first_seed; seed < first_seed + seeds && !overBudget(); ++seed) {
       ++flown_seeds;
       for (std::size_t w = 0; w < worlds.size(); ++w) {
         Run r;
@@ -583,10 +587,10 @@ int main(int argc, char** argv) {
     }
     progress.finish();
     if (flown_seeds < seeds) {
-      std::cout << "budget of " << budget_s << " s reached: seeds 1.." << flown_seeds << " of "
-                << seeds << " flown\n";
+      std::cout << "budget of " << budget_s << " s reached: " << flown_seeds << " of " << seeds
+                << " seeds flown\n";
     }
-    printSeedsTable(runs, worlds, best, best_source, flown_seeds, std::cout);
+    printSeedsTable(runs, worlds, best, best_source, first_seed, flown_seeds, std::cout);
     return int{kExitOk};
   });
 }
