@@ -1,0 +1,134 @@
+// Closed-loop regressions: env1, env2 and env3 flown home with fixed seeds, checked against the
+// true mesh, the world's return-length range and best-known cost, and golden renders.
+#include "fly_outputs.h"
+
+#include "golden.h"
+#include "rope/planner/ompl_peer.h"
+#include "rope/render/renderer.h"
+#include "rope/sim/flight.h"
+#include "rope/sim/scenario.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace rope::sim {
+namespace {
+
+struct WorldCase {
+  std::string name;
+  double min_return_m;  // the paper's range for the return path
+  double max_return_m;
+  std::uint64_t seed;
+};
+
+std::ostream& operator<<(std::ostream& os, const WorldCase& c) { return os << c.name; }
+
+double bestKnownCost(const std::string& world) {
+  const std::string path = std::string(ROPE_SOURCE_DIR) + "/worlds/best_known/" + world + ".json";
+  std::ifstream in(path);
+  if (!in) return 0.0;
+  const nlohmann::json j = nlohmann::json::parse(in);
+  return j.at("cost_m").get<double>();
+}
+
+// Counts pixels close to a colour.
+int countColor(const render::Image& img, render::Color c, int tolerance = 40) {
+  int n = 0;
+  const int r = static_cast<int>(c.r * 255), g = static_cast<int>(c.g * 255),
+            b = static_cast<int>(c.b * 255);
+  for (int y = 0; y < img.height(); ++y) {
+    for (int x = 0; x < img.width(); ++x) {
+      const auto* p = img.at(x, y);
+      if (std::abs(p[0] - r) <= tolerance && std::abs(p[1] - g) <= tolerance &&
+          std::abs(p[2] - b) <= tolerance) {
+        ++n;
+      }
+    }
+  }
+  return n;
+}
+
+class FlyRegression : public ::testing::TestWithParam<WorldCase> {};
+
+TEST_P(FlyRegression, FliesHomeWithoutContactNearTheBestKnownCost) {
+  const WorldCase& c = GetParam();
+  const std::string yaml = std::string(ROPE_SOURCE_DIR) + "/worlds/" + c.name + ".yaml";
+  LoadedScenario loaded = loadScenarioWithWorld(yaml);
+  Scenario& scenario = loaded.scenario;
+  scenario.planner.seed = c.seed;
+  auto planner = planner::makePlanner("rrt-rope", {scenario.planner.delta_m, c.seed});
+  FlightOptions options;
+  options.seed = c.seed;
+  options.plan_time_limit_s = scenario.planner.time_limit_s;
+  Flight flight(scenario, loaded.world, *planner, options);
+  CloudAccumulator cloud(scenario.map.resolution_m);
+  const FlightReport report = flight.run({}, [&](const Sweep& s) { cloud.add(s); });
+  const LidarCloud accumulated = cloud.result();
+
+  EXPECT_TRUE(report.success) << report.failure;
+  EXPECT_EQ(report.collisions, 0);
+  EXPECT_GE(report.min_clearance_m, scenario.uav.radius_m);
+  ASSERT_FALSE(report.plans.empty());
+  const auto& first = report.plans.front().result;
+  ASSERT_EQ(first.status, planner::PlannerStatus::kExact);
+  const double cost = first.stats.cost_m;
+  EXPECT_GE(cost, c.min_return_m);
+  EXPECT_LE(cost, c.max_return_m);
+  const double best = bestKnownCost(c.name);
+  ASSERT_GT(best, 0.0) << "no best-known cost in worlds/best_known/" << c.name << ".json";
+  EXPECT_LE(cost, 1.03 * best) << "best known " << best << " m";
+  EXPECT_GE(cost, best - 1e-6) << "cheaper than the best known: update worlds/best_known";
+
+  // The outputs, written under the build tree.
+  const std::string out =
+      std::string(ROPE_BINARY_DIR) + "/test_output/fly_regression/" + c.name;
+  std::filesystem::create_directories(out);
+  FlyRun run{scenario, loaded.world, *planner, flight, report, accumulated, out, "rrt-rope", yaml};
+  writeFlightOutputs(run, false);
+  for (const char* f : {"metrics.json", "path.csv", "trajectory.csv", "map.bt", "cloud.pcd"}) {
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
+  }
+
+  // Renders: each view matches its golden; and each layer, drawn alone over the stope, shows in
+  // its own colour (in the full view the trees lie under the paths, which follow tree edges).
+  render::RenderOptions ropt;
+  ropt.width_px = 800;
+  ropt.height_px = 600;
+  render::Renderer renderer(ropt);
+  const render::Scene scene = flightScene(run, false);
+  for (const auto preset :
+       {render::CameraPreset::kSide, render::CameraPreset::kTop, render::CameraPreset::kOblique}) {
+    const render::Image image = renderer.render(scene, preset);
+    const std::string view = c.name + "_" + render::toString(preset);
+    EXPECT_GT(countColor(image, render::colors::kStope, 60), 5000) << view << ": stope";
+    EXPECT_GT(countColor(image, render::colors::kRopePath, 30), 50) << view << ": rope path";
+    const render::test::GoldenTolerance tol{4.0, 48, 0.03};
+    EXPECT_TRUE(render::test::compareToGolden(image, view, tol,
+                                              std::string(ROPE_SOURCE_DIR) + "/tests/golden"));
+  }
+  const struct {
+    const char* layer;
+    render::Color color;
+  } layers[] = {{"tree_a", render::colors::kTreeA},       {"tree_b", render::colors::kTreeB},
+                {"raw_path", render::colors::kRawPath},   {"rope_path", render::colors::kRopePath},
+                {"home", render::colors::kHome},          {"mission_end", render::colors::kMissionEnd}};
+  for (const auto& l : layers) {
+    render::Scene alone = scene;
+    for (const auto& other : layers) alone.setVisible(other.layer, other.layer == l.layer);
+    const render::Image image = renderer.render(alone, render::CameraPreset::kOblique);
+    EXPECT_GT(countColor(image, l.color, 30), 8) << c.name << ": layer " << l.layer;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Worlds, FlyRegression,
+                         ::testing::Values(WorldCase{"env1", 30.0, 40.0, 1},
+                                           WorldCase{"env2", 20.0, 30.0, 1},
+                                           WorldCase{"env3", 40.0, 50.0, 2}),
+                         [](const auto& info) { return info.param.name; });
+
+}  // namespace
+}  // namespace rope::sim
