@@ -7,7 +7,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 build=${ROPE_BUILD_DIR:-build}
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release > /dev/null
+# Same configuration as scripts/test.sh, so that running both builds once.
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DROPE_WERROR=ON > /dev/null
 cmake --build "$build" -j2 --target rope_fly
 "$build/bin/rope_fly" --world worlds/env2.yaml --out out/env2 "$@"
 echo "main: report written to out/env2/report.png"
