@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
     const Scenario& scenario = loaded.scenario;
     ExplorerOptions options = explorerOptions(scenario);
     options.threads = threads;
-    std::filesystem::create_directories(out_dir);
+    createOutputDir(out_dir);
     const std::filesystem::path dir(out_dir);
     Explorer explorer(loaded.world, options);
     CloudAccumulator cloud(scenario.map.resolution_m);

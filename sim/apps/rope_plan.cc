@@ -99,11 +99,7 @@ int main(int argc, char** argv) {
     } catch (const std::invalid_argument&) {
       throw InputError("", "--planner", planner_name, "unknown planner (known: " + names + ")");
     }
-    std::error_code ec;
-    std::filesystem::create_directories(out_dir, ec);
-    if (ec || !std::filesystem::is_directory(out_dir)) {
-      throw InputError("", "--out", out_dir, "cannot create the directory");
-    }
+    createOutputDir(out_dir);
 
     PlanningMapOptions map_options;
     map_options.radius_m = radius_m;

@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
         throw InputError("", "--pose", pose_text, "inside the rock, not in the cavity");
       }
     }
-    std::filesystem::create_directories(out_dir);
+    createOutputDir(out_dir);
     const Lidar lidar(options.lidar, options.mount, options.seed);
     Eigen::Isometry3d body = Eigen::Isometry3d::Identity();
     body.translation() = position;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
@@ -46,6 +47,14 @@ std::vector<double> parseDoubles(const std::string& text, const std::string& fla
 Eigen::Vector3d parseVec3(const std::string& text, const std::string& flag) {
   const auto v = parseDoubles(text, flag, 3, 3);
   return {v[0], v[1], v[2]};
+}
+
+void createOutputDir(const std::string& dir, const std::string& flag) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) {
+    throw InputError("", flag, dir, "cannot create the directory");
+  }
 }
 
 int runMain(const std::string& prog, const std::function<int()>& body) {

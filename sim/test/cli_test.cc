@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 namespace rope::sim {
@@ -39,6 +41,21 @@ TEST(RunMain, MapsExceptionsToExitCodes) {
   EXPECT_EQ(runMain("t", []() -> int { throw InputError("f.yaml", "home", "x", "bad"); }),
             kExitBadInput);
   EXPECT_EQ(runMain("t", []() -> int { throw std::runtime_error("boom"); }), kExitInternal);
+}
+
+TEST(CreateOutputDir, CreatesParentsAndNamesTheFlagOnFailure) {
+  const std::filesystem::path base = std::filesystem::current_path() / "create_output_dir";
+  std::filesystem::remove_all(base);
+  createOutputDir((base / "a" / "b").string());
+  EXPECT_TRUE(std::filesystem::is_directory(base / "a" / "b"));
+  createOutputDir((base / "a" / "b").string());  // already there: fine
+  std::ofstream(base / "file") << "x";
+  try {
+    createOutputDir((base / "file" / "sub").string(), "--out");
+    FAIL() << "created a directory under a file";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "--out");
+  }
 }
 
 TEST(InputError, MessageNamesFileFieldAndValue) {

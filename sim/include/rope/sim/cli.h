@@ -33,6 +33,10 @@ std::vector<double> parseDoubles(const std::string& text, const std::string& fla
 /// Parses "x,y,z" (metres). Throws InputError naming `flag` on anything else, NaN included.
 Eigen::Vector3d parseVec3(const std::string& text, const std::string& flag);
 
+/// Creates the output directory `dir` (and its parents) if needed.
+/// @throws InputError naming `flag` when it cannot be created or is not a directory.
+void createOutputDir(const std::string& dir, const std::string& flag = "--out");
+
 /// Runs a binary's body: an InputError prints "<prog>: error: <what>" on one line and returns
 /// kExitBadInput; any other exception prints the same and returns kExitInternal.
 int runMain(const std::string& prog, const std::function<int()>& body);
