@@ -8,6 +8,7 @@
 #include "fly_outputs.h"
 
 #include "rope/planner/ompl_peer.h"
+#include "bench_stats.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/errors.h"
 #include "rope/sim/flight.h"
@@ -92,26 +93,9 @@ double residentMiB() {
   return static_cast<double>(pages_resident) * 4096.0 / (1024.0 * 1024.0);
 }
 
-double quantile(std::vector<double> v, double q) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  if (v.empty()) return kNaN;
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (v[hi] - v[lo]) * (pos - static_cast<double>(lo));
-}
-
-double median(const std::vector<double>& v) { return quantile(v, 0.5); }
-
-std::vector<std::string> splitList(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
+using rope::sim::bench::median;
+using rope::sim::bench::quantile;
+using rope::sim::bench::splitList;
 
 std::string fmt(double v, int digits) {
   if (!std::isfinite(v)) return "n/a";

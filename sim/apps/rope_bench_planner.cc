@@ -3,6 +3,7 @@
 // writes one CSV line per run, and can update worlds/best_known/<world>.json.
 #include "rope/planner/ompl_peer.h"
 #include "rope/planner/rrt_rope.h"
+#include "bench_stats.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/errors.h"
 #include "rope/sim/planning_map.h"
@@ -48,23 +49,9 @@ struct Run {
   rope::planner::PlannerStats stats;
 };
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (v[hi] - v[lo]) * (pos - static_cast<double>(lo));
-}
-
-std::vector<std::string> splitList(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
+using rope::sim::bench::median;
+using rope::sim::bench::quantile;
+using rope::sim::bench::splitList;
 
 // The point nearest to p on a 0.1 m grid around it, within max_m, with a clearance of at least
 // 0.1 m (in the inflated space: a lone free cell may be an isolated pocket of the conservative
