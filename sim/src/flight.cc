@@ -13,6 +13,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 namespace rope::sim {
@@ -233,6 +234,7 @@ struct Flight::Impl {
   double scan_wall0 = 0.0;
   double map_wall0 = 0.0;
   std::function<void(const Sweep&)> on_sweep;
+  bool flown = false;
 };
 
 Flight::Flight(const Scenario& scenario, const MeshWorld& world, planner::Planner& planner,
@@ -248,6 +250,8 @@ const Mapper& Flight::mapper() const { return impl_->explorer.mapper(); }
 FlightReport Flight::run(const std::function<void(const FlightProgress&)>& progress,
                          const std::function<void(const Sweep&)>& on_sweep) {
   Impl& m = *impl_;
+  if (m.flown) throw std::logic_error("Flight::run: a Flight flies once (its map persists)");
+  m.flown = true;
   const auto wall0 = Clock::now();
   const Scenario& s = m.scenario;
   const double dt = m.options.control_dt_s;

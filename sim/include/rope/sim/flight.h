@@ -120,7 +120,9 @@ class Flight {
   Flight(const Flight&) = delete;
   Flight& operator=(const Flight&) = delete;
 
-  /// Flies the mission. A failure (contact, no path, too many replans) is reported, not thrown.
+  /// Flies the mission, once per Flight (the map it builds persists for mapper()). A failure
+  /// (contact, no path, too many replans) is reported, not thrown.
+  /// @throws std::logic_error when called a second time.
   /// `on_sweep` sees every lidar sweep after it was mapped (e.g. to accumulate the cloud).
   FlightReport run(const std::function<void(const FlightProgress&)>& progress = {},
                    const std::function<void(const Sweep&)>& on_sweep = {});
