@@ -12,13 +12,7 @@
 namespace rope::sim {
 namespace {
 
-PoseAtTime fixedPose(const Eigen::Vector3d& p) {
-  return [p](double) {
-    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-    t.translation() = p;
-    return t;
-  };
-}
+using test::fixedPose;
 
 LidarSpec smallSpec() {
   LidarSpec s = lidarPreset("os1-64");

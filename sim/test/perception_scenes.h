@@ -17,6 +17,15 @@
 
 namespace rope::sim::test {
 
+/// A body pose that stays at p (identity rotation) whatever the time.
+inline PoseAtTime fixedPose(const Eigen::Vector3d& p) {
+  return [p](double) {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.translation() = p;
+    return t;
+  };
+}
+
 struct Scene {
   std::vector<float> vertices;  // xyz
   std::vector<int> indices;
