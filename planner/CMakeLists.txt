@@ -8,6 +8,7 @@ rope_add_library(planner
     src/nearest_neighbors.cc
     src/plan_result.cc
     src/rope_shortener.cc
+    src/rrt.cc
     src/rrt_connect.cc
     src/rrt_rope.cc
     src/termination.cc
