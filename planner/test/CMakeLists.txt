@@ -9,3 +9,4 @@ rope_add_test(planner_rope_shortener_test SOURCES rope_shortener_test.cc DEPS ro
 rope_add_test(planner_rrt_rope_test SOURCES rrt_rope_test.cc DEPS rope::planner)
 rope_add_test(planner_ompl_peer_test SOURCES ompl_peer_test.cc DEPS rope::planner_ompl)
 rope_add_test(planner_rrt_test SOURCES rrt_test.cc DEPS rope::planner)
+rope_add_test(planner_rrt_star_test SOURCES rrt_star_test.cc DEPS rope::planner)

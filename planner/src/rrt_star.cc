@@ -1,0 +1,266 @@
+#include "rope/planner/rrt_star.h"
+
+#include "counting_checker.h"
+#include "rope/planner/certify.h"
+#include "rope/planner/nearest_neighbors.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+namespace rope::planner {
+namespace {
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void fail(const char* field, const char* what, double v) {
+  throw std::invalid_argument(std::string("RrtStarOptions: ") + field + ": " + what + " (got " +
+                              std::to_string(v) + ")");
+}
+
+Vec3 uniformIn(const Bounds& b, SplitMix64& rng) {
+  return {rng.uniform(b.min_m.x(), b.max_m.x()), rng.uniform(b.min_m.y(), b.max_m.y()),
+          rng.uniform(b.min_m.z(), b.max_m.z())};
+}
+
+// The tree of RRT*: rewiring moves whole subtrees, so each node keeps its children.
+struct StarTree {
+  std::vector<Vec3> position;
+  std::vector<std::int32_t> parent;
+  std::vector<double> cost;
+  std::vector<std::vector<std::int32_t>> children;
+  NearestNeighbors index;
+
+  std::int32_t add(const Vec3& p, std::int32_t par) {
+    const auto i = static_cast<std::int32_t>(position.size());
+    position.push_back(p);
+    parent.push_back(par);
+    cost.push_back(par < 0 ? 0.0 : cost[static_cast<std::size_t>(par)] + (p - at(par)).norm());
+    children.emplace_back();
+    if (par >= 0) children[static_cast<std::size_t>(par)].push_back(i);
+    index.add(p);
+    return i;
+  }
+  [[nodiscard]] const Vec3& at(std::int32_t i) const { return position[static_cast<std::size_t>(i)]; }
+  [[nodiscard]] double costOf(std::int32_t i) const { return cost[static_cast<std::size_t>(i)]; }
+
+  void reparent(std::int32_t i, std::int32_t par) {
+    auto& old = children[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
+    old.erase(std::find(old.begin(), old.end(), i));
+    parent[static_cast<std::size_t>(i)] = par;
+    children[static_cast<std::size_t>(par)].push_back(i);
+    const double delta = costOf(par) + (at(i) - at(par)).norm() - costOf(i);
+    std::vector<std::int32_t> stack{i};
+    while (!stack.empty()) {
+      const auto k = static_cast<std::size_t>(stack.back());
+      stack.pop_back();
+      cost[k] += delta;
+      for (const auto c : children[k]) stack.push_back(c);
+    }
+  }
+  [[nodiscard]] std::vector<Vec3> pathTo(std::int32_t i) const {
+    std::vector<Vec3> out;
+    for (; i >= 0; i = parent[static_cast<std::size_t>(i)]) out.push_back(at(i));
+    std::reverse(out.begin(), out.end());
+    return out;
+  }
+};
+
+}  // namespace
+
+void RrtStarOptions::validate() const {
+  if (!std::isfinite(epsilon_m) || epsilon_m <= 0.0) {
+    fail("epsilon_m", "must be positive and finite", epsilon_m);
+  }
+  if (!(goal_bias >= 0.0 && goal_bias <= 1.0)) fail("goal_bias", "must be in [0, 1]", goal_bias);
+  if (!std::isfinite(rewire_radius_m) || rewire_radius_m < 0.0) {
+    fail("rewire_radius_m", "must be finite and >= 0 (0: shrinking radius)", rewire_radius_m);
+  }
+  if (!std::isfinite(gamma_m) || gamma_m < 0.0) {
+    fail("gamma_m", "must be finite and >= 0 (0: from the bounds' volume)", gamma_m);
+  }
+}
+
+Vec3 sampleProlateHyperspheroid(const Vec3& a, const Vec3& b, double diameter_m,
+                                SplitMix64& rng) {
+  const double c_min = (b - a).norm();
+  const double c = std::max(diameter_m, c_min);
+  // Uniform in the unit ball by rejection from the cube (fixed draw order, portable).
+  Vec3 ball;
+  do {
+    ball = Vec3(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
+  } while (ball.squaredNorm() > 1.0);
+  const double conjugate = std::sqrt(std::max(0.0, c * c - c_min * c_min)) / 2.0;
+  const Vec3 scaled(ball.x() * c / 2.0, ball.y() * conjugate, ball.z() * conjugate);
+  const Eigen::Matrix3d rotation =
+      c_min > 0.0 ? Eigen::Quaterniond::FromTwoVectors(Vec3::UnitX(), (b - a) / c_min)
+                        .toRotationMatrix()
+                  : Eigen::Matrix3d::Identity();
+  return (a + b) / 2.0 + rotation * scaled;
+}
+
+RrtStar::RrtStar(RrtStarOptions options, std::string name)
+    : options_(options), name_(std::move(name)), rng_(options.seed) {
+  options_.validate();
+}
+
+PlanResult RrtStar::solve(const CollisionChecker& checker, const Vec3& start, const Vec3& goal,
+                          const TerminationCondition& termination) {
+  PlanResult result;
+  rng_ = SplitMix64(options_.seed);
+  detail::CountingChecker counted(checker);
+  result.status = checkEndpoints(counted, start, goal);
+  auto finish = [&] {
+    result.stats.point_checks = counted.point_checks;
+    result.stats.segment_checks = counted.segment_checks;
+    return result;
+  };
+  if (result.status != PlannerStatus::kExact) return finish();
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const Bounds bounds = counted.bounds();
+  const double eps = options_.epsilon_m;
+  const double volume = bounds.size_m().prod();
+  const double ball_volume = 4.0 * std::numbers::pi / 3.0;
+  const double gamma = options_.gamma_m > 0.0
+                           ? options_.gamma_m
+                           : 1.1 * 2.0 * std::cbrt(4.0 / 3.0) * std::cbrt(volume / ball_volume);
+  const double c_min = (goal - start).norm();
+
+  StarTree tree;
+  tree.add(start, -1);
+  std::int32_t goal_node = -1;
+  bool found = false;
+
+  // Volume of the informed set, once a path exists (else the bounds').
+  auto informedVolume = [&] {
+    if (!options_.informed || goal_node < 0) return volume;
+    const double c_best = tree.costOf(goal_node);
+    const double conj = std::sqrt(std::max(0.0, c_best * c_best - c_min * c_min)) / 2.0;
+    return std::min(volume, ball_volume * (c_best / 2.0) * conj * conj);
+  };
+  auto radius = [&] {
+    if (options_.rewire_radius_m > 0.0) return options_.rewire_radius_m;
+    const double n = static_cast<double>(tree.position.size() + 1);
+    // With informed sampling the measure of the informed set replaces the bounds' (Gammell et
+    // al. 2018), so the neighbourhoods keep shrinking as the samples concentrate.
+    const double g = options_.gamma_m > 0.0 || informedVolume() >= volume
+                         ? gamma
+                         : gamma * std::cbrt(informedVolume() / volume);
+    const double r = g * std::cbrt(std::log(n) / n);
+    return options_.use_epsilon ? std::min(r, eps) : r;
+  };
+
+  // Adds x under its cheapest free neighbour (its nearest node `near` among the candidates) and
+  // rewires the neighbours through it. Returns its index, or -1 when no candidate sees it.
+  auto insert = [&](const Vec3& x, std::int32_t near) -> std::int32_t {
+    const double r = radius();
+    std::vector<std::size_t> hood = tree.index.withinRadius(x, r);
+    if (std::find(hood.begin(), hood.end(), static_cast<std::size_t>(near)) == hood.end()) {
+      hood.push_back(static_cast<std::size_t>(near));
+    }
+    std::vector<std::pair<double, std::int32_t>> by_cost;
+    by_cost.reserve(hood.size());
+    for (const auto h : hood) {
+      const auto i = static_cast<std::int32_t>(h);
+      by_cost.emplace_back(tree.costOf(i) + (x - tree.at(i)).norm(), i);
+    }
+    std::sort(by_cost.begin(), by_cost.end());
+    std::int32_t parent = -1;
+    for (const auto& [c, i] : by_cost) {
+      if (counted.isSegmentFree(tree.at(i), x)) {
+        parent = i;
+        break;
+      }
+    }
+    if (parent < 0) return -1;
+    const std::int32_t added = tree.add(x, parent);
+    const double cost_new = tree.costOf(added);
+    for (const auto& [c, i] : by_cost) {
+      if (i == parent) continue;
+      const double via = cost_new + (tree.at(i) - x).norm();
+      if (via < tree.costOf(i) - 1e-12 && counted.isSegmentFree(x, tree.at(i))) {
+        tree.reparent(i, added);
+      }
+    }
+    return added;
+  };
+
+  while (!termination.shouldStop(result.stats.iterations)) {
+    ++result.stats.iterations;
+    Vec3 q;
+    if (rng_.uniform01() < options_.goal_bias) {
+      q = goal;
+      ++result.stats.samples;
+    } else if (options_.informed && found) {
+      const double c_best = tree.costOf(goal_node);
+      // Sample the smaller of the two sets, reject outside the other.
+      const bool in_ellipsoid = informedVolume() < volume;
+      for (int attempt = 0;; ++attempt) {
+        ++result.stats.samples;
+        if (in_ellipsoid) {
+          q = sampleProlateHyperspheroid(start, goal, c_best, rng_);
+          if (bounds.contains(q)) break;
+        } else {
+          q = uniformIn(bounds, rng_);
+          if ((q - start).norm() + (q - goal).norm() <= c_best) break;
+        }
+        if (attempt == 10000) {  // numerically empty intersection: fall back to the bounds
+          q = uniformIn(bounds, rng_);
+          break;
+        }
+      }
+    } else {
+      q = uniformIn(bounds, rng_);
+      ++result.stats.samples;
+    }
+    const auto near = static_cast<std::int32_t>(tree.index.nearest(q));
+    const Vec3 from = tree.at(near);
+    const double d = (q - from).norm();
+    if (d <= 0.0) continue;
+    const Vec3 x = options_.use_epsilon && d > eps ? Vec3(from + (q - from) * (eps / d)) : q;
+    if (!counted.isSegmentFree(from, x)) continue;
+    const std::int32_t added = insert(x, near);
+    if (added < 0 || goal_node >= 0) continue;
+    if (x == goal) {
+      goal_node = added;
+    } else {
+      const double reach = options_.use_epsilon ? eps : radius();
+      if ((goal - x).norm() <= reach && counted.isSegmentFree(x, goal)) {
+        goal_node = insert(goal, added);
+      }
+    }
+    if (goal_node >= 0) {
+      found = true;
+      const auto first = tree.pathTo(goal_node);
+      result.stats.cost_found_m = pathCost_m(first);
+      result.stats.waypoints_found = first.size();
+    }
+  }
+  result.stats.find_s = secondsSince(t0);
+  result.stats.nodes_a_found = tree.position.size();
+  result.stats.nodes_a = tree.position.size();
+  if (!found) {
+    result.status = PlannerStatus::kTimeout;
+    return finish();
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+  std::vector<Vec3> path = tree.pathTo(goal_node);
+  if (options_.certify && !certifyPathRepairing(checker, path)) {
+    result.status = PlannerStatus::kUncertified;
+    path.clear();
+  }
+  result.stats.shorten_s = secondsSince(t1);
+  result.stats.waypoints = path.size();
+  result.stats.cost_m = pathCost_m(path);
+  result.path = std::move(path);
+  return finish();
+}
+
+}  // namespace rope::planner
