@@ -2,6 +2,7 @@
 # no Bullet, OctoMap, PCL or GL header may be included here.
 rope_add_library(planner
   SOURCES
+    src/a_star.cc
     src/analytic_world.cc
     src/certify.cc
     src/collision_checker.cc
