@@ -7,6 +7,7 @@ rope_add_library(planner
     src/certify.cc
     src/collision_checker.cc
     src/nearest_neighbors.cc
+    src/path_shorteners.cc
     src/plan_result.cc
     src/rope_shortener.cc
     src/rrt.cc

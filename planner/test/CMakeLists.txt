@@ -11,3 +11,4 @@ rope_add_test(planner_ompl_peer_test SOURCES ompl_peer_test.cc DEPS rope::planne
 rope_add_test(planner_rrt_test SOURCES rrt_test.cc DEPS rope::planner)
 rope_add_test(planner_rrt_star_test SOURCES rrt_star_test.cc DEPS rope::planner)
 rope_add_test(planner_a_star_test SOURCES a_star_test.cc DEPS rope::planner)
+rope_add_test(planner_path_shorteners_test SOURCES path_shorteners_test.cc DEPS rope::planner)
