@@ -76,8 +76,16 @@ struct PlannerConfig {
 
 /// Every name makePlanner accepts: "rrt-rope" (default), "rrt-rope-eps" (classic epsilon
 /// search, then rope shortening), "rrt-connect" (our search without epsilon, no shortening),
-/// "rrt-connect-eps" (classic, no shortening), and the OMPL peers.
+/// "rrt-connect-eps" (classic, no shortening); the baselines of rope::planner, all with
+/// epsilon_m = delta_m: "rrt" (rrt.h), "rrt-star", "informed-rrt-star",
+/// "informed-rrt-star-noeps" (rrt_star.h), "a-star" (a_star.h, default 0.2 m lattice),
+/// "rrt-connect-partial-shortcut", "rrt-connect-node-pruning", "rrt-connect-elastic-strips"
+/// (path_shorteners.h: our search without epsilon, then that shortener); and the OMPL peers.
 [[nodiscard]] std::vector<std::string> plannerNames();
+/// True for the anytime planners, which run until their termination condition and so should be
+/// given a time budget rather than a deadline: "ompl-informedrrtstar", "ompl-bitstar",
+/// "rrt-star", "informed-rrt-star", "informed-rrt-star-noeps".
+[[nodiscard]] bool isAnytimePlanner(const std::string& name);
 /// Builds a planner by name. @throws std::invalid_argument on an unknown name or bad config.
 [[nodiscard]] std::unique_ptr<Planner> makePlanner(const std::string& name,
                                                    const PlannerConfig& config);
