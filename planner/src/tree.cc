@@ -6,14 +6,12 @@ namespace rope::planner {
 
 Tree::Tree(TreeId id, const Vec3& root_m) : id_(id) {
   nodes_.push_back({root_m, -1, 0.0});
-  index_.add(root_m);
 }
 
 std::int32_t Tree::add(const Vec3& p, std::int32_t parent) {
   const double cost = nodes_[static_cast<std::size_t>(parent)].cost_m +
                       (p - nodes_[static_cast<std::size_t>(parent)].position_m).norm();
   nodes_.push_back({p, parent, cost});
-  index_.add(p);
   return static_cast<std::int32_t>(nodes_.size() - 1);
 }
 
@@ -58,6 +56,8 @@ void Tree::recomputeCosts() {
 }
 
 std::int32_t Tree::nearest(const Vec3& q) const {
+  // Same insertion order as eager indexing, so the same k-d tree and the same answers.
+  while (index_.size() < nodes_.size()) index_.add(nodes_[index_.size()].position_m);
   return static_cast<std::int32_t>(index_.nearest(q));
 }
 

@@ -21,7 +21,9 @@ struct TreeNode {
   double cost_m = 0.0;  ///< path length from the root through the parents
 };
 
-/// A rooted tree. Not copyable (it owns a k-d tree); movable.
+/// A rooted tree. Not copyable (it owns a k-d tree); movable. Nodes enter the k-d tree lazily, at
+/// the next nearest() call, so that nodes added after the search (by the shortener) cost no
+/// index insertion; nearest() is therefore not safe to call from several threads at once.
 class Tree {
  public:
   Tree(TreeId id, const Vec3& root_m);
@@ -48,7 +50,7 @@ class Tree {
  private:
   TreeId id_;
   std::vector<TreeNode> nodes_;
-  NearestNeighbors index_;
+  mutable NearestNeighbors index_;  ///< holds nodes_[0 .. index_.size())
 };
 
 }  // namespace rope::planner
