@@ -18,10 +18,15 @@ namespace {
 constexpr float kFar = std::numeric_limits<float>::infinity();
 constexpr unsigned char kUnknown = 0, kFree = 1, kOccupied = 2;
 
-// Squared distance transform of one line (Felzenszwalb and Huttenlocher): d[q] = min_p f[p] +
-// (q - p)^2, over the p with finite f. v and z are scratch of size n and n + 1.
-void distanceTransform1d(const float* f, std::size_t stride, int n, float* d, std::vector<int>& v,
-                         std::vector<double>& z, std::vector<float>& line) {
+// One line of the separable squared distance transform from cell centres to blocked voxel *boxes*
+// (half-size 1/2 in grid units): d[x] = min_q f[q] + g(x - q) with g(0) = 0 and
+// g(n) = (|n| - 1/2)^2. For q < x, g(x - q) = (y - q)^2 at y = x - 1/2, and for q > x at
+// y = x + 1/2 (the other half-offset only gives more), so d[x] = min(f[x], E(x - 1/2), E(x + 1/2))
+// where E(y) = min_q f[q] + (y - q)^2 is the lower envelope of parabolas of Felzenszwalb and
+// Huttenlocher ("Distance transforms of sampled functions", 2012). v, z and env are scratch.
+void boxDistanceTransform1d(const float* f, std::size_t stride, int n, float* d,
+                            std::vector<int>& v, std::vector<double>& z, std::vector<double>& env,
+                            std::vector<float>& line) {
   line.resize(n);
   for (int q = 0; q < n; ++q) line[q] = f[q * stride];
   int k = -1;
@@ -44,11 +49,17 @@ void distanceTransform1d(const float* f, std::size_t stride, int n, float* d, st
     for (int q = 0; q < n; ++q) d[q * stride] = kFar;
     return;
   }
+  // The envelope at the half-integers y = m - 1/2, m = 0..n.
+  env.resize(n + 1);
   int j = 0;
+  for (int m = 0; m <= n; ++m) {
+    const double y = m - 0.5;
+    while (z[j + 1] < y) ++j;
+    const double dy = y - v[j];
+    env[m] = dy * dy + line[v[j]];
+  }
   for (int q = 0; q < n; ++q) {
-    while (z[j + 1] < q) ++j;
-    const double dq = q - v[j];
-    d[q * stride] = static_cast<float>(dq * dq + line[v[j]]);
+    d[q * stride] = static_cast<float>(std::min({static_cast<double>(line[q]), env[q], env[q + 1]}));
   }
 }
 
@@ -133,18 +144,26 @@ PlanningMap::PlanningMap(const octomap::OcTree& tree, PlanningMapOptions options
                       [&](const tbb::blocked_range<std::size_t>& r) {
                         std::vector<int> v(len);
                         std::vector<double> z(len + 1);
+                        std::vector<double> env;
                         std::vector<float> line;
                         for (std::size_t l = r.begin(); l != r.end(); ++l) {
                           const std::size_t iu = l % dims_[u], iw = l / dims_[u];
                           float* base = distance_m_.data() + iu * su + iw * sw;
-                          distanceTransform1d(base, stride, len, base, v, z, line);
+                          boxDistanceTransform1d(base, stride, len, base, v, z, env, line);
                         }
                       });
   };
   pass(0);
   pass(1);
   pass(2);
-  for (float& d : distance_m_) d = std::isfinite(d) ? static_cast<float>(std::sqrt(d) * h) : kFar;
+  // Metres, rounded down so that every stored value stays a lower bound despite float rounding.
+  for (float& d : distance_m_) {
+    d = std::isfinite(d) ? static_cast<float>(std::sqrt(static_cast<double>(d)) * h * (1.0 - 1e-6))
+                         : kFar;
+  }
+  inv_resolution_ = 1.0 / h;
+  half_diagonal_m_ = 0.5 * std::sqrt(3.0) * h;
+  strides_ = {1, dims_.x(), static_cast<std::ptrdiff_t>(dims_.x()) * dims_.y()};
 }
 
 PlanningMap::~PlanningMap() = default;
@@ -190,24 +209,68 @@ double PlanningMap::clearance_m(const planner::Vec3& p) const {
   return obstacleDistance_m(p) - inflation_m_;
 }
 
+// D(p) denotes the distance from p to the union of blocked voxel boxes, and E the stored D at the
+// cell centres (rounded down). Two lower bounds, of which the larger is returned:
+// - the cone: D is 1-Lipschitz, so D(p) >= E(c) - |p - c| for the centre c of p's cell;
+// - the interpolation: on the cube of the 8 centres around p, D >= r > 0 with
+//   r = min(E) - half-diagonal (every point of the cube is within a half-diagonal of a corner).
+//   There D is a minimum of distances to points at least r away, each of Hessian <= 1/r, so
+//   D - |x|^2 / (2r) is concave and its trilinear interpolation lies below it (Jensen; trilinear
+//   weights reproduce linear functions). As the interpolation of |x|^2 exceeds |x|^2 by
+//   h^2 sum_a t_a (1 - t_a), D(p) >= trilinear(E)(p) - h^2 / (2r) sum_a t_a (1 - t_a).
+//   This bound is continuous inside a cube and has no dip at the cell borders, where the cone
+//   loses up to a half-diagonal: taut paths see a smooth wall instead of one scallop per voxel.
+double PlanningMap::lowerBound(const planner::Vec3& p, double enough_m) const {
+  const Eigen::Vector3d g = (p - grid_min_m_) * inv_resolution_;  // >= 0 inside bounds_
+  Eigen::Vector3i c;
+  for (int a = 0; a < 3; ++a) {
+    c[a] = std::clamp(static_cast<int>(g[a]), pad_, dims_[a] - 1 - pad_);
+  }
+  const std::size_t i = static_cast<std::size_t>(c.x() * strides_[0] + c.y() * strides_[1] +
+                                                 c.z() * strides_[2]);
+  if (blocked_[i] != 0) return 0.0;
+  const double e = distance_m_[i];
+  if (e - half_diagonal_m_ > enough_m) return e - half_diagonal_m_;  // the cone's worst case
+  double best = e - (g - c.cast<double>() - Eigen::Vector3d::Constant(0.5)).norm() * resolution_m_;
+  if (best > enough_m) return best;
+  Eigen::Vector3i l;
+  Eigen::Vector3d t;
+  for (int a = 0; a < 3; ++a) {
+    const double u = g[a] - 0.5;  // >= -0.5
+    l[a] = static_cast<int>(u + 1.0) - 1;  // floor
+    t[a] = u - l[a];
+    if (l[a] < 0 || l[a] + 1 >= dims_[a]) return std::max(0.0, best);
+  }
+  const float* v = distance_m_.data() + l.x() * strides_[0] + l.y() * strides_[1] + l.z() * strides_[2];
+  const std::ptrdiff_t sy = strides_[1], sz = strides_[2];
+  const double v000 = v[0], v100 = v[1], v010 = v[sy], v110 = v[sy + 1];
+  const double v001 = v[sz], v101 = v[sz + 1], v011 = v[sz + sy], v111 = v[sz + sy + 1];
+  const double r = std::min({v000, v100, v010, v110, v001, v101, v011, v111}) - half_diagonal_m_;
+  if (r > 0.0) {
+    const double x00 = v000 + t.x() * (v100 - v000), x10 = v010 + t.x() * (v110 - v010);
+    const double x01 = v001 + t.x() * (v101 - v001), x11 = v011 + t.x() * (v111 - v011);
+    const double y0 = x00 + t.y() * (x10 - x00), y1 = x01 + t.y() * (x11 - x01);
+    const double interp = y0 + t.z() * (y1 - y0);
+    const double spread = t.x() * (1 - t.x()) + t.y() * (1 - t.y()) + t.z() * (1 - t.z());
+    best = std::max(best, interp - resolution_m_ * resolution_m_ / (2.0 * r) * spread);
+  }
+  return std::max(0.0, best);
+}
+
 double PlanningMap::obstacleDistance_m(const planner::Vec3& p) const {
   if (!p.allFinite() || !bounds_.contains(p)) return 0.0;
-  Eigen::Vector3d centre;
-  const std::size_t i = cellIndex(p, &centre);
-  if (blocked_[i] != 0) return 0.0;
-  // Nearest blocked box is at least (distance between centres - its half-diagonal) from the cell
-  // centre, and p is at most one half-diagonal from that centre.
-  const double half_diagonal = 0.5 * std::sqrt(3.0) * resolution_m_;
-  return std::max(0.0, static_cast<double>(distance_m_[i]) - half_diagonal - (p - centre).norm());
+  return lowerBound(p, std::numeric_limits<double>::infinity());
 }
 
 namespace {
 // Below this excess clearance a point counts as blocked: keeps isSegmentFree's steps finite.
-double minStep(double resolution_m) { return 1e-4 * resolution_m; }
+double minStep(double resolution_m) { return 0.05 * resolution_m; }
 }  // namespace
 
 bool PlanningMap::isFree(const planner::Vec3& p) const {
-  return clearance_m(p) > minStep(resolution_m_);
+  if (!p.allFinite() || !bounds_.contains(p)) return false;
+  const double threshold = inflation_m_ + minStep(resolution_m_);
+  return lowerBound(p, threshold) > threshold;
 }
 
 bool PlanningMap::isSegmentFree(const planner::Vec3& a, const planner::Vec3& b) const {
@@ -215,9 +278,12 @@ bool PlanningMap::isSegmentFree(const planner::Vec3& a, const planner::Vec3& b) 
   const double length = (b - a).norm();
   const planner::Vec3 u = length > 0.0 ? planner::Vec3((b - a) / length) : planner::Vec3::Zero();
   const double eps = minStep(resolution_m_);
+  // Far from obstacles a cone bound is a good enough step; near them the full bound.
+  const double enough = inflation_m_ + resolution_m_;
   double t = 0.0;
   while (true) {
-    const double excess = clearance_m(a + t * u);
+    // Inside bounds_ (a box) like both ends.
+    const double excess = lowerBound(a + t * u, enough) - inflation_m_;
     if (excess <= eps) return false;
     if (t >= length) return true;
     // Every point within `excess` of a + t u keeps a clearance above the inflation.

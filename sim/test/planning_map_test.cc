@@ -180,6 +180,41 @@ TEST(PlanningMapSegments, GrazingAnInflatedCornerIsRejected) {
   EXPECT_FALSE(map.isSegmentFree(mid, mid));
 }
 
+// Near a convex obstacle the bound is tight: within the interpolation's correction
+// 3 h^2 / (8 r), r = D - 2 half-diagonals, of the true distance D (planning_map.cc), and smooth:
+// no dip of up to a half-diagonal at every voxel border as a centre-distance cone would have.
+TEST(PlanningMapBound, TightAndSmoothNearAVoxel) {
+  const octomap::OcTree tree = singleVoxelMap({0.05, 0.05, 0.05});
+  const PlanningMap map(tree, {});
+  const Box voxel{Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(0.1)};
+  const double h = 0.1, hd = 0.5 * std::sqrt(3.0) * h;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.2, 1.3);  // the voxel is nearer than the map's border
+  int tested = 0;
+  double worst = 0.0;
+  for (int t = 0; t < 20000; ++t) {
+    const Eigen::Vector3d p(u(rng), u(rng), u(rng));
+    const double truth = boxDistance(p, voxel);
+    if (truth < 0.3 || truth > 1.5) continue;
+    ++tested;
+    const double bound = map.obstacleDistance_m(p);
+    ASSERT_LE(bound, truth + 1e-9) << p.transpose();
+    const double allowed = 3.0 * h * h / (8.0 * (truth - 2.0 * hd)) + 1e-5;
+    ASSERT_GE(bound, truth - allowed) << p.transpose();
+    worst = std::max(worst, truth - bound);
+  }
+  EXPECT_GT(tested, 1000);
+  // Along a line at 0.6 m from the voxel's face, across a dozen voxel borders, the bound stays
+  // within a few millimetres of the truth.
+  double dip = 0.0;
+  for (double y = -0.6; y <= 0.7; y += 0.0037) {
+    const Eigen::Vector3d p(0.7, y, 0.05);
+    dip = std::max(dip, boxDistance(p, voxel) - map.obstacleDistance_m(p));
+  }
+  EXPECT_LT(dip, 0.005);
+  EXPECT_LT(worst, 0.03);
+}
+
 TEST(PlanningMapSegments, OutsideBoundsIsBlocked) {
   const octomap::OcTree tree = singleVoxelMap({0.05, 0.05, 0.05});
   const PlanningMap map(tree, {});

@@ -7,6 +7,8 @@
 
 #include "rope/planner/collision_checker.h"
 
+#include <array>
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,10 +31,14 @@ struct PlanningMapOptions {
 
 /// A planner::CollisionChecker over an OcTree. At construction the map's bounding box is rasterised
 /// at the map resolution (occupied, free, unknown), and an exact Euclidean distance transform
-/// (Felzenszwalb and Huttenlocher, "Distance transforms of sampled functions", 2012) gives, for every
-/// cell centre, the distance to the nearest blocked cell centre. From it obstacleDistance_m(p) is a
-/// lower bound on the distance from p to the nearest blocked voxel box (the cell's distance minus
-/// the half-diagonals of two voxels); clearance_m(p), as CollisionChecker asks, is that bound minus
+/// (Felzenszwalb and Huttenlocher, "Distance transforms of sampled functions", 2012, with a
+/// half-cell offset) gives, for every cell centre, the exact distance to the nearest blocked voxel
+/// box. From it obstacleDistance_m(p) is a lower bound on the distance from p to the nearest
+/// blocked voxel box: the larger of the centre's distance minus |p - centre| and a corrected
+/// trilinear interpolation of the 8 surrounding centres (planning_map.cc proves both), which
+/// is smooth across voxel borders and loses at most 3 h^2 / (8 r) at distance r from blocked space
+/// (h the resolution; 2.5 cm at h = 0.2 m, r = 0.6 m); clearance_m(p), as CollisionChecker asks,
+/// is that bound minus
 /// radius + margin (the distance to the inflated obstacles), and a point is free when it is
 /// positive. isSegmentFree() steps along the segment by the clearance, so it is
 /// conservative: it never reports free a segment with a point within radius + margin of a blocked
@@ -75,6 +81,9 @@ class PlanningMap final : public planner::CollisionChecker {
 
  private:
   [[nodiscard]] std::size_t cellIndex(const planner::Vec3& p, Eigen::Vector3d* centre) const;
+  /// obstacleDistance_m for a finite p inside bounds(), or any smaller lower bound that still
+  /// exceeds enough_m (cheaper: the interpolation is skipped when a cone bound suffices).
+  [[nodiscard]] double lowerBound(const planner::Vec3& p, double enough_m) const;
 
   PlanningMapOptions options_;
   double resolution_m_ = 0.0;
@@ -83,7 +92,10 @@ class PlanningMap final : public planner::CollisionChecker {
   Eigen::Vector3d grid_min_m_;           ///< corner of cell (0, 0, 0), padding included
   Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();
   int pad_ = 0;
-  std::vector<float> distance_m_;        ///< per cell: distance between centres to nearest blocked
+  double inv_resolution_ = 0.0;
+  double half_diagonal_m_ = 0.0;
+  std::array<std::ptrdiff_t, 3> strides_{};  ///< cell index steps along x, y, z
+  std::vector<float> distance_m_;        ///< per cell: from its centre to the nearest blocked box
   std::vector<unsigned char> blocked_;   ///< per cell
 };
 
