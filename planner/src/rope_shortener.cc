@@ -28,6 +28,14 @@ void ShortenOptions::validate() const {
     throw std::invalid_argument("ShortenOptions: convergence_ratio: must be in [0, 1) (got " +
                                 std::to_string(convergence_ratio) + ")");
   }
+  if (!std::isfinite(shift_wraps_m) || shift_wraps_m < 0.0) {
+    throw std::invalid_argument("ShortenOptions: shift_wraps_m: must be >= 0 and finite (got " +
+                                std::to_string(shift_wraps_m) + ")");
+  }
+  if (!std::isfinite(wrap_gap_m) || wrap_gap_m <= 0.0) {
+    throw std::invalid_argument("ShortenOptions: wrap_gap_m: must be positive and finite (got " +
+                                std::to_string(wrap_gap_m) + ")");
+  }
   if (!std::isfinite(min_gain_m) || min_gain_m < 0.0) {
     throw std::invalid_argument("ShortenOptions: min_gain_m: must be >= 0 and finite (got " +
                                 std::to_string(min_gain_m) + ")");
@@ -38,6 +46,7 @@ namespace {
 
 constexpr std::int8_t kNoTree = -1;
 
+
 struct Elem {
   Vec3 p;
   std::int8_t tree;  // kNoTree, 0 (A) or 1 (B)
@@ -47,9 +56,11 @@ struct Elem {
 
 class Shortener {
  public:
+  // reference_length_m: the length the convergence ratios refer to (0: the given path's).
   Shortener(const CollisionChecker& checker, Forest* forest, const ShortenOptions& options,
-            ShortenStats& stats)
-      : checker_(checker), forest_(forest), opt_(options), stats_(stats) {}
+            ShortenStats& stats, double reference_length_m = 0.0)
+      : checker_(checker), forest_(forest), opt_(options), stats_(stats),
+        reference_length_m_(reference_length_m) {}
 
   void initFromForest() {
     const auto a = forest_->a.pathToRoot(forest_->connect_a);
@@ -70,14 +81,21 @@ class Shortener {
   std::vector<Vec3> run() {
     recomputeLengths(0);
     // A pass or a round that gains less than this has converged.
-    const double tol = opt_.convergence_ratio * len_.back();
-    const double refine_tol = opt_.refine_convergence_ratio * len_.back();
+    const double reference = reference_length_m_ > 0.0 ? reference_length_m_ : len_.back();
+    const double tol = opt_.convergence_ratio * reference;
+    const double refine_tol = opt_.refine_convergence_ratio * reference;
     for (std::uint32_t round = 0; round <= opt_.max_refine_rounds; ++round) {
       for (std::uint32_t pass = 0; pass < opt_.max_passes; ++pass) {
         ++stats_.passes;
         const double before = len_.back();
         const bool improved = ropePass();
         stats_.cost_after_pass_m.push_back(len_.back());
+        // After the first pass the wraps are few corners: cheap to move (see shiftWraps).
+        if (round == 0 && pass == 0 && opt_.shift_wraps_m > 0.0 && opt_.converge &&
+            !opt_.shift_when_converged) {
+          shiftWraps();
+          stats_.cost_after_pass_m.push_back(len_.back());
+        }
         if (!improved || !opt_.converge || before - len_.back() <= tol) break;
       }
       if (!opt_.refine_corners || !opt_.converge) break;
@@ -91,6 +109,10 @@ class Shortener {
       }
       // More rope passes only if the refinement moved the path by more than the tolerance.
       if (before_refine - len_.back() <= tol) break;
+    }
+    if (opt_.shift_when_converged && opt_.shift_wraps_m > 0.0 && opt_.converge) {
+      shiftWraps();
+      stats_.cost_after_pass_m.push_back(len_.back());
     }
     if (forest_ != nullptr) {
       forest_->a.recomputeCosts();
@@ -286,6 +308,106 @@ class Shortener {
     return false;
   }
 
+  // Whether the path turns at element k by more than a negligible amount.
+  bool turnsAt(std::size_t k) const {
+    return len_[k + 1] - len_[k - 1] - (path_[k + 1].p - path_[k - 1].p).norm() > 1e-5;
+  }
+
+  // Rigid lateral shifts of each wrap (a run of turning elements): the run is moved by s along
+  // the normal of the plane of its two legs, re-shortened on its own between the legs' far ends,
+  // and kept when the result is shorter. A rope pulled over a rounded edge settles wherever the
+  // first path crossed it; shortcuts and corner cuts only tighten it there, and sliding single
+  // corners cannot move a wrap made of many. See ShortenOptions::shift_wraps_m.
+  void shiftWraps() {
+    ShortenOptions sub_options = opt_;
+    sub_options.shift_wraps_m = 0.0;
+    // Re-shortened like the path it is compared with: by passes alone after the first pass, by
+    // passes and corner refinement after convergence.
+    if (!opt_.shift_when_converged) sub_options.refine_corners = false;
+    std::size_t k = 1;
+    std::size_t anchor = 0;  // far end of the incoming leg
+    while (k + 1 < path_.size()) {
+      if (!turnsAt(k)) {
+        ++k;
+        continue;
+      }
+      // The run [p, q]: turning elements, gaps shorter than wrap_gap_m.
+      const std::size_t p = k;
+      std::size_t q = k;
+      for (std::size_t m = k + 1; m + 1 < path_.size(); ++m) {
+        if (len_[m] - len_[q] > opt_.wrap_gap_m) break;
+        if (turnsAt(m)) q = m;
+      }
+      std::size_t far = q + 1;
+      while (far + 1 < path_.size() && !turnsAt(far)) ++far;
+      const std::size_t a = anchor;
+      const std::size_t b = far;
+      const Vec3 normal = (path_[p].p - path_[a].p).cross(path_[b].p - path_[q].p);
+      bool shifted = false;
+      if (normal.norm() > 1e-9) {
+        const Vec3 e = normal.normalized();
+        std::uint32_t trials = 0;
+        for (double step = opt_.shift_wraps_m; step >= 0.25 * opt_.shift_wraps_m && !shifted; step *= 0.5) {
+          for (const double s : {step, -step}) {
+            if (trials++ >= opt_.max_shift_trials) break;
+            std::vector<Vec3> trial{path_[a].p};
+            for (std::size_t m = p; m <= q; ++m) trial.push_back(path_[m].p + s * e);
+            trial.push_back(path_[b].p);
+            if (!trialFree(trial)) continue;
+            ShortenStats sub_stats;
+            Shortener sub(checker_, nullptr, sub_options, sub_stats, len_.back());
+            sub.initFromPath(trial);
+            const std::vector<Vec3> shorter = sub.run();
+            stats_.segment_checks += sub_stats.segment_checks;
+            stats_.probe_points += sub_stats.probe_points;
+            stats_.piece_certifications += sub_stats.piece_certifications;
+            stats_.cached_blocked_hits += sub_stats.cached_blocked_hits;
+            if (pathCost_m(shorter) >= len_[b] - len_[a] - opt_.min_gain_m) continue;
+            std::vector<Vec3> between = resampled(shorter);
+            if (!chainFree(path_[a].p, between, path_[b].p)) continue;
+            ++stats_.wrap_shifts;
+            last_splice_size_ = between.size();
+            splice(a, b, between);
+            shifted = true;
+            break;
+          }
+        }
+      }
+      if (shifted) {
+        // The old b is now at a + 1 + between.size(); the last turning element before it is the
+        // next wrap's anchor.
+        k = a + 1 + last_splice_size_;
+        anchor = k - 1;
+        while (anchor > a && !turnsAt(anchor)) --anchor;
+        continue;
+      }
+      anchor = q;
+      k = q + 1;
+    }
+  }
+
+  // Whether every segment of a trial polyline is free.
+  bool trialFree(const std::vector<Vec3>& pts) {
+    for (std::size_t m = 0; m + 1 < pts.size(); ++m) {
+      if (!segmentFree(pts[m], pts[m + 1])) return false;
+    }
+    return true;
+  }
+
+  // The interior points of `pts` with every segment split into pieces of at most delta.
+  std::vector<Vec3> resampled(const std::vector<Vec3>& pts) const {
+    std::vector<Vec3> out;
+    for (std::size_t m = 0; m + 1 < pts.size(); ++m) {
+      if (m > 0) out.push_back(pts[m]);
+      const double dist = (pts[m + 1] - pts[m]).norm();
+      const auto pieces = std::max<long>(1, static_cast<long>(std::ceil(dist / opt_.delta_m)));
+      for (long n = 1; n < pieces; ++n) {
+        out.push_back(pts[m] + (pts[m + 1] - pts[m]) * (static_cast<double>(n) / static_cast<double>(pieces)));
+      }
+    }
+    return out;
+  }
+
   // Replaces the elements strictly between i and j by new points, rewiring the trees.
   void splice(std::size_t i, std::size_t j, const std::vector<Vec3>& between) {
     ++stats_.shortcuts;
@@ -332,6 +454,8 @@ class Shortener {
   std::unordered_set<std::uint64_t> blocked_;
   std::vector<Vec3> between_;
   std::uint32_t uid_ = 0;
+  std::size_t last_splice_size_ = 0;
+  double reference_length_m_;
 };
 
 }  // namespace

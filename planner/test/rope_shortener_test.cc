@@ -1,5 +1,6 @@
 #include "rope/planner/rope_shortener.h"
 
+#include "rope/planner/analytic_world.h"
 #include "rope/planner/plan_result.h"
 #include "test_worlds.h"
 
@@ -7,6 +8,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace rope::planner {
 namespace {
@@ -52,6 +54,49 @@ TEST(ShortenPath, DetourAroundPillarReachesTheOptimum) {
   }
   expectNonIncreasing(stats.cost_after_pass_m, pathCost_m(detour));
   EXPECT_GT(stats.shortcuts, 0u);
+}
+
+// A wall to climb over whose top is 2 m lower for y > 0. A path over the high part stays there
+// under shortcuts and corner cuts (its two corners sit on the high top edges); the wrap shift
+// moves it sideways onto the low part.
+TEST(ShortenPath, WrapShiftMovesTheCrossingToALowerPass) {
+  AnalyticWorld world({Vec3(0, -5, 0), Vec3(10, 5, 10)});
+  world.addBox(Vec3(4.7, -5, 0), Vec3(5.3, 0, 8));
+  world.addBox(Vec3(4.7, 0, 0), Vec3(5.3, 5, 6));
+  const Vec3 start(1, -0.5, 1), goal(9, -0.5, 1);
+  const std::vector<Vec3> over_high{start, Vec3(4.7, -0.5, 8.01), Vec3(5.3, -0.5, 8.01), goal};
+  ShortenOptions o = withDelta(0.5);
+  o.shift_wraps_m = 0.0;
+  const auto stays = shortenPath(world, over_high, o);
+  EXPECT_GT(pathCost_m(stays), 16.0);
+  o.shift_wraps_m = 0.8;
+  ShortenStats stats;
+  const auto moved = shortenPath(world, over_high, o, &stats);
+  EXPECT_GE(stats.wrap_shifts, 1u);
+  // Over the low top edges near y = 0: 2 * |(3.7, 0.5, 5)| + 0.6 = 13.08 m.
+  EXPECT_LT(pathCost_m(moved), 13.4);
+  for (std::size_t i = 0; i + 1 < moved.size(); ++i) {
+    ASSERT_TRUE(world.isSegmentFree(moved[i], moved[i + 1]));
+  }
+  expectNonIncreasing(stats.cost_after_pass_m, pathCost_m(over_high));
+}
+
+TEST(ShortenOptions, BadShiftOptionsNameTheField) {
+  ShortenOptions o;
+  o.shift_wraps_m = -1.0;
+  EXPECT_THROW(
+      {
+        try {
+          o.validate();
+        } catch (const std::invalid_argument& e) {
+          EXPECT_NE(std::string(e.what()).find("shift_wraps_m"), std::string::npos);
+          throw;
+        }
+      },
+      std::invalid_argument);
+  o = ShortenOptions{};
+  o.wrap_gap_m = 0.0;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
 }
 
 TEST(ShortenPath, WithoutConvergenceDoesOnePass) {

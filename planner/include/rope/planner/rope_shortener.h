@@ -39,6 +39,13 @@
 ///   clearance gradient) removed, so that a rope held on an edge at the wrong height can slide
 ///   along it, which shortcuts between existing nodes cannot do. Rope passes then run again, and
 ///   so on until nothing improves. All of this only ever lowers the cost.
+/// - Wrap shifts (options.shift_wraps_m), after the first pass (or after convergence, with
+///   options.shift_when_converged): a rope pulled over a rounded edge
+///   settles where the first path happened to cross it, and shortcuts between its nodes only
+///   tighten it there; on a stope's brow the crossing decides most of what separates one seed's
+///   cost from another's. Each run of corners is moved rigidly sideways (along the normal of the
+///   plane of its two legs), both ways, re-shortened by rope passes between the far ends of its
+///   legs, and the shift is kept when the result is shorter and every new piece is free.
 /// Every accepted segment was checked with isSegmentFree, so the output is free whenever the
 /// checker is exact or conservative; the cost never increases.
 
@@ -79,6 +86,18 @@ struct ShortenOptions {
   /// returned path certifiable segment by segment. Costs a short walk per piece of each
   /// accepted shortcut.
   bool certify_pieces = true;
+  /// After the first pass (with converge), each wrap (a run of corners whose gaps are below
+  /// wrap_gap_m) is moved rigidly by +shift_wraps_m and -shift_wraps_m (then half of it, ... up
+  /// to max_shift_trials trials) along the normal of the plane of its two legs, re-shortened by
+  /// rope passes between the legs' far ends, and kept when shorter (see file comment). 0 turns
+  /// it off.
+  double shift_wraps_m = 0.8;
+  double wrap_gap_m = 1.0;             ///< corners closer than this along the path form one wrap
+  std::uint32_t max_shift_trials = 2;  ///< cap on shift trials per wrap (0: none)
+  /// Shift the wraps after full convergence instead, each trial re-shortened with corner
+  /// refinement too: on the env2 map the median cost drops further (about 0.1%) but the
+  /// shortening takes about twice as long, so it is off by default.
+  bool shift_when_converged = false;
   /// @throws std::invalid_argument naming the field and value on a bad value.
   void validate() const;
 };
@@ -91,6 +110,7 @@ struct ShortenStats {
   std::uint64_t cached_blocked_hits = 0;   ///< blocked pairs answered from memory
   std::uint64_t shortcuts = 0;             ///< shortcuts applied
   std::uint64_t passes = 0;                ///< passes over the path
+  std::uint64_t wrap_shifts = 0;           ///< lateral wrap shifts kept
   std::vector<double> cost_after_pass_m;   ///< cost after each pass, then after refinement
 };
 
