@@ -15,7 +15,7 @@ TEST(OmplPeer, EveryPeerSolvesThePillarWithACertifiedPath) {
   for (const auto& name : plannerNames()) {
     auto planner = makePlanner(name, PlannerConfig{0.3, 3});
     EXPECT_EQ(planner->name(), name);
-    const bool anytime = name == "ompl-informedrrtstar" || name == "ompl-bitstar";
+    const bool anytime = isAnytimePlanner(name);
     // Anytime planners run until the limit; OMPL counts one iteration per termination check.
     const auto t = TerminationCondition::afterIterations(anytime ? 3000 : 200000);
     const PlanResult r = planner->solve(*s.world, s.start, s.goal, t);
