@@ -77,8 +77,26 @@ std::optional<Vec3> nearestFree(const rope::planner::CollisionChecker& c, const 
   return best;
 }
 
+// FNV-1a (64 bits) of a file's bytes, as 16 hex digits: names the map a best-known cost was
+// measured on.
+std::string fileHash(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::uint64_t h = 1469598103934665603ull;
+  char buf[65536];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    for (std::streamsize k = 0; k < in.gcount(); ++k) {
+      h ^= static_cast<unsigned char>(buf[k]);
+      h *= 1099511628211ull;
+    }
+  }
+  std::ostringstream out;
+  out << std::hex << std::setw(16) << std::setfill('0') << h;
+  return out.str();
+}
+
 struct WorldSetup {
   std::string name;
+  std::string map_hash;  // fileHash of the map
   Vec3 start;  // mission_end, or the nearest free point of the map to it
   Vec3 goal;   // home, likewise
   rope::sim::Scenario scenario;
@@ -108,6 +126,7 @@ WorldSetup loadWorld(const std::string& name, const fs::path& worlds_dir, const 
       throw InputError(bt.string(), "--map-dir", map_dir.string(), "rope_map failed");
     }
   }
+  w.map_hash = fileHash(bt);
   rope::sim::PlanningMapOptions mo;
   mo.radius_m = w.scenario.uav.radius_m;
   mo.margin_m = w.scenario.uav.safety_margin_m;
@@ -133,13 +152,21 @@ WorldSetup loadWorld(const std::string& name, const fs::path& worlds_dir, const 
   return w;
 }
 
-std::optional<double> readBestKnown(const fs::path& file) {
+// The stored best-known cost, when it was measured on the map with this hash (costs on another
+// map are not comparable: another lidar run, mapper or checker).
+std::optional<double> readBestKnown(const fs::path& file, const std::string& map_hash) {
   std::ifstream in(file);
   if (!in) return std::nullopt;
   try {
     const auto j = nlohmann::json::parse(in);
     const double c = j.at("cost_m").get<double>();
     if (!std::isfinite(c) || c <= 0.0) throw InputError(file.string(), "cost_m", std::to_string(c), "must be positive");
+    const std::string stored = j.value("map_fnv1a64", std::string());
+    if (stored != map_hash) {
+      std::cout << file.string() << ": measured on another map (map_fnv1a64 '" << stored
+                << "', this map " << map_hash << "): not used; this run's best is the reference\n";
+      return std::nullopt;
+    }
     return c;
   } catch (const nlohmann::json::exception& e) {
     throw InputError(file.string(), "cost_m", "", std::string("unreadable best-known file: ") + e.what());
@@ -177,7 +204,7 @@ int main(int argc, char** argv) {
       "MAP_DIR/<world>/map.bt; a missing map is built by running rope_map (next to this binary)."};
   std::string worlds_text = "env1,env2,env3";
   std::string worlds_dir = std::string(ROPE_SOURCE_DIR) + "/worlds";
-  std::string map_dir = "maps";
+  std::string map_dir = std::string(ROPE_SOURCE_DIR) + "/worlds/maps";
   std::string best_dir = std::string(ROPE_SOURCE_DIR) + "/worlds/best_known";
   std::size_t seeds = 50;
   std::string deltas_text = "0.3,0.6,1.0";
@@ -240,7 +267,7 @@ int main(int argc, char** argv) {
       if (std::find(known.begin(), known.end(), p) == known.end()) {
         throw InputError("", "--peers", p, "unknown planner");
       }
-      const bool anytime = p == "ompl-informedrrtstar" || p == "ompl-bitstar";
+      const bool anytime = rope::planner::isAnytimePlanner(p);
       methods.push_back({p, p, 0.6, anytime});
     }
     const fs::path bin_dir = fs::canonical("/proc/self/exe").parent_path();
@@ -263,6 +290,7 @@ int main(int argc, char** argv) {
     std::map<std::string, double> median_cost_growth;
     std::map<std::string, Vec3> w_start;
     std::map<std::string, Vec3> w_goal;
+    std::map<std::string, std::string> w_hash;
     const double total_runs =
         static_cast<double>(world_names.size() * (seeds * methods.size() + long_runs));
     Progress progress("rope_bench_planner", total_runs);
@@ -271,7 +299,8 @@ int main(int argc, char** argv) {
       const WorldSetup w = loadWorld(name, worlds_dir, map_dir, bin_dir);
       w_start[name] = w.start;
       w_goal[name] = w.goal;
-      if (auto b = readBestKnown(fs::path(best_dir) / (name + ".json"))) prior_best[name] = *b;
+      w_hash[name] = w.map_hash;
+      if (auto b = readBestKnown(fs::path(best_dir) / (name + ".json"), w.map_hash)) prior_best[name] = *b;
       best_cost[name] = std::numeric_limits<double>::infinity();
       for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
         // Methods interleaved per seed, so that machine load affects all of them alike.
@@ -328,6 +357,7 @@ int main(int argc, char** argv) {
                 << std::setw(12) << "find ms" << std::setw(12) << "short ms" << std::setw(30)
                 << "total ms [q1,q3]" << std::setw(11) << "seg chk" << std::setw(11) << "pt chk"
                 << "\n";
+      std::map<std::string, double> median_total, median_above;
       for (const auto& m : methods) {
         std::vector<double> cost, above, find, shorten, total, seg, pt;
         std::size_t ok = 0;
@@ -355,26 +385,45 @@ int main(int argc, char** argv) {
                   << quantile(shorten, 0.5) << std::setw(30) << t.str() << std::setw(11)
                   << std::setprecision(0) << quantile(seg, 0.5) << std::setw(11) << quantile(pt, 0.5)
                   << "\n";
+        median_total[m.label] = quantile(total, 0.5);
+        median_above[m.label] = quantile(above, 0.5);
         if (growth && &m == &methods.front()) {
           median_cost_growth[name + "|cost"] = quantile(cost, 0.5);
           median_cost_growth[name + "|total"] = quantile(total, 0.5);
           median_cost_growth[name + "|seg"] = quantile(seg, 0.5);
         }
       }
+      // The side-by-side figures: each RRT-Rope setting against RRTConnect + simplifyMax.
+      const std::string peer = "ompl-rrtconnect-simplifymax";
+      if (median_total.count(peer) != 0) {
+        for (const auto& m : methods) {
+          if (m.planner != "rrt-rope") continue;
+          std::cout << std::setprecision(3) << m.label << ": median cost " << median_above[m.label]
+                    << "% above the best-known, median total time "
+                    << median_total[m.label] / median_total[peer] << "x that of " << peer << "\n";
+        }
+      }
       if (update_best && std::isfinite(best_cost[name]) &&
           (prior_best.count(name) == 0 || best_cost[name] < prior_best[name])) {
+        // The map as the source tree names it, when it lies in the source tree.
+        const fs::path map_file = fs::absolute(fs::path(map_dir) / name / "map.bt");
+        const fs::path rel = map_file.lexically_relative(fs::absolute(ROPE_SOURCE_DIR));
+        const std::string map_name =
+            !rel.empty() && *rel.begin() != ".." ? rel.string() : map_file.string();
         nlohmann::json j;
         j["world"] = name;
         j["cost_m"] = best_cost[name];
         std::ostringstream how;
         how << "minimum over all methods of one rope_bench_planner run (" << seeds
             << " seeds; plus " << long_runs << " InformedRRT* runs of " << long_budget_s
-            << " s; map " << (fs::path(map_dir) / name / "map.bt").string()
+            << " s; map " << map_name
             << ", PlanningMap with the scenario's radius + margin); best: " << best_how[name];
         j["how"] = how.str();
         j["start"] = {w_start[name].x(), w_start[name].y(), w_start[name].z()};
         j["goal"] = {w_goal[name].x(), w_goal[name].y(), w_goal[name].z()};
         j["query"] = "mission_end -> home";
+        j["map"] = map_name;
+        j["map_fnv1a64"] = w_hash[name];
         fs::create_directories(best_dir);
         std::ofstream(fs::path(best_dir) / (name + ".json")) << j.dump(2) << "\n";
         std::cout << "best-known updated: " << (fs::path(best_dir) / (name + ".json")).string() << "\n";
