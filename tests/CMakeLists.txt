@@ -10,3 +10,14 @@ add_dependencies(fly_cli_test rope_fly)
 rope_add_test(fly_regression_test SOURCES fly_regression_test.cc
   DEPS rope_fly_outputs rope::planner_ompl TIMEOUT 900)
 target_include_directories(fly_regression_test PRIVATE ${PROJECT_SOURCE_DIR}/render/test)
+
+# The benchmark's committed maps (worlds/maps) are rope_map's output at this commit: env2's is
+# rebuilt and compared byte for byte, so that a lidar or mapper change comes with new maps and new
+# best-known costs (worlds/best_known/README.md).
+add_test(NAME committed_map_env2
+  COMMAND ${CMAKE_COMMAND} -DROPE_MAP=$<TARGET_FILE:rope_map>
+    -DWORLD=${PROJECT_SOURCE_DIR}/worlds/env2.yaml
+    -DOUT=${PROJECT_BINARY_DIR}/test_output/committed_map/env2
+    -DEXPECTED=${PROJECT_SOURCE_DIR}/worlds/maps/env2/map.bt
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/committed_map.cmake)
+set_tests_properties(committed_map_env2 PROPERTIES TIMEOUT 300)
