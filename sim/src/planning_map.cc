@@ -228,8 +228,8 @@ double PlanningMap::lowerBound(const planner::Vec3& p, double enough_m) const {
   }
   const std::size_t i = static_cast<std::size_t>(c.x() * strides_[0] + c.y() * strides_[1] +
                                                  c.z() * strides_[2]);
-  if (blocked_[i] != 0) return 0.0;
-  const double e = distance_m_[i];
+  const double e = distance_m_[i];  // 0 exactly in blocked cells, >= h / 2 in the others
+  if (e <= 0.0) return 0.0;
   if (e - half_diagonal_m_ > enough_m) return e - half_diagonal_m_;  // the cone's worst case
   double best = e - (g - c.cast<double>() - Eigen::Vector3d::Constant(0.5)).norm() * resolution_m_;
   if (best > enough_m) return best;
