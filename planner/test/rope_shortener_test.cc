@@ -79,6 +79,13 @@ TEST(ShortenPath, WrapShiftMovesTheCrossingToALowerPass) {
     ASSERT_TRUE(world.isSegmentFree(moved[i], moved[i + 1]));
   }
   expectNonIncreasing(stats.cost_after_pass_m, pathCost_m(over_high));
+  // The same after convergence (shift_when_converged), with corner refinement in the trials.
+  o.shift_when_converged = true;
+  ShortenStats late;
+  const auto late_moved = shortenPath(world, over_high, o, &late);
+  EXPECT_GE(late.wrap_shifts, 1u);
+  EXPECT_LT(pathCost_m(late_moved), 13.4);
+  expectNonIncreasing(late.cost_after_pass_m, pathCost_m(over_high));
 }
 
 TEST(ShortenOptions, BadShiftOptionsNameTheField) {
