@@ -1,6 +1,6 @@
 #include "rope/planner/a_star.h"
 
-#include "counting_checker.h"
+#include "solve_steps.h"
 #include "rope/planner/certify.h"
 
 #include <algorithm>
@@ -16,10 +16,6 @@
 
 namespace rope::planner {
 namespace {
-
-double secondsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 constexpr std::uint64_t kMaxIndexable = 0x7fffffffULL;  // parents are 32-bit
 
@@ -121,11 +117,7 @@ PlanResult AStar::solve(const CollisionChecker& checker, const Vec3& start, cons
   PlanResult result;
   detail::CountingChecker counted(checker);
   result.status = checkEndpoints(counted, start, goal);
-  auto finish = [&] {
-    result.stats.point_checks = counted.point_checks;
-    result.stats.segment_checks = counted.segment_checks;
-    return result;
-  };
+  auto finish = [&] { return detail::finishCounted(result, counted); };
   if (result.status != PlannerStatus::kExact) return finish();
 
   const Bounds bounds = counted.bounds();
@@ -149,7 +141,7 @@ PlanResult AStar::solve(const CollisionChecker& checker, const Vec3& start, cons
   const std::int64_t source = attach(lattice, counted, start);
   const std::int64_t target = source < 0 ? -1 : attach(lattice, counted, goal);
   auto fail = [&] {
-    result.stats.find_s = secondsSince(t0);
+    result.stats.find_s = detail::secondsSince(t0);
     result.status = PlannerStatus::kTimeout;
     return finish();
   };
@@ -215,7 +207,7 @@ PlanResult AStar::solve(const CollisionChecker& checker, const Vec3& start, cons
       open.emplace(gv + (vp - target_p).norm(), -gv, v);
     }
   }
-  result.stats.find_s = secondsSince(t0);
+  result.stats.find_s = detail::secondsSince(t0);
   result.stats.nodes_a_found = reached;
   result.stats.nodes_a = reached;
   if (!found) return fail();
@@ -247,14 +239,7 @@ PlanResult AStar::solve(const CollisionChecker& checker, const Vec3& start, cons
   if (path.size() == 1) path.push_back(goal);  // start == goal
   result.stats.waypoints_found = path.size();
   result.stats.cost_found_m = pathCost_m(path);
-  if (options_.certify && !certifyPathRepairing(checker, path)) {
-    result.status = PlannerStatus::kUncertified;
-    path.clear();
-  }
-  result.stats.shorten_s = secondsSince(t1);
-  result.stats.waypoints = path.size();
-  result.stats.cost_m = pathCost_m(path);
-  result.path = std::move(path);
+  detail::recordPath(checker, options_.certify, std::move(path), t1, result);
   return finish();
 }
 

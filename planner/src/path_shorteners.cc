@@ -1,6 +1,6 @@
 #include "rope/planner/path_shorteners.h"
 
-#include "counting_checker.h"
+#include "solve_steps.h"
 #include "rope/planner/certify.h"
 
 #include <algorithm>
@@ -11,10 +11,6 @@
 
 namespace rope::planner {
 namespace {
-
-double secondsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 [[noreturn]] void fail(const char* where, const char* field, const char* what,
                        const std::string& value) {
@@ -252,18 +248,14 @@ PlanResult ShortenedRrtConnect::solve(const CollisionChecker& checker, const Vec
   rng_ = SplitMix64(options_.seed);
   detail::CountingChecker counted(checker);
   result.status = checkEndpoints(counted, start, goal);
-  auto finish = [&] {
-    result.stats.point_checks = counted.point_checks;
-    result.stats.segment_checks = counted.segment_checks;
-    return result;
-  };
+  auto finish = [&] { return detail::finishCounted(result, counted); };
   if (result.status != PlannerStatus::kExact) return finish();
 
   const auto t0 = std::chrono::steady_clock::now();
   Forest forest(start, goal);
   result.status = growRrtConnect(counted, {options_.delta_m, false, options_.delta_m}, termination,
                                  rng_, forest, result.stats);
-  result.stats.find_s = secondsSince(t0);
+  result.stats.find_s = detail::secondsSince(t0);
   result.stats.nodes_a_found = result.stats.nodes_a = forest.a.size();
   result.stats.nodes_b_found = result.stats.nodes_b = forest.b.size();
   if (result.status != PlannerStatus::kExact) return finish();
@@ -287,14 +279,7 @@ PlanResult ShortenedRrtConnect::solve(const CollisionChecker& checker, const Vec
       break;
   }
   result.stats.shorten_segment_checks = counted.segment_checks - before;
-  if (options_.certify && !certifyPathRepairing(checker, path)) {
-    result.status = PlannerStatus::kUncertified;
-    path.clear();
-  }
-  result.stats.shorten_s = secondsSince(t1);
-  result.stats.waypoints = path.size();
-  result.stats.cost_m = pathCost_m(path);
-  result.path = std::move(path);
+  detail::recordPath(checker, options_.certify, std::move(path), t1, result);
   return finish();
 }
 

@@ -1,6 +1,6 @@
 #include "rope/planner/rrt.h"
 
-#include "counting_checker.h"
+#include "solve_steps.h"
 #include "rope/planner/certify.h"
 #include "rope/planner/tree.h"
 
@@ -11,10 +11,6 @@
 
 namespace rope::planner {
 namespace {
-
-double secondsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 std::vector<Vec3> treePath(const Tree& tree, std::int32_t leaf) {
   const auto up = tree.pathToRoot(leaf);
@@ -50,11 +46,7 @@ PlanResult Rrt::solve(const CollisionChecker& checker, const Vec3& start, const 
   rng_ = SplitMix64(options_.seed);
   detail::CountingChecker counted(checker);
   result.status = checkEndpoints(counted, start, goal);
-  auto finish = [&] {
-    result.stats.point_checks = counted.point_checks;
-    result.stats.segment_checks = counted.segment_checks;
-    return result;
-  };
+  auto finish = [&] { return detail::finishCounted(result, counted); };
   if (result.status != PlannerStatus::kExact) return finish();
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -90,7 +82,7 @@ PlanResult Rrt::solve(const CollisionChecker& checker, const Vec3& start, const 
       reached = tree.add(goal, added);
     }
   }
-  result.stats.find_s = secondsSince(t0);
+  result.stats.find_s = detail::secondsSince(t0);
   result.stats.nodes_a_found = tree.size();
   result.stats.nodes_a = tree.size();
   if (reached < 0) {
@@ -101,14 +93,7 @@ PlanResult Rrt::solve(const CollisionChecker& checker, const Vec3& start, const 
   std::vector<Vec3> path = treePath(tree, reached);
   result.stats.waypoints_found = path.size();
   result.stats.cost_found_m = pathCost_m(path);
-  if (options_.certify && !certifyPathRepairing(checker, path)) {
-    result.status = PlannerStatus::kUncertified;
-    path.clear();
-  }
-  result.stats.shorten_s = secondsSince(t1);
-  result.stats.waypoints = path.size();
-  result.stats.cost_m = pathCost_m(path);
-  result.path = std::move(path);
+  detail::recordPath(checker, options_.certify, std::move(path), t1, result);
   return finish();
 }
 

@@ -1,19 +1,11 @@
 #include "rope/planner/rrt_rope.h"
 
-#include "counting_checker.h"
+#include "solve_steps.h"
 #include "rope/planner/certify.h"
 
 #include <chrono>
 
 namespace rope::planner {
-namespace {
-
-double secondsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
-
 void RrtRopeOptions::validate() const {
   RrtConnectOptions{delta_m, use_epsilon, epsilon_m}.validate();
   ShortenOptions s = shortening;
@@ -35,11 +27,7 @@ PlanResult RrtRope::solve(const CollisionChecker& checker, const Vec3& start, co
   last_raw_path_.clear();
   detail::CountingChecker counted(checker);
   result.status = checkEndpoints(counted, start, goal);
-  auto finish = [&] {
-    result.stats.point_checks = counted.point_checks;
-    result.stats.segment_checks = counted.segment_checks;
-    return result;
-  };
+  auto finish = [&] { return detail::finishCounted(result, counted); };
   if (result.status != PlannerStatus::kExact) return finish();
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -48,7 +36,7 @@ PlanResult RrtRope::solve(const CollisionChecker& checker, const Vec3& start, co
   result.status = growRrtConnect(counted, {options_.delta_m, options_.use_epsilon,
                                            options_.epsilon_m},
                                  termination, rng_, forest, result.stats);
-  result.stats.find_s = secondsSince(t0);
+  result.stats.find_s = detail::secondsSince(t0);
   result.stats.nodes_a_found = forest.a.size();
   result.stats.nodes_b_found = forest.b.size();
   if (result.status != PlannerStatus::kExact) {
@@ -69,16 +57,9 @@ PlanResult RrtRope::solve(const CollisionChecker& checker, const Vec3& start, co
     result.stats.shortcuts = shorten_stats.shortcuts;
     result.stats.shorten_passes = shorten_stats.passes;
   }
-  if (options_.certify && !certifyPathRepairing(checker, path)) {
-    result.status = PlannerStatus::kUncertified;
-    path.clear();
-  }
-  result.stats.shorten_s = secondsSince(t1);
   result.stats.nodes_a = forest.a.size();
   result.stats.nodes_b = forest.b.size();
-  result.stats.waypoints = path.size();
-  result.stats.cost_m = pathCost_m(path);
-  result.path = std::move(path);
+  detail::recordPath(checker, options_.certify, std::move(path), t1, result);
   return finish();
 }
 

@@ -1,6 +1,6 @@
 #include "rope/planner/rrt_star.h"
 
-#include "counting_checker.h"
+#include "solve_steps.h"
 #include "rope/planner/certify.h"
 #include "rope/planner/nearest_neighbors.h"
 
@@ -14,10 +14,6 @@
 
 namespace rope::planner {
 namespace {
-
-double secondsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 void fail(const char* field, const char* what, double v) {
   throw std::invalid_argument(std::string("RrtStarOptions: ") + field + ": " + what + " (got " +
@@ -116,11 +112,7 @@ PlanResult RrtStar::solve(const CollisionChecker& checker, const Vec3& start, co
   rng_ = SplitMix64(options_.seed);
   detail::CountingChecker counted(checker);
   result.status = checkEndpoints(counted, start, goal);
-  auto finish = [&] {
-    result.stats.point_checks = counted.point_checks;
-    result.stats.segment_checks = counted.segment_checks;
-    return result;
-  };
+  auto finish = [&] { return detail::finishCounted(result, counted); };
   if (result.status != PlannerStatus::kExact) return finish();
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -243,7 +235,7 @@ PlanResult RrtStar::solve(const CollisionChecker& checker, const Vec3& start, co
       result.stats.waypoints_found = first.size();
     }
   }
-  result.stats.find_s = secondsSince(t0);
+  result.stats.find_s = detail::secondsSince(t0);
   result.stats.nodes_a_found = tree.position.size();
   result.stats.nodes_a = tree.position.size();
   if (!found) {
@@ -252,14 +244,7 @@ PlanResult RrtStar::solve(const CollisionChecker& checker, const Vec3& start, co
   }
   const auto t1 = std::chrono::steady_clock::now();
   std::vector<Vec3> path = tree.pathTo(goal_node);
-  if (options_.certify && !certifyPathRepairing(checker, path)) {
-    result.status = PlannerStatus::kUncertified;
-    path.clear();
-  }
-  result.stats.shorten_s = secondsSince(t1);
-  result.stats.waypoints = path.size();
-  result.stats.cost_m = pathCost_m(path);
-  result.path = std::move(path);
+  detail::recordPath(checker, options_.certify, std::move(path), t1, result);
   return finish();
 }
 

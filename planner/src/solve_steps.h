@@ -1,0 +1,39 @@
+#pragma once
+// Private: the steps every planner's solve() shares.
+
+#include "counting_checker.h"
+#include "rope/planner/certify.h"
+#include "rope/planner/plan_result.h"
+
+#include <chrono>
+#include <utility>
+#include <vector>
+
+namespace rope::planner::detail {
+
+inline double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Copies the counted checks into the result's stats and returns the result.
+inline PlanResult finishCounted(PlanResult& result, const CountingChecker& counted) {
+  result.stats.point_checks = counted.point_checks;
+  result.stats.segment_checks = counted.segment_checks;
+  return result;
+}
+
+// Certifies `path` when asked (certify.h; a failure gives kUncertified and no path), then records
+// it in the result: shorten_s from t1 (certification counts as shortening), waypoints, cost_m.
+inline void recordPath(const CollisionChecker& checker, bool certify, std::vector<Vec3> path,
+                       std::chrono::steady_clock::time_point t1, PlanResult& result) {
+  if (certify && !certifyPathRepairing(checker, path)) {
+    result.status = PlannerStatus::kUncertified;
+    path.clear();
+  }
+  result.stats.shorten_s = secondsSince(t1);
+  result.stats.waypoints = path.size();
+  result.stats.cost_m = pathCost_m(path);
+  result.path = std::move(path);
+}
+
+}  // namespace rope::planner::detail
