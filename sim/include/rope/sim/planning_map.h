@@ -35,15 +35,18 @@ struct PlanningMapOptions {
 /// half-cell offset) gives, for every cell centre, the exact distance to the nearest blocked voxel
 /// box. From it obstacleDistance_m(p) is a lower bound on the distance from p to the nearest
 /// blocked voxel box: the larger of the centre's distance minus |p - centre| and a corrected
-/// trilinear interpolation of the 8 surrounding centres (planning_map.cc proves both), which
-/// is smooth across voxel borders and loses at most 3 h^2 / (8 r) at distance r from blocked space
-/// (h the resolution; 2.5 cm at h = 0.2 m, r = 0.6 m); clearance_m(p), as CollisionChecker asks,
-/// is that bound minus
-/// radius + margin (the distance to the inflated obstacles), and a point is free when it is
-/// positive. isSegmentFree() steps along the segment by the clearance, so it is
-/// conservative: it never reports free a segment with a point within radius + margin of a blocked
-/// voxel box, and it takes few steps in open space. Outside bounds() nothing is free; with
-/// unknown_is_blocked, the space just outside the bounds counts as blocked too.
+/// trilinear interpolation of the 8 surrounding centres (planning_map.cc proves both). The second
+/// is smooth across voxel borders and, near a convex obstacle at distance D, within
+/// 3 h^2 / (8 (D - sqrt(3) h)) of the truth (h the resolution; at most 6 cm at h = 0.2 m, D = 0.6 m),
+/// where the first loses up to a half-diagonal at every voxel border. clearance_m(p), as
+/// CollisionChecker asks, is that bound minus radius + margin (the distance to the inflated
+/// obstacles); a point is free when its clearance exceeds 5% of the resolution (1 cm at 0.2 m).
+/// isSegmentFree() steps along the segment by the clearance and asks the same of every step, so
+/// it is conservative (it never reports free a segment with a point within radius + margin of a
+/// blocked voxel box, and every point of a free segment keeps half that excess), it takes few
+/// steps in open space, and a segment grazing the inflated obstacles ends after at most
+/// length / (0.05 h) steps. Outside bounds() nothing is free; with unknown_is_blocked, the space
+/// just outside the bounds counts as blocked too.
 ///
 /// The margin should cover the map's discretisation (a wall lies anywhere inside its occupied
 /// voxels): take margin_m >= sqrt(3) * resolution. Immutable after construction: every const
