@@ -85,6 +85,7 @@ class Shortener {
     const double tol = opt_.convergence_ratio * reference;
     const double refine_tol = opt_.refine_convergence_ratio * reference;
     for (std::uint32_t round = 0; round <= opt_.max_refine_rounds; ++round) {
+      const double before_round = len_.back();
       for (std::uint32_t pass = 0; pass < opt_.max_passes; ++pass) {
         ++stats_.passes;
         const double before = len_.back();
@@ -100,15 +101,14 @@ class Shortener {
       }
       if (!opt_.refine_corners || !opt_.converge) break;
       // Corner refinement is local and cheap: it runs to a tighter tolerance.
-      const double before_refine = len_.back();
       for (std::uint32_t r = 0; r < opt_.refine_rounds_per_pass; ++r) {
         const double before = len_.back();
         const bool improved = refineCorners();
         stats_.cost_after_pass_m.push_back(len_.back());
         if (!improved || before - len_.back() <= refine_tol) break;
       }
-      // More rope passes only if the refinement moved the path by more than the tolerance.
-      if (before_refine - len_.back() <= tol) break;
+      // Another round only if this one (passes and refinement) gained more than the tolerance.
+      if (before_round - len_.back() <= tol) break;
     }
     if (opt_.shift_when_converged && opt_.shift_wraps_m > 0.0 && opt_.converge) {
       shiftWraps();
@@ -140,13 +140,15 @@ class Shortener {
     return (static_cast<std::uint64_t>(a.uid) << 32) | b.uid;
   }
 
-  // Early exit for blocked segments: isFree at the midpoint, then the quarter points, then the
-  // eighths (at most 7 points, no closer than 0.25 m). One blocked point proves the segment blocked,
-  // for a few lookups instead of a clearance walk; when all are free the exact check decides.
+  // Early exit for blocked segments: isFree at the midpoint, then the quarter points, the eighths
+  // and the sixteenths (at most 15 points, no closer than 0.25 m). One blocked point proves the
+  // segment blocked, for a few lookups instead of a clearance walk; when all are free the exact
+  // check decides. (On the env2 map, 15 points were faster than 7: many blocked pairs pass the
+  // coarser probe and cost a walk.)
   bool probedBlocked(const Vec3& a, const Vec3& b) {
     if (!opt_.probe_blocked) return false;
     const double length = (b - a).norm();
-    for (int level = 1; level <= 3; ++level) {
+    for (int level = 1; level <= 4; ++level) {
       const int n = 1 << level;
       if (level > 1 && length / n < 0.25) break;
       for (int k = 1; k < n; k += 2) {

@@ -24,14 +24,16 @@
 ///   measured from different ends and is not used.
 /// - Line 16 restarts from i = 0 after every shortcut, which costs O(m^2) checks per shortcut.
 ///   Here the scan continues at i + 1 (as the paper's text says), and whole passes are repeated
-///   until none improves (options.converge), which reaches the same fixed point or a better one.
-///   Blocked pairs are remembered (node positions never move), so a later pass re-checks only
-///   pairs with a new node.
+///   (options.converge) in rounds: options.max_passes passes in a row (1 by default), then corner
+///   refinement (below), and again while a round gains more than options.convergence_ratio of
+///   the cost. Blocked pairs are remembered (node positions never move), so a later pass
+///   re-checks only pairs with a new node. (On the env2 map, one pass per round cost 0.03% more
+///   than passes to convergence and took 40% less time.)
 /// - A published port of this shortener reads a stale index after erasing states and misses the
 ///   final shortcut into the goal; here indices are recomputed after each splice and j runs to
 ///   the last node.
-/// - Optional corner refinement (options.refine_corners) runs after convergence: each remaining
-///   corner k is cut by the chord between points of its two segments, the largest of the
+/// - Optional corner refinement (options.refine_corners) runs after each series of passes: each
+///   remaining corner k is cut by the chord between points of its two segments, the largest of the
 ///   fractions 1/2, 1/4, ... of the shorter neighbouring segment whose chord is free; repeated
 ///   until no corner improves by more than min_gain_m. Before cutting, a corner is slid along the
 ///   obstacle (options.slide_corners, when the checker offers clearance_m): moved down the
@@ -60,9 +62,14 @@ namespace rope::planner {
 /// Options of the shortener.
 struct ShortenOptions {
   double delta_m = 0.6;           ///< spacing of intermediate nodes on new segments, > 0
-  bool converge = true;           ///< repeat passes until a pass finds no shortcut
-  std::uint32_t max_passes = 64;  ///< cap on passes (>= 1)
-  double min_gain_m = 1e-9;       ///< a shortcut must shorten the path by more than this, >= 0
+  bool converge = true;           ///< repeat rounds of passes and refinement (see file comment)
+  /// Rope passes in a row before each corner refinement (>= 1); without refine_corners, the cap
+  /// on passes until one gains no more than convergence_ratio.
+  std::uint32_t max_passes = 1;
+  /// A shortcut, corner cut or shift must shorten the path by more than this (>= 0). 3 mm: on the
+  /// env2 map, 1e-9 m gave a 0.06% shorter median path for 2.3 times the time (micro-cuts multiply
+  /// the corners that later passes re-check).
+  double min_gain_m = 3e-3;
   /// Passes (and refinement rounds) stop once one gains at most this fraction of the cost of the
   /// path given to the shortener, in [0, 1).
   double convergence_ratio = 1e-3;
@@ -75,7 +82,7 @@ struct ShortenOptions {
   /// Off by default: on the env2 map it cost time and did not lower the median cost.
   bool slide_corners = false;
   std::uint32_t max_refine_rounds = 64;  ///< cap on corner-refinement rounds
-  /// Before the exact isSegmentFree, probe up to 7 points of the segment (midpoint first) with
+  /// Before the exact isSegmentFree, probe up to 15 points of the segment (midpoint first) with
   /// isFree: one blocked point proves the segment blocked, at the cost of a few lookups instead
   /// of a clearance walk. Exact either way; only speed changes.
   bool probe_blocked = true;
