@@ -220,7 +220,7 @@ double PlanningMap::clearance_m(const planner::Vec3& p) const {
 //   h^2 sum_a t_a (1 - t_a), D(p) >= trilinear(E)(p) - h^2 / (2r) sum_a t_a (1 - t_a).
 //   This bound is continuous inside a cube and has no dip at the cell borders, where the cone
 //   loses up to a half-diagonal: taut paths see a smooth wall instead of one scallop per voxel.
-double PlanningMap::lowerBound(const planner::Vec3& p, double enough_m) const {
+double PlanningMap::lowerBound(const planner::Vec3& p, double enough_m, double floor_m) const {
   const Eigen::Vector3d g = (p - grid_min_m_) * inv_resolution_;  // >= 0 inside bounds_
   Eigen::Vector3i c;
   for (int a = 0; a < 3; ++a) {
@@ -230,6 +230,9 @@ double PlanningMap::lowerBound(const planner::Vec3& p, double enough_m) const {
                                                  c.z() * strides_[2]);
   const double e = distance_m_[i];  // 0 exactly in blocked cells, >= h / 2 in the others
   if (e <= 0.0) return 0.0;
+  // Both bounds are at most e + sqrt(3) h: the cone at most e, the interpolation at most its
+  // largest corner, a centre within sqrt(3) h of this one (E is 1-Lipschitz).
+  if (e + 2.0 * half_diagonal_m_ <= floor_m) return 0.0;
   if (e - half_diagonal_m_ > enough_m) return e - half_diagonal_m_;  // the cone's worst case
   double best = e - (g - c.cast<double>() - Eigen::Vector3d::Constant(0.5)).norm() * resolution_m_;
   if (best > enough_m) return best;
@@ -259,7 +262,7 @@ double PlanningMap::lowerBound(const planner::Vec3& p, double enough_m) const {
 
 double PlanningMap::obstacleDistance_m(const planner::Vec3& p) const {
   if (!p.allFinite() || !bounds_.contains(p)) return 0.0;
-  return lowerBound(p, std::numeric_limits<double>::infinity());
+  return lowerBound(p, std::numeric_limits<double>::infinity(), 0.0);
 }
 
 namespace {
@@ -270,7 +273,7 @@ double minStep(double resolution_m) { return 0.05 * resolution_m; }
 bool PlanningMap::isFree(const planner::Vec3& p) const {
   if (!p.allFinite() || !bounds_.contains(p)) return false;
   const double threshold = inflation_m_ + minStep(resolution_m_);
-  return lowerBound(p, threshold) > threshold;
+  return lowerBound(p, threshold, threshold) > threshold;
 }
 
 bool PlanningMap::isSegmentFree(const planner::Vec3& a, const planner::Vec3& b) const {
@@ -283,7 +286,7 @@ bool PlanningMap::isSegmentFree(const planner::Vec3& a, const planner::Vec3& b) 
   double t = 0.0;
   while (true) {
     // Inside bounds_ (a box) like both ends.
-    const double excess = lowerBound(a + t * u, enough) - inflation_m_;
+    const double excess = lowerBound(a + t * u, enough, inflation_m_ + eps) - inflation_m_;
     if (excess <= eps) return false;
     if (t >= length) return true;
     // Every point within `excess` of a + t u keeps a clearance above the inflation.

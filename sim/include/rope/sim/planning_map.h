@@ -85,8 +85,9 @@ class PlanningMap final : public planner::CollisionChecker {
  private:
   [[nodiscard]] std::size_t cellIndex(const planner::Vec3& p, Eigen::Vector3d* centre) const;
   /// obstacleDistance_m for a finite p inside bounds(), or any smaller lower bound that still
-  /// exceeds enough_m (cheaper: the interpolation is skipped when a cone bound suffices).
-  [[nodiscard]] double lowerBound(const planner::Vec3& p, double enough_m) const;
+  /// exceeds enough_m (cheaper: the interpolation is skipped when a cone bound suffices), or 0
+  /// when the bound is known to be at most floor_m.
+  [[nodiscard]] double lowerBound(const planner::Vec3& p, double enough_m, double floor_m) const;
 
   PlanningMapOptions options_;
   double resolution_m_ = 0.0;
