@@ -130,8 +130,8 @@ TEST_P(FlyRegression, FliesHomeWithoutContactNearTheBestKnownCost) {
 
 INSTANTIATE_TEST_SUITE_P(Worlds, FlyRegression,
                          // env3's doors give two corridors home; on the flight's own map most
-                         // seeds take the longer one: seeds 1-6 gave 46.85, 46.85, 47.01, 46.82,
-                         // 45.49, 46.87 m against the committed map's best-known 45.18 m.
+                         // seeds take the longer one: seeds 1-6 gave 46.92, 46.94, 47.08, 46.87,
+                         // 45.53, 46.93 m against the committed map's best-known 45.10 m.
                          ::testing::Values(WorldCase{"env1", 30.0, 40.0, 1, 1.03},
                                            WorldCase{"env2", 20.0, 30.0, 1, 1.03},
                                            WorldCase{"env3", 40.0, 50.0, 2, 1.045}),
