@@ -302,29 +302,35 @@ int main(int argc, char** argv) {
       w_hash[name] = w.map_hash;
       if (auto b = readBestKnown(fs::path(best_dir) / (name + ".json"), w.map_hash)) prior_best[name] = *b;
       best_cost[name] = std::numeric_limits<double>::infinity();
-      for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
-        // Methods interleaved per seed, so that machine load affects all of them alike.
-        for (const auto& m : methods) {
-          const auto r = runOne(w, m, seed, time_limit_s, anytime_budget_s);
-          runs.push_back({name, m.label, seed, r.status, r.stats});
-          const auto& s = r.stats;
-          if (r.status == PlannerStatus::kExact && s.cost_m < best_cost[name]) {
-            best_cost[name] = s.cost_m;
-            std::ostringstream how;
-            how << m.label << " seed " << seed;
-            best_how[name] = how.str();
+      // The sub-millisecond methods first, interleaved per seed so that machine load affects
+      // all of them alike; then the anytime ones. An anytime run in between changes what the next
+      // runs find in the caches and the heap: with 0.2 s InformedRRT* runs interleaved on env2,
+      // RRT-Rope's search took 3.5x as long and simplifyMax 1.3x.
+      for (const bool anytime_group : {false, true}) {
+        for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+          for (const auto& m : methods) {
+            if (m.anytime != anytime_group) continue;
+            const auto r = runOne(w, m, seed, time_limit_s, anytime_budget_s);
+            runs.push_back({name, m.label, seed, r.status, r.stats});
+            const auto& s = r.stats;
+            if (r.status == PlannerStatus::kExact && s.cost_m < best_cost[name]) {
+              best_cost[name] = s.cost_m;
+              std::ostringstream how;
+              how << m.label << " seed " << seed;
+              best_how[name] = how.str();
+            }
+            if (csv.is_open()) {
+              csv << name << "," << m.label << "," << m.planner << "," << m.delta_m << "," << seed
+                  << "," << rope::planner::toString(r.status) << "," << s.cost_m << ","
+                  << s.cost_found_m << "," << s.find_s << "," << s.shorten_s << ","
+                  << s.find_s + s.shorten_s << "," << s.segment_checks << ","
+                  << s.shorten_segment_checks << "," << s.point_checks << "," << s.samples << ","
+                  << s.waypoints_found << "," << s.waypoints << "," << s.nodes_a_found << ","
+                  << s.nodes_b_found << "," << s.nodes_a << "," << s.nodes_b << "," << s.shortcuts
+                  << "," << s.shorten_passes << "\n";
+            }
+            progress.update(++done, name + " " + m.label);
           }
-          if (csv.is_open()) {
-            csv << name << "," << m.label << "," << m.planner << "," << m.delta_m << "," << seed
-                << "," << rope::planner::toString(r.status) << "," << s.cost_m << ","
-                << s.cost_found_m << "," << s.find_s << "," << s.shorten_s << ","
-                << s.find_s + s.shorten_s << "," << s.segment_checks << ","
-                << s.shorten_segment_checks << "," << s.point_checks << "," << s.samples << ","
-                << s.waypoints_found << "," << s.waypoints << "," << s.nodes_a_found << ","
-                << s.nodes_b_found << "," << s.nodes_a << "," << s.nodes_b << "," << s.shortcuts
-                << "," << s.shorten_passes << "\n";
-          }
-          progress.update(++done, name + " " + m.label);
         }
       }
       for (std::size_t k = 0; k < long_runs; ++k) {

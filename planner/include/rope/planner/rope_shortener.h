@@ -67,10 +67,10 @@ struct ShortenOptions {
   /// Rope passes in a row before each corner refinement (>= 1); without refine_corners, the cap
   /// on passes until one gains no more than convergence_ratio.
   std::uint32_t max_passes = 1;
-  /// A shortcut, corner cut or shift must shorten the path by more than this (>= 0). 3 mm: on the
-  /// env2 map, 1e-9 m gave a 0.06% shorter median path for 2.3 times the time (micro-cuts multiply
-  /// the corners that later passes re-check).
-  double min_gain_m = 3e-3;
+  /// A shortcut, corner cut or shift must shorten the path by more than this (>= 0). 5 mm: on the
+  /// env2 map, 1e-9 m gave a 0.09% shorter median path (27.360 against 27.384 m) for 2.7 times
+  /// the time (micro-cuts multiply the corners that later passes re-check).
+  double min_gain_m = 5e-3;
   /// Passes (and refinement rounds) stop once one gains at most this fraction of the cost of the
   /// path given to the shortener, in [0, 1).
   double convergence_ratio = 1e-3;
