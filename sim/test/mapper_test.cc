@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <string>
 #include <set>
 #include <sstream>
 #include <tuple>
@@ -200,9 +201,10 @@ TEST(Mapper, SaveWritesAReadableBinaryOctoMap) {
   auto scene = test::sphere(5.0);
   Mapper mapper({});
   mapper.insert(testLidar(128).scan(scene->target(), fixedPose({0, 0, 0}), 0, 0));
-  mapper.save("sphere.bt");
+  const std::string file = ::testing::TempDir() + "mapper_sphere.bt";  // not the working directory
+  mapper.save(file);
   octomap::OcTree back(0.5);
-  ASSERT_TRUE(back.readBinary("sphere.bt"));
+  ASSERT_TRUE(back.readBinary(file));
   EXPECT_DOUBLE_EQ(back.getResolution(), 0.1);
   auto classes = [](const octomap::OcTree& t) {
     std::map<std::tuple<std::uint16_t, std::uint16_t, std::uint16_t, unsigned>, bool> m;

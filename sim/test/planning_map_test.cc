@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <fstream>
 #include <random>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -270,25 +271,31 @@ TEST(PlanningMapThreads, ConcurrentQueriesMatchSequentialOnes) {
 
 TEST(PlanningMapLoad, RoundTripAndBadFiles) {
   const octomap::OcTree tree = singleVoxelMap({0.05, 0.05, 0.05});
-  ASSERT_TRUE(tree.writeBinaryConst("single.bt"));
-  const auto map = PlanningMap::load("single.bt", {});
+  // In the test's temporary directory, not wherever the binary was started.
+  const std::string dir = ::testing::TempDir();
+  const std::string single = dir + "planning_map_single.bt";
+  const std::string missing = dir + "planning_map_missing.bt";
+  const std::string garbage = dir + "planning_map_garbage.bt";
+  const std::string empty_file = dir + "planning_map_empty.bt";
+  ASSERT_TRUE(tree.writeBinaryConst(single));
+  const auto map = PlanningMap::load(single, {});
   EXPECT_NEAR(map->resolution_m(), 0.1, 1e-12);
   EXPECT_TRUE(map->isFree({2, 2, 2}));
   EXPECT_FALSE(map->isFree({0.05, 0.05, 0.05}));
   try {
-    (void)PlanningMap::load("missing.bt", {});
+    (void)PlanningMap::load(missing, {});
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), "missing.bt");
+    EXPECT_EQ(e.file(), missing);
   }
-  std::ofstream("garbage.bt") << "not an octree\n";
-  EXPECT_THROW((void)PlanningMap::load("garbage.bt", {}), InputError);
+  std::ofstream(garbage) << "not an octree\n";
+  EXPECT_THROW((void)PlanningMap::load(garbage, {}), InputError);
   octomap::OcTree empty(0.1);
-  ASSERT_TRUE(empty.writeBinaryConst("empty.bt"));
-  EXPECT_THROW((void)PlanningMap::load("empty.bt", {}), InputError);
+  ASSERT_TRUE(empty.writeBinaryConst(empty_file));
+  EXPECT_THROW((void)PlanningMap::load(empty_file, {}), InputError);
   PlanningMapOptions bad;
   bad.radius_m = -1;
-  EXPECT_THROW((void)PlanningMap::load("single.bt", bad), InputError);
+  EXPECT_THROW((void)PlanningMap::load(single, bad), InputError);
   bad.radius_m = std::nan("");
   EXPECT_THROW(PlanningMap(tree, bad), InputError);
 }
