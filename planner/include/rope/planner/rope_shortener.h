@@ -28,8 +28,8 @@
 ///   refinement (below), and again while a round gains more than options.convergence_ratio of
 ///   the cost. Blocked pairs are remembered (node positions never move), so a later pass
 ///   re-checks only pairs with a new node. (Against passes to convergence in each round, one
-///   pass per round gave a 0.02% longer median path in 15% less time on the env2 map, and the
-///   same median in 22% less time on env1.)
+///   pass per round gave, with a 3 mm minimum gain, a 0.02% longer median path in 15% less time
+///   on the env2 map, and the same median in 22% less time on env1.)
 /// - A published port of this shortener reads a stale index after erasing states and misses the
 ///   final shortcut into the goal; here indices are recomputed after each splice and j runs to
 ///   the last node.
