@@ -46,7 +46,6 @@ namespace {
 
 constexpr std::int8_t kNoTree = -1;
 
-
 struct Elem {
   Vec3 p;
   std::int8_t tree;  // kNoTree, 0 (A) or 1 (B)
@@ -323,8 +322,8 @@ class Shortener {
   void shiftWraps() {
     ShortenOptions sub_options = opt_;
     sub_options.shift_wraps_m = 0.0;
-    // Re-shortened like the path it is compared with: by passes alone after the first pass, by
-    // passes and corner refinement after convergence.
+    // Re-shortened like the path it is compared with: by rope passes alone (max_passes of them)
+    // after the first pass, by passes and corner refinement after convergence.
     if (!opt_.shift_when_converged) sub_options.refine_corners = false;
     std::size_t k = 1;
     std::size_t anchor = 0;  // far end of the incoming leg
@@ -349,7 +348,8 @@ class Shortener {
       if (normal.norm() > 1e-9) {
         const Vec3 e = normal.normalized();
         std::uint32_t trials = 0;
-        for (double step = opt_.shift_wraps_m; step >= 0.25 * opt_.shift_wraps_m && !shifted; step *= 0.5) {
+        for (double step = opt_.shift_wraps_m; step >= 0.25 * opt_.shift_wraps_m && !shifted;
+             step *= 0.5) {
           for (const double s : {step, -step}) {
             if (trials++ >= opt_.max_shift_trials) break;
             std::vector<Vec3> trial{path_[a].p};
@@ -404,7 +404,8 @@ class Shortener {
       const double dist = (pts[m + 1] - pts[m]).norm();
       const auto pieces = std::max<long>(1, static_cast<long>(std::ceil(dist / opt_.delta_m)));
       for (long n = 1; n < pieces; ++n) {
-        out.push_back(pts[m] + (pts[m + 1] - pts[m]) * (static_cast<double>(n) / static_cast<double>(pieces)));
+        const double f = static_cast<double>(n) / static_cast<double>(pieces);
+        out.push_back(pts[m] + (pts[m + 1] - pts[m]) * f);
       }
     }
     return out;

@@ -59,7 +59,8 @@ void boxDistanceTransform1d(const float* f, std::size_t stride, int n, float* d,
     env[m] = dy * dy + line[v[j]];
   }
   for (int q = 0; q < n; ++q) {
-    d[q * stride] = static_cast<float>(std::min({static_cast<double>(line[q]), env[q], env[q + 1]}));
+    const double here = line[q];
+    d[q * stride] = static_cast<float>(std::min({here, env[q], env[q + 1]}));
   }
 }
 
@@ -244,7 +245,8 @@ double PlanningMap::lowerBound(const planner::Vec3& p, double enough_m, double f
     t[a] = u - l[a];
     if (l[a] < 0 || l[a] + 1 >= dims_[a]) return std::max(0.0, best);
   }
-  const float* v = distance_m_.data() + l.x() * strides_[0] + l.y() * strides_[1] + l.z() * strides_[2];
+  const float* v =
+      distance_m_.data() + l.x() * strides_[0] + l.y() * strides_[1] + l.z() * strides_[2];
   const std::ptrdiff_t sy = strides_[1], sz = strides_[2];
   const double v000 = v[0], v100 = v[1], v010 = v[sy], v110 = v[sy + 1];
   const double v001 = v[sz], v101 = v[sz + 1], v011 = v[sz + sy], v111 = v[sz + sy + 1];
