@@ -126,11 +126,9 @@ PlanningMap::PlanningMap(const octomap::OcTree& tree, PlanningMapOptions options
       }
     }
   }
-  blocked_.resize(n);
   distance_m_.resize(n);
   for (std::size_t c = 0; c < n; ++c) {
     const bool b = state[c] == kOccupied || (state[c] == kUnknown && options_.unknown_is_blocked);
-    blocked_[c] = b ? 1 : 0;
     distance_m_[c] = b ? 0.0f : kFar;
   }
 
@@ -191,19 +189,18 @@ std::unique_ptr<PlanningMap> PlanningMap::load(const std::string& bt_path,
 
 planner::Bounds PlanningMap::bounds() const { return bounds_; }
 
-std::size_t PlanningMap::cellIndex(const planner::Vec3& p, Eigen::Vector3d* centre) const {
+std::size_t PlanningMap::cellIndex(const planner::Vec3& g, Eigen::Vector3i* cell) const {
   Eigen::Vector3i c;
   for (int a = 0; a < 3; ++a) {
-    c[a] = std::clamp(static_cast<int>(std::floor((p[a] - grid_min_m_[a]) / resolution_m_)), pad_,
-                      dims_[a] - 1 - pad_);
+    c[a] = std::clamp(static_cast<int>(g[a]), pad_, dims_[a] - 1 - pad_);  // g >= 0: floor
   }
-  if (centre != nullptr) *centre = grid_min_m_ + (c.cast<double>() + Eigen::Vector3d::Constant(0.5)) * resolution_m_;
-  return static_cast<std::size_t>(c.x()) +
-         static_cast<std::size_t>(dims_.x()) * (c.y() + static_cast<std::size_t>(dims_.y()) * c.z());
+  if (cell != nullptr) *cell = c;
+  return static_cast<std::size_t>(c.x() * strides_[0] + c.y() * strides_[1] + c.z() * strides_[2]);
 }
 
 bool PlanningMap::cellBlocked(const planner::Vec3& p) const {
-  return blocked_[cellIndex(p, nullptr)] != 0;
+  // A blocked cell's centre lies in its own box: its stored distance is 0 exactly.
+  return distance_m_[cellIndex((p - grid_min_m_) * inv_resolution_, nullptr)] <= 0.0f;
 }
 
 double PlanningMap::clearance_m(const planner::Vec3& p) const {
@@ -224,12 +221,7 @@ double PlanningMap::clearance_m(const planner::Vec3& p) const {
 double PlanningMap::lowerBound(const planner::Vec3& p, double enough_m, double floor_m) const {
   const Eigen::Vector3d g = (p - grid_min_m_) * inv_resolution_;  // >= 0 inside bounds_
   Eigen::Vector3i c;
-  for (int a = 0; a < 3; ++a) {
-    c[a] = std::clamp(static_cast<int>(g[a]), pad_, dims_[a] - 1 - pad_);
-  }
-  const std::size_t i = static_cast<std::size_t>(c.x() * strides_[0] + c.y() * strides_[1] +
-                                                 c.z() * strides_[2]);
-  const double e = distance_m_[i];  // 0 exactly in blocked cells, >= h / 2 in the others
+  const double e = distance_m_[cellIndex(g, &c)];  // 0 exactly in blocked cells, >= h / 2 in the others
   if (e <= 0.0) return 0.0;
   // Both bounds are at most e + sqrt(3) h: the cone at most e, the interpolation at most its
   // largest corner, a centre within sqrt(3) h of this one (E is 1-Lipschitz).

@@ -83,7 +83,9 @@ class PlanningMap final : public planner::CollisionChecker {
   [[nodiscard]] bool cellBlocked(const planner::Vec3& p) const;
 
  private:
-  [[nodiscard]] std::size_t cellIndex(const planner::Vec3& p, Eigen::Vector3d* centre) const;
+  /// Index of the cell at grid coordinates g ((p - grid_min_m_) / resolution, >= 0 inside
+  /// bounds()), clamped to the inner cells; *cell gets its integer coordinates when not null.
+  [[nodiscard]] std::size_t cellIndex(const planner::Vec3& g, Eigen::Vector3i* cell) const;
   /// obstacleDistance_m for a finite p inside bounds(), or any smaller lower bound that still
   /// exceeds enough_m (cheaper: the interpolation is skipped when a cone bound suffices), or 0
   /// when the bound is known to be at most floor_m.
@@ -99,8 +101,7 @@ class PlanningMap final : public planner::CollisionChecker {
   double inv_resolution_ = 0.0;
   double half_diagonal_m_ = 0.0;
   std::array<std::ptrdiff_t, 3> strides_{};  ///< cell index steps along x, y, z
-  std::vector<float> distance_m_;        ///< per cell: from its centre to the nearest blocked box
-  std::vector<unsigned char> blocked_;   ///< per cell
+  std::vector<float> distance_m_;  ///< per cell: centre to nearest blocked box; 0 in blocked cells
 };
 
 }  // namespace rope::sim
