@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <unordered_set>
@@ -344,11 +345,11 @@ class Shortener {
       const std::size_t a = anchor;
       const std::size_t b = far;
       const Vec3 normal = (path_[p].p - path_[a].p).cross(path_[b].p - path_[q].p);
-      bool shifted = false;
+      std::optional<std::size_t> spliced;  // points put between a and b by a kept shift
       if (normal.norm() > 1e-9) {
         const Vec3 e = normal.normalized();
         std::uint32_t trials = 0;
-        for (double step = opt_.shift_wraps_m; step >= 0.25 * opt_.shift_wraps_m && !shifted;
+        for (double step = opt_.shift_wraps_m; step >= 0.25 * opt_.shift_wraps_m && !spliced;
              step *= 0.5) {
           for (const double s : {step, -step}) {
             if (trials++ >= opt_.max_shift_trials) break;
@@ -368,17 +369,16 @@ class Shortener {
             std::vector<Vec3> between = resampled(shorter);
             if (!chainFree(path_[a].p, between, path_[b].p)) continue;
             ++stats_.wrap_shifts;
-            last_splice_size_ = between.size();
+            spliced = between.size();
             splice(a, b, between);
-            shifted = true;
             break;
           }
         }
       }
-      if (shifted) {
-        // The old b is now at a + 1 + between.size(); the last turning element before it is the
-        // next wrap's anchor.
-        k = a + 1 + last_splice_size_;
+      if (spliced) {
+        // The old b is now at a + 1 + *spliced; the last turning element before it is the next
+        // wrap's anchor.
+        k = a + 1 + *spliced;
         anchor = k - 1;
         while (anchor > a && !turnsAt(anchor)) --anchor;
         continue;
@@ -457,7 +457,6 @@ class Shortener {
   std::unordered_set<std::uint64_t> blocked_;
   std::vector<Vec3> between_;
   std::uint32_t uid_ = 0;
-  std::size_t last_splice_size_ = 0;
   double reference_length_m_;
 };
 
