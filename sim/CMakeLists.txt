@@ -15,8 +15,11 @@ list(APPEND ROPE_SIM_SOURCES
   src/mesh.cc
   src/mesh_world.cc
   src/triangle_bvh.cc
+  src/clearance_grid.cc
   src/grid_path.cc
   src/scenario.cc
+  src/scenario_check.cc
+  src/scenario_proposal.cc
 )
 # mesh_world.h exposes Bullet types (collisionWorld(), shape()).
 list(APPEND ROPE_SIM_PUBLIC_DEPS rope_dep::bullet)

@@ -1,6 +1,7 @@
 #include "rope/sim/grid_path.h"
 
 #include "rope/sim/errors.h"
+#include "clearance_grid.h"
 #include "triangle_geometry.h"
 
 #include <algorithm>
@@ -28,63 +29,6 @@ double pathLength(const std::vector<V3>& pts) {
   double len = 0.0;
   for (std::size_t i = 1; i < pts.size(); ++i) len += (pts[i] - pts[i - 1]).norm();
   return len;
-}
-
-struct Grid {
-  V3 origin;  // centre of cell (0,0,0)
-  double cell;
-  std::array<int, 3> n;
-  std::vector<std::uint8_t> blocked;
-
-  [[nodiscard]] std::size_t index(int x, int y, int z) const {
-    return static_cast<std::size_t>(x) +
-           static_cast<std::size_t>(n[0]) * (static_cast<std::size_t>(y) +
-                                             static_cast<std::size_t>(n[1]) * static_cast<std::size_t>(z));
-  }
-  [[nodiscard]] V3 centre(std::size_t i) const {
-    const auto x = static_cast<int>(i % n[0]);
-    const auto y = static_cast<int>((i / n[0]) % n[1]);
-    const auto z = static_cast<int>(i / (static_cast<std::size_t>(n[0]) * n[1]));
-    return origin + cell * V3(x, y, z);
-  }
-};
-
-Grid rasterise(const MeshWorld& world, double clearance_m, double cell_m) {
-  const auto box = world.bounds();
-  Grid g;
-  g.cell = cell_m;
-  g.origin = box.min() + V3::Constant(cell_m / 2.0);
-  for (int k = 0; k < 3; ++k) {
-    g.n[k] = std::max(1, static_cast<int>(std::ceil(box.sizes()[k] / cell_m)));
-  }
-  g.blocked.assign(static_cast<std::size_t>(g.n[0]) * g.n[1] * g.n[2], 0);
-  const auto& mesh = world.mesh();
-  const double r2 = clearance_m * clearance_m;
-  for (const auto& t : mesh.triangles) {
-    const V3 a = mesh.vertices[t[0]].cast<double>();
-    const V3 b = mesh.vertices[t[1]].cast<double>();
-    const V3 c = mesh.vertices[t[2]].cast<double>();
-    const V3 lo = a.cwiseMin(b).cwiseMin(c) - V3::Constant(clearance_m);
-    const V3 hi = a.cwiseMax(b).cwiseMax(c) + V3::Constant(clearance_m);
-    std::array<int, 3> i0{};
-    std::array<int, 3> i1{};
-    for (int k = 0; k < 3; ++k) {
-      i0[k] = std::max(0, static_cast<int>(std::ceil((lo[k] - g.origin[k]) / cell_m)));
-      i1[k] = std::min(g.n[k] - 1, static_cast<int>(std::floor((hi[k] - g.origin[k]) / cell_m)));
-    }
-    for (int z = i0[2]; z <= i1[2]; ++z) {
-      for (int y = i0[1]; y <= i1[1]; ++y) {
-        for (int x = i0[0]; x <= i1[0]; ++x) {
-          const std::size_t i = g.index(x, y, z);
-          if (g.blocked[i]) continue;
-          const V3 p = g.origin + cell_m * V3(x, y, z);
-          // Strictly closer than the clearance: the path may touch the clearance sphere.
-          if (detail::pointTriangleDistanceSquared(p, a, b, c) < r2) g.blocked[i] = 1;
-        }
-      }
-    }
-  }
-  return g;
 }
 
 // The usable cell nearest to p that p can reach by a sweep-free segment, or SIZE_MAX.

@@ -1,6 +1,7 @@
 #include "rope/sim/scenario.h"
 
 #include "rope/sim/errors.h"
+#include "rope/sim/scenario_check.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -22,12 +23,6 @@ std::string dump(const YAML::Node& n) {
   YAML::Emitter e;
   e << YAML::Flow << n;
   return e.c_str();
-}
-
-std::string str(const Eigen::Vector3d& p) {
-  std::ostringstream s;
-  s << "[" << p.x() << ", " << p.y() << ", " << p.z() << "]";
-  return s.str();
 }
 
 std::string num(double v) {
@@ -246,40 +241,8 @@ Scenario parseScenario(const std::string& yaml_path) {
 
 Scenario loadScenario(const std::string& yaml_path, const MeshWorld& world) {
   Scenario s = parseScenario(yaml_path);
-  const Reader r(yaml_path);
-  const double clearance = s.clearance_m();
-  const auto box = world.bounds();
-  auto checkPoint = [&](const Eigen::Vector3d& p, const std::string& field) {
-    if (!box.contains(p)) {
-      r.fail(field, str(p),
-             "point outside the mesh bounds " + str(box.min()) + " - " + str(box.max()));
-    }
-    if (!world.inFreeSpace(p)) r.fail(field, str(p), "point is inside the rock");
-    const double c = world.clearance_m(p, clearance);
-    if (c < clearance) {
-      r.fail(field, str(p),
-             "point is " + num(c) + " m from the mesh, closer than uav.radius_m + "
-             "uav.safety_margin_m = " + num(clearance) + " m");
-    }
-  };
-  checkPoint(s.home, "home");
-  for (std::size_t i = 0; i < s.route.size(); ++i) {
-    checkPoint(s.route[i], "route[" + std::to_string(i) + "]");
-  }
-  checkPoint(s.mission_end, "mission_end");
-  std::vector<Eigen::Vector3d> flight{s.home};
-  flight.insert(flight.end(), s.route.begin(), s.route.end());
-  flight.push_back(s.mission_end);
-  for (std::size_t i = 0; i + 1 < flight.size(); ++i) {
-    if (!world.sphereSweepFree(flight[i], flight[i + 1], s.uav.radius_m)) {
-      const std::string from = i == 0 ? "home" : "route[" + std::to_string(i - 1) + "]";
-      const std::string to =
-          i + 1 == flight.size() - 1 ? "mission_end" : "route[" + std::to_string(i) + "]";
-      r.fail(to, str(flight[i + 1]),
-             "the segment " + from + " -> " + to + " is not collision-free for a sphere of "
-             "uav.radius_m = " + num(s.uav.radius_m) + " m");
-    }
-  }
+  const ScenarioCheck check = checkScenario(s, world);
+  if (!check.ok()) throw scenarioProblemsError(yaml_path, check.problems);
   return s;
 }
 
@@ -287,15 +250,17 @@ Scenario loadScenario(const std::string& yaml_path) {
   return loadScenarioWithWorld(yaml_path).scenario;
 }
 
+MeshWorld loadScenarioWorld(const Scenario& parsed) {
+  try {
+    return MeshWorld::load(parsed.mesh);
+  } catch (const InputError& e) {
+    throw InputError(parsed.file, "mesh", parsed.mesh, std::string("bad mesh: ") + e.what());
+  }
+}
+
 LoadedScenario loadScenarioWithWorld(const std::string& yaml_path) {
   Scenario parsed = parseScenario(yaml_path);
-  MeshWorld world = [&]() {
-    try {
-      return MeshWorld::load(parsed.mesh);
-    } catch (const InputError& e) {
-      throw InputError(yaml_path, "mesh", parsed.mesh, std::string("bad mesh: ") + e.what());
-    }
-  }();
+  MeshWorld world = loadScenarioWorld(parsed);
   Scenario s = loadScenario(yaml_path, world);
   return LoadedScenario{std::move(s), std::move(world)};
 }

@@ -95,15 +95,20 @@ struct Scenario {
 ///         values, an unknown lidar preset or a missing mesh file.
 [[nodiscard]] Scenario parseScenario(const std::string& yaml_path);
 
-/// parseScenario, then checks the points against the world: home, mission_end and every route
-/// point inside the mesh bounds, in free space, with clearance >= clearance_m(); every route
-/// segment (home -> route -> mission_end) sweep-free for a sphere of uav.radius_m.
-/// @throws InputError as parseScenario, and for each point or segment that fails (field `home`,
-///         `mission_end`, `route[i]`).
+/// parseScenario, then checks the points against the world (checkScenario in scenario_check.h):
+/// home, mission_end and every route point inside the mesh bounds, in free space, with clearance
+/// >= clearance_m(); every route segment (home -> route -> mission_end) sweep-free for a sphere
+/// of the same clearance_m().
+/// @throws InputError as parseScenario, and when a point or segment fails: the error names the
+///         first (field `home`, `mission_end`, `route[i]`) and its message lists all of them.
 [[nodiscard]] Scenario loadScenario(const std::string& yaml_path, const MeshWorld& world);
 
 /// Loads the scenario's mesh into a MeshWorld and checks the scenario against it.
 [[nodiscard]] Scenario loadScenario(const std::string& yaml_path);
+
+/// Loads the mesh of a parsed scenario as a MeshWorld.
+/// @throws InputError naming the scenario file and its `mesh` field when the mesh is bad.
+[[nodiscard]] MeshWorld loadScenarioWorld(const Scenario& parsed);
 
 /// A scenario with its world, for callers that need both (the mesh is loaded once).
 struct LoadedScenario {

@@ -1,0 +1,59 @@
+#include "clearance_grid.h"
+
+#include "rope/sim/errors.h"
+#include "triangle_geometry.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace rope::sim {
+
+Grid rasterise(const MeshWorld& world, double clearance_m, double cell_m, std::size_t max_cells) {
+  using V3 = Eigen::Vector3d;
+  const auto box = world.bounds();
+  Grid g;
+  g.cell = cell_m;
+  g.origin = box.min() + V3::Constant(cell_m / 2.0);
+  double cells = 1.0;
+  for (int k = 0; k < 3; ++k) {
+    const double nk = std::max(1.0, std::ceil(box.sizes()[k] / cell_m));
+    cells *= nk;
+    if (!(nk < 2e9) || !(cells <= static_cast<double>(max_cells))) {
+      throw InputError("", "cell_m", std::to_string(cell_m),
+                       "the mesh bounds need more than " + std::to_string(max_cells) +
+                           " grid cells at this cell size");
+    }
+    g.n[k] = static_cast<int>(nk);
+  }
+  g.blocked.assign(static_cast<std::size_t>(cells), 0);
+  const auto& mesh = world.mesh();
+  const double r2 = clearance_m * clearance_m;
+  for (const auto& t : mesh.triangles) {
+    const V3 a = mesh.vertices[t[0]].cast<double>();
+    const V3 b = mesh.vertices[t[1]].cast<double>();
+    const V3 c = mesh.vertices[t[2]].cast<double>();
+    const V3 lo = a.cwiseMin(b).cwiseMin(c) - V3::Constant(clearance_m);
+    const V3 hi = a.cwiseMax(b).cwiseMax(c) + V3::Constant(clearance_m);
+    std::array<int, 3> i0{};
+    std::array<int, 3> i1{};
+    for (int k = 0; k < 3; ++k) {
+      i0[k] = std::max(0, static_cast<int>(std::ceil((lo[k] - g.origin[k]) / cell_m)));
+      i1[k] = std::min(g.n[k] - 1, static_cast<int>(std::floor((hi[k] - g.origin[k]) / cell_m)));
+    }
+    for (int z = i0[2]; z <= i1[2]; ++z) {
+      for (int y = i0[1]; y <= i1[1]; ++y) {
+        for (int x = i0[0]; x <= i1[0]; ++x) {
+          const std::size_t i = g.index(x, y, z);
+          if (g.blocked[i]) continue;
+          const V3 p = g.origin + cell_m * V3(x, y, z);
+          // Strictly closer than the clearance: a path may touch the clearance sphere.
+          if (detail::pointTriangleDistanceSquared(p, a, b, c) < r2) g.blocked[i] = 1;
+        }
+      }
+    }
+  }
+  return g;
+}
+
+}  // namespace rope::sim
