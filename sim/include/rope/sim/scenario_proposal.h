@@ -21,7 +21,7 @@ struct ProposalOptions {
   /// proposal validates with some room (the route is flown while mapping).
   double extra_clearance_m = 0.3;
   double cell_m = 0.5;             ///< grid cell of the free-space search, metres
-  std::size_t max_cells = 60'000'000;  ///< a larger grid is coarsened (cell_m grows) to fit
+  std::size_t max_cells = 30'000'000;  ///< a larger grid is coarsened (cell_m grows) to fit
   /// Cells sampled per component to tell free space (inside the mine) from rock.
   int free_samples = 64;
 
