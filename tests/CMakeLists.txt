@@ -4,6 +4,10 @@
 rope_add_test(fly_cli_test SOURCES fly_cli_test.cc DEPS rope::sim nlohmann_json::nlohmann_json
   TIMEOUT 300)
 add_dependencies(fly_cli_test rope_fly)
+if(ROPE_BUILD_BENCHMARKS)
+  add_dependencies(fly_cli_test rope_bench_fly)
+  target_compile_definitions(fly_cli_test PRIVATE ROPE_HAVE_BENCH_FLY=1)
+endif()
 
 # env1-3 flown home with fixed seeds: no contact, return cost near the best known, golden renders
 # (tests/golden; ROPE_UPDATE_GOLDEN=1 rewrites them).

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -211,6 +212,61 @@ TEST_F(FlyCli, BadFlagsAreRejected) {
     EXPECT_NE(r.exit_code, 0) << bad;
     EXPECT_NE(r.exit_code, rope::sim::kExitInternal) << bad << ": " << r.err;
   }
+}
+
+// The soak's shards: two shards of two seeds fly one seed each, and merging their CSVs gives
+// the table of both; overlapping shards are refused.
+TEST_F(FlyCli, SoakShardsMerge) {
+#ifndef ROPE_HAVE_BENCH_FLY
+  GTEST_SKIP() << "rope_bench_fly is not built (ROPE_BUILD_BENCHMARKS=OFF)";
+#endif
+  writeScenario();
+  const auto bench = [&](const std::string& args) {
+    const fs::path err = dir_ / "bench_stderr.txt";
+    const fs::path out = dir_ / "bench_stdout.txt";
+    const std::string cmd = std::string(ROPE_BINARY_DIR) + "/bin/rope_bench_fly " + args + " > " +
+                            out.string() + " 2> " + err.string();
+    const int status = std::system(cmd.c_str());
+    FlyResult r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.err = slurp(err);
+    r.out = slurp(out);
+    return r;
+  };
+  const std::string common = "--worlds room --worlds-dir " + dir_.string() + " --best-known-dir " +
+                             dir_.string() + " --threads 1 --seeds 2";
+  const fs::path a = dir_ / "a.csv";
+  const fs::path b = dir_ / "b.csv";
+  ASSERT_EQ(bench(common + " --shard 1/2 --csv " + a.string()).exit_code, 0);
+  const FlyResult second = bench(common + " --shard 2/2 --csv " + b.string());
+  ASSERT_EQ(second.exit_code, 0) << second.err;
+  EXPECT_NE(second.out.find("shard 2/2 (1 seeds)"), std::string::npos) << second.out;
+  // Each shard flew its own seed: 1 in a.csv, 2 in b.csv (column 11 is the seed).
+  const auto seedsOf = [&](const fs::path& csv) {
+    std::ifstream in(csv);
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::string> seeds;
+    while (std::getline(in, line)) {
+      std::stringstream fields(line);
+      std::string f;
+      for (int k = 0; k < 11 && std::getline(fields, f, ','); ++k) {
+      }
+      seeds.push_back(f);
+    }
+    return seeds;
+  };
+  EXPECT_EQ(seedsOf(a), std::vector<std::string>{"1"});
+  EXPECT_EQ(seedsOf(b), std::vector<std::string>{"2"});
+  const FlyResult merged = bench("--merge " + a.string() + " " + b.string() + " --best-known-dir " +
+                                 dir_.string());
+  ASSERT_EQ(merged.exit_code, 0) << merged.err;
+  EXPECT_NE(merged.out.find("2 flights merged from 2 files"), std::string::npos) << merged.out;
+  EXPECT_NE(merged.out.find("2/2"), std::string::npos) << merged.out;  // both flew home
+  const FlyResult overlap = bench("--merge " + a.string() + " " + a.string());
+  EXPECT_EQ(overlap.exit_code, rope::sim::kExitBadInput) << overlap.err;
+  EXPECT_NE(overlap.err.find("another merged file"), std::string::npos) << overlap.err;
+  EXPECT_EQ(bench(common + " --shard 3/2").exit_code, rope::sim::kExitBadInput);
 }
 
 }  // namespace

@@ -29,10 +29,13 @@
 #include <iostream>
 #include <limits>
 #include <malloc.h>
+#include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -252,6 +255,120 @@ void writeCsvLine(std::ostream& csv, const Run& r, const Settings& s) {
   csv.flush();
 }
 
+// Splits one CSV line (fields quoted as csvField writes them).
+std::vector<std::string> csvFields(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        out.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        out.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      out.emplace_back();
+    } else {
+      out.back() += c;
+    }
+  }
+  return out;
+}
+
+// Reads the seeds-mode runs of CSV files written by --csv (other shards of one soak), keeping
+// what the seeds table shows. A world and seed met twice is an error: the shards overlap.
+std::vector<Run> readSeedRuns(const std::vector<std::string>& files) {
+  std::vector<Run> runs;
+  std::set<std::pair<std::string, std::uint64_t>> seen;
+  for (const auto& file : files) {
+    std::ifstream in(file);
+    if (!in) throw InputError(file, "--merge", file, "cannot read the CSV file");
+    std::string line;
+    std::getline(in, line);
+    const auto header = csvFields(line);
+    std::map<std::string, std::size_t> col;
+    for (std::size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
+    for (const char* need : {"mode", "world", "seed", "success", "exit_code", "collisions",
+                             "min_clearance_m", "plan_status", "cost_m", "find_s", "shorten_s",
+                             "replans", "wall_s", "failure"}) {
+      if (!col.count(need)) {
+        throw InputError(file, std::string("column ") + need, "", "not a rope_bench_fly CSV");
+      }
+    }
+    std::size_t row = 1;
+    while (std::getline(in, line)) {
+      ++row;
+      if (line.empty()) continue;
+      const auto f = csvFields(line);
+      if (f.size() != header.size()) {
+        throw InputError(file, "line " + std::to_string(row), line.substr(0, 40),
+                         "expected " + std::to_string(header.size()) + " fields");
+      }
+      if (f[col["mode"]] != "seeds") continue;
+      const auto number = [&](const char* name) {
+        const std::string& t = f[col[name]];
+        if (t.empty()) return kNaN;
+        char* end = nullptr;
+        const double v = std::strtod(t.c_str(), &end);
+        if (end == t.c_str() || *end != '\0') {
+          throw InputError(file, "line " + std::to_string(row) + " " + name, t, "not a number");
+        }
+        return v;
+      };
+      Run r;
+      r.mode = "seeds";
+      r.world = f[col["world"]];
+      const double seed = number("seed");
+      if (!(seed >= 0.0 && seed < 9.0e15) || seed != std::floor(seed)) {
+        throw InputError(file, "line " + std::to_string(row) + " seed", f[col["seed"]],
+                         "not a seed");
+      }
+      r.seed = static_cast<std::uint64_t>(seed);
+      if (!seen.emplace(r.world, r.seed).second) {
+        throw InputError(file, "line " + std::to_string(row), r.world + " seed " +
+                         std::to_string(r.seed), "this flight is in another merged file too");
+      }
+      r.success = f[col["success"]] == "1";
+      r.exit_code = static_cast<int>(number("exit_code"));
+      r.collisions = static_cast<int>(number("collisions"));
+      r.min_clearance_m = number("min_clearance_m");
+      r.plan_status = f[col["plan_status"]];
+      r.cost_m = number("cost_m");
+      r.find_s = number("find_s");
+      r.shorten_s = number("shorten_s");
+      r.replans = static_cast<int>(number("replans"));
+      r.timing.wall_s = number("wall_s");
+      r.failure = f[col["failure"]];
+      runs.push_back(r);
+    }
+  }
+  return runs;
+}
+
+// "K/N" with 1 <= K <= N.
+std::pair<std::uint64_t, std::uint64_t> parseShard(const std::string& text) {
+  const auto slash = text.find('/');
+  std::uint64_t k = 0;
+  std::uint64_t n = 0;
+  try {
+    if (slash == std::string::npos || text.find_first_not_of("0123456789/") != std::string::npos) {
+      throw std::invalid_argument("shape");
+    }
+    k = std::stoull(text.substr(0, slash));
+    n = std::stoull(text.substr(slash + 1));
+  } catch (const std::exception&) {
+    throw InputError("", "--shard", text, "expected K/N, e.g. 2/8");
+  }
+  if (n < 1 || k < 1 || k > n) throw InputError("", "--shard", text, "needs 1 <= K <= N");
+  return {k, n};
+}
+
 // After a flight: gives the freed heap back to the system (glibc keeps it otherwise, and a long
 // series of flights then runs out of memory), and reports what stays resident.
 double trimmedResidentMiB() {
@@ -330,10 +447,9 @@ void printSpeedTable(const std::vector<Run>& runs, const std::vector<double>& re
 
 void printSeedsTable(const std::vector<Run>& runs, const std::vector<std::string>& worlds,
                      const std::vector<std::optional<double>>& best,
-                     const std::vector<std::string>& best_source, std::uint64_t first_seed,
-                     std::size_t seeds, std::ostream& out) {
-  out << "\n== seeds " << first_seed << ".." << first_seed + seeds - 1
-      << ", exploration + return, no renders ==\n";
+                     const std::vector<std::string>& best_source, const std::string& title,
+                     std::ostream& out) {
+  out << "\n== " << title << ", exploration + return, no renders ==\n";
   out << std::left << std::setw(8) << "world" << std::right << std::setw(8) << "success"
       << std::setw(10) << "contacts" << std::setw(14) << "min clear m" << std::setw(12)
       << "cost med m" << std::setw(12) << "cost max m" << std::setw(11) << "best m" << std::setw(13)
@@ -342,10 +458,12 @@ void printSeedsTable(const std::vector<Run>& runs, const std::vector<std::string
   for (std::size_t w = 0; w < worlds.size(); ++w) {
     std::vector<double> cost, above, find, shorten, replans, wall;
     int ok = 0;
+    int flown = 0;
     int contacts = 0;
     double min_clear = std::numeric_limits<double>::infinity();
     for (const auto& r : runs) {
       if (r.world != worlds[w]) continue;
+      ++flown;
       ok += r.success ? 1 : 0;
       contacts += r.collisions;
       if (std::isfinite(r.min_clearance_m)) min_clear = std::min(min_clear, r.min_clearance_m);
@@ -359,7 +477,7 @@ void printSeedsTable(const std::vector<Run>& runs, const std::vector<std::string
       wall.push_back(r.timing.wall_s);
     }
     std::ostringstream succ;
-    succ << ok << "/" << seeds;
+    succ << ok << "/" << flown;
     out << std::left << std::setw(8) << worlds[w] << std::right << std::setw(8) << succ.str()
         << std::setw(10) << contacts << std::setw(14) << fmt(min_clear, 3) << std::setw(12)
         << fmt(median(cost), 3) << std::setw(12) << fmt(quantile(cost, 1.0), 3) << std::setw(11)
@@ -431,6 +549,16 @@ int main(int argc, char** argv) {
   app.add_option("--out", settings.out_dir,
                  "speed mode: outputs and renders, OUT/<world>_res<r>_rep<k>/")
       ->capture_default_str();
+  std::string shard_text;
+  std::vector<std::string> merge_files;
+  app.add_option("--shard", shard_text,
+                 "seeds mode: fly only the K-th of N slices of the seeds (seed - FIRST = K-1 mod "
+                 "N), so that N processes or cluster jobs share a soak; merge their --csv files "
+                 "with --merge");
+  app.add_option("--merge", merge_files,
+                 "print the seeds table of the --csv files of earlier seeds runs (the shards of "
+                 "one soak) instead of flying")
+      ->expected(1, -1);
   app.add_option("--csv", csv_path, "write one line per run here");
   app.add_option("--budget", budget_s,
                  "wall-clock budget in seconds: no flight starts after it (0 = none); the tables "
@@ -458,6 +586,37 @@ int main(int argc, char** argv) {
     }
     if (!std::isfinite(budget_s) || budget_s < 0.0) {
       throw InputError("", "--budget", std::to_string(budget_s), "must be >= 0 and finite");
+    }
+    if (!merge_files.empty()) {
+      const std::vector<Run> runs = readSeedRuns(merge_files);
+      std::vector<std::string> worlds;
+      for (const auto& r : runs) {
+        if (std::find(worlds.begin(), worlds.end(), r.world) == worlds.end()) {
+          worlds.push_back(r.world);
+        }
+      }
+      std::vector<std::optional<double>> best;
+      std::vector<std::string> best_source;
+      for (const auto& w : worlds) {
+        const fs::path file = fs::path(settings.best_dir) / (w + ".json");
+        best.push_back(readBestKnown(file));
+        best_source.push_back(best.back() ? file.string() + " (cost_m)"
+                                          : "none (" + file.string() + " missing)");
+      }
+      printSeedsTable(runs, worlds, best, best_source,
+                      std::to_string(runs.size()) + " flights merged from " +
+                          std::to_string(merge_files.size()) + " files",
+                      std::cout);
+      return int{kExitOk};
+    }
+    if (seeds > 0 && first_seed > std::numeric_limits<std::uint64_t>::max() - seeds) {
+      throw InputError("", "--first-seed", std::to_string(first_seed),
+                       "with --seeds " + std::to_string(seeds) + " runs past the largest seed");
+    }
+    std::pair<std::uint64_t, std::uint64_t> shard{1, 1};
+    if (!shard_text.empty()) {
+      if (seeds == 0) throw InputError("", "--shard", shard_text, "needs --seeds");
+      shard = parseShard(shard_text);
     }
     const bool speed_mode = seeds == 0;
     const auto bench_start = std::chrono::steady_clock::now();
@@ -551,11 +710,18 @@ int main(int argc, char** argv) {
       best_source.push_back(best.back() ? file.string() + " (cost_m)" : "none (" + file.string() + " missing)");
     }
     std::vector<Run> runs;
-    Progress progress("rope_bench_fly seeds", static_cast<double>(worlds.size() * seeds));
+    Progress progress("rope_bench_fly seeds",
+                      static_cast<double>(worlds.size() * (seeds + shard.second - 1) /
+                                          shard.second));
     double done = 0.0;
     // Worlds interleaved per seed, so that a budget cut leaves every world the same seeds.
     std::size_t flown_seeds = 0;
+    std::size_t shard_seeds = 0;
+    for (std::uint64_t seed = first_seed; seed < first_seed + seeds; ++seed) {
+      shard_seeds += (seed - first_seed) % shard.second == shard.first - 1 ? 1 : 0;
+    }
     for (std::uint64_t seed = first_seed; seed < first_seed + seeds && !overBudget(); ++seed) {
+      if ((seed - first_seed) % shard.second != shard.first - 1) continue;
       ++flown_seeds;
       for (std::size_t w = 0; w < worlds.size(); ++w) {
         Run r;
@@ -570,11 +736,17 @@ int main(int argc, char** argv) {
       }
     }
     progress.finish();
-    if (flown_seeds < seeds) {
-      std::cout << "budget of " << budget_s << " s reached: " << flown_seeds << " of " << seeds
-                << " seeds flown\n";
+    if (flown_seeds < shard_seeds) {
+      std::cout << "budget of " << budget_s << " s reached: " << flown_seeds << " of "
+                << shard_seeds << " seeds flown\n";
     }
-    printSeedsTable(runs, worlds, best, best_source, first_seed, flown_seeds, std::cout);
+    std::string title = "seeds " + std::to_string(first_seed) + ".." +
+                        std::to_string(first_seed + seeds - 1);
+    if (shard.second > 1) {
+      title += ", shard " + std::to_string(shard.first) + "/" + std::to_string(shard.second) +
+               " (" + std::to_string(flown_seeds) + " seeds)";
+    }
+    printSeedsTable(runs, worlds, best, best_source, title, std::cout);
     return int{kExitOk};
   });
 }
