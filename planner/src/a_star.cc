@@ -63,10 +63,17 @@ class Lattice {
 
 // The nearest usable lattice node seeing p through a free segment, looked for in growing cubes
 // around p's cell (candidates by distance, then index). -1 when none within 8 cells.
-std::int64_t attach(Lattice& lattice, const CollisionChecker& checker, const Vec3& p) {
+// -2 when `poll` fired.
+std::int64_t attach(Lattice& lattice, const CollisionChecker& checker, const Vec3& p,
+                    TerminationPoll& poll) {
   const Vec3 cell = (p - lattice.origin()) / lattice.resolution();
   std::array<std::int64_t, 3> base{};
-  for (int d = 0; d < 3; ++d) base[d] = static_cast<std::int64_t>(std::floor(cell[d]));
+  for (int d = 0; d < 3; ++d) {
+    // p is inside the bounds (checkEndpoints), so the cell lies in [0, n] and the cast is safe;
+    // the clamp only guards that precondition.
+    base[d] = static_cast<std::int64_t>(
+        std::clamp(std::floor(cell[d]), 0.0, static_cast<double>(lattice.n()[d])));
+  }
   std::int64_t tried_half = 0;  // the cube of half-width tried_half was already tried
   for (const std::int64_t half : {1, 2, 4, 8}) {
     std::vector<std::pair<double, std::int64_t>> candidates;
@@ -86,6 +93,7 @@ std::int64_t attach(Lattice& lattice, const CollisionChecker& checker, const Vec
     }
     std::sort(candidates.begin(), candidates.end());
     for (const auto& [d, idx] : candidates) {
+      if (poll.stop()) return -2;
       if (lattice.usable(idx) && checker.isSegmentFree(p, lattice.position(idx))) return idx;
     }
     tried_half = half;
@@ -138,8 +146,9 @@ PlanResult AStar::solve(const CollisionChecker& checker, const Vec3& start, cons
 
   const auto t0 = std::chrono::steady_clock::now();
   Lattice lattice(counted, res, n);
-  const std::int64_t source = attach(lattice, counted, start);
-  const std::int64_t target = source < 0 ? -1 : attach(lattice, counted, goal);
+  TerminationPoll poll(termination, &result.stats.iterations);
+  const std::int64_t source = attach(lattice, counted, start, poll);
+  const std::int64_t target = source < 0 ? -1 : attach(lattice, counted, goal, poll);
   auto fail = [&] {
     result.stats.find_s = detail::secondsSince(t0);
     result.status = PlannerStatus::kTimeout;
@@ -176,7 +185,7 @@ PlanResult AStar::solve(const CollisionChecker& checker, const Vec3& start, cons
   std::uint64_t reached = 1;
   bool found = false;
   while (!open.empty()) {
-    if (termination.shouldStop(result.stats.iterations)) break;
+    if (poll.stopNow()) break;
     const auto [f, neg_g, u] = open.top();
     open.pop();
     const auto us = static_cast<std::size_t>(u);
@@ -239,7 +248,8 @@ PlanResult AStar::solve(const CollisionChecker& checker, const Vec3& start, cons
   if (path.size() == 1) path.push_back(goal);  // start == goal
   result.stats.waypoints_found = path.size();
   result.stats.cost_found_m = pathCost_m(path);
-  detail::recordPath(checker, options_.certify, std::move(path), t1, result);
+  TerminationPoll certify_poll(termination);
+  detail::recordPath(checker, options_.certify, std::move(path), t1, result, certify_poll);
   return finish();
 }
 

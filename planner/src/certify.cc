@@ -3,10 +3,11 @@
 #include <cmath>
 
 namespace rope::planner {
+namespace {
 
-Certification certifySegmentByClearance(const CollisionChecker& checker, const Vec3& a,
-                                        const Vec3& b, double min_clearance_m,
-                                        std::size_t max_steps) {
+// The walk of certifySegmentByClearance; `poll` may be null.
+Certification walk(const CollisionChecker& checker, const Vec3& a, const Vec3& b,
+                   TerminationPoll* poll, double min_clearance_m, std::size_t max_steps) {
   if (!a.allFinite() || !b.allFinite()) return Certification::kBlocked;
   const double c0 = checker.clearance_m(a);
   if (std::isnan(c0)) return Certification::kUnavailable;
@@ -17,6 +18,7 @@ Certification certifySegmentByClearance(const CollisionChecker& checker, const V
   double c = c0;
   for (std::size_t step = 0; step < max_steps; ++step) {
     if (!(c > min_clearance_m)) return Certification::kBlocked;
+    if (poll != nullptr && poll->stop()) return Certification::kBlocked;
     t += c;
     if (t >= length) {
       // The last ball covers b; b itself still must be free.
@@ -28,56 +30,44 @@ Certification certifySegmentByClearance(const CollisionChecker& checker, const V
   return Certification::kBlocked;
 }
 
-namespace {
-
 // A walk from either end is a proof; failing both, the two halves are tried (to depth 3), since
 // a walk that lands where a loose bound is zero proves nothing about its neighbourhood.
-bool walkEitherWay(const CollisionChecker& checker, const Vec3& a, const Vec3& b, int depth) {
-  if (certifySegmentByClearance(checker, a, b) == Certification::kFree ||
-      certifySegmentByClearance(checker, b, a) == Certification::kFree) {
+bool walkEitherWay(const CollisionChecker& checker, const Vec3& a, const Vec3& b, int depth,
+                   TerminationPoll* poll) {
+  if (walk(checker, a, b, poll, 1e-6, 1'000'000) == Certification::kFree ||
+      walk(checker, b, a, poll, 1e-6, 1'000'000) == Certification::kFree) {
     return true;
   }
-  if (depth == 0) return false;
+  if (depth == 0 || (poll != nullptr && poll->fired())) return false;
   const Vec3 m = 0.5 * (a + b);
-  return checker.isFree(m) && walkEitherWay(checker, a, m, depth - 1) &&
-         walkEitherWay(checker, m, b, depth - 1);
+  return checker.isFree(m) && walkEitherWay(checker, a, m, depth - 1, poll) &&
+         walkEitherWay(checker, m, b, depth - 1, poll);
 }
 
-bool certified(const CollisionChecker& checker, bool has_clearance, const Vec3& a, const Vec3& b) {
-  return has_clearance ? walkEitherWay(checker, a, b, 3) : checker.isSegmentFree(a, b);
+bool certified(const CollisionChecker& checker, bool has_clearance, const Vec3& a, const Vec3& b,
+               TerminationPoll* poll) {
+  if (poll != nullptr && poll->stop()) return false;
+  return has_clearance ? walkEitherWay(checker, a, b, 3, poll) : checker.isSegmentFree(a, b);
 }
 
-}  // namespace
-
-long firstUncertifiedSegment(const CollisionChecker& checker, const std::vector<Vec3>& path) {
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    if (!checker.isFree(path[i])) return i == 0 ? 0 : static_cast<long>(i - 1);
-  }
-  const bool has_clearance = !path.empty() && !std::isnan(checker.clearance_m(path.front()));
-  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-    const bool ok = certified(checker, has_clearance, path[i], path[i + 1]);
-    if (!ok) return static_cast<long>(i);
-  }
-  return -1;
-}
-
-
-bool certifyPathRepairing(const CollisionChecker& checker, std::vector<Vec3>& path) {
+bool repair(const CollisionChecker& checker, std::vector<Vec3>& path, TerminationPoll* poll) {
   if (path.empty()) return false;
   const bool has_clearance = !std::isnan(checker.clearance_m(path.front()));
   if (!checker.isFree(path.front()) || !checker.isFree(path.back())) return false;
   const auto ok = [&](std::size_t i, std::size_t j) {
-    return certified(checker, has_clearance, path[i], path[j]);
+    return certified(checker, has_clearance, path[i], path[j], poll);
   };
   const auto erase = [&](std::size_t i, std::size_t n) {
     path.erase(path.begin() + static_cast<long>(i), path.begin() + static_cast<long>(i + n));
   };
+  const auto stopped = [&] { return poll != nullptr && poll->fired(); };
   std::size_t k = 0;
   while (k + 1 < path.size()) {
     if (ok(k, k + 1)) {
       ++k;
       continue;
     }
+    if (stopped()) return false;
     // Drop up to four waypoints around the failing piece when the merged segment certifies
     // (the triangle inequality: the path only gets shorter); the smallest repair first.
     bool repaired = false;
@@ -90,11 +80,47 @@ bool certifyPathRepairing(const CollisionChecker& checker, std::vector<Vec3>& pa
           k = lo;
           repaired = true;
         }
+        if (stopped()) return false;
       }
     }
     if (!repaired) return false;
   }
-  return true;
+  return !stopped();
+}
+
+}  // namespace
+
+Certification certifySegmentByClearance(const CollisionChecker& checker, const Vec3& a,
+                                        const Vec3& b, double min_clearance_m,
+                                        std::size_t max_steps) {
+  return walk(checker, a, b, nullptr, min_clearance_m, max_steps);
+}
+
+Certification certifySegmentByClearance(const CollisionChecker& checker, const Vec3& a,
+                                        const Vec3& b, TerminationPoll& poll,
+                                        double min_clearance_m, std::size_t max_steps) {
+  return walk(checker, a, b, &poll, min_clearance_m, max_steps);
+}
+
+long firstUncertifiedSegment(const CollisionChecker& checker, const std::vector<Vec3>& path) {
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    if (!checker.isFree(path[i])) return i == 0 ? 0 : static_cast<long>(i - 1);
+  }
+  const bool has_clearance = !path.empty() && !std::isnan(checker.clearance_m(path.front()));
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const bool ok = certified(checker, has_clearance, path[i], path[i + 1], nullptr);
+    if (!ok) return static_cast<long>(i);
+  }
+  return -1;
+}
+
+bool certifyPathRepairing(const CollisionChecker& checker, std::vector<Vec3>& path) {
+  return repair(checker, path, nullptr);
+}
+
+bool certifyPathRepairing(const CollisionChecker& checker, std::vector<Vec3>& path,
+                          TerminationPoll& poll) {
+  return repair(checker, path, &poll);
 }
 
 }  // namespace rope::planner

@@ -1,5 +1,6 @@
 #include "rope/planner/path_shorteners.h"
 
+#include "pieces.h"
 #include "solve_steps.h"
 #include "rope/planner/certify.h"
 
@@ -47,12 +48,19 @@ void appendDistinct(std::vector<Vec3>& out, const Vec3& p) {
   if (out.empty() || out.back() != p) out.push_back(p);
 }
 
-// Every segment of the polyline free (zero-length ones skipped).
-bool polylineFree(const CollisionChecker& checker, const std::vector<Vec3>& pts) {
+// Every segment of the polyline free (zero-length ones skipped); false once `poll` fired.
+bool polylineFree(const CollisionChecker& checker, const std::vector<Vec3>& pts,
+                  TerminationPoll& poll) {
   for (std::size_t k = 1; k < pts.size(); ++k) {
+    if (poll.stop()) return false;
     if (pts[k] != pts[k - 1] && !checker.isSegmentFree(pts[k - 1], pts[k])) return false;
   }
   return true;
+}
+
+const TerminationCondition& neverStop() {
+  static const TerminationCondition never = TerminationCondition::never();
+  return never;
 }
 
 }  // namespace
@@ -76,15 +84,23 @@ void ElasticStripsOptions::validate() const {
   requireNonNegative(w, "clearance_threshold_m", clearance_threshold_m);
   requirePositive(w, "gradient_step_m", gradient_step_m);
   requireNonNegative(w, "min_drop_m", min_drop_m);
+  if (max_waypoints < 2) fail(w, "max_waypoints", "must be >= 2", std::to_string(max_waypoints));
 }
 
 std::vector<Vec3> partialShortcut(const CollisionChecker& checker, std::vector<Vec3> path,
                                   const PartialShortcutOptions& options, SplitMix64& rng,
                                   PlannerStats* stats) {
+  return partialShortcut(checker, std::move(path), options, rng, neverStop(), stats);
+}
+
+std::vector<Vec3> partialShortcut(const CollisionChecker& checker, std::vector<Vec3> path,
+                                  const PartialShortcutOptions& options, SplitMix64& rng,
+                                  const TerminationCondition& termination, PlannerStats* stats) {
   options.validate();
   if (path.size() < 3) return path;
+  TerminationPoll poll(termination);
   std::vector<double> s = arcLengths(path);
-  for (std::uint64_t attempt = 0; attempt < options.attempts; ++attempt) {
+  for (std::uint64_t attempt = 0; attempt < options.attempts && !poll.stopNow(); ++attempt) {
     if (stats != nullptr) ++stats->shorten_passes;
     const double total = s.back();
     double a = rng.uniform(0.0, total);
@@ -104,9 +120,10 @@ std::vector<Vec3> partialShortcut(const CollisionChecker& checker, std::vector<V
     piece.push_back(pb);
     const double old_length = (path[ia + 1] - pa).norm() + (s[ib] - s[ia + 1]) + (pb - path[ib]).norm();
     if (!(pathCost_m(piece) < old_length - 1e-12)) continue;
-    if (!polylineFree(checker, piece)) continue;
+    if (!polylineFree(checker, piece, poll)) continue;
     // pa and pb split two old segments; their halves are re-checked too.
-    if (!polylineFree(checker, {path[ia], pa}) || !polylineFree(checker, {pb, path[ib + 1]})) {
+    if (!polylineFree(checker, {path[ia], pa}, poll) ||
+        !polylineFree(checker, {pb, path[ib + 1]}, poll)) {
       continue;
     }
     std::vector<Vec3> out;
@@ -125,7 +142,15 @@ std::vector<Vec3> partialShortcut(const CollisionChecker& checker, std::vector<V
 std::vector<Vec3> randomNodePruning(const CollisionChecker& checker, std::vector<Vec3> path,
                                     const NodePruningOptions& options, SplitMix64& rng,
                                     PlannerStats* stats) {
+  return randomNodePruning(checker, std::move(path), options, rng, neverStop(), stats);
+}
+
+std::vector<Vec3> randomNodePruning(const CollisionChecker& checker, std::vector<Vec3> path,
+                                    const NodePruningOptions& options, SplitMix64& rng,
+                                    const TerminationCondition& termination,
+                                    PlannerStats* stats) {
   options.validate();
+  TerminationPoll poll(termination);
   auto tryRemove = [&](std::size_t i) {
     const Vec3& a = path[i - 1];
     const Vec3& c = path[i + 1];
@@ -137,12 +162,14 @@ std::vector<Vec3> randomNodePruning(const CollisionChecker& checker, std::vector
     return true;
   };
   for (std::uint64_t attempt = 0; attempt < options.attempts && path.size() > 2; ++attempt) {
+    if (poll.stopNow()) return path;
     if (stats != nullptr) ++stats->shorten_passes;
     tryRemove(1 + static_cast<std::size_t>(rng.next() % (path.size() - 2)));
   }
   if (options.final_sweep) {
     if (stats != nullptr) ++stats->shorten_passes;
     for (std::size_t i = 1; i + 1 < path.size();) {
+      if (poll.stop()) return path;
       if (!tryRemove(i)) ++i;
     }
   }
@@ -151,17 +178,30 @@ std::vector<Vec3> randomNodePruning(const CollisionChecker& checker, std::vector
 
 std::vector<Vec3> elasticStrips(const CollisionChecker& checker, std::vector<Vec3> path,
                                 const ElasticStripsOptions& options, PlannerStats* stats) {
+  return elasticStrips(checker, std::move(path), options, neverStop(), stats);
+}
+
+std::vector<Vec3> elasticStrips(const CollisionChecker& checker, std::vector<Vec3> path,
+                                const ElasticStripsOptions& options,
+                                const TerminationCondition& termination, PlannerStats* stats) {
   options.validate();
   if (path.size() < 2) return path;
-  // Resample every delta_m, corners kept.
+  TerminationPoll poll(termination);
+  // Resample every delta_m, corners kept; more than max_waypoints leaves the path as it is.
   std::vector<Vec3> strip{path.front()};
   for (std::size_t k = 1; k < path.size(); ++k) {
     const Vec3 from = path[k - 1];
-    const double len = (path[k] - from).norm();
-    const auto pieces = std::max<long>(1, static_cast<long>(std::ceil(len / options.delta_m)));
-    for (long j = 1; j < pieces; ++j) {
-      appendDistinct(strip, from + (path[k] - from) * (static_cast<double>(j) /
-                                                       static_cast<double>(pieces)));
+    const auto pieces = detail::piecesOf((path[k] - from).norm(), options.delta_m,
+                                         options.max_waypoints - std::min(options.max_waypoints,
+                                                                          strip.size()));
+    if (!pieces) {
+      if (stats != nullptr) stats->node_limit_reached = true;
+      return path;
+    }
+    const auto count = static_cast<double>(*pieces);
+    for (std::uint64_t j = 1; j < *pieces; ++j) {
+      if (poll.stop()) return path;
+      appendDistinct(strip, from + (path[k] - from) * (static_cast<double>(j) / count));
     }
     appendDistinct(strip, path[k]);
   }
@@ -171,9 +211,10 @@ std::vector<Vec3> elasticStrips(const CollisionChecker& checker, std::vector<Vec
   double best_cost = pathCost_m(strip);
   double previous = best_cost;
   const double h = options.gradient_step_m;
-  for (std::uint64_t it = 0; it < options.iterations; ++it) {
+  for (std::uint64_t it = 0; it < options.iterations && !poll.fired(); ++it) {
     if (stats != nullptr) ++stats->shorten_passes;
     for (std::size_t i = 1; i + 1 < strip.size(); ++i) {
+      if (poll.stop()) break;
       const Vec3 p = strip[i];
       Vec3 move = options.contraction_gain * ((strip[i - 1] + strip[i + 1]) / 2.0 - p);
       const double c = checker.clearance_m(p);
@@ -197,6 +238,7 @@ std::vector<Vec3> elasticStrips(const CollisionChecker& checker, std::vector<Vec
         if (stats != nullptr) ++stats->shortcuts;
       }
     }
+    if (poll.fired()) break;  // the last iteration is incomplete: the best one is kept
     const double cost = pathCost_m(strip);
     if (cost < best_cost) {
       best = strip;
@@ -207,6 +249,7 @@ std::vector<Vec3> elasticStrips(const CollisionChecker& checker, std::vector<Vec
   }
   // Remove collinear waypoints (removal never lengthens; each merged segment is checked).
   for (std::size_t i = 1; i + 1 < best.size();) {
+    if (poll.stop()) break;  // the collinear waypoints left are harmless
     const Vec3& a = best[i - 1];
     const Vec3& c = best[i + 1];
     const double bend = (best[i] - a).norm() + (c - best[i]).norm() - (c - a).norm();
@@ -230,6 +273,7 @@ std::string toString(PathShortener shortener) {
 
 void ShortenedRrtConnectOptions::validate() const {
   requirePositive("ShortenedRrtConnectOptions", "delta_m", delta_m);
+  RrtConnectOptions{delta_m, false, delta_m, max_tree_nodes}.validate();
   partial_shortcut.validate();
   node_pruning.validate();
   elastic_strips.validate();
@@ -253,8 +297,10 @@ PlanResult ShortenedRrtConnect::solve(const CollisionChecker& checker, const Vec
 
   const auto t0 = std::chrono::steady_clock::now();
   Forest forest(start, goal);
-  result.status = growRrtConnect(counted, {options_.delta_m, false, options_.delta_m}, termination,
-                                 rng_, forest, result.stats);
+  result.status = growRrtConnect(counted,
+                                 {options_.delta_m, false, options_.delta_m,
+                                  options_.max_tree_nodes},
+                                 termination, rng_, forest, result.stats);
   result.stats.find_s = detail::secondsSince(t0);
   result.stats.nodes_a_found = result.stats.nodes_a = forest.a.size();
   result.stats.nodes_b_found = result.stats.nodes_b = forest.b.size();
@@ -268,18 +314,21 @@ PlanResult ShortenedRrtConnect::solve(const CollisionChecker& checker, const Vec
   switch (options_.shortener) {
     case PathShortener::kPartialShortcut:
       path = partialShortcut(counted, std::move(path), options_.partial_shortcut, rng_,
-                             &result.stats);
+                             termination, &result.stats);
       break;
     case PathShortener::kNodePruning:
       path = randomNodePruning(counted, std::move(path), options_.node_pruning, rng_,
-                               &result.stats);
+                               termination, &result.stats);
       break;
     case PathShortener::kElasticStrips:
-      path = elasticStrips(counted, std::move(path), options_.elastic_strips, &result.stats);
+      path = elasticStrips(counted, std::move(path), options_.elastic_strips, termination,
+                           &result.stats);
       break;
   }
   result.stats.shorten_segment_checks = counted.segment_checks - before;
-  detail::recordPath(checker, options_.certify, std::move(path), t1, result);
+  TerminationPoll poll(termination);
+  result.stats.stopped_shortening = poll.stopNow();
+  detail::recordPath(checker, options_.certify, std::move(path), t1, result, poll);
   return finish();
 }
 

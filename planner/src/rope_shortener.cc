@@ -1,5 +1,6 @@
 #include "rope/planner/rope_shortener.h"
 
+#include "pieces.h"
 #include "rope/planner/certify.h"
 #include "rope/planner/plan_result.h"
 
@@ -37,6 +38,11 @@ void ShortenOptions::validate() const {
     throw std::invalid_argument("ShortenOptions: wrap_gap_m: must be positive and finite (got " +
                                 std::to_string(wrap_gap_m) + ")");
   }
+  if (max_new_nodes == 0 || max_new_nodes > kMaxNewNodes) {
+    throw std::invalid_argument("ShortenOptions: max_new_nodes: must be in [1, " +
+                                std::to_string(kMaxNewNodes) + "] (got " +
+                                std::to_string(max_new_nodes) + ")");
+  }
   if (!std::isfinite(min_gain_m) || min_gain_m < 0.0) {
     throw std::invalid_argument("ShortenOptions: min_gain_m: must be >= 0 and finite (got " +
                                 std::to_string(min_gain_m) + ")");
@@ -54,12 +60,21 @@ struct Elem {
   std::uint32_t uid; // unique per path element ever created, for the blocked-pair memory
 };
 
+// What a shortening may still spend: the poll of the termination condition and the nodes it may
+// still insert (shared by the sub-shortenings of the wrap shifts).
+struct Budget {
+  TerminationPoll& poll;
+  std::uint64_t nodes_left;
+  bool node_limit_reached = false;
+  [[nodiscard]] bool exhausted() const { return node_limit_reached || poll.fired(); }
+};
+
 class Shortener {
  public:
   // reference_length_m: the length the convergence ratios refer to (0: the given path's).
   Shortener(const CollisionChecker& checker, Forest* forest, const ShortenOptions& options,
-            ShortenStats& stats, double reference_length_m = 0.0)
-      : checker_(checker), forest_(forest), opt_(options), stats_(stats),
+            ShortenStats& stats, Budget& budget, double reference_length_m = 0.0)
+      : checker_(checker), forest_(forest), opt_(options), stats_(stats), budget_(budget),
         reference_length_m_(reference_length_m) {}
 
   void initFromForest() {
@@ -84,9 +99,9 @@ class Shortener {
     const double reference = reference_length_m_ > 0.0 ? reference_length_m_ : len_.back();
     const double tol = opt_.convergence_ratio * reference;
     const double refine_tol = opt_.refine_convergence_ratio * reference;
-    for (std::uint32_t round = 0; round <= opt_.max_refine_rounds; ++round) {
+    for (std::uint32_t round = 0; round <= opt_.max_refine_rounds && !stopped(); ++round) {
       const double before_round = len_.back();
-      for (std::uint32_t pass = 0; pass < opt_.max_passes; ++pass) {
+      for (std::uint32_t pass = 0; pass < opt_.max_passes && !stopped(); ++pass) {
         ++stats_.passes;
         const double before = len_.back();
         const bool improved = ropePass();
@@ -101,7 +116,7 @@ class Shortener {
       }
       if (!opt_.refine_corners || !opt_.converge) break;
       // Corner refinement is local and cheap: it runs to a tighter tolerance.
-      for (std::uint32_t r = 0; r < opt_.refine_rounds_per_pass; ++r) {
+      for (std::uint32_t r = 0; r < opt_.refine_rounds_per_pass && !stopped(); ++r) {
         const double before = len_.back();
         const bool improved = refineCorners();
         stats_.cost_after_pass_m.push_back(len_.back());
@@ -110,7 +125,7 @@ class Shortener {
       // Another round only if this one (passes and refinement) gained more than the tolerance.
       if (before_round - len_.back() <= tol) break;
     }
-    if (opt_.shift_when_converged && opt_.shift_wraps_m > 0.0 && opt_.converge) {
+    if (opt_.shift_when_converged && opt_.shift_wraps_m > 0.0 && opt_.converge && !stopped()) {
       shiftWraps();
       stats_.cost_after_pass_m.push_back(len_.back());
     }
@@ -125,6 +140,27 @@ class Shortener {
   }
 
  private:
+  [[nodiscard]] bool stopped() const { return budget_.exhausted(); }
+  // One unit of work; true when the shortening must stop.
+  [[nodiscard]] bool tick() { return budget_.node_limit_reached || budget_.poll.stop(); }
+  // Takes `pieces - 1` new nodes from the budget; false (and the shortening stops) when short.
+  bool takeNodes(std::uint64_t pieces) {
+    if (pieces - 1 > budget_.nodes_left) {
+      budget_.node_limit_reached = true;
+      return false;
+    }
+    budget_.nodes_left -= pieces - 1;
+    taken_ += pieces - 1;
+    return true;
+  }
+  // The piece count of a new segment, within what the budget allows; nullopt (and the
+  // shortening stops) when the budget cannot pay for it.
+  std::optional<std::uint64_t> piecesWithin(double dist) {
+    const auto n = detail::piecesOf(dist, opt_.delta_m, budget_.nodes_left + 1);
+    if (!n) budget_.node_limit_reached = true;
+    return n;
+  }
+
   void recomputeLengths(std::size_t from) {
     len_.resize(path_.size());
     if (from == 0) {
@@ -147,6 +183,7 @@ class Shortener {
   // coarser probe and cost a walk.)
   bool probedBlocked(const Vec3& a, const Vec3& b) {
     if (!opt_.probe_blocked) return false;
+    if (tick()) return true;  // blocked as far as a stopping caller cares
     const double length = (b - a).norm();
     for (int level = 1; level <= 4; ++level) {
       const int n = 1 << level;
@@ -160,7 +197,7 @@ class Shortener {
   }
 
   bool segmentFree(const Vec3& a, const Vec3& b) {
-    if (probedBlocked(a, b)) return false;
+    if (probedBlocked(a, b) || tick()) return false;
     ++stats_.segment_checks;
     return checker_.isSegmentFree(a, b);
   }
@@ -170,6 +207,7 @@ class Shortener {
   bool piecesCertified(const Vec3& from, const std::vector<Vec3>& via, const Vec3& to) {
     // Cheap guard first: every intermediate node must itself be free.
     for (const auto& p : via) {
+      if (tick()) return false;
       ++stats_.probe_points;
       if (!checker_.isFree(p)) return false;
     }
@@ -178,10 +216,12 @@ class Shortener {
     for (std::size_t k = 0; k <= via.size(); ++k) {
       const Vec3& next = k < via.size() ? via[k] : to;
       ++stats_.piece_certifications;
-      if (certifySegmentByClearance(checker_, prev, next) == Certification::kBlocked) return false;
+      if (certifySegmentByClearance(checker_, prev, next, budget_.poll) == Certification::kBlocked) {
+        return false;
+      }
       prev = next;
     }
-    return true;
+    return !stopped();
   }
 
   // Whether the shortcut between path elements a and b may be taken (blocked pairs are
@@ -195,16 +235,20 @@ class Shortener {
       ++stats_.cached_blocked_hits;
       return false;
     }
+    // The nodes the shortcut would insert must fit the budget before anything is checked.
+    const auto pieces = piecesWithin((b.p - a.p).norm());
+    if (!pieces) return false;
     ++stats_.segment_checks;
     if (checker_.isSegmentFree(a.p, b.p)) {
-      const double dist = (b.p - a.p).norm();
-      const auto pieces = std::max<long>(1, static_cast<long>(std::ceil(dist / opt_.delta_m)));
       between.clear();
-      for (long n = 1; n < pieces; ++n) {
-        between.push_back(a.p + (b.p - a.p) * (static_cast<double>(n) / static_cast<double>(pieces)));
+      const auto count = static_cast<double>(*pieces);
+      for (std::uint64_t n = 1; n < *pieces; ++n) {
+        if (tick()) return false;
+        between.push_back(a.p + (b.p - a.p) * (static_cast<double>(n) / count));
       }
-      if (piecesCertified(a.p, between, b.p)) return true;
+      if (piecesCertified(a.p, between, b.p)) return takeNodes(*pieces);
     }
+    if (stopped()) return false;  // a stopped check proves nothing: not remembered
     blocked_.insert(k);
     return false;
   }
@@ -216,20 +260,22 @@ class Shortener {
       const Vec3& next = k < via.size() ? via[k] : to;
       if (!segmentFree(prev, next)) return false;
       if (opt_.certify_pieces && !std::isnan(checker_.clearance_m(prev)) &&
-          certifySegmentByClearance(checker_, prev, next) == Certification::kBlocked) {
+          certifySegmentByClearance(checker_, prev, next, budget_.poll) ==
+              Certification::kBlocked) {
         return false;
       }
       prev = next;
     }
-    return true;
+    return !stopped();
   }
 
   // One pass of Algorithm 1's loop: for each i from the start, the farthest j that is visible
   // and shortens the path. Returns whether any shortcut was applied.
   bool ropePass() {
     bool improved = false;
-    for (std::size_t i = 0; i + 2 < path_.size(); ++i) {
+    for (std::size_t i = 0; i + 2 < path_.size() && !stopped(); ++i) {
       for (std::size_t j = path_.size() - 1; j >= i + 2; --j) {
+        if (tick()) return improved;
         const double dist = (path_[j].p - path_[i].p).norm();
         // The gain is non-decreasing in j (triangle inequality): once the subpath from i is
         // straight up to j, it is straight for every nearer j too.
@@ -249,6 +295,7 @@ class Shortener {
   bool refineCorners() {
     bool improved = false;
     for (std::size_t k = 1; k + 1 < path_.size(); ++k) {
+      if (tick()) return improved;
       const Vec3 prev = path_[k - 1].p;
       const Vec3 cur = path_[k].p;
       const Vec3 next = path_[k + 1].p;
@@ -260,12 +307,13 @@ class Shortener {
         improved = true;
         continue;
       }
-      for (double f = 0.5; f * s > 1e-4; f *= 0.5) {
+      for (double f = 0.5; f * s > 1e-4 && !stopped(); f *= 0.5) {
         const Vec3 u = cur + (prev - cur) * (f * s / s1);
         const Vec3 w = cur + (next - cur) * (f * s / s2);
         const double gain = (u - cur).norm() + (w - cur).norm() - (w - u).norm();
         if (gain <= opt_.min_gain_m) break;
         if (chainFree(prev, {u, w}, next)) {
+          if (!takeNodes(3)) return improved;
           splice(k - 1, k + 1, {u, w});
           ++k;  // the new w is at k + 1; continue after it
           improved = true;
@@ -299,10 +347,11 @@ class Shortener {
     if (d.norm() < 1e-9) return false;
     d.normalize();
     const double f0 = (cur - prev).norm() + (next - cur).norm();
-    for (double step = 0.5 * s; step > 1e-4; step *= 0.5) {
+    for (double step = 0.5 * s; step > 1e-4 && !stopped(); step *= 0.5) {
       const Vec3 x = cur + step * d;
       if ((x - prev).norm() + (next - x).norm() >= f0 - opt_.min_gain_m) continue;
       if (chainFree(prev, {x}, next)) {
+        if (!takeNodes(2)) return false;
         splice(k - 1, k + 1, {x});
         return true;
       }
@@ -328,7 +377,8 @@ class Shortener {
     if (!opt_.shift_when_converged) sub_options.refine_corners = false;
     std::size_t k = 1;
     std::size_t anchor = 0;  // far end of the incoming leg
-    while (k + 1 < path_.size()) {
+    while (k + 1 < path_.size() && !stopped()) {
+      if (tick()) return;
       if (!turnsAt(k)) {
         ++k;
         continue;
@@ -358,16 +408,22 @@ class Shortener {
             trial.push_back(path_[b].p);
             if (!trialFree(trial)) continue;
             ShortenStats sub_stats;
-            Shortener sub(checker_, nullptr, sub_options, sub_stats, len_.back());
+            Shortener sub(checker_, nullptr, sub_options, sub_stats, budget_, len_.back());
             sub.initFromPath(trial);
             const std::vector<Vec3> shorter = sub.run();
+            // The sub-shortening's nodes return to the budget; the kept splice pays for its own.
+            budget_.nodes_left += sub.nodesTaken();
             stats_.segment_checks += sub_stats.segment_checks;
             stats_.probe_points += sub_stats.probe_points;
             stats_.piece_certifications += sub_stats.piece_certifications;
             stats_.cached_blocked_hits += sub_stats.cached_blocked_hits;
             if (pathCost_m(shorter) >= len_[b] - len_[a] - opt_.min_gain_m) continue;
-            std::vector<Vec3> between = resampled(shorter);
+            if (stopped()) return;
+            std::optional<std::vector<Vec3>> between_or = resampled(shorter);
+            if (!between_or) return;
+            std::vector<Vec3> between = std::move(*between_or);
             if (!chainFree(path_[a].p, between, path_[b].p)) continue;
+            if (!takeNodes(between.size() + 1)) return;
             ++stats_.wrap_shifts;
             spliced = between.size();
             splice(a, b, between);
@@ -388,6 +444,9 @@ class Shortener {
     }
   }
 
+  // Nodes this shortener has taken from the budget.
+  [[nodiscard]] std::uint64_t nodesTaken() const { return taken_; }
+
   // Whether every segment of a trial polyline is free.
   bool trialFree(const std::vector<Vec3>& pts) {
     for (std::size_t m = 0; m + 1 < pts.size(); ++m) {
@@ -396,16 +455,20 @@ class Shortener {
     return true;
   }
 
-  // The interior points of `pts` with every segment split into pieces of at most delta.
-  std::vector<Vec3> resampled(const std::vector<Vec3>& pts) const {
+  // The interior points of `pts` with every segment split into pieces of at most delta;
+  // nullopt (the shortening stops) when they would not fit the node budget.
+  std::optional<std::vector<Vec3>> resampled(const std::vector<Vec3>& pts) {
     std::vector<Vec3> out;
     for (std::size_t m = 0; m + 1 < pts.size(); ++m) {
       if (m > 0) out.push_back(pts[m]);
-      const double dist = (pts[m + 1] - pts[m]).norm();
-      const auto pieces = std::max<long>(1, static_cast<long>(std::ceil(dist / opt_.delta_m)));
-      for (long n = 1; n < pieces; ++n) {
-        const double f = static_cast<double>(n) / static_cast<double>(pieces);
-        out.push_back(pts[m] + (pts[m + 1] - pts[m]) * f);
+      const auto pieces = piecesWithin((pts[m + 1] - pts[m]).norm());
+      if (!pieces || out.size() + *pieces > budget_.nodes_left + 1) {
+        budget_.node_limit_reached = true;
+        return std::nullopt;
+      }
+      const auto count = static_cast<double>(*pieces);
+      for (std::uint64_t n = 1; n < *pieces; ++n) {
+        out.push_back(pts[m] + (pts[m + 1] - pts[m]) * (static_cast<double>(n) / count));
       }
     }
     return out;
@@ -446,12 +509,17 @@ class Shortener {
     path_.erase(path_.begin() + static_cast<long>(i) + 1, path_.begin() + static_cast<long>(j));
     path_.insert(path_.begin() + static_cast<long>(i) + 1, fresh.begin(), fresh.end());
     recomputeLengths(i + 1);
+    // A splice moves the whole tail of the path: on a path of many nodes (a tiny delta) it is
+    // far heavier than a unit of the poll's stride, so the condition is evaluated after each.
+    (void)budget_.poll.stopNow();
   }
 
   const CollisionChecker& checker_;
   Forest* forest_;
   const ShortenOptions& opt_;
   ShortenStats& stats_;
+  Budget& budget_;
+  std::uint64_t taken_ = 0;
   std::vector<Elem> path_;
   std::vector<double> len_;
   std::unordered_set<std::uint64_t> blocked_;
@@ -462,25 +530,52 @@ class Shortener {
 
 }  // namespace
 
-std::vector<Vec3> shortenTrees(const CollisionChecker& checker, Forest& forest,
-                               const ShortenOptions& options, ShortenStats* stats) {
+namespace {
+
+std::vector<Vec3> shortenWith(const CollisionChecker& checker, Forest* forest,
+                              const std::vector<Vec3>* path, const ShortenOptions& options,
+                              const TerminationCondition& termination, ShortenStats* stats) {
   options.validate();
   ShortenStats local;
   ShortenStats& s = stats != nullptr ? *stats : local;
-  Shortener shortener(checker, &forest, options, s);
-  shortener.initFromForest();
-  return shortener.run();
+  TerminationPoll poll(termination);
+  Budget budget{poll, options.max_new_nodes};
+  Shortener shortener(checker, forest, options, s, budget);
+  if (forest != nullptr) {
+    shortener.initFromForest();
+  } else {
+    shortener.initFromPath(*path);
+  }
+  std::vector<Vec3> out = shortener.run();
+  s.stopped = poll.fired();
+  s.node_limit_reached = budget.node_limit_reached;
+  return out;
+}
+
+}  // namespace
+
+std::vector<Vec3> shortenTrees(const CollisionChecker& checker, Forest& forest,
+                               const ShortenOptions& options, ShortenStats* stats) {
+  return shortenWith(checker, &forest, nullptr, options, TerminationCondition::never(), stats);
+}
+
+std::vector<Vec3> shortenTrees(const CollisionChecker& checker, Forest& forest,
+                               const ShortenOptions& options,
+                               const TerminationCondition& termination, ShortenStats* stats) {
+  return shortenWith(checker, &forest, nullptr, options, termination, stats);
 }
 
 std::vector<Vec3> shortenPath(const CollisionChecker& checker, const std::vector<Vec3>& path,
                               const ShortenOptions& options, ShortenStats* stats) {
+  return shortenPath(checker, path, options, TerminationCondition::never(), stats);
+}
+
+std::vector<Vec3> shortenPath(const CollisionChecker& checker, const std::vector<Vec3>& path,
+                              const ShortenOptions& options,
+                              const TerminationCondition& termination, ShortenStats* stats) {
   options.validate();
   if (path.size() < 3) return path;
-  ShortenStats local;
-  ShortenStats& s = stats != nullptr ? *stats : local;
-  Shortener shortener(checker, nullptr, options, s);
-  shortener.initFromPath(path);
-  return shortener.run();
+  return shortenWith(checker, nullptr, &path, options, termination, stats);
 }
 
 }  // namespace rope::planner

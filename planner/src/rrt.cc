@@ -93,7 +93,8 @@ PlanResult Rrt::solve(const CollisionChecker& checker, const Vec3& start, const 
   std::vector<Vec3> path = treePath(tree, reached);
   result.stats.waypoints_found = path.size();
   result.stats.cost_found_m = pathCost_m(path);
-  detail::recordPath(checker, options_.certify, std::move(path), t1, result);
+  TerminationPoll poll(termination);
+  detail::recordPath(checker, options_.certify, std::move(path), t1, result, poll);
   return finish();
 }
 

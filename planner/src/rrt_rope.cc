@@ -7,7 +7,7 @@
 
 namespace rope::planner {
 void RrtRopeOptions::validate() const {
-  RrtConnectOptions{delta_m, use_epsilon, epsilon_m}.validate();
+  RrtConnectOptions{delta_m, use_epsilon, epsilon_m, max_tree_nodes}.validate();
   ShortenOptions s = shortening;
   s.delta_m = delta_m;
   s.validate();
@@ -34,7 +34,7 @@ PlanResult RrtRope::solve(const CollisionChecker& checker, const Vec3& start, co
   last_forest_ = std::make_unique<Forest>(start, goal);
   Forest& forest = *last_forest_;
   result.status = growRrtConnect(counted, {options_.delta_m, options_.use_epsilon,
-                                           options_.epsilon_m},
+                                           options_.epsilon_m, options_.max_tree_nodes},
                                  termination, rng_, forest, result.stats);
   result.stats.find_s = detail::secondsSince(t0);
   result.stats.nodes_a_found = forest.a.size();
@@ -52,14 +52,17 @@ PlanResult RrtRope::solve(const CollisionChecker& checker, const Vec3& start, co
   if (options_.shorten) {
     ShortenStats shorten_stats;
     const std::uint64_t before = counted.segment_checks;
-    path = shortenTrees(counted, forest, options_.shortening, &shorten_stats);
+    path = shortenTrees(counted, forest, options_.shortening, termination, &shorten_stats);
     result.stats.shorten_segment_checks = counted.segment_checks - before;
+    result.stats.stopped_shortening = shorten_stats.stopped;
+    result.stats.node_limit_reached = shorten_stats.node_limit_reached;
     result.stats.shortcuts = shorten_stats.shortcuts;
     result.stats.shorten_passes = shorten_stats.passes;
   }
   result.stats.nodes_a = forest.a.size();
   result.stats.nodes_b = forest.b.size();
-  detail::recordPath(checker, options_.certify, std::move(path), t1, result);
+  TerminationPoll poll(termination);
+  detail::recordPath(checker, options_.certify, std::move(path), t1, result, poll);
   return finish();
 }
 

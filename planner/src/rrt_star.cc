@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <utility>
@@ -127,6 +128,7 @@ PlanResult RrtStar::solve(const CollisionChecker& checker, const Vec3& start, co
 
   StarTree tree;
   tree.add(start, -1);
+  TerminationPoll poll(termination, &result.stats.iterations);
   std::int32_t goal_node = -1;
   bool found = false;
 
@@ -166,6 +168,7 @@ PlanResult RrtStar::solve(const CollisionChecker& checker, const Vec3& start, co
     std::sort(by_cost.begin(), by_cost.end());
     std::int32_t parent = -1;
     for (const auto& [c, i] : by_cost) {
+      if (poll.stop()) return -1;
       if (counted.isSegmentFree(tree.at(i), x)) {
         parent = i;
         break;
@@ -176,6 +179,7 @@ PlanResult RrtStar::solve(const CollisionChecker& checker, const Vec3& start, co
     const double cost_new = tree.costOf(added);
     for (const auto& [c, i] : by_cost) {
       if (i == parent) continue;
+      if (poll.stop()) break;  // the node is in; the rewiring left undone only costs quality
       const double via = cost_new + (tree.at(i) - x).norm();
       if (via < tree.costOf(i) - 1e-12 && counted.isSegmentFree(x, tree.at(i))) {
         tree.reparent(i, added);
@@ -184,7 +188,26 @@ PlanResult RrtStar::solve(const CollisionChecker& checker, const Vec3& start, co
     return added;
   };
 
-  while (!termination.shouldStop(result.stats.iterations)) {
+  // The best path is certified whenever it improves, so that the answer at the deadline is a
+  // certified path without any work after it (certification is polled like the search).
+  std::vector<Vec3> certified;
+  double certified_cost = std::numeric_limits<double>::infinity();
+  bool uncertified = false;  // an improved path failed its certification
+  double certify_s = 0.0;
+  auto certifyBest = [&] {
+    if (!options_.certify || goal_node < 0 || !(tree.costOf(goal_node) < certified_cost)) return;
+    const auto tc = std::chrono::steady_clock::now();
+    certified_cost = tree.costOf(goal_node);  // tried once per improvement
+    std::vector<Vec3> path = tree.pathTo(goal_node);
+    if (certifyPathRepairing(checker, path, poll)) {
+      certified = std::move(path);
+    } else if (!poll.fired()) {
+      uncertified = true;
+    }
+    certify_s += detail::secondsSince(tc);
+  };
+
+  while (!poll.stopNow()) {
     ++result.stats.iterations;
     Vec3 q;
     if (rng_.uniform01() < options_.goal_bias) {
@@ -219,6 +242,7 @@ PlanResult RrtStar::solve(const CollisionChecker& checker, const Vec3& start, co
     const Vec3 x = options_.use_epsilon && d > eps ? Vec3(from + (q - from) * (eps / d)) : q;
     if (!counted.isSegmentFree(from, x)) continue;
     const std::int32_t added = insert(x, near);
+    certifyBest();
     if (added < 0 || goal_node >= 0) continue;
     if (x == goal) {
       goal_node = added;
@@ -233,6 +257,7 @@ PlanResult RrtStar::solve(const CollisionChecker& checker, const Vec3& start, co
       const auto first = tree.pathTo(goal_node);
       result.stats.cost_found_m = pathCost_m(first);
       result.stats.waypoints_found = first.size();
+      certifyBest();
     }
   }
   result.stats.find_s = detail::secondsSince(t0);
@@ -242,9 +267,19 @@ PlanResult RrtStar::solve(const CollisionChecker& checker, const Vec3& start, co
     result.status = PlannerStatus::kTimeout;
     return finish();
   }
-  const auto t1 = std::chrono::steady_clock::now();
-  std::vector<Vec3> path = tree.pathTo(goal_node);
-  detail::recordPath(checker, options_.certify, std::move(path), t1, result);
+  std::vector<Vec3> path;
+  if (!options_.certify) {
+    path = tree.pathTo(goal_node);
+  } else if (!certified.empty()) {
+    path = std::move(certified);
+  } else {
+    result.status = uncertified ? PlannerStatus::kUncertified : PlannerStatus::kTimeout;
+  }
+  result.stats.find_s -= certify_s;
+  result.stats.shorten_s = certify_s;
+  result.stats.waypoints = path.size();
+  result.stats.cost_m = pathCost_m(path);
+  result.path = std::move(path);
   return finish();
 }
 

@@ -22,12 +22,14 @@ inline PlanResult finishCounted(PlanResult& result, const CountingChecker& count
   return result;
 }
 
-// Certifies `path` when asked (certify.h; a failure gives kUncertified and no path), then records
-// it in the result: shorten_s from t1 (certification counts as shortening), waypoints, cost_m.
+// Certifies `path` when asked (certify.h; a failure gives kUncertified and no path; the
+// termination condition firing first gives kTimeout and no path), then records it in the
+// result: shorten_s from t1 (certification counts as shortening), waypoints, cost_m.
 inline void recordPath(const CollisionChecker& checker, bool certify, std::vector<Vec3> path,
-                       std::chrono::steady_clock::time_point t1, PlanResult& result) {
-  if (certify && !certifyPathRepairing(checker, path)) {
-    result.status = PlannerStatus::kUncertified;
+                       std::chrono::steady_clock::time_point t1, PlanResult& result,
+                       TerminationPoll& poll) {
+  if (certify && !certifyPathRepairing(checker, path, poll)) {
+    result.status = poll.fired() ? PlannerStatus::kTimeout : PlannerStatus::kUncertified;
     path.clear();
   }
   result.stats.shorten_s = secondsSince(t1);

@@ -22,11 +22,23 @@ TerminationCondition TerminationCondition::afterSeconds(double seconds) {
     throw std::invalid_argument("TerminationCondition: seconds: must be positive and finite (got " +
                                 std::to_string(seconds) + ")");
   }
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                            std::chrono::duration<double>(seconds));
-  return TerminationCondition(
-      [deadline](std::uint64_t) { return std::chrono::steady_clock::now() >= deadline; });
+  using Clock = std::chrono::steady_clock;
+  const auto now = Clock::now();
+  // The room left on the clock's integer tick count, in seconds; a limit at or beyond it (less a
+  // margin for the double's rounding) saturates instead of overflowing the conversion.
+  const double room_s =
+      std::chrono::duration<double>(Clock::time_point::max() - now).count() * 0.5;
+  if (!(seconds < room_s)) {
+    return TerminationCondition([](std::uint64_t) { return false; });
+  }
+  const auto deadline =
+      now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  return TerminationCondition([deadline](std::uint64_t) { return Clock::now() >= deadline; });
+}
+
+TerminationCondition TerminationCondition::fromFunction(std::function<bool(std::uint64_t)> fn) {
+  if (!fn) throw std::invalid_argument("TerminationCondition: fn: empty function");
+  return TerminationCondition(std::move(fn));
 }
 
 TerminationCondition operator||(TerminationCondition a, TerminationCondition b) {
@@ -37,6 +49,19 @@ TerminationCondition operator||(TerminationCondition a, TerminationCondition b) 
 TerminationCondition operator&&(TerminationCondition a, TerminationCondition b) {
   return TerminationCondition(
       [a = std::move(a.fn_), b = std::move(b.fn_)](std::uint64_t i) { return a(i) && b(i); });
+}
+
+TerminationPoll::TerminationPoll(const TerminationCondition& condition,
+                                 const std::uint64_t* iterations, std::uint32_t stride)
+    : condition_(condition),
+      iterations_(iterations),
+      stride_(stride == 0 ? 1 : stride),
+      since_(stride_ - 1) {}  // the first unit evaluates
+
+bool TerminationPoll::stopNow() {
+  since_ = 0;
+  if (!fired_) fired_ = condition_.shouldStop(iterations_ != nullptr ? *iterations_ : 0);
+  return fired_;
 }
 
 }  // namespace rope::planner

@@ -1,6 +1,10 @@
 #include "rope/planner/tree.h"
 
+#include "pieces.h"
+
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace rope::planner {
 
@@ -17,11 +21,29 @@ std::int32_t Tree::add(const Vec3& p, std::int32_t parent) {
 
 std::int32_t Tree::addBranch(std::int32_t parent, const Vec3& p, double delta_m) {
   const Vec3 from = nodes_[static_cast<std::size_t>(parent)].position_m;
-  const double length = (p - from).norm();
-  const auto pieces = std::max<long>(1, static_cast<long>(std::ceil(length / delta_m)));
+  const auto pieces = detail::piecesOf((p - from).norm(), delta_m, kMaxNodes - nodes_.size());
+  if (!pieces) {
+    throw std::length_error("Tree::addBranch: a branch of " + std::to_string((p - from).norm()) +
+                            " m at delta_m " + std::to_string(delta_m) +
+                            " would exceed the tree's node limit");
+  }
+  const TerminationCondition never = TerminationCondition::never();
+  TerminationPoll poll(never);
+  return addBranch(parent, p, *pieces, poll);
+}
+
+std::int32_t Tree::addBranch(std::int32_t parent, const Vec3& p, std::uint64_t pieces,
+                             TerminationPoll& poll) {
+  if (pieces == 0 || pieces > kMaxNodes - nodes_.size()) {
+    throw std::length_error("Tree::addBranch: " + std::to_string(pieces) +
+                            " nodes would exceed the tree's node limit");
+  }
+  const Vec3 from = nodes_[static_cast<std::size_t>(parent)].position_m;
+  const auto n = static_cast<double>(pieces);
   std::int32_t last = parent;
-  for (long k = 1; k < pieces; ++k) {
-    last = add(from + (p - from) * (static_cast<double>(k) / static_cast<double>(pieces)), last);
+  for (std::uint64_t k = 1; k < pieces; ++k) {
+    if (poll.stop()) return -1;
+    last = add(from + (p - from) * (static_cast<double>(k) / n), last);
   }
   return add(p, last);
 }
@@ -58,6 +80,14 @@ void Tree::recomputeCosts() {
 std::int32_t Tree::nearest(const Vec3& q) const {
   // Same insertion order as eager indexing, so the same k-d tree and the same answers.
   while (index_.size() < nodes_.size()) index_.add(nodes_[index_.size()].position_m);
+  return static_cast<std::int32_t>(index_.nearest(q));
+}
+
+std::int32_t Tree::nearest(const Vec3& q, TerminationPoll& poll) const {
+  while (index_.size() < nodes_.size()) {
+    if (poll.stop()) return -1;
+    index_.add(nodes_[index_.size()].position_m);
+  }
   return static_cast<std::int32_t>(index_.nearest(q));
 }
 

@@ -4,6 +4,7 @@
 /// implements isSegmentFree.
 
 #include "rope/planner/collision_checker.h"
+#include "rope/planner/termination.h"
 
 #include <cstddef>
 #include <vector>
@@ -28,6 +29,13 @@ Certification certifySegmentByClearance(const CollisionChecker& checker, const V
                                         const Vec3& b, double min_clearance_m = 1e-6,
                                         std::size_t max_steps = 1'000'000);
 
+/// The same, polling `poll` once per step of the walk: when it fires the walk stops with
+/// kBlocked (conservative; the caller tells a stop from a failure by poll.fired()).
+Certification certifySegmentByClearance(const CollisionChecker& checker, const Vec3& a,
+                                        const Vec3& b, TerminationPoll& poll,
+                                        double min_clearance_m = 1e-6,
+                                        std::size_t max_steps = 1'000'000);
+
 /// Certifies every segment of a polyline: by clearance stepping when the checker offers a
 /// clearance (a walk from either end is a proof; failing both, the halves are tried, to depth 3),
 /// else by its (exact or conservative) isSegmentFree. Returns the index of the first
@@ -43,5 +51,11 @@ Certification certifySegmentByClearance(const CollisionChecker& checker, const V
 /// that the merged segment certifies (which only shortens the path, by the triangle
 /// inequality). Returns true when every segment of the (possibly thinned) path is certified.
 [[nodiscard]] bool certifyPathRepairing(const CollisionChecker& checker, std::vector<Vec3>& path);
+
+/// The same, honouring a termination condition: `poll` is polled once per check and per step
+/// of every clearance walk. Returns false when it fired before every segment was certified (the
+/// path is then partly repaired and must not be used as certified).
+[[nodiscard]] bool certifyPathRepairing(const CollisionChecker& checker, std::vector<Vec3>& path,
+                                        TerminationPoll& poll);
 
 }  // namespace rope::planner

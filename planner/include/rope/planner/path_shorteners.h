@@ -8,6 +8,10 @@
 /// path longer than its input; the endpoints are kept. Their stats (PlannerStats, optional):
 /// `shortcuts` counts accepted changes (a shortcut, a pruned node, a moved waypoint) and
 /// `shorten_passes` the attempts (or elastic iterations) made; both are added to.
+///
+/// Each has an overload taking a TerminationCondition, polled per attempt (or iteration) and
+/// inside its checks, evaluated at iteration 0: when it fires the shortener returns the
+/// shortest free path it has (never longer than its input).
 
 #include "rope/planner/planner.h"
 #include "rope/planner/rng.h"
@@ -39,6 +43,13 @@ struct PartialShortcutOptions {
                                                 std::vector<Vec3> path,
                                                 const PartialShortcutOptions& options,
                                                 SplitMix64& rng, PlannerStats* stats = nullptr);
+/// partialShortcut honouring `termination`.
+[[nodiscard]] std::vector<Vec3> partialShortcut(const CollisionChecker& checker,
+                                                std::vector<Vec3> path,
+                                                const PartialShortcutOptions& options,
+                                                SplitMix64& rng,
+                                                const TerminationCondition& termination,
+                                                PlannerStats* stats = nullptr);
 
 /// Options of randomNodePruning.
 struct NodePruningOptions {
@@ -57,6 +68,13 @@ struct NodePruningOptions {
                                                   std::vector<Vec3> path,
                                                   const NodePruningOptions& options,
                                                   SplitMix64& rng, PlannerStats* stats = nullptr);
+/// randomNodePruning honouring `termination`.
+[[nodiscard]] std::vector<Vec3> randomNodePruning(const CollisionChecker& checker,
+                                                  std::vector<Vec3> path,
+                                                  const NodePruningOptions& options,
+                                                  SplitMix64& rng,
+                                                  const TerminationCondition& termination,
+                                                  PlannerStats* stats = nullptr);
 
 /// Options of elasticStrips.
 struct ElasticStripsOptions {
@@ -67,6 +85,9 @@ struct ElasticStripsOptions {
   double clearance_threshold_m = 0.3; ///< repulsion acts below this clearance, >= 0
   double gradient_step_m = 0.01;      ///< finite-difference step of the clearance gradient, > 0
   double min_drop_m = 1e-4;           ///< stop once an iteration shortens the path less, >= 0
+  /// Cap on the resampled strip's waypoints (>= 2): a longer strip leaves the path unchanged
+  /// (stats->node_limit_reached), so a tiny delta_m is a clean refusal, not an allocation.
+  std::uint64_t max_waypoints = 1'000'000;
   /// @throws std::invalid_argument naming the field and value.
   void validate() const;
 };
@@ -87,6 +108,12 @@ struct ElasticStripsOptions {
                                               std::vector<Vec3> path,
                                               const ElasticStripsOptions& options,
                                               PlannerStats* stats = nullptr);
+/// elasticStrips honouring `termination` (an interrupted iteration is discarded).
+[[nodiscard]] std::vector<Vec3> elasticStrips(const CollisionChecker& checker,
+                                              std::vector<Vec3> path,
+                                              const ElasticStripsOptions& options,
+                                              const TerminationCondition& termination,
+                                              PlannerStats* stats = nullptr);
 
 /// Which shortener follows RRT-Connect.
 enum class PathShortener {
@@ -101,6 +128,7 @@ struct ShortenedRrtConnectOptions {
   double delta_m = 0.6;     ///< intermediate-node spacing of the search (as RRT-Rope's), > 0
   std::uint64_t seed = 1;   ///< seeds the search and the shortener (re-seeded every solve)
   bool certify = true;      ///< re-check the returned path (certify.h)
+  std::uint64_t max_tree_nodes = 1'000'000;  ///< RrtConnectOptions::max_tree_nodes
   PartialShortcutOptions partial_shortcut;
   NodePruningOptions node_pruning;
   ElasticStripsOptions elastic_strips;

@@ -13,7 +13,8 @@ namespace rope::planner {
 /// Outcome of a planning query. Deliberately no conversion to bool: compare with kExact.
 enum class [[nodiscard]] PlannerStatus {
   kExact,         ///< a certified path from start to goal was found
-  kTimeout,       ///< the termination condition fired before a path was found
+  kTimeout,       ///< the termination condition fired (or a node cap was met) before a
+                  ///< certified path was found
   kInvalidStart,  ///< start not finite, outside the bounds, or blocked
   kInvalidGoal,   ///< goal not finite, outside the bounds, or blocked
   kUncertified,   ///< a path was found but a segment failed the exact re-check (see certify.h)
@@ -45,6 +46,8 @@ struct PlannerStats {
   double cost_m = 0.0;               ///< cost of the returned path
   double find_s = 0.0;               ///< wall-clock time to find the first path
   double shorten_s = 0.0;            ///< wall-clock time to shorten it (and certify it)
+  bool node_limit_reached = false;   ///< a node cap (max_tree_nodes, max_new_nodes) stopped it
+  bool stopped_shortening = false;   ///< the termination condition cut the shortening short
 };
 
 /// A planner's answer. `path` is empty unless status is kExact.

@@ -54,6 +54,7 @@
 
 #include "rope/planner/collision_checker.h"
 #include "rope/planner/rrt_connect.h"
+#include "rope/planner/termination.h"
 
 #include <cstdint>
 #include <vector>
@@ -62,6 +63,8 @@ namespace rope::planner {
 
 /// Options of the shortener.
 struct ShortenOptions {
+  /// Upper bound of max_new_nodes.
+  static constexpr std::uint64_t kMaxNewNodes = 1'000'000'000;
   double delta_m = 0.6;           ///< spacing of intermediate nodes on new segments, > 0
   bool converge = true;           ///< repeat rounds of passes and refinement (see file comment)
   /// Rope passes in a row before each corner refinement (>= 1); without refine_corners, the cap
@@ -106,6 +109,12 @@ struct ShortenOptions {
   /// refinement too: on the env2 map the median cost drops further (about 0.1%) but the
   /// shortening takes about twice as long, so it is off by default.
   bool shift_when_converged = false;
+  /// Cap on the nodes one shortening may insert (intermediate nodes of shortcuts, cut and slid
+  /// corners, shifted wraps), in [1, kMaxNewNodes]. A shortcut that would go past it stops the
+  /// shortening (ShortenStats::node_limit_reached) with the path as it stands, which is free:
+  /// a delta tiny next to the path's length would otherwise insert millions of nodes. About
+  /// 100 bytes a node, so the default caps the shortening near 100 MB.
+  std::uint64_t max_new_nodes = 1'000'000;
   /// @throws std::invalid_argument naming the field and value on a bad value.
   void validate() const;
 };
@@ -120,6 +129,8 @@ struct ShortenStats {
   std::uint64_t passes = 0;                ///< passes over the path
   std::uint64_t wrap_shifts = 0;           ///< lateral wrap shifts kept
   std::vector<double> cost_after_pass_m;   ///< cost after each pass, then after refinement
+  bool stopped = false;             ///< the termination condition cut the shortening short
+  bool node_limit_reached = false;  ///< max_new_nodes cut it short
 };
 
 /// Shortens the path of `forest` (Algorithm 1, lines 2-18) and rewires the trees as it goes;
@@ -129,11 +140,27 @@ struct ShortenStats {
                                              const ShortenOptions& options,
                                              ShortenStats* stats = nullptr);
 
+/// The same, honouring `termination` in every phase (passes, corner refinement and sliding,
+/// wrap shifts, the clearance walks of new pieces), evaluated at iteration 0 and polled every
+/// few units of work: when it fires the shortening returns the path as it stands (free, every
+/// accepted piece checked; ShortenStats::stopped set) and the trees' costs are recomputed.
+[[nodiscard]] std::vector<Vec3> shortenTrees(const CollisionChecker& checker, Forest& forest,
+                                             const ShortenOptions& options,
+                                             const TerminationCondition& termination,
+                                             ShortenStats* stats = nullptr);
+
 /// The path-only form: shortens any path (from A*, OMPL, ...) with the same rules.
 /// @pre every segment of `path` is free. @throws std::invalid_argument on bad options.
 [[nodiscard]] std::vector<Vec3> shortenPath(const CollisionChecker& checker,
                                             const std::vector<Vec3>& path,
                                             const ShortenOptions& options,
+                                            ShortenStats* stats = nullptr);
+
+/// The path-only form honouring `termination` as shortenTrees does.
+[[nodiscard]] std::vector<Vec3> shortenPath(const CollisionChecker& checker,
+                                            const std::vector<Vec3>& path,
+                                            const ShortenOptions& options,
+                                            const TerminationCondition& termination,
                                             ShortenStats* stats = nullptr);
 
 }  // namespace rope::planner

@@ -27,12 +27,21 @@ struct RrtConnectOptions {
   double delta_m = 0.6;      ///< spacing of intermediate nodes on each branch (delta), > 0
   bool use_epsilon = false;  ///< classic RRT-Connect: extend by at most epsilon_m per step
   double epsilon_m = 0.6;    ///< the classic step, > 0 (used only when use_epsilon)
+  /// Cap on the nodes of each tree, in [2, Tree::kMaxNodes]. A node costs about 100 bytes
+  /// (the node, its k-d tree entry, its share of a path), so the default caps the two trees
+  /// near 200 MB. A delta that is tiny next to the world (1e-4 m over a 200 m stope gives two
+  /// million nodes a branch) meets it and the search stops cleanly (kTimeout,
+  /// PlannerStats::node_limit_reached) instead of exhausting memory.
+  std::uint64_t max_tree_nodes = 1'000'000;
   /// @throws std::invalid_argument naming the field and value when a length is not positive
-  /// and finite.
+  /// and finite, or max_tree_nodes is out of range.
   void validate() const;
 };
 
-/// Grows `forest` until the trees connect or `termination` fires (checked once per iteration).
+/// Grows `forest` until the trees connect, `termination` fires (checked once per iteration and
+/// polled in the per-delta branch checks, node insertions and k-d tree insertions), or a
+/// branch would take a tree past options.max_tree_nodes (the piece count is range-checked
+/// before any conversion; stats.node_limit_reached is then set).
 ///
 /// Without epsilon, an iteration draws a free uniform sample q; the extending tree (A and B
 /// alternate) wires q itself to its nearest node when that segment is free, and the other tree
@@ -40,7 +49,8 @@ struct RrtConnectOptions {
 /// tree steps at most epsilon towards q and the other tree connects by repeated epsilon steps.
 /// Every new branch gets intermediate nodes every delta_m at most.
 /// @pre both roots are free (see checkEndpoints).
-/// @return kExact once connected (forest.connect_a/connect_b set), else kTimeout.
+/// @return kExact once connected (forest.connect_a/connect_b set), else kTimeout (the trees may
+///         then end in a partly added branch).
 [[nodiscard]] PlannerStatus growRrtConnect(const CollisionChecker& checker,
                                            const RrtConnectOptions& options,
                                            const TerminationCondition& termination,

@@ -24,12 +24,20 @@ struct RrtRopeOptions {
   bool shorten = true;        ///< false: return the first path found (plain RRT-Connect)
   bool certify = true;        ///< re-check every returned segment (certify.h)
   ShortenOptions shortening;  ///< its delta_m is overwritten by delta_m
+  /// Cap on each search tree's nodes (RrtConnectOptions::max_tree_nodes); the shortening's
+  /// own cap is shortening.max_new_nodes.
+  std::uint64_t max_tree_nodes = 1'000'000;
   /// @throws std::invalid_argument naming the field and value.
   void validate() const;
 };
 
 /// The RRT-Rope planner. Stats: find_s covers the search, shorten_s the shortening and the
 /// certification; waypoints_found is m (eq. 3), waypoints m_rope (eq. 4).
+///
+/// The termination condition bounds every phase: the search (kTimeout), the shortening (cut
+/// short, the path as it stands goes to certification) and the certification (kTimeout when it
+/// fires first: a path is returned only certified). A node cap met in the search gives kTimeout
+/// with stats.node_limit_reached; in the shortening, the path as it stands.
 class RrtRope final : public Planner {
  public:
   /// @throws std::invalid_argument on bad options (e.g. delta_m <= 0).

@@ -46,9 +46,15 @@ struct RrtStarOptions {
 /// joins the tree once a new node within the connection distance (epsilon_m, or the rewire
 /// radius without epsilon) sees it; rewiring then keeps lowering its cost.
 ///
+/// With certify, the best path is certified (certifyPathRepairing) each time its cost drops, so
+/// that the answer at the deadline is the last certified path, with no work after the condition
+/// fires (certification is polled like the search); kUncertified when a path was found but none
+/// certified, kTimeout when the condition cut every certification short.
+///
 /// Stats: iterations, samples (every draw, rejected ones included), nodes_a, cost_found_m and
 /// waypoints_found for the first path, cost_m and waypoints for the returned one, find_s for the
-/// whole search (the budget, as for the OMPL anytime peers), shorten_s for the certification.
+/// search and shorten_s for the certifications (together the budget, as for the OMPL anytime
+/// peers).
 ///
 /// @par External documentation
 /// S. Karaman, E. Frazzoli, "Sampling-based algorithms for optimal motion planning", IJRR 30(7),
