@@ -5,6 +5,7 @@
 #include "rope/planner/plan_result.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -37,6 +38,23 @@ void ShortenOptions::validate() const {
   if (!std::isfinite(wrap_gap_m) || wrap_gap_m <= 0.0) {
     throw std::invalid_argument("ShortenOptions: wrap_gap_m: must be positive and finite (got " +
                                 std::to_string(wrap_gap_m) + ")");
+  }
+  if (taut_max_rounds == 0) throw std::invalid_argument("ShortenOptions: taut_max_rounds: must be >= 1");
+  if (taut_halvings < 1) {
+    throw std::invalid_argument("ShortenOptions: taut_halvings: must be >= 1 (got " +
+                                std::to_string(taut_halvings) + ")");
+  }
+  if (!(taut_convergence_ratio >= 0.0 && taut_convergence_ratio < 1.0)) {
+    throw std::invalid_argument("ShortenOptions: taut_convergence_ratio: must be in [0, 1) (got " +
+                                std::to_string(taut_convergence_ratio) + ")");
+  }
+  if (!std::isfinite(taut_min_move_gain_m) || taut_min_move_gain_m < 0.0) {
+    throw std::invalid_argument("ShortenOptions: taut_min_move_gain_m: must be >= 0 and finite (got " +
+                                std::to_string(taut_min_move_gain_m) + ")");
+  }
+  if (!std::isfinite(taut_clearance_m) || taut_clearance_m <= 0.0) {
+    throw std::invalid_argument("ShortenOptions: taut_clearance_m: must be positive and finite (got " +
+                                std::to_string(taut_clearance_m) + ")");
   }
   if (max_new_nodes == 0 || max_new_nodes > kMaxNewNodes) {
     throw std::invalid_argument("ShortenOptions: max_new_nodes: must be in [1, " +
@@ -125,6 +143,9 @@ class Shortener {
       // Another round only if this one (passes and refinement) gained more than the tolerance.
       if (before_round - len_.back() <= tol) break;
     }
+    if (opt_.taut_corners && opt_.converge && !stopped()) {
+      if (tautCorners()) stats_.cost_after_pass_m.push_back(len_.back());
+    }
     if (opt_.shift_when_converged && opt_.shift_wraps_m > 0.0 && opt_.converge && !stopped()) {
       shiftWraps();
       stats_.cost_after_pass_m.push_back(len_.back());
@@ -143,6 +164,9 @@ class Shortener {
   [[nodiscard]] bool stopped() const { return budget_.exhausted(); }
   // One unit of work; true when the shortening must stop.
   [[nodiscard]] bool tick() { return budget_.node_limit_reached || budget_.poll.stop(); }
+  // A unit of tens of queries (a taut move's feasibility, a leg's contact search): the
+  // condition is evaluated now.
+  [[nodiscard]] bool heavyTick() { return budget_.node_limit_reached || budget_.poll.stopNow(); }
   // Takes `pieces - 1` new nodes from the budget; false (and the shortening stops) when short.
   bool takeNodes(std::uint64_t pieces) {
     if (pieces - 1 > budget_.nodes_left) {
@@ -359,6 +383,230 @@ class Shortener {
     return false;
   }
 
+  // ---- Taut corners (ShortenOptions::taut_corners) ----
+
+  // Whether the segment [a, b] is free with a clearance above taut_clearance_m along the walk
+  // (from either end), or, without a clearance, free by isSegmentFree.
+  bool tautLegFree(const Vec3& a, const Vec3& b, bool has_clearance) {
+    if (!has_clearance) return segmentFree(a, b);
+    const double margin = opt_.taut_clearance_m;
+    ++stats_.piece_certifications;
+    if (certifySegmentByClearance(checker_, a, b, budget_.poll, margin) == Certification::kFree) {
+      return true;
+    }
+    if (stopped()) return false;
+    ++stats_.piece_certifications;
+    return certifySegmentByClearance(checker_, b, a, budget_.poll, margin) == Certification::kFree;
+  }
+
+  // Whether corner y between a and b may be taken.
+  bool tautFeasible(const Vec3& a, const Vec3& y, const Vec3& b, bool has_clearance) {
+    if (heavyTick()) return false;
+    if (has_clearance && !(checker_.clearance_m(y) > opt_.taut_clearance_m)) return false;
+    if (!checker_.isFree(y)) return false;
+    return segmentFree(a, y) && segmentFree(y, b);
+  }
+
+  // Moves corner c[k] (between c[k - 1] and c[k + 1]) to where its two legs are shortest along
+  // one direction: the pull of the legs with its component into the nearest obstacle removed (so
+  // that a corner held on an edge slides along it), else the pull itself. Along the direction
+  // the length is convex: its minimum is found by golden section (arithmetic only), then
+  // halved back towards the corner until the legs are free. Returns the gain.
+  double tautMove(std::vector<Vec3>& c, std::size_t k, bool has_clearance) {
+    const Vec3 a = c[k - 1];
+    const Vec3 x = c[k];
+    const Vec3 b = c[k + 1];
+    const double la = (x - a).norm();
+    const double lb = (b - x).norm();
+    if (la < 1e-12 || lb < 1e-12) return 0.0;
+    const Vec3 pull = -((x - a) / la + (x - b) / lb);
+    if (pull.norm() < 1e-12) return 0.0;
+    std::vector<Vec3> directions;
+    if (has_clearance) {
+      const double clr = checker_.clearance_m(x);
+      const double h = std::clamp(0.5 * clr, 1e-7, 1e-2);
+      Vec3 n;
+      for (int i = 0; i < 3; ++i) {
+        const Vec3 e = Vec3::Unit(i) * h;
+        n[i] = checker_.clearance_m(x + e) - checker_.clearance_m(x - e);
+      }
+      if (n.allFinite() && n.norm() > 1e-12) {
+        n.normalize();
+        Vec3 d = pull;
+        const double into = d.dot(n);
+        if (into < 0.0) d -= into * n;
+        if (d.norm() > 1e-9 * pull.norm()) directions.push_back(d.normalized());
+      }
+    }
+    directions.push_back(pull.normalized());
+    const double f0 = la + lb;
+    const auto f = [&](const Vec3& y) { return (y - a).norm() + (b - y).norm(); };
+    for (const Vec3& d : directions) {
+      // Golden section for the minimum of the (convex) length along x + t d, t in [0, T].
+      const double big_t = 0.9 * std::min(la, lb);
+      double lo = 0.0;
+      double hi = big_t;
+      constexpr double kPhi = 0.6180339887498949;
+      double t1 = hi - kPhi * (hi - lo);
+      double t2 = lo + kPhi * (hi - lo);
+      double f1 = f(x + t1 * d);
+      double f2 = f(x + t2 * d);
+      for (int it = 0; it < 60 && hi - lo > 1e-9; ++it) {
+        if (f1 < f2) {
+          hi = t2;
+          t2 = t1;
+          f2 = f1;
+          t1 = hi - kPhi * (hi - lo);
+          f1 = f(x + t1 * d);
+        } else {
+          lo = t1;
+          t1 = t2;
+          f1 = f2;
+          t2 = lo + kPhi * (hi - lo);
+          f2 = f(x + t2 * d);
+        }
+      }
+      double t = 0.5 * (lo + hi);
+      for (int halving = 0; halving < opt_.taut_halvings && !stopped(); ++halving, t *= 0.5) {
+        const Vec3 y = x + t * d;
+        const double gain = f0 - f(y);
+        if (gain <= opt_.taut_min_move_gain_m) break;  // halving only lowers the gain further
+        if (tautFeasible(a, y, b, has_clearance)) {
+          c[k] = y;
+          return gain;
+        }
+      }
+    }
+    return 0.0;
+  }
+
+  // Where the leg [p, q] comes nearest to the obstacles, when that is inside the leg and well
+  // below its ends' clearance: the point where a new corner lets the leg bend around the
+  // obstacle (the leg, not its ends, is what holds the corners back). Clearance sampled at 16
+  // interior points, then refined by golden section around the lowest.
+  std::optional<Vec3> legContact(const Vec3& p, const Vec3& q) {
+    const double cp = checker_.clearance_m(p);
+    const double cq = checker_.clearance_m(q);
+    constexpr int kSamples = 16;
+    double best_t = 0.0;
+    double best_c = std::numeric_limits<double>::infinity();
+    for (int k = 1; k <= kSamples; ++k) {
+      const double t = static_cast<double>(k) / (kSamples + 1);
+      const double c = checker_.clearance_m(p + t * (q - p));
+      if (c < best_c) {
+        best_c = c;
+        best_t = t;
+      }
+    }
+    double lo = std::max(0.0, best_t - 1.0 / (kSamples + 1));
+    double hi = std::min(1.0, best_t + 1.0 / (kSamples + 1));
+    for (int it = 0; it < 30; ++it) {
+      const double t1 = lo + (hi - lo) / 3.0;
+      const double t2 = hi - (hi - lo) / 3.0;
+      if (checker_.clearance_m(p + t1 * (q - p)) < checker_.clearance_m(p + t2 * (q - p))) {
+        hi = t2;
+      } else {
+        lo = t1;
+      }
+    }
+    const double t = 0.5 * (lo + hi);
+    const Vec3 x = p + t * (q - p);
+    const double c = checker_.clearance_m(x);
+    if (!(c < 0.5 * std::min(cp, cq)) || t < 1e-3 || t > 1.0 - 1e-3) return std::nullopt;
+    return x;
+  }
+
+  // Pulls the corners of the path taut (see ShortenOptions::taut_corners) and splices the
+  // result in when it is shorter and every new piece is free and certified. Returns whether it
+  // changed the path.
+  bool tautCorners() {
+    std::vector<std::size_t> at{0};  // path index of each corner, or kMoved
+    for (std::size_t k = 1; k + 1 < path_.size(); ++k) {
+      if (len_[k + 1] - len_[k - 1] - (path_[k + 1].p - path_[k - 1].p).norm() > 1e-12) {
+        at.push_back(k);
+      }
+    }
+    at.push_back(path_.size() - 1);
+    if (at.size() < 3) return false;
+    std::vector<Vec3> c;
+    for (const auto k : at) c.push_back(path_[k].p);
+    const std::vector<std::size_t> original = at;
+    constexpr std::size_t kMoved = static_cast<std::size_t>(-1);
+    const bool has_clearance = !std::isnan(checker_.clearance_m(path_[0].p));
+    const double before = pathCost_m(c);
+    const double tol = opt_.taut_convergence_ratio * before;
+    bool inserted_last = false;
+    for (std::uint32_t round = 0; round < opt_.taut_max_rounds && !stopped(); ++round) {
+      double gain = 0.0;
+      for (std::size_t k = 1; k + 1 < c.size() && !stopped(); ++k) {
+        // A slight corner whose neighbours see each other goes (any in the first round).
+        const double bend = (c[k] - c[k - 1]).norm() + (c[k + 1] - c[k]).norm() -
+                            (c[k + 1] - c[k - 1]).norm();
+        if ((round == 0 ? bend < opt_.min_gain_m : bend < 1e-6) &&
+            tautLegFree(c[k - 1], c[k + 1], has_clearance)) {
+          gain += bend;
+          c.erase(c.begin() + static_cast<long>(k));
+          at.erase(at.begin() + static_cast<long>(k));
+          --k;
+          continue;
+        }
+        if (heavyTick()) break;
+        const double g = tautMove(c, k, has_clearance);
+        if (g > 0.0) {
+          gain += g;
+          at[k] = kMoved;
+        }
+      }
+      if (gain > tol) {
+        inserted_last = false;
+        continue;
+      }
+      // Converged for these corners: give the legs that graze an obstacle a corner where they
+      // touch it, and go on; stop when that adds nothing (or just did, to no avail).
+      if (!has_clearance || !opt_.taut_contacts || inserted_last) break;
+      bool inserted = false;
+      for (std::size_t k = 0; k + 1 < c.size() && !stopped(); ++k) {
+        if (heavyTick()) break;
+        if (const auto x = legContact(c[k], c[k + 1])) {
+          c.insert(c.begin() + static_cast<long>(k) + 1, *x);
+          at.insert(at.begin() + static_cast<long>(k) + 1, kMoved);
+          ++k;
+          inserted = true;
+        }
+      }
+      if (!inserted) break;
+      inserted_last = true;
+    }
+    if (stopped()) return false;
+    const double after = pathCost_m(c);
+    if (!(after < before - opt_.taut_min_move_gain_m)) return false;
+    // The changed span: from the last unchanged corner before the first change to the first
+    // unchanged one after the last (removed corners change the legs around them).
+    auto unchangedPair = [&](std::size_t s) {  // slots s and s + 1 and the leg between unchanged
+      if (at[s] == kMoved || at[s + 1] == kMoved) return false;
+      const auto pos = std::find(original.begin(), original.end(), at[s]);
+      return pos + 1 != original.end() && *(pos + 1) == at[s + 1];
+    };
+    std::size_t lo = 0;
+    while (lo + 1 < c.size() && unchangedPair(lo)) ++lo;
+    std::size_t hi = c.size() - 1;
+    while (hi > lo && unchangedPair(hi - 1)) --hi;
+    if (lo >= hi) return false;
+    const std::vector<Vec3> span(c.begin() + static_cast<long>(lo),
+                                 c.begin() + static_cast<long>(hi) + 1);
+    std::optional<std::vector<Vec3>> between = resampled(span);
+    if (!between) return false;
+    const std::size_t i = at[lo];
+    const std::size_t j = at[hi];
+    const double old_length = len_[j] - len_[i];
+    if (!(pathCost_m(span) < old_length - opt_.taut_min_move_gain_m)) return false;
+    if (!chainFree(path_[i].p, *between, path_[j].p)) return false;
+    if (!takeNodes(between->size() + 1)) return false;
+    splice(i, j, *between);
+    ++stats_.taut_splices;
+    return true;
+  }
+
   // Whether the path turns at element k by more than a negligible amount.
   bool turnsAt(std::size_t k) const {
     return len_[k + 1] - len_[k - 1] - (path_[k + 1].p - path_[k - 1].p).norm() > 1e-5;
@@ -372,6 +620,7 @@ class Shortener {
   void shiftWraps() {
     ShortenOptions sub_options = opt_;
     sub_options.shift_wraps_m = 0.0;
+    sub_options.taut_corners = false;  // the whole path is pulled taut once, at the end
     // Re-shortened like the path it is compared with: by rope passes alone (max_passes of them)
     // after the first pass, by passes and corner refinement after convergence.
     if (!opt_.shift_when_converged) sub_options.refine_corners = false;

@@ -5,8 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
+#include <vector>
 
 namespace rope::planner {
 namespace {
@@ -127,6 +130,52 @@ TEST(RrtRope, EpsilonBaselineAndUnshortenedModes) {
   ASSERT_EQ(q.status, PlannerStatus::kExact);
   EXPECT_DOUBLE_EQ(q.stats.cost_m, q.stats.cost_found_m);
   EXPECT_EQ(eps.name(), "rrt-rope-eps");
+}
+
+// Issue #13, item 2, on worlds with straight edges and an exact optimum (and the sphere): the
+// optional taut-corner step never lengthens a path, keeps it certified and never goes below the
+// optimum. Prints mean and worst excess over 20 seeds without it (0), with it (1) and with it
+// and contact corners (2). The issue's bar (every seed within 0.5% at delta 0.6, 0.2% at 0.1)
+// is not met yet; see ShortenOptions::taut_corners.
+TEST(RrtRope, TautCornersNeverLengthenAndStayCertifiedOnStraightEdgeWorlds) {
+  struct Case {
+    const char* name;
+    test::Scene (*make)();
+  };
+  const Case cases[] = {{"side-gap-wall", test::sideGapWall},   {"over-under", test::overUnderWalls},
+                        {"slot", test::slotWall},               {"l-tilted", test::lCorridorTilted},
+                        {"z-corridor", test::zCorridor},        {"wall-with-hole", test::wallWithHole},
+                        {"pillar", test::pillar},               {"sphere", test::sphere}};
+  for (const Case& c : cases) {
+    const test::Scene s = c.make();
+    for (const double delta : {0.6, 0.1}) {
+      std::vector<double> off(21, 0.0);
+      for (const int taut : {0, 1, 2}) {
+        double sum = 0.0;
+        double worst = 0.0;
+        for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+          RrtRopeOptions o;
+          o.delta_m = delta;
+          o.seed = seed;
+          o.shortening.taut_corners = taut > 0;
+          o.shortening.taut_contacts = taut > 1;
+          RrtRope planner(o);
+          const PlanResult r = planner.solve(*s.world, s.start, s.goal,
+                                             TerminationCondition::afterIterations(20000));
+          ASSERT_EQ(r.status, PlannerStatus::kExact) << c.name << " seed " << seed;
+          const double excess = r.stats.cost_m / s.optimum_m - 1.0;
+          EXPECT_GE(excess, -1e-9) << c.name << " seed " << seed;  // never below the optimum
+          if (taut == 0) off[seed] = r.stats.cost_m;
+          EXPECT_LE(r.stats.cost_m, off[seed] + 1e-9) << c.name << " seed " << seed;
+          EXPECT_EQ(firstUncertifiedSegment(*s.world, r.path), -1) << c.name;
+          sum += excess;
+          worst = std::max(worst, excess);
+        }
+        std::printf("%-15s delta %.1f taut %d excess mean %7.4f%% worst %7.4f%%\n", c.name,
+                    delta, taut, 100.0 * sum / 20.0, 100.0 * worst);
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -139,10 +139,11 @@ std::vector<Named> planners() {
     o.shorten = shorten;
     o.shortening.slide_corners = slide;
     o.shortening.shift_when_converged = slide;
+    o.shortening.taut_corners = slide;
     return std::make_unique<RrtRope>(o);
   };
   out.push_back({"rrt-rope", [=] { return rope(false, true, false); }});
-  out.push_back({"rrt-rope-slide-shift", [=] { return rope(false, true, true); }});
+  out.push_back({"rrt-rope-slide-shift-taut", [=] { return rope(false, true, true); }});
   out.push_back({"rrt-rope-eps", [=] { return rope(true, true, false); }});
   out.push_back({"rrt-connect", [=] { return rope(false, false, false); }});
   out.push_back({"rrt", [] {
@@ -262,6 +263,7 @@ TEST(TerminationCondition, ShortenPathStoppedAnywhereReturnsAFreeNoLongerPath) {
   o.delta_m = 0.2;
   o.shift_when_converged = true;
   o.slide_corners = true;
+  o.taut_corners = true;
   CountedWorld free_world(*s.world);
   const auto full = shortenPath(free_world, path, o, TerminationCondition::never());
   const std::uint64_t total = free_world.calls;

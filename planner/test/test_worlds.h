@@ -63,4 +63,81 @@ inline Scene sealedWall() {
   return s;
 }
 
+
+// ---- Straight-edge worlds with an exact optimum (issue #13: taut within a corridor) --------
+// When every edge the shortest path wraps is parallel to one axis and the obstacles span the
+// world along it, the path's projection across that axis is the 2D shortest path (length L2)
+// and the coordinate along it varies linearly with arc length: the optimum is
+// hypot(L2, delta along the axis).
+
+// A full-height wall x in [-0.1, 0.1] with a gap on one side (y > 2); start and goal at
+// different heights and offsets (a tilted approach): the path wraps the wall's two vertical
+// edges at y = 2.
+inline Scene sideGapWall() {
+  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(-6, -6, -3), Vec3(6, 6, 3)}),
+          Vec3(-5, -1, -2), Vec3(5, 0.5, 2.2), 0.0};
+  s.world->addBox(Vec3(-0.1, -7, -4), Vec3(0.1, 2, 4));
+  const double l2 = std::hypot(4.9, 3.0) + 0.2 + std::hypot(4.9, 1.5);
+  s.optimum_m = std::hypot(l2, 4.2);
+  return s;
+}
+
+// A wall to pass over (x in [-2.1, -1.9], top z = 1) and then one to pass under (x in
+// [1.9, 2.1], bottom z = -1), both spanning y; start and goal offset in y.
+inline Scene overUnderWalls() {
+  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(-6, -3, -3), Vec3(6, 3, 3)}),
+          Vec3(-5, -2, 0), Vec3(5, 1.5, 0), 0.0};
+  s.world->addBox(Vec3(-2.1, -4, -4), Vec3(-1.9, 4, 1));
+  s.world->addBox(Vec3(1.9, -4, -1), Vec3(2.1, 4, 4));
+  const double l2 = std::hypot(2.9, 1.0) + 0.2 + std::hypot(3.8, 2.0) + 0.2 + std::hypot(2.9, 1.0);
+  s.optimum_m = std::hypot(l2, 3.5);
+  return s;
+}
+
+// A wall x in [-0.1, 0.1] with a horizontal slot z in [0.5, 1.0] across its whole width; the
+// straight line would pass below the slot, so the path bends on the slot's lower edge at
+// x = -0.1 (and clears the edge at x = 0.1).
+inline Scene slotWall() {
+  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(-6, -3, -3), Vec3(6, 3, 3)}),
+          Vec3(-5, -1.5, -1), Vec3(5, 2, 2), 0.0};
+  s.world->addBox(Vec3(-0.1, -4, -4), Vec3(0.1, 4, 0.5));
+  s.world->addBox(Vec3(-0.1, -4, 1.0), Vec3(0.1, 4, 4));
+  const double l2 = std::hypot(4.9, 1.5) + std::hypot(5.1, 1.5);
+  s.optimum_m = std::hypot(l2, 3.5);
+  return s;
+}
+
+// The L corridor with a climb: free space [0,2]x[0,10] union [0,10]x[0,2], z in [0, 2].
+inline Scene lCorridorTilted() {
+  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(0, 0, 0), Vec3(10, 10, 2)}),
+          Vec3(1, 9, 0.2), Vec3(9, 1, 1.8), 0.0};
+  s.world->addBox(Vec3(2, 2, -1), Vec3(11, 11, 3));
+  s.optimum_m = std::hypot(2.0 * std::hypot(1.0, 7.0), 1.6);
+  return s;
+}
+
+// A Z corridor (a chicane): a full-height wall y in [3, 3.4] from x = 0 to 7 and one y in
+// [6.6, 7] from x = 3 to 10; the path wraps the first wall's right end and the second's left
+// end, climbing.
+inline Scene zCorridor() {
+  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(0, 0, 0), Vec3(10, 10, 3)}),
+          Vec3(1, 1, 0.3), Vec3(9, 9, 2.5), 0.0};
+  s.world->addBox(Vec3(-1, 3, -1), Vec3(7, 3.4, 4));
+  s.world->addBox(Vec3(3, 6.6, -1), Vec3(11, 7, 4));
+  const double l2 = std::hypot(6.0, 2.0) + 0.4 + std::hypot(4.0, 3.2) + 0.4 + std::hypot(6.0, 2.0);
+  s.optimum_m = std::hypot(l2, 2.2);
+  return s;
+}
+
+// A ball of radius 1 between start and goal on a line through its centre: the shortest path is
+// two tangents and a great-circle arc.
+inline Scene sphere() {
+  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(-5, -3, -3), Vec3(5, 3, 3)}),
+          Vec3(-4, 0, 0), Vec3(4, 0, 0), 0.0};
+  s.world->addSphere(Vec3::Zero(), 1.0);
+  const double tangent = std::sqrt(16.0 - 1.0);
+  s.optimum_m = 2.0 * tangent + (M_PI - 2.0 * std::acos(0.25));
+  return s;
+}
+
 }  // namespace rope::planner::test

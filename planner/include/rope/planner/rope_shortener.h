@@ -109,6 +109,34 @@ struct ShortenOptions {
   /// refinement too: on the env2 map the median cost drops further (about 0.1%) but the
   /// shortening takes about twice as long, so it is off by default.
   bool shift_when_converged = false;
+  /// Taut corners (issue #13, item 2), after the rounds of passes and refinement (with
+  /// converge): the path is reduced to its corners, and each corner in turn moves to where its
+  /// two legs (to the neighbouring corners) are shortest along one direction: the pull of the
+  /// legs with the component into the nearest obstacle (the clearance gradient) removed, so that
+  /// a corner held on an edge slides along it, else the pull itself. The minimum along the
+  /// direction is found by golden section (arithmetic only) and halved back until both legs are
+  /// free (isSegmentFree) and the corner keeps a clearance above taut_clearance_m. Slight
+  /// corners whose neighbours see each other are dropped; with taut_contacts, a leg that grazes
+  /// an obstacle gets a corner where it touches. Rounds repeat until one gains at most
+  /// taut_convergence_ratio of the length. The changed span is resampled every delta and
+  /// spliced in only when shorter and every piece is free and certified, so it never lengthens
+  /// the path; it honours the termination condition and the node cap.
+  /// Off by default: measured (20 seeds, analytic worlds with straight edges) it lowers the mean
+  /// excess over the exact optimum in every world (e.g. slot at delta 0.6 from 0.41% to 0.12%,
+  /// side-gap wall from 1.04% to 0.74%) but leaves the worst seeds far above the issue's bar
+  /// (side-gap 1.9%, over-under 10.3% at delta 0.6): coordinate descent on the corners stalls
+  /// where a corner sits off the edge and its legs, not the corner, hold it. On the env2 map it
+  /// gained 0.007% of median cost for 6.8 times the median total time (1.36 against 0.20 ms),
+  /// on env3 nothing for 3.3 times (50.9 against 15.6 ms).
+  bool taut_corners = false;
+  /// When the corners have converged, give each leg that grazes an obstacle inside it (its
+  /// clearance there below half its ends') a corner at the contact, and go on.
+  bool taut_contacts = true;
+  std::uint32_t taut_max_rounds = 200;    ///< cap on taut rounds (>= 1)
+  double taut_convergence_ratio = 1e-7;   ///< stop once a round gains at most this share, [0, 1)
+  double taut_min_move_gain_m = 1e-7;     ///< a move must gain more than this (>= 0)
+  double taut_clearance_m = 1e-4;         ///< a moved corner keeps this clearance (> 0)
+  int taut_halvings = 12;                 ///< halvings back from the line minimum (>= 1)
   /// Cap on the nodes one shortening may insert (intermediate nodes of shortcuts, cut and slid
   /// corners, shifted wraps), in [1, kMaxNewNodes]. A shortcut that would go past it stops the
   /// shortening (ShortenStats::node_limit_reached) with the path as it stands, which is free:
@@ -128,6 +156,7 @@ struct ShortenStats {
   std::uint64_t shortcuts = 0;             ///< shortcuts applied
   std::uint64_t passes = 0;                ///< passes over the path
   std::uint64_t wrap_shifts = 0;           ///< lateral wrap shifts kept
+  std::uint64_t taut_splices = 0;          ///< taut-corner results spliced in
   std::vector<double> cost_after_pass_m;   ///< cost after each pass, then after refinement
   bool stopped = false;             ///< the termination condition cut the shortening short
   bool node_limit_reached = false;  ///< max_new_nodes cut it short
