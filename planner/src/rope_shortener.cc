@@ -1,9 +1,11 @@
 #include "rope/planner/rope_shortener.h"
 
+#include "pieces.h"
 #include "rope/planner/certify.h"
 #include "rope/planner/plan_result.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -37,6 +39,28 @@ void ShortenOptions::validate() const {
     throw std::invalid_argument("ShortenOptions: wrap_gap_m: must be positive and finite (got " +
                                 std::to_string(wrap_gap_m) + ")");
   }
+  if (taut_max_rounds == 0) throw std::invalid_argument("ShortenOptions: taut_max_rounds: must be >= 1");
+  if (taut_halvings < 1) {
+    throw std::invalid_argument("ShortenOptions: taut_halvings: must be >= 1 (got " +
+                                std::to_string(taut_halvings) + ")");
+  }
+  if (!(taut_convergence_ratio >= 0.0 && taut_convergence_ratio < 1.0)) {
+    throw std::invalid_argument("ShortenOptions: taut_convergence_ratio: must be in [0, 1) (got " +
+                                std::to_string(taut_convergence_ratio) + ")");
+  }
+  if (!std::isfinite(taut_min_move_gain_m) || taut_min_move_gain_m < 0.0) {
+    throw std::invalid_argument("ShortenOptions: taut_min_move_gain_m: must be >= 0 and finite (got " +
+                                std::to_string(taut_min_move_gain_m) + ")");
+  }
+  if (!std::isfinite(taut_clearance_m) || taut_clearance_m <= 0.0) {
+    throw std::invalid_argument("ShortenOptions: taut_clearance_m: must be positive and finite (got " +
+                                std::to_string(taut_clearance_m) + ")");
+  }
+  if (max_new_nodes == 0 || max_new_nodes > kMaxNewNodes) {
+    throw std::invalid_argument("ShortenOptions: max_new_nodes: must be in [1, " +
+                                std::to_string(kMaxNewNodes) + "] (got " +
+                                std::to_string(max_new_nodes) + ")");
+  }
   if (!std::isfinite(min_gain_m) || min_gain_m < 0.0) {
     throw std::invalid_argument("ShortenOptions: min_gain_m: must be >= 0 and finite (got " +
                                 std::to_string(min_gain_m) + ")");
@@ -54,12 +78,21 @@ struct Elem {
   std::uint32_t uid; // unique per path element ever created, for the blocked-pair memory
 };
 
+// What a shortening may still spend: the poll of the termination condition and the nodes it may
+// still insert (shared by the sub-shortenings of the wrap shifts).
+struct Budget {
+  TerminationPoll& poll;
+  std::uint64_t nodes_left;
+  bool node_limit_reached = false;
+  [[nodiscard]] bool exhausted() const { return node_limit_reached || poll.fired(); }
+};
+
 class Shortener {
  public:
   // reference_length_m: the length the convergence ratios refer to (0: the given path's).
   Shortener(const CollisionChecker& checker, Forest* forest, const ShortenOptions& options,
-            ShortenStats& stats, double reference_length_m = 0.0)
-      : checker_(checker), forest_(forest), opt_(options), stats_(stats),
+            ShortenStats& stats, Budget& budget, double reference_length_m = 0.0)
+      : checker_(checker), forest_(forest), opt_(options), stats_(stats), budget_(budget),
         reference_length_m_(reference_length_m) {}
 
   void initFromForest() {
@@ -84,9 +117,9 @@ class Shortener {
     const double reference = reference_length_m_ > 0.0 ? reference_length_m_ : len_.back();
     const double tol = opt_.convergence_ratio * reference;
     const double refine_tol = opt_.refine_convergence_ratio * reference;
-    for (std::uint32_t round = 0; round <= opt_.max_refine_rounds; ++round) {
+    for (std::uint32_t round = 0; round <= opt_.max_refine_rounds && !stopped(); ++round) {
       const double before_round = len_.back();
-      for (std::uint32_t pass = 0; pass < opt_.max_passes; ++pass) {
+      for (std::uint32_t pass = 0; pass < opt_.max_passes && !stopped(); ++pass) {
         ++stats_.passes;
         const double before = len_.back();
         const bool improved = ropePass();
@@ -101,7 +134,7 @@ class Shortener {
       }
       if (!opt_.refine_corners || !opt_.converge) break;
       // Corner refinement is local and cheap: it runs to a tighter tolerance.
-      for (std::uint32_t r = 0; r < opt_.refine_rounds_per_pass; ++r) {
+      for (std::uint32_t r = 0; r < opt_.refine_rounds_per_pass && !stopped(); ++r) {
         const double before = len_.back();
         const bool improved = refineCorners();
         stats_.cost_after_pass_m.push_back(len_.back());
@@ -110,7 +143,10 @@ class Shortener {
       // Another round only if this one (passes and refinement) gained more than the tolerance.
       if (before_round - len_.back() <= tol) break;
     }
-    if (opt_.shift_when_converged && opt_.shift_wraps_m > 0.0 && opt_.converge) {
+    if (opt_.taut_corners && opt_.converge && !stopped()) {
+      if (tautCorners()) stats_.cost_after_pass_m.push_back(len_.back());
+    }
+    if (opt_.shift_when_converged && opt_.shift_wraps_m > 0.0 && opt_.converge && !stopped()) {
       shiftWraps();
       stats_.cost_after_pass_m.push_back(len_.back());
     }
@@ -125,6 +161,30 @@ class Shortener {
   }
 
  private:
+  [[nodiscard]] bool stopped() const { return budget_.exhausted(); }
+  // One unit of work; true when the shortening must stop.
+  [[nodiscard]] bool tick() { return budget_.node_limit_reached || budget_.poll.stop(); }
+  // A unit of tens of queries (a taut move's feasibility, a leg's contact search): the
+  // condition is evaluated now.
+  [[nodiscard]] bool heavyTick() { return budget_.node_limit_reached || budget_.poll.stopNow(); }
+  // Takes `pieces - 1` new nodes from the budget; false (and the shortening stops) when short.
+  bool takeNodes(std::uint64_t pieces) {
+    if (pieces - 1 > budget_.nodes_left) {
+      budget_.node_limit_reached = true;
+      return false;
+    }
+    budget_.nodes_left -= pieces - 1;
+    taken_ += pieces - 1;
+    return true;
+  }
+  // The piece count of a new segment, within what the budget allows; nullopt (and the
+  // shortening stops) when the budget cannot pay for it.
+  std::optional<std::uint64_t> piecesWithin(double dist) {
+    const auto n = detail::piecesOf(dist, opt_.delta_m, budget_.nodes_left + 1);
+    if (!n) budget_.node_limit_reached = true;
+    return n;
+  }
+
   void recomputeLengths(std::size_t from) {
     len_.resize(path_.size());
     if (from == 0) {
@@ -147,6 +207,7 @@ class Shortener {
   // coarser probe and cost a walk.)
   bool probedBlocked(const Vec3& a, const Vec3& b) {
     if (!opt_.probe_blocked) return false;
+    if (tick()) return true;  // blocked as far as a stopping caller cares
     const double length = (b - a).norm();
     for (int level = 1; level <= 4; ++level) {
       const int n = 1 << level;
@@ -160,7 +221,7 @@ class Shortener {
   }
 
   bool segmentFree(const Vec3& a, const Vec3& b) {
-    if (probedBlocked(a, b)) return false;
+    if (probedBlocked(a, b) || tick()) return false;
     ++stats_.segment_checks;
     return checker_.isSegmentFree(a, b);
   }
@@ -170,6 +231,7 @@ class Shortener {
   bool piecesCertified(const Vec3& from, const std::vector<Vec3>& via, const Vec3& to) {
     // Cheap guard first: every intermediate node must itself be free.
     for (const auto& p : via) {
+      if (tick()) return false;
       ++stats_.probe_points;
       if (!checker_.isFree(p)) return false;
     }
@@ -178,10 +240,12 @@ class Shortener {
     for (std::size_t k = 0; k <= via.size(); ++k) {
       const Vec3& next = k < via.size() ? via[k] : to;
       ++stats_.piece_certifications;
-      if (certifySegmentByClearance(checker_, prev, next) == Certification::kBlocked) return false;
+      if (certifySegmentByClearance(checker_, prev, next, budget_.poll) == Certification::kBlocked) {
+        return false;
+      }
       prev = next;
     }
-    return true;
+    return !stopped();
   }
 
   // Whether the shortcut between path elements a and b may be taken (blocked pairs are
@@ -195,16 +259,20 @@ class Shortener {
       ++stats_.cached_blocked_hits;
       return false;
     }
+    // The nodes the shortcut would insert must fit the budget before anything is checked.
+    const auto pieces = piecesWithin((b.p - a.p).norm());
+    if (!pieces) return false;
     ++stats_.segment_checks;
     if (checker_.isSegmentFree(a.p, b.p)) {
-      const double dist = (b.p - a.p).norm();
-      const auto pieces = std::max<long>(1, static_cast<long>(std::ceil(dist / opt_.delta_m)));
       between.clear();
-      for (long n = 1; n < pieces; ++n) {
-        between.push_back(a.p + (b.p - a.p) * (static_cast<double>(n) / static_cast<double>(pieces)));
+      const auto count = static_cast<double>(*pieces);
+      for (std::uint64_t n = 1; n < *pieces; ++n) {
+        if (tick()) return false;
+        between.push_back(a.p + (b.p - a.p) * (static_cast<double>(n) / count));
       }
-      if (piecesCertified(a.p, between, b.p)) return true;
+      if (piecesCertified(a.p, between, b.p)) return takeNodes(*pieces);
     }
+    if (stopped()) return false;  // a stopped check proves nothing: not remembered
     blocked_.insert(k);
     return false;
   }
@@ -216,20 +284,22 @@ class Shortener {
       const Vec3& next = k < via.size() ? via[k] : to;
       if (!segmentFree(prev, next)) return false;
       if (opt_.certify_pieces && !std::isnan(checker_.clearance_m(prev)) &&
-          certifySegmentByClearance(checker_, prev, next) == Certification::kBlocked) {
+          certifySegmentByClearance(checker_, prev, next, budget_.poll) ==
+              Certification::kBlocked) {
         return false;
       }
       prev = next;
     }
-    return true;
+    return !stopped();
   }
 
   // One pass of Algorithm 1's loop: for each i from the start, the farthest j that is visible
   // and shortens the path. Returns whether any shortcut was applied.
   bool ropePass() {
     bool improved = false;
-    for (std::size_t i = 0; i + 2 < path_.size(); ++i) {
+    for (std::size_t i = 0; i + 2 < path_.size() && !stopped(); ++i) {
       for (std::size_t j = path_.size() - 1; j >= i + 2; --j) {
+        if (tick()) return improved;
         const double dist = (path_[j].p - path_[i].p).norm();
         // The gain is non-decreasing in j (triangle inequality): once the subpath from i is
         // straight up to j, it is straight for every nearer j too.
@@ -249,6 +319,7 @@ class Shortener {
   bool refineCorners() {
     bool improved = false;
     for (std::size_t k = 1; k + 1 < path_.size(); ++k) {
+      if (tick()) return improved;
       const Vec3 prev = path_[k - 1].p;
       const Vec3 cur = path_[k].p;
       const Vec3 next = path_[k + 1].p;
@@ -260,12 +331,13 @@ class Shortener {
         improved = true;
         continue;
       }
-      for (double f = 0.5; f * s > 1e-4; f *= 0.5) {
+      for (double f = 0.5; f * s > 1e-4 && !stopped(); f *= 0.5) {
         const Vec3 u = cur + (prev - cur) * (f * s / s1);
         const Vec3 w = cur + (next - cur) * (f * s / s2);
         const double gain = (u - cur).norm() + (w - cur).norm() - (w - u).norm();
         if (gain <= opt_.min_gain_m) break;
         if (chainFree(prev, {u, w}, next)) {
+          if (!takeNodes(3)) return improved;
           splice(k - 1, k + 1, {u, w});
           ++k;  // the new w is at k + 1; continue after it
           improved = true;
@@ -299,15 +371,240 @@ class Shortener {
     if (d.norm() < 1e-9) return false;
     d.normalize();
     const double f0 = (cur - prev).norm() + (next - cur).norm();
-    for (double step = 0.5 * s; step > 1e-4; step *= 0.5) {
+    for (double step = 0.5 * s; step > 1e-4 && !stopped(); step *= 0.5) {
       const Vec3 x = cur + step * d;
       if ((x - prev).norm() + (next - x).norm() >= f0 - opt_.min_gain_m) continue;
       if (chainFree(prev, {x}, next)) {
+        if (!takeNodes(2)) return false;
         splice(k - 1, k + 1, {x});
         return true;
       }
     }
     return false;
+  }
+
+  // ---- Taut corners (ShortenOptions::taut_corners) ----
+
+  // Whether the segment [a, b] is free with a clearance above taut_clearance_m along the walk
+  // (from either end), or, without a clearance, free by isSegmentFree.
+  bool tautLegFree(const Vec3& a, const Vec3& b, bool has_clearance) {
+    if (!has_clearance) return segmentFree(a, b);
+    const double margin = opt_.taut_clearance_m;
+    ++stats_.piece_certifications;
+    if (certifySegmentByClearance(checker_, a, b, budget_.poll, margin) == Certification::kFree) {
+      return true;
+    }
+    if (stopped()) return false;
+    ++stats_.piece_certifications;
+    return certifySegmentByClearance(checker_, b, a, budget_.poll, margin) == Certification::kFree;
+  }
+
+  // Whether corner y between a and b may be taken.
+  bool tautFeasible(const Vec3& a, const Vec3& y, const Vec3& b, bool has_clearance) {
+    if (heavyTick()) return false;
+    if (has_clearance && !(checker_.clearance_m(y) > opt_.taut_clearance_m)) return false;
+    if (!checker_.isFree(y)) return false;
+    return segmentFree(a, y) && segmentFree(y, b);
+  }
+
+  // Moves corner c[k] (between c[k - 1] and c[k + 1]) to where its two legs are shortest along
+  // one direction: the pull of the legs with its component into the nearest obstacle removed (so
+  // that a corner held on an edge slides along it), else the pull itself. Along the direction
+  // the length is convex: its minimum is found by golden section (arithmetic only), then
+  // halved back towards the corner until the legs are free. Returns the gain.
+  double tautMove(std::vector<Vec3>& c, std::size_t k, bool has_clearance) {
+    const Vec3 a = c[k - 1];
+    const Vec3 x = c[k];
+    const Vec3 b = c[k + 1];
+    const double la = (x - a).norm();
+    const double lb = (b - x).norm();
+    if (la < 1e-12 || lb < 1e-12) return 0.0;
+    const Vec3 pull = -((x - a) / la + (x - b) / lb);
+    if (pull.norm() < 1e-12) return 0.0;
+    std::vector<Vec3> directions;
+    if (has_clearance) {
+      const double clr = checker_.clearance_m(x);
+      const double h = std::clamp(0.5 * clr, 1e-7, 1e-2);
+      Vec3 n;
+      for (int i = 0; i < 3; ++i) {
+        const Vec3 e = Vec3::Unit(i) * h;
+        n[i] = checker_.clearance_m(x + e) - checker_.clearance_m(x - e);
+      }
+      if (n.allFinite() && n.norm() > 1e-12) {
+        n.normalize();
+        Vec3 d = pull;
+        const double into = d.dot(n);
+        if (into < 0.0) d -= into * n;
+        if (d.norm() > 1e-9 * pull.norm()) directions.push_back(d.normalized());
+      }
+    }
+    directions.push_back(pull.normalized());
+    const double f0 = la + lb;
+    const auto f = [&](const Vec3& y) { return (y - a).norm() + (b - y).norm(); };
+    for (const Vec3& d : directions) {
+      // Golden section for the minimum of the (convex) length along x + t d, t in [0, T].
+      const double big_t = 0.9 * std::min(la, lb);
+      double lo = 0.0;
+      double hi = big_t;
+      constexpr double kPhi = 0.6180339887498949;
+      double t1 = hi - kPhi * (hi - lo);
+      double t2 = lo + kPhi * (hi - lo);
+      double f1 = f(x + t1 * d);
+      double f2 = f(x + t2 * d);
+      for (int it = 0; it < 60 && hi - lo > 1e-9; ++it) {
+        if (f1 < f2) {
+          hi = t2;
+          t2 = t1;
+          f2 = f1;
+          t1 = hi - kPhi * (hi - lo);
+          f1 = f(x + t1 * d);
+        } else {
+          lo = t1;
+          t1 = t2;
+          f1 = f2;
+          t2 = lo + kPhi * (hi - lo);
+          f2 = f(x + t2 * d);
+        }
+      }
+      double t = 0.5 * (lo + hi);
+      for (int halving = 0; halving < opt_.taut_halvings && !stopped(); ++halving, t *= 0.5) {
+        const Vec3 y = x + t * d;
+        const double gain = f0 - f(y);
+        if (gain <= opt_.taut_min_move_gain_m) break;  // halving only lowers the gain further
+        if (tautFeasible(a, y, b, has_clearance)) {
+          c[k] = y;
+          return gain;
+        }
+      }
+    }
+    return 0.0;
+  }
+
+  // Where the leg [p, q] comes nearest to the obstacles, when that is inside the leg and well
+  // below its ends' clearance: the point where a new corner lets the leg bend around the
+  // obstacle (the leg, not its ends, is what holds the corners back). Clearance sampled at 16
+  // interior points, then refined by golden section around the lowest.
+  std::optional<Vec3> legContact(const Vec3& p, const Vec3& q) {
+    const double cp = checker_.clearance_m(p);
+    const double cq = checker_.clearance_m(q);
+    constexpr int kSamples = 16;
+    double best_t = 0.0;
+    double best_c = std::numeric_limits<double>::infinity();
+    for (int k = 1; k <= kSamples; ++k) {
+      const double t = static_cast<double>(k) / (kSamples + 1);
+      const double c = checker_.clearance_m(p + t * (q - p));
+      if (c < best_c) {
+        best_c = c;
+        best_t = t;
+      }
+    }
+    double lo = std::max(0.0, best_t - 1.0 / (kSamples + 1));
+    double hi = std::min(1.0, best_t + 1.0 / (kSamples + 1));
+    for (int it = 0; it < 30; ++it) {
+      const double t1 = lo + (hi - lo) / 3.0;
+      const double t2 = hi - (hi - lo) / 3.0;
+      if (checker_.clearance_m(p + t1 * (q - p)) < checker_.clearance_m(p + t2 * (q - p))) {
+        hi = t2;
+      } else {
+        lo = t1;
+      }
+    }
+    const double t = 0.5 * (lo + hi);
+    const Vec3 x = p + t * (q - p);
+    const double c = checker_.clearance_m(x);
+    if (!(c < 0.5 * std::min(cp, cq)) || t < 1e-3 || t > 1.0 - 1e-3) return std::nullopt;
+    return x;
+  }
+
+  // Pulls the corners of the path taut (see ShortenOptions::taut_corners) and splices the
+  // result in when it is shorter and every new piece is free and certified. Returns whether it
+  // changed the path.
+  bool tautCorners() {
+    std::vector<std::size_t> at{0};  // path index of each corner, or kMoved
+    for (std::size_t k = 1; k + 1 < path_.size(); ++k) {
+      if (len_[k + 1] - len_[k - 1] - (path_[k + 1].p - path_[k - 1].p).norm() > 1e-12) {
+        at.push_back(k);
+      }
+    }
+    at.push_back(path_.size() - 1);
+    if (at.size() < 3) return false;
+    std::vector<Vec3> c;
+    for (const auto k : at) c.push_back(path_[k].p);
+    const std::vector<std::size_t> original = at;
+    constexpr std::size_t kMoved = static_cast<std::size_t>(-1);
+    const bool has_clearance = !std::isnan(checker_.clearance_m(path_[0].p));
+    const double before = pathCost_m(c);
+    const double tol = opt_.taut_convergence_ratio * before;
+    bool inserted_last = false;
+    for (std::uint32_t round = 0; round < opt_.taut_max_rounds && !stopped(); ++round) {
+      double gain = 0.0;
+      for (std::size_t k = 1; k + 1 < c.size() && !stopped(); ++k) {
+        // A slight corner whose neighbours see each other goes (any in the first round).
+        const double bend = (c[k] - c[k - 1]).norm() + (c[k + 1] - c[k]).norm() -
+                            (c[k + 1] - c[k - 1]).norm();
+        if ((round == 0 ? bend < opt_.min_gain_m : bend < 1e-6) &&
+            tautLegFree(c[k - 1], c[k + 1], has_clearance)) {
+          gain += bend;
+          c.erase(c.begin() + static_cast<long>(k));
+          at.erase(at.begin() + static_cast<long>(k));
+          --k;
+          continue;
+        }
+        if (heavyTick()) break;
+        const double g = tautMove(c, k, has_clearance);
+        if (g > 0.0) {
+          gain += g;
+          at[k] = kMoved;
+        }
+      }
+      if (gain > tol) {
+        inserted_last = false;
+        continue;
+      }
+      // Converged for these corners: give the legs that graze an obstacle a corner where they
+      // touch it, and go on; stop when that adds nothing (or just did, to no avail).
+      if (!has_clearance || !opt_.taut_contacts || inserted_last) break;
+      bool inserted = false;
+      for (std::size_t k = 0; k + 1 < c.size() && !stopped(); ++k) {
+        if (heavyTick()) break;
+        if (const auto x = legContact(c[k], c[k + 1])) {
+          c.insert(c.begin() + static_cast<long>(k) + 1, *x);
+          at.insert(at.begin() + static_cast<long>(k) + 1, kMoved);
+          ++k;
+          inserted = true;
+        }
+      }
+      if (!inserted) break;
+      inserted_last = true;
+    }
+    if (stopped()) return false;
+    const double after = pathCost_m(c);
+    if (!(after < before - opt_.taut_min_move_gain_m)) return false;
+    // The changed span: from the last unchanged corner before the first change to the first
+    // unchanged one after the last (removed corners change the legs around them).
+    auto unchangedPair = [&](std::size_t s) {  // slots s and s + 1 and the leg between unchanged
+      if (at[s] == kMoved || at[s + 1] == kMoved) return false;
+      const auto pos = std::find(original.begin(), original.end(), at[s]);
+      return pos + 1 != original.end() && *(pos + 1) == at[s + 1];
+    };
+    std::size_t lo = 0;
+    while (lo + 1 < c.size() && unchangedPair(lo)) ++lo;
+    std::size_t hi = c.size() - 1;
+    while (hi > lo && unchangedPair(hi - 1)) --hi;
+    if (lo >= hi) return false;
+    const std::vector<Vec3> span(c.begin() + static_cast<long>(lo),
+                                 c.begin() + static_cast<long>(hi) + 1);
+    std::optional<std::vector<Vec3>> between = resampled(span);
+    if (!between) return false;
+    const std::size_t i = at[lo];
+    const std::size_t j = at[hi];
+    const double old_length = len_[j] - len_[i];
+    if (!(pathCost_m(span) < old_length - opt_.taut_min_move_gain_m)) return false;
+    if (!chainFree(path_[i].p, *between, path_[j].p)) return false;
+    if (!takeNodes(between->size() + 1)) return false;
+    splice(i, j, *between);
+    ++stats_.taut_splices;
+    return true;
   }
 
   // Whether the path turns at element k by more than a negligible amount.
@@ -323,12 +620,14 @@ class Shortener {
   void shiftWraps() {
     ShortenOptions sub_options = opt_;
     sub_options.shift_wraps_m = 0.0;
+    sub_options.taut_corners = false;  // the whole path is pulled taut once, at the end
     // Re-shortened like the path it is compared with: by rope passes alone (max_passes of them)
     // after the first pass, by passes and corner refinement after convergence.
     if (!opt_.shift_when_converged) sub_options.refine_corners = false;
     std::size_t k = 1;
     std::size_t anchor = 0;  // far end of the incoming leg
-    while (k + 1 < path_.size()) {
+    while (k + 1 < path_.size() && !stopped()) {
+      if (tick()) return;
       if (!turnsAt(k)) {
         ++k;
         continue;
@@ -358,16 +657,22 @@ class Shortener {
             trial.push_back(path_[b].p);
             if (!trialFree(trial)) continue;
             ShortenStats sub_stats;
-            Shortener sub(checker_, nullptr, sub_options, sub_stats, len_.back());
+            Shortener sub(checker_, nullptr, sub_options, sub_stats, budget_, len_.back());
             sub.initFromPath(trial);
             const std::vector<Vec3> shorter = sub.run();
+            // The sub-shortening's nodes return to the budget; the kept splice pays for its own.
+            budget_.nodes_left += sub.nodesTaken();
             stats_.segment_checks += sub_stats.segment_checks;
             stats_.probe_points += sub_stats.probe_points;
             stats_.piece_certifications += sub_stats.piece_certifications;
             stats_.cached_blocked_hits += sub_stats.cached_blocked_hits;
             if (pathCost_m(shorter) >= len_[b] - len_[a] - opt_.min_gain_m) continue;
-            std::vector<Vec3> between = resampled(shorter);
+            if (stopped()) return;
+            std::optional<std::vector<Vec3>> between_or = resampled(shorter);
+            if (!between_or) return;
+            std::vector<Vec3> between = std::move(*between_or);
             if (!chainFree(path_[a].p, between, path_[b].p)) continue;
+            if (!takeNodes(between.size() + 1)) return;
             ++stats_.wrap_shifts;
             spliced = between.size();
             splice(a, b, between);
@@ -388,6 +693,9 @@ class Shortener {
     }
   }
 
+  // Nodes this shortener has taken from the budget.
+  [[nodiscard]] std::uint64_t nodesTaken() const { return taken_; }
+
   // Whether every segment of a trial polyline is free.
   bool trialFree(const std::vector<Vec3>& pts) {
     for (std::size_t m = 0; m + 1 < pts.size(); ++m) {
@@ -396,16 +704,20 @@ class Shortener {
     return true;
   }
 
-  // The interior points of `pts` with every segment split into pieces of at most delta.
-  std::vector<Vec3> resampled(const std::vector<Vec3>& pts) const {
+  // The interior points of `pts` with every segment split into pieces of at most delta;
+  // nullopt (the shortening stops) when they would not fit the node budget.
+  std::optional<std::vector<Vec3>> resampled(const std::vector<Vec3>& pts) {
     std::vector<Vec3> out;
     for (std::size_t m = 0; m + 1 < pts.size(); ++m) {
       if (m > 0) out.push_back(pts[m]);
-      const double dist = (pts[m + 1] - pts[m]).norm();
-      const auto pieces = std::max<long>(1, static_cast<long>(std::ceil(dist / opt_.delta_m)));
-      for (long n = 1; n < pieces; ++n) {
-        const double f = static_cast<double>(n) / static_cast<double>(pieces);
-        out.push_back(pts[m] + (pts[m + 1] - pts[m]) * f);
+      const auto pieces = piecesWithin((pts[m + 1] - pts[m]).norm());
+      if (!pieces || out.size() + *pieces > budget_.nodes_left + 1) {
+        budget_.node_limit_reached = true;
+        return std::nullopt;
+      }
+      const auto count = static_cast<double>(*pieces);
+      for (std::uint64_t n = 1; n < *pieces; ++n) {
+        out.push_back(pts[m] + (pts[m + 1] - pts[m]) * (static_cast<double>(n) / count));
       }
     }
     return out;
@@ -446,12 +758,17 @@ class Shortener {
     path_.erase(path_.begin() + static_cast<long>(i) + 1, path_.begin() + static_cast<long>(j));
     path_.insert(path_.begin() + static_cast<long>(i) + 1, fresh.begin(), fresh.end());
     recomputeLengths(i + 1);
+    // A splice moves the whole tail of the path: on a path of many nodes (a tiny delta) it is
+    // far heavier than a unit of the poll's stride, so the condition is evaluated after each.
+    (void)budget_.poll.stopNow();
   }
 
   const CollisionChecker& checker_;
   Forest* forest_;
   const ShortenOptions& opt_;
   ShortenStats& stats_;
+  Budget& budget_;
+  std::uint64_t taken_ = 0;
   std::vector<Elem> path_;
   std::vector<double> len_;
   std::unordered_set<std::uint64_t> blocked_;
@@ -462,25 +779,52 @@ class Shortener {
 
 }  // namespace
 
-std::vector<Vec3> shortenTrees(const CollisionChecker& checker, Forest& forest,
-                               const ShortenOptions& options, ShortenStats* stats) {
+namespace {
+
+std::vector<Vec3> shortenWith(const CollisionChecker& checker, Forest* forest,
+                              const std::vector<Vec3>* path, const ShortenOptions& options,
+                              const TerminationCondition& termination, ShortenStats* stats) {
   options.validate();
   ShortenStats local;
   ShortenStats& s = stats != nullptr ? *stats : local;
-  Shortener shortener(checker, &forest, options, s);
-  shortener.initFromForest();
-  return shortener.run();
+  TerminationPoll poll(termination);
+  Budget budget{poll, options.max_new_nodes};
+  Shortener shortener(checker, forest, options, s, budget);
+  if (forest != nullptr) {
+    shortener.initFromForest();
+  } else {
+    shortener.initFromPath(*path);
+  }
+  std::vector<Vec3> out = shortener.run();
+  s.stopped = poll.fired();
+  s.node_limit_reached = budget.node_limit_reached;
+  return out;
+}
+
+}  // namespace
+
+std::vector<Vec3> shortenTrees(const CollisionChecker& checker, Forest& forest,
+                               const ShortenOptions& options, ShortenStats* stats) {
+  return shortenWith(checker, &forest, nullptr, options, TerminationCondition::never(), stats);
+}
+
+std::vector<Vec3> shortenTrees(const CollisionChecker& checker, Forest& forest,
+                               const ShortenOptions& options,
+                               const TerminationCondition& termination, ShortenStats* stats) {
+  return shortenWith(checker, &forest, nullptr, options, termination, stats);
 }
 
 std::vector<Vec3> shortenPath(const CollisionChecker& checker, const std::vector<Vec3>& path,
                               const ShortenOptions& options, ShortenStats* stats) {
+  return shortenPath(checker, path, options, TerminationCondition::never(), stats);
+}
+
+std::vector<Vec3> shortenPath(const CollisionChecker& checker, const std::vector<Vec3>& path,
+                              const ShortenOptions& options,
+                              const TerminationCondition& termination, ShortenStats* stats) {
   options.validate();
   if (path.size() < 3) return path;
-  ShortenStats local;
-  ShortenStats& s = stats != nullptr ? *stats : local;
-  Shortener shortener(checker, nullptr, options, s);
-  shortener.initFromPath(path);
-  return shortener.run();
+  return shortenWith(checker, nullptr, &path, options, termination, stats);
 }
 
 }  // namespace rope::planner
