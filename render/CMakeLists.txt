@@ -8,6 +8,7 @@ rope_add_library(render
     src/camera.cc
     src/renderer.cc
     src/report.cc
+    src/view_plan.cc
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS rope_dep::osmesa PNG::PNG rope_dep::cairo)
 

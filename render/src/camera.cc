@@ -72,6 +72,30 @@ std::string toString(CameraPreset preset) {
 
 Camera fitCamera(CameraPreset preset, const Box& box, double aspect, double fov_y_deg,
                  double margin) {
+  Eigen::Vector3d dir = -Eigen::Vector3d::UnitY();  // from the target towards the eye
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  switch (preset) {
+    case CameraPreset::kSide:
+      break;
+    case CameraPreset::kTop:
+      dir = Eigen::Vector3d::UnitZ();
+      up = Eigen::Vector3d::UnitY();
+      break;
+    case CameraPreset::kOblique:
+      dir = directionFrom(-135.0, 35.0);
+      break;
+  }
+  return fitCameraFrom(dir, up, box, aspect, fov_y_deg, margin);
+}
+
+Eigen::Vector3d directionFrom(double azimuth_deg, double elevation_deg) {
+  const double az = radians(azimuth_deg);
+  const double el = radians(elevation_deg);
+  return {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)};
+}
+
+Camera fitCameraFrom(const Eigen::Vector3d& to_eye, const Eigen::Vector3d& up, const Box& box,
+                     double aspect, double fov_y_deg, double margin) {
   if (box.empty() || !box.min.allFinite() || !box.max.allFinite()) {
     throw InputError("", "box", vec(box.min) + " " + vec(box.max),
                      "need a finite non-empty box to frame (is any layer visible?)");
@@ -85,21 +109,13 @@ Camera fitCamera(CameraPreset preset, const Box& box, double aspect, double fov_
   if (!std::isfinite(margin) || margin < 0.0) {
     throw InputError("", "margin", num(margin), "must be non-negative");
   }
-  Eigen::Vector3d dir = -Eigen::Vector3d::UnitY();  // from the target towards the eye
-  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  switch (preset) {
-    case CameraPreset::kSide:
-      break;
-    case CameraPreset::kTop:
-      dir = Eigen::Vector3d::UnitZ();
-      up = Eigen::Vector3d::UnitY();
-      break;
-    case CameraPreset::kOblique: {
-      const double az = radians(-135.0);
-      const double el = radians(35.0);
-      dir = Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
-      break;
-    }
+  if (!to_eye.allFinite() || to_eye.norm() == 0.0) {
+    throw InputError("", "to_eye", vec(to_eye), "must be a finite non-zero vector");
+  }
+  const Eigen::Vector3d dir = to_eye.normalized();
+  if (!up.allFinite() || up.norm() == 0.0 || dir.cross(up.normalized()).norm() < 1e-6) {
+    throw InputError("", "up", vec(up),
+                     "must be a finite non-zero vector not parallel to the view direction");
   }
   const Eigen::Vector3d center = box.center();
   const Eigen::Vector3d fwd = -dir;

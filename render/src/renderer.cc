@@ -286,7 +286,7 @@ struct Renderer::Impl {
                   const Eigen::Vector4d* clip) const;
   void drawLines(const LineSet& set) const;
   void drawPolyline(const Polyline& line) const;
-  void drawMarkers(const MarkerSet& set) const;
+  void drawMarkers(const MarkerSet& set, const Camera& camera) const;
 };
 
 Renderer::Renderer(const RenderOptions& options) : impl_(std::make_unique<Impl>()) {
@@ -370,6 +370,21 @@ void Renderer::Impl::drawMesh(const TriangleMesh& mesh, bool cull, bool clip) co
     gl.CullFace(GL_BACK);
   }
   if (clip) gl.Enable(GL_CLIP_PLANE0);
+  if (!mesh.crop.empty()) {
+    // Planes 1-6 keep the inside of the crop box; given in world coordinates (the modelview is
+    // the view matrix here).
+    for (int axis = 0; axis < 3; ++axis) {
+      Eigen::Vector4d lower = Eigen::Vector4d::Zero();
+      lower[axis] = 1.0;
+      lower[3] = -mesh.crop.min[axis];
+      Eigen::Vector4d upper = Eigen::Vector4d::Zero();
+      upper[axis] = -1.0;
+      upper[3] = mesh.crop.max[axis];
+      gl.ClipPlane(GL_CLIP_PLANE1 + 2 * axis, lower.data());
+      gl.ClipPlane(GL_CLIP_PLANE2 + 2 * axis, upper.data());
+    }
+    for (int i = 1; i <= 6; ++i) gl.Enable(GL_CLIP_PLANE0 + i);
+  }
   gl.Enable(GL_LIGHTING);
   gl.LightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
   // Push the walls back a little so that lines lying on them win the depth test.
@@ -388,7 +403,7 @@ void Renderer::Impl::drawMesh(const TriangleMesh& mesh, bool cull, bool clip) co
   gl.Disable(GL_POLYGON_OFFSET_FILL);
   gl.LightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_FALSE);
   gl.Disable(GL_LIGHTING);
-  gl.Disable(GL_CLIP_PLANE0);
+  for (int i = 0; i <= 6; ++i) gl.Disable(GL_CLIP_PLANE0 + i);
   gl.Disable(GL_CULL_FACE);
 }
 
@@ -450,8 +465,12 @@ void Renderer::Impl::drawPolyline(const Polyline& line) const {
   gl.DisableClientState(GL_VERTEX_ARRAY);
 }
 
-void Renderer::Impl::drawMarkers(const MarkerSet& set) const {
+void Renderer::Impl::drawMarkers(const MarkerSet& set, const Camera& camera) const {
   if (set.points.empty()) return;
+  // Metres per output pixel at unit depth: a sphere at depth z spans radius / (z * this) pixels.
+  const double pixel_at_unit_depth =
+      2.0 * std::tan(camera.fov_y_deg * std::numbers::pi / 360.0) / options.height_px;
+  const Eigen::Vector3d fwd = camera.forward();
   gl.Enable(GL_LIGHTING);
   gl.Enable(GL_CULL_FACE);
   gl.CullFace(GL_BACK);
@@ -461,9 +480,12 @@ void Renderer::Impl::drawMarkers(const MarkerSet& set) const {
   gl.VertexPointer(3, GL_FLOAT, 0, sphere.vertices.data());
   gl.NormalPointer(GL_FLOAT, 0, sphere.vertices.data());
   for (const Eigen::Vector3d& p : set.points) {
+    const double depth = std::max((p - camera.eye).dot(fwd), 0.0);
+    const double radius =
+        std::max(set.radius_m, set.min_radius_px * depth * pixel_at_unit_depth);
     gl.PushMatrix();
     gl.Translated(p.x(), p.y(), p.z());
-    gl.Scaled(set.radius_m, set.radius_m, set.radius_m);
+    gl.Scaled(radius, radius, radius);
     gl.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(sphere.indices.size()), GL_UNSIGNED_INT,
                    sphere.indices.data());
     gl.PopMatrix();
@@ -486,7 +508,7 @@ Image Renderer::render(const Scene& scene, const Camera& camera) {
   // exception may have cut it short).
   gl.Disable(GL_CULL_FACE);
   gl.Disable(GL_LIGHTING);
-  gl.Disable(GL_CLIP_PLANE0);
+  for (int i = 0; i <= 6; ++i) gl.Disable(GL_CLIP_PLANE0 + i);
   gl.Disable(GL_FOG);
   gl.Disable(GL_POLYGON_OFFSET_FILL);
   gl.DisableClientState(GL_VERTEX_ARRAY);
@@ -565,19 +587,22 @@ Image Renderer::render(const Scene& scene, const Camera& camera) {
       gl.Hint(GL_FOG_HINT, GL_NICEST);
     }
     clip_plane = Eigen::Vector4d(fwd.x(), fwd.y(), fwd.z(), -(fwd.dot(camera.eye) + depth));
-    gl.ClipPlane(GL_CLIP_PLANE0, clip_plane.data());
   }
+  // The scene's own cut plane replaces the renderer's cut-away.
+  if (scene.cut_plane) clip_plane = *scene.cut_plane;
+  gl.ClipPlane(GL_CLIP_PLANE0, clip_plane.data());
 
-  const bool cull_mesh = o.cut_away == CutAway::kBackFaces;
-  const bool clip_mesh = o.cut_away == CutAway::kNearHalf;
-  const bool clip_voxels = o.cut_away != CutAway::kNone;
+  const bool cull_mesh = !scene.cut_plane && o.cut_away == CutAway::kBackFaces;
+  const bool clip_mesh = scene.cut_plane || o.cut_away == CutAway::kNearHalf;
+  const bool clip_voxels = scene.cut_plane || o.cut_away != CutAway::kNone;
   if (o.depth_cue > 0.0F && !box.empty()) gl.Enable(GL_FOG);
   for (const auto& l : scene.meshes) {
     if (l.visible) im.drawMesh(l, cull_mesh, clip_mesh);
   }
   for (const auto& l : scene.voxels) {
     if (l.visible) {
-      im.drawVoxels(l, camera.eye, clip_voxels && !box.empty() ? &clip_plane : nullptr);
+      const bool has_plane = scene.cut_plane || !box.empty();
+      im.drawVoxels(l, camera.eye, clip_voxels && has_plane ? &clip_plane : nullptr);
     }
   }
   gl.Disable(GL_FOG);
@@ -591,7 +616,7 @@ Image Renderer::render(const Scene& scene, const Camera& camera) {
       if (l.visible && l.on_top == on_top) im.drawPolyline(l);
     }
     for (const auto& l : scene.markers) {
-      if (l.visible && l.on_top == on_top) im.drawMarkers(l);
+      if (l.visible && l.on_top == on_top) im.drawMarkers(l, camera);
     }
   }
   gl.Finish();

@@ -93,6 +93,10 @@ void TriangleMesh::validate() const {
         "need one normal per vertex (" + std::to_string(vertices.size()) + ") or none");
   }
   checkFinite(name, "normals", normals);
+  if (!crop.empty() && (!crop.min.allFinite() || !crop.max.allFinite())) {
+    throw InputError("", name + ".crop", text(crop.min) + " " + text(crop.max),
+                     "must be finite (or empty: no crop)");
+  }
 }
 
 void TriangleMesh::computeNormals() {
@@ -137,7 +141,10 @@ bool TriangleMesh::orientIntoCavity() {
   return true;
 }
 
-Box TriangleMesh::bounds() const { return boxOf(vertices); }
+Box TriangleMesh::bounds() const {
+  const Box b = boxOf(vertices);
+  return crop.empty() ? b : b.intersection(crop);
+}
 
 void VoxelSet::validate() const {
   checkPositive(name, "size_m", size_m);
@@ -157,10 +164,17 @@ void VoxelSet::colorByHeight(const Color& low, const Color& high) {
     z_min = std::min(z_min, c.z());
     z_max = std::max(z_max, c.z());
   }
+  colorByHeight(low, high, z_min, z_max);
+}
+
+void VoxelSet::colorByHeight(const Color& low, const Color& high, double z_low_m,
+                             double z_high_m) {
   colors.resize(centers.size());
   for (std::size_t i = 0; i < centers.size(); ++i) {
-    const auto t =
-        z_max > z_min ? static_cast<float>((centers[i].z() - z_min) / (z_max - z_min)) : 0.0F;
+    const auto t = z_high_m > z_low_m
+                       ? static_cast<float>(std::clamp(
+                             (centers[i].z() - z_low_m) / (z_high_m - z_low_m), 0.0, 1.0))
+                       : 0.0F;
     colors[i] = {low.r + t * (high.r - low.r), low.g + t * (high.g - low.g),
                  low.b + t * (high.b - low.b)};
   }
@@ -195,6 +209,11 @@ Box Polyline::bounds() const { return boxOf(points); }
 
 void MarkerSet::validate() const {
   checkPositive(name, "radius_m", radius_m);
+  if (!std::isfinite(min_radius_px) || min_radius_px < 0.0F) {
+    std::ostringstream s;
+    s << min_radius_px;
+    throw InputError("", name + ".min_radius_px", s.str(), "must be finite and non-negative");
+  }
   checkFinite(name, "points", points);
 }
 
@@ -228,6 +247,12 @@ void Scene::validate() const {
   for (const auto& l : lines) l.validate();
   for (const auto& l : polylines) l.validate();
   for (const auto& l : markers) l.validate();
+  if (cut_plane && (!cut_plane->allFinite() || cut_plane->head<3>().norm() == 0.0)) {
+    std::ostringstream s;
+    s << (*cut_plane)[0] << "," << (*cut_plane)[1] << "," << (*cut_plane)[2] << ","
+      << (*cut_plane)[3];
+    throw InputError("", "cut_plane", s.str(), "needs a finite plane with a non-zero normal");
+  }
 }
 
 Box Scene::bounds() const {

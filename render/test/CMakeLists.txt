@@ -1,6 +1,6 @@
 # rope::render unit tests: one file per header (the renderer has a second one for its goldens).
 # Goldens live in golden/; ROPE_UPDATE_GOLDEN=1 in the environment rewrites them.
-foreach(t errors image scene camera renderer renderer_golden report)
+foreach(t errors image scene camera renderer renderer_golden report view_plan)
   rope_add_test(render_${t}_test SOURCES ${t}_test.cc DEPS rope::render TIMEOUT 120)
 endforeach()
 

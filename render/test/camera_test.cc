@@ -72,6 +72,31 @@ TEST(RenderFitCamera, FramesAllCornersTightly) {
   }
 }
 
+TEST(RenderFitCamera, FromAnyDirectionMatchesThePresetsAndFrames) {
+  const Box box = roomBox();
+  const Camera oblique = fitCamera(CameraPreset::kOblique, box, 4.0 / 3.0);
+  const Camera same =
+      fitCameraFrom(directionFrom(-135.0, 35.0), Eigen::Vector3d::UnitZ(), box, 4.0 / 3.0);
+  EXPECT_EQ(oblique.eye, same.eye);
+  EXPECT_EQ(oblique.near_m, same.near_m);
+  // From +x with the image's up along z: y runs to the right.
+  const Camera from_x = fitCameraFrom(Eigen::Vector3d(3, 0, 0), Eigen::Vector3d::UnitZ(), box, 1.0);
+  EXPECT_TRUE(from_x.forward().isApprox(-Eigen::Vector3d::UnitX(), 1e-12));
+  Eigen::Vector2d left;
+  Eigen::Vector2d right;
+  ASSERT_TRUE(test::project(from_x, {20, 0, 4}, 300, 300, left));
+  ASSERT_TRUE(test::project(from_x, {20, 10, 4}, 300, 300, right));
+  EXPECT_LT(left.x(), right.x());
+  EXPECT_EQ(expectInputError([&] {
+              (void)fitCameraFrom(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), box, 1.0);
+            }).field(),
+            "to_eye");
+  EXPECT_EQ(expectInputError([&] {
+              (void)fitCameraFrom(Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ(), box, 1.0);
+            }).field(),
+            "up");
+}
+
 TEST(RenderFitCamera, BadInputNamesTheField) {
   EXPECT_EQ(expectInputError([] { (void)fitCamera(CameraPreset::kSide, Box{}, 1.0); }).field(),
             "box");

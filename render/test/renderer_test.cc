@@ -293,6 +293,70 @@ TEST(Renderer, VoxelsAreShadedCubesCutByTheClipPlane) {
   EXPECT_GT(rc.r, 4.0F * std::max(rc.g, rc.b));  // red, with a little depth-cue fog
 }
 
+TEST(Renderer, MeshCropDrawsOnlyWhatLiesInsideTheBox) {
+  const Camera cam = sideCamera();
+  Scene s = test::roomScene();
+  s.showOnly("stope");
+  s.meshes[0].crop.extend(Eigen::Vector3d(-1, -1, -1));
+  s.meshes[0].crop.extend(Eigen::Vector3d(10, 11, 9));
+  Renderer r(smallOptions());
+  const Image im = r.render(s, cam);
+  // The far wall left of x = 10 is drawn, right of it is cropped away.
+  EXPECT_GT(colorDistance(pixelAt(im, at(cam, {5, 10, 4})), colors::kBackground), 0.1F);
+  EXPECT_LE(colorDistance(pixelAt(im, at(cam, {15, 10, 4})), colors::kBackground), 0.01F);
+  // Lines and markers are not cropped.
+  Scene all = test::roomScene();
+  all.meshes[0].crop = s.meshes[0].crop;
+  const Image with_paths = r.render(all, cam);
+  EXPECT_LE(colorDistance(pixelAt(with_paths, at(cam, all.markers[1].points[0])), colors::kHome),
+            0.1F);
+  EXPECT_GT(countNear(with_paths, colors::kTreeB, 0.02F), 50);
+}
+
+TEST(Renderer, MarkersKeepTheirMinimumPixelRadius) {
+  const Camera cam = sideCamera();
+  Renderer r(smallOptions());
+  Scene s = test::roomScene();
+  s.showOnly("home");
+  s.markers[1].radius_m = 0.01;  // far below a pixel at this distance
+  const int tiny = countNear(r.render(s, cam), colors::kHome, 0.3F);
+  EXPECT_LE(tiny, 2);
+  s.markers[1].min_radius_px = 8.0F;
+  const int kept = countNear(r.render(s, cam), colors::kHome, 0.3F);
+  // A disc of 8 px radius has 201 pixels; its lit core is within the tolerance.
+  EXPECT_GT(kept, 100);
+  EXPECT_LT(kept, 220);
+  // A radius in metres larger than the minimum wins.
+  s.markers[1].radius_m = 1.5;
+  EXPECT_GT(countNear(r.render(s, cam), colors::kHome, 0.3F), kept);
+}
+
+TEST(Renderer, SceneCutPlaneReplacesTheCutAway) {
+  // The room's voxel shell from the top, coloured by height: without a cut the ceiling shows;
+  // a cut plane keeping z <= 4 shows the floor.
+  Scene s;
+  s.voxels.push_back(test::voxelShell());
+  s.voxels[0].colorByHeight({1.0F, 0.0F, 0.0F}, {0.0F, 0.0F, 1.0F});
+  const Camera top = fitCamera(CameraPreset::kTop, s.bounds(), static_cast<double>(kW) / kH);
+  Renderer r(smallOptions(CutAway::kNone));
+  const Color ceiling = pixelAt(r.render(s, top), at(top, {10, 5, 8}));
+  EXPECT_GT(ceiling.b, 3.0F * ceiling.r);
+  s.cut_plane = Eigen::Vector4d(0, 0, -1, 4);
+  const Image cut = r.render(s, top);
+  const Color floor = pixelAt(cut, at(top, {10, 5, 0}));
+  EXPECT_GT(floor.r, 3.0F * floor.b);
+  // A mesh is clipped by it too (and not back-face culled): the room from the side, cut above
+  // z = 4, shows its near wall's lower half and background above it.
+  Scene room = test::roomScene();
+  room.showOnly("stope");
+  room.cut_plane = Eigen::Vector4d(0, 0, -1, 4);
+  Renderer culling(smallOptions(CutAway::kBackFaces));
+  const Camera cam = sideCamera();
+  const Image side = culling.render(room, cam);
+  EXPECT_GT(colorDistance(pixelAt(side, at(cam, {10, 0, 2})), colors::kBackground), 0.1F);
+  EXPECT_LE(colorDistance(pixelAt(side, at(cam, {10, 0, 6})), colors::kBackground), 0.01F);
+}
+
 TEST(Renderer, SameSceneGivesTheSameBytes) {
   Scene s = test::roomScene();
   s.voxels.push_back(test::voxelShell());

@@ -147,6 +147,67 @@ TEST(RenderScene, BoundsCoverVisibleLayersOnly) {
   EXPECT_TRUE(v.bounds().max.isApprox(Eigen::Vector3d(2, 2, 2)));
 }
 
+TEST(RenderBox, GrowIntersectContain) {
+  Box a;
+  a.extend(Eigen::Vector3d(0, 0, 0));
+  a.extend(Eigen::Vector3d(10, 4, 2));
+  const Box g = a.grown(1.0);
+  EXPECT_EQ(g.min, Eigen::Vector3d(-1, -1, -1));
+  EXPECT_EQ(g.max, Eigen::Vector3d(11, 5, 3));
+  EXPECT_TRUE(g.contains(a));
+  EXPECT_FALSE(a.contains(g));
+  EXPECT_TRUE(a.contains(Box{}));
+  EXPECT_TRUE(Box{}.grown(5.0).empty());
+  Box b;
+  b.extend(Eigen::Vector3d(5, 2, -3));
+  b.extend(Eigen::Vector3d(20, 20, 1));
+  const Box i = a.intersection(b);
+  EXPECT_EQ(i.min, Eigen::Vector3d(5, 2, 0));
+  EXPECT_EQ(i.max, Eigen::Vector3d(10, 4, 1));
+  Box far;
+  far.extend(Eigen::Vector3d(50, 50, 50));
+  EXPECT_TRUE(a.intersection(far).empty());
+  EXPECT_TRUE(a.intersection(Box{}).empty());
+}
+
+TEST(RenderTriangleMesh, CropClipsBoundsAndIsValidated) {
+  TriangleMesh room = test::boxRoom();
+  room.crop.extend(Eigen::Vector3d(5, -5, 1));
+  room.crop.extend(Eigen::Vector3d(8, 50, 50));
+  const Box b = room.bounds();
+  EXPECT_EQ(b.min, Eigen::Vector3d(5, 0, 1));
+  EXPECT_EQ(b.max, Eigen::Vector3d(8, 10, 8));
+  room.crop.max.x() = std::numeric_limits<double>::quiet_NaN();
+  const InputError e = expectInputError([&] { room.validate(); });
+  EXPECT_EQ(e.field(), "stope.crop");
+}
+
+TEST(RenderScene, MarkerPixelRadiusAndCutPlaneAreValidated) {
+  Scene s = test::roomScene();
+  s.markers[0].min_radius_px = -1.0F;
+  EXPECT_EQ(expectInputError([&] { s.validate(); }).field(), "mission_end.min_radius_px");
+  s.markers[0].min_radius_px = 6.0F;
+  EXPECT_NO_THROW(s.validate());
+  s.cut_plane = Eigen::Vector4d(0, 0, 0, 1);
+  EXPECT_EQ(expectInputError([&] { s.validate(); }).field(), "cut_plane");
+  s.cut_plane = Eigen::Vector4d(0, 0, -1, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(expectInputError([&] { s.validate(); }).field(), "cut_plane");
+  s.cut_plane = Eigen::Vector4d(0, 0, -1, 4);
+  EXPECT_NO_THROW(s.validate());
+}
+
+TEST(RenderLayers, ColorByHeightWithASharedRange) {
+  VoxelSet v;
+  v.centers = {{0, 0, 1}, {0, 0, 2}, {0, 0, 9}};
+  const Color low{0, 0, 0};
+  const Color high{1, 1, 1};
+  v.colorByHeight(low, high, 0.0, 4.0);
+  ASSERT_EQ(v.colors.size(), 3U);
+  EXPECT_FLOAT_EQ(v.colors[0].r, 0.25F);
+  EXPECT_FLOAT_EQ(v.colors[1].r, 0.5F);
+  EXPECT_FLOAT_EQ(v.colors[2].r, 1.0F);  // above the range: the end colour
+}
+
 TEST(RenderScene, TogglesLayersByName) {
   Scene s = test::roomScene();
   s.showOnly("tree_b");

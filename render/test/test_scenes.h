@@ -67,6 +67,37 @@ inline TriangleMesh boxRoom(int n = 4) {
   return m;
 }
 
+// Adds a closed box [lo, hi] whose faces point inwards (a room, a drift) to `m`.
+inline void addBoxRoom(TriangleMesh& m, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
+                       int n = 4) {
+  const Eigen::Vector3f d = hi - lo;
+  const Eigen::Vector3f x(d.x(), 0, 0);
+  const Eigen::Vector3f y(0, d.y(), 0);
+  const Eigen::Vector3f z(0, 0, d.z());
+  addGridQuad(m, lo, x, y, n);
+  addGridQuad(m, lo + z, y, x, n);
+  addGridQuad(m, lo, z, x, n);
+  addGridQuad(m, lo + y, x, z, n);
+  addGridQuad(m, lo, y, z, n);
+  addGridQuad(m, lo + x, z, y, n);
+}
+
+// Adds to `v` a shell of cubes of v.size_m just outside the box [lo, hi] (its mapped walls).
+inline void addVoxelShell(VoxelSet& v, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  const double s = v.size_m;
+  const Eigen::Array3i n = ((hi - lo).array() / s).round().cast<int>();
+  for (int i = -1; i <= n.x(); ++i) {
+    for (int j = -1; j <= n.y(); ++j) {
+      for (int k = -1; k <= n.z(); ++k) {
+        if (i == -1 || i == n.x() || j == -1 || j == n.y() || k == -1 || k == n.z()) {
+          v.centers.emplace_back(lo.x() + s * (i + 0.5), lo.y() + s * (j + 0.5),
+                                 lo.z() + s * (k + 0.5));
+        }
+      }
+    }
+  }
+}
+
 // The room plus trees, paths and markers inside it, at mid-depth (y = 5).
 inline Scene roomScene() {
   Scene s;

@@ -42,4 +42,16 @@ enum class CameraPreset { kSide, kTop, kOblique };
 [[nodiscard]] Camera fitCamera(CameraPreset preset, const Box& box, double aspect,
                                double fov_y_deg = 40.0, double margin = 0.06);
 
+/// The unit vector at `azimuth_deg` (from +X towards +Y) and `elevation_deg` above the horizon,
+/// e.g. directionFrom(-135, 35) points from the target to the eye of the oblique preset.
+[[nodiscard]] Eigen::Vector3d directionFrom(double azimuth_deg, double elevation_deg);
+
+/// As fitCamera, from any direction: the eye lies along `to_eye` (from the box's centre towards
+/// the eye, any length) and `up` is the image's up (projected onto the image plane).
+/// @throws InputError as fitCamera, and naming "to_eye" for a zero or non-finite direction, "up"
+///         for a zero or non-finite up or one parallel to `to_eye`.
+[[nodiscard]] Camera fitCameraFrom(const Eigen::Vector3d& to_eye, const Eigen::Vector3d& up,
+                                   const Box& box, double aspect, double fov_y_deg = 40.0,
+                                   double margin = 0.06);
+
 }  // namespace rope::render

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -34,6 +35,7 @@ inline constexpr Color kRawPath{0.62F, 0.62F, 0.62F};     ///< first feasible pa
 inline constexpr Color kRopePath{1.00F, 1.00F, 1.00F};    ///< RRT-Rope shortened path (white)
 inline constexpr Color kHome{1.00F, 0.82F, 0.00F};        ///< home, the goal q_G (yellow)
 inline constexpr Color kMissionEnd{0.70F, 0.05F, 0.20F};  ///< mission end, the start q_I
+inline constexpr Color kTrajectory{0.20F, 0.75F, 0.95F};  ///< the flown trajectory (cyan)
 inline constexpr Color kText{0.92F, 0.92F, 0.92F};        ///< report text
 }  // namespace colors
 
@@ -55,6 +57,27 @@ struct Box {
   }
   [[nodiscard]] Eigen::Vector3d center() const { return 0.5 * (min + max); }
   [[nodiscard]] Eigen::Vector3d size() const { return max - min; }
+  /// This box grown by `m` metres on every side (shrunk for m < 0); an empty box stays empty.
+  [[nodiscard]] Box grown(double m) const {
+    if (empty()) return *this;
+    Box b;
+    b.min = (min.array() - m).matrix();
+    b.max = (max.array() + m).matrix();
+    return b;
+  }
+  /// The part of this box inside `b` (empty when they do not overlap).
+  [[nodiscard]] Box intersection(const Box& b) const {
+    Box r;
+    if (empty() || b.empty()) return r;
+    r.min = min.cwiseMax(b.min);
+    r.max = max.cwiseMin(b.max);
+    return r;
+  }
+  /// True when `b` is empty or lies inside this box.
+  [[nodiscard]] bool contains(const Box& b) const {
+    return b.empty() || (!empty() && (b.min.array() >= min.array()).all() &&
+                         (b.max.array() <= max.array()).all());
+  }
 };
 
 /// A triangle mesh, e.g. the stope.
@@ -70,6 +93,10 @@ struct TriangleMesh {
   std::vector<Eigen::Vector3f> normals;
   Color color = colors::kStope;
   bool visible = true;
+  /// When non-empty, only the part of the mesh inside this box is drawn (six clip planes), e.g.
+  /// to keep the rest of a large mine from hiding a mission framed in one corner of it. Lines,
+  /// paths and markers are never cropped.
+  Box crop;
 
   /// Area-weighted per-vertex normals from the face normals. @throws InputError as validate().
   void computeNormals();
@@ -86,6 +113,7 @@ struct TriangleMesh {
   /// @throws InputError naming the field ("<name>.vertices[i]", "<name>.triangles[i]") and value
   ///         for a non-finite vertex, an index out of range, or normals of the wrong count.
   void validate() const;
+  /// Bounds of the vertices, clipped to `crop` when it is non-empty.
   [[nodiscard]] Box bounds() const;
 };
 
@@ -109,6 +137,9 @@ struct VoxelSet {
   /// Sets per-voxel colours ramping linearly from `low` at the lowest centre to `high` at the
   /// highest (all `low` when they are level), as OctoMap viewers colour by height.
   void colorByHeight(const Color& low, const Color& high);
+  /// The same with an explicit height range (metres), so that several sets (one per OctoMap leaf
+  /// size) share one ramp; heights outside [z_low_m, z_high_m] take the end colours.
+  void colorByHeight(const Color& low, const Color& high, double z_low_m, double z_high_m);
 };
 
 /// Independent segments, e.g. the edges of an RRT tree.
@@ -146,12 +177,17 @@ struct MarkerSet {
   std::string name = "markers";
   std::vector<Eigen::Vector3d> points;  ///< metres
   double radius_m = 0.5;
+  /// Smallest drawn radius in output image pixels: a sphere whose radius_m would look smaller
+  /// (a far camera framing a large mine) is drawn larger, at this radius on the image, so that it
+  /// stays visible at any scale. 0: radius_m only.
+  float min_radius_px = 0.0F;
   Color color = colors::kHome;
   bool visible = true;
   /// Drawn after everything else without depth test: never hidden by walls or voxels.
   bool on_top = false;
 
-  /// @throws InputError for radius_m <= 0 or non-finite, or a non-finite point.
+  /// @throws InputError for radius_m <= 0 or non-finite, min_radius_px < 0 or non-finite, or a
+  ///         non-finite point.
   void validate() const;
   [[nodiscard]] Box bounds() const;
 };
@@ -164,6 +200,11 @@ struct Scene {
   std::vector<LineSet> lines;
   std::vector<Polyline> polylines;
   std::vector<MarkerSet> markers;
+  /// An explicit cut-away plane (a, b, c, d) for this scene: meshes and voxels where
+  /// a x + b y + c z + d < 0 are removed, and it replaces the renderer's RenderOptions::cut_away
+  /// (no back-face culling, no near-half plane). E.g. (0, 0, -1, z) removes everything above the
+  /// height z: the ceilings of a flat mine seen from the top. nullopt: RenderOptions::cut_away.
+  std::optional<Eigen::Vector4d> cut_plane;
 
   /// Shows or hides every layer called `name`.
   /// @throws InputError naming "layer" and `name` when no layer has that name.
@@ -171,7 +212,8 @@ struct Scene {
   /// Shows only the layers called `name` (hides all others).
   /// @throws InputError naming "layer" and `name` when no layer has that name.
   void showOnly(const std::string& name);
-  /// Validates every layer (see each layer's validate()).
+  /// Validates every layer (see each layer's validate()) and the cut plane.
+  /// @throws InputError naming "cut_plane" for a non-finite plane or a zero normal.
   void validate() const;
   /// Bounds of the visible layers (empty box when nothing is visible).
   [[nodiscard]] Box bounds() const;
