@@ -154,6 +154,15 @@ render::Scene flightScene(const FlyRun& run, bool voxels) {
     }
     for (auto& [size, v] : by_size) scene.voxels.push_back(std::move(v));
   }
+  if (run.report.trajectory.size() >= 2) {
+    render::Polyline flown;
+    flown.name = "trajectory";
+    flown.color = render::colors::kTrajectory;
+    flown.width_px = 2.0F;
+    flown.points.reserve(run.report.trajectory.size());
+    for (const auto& s : run.report.trajectory) flown.points.push_back(s.position);
+    scene.polylines.push_back(std::move(flown));
+  }
   if (const PlanAttempt* plan = firstPlan(run.report)) {
     render::LineSet a;
     a.name = "tree_a";
@@ -189,15 +198,45 @@ render::Scene flightScene(const FlyRun& run, bool voxels) {
   const PlanAttempt* first = firstPlan(run.report);
   home.points = {first != nullptr ? first->goal : run.scenario.home};
   home.radius_m = marker_m;
+  // Visible at any scale and through any wall: on a large mine a marker of radius_m is a speck.
+  home.min_radius_px = 7.0F;
+  home.on_top = true;
   home.color = render::colors::kHome;
   render::MarkerSet end;
   end.name = "mission_end";
   end.points = {run.scenario.mission_end};
   end.radius_m = marker_m;
+  end.min_radius_px = 7.0F;
+  end.on_top = true;
   end.color = render::colors::kMissionEnd;
   scene.markers.push_back(std::move(home));
   scene.markers.push_back(std::move(end));
   return scene;
+}
+
+FlightViews flightViews(const FlyRun& run, double aspect) {
+  FlightViews v;
+  v.scene = flightScene(run, false);
+  v.map_scene = flightScene(run, true);
+  render::Box mission;
+  for (const auto& l : v.scene.lines) mission.extend(l.bounds());
+  for (const auto& l : v.scene.polylines) mission.extend(l.bounds());
+  for (const auto& l : v.scene.markers) mission.extend(l.bounds());
+  render::Box mapped;
+  for (const auto& l : v.map_scene.voxels) mapped.extend(l.bounds());
+  render::ViewPlanOptions options;
+  options.aspect = aspect;
+  v.plan = render::planViews(v.scene.meshes.front().bounds(), mission, mapped, options);
+  for (auto& m : v.scene.meshes) m.crop = v.plan.crop;
+  v.map_scene.setVisible("stope", false);
+  v.map_scene.cut_plane = v.plan.map_cut_plane;
+  if (v.plan.map_cut_plane && !mapped.empty()) {
+    // Seen from the top, height is what tells a floor from a wall: one ramp for every leaf size.
+    for (auto& l : v.map_scene.voxels) {
+      l.colorByHeight({0.16F, 0.26F, 0.55F}, {0.62F, 0.86F, 1.0F}, mapped.min.z(), mapped.max.z());
+    }
+  }
+  return v;
 }
 
 void writeFlightOutputs(const FlyRun& run, bool render_images) {
@@ -234,19 +273,16 @@ void writeFlightOutputs(const FlyRun& run, bool render_images) {
   const auto t0 = std::chrono::steady_clock::now();
   render::Renderer renderer;
   std::vector<render::ReportView> views;
-  const render::Scene scene = flightScene(run, false);
-  for (const auto preset :
-       {render::CameraPreset::kSide, render::CameraPreset::kTop, render::CameraPreset::kOblique}) {
-    render::Image image = renderer.render(scene, preset);
-    const std::string name = render::toString(preset);
-    render::savePng(image, join(run.out_dir, "render_" + name + ".png"));
-    views.push_back({name + " view", std::move(image)});
+  const FlightViews fv = flightViews(run, static_cast<double>(renderer.options().width_px) /
+                                              renderer.options().height_px);
+  for (const render::PlannedView& v : fv.plan.views) {
+    render::Image image = renderer.render(fv.scene, v.camera);
+    render::savePng(image, join(run.out_dir, "render_" + v.slot + ".png"));
+    views.push_back({v.caption, std::move(image)});
   }
-  render::Scene map_scene = flightScene(run, true);
-  map_scene.setVisible("stope", false);
-  render::Image map_image = renderer.render(map_scene, render::CameraPreset::kOblique);
+  render::Image map_image = renderer.render(fv.map_scene, fv.plan.map.camera);
   render::savePng(map_image, join(run.out_dir, "render_map.png"));
-  views.push_back({"OctoMap built in flight (occupied cells)", std::move(map_image)});
+  views.push_back({fv.plan.map.caption, std::move(map_image)});
 
   std::vector<render::ReportLine> lines;
   const auto& j = metrics;
@@ -272,6 +308,10 @@ void writeFlightOutputs(const FlyRun& run, bool render_images) {
                                        fixed(r.timing.wall_s, 1) + " s wall"});
   lines.push_back({"map", fixed(j["map"]["resolution_m"].get<double>(), 2) + " m, " +
                               std::to_string(r.sweeps) + " sweeps"});
+  const Eigen::Vector3d world_size = run.world.mesh().bounds().sizes();
+  lines.push_back({"world shape", render::toString(fv.plan.shape) + ", " + fixed(world_size.x(), 0) +
+                                " x " + fixed(world_size.y(), 0) + " x " +
+                                fixed(world_size.z(), 0) + " m"});
   const double render_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   lines.push_back({"wall: lidar / map", fixed(r.timing.lidar_s, 1) + " / " +
@@ -284,6 +324,7 @@ void writeFlightOutputs(const FlyRun& run, bool render_images) {
   sheet.views = std::move(views);
   sheet.lines = std::move(lines);
   sheet.legend = render::fig4Legend();
+  sheet.legend.push_back({"flown trajectory", render::colors::kTrajectory});
   const render::Image report = render::composeReport(sheet);
   render::savePng(report, join(run.out_dir, "report.png"));
   metrics["timing_s"]["render"] =

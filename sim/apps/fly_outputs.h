@@ -4,6 +4,7 @@
 
 #include "rope/planner/planner.h"
 #include "rope/render/scene.h"
+#include "rope/render/view_plan.h"
 #include "rope/sim/cloud.h"
 #include "rope/sim/flight.h"
 #include "rope/sim/mesh_world.h"
@@ -36,13 +37,27 @@ void checkHomeOverride(const MeshWorld& world, const Scenario& scenario, const E
 /// The metrics.json document.
 [[nodiscard]] nlohmann::json flightMetrics(const FlyRun& run);
 
-/// The scene of the paper's Fig. 4: the stope, tree A (green), tree B (pink), the raw path (grey),
-/// the rope path (white), home and mission end; with `voxels`, the occupied OctoMap cells too.
+/// The scene of the paper's Fig. 4: the stope, tree A (green), tree B (pink), the flown trajectory
+/// (cyan), the raw path (grey), the rope path (white), home and mission end (spheres of at least
+/// 7 px radius, drawn on top); with `voxels`, the occupied OctoMap cells too.
 [[nodiscard]] render::Scene flightScene(const FlyRun& run, bool voxels);
 
+/// What rope_fly renders: the view plan (render::planViews on the mesh's bounds, the mission's
+/// layers and the occupied cells), the mission scene with the mesh cropped to the plan, and the
+/// map panel's scene (occupied cells, no mesh, the plan's cut plane; coloured by height on a
+/// flat world).
+struct FlightViews {
+  render::ViewPlan plan;
+  render::Scene scene;
+  render::Scene map_scene;
+};
+/// @param aspect the images' width / height
+[[nodiscard]] FlightViews flightViews(const FlyRun& run, double aspect);
+
 /// Writes trajectory.csv, path.csv (when a plan succeeded), map.bt, cloud.pcd, metrics.json and,
-/// with `render`, render_{side,top,oblique,map}.png and report.png, in run.out_dir. Every file that
-/// can be written is written, also for a failed mission.
+/// with `render`, render_{side,top,oblique,map}.png and report.png, in run.out_dir (the views of
+/// flightViews: on a flat world render_side.png holds the side view raised above the horizon).
+/// Every file that can be written is written, also for a failed mission.
 void writeFlightOutputs(const FlyRun& run, bool render);
 
 /// A few lines of figures on `out`.
