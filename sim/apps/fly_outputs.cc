@@ -199,14 +199,14 @@ render::Scene flightScene(const FlyRun& run, bool voxels) {
   home.points = {first != nullptr ? first->goal : run.scenario.home};
   home.radius_m = marker_m;
   // Visible at any scale and through any wall: on a large mine a marker of radius_m is a speck.
-  home.min_radius_px = 7.0F;
+  home.min_radius_px = 9.0F;
   home.on_top = true;
   home.color = render::colors::kHome;
   render::MarkerSet end;
   end.name = "mission_end";
   end.points = {run.scenario.mission_end};
   end.radius_m = marker_m;
-  end.min_radius_px = 7.0F;
+  end.min_radius_px = 9.0F;
   end.on_top = true;
   end.color = render::colors::kMissionEnd;
   scene.markers.push_back(std::move(home));

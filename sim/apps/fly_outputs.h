@@ -39,7 +39,7 @@ void checkHomeOverride(const MeshWorld& world, const Scenario& scenario, const E
 
 /// The scene of the paper's Fig. 4: the stope, tree A (green), tree B (pink), the flown trajectory
 /// (cyan), the raw path (grey), the rope path (white), home and mission end (spheres of at least
-/// 7 px radius, drawn on top); with `voxels`, the occupied OctoMap cells too.
+/// 9 px radius, drawn on top); with `voxels`, the occupied OctoMap cells too.
 [[nodiscard]] render::Scene flightScene(const FlyRun& run, bool voxels);
 
 /// What rope_fly renders: the view plan (render::planViews on the mesh's bounds, the mission's

@@ -12,7 +12,7 @@
 namespace rope::render {
 
 /// How the stope is opened up so that what lies inside it (trees, paths, markers) is visible
-/// from a camera outside it.
+/// from a camera outside it. A scene's own Scene::cut_plane, when set, replaces it.
 enum class CutAway {
   /// No cut: walls hide what is behind them.
   kNone,
