@@ -49,7 +49,8 @@ Box box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
 // cell (a closed mesh of the union, however the cells are arranged).
 class CellCavity {
  public:
-  CellCavity(int nx, int ny, int nz) : n_(nx, ny, nz), free_(static_cast<std::size_t>(nx) * ny * nz, 0) {}
+  CellCavity(int nx, int ny, int nz)
+      : n_(nx, ny, nz), free_(static_cast<std::size_t>(nx) * ny * nz, 0) {}
   void carve(const Eigen::Vector3i& lo, const Eigen::Vector3i& hi) {  // [lo, hi)
     for (int i = lo.x(); i < hi.x(); ++i) {
       for (int j = lo.y(); j < hi.y(); ++j) {
@@ -94,7 +95,9 @@ class CellCavity {
       return std::tie(a.x(), a.y(), a.z()) < std::tie(b.x(), b.y(), b.z());
     });
     seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
-    for (const auto& r : seen) v.centers.push_back(r.cast<double>() + Eigen::Vector3d::Constant(0.5));
+    for (const auto& r : seen) {
+      v.centers.push_back(r.cast<double>() + Eigen::Vector3d::Constant(0.5));
+    }
     return v;
   }
 

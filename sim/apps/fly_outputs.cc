@@ -309,9 +309,10 @@ void writeFlightOutputs(const FlyRun& run, bool render_images) {
   lines.push_back({"map", fixed(j["map"]["resolution_m"].get<double>(), 2) + " m, " +
                               std::to_string(r.sweeps) + " sweeps"});
   const Eigen::Vector3d world_size = run.world.mesh().bounds().sizes();
-  lines.push_back({"world shape", render::toString(fv.plan.shape) + ", " + fixed(world_size.x(), 0) +
-                                " x " + fixed(world_size.y(), 0) + " x " +
-                                fixed(world_size.z(), 0) + " m"});
+  lines.push_back({"world shape", render::toString(fv.plan.shape) + ", " +
+                                      fixed(world_size.x(), 0) + " x " +
+                                      fixed(world_size.y(), 0) + " x " +
+                                      fixed(world_size.z(), 0) + " m"});
   const double render_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   lines.push_back({"wall: lidar / map", fixed(r.timing.lidar_s, 1) + " / " +
