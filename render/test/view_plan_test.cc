@@ -6,6 +6,7 @@
 
 #include "rope/render/errors.h"
 #include "rope/render/renderer.h"
+#include "golden.h"
 #include "test_scenes.h"
 
 #include <gtest/gtest.h>
@@ -488,6 +489,26 @@ TEST(RenderPlanViews, TinyMissionInAHugeMeshFillsTheFrameWithVisibleMarkers) {
   const int far_px = markerPixels(r.render(far, far_cam), colors::kHome);
   EXPECT_GT(far_px, 40);
   EXPECT_LE(far_px, near_px);
+}
+
+TEST(RenderPlanViews, FlatMineViewsMatchTheirGoldens) {
+  // The raised side view, the top view and the map panel of the drift network; regenerate with
+  // ROPE_UPDATE_GOLDEN=1 after an intended change and look at the PNGs.
+  Mine mine = flatMine();
+  ViewPlanOptions o;
+  o.aspect = kAspect;
+  const ViewPlan plan = planViews(mine.world, mine.mission, mine.map.bounds(), o);
+  Renderer r(smallOptions());
+  const Scene s = cropped(mine.scene, plan);
+  EXPECT_TRUE(test::compareToGolden(r.render(s, plan.views[0].camera), "flat_mine_side"));
+  EXPECT_TRUE(test::compareToGolden(r.render(s, plan.views[1].camera), "flat_mine_top"));
+  Scene map;
+  map.voxels.push_back(mine.map);
+  map.voxels[0].colorByHeight({0.16F, 0.26F, 0.55F}, {0.62F, 0.86F, 1.0F});
+  map.polylines = mine.scene.polylines;
+  map.markers = mine.scene.markers;
+  map.cut_plane = plan.map_cut_plane;
+  EXPECT_TRUE(test::compareToGolden(r.render(map, plan.map.camera), "flat_mine_map"));
 }
 
 TEST(RenderPlanViews, SameInputGivesTheSamePlanAndBytes) {
