@@ -19,13 +19,13 @@ namespace {
 // The GL entry points, fetched from OSMesa itself: if another libGL is linked into the process
 // (e.g. through VTK's rendering modules), the gl* symbols would dispatch to it instead.
 #define ROPE_GL_FUNCTIONS(X)                                                                    \
-  X(Clear) X(ClearColor) X(ClearDepth) X(ClipPlane) X(Color3f) X(ColorMaterial) X(ColorPointer) \
-  X(CullFace) X(DepthFunc) X(Disable) X(DisableClientState) X(DrawArrays) X(DrawElements)       \
-  X(Enable) X(EnableClientState) X(Finish) X(Fogf) X(Fogfv) X(Fogi) X(FrontFace) X(GetError)    \
-  X(GetFloatv) X(GetString) X(Hint) X(LightModelfv) X(LightModeli) X(Lightfv) X(LineWidth)      \
-  X(LoadIdentity) X(LoadMatrixd) X(Materialfv) X(MatrixMode) X(NormalPointer) X(PointSize)      \
-  X(PolygonOffset) X(PopMatrix) X(PushMatrix) X(Scaled) X(ShadeModel) X(Translated)             \
-  X(VertexPointer) X(Viewport)
+  X(Clear) X(ClearColor) X(ClearDepth) X(ClipPlane) X(Color3f) X(ColorMaterial)                 \
+  X(ColorPointer) X(CullFace) X(DepthFunc) X(DepthMask) X(Disable) X(DisableClientState)        \
+  X(DrawArrays) X(DrawElements) X(Enable) X(EnableClientState) X(Finish) X(Fogf) X(Fogfv)       \
+  X(Fogi) X(FrontFace) X(GetError) X(GetFloatv) X(GetString) X(Hint) X(LightModelfv)            \
+  X(LightModeli) X(Lightfv) X(LineWidth) X(LoadIdentity) X(LoadMatrixd) X(Materialfv)           \
+  X(MatrixMode) X(NormalPointer) X(PointSize) X(PolygonOffset) X(PopMatrix) X(PushMatrix)       \
+  X(Scaled) X(ShadeModel) X(Translated) X(VertexPointer) X(Viewport)
 
 struct Gl {
 #define ROPE_GL_DECLARE(name) decltype(&::gl##name) name = nullptr;
@@ -440,10 +440,12 @@ void Renderer::Impl::drawLines(const LineSet& set) const {
   }
   gl.LineWidth(std::min(set.width_px * static_cast<float>(options.supersample), max_line_width));
   gl.Color3f(set.color.r, set.color.g, set.color.b);
+  gl.DepthMask(GL_FALSE);  // lines hide no later line layer (see drawPolyline)
   gl.EnableClientState(GL_VERTEX_ARRAY);
   gl.VertexPointer(3, GL_FLOAT, 0, v.data());
   gl.DrawArrays(GL_LINES, 0, static_cast<GLsizei>(v.size() / 3));
   gl.DisableClientState(GL_VERTEX_ARRAY);
+  gl.DepthMask(GL_TRUE);
 }
 
 void Renderer::Impl::drawPolyline(const Polyline& line) const {
@@ -455,6 +457,10 @@ void Renderer::Impl::drawPolyline(const Polyline& line) const {
   }
   const float w = line.width_px * static_cast<float>(options.supersample);
   gl.Color3f(line.color.r, line.color.g, line.color.b);
+  // No depth writes: walls and voxels still hide the path, but a later line layer is drawn over
+  // it wherever they overlap (the rope path over the flown trajectory that follows it), instead
+  // of the two interleaving by a few millimetres of depth.
+  gl.DepthMask(GL_FALSE);
   gl.EnableClientState(GL_VERTEX_ARRAY);
   gl.VertexPointer(3, GL_FLOAT, 0, v.data());
   gl.LineWidth(std::min(w, max_line_width));
@@ -463,6 +469,7 @@ void Renderer::Impl::drawPolyline(const Polyline& line) const {
   gl.PointSize(std::min(w, max_point_size));
   gl.DrawArrays(GL_POINTS, 0, static_cast<GLsizei>(v.size() / 3));
   gl.DisableClientState(GL_VERTEX_ARRAY);
+  gl.DepthMask(GL_TRUE);
 }
 
 void Renderer::Impl::drawMarkers(const MarkerSet& set, const Camera& camera) const {
@@ -511,6 +518,7 @@ Image Renderer::render(const Scene& scene, const Camera& camera) {
   for (int i = 0; i <= 6; ++i) gl.Disable(GL_CLIP_PLANE0 + i);
   gl.Disable(GL_FOG);
   gl.Disable(GL_POLYGON_OFFSET_FILL);
+  gl.DepthMask(GL_TRUE);
   gl.DisableClientState(GL_VERTEX_ARRAY);
   gl.DisableClientState(GL_NORMAL_ARRAY);
   gl.DisableClientState(GL_COLOR_ARRAY);

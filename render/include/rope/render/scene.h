@@ -193,7 +193,9 @@ struct MarkerSet {
 };
 
 /// Everything to draw. Layers are drawn in this order: meshes, voxels, lines, polylines, markers;
-/// then the layers marked on_top (lines, polylines, markers) without depth test.
+/// then the layers marked on_top (lines, polylines, markers) without depth test. Lines and
+/// polylines are hidden by meshes, voxels and markers but hide none of them, nor each other:
+/// where two line layers overlap, the later one shows (the rope path over the trajectory).
 struct Scene {
   std::vector<TriangleMesh> meshes;
   std::vector<VoxelSet> voxels;
