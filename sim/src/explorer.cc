@@ -59,15 +59,27 @@ Explorer::Explorer(const MeshWorld& world, ExplorerOptions options)
 }
 
 Sweep Explorer::scanAndMap(const PoseAtTime& body_pose, double start_time_s) {
+  Sweep sweep = scan(body_pose, start_time_s);
+  map(sweep);
+  return sweep;
+}
+
+Sweep Explorer::scan(const PoseAtTime& body_pose, double start_time_s) {
   const auto t0 = std::chrono::steady_clock::now();
   Sweep sweep = lidar_.scan(world_.shape(), body_pose, start_time_s, sweep_index_++,
                             options_.threads);
-  const auto t1 = std::chrono::steady_clock::now();
-  mapper_.insert(sweep);
-  const auto t2 = std::chrono::steady_clock::now();
-  scan_wall_s_ += seconds(t1 - t0);
-  map_wall_s_ += seconds(t2 - t1);
+  scan_wall_s_ += seconds(std::chrono::steady_clock::now() - t0);
   return sweep;
+}
+
+void Explorer::map(const Sweep& sweep) {
+  const auto t0 = std::chrono::steady_clock::now();
+  mapper_.insert(sweep);
+  map_wall_s_ += seconds(std::chrono::steady_clock::now() - t0);
+}
+
+void Explorer::addPhantom(const Eigen::Vector3d& centre, double radius_m) {
+  mapper_.markOccupied(centre, radius_m);
 }
 
 ExplorationStats Explorer::run(const SweepCallback& on_sweep, const ProgressCallback& progress,

@@ -7,13 +7,16 @@
 #include "rope/sim/explorer.h"
 #include "rope/sim/path_follower.h"
 #include "rope/sim/planning_map.h"
+#include "random_hash.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <optional>
 #include <stdexcept>
+#include <sstream>
 #include <string>
 
 namespace rope::sim {
@@ -40,9 +43,57 @@ std::vector<Eigen::Vector3d> distinctPoints(const std::vector<Eigen::Vector3d>& 
   return out;
 }
 
+// The polyline `path` from arc length `from_m` to `to_m` (clamped to its length).
+std::vector<Eigen::Vector3d> subPath(const std::vector<Eigen::Vector3d>& path, double from_m,
+                                     double to_m) {
+  std::vector<Eigen::Vector3d> out;
+  double at = 0.0;
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+    const double len = (path[k + 1] - path[k]).norm();
+    const double a = std::clamp(from_m - at, 0.0, len);
+    const double b = std::clamp(to_m - at, 0.0, len);
+    if (b > a || (out.empty() && b >= a && at + len >= from_m)) {
+      const Eigen::Vector3d dir = len > 0.0 ? Eigen::Vector3d((path[k + 1] - path[k]) / len)
+                                            : Eigen::Vector3d::Zero();
+      const Eigen::Vector3d pa = path[k] + a * dir;
+      if (out.empty() || (pa - out.back()).norm() > 1e-9) out.push_back(pa);
+      const Eigen::Vector3d pb = path[k] + b * dir;
+      if ((pb - out.back()).norm() > 1e-9) out.push_back(pb);
+    }
+    at += len;
+    if (at >= to_m) break;
+  }
+  return out;
+}
+
+void requireRange(double v, double lo, double hi, const char* field) {
+  if (!std::isfinite(v) || v < lo || v > hi) {
+    std::ostringstream s;
+    s << "must be in [" << lo << ", " << hi << "]";
+    std::ostringstream got;
+    got << v;
+    throw InputError("", std::string("faults.") + field, got.str(), s.str());
+  }
+}
+
 }  // namespace
 
+void FaultOptions::validate() const {
+  requireRange(sweep_drop_probability, 0.0, 1.0, "sweep_drop_probability");
+  if (sweep_drop_burst < 1 || sweep_drop_burst > 1000) {
+    throw InputError("", "faults.sweep_drop_burst", std::to_string(sweep_drop_burst),
+                     "must be in [1, 1000]");
+  }
+  requireRange(sweep_delay_s, 0.0, 60.0, "sweep_delay_s");
+  if (!std::isfinite(phantom_at_s)) {
+    throw InputError("", "faults.phantom_at_s", "nan", "must be finite (negative: never)");
+  }
+  requireRange(phantom_radius_m, 1e-3, 10.0, "phantom_radius_m");
+  requireRange(phantom_ahead_m, 1e-3, 100.0, "phantom_ahead_m");
+}
+
 void FlightOptions::validate() const {
+  faults.validate();
   requirePositive(control_dt_s, "control_dt_s");
   requirePositive(replan_check_period_s, "replan_check_period_s");
   requirePositive(plan_time_limit_s, "time_limit_s");
@@ -122,16 +173,34 @@ struct Flight::Impl {
     report.timing.truth_s += secondsSince(t0);
   }
 
-  // Casts and maps every sweep that ended by time t.
+  // Casts every sweep that ended by time t, and maps every sweep that has reached the map by
+  // then (at once, unless FaultOptions delay or drop it).
   void scanUntil(double t) {
     const double period = explorer.lidar().period_s();
+    const FaultOptions& f = options.faults;
     while (next_sweep_start + period <= t + 1e-12) {
-      const Sweep sweep =
-          explorer.scanAndMap([this](double tt) { return poseAt(tt); }, next_sweep_start);
-      if (on_sweep) on_sweep(sweep);
+      Sweep sweep = explorer.scan([this](double tt) { return poseAt(tt); }, next_sweep_start);
       report.rays += sweep.rays();
-      ++report.sweeps;
+      const std::uint64_t index = report.sweeps++;
       next_sweep_start += period;
+      if (drop_left > 0) {
+        --drop_left;
+        ++report.sweeps_dropped;
+        continue;
+      }
+      if (f.sweep_drop_probability > 0.0 &&
+          detail::uniform01(detail::mix64(options.seed ^ 0xFA17ull) ^ index, 0) <
+              f.sweep_drop_probability) {
+        drop_left = f.sweep_drop_burst - 1;
+        ++report.sweeps_dropped;
+        continue;
+      }
+      pending.push_back({next_sweep_start + f.sweep_delay_s, std::move(sweep)});
+    }
+    while (!pending.empty() && pending.front().first <= t + 1e-12) {
+      explorer.map(pending.front().second);
+      if (on_sweep) on_sweep(pending.front().second);
+      pending.pop_front();
     }
     report.timing.lidar_s = explorer.scanWall_s() - scan_wall0;
     report.timing.mapping_s = explorer.mapWall_s() - map_wall0;
@@ -234,6 +303,8 @@ struct Flight::Impl {
   double scan_wall0 = 0.0;
   double map_wall0 = 0.0;
   std::function<void(const Sweep&)> on_sweep;
+  std::deque<std::pair<double, Sweep>> pending;  // cast sweeps and when they reach the map
+  int drop_left = 0;                             // sweeps still to lose in the current burst
   bool flown = false;
 };
 
@@ -317,10 +388,46 @@ FlightReport Flight::run(const std::function<void(const FlightProgress&)>& progr
     hover(m.report.trajectory.back().position, "survey");
     notify(t, "plan", 0.0);
     auto path = m.plan(m.report.trajectory.back().position, t);
+    if (!path) {
+      // No return plan: the UAV is hovering at mission_end after its survey, and stays there.
+      m.report.stopped = true;
+      m.report.stopped_at = m.report.trajectory.back().position;
+      std::ostringstream where;
+      where << m.report.stopped_at.x() << ", " << m.report.stopped_at.y() << ", "
+            << m.report.stopped_at.z();
+      m.report.failure += " (the UAV is hovering at [" + where.str() + "])";
+    }
     if (path && path->size() >= 2) {
       auto follower = std::make_unique<PathFollower>(*path, return_limits);
       double next_check = t + m.options.replan_check_period_s;
       double flown_before = 0.0;
+      // Abandoning the return: brake along the current path (free in the map at the last check)
+      // at the deceleration limit, then hover where the UAV stopped, still scanning.
+      const auto brakeAndHover = [&](const UavState& st) {
+        const double v = follower->speed_mps();
+        const double stop_m = v * v / (2.0 * return_limits.max_accel_mps2);
+        const auto rest = subPath(follower->path(), follower->state().arc_m,
+                                  follower->state().arc_m + stop_m);
+        if (rest.size() >= 2) {
+          PathFollower brake(rest, return_limits, v);
+          while (!brake.finished() && t <= m.options.max_mission_time_s) {
+            const UavState b = brake.step(dt);
+            t += dt;
+            m.record(t, b.position);
+            m.scanUntil(t);
+          }
+          flown_before += brake.state().arc_m;
+        }
+        m.report.stopped = true;
+        m.report.stopped_at = m.report.trajectory.empty() ? st.position
+                                                          : m.report.trajectory.back().position;
+        hover(m.report.stopped_at, "return");
+        std::ostringstream where;
+        where << m.report.stopped_at.x() << ", " << m.report.stopped_at.y() << ", "
+              << m.report.stopped_at.z();
+        m.report.failure += " (the UAV braked and is hovering at [" + where.str() + "])";
+      };
+      bool phantom_done = m.options.faults.phantom_at_s < 0.0;
       while (true) {
         if (t > m.options.max_mission_time_s) {
           timed_out = true;
@@ -335,19 +442,33 @@ FlightReport Flight::run(const std::function<void(const FlightProgress&)>& progr
           landed = true;
           break;
         }
+        if (!phantom_done && t >= m.options.faults.phantom_at_s) {
+          phantom_done = true;
+          const auto ahead = subPath(follower->path(), st.arc_m + m.options.faults.phantom_ahead_m,
+                                     st.arc_m + m.options.faults.phantom_ahead_m);
+          if (!ahead.empty()) {
+            m.explorer.addPhantom(ahead.front(), m.options.faults.phantom_radius_m);
+            ++m.report.phantoms;
+            next_check = t;  // the update is seen at once, as a real map update would be
+          }
+        }
         if (t >= next_check) {
           next_check = t + m.options.replan_check_period_s;
           if (!m.restIsFree(*follower)) {
             if (m.report.replans >= m.options.max_replans) {
               m.fail(kExitNoPath, "more than " + std::to_string(m.options.max_replans) +
                                       " replans: the map keeps blocking the path");
+              brakeAndHover(st);
               break;
             }
             ++m.report.replans;
             const Eigen::Vector3d here = st.position;
             const Eigen::Vector3d v = st.velocity;
             auto replanned = m.plan(here, t);
-            if (!replanned) break;
+            if (!replanned) {
+              brakeAndHover(st);
+              break;
+            }
             flown_before += follower->state().arc_m;
             if (replanned->size() < 2) {
               landed = true;

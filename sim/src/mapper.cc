@@ -196,6 +196,30 @@ void Mapper::save(const std::string& bt_path) const {
   }
 }
 
+std::size_t Mapper::markOccupied(const Eigen::Vector3d& centre, double radius_m) {
+  if (!centre.allFinite() || !std::isfinite(radius_m) || radius_m < 0.0) return 0;
+  const double h = options_.resolution_m;
+  const int n = static_cast<int>(std::ceil(radius_m / h)) + 1;
+  const octomap::OcTreeKey c = tree_->coordToKey(centre.x(), centre.y(), centre.z());
+  std::size_t updated = 0;
+  for (int dz = -n; dz <= n; ++dz) {
+    for (int dy = -n; dy <= n; ++dy) {
+      for (int dx = -n; dx <= n; ++dx) {
+        const octomap::OcTreeKey k(static_cast<octomap::key_type>(c[0] + dx),
+                                   static_cast<octomap::key_type>(c[1] + dy),
+                                   static_cast<octomap::key_type>(c[2] + dz));
+        const octomap::point3d p = tree_->keyToCoord(k);
+        const Eigen::Vector3d q(p.x(), p.y(), p.z());
+        if ((q - centre).norm() > radius_m) continue;
+        // Set to the upper clamp: occupied even where earlier sweeps had cleared the voxel.
+        tree_->setNodeValue(k, tree_->getClampingThresMaxLog());
+        ++updated;
+      }
+    }
+  }
+  return updated;
+}
+
 InsertStats Mapper::insert(const Sweep& sweep) {
   InsertStats stats;
   stats.rays = sweep.rays();

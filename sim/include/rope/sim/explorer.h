@@ -69,6 +69,13 @@ class Explorer {
   /// One sweep from the given body poses starting at start_time_s, mapped; for callers that fly
   /// their own way (closed-loop flight). The sweep counter advances.
   Sweep scanAndMap(const PoseAtTime& body_pose, double start_time_s);
+  /// scanAndMap in two steps, for a flight whose sweeps reach the map late or not at all
+  /// (FaultOptions): scan() casts one sweep (the counter advances), map() inserts it.
+  Sweep scan(const PoseAtTime& body_pose, double start_time_s);
+  void map(const Sweep& sweep);
+  /// Marks the voxels within radius_m of centre occupied (a phantom obstacle, as a sensor
+  /// glitch would leave), as one more map update.
+  void addPhantom(const Eigen::Vector3d& centre, double radius_m);
 
   [[nodiscard]] const Mapper& mapper() const { return mapper_; }
   /// Wall time spent so far casting rays and inserting sweeps (all scanAndMap calls).

@@ -24,6 +24,26 @@
 
 namespace rope::sim {
 
+/// Sensor and map faults injected into a flight, to test that it lands without contact or stops
+/// safely. All are off by default; every draw is keyed by the flight's seed and the sweep index.
+struct FaultOptions {
+  /// Chance, at each sweep, that a burst of lost sweeps starts there (the whole sweep never
+  /// reaches the map), in [0, 1].
+  double sweep_drop_probability = 0.0;
+  int sweep_drop_burst = 1;  ///< consecutive sweeps lost per burst, in [1, 1000]
+  /// Every sweep reaches the map this long after it ends (a late sensor), in [0, 60] s.
+  double sweep_delay_s = 0.0;
+  /// At this simulated time of the return leg (< 0: never), a phantom obstacle (a ball of
+  /// occupied voxels, as a sensor glitch would leave) appears in the map on the path
+  /// phantom_ahead_m ahead of the UAV: a map update that blocks the current path mid-segment.
+  double phantom_at_s = -1.0;
+  double phantom_radius_m = 0.5;  ///< in (0, 10]
+  double phantom_ahead_m = 3.0;   ///< in (0, 100]
+
+  /// @throws InputError (field "faults.<name>") when a value is out of range.
+  void validate() const;
+};
+
 /// Settings of a mission that the scenario file does not hold.
 struct FlightOptions {
   std::uint64_t seed = 1;              ///< seeds the lidar noise (the planner has its own seed)
@@ -39,6 +59,7 @@ struct FlightOptions {
   int threads = 0;                     ///< lidar and mapping threads, 0 = all cores
   /// Where the return leg goes; unset: the scenario's home. The UAV always takes off at home.
   std::optional<Eigen::Vector3d> return_goal;
+  FaultOptions faults;  ///< injected faults (none by default)
 
   /// @throws InputError when a value is out of range.
   void validate() const;
@@ -89,6 +110,12 @@ struct FlightReport {
   double explore_time_s = 0.0;     ///< simulated
   double flight_time_s = 0.0;      ///< simulated, the whole mission
   int replans = 0;
+  /// The return was abandoned (no path, too many replans): the UAV braked along its path at its
+  /// deceleration limit and hovered where it stopped, at stopped_at.
+  bool stopped = false;
+  Eigen::Vector3d stopped_at = Eigen::Vector3d::Zero();
+  std::size_t sweeps_dropped = 0;  ///< sweeps lost by FaultOptions::sweep_drop_probability
+  int phantoms = 0;                ///< phantom obstacles injected (FaultOptions::phantom_at_s)
   /// Replans whose start lay within the safety margin in the map and that were planned with the
   /// UAV radius alone (the ground-truth check still applies).
   int margin_fallbacks = 0;

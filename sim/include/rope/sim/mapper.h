@@ -7,6 +7,8 @@
 
 #include <octomap/OcTree.h>
 
+#include <Eigen/Core>
+
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -61,6 +63,10 @@ class Mapper {
   Mapper& operator=(const Mapper&) = delete;
 
   InsertStats insert(const Sweep& sweep);
+  /// Sets every voxel whose centre lies within radius_m of centre to the occupied clamp (in key
+  /// order), e.g. a phantom obstacle injected by a fault test. Returns the voxels set.
+  /// @pre centre finite, radius_m >= 0.
+  std::size_t markOccupied(const Eigen::Vector3d& centre, double radius_m);
 
   [[nodiscard]] const octomap::OcTree& tree() const;
   [[nodiscard]] const MapperOptions& options() const { return options_; }
