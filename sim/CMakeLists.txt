@@ -6,6 +6,8 @@
 set(ROPE_SIM_SOURCES
   src/errors.cc
   src/cli.cc
+  src/atomic_file.cc
+  src/limits.cc
 )
 set(ROPE_SIM_PUBLIC_DEPS rope::planner Eigen3::Eigen)
 set(ROPE_SIM_PRIVATE_DEPS Threads::Threads)
@@ -34,6 +36,7 @@ list(APPEND ROPE_SIM_SOURCES
   src/lidar.cc
   src/mapper.cc
   src/planning_map.cc
+  src/octree_file.cc
   src/explorer.cc
 )
 # mapper.h exposes octomap::OcTree; the lidar casts through Bullet; TBB runs rays in parallel.

@@ -21,3 +21,14 @@ add_test(NAME committed_map_env2
     -DEXPECTED=${PROJECT_SOURCE_DIR}/worlds/maps/env2/map.bt
     -P ${CMAKE_CURRENT_SOURCE_DIR}/committed_map.cmake)
 set_tests_properties(committed_map_env2 PROPERTIES TIMEOUT 300)
+
+# Issue #10 through every binary: damaged meshes and maps, ranges, usage errors, /dev/full, stale
+# outputs.
+rope_add_test(bad_input_cli_test SOURCES bad_input_cli_test.cc
+  DEPS rope::sim nlohmann_json::nlohmann_json TIMEOUT 300)
+add_dependencies(bad_input_cli_test rope_world rope_scan rope_map rope_plan rope_fly)
+foreach(bench rope_bench_planner rope_bench_fly rope_bench_perception rope_bench_render)
+  if(TARGET ${bench})
+    add_dependencies(bad_input_cli_test ${bench})
+  endif()
+endforeach()

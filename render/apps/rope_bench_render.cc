@@ -148,7 +148,17 @@ int main(int argc, char** argv) {
   app.add_option("--supersample", supersamples, "supersampling factors to time")
       ->capture_default_str();
   app.add_option("--save", out_png, "write the last full-scene frame to this PNG");
-  CLI11_PARSE(app, argc, argv);
+  // Usage errors exit 2 with one line (rope's exit-code contract, sim/include/rope/sim/cli.h),
+  // not CLI11's own codes.
+  app.footer("Exit codes: 0 done; 2 bad command line; 3 invalid value or output; 70 internal error.");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "rope_bench_render: error: " << e.what() << " (see --help)\n";
+    return 2;
+  }
   try {
     const Scene full = benchScene(triangles, voxels);
     const std::size_t tri_count = full.meshes[0].triangles.size();

@@ -4,6 +4,7 @@
 #include "rope/render/image.h"
 #include "rope/render/renderer.h"
 #include "rope/render/report.h"
+#include "rope/sim/atomic_file.h"
 #include "rope/sim/errors.h"
 
 #include <octomap/OcTree.h>
@@ -34,12 +35,23 @@ std::string xyz(const Eigen::Vector3d& p) {
 }
 
 void writeCsv(const std::string& path, const std::string& header,
-              const std::function<void(std::ofstream&)>& rows) {
-  std::ofstream out(path);
-  if (!out) throw InputError(path, "", "", "cannot write the file");
-  out << header << '\n' << std::setprecision(9);
-  rows(out);
-  if (!out) throw InputError(path, "", "", "write failed");
+              const std::function<void(std::ostream&)>& rows) {
+  writeFileAtomically(path, [&](std::ostream& out) {
+    out << header << '\n' << std::setprecision(9);
+    rows(out);
+  });
+}
+
+// render::savePng through a temporary, its failures as OutputError.
+void savePngAtomically(const render::Image& image, const std::string& path) {
+  writeFileAtomicallyByName(path, [&](const std::string& temp) {
+    try {
+      render::savePng(image, temp);
+    } catch (const std::exception& e) {
+      throw OutputError(path, e.what());
+    }
+    return true;
+  });
 }
 
 const PlanAttempt* firstPlan(const FlightReport& report) {
@@ -202,7 +214,7 @@ render::Scene flightScene(const FlyRun& run, bool voxels) {
 
 void writeFlightOutputs(const FlyRun& run, bool render_images) {
   const FlightReport& r = run.report;
-  writeCsv(join(run.out_dir, "trajectory.csv"), "t,x,y,z", [&](std::ofstream& out) {
+  writeCsv(join(run.out_dir, "trajectory.csv"), "t,x,y,z", [&](std::ostream& out) {
     for (const auto& s : r.trajectory) {
       out << s.time_s << ',' << s.position.x() << ',' << s.position.y() << ',' << s.position.z()
           << '\n';
@@ -211,11 +223,11 @@ void writeFlightOutputs(const FlyRun& run, bool render_images) {
   const PlanAttempt* plan = firstPlan(r);
   const std::string path_csv = join(run.out_dir, "path.csv");
   if (plan != nullptr && plan->result.status == planner::PlannerStatus::kExact) {
-    writeCsv(path_csv, "x,y,z", [&](std::ofstream& out) {
+    writeCsv(path_csv, "x,y,z", [&](std::ostream& out) {
       for (const auto& p : plan->result.path) out << p.x() << ',' << p.y() << ',' << p.z() << '\n';
     });
   } else {
-    std::filesystem::remove(path_csv);
+    removeStaleOutputs(run.out_dir, {"path.csv"});
   }
   run.flight.mapper().save(join(run.out_dir, "map.bt"));
 
@@ -223,10 +235,8 @@ void writeFlightOutputs(const FlyRun& run, bool render_images) {
 
   nlohmann::json metrics = flightMetrics(run);
   const auto write_metrics = [&] {
-    const std::string path = join(run.out_dir, "metrics.json");
-    std::ofstream out(path);
-    if (!out) throw InputError(path, "", "", "cannot write the file");
-    out << metrics.dump(2) << '\n';
+    writeFileAtomically(join(run.out_dir, "metrics.json"),
+                        [&](std::ostream& out) { out << metrics.dump(2) << '\n'; });
   };
   write_metrics();
   if (!render_images) return;
@@ -239,13 +249,13 @@ void writeFlightOutputs(const FlyRun& run, bool render_images) {
        {render::CameraPreset::kSide, render::CameraPreset::kTop, render::CameraPreset::kOblique}) {
     render::Image image = renderer.render(scene, preset);
     const std::string name = render::toString(preset);
-    render::savePng(image, join(run.out_dir, "render_" + name + ".png"));
+    savePngAtomically(image, join(run.out_dir, "render_" + name + ".png"));
     views.push_back({name + " view", std::move(image)});
   }
   render::Scene map_scene = flightScene(run, true);
   map_scene.setVisible("stope", false);
   render::Image map_image = renderer.render(map_scene, render::CameraPreset::kOblique);
-  render::savePng(map_image, join(run.out_dir, "render_map.png"));
+  savePngAtomically(map_image, join(run.out_dir, "render_map.png"));
   views.push_back({"OctoMap built in flight (occupied cells)", std::move(map_image)});
 
   std::vector<render::ReportLine> lines;
@@ -285,10 +295,32 @@ void writeFlightOutputs(const FlyRun& run, bool render_images) {
   sheet.lines = std::move(lines);
   sheet.legend = render::fig4Legend();
   const render::Image report = render::composeReport(sheet);
-  render::savePng(report, join(run.out_dir, "report.png"));
+  savePngAtomically(report, join(run.out_dir, "report.png"));
   metrics["timing_s"]["render"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_metrics();
+}
+
+void removeFlightOutputs(const std::string& dir) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return;
+  removeStaleOutputs(dir, {"metrics.json", "path.csv", "trajectory.csv", "map.bt", "cloud.pcd",
+                           "render_side.png", "render_top.png", "render_oblique.png",
+                           "render_map.png", "report.png"});
+}
+
+void writeFailureMetrics(const std::string& dir, const std::string& world_path,
+                         const std::string& failure, int exit_code) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return;
+  nlohmann::json j;
+  j["success"] = false;
+  j["failure"] = failure;
+  j["exit_code"] = exit_code;
+  j["world"] = std::filesystem::path(world_path).stem().string();
+  j["world_file"] = world_path;
+  writeFileAtomically(join(dir, "metrics.json"),
+                      [&](std::ostream& out) { out << j.dump(2) << '\n'; });
 }
 
 void printSummary(const FlyRun& run, std::ostream& out) {

@@ -45,6 +45,15 @@ void checkHomeOverride(const MeshWorld& world, const Scenario& scenario, const E
 /// can be written is written, also for a failed mission.
 void writeFlightOutputs(const FlyRun& run, bool render);
 
+/// Removes what writeFlightOutputs writes from an earlier run in `dir` (a missing folder is fine),
+/// so that a run that fails leaves none of it behind.
+void removeFlightOutputs(const std::string& dir);
+
+/// metrics.json for a run that failed before it could fly (bad value, unreadable mesh, ...):
+/// success false, the failure and the exit code. Does nothing when `dir` does not exist.
+void writeFailureMetrics(const std::string& dir, const std::string& world_path,
+                         const std::string& failure, int exit_code);
+
 /// A few lines of figures on `out`.
 void printSummary(const FlyRun& run, std::ostream& out);
 

@@ -9,10 +9,13 @@
 
 #include "rope/planner/ompl_peer.h"
 #include "bench_stats.h"
+#include "cli_parse.h"
+#include "rope/sim/atomic_file.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/errors.h"
 #include "rope/sim/flight.h"
 #include "rope/sim/lidar.h"
+#include "rope/sim/limits.h"
 #include "rope/sim/scenario.h"
 
 #include <CLI/CLI.hpp>
@@ -249,7 +252,6 @@ void writeCsvLine(std::ostream& csv, const Run& r, const Settings& s) {
       << num(r.timing.truth_s) << ',' << num(r.render_s) << ',' << num(r.outputs_s) << ','
       << r.sweeps << ',' << r.rays << ',' << fmt(r.rss_mb, 0) << ',' << csvField(r.failure)
       << '\n';
-  csv.flush();
 }
 
 // After a flight: gives the freed heap back to the system (glibc keeps it otherwise, and a long
@@ -436,9 +438,19 @@ int main(int argc, char** argv) {
                  "wall-clock budget in seconds: no flight starts after it (0 = none); the tables "
                  "cover the flights flown and say so")
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = parseCommandLine(app, argc, argv, "rope_bench_fly")) return *code;
 
   return runMain("rope_bench_fly", [&]() {
+    // An earlier run's CSV goes first: a run that fails leaves none.
+    if (!csv_path.empty()) {
+      removeStaleOutputs(fs::path(csv_path).parent_path(), {fs::path(csv_path).filename().c_str()});
+    }
+    checkUnsignedFlag(app, "--seeds", 1'000'000);
+    checkUnsignedFlag(app, "--first-seed",
+                      std::numeric_limits<std::uint64_t>::max() - std::max<std::size_t>(seeds, 1));
+    checkFlag(app, "--repeats", repeats, Range{1.0, 1000.0, ""});
+    checkFlag(app, "--threads", settings.threads, limits::kThreads);
+    checkFlag(app, "--budget", budget_s, Range{0.0, limits::kTimeLimit_s.max, "s"});
     if (speed && seeds > 0) {
       throw InputError("", "--speed", "with --seeds " + std::to_string(seeds),
                        "choose one mode");
@@ -467,11 +479,11 @@ int main(int argc, char** argv) {
                  budget_s;
     };
 
-    std::ofstream csv;
+    // Written whole at the end (atomic_file.h): a run cut short leaves no half CSV.
+    std::optional<AtomicFile> csv_file;
     if (!csv_path.empty()) {
-      csv.open(csv_path);
-      if (!csv) throw InputError(csv_path, "--csv", csv_path, "cannot write the file");
-      writeCsvHeader(csv);
+      csv_file.emplace(csv_path);
+      writeCsvHeader(csv_file->stream());
     }
     const auto yamlOf = [&](const std::string& name) {
       const fs::path p = fs::path(settings.worlds_dir) / (name + ".yaml");
@@ -492,6 +504,7 @@ int main(int argc, char** argv) {
         if (end == t.c_str() || *end != '\0' || !std::isfinite(v) || v <= 0.0) {
           throw InputError("", "--resolutions", t, "must be 'world' or a positive number");
         }
+        checkRange(limits::kMapResolution_m, v, t, "", "--resolutions");
         resolutions.push_back(v);
       }
       if (resolutions.empty()) throw InputError("", "--resolutions", resolutions_text, "is empty");
@@ -524,7 +537,7 @@ int main(int argc, char** argv) {
                       (fs::path(settings.out_dir) / dir.str()).string(), progress, done);
           r.rss_mb = trimmedResidentMiB();
           runs.push_back(r);
-          if (csv.is_open()) writeCsvLine(csv, r, settings);
+          if (csv_file) writeCsvLine(csv_file->stream(), r, settings);
           done += 1.0;
           progress.update(done);
         }
@@ -534,6 +547,7 @@ int main(int argc, char** argv) {
         std::cout << "budget of " << budget_s << " s reached: " << flown_repeats << " of "
                   << repeats << " repeats flown\n";
       }
+      if (csv_file) csv_file->commit();
       printSpeedTable(runs, resolutions, speed_world, std::cout);
       std::cout << "outputs and renders in " << settings.out_dir << "\n";
       return int{kExitOk};
@@ -564,7 +578,7 @@ int main(int argc, char** argv) {
         r = flyOnce(settings, loaded[w].scenario, loaded[w].world, worlds[w], r, "", progress, done);
         r.rss_mb = trimmedResidentMiB();
         runs.push_back(r);
-        if (csv.is_open()) writeCsvLine(csv, r, settings);
+        if (csv_file) writeCsvLine(csv_file->stream(), r, settings);
         done += 1.0;
         progress.update(done);
       }
@@ -574,6 +588,7 @@ int main(int argc, char** argv) {
       std::cout << "budget of " << budget_s << " s reached: " << flown_seeds << " of " << seeds
                 << " seeds flown\n";
     }
+    if (csv_file) csv_file->commit();
     printSeedsTable(runs, worlds, best, best_source, first_seed, flown_seeds, std::cout);
     return int{kExitOk};
   });

@@ -6,6 +6,7 @@
 //       Mapper::insert, with the agreement of the occupied voxels;
 //   (c) the rope_map flight: wall time over simulated time.
 // Ends with one JSON log line holding the parameters and the figures.
+#include "cli_parse.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/errors.h"
 #include "rope/sim/explorer.h"
@@ -99,11 +100,14 @@ int main(int argc, char** argv) {
   int repeats = 7;
   app.add_option("--world", world_path, "scenario file (default worlds/env2.yaml)");
   app.add_flag("--quick", quick, "short run: 3 repeats, 40 sweeps of the route");
-  app.add_option("--repeats", repeats, "repeats per figure")->check(CLI::PositiveNumber);
-  CLI11_PARSE(app, argc, argv);
+  app.add_option("--repeats", repeats, "repeats per figure, in [1, 1000]");
+  if (const auto code = rope::sim::parseCommandLine(app, argc, argv, "rope_bench_perception")) {
+    return *code;
+  }
   if (quick) repeats = std::min(repeats, 3);
 
   return runMain("rope_bench_perception", [&] {
+    rope::sim::checkFlag(app, "--repeats", repeats, rope::sim::Range{1.0, 1000.0, ""});
     nlohmann::json log;
     log["world"] = world_path;
     log["repeats"] = repeats;

@@ -4,7 +4,10 @@
 #include "rope/planner/ompl_peer.h"
 #include "rope/planner/rrt_rope.h"
 #include "bench_stats.h"
+#include "cli_parse.h"
+#include "rope/sim/atomic_file.h"
 #include "rope/sim/cli.h"
+#include "rope/sim/limits.h"
 #include "rope/sim/errors.h"
 #include "rope/sim/planning_map.h"
 #include "rope/sim/scenario.h"
@@ -235,24 +238,26 @@ int main(int argc, char** argv) {
   app.add_option("--long-budget", long_budget_s, "budget of each extra InformedRRT* run, seconds")->capture_default_str();
   app.add_flag("--growth", growth, "growth mode: RRT-Rope over the depth worlds, fitted exponents");
   app.add_option("--growth-worlds", growth_text, "worlds of the growth mode")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = parseCommandLine(app, argc, argv, "rope_bench_planner")) return *code;
 
   return runMain("rope_bench_planner", [&]() {
+    // An earlier run's CSV goes first: a run that fails leaves none.
+    if (!csv_path.empty()) {
+      removeStaleOutputs(fs::path(csv_path).parent_path(), {fs::path(csv_path).filename().c_str()});
+    }
+    checkUnsignedFlag(app, "--seeds", 1'000'000);
+    checkUnsignedFlag(app, "--long-runs", 1'000'000);
     if (seeds == 0) throw InputError("", "--seeds", "0", "must be at least 1");
-    if (!std::isfinite(time_limit_s) || time_limit_s <= 0) {
-      throw InputError("", "--time-limit", std::to_string(time_limit_s), "must be positive");
-    }
-    if (!std::isfinite(anytime_budget_s) || anytime_budget_s <= 0) {
-      throw InputError("", "--anytime-budget", std::to_string(anytime_budget_s), "must be positive");
-    }
+    checkFlag(app, "--time-limit", time_limit_s, limits::kTimeLimit_s);
+    checkFlag(app, "--anytime-budget", anytime_budget_s, limits::kTimeLimit_s);
+    checkFlag(app, "--long-budget", long_budget_s, limits::kTimeLimit_s);
     std::vector<Method> methods;
     std::vector<double> deltas;
     for (const auto& d : splitList(deltas_text)) {
       char* end = nullptr;
       const double v = std::strtod(d.c_str(), &end);
-      if (end == d.c_str() || *end != '\0' || !std::isfinite(v) || v <= 0) {
-        throw InputError("", "--deltas", d, "must be positive numbers");
-      }
+      if (end == d.c_str() || *end != '\0') throw InputError("", "--deltas", d, "expected numbers");
+      checkRange(limits::kDelta_m, v, d, "", "--deltas");
       deltas.push_back(v);
     }
     std::vector<std::string> peers = splitList(peers_text);
@@ -273,10 +278,10 @@ int main(int argc, char** argv) {
     const fs::path bin_dir = fs::canonical("/proc/self/exe").parent_path();
     const auto world_names = splitList(growth ? growth_text : worlds_text);
 
-    std::ofstream csv;
-    if (!csv_path.empty()) {
-      csv.open(csv_path);
-      if (!csv) throw InputError(csv_path, "--csv", csv_path, "cannot write");
+    std::optional<AtomicFile> csv_file;
+    if (!csv_path.empty()) csv_file.emplace(csv_path);
+    std::ostream& csv = csv_file ? csv_file->stream() : std::cout;
+    if (csv_file) {
       csv << "world,method,planner,delta_m,seed,status,cost_m,cost_found_m,find_s,shorten_s,"
              "total_s,segment_checks,shorten_segment_checks,point_checks,samples,waypoints_found,"
              "waypoints,nodes_a_found,nodes_b_found,nodes_a,nodes_b,shortcuts,passes\n";
@@ -319,7 +324,7 @@ int main(int argc, char** argv) {
               how << m.label << " seed " << seed;
               best_how[name] = how.str();
             }
-            if (csv.is_open()) {
+            if (csv_file) {
               csv << name << "," << m.label << "," << m.planner << "," << m.delta_m << "," << seed
                   << "," << rope::planner::toString(r.status) << "," << s.cost_m << ","
                   << s.cost_found_m << "," << s.find_s << "," << s.shorten_s << ","
@@ -431,7 +436,8 @@ int main(int argc, char** argv) {
         j["map"] = map_name;
         j["map_fnv1a64"] = w_hash[name];
         fs::create_directories(best_dir);
-        std::ofstream(fs::path(best_dir) / (name + ".json")) << j.dump(2) << "\n";
+        writeFileAtomically((fs::path(best_dir) / (name + ".json")).string(),
+                            [&](std::ostream& out) { out << j.dump(2) << "\n"; });
         std::cout << "best-known updated: " << (fs::path(best_dir) / (name + ".json")).string() << "\n";
       }
     }
@@ -446,6 +452,7 @@ int main(int argc, char** argv) {
                 << ", medians): total time ~ length^" << logLogSlope(len, tot)
                 << ", segment checks ~ length^" << logLogSlope(len, seg) << "\n";
     }
+    if (csv_file) csv_file->commit();
     return int{kExitOk};
   });
 }

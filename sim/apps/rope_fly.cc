@@ -1,12 +1,15 @@
 // rope_fly: the closed-loop return-to-home scenario. Explores, maps, plans home with RRT-Rope on
 // the live map, flies home while scanning, checks every step against the true mesh, and writes
 // metrics.json, path.csv, trajectory.csv, map.bt, cloud.pcd, the renders and report.png in DIR.
+#include "cli_parse.h"
 #include "fly_outputs.h"
 
 #include "rope/planner/ompl_peer.h"
+#include "rope/sim/atomic_file.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/errors.h"
 #include "rope/sim/flight.h"
+#include "rope/sim/limits.h"
 #include "rope/sim/scenario.h"
 
 #include <CLI/CLI.hpp>
@@ -39,38 +42,50 @@ int main(int argc, char** argv) {
   std::string names;
   for (const auto& n : rope::planner::plannerNames()) names += (names.empty() ? "" : ", ") + n;
   app.add_option("--world", world_path, "scenario file (worlds/*.yaml)")->required();
-  app.add_option("--out", out_dir, "output directory")->required();
-  app.add_option("--seed", seed, "seed of the planner and the lidar noise (default: scenario's)");
+  app.add_option("--out", out_dir,
+                 "output directory (the outputs of an earlier run there are replaced, or removed "
+                 "when this run fails)")
+      ->required();
+  app.add_option("--seed", seed,
+                 "seed of the planner and the lidar noise, an integer in [0, 2^64 - 1] (default: "
+                 "scenario's)");
   app.add_option("--planner", planner_name, "one of: " + names)->capture_default_str();
-  app.add_option("--delta", delta_m, "RRT-Rope node spacing in metres (default: scenario's)");
+  app.add_option("--delta", delta_m,
+                 ranged("RRT-Rope node spacing (default: scenario's)", limits::kDelta_m));
   app.add_option("--time-limit", time_limit_s,
-                 "planning deadline per query in seconds (default: scenario's)");
+                 ranged("planning deadline per query (default: scenario's)", limits::kTimeLimit_s));
   app.add_option("--home", home_text,
                  "return to x,y,z instead of the scenario's home (take-off stays at home)");
-  app.add_option("--threads", threads, "lidar and mapping threads, 0 = all cores")
+  app.add_option("--threads", threads,
+                 ranged("lidar and mapping threads, 0 = all cores", limits::kThreads))
       ->capture_default_str();
-  app.add_option("--dt", dt_s, "control step in simulated seconds")->capture_default_str();
+  app.add_option("--dt", dt_s, ranged("control step in simulated seconds", limits::kControlDt_s))
+      ->capture_default_str();
   app.add_flag("--no-render", no_render, "skip the renders and report.png");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = parseCommandLine(app, argc, argv, "rope_fly")) return *code;
+
+  // A run that fails before its flight ends leaves a metrics.json saying why.
+  bool flown = false;
+  const auto on_failure = [&](const std::string& message, int code) {
+    if (!flown) writeFailureMetrics(out_dir, world_path, message, code);
+  };
 
   return runMain("rope_fly", [&]() {
-    LoadedScenario loaded = loadScenarioWithWorld(world_path);
+    removeFlightOutputs(out_dir);
+    checkUnsignedFlag(app, "--seed");
+    checkFlag(app, "--delta", delta_m.value_or(0.0), limits::kDelta_m);
+    checkFlag(app, "--time-limit", time_limit_s.value_or(0.0), limits::kTimeLimit_s);
+    checkFlag(app, "--threads", threads, limits::kThreads);
+    checkFlag(app, "--dt", dt_s, limits::kControlDt_s);
+    LoadedScenario loaded = [&] {
+      const Activity loading("loading the scenario " + world_path + " and its mesh");
+      return loadScenarioWithWorld(world_path);
+    }();
     Scenario& scenario = loaded.scenario;
     const MeshWorld& world = loaded.world;
     if (seed) scenario.planner.seed = *seed;
-    if (delta_m) {
-      if (!std::isfinite(*delta_m) || *delta_m <= 0.0) {
-        throw InputError("", "--delta", std::to_string(*delta_m), "must be positive and finite");
-      }
-      scenario.planner.delta_m = *delta_m;
-    }
-    if (time_limit_s) {
-      if (!std::isfinite(*time_limit_s) || *time_limit_s <= 0.0) {
-        throw InputError("", "--time-limit", std::to_string(*time_limit_s),
-                         "must be positive and finite");
-      }
-      scenario.planner.time_limit_s = *time_limit_s;
-    }
+    if (delta_m) scenario.planner.delta_m = *delta_m;
+    if (time_limit_s) scenario.planner.time_limit_s = *time_limit_s;
     std::optional<Eigen::Vector3d> return_goal;
     if (!home_text.empty()) {
       return_goal = parseVec3(home_text, "--home");
@@ -113,11 +128,27 @@ int main(int argc, char** argv) {
     const LidarCloud accumulated = cloud.result();
     FlyRun run{scenario, world,  *planner,    flight,
                report,   accumulated, out_dir, planner_name, world_path};
-    writeFlightOutputs(run, !no_render);
+    flown = true;  // from here on metrics.json is the flight's own
+    try {
+      writeFlightOutputs(run, !no_render);
+    } catch (const std::exception& e) {
+      // An output could not be written: the flight's metrics.json says so when it still can.
+      nlohmann::json metrics = flightMetrics(run);
+      metrics["success"] = false;
+      metrics["failure"] = e.what();
+      metrics["exit_code"] = int{kExitOutput};
+      try {
+        writeFileAtomically((std::filesystem::path(out_dir) / "metrics.json").string(),
+                            [&](std::ostream& out) { out << metrics.dump(2) << '\n'; });
+      } catch (const std::exception&) {
+        // metrics.json itself is what failed: the error line is all there is.
+      }
+      throw;
+    }
     printSummary(run, std::cout);
     if (!report.success) {
       std::cerr << "rope_fly: error: " << report.failure << '\n';
     }
     return report.exit_code;
-  });
+  }, on_failure);
 }

@@ -1,9 +1,13 @@
 // rope_map: flies a scenario's exploration route, scanning and mapping; writes DIR/map.bt,
 // DIR/cloud.pcd (accumulated, voxel-filtered) and DIR/map.json.
+#include "cli_parse.h"
+
+#include "rope/sim/atomic_file.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/cloud.h"
 #include "rope/sim/errors.h"
 #include "rope/sim/explorer.h"
+#include "rope/sim/limits.h"
 #include "rope/sim/scenario.h"
 
 #include <CLI/CLI.hpp>
@@ -12,7 +16,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 int main(int argc, char** argv) {
@@ -27,18 +30,44 @@ int main(int argc, char** argv) {
   bool audit = true;
   app.add_option("--world", world_path, "scenario file (worlds/*.yaml)")->required();
   app.add_option("--out", out_dir, "output directory")->required();
-  app.add_option("--threads", threads, "worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
+  app.add_option("--threads", threads, ranged("worker threads (0: all cores)", limits::kThreads));
   app.add_option("--max-sweeps", max_sweeps, "stop after this many sweeps (0: the whole route)");
-  app.add_option("--surface-samples", samples, "mesh surface samples for surface_coverage");
+  app.add_option("--surface-samples", samples,
+                 "mesh surface samples for surface_coverage, at most " +
+                     std::to_string(limits::kMaxSurfaceSamples))
+      ->capture_default_str();
   app.add_flag("!--no-audit", audit, "skip the audit against the true mesh");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = parseCommandLine(app, argc, argv, "rope_map")) return *code;
+
+  bool out_ready = false;
+  const auto write_json = [&](const nlohmann::json& doc) {
+    writeFileAtomically((std::filesystem::path(out_dir) / "map.json").string(),
+                        [&](std::ostream& out) { out << doc.dump(2) << '\n'; });
+  };
+  // A run that fails after the output folder exists leaves a map.json saying why.
+  const auto on_failure = [&](const std::string& message, int code) {
+    if (!out_ready) return;
+    write_json({{"world", world_path}, {"success", false}, {"error", message}, {"exit_code", code}});
+  };
 
   return runMain("rope_map", [&] {
-    LoadedScenario loaded = loadScenarioWithWorld(world_path);
+    const auto prepare = [&] {
+      removeStaleOutputs(out_dir, {"map.bt", "cloud.pcd", "map.json"});
+      out_ready = true;
+    };
+    if (std::error_code ec; std::filesystem::is_directory(out_dir, ec)) prepare();
+    checkFlag(app, "--threads", threads, limits::kThreads);
+    checkUnsignedFlag(app, "--max-sweeps");
+    checkUnsignedFlag(app, "--surface-samples", limits::kMaxSurfaceSamples);
+    LoadedScenario loaded = [&] {
+      const Activity loading("loading the scenario " + world_path + " and its mesh");
+      return loadScenarioWithWorld(world_path);
+    }();
     const Scenario& scenario = loaded.scenario;
     ExplorerOptions options = explorerOptions(scenario);
     options.threads = threads;
     createOutputDir(out_dir);
+    prepare();
     const std::filesystem::path dir(out_dir);
     Explorer explorer(loaded.world, options);
     CloudAccumulator cloud(scenario.map.resolution_m);
@@ -49,12 +78,20 @@ int main(int argc, char** argv) {
                            [&](double f) { progress.update(f, "flying"); }, max_sweeps);
       progress.finish();
     }
+    const MapVolumes volumes = mapVolumes(explorer.mapper().tree());
+    const LidarCloud filtered = cloud.result();
+    // An empty map is no map: nothing was seen (a route outside the cavity, a lidar that never
+    // returns); say so rather than report 0 m^3 as a success.
+    if (!(volumes.occupied_m3 + volumes.free_m3 > 0.0) || filtered.empty()) {
+      throw JobFailure("the map is empty (" + numberText(volumes.occupied_m3) +
+                               " m^3 occupied, " + numberText(volumes.free_m3) + " m^3 free, " +
+                               std::to_string(filtered.size()) + " cloud points after " +
+                               std::to_string(stats.sweeps) + " sweeps)");
+    }
     const auto t0 = std::chrono::steady_clock::now();
     explorer.mapper().save((dir / "map.bt").string());
-    const LidarCloud filtered = cloud.result();
     savePcd(filtered, (dir / "cloud.pcd").string());
     const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const MapVolumes volumes = mapVolumes(explorer.mapper().tree());
 
     nlohmann::json j;
     j["world"] = scenario.file;
@@ -90,10 +127,11 @@ int main(int argc, char** argv) {
       j["unknown_m3"] = nullptr;
       j["surface_coverage"] = nullptr;
     }
-    std::ofstream((dir / "map.json").string()) << j.dump(2) << '\n';
+    j["success"] = true;
+    write_json(j);
     for (const auto& [key, value] : j.items()) {
       std::printf("%s: %s\n", key.c_str(), value.dump().c_str());
     }
     return static_cast<int>(kExitOk);
-  });
+  }, on_failure);
 }

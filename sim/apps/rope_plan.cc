@@ -1,8 +1,12 @@
 // rope_plan: plans a path on a binary OctoMap with RRT-Rope or one of its peers, and writes
 // DIR/path.csv (x,y,z) and DIR/plan.json.
+#include "cli_parse.h"
+
 #include "rope/planner/ompl_peer.h"
+#include "rope/sim/atomic_file.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/errors.h"
+#include "rope/sim/limits.h"
 #include "rope/sim/planning_map.h"
 
 #include <CLI/CLI.hpp>
@@ -64,35 +68,55 @@ int main(int argc, char** argv) {
   app.add_option("--map", map_path, "binary OctoMap (.bt)")->required();
   app.add_option("--start", start_text, "start x,y,z in metres")->required();
   app.add_option("--goal", goal_text, "goal x,y,z in metres")->required();
-  app.add_option("--radius", radius_m, "UAV radius in metres")->capture_default_str();
-  app.add_option("--margin", margin_m, "safety margin in metres")->capture_default_str();
-  app.add_option("--delta", delta_m, "RRT-Rope intermediate node spacing in metres")
+  app.add_option("--radius", radius_m, ranged("UAV radius", limits::kRadius_m))
       ->capture_default_str();
-  app.add_option("--seed", seed, "planner seed")->capture_default_str();
+  app.add_option("--margin", margin_m, ranged("safety margin", limits::kMargin_m))
+      ->capture_default_str();
+  app.add_option("--delta", delta_m,
+                 ranged("RRT-Rope intermediate node spacing", limits::kDelta_m))
+      ->capture_default_str();
+  app.add_option("--seed", seed, "planner seed, an integer in [0, 2^64 - 1]")->capture_default_str();
   app.add_option("--planner", planner_name, "one of: " + names)->capture_default_str();
   app.add_option("--time-limit", time_limit_s,
-                 "deadline in seconds (the budget of the anytime OMPL planners)")
+                 ranged("deadline (the budget of the anytime OMPL planners)",
+                        limits::kTimeLimit_s))
       ->capture_default_str();
   app.add_flag("--unknown-free", unknown_free, "treat unknown map space as free");
-  app.add_option("--out", out_dir, "output directory")->required();
-  CLI11_PARSE(app, argc, argv);
+  app.add_option("--out", out_dir,
+                 "output directory (path.csv and plan.json of an earlier run are replaced, or "
+                 "removed when this run fails)")
+      ->required();
+  if (const auto code = parseCommandLine(app, argc, argv, "rope_plan")) return *code;
+
+  bool out_ready = false;
+  nlohmann::json j;  // plan.json, filled as the run goes
+  const auto write_plan = [&](const nlohmann::json& doc) {
+    writeFileAtomically((std::filesystem::path(out_dir) / "plan.json").string(),
+                        [&](std::ostream& out) { out << doc.dump(2) << "\n"; });
+  };
+  // A run that fails after the output folder exists leaves a plan.json saying why.
+  const auto on_failure = [&](const std::string& message, int code) {
+    if (!out_ready) return;
+    nlohmann::json doc = j;
+    doc["status"] = "error";
+    doc["error"] = message;
+    doc["exit_code"] = code;
+    write_plan(doc);
+  };
 
   return runMain("rope_plan", [&]() {
+    // An earlier run's outputs go first, so that whatever fails below leaves none of them.
+    if (std::error_code ec; std::filesystem::is_directory(out_dir, ec)) {
+      removeStaleOutputs(out_dir, {"path.csv", "plan.json"});
+      out_ready = true;
+    }
     const Vec3 start = parseVec3(start_text, "--start");
     const Vec3 goal = parseVec3(goal_text, "--goal");
-    if (!std::isfinite(delta_m) || delta_m <= 0.0) {
-      throw InputError("", "--delta", std::to_string(delta_m), "must be positive and finite");
-    }
-    if (!std::isfinite(time_limit_s) || time_limit_s <= 0.0) {
-      throw InputError("", "--time-limit", std::to_string(time_limit_s),
-                       "must be positive and finite");
-    }
-    if (!std::isfinite(radius_m) || radius_m <= 0.0) {
-      throw InputError("", "--radius", std::to_string(radius_m), "must be positive and finite");
-    }
-    if (!std::isfinite(margin_m) || margin_m < 0.0) {
-      throw InputError("", "--margin", std::to_string(margin_m), "must be >= 0 and finite");
-    }
+    checkFlag(app, "--delta", delta_m, limits::kDelta_m);
+    checkFlag(app, "--time-limit", time_limit_s, limits::kTimeLimit_s);
+    checkFlag(app, "--radius", radius_m, limits::kRadius_m);
+    checkFlag(app, "--margin", margin_m, limits::kMargin_m);
+    checkUnsignedFlag(app, "--seed");
     std::unique_ptr<rope::planner::Planner> planner;
     try {
       planner = rope::planner::makePlanner(planner_name, {delta_m, seed});
@@ -100,20 +124,8 @@ int main(int argc, char** argv) {
       throw InputError("", "--planner", planner_name, "unknown planner (known: " + names + ")");
     }
     createOutputDir(out_dir);
-
-    PlanningMapOptions map_options;
-    map_options.radius_m = radius_m;
-    map_options.margin_m = margin_m;
-    map_options.unknown_is_blocked = !unknown_free;
-    const auto map = PlanningMap::load(map_path, map_options);
-    const rope::planner::CollisionChecker& checker = *map;
-
-    const auto termination = rope::planner::TerminationCondition::afterSeconds(time_limit_s);
-    const rope::planner::PlanResult r = planner->solve(checker, start, goal, termination);
-    const auto& s = r.stats;
-
-    nlohmann::json j;
-    j["status"] = rope::planner::toString(r.status);
+    removeStaleOutputs(out_dir, {"path.csv", "plan.json"});
+    out_ready = true;
     j["planner"] = planner_name;
     j["map"] = map_path;
     j["start"] = vec(start);
@@ -123,6 +135,22 @@ int main(int argc, char** argv) {
     j["delta_m"] = delta_m;
     j["seed"] = seed;
     j["time_limit_s"] = time_limit_s;
+
+    PlanningMapOptions map_options;
+    map_options.radius_m = radius_m;
+    map_options.margin_m = margin_m;
+    map_options.unknown_is_blocked = !unknown_free;
+    const auto map = [&] {
+      const Activity loading("loading the OctoMap " + map_path + " into the planning map");
+      return PlanningMap::load(map_path, map_options);
+    }();
+    const rope::planner::CollisionChecker& checker = *map;
+
+    const auto termination = rope::planner::TerminationCondition::afterSeconds(time_limit_s);
+    const rope::planner::PlanResult r = planner->solve(checker, start, goal, termination);
+    const auto& s = r.stats;
+
+    j["status"] = rope::planner::toString(r.status);
     j["cost_m"] = r.status == PlannerStatus::kExact ? s.cost_m : 0.0;
     j["cost_found_m"] = s.cost_found_m;
     j["find_s"] = s.find_s;
@@ -143,34 +171,49 @@ int main(int argc, char** argv) {
     j["shorten_passes"] = s.shorten_passes;
     j["map_resolution_m"] = map->resolution_m();
     if (const auto ompl_seed = rope::planner::fixedOmplSeed()) j["ompl_global_seed"] = *ompl_seed;
-    std::ofstream(std::filesystem::path(out_dir) / "plan.json") << j.dump(2) << "\n";
 
     std::cout << "planner: " << planner_name << "\nstatus: " << j["status"].get<std::string>()
               << "\n";
+    std::string error;
+    int code = kExitOk;
     switch (r.status) {
       case PlannerStatus::kExact: break;
       case PlannerStatus::kInvalidStart:
-        std::cerr << "rope_plan: error: --start " << text(start) << " " << whyInvalid(checker, start)
-                  << "\n";
-        return int{kExitInvalidStart};
+        error = "--start " + text(start) + " " + whyInvalid(checker, start);
+        code = kExitInvalidStart;
+        break;
       case PlannerStatus::kInvalidGoal:
-        std::cerr << "rope_plan: error: --goal " << text(goal) << " " << whyInvalid(checker, goal)
-                  << "\n";
-        return int{kExitInvalidGoal};
+        error = "--goal " + text(goal) + " " + whyInvalid(checker, goal);
+        code = kExitInvalidGoal;
+        break;
       case PlannerStatus::kTimeout:
-        std::cerr << "rope_plan: error: no path found within --time-limit " << time_limit_s
-                  << " s\n";
-        return int{kExitNoPath};
+        error = "no path found within --time-limit " +
+                (app.count("--time-limit") > 0 ? written(app, "--time-limit")
+                                               : numberText(time_limit_s)) +
+                " s";
+        code = kExitNoPath;
+        break;
       case PlannerStatus::kUncertified:
-        std::cerr << "rope_plan: error: the path found failed the exact segment re-check\n";
-        return int{kExitFailure};
+        error = "the path found failed the exact segment re-check";
+        code = kExitFailure;
+        break;
     }
-    {
-      std::ofstream csv(std::filesystem::path(out_dir) / "path.csv");
-      csv << "x,y,z\n" << std::setprecision(std::numeric_limits<double>::max_digits10);
-      for (const auto& p : r.path) csv << p.x() << "," << p.y() << "," << p.z() << "\n";
-      if (!csv) throw InputError("", "--out", out_dir, "cannot write path.csv");
+    j["exit_code"] = code;
+    if (code != kExitOk) {
+      j["error"] = error;
+      write_plan(j);
+      std::cerr << "rope_plan: error: " << error << "\n";
+      return code;
     }
+    writeFileAtomically((std::filesystem::path(out_dir) / "path.csv").string(),
+                        [&](std::ostream& csv) {
+                          csv << "x,y,z\n"
+                              << std::setprecision(std::numeric_limits<double>::max_digits10);
+                          for (const auto& p : r.path) {
+                            csv << p.x() << "," << p.y() << "," << p.z() << "\n";
+                          }
+                        });
+    write_plan(j);
     std::cout << std::setprecision(6) << "cost_m: " << s.cost_m << "\ncost_found_m: "
               << s.cost_found_m << "\nfind_s: " << s.find_s << "\nshorten_s: " << s.shorten_s
               << "\nwaypoints: " << s.waypoints << "\nwaypoints_found: " << s.waypoints_found
@@ -178,5 +221,5 @@ int main(int argc, char** argv) {
               << "\nsegment_checks: " << s.segment_checks << "\npoint_checks: " << s.point_checks
               << "\nout: " << out_dir << "\n";
     return int{kExitOk};
-  });
+  }, on_failure);
 }

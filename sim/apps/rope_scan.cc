@@ -1,9 +1,13 @@
 // rope_scan: one lidar sweep from a pose in a scenario's world; writes DIR/scan.pcd and prints the
 // ray count, the returns and the rays per second.
+#include "cli_parse.h"
+
+#include "rope/sim/atomic_file.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/cloud.h"
 #include "rope/sim/errors.h"
 #include "rope/sim/explorer.h"
+#include "rope/sim/limits.h"
 #include "rope/sim/scenario.h"
 
 #include <CLI/CLI.hpp>
@@ -25,11 +29,18 @@ int main(int argc, char** argv) {
   app.add_option("--pose", pose_text, "UAV position x,y,z[,yaw_deg] in metres (default: home)");
   app.add_option("--lidar", preset, "lidar preset: os1-64, os1-128, vlp-16 (default: the scenario's)");
   app.add_option("--out", out_dir, "output directory")->required();
-  app.add_option("--threads", threads, "worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
-  CLI11_PARSE(app, argc, argv);
+  app.add_option("--threads", threads, ranged("worker threads (0: all cores)", limits::kThreads));
+  if (const auto code = parseCommandLine(app, argc, argv, "rope_scan")) return *code;
 
   return runMain("rope_scan", [&] {
-    LoadedScenario loaded = loadScenarioWithWorld(world_path);
+    if (std::error_code ec; std::filesystem::is_directory(out_dir, ec)) {
+      removeStaleOutputs(out_dir, {"scan.pcd"});
+    }
+    checkFlag(app, "--threads", threads, limits::kThreads);
+    LoadedScenario loaded = [&] {
+      const Activity loading("loading the scenario " + world_path + " and its mesh");
+      return loadScenarioWithWorld(world_path);
+    }();
     const Scenario& scenario = loaded.scenario;
     const MeshWorld& world = loaded.world;
     ExplorerOptions options = explorerOptions(scenario);
@@ -48,6 +59,9 @@ int main(int argc, char** argv) {
       const auto v = parseDoubles(pose_text, "--pose", 3, 4);
       position = {v[0], v[1], v[2]};
       if (v.size() == 4) yaw_deg = v[3];
+      if (std::abs(yaw_deg) > 360.0) {
+        throw InputError("", "--pose", pose_text, "yaw_deg must be in [-360, 360] degrees");
+      }
       if (!world.bounds().contains(position)) {
         throw InputError("", "--pose", pose_text, "outside the world's bounds");
       }

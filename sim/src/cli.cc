@@ -1,5 +1,6 @@
 #include "rope/sim/cli.h"
 
+#include "rope/sim/atomic_file.h"
 #include "rope/sim/errors.h"
 
 #include <unistd.h>
@@ -8,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <new>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -57,16 +59,65 @@ void createOutputDir(const std::string& dir, const std::string& flag) {
   }
 }
 
-int runMain(const std::string& prog, const std::function<int()>& body) {
+namespace {
+thread_local const Activity* g_activity = nullptr;
+thread_local std::string g_unwound;  // the innermost activity an exception left
+}  // namespace
+
+Activity::Activity(std::string what)
+    : what_(std::move(what)), outer_(g_activity), uncaught_(std::uncaught_exceptions()) {
+  g_activity = this;
+  g_unwound.clear();
+}
+
+Activity::~Activity() {
+  if (std::uncaught_exceptions() > uncaught_ && g_unwound.empty()) g_unwound = what_;
+  g_activity = outer_;
+}
+
+std::string Activity::current() {
+  if (g_activity != nullptr) return g_activity->what_;
+  return g_unwound.empty() ? "running" : g_unwound;
+}
+
+std::string exitCodesHelp() {
+  return "Exit codes: 0 done; 1 the job ran but failed (e.g. a flight with contact); 2 bad command "
+         "line; 3 unreadable or invalid input file or value; 4 start in collision or outside the "
+         "map; 5 goal in collision or outside the map; 6 no path before the deadline; 7 an output "
+         "could not be written; 70 internal error.";
+}
+
+int runMain(const std::string& prog, const std::function<int()>& body,
+            const FailureWriter& on_failure) {
+  std::string message;
+  int code = kExitInternal;
   try {
     return body();
   } catch (const InputError& e) {
-    std::cerr << prog << ": error: " << e.what() << '\n';
-    return kExitBadInput;
+    message = e.what();
+    code = kExitBadInput;
+  } catch (const JobFailure& e) {
+    message = e.what();
+    code = e.exit_code();
+  } catch (const OutputError& e) {
+    message = e.what();
+    code = kExitOutput;
+  } catch (const std::bad_alloc&) {
+    message = "out of memory while " + Activity::current();
+    code = kExitInternal;
   } catch (const std::exception& e) {
-    std::cerr << prog << ": error: " << e.what() << '\n';
-    return kExitInternal;
+    message = e.what();
+    code = kExitInternal;
   }
+  std::cerr << prog << ": error: " << message << '\n';
+  if (on_failure) {
+    try {
+      on_failure(message, code);
+    } catch (const std::exception& e) {
+      std::cerr << prog << ": error: " << e.what() << '\n';
+    }
+  }
+  return code;
 }
 
 Progress::Progress(std::string label, double total)

@@ -1,5 +1,6 @@
 #include "rope/sim/cloud.h"
 
+#include "rope/sim/atomic_file.h"
 #include "rope/sim/errors.h"
 
 #include <pcl/filters/impl/voxel_grid.hpp>
@@ -57,13 +58,15 @@ void savePcd(const LidarCloud& cloud, const std::string& path) {
   copy.width = static_cast<std::uint32_t>(copy.size());
   copy.height = 1;
   if (copy.empty()) throw InputError(path, "cloud", "0 points", "nothing to write");
-  int status = -1;
-  try {
-    status = pcl::io::savePCDFileBinary(path, copy);
-  } catch (const pcl::PCLException& e) {
-    throw InputError(path, "cloud", "", std::string("cannot write the PCD file: ") + e.what());
-  }
-  if (status != 0) throw InputError(path, "cloud", "", "cannot write the PCD file");
+  writeFileAtomicallyByName(path, [&](const std::string& temp) {
+    int status = -1;
+    try {
+      status = pcl::io::savePCDFileBinary(temp, copy);
+    } catch (const pcl::PCLException& e) {
+      throw OutputError(path, std::string("cannot write the PCD file: ") + e.what());
+    }
+    return status == 0;
+  });
 }
 
 LidarCloud loadPcd(const std::string& path) {

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -275,9 +276,32 @@ FlightReport Flight::run(const std::function<void(const FlightProgress&)>& progr
           ? m.options.survey_s
           : std::max(m.explorer.lidar().period_s(),
                      s.lidar.mount_spin_rate_hz > 0.0 ? 1.0 / s.lidar.mount_spin_rate_hz : 0.0);
+  // The simulated time is capped (max_mission_time_s) in every loop below; a mission that cannot
+  // fit in the cap at all (a crawling speed, a mount that turns once a day) fails before flying.
+  {
+    double route_m = 0.0;
+    Eigen::Vector3d prev = s.home;
+    for (const auto& p : s.route) {
+      route_m += (p - prev).norm();
+      prev = p;
+    }
+    route_m += (s.mission_end - prev).norm();
+    const double at_least_s = route_m / s.uav.speed_mps + 2.0 * survey_s;
+    if (!(at_least_s <= m.options.max_mission_time_s)) {
+      std::ostringstream why;
+      why << "the exploration alone takes at least " << at_least_s << " s of simulated time ("
+          << route_m << " m at uav.speed_mps = " << s.uav.speed_mps << " m/s and two surveys of "
+          << survey_s << " s), more than the mission cap of " << m.options.max_mission_time_s
+          << " s";
+      m.fail(kExitFailure, why.str());
+      notify(t, "done", 1.0);
+      m.report.timing.wall_s = secondsSince(wall0);
+      return m.report;
+    }
+  }
   const auto hover = [&](const Eigen::Vector3d& p, const char* phase) {
     const double until = t + survey_s;
-    while (t + 1e-12 < until) {
+    while (t + 1e-12 < until && t <= m.options.max_mission_time_s) {
       t += dt;
       m.record(t, p);
       m.scanUntil(t);
@@ -365,8 +389,9 @@ FlightReport Flight::run(const std::function<void(const FlightProgress&)>& progr
     }
   }
   if (timed_out) {
-    m.fail(kExitFailure, "the mission exceeded " + std::to_string(m.options.max_mission_time_s) +
-                             " s of simulated time");
+    std::ostringstream why;
+    why << "the mission exceeded " << m.options.max_mission_time_s << " s of simulated time";
+    m.fail(kExitFailure, why.str());
   }
   m.report.flight_time_s = t;
   if (m.report.collisions > 0) {

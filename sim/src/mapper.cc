@@ -1,5 +1,6 @@
 #include "rope/sim/mapper.h"
 
+#include "rope/sim/atomic_file.h"
 #include "rope/sim/errors.h"
 
 #include <tbb/blocked_range.h>
@@ -190,10 +191,9 @@ Mapper::~Mapper() = default;
 const octomap::OcTree& Mapper::tree() const { return *tree_; }
 
 void Mapper::save(const std::string& bt_path) const {
-  std::ofstream out(bt_path, std::ios::binary);
-  if (!out || !tree_->writeBinaryConst(out)) {
-    throw InputError(bt_path, "map", "", "cannot write the OctoMap file");
-  }
+  writeFileAtomically(bt_path, [&](std::ostream& out) {
+    if (!tree_->writeBinaryConst(out)) throw OutputError(bt_path, "cannot write the OctoMap file");
+  });
 }
 
 InsertStats Mapper::insert(const Sweep& sweep) {

@@ -1,6 +1,8 @@
 #include "rope/sim/mesh.h"
 
+#include "rope/sim/atomic_file.h"
 #include "rope/sim/errors.h"
+#include "rope/sim/limits.h"
 
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
@@ -13,6 +15,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <new>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -44,27 +48,82 @@ std::string metaString(const aiMetadata* meta, const char* key) {
   return {};
 }
 
-void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent,
+// Merges every mesh of the node tree into `out` with its node transform. Walks the tree with an
+// explicit stack (a crafted file cannot overflow the call stack) and checks every index before it
+// is used: the node's mesh ids, each face's vertex ids, and the caps on the merged size.
+void collect(const aiScene& scene, const aiMatrix4x4& fix, const std::string& path,
              TriangleMesh& out) {
-  const aiMatrix4x4 m = parent * node.mTransformation;
-  for (unsigned k = 0; k < node.mNumMeshes; ++k) {
-    const aiMesh& mesh = *scene.mMeshes[node.mMeshes[k]];
-    const int base = static_cast<int>(out.vertices.size());
-    for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
-      const aiVector3D p = m * mesh.mVertices[v];
-      out.vertices.emplace_back(p.x, p.y, p.z);
+  struct Item {
+    const aiNode* node;
+    aiMatrix4x4 parent;
+  };
+  std::vector<Item> stack{{scene.mRootNode, fix}};
+  std::size_t visited = 0;
+  while (!stack.empty()) {
+    const Item item = stack.back();
+    stack.pop_back();
+    if (item.node == nullptr) throw InputError(path, "node", "", "mesh file has a null scene node");
+    if (++visited > limits::kMaxMeshTriangles) {
+      throw InputError(path, "nodes", std::to_string(visited), "mesh file has too many scene nodes");
     }
-    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
-      const aiFace& face = mesh.mFaces[f];
-      if (face.mNumIndices != 3) continue;
-      out.triangles.emplace_back(base + static_cast<int>(face.mIndices[0]),
-                                 base + static_cast<int>(face.mIndices[1]),
-                                 base + static_cast<int>(face.mIndices[2]));
+    const aiNode& node = *item.node;
+    const aiMatrix4x4 m = item.parent * node.mTransformation;
+    for (unsigned k = 0; k < node.mNumMeshes; ++k) {
+      const unsigned id = node.mMeshes[k];
+      if (id >= scene.mNumMeshes || scene.mMeshes[id] == nullptr) {
+        throw InputError(path, "node mesh index", std::to_string(id),
+                         "out of range (the file has " + std::to_string(scene.mNumMeshes) +
+                             " meshes)");
+      }
+      const aiMesh& mesh = *scene.mMeshes[id];
+      const std::size_t nv = mesh.mNumVertices;
+      if (nv > 0 && mesh.mVertices == nullptr) {
+        throw InputError(path, "vertices", "", "mesh file has a mesh without vertex data");
+      }
+      if (out.vertices.size() + nv > limits::kMaxMeshVertices) {
+        throw InputError(path, "vertices", std::to_string(out.vertices.size() + nv),
+                         "more than the limit of " + std::to_string(limits::kMaxMeshVertices) +
+                             " vertices");
+      }
+      if (out.triangles.size() + mesh.mNumFaces > limits::kMaxMeshTriangles) {
+        throw InputError(path, "faces", std::to_string(out.triangles.size() + mesh.mNumFaces),
+                         "more than the limit of " + std::to_string(limits::kMaxMeshTriangles) +
+                             " triangles");
+      }
+      const int base = static_cast<int>(out.vertices.size());
+      out.vertices.reserve(out.vertices.size() + nv);
+      for (std::size_t v = 0; v < nv; ++v) {
+        const aiVector3D p = m * mesh.mVertices[v];
+        out.vertices.emplace_back(p.x, p.y, p.z);
+      }
+      if (mesh.mNumFaces > 0 && mesh.mFaces == nullptr) {
+        throw InputError(path, "faces", "", "mesh file has a mesh without face data");
+      }
+      for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+        const aiFace& face = mesh.mFaces[f];
+        if (face.mNumIndices != 3) continue;
+        if (face.mIndices == nullptr) {
+          throw InputError(path, "face " + std::to_string(f), "", "face without vertex indices");
+        }
+        Eigen::Vector3i t;
+        for (int c = 0; c < 3; ++c) {
+          const unsigned index = face.mIndices[c];
+          if (index >= nv) {
+            throw InputError(path, "face " + std::to_string(f), std::to_string(index),
+                             "vertex index out of range (the mesh has " + std::to_string(nv) +
+                                 " vertices)");
+          }
+          t[c] = base + static_cast<int>(index);
+        }
+        out.triangles.push_back(t);
+      }
     }
+    if (node.mNumChildren > 0 && node.mChildren == nullptr) {
+      throw InputError(path, "node", "", "mesh file has a scene node without its children");
+    }
+    for (unsigned c = node.mNumChildren; c-- > 0;) stack.push_back({node.mChildren[c], m});
   }
-  for (unsigned c = 0; c < node.mNumChildren; ++c) collect(scene, *node.mChildren[c], m, out);
 }
-
 }  // namespace
 
 Eigen::AlignedBox3d TriangleMesh::bounds() const {
@@ -120,7 +179,100 @@ double enclosedVolume_m3(const TriangleMesh& mesh) {
   return -six_v / 6.0;  // outward-facing triangles give a positive sum
 }
 
-TriangleMesh loadMesh(const std::string& path) {
+namespace {
+
+// Byte size of a PLY scalar type, 0 for an unknown one.
+std::size_t plyTypeBytes(const std::string& t) {
+  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+  if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32") {
+    return 4;
+  }
+  if (t == "double" || t == "float64") return 8;
+  return 0;
+}
+
+// assimp sizes its arrays from a PLY header's element counts before reading a byte of them: a
+// header that promises 10^8 faces in a 1.5 MB file costs 30 s and 1.5 GB. Checks the counts
+// against the caps and against what the rest of the file can hold (each element takes at least
+// its fixed-size properties and list counts in binary, two characters a property in ASCII).
+void checkPlyHeader(const std::string& path, std::uintmax_t file_bytes) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  if (!std::getline(in, line) || (line != "ply" && line != "ply\r")) return;  // not PLY
+  bool ascii = false;
+  struct Element {
+    std::string name;
+    std::uint64_t count = 0;
+    std::size_t min_bytes = 0;
+    std::size_t properties = 0;
+  };
+  std::vector<Element> elements;
+  std::size_t header_bytes = line.size() + 1;
+  for (int lines = 0; std::getline(in, line); ++lines) {
+    header_bytes += line.size() + 1;
+    if (lines > 10'000 || header_bytes > (1U << 20)) {
+      throw InputError(path, "header", "", "PLY header without end_header in its first 1 MB");
+    }
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    if (key == "end_header") {
+      const std::uintmax_t left = file_bytes > header_bytes ? file_bytes - header_bytes : 0;
+      std::uintmax_t need = 0;
+      for (const Element& e : elements) {
+        const std::size_t per = ascii ? 2 * std::max<std::size_t>(e.properties, 1) : e.min_bytes;
+        if (per > 0 && e.count > (left + per) / per) {
+          throw InputError(path, "element " + e.name, std::to_string(e.count),
+                           "the PLY header declares more elements than the file's " +
+                               std::to_string(left) + " bytes of data can hold");
+        }
+        need += e.count * per;
+      }
+      if (need > left) {
+        throw InputError(path, "header", "", "the PLY header declares more data than the file's " +
+                                                 std::to_string(left) + " bytes hold");
+      }
+      return;
+    }
+    if (key == "format") {
+      std::string f;
+      words >> f;
+      ascii = f == "ascii";
+    } else if (key == "element") {
+      Element e;
+      std::string count;
+      words >> e.name >> count;
+      if (count.empty() || count.find_first_not_of("0123456789") != std::string::npos ||
+          count.size() > 12) {
+        throw InputError(path, "element " + e.name, count, "expected an element count");
+      }
+      e.count = std::stoull(count);
+      const bool face = e.name == "face" || e.name == "tristrips";
+      const std::uint64_t cap = face ? limits::kMaxMeshTriangles : limits::kMaxMeshVertices;
+      if (e.count > cap) {
+        throw InputError(path, "element " + e.name, count,
+                         "more than the limit of " + std::to_string(cap));
+      }
+      elements.push_back(e);
+    } else if (key == "property" && !elements.empty()) {
+      std::string type;
+      words >> type;
+      Element& e = elements.back();
+      ++e.properties;
+      if (type == "list") {
+        std::string count_type;
+        words >> count_type;
+        e.min_bytes += plyTypeBytes(count_type);
+      } else {
+        e.min_bytes += plyTypeBytes(type);
+      }
+    }
+  }
+}
+
+TriangleMesh readMesh(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path, "", "", "mesh file not found");
   if (std::filesystem::is_directory(path, ec)) {
@@ -130,14 +282,27 @@ TriangleMesh loadMesh(const std::string& path) {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw InputError(path, "", "", "mesh file cannot be opened for reading");
   }
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > limits::kMaxMeshFileBytes) {
+    throw InputError(path, "", std::to_string(bytes) + " bytes",
+                     "mesh file larger than the limit of " +
+                         std::to_string(limits::kMaxMeshFileBytes) + " bytes");
+  }
+  if (!ec) checkPlyHeader(path, bytes);
   Assimp::Importer importer;
   // Keep only triangles; COLLADA's unit is applied by assimp (not ignored).
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  // ValidateDataStructure runs before every other step (assimp's Importer::ReadFile): a face index
+  // out of range (a damaged file) fails the import here instead of crashing the post-processing.
   const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
+      path, aiProcess_ValidateDataStructure | aiProcess_Triangulate |
+                aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
   if (scene == nullptr || scene->mRootNode == nullptr) {
     throw InputError(path, "", "", std::string("mesh file cannot be read: ") +
                                        importer.GetErrorString());
+  }
+  if (scene->mNumMeshes > 0 && scene->mMeshes == nullptr) {
+    throw InputError(path, "", "", "mesh file has no mesh data");
   }
 
   // The scene's frame -> metres, Z up.
@@ -154,7 +319,7 @@ TriangleMesh loadMesh(const std::string& path) {
   } else if (metaNumber(scene->mMetaData, "UpAxis", up_axis)) {
     double sign = 1.0;
     metaNumber(scene->mMetaData, "UpAxisSign", sign);
-    const int axis = static_cast<int>(up_axis);
+    const int axis = up_axis == 0.0 ? 0 : up_axis == 1.0 ? 1 : 2;  // no cast of an unchecked double
     const float s = sign < 0.0 ? -1.0F : 1.0F;
     if (axis == 1) {
       fix = aiMatrix4x4(1, 0, 0, 0, 0, 0, -s, 0, 0, s, 0, 0, 0, 0, 0, 1);
@@ -165,8 +330,8 @@ TriangleMesh loadMesh(const std::string& path) {
     }
     double unit = 0.0;
     // FBX: UnitScaleFactor is centimetres per file unit.
-    if (metaNumber(scene->mMetaData, "UnitScaleFactor", unit) && unit > 0.0 &&
-        format.find("FBX") != std::string::npos) {
+    if (metaNumber(scene->mMetaData, "UnitScaleFactor", unit) && std::isfinite(unit) &&
+        unit > 0.0 && format.find("FBX") != std::string::npos) {
       aiMatrix4x4 scale;
       aiMatrix4x4::Scaling(aiVector3D(static_cast<float>(unit / 100.0)), scale);
       fix = fix * scale;
@@ -174,7 +339,7 @@ TriangleMesh loadMesh(const std::string& path) {
   }
 
   TriangleMesh mesh;
-  collect(*scene, *scene->mRootNode, fix, mesh);
+  collect(*scene, fix, path, mesh);
   if (mesh.triangles.empty()) throw InputError(path, "", "", "mesh file has no triangles");
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     if (!mesh.vertices[i].allFinite()) {
@@ -182,6 +347,20 @@ TriangleMesh loadMesh(const std::string& path) {
     }
   }
   return mesh;
+}
+
+}  // namespace
+
+TriangleMesh loadMesh(const std::string& path) {
+  try {
+    return readMesh(path);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::bad_alloc&) {
+    throw InputError(path, "", "", "out of memory while loading the mesh");
+  } catch (const std::exception& e) {
+    throw InputError(path, "", "", std::string("mesh file cannot be read: ") + e.what());
+  }
 }
 
 void savePly(const TriangleMesh& mesh, const std::string& path) {
@@ -194,24 +373,22 @@ void savePly(const TriangleMesh& mesh, const std::string& path) {
       }
     }
   }
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw InputError(path, "", "", "cannot open the PLY file for writing");
-  out << "ply\nformat binary_little_endian 1.0\ncomment rope stope mesh, metres, Z up\n"
-      << "element vertex " << nv << "\nproperty float x\nproperty float y\nproperty float z\n"
-      << "element face " << mesh.triangles.size() << "\nproperty list uchar int vertex_indices\n"
-      << "end_header\n";
-  std::string buf;
-  buf.resize(nv * 12);
-  for (std::size_t i = 0; i < nv; ++i) std::memcpy(&buf[i * 12], mesh.vertices[i].data(), 12);
-  out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
-  buf.resize(mesh.triangles.size() * 13);
-  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
-    buf[i * 13] = 3;
-    std::memcpy(&buf[i * 13 + 1], mesh.triangles[i].data(), 12);
-  }
-  out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
-  out.close();
-  if (!out) throw InputError(path, "", "", "failed to write the PLY file");
+  writeFileAtomically(path, [&](std::ostream& out) {
+    out << "ply\nformat binary_little_endian 1.0\ncomment rope stope mesh, metres, Z up\n"
+        << "element vertex " << nv << "\nproperty float x\nproperty float y\nproperty float z\n"
+        << "element face " << mesh.triangles.size() << "\nproperty list uchar int vertex_indices\n"
+        << "end_header\n";
+    std::string buf;
+    buf.resize(nv * 12);
+    for (std::size_t i = 0; i < nv; ++i) std::memcpy(&buf[i * 12], mesh.vertices[i].data(), 12);
+    out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
+    buf.resize(mesh.triangles.size() * 13);
+    for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+      buf[i * 13] = 3;
+      std::memcpy(&buf[i * 13 + 1], mesh.triangles[i].data(), 12);
+    }
+    out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
+  });
 }
 
 }  // namespace rope::sim

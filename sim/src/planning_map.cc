@@ -1,6 +1,8 @@
 #include "rope/sim/planning_map.h"
 
 #include "rope/sim/errors.h"
+#include "rope/sim/limits.h"
+#include "rope/sim/octree_file.h"
 
 #include <octomap/OcTree.h>
 #include <tbb/blocked_range.h>
@@ -97,9 +99,10 @@ PlanningMap::PlanningMap(const octomap::OcTree& tree, PlanningMapOptions options
   if (inner.minCoeff() <= 0) throw InputError("", "map", "", "the OcTree has no extent");
   dims_ = inner + Eigen::Vector3i::Constant(2 * pad_);
   const double cells = static_cast<double>(dims_.x()) * dims_.y() * dims_.z();
-  if (cells > 2147483647.0) {
-    throw InputError("", "map", std::to_string(cells) + " cells",
-                     "bounding box too large for the planning map at this resolution");
+  if (cells > static_cast<double>(limits::kMaxPlanningMapCells)) {  // checked before allocating
+    throw InputError("", "map", numberText(cells) + " cells",
+                     "bounding box too large for the planning map at this resolution (limit " +
+                         std::to_string(limits::kMaxPlanningMapCells) + " cells)");
   }
   const Eigen::Vector3d first_centre(cmin.x(), cmin.y(), cmin.z());
   grid_min_m_ = first_centre - Eigen::Vector3d::Constant((pad_ + 0.5) * h);
@@ -170,20 +173,13 @@ PlanningMap::~PlanningMap() = default;
 std::unique_ptr<PlanningMap> PlanningMap::load(const std::string& bt_path,
                                                PlanningMapOptions options) {
   options.validate(bt_path);
-  if (!std::filesystem::is_regular_file(bt_path)) {
-    throw InputError(bt_path, "map", bt_path, "no such OctoMap file");
-  }
-  std::ifstream in(bt_path, std::ios::binary);
-  if (!in) throw InputError(bt_path, "map", bt_path, "cannot open the OctoMap file");
-  octomap::OcTree tree(0.1);
-  // readBinary checks the "# Octomap OcTree binary file" header and the tree id.
-  if (!tree.readBinary(in)) {
-    throw InputError(bt_path, "map", bt_path, "not a binary OctoMap OcTree (.bt)");
-  }
+  // Header, depth, node count and end of file checked before OctoMap builds the tree.
+  const std::unique_ptr<octomap::OcTree> read = readOcTreeFile(bt_path);
+  const octomap::OcTree& tree = *read;
   try {
     return std::make_unique<PlanningMap>(tree, options);
   } catch (const InputError& e) {
-    throw InputError(bt_path, e.field(), e.value(), e.what());
+    throw InputError(bt_path, "", "", e.what());  // e.what() names the field and value
   }
 }
 

@@ -1,6 +1,7 @@
 #include "rope/sim/scenario.h"
 
 #include "rope/sim/errors.h"
+#include "rope/sim/limits.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -82,21 +83,13 @@ class Reader {
     return v;
   }
 
-  [[nodiscard]] double positive(const YAML::Node& parent, const std::string& key,
-                                const std::string& prefix) const {
+  // A number in the documented range `r` (limits.h); the message quotes the YAML text.
+  [[nodiscard]] double ranged(const YAML::Node& parent, const std::string& key,
+                              const std::string& prefix, const Range& r) const {
     const std::string field = prefix + "." + key;
     const YAML::Node n = get(parent, key, field);
     const double v = number(n, field);
-    if (!(v > 0.0)) fail(field, dump(n), "must be positive");
-    return v;
-  }
-
-  [[nodiscard]] double nonNegative(const YAML::Node& parent, const std::string& key,
-                                   const std::string& prefix) const {
-    const std::string field = prefix + "." + key;
-    const YAML::Node n = get(parent, key, field);
-    const double v = number(n, field);
-    if (v < 0.0) fail(field, dump(n), "must not be negative");
+    checkRange(r, v, dump(n), file_, field);
     return v;
   }
 
@@ -104,7 +97,9 @@ class Reader {
     if (!n.IsSequence() || n.size() != 3) fail(field, dump(n), "expected [x, y, z]");
     Eigen::Vector3d p;
     for (std::size_t k = 0; k < 3; ++k) {
-      p[static_cast<int>(k)] = number(n[k], field + "[" + std::to_string(k) + "]");
+      const std::string f = field + "[" + std::to_string(k) + "]";
+      p[static_cast<int>(k)] = number(n[k], f);
+      checkRange(limits::kCoordinate_m, p[static_cast<int>(k)], dump(n[k]), file_, f);
     }
     return p;
   }
@@ -152,6 +147,10 @@ Scenario parseScenario(const std::string& yaml_path) {
   s.mission_end = r.point(r.get(root, "mission_end", "mission_end"), "mission_end");
   if (const YAML::Node route = root["route"]; route.IsDefined() && !route.IsNull()) {
     if (!route.IsSequence()) r.fail("route", dump(route), "expected a list of [x, y, z]");
+    if (route.size() > limits::kMaxRoutePoints) {
+      r.fail("route", std::to_string(route.size()) + " points",
+             "more than the limit of " + std::to_string(limits::kMaxRoutePoints) + " points");
+    }
     for (std::size_t i = 0; i < route.size(); ++i) {
       s.route.push_back(r.point(route[i], "route[" + std::to_string(i) + "]"));
     }
@@ -177,9 +176,10 @@ Scenario parseScenario(const std::string& yaml_path) {
       r.fail("lidar.mount_tilt_deg", dump(tilt), "must be in [0, 90] degrees");
     }
     if (lidar["mount_spin_rate_hz"].IsDefined()) {
-      s.lidar.mount_spin_rate_hz = r.nonNegative(lidar, "mount_spin_rate_hz", "lidar");
+      s.lidar.mount_spin_rate_hz =
+          r.ranged(lidar, "mount_spin_rate_hz", "lidar", limits::kSpinRate_hz);
     }
-    s.lidar.noise_sigma_m = r.nonNegative(lidar, "noise_sigma_m", "lidar");
+    s.lidar.noise_sigma_m = r.ranged(lidar, "noise_sigma_m", "lidar", limits::kNoiseSigma_m);
     const YAML::Node drop = r.get(lidar, "dropout_probability", "lidar.dropout_probability");
     s.lidar.dropout_probability = r.number(drop, "lidar.dropout_probability");
     if (s.lidar.dropout_probability < 0.0 || s.lidar.dropout_probability > 1.0) {
@@ -191,21 +191,21 @@ Scenario parseScenario(const std::string& yaml_path) {
     r.requireMap(uav, "uav");
     r.onlyKeys(uav, "uav", {"radius_m", "safety_margin_m", "speed_mps", "max_speed_mps",
                             "max_accel_mps2"});
-    s.uav.radius_m = r.positive(uav, "radius_m", "uav");
-    s.uav.safety_margin_m = r.nonNegative(uav, "safety_margin_m", "uav");
-    s.uav.speed_mps = r.positive(uav, "speed_mps", "uav");
-    s.uav.max_speed_mps = r.positive(uav, "max_speed_mps", "uav");
+    s.uav.radius_m = r.ranged(uav, "radius_m", "uav", limits::kRadius_m);
+    s.uav.safety_margin_m = r.ranged(uav, "safety_margin_m", "uav", limits::kMargin_m);
+    s.uav.speed_mps = r.ranged(uav, "speed_mps", "uav", limits::kSpeed_mps);
+    s.uav.max_speed_mps = r.ranged(uav, "max_speed_mps", "uav", limits::kSpeed_mps);
     if (s.uav.max_speed_mps < s.uav.speed_mps) {
-      r.fail("uav.max_speed_mps", num(s.uav.max_speed_mps),
-             "must not be below uav.speed_mps (" + num(s.uav.speed_mps) + ")");
+      r.fail("uav.max_speed_mps", dump(uav["max_speed_mps"]),
+             "must not be below uav.speed_mps (" + dump(uav["speed_mps"]) + ")");
     }
-    s.uav.max_accel_mps2 = r.positive(uav, "max_accel_mps2", "uav");
+    s.uav.max_accel_mps2 = r.ranged(uav, "max_accel_mps2", "uav", limits::kAccel_mps2);
   }
   {
     const YAML::Node map = r.get(root, "map", "map");
     r.requireMap(map, "map");
     r.onlyKeys(map, "map", {"resolution_m", "unknown_is_blocked", "max_clear_range_m"});
-    s.map.resolution_m = r.positive(map, "resolution_m", "map");
+    s.map.resolution_m = r.ranged(map, "resolution_m", "map", limits::kMapResolution_m);
     const YAML::Node blocked = r.get(map, "unknown_is_blocked", "map.unknown_is_blocked");
     try {
       if (!blocked.IsScalar()) throw YAML::Exception(YAML::Mark::null_mark(), "not a scalar");
@@ -213,13 +213,13 @@ Scenario parseScenario(const std::string& yaml_path) {
     } catch (const YAML::Exception&) {
       r.fail("map.unknown_is_blocked", dump(blocked), "expected true or false");
     }
-    s.map.max_clear_range_m = r.positive(map, "max_clear_range_m", "map");
+    s.map.max_clear_range_m = r.ranged(map, "max_clear_range_m", "map", limits::kClearRange_m);
   }
   {
     const YAML::Node planner = r.get(root, "planner", "planner");
     r.requireMap(planner, "planner");
     r.onlyKeys(planner, "planner", {"delta_m", "seed", "time_limit_s"});
-    s.planner.delta_m = r.positive(planner, "delta_m", "planner");
+    s.planner.delta_m = r.ranged(planner, "delta_m", "planner", limits::kDelta_m);
     const YAML::Node seed = r.get(planner, "seed", "planner.seed");
     try {
       if (!seed.IsScalar() || seed.Scalar().find_first_not_of("0123456789") != std::string::npos) {
@@ -229,13 +229,13 @@ Scenario parseScenario(const std::string& yaml_path) {
     } catch (const YAML::Exception&) {
       r.fail("planner.seed", dump(seed), "expected a non-negative integer");
     }
-    s.planner.time_limit_s = r.positive(planner, "time_limit_s", "planner");
+    s.planner.time_limit_s = r.ranged(planner, "time_limit_s", "planner", limits::kTimeLimit_s);
   }
   if (const YAML::Node best = root["best_known"]; best.IsDefined() && !best.IsNull()) {
     r.requireMap(best, "best_known");
     r.onlyKeys(best, "best_known", {"cost_m", "how"});
     BestKnown b;
-    b.cost_m = r.positive(best, "cost_m", "best_known");
+    b.cost_m = r.ranged(best, "cost_m", "best_known", limits::kCost_m);
     const YAML::Node how = r.get(best, "how", "best_known.how");
     if (!how.IsScalar()) r.fail("best_known.how", dump(how), "expected text");
     b.how = how.Scalar();

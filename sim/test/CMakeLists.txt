@@ -1,7 +1,9 @@
 rope_add_test(sim_cli_test SOURCES cli_test.cc DEPS rope::sim)
+rope_add_test(sim_atomic_file_test SOURCES atomic_file_test.cc DEPS rope::sim)
 
 # --- worlds ------------------------------------------------------------------------------------
 rope_add_test(sim_mesh_world_test SOURCES mesh_world_test.cc DEPS rope::sim)
+rope_add_test(sim_mesh_test SOURCES mesh_test.cc DEPS rope::sim)
 rope_add_test(sim_worlds_test SOURCES worlds_test.cc DEPS rope::sim)
 rope_add_test(sim_scenario_test SOURCES scenario_test.cc DEPS rope::sim)
 rope_add_test(sim_grid_path_test SOURCES grid_path_test.cc DEPS rope::sim)
@@ -11,6 +13,7 @@ add_dependencies(sim_world_generator_test rope_world)
 # --- perception --------------------------------------------------------------------------------
 rope_add_test(sim_lidar_test SOURCES lidar_test.cc DEPS rope::sim rope_dep::bullet TIMEOUT 120)
 rope_add_test(sim_planning_map_test SOURCES planning_map_test.cc DEPS rope::sim TIMEOUT 120)
+rope_add_test(sim_octree_file_test SOURCES octree_file_test.cc DEPS rope::sim)
 rope_add_test(sim_mapper_test SOURCES mapper_test.cc DEPS rope::sim rope_dep::bullet TIMEOUT 120)
 rope_add_test(sim_cloud_test SOURCES cloud_test.cc DEPS rope::sim_cloud rope_dep::bullet TIMEOUT 120)
 rope_add_test(sim_explorer_test SOURCES explorer_test.cc DEPS rope::sim TIMEOUT 300)

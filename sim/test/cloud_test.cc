@@ -1,6 +1,7 @@
 #include "rope/sim/cloud.h"
 
 #include "perception_scenes.h"
+#include "rope/sim/atomic_file.h"
 #include "rope/sim/errors.h"
 #include "rope/sim/lidar.h"
 
@@ -51,7 +52,7 @@ TEST(Cloud, BinaryPcdRoundTrip) {
     EXPECT_EQ(back[i].range, c[i].range);
     EXPECT_EQ(back[i].ring, c[i].ring);
   }
-  EXPECT_THROW(savePcd(c, "no_such_dir/x.pcd"), InputError);
+  EXPECT_THROW(savePcd(c, "no_such_dir/x.pcd"), OutputError);
   EXPECT_THROW((void)loadPcd("missing.pcd"), InputError);
 }
 

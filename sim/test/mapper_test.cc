@@ -1,6 +1,7 @@
 #include "rope/sim/mapper.h"
 
 #include "perception_scenes.h"
+#include "rope/sim/atomic_file.h"
 #include "rope/sim/errors.h"
 #include "rope/sim/lidar.h"
 
@@ -215,7 +216,7 @@ TEST(Mapper, SaveWritesAReadableBinaryOctoMap) {
     return m;
   };
   EXPECT_EQ(classes(back), classes(mapper.tree()));
-  EXPECT_THROW(mapper.save("no_such_dir/x.bt"), InputError);
+  EXPECT_THROW(mapper.save("no_such_dir/x.bt"), OutputError);
 }
 
 TEST(Mapper, BadOptionsThrow) {

@@ -1,5 +1,6 @@
 #include "rope/sim/mesh_world.h"
 
+#include "rope/sim/atomic_file.h"
 #include "rope/sim/errors.h"
 
 #include <btBulletCollisionCommon.h>
@@ -362,7 +363,7 @@ TEST(LoadMesh, PlyRoundTripIsExactAndDeterministic) {
       EXPECT_EQ(back.vertices[back.triangles[i][k]], m.vertices[m.triangles[i][k]]);
     }
   }
-  EXPECT_THROW(savePly(m, "no_such_dir/x.ply"), InputError);
+  EXPECT_THROW(savePly(m, "no_such_dir/x.ply"), OutputError);
 }
 
 const char* kCubeObj = R"(# unit cube 0..1, faces towards the inside

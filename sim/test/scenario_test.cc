@@ -228,35 +228,56 @@ TEST(Scenario, WrongTypesAndNonFinite) {
 
 TEST(Scenario, OutOfRangeValues) {
   expectError("radius_zero", edit("radius_m: 0.4", "radius_m: 0"), "uav.radius_m", "0",
-              "must be positive");
+              "must be in");
   expectError("margin_negative", edit("safety_margin_m: 0.2", "safety_margin_m: -0.1"),
-              "uav.safety_margin_m", "-0.1", "must not be negative");
+              "uav.safety_margin_m", "-0.1", "must be in");
   expectError("speed_negative", edit("speed_mps: 1.5", "speed_mps: -1"), "uav.speed_mps", "-1",
-              "must be positive");
+              "must be in");
   expectError("max_below_cruise", edit("max_speed_mps: 2.0", "max_speed_mps: 1.0"),
               "uav.max_speed_mps", "1", "must not be below uav.speed_mps");
   expectError("accel_zero", edit("max_accel_mps2: 1.0", "max_accel_mps2: 0"),
-              "uav.max_accel_mps2", "0", "must be positive");
+              "uav.max_accel_mps2", "0", "must be in");
   expectError("resolution_zero", edit("resolution_m: 0.2", "resolution_m: 0"),
-              "map.resolution_m", "0", "must be positive");
+              "map.resolution_m", "0", "must be in");
   expectError("delta_negative", edit("delta_m: 0.6", "delta_m: -0.6"), "planner.delta_m",
-              "-0.6", "must be positive");
+              "-0.6", "must be in");
   expectError("time_zero", edit("time_limit_s: 5", "time_limit_s: 0"), "planner.time_limit_s",
-              "0", "must be positive");
+              "0", "must be in");
   expectError("dropout_high", edit("dropout_probability: 0.0", "dropout_probability: 1.5"),
               "lidar.dropout_probability", "1.5", "probability in [0, 1]");
   expectError("dropout_low", edit("dropout_probability: 0.0", "dropout_probability: -0.1"),
               "lidar.dropout_probability", "-0.1", "probability in [0, 1]");
   expectError("noise_negative", edit("noise_sigma_m: 0.01", "noise_sigma_m: -0.01"),
-              "lidar.noise_sigma_m", "-0.01", "must not be negative");
+              "lidar.noise_sigma_m", "-0.01", "must be in");
   expectError("tilt_high", edit("mount_tilt_deg: 45", "mount_tilt_deg: 120"),
               "lidar.mount_tilt_deg", "120", "[0, 90]");
   expectError("spin_negative", edit("mount_spin_rate_hz: 0.5", "mount_spin_rate_hz: -2"),
-              "lidar.mount_spin_rate_hz", "-2", "must not be negative");
+              "lidar.mount_spin_rate_hz", "-2", "must be in");
   expectError("preset", edit("preset: os1-64", "preset: hdl-64"), "lidar.preset", "hdl-64",
               "unknown lidar preset");
   expectError("best_cost", edit("cost_m: 27.3", "cost_m: -1"), "best_known.cost_m", "-1",
-              "must be positive");
+              "must be in");
+  // The documented ranges (limits.h), quoting the text as written in the file.
+  expectError("resolution_huge", edit("resolution_m: 0.2", "resolution_m: 1e300"),
+              "map.resolution_m", "'1e300'", "must be in [0.01, 10] m");
+  expectError("resolution_tiny", edit("resolution_m: 0.2", "resolution_m: 1e-6"),
+              "map.resolution_m", "'1e-6'", "must be in [0.01, 10] m");
+  expectError("speed_crawl", edit("speed_mps: 1.5", "speed_mps: 1e-9"), "uav.speed_mps", "'1e-9'",
+              "must be in [0.01, 100] m/s");
+  expectError("delta_tiny", edit("delta_m: 0.6", "delta_m: 1e-30"), "planner.delta_m", "'1e-30'",
+              "must be in [0.0001, 100] m");
+  expectError("time_huge", edit("time_limit_s: 5", "time_limit_s: 1e10"), "planner.time_limit_s",
+              "'1e10'", "(0, 1e+06] s");
+  expectError("seed_wrap", edit("seed: 7", "seed: -1"), "planner.seed", "'-1'",
+              "non-negative integer");
+  expectError("home_far", edit("home: [12.5, 0, 25.5]", "home: [12.5, 0, 1e300]"), "home[2]",
+              "'1e300'", "must be in");
+  expectError("spin_fast", edit("mount_spin_rate_hz: 0.5", "mount_spin_rate_hz: 1e9"),
+              "lidar.mount_spin_rate_hz", "'1e9'", "must be in");
+  std::string route = "route:\n";
+  for (int i = 0; i < 10'001; ++i) route += "  - [8, 0, 25.5]\n";
+  expectError("route_long", edit("route:\n  - [8, 0, 25.5]\n  - [2, 0, 24]\n", route), "route",
+              "10001 points", "limit of 10000");
 }
 
 TEST(Scenario, PointsAgainstTheMesh) {

@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,7 @@ enum ExitCode : int {
   kExitInvalidStart = 4,  ///< start in collision or outside the map
   kExitInvalidGoal = 5,   ///< goal in collision or outside the map
   kExitNoPath = 6,        ///< no path before the deadline
+  kExitOutput = 7,        ///< an output file could not be written (disk full, no permission, ...)
   kExitInternal = 70,     ///< unexpected internal error
 };
 
@@ -37,9 +39,50 @@ Eigen::Vector3d parseVec3(const std::string& text, const std::string& flag);
 /// @throws InputError naming `flag` when it cannot be created or is not a directory.
 void createOutputDir(const std::string& dir, const std::string& flag = "--out");
 
-/// Runs a binary's body: an InputError prints "<prog>: error: <what>" on one line and returns
-/// kExitBadInput; any other exception prints the same and returns kExitInternal.
-int runMain(const std::string& prog, const std::function<int()>& body);
+/// The job ran but its result is a failure (e.g. an empty map): runMain prints what() and returns
+/// exit_code().
+class JobFailure : public std::runtime_error {
+ public:
+  explicit JobFailure(const std::string& what, int exit_code = kExitFailure)
+      : std::runtime_error(what), exit_code_(exit_code) {}
+  [[nodiscard]] int exit_code() const { return exit_code_; }
+
+ private:
+  int exit_code_;
+};
+
+/// The exit codes as a few lines for the end of every binary's --help.
+[[nodiscard]] std::string exitCodesHelp();
+
+/// Called by runMain after a failure, with the one-line message and the exit code, so that a
+/// binary can leave a metrics.json / plan.json saying why. It should do nothing until the output
+/// folder exists; what it throws is reported on a line of its own and does not change the code.
+using FailureWriter = std::function<void(const std::string& message, int exit_code)>;
+
+/// Runs a binary's body and prints every failure as one line "<prog>: error: <what>":
+/// InputError returns kExitBadInput, JobFailure its code, OutputError (atomic_file.h) kExitOutput, std::bad_alloc
+/// "out of memory while <Activity::current()>" and kExitInternal, any other exception
+/// kExitInternal. `on_failure`, when set, is then called (see FailureWriter).
+int runMain(const std::string& prog, const std::function<int()>& body,
+            const FailureWriter& on_failure = {});
+
+/// Names what the binary is doing ("loading the mesh x.ply") while it lives, for runMain's
+/// out-of-memory line. Nests: the innermost one is reported. One per thread.
+class Activity {
+ public:
+  explicit Activity(std::string what);
+  Activity(const Activity&) = delete;
+  Activity& operator=(const Activity&) = delete;
+  ~Activity();
+  /// The innermost live activity's text, or the innermost one an exception is unwinding through
+  /// (runMain catches after the unwinding), or "running" when there is none.
+  [[nodiscard]] static std::string current();
+
+ private:
+  std::string what_;
+  const Activity* outer_;
+  int uncaught_;
+};
 
 /// A progress line for long runs: rewritten in place on a terminal, a line per 10% otherwise.
 /// Writes to stderr, so stdout stays clean for figures.

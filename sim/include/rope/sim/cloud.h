@@ -37,7 +37,8 @@ void appendCloud(const Sweep& sweep, LidarCloud& cloud);
 /// its points (range and ring averaged too). @throws InputError when leaf_m is not positive.
 LidarCloud voxelFilter(const LidarCloud& cloud, double leaf_m);
 
-/// Writes the cloud as binary PCD. @throws InputError (naming the file) when it cannot be written.
+/// Writes the cloud as binary PCD, whole or not at all (atomic_file.h).
+/// @throws InputError for an empty cloud; OutputError (naming the file) when it cannot be written.
 void savePcd(const LidarCloud& cloud, const std::string& path);
 /// Reads a PCD written by savePcd. @throws InputError when it is missing or unreadable.
 LidarCloud loadPcd(const std::string& path);

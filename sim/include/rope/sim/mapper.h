@@ -65,7 +65,8 @@ class Mapper {
   [[nodiscard]] const octomap::OcTree& tree() const;
   [[nodiscard]] const MapperOptions& options() const { return options_; }
 
-  /// Writes the tree as a binary OctoMap (.bt). @throws InputError when the file cannot be written.
+  /// Writes the tree as a binary OctoMap (.bt), whole or not at all (atomic_file.h).
+  /// @throws OutputError when the file cannot be written.
   void save(const std::string& bt_path) const;
 
  private:

@@ -50,13 +50,18 @@ struct MeshTopology {
 /// Y up; we turn it back to Z up), and assimp's `UnitScaleFactor` / `UpAxis` / `UpAxisSign`
 /// metadata where a format sets them (FBX). Formats without such information are taken as metres,
 /// Z up. Points and lines are dropped; polygons are triangulated.
-/// @throws InputError for a missing, unreadable or unparsable file, a file without triangles, or a
-///         non-finite vertex; the message names the file.
+/// The file is checked before it is used: assimp's data-structure validation runs first (a face
+/// index out of range fails the import instead of crashing assimp's post-processing), every node,
+/// mesh and vertex index is checked again while merging, and the file size, vertex and triangle
+/// counts are capped (limits::kMaxMeshFileBytes, kMaxMeshVertices, kMaxMeshTriangles).
+/// @throws InputError for a missing, unreadable, unparsable or damaged file, a file over a cap
+///         (naming the limit), a file without triangles, a non-finite vertex, or running out of
+///         memory while loading; the message names the file.
 TriangleMesh loadMesh(const std::string& path);
 
 /// Writes the mesh as binary little-endian PLY (float x y z, uchar-count int indices), with a fixed
-/// header and no timestamps, so equal meshes give equal bytes.
-/// @throws InputError when the file cannot be written or an index is out of range.
+/// header and no timestamps, so equal meshes give equal bytes; whole or not at all (atomic_file.h).
+/// @throws InputError when an index is out of range; OutputError when the file cannot be written.
 void savePly(const TriangleMesh& mesh, const std::string& path);
 
 }  // namespace rope::sim
