@@ -232,7 +232,7 @@ TEST_F(BadInputCli, DamagedAndHugeMapsAreOneLineAndExitThree) {
 }
 
 // The 16 byte flips of meshes/env2.ply's face list that crashed every mesh-loading binary
-// (mesh_test.cc has the same offsets): now exit 3 from each.
+// (mesh_test.cc has the same offsets): now exit 3.
 TEST_F(BadInputCli, ByteFlippedMeshesExitThreeFromEveryMeshLoadingBinary) {
   const std::string ply = slurp(std::string(ROPE_SOURCE_DIR) + "/meshes/env2.ply");
   std::string yaml = slurp(std::string(ROPE_SOURCE_DIR) + "/worlds/env2.yaml");
@@ -248,7 +248,10 @@ TEST_F(BadInputCli, ByteFlippedMeshesExitThreeFromEveryMeshLoadingBinary) {
     std::ofstream(dir_ / "flipped.yaml") << y;
     const std::string args = "--world " + (dir_ / "flipped.yaml").string() + " --out " +
                              (dir_ / "out").string();
+    // All 16 through rope_scan; rope_map and rope_fly share the loader, two flips each keep the
+    // test short (mesh_test.cc runs all 16 through loadMesh in process).
     for (const std::string b : {"rope_scan", "rope_map", "rope_fly"}) {
+      if (b != "rope_scan" && at != 1473757 && at != 507041) continue;
       const Result r = run(b, args + (b == "rope_fly" ? " --no-render" : ""));
       EXPECT_EQ(r.code, kExitBadInput) << b << " flip at " << at << ": " << r.err;
       EXPECT_NE(r.err.find("flipped.ply"), std::string::npos) << r.err;

@@ -48,6 +48,10 @@ int main(int argc, char** argv) {
     }
     if (env.empty()) throw InputError("", "--env", "", "missing world name (see --list)");
     if (out.empty()) throw InputError("", "--out", "", "missing output file");
+    if (const auto parent = std::filesystem::path(out).parent_path();
+        !parent.empty() && !std::filesystem::is_directory(parent)) {
+      throw InputError("", "--out", out, "the folder does not exist");
+    }
     // An earlier run's file goes first: a run that fails leaves none.
     removeStaleOutputs(std::filesystem::path(out).parent_path(),
                        {std::filesystem::path(out).filename().c_str()});
