@@ -4,9 +4,12 @@
 
 #include <png.h>
 
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <string>
+#include <vector>
 
 namespace rope::render {
 
@@ -34,12 +37,31 @@ void savePng(const Image& image, const std::string& path) {
   png.width = static_cast<png_uint_32>(image.width());
   png.height = static_cast<png_uint_32>(image.height());
   png.format = image.channels() == 4 ? PNG_FORMAT_RGBA : PNG_FORMAT_RGB;
-  const int ok = png_image_write_to_file(&png, path.c_str(), 0, image.data().data(),
-                                         image.width() * image.channels(), nullptr);
-  if (ok == 0) {
+  // Encoded in memory, then written through a stream whose every step is checked:
+  // png_image_write_to_file let a write into /dev/full pass as a success.
+  const png_int_32 stride = image.width() * image.channels();
+  png_alloc_size_t size = 0;
+  if (png_image_write_get_memory_size(png, size, 0, image.data().data(), stride, nullptr) == 0) {
     const std::string reason = png.message;
     png_image_free(&png);
-    throw InputError(path, "path", path, "cannot write PNG: " + reason);
+    throw InputError(path, "path", path, "cannot encode PNG: " + reason);
+  }
+  std::vector<unsigned char> bytes(size);
+  if (png_image_write_to_memory(&png, bytes.data(), &size, 0, image.data().data(), stride,
+                                nullptr) == 0) {
+    const std::string reason = png.message;
+    png_image_free(&png);
+    throw InputError(path, "path", path, "cannot encode PNG: " + reason);
+  }
+  errno = 0;
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (out) out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(size));
+  if (out) out.flush();
+  if (out) out.close();
+  if (!out) {
+    const int e = errno;
+    throw InputError(path, "path", path,
+                     std::string("cannot write PNG: ") + (e != 0 ? std::strerror(e) : "write failed"));
   }
 }
 

@@ -103,5 +103,16 @@ TEST(RenderPng, TruncatedPngThrows) {
   EXPECT_EQ(expectInputError([] { (void)loadPng("truncated.png"); }).file(), "truncated.png");
 }
 
+// A full disk is an error, and the device stays: libpng's png_image_write_to_file reported this
+// as a success or, failing, removed the output by name (as root, /dev/full itself).
+TEST(RenderPng, DevFullThrowsAndStays) {
+  const std::filesystem::path link = std::filesystem::path(::testing::TempDir()) / "full.png";
+  std::filesystem::remove(link);
+  std::filesystem::create_symlink("/dev/full", link);
+  EXPECT_THROW(savePng(Image(64, 48, 3), link.string()), InputError);
+  EXPECT_TRUE(std::filesystem::is_symlink(link));
+  EXPECT_TRUE(std::filesystem::is_character_file("/dev/full"));
+}
+
 }  // namespace
 }  // namespace rope::render

@@ -114,7 +114,7 @@ int runMain(const std::string& prog, const std::function<int()>& body,
     try {
       on_failure(message, code);
     } catch (const std::exception& e) {
-      std::cerr << prog << ": error: " << e.what() << '\n';
+      if (message != e.what()) std::cerr << prog << ": error: " << e.what() << '\n';
     }
   }
   return code;
