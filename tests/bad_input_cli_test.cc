@@ -334,4 +334,22 @@ TEST_F(BadInputCli, AMapThatSawNothingIsAFailure) {
   EXPECT_FALSE(fs::exists(dir_ / "map" / "map.bt"));
 }
 
+// A crawling (but in-range) speed on a long route: the mission cannot fit in the simulated-time
+// cap, so it fails at once instead of simulating an hour of hover and sweeps.
+TEST_F(BadInputCli, AMissionLongerThanTheCapFailsBeforeFlying) {
+  std::string yaml = slurp(roomScenario());
+  yaml.replace(yaml.find("  speed_mps: 2.0"), 15, "  speed_mps: 0.01");
+  std::string route = "route:\n";
+  for (int i = 0; i < 10; ++i) route += "  - [6, 3, 2]\n  - [2, 3, 2]\n";
+  yaml.replace(yaml.find("lidar:"), 6, route + "lidar:");
+  std::ofstream(dir_ / "slow.yaml") << yaml;
+  const Result r = run("rope_fly", "--world " + (dir_ / "slow.yaml").string() +
+                                       " --no-render --out " + (dir_ / "slow").string());
+  EXPECT_EQ(r.code, kExitFailure) << r.err;
+  EXPECT_NE(r.err.find("mission cap"), std::string::npos) << r.err;
+  const auto m = nlohmann::json::parse(slurp(dir_ / "slow" / "metrics.json"));
+  EXPECT_FALSE(m["success"].get<bool>());
+  EXPECT_LT(m["flight_time_s"].get<double>(), 1.0);
+}
+
 }  // namespace
