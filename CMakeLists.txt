@@ -7,6 +7,20 @@ project(rope VERSION 0.1.0
 option(ROPE_WERROR "Treat compiler warnings as errors" OFF)
 option(ROPE_BUILD_TESTS "Build the unit and scenario tests" ON)
 option(ROPE_BUILD_BENCHMARKS "Build the benchmark binaries" ON)
+# The parts. With all three OFF only rope::planner is built, and the configure needs Eigen and
+# nanoflann (and GTest for the tests) and nothing else.
+option(ROPE_BUILD_OMPL "Build rope::planner_ompl (RRT-Rope for OMPL, the OMPL peers, the registry)" ON)
+option(ROPE_BUILD_SIM "Build rope::sim (Bullet, OctoMap, PCL, assimp) and its binaries" ON)
+option(ROPE_BUILD_RENDER "Build rope::render (OSMesa, cairo, libpng)" ON)
+option(ROPE_INSTALL "Generate install rules and the rope CMake package (find_package(rope))" ON)
+
+# rope_fly renders its report and every sim binary picks its planner from the registry, which
+# lives with the OMPL peers.
+if(ROPE_BUILD_SIM AND NOT (ROPE_BUILD_RENDER AND ROPE_BUILD_OMPL))
+  message(FATAL_ERROR "ROPE_BUILD_SIM=ON needs ROPE_BUILD_RENDER=ON and ROPE_BUILD_OMPL=ON "
+    "(got ROPE_BUILD_RENDER=${ROPE_BUILD_RENDER}, ROPE_BUILD_OMPL=${ROPE_BUILD_OMPL}): the sim "
+    "binaries render and use the planner registry of rope::planner_ompl")
+endif()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -21,6 +35,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(RopeTargets)
 include(RopeDependencies)
+if(ROPE_INSTALL)
+  include(RopeInstall)
+endif()
 
 if(ROPE_BUILD_TESTS)
   include(CTest)
@@ -28,8 +45,15 @@ if(ROPE_BUILD_TESTS)
 endif()
 
 add_subdirectory(planner)
-add_subdirectory(sim)
-add_subdirectory(render)
+if(ROPE_BUILD_SIM)
+  add_subdirectory(sim)
+endif()
+if(ROPE_BUILD_RENDER)
+  add_subdirectory(render)
+endif()
 if(ROPE_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(ROPE_INSTALL)
+  rope_install_package()
 endif()

@@ -19,7 +19,9 @@ rope_add_library(planner
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS nanoflann::nanoflann)
 
-add_subdirectory(ompl)
+if(ROPE_BUILD_OMPL)
+  add_subdirectory(ompl)
+endif()
 
 if(ROPE_BUILD_TESTS)
   add_subdirectory(test)

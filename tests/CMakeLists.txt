@@ -1,23 +1,71 @@
-# Cross-module scenario regressions: worlds flown end to end by rope_fly's library pieces.
+# Cross-module scenario regressions: worlds flown end to end by rope_fly's library pieces; and the
+# installed rope package used by consumer projects.
 
-# rope_fly on a small analytic room: the happy path and every bad-input case, through the binary.
-rope_add_test(fly_cli_test SOURCES fly_cli_test.cc DEPS rope::sim nlohmann_json::nlohmann_json
-  TIMEOUT 300)
-add_dependencies(fly_cli_test rope_fly)
+if(ROPE_BUILD_SIM)
+  # rope_fly on a small analytic room: the happy path and every bad-input case, through the binary.
+  rope_add_test(fly_cli_test SOURCES fly_cli_test.cc DEPS rope::sim nlohmann_json::nlohmann_json
+    TIMEOUT 300)
+  add_dependencies(fly_cli_test rope_fly)
 
-# env1-3 flown home with fixed seeds: no contact, return cost near the best known, golden renders
-# (tests/golden; ROPE_UPDATE_GOLDEN=1 rewrites them).
-rope_add_test(fly_regression_test SOURCES fly_regression_test.cc
-  DEPS rope_fly_outputs rope::planner_ompl TIMEOUT 900)
-target_include_directories(fly_regression_test PRIVATE ${PROJECT_SOURCE_DIR}/render/test)
+  # env1-3 flown home with fixed seeds: no contact, return cost near the best known, golden renders
+  # (tests/golden; ROPE_UPDATE_GOLDEN=1 rewrites them).
+  rope_add_test(fly_regression_test SOURCES fly_regression_test.cc
+    DEPS rope_fly_outputs rope::planner_ompl TIMEOUT 900)
+  target_include_directories(fly_regression_test PRIVATE ${PROJECT_SOURCE_DIR}/render/test)
 
-# The benchmark's committed maps (worlds/maps) are rope_map's output at this commit: env2's is
-# rebuilt and compared byte for byte, so that a lidar or mapper change comes with new maps and new
-# best-known costs (worlds/best_known/README.md).
-add_test(NAME committed_map_env2
-  COMMAND ${CMAKE_COMMAND} -DROPE_MAP=$<TARGET_FILE:rope_map>
-    -DWORLD=${PROJECT_SOURCE_DIR}/worlds/env2.yaml
-    -DOUT=${PROJECT_BINARY_DIR}/test_output/committed_map/env2
-    -DEXPECTED=${PROJECT_SOURCE_DIR}/worlds/maps/env2/map.bt
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/committed_map.cmake)
-set_tests_properties(committed_map_env2 PROPERTIES TIMEOUT 300)
+  # The benchmark's committed maps (worlds/maps) are rope_map's output at this commit: env2's is
+  # rebuilt and compared byte for byte, so that a lidar or mapper change comes with new maps and new
+  # best-known costs (worlds/best_known/README.md).
+  add_test(NAME committed_map_env2
+    COMMAND ${CMAKE_COMMAND} -DROPE_MAP=$<TARGET_FILE:rope_map>
+      -DWORLD=${PROJECT_SOURCE_DIR}/worlds/env2.yaml
+      -DOUT=${PROJECT_BINARY_DIR}/test_output/committed_map/env2
+      -DEXPECTED=${PROJECT_SOURCE_DIR}/worlds/maps/env2/map.bt
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/committed_map.cmake)
+  set_tests_properties(committed_map_env2 PROPERTIES TIMEOUT 300)
+endif()
+
+# --- the installed package ---------------------------------------------------------------------
+# `cmake --install` of this build into <build>/test_install, then consumer projects configured,
+# built and run against it with find_package(rope): one on rope::planner alone, one on the OMPL
+# planner (rope::planner_ompl).
+if(ROPE_INSTALL)
+  set(ROPE_TEST_PREFIX ${PROJECT_BINARY_DIR}/test_install)
+  add_test(NAME rope_install
+    COMMAND ${CMAKE_COMMAND} -DPREFIX=${ROPE_TEST_PREFIX} -DBUILD=${PROJECT_BINARY_DIR}
+      -DCONFIG=$<CONFIG> -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_install_fresh.cmake)
+  set_tests_properties(rope_install PROPERTIES FIXTURES_SETUP rope_installed TIMEOUT 300)
+
+  set(consumers cmake_consumer_planner)
+  if(ROPE_BUILD_OMPL)
+    list(APPEND consumers cmake_consumer_ompl)
+  endif()
+  foreach(c IN LISTS consumers)
+    add_test(NAME ${c}
+      COMMAND ${CMAKE_CTEST_COMMAND}
+        --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/${c} ${PROJECT_BINARY_DIR}/test_output/${c}
+        --build-generator ${CMAKE_GENERATOR}
+        --build-makeprogram ${CMAKE_MAKE_PROGRAM}
+        --build-options -DCMAKE_PREFIX_PATH=${ROPE_TEST_PREFIX} -DCMAKE_BUILD_TYPE=Release
+          -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} -DCMAKE_C_COMPILER=${CMAKE_C_COMPILER}
+          -DCMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+        --test-command ${c})
+    set_tests_properties(${c} PROPERTIES FIXTURES_REQUIRED rope_installed TIMEOUT 600)
+  endforeach()
+endif()
+
+# --- the planner-only configure ----------------------------------------------------------------
+# With ROPE_BUILD_SIM, ROPE_BUILD_RENDER and ROPE_BUILD_OMPL off, the configure must need nothing
+# but Eigen, nanoflann and GTest: every other package rope has ever asked for is made unfindable
+# (CMAKE_DISABLE_FIND_PACKAGE_<name>), so a stray find_package fails this test.
+set(ROPE_NOT_FOR_PLANNER ompl PkgConfig octomap dynamicEDT3D assimp yaml-cpp TBB MPI PCL VTK PNG
+  CLI11 nlohmann_json benchmark OpenGL)
+set(disable_args)
+foreach(p IN LISTS ROPE_NOT_FOR_PLANNER)
+  list(APPEND disable_args -DCMAKE_DISABLE_FIND_PACKAGE_${p}=ON)
+endforeach()
+add_test(NAME configure_planner_only
+  COMMAND ${CMAKE_COMMAND} -S ${PROJECT_SOURCE_DIR}
+    -B ${PROJECT_BINARY_DIR}/test_output/configure_planner_only
+    -DROPE_BUILD_SIM=OFF -DROPE_BUILD_RENDER=OFF -DROPE_BUILD_OMPL=OFF ${disable_args})
+set_tests_properties(configure_planner_only PROPERTIES TIMEOUT 300)

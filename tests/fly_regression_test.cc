@@ -3,7 +3,7 @@
 #include "fly_outputs.h"
 
 #include "golden.h"
-#include "rope/planner/ompl_peer.h"
+#include "rope/planner/planner_registry.h"
 #include "rope/render/renderer.h"
 #include "rope/sim/flight.h"
 #include "rope/sim/scenario.h"

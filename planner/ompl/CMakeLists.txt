@@ -1,7 +1,17 @@
-# rope::planner_ompl: the OMPL peers of RRT-Rope on the project's checker, and the planner
-# registry used by the binaries. Kept apart so that rope::planner needs only Eigen and nanoflann.
+# rope::planner_ompl: RRT-Rope for OMPL users (RRTRope, ropeShortcutPath: rope/geometric/), the
+# OMPL peers of RRT-Rope on the project's checker (ompl_peer.h) and the planner registry
+# (planner_registry.h). Kept apart so that rope::planner needs only Eigen and nanoflann.
+# OMPL is public: the rope/geometric headers include OMPL's.
 rope_add_library(planner_ompl
   SOURCES
+    src/motion_chain.cc
     src/ompl_peer.cc
-  PUBLIC_DEPS rope::planner
-  PRIVATE_DEPS rope_dep::ompl)
+    src/planner_registry.cc
+    src/rope_simplifier.cc
+    src/rrt_rope.cc
+  PUBLIC_DEPS rope::planner rope_dep::ompl)
+
+add_subdirectory(apps)
+if(ROPE_BUILD_TESTS)
+  add_subdirectory(test)
+endif()

@@ -1,4 +1,5 @@
 #include "rope/planner/ompl_peer.h"
+#include "rope/planner/planner_registry.h"
 
 #include "rope/planner/certify.h"
 #include "test_worlds.h"

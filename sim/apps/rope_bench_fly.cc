@@ -7,7 +7,7 @@
 // Prints tables on stdout and writes one CSV line per run (--csv) with its parameters.
 #include "fly_outputs.h"
 
-#include "rope/planner/ompl_peer.h"
+#include "rope/planner/planner_registry.h"
 #include "bench_stats.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/errors.h"

@@ -1,7 +1,7 @@
 // rope_bench_planner: RRT-Rope against its OMPL peers on the lidar-built maps of the worlds, on
 // one and the same checker (PlanningMap). Prints a table of medians and quartiles on stdout,
 // writes one CSV line per run, and can update worlds/best_known/<world>.json.
-#include "rope/planner/ompl_peer.h"
+#include "rope/planner/planner_registry.h"
 #include "rope/planner/rrt_rope.h"
 #include "bench_stats.h"
 #include "rope/sim/cli.h"

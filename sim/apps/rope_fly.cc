@@ -3,7 +3,7 @@
 // metrics.json, path.csv, trajectory.csv, map.bt, cloud.pcd, the renders and report.png in DIR.
 #include "fly_outputs.h"
 
-#include "rope/planner/ompl_peer.h"
+#include "rope/planner/planner_registry.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/errors.h"
 #include "rope/sim/flight.h"

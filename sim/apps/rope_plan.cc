@@ -1,6 +1,7 @@
 // rope_plan: plans a path on a binary OctoMap with RRT-Rope or one of its peers, and writes
 // DIR/path.csv (x,y,z) and DIR/plan.json.
 #include "rope/planner/ompl_peer.h"
+#include "rope/planner/planner_registry.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/errors.h"
 #include "rope/sim/planning_map.h"

@@ -1,0 +1,275 @@
+// rope_bench_ompl: RRTRope against OMPL's RRTConnect + PathSimplifier::simplifyMax (and
+// RRTConnect + ropeShortcutPath) on the box worlds of box_worlds.h, on OMPL's own spaces and
+// checkers. For each world and method, many runs (each with fresh samplers drawn from one
+// ompl::RNG::setSeed per process): median path length, median wall time (search plus
+// simplification) and the share of runs whose path is exact and passes PathGeometric::check().
+//
+// Times are the CPU time of the planning thread (the machine may be shared; the wall time is
+// printed too), from the start of the search to the end of the simplification. The time limit
+// (--time-limit, default 10 s) is OMPL's wall-clock timedPlannerTerminationCondition, for both
+// phases of every method. (A CPU-time condition would cost a system call per evaluation.)
+//
+// Usage: rope_bench_ompl [--worlds point3d,se3] [--methods rrtrope,rrtconnect-simplifymax]
+//                        [--runs N] [--time-limit S] [--seed N] [--delta-fraction F]
+//                        [--csv FILE]
+// Methods: rrtrope, rrtconnect-simplifymax (the reference of the ratios), rrtconnect-rope
+// (RRTConnect + ropeShortcutPath), rrtrope-noshorten (the search alone). --delta-fraction sets
+// the rope's delta to that fraction of the space's maximum extent (default: defaultDelta).
+// One CSV line per run (world,method,run,status,valid,cost,cpu_s,wall_s,states), written whole.
+
+#include "box_worlds.h"
+#include "rope/geometric/rope_simplifier.h"
+#include "rope/geometric/rrt_rope.h"
+
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+namespace {
+
+struct Run {
+  std::string world;
+  std::string method;
+  int run = 0;
+  std::string status;
+  bool valid = false;
+  double cost = 0.0;
+  double cpu_s = 0.0;   // search plus simplification, CPU time of the thread
+  double wall_s = 0.0;  // the same in wall-clock time
+  std::size_t states = 0;
+};
+
+// The reference is RRTConnect + simplifyMax: ratios are against it.
+const std::string kReference = "rrtconnect-simplifymax";
+const std::vector<std::string> kMethods = {"rrtrope", kReference, "rrtconnect-rope",
+                                           "rrtrope-noshorten"};
+
+// CPU time of this thread: the machine may be shared, and wall time would then measure the
+// neighbours too.
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+
+Run runOnce(const std::string& world, const std::string& method, int index, double limit_s,
+            double delta_fraction) {
+  auto problem = rope::geometric::worlds::makeProblem(world);
+  og::SimpleSetup& ss = *problem.setup;
+  const auto si = ss.getSpaceInformation();
+  if (method == "rrtrope" || method == "rrtrope-noshorten") {
+    auto p = std::make_shared<rope::geometric::RRTRope>(si);
+    p->setShorten(method == "rrtrope");
+    if (delta_fraction > 0.0) p->setDelta(delta_fraction * si->getMaximumExtent());
+    ss.setPlanner(p);
+  } else {
+    ss.setPlanner(std::make_shared<og::RRTConnect>(si));
+  }
+  ss.setup();
+  Run r{world, method, index, "", false, 0.0, 0.0, 0.0, 0};
+  const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = threadCpuSeconds();
+  const auto ptc = ob::timedPlannerTerminationCondition(limit_s);
+  const ob::PlannerStatus status = ss.getPlanner()->solve(ptc);
+  og::PathGeometric path(si);
+  if (status == ob::PlannerStatus::EXACT_SOLUTION) {
+    path = *ss.getProblemDefinition()->getSolutionPath()->as<og::PathGeometric>();
+    if (method == "rrtconnect-simplifymax") {
+      og::PathSimplifier simplifier(si, ss.getGoal());
+      simplifier.simplifyMax(path);
+    } else if (method == "rrtconnect-rope") {
+      rope::geometric::RopeSimplifierOptions o;
+      if (delta_fraction > 0.0) o.delta = delta_fraction * si->getMaximumExtent();
+      rope::geometric::ropeShortcutPath(path, ptc, o);
+    }
+  }
+  r.cpu_s = threadCpuSeconds() - c0;
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.status = status.asString();
+  if (status == ob::PlannerStatus::EXACT_SOLUTION) {
+    r.valid = path.check();
+    r.cost = path.length();
+    r.states = path.getStateCount();
+  }
+  return r;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::vector<std::string> splitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+void writeCsv(const std::string& file, const std::vector<Run>& runs) {
+  const std::filesystem::path target(file);
+  const std::filesystem::path tmp = target.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw std::runtime_error("--csv: cannot write '" + tmp.string() + "'");
+    out << "world,method,run,status,valid,cost,cpu_s,wall_s,states\n" << std::setprecision(9);
+    for (const Run& r : runs) {
+      out << r.world << ',' << r.method << ',' << r.run << ',' << r.status << ','
+          << (r.valid ? 1 : 0) << ',' << r.cost << ',' << r.cpu_s << ',' << r.wall_s << ','
+          << r.states << '\n';
+    }
+    out.flush();
+    if (!out) throw std::runtime_error("--csv: error while writing '" + tmp.string() + "'");
+  }
+  std::filesystem::rename(tmp, target);
+}
+
+int usage(const std::string& message) {
+  std::cerr << "rope_bench_ompl: " << message << "\nusage: rope_bench_ompl [--worlds LIST] "
+            << "[--methods LIST] [--runs N] [--time-limit S] [--seed N] [--delta-fraction F] "
+            << "[--csv FILE]\n";
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> worlds{"point3d", "se3"};
+  int runs = 50;
+  double limit_s = 10.0;
+  unsigned long seed = 1;
+  std::string csv;
+  std::vector<std::string> methods{"rrtrope", kReference};
+  double delta_fraction = 0.0;  // 0: the planner's default (rope::geometric::defaultDelta)
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    if (k + 1 >= argc) return usage("missing value after '" + a + "'");
+    const std::string v = argv[++k];
+    char* end = nullptr;
+    if (a == "--worlds") {
+      worlds = splitList(v);
+    } else if (a == "--runs") {
+      const long n = std::strtol(v.c_str(), &end, 10);
+      if (*end != '\0' || n < 1 || n > 100000) return usage("--runs: expected 1..100000, got '" + v + "'");
+      runs = static_cast<int>(n);
+    } else if (a == "--time-limit") {
+      limit_s = std::strtod(v.c_str(), &end);
+      if (*end != '\0' || !(limit_s > 0.0) || limit_s > 3600.0) {
+        return usage("--time-limit: expected seconds in (0, 3600], got '" + v + "'");
+      }
+    } else if (a == "--seed") {
+      seed = std::strtoul(v.c_str(), &end, 10);
+      if (*end != '\0' || v.empty() || v[0] == '-') return usage("--seed: expected a non-negative integer, got '" + v + "'");
+    } else if (a == "--delta-fraction") {
+      delta_fraction = std::strtod(v.c_str(), &end);
+      if (*end != '\0' || !(delta_fraction > 0.0) || delta_fraction > 1.0) {
+        return usage("--delta-fraction: expected a fraction in (0, 1], got '" + v + "'");
+      }
+    } else if (a == "--methods") {
+      methods = splitList(v);
+    } else if (a == "--csv") {
+      csv = v;
+    } else {
+      return usage("unknown argument '" + a + "'");
+    }
+  }
+  // Before any OMPL object exists: the seed takes effect only then.
+  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed));
+  for (const auto& w : worlds) {
+    if (!rope::geometric::worlds::isProblem(w)) {
+      return usage("--worlds: unknown world '" + w + "' (known: point2d, point3d, se2, se3)");
+    }
+  }
+  for (const auto& m : methods) {
+    if (std::find(kMethods.begin(), kMethods.end(), m) == kMethods.end()) {
+      std::string known;
+      for (const auto& k : kMethods) known += (known.empty() ? "" : ", ") + k;
+      return usage("--methods: unknown method '" + m + "' (known: " + known + ")");
+    }
+  }
+
+  std::vector<Run> all;
+  std::cout << "rope_bench_ompl: " << runs << " runs per world and method, time limit "
+            << limit_s << " s, seed " << seed << "\n";
+  std::cout << std::left << std::setw(10) << "world" << std::setw(24) << "method" << std::right
+            << std::setw(10) << "valid" << std::setw(13) << "med. cost" << std::setw(12)
+            << "med. cpu s" << std::setw(12) << "med. wall s" << std::setw(12) << "cost ratio"
+            << std::setw(12) << "cpu ratio" << "\n";
+  for (const auto& w : worlds) {
+    std::vector<std::vector<Run>> per(methods.size());
+    for (int r = 0; r < runs; ++r) {
+      for (std::size_t m = 0; m < methods.size(); ++m) {
+        per[m].push_back(runOnce(w, methods[m], r, limit_s, delta_fraction));
+        all.push_back(per[m].back());
+      }
+    }
+    std::vector<double> med_cost(methods.size());
+    std::vector<double> med_cpu(methods.size());
+    std::vector<double> med_wall(methods.size());
+    std::vector<int> valid(methods.size());
+    for (std::size_t m = 0; m < methods.size(); ++m) {
+      std::vector<double> c;
+      std::vector<double> t;
+      std::vector<double> t_wall;
+      for (const Run& r : per[m]) {
+        t.push_back(r.cpu_s);
+        t_wall.push_back(r.wall_s);
+        if (r.valid) {
+          c.push_back(r.cost);
+          ++valid[m];
+        }
+      }
+      med_cost[m] = median(c);
+      med_cpu[m] = median(t);
+      med_wall[m] = median(t_wall);
+    }
+    const auto ref = static_cast<std::size_t>(
+        std::find(methods.begin(), methods.end(), kReference) - methods.begin());
+    for (std::size_t m = 0; m < methods.size(); ++m) {
+      std::cout << std::left << std::setw(10) << w << std::setw(24) << methods[m] << std::right
+                << std::setw(6) << valid[m] << '/' << std::setw(3) << runs << std::fixed
+                << std::setprecision(4) << std::setw(13) << med_cost[m] << std::setw(12)
+                << med_cpu[m] << std::setw(12) << med_wall[m];
+      if (ref < methods.size()) {
+        std::cout << std::setw(12) << med_cost[m] / med_cost[ref] << std::setw(12)
+                  << med_cpu[m] / med_cpu[ref];
+      }
+      std::cout << "\n";
+      std::cout.unsetf(std::ios::fixed);
+    }
+  }
+  if (!csv.empty()) {
+    try {
+      writeCsv(csv, all);
+    } catch (const std::exception& e) {
+      std::cerr << "rope_bench_ompl: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  return 0;
+}

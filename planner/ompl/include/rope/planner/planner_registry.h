@@ -1,0 +1,39 @@
+#pragma once
+/// @file
+/// The planner registry: every planner of rope::planner and rope::planner_ompl by its --planner
+/// name, built from one PlannerConfig. The binaries (rope_plan, rope_fly, the benchmarks) choose
+/// their planner through it. Part of rope::planner_ompl because it registers the OMPL peers
+/// (ompl_peer.h) too.
+
+#include "rope/planner/planner.h"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace rope::planner {
+
+/// Settings shared by every planner the registry builds.
+struct PlannerConfig {
+  double delta_m = 0.6;    ///< RRT-Rope delta (and the rope shortener's)
+  std::uint64_t seed = 1;  ///< each planner's seed
+};
+
+/// Every name makePlanner accepts: "rrt-rope" (default), "rrt-rope-eps" (classic epsilon
+/// search, then rope shortening), "rrt-connect" (our search without epsilon, no shortening),
+/// "rrt-connect-eps" (classic, no shortening); the baselines of rope::planner, all with
+/// epsilon_m = delta_m: "rrt" (rrt.h), "rrt-star", "informed-rrt-star",
+/// "informed-rrt-star-noeps" (rrt_star.h), "a-star" (a_star.h, default 0.2 m lattice),
+/// "rrt-connect-partial-shortcut", "rrt-connect-node-pruning", "rrt-connect-elastic-strips"
+/// (path_shorteners.h: our search without epsilon, then that shortener); and the OMPL peers.
+[[nodiscard]] std::vector<std::string> plannerNames();
+/// True for the anytime planners, which run until their termination condition and so should be
+/// given a time budget rather than a deadline: "ompl-informedrrtstar", "ompl-bitstar",
+/// "rrt-star", "informed-rrt-star", "informed-rrt-star-noeps".
+[[nodiscard]] bool isAnytimePlanner(const std::string& name);
+/// Builds a planner by name. @throws std::invalid_argument on an unknown name or bad config.
+[[nodiscard]] std::unique_ptr<Planner> makePlanner(const std::string& name,
+                                                   const PlannerConfig& config);
+
+}  // namespace rope::planner

@@ -1,0 +1,92 @@
+#include "rope/planner/planner_registry.h"
+
+#include "rope/planner/a_star.h"
+#include "rope/planner/ompl_peer.h"
+#include "rope/planner/path_shorteners.h"
+#include "rope/planner/rrt.h"
+#include "rope/planner/rrt_rope.h"
+#include "rope/planner/rrt_star.h"
+
+#include <stdexcept>
+
+namespace rope::planner {
+
+std::vector<std::string> plannerNames() {
+  return {"rrt-rope",
+          "rrt-rope-eps",
+          "rrt-connect",
+          "rrt-connect-eps",
+          "rrt",
+          "rrt-star",
+          "informed-rrt-star",
+          "informed-rrt-star-noeps",
+          "a-star",
+          toString(PathShortener::kPartialShortcut),
+          toString(PathShortener::kNodePruning),
+          toString(PathShortener::kElasticStrips),
+          toString(OmplPeerKind::kRrtConnectSimplifyMax),
+          toString(OmplPeerKind::kRrtConnectShortcut),
+          toString(OmplPeerKind::kRrtConnectRope),
+          toString(OmplPeerKind::kInformedRrtStar),
+          toString(OmplPeerKind::kBitStar)};
+}
+
+bool isAnytimePlanner(const std::string& name) {
+  return name == toString(OmplPeerKind::kInformedRrtStar) ||
+         name == toString(OmplPeerKind::kBitStar) || name == "rrt-star" ||
+         name == "informed-rrt-star" || name == "informed-rrt-star-noeps";
+}
+
+std::unique_ptr<Planner> makePlanner(const std::string& name, const PlannerConfig& config) {
+  if (const auto kind = omplPeerKind(name)) {
+    OmplPeerOptions o;
+    o.kind = *kind;
+    o.seed = config.seed;
+    o.delta_m = config.delta_m;
+    return std::make_unique<OmplPeer>(o);
+  }
+  RrtRopeOptions o;
+  o.delta_m = config.delta_m;
+  o.seed = config.seed;
+  o.epsilon_m = config.delta_m;
+  if (name == "rrt-rope") return std::make_unique<RrtRope>(o, name);
+  if (name == "rrt-rope-eps") {
+    o.use_epsilon = true;
+    return std::make_unique<RrtRope>(o, name);
+  }
+  if (name == "rrt-connect" || name == "rrt-connect-eps") {
+    o.shorten = false;
+    o.use_epsilon = name == "rrt-connect-eps";
+    return std::make_unique<RrtRope>(o, name);
+  }
+  // The paper's baselines: epsilon steps of delta_m, as in its comparisons.
+  if (name == "rrt") {
+    RrtOptions r;
+    r.epsilon_m = config.delta_m;
+    r.seed = config.seed;
+    return std::make_unique<Rrt>(r, name);
+  }
+  if (name == "rrt-star" || name == "informed-rrt-star" || name == "informed-rrt-star-noeps") {
+    RrtStarOptions r;
+    r.epsilon_m = config.delta_m;
+    r.seed = config.seed;
+    r.informed = name != "rrt-star";
+    r.use_epsilon = name != "informed-rrt-star-noeps";
+    return std::make_unique<RrtStar>(r, name);
+  }
+  if (name == "a-star") return std::make_unique<AStar>(AStarOptions{}, name);
+  for (const PathShortener k : {PathShortener::kPartialShortcut, PathShortener::kNodePruning,
+                                PathShortener::kElasticStrips}) {
+    if (name != toString(k)) continue;
+    ShortenedRrtConnectOptions r;
+    r.shortener = k;
+    r.delta_m = config.delta_m;
+    r.seed = config.seed;
+    return std::make_unique<ShortenedRrtConnect>(r, name);
+  }
+  std::string known;
+  for (const auto& n : plannerNames()) known += (known.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("planner: unknown name '" + name + "' (known: " + known + ")");
+}
+
+}  // namespace rope::planner

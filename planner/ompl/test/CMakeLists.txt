@@ -1,0 +1,12 @@
+# RRTRope and ropeShortcutPath on OMPL's own spaces and checkers (box_worlds.h).
+rope_add_test(planner_ompl_rrt_rope_test SOURCES rrt_rope_test.cc
+  DEPS rope::planner_ompl Eigen3::Eigen TIMEOUT 300)
+rope_add_test(planner_ompl_rope_simplifier_test SOURCES rope_simplifier_test.cc
+  DEPS rope::planner_ompl Eigen3::Eigen TIMEOUT 300)
+foreach(t planner_ompl_rrt_rope_test planner_ompl_rope_simplifier_test)
+  target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../apps)
+endforeach()
+
+# The demo runs and finds a valid path.
+add_test(NAME rope_ompl_demo COMMAND rope_ompl_demo --quiet)
+set_tests_properties(rope_ompl_demo PROPERTIES TIMEOUT 120)
