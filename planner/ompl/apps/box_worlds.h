@@ -33,12 +33,12 @@ struct Box {
 };
 
 // The 3-D world: a 10 m cube crossed by three walls (x = 2.5, 5, 7.5, 0.4 thick), each with a
-// 2 x 2 window at a different place, and two pillars; start and goal at opposite corners.
+// 2.4 x 2.4 window at a different place, and two pillars; start and goal at opposite corners.
 inline std::vector<Box> walls3d() {
   std::vector<Box> boxes;
   auto wall = [&](double x, double wy, double wz) {
     const double t = 0.2;
-    const double h = 1.0;
+    const double h = 1.2;
     // The wall minus the window [wy-h, wy+h] x [wz-h, wz+h], as four boxes.
     boxes.push_back({{x - t, 0, 0}, {x + t, wy - h, 10}});
     boxes.push_back({{x - t, wy + h, 0}, {x + t, 10, 10}});
@@ -107,7 +107,7 @@ inline bool isProblem(const std::string& name) {
   return name == "point2d" || name == "point3d" || name == "se2" || name == "se3";
 }
 
-// "point2d", "point3d", "se2" (a 1 m rod), "se3" (a 0.8 x 0.3 x 0.3 box).
+// "point2d", "point3d", "se2" (a 1 m rod), "se3" (a 0.6 x 0.24 x 0.24 box).
 // The validity-checking resolution is 0.2% of the space's extent (at most ~4 cm).
 inline Problem makeProblem(const std::string& name) {
   namespace ob = ompl::base;
@@ -169,7 +169,7 @@ inline Problem makeProblem(const std::string& name) {
     space->setBounds(b);
     auto ss = std::make_shared<ompl::geometric::SimpleSetup>(space);
     const auto boxes = walls3d();
-    const auto pts = bodyPoints({0.4, 0.15, 0.15});
+    const auto pts = bodyPoints({0.3, 0.12, 0.12});
     ss->setStateValidityChecker([boxes, pts](const ob::State* s) {
       const auto* se3 = s->as<ob::SE3StateSpace::StateType>();
       const auto& r = se3->rotation();

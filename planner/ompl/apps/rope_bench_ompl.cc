@@ -5,17 +5,20 @@
 // simplification) and the share of runs whose path is exact and passes PathGeometric::check().
 //
 // Times are the CPU time of the planning thread (the machine may be shared; the wall time is
-// printed too), from the start of the search to the end of the simplification. The time limit
-// (--time-limit, default 10 s) is OMPL's wall-clock timedPlannerTerminationCondition, for both
-// phases of every method. (A CPU-time condition would cost a system call per evaluation.)
+// printed too), from the start of the search to the end of the simplification, and the time limit
+// (--time-limit, default 10 s) is on the same clock, for both phases of every method. The state
+// validity checks of each run are counted too (work that the machine's load does not change).
 //
 // Usage: rope_bench_ompl [--worlds point3d,se3] [--methods rrtrope,rrtconnect-simplifymax]
 //                        [--runs N] [--time-limit S] [--seed N] [--delta-fraction F]
 //                        [--csv FILE]
 // Methods: rrtrope, rrtconnect-simplifymax (the reference of the ratios), rrtconnect-rope
-// (RRTConnect + ropeShortcutPath), rrtrope-noshorten (the search alone). --delta-fraction sets
+// (RRTConnect + ropeShortcutPath), rrtrope-noshorten (the search alone), rrtrope-wholebranch
+// and rrtrope-wholebranch-noshorten (extend_to_obstacle off: the paper's all-or-nothing
+// branches). --delta-fraction sets
 // the rope's delta to that fraction of the space's maximum extent (default: defaultDelta).
-// One CSV line per run (world,method,run,status,valid,cost,cpu_s,wall_s,states), written whole.
+// One CSV line per run (world,method,run,status,valid,cost,cpu_s,wall_s,states,validity_checks),
+// written whole.
 
 #include "box_worlds.h"
 #include "rope/geometric/rope_simplifier.h"
@@ -29,6 +32,7 @@
 #include <algorithm>
 #include <chrono>
 #include <ctime>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -55,12 +59,14 @@ struct Run {
   double cpu_s = 0.0;   // search plus simplification, CPU time of the thread
   double wall_s = 0.0;  // the same in wall-clock time
   std::size_t states = 0;
+  std::uint64_t validity_checks = 0;  // state validity checks, search plus simplification
 };
 
 // The reference is RRTConnect + simplifyMax: ratios are against it.
 const std::string kReference = "rrtconnect-simplifymax";
 const std::vector<std::string> kMethods = {"rrtrope", kReference, "rrtconnect-rope",
-                                           "rrtrope-noshorten"};
+                                           "rrtrope-noshorten", "rrtrope-wholebranch",
+                                           "rrtrope-wholebranch-noshorten"};
 
 // CPU time of this thread: the machine may be shared, and wall time would then measure the
 // neighbours too.
@@ -70,25 +76,49 @@ double threadCpuSeconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+// A limit on the thread's CPU time, for both phases of every method. The clock is a system call,
+// so it is read every 32nd evaluation only (a few microseconds apart at most).
+ob::PlannerTerminationCondition cpuLimit(double limit_s) {
+  const double t0 = threadCpuSeconds();
+  auto calls = std::make_shared<std::uint64_t>(0);
+  auto fired = std::make_shared<bool>(false);
+  return ob::PlannerTerminationCondition([t0, limit_s, calls, fired] {
+    if (!*fired && (*calls)++ % 32 == 0) *fired = threadCpuSeconds() - t0 > limit_s;
+    return *fired;
+  });
+}
+
 
 Run runOnce(const std::string& world, const std::string& method, int index, double limit_s,
-            double delta_fraction) {
+            double delta_fraction, const rope::geometric::RopeSimplifierOptions& rope_options) {
   auto problem = rope::geometric::worlds::makeProblem(world);
   og::SimpleSetup& ss = *problem.setup;
   const auto si = ss.getSpaceInformation();
-  if (method == "rrtrope" || method == "rrtrope-noshorten") {
+  // Count the state validity checks: a measure of the work that the machine's load does not
+  // change.
+  auto checks = std::make_shared<std::uint64_t>(0);
+  {
+    const ob::StateValidityCheckerPtr inner = si->getStateValidityChecker();
+    ss.setStateValidityChecker([inner, checks](const ob::State* s) {
+      ++*checks;
+      return inner->isValid(s);
+    });
+  }
+  if (method.rfind("rrtrope", 0) == 0) {
     auto p = std::make_shared<rope::geometric::RRTRope>(si);
-    p->setShorten(method == "rrtrope");
+    p->setShorten(method.find("noshorten") == std::string::npos);
+    p->setExtendToObstacle(method.find("wholebranch") == std::string::npos);
+    p->setSimplifierOptions(rope_options);
     if (delta_fraction > 0.0) p->setDelta(delta_fraction * si->getMaximumExtent());
     ss.setPlanner(p);
   } else {
     ss.setPlanner(std::make_shared<og::RRTConnect>(si));
   }
   ss.setup();
-  Run r{world, method, index, "", false, 0.0, 0.0, 0.0, 0};
+  Run r{world, method, index, "", false, 0.0, 0.0, 0.0, 0, 0};
   const auto t0 = std::chrono::steady_clock::now();
   const double c0 = threadCpuSeconds();
-  const auto ptc = ob::timedPlannerTerminationCondition(limit_s);
+  const auto ptc = cpuLimit(limit_s);
   const ob::PlannerStatus status = ss.getPlanner()->solve(ptc);
   og::PathGeometric path(si);
   if (status == ob::PlannerStatus::EXACT_SOLUTION) {
@@ -97,12 +127,13 @@ Run runOnce(const std::string& world, const std::string& method, int index, doub
       og::PathSimplifier simplifier(si, ss.getGoal());
       simplifier.simplifyMax(path);
     } else if (method == "rrtconnect-rope") {
-      rope::geometric::RopeSimplifierOptions o;
+      rope::geometric::RopeSimplifierOptions o = rope_options;
       if (delta_fraction > 0.0) o.delta = delta_fraction * si->getMaximumExtent();
       rope::geometric::ropeShortcutPath(path, ptc, o);
     }
   }
   r.cpu_s = threadCpuSeconds() - c0;
+  r.validity_checks = *checks;
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.status = status.asString();
   if (status == ob::PlannerStatus::EXACT_SOLUTION) {
@@ -136,11 +167,12 @@ void writeCsv(const std::string& file, const std::vector<Run>& runs) {
   {
     std::ofstream out(tmp);
     if (!out) throw std::runtime_error("--csv: cannot write '" + tmp.string() + "'");
-    out << "world,method,run,status,valid,cost,cpu_s,wall_s,states\n" << std::setprecision(9);
+    out << "world,method,run,status,valid,cost,cpu_s,wall_s,states,validity_checks\n"
+        << std::setprecision(9);
     for (const Run& r : runs) {
       out << r.world << ',' << r.method << ',' << r.run << ',' << r.status << ','
           << (r.valid ? 1 : 0) << ',' << r.cost << ',' << r.cpu_s << ',' << r.wall_s << ','
-          << r.states << '\n';
+          << r.states << ',' << r.validity_checks << '\n';
     }
     out.flush();
     if (!out) throw std::runtime_error("--csv: error while writing '" + tmp.string() + "'");
@@ -164,7 +196,8 @@ int main(int argc, char** argv) {
   unsigned long seed = 1;
   std::string csv;
   std::vector<std::string> methods{"rrtrope", kReference};
-  double delta_fraction = 0.0;  // 0: the planner's default (rope::geometric::defaultDelta)
+  double delta_fraction = 0.0;
+  rope::geometric::RopeSimplifierOptions rope_options;  // 0: the planner's default (rope::geometric::defaultDelta)
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
     if (k + 1 >= argc) return usage("missing value after '" + a + "'");
@@ -188,6 +221,15 @@ int main(int argc, char** argv) {
       delta_fraction = std::strtod(v.c_str(), &end);
       if (*end != '\0' || !(delta_fraction > 0.0) || delta_fraction > 1.0) {
         return usage("--delta-fraction: expected a fraction in (0, 1], got '" + v + "'");
+      }
+    } else if (a == "--rope-rounds") {
+      const long n = std::strtol(v.c_str(), &end, 10);
+      if (*end != '\0' || n < 1 || n > 1000) return usage("--rope-rounds: expected 1..1000, got '" + v + "'");
+      rope_options.max_rounds = static_cast<std::uint32_t>(n);
+    } else if (a == "--rope-convergence") {
+      rope_options.convergence_ratio = std::strtod(v.c_str(), &end);
+      if (*end != '\0' || !(rope_options.convergence_ratio >= 0.0) || rope_options.convergence_ratio >= 1.0) {
+        return usage("--rope-convergence: expected a ratio in [0, 1), got '" + v + "'");
       }
     } else if (a == "--methods") {
       methods = splitList(v);
@@ -218,25 +260,29 @@ int main(int argc, char** argv) {
             << limit_s << " s, seed " << seed << "\n";
   std::cout << std::left << std::setw(10) << "world" << std::setw(24) << "method" << std::right
             << std::setw(10) << "valid" << std::setw(13) << "med. cost" << std::setw(12)
-            << "med. cpu s" << std::setw(12) << "med. wall s" << std::setw(12) << "cost ratio"
+            << "med. cpu s" << std::setw(12) << "med. wall s" << std::setw(12) << "med. checks"
+            << std::setw(12) << "cost ratio"
             << std::setw(12) << "cpu ratio" << "\n";
   for (const auto& w : worlds) {
     std::vector<std::vector<Run>> per(methods.size());
     for (int r = 0; r < runs; ++r) {
       for (std::size_t m = 0; m < methods.size(); ++m) {
-        per[m].push_back(runOnce(w, methods[m], r, limit_s, delta_fraction));
+        per[m].push_back(runOnce(w, methods[m], r, limit_s, delta_fraction, rope_options));
         all.push_back(per[m].back());
       }
     }
     std::vector<double> med_cost(methods.size());
     std::vector<double> med_cpu(methods.size());
     std::vector<double> med_wall(methods.size());
+    std::vector<double> med_checks(methods.size());
     std::vector<int> valid(methods.size());
     for (std::size_t m = 0; m < methods.size(); ++m) {
       std::vector<double> c;
       std::vector<double> t;
       std::vector<double> t_wall;
+      std::vector<double> n_checks;
       for (const Run& r : per[m]) {
+        n_checks.push_back(static_cast<double>(r.validity_checks));
         t.push_back(r.cpu_s);
         t_wall.push_back(r.wall_s);
         if (r.valid) {
@@ -247,6 +293,7 @@ int main(int argc, char** argv) {
       med_cost[m] = median(c);
       med_cpu[m] = median(t);
       med_wall[m] = median(t_wall);
+      med_checks[m] = median(n_checks);
     }
     const auto ref = static_cast<std::size_t>(
         std::find(methods.begin(), methods.end(), kReference) - methods.begin());
@@ -254,7 +301,8 @@ int main(int argc, char** argv) {
       std::cout << std::left << std::setw(10) << w << std::setw(24) << methods[m] << std::right
                 << std::setw(6) << valid[m] << '/' << std::setw(3) << runs << std::fixed
                 << std::setprecision(4) << std::setw(13) << med_cost[m] << std::setw(12)
-                << med_cpu[m] << std::setw(12) << med_wall[m];
+                << med_cpu[m] << std::setw(12) << med_wall[m] << std::setw(12)
+                << std::setprecision(0) << med_checks[m] << std::setprecision(4);
       if (ref < methods.size()) {
         std::cout << std::setw(12) << med_cost[m] / med_cost[ref] << std::setw(12)
                   << med_cpu[m] / med_cpu[ref];

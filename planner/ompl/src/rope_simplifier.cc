@@ -51,12 +51,17 @@ class Rope {
     recompute();
   }
 
-  // Step 2: one rope pass, farthest first. True when a shortcut was applied.
-  bool pass() {
+  // Step 2: one rope pass, farthest first. True when a shortcut was applied. With
+  // `corners_only`, only the path's corners (and its ends) are tried as shortcut ends: the
+  // states between them are intermediate states on straight runs, and a first pass over the
+  // corners removes most of a raw path's detours at a fraction of the checks.
+  bool pass(bool corners_only = false) {
     ++stats_.passes;
     bool changed = false;
     for (std::size_t i = 0; i + 2 < states_.size() && !stopped_; ++i) {
+      if (corners_only && !isCorner(i)) continue;
       for (std::size_t j = states_.size() - 1; j >= i + 2; --j) {
+        if (corners_only && !isCorner(j)) continue;
         const double d = si_.distance(states_[i], states_[j]);
         if (d >= cum_[j] - cum_[i] - min_gain_) continue;  // (nearly) straight already
         const std::uint64_t key = (ids_[i] << 32U) | ids_[j];
@@ -125,6 +130,12 @@ class Rope {
   }
 
  private:
+  // The ends, and every state where the path turns by more than min_gain.
+  [[nodiscard]] bool isCorner(std::size_t k) const {
+    if (k == 0 || k + 1 == states_.size()) return true;
+    return cum_[k + 1] - cum_[k - 1] - si_.distance(states_[k - 1], states_[k + 1]) > min_gain_;
+  }
+
   ChainCheck checkPieces(const std::vector<const ob::State*>& chain) {
     for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
       if (ptc_()) {
@@ -188,7 +199,7 @@ void RopeSimplifierOptions::validate() const {
   require(max_rounds >= 1, "max_rounds", max_rounds, "must be at least 1");
 }
 
-double defaultDelta(const ob::StateSpace& space) { return 0.02 * space.getMaximumExtent(); }
+double defaultDelta(const ob::StateSpace& space) { return 0.05 * space.getMaximumExtent(); }
 
 bool ropeShortcutPath(ompl::geometric::PathGeometric& path,
                       const ob::PlannerTerminationCondition& ptc,
@@ -206,6 +217,7 @@ bool ropeShortcutPath(ompl::geometric::PathGeometric& path,
   Rope rope(si, path.getStates(), delta, min_gain, ptc, st);
   const double input = rope.length();
   rope.densify();
+  if (options.corner_pass) rope.pass(true);
   const double tolerance = options.convergence_ratio * input;
   for (std::uint32_t round = 0; round < options.max_rounds && !rope.stopped(); ++round) {
     const double before = rope.length();

@@ -34,6 +34,8 @@ RRTRope::RRTRope(const ob::SpaceInformationPtr& si) : ob::Planner(si, "RRTRope")
                                 "0.:1.:10000.");
   Planner::declareParam<bool>("shorten", this, &RRTRope::setShorten, &RRTRope::getShorten,
                               "0,1");
+  Planner::declareParam<bool>("extend_to_obstacle", this, &RRTRope::setExtendToObstacle,
+                              &RRTRope::getExtendToObstacle, "0,1");
   Planner::declareParam<bool>("refine_corners", this, &RRTRope::setRefineCorners,
                               &RRTRope::getRefineCorners, "0,1");
   addPlannerProgressProperty("iterations INTEGER",
@@ -64,6 +66,8 @@ void RRTRope::setSimplifierOptions(const RopeSimplifierOptions& options) {
 void RRTRope::setup() {
   Planner::setup();
   used_delta_ = delta_ > 0.0 ? delta_ : defaultDelta(*si_->getStateSpace());
+  symmetric_ = si_->getStateSpace()->hasSymmetricDistance() &&
+               si_->getStateSpace()->hasSymmetricInterpolate();
   auto distance = [this](const Motion* a, const Motion* b) {
     return si_->distance(a->state, b->state);
   };
@@ -120,12 +124,31 @@ RRTRope::Motion* RRTRope::growTo(Tree& tree, const ob::State* target,
   // The goal tree's branches are travelled towards its root: check them in that direction.
   // The whole branch is checked here; the pieces between its intermediate states are certified
   // only on the path found (certifyConnection), which is far cheaper than on every branch.
-  const bool valid = nearest->start_tree ? si_->checkMotion(nearest->state, target)
-                                         : si_->checkMotion(target, nearest->state);
-  if (!valid) return nullptr;
-  std::vector<ob::State*> inner = detail::innerStates(*si_, nearest->state, target,
-                                                      detail::pieceCount(d, used_delta_));
-  inner.push_back(si_->cloneState(target));
+  // With extend_to_obstacle (symmetric spaces only), a blocked branch keeps its valid prefix.
+  const ob::State* end = target;
+  double reach = d;
+  ob::State* prefix_end = nullptr;
+  if (extend_to_obstacle_ && symmetric_) {
+    std::pair<ob::State*, double> last_valid{si_->allocState(), 0.0};
+    if (!si_->checkMotion(nearest->state, target, last_valid)) {
+      reach = last_valid.second * d;
+      if (reach < used_delta_) {
+        si_->freeState(last_valid.first);
+        return nullptr;
+      }
+      prefix_end = last_valid.first;
+      end = prefix_end;
+    } else {
+      si_->freeState(last_valid.first);
+    }
+  } else {
+    const bool valid = nearest->start_tree ? si_->checkMotion(nearest->state, target)
+                                           : si_->checkMotion(target, nearest->state);
+    if (!valid) return nullptr;
+  }
+  std::vector<ob::State*> inner = detail::innerStates(*si_, nearest->state, end,
+                                                      detail::pieceCount(reach, used_delta_));
+  inner.push_back(prefix_end != nullptr ? prefix_end : si_->cloneState(target));
   Motion* parent = nearest;
   for (ob::State* s : inner) {
     auto* m = new Motion;
@@ -137,7 +160,8 @@ RRTRope::Motion* RRTRope::growTo(Tree& tree, const ob::State* target,
     parent = m;
   }
   tree_states_ = motions_.size();
-  return parent;
+  // A prefix does not reach the target.
+  return prefix_end != nullptr ? nullptr : parent;
 }
 
 bool RRTRope::certifyConnection(const std::vector<const Motion*>& path,

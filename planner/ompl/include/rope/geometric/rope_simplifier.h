@@ -42,6 +42,10 @@ struct RopeSimplifierOptions {
   /// length, in [0, 1).
   double convergence_ratio = 1e-3;
   bool refine_corners = true;        ///< cut the remaining corners (see file comment)
+  /// Before the rope passes, one pass that tries only the path's corners as shortcut ends (the
+  /// states between are intermediate states on straight runs): removes most detours of a raw
+  /// path for a fraction of the motion checks.
+  bool corner_pass = true;
   std::uint32_t max_rounds = 32;     ///< cap on rounds of passes + refinement (>= 1)
   /// @throws std::invalid_argument naming the field and value on a NaN or out-of-range value.
   void validate() const;
@@ -56,7 +60,8 @@ struct RopeSimplifierStats {
   bool terminated = false;          ///< the termination condition fired before convergence
 };
 
-/// The default delta of a space: 2% of its maximum extent.
+/// The default delta of a space: 5% of its maximum extent. (On the 3-D box world of
+/// rope_bench_ompl, 2% gave no shorter median path than 5% and took about twice the time.)
 [[nodiscard]] double defaultDelta(const ompl::base::StateSpace& space);
 
 /// Rope-shortens `path` in place (see file comment) until convergence or `ptc`.

@@ -6,9 +6,10 @@
 /// @par Phase 1: search
 /// RRT-Connect (Kuffner & LaValle 2000) without the step epsilon: each iteration samples a valid
 /// state q from the space's sampler; the extending tree (start and goal trees alternate) wires q
-/// to its nearest state when that motion is valid, with intermediate states every `delta` on the
-/// branch (the space's interpolate), and the other tree then tries the same from its nearest
-/// state to q; the trees are connected when both reach q. Every piece of the path found (between
+/// to its nearest state when that motion is valid (or, with extend_to_obstacle, the default, the
+/// valid part of that motion up to the first invalid state), with intermediate states every
+/// `delta` on the branch (the space's interpolate), and the other tree then tries the same from
+/// its nearest state to q; the trees are connected when both reach q. Every piece of the path found (between
 /// consecutive states) is then checked with checkMotion on its own; should one fail (a branch
 /// valid as a whole whose piece grazes an obstacle at the checking resolution), the subtree below
 /// it is pruned and the search goes on. Roots are the problem definition's start states and states sampled
@@ -47,8 +48,8 @@
 namespace rope::geometric {
 
 /// RRT-Rope on OMPL's abstractions. Parameters (setParam / ompl_benchmark): "delta" (spacing of
-/// intermediate states, space units; 0 picks defaultDelta), "shorten" (0/1), "refine_corners"
-/// (0/1). Progress properties: "iterations INTEGER", "best cost REAL", "tree states INTEGER".
+/// intermediate states, space units; 0 picks defaultDelta), "shorten" (0/1),
+/// "extend_to_obstacle" (0/1), "refine_corners" (0/1). Progress properties: "iterations INTEGER", "best cost REAL", "tree states INTEGER".
 class RRTRope : public ompl::base::Planner {
  public:
   explicit RRTRope(const ompl::base::SpaceInformationPtr& si);
@@ -75,6 +76,13 @@ class RRTRope : public ompl::base::Planner {
   /// @throws std::invalid_argument on bad options.
   void setSimplifierOptions(const RopeSimplifierOptions& options);
   [[nodiscard]] const RopeSimplifierOptions& getSimplifierOptions() const { return options_; }
+  /// On (default): a branch blocked on the way to its target keeps its valid prefix (when longer
+  /// than delta), as RRT-Connect's connect step does; off: a branch is added whole or not at
+  /// all (the paper's search). Applies to spaces with symmetric distance and interpolation only
+  /// (otherwise always off). On the box worlds of rope_bench_ompl it gave shorter median paths
+  /// in less time, in 3-D and in SE(3).
+  void setExtendToObstacle(bool on) { extend_to_obstacle_ = on; }
+  [[nodiscard]] bool getExtendToObstacle() const { return extend_to_obstacle_; }
   void setRefineCorners(bool refine) { options_.refine_corners = refine; }
   [[nodiscard]] bool getRefineCorners() const { return options_.refine_corners; }
 
@@ -111,6 +119,8 @@ class RRTRope : public ompl::base::Planner {
   double delta_ = 0.0;
   double used_delta_ = 0.0;
   bool shorten_ = true;
+  bool extend_to_obstacle_ = true;
+  bool symmetric_ = true;
   RopeSimplifierOptions options_;
   RopeSimplifierStats last_stats_;
   std::atomic<std::uint64_t> iterations_{0};  // read by progress properties from another thread
