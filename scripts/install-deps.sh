@@ -4,10 +4,10 @@ set -euo pipefail
 
 packages=(
   cmake g++ make pkg-config
-  libeigen3-dev libbullet-dev liboctomap-dev libdynamicedt3d-dev libassimp-dev
+  libeigen3-dev libbullet-dev liboctomap-dev libassimp-dev
   libpcl-dev libompl-dev libosmesa6-dev libpng-dev libcairo2-dev fonts-dejavu-core
   libyaml-cpp-dev libcli11-dev libnanoflann-dev nlohmann-json3-dev libtbb-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev
 )
 
 missing=()
