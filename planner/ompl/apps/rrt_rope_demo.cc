@@ -23,7 +23,7 @@ namespace og = ompl::geometric;
 namespace {
 
 bool planWithRrtRope(double time_s, bool quiet) {
-  // The world: a 0.8 x 0.3 x 0.3 box flying through three windowed walls (box_worlds.h).
+  // The world: a 0.6 x 0.24 x 0.24 box flying through three windowed walls (box_worlds.h).
   auto problem = rope::geometric::worlds::makeProblem("se3");
   og::SimpleSetup& ss = *problem.setup;
   auto planner = std::make_shared<rope::geometric::RRTRope>(ss.getSpaceInformation());
