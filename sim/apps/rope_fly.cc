@@ -4,7 +4,7 @@
 #include "cli_parse.h"
 #include "fly_outputs.h"
 
-#include "rope/planner/ompl_peer.h"
+#include "rope/planner/planner_registry.h"
 #include "rope/sim/atomic_file.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/errors.h"

@@ -3,6 +3,7 @@
 #include "cli_parse.h"
 
 #include "rope/planner/ompl_peer.h"
+#include "rope/planner/planner_registry.h"
 #include "rope/sim/atomic_file.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/errors.h"

@@ -26,12 +26,6 @@ std::string dump(const YAML::Node& n) {
   return e.c_str();
 }
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 // Reads one scenario file, remembering the file name for every error.
 class Reader {
  public:
