@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -148,7 +149,7 @@ struct Flight::Impl {
     PlanningMapOptions map_options = planningMapOptions();
     for (int tries = 0; tries < 2; ++tries) {
       auto t0 = Clock::now();
-      const PlanningMap map(explorer.mapper().tree(), map_options);
+      const PlanningMap& map = liveMap(map_options);
       report.timing.planning_map_s += secondsSince(t0);
       t0 = Clock::now();
       attempt.result = planner.solve(
@@ -209,10 +210,25 @@ struct Flight::Impl {
     if (report.failure.empty()) report.failure = why;
   }
 
+  // The planning map of the live OcTree: built at the first query, then brought up to date with
+  // the blocks the mapper updated since the last query (PlanningMap::update: the same map as one
+  // rebuilt from scratch, at the cost of what changed), inflated as `o` says.
+  const PlanningMap& liveMap(const PlanningMapOptions& o) {
+    const Mapper& mapper = explorer.mapper();
+    if (!live_map) {
+      live_map = std::make_unique<PlanningMap>(mapper.tree(), o);
+    } else {
+      live_map->update(mapper.tree(), mapper.blocksUpdatedSince(live_map_inserts));
+      live_map->setInflation(o.radius_m, o.margin_m);
+    }
+    live_map_inserts = mapper.inserts();
+    return *live_map;
+  }
+
   // Whether the rest of the path, from the UAV's position, is still free in the live map.
   bool restIsFree(const PathFollower& follower) {
     const auto t0 = Clock::now();
-    const PlanningMap map(explorer.mapper().tree(), planningMapOptions());
+    const PlanningMap& map = liveMap(planningMapOptions());
     report.timing.planning_map_s += secondsSince(t0);
     const auto& path = follower.path();
     Eigen::Vector3d from = follower.state().position;
@@ -229,6 +245,8 @@ struct Flight::Impl {
   FlightOptions options;
   Explorer explorer;
   FlightReport report;
+  std::unique_ptr<PlanningMap> live_map;
+  std::uint64_t live_map_inserts = 0;  ///< mapper inserts the live map has seen
   bool in_contact = false;
   double next_sweep_start = 0.0;
   double scan_wall0 = 0.0;

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <tuple>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -197,6 +198,7 @@ void Mapper::save(const std::string& bt_path) const {
 }
 
 InsertStats Mapper::insert(const Sweep& sweep) {
+  const std::uint64_t stamp = ++inserts_;
   InsertStats stats;
   stats.rays = sweep.rays();
   const octomap::OcTree& tree = *tree_;
@@ -319,6 +321,13 @@ InsertStats Mapper::insert(const Sweep& sweep) {
     }
   }
 
+  // The blocks this insert updates (a superset: some of the misses' blocks lost all their misses
+  // to the guards above).
+  for (const std::uint64_t key : block_keys) block_stamps_[key] = stamp;
+  for (std::size_t j = 0; j < hits.size(); ++j) {
+    if (j == 0 || (hits[j] >> 12) != (hits[j - 1] >> 12)) block_stamps_[hits[j] >> 12] = stamp;
+  }
+
   // One ordered pass over the union of hits and misses.
   OrderedUpdater updater(*static_cast<MapTree*>(tree_.get()));
   const float hit = tree.getProbHitLog();
@@ -347,6 +356,17 @@ InsertStats Mapper::insert(const Sweep& sweep) {
   }
   updater.close();
   return stats;
+}
+
+std::vector<octomap::OcTreeKey> Mapper::blocksUpdatedSince(std::uint64_t inserts) const {
+  std::vector<octomap::OcTreeKey> out;
+  for (const auto& [block, stamp] : block_stamps_) {
+    if (stamp > inserts) out.push_back(unmorton(block << 12));
+  }
+  std::sort(out.begin(), out.end(), [](const octomap::OcTreeKey& a, const octomap::OcTreeKey& b) {
+    return std::tie(a[2], a[1], a[0]) < std::tie(b[2], b[1], b[0]);
+  });
+  return out;
 }
 
 MapVolumes mapVolumes(const octomap::OcTree& tree) {

@@ -4,6 +4,7 @@
 
 #include <octomap/OcTree.h>
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -11,60 +12,93 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <tuple>
 
 namespace rope::sim {
 namespace {
 
 constexpr float kFar = std::numeric_limits<float>::infinity();
-constexpr unsigned char kUnknown = 0, kFree = 1, kOccupied = 2;
+constexpr int kB = PlanningMap::kBlockVoxels;  // block edge, voxels
+constexpr int kBlockCells = kB * kB * kB;
+constexpr int kC = 2 * kB;                     // cluster edge, voxels (2 x 2 x 2 blocks)
+constexpr int kTreeDepth = 16;                 // octomap's key depth
+constexpr int kBlockDepth = 12;                // tree depth of a block's node (16^3 voxels)
+constexpr std::size_t kMaxTableBlocks = std::size_t{1} << 25;  // 512 MiB of block table
+constexpr std::size_t kBatch = 4096;                              // blocks read per batch
+
+int localIndex(int x, int y, int z) { return x | (y << 4) | (z << 8); }
 
 // One line of the separable squared distance transform from cell centres to blocked voxel *boxes*
 // (half-size 1/2 in grid units): d[x] = min_q f[q] + g(x - q) with g(0) = 0 and
 // g(n) = (|n| - 1/2)^2. For q < x, g(x - q) = (y - q)^2 at y = x - 1/2, and for q > x at
 // y = x + 1/2 (the other half-offset only gives more), so d[x] = min(f[x], E(x - 1/2), E(x + 1/2))
 // where E(y) = min_q f[q] + (y - q)^2 is the lower envelope of parabolas of Felzenszwalb and
-// Huttenlocher ("Distance transforms of sampled functions", 2012). v, z and env are scratch.
-void boxDistanceTransform1d(const float* f, std::size_t stride, int n, float* d,
-                            std::vector<int>& v, std::vector<double>& z, std::vector<double>& env,
-                            std::vector<float>& line) {
-  line.resize(n);
-  for (int q = 0; q < n; ++q) line[q] = f[q * stride];
+// Huttenlocher ("Distance transforms of sampled functions", 2012). Reads f[0..n), writes
+// d[x - lo] for x in [lo, hi). The inputs are sums of squared half-integers (exact in float and
+// double at these sizes), the envelope is evaluated at half-integers, and a rounding error in an
+// intersection s only matters where two parabolas differ by less than it, i.e. tie: each output
+// is the exact minimum over the line, whatever lines the caller cuts out of the grid.
+struct LineScratch {
+  std::vector<int> v;
+  std::vector<double> z;
+  std::vector<double> env;
+};
+
+void boxDistanceTransform1d(const float* f, int n, float* d, int lo, int hi, LineScratch& s) {
+  s.v.resize(n);
+  s.z.resize(n + 1);
   int k = -1;
   for (int q = 0; q < n; ++q) {
-    if (!std::isfinite(line[q])) continue;
-    const double fq = line[q] + static_cast<double>(q) * q;
-    double s = -std::numeric_limits<double>::infinity();
+    if (!std::isfinite(f[q])) continue;
+    const double fq = f[q] + static_cast<double>(q) * q;
+    double sq = -std::numeric_limits<double>::infinity();
     while (k >= 0) {
-      const int p = v[k];
-      s = (fq - (line[p] + static_cast<double>(p) * p)) / (2.0 * (q - p));
-      if (s > z[k]) break;
+      const int p = s.v[k];
+      sq = (fq - (f[p] + static_cast<double>(p) * p)) / (2.0 * (q - p));
+      if (sq > s.z[k]) break;
       --k;
     }
     ++k;
-    v[k] = q;
-    z[k] = k == 0 ? -std::numeric_limits<double>::infinity() : s;
-    z[k + 1] = std::numeric_limits<double>::infinity();
+    s.v[k] = q;
+    s.z[k] = k == 0 ? -std::numeric_limits<double>::infinity() : sq;
+    s.z[k + 1] = std::numeric_limits<double>::infinity();
   }
   if (k < 0) {
-    for (int q = 0; q < n; ++q) d[q * stride] = kFar;
+    for (int q = lo; q < hi; ++q) d[q - lo] = kFar;
     return;
   }
-  // The envelope at the half-integers y = m - 1/2, m = 0..n.
-  env.resize(n + 1);
+  // The envelope at the half-integers y = m - 1/2, m = lo..hi.
+  s.env.resize(hi - lo + 1);
   int j = 0;
-  for (int m = 0; m <= n; ++m) {
+  for (int m = lo; m <= hi; ++m) {
     const double y = m - 0.5;
-    while (z[j + 1] < y) ++j;
-    const double dy = y - v[j];
-    env[m] = dy * dy + line[v[j]];
+    while (s.z[j + 1] < y) ++j;
+    const double dy = y - s.v[j];
+    s.env[m - lo] = dy * dy + f[s.v[j]];
   }
-  for (int q = 0; q < n; ++q) {
-    const double here = line[q];
-    d[q * stride] = static_cast<float>(std::min({here, env[q], env[q + 1]}));
+  for (int q = lo; q < hi; ++q) {
+    const double here = f[q];
+    d[q - lo] = static_cast<float>(std::min({here, s.env[q - lo], s.env[q - lo + 1]}));
   }
 }
 
+// A cluster's transform: scratch of one thread.
+struct ClusterScratch {
+  std::vector<unsigned char> blocked;  // one padded line along x
+  std::vector<float> d1, d2, line;
+  LineScratch fh;
+};
+
 }  // namespace
+
+/// The voxel states of one block: bit localIndex(x, y, z) set where the voxel is blocked.
+struct PlanningMap::Mask {
+  std::array<std::uint64_t, kBlockCells / 64> bits{};
+  [[nodiscard]] bool blocked(int local) const { return ((bits[local >> 6] >> (local & 63)) & 1u) != 0; }
+  void set(int local) { bits[local >> 6] |= std::uint64_t{1} << (local & 63); }
+  void clear(int local) { bits[local >> 6] &= ~(std::uint64_t{1} << (local & 63)); }
+  bool operator==(const Mask& o) const { return bits == o.bits; }
+};
 
 void PlanningMapOptions::validate(const std::string& where) const {
   if (!std::isfinite(radius_m) || radius_m < 0.0) {
@@ -73,6 +107,15 @@ void PlanningMapOptions::validate(const std::string& where) const {
   if (!std::isfinite(margin_m) || margin_m < 0.0) {
     throw InputError(where, "planning_map.margin_m", std::to_string(margin_m), "must be >= 0");
   }
+  if (!std::isfinite(max_distance_m) || max_distance_m < 0.0 ||
+      (max_distance_m > 0.0 && max_distance_m <= radius_m + margin_m)) {
+    throw InputError(where, "planning_map.max_distance_m", std::to_string(max_distance_m),
+                     "must be 0 (automatic) or above radius_m + margin_m");
+  }
+}
+
+double PlanningMapOptions::distanceCap_m() const {
+  return max_distance_m > 0.0 ? max_distance_m : radius_m + margin_m + kAutoCapExtra_m;
 }
 
 PlanningMap::PlanningMap(const octomap::OcTree& tree, PlanningMapOptions options)
@@ -81,88 +124,61 @@ PlanningMap::PlanningMap(const octomap::OcTree& tree, PlanningMapOptions options
   if (tree.getRoot() == nullptr || tree.size() == 0) {
     throw InputError("", "map", "", "the OcTree is empty");
   }
+  if (tree.getTreeDepth() != static_cast<unsigned>(kTreeDepth)) {
+    throw InputError("", "map", std::to_string(tree.getTreeDepth()), "the OcTree depth must be 16");
+  }
   resolution_m_ = tree.getResolution();
   inflation_m_ = options_.radius_m + options_.margin_m;
   const double h = resolution_m_;
-  double x0, y0, z0, x1, y1, z1;
-  tree.getMetricMin(x0, y0, z0);
-  tree.getMetricMax(x1, y1, z1);
-  // Snap to the voxel lattice: cell centres are the leaf centres of the finest level.
-  const octomap::OcTreeKey kmin = tree.coordToKey(x0 + 0.5 * h, y0 + 0.5 * h, z0 + 0.5 * h);
-  const octomap::OcTreeKey kmax = tree.coordToKey(x1 - 0.5 * h, y1 - 0.5 * h, z1 - 0.5 * h);
-  const octomap::point3d cmin = tree.keyToCoord(kmin);
+  // The cap in voxels: every box at a centre-to-box distance d <= pad - 1/2 has its voxel within
+  // pad voxels of the centre along each axis (|n| - 1/2 <= d).
+  pad_cells_ = static_cast<int>(std::ceil(options_.distanceCap_m() / h + 0.5));
+  cap_cells2_ = (pad_cells_ - 0.5) * (pad_cells_ - 0.5);
+  cap_m_ = static_cast<float>(std::sqrt(cap_cells2_) * h * (1.0 - 1e-6));
+  reach_blocks_ = (pad_cells_ + kB - 1) / kB;
+  inv_resolution_ = 1.0 / h;
+  half_diagonal_m_ = 0.5 * std::sqrt(3.0) * h;
   pad_ = options_.unknown_is_blocked ? 1 : 0;
-  Eigen::Vector3i inner;
-  for (int a = 0; a < 3; ++a) inner[a] = static_cast<int>(kmax[a]) - static_cast<int>(kmin[a]) + 1;
-  if (inner.minCoeff() <= 0) throw InputError("", "map", "", "the OcTree has no extent");
-  dims_ = inner + Eigen::Vector3i::Constant(2 * pad_);
-  const double cells = static_cast<double>(dims_.x()) * dims_.y() * dims_.z();
-  if (cells > 2147483647.0) {
-    throw InputError("", "map", std::to_string(cells) + " cells",
-                     "bounding box too large for the planning map at this resolution");
-  }
-  const Eigen::Vector3d first_centre(cmin.x(), cmin.y(), cmin.z());
-  grid_min_m_ = first_centre - Eigen::Vector3d::Constant((pad_ + 0.5) * h);
-  bounds_.min_m = first_centre - Eigen::Vector3d::Constant(0.5 * h);
-  bounds_.max_m = bounds_.min_m + inner.cast<double>() * h;
 
-  const std::size_t n = static_cast<std::size_t>(cells);
-  const std::size_t sx = 1, sy = dims_.x(), sz = static_cast<std::size_t>(dims_.x()) * dims_.y();
-  std::vector<unsigned char> state(n, kUnknown);
+  all_blocked_ = std::make_unique<Mask>();
+  all_blocked_->bits.fill(~std::uint64_t{0});
+  all_free_ = std::make_unique<Mask>();
+  all_zero_ = std::make_unique<Distances>();
+  all_zero_->fill(0.0f);
+  all_cap_ = std::make_unique<Distances>();
+  all_cap_->fill(static_cast<float>(cap_m_));
+
+  // Every block holding a leaf, in the leaf iterator's depth-first order, without neighbours'
+  // repeats; a pruned leaf larger than a block names all its blocks.
+  std::vector<Eigen::Vector3i> blocks;
+  std::size_t named = 0;
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-    const int span = 1 << (tree.getTreeDepth() - it.getDepth());
-    const octomap::point3d c = it.getCoordinate();
-    const double half = 0.5 * it.getSize();
-    int lo[3];
+    const int span = 1 << (kTreeDepth - it.getDepth());
+    const octomap::OcTreeKey& key = it.getKey();
+    Eigen::Vector3i lo, hi;
     for (int a = 0; a < 3; ++a) {
-      lo[a] = static_cast<int>(std::floor((c(a) - half - grid_min_m_[a]) / h + 0.5));
+      // A node's key is its centre's: its first voxel is span / 2 below (for span > 1).
+      const int first = static_cast<int>(key[a]) - (span > 1 ? span / 2 : 0);
+      lo[a] = first / kB;
+      hi[a] = (first + span - 1) / kB;
     }
-    const unsigned char v = tree.isNodeOccupied(*it) ? kOccupied : kFree;
-    for (int k = std::max(lo[2], 0); k < std::min(lo[2] + span, dims_.z()); ++k) {
-      for (int j = std::max(lo[1], 0); j < std::min(lo[1] + span, dims_.y()); ++j) {
-        for (int i = std::max(lo[0], 0); i < std::min(lo[0] + span, dims_.x()); ++i) {
-          state[i * sx + j * sy + k * sz] = v;
+    const Eigen::Vector3i n = hi - lo + Eigen::Vector3i::Ones();
+    named += static_cast<std::size_t>(n.x()) * n.y() * n.z();
+    if (named > kMaxTableBlocks) {
+      throw InputError("", "map", std::to_string(named) + " blocks",
+                       "too much known space for the planning map at this resolution");
+    }
+    for (int z = lo.z(); z <= hi.z(); ++z) {
+      for (int y = lo.y(); y <= hi.y(); ++y) {
+        for (int x = lo.x(); x <= hi.x(); ++x) {
+          const Eigen::Vector3i b(x, y, z);
+          if (blocks.empty() || blocks.back() != b) blocks.push_back(b);
         }
       }
     }
   }
-  distance_m_.resize(n);
-  for (std::size_t c = 0; c < n; ++c) {
-    const bool b = state[c] == kOccupied || (state[c] == kUnknown && options_.unknown_is_blocked);
-    distance_m_[c] = b ? 0.0f : kFar;
-  }
-
-  // Separable exact EDT: lines along x, then y, then z, each pass in parallel over its lines.
-  auto pass = [&](int axis) {
-    const int len = dims_[axis];
-    const std::size_t stride = axis == 0 ? sx : axis == 1 ? sy : sz;
-    const int u = axis == 0 ? 1 : 0, w = axis == 2 ? 1 : 2;
-    const std::size_t su = u == 0 ? sx : sy, sw = w == 1 ? sy : sz;
-    const std::size_t lines = static_cast<std::size_t>(dims_[u]) * dims_[w];
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lines, 64),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                        std::vector<int> v(len);
-                        std::vector<double> z(len + 1);
-                        std::vector<double> env;
-                        std::vector<float> line;
-                        for (std::size_t l = r.begin(); l != r.end(); ++l) {
-                          const std::size_t iu = l % dims_[u], iw = l / dims_[u];
-                          float* base = distance_m_.data() + iu * su + iw * sw;
-                          boxDistanceTransform1d(base, stride, len, base, v, z, env, line);
-                        }
-                      });
-  };
-  pass(0);
-  pass(1);
-  pass(2);
-  // Metres, rounded down so that every stored value stays a lower bound despite float rounding.
-  for (float& d : distance_m_) {
-    d = std::isfinite(d) ? static_cast<float>(std::sqrt(static_cast<double>(d)) * h * (1.0 - 1e-6))
-                         : kFar;
-  }
-  inv_resolution_ = 1.0 / h;
-  half_diagonal_m_ = 0.5 * std::sqrt(3.0) * h;
-  strides_ = {1, dims_.x(), static_cast<std::ptrdiff_t>(dims_.x()) * dims_.y()};
+  refresh(tree, std::move(blocks));
+  if (!has_known_) throw InputError("", "map", "", "the OcTree is empty");
 }
 
 PlanningMap::~PlanningMap() = default;
@@ -187,20 +203,422 @@ std::unique_ptr<PlanningMap> PlanningMap::load(const std::string& bt_path,
   }
 }
 
+void PlanningMap::update(const octomap::OcTree& tree, const std::vector<octomap::OcTreeKey>& blocks) {
+  if (tree.getResolution() != resolution_m_ ||
+      tree.getTreeDepth() != static_cast<unsigned>(kTreeDepth)) {
+    throw InputError("", "map", std::to_string(tree.getResolution()),
+                     "the tree's resolution is not the planning map's");
+  }
+  std::vector<Eigen::Vector3i> b;
+  b.reserve(blocks.size());
+  for (const octomap::OcTreeKey& k : blocks) b.emplace_back(k[0] / kB, k[1] / kB, k[2] / kB);
+  refresh(tree, std::move(b));
+}
+
+void PlanningMap::setInflation(double radius_m, double margin_m) {
+  PlanningMapOptions o = options_;
+  o.radius_m = radius_m;
+  o.margin_m = margin_m;
+  o.max_distance_m = cap_m_;
+  if (!std::isfinite(radius_m) || !std::isfinite(margin_m) || radius_m + margin_m >= cap_m_) {
+    o.validate();  // names the field
+    throw InputError("", "planning_map.radius_m", std::to_string(radius_m + margin_m),
+                     "radius + margin must stay below the map's distance cap " +
+                         std::to_string(cap_m_));
+  }
+  o.validate();
+  options_.radius_m = radius_m;
+  options_.margin_m = margin_m;
+  inflation_m_ = radius_m + margin_m;
+}
+
+std::ptrdiff_t PlanningMap::slot(const Eigen::Vector3i& block) const {
+  const Eigen::Vector3i b = block - table_lo_;
+  if ((b.array() < 0).any() || (b.array() >= table_n_.array()).any()) return -1;
+  return b.x() + static_cast<std::ptrdiff_t>(table_n_.x()) * (b.y() + static_cast<std::ptrdiff_t>(table_n_.y()) * b.z());
+}
+
+void PlanningMap::reserveBlocks(const Eigen::Vector3i& lo_in, const Eigen::Vector3i& hi_in) {
+  // The ring: clusters around a changed block reach reach_blocks_ blocks, rounded to clusters.
+  const int ring = reach_blocks_ + 2;
+  const int max_block = (1 << kTreeDepth) / kB - 1;
+  Eigen::Vector3i lo = (lo_in.array() - ring).max(0).matrix();
+  Eigen::Vector3i hi = (hi_in.array() + ring).min(max_block).matrix();
+  if (table_n_.minCoeff() > 0) {
+    const Eigen::Vector3i old_hi = table_lo_ + table_n_ - Eigen::Vector3i::Ones();
+    if ((lo.array() >= table_lo_.array()).all() && (hi.array() <= old_hi.array()).all()) return;
+    // Grow with slack, so that a map growing a block at a time is not copied at every update.
+    for (int a = 0; a < 3; ++a) {
+      if (lo[a] < table_lo_[a]) lo[a] = std::max(0, lo[a] - table_n_[a] / 4);
+      if (hi[a] > old_hi[a]) hi[a] = std::min(max_block, hi[a] + table_n_[a] / 4);
+    }
+    lo = lo.cwiseMin(table_lo_);
+    hi = hi.cwiseMax(old_hi);
+  }
+  const Eigen::Vector3i n = hi - lo + Eigen::Vector3i::Ones();
+  const double entries = static_cast<double>(n.x()) * n.y() * n.z();
+  if (entries > static_cast<double>(kMaxTableBlocks)) {
+    throw InputError("", "map", std::to_string(entries) + " blocks",
+                     "bounding box too large for the planning map's block table at this resolution");
+  }
+  Mask* mask_default = options_.unknown_is_blocked ? all_blocked_.get() : all_free_.get();
+  float* dist_default = options_.unknown_is_blocked ? all_zero_->data() : all_cap_->data();
+  std::vector<Mask*> masks(static_cast<std::size_t>(entries), mask_default);
+  std::vector<float*> distances(static_cast<std::size_t>(entries), dist_default);
+  for (int z = 0; z < table_n_.z(); ++z) {
+    for (int y = 0; y < table_n_.y(); ++y) {
+      for (int x = 0; x < table_n_.x(); ++x) {
+        const Eigen::Vector3i b = table_lo_ + Eigen::Vector3i(x, y, z) - lo;
+        const std::size_t to = b.x() + static_cast<std::size_t>(n.x()) * (b.y() + static_cast<std::size_t>(n.y()) * b.z());
+        const std::size_t from = x + static_cast<std::size_t>(table_n_.x()) * (y + static_cast<std::size_t>(table_n_.y()) * z);
+        masks[to] = masks_[from];
+        distances[to] = distances_[from];
+      }
+    }
+  }
+  masks_ = std::move(masks);
+  distances_ = std::move(distances);
+  table_lo_ = lo;
+  table_n_ = n;
+}
+
+namespace {
+
+// The state of one block read from the tree.
+struct BlockRead {
+  bool known = false;
+  Eigen::Vector3i lo{kB, kB, kB}, hi{-1, -1, -1};  // known voxels, block-local
+};
+
+// Sets the voxels of the box [off, off + size)^3 of a block to a leaf's state.
+template <typename MaskT>
+void fillBox(MaskT& mask, BlockRead& read, const Eigen::Vector3i& off, int size, bool blocked) {
+  for (int z = off.z(); z < off.z() + size; ++z) {
+    for (int y = off.y(); y < off.y() + size; ++y) {
+      for (int x = off.x(); x < off.x() + size; ++x) {
+        const int l = localIndex(x, y, z);
+        if (blocked) {
+          mask.set(l);
+        } else {
+          mask.clear(l);
+        }
+      }
+    }
+  }
+  read.known = true;
+  read.lo = read.lo.cwiseMin(off);
+  read.hi = read.hi.cwiseMax(off + Eigen::Vector3i::Constant(size - 1));
+}
+
+template <typename MaskT>
+void walkBlock(const octomap::OcTree& tree, const octomap::OcTreeNode* node, const Eigen::Vector3i& off,
+               int size, MaskT& mask, BlockRead& read) {
+  if (!tree.nodeHasChildren(node)) {
+    fillBox(mask, read, off, size, tree.isNodeOccupied(node));
+    return;
+  }
+  const int half = size / 2;
+  for (unsigned i = 0; i < 8; ++i) {
+    if (!tree.nodeChildExists(node, i)) continue;  // unknown: the default state stays
+    const Eigen::Vector3i child = off + half * Eigen::Vector3i(i & 1, (i >> 1) & 1, (i >> 2) & 1);
+    walkBlock(tree, tree.getNodeChild(node, i), child, half, mask, read);
+  }
+}
+
+// Reads the block whose first voxel has key `base` into `mask` (which holds the default state).
+template <typename MaskT>
+BlockRead readBlock(const octomap::OcTree& tree, const Eigen::Vector3i& base, MaskT& mask) {
+  BlockRead read;
+  const octomap::OcTreeNode* node = tree.getRoot();
+  if (node == nullptr) return read;
+  for (int d = 0; d < kBlockDepth; ++d) {
+    if (!tree.nodeHasChildren(node)) {  // a pruned leaf holding the whole block
+      fillBox(mask, read, Eigen::Vector3i::Zero(), kB, tree.isNodeOccupied(node));
+      return read;
+    }
+    const int bit = kTreeDepth - 1 - d;
+    const unsigned pos = ((base.x() >> bit) & 1) | (((base.y() >> bit) & 1) << 1) |
+                         (((base.z() >> bit) & 1) << 2);
+    if (!tree.nodeChildExists(node, pos)) return read;  // unknown
+    node = tree.getNodeChild(node, pos);
+  }
+  walkBlock(tree, node, Eigen::Vector3i::Zero(), kB, mask, read);
+  return read;
+}
+
+}  // namespace
+
+void PlanningMap::refresh(const octomap::OcTree& tree, std::vector<Eigen::Vector3i> blocks) {
+  const auto order = [](const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
+    return std::tie(a.z(), a.y(), a.x()) < std::tie(b.z(), b.y(), b.x());
+  };
+  std::sort(blocks.begin(), blocks.end(), order);
+  blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
+  stats_.blocks_read = blocks.size();
+  stats_.blocks_changed = 0;
+  stats_.clusters_computed = 0;
+  if (blocks.empty()) return;
+  Eigen::Vector3i lo = blocks.front(), hi = blocks.front();
+  for (const Eigen::Vector3i& b : blocks) {
+    lo = lo.cwiseMin(b);
+    hi = hi.cwiseMax(b);
+  }
+  reserveBlocks(lo, hi);
+
+  // Read the blocks in batches (in parallel), keep those whose state changed.
+  const Mask* mask_default = options_.unknown_is_blocked ? all_blocked_.get() : all_free_.get();
+  std::vector<Eigen::Vector3i> changed;
+  std::vector<Mask> read_masks;
+  std::vector<BlockRead> reads;
+  for (std::size_t first = 0; first < blocks.size(); first += kBatch) {
+    const std::size_t count = std::min(kBatch, blocks.size() - first);
+    read_masks.assign(count, *mask_default);
+    reads.assign(count, BlockRead{});
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 16),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                          reads[i] = readBlock(tree, blocks[first + i] * kB, read_masks[i]);
+                        }
+                      });
+    for (std::size_t i = 0; i < count; ++i) {
+      const Eigen::Vector3i& b = blocks[first + i];
+      const BlockRead& r = reads[i];
+      if (r.known) {
+        const Eigen::Vector3i klo = b * kB + r.lo, khi = b * kB + r.hi;
+        if (!has_known_) {
+          key_min_ = klo;
+          key_max_ = khi;
+          has_known_ = true;
+        } else {
+          key_min_ = key_min_.cwiseMin(klo);
+          key_max_ = key_max_.cwiseMax(khi);
+        }
+      }
+      const std::ptrdiff_t s = slot(b);
+      const Mask& now = read_masks[i];
+      Mask* current = masks_[s];
+      if (*current == now) continue;
+      ++stats_.blocks_changed;
+      changed.push_back(b);
+      const bool owned = current != all_blocked_.get() && current != all_free_.get();
+      if (now == *all_blocked_ || now == *all_free_) {
+        if (owned) free_masks_.push_back(current);
+        masks_[s] = now == *all_blocked_ ? all_blocked_.get() : all_free_.get();
+      } else if (owned) {
+        *current = now;
+      } else if (!free_masks_.empty()) {
+        masks_[s] = free_masks_.back();
+        free_masks_.pop_back();
+        *masks_[s] = now;
+      } else {
+        masks_[s] = &mask_pool_.emplace_back(now);
+      }
+    }
+  }
+  updateBounds();
+  if (changed.empty()) {
+    updateStats();
+    return;
+  }
+
+  // Clusters (2 x 2 x 2 aligned blocks) with a block within reach of a changed block.
+  std::vector<Eigen::Vector3i> clusters;
+  const int r = reach_blocks_;
+  for (const Eigen::Vector3i& b : changed) {
+    const Eigen::Vector3i clo = ((b.array() - r).max(0) / 2).matrix();
+    const Eigen::Vector3i chi = ((b.array() + r) / 2).matrix();
+    for (int z = clo.z(); z <= chi.z(); ++z) {
+      for (int y = clo.y(); y <= chi.y(); ++y) {
+        for (int x = clo.x(); x <= chi.x(); ++x) clusters.emplace_back(x, y, z);
+      }
+    }
+  }
+  std::sort(clusters.begin(), clusters.end(), order);
+  clusters.erase(std::unique(clusters.begin(), clusters.end()), clusters.end());
+  stats_.clusters_computed = clusters.size();
+
+  // Transform the clusters in batches (in parallel), then store their blocks.
+  const int P = pad_cells_, L = kC + 2 * P;
+  const std::size_t cluster_cells = static_cast<std::size_t>(kC) * kC * kC;
+  constexpr std::size_t kClusterBatch = 64;
+  std::vector<float> out(kClusterBatch * cluster_cells);
+  tbb::enumerable_thread_specific<ClusterScratch> scratch;
+  for (std::size_t first = 0; first < clusters.size(); first += kClusterBatch) {
+    const std::size_t count = std::min(kClusterBatch, clusters.size() - first);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1), [&](const tbb::blocked_range<std::size_t>& rr) {
+      ClusterScratch& s = scratch.local();
+      for (std::size_t c = rr.begin(); c != rr.end(); ++c) {
+        const Eigen::Vector3i k0 = clusters[first + c] * kC;  // key of the core's first voxel
+        float* result = out.data() + c * cluster_cells;
+        // Pass 1, along x: the distance to the nearest blocked voxel box on the line, for the
+        // core's x, on every padded (y, z) line. Layout d1[y + L (x + kC z)].
+        s.d1.resize(static_cast<std::size_t>(L) * kC * L);
+        s.blocked.resize(L);
+        for (int z = 0; z < L; ++z) {
+          for (int y = 0; y < L; ++y) {
+            const Eigen::Vector3i kl(k0.x() - P, k0.y() - P + y, k0.z() - P + z);
+            bool any = false;
+            for (int x = 0; x < L;) {
+              const int kx = kl.x() + x;
+              const std::ptrdiff_t sl = slot(Eigen::Vector3i(kx / kB, kl.y() / kB, kl.z() / kB));
+              const Mask* m = sl >= 0 ? masks_[sl] : mask_default;
+              const int base = localIndex(0, kl.y() % kB, kl.z() % kB);
+              const int run = std::min(L - x, kB - kx % kB);
+              for (int i = 0; i < run; ++i) {
+                const bool b = m->blocked(base + (kx + i) % kB);
+                s.blocked[x + i] = b ? 1 : 0;
+                any = any || b;
+              }
+              x += run;
+            }
+            float* col = s.d1.data() + y;
+            if (!any) {
+              for (int x = 0; x < kC; ++x) col[static_cast<std::size_t>(L) * (x + kC * z)] = kFar;
+              continue;
+            }
+            // Nearest blocked voxel at or before / at or after each x.
+            int last = -1;
+            for (int x = 0; x < P + kC; ++x) {
+              if (s.blocked[x] != 0) last = x;
+              if (x >= P) {
+                float v = kFar;
+                if (last >= 0) v = last == x ? 0.0f : static_cast<float>((x - last - 0.5) * (x - last - 0.5));
+                col[static_cast<std::size_t>(L) * (x - P + kC * z)] = v;
+              }
+            }
+            int next = -1;
+            for (int x = L - 1; x >= P; --x) {
+              if (s.blocked[x] != 0) next = x;
+              if (x < P + kC && next >= 0) {
+                const float v = next == x ? 0.0f : static_cast<float>((next - x - 0.5) * (next - x - 0.5));
+                float& d = col[static_cast<std::size_t>(L) * (x - P + kC * z)];
+                d = std::min(d, v);
+              }
+            }
+          }
+        }
+        // Pass 2, along y, for the core's x and every padded z. Layout d2[z + L (x + kC y)].
+        s.d2.resize(static_cast<std::size_t>(L) * kC * kC);
+        s.line.resize(kC);
+        for (int z = 0; z < L; ++z) {
+          for (int x = 0; x < kC; ++x) {
+            boxDistanceTransform1d(s.d1.data() + static_cast<std::size_t>(L) * (x + kC * z), L,
+                                   s.line.data(), P, P + kC, s.fh);
+            for (int y = 0; y < kC; ++y) s.d2[z + static_cast<std::size_t>(L) * (x + kC * y)] = s.line[y];
+          }
+        }
+        // Pass 3, along z, for the core. Layout result[x + kC (y + kC z)], squared voxels.
+        for (int y = 0; y < kC; ++y) {
+          for (int x = 0; x < kC; ++x) {
+            boxDistanceTransform1d(s.d2.data() + static_cast<std::size_t>(L) * (x + kC * y), L,
+                                   s.line.data(), P, P + kC, s.fh);
+            for (int z = 0; z < kC; ++z) result[x + kC * (y + kC * z)] = s.line[z];
+          }
+        }
+      }
+    });
+    // Store: metres rounded down (every stored value stays a lower bound despite float rounding),
+    // the cap beyond it; uniform blocks share one array.
+    const double h = resolution_m_;
+    for (std::size_t c = 0; c < count; ++c) {
+      const float* result = out.data() + c * cluster_cells;
+      for (int bz = 0; bz < 2; ++bz) {
+        for (int by = 0; by < 2; ++by) {
+          for (int bx = 0; bx < 2; ++bx) {
+            const Eigen::Vector3i b = clusters[first + c] * 2 + Eigen::Vector3i(bx, by, bz);
+            const std::ptrdiff_t s = slot(b);
+            if (s < 0) continue;  // beyond the table: nothing known within reach
+            Distances block;
+            bool all_zero = true, all_cap = true;
+            for (int z = 0; z < kB; ++z) {
+              for (int y = 0; y < kB; ++y) {
+                for (int x = 0; x < kB; ++x) {
+                  const float d2 = result[(bx * kB + x) + kC * ((by * kB + y) + kC * (bz * kB + z))];
+                  const float v = d2 <= cap_cells2_
+                                      ? static_cast<float>(std::sqrt(static_cast<double>(d2)) * h * (1.0 - 1e-6))
+                                      : static_cast<float>(cap_m_);
+                  block[localIndex(x, y, z)] = v;
+                  all_zero = all_zero && v == 0.0f;
+                  all_cap = all_cap && v == static_cast<float>(cap_m_);
+                }
+              }
+            }
+            float* current = distances_[s];
+            const bool owned = current != all_zero_->data() && current != all_cap_->data();
+            if (all_zero || all_cap) {
+              if (owned) free_distances_.push_back(current);
+              distances_[s] = all_zero ? all_zero_->data() : all_cap_->data();
+              continue;
+            }
+            float* dst = nullptr;
+            if (owned) {
+              dst = current;
+            } else if (!free_distances_.empty()) {
+              dst = free_distances_.back();
+              free_distances_.pop_back();
+            } else {
+              dst = distance_pool_.emplace_back().data();
+            }
+            std::copy(block.begin(), block.end(), dst);
+            distances_[s] = dst;
+          }
+        }
+      }
+    }
+  }
+  updateStats();
+}
+
+void PlanningMap::updateStats() {
+  stats_.known_blocks = mask_pool_.size() - free_masks_.size();
+  stats_.distance_blocks = distance_pool_.size() - free_distances_.size();
+  stats_.bytes = mask_pool_.size() * sizeof(Mask) + distance_pool_.size() * sizeof(Distances) +
+                 masks_.capacity() * sizeof(Mask*) + distances_.capacity() * sizeof(float*);
+}
+
+void PlanningMap::updateBounds() {
+  if (!has_known_) return;
+  const double h = resolution_m_;
+  // octomap's keyToCoord: the centre of the key's voxel, as a float, as the tree reports it.
+  Eigen::Vector3d first_centre;
+  for (int a = 0; a < 3; ++a) {
+    first_centre[a] = static_cast<float>((static_cast<double>(key_min_[a] - (1 << (kTreeDepth - 1))) + 0.5) * h);
+  }
+  const Eigen::Vector3i inner = key_max_ - key_min_ + Eigen::Vector3i::Ones();
+  dims_ = inner + Eigen::Vector3i::Constant(2 * pad_);
+  grid_min_m_ = first_centre - Eigen::Vector3d::Constant((pad_ + 0.5) * h);
+  grid_key0_ = key_min_ - Eigen::Vector3i::Constant(pad_);
+  bounds_.min_m = first_centre - Eigen::Vector3d::Constant(0.5 * h);
+  bounds_.max_m = bounds_.min_m + inner.cast<double>() * h;
+}
+
 planner::Bounds PlanningMap::bounds() const { return bounds_; }
 
-std::size_t PlanningMap::cellIndex(const planner::Vec3& g, Eigen::Vector3i* cell) const {
+float PlanningMap::distanceAtKey(const Eigen::Vector3i& key) const {
+  const Eigen::Vector3i b = key / kB - table_lo_;  // keys >= 0
+  const std::size_t s = b.x() + static_cast<std::size_t>(table_n_.x()) * (b.y() + static_cast<std::size_t>(table_n_.y()) * b.z());
+  return distances_[s][localIndex(key.x() % kB, key.y() % kB, key.z() % kB)];
+}
+
+float PlanningMap::cellDistance_m(const octomap::OcTreeKey& key) const {
+  const Eigen::Vector3i k(key[0], key[1], key[2]);
+  const std::ptrdiff_t s = slot(k / kB);
+  if (s < 0) return options_.unknown_is_blocked ? 0.0f : static_cast<float>(cap_m_);
+  return distances_[s][localIndex(k.x() % kB, k.y() % kB, k.z() % kB)];
+}
+
+Eigen::Vector3i PlanningMap::cellKey(const planner::Vec3& g, Eigen::Vector3i* cell) const {
   Eigen::Vector3i c;
   for (int a = 0; a < 3; ++a) {
     c[a] = std::clamp(static_cast<int>(g[a]), pad_, dims_[a] - 1 - pad_);  // g >= 0: floor
   }
   if (cell != nullptr) *cell = c;
-  return static_cast<std::size_t>(c.x() * strides_[0] + c.y() * strides_[1] + c.z() * strides_[2]);
+  return grid_key0_ + c;
 }
 
 bool PlanningMap::cellBlocked(const planner::Vec3& p) const {
   // A blocked cell's centre lies in its own box: its stored distance is 0 exactly.
-  return distance_m_[cellIndex((p - grid_min_m_) * inv_resolution_, nullptr)] <= 0.0f;
+  return distanceAtKey(cellKey((p - grid_min_m_) * inv_resolution_, nullptr)) <= 0.0f;
 }
 
 double PlanningMap::clearance_m(const planner::Vec3& p) const {
@@ -208,20 +626,27 @@ double PlanningMap::clearance_m(const planner::Vec3& p) const {
 }
 
 // D(p) denotes the distance from p to the union of blocked voxel boxes, and E the stored D at the
-// cell centres (rounded down). Two lower bounds, of which the larger is returned:
-// - the cone: D is 1-Lipschitz, so D(p) >= E(c) - |p - c| for the centre c of p's cell;
+// cell centres (rounded down, and capped: E <= D at every centre, and E is 1-Lipschitz over the
+// centres as the minimum of a 1-Lipschitz function and a constant). Two lower bounds, of which the
+// larger is returned:
+// - the cone: D is 1-Lipschitz, so D(p) >= D(c) - |p - c| >= E(c) - |p - c| for the centre c of
+//   p's cell;
 // - the interpolation: on the cube of the 8 centres around p, D >= r > 0 with
 //   r = min(E) - half-diagonal (every point of the cube is within a half-diagonal of a corner).
 //   There D is a minimum of distances to points at least r away, each of Hessian <= 1/r, so
-//   D - |x|^2 / (2r) is concave and its trilinear interpolation lies below it (Jensen; trilinear
-//   weights reproduce linear functions). As the interpolation of |x|^2 exceeds |x|^2 by
-//   h^2 sum_a t_a (1 - t_a), D(p) >= trilinear(E)(p) - h^2 / (2r) sum_a t_a (1 - t_a).
+//   D - |x|^2 / (2r) is concave and the trilinear interpolation of its corner values lies below
+//   it (Jensen; trilinear weights reproduce linear functions, and are >= 0, so interpolating
+//   E <= D gives less). As the interpolation of |x|^2 exceeds |x|^2 by h^2 sum_a t_a (1 - t_a),
+//   D(p) >= trilinear(E)(p) - h^2 / (2r) sum_a t_a (1 - t_a).
 //   This bound is continuous inside a cube and has no dip at the cell borders, where the cone
 //   loses up to a half-diagonal: taut paths see a smooth wall instead of one scallop per voxel.
+// Both read only centres within sqrt(3) h of c; when one of them is capped, E(c) >= cap - sqrt(3) h
+// (Lipschitz), so the cone alone gives at least cap - 3 sqrt(3) h / 2: below that, both bounds are
+// those of the uncapped transform.
 double PlanningMap::lowerBound(const planner::Vec3& p, double enough_m, double floor_m) const {
   const Eigen::Vector3d g = (p - grid_min_m_) * inv_resolution_;  // >= 0 inside bounds_
   Eigen::Vector3i c;
-  const double e = distance_m_[cellIndex(g, &c)];  // 0 exactly in blocked cells, >= h / 2 in the others
+  const double e = distanceAtKey(cellKey(g, &c));  // 0 exactly in blocked cells, >= h / 2 in the others
   if (e <= 0.0) return 0.0;
   // Both bounds are at most e + sqrt(3) h: the cone at most e, the interpolation at most its
   // largest corner, a centre within sqrt(3) h of this one (E is 1-Lipschitz).
@@ -237,11 +662,24 @@ double PlanningMap::lowerBound(const planner::Vec3& p, double enough_m, double f
     t[a] = u - l[a];
     if (l[a] < 0 || l[a] + 1 >= dims_[a]) return std::max(0.0, best);
   }
-  const float* v =
-      distance_m_.data() + l.x() * strides_[0] + l.y() * strides_[1] + l.z() * strides_[2];
-  const std::ptrdiff_t sy = strides_[1], sz = strides_[2];
-  const double v000 = v[0], v100 = v[1], v010 = v[sy], v110 = v[sy + 1];
-  const double v001 = v[sz], v101 = v[sz + 1], v011 = v[sz + sy], v111 = v[sz + sy + 1];
+  const Eigen::Vector3i k = grid_key0_ + l;
+  double v000, v100, v010, v110, v001, v101, v011, v111;
+  if (k.x() % kB != kB - 1 && k.y() % kB != kB - 1 && k.z() % kB != kB - 1) {
+    // The 8 centres lie in one block.
+    const Eigen::Vector3i b = k / kB - table_lo_;
+    const float* v = distances_[b.x() + static_cast<std::size_t>(table_n_.x()) *
+                                            (b.y() + static_cast<std::size_t>(table_n_.y()) * b.z())] +
+                     localIndex(k.x() % kB, k.y() % kB, k.z() % kB);
+    constexpr int sy = kB, sz = kB * kB;
+    v000 = v[0], v100 = v[1], v010 = v[sy], v110 = v[sy + 1];
+    v001 = v[sz], v101 = v[sz + 1], v011 = v[sz + sy], v111 = v[sz + sy + 1];
+  } else {
+    const auto at = [&](int dx, int dy, int dz) {
+      return static_cast<double>(distanceAtKey(k + Eigen::Vector3i(dx, dy, dz)));
+    };
+    v000 = at(0, 0, 0), v100 = at(1, 0, 0), v010 = at(0, 1, 0), v110 = at(1, 1, 0);
+    v001 = at(0, 0, 1), v101 = at(1, 0, 1), v011 = at(0, 1, 1), v111 = at(1, 1, 1);
+  }
   const double r = std::min({v000, v100, v010, v110, v001, v101, v011, v111}) - half_diagonal_m_;
   if (r > 0.0) {
     const double x00 = v000 + t.x() * (v100 - v000), x10 = v010 + t.x() * (v110 - v010);

@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -95,6 +97,55 @@ void expectPlanningMapSafe(const std::string& name, std::size_t max_sweeps) {
 TEST(Explorer, PlanningMapSafeOnEnv1) { expectPlanningMapSafe("env1", 120); }
 TEST(Explorer, PlanningMapSafeOnEnv2) { expectPlanningMapSafe("env2", 120); }
 TEST(Explorer, PlanningMapSafeOnEnv3) { expectPlanningMapSafe("env3", 120); }
+
+// The planning map brought up to date from the mapper's record of updated blocks, every few
+// sweeps of a real flight, is the map rebuilt from scratch, cell for cell.
+TEST(Explorer, PlanningMapUpdatedFromTheMapperMatchesARebuild) {
+  LoadedScenario s = loadScenarioWithWorld(world("env1"));
+  ExplorerOptions o = explorerOptions(s.scenario);
+  o.lidar.columns /= 4;
+  Explorer explorer(s.world, o);
+  PlanningMapOptions po;
+  po.radius_m = s.scenario.uav.radius_m;
+  po.margin_m = s.scenario.uav.safety_margin_m;
+  std::unique_ptr<PlanningMap> live;
+  std::uint64_t seen = 0;
+  int compared = 0;
+  std::size_t changed = 0, read = 0;
+  const auto compare = [&](const Sweep&) {
+    const Mapper& mapper = explorer.mapper();
+    if (mapper.inserts() % 8 != 0) return;
+    if (!live) {
+      live = std::make_unique<PlanningMap>(mapper.tree(), po);
+    } else {
+      live->update(mapper.tree(), mapper.blocksUpdatedSince(seen));
+      changed += live->stats().blocks_changed;
+      read += live->stats().blocks_read;
+    }
+    seen = mapper.inserts();
+    const PlanningMap scratch(mapper.tree(), po);
+    ASSERT_EQ(live->bounds().min_m, scratch.bounds().min_m);
+    ASSERT_EQ(live->bounds().max_m, scratch.bounds().max_m);
+    const octomap::OcTree& tree = mapper.tree();
+    const double h = tree.getResolution();
+    const planner::Bounds b = scratch.bounds();
+    const octomap::OcTreeKey lo = tree.coordToKey(b.min_m.x() + 0.5 * h, b.min_m.y() + 0.5 * h, b.min_m.z() + 0.5 * h);
+    const octomap::OcTreeKey hi = tree.coordToKey(b.max_m.x() - 0.5 * h, b.max_m.y() - 0.5 * h, b.max_m.z() - 0.5 * h);
+    for (int z = lo[2] - 1; z <= hi[2] + 1; ++z) {
+      for (int y = lo[1] - 1; y <= hi[1] + 1; ++y) {
+        for (int x = lo[0] - 1; x <= hi[0] + 1; ++x) {
+          const octomap::OcTreeKey k(x, y, z);
+          ASSERT_EQ(live->cellDistance_m(k), scratch.cellDistance_m(k)) << x << " " << y << " " << z;
+        }
+      }
+    }
+    ++compared;
+  };
+  (void)explorer.run(compare, {}, 48);
+  EXPECT_EQ(compared, 6);
+  std::printf("env1, 48 sweeps: the updates read %zu blocks, of which %zu changed\n", read, changed);
+  EXPECT_GT(changed, 0u);
+}
 
 TEST(Explorer, SameMapWhateverTheThreadCount) {
   LoadedScenario s = loadScenarioWithWorld(world("env2"));

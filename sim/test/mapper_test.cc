@@ -167,6 +167,60 @@ TEST(Mapper, GrazingGuardsKeepFreeSpaceOutOfTheRock) {
   }
 }
 
+// Every finest voxel whose state (unknown, free, occupied) changed in an insert lies in a block
+// that blocksUpdatedSince names.
+TEST(Mapper, BlocksUpdatedSinceCoverEveryChangedVoxel) {
+  auto scene = test::boxRoom({5.0, 4.0, 3.0}, 4, 0.35);
+  const Lidar lidar = testLidar(256);
+  MapperOptions o;
+  o.resolution_m = 0.2;
+  Mapper mapper(o);
+  using Key = std::tuple<int, int, int>;
+  const auto states = [](const octomap::OcTree& t) {
+    std::map<Key, bool> m;  // finest key -> occupied
+    for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it) {
+      const int span = 1 << (t.getTreeDepth() - it.getDepth());
+      const octomap::OcTreeKey k = it.getKey();
+      const int off = span > 1 ? span / 2 : 0;
+      for (int z = 0; z < span; ++z)
+        for (int y = 0; y < span; ++y)
+          for (int x = 0; x < span; ++x) m[{k[0] - off + x, k[1] - off + y, k[2] - off + z}] = t.isNodeOccupied(*it);
+    }
+    return m;
+  };
+  const Eigen::Vector3d stops[] = {{0, 0, 0}, {3.0, -2.0, 1.0}, {-3.5, 2.5, -1.5}, {0, 0, 0}};
+  EXPECT_TRUE(mapper.blocksUpdatedSince(0).empty());
+  for (int k = 0; k < 4; ++k) {
+    const auto before = states(mapper.tree());
+    const std::uint64_t stamp = mapper.inserts();
+    mapper.insert(lidar.scan(scene->target(), fixedPose(stops[k]), 0.1 * k, k));
+    EXPECT_EQ(mapper.inserts(), stamp + 1);
+    const auto after = states(mapper.tree());
+    const auto blocks = mapper.blocksUpdatedSince(stamp);
+    std::set<Key> named;
+    for (const octomap::OcTreeKey& b : blocks) {
+      EXPECT_EQ(b[0] % 16, 0);
+      EXPECT_EQ(b[1] % 16, 0);
+      EXPECT_EQ(b[2] % 16, 0);
+      named.insert({b[0] / 16, b[1] / 16, b[2] / 16});
+    }
+    std::size_t changed = 0;
+    for (const auto& [key, occupied] : after) {
+      const auto was = before.find(key);
+      if (was != before.end() && was->second == occupied) continue;
+      ++changed;
+      const auto [x, y, z] = key;
+      ASSERT_EQ(named.count({x / 16, y / 16, z / 16}), 1u) << x << " " << y << " " << z;
+    }
+    EXPECT_GT(changed, 0u);
+    EXPECT_EQ(before.size() <= after.size(), true);  // voxels are never forgotten
+  }
+  // Since the start: every block that ever held an update, and no more than the last call's
+  // blocks since the last insert.
+  EXPECT_GE(mapper.blocksUpdatedSince(0).size(), mapper.blocksUpdatedSince(3).size());
+  EXPECT_TRUE(mapper.blocksUpdatedSince(4).empty());
+}
+
 TEST(Mapper, RaysWithoutReturnClearUpToTheConfiguredRange) {
   // A floor only: upward rays return nothing.
   test::Scene floor;

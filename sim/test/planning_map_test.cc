@@ -6,10 +6,13 @@
 
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
+#include <tbb/task_arena.h>
 
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <limits>
+#include <memory>
 #include <random>
 #include <string>
 #include <thread>
@@ -298,6 +301,245 @@ TEST(PlanningMapLoad, RoundTripAndBadFiles) {
   EXPECT_THROW((void)PlanningMap::load(single, bad), InputError);
   bad.radius_m = std::nan("");
   EXPECT_THROW(PlanningMap(tree, bad), InputError);
+}
+
+
+// --- The sparse grid against the dense exact transform it replaced ---------------------------
+
+// The dense exact transform over the whole bounding box (padded by one blocked cell when unknown
+// is blocked), as the planning map computed it before its sparse grid: the reference for the
+// capped values.
+struct DenseReference {
+  Eigen::Vector3i key0, dims;  // key of cell (0, 0, 0), cells per axis
+  std::vector<float> metres;   // centre to the nearest blocked box, rounded down; inf: none
+
+  DenseReference(const octomap::OcTree& tree, bool unknown_is_blocked) {
+    const double h = tree.getResolution();
+    double x0, y0, z0, x1, y1, z1;
+    tree.getMetricMin(x0, y0, z0);
+    tree.getMetricMax(x1, y1, z1);
+    const octomap::OcTreeKey kmin = tree.coordToKey(x0 + 0.5 * h, y0 + 0.5 * h, z0 + 0.5 * h);
+    const octomap::OcTreeKey kmax = tree.coordToKey(x1 - 0.5 * h, y1 - 0.5 * h, z1 - 0.5 * h);
+    const int pad = unknown_is_blocked ? 1 : 0;
+    for (int a = 0; a < 3; ++a) {
+      key0[a] = kmin[a] - pad;
+      dims[a] = kmax[a] - kmin[a] + 1 + 2 * pad;
+    }
+    const std::size_t n = static_cast<std::size_t>(dims.x()) * dims.y() * dims.z();
+    std::vector<double> d2(n);
+    for (int z = 0; z < dims.z(); ++z) {
+      for (int y = 0; y < dims.y(); ++y) {
+        for (int x = 0; x < dims.x(); ++x) {
+          const octomap::OcTreeKey k(key0.x() + x, key0.y() + y, key0.z() + z);
+          const bool inner = x >= pad && y >= pad && z >= pad && x < dims.x() - pad &&
+                             y < dims.y() - pad && z < dims.z() - pad;
+          const octomap::OcTreeNode* node = inner ? tree.search(k) : nullptr;
+          const bool b = node == nullptr ? unknown_is_blocked : tree.isNodeOccupied(node);
+          d2[index(x, y, z)] = b ? 0.0 : std::numeric_limits<double>::infinity();
+        }
+      }
+    }
+    // Brute force along each axis in turn (exact, quadratic per line; small maps only):
+    // d'[x] = min_q d[q] + g(x - q), g(0) = 0, g(n) = (|n| - 1/2)^2.
+    for (int axis = 0; axis < 3; ++axis) {
+      const int len = dims[axis];
+      std::vector<double> line(len), out(len);
+      const int u = axis == 0 ? 1 : 0, w = axis == 2 ? 1 : 2;
+      for (int iw = 0; iw < dims[w]; ++iw) {
+        for (int iu = 0; iu < dims[u]; ++iu) {
+          Eigen::Vector3i c;
+          c[u] = iu;
+          c[w] = iw;
+          for (int q = 0; q < len; ++q) {
+            c[axis] = q;
+            line[q] = d2[index(c.x(), c.y(), c.z())];
+          }
+          for (int x = 0; x < len; ++x) {
+            double best = line[x];
+            for (int q = 0; q < len; ++q) {
+              if (q == x || !std::isfinite(line[q])) continue;
+              const double g = std::abs(x - q) - 0.5;
+              best = std::min(best, line[q] + g * g);
+            }
+            out[x] = best;
+          }
+          for (int q = 0; q < len; ++q) {
+            c[axis] = q;
+            d2[index(c.x(), c.y(), c.z())] = out[q];
+          }
+        }
+      }
+    }
+    metres.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const float f = static_cast<float>(d2[i]);
+      metres[i] = std::isfinite(f) ? static_cast<float>(std::sqrt(static_cast<double>(f)) * h * (1.0 - 1e-6))
+                                   : std::numeric_limits<float>::infinity();
+    }
+  }
+  [[nodiscard]] std::size_t index(int x, int y, int z) const {
+    return x + static_cast<std::size_t>(dims.x()) * (y + static_cast<std::size_t>(dims.y()) * z);
+  }
+};
+
+// A random map over several 32^3 clusters, off the block grid: random occupied voxels, a few
+// pruned clusters, random unknown holes and an unknown slab.
+void randomFill(octomap::OcTree& tree, std::uint32_t seed, const Eigen::Vector3i& lo,
+                const Eigen::Vector3i& hi) {
+  std::mt19937 rng(seed);  // test-local engine, fixed seed
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double h = tree.getResolution();
+  for (int k = lo.z(); k < hi.z(); ++k) {
+    for (int j = lo.y(); j < hi.y(); ++j) {
+      for (int i = lo.x(); i < hi.x(); ++i) {
+        const double r = u(rng);
+        if (r < 0.01 || (i > 30 && i < 34)) continue;  // unknown
+        tree.updateNode(octomap::point3d((i + 0.5) * h, (j + 0.5) * h, (k + 0.5) * h), r < 0.03, false);
+      }
+    }
+  }
+}
+
+std::vector<Eigen::Vector3i> keysAround(const PlanningMap& map, const octomap::OcTree& tree, int ring) {
+  const double h = map.resolution_m();
+  const planner::Bounds b = map.bounds();
+  const octomap::OcTreeKey lo = tree.coordToKey(b.min_m.x() + 0.5 * h, b.min_m.y() + 0.5 * h, b.min_m.z() + 0.5 * h);
+  const octomap::OcTreeKey hi = tree.coordToKey(b.max_m.x() - 0.5 * h, b.max_m.y() - 0.5 * h, b.max_m.z() - 0.5 * h);
+  std::vector<Eigen::Vector3i> keys;
+  for (int z = lo[2] - ring; z <= hi[2] + ring; ++z) {
+    for (int y = lo[1] - ring; y <= hi[1] + ring; ++y) {
+      for (int x = lo[0] - ring; x <= hi[0] + ring; ++x) keys.emplace_back(x, y, z);
+    }
+  }
+  return keys;
+}
+
+float cellAt(const PlanningMap& map, const Eigen::Vector3i& k) {
+  return map.cellDistance_m(octomap::OcTreeKey(k.x(), k.y(), k.z()));
+}
+
+class PlanningMapCapped : public ::testing::TestWithParam<bool> {};
+
+// Every stored value is min(exact distance, cap), bit for bit, inside the bounds and around them.
+TEST_P(PlanningMapCapped, StoredDistancesAreTheCappedExactTransform) {
+  const bool unknown_blocked = GetParam();
+  octomap::OcTree tree(0.2);
+  randomFill(tree, 11, {-23, -9, -5}, {41, 30, 21});
+  PlanningMapOptions o;
+  o.unknown_is_blocked = unknown_blocked;
+  o.max_distance_m = 1.3;
+  const PlanningMap map(tree, o);
+  EXPECT_NEAR(map.max_distance_m(), (7 - 0.5) * 0.2, 1e-5);  // ceil(1.3 / 0.2 + 1/2) = 7 voxels
+  const DenseReference ref(tree, unknown_blocked);
+  const float cap = static_cast<float>(map.max_distance_m());
+  std::size_t below_cap = 0, tested = 0;
+  for (const Eigen::Vector3i& k : keysAround(map, tree, unknown_blocked ? 1 : 0)) {
+    const Eigen::Vector3i c = k - ref.key0;
+    ASSERT_TRUE((c.array() >= 0).all() && (c.array() < ref.dims.array()).all());
+    const float truth = ref.metres[ref.index(c.x(), c.y(), c.z())];
+    const float stored = cellAt(map, k);
+    ASSERT_EQ(stored, std::min(truth, cap)) << k.transpose();
+    ++tested;
+    below_cap += truth > 0.0f && truth < cap;
+  }
+  EXPECT_GT(below_cap, tested / 4);  // not vacuous: many exact values, and capped ones
+  EXPECT_LT(below_cap, tested);
+  EXPECT_GT(map.stats().distance_blocks, 10u);
+}
+
+INSTANTIATE_TEST_SUITE_P(UnknownBlocked, PlanningMapCapped, ::testing::Bool());
+
+// A map updated with the blocks that changed answers bit for bit as one rebuilt from scratch.
+TEST(PlanningMapUpdate, IncrementalEqualsFromScratch) {
+  for (const bool unknown_blocked : {true, false}) {
+    octomap::OcTree tree(0.2);
+    randomFill(tree, 21, {-20, -10, -6}, {10, 20, 14});
+    PlanningMapOptions o;
+    o.unknown_is_blocked = unknown_blocked;
+    PlanningMap live(tree, o);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (int stage = 0; stage < 4; ++stage) {
+      std::vector<octomap::OcTreeKey> touched;
+      // Grow the map along x, and flip voxels of the known part both ways.
+      const int x0 = 10 + 12 * stage;
+      for (int k = -6; k < 14; ++k) {
+        for (int j = -10; j < 20; ++j) {
+          for (int i = x0; i < x0 + 12; ++i) {
+            const double r = u(rng);
+            if (r < 0.02) continue;
+            const octomap::OcTreeKey key = tree.coordToKey((i + 0.5) * 0.2, (j + 0.5) * 0.2, (k + 0.5) * 0.2);
+            tree.updateNode(key, r < 0.04, false);
+            touched.push_back(key);
+          }
+        }
+      }
+      for (int f = 0; f < 400; ++f) {
+        const octomap::OcTreeKey key = tree.coordToKey((-20 + 30 * u(rng)) * 0.2, (-10 + 30 * u(rng)) * 0.2,
+                                                       (-6 + 20 * u(rng)) * 0.2);
+        tree.updateNode(key, static_cast<float>(u(rng) < 0.5 ? -4.0 : 4.0), false);
+        touched.push_back(key);
+      }
+      live.update(tree, touched);
+      const PlanningMap scratch(tree, o);
+      ASSERT_EQ(live.bounds().min_m, scratch.bounds().min_m);
+      ASSERT_EQ(live.bounds().max_m, scratch.bounds().max_m);
+      EXPECT_GT(live.stats().blocks_changed, 0u);
+      for (const Eigen::Vector3i& k : keysAround(scratch, tree, 3)) {
+        ASSERT_EQ(cellAt(live, k), cellAt(scratch, k)) << "stage " << stage << " key " << k.transpose();
+      }
+      const planner::Bounds b = scratch.bounds();
+      for (int t = 0; t < 3000; ++t) {
+        const Eigen::Vector3d p = b.min_m + b.size_m().cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng)));
+        const Eigen::Vector3d q = b.min_m + b.size_m().cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng)));
+        ASSERT_EQ(live.obstacleDistance_m(p), scratch.obstacleDistance_m(p));
+        ASSERT_EQ(live.isSegmentFree(p, p + 0.2 * (q - p)), scratch.isSegmentFree(p, p + 0.2 * (q - p)));
+      }
+    }
+    // Nothing changed: nothing recomputed.
+    live.update(tree, {});
+    EXPECT_EQ(live.stats().clusters_computed, 0u);
+  }
+}
+
+// The same grid whatever the thread count.
+TEST(PlanningMapThreads, SameGridWhateverTheThreadCount) {
+  octomap::OcTree tree(0.2);
+  randomFill(tree, 31, {-30, -12, -6}, {40, 25, 18});
+  std::unique_ptr<PlanningMap> maps[2];
+  for (int t = 0; t < 2; ++t) {
+    tbb::task_arena arena(t == 0 ? 1 : 4);
+    arena.execute([&] { maps[t] = std::make_unique<PlanningMap>(tree, PlanningMapOptions{}); });
+  }
+  for (const Eigen::Vector3i& k : keysAround(*maps[0], tree, 2)) {
+    ASSERT_EQ(cellAt(*maps[0], k), cellAt(*maps[1], k)) << k.transpose();
+  }
+}
+
+TEST(PlanningMapOptions, CapAndInflation) {
+  const octomap::OcTree tree = singleVoxelMap({0.05, 0.05, 0.05});
+  PlanningMapOptions o;  // automatic cap: radius + margin + 1.4 m
+  o.unknown_is_blocked = false;
+  const PlanningMap map(tree, o);
+  EXPECT_GE(map.max_distance_m(), 0.6 + 1.4 - 1e-5);
+  EXPECT_LT(map.max_distance_m(), 0.6 + 1.4 + 0.1);
+  // Beyond the cap from the voxel the bound is the cap, less a half-diagonal at most.
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(-2, -2, 2), Eigen::Vector3d(2.51, 0.03, -1.7)}) {
+    EXPECT_LE(map.obstacleDistance_m(p), map.max_distance_m());
+    EXPECT_GE(map.obstacleDistance_m(p), map.max_distance_m() - std::sqrt(3.0) * 0.05);
+  }
+  o.unknown_is_blocked = true;
+  o.max_distance_m = 0.5;
+  EXPECT_THROW(o.validate(), InputError);
+  EXPECT_THROW(PlanningMap(tree, o), InputError);
+  o.max_distance_m = std::nan("");
+  EXPECT_THROW(o.validate(), InputError);
+  PlanningMap changing(tree, {});
+  changing.setInflation(0.4, 0.0);
+  EXPECT_DOUBLE_EQ(changing.clearance_m({1, 1, 1}), changing.obstacleDistance_m({1, 1, 1}) - 0.4);
+  EXPECT_THROW(changing.setInflation(1.0, 1.5), InputError);
+  EXPECT_THROW(changing.setInflation(-1.0, 0.0), InputError);
+  EXPECT_DOUBLE_EQ(changing.options().radius_m, 0.4);  // a refused change changes nothing
 }
 
 }  // namespace

@@ -8,8 +8,11 @@
 #include <octomap/OcTree.h>
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
+#include <unordered_map>
+#include <vector>
 
 namespace rope::sim {
 
@@ -65,12 +68,23 @@ class Mapper {
   [[nodiscard]] const octomap::OcTree& tree() const;
   [[nodiscard]] const MapperOptions& options() const { return options_; }
 
+  /// Number of insert() calls so far.
+  [[nodiscard]] std::uint64_t inserts() const { return inserts_; }
+  /// The aligned 16^3-voxel blocks (as the key of each block's first voxel, a multiple of 16 on
+  /// every axis) that the inserts after the first `inserts` ones updated, in ascending (z, y, x)
+  /// order: every voxel whose log-odds changed since then lies in one of them (what
+  /// PlanningMap::update reads). Costs a pass over the blocks ever updated.
+  [[nodiscard]] std::vector<octomap::OcTreeKey> blocksUpdatedSince(std::uint64_t inserts) const;
+
   /// Writes the tree as a binary OctoMap (.bt). @throws InputError when the file cannot be written.
   void save(const std::string& bt_path) const;
 
  private:
   MapperOptions options_;
   std::unique_ptr<octomap::OcTree> tree_;
+  std::uint64_t inserts_ = 0;
+  /// Block (Morton code of its voxels >> 12) -> the last insert that updated one of its voxels.
+  std::unordered_map<std::uint64_t, std::uint64_t> block_stamps_;
 };
 
 /// Volumes of a map's leaves, cubic metres.
