@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -131,8 +132,21 @@ WorldSetup loadWorld(const std::string& name, const fs::path& worlds_dir, const 
   mo.radius_m = w.scenario.uav.radius_m;
   mo.margin_m = w.scenario.uav.safety_margin_m;
   mo.unknown_is_blocked = w.scenario.map.unknown_is_blocked;
+  const auto load0 = std::chrono::steady_clock::now();
   w.map = rope::sim::PlanningMap::load(bt.string(), mo);
+  const double load_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - load0).count();
   w.checker = w.map.get();
+  {
+    const auto& st = w.map->stats();
+    const Vec3 size = w.map->bounds().size_m();
+    const double box_cells = size.x() * size.y() * size.z() / std::pow(w.map->resolution_m(), 3);
+    std::cout << name << ": planning map read and built in " << load_s << " s: "
+              << st.known_blocks << " known and " << st.distance_blocks
+              << " distance blocks of 16^3 voxels, " << st.bytes / (1024.0 * 1024.0)
+              << " MiB (the bounding box holds " << box_cells / 1e6 << " M voxels), distances capped at "
+              << w.map->max_distance_m() << " m\n";
+  }
   // The map is more conservative than the mesh (voxels, unknown space): an endpoint that the
   // scenario checks on the mesh may be blocked in the map. Then the nearest free point within
   // 1 m is used, and said so.
