@@ -45,6 +45,13 @@ struct LineScratch {
 };
 
 void boxDistanceTransform1d(const float* f, int n, float* d, int lo, int hi, LineScratch& s) {
+  // Blocked all along the output range (inside the rock): 0, as d[x] <= f[x] = 0.
+  bool zeros = true;
+  for (int q = lo; q < hi && zeros; ++q) zeros = f[q] == 0.0f;
+  if (zeros) {
+    std::fill(d, d + (hi - lo), 0.0f);
+    return;
+  }
   s.v.resize(n);
   s.z.resize(n + 1);
   int k = -1;
@@ -84,7 +91,6 @@ void boxDistanceTransform1d(const float* f, int n, float* d, int lo, int hi, Lin
 
 // A cluster's transform: scratch of one thread.
 struct ClusterScratch {
-  std::vector<unsigned char> blocked;  // one padded line along x
   std::vector<float> d1, d2, line;
   LineScratch fh;
 };
@@ -440,34 +446,48 @@ void PlanningMap::refresh(const octomap::OcTree& tree, std::vector<Eigen::Vector
   // Transform the clusters in batches (in parallel), then store their blocks.
   const int P = pad_cells_, L = kC + 2 * P;
   const std::size_t cluster_cells = static_cast<std::size_t>(kC) * kC * kC;
-  constexpr std::size_t kClusterBatch = 64;
+  constexpr std::size_t kClusterBatch = 16;
   std::vector<float> out(kClusterBatch * cluster_cells);
   tbb::enumerable_thread_specific<ClusterScratch> scratch;
   for (std::size_t first = 0; first < clusters.size(); first += kClusterBatch) {
     const std::size_t count = std::min(kClusterBatch, clusters.size() - first);
+    std::array<unsigned char, kClusterBatch> skipped{};
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1), [&](const tbb::blocked_range<std::size_t>& rr) {
       ClusterScratch& s = scratch.local();
       for (std::size_t c = rr.begin(); c != rr.end(); ++c) {
         const Eigen::Vector3i k0 = clusters[first + c] * kC;  // key of the core's first voxel
         float* result = out.data() + c * cluster_cells;
+        // With unknown blocked, a cluster without a free voxel is 0 throughout.
+        skipped[c] = 1;
+        for (int i = 0; i < 8 && skipped[c] != 0; ++i) {
+          const std::ptrdiff_t sl = slot(clusters[first + c] * 2 + Eigen::Vector3i(i & 1, (i >> 1) & 1, i >> 2));
+          if (!options_.unknown_is_blocked || (sl >= 0 && masks_[sl] != all_blocked_.get())) skipped[c] = 0;
+        }
+        if (skipped[c] != 0) continue;
         // Pass 1, along x: the distance to the nearest blocked voxel box on the line, for the
         // core's x, on every padded (y, z) line. Layout d1[y + L (x + kC z)].
         s.d1.resize(static_cast<std::size_t>(L) * kC * L);
-        s.blocked.resize(L);
+        // Values above the cap may as well be infinite: a line's output is at least its input, and
+        // every output above the cap is stored as the cap.
+        const auto capped = [&](double d2) { return d2 <= cap_cells2_ ? static_cast<float>(d2) : kFar; };
         for (int z = 0; z < L; ++z) {
           for (int y = 0; y < L; ++y) {
             const Eigen::Vector3i kl(k0.x() - P, k0.y() - P + y, k0.z() - P + z);
+            // Bit x of the row: the padded line's voxel x is blocked; 16 voxels per block at once.
+            std::array<std::uint64_t, 4> row{};
             bool any = false;
+            const int base = localIndex(0, kl.y() % kB, kl.z() % kB);  // a multiple of 16
             for (int x = 0; x < L;) {
               const int kx = kl.x() + x;
+              const int run = std::min(L - x, kB - kx % kB);
               const std::ptrdiff_t sl = slot(Eigen::Vector3i(kx / kB, kl.y() / kB, kl.z() / kB));
               const Mask* m = sl >= 0 ? masks_[sl] : mask_default;
-              const int base = localIndex(0, kl.y() % kB, kl.z() % kB);
-              const int run = std::min(L - x, kB - kx % kB);
-              for (int i = 0; i < run; ++i) {
-                const bool b = m->blocked(base + (kx + i) % kB);
-                s.blocked[x + i] = b ? 1 : 0;
-                any = any || b;
+              std::uint64_t bits = (m->bits[base >> 6] >> (base & 63)) & 0xFFFFu;
+              bits = (bits >> (kx % kB)) & ((std::uint64_t{1} << run) - 1);
+              if (bits != 0) {
+                any = true;
+                row[x >> 6] |= bits << (x & 63);
+                if ((x & 63) + run > 64) row[(x >> 6) + 1] |= bits >> (64 - (x & 63));
               }
               x += run;
             }
@@ -476,21 +496,22 @@ void PlanningMap::refresh(const octomap::OcTree& tree, std::vector<Eigen::Vector
               for (int x = 0; x < kC; ++x) col[static_cast<std::size_t>(L) * (x + kC * z)] = kFar;
               continue;
             }
+            const auto blocked = [&](int x) { return ((row[x >> 6] >> (x & 63)) & 1u) != 0; };
             // Nearest blocked voxel at or before / at or after each x.
             int last = -1;
             for (int x = 0; x < P + kC; ++x) {
-              if (s.blocked[x] != 0) last = x;
+              if (blocked(x)) last = x;
               if (x >= P) {
                 float v = kFar;
-                if (last >= 0) v = last == x ? 0.0f : static_cast<float>((x - last - 0.5) * (x - last - 0.5));
+                if (last >= 0) v = last == x ? 0.0f : capped((x - last - 0.5) * (x - last - 0.5));
                 col[static_cast<std::size_t>(L) * (x - P + kC * z)] = v;
               }
             }
             int next = -1;
             for (int x = L - 1; x >= P; --x) {
-              if (s.blocked[x] != 0) next = x;
+              if (blocked(x)) next = x;
               if (x < P + kC && next >= 0) {
-                const float v = next == x ? 0.0f : static_cast<float>((next - x - 0.5) * (next - x - 0.5));
+                const float v = next == x ? 0.0f : capped((next - x - 0.5) * (next - x - 0.5));
                 float& d = col[static_cast<std::size_t>(L) * (x - P + kC * z)];
                 d = std::min(d, v);
               }
@@ -504,7 +525,9 @@ void PlanningMap::refresh(const octomap::OcTree& tree, std::vector<Eigen::Vector
           for (int x = 0; x < kC; ++x) {
             boxDistanceTransform1d(s.d1.data() + static_cast<std::size_t>(L) * (x + kC * z), L,
                                    s.line.data(), P, P + kC, s.fh);
-            for (int y = 0; y < kC; ++y) s.d2[z + static_cast<std::size_t>(L) * (x + kC * y)] = s.line[y];
+            for (int y = 0; y < kC; ++y) {
+              s.d2[z + static_cast<std::size_t>(L) * (x + kC * y)] = s.line[y] <= cap_cells2_ ? s.line[y] : kFar;
+            }
           }
         }
         // Pass 3, along z, for the core. Layout result[x + kC (y + kC z)], squared voxels.
@@ -530,7 +553,7 @@ void PlanningMap::refresh(const octomap::OcTree& tree, std::vector<Eigen::Vector
             if (s < 0) continue;  // beyond the table: nothing known within reach
             Distances block;
             bool all_zero = true, all_cap = true;
-            for (int z = 0; z < kB; ++z) {
+            for (int z = 0; z < kB && skipped[c] == 0; ++z) {
               for (int y = 0; y < kB; ++y) {
                 for (int x = 0; x < kB; ++x) {
                   const float d2 = result[(bx * kB + x) + kC * ((by * kB + y) + kC * (bz * kB + z))];
