@@ -138,7 +138,7 @@ class PlanningMap final : public planner::CollisionChecker {
     std::size_t bytes = 0;            ///< heap memory of the grid
     std::size_t blocks_read = 0;      ///< by the last build or update
     std::size_t blocks_changed = 0;   ///< of those, blocks whose blocked voxels changed
-    std::size_t clusters_computed = 0;  ///< 32^3-voxel clusters transformed by it
+    std::size_t clusters_computed = 0;  ///< 32^3-voxel clusters it recomputed (or found all blocked)
   };
   [[nodiscard]] const Stats& stats() const { return stats_; }
 
