@@ -14,6 +14,10 @@ set(ROPE_SIM_PRIVATE_DEPS Threads::Threads)
 list(APPEND ROPE_SIM_SOURCES
   src/mesh.cc
   src/mesh_world.cc
+  src/winding_number.cc
+  src/mesh_inspection.cc
+  src/mesh_options.cc
+  src/mesh_repair_cgal.cc
   src/triangle_bvh.cc
   src/grid_path.cc
   src/scenario.cc
@@ -21,6 +25,10 @@ list(APPEND ROPE_SIM_SOURCES
 # mesh_world.h exposes Bullet types (collisionWorld(), shape()).
 list(APPEND ROPE_SIM_PUBLIC_DEPS rope_dep::bullet)
 list(APPEND ROPE_SIM_PRIVATE_DEPS assimp::assimp yaml-cpp)
+# CGAL's polygon mesh processing (header-only, Debian libcgal-dev) orients and repairs mesh soups
+# in src/mesh_repair_cgal.cc, the one file that includes it.
+find_package(CGAL 5.5 REQUIRED)
+list(APPEND ROPE_SIM_PRIVATE_DEPS CGAL::CGAL)
 # The world generator is a library of its own so that only it links VTK (privately).
 rope_add_library(sim_worldgen
   SOURCES src/world_generator.cc src/vtk_smp_sequential.cc

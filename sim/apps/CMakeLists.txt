@@ -2,6 +2,8 @@
 
 # --- worlds ------------------------------------------------------------------------------------
 rope_add_executable(rope_world SOURCES rope_world.cc DEPS rope::sim_worldgen CLI11::CLI11)
+rope_add_executable(rope_mesh SOURCES rope_mesh.cc
+  DEPS rope::sim CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # --- perception --------------------------------------------------------------------------------
 rope_add_executable(rope_scan SOURCES rope_scan.cc DEPS rope::sim_cloud CLI11::CLI11)

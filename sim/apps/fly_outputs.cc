@@ -83,6 +83,13 @@ nlohmann::json flightMetrics(const FlyRun& run) {
   j["collisions"] = r.collisions;
   j["min_clearance_m"] = std::isfinite(r.min_clearance_m) ? r.min_clearance_m : -1.0;
   j["min_clearance_at"] = {r.min_clearance_at.x(), r.min_clearance_at.y(), r.min_clearance_at.z()};
+  j["left_region"] = r.left_region;
+  j["left_region_at"] = r.left_region_at
+                            ? nlohmann::json::array({r.left_region_at->x(), r.left_region_at->y(),
+                                                     r.left_region_at->z()})
+                            : nlohmann::json(nullptr);
+  j["left_region_time_s"] = r.left_region > 0 ? nlohmann::json(r.left_region_time_s)
+                                              : nlohmann::json(nullptr);
   j["path_cost_m"] = planned ? plan->result.stats.cost_m : 0.0;
   j["path_cost_found_m"] = planned ? plan->result.stats.cost_found_m : 0.0;
   j["flown_length_m"] = r.return_length_m;
@@ -302,7 +309,7 @@ void printSummary(const FlyRun& run, std::ostream& out) {
   out << "find " << fixed(1e3 * j["plan_find_s"].get<double>(), 3) << " ms, shorten "
       << fixed(1e3 * j["plan_shorten_s"].get<double>(), 3) << " ms\n";
   out << "min clearance " << fixed(j["min_clearance_m"].get<double>(), 3) << " m, contacts "
-      << r.collisions << '\n';
+      << r.collisions << ", left region " << r.left_region << '\n';
   out << "mission " << fixed(r.flight_time_s, 1) << " s simulated in " << fixed(r.timing.wall_s, 2)
       << " s wall (" << fixed(j["real_time_factor"].get<double>(), 2)
       << "x real time): lidar " << fixed(r.timing.lidar_s, 2) << " s, mapping "

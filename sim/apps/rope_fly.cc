@@ -4,6 +4,7 @@
 #include "fly_outputs.h"
 
 #include "rope/planner/ompl_peer.h"
+#include "mesh_flags.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/errors.h"
 #include "rope/sim/flight.h"
@@ -51,10 +52,14 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--dt", dt_s, "control step in simulated seconds")->capture_default_str();
   app.add_flag("--no-render", no_render, "skip the renders and report.png");
+  MeshFlags mesh_flags;
+  mesh_flags.add(app);
   CLI11_PARSE(app, argc, argv);
 
   return runMain("rope_fly", [&]() {
-    LoadedScenario loaded = loadScenarioWithWorld(world_path);
+    LoadedScenario loaded =
+        loadScenarioWithWorld(world_path, [&](Scenario& s) { mesh_flags.apply(s); });
+    printMeshWarnings("rope_fly", loaded);
     Scenario& scenario = loaded.scenario;
     const MeshWorld& world = loaded.world;
     if (seed) scenario.planner.seed = *seed;

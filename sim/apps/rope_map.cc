@@ -1,5 +1,6 @@
 // rope_map: flies a scenario's exploration route, scanning and mapping; writes DIR/map.bt,
 // DIR/cloud.pcd (accumulated, voxel-filtered) and DIR/map.json.
+#include "mesh_flags.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/cloud.h"
 #include "rope/sim/errors.h"
@@ -31,10 +32,14 @@ int main(int argc, char** argv) {
   app.add_option("--max-sweeps", max_sweeps, "stop after this many sweeps (0: the whole route)");
   app.add_option("--surface-samples", samples, "mesh surface samples for surface_coverage");
   app.add_flag("!--no-audit", audit, "skip the audit against the true mesh");
+  MeshFlags mesh_flags;
+  mesh_flags.add(app);
   CLI11_PARSE(app, argc, argv);
 
   return runMain("rope_map", [&] {
-    LoadedScenario loaded = loadScenarioWithWorld(world_path);
+    LoadedScenario loaded =
+        loadScenarioWithWorld(world_path, [&](Scenario& s) { mesh_flags.apply(s); });
+    printMeshWarnings("rope_map", loaded);
     const Scenario& scenario = loaded.scenario;
     ExplorerOptions options = explorerOptions(scenario);
     options.threads = threads;
@@ -82,6 +87,7 @@ int main(int argc, char** argv) {
       j["surface_samples"] = a.surface_samples;
       j["free_in_rock_m3"] = a.free_in_rock_m3;
       j["free_in_rock_fraction"] = a.free_in_rock_fraction;
+      j["free_outside_region_m3"] = a.free_outside_region_m3;
       j["free_leaves"] = a.free_leaves;
       j["free_leaves_crossing_wall"] = a.free_leaves_crossing_wall;
       j["free_leaves_crossing_wall_fraction"] =

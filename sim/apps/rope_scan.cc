@@ -1,5 +1,6 @@
 // rope_scan: one lidar sweep from a pose in a scenario's world; writes DIR/scan.pcd and prints the
 // ray count, the returns and the rays per second.
+#include "mesh_flags.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/cloud.h"
 #include "rope/sim/errors.h"
@@ -26,10 +27,14 @@ int main(int argc, char** argv) {
   app.add_option("--lidar", preset, "lidar preset: os1-64, os1-128, vlp-16 (default: the scenario's)");
   app.add_option("--out", out_dir, "output directory")->required();
   app.add_option("--threads", threads, "worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
+  MeshFlags mesh_flags;
+  mesh_flags.add(app);
   CLI11_PARSE(app, argc, argv);
 
   return runMain("rope_scan", [&] {
-    LoadedScenario loaded = loadScenarioWithWorld(world_path);
+    LoadedScenario loaded =
+        loadScenarioWithWorld(world_path, [&](Scenario& s) { mesh_flags.apply(s); });
+    printMeshWarnings("rope_scan", loaded);
     const Scenario& scenario = loaded.scenario;
     const MeshWorld& world = loaded.world;
     ExplorerOptions options = explorerOptions(scenario);

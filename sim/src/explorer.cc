@@ -49,6 +49,7 @@ Explorer::Explorer(const MeshWorld& world, ExplorerOptions options)
       mapper_([&] {
         MapperOptions m = options_.map;
         m.threads = options_.threads;
+        if (!m.clear_region && world.hasRegion()) m.clear_region = world.freeRegion();
         return m;
       }()) {
   options_.limits.validate();
@@ -211,6 +212,9 @@ MapAudit auditMap(const octomap::OcTree& tree, const MeshWorld& world,
     const double v = std::pow(free_leaves[i].size, 3);
     a.free_m3 += v;
     if (in_rock[i] != 0) a.free_in_rock_m3 += v;
+    if (world.hasRegion() && !world.freeRegion().contains(free_leaves[i].centre)) {
+      a.free_outside_region_m3 += v;
+    }
     a.free_leaves_crossing_wall += crossing[i];
   }
   a.free_in_rock_fraction = a.free_m3 > 0.0 ? a.free_in_rock_m3 / a.free_m3 : 0.0;

@@ -114,10 +114,20 @@ struct Flight::Impl {
     bool contact = c < r;
     if (!report.trajectory.empty() && !contact) {
       const Eigen::Vector3d& q = report.trajectory.back().position;
-      if ((p - q).norm() > 0.0) contact = !world.sphereSweepFree(q, p, r);
+      if ((p - q).norm() > 0.0) contact = world.sweepTouchesMesh(q, p, r);
     }
     if (contact && !in_contact) ++report.collisions;
     in_contact = contact;
+    // Out of the free space without touching the mesh: through an opening, or out of the region.
+    const bool outside = !contact && !world.inFreeSpace(p);
+    if (outside && !out_of_region) {
+      if (report.left_region == 0) {
+        report.left_region_at = p;
+        report.left_region_time_s = t;
+      }
+      ++report.left_region;
+    }
+    out_of_region = outside;
     report.trajectory.push_back({t, p});
     report.timing.truth_s += secondsSince(t0);
   }
@@ -230,6 +240,7 @@ struct Flight::Impl {
   Explorer explorer;
   FlightReport report;
   bool in_contact = false;
+  bool out_of_region = false;
   double next_sweep_start = 0.0;
   double scan_wall0 = 0.0;
   double map_wall0 = 0.0;
@@ -262,6 +273,7 @@ FlightReport Flight::run(const std::function<void(const FlightProgress&)>& progr
   m.map_wall0 = m.explorer.mapWall_s();
   m.next_sweep_start = 0.0;
   m.in_contact = false;
+  m.out_of_region = false;
 
   const auto notify = [&](double t, const char* phase, double fraction) {
     if (progress) progress(FlightProgress{t, phase, fraction});
@@ -373,6 +385,14 @@ FlightReport Flight::run(const std::function<void(const FlightProgress&)>& progr
     m.fail(kExitFailure, "the UAV touched the true mesh (" + std::to_string(m.report.collisions) +
                              " contact episodes, minimum clearance " +
                              std::to_string(m.report.min_clearance_m) + " m)");
+  }
+  if (m.report.left_region > 0) {
+    const Eigen::Vector3d& at = *m.report.left_region_at;
+    m.fail(kExitFailure, "the UAV left the mine's free region through an opening (" +
+                             std::to_string(m.report.left_region) + " episodes, first at [" +
+                             std::to_string(at.x()) + ", " + std::to_string(at.y()) + ", " +
+                             std::to_string(at.z()) + "], t = " +
+                             std::to_string(m.report.left_region_time_s) + " s)");
   }
   if (landed && m.report.failure.empty()) {
     const double miss = (m.report.trajectory.back().position - m.goal()).norm();

@@ -161,6 +161,29 @@ class OrderedUpdater {
   int depth_ = -1;  // nodes_[0..depth_] hold the path of the previous key; -1 before the first
 };
 
+// Clips the segment [a, b] to the box [lo, hi] (slab test); false when nothing is left.
+bool clipToBox(Eigen::Vector3f& a, Eigen::Vector3f& b, const Eigen::Vector3f& lo,
+               const Eigen::Vector3f& hi) {
+  float t0 = 0.0f, t1 = 1.0f;
+  const Eigen::Vector3f d = b - a;
+  for (int k = 0; k < 3; ++k) {
+    if (d[k] == 0.0f) {
+      if (a[k] < lo[k] || a[k] > hi[k]) return false;
+      continue;
+    }
+    float ta = (lo[k] - a[k]) / d[k];
+    float tb = (hi[k] - a[k]) / d[k];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return false;
+  }
+  const Eigen::Vector3f start = a;
+  if (t0 > 0.0f) a = start + t0 * d;
+  if (t1 < 1.0f) b = start + t1 * d;
+  return true;
+}
+
 }  // namespace
 
 void MapperOptions::validate(const std::string& where) const {
@@ -173,6 +196,10 @@ void MapperOptions::validate(const std::string& where) const {
   }
   if (!std::isfinite(end_margin_m)) {
     throw InputError(where, "map.end_margin_m", std::to_string(end_margin_m), "must be finite");
+  }
+  if (clear_region && (clear_region->isEmpty() || clear_region->min().hasNaN() ||
+                       clear_region->max().hasNaN())) {
+    throw InputError(where, "map.clear_region", "", "must be a non-empty box");
   }
   if (protect_voxels < 0 || protect_voxels > 4) {
     throw InputError(where, "map.protect_voxels", std::to_string(protect_voxels),
@@ -244,6 +271,15 @@ InsertStats Mapper::insert(const Sweep& sweep) {
     if (first || !options_.discretize) casts.push_back(by_key[j].second);
   }
 
+  // Free space only inside the region, shrunk by half a voxel.
+  const bool clip = options_.clear_region.has_value();
+  Eigen::Vector3f clip_lo = Eigen::Vector3f::Zero(), clip_hi = Eigen::Vector3f::Zero();
+  if (clip) {
+    const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * options_.resolution_m);
+    clip_lo = (options_.clear_region->min().cwiseMax(-1e30) + half).cast<float>();
+    clip_hi = (options_.clear_region->max().cwiseMin(1e30) - half).cast<float>();
+  }
+
   tbb::enumerable_thread_specific<BlockSet> locals;
   parallel(casts.size(), 256, [&](const tbb::blocked_range<std::size_t>& r) {
     BlockSet& local = locals.local();
@@ -265,7 +301,9 @@ InsertStats Mapper::insert(const Sweep& sweep) {
         if (clear_to <= 0.0f) continue;
         e = o + (clear_to / length) * ray;
       }
-      if (!tree.computeRayKeys(octomap::point3d(o.x(), o.y(), o.z()),
+      Eigen::Vector3f from = o;
+      if (clip && !clipToBox(from, e, clip_lo, clip_hi)) continue;
+      if (!tree.computeRayKeys(octomap::point3d(from.x(), from.y(), from.z()),
                                octomap::point3d(e.x(), e.y(), e.z()), local.ray)) {
         continue;
       }

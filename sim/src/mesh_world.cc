@@ -6,7 +6,6 @@
 #include <btBulletCollisionCommon.h>
 #include <BulletCollision/NarrowPhaseCollision/btRaycastCallback.h>
 
-#include <array>
 #include <cmath>
 #include <string>
 
@@ -30,17 +29,6 @@ class NearestHitCallback : public btTriangleRaycastCallback {
   int best_triangle = -1;
 };
 
-// Fixed, generic directions for the inside/outside vote (no axis or diagonal alignment).
-const std::array<Eigen::Vector3d, 5>& voteDirections() {
-  static const std::array<Eigen::Vector3d, 5> dirs = {
-      Eigen::Vector3d(0.5377, 0.1834, 0.8229).normalized(),
-      Eigen::Vector3d(-0.7071, 0.4123, -0.5744).normalized(),
-      Eigen::Vector3d(0.2137, -0.9121, 0.3497).normalized(),
-      Eigen::Vector3d(-0.3319, -0.6173, 0.7131).normalized(),
-      Eigen::Vector3d(0.8467, -0.2941, -0.4433).normalized()};
-  return dirs;
-}
-
 }  // namespace
 
 struct MeshWorld::Impl {
@@ -56,11 +44,15 @@ struct MeshWorld::Impl {
   btCollisionObject object;
   std::unique_ptr<btCollisionWorld> world;
   std::unique_ptr<detail::TriangleBvh> bvh;
+  std::unique_ptr<FastWindingNumber> winding;
+  Eigen::AlignedBox3d region;
+  bool has_region = false;
 
   Eigen::Vector3d vertex(int i) const { return mesh.vertices[i].cast<double>(); }
 };
 
-MeshWorld::MeshWorld(TriangleMesh mesh) : impl_(std::make_unique<Impl>()) {
+MeshWorld::MeshWorld(TriangleMesh mesh, std::optional<Eigen::AlignedBox3d> region)
+    : impl_(std::make_unique<Impl>()) {
   if (mesh.triangles.empty()) throw InputError("", "mesh", "0 triangles", "the mesh is empty");
   const auto nv = static_cast<int>(mesh.vertices.size());
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
@@ -77,6 +69,14 @@ MeshWorld::MeshWorld(TriangleMesh mesh) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.mesh = std::move(mesh);
   m.bounds = m.mesh.bounds();
+  m.region = m.bounds;
+  if (region) {
+    if (region->isEmpty() || region->min().hasNaN() || region->max().hasNaN()) {
+      throw InputError("", "region", "", "the region must be a non-empty box");
+    }
+    m.region = m.bounds.intersection(*region);
+    m.has_region = true;
+  }
 
   static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float));
   static_assert(sizeof(Eigen::Vector3i) == 3 * sizeof(int));
@@ -96,6 +96,7 @@ MeshWorld::MeshWorld(TriangleMesh mesh) : impl_(std::make_unique<Impl>()) {
   m.world->addCollisionObject(&m.object);
   m.world->updateAabbs();
   m.bvh = std::make_unique<detail::TriangleBvh>(m.mesh);
+  m.winding = std::make_unique<FastWindingNumber>(m.mesh);
 }
 
 MeshWorld::~MeshWorld() = default;
@@ -113,6 +114,8 @@ MeshWorld MeshWorld::load(const std::string& path) {
 
 const TriangleMesh& MeshWorld::mesh() const { return impl_->mesh; }
 Eigen::AlignedBox3d MeshWorld::bounds() const { return impl_->bounds; }
+Eigen::AlignedBox3d MeshWorld::freeRegion() const { return impl_->region; }
+bool MeshWorld::hasRegion() const { return impl_->has_region; }
 const btCollisionWorld& MeshWorld::collisionWorld() const { return *impl_->world; }
 const btBvhTriangleMeshShape& MeshWorld::shape() const { return *impl_->shape; }
 
@@ -154,20 +157,12 @@ double MeshWorld::clearance_m(const Eigen::Vector3d& p, double max_distance_m) c
   return impl_->bvh->nearest(p, max_distance_m).distance_m;
 }
 
+double MeshWorld::windingNumber(const Eigen::Vector3d& p) const { return (*impl_->winding)(p); }
+
 bool MeshWorld::inFreeSpace(const Eigen::Vector3d& p) const {
   const Impl& m = *impl_;
-  if (!p.allFinite() || !m.bounds.contains(p)) return false;
-  const double reach = 2.0 * m.bounds.diagonal().norm() + 1.0;
-  int free_votes = 0;
-  int votes = 0;
-  for (const auto& dir : voteDirections()) {
-    const auto hit = castRay(p, p + reach * dir);
-    ++votes;
-    if (hit && hit->normal.dot(dir) < 0.0) ++free_votes;
-    if (2 * free_votes > static_cast<int>(voteDirections().size())) return true;
-    if (2 * (votes - free_votes) > static_cast<int>(voteDirections().size())) return false;
-  }
-  return 2 * free_votes > votes;
+  if (!p.allFinite() || m.region.isEmpty() || !m.region.contains(p)) return false;
+  return std::abs((*m.winding)(p)) > 0.5;
 }
 
 bool MeshWorld::sphereSweepFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
@@ -175,6 +170,12 @@ bool MeshWorld::sphereSweepFree(const Eigen::Vector3d& a, const Eigen::Vector3d&
   if (!a.allFinite() || !b.allFinite() || !(radius_m >= 0.0)) return false;
   if (impl_->bvh->segmentTouches(a, b, radius_m)) return false;
   return inFreeSpace(a);
+}
+
+bool MeshWorld::sweepTouchesMesh(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                 double radius_m) const {
+  if (!a.allFinite() || !b.allFinite() || !(radius_m >= 0.0)) return true;
+  return impl_->bvh->segmentTouches(a, b, radius_m);
 }
 
 double MeshWorld::segmentClearance_m(const Eigen::Vector3d& a, const Eigen::Vector3d& b,

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -133,7 +134,7 @@ Scenario parseScenario(const std::string& yaml_path) {
   }
   if (!root.IsMap()) r.fail("", dump(root), "expected a mapping at the top level");
   r.onlyKeys(root, "", {"mesh", "home", "mission_end", "route", "lidar", "uav", "map", "planner",
-                        "best_known"});
+                        "best_known", "mesh_options", "region"});
 
   Scenario s;
   s.file = path.lexically_normal().string();
@@ -241,12 +242,75 @@ Scenario parseScenario(const std::string& yaml_path) {
     b.how = how.Scalar();
     s.best_known = b;
   }
+  if (const YAML::Node mo = root["mesh_options"]; mo.IsDefined() && !mo.IsNull()) {
+    r.requireMap(mo, "mesh_options");
+    r.onlyKeys(mo, "mesh_options", {"up_axis", "flip_winding", "scale", "transform",
+                                    "min_component_triangles", "min_component_size_m"});
+    MeshOptions& o = s.mesh_options;
+    if (const YAML::Node n = mo["up_axis"]; n.IsDefined()) {
+      if (!n.IsScalar()) r.fail("mesh_options.up_axis", dump(n), "expected x, y, z, -x, -y or -z");
+      o.up_axis = parseUpAxis(n.Scalar(), r.file(), "mesh_options.up_axis");
+    }
+    if (const YAML::Node n = mo["flip_winding"]; n.IsDefined()) {
+      if (!n.IsScalar()) r.fail("mesh_options.flip_winding", dump(n), "expected auto, true or false");
+      o.flip_winding = parseFlipWinding(n.Scalar(), r.file(), "mesh_options.flip_winding");
+    }
+    if (mo["scale"].IsDefined()) o.scale = r.positive(mo, "scale", "mesh_options");
+    if (const YAML::Node t = mo["transform"]; t.IsDefined() && !t.IsNull()) {
+      r.requireMap(t, "mesh_options.transform");
+      r.onlyKeys(t, "mesh_options.transform", {"rotation_rpy_deg", "translation_m"});
+      if (t["rotation_rpy_deg"].IsDefined()) {
+        o.rotation_rpy_deg = r.point(t["rotation_rpy_deg"], "mesh_options.transform.rotation_rpy_deg");
+      }
+      if (t["translation_m"].IsDefined()) {
+        o.translation_m = r.point(t["translation_m"], "mesh_options.transform.translation_m");
+      }
+    }
+    if (const YAML::Node n = mo["min_component_triangles"]; n.IsDefined()) {
+      const std::string field = "mesh_options.min_component_triangles";
+      if (!n.IsScalar() || n.Scalar().empty() ||
+          n.Scalar().find_first_not_of("0123456789") != std::string::npos ||
+          n.Scalar().size() > 12) {
+        r.fail(field, dump(n), "expected a non-negative integer");
+      }
+      o.min_component_triangles = std::stoull(n.Scalar());
+    }
+    if (mo["min_component_size_m"].IsDefined()) {
+      o.min_component_size_m = r.nonNegative(mo, "min_component_size_m", "mesh_options");
+    }
+    o.validate(r.file());
+  }
+  if (const YAML::Node reg = root["region"]; reg.IsDefined() && !reg.IsNull()) {
+    r.requireMap(reg, "region");
+    r.onlyKeys(reg, "region", {"min", "max", "floor_z", "ceiling_z"});
+    const double inf = std::numeric_limits<double>::infinity();
+    Eigen::AlignedBox3d box(Eigen::Vector3d::Constant(-inf), Eigen::Vector3d::Constant(inf));
+    if (reg["min"].IsDefined()) box.min() = r.point(reg["min"], "region.min");
+    if (reg["max"].IsDefined()) box.max() = r.point(reg["max"], "region.max");
+    if (reg["floor_z"].IsDefined()) {
+      box.min().z() = std::max(box.min().z(), r.number(reg["floor_z"], "region.floor_z"));
+    }
+    if (reg["ceiling_z"].IsDefined()) {
+      box.max().z() = std::min(box.max().z(), r.number(reg["ceiling_z"], "region.ceiling_z"));
+    }
+    if (reg.size() == 0) r.fail("region", dump(reg), "expected min, max, floor_z or ceiling_z");
+    for (int k = 0; k < 3; ++k) {
+      if (!(box.min()[k] < box.max()[k])) {
+        r.fail("region", dump(reg), std::string("the region is empty along ") +
+                                        static_cast<char>('x' + k) + " (min " +
+                                        num(box.min()[k]) + " >= max " + num(box.max()[k]) + ")");
+      }
+    }
+    s.region = box;
+  }
   return s;
 }
 
-Scenario loadScenario(const std::string& yaml_path, const MeshWorld& world) {
-  Scenario s = parseScenario(yaml_path);
-  const Reader r(yaml_path);
+namespace {
+
+// checkScenario, with errors naming `file` (the scenario file as the caller named it).
+Scenario checkAgainst(Scenario s, const MeshWorld& world, const std::string& file) {
+  const Reader r(file);
   const double clearance = s.clearance_m();
   const auto box = world.bounds();
   auto checkPoint = [&](const Eigen::Vector3d& p, const std::string& field) {
@@ -254,7 +318,16 @@ Scenario loadScenario(const std::string& yaml_path, const MeshWorld& world) {
       r.fail(field, str(p),
              "point outside the mesh bounds " + str(box.min()) + " - " + str(box.max()));
     }
-    if (!world.inFreeSpace(p)) r.fail(field, str(p), "point is inside the rock");
+    if (!world.freeRegion().contains(p)) {
+      r.fail(field, str(p),
+             "point outside the region " + str(world.freeRegion().min()) + " - " +
+                 str(world.freeRegion().max()));
+    }
+    if (!world.inFreeSpace(p)) {
+      r.fail(field, str(p),
+             "point is inside the rock (winding number " + num(world.windingNumber(p)) +
+                 "; free space needs |w| > 0.5)");
+    }
     const double c = world.clearance_m(p, clearance);
     if (c < clearance) {
       r.fail(field, str(p),
@@ -283,21 +356,73 @@ Scenario loadScenario(const std::string& yaml_path, const MeshWorld& world) {
   return s;
 }
 
+// loadScenarioWorld, with errors naming `file`.
+MeshWorld worldOf(const Scenario& s, MeshOptionsReport* report, const std::string& file) {
+  try {
+    std::vector<Eigen::Vector3d> free_points{s.home};
+    free_points.insert(free_points.end(), s.route.begin(), s.route.end());
+    free_points.push_back(s.mission_end);
+    TriangleMesh mesh = loadMesh(s.mesh);
+    if (!s.mesh_options.identity()) {
+      mesh = applyMeshOptions(std::move(mesh), s.mesh_options, free_points, report, file);
+    } else if (report != nullptr) {
+      // Nothing to apply; still say whether the mesh needs an option.
+      (void)applyMeshOptions(mesh, s.mesh_options, free_points, report, file);
+    }
+    return MeshWorld(std::move(mesh), s.region);
+  } catch (const InputError& e) {
+    if (e.file() == file) throw;
+    throw InputError(file, "mesh", s.mesh, std::string("bad mesh: ") + e.what());
+  }
+}
+
+}  // namespace
+
+Scenario checkScenario(Scenario scenario, const MeshWorld& world) {
+  const std::string file = scenario.file;
+  return checkAgainst(std::move(scenario), world, file);
+}
+
+Scenario loadScenario(const std::string& yaml_path, const MeshWorld& world) {
+  return checkAgainst(parseScenario(yaml_path), world, yaml_path);
+}
+
+MeshWorld loadScenarioWorld(const Scenario& scenario, MeshOptionsReport* report) {
+  return worldOf(scenario, report, scenario.file);
+}
+
 Scenario loadScenario(const std::string& yaml_path) {
   return loadScenarioWithWorld(yaml_path).scenario;
 }
 
-LoadedScenario loadScenarioWithWorld(const std::string& yaml_path) {
+LoadedScenario loadScenarioWithWorld(const std::string& yaml_path,
+                                     const std::function<void(Scenario&)>& edit) {
   Scenario parsed = parseScenario(yaml_path);
-  MeshWorld world = [&]() {
+  if (edit) edit(parsed);
+  MeshOptionsReport report;
+  MeshWorld world = worldOf(parsed, &report, yaml_path);
+  Scenario s = [&] {
     try {
-      return MeshWorld::load(parsed.mesh);
+      return checkAgainst(std::move(parsed), world, yaml_path);
     } catch (const InputError& e) {
-      throw InputError(yaml_path, "mesh", parsed.mesh, std::string("bad mesh: ") + e.what());
+      if (report.warnings.empty()) throw;
+      // A point refused in a mesh the options warn about: say so in the same message.
+      std::string hint;
+      for (const auto& w : report.warnings) hint += (hint.empty() ? "" : "; ") + w;
+      std::string problem = e.what();
+      for (const std::string& part : {e.file(), e.field()}) {
+        if (!part.empty() && problem.rfind(part + ": ", 0) == 0) problem.erase(0, part.size() + 2);
+      }
+      const std::string got = " (got '" + e.value() + "')";
+      if (!e.value().empty() && problem.size() >= got.size() &&
+          problem.compare(problem.size() - got.size(), got.size(), got) == 0) {
+        problem.erase(problem.size() - got.size());
+      }
+      throw InputError(e.file(), e.field(), e.value(),
+                       problem + " [the mesh options warn: " + hint + "]");
     }
   }();
-  Scenario s = loadScenario(yaml_path, world);
-  return LoadedScenario{std::move(s), std::move(world)};
+  return LoadedScenario{std::move(s), std::move(world), std::move(report)};
 }
 
 }  // namespace rope::sim

@@ -97,6 +97,9 @@ struct MapAudit {
   std::size_t free_leaves = 0;
   std::size_t free_leaves_crossing_wall = 0;  ///< free leaves with the wall closer than their
                                               ///< half-diagonal to their centre (an upper bound)
+  /// Volume of free leaves whose centre lies outside the world's region (MeshWorld::freeRegion,
+  /// only when it has one): space cleared outside the mine.
+  double free_outside_region_m3 = 0.0;
   double occupied_m3 = 0.0;
   double cavity_m3 = 0.0;           ///< volume enclosed by the closed mesh
   double unknown_m3 = 0.0;          ///< cavity volume not covered by free leaves inside it

@@ -5,10 +5,12 @@
 
 #include "rope/sim/sweep.h"
 
+#include <Eigen/Geometry>
 #include <octomap/OcTree.h>
 
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace rope::sim {
@@ -28,6 +30,10 @@ struct MapperOptions {
   /// share an end voxel, so this saves most of the ray traversal. Hits are unaffected.
   bool discretize = true;
   int threads = 0;  ///< 0: all cores
+  /// The mine's region (metres): free space is cleared only inside it, shrunk by half a voxel so
+  /// that no free voxel's centre lies outside it. Rays that leave an open mine through an
+  /// opening are clipped to it (their hits still count). Unset: no clipping.
+  std::optional<Eigen::AlignedBox3d> clear_region;
 
   /// @throws InputError (file `where`, field "map.<name>") on a non-positive resolution or clear
   ///         range, or a negative protect_voxels.

@@ -4,6 +4,7 @@
 /// clearance, inside/outside tests and swept-sphere checks.
 
 #include "rope/sim/mesh.h"
+#include "rope/sim/winding_number.h"
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -26,16 +27,22 @@ struct RayHit {
   int triangle;            ///< index into TriangleMesh::triangles
 };
 
-/// A closed triangle mesh (the stope) in a Bullet `btCollisionWorld`, as a `btBvhTriangleMeshShape`.
+/// A triangle mesh (the stope) in a Bullet `btCollisionWorld`, as a `btBvhTriangleMeshShape`, with
+/// its free space: the points inside the mine's region whose generalised winding number has a
+/// magnitude above one half (winding_number.h). The mesh may be open (tunnel ends, a missing
+/// roof), non-manifold or wound either way; a region closes what the mesh leaves open.
 ///
 /// Every query is const and safe to call from many threads at once. Not copyable; movable (the
 /// mesh and the Bullet objects live behind a pointer, so references from shape() and mesh() stay
 /// valid across a move of the MeshWorld).
 class MeshWorld {
  public:
-  /// @pre the mesh has at least one triangle, all indices in range, finite vertices.
-  /// @throws InputError otherwise (field "mesh").
-  explicit MeshWorld(TriangleMesh mesh);
+  /// @param region the mine's region (metres, world frame): space outside it is rock, whatever
+  ///        the mesh says (the scenario's `region:`). Unset: the mesh bounds.
+  /// @pre the mesh has at least one triangle, all indices in range, finite vertices; the region,
+  ///      if given, is not empty and finite.
+  /// @throws InputError otherwise (field "mesh" or "region").
+  explicit MeshWorld(TriangleMesh mesh, std::optional<Eigen::AlignedBox3d> region = std::nullopt);
   ~MeshWorld();
   MeshWorld(MeshWorld&&) noexcept;
   MeshWorld& operator=(MeshWorld&&) noexcept;
@@ -48,6 +55,11 @@ class MeshWorld {
   [[nodiscard]] const TriangleMesh& mesh() const;
   /// Bounds of the mesh vertices, metres.
   [[nodiscard]] Eigen::AlignedBox3d bounds() const;
+  /// The free region: the constructor's region intersected with bounds() (bounds() without one).
+  /// Space outside it is rock.
+  [[nodiscard]] Eigen::AlignedBox3d freeRegion() const;
+  /// Whether a region was given at construction.
+  [[nodiscard]] bool hasRegion() const;
 
   /// First hit on the segment from -> to (both faces count), or nothing. The triangle is found by
   /// traversing the Bullet BVH (`btBvhTriangleMeshShape::performRaycast`, single precision); the
@@ -62,9 +74,16 @@ class MeshWorld {
       const Eigen::Vector3d& p,
       double max_distance_m = std::numeric_limits<double>::infinity()) const;
 
-  /// Whether p lies on the free-space side of the closed mesh (inside the cavity). Majority vote of
-  /// five rays in fixed directions: a ray whose first hit meets a triangle from its front (free
-  /// space) side votes free. Points outside bounds() are rock. Thread-safe.
+  /// The generalised winding number of the mesh at p (FastWindingNumber, rope's sign: +1 in the
+  /// free space of a mesh wound to face it, -1 in that of an inside-out mesh, 0 in the rock, and
+  /// in between near the holes of an open mesh). Thread-safe.
+  [[nodiscard]] double windingNumber(const Eigen::Vector3d& p) const;
+
+  /// Whether p lies in the free space (inside the cavity): inside freeRegion() and
+  /// |windingNumber(p)| > 1/2 (Jacobson et al. 2013, section 3: the winding number's
+  /// magnitude, so that a mesh wound the wrong way round, or a component wound apart from the
+  /// others, still bounds its cavity; holes and non-manifold edges move w smoothly instead of
+  /// flipping the answer). Points outside freeRegion() are rock. Thread-safe.
   [[nodiscard]] bool inFreeSpace(const Eigen::Vector3d& p) const;
 
   /// Whether a sphere of radius_m swept from a to b stays in the free space without touching the
@@ -72,6 +91,13 @@ class MeshWorld {
   /// inFreeSpace(a). @pre radius_m >= 0. Thread-safe.
   [[nodiscard]] bool sphereSweepFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                      double radius_m) const;
+
+  /// Whether a sphere of radius_m swept from a to b meets the mesh (some triangle closer than
+  /// radius_m to the segment; a segment that crosses the surface has distance 0): the contact
+  /// test of the ground-truth monitor, free space aside. Non-finite input counts as contact.
+  /// Thread-safe.
+  [[nodiscard]] bool sweepTouchesMesh(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                      double radius_m) const;
 
   /// Exact distance (metres) from the segment [a, b] to the nearest triangle, or max_distance_m
   /// when none is closer. Thread-safe.

@@ -20,18 +20,38 @@
 /// map: {resolution_m: 0.2, unknown_is_blocked: true, max_clear_range_m: 20}
 /// planner: {delta_m: 0.6, seed: 1, time_limit_s: 5}
 /// best_known: {cost_m: 27.3, how: "..."}   # optional
+/// mesh_options:                  # optional: how to turn the mesh as published into rope's world
+///   up_axis: z                   # x | y | z | -x | -y | -z: the loaded mesh's axis that is up
+///   flip_winding: false          # auto | true | false (triangles must face the free space)
+///   scale: 1.0                   # metres per mesh unit
+///   transform: {rotation_rpy_deg: [0, 0, 0], translation_m: [0, 0, 0]}
+///   min_component_triangles: 0   # drop edge-connected components with fewer triangles
+///   min_component_size_m: 0      # drop components whose bounding-box diagonal is shorter
+/// region:                        # optional: the mine's region; outside it is rock
+///   min: [x, y, z]               # any of these four; each bounds the box on its side
+///   max: [x, y, z]
+///   floor_z: -2.0
+///   ceiling_z: 6.0
 /// @endcode
+///
+/// Mesh options (mesh_options.h) apply in this order after loadMesh: up axis, scale, rotation,
+/// translation, dropping components, winding; home, mission_end, route and region are in the
+/// frame after them. `rope_mesh inspect FILE` prints the options a mesh needs. The region closes
+/// an open mine: MeshWorld counts space outside it as rock, the mapper clears no free space
+/// outside it, and a flight that leaves it through an opening ends as `left_region`.
 ///
 /// Lidar mount convention: the sensor spins about its own axis; that axis is tilted by
 /// mount_tilt_deg from the UAV's vertical (+Z) towards its forward (+X) axis (0 = an upright
 /// spinning lidar, 90 = spin axis forward). With mount_spin_rate_hz > 0 the whole tilted mount
 /// turns about the UAV's vertical axis at that rate, sweeping the scan pattern around.
 
+#include "rope/sim/mesh_options.h"
 #include "rope/sim/mesh_world.h"
 
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -83,6 +103,8 @@ struct Scenario {
   MapOptions map;
   PlannerOptions planner;
   std::optional<BestKnown> best_known;
+  MeshOptions mesh_options;                 ///< identity when the file has no mesh_options
+  std::optional<Eigen::AlignedBox3d> region;  ///< unbounded sides are +-infinity
 
   /// Distance the UAV centre keeps from the rock: uav.radius_m + uav.safety_margin_m.
   [[nodiscard]] double clearance_m() const { return uav.radius_m + uav.safety_margin_m; }
@@ -105,11 +127,25 @@ struct Scenario {
 /// Loads the scenario's mesh into a MeshWorld and checks the scenario against it.
 [[nodiscard]] Scenario loadScenario(const std::string& yaml_path);
 
+/// Checks a parsed (possibly edited) scenario against the world, as loadScenario does.
+/// @throws InputError as loadScenario.
+[[nodiscard]] Scenario checkScenario(Scenario scenario, const MeshWorld& world);
+
+/// loadMesh(scenario.mesh), then applyMeshOptions with the scenario's mesh options and its home,
+/// route and mission_end as the free points, then a MeshWorld with the scenario's region.
+/// @throws InputError naming the scenario file and field `mesh` for a bad mesh.
+[[nodiscard]] MeshWorld loadScenarioWorld(const Scenario& scenario,
+                                          MeshOptionsReport* report = nullptr);
+
 /// A scenario with its world, for callers that need both (the mesh is loaded once).
 struct LoadedScenario {
   Scenario scenario;
   MeshWorld world;
+  MeshOptionsReport mesh_report;  ///< what the mesh options did; warnings to print
 };
-[[nodiscard]] LoadedScenario loadScenarioWithWorld(const std::string& yaml_path);
+/// parseScenario, then `edit` (command-line overrides of the mesh options or the region), then
+/// loadScenarioWorld and checkScenario.
+[[nodiscard]] LoadedScenario loadScenarioWithWorld(
+    const std::string& yaml_path, const std::function<void(Scenario&)>& edit = {});
 
 }  // namespace rope::sim

@@ -1,0 +1,213 @@
+// rope_mesh inspect FILE: what a mesh is made of before rope flies in it (triangles, bounds,
+// components, holes, non-manifold edges, orientation, up axis) and the scenario options that fix
+// what is wrong; --json for scripts, --point to check points (winding number, free, clearance).
+#include "mesh_flags.h"
+#include "rope/sim/cli.h"
+#include "rope/sim/errors.h"
+#include "rope/sim/mesh.h"
+#include "rope/sim/mesh_inspection.h"
+#include "rope/sim/mesh_options.h"
+#include "rope/sim/mesh_world.h"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace rope::sim;
+
+nlohmann::json vec(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+
+std::string text(const Eigen::Vector3d& v) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "[%.2f, %.2f, %.2f]", v.x(), v.y(), v.z());
+  return buf;
+}
+
+nlohmann::json toJson(const MeshInspection& r, const MeshOptionsReport* applied) {
+  nlohmann::json j;
+  j["file"] = r.file;
+  j["triangles"] = r.triangles;
+  j["vertices"] = r.vertices;
+  j["welded_vertices"] = r.welded_vertices;
+  j["bounds_m"] = {{"min", vec(r.bounds.min())}, {"max", vec(r.bounds.max())}};
+  j["extents_m"] = vec(r.extents_m);
+  j["area_m2"] = r.area_m2;
+  j["edges"] = r.topology.edges;
+  j["boundary_edges"] = r.topology.boundary_edges;
+  j["nonmanifold_edges"] = r.topology.nonmanifold_edges;
+  j["inconsistent_edges"] = r.topology.inconsistent_edges;
+  j["degenerate_triangles"] = r.topology.degenerate_triangles;
+  j["closed"] = r.closed;
+  j["signed_volume_m3"] = r.signed_volume_m3;
+  j["signed_volume_corner_m3"] = r.signed_volume_corner_m3;
+  j["orientation"] = toString(r.orientation);
+  j["inside_out"] = r.orientation == MeshOrientation::kFacesRock;
+  j["thinnest_axis"] = r.thinnest_axis ? nlohmann::json(std::string(1, *r.thinnest_axis))
+                                       : nlohmann::json(nullptr);
+  j["up_axis_disagrees"] = r.up_axis_disagrees;
+  j["stray_components"] = r.stray_components;
+  j["stray_triangles"] = r.stray_triangles;
+  nlohmann::json comps = nlohmann::json::array();
+  for (const MeshComponent& c : r.components) {
+    comps.push_back({{"triangles", c.triangles},
+                     {"area_m2", c.area_m2},
+                     {"bounds_m", {{"min", vec(c.bounds.min())}, {"max", vec(c.bounds.max())}}},
+                     {"signed_volume_m3", c.signed_volume_m3},
+                     {"boundary_edges", c.boundary_edges},
+                     {"closed", c.closed}});
+  }
+  j["component_count"] = r.components.size();
+  j["components"] = comps;
+  j["findings"] = r.findings;
+  nlohmann::json s;
+  const MeshOptions& o = r.suggested;
+  if (o.up_axis != UpAxis::kZ) s["mesh_options"]["up_axis"] = toString(o.up_axis);
+  if (o.flip_winding != FlipWinding::kFalse) {
+    s["mesh_options"]["flip_winding"] = toString(o.flip_winding);
+  }
+  if (o.min_component_triangles > 0) {
+    s["mesh_options"]["min_component_triangles"] = o.min_component_triangles;
+  }
+  j["suggested_yaml"] = suggestedYaml(r);
+  if (r.suggest_region) {
+    s["region"] = {{"min", vec(r.suggested_region.min())}, {"max", vec(r.suggested_region.max())}};
+  }
+  j["suggested"] = s.is_null() ? nlohmann::json::object() : s;
+  if (applied != nullptr) {
+    j["options_applied"] = {{"dropped_components", applied->dropped_components},
+                            {"dropped_triangles", applied->dropped_triangles},
+                            {"repaired", applied->repaired},
+                            {"removed_triangles", applied->removed_triangles},
+                            {"reoriented_triangles", applied->reoriented_triangles},
+                            {"flipped", applied->flipped},
+                            {"orientation_basis", applied->orientation_basis},
+                            {"warnings", applied->warnings}};
+  }
+  return j;
+}
+
+void printText(const MeshInspection& r, const MeshOptionsReport* applied) {
+  std::printf("file: %s\n", r.file.c_str());
+  std::printf("triangles: %zu\nvertices: %zu (%zu once identical ones are welded)\n", r.triangles,
+              r.vertices, r.welded_vertices);
+  std::printf("bounds_m: %s - %s\n", text(r.bounds.min()).c_str(), text(r.bounds.max()).c_str());
+  std::printf("extents_m: %s\n", text(r.extents_m).c_str());
+  std::printf("area_m2: %.1f\n", r.area_m2);
+  std::printf("edges: %zu (boundary %zu, non-manifold %zu, inconsistently wound %zu), degenerate "
+              "triangles %zu\n",
+              r.topology.edges, r.topology.boundary_edges, r.topology.nonmanifold_edges,
+              r.topology.inconsistent_edges, r.topology.degenerate_triangles);
+  std::printf("closed: %s\n", r.closed ? "yes" : "no");
+  std::printf("signed_volume_m3: %.1f (about the bounds centre), %.1f (about the lowest corner)\n",
+              r.signed_volume_m3, r.signed_volume_corner_m3);
+  std::printf("orientation: %s\n", toString(r.orientation));
+  if (r.thinnest_axis) {
+    std::printf("up_axis_hint: %c (flat: the thinnest extent is vertical)%s\n", *r.thinnest_axis,
+                r.up_axis_disagrees ? ", disagrees with the file's up axis" : "");
+  } else {
+    std::printf("up_axis_hint: none (not flat)\n");
+  }
+  std::printf("components: %zu\n", r.components.size());
+  const std::size_t shown = std::min<std::size_t>(r.components.size(), 10);
+  for (std::size_t k = 0; k < shown; ++k) {
+    const MeshComponent& c = r.components[k];
+    std::printf("  #%zu: %zu triangles, %.1f m2, bounds %s - %s, %s\n", k, c.triangles, c.area_m2,
+                text(c.bounds.min()).c_str(), text(c.bounds.max()).c_str(),
+                c.closed ? "closed" : ("open, " + std::to_string(c.boundary_edges) +
+                                       " boundary edges").c_str());
+  }
+  if (r.components.size() > shown) {
+    std::size_t rest = 0;
+    for (std::size_t k = shown; k < r.components.size(); ++k) rest += r.components[k].triangles;
+    std::printf("  ... and %zu more (%zu triangles)\n", r.components.size() - shown, rest);
+  }
+  if (applied != nullptr) {
+    std::printf("options applied: dropped %zu components (%zu triangles), %s%s, orientation by %s\n",
+                applied->dropped_components, applied->dropped_triangles,
+                applied->repaired ? ("repaired and oriented (" +
+                                     std::to_string(applied->reoriented_triangles) +
+                                     " triangles turned round), ").c_str()
+                                  : "",
+                applied->flipped ? "flipped" : "not flipped", applied->orientation_basis.c_str());
+    for (const auto& w : applied->warnings) std::printf("  warning: %s\n", w.c_str());
+  }
+  if (r.findings.empty()) {
+    std::printf("findings: none\n");
+  } else {
+    std::printf("findings:\n");
+    for (const auto& f : r.findings) std::printf("  - %s\n", f.c_str());
+  }
+  const std::string yaml = suggestedYaml(r);
+  if (!yaml.empty()) std::printf("suggested scenario options:\n%s", yaml.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Mesh tools for rope worlds."};
+  app.require_subcommand(1);
+  CLI::App* inspect = app.add_subcommand(
+      "inspect",
+      "Prints a mesh's triangles, vertices, bounds and extents, connected components (triangles, "
+      "bounding box, area), boundary and non-manifold edges, closedness, signed volume and "
+      "orientation (rope wants triangles to face the free space), an up-axis hint (a flat mine's "
+      "thinnest extent is vertical), and the scenario options (mesh_options:, region:) that fix "
+      "what it found. With mesh option flags, inspects the mesh after them.");
+  std::string file;
+  bool json = false;
+  std::vector<std::string> points;
+  inspect->add_option("FILE", file, "mesh file (any format assimp reads)")->required();
+  inspect->add_flag("--json", json, "print JSON on stdout instead of text");
+  inspect->add_option("--point", points,
+                      "x,y,z: also print the winding number, free space and clearance there "
+                      "(repeatable; after the mesh options)");
+  MeshFlags flags;
+  inspect->add_option("--up-axis", flags.up_axis, "apply mesh_options.up_axis first");
+  inspect->add_option("--flip-winding", flags.flip_winding,
+                      "apply mesh_options.flip_winding first (auto uses the --point points)");
+  inspect->add_option("--mesh-scale", flags.scale, "apply mesh_options.scale first");
+  inspect->add_option("--min-component-triangles", flags.min_component_triangles,
+                      "apply mesh_options.min_component_triangles first");
+  CLI11_PARSE(app, argc, argv);
+
+  return runMain("rope_mesh", [&] {
+    TriangleMesh mesh = loadMesh(file);
+    Scenario s;  // only its mesh options
+    flags.apply(s);
+    std::vector<Eigen::Vector3d> where;
+    for (const auto& p : points) where.push_back(parseVec3(p, "--point"));
+    MeshOptionsReport report;
+    const bool apply = !s.mesh_options.identity();
+    if (apply) mesh = applyMeshOptions(std::move(mesh), s.mesh_options, where, &report, file);
+    const MeshInspection r = inspectMesh(mesh, file);
+    nlohmann::json checked = nlohmann::json::array();
+    if (!where.empty()) {
+      const MeshWorld world(mesh);
+      for (const auto& p : where) {
+        checked.push_back({{"point", vec(p)},
+                           {"winding_number", world.windingNumber(p)},
+                           {"free", world.inFreeSpace(p)},
+                           {"clearance_m", world.clearance_m(p)}});
+      }
+    }
+    if (json) {
+      nlohmann::json j = toJson(r, apply ? &report : nullptr);
+      j["points"] = checked;
+      std::cout << j.dump(2) << '\n';
+    } else {
+      printText(r, apply ? &report : nullptr);
+      for (const auto& c : checked) {
+        std::printf("point %s: winding number %.3f, %s, clearance %.2f m\n",
+                    c["point"].dump().c_str(), c["winding_number"].get<double>(),
+                    c["free"].get<bool>() ? "free" : "rock", c["clearance_m"].get<double>());
+      }
+    }
+    return static_cast<int>(kExitOk);
+  });
+}
