@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -167,7 +168,24 @@ int main(int argc, char** argv) {
   inspect->add_option("--point", points,
                       "x,y,z: also print the winding number, free space and clearance there "
                       "(repeatable; after the mesh options)");
+  CLI::App* slice = app.add_subcommand(
+      "slice",
+      "Prints a horizontal slice of a mesh's free space as text, one character per cell, north "
+      "(+y) up: '#' rock, '.' free closer than --clearance to the mesh, 'o' free with at least "
+      "--clearance, to pick home, mission_end and a route by eye. Takes the mesh option flags.");
+  double slice_z = 0.0, slice_step = 1.0, slice_clearance = 0.6;
+  slice->add_option("FILE", file, "mesh file (any format assimp reads)")->required();
+  slice->add_option("--z", slice_z, "height of the slice, metres (after the mesh options)")
+      ->required();
+  slice->add_option("--step", slice_step, "cell size, metres")->capture_default_str();
+  slice->add_option("--clearance", slice_clearance, "clearance marked 'o', metres")
+      ->capture_default_str();
   MeshFlags flags;
+  for (CLI::App* sub : {slice}) {
+    sub->add_option("--up-axis", flags.up_axis, "apply mesh_options.up_axis first");
+    sub->add_option("--flip-winding", flags.flip_winding, "apply mesh_options.flip_winding first");
+    sub->add_option("--mesh-scale", flags.scale, "apply mesh_options.scale first");
+  }
   inspect->add_option("--up-axis", flags.up_axis, "apply mesh_options.up_axis first");
   inspect->add_option("--flip-winding", flags.flip_winding,
                       "apply mesh_options.flip_winding first (auto uses the --point points)");
@@ -177,6 +195,38 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   return runMain("rope_mesh", [&] {
+    if (slice->parsed()) {
+      if (!(slice_step > 0.0) || !std::isfinite(slice_step)) {
+        throw InputError("", "--step", std::to_string(slice_step), "must be positive");
+      }
+      Scenario s;
+      flags.apply(s);
+      TriangleMesh mesh = applyMeshOptions(loadMesh(file), s.mesh_options, {}, nullptr, file);
+      const MeshWorld world(std::move(mesh));
+      const Eigen::AlignedBox3d b = world.bounds();
+      const int nx = static_cast<int>(std::ceil(b.sizes().x() / slice_step));
+      const int ny = static_cast<int>(std::ceil(b.sizes().y() / slice_step));
+      if (static_cast<double>(nx) * ny > 4e6) {
+        throw InputError("", "--step", std::to_string(slice_step), "more than 4e6 cells: coarser");
+      }
+      std::printf("slice z = %.2f m, x from %.2f (column 0) to %.2f, y from %.2f (last row) to "
+                  "%.2f, %.2f m per cell\n",
+                  slice_z, b.min().x(), b.max().x(), b.min().y(), b.max().y(), slice_step);
+      for (int j = ny - 1; j >= 0; --j) {
+        std::string row;
+        for (int i = 0; i < nx; ++i) {
+          const Eigen::Vector3d p(b.min().x() + (i + 0.5) * slice_step,
+                                  b.min().y() + (j + 0.5) * slice_step, slice_z);
+          if (!world.inFreeSpace(p)) {
+            row += '#';
+          } else {
+            row += world.clearance_m(p, slice_clearance) >= slice_clearance ? 'o' : '.';
+          }
+        }
+        std::printf("%6.1f %s\n", b.min().y() + (j + 0.5) * slice_step, row.c_str());
+      }
+      return static_cast<int>(kExitOk);
+    }
     TriangleMesh mesh = loadMesh(file);
     Scenario s;  // only its mesh options
     flags.apply(s);

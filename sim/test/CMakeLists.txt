@@ -2,6 +2,11 @@ rope_add_test(sim_cli_test SOURCES cli_test.cc DEPS rope::sim)
 
 # --- worlds ------------------------------------------------------------------------------------
 rope_add_test(sim_mesh_world_test SOURCES mesh_world_test.cc DEPS rope::sim)
+rope_add_test(sim_winding_number_test SOURCES winding_number_test.cc DEPS rope::sim)
+rope_add_test(sim_mesh_options_test SOURCES mesh_options_test.cc DEPS rope::sim)
+rope_add_test(sim_mesh_inspection_test SOURCES mesh_inspection_test.cc
+  DEPS rope::sim nlohmann_json::nlohmann_json)
+add_dependencies(sim_mesh_inspection_test rope_mesh)
 rope_add_test(sim_worlds_test SOURCES worlds_test.cc DEPS rope::sim)
 rope_add_test(sim_scenario_test SOURCES scenario_test.cc DEPS rope::sim)
 rope_add_test(sim_grid_path_test SOURCES grid_path_test.cc DEPS rope::sim)

@@ -197,6 +197,63 @@ TEST(Mapper, RaysWithoutReturnClearUpToTheConfiguredRange) {
   EXPECT_EQ(at(7.0), nullptr);
 }
 
+TEST(Mapper, FreeSpaceIsClearedOnlyInsideTheRegion) {
+  // A floor only, as if the rest of the mine were open: rays leave through the opening.
+  test::Scene floor;
+  const int a = floor.addVertex({-50, -50, -2}), b = floor.addVertex({50, -50, -2}),
+            c = floor.addVertex({50, 50, -2}), d = floor.addVertex({-50, 50, -2});
+  floor.addQuad(a, b, c, d);
+  floor.build();
+  LidarSpec spec = lidarPreset("os1-64");
+  spec.columns = 256;
+  LidarMount mount;
+  mount.tilt_deg = 60.0;
+  const Sweep s = Lidar(spec, mount, 1).scan(floor.target(), fixedPose({0, 0, 0}), 0, 0);
+  const Eigen::AlignedBox3d region(Eigen::Vector3d(-3, -4, -2.5), Eigen::Vector3d(5, 3, 1.5));
+  MapperOptions o;
+  o.resolution_m = 0.2;
+  o.max_clear_range_m = 20.0;
+  o.clear_region = region;
+  std::size_t free_leaves = 0, hits_outside = 0;
+  LeafMap first;
+  for (int threads : {1, 2}) {
+    o.threads = threads;
+    Mapper mapper(o);
+    mapper.insert(s);
+    const auto& t = mapper.tree();
+    free_leaves = hits_outside = 0;
+    for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it) {
+      const octomap::point3d p = it.getCoordinate();
+      const Eigen::Vector3d centre(p.x(), p.y(), p.z());
+      if (t.isNodeOccupied(*it)) {
+        hits_outside += region.contains(centre) ? 0 : 1;
+        continue;
+      }
+      ++free_leaves;
+      EXPECT_TRUE(region.contains(centre)) << centre.transpose() << " size " << it.getSize();
+    }
+    if (threads == 1) {
+      first = leaves(t);
+    } else {
+      EXPECT_EQ(leaves(t), first);  // deterministic whatever the thread count
+    }
+  }
+  EXPECT_GT(free_leaves, 100u);
+  EXPECT_GT(hits_outside, 100u);  // the floor beyond the region is still mapped as hit
+  // Without the region, free space reaches far outside it.
+  o.clear_region.reset();
+  Mapper open(o);
+  open.insert(s);
+  std::size_t outside = 0;
+  for (auto it = open.tree().begin_leafs(), end = open.tree().end_leafs(); it != end; ++it) {
+    const octomap::point3d p = it.getCoordinate();
+    if (!open.tree().isNodeOccupied(*it) && !region.contains(Eigen::Vector3d(p.x(), p.y(), p.z()))) {
+      ++outside;
+    }
+  }
+  EXPECT_GT(outside, 100u);
+}
+
 TEST(Mapper, SaveWritesAReadableBinaryOctoMap) {
   auto scene = test::sphere(5.0);
   Mapper mapper({});

@@ -1,5 +1,6 @@
 #include "rope/sim/mesh_world.h"
 
+#include "mesh_shapes.h"
 #include "rope/sim/errors.h"
 
 #include <btBulletCollisionCommon.h>
@@ -478,6 +479,52 @@ TEST(LoadMesh, Errors) {
   std::filesystem::create_directories("a_directory.ply");
   expectInputError("a_directory.ply", "directory");
   EXPECT_THROW((void)MeshWorld::load("does_not_exist.ply"), InputError);
+}
+
+TEST(MeshWorld, FreeSpaceHoldsInTheMiddleOfAnOpenDrift) {
+  // A drift open at both ends: every point 0.9-1.1 m from the wall along it is free (the
+  // five-ray vote of old failed here: rays out of the open ends found no wall to vote), points
+  // in the rock around it and beyond its open ends are not.
+  const MeshWorld world(test::tube(2.0, 40.0, 48, 80));
+  for (double x = 1.0; x <= 39.0; x += 0.5) {
+    for (double a = 0.0; a < 6.28; a += 0.7) {
+      const double r = 0.9 + 0.2 * std::fmod(x * 7.0, 1.0);
+      const Vector3d p(x, r * std::cos(a), r * std::sin(a));
+      EXPECT_TRUE(world.inFreeSpace(p)) << p.transpose() << " w " << world.windingNumber(p);
+    }
+    EXPECT_FALSE(world.inFreeSpace(Vector3d(x, 0, 2.1)));  // in the rock, beyond the wall
+  }
+  EXPECT_FALSE(world.inFreeSpace(Vector3d(-0.5, 0, 0)));  // out of the bounds
+  // Inside-out, the same: |w| > 1/2.
+  const MeshWorld flipped(test::flipped(test::tube(2.0, 40.0, 48, 80)));
+  EXPECT_TRUE(flipped.inFreeSpace(Vector3d(20, 0.5, -0.5)));
+  EXPECT_NEAR(flipped.windingNumber(Vector3d(20, 0, 0)), -world.windingNumber(Vector3d(20, 0, 0)),
+              1e-9);
+}
+
+TEST(MeshWorld, TheRegionClosesAnOpenMine) {
+  const Eigen::AlignedBox3d region(Vector3d(5, -10, -1.5), Vector3d(35, 10, 10));
+  const MeshWorld world(test::tube(2.0, 40.0, 48, 80), region);
+  EXPECT_TRUE(world.hasRegion());
+  EXPECT_TRUE(world.freeRegion().isApprox(
+      Eigen::AlignedBox3d(Vector3d(5, -2, -1.5), Vector3d(35, 2, 2)), 1e-5));
+  EXPECT_TRUE(world.inFreeSpace(Vector3d(20, 0, 0)));
+  EXPECT_FALSE(world.inFreeSpace(Vector3d(3, 0, 0)));      // in the drift, outside the region
+  EXPECT_FALSE(world.inFreeSpace(Vector3d(20, 0, -1.8)));  // below the region's floor
+  EXPECT_FALSE(MeshWorld(test::tube(2.0, 40.0, 8, 4)).hasRegion());
+  EXPECT_THROW(MeshWorld(test::tube(2.0, 40.0, 8, 4),
+                         Eigen::AlignedBox3d(Vector3d(1, 1, 1), Vector3d(0, 0, 0))),
+               InputError);
+}
+
+TEST(MeshWorld, SweepTouchesMeshIsTheContactTestAlone) {
+  const MeshWorld world(test::tube(2.0, 40.0, 48, 80));
+  // Out of the open end without touching: no contact (that is leaving, not touching).
+  EXPECT_FALSE(world.sweepTouchesMesh(Vector3d(38, 0, 0), Vector3d(45, 0, 0), 0.4));
+  EXPECT_FALSE(world.sphereSweepFree(Vector3d(45, 0, 0), Vector3d(38, 0, 0), 0.4));
+  // Through the wall: contact.
+  EXPECT_TRUE(world.sweepTouchesMesh(Vector3d(20, 0, 0), Vector3d(20, 0, 3), 0.1));
+  EXPECT_TRUE(world.sweepTouchesMesh(Vector3d(20, 0, 1.7), Vector3d(21, 0, 1.7), 0.4));
 }
 
 }  // namespace
