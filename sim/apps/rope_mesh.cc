@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -74,6 +75,9 @@ nlohmann::json toJson(const MeshInspection& r, const MeshOptionsReport* applied)
   }
   if (o.min_component_triangles > 0) {
     s["mesh_options"]["min_component_triangles"] = o.min_component_triangles;
+  }
+  if (o.min_component_size_m > 0.0) {
+    s["mesh_options"]["min_component_size_m"] = o.min_component_size_m;
   }
   j["suggested_yaml"] = suggestedYaml(r);
   if (r.suggest_region) {
@@ -180,6 +184,10 @@ int main(int argc, char** argv) {
   slice->add_option("--step", slice_step, "cell size, metres")->capture_default_str();
   slice->add_option("--clearance", slice_clearance, "clearance marked 'o', metres")
       ->capture_default_str();
+  bool slice_winding = false;
+  slice->add_flag("--winding", slice_winding,
+                  "print the winding number's magnitude instead, one digit per cell (floor of "
+                  "10 |w|, 9 at most; free space is |w| > 0.5)");
   MeshFlags flags;
   for (CLI::App* sub : {slice}) {
     sub->add_option("--up-axis", flags.up_axis, "apply mesh_options.up_axis first");
@@ -192,7 +200,13 @@ int main(int argc, char** argv) {
   inspect->add_option("--mesh-scale", flags.scale, "apply mesh_options.scale first");
   inspect->add_option("--min-component-triangles", flags.min_component_triangles,
                       "apply mesh_options.min_component_triangles first");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help is a success; any other command-line error is a usage error (cli.h).
+    const int code = app.exit(e);
+    return code == 0 ? static_cast<int>(kExitOk) : static_cast<int>(kExitUsage);
+  }
 
   return runMain("rope_mesh", [&] {
     if (slice->parsed()) {
@@ -217,7 +231,10 @@ int main(int argc, char** argv) {
         for (int i = 0; i < nx; ++i) {
           const Eigen::Vector3d p(b.min().x() + (i + 0.5) * slice_step,
                                   b.min().y() + (j + 0.5) * slice_step, slice_z);
-          if (!world.inFreeSpace(p)) {
+          if (slice_winding) {
+            const int digit = static_cast<int>(std::floor(10.0 * std::abs(world.windingNumber(p))));
+            row += static_cast<char>('0' + std::clamp(digit, 0, 9));
+          } else if (!world.inFreeSpace(p)) {
             row += '#';
           } else {
             row += world.clearance_m(p, slice_clearance) >= slice_clearance ? 'o' : '.';

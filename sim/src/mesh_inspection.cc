@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <numeric>
 #include <sstream>
 #include <utility>
@@ -218,15 +219,24 @@ MeshInspection inspectMesh(const TriangleMesh& loaded, const std::string& file) 
     }
   }
 
-  // Stray components.
+  // Stray components: under 1% of the largest one's triangles, or under a tenth of its size.
+  std::size_t smallest_kept_triangles = static_cast<std::size_t>(-1);
+  double largest_stray_diagonal = 0.0;
+  double smallest_kept_diagonal = std::numeric_limits<double>::infinity();
   if (!r.components.empty()) {
     const double largest = static_cast<double>(r.components.front().triangles);
+    const double size = r.components.front().bounds.diagonal().norm();
     for (std::size_t k = 1; k < r.components.size(); ++k) {
       const auto& c = r.components[k];
-      if (static_cast<double>(c.triangles) < 0.01 * largest) {
+      const double diagonal = c.bounds.diagonal().norm();
+      if (static_cast<double>(c.triangles) < 0.01 * largest || diagonal < 0.1 * size) {
         ++r.stray_components;
         r.stray_triangles += c.triangles;
         r.largest_stray_triangles = std::max(r.largest_stray_triangles, c.triangles);
+        largest_stray_diagonal = std::max(largest_stray_diagonal, diagonal);
+      } else {
+        smallest_kept_triangles = std::min(smallest_kept_triangles, c.triangles);
+        smallest_kept_diagonal = std::min(smallest_kept_diagonal, diagonal);
       }
     }
   }
@@ -274,13 +284,25 @@ MeshInspection inspectMesh(const TriangleMesh& loaded, const std::string& file) 
     r.suggested.flip_winding = FlipWinding::kAuto;
   }
   if (r.stray_components > 0) {
+    // Drop them by triangle count when that separates them from every kept component, else by
+    // size.
+    std::string option;
+    if (r.largest_stray_triangles < smallest_kept_triangles) {
+      r.suggested.min_component_triangles = r.largest_stray_triangles + 1;
+      option = "mesh_options.min_component_triangles: " +
+               std::to_string(r.suggested.min_component_triangles);
+    } else {
+      const double cut = std::isfinite(smallest_kept_diagonal)
+                             ? 0.5 * (largest_stray_diagonal + smallest_kept_diagonal)
+                             : largest_stray_diagonal * 1.1 + 0.01;
+      r.suggested.min_component_size_m = std::ceil(cut * 100.0) / 100.0;
+      option = "mesh_options.min_component_size_m: " + fmt(r.suggested.min_component_size_m);
+    }
     r.findings.push_back(name + ": " + std::to_string(r.stray_components) +
                          " stray components (" + std::to_string(r.stray_triangles) +
                          " triangles, each under 1% of the largest component's " +
                          std::to_string(r.components.front().triangles) +
-                         "); set mesh_options.min_component_triangles: " +
-                         std::to_string(r.largest_stray_triangles + 1) + " to drop them");
-    r.suggested.min_component_triangles = r.largest_stray_triangles + 1;
+                         " triangles or a tenth of its size); set " + option + " to drop them");
   }
   if (!r.closed) {
     r.findings.push_back(
@@ -308,6 +330,9 @@ std::string suggestedYaml(const MeshInspection& r) {
     }
     if (o.min_component_triangles > 0) {
       y << "  min_component_triangles: " << o.min_component_triangles << "\n";
+    }
+    if (o.min_component_size_m > 0.0) {
+      y << "  min_component_size_m: " << fmt(o.min_component_size_m) << "\n";
     }
   }
   if (r.suggest_region) {

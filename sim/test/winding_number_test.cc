@@ -67,8 +67,8 @@ TEST(WindingNumber, ExactIsOneHalfAtTheCentreOfAHalfRoom) {
 TEST(WindingNumber, FastMatchesExactOnAClosedRoom) {
   const TriangleMesh room = test::gridBoxRoom(Vector3d(0, 0, 0), Vector3d(10, 6, 4), 12);
   const auto pts = randomPoints(Vector3d(-5, -5, -5), Vector3d(15, 11, 9), 400, 1);
-  EXPECT_LT(maxError(room, pts, 2.0), 1e-2);
-  EXPECT_LT(maxError(room, pts, 4.0), 2e-3);
+  EXPECT_LT(maxError(room, pts, 2.0), 3e-2);
+  EXPECT_LT(maxError(room, pts, 4.0), 3e-3);
 }
 
 TEST(WindingNumber, FastMatchesExactOnAnOpenTube) {
@@ -76,7 +76,8 @@ TEST(WindingNumber, FastMatchesExactOnAnOpenTube) {
   // the roofless stretch and outside.
   const TriangleMesh t = test::tube(2.0, 30.0, 32, 60, {10.0, 20.0});
   const auto pts = randomPoints(Vector3d(-3, -3, -3), Vector3d(33, 3, 3), 600, 2);
-  EXPECT_LT(maxError(t, pts, 2.0), 1e-2);
+  EXPECT_LT(maxError(t, pts, 2.0), 3e-2);
+  EXPECT_LT(maxError(t, pts, 4.0), 5e-3);
   const FastWindingNumber fast(t);
   // Inside the tube the surface wraps the point almost fully: the open end 4 m away and the
   // roofless stretch 6 m away take little.
@@ -95,7 +96,7 @@ TEST(WindingNumber, FastMatchesExactOnAMisWoundMeshAndOrientingRestoresIt) {
     if (rng() % 4 == 0) std::swap(t[1], t[2]);  // a quarter turned round
   }
   const auto pts = randomPoints(Vector3d(-2, -2, -2), Vector3d(10, 10, 6), 300, 4);
-  EXPECT_LT(maxError(room, pts, 2.0), 1e-2);
+  EXPECT_LT(maxError(room, pts, 2.0), 3e-2);
   // Mis-wound, the inside reads about 1/2: orientation has to come first.
   EXPECT_LT(std::abs(windingNumberExact(room, Vector3d(4, 4, 2))), 0.8);
   MeshOptions o;

@@ -76,7 +76,8 @@ struct MeshInspection {
   /// mesh is flat, i.e. the thinnest extent is below half the next one.
   std::optional<char> thinnest_axis;
   bool up_axis_disagrees = false;  ///< the mesh is flat and its thinnest axis is not z
-  /// Stray components: fewer than 1% of the largest component's triangles.
+  /// Stray components: fewer than 1% of the largest component's triangles, or a bounding-box
+  /// diagonal under a tenth of its.
   std::size_t stray_components = 0;
   std::size_t stray_triangles = 0;
   std::size_t largest_stray_triangles = 0;

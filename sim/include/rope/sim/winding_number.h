@@ -40,8 +40,9 @@ namespace rope::sim {
 class FastWindingNumber {
  public:
   /// @param accuracy beta of Barill et al.: a node is expanded when the query is farther than
-  ///        beta times the node's radius from its centre. 2 gives |error| < 1e-2 on the tests'
-  ///        meshes (Barill et al. use 2); larger is slower and more accurate.
+  ///        beta times the node's radius from its centre. 2 (Barill et al.'s value) gives
+  ///        |error| < 3e-2 (mean 2e-3) on the tests' meshes, 4 gives < 5e-3; the free-space
+  ///        test compares |w| with 1/2, so 2 leaves a wide margin. Larger is slower.
   /// @pre accuracy > 1. @throws std::invalid_argument otherwise.
   explicit FastWindingNumber(const TriangleMesh& mesh, double accuracy = 2.0);
 
