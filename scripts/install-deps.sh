@@ -8,6 +8,7 @@ packages=(
   libpcl-dev libompl-dev libosmesa6-dev libpng-dev libcairo2-dev fonts-dejavu-core
   libyaml-cpp-dev libcli11-dev libnanoflann-dev nlohmann-json3-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libcgal-dev libgmp-dev libmpfr-dev
 )
 
 missing=()

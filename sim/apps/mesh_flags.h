@@ -27,6 +27,7 @@ struct MeshFlags {
   std::string region_max;
   std::optional<double> floor_z;
   std::optional<double> ceiling_z;
+  std::string encloses;
 
   void add(CLI::App& app) {
     app.add_option("--up-axis", up_axis,
@@ -37,6 +38,8 @@ struct MeshFlags {
     app.add_option("--min-component-triangles", min_component_triangles,
                    "drop mesh components with fewer triangles (overrides "
                    "mesh_options.min_component_triangles)");
+    app.add_option("--encloses", encloses,
+                   "free_space or rock: which side of the mesh is free (mesh_options.encloses)");
     app.add_option("--region-min", region_min, "x,y,z: the region's lowest corner (region.min)");
     app.add_option("--region-max", region_max, "x,y,z: the region's highest corner (region.max)");
     app.add_option("--floor-z", floor_z, "space below this height is rock (region.floor_z)");
@@ -56,6 +59,7 @@ struct MeshFlags {
       s.mesh_options.scale = *scale;
     }
     if (min_component_triangles) s.mesh_options.min_component_triangles = *min_component_triangles;
+    if (!encloses.empty()) s.mesh_options.encloses = parseMeshEncloses(encloses, "", "--encloses");
     const bool any_region = !region_min.empty() || !region_max.empty() || floor_z || ceiling_z;
     if (!any_region) return;
     const double inf = std::numeric_limits<double>::infinity();

@@ -189,6 +189,12 @@ int main(int argc, char** argv) {
                   "print the winding number's magnitude instead, one digit per cell (floor of "
                   "10 |w|, 9 at most; free space is |w| > 0.5)");
   MeshFlags flags;
+  std::string encloses;
+  for (CLI::App* sub : {slice, inspect}) {
+    sub->add_option("--encloses", encloses,
+                    "free_space (a cavity, the default) or rock (solid bodies in open space): "
+                    "which side is free (mesh_options.encloses)");
+  }
   for (CLI::App* sub : {slice}) {
     sub->add_option("--up-axis", flags.up_axis, "apply mesh_options.up_axis first");
     sub->add_option("--flip-winding", flags.flip_winding, "apply mesh_options.flip_winding first");
@@ -209,14 +215,18 @@ int main(int argc, char** argv) {
   }
 
   return runMain("rope_mesh", [&] {
+    const auto encloses_flag = [&](Scenario& sc) {
+      if (!encloses.empty()) sc.mesh_options.encloses = parseMeshEncloses(encloses, "", "--encloses");
+    };
     if (slice->parsed()) {
       if (!(slice_step > 0.0) || !std::isfinite(slice_step)) {
         throw InputError("", "--step", std::to_string(slice_step), "must be positive");
       }
       Scenario s;
       flags.apply(s);
+      encloses_flag(s);
       TriangleMesh mesh = applyMeshOptions(loadMesh(file), s.mesh_options, {}, nullptr, file);
-      const MeshWorld world(std::move(mesh));
+      const MeshWorld world(std::move(mesh), std::nullopt, s.mesh_options.encloses);
       const Eigen::AlignedBox3d b = world.bounds();
       const int nx = static_cast<int>(std::ceil(b.sizes().x() / slice_step));
       const int ny = static_cast<int>(std::ceil(b.sizes().y() / slice_step));
@@ -247,21 +257,29 @@ int main(int argc, char** argv) {
     TriangleMesh mesh = loadMesh(file);
     Scenario s;  // only its mesh options
     flags.apply(s);
+    encloses_flag(s);
     std::vector<Eigen::Vector3d> where;
     for (const auto& p : points) where.push_back(parseVec3(p, "--point"));
     MeshOptionsReport report;
     const bool apply = !s.mesh_options.identity();
     if (apply) mesh = applyMeshOptions(std::move(mesh), s.mesh_options, where, &report, file);
-    const MeshInspection r = inspectMesh(mesh, file);
+    MeshInspection r = inspectMesh(mesh, file);
     nlohmann::json checked = nlohmann::json::array();
     if (!where.empty()) {
-      const MeshWorld world(mesh);
+      const MeshWorld world(mesh, std::nullopt, s.mesh_options.encloses);
       for (const auto& p : where) {
         checked.push_back({{"point", vec(p)},
                            {"winding_number", world.windingNumber(p)},
                            {"free", world.inFreeSpace(p)},
                            {"clearance_m", world.clearance_m(p)}});
       }
+    }
+    bool any_free = false;
+    for (const auto& c : checked) any_free = any_free || c["free"].get<bool>();
+    if (!where.empty() && !any_free && s.mesh_options.encloses == MeshEncloses::kFreeSpace) {
+      r.findings.push_back(file + ": none of the --point points is enclosed by the mesh: if it "
+                           "models solid rock bodies standing in open space (pillars, walls, a "
+                           "floor slab), set mesh_options.encloses: rock and a region");
     }
     if (json) {
       nlohmann::json j = toJson(r, apply ? &report : nullptr);

@@ -77,6 +77,17 @@ FlipWinding parseFlipWinding(const std::string& text, const std::string& file,
   throw InputError(file, field, text, "expected auto, true or false");
 }
 
+std::string toString(MeshEncloses encloses) {
+  return encloses == MeshEncloses::kRock ? "rock" : "free_space";
+}
+
+MeshEncloses parseMeshEncloses(const std::string& text, const std::string& file,
+                               const std::string& field) {
+  if (text == "free_space") return MeshEncloses::kFreeSpace;
+  if (text == "rock") return MeshEncloses::kRock;
+  throw InputError(file, field, text, "expected free_space or rock");
+}
+
 void MeshOptions::validate(const std::string& where) const {
   if (!std::isfinite(scale) || !(scale > 0.0)) {
     throw InputError(where, "mesh_options.scale", fmt(scale, 6), "must be a positive number");
@@ -96,7 +107,8 @@ void MeshOptions::validate(const std::string& where) const {
 bool MeshOptions::identity() const {
   return up_axis == UpAxis::kZ && flip_winding == FlipWinding::kFalse && scale == 1.0 &&
          rotation_rpy_deg.isZero(0.0) && translation_m.isZero(0.0) &&
-         min_component_triangles == 0 && min_component_size_m == 0.0;
+         min_component_triangles == 0 && min_component_size_m == 0.0 &&
+         encloses == MeshEncloses::kFreeSpace;
 }
 
 Eigen::Affine3d MeshOptions::transform() const {
@@ -186,8 +198,11 @@ TriangleMesh applyMeshOptions(TriangleMesh mesh, const MeshOptions& options,
   }
   // Which way the mesh faces: the winding number at the free points it encloses (exact, a few
   // points), else the signed volume when it does not depend on where it is measured.
+  // Solid bodies face the free space with outward normals: the opposite signs, and free points
+  // lie outside them (they cannot vote).
+  const bool solid = options.encloses == MeshEncloses::kRock;
   int enclosed = 0;
-  for (const Eigen::Vector3d& p : free_points) {
+  for (const Eigen::Vector3d& p : solid ? std::vector<Eigen::Vector3d>{} : free_points) {
     const double w = windingNumberExact(mesh, p);
     if (std::abs(w) > 0.5) {
       ++enclosed;
@@ -206,7 +221,7 @@ TriangleMesh applyMeshOptions(TriangleMesh mesh, const MeshOptions& options,
     const double v1 = signedVolume_m3(mesh, b.min());
     if ((v0 > 0.0) == (v1 > 0.0) && v0 != 0.0 &&
         std::abs(v0 - v1) < 0.5 * std::min(std::abs(v0), std::abs(v1))) {
-      faces_rock = v0 < 0.0 ? 1 : -1;
+      faces_rock = (v0 < 0.0) != solid ? 1 : -1;
       r.orientation_basis = "the signed volume (" + fmt(v0, 1) + " m^3)";
     } else {
       r.orientation_basis = "nothing: no free point is enclosed and the signed volume depends on "

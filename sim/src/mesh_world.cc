@@ -47,12 +47,15 @@ struct MeshWorld::Impl {
   std::unique_ptr<FastWindingNumber> winding;
   Eigen::AlignedBox3d region;
   bool has_region = false;
+  MeshEncloses encloses = MeshEncloses::kFreeSpace;
 
   Eigen::Vector3d vertex(int i) const { return mesh.vertices[i].cast<double>(); }
 };
 
-MeshWorld::MeshWorld(TriangleMesh mesh, std::optional<Eigen::AlignedBox3d> region)
+MeshWorld::MeshWorld(TriangleMesh mesh, std::optional<Eigen::AlignedBox3d> region,
+                     MeshEncloses encloses)
     : impl_(std::make_unique<Impl>()) {
+  impl_->encloses = encloses;
   if (mesh.triangles.empty()) throw InputError("", "mesh", "0 triangles", "the mesh is empty");
   const auto nv = static_cast<int>(mesh.vertices.size());
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
@@ -74,7 +77,16 @@ MeshWorld::MeshWorld(TriangleMesh mesh, std::optional<Eigen::AlignedBox3d> regio
     if (region->isEmpty() || region->min().hasNaN() || region->max().hasNaN()) {
       throw InputError("", "region", "", "the region must be a non-empty box");
     }
-    m.region = m.bounds.intersection(*region);
+    if (encloses == MeshEncloses::kRock) {
+      // Solid bodies: the region is the free space's extent (its unbounded sides at the bounds).
+      m.region = *region;
+      for (int k = 0; k < 3; ++k) {
+        if (!std::isfinite(m.region.min()[k])) m.region.min()[k] = m.bounds.min()[k];
+        if (!std::isfinite(m.region.max()[k])) m.region.max()[k] = m.bounds.max()[k];
+      }
+    } else {
+      m.region = m.bounds.intersection(*region);
+    }
     m.has_region = true;
   }
 
@@ -162,7 +174,8 @@ double MeshWorld::windingNumber(const Eigen::Vector3d& p) const { return (*impl_
 bool MeshWorld::inFreeSpace(const Eigen::Vector3d& p) const {
   const Impl& m = *impl_;
   if (!p.allFinite() || m.region.isEmpty() || !m.region.contains(p)) return false;
-  return std::abs((*m.winding)(p)) > 0.5;
+  const bool wrapped = std::abs((*m.winding)(p)) > 0.5;
+  return m.encloses == MeshEncloses::kRock ? !wrapped : wrapped;
 }
 
 bool MeshWorld::sphereSweepFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b,

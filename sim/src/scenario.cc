@@ -245,7 +245,7 @@ Scenario parseScenario(const std::string& yaml_path) {
   if (const YAML::Node mo = root["mesh_options"]; mo.IsDefined() && !mo.IsNull()) {
     r.requireMap(mo, "mesh_options");
     r.onlyKeys(mo, "mesh_options", {"up_axis", "flip_winding", "scale", "transform",
-                                    "min_component_triangles", "min_component_size_m"});
+                                    "min_component_triangles", "min_component_size_m", "encloses"});
     MeshOptions& o = s.mesh_options;
     if (const YAML::Node n = mo["up_axis"]; n.IsDefined()) {
       if (!n.IsScalar()) r.fail("mesh_options.up_axis", dump(n), "expected x, y, z, -x, -y or -z");
@@ -274,6 +274,10 @@ Scenario parseScenario(const std::string& yaml_path) {
         r.fail(field, dump(n), "expected a non-negative integer");
       }
       o.min_component_triangles = std::stoull(n.Scalar());
+    }
+    if (const YAML::Node n = mo["encloses"]; n.IsDefined()) {
+      if (!n.IsScalar()) r.fail("mesh_options.encloses", dump(n), "expected free_space or rock");
+      o.encloses = parseMeshEncloses(n.Scalar(), r.file(), "mesh_options.encloses");
     }
     if (mo["min_component_size_m"].IsDefined()) {
       o.min_component_size_m = r.nonNegative(mo, "min_component_size_m", "mesh_options");
@@ -326,7 +330,10 @@ Scenario checkAgainst(Scenario s, const MeshWorld& world, const std::string& fil
     if (!world.inFreeSpace(p)) {
       r.fail(field, str(p),
              "point is inside the rock (winding number " + num(world.windingNumber(p)) +
-                 "; free space needs |w| > 0.5)");
+                 (s.mesh_options.encloses == MeshEncloses::kRock
+                      ? "; free space needs |w| < 0.5 with mesh_options.encloses: rock)"
+                      : "; free space needs |w| > 0.5; if the mesh models solid rock bodies in "
+                        "open space, set mesh_options.encloses: rock)"));
     }
     const double c = world.clearance_m(p, clearance);
     if (c < clearance) {
@@ -369,7 +376,7 @@ MeshWorld worldOf(const Scenario& s, MeshOptionsReport* report, const std::strin
       // Nothing to apply; still say whether the mesh needs an option.
       (void)applyMeshOptions(mesh, s.mesh_options, free_points, report, file);
     }
-    return MeshWorld(std::move(mesh), s.region);
+    return MeshWorld(std::move(mesh), s.region, s.mesh_options.encloses);
   } catch (const InputError& e) {
     if (e.file() == file) throw;
     throw InputError(file, "mesh", s.mesh, std::string("bad mesh: ") + e.what());

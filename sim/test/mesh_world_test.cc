@@ -527,5 +527,19 @@ TEST(MeshWorld, SweepTouchesMeshIsTheContactTestAlone) {
   EXPECT_TRUE(world.sweepTouchesMesh(Vector3d(20, 0, 1.7), Vector3d(21, 0, 1.7), 0.4));
 }
 
+TEST(MeshWorld, SolidBodiesInOpenSpaceWithARegion) {
+  // A pillar standing on nothing, wound outwards (facing the free space around it), in a region.
+  const TriangleMesh pillar = test::flipped(test::gridBoxRoom(Vector3d(4, 4, 0), Vector3d(6, 6, 3), 2));
+  const Eigen::AlignedBox3d region(Vector3d(0, 0, 0), Vector3d(10, 10, 3));
+  const MeshWorld world(pillar, region, MeshEncloses::kRock);
+  EXPECT_TRUE(world.freeRegion().isApprox(region));
+  EXPECT_TRUE(world.inFreeSpace(Vector3d(2, 2, 1.5)));
+  EXPECT_FALSE(world.inFreeSpace(Vector3d(5, 5, 1.5)));   // in the pillar
+  EXPECT_FALSE(world.inFreeSpace(Vector3d(2, 2, 3.5)));   // above the region
+  // The same mesh read as a cavity is free only inside the pillar.
+  const MeshWorld cavity(pillar);
+  EXPECT_TRUE(cavity.inFreeSpace(Vector3d(5, 5, 1.5)));
+}
+
 }  // namespace
 }  // namespace rope::sim

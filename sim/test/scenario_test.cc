@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -278,6 +279,88 @@ TEST(Scenario, PointsAgainstTheMesh) {
   // Both ends are fine, the straight segment from the drift down into the stope cuts the rock.
   expectError("route_segment", edit("  - [8, 0, 25.5]\n  - [2, 0, 24]\n", "  - [0, 0, 10]\n"),
               "route[0]", "[0, 0, 10]", "segment home -> route[0] is not collision-free");
+}
+
+TEST(Scenario, MeshOptionsAndRegion) {
+  const std::string text = baseYaml() + R"(mesh_options:
+  up_axis: -y
+  flip_winding: auto
+  scale: 0.5
+  transform: {rotation_rpy_deg: [0, 0, 90], translation_m: [1, 2, 3]}
+  min_component_triangles: 20
+  min_component_size_m: 1.5
+  encloses: rock
+region:
+  min: [-10, -20, -30]
+  floor_z: 1
+  ceiling_z: 28
+)";
+  const Scenario s = parseScenario(write("options.yaml", text));
+  EXPECT_EQ(s.mesh_options.up_axis, UpAxis::kMinusY);
+  EXPECT_EQ(s.mesh_options.flip_winding, FlipWinding::kAuto);
+  EXPECT_DOUBLE_EQ(s.mesh_options.scale, 0.5);
+  EXPECT_EQ(s.mesh_options.rotation_rpy_deg, Eigen::Vector3d(0, 0, 90));
+  EXPECT_EQ(s.mesh_options.translation_m, Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(s.mesh_options.min_component_triangles, 20u);
+  EXPECT_DOUBLE_EQ(s.mesh_options.min_component_size_m, 1.5);
+  EXPECT_EQ(s.mesh_options.encloses, MeshEncloses::kRock);
+  ASSERT_TRUE(s.region.has_value());
+  EXPECT_EQ(s.region->min(), Eigen::Vector3d(-10, -20, 1));
+  EXPECT_EQ(s.region->max().z(), 28.0);
+  EXPECT_TRUE(std::isinf(s.region->max().x()));
+  // Without the blocks: identity options, no region.
+  const Scenario plain = parseScenario(write("plain.yaml", baseYaml()));
+  EXPECT_TRUE(plain.mesh_options.identity());
+  EXPECT_FALSE(plain.region.has_value());
+}
+
+TEST(Scenario, MeshOptionAndRegionErrorsNameTheField) {
+  const auto bad = [](const std::string& name, const std::string& block, const std::string& field,
+                      const std::string& problem) {
+    const std::string file = write(name + ".yaml", baseYaml() + block);
+    try {
+      (void)parseScenario(file);
+      ADD_FAILURE() << name << ": no error";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), file) << e.what();
+      EXPECT_EQ(e.field(), field) << e.what();
+      EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << e.what();
+    }
+  };
+  bad("up", "mesh_options: {up_axis: w}\n", "mesh_options.up_axis", "x, y, z");
+  bad("flip", "mesh_options: {flip_winding: maybe}\n", "mesh_options.flip_winding", "auto");
+  bad("scale", "mesh_options: {scale: -1}\n", "mesh_options.scale", "positive");
+  bad("key", "mesh_options: {rotate: 1}\n", "mesh_options.rotate", "unknown key");
+  bad("count", "mesh_options: {min_component_triangles: -3}\n",
+      "mesh_options.min_component_triangles", "non-negative integer");
+  bad("encl", "mesh_options: {encloses: air}\n", "mesh_options.encloses", "free_space or rock");
+  bad("empty", "region: {floor_z: 5, ceiling_z: 2}\n", "region", "empty along z");
+  bad("rkey", "region: {top: 3}\n", "region.top", "unknown key");
+}
+
+TEST(Scenario, TheWorldGetsTheRegionAndTheOptions) {
+  // env2 with a region whose ceiling is below home: home is then outside the free space.
+  const std::string text = baseYaml() + "region: {ceiling_z: 20}\n";
+  const std::string file = write("low_ceiling.yaml", text);
+  try {
+    (void)loadScenarioWithWorld(file);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "home") << e.what();
+    EXPECT_NE(std::string(e.what()).find("outside the region"), std::string::npos) << e.what();
+  }
+  // The command-line edit hook: flip the winding; free space holds either way (|w| > 1/2), and
+  // the report says the mesh was flipped.
+  const LoadedScenario flipped = loadScenarioWithWorld(
+      write("flip.yaml", baseYaml()),
+      [](Scenario& s) { s.mesh_options.flip_winding = FlipWinding::kTrue; });
+  EXPECT_TRUE(flipped.mesh_report.flipped);
+  EXPECT_FALSE(flipped.mesh_report.warnings.empty());  // it faced the free space before
+  EXPECT_LT(flipped.world.windingNumber(flipped.scenario.home), -0.5);
+  const LoadedScenario region = loadScenarioWithWorld(
+      write("region.yaml", baseYaml() + "region: {floor_z: 2}\n"));
+  EXPECT_TRUE(region.world.hasRegion());
+  EXPECT_FALSE(region.world.inFreeSpace(Eigen::Vector3d(0.5, -0.5, 1.5)));
 }
 
 }  // namespace

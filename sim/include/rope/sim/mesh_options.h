@@ -47,6 +47,21 @@ enum class FlipWinding {
 [[nodiscard]] FlipWinding parseFlipWinding(const std::string& text, const std::string& file = {},
                                            const std::string& field = "mesh_options.flip_winding");
 
+/// What the mesh's surfaces enclose, which decides the side of them that is free space.
+enum class MeshEncloses {
+  /// A mine's cavity (rope's own worlds, most mine scans): free space is where the surface wraps
+  /// round the point, |winding number| > 1/2.
+  kFreeSpace,
+  /// Solid rock bodies standing in open space (pillars, walls, a floor slab, as Gazebo worlds
+  /// model a room-and-pillar level): free space is outside them, |winding number| < 1/2, and
+  /// the region bounds it.
+  kRock,
+};
+[[nodiscard]] std::string toString(MeshEncloses encloses);
+/// "free_space", "rock". @throws InputError (file, field, text) otherwise.
+[[nodiscard]] MeshEncloses parseMeshEncloses(const std::string& text, const std::string& file = {},
+                                             const std::string& field = "mesh_options.encloses");
+
 /// The options, applied in this order: up axis, scale, rotation, translation (so
 /// p' = R_rot * (scale * R_up * p) + translation, metres), dropping components, winding.
 struct MeshOptions {
@@ -64,6 +79,8 @@ struct MeshOptions {
   /// Drop components whose bounding-box diagonal is shorter than this, metres after scaling
   /// (0: keep all). The largest component is always kept.
   double min_component_size_m = 0.0;
+  /// What the surfaces enclose (the side that is free space); kRock wants a region.
+  MeshEncloses encloses = MeshEncloses::kFreeSpace;
 
   /// @throws InputError (file `where`, field "mesh_options.<name>") on a non-positive or
   ///         non-finite scale, non-finite transform values or a negative size.

@@ -4,6 +4,7 @@
 /// clearance, inside/outside tests and swept-sphere checks.
 
 #include "rope/sim/mesh.h"
+#include "rope/sim/mesh_options.h"
 #include "rope/sim/winding_number.h"
 
 #include <Eigen/Core>
@@ -39,10 +40,12 @@ class MeshWorld {
  public:
   /// @param region the mine's region (metres, world frame): space outside it is rock, whatever
   ///        the mesh says (the scenario's `region:`). Unset: the mesh bounds.
+  /// @param encloses which side of the surfaces is free space (mesh_options.encloses).
   /// @pre the mesh has at least one triangle, all indices in range, finite vertices; the region,
   ///      if given, is not empty and finite.
   /// @throws InputError otherwise (field "mesh" or "region").
-  explicit MeshWorld(TriangleMesh mesh, std::optional<Eigen::AlignedBox3d> region = std::nullopt);
+  explicit MeshWorld(TriangleMesh mesh, std::optional<Eigen::AlignedBox3d> region = std::nullopt,
+                     MeshEncloses encloses = MeshEncloses::kFreeSpace);
   ~MeshWorld();
   MeshWorld(MeshWorld&&) noexcept;
   MeshWorld& operator=(MeshWorld&&) noexcept;
@@ -55,7 +58,8 @@ class MeshWorld {
   [[nodiscard]] const TriangleMesh& mesh() const;
   /// Bounds of the mesh vertices, metres.
   [[nodiscard]] Eigen::AlignedBox3d bounds() const;
-  /// The free region: the constructor's region intersected with bounds() (bounds() without one).
+  /// The free region: the constructor's region intersected with bounds() (bounds() without one);
+  /// for solid bodies (MeshEncloses::kRock) the region itself, its unbounded sides at bounds().
   /// Space outside it is rock.
   [[nodiscard]] Eigen::AlignedBox3d freeRegion() const;
   /// Whether a region was given at construction.
@@ -83,7 +87,8 @@ class MeshWorld {
   /// |windingNumber(p)| > 1/2 (Jacobson et al. 2013, section 3: the winding number's
   /// magnitude, so that a mesh wound the wrong way round, or a component wound apart from the
   /// others, still bounds its cavity; holes and non-manifold edges move w smoothly instead of
-  /// flipping the answer). Points outside freeRegion() are rock. Thread-safe.
+  /// flipping the answer). Points outside freeRegion() are rock. For a mesh of solid bodies
+  /// (MeshEncloses::kRock) the free space is inside freeRegion() with |w| < 1/2. Thread-safe.
   [[nodiscard]] bool inFreeSpace(const Eigen::Vector3d& p) const;
 
   /// Whether a sphere of radius_m swept from a to b stays in the free space without touching the

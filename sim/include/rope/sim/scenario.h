@@ -27,6 +27,7 @@
 ///   transform: {rotation_rpy_deg: [0, 0, 0], translation_m: [0, 0, 0]}
 ///   min_component_triangles: 0   # drop edge-connected components with fewer triangles
 ///   min_component_size_m: 0      # drop components whose bounding-box diagonal is shorter
+///   encloses: free_space         # free_space (a mine's cavity) | rock (solid bodies in open space)
 /// region:                        # optional: the mine's region; outside it is rock
 ///   min: [x, y, z]               # any of these four; each bounds the box on its side
 ///   max: [x, y, z]
