@@ -6,6 +6,7 @@
 
 #include "rope/planner/planner_registry.h"
 #include "rope/sim/atomic_file.h"
+#include "mesh_flags.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/errors.h"
 #include "rope/sim/flight.h"
@@ -62,6 +63,8 @@ int main(int argc, char** argv) {
   app.add_option("--dt", dt_s, ranged("control step in simulated seconds", limits::kControlDt_s))
       ->capture_default_str();
   app.add_flag("--no-render", no_render, "skip the renders and report.png");
+  MeshFlags mesh_flags;
+  mesh_flags.add(app);
   if (const auto code = parseCommandLine(app, argc, argv, "rope_fly")) return *code;
 
   // A run that fails before its flight ends leaves a metrics.json saying why.
@@ -79,8 +82,9 @@ int main(int argc, char** argv) {
     checkFlag(app, "--dt", dt_s, limits::kControlDt_s);
     LoadedScenario loaded = [&] {
       const Activity loading("loading the scenario " + world_path + " and its mesh");
-      return loadScenarioWithWorld(world_path);
+      return loadScenarioWithWorld(world_path, [&](Scenario& s) { mesh_flags.apply(s); });
     }();
+    printMeshWarnings("rope_fly", loaded);
     Scenario& scenario = loaded.scenario;
     const MeshWorld& world = loaded.world;
     if (seed) scenario.planner.seed = *seed;

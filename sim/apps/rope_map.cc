@@ -3,6 +3,7 @@
 #include "cli_parse.h"
 
 #include "rope/sim/atomic_file.h"
+#include "mesh_flags.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/cloud.h"
 #include "rope/sim/errors.h"
@@ -37,6 +38,8 @@ int main(int argc, char** argv) {
                      std::to_string(limits::kMaxSurfaceSamples))
       ->capture_default_str();
   app.add_flag("!--no-audit", audit, "skip the audit against the true mesh");
+  MeshFlags mesh_flags;
+  mesh_flags.add(app);
   if (const auto code = parseCommandLine(app, argc, argv, "rope_map")) return *code;
 
   bool out_ready = false;
@@ -61,8 +64,9 @@ int main(int argc, char** argv) {
     checkUnsignedFlag(app, "--surface-samples", limits::kMaxSurfaceSamples);
     LoadedScenario loaded = [&] {
       const Activity loading("loading the scenario " + world_path + " and its mesh");
-      return loadScenarioWithWorld(world_path);
+      return loadScenarioWithWorld(world_path, [&](Scenario& s) { mesh_flags.apply(s); });
     }();
+    printMeshWarnings("rope_map", loaded);
     const Scenario& scenario = loaded.scenario;
     ExplorerOptions options = explorerOptions(scenario);
     options.threads = threads;
@@ -119,6 +123,7 @@ int main(int argc, char** argv) {
       j["surface_samples"] = a.surface_samples;
       j["free_in_rock_m3"] = a.free_in_rock_m3;
       j["free_in_rock_fraction"] = a.free_in_rock_fraction;
+      j["free_outside_region_m3"] = a.free_outside_region_m3;
       j["free_leaves"] = a.free_leaves;
       j["free_leaves_crossing_wall"] = a.free_leaves_crossing_wall;
       j["free_leaves_crossing_wall_fraction"] =

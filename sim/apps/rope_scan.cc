@@ -3,6 +3,7 @@
 #include "cli_parse.h"
 
 #include "rope/sim/atomic_file.h"
+#include "mesh_flags.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/cloud.h"
 #include "rope/sim/errors.h"
@@ -30,6 +31,8 @@ int main(int argc, char** argv) {
   app.add_option("--lidar", preset, "lidar preset: os1-64, os1-128, vlp-16 (default: the scenario's)");
   app.add_option("--out", out_dir, "output directory")->required();
   app.add_option("--threads", threads, ranged("worker threads (0: all cores)", limits::kThreads));
+  MeshFlags mesh_flags;
+  mesh_flags.add(app);
   if (const auto code = parseCommandLine(app, argc, argv, "rope_scan")) return *code;
 
   return runMain("rope_scan", [&] {
@@ -39,8 +42,9 @@ int main(int argc, char** argv) {
     checkFlag(app, "--threads", threads, limits::kThreads);
     LoadedScenario loaded = [&] {
       const Activity loading("loading the scenario " + world_path + " and its mesh");
-      return loadScenarioWithWorld(world_path);
+      return loadScenarioWithWorld(world_path, [&](Scenario& s) { mesh_flags.apply(s); });
     }();
+    printMeshWarnings("rope_scan", loaded);
     const Scenario& scenario = loaded.scenario;
     const MeshWorld& world = loaded.world;
     ExplorerOptions options = explorerOptions(scenario);

@@ -45,8 +45,18 @@ ScenarioCheck checkScenario(const Scenario& s, const MeshWorld& world) {
     if (!pc.in_bounds) {
       check.problems.push_back({field, str(p), "point outside the mesh bounds " + str(box.min()) +
                                                    " - " + str(box.max())});
+    } else if (!world.freeRegion().contains(p)) {
+      check.problems.push_back({field, str(p), "point outside the region " +
+                                                   str(world.freeRegion().min()) + " - " +
+                                                   str(world.freeRegion().max())});
     } else if (!pc.in_free_space) {
-      check.problems.push_back({field, str(p), "point is inside the rock"});
+      check.problems.push_back(
+          {field, str(p),
+           "point is inside the rock (winding number " + num(world.windingNumber(p)) +
+               (s.mesh_options.encloses == MeshEncloses::kRock
+                    ? "; free space needs |w| < 0.5 with mesh_options.encloses: rock)"
+                    : "; free space needs |w| > 0.5; if the mesh models solid rock bodies in "
+                      "open space, set mesh_options.encloses: rock)")});
     }
     if (pc.clearance_m < clearance) {
       check.problems.push_back({field, str(p), "point is " + num(pc.clearance_m) +
