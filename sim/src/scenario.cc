@@ -244,7 +244,7 @@ Scenario parseScenario(const std::string& yaml_path) {
       if (!n.IsScalar()) r.fail("mesh_options.flip_winding", dump(n), "expected auto, true or false");
       o.flip_winding = parseFlipWinding(n.Scalar(), r.file(), "mesh_options.flip_winding");
     }
-    if (mo["scale"].IsDefined()) o.scale = r.positive(mo, "scale", "mesh_options");
+    if (mo["scale"].IsDefined()) o.scale = r.ranged(mo, "scale", "mesh_options", limits::kMeshScale);
     if (const YAML::Node t = mo["transform"]; t.IsDefined() && !t.IsNull()) {
       r.requireMap(t, "mesh_options.transform");
       r.onlyKeys(t, "mesh_options.transform", {"rotation_rpy_deg", "translation_m"});
@@ -269,7 +269,8 @@ Scenario parseScenario(const std::string& yaml_path) {
       o.encloses = parseMeshEncloses(n.Scalar(), r.file(), "mesh_options.encloses");
     }
     if (mo["min_component_size_m"].IsDefined()) {
-      o.min_component_size_m = r.nonNegative(mo, "min_component_size_m", "mesh_options");
+      o.min_component_size_m =
+          r.ranged(mo, "min_component_size_m", "mesh_options", limits::kComponentSize_m);
     }
     o.validate(r.file());
   }
@@ -291,7 +292,8 @@ Scenario parseScenario(const std::string& yaml_path) {
       if (!(box.min()[k] < box.max()[k])) {
         r.fail("region", dump(reg), std::string("the region is empty along ") +
                                         static_cast<char>('x' + k) + " (min " +
-                                        num(box.min()[k]) + " >= max " + num(box.max()[k]) + ")");
+                                        numberText(box.min()[k]) + " >= max " +
+                                        numberText(box.max()[k]) + ")");
       }
     }
     s.region = box;

@@ -27,6 +27,11 @@ struct Range {
 
 namespace limits {
 
+/// Metres per mesh unit (mesh_options.scale, --mesh-scale): a millimetre file to a kilometre one.
+inline constexpr Range kMeshScale{0.0, 1e4, "", true};
+/// Bounding-box diagonal below which a stray component is dropped (mesh_options.min_component_size_m).
+inline constexpr Range kComponentSize_m{0.0, 1e6, "m"};
+
 /// RRT-Rope node spacing (planner.delta_m, --delta). Below 0.1 mm the number of intermediate
 /// nodes of a long segment overflows any budget; above 100 m it exceeds every mine.
 inline constexpr Range kDelta_m{1e-4, 100.0, "m"};
