@@ -1,10 +1,12 @@
 # Per-target defaults: C++20, warnings on, warnings as errors when ROPE_WERROR is set.
-# No global flags: every rope target calls rope_target_defaults().
+# No global flags: every rope target calls rope_target_defaults(), which also adds the sanitizer
+# flags of a ROPE_SANITIZE or ROPE_FUZZ build.
 function(rope_target_defaults target)
   target_compile_features(${target} PUBLIC cxx_std_20)
   set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic
     $<$<BOOL:${ROPE_WERROR}>:-Werror>)
+  rope_target_sanitize(${target})  # cmake/RopeSanitizers.cmake; nothing unless ROPE_SANITIZE
 endfunction()
 
 # rope_add_library(<name> SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ...)

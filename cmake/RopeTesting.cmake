@@ -3,6 +3,8 @@ include(GoogleTest)
 
 # rope_add_test(<name> SOURCES ... DEPS ... [LABELS ...] [TIMEOUT s])
 # A gtest binary whose cases are registered with ctest one by one.
+# Without LABELS, a module's tests (<module>/test) are labelled `unit` and the cross-module
+# regressions of tests/ `scenario` (scripts/sanitize.sh --unit runs `ctest -L '^unit$'`).
 # Tests run in <build>/test_output/<name> so that they write only under the build tree.
 function(rope_add_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
@@ -13,6 +15,13 @@ function(rope_add_test name)
     ROPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ROPE_BINARY_DIR="${PROJECT_BINARY_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  if(NOT ARG_LABELS)
+    if(CMAKE_CURRENT_SOURCE_DIR STREQUAL "${PROJECT_SOURCE_DIR}/tests")
+      set(ARG_LABELS scenario)
+    else()
+      set(ARG_LABELS unit)
+    endif()
+  endif()
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 600)
   endif()

@@ -1,0 +1,68 @@
+# Sanitizer and fuzzer builds, applied per target by rope_target_defaults() (no global flags).
+#
+#   -DROPE_SANITIZE=ON   AddressSanitizer (with LeakSanitizer) + UndefinedBehaviorSanitizer,
+#                        float-cast-overflow included, every report fatal (-fno-sanitize-recover),
+#                        on every rope library, binary and test. g++ 12 or clang 14.
+#                        Executables get the suppression files of tests/sanitizers/ compiled in
+#                        as their default options, so `ctest` in that build needs no environment.
+#   -DROPE_FUZZ=ON       libFuzzer harnesses in fuzz/ (clang only: -DCMAKE_CXX_COMPILER=clang++-14).
+#                        Implies ROPE_SANITIZE; rope's libraries get -fsanitize=fuzzer-no-link for
+#                        coverage, the harnesses link -fsanitize=fuzzer. Build only the fuzz targets
+#                        (`cmake --build B --target rope_fuzzers`): they need rope::sim and
+#                        rope::planner, not PCL, VTK or the renderer.
+option(ROPE_SANITIZE "Build every rope target with ASan + UBSan (fatal reports)" OFF)
+option(ROPE_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang; implies ROPE_SANITIZE)" OFF)
+
+if(ROPE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ROPE_FUZZ needs clang (libFuzzer): configure a separate build dir with "
+      "-DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  set(ROPE_SANITIZE ON CACHE BOOL "" FORCE)
+endif()
+
+set(ROPE_SANITIZER_DIR ${PROJECT_SOURCE_DIR}/tests/sanitizers)
+
+if(ROPE_SANITIZE)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "^(GNU|Clang)$")
+    message(FATAL_ERROR "ROPE_SANITIZE needs g++ or clang, not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  # float-cast-overflow is not part of g++'s -fsanitize=undefined: name it (g++ >= 5, clang).
+  set(ROPE_SANITIZER_FLAGS
+    -fsanitize=address,undefined,float-cast-overflow
+    -fno-sanitize-recover=all
+    -fno-omit-frame-pointer)
+  # Line tables only: file:line in every report at a fraction of -g's build time.
+  set(ROPE_SANITIZER_COMPILE_FLAGS -g1)
+  # Default runtime options of every sanitized executable (the sanitizers call these functions at
+  # start-up; the environment's ASAN_OPTIONS etc. still override them).
+  configure_file(${ROPE_SANITIZER_DIR}/sanitizer_options.cc.in
+    ${PROJECT_BINARY_DIR}/generated/rope_sanitizer_options.cc @ONLY)
+  add_library(rope_sanitizer_options OBJECT
+    ${PROJECT_BINARY_DIR}/generated/rope_sanitizer_options.cc)
+  target_compile_options(rope_sanitizer_options PRIVATE ${ROPE_SANITIZER_FLAGS})
+  message(STATUS "rope: sanitizers on (${CMAKE_CXX_COMPILER_ID}): ${ROPE_SANITIZER_FLAGS}")
+endif()
+
+# rope_target_sanitize(<target>): the sanitizer flags on one target, and on an executable the
+# compiled-in default options. Called by rope_target_defaults(); a no-op without ROPE_SANITIZE.
+function(rope_target_sanitize target)
+  if(NOT ROPE_SANITIZE)
+    return()
+  endif()
+  set(flags ${ROPE_SANITIZER_FLAGS} ${ROPE_SANITIZER_COMPILE_FLAGS})
+  if(ROPE_FUZZ)
+    list(APPEND flags -fsanitize=fuzzer-no-link)
+  endif()
+  target_compile_options(${target} PRIVATE ${flags})
+  get_target_property(type ${target} TYPE)
+  if(type STREQUAL "EXECUTABLE" OR type STREQUAL "SHARED_LIBRARY" OR type STREQUAL "MODULE_LIBRARY")
+    target_link_options(${target} PRIVATE ${ROPE_SANITIZER_FLAGS})
+  else()
+    # A static library passes the runtime on to whatever links it.
+    target_link_options(${target} INTERFACE ${ROPE_SANITIZER_FLAGS})
+  endif()
+  if(type STREQUAL "EXECUTABLE")
+    target_sources(${target} PRIVATE $<TARGET_OBJECTS:rope_sanitizer_options>)
+  endif()
+endfunction()

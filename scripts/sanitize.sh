@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# The sanitizer suite: installs what is missing, builds rope with AddressSanitizer (and
+# LeakSanitizer) + UndefinedBehaviorSanitizer, float-cast-overflow included, every report fatal
+# (-DROPE_SANITIZE=ON, cmake/RopeSanitizers.cmake), in its own build directory, and runs the tests
+# with ctest. The suppressions of tests/sanitizers/ (third-party leaks only) are compiled into
+# every binary, so a plain `ctest --test-dir build-sanitize` in that directory behaves the same.
+#
+# Usage: scripts/sanitize.sh [--unit] [extra ctest arguments, e.g. -R Scenario]
+#   --unit   the module unit tests only (ctest label `unit`: planner/, sim/, render/ test/), not the
+#            scenario regressions of tests/ (what CI runs, to fit its time)
+# Build directory: build-sanitize/, or $ROPE_SANITIZE_BUILD_DIR. Compiler: $CXX, else g++.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+build=${ROPE_SANITIZE_BUILD_DIR:-build-sanitize}
+select=()
+if [ "${1:-}" = "--unit" ]; then
+  shift
+  select=(-L '^unit$')
+fi
+launcher=()
+if command -v ccache > /dev/null; then
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+fi
+start=$(date +%s)
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DROPE_WERROR=ON -DROPE_SANITIZE=ON \
+  -DROPE_BUILD_BENCHMARKS=OFF "${launcher[@]}" > /dev/null
+cmake --build "$build" -j2
+built=$(date +%s)
+# The sanitizers' default options are compiled in; these only make sure a report is readable.
+export ASAN_SYMBOLIZER_PATH=${ASAN_SYMBOLIZER_PATH:-$(command -v llvm-symbolizer-14 || true)}
+ctest --test-dir "$build" --output-on-failure -j2 "${select[@]}" "$@"
+end=$(date +%s)
+echo "sanitize: build $((built - start)) s, tests $((end - built)) s"
