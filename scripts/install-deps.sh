@@ -8,6 +8,9 @@ packages=(
   libpcl-dev libompl-dev libosmesa6-dev libpng-dev libcairo2-dev fonts-dejavu-core
   libyaml-cpp-dev libcli11-dev libnanoflann-dev nlohmann-json3-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  # scripts/fuzz.sh and scripts/sanitize.sh: clang 14 with libFuzzer and its sanitizer runtimes,
+  # llvm-symbolizer for readable reports (g++'s ASan/UBSan runtimes come with g++).
+  clang-14 libfuzzer-14-dev libclang-rt-14-dev llvm-14
 )
 
 missing=()
