@@ -133,8 +133,11 @@ TriangleMesh loadMesh(const std::string& path) {
   Assimp::Importer importer;
   // Keep only triangles; COLLADA's unit is applied by assimp (not ignored).
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  // ValidateDataStructure runs first: it rejects out-of-range face indices before the other steps
+  // read through them (fuzz/regressions/fuzz_mesh_ply).
   const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
+      path, aiProcess_ValidateDataStructure | aiProcess_Triangulate |
+                aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
   if (scene == nullptr || scene->mRootNode == nullptr) {
     throw InputError(path, "", "", std::string("mesh file cannot be read: ") +
                                        importer.GetErrorString());
