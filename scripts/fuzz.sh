@@ -9,6 +9,8 @@
 # Usage: scripts/fuzz.sh [--no-build] [seconds per fuzzer, default 60] [fuzzer ...]
 #   fuzzers: fuzz_scenario fuzz_mesh_ply fuzz_mesh_stl fuzz_mesh_obj fuzz_octomap fuzz_cli (all)
 #   ROPE_FUZZ_RUNS=N   also stop a fuzzer after N executions (default: time only)
+#   ROPE_FUZZ_KEEP_GOING=1  do not stop at the first finding: libFuzzer's fork mode, counting
+#                      crashes, timeouts and OOMs until the time is up (for the long runs)
 #   --no-build         use the fuzzers already built (e.g. two runs side by side)
 # Build directory: build-fuzz/, or $ROPE_FUZZ_BUILD_DIR. New corpus entries are kept in
 # <build>/fuzz/corpus/<fuzzer>, crashing inputs in <build>/fuzz/artifacts/<fuzzer>/.
@@ -66,8 +68,12 @@ for f in "${fuzzers[@]}"; do
     fi
   fi
   echo "fuzz: $f for ${seconds} s${ROPE_FUZZ_RUNS:+ or $runs executions}"
+  keep_going=()
+  if [ "${ROPE_FUZZ_KEEP_GOING:-0}" = 1 ]; then
+    keep_going=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1)
+  fi
   rc=0
-  "$bin" -max_total_time="$seconds" -runs="$runs" -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=25 \
+  "$bin" "${keep_going[@]}" -max_total_time="$seconds" -runs="$runs" -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=25 \
     -dict="fuzz/dict/${dict[$f]}.dict" -artifact_prefix="$artifacts/" -print_final_stats=1 \
     "$work" "fuzz/corpus/$f" > "$log" 2>&1 || rc=$?
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
@@ -75,6 +81,11 @@ for f in "${fuzzers[@]}"; do
     execs=$(grep -oE '^#[0-9]+' "$log" | tail -1 | tr -d '#')
   fi
   line="$f: ${execs:-?} executions in $(grep -oE '^#[0-9]+.*' "$log" | tail -1 | grep -oE 'exec/s: [0-9]+' || echo '?')"
+  if [ "${ROPE_FUZZ_KEEP_GOING:-0}" = 1 ]; then
+    found=$(grep -oE 'oom/timeout/crash: [0-9]+/[0-9]+/[0-9]+' "$log" | tail -1 || true)
+    line="$line, ${found:-oom/timeout/crash: ?}"
+    if [ -n "$(ls -A "$artifacts")" ]; then rc=${rc/#0/1}; fi
+  fi
   if [ "$rc" -ne 0 ]; then
     line="$line, FAILED (exit $rc, input in $artifacts/)"
     failed+=("$f")
