@@ -80,7 +80,8 @@ for f in "${fuzzers[@]}"; do
   if [ -z "$execs" ]; then  # a crash ends the run before the final stats
     execs=$(grep -oE '^#[0-9]+' "$log" | tail -1 | tr -d '#')
   fi
-  line="$f: ${execs:-?} executions in $(grep -oE '^#[0-9]+.*' "$log" | tail -1 | grep -oE 'exec/s: [0-9]+' || echo '?')"
+  rate=$(grep -oE '^#[0-9]+.*' "$log" | tail -1 | grep -oE 'exec/s:? [0-9]+' | tr -d ':' || true)
+  line="$f: ${execs:-?} executions${rate:+ ($rate)}"
   if [ "${ROPE_FUZZ_KEEP_GOING:-0}" = 1 ]; then
     found=$(grep -oE 'oom/timeout/crash: [0-9]+/[0-9]+/[0-9]+' "$log" | tail -1 || true)
     line="$line, ${found:-oom/timeout/crash: ?}"
