@@ -207,10 +207,11 @@ TEST_F(BadInputCli, ValuesOutOfRangeNameTheFlagAndQuoteTheText) {
 }
 
 TEST_F(BadInputCli, DamagedAndHugeMapsAreOneLineAndExitThree) {
-  // Two voxels 200 m apart: a tiny file whose planning map would take 10^9 cells.
+  // Two voxels 13 km apart: a tiny file whose planning map's block table would take 7e10
+  // entries.
   octomap::OcTree far(0.2);
-  far.updateNode(0.1, 0.1, 0.1, true, true);
-  far.updateNode(200.1, 200.1, 200.1, true, true);
+  far.updateNode(-6500.1, -6500.1, -6500.1, true, true);
+  far.updateNode(6500.1, 6500.1, 6500.1, true, true);
   far.updateInnerOccupancy();
   const std::string far_bt = (dir_ / "far.bt").string();
   ASSERT_TRUE(far.writeBinaryConst(far_bt));

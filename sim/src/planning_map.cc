@@ -259,8 +259,10 @@ void PlanningMap::reserveBlocks(const Eigen::Vector3i& lo_in, const Eigen::Vecto
   const Eigen::Vector3i n = hi - lo + Eigen::Vector3i::Ones();
   const double entries = static_cast<double>(n.x()) * n.y() * n.z();
   if (entries > static_cast<double>(kMaxTableBlocks)) {
-    throw InputError("", "map", std::to_string(entries) + " blocks",
-                     "bounding box too large for the planning map's block table at this resolution");
+    throw InputError("", "map", numberText(entries) + " blocks",
+                     "bounding box too large for the planning map's block table at this "
+                     "resolution (limit " + std::to_string(kMaxTableBlocks) + " blocks of 16^3 "
+                     "voxels)");
   }
   Mask* mask_default = options_.unknown_is_blocked ? all_blocked_.get() : all_free_.get();
   float* dist_default = options_.unknown_is_blocked ? all_zero_->data() : all_cap_->data();

@@ -240,8 +240,9 @@ MissionProposal proposeMission(const MeshWorld& world, const ProposalOptions& op
   if (chosen == kNone) {
     throw InputError("", "mesh", "",
                      "none of the " + std::to_string(candidates) + " largest open regions lies in "
-                     "the mesh's free space: the mesh may be inside-out (see rope_mesh inspect "
-                     "and the scenario's mesh options)");
+                     "the mesh's free space: the mesh may model solid rock bodies in open "
+                     "space (mesh_options.encloses: rock) or leak through openings (a region); "
+                     "see rope_mesh inspect");
   }
   if (out.free_fraction < 0.9) {
     out.warnings.push_back(

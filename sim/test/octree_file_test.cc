@@ -104,16 +104,30 @@ TEST(ReadOcTreeFile, RejectsDamagedFilesWithoutOctoMapsStderr) {
 // Two voxels 200 m apart at 0.2 m: a file of a few hundred bytes whose bounding box is 10^9
 // planning-map cells (5 GB). Rejected before allocating, naming the file and the limit.
 TEST(ReadOcTreeFile, ASmallFileCannotAskForAHugePlanningMap) {
+  // Two voxels 200 m apart: the sparse planning map stores two blocks and a small block table,
+  // where a dense grid would need 10^9 cells.
+  {
+    octomap::OcTree tree(0.2);
+    tree.updateNode(0.1, 0.1, 0.1, true, true);
+    tree.updateNode(200.1, 200.1, 200.1, true, true);
+    tree.updateInnerOccupancy();
+    const std::string p = path("far_apart.bt");
+    ASSERT_TRUE(tree.writeBinaryConst(p));
+    const auto map = PlanningMap::load(p, PlanningMapOptions{});
+    EXPECT_LT(map->stats().bytes, std::size_t{64} << 20);
+  }
+  // Two voxels at opposite ends of OctoMap's key space (13 km apart): a block table of 7e10
+  // entries is refused before anything is allocated.
   octomap::OcTree tree(0.2);
-  tree.updateNode(0.1, 0.1, 0.1, true, true);
-  tree.updateNode(200.1, 200.1, 200.1, true, true);
+  tree.updateNode(-6500.1, -6500.1, -6500.1, true, true);
+  tree.updateNode(6500.1, 6500.1, 6500.1, true, true);
   tree.updateInnerOccupancy();
   const std::string p = path("far_apart.bt");
   ASSERT_TRUE(tree.writeBinaryConst(p));
   EXPECT_LT(fs::file_size(p), 400u);
   try {
     (void)PlanningMap::load(p, PlanningMapOptions{});
-    FAIL() << "a 10^9-cell planning map was built";
+    FAIL() << "a 7e10-entry block table was built";
   } catch (const InputError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find(p), std::string::npos) << what;

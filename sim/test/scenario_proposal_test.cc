@@ -55,17 +55,32 @@ TEST(ScenarioProposal, ProposalOnACommittedWorldPassesTheCheck) {
   EXPECT_EQ(q.route, p.route);
 }
 
-TEST(ScenarioProposal, InsideOutMeshIsRefusedWithAHint) {
+TEST(ScenarioProposal, InsideOutMeshGivesTheSameMission) {
+  // Free space is |winding number| > 1/2, so triangles facing the rock bound the same cavity.
+  TriangleMesh in, out;
+  addBox(in, {0, 0, 0}, {20, 3, 3}, true);
+  addBox(out, {0, 0, 0}, {20, 3, 3}, false);
+  ProposalOptions o;
+  o.cell_m = 0.25;
+  const MissionProposal a = proposeMission(MeshWorld(in), o);
+  const MissionProposal b = proposeMission(MeshWorld(out), o);
+  EXPECT_EQ(a.home, b.home);
+  EXPECT_EQ(a.mission_end, b.mission_end);
+  EXPECT_DOUBLE_EQ(b.free_fraction, 1.0);
+}
+
+TEST(ScenarioProposal, NoFreeRegionIsRefusedWithAHint) {
+  // No region of the grid lies in free space (an `inside` test that says so everywhere).
   TriangleMesh m;
-  addBox(m, {0, 0, 0}, {20, 3, 3}, false);  // triangles face the rock
+  addBox(m, {0, 0, 0}, {20, 3, 3}, true);
   const MeshWorld world(m);
   ProposalOptions o;
   o.cell_m = 0.25;
   try {
-    (void)proposeMission(world, o);
+    (void)proposeMission(world, o, [](const Eigen::Vector3d&) { return false; });
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("inside-out"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("rope_mesh inspect"), std::string::npos) << e.what();
   }
 }
 

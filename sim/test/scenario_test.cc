@@ -350,7 +350,7 @@ TEST(Scenario, MeshOptionAndRegionErrorsNameTheField) {
   };
   bad("up", "mesh_options: {up_axis: w}\n", "mesh_options.up_axis", "x, y, z");
   bad("flip", "mesh_options: {flip_winding: maybe}\n", "mesh_options.flip_winding", "auto");
-  bad("scale", "mesh_options: {scale: -1}\n", "mesh_options.scale", "positive");
+  bad("scale", "mesh_options: {scale: -1}\n", "mesh_options.scale", "must be in (0, 10000]");
   bad("key", "mesh_options: {rotate: 1}\n", "mesh_options.rotate", "unknown key");
   bad("count", "mesh_options: {min_component_triangles: -3}\n",
       "mesh_options.min_component_triangles", "non-negative integer");

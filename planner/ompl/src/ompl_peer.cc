@@ -249,7 +249,7 @@ PlanResult OmplPeer::solve(const CollisionChecker& checker, const Vec3& start, c
       }
     }
     ShortenStats ss;
-    out = shortenPath(checker, dense, so, &ss);
+    out = shortenPath(checker, dense, so, termination, &ss);
     segment_checks += ss.segment_checks;
     result.stats.shortcuts = ss.shortcuts;
     result.stats.shorten_passes = ss.passes;
