@@ -13,6 +13,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -79,7 +81,8 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "planner seed, an integer in [0, 2^64 - 1]")->capture_default_str();
   app.add_option("--planner", planner_name, "one of: " + names)->capture_default_str();
   app.add_option("--time-limit", time_limit_s,
-                 ranged("deadline (the budget of the anytime OMPL planners)",
+                 ranged("deadline of the whole query from start-up, reading the map included "
+                        "(the budget of the anytime OMPL planners)",
                         limits::kTimeLimit_s))
       ->capture_default_str();
   app.add_flag("--unknown-free", unknown_free, "treat unknown map space as free");
@@ -105,6 +108,7 @@ int main(int argc, char** argv) {
     write_plan(doc);
   };
 
+  const auto started = std::chrono::steady_clock::now();
   return runMain("rope_plan", [&]() {
     // An earlier run's outputs go first, so that whatever fails below leaves none of them.
     if (std::error_code ec; std::filesystem::is_directory(out_dir, ec)) {
@@ -147,7 +151,11 @@ int main(int argc, char** argv) {
     }();
     const rope::planner::CollisionChecker& checker = *map;
 
-    const auto termination = rope::planner::TerminationCondition::afterSeconds(time_limit_s);
+    // The deadline counts from start-up: what reading the map took is not the planner's.
+    const double used_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    const auto termination =
+        rope::planner::TerminationCondition::afterSeconds(std::max(time_limit_s - used_s, 1e-9));
     const rope::planner::PlanResult r = planner->solve(checker, start, goal, termination);
     const auto& s = r.stats;
 
