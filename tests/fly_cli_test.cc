@@ -73,10 +73,13 @@ class FlyCli : public ::testing::Test {
          "planner:\n  delta_m: 0.3\n  seed: 3\n  time_limit_s: 5\n";
   }
 
-  FlyResult fly(const std::string& args) {
+  FlyResult fly(const std::string& args) { return runBinary("rope_fly", args); }
+
+  // Runs build/bin/<binary> with args, capturing its exit code, stdout and stderr.
+  FlyResult runBinary(const std::string& binary, const std::string& args) {
     const fs::path err = dir_ / "stderr.txt";
     const fs::path out = dir_ / "stdout.txt";
-    const std::string cmd = std::string(ROPE_BINARY_DIR) + "/bin/rope_fly " + args + " > " +
+    const std::string cmd = std::string(ROPE_BINARY_DIR) + "/bin/" + binary + " " + args + " > " +
                             out.string() + " 2> " + err.string();
     const int status = std::system(cmd.c_str());
     FlyResult r;
@@ -221,18 +224,7 @@ TEST_F(FlyCli, SoakShardsMerge) {
   GTEST_SKIP() << "rope_bench_fly is not built (ROPE_BUILD_BENCHMARKS=OFF)";
 #endif
   writeScenario();
-  const auto bench = [&](const std::string& args) {
-    const fs::path err = dir_ / "bench_stderr.txt";
-    const fs::path out = dir_ / "bench_stdout.txt";
-    const std::string cmd = std::string(ROPE_BINARY_DIR) + "/bin/rope_bench_fly " + args + " > " +
-                            out.string() + " 2> " + err.string();
-    const int status = std::system(cmd.c_str());
-    FlyResult r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.err = slurp(err);
-    r.out = slurp(out);
-    return r;
-  };
+  const auto bench = [&](const std::string& args) { return runBinary("rope_bench_fly", args); };
   const std::string common = "--worlds room --worlds-dir " + dir_.string() + " --best-known-dir " +
                              dir_.string() + " --threads 1 --seeds 2";
   const fs::path a = dir_ / "a.csv";

@@ -56,4 +56,34 @@ Grid rasterise(const MeshWorld& world, double clearance_m, double cell_m, std::s
   return g;
 }
 
+// Greedy shortcuts: from each kept point, jump as far along the path as a sweep-free segment
+// reaches (the last point if it is in sight, else a visibility boundary found by bisection).
+// Consecutive input points must already be joined by sweep-free segments.
+std::vector<Eigen::Vector3d> pullTaut(const MeshWorld& world,
+                                      const std::vector<Eigen::Vector3d>& pts, double clearance_m) {
+  using V3 = Eigen::Vector3d;
+  std::vector<V3> out{pts.front()};
+  std::size_t i = 0;
+  const std::size_t last = pts.size() - 1;
+  while (i < last) {
+    std::size_t j = last;
+    if (!world.sphereSweepFree(pts[i], pts[last], clearance_m)) {
+      std::size_t lo = i + 1;  // in sight by construction
+      std::size_t hi = last;   // not in sight
+      while (hi - lo > 1) {
+        const std::size_t mid = lo + (hi - lo) / 2;
+        if (world.sphereSweepFree(pts[i], pts[mid], clearance_m)) {
+          lo = mid;
+        } else {
+          hi = mid;
+        }
+      }
+      j = lo;
+    }
+    out.push_back(pts[j]);
+    i = j;
+  }
+  return out;
+}
+
 }  // namespace rope::sim

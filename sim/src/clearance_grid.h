@@ -45,4 +45,11 @@ struct Grid {
 [[nodiscard]] Grid rasterise(const MeshWorld& world, double clearance_m, double cell_m,
                              std::size_t max_cells = std::size_t{1} << 31);
 
+/// Greedy shortcuts over a chain of points: from each kept point, the farthest later point that
+/// a sphere of clearance_m reaches (the last one if in sight, else a visibility boundary found by
+/// bisection). @pre consecutive points are joined by sweep-free segments.
+[[nodiscard]] std::vector<Eigen::Vector3d> pullTaut(const MeshWorld& world,
+                                                    const std::vector<Eigen::Vector3d>& pts,
+                                                    double clearance_m);
+
 }  // namespace rope::sim

@@ -55,34 +55,6 @@ std::size_t attach(const MeshWorld& world, const Grid& g, const V3& p, double cl
   return std::numeric_limits<std::size_t>::max();
 }
 
-// Greedy shortcuts: from each kept point, jump as far along the path as a sweep-free segment
-// reaches (the last point if it is in sight, else a visibility boundary found by bisection).
-// Consecutive input points must already be joined by sweep-free segments.
-std::vector<V3> shortcut(const MeshWorld& world, const std::vector<V3>& pts, double clearance_m) {
-  std::vector<V3> out{pts.front()};
-  std::size_t i = 0;
-  const std::size_t last = pts.size() - 1;
-  while (i < last) {
-    std::size_t j = last;
-    if (!world.sphereSweepFree(pts[i], pts[last], clearance_m)) {
-      std::size_t lo = i + 1;  // in sight by construction
-      std::size_t hi = last;   // not in sight
-      while (hi - lo > 1) {
-        const std::size_t mid = lo + (hi - lo) / 2;
-        if (world.sphereSweepFree(pts[i], pts[mid], clearance_m)) {
-          lo = mid;
-        } else {
-          hi = mid;
-        }
-      }
-      j = lo;
-    }
-    out.push_back(pts[j]);
-    i = j;
-  }
-  return out;
-}
-
 // Cuts each interior corner V (between A and B) by the widest sweep-free chord V1-V2, with V1 on
 // VA and V2 on VB at the same distance from V. A polygon wrapped round a curved wall has its
 // vertices outside the clearance surface; cutting them brings it closer to the curve. Only the
@@ -248,11 +220,11 @@ GridPath shortestPath(const MeshWorld& world, const V3& start, const V3& goal, d
 
   // Pull the path taut; every kept segment is sweep-free on the true mesh. Each round densifies
   // the path (finer and finer) and shortcuts it again; a round never lengthens the path.
-  std::vector<V3> best = shortcut(world, pts, clearance_m);
+  std::vector<V3> best = pullTaut(world, pts, clearance_m);
   double best_len = pathLength(best);
   double spacing = cell_m / 2.0;
   for (int round = 0; round < 12; ++round) {
-    std::vector<V3> next = shortcut(world, densify(best, spacing), clearance_m);
+    std::vector<V3> next = pullTaut(world, densify(best, spacing), clearance_m);
     const double len = pathLength(next);
     const bool improved = len < best_len - 1e-4;
     if (len < best_len) {
@@ -266,7 +238,7 @@ GridPath shortestPath(const MeshWorld& world, const V3& start, const V3& goal, d
   }
   // Then round off the corners against curved clearance surfaces, re-pulling after each pass.
   for (int pass = 0; pass < 8; ++pass) {
-    std::vector<V3> next = shortcut(world, cutCorners(world, best, clearance_m), clearance_m);
+    std::vector<V3> next = pullTaut(world, cutCorners(world, best, clearance_m), clearance_m);
     const double len = pathLength(next);
     if (len >= best_len - 1e-5) break;
     best = std::move(next);

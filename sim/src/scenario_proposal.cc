@@ -124,33 +124,6 @@ std::size_t farthest(const Grid& g, const Neighbours& nb, std::size_t source,
   return best;
 }
 
-// Greedy shortcuts over a chain of points: from each kept point, the farthest later point that a
-// sphere of `clearance_m` reaches (found by bisection, as the ground-truth shortest path does).
-std::vector<V3> pullTaut(const MeshWorld& world, const std::vector<V3>& pts, double clearance_m) {
-  std::vector<V3> out{pts.front()};
-  std::size_t i = 0;
-  const std::size_t last = pts.size() - 1;
-  while (i < last) {
-    std::size_t j = last;
-    if (!world.sphereSweepFree(pts[i], pts[last], clearance_m)) {
-      std::size_t lo = i + 1;
-      std::size_t hi = last;
-      while (hi - lo > 1) {
-        const std::size_t mid = lo + (hi - lo) / 2;
-        if (world.sphereSweepFree(pts[i], pts[mid], clearance_m)) {
-          lo = mid;
-        } else {
-          hi = mid;
-        }
-      }
-      j = lo;
-    }
-    out.push_back(pts[j]);
-    i = j;
-  }
-  return out;
-}
-
 }  // namespace
 
 void ProposalOptions::validate() const {
