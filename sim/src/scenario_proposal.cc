@@ -105,7 +105,9 @@ std::size_t farthest(const Grid& g, const Neighbours& nb, std::size_t source,
   std::size_t best = source;
   double best_d = 0.0;
   while (!open.empty()) {
-    const auto [d, i] = open.top();
+    // Plain names, not a structured binding: the lambda below captures them (clang 14).
+    const double d = open.top().first;
+    const std::size_t i = open.top().second;
     open.pop();
     if (d > dist[i]) continue;
     if (d > best_d || (d == best_d && i < best)) {
