@@ -73,7 +73,7 @@ for f in "${fuzzers[@]}"; do
     keep_going=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1)
   fi
   rc=0
-  "$bin" "${keep_going[@]}" -max_total_time="$seconds" -runs="$runs" -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=25 \
+  "$bin" "${keep_going[@]}" -seed="${ROPE_FUZZ_SEED:-1}" -max_total_time="$seconds" -runs="$runs" -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=25 \
     -dict="fuzz/dict/${dict[$f]}.dict" -artifact_prefix="$artifacts/" -print_final_stats=1 \
     "$work" "fuzz/corpus/$f" > "$log" 2>&1 || rc=$?
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)

@@ -270,6 +270,8 @@ void checkPlyHeader(const std::string& path, std::uintmax_t file_bytes) {
       }
     }
   }
+  // No `end_header` line at all (assimp's ASCII reader spins on such a file: fuzz_mesh_ply).
+  throw InputError(path, "header", "", "PLY header without an end_header line");
 }
 
 TriangleMesh readMesh(const std::string& path) {

@@ -88,3 +88,23 @@ TEST(LoadMesh, ObjIndexOutOfRangeIsAnInputError) {
 
 }  // namespace
 }  // namespace rope::sim
+
+namespace rope::sim {
+namespace {
+
+// The inputs the fuzzers found to crash or hang assimp: each is now one InputError, at once.
+TEST(LoadMesh, FuzzerRegressionsAreInputErrors) {
+  const std::string dir = std::string(ROPE_SOURCE_DIR) + "/fuzz/regressions/fuzz_mesh_ply/";
+  for (const char* name : {"face_index_out_of_range.ply", "assimp_triangulate_assert.ply",
+                           "assimp_hang_malformed_header.ply", "assimp_hang_end_header_run_on.ply"}) {
+    EXPECT_THROW((void)loadMesh(dir + name), InputError) << name;
+  }
+  try {
+    (void)loadMesh(dir + "assimp_hang_end_header_run_on.ply");
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("end_header"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace rope::sim
