@@ -199,7 +199,12 @@ std::size_t plyTypeBytes(const std::string& t) {
 void checkPlyHeader(const std::string& path, std::uintmax_t file_bytes) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
-  if (!std::getline(in, line) || (line != "ply" && line != "ply\r")) return;  // not PLY
+  if (!std::getline(in, line) || line.rfind("ply", 0) != 0) return;  // not PLY
+  // assimp takes any file starting "ply" as PLY, and its ASCII reader spins on some malformed
+  // headers (fuzz_mesh_ply): only a well-formed first line goes on.
+  if (line != "ply" && line != "ply\r") {
+    throw InputError(path, "header", "", "the first line of a PLY file must be 'ply' alone");
+  }
   bool ascii = false;
   struct Element {
     std::string name;

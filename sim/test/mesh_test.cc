@@ -96,7 +96,8 @@ namespace {
 TEST(LoadMesh, FuzzerRegressionsAreInputErrors) {
   const std::string dir = std::string(ROPE_SOURCE_DIR) + "/fuzz/regressions/fuzz_mesh_ply/";
   for (const char* name : {"face_index_out_of_range.ply", "assimp_triangulate_assert.ply",
-                           "assimp_hang_malformed_header.ply", "assimp_hang_end_header_run_on.ply"}) {
+                           "assimp_hang_malformed_header.ply", "assimp_hang_end_header_run_on.ply",
+                           "assimp_hang_first_line.ply"}) {
     EXPECT_THROW((void)loadMesh(dir + name), InputError) << name;
   }
   try {
