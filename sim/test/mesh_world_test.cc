@@ -470,7 +470,7 @@ void expectInputError(const std::string& path, const std::string& needle) {
 
 TEST(LoadMesh, Errors) {
   expectInputError("does_not_exist.ply", "not found");
-  expectInputError(writeFile("garbage.ply", "ply\nthis is not a ply file\n"), "cannot be read");
+  expectInputError(writeFile("garbage.ply", "ply\nthis is not a ply file\n"), "end_header");
   expectInputError(writeFile("empty.obj", ""), "");
   expectInputError(writeFile("no_faces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"), "");
   TriangleMesh nan = sphereRoom(1.0, 0);
