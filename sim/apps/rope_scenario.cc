@@ -1,6 +1,7 @@
 // rope_scenario: helpers for writing scenario files. `check` lists every problem of a scenario's
 // points and route against its mesh at once; `propose` writes a scenario for a mesh (home,
 // mission_end and an exploration route in its largest free region) for the user to edit.
+#include "rope/sim/atomic_file.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/errors.h"
 #include "rope/sim/mesh_world.h"
@@ -14,7 +15,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -118,25 +118,7 @@ void writeScenario(const std::string& out, const std::string& mesh_path,
     << "map:\n  resolution_m: " << resolution_m
     << "\n  unknown_is_blocked: true\n  max_clear_range_m: 20\n"
     << "planner:\n  delta_m: 0.6\n  seed: 1\n  time_limit_s: 5\n";
-  // Whole or not at all: a temporary file beside the target, renamed into place.
-  const fs::path tmp = out_abs.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    if (!f) throw InputError(out, "", "", "cannot open the scenario file for writing");
-    f << y.str();
-    f.close();
-    if (!f) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw InputError(out, "", "", "failed to write the scenario file");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, out_abs, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw InputError(out, "", "", "cannot move the scenario file into place: " + ec.message());
-  }
+  writeFileAtomically(out, [&](std::ostream& f) { f << y.str(); });
 }
 
 int runPropose(const std::string& mesh_path, const std::string& out, ProposalOptions options,
