@@ -14,6 +14,7 @@ set(ROPE_SIM_PRIVATE_DEPS Threads::Threads)
 
 # --- worlds: scenario files, loader, world generator ----------------------------------------
 list(APPEND ROPE_SIM_SOURCES
+  src/isolated_call.cc
   src/mesh.cc
   src/mesh_world.cc
   src/winding_number.cc

@@ -47,15 +47,17 @@ class BadInputCli : public ::testing::Test {
     fs::create_directories(dir_);
   }
 
-  Result run(const std::string& binary, const std::string& args) {
-    const fs::path out = dir_ / "stdout.txt";
+  // `stdout_to`: where the binary's standard output goes (by default a file read back as out).
+  Result run(const std::string& binary, const std::string& args,
+             const std::string& stdout_to = "") {
+    const fs::path out = stdout_to.empty() ? dir_ / "stdout.txt" : fs::path(stdout_to);
     const fs::path err = dir_ / "stderr.txt";
     const std::string cmd = std::string(ROPE_BINARY_DIR) + "/bin/" + binary + " " + args + " >" +
                             out.string() + " 2>" + err.string();
     const int raw = std::system(cmd.c_str());
     Result r;
     r.code = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    r.out = slurp(out);
+    if (stdout_to.empty()) r.out = slurp(out);
     r.err = slurp(err);
     return r;
   }
@@ -290,6 +292,51 @@ TEST_F(BadInputCli, AnOutputOnDevFullFailsEveryBinary) {
   fs::create_symlink("/dev/full", dir_ / "world.ply");
   r = run("rope_world", "--env env2 --resolution 2 --out " + (dir_ / "world.ply").string());
   EXPECT_EQ(r.code, kExitOutput) << r.err;
+
+  // The report and the other files of a flight with its renders.
+  for (const char* file : {"report.png", "path.csv", "map.bt"}) {
+    r = run("rope_fly", "--world " + world + " --out " + outDir(std::string("fly_") + file, file));
+    EXPECT_EQ(r.code, kExitOutput) << file << ": " << r.err;
+  }
+  // The benchmarks' CSVs and images, the proposed scenario.
+  if (hasBinary("rope_bench_fly")) {
+    r = run("rope_bench_fly", "--seeds 1 --worlds room --worlds-dir " + dir_.string() +
+                                  " --csv /dev/full");
+    EXPECT_EQ(r.code, kExitOutput) << r.err;
+  }
+  fs::create_directories(dir_ / "maps" / "room");
+  fs::copy_file(room(), dir_ / "maps" / "room" / "map.bt");
+  const std::string bench_planner = "--worlds room --worlds-dir " + dir_.string() + " --map-dir " +
+                                    (dir_ / "maps").string() + " --best-known-dir " +
+                                    (dir_ / "best").string() + " --seeds 2 --deltas 0.6 --peers ''";
+  if (hasBinary("rope_bench_planner")) {
+    r = run("rope_bench_planner", bench_planner + " --csv /dev/full");
+    EXPECT_EQ(r.code, kExitOutput) << r.err;
+  }
+  r = run("rope_scenario", "propose " + (dir_ / "room.obj").string() + " --out /dev/full");
+  EXPECT_EQ(r.code, kExitOutput) << r.err;
+  const std::string small_render =
+      "--width 64 --height 48 --runs 1 --triangles 1000 --voxels 1000 --supersample 1";
+  if (hasBinary("rope_bench_render")) {
+    r = run("rope_bench_render", small_render + " --save /dev/full");
+    EXPECT_EQ(r.code, kExitOutput) << r.err;
+  }
+
+  // Standard output on a full disk: the tables and reports that go there are outputs too.
+  const std::vector<std::pair<std::string, std::string>> to_stdout{
+      {"rope_plan", "--map " + room() + " --start 1.5,1.5,2 --goal 8.5,1.5,2 --out " +
+                        (dir_ / "plan_stdout").string()},
+      {"rope_mesh", "inspect " + (dir_ / "room.obj").string()},
+      {"rope_mesh", "inspect --json " + (dir_ / "room.obj").string()},
+      {"rope_scenario", "check " + world},
+      {"rope_bench_planner", bench_planner},
+      {"rope_bench_render", small_render}};
+  for (const auto& [binary, args] : to_stdout) {
+    if (!hasBinary(binary)) continue;
+    r = run(binary, args, "/dev/full");
+    EXPECT_EQ(r.code, kExitOutput) << binary << " " << args << ": " << r.err;
+    EXPECT_NE(r.err.find("write failed"), std::string::npos) << binary << ": " << r.err;
+  }
 }
 
 TEST_F(BadInputCli, AFailedRunLeavesNoStaleOutputsAndSaysWhy) {

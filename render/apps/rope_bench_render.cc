@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -150,7 +151,7 @@ int main(int argc, char** argv) {
   app.add_option("--save", out_png, "write the last full-scene frame to this PNG");
   // Usage errors exit 2 with one line (rope's exit-code contract, sim/include/rope/sim/cli.h),
   // not CLI11's own codes.
-  app.footer("Exit codes: 0 done; 2 bad command line; 3 invalid value or output; 70 internal error.");
+  app.footer("Exit codes: 0 done; 2 bad command line; 3 invalid value; 7 an output could not be written; 70 internal error.");
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
@@ -201,7 +202,23 @@ int main(int argc, char** argv) {
         std::fflush(stdout);
       }
     }
-    if (!out_png.empty()) rope::render::savePng(last, out_png);
+    std::fflush(stdout);
+    if (std::ferror(stdout) != 0) {
+      std::cerr << "rope_bench_render: error: standard output: write failed\n";
+      return 7;
+    }
+    if (!out_png.empty()) {
+      // The image is encoded in memory first, so what fails here is the write: exit 7, and no
+      // partial file left behind.
+      try {
+        rope::render::savePng(last, out_png);
+      } catch (const rope::render::InputError& e) {
+        std::error_code ec;
+        if (std::filesystem::is_regular_file(out_png, ec)) std::filesystem::remove(out_png, ec);
+        std::cerr << "rope_bench_render: error: " << e.what() << "\n";
+        return 7;
+      }
+    }
   } catch (const std::exception& e) {
     std::cerr << "rope_bench_render: error: " << e.what() << "\n";
     return dynamic_cast<const rope::render::InputError*>(&e) != nullptr ? 3 : 70;

@@ -6,8 +6,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <new>
 #include <filesystem>
@@ -92,7 +94,18 @@ int runMain(const std::string& prog, const std::function<int()>& body,
   std::string message;
   int code = kExitInternal;
   try {
-    return body();
+    const int done = body();
+    // What went to stdout must have arrived too (a table piped to a full disk is a failed run).
+    errno = 0;
+    std::cout.flush();
+    const bool flushed = std::fflush(stdout) == 0;
+    const int err = errno;
+    const bool out_ok = flushed && std::cout.good() && std::ferror(stdout) == 0;
+    if (out_ok || done != 0) return done;
+    // An earlier failed write's errno is gone; a full disk and a closed pipe are the usual causes.
+    throw OutputError("standard output",
+                      err != 0 ? std::string("write failed: ") + std::strerror(err)
+                               : std::string("write failed (a full disk or a closed pipe)"));
   } catch (const InputError& e) {
     message = e.what();
     code = kExitBadInput;

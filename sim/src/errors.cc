@@ -20,6 +20,7 @@ InputError::InputError(std::string file, std::string field, std::string value,
     : std::runtime_error(format(file, field, value, problem)),
       file_(std::move(file)),
       field_(std::move(field)),
-      value_(std::move(value)) {}
+      value_(std::move(value)),
+      problem_(problem) {}
 
 }  // namespace rope::sim

@@ -4,9 +4,13 @@
 #include "rope/sim/errors.h"
 #include "rope/sim/limits.h"
 
+#include "isolated_call.h"
+
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+
+#include <csignal>
 
 #include <algorithm>
 #include <bit>
@@ -279,23 +283,9 @@ void checkPlyHeader(const std::string& path, std::uintmax_t file_bytes) {
   throw InputError(path, "header", "", "PLY header without an end_header line");
 }
 
-TriangleMesh readMesh(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path, "", "", "mesh file not found");
-  if (std::filesystem::is_directory(path, ec)) {
-    throw InputError(path, "", "", "mesh path is a directory");
-  }
-  {
-    std::ifstream probe(path, std::ios::binary);
-    if (!probe) throw InputError(path, "", "", "mesh file cannot be opened for reading");
-  }
-  const auto bytes = std::filesystem::file_size(path, ec);
-  if (!ec && bytes > limits::kMaxMeshFileBytes) {
-    throw InputError(path, "", std::to_string(bytes) + " bytes",
-                     "mesh file larger than the limit of " +
-                         std::to_string(limits::kMaxMeshFileBytes) + " bytes");
-  }
-  if (!ec) checkPlyHeader(path, bytes);
+// assimp's import and rope's walk of the scene it returns: every index checked, the frame made
+// metres and Z up.
+TriangleMesh importWithAssimp(const std::string& path) {
   Assimp::Importer importer;
   // Keep only triangles; COLLADA's unit is applied by assimp (not ignored).
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
@@ -354,6 +344,163 @@ TriangleMesh readMesh(const std::string& path) {
     }
   }
   return mesh;
+}
+
+
+// The child's answer: 'M' and the mesh, or 'E' and the four parts of an InputError.
+void putString(std::string& out, const std::string& s) {
+  const std::uint64_t n = s.size();
+  out.append(reinterpret_cast<const char*>(&n), sizeof n);
+  out += s;
+}
+
+bool getString(const std::string& in, std::size_t& at, std::string& s) {
+  std::uint64_t n = 0;
+  if (in.size() - at < sizeof n) return false;
+  std::memcpy(&n, in.data() + at, sizeof n);
+  at += sizeof n;
+  if (in.size() - at < n) return false;
+  s.assign(in, at, n);
+  at += n;
+  return true;
+}
+
+std::string encodeImport(const std::string& path) {
+  std::string out;
+  try {
+    const TriangleMesh mesh = importWithAssimp(path);
+    const std::uint64_t nv = mesh.vertices.size();
+    const std::uint64_t nt = mesh.triangles.size();
+    out.reserve(1 + 16 + nv * 12 + nt * 12);
+    out += 'M';
+    out.append(reinterpret_cast<const char*>(&nv), sizeof nv);
+    out.append(reinterpret_cast<const char*>(&nt), sizeof nt);
+    for (const auto& v : mesh.vertices) out.append(reinterpret_cast<const char*>(v.data()), 12);
+    for (const auto& t : mesh.triangles) out.append(reinterpret_cast<const char*>(t.data()), 12);
+  } catch (const InputError& e) {
+    out = "E";
+    for (const std::string* s : {&e.file(), &e.field(), &e.value(), &e.problem()}) putString(out, *s);
+  } catch (const std::bad_alloc&) {
+    out = "E";
+    for (const char* s : {path.c_str(), "", "", "out of memory while loading the mesh"}) putString(out, s);
+  } catch (const std::exception& e) {
+    out = "E";
+    putString(out, path);
+    putString(out, "");
+    putString(out, "");
+    putString(out, std::string("mesh file cannot be read: ") + e.what());
+  }
+  return out;
+}
+
+TriangleMesh decodeImport(const std::string& path, const std::string& in) {
+  const auto broken = [&] {
+    return InputError(path, "", "", "the mesh importer process returned a malformed answer");
+  };
+  if (in.empty()) throw broken();
+  std::size_t at = 1;
+  if (in[0] == 'E') {
+    std::string file;
+    std::string field;
+    std::string value;
+    std::string problem;
+    if (!getString(in, at, file) || !getString(in, at, field) || !getString(in, at, value) ||
+        !getString(in, at, problem)) {
+      throw broken();
+    }
+    throw InputError(file, field, value, problem);
+  }
+  std::uint64_t nv = 0;
+  std::uint64_t nt = 0;
+  if (in[0] != 'M' || in.size() < 17) throw broken();
+  std::memcpy(&nv, in.data() + 1, 8);
+  std::memcpy(&nt, in.data() + 9, 8);
+  if (nv > limits::kMaxMeshVertices || nt > limits::kMaxMeshTriangles ||
+      in.size() != 17 + (nv + nt) * 12) {
+    throw broken();
+  }
+  TriangleMesh mesh;
+  mesh.vertices.resize(nv);
+  mesh.triangles.resize(nt);
+  at = 17;
+  for (auto& v : mesh.vertices) {
+    std::memcpy(v.data(), in.data() + at, 12);
+    at += 12;
+  }
+  for (auto& t : mesh.triangles) {
+    std::memcpy(t.data(), in.data() + at, 12);
+    at += 12;
+  }
+  // The parent checks again what the child checked: the mesh crossed a process boundary.
+  for (const auto& t : mesh.triangles) {
+    for (int c = 0; c < 3; ++c) {
+      if (t[c] < 0 || static_cast<std::uint64_t>(t[c]) >= nv) throw broken();
+    }
+  }
+  for (const auto& v : mesh.vertices) {
+    if (!v.allFinite()) throw broken();
+  }
+  return mesh;
+}
+
+std::string signalName(int sig) {
+  switch (sig) {
+    case SIGSEGV: return "SIGSEGV";
+    case SIGABRT: return "SIGABRT";
+    case SIGBUS: return "SIGBUS";
+    case SIGFPE: return "SIGFPE";
+    case SIGILL: return "SIGILL";
+    case SIGKILL: return "SIGKILL";
+    default: return "signal " + std::to_string(sig);
+  }
+}
+
+TriangleMesh readMesh(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path, "", "", "mesh file not found");
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(path, "", "", "mesh path is a directory");
+  }
+  {
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) throw InputError(path, "", "", "mesh file cannot be opened for reading");
+  }
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > limits::kMaxMeshFileBytes) {
+    throw InputError(path, "", std::to_string(bytes) + " bytes",
+                     "mesh file larger than the limit of " +
+                         std::to_string(limits::kMaxMeshFileBytes) + " bytes");
+  }
+  if (!ec) checkPlyHeader(path, bytes);
+  // assimp runs in a child process: on a malformed file it can abort (ai_assert), crash or spin,
+  // and none of that may end rope (fuzz/open, fuzz/regressions). The limit grows with the file.
+  const double mb = ec ? 0.0 : static_cast<double>(bytes) / 1e6;
+  const double timeout_s = limits::kMeshImportBase_s + limits::kMeshImportPerMb_s * mb;
+  const detail::IsolatedResult r =
+      detail::runIsolated([&path] { return encodeImport(path); }, timeout_s);
+  using Status = detail::IsolatedResult::Status;
+  const std::string said = r.stderr_tail.empty() ? "" : " (it said: " + r.stderr_tail + ")";
+  switch (r.status) {
+    case Status::kDone: return decodeImport(path, r.output);
+    case Status::kNoProcess: return importWithAssimp(path);  // no process to spare: read here
+    case Status::kSignal:
+      throw InputError(path, "", "",
+                       "the mesh importer (assimp) crashed on this file with " +
+                           signalName(r.signal) + said + "; the file is malformed or of a kind " +
+                           "assimp cannot read");
+    case Status::kTimeout: {
+      std::ostringstream limit;
+      limit << timeout_s;
+      throw InputError(path, "", "",
+                       "the mesh importer (assimp) ran longer than " + limit.str() +
+                           " s on this file and was stopped; the file is malformed" + said);
+    }
+    case Status::kExit:
+      break;
+  }
+  throw InputError(path, "", "",
+                   "the mesh importer (assimp) stopped with exit code " +
+                       std::to_string(r.exit_code) + said);
 }
 
 }  // namespace

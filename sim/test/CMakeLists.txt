@@ -4,6 +4,7 @@ rope_add_test(sim_atomic_file_test SOURCES atomic_file_test.cc DEPS rope::sim)
 # --- worlds ------------------------------------------------------------------------------------
 rope_add_test(sim_mesh_world_test SOURCES mesh_world_test.cc DEPS rope::sim)
 rope_add_test(sim_mesh_test SOURCES mesh_test.cc DEPS rope::sim)
+rope_add_test(sim_isolated_call_test SOURCES isolated_call_test.cc DEPS rope::sim)
 rope_add_test(sim_winding_number_test SOURCES winding_number_test.cc DEPS rope::sim)
 rope_add_test(sim_mesh_options_test SOURCES mesh_options_test.cc DEPS rope::sim)
 rope_add_test(sim_mesh_inspection_test SOURCES mesh_inspection_test.cc

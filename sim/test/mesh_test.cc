@@ -97,7 +97,7 @@ TEST(LoadMesh, FuzzerRegressionsAreInputErrors) {
   const std::string dir = std::string(ROPE_SOURCE_DIR) + "/fuzz/regressions/fuzz_mesh_ply/";
   for (const char* name : {"face_index_out_of_range.ply", "assimp_triangulate_assert.ply",
                            "assimp_hang_malformed_header.ply", "assimp_hang_end_header_run_on.ply",
-                           "assimp_hang_first_line.ply"}) {
+                           "assimp_hang_first_line.ply", "assimp_abort_triangulate_ascii.ply"}) {
     EXPECT_THROW((void)loadMesh(dir + name), InputError) << name;
   }
   try {
@@ -105,6 +105,30 @@ TEST(LoadMesh, FuzzerRegressionsAreInputErrors) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("end_header"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+}  // namespace rope::sim
+
+namespace rope::sim {
+namespace {
+
+// assimp aborts (ai_assert) on this file inside its TriangulateProcess: the import runs in a child
+// process, so rope reports it as one InputError naming the file and the signal, and goes on.
+TEST(LoadMesh, ImporterAbortIsAnInputError) {
+  const std::string path = std::string(ROPE_SOURCE_DIR) +
+                           "/fuzz/regressions/fuzz_mesh_ply/assimp_abort_triangulate_ascii.ply";
+  try {
+    (void)loadMesh(path);
+    FAIL() << "loaded a file that assimp aborts on";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(e.file(), path);
+    EXPECT_NE(what.find("crashed on this file with SIGABRT"), std::string::npos) << what;
+  }
+  // The process is intact afterwards: a good mesh still loads.
+  const TriangleMesh env2 = loadMesh(std::string(ROPE_SOURCE_DIR) + "/meshes/env2.ply");
+  EXPECT_GT(env2.triangles.size(), 1000U);
 }
 
 }  // namespace

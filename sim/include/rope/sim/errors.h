@@ -16,11 +16,14 @@ class InputError : public std::runtime_error {
   [[nodiscard]] const std::string& file() const { return file_; }
   [[nodiscard]] const std::string& field() const { return field_; }
   [[nodiscard]] const std::string& value() const { return value_; }
+  /// What is wrong, without the file, field and value.
+  [[nodiscard]] const std::string& problem() const { return problem_; }
 
  private:
   std::string file_;
   std::string field_;
   std::string value_;
+  std::string problem_;
 };
 
 }  // namespace rope::sim

@@ -74,6 +74,10 @@ inline constexpr std::size_t kMaxMeshTriangles = 50'000'000;
 inline constexpr std::size_t kMaxMeshVertices = 50'000'000;
 /// Largest mesh file (assimp reads it whole into memory).
 inline constexpr std::uintmax_t kMaxMeshFileBytes = std::uintmax_t{4} << 30;
+/// Wall-clock limit of a mesh import (assimp runs in a child process that is stopped when it
+/// passes): a base plus a time per MB of file (assimp reads about 20 MB/s of binary PLY).
+inline constexpr double kMeshImportBase_s = 10.0;
+inline constexpr double kMeshImportPerMb_s = 1.0;
 /// Most nodes a .bt OctoMap file may hold (an OcTree node takes about 80 bytes: 8 GB at the cap).
 inline constexpr std::size_t kMaxOctreeNodes = 100'000'000;
 /// Most cells of a PlanningMap (5 bytes each while it is built: 1.3 GB at the cap); a .bt whose
