@@ -67,8 +67,11 @@ Sweep Explorer::scanAndMap(const PoseAtTime& body_pose, double start_time_s) {
 
 Sweep Explorer::scan(const PoseAtTime& body_pose, double start_time_s) {
   const auto t0 = std::chrono::steady_clock::now();
+  // The world's free space bounds every ray: none leaves the mine through a hole in its mesh.
+  const MeshWorld& world = world_;
   Sweep sweep = lidar_.scan(world_.shape(), body_pose, start_time_s, sweep_index_++,
-                            options_.threads);
+                            options_.threads,
+                            [&world](const Eigen::Vector3d& p) { return world.inFreeSpace(p); });
   scan_wall_s_ += seconds(std::chrono::steady_clock::now() - t0);
   return sweep;
 }

@@ -45,15 +45,22 @@ class ClosestHit final : public btTriangleCallback {
     const double v = d_.dot(q) * inv;
     if (v < -kEdgeTolerance || u + v > 1.0 + kEdgeTolerance) return;
     const double t = e2.dot(q) * inv;
-    if (t >= 0.0 && t <= t_max_ && t < best_) best_ = t;
+    if (t >= 0.0 && t <= t_max_ && t < best_) {
+      best_ = t;
+      // d . (e1 x e2) = -det: the triangle faces the ray (its front towards the origin) when
+      // det > 0.
+      front_ = det > 0.0;
+    }
   }
 
   [[nodiscard]] double best() const { return best_; }
+  [[nodiscard]] bool front() const { return front_; }
 
  private:
   Eigen::Vector3d o_, d_;
   double t_max_;
   double best_ = std::numeric_limits<double>::infinity();
+  bool front_ = true;
 };
 
 btVector3 bt(const Eigen::Vector3d& v) {
@@ -64,21 +71,40 @@ btVector3 bt(const Eigen::Vector3d& v) {
 // First hit within [0, max_m], trying the short segment [0, guess_m] first, then a little farther,
 // then the rest: the BVH traversal visits every node the segment overlaps, so a segment that stops
 // just past the wall is cheaper.
+// `front` is set to whether the hit triangle faces the ray (true when nothing is hit).
 double castRange(const btBvhTriangleMeshShape& shape, const Eigen::Vector3d& o,
-                 const Eigen::Vector3d& d, double guess_m, double max_m) {
+                 const Eigen::Vector3d& d, double guess_m, double max_m, bool& front) {
   // performRaycast only reads the shape; Bullet just does not declare it const.
   auto* mesh_shape = const_cast<btBvhTriangleMeshShape*>(&shape);
   const double near_m = std::min(max_m, guess_m);
   ClosestHit near(o, d, near_m);
   mesh_shape->performRaycast(&near, bt(o), bt(o + near_m * d));
+  front = near.front();
   if (near.best() <= near_m || near_m >= max_m) return near.best();
   const double mid_m = std::min(max_m, 1.2 * near_m + 1.0);
   ClosestHit mid(o, d, mid_m);
   mesh_shape->performRaycast(&mid, bt(o + (near_m - 1e-3) * d), bt(o + mid_m * d));
+  front = mid.front();
   if (mid.best() <= mid_m || mid_m >= max_m) return mid.best();
   ClosestHit far(o, d, max_m);
   mesh_shape->performRaycast(&far, bt(o + (mid_m - 1e-3) * d), bt(o + max_m * d));
+  front = far.front();
   return far.best();
+}
+
+// Where the ray o + t d, t in [0, end_m], leaves the free space, when its end is not free: the
+// last free parameter of a bisection to 1 cm (the sensor, on the UAV, is in the free space).
+// Returns end_m when the end is free.
+double freeUntil(const FreeSpaceTest& free_space, const Eigen::Vector3d& o,
+                 const Eigen::Vector3d& d, double end_m) {
+  if (free_space(o + end_m * d)) return end_m;
+  double lo = 0.0;
+  double hi = end_m;
+  while (hi - lo > 0.01) {
+    const double mid = 0.5 * (lo + hi);
+    (free_space(o + mid * d) ? lo : hi) = mid;
+  }
+  return lo;
 }
 
 }  // namespace
@@ -168,7 +194,8 @@ Eigen::Vector3d Lidar::sensorDirection(int column, int beam) const {
 }
 
 Sweep Lidar::scan(const btBvhTriangleMeshShape& shape, const PoseAtTime& body_pose,
-                  double start_time_s, std::uint64_t sweep_index, int threads) const {
+                  double start_time_s, std::uint64_t sweep_index, int threads,
+                  const FreeSpaceTest& free_space) const {
   Sweep s;
   s.index = sweep_index;
   s.start_time_s = start_time_s;
@@ -213,7 +240,15 @@ Sweep Lidar::scan(const btBvhTriangleMeshShape& shape, const PoseAtTime& body_po
         }
         const double neighbour = previous_column[b] > 0.0 ? previous_column[b] : previous_m;
         const double guess = neighbour > 0.0 ? 1.01 * neighbour + 0.05 : 16.0;
-        const double r_m = castRange(shape, o, d, guess, spec_.max_range_m);
+        bool front = true;
+        double r_m = castRange(shape, o, d, guess, spec_.max_range_m, front);
+        if (free_space && (!std::isfinite(r_m) || !front)) {
+          // Nothing met, or a triangle met from the rock side: did the ray leave the free space
+          // through an opening? Tested just short of the hit (or at the full range).
+          const double end_m = std::isfinite(r_m) ? std::max(0.0, r_m - 0.02) : spec_.max_range_m;
+          const double until_m = freeUntil(free_space, o, d, end_m);
+          if (until_m < end_m) r_m = until_m;
+        }
         previous_m = std::isfinite(r_m) ? r_m : -1.0;
         previous_column[b] = previous_m;
         if (!std::isfinite(r_m) || r_m < spec_.min_range_m) {

@@ -2,9 +2,11 @@
 
 #include "perception_scenes.h"
 #include "rope/sim/errors.h"
+#include "rope/sim/mesh_world.h"
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -222,6 +224,73 @@ TEST(LidarMount, TiltAndSpin) {
   m.spin_rate_hz = 0.25;
   EXPECT_TRUE((m.sensorInBody(1.0).linear() * Eigen::Vector3d::UnitZ())
                   .isApprox(Eigen::Vector3d::UnitY(), 1e-12));
+}
+
+}  // namespace
+}  // namespace rope::sim
+
+namespace rope::sim {
+namespace {
+
+// An 8 x 6 x 4 m room with its +x wall missing (an open tunnel end), facing inwards, and beyond
+// the opening, from x = 20, another cavity (a closed box facing its own inside).
+TriangleMesh openRoomAndFarWall() {
+  TriangleMesh m;
+  const auto quad = [&m](Eigen::Vector3f a, Eigen::Vector3f b, Eigen::Vector3f c,
+                         Eigen::Vector3f d) {
+    const int k = static_cast<int>(m.vertices.size());
+    m.vertices.insert(m.vertices.end(), {a, b, c, d});
+    m.triangles.emplace_back(k, k + 1, k + 2);
+    m.triangles.emplace_back(k, k + 2, k + 3);
+  };
+  using V = Eigen::Vector3f;
+  // Each quad wound counter-clockwise seen from inside the room (normal into the room).
+  quad(V(0, 0, 0), V(0, 6, 0), V(8, 6, 0), V(8, 0, 0));  // floor, normal +z
+  quad(V(0, 0, 4), V(8, 0, 4), V(8, 6, 4), V(0, 6, 4));  // roof, normal -z
+  quad(V(0, 0, 0), V(8, 0, 0), V(8, 0, 4), V(0, 0, 4));  // y = 0, normal +y
+  quad(V(0, 6, 0), V(0, 6, 4), V(8, 6, 4), V(8, 6, 0));  // y = 6, normal -y
+  quad(V(0, 0, 0), V(0, 0, 4), V(0, 6, 4), V(0, 6, 0));  // x = 0, normal +x
+  // Another cavity beyond the opening: a closed box 20 < x < 30, -20 < y < 26, -20 < z < 24,
+  // facing inwards, so the room's rays meet the backs of its walls.
+  const V lo(20, -20, -20);
+  const V hi(30, 26, 24);
+  const auto corner = [&](int i) {
+    return V(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
+  };
+  for (const auto& q : {std::array<int, 4>{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                        {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}}) {
+    quad(corner(q[0]), corner(q[3]), corner(q[2]), corner(q[1]));  // reversed: facing inwards
+  }
+  return m;
+}
+
+// Rays that leave the free space through the opening stop there with the free-space test, and
+// reach the far wall without it; rays that meet the room's walls are the same either way.
+TEST(LidarFreeSpace, RaysDoNotLeaveThroughAnOpening) {
+  const MeshWorld world(openRoomAndFarWall());
+  ASSERT_TRUE(world.inFreeSpace({4, 3, 2}));
+  ASSERT_FALSE(world.inFreeSpace({12, 3, 2}));
+  LidarSpec spec = smallSpec();
+  spec.max_range_m = 60.0;
+  const Lidar lidar(spec, {}, 1);
+  const auto pose = fixedPose({2, 3, 2});
+  const Sweep open = lidar.scan(world.shape(), pose, 0.0, 0);
+  const Sweep bounded = lidar.scan(world.shape(), pose, 0.0, 0, 0,
+                                   [&world](const Eigen::Vector3d& p) { return world.inFreeSpace(p); });
+  ASSERT_EQ(open.rays(), bounded.rays());
+  std::size_t cut = 0;
+  std::size_t beyond_without = 0;
+  for (std::size_t i = 0; i < open.rays(); ++i) {
+    ASSERT_TRUE(bounded.hasReturn(i)) << i;  // every ray ends at a wall or at the opening
+    const Eigen::Vector3f p = bounded.point(i);
+    EXPECT_LT(p.x(), 8.05F) << i;  // nothing past the opening's plane (bisection to 1 cm)
+    if (open.hasReturn(i) && open.point(i).x() > 8.05F) ++beyond_without;
+    if (open.hasReturn(i) && open.ranges_m[i] == bounded.ranges_m[i]) continue;
+    ++cut;
+    EXPECT_GT(p.x(), 7.5F) << i;  // stopped at the opening, not short of it
+  }
+  EXPECT_GT(beyond_without, 100U);  // without the test, rays map the space beyond the opening
+  EXPECT_GT(cut, 100U);
 }
 
 }  // namespace

@@ -60,6 +60,9 @@ struct LidarMount {
 /// The UAV body pose in the world at a given time (seconds).
 using PoseAtTime = std::function<Eigen::Isometry3d(double t_s)>;
 
+/// Whether a point lies in the world's free space (MeshWorld::inFreeSpace); thread-safe.
+using FreeSpaceTest = std::function<bool(const Eigen::Vector3d& p)>;
+
 /// A rotating lidar. Each column is cast from the pose at its own firing time
 /// t = start + column / (columns * rate_hz). Rays are cast in parallel (TBB) and written by index;
 /// the range noise and the dropouts come from a counter-based generator keyed by (seed, sweep
@@ -86,9 +89,19 @@ class Lidar {
   /// before casting), meets nothing within max_range_m, or first meets the mesh closer than
   /// min_range_m; otherwise its range is the exact one plus N(0, noise_sigma_m), floored at 0.
   /// body_pose is called once per column, in column order, from the calling thread.
+  ///
+  /// With `free_space`, a ray cannot leave the world's free space through an opening of the mesh
+  /// (a hole in a wall, an open tunnel end, the edge of the mine's region): a ray that meets
+  /// nothing, or first meets a triangle from behind (its winding says the ray was already in the
+  /// rock), is tested at its end; when that end is not free, the ray returns where it left the
+  /// free space (bisection on free_space along the ray, to 1 cm), as a real
+  /// lidar's beam would stop at the rock that the mesh is missing there. A ray that meets a
+  /// triangle from the front costs nothing more, so a closed, consistently wound mesh gives the
+  /// same sweep with and without the test.
   /// @param threads 0 for all cores, else the number of worker threads.
   [[nodiscard]] Sweep scan(const btBvhTriangleMeshShape& shape, const PoseAtTime& body_pose,
-                           double start_time_s, std::uint64_t sweep_index, int threads = 0) const;
+                           double start_time_s, std::uint64_t sweep_index, int threads = 0,
+                           const FreeSpaceTest& free_space = {}) const;
 
   /// Unit ray direction of (column, beam) in the sensor frame.
   [[nodiscard]] Eigen::Vector3d sensorDirection(int column, int beam) const;
