@@ -80,9 +80,13 @@ int main(int argc, char** argv) {
     body.linear() = Eigen::AngleAxisd(yaw_deg * std::numbers::pi / 180.0, Eigen::Vector3d::UnitZ())
                         .toRotationMatrix();
     const auto t0 = std::chrono::steady_clock::now();
+    // As in a flight: no ray leaves the mine through a hole in its mesh.
+    const RayBound bound = [&world](const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                    double end_m, bool met) {
+      return world.freeRayLength(o, d, end_m, met);
+    };
     const Sweep sweep =
-        lidar.scan(world.shape(), [&](double) { return body; }, 0.0, 0, threads,
-                   [&world](const Eigen::Vector3d& p) { return world.inFreeSpace(p); });
+        lidar.scan(world.shape(), [&](double) { return body; }, 0.0, 0, threads, bound);
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::string pcd = (std::filesystem::path(out_dir) / "scan.pcd").string();
     savePcd(toCloud(sweep), pcd);

@@ -69,9 +69,12 @@ Sweep Explorer::scan(const PoseAtTime& body_pose, double start_time_s) {
   const auto t0 = std::chrono::steady_clock::now();
   // The world's free space bounds every ray: none leaves the mine through a hole in its mesh.
   const MeshWorld& world = world_;
+  const RayBound bound = [&world](const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                  double end_m, bool met) {
+    return world.freeRayLength(o, d, end_m, met);
+  };
   Sweep sweep = lidar_.scan(world_.shape(), body_pose, start_time_s, sweep_index_++,
-                            options_.threads,
-                            [&world](const Eigen::Vector3d& p) { return world.inFreeSpace(p); });
+                            options_.threads, bound);
   scan_wall_s_ += seconds(std::chrono::steady_clock::now() - t0);
   return sweep;
 }

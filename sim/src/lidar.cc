@@ -92,21 +92,6 @@ double castRange(const btBvhTriangleMeshShape& shape, const Eigen::Vector3d& o,
   return far.best();
 }
 
-// Where the ray o + t d, t in [0, end_m], leaves the free space, when its end is not free: the
-// last free parameter of a bisection to 1 cm (the sensor, on the UAV, is in the free space).
-// Returns end_m when the end is free.
-double freeUntil(const FreeSpaceTest& free_space, const Eigen::Vector3d& o,
-                 const Eigen::Vector3d& d, double end_m) {
-  if (free_space(o + end_m * d)) return end_m;
-  double lo = 0.0;
-  double hi = end_m;
-  while (hi - lo > 0.01) {
-    const double mid = 0.5 * (lo + hi);
-    (free_space(o + mid * d) ? lo : hi) = mid;
-  }
-  return lo;
-}
-
 }  // namespace
 
 std::size_t Sweep::returns() const {
@@ -195,7 +180,7 @@ Eigen::Vector3d Lidar::sensorDirection(int column, int beam) const {
 
 Sweep Lidar::scan(const btBvhTriangleMeshShape& shape, const PoseAtTime& body_pose,
                   double start_time_s, std::uint64_t sweep_index, int threads,
-                  const FreeSpaceTest& free_space) const {
+                  const RayBound& bound) const {
   Sweep s;
   s.index = sweep_index;
   s.start_time_s = start_time_s;
@@ -242,12 +227,13 @@ Sweep Lidar::scan(const btBvhTriangleMeshShape& shape, const PoseAtTime& body_po
         const double guess = neighbour > 0.0 ? 1.01 * neighbour + 0.05 : 16.0;
         bool front = true;
         double r_m = castRange(shape, o, d, guess, spec_.max_range_m, front);
-        if (free_space && (!std::isfinite(r_m) || !front)) {
+        if (bound && (!std::isfinite(r_m) || !front)) {
           // Nothing met, or a triangle met from the rock side: did the ray leave the free space
-          // through an opening? Tested just short of the hit (or at the full range).
-          const double end_m = std::isfinite(r_m) ? std::max(0.0, r_m - 0.02) : spec_.max_range_m;
-          const double until_m = freeUntil(free_space, o, d, end_m);
-          if (until_m < end_m) r_m = until_m;
+          // through an opening? Asked just short of the hit (or at the full range).
+          const bool met = std::isfinite(r_m);
+          const double end_m = met ? std::max(0.0, r_m - 0.02) : spec_.max_range_m;
+          const double until_m = bound(o, d, end_m, met);
+          if (until_m < end_m) r_m = std::max(0.0, until_m);
         }
         previous_m = std::isfinite(r_m) ? r_m : -1.0;
         previous_column[b] = previous_m;

@@ -178,6 +178,33 @@ bool MeshWorld::inFreeSpace(const Eigen::Vector3d& p) const {
   return m.encloses == MeshEncloses::kRock ? !wrapped : wrapped;
 }
 
+double MeshWorld::freeRayLength(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double end_m,
+                                bool met_triangle) const {
+  const Impl& m = *impl_;
+  if (!(end_m > 0.0) || !o.allFinite() || !d.allFinite()) return 0.0;
+  double end = end_m;
+  // Where the ray leaves the region (o inside it): the nearest exit face of the slabs.
+  // A mesh of solid bodies: a ray that met no triangle entered no body, and is not a return
+  // (the mapper does not clear beyond the region either).
+  if (m.encloses == MeshEncloses::kRock && !met_triangle) return end_m;
+  if (!m.region.isEmpty()) {
+    double exit = end;
+    for (int k = 0; k < 3; ++k) {
+      if (d[k] > 0.0) exit = std::min(exit, (m.region.max()[k] - o[k]) / d[k]);
+      if (d[k] < 0.0) exit = std::min(exit, (m.region.min()[k] - o[k]) / d[k]);
+    }
+    if (exit < end) end = std::max(0.0, exit - 1e-6);
+  }
+  if (inFreeSpace(o + end * d)) return end;
+  double lo = 0.0;
+  double hi = end;
+  while (hi - lo > 0.01) {
+    const double mid = 0.5 * (lo + hi);
+    (inFreeSpace(o + mid * d) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
 bool MeshWorld::sphereSweepFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                 double radius_m) const {
   if (!a.allFinite() || !b.allFinite() || !(radius_m >= 0.0)) return false;

@@ -272,11 +272,15 @@ TEST(LidarFreeSpace, RaysDoNotLeaveThroughAnOpening) {
   ASSERT_FALSE(world.inFreeSpace({12, 3, 2}));
   LidarSpec spec = smallSpec();
   spec.max_range_m = 60.0;
+  spec.noise_sigma_m = 0.0;
   const Lidar lidar(spec, {}, 1);
   const auto pose = fixedPose({2, 3, 2});
   const Sweep open = lidar.scan(world.shape(), pose, 0.0, 0);
   const Sweep bounded = lidar.scan(world.shape(), pose, 0.0, 0, 0,
-                                   [&world](const Eigen::Vector3d& p) { return world.inFreeSpace(p); });
+                                   [&world](const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                            double end_m, bool met) {
+                                     return world.freeRayLength(o, d, end_m, met);
+                                   });
   ASSERT_EQ(open.rays(), bounded.rays());
   std::size_t cut = 0;
   std::size_t beyond_without = 0;
@@ -287,7 +291,13 @@ TEST(LidarFreeSpace, RaysDoNotLeaveThroughAnOpening) {
     if (open.hasReturn(i) && open.point(i).x() > 8.05F) ++beyond_without;
     if (open.hasReturn(i) && open.ranges_m[i] == bounded.ranges_m[i]) continue;
     ++cut;
-    EXPECT_GT(p.x(), 7.5F) << i;  // stopped at the opening, not short of it
+    // Stopped where the ray leaves the free space (within the bisection's 1 cm), not short of it.
+    const Eigen::Vector3d o = bounded.origin(i).cast<double>();
+    const Eigen::Vector3d d = bounded.directions[i].cast<double>().normalized();
+    const double r = bounded.ranges_m[i];
+    EXPECT_TRUE(world.inFreeSpace(o + (r - 0.005) * d)) << i;
+    EXPECT_FALSE(world.inFreeSpace(o + (r + 0.015) * d)) << i;
+    EXPECT_GT(p.x(), 6.0F) << i;
   }
   EXPECT_GT(beyond_without, 100U);  // without the test, rays map the space beyond the opening
   EXPECT_GT(cut, 100U);

@@ -60,8 +60,11 @@ struct LidarMount {
 /// The UAV body pose in the world at a given time (seconds).
 using PoseAtTime = std::function<Eigen::Isometry3d(double t_s)>;
 
-/// Whether a point lies in the world's free space (MeshWorld::inFreeSpace); thread-safe.
-using FreeSpaceTest = std::function<bool(const Eigen::Vector3d& p)>;
+/// How far the ray o + t d (|d| = 1) stays in the world's free space up to end_m, given whether
+/// Bullet found a triangle at end_m (MeshWorld::freeRayLength): end_m when it stays free, else
+/// where it leaves. Thread-safe.
+using RayBound = std::function<double(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                      double end_m, bool met_triangle)>;
 
 /// A rotating lidar. Each column is cast from the pose at its own firing time
 /// t = start + column / (columns * rate_hz). Rays are cast in parallel (TBB) and written by index;
@@ -90,18 +93,17 @@ class Lidar {
   /// min_range_m; otherwise its range is the exact one plus N(0, noise_sigma_m), floored at 0.
   /// body_pose is called once per column, in column order, from the calling thread.
   ///
-  /// With `free_space`, a ray cannot leave the world's free space through an opening of the mesh
-  /// (a hole in a wall, an open tunnel end, the edge of the mine's region): a ray that meets
+  /// With `bound`, a ray cannot leave the world's free space through an opening of the mesh (a
+  /// hole in a wall, an open tunnel end, the edge of the mine's region): a ray that meets
   /// nothing, or first meets a triangle from behind (its winding says the ray was already in the
-  /// rock), is tested at its end; when that end is not free, the ray returns where it left the
-  /// free space (bisection on free_space along the ray, to 1 cm), as a real
-  /// lidar's beam would stop at the rock that the mesh is missing there. A ray that meets a
-  /// triangle from the front costs nothing more, so a closed, consistently wound mesh gives the
-  /// same sweep with and without the test.
+  /// rock), is handed to `bound`, and returns where it left the free space, as a real lidar's
+  /// beam would stop at the rock that the mesh is missing there. A ray that meets a triangle from
+  /// the front costs nothing more, so a closed, consistently wound mesh gives the same sweep with
+  /// and without it.
   /// @param threads 0 for all cores, else the number of worker threads.
   [[nodiscard]] Sweep scan(const btBvhTriangleMeshShape& shape, const PoseAtTime& body_pose,
                            double start_time_s, std::uint64_t sweep_index, int threads = 0,
-                           const FreeSpaceTest& free_space = {}) const;
+                           const RayBound& bound = {}) const;
 
   /// Unit ray direction of (column, beam) in the sensor frame.
   [[nodiscard]] Eigen::Vector3d sensorDirection(int column, int beam) const;

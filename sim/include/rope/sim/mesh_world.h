@@ -91,6 +91,16 @@ class MeshWorld {
   /// (MeshEncloses::kRock) the free space is inside freeRegion() with |w| < 1/2. Thread-safe.
   [[nodiscard]] bool inFreeSpace(const Eigen::Vector3d& p) const;
 
+  /// How far the ray o + t d (d a unit vector, o in the free space) stays in the free space up to
+  /// end_m, for a lidar beam that must not leave the mine through a hole in its mesh
+  /// (Lidar::scan's RayBound). For a mesh of solid bodies (MeshEncloses::kRock) a ray that met
+  /// no triangle cannot have entered a body: end_m (no cut). Otherwise the ray is first cut where
+  /// it leaves freeRegion() (exact, slab test), and when the (cut) end is not inFreeSpace, the
+  /// last free point of a bisection to 1 cm along the ray. Returns a value in [0, end_m].
+  /// Thread-safe.
+  [[nodiscard]] double freeRayLength(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                     double end_m, bool met_triangle) const;
+
   /// Whether a sphere of radius_m swept from a to b stays in the free space without touching the
   /// mesh: exact (segment-triangle distances against every triangle the BVH cannot rule out) plus
   /// inFreeSpace(a). @pre radius_m >= 0. Thread-safe.
