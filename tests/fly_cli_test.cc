@@ -126,9 +126,14 @@ TEST_F(FlyCli, FliesTheRoomHome) {
   EXPECT_LT(m["path_cost_m"].get<double>(), 12.5);
   for (const char* key : {"success", "collisions", "min_clearance_m", "path_cost_m",
                           "flown_length_m", "flight_time_s", "wall_time_s", "plan_find_s",
-                          "plan_shorten_s", "replans", "seed", "delta_m", "world", "map"}) {
+                          "plan_shorten_s", "replans", "seed", "delta_m", "world", "map",
+                          "left_region", "stopped", "stopped_at", "sweeps_dropped", "phantoms"}) {
     EXPECT_TRUE(m.contains(key)) << key;
   }
+  EXPECT_FALSE(m["stopped"].get<bool>());
+  EXPECT_TRUE(m["stopped_at"].is_null());
+  EXPECT_EQ(m["sweeps_dropped"].get<int>(), 0);
+  EXPECT_EQ(m["phantoms"].get<int>(), 0);
   EXPECT_EQ(m["seed"].get<int>(), 3);
   for (const char* f : {"path.csv", "trajectory.csv", "map.bt", "cloud.pcd", "report.png",
                         "render_side.png", "render_top.png", "render_oblique.png"}) {

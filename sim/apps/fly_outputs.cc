@@ -113,6 +113,14 @@ nlohmann::json flightMetrics(const FlyRun& run) {
   j["plan_shorten_s"] = plan ? plan->result.stats.shorten_s : 0.0;
   j["plan_status"] = plan ? planner::toString(plan->result.status) : "not planned";
   j["replans"] = r.replans;
+  // A return abandoned in flight: braked along the path and hovering (a safe stop), and where.
+  j["stopped"] = r.stopped;
+  j["stopped_at"] = r.stopped ? nlohmann::json::array({r.stopped_at.x(), r.stopped_at.y(),
+                                                        r.stopped_at.z()})
+                              : nlohmann::json(nullptr);
+  // Injected faults (FaultOptions): sweeps lost and phantom obstacles.
+  j["sweeps_dropped"] = r.sweeps_dropped;
+  j["phantoms"] = r.phantoms;
   j["margin_fallbacks"] = r.margin_fallbacks;
   j["seed"] = run.scenario.planner.seed;
   j["delta_m"] = run.scenario.planner.delta_m;

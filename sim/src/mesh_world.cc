@@ -195,14 +195,39 @@ double MeshWorld::freeRayLength(const Eigen::Vector3d& o, const Eigen::Vector3d&
     }
     if (exit < end) end = std::max(0.0, exit - 1e-6);
   }
-  if (inFreeSpace(o + end * d)) return end;
-  double lo = 0.0;
-  double hi = end;
-  while (hi - lo > 0.01) {
-    const double mid = 0.5 * (lo + hi);
-    (inFreeSpace(o + mid * d) ? lo : hi) = mid;
+  // Inside the region, free means margin(t) > 0. Up to the end the ray crosses no triangle (it
+  // stops short of the first one it met), so the winding number is smooth along it and the
+  // crossing is found by regula falsi with the Illinois step (a few evaluations where bisection
+  // to 1 cm takes a dozen), kept inside the bracket, to a bracket of 1 cm.
+  const bool rock = m.encloses == MeshEncloses::kRock;
+  const auto margin = [&](double t) {
+    const double w = std::abs((*m.winding)(o + t * d));
+    return rock ? 0.5 - w : w - 0.5;
+  };
+  double b = end;
+  double fb = margin(b);
+  if (fb > 0.0) return end;
+  double a = 0.0;
+  double fa = margin(a);
+  if (!(fa > 0.0)) return end;  // the origin is not free: nothing to bound
+  int side = 0;
+  for (int k = 0; k < 60 && b - a > 0.01; ++k) {
+    double c = (a * fb - b * fa) / (fb - fa);
+    if (!(c > a + 0.002 && c < b - 0.002)) c = 0.5 * (a + b);
+    const double fc = margin(c);
+    if (fc > 0.0) {
+      a = c;
+      fa = fc;
+      if (side == 1) fb *= 0.5;
+      side = 1;
+    } else {
+      b = c;
+      fb = fc;
+      if (side == -1) fa *= 0.5;
+      side = -1;
+    }
   }
-  return lo;
+  return a;
 }
 
 bool MeshWorld::sphereSweepFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b,

@@ -96,7 +96,8 @@ class MeshWorld {
   /// (Lidar::scan's RayBound). For a mesh of solid bodies (MeshEncloses::kRock) a ray that met
   /// no triangle cannot have entered a body: end_m (no cut). Otherwise the ray is first cut where
   /// it leaves freeRegion() (exact, slab test), and when the (cut) end is not inFreeSpace, the
-  /// last free point of a bisection to 1 cm along the ray. Returns a value in [0, end_m].
+  /// last free point of a bracket of 1 cm around where |w| crosses 1/2 (regula falsi, Illinois).
+  /// Returns a value in [0, end_m].
   /// Thread-safe.
   [[nodiscard]] double freeRayLength(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                                      double end_m, bool met_triangle) const;
