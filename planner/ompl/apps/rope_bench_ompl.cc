@@ -11,12 +11,15 @@
 //
 // Usage: rope_bench_ompl [--worlds point3d,se3] [--methods rrtrope,rrtconnect-simplifymax]
 //                        [--runs N] [--time-limit S] [--seed N] [--delta-fraction F]
+//                        [--rope-rounds N] [--rope-convergence R] [--rope-full-passes 0|1]
 //                        [--csv FILE]
 // Methods: rrtrope, rrtconnect-simplifymax (the reference of the ratios), rrtconnect-rope
 // (RRTConnect + ropeShortcutPath), rrtrope-noshorten (the search alone), rrtrope-wholebranch
 // and rrtrope-wholebranch-noshorten (extend_to_obstacle off: the paper's all-or-nothing
 // branches). --delta-fraction sets
 // the rope's delta to that fraction of the space's maximum extent (default: defaultDelta).
+// --rope-rounds, --rope-convergence and --rope-full-passes set RopeSimplifierOptions'
+// max_rounds, convergence_ratio and (1: off) later_rounds_corners_only.
 // One CSV line per run (world,method,run,status,valid,cost,cpu_s,wall_s,states,validity_checks),
 // written whole.
 
@@ -183,7 +186,7 @@ void writeCsv(const std::string& file, const std::vector<Run>& runs) {
 int usage(const std::string& message) {
   std::cerr << "rope_bench_ompl: " << message << "\nusage: rope_bench_ompl [--worlds LIST] "
             << "[--methods LIST] [--runs N] [--time-limit S] [--seed N] [--delta-fraction F] "
-            << "[--csv FILE]\n";
+            << "[--rope-rounds N] [--rope-convergence R] [--rope-full-passes 0|1] [--csv FILE]\n";
   return 2;
 }
 
@@ -231,6 +234,9 @@ int main(int argc, char** argv) {
       if (*end != '\0' || !(rope_options.convergence_ratio >= 0.0) || rope_options.convergence_ratio >= 1.0) {
         return usage("--rope-convergence: expected a ratio in [0, 1), got '" + v + "'");
       }
+    } else if (a == "--rope-full-passes") {
+      if (v != "0" && v != "1") return usage("--rope-full-passes: expected 0 or 1, got '" + v + "'");
+      rope_options.later_rounds_corners_only = v == "0";
     } else if (a == "--methods") {
       methods = splitList(v);
     } else if (a == "--csv") {

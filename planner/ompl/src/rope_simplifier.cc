@@ -2,10 +2,13 @@
 
 #include "motion_chain.h"
 
+#include <bit>
 #include <cmath>
+#include <initializer_list>
+#include <utility>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
-#include <unordered_set>
 #include <vector>
 
 namespace rope::geometric {
@@ -13,6 +16,48 @@ namespace {
 
 namespace ob = ompl::base;
 using detail::ChainCheck;
+
+// A set of pairs of state ids (open addressing, linear probing): the pairs found blocked. A
+// pass looks up every candidate pair, so this is on the hot path; std::unordered_set allocated a
+// node per pair.
+class PairSet {
+ public:
+  [[nodiscard]] bool contains(std::uint64_t key) const {
+    if (slots_.empty()) return false;
+    for (std::size_t s = slot(key);; s = (s + 1) & (slots_.size() - 1)) {
+      if (slots_[s] == kEmpty) return false;
+      if (slots_[s] == key) return true;
+    }
+  }
+  void insert(std::uint64_t key) {
+    if (2 * (size_ + 1) > slots_.size()) grow();
+    std::size_t s = slot(key);
+    for (; slots_[s] != kEmpty; s = (s + 1) & (slots_.size() - 1)) {
+      if (slots_[s] == key) return;
+    }
+    slots_[s] = key;
+    ++size_;
+  }
+
+ private:
+  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};  // ids are < 2^32 - 1
+  [[nodiscard]] std::size_t slot(std::uint64_t key) const {
+    // Fibonacci hashing: the top bits of the product depend on every bit of the key.
+    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> shift_);
+  }
+  void grow() {
+    std::vector<std::uint64_t> old = std::move(slots_);
+    slots_.assign(old.empty() ? 1024 : 2 * old.size(), kEmpty);
+    shift_ = 64 - static_cast<unsigned>(std::countr_zero(slots_.size()));
+    size_ = 0;
+    for (std::uint64_t k : old) {
+      if (k != kEmpty) insert(k);
+    }
+  }
+  std::vector<std::uint64_t> slots_;  // a power of two of them
+  unsigned shift_ = 64;
+  std::size_t size_ = 0;
+};
 
 // The path as states (owned), stable ids (a state never moves) and cumulative lengths.
 class Rope {
@@ -40,12 +85,12 @@ class Rope {
       const std::size_t pieces = detail::pieceCount(d, delta_);
       if (pieces < 2) continue;
       const ChainCheck c =
-          checker_.check(states_[k], states_[k + 1], pieces, false, ptc_, stats_.motion_checks);
+          checker_.checkChain(states_[k], states_[k + 1], pieces, ptc_, stats_.motion_checks);
       if (c != ChainCheck::kValid) {
         stopped_ = c == ChainCheck::kStopped;
         continue;
       }
-      splice(k, k + 1, detail::innerStates(si_, states_[k], states_[k + 1], pieces));
+      splice(k, k + 1, checker_.takeInner());
       k += pieces - 1;
     }
     recompute();
@@ -68,7 +113,7 @@ class Rope {
         if (blocked_.contains(key)) continue;
         const std::size_t pieces = detail::pieceCount(d, delta_);
         const ChainCheck c =
-            checker_.check(states_[i], states_[j], pieces, false, ptc_, stats_.motion_checks);
+            checker_.checkChain(states_[i], states_[j], pieces, ptc_, stats_.motion_checks);
         if (c == ChainCheck::kStopped) {
           stopped_ = true;
           break;
@@ -77,7 +122,7 @@ class Rope {
           blocked_.insert(key);
           continue;
         }
-        splice(i, j, detail::innerStates(si_, states_[i], states_[j], pieces));
+        splice(i, j, checker_.takeInner());
         recompute();
         ++stats_.shortcuts;
         changed = true;
@@ -105,7 +150,8 @@ class Rope {
         si_.getStateSpace()->interpolate(c, b, f * shorter / dcb, q);
         const double gain = si_.distance(p, c) + si_.distance(c, q) - si_.distance(p, q);
         if (gain <= min_gain_) break;  // smaller cuts gain less
-        const ChainCheck r = checkPieces({a, p, q, b});
+        // The new chord first: it is the piece that fails, when one does.
+        const ChainCheck r = checkMotions({{p, q}, {a, p}, {q, b}});
         if (r == ChainCheck::kStopped) break;
         if (r == ChainCheck::kInvalid) continue;
         std::vector<ob::State*> cut{p, q};
@@ -136,14 +182,15 @@ class Rope {
     return cum_[k + 1] - cum_[k - 1] - si_.distance(states_[k - 1], states_[k + 1]) > min_gain_;
   }
 
-  ChainCheck checkPieces(const std::vector<const ob::State*>& chain) {
-    for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
+  ChainCheck checkMotions(
+      std::initializer_list<std::pair<const ob::State*, const ob::State*>> motions) {
+    for (const auto& [from, to] : motions) {
       if (ptc_()) {
         stopped_ = true;
         return ChainCheck::kStopped;
       }
       ++stats_.motion_checks;
-      if (!si_.checkMotion(chain[k], chain[k + 1])) return ChainCheck::kInvalid;
+      if (!checker_.checkMotion(from, to)) return ChainCheck::kInvalid;
     }
     return ChainCheck::kValid;
   }
@@ -172,13 +219,13 @@ class Rope {
   std::vector<ob::State*>& states_;
   std::vector<std::uint64_t> ids_;
   std::vector<double> cum_;
-  std::unordered_set<std::uint64_t> blocked_;
+  PairSet blocked_;
   std::uint64_t next_id_ = 0;
   double delta_;
   double min_gain_;
   const ob::PlannerTerminationCondition& ptc_;
   RopeSimplifierStats& stats_;
-  detail::ChainChecker checker_;
+  detail::MotionChecker checker_;
   bool stopped_ = false;
 };
 
@@ -223,7 +270,10 @@ bool ropeShortcutPath(ompl::geometric::PathGeometric& path,
     const double before = rope.length();
     for (;;) {
       const double pass_before = rope.length();
-      if (!rope.pass() || rope.stopped() || pass_before - rope.length() <= tolerance) break;
+      const bool corners_only = options.later_rounds_corners_only && round > 0;
+      if (!rope.pass(corners_only) || rope.stopped() || pass_before - rope.length() <= tolerance) {
+        break;
+      }
     }
     if (options.refine_corners) {
       for (int r = 0; r < 4 && !rope.stopped(); ++r) {

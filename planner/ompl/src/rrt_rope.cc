@@ -1,9 +1,11 @@
 #include "rope/geometric/rrt_rope.h"
 
+#include "flat_nearest_neighbors.h"
 #include "motion_chain.h"
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/goals/GoalSampleableRegion.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/tools/config/SelfConfig.h>
 #include <ompl/util/String.h>
@@ -13,6 +15,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <typeinfo>
 
 namespace rope::geometric {
 
@@ -71,12 +74,19 @@ void RRTRope::setup() {
   auto distance = [this](const Motion* a, const Motion* b) {
     return si_->distance(a->state, b->state);
   };
-  if (!start_tree_) {
-    start_tree_.reset(ompl::tools::SelfConfig::getDefaultNearestNeighbors<Motion*>(this));
-  }
-  if (!goal_tree_) {
-    goal_tree_.reset(ompl::tools::SelfConfig::getDefaultNearestNeighbors<Motion*>(this));
-  }
+  // On a plain RealVectorStateSpace (its distance is Euclidean): a scan of contiguous
+  // coordinates (flat_nearest_neighbors.h); otherwise OMPL's default for the space.
+  const ob::StateSpace& space = *si_->getStateSpace();
+  const bool euclidean = typeid(space) == typeid(ob::RealVectorStateSpace);
+  auto make_tree = [&]() -> ompl::NearestNeighbors<Motion*>* {
+    if (!euclidean) return ompl::tools::SelfConfig::getDefaultNearestNeighbors<Motion*>(this);
+    return new detail::FlatEuclideanNeighbors<Motion*>(
+        space.getDimension(), [](Motion* const& m) -> const double* {
+          return m->state->as<ob::RealVectorStateSpace::StateType>()->values;
+        });
+  };
+  if (!start_tree_) start_tree_.reset(make_tree());
+  if (!goal_tree_) goal_tree_.reset(make_tree());
   start_tree_->setDistanceFunction(distance);
   goal_tree_->setDistanceFunction(distance);
 }
@@ -88,6 +98,8 @@ void RRTRope::freeMemory() {
   }
   motions_.clear();
   tree_states_ = 0;
+  if (spare_ != nullptr) si_->freeState(spare_);
+  spare_ = nullptr;
 }
 
 void RRTRope::clear() {
@@ -129,21 +141,19 @@ RRTRope::Motion* RRTRope::growTo(Tree& tree, const ob::State* target,
   double reach = d;
   ob::State* prefix_end = nullptr;
   if (extend_to_obstacle_ && symmetric_) {
-    std::pair<ob::State*, double> last_valid{si_->allocState(), 0.0};
-    if (!si_->checkMotion(nearest->state, target, last_valid)) {
+    // The state at the end of a prefix: kept for the next call when no prefix is added.
+    if (spare_ == nullptr) spare_ = si_->allocState();
+    std::pair<ob::State*, double> last_valid{spare_, 0.0};
+    if (!checker_->checkMotion(nearest->state, target, last_valid)) {
       reach = last_valid.second * d;
-      if (reach < used_delta_) {
-        si_->freeState(last_valid.first);
-        return nullptr;
-      }
-      prefix_end = last_valid.first;
+      if (reach < used_delta_) return nullptr;
+      prefix_end = spare_;
+      spare_ = nullptr;
       end = prefix_end;
-    } else {
-      si_->freeState(last_valid.first);
     }
   } else {
-    const bool valid = nearest->start_tree ? si_->checkMotion(nearest->state, target)
-                                           : si_->checkMotion(target, nearest->state);
+    const bool valid = nearest->start_tree ? checker_->checkMotion(nearest->state, target)
+                                           : checker_->checkMotion(target, nearest->state);
     if (!valid) return nullptr;
   }
   std::vector<ob::State*> inner = detail::innerStates(*si_, nearest->state, end,
@@ -172,7 +182,7 @@ bool RRTRope::certifyConnection(const std::vector<const Motion*>& path,
       stopped = true;
       return false;
     }
-    if (si_->checkMotion(path[k]->state, path[k + 1]->state)) continue;
+    if (checker_->checkMotion(path[k]->state, path[k + 1]->state)) continue;
     // A piece of a branch that was valid as a whole fails on its own (the two motions' states
     // differ by less than the checking resolution): prune the subtree below that piece, so that
     // the search does not find the same path again.
@@ -227,6 +237,8 @@ ob::PlannerStatus RRTRope::solve(const ob::PlannerTerminationCondition& ptc) {
     return ob::PlannerStatus::INVALID_GOAL;
   }
   if (!sampler_) sampler_ = si_->allocStateSampler();
+  // Made afresh: the motion validator may have been replaced since the last solve().
+  checker_ = std::make_unique<detail::MotionChecker>(*si_);
   last_stats_ = RopeSimplifierStats{};
   // A second solve() continues on the same trees (clear() starts afresh).
   connection_ = {nullptr, nullptr};

@@ -3,8 +3,17 @@ rope_add_test(planner_ompl_rrt_rope_test SOURCES rrt_rope_test.cc
   DEPS rope::planner_ompl Eigen3::Eigen TIMEOUT 300)
 rope_add_test(planner_ompl_rope_simplifier_test SOURCES rope_simplifier_test.cc
   DEPS rope::planner_ompl Eigen3::Eigen TIMEOUT 300)
-foreach(t planner_ompl_rrt_rope_test planner_ompl_rope_simplifier_test)
+# The internal motion checks and nearest neighbours of rope::planner_ompl (src/).
+rope_add_test(planner_ompl_motion_chain_test SOURCES motion_chain_test.cc
+  DEPS rope::planner_ompl Eigen3::Eigen TIMEOUT 300)
+rope_add_test(planner_ompl_flat_nearest_neighbors_test SOURCES flat_nearest_neighbors_test.cc
+  DEPS rope::planner_ompl TIMEOUT 300)
+foreach(t planner_ompl_rrt_rope_test planner_ompl_rope_simplifier_test
+          planner_ompl_motion_chain_test)
   target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../apps)
+endforeach()
+foreach(t planner_ompl_motion_chain_test planner_ompl_flat_nearest_neighbors_test)
+  target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)
 endforeach()
 
 # The demo runs and finds a valid path.

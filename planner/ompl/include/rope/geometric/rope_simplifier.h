@@ -18,6 +18,11 @@
 ///    pieces are valid and which gains more than `min_gain`; then rope passes again, and so on
 ///    until nothing improves.
 ///
+/// With OMPL's DiscreteMotionValidator (the default), its checks are reproduced state for state
+/// without its per-call allocations, and a shortcut's pieces are checked together, each state
+/// once, coarse to fine over the shortcut; with any other motion validator its checkMotion is
+/// called, on the whole shortcut and then on each piece.
+///
 /// Every piece of the returned path (between consecutive states) passed checkMotion on its own,
 /// so the path passes PathGeometric::check() whenever the input did; its length never grows.
 /// The termination condition is checked before every motion check: at the deadline the path
@@ -46,6 +51,11 @@ struct RopeSimplifierOptions {
   /// states between are intermediate states on straight runs): removes most detours of a raw
   /// path for a fraction of the motion checks.
   bool corner_pass = true;
+  /// After the first round (rope passes to convergence, then corner refinement), the passes of
+  /// later rounds try only the path's corners as shortcut ends: they join the corners that
+  /// refinement moved, at a fraction of a full pass's checks (rope_bench_ompl
+  /// --rope-full-passes turns this off; see planner/README.md for the figures).
+  bool later_rounds_corners_only = true;
   std::uint32_t max_rounds = 32;     ///< cap on rounds of passes + refinement (>= 1)
   /// @throws std::invalid_argument naming the field and value on a NaN or out-of-range value.
   void validate() const;
@@ -53,15 +63,18 @@ struct RopeSimplifierOptions {
 
 /// Counters of one call.
 struct RopeSimplifierStats {
-  std::uint64_t motion_checks = 0;  ///< checkMotion calls
+  /// Motions checked (a shortcut and its pieces count once with OMPL's DiscreteMotionValidator).
+  std::uint64_t motion_checks = 0;
   std::uint64_t shortcuts = 0;      ///< rope shortcuts applied
   std::uint64_t corner_cuts = 0;    ///< corners cut by refinement
   std::uint64_t passes = 0;         ///< rope passes run
   bool terminated = false;          ///< the termination condition fired before convergence
 };
 
-/// The default delta of a space: 5% of its maximum extent. (On the 3-D box world of
-/// rope_bench_ompl, 2% gave no shorter median path than 5% and took about twice the time.)
+/// The default delta of a space: 5% of its maximum extent. (rope_bench_ompl, 31-201 runs: on
+/// the 3-D box world 10% gave a 1% longer median path for about 8% less CPU time, on SE(3) a
+/// 9% longer path for 1.5 times the CPU time; 2% gave no shorter path than 5% for about twice
+/// the time.)
 [[nodiscard]] double defaultDelta(const ompl::base::StateSpace& space);
 
 /// Rope-shortens `path` in place (see file comment) until convergence or `ptc`.

@@ -27,6 +27,12 @@
 /// state nearest the goal is returned as APPROXIMATE_SOLUTION (TIMEOUT when the tree is only the
 /// start). Every returned path passes PathGeometric::check().
 ///
+/// @par Nearest neighbours and motion checks
+/// On a plain RealVectorStateSpace the trees are exact scans of contiguous coordinates (OMPL's
+/// GNAT past 2,048 states); on any other space, OMPL's default structure for it. With OMPL's
+/// DiscreteMotionValidator its checks are reproduced state for state without its per-call
+/// allocations; any other motion validator is called (rope_simplifier.h).
+///
 /// @par Reproducibility
 /// States are drawn by the space's sampler, seeded like every OMPL sampler from
 /// ompl::RNG::setSeed; the planner has no randomness of its own.
@@ -46,6 +52,10 @@
 #include <vector>
 
 namespace rope::geometric {
+
+namespace detail {
+class MotionChecker;
+}  // namespace detail
 
 /// RRT-Rope on OMPL's abstractions. Parameters (setParam / ompl_benchmark): "delta" (spacing of
 /// intermediate states, space units; 0 picks defaultDelta), "shorten" (0/1),
@@ -112,6 +122,8 @@ class RRTRope : public ompl::base::Planner {
                                                          const Motion* goal_leaf) const;
 
   ompl::base::StateSamplerPtr sampler_;
+  std::unique_ptr<detail::MotionChecker> checker_;  // made by solve()
+  ompl::base::State* spare_ = nullptr;  // scratch end state of a branch's valid prefix
   Tree start_tree_;
   Tree goal_tree_;
   std::vector<Motion*> motions_;  // every motion of both trees, owned here
