@@ -14,3 +14,7 @@ rope_add_test(planner_rrt_test SOURCES rrt_test.cc DEPS rope::planner)
 rope_add_test(planner_rrt_star_test SOURCES rrt_star_test.cc DEPS rope::planner)
 rope_add_test(planner_a_star_test SOURCES a_star_test.cc DEPS rope::planner)
 rope_add_test(planner_path_shorteners_test SOURCES path_shorteners_test.cc DEPS rope::planner)
+# The conformance suite of the collision-checker interface (checker_conformance.h), on the
+# planner's checkers and a broken one it must reject; sim/test instantiates it for its checkers.
+rope_add_test(planner_collision_checker_conformance_test
+  SOURCES collision_checker_conformance_test.cc DEPS rope::planner TIMEOUT 300)
