@@ -42,6 +42,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -190,136 +191,167 @@ int usage(const std::string& message) {
   return 2;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// What the command line asks for.
+struct BenchOptions {
   std::vector<std::string> worlds{"point3d", "se3"};
   int runs = 50;
   double limit_s = 10.0;
   unsigned long seed = 1;
   std::string csv;
   std::vector<std::string> methods{"rrtrope", kReference};
-  double delta_fraction = 0.0;
-  rope::geometric::RopeSimplifierOptions rope_options;  // 0: the planner's default (rope::geometric::defaultDelta)
+  double delta_fraction = 0.0;  // 0: the planner's default (rope::geometric::defaultDelta)
+  rope::geometric::RopeSimplifierOptions rope_options;
+};
+
+// Parses and checks the command line; the message of the first bad argument, or nothing.
+std::optional<std::string> parseArgs(int argc, char** argv, BenchOptions& o) {
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
-    if (k + 1 >= argc) return usage("missing value after '" + a + "'");
+    if (k + 1 >= argc) return "missing value after '" + a + "'";
     const std::string v = argv[++k];
     char* end = nullptr;
     if (a == "--worlds") {
-      worlds = splitList(v);
+      o.worlds = splitList(v);
     } else if (a == "--runs") {
       const long n = std::strtol(v.c_str(), &end, 10);
-      if (*end != '\0' || n < 1 || n > 100000) return usage("--runs: expected 1..100000, got '" + v + "'");
-      runs = static_cast<int>(n);
+      if (*end != '\0' || n < 1 || n > 100000) return "--runs: expected 1..100000, got '" + v + "'";
+      o.runs = static_cast<int>(n);
     } else if (a == "--time-limit") {
-      limit_s = std::strtod(v.c_str(), &end);
-      if (*end != '\0' || !(limit_s > 0.0) || limit_s > 3600.0) {
-        return usage("--time-limit: expected seconds in (0, 3600], got '" + v + "'");
+      o.limit_s = std::strtod(v.c_str(), &end);
+      if (*end != '\0' || !(o.limit_s > 0.0) || o.limit_s > 3600.0) {
+        return "--time-limit: expected seconds in (0, 3600], got '" + v + "'";
       }
     } else if (a == "--seed") {
-      seed = std::strtoul(v.c_str(), &end, 10);
-      if (*end != '\0' || v.empty() || v[0] == '-') return usage("--seed: expected a non-negative integer, got '" + v + "'");
+      o.seed = std::strtoul(v.c_str(), &end, 10);
+      if (*end != '\0' || v.empty() || v[0] == '-') {
+        return "--seed: expected a non-negative integer, got '" + v + "'";
+      }
     } else if (a == "--delta-fraction") {
-      delta_fraction = std::strtod(v.c_str(), &end);
-      if (*end != '\0' || !(delta_fraction > 0.0) || delta_fraction > 1.0) {
-        return usage("--delta-fraction: expected a fraction in (0, 1], got '" + v + "'");
+      o.delta_fraction = std::strtod(v.c_str(), &end);
+      if (*end != '\0' || !(o.delta_fraction > 0.0) || o.delta_fraction > 1.0) {
+        return "--delta-fraction: expected a fraction in (0, 1], got '" + v + "'";
       }
     } else if (a == "--rope-rounds") {
       const long n = std::strtol(v.c_str(), &end, 10);
-      if (*end != '\0' || n < 1 || n > 1000) return usage("--rope-rounds: expected 1..1000, got '" + v + "'");
-      rope_options.max_rounds = static_cast<std::uint32_t>(n);
+      if (*end != '\0' || n < 1 || n > 1000) return "--rope-rounds: expected 1..1000, got '" + v + "'";
+      o.rope_options.max_rounds = static_cast<std::uint32_t>(n);
     } else if (a == "--rope-convergence") {
-      rope_options.convergence_ratio = std::strtod(v.c_str(), &end);
-      if (*end != '\0' || !(rope_options.convergence_ratio >= 0.0) || rope_options.convergence_ratio >= 1.0) {
-        return usage("--rope-convergence: expected a ratio in [0, 1), got '" + v + "'");
+      const double r = std::strtod(v.c_str(), &end);
+      if (*end != '\0' || !(r >= 0.0) || r >= 1.0) {
+        return "--rope-convergence: expected a ratio in [0, 1), got '" + v + "'";
       }
+      o.rope_options.convergence_ratio = r;
     } else if (a == "--rope-full-passes") {
-      if (v != "0" && v != "1") return usage("--rope-full-passes: expected 0 or 1, got '" + v + "'");
-      rope_options.later_rounds_corners_only = v == "0";
+      if (v != "0" && v != "1") return "--rope-full-passes: expected 0 or 1, got '" + v + "'";
+      o.rope_options.later_rounds_corners_only = v == "0";
     } else if (a == "--methods") {
-      methods = splitList(v);
+      o.methods = splitList(v);
     } else if (a == "--csv") {
-      csv = v;
+      o.csv = v;
     } else {
-      return usage("unknown argument '" + a + "'");
+      return "unknown argument '" + a + "'";
     }
   }
-  // Before any OMPL object exists: the seed takes effect only then.
-  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
-  ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed));
-  for (const auto& w : worlds) {
+  for (const auto& w : o.worlds) {
     if (!rope::geometric::worlds::isProblem(w)) {
-      return usage("--worlds: unknown world '" + w + "' (known: point2d, point3d, se2, se3)");
+      return "--worlds: unknown world '" + w + "' (known: point2d, point3d, se2, se3)";
     }
   }
-  for (const auto& m : methods) {
+  for (const auto& m : o.methods) {
     if (std::find(kMethods.begin(), kMethods.end(), m) == kMethods.end()) {
       std::string known;
       for (const auto& k : kMethods) known += (known.empty() ? "" : ", ") + k;
-      return usage("--methods: unknown method '" + m + "' (known: " + known + ")");
+      return "--methods: unknown method '" + m + "' (known: " + known + ")";
     }
   }
+  return std::nullopt;
+}
 
-  std::vector<Run> all;
-  std::cout << "rope_bench_ompl: " << runs << " runs per world and method, time limit "
-            << limit_s << " s, seed " << seed << "\n";
+void printHeader(const BenchOptions& o) {
+  std::cout << "rope_bench_ompl: " << o.runs << " runs per world and method, time limit "
+            << o.limit_s << " s, seed " << o.seed << "\n";
   std::cout << std::left << std::setw(10) << "world" << std::setw(24) << "method" << std::right
             << std::setw(10) << "valid" << std::setw(13) << "med. cost" << std::setw(12)
             << "med. cpu s" << std::setw(12) << "med. wall s" << std::setw(12) << "med. checks"
             << std::setw(12) << "cost ratio"
             << std::setw(12) << "cpu ratio" << "\n";
-  for (const auto& w : worlds) {
-    std::vector<std::vector<Run>> per(methods.size());
-    for (int r = 0; r < runs; ++r) {
-      for (std::size_t m = 0; m < methods.size(); ++m) {
-        per[m].push_back(runOnce(w, methods[m], r, limit_s, delta_fraction, rope_options));
-        all.push_back(per[m].back());
-      }
-    }
-    std::vector<double> med_cost(methods.size());
-    std::vector<double> med_cpu(methods.size());
-    std::vector<double> med_wall(methods.size());
-    std::vector<double> med_checks(methods.size());
-    std::vector<int> valid(methods.size());
-    for (std::size_t m = 0; m < methods.size(); ++m) {
-      std::vector<double> c;
-      std::vector<double> t;
-      std::vector<double> t_wall;
-      std::vector<double> n_checks;
-      for (const Run& r : per[m]) {
-        n_checks.push_back(static_cast<double>(r.validity_checks));
-        t.push_back(r.cpu_s);
-        t_wall.push_back(r.wall_s);
-        if (r.valid) {
-          c.push_back(r.cost);
-          ++valid[m];
-        }
-      }
-      med_cost[m] = median(c);
-      med_cpu[m] = median(t);
-      med_wall[m] = median(t_wall);
-      med_checks[m] = median(n_checks);
-    }
-    const auto ref = static_cast<std::size_t>(
-        std::find(methods.begin(), methods.end(), kReference) - methods.begin());
-    for (std::size_t m = 0; m < methods.size(); ++m) {
-      std::cout << std::left << std::setw(10) << w << std::setw(24) << methods[m] << std::right
-                << std::setw(6) << valid[m] << '/' << std::setw(3) << runs << std::fixed
-                << std::setprecision(4) << std::setw(13) << med_cost[m] << std::setw(12)
-                << med_cpu[m] << std::setw(12) << med_wall[m] << std::setw(12)
-                << std::setprecision(0) << med_checks[m] << std::setprecision(4);
-      if (ref < methods.size()) {
-        std::cout << std::setw(12) << med_cost[m] / med_cost[ref] << std::setw(12)
-                  << med_cpu[m] / med_cpu[ref];
-      }
-      std::cout << "\n";
-      std::cout.unsetf(std::ios::fixed);
+}
+
+// Medians of one method's runs (the cost over the valid runs only).
+struct Summary {
+  double cost = 0.0;
+  double cpu_s = 0.0;
+  double wall_s = 0.0;
+  double checks = 0.0;
+  int valid = 0;
+};
+
+Summary summarise(const std::vector<Run>& runs) {
+  std::vector<double> c;
+  std::vector<double> t;
+  std::vector<double> t_wall;
+  std::vector<double> n_checks;
+  Summary s;
+  for (const Run& r : runs) {
+    n_checks.push_back(static_cast<double>(r.validity_checks));
+    t.push_back(r.cpu_s);
+    t_wall.push_back(r.wall_s);
+    if (r.valid) {
+      c.push_back(r.cost);
+      ++s.valid;
     }
   }
-  if (!csv.empty()) {
+  s.cost = median(c);
+  s.cpu_s = median(t);
+  s.wall_s = median(t_wall);
+  s.checks = median(n_checks);
+  return s;
+}
+
+// Runs every method on world `w` (runs interleaved: run r of each method, then run r + 1),
+// prints one line per method and appends the runs to `all`.
+void benchWorld(const std::string& w, const BenchOptions& o, std::vector<Run>& all) {
+  const std::vector<std::string>& methods = o.methods;
+  std::vector<std::vector<Run>> per(methods.size());
+  for (int r = 0; r < o.runs; ++r) {
+    for (std::size_t m = 0; m < methods.size(); ++m) {
+      per[m].push_back(runOnce(w, methods[m], r, o.limit_s, o.delta_fraction, o.rope_options));
+      all.push_back(per[m].back());
+    }
+  }
+  std::vector<Summary> med;
+  for (const auto& runs : per) med.push_back(summarise(runs));
+  const auto ref = static_cast<std::size_t>(
+      std::find(methods.begin(), methods.end(), kReference) - methods.begin());
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    std::cout << std::left << std::setw(10) << w << std::setw(24) << methods[m] << std::right
+              << std::setw(6) << med[m].valid << '/' << std::setw(3) << o.runs << std::fixed
+              << std::setprecision(4) << std::setw(13) << med[m].cost << std::setw(12)
+              << med[m].cpu_s << std::setw(12) << med[m].wall_s << std::setw(12)
+              << std::setprecision(0) << med[m].checks << std::setprecision(4);
+    if (ref < methods.size()) {
+      std::cout << std::setw(12) << med[m].cost / med[ref].cost << std::setw(12)
+                << med[m].cpu_s / med[ref].cpu_s;
+    }
+    std::cout << "\n";
+    std::cout.unsetf(std::ios::fixed);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  BenchOptions o;
+  if (const auto error = parseArgs(argc, argv, o)) return usage(*error);
+  // Before any OMPL object exists: the seed takes effect only then.
+  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(o.seed));
+  std::vector<Run> all;
+  printHeader(o);
+  for (const auto& w : o.worlds) benchWorld(w, o, all);
+  if (!o.csv.empty()) {
     try {
-      writeCsv(csv, all);
+      writeCsv(o.csv, all);
     } catch (const std::exception& e) {
       std::cerr << "rope_bench_ompl: " << e.what() << "\n";
       return 1;
