@@ -34,7 +34,8 @@ if(ROPE_BUILD_SIM)
     DEPS rope::sim nlohmann_json::nlohmann_json TIMEOUT 300)
   add_dependencies(bad_input_cli_test rope_world rope_scan rope_map rope_plan rope_fly rope_mesh
     rope_scenario)
-  foreach(bench rope_bench_planner rope_bench_fly rope_bench_perception rope_bench_render)
+  foreach(bench rope_bench_planner rope_bench_fly rope_bench_perception rope_bench_render
+      rope_bench_ompl rope_ompl_demo)
     if(TARGET ${bench})
       add_dependencies(bad_input_cli_test ${bench})
     endif()

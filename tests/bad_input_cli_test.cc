@@ -322,6 +322,12 @@ TEST_F(BadInputCli, AnOutputOnDevFullFailsEveryBinary) {
     EXPECT_EQ(r.code, kExitOutput) << r.err;
   }
 
+  if (hasBinary("rope_bench_ompl")) {
+    r = run("rope_bench_ompl", "--worlds point2d --runs 2 --methods rrtrope --csv /dev/full");
+    EXPECT_EQ(r.code, kExitOutput) << r.err;
+  }
+  EXPECT_TRUE(fs::exists("/dev/full") && !fs::is_regular_file("/dev/full"));  // still a device
+
   // Standard output on a full disk: the tables and reports that go there are outputs too.
   const std::vector<std::pair<std::string, std::string>> to_stdout{
       {"rope_plan", "--map " + room() + " --start 1.5,1.5,2 --goal 8.5,1.5,2 --out " +
@@ -330,7 +336,9 @@ TEST_F(BadInputCli, AnOutputOnDevFullFailsEveryBinary) {
       {"rope_mesh", "inspect --json " + (dir_ / "room.obj").string()},
       {"rope_scenario", "check " + world},
       {"rope_bench_planner", bench_planner},
-      {"rope_bench_render", small_render}};
+      {"rope_bench_render", small_render},
+      {"rope_bench_ompl", "--worlds point2d --runs 2 --methods rrtrope"},
+      {"rope_ompl_demo", "--quiet --time 1"}};
   for (const auto& [binary, args] : to_stdout) {
     if (!hasBinary(binary)) continue;
     r = run(binary, args, "/dev/full");

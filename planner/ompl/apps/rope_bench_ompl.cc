@@ -165,9 +165,18 @@ std::vector<std::string> splitList(const std::string& s) {
   return out;
 }
 
+// Writes the CSV whole or not at all: to a temporary file next to it, checked and renamed into
+// place; a device or a FIFO (nothing to rename over) is written directly, every step checked.
 void writeCsv(const std::string& file, const std::vector<Run>& runs) {
   const std::filesystem::path target(file);
-  const std::filesystem::path tmp = target.string() + ".tmp";
+  std::error_code ec;
+  const auto st = std::filesystem::status(target, ec);
+  const bool special = std::filesystem::exists(st) && !std::filesystem::is_regular_file(st);
+  if (std::filesystem::is_directory(st)) {
+    throw std::runtime_error("--csv: '" + file + "' is a directory");
+  }
+  const std::filesystem::path tmp =
+      special ? target : std::filesystem::path(target.string() + ".tmp");
   {
     std::ofstream out(tmp);
     if (!out) throw std::runtime_error("--csv: cannot write '" + tmp.string() + "'");
@@ -179,16 +188,43 @@ void writeCsv(const std::string& file, const std::vector<Run>& runs) {
           << r.states << ',' << r.validity_checks << '\n';
     }
     out.flush();
-    if (!out) throw std::runtime_error("--csv: error while writing '" + tmp.string() + "'");
+    out.close();
+    if (!out) {
+      if (!special) std::filesystem::remove(tmp, ec);
+      throw std::runtime_error("--csv: write failed on '" + file + "'");
+    }
   }
-  std::filesystem::rename(tmp, target);
+  if (!special) {
+    std::filesystem::rename(tmp, target, ec);
+    if (ec) {
+      std::filesystem::remove(tmp, ec);
+      throw std::runtime_error("--csv: cannot rename into '" + file + "'");
+    }
+  }
 }
 
+constexpr const char* kUsage =
+    "usage: rope_bench_ompl [--worlds LIST] [--methods LIST] [--runs N] [--time-limit S] "
+    "[--seed N] [--delta-fraction F] [--rope-rounds N] [--rope-convergence R] "
+    "[--rope-full-passes 0|1] [--csv FILE]\n";
+
 int usage(const std::string& message) {
-  std::cerr << "rope_bench_ompl: " << message << "\nusage: rope_bench_ompl [--worlds LIST] "
-            << "[--methods LIST] [--runs N] [--time-limit S] [--seed N] [--delta-fraction F] "
-            << "[--rope-rounds N] [--rope-convergence R] [--rope-full-passes 0|1] [--csv FILE]\n";
+  std::cerr << "rope_bench_ompl: " << message << "\n" << kUsage;
   return 2;
+}
+
+int help() {
+  std::cout
+      << "Benchmarks rope::geometric::RRTRope against OMPL's RRTConnect + simplifyMax (and "
+         "RRTConnect + ropeShortcutPath) on OMPL's own spaces and checkers (box worlds point2d, "
+         "point3d, se2, se3): median cost, CPU time and validity over many runs.\n"
+      << kUsage
+      << "Methods: rrtrope, rrtconnect-simplifymax, rrtconnect-rope, rrtrope-noshorten, "
+         "rrtrope-wholebranch, rrtrope-wholebranch-noshorten.\n"
+         "Exit codes: 0 done; 1 a run failed; 2 bad command line; 7 an output could not be "
+         "written.\n";
+  std::cout.flush();
+  return std::cout ? 0 : 7;
 }
 
 // What the command line asks for.
@@ -207,6 +243,7 @@ struct BenchOptions {
 std::optional<std::string> parseArgs(int argc, char** argv, BenchOptions& o) {
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
+    if (a.empty() || a[0] != '-' || a.size() < 3) return "unexpected argument '" + a + "'";
     if (k + 1 >= argc) return "missing value after '" + a + "'";
     const std::string v = argv[++k];
     char* end = nullptr;
@@ -342,6 +379,9 @@ void benchWorld(const std::string& w, const BenchOptions& o, std::vector<Run>& a
 
 int main(int argc, char** argv) {
   BenchOptions o;
+  for (int k = 1; k < argc; ++k) {
+    if (std::string(argv[k]) == "--help" || std::string(argv[k]) == "-h") return help();
+  }
   if (const auto error = parseArgs(argc, argv, o)) return usage(*error);
   // Before any OMPL object exists: the seed takes effect only then.
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
@@ -353,9 +393,14 @@ int main(int argc, char** argv) {
     try {
       writeCsv(o.csv, all);
     } catch (const std::exception& e) {
-      std::cerr << "rope_bench_ompl: " << e.what() << "\n";
-      return 1;
+      std::cerr << "rope_bench_ompl: error: " << e.what() << "\n";
+      return 7;
     }
+  }
+  std::cout.flush();
+  if (!std::cout || std::fflush(stdout) != 0) {
+    std::cerr << "rope_bench_ompl: error: standard output: write failed\n";
+    return 7;
   }
   return 0;
 }

@@ -14,6 +14,7 @@
 #include <ompl/util/Console.h>
 
 #include <cstdlib>
+#include <cstdio>
 #include <iostream>
 #include <string>
 
@@ -71,6 +72,17 @@ int main(int argc, char** argv) {
   double time_s = 10.0;
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
+    if (a == "--help" || a == "-h") {
+      std::cout << "Plans a rigid body in SE(3) through a wall's gap with rope::geometric::RRTRope "
+                   "as an OMPL planner, then RRTConnect + ropeShortcutPath, in the manner of "
+                   "OMPL's demos.\nusage: rope_ompl_demo [--quiet] [--time S]\n"
+                   "  --quiet   warnings only, no path printed\n"
+                   "  --time S  planning time per planner, seconds (default 10)\n"
+                   "Exit codes: 0 both paths found and valid; 1 a path missing or invalid; 2 bad "
+                   "command line; 7 standard output could not be written.\n";
+      std::cout.flush();
+      return std::cout ? 0 : 7;
+    }
     if (a == "--quiet") {
       quiet = true;
     } else if (a == "--time" && k + 1 < argc) {
@@ -90,5 +102,10 @@ int main(int argc, char** argv) {
   ompl::msg::setLogLevel(quiet ? ompl::msg::LOG_WARN : ompl::msg::LOG_INFO);
   const bool a = planWithRrtRope(time_s, quiet);
   const bool b = ropeAfterRrtConnect(time_s, quiet);
+  std::cout.flush();
+  if (!std::cout || std::fflush(stdout) != 0) {
+    std::cerr << "rope_ompl_demo: error: standard output: write failed\n";
+    return 7;
+  }
   return a && b ? 0 : 1;
 }
