@@ -385,21 +385,9 @@ class Shortener {
 
   // ---- Taut corners (ShortenOptions::taut_corners) ----
 
-  // Whether the segment [a, b] is free with a clearance above taut_clearance_m along the walk
-  // (from either end), or, without a clearance, free by isSegmentFree.
-  bool tautLegFree(const Vec3& a, const Vec3& b, bool has_clearance) {
-    if (!has_clearance) return segmentFree(a, b);
-    const double margin = opt_.taut_clearance_m;
-    ++stats_.piece_certifications;
-    if (certifySegmentByClearance(checker_, a, b, budget_.poll, margin) == Certification::kFree) {
-      return true;
-    }
-    if (stopped()) return false;
-    ++stats_.piece_certifications;
-    return certifySegmentByClearance(checker_, b, a, budget_.poll, margin) == Certification::kFree;
-  }
-
-  // Whether corner y between a and b may be taken.
+  // Whether corner y between a and b may be taken: y keeps a clearance above taut_clearance_m
+  // and both legs are free (isSegmentFree, exact: no margin on the legs, whose clearance a walk
+  // would only sample; the pieces are certified once, when the result is spliced in).
   bool tautFeasible(const Vec3& a, const Vec3& y, const Vec3& b, bool has_clearance) {
     if (heavyTick()) return false;
     if (has_clearance && !(checker_.clearance_m(y) > opt_.taut_clearance_m)) return false;
@@ -407,77 +395,151 @@ class Shortener {
     return segmentFree(a, y) && segmentFree(y, b);
   }
 
-  // Moves corner c[k] (between c[k - 1] and c[k + 1]) to where its two legs are shortest along
-  // one direction: the pull of the legs with its component into the nearest obstacle removed (so
-  // that a corner held on an edge slides along it), else the pull itself. Along the direction
-  // the length is convex: its minimum is found by golden section (arithmetic only), then
-  // halved back towards the corner until the legs are free. Returns the gain.
-  double tautMove(std::vector<Vec3>& c, std::size_t k, bool has_clearance) {
+  // The clearance gradient at x by central differences (zero when flat or unavailable).
+  Vec3 clearanceGradient(const Vec3& x, double clr) {
+    const double h = std::clamp(0.5 * clr, 1e-7, 1e-2);
+    Vec3 n;
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 e = Vec3::Unit(i) * h;
+      n[i] = checker_.clearance_m(x + e) - checker_.clearance_m(x - e);
+    }
+    if (!n.allFinite() || n.norm() < 1e-12) return Vec3::Zero();
+    return n.normalized();
+  }
+
+  // Whether the corners c[k..m] moved by v may be taken (the corners keep the clearance, every
+  // leg from c[k - 1] to c[m + 1] is free).
+  bool tautGroupFeasible(const std::vector<Vec3>& c, std::size_t k, std::size_t m, const Vec3& v,
+                         bool has_clearance) {
+    if (k == m) return tautFeasible(c[k - 1], c[k] + v, c[k + 1], has_clearance);
+    for (std::size_t i = k; i <= m; ++i) {
+      if (heavyTick()) return false;
+      const Vec3 y = c[i] + v;
+      if (has_clearance && !(checker_.clearance_m(y) > opt_.taut_clearance_m)) return false;
+      if (!checker_.isFree(y)) return false;
+    }
+    for (std::size_t i = k - 1; i <= m; ++i) {
+      const Vec3 p = i < k ? c[i] : Vec3(c[i] + v);
+      const Vec3 q = i + 1 > m ? c[i + 1] : Vec3(c[i + 1] + v);
+      if (!segmentFree(p, q)) return false;
+    }
+    return true;
+  }
+
+  // The direction of the obstacle's edge nearest x, when x is near one: the clearance gradient
+  // at four points around x in its tangent plane (oriented by `along`) turns about the edge,
+  // and the largest cross product with the gradient at x lies along it. Zero when there is no
+  // turn (a face, or no obstacle near).
+  Vec3 edgeDirection(const Vec3& x, const Vec3& n, const Vec3& along, double clr) {
+    const Vec3 tangent = along - along.dot(n) * n;
+    if (tangent.norm() < 1e-12) return Vec3::Zero();
+    const Vec3 u = tangent.normalized();
+    const Vec3 w = n.cross(u);
+    // At two scales, so that a corner beside an edge (on a face, near its rim) finds it too.
+    // (On a convex obstacle the tangent plane keeps at least the clearance of x.)
+    Vec3 e = Vec3::Zero();
+    for (const double scale : {2.0, 16.0}) {
+      const double s = std::clamp(scale * clr, 1e-6, 1e-2);
+      for (const Vec3& step : {u, Vec3(-u), w, Vec3(-w)}) {
+        const Vec3 x2 = x + s * step;
+        const Vec3 cross = n.cross(clearanceGradient(x2, checker_.clearance_m(x2)));
+        if (cross.norm() > e.norm()) e = cross;
+      }
+      if (e.norm() > 1e-3) break;
+    }
+    return e.norm() > 1e-3 ? Vec3(e.normalized()) : Vec3::Zero();
+  }
+
+  // Moves the corners c[k..m] (one, or two joined by a short leg, which move as one: the two
+  // rims of a thin wall) rigidly to lower the length of the outer legs (to c[k - 1] and
+  // c[m + 1]), along the best of a few directions: the pull of the legs, each outer leg (the
+  // corner slides along it: always a descent direction), the pull in the tangent plane of the
+  // nearest obstacle, and the obstacle's edge (see edgeDirection). Along each the length is
+  // convex: its minimum t* is found by golden section (arithmetic only), then the largest
+  // feasible step in [0, t*] by bisection on tautGroupFeasible. Returns the gain.
+  double tautMove(std::vector<Vec3>& c, std::size_t k, std::size_t m, bool has_clearance) {
     const Vec3 a = c[k - 1];
-    const Vec3 x = c[k];
-    const Vec3 b = c[k + 1];
-    const double la = (x - a).norm();
-    const double lb = (b - x).norm();
+    const Vec3 xa = c[k];
+    const Vec3 xb = c[m];
+    const Vec3 b = c[m + 1];
+    const double la = (xa - a).norm();
+    const double lb = (b - xb).norm();
     if (la < 1e-12 || lb < 1e-12) return 0.0;
-    const Vec3 pull = -((x - a) / la + (x - b) / lb);
+    const Vec3 pull = -((xa - a) / la + (xb - b) / lb);
     if (pull.norm() < 1e-12) return 0.0;
-    std::vector<Vec3> directions;
-    if (has_clearance) {
-      const double clr = checker_.clearance_m(x);
-      const double h = std::clamp(0.5 * clr, 1e-7, 1e-2);
-      Vec3 n;
-      for (int i = 0; i < 3; ++i) {
-        const Vec3 e = Vec3::Unit(i) * h;
-        n[i] = checker_.clearance_m(x + e) - checker_.clearance_m(x - e);
-      }
-      if (n.allFinite() && n.norm() > 1e-12) {
-        n.normalize();
-        Vec3 d = pull;
-        const double into = d.dot(n);
-        if (into < 0.0) d -= into * n;
-        if (d.norm() > 1e-9 * pull.norm()) directions.push_back(d.normalized());
-      }
-    }
-    directions.push_back(pull.normalized());
     const double f0 = la + lb;
-    const auto f = [&](const Vec3& y) { return (y - a).norm() + (b - y).norm(); };
-    for (const Vec3& d : directions) {
-      // Golden section for the minimum of the (convex) length along x + t d, t in [0, T].
-      const double big_t = 0.9 * std::min(la, lb);
-      double lo = 0.0;
-      double hi = big_t;
-      constexpr double kPhi = 0.6180339887498949;
-      double t1 = hi - kPhi * (hi - lo);
-      double t2 = lo + kPhi * (hi - lo);
-      double f1 = f(x + t1 * d);
-      double f2 = f(x + t2 * d);
-      for (int it = 0; it < 60 && hi - lo > 1e-9; ++it) {
-        if (f1 < f2) {
-          hi = t2;
-          t2 = t1;
-          f2 = f1;
-          t1 = hi - kPhi * (hi - lo);
-          f1 = f(x + t1 * d);
-        } else {
-          lo = t1;
-          t1 = t2;
-          f1 = f2;
-          t2 = lo + kPhi * (hi - lo);
-          f2 = f(x + t2 * d);
+    const auto f = [&](double t, const Vec3& d) {
+      return (xa + t * d - a).norm() + (b - xb - t * d).norm();
+    };
+    double best_gain = 0.0;
+    Vec3 best = Vec3::Zero();
+    // Tries the line x + t d, t in [0, t_max]; returns whether its free minimum was feasible.
+    const auto tryLine = [&](const Vec3& d, double t_max) {
+      // The minimum of |xa + t d - a| + |b - xb - t d| over the line, in closed form: with
+      // a and b at parameters ta, tb and distances ha, hb from the line, the two legs make
+      // equal angles with it at (ta hb + tb ha) / (ha + hb). The length is convex in t, so
+      // clamping to [0, t_max] gives the minimum there.
+      const Vec3 pa = a - xa;
+      const Vec3 pb = b - xb;
+      const double ta = pa.dot(d);
+      const double tb = pb.dot(d);
+      const double ha = (pa - ta * d).norm();
+      const double hb = (pb - tb * d).norm();
+      const double t_free = ha + hb > 1e-15 ? (ta * hb + tb * ha) / (ha + hb) : std::min(ta, tb);
+      const double t_star = std::clamp(t_free, 0.0, t_max);
+      const double floor = std::max(best_gain, opt_.taut_min_move_gain_m);
+      if (f0 - f(t_star, d) <= floor) return false;
+      double t = t_star;
+      const bool free_minimum = tautGroupFeasible(c, k, m, t * d, has_clearance);
+      if (!free_minimum) {
+        // Bisection between the feasible 0 and the infeasible t*.
+        double ok = 0.0;
+        double bad = t_star;
+        for (int it = 0; it < opt_.taut_halvings && !stopped(); ++it) {
+          if (f0 - f(bad, d) <= floor || f(ok, d) - f(bad, d) <= opt_.taut_min_move_gain_m) break;
+          const double mid = 0.5 * (ok + bad);
+          if (tautGroupFeasible(c, k, m, mid * d, has_clearance)) {
+            ok = mid;
+          } else {
+            bad = mid;
+          }
         }
+        t = ok;
       }
-      double t = 0.5 * (lo + hi);
-      for (int halving = 0; halving < opt_.taut_halvings && !stopped(); ++halving, t *= 0.5) {
-        const Vec3 y = x + t * d;
-        const double gain = f0 - f(y);
-        if (gain <= opt_.taut_min_move_gain_m) break;  // halving only lowers the gain further
-        if (tautFeasible(a, y, b, has_clearance)) {
-          c[k] = y;
-          return gain;
-        }
+      const double gain = f0 - f(t, d);
+      if (t > 0.0 && gain > floor) {
+        best_gain = gain;
+        best = t * d;
+      }
+      return free_minimum;
+    };
+    // The pull first: when its minimum is free, the corner goes there.
+    if (tryLine(pull.normalized(), la + lb)) {
+      for (std::size_t i = k; i <= m; ++i) c[i] += best;
+      return best_gain;
+    }
+    // (Half way at most: a corner slid onto its neighbour would be lost, not moved.)
+    tryLine((a - xa) / la, 0.5 * la);
+    tryLine((b - xb) / lb, 0.5 * lb);
+    if (has_clearance) {
+      for (const Vec3& x : {xa, xb}) {
+        if (stopped()) break;
+        const double clr = checker_.clearance_m(x);
+        if (!(clr < 0.25 * std::min(la, lb))) continue;  // no obstacle near enough to hold it
+        const Vec3 n = clearanceGradient(x, clr);
+        if (n.norm() < 0.5) continue;
+        const Vec3 tangent = pull - pull.dot(n) * n;
+        if (tangent.norm() > 1e-9 * pull.norm()) tryLine(tangent.normalized(), la + lb);
+        Vec3 e = edgeDirection(x, n, pull, clr);
+        if (e.dot(pull) < 0.0) e = -e;
+        if (e.dot(pull) > 1e-9 * pull.norm()) tryLine(e, la + lb);
+        if (k == m) break;
       }
     }
-    return 0.0;
+    if (best_gain > 0.0) {
+      for (std::size_t i = k; i <= m; ++i) c[i] += best;
+    }
+    return best_gain;
   }
 
   // Where the leg [p, q] comes nearest to the obstacles, when that is inside the leg and well
@@ -510,10 +572,65 @@ class Shortener {
       }
     }
     const double t = 0.5 * (lo + hi);
-    const Vec3 x = p + t * (q - p);
-    const double c = checker_.clearance_m(x);
-    if (!(c < 0.5 * std::min(cp, cq)) || t < 1e-3 || t > 1.0 - 1e-3) return std::nullopt;
+    Vec3 x = p + t * (q - p);
+    double c = checker_.clearance_m(x);
+    const double from_ends = std::min(t, 1.0 - t) * (q - p).norm();
+    if (!(c < 0.5 * std::min(cp, cq)) || t < 1e-3 || t > 1.0 - 1e-3 ||
+        from_ends < 20.0 * opt_.taut_clearance_m) {
+      return std::nullopt;
+    }
+    // The new corner is pushed off the obstacle, so that it and its legs can move afterwards.
+    const auto y = pushedOff(x, true);
+    if (!y || !tautFeasible(p, *y, q, true)) return std::nullopt;
+    return y;
+  }
+
+  // x pushed off the obstacle to twice the corners' clearance, along `away` when it is not
+  // zero, else along the clearance gradient (x itself without a clearance); nullopt when that
+  // fails.
+  std::optional<Vec3> pushedOff(Vec3 x, bool has_clearance, const Vec3& away = Vec3::Zero()) {
+    if (!has_clearance) return x;
+    const double want = 2.0 * opt_.taut_clearance_m;
+    double c = checker_.clearance_m(x);
+    for (int it = 0; it < 8 && c < want; ++it) {
+      const Vec3 n = away.norm() > 0.1 ? Vec3(away.normalized())
+                                       : clearanceGradient(x, std::max(c, opt_.taut_clearance_m));
+      if (n.norm() < 0.5) break;
+      x += (want - c) * n;
+      c = checker_.clearance_m(x);
+    }
+    if (!(c > opt_.taut_clearance_m)) return std::nullopt;
     return x;
+  }
+
+  // Moves the corners c to c + s (c - prev) for the largest s of 1, 2, 4, ... 32 that keeps
+  // shortening, every moved corner keeping the clearance and every leg free; returns the gain.
+  double extrapolate(std::vector<Vec3>& c, const std::vector<Vec3>& prev, bool has_clearance) {
+    std::vector<Vec3> step(c.size());
+    for (std::size_t k = 0; k < c.size(); ++k) step[k] = c[k] - prev[k];
+    double length = pathCost_m(c);
+    const double start = length;
+    std::vector<Vec3> trial(c.size());
+    for (double s = 1.0; s <= 32.0 && !stopped(); s *= 2.0) {
+      if (heavyTick()) break;
+      for (std::size_t k = 0; k < c.size(); ++k) trial[k] = c[k] + s * step[k];
+      const double trial_length = pathCost_m(trial);
+      if (!(trial_length < length - opt_.taut_min_move_gain_m)) break;
+      bool ok = true;
+      for (std::size_t k = 1; k + 1 < c.size() && ok; ++k) {
+        if (step[k].squaredNorm() == 0.0) continue;
+        ok = checker_.isFree(trial[k]) &&
+             (!has_clearance || checker_.clearance_m(trial[k]) > opt_.taut_clearance_m);
+      }
+      for (std::size_t k = 0; k + 1 < c.size() && ok; ++k) {
+        if (step[k].squaredNorm() == 0.0 && step[k + 1].squaredNorm() == 0.0) continue;
+        ok = segmentFree(trial[k], trial[k + 1]);
+      }
+      if (!ok) break;
+      c = trial;
+      length = trial_length;
+    }
+    return start - length;
   }
 
   // Pulls the corners of the path taut (see ShortenOptions::taut_corners) and splices the
@@ -531,45 +648,119 @@ class Shortener {
     std::vector<Vec3> c;
     for (const auto k : at) c.push_back(path_[k].p);
     const std::vector<std::size_t> original = at;
+    std::vector<bool> fresh(c.size(), false);  // put at a contact, not yet moved
+    std::size_t lossy_merges_left = c.size();     // bounds the merges that cost length
     constexpr std::size_t kMoved = static_cast<std::size_t>(-1);
     const bool has_clearance = !std::isnan(checker_.clearance_m(path_[0].p));
     const double before = pathCost_m(c);
     const double tol = opt_.taut_convergence_ratio * before;
     bool inserted_last = false;
+    double length_at_insertion = std::numeric_limits<double>::infinity();
     for (std::uint32_t round = 0; round < opt_.taut_max_rounds && !stopped(); ++round) {
       double gain = 0.0;
+      bool merged = false;
+      const std::vector<Vec3> before_round = c;
       for (std::size_t k = 1; k + 1 < c.size() && !stopped(); ++k) {
         // A slight corner whose neighbours see each other goes (any in the first round).
         const double bend = (c[k] - c[k - 1]).norm() + (c[k + 1] - c[k]).norm() -
                             (c[k + 1] - c[k - 1]).norm();
-        if ((round == 0 ? bend < opt_.min_gain_m : bend < 1e-6) &&
-            tautLegFree(c[k - 1], c[k + 1], has_clearance)) {
+        // (A corner just put at a contact is straight; it stays until it has moved once.)
+        // So does one with a leg far shorter than the other, which only couples it to its
+        // neighbour (two corners on one edge): dropping a corner always shortens the path.
+        const double short_leg =
+            std::min((c[k] - c[k - 1]).norm(), (c[k + 1] - c[k]).norm());
+        if (!fresh[k] &&
+            (round == 0 ? bend < opt_.min_gain_m
+                        : (bend < 1e-6 || short_leg < 10.0 * opt_.taut_clearance_m)) &&
+            segmentFree(c[k - 1], c[k + 1])) {
           gain += bend;
           c.erase(c.begin() + static_cast<long>(k));
           at.erase(at.begin() + static_cast<long>(k));
+          fresh.erase(fresh.begin() + static_cast<long>(k));
           --k;
           continue;
         }
+        // Two corners closer than that on one edge, neither of which can go alone: one corner
+        // in their stead, at their midpoint pushed off the obstacle to twice the clearance.
+        if (!fresh[k] && round > 0 && k + 2 < c.size() &&
+            (c[k + 1] - c[k]).norm() < 10.0 * opt_.taut_clearance_m) {
+          const double old_length = (c[k] - c[k - 1]).norm() + (c[k + 1] - c[k]).norm() +
+                                    (c[k + 2] - c[k + 1]).norm();
+          // Pushed along the sum of the two corners' clearance gradients (on the two faces of
+          // an edge: its bisector).
+          Vec3 away = Vec3::Zero();
+          if (has_clearance) {
+            away = clearanceGradient(c[k], checker_.clearance_m(c[k])) +
+                   clearanceGradient(c[k + 1], checker_.clearance_m(c[k + 1]));
+          }
+          if (const auto y = pushedOff(0.5 * (c[k] + c[k + 1]), has_clearance, away)) {
+            const double new_length = (*y - c[k - 1]).norm() + (c[k + 2] - *y).norm();
+            // It may cost a little (the new corner is farther off the edge): corners only
+            // merge, so this happens a bounded number of times, and it frees them to move.
+            const bool lossy = !(new_length < old_length);
+            if ((!lossy || (lossy_merges_left > 0 &&
+                            new_length < old_length + 10.0 * opt_.taut_clearance_m)) &&
+                tautFeasible(c[k - 1], *y, c[k + 2], has_clearance)) {
+              gain += std::max(0.0, old_length - new_length);
+              if (lossy) {
+                --lossy_merges_left;
+                merged = true;
+              }
+              c[k] = *y;
+              at[k] = kMoved;
+              c.erase(c.begin() + static_cast<long>(k) + 1);
+              at.erase(at.begin() + static_cast<long>(k) + 1);
+              fresh.erase(fresh.begin() + static_cast<long>(k) + 1);
+              continue;
+            }
+          }
+        }
+        if (fresh[k]) {  // its neighbours move first
+          fresh[k] = false;
+          continue;
+        }
         if (heavyTick()) break;
-        const double g = tautMove(c, k, has_clearance);
+        const double g = tautMove(c, k, k, has_clearance);
         if (g > 0.0) {
           gain += g;
           at[k] = kMoved;
         }
       }
-      if (gain > tol) {
+      // Pairs joined by a leg shorter than both outer legs move as one: coordinate moves of
+      // either alone are held by the other (the rims of a thin wall).
+      for (std::size_t k = 1; k + 2 < c.size() && !stopped(); ++k) {
+        const double mid = (c[k + 1] - c[k]).norm();
+        if (mid >= (c[k] - c[k - 1]).norm() || mid >= (c[k + 2] - c[k + 1]).norm()) continue;
+        if (heavyTick()) break;
+        const double g = tautMove(c, k, k + 1, has_clearance);
+        if (g > 0.0) {
+          gain += g;
+          at[k] = kMoved;
+          at[k + 1] = kMoved;
+        }
+      }
+      // Coordinate moves converge linearly along a chain of corners (each held by its
+      // neighbours): the round's displacement is extrapolated, doubling while it shortens.
+      if (c.size() == before_round.size() && gain > tol) gain += extrapolate(c, before_round, has_clearance);
+      if (gain > tol || merged) {
         inserted_last = false;
         continue;
       }
       // Converged for these corners: give the legs that graze an obstacle a corner where they
       // touch it, and go on; stop when that adds nothing (or just did, to no avail).
+      // Each series of insertions must pay: the corners, converged again, must be shorter than
+      // before the last one (on a curved surface a sagging leg always has a contact).
       if (!has_clearance || !opt_.taut_contacts || inserted_last) break;
+      const double now = pathCost_m(c);
+      if (!(now < length_at_insertion - tol)) break;
+      length_at_insertion = now;
       bool inserted = false;
       for (std::size_t k = 0; k + 1 < c.size() && !stopped(); ++k) {
         if (heavyTick()) break;
         if (const auto x = legContact(c[k], c[k + 1])) {
           c.insert(c.begin() + static_cast<long>(k) + 1, *x);
           at.insert(at.begin() + static_cast<long>(k) + 1, kMoved);
+          fresh.insert(fresh.begin() + static_cast<long>(k) + 1, true);
           ++k;
           inserted = true;
         }

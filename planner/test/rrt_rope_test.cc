@@ -132,49 +132,68 @@ TEST(RrtRope, EpsilonBaselineAndUnshortenedModes) {
   EXPECT_EQ(eps.name(), "rrt-rope-eps");
 }
 
-// Issue #13, item 2, on worlds with straight edges and an exact optimum (and the sphere): the
-// optional taut-corner step never lengthens a path, keeps it certified and never goes below the
-// optimum. Prints mean and worst excess over 20 seeds without it (0), with it (1) and with it
-// and contact corners (2). The issue's bar (every seed within 0.5% at delta 0.6, 0.2% at 0.1)
-// is not met yet; see ShortenOptions::taut_corners.
-TEST(RrtRope, TautCornersNeverLengthenAndStayCertifiedOnStraightEdgeWorlds) {
-  struct Case {
-    const char* name;
-    test::Scene (*make)();
-  };
-  const Case cases[] = {{"side-gap-wall", test::sideGapWall},   {"over-under", test::overUnderWalls},
-                        {"slot", test::slotWall},               {"l-tilted", test::lCorridorTilted},
-                        {"z-corridor", test::zCorridor},        {"wall-with-hole", test::wallWithHole},
-                        {"pillar", test::pillar},               {"sphere", test::sphere}};
-  for (const Case& c : cases) {
-    const test::Scene s = c.make();
-    for (const double delta : {0.6, 0.1}) {
-      std::vector<double> off(21, 0.0);
-      for (const int taut : {0, 1, 2}) {
-        double sum = 0.0;
-        double worst = 0.0;
-        for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-          RrtRopeOptions o;
-          o.delta_m = delta;
-          o.seed = seed;
-          o.shortening.taut_corners = taut > 0;
-          o.shortening.taut_contacts = taut > 1;
-          RrtRope planner(o);
-          const PlanResult r = planner.solve(*s.world, s.start, s.goal,
-                                             TerminationCondition::afterIterations(20000));
-          ASSERT_EQ(r.status, PlannerStatus::kExact) << c.name << " seed " << seed;
-          const double excess = r.stats.cost_m / s.optimum_m - 1.0;
-          EXPECT_GE(excess, -1e-9) << c.name << " seed " << seed;  // never below the optimum
-          if (taut == 0) off[seed] = r.stats.cost_m;
-          EXPECT_LE(r.stats.cost_m, off[seed] + 1e-9) << c.name << " seed " << seed;
-          EXPECT_EQ(firstUncertifiedSegment(*s.world, r.path), -1) << c.name;
-          sum += excess;
-          worst = std::max(worst, excess);
-        }
-        std::printf("%-15s delta %.1f taut %d excess mean %7.4f%% worst %7.4f%%\n", c.name,
-                    delta, taut, 100.0 * sum / 20.0, 100.0 * worst);
-      }
-    }
+// Issue #13, item 2 (taut within a corridor), on the analytic worlds with straight edges and
+// an exact optimum: with the taut-corner step, every one of 20 seeds is within 0.5% of the
+// optimum at delta 0.6 and within 0.2% at delta 0.1 (the issue's bar), never below it, never
+// longer than without the step, and certified segment by segment. The sphere stays where it
+// was (no seed longer than without the step, within 0.1%).
+struct TautCase {
+  const char* name;
+  test::Scene (*make)();
+};
+
+PlanResult planTaut(const test::Scene& s, double delta_m, std::uint64_t seed, bool taut) {
+  RrtRopeOptions o;
+  o.delta_m = delta_m;
+  o.seed = seed;
+  o.shortening.taut_corners = taut;
+  RrtRope planner(o);
+  return planner.solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(20000));
+}
+
+void expectTautBar(const TautCase& c, double delta_m, double bar) {
+  const test::Scene s = c.make();
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const PlanResult off = planTaut(s, delta_m, seed, false);
+    const PlanResult on = planTaut(s, delta_m, seed, true);
+    ASSERT_EQ(on.status, PlannerStatus::kExact) << c.name << " seed " << seed;
+    ASSERT_EQ(off.status, PlannerStatus::kExact) << c.name << " seed " << seed;
+    const double excess = on.stats.cost_m / s.optimum_m - 1.0;
+    EXPECT_GE(excess, -1e-9) << c.name << " seed " << seed;  // never below the optimum
+    EXPECT_LE(excess, bar) << c.name << " delta " << delta_m << " seed " << seed;
+    EXPECT_LE(on.stats.cost_m, off.stats.cost_m + 1e-9) << c.name << " seed " << seed;
+    EXPECT_EQ(firstUncertifiedSegment(*s.world, on.path), -1) << c.name << " seed " << seed;
+    EXPECT_EQ(on.path.front(), s.start);
+    EXPECT_EQ(on.path.back(), s.goal);
+  }
+}
+
+constexpr TautCase kStraightEdgeWorlds[] = {
+    {"side-gap-wall", test::sideGapWall}, {"over-under", test::overUnderWalls},
+    {"slot", test::slotWall},             {"l-tilted", test::lCorridorTilted},
+    {"z-corridor", test::zCorridor},      {"wall-with-hole", test::wallWithHole},
+    {"l-corridor", test::lCorridor},      {"pillar", test::pillar}};
+
+TEST(RrtRope, TautCornersWithinHalfAPercentOfTheOptimumOnEverySeedAtDelta06) {
+  for (const TautCase& c : kStraightEdgeWorlds) expectTautBar(c, 0.6, 0.005);
+}
+
+TEST(RrtRope, TautCornersWithinAFifthOfAPercentOfTheOptimumOnEverySeedAtDelta01) {
+  for (const TautCase& c : kStraightEdgeWorlds) expectTautBar(c, 0.1, 0.002);
+}
+
+TEST(RrtRope, TautCornersLeaveTheSphereWhereItWas) {
+  for (const double delta : {0.6, 0.1}) expectTautBar({"sphere", test::sphere}, delta, 0.001);
+}
+
+TEST(RrtRope, TautCornersAreDeterministic) {
+  const test::Scene s = test::overUnderWalls();
+  for (const std::uint64_t seed : {4u, 19u}) {
+    const PlanResult a = planTaut(s, 0.6, seed, true);
+    const PlanResult b = planTaut(s, 0.6, seed, true);
+    ASSERT_EQ(a.status, PlannerStatus::kExact);
+    EXPECT_EQ(a.path, b.path);
+    EXPECT_EQ(a.stats.segment_checks, b.stats.segment_checks);
   }
 }
 

@@ -133,10 +133,10 @@ struct ShortenOptions {
   /// clearance there below half its ends') a corner at the contact, and go on.
   bool taut_contacts = true;
   std::uint32_t taut_max_rounds = 200;    ///< cap on taut rounds (>= 1)
-  double taut_convergence_ratio = 1e-7;   ///< stop once a round gains at most this share, [0, 1)
+  double taut_convergence_ratio = 1e-6;   ///< stop once a round gains at most this share, [0, 1)
   double taut_min_move_gain_m = 1e-7;     ///< a move must gain more than this (>= 0)
   double taut_clearance_m = 1e-4;         ///< a moved corner keeps this clearance (> 0)
-  int taut_halvings = 12;                 ///< halvings back from the line minimum (>= 1)
+  int taut_halvings = 20;                 ///< bisection steps towards the line minimum (>= 1)
   /// Cap on the nodes one shortening may insert (intermediate nodes of shortcuts, cut and slid
   /// corners, shifted wraps), in [1, kMaxNewNodes]. A shortcut that would go past it stops the
   /// shortening (ShortenStats::node_limit_reached) with the path as it stands, which is free:
