@@ -110,24 +110,38 @@ struct ShortenOptions {
   /// shortening takes about twice as long, so it is off by default.
   bool shift_when_converged = false;
   /// Taut corners (issue #13, item 2), after the rounds of passes and refinement (with
-  /// converge): the path is reduced to its corners, and each corner in turn moves to where its
-  /// two legs (to the neighbouring corners) are shortest along one direction: the pull of the
-  /// legs with the component into the nearest obstacle (the clearance gradient) removed, so that
-  /// a corner held on an edge slides along it, else the pull itself. The minimum along the
-  /// direction is found by golden section (arithmetic only) and halved back until both legs are
-  /// free (isSegmentFree) and the corner keeps a clearance above taut_clearance_m. Slight
-  /// corners whose neighbours see each other are dropped; with taut_contacts, a leg that grazes
-  /// an obstacle gets a corner where it touches. Rounds repeat until one gains at most
-  /// taut_convergence_ratio of the length. The changed span is resampled every delta and
-  /// spliced in only when shorter and every piece is free and certified, so it never lengthens
-  /// the path; it honours the termination condition and the node cap.
-  /// Off by default: measured (20 seeds, analytic worlds with straight edges) it lowers the mean
-  /// excess over the exact optimum in every world (e.g. slot at delta 0.6 from 0.41% to 0.12%,
-  /// side-gap wall from 1.04% to 0.74%) but leaves the worst seeds far above the issue's bar
-  /// (side-gap 1.9%, over-under 10.3% at delta 0.6): coordinate descent on the corners stalls
-  /// where a corner sits off the edge and its legs, not the corner, hold it. On the env2 map it
-  /// gained 0.007% of median cost for 6.8 times the median total time (1.36 against 0.20 ms),
-  /// on env3 nothing for 3.3 times (50.9 against 15.6 ms).
+  /// converge): the path is reduced to its corners, and in rounds each corner (and each pair
+  /// joined by a leg shorter than both outer legs: the two rims of a thin wall, which hold each
+  /// other) moves to lower the length of its two legs along the best of a few lines: the pull
+  /// of the legs; each leg (the corner slides along it); the pull in the tangent plane of the
+  /// nearest obstacle (normal: the clearance gradient); and the obstacle's edge, whose
+  /// direction is where the clearance gradient turns as the corner moves round it (the cross
+  /// product of the gradients). Along a line the length is convex and its minimum is in closed
+  /// form; when that point is not feasible, the largest feasible step towards it is found by
+  /// bisection (taut_halvings steps). Feasible: the corner keeps a clearance above
+  /// taut_clearance_m and both legs are free by the exact isSegmentFree (no margin on the legs,
+  /// which a clearance walk would only sample; such a margin made the feasibility of a leg on
+  /// a face depend on where the walk landed, and froze corners). Corners whose neighbours see
+  /// each other go when they are straight or have a leg under 10 taut_clearance_m; two corners
+  /// that close on one edge, neither of which can go alone, become one pushed off the edge.
+  /// After each round the round's displacement is extrapolated (x1, 2, 4, ... 32 while it
+  /// shortens and stays feasible): coordinate moves along a chain of corners converge only
+  /// linearly. With taut_contacts, once converged, a leg that grazes an obstacle gets a corner
+  /// where it touches (pushed off to twice the clearance), as long as each series of insertions
+  /// pays. Rounds stop when one gains at most taut_convergence_ratio of the length. The changed
+  /// span is resampled every delta and spliced in only when shorter and every piece is free and
+  /// certified (chainFree), so it never lengthens the path; it honours the termination
+  /// condition and the node cap.
+  /// Measured with RrtRope, 20 seeds, delta 0.6 / 0.1 (rrt_rope_test asserts the bar): worst
+  /// seed over the exact optimum side-gap wall 0.06% / 0.05%, over-under 0.05% / 0.05%, slot
+  /// 0.00% / 0.00%, tilted L 0.0005%, Z corridor 0.19% / 0.04%, wall with hole 0.03% / 0.04%,
+  /// pillar 0.006% / 0.001%, sphere 0.0005% (0.26% / 0.06% without the step). It costs a few
+  /// milliseconds on those worlds (mean shortening 0.1-7 ms against 0.01-0.2 ms without).
+  /// Off by default: on the lidar maps (rope_bench_planner, 50 seeds, delta 0.6) it gained
+  /// little (env2 median 0.316% above the best-known against 0.356%; env3 2.104% both) for
+  /// 25 times the median total time on env2 (5.34 against 0.22 ms) and 13 times on env3 (43.3
+  /// against 3.4 ms): the map's obstacles are rounded by the inflation, so the rope is nearly
+  /// taut already, and the clearance queries of the edge search dominate.
   bool taut_corners = false;
   /// When the corners have converged, give each leg that grazes an obstacle inside it (its
   /// clearance there below half its ends') a corner at the contact, and go on.
