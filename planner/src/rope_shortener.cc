@@ -395,6 +395,26 @@ class Shortener {
     return segmentFree(a, y) && segmentFree(y, b);
   }
 
+  // Whether the leg [p, q] is free (isSegmentFree) and, with certify_pieces and a clearance,
+  // each of the pieces it will be resampled into (every delta) is certified from its start.
+  bool tautLegFree(const Vec3& p, const Vec3& q, bool has_clearance) {
+    if (!segmentFree(p, q)) return false;
+    if (!opt_.certify_pieces || !has_clearance) return true;
+    const auto pieces = detail::piecesOf((q - p).norm(), opt_.delta_m, budget_.nodes_left + 1);
+    if (!pieces) return false;
+    const auto count = static_cast<double>(*pieces);
+    Vec3 prev = p;
+    for (std::uint64_t n = 1; n <= *pieces; ++n) {
+      const Vec3 next = n == *pieces ? q : Vec3(p + (q - p) * (static_cast<double>(n) / count));
+      ++stats_.piece_certifications;
+      if (certifySegmentByClearance(checker_, prev, next, budget_.poll) == Certification::kBlocked) {
+        return false;
+      }
+      prev = next;
+    }
+    return !stopped();
+  }
+
   // The clearance gradient at x by central differences (zero when flat or unavailable).
   Vec3 clearanceGradient(const Vec3& x, double clr) {
     const double h = std::clamp(0.5 * clr, 1e-7, 1e-2);
@@ -791,7 +811,14 @@ class Shortener {
     const std::size_t j = at[hi];
     const double old_length = len_[j] - len_[i];
     if (!(pathCost_m(span) < old_length - opt_.taut_min_move_gain_m)) return false;
-    if (!chainFree(path_[i].p, *between, path_[j].p)) return false;
+    // Every leg free (as the moves required) and each of its pieces certified by a clearance
+    // walk. Not chainFree, which also asks isSegmentFree of every piece: a planning map's
+    // isSegmentFree, a walk on a lower-bound clearance, can refuse a piece of a leg it accepts
+    // whole (on env3 it threw away nearly every result); the certified pieces are the proof
+    // that counts (and RrtRope certifies the returned path again).
+    for (std::size_t q = 0; q + 1 < span.size(); ++q) {
+      if (!tautLegFree(span[q], span[q + 1], has_clearance)) return false;
+    }
     if (!takeNodes(between->size() + 1)) return false;
     splice(i, j, *between);
     ++stats_.taut_splices;

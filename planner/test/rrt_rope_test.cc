@@ -197,5 +197,89 @@ TEST(RrtRope, TautCornersAreDeterministic) {
   }
 }
 
+// Issue #13, item 1 (escape from local minima), the cheaper alternative: restarts. On the wall
+// with a small hole by the straight line and a large one farther off, most first paths take the
+// large one and the rope cannot leave it (16 of 20 seeds 3% or more above the optimum); with 7
+// restarts (8 searches, the shortest kept) 3 of 20 are, and no seed is longer than without.
+TEST(RrtRope, RestartsEscapeTheLongerCorridor) {
+  const test::Scene s = test::twoHoleWall();
+  int far_plain = 0;
+  int far_restarts = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    RrtRopeOptions o;
+    o.delta_m = 0.6;
+    o.seed = seed;
+    RrtRope plain(o);
+    o.restarts = 7;
+    RrtRope restarts(o);
+    const auto t = TerminationCondition::afterIterations(200000);
+    const PlanResult a = plain.solve(*s.world, s.start, s.goal, t);
+    const PlanResult b = restarts.solve(*s.world, s.start, s.goal, t);
+    ASSERT_EQ(a.status, PlannerStatus::kExact);
+    ASSERT_EQ(b.status, PlannerStatus::kExact);
+    EXPECT_LE(b.stats.cost_m, a.stats.cost_m + 1e-9) << "seed " << seed;
+    EXPECT_GE(b.stats.cost_m, s.optimum_m - 1e-9) << "seed " << seed;
+    EXPECT_EQ(firstUncertifiedSegment(*s.world, b.path), -1) << "seed " << seed;
+    EXPECT_EQ(b.path.front(), s.start);
+    EXPECT_EQ(b.path.back(), s.goal);
+    EXPECT_EQ(b.stats.waypoints, b.path.size());
+    EXPECT_GE(b.stats.iterations, a.stats.iterations);
+    far_plain += a.stats.cost_m > 1.03 * s.optimum_m ? 1 : 0;
+    far_restarts += b.stats.cost_m > 1.03 * s.optimum_m ? 1 : 0;
+  }
+  EXPECT_GE(far_plain, 12);  // the world has the local minimum it is meant to have
+  EXPECT_LE(far_restarts, 4);
+}
+
+TEST(RrtRope, RestartsAreDeterministicAndTautTheKeptPath) {
+  const test::Scene s = test::twoHoleWall();
+  RrtRopeOptions o;
+  o.delta_m = 0.6;
+  o.seed = 5;
+  o.restarts = 3;
+  RrtRope a(o);
+  RrtRope b(o);
+  const auto t = TerminationCondition::afterIterations(200000);
+  const PlanResult ra = a.solve(*s.world, s.start, s.goal, t);
+  const PlanResult rb = b.solve(*s.world, s.start, s.goal, t);
+  ASSERT_EQ(ra.status, PlannerStatus::kExact);
+  EXPECT_EQ(ra.path, rb.path);
+  EXPECT_EQ(ra.stats.segment_checks, rb.stats.segment_checks);
+  ASSERT_NE(a.lastForest(), nullptr);
+  o.shortening.taut_corners = true;
+  RrtRope taut(o);
+  const PlanResult rt = taut.solve(*s.world, s.start, s.goal, t);
+  ASSERT_EQ(rt.status, PlannerStatus::kExact);
+  EXPECT_LE(rt.stats.cost_m, ra.stats.cost_m + 1e-9);
+  EXPECT_EQ(firstUncertifiedSegment(*s.world, rt.path), -1);
+}
+
+// The termination condition bounds the restarts together (the iteration count runs on): a limit
+// that the first search meets but not the 50 more returns the first one's certified path.
+TEST(RrtRope, RestartsStopAtTheConditionWithTheBestCertifiedPath) {
+  const test::Scene s = test::twoHoleWall();
+  RrtRopeOptions o;
+  o.delta_m = 0.6;
+  o.seed = 2;
+  RrtRope plain(o);
+  const PlanResult first = plain.solve(*s.world, s.start, s.goal,
+                                       TerminationCondition::afterIterations(200000));
+  ASSERT_EQ(first.status, PlannerStatus::kExact);
+  o.restarts = 50;
+  RrtRope restarts(o);
+  const std::uint64_t limit = first.stats.iterations + 3;
+  const PlanResult r =
+      restarts.solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(limit));
+  ASSERT_EQ(r.status, PlannerStatus::kExact);
+  EXPECT_LE(r.stats.iterations, limit);
+  EXPECT_LE(r.stats.cost_m, first.stats.cost_m + 1e-9);
+  EXPECT_EQ(firstUncertifiedSegment(*s.world, r.path), -1);
+  // A limit below the first search's need gives no path, as without restarts.
+  const PlanResult none = restarts.solve(*s.world, s.start, s.goal,
+                                         TerminationCondition::afterIterations(1));
+  EXPECT_EQ(none.status, PlannerStatus::kTimeout);
+  EXPECT_TRUE(none.path.empty());
+}
+
 }  // namespace
 }  // namespace rope::planner

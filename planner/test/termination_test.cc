@@ -144,6 +144,14 @@ std::vector<Named> planners() {
   };
   out.push_back({"rrt-rope", [=] { return rope(false, true, false); }});
   out.push_back({"rrt-rope-slide-shift-taut", [=] { return rope(false, true, true); }});
+  out.push_back({"rrt-rope-restarts-taut", [=] {
+                   auto o = RrtRopeOptions{};
+                   o.delta_m = 0.3;
+                   o.seed = 3;
+                   o.restarts = 3;
+                   o.shortening.taut_corners = true;
+                   return std::make_unique<RrtRope>(o);
+                 }});
   out.push_back({"rrt-rope-eps", [=] { return rope(true, true, false); }});
   out.push_back({"rrt-connect", [=] { return rope(false, false, false); }});
   out.push_back({"rrt", [] {

@@ -129,6 +129,25 @@ inline Scene zCorridor() {
   return s;
 }
 
+// Two corridors (issue #13, item 1: local minima): a wall x in [-0.1, 0.1] with a small hole
+// y in [1, 2.2], z in [-0.8, 0.8] next to the straight line and a large one y in [-5.5, -2],
+// z in [-2.5, 2.5] farther off, which the first path of RRT-Connect often takes. The optimum
+// crosses the small hole's lower edge (y = 1, z = 0); through the large one it is 5.7% longer.
+inline Scene twoHoleWall() {
+  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(-6, -6, -3), Vec3(6, 6, 3)}),
+          Vec3(-5, 0, 0), Vec3(5, 0, 0), 0.0};
+  // The wall as boxes around the two holes.
+  s.world->addBox(Vec3(-0.1, 2.2, -4), Vec3(0.1, 7, 4));      // beside the small hole
+  s.world->addBox(Vec3(-0.1, -2, -4), Vec3(0.1, 1, 4));       // between the holes
+  s.world->addBox(Vec3(-0.1, 1, -4), Vec3(0.1, 2.2, -0.8));   // under and over the small
+  s.world->addBox(Vec3(-0.1, 1, 0.8), Vec3(0.1, 2.2, 4));     //   hole
+  s.world->addBox(Vec3(-0.1, -7, -4), Vec3(0.1, -5.5, 4));    // beyond the large hole
+  s.world->addBox(Vec3(-0.1, -5.5, -4), Vec3(0.1, -2, -2.5)); // under and over the large
+  s.world->addBox(Vec3(-0.1, -5.5, 2.5), Vec3(0.1, -2, 4));   //   hole
+  s.optimum_m = 2.0 * std::hypot(4.9, 1.0) + 0.2;
+  return s;
+}
+
 // A ball of radius 1 between start and goal on a line through its centre: the shortest path is
 // two tangents and a great-circle arc.
 inline Scene sphere() {

@@ -43,6 +43,8 @@ struct Method {
   std::string planner;  // registry name
   double delta_m;
   bool anytime;
+  std::uint32_t restarts = 0;  // RrtRopeOptions::restarts (rrt-rope only)
+  bool taut = false;           // ShortenOptions::taut_corners (rrt-rope only)
 };
 
 struct Run {
@@ -192,7 +194,17 @@ std::optional<double> readBestKnown(const fs::path& file, const std::string& map
 
 rope::planner::PlanResult runOne(const WorldSetup& w, const Method& m, std::uint64_t seed,
                                  double time_limit_s, double anytime_budget_s) {
-  auto planner = rope::planner::makePlanner(m.planner, {m.delta_m, seed});
+  std::unique_ptr<rope::planner::Planner> planner;
+  if (m.planner == "rrt-rope" && (m.restarts > 0 || m.taut)) {
+    rope::planner::RrtRopeOptions o;
+    o.delta_m = m.delta_m;
+    o.seed = seed;
+    o.restarts = m.restarts;
+    o.shortening.taut_corners = m.taut;
+    planner = std::make_unique<rope::planner::RrtRope>(o, m.planner);
+  } else {
+    planner = rope::planner::makePlanner(m.planner, {m.delta_m, seed});
+  }
   const auto termination = rope::planner::TerminationCondition::afterSeconds(
       m.anytime ? anytime_budget_s : time_limit_s);
   // The return flight: from the mission's end back home.
@@ -225,6 +237,7 @@ int main(int argc, char** argv) {
   std::string best_dir = std::string(ROPE_SOURCE_DIR) + "/worlds/best_known";
   std::size_t seeds = 50;
   std::string deltas_text = "0.3,0.6,1.0";
+  std::string rope_variants_text;
   std::string peers_text =
       "ompl-rrtconnect-simplifymax,ompl-rrtconnect-shortcut,ompl-rrtconnect-rope,"
       "ompl-informedrrtstar,ompl-bitstar";
@@ -242,6 +255,10 @@ int main(int argc, char** argv) {
   app.add_option("--best-known-dir", best_dir, "directory of <world>.json best-known costs")->capture_default_str();
   app.add_option("--seeds", seeds, "seeds per method and world (1..N)")->capture_default_str();
   app.add_option("--deltas", deltas_text, "RRT-Rope delta values, metres")->capture_default_str();
+  app.add_option("--rope-variants", rope_variants_text,
+                 "more RRT-Rope settings at the first delta: R (that many restarts, "
+                 "RrtRopeOptions::restarts) or R+taut (and taut corners), comma-separated")
+      ->capture_default_str();
   app.add_option("--peers", peers_text, "other planners (see rope_plan --help); empty for none")->capture_default_str();
   app.add_option("--time-limit", time_limit_s, "deadline of each non-anytime run, seconds")->capture_default_str();
   app.add_option("--anytime-budget", anytime_budget_s, "budget of InformedRRT* and BIT*, seconds")->capture_default_str();
@@ -281,6 +298,22 @@ int main(int argc, char** argv) {
       std::ostringstream label;
       label << "rrt-rope d=" << d;
       methods.push_back({label.str(), "rrt-rope", d, false});
+    }
+    // More RRT-Rope settings at the first delta: "R" restarts (escape from local minima),
+    // "R+taut" restarts and taut corners on the kept path; "0+taut" taut corners alone.
+    for (const auto& v : splitList(rope_variants_text)) {
+      if (deltas.empty()) break;
+      const bool taut = v.size() > 5 && v.compare(v.size() - 5, 5, "+taut") == 0;
+      const std::string r = taut ? v.substr(0, v.size() - 5) : v;
+      char* end = nullptr;
+      const unsigned long n = std::strtoul(r.c_str(), &end, 10);
+      if (r.empty() || end == r.c_str() || *end != '\0' || n > 1000) {
+        throw InputError("", "--rope-variants", v, "expected R or R+taut with R in [0, 1000]");
+      }
+      std::ostringstream label;
+      label << "rrt-rope d=" << deltas.front() << " r=" << n << (taut ? " taut" : "");
+      methods.push_back({label.str(), "rrt-rope", deltas.front(), false,
+                         static_cast<std::uint32_t>(n), taut});
     }
     for (const auto& p : peers) {
       if (std::find(known.begin(), known.end(), p) == known.end()) {

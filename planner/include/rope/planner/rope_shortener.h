@@ -137,11 +137,14 @@ struct ShortenOptions {
   /// 0.00% / 0.00%, tilted L 0.0005%, Z corridor 0.19% / 0.04%, wall with hole 0.03% / 0.04%,
   /// pillar 0.006% / 0.001%, sphere 0.0005% (0.26% / 0.06% without the step). It costs a few
   /// milliseconds on those worlds (mean shortening 0.1-7 ms against 0.01-0.2 ms without).
-  /// Off by default: on the lidar maps (rope_bench_planner, 50 seeds, delta 0.6) it gained
-  /// little (env2 median 0.316% above the best-known against 0.356%; env3 2.104% both) for
-  /// 25 times the median total time on env2 (5.34 against 0.22 ms) and 13 times on env3 (43.3
-  /// against 3.4 ms): the map's obstacles are rounded by the inflation, so the rope is nearly
-  /// taut already, and the clearance queries of the edge search dominate.
+  /// The splice checks each leg whole with isSegmentFree and each of its pieces by a clearance
+  /// walk (not chainFree, whose isSegmentFree per piece refused nearly every env3 result: the
+  /// planning map's isSegmentFree can refuse a piece of a segment it accepts whole).
+  /// Off by default: on the lidar maps (rope_bench_planner, 50 seeds, delta 0.6) it lowers the
+  /// median cost (env2 0.251% above the best-known against 0.356%, env3 1.396% against 2.104%)
+  /// but costs 33 times the median total time on env2 (7.26 against 0.22 ms) and 20 times on
+  /// env3 (68.3 against 3.4 ms): the planning map's clearance and segment queries of the moves
+  /// dominate. RrtRopeOptions::restarts runs it once, on the best of the restarts.
   bool taut_corners = false;
   /// When the corners have converged, give each leg that grazes an obstacle inside it (its
   /// clearance there below half its ends') a corner at the contact, and go on.

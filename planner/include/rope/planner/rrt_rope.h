@@ -27,6 +27,19 @@ struct RrtRopeOptions {
   /// Cap on each search tree's nodes (RrtConnectOptions::max_tree_nodes); the shortening's
   /// own cap is shortening.max_new_nodes.
   std::uint64_t max_tree_nodes = 1'000'000;
+  /// Escape from local minima (issue #13, item 1): this many more independent searches after
+  /// the first, each from its own seed (derived from `seed`) and each rope-shortened and
+  /// certified, the shortest kept; the taut-corner step (shortening.taut_corners) then runs
+  /// once, on the kept one. A rope settles in the homotopy class (the corridor) of its first
+  /// path and no shortcut changes classes; independent searches sample classes in proportion
+  /// to how easily RRT-Connect finds them, so the best of n+1 misses the better class only
+  /// when every search does (on env3 about half of the seeds take the longer corridor). This
+  /// is the cheaper alternative to the paper's Section VI proposal (continuing with Informed
+  /// RRT* from the rope's trees: Petit & Lussier Desbiens, SMC 2021, Sec. VI; Gammell et al.,
+  /// IROS 2014), measured in planner/README.md. Every restart shares the termination condition
+  /// (its iteration count runs on across searches): when it fires, the best certified path so
+  /// far is returned. 0 (the default): one search, as in Algorithm 1.
+  std::uint32_t restarts = 0;
   /// @throws std::invalid_argument naming the field and value.
   void validate() const;
 };
@@ -55,6 +68,8 @@ class RrtRope final : public Planner {
   [[nodiscard]] const std::vector<Vec3>& lastRawPath() const { return last_raw_path_; }
 
  private:
+  PlanResult solveWithRestarts(const CollisionChecker& checker, const Vec3& start,
+                               const Vec3& goal, const TerminationCondition& termination);
   RrtRopeOptions options_;
   std::string name_;
   SplitMix64 rng_;
