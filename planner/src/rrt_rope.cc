@@ -130,6 +130,7 @@ PlanResult RrtRope::solveWithRestarts(const CollisionChecker& checker, const Vec
     last_status = PlannerStatus::kExact;
     best = std::move(path);
     best_cost = pathCost_m(best);
+    result.stats.cost_over_time.push_back({detail::secondsSince(t0), best_cost});
     last_forest_ = std::move(forest);
   }
   if (best.empty()) {
@@ -148,6 +149,7 @@ PlanResult RrtRope::solveWithRestarts(const CollisionChecker& checker, const Vec
     if (pathCost_m(taut) < best_cost &&
         (!options_.certify || certifyPathRepairing(checker, taut, poll))) {
       best = std::move(taut);
+      result.stats.cost_over_time.push_back({detail::secondsSince(t0), pathCost_m(best)});
     }
   }
   result.status = PlannerStatus::kExact;

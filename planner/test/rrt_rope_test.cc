@@ -252,6 +252,15 @@ TEST(RrtRope, RestartsAreDeterministicAndTautTheKeptPath) {
   ASSERT_EQ(rt.status, PlannerStatus::kExact);
   EXPECT_LE(rt.stats.cost_m, ra.stats.cost_m + 1e-9);
   EXPECT_EQ(firstUncertifiedSegment(*s.world, rt.path), -1);
+  // The best cost over time: one point per improvement, falling, ending at the returned cost.
+  for (const PlanResult* r : {&ra, &rt}) {
+    ASSERT_FALSE(r->stats.cost_over_time.empty());
+    for (std::size_t k = 1; k < r->stats.cost_over_time.size(); ++k) {
+      EXPECT_LT(r->stats.cost_over_time[k].cost_m, r->stats.cost_over_time[k - 1].cost_m);
+      EXPECT_GE(r->stats.cost_over_time[k].t_s, r->stats.cost_over_time[k - 1].t_s);
+    }
+    EXPECT_DOUBLE_EQ(r->stats.cost_over_time.back().cost_m, r->stats.cost_m);
+  }
 }
 
 // The termination condition bounds the restarts together (the iteration count runs on): a limit

@@ -244,6 +244,7 @@ int main(int argc, char** argv) {
   double time_limit_s = 5.0;
   double anytime_budget_s = 1.0;
   std::string csv_path;
+  std::string anytime_csv_path;
   bool update_best = false;
   std::size_t long_runs = 0;
   double long_budget_s = 30.0;
@@ -263,6 +264,9 @@ int main(int argc, char** argv) {
   app.add_option("--time-limit", time_limit_s, "deadline of each non-anytime run, seconds")->capture_default_str();
   app.add_option("--anytime-budget", anytime_budget_s, "budget of InformedRRT* and BIT*, seconds")->capture_default_str();
   app.add_option("--csv", csv_path, "write one line per run here");
+  app.add_option("--anytime-csv", anytime_csv_path,
+                 "write the best cost over time here: world,method,seed,t_s,cost_m, one line per "
+                 "improvement (RRT-Rope with restarts)");
   app.add_flag("--update-best-known", update_best,
                "lower BEST_KNOWN_DIR/<world>.json to the best cost of this run");
   app.add_option("--long-runs", long_runs, "extra InformedRRT* runs per world for the best-known")->capture_default_str();
@@ -275,6 +279,10 @@ int main(int argc, char** argv) {
     // An earlier run's CSV goes first: a run that fails leaves none.
     if (!csv_path.empty()) {
       removeStaleOutputs(fs::path(csv_path).parent_path(), {fs::path(csv_path).filename().c_str()});
+    }
+    if (!anytime_csv_path.empty()) {
+      removeStaleOutputs(fs::path(anytime_csv_path).parent_path(),
+                         {fs::path(anytime_csv_path).filename().c_str()});
     }
     checkUnsignedFlag(app, "--seeds", 1'000'000);
     checkUnsignedFlag(app, "--long-runs", 1'000'000);
@@ -335,6 +343,12 @@ int main(int argc, char** argv) {
       csv << std::setprecision(10);
     }
 
+    std::optional<AtomicFile> anytime_file;
+    if (!anytime_csv_path.empty()) {
+      anytime_file.emplace(anytime_csv_path);
+      anytime_file->stream() << "world,method,seed,t_s,cost_m\n" << std::setprecision(10);
+    }
+
     std::vector<Run> runs;
     std::map<std::string, double> best_cost;
     std::map<std::string, std::string> best_how;
@@ -380,6 +394,12 @@ int main(int argc, char** argv) {
                   << s.waypoints_found << "," << s.waypoints << "," << s.nodes_a_found << ","
                   << s.nodes_b_found << "," << s.nodes_a << "," << s.nodes_b << "," << s.shortcuts
                   << "," << s.shorten_passes << "\n";
+            }
+            if (anytime_file && r.status == PlannerStatus::kExact) {
+              for (const auto& p : s.cost_over_time) {
+                anytime_file->stream() << name << "," << m.label << "," << seed << "," << p.t_s
+                                       << "," << p.cost_m << "\n";
+              }
             }
             progress.update(++done, name + " " + m.label);
           }
@@ -500,6 +520,7 @@ int main(int argc, char** argv) {
                 << ", segment checks ~ length^" << logLogSlope(len, seg) << "\n";
     }
     if (csv_file) csv_file->commit();
+    if (anytime_file) anytime_file->commit();
     return int{kExitOk};
   });
 }

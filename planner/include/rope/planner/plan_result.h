@@ -28,6 +28,13 @@ enum class [[nodiscard]] PlannerStatus {
 [[nodiscard]] double pathCost_m(const std::vector<Vec3>& waypoints);
 
 /// Counters of one planning query.
+/// One point of a planner's best cost over time: the cost of the certified path it holds from
+/// `t_s` seconds after its search began.
+struct CostAtTime {
+  double t_s = 0.0;
+  double cost_m = 0.0;
+};
+
 struct PlannerStats {
   std::uint64_t iterations = 0;      ///< search iterations (one random sample each)
   std::uint64_t samples = 0;         ///< random samples drawn
@@ -48,6 +55,9 @@ struct PlannerStats {
   double shorten_s = 0.0;            ///< wall-clock time to shorten it (and certify it)
   bool node_limit_reached = false;   ///< a node cap (max_tree_nodes, max_new_nodes) stopped it
   bool stopped_shortening = false;   ///< the termination condition cut the shortening short
+  /// The best certified cost over time, one point per improvement (anytime planners; RRT-Rope
+  /// with restarts: each kept restart and the taut step). Empty when not recorded.
+  std::vector<CostAtTime> cost_over_time;
 };
 
 /// A planner's answer. `path` is empty unless status is kExact.
