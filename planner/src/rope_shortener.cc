@@ -474,9 +474,10 @@ class Shortener {
   // rims of a thin wall) rigidly to lower the length of the outer legs (to c[k - 1] and
   // c[m + 1]), along the best of a few directions: the pull of the legs, each outer leg (the
   // corner slides along it: always a descent direction), the pull in the tangent plane of the
-  // nearest obstacle, and the obstacle's edge (see edgeDirection). Along each the length is
-  // convex: its minimum t* is found by golden section (arithmetic only), then the largest
-  // feasible step in [0, t*] by bisection on tautGroupFeasible. Returns the gain.
+  // nearest obstacle, and the obstacle's edge (see edgeDirection); the pull alone when its
+  // minimum is feasible. Along each the length is convex: its minimum t* is in closed form, then
+  // the largest feasible step in [0, t*] is found by bisection on tautGroupFeasible. Returns the
+  // gain.
   double tautMove(std::vector<Vec3>& c, std::size_t k, std::size_t m, bool has_clearance) {
     const Vec3 a = c[k - 1];
     const Vec3 xa = c[k];
