@@ -5,7 +5,7 @@ if(ROPE_BUILD_SIM)
   # rope_fly on a small analytic room: the happy path and every bad-input case, through the binary.
   rope_add_test(fly_cli_test SOURCES fly_cli_test.cc DEPS rope::sim nlohmann_json::nlohmann_json
     TIMEOUT 300)
-  add_dependencies(fly_cli_test rope_fly)
+  add_dependencies(fly_cli_test rope_fly rope_scenario)
   if(ROPE_BUILD_BENCHMARKS)
     add_dependencies(fly_cli_test rope_bench_fly)
     target_compile_definitions(fly_cli_test PRIVATE ROPE_HAVE_BENCH_FLY=1)

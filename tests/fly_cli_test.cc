@@ -267,3 +267,32 @@ TEST_F(FlyCli, SoakShardsMerge) {
 }
 
 }  // namespace
+
+namespace {
+
+// rope_scenario propose on an inside-out mesh (faces towards the rock, as many published meshes
+// are) with mesh-option and region flags: the proposed scenario carries them, and passes check.
+TEST_F(FlyCli, ProposeTakesMeshOptionsAndRegion) {
+  std::ofstream obj(dir_ / "inside_out.obj");
+  int base = 1;
+  writeBox(obj, base, {0, 0, 0}, {12, 8, 4}, false);
+  obj.close();
+  const std::string out = (dir_ / "proposed.yaml").string();
+  const FlyResult r = runBinary("rope_scenario", "propose " + (dir_ / "inside_out.obj").string() +
+                                                     " --flip-winding auto --ceiling-z 3.5 "
+                                                     "--radius 0.2 --margin 0.15 --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const std::string yaml = slurp(out);
+  EXPECT_NE(yaml.find("mesh_options:\n  flip_winding: auto\n"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("region:\n  ceiling_z: 3.5\n"), std::string::npos) << yaml;
+  const FlyResult check = runBinary("rope_scenario", "check " + out);
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+  // The same mesh without the flags is a proposal too (rope's free space is |w| > 1/2), but it
+  // carries no mesh options.
+  const FlyResult plain = runBinary("rope_scenario", "propose " + (dir_ / "inside_out.obj").string() +
+                                                         " --out " + out);
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_EQ(slurp(out).find("mesh_options:"), std::string::npos);
+}
+
+}  // namespace

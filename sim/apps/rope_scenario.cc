@@ -1,6 +1,7 @@
 // rope_scenario: helpers for writing scenario files. `check` lists every problem of a scenario's
 // points and route against its mesh at once; `propose` writes a scenario for a mesh (home,
 // mission_end and an exploration route in its largest free region) for the user to edit.
+#include "mesh_flags.h"
 #include "rope/sim/atomic_file.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/errors.h"
@@ -89,9 +90,44 @@ int runCheck(const std::string& file, bool json) {
   return check.ok() ? int{kExitOk} : int{kExitBadInput};
 }
 
+// The scenario's mesh_options: and region: blocks, for the options that differ from the defaults.
+std::string meshBlocks(const Scenario& s) {
+  std::ostringstream y;
+  y << std::defaultfloat << std::setprecision(9);
+  const MeshOptions& o = s.mesh_options;
+  const MeshOptions d;
+  if (!o.identity() || o.encloses != d.encloses) {
+    y << "mesh_options:\n";
+    if (o.up_axis != d.up_axis) y << "  up_axis: " << toString(o.up_axis) << "\n";
+    if (o.flip_winding != d.flip_winding) {
+      y << "  flip_winding: " << toString(o.flip_winding) << "\n";
+    }
+    if (o.scale != d.scale) y << "  scale: " << o.scale << "\n";
+    if (o.min_component_triangles != d.min_component_triangles) {
+      y << "  min_component_triangles: " << o.min_component_triangles << "\n";
+    }
+    if (o.encloses != d.encloses) y << "  encloses: " << toString(o.encloses) << "\n";
+  }
+  if (s.region) {
+    const Eigen::AlignedBox3d& b = *s.region;
+    const bool xy_open = !b.min().head<2>().allFinite() && !b.max().head<2>().allFinite();
+    y << "region:\n";
+    if (b.min().allFinite() && b.max().allFinite()) {
+      y << "  min: " << vec(b.min()) << "\n  max: " << vec(b.max()) << "\n";
+    } else if (xy_open) {
+      if (std::isfinite(b.min().z())) y << "  floor_z: " << b.min().z() << "\n";
+      if (std::isfinite(b.max().z())) y << "  ceiling_z: " << b.max().z() << "\n";
+    } else {
+      throw InputError("", "--region-min", "",
+                       "a proposed region needs both corners (or only --floor-z / --ceiling-z)");
+    }
+  }
+  return y.str();
+}
+
 void writeScenario(const std::string& out, const std::string& mesh_path,
                    const MissionProposal& m, double radius_m, double margin_m,
-                   double resolution_m) {
+                   double resolution_m, const std::string& mesh_blocks) {
   const fs::path out_abs = fs::absolute(out).lexically_normal();
   const fs::path mesh_rel =
       fs::absolute(mesh_path).lexically_normal().lexically_relative(out_abs.parent_path());
@@ -103,7 +139,7 @@ void writeScenario(const std::string& out, const std::string& mesh_path,
     << " m) as home and mission_end, and a route between them (" << m.route_length_m
     << " m). Edit freely;\n# `rope_scenario check` lists every problem of the points and the route.\n";
   for (const auto& w : m.warnings) y << "# warning: " << w << "\n";
-  y << "mesh: " << mesh_rel.string() << "\n"
+  y << "mesh: " << mesh_rel.string() << "\n" << mesh_blocks
     << "home: " << vec(m.home) << "\n"
     << "mission_end: " << vec(m.mission_end) << "\n";
   if (!m.route.empty()) {
@@ -122,7 +158,7 @@ void writeScenario(const std::string& out, const std::string& mesh_path,
 }
 
 int runPropose(const std::string& mesh_path, const std::string& out, ProposalOptions options,
-               double radius_m, double margin_m, double resolution_m) {
+               double radius_m, double margin_m, double resolution_m, const MeshFlags& flags) {
   for (const auto& [v, flag] : {std::pair{radius_m, "--radius"}, std::pair{resolution_m,
                                                                             "--resolution"}}) {
     if (!std::isfinite(v) || v <= 0.0) {
@@ -133,7 +169,13 @@ int runPropose(const std::string& mesh_path, const std::string& out, ProposalOpt
     throw InputError("", "--margin", std::to_string(margin_m), "must be >= 0 and finite");
   }
   options.clearance_m = radius_m + margin_m;
-  const MeshWorld world = MeshWorld::load(mesh_path);
+  // The mesh as a scenario would load it, with the mesh option and region flags.
+  Scenario scenario;
+  scenario.mesh = fs::absolute(mesh_path).lexically_normal().string();
+  flags.apply(scenario);
+  MeshOptionsReport report;
+  const MeshWorld world = loadScenarioWorld(scenario, &report);
+  for (const auto& w : report.warnings) std::cout << "warning: " << w << "\n";
   MissionProposal m;
   {
     Progress progress("rope_scenario propose", 1.0);
@@ -141,7 +183,7 @@ int runPropose(const std::string& mesh_path, const std::string& out, ProposalOpt
     m = proposeMission(world, options);
     progress.update(1.0);
   }
-  writeScenario(out, mesh_path, m, radius_m, margin_m, resolution_m);
+  writeScenario(out, mesh_path, m, radius_m, margin_m, resolution_m, meshBlocks(scenario));
   std::cout << "wrote " << out << "\nhome: " << vec(m.home) << "\nmission_end: "
             << vec(m.mission_end) << "\nroute: " << m.route.size() << " waypoints, "
             << m.route_length_m << " m\nregion: " << m.component_cells << " cells of " << m.cell_m
@@ -186,10 +228,12 @@ int main(int argc, char** argv) {
   propose->add_option("--extra-clearance", options.extra_clearance_m,
                       "room kept beyond radius + margin by the proposed points and legs, metres")
       ->capture_default_str();
+  MeshFlags mesh_flags;
+  mesh_flags.add(*propose);
   CLI11_PARSE(app, argc, argv);
 
   return runMain("rope_scenario", [&]() {
     if (check->parsed()) return runCheck(file, json);
-    return runPropose(mesh, out, options, radius_m, margin_m, resolution_m);
+    return runPropose(mesh, out, options, radius_m, margin_m, resolution_m, mesh_flags);
   });
 }
