@@ -67,9 +67,28 @@ void ShortenOptions::validate() const {
   }
 }
 
+ShortenOptions ShortenOptions::paperExact(double delta_m) {
+  ShortenOptions o;
+  o.delta_m = delta_m;
+  o.converge = false;
+  o.max_passes = 1;
+  o.min_gain_m = 0.0;
+  o.refine_corners = false;
+  o.slide_corners = false;
+  o.shift_wraps_m = 0.0;
+  o.shift_when_converged = false;
+  o.taut_corners = false;
+  o.restart_after_shortcut = true;
+  return o;
+}
+
 namespace {
 
 constexpr std::int8_t kNoTree = -1;
+// A subpath whose length exceeds its chord by at most this share of itself is straight (the
+// paper's bypass, with a rounding margin; see ShortenOptions::paperExact). Far below any
+// min_gain_m > 0 on paths shorter than a million kilometres, so it only matters at 0.
+constexpr double kStraightRatio = 1e-9;
 
 struct Elem {
   Vec3 p;
@@ -295,21 +314,26 @@ class Shortener {
 
   // One pass of Algorithm 1's loop: for each i from the start, the farthest j that is visible
   // and shortens the path. Returns whether any shortcut was applied.
+  // With restart_after_shortcut, the scan starts again at i = 0 after each shortcut (line 16).
   bool ropePass() {
     bool improved = false;
-    for (std::size_t i = 0; i + 2 < path_.size() && !stopped(); ++i) {
+    for (std::size_t i = 0; i + 2 < path_.size() && !stopped();) {
+      bool cut = false;
       for (std::size_t j = path_.size() - 1; j >= i + 2; --j) {
         if (tick()) return improved;
         const double dist = (path_[j].p - path_[i].p).norm();
         // The gain is non-decreasing in j (triangle inequality): once the subpath from i is
         // straight up to j, it is straight for every nearer j too.
-        if (len_[j] - len_[i] - dist <= opt_.min_gain_m) break;
+        const double sub = len_[j] - len_[i];
+        if (sub - dist <= std::max(opt_.min_gain_m, kStraightRatio * sub)) break;
         if (!shortcutFree(path_[i], path_[j], between_)) continue;
         const std::vector<Vec3> between = between_;
         splice(i, j, between);
         improved = true;
+        cut = true;
         break;
       }
+      i = cut && opt_.restart_after_shortcut ? 0 : i + 1;
     }
     return improved;
   }

@@ -14,6 +14,16 @@ void RrtRopeOptions::validate() const {
   s.validate();
 }
 
+RrtRopeOptions RrtRopeOptions::paper(double delta_m, std::uint64_t seed) {
+  RrtRopeOptions o;
+  o.delta_m = delta_m;
+  o.epsilon_m = delta_m;
+  o.seed = seed;
+  o.restarts = 0;
+  o.shortening = ShortenOptions::paperExact(delta_m);
+  return o;
+}
+
 RrtRope::RrtRope(RrtRopeOptions options, std::string name)
     : options_(options), name_(std::move(name)), rng_(options.seed) {
   options_.validate();

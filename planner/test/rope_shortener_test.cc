@@ -1,14 +1,20 @@
 #include "rope/planner/rope_shortener.h"
 
 #include "rope/planner/analytic_world.h"
+#include "rope/planner/certify.h"
 #include "rope/planner/plan_result.h"
+#include "rope/planner/rng.h"
+#include "rope/planner/rrt_connect.h"
+#include "rope/planner/rrt_rope.h"
 #include "test_worlds.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace rope::planner {
 namespace {
@@ -161,6 +167,162 @@ TEST(ShortenOptions, RejectsBadValues) {
   EXPECT_THROW((void)shortenPath(*s.world, p, o), std::invalid_argument);
   o.convergence_ratio = std::nan("");
   EXPECT_THROW((void)shortenPath(*s.world, p, o), std::invalid_argument);
+}
+
+// ---- The paper-exact preset (issue #11, item 5) against a literal reference --------------------
+
+// Algorithms 1-2 of Petit & Lussier Desbiens (SMC 2021) written out plainly on a path (the
+// "simplified version on a given path" of Sec. III-B), sharing no code with the shortener: i
+// runs from the start; for each i, j runs from the last node back to i + 1; the first j whose
+// segment is free ends the search for this i (line 17); if it also lowers the cost (Algorithm 2:
+// dist + cost(q_i) < cost(q_j), costs along the path from the start) and the subpath is not
+// already straight (the text's bypass, with a 1e-9 rounding margin), the subpath is replaced by
+// intermediate nodes every delta at most and i restarts at 0 (line 16).
+std::vector<Vec3> referenceAlgorithm1(const CollisionChecker& checker, std::vector<Vec3> tau,
+                                      double delta_m) {
+  const auto costs = [](const std::vector<Vec3>& t) {
+    std::vector<double> c(t.size(), 0.0);
+    for (std::size_t k = 1; k < t.size(); ++k) c[k] = c[k - 1] + (t[k] - t[k - 1]).norm();
+    return c;
+  };
+  std::vector<double> cost = costs(tau);
+  for (long i = 0; i < static_cast<long>(tau.size()); ++i) {
+    for (long j = static_cast<long>(tau.size()) - 1; j >= i + 1; --j) {
+      const Vec3 qi = tau[static_cast<std::size_t>(i)];
+      const Vec3 qj = tau[static_cast<std::size_t>(j)];
+      if (!checker.isSegmentFree(qi, qj)) continue;
+      const double dist = (qj - qi).norm();
+      const double ci = cost[static_cast<std::size_t>(i)];
+      const double cj = cost[static_cast<std::size_t>(j)];
+      const bool straight = (cj - ci) - dist <= 1e-9 * (cj - ci);
+      if (!straight && dist + ci < cj) {
+        const long n = std::max(1L, static_cast<long>(std::ceil(dist / delta_m)));
+        std::vector<Vec3> next(tau.begin(), tau.begin() + i + 1);
+        for (long k = 1; k < n; ++k) {
+          next.push_back(qi + (qj - qi) * (static_cast<double>(k) / static_cast<double>(n)));
+        }
+        next.insert(next.end(), tau.begin() + j, tau.end());
+        tau = next;
+        cost = costs(tau);
+        i = -1;
+      }
+      break;
+    }
+  }
+  return tau;
+}
+
+void expectSameNodes(const std::vector<Vec3>& got, const std::vector<Vec3>& want,
+                     const std::string& what) {
+  ASSERT_EQ(got.size(), want.size()) << what;
+  for (std::size_t k = 0; k < got.size(); ++k) {
+    EXPECT_LE((got[k] - want[k]).cwiseAbs().maxCoeff(), 1e-12) << what << ", node " << k;
+  }
+}
+
+struct NamedScene {
+  const char* name;
+  std::function<test::Scene()> make;
+};
+
+std::vector<NamedScene> paperScenes() {
+  return {{"emptyBox", test::emptyBox},       {"wallWithHole", test::wallWithHole},
+          {"lCorridor", test::lCorridor},     {"pillar", test::pillar},
+          {"sideGapWall", test::sideGapWall}, {"overUnderWalls", test::overUnderWalls},
+          {"zCorridor", test::zCorridor},     {"twoHoleWall", test::twoHoleWall},
+          {"sphere", test::sphere}};
+}
+
+TEST(PaperExact, PresetTurnsEveryDepartureOff) {
+  const ShortenOptions o = ShortenOptions::paperExact(0.4);
+  EXPECT_EQ(o.delta_m, 0.4);
+  EXPECT_TRUE(o.restart_after_shortcut);
+  EXPECT_FALSE(o.converge);
+  EXPECT_EQ(o.min_gain_m, 0.0);
+  EXPECT_FALSE(o.refine_corners);
+  EXPECT_FALSE(o.slide_corners);
+  EXPECT_EQ(o.shift_wraps_m, 0.0);
+  EXPECT_FALSE(o.taut_corners);
+  o.validate();
+  const ShortenOptions d;
+  EXPECT_FALSE(d.restart_after_shortcut);  // the default is unchanged
+  const RrtRopeOptions r = RrtRopeOptions::paper(0.4, 7);
+  EXPECT_EQ(r.delta_m, 0.4);
+  EXPECT_EQ(r.seed, 7u);
+  EXPECT_EQ(r.restarts, 0u);
+  EXPECT_TRUE(r.shortening.restart_after_shortcut);
+  r.validate();
+}
+
+TEST(PaperExact, PathFormMatchesTheReferenceNodeForNode) {
+  const test::Scene s = test::pillar();
+  const std::vector<Vec3> detour{s.start, Vec3(-5, 5, 2.5), Vec3(0, 5, 0.5), Vec3(5, 5, 2.5),
+                                 Vec3(4, -3, 1), s.goal};
+  for (const double delta : {0.1, 0.3, 0.8}) {
+    std::vector<Vec3> sampled{detour.front()};  // the detour with nodes every delta, as a search
+    for (std::size_t k = 0; k + 1 < detour.size(); ++k) {
+      const double d = (detour[k + 1] - detour[k]).norm();
+      const long n = std::max(1L, static_cast<long>(std::ceil(d / delta)));
+      for (long m = 1; m <= n; ++m) {
+        sampled.push_back(detour[k] + (detour[k + 1] - detour[k]) *
+                                          (static_cast<double>(m) / static_cast<double>(n)));
+      }
+    }
+    ShortenStats stats;
+    const auto got = shortenPath(*s.world, sampled, ShortenOptions::paperExact(delta), &stats);
+    const auto want = referenceAlgorithm1(*s.world, sampled, delta);
+    expectSameNodes(got, want, "pillar detour, delta " + std::to_string(delta));
+    EXPECT_GT(stats.shortcuts, 0u);
+    EXPECT_EQ(stats.passes, 1u);
+    EXPECT_LT(pathCost_m(got), pathCost_m(sampled));
+  }
+}
+
+// On the trees of a real search: the preset's shortenTrees against the reference on the same
+// raw path, several worlds, seeds and deltas; then RrtRope with RrtRopeOptions::paper returns
+// that same path, certified, and again on a second run.
+TEST(PaperExact, TreeFormMatchesTheReferenceNodeForNode) {
+  int compared = 0;
+  int shortened = 0;
+  for (const auto& named : paperScenes()) {
+    for (const double delta : {0.25, 0.6, 1.1}) {
+      for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+        const test::Scene s = named.make();
+        const std::string what = std::string(named.name) + ", delta " + std::to_string(delta) +
+                                 ", seed " + std::to_string(seed);
+        RrtRope planner(RrtRopeOptions::paper(delta, seed));
+        const PlanResult r =
+            planner.solve(*s.world, s.start, s.goal, TerminationCondition::afterSeconds(30.0));
+        ASSERT_EQ(r.status, PlannerStatus::kExact) << what;
+        const std::vector<Vec3> raw = planner.lastRawPath();
+        const auto want = referenceAlgorithm1(*s.world, raw, delta);
+        expectSameNodes(r.path, want, what);
+        EXPECT_EQ(firstUncertifiedSegment(*s.world, r.path), -1) << what;
+        EXPECT_LE(pathCost_m(r.path), pathCost_m(raw) + 1e-12) << what;
+        // The same search by hand, shortened on its trees by the preset.
+        Forest forest(s.start, s.goal);
+        SplitMix64 rng(seed);
+        PlannerStats stats;
+        RrtConnectOptions search;
+        search.delta_m = delta;
+        ASSERT_EQ(growRrtConnect(*s.world, search, TerminationCondition::never(), rng, forest,
+                                 stats),
+                  PlannerStatus::kExact)
+            << what;
+        expectSameNodes(rawPath(forest), raw, what + " (raw path)");
+        const auto trees = shortenTrees(*s.world, forest, ShortenOptions::paperExact(delta));
+        expectSameNodes(trees, want, what + " (shortenTrees)");
+        // Deterministic: a second solve gives the same nodes.
+        const PlanResult again =
+            planner.solve(*s.world, s.start, s.goal, TerminationCondition::afterSeconds(30.0));
+        expectSameNodes(again.path, r.path, what + " (second run)");
+        ++compared;
+        if (want.size() != raw.size() || pathCost_m(want) < pathCost_m(raw)) ++shortened;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 9 * 3 * 4);
+  EXPECT_GT(shortened, compared / 2);  // the comparisons are not all trivial
 }
 
 }  // namespace

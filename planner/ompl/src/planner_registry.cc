@@ -13,6 +13,7 @@ namespace rope::planner {
 
 std::vector<std::string> plannerNames() {
   return {"rrt-rope",
+          "rrt-rope-paper",
           "rrt-rope-eps",
           "rrt-connect",
           "rrt-connect-eps",
@@ -50,6 +51,9 @@ std::unique_ptr<Planner> makePlanner(const std::string& name, const PlannerConfi
   o.seed = config.seed;
   o.epsilon_m = config.delta_m;
   if (name == "rrt-rope") return std::make_unique<RrtRope>(o, name);
+  if (name == "rrt-rope-paper") {
+    return std::make_unique<RrtRope>(RrtRopeOptions::paper(config.delta_m, config.seed), name);
+  }
   if (name == "rrt-rope-eps") {
     o.use_epsilon = true;
     return std::make_unique<RrtRope>(o, name);

@@ -23,7 +23,7 @@
 ///   The literal inside-B test of line 2 (dist + cost(q_i) < cost(q_j)) would compare costs
 ///   measured from different ends and is not used.
 /// - Line 16 restarts from i = 0 after every shortcut, which costs O(m^2) checks per shortcut.
-///   Here the scan continues at i + 1 (as the paper's text says), and whole passes are repeated
+///   Here (unless options.restart_after_shortcut) the scan continues at i + 1 (as the paper's text says), and whole passes are repeated
 ///   (options.converge) in rounds: options.max_passes passes in a row (1 by default), then corner
 ///   refinement (below), and again while a round gains more than options.convergence_ratio of
 ///   the cost. Blocked pairs are remembered (node positions never move), so a later pass
@@ -154,6 +154,11 @@ struct ShortenOptions {
   double taut_min_move_gain_m = 1e-7;     ///< a move must gain more than this (>= 0)
   double taut_clearance_m = 1e-4;         ///< a moved corner keeps this clearance (> 0)
   int taut_halvings = 20;                 ///< bisection steps towards the line minimum (>= 1)
+  /// Algorithm 1, line 16: after every shortcut the scan starts again at i = 0 (the paper's
+  /// pseudo-code) instead of going on at i + 1 (its text, and the default). On its own it makes
+  /// one pass a full convergence, at O(m^2) candidate pairs per shortcut (blocked pairs are
+  /// answered from memory). On in paperExact().
+  bool restart_after_shortcut = false;
   /// Cap on the nodes one shortening may insert (intermediate nodes of shortcuts, cut and slid
   /// corners, shifted wraps), in [1, kMaxNewNodes]. A shortcut that would go past it stops the
   /// shortening (ShortenStats::node_limit_reached) with the path as it stands, which is free:
@@ -162,6 +167,21 @@ struct ShortenOptions {
   std::uint64_t max_new_nodes = 1'000'000;
   /// @throws std::invalid_argument naming the field and value on a bad value.
   void validate() const;
+
+  /// Algorithms 1-2 as published (planner `rrt-rope-paper`): every departure listed in the file
+  /// comment off. For each i from the start, j runs from the goal end back to i + 2; the first
+  /// j whose subpath is not straight and whose segment is free, with dist(q_i, q_j) strictly
+  /// below the subpath's length (no minimum gain: min_gain_m = 0), is shortcut with
+  /// intermediate nodes every delta at most, and the scan restarts at i = 0
+  /// (restart_after_shortcut); it ends when a whole scan finds no shortcut. No repeated passes
+  /// (converge off), no corner refinement, no wrap shifts, no taut corners. Kept, because they
+  /// change no result on an exact checker: the blocked-segment probe and the blocked-pair
+  /// memory (speed), and certify_pieces (each piece of a shortcut certifiable by itself).
+  /// "Straight" is the paper's bypass of pairs already joined by a straight line, read with a
+  /// rounding margin: a subpath is straight when its length exceeds dist(q_i, q_j) by at most
+  /// 1e-9 of itself (without it, a chain of collinear nodes would be re-cut for ever on
+  /// rounding noise). `delta_m` is the given one.
+  [[nodiscard]] static ShortenOptions paperExact(double delta_m = 0.6);
 };
 
 /// Counters of one shortening.

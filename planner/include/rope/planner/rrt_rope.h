@@ -42,6 +42,10 @@ struct RrtRopeOptions {
   std::uint32_t restarts = 0;
   /// @throws std::invalid_argument naming the field and value.
   void validate() const;
+
+  /// RRT-Rope as published (planner `rrt-rope-paper`): the default search, shortening by
+  /// ShortenOptions::paperExact(delta_m), no restarts, certified.
+  [[nodiscard]] static RrtRopeOptions paper(double delta_m = 0.6, std::uint64_t seed = 1);
 };
 
 /// The RRT-Rope planner. Stats: find_s covers the search, shorten_s the shortening and the
