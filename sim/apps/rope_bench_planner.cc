@@ -45,7 +45,49 @@ struct Method {
   bool anytime;
   std::uint32_t restarts = 0;  // RrtRopeOptions::restarts (rrt-rope only)
   bool taut = false;           // ShortenOptions::taut_corners (rrt-rope only)
+  std::string departure{};     // --rope-departures token (rrt-rope only), empty for none
 };
+
+// The departures of the default rope shortening from the paper's Algorithms 1-2 (see
+// ShortenOptions::paperExact), one at a time: "no-X" is the default with X off, "paper+X" the
+// paper-exact preset with X on. X: restart (the default continues at i + 1 and repeats passes;
+// "no-restart" is not a token: "restart" turns the paper's restart on in the default), gain
+// (min_gain_m), refine (corner refinement), shift (wrap shifts).
+const std::vector<std::string>& departureTokens() {
+  static const std::vector<std::string> tokens{"restart",      "no-gain",    "no-refine",
+                                               "no-shift",     "paper+continue", "paper+gain",
+                                               "paper+refine", "paper+shift"};
+  return tokens;
+}
+
+rope::planner::ShortenOptions withDeparture(const std::string& token, double delta_m) {
+  using rope::planner::ShortenOptions;
+  const ShortenOptions defaults;
+  if (token.rfind("paper+", 0) != 0) {
+    ShortenOptions o = defaults;
+    if (token == "restart") o.restart_after_shortcut = true;
+    if (token == "no-gain") o.min_gain_m = 0.0;
+    if (token == "no-refine") o.refine_corners = false;
+    if (token == "no-shift") o.shift_wraps_m = 0.0;
+    return o;
+  }
+  ShortenOptions o = ShortenOptions::paperExact(delta_m);
+  if (token == "paper+continue") {  // continue at i + 1, passes until one gains <= the ratio
+    o.restart_after_shortcut = false;
+    o.converge = true;
+    o.max_passes = 1000;
+  }
+  if (token == "paper+gain") o.min_gain_m = defaults.min_gain_m;
+  if (token == "paper+refine") {
+    o.converge = true;
+    o.refine_corners = true;
+  }
+  if (token == "paper+shift") {
+    o.converge = true;
+    o.shift_wraps_m = defaults.shift_wraps_m;
+  }
+  return o;
+}
 
 struct Run {
   std::string world;
@@ -195,7 +237,13 @@ std::optional<double> readBestKnown(const fs::path& file, const std::string& map
 rope::planner::PlanResult runOne(const WorldSetup& w, const Method& m, std::uint64_t seed,
                                  double time_limit_s, double anytime_budget_s) {
   std::unique_ptr<rope::planner::Planner> planner;
-  if (m.planner == "rrt-rope" && (m.restarts > 0 || m.taut)) {
+  if (m.planner == "rrt-rope" && !m.departure.empty()) {
+    rope::planner::RrtRopeOptions o;
+    o.delta_m = m.delta_m;
+    o.seed = seed;
+    o.shortening = withDeparture(m.departure, m.delta_m);
+    planner = std::make_unique<rope::planner::RrtRope>(o, m.planner);
+  } else if (m.planner == "rrt-rope" && (m.restarts > 0 || m.taut)) {
     rope::planner::RrtRopeOptions o;
     o.delta_m = m.delta_m;
     o.seed = seed;
@@ -260,6 +308,13 @@ int main(int argc, char** argv) {
                  "more RRT-Rope settings at the first delta: R (that many restarts, "
                  "RrtRopeOptions::restarts) or R+taut (and taut corners), comma-separated")
       ->capture_default_str();
+  std::string departures_text;
+  app.add_option("--rope-departures", departures_text,
+                 "RRT-Rope at the first delta with one departure from the paper toggled: "
+                 "restart, no-gain, no-refine, no-shift (the default with it off) or "
+                 "paper+continue, paper+gain, paper+refine, paper+shift (the paper-exact preset "
+                 "with it on), comma-separated")
+      ->capture_default_str();
   app.add_option("--peers", peers_text, "other planners (see rope_plan --help); empty for none")->capture_default_str();
   app.add_option("--time-limit", time_limit_s, "deadline of each non-anytime run, seconds")->capture_default_str();
   app.add_option("--anytime-budget", anytime_budget_s, "budget of InformedRRT* and BIT*, seconds")->capture_default_str();
@@ -322,6 +377,20 @@ int main(int argc, char** argv) {
       label << "rrt-rope d=" << deltas.front() << " r=" << n << (taut ? " taut" : "");
       methods.push_back({label.str(), "rrt-rope", deltas.front(), false,
                          static_cast<std::uint32_t>(n), taut});
+    }
+    for (const auto& v : splitList(departures_text)) {
+      if (deltas.empty()) break;
+      const auto& tokens = departureTokens();
+      if (std::find(tokens.begin(), tokens.end(), v) == tokens.end()) {
+        throw InputError("", "--rope-departures", v,
+                         "expected restart, no-gain, no-refine, no-shift, paper+continue, "
+                         "paper+gain, paper+refine or paper+shift");
+      }
+      std::ostringstream label;
+      label << "rrt-rope d=" << deltas.front() << " " << v;
+      Method m{label.str(), "rrt-rope", deltas.front(), false};
+      m.departure = v;
+      methods.push_back(m);
     }
     for (const auto& p : peers) {
       if (std::find(known.begin(), known.end(), p) == known.end()) {
