@@ -153,7 +153,8 @@ std::vector<Named> planners() {
                    return std::make_unique<RrtRope>(o);
                  }});
   out.push_back({"rrt-rope-paper", [] {
-                   return std::make_unique<RrtRope>(RrtRopeOptions::paper(0.3, 3), "rrt-rope-paper");
+                   return std::make_unique<RrtRope>(RrtRopeOptions::paper(0.3, 3),
+                                                    "rrt-rope-paper");
                  }});
   out.push_back({"rrt-rope-eps", [=] { return rope(true, true, false); }});
   out.push_back({"rrt-connect", [=] { return rope(false, false, false); }});

@@ -23,10 +23,10 @@
 ///   The literal inside-B test of line 2 (dist + cost(q_i) < cost(q_j)) would compare costs
 ///   measured from different ends and is not used.
 /// - Line 16 restarts from i = 0 after every shortcut, which costs O(m^2) checks per shortcut.
-///   Here (unless options.restart_after_shortcut) the scan continues at i + 1 (as the paper's text says), and whole passes are repeated
-///   (options.converge) in rounds: options.max_passes passes in a row (1 by default), then corner
-///   refinement (below), and again while a round gains more than options.convergence_ratio of
-///   the cost. Blocked pairs are remembered (node positions never move), so a later pass
+///   Here (unless options.restart_after_shortcut) the scan continues at i + 1 (as the paper's
+///   text says), and whole passes are repeated (options.converge) in rounds: options.max_passes
+///   passes in a row (1 by default), then corner refinement (below), and again while a round
+///   gains more than options.convergence_ratio of the cost. Blocked pairs are remembered (node positions never move), so a later pass
 ///   re-checks only pairs with a new node. (Against passes to convergence in each round, one
 ///   pass per round gave, with a 3 mm minimum gain, a 0.02% longer median path in 15% less time
 ///   on the env2 map, and the same median in 22% less time on env1.)
@@ -49,6 +49,8 @@
 ///   cost from another's. Each run of corners is moved rigidly sideways (along the normal of the
 ///   plane of its two legs), both ways, re-shortened by rope passes between the far ends of its
 ///   legs, and the shift is kept when the result is shorter and every new piece is free.
+/// ShortenOptions::paperExact() turns every one of these departures off (planner
+/// `rrt-rope-paper`; what each buys is measured in planner/README.md).
 /// Every accepted segment was checked with isSegmentFree, so the output is free whenever the
 /// checker is exact or conservative; the cost never increases.
 
