@@ -312,6 +312,8 @@ TEST(PaperExact, TreeFormMatchesTheReferenceNodeForNode) {
         expectSameNodes(rawPath(forest), raw, what + " (raw path)");
         const auto trees = shortenTrees(*s.world, forest, ShortenOptions::paperExact(delta));
         expectSameNodes(trees, want, what + " (shortenTrees)");
+        // The rewired trees hold that path (lines 11-12 and 15: tau_raw read from the trees).
+        expectSameNodes(rawPath(forest), want, what + " (path of the rewired trees)");
         // Deterministic: a second solve gives the same nodes.
         const PlanResult again =
             planner.solve(*s.world, s.start, s.goal, TerminationCondition::afterSeconds(30.0));
