@@ -9,6 +9,10 @@ packages=(
   libyaml-cpp-dev libcli11-dev libnanoflann-dev nlohmann-json3-dev libtbb-dev
   libgtest-dev libgmock-dev
   libcgal-dev libgmp-dev libmpfr-dev
+  # rope_bench_planner --ompl-log is read by OMPL's ompl_benchmark_statistics.py (ompl-demos, a
+  # python3 script) in tests/ompl_log_cli_test.cc; the charts (charts/) draw with PLplot's cairo
+  # PNG device (pngcairo, in plplot-driver-cairo).
+  ompl-demos python3 libplplot-dev plplot-driver-cairo
   # scripts/fuzz.sh and scripts/sanitize.sh: clang 14 with libFuzzer and its sanitizer runtimes,
   # llvm-symbolizer for readable reports (g++'s ASan/UBSan runtimes come with g++).
   clang-14 libfuzzer-14-dev libclang-rt-14-dev llvm-14

@@ -8,6 +8,8 @@ set(ROPE_SIM_SOURCES
   src/cli.cc
   src/atomic_file.cc
   src/limits.cc
+  src/run_stamp.cc
+  src/ompl_benchmark_log.cc
 )
 set(ROPE_SIM_PUBLIC_DEPS rope::planner Eigen3::Eigen)
 set(ROPE_SIM_PRIVATE_DEPS Threads::Threads)

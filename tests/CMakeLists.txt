@@ -42,6 +42,25 @@ if(ROPE_BUILD_SIM)
   endforeach()
 endif()
 
+if(ROPE_BUILD_SIM AND ROPE_BUILD_BENCHMARKS)
+  # rope_bench_planner --ompl-log read back by OMPL's ompl_benchmark_statistics.py (ompl-demos)
+  # into its SQLite database; skipped with a message where the script or python3 is missing.
+  find_program(ROPE_OMPL_BENCHMARK_STATISTICS
+    NAMES ompl_benchmark_statistics.py ompl_benchmark_statistics
+    PATHS /usr/share/ompl/demos)
+  find_program(ROPE_PYTHON3 NAMES python3)
+  foreach(v ROPE_OMPL_BENCHMARK_STATISTICS ROPE_PYTHON3)
+    if(NOT ${v})
+      set(${v} "")
+    endif()
+  endforeach()
+  rope_add_test(ompl_log_cli_test SOURCES ompl_log_cli_test.cc DEPS rope_dep::octomap TIMEOUT 300)
+  target_compile_definitions(ompl_log_cli_test PRIVATE
+    ROPE_OMPL_BENCHMARK_STATISTICS="${ROPE_OMPL_BENCHMARK_STATISTICS}"
+    ROPE_PYTHON3="${ROPE_PYTHON3}")
+  add_dependencies(ompl_log_cli_test rope_bench_planner)
+endif()
+
 # --- the installed package ---------------------------------------------------------------------
 # `cmake --install` of this build into <build>/test_install, then consumer projects configured,
 # built and run against it with find_package(rope): one on rope::planner alone, one on the OMPL

@@ -17,12 +17,25 @@ if(ROPE_BUILD_BENCHMARKS)
   target_compile_definitions(rope_bench_perception PRIVATE ROPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
+# --- the build's commit, for the benchmark outputs' stamps ------------------------------------
+# Regenerated at every build (the file changes only when the commit does).
+set(ROPE_BUILD_INFO_CC ${PROJECT_BINARY_DIR}/generated/build_info.cc)
+add_custom_target(rope_build_info_gen
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${ROPE_BUILD_INFO_CC}
+    -P ${PROJECT_SOURCE_DIR}/cmake/RopeGitDescribe.cmake
+  BYPRODUCTS ${ROPE_BUILD_INFO_CC}
+  COMMENT "git describe for the build stamp")
+add_library(rope_build_info STATIC ${ROPE_BUILD_INFO_CC})
+add_dependencies(rope_build_info rope_build_info_gen)
+rope_target_defaults(rope_build_info)
+target_include_directories(rope_build_info PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
 # --- planning ----------------------------------------------------------------------------------
 rope_add_executable(rope_plan SOURCES rope_plan.cc
   DEPS rope::sim rope::planner_ompl CLI11::CLI11 nlohmann_json::nlohmann_json)
 if(ROPE_BUILD_BENCHMARKS)
   rope_add_executable(rope_bench_planner SOURCES rope_bench_planner.cc
-    DEPS rope::sim rope::planner_ompl CLI11::CLI11 nlohmann_json::nlohmann_json)
+    DEPS rope::sim rope::planner_ompl rope_build_info CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_compile_definitions(rope_bench_planner PRIVATE ROPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 

@@ -4,10 +4,13 @@
 #include "rope/planner/planner_registry.h"
 #include "rope/planner/rrt_rope.h"
 #include "bench_stats.h"
+#include "build_info.h"
 #include "cli_parse.h"
 #include "rope/sim/atomic_file.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/limits.h"
+#include "rope/sim/ompl_benchmark_log.h"
+#include "rope/sim/run_stamp.h"
 #include "rope/sim/errors.h"
 #include "rope/sim/planning_map.h"
 #include "rope/sim/scenario.h"
@@ -26,6 +29,7 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -223,6 +227,108 @@ double logLogSlope(const std::vector<double>& x, const std::vector<double>& y) {
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
+
+// Where the OMPL log of `world` goes: FILE itself for a single world, else FILE with ".<world>"
+// before its extension (the log format holds one experiment, one world, per file).
+std::string omplLogPath(const std::string& file, const std::string& world, std::size_t n_worlds) {
+  if (n_worlds <= 1) return file;
+  const fs::path p(file);
+  return (p.parent_path() / (p.stem().string() + "." + world + p.extension().string())).string();
+}
+
+std::string vecText(const Vec3& v) {
+  std::ostringstream out;
+  out << std::setprecision(10) << v.x() << " " << v.y() << " " << v.z();
+  return out.str();
+}
+
+// One world's runs as an OMPL benchmark log (rope/sim/ompl_benchmark_log.h): one planner per
+// method, one row per seed, the best cost over time as progress data when a method records it.
+rope::sim::OmplBenchmarkLog omplLog(const std::string& world, const std::vector<Method>& methods,
+                                    const std::vector<Run>& runs,
+                                    const rope::sim::RunStamp& stamp, const std::string& map_file,
+                                    const std::string& map_hash, const Vec3& start,
+                                    const Vec3& goal, std::size_t seeds, double time_limit_s,
+                                    double anytime_budget_s, double total_s) {
+  using rope::sim::omplReal;
+  rope::sim::OmplBenchmarkLog log;
+  log.version = stamp.commit;
+  log.experiment = "rope_bench_planner_" + world;
+  log.properties = {{"rope_commit", "TEXT", stamp.commit},
+                    {"rope_command", "TEXT", stamp.command},
+                    {"rope_world", "TEXT", world},
+                    {"rope_map", "TEXT", map_file},
+                    {"rope_map_fnv1a64", "TEXT", map_hash},
+                    {"rope_start", "TEXT", vecText(start)},
+                    {"rope_goal", "TEXT", vecText(goal)}};
+  log.host = stamp.host;
+  log.date = stamp.date_utc;
+  std::ostringstream setup;
+  setup << "rope_bench_planner: the return flight mission_end -> home of world " << world
+        << " on its lidar-built map, one PlanningMap checker (scenario radius + margin) for every "
+           "planner\n"
+        << "map: " << map_file << " (FNV-1a 64 " << map_hash << ")\n"
+        << "start: " << vecText(start) << "\ngoal: " << vecText(goal) << "\n"
+        << "commit: " << stamp.commit << "\ncommand: " << stamp.command << "\n";
+  log.setup = setup.str();
+  log.cpu_info = stamp.cpu + "\n";
+  log.seed = 1;
+  log.time_limit_s = time_limit_s;
+  log.memory_limit_mb = 0.0;
+  log.runs_per_planner = seeds;
+  log.total_time_s = total_s;
+  const auto u = [](std::uint64_t v) { return std::to_string(v); };
+  for (const auto& m : methods) {
+    rope::sim::OmplLogPlanner p;
+    p.name = m.label;
+    std::ostringstream d;
+    d << m.delta_m;
+    p.common = {{"planner", m.planner},
+                {"delta_m", d.str()},
+                {"restarts", std::to_string(m.restarts)},
+                {"taut_corners", m.taut ? "1" : "0"},
+                {"time_limit_s", omplReal(m.anytime ? anytime_budget_s : time_limit_s)}};
+    p.run_properties = {"time REAL", "solved BOOLEAN", "status ENUM", "approximate solution BOOLEAN",
+                        "solution length REAL", "first solution length REAL", "find time REAL",
+                        "shorten time REAL", "seed INTEGER", "iterations INTEGER",
+                        "samples INTEGER", "graph states INTEGER", "tree a nodes INTEGER",
+                        "tree b nodes INTEGER", "first solution waypoints INTEGER",
+                        "waypoints INTEGER", "segment checks INTEGER",
+                        "shorten segment checks INTEGER", "point checks INTEGER",
+                        "shortcuts INTEGER", "shorten passes INTEGER"};
+    bool any_progress = false;
+    std::vector<std::vector<std::vector<std::string>>> progress;
+    for (const auto& r : runs) {
+      if (r.world != world || r.method != m.label) continue;
+      const auto& s = r.stats;
+      const bool exact = r.status == PlannerStatus::kExact;
+      p.runs.push_back({omplReal(s.find_s + s.shorten_s), exact ? "1" : "0",
+                        std::to_string(rope::sim::omplStatusIndex(r.status)), "0",
+                        exact ? omplReal(s.cost_m) : "", exact ? omplReal(s.cost_found_m) : "",
+                        omplReal(s.find_s), omplReal(s.shorten_s), u(r.seed), u(s.iterations),
+                        u(s.samples), u(s.nodes_a + s.nodes_b), u(s.nodes_a), u(s.nodes_b),
+                        u(s.waypoints_found), u(s.waypoints), u(s.segment_checks),
+                        u(s.shorten_segment_checks), u(s.point_checks), u(s.shortcuts),
+                        u(s.shorten_passes)});
+      std::vector<std::vector<std::string>> series;
+      for (const auto& c : s.cost_over_time) {
+        // The progress table is keyed by (run, time): a second cost at the same time replaces it.
+        const std::string t = omplReal(c.t_s);
+        if (!series.empty() && series.back()[0] == t) series.pop_back();
+        series.push_back({t, omplReal(c.cost_m)});
+      }
+      any_progress = any_progress || !series.empty();
+      progress.push_back(std::move(series));
+    }
+    if (any_progress) {
+      p.progress_properties = {"time REAL", "best cost REAL"};
+      p.progress = std::move(progress);
+    }
+    log.planners.push_back(std::move(p));
+  }
+  return log;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -245,6 +351,7 @@ int main(int argc, char** argv) {
   double anytime_budget_s = 1.0;
   std::string csv_path;
   std::string anytime_csv_path;
+  std::string ompl_log_path;
   bool update_best = false;
   std::size_t long_runs = 0;
   double long_budget_s = 30.0;
@@ -267,6 +374,11 @@ int main(int argc, char** argv) {
   app.add_option("--anytime-csv", anytime_csv_path,
                  "write the best cost over time here: world,method,seed,t_s,cost_m, one line per "
                  "improvement (RRT-Rope with restarts)");
+  app.add_option("--ompl-log", ompl_log_path,
+                 "write the runs in OMPL's benchmark log format here (ompl_benchmark_statistics.py "
+                 "makes Planner Arena's database of it), stamped with the commit, host, CPU, date "
+                 "and command; with several worlds, one file per world: FILE with .<world> before "
+                 "its extension");
   app.add_flag("--update-best-known", update_best,
                "lower BEST_KNOWN_DIR/<world>.json to the best cost of this run");
   app.add_option("--long-runs", long_runs, "extra InformedRRT* runs per world for the best-known")->capture_default_str();
@@ -283,6 +395,21 @@ int main(int argc, char** argv) {
     if (!anytime_csv_path.empty()) {
       removeStaleOutputs(fs::path(anytime_csv_path).parent_path(),
                          {fs::path(anytime_csv_path).filename().c_str()});
+    }
+    // The OMPL logs likewise, one per world.
+    const rope::sim::RunStamp stamp =
+        rope::sim::RunStamp::now(rope::buildCommit(), std::vector<std::string>(argv, argv + argc));
+    std::map<std::string, std::unique_ptr<AtomicFile>> ompl_files;
+    if (!ompl_log_path.empty()) {
+      const auto names = splitList(growth ? growth_text : worlds_text);
+      for (const auto& name : names) {
+        const fs::path p = omplLogPath(ompl_log_path, name, names.size());
+        removeStaleOutputs(p.parent_path(), {p.filename().c_str()});
+      }
+      for (const auto& name : names) {
+        ompl_files[name] =
+            std::make_unique<AtomicFile>(omplLogPath(ompl_log_path, name, names.size()));
+      }
     }
     checkUnsignedFlag(app, "--seeds", 1'000'000);
     checkUnsignedFlag(app, "--long-runs", 1'000'000);
@@ -357,11 +484,13 @@ int main(int argc, char** argv) {
     std::map<std::string, Vec3> w_start;
     std::map<std::string, Vec3> w_goal;
     std::map<std::string, std::string> w_hash;
+    std::map<std::string, double> w_seconds;  // wall time of each world's runs
     const double total_runs =
         static_cast<double>(world_names.size() * (seeds * methods.size() + long_runs));
     Progress progress("rope_bench_planner", total_runs);
     double done = 0;
     for (const auto& name : world_names) {
+      const auto world0 = std::chrono::steady_clock::now();
       const WorldSetup w = loadWorld(name, worlds_dir, map_dir, bin_dir);
       w_start[name] = w.start;
       w_goal[name] = w.goal;
@@ -416,8 +545,17 @@ int main(int argc, char** argv) {
         }
         progress.update(++done, name + " long InformedRRT*");
       }
+      w_seconds[name] =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - world0).count();
     }
     progress.finish();
+    for (auto& [name, file] : ompl_files) {
+      writeOmplBenchmarkLog(file->stream(),
+                            omplLog(name, methods, runs, stamp,
+                                    (fs::path(map_dir) / name / "map.bt").string(), w_hash[name],
+                                    w_start[name], w_goal[name], seeds, time_limit_s,
+                                    anytime_budget_s, w_seconds[name]));
+    }
 
     // The table.
     std::cout << std::fixed;
@@ -521,6 +659,7 @@ int main(int argc, char** argv) {
     }
     if (csv_file) csv_file->commit();
     if (anytime_file) anytime_file->commit();
+    for (auto& [name, file] : ompl_files) file->commit();
     return int{kExitOk};
   });
 }

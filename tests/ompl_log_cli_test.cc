@@ -1,0 +1,151 @@
+// rope_bench_planner --ompl-log on a small room, read back by OMPL's own
+// ompl_benchmark_statistics.py (Debian ompl-demos) into its SQLite database: every run of every
+// planner is there, with the stamp (commit, host, CPU, date, command). Skipped, with a message,
+// only where the script or python3 is absent (scripts/install-deps.sh installs both).
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int shell(const std::string& cmd) {
+  const int raw = std::system(cmd.c_str());
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
+
+class OmplLogCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::current_path() / ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "maps" / "room");
+    fs::create_directories(dir_ / "out");
+    // A 10 x 6 x 4 m room at 0.2 m with a wall (door open), as in bad_input_cli_test.
+    octomap::OcTree tree(0.2);
+    for (double x = 0.1; x < 10.0; x += 0.2) {
+      for (double y = 0.1; y < 6.0; y += 0.2) {
+        for (double z = 0.1; z < 4.0; z += 0.2) {
+          tree.updateNode(x, y, z, x > 4.8 && x < 5.2 && y < 2.6, true);
+        }
+      }
+    }
+    tree.updateInnerOccupancy();
+    ASSERT_TRUE(tree.writeBinaryConst((dir_ / "maps" / "room" / "map.bt").string()));
+    std::ofstream obj(dir_ / "room.obj");
+    const std::array<double, 3> lo{0, 0, 0}, hi{8, 6, 4};
+    for (int i = 0; i < 8; ++i) {
+      obj << "v " << (i & 1 ? hi[0] : lo[0]) << ' ' << (i & 2 ? hi[1] : lo[1]) << ' '
+          << (i & 4 ? hi[2] : lo[2]) << '\n';
+    }
+    const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                             {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+    for (const auto& q : quads) {
+      obj << "f " << q[0] + 1 << ' ' << q[3] + 1 << ' ' << q[2] + 1 << '\n';
+      obj << "f " << q[0] + 1 << ' ' << q[2] + 1 << ' ' << q[1] + 1 << '\n';
+    }
+    std::ofstream(dir_ / "room.yaml")
+        << "mesh: room.obj\nhome: [1, 3, 2]\nmission_end: [7, 3, 2]\n"
+           "lidar:\n  preset: vlp-16\n  mount_tilt_deg: 90\n  mount_spin_rate_hz: 1.0\n"
+           "  noise_sigma_m: 0.0\n  dropout_probability: 0.0\n"
+           "uav:\n  radius_m: 0.2\n  safety_margin_m: 0.15\n  speed_mps: 2.0\n"
+           "  max_speed_mps: 2.0\n  max_accel_mps2: 2.0\n"
+           "map:\n  resolution_m: 0.2\n  unknown_is_blocked: true\n  max_clear_range_m: 15\n"
+           "planner:\n  delta_m: 0.3\n  seed: 3\n  time_limit_s: 5\n";
+  }
+  fs::path dir_;
+};
+
+TEST_F(OmplLogCli, OmplBenchmarkStatisticsReadsEveryRun) {
+  const std::string script = ROPE_OMPL_BENCHMARK_STATISTICS;
+  const std::string python = ROPE_PYTHON3;
+  if (script.empty() || !fs::exists(script) || python.empty()) {
+    GTEST_SKIP() << "ompl_benchmark_statistics.py (Debian ompl-demos) or python3 not found: "
+                    "install them with scripts/install-deps.sh";
+  }
+  const fs::path log = dir_ / "out" / "room.log";
+  const fs::path csv = dir_ / "out" / "room.csv";
+  const std::string bench = std::string(ROPE_BINARY_DIR) + "/bin/rope_bench_planner";
+  const std::string args = " --worlds room --worlds-dir " + dir_.string() + " --map-dir " +
+                           (dir_ / "maps").string() + " --best-known-dir " +
+                           (dir_ / "best").string() +
+                           " --seeds 3 --deltas 0.3,0.6 --rope-variants 2"
+                           " --peers ompl-rrtconnect-simplifymax --csv " + csv.string() +
+                           " --ompl-log " + log.string();
+  ASSERT_EQ(shell(bench + args + " >" + (dir_ / "bench.txt").string() + " 2>&1"), 0)
+      << slurp(dir_ / "bench.txt");
+  ASSERT_TRUE(fs::exists(log));
+  const std::string text = slurp(log);
+  EXPECT_NE(text.find("--ompl-log " + log.string()), std::string::npos) << "command missing";
+
+  const fs::path db = dir_ / "out" / "room.db";
+  ASSERT_EQ(shell(script + " " + log.string() + " -d " + db.string() + " >" +
+                  (dir_ / "parse.txt").string() + " 2>&1"),
+            0)
+      << slurp(dir_ / "parse.txt");
+  // The database, read with Python's sqlite3: runs per planner, solved runs, progress rows,
+  // and the stamp.
+  std::ofstream(dir_ / "check.py")
+      << "import sqlite3, sys\n"
+         "c = sqlite3.connect(sys.argv[1])\n"
+         "for name, n, solved, cost in c.execute('SELECT p.name, COUNT(*), SUM(r.solved), "
+         "MIN(r.solution_length) FROM runs r JOIN plannerConfigs p ON r.plannerid = p.id "
+         "GROUP BY p.name ORDER BY p.name'):\n"
+         "    print('planner|%s|%d|%d|%.3f' % (name, n, solved, cost))\n"
+         "print('progress|%d' % c.execute('SELECT COUNT(*) FROM progress').fetchone()[0])\n"
+         "for row in c.execute('SELECT name, version, hostname, cpuinfo, date, rope_commit, "
+         "rope_command, runcount FROM experiments'):\n"
+         "    print('experiment|' + '|'.join(str(v).strip() for v in row))\n";
+  const fs::path q = dir_ / "query.txt";
+  ASSERT_EQ(shell(python + " " + (dir_ / "check.py").string() + " " + db.string() + " >" +
+                  q.string() + " 2>&1"),
+            0)
+      << slurp(q);
+  const std::string out = slurp(q);
+  // 3 seeds each, all solved in the open room (the straight line is 6 m; the door adds little).
+  for (const char* p : {"planner|ompl-rrtconnect-simplifymax|3|3|", "planner|rrt-rope d=0.3|3|3|",
+                        "planner|rrt-rope d=0.3 r=2|3|3|", "planner|rrt-rope d=0.6|3|3|"}) {
+    EXPECT_NE(out.find(p), std::string::npos) << p << "\n" << out;
+  }
+  EXPECT_EQ(out.find("progress|0\n"), std::string::npos) << "no progress rows\n" << out;
+  EXPECT_NE(out.find("experiment|rope_bench_planner_room|rope "), std::string::npos) << out;
+  EXPECT_NE(out.find("logical CPUs)"), std::string::npos) << out;
+  EXPECT_NE(out.find("rope_bench_planner --worlds room"), std::string::npos) << out;
+  EXPECT_NE(out.find("|3\n"), std::string::npos) << "runcount\n" << out;
+
+  // The CSV is the same as without --ompl-log: one line per run, same header.
+  const std::string csv_text = slurp(csv);
+  EXPECT_EQ(csv_text.rfind("world,method,planner,delta_m,seed,status,cost_m,", 0), 0u);
+  EXPECT_EQ(std::count(csv_text.begin(), csv_text.end(), '\n'), 1 + 4 * 3);
+}
+
+// A log that cannot be written leaves nothing behind and exits 7, like the CSV.
+TEST_F(OmplLogCli, UnwritableLogExits7) {
+  const std::string bench = std::string(ROPE_BINARY_DIR) + "/bin/rope_bench_planner";
+  const std::string args = " --worlds room --worlds-dir " + dir_.string() + " --map-dir " +
+                           (dir_ / "maps").string() + " --best-known-dir " +
+                           (dir_ / "best").string() + " --seeds 1 --deltas 0.6 --peers ''";
+  EXPECT_EQ(shell(bench + args + " --ompl-log /dev/full >/dev/null 2>&1"), 7);
+  EXPECT_EQ(shell(bench + args + " --ompl-log " + (dir_ / "no" / "such" / "x.log").string() +
+                  " >/dev/null 2>&1"),
+            7);
+}
+
+}  // namespace
