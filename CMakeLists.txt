@@ -12,6 +12,9 @@ option(ROPE_BUILD_BENCHMARKS "Build the benchmark binaries" ON)
 option(ROPE_BUILD_OMPL "Build rope::planner_ompl (RRT-Rope for OMPL, the OMPL peers, the registry)" ON)
 option(ROPE_BUILD_SIM "Build rope::sim (Bullet, OctoMap, PCL, assimp) and its binaries" ON)
 option(ROPE_BUILD_RENDER "Build rope::render (OSMesa, cairo, libpng)" ON)
+# The charts (PLplot) go with the simulation by default, so that the planner-only build needs
+# nothing more.
+option(ROPE_BUILD_CHARTS "Build rope::charts (PLplot PNG charts of the benchmarks)" ${ROPE_BUILD_SIM})
 option(ROPE_INSTALL "Generate install rules and the rope CMake package (find_package(rope))" ON)
 
 # rope_fly renders its report and every sim binary picks its planner from the registry, which
@@ -51,6 +54,9 @@ if(ROPE_BUILD_SIM)
 endif()
 if(ROPE_BUILD_RENDER)
   add_subdirectory(render)
+endif()
+if(ROPE_BUILD_CHARTS)
+  add_subdirectory(charts)
 endif()
 if(ROPE_BUILD_TESTS)
   add_subdirectory(tests)

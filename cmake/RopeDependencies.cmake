@@ -12,6 +12,13 @@ endif()
 if(ROPE_BUILD_RENDER)
   rope_find_render_dependencies()
 endif()
+# rope::charts: PLplot's C library (its pngcairo device is a run-time plug-in,
+# plplot-driver-cairo; rope::charts checks for it when it draws).
+if(ROPE_BUILD_CHARTS)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+  find_package(PNG REQUIRED)
+endif()
 # The binaries' command lines and JSON outputs.
 if(ROPE_BUILD_SIM OR ROPE_BUILD_RENDER)
   find_package(CLI11 REQUIRED)

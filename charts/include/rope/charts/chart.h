@@ -1,0 +1,108 @@
+#pragma once
+/// @file
+/// Charts for the paper's figures, drawn by PLplot (Debian libplplot-dev) through its cairo PNG
+/// device (`pngcairo`, Debian plplot-driver-cairo): axes with their units, a legend, lines,
+/// points, shaded bands (a moving average's mean +/- one standard deviation), error ellipses with
+/// labels. The same chart gives the same PNG bytes (same PLplot, cairo and fonts).
+///
+/// A Chart is a plain description; writePng() draws it. PLplot's state is global: the drawing
+/// holds a process-wide lock, so charts may be written from several threads, one at a time.
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace rope::charts {
+
+/// A colour, 8 bits per channel.
+struct Rgb {
+  std::uint8_t r = 0, g = 0, b = 0;
+};
+
+/// Colour `i` of a palette that stays distinguishable for colour-blind readers (Okabe and Ito,
+/// "Color Universal Design", 2008), cycling after 8.
+[[nodiscard]] Rgb paletteColor(std::size_t i);
+
+/// A failed chart: bad data or options (names the field and the value), or PLplot or its
+/// `pngcairo` device missing or failing.
+class ChartError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// One axis. Without min/max the range covers every item drawn, with a 4% margin.
+struct Axis {
+  std::string label;  ///< with its unit, e.g. "delta (m)"
+  std::optional<double> min;
+  std::optional<double> max;
+  bool log = false;  ///< logarithmic (base 10): every value on it must be > 0
+};
+
+enum class LegendPosition { kTopRight, kTopLeft, kBottomRight, kBottomLeft, kNone };
+
+/// @throws ChartError from validate() when a size is outside [100, 8000] px, a font scale outside
+///         (0, 10], or an axis range is empty or not finite.
+struct ChartOptions {
+  int width_px = 1200;
+  int height_px = 800;
+  std::string title;
+  Axis x;
+  Axis y;
+  LegendPosition legend = LegendPosition::kTopRight;
+  double font_scale = 1.0;  ///< text size relative to the default (readable at the given size)
+  void validate() const;
+};
+
+/// A chart under construction. Items are drawn in this order whatever the order of the add
+/// calls: bands, grid and axes, ellipses, lines, points, labels, legend. Items with an empty
+/// label are left out of the legend.
+class Chart {
+ public:
+  /// @throws ChartError when `options` is invalid.
+  explicit Chart(ChartOptions options);
+
+  /// A polyline through (x[i], y[i]). @throws ChartError unless x and y have the same size >= 2
+  /// and hold finite values; `width` in (0, 20].
+  void addLine(std::string label, std::vector<double> x, std::vector<double> y, Rgb color,
+               double width = 2.0);
+  /// Dots at (x[i], y[i]), `size` relative to the text height (0, 10]. @throws ChartError as
+  /// addLine (one point is enough).
+  void addPoints(std::string label, std::vector<double> x, std::vector<double> y, Rgb color,
+                 double size = 0.6);
+  /// The area between lo(x) and hi(x), drawn with opacity `alpha` in (0, 1].
+  /// @throws ChartError unless x, lo, hi have the same size >= 2, finite, lo <= hi.
+  void addBand(std::string label, std::vector<double> x, std::vector<double> lo,
+               std::vector<double> hi, Rgb color, double alpha = 0.25);
+  /// An ellipse centred at (cx, cy) with semi-axes a (along angle_rad from the x axis, in data
+  /// units) and b, outlined and filled with opacity `alpha` in [0, 1]; `text` is written next
+  /// to it (e.g. an iteration count). @throws ChartError on non-finite values or a, b < 0.
+  void addEllipse(std::string label, double cx, double cy, double a, double b, double angle_rad,
+                  Rgb color, std::string text = "", double alpha = 0.15);
+
+  /// Draws the chart into the PNG file `path` (width_px x height_px, 8-bit RGB or RGBA).
+  /// The file is written by PLplot under that name: to write an output whole or not at all, pass
+  /// a temporary (rope::sim::writeFileAtomicallyByName).
+  /// @throws ChartError when the pngcairo device is missing or nothing was written.
+  void writePng(const std::string& path) const;
+
+  [[nodiscard]] const ChartOptions& options() const { return options_; }
+
+ private:
+  struct Item {
+    enum class Kind { kLine, kPoints, kBand, kEllipse } kind;
+    std::string label;
+    std::vector<double> x, y, y2;  // band: y = lo, y2 = hi; ellipse: its outline in x, y
+    Rgb color;
+    double width = 2.0;  // line width, point size
+    double alpha = 1.0;
+    std::string text;    // ellipse label
+  };
+  void check(const std::string& what, const std::vector<double>& x,
+             const std::vector<double>& y, std::size_t min_size) const;
+  ChartOptions options_;
+  std::vector<Item> items_;
+};
+
+}  // namespace rope::charts

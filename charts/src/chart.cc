@@ -1,0 +1,334 @@
+#include "rope/charts/chart.h"
+
+#include <plplot.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <mutex>
+#include <numbers>
+#include <sstream>
+
+namespace rope::charts {
+namespace {
+
+std::mutex& plplotMutex() {
+  static std::mutex m;
+  return m;
+}
+
+[[noreturn]] void fail(const std::string& field, const std::string& value, const std::string& why) {
+  throw ChartError("chart: " + field + ": " + why + " (got '" + value + "')");
+}
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+bool hasPngCairo() {
+  std::array<const char*, 256> menu{};
+  std::array<const char*, 256> names{};
+  int n = static_cast<int>(names.size());
+  const char** menu_p = menu.data();
+  const char** names_p = names.data();
+  plgDevs(&menu_p, &names_p, &n);
+  for (int i = 0; i < n; ++i) {
+    if (names[static_cast<std::size_t>(i)] != nullptr &&
+        std::string(names[static_cast<std::size_t>(i)]) == "pngcairo") {
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+Rgb paletteColor(std::size_t i) {
+  // Okabe-Ito: blue, vermillion, bluish green, orange, reddish purple, sky blue, yellow, black.
+  static constexpr std::array<Rgb, 8> kColors = {{{0, 114, 178},
+                                                  {213, 94, 0},
+                                                  {0, 158, 115},
+                                                  {230, 159, 0},
+                                                  {204, 121, 167},
+                                                  {86, 180, 233},
+                                                  {240, 228, 66},
+                                                  {0, 0, 0}}};
+  return kColors[i % kColors.size()];
+}
+
+void ChartOptions::validate() const {
+  if (width_px < 100 || width_px > 8000) fail("width_px", std::to_string(width_px), "must be in [100, 8000]");
+  if (height_px < 100 || height_px > 8000) fail("height_px", std::to_string(height_px), "must be in [100, 8000]");
+  if (!(font_scale > 0.0 && font_scale <= 10.0)) fail("font_scale", num(font_scale), "must be in (0, 10]");
+  for (const auto* axis : {&x, &y}) {
+    const std::string name = axis == &x ? "x" : "y";
+    for (const auto& v : {axis->min, axis->max}) {
+      if (v && !std::isfinite(*v)) fail(name + " range", num(*v), "must be finite");
+      if (v && axis->log && *v <= 0.0) fail(name + " range", num(*v), "a log axis needs values > 0");
+    }
+    if (axis->min && axis->max && !(*axis->min < *axis->max)) {
+      fail(name + " range", num(*axis->min) + ", " + num(*axis->max), "min must be below max");
+    }
+  }
+}
+
+Chart::Chart(ChartOptions options) : options_(std::move(options)) { options_.validate(); }
+
+void Chart::check(const std::string& what, const std::vector<double>& x,
+                  const std::vector<double>& y, std::size_t min_size) const {
+  if (x.size() != y.size()) {
+    fail(what, std::to_string(x.size()) + " x and " + std::to_string(y.size()) + " y",
+         "x and y must have the same size");
+  }
+  if (x.size() < min_size) fail(what, std::to_string(x.size()) + " points", "too few points");
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!std::isfinite(x[i]) || !std::isfinite(y[i])) {
+      fail(what, num(x[i]) + ", " + num(y[i]), "point " + std::to_string(i) + " is not finite");
+    }
+    if ((options_.x.log && x[i] <= 0.0) || (options_.y.log && y[i] <= 0.0)) {
+      fail(what, num(x[i]) + ", " + num(y[i]), "a log axis needs values > 0");
+    }
+  }
+}
+
+void Chart::addLine(std::string label, std::vector<double> x, std::vector<double> y, Rgb color,
+                    double width) {
+  check("line '" + label + "'", x, y, 2);
+  if (!(width > 0.0 && width <= 20.0)) fail("line '" + label + "' width", num(width), "must be in (0, 20]");
+  items_.push_back({Item::Kind::kLine, std::move(label), std::move(x), std::move(y), {}, color, width, 1.0, ""});
+}
+
+void Chart::addPoints(std::string label, std::vector<double> x, std::vector<double> y, Rgb color,
+                      double size) {
+  check("points '" + label + "'", x, y, 1);
+  if (!(size > 0.0 && size <= 10.0)) fail("points '" + label + "' size", num(size), "must be in (0, 10]");
+  items_.push_back({Item::Kind::kPoints, std::move(label), std::move(x), std::move(y), {}, color, size, 1.0, ""});
+}
+
+void Chart::addBand(std::string label, std::vector<double> x, std::vector<double> lo,
+                    std::vector<double> hi, Rgb color, double alpha) {
+  check("band '" + label + "'", x, lo, 2);
+  check("band '" + label + "'", x, hi, 2);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (lo[i] > hi[i]) fail("band '" + label + "'", num(lo[i]) + " > " + num(hi[i]), "lo above hi at point " + std::to_string(i));
+  }
+  if (!(alpha > 0.0 && alpha <= 1.0)) fail("band '" + label + "' alpha", num(alpha), "must be in (0, 1]");
+  items_.push_back({Item::Kind::kBand, std::move(label), std::move(x), std::move(lo), std::move(hi), color, 1.0, alpha, ""});
+}
+
+void Chart::addEllipse(std::string label, double cx, double cy, double a, double b,
+                       double angle_rad, Rgb color, std::string text, double alpha) {
+  for (const double v : {cx, cy, a, b, angle_rad}) {
+    if (!std::isfinite(v)) fail("ellipse '" + label + "'", num(v), "must be finite");
+  }
+  if (a < 0.0 || b < 0.0) fail("ellipse '" + label + "'", num(a) + ", " + num(b), "semi-axes must be >= 0");
+  if (!(alpha >= 0.0 && alpha <= 1.0)) fail("ellipse '" + label + "' alpha", num(alpha), "must be in [0, 1]");
+  Item e{Item::Kind::kEllipse, std::move(label), {}, {}, {}, color, 1.5, alpha, std::move(text)};
+  constexpr int kSteps = 96;
+  for (int k = 0; k <= kSteps; ++k) {
+    const double t = 2.0 * std::numbers::pi * k / kSteps;
+    const double u = a * std::cos(t), v = b * std::sin(t);
+    e.x.push_back(cx + u * std::cos(angle_rad) - v * std::sin(angle_rad));
+    e.y.push_back(cy + u * std::sin(angle_rad) + v * std::cos(angle_rad));
+  }
+  check("ellipse '" + e.label + "'", e.x, e.y, 2);
+  items_.push_back(std::move(e));
+}
+
+void Chart::writePng(const std::string& path) const {
+  const bool lx = options_.x.log, ly = options_.y.log;
+  const auto tx = [lx](double v) { return lx ? std::log10(v) : v; };
+  const auto ty = [ly](double v) { return ly ? std::log10(v) : v; };
+  // The data range, in plotted (log10 where asked) coordinates.
+  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+  for (const auto& it : items_) {
+    for (std::size_t i = 0; i < it.x.size(); ++i) {
+      x0 = std::min(x0, tx(it.x[i]));
+      x1 = std::max(x1, tx(it.x[i]));
+      y0 = std::min(y0, ty(it.y[i]));
+      y1 = std::max(y1, ty(it.y[i]));
+      if (!it.y2.empty()) {
+        y0 = std::min(y0, ty(it.y2[i]));
+        y1 = std::max(y1, ty(it.y2[i]));
+      }
+    }
+  }
+  if (!std::isfinite(x0)) {  // nothing to draw: the axes' own range, or [0, 1]
+    x0 = y0 = lx ? 0.0 : 0.0;
+    x1 = y1 = 1.0;
+  }
+  const auto pad = [](double& lo, double& hi) {
+    const double span = hi - lo;
+    const double m = span > 0.0 ? 0.04 * span : std::max(0.5, 0.04 * std::abs(lo));
+    lo -= m;
+    hi += m;
+  };
+  pad(x0, x1);
+  pad(y0, y1);
+  if (options_.x.min) x0 = tx(*options_.x.min);
+  if (options_.x.max) x1 = tx(*options_.x.max);
+  if (options_.y.min) y0 = ty(*options_.y.min);
+  if (options_.y.max) y1 = ty(*options_.y.max);
+  if (!(x0 < x1) || !(y0 < y1)) {
+    fail("range", num(x0) + ".." + num(x1) + ", " + num(y0) + ".." + num(y1),
+         "the axis limits leave no range to draw");
+  }
+
+  std::error_code ec;
+  std::filesystem::remove(path, ec);
+  {
+    const std::lock_guard<std::mutex> lock(plplotMutex());
+    PLINT stream = 0;
+    plmkstrm(&stream);
+    if (stream < 0) throw ChartError("chart: PLplot: no free stream for " + path);
+    if (!hasPngCairo()) {
+      plend1();
+      throw ChartError("chart: PLplot has no 'pngcairo' device (install Debian plplot-driver-cairo): " + path);
+    }
+    plsdev("pngcairo");
+    plsfnam(path.c_str());
+    plspage(0.0, 0.0, options_.width_px, options_.height_px, 0, 0);
+    plscolbg(255, 255, 255);
+    plinit();
+    // cmap0: 0 background, 1 text and axes, 2 grid, 3.. the items.
+    plscmap0n(static_cast<PLINT>(3 + items_.size()));
+    plscol0a(0, 255, 255, 255, 1.0);
+    plscol0a(1, 0, 0, 0, 1.0);
+    plscol0a(2, 215, 215, 215, 1.0);
+    for (std::size_t i = 0; i < items_.size(); ++i) {
+      const auto& c = items_[i].color;
+      const double a = items_[i].kind == Item::Kind::kBand ? items_[i].alpha : 1.0;
+      plscol0a(static_cast<PLINT>(3 + i), c.r, c.g, c.b, a);
+    }
+    pladv(0);
+    plschr(0.0, 1.25 * options_.font_scale);
+    const double fs = options_.font_scale;
+    plvpor(0.05 + 0.085 * fs, 0.97, 0.05 + 0.085 * fs, options_.title.empty() ? 0.96 : 0.90);
+    plwind(x0, x1, y0, y1);
+
+    const auto pts = [&](const std::vector<double>& v, bool is_x) {
+      std::vector<PLFLT> out(v.size());
+      for (std::size_t i = 0; i < v.size(); ++i) out[i] = is_x ? tx(v[i]) : ty(v[i]);
+      return out;
+    };
+    // Bands first, under everything.
+    for (std::size_t i = 0; i < items_.size(); ++i) {
+      const auto& it = items_[i];
+      if (it.kind != Item::Kind::kBand) continue;
+      std::vector<PLFLT> px = pts(it.x, true), py = pts(it.y2, false);
+      const auto lx2 = pts(it.x, true);
+      const auto lo = pts(it.y, false);
+      for (std::size_t k = lx2.size(); k-- > 0;) {
+        px.push_back(lx2[k]);
+        py.push_back(lo[k]);
+      }
+      plcol0(static_cast<PLINT>(3 + i));
+      plfill(static_cast<PLINT>(px.size()), px.data(), py.data());
+    }
+    // Grid, then the axes with their labels.
+    const std::string xopt = std::string("bcnst") + (lx ? "l" : "");
+    const std::string yopt = std::string("bcnstv") + (ly ? "l" : "");
+    plwidth(1.0);
+    plcol0(2);
+    plbox(lx ? "gl" : "g", 0.0, 0, ly ? "gl" : "g", 0.0, 0);
+    plcol0(1);
+    plwidth(1.5);
+    plbox(xopt.c_str(), 0.0, 0, yopt.c_str(), 0.0, 0);
+    plmtex("b", 2.7, 0.5, 0.5, options_.x.label.c_str());
+    plmtex("l", 4.8, 0.5, 0.5, options_.y.label.c_str());
+    if (!options_.title.empty()) {
+      plschr(0.0, 1.5 * fs);
+      plmtex("t", 1.5, 0.5, 0.5, options_.title.c_str());
+      plschr(0.0, 1.25 * fs);
+    }
+    for (const auto kind : {Item::Kind::kEllipse, Item::Kind::kLine, Item::Kind::kPoints}) {
+      for (std::size_t i = 0; i < items_.size(); ++i) {
+        const auto& it = items_[i];
+        if (it.kind != kind) continue;
+        auto px = pts(it.x, true);
+        auto py = pts(it.y, false);
+        if (kind == Item::Kind::kEllipse) {
+          if (it.alpha > 0.0) {
+            plscol0a(static_cast<PLINT>(3 + i), it.color.r, it.color.g, it.color.b, it.alpha);
+            plcol0(static_cast<PLINT>(3 + i));
+            plfill(static_cast<PLINT>(px.size()), px.data(), py.data());
+            plscol0a(static_cast<PLINT>(3 + i), it.color.r, it.color.g, it.color.b, 1.0);
+          }
+          plcol0(static_cast<PLINT>(3 + i));
+          plwidth(it.width);
+          plline(static_cast<PLINT>(px.size()), px.data(), py.data());
+          if (!it.text.empty()) {
+            // Right of the ellipse's rightmost point.
+            const auto k = static_cast<std::size_t>(std::max_element(px.begin(), px.end()) - px.begin());
+            plschr(0.0, 0.9 * fs);
+            plptex(px[k] + 0.008 * (x1 - x0), py[k], 1.0, 0.0, 0.0, it.text.c_str());
+            plschr(0.0, 1.25 * fs);
+          }
+        } else if (kind == Item::Kind::kLine) {
+          plcol0(static_cast<PLINT>(3 + i));
+          plwidth(it.width);
+          plline(static_cast<PLINT>(px.size()), px.data(), py.data());
+        } else {
+          plcol0(static_cast<PLINT>(3 + i));
+          plschr(0.0, it.width * 2.5 * fs);
+          plstring(static_cast<PLINT>(px.size()), px.data(), py.data(), "•");
+          plschr(0.0, 1.25 * fs);
+        }
+      }
+    }
+    // The legend: one entry per labelled item, in the order they were added.
+    std::vector<PLINT> opt, text_colors, box_colors, box_patterns, line_colors, line_styles,
+        symbol_colors, symbol_numbers;
+    std::vector<PLFLT> box_scales, box_line_widths, line_widths, symbol_scales;
+    std::vector<const char*> texts, symbols;
+    for (std::size_t i = 0; i < items_.size(); ++i) {
+      const auto& it = items_[i];
+      if (it.label.empty()) continue;
+      const auto c = static_cast<PLINT>(3 + i);
+      opt.push_back(it.kind == Item::Kind::kBand     ? PL_LEGEND_COLOR_BOX
+                    : it.kind == Item::Kind::kPoints ? PL_LEGEND_SYMBOL
+                                                     : PL_LEGEND_LINE);
+      text_colors.push_back(1);
+      texts.push_back(it.label.c_str());
+      box_colors.push_back(c);
+      box_patterns.push_back(0);
+      box_scales.push_back(0.9);
+      box_line_widths.push_back(1.0);
+      line_colors.push_back(c);
+      line_styles.push_back(1);
+      line_widths.push_back(it.kind == Item::Kind::kLine ? it.width : 1.5);
+      symbol_colors.push_back(c);
+      symbol_scales.push_back(it.kind == Item::Kind::kPoints ? 2.0 * it.width : 1.0);
+      symbol_numbers.push_back(1);
+      symbols.push_back("•");
+    }
+    if (!opt.empty() && options_.legend != LegendPosition::kNone) {
+      PLINT position = PL_POSITION_INSIDE;
+      switch (options_.legend) {
+        case LegendPosition::kTopRight: position |= PL_POSITION_TOP | PL_POSITION_RIGHT; break;
+        case LegendPosition::kTopLeft: position |= PL_POSITION_TOP | PL_POSITION_LEFT; break;
+        case LegendPosition::kBottomRight: position |= PL_POSITION_BOTTOM | PL_POSITION_RIGHT; break;
+        case LegendPosition::kBottomLeft: position |= PL_POSITION_BOTTOM | PL_POSITION_LEFT; break;
+        case LegendPosition::kNone: break;
+      }
+      PLFLT lw = 0.0, lh = 0.0;
+      plschr(0.0, 1.1 * fs);
+      pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, position, 0.015, 0.02, 0.06,
+               0, 1, 1, 0, 0, static_cast<PLINT>(opt.size()), opt.data(), 1.0, 1.0, 2.0, 0.0,
+               text_colors.data(), texts.data(), box_colors.data(), box_patterns.data(),
+               box_scales.data(), box_line_widths.data(), line_colors.data(), line_styles.data(),
+               line_widths.data(), symbol_colors.data(), symbol_scales.data(),
+               symbol_numbers.data(), symbols.data());
+    }
+    plend1();
+  }
+  if (!std::filesystem::exists(path, ec) || std::filesystem::file_size(path, ec) == 0 || ec) {
+    throw ChartError("chart: PLplot wrote nothing to " + path);
+  }
+}
+
+}  // namespace rope::charts

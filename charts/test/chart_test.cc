@@ -1,0 +1,193 @@
+// rope::charts::Chart through PLplot's pngcairo device: a chart with every kind of item is written
+// as a valid PNG of the requested size (decoded whole by libpng), shows its items' colours, and
+// the same data gives the same bytes; bad data is refused with the field named.
+#include "rope/charts/chart.h"
+#include "rope/charts/series_statistics.h"
+
+#include <gtest/gtest.h>
+#include <png.h>
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace rope::charts;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct Decoded {
+  bool ok = false;
+  unsigned width = 0, height = 0;
+  std::vector<png_byte> rgb;  // 3 bytes a pixel
+};
+
+Decoded decode(const fs::path& p) {
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  Decoded d;
+  if (png_image_begin_read_from_file(&image, p.c_str()) == 0) return d;
+  image.format = PNG_FORMAT_RGB;
+  d.rgb.resize(PNG_IMAGE_SIZE(image));
+  png_color white{255, 255, 255};
+  (void)white;
+  if (png_image_finish_read(&image, nullptr, d.rgb.data(), 0, nullptr) == 0) return d;
+  d.ok = true;
+  d.width = image.width;
+  d.height = image.height;
+  return d;
+}
+
+// Pixels within `tol` of colour c in every channel.
+std::size_t countColour(const Decoded& d, Rgb c, int tol = 12) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i + 2 < d.rgb.size(); i += 3) {
+    if (std::abs(d.rgb[i] - c.r) <= tol && std::abs(d.rgb[i + 1] - c.g) <= tol &&
+        std::abs(d.rgb[i + 2] - c.b) <= tol) {
+      ++n;
+    }
+  }
+  return n;
+}
+
+Chart everyItem(int w, int h) {
+  ChartOptions o;
+  o.width_px = w;
+  o.height_px = h;
+  o.title = "every item";
+  o.x.label = "delta (m)";
+  o.y.label = "path cost (m)";
+  Chart c(o);
+  std::vector<double> x, y;
+  for (int i = 0; i < 40; ++i) {
+    x.push_back(0.05 * i);
+    y.push_back(10.0 + std::sin(0.3 * i) + 0.1 * (i % 3));
+  }
+  const auto ma = movingAverage(x, y, 7);
+  std::vector<double> lo, hi;
+  for (std::size_t i = 0; i < ma.x.size(); ++i) {
+    lo.push_back(ma.mean[i] - ma.sd[i]);
+    hi.push_back(ma.mean[i] + ma.sd[i]);
+  }
+  c.addBand("mean +/- 1 s.d.", ma.x, lo, hi, paletteColor(0));
+  c.addPoints("runs", x, y, paletteColor(1));
+  c.addLine("moving average (7 runs)", ma.x, ma.mean, paletteColor(0), 3.0);
+  const auto e = standardErrorEllipse(x, y, 1.0);
+  c.addEllipse("standard error", e.cx, e.cy, std::max(e.a, 0.2), std::max(e.b, 0.2), e.angle_rad,
+               paletteColor(2), "100 it.");
+  return c;
+}
+
+class ChartPng : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::current_path() / ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  fs::path dir_;
+};
+
+TEST_F(ChartPng, WritesAValidPngOfTheRequestedSize) {
+  for (const auto& [w, h] : {std::pair{1200, 800}, std::pair{640, 480}, std::pair{333, 777}}) {
+    const fs::path p = dir_ / ("chart_" + std::to_string(w) + "x" + std::to_string(h) + ".png");
+    everyItem(w, h).writePng(p.string());
+    ASSERT_TRUE(fs::exists(p));
+    EXPECT_EQ(slurp(p).substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+    const Decoded d = decode(p);
+    ASSERT_TRUE(d.ok) << p;
+    EXPECT_EQ(d.width, static_cast<unsigned>(w));
+    EXPECT_EQ(d.height, static_cast<unsigned>(h));
+  }
+}
+
+TEST_F(ChartPng, DrawsItsItemsInTheirColours) {
+  const fs::path p = dir_ / "chart.png";
+  everyItem(1200, 800).writePng(p.string());
+  const Decoded d = decode(p);
+  ASSERT_TRUE(d.ok);
+  const std::size_t all = static_cast<std::size_t>(d.width) * d.height;
+  // Mostly white background; the line (blue, 3 px wide over most of the width), the points
+  // (vermillion) and the ellipse outline (green) each leave pixels of their colour.
+  EXPECT_GT(countColour(d, {255, 255, 255}, 2), all / 2);
+  EXPECT_GT(countColour(d, paletteColor(0)), 1500u);
+  EXPECT_GT(countColour(d, paletteColor(1)), 200u);
+  EXPECT_GT(countColour(d, paletteColor(2)), 200u);
+  // The band: blue at 25% over white.
+  const Rgb c = paletteColor(0);
+  const auto mix = [](int v) { return static_cast<std::uint8_t>(std::lround(0.25 * v + 0.75 * 255)); };
+  EXPECT_GT(countColour(d, {mix(c.r), mix(c.g), mix(c.b)}, 6), 5000u);
+}
+
+TEST_F(ChartPng, SameDataSameBytes) {
+  everyItem(900, 600).writePng((dir_ / "a.png").string());
+  everyItem(900, 600).writePng((dir_ / "b.png").string());
+  const std::string a = slurp(dir_ / "a.png");
+  ASSERT_FALSE(a.empty());
+  EXPECT_EQ(a, slurp(dir_ / "b.png"));
+  // And other data, other bytes.
+  Chart other = everyItem(900, 600);
+  other.addLine("another", {0.0, 2.0}, {9.0, 11.0}, paletteColor(3));
+  other.writePng((dir_ / "c.png").string());
+  EXPECT_NE(a, slurp(dir_ / "c.png"));
+}
+
+TEST_F(ChartPng, LogAxesAndAnEmptyChart) {
+  ChartOptions o;
+  o.x.label = "time (s)";
+  o.x.log = true;
+  o.y.label = "cost (m)";
+  Chart c(o);
+  c.addLine("cost", {0.001, 0.01, 0.1, 1.0}, {20.0, 15.0, 12.0, 11.0}, paletteColor(4));
+  c.writePng((dir_ / "log.png").string());
+  EXPECT_TRUE(decode(dir_ / "log.png").ok);
+  Chart empty(ChartOptions{});
+  empty.writePng((dir_ / "empty.png").string());
+  EXPECT_TRUE(decode(dir_ / "empty.png").ok);
+}
+
+void expectError(const std::function<void()>& f, const std::string& field) {
+  try {
+    f();
+    ADD_FAILURE() << "accepted a bad " << field;
+  } catch (const ChartError& e) {
+    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+  }
+}
+
+TEST(Chart, RefusesBadDataAndOptions) {
+  ChartOptions o;
+  o.width_px = 50;
+  expectError([&] { Chart c(o); }, "width_px");
+  o = ChartOptions{};
+  o.x.min = 2.0;
+  o.x.max = 1.0;
+  expectError([&] { Chart c(o); }, "x range");
+  o = ChartOptions{};
+  o.y.log = true;
+  o.y.min = 0.0;
+  expectError([&] { Chart c(o); }, "y range");
+  Chart c{ChartOptions{}};
+  expectError([&] { c.addLine("l", {0, 1}, {0}, paletteColor(0)); }, "line 'l'");
+  expectError([&] { c.addLine("l", {0}, {0}, paletteColor(0)); }, "too few points");
+  expectError([&] { c.addLine("l", {0, NAN}, {0, 1}, paletteColor(0)); }, "not finite");
+  expectError([&] { c.addBand("b", {0, 1}, {1, 1}, {0, 2}, paletteColor(0)); }, "lo above hi");
+  expectError([&] { c.addEllipse("e", 0, 0, -1, 1, 0, paletteColor(0)); }, "semi-axes");
+  ChartOptions lg;
+  lg.x.log = true;
+  Chart l(lg);
+  expectError([&] { l.addPoints("p", {0.0}, {1.0}, paletteColor(0)); }, "log axis");
+}
+
+}  // namespace
