@@ -139,7 +139,68 @@ void Chart::addEllipse(std::string label, double cx, double cy, double a, double
   items_.push_back(std::move(e));
 }
 
-void Chart::writePng(const std::string& path) const {
+void Chart::addText(double x, double y, std::string text, Rgb color) {
+  check("text '" + text + "'", {x}, {y}, 1);
+  items_.push_back({Item::Kind::kText, "", {x}, {y}, {}, color, 1.0, 1.0, std::move(text)});
+}
+
+namespace {
+
+// Opens a PNG page of w x h pixels on a new PLplot stream. The caller holds plplotMutex().
+void beginPage(const std::string& path, int w, int h) {
+  std::error_code ec;
+  std::filesystem::remove(path, ec);
+  PLINT stream = 0;
+  plmkstrm(&stream);
+  if (stream < 0) throw ChartError("chart: PLplot: no free stream for " + path);
+  if (!hasPngCairo()) {
+    plend1();
+    throw ChartError("chart: PLplot has no 'pngcairo' device (install Debian plplot-driver-cairo): " + path);
+  }
+  plsdev("pngcairo");
+  plsfnam(path.c_str());
+  plspage(0.0, 0.0, w, h, 0, 0);
+  plscolbg(255, 255, 255);
+  plinit();
+  pladv(0);
+}
+
+void endPage(const std::string& path) {
+  plend1();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec) || std::filesystem::file_size(path, ec) == 0 || ec) {
+    throw ChartError("chart: PLplot wrote nothing to " + path);
+  }
+}
+
+// The character height and the page size, in mm.
+void pageMetrics(double& char_mm, double& page_w_mm, double& page_h_mm) {
+  PLFLT def = 0, ht = 0;
+  plgchr(&def, &ht);
+  PLFLT x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  plgspa(&x0, &x1, &y0, &y1);
+  char_mm = ht;
+  page_w_mm = x1 - x0;
+  page_h_mm = y1 - y0;
+}
+
+// The scale of PLplot's default character height that makes text `px` pixels high on a page
+// `page_h_px` tall.
+double textScale(double px, int page_h_px) {
+  PLFLT def = 0, ht = 0;
+  plgchr(&def, &ht);
+  PLFLT x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  plgspa(&x0, &x1, &y0, &y1);
+  const double px_per_mm = page_h_px / (y1 - y0);
+  return px / (def * px_per_mm);
+}
+
+void setTextPx(double px, int page_h_px) { plschr(0.0, textScale(px, page_h_px)); }
+
+}  // namespace
+
+void Chart::draw(double bx0, double bx1, double by0, double by1, int page_w_px,
+                 int page_h_px) const {
   const bool lx = options_.x.log, ly = options_.y.log;
   const auto tx = [lx](double v) { return lx ? std::log10(v) : v; };
   const auto ty = [ly](double v) { return ly ? std::log10(v) : v; };
@@ -157,8 +218,8 @@ void Chart::writePng(const std::string& path) const {
       }
     }
   }
-  if (!std::isfinite(x0)) {  // nothing to draw: the axes' own range, or [0, 1]
-    x0 = y0 = lx ? 0.0 : 0.0;
+  if (!std::isfinite(x0)) {  // nothing to draw: [0, 1]
+    x0 = y0 = 0.0;
     x1 = y1 = 1.0;
   }
   const auto pad = [](double& lo, double& hi) {
@@ -178,157 +239,217 @@ void Chart::writePng(const std::string& path) const {
          "the axis limits leave no range to draw");
   }
 
-  std::error_code ec;
-  std::filesystem::remove(path, ec);
-  {
-    const std::lock_guard<std::mutex> lock(plplotMutex());
-    PLINT stream = 0;
-    plmkstrm(&stream);
-    if (stream < 0) throw ChartError("chart: PLplot: no free stream for " + path);
-    if (!hasPngCairo()) {
-      plend1();
-      throw ChartError("chart: PLplot has no 'pngcairo' device (install Debian plplot-driver-cairo): " + path);
+  // cmap0: 0 background, 1 text and axes, 2 grid, 3.. the items.
+  plscmap0n(static_cast<PLINT>(3 + items_.size()));
+  plscol0a(0, 255, 255, 255, 1.0);
+  plscol0a(1, 0, 0, 0, 1.0);
+  plscol0a(2, 215, 215, 215, 1.0);
+  for (std::size_t i = 0; i < items_.size(); ++i) {
+    const auto& c = items_[i].color;
+    const double a = items_[i].kind == Item::Kind::kBand ? items_[i].alpha : 1.0;
+    plscol0a(static_cast<PLINT>(3 + i), c.r, c.g, c.b, a);
+  }
+  // Text in proportion to the panel: 2% of the geometric mean of its sides (16 px on 1200 x 800).
+  const double text_px = 0.026 * options_.font_scale *
+                         std::sqrt((bx1 - bx0) * page_w_px * (by1 - by0) * page_h_px);
+  const auto text = [&](double k) { setTextPx(k * text_px, page_h_px); };
+  text(1.0);
+  double ch = 0, pw = 0, ph = 0;
+  pageMetrics(ch, pw, ph);
+  // Margins in character heights: y tick labels and label on the left, x ticks and label below.
+  plvpor(bx0 + 7.0 * ch / pw, bx1 - 1.5 * ch / pw, by0 + 4.2 * ch / ph,
+         by1 - (options_.title.empty() ? 1.0 : 2.8) * ch / ph);
+  plwind(x0, x1, y0, y1);
+
+  const auto pts = [&](const std::vector<double>& v, bool is_x) {
+    std::vector<PLFLT> out(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) out[i] = is_x ? tx(v[i]) : ty(v[i]);
+    return out;
+  };
+  // Bands first, under everything.
+  for (std::size_t i = 0; i < items_.size(); ++i) {
+    const auto& it = items_[i];
+    if (it.kind != Item::Kind::kBand) continue;
+    std::vector<PLFLT> px = pts(it.x, true), py = pts(it.y2, false);
+    const auto back_x = pts(it.x, true);
+    const auto lo = pts(it.y, false);
+    for (std::size_t k = back_x.size(); k-- > 0;) {
+      px.push_back(back_x[k]);
+      py.push_back(lo[k]);
     }
-    plsdev("pngcairo");
-    plsfnam(path.c_str());
-    plspage(0.0, 0.0, options_.width_px, options_.height_px, 0, 0);
-    plscolbg(255, 255, 255);
-    plinit();
-    // cmap0: 0 background, 1 text and axes, 2 grid, 3.. the items.
-    plscmap0n(static_cast<PLINT>(3 + items_.size()));
+    plcol0(static_cast<PLINT>(3 + i));
+    plfill(static_cast<PLINT>(px.size()), px.data(), py.data());
+  }
+  // Grid, then the axes with their labels.
+  const std::string xopt = std::string("bcnst") + (lx ? "l" : "");
+  const std::string yopt = std::string("bcnstv") + (ly ? "l" : "");
+  plwidth(1.0);
+  plcol0(2);
+  plbox(lx ? "gl" : "g", 0.0, 0, ly ? "gl" : "g", 0.0, 0);
+  plcol0(1);
+  plwidth(1.5);
+  plbox(xopt.c_str(), 0.0, 0, yopt.c_str(), 0.0, 0);
+  plmtex("b", 2.7, 0.5, 0.5, options_.x.label.c_str());
+  plmtex("l", 5.2, 0.5, 0.5, options_.y.label.c_str());
+  if (!options_.title.empty()) {
+    text(1.15);
+    plmtex("t", 1.0, 0.5, 0.5, options_.title.c_str());
+    text(1.0);
+  }
+  for (const auto kind : {Item::Kind::kEllipse, Item::Kind::kLine, Item::Kind::kPoints,
+                          Item::Kind::kText}) {
+    for (std::size_t i = 0; i < items_.size(); ++i) {
+      const auto& it = items_[i];
+      if (it.kind != kind) continue;
+      auto px = pts(it.x, true);
+      auto py = pts(it.y, false);
+      const auto c = static_cast<PLINT>(3 + i);
+      plcol0(c);
+      if (kind == Item::Kind::kEllipse) {
+        if (it.alpha > 0.0) {
+          plscol0a(c, it.color.r, it.color.g, it.color.b, it.alpha);
+          plcol0(c);
+          plfill(static_cast<PLINT>(px.size()), px.data(), py.data());
+          plscol0a(c, it.color.r, it.color.g, it.color.b, 1.0);
+          plcol0(c);
+        }
+        plwidth(it.width);
+        plline(static_cast<PLINT>(px.size()), px.data(), py.data());
+        if (!it.text.empty()) {
+          // Right of the ellipse's rightmost point.
+          const auto k = static_cast<std::size_t>(std::max_element(px.begin(), px.end()) - px.begin());
+          text(0.8);
+          plptex(px[k] + 0.008 * (x1 - x0), py[k], 1.0, 0.0, 0.0, it.text.c_str());
+          text(1.0);
+        }
+      } else if (kind == Item::Kind::kLine) {
+        plwidth(it.width);
+        plline(static_cast<PLINT>(px.size()), px.data(), py.data());
+      } else if (kind == Item::Kind::kPoints) {
+        text(2.0 * it.width);
+        plstring(static_cast<PLINT>(px.size()), px.data(), py.data(), "•");
+        text(1.0);
+      } else {
+        text(0.8);
+        plptex(px[0], py[0], 1.0, 0.0, 0.0, it.text.c_str());
+        text(1.0);
+      }
+    }
+  }
+  // The legend: one entry per labelled item, in the order they were added.
+  std::vector<PLINT> opt, text_colors, box_colors, box_patterns, line_colors, line_styles,
+      symbol_colors, symbol_numbers;
+  std::vector<PLFLT> box_scales, box_line_widths, line_widths, symbol_scales;
+  std::vector<const char*> texts, symbols;
+  for (std::size_t i = 0; i < items_.size(); ++i) {
+    const auto& it = items_[i];
+    if (it.label.empty()) continue;
+    const auto c = static_cast<PLINT>(3 + i);
+    opt.push_back(it.kind == Item::Kind::kBand     ? PL_LEGEND_COLOR_BOX
+                  : it.kind == Item::Kind::kPoints ? PL_LEGEND_SYMBOL
+                                                   : PL_LEGEND_LINE);
+    text_colors.push_back(1);
+    texts.push_back(it.label.c_str());
+    box_colors.push_back(c);
+    box_patterns.push_back(0);
+    box_scales.push_back(0.9);
+    box_line_widths.push_back(1.0);
+    line_colors.push_back(c);
+    line_styles.push_back(1);
+    line_widths.push_back(it.kind == Item::Kind::kLine ? it.width : 1.5);
+    symbol_colors.push_back(c);
+    symbol_scales.push_back(it.kind == Item::Kind::kPoints ? 2.0 * it.width : 1.0);
+    symbol_numbers.push_back(1);
+    symbols.push_back("•");
+  }
+  if (!opt.empty() && options_.legend != LegendPosition::kNone) {
+    PLINT position = PL_POSITION_INSIDE;
+    switch (options_.legend) {
+      case LegendPosition::kTopRight: position |= PL_POSITION_TOP | PL_POSITION_RIGHT; break;
+      case LegendPosition::kTopLeft: position |= PL_POSITION_TOP | PL_POSITION_LEFT; break;
+      case LegendPosition::kBottomRight: position |= PL_POSITION_BOTTOM | PL_POSITION_RIGHT; break;
+      case LegendPosition::kBottomLeft: position |= PL_POSITION_BOTTOM | PL_POSITION_LEFT; break;
+      case LegendPosition::kNone: break;
+    }
+    PLFLT lw = 0.0, lh = 0.0;
+    // pllegend sets its text height itself, as a scale of the default.
+    const double legend_scale = textScale(0.9 * text_px, page_h_px);
+    for (auto& v : symbol_scales) v *= legend_scale;
+    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, position, 0.015, 0.02, 0.06,
+             0, 1, 1, 0, 0, static_cast<PLINT>(opt.size()), opt.data(), 1.0, legend_scale, 2.0,
+             0.0,
+             text_colors.data(), texts.data(), box_colors.data(), box_patterns.data(),
+             box_scales.data(), box_line_widths.data(), line_colors.data(), line_styles.data(),
+             line_widths.data(), symbol_colors.data(), symbol_scales.data(),
+             symbol_numbers.data(), symbols.data());
+  }
+}
+
+void Chart::writePng(const std::string& path) const {
+  const std::lock_guard<std::mutex> lock(plplotMutex());
+  beginPage(path, options_.width_px, options_.height_px);
+  try {
+    draw(0.0, 1.0, 0.0, 1.0, options_.width_px, options_.height_px);
+  } catch (...) {
+    plend1();
+    std::error_code ec;
+    std::filesystem::remove(path, ec);
+    throw;
+  }
+  endPage(path);
+}
+
+void FigureOptions::validate() const {
+  if (width_px < 100 || width_px > 12000) fail("figure width_px", std::to_string(width_px), "must be in [100, 12000]");
+  if (height_px < 100 || height_px > 12000) fail("figure height_px", std::to_string(height_px), "must be in [100, 12000]");
+  if (columns < 1 || columns > 16) fail("figure columns", std::to_string(columns), "must be in [1, 16]");
+  if (!(font_scale > 0.0 && font_scale <= 10.0)) fail("figure font_scale", num(font_scale), "must be in (0, 10]");
+}
+
+void writeFigurePng(const std::string& path, const std::vector<Chart>& panels,
+                    const FigureOptions& options) {
+  options.validate();
+  if (panels.empty()) fail("figure", "0 panels", "needs at least one panel");
+  const int cols = std::min<int>(options.columns, static_cast<int>(panels.size()));
+  const int rows = (static_cast<int>(panels.size()) + cols - 1) / cols;
+  const std::lock_guard<std::mutex> lock(plplotMutex());
+  beginPage(path, options.width_px, options.height_px);
+  try {
+    plscmap0n(3);
     plscol0a(0, 255, 255, 255, 1.0);
     plscol0a(1, 0, 0, 0, 1.0);
-    plscol0a(2, 215, 215, 215, 1.0);
-    for (std::size_t i = 0; i < items_.size(); ++i) {
-      const auto& c = items_[i].color;
-      const double a = items_[i].kind == Item::Kind::kBand ? items_[i].alpha : 1.0;
-      plscol0a(static_cast<PLINT>(3 + i), c.r, c.g, c.b, a);
-    }
-    pladv(0);
-    plschr(0.0, 1.25 * options_.font_scale);
-    const double fs = options_.font_scale;
-    plvpor(0.05 + 0.085 * fs, 0.97, 0.05 + 0.085 * fs, options_.title.empty() ? 0.96 : 0.90);
-    plwind(x0, x1, y0, y1);
-
-    const auto pts = [&](const std::vector<double>& v, bool is_x) {
-      std::vector<PLFLT> out(v.size());
-      for (std::size_t i = 0; i < v.size(); ++i) out[i] = is_x ? tx(v[i]) : ty(v[i]);
-      return out;
-    };
-    // Bands first, under everything.
-    for (std::size_t i = 0; i < items_.size(); ++i) {
-      const auto& it = items_[i];
-      if (it.kind != Item::Kind::kBand) continue;
-      std::vector<PLFLT> px = pts(it.x, true), py = pts(it.y2, false);
-      const auto lx2 = pts(it.x, true);
-      const auto lo = pts(it.y, false);
-      for (std::size_t k = lx2.size(); k-- > 0;) {
-        px.push_back(lx2[k]);
-        py.push_back(lo[k]);
-      }
-      plcol0(static_cast<PLINT>(3 + i));
-      plfill(static_cast<PLINT>(px.size()), px.data(), py.data());
-    }
-    // Grid, then the axes with their labels.
-    const std::string xopt = std::string("bcnst") + (lx ? "l" : "");
-    const std::string yopt = std::string("bcnstv") + (ly ? "l" : "");
-    plwidth(1.0);
-    plcol0(2);
-    plbox(lx ? "gl" : "g", 0.0, 0, ly ? "gl" : "g", 0.0, 0);
+    const double text_px = 0.026 * options.font_scale *
+                           std::sqrt(static_cast<double>(options.width_px) * options.height_px / cols);
+    setTextPx(text_px, options.height_px);
+    double ch = 0, pw = 0, ph = 0;
+    pageMetrics(ch, pw, ph);
+    const double top = options.title.empty() ? 1.0 : 1.0 - 2.6 * ch / ph;
+    const double bottom = options.footer.empty() ? 0.0 : 1.9 * ch / ph;
+    // The page's title and footer, in page coordinates.
+    plvpor(0.0, 1.0, 0.0, 1.0);
+    plwind(0.0, 1.0, 0.0, 1.0);
     plcol0(1);
-    plwidth(1.5);
-    plbox(xopt.c_str(), 0.0, 0, yopt.c_str(), 0.0, 0);
-    plmtex("b", 2.7, 0.5, 0.5, options_.x.label.c_str());
-    plmtex("l", 4.8, 0.5, 0.5, options_.y.label.c_str());
-    if (!options_.title.empty()) {
-      plschr(0.0, 1.5 * fs);
-      plmtex("t", 1.5, 0.5, 0.5, options_.title.c_str());
-      plschr(0.0, 1.25 * fs);
+    if (!options.title.empty()) {
+      setTextPx(1.3 * text_px, options.height_px);
+      plptex(0.5, 1.0 - 1.5 * ch / ph, 1.0, 0.0, 0.5, options.title.c_str());
     }
-    for (const auto kind : {Item::Kind::kEllipse, Item::Kind::kLine, Item::Kind::kPoints}) {
-      for (std::size_t i = 0; i < items_.size(); ++i) {
-        const auto& it = items_[i];
-        if (it.kind != kind) continue;
-        auto px = pts(it.x, true);
-        auto py = pts(it.y, false);
-        if (kind == Item::Kind::kEllipse) {
-          if (it.alpha > 0.0) {
-            plscol0a(static_cast<PLINT>(3 + i), it.color.r, it.color.g, it.color.b, it.alpha);
-            plcol0(static_cast<PLINT>(3 + i));
-            plfill(static_cast<PLINT>(px.size()), px.data(), py.data());
-            plscol0a(static_cast<PLINT>(3 + i), it.color.r, it.color.g, it.color.b, 1.0);
-          }
-          plcol0(static_cast<PLINT>(3 + i));
-          plwidth(it.width);
-          plline(static_cast<PLINT>(px.size()), px.data(), py.data());
-          if (!it.text.empty()) {
-            // Right of the ellipse's rightmost point.
-            const auto k = static_cast<std::size_t>(std::max_element(px.begin(), px.end()) - px.begin());
-            plschr(0.0, 0.9 * fs);
-            plptex(px[k] + 0.008 * (x1 - x0), py[k], 1.0, 0.0, 0.0, it.text.c_str());
-            plschr(0.0, 1.25 * fs);
-          }
-        } else if (kind == Item::Kind::kLine) {
-          plcol0(static_cast<PLINT>(3 + i));
-          plwidth(it.width);
-          plline(static_cast<PLINT>(px.size()), px.data(), py.data());
-        } else {
-          plcol0(static_cast<PLINT>(3 + i));
-          plschr(0.0, it.width * 2.5 * fs);
-          plstring(static_cast<PLINT>(px.size()), px.data(), py.data(), "•");
-          plschr(0.0, 1.25 * fs);
-        }
-      }
+    if (!options.footer.empty()) {
+      setTextPx(0.75 * text_px, options.height_px);
+      plptex(0.995, 0.6 * ch / ph, 1.0, 0.0, 1.0, options.footer.c_str());
     }
-    // The legend: one entry per labelled item, in the order they were added.
-    std::vector<PLINT> opt, text_colors, box_colors, box_patterns, line_colors, line_styles,
-        symbol_colors, symbol_numbers;
-    std::vector<PLFLT> box_scales, box_line_widths, line_widths, symbol_scales;
-    std::vector<const char*> texts, symbols;
-    for (std::size_t i = 0; i < items_.size(); ++i) {
-      const auto& it = items_[i];
-      if (it.label.empty()) continue;
-      const auto c = static_cast<PLINT>(3 + i);
-      opt.push_back(it.kind == Item::Kind::kBand     ? PL_LEGEND_COLOR_BOX
-                    : it.kind == Item::Kind::kPoints ? PL_LEGEND_SYMBOL
-                                                     : PL_LEGEND_LINE);
-      text_colors.push_back(1);
-      texts.push_back(it.label.c_str());
-      box_colors.push_back(c);
-      box_patterns.push_back(0);
-      box_scales.push_back(0.9);
-      box_line_widths.push_back(1.0);
-      line_colors.push_back(c);
-      line_styles.push_back(1);
-      line_widths.push_back(it.kind == Item::Kind::kLine ? it.width : 1.5);
-      symbol_colors.push_back(c);
-      symbol_scales.push_back(it.kind == Item::Kind::kPoints ? 2.0 * it.width : 1.0);
-      symbol_numbers.push_back(1);
-      symbols.push_back("•");
+    for (std::size_t k = 0; k < panels.size(); ++k) {
+      const int r = static_cast<int>(k) / cols, c = static_cast<int>(k) % cols;
+      const double w = 1.0 / cols, h = (top - bottom) / rows;
+      panels[k].draw(c * w, (c + 1) * w, top - (r + 1) * h, top - r * h, options.width_px,
+                     options.height_px);
     }
-    if (!opt.empty() && options_.legend != LegendPosition::kNone) {
-      PLINT position = PL_POSITION_INSIDE;
-      switch (options_.legend) {
-        case LegendPosition::kTopRight: position |= PL_POSITION_TOP | PL_POSITION_RIGHT; break;
-        case LegendPosition::kTopLeft: position |= PL_POSITION_TOP | PL_POSITION_LEFT; break;
-        case LegendPosition::kBottomRight: position |= PL_POSITION_BOTTOM | PL_POSITION_RIGHT; break;
-        case LegendPosition::kBottomLeft: position |= PL_POSITION_BOTTOM | PL_POSITION_LEFT; break;
-        case LegendPosition::kNone: break;
-      }
-      PLFLT lw = 0.0, lh = 0.0;
-      plschr(0.0, 1.1 * fs);
-      pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, position, 0.015, 0.02, 0.06,
-               0, 1, 1, 0, 0, static_cast<PLINT>(opt.size()), opt.data(), 1.0, 1.0, 2.0, 0.0,
-               text_colors.data(), texts.data(), box_colors.data(), box_patterns.data(),
-               box_scales.data(), box_line_widths.data(), line_colors.data(), line_styles.data(),
-               line_widths.data(), symbol_colors.data(), symbol_scales.data(),
-               symbol_numbers.data(), symbols.data());
-    }
+  } catch (...) {
     plend1();
+    std::error_code ec;
+    std::filesystem::remove(path, ec);
+    throw;
   }
-  if (!std::filesystem::exists(path, ec) || std::filesystem::file_size(path, ec) == 0 || ec) {
-    throw ChartError("chart: PLplot wrote nothing to " + path);
-  }
+  endPage(path);
 }
 
 }  // namespace rope::charts

@@ -157,6 +157,30 @@ TEST_F(ChartPng, LogAxesAndAnEmptyChart) {
   EXPECT_TRUE(decode(dir_ / "empty.png").ok);
 }
 
+TEST_F(ChartPng, FigureOfPanelsWithTitleAndFooter) {
+  FigureOptions f;
+  f.width_px = 2400;
+  f.height_px = 800;
+  f.title = "three panels";
+  f.footer = "rope abc123, host, 2026-12-15T14:00:00Z";
+  Chart text = everyItem(100, 100);
+  text.addText(1.0, 10.0, "delta = 1.0 m");
+  const std::vector<Chart> panels = {everyItem(100, 100), everyItem(100, 100), text};
+  writeFigurePng((dir_ / "a.png").string(), panels, f);
+  writeFigurePng((dir_ / "b.png").string(), panels, f);
+  const Decoded d = decode(dir_ / "a.png");
+  ASSERT_TRUE(d.ok);
+  EXPECT_EQ(d.width, 2400u);
+  EXPECT_EQ(d.height, 800u);
+  EXPECT_EQ(slurp(dir_ / "a.png"), slurp(dir_ / "b.png"));
+  // Three panels: three times the line's pixels of one panel, roughly (each is a third as wide).
+  EXPECT_GT(countColour(d, paletteColor(0)), 1000u);
+  f.columns = 0;
+  EXPECT_THROW(writeFigurePng((dir_ / "c.png").string(), panels, f), ChartError);
+  EXPECT_THROW(writeFigurePng((dir_ / "c.png").string(), {}, FigureOptions{}), ChartError);
+  EXPECT_FALSE(fs::exists(dir_ / "c.png"));
+}
+
 void expectError(const std::function<void()>& f, const std::string& field) {
   try {
     f();

@@ -55,6 +55,8 @@ struct ChartOptions {
   void validate() const;
 };
 
+struct FigureOptions;
+
 /// A chart under construction. Items are drawn in this order whatever the order of the add
 /// calls: bands, grid and axes, ellipses, lines, points, labels, legend. Items with an empty
 /// label are left out of the legend.
@@ -81,6 +83,10 @@ class Chart {
   void addEllipse(std::string label, double cx, double cy, double a, double b, double angle_rad,
                   Rgb color, std::string text = "", double alpha = 0.15);
 
+  /// `text` written at (x, y) (data units), left-aligned, in `color`. @throws ChartError on a
+  /// non-finite point.
+  void addText(double x, double y, std::string text, Rgb color = {0, 0, 0});
+
   /// Draws the chart into the PNG file `path` (width_px x height_px, 8-bit RGB or RGBA).
   /// The file is written by PLplot under that name: to write an output whole or not at all, pass
   /// a temporary (rope::sim::writeFileAtomicallyByName).
@@ -90,8 +96,12 @@ class Chart {
   [[nodiscard]] const ChartOptions& options() const { return options_; }
 
  private:
+  friend void writeFigurePng(const std::string& path, const std::vector<Chart>& panels,
+                             const FigureOptions& options);
+  // Draws into the box [bx0, bx1] x [by0, by1] of the open PLplot page (fractions of it).
+  void draw(double bx0, double bx1, double by0, double by1, int page_w_px, int page_h_px) const;
   struct Item {
-    enum class Kind { kLine, kPoints, kBand, kEllipse } kind;
+    enum class Kind { kLine, kPoints, kBand, kEllipse, kText } kind;
     std::string label;
     std::vector<double> x, y, y2;  // band: y = lo, y2 = hi; ellipse: its outline in x, y
     Rgb color;
@@ -104,5 +114,25 @@ class Chart {
   ChartOptions options_;
   std::vector<Item> items_;
 };
+
+/// A page of several charts side by side (row-major), with a title above and a footer below
+/// (e.g. the stamp: commit, host, date). Each chart's own width_px and height_px are ignored.
+/// @throws ChartError from validate() when a size is outside [100, 12000] px, columns outside
+///         [1, 16] or the font scale outside (0, 10].
+struct FigureOptions {
+  int width_px = 2400;
+  int height_px = 800;
+  int columns = 3;
+  std::string title;
+  std::string footer;
+  double font_scale = 1.0;
+  void validate() const;
+};
+
+/// Draws `panels` on one PNG page of options.width_px x options.height_px, written to `path`
+/// by PLplot (see Chart::writePng for writing it whole).
+/// @throws ChartError on invalid options, no panel, or as Chart::writePng.
+void writeFigurePng(const std::string& path, const std::vector<Chart>& panels,
+                    const FigureOptions& options);
 
 }  // namespace rope::charts
