@@ -44,7 +44,8 @@ endif()
 
 if(ROPE_BUILD_SIM AND ROPE_BUILD_BENCHMARKS)
   # rope_bench_planner --ompl-log read back by OMPL's ompl_benchmark_statistics.py (ompl-demos)
-  # into its SQLite database; skipped with a message where the script or python3 is missing.
+  # into its SQLite database (skipped with a message where the script or python3 is missing), and
+  # --fig9 drawn from a delta sweep.
   find_program(ROPE_OMPL_BENCHMARK_STATISTICS
     NAMES ompl_benchmark_statistics.py ompl_benchmark_statistics
     PATHS /usr/share/ompl/demos)
@@ -54,11 +55,13 @@ if(ROPE_BUILD_SIM AND ROPE_BUILD_BENCHMARKS)
       set(${v} "")
     endif()
   endforeach()
-  rope_add_test(ompl_log_cli_test SOURCES ompl_log_cli_test.cc DEPS rope_dep::octomap TIMEOUT 300)
-  target_compile_definitions(ompl_log_cli_test PRIVATE
+  rope_add_test(bench_planner_outputs_test SOURCES bench_planner_outputs_test.cc
+    DEPS rope_dep::octomap PNG::PNG TIMEOUT 300)
+  target_compile_definitions(bench_planner_outputs_test PRIVATE
     ROPE_OMPL_BENCHMARK_STATISTICS="${ROPE_OMPL_BENCHMARK_STATISTICS}"
-    ROPE_PYTHON3="${ROPE_PYTHON3}")
-  add_dependencies(ompl_log_cli_test rope_bench_planner)
+    ROPE_PYTHON3="${ROPE_PYTHON3}"
+    $<$<BOOL:${ROPE_BUILD_CHARTS}>:ROPE_HAVE_CHARTS=1>)
+  add_dependencies(bench_planner_outputs_test rope_bench_planner)
 endif()
 
 # --- the installed package ---------------------------------------------------------------------

@@ -296,7 +296,7 @@ void Chart::draw(double bx0, double bx1, double by0, double by1, int page_w_px,
     plmtex("t", 1.0, 0.5, 0.5, options_.title.c_str());
     text(1.0);
   }
-  for (const auto kind : {Item::Kind::kEllipse, Item::Kind::kLine, Item::Kind::kPoints,
+  for (const auto kind : {Item::Kind::kEllipse, Item::Kind::kPoints, Item::Kind::kLine,
                           Item::Kind::kText}) {
     for (std::size_t i = 0; i < items_.size(); ++i) {
       const auto& it = items_[i];
@@ -434,8 +434,8 @@ void writeFigurePng(const std::string& path, const std::vector<Chart>& panels,
       plptex(0.5, 1.0 - 1.5 * ch / ph, 1.0, 0.0, 0.5, options.title.c_str());
     }
     if (!options.footer.empty()) {
-      setTextPx(0.75 * text_px, options.height_px);
-      plptex(0.995, 0.6 * ch / ph, 1.0, 0.0, 1.0, options.footer.c_str());
+      setTextPx(0.7 * text_px, options.height_px);
+      plptex(0.005, 0.6 * ch / ph, 1.0, 0.0, 0.0, options.footer.c_str());
     }
     for (std::size_t k = 0; k < panels.size(); ++k) {
       const int r = static_cast<int>(k) / cols, c = static_cast<int>(k) % cols;

@@ -37,6 +37,11 @@ if(ROPE_BUILD_BENCHMARKS)
   rope_add_executable(rope_bench_planner SOURCES rope_bench_planner.cc
     DEPS rope::sim rope::planner_ompl rope_build_info CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_compile_definitions(rope_bench_planner PRIVATE ROPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(ROPE_BUILD_CHARTS)
+    # --fig9: the paper's Fig. 9 drawn with rope::charts.
+    target_link_libraries(rope_bench_planner PRIVATE rope::charts)
+    target_compile_definitions(rope_bench_planner PRIVATE ROPE_HAVE_CHARTS=1)
+  endif()
 endif()
 
 # --- flight (lead) -----------------------------------------------------------------------------

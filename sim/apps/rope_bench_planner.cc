@@ -11,6 +11,10 @@
 #include "rope/sim/limits.h"
 #include "rope/sim/ompl_benchmark_log.h"
 #include "rope/sim/run_stamp.h"
+#ifdef ROPE_HAVE_CHARTS
+#include "rope/charts/chart.h"
+#include "rope/charts/series_statistics.h"
+#endif
 #include "rope/sim/errors.h"
 #include "rope/sim/planning_map.h"
 #include "rope/sim/scenario.h"
@@ -329,6 +333,144 @@ rope::sim::OmplBenchmarkLog omplLog(const std::string& world, const std::vector<
   return log;
 }
 
+#ifdef ROPE_HAVE_CHARTS
+// Fig. 9 of the paper for one world: processing time (find, shorten, total), path cost, and cost
+// against total time, each over delta, as the moving average of `window` runs (ordered by delta)
+// with its standard deviation shaded; the runs themselves as dots. Exact runs of the plain
+// RRT-Rope methods (one per --deltas value) only. Times span orders of magnitude over delta: they
+// are drawn on log axes, their moving average and deviation taken on log10(time) (a geometric
+// mean, times/divided by the geometric standard deviation), which is what a log axis shows.
+void writeFig9(const std::string& path, const std::string& world, const std::vector<Method>& methods,
+               const std::vector<Run>& runs, std::size_t seeds, std::size_t window,
+               const rope::sim::RunStamp& stamp) {
+  namespace ch = rope::charts;
+  std::vector<double> delta, find_ms, shorten_ms, total_ms, cost;
+  std::size_t failed = 0;
+  for (const auto& r : runs) {
+    if (r.world != world) continue;
+    const auto m = std::find_if(methods.begin(), methods.end(),
+                                [&](const Method& x) { return x.label == r.method; });
+    if (m == methods.end() || m->planner != "rrt-rope" || m->restarts != 0 || m->taut) continue;
+    if (r.status != PlannerStatus::kExact) {
+      ++failed;
+      continue;
+    }
+    delta.push_back(m->delta_m);
+    find_ms.push_back(1e3 * r.stats.find_s);
+    shorten_ms.push_back(1e3 * r.stats.shorten_s);
+    total_ms.push_back(1e3 * (r.stats.find_s + r.stats.shorten_s));
+    cost.push_back(r.stats.cost_m);
+  }
+  if (delta.size() < 2) {
+    throw rope::sim::OutputError(path, "Fig. 9 needs at least 2 exact RRT-Rope runs on " + world +
+                                           " (got " + std::to_string(delta.size()) + ")");
+  }
+  if (window == 0) window = 3 * seeds;
+  // Times below 1 us (the clock's resolution) are drawn at 1 us on the log axes.
+  for (auto* v : {&find_ms, &shorten_ms, &total_ms}) {
+    for (double& t : *v) t = std::max(t, 1e-3);
+  }
+  const auto band = [&](ch::Chart& c, const std::vector<double>& y, ch::Rgb color,
+                        const std::string& label, bool dots, bool log) {
+    std::vector<double> ly = y;
+    if (log) {
+      for (double& v : ly) v = std::log10(v);
+    }
+    auto ma = ch::movingAverage(delta, ly, window);
+    std::vector<double> lo, hi;
+    for (std::size_t i = 0; i < ma.x.size(); ++i) {
+      lo.push_back(log ? std::pow(10.0, ma.mean[i] - ma.sd[i]) : ma.mean[i] - ma.sd[i]);
+      hi.push_back(log ? std::pow(10.0, ma.mean[i] + ma.sd[i]) : ma.mean[i] + ma.sd[i]);
+      if (log) ma.mean[i] = std::pow(10.0, ma.mean[i]);
+    }
+    if (dots) {
+      const ch::Rgb light{static_cast<std::uint8_t>((color.r + 2 * 255) / 3),
+                          static_cast<std::uint8_t>((color.g + 2 * 255) / 3),
+                          static_cast<std::uint8_t>((color.b + 2 * 255) / 3)};
+      c.addPoints("", delta, y, light, 0.35);
+    }
+    if (ma.x.size() >= 2) {
+      c.addBand("", ma.x, lo, hi, color, 0.22);
+      c.addLine(label, ma.x, ma.mean, color, 2.5);
+    }
+    return ma;
+  };
+  const std::string avg = "moving average of " + std::to_string(window) + " runs, +/- 1 s.d. shaded";
+  ch::ChartOptions time_o;
+  time_o.title = "Processing time (log axis, geometric moving average)";
+  time_o.x.label = "delta (m)";
+  time_o.y.label = "time (ms)";
+  time_o.y.log = true;
+  ch::Chart time_c(time_o);
+  band(time_c, find_ms, ch::paletteColor(0), "path finding", true, true);
+  band(time_c, shorten_ms, ch::paletteColor(3), "shortening (rope)", true, true);
+  const auto ma_total = band(time_c, total_ms, ch::paletteColor(1), "total", true, true);
+
+  ch::ChartOptions cost_o;
+  cost_o.title = "Path cost";
+  cost_o.x.label = "delta (m)";
+  cost_o.y.label = "path cost (m)";
+  cost_o.legend = ch::LegendPosition::kTopLeft;
+  ch::Chart cost_c(cost_o);
+  const auto ma_cost = band(cost_c, cost, ch::paletteColor(2), "path cost (moving average)", true, false);
+
+  ch::ChartOptions trade_o;
+  trade_o.title = "Cost against time";
+  trade_o.x.label = "total time (ms)";
+  trade_o.x.log = true;
+  trade_o.y.label = "path cost (m)";
+  ch::Chart trade_c(trade_o);
+  trade_c.addPoints("runs", total_ms, cost, ch::Rgb{170, 170, 170}, 0.35);
+  if (ma_total.x.size() >= 2) {
+    trade_c.addLine("moving average over delta", ma_total.mean, ma_cost.mean, ch::paletteColor(4), 3.0);
+    // delta written along the curve at a few places, none closer to another than 8% of the
+    // chart (log time across, cost up).
+    const std::size_t n = ma_total.x.size();
+    const auto [t_lo, t_hi] = std::minmax_element(total_ms.begin(), total_ms.end());
+    const auto [c_lo, c_hi] = std::minmax_element(cost.begin(), cost.end());
+    const double span_t = std::max(1e-9, std::log10(*t_hi) - std::log10(*t_lo));
+    const double span_c = std::max(1e-9, *c_hi - *c_lo);
+    std::vector<std::size_t> marks;
+    for (const std::size_t i : {std::size_t{0}, n - 1, n / 4, n / 2, (3 * n) / 4}) {
+      bool clear = true;
+      for (const std::size_t j : marks) {
+        const double dt = (std::log10(ma_total.mean[i]) - std::log10(ma_total.mean[j])) / span_t;
+        const double dc = (ma_cost.mean[i] - ma_cost.mean[j]) / span_c;
+        clear = clear && std::hypot(dt, dc) > 0.08;
+      }
+      if (clear) marks.push_back(i);
+    }
+    for (const std::size_t i : marks) {
+      std::ostringstream t;
+      t << "delta " << std::setprecision(3) << ma_total.x[i] << " m";
+      trade_c.addPoints("", {ma_total.mean[i]}, {ma_cost.mean[i]}, ch::paletteColor(4), 0.6);
+      trade_c.addText(ma_total.mean[i], ma_cost.mean[i], "  " + t.str(), ch::paletteColor(4));
+    }
+  }
+
+  ch::FigureOptions f;
+  f.width_px = 2400;
+  f.height_px = 800;
+  f.columns = 3;
+  std::ostringstream title;
+  title << "Fig. 9, RRT-Rope on " << world << ": delta trades processing time for path cost ("
+        << delta.size() << " exact runs" << (failed ? ", " + std::to_string(failed) + " failed" : "")
+        << "; " << avg << ")";
+  f.title = title.str();
+  f.footer = "rope " + stamp.commit + " | " + stamp.host + " | " + stamp.cpu + " | " + stamp.date_utc +
+             " | " + stamp.command;
+  if (f.footer.size() > 230) f.footer = f.footer.substr(0, 227) + "...";
+  try {
+    rope::sim::writeFileAtomicallyByName(path, [&](const std::string& temp) {
+      ch::writeFigurePng(temp, {time_c, cost_c, trade_c}, f);
+      return true;
+    });
+  } catch (const ch::ChartError& e) {
+    throw rope::sim::OutputError(path, e.what());
+  }
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -352,6 +494,9 @@ int main(int argc, char** argv) {
   std::string csv_path;
   std::string anytime_csv_path;
   std::string ompl_log_path;
+  std::string fig9_path;
+  std::size_t fig9_window = 0;
+  std::string delta_sweep_text;
   bool update_best = false;
   std::size_t long_runs = 0;
   double long_budget_s = 30.0;
@@ -379,6 +524,17 @@ int main(int argc, char** argv) {
                  "makes Planner Arena's database of it), stamped with the commit, host, CPU, date "
                  "and command; with several worlds, one file per world: FILE with .<world> before "
                  "its extension");
+  app.add_option("--fig9", fig9_path,
+                 "draw the paper's Fig. 9 (processing time, path cost, and cost against time over "
+                 "delta, moving average with the standard deviation shaded) from the plain "
+                 "RRT-Rope runs, as PNG; with several worlds, FILE with .<world> before its "
+                 "extension");
+  app.add_option("--fig9-window", fig9_window,
+                 "runs in each moving average of --fig9, ordered by delta (0: 3 x --seeds)")
+      ->capture_default_str();
+  app.add_option("--delta-sweep", delta_sweep_text,
+                 "FROM:TO:N, N evenly spaced RRT-Rope delta values from FROM to TO metres "
+                 "(instead of --deltas), e.g. 0.05:2.05:41 as in the paper");
   app.add_flag("--update-best-known", update_best,
                "lower BEST_KNOWN_DIR/<world>.json to the best cost of this run");
   app.add_option("--long-runs", long_runs, "extra InformedRRT* runs per world for the best-known")->capture_default_str();
@@ -411,7 +567,18 @@ int main(int argc, char** argv) {
             std::make_unique<AtomicFile>(omplLogPath(ompl_log_path, name, names.size()));
       }
     }
+    if (!fig9_path.empty()) {
+#ifndef ROPE_HAVE_CHARTS
+      throw InputError("", "--fig9", fig9_path, "this build has no charts (ROPE_BUILD_CHARTS=OFF)");
+#endif
+      const auto names = splitList(growth ? growth_text : worlds_text);
+      for (const auto& name : names) {
+        const fs::path p = omplLogPath(fig9_path, name, names.size());
+        removeStaleOutputs(p.parent_path(), {p.filename().c_str()});
+      }
+    }
     checkUnsignedFlag(app, "--seeds", 1'000'000);
+    checkUnsignedFlag(app, "--fig9-window", 1'000'000);
     checkUnsignedFlag(app, "--long-runs", 1'000'000);
     if (seeds == 0) throw InputError("", "--seeds", "0", "must be at least 1");
     checkFlag(app, "--time-limit", time_limit_s, limits::kTimeLimit_s);
@@ -425,6 +592,35 @@ int main(int argc, char** argv) {
       if (end == d.c_str() || *end != '\0') throw InputError("", "--deltas", d, "expected numbers");
       checkRange(limits::kDelta_m, v, d, "", "--deltas");
       deltas.push_back(v);
+    }
+    if (!delta_sweep_text.empty()) {
+      // FROM:TO:N
+      const auto colon1 = delta_sweep_text.find(':');
+      const auto colon2 = colon1 == std::string::npos ? colon1 : delta_sweep_text.find(':', colon1 + 1);
+      if (colon2 == std::string::npos) {
+        throw InputError("", "--delta-sweep", delta_sweep_text, "expected FROM:TO:N");
+      }
+      const std::string a = delta_sweep_text.substr(0, colon1);
+      const std::string b = delta_sweep_text.substr(colon1 + 1, colon2 - colon1 - 1);
+      const std::string c = delta_sweep_text.substr(colon2 + 1);
+      char* end = nullptr;
+      const double from = std::strtod(a.c_str(), &end);
+      if (a.empty() || *end != '\0') throw InputError("", "--delta-sweep", delta_sweep_text, "FROM is not a number");
+      const double to = std::strtod(b.c_str(), &end);
+      if (b.empty() || *end != '\0') throw InputError("", "--delta-sweep", delta_sweep_text, "TO is not a number");
+      const unsigned long n = std::strtoul(c.c_str(), &end, 10);
+      if (c.empty() || *end != '\0' || n < 2 || n > 10'000) {
+        throw InputError("", "--delta-sweep", delta_sweep_text, "N must be an integer in [2, 10000]");
+      }
+      checkRange(limits::kDelta_m, from, a, "", "--delta-sweep");
+      checkRange(limits::kDelta_m, to, b, "", "--delta-sweep");
+      if (!(from < to)) throw InputError("", "--delta-sweep", delta_sweep_text, "FROM must be below TO");
+      deltas.clear();
+      for (unsigned long k = 0; k < n; ++k) {
+        // Rounded to 1e-6 m so that the labels read as typed (0.1, not 0.10000000000000001).
+        const double d = from + (to - from) * static_cast<double>(k) / static_cast<double>(n - 1);
+        deltas.push_back(std::round(d * 1e6) / 1e6);
+      }
     }
     std::vector<std::string> peers = splitList(peers_text);
     if (growth) peers.clear();
@@ -657,6 +853,15 @@ int main(int argc, char** argv) {
                 << ", medians): total time ~ length^" << logLogSlope(len, tot)
                 << ", segment checks ~ length^" << logLogSlope(len, seg) << "\n";
     }
+#ifdef ROPE_HAVE_CHARTS
+    if (!fig9_path.empty()) {
+      for (const auto& name : world_names) {
+        const std::string p = omplLogPath(fig9_path, name, world_names.size());
+        writeFig9(p, name, methods, runs, seeds, fig9_window, stamp);
+        std::cout << "Fig. 9 of " << name << ": " << p << "\n";
+      }
+    }
+#endif
     if (csv_file) csv_file->commit();
     if (anytime_file) anytime_file->commit();
     for (auto& [name, file] : ompl_files) file->commit();

@@ -58,7 +58,7 @@ struct ChartOptions {
 struct FigureOptions;
 
 /// A chart under construction. Items are drawn in this order whatever the order of the add
-/// calls: bands, grid and axes, ellipses, lines, points, labels, legend. Items with an empty
+/// calls: bands, grid and axes, ellipses, points, lines, texts, legend. Items with an empty
 /// label are left out of the legend.
 class Chart {
  public:

@@ -1,9 +1,11 @@
-// rope_bench_planner --ompl-log on a small room, read back by OMPL's own
+// rope_bench_planner's added outputs on a small room. --ompl-log, read back by OMPL's own
 // ompl_benchmark_statistics.py (Debian ompl-demos) into its SQLite database: every run of every
-// planner is there, with the stamp (commit, host, CPU, date, command). Skipped, with a message,
-// only where the script or python3 is absent (scripts/install-deps.sh installs both).
+// planner is there, with the stamp (commit, host, CPU, date, command); skipped, with a message,
+// only where the script or python3 is absent (scripts/install-deps.sh installs both). --fig9
+// (with --delta-sweep): a valid PNG of the paper's Fig. 9, written whole or not at all.
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
+#include <png.h>
 
 #include <sys/wait.h>
 
@@ -31,7 +33,7 @@ int shell(const std::string& cmd) {
   return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
 }
 
-class OmplLogCli : public ::testing::Test {
+class BenchPlannerOutputs : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::current_path() / ::testing::UnitTest::GetInstance()->current_test_info()->name();
@@ -73,7 +75,7 @@ class OmplLogCli : public ::testing::Test {
   fs::path dir_;
 };
 
-TEST_F(OmplLogCli, OmplBenchmarkStatisticsReadsEveryRun) {
+TEST_F(BenchPlannerOutputs, OmplBenchmarkStatisticsReadsEveryRun) {
   const std::string script = ROPE_OMPL_BENCHMARK_STATISTICS;
   const std::string python = ROPE_PYTHON3;
   if (script.empty() || !fs::exists(script) || python.empty()) {
@@ -137,7 +139,7 @@ TEST_F(OmplLogCli, OmplBenchmarkStatisticsReadsEveryRun) {
 }
 
 // A log that cannot be written leaves nothing behind and exits 7, like the CSV.
-TEST_F(OmplLogCli, UnwritableLogExits7) {
+TEST_F(BenchPlannerOutputs, UnwritableLogExits7) {
   const std::string bench = std::string(ROPE_BINARY_DIR) + "/bin/rope_bench_planner";
   const std::string args = " --worlds room --worlds-dir " + dir_.string() + " --map-dir " +
                            (dir_ / "maps").string() + " --best-known-dir " +
@@ -147,5 +149,51 @@ TEST_F(OmplLogCli, UnwritableLogExits7) {
                   " >/dev/null 2>&1"),
             7);
 }
+
+#ifdef ROPE_HAVE_CHARTS
+TEST_F(BenchPlannerOutputs, Fig9FromADeltaSweep) {
+  const std::string bench = std::string(ROPE_BINARY_DIR) + "/bin/rope_bench_planner";
+  const std::string args = " --worlds room --worlds-dir " + dir_.string() + " --map-dir " +
+                           (dir_ / "maps").string() + " --best-known-dir " +
+                           (dir_ / "best").string() + " --seeds 3 --peers ''";
+  const fs::path fig = dir_ / "out" / "fig9.png";
+  const fs::path csv = dir_ / "out" / "runs.csv";
+  ASSERT_EQ(shell(bench + args + " --delta-sweep 0.2:1.0:5 --fig9 " + fig.string() + " --csv " +
+                  csv.string() + " >" + (dir_ / "bench.txt").string() + " 2>&1"),
+            0)
+      << slurp(dir_ / "bench.txt");
+  // The sweep: 0.2, 0.4, 0.6, 0.8, 1 m, three seeds each.
+  const std::string csv_text = slurp(csv);
+  for (const char* d : {",rrt-rope d=0.2,", ",rrt-rope d=0.4,", ",rrt-rope d=0.6,", ",rrt-rope d=0.8,",
+                        ",rrt-rope d=1,"}) {
+    EXPECT_NE(csv_text.find(d), std::string::npos) << d;
+  }
+  EXPECT_EQ(std::count(csv_text.begin(), csv_text.end(), '\n'), 1 + 5 * 3);
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  ASSERT_NE(png_image_begin_read_from_file(&image, fig.c_str()), 0) << fig;
+  image.format = PNG_FORMAT_RGB;
+  std::vector<png_byte> rgb(PNG_IMAGE_SIZE(image));
+  ASSERT_NE(png_image_finish_read(&image, nullptr, rgb.data(), 0, nullptr), 0);
+  EXPECT_EQ(image.width, 2400u);
+  EXPECT_EQ(image.height, 800u);
+  EXPECT_NE(slurp(dir_ / "bench.txt").find("Fig. 9 of room: " + fig.string()), std::string::npos);
+
+  // Bad sweeps: exit 3 naming the flag; a figure that cannot be written: exit 7, none left.
+  for (const char* bad : {"0.2:1.0", "1.0:0.2:5", "0.2:1.0:1", "a:1:5", "0:1:5"}) {
+    fs::remove(fig);
+    EXPECT_EQ(shell(bench + args + " --delta-sweep " + bad + " --fig9 " + fig.string() + " 2>" +
+                    (dir_ / "err.txt").string() + " >/dev/null"),
+              3)
+        << bad;
+    EXPECT_NE(slurp(dir_ / "err.txt").find("--delta-sweep"), std::string::npos) << bad;
+    EXPECT_FALSE(fs::exists(fig));
+  }
+  EXPECT_EQ(shell(bench + args + " --deltas 0.6 --fig9 /dev/full >/dev/null 2>&1"), 7);
+  EXPECT_EQ(shell(bench + args + " --deltas 0.6 --fig9 " + (dir_ / "none" / "f.png").string() +
+                  " >/dev/null 2>&1"),
+            7);
+}
+#endif
 
 }  // namespace
