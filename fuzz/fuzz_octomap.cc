@@ -35,7 +35,12 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = rope::fuzz::writeInput("map.bt", data, size);
   try {
-    const auto map = rope::sim::PlanningMap::load(path, rope::sim::PlanningMapOptions{});
+    // A small cap on the known space keeps every input fast under the sanitizers (a 109-byte
+    // file with one free leaf of 2^12 m spent minutes and GBs at the binaries' cap; the cap's
+    // error path is what the fuzzer should reach, not its far side).
+    rope::sim::PlanningMapOptions options;
+    options.max_known_blocks = 64;
+    const auto map = rope::sim::PlanningMap::load(path, options);
     ROPE_FUZZ_CHECK(map != nullptr);
     ROPE_FUZZ_CHECK(std::isfinite(map->resolution_m()) && map->resolution_m() > 0.0);
     const auto b = map->bounds();

@@ -120,6 +120,9 @@ void PlanningMapOptions::validate(const std::string& where) const {
     throw InputError(where, "planning_map.max_distance_m", std::to_string(max_distance_m),
                      "must be 0 (automatic) or above radius_m + margin_m");
   }
+  if (max_known_blocks == 0) {
+    throw InputError(where, "planning_map.max_known_blocks", "0", "must be positive");
+  }
 }
 
 double PlanningMapOptions::distanceCap_m() const {
@@ -180,7 +183,17 @@ PlanningMap::PlanningMap(const octomap::OcTree& tree, PlanningMapOptions options
       for (int y = lo.y(); y <= hi.y(); ++y) {
         for (int x = lo.x(); x <= hi.x(); ++x) {
           const Eigen::Vector3i b(x, y, z);
-          if (blocks.empty() || blocks.back() != b) blocks.push_back(b);
+          if (!blocks.empty() && blocks.back() == b) continue;
+          // A block is an OcTree subtree, so its leaves come one after another: `blocks` holds
+          // each known block once.
+          if (blocks.size() >= options_.max_known_blocks) {
+            throw InputError("", "map",
+                             "more than " + std::to_string(options_.max_known_blocks) + " blocks",
+                             "too much known space for the planning map at this resolution "
+                             "(limit " + std::to_string(options_.max_known_blocks) +
+                                 " blocks of 16^3 voxels, PlanningMapOptions::max_known_blocks)");
+          }
+          blocks.push_back(b);
         }
       }
     }

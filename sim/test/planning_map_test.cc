@@ -544,3 +544,26 @@ TEST(PlanningMapOptions, CapAndInflation) {
 
 }  // namespace
 }  // namespace rope::sim
+
+namespace rope::sim {
+namespace {
+
+// fuzz_octomap's find: 109 bytes whose single free leaf spans 4 km at 1 m. The planning map
+// refuses it at its cap on known blocks, at once, instead of building minutes and GBs of it.
+TEST(PlanningMapLimits, KnownSpaceBeyondTheBlockCapIsRefused) {
+  const std::string path =
+      std::string(ROPE_SOURCE_DIR) + "/fuzz/regressions/fuzz_octomap/one_free_leaf_4km.bt";
+  try {
+    (void)PlanningMap::load(path, PlanningMapOptions{});
+    FAIL() << "built a planning map beyond the cap";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("max_known_blocks"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("one_free_leaf_4km.bt"), std::string::npos) << e.what();
+  }
+  PlanningMapOptions none;
+  none.max_known_blocks = 0;
+  EXPECT_THROW(none.validate(), InputError);
+}
+
+}  // namespace
+}  // namespace rope::sim

@@ -80,6 +80,9 @@ inline constexpr double kMeshImportBase_s = 10.0;
 inline constexpr double kMeshImportPerMb_s = 1.0;
 /// Most nodes a .bt OctoMap file may hold (an OcTree node takes about 80 bytes: 8 GB at the cap).
 inline constexpr std::size_t kMaxOctreeNodes = 100'000'000;
+/// Most 16^3-voxel blocks of known space a PlanningMap is built from (PlanningMapOptions::
+/// max_known_blocks): 2.7e8 voxels, 1.1 GB of distances at the cap; at 0.2 m, 2.1e6 m3.
+inline constexpr std::size_t kMaxPlanningMapBlocks = std::size_t{1} << 16;
 /// Most cells of a PlanningMap (5 bytes each while it is built: 1.3 GB at the cap); a .bt whose
 /// bounding box needs more is rejected before anything is allocated.
 inline constexpr std::size_t kMaxPlanningMapCells = std::size_t{1} << 28;

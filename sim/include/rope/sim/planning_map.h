@@ -6,6 +6,7 @@
 /// be planned as a point.
 
 #include "rope/planner/collision_checker.h"
+#include "rope/sim/limits.h"
 
 #include <octomap/OcTreeKey.h>
 
@@ -34,6 +35,11 @@ struct PlanningMapOptions {
   /// far around it. 0: radius + margin + kAutoCapExtra_m.
   double max_distance_m = 0.0;
   static constexpr double kAutoCapExtra_m = 1.4;
+  /// Most 16^3-voxel blocks the tree's known space may name when the map is built (each costs
+  /// up to 16.5 KB and its share of the distance transform): a map beyond it is refused with an
+  /// InputError naming the limit, before anything is allocated for it. The default,
+  /// limits::kMaxPlanningMapBlocks, holds 2.1e6 m3 of known space at 0.2 m.
+  std::size_t max_known_blocks = limits::kMaxPlanningMapBlocks;
 
   /// The cap asked for: max_distance_m, or its automatic value.
   [[nodiscard]] double distanceCap_m() const;
