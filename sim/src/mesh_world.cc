@@ -182,11 +182,12 @@ double MeshWorld::freeRayLength(const Eigen::Vector3d& o, const Eigen::Vector3d&
                                 bool met_triangle) const {
   const Impl& m = *impl_;
   if (!(end_m > 0.0) || !o.allFinite() || !d.allFinite()) return 0.0;
-  double end = end_m;
-  // Where the ray leaves the region (o inside it): the nearest exit face of the slabs.
   // A mesh of solid bodies: a ray that met no triangle entered no body, and is not a return
   // (the mapper does not clear beyond the region either).
-  if (m.encloses == MeshEncloses::kRock && !met_triangle) return end_m;
+  const bool rock = m.encloses == MeshEncloses::kRock;
+  if (rock && !met_triangle) return end_m;
+  double end = end_m;
+  // Where the ray leaves the region (o inside it): the nearest exit face of the slabs.
   if (!m.region.isEmpty()) {
     double exit = end;
     for (int k = 0; k < 3; ++k) {
@@ -199,7 +200,6 @@ double MeshWorld::freeRayLength(const Eigen::Vector3d& o, const Eigen::Vector3d&
   // stops short of the first one it met), so the winding number is smooth along it and the
   // crossing is found by regula falsi with the Illinois step (a few evaluations where bisection
   // to 1 cm takes a dozen), kept inside the bracket, to a bracket of 1 cm.
-  const bool rock = m.encloses == MeshEncloses::kRock;
   const auto margin = [&](double t) {
     const double w = std::abs((*m.winding)(o + t * d));
     return rock ? 0.5 - w : w - 0.5;
