@@ -3,11 +3,25 @@
 
 #include <gtest/gtest.h>
 
-#include <regex>
+#include <cctype>
+#include <string>
 
 namespace {
 
 using rope::sim::shellQuote;
+
+// `s` has the shape of `pattern`, where '9' stands for any digit and every other character for
+// itself. (Not std::regex: g++ 12 with -fsanitize=address warns inside <regex>, and the
+// sanitizer build treats warnings as errors.)
+bool hasShape(const std::string& s, const std::string& pattern) {
+  if (s.size() != pattern.size()) return false;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const bool ok = pattern[i] == '9' ? std::isdigit(static_cast<unsigned char>(s[i])) != 0
+                                      : s[i] == pattern[i];
+    if (!ok) return false;
+  }
+  return true;
+}
 
 TEST(RunStamp, QuotesOnlyWhatNeedsIt) {
   EXPECT_EQ(shellQuote("--seeds"), "--seeds");
@@ -25,8 +39,7 @@ TEST(RunStamp, NowFillsEveryField) {
   EXPECT_EQ(s.command, "/bin/x --peers ''");
   EXPECT_FALSE(s.host.empty());
   EXPECT_NE(s.cpu.find("logical CPUs)"), std::string::npos) << s.cpu;
-  EXPECT_TRUE(std::regex_match(s.date_utc, std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)")))
-      << s.date_utc;
+  EXPECT_TRUE(hasShape(s.date_utc, "9999-99-99T99:99:99Z")) << s.date_utc;
   EXPECT_EQ(rope::sim::RunStamp::now("", {}).commit, "unknown");
 }
 
