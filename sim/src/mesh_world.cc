@@ -6,7 +6,9 @@
 #include <btBulletCollisionCommon.h>
 #include <BulletCollision/NarrowPhaseCollision/btRaycastCallback.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 namespace rope::sim {
@@ -233,8 +235,26 @@ double MeshWorld::freeRayLength(const Eigen::Vector3d& o, const Eigen::Vector3d&
 bool MeshWorld::sphereSweepFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                 double radius_m) const {
   if (!a.allFinite() || !b.allFinite() || !(radius_m >= 0.0)) return false;
+  if (!inFreeSpace(a) || !inFreeSpace(b)) return false;  // and so the box holds the segment
   if (impl_->bvh->segmentTouches(a, b, radius_m)) return false;
-  return inFreeSpace(a);
+  return !firstPointOutside(a, b, std::clamp(0.5 * radius_m, 0.02, 0.25)).has_value();
+}
+
+std::optional<Eigen::Vector3d> MeshWorld::firstPointOutside(const Eigen::Vector3d& a,
+                                                            const Eigen::Vector3d& b,
+                                                            double step_m) const {
+  if (!a.allFinite() || !b.allFinite() || !(step_m > 0.0)) return a;
+  if (!inFreeSpace(a)) return a;
+  const double length = (b - a).norm();
+  constexpr double kMaxSamples = 1e6;
+  const double n = std::min(std::ceil(length / step_m), kMaxSamples);
+  const auto steps = static_cast<std::int64_t>(n);  // in [0, 1e6]
+  for (std::int64_t i = 1; i < steps; ++i) {
+    const Eigen::Vector3d p = a + (static_cast<double>(i) / n) * (b - a);
+    if (!inFreeSpace(p)) return p;
+  }
+  if (!inFreeSpace(b)) return b;
+  return std::nullopt;
 }
 
 bool MeshWorld::sweepTouchesMesh(const Eigen::Vector3d& a, const Eigen::Vector3d& b,

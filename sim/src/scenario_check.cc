@@ -2,6 +2,7 @@
 
 #include "rope/sim/errors.h"
 
+#include <algorithm>
 #include <sstream>
 
 namespace rope::sim {
@@ -73,7 +74,18 @@ ScenarioCheck checkScenario(const Scenario& s, const MeshWorld& world) {
     sc.clearance_m = world.segmentClearance_m(a, b, cap);
     sc.free = world.sphereSweepFree(a, b, clearance);
     // A leg between two points that already failed says nothing new unless the points are fine.
-    if (!sc.free) {
+    if (!sc.free && sc.clearance_m >= clearance) {
+      // Clear of the mesh, yet not free: it leaves the free space without crossing a triangle.
+      const auto out = world.firstPointOutside(a, b, std::clamp(0.5 * clearance, 0.02, 0.25));
+      if (out && world.inFreeSpace(a)) {
+        check.problems.push_back(
+            {to, str(b),
+             "the segment " + from + " -> " + to + " leaves the free space at " + str(*out) +
+                 " (winding number " + num(world.windingNumber(*out)) +
+                 ") without touching the mesh: through an opening of the mesh, or out of the "
+                 "region"});
+      }
+    } else if (!sc.free) {
       check.problems.push_back(
           {to, str(b),
            "the segment " + from + " -> " + to + " is not collision-free for a sphere of " + need +

@@ -2,6 +2,7 @@
 
 #include "rope/sim/atomic_file.h"
 #include "mesh_shapes.h"
+#include "test_meshes.h"
 #include "rope/sim/errors.h"
 
 #include <btBulletCollisionCommon.h>
@@ -292,6 +293,40 @@ TEST(MeshWorld, SphereSweepFree) {
       EXPECT_FALSE(s.sphereSweepFree(a, b, min_c + 1e-6));
     }
   }
+}
+
+TEST(MeshWorld, ASegmentThroughAnOpeningIsNotFree) {
+  // Straight through the tunnel between the U's arms: 1 m from the mesh, no triangle crossed,
+  // but out of the free space from the tunnel's mouth at x = 2 on.
+  const MeshWorld u(uDriftWithATunnel());
+  const Vector3d a(1, 2, 2);
+  const Vector3d b(11, 2, 2);
+  EXPECT_TRUE(u.inFreeSpace(a));
+  EXPECT_TRUE(u.inFreeSpace(b));
+  EXPECT_FALSE(u.inFreeSpace(Vector3d(6, 2, 2)));
+  EXPECT_NEAR(u.segmentClearance_m(a, b), 1.0, 1e-6);
+  EXPECT_FALSE(u.sweepTouchesMesh(a, b, 0.5));
+  EXPECT_FALSE(u.sphereSweepFree(a, b, 0.5));
+  const auto out = u.firstPointOutside(a, b, 0.1);
+  ASSERT_TRUE(out.has_value());
+  EXPECT_GT(out->x(), 1.8);  // at the mouth, where |w| passes 1/2
+  EXPECT_LT(out->x(), 2.4);
+  EXPECT_NEAR(out->y(), 2.0, 1e-12);
+  // Round the U the same sweep is free.
+  EXPECT_TRUE(u.sphereSweepFree(a, {1, 6.5, 2}, 0.5));
+  EXPECT_TRUE(u.sphereSweepFree({1, 6.5, 2}, {11, 6.5, 2}, 0.5));
+  EXPECT_FALSE(u.firstPointOutside(a, {1, 6.5, 2}, 0.1).has_value());
+  // Out of a region's box without meeting the mesh: both ends are asked.
+  const MeshWorld capped(boxRoom(kRoom), Eigen::AlignedBox3d(Vector3d(-1, -1, -1), Vector3d(20, 20, 3)));
+  EXPECT_TRUE(capped.sphereSweepFree({5, 3, 1}, {5, 3, 2.4}, 0.5));
+  EXPECT_FALSE(capped.sphereSweepFree({5, 3, 1}, {5, 3, 3.2}, 0.3));
+  const auto up = capped.firstPointOutside({5, 3, 1}, {5, 3, 3.2}, 0.05);
+  ASSERT_TRUE(up.has_value());
+  EXPECT_GT(up->z(), 3.0);
+  EXPECT_LT(up->z(), 3.06);
+  // Bad input: the first point.
+  EXPECT_TRUE(u.firstPointOutside(a, b, 0.0).has_value());
+  EXPECT_TRUE(u.firstPointOutside(Vector3d(NAN, 0, 0), b, 0.1).has_value());
 }
 
 TEST(MeshWorld, ConcurrentQueriesMatchSerial) {

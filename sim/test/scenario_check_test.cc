@@ -87,5 +87,27 @@ TEST(ScenarioCheck, LegsNeedRadiusPlusMarginNotRadiusAlone) {
   EXPECT_TRUE(checkScenario(s, room).ok());
 }
 
+TEST(ScenarioCheck, ALegThroughAnOpeningIsReportedWhereItLeaves) {
+  // home -> mission_end straight through the tunnel between the U's arms: 1 m from the mesh all
+  // the way (no triangle in the way), but the tunnel is rock. Round the U it is fine.
+  const MeshWorld u(uDriftWithATunnel());
+  Scenario s = parseScenario(kWorld);
+  s.home = {1, 2, 2};
+  s.route.clear();
+  s.mission_end = {11, 2, 2};
+  const ScenarioCheck direct = checkScenario(s, u);
+  ASSERT_EQ(direct.segments.size(), 1U);
+  EXPECT_NEAR(direct.segments[0].clearance_m, 1.0, 1e-6);
+  EXPECT_FALSE(direct.segments[0].free);
+  ASSERT_EQ(direct.problems.size(), 1U);
+  const ScenarioProblem& p = direct.problems.front();
+  EXPECT_EQ(p.field, "mission_end");
+  EXPECT_NE(p.problem.find("leaves the free space at [2."), std::string::npos) << p.problem;
+  EXPECT_NE(p.problem.find("opening"), std::string::npos) << p.problem;
+  s.route = {{1, 6.5, 2}, {11, 6.5, 2}};
+  const ScenarioCheck around = checkScenario(s, u);
+  EXPECT_TRUE(around.ok()) << around.problems.front().problem;
+}
+
 }  // namespace
 }  // namespace rope::sim

@@ -103,10 +103,22 @@ class MeshWorld {
                                      double end_m, bool met_triangle) const;
 
   /// Whether a sphere of radius_m swept from a to b stays in the free space without touching the
-  /// mesh: exact (segment-triangle distances against every triangle the BVH cannot rule out) plus
-  /// inFreeSpace(a). @pre radius_m >= 0. Thread-safe.
+  /// mesh: exact for the mesh (segment-triangle distances against every triangle the BVH cannot
+  /// rule out) and for the region (both ends inside the box), and firstPointOutside(a, b, step)
+  /// with step = radius_m / 2 in [2 cm, 25 cm] for the openings. @pre radius_m >= 0.
+  /// Thread-safe.
   [[nodiscard]] bool sphereSweepFree(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                      double radius_m) const;
+
+  /// The first of a, the points every step_m along [a, b], and b that is not inFreeSpace, if any.
+  /// Clear of the mesh, a segment leaves the free space only out of the region or through an
+  /// opening of the mesh (a hole, an open end: the winding number passes 1/2 with no triangle
+  /// crossed), which these samples find unless the segment goes out and back within one step.
+  /// Non-finite input or a step that is not positive gives a; at most 10^6 samples (a longer
+  /// segment is sampled more coarsely). Thread-safe.
+  [[nodiscard]] std::optional<Eigen::Vector3d> firstPointOutside(const Eigen::Vector3d& a,
+                                                                 const Eigen::Vector3d& b,
+                                                                 double step_m) const;
 
   /// Whether a sphere of radius_m swept from a to b meets the mesh (some triangle closer than
   /// radius_m to the segment; a segment that crosses the surface has distance 0): the contact
