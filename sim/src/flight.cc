@@ -400,7 +400,9 @@ FlightReport Flight::run(const std::function<void(const FlightProgress&)>& progr
       return m.report;
     }
   }
-  const auto hover = [&](const Eigen::Vector3d& p, const char* phase) {
+  // `p` by value: callers pass the trajectory's last sample, and record() appends to (and may
+  // reallocate) the trajectory.
+  const auto hover = [&](const Eigen::Vector3d p, const char* phase) {
     const double until = t + survey_s;
     while (t + 1e-12 < until && t <= m.options.max_mission_time_s) {
       t += dt;
@@ -545,18 +547,27 @@ FlightReport Flight::run(const std::function<void(const FlightProgress&)>& progr
     m.fail(kExitFailure, why.str());
   }
   m.report.flight_time_s = t;
+  // The ground-truth monitor's verdicts come first in the failure, before the planner's or the
+  // mission's own (often a consequence: no path home from where the UAV strayed to).
+  std::string verdict;
   if (m.report.collisions > 0) {
-    m.fail(kExitFailure, "the UAV touched the true mesh (" + std::to_string(m.report.collisions) +
-                             " contact episodes, minimum clearance " +
-                             std::to_string(m.report.min_clearance_m) + " m)");
+    verdict = "the UAV touched the true mesh (" + std::to_string(m.report.collisions) +
+              " contact episodes, minimum clearance " + std::to_string(m.report.min_clearance_m) +
+              " m)";
   }
   if (m.report.left_region > 0) {
     const Eigen::Vector3d& at = *m.report.left_region_at;
-    m.fail(kExitFailure, "the UAV left the mine's free region through an opening (" +
-                             std::to_string(m.report.left_region) + " episodes, first at [" +
-                             std::to_string(at.x()) + ", " + std::to_string(at.y()) + ", " +
-                             std::to_string(at.z()) + "], t = " +
-                             std::to_string(m.report.left_region_time_s) + " s)");
+    verdict += std::string(verdict.empty() ? "" : "; ") +
+               "the UAV left the mine's free region through an opening (" +
+               std::to_string(m.report.left_region) + " episodes, first at [" +
+               std::to_string(at.x()) + ", " + std::to_string(at.y()) + ", " +
+               std::to_string(at.z()) + "], t = " + std::to_string(m.report.left_region_time_s) +
+               " s)";
+  }
+  if (!verdict.empty()) {
+    if (!m.report.failure.empty()) verdict += "; also: " + m.report.failure;
+    m.report.failure.clear();
+    m.fail(kExitFailure, verdict);
   }
   if (landed && m.report.failure.empty()) {
     const double miss = (m.report.trajectory.back().position - m.goal()).norm();
