@@ -72,6 +72,7 @@ struct Run {
   std::string failure;
   int exit_code = 0;
   int collisions = 0;
+  int left_region = 0;  // episodes out of the mine's free region without contact
   double min_clearance_m = kNaN;
   std::string plan_status = "not planned";
   double cost_m = kNaN;        // the return plan (first plan), when exact
@@ -191,6 +192,7 @@ Run flyOnce(const Settings& settings, rope::sim::Scenario scenario,
   run.failure = report.failure;
   run.exit_code = report.exit_code;
   run.collisions = report.collisions;
+  run.left_region = report.left_region;
   run.min_clearance_m = report.min_clearance_m;
   run.plans = static_cast<int>(report.plans.size());
   run.replans = report.replans;
@@ -237,7 +239,7 @@ void writeCsvHeader(std::ostream& csv) {
          "time_limit_s,threads,seed,repeat,success,exit_code,collisions,min_clearance_m,"
          "plan_status,cost_m,cost_found_m,find_s,shorten_s,plans,replans,return_length_m,"
          "flight_time_s,wall_s,real_time_factor,lidar_s,mapping_s,planning_map_s,planning_s,"
-         "truth_s,render_s,outputs_s,sweeps,rays,rss_mb,failure\n";
+         "truth_s,render_s,outputs_s,sweeps,rays,rss_mb,left_region,failure\n";
 }
 
 void writeCsvLine(std::ostream& csv, const Run& r, const Settings& s) {
@@ -253,7 +255,8 @@ void writeCsvLine(std::ostream& csv, const Run& r, const Settings& s) {
       << num(r.timing.lidar_s) << ',' << num(r.timing.mapping_s) << ','
       << num(r.timing.planning_map_s) << ',' << num(r.timing.planning_s) << ','
       << num(r.timing.truth_s) << ',' << num(r.render_s) << ',' << num(r.outputs_s) << ','
-      << r.sweeps << ',' << r.rays << ',' << fmt(r.rss_mb, 0) << ',' << csvField(r.failure)
+      << r.sweeps << ',' << r.rays << ',' << fmt(r.rss_mb, 0) << ',' << r.left_region << ','
+      << csvField(r.failure)
       << '\n';
 }
 
@@ -339,6 +342,10 @@ std::vector<Run> readSeedRuns(const std::vector<std::string>& files) {
       r.success = f[col["success"]] == "1";
       r.exit_code = static_cast<int>(number("exit_code"));
       r.collisions = static_cast<int>(number("collisions"));
+      // left_region came later: a CSV without the column counts none.
+      if (col.count("left_region") && !f[col["left_region"]].empty()) {
+        r.left_region = static_cast<int>(number("left_region"));
+      }
       r.min_clearance_m = number("min_clearance_m");
       r.plan_status = f[col["plan_status"]];
       r.cost_m = number("cost_m");
@@ -492,6 +499,44 @@ void printSeedsTable(const std::vector<Run>& runs, const std::vector<std::string
          "find/shorten: the same plans; min clear: centre to true mesh over all runs\n";
   for (std::size_t w = 0; w < worlds.size(); ++w) {
     out << worlds[w] << " best-known: " << best_source[w] << "\n";
+  }
+  // The totals, and each world's worst seed by clearance (the closest the UAV came to the mesh).
+  int flown = 0;
+  int landed = 0;
+  int contacts = 0;
+  int left = 0;
+  const Run* worst = nullptr;
+  for (const auto& r : runs) {
+    ++flown;
+    landed += r.success ? 1 : 0;
+    contacts += r.collisions;
+    left += r.left_region;
+    if (std::isfinite(r.min_clearance_m) &&
+        (worst == nullptr || r.min_clearance_m < worst->min_clearance_m)) {
+      worst = &r;
+    }
+  }
+  out << "all worlds: " << flown << " flights, " << landed << " landed, " << contacts
+      << " contacts, " << left << " left_region episodes, minimum clearance "
+      << (worst ? fmt(worst->min_clearance_m, 3) + " m (" + worst->world + " seed " +
+                      std::to_string(worst->seed) + ")"
+                : std::string("n/a"))
+      << "\n";
+  for (std::size_t w = 0; w < worlds.size(); ++w) {
+    std::vector<const Run*> mine;
+    for (const auto& r : runs) {
+      if (r.world == worlds[w] && std::isfinite(r.min_clearance_m)) mine.push_back(&r);
+    }
+    std::sort(mine.begin(), mine.end(), [](const Run* a, const Run* b) {
+      return a->min_clearance_m < b->min_clearance_m ||
+             (a->min_clearance_m == b->min_clearance_m && a->seed < b->seed);
+    });
+    if (mine.empty()) continue;
+    out << "  " << worlds[w] << " closest seeds:";
+    for (std::size_t i = 0; i < std::min<std::size_t>(3, mine.size()); ++i) {
+      out << " " << mine[i]->seed << " (" << fmt(mine[i]->min_clearance_m, 3) << " m)";
+    }
+    out << "\n";
   }
   for (std::size_t w = 0; w < worlds.size(); ++w) {
     for (const auto& r : runs) {
