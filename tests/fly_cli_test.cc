@@ -260,6 +260,10 @@ TEST_F(FlyCli, SoakShardsMerge) {
   ASSERT_EQ(merged.exit_code, 0) << merged.err;
   EXPECT_NE(merged.out.find("2 flights merged from 2 files"), std::string::npos) << merged.out;
   EXPECT_NE(merged.out.find("2/2"), std::string::npos) << merged.out;  // both flew home
+  EXPECT_NE(merged.out.find("all worlds: 2 flights, 2 landed, 0 contacts, 0 left_region episodes"),
+            std::string::npos)
+      << merged.out;
+  EXPECT_NE(merged.out.find("closest seeds:"), std::string::npos) << merged.out;
   const FlyResult overlap = bench("--merge " + a.string() + " " + a.string());
   EXPECT_EQ(overlap.exit_code, rope::sim::kExitBadInput) << overlap.err;
   EXPECT_NE(overlap.err.find("another merged file"), std::string::npos) << overlap.err;
