@@ -8,6 +8,7 @@
 #include "rope/sim/errors.h"
 #include "rope/sim/mesh.h"
 #include "rope/sim/scenario.h"
+#include "room_flight.h"
 #include "test_meshes.h"
 
 #include <gtest/gtest.h>
@@ -33,12 +34,7 @@ const LoadedScenario& room() {
     y << "mesh: faults_room.ply\n"
          "home: [1, 4, 2]\nmission_end: [11, 4, 2]\n"
          "route:\n  - [3, 1, 2]\n  - [9, 1, 2]\n"
-         "lidar:\n  preset: vlp-16\n  mount_tilt_deg: 90\n  mount_spin_rate_hz: 1.0\n"
-         "  noise_sigma_m: 0.0\n  dropout_probability: 0.0\n"
-         "uav:\n  radius_m: 0.2\n  safety_margin_m: 0.15\n  speed_mps: 2.0\n"
-         "  max_speed_mps: 2.0\n  max_accel_mps2: 2.0\n"
-         "map:\n  resolution_m: 0.1\n  unknown_is_blocked: true\n  max_clear_range_m: 15\n"
-         "planner:\n  delta_m: 0.3\n  seed: 3\n  time_limit_s: 5\n";
+      << test::roomFlightSettingsYaml();
     y.close();
     return loadScenarioWithWorld("faults_room.yaml");
   }();
@@ -46,16 +42,7 @@ const LoadedScenario& room() {
 }
 
 FlightReport fly(const Scenario& scenario, const FaultOptions& faults) {
-  planner::RrtRopeOptions o;
-  o.delta_m = scenario.planner.delta_m;
-  o.seed = scenario.planner.seed;
-  planner::RrtRope rope(o);
-  FlightOptions options;
-  options.seed = 5;
-  options.threads = 1;
-  options.faults = faults;
-  Flight flight(scenario, room().world, rope, options);
-  return flight.run();
+  return test::flyRoom(scenario, room().world, faults);
 }
 
 // Landed home, or stopped safely with a reason; never a contact.

@@ -7,11 +7,11 @@
 // ground-truth monitor is what stands between it and a silent success.
 #include "rope/sim/flight.h"
 
-#include "rope/planner/rrt_rope.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/mesh.h"
 #include "rope/sim/scenario.h"
 #include "rope/sim/scenario_check.h"
+#include "room_flight.h"
 #include "test_meshes.h"
 
 #include <gtest/gtest.h>
@@ -29,29 +29,14 @@ const LoadedScenario& uDrift() {
     y << "mesh: left_region_u.ply\n"
          "home: [1, 2, 2]\nmission_end: [11, 2, 2]\n"
          "route:\n  - [1, 6.5, 2]\n  - [11, 6.5, 2]\n"
-         "lidar:\n  preset: vlp-16\n  mount_tilt_deg: 90\n  mount_spin_rate_hz: 1.0\n"
-         "  noise_sigma_m: 0.0\n  dropout_probability: 0.0\n"
-         "uav:\n  radius_m: 0.2\n  safety_margin_m: 0.15\n  speed_mps: 2.0\n"
-         "  max_speed_mps: 2.0\n  max_accel_mps2: 2.0\n"
-         "map:\n  resolution_m: 0.1\n  unknown_is_blocked: true\n  max_clear_range_m: 15\n"
-         "planner:\n  delta_m: 0.3\n  seed: 3\n  time_limit_s: 5\n";
+      << test::roomFlightSettingsYaml();
     y.close();
     return loadScenarioWithWorld("left_region_u.yaml");
   }();
   return loaded;
 }
 
-FlightReport fly(const Scenario& s, const MeshWorld& world) {
-  planner::RrtRopeOptions o;
-  o.delta_m = s.planner.delta_m;
-  o.seed = s.planner.seed;
-  planner::RrtRope rope(o);
-  FlightOptions options;
-  options.seed = 5;
-  options.threads = 1;
-  Flight flight(s, world, rope, options);
-  return flight.run();
-}
+FlightReport fly(const Scenario& s, const MeshWorld& world) { return test::flyRoom(s, world); }
 
 TEST(FlightLeftRegion, TheScenarioAsWrittenFliesRoundTheU) {
   const FlightReport r = fly(uDrift().scenario, uDrift().world);
