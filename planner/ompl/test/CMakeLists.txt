@@ -16,6 +16,8 @@ foreach(t planner_ompl_motion_chain_test planner_ompl_flat_nearest_neighbors_tes
   target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)
 endforeach()
 
-# The demo runs and finds a valid path.
-add_test(NAME rope_ompl_demo COMMAND rope_ompl_demo --quiet)
+# The demo runs and finds a valid path. Each solve returns at its first exact solution (about 1 s
+# in a Release build); the 60 s limit is for the sanitizer build, where the default 10 s ran out
+# on a loaded machine ("no exact solution").
+add_test(NAME rope_ompl_demo COMMAND rope_ompl_demo --quiet --time 60)
 set_tests_properties(rope_ompl_demo PROPERTIES TIMEOUT 120)
