@@ -173,6 +173,22 @@ void endPage(const std::string& path) {
   }
 }
 
+// One PNG page at `path`: beginPage, `draw`, endPage. A throw from `draw` closes the stream and
+// removes the partial file before it goes on.
+template <typename Draw>
+void drawPage(const std::string& path, int w, int h, const Draw& draw) {
+  beginPage(path, w, h);
+  try {
+    draw();
+  } catch (...) {
+    plend1();
+    std::error_code ec;
+    std::filesystem::remove(path, ec);
+    throw;
+  }
+  endPage(path);
+}
+
 // The character height and the page size, in mm.
 void pageMetrics(double& char_mm, double& page_w_mm, double& page_h_mm) {
   PLFLT def = 0, ht = 0;
@@ -387,16 +403,8 @@ void Chart::draw(double bx0, double bx1, double by0, double by1, int page_w_px,
 
 void Chart::writePng(const std::string& path) const {
   const std::lock_guard<std::mutex> lock(plplotMutex());
-  beginPage(path, options_.width_px, options_.height_px);
-  try {
-    draw(0.0, 1.0, 0.0, 1.0, options_.width_px, options_.height_px);
-  } catch (...) {
-    plend1();
-    std::error_code ec;
-    std::filesystem::remove(path, ec);
-    throw;
-  }
-  endPage(path);
+  drawPage(path, options_.width_px, options_.height_px,
+           [&] { draw(0.0, 1.0, 0.0, 1.0, options_.width_px, options_.height_px); });
 }
 
 void FigureOptions::validate() const {
@@ -413,8 +421,7 @@ void writeFigurePng(const std::string& path, const std::vector<Chart>& panels,
   const int cols = std::min<int>(options.columns, static_cast<int>(panels.size()));
   const int rows = (static_cast<int>(panels.size()) + cols - 1) / cols;
   const std::lock_guard<std::mutex> lock(plplotMutex());
-  beginPage(path, options.width_px, options.height_px);
-  try {
+  drawPage(path, options.width_px, options.height_px, [&] {
     plscmap0n(3);
     plscol0a(0, 255, 255, 255, 1.0);
     plscol0a(1, 0, 0, 0, 1.0);
@@ -443,13 +450,7 @@ void writeFigurePng(const std::string& path, const std::vector<Chart>& panels,
       panels[k].draw(c * w, (c + 1) * w, top - (r + 1) * h, top - r * h, options.width_px,
                      options.height_px);
     }
-  } catch (...) {
-    plend1();
-    std::error_code ec;
-    std::filesystem::remove(path, ec);
-    throw;
-  }
-  endPage(path);
+  });
 }
 
 }  // namespace rope::charts
