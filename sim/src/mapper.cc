@@ -6,6 +6,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -14,6 +15,7 @@
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <limits>
 #include <tuple>
 #include <unordered_map>
 #include <utility>
@@ -186,6 +188,162 @@ bool clipToBox(Eigen::Vector3f& a, Eigen::Vector3f& b, const Eigen::Vector3f& lo
   return true;
 }
 
+// Key coordinates of the cells of 8^3 voxels (a voxel key >> kCellBits on each axis).
+constexpr int kCellBits = 3;
+constexpr double kCellVoxels = 1 << kCellBits;
+
+}  // namespace
+
+// The cells wholly at the free clamp, as one byte per cell over the box of cells recorded so far,
+// grown as needed. A cell the grid cannot hold (beyond kMaxCells in all) is not recorded: its rays
+// are traced as usual, so the cap costs speed, never correctness.
+class Mapper::SaturatedCells {
+ public:
+  static constexpr std::size_t kMaxCells = std::size_t{1} << 26;
+
+  [[nodiscard]] bool empty() const { return count_ == 0; }
+  [[nodiscard]] bool test(int x, int y, int z) const {
+    const int ix = x - lo_[0], iy = y - lo_[1], iz = z - lo_[2];
+    if (ix < 0 || iy < 0 || iz < 0 || ix >= dims_[0] || iy >= dims_[1] || iz >= dims_[2]) return false;
+    return flags_[index(ix, iy, iz)] != 0;
+  }
+  void set(int x, int y, int z, bool saturated) {
+    if (!saturated) {
+      if (!test(x, y, z)) return;
+      flags_[index(x - lo_[0], y - lo_[1], z - lo_[2])] = 0;
+      --count_;
+      return;
+    }
+    if (test(x, y, z)) return;
+    if (!inside(x, y, z) && !grow(x, y, z)) return;
+    flags_[index(x - lo_[0], y - lo_[1], z - lo_[2])] = 1;
+    ++count_;
+  }
+
+ private:
+  [[nodiscard]] bool inside(int x, int y, int z) const {
+    return x >= lo_[0] && y >= lo_[1] && z >= lo_[2] && x < lo_[0] + dims_[0] &&
+           y < lo_[1] + dims_[1] && z < lo_[2] + dims_[2];
+  }
+  [[nodiscard]] std::size_t index(int ix, int iy, int iz) const {
+    return (static_cast<std::size_t>(iz) * static_cast<std::size_t>(dims_[1]) +
+            static_cast<std::size_t>(iy)) * static_cast<std::size_t>(dims_[0]) +
+           static_cast<std::size_t>(ix);
+  }
+  // Widens the box to hold (x, y, z), with a margin of 16 cells on the side it grows.
+  bool grow(int x, int y, int z) {
+    const std::array<int, 3> p{x, y, z};
+    std::array<int, 3> lo = lo_, hi{};
+    for (int k = 0; k < 3; ++k) hi[k] = lo_[k] + dims_[k];
+    for (int k = 0; k < 3; ++k) {
+      if (flags_.empty()) {
+        lo[k] = p[k] - 16;
+        hi[k] = p[k] + 17;
+      } else if (p[k] < lo[k]) {
+        lo[k] = p[k] - 16;
+      } else if (p[k] >= hi[k]) {
+        hi[k] = p[k] + 17;
+      }
+    }
+    std::array<int, 3> dims{};
+    std::size_t total = 1;
+    for (int k = 0; k < 3; ++k) {
+      dims[k] = hi[k] - lo[k];
+      total *= static_cast<std::size_t>(dims[k]);
+    }
+    if (total > kMaxCells) return false;
+    std::vector<std::uint8_t> flags(total, 0);
+    for (int iz = 0; iz < dims_[2]; ++iz) {
+      for (int iy = 0; iy < dims_[1]; ++iy) {
+        for (int ix = 0; ix < dims_[0]; ++ix) {
+          const std::size_t to = (static_cast<std::size_t>(iz + lo_[2] - lo[2]) * dims[1] +
+                                  static_cast<std::size_t>(iy + lo_[1] - lo[1])) * dims[0] +
+                                 static_cast<std::size_t>(ix + lo_[0] - lo[0]);
+          flags[to] = flags_[index(ix, iy, iz)];
+        }
+      }
+    }
+    flags_ = std::move(flags);
+    lo_ = lo;
+    dims_ = dims;
+    return true;
+  }
+
+  std::array<int, 3> lo_{}, dims_{};
+  std::vector<std::uint8_t> flags_;
+  std::size_t count_ = 0;
+};
+
+namespace {
+
+// The parts of the segment a -> b (parameter t in [0, 1]) that cross cells not known to be
+// saturated, found by a traversal of the cell grid (Amanatides and Woo) in key units, each widened
+// by one voxel on both sides (so that the voxel traversal restarted there finds every voxel the
+// whole ray crosses in those cells) and merged; a part that reaches an end of the segment keeps
+// that end exactly.
+template <class Cells>  // Mapper::SaturatedCells, private to the Mapper
+void unsaturatedRuns(const Cells& cells, const Eigen::Vector3f& a,
+                     const Eigen::Vector3f& b, double inv_res,
+                     std::vector<std::pair<float, float>>& runs) {
+  runs.clear();
+  constexpr double kKeyOffset = 32768.0;
+  std::array<double, 3> p{}, dir{}, t_max{}, t_delta{};
+  std::array<int, 3> cell{}, last{}, step{};
+  double length = 0.0;
+  int steps_left = 4;
+  for (int k = 0; k < 3; ++k) {
+    p[k] = static_cast<double>(a[k]) * inv_res + kKeyOffset;
+    const double q = static_cast<double>(b[k]) * inv_res + kKeyOffset;
+    dir[k] = q - p[k];
+    length += dir[k] * dir[k];
+    cell[k] = static_cast<int>(std::floor(p[k] / kCellVoxels));
+    last[k] = static_cast<int>(std::floor(q / kCellVoxels));
+    steps_left += std::abs(last[k] - cell[k]);
+    if (dir[k] > 0.0) {
+      step[k] = 1;
+      t_max[k] = ((cell[k] + 1) * kCellVoxels - p[k]) / dir[k];
+      t_delta[k] = kCellVoxels / dir[k];
+    } else if (dir[k] < 0.0) {
+      step[k] = -1;
+      t_max[k] = (cell[k] * kCellVoxels - p[k]) / dir[k];
+      t_delta[k] = -kCellVoxels / dir[k];
+    } else {
+      step[k] = 0;
+      t_max[k] = t_delta[k] = std::numeric_limits<double>::infinity();
+    }
+  }
+  length = std::sqrt(length);
+  if (!(length > 0.0)) return;
+  const double pad = 1.0 / length;  // one voxel, in t
+  auto push = [&](double t0, double t1) {
+    const float f0 = t0 <= 0.0 ? 0.0f : static_cast<float>(t0);
+    const float f1 = t1 >= 1.0 ? 1.0f : static_cast<float>(t1);
+    if (!runs.empty() && f0 <= runs.back().second) {
+      runs.back().second = std::max(runs.back().second, f1);
+    } else {
+      runs.emplace_back(f0, f1);
+    }
+  };
+  double t = 0.0, start = 0.0;
+  bool open = false;
+  while (true) {
+    const bool saturated = cells.test(cell[0], cell[1], cell[2]);
+    if (!saturated && !open) {
+      open = true;
+      start = t;
+    } else if (saturated && open) {
+      open = false;
+      push(start - pad, t + pad);
+    }
+    const int dim = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    if (t_max[dim] >= 1.0 || cell == last || --steps_left <= 0) break;
+    t = t_max[dim];
+    cell[dim] += step[dim];
+    t_max[dim] += t_delta[dim];
+  }
+  if (open) push(start - pad, 1.0);
+}
+
 }  // namespace
 
 void MapperOptions::validate(const std::string& where) const {
@@ -212,6 +370,7 @@ void MapperOptions::validate(const std::string& where) const {
 Mapper::Mapper(MapperOptions options) : options_(options) {
   options_.validate();
   tree_ = std::make_unique<MapTree>(options_.resolution_m);
+  saturated_ = std::make_unique<SaturatedCells>();
 }
 
 Mapper::~Mapper() = default;
@@ -243,6 +402,7 @@ std::size_t Mapper::markOccupied(const Eigen::Vector3d& centre, double radius_m)
         // Set to the upper clamp: occupied even where earlier sweeps had cleared the voxel.
         tree_->setNodeValue(k, tree_->getClampingThresMaxLog());
         block_stamps_[morton(k) >> 12] = stamp;
+        saturated_->set(k[0] >> kCellBits, k[1] >> kCellBits, k[2] >> kCellBits, false);
         ++updated;
       }
     }
@@ -291,7 +451,7 @@ InsertStats Mapper::insert(const Sweep& sweep) {
       casts.push_back(static_cast<std::uint32_t>(i));
     }
   }
-  std::sort(by_key.begin(), by_key.end());
+  tbb::parallel_sort(by_key.begin(), by_key.end());  // pairs are distinct: one order only
   std::vector<std::uint64_t> hits;
   for (std::size_t j = 0; j < by_key.size(); ++j) {
     const bool first = j == 0 || by_key[j].first != by_key[j - 1].first;
@@ -308,9 +468,15 @@ InsertStats Mapper::insert(const Sweep& sweep) {
     clip_hi = (options_.clear_region->max().cwiseMin(1e30) - half).cast<float>();
   }
 
+  // Cells wholly at the free clamp, skipped by the rays (read only while the rays are cast).
+  const SaturatedCells* skip =
+      options_.skip_saturated && !saturated_->empty() ? saturated_.get() : nullptr;
+  const double inv_res = 1.0 / options_.resolution_m;
+
   tbb::enumerable_thread_specific<BlockSet> locals;
   parallel(casts.size(), 256, [&](const tbb::blocked_range<std::size_t>& r) {
     BlockSet& local = locals.local();
+    std::vector<std::pair<float, float>> runs;
     for (std::size_t c = r.begin(); c != r.end(); ++c) {
       const std::size_t i = casts[c];
       const Eigen::Vector3f& o = sweep.origin(i);
@@ -331,11 +497,34 @@ InsertStats Mapper::insert(const Sweep& sweep) {
       }
       Eigen::Vector3f from = o;
       if (clip && !clipToBox(from, e, clip_lo, clip_hi)) continue;
-      if (!tree.computeRayKeys(octomap::point3d(from.x(), from.y(), from.z()),
-                               octomap::point3d(e.x(), e.y(), e.z()), local.ray)) {
+      if (skip != nullptr) {
+        unsaturatedRuns(*skip, from, e, inv_res, runs);
+        if (runs.empty()) continue;
+      }
+      if (skip == nullptr || (runs.size() == 1 && runs[0].first == 0.0f && runs[0].second == 1.0f)) {
+        if (!tree.computeRayKeys(octomap::point3d(from.x(), from.y(), from.z()),
+                                 octomap::point3d(e.x(), e.y(), e.z()), local.ray)) {
+          continue;
+        }
+        for (const octomap::OcTreeKey& k : local.ray) local.set(morton(k));
         continue;
       }
-      for (const octomap::OcTreeKey& k : local.ray) local.set(morton(k));
+      // The ray crosses saturated cells: trace only the parts between them, and drop the voxels
+      // of the widening that fall in a saturated cell.
+      const Eigen::Vector3f span = e - from;
+      for (const auto& [t0, t1] : runs) {
+        const Eigen::Vector3f a = t0 == 0.0f ? from : Eigen::Vector3f(from + t0 * span);
+        const Eigen::Vector3f b = t1 == 1.0f ? e : Eigen::Vector3f(from + t1 * span);
+        if (!tree.computeRayKeys(octomap::point3d(a.x(), a.y(), a.z()),
+                                 octomap::point3d(b.x(), b.y(), b.z()), local.ray)) {
+          continue;
+        }
+        for (const octomap::OcTreeKey& k : local.ray) {
+          if (!skip->test(k[0] >> kCellBits, k[1] >> kCellBits, k[2] >> kCellBits)) {
+            local.set(morton(k));
+          }
+        }
+      }
     }
   });
 
@@ -419,6 +608,28 @@ InsertStats Mapper::insert(const Sweep& sweep) {
     ++stats.occupied_updates;
   }
   updater.close();
+
+  // Which of the cells this insert touched are now wholly at the free clamp.
+  if (options_.skip_saturated) {
+    std::vector<std::uint64_t> touched = block_keys;
+    for (std::size_t j = 0; j < hits.size(); ++j) {
+      if (j == 0 || (hits[j] >> 12) != (hits[j - 1] >> 12)) touched.push_back(hits[j] >> 12);
+    }
+    const float lo = tree.getClampingThresMinLog();
+    constexpr unsigned kCellDepth = 16 - kCellBits;
+    for (const std::uint64_t key : touched) {
+      const octomap::OcTreeKey first = unmorton(key << 12);
+      for (int c = 0; c < 8; ++c) {
+        const octomap::OcTreeKey k(static_cast<std::uint16_t>(first[0] + ((c & 1) << kCellBits)),
+                                   static_cast<std::uint16_t>(first[1] + (((c >> 1) & 1) << kCellBits)),
+                                   static_cast<std::uint16_t>(first[2] + ((c >> 2) << kCellBits)));
+        const octomap::OcTreeNode* node = tree.search(k, kCellDepth);
+        const bool saturated =
+            node != nullptr && !tree.nodeHasChildren(node) && node->getLogOdds() <= lo;
+        saturated_->set(k[0] >> kCellBits, k[1] >> kCellBits, k[2] >> kCellBits, saturated);
+      }
+    }
+  }
   return stats;
 }
 

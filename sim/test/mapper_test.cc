@@ -68,6 +68,7 @@ TEST_P(MapperVsOctomap, SameTreeAsInsertPointCloudWithoutGrazingGuards) {
   o.end_margin_m = 0.0;
   o.protect_voxels = 0;
   o.discretize = discretize;
+  o.skip_saturated = false;  // rays traced whole, as insertPointCloud traces them
   Mapper mapper(o);
   octomap::OcTree reference(0.2);
   // Eight sweeps: voxels seen from every stop reach the clamping bounds (five misses), so the
@@ -106,8 +107,10 @@ TEST(Mapper, IdenticalWhateverTheThreadCount) {
     MapperOptions o;
     o.threads = threads[t];
     Mapper mapper(o);
-    for (int k = 0; k < 2; ++k) {
-      mapper.insert(lidar.scan(scene->target(), fixedPose({0.5 * k, 0, 2.0 * k}), 0.1 * k, k));
+    // Seven sweeps, so that the cells around the sensor reach the free clamp and the later rays
+    // skip them.
+    for (int k = 0; k < 7; ++k) {
+      mapper.insert(lidar.scan(scene->target(), fixedPose({0.1 * k, 0, 0.3 * k}), 0.1 * k, k));
     }
     std::ostringstream out;
     mapper.tree().writeBinaryConst(out);
@@ -115,6 +118,49 @@ TEST(Mapper, IdenticalWhateverTheThreadCount) {
   }
   EXPECT_EQ(bytes[0], bytes[1]);
   EXPECT_EQ(bytes[0], bytes[2]);
+}
+
+// Rays that skip the cells already wholly at the free clamp give the map of rays traced whole:
+// the same occupied voxels and the same log-odds everywhere but at most a few voxels where a ray
+// passes within rounding of a voxel corner next to a skipped cell; and they skip work once the
+// room's middle is clamped.
+TEST(Mapper, SkippingSaturatedCellsKeepsTheMap) {
+  auto scene = test::boxRoom({8.0, 6.0, 4.0}, 4, 0.35);
+  LidarSpec spec = lidarPreset("os1-64");
+  spec.columns = 512;
+  LidarMount mount;  // the scenarios' mount: the fan vertical, turning about the vertical
+  mount.tilt_deg = 90.0;
+  mount.spin_rate_hz = 0.5;
+  const Lidar lidar(spec, mount, 5);
+  MapperOptions o;
+  o.resolution_m = 0.2;
+  MapperOptions whole = o;
+  whole.skip_saturated = false;
+  Mapper skipping(o), tracing(whole);
+  std::size_t free_skipping = 0, free_tracing = 0;
+  for (int k = 0; k < 40; ++k) {  // 4 s: two turns of the mount, drifting 3 m
+    const Eigen::Vector3d at(-1.5 + 0.075 * k, 0.5 * std::sin(0.3 * k), 0.3 * std::cos(0.2 * k));
+    const Sweep s = lidar.scan(scene->target(), fixedPose(at), 0.1 * k, k);
+    free_skipping += skipping.insert(s).free_updates;
+    free_tracing += tracing.insert(s).free_updates;
+  }
+  EXPECT_EQ(occupiedKeys(skipping.tree()), occupiedKeys(tracing.tree()));
+  octomap::OcTree a(skipping.tree()), b(tracing.tree());
+  a.expand();
+  b.expand();
+  const LeafMap la = leaves(a), lb = leaves(b);
+  std::size_t differ = 0;
+  for (const auto& [key, value] : la) {
+    const auto it = lb.find(key);
+    differ += it == lb.end() || it->second != value;
+  }
+  for (const auto& [key, value] : lb) differ += la.count(key) == 0;
+  EXPECT_LE(differ, 1 + la.size() / 10000) << "of " << la.size() << " voxels";
+  // Cells next to the walls never saturate, so a room this small saves a fifth (a stope's interior,
+  // far more: rope_bench_perception's mapping flight).
+  EXPECT_LT(free_skipping, free_tracing * 9 / 10) << "the skipped cells saved too little";
+  std::printf("voxels %zu, differing %zu; free updates %zu skipping, %zu tracing whole\n",
+              la.size(), differ, free_skipping, free_tracing);
 }
 
 // Occupied voxels of one sweep agree with insertPointCloud's (the guards change only free space),

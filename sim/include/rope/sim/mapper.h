@@ -35,6 +35,13 @@ struct MapperOptions {
   /// share an end voxel, so this saves most of the ray traversal. Hits are unaffected.
   bool discretize = true;
   int threads = 0;  ///< 0: all cores
+  /// Do not trace free-space rays through cells of 8^3 voxels whose every voxel is already at
+  /// the lower (free) clamp: a miss there changes nothing, so the map is the same (up to rays that
+  /// pass within float rounding of a voxel corner next to such a cell, where the traversal,
+  /// restarted one voxel before the cell it resumes in, may take the other side of the corner).
+  /// Such cells are most of a stope's interior after a few sweeps. Off: every ray is traced
+  /// whole, as OcTree::insertPointCloud does.
+  bool skip_saturated = true;
   /// The mine's region (metres): free space is cleared only inside it, shrunk by half a voxel so
   /// that no free voxel's centre lies outside it. Rays that leave an open mine through an
   /// opening are clipped to it (their hits still count). Unset: no clipping.
@@ -98,6 +105,9 @@ class Mapper {
   std::uint64_t inserts_ = 0;
   /// Block (Morton code of its voxels >> 12) -> the last insert that updated one of its voxels.
   std::unordered_map<std::uint64_t, std::uint64_t> block_stamps_;
+  /// Cells of 8^3 voxels known to be wholly at the free clamp (skip_saturated).
+  class SaturatedCells;
+  std::unique_ptr<SaturatedCells> saturated_;
 };
 
 /// Volumes of a map's leaves, cubic metres.
