@@ -7,10 +7,12 @@
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/exceptions.h>
 #include <pcl/io/pcd_io.h>
+#include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 #include <vector>
 #include <filesystem>
 
@@ -94,6 +96,10 @@ void CloudAccumulator::add(const Sweep& sweep) {
   // pcl::VoxelGrid's leaf of a coordinate is floor(c * (1 / leaf)) in float.
   const float inverse = 1.0f / static_cast<float>(leaf_m_);
   constexpr std::int64_t kOffset = 1 << 20;
+  // The returns ordered by leaf (then by ray, so each leaf sums its points in ray order, as one
+  // pass in ray order would): one look-up of the leaf map per leaf of the sweep, not per return.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> order;
+  order.reserve(sweep.rays());
   for (std::size_t i = 0; i < sweep.rays(); ++i) {
     if (!sweep.hasReturn(i)) continue;
     const Eigen::Vector3f p = sweep.point(i);
@@ -102,13 +108,20 @@ void CloudAccumulator::add(const Sweep& sweep) {
       const std::int64_t c = static_cast<std::int64_t>(std::floor(p[a] * inverse)) + kOffset;
       key |= static_cast<std::uint64_t>(c & 0x1FFFFF) << (21 * a);
     }
-    Sum& s = sums_[key];
-    s.x += p.x();
-    s.y += p.y();
-    s.z += p.z();
-    s.range += sweep.ranges_m[i];
-    s.ring += sweep.beam(i);
-    ++s.count;
+    order.emplace_back(key, static_cast<std::uint32_t>(i));
+  }
+  tbb::parallel_sort(order.begin(), order.end());  // pairs are distinct: one order only
+  Sum* s = nullptr;
+  for (std::size_t j = 0; j < order.size(); ++j) {
+    const auto [key, i] = order[j];
+    if (j == 0 || key != order[j - 1].first) s = &sums_[key];
+    const Eigen::Vector3f p = sweep.point(i);
+    s->x += p.x();
+    s->y += p.y();
+    s->z += p.z();
+    s->range += sweep.ranges_m[i];
+    s->ring += sweep.beam(i);
+    ++s->count;
   }
 }
 
