@@ -616,18 +616,39 @@ InsertStats Mapper::insert(const Sweep& sweep) {
       if (j == 0 || (hits[j] >> 12) != (hits[j - 1] >> 12)) touched.push_back(hits[j] >> 12);
     }
     const float lo = tree.getClampingThresMinLog();
-    constexpr unsigned kCellDepth = 16 - kCellBits;
+    constexpr int kCellDepth = 16 - kCellBits;
+    // Walks the block's subtree down to the cells: a missing node is unknown space, a leaf
+    // above the cells' depth holds all the cells under it.
+    auto mark = [&](auto&& self, const octomap::OcTreeNode* node, int depth,
+                    const octomap::OcTreeKey& first) -> void {
+      const bool leaf = node == nullptr || !tree.nodeHasChildren(node);
+      if (leaf || depth == kCellDepth) {
+        const bool saturated = node != nullptr && leaf && node->getLogOdds() <= lo;
+        const int n = 1 << (kCellDepth - depth);  // cells per side under this node
+        for (int z = 0; z < n; ++z) {
+          for (int y = 0; y < n; ++y) {
+            for (int x = 0; x < n; ++x) {
+              saturated_->set((first[0] >> kCellBits) + x, (first[1] >> kCellBits) + y,
+                              (first[2] >> kCellBits) + z, saturated);
+            }
+          }
+        }
+        return;
+      }
+      const int half = 1 << (15 - depth);  // voxels per side of a child
+      for (unsigned c = 0; c < 8; ++c) {
+        const octomap::OcTreeKey k(static_cast<std::uint16_t>(first[0] + ((c & 1u) ? half : 0)),
+                                   static_cast<std::uint16_t>(first[1] + ((c & 2u) ? half : 0)),
+                                   static_cast<std::uint16_t>(first[2] + ((c & 4u) ? half : 0)));
+        self(self, tree.nodeChildExists(node, c) ? tree.getNodeChild(node, c) : nullptr,
+             depth + 1, k);
+      }
+    };
     for (const std::uint64_t key : touched) {
       const octomap::OcTreeKey first = unmorton(key << 12);
-      for (int c = 0; c < 8; ++c) {
-        const octomap::OcTreeKey k(static_cast<std::uint16_t>(first[0] + ((c & 1) << kCellBits)),
-                                   static_cast<std::uint16_t>(first[1] + (((c >> 1) & 1) << kCellBits)),
-                                   static_cast<std::uint16_t>(first[2] + ((c >> 2) << kCellBits)));
-        const octomap::OcTreeNode* node = tree.search(k, kCellDepth);
-        const bool saturated =
-            node != nullptr && !tree.nodeHasChildren(node) && node->getLogOdds() <= lo;
-        saturated_->set(k[0] >> kCellBits, k[1] >> kCellBits, k[2] >> kCellBits, saturated);
-      }
+      const octomap::OcTreeNode* node = tree.search(first, 12);
+      // search() stops at a leaf above depth 12: that leaf holds the whole block.
+      mark(mark, node, 12, first);
     }
   }
   return stats;
