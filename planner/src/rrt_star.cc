@@ -1,6 +1,7 @@
 #include "rope/planner/rrt_star.h"
 
 #include "solve_steps.h"
+#include "star_tree.h"
 #include "rope/planner/certify.h"
 #include "rope/planner/nearest_neighbors.h"
 
@@ -25,49 +26,6 @@ Vec3 uniformIn(const Bounds& b, SplitMix64& rng) {
   return {rng.uniform(b.min_m.x(), b.max_m.x()), rng.uniform(b.min_m.y(), b.max_m.y()),
           rng.uniform(b.min_m.z(), b.max_m.z())};
 }
-
-// The tree of RRT*: rewiring moves whole subtrees, so each node keeps its children.
-struct StarTree {
-  std::vector<Vec3> position;
-  std::vector<std::int32_t> parent;
-  std::vector<double> cost;
-  std::vector<std::vector<std::int32_t>> children;
-  NearestNeighbors index;
-
-  std::int32_t add(const Vec3& p, std::int32_t par) {
-    const auto i = static_cast<std::int32_t>(position.size());
-    position.push_back(p);
-    parent.push_back(par);
-    cost.push_back(par < 0 ? 0.0 : cost[static_cast<std::size_t>(par)] + (p - at(par)).norm());
-    children.emplace_back();
-    if (par >= 0) children[static_cast<std::size_t>(par)].push_back(i);
-    index.add(p);
-    return i;
-  }
-  [[nodiscard]] const Vec3& at(std::int32_t i) const { return position[static_cast<std::size_t>(i)]; }
-  [[nodiscard]] double costOf(std::int32_t i) const { return cost[static_cast<std::size_t>(i)]; }
-
-  void reparent(std::int32_t i, std::int32_t par) {
-    auto& old = children[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
-    old.erase(std::find(old.begin(), old.end(), i));
-    parent[static_cast<std::size_t>(i)] = par;
-    children[static_cast<std::size_t>(par)].push_back(i);
-    const double delta = costOf(par) + (at(i) - at(par)).norm() - costOf(i);
-    std::vector<std::int32_t> stack{i};
-    while (!stack.empty()) {
-      const auto k = static_cast<std::size_t>(stack.back());
-      stack.pop_back();
-      cost[k] += delta;
-      for (const auto c : children[k]) stack.push_back(c);
-    }
-  }
-  [[nodiscard]] std::vector<Vec3> pathTo(std::int32_t i) const {
-    std::vector<Vec3> out;
-    for (; i >= 0; i = parent[static_cast<std::size_t>(i)]) out.push_back(at(i));
-    std::reverse(out.begin(), out.end());
-    return out;
-  }
-};
 
 }  // namespace
 
@@ -126,7 +84,7 @@ PlanResult RrtStar::solve(const CollisionChecker& checker, const Vec3& start, co
                            : 1.1 * 2.0 * std::cbrt(4.0 / 3.0) * std::cbrt(volume / ball_volume);
   const double c_min = (goal - start).norm();
 
-  StarTree tree;
+  detail::StarTree tree;
   tree.add(start, -1);
   TerminationPoll poll(termination, &result.stats.iterations);
   std::int32_t goal_node = -1;
@@ -151,41 +109,10 @@ PlanResult RrtStar::solve(const CollisionChecker& checker, const Vec3& start, co
     return options_.use_epsilon ? std::min(r, eps) : r;
   };
 
-  // Adds x under its cheapest free neighbour (its nearest node `near` among the candidates) and
-  // rewires the neighbours through it. Returns its index, or -1 when no candidate sees it.
+  // Adds x under its cheapest free neighbour and rewires the neighbours through it.
   auto insert = [&](const Vec3& x, std::int32_t near) -> std::int32_t {
-    const double r = radius();
-    std::vector<std::size_t> hood = tree.index.withinRadius(x, r);
-    if (std::find(hood.begin(), hood.end(), static_cast<std::size_t>(near)) == hood.end()) {
-      hood.push_back(static_cast<std::size_t>(near));
-    }
-    std::vector<std::pair<double, std::int32_t>> by_cost;
-    by_cost.reserve(hood.size());
-    for (const auto h : hood) {
-      const auto i = static_cast<std::int32_t>(h);
-      by_cost.emplace_back(tree.costOf(i) + (x - tree.at(i)).norm(), i);
-    }
-    std::sort(by_cost.begin(), by_cost.end());
-    std::int32_t parent = -1;
-    for (const auto& [c, i] : by_cost) {
-      if (poll.stop()) return -1;
-      if (counted.isSegmentFree(tree.at(i), x)) {
-        parent = i;
-        break;
-      }
-    }
-    if (parent < 0) return -1;
-    const std::int32_t added = tree.add(x, parent);
-    const double cost_new = tree.costOf(added);
-    for (const auto& [c, i] : by_cost) {
-      if (i == parent) continue;
-      if (poll.stop()) break;  // the node is in; the rewiring left undone only costs quality
-      const double via = cost_new + (tree.at(i) - x).norm();
-      if (via < tree.costOf(i) - 1e-12 && counted.isSegmentFree(x, tree.at(i))) {
-        tree.reparent(i, added);
-      }
-    }
-    return added;
+    return detail::insertWithRewiring(tree, x, near, radius(), counted, poll, goal,
+                                      std::numeric_limits<double>::infinity());
   };
 
   // The best path is certified whenever it improves, so that the answer at the deadline is a
