@@ -1,10 +1,17 @@
 #include "rope/planner/rrt_rope.h"
 
 #include "solve_steps.h"
+#include "star_tree.h"
 #include "rope/planner/certify.h"
+#include "rope/planner/nearest_neighbors.h"
+#include "rope/planner/rrt_star.h"
 
 #include <chrono>
+#include <cmath>
 #include <limits>
+#include <numbers>
+#include <stdexcept>
+#include <string>
 
 namespace rope::planner {
 void RrtRopeOptions::validate() const {
@@ -12,6 +19,17 @@ void RrtRopeOptions::validate() const {
   ShortenOptions s = shortening;
   s.delta_m = delta_m;
   s.validate();
+  if (continuation_patience < 1) {
+    throw std::invalid_argument("RrtRopeOptions: continuation_patience: must be >= 1 (got 0)");
+  }
+  if (!(continuation_join_slack >= 0.0 && continuation_join_slack <= 10.0)) {
+    throw std::invalid_argument("RrtRopeOptions: continuation_join_slack: must be in [0, 10] (got " +
+                                std::to_string(continuation_join_slack) + ")");
+  }
+  if (!(continuation_min_gain >= 0.0 && continuation_min_gain < 1.0)) {
+    throw std::invalid_argument("RrtRopeOptions: continuation_min_gain: must be in [0, 1) (got " +
+                                std::to_string(continuation_min_gain) + ")");
+  }
 }
 
 RrtRopeOptions RrtRopeOptions::paper(double delta_m, std::uint64_t seed) {
@@ -77,6 +95,11 @@ PlanResult RrtRope::solve(const CollisionChecker& checker, const Vec3& start, co
   result.stats.nodes_b = forest.b.size();
   TerminationPoll poll(termination);
   detail::recordPath(checker, options_.certify, std::move(path), t1, result, poll);
+  if (options_.informed_continuation && options_.shorten && result.status == PlannerStatus::kExact) {
+    result.stats.cost_over_time.push_back({detail::secondsSince(t0), result.stats.cost_m});
+    continueInformed(counted, checker, start, goal, termination, t0, result);
+    result.stats.shorten_s = detail::secondsSince(t1);
+  }
   return finish();
 }
 
@@ -165,12 +188,135 @@ PlanResult RrtRope::solveWithRestarts(const CollisionChecker& checker, const Vec
   result.status = PlannerStatus::kExact;
   result.stats.nodes_a = last_forest_->a.size();
   result.stats.nodes_b = last_forest_->b.size();
-  result.stats.find_s = find_s;
-  result.stats.shorten_s = detail::secondsSince(t0) - find_s;
   result.stats.waypoints = best.size();
   result.stats.cost_m = pathCost_m(best);
   result.path = std::move(best);
+  if (options_.informed_continuation) {
+    continueInformed(counted, checker, start, goal, termination, t0, result);
+  }
+  result.stats.find_s = find_s;
+  result.stats.shorten_s = detail::secondsSince(t0) - find_s;
   return finish();
+}
+
+void RrtRope::continueInformed(const CollisionChecker& counted, const CollisionChecker& checker,
+                               const Vec3& start, const Vec3& goal,
+                               const TerminationCondition& termination,
+                               std::chrono::steady_clock::time_point t0, PlanResult& result) {
+  if (last_forest_ == nullptr || result.path.size() < 2) return;
+  const Forest& forest = *last_forest_;
+  double best_cost = pathCost_m(result.path);
+  const double keep_below = 1.0 - options_.continuation_min_gain;
+
+  // RRT*'s tree: the rope's start tree, breadth first from the root, without the subtrees whose
+  // nodes cannot beat the rope (cost to come plus distance to the goal only grows down a tree).
+  detail::StarTree star;
+  {
+    const Tree& a = forest.a;
+    std::vector<std::vector<std::int32_t>> kids(a.size());
+    for (std::size_t i = 1; i < a.size(); ++i) {
+      const std::int32_t p = a.node(i).parent;
+      if (p >= 0) kids[static_cast<std::size_t>(p)].push_back(static_cast<std::int32_t>(i));
+    }
+    std::vector<std::pair<std::int32_t, std::int32_t>> queue{{0, -1}};  // (node of a, parent)
+    for (std::size_t q = 0; q < queue.size(); ++q) {
+      const auto [i, par] = queue[q];
+      const Vec3& p = a.node(static_cast<std::size_t>(i)).position_m;
+      const double g = par < 0 ? 0.0 : star.costOf(par) + (p - star.at(par)).norm();
+      if (g + (goal - p).norm() > best_cost) continue;
+      const std::int32_t s = star.add(p, par);
+      for (const std::int32_t k : kids[static_cast<std::size_t>(i)]) queue.emplace_back(k, s);
+    }
+  }
+  // The goal tree's nodes through which a path could still beat the rope, as join targets.
+  const Tree& b = forest.b;
+  NearestNeighbors targets;
+  std::vector<std::int32_t> target_node;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const TreeNode& n = b.node(i);
+    if (n.cost_m + (n.position_m - start).norm() > best_cost) continue;
+    targets.add(n.position_m);
+    target_node.push_back(static_cast<std::int32_t>(i));
+  }
+  if (target_node.empty()) return;
+
+  const Bounds bounds = counted.bounds();
+  const double volume = bounds.size_m().prod();
+  const double ball_volume = 4.0 * std::numbers::pi / 3.0;
+  const double c_min = (goal - start).norm();
+  // The shrinking radius of RRT* (1.1 gamma*, Karaman & Frazzoli 2011) on the informed set's
+  // measure when it is the smaller (Gammell et al. 2018), as RrtStar computes it.
+  auto radius = [&] {
+    const double conj = std::sqrt(std::max(0.0, best_cost * best_cost - c_min * c_min)) / 2.0;
+    const double v = std::min(volume, ball_volume * (best_cost / 2.0) * conj * conj);
+    const double gamma = 1.1 * 2.0 * std::cbrt(4.0 / 3.0) * std::cbrt(v / ball_volume);
+    const double n = static_cast<double>(star.size() + 1);
+    return std::max(gamma * std::cbrt(std::log(n) / n), options_.delta_m);
+  };
+
+  TerminationPoll poll(termination, &result.stats.iterations);
+  std::uint64_t stall = 0;
+  std::uint64_t since_join = options_.continuation_join_interval;  // a join may come at once
+  while (stall < options_.continuation_patience && !poll.stopNow()) {
+    ++result.stats.iterations;
+    ++stall;
+    ++since_join;
+    Vec3 q;
+    bool inside = false;
+    for (int attempt = 0; attempt < 100 && !inside; ++attempt) {
+      ++result.stats.samples;
+      q = sampleProlateHyperspheroid(start, goal, best_cost, rng_);
+      inside = bounds.contains(q);
+    }
+    if (!inside) continue;
+    const auto near = static_cast<std::int32_t>(star.index.nearest(q));
+    if ((q - star.at(near)).norm() <= 0.0 || !counted.isSegmentFree(star.at(near), q)) continue;
+    const double r = radius();
+    const std::int32_t added =
+        detail::insertWithRewiring(star, q, near, r, counted, poll, goal, best_cost);
+    if (added < 0 || since_join < options_.continuation_join_interval) continue;
+    // Join the new node to the goal tree: the cheapest visible target within the radius, when
+    // the joined path is at most join_slack above the best (a path through another corridor
+    // can be longer than the rope before its own rope pulls it taut).
+    std::vector<std::size_t> hood = targets.withinRadius(q, r);
+    if (hood.empty()) hood.push_back(targets.nearest(q));
+    std::vector<std::pair<double, std::int32_t>> by_total;
+    for (const std::size_t h : hood) {
+      const TreeNode& n = b.node(static_cast<std::size_t>(target_node[h]));
+      by_total.emplace_back(star.costOf(added) + (q - n.position_m).norm() + n.cost_m,
+                            target_node[h]);
+    }
+    std::sort(by_total.begin(), by_total.end());
+    std::int32_t joined = -1;
+    const double join_below = best_cost * (1.0 + options_.continuation_join_slack);
+    for (const auto& [total, y] : by_total) {
+      if (!(total < join_below) || poll.stop()) break;
+      if (counted.isSegmentFree(q, b.node(static_cast<std::size_t>(y)).position_m)) {
+        joined = y;
+        break;
+      }
+    }
+    if (joined < 0) continue;
+    since_join = 0;
+    std::vector<Vec3> path = star.pathTo(added);
+    for (const std::int32_t k : b.pathToRoot(joined)) {
+      path.push_back(b.node(static_cast<std::size_t>(k)).position_m);
+    }
+    std::vector<Vec3> shortened = shortenPath(counted, path, options_.shortening, termination);
+    const double cost = pathCost_m(shortened);
+    if (!(cost < best_cost * keep_below)) continue;
+    TerminationPoll certify_poll(termination, &result.stats.iterations);
+    if (options_.certify && !certifyPathRepairing(checker, shortened, certify_poll)) {
+      if (certify_poll.fired()) break;
+      continue;
+    }
+    best_cost = pathCost_m(shortened);
+    result.path = std::move(shortened);
+    result.stats.cost_over_time.push_back({detail::secondsSince(t0), best_cost});
+    stall = 0;
+  }
+  result.stats.cost_m = pathCost_m(result.path);
+  result.stats.waypoints = result.path.size();
 }
 
 }  // namespace rope::planner

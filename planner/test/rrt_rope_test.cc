@@ -263,6 +263,86 @@ TEST(RrtRope, RestartsAreDeterministicAndTautTheKeptPath) {
   }
 }
 
+// The paper's own way out of a local minimum (Sec. VI): Informed RRT* continued from the rope's
+// trees, each better joined path rope-shortened. From the same first search as the plain
+// planner, no seed gets longer, and every seed ends in the small hole within 1% of the optimum
+// (with 7 restarts, 3 of 20 stay 3% or more above it: RestartsEscapeTheLongerCorridor).
+TEST(RrtRope, InformedContinuationEscapesTheLongerCorridor) {
+  const test::Scene s = test::twoHoleWall();
+  int far_plain = 0;
+  int far_informed = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    RrtRopeOptions o;
+    o.delta_m = 0.6;
+    o.seed = seed;
+    RrtRope plain(o);
+    o.informed_continuation = true;
+    RrtRope informed(o);
+    const auto t = TerminationCondition::afterIterations(200000);
+    const PlanResult a = plain.solve(*s.world, s.start, s.goal, t);
+    const PlanResult b = informed.solve(*s.world, s.start, s.goal, t);
+    ASSERT_EQ(a.status, PlannerStatus::kExact);
+    ASSERT_EQ(b.status, PlannerStatus::kExact);
+    EXPECT_LE(b.stats.cost_m, a.stats.cost_m + 1e-9) << "seed " << seed;
+    EXPECT_GE(b.stats.cost_m, s.optimum_m - 1e-9) << "seed " << seed;
+    EXPECT_EQ(firstUncertifiedSegment(*s.world, b.path), -1) << "seed " << seed;
+    EXPECT_EQ(b.path.front(), s.start);
+    EXPECT_EQ(b.path.back(), s.goal);
+    EXPECT_EQ(b.stats.waypoints, b.path.size());
+    EXPECT_DOUBLE_EQ(b.stats.cost_m, pathCost_m(b.path));
+    // It ran until patience ran out: at least that many iterations after the search.
+    EXPECT_GE(b.stats.iterations, a.stats.iterations + o.continuation_patience);
+    ASSERT_FALSE(b.stats.cost_over_time.empty());
+    EXPECT_DOUBLE_EQ(b.stats.cost_over_time.front().cost_m, a.stats.cost_m);
+    EXPECT_DOUBLE_EQ(b.stats.cost_over_time.back().cost_m, b.stats.cost_m);
+    far_plain += a.stats.cost_m > 1.03 * s.optimum_m ? 1 : 0;
+    far_informed += b.stats.cost_m > 1.01 * s.optimum_m ? 1 : 0;
+    std::printf("seed %2llu: plain %.4f, informed %.4f (optimum %.4f), %zu improvements\n",
+                static_cast<unsigned long long>(seed), a.stats.cost_m, b.stats.cost_m,
+                s.optimum_m, b.stats.cost_over_time.size() - 1);
+  }
+  EXPECT_GE(far_plain, 12);  // the world has the local minimum it is meant to have
+  EXPECT_EQ(far_informed, 0);  // every seed within 1% of the optimum (measured: 0.56% worst)
+}
+
+TEST(RrtRope, InformedContinuationIsDeterministicAndStopsAtTheCondition) {
+  const test::Scene s = test::twoHoleWall();
+  RrtRopeOptions o;
+  o.delta_m = 0.6;
+  o.seed = 3;
+  o.informed_continuation = true;
+  RrtRope a(o), b(o);
+  const auto t = TerminationCondition::afterIterations(200000);
+  const PlanResult ra = a.solve(*s.world, s.start, s.goal, t);
+  const PlanResult rb = b.solve(*s.world, s.start, s.goal, t);
+  ASSERT_EQ(ra.status, PlannerStatus::kExact);
+  EXPECT_EQ(ra.path, rb.path);
+  EXPECT_EQ(ra.stats.segment_checks, rb.stats.segment_checks);
+  EXPECT_EQ(ra.stats.iterations, rb.stats.iterations);
+  // An iteration limit a little past the search's ends the continuation there, with the rope's
+  // certified path or a better one.
+  o.informed_continuation = false;
+  const PlanResult first = RrtRope(o).solve(*s.world, s.start, s.goal, t);
+  o.informed_continuation = true;
+  const std::uint64_t limit = first.stats.iterations + 50;
+  const PlanResult cut =
+      RrtRope(o).solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(limit));
+  ASSERT_EQ(cut.status, PlannerStatus::kExact);
+  EXPECT_LE(cut.stats.iterations, limit);
+  EXPECT_LE(cut.stats.cost_m, first.stats.cost_m + 1e-9);
+  EXPECT_EQ(firstUncertifiedSegment(*s.world, cut.path), -1);
+  // With restarts too, and bad options refused.
+  o.restarts = 2;
+  const PlanResult both = RrtRope(o).solve(*s.world, s.start, s.goal, t);
+  ASSERT_EQ(both.status, PlannerStatus::kExact);
+  EXPECT_EQ(firstUncertifiedSegment(*s.world, both.path), -1);
+  o.continuation_patience = 0;
+  EXPECT_THROW(RrtRope{o}, std::invalid_argument);
+  o.continuation_patience = 10;
+  o.continuation_min_gain = 1.0;
+  EXPECT_THROW(RrtRope{o}, std::invalid_argument);
+}
+
 // The termination condition bounds the restarts together (the iteration count runs on): a limit
 // that the first search meets but not the 50 more returns the first one's certified path.
 TEST(RrtRope, RestartsStopAtTheConditionWithTheBestCertifiedPath) {

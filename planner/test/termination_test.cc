@@ -152,6 +152,14 @@ std::vector<Named> planners() {
                    o.shortening.taut_corners = true;
                    return std::make_unique<RrtRope>(o);
                  }});
+  out.push_back({"rrt-rope-restarts-informed", [=] {
+                   auto o = RrtRopeOptions{};
+                   o.delta_m = 0.3;
+                   o.seed = 3;
+                   o.restarts = 1;
+                   o.informed_continuation = true;
+                   return std::make_unique<RrtRope>(o);
+                 }});
   out.push_back({"rrt-rope-paper", [] {
                    return std::make_unique<RrtRope>(RrtRopeOptions::paper(0.3, 3),
                                                     "rrt-rope-paper");

@@ -53,6 +53,7 @@ struct Method {
   bool anytime;
   std::uint32_t restarts = 0;  // RrtRopeOptions::restarts (rrt-rope only)
   bool taut = false;           // ShortenOptions::taut_corners (rrt-rope only)
+  bool informed = false;       // RrtRopeOptions::informed_continuation (rrt-rope only)
   std::string departure{};     // --rope-departures token (rrt-rope only), empty for none
 };
 
@@ -251,12 +252,13 @@ rope::planner::PlanResult runOne(const WorldSetup& w, const Method& m, std::uint
     o.seed = seed;
     o.shortening = withDeparture(m.departure, m.delta_m);
     planner = std::make_unique<rope::planner::RrtRope>(o, m.planner);
-  } else if (m.planner == "rrt-rope" && (m.restarts > 0 || m.taut)) {
+  } else if (m.planner == "rrt-rope" && (m.restarts > 0 || m.taut || m.informed)) {
     rope::planner::RrtRopeOptions o;
     o.delta_m = m.delta_m;
     o.seed = seed;
     o.restarts = m.restarts;
     o.shortening.taut_corners = m.taut;
+    o.informed_continuation = m.informed;
     planner = std::make_unique<rope::planner::RrtRope>(o, m.planner);
   } else {
     planner = rope::planner::makePlanner(m.planner, {m.delta_m, seed});
@@ -398,7 +400,10 @@ void writeFig9(const std::string& path, const std::string& world, const std::vec
     if (r.world != world) continue;
     const auto m = std::find_if(methods.begin(), methods.end(),
                                 [&](const Method& x) { return x.label == r.method; });
-    if (m == methods.end() || m->planner != "rrt-rope" || m->restarts != 0 || m->taut) continue;
+    if (m == methods.end() || m->planner != "rrt-rope" || m->restarts != 0 || m->taut ||
+        m->informed) {
+      continue;
+    }
     if (r.status != PlannerStatus::kExact) {
       ++failed;
       continue;
@@ -558,7 +563,8 @@ int main(int argc, char** argv) {
   app.add_option("--deltas", deltas_text, "RRT-Rope delta values, metres")->capture_default_str();
   app.add_option("--rope-variants", rope_variants_text,
                  "more RRT-Rope settings at the first delta: R (that many restarts, "
-                 "RrtRopeOptions::restarts) or R+taut (and taut corners), comma-separated")
+                 "RrtRopeOptions::restarts), R+taut (and taut corners), R+informed (and the "
+                 "paper's Sec. VI informed continuation) or R+taut+informed, comma-separated")
       ->capture_default_str();
   std::string departures_text;
   app.add_option("--rope-departures", departures_text,
@@ -689,17 +695,28 @@ int main(int argc, char** argv) {
     // "R+taut" restarts and taut corners on the kept path; "0+taut" taut corners alone.
     for (const auto& v : splitList(rope_variants_text)) {
       if (deltas.empty()) break;
-      const bool taut = v.size() > 5 && v.compare(v.size() - 5, 5, "+taut") == 0;
-      const std::string r = taut ? v.substr(0, v.size() - 5) : v;
+      std::string r = v;
+      auto suffix = [&r](const std::string& tail) {
+        if (r.size() <= tail.size() || r.compare(r.size() - tail.size(), tail.size(), tail) != 0) {
+          return false;
+        }
+        r.resize(r.size() - tail.size());
+        return true;
+      };
+      const bool informed = suffix("+informed");
+      const bool taut = suffix("+taut");
       char* end = nullptr;
       const unsigned long n = std::strtoul(r.c_str(), &end, 10);
       if (r.empty() || end == r.c_str() || *end != '\0' || n > 1000) {
-        throw InputError("", "--rope-variants", v, "expected R or R+taut with R in [0, 1000]");
+        throw InputError("", "--rope-variants", v,
+                         "expected R, R+taut, R+informed or R+taut+informed with R in [0, 1000]");
       }
       std::ostringstream label;
-      label << "rrt-rope d=" << deltas.front() << " r=" << n << (taut ? " taut" : "");
-      methods.push_back({label.str(), "rrt-rope", deltas.front(), false,
-                         static_cast<std::uint32_t>(n), taut});
+      label << "rrt-rope d=" << deltas.front() << " r=" << n << (taut ? " taut" : "")
+            << (informed ? " informed" : "");
+      Method m{label.str(), "rrt-rope", deltas.front(), false, static_cast<std::uint32_t>(n), taut};
+      m.informed = informed;
+      methods.push_back(m);
     }
     for (const auto& v : splitList(departures_text)) {
       if (deltas.empty()) break;

@@ -14,6 +14,7 @@ namespace rope::planner {
 std::vector<std::string> plannerNames() {
   return {"rrt-rope",
           "rrt-rope-paper",
+          "rrt-rope-informed",
           "rrt-rope-eps",
           "rrt-connect",
           "rrt-connect-eps",
@@ -53,6 +54,10 @@ std::unique_ptr<Planner> makePlanner(const std::string& name, const PlannerConfi
   if (name == "rrt-rope") return std::make_unique<RrtRope>(o, name);
   if (name == "rrt-rope-paper") {
     return std::make_unique<RrtRope>(RrtRopeOptions::paper(config.delta_m, config.seed), name);
+  }
+  if (name == "rrt-rope-informed") {  // the paper's Sec. VI continuation
+    o.informed_continuation = true;
+    return std::make_unique<RrtRope>(o, name);
   }
   if (name == "rrt-rope-eps") {
     o.use_epsilon = true;

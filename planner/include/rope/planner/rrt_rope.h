@@ -8,6 +8,7 @@
 #include "rope/planner/rope_shortener.h"
 #include "rope/planner/rrt_connect.h"
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -40,6 +41,26 @@ struct RrtRopeOptions {
   /// (its iteration count runs on across searches): when it fires, the best certified path so
   /// far is returned. 0 (the default): one search, as in Algorithm 1.
   std::uint32_t restarts = 0;
+  /// Escape from local minima as the paper proposes it (Petit & Lussier Desbiens, SMC 2021,
+  /// Sec. VI): after the rope (and the restarts), continue with Informed RRT* (Gammell et al.,
+  /// IROS 2014) from the rope's start tree, the rope's cost as the bound of the informed set. An
+  /// iteration draws a sample in the prolate hyperspheroid with foci start and goal and transverse
+  /// diameter the best cost, adds it (without epsilon) under its cheapest free neighbour and
+  /// rewires the neighbours (RRT*; nodes that cannot beat the bound are not added), then tries to
+  /// join it to the rope's goal tree (the cheapest visible goal-tree node within the rewire
+  /// radius). A joined path at most `continuation_join_slack` above the best cost (one every
+  /// `continuation_join_interval` iterations at most) is rope-shortened (shortenPath, the same
+  /// `shortening`) and, when it beats the best by `continuation_min_gain`, certified and kept: a
+  /// better corridor. The slack lets a path through another corridor, longer than the rope
+  /// until its own rope pulls it taut, be tried; keeping only joins shorter than every earlier
+  /// one (the RRT* solution improving) missed most of them (env3: median 0.70% against 0.32%
+  /// above the best-known with 3 restarts). Stops when the termination condition fires or
+  /// after `continuation_patience` iterations without a new best. Off by default.
+  bool informed_continuation = false;
+  std::uint64_t continuation_patience = 3000;    ///< iterations without a new best, >= 1
+  double continuation_min_gain = 1e-3;           ///< relative gain of a new best, in [0, 1)
+  double continuation_join_slack = 0.05;         ///< in [0, 10]
+  std::uint64_t continuation_join_interval = 20; ///< iterations between two joins tried
   /// @throws std::invalid_argument naming the field and value.
   void validate() const;
 
@@ -74,6 +95,12 @@ class RrtRope final : public Planner {
  private:
   PlanResult solveWithRestarts(const CollisionChecker& checker, const Vec3& start,
                                const Vec3& goal, const TerminationCondition& termination);
+  /// The informed continuation (informed_continuation) on last_forest_, from the certified
+  /// result.path; replaces it with each certified new best.
+  void continueInformed(const CollisionChecker& counted, const CollisionChecker& checker,
+                        const Vec3& start, const Vec3& goal,
+                        const TerminationCondition& termination,
+                        std::chrono::steady_clock::time_point t0, PlanResult& result);
   RrtRopeOptions options_;
   std::string name_;
   SplitMix64 rng_;
