@@ -302,7 +302,10 @@ void RrtRope::continueInformed(const CollisionChecker& counted, const CollisionC
     for (const std::int32_t k : b.pathToRoot(joined)) {
       path.push_back(b.node(static_cast<std::size_t>(k)).position_m);
     }
-    std::vector<Vec3> shortened = shortenPath(counted, path, options_.shortening, termination);
+    ShortenStats shorten_stats;
+    std::vector<Vec3> shortened =
+        shortenPath(counted, path, options_.shortening, termination, &shorten_stats);
+    result.stats.stopped_shortening |= shorten_stats.stopped;
     const double cost = pathCost_m(shortened);
     if (!(cost < best_cost * keep_below)) continue;
     TerminationPoll certify_poll(termination, &result.stats.iterations);

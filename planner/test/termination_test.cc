@@ -158,6 +158,7 @@ std::vector<Named> planners() {
                    o.seed = 3;
                    o.restarts = 1;
                    o.informed_continuation = true;
+                   o.continuation_patience = 200;  // so that the sweep crosses every phase
                    return std::make_unique<RrtRope>(o);
                  }});
   out.push_back({"rrt-rope-paper", [] {
