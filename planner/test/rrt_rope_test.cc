@@ -197,26 +197,32 @@ TEST(RrtRope, TautCornersAreDeterministic) {
   }
 }
 
-// Issue #13, item 1 (escape from local minima), the cheaper alternative: restarts. On the wall
-// with a small hole by the straight line and a large one farther off, most first paths take the
-// large one and the rope cannot leave it (16 of 20 seeds 3% or more above the optimum); with 7
-// restarts (8 searches, the shortest kept) 3 of 20 are, and no seed is longer than without.
-TEST(RrtRope, RestartsEscapeTheLongerCorridor) {
-  const test::Scene s = test::twoHoleWall();
+// Solves the two-hole wall at delta 0.6 with the plain planner and with `escape` (the same
+// options with one way out of the local minimum turned on), seeds 1-20. Checks that every path
+// of the escape is certified, runs start to goal and is no longer than the plain one, calls
+// `more` on each pair, and counts the plain seeds 3% or more above the optimum and the escape's
+// seeds above `far_factor` times it.
+struct EscapeCounts {
   int far_plain = 0;
-  int far_restarts = 0;
+  int far_escape = 0;
+};
+template <class Escape, class More>
+EscapeCounts solveTwoHoleWall(const Escape& escape, double far_factor, const More& more) {
+  const test::Scene s = test::twoHoleWall();
+  EscapeCounts counts;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     RrtRopeOptions o;
     o.delta_m = 0.6;
     o.seed = seed;
     RrtRope plain(o);
-    o.restarts = 7;
-    RrtRope restarts(o);
+    escape(o);
+    RrtRope escaping(o);
     const auto t = TerminationCondition::afterIterations(200000);
     const PlanResult a = plain.solve(*s.world, s.start, s.goal, t);
-    const PlanResult b = restarts.solve(*s.world, s.start, s.goal, t);
-    ASSERT_EQ(a.status, PlannerStatus::kExact);
-    ASSERT_EQ(b.status, PlannerStatus::kExact);
+    const PlanResult b = escaping.solve(*s.world, s.start, s.goal, t);
+    EXPECT_EQ(a.status, PlannerStatus::kExact) << "seed " << seed;
+    EXPECT_EQ(b.status, PlannerStatus::kExact) << "seed " << seed;
+    if (a.status != PlannerStatus::kExact || b.status != PlannerStatus::kExact) continue;
     EXPECT_LE(b.stats.cost_m, a.stats.cost_m + 1e-9) << "seed " << seed;
     EXPECT_GE(b.stats.cost_m, s.optimum_m - 1e-9) << "seed " << seed;
     EXPECT_EQ(firstUncertifiedSegment(*s.world, b.path), -1) << "seed " << seed;
@@ -224,11 +230,26 @@ TEST(RrtRope, RestartsEscapeTheLongerCorridor) {
     EXPECT_EQ(b.path.back(), s.goal);
     EXPECT_EQ(b.stats.waypoints, b.path.size());
     EXPECT_GE(b.stats.iterations, a.stats.iterations);
-    far_plain += a.stats.cost_m > 1.03 * s.optimum_m ? 1 : 0;
-    far_restarts += b.stats.cost_m > 1.03 * s.optimum_m ? 1 : 0;
+    more(o, a, b);
+    counts.far_plain += a.stats.cost_m > 1.03 * s.optimum_m ? 1 : 0;
+    counts.far_escape += b.stats.cost_m > far_factor * s.optimum_m ? 1 : 0;
+    std::printf("seed %2llu: plain %.4f, escaping %.4f (optimum %.4f)\n",
+                static_cast<unsigned long long>(seed), a.stats.cost_m, b.stats.cost_m,
+                s.optimum_m);
   }
-  EXPECT_GE(far_plain, 12);  // the world has the local minimum it is meant to have
-  EXPECT_LE(far_restarts, 4);
+  return counts;
+}
+
+// Issue #13, item 1 (escape from local minima), the cheaper alternative: restarts. On the wall
+// with a small hole by the straight line and a large one farther off, most first paths take the
+// large one and the rope cannot leave it (16 of 20 seeds 3% or more above the optimum); with 7
+// restarts (8 searches, the shortest kept) 3 of 20 are, and no seed is longer than without.
+TEST(RrtRope, RestartsEscapeTheLongerCorridor) {
+  const EscapeCounts n = solveTwoHoleWall([](RrtRopeOptions& o) { o.restarts = 7; }, 1.03,
+                                          [](const RrtRopeOptions&, const PlanResult&,
+                                             const PlanResult&) {});
+  EXPECT_GE(n.far_plain, 12);  // the world has the local minimum it is meant to have
+  EXPECT_LE(n.far_escape, 4);
 }
 
 TEST(RrtRope, RestartsAreDeterministicAndTautTheKeptPath) {
@@ -268,41 +289,18 @@ TEST(RrtRope, RestartsAreDeterministicAndTautTheKeptPath) {
 // planner, no seed gets longer, and every seed ends in the small hole within 1% of the optimum
 // (with 7 restarts, 3 of 20 stay 3% or more above it: RestartsEscapeTheLongerCorridor).
 TEST(RrtRope, InformedContinuationEscapesTheLongerCorridor) {
-  const test::Scene s = test::twoHoleWall();
-  int far_plain = 0;
-  int far_informed = 0;
-  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-    RrtRopeOptions o;
-    o.delta_m = 0.6;
-    o.seed = seed;
-    RrtRope plain(o);
-    o.informed_continuation = true;
-    RrtRope informed(o);
-    const auto t = TerminationCondition::afterIterations(200000);
-    const PlanResult a = plain.solve(*s.world, s.start, s.goal, t);
-    const PlanResult b = informed.solve(*s.world, s.start, s.goal, t);
-    ASSERT_EQ(a.status, PlannerStatus::kExact);
-    ASSERT_EQ(b.status, PlannerStatus::kExact);
-    EXPECT_LE(b.stats.cost_m, a.stats.cost_m + 1e-9) << "seed " << seed;
-    EXPECT_GE(b.stats.cost_m, s.optimum_m - 1e-9) << "seed " << seed;
-    EXPECT_EQ(firstUncertifiedSegment(*s.world, b.path), -1) << "seed " << seed;
-    EXPECT_EQ(b.path.front(), s.start);
-    EXPECT_EQ(b.path.back(), s.goal);
-    EXPECT_EQ(b.stats.waypoints, b.path.size());
-    EXPECT_DOUBLE_EQ(b.stats.cost_m, pathCost_m(b.path));
-    // It ran until patience ran out: at least that many iterations after the search.
-    EXPECT_GE(b.stats.iterations, a.stats.iterations + o.continuation_patience);
-    ASSERT_FALSE(b.stats.cost_over_time.empty());
-    EXPECT_DOUBLE_EQ(b.stats.cost_over_time.front().cost_m, a.stats.cost_m);
-    EXPECT_DOUBLE_EQ(b.stats.cost_over_time.back().cost_m, b.stats.cost_m);
-    far_plain += a.stats.cost_m > 1.03 * s.optimum_m ? 1 : 0;
-    far_informed += b.stats.cost_m > 1.01 * s.optimum_m ? 1 : 0;
-    std::printf("seed %2llu: plain %.4f, informed %.4f (optimum %.4f), %zu improvements\n",
-                static_cast<unsigned long long>(seed), a.stats.cost_m, b.stats.cost_m,
-                s.optimum_m, b.stats.cost_over_time.size() - 1);
-  }
-  EXPECT_GE(far_plain, 12);  // the world has the local minimum it is meant to have
-  EXPECT_EQ(far_informed, 0);  // every seed within 1% of the optimum (measured: 0.56% worst)
+  const EscapeCounts n = solveTwoHoleWall(
+      [](RrtRopeOptions& o) { o.informed_continuation = true; }, 1.01,
+      [](const RrtRopeOptions& o, const PlanResult& plain, const PlanResult& b) {
+        EXPECT_DOUBLE_EQ(b.stats.cost_m, pathCost_m(b.path));
+        // It ran until patience ran out: at least that many iterations after the search.
+        EXPECT_GE(b.stats.iterations, plain.stats.iterations + o.continuation_patience);
+        ASSERT_FALSE(b.stats.cost_over_time.empty());
+        EXPECT_DOUBLE_EQ(b.stats.cost_over_time.front().cost_m, plain.stats.cost_m);
+        EXPECT_DOUBLE_EQ(b.stats.cost_over_time.back().cost_m, b.stats.cost_m);
+      });
+  EXPECT_GE(n.far_plain, 12);
+  EXPECT_EQ(n.far_escape, 0);  // every seed within 1% of the optimum (measured: 0.56% worst)
 }
 
 TEST(RrtRope, InformedContinuationIsDeterministicAndStopsAtTheCondition) {
