@@ -3,7 +3,6 @@
 // safely (brake, hover, say why); the ground-truth monitor checks every step.
 #include "rope/sim/flight.h"
 
-#include "rope/planner/rrt_rope.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/errors.h"
 #include "rope/sim/mesh.h"
