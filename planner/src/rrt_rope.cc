@@ -9,7 +9,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -242,14 +241,12 @@ void RrtRope::continueInformed(const CollisionChecker& counted, const CollisionC
 
   const Bounds bounds = counted.bounds();
   const double volume = bounds.size_m().prod();
-  const double ball_volume = 4.0 * std::numbers::pi / 3.0;
   const double c_min = (goal - start).norm();
   // The shrinking radius of RRT* (1.1 gamma*, Karaman & Frazzoli 2011) on the informed set's
   // measure when it is the smaller (Gammell et al. 2018), as RrtStar computes it.
   auto radius = [&] {
-    const double conj = std::sqrt(std::max(0.0, best_cost * best_cost - c_min * c_min)) / 2.0;
-    const double v = std::min(volume, ball_volume * (best_cost / 2.0) * conj * conj);
-    const double gamma = 1.1 * 2.0 * std::cbrt(4.0 / 3.0) * std::cbrt(v / ball_volume);
+    const double gamma =
+        detail::rrtStarGamma(std::min(volume, detail::informedSetVolume(best_cost, c_min)));
     const double n = static_cast<double>(star.size() + 1);
     return std::max(gamma * std::cbrt(std::log(n) / n), options_.delta_m);
   };

@@ -9,7 +9,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -78,10 +77,7 @@ PlanResult RrtStar::solve(const CollisionChecker& checker, const Vec3& start, co
   const Bounds bounds = counted.bounds();
   const double eps = options_.epsilon_m;
   const double volume = bounds.size_m().prod();
-  const double ball_volume = 4.0 * std::numbers::pi / 3.0;
-  const double gamma = options_.gamma_m > 0.0
-                           ? options_.gamma_m
-                           : 1.1 * 2.0 * std::cbrt(4.0 / 3.0) * std::cbrt(volume / ball_volume);
+  const double gamma = options_.gamma_m > 0.0 ? options_.gamma_m : detail::rrtStarGamma(volume);
   const double c_min = (goal - start).norm();
 
   detail::StarTree tree;
@@ -93,9 +89,7 @@ PlanResult RrtStar::solve(const CollisionChecker& checker, const Vec3& start, co
   // Volume of the informed set, once a path exists (else the bounds').
   auto informedVolume = [&] {
     if (!options_.informed || goal_node < 0) return volume;
-    const double c_best = tree.costOf(goal_node);
-    const double conj = std::sqrt(std::max(0.0, c_best * c_best - c_min * c_min)) / 2.0;
-    return std::min(volume, ball_volume * (c_best / 2.0) * conj * conj);
+    return std::min(volume, detail::informedSetVolume(tree.costOf(goal_node), c_min));
   };
   auto radius = [&] {
     if (options_.rewire_radius_m > 0.0) return options_.rewire_radius_m;

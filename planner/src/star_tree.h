@@ -7,11 +7,26 @@
 #include "rope/planner/termination.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <utility>
 #include <vector>
 
 namespace rope::planner::detail {
+
+// Volume (m^3) of the informed set of Gammell et al. (IROS 2014): the prolate hyperspheroid with
+// foci c_min_m apart and transverse diameter c_best_m.
+inline double informedSetVolume(double c_best_m, double c_min_m) {
+  const double conj = std::sqrt(std::max(0.0, c_best_m * c_best_m - c_min_m * c_min_m)) / 2.0;
+  return 4.0 * std::numbers::pi / 3.0 * (c_best_m / 2.0) * conj * conj;
+}
+
+// 1.1 gamma*_RRT* (Karaman & Frazzoli 2011, Theorem 38) in 3-D for a sampled set of volume_m3:
+// 2 (1 + 1/3)^(1/3) (V / (4 pi / 3))^(1/3), metres.
+inline double rrtStarGamma(double volume_m3) {
+  return 1.1 * 2.0 * std::cbrt(4.0 / 3.0) * std::cbrt(volume_m3 / (4.0 * std::numbers::pi / 3.0));
+}
 
 // Rewiring moves whole subtrees, so each node keeps its children.
 struct StarTree {

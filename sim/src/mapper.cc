@@ -576,10 +576,11 @@ InsertStats Mapper::insert(const Sweep& sweep) {
 
   // The blocks this insert updates (a superset: some of the misses' blocks lost all their misses
   // to the guards above).
-  for (const std::uint64_t key : block_keys) block_stamps_[key] = stamp;
+  std::vector<std::uint64_t> touched = block_keys;
   for (std::size_t j = 0; j < hits.size(); ++j) {
-    if (j == 0 || (hits[j] >> 12) != (hits[j - 1] >> 12)) block_stamps_[hits[j] >> 12] = stamp;
+    if (j == 0 || (hits[j] >> 12) != (hits[j - 1] >> 12)) touched.push_back(hits[j] >> 12);
   }
+  for (const std::uint64_t key : touched) block_stamps_[key] = stamp;
 
   // One ordered pass over the union of hits and misses.
   OrderedUpdater updater(*static_cast<MapTree*>(tree_.get()));
@@ -611,10 +612,6 @@ InsertStats Mapper::insert(const Sweep& sweep) {
 
   // Which of the cells this insert touched are now wholly at the free clamp.
   if (options_.skip_saturated) {
-    std::vector<std::uint64_t> touched = block_keys;
-    for (std::size_t j = 0; j < hits.size(); ++j) {
-      if (j == 0 || (hits[j] >> 12) != (hits[j - 1] >> 12)) touched.push_back(hits[j] >> 12);
-    }
     const float lo = tree.getClampingThresMinLog();
     constexpr int kCellDepth = 16 - kCellBits;
     // Walks the block's subtree down to the cells: a missing node is unknown space, a leaf
