@@ -129,14 +129,26 @@ PlanResult AStar::solve(const CollisionChecker& checker, const Vec3& start, cons
   if (result.status != PlannerStatus::kExact) return finish();
 
   const Bounds bounds = counted.bounds();
-  const double res = options_.resolution_m;
+  double res = options_.resolution_m;
   std::array<std::int64_t, 3> n{};
   double cells = 1.0;
-  for (int d = 0; d < 3; ++d) {
-    const double count = std::floor(bounds.size_m()[d] / res + 1e-9) + 1.0;
-    cells *= count;
-    n[d] = static_cast<std::int64_t>(std::min(count, 1e12));
+  const auto count = [&] {
+    cells = 1.0;
+    for (int d = 0; d < 3; ++d) {
+      const double c = std::floor(bounds.size_m()[d] / res + 1e-9) + 1.0;
+      cells *= c;
+      n[d] = static_cast<std::int64_t>(std::min(c, 1e12));
+    }
+  };
+  count();
+  // Each step divides the node count by about 1.95; a few hundred steps reach any finite box.
+  for (int step = 0; options_.coarsen_to_fit && step < 2000 &&
+                     cells > static_cast<double>(options_.max_cells);
+       ++step) {
+    res *= 1.25;
+    count();
   }
+  resolution_used_m_ = res;
   if (cells > static_cast<double>(options_.max_cells)) {
     throw std::invalid_argument("AStar: max_cells: the lattice over the bounds at resolution_m " +
                                 std::to_string(res) + " has " + std::to_string(cells) +

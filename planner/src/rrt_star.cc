@@ -122,6 +122,7 @@ PlanResult RrtStar::solve(const CollisionChecker& checker, const Vec3& start, co
     std::vector<Vec3> path = tree.pathTo(goal_node);
     if (certifyPathRepairing(checker, path, poll)) {
       certified = std::move(path);
+      result.stats.cost_over_time.push_back({detail::secondsSince(t0), pathCost_m(certified)});
     } else if (!poll.fired()) {
       uncertified = true;
     }
@@ -179,6 +180,7 @@ PlanResult RrtStar::solve(const CollisionChecker& checker, const Vec3& start, co
       result.stats.cost_found_m = pathCost_m(first);
       result.stats.waypoints_found = first.size();
       certifyBest();
+      if (options_.stop_at_first_path && (!options_.certify || !certified.empty())) break;
     }
   }
   result.stats.find_s = detail::secondsSince(t0);

@@ -162,6 +162,21 @@ TEST(AStar, BadOptionsAndOversizedLatticesThrowNamingTheField) {
   EXPECT_EQ(exact.solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(10))
                 .status,
             PlannerStatus::kTimeout);
+  EXPECT_DOUBLE_EQ(exact.resolutionUsed_m(), 0.2);
+}
+
+// With coarsen_to_fit the same 100000-node cap is met by a coarser lattice, which solves.
+TEST(AStar, CoarsensTheLatticeToFitTheCap) {
+  const test::Scene s = test::emptyBox();
+  AStarOptions o;
+  o.max_cells = 100000;
+  o.coarsen_to_fit = true;
+  AStar a(o);
+  const auto r = a.solve(*s.world, s.start, s.goal, TerminationCondition::never());
+  ASSERT_EQ(r.status, PlannerStatus::kExact);
+  // 0.2 * 1.25 = 0.25 m: 41^3 = 68921 nodes fit.
+  EXPECT_DOUBLE_EQ(a.resolutionUsed_m(), 0.25);
+  EXPECT_GE(r.stats.cost_m, (s.goal - s.start).norm() - 1e-9);
 }
 
 }  // namespace

@@ -83,7 +83,11 @@ std::unique_ptr<Planner> makePlanner(const std::string& name, const PlannerConfi
     r.use_epsilon = name != "informed-rrt-star-noeps";
     return std::make_unique<RrtStar>(r, name);
   }
-  if (name == "a-star") return std::make_unique<AStar>(AStarOptions{}, name);
+  if (name == "a-star") {  // coarser than 0.2 m where the map's box needs it
+    AStarOptions a;
+    a.coarsen_to_fit = true;
+    return std::make_unique<AStar>(a, name);
+  }
   for (const PathShortener k : {PathShortener::kPartialShortcut, PathShortener::kNodePruning,
                                 PathShortener::kElasticStrips}) {
     if (name != toString(k)) continue;

@@ -15,6 +15,11 @@ struct AStarOptions {
   double resolution_m = 0.2;  ///< lattice spacing, > 0
   /// Largest lattice (nodes) the planner agrees to build: memory is about 14 bytes a node.
   std::uint64_t max_cells = 20'000'000;
+  /// When the lattice over the bounds at resolution_m holds more than max_cells nodes: false,
+  /// solve() throws; true, the resolution is multiplied by 1.25 until the lattice fits (the
+  /// spacing used is resolutionUsed_m()). The registry's "a-star" coarsens, so that it runs on
+  /// any map.
+  bool coarsen_to_fit = false;
   bool certify = true;  ///< re-check the returned path (certify.h)
   /// @throws std::invalid_argument naming the field and value.
   void validate() const;
@@ -42,14 +47,18 @@ class AStar final : public Planner {
   explicit AStar(AStarOptions options, std::string name = "a-star");
   [[nodiscard]] std::string name() const override { return name_; }
   /// @throws std::invalid_argument naming max_cells when the lattice over the checker's bounds
-  ///         has more than max_cells nodes.
+  ///         has more than max_cells nodes (unless coarsen_to_fit).
   [[nodiscard]] PlanResult solve(const CollisionChecker& checker, const Vec3& start,
                                  const Vec3& goal,
                                  const TerminationCondition& termination) override;
+  /// The lattice spacing of the last solve (resolution_m, or coarser with coarsen_to_fit); 0
+  /// before the first solve.
+  [[nodiscard]] double resolutionUsed_m() const { return resolution_used_m_; }
 
  private:
   AStarOptions options_;
   std::string name_;
+  double resolution_used_m_ = 0.0;
 };
 
 }  // namespace rope::planner

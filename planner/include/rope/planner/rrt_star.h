@@ -31,6 +31,9 @@ struct RrtStarOptions {
   bool informed = false;
   std::uint64_t seed = 1;      ///< seed of the planner's own engine (re-seeded every solve)
   bool certify = true;         ///< re-check the returned path (certify.h)
+  /// Return as soon as the first path is found and certified, instead of refining it until
+  /// `termination` (the paper's Fig. 6 takes Informed RRT*'s path at the moment it is found).
+  bool stop_at_first_path = false;
   /// @throws std::invalid_argument naming the field and value.
   void validate() const;
 };
