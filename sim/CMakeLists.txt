@@ -50,6 +50,7 @@ list(APPEND ROPE_SIM_SOURCES
   src/lidar.cc
   src/mapper.cc
   src/planning_map.cc
+  src/experiment.cc
   src/octree_file.cc
   src/explorer.cc
 )

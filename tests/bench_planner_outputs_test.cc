@@ -3,8 +3,9 @@
 // planner is there, with the stamp (commit, host, CPU, date, command); skipped, with a message,
 // only where the script or python3 is absent (scripts/install-deps.sh installs both). --fig9
 // (with --delta-sweep): a valid PNG of the paper's Fig. 9, written whole or not at all.
+#include "room_fixture.h"
+
 #include <gtest/gtest.h>
-#include <octomap/OcTree.h>
 #include <png.h>
 
 #include <sys/wait.h>
@@ -40,37 +41,8 @@ class BenchPlannerOutputs : public ::testing::Test {
     fs::remove_all(dir_);
     fs::create_directories(dir_ / "maps" / "room");
     fs::create_directories(dir_ / "out");
-    // A 10 x 6 x 4 m room at 0.2 m with a wall (door open), as in bad_input_cli_test.
-    octomap::OcTree tree(0.2);
-    for (double x = 0.1; x < 10.0; x += 0.2) {
-      for (double y = 0.1; y < 6.0; y += 0.2) {
-        for (double z = 0.1; z < 4.0; z += 0.2) {
-          tree.updateNode(x, y, z, x > 4.8 && x < 5.2 && y < 2.6, true);
-        }
-      }
-    }
-    tree.updateInnerOccupancy();
-    ASSERT_TRUE(tree.writeBinaryConst((dir_ / "maps" / "room" / "map.bt").string()));
-    std::ofstream obj(dir_ / "room.obj");
-    const std::array<double, 3> lo{0, 0, 0}, hi{8, 6, 4};
-    for (int i = 0; i < 8; ++i) {
-      obj << "v " << (i & 1 ? hi[0] : lo[0]) << ' ' << (i & 2 ? hi[1] : lo[1]) << ' '
-          << (i & 4 ? hi[2] : lo[2]) << '\n';
-    }
-    const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                             {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-    for (const auto& q : quads) {
-      obj << "f " << q[0] + 1 << ' ' << q[3] + 1 << ' ' << q[2] + 1 << '\n';
-      obj << "f " << q[0] + 1 << ' ' << q[2] + 1 << ' ' << q[1] + 1 << '\n';
-    }
-    std::ofstream(dir_ / "room.yaml")
-        << "mesh: room.obj\nhome: [1, 3, 2]\nmission_end: [7, 3, 2]\n"
-           "lidar:\n  preset: vlp-16\n  mount_tilt_deg: 90\n  mount_spin_rate_hz: 1.0\n"
-           "  noise_sigma_m: 0.0\n  dropout_probability: 0.0\n"
-           "uav:\n  radius_m: 0.2\n  safety_margin_m: 0.15\n  speed_mps: 2.0\n"
-           "  max_speed_mps: 2.0\n  max_accel_mps2: 2.0\n"
-           "map:\n  resolution_m: 0.2\n  unknown_is_blocked: true\n  max_clear_range_m: 15\n"
-           "planner:\n  delta_m: 0.3\n  seed: 3\n  time_limit_s: 5\n";
+    ASSERT_TRUE(rope::test::writeRoomMap(dir_ / "maps" / "room" / "map.bt"));
+    rope::test::writeRoomScenario(dir_);
   }
   fs::path dir_;
 };

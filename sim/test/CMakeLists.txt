@@ -2,6 +2,7 @@ rope_add_test(sim_cli_test SOURCES cli_test.cc DEPS rope::sim)
 rope_add_test(sim_atomic_file_test SOURCES atomic_file_test.cc DEPS rope::sim)
 rope_add_test(sim_run_stamp_test SOURCES run_stamp_test.cc DEPS rope::sim)
 rope_add_test(sim_ompl_benchmark_log_test SOURCES ompl_benchmark_log_test.cc DEPS rope::sim)
+rope_add_test(sim_experiment_test SOURCES experiment_test.cc DEPS rope::sim)
 
 # --- worlds ------------------------------------------------------------------------------------
 rope_add_test(sim_mesh_world_test SOURCES mesh_world_test.cc DEPS rope::sim)
