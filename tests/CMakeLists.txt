@@ -35,7 +35,7 @@ if(ROPE_BUILD_SIM)
   add_dependencies(bad_input_cli_test rope_world rope_scan rope_map rope_plan rope_fly rope_mesh
     rope_scenario)
   foreach(bench rope_bench_planner rope_bench_fly rope_bench_perception rope_bench_render
-      rope_bench_ompl rope_ompl_demo)
+      rope_bench_ompl rope_ompl_demo rope_paper)
     if(TARGET ${bench})
       add_dependencies(bad_input_cli_test ${bench})
     endif()
@@ -62,6 +62,15 @@ if(ROPE_BUILD_SIM AND ROPE_BUILD_BENCHMARKS)
     ROPE_PYTHON3="${ROPE_PYTHON3}"
     $<$<BOOL:${ROPE_BUILD_CHARTS}>:ROPE_HAVE_CHARTS=1>)
   add_dependencies(bench_planner_outputs_test rope_bench_planner)
+  if(ROPE_BUILD_CHARTS)
+    # rope_paper: the quick experiment's charts, verdicts, CSV and OMPL log; shards and merge.
+    rope_add_test(paper_outputs_test SOURCES paper_outputs_test.cc
+      DEPS rope_dep::octomap PNG::PNG nlohmann_json::nlohmann_json TIMEOUT 600)
+    target_compile_definitions(paper_outputs_test PRIVATE
+      ROPE_OMPL_BENCHMARK_STATISTICS="${ROPE_OMPL_BENCHMARK_STATISTICS}"
+      ROPE_PYTHON3="${ROPE_PYTHON3}")
+    add_dependencies(paper_outputs_test rope_paper)
+  endif()
 endif()
 
 # --- the installed package ---------------------------------------------------------------------

@@ -125,7 +125,7 @@ const std::vector<std::string>& allBinaries() {
     std::vector<std::string> v;
     for (const char* b : {"rope_world", "rope_scan", "rope_map", "rope_plan", "rope_fly",
                           "rope_bench_planner", "rope_bench_fly", "rope_bench_perception",
-                          "rope_bench_render"}) {
+                          "rope_bench_render", "rope_paper"}) {
       if (hasBinary(b)) v.push_back(b);
     }
     return v;

@@ -13,9 +13,10 @@
 #include "rope/sim/run_stamp.h"
 #ifdef ROPE_HAVE_CHARTS
 #include "rope/charts/chart.h"
-#include "rope/charts/series_statistics.h"
+#include "paper_report.h"
 #endif
 #include "rope/sim/errors.h"
+#include "rope/sim/experiment.h"
 #include "rope/sim/planning_map.h"
 #include "rope/sim/scenario.h"
 
@@ -110,118 +111,6 @@ using rope::sim::bench::median;
 using rope::sim::bench::quantile;
 using rope::sim::bench::splitList;
 
-// The point nearest to p on a 0.1 m grid around it, within max_m, with a clearance of at least
-// 0.1 m (in the inflated space: a lone free cell may be an isolated pocket of the conservative
-// map); p itself when free.
-std::optional<Vec3> nearestFree(const rope::planner::CollisionChecker& c, const Vec3& p,
-                                double max_m) {
-  if (c.isFree(p)) return p;
-  const int n = static_cast<int>(std::ceil(max_m / 0.1));
-  std::optional<Vec3> best;
-  double best_d = std::numeric_limits<double>::infinity();
-  for (int i = -n; i <= n; ++i) {
-    for (int j = -n; j <= n; ++j) {
-      for (int k = -n; k <= n; ++k) {
-        const Vec3 q = p + 0.1 * Vec3(i, j, k);
-        const double d = (q - p).norm();
-        if (d <= max_m && d < best_d && c.isFree(q) && c.clearance_m(q) >= 0.1) {
-          best = q;
-          best_d = d;
-        }
-      }
-    }
-  }
-  return best;
-}
-
-// FNV-1a (64 bits) of a file's bytes, as 16 hex digits: names the map a best-known cost was
-// measured on.
-std::string fileHash(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::uint64_t h = 1469598103934665603ull;
-  char buf[65536];
-  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-    for (std::streamsize k = 0; k < in.gcount(); ++k) {
-      h ^= static_cast<unsigned char>(buf[k]);
-      h *= 1099511628211ull;
-    }
-  }
-  std::ostringstream out;
-  out << std::hex << std::setw(16) << std::setfill('0') << h;
-  return out.str();
-}
-
-struct WorldSetup {
-  std::string name;
-  std::string map_hash;  // fileHash of the map
-  Vec3 start;  // mission_end, or the nearest free point of the map to it
-  Vec3 goal;   // home, likewise
-  rope::sim::Scenario scenario;
-  std::unique_ptr<rope::sim::PlanningMap> map;
-  const rope::planner::CollisionChecker* checker = nullptr;  // the map
-};
-
-// Loads worlds/<name>.yaml and <map_dir>/<name>/map.bt; builds the map with rope_map (the sibling
-// binary) when it is missing.
-WorldSetup loadWorld(const std::string& name, const fs::path& worlds_dir, const fs::path& map_dir,
-                     const fs::path& bin_dir) {
-  WorldSetup w;
-  w.name = name;
-  const fs::path yaml = worlds_dir / (name + ".yaml");
-  w.scenario = rope::sim::parseScenario(yaml.string());
-  const fs::path bt = map_dir / name / "map.bt";
-  if (!fs::exists(bt)) {
-    const fs::path rope_map = bin_dir / "rope_map";
-    if (!fs::exists(rope_map)) {
-      throw InputError(bt.string(), "--map-dir", map_dir.string(),
-                       "map missing and no rope_map binary next to this one to build it");
-    }
-    std::cerr << "rope_bench_planner: building " << bt << " with rope_map\n";
-    const std::string cmd = rope_map.string() + " --world " + yaml.string() + " --out " +
-                            (map_dir / name).string() + " >/dev/null";
-    if (std::system(cmd.c_str()) != 0 || !fs::exists(bt)) {
-      throw InputError(bt.string(), "--map-dir", map_dir.string(), "rope_map failed");
-    }
-  }
-  w.map_hash = fileHash(bt);
-  rope::sim::PlanningMapOptions mo;
-  mo.radius_m = w.scenario.uav.radius_m;
-  mo.margin_m = w.scenario.uav.safety_margin_m;
-  mo.unknown_is_blocked = w.scenario.map.unknown_is_blocked;
-  const auto load0 = std::chrono::steady_clock::now();
-  w.map = rope::sim::PlanningMap::load(bt.string(), mo);
-  const double load_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - load0).count();
-  w.checker = w.map.get();
-  {
-    const auto& st = w.map->stats();
-    const Vec3 size = w.map->bounds().size_m();
-    const double box_cells = size.x() * size.y() * size.z() / std::pow(w.map->resolution_m(), 3);
-    std::cout << name << ": planning map read and built in " << load_s << " s: "
-              << st.known_blocks << " known and " << st.distance_blocks
-              << " distance blocks of 16^3 voxels, " << st.bytes / (1024.0 * 1024.0)
-              << " MiB (the bounding box holds " << box_cells / 1e6 << " M voxels), distances capped at "
-              << w.map->max_distance_m() << " m\n";
-  }
-  // The map is more conservative than the mesh (voxels, unknown space): an endpoint that the
-  // scenario checks on the mesh may be blocked in the map. Then the nearest free point within
-  // 1 m is used, and said so.
-  const auto snap = [&](const Vec3& p, const char* field) {
-    const auto q = nearestFree(*w.checker, p, 1.0);
-    if (!q) {
-      throw InputError(yaml.string(), field, "", "blocked in the map, no free point within 1 m");
-    }
-    if (*q != p) {
-      std::cout << name << ": " << field << " (" << p.transpose() << ") is blocked in the map; using ("
-                << q->transpose() << "), " << (*q - p).norm() << " m away\n";
-    }
-    return *q;
-  };
-  w.start = snap(w.scenario.mission_end, "mission_end");
-  w.goal = snap(w.scenario.home, "home");
-  return w;
-}
-
 // The stored best-known cost, when it was measured on the map with this hash (costs on another
 // map are not comparable: another lidar run, mapper or checker).
 std::optional<double> readBestKnown(const fs::path& file, const std::string& map_hash) {
@@ -243,7 +132,7 @@ std::optional<double> readBestKnown(const fs::path& file, const std::string& map
   }
 }
 
-rope::planner::PlanResult runOne(const WorldSetup& w, const Method& m, std::uint64_t seed,
+rope::planner::PlanResult runOne(const rope::sim::BenchWorld& w, const Method& m, std::uint64_t seed,
                                  double time_limit_s, double anytime_budget_s) {
   std::unique_ptr<rope::planner::Planner> planner;
   if (m.planner == "rrt-rope" && !m.departure.empty()) {
@@ -266,7 +155,7 @@ rope::planner::PlanResult runOne(const WorldSetup& w, const Method& m, std::uint
   const auto termination = rope::planner::TerminationCondition::afterSeconds(
       m.anytime ? anytime_budget_s : time_limit_s);
   // The return flight: from the mission's end back home.
-  return planner->solve(*w.checker, w.start, w.goal, termination);
+  return planner->solve(w.checker(), w.start, w.goal, termination);
 }
 
 // Least-squares slope of log(y) against log(x).
@@ -419,86 +308,20 @@ void writeFig9(const std::string& path, const std::string& world, const std::vec
                                            " (got " + std::to_string(delta.size()) + ")");
   }
   if (window == 0) window = 3 * seeds;
-  // Times below 1 us (the clock's resolution) are drawn at 1 us on the log axes.
-  for (auto* v : {&find_ms, &shorten_ms, &total_ms}) {
-    for (double& t : *v) t = std::max(t, 1e-3);
-  }
-  const auto band = [&](ch::Chart& c, const std::vector<double>& y, ch::Rgb color,
-                        const std::string& label, bool dots, bool log) {
-    std::vector<double> ly = y;
-    if (log) {
-      for (double& v : ly) v = std::log10(v);
-    }
-    auto ma = ch::movingAverage(delta, ly, window);
-    std::vector<double> lo, hi;
-    for (std::size_t i = 0; i < ma.x.size(); ++i) {
-      lo.push_back(log ? std::pow(10.0, ma.mean[i] - ma.sd[i]) : ma.mean[i] - ma.sd[i]);
-      hi.push_back(log ? std::pow(10.0, ma.mean[i] + ma.sd[i]) : ma.mean[i] + ma.sd[i]);
-      if (log) ma.mean[i] = std::pow(10.0, ma.mean[i]);
-    }
-    if (dots) {
-      const ch::Rgb light{static_cast<std::uint8_t>((color.r + 2 * 255) / 3),
-                          static_cast<std::uint8_t>((color.g + 2 * 255) / 3),
-                          static_cast<std::uint8_t>((color.b + 2 * 255) / 3)};
-      c.addPoints("", delta, y, light, 0.35);
-    }
-    if (ma.x.size() >= 2) {
-      c.addBand("", ma.x, lo, hi, color, 0.22);
-      c.addLine(label, ma.x, ma.mean, color, 2.5);
-    }
-    return ma;
-  };
+  rope::paper::Fig9Data data;
+  data.world = world;
+  data.delta = std::move(delta);
+  data.find_ms = std::move(find_ms);
+  data.shorten_ms = std::move(shorten_ms);
+  data.total_ms = std::move(total_ms);
+  data.cost = std::move(cost);
+  data.failed = failed;
   const std::string avg = "moving average of " + std::to_string(window) + " runs, +/- 1 s.d. shaded";
-  ch::ChartOptions time_o;
-  time_o.title = "Processing time (log axis, geometric moving average)";
-  time_o.x.label = "delta (m)";
-  time_o.y.label = "time (ms)";
-  time_o.y.log = true;
-  ch::Chart time_c(time_o);
-  band(time_c, find_ms, ch::paletteColor(0), "path finding", true, true);
-  band(time_c, shorten_ms, ch::paletteColor(3), "shortening (rope)", true, true);
-  const auto ma_total = band(time_c, total_ms, ch::paletteColor(1), "total", true, true);
-
-  ch::ChartOptions cost_o;
-  cost_o.title = "Path cost";
-  cost_o.x.label = "delta (m)";
-  cost_o.y.label = "path cost (m)";
-  cost_o.legend = ch::LegendPosition::kTopLeft;
-  ch::Chart cost_c(cost_o);
-  const auto ma_cost = band(cost_c, cost, ch::paletteColor(2), "path cost (moving average)", true, false);
-
-  ch::ChartOptions trade_o;
-  trade_o.title = "Cost against time";
-  trade_o.x.label = "total time (ms)";
-  trade_o.x.log = true;
-  trade_o.y.label = "path cost (m)";
-  ch::Chart trade_c(trade_o);
-  trade_c.addPoints("runs", total_ms, cost, ch::Rgb{170, 170, 170}, 0.35);
-  if (ma_total.x.size() >= 2) {
-    trade_c.addLine("moving average over delta", ma_total.mean, ma_cost.mean, ch::paletteColor(4), 3.0);
-    // delta written along the curve at a few places, none closer to another than 8% of the
-    // chart (log time across, cost up).
-    const std::size_t n = ma_total.x.size();
-    const auto [t_lo, t_hi] = std::minmax_element(total_ms.begin(), total_ms.end());
-    const auto [c_lo, c_hi] = std::minmax_element(cost.begin(), cost.end());
-    const double span_t = std::max(1e-9, std::log10(*t_hi) - std::log10(*t_lo));
-    const double span_c = std::max(1e-9, *c_hi - *c_lo);
-    std::vector<std::size_t> marks;
-    for (const std::size_t i : {std::size_t{0}, n - 1, n / 4, n / 2, (3 * n) / 4}) {
-      bool clear = true;
-      for (const std::size_t j : marks) {
-        const double dt = (std::log10(ma_total.mean[i]) - std::log10(ma_total.mean[j])) / span_t;
-        const double dc = (ma_cost.mean[i] - ma_cost.mean[j]) / span_c;
-        clear = clear && std::hypot(dt, dc) > 0.08;
-      }
-      if (clear) marks.push_back(i);
-    }
-    for (const std::size_t i : marks) {
-      std::ostringstream t;
-      t << "delta " << std::setprecision(3) << ma_total.x[i] << " m";
-      trade_c.addPoints("", {ma_total.mean[i]}, {ma_cost.mean[i]}, ch::paletteColor(4), 0.6);
-      trade_c.addText(ma_total.mean[i], ma_cost.mean[i], "  " + t.str(), ch::paletteColor(4));
-    }
+  std::vector<ch::Chart> panels;
+  try {
+    panels = rope::paper::fig9Panels(data, window);
+  } catch (const ch::ChartError& e) {
+    throw rope::sim::OutputError(path, e.what());
   }
 
   ch::FigureOptions f;
@@ -507,15 +330,13 @@ void writeFig9(const std::string& path, const std::string& world, const std::vec
   f.columns = 3;
   std::ostringstream title;
   title << "Fig. 9, RRT-Rope on " << world << ": delta trades processing time for path cost ("
-        << delta.size() << " exact runs" << (failed ? ", " + std::to_string(failed) + " failed" : "")
+        << data.delta.size() << " exact runs" << (failed ? ", " + std::to_string(failed) + " failed" : "")
         << "; " << avg << ")";
   f.title = title.str();
-  f.footer = "rope " + stamp.commit + " | " + stamp.host + " | " + stamp.cpu + " | " + stamp.date_utc +
-             " | " + stamp.command;
-  if (f.footer.size() > 230) f.footer = f.footer.substr(0, 227) + "...";
+  f.footer = rope::paper::stampFooter(stamp);
   try {
     rope::sim::writeFileAtomicallyByName(path, [&](const std::string& temp) {
-      ch::writeFigurePng(temp, {time_c, cost_c, trade_c}, f);
+      ch::writeFigurePng(temp, panels, f);
       return true;
     });
   } catch (const ch::ChartError& e) {
@@ -773,7 +594,8 @@ int main(int argc, char** argv) {
     double done = 0;
     for (const auto& name : world_names) {
       const auto world0 = std::chrono::steady_clock::now();
-      const WorldSetup w = loadWorld(name, worlds_dir, map_dir, bin_dir);
+      const rope::sim::BenchWorld w =
+          rope::sim::loadBenchWorld(name, worlds_dir, map_dir, bin_dir / "rope_map", std::cout);
       w_start[name] = w.start;
       w_goal[name] = w.goal;
       w_hash[name] = w.map_hash;

@@ -1,0 +1,290 @@
+#include "paper_experiments.h"
+
+#include "rope/planner/certify.h"
+#include "rope/planner/path_shorteners.h"
+#include "rope/planner/planner_registry.h"
+#include "rope/planner/rope_shortener.h"
+#include "rope/planner/rrt_star.h"
+#include "rope/planner/termination.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace rope::paper {
+
+namespace {
+
+using rope::planner::PlannerStatus;
+using rope::planner::PlanResult;
+using rope::planner::TerminationCondition;
+using rope::planner::Vec3;
+using rope::sim::BenchWorld;
+using rope::sim::RunRecord;
+
+double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::vector<double> evenly(double from, double to, std::size_t n) {
+  std::vector<double> v;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double d = from + (to - from) * static_cast<double>(k) / static_cast<double>(n - 1);
+    v.push_back(std::round(d * 1e6) / 1e6);  // reads as typed: 0.1, not 0.10000000000000001
+  }
+  return v;
+}
+
+RunRecord record(const std::string& experiment, const BenchWorld& w, const std::string& method,
+                 const std::string& param, double value, std::uint64_t seed,
+                 const PlanResult& r) {
+  RunRecord rec;
+  rec.experiment = experiment;
+  rec.world = w.name;
+  rec.method = method;
+  rec.param = param;
+  rec.value = value;
+  rec.seed = seed;
+  rec.status = r.status;
+  rec.stats = r.stats;
+  rec.stats.cost_over_time.clear();
+  rec.total_s = r.stats.find_s + r.stats.shorten_s;
+  return rec;
+}
+
+std::string label(const std::string& what, double v) {
+  std::ostringstream o;
+  o << what << v;
+  return o.str();
+}
+
+// The shortening charged to a path that another planner found: rope (path-only form), then the
+// exact re-check every planner's output gets. Fills the shortening's part of `r`.
+void ropeShortenInto(const BenchWorld& w, const rope::planner::ShortenOptions& o,
+                     double time_limit_s, PlanResult& r) {
+  const auto t0 = std::chrono::steady_clock::now();
+  rope::planner::ShortenStats ss;
+  std::vector<Vec3> path = rope::planner::shortenPath(
+      w.checker(), r.path, o, TerminationCondition::afterSeconds(time_limit_s), &ss);
+  const bool certified = rope::planner::certifyPathRepairing(w.checker(), path);
+  r.stats.cost_found_m = r.stats.cost_m;
+  r.stats.waypoints_found = r.path.size();
+  r.stats.find_s += r.stats.shorten_s;  // the finder's whole time, its own certification included
+  r.stats.shorten_s = since(t0);
+  r.stats.shortcuts = ss.shortcuts;
+  r.stats.shorten_passes = ss.passes;
+  r.stats.shorten_segment_checks = ss.segment_checks;
+  r.stats.stopped_shortening = ss.stopped;
+  if (!certified) {
+    r.status = PlannerStatus::kUncertified;
+    r.path.clear();
+    return;
+  }
+  r.path = std::move(path);
+  r.stats.cost_m = rope::planner::pathCost_m(r.path);
+  r.stats.waypoints = r.path.size();
+}
+
+// Fig. 6, RRT-Rope on Informed RRT*'s path taken at `budget_s` (0: when first found).
+std::vector<RunRecord> ropeOnInformed(const PaperConfig& c, const BenchWorld& w,
+                                      std::uint64_t seed, double budget_s) {
+  rope::planner::RrtStarOptions o;
+  o.epsilon_m = c.delta_m;  // branches of delta: the paper's "with intermediate nodes"
+  o.informed = true;
+  o.seed = seed;
+  o.stop_at_first_path = budget_s <= 0.0;
+  rope::planner::RrtStar finder(o, "informed-rrt-star");
+  PlanResult r = finder.solve(
+      w.checker(), w.start, w.goal,
+      TerminationCondition::afterSeconds(budget_s > 0.0 ? budget_s : c.time_limit_s));
+  if (r.status == PlannerStatus::kExact) {
+    rope::planner::ShortenOptions so;
+    so.delta_m = c.delta_m;
+    ropeShortenInto(w, so, c.time_limit_s, r);
+  }
+  return {record("fig6", w, "rrt-rope on informed-rrt-star", "budget_s", budget_s, seed, r)};
+}
+
+// Fig. 6, an anytime planner run for the largest budget; its best cost at each budget.
+std::vector<RunRecord> anytimeAtBudgets(const PaperConfig& c, const BenchWorld& w,
+                                        const std::string& planner, std::uint64_t seed) {
+  double max_budget = 0.0;
+  for (const double b : c.fig6_budgets_s) max_budget = std::max(max_budget, b);
+  auto p = rope::planner::makePlanner(planner, {c.delta_m, seed});
+  const PlanResult r =
+      p->solve(w.checker(), w.start, w.goal, TerminationCondition::afterSeconds(max_budget));
+  std::vector<RunRecord> out;
+  for (const double b : c.fig6_budgets_s) {
+    if (b <= 0.0) continue;
+    PlanResult at;
+    at.status = PlannerStatus::kTimeout;
+    at.stats = r.stats;
+    for (const auto& pt : r.stats.cost_over_time) {
+      if (pt.t_s > b) break;
+      at.status = PlannerStatus::kExact;
+      at.stats.cost_m = pt.cost_m;
+    }
+    if (r.status != PlannerStatus::kExact) at.status = r.status;
+    RunRecord rec = record("fig6", w, planner, "budget_s", b, seed, at);
+    rec.total_s = b;
+    out.push_back(std::move(rec));
+  }
+  return out;
+}
+
+std::vector<RunRecord> oneShot(const PaperConfig& c, const BenchWorld& w,
+                               const std::string& planner, std::uint64_t seed) {
+  auto p = rope::planner::makePlanner(planner, {c.delta_m, seed});
+  const PlanResult r =
+      p->solve(w.checker(), w.start, w.goal, TerminationCondition::afterSeconds(c.time_limit_s));
+  return {record("fig6", w, planner, "", 0.0, seed, r)};
+}
+
+// Fig. 7: one search's first path, then every shortener that the figure applies to it, at every
+// iteration count. `search` is a registry name; the records' methods are the figure's legend.
+std::vector<RunRecord> shortenersOnSearch(const PaperConfig& c, const BenchWorld& w,
+                                          const std::string& search, std::uint64_t seed) {
+  auto p = rope::planner::makePlanner(search, {c.delta_m, seed});
+  const PlanResult found =
+      p->solve(w.checker(), w.start, w.goal, TerminationCondition::afterSeconds(c.time_limit_s));
+  std::vector<RunRecord> out;
+  out.push_back(record("fig7", w, "search " + search, "", 0.0, seed, found));
+  enum class Kind { kPartial, kPruning, kElastic };
+  std::vector<std::pair<std::string, Kind>> shorteners;
+  if (search == "rrt-connect-eps") {
+    shorteners = {{"partial-shortcut", Kind::kPartial},
+                  {"node-pruning", Kind::kPruning},
+                  {"elastic-strips", Kind::kElastic}};
+  } else if (search == "rrt-connect") {
+    shorteners = {{"partial-shortcut-noeps", Kind::kPartial}};
+  } else {
+    shorteners = {{"partial-shortcut-rrt", Kind::kPartial}};
+  }
+  for (const auto& [method, kind] : shorteners) {
+    for (const std::uint64_t it : c.fig7_iterations) {
+      PlanResult r = found;
+      if (found.status == PlannerStatus::kExact) {
+        rope::planner::SplitMix64 rng(seed);
+        rope::planner::PlannerStats st;
+        const auto termination = TerminationCondition::afterSeconds(c.time_limit_s);
+        const auto t0 = std::chrono::steady_clock::now();
+        std::vector<Vec3> path;
+        if (kind == Kind::kPartial) {
+          rope::planner::PartialShortcutOptions o;
+          o.attempts = it;
+          path = rope::planner::partialShortcut(w.checker(), found.path, o, rng, termination,
+                                                &st);
+        } else if (kind == Kind::kPruning) {
+          rope::planner::NodePruningOptions o;
+          o.attempts = it;
+          path = rope::planner::randomNodePruning(w.checker(), found.path, o, rng, termination,
+                                                  &st);
+        } else {
+          rope::planner::ElasticStripsOptions o;
+          o.iterations = it;
+          path = rope::planner::elasticStrips(w.checker(), found.path, o, termination, &st);
+        }
+        const bool certified = rope::planner::certifyPathRepairing(w.checker(), path);
+        r.stats.cost_found_m = found.stats.cost_m;
+        r.stats.waypoints_found = found.path.size();
+        r.stats.find_s = found.stats.find_s + found.stats.shorten_s;
+        r.stats.shorten_s = since(t0);
+        r.stats.shortcuts = st.shortcuts;
+        r.stats.shorten_passes = st.shorten_passes;
+        if (certified) {
+          r.stats.cost_m = rope::planner::pathCost_m(path);
+          r.stats.waypoints = path.size();
+        } else {
+          r.status = PlannerStatus::kUncertified;
+        }
+      }
+      out.push_back(record("fig7", w, method, "iterations", static_cast<double>(it), seed, r));
+    }
+  }
+  return out;
+}
+
+std::vector<RunRecord> ropeRun(const PaperConfig& c, const BenchWorld& w,
+                               const std::string& experiment, const std::string& planner,
+                               const std::string& param, double delta_m, std::uint64_t seed) {
+  auto p = rope::planner::makePlanner(planner, {delta_m, seed});
+  const PlanResult r =
+      p->solve(w.checker(), w.start, w.goal, TerminationCondition::afterSeconds(c.time_limit_s));
+  return {record(experiment, w, planner, param, param.empty() ? 0.0 : delta_m, seed, r)};
+}
+
+}  // namespace
+
+PaperConfig PaperConfig::full() {
+  PaperConfig c;
+  c.deltas = evenly(0.05, 2.05, 41);
+  return c;
+}
+
+PaperConfig PaperConfig::quick() {
+  PaperConfig c;
+  c.fig6_seeds = 6;
+  c.fig6_budgets_s = {0.0, 0.1, 0.3, 1.0};
+  c.fig7_seeds = 6;
+  c.fig7_iterations = {50, 200, 800};
+  c.delta_seeds = 5;
+  c.deltas = evenly(0.05, 2.05, 9);
+  return c;
+}
+
+std::vector<Job> paperJobs(const PaperConfig& c) {
+  std::vector<Job> jobs;
+  double budget_max = 0.0;
+  for (const double b : c.fig6_budgets_s) budget_max = std::max(budget_max, b);
+  for (const auto& world : c.worlds) {
+    const auto add = [&](const std::string& experiment, std::string name, double weight,
+                         auto fn) {
+      jobs.push_back({experiment, world, std::move(name), weight, fn});
+    };
+    for (std::uint64_t seed = 1; seed <= c.fig6_seeds; ++seed) {
+      const std::string s = " seed " + std::to_string(seed);
+      for (const double b : c.fig6_budgets_s) {
+        add("fig6", label("rrt-rope on informed-rrt-star budget ", b) + s, b + 0.1,
+            [c, seed, b](const BenchWorld& w) { return ropeOnInformed(c, w, seed, b); });
+      }
+      for (const char* p : {"rrt-star", "informed-rrt-star", "informed-rrt-star-noeps"}) {
+        add("fig6", std::string(p) + s, budget_max,
+            [c, seed, p](const BenchWorld& w) { return anytimeAtBudgets(c, w, p, seed); });
+      }
+      for (const char* p : {"rrt", "rrt-connect-eps"}) {
+        add("fig6", std::string(p) + s, 0.2,
+            [c, seed, p](const BenchWorld& w) { return oneShot(c, w, p, seed); });
+      }
+    }
+    // A* draws no random numbers: one run is its every sample.
+    add("fig6", "a-star", 2.0, [c](const BenchWorld& w) { return oneShot(c, w, "a-star", 1); });
+    for (std::uint64_t seed = 1; seed <= c.fig7_seeds; ++seed) {
+      const std::string s = " seed " + std::to_string(seed);
+      for (const char* search : {"rrt-connect-eps", "rrt-connect", "rrt"}) {
+        add("fig7", std::string("shorteners on ") + search + s, 1.0,
+            [c, seed, search](const BenchWorld& w) {
+              return shortenersOnSearch(c, w, search, seed);
+            });
+      }
+      for (const char* p : {"rrt-rope", "rrt-rope-paper"}) {
+        add("fig7", std::string(p) + s, 0.1, [c, seed, p](const BenchWorld& w) {
+          return ropeRun(c, w, "fig7", p, "", c.delta_m, seed);
+        });
+      }
+    }
+    for (std::uint64_t seed = 1; seed <= c.delta_seeds; ++seed) {
+      for (const double d : c.deltas) {
+        for (const char* p : {"rrt-rope", "rrt-rope-paper"}) {
+          add("delta", label(std::string(p) + " d=", d) + " seed " + std::to_string(seed),
+              0.05 + 0.01 / d, [c, seed, p, d](const BenchWorld& w) {
+                return ropeRun(c, w, "delta", p, "delta_m", d, seed);
+              });
+        }
+      }
+    }
+  }
+  return jobs;
+}
+
+}  // namespace rope::paper

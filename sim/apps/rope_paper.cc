@@ -1,0 +1,356 @@
+// rope_paper: the paper's evaluation in one command (issue #11). Runs the experiments behind
+// Figs. 6-11 and claim (f) on the committed maps, then writes DIR/runs.csv (one line per run),
+// DIR/ompl/<world>.log (OMPL's benchmark log format), DIR/fig6.png ... fig11.png,
+// DIR/paper.png and DIR/verdicts.json. --shard K/N runs a slice of the jobs (runs.csv and
+// shard.json only); --merge DIR... combines slices into the outputs of one run.
+#include "build_info.h"
+#include "cli_parse.h"
+#include "paper_experiments.h"
+#include "paper_report.h"
+#include "rope/sim/atomic_file.h"
+#include "rope/sim/cli.h"
+#include "rope/sim/errors.h"
+#include "rope/sim/experiment.h"
+#include "rope/sim/ompl_benchmark_log.h"
+#include "rope/sim/run_stamp.h"
+#include "rope/sim/scenario.h"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using rope::paper::PaperConfig;
+using rope::sim::InputError;
+using rope::sim::RunRecord;
+
+std::vector<std::string> splitCommas(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+// The canonical order of the records: the config's world order, then by name. A single run and
+// merged shards both write this order, so their files compare equal timings aside.
+void sortRecords(std::vector<RunRecord>& runs, const std::vector<std::string>& worlds) {
+  const auto rank = [&](const std::string& w) {
+    return std::find(worlds.begin(), worlds.end(), w) - worlds.begin();
+  };
+  std::stable_sort(runs.begin(), runs.end(), [&](const RunRecord& a, const RunRecord& b) {
+    const auto ra = rank(a.world), rb = rank(b.world);
+    if (ra != rb) return ra < rb;
+    if (a.experiment != b.experiment) return a.experiment < b.experiment;
+    if (a.method != b.method) return a.method < b.method;
+    if (a.param != b.param) return a.param < b.param;
+    if (a.value != b.value) return a.value < b.value;
+    return a.seed < b.seed;
+  });
+}
+
+json configJson(const PaperConfig& c, bool quick) {
+  return {{"mode", quick ? "quick" : "full"},
+          {"worlds", c.worlds},
+          {"delta_m", c.delta_m},
+          {"fig6_seeds", c.fig6_seeds},
+          {"fig6_budgets_s", c.fig6_budgets_s},
+          {"fig7_seeds", c.fig7_seeds},
+          {"fig7_iterations", c.fig7_iterations},
+          {"delta_seeds", c.delta_seeds},
+          {"deltas_m", c.deltas},
+          {"speeds_mps", c.speeds_mps},
+          {"time_limit_s", c.time_limit_s}};
+}
+
+json stampJson(const rope::sim::RunStamp& s) {
+  return {{"commit", s.commit}, {"host", s.host}, {"cpu", s.cpu}, {"date_utc", s.date_utc},
+          {"command", s.command}};
+}
+
+// One world's runs as an OMPL benchmark log: one planner per (experiment, method, value).
+rope::sim::OmplBenchmarkLog omplLog(const std::string& world, const std::vector<RunRecord>& runs,
+                                    const rope::sim::RunStamp& stamp, const std::string& scenario,
+                                    double total_s) {
+  using rope::sim::omplReal;
+  rope::sim::OmplBenchmarkLog log;
+  log.version = stamp.commit;
+  log.experiment = "rope_paper_" + world;
+  log.properties = {{"rope_commit", "TEXT", stamp.commit},
+                    {"rope_command", "TEXT", stamp.command},
+                    {"rope_world", "TEXT", world},
+                    {"rope_scenario", "TEXT", scenario}};
+  log.host = stamp.host;
+  log.date = stamp.date_utc;
+  log.setup = "rope_paper: the paper's experiments (Figs. 6-11) on the return query "
+              "mission_end -> home of world " + world + ", one PlanningMap checker for every "
+              "planner; one planner entry per experiment, method and swept value\ncommit: " +
+              stamp.commit + "\ncommand: " + stamp.command + "\n";
+  log.cpu_info = stamp.cpu + "\n";
+  log.seed = 1;
+  log.total_time_s = total_s;
+  std::map<std::string, rope::sim::OmplLogPlanner> planners;
+  std::vector<std::string> order;
+  const auto u = [](std::uint64_t v) { return std::to_string(v); };
+  std::size_t most = 0;
+  for (const auto& r : runs) {
+    if (r.world != world) continue;
+    std::ostringstream name;
+    name << r.experiment << " " << r.method;
+    if (!r.param.empty()) name << " " << r.param << "=" << r.value;
+    auto [it, added] = planners.try_emplace(name.str());
+    auto& p = it->second;
+    if (added) {
+      order.push_back(name.str());
+      p.name = name.str();
+      p.common = {{"experiment", r.experiment}, {"method", r.method}, {"param", r.param},
+                  {"value", omplReal(r.value)}};
+      p.run_properties = {"time REAL", "solved BOOLEAN", "status ENUM",
+                          "approximate solution BOOLEAN", "solution length REAL",
+                          "first solution length REAL", "find time REAL", "shorten time REAL",
+                          "seed INTEGER", "iterations INTEGER", "tree nodes found INTEGER",
+                          "tree nodes INTEGER", "first solution waypoints INTEGER",
+                          "waypoints INTEGER", "segment checks INTEGER", "point checks INTEGER"};
+    }
+    const auto& s = r.stats;
+    const bool exact = r.status == rope::planner::PlannerStatus::kExact;
+    p.runs.push_back({omplReal(r.total_s), exact ? "1" : "0",
+                      std::to_string(rope::sim::omplStatusIndex(r.status)), "0",
+                      exact ? omplReal(s.cost_m) : "", exact ? omplReal(s.cost_found_m) : "",
+                      omplReal(s.find_s), omplReal(s.shorten_s), u(r.seed), u(s.iterations),
+                      u(s.nodes_a_found + s.nodes_b_found), u(s.nodes_a + s.nodes_b),
+                      u(s.waypoints_found), u(s.waypoints), u(s.segment_checks),
+                      u(s.point_checks)});
+    most = std::max(most, p.runs.size());
+  }
+  log.runs_per_planner = most;
+  for (const auto& n : order) log.planners.push_back(std::move(planners[n]));
+  return log;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace rope::sim;
+  CLI::App app{
+      "Regenerates the evaluation of RRT-Rope (Petit and Lussier Desbiens, SMC 2021, Sec. V): "
+      "runs the experiments of Figs. 6-11 on the worlds' committed maps and writes, in OUT: "
+      "runs.csv (one line per run), ompl/<world>.log (OMPL's benchmark log, for "
+      "ompl_benchmark_statistics.py and Planner Arena), fig6.png ... fig11.png, paper.png (the "
+      "charts and the verdicts) and verdicts.json (each claim (a)-(f): the paper's statement, "
+      "our numbers, holds / holds partly / does not hold). Runs one job at a time (their "
+      "timings are what is charted)."};
+  std::string out_dir;
+  bool quick = false;
+  std::string worlds_text;
+  std::string worlds_dir = std::string(ROPE_SOURCE_DIR) + "/worlds";
+  std::string map_dir = std::string(ROPE_SOURCE_DIR) + "/worlds/maps";
+  std::size_t seeds = 0;
+  std::string shard_text;
+  std::vector<std::string> merge_dirs;
+  app.add_option("--out", out_dir, "output directory (created)")->required();
+  app.add_flag("--quick", quick,
+               "few seeds and sweep points (minutes on 2 cores) instead of the paper's sample "
+               "counts (hours: use --shard on a cluster)");
+  app.add_option("--worlds", worlds_text, "comma-separated world names (default env1,env2,env3)");
+  app.add_option("--worlds-dir", worlds_dir, "directory of the scenario files")->capture_default_str();
+  app.add_option("--map-dir", map_dir, "directory of the maps, MAP_DIR/<world>/map.bt")
+      ->capture_default_str();
+  app.add_option("--seeds", seeds, "seeds of every experiment (0: the mode's counts)")
+      ->capture_default_str();
+  app.add_option("--shard", shard_text,
+                 "K/N: run only the jobs whose index is K-1 modulo N (K in 1..N) and write "
+                 "OUT/runs.csv and OUT/shard.json; combine the N outputs with --merge");
+  app.add_option("--merge", merge_dirs,
+                 "shard output directories to combine into OUT's outputs (no run is made)");
+  if (const auto code = parseCommandLine(app, argc, argv, "rope_paper")) return *code;
+
+  return runMain("rope_paper", [&]() {
+    checkUnsignedFlag(app, "--seeds", 100'000);
+    createOutputDir(out_dir);
+    const fs::path out(out_dir);
+    const RunStamp stamp = RunStamp::now(rope::buildCommit(), std::vector<std::string>(argv, argv + argc));
+    PaperConfig cfg = quick ? PaperConfig::quick() : PaperConfig::full();
+    if (!worlds_text.empty()) cfg.worlds = splitCommas(worlds_text);
+    if (cfg.worlds.empty()) throw InputError("", "--worlds", worlds_text, "no world named");
+    if (seeds > 0) cfg.fig6_seeds = cfg.fig7_seeds = cfg.delta_seeds = seeds;
+    std::size_t shard_k = 0, shard_n = 0;
+    if (!shard_text.empty()) {
+      const auto slash = shard_text.find('/');
+      char* end = nullptr;
+      const std::string a = shard_text.substr(0, slash);
+      const std::string b = slash == std::string::npos ? "" : shard_text.substr(slash + 1);
+      shard_k = std::strtoul(a.c_str(), &end, 10);
+      const bool ok_a = !a.empty() && *end == '\0' && a.find_first_not_of("0123456789") == std::string::npos;
+      shard_n = std::strtoul(b.c_str(), &end, 10);
+      const bool ok_b = !b.empty() && *end == '\0' && b.find_first_not_of("0123456789") == std::string::npos;
+      if (!ok_a || !ok_b || shard_n < 1 || shard_n > 100'000 || shard_k < 1 || shard_k > shard_n) {
+        throw InputError("", "--shard", shard_text, "expected K/N with 1 <= K <= N <= 100000");
+      }
+      if (!merge_dirs.empty()) throw InputError("", "--shard", shard_text, "not with --merge");
+    }
+    removeStaleOutputs(out, {"runs.csv", "shard.json", "verdicts.json", "paper.png", "fig6.png",
+                             "fig7.png", "fig8.png", "fig9.png", "fig10.png", "fig11.png"});
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<RunRecord> runs;
+    json shards = json::array();
+    if (!merge_dirs.empty()) {
+      // Every shard must come from the same experiment, and together hold every job once.
+      json expected;
+      std::set<std::size_t> seen;
+      std::size_t n = 0;
+      for (const auto& d : merge_dirs) {
+        const fs::path sj = fs::path(d) / "shard.json";
+        std::ifstream in(sj);
+        if (!in) throw InputError(sj.string(), "", "", "cannot be read (not a --shard output?)");
+        json s;
+        try {
+          s = json::parse(in);
+        } catch (const json::exception& e) {
+          throw InputError(sj.string(), "", "", std::string("unreadable: ") + e.what());
+        }
+        if (!s.contains("config") || !s.contains("shard") || !s.contains("of")) {
+          throw InputError(sj.string(), "config", "", "missing config, shard or of");
+        }
+        std::size_t k = 0, of = 0;
+        try {
+          k = s["shard"].get<std::size_t>();
+          of = s["of"].get<std::size_t>();
+        } catch (const json::exception& e) {
+          throw InputError(sj.string(), "shard", "", std::string("not a number: ") + e.what());
+        }
+        if (expected.is_null()) {
+          expected = s["config"];
+          n = of;
+        } else if (s["config"] != expected || of != n) {
+          throw InputError(sj.string(), "config", "",
+                           "another experiment than " + merge_dirs.front() + "'s");
+        }
+        if (!seen.insert(k).second) {
+          throw InputError(sj.string(), "shard", std::to_string(k), "given twice");
+        }
+        shards.push_back(s);
+        const fs::path csv = fs::path(d) / "runs.csv";
+        std::ifstream cin(csv);
+        if (!cin) throw InputError(csv.string(), "", "", "cannot be read");
+        auto part = readRunsCsv(cin, csv.string());
+        runs.insert(runs.end(), part.begin(), part.end());
+      }
+      if (seen.size() != n) {
+        throw InputError("", "--merge", std::to_string(seen.size()) + " shards",
+                         "the experiment has " + std::to_string(n) + " shards");
+      }
+      try {
+        cfg.worlds = expected.at("worlds").get<std::vector<std::string>>();
+        cfg.delta_m = expected.at("delta_m").get<double>();
+        cfg.fig6_seeds = expected.at("fig6_seeds").get<std::size_t>();
+        cfg.fig6_budgets_s = expected.at("fig6_budgets_s").get<std::vector<double>>();
+        cfg.fig7_seeds = expected.at("fig7_seeds").get<std::size_t>();
+        cfg.fig7_iterations = expected.at("fig7_iterations").get<std::vector<std::uint64_t>>();
+        cfg.delta_seeds = expected.at("delta_seeds").get<std::size_t>();
+        cfg.deltas = expected.at("deltas_m").get<std::vector<double>>();
+        cfg.speeds_mps = expected.at("speeds_mps").get<std::vector<double>>();
+        cfg.time_limit_s = expected.at("time_limit_s").get<double>();
+        quick = expected.at("mode").get<std::string>() == "quick";
+      } catch (const json::exception& e) {
+        throw InputError((fs::path(merge_dirs.front()) / "shard.json").string(), "config", "",
+                         std::string("incomplete: ") + e.what());
+      }
+    } else {
+      auto jobs = rope::paper::paperJobs(cfg);
+      std::vector<rope::paper::Job> mine;
+      for (std::size_t i = 0; i < jobs.size(); ++i) {
+        if (shard_n == 0 || i % shard_n == shard_k - 1) mine.push_back(std::move(jobs[i]));
+      }
+      double total_weight = 0.0;
+      for (const auto& j : mine) total_weight += j.weight;
+      std::cout << "rope_paper: " << mine.size() << " jobs"
+                << (shard_n ? " (shard " + shard_text + ")" : std::string()) << " on "
+                << cfg.worlds.size() << " worlds, " << (quick ? "quick" : "full") << " mode\n";
+      std::map<std::string, BenchWorld> worlds;
+      Progress progress("rope_paper", total_weight);
+      double done_weight = 0.0;
+      for (const auto& j : mine) {
+        auto it = worlds.find(j.world);
+        if (it == worlds.end()) {
+          const fs::path bin_dir = fs::canonical("/proc/self/exe").parent_path();
+          it = worlds.emplace(j.world, loadBenchWorld(j.world, worlds_dir, map_dir,
+                                                      bin_dir / "rope_map", std::cout))
+                   .first;
+        }
+        auto recs = j.run(it->second);
+        runs.insert(runs.end(), recs.begin(), recs.end());
+        done_weight += j.weight;
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double left = done_weight > 0 ? elapsed * (total_weight - done_weight) / done_weight : 0;
+        std::ostringstream note;
+        note << j.experiment << " " << j.world << ", about " << std::fixed << std::setprecision(0)
+             << left << " s left";
+        progress.update(done_weight, note.str());
+      }
+      progress.finish();
+    }
+    sortRecords(runs, cfg.worlds);
+    writeFileAtomically((out / "runs.csv").string(),
+                        [&](std::ostream& o) { writeRunsCsv(o, runs); });
+    const double total_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (shard_n > 0) {
+      const json s = {{"shard", shard_k}, {"of", shard_n}, {"config", configJson(cfg, quick)},
+                      {"stamp", stampJson(stamp)}, {"wall_s", total_s}};
+      writeFileAtomically((out / "shard.json").string(),
+                          [&](std::ostream& o) { o << s.dump(2) << "\n"; });
+      std::cout << "rope_paper: shard " << shard_text << ": " << runs.size() << " runs in "
+                << total_s << " s -> " << (out / "runs.csv").string() << "\n";
+      return 0;
+    }
+    // The queries' straight distances (claim (e)), from the scenarios.
+    std::vector<double> start_goal_m;
+    for (const auto& w : cfg.worlds) {
+      const Scenario sc = parseScenario((fs::path(worlds_dir) / (w + ".yaml")).string());
+      start_goal_m.push_back((sc.home - sc.mission_end).norm());
+    }
+    json verdicts = rope::paper::computeVerdicts(runs, cfg, start_goal_m);
+    verdicts["stamp"] = stampJson(stamp);
+    verdicts["config"] = configJson(cfg, quick);
+    verdicts["runs"] = runs.size();
+    verdicts["wall_s"] = total_s;
+    if (!shards.empty()) verdicts["merged_shards"] = shards;
+    fs::create_directories(out / "ompl");
+    for (const auto& w : cfg.worlds) {
+      const auto log = omplLog(w, runs, stamp, (fs::path(worlds_dir) / (w + ".yaml")).string(), total_s);
+      writeFileAtomically((out / "ompl" / (w + ".log")).string(),
+                          [&](std::ostream& o) { writeOmplBenchmarkLog(o, log); });
+    }
+    rope::paper::writeFigures(out.string(), runs, cfg, verdicts, stamp);
+    writeFileAtomically((out / "verdicts.json").string(),
+                        [&](std::ostream& o) { o << verdicts.dump(2) << "\n"; });
+    for (const auto& c : verdicts["claims"]) {
+      std::cout << "(" << c["id"].get<std::string>() << ") " << c["verdict"].get<std::string>()
+                << ": " << c["claim"].get<std::string>() << "\n    ours: "
+                << c["ours"].get<std::string>() << "\n";
+    }
+    std::cout << "rope_paper: " << runs.size() << " runs in " << std::fixed << std::setprecision(1)
+              << total_s << " s; outputs in " << out.string() << "\n";
+    return 0;
+  });
+}
