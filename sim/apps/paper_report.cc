@@ -24,6 +24,8 @@ using rope::sim::RunRecord;
 using Runs = std::vector<RunRecord>;
 using nlohmann::json;
 
+// Text size of the figures' panels: their legends list up to seven methods.
+constexpr double kPanelFont = 0.72;
 constexpr const char* kRopeOnInformed = "rrt-rope on informed-rrt-star";
 const std::vector<std::string> kAnytime{"rrt-star", "informed-rrt-star", "informed-rrt-star-noeps"};
 const std::vector<std::string> kOneShot{"rrt", "rrt-connect-eps", "a-star"};
@@ -155,6 +157,7 @@ Grouped groupByX(const std::vector<std::pair<double, double>>& xy) {
 // ---- Fig. 6 ----------------------------------------------------------------------------------
 ch::Chart fig6Panel(const Runs& runs, const std::string& world, std::size_t window) {
   ch::ChartOptions o;
+  o.font_scale = kPanelFont;
   o.title = world;
   o.x.label = "processing time (s)";
   o.x.log = true;
@@ -258,6 +261,7 @@ void addSeEllipse(ch::Chart& c, const std::string& legend, const MeanPoint& p, c
 
 ch::Chart fig7Panel(const Runs& runs, const std::string& world) {
   ch::ChartOptions o;
+  o.font_scale = kPanelFont;
   o.title = world;
   o.x.label = "processing time, search + shortening (ms)";
   o.x.log = true;
@@ -359,6 +363,7 @@ void logBandOver(ch::Chart& c, const std::vector<double>& x, const std::vector<d
 
 ch::Chart fig8Panel(const Runs& runs, const std::string& world, std::size_t window) {
   ch::ChartOptions o;
+  o.font_scale = kPanelFont;
   o.title = world;
   o.x.label = "delta (m)";
   o.y.label = "count (log axis, geometric moving average)";
@@ -450,6 +455,7 @@ GCurve gCurve(const std::vector<DeltaRow>& rows, double v) {
 
 ch::Chart fig10Panel(const Runs& runs, const PaperConfig& cfg, const std::string& world) {
   ch::ChartOptions o;
+  o.font_scale = kPanelFont;
   o.title = world;
   o.x.label = "delta (m)";
   o.y.label = "standardised g = (g_t - mean) / s.d. over delta";
@@ -480,6 +486,7 @@ ch::Chart fig10Panel(const Runs& runs, const PaperConfig& cfg, const std::string
 
 ch::Chart fig11Panel(const Runs& runs, const PaperConfig& cfg) {
   ch::ChartOptions o;
+  o.font_scale = kPanelFont;
   o.title = "delta* against UAV speed";
   o.x.label = "UAV speed v (m/s)";
   o.y.label = "delta* (m)";
@@ -842,6 +849,7 @@ json claimF(const Runs& runs, const PaperConfig& cfg) {
 
 ch::Chart verdictPanel(const json& verdicts) {
   ch::ChartOptions o;
+  o.font_scale = kPanelFont;
   o.title = "The paper's claims and our verdicts";
   o.x.label = " ";
   o.y.label = " ";
@@ -922,6 +930,7 @@ std::vector<ch::Chart> fig9Panels(const Fig9Data& data, std::size_t window) {
     return ma;
   };
   ch::ChartOptions time_o;
+  time_o.font_scale = kPanelFont;
   time_o.title = data.world + ": processing time (log axis, geometric moving average)";
   time_o.x.label = "delta (m)";
   time_o.y.label = "time (ms)";
@@ -932,6 +941,7 @@ std::vector<ch::Chart> fig9Panels(const Fig9Data& data, std::size_t window) {
   const auto ma_total = band(time_c, total_ms, ch::paletteColor(1), "total", true);
 
   ch::ChartOptions cost_o;
+  cost_o.font_scale = kPanelFont;
   cost_o.title = data.world + ": path cost";
   cost_o.x.label = "delta (m)";
   cost_o.y.label = "path cost (m)";
@@ -940,6 +950,7 @@ std::vector<ch::Chart> fig9Panels(const Fig9Data& data, std::size_t window) {
   const auto ma_cost = band(cost_c, cost, ch::paletteColor(2), "path cost (moving average)", false);
 
   ch::ChartOptions trade_o;
+  trade_o.font_scale = kPanelFont;
   trade_o.title = data.world + ": cost against time";
   trade_o.x.label = "total time (ms)";
   trade_o.x.log = true;
@@ -997,7 +1008,7 @@ void writeFigures(const std::string& dir, const Runs& runs, const PaperConfig& c
     ch::FigureOptions f;
     f.columns = columns;
     f.width_px = std::max(1600, 800 * columns);
-    f.height_px = 700 * n_rows;
+    f.height_px = 900 * n_rows;
     f.title = title;
     f.footer = footer;
     return f;

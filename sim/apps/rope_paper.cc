@@ -333,7 +333,7 @@ int main(int argc, char** argv) {
     verdicts["stamp"] = stampJson(stamp);
     verdicts["config"] = configJson(cfg, quick);
     verdicts["runs"] = runs.size();
-    verdicts["wall_s"] = total_s;
+    verdicts["wall_s"] = total_s;  // of this process: the merge alone after --merge
     if (!shards.empty()) verdicts["merged_shards"] = shards;
     fs::create_directories(out / "ompl");
     for (const auto& w : cfg.worlds) {
@@ -349,8 +349,16 @@ int main(int argc, char** argv) {
                 << ": " << c["claim"].get<std::string>() << "\n    ours: "
                 << c["ours"].get<std::string>() << "\n";
     }
-    std::cout << "rope_paper: " << runs.size() << " runs in " << std::fixed << std::setprecision(1)
-              << total_s << " s; outputs in " << out.string() << "\n";
+    if (shards.empty()) {
+      std::cout << "rope_paper: " << runs.size() << " runs in " << std::fixed
+                << std::setprecision(1) << total_s << " s; outputs in " << out.string() << "\n";
+    } else {
+      double shard_s = 0.0;
+      for (const auto& sh : shards) shard_s += sh.value("wall_s", 0.0);
+      std::cout << "rope_paper: " << runs.size() << " runs merged from " << shards.size()
+                << " shards (" << std::fixed << std::setprecision(1) << shard_s
+                << " s of shard wall time); outputs in " << out.string() << "\n";
+    }
     return 0;
   });
 }
