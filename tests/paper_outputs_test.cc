@@ -215,4 +215,50 @@ TEST_F(PaperOutputs, BadShardsAndMergesExit3) {
   EXPECT_NE(slurp(dir_ / "w.txt").find("nowhere"), std::string::npos) << slurp(dir_ / "w.txt");
 }
 
+// Settings from a YAML file and from flags: a bad value names the file (or the command line) and
+// the field, and nothing is run.
+TEST_F(PaperOutputs, BadSettingsNameTheFileAndTheField) {
+  struct Case {
+    std::string yaml, field;
+  };
+  for (const Case& c : std::vector<Case>{{"fig7_seeds: 0\n", "fig7_seeds"},
+                                         {"fig6_budgets_s: [0, -1]\n", "fig6_budgets_s"},
+                                         {"deltas_m: [0.5, 0.5]\n", "deltas_m"},
+                                         {"speeds_mps: fast\n", "speeds_mps"},
+                                         {"fig7_iterations: [10, 2.5]\n", "fig7_iterations"},
+                                         {"worlds: []\n", "worlds"},
+                                         {"seeds: 3\n", "seeds"},
+                                         {"time_limit_s: [1]\n", "time_limit_s"},
+                                         {"[1, 2\n", "YAML"}}) {
+    std::ofstream(dir_ / "settings.yaml") << c.yaml;
+    EXPECT_EQ(paper("--quick --config " + (dir_ / "settings.yaml").string() + " --out " +
+                    (dir_ / "o").string()),
+              3)
+        << c.yaml;
+    const std::string err = slurp(dir_ / "paper.txt");
+    EXPECT_NE(err.find("settings.yaml"), std::string::npos) << c.yaml << err;
+    EXPECT_NE(err.find(c.field), std::string::npos) << c.yaml << err;
+    EXPECT_EQ(err.find("jobs"), std::string::npos) << "ran anyway: " << err;
+  }
+  for (const auto& [flag, field] : std::vector<std::pair<std::string, std::string>>{
+           {"--deltas 0", "deltas_m"}, {"--speeds 1,nan", "--speeds"},
+           {"--fig7-iterations 0", "--fig7-iterations"}, {"--time-limit 0", "--time-limit"}}) {
+    EXPECT_EQ(paper("--quick " + flag + " --out " + (dir_ / "o").string()), 3) << flag;
+    EXPECT_NE(slurp(dir_ / "paper.txt").find(field), std::string::npos)
+        << flag << slurp(dir_ / "paper.txt");
+  }
+  // A file that sets a few fields keeps the mode's others.
+  std::ofstream(dir_ / "settings.yaml") << "fig6_budgets_s: [0, 0.05]\nfig7_iterations: [20]\n"
+                                           "deltas_m: [0.4, 0.8, 1.2]\nspeeds_mps: [1, 4]\n";
+  ASSERT_EQ(paper("--quick --seeds 1 --config " + (dir_ / "settings.yaml").string() + " --out " +
+                  (dir_ / "o").string()),
+            0)
+      << slurp(dir_ / "paper.txt");
+  const auto v = nlohmann::json::parse(slurp(dir_ / "o" / "verdicts.json"));
+  EXPECT_EQ(v.at("config").at("deltas_m").size(), 3u);
+  EXPECT_EQ(v.at("config").at("fig7_iterations").size(), 1u);
+  EXPECT_EQ(v.at("config").at("fig7_seeds").get<int>(), 1);
+  EXPECT_EQ(v.at("config").at("time_limit_s").get<double>(), 10.0);
+}
+
 }  // namespace

@@ -40,7 +40,8 @@ if(ROPE_BUILD_BENCHMARKS AND ROPE_BUILD_CHARTS)
   rope_target_defaults(rope_paper_lib)
   target_include_directories(rope_paper_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(rope_paper_lib
-    PUBLIC rope::sim rope::planner_ompl rope::charts nlohmann_json::nlohmann_json)
+    PUBLIC rope::sim rope::planner_ompl rope::charts nlohmann_json::nlohmann_json
+    PRIVATE yaml-cpp)
   rope_add_executable(rope_paper SOURCES rope_paper.cc
     DEPS rope_paper_lib rope_build_info CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_compile_definitions(rope_paper PRIVATE ROPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -6,10 +6,15 @@
 #include "rope/planner/rope_shortener.h"
 #include "rope/planner/rrt_star.h"
 #include "rope/planner/termination.h"
+#include "rope/sim/errors.h"
+#include "rope/sim/limits.h"
+
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <set>
 #include <sstream>
 
 namespace rope::paper {
@@ -231,6 +236,113 @@ PaperConfig PaperConfig::quick() {
   c.delta_seeds = 5;
   c.deltas = evenly(0.05, 2.05, 9);
   return c;
+}
+
+void PaperConfig::validate(const std::string& file) const {
+  using rope::sim::InputError;
+  namespace limits = rope::sim::limits;
+  if (worlds.empty()) throw InputError(file, "worlds", "", "names no world");
+  std::set<std::string> names;
+  for (const auto& w : worlds) {
+    if (w.empty() || w.find_first_of(",\"\n\r/ ") != std::string::npos) {
+      throw InputError(file, "worlds", w, "a world name has no comma, quote, slash or space");
+    }
+    if (!names.insert(w).second) throw InputError(file, "worlds", w, "named twice");
+  }
+  rope::sim::checkRange(limits::kDelta_m, delta_m, rope::sim::numberText(delta_m), file, "delta_m");
+  rope::sim::checkRange(limits::kTimeLimit_s, time_limit_s, rope::sim::numberText(time_limit_s),
+                        file, "time_limit_s");
+  for (const auto& [field, n] : {std::pair<const char*, std::size_t>{"fig6_seeds", fig6_seeds},
+                                 {"fig7_seeds", fig7_seeds}, {"delta_seeds", delta_seeds}}) {
+    if (n < 1 || n > 100'000) {
+      throw InputError(file, field, std::to_string(n), "must be in [1, 100000]");
+    }
+  }
+  const auto values = [&](const char* field, const std::vector<double>& v,
+                          const rope::sim::Range& r) {
+    if (v.empty()) throw InputError(file, field, "", "is empty");
+    std::set<double> seen;
+    for (const double x : v) {
+      rope::sim::checkRange(r, x, rope::sim::numberText(x), file, field);
+      if (!seen.insert(x).second) {
+        throw InputError(file, field, rope::sim::numberText(x), "a value given twice");
+      }
+    }
+  };
+  values("fig6_budgets_s", fig6_budgets_s, rope::sim::Range{0.0, 1e6, "s"});
+  values("deltas_m", deltas, limits::kDelta_m);
+  values("speeds_mps", speeds_mps, limits::kSpeed_mps);
+  std::vector<double> its(fig7_iterations.begin(), fig7_iterations.end());
+  values("fig7_iterations", its, rope::sim::Range{1.0, 1e7, ""});
+}
+
+void PaperConfig::applyYaml(const std::string& file) {
+  using rope::sim::InputError;
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file);
+  } catch (const YAML::BadFile&) {
+    throw InputError(file, "", "", "cannot be read");
+  } catch (const YAML::Exception& e) {
+    throw InputError(file, "", "", std::string("not valid YAML: ") + e.what());
+  }
+  if (root.IsNull()) return validate(file);
+  if (!root.IsMap()) throw InputError(file, "", "", "expected a mapping of experiment settings");
+  static const std::set<std::string> known{
+      "worlds", "delta_m", "fig6_seeds", "fig6_budgets_s", "fig7_seeds", "fig7_iterations",
+      "delta_seeds", "deltas_m", "speeds_mps", "time_limit_s"};
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>("");
+    if (!known.count(key)) throw InputError(file, key, "", "unknown setting");
+  }
+  const auto scalarText = [](const YAML::Node& n) {
+    return n.IsScalar() ? n.Scalar() : std::string("<not a scalar>");
+  };
+  const auto number = [&](const YAML::Node& n, const std::string& field) {
+    try {
+      if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
+      return n.as<double>();
+    } catch (const YAML::Exception&) {
+      throw InputError(file, field, scalarText(n), "expected a number");
+    }
+  };
+  const auto count = [&](const YAML::Node& n, const std::string& field) -> std::uint64_t {
+    const double v = number(n, field);
+    if (!(v >= 0.0 && v <= 1e15) || v != std::floor(v)) {
+      throw InputError(file, field, scalarText(n), "expected a non-negative integer");
+    }
+    return static_cast<std::uint64_t>(v);
+  };
+  const auto list = [&](const char* field) {
+    const YAML::Node n = root[field];
+    if (!n.IsSequence()) throw InputError(file, field, scalarText(n), "expected a list");
+    return n;
+  };
+  if (root["worlds"]) {
+    worlds.clear();
+    for (const auto& w : list("worlds")) {
+      if (!w.IsScalar()) throw InputError(file, "worlds", "", "expected names");
+      worlds.push_back(w.Scalar());
+    }
+  }
+  if (root["delta_m"]) delta_m = number(root["delta_m"], "delta_m");
+  if (root["time_limit_s"]) time_limit_s = number(root["time_limit_s"], "time_limit_s");
+  if (root["fig6_seeds"]) fig6_seeds = count(root["fig6_seeds"], "fig6_seeds");
+  if (root["fig7_seeds"]) fig7_seeds = count(root["fig7_seeds"], "fig7_seeds");
+  if (root["delta_seeds"]) delta_seeds = count(root["delta_seeds"], "delta_seeds");
+  const auto numbers = [&](const char* field, std::vector<double>& out) {
+    if (!root[field]) return;
+    out.clear();
+    for (const auto& v : list(field)) out.push_back(number(v, field));
+  };
+  numbers("fig6_budgets_s", fig6_budgets_s);
+  numbers("deltas_m", deltas);
+  numbers("speeds_mps", speeds_mps);
+  if (root["fig7_iterations"]) {
+    fig7_iterations.clear();
+    for (const auto& v : list("fig7_iterations")) fig7_iterations.push_back(count(v, "fig7_iterations"));
+  }
+  validate(file);
 }
 
 std::vector<Job> paperJobs(const PaperConfig& c) {

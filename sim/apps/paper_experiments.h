@@ -33,6 +33,15 @@ struct PaperConfig {
   double time_limit_s = 10.0;  ///< deadline of every non-anytime run
   [[nodiscard]] static PaperConfig full();
   [[nodiscard]] static PaperConfig quick();
+  /// Overrides the fields that the YAML file sets (the keys of verdicts.json's "config":
+  /// worlds, delta_m, fig6_seeds, fig6_budgets_s, fig7_seeds, fig7_iterations, delta_seeds,
+  /// deltas_m, speeds_mps, time_limit_s), then validates.
+  /// @throws rope::sim::InputError naming the file and the field (an unknown key included).
+  void applyYaml(const std::string& file);
+  /// @throws rope::sim::InputError naming `file` (empty for flags) and the field: no world,
+  ///         seeds outside [1, 100000], a budget outside [0, 1e6] s, iterations outside
+  ///         [1, 10^7], a delta or speed outside its range, an empty list, a duplicate value.
+  void validate(const std::string& file) const;
 };
 
 /// One unit of work.

@@ -11,6 +11,7 @@
 #include "rope/sim/cli.h"
 #include "rope/sim/errors.h"
 #include "rope/sim/experiment.h"
+#include "rope/sim/limits.h"
 #include "rope/sim/ompl_benchmark_log.h"
 #include "rope/sim/run_stamp.h"
 #include "rope/sim/scenario.h"
@@ -176,6 +177,19 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--seeds", seeds, "seeds of every experiment (0: the mode's counts)")
       ->capture_default_str();
+  std::string config_file, budgets_text, iterations_text, deltas_text, speeds_text;
+  double time_limit_s = 0.0;
+  app.add_option("--config", config_file,
+                 "YAML file of experiment settings over the mode's (keys as in verdicts.json's "
+                 "config: worlds, fig6_seeds, fig6_budgets_s, fig7_seeds, fig7_iterations, "
+                 "delta_seeds, deltas_m, speeds_mps, delta_m, time_limit_s); flags override it");
+  app.add_option("--fig6-budgets", budgets_text,
+                 "Fig. 6's budgets, seconds, comma-separated (0: Informed RRT*'s first path)");
+  app.add_option("--fig7-iterations", iterations_text,
+                 "Fig. 7's iteration counts of every shortener, comma-separated");
+  app.add_option("--deltas", deltas_text, "the delta values of Figs. 8-11, metres, comma-separated");
+  app.add_option("--speeds", speeds_text, "the UAV speeds of Figs. 10-11, m/s, comma-separated");
+  app.add_option("--time-limit", time_limit_s, "deadline of every non-anytime run, seconds");
   app.add_option("--shard", shard_text,
                  "K/N: run only the jobs whose index is K-1 modulo N (K in 1..N) and write "
                  "OUT/runs.csv and OUT/shard.json; combine the N outputs with --merge");
@@ -189,9 +203,27 @@ int main(int argc, char** argv) {
     const fs::path out(out_dir);
     const RunStamp stamp = RunStamp::now(rope::buildCommit(), std::vector<std::string>(argv, argv + argc));
     PaperConfig cfg = quick ? PaperConfig::quick() : PaperConfig::full();
+    if (!config_file.empty()) cfg.applyYaml(config_file);
     if (!worlds_text.empty()) cfg.worlds = splitCommas(worlds_text);
     if (cfg.worlds.empty()) throw InputError("", "--worlds", worlds_text, "no world named");
     if (seeds > 0) cfg.fig6_seeds = cfg.fig7_seeds = cfg.delta_seeds = seeds;
+    if (!budgets_text.empty()) cfg.fig6_budgets_s = parseDoubles(budgets_text, "--fig6-budgets", 1, 1000);
+    if (!deltas_text.empty()) cfg.deltas = parseDoubles(deltas_text, "--deltas", 1, 10'000);
+    if (!speeds_text.empty()) cfg.speeds_mps = parseDoubles(speeds_text, "--speeds", 1, 1000);
+    if (!iterations_text.empty()) {
+      cfg.fig7_iterations.clear();
+      for (const double v : parseDoubles(iterations_text, "--fig7-iterations", 1, 1000)) {
+        if (!(v >= 1.0 && v <= 1e7) || v != std::floor(v)) {
+          throw InputError("", "--fig7-iterations", iterations_text,
+                           "expected integers in [1, 10000000]");
+        }
+        cfg.fig7_iterations.push_back(static_cast<std::uint64_t>(v));
+      }
+    }
+    checkFlag(app, "--time-limit", time_limit_s, limits::kTimeLimit_s);
+    if (app.count("--time-limit")) cfg.time_limit_s = time_limit_s;
+    // Flags are checked against the same ranges as the file (the field named as in the file).
+    cfg.validate(config_file.empty() ? "command line" : config_file + " and the command line");
     std::size_t shard_k = 0, shard_n = 0;
     if (!shard_text.empty()) {
       const auto slash = shard_text.find('/');
