@@ -13,6 +13,7 @@ rope_add_library(planner
     src/rrt.cc
     src/rrt_connect.cc
     src/rrt_rope.cc
+    src/rrt_rope_auto.cc
     src/rrt_star.cc
     src/termination.cc
     src/tree.cc

@@ -2,6 +2,7 @@
 #include "rope/planner/planner_registry.h"
 
 #include "rope/planner/certify.h"
+#include "rope/planner/rrt_rope_auto.h"
 #include "test_worlds.h"
 
 #include <gtest/gtest.h>
@@ -43,6 +44,31 @@ TEST(OmplPeer, InvalidEndpointsAndUnknownNames) {
   EXPECT_THROW((void)makePlanner("rrt-nope", PlannerConfig{}), std::invalid_argument);
   EXPECT_THROW((void)makePlanner("rrt-rope", PlannerConfig{0.0, 1}), std::invalid_argument);
   EXPECT_FALSE(omplPeerKind("rrt-rope").has_value());
+}
+
+TEST(PlannerRegistry, DeltaAutoWrapsTheRopeVariantsOnly) {
+  const test::Scene s = test::pillar();
+  for (const std::string name : {"rrt-rope", "rrt-rope-paper", "rrt-rope-informed", "rrt-rope-eps"}) {
+    PlannerConfig config{0.6, 3};
+    config.delta_auto = true;
+    config.speed_mps = 1.5;
+    auto planner = makePlanner(name, config);
+    EXPECT_EQ(planner->name(), name + "-auto");
+    const auto* chooser = dynamic_cast<const RrtRopeAuto*>(planner.get());
+    ASSERT_NE(chooser, nullptr) << name;
+    const PlanResult r =
+        planner->solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(1000000));
+    ASSERT_EQ(r.status, PlannerStatus::kExact) << name;
+    EXPECT_EQ(firstUncertifiedSegment(*s.world, r.path), -1) << name;
+    EXPECT_EQ(chooser->lastSelection().speed_mps, 1.5);
+    EXPECT_GT(chooser->lastSelection().chosen_delta_m, 0.0);
+  }
+  PlannerConfig config;
+  config.delta_auto = true;
+  EXPECT_THROW((void)makePlanner("rrt-star", config), std::invalid_argument);
+  EXPECT_THROW((void)makePlanner("ompl-bitstar", config), std::invalid_argument);
+  config.speed_mps = 0.0;
+  EXPECT_THROW((void)makePlanner("rrt-rope", config), std::invalid_argument);
 }
 
 TEST(OmplPeer, SealedWallTimesOut) {

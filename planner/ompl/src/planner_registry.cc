@@ -5,8 +5,10 @@
 #include "rope/planner/path_shorteners.h"
 #include "rope/planner/rrt.h"
 #include "rope/planner/rrt_rope.h"
+#include "rope/planner/rrt_rope_auto.h"
 #include "rope/planner/rrt_star.h"
 
+#include <optional>
 #include <stdexcept>
 
 namespace rope::planner {
@@ -39,7 +41,43 @@ bool isAnytimePlanner(const std::string& name) {
          name == "informed-rrt-star" || name == "informed-rrt-star-noeps";
 }
 
+namespace {
+
+// The options of the RRT-Rope variants by name; nullopt for any other planner.
+std::optional<RrtRopeOptions> ropeOptions(const std::string& name, double delta_m,
+                                          std::uint64_t seed) {
+  RrtRopeOptions o;
+  o.delta_m = delta_m;
+  o.seed = seed;
+  o.epsilon_m = delta_m;
+  if (name == "rrt-rope") return o;
+  if (name == "rrt-rope-paper") return RrtRopeOptions::paper(delta_m, seed);
+  if (name == "rrt-rope-informed") {  // the paper's Sec. VI continuation
+    o.informed_continuation = true;
+    return o;
+  }
+  if (name == "rrt-rope-eps") {
+    o.use_epsilon = true;
+    return o;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 std::unique_ptr<Planner> makePlanner(const std::string& name, const PlannerConfig& config) {
+  if (config.delta_auto) {
+    // The candidates' own deltas replace config.delta_m.
+    const std::optional<RrtRopeOptions> rope = ropeOptions(name, 0.6, config.seed);
+    if (!rope) {
+      throw std::invalid_argument("planner: delta auto needs rrt-rope, rrt-rope-paper, "
+                                  "rrt-rope-informed or rrt-rope-eps (got '" + name + "')");
+    }
+    RrtRopeAutoOptions a;
+    a.rope = *rope;
+    a.speed_mps = config.speed_mps;
+    return std::make_unique<RrtRopeAuto>(a, name + "-auto");
+  }
   if (const auto kind = omplPeerKind(name)) {
     OmplPeerOptions o;
     o.kind = *kind;
@@ -47,22 +85,13 @@ std::unique_ptr<Planner> makePlanner(const std::string& name, const PlannerConfi
     o.delta_m = config.delta_m;
     return std::make_unique<OmplPeer>(o);
   }
+  if (auto rope = ropeOptions(name, config.delta_m, config.seed)) {
+    return std::make_unique<RrtRope>(*rope, name);
+  }
   RrtRopeOptions o;
   o.delta_m = config.delta_m;
   o.seed = config.seed;
   o.epsilon_m = config.delta_m;
-  if (name == "rrt-rope") return std::make_unique<RrtRope>(o, name);
-  if (name == "rrt-rope-paper") {
-    return std::make_unique<RrtRope>(RrtRopeOptions::paper(config.delta_m, config.seed), name);
-  }
-  if (name == "rrt-rope-informed") {  // the paper's Sec. VI continuation
-    o.informed_continuation = true;
-    return std::make_unique<RrtRope>(o, name);
-  }
-  if (name == "rrt-rope-eps") {
-    o.use_epsilon = true;
-    return std::make_unique<RrtRope>(o, name);
-  }
   if (name == "rrt-connect" || name == "rrt-connect-eps") {
     o.shorten = false;
     o.use_epsilon = name == "rrt-connect-eps";

@@ -16,8 +16,14 @@ namespace rope::planner {
 
 /// Settings shared by every planner the registry builds.
 struct PlannerConfig {
-  double delta_m = 0.6;    ///< RRT-Rope delta (and the rope shortener's)
+  double delta_m = 0.6;    ///< RRT-Rope delta (and the rope shortener's); unused with delta_auto
   std::uint64_t seed = 1;  ///< each planner's seed
+  /// "delta: auto" (rrt_rope_auto.h): the RRT-Rope variants ("rrt-rope", "rrt-rope-paper",
+  /// "rrt-rope-informed", "rrt-rope-eps") run at each of RrtRopeAutoOptions' default candidate
+  /// deltas and keep the best path; the planner is an RrtRopeAuto named "<name>-auto". Any other
+  /// name with delta_auto is an error.
+  bool delta_auto = false;
+  double speed_mps = 2.0;  ///< with delta_auto: v of g_t = c / v + t, > 0
 };
 
 /// Every name makePlanner accepts: "rrt-rope" (default), "rrt-rope-eps" (classic epsilon
@@ -32,7 +38,8 @@ struct PlannerConfig {
 /// given a time budget rather than a deadline: "ompl-informedrrtstar", "ompl-bitstar",
 /// "rrt-star", "informed-rrt-star", "informed-rrt-star-noeps".
 [[nodiscard]] bool isAnytimePlanner(const std::string& name);
-/// Builds a planner by name. @throws std::invalid_argument on an unknown name or bad config.
+/// Builds a planner by name. @throws std::invalid_argument on an unknown name or bad config
+/// (delta_auto with a planner other than the RRT-Rope variants).
 [[nodiscard]] std::unique_ptr<Planner> makePlanner(const std::string& name,
                                                    const PlannerConfig& config);
 
