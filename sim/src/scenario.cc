@@ -209,7 +209,24 @@ Scenario parseScenario(const std::string& yaml_path) {
     const YAML::Node planner = r.get(root, "planner", "planner");
     r.requireMap(planner, "planner");
     r.onlyKeys(planner, "planner", {"delta_m", "seed", "time_limit_s"});
-    s.planner.delta_m = r.ranged(planner, "delta_m", "planner", limits::kDelta_m);
+    // A number, or `auto`: RRT-Rope picks delta at each query (PlannerOptions::delta_auto).
+    const YAML::Node delta = r.get(planner, "delta_m", "planner.delta_m");
+    if (delta.IsScalar() && delta.Scalar() == "auto") {
+      s.planner.delta_auto = true;
+      s.planner.delta_m = PlannerOptions::kAutoFallbackDelta_m;
+    } else {
+      if (!delta.IsScalar()) r.fail("planner.delta_m", dump(delta), "expected a number or auto");
+      double v = 0.0;
+      try {
+        v = delta.as<double>();
+      } catch (const YAML::Exception&) {
+        r.fail("planner.delta_m", dump(delta), "expected a number in " +
+                                                   limits::kDelta_m.text() + " or auto");
+      }
+      if (!std::isfinite(v)) r.fail("planner.delta_m", dump(delta), "must be finite");
+      checkRange(limits::kDelta_m, v, dump(delta), r.file(), "planner.delta_m");
+      s.planner.delta_m = v;
+    }
     const YAML::Node seed = r.get(planner, "seed", "planner.seed");
     try {
       if (!seed.IsScalar() || seed.Scalar().find_first_not_of("0123456789") != std::string::npos) {

@@ -121,6 +121,38 @@ TEST(Scenario, LoadsEveryField) {
   EXPECT_EQ(both.world.mesh().triangles.size(), env2().mesh().triangles.size());
 }
 
+// `delta_m: auto` (issue #11, item 6): the planner chooses delta at each query; numbers still
+// parse as before, and anything else names the field.
+TEST(Scenario, DeltaAutoAndBadDeltas) {
+  const Scenario fixed = loadScenario(write("delta_fixed.yaml", baseYaml()), env2());
+  EXPECT_FALSE(fixed.planner.delta_auto);
+  EXPECT_DOUBLE_EQ(fixed.planner.delta_m, 0.6);
+  const Scenario half =
+      loadScenario(write("delta_half.yaml", edit("delta_m: 0.6", "delta_m: 0.45")), env2());
+  EXPECT_FALSE(half.planner.delta_auto);
+  EXPECT_DOUBLE_EQ(half.planner.delta_m, 0.45);
+  const Scenario chosen =
+      loadScenario(write("delta_auto.yaml", edit("delta_m: 0.6", "delta_m: auto")), env2());
+  EXPECT_TRUE(chosen.planner.delta_auto);
+  EXPECT_DOUBLE_EQ(chosen.planner.delta_m, PlannerOptions::kAutoFallbackDelta_m);
+  EXPECT_EQ(chosen.planner.seed, 7U);
+
+  expectError("delta_fast", edit("delta_m: 0.6", "delta_m: fast"), "planner.delta_m", "'fast'",
+              "expected a number in [0.0001, 100] m or auto");
+  expectError("delta_auto_caps", edit("delta_m: 0.6", "delta_m: AUTO"), "planner.delta_m",
+              "'AUTO'", "or auto");
+  expectError("delta_quoted_empty", edit("delta_m: 0.6", "delta_m: \"\""), "planner.delta_m",
+              "", "or auto");
+  expectError("delta_list", edit("delta_m: 0.6", "delta_m: [auto]"), "planner.delta_m", "[auto]",
+              "expected a number or auto");
+  expectError("delta_missing", edit("  delta_m: 0.6\n", ""), "planner.delta_m", "",
+              "missing field");
+  expectError("delta_nan", edit("delta_m: 0.6", "delta_m: .nan"), "planner.delta_m", ".nan",
+              "must be finite");
+  expectError("delta_zero", edit("delta_m: 0.6", "delta_m: 0"), "planner.delta_m", "'0'",
+              "must be in [0.0001, 100] m");
+}
+
 TEST(Scenario, OptionalFieldsAndRelativeMesh) {
   std::filesystem::create_directories("sub/meshes");
   std::filesystem::copy_file(kMesh, "sub/meshes/w.ply",

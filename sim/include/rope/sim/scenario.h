@@ -18,7 +18,7 @@
 ///   dropout_probability: 0.0     # in [0, 1]
 /// uav: {radius_m: 0.4, safety_margin_m: 0.2, speed_mps: 1.5, max_speed_mps: 2.0, max_accel_mps2: 1.0}
 /// map: {resolution_m: 0.2, unknown_is_blocked: true, max_clear_range_m: 20}
-/// planner: {delta_m: 0.6, seed: 1, time_limit_s: 5}
+/// planner: {delta_m: 0.6, seed: 1, time_limit_s: 5}   # delta_m: a number, or auto
 /// best_known: {cost_m: 27.3, how: "..."}   # optional
 /// mesh_options:                  # optional: how to turn the mesh as published into rope's world
 ///   up_axis: z                   # x | y | z | -x | -y | -z: the loaded mesh's axis that is up
@@ -82,7 +82,14 @@ struct MapOptions {
 };
 
 struct PlannerOptions {
+  /// The delta_m of a scenario that says `delta_m: auto`, for the tools that plan at one
+  /// fixed delta (rope_bench_fly, the regressions); rope_fly and rope_plan choose instead.
+  static constexpr double kAutoFallbackDelta_m = 0.6;
   double delta_m = 0.0;       ///< RRT-Rope intermediate node spacing, > 0
+  /// `delta_m: auto` (issue #11, item 6): RRT-Rope runs at a few candidate deltas at every
+  /// planning query and keeps the path of least g_t (planner/include/rope/planner/
+  /// rrt_rope_auto.h); delta_m then holds kAutoFallbackDelta_m.
+  bool delta_auto = false;
   std::uint64_t seed = 0;     ///< planner random seed
   double time_limit_s = 0.0;  ///< > 0
 };
