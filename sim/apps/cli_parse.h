@@ -71,4 +71,29 @@ inline void checkUnsignedFlag(CLI::App& app, const std::string& flag,
   }
 }
 
+/// The check of a flag that takes a number or the word `auto` (--delta): text that is neither
+/// is a usage error, as for a plain number flag (kExitUsage).
+inline CLI::Validator numberOrAuto() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double v = 0.0;
+        if (text == "auto" || CLI::detail::lexical_cast(text, v)) return {};
+        return "expected a number or auto";
+      },
+      "NUMBER|auto");
+}
+
+/// The value of a numberOrAuto flag that was given: nullopt for `auto`, else the number checked
+/// against `r`. @throws InputError naming the flag and quoting its text.
+inline std::optional<double> numberOrAutoValue(CLI::App& app, const std::string& flag,
+                                               const std::string& text, const Range& r) {
+  if (text == "auto") return std::nullopt;
+  double v = 0.0;
+  if (!CLI::detail::lexical_cast(text, v)) {
+    throw InputError("", flag, text, "expected a number or auto");
+  }
+  checkFlag(app, flag, v, r);
+  return v;
+}
+
 }  // namespace rope::sim

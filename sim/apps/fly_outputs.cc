@@ -1,5 +1,7 @@
 #include "fly_outputs.h"
 
+#include "delta_json.h"
+
 #include "rope/render/camera.h"
 #include "rope/render/image.h"
 #include "rope/render/renderer.h"
@@ -56,6 +58,20 @@ void savePngAtomically(const render::Image& image, const std::string& path) {
 
 const PlanAttempt* firstPlan(const FlightReport& report) {
   return report.plans.empty() ? nullptr : &report.plans.front();
+}
+
+// The delta a plan used: the scenario's, or with delta auto the one its search chose (0: none).
+double plannedDelta_m(const FlyRun& run, const PlanAttempt* plan) {
+  if (!run.scenario.planner.delta_auto) return run.scenario.planner.delta_m;
+  if (plan == nullptr || !plan->delta_selection || plan->delta_selection->chosen < 0) return 0.0;
+  return plan->delta_selection->chosen_delta_m;
+}
+
+// "0.60 m", or with delta auto "auto: 0.30 m" (the first plan's choice) or "auto".
+std::string deltaText(const FlyRun& run, const PlanAttempt* plan) {
+  const double d = plannedDelta_m(run, plan);
+  if (!run.scenario.planner.delta_auto) return fixed(d, 2) + " m";
+  return d > 0.0 ? "auto: " + fixed(d, 2) + " m" : std::string("auto");
 }
 
 render::TriangleMesh renderMesh(const TriangleMesh& mesh) {
@@ -123,7 +139,34 @@ nlohmann::json flightMetrics(const FlyRun& run) {
   j["phantoms"] = r.phantoms;
   j["margin_fallbacks"] = r.margin_fallbacks;
   j["seed"] = run.scenario.planner.seed;
-  j["delta_m"] = run.scenario.planner.delta_m;
+  // delta_m: the delta of the first plan; with `delta: auto` the one its search chose (null
+  // when it found no path), delta_auto true and each plan's search under plans[].delta_search.
+  const bool delta_auto = run.scenario.planner.delta_auto;
+  const double first_delta_m = plannedDelta_m(run, plan);
+  j["delta_m"] = first_delta_m > 0.0 ? nlohmann::json(first_delta_m) : nlohmann::json(nullptr);
+  j["delta_auto"] = delta_auto;
+  // g_t = c / v + t (Petit & Lussier Desbiens, SMC 2021, eq. 7) of the first plan: c its cost,
+  // v the speed the return is flown at (uav.max_speed_mps), t the wall-clock time of its
+  // solve() (with delta auto, every candidate's run; the planning map's update is not in it).
+  j["plan_solve_s"] = plan ? plan->solve_s : 0.0;
+  j["g_t_speed_mps"] = run.scenario.uav.max_speed_mps;
+  j["g_t_s"] = planned ? nlohmann::json(plan->result.stats.cost_m / run.scenario.uav.max_speed_mps +
+                                        plan->solve_s)
+                       : nlohmann::json(nullptr);
+  nlohmann::json plans = nlohmann::json::array();
+  for (const PlanAttempt& a : r.plans) {
+    const bool exact = a.result.status == planner::PlannerStatus::kExact;
+    nlohmann::json p = {{"sim_time_s", a.sim_time_s},
+                        {"status", planner::toString(a.result.status)},
+                        {"cost_m", exact ? nlohmann::json(a.result.stats.cost_m) : nlohmann::json()},
+                        {"solve_s", a.solve_s},
+                        {"margin_m", a.margin_m}};
+    const double d = plannedDelta_m(run, &a);
+    p["delta_m"] = d > 0.0 ? nlohmann::json(d) : nlohmann::json(nullptr);
+    if (a.delta_selection) p["delta_search"] = deltaSelectionJson(*a.delta_selection);
+    plans.push_back(std::move(p));
+  }
+  j["plans"] = std::move(plans);
   j["planner"] = run.planner_name;
   j["world"] = std::filesystem::path(run.world_path).stem().string();
   j["world_file"] = run.scenario.file;
@@ -315,7 +358,7 @@ void writeFlightOutputs(const FlyRun& run, bool render_images) {
   lines.push_back({"result", r.success ? "landed at home" : "FAILED (metrics.json: failure)"});
   lines.push_back({"planner", run.planner_name});
   lines.push_back({"seed", std::to_string(run.scenario.planner.seed)});
-  lines.push_back({"delta", fixed(run.scenario.planner.delta_m, 2) + " m"});
+  lines.push_back({"delta", deltaText(run, firstPlan(r))});
   lines.push_back({"return path cost", fixed(j["path_cost_m"].get<double>(), 2) + " m"});
   if (j.contains("cost_above_best_known")) {
     lines.push_back({"above best known",
@@ -384,12 +427,36 @@ void printSummary(const FlyRun& run, std::ostream& out) {
   const FlightReport& r = run.report;
   const nlohmann::json j = flightMetrics(run);
   out << "world " << j["world"].get<std::string>() << ", planner " << run.planner_name << ", seed "
-      << run.scenario.planner.seed << ", delta " << run.scenario.planner.delta_m << " m\n";
+      << run.scenario.planner.seed << ", delta " << deltaText(run, firstPlan(r)) << '\n';
+  for (const PlanAttempt& a : r.plans) {
+    if (!a.delta_selection) continue;
+    out << "delta search at t = " << fixed(a.sim_time_s, 1) << " s:";
+    for (const planner::DeltaCandidate& c : a.delta_selection->candidates) {
+      out << ' ' << fixed(c.delta_m, 2) << " m ";
+      if (!c.ran) {
+        out << "not run;";
+      } else if (c.status != planner::PlannerStatus::kExact) {
+        out << planner::toString(c.status) << ';';
+      } else {
+        out << fixed(c.cost_m, 3) << " m in " << fixed(1e3 * c.time_s, 2) << " ms;";
+      }
+    }
+    out << " chose " << (a.delta_selection->chosen >= 0
+                             ? fixed(a.delta_selection->chosen_delta_m, 2) + " m"
+                             : std::string("none"))
+        << " (" << fixed(1e3 * a.solve_s, 2) << " ms in all)\n";
+  }
   out << (r.success ? "success" : "FAILED: " + r.failure) << '\n';
   out << "return path cost " << fixed(j["path_cost_m"].get<double>(), 3) << " m, flown "
       << fixed(r.return_length_m, 3) << " m, replans " << r.replans << '\n';
   out << "find " << fixed(1e3 * j["plan_find_s"].get<double>(), 3) << " ms, shorten "
-      << fixed(1e3 * j["plan_shorten_s"].get<double>(), 3) << " ms\n";
+      << fixed(1e3 * j["plan_shorten_s"].get<double>(), 3) << " ms, solve "
+      << fixed(1e3 * j["plan_solve_s"].get<double>(), 3) << " ms";
+  if (!j["g_t_s"].is_null()) {
+    out << ", g_t " << fixed(j["g_t_s"].get<double>(), 3) << " s (v "
+        << fixed(run.scenario.uav.max_speed_mps, 2) << " m/s)";
+  }
+  out << '\n';
   out << "min clearance " << fixed(j["min_clearance_m"].get<double>(), 3) << " m, contacts "
       << r.collisions << ", left region " << r.left_region << '\n';
   out << "mission " << fixed(r.flight_time_s, 1) << " s simulated in " << fixed(r.timing.wall_s, 2)

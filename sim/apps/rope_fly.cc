@@ -15,6 +15,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -34,7 +35,7 @@ int main(int argc, char** argv) {
   std::string out_dir;
   std::optional<std::uint64_t> seed;
   std::string planner_name = "rrt-rope";
-  std::optional<double> delta_m;
+  std::string delta_text;  // a number or auto
   std::optional<double> time_limit_s;
   std::string home_text;
   int threads = 0;
@@ -51,8 +52,11 @@ int main(int argc, char** argv) {
                  "seed of the planner and the lidar noise, an integer in [0, 2^64 - 1] (default: "
                  "scenario's)");
   app.add_option("--planner", planner_name, "one of: " + names)->capture_default_str();
-  app.add_option("--delta", delta_m,
-                 ranged("RRT-Rope node spacing (default: scenario's)", limits::kDelta_m));
+  app.add_option("--delta", delta_text,
+                 ranged("RRT-Rope node spacing (default: scenario's)", limits::kDelta_m) +
+                     ", or auto: RRT-Rope at a few candidate deltas at every query, the "
+                     "shortest path kept (planner/README.md)")
+      ->check(numberOrAuto());
   app.add_option("--time-limit", time_limit_s,
                  ranged("planning deadline per query (default: scenario's)", limits::kTimeLimit_s));
   app.add_option("--home", home_text,
@@ -76,7 +80,9 @@ int main(int argc, char** argv) {
   return runMain("rope_fly", [&]() {
     removeFlightOutputs(out_dir);
     checkUnsignedFlag(app, "--seed");
-    checkFlag(app, "--delta", delta_m.value_or(0.0), limits::kDelta_m);
+    const std::optional<double> delta_m =
+        delta_text.empty() ? std::nullopt
+                           : numberOrAutoValue(app, "--delta", delta_text, limits::kDelta_m);
     checkFlag(app, "--time-limit", time_limit_s.value_or(0.0), limits::kTimeLimit_s);
     checkFlag(app, "--threads", threads, limits::kThreads);
     checkFlag(app, "--dt", dt_s, limits::kControlDt_s);
@@ -88,7 +94,10 @@ int main(int argc, char** argv) {
     Scenario& scenario = loaded.scenario;
     const MeshWorld& world = loaded.world;
     if (seed) scenario.planner.seed = *seed;
-    if (delta_m) scenario.planner.delta_m = *delta_m;
+    if (!delta_text.empty()) {  // the flag overrides the scenario's number or auto
+      scenario.planner.delta_auto = !delta_m;
+      scenario.planner.delta_m = delta_m.value_or(PlannerOptions::kAutoFallbackDelta_m);
+    }
     if (time_limit_s) scenario.planner.time_limit_s = *time_limit_s;
     std::optional<Eigen::Vector3d> return_goal;
     if (!home_text.empty()) {
@@ -97,10 +106,21 @@ int main(int argc, char** argv) {
     }
     std::unique_ptr<rope::planner::Planner> planner;
     try {
-      planner = rope::planner::makePlanner(planner_name,
-                                           {scenario.planner.delta_m, scenario.planner.seed});
+      rope::planner::PlannerConfig config{scenario.planner.delta_m, scenario.planner.seed};
+      config.delta_auto = scenario.planner.delta_auto;
+      config.speed_mps = scenario.uav.max_speed_mps;  // the return leg's speed
+      planner = rope::planner::makePlanner(planner_name, config);
     } catch (const std::invalid_argument&) {
-      throw InputError("", "--planner", planner_name, "unknown planner (known: " + names + ")");
+      const auto known = rope::planner::plannerNames();
+      if (std::find(known.begin(), known.end(), planner_name) == known.end()) {
+        throw InputError("", "--planner", planner_name, "unknown planner (known: " + names + ")");
+      }
+      // A known planner that cannot choose its delta.
+      const bool from_flag = !delta_text.empty();
+      throw InputError(from_flag ? "" : scenario.file, from_flag ? "--delta" : "planner.delta_m",
+                       "auto",
+                       "auto needs --planner rrt-rope, rrt-rope-paper, rrt-rope-informed or "
+                       "rrt-rope-eps, not " + planner_name);
     }
     createOutputDir(out_dir);
 

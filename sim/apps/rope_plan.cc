@@ -1,9 +1,11 @@
 // rope_plan: plans a path on a binary OctoMap with RRT-Rope or one of its peers, and writes
 // DIR/path.csv (x,y,z) and DIR/plan.json.
 #include "cli_parse.h"
+#include "delta_json.h"
 
 #include "rope/planner/ompl_peer.h"
 #include "rope/planner/planner_registry.h"
+#include "rope/planner/rrt_rope_auto.h"
 #include "rope/sim/atomic_file.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/errors.h"
@@ -22,6 +24,7 @@
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -60,7 +63,8 @@ int main(int argc, char** argv) {
   std::string goal_text;
   double radius_m = 0.4;
   double margin_m = 0.2;
-  double delta_m = 0.6;
+  std::string delta_text = "0.6";  // a number or auto
+  double speed_mps = 2.0;
   std::uint64_t seed = 1;
   std::string planner_name = "rrt-rope";
   double time_limit_s = 5.0;
@@ -75,8 +79,14 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--margin", margin_m, ranged("safety margin", limits::kMargin_m))
       ->capture_default_str();
-  app.add_option("--delta", delta_m,
-                 ranged("RRT-Rope intermediate node spacing", limits::kDelta_m))
+  app.add_option("--delta", delta_text,
+                 ranged("RRT-Rope intermediate node spacing", limits::kDelta_m) +
+                     ", or auto: RRT-Rope at a few candidate deltas, the shortest path kept "
+                     "(planner/README.md)")
+      ->check(numberOrAuto())
+      ->capture_default_str();
+  app.add_option("--speed", speed_mps,
+                 ranged("UAV speed v of g_t = c / v + t in plan.json", limits::kSpeed_mps))
       ->capture_default_str();
   app.add_option("--seed", seed, "planner seed, an integer in [0, 2^64 - 1]")->capture_default_str();
   app.add_option("--planner", planner_name, "one of: " + names)->capture_default_str();
@@ -117,16 +127,29 @@ int main(int argc, char** argv) {
     }
     const Vec3 start = parseVec3(start_text, "--start");
     const Vec3 goal = parseVec3(goal_text, "--goal");
-    checkFlag(app, "--delta", delta_m, limits::kDelta_m);
+    const std::optional<double> delta_number =
+        numberOrAutoValue(app, "--delta", delta_text, limits::kDelta_m);
+    const bool delta_auto = !delta_number;
+    const double delta_m = delta_number.value_or(0.6);
+    checkFlag(app, "--speed", speed_mps, limits::kSpeed_mps);
     checkFlag(app, "--time-limit", time_limit_s, limits::kTimeLimit_s);
     checkFlag(app, "--radius", radius_m, limits::kRadius_m);
     checkFlag(app, "--margin", margin_m, limits::kMargin_m);
     checkUnsignedFlag(app, "--seed");
     std::unique_ptr<rope::planner::Planner> planner;
     try {
-      planner = rope::planner::makePlanner(planner_name, {delta_m, seed});
+      rope::planner::PlannerConfig config{delta_m, seed};
+      config.delta_auto = delta_auto;
+      config.speed_mps = speed_mps;
+      planner = rope::planner::makePlanner(planner_name, config);
     } catch (const std::invalid_argument&) {
-      throw InputError("", "--planner", planner_name, "unknown planner (known: " + names + ")");
+      const auto known = rope::planner::plannerNames();
+      if (std::find(known.begin(), known.end(), planner_name) == known.end()) {
+        throw InputError("", "--planner", planner_name, "unknown planner (known: " + names + ")");
+      }
+      throw InputError("", "--delta", "auto",
+                       "auto needs --planner rrt-rope, rrt-rope-paper, rrt-rope-informed or "
+                       "rrt-rope-eps, not " + planner_name);
     }
     createOutputDir(out_dir);
     removeStaleOutputs(out_dir, {"path.csv", "plan.json"});
@@ -137,7 +160,9 @@ int main(int argc, char** argv) {
     j["goal"] = vec(goal);
     j["radius_m"] = radius_m;
     j["margin_m"] = margin_m;
-    j["delta_m"] = delta_m;
+    // With --delta auto: the chosen delta, set after the query.
+    j["delta_m"] = delta_auto ? nlohmann::json() : nlohmann::json(delta_m);
+    j["delta_auto"] = delta_auto;
     j["seed"] = seed;
     j["time_limit_s"] = time_limit_s;
 
@@ -179,10 +204,29 @@ int main(int argc, char** argv) {
     j["shortcuts"] = s.shortcuts;
     j["shorten_passes"] = s.shorten_passes;
     j["map_resolution_m"] = map->resolution_m();
+    const auto* chooser = dynamic_cast<const rope::planner::RrtRopeAuto*>(planner.get());
+    if (chooser != nullptr) {
+      const rope::planner::DeltaSelection& sel = chooser->lastSelection();
+      j["delta_m"] = sel.chosen >= 0 ? nlohmann::json(sel.chosen_delta_m) : nlohmann::json();
+      j["delta_search"] = deltaSelectionJson(sel);
+    }
+    // g_t = c / v + t (Petit & Lussier Desbiens, SMC 2021, eq. 7), t = find_s + shorten_s.
+    j["speed_mps"] = speed_mps;
+    j["g_t_s"] = r.status == PlannerStatus::kExact
+                     ? nlohmann::json(s.cost_m / speed_mps + s.find_s + s.shorten_s)
+                     : nlohmann::json();
     if (const auto ompl_seed = rope::planner::fixedOmplSeed()) j["ompl_global_seed"] = *ompl_seed;
 
     std::cout << "planner: " << planner_name << "\nstatus: " << j["status"].get<std::string>()
               << "\n";
+    if (chooser != nullptr) {
+      std::cout << "delta: auto, chose "
+                << (j["delta_m"].is_null() ? std::string("none")
+                                           : std::to_string(j["delta_m"].get<double>()))
+                << " m of";
+      for (const auto& c : chooser->lastSelection().candidates) std::cout << ' ' << c.delta_m;
+      std::cout << "\n";
+    }
     std::string error;
     int code = kExitOk;
     switch (r.status) {

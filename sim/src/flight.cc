@@ -234,7 +234,9 @@ struct Flight::Impl {
       t0 = Clock::now();
       attempt.result = planner.solve(
           map, start, goal(), planner::TerminationCondition::afterSeconds(options.plan_time_limit_s));
-      report.timing.planning_s += secondsSince(t0);
+      const double solve_s = secondsSince(t0);
+      attempt.solve_s += solve_s;
+      report.timing.planning_s += solve_s;
       if (attempt.result.status != planner::PlannerStatus::kInvalidStart ||
           map_options.margin_m <= 0.0 || report.plans.empty()) {
         break;
@@ -245,6 +247,9 @@ struct Flight::Impl {
     attempt.margin_m = map_options.margin_m;
     if (const auto* rope = dynamic_cast<const planner::RrtRope*>(&planner)) {
       captureTrees(*rope, attempt);
+    } else if (const auto* chooser = dynamic_cast<const planner::RrtRopeAuto*>(&planner)) {
+      attempt.delta_selection = chooser->lastSelection();
+      if (const planner::RrtRope* chosen = chooser->lastChosen()) captureTrees(*chosen, attempt);
     }
     const planner::PlannerStatus status = attempt.result.status;
     std::vector<Eigen::Vector3d> path = attempt.result.path;

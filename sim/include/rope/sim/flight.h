@@ -7,6 +7,7 @@
 
 #include "rope/planner/plan_result.h"
 #include "rope/planner/planner.h"
+#include "rope/planner/rrt_rope_auto.h"
 #include "rope/sim/mapper.h"
 #include "rope/sim/mesh_world.h"
 #include "rope/sim/scenario.h"
@@ -78,6 +79,12 @@ struct PlanAttempt {
   Eigen::Vector3d goal = Eigen::Vector3d::Zero();
   planner::PlanResult result;
   double margin_m = 0.0;  ///< safety margin the query was planned with
+  /// Wall-clock time of the planner's solve() calls for this query (both, when the query was
+  /// repeated without the margin): the t of g_t = c / v + t, without the planning map's update.
+  double solve_s = 0.0;
+  /// With a delta-choosing planner (planner::RrtRopeAuto, `delta_m: auto`): what each candidate
+  /// delta gave and which was kept; unset otherwise.
+  std::optional<planner::DeltaSelection> delta_selection;
   /// For the renders, when the planner exposes its trees: the first path found (tau_raw) and the
   /// edges of tree A and tree B after shortening.
   std::vector<Eigen::Vector3d> raw_path;
