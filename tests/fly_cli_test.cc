@@ -8,6 +8,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdlib>
 #include <filesystem>
@@ -209,6 +210,67 @@ TEST_F(FlyCli, DeadlineTooShortIsNoPath) {
   EXPECT_NE(lastLine(r.err).find("deadline"), std::string::npos) << r.err;
   EXPECT_FALSE(metrics(out)["success"].get<bool>());
   EXPECT_FALSE(fs::exists(out / "path.csv"));
+}
+
+// delta: auto (issue #11, item 6), from the scenario and from --delta: every plan runs the five
+// candidate deltas and reports them; the chosen delta is the first plan's delta_m, the shortest
+// candidate; a planner that cannot choose, or a word other than auto, is refused.
+TEST_F(FlyCli, DeltaAuto) {
+  writeScenario();
+  const std::string world = (dir_ / "room.yaml").string();
+  {
+    std::string text = slurp(dir_ / "room.yaml");
+    text.replace(text.find("delta_m: 0.3"), 12, "delta_m: auto");
+    std::ofstream(dir_ / "room_auto.yaml") << text;
+  }
+  const std::string auto_world = (dir_ / "room_auto.yaml").string();
+  for (const std::string& args : {"--world " + auto_world, "--world " + world + " --delta auto"}) {
+    const fs::path out = dir_ / "out";
+    const FlyResult r = fly(args + " --no-render --out " + out.string());
+    ASSERT_EQ(r.exit_code, rope::sim::kExitOk) << args << ": " << r.err;
+    EXPECT_NE(r.out.find("delta auto: "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("delta search at t = "), std::string::npos) << r.out;
+    const auto m = metrics(out);
+    EXPECT_TRUE(m["delta_auto"].get<bool>());
+    ASSERT_TRUE(m["plans"].is_array());
+    ASSERT_GE(m["plans"].size(), 1u);
+    const auto& search = m["plans"][0]["delta_search"];
+    ASSERT_EQ(search["candidates"].size(), 5u);
+    double best = 1e300;
+    for (const auto& c : search["candidates"]) {
+      EXPECT_TRUE(c["ran"].get<bool>());
+      EXPECT_EQ(c["status"], "exact");
+      best = std::min(best, c["cost_m"].get<double>());
+    }
+    EXPECT_EQ(m["delta_m"].get<double>(), search["chosen_delta_m"].get<double>());
+    EXPECT_EQ(m["plans"][0]["delta_m"].get<double>(), m["delta_m"].get<double>());
+    EXPECT_EQ(m["path_cost_m"].get<double>(), best);
+    EXPECT_NEAR(m["g_t_s"].get<double>(),
+                best / m["g_t_speed_mps"].get<double>() + m["plan_solve_s"].get<double>(), 1e-9);
+    EXPECT_GE(m["plan_solve_s"].get<double>(), search["total_s"].get<double>());
+  }
+  // A number overrides the scenario's auto; the fixed flight reports no search.
+  {
+    const fs::path out = dir_ / "fixed";
+    const FlyResult r = fly("--world " + auto_world + " --delta 0.3 --no-render --out " +
+                            out.string());
+    ASSERT_EQ(r.exit_code, rope::sim::kExitOk) << r.err;
+    const auto m = metrics(out);
+    EXPECT_FALSE(m["delta_auto"].get<bool>());
+    EXPECT_EQ(m["delta_m"].get<double>(), 0.3);
+    EXPECT_FALSE(m["plans"][0].contains("delta_search"));
+  }
+  EXPECT_EQ(fly("--world " + world + " --delta fast --out " + (dir_ / "o").string()).exit_code,
+            rope::sim::kExitUsage);
+  const FlyResult flag = fly("--world " + world + " --delta auto --planner rrt-star --out " +
+                             (dir_ / "o").string());
+  EXPECT_EQ(flag.exit_code, rope::sim::kExitBadInput) << flag.err;
+  EXPECT_NE(lastLine(flag.err).find("--delta"), std::string::npos) << flag.err;
+  const FlyResult file = fly("--world " + auto_world + " --planner a-star --out " +
+                             (dir_ / "o").string());
+  EXPECT_EQ(file.exit_code, rope::sim::kExitBadInput) << file.err;
+  EXPECT_NE(lastLine(file.err).find("planner.delta_m"), std::string::npos) << file.err;
+  EXPECT_NE(lastLine(file.err).find("room_auto.yaml"), std::string::npos) << file.err;
 }
 
 TEST_F(FlyCli, BadFlagsAreRejected) {
