@@ -115,6 +115,7 @@ int main(int argc, char** argv) {
       if (std::find(known.begin(), known.end(), planner_name) == known.end()) {
         throw InputError("", "--planner", planner_name, "unknown planner (known: " + names + ")");
       }
+      if (!scenario.planner.delta_auto) throw;
       // A known planner that cannot choose its delta.
       const bool from_flag = !delta_text.empty();
       throw InputError(from_flag ? "" : scenario.file, from_flag ? "--delta" : "planner.delta_m",

@@ -147,6 +147,7 @@ int main(int argc, char** argv) {
       if (std::find(known.begin(), known.end(), planner_name) == known.end()) {
         throw InputError("", "--planner", planner_name, "unknown planner (known: " + names + ")");
       }
+      if (!delta_auto) throw;
       throw InputError("", "--delta", "auto",
                        "auto needs --planner rrt-rope, rrt-rope-paper, rrt-rope-informed or "
                        "rrt-rope-eps, not " + planner_name);
