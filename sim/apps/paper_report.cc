@@ -559,13 +559,14 @@ json claimA(const Runs& runs, const PaperConfig& cfg) {
         }
       }
     }
-    const double rope_best = lo;
+    // A one-shot planner against the rope at every budget: its worst median.
+    const double rope_worst = hi;
     for (const auto& m : kOneShot) {
       std::vector<double> cs;
       for (const auto* r : pick(runs, "fig6", w, m)) {
         if (isExact(*r)) cs.push_back(r->stats.cost_m);
       }
-      if (!cs.empty() && median(cs) < rope_best) {
+      if (!cs.empty() && median(cs) < rope_worst) {
         shortest = false;
         beaten_by = m;
       }
@@ -593,7 +594,7 @@ json claimA(const Runs& runs, const PaperConfig& cfg) {
                     "deviation, and below every other planner (Fig. 6)"},
           {"test", "per world: the spread of the rope's median cost over the budgets is at most "
                    "1%, and no other planner's median cost is lower at the same budget (anytime) "
-                   "or at all (one-shot)"},
+                   "or than the rope's at any budget (one-shot)"},
           {"ours", ours.str()},
           {"verdict", v},
           {"numbers", numbers}};
