@@ -207,12 +207,15 @@ TEST_F(PaperOutputs, BadShardsAndMergesExit3) {
             3);
   EXPECT_NE(slurp(dir_ / "paper.txt").find("runs.csv"), std::string::npos)
       << slurp(dir_ / "paper.txt");
-  // An unknown world names its scenario file.
+  // An unknown world names its scenario file; the OMPL logs of an earlier run are gone.
+  fs::create_directories(dir_ / "o" / "ompl");
+  std::ofstream(dir_ / "o" / "ompl" / "room.log") << "an earlier run's log\n";
   EXPECT_EQ(shell(std::string(ROPE_BINARY_DIR) + "/bin/rope_paper --quick --worlds nowhere "
                   "--worlds-dir " + dir_.string() + " --map-dir " + (dir_ / "maps").string() +
                   " --out " + (dir_ / "o").string() + " >" + (dir_ / "w.txt").string() + " 2>&1"),
             3);
   EXPECT_NE(slurp(dir_ / "w.txt").find("nowhere"), std::string::npos) << slurp(dir_ / "w.txt");
+  EXPECT_FALSE(fs::exists(dir_ / "o" / "ompl" / "room.log"));
 }
 
 // Settings from a YAML file and from flags: a bad value names the file (or the command line) and

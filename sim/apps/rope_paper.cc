@@ -241,6 +241,14 @@ int main(int argc, char** argv) {
     }
     removeStaleOutputs(out, {"runs.csv", "shard.json", "verdicts.json", "paper.png", "fig6.png",
                              "fig7.png", "fig8.png", "fig9.png", "fig10.png", "fig11.png"});
+    // The OMPL logs of an earlier run likewise (one per world, in OUT/ompl).
+    if (std::error_code ec; fs::is_directory(out / "ompl", ec)) {
+      for (const auto& entry : fs::directory_iterator(out / "ompl", ec)) {
+        if (entry.path().extension() != ".log" || !fs::is_regular_file(entry.symlink_status())) continue;
+        fs::remove(entry.path(), ec);
+        if (ec) throw OutputError(entry.path().string(), "cannot remove the output of an earlier run: " + ec.message());
+      }
+    }
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<RunRecord> runs;
     json shards = json::array();
