@@ -875,8 +875,10 @@ ch::Chart verdictPanel(const json& verdicts) {
   return c;
 }
 
-void writePage(const std::string& path, const std::vector<ch::Chart>& panels,
-               ch::FigureOptions f) {
+}  // namespace
+
+void writeFigure(const std::string& path, const std::vector<ch::Chart>& panels,
+                 const ch::FigureOptions& f) {
   try {
     rope::sim::writeFileAtomicallyByName(path, [&](const std::string& temp) {
       ch::writeFigurePng(temp, panels, f);
@@ -886,8 +888,6 @@ void writePage(const std::string& path, const std::vector<ch::Chart>& panels,
     throw rope::sim::OutputError(path, e.what());
   }
 }
-
-}  // namespace
 
 std::string stampFooter(const rope::sim::RunStamp& stamp) {
   std::string f = "rope " + stamp.commit + " | " + stamp.host + " | " + stamp.cpu + " | " +
@@ -1029,14 +1029,14 @@ void writeFigures(const std::string& dir, const Runs& runs, const PaperConfig& c
     }
     f10.push_back(fig10Panel(runs, cfg, w));
   }
-  writePage((d / "fig6.png").string(), f6,
+  writeFigure((d / "fig6.png").string(), f6,
             page("Fig. 6: path cost against processing time (moving average, +/- 1 s.d. shaded)",
                  cols, rows));
-  writePage((d / "fig7.png").string(), f7,
+  writeFigure((d / "fig7.png").string(), f7,
             page("Fig. 7: shorteners at several iteration counts (standard-error ellipses of the "
                  "mean, iterations written beside) and RRT-Rope",
                  cols, rows));
-  writePage((d / "fig8.png").string(), f8,
+  writeFigure((d / "fig8.png").string(), f8,
             page("Fig. 8: tree nodes n_rope and path waypoints m_rope against delta (moving "
                  "average, +/- 1 s.d.), with eqs. 4 and 6",
                  cols, rows));
@@ -1044,15 +1044,15 @@ void writeFigures(const std::string& dir, const Runs& runs, const PaperConfig& c
     throw rope::sim::OutputError((d / "fig9.png").string(),
                                  "Fig. 9 needs at least 2 exact RRT-Rope runs in one world");
   }
-  writePage((d / "fig9.png").string(), f9,
+  writeFigure((d / "fig9.png").string(), f9,
             page("Fig. 9: delta trades processing time for path cost (default RRT-Rope)", 3,
                  static_cast<int>(f9.size() / 3)));
-  writePage((d / "fig10.png").string(), f10,
+  writeFigure((d / "fig10.png").string(), f10,
             page("Fig. 10: standardised g_t = c/v + t (eq. 7) against delta, one curve per UAV "
                  "speed",
                  cols, rows));
   const ch::Chart f11 = fig11Panel(runs, cfg);
-  writePage((d / "fig11.png").string(), {f11},
+  writeFigure((d / "fig11.png").string(), {f11},
             page("Fig. 11: delta* minimising g_t against UAV speed, per world", 1, 1));
   // The summary page: the first world with every figure (env2 when present), Fig. 11, verdicts.
   std::size_t k = 0;
@@ -1064,7 +1064,7 @@ void writeFigures(const std::string& dir, const Runs& runs, const PaperConfig& c
   summary.push_back(f10[k]);
   summary.push_back(f11);
   summary.push_back(verdictPanel(verdicts));
-  writePage((d / "paper.png").string(), summary,
+  writeFigure((d / "paper.png").string(), summary,
             page("RRT-Rope (Petit and Lussier Desbiens, SMC 2021) regenerated on " + cfg.worlds[k] +
                      ": Figs. 6-11 and the verdicts of claims (a)-(f)",
                  4, 2));

@@ -28,6 +28,11 @@ struct Fig9Data {
 [[nodiscard]] std::vector<rope::charts::Chart> fig9Panels(const Fig9Data& data,
                                                           std::size_t window);
 
+/// Draws `panels` on one page (rope::charts::writeFigurePng) written to `path` whole or not at
+/// all. @throws rope::sim::OutputError naming the file when the chart cannot be drawn or written.
+void writeFigure(const std::string& path, const std::vector<rope::charts::Chart>& panels,
+                 const rope::charts::FigureOptions& options);
+
 /// The "rope <commit> | host | cpu | date | command" footer of every figure.
 [[nodiscard]] std::string stampFooter(const rope::sim::RunStamp& stamp);
 

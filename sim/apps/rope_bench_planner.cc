@@ -334,14 +334,7 @@ void writeFig9(const std::string& path, const std::string& world, const std::vec
         << "; " << avg << ")";
   f.title = title.str();
   f.footer = rope::paper::stampFooter(stamp);
-  try {
-    rope::sim::writeFileAtomicallyByName(path, [&](const std::string& temp) {
-      ch::writeFigurePng(temp, panels, f);
-      return true;
-    });
-  } catch (const ch::ChartError& e) {
-    throw rope::sim::OutputError(path, e.what());
-  }
+  rope::paper::writeFigure(path, panels, f);
 }
 #endif
 

@@ -3,6 +3,7 @@
 // DIR/ompl/<world>.log (OMPL's benchmark log format), DIR/fig6.png ... fig11.png,
 // DIR/paper.png and DIR/verdicts.json. --shard K/N runs a slice of the jobs (runs.csv and
 // shard.json only); --merge DIR... combines slices into the outputs of one run.
+#include "bench_stats.h"
 #include "build_info.h"
 #include "cli_parse.h"
 #include "paper_experiments.h"
@@ -40,16 +41,6 @@ using nlohmann::json;
 using rope::paper::PaperConfig;
 using rope::sim::InputError;
 using rope::sim::RunRecord;
-
-std::vector<std::string> splitCommas(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
 
 // The canonical order of the records: the config's world order, then by name. A single run and
 // merged shards both write this order, so their files compare equal timings aside.
@@ -204,7 +195,7 @@ int main(int argc, char** argv) {
     const RunStamp stamp = RunStamp::now(rope::buildCommit(), std::vector<std::string>(argv, argv + argc));
     PaperConfig cfg = quick ? PaperConfig::quick() : PaperConfig::full();
     if (!config_file.empty()) cfg.applyYaml(config_file);
-    if (!worlds_text.empty()) cfg.worlds = splitCommas(worlds_text);
+    if (!worlds_text.empty()) cfg.worlds = rope::sim::bench::splitList(worlds_text);
     if (cfg.worlds.empty()) throw InputError("", "--worlds", worlds_text, "no world named");
     if (seeds > 0) cfg.fig6_seeds = cfg.fig7_seeds = cfg.delta_seeds = seeds;
     if (!budgets_text.empty()) cfg.fig6_budgets_s = parseDoubles(budgets_text, "--fig6-budgets", 1, 1000);
