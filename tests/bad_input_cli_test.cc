@@ -1,6 +1,7 @@
 // Issue #10 through the binaries: damaged meshes and maps, out-of-range values, usage errors, full
 // disks and stale outputs. Each case ends with its documented exit code and one clear line, never
 // a signal.
+#include "room_fixture.h"
 #include "rope/sim/cli.h"
 
 #include <gtest/gtest.h>
@@ -75,45 +76,16 @@ class BadInputCli : public ::testing::Test {
     return lines;
   }
 
-  // A 10 x 6 x 4 m room at 0.2 m with a wall (door open) as a .bt.
+  // The room's map as a .bt (room_fixture.h).
   std::string room(const std::string& name = "room.bt") {
-    octomap::OcTree tree(0.2);
-    for (double x = 0.1; x < 10.0; x += 0.2) {
-      for (double y = 0.1; y < 6.0; y += 0.2) {
-        for (double z = 0.1; z < 4.0; z += 0.2) {
-          tree.updateNode(x, y, z, x > 4.8 && x < 5.2 && y < 2.6, true);
-        }
-      }
-    }
-    tree.updateInnerOccupancy();
     const std::string p = (dir_ / name).string();
-    EXPECT_TRUE(tree.writeBinaryConst(p));
+    EXPECT_TRUE(rope::test::writeRoomMap(p));
     return p;
   }
 
-  // A small closed room as OBJ (faces towards the inside) and its scenario.
+  // The room's closed mesh and its scenario (room_fixture.h).
   std::string roomScenario(const std::string& extra_lidar = "dropout_probability: 0.0") {
-    std::ofstream obj(dir_ / "room.obj");
-    const std::array<double, 3> lo{0, 0, 0}, hi{8, 6, 4};
-    for (int i = 0; i < 8; ++i) {
-      obj << "v " << (i & 1 ? hi[0] : lo[0]) << ' ' << (i & 2 ? hi[1] : lo[1]) << ' '
-          << (i & 4 ? hi[2] : lo[2]) << '\n';
-    }
-    const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                             {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-    for (const auto& q : quads) {  // inward: b and d swapped
-      obj << "f " << q[0] + 1 << ' ' << q[3] + 1 << ' ' << q[2] + 1 << '\n';
-      obj << "f " << q[0] + 1 << ' ' << q[2] + 1 << ' ' << q[1] + 1 << '\n';
-    }
-    obj.close();
-    std::ofstream y(dir_ / "room.yaml");
-    y << "mesh: room.obj\nhome: [1, 3, 2]\nmission_end: [7, 3, 2]\n"
-         "lidar:\n  preset: vlp-16\n  mount_tilt_deg: 90\n  mount_spin_rate_hz: 1.0\n"
-         "  noise_sigma_m: 0.0\n  " << extra_lidar << "\n"
-         "uav:\n  radius_m: 0.2\n  safety_margin_m: 0.15\n  speed_mps: 2.0\n"
-         "  max_speed_mps: 2.0\n  max_accel_mps2: 2.0\n"
-         "map:\n  resolution_m: 0.2\n  unknown_is_blocked: true\n  max_clear_range_m: 15\n"
-         "planner:\n  delta_m: 0.3\n  seed: 3\n  time_limit_s: 5\n";
+    rope::test::writeRoomScenario(dir_, extra_lidar);
     return (dir_ / "room.yaml").string();
   }
 

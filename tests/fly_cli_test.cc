@@ -1,6 +1,7 @@
 // rope_fly end to end on a small analytic world (a room with a pillar, and a sealed chamber), and
 // its bad-input cases: each ends with one clear line, a distinct non-zero exit code, and the
 // outputs that were complete.
+#include "room_fixture.h"
 #include "rope/sim/cli.h"
 
 #include <gtest/gtest.h>
@@ -27,24 +28,7 @@ struct FlyResult {
   std::string out;
 };
 
-// A closed box as OBJ faces; inward = true winds the faces towards the inside (a cavity).
-void writeBox(std::ofstream& obj, int& base, const std::array<double, 3>& lo,
-              const std::array<double, 3>& hi, bool inward) {
-  for (int i = 0; i < 8; ++i) {
-    obj << "v " << (i & 1 ? hi[0] : lo[0]) << ' ' << (i & 2 ? hi[1] : lo[1]) << ' '
-        << (i & 4 ? hi[2] : lo[2]) << '\n';
-  }
-  // Outward-facing quads (counter-clockwise seen from outside), vertex ids 0..7 as bits xyz.
-  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& q : quads) {
-    int a = q[0], b = q[1], c = q[2], d = q[3];
-    if (inward) std::swap(b, d);
-    obj << "f " << base + a << ' ' << base + b << ' ' << base + c << '\n';
-    obj << "f " << base + a << ' ' << base + c << ' ' << base + d << '\n';
-  }
-  base += 8;
-}
+using rope::test::writeObjBox;
 
 class FlyCli : public ::testing::Test {
  protected:
@@ -55,9 +39,9 @@ class FlyCli : public ::testing::Test {
     std::ofstream obj(dir_ / "room.obj");
     obj << "# room 12 x 8 x 4 m with a pillar; a sealed chamber beside it\n";
     int base = 1;
-    writeBox(obj, base, {0, 0, 0}, {12, 8, 4}, true);
-    writeBox(obj, base, {5, 2, 0.6}, {7, 6, 3.4}, false);
-    writeBox(obj, base, {20, 0, 0}, {23, 3, 3}, true);
+    writeObjBox(obj, base, {0, 0, 0}, {12, 8, 4}, true);
+    writeObjBox(obj, base, {5, 2, 0.6}, {7, 6, 3.4}, false);
+    writeObjBox(obj, base, {20, 0, 0}, {23, 3, 3}, true);
   }
 
   void writeScenario(const std::string& mission_end = "[11, 4, 2]") {
@@ -341,7 +325,7 @@ namespace {
 TEST_F(FlyCli, ProposeTakesMeshOptionsAndRegion) {
   std::ofstream obj(dir_ / "inside_out.obj");
   int base = 1;
-  writeBox(obj, base, {0, 0, 0}, {12, 8, 4}, false);
+  writeObjBox(obj, base, {0, 0, 0}, {12, 8, 4}, false);
   obj.close();
   const std::string out = (dir_ / "proposed.yaml").string();
   const FlyResult r = runBinary("rope_scenario", "propose " + (dir_ / "inside_out.obj").string() +

@@ -1,14 +1,33 @@
 #pragma once
 // The small room the CLI tests plan and fly in: a 10 x 6 x 4 m OctoMap at 0.2 m with a wall and
-// an open door, and a closed 8 x 6 x 4 m box mesh (faces towards the inside) with its scenario.
+// an open door, and a closed 8 x 6 x 4 m box mesh (faces towards the inside) with its scenario;
+// and the two helpers the tests that run binaries share.
 #include <octomap/OcTree.h>
+
+#include <sys/wait.h>
 
 #include <array>
 #include <filesystem>
+#include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 namespace rope::test {
+
+/// The whole file as bytes ("" when it cannot be read).
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Runs `cmd` with the shell; its exit code, or -1 when it did not exit (a signal).
+inline int shell(const std::string& cmd) {
+  const int raw = std::system(cmd.c_str());
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
 
 /// Writes the room's map as a .bt; false when it cannot be written.
 inline bool writeRoomMap(const std::filesystem::path& bt) {
