@@ -25,6 +25,10 @@ function(rope_add_test name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 600)
   endif()
+  if("unit" IN_LIST ARG_LABELS)
+    # The target rope_unit_tests builds these and what they run (scripts/sanitize.sh --unit).
+    set_property(GLOBAL APPEND PROPERTY ROPE_UNIT_TEST_TARGETS ${name})
+  endif()
   set(workdir ${PROJECT_BINARY_DIR}/test_output/${name})
   file(MAKE_DIRECTORY ${workdir})
   gtest_discover_tests(${name}

@@ -7,16 +7,19 @@
 #
 # Usage: scripts/sanitize.sh [--unit] [extra ctest arguments, e.g. -R Scenario]
 #   --unit   the module unit tests only (ctest label `unit`: planner/, sim/, render/ test/), not the
-#            scenario regressions of tests/ (what CI runs, to fit its time)
+#            scenario regressions of tests/ (what CI runs, to fit its time); builds only the
+#            target rope_unit_tests (those tests and the binaries they run)
 # Build directory: build-sanitize/, or $ROPE_SANITIZE_BUILD_DIR. Compiler: $CXX, else g++.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 build=${ROPE_SANITIZE_BUILD_DIR:-build-sanitize}
 select=()
+target=()
 if [ "${1:-}" = "--unit" ]; then
   shift
   select=(-L '^unit$')
+  target=(--target rope_unit_tests)  # those tests and the binaries they run, nothing else
 fi
 launcher=()
 if command -v ccache > /dev/null; then
@@ -25,7 +28,7 @@ fi
 start=$(date +%s)
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DROPE_WERROR=ON -DROPE_SANITIZE=ON \
   -DROPE_BUILD_BENCHMARKS=OFF "${launcher[@]}" > /dev/null
-cmake --build "$build" -j2
+cmake --build "$build" -j2 "${target[@]}"
 built=$(date +%s)
 # The sanitizers' default options are compiled in; these only make sure a report is readable.
 export ASAN_SYMBOLIZER_PATH=${ASAN_SYMBOLIZER_PATH:-$(command -v llvm-symbolizer-14 || true)}
