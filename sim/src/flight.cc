@@ -18,7 +18,6 @@
 #include <optional>
 #include <sstream>
 #include <stdexcept>
-#include <sstream>
 #include <string>
 
 namespace rope::sim {
@@ -324,6 +323,243 @@ struct Flight::Impl {
     return true;
   }
 
+  // --- the phases of Flight::run, in flight order ------------------------------------------
+
+  // A fresh report, callbacks and clocks; the hover time of a survey.
+  void begin(const std::function<void(const FlightProgress&)>& on_progress,
+             const std::function<void(const Sweep&)>& on_each_sweep) {
+    report = FlightReport{};
+    report.min_clearance_m = std::numeric_limits<double>::infinity();
+    progress = on_progress;
+    on_sweep = on_each_sweep;
+    scan_wall0 = explorer.scanWall_s();
+    map_wall0 = explorer.mapWall_s();
+    next_sweep_start = 0.0;
+    in_contact = false;
+    out_of_region = false;
+    t = 0.0;
+    record(t, scenario.home);
+    survey_s = options.survey_s >= 0.0
+                   ? options.survey_s
+                   : std::max(explorer.lidar().period_s(),
+                              scenario.lidar.mount_spin_rate_hz > 0.0
+                                  ? 1.0 / scenario.lidar.mount_spin_rate_hz
+                                  : 0.0);
+  }
+
+  void notify(const char* phase, double fraction) const {
+    if (progress) progress(FlightProgress{t, phase, fraction});
+  }
+
+  // The simulated time is capped (max_mission_time_s) in every loop of the flight; a mission
+  // that cannot fit in the cap at all (a crawling speed, a mount that turns once a day) fails
+  // before flying.
+  bool missionFits() {
+    const Scenario& s = scenario;
+    double route_m = 0.0;
+    Eigen::Vector3d prev = s.home;
+    for (const auto& p : s.route) {
+      route_m += (p - prev).norm();
+      prev = p;
+    }
+    route_m += (s.mission_end - prev).norm();
+    const double at_least_s = route_m / s.uav.speed_mps + 2.0 * survey_s;
+    if (at_least_s <= options.max_mission_time_s) return true;
+    std::ostringstream why;
+    why << "the exploration alone takes at least " << at_least_s << " s of simulated time ("
+        << route_m << " m at uav.speed_mps = " << s.uav.speed_mps << " m/s and two surveys of "
+        << survey_s << " s), more than the mission cap of " << options.max_mission_time_s
+        << " s";
+    fail(kExitFailure, why.str());
+    return false;
+  }
+
+  // Hovers at p for one survey, scanning. `p` by value: callers pass the trajectory's last
+  // sample, and record() appends to (and may reallocate) the trajectory.
+  void hover(const Eigen::Vector3d p, const char* phase) {
+    const double until = t + survey_s;
+    while (t + 1e-12 < until && t <= options.max_mission_time_s) {
+      t += options.control_dt_s;
+      record(t, p);
+      scanUntil(t);
+      notify(phase, 0.0);
+    }
+  }
+
+  // Flies the exploration route from home to mission_end. False when the mission cap ran out.
+  bool explore() {
+    const Scenario& s = scenario;
+    std::vector<Eigen::Vector3d> route{s.home};
+    route.insert(route.end(), s.route.begin(), s.route.end());
+    route.push_back(s.mission_end);
+    route = distinctPoints(route);
+    bool in_time = true;
+    if (route.size() >= 2) {
+      PathFollower follower(route, UavLimits{s.uav.speed_mps, s.uav.max_accel_mps2});
+      while (!follower.finished()) {
+        if (t > options.max_mission_time_s) {
+          in_time = false;
+          break;
+        }
+        const UavState st = follower.step(options.control_dt_s);
+        t += options.control_dt_s;
+        record(t, st.position);
+        scanUntil(t);
+        notify("explore", st.arc_m / follower.length_m());
+      }
+      report.explore_length_m = follower.state().arc_m;
+    }
+    report.explore_time_s = t;
+    return in_time;
+  }
+
+  [[nodiscard]] UavLimits returnLimits() const {
+    return UavLimits{scenario.uav.max_speed_mps, scenario.uav.max_accel_mps2};
+  }
+
+  // Plans home from mission_end and flies the plan, checking the rest of the path against the
+  // live map and replanning when an update blocks it. True when the UAV landed; `timed_out`
+  // when the mission cap ran out on the way.
+  bool returnHome(bool& timed_out) {
+    notify("plan", 0.0);
+    auto path = plan(report.trajectory.back().position, t);
+    if (!path) {
+      // No return plan: the UAV is hovering at mission_end after its survey, and stays there.
+      report.stopped = true;
+      report.stopped_at = report.trajectory.back().position;
+      report.failure += " (the UAV is hovering at [" + pointText(report.stopped_at) + "])";
+      return false;
+    }
+    if (path->size() < 2) return true;  // mission_end is home
+    auto follower = std::make_unique<PathFollower>(*path, returnLimits());
+    double next_check = t + options.replan_check_period_s;
+    double flown_before = 0.0;
+    bool phantom_done = options.faults.phantom_at_s < 0.0;
+    bool landed = false;
+    while (true) {
+      if (t > options.max_mission_time_s) {
+        timed_out = true;
+        break;
+      }
+      const UavState st = follower->step(options.control_dt_s);
+      t += options.control_dt_s;
+      record(t, st.position);
+      scanUntil(t);
+      notify("return", st.arc_m / follower->length_m());
+      if (follower->finished()) {
+        landed = true;
+        break;
+      }
+      if (!phantom_done && t >= options.faults.phantom_at_s) {
+        phantom_done = true;
+        if (addPhantomAhead(*follower, st)) next_check = t;  // seen at once, as a real update
+      }
+      if (t < next_check) continue;
+      next_check = t + options.replan_check_period_s;
+      if (restIsFree(*follower)) continue;
+      if (report.replans >= options.max_replans) {
+        fail(kExitNoPath, "more than " + std::to_string(options.max_replans) +
+                              " replans: the map keeps blocking the path");
+        brakeAndHover(*follower, flown_before, st);
+        break;
+      }
+      ++report.replans;
+      const Eigen::Vector3d here = st.position;
+      const Eigen::Vector3d v = st.velocity;
+      auto replanned = plan(here, t);
+      if (!replanned) {
+        brakeAndHover(*follower, flown_before, st);
+        break;
+      }
+      flown_before += follower->state().arc_m;
+      if (replanned->size() < 2) {
+        landed = true;
+        break;
+      }
+      const Eigen::Vector3d dir = ((*replanned)[1] - (*replanned)[0]).normalized();
+      follower = std::make_unique<PathFollower>(*replanned, returnLimits(),
+                                                std::max(0.0, v.dot(dir)));
+    }
+    report.return_length_m = flown_before + follower->state().arc_m;
+    return landed;
+  }
+
+  // FaultOptions' phantom obstacle, phantom_ahead_m along the path from the UAV. True when it
+  // was placed.
+  bool addPhantomAhead(const PathFollower& follower, const UavState& st) {
+    const FaultOptions& f = options.faults;
+    const auto ahead =
+        subPath(follower.path(), st.arc_m + f.phantom_ahead_m, st.arc_m + f.phantom_ahead_m);
+    if (ahead.empty()) return false;
+    explorer.addPhantom(ahead.front(), f.phantom_radius_m);
+    ++report.phantoms;
+    return true;
+  }
+
+  // Abandoning the return: brake along the current path (free in the map at the last check) at
+  // the deceleration limit, then hover where the UAV stopped, still scanning.
+  void brakeAndHover(const PathFollower& follower, double& flown_before, const UavState& st) {
+    const UavLimits limits = returnLimits();
+    const double v = follower.speed_mps();
+    const double stop_m = v * v / (2.0 * limits.max_accel_mps2);
+    const auto rest =
+        subPath(follower.path(), follower.state().arc_m, follower.state().arc_m + stop_m);
+    if (rest.size() >= 2) {
+      PathFollower brake(rest, limits, v);
+      while (!brake.finished() && t <= options.max_mission_time_s) {
+        const UavState b = brake.step(options.control_dt_s);
+        t += options.control_dt_s;
+        record(t, b.position);
+        scanUntil(t);
+      }
+      flown_before += brake.state().arc_m;
+    }
+    report.stopped = true;
+    report.stopped_at = report.trajectory.empty() ? st.position : report.trajectory.back().position;
+    hover(report.stopped_at, "return");
+    report.failure += " (the UAV braked and is hovering at [" + pointText(report.stopped_at) + "])";
+  }
+
+  // The verdict. The ground-truth monitor's come first in the failure, before the planner's or
+  // the mission's own (often a consequence: no path home from where the UAV strayed to).
+  void judge(bool landed) {
+    std::string verdict;
+    if (report.collisions > 0) {
+      verdict = "the UAV touched the true mesh (" + std::to_string(report.collisions) +
+                " contact episodes, minimum clearance " + std::to_string(report.min_clearance_m) +
+                " m)";
+    }
+    if (report.left_region > 0) {
+      const Eigen::Vector3d& at = *report.left_region_at;
+      verdict += std::string(verdict.empty() ? "" : "; ") +
+                 "the UAV left the mine's free region through an opening (" +
+                 std::to_string(report.left_region) + " episodes, first at [" +
+                 std::to_string(at.x()) + ", " + std::to_string(at.y()) + ", " +
+                 std::to_string(at.z()) + "], t = " + std::to_string(report.left_region_time_s) +
+                 " s)";
+    }
+    if (!verdict.empty()) {
+      if (!report.failure.empty()) verdict += "; also: " + report.failure;
+      report.failure.clear();
+      fail(kExitFailure, verdict);
+    }
+    if (landed && report.failure.empty()) {
+      const double miss = (report.trajectory.back().position - goal()).norm();
+      if (miss > 1e-6) {
+        fail(kExitFailure, "landed " + std::to_string(miss) + " m away from home");
+      } else {
+        report.success = true;
+        report.exit_code = kExitOk;
+      }
+    }
+  }
+
+  static std::string pointText(const Eigen::Vector3d& p) {
+    std::ostringstream where;
+    where << p.x() << ", " << p.y() << ", " << p.z();
+    return where.str();
+  }
+
   const Scenario& scenario;
   const MeshWorld& world;
   planner::Planner& planner;
@@ -338,6 +574,9 @@ struct Flight::Impl {
   double scan_wall0 = 0.0;
   double map_wall0 = 0.0;
   std::function<void(const Sweep&)> on_sweep;
+  std::function<void(const FlightProgress&)> progress;
+  double t = 0.0;         ///< simulated time of the flight
+  double survey_s = 0.0;  ///< hover time of a survey (home, mission_end, a stop)
   std::deque<std::pair<double, Sweep>> pending;  // cast sweeps and when they reach the map
   int drop_left = 0;                             // sweeps still to lose in the current burst
   bool flown = false;
@@ -359,231 +598,27 @@ FlightReport Flight::run(const std::function<void(const FlightProgress&)>& progr
   if (m.flown) throw std::logic_error("Flight::run: a Flight flies once (its map persists)");
   m.flown = true;
   const auto wall0 = Clock::now();
-  const Scenario& s = m.scenario;
-  const double dt = m.options.control_dt_s;
-  m.report = FlightReport{};
-  m.report.min_clearance_m = std::numeric_limits<double>::infinity();
-  m.on_sweep = on_sweep;
-  m.scan_wall0 = m.explorer.scanWall_s();
-  m.map_wall0 = m.explorer.mapWall_s();
-  m.next_sweep_start = 0.0;
-  m.in_contact = false;
-  m.out_of_region = false;
-
-  const auto notify = [&](double t, const char* phase, double fraction) {
-    if (progress) progress(FlightProgress{t, phase, fraction});
-  };
-
-  // Take off: hover while the mount turns once at home, then fly the exploration route.
-  double t = 0.0;
-  m.record(t, s.home);
-  const double survey_s =
-      m.options.survey_s >= 0.0
-          ? m.options.survey_s
-          : std::max(m.explorer.lidar().period_s(),
-                     s.lidar.mount_spin_rate_hz > 0.0 ? 1.0 / s.lidar.mount_spin_rate_hz : 0.0);
-  // The simulated time is capped (max_mission_time_s) in every loop below; a mission that cannot
-  // fit in the cap at all (a crawling speed, a mount that turns once a day) fails before flying.
-  {
-    double route_m = 0.0;
-    Eigen::Vector3d prev = s.home;
-    for (const auto& p : s.route) {
-      route_m += (p - prev).norm();
-      prev = p;
-    }
-    route_m += (s.mission_end - prev).norm();
-    const double at_least_s = route_m / s.uav.speed_mps + 2.0 * survey_s;
-    if (!(at_least_s <= m.options.max_mission_time_s)) {
-      std::ostringstream why;
-      why << "the exploration alone takes at least " << at_least_s << " s of simulated time ("
-          << route_m << " m at uav.speed_mps = " << s.uav.speed_mps << " m/s and two surveys of "
-          << survey_s << " s), more than the mission cap of " << m.options.max_mission_time_s
-          << " s";
-      m.fail(kExitFailure, why.str());
-      notify(t, "done", 1.0);
-      m.report.timing.wall_s = secondsSince(wall0);
-      return m.report;
-    }
-  }
-  // `p` by value: callers pass the trajectory's last sample, and record() appends to (and may
-  // reallocate) the trajectory.
-  const auto hover = [&](const Eigen::Vector3d p, const char* phase) {
-    const double until = t + survey_s;
-    while (t + 1e-12 < until && t <= m.options.max_mission_time_s) {
-      t += dt;
-      m.record(t, p);
-      m.scanUntil(t);
-      notify(t, phase, 0.0);
-    }
-  };
-  hover(s.home, "explore");
-
-  std::vector<Eigen::Vector3d> route{s.home};
-  route.insert(route.end(), s.route.begin(), s.route.end());
-  route.push_back(s.mission_end);
-  route = distinctPoints(route);
-
-  UavLimits explore_limits{s.uav.speed_mps, s.uav.max_accel_mps2};
-  UavLimits return_limits{s.uav.max_speed_mps, s.uav.max_accel_mps2};
-  bool timed_out = false;
-  if (route.size() >= 2) {
-    PathFollower follower(route, explore_limits);
-    while (!follower.finished()) {
-      if (t > m.options.max_mission_time_s) {
-        timed_out = true;
-        break;
-      }
-      const UavState st = follower.step(dt);
-      t += dt;
-      m.record(t, st.position);
-      m.scanUntil(t);
-      notify(t, "explore", st.arc_m / follower.length_m());
-    }
-    m.report.explore_length_m = follower.state().arc_m;
-  }
-  m.report.explore_time_s = t;
-
-  // Survey at mission_end, then plan home on the map the UAV built.
+  m.begin(progress, on_sweep);
   bool landed = false;
-  if (!timed_out) {
-    hover(m.report.trajectory.back().position, "survey");
-    notify(t, "plan", 0.0);
-    auto path = m.plan(m.report.trajectory.back().position, t);
-    if (!path) {
-      // No return plan: the UAV is hovering at mission_end after its survey, and stays there.
-      m.report.stopped = true;
-      m.report.stopped_at = m.report.trajectory.back().position;
-      std::ostringstream where;
-      where << m.report.stopped_at.x() << ", " << m.report.stopped_at.y() << ", "
-            << m.report.stopped_at.z();
-      m.report.failure += " (the UAV is hovering at [" + where.str() + "])";
+  bool timed_out = false;
+  if (m.missionFits()) {
+    // Take off: hover while the mount turns once at home, then fly the exploration route.
+    m.hover(m.scenario.home, "explore");
+    timed_out = !m.explore();
+    // Survey at mission_end, then plan home on the map the UAV built and fly it.
+    if (!timed_out) {
+      m.hover(m.report.trajectory.back().position, "survey");
+      landed = m.returnHome(timed_out);
     }
-    if (path && path->size() >= 2) {
-      auto follower = std::make_unique<PathFollower>(*path, return_limits);
-      double next_check = t + m.options.replan_check_period_s;
-      double flown_before = 0.0;
-      // Abandoning the return: brake along the current path (free in the map at the last check)
-      // at the deceleration limit, then hover where the UAV stopped, still scanning.
-      const auto brakeAndHover = [&](const UavState& st) {
-        const double v = follower->speed_mps();
-        const double stop_m = v * v / (2.0 * return_limits.max_accel_mps2);
-        const auto rest = subPath(follower->path(), follower->state().arc_m,
-                                  follower->state().arc_m + stop_m);
-        if (rest.size() >= 2) {
-          PathFollower brake(rest, return_limits, v);
-          while (!brake.finished() && t <= m.options.max_mission_time_s) {
-            const UavState b = brake.step(dt);
-            t += dt;
-            m.record(t, b.position);
-            m.scanUntil(t);
-          }
-          flown_before += brake.state().arc_m;
-        }
-        m.report.stopped = true;
-        m.report.stopped_at = m.report.trajectory.empty() ? st.position
-                                                          : m.report.trajectory.back().position;
-        hover(m.report.stopped_at, "return");
-        std::ostringstream where;
-        where << m.report.stopped_at.x() << ", " << m.report.stopped_at.y() << ", "
-              << m.report.stopped_at.z();
-        m.report.failure += " (the UAV braked and is hovering at [" + where.str() + "])";
-      };
-      bool phantom_done = m.options.faults.phantom_at_s < 0.0;
-      while (true) {
-        if (t > m.options.max_mission_time_s) {
-          timed_out = true;
-          break;
-        }
-        const UavState st = follower->step(dt);
-        t += dt;
-        m.record(t, st.position);
-        m.scanUntil(t);
-        notify(t, "return", st.arc_m / follower->length_m());
-        if (follower->finished()) {
-          landed = true;
-          break;
-        }
-        if (!phantom_done && t >= m.options.faults.phantom_at_s) {
-          phantom_done = true;
-          const auto ahead = subPath(follower->path(), st.arc_m + m.options.faults.phantom_ahead_m,
-                                     st.arc_m + m.options.faults.phantom_ahead_m);
-          if (!ahead.empty()) {
-            m.explorer.addPhantom(ahead.front(), m.options.faults.phantom_radius_m);
-            ++m.report.phantoms;
-            next_check = t;  // the update is seen at once, as a real map update would be
-          }
-        }
-        if (t >= next_check) {
-          next_check = t + m.options.replan_check_period_s;
-          if (!m.restIsFree(*follower)) {
-            if (m.report.replans >= m.options.max_replans) {
-              m.fail(kExitNoPath, "more than " + std::to_string(m.options.max_replans) +
-                                      " replans: the map keeps blocking the path");
-              brakeAndHover(st);
-              break;
-            }
-            ++m.report.replans;
-            const Eigen::Vector3d here = st.position;
-            const Eigen::Vector3d v = st.velocity;
-            auto replanned = m.plan(here, t);
-            if (!replanned) {
-              brakeAndHover(st);
-              break;
-            }
-            flown_before += follower->state().arc_m;
-            if (replanned->size() < 2) {
-              landed = true;
-              break;
-            }
-            const Eigen::Vector3d dir = ((*replanned)[1] - (*replanned)[0]).normalized();
-            follower = std::make_unique<PathFollower>(*replanned, return_limits,
-                                                      std::max(0.0, v.dot(dir)));
-          }
-        }
-      }
-      m.report.return_length_m = flown_before + follower->state().arc_m;
-    } else if (path) {
-      landed = true;  // mission_end is home
+    if (timed_out) {
+      std::ostringstream why;
+      why << "the mission exceeded " << m.options.max_mission_time_s << " s of simulated time";
+      m.fail(kExitFailure, why.str());
     }
+    m.report.flight_time_s = m.t;
+    m.judge(landed);
   }
-  if (timed_out) {
-    std::ostringstream why;
-    why << "the mission exceeded " << m.options.max_mission_time_s << " s of simulated time";
-    m.fail(kExitFailure, why.str());
-  }
-  m.report.flight_time_s = t;
-  // The ground-truth monitor's verdicts come first in the failure, before the planner's or the
-  // mission's own (often a consequence: no path home from where the UAV strayed to).
-  std::string verdict;
-  if (m.report.collisions > 0) {
-    verdict = "the UAV touched the true mesh (" + std::to_string(m.report.collisions) +
-              " contact episodes, minimum clearance " + std::to_string(m.report.min_clearance_m) +
-              " m)";
-  }
-  if (m.report.left_region > 0) {
-    const Eigen::Vector3d& at = *m.report.left_region_at;
-    verdict += std::string(verdict.empty() ? "" : "; ") +
-               "the UAV left the mine's free region through an opening (" +
-               std::to_string(m.report.left_region) + " episodes, first at [" +
-               std::to_string(at.x()) + ", " + std::to_string(at.y()) + ", " +
-               std::to_string(at.z()) + "], t = " + std::to_string(m.report.left_region_time_s) +
-               " s)";
-  }
-  if (!verdict.empty()) {
-    if (!m.report.failure.empty()) verdict += "; also: " + m.report.failure;
-    m.report.failure.clear();
-    m.fail(kExitFailure, verdict);
-  }
-  if (landed && m.report.failure.empty()) {
-    const double miss = (m.report.trajectory.back().position - m.goal()).norm();
-    if (miss > 1e-6) {
-      m.fail(kExitFailure, "landed " + std::to_string(miss) + " m away from home");
-    } else {
-      m.report.success = true;
-      m.report.exit_code = kExitOk;
-    }
-  }
-  notify(t, "done", 1.0);
+  m.notify("done", 1.0);
   m.report.timing.wall_s = secondsSince(wall0);
   return m.report;
 }
