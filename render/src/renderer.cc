@@ -287,6 +287,14 @@ struct Renderer::Impl {
   void drawLines(const LineSet& set) const;
   void drawPolyline(const Polyline& line) const;
   void drawMarkers(const MarkerSet& set, const Camera& camera) const;
+  // The phases of Renderer::render.
+  void resetState() const;
+  void beginFrame(const Camera& camera) const;
+  [[nodiscard]] Eigen::Vector4d cutAwayAndFog(const Scene& scene, const Camera& camera,
+                                              const Box& box) const;
+  void drawLayers(const Scene& scene, const Camera& camera, const Box& box,
+                  const Eigen::Vector4d& clip_plane) const;
+  [[nodiscard]] Image downsample() const;
 };
 
 Renderer::Renderer(const RenderOptions& options) : impl_(std::make_unique<Impl>()) {
@@ -507,12 +515,23 @@ Image Renderer::render(const Scene& scene, const Camera& camera) {
   scene.validate();
   camera.validate();
   Impl& im = *impl_;
-  const RenderOptions& o = im.options;
-  const Gl& gl = im.gl;
   im.makeCurrent();
+  im.resetState();
+  im.beginFrame(camera);
+  const Box box = scene.bounds();
+  const Eigen::Vector4d clip_plane = im.cutAwayAndFog(scene, camera, box);
+  im.drawLayers(scene, camera, box, clip_plane);
+  im.gl.Finish();
+  const GLenum err = im.gl.GetError();
+  if (err != GL_NO_ERROR) {
+    throw RenderError("OpenGL error " + std::to_string(err) + " while rendering");
+  }
+  return im.downsample();
+}
 
-  // A clean state whatever an earlier call left (drawing ends by undoing its changes, but an
-  // exception may have cut it short).
+// A clean state whatever an earlier call left (drawing ends by undoing its changes, but an
+// exception may have cut it short).
+void Renderer::Impl::resetState() const {
   gl.Disable(GL_CULL_FACE);
   gl.Disable(GL_LIGHTING);
   for (int i = 0; i <= 6; ++i) gl.Disable(GL_CLIP_PLANE0 + i);
@@ -525,8 +544,12 @@ Image Renderer::render(const Scene& scene, const Camera& camera) {
   gl.MatrixMode(GL_MODELVIEW);
   gl.LoadIdentity();
   (void)gl.GetError();
+}
 
-  gl.Viewport(0, 0, im.buffer_width, im.buffer_height);
+// The cleared buffer, the projection, the headlight and the view matrix.
+void Renderer::Impl::beginFrame(const Camera& camera) const {
+  const RenderOptions& o = options;
+  gl.Viewport(0, 0, buffer_width, buffer_height);
   gl.ClearColor(o.background.r, o.background.g, o.background.b, 1.0F);
   gl.ClearDepth(1.0);
   gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -564,11 +587,15 @@ Image Renderer::render(const Scene& scene, const Camera& camera) {
 
   const Eigen::Matrix4d view = lookAt(camera);
   gl.LoadMatrixd(view.data());
+}
 
-  // The cut-away plane: perpendicular to the view axis, at clip_depth_fraction of the visible
-  // box's depth; it keeps what lies beyond it. Given in world coordinates (the modelview is the
-  // view matrix while it is set).
-  const Box box = scene.bounds();
+// The cut-away plane: perpendicular to the view axis, at clip_depth_fraction of the visible
+// box's depth; it keeps what lies beyond it. Given in world coordinates (the modelview is the
+// view matrix while it is set). The scene's own cut plane replaces it. Sets up the depth cue's
+// fog over the same depth range.
+Eigen::Vector4d Renderer::Impl::cutAwayAndFog(const Scene& scene, const Camera& camera,
+                                              const Box& box) const {
+  const RenderOptions& o = options;
   const Eigen::Vector3d fwd = camera.forward();
   Eigen::Vector4d clip_plane = Eigen::Vector4d::Zero();
   if (!box.empty()) {
@@ -596,44 +623,48 @@ Image Renderer::render(const Scene& scene, const Camera& camera) {
     }
     clip_plane = Eigen::Vector4d(fwd.x(), fwd.y(), fwd.z(), -(fwd.dot(camera.eye) + depth));
   }
-  // The scene's own cut plane replaces the renderer's cut-away.
   if (scene.cut_plane) clip_plane = *scene.cut_plane;
   gl.ClipPlane(GL_CLIP_PLANE0, clip_plane.data());
+  return clip_plane;
+}
 
+// Meshes and voxels (fogged, cut away as the options say), then lines, paths and markers:
+// depth-tested layers first, then the on_top ones over everything, in the same order.
+void Renderer::Impl::drawLayers(const Scene& scene, const Camera& camera, const Box& box,
+                                const Eigen::Vector4d& clip_plane) const {
+  const RenderOptions& o = options;
+  const bool has_box = !box.empty();
   const bool cull_mesh = !scene.cut_plane && o.cut_away == CutAway::kBackFaces;
   const bool clip_mesh = scene.cut_plane || o.cut_away == CutAway::kNearHalf;
   const bool clip_voxels = scene.cut_plane || o.cut_away != CutAway::kNone;
-  if (o.depth_cue > 0.0F && !box.empty()) gl.Enable(GL_FOG);
+  if (o.depth_cue > 0.0F && has_box) gl.Enable(GL_FOG);
   for (const auto& l : scene.meshes) {
-    if (l.visible) im.drawMesh(l, cull_mesh, clip_mesh);
+    if (l.visible) drawMesh(l, cull_mesh, clip_mesh);
   }
   for (const auto& l : scene.voxels) {
     if (l.visible) {
-      const bool has_plane = scene.cut_plane || !box.empty();
-      im.drawVoxels(l, camera.eye, clip_voxels && has_plane ? &clip_plane : nullptr);
+      const bool has_plane = scene.cut_plane || has_box;
+      drawVoxels(l, camera.eye, clip_voxels && has_plane ? &clip_plane : nullptr);
     }
   }
   gl.Disable(GL_FOG);
-  // Depth-tested layers first, then the on_top ones over everything, in the same order.
   for (const bool on_top : {false, true}) {
     if (on_top) gl.Disable(GL_DEPTH_TEST);
     for (const auto& l : scene.lines) {
-      if (l.visible && l.on_top == on_top) im.drawLines(l);
+      if (l.visible && l.on_top == on_top) drawLines(l);
     }
     for (const auto& l : scene.polylines) {
-      if (l.visible && l.on_top == on_top) im.drawPolyline(l);
+      if (l.visible && l.on_top == on_top) drawPolyline(l);
     }
     for (const auto& l : scene.markers) {
-      if (l.visible && l.on_top == on_top) im.drawMarkers(l, camera);
+      if (l.visible && l.on_top == on_top) drawMarkers(l, camera);
     }
   }
-  gl.Finish();
-  const GLenum err = gl.GetError();
-  if (err != GL_NO_ERROR) {
-    throw RenderError("OpenGL error " + std::to_string(err) + " while rendering");
-  }
+}
 
-  // Box-filter the supersampled buffer (bottom row first) into the top-down RGB image.
+// Box-filters the supersampled buffer (bottom row first) into the top-down RGB image.
+Image Renderer::Impl::downsample() const {
+  const RenderOptions& o = options;
   const int s = o.supersample;
   const int n = s * s;
   Image image(o.width_px, o.height_px, 3);
@@ -641,9 +672,9 @@ Image Renderer::render(const Scene& scene, const Camera& camera) {
     for (int x = 0; x < o.width_px; ++x) {
       int sum[3] = {0, 0, 0};
       for (int j = 0; j < s; ++j) {
-        const int row = im.buffer_height - 1 - (y * s + j);
+        const int row = buffer_height - 1 - (y * s + j);
         const std::uint8_t* src =
-            im.buffer.data() + (static_cast<std::size_t>(row) * im.buffer_width + x * s) * 4;
+            buffer.data() + (static_cast<std::size_t>(row) * buffer_width + x * s) * 4;
         for (int i = 0; i < s; ++i) {
           for (int c = 0; c < 3; ++c) sum[c] += src[i * 4 + c];
         }
