@@ -58,6 +58,8 @@ endif()
 if(ROPE_BUILD_CHARTS)
   add_subdirectory(charts)
 endif()
+# The binaries, grouped by what they compose (apps/README.md).
+add_subdirectory(apps)
 if(ROPE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

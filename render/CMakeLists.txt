@@ -12,7 +12,6 @@ rope_add_library(render
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS rope_dep::osmesa PNG::PNG rope_dep::cairo)
 
-add_subdirectory(apps)
 if(ROPE_BUILD_TESTS)
   add_subdirectory(test)
 endif()

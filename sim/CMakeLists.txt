@@ -73,7 +73,6 @@ rope_add_library(sim
   PUBLIC_DEPS ${ROPE_SIM_PUBLIC_DEPS}
   PRIVATE_DEPS ${ROPE_SIM_PRIVATE_DEPS})
 
-add_subdirectory(apps)
 if(ROPE_BUILD_TESTS)
   add_subdirectory(test)
 endif()

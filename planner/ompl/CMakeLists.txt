@@ -11,7 +11,6 @@ rope_add_library(planner_ompl
     src/rrt_rope.cc
   PUBLIC_DEPS rope::planner rope_dep::ompl)
 
-add_subdirectory(apps)
 if(ROPE_BUILD_TESTS)
   add_subdirectory(test)
 endif()

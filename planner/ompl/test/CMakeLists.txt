@@ -10,7 +10,7 @@ rope_add_test(planner_ompl_flat_nearest_neighbors_test SOURCES flat_nearest_neig
   DEPS rope::planner_ompl TIMEOUT 300)
 foreach(t planner_ompl_rrt_rope_test planner_ompl_rope_simplifier_test
           planner_ompl_motion_chain_test)
-  target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../apps)
+  target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/apps/ompl)
 endforeach()
 foreach(t planner_ompl_motion_chain_test planner_ompl_flat_nearest_neighbors_test)
   target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)

@@ -1,0 +1,17 @@
+# The closed loop: a mission flown in rope::sim with a rope::planner planner, reported with
+# rope::render. rope_fly and its output writer (shared with tests/), and the flight benchmark.
+add_library(rope_fly_outputs STATIC fly_outputs.cc)
+rope_target_defaults(rope_fly_outputs)
+target_include_directories(rope_fly_outputs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rope_fly_outputs
+  PUBLIC rope::sim rope::sim_cloud rope::render rope_apps_common nlohmann_json::nlohmann_json
+  PRIVATE rope_dep::octomap)
+rope_add_executable(rope_fly SOURCES rope_fly.cc
+  DEPS rope_fly_outputs rope::planner_ompl rope_apps_common CLI11::CLI11)
+if(ROPE_BUILD_BENCHMARKS)
+  rope_add_executable(rope_bench_fly SOURCES rope_bench_fly.cc
+    DEPS rope_fly_outputs rope::planner_ompl rope_apps_common CLI11::CLI11
+      nlohmann_json::nlohmann_json)
+  target_compile_definitions(rope_bench_fly PRIVATE ROPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    ROPE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+endif()
