@@ -6,6 +6,7 @@
 //     minimum clearance, return cost against the best-known, planning times, failing seeds.
 // Prints tables on stdout and writes one CSV line per run (--csv) with its parameters.
 #include "fly_outputs.h"
+#include "planner_flags.h"
 
 #include "rope/planner/planner_registry.h"
 #include "bench_stats.h"
@@ -547,6 +548,264 @@ void printSeedsTable(const std::vector<Run>& runs, const std::vector<std::string
   }
 }
 
+using namespace rope::sim;
+
+// The flags of the modes (Settings holds those of every flight).
+struct BenchFlags {
+  bool speed = false;
+  std::size_t seeds = 0;
+  std::uint64_t first_seed = 1;
+  std::string worlds_text = "env1,env2,env3";
+  std::string speed_world = "env2";
+  std::string resolutions_text = "world,0.1";
+  std::string preset = "os1-64";
+  int repeats = 3;
+  std::string csv_path;
+  double budget_s = 0.0;
+  std::string shard_text;
+  std::vector<std::string> merge_files;
+};
+
+void addFlags(CLI::App& app, Settings& settings, BenchFlags& f) {
+  app.add_flag("--speed", f.speed, "speed mode (the default when --seeds is not given)");
+  app.add_option("--seeds", f.seeds, "seeds mode: fly every world of --worlds for seeds 1..N");
+  app.add_option("--first-seed", f.first_seed, "seeds mode: fly seeds FIRST..FIRST+N-1")
+      ->capture_default_str();
+  app.add_option("--worlds", f.worlds_text, "seeds mode: comma-separated world names")
+      ->capture_default_str();
+  app.add_option("--speed-world", f.speed_world, "speed mode: the world")->capture_default_str();
+  app.add_option("--resolutions", f.resolutions_text,
+                 "speed mode: map resolutions in metres, 'world' = the scenario's")
+      ->capture_default_str();
+  app.add_option("--repeats", f.repeats, "speed mode: flights per resolution")->capture_default_str();
+  app.add_option("--preset", f.preset, "speed mode: lidar preset (os1-64, os1-128, vlp-16)")
+      ->capture_default_str();
+  app.add_option("--worlds-dir", settings.worlds_dir, "directory of the scenario files")
+      ->capture_default_str();
+  app.add_option("--best-known-dir", settings.best_dir, "directory of <world>.json best-known costs")
+      ->capture_default_str();
+  app.add_option("--planner", settings.planner, "one of: " + plannerList())->capture_default_str();
+  app.add_option("--threads", settings.threads, "lidar and mapping threads, 0 = all cores")
+      ->capture_default_str();
+  app.add_option("--out", settings.out_dir,
+                 "speed mode: outputs and renders, OUT/<world>_res<r>_rep<k>/")
+      ->capture_default_str();
+  app.add_option("--shard", f.shard_text,
+                 "seeds mode: fly only the K-th of N slices of the seeds (seed - FIRST = K-1 mod "
+                 "N), so that N processes or cluster jobs share a soak; merge their --csv files "
+                 "with --merge");
+  app.add_option("--merge", f.merge_files,
+                 "print the seeds table of the --csv files of earlier seeds runs (the shards of "
+                 "one soak) instead of flying")
+      ->expected(1, -1);
+  app.add_option("--csv", f.csv_path, "write one line per run here");
+  app.add_option("--budget", f.budget_s,
+                 "wall-clock budget in seconds: no flight starts after it (0 = none); the tables "
+                 "cover the flights flown and say so")
+      ->capture_default_str();
+}
+
+void checkFlags(CLI::App& app, const Settings& settings, const BenchFlags& f) {
+  checkUnsignedFlag(app, "--seeds", 1'000'000);
+  checkUnsignedFlag(app, "--first-seed",
+                    std::numeric_limits<std::uint64_t>::max() - std::max<std::size_t>(f.seeds, 1));
+  checkFlag(app, "--repeats", f.repeats, Range{1.0, 1000.0, ""});
+  checkFlag(app, "--threads", settings.threads, limits::kThreads);
+  checkFlag(app, "--budget", f.budget_s, Range{0.0, limits::kTimeLimit_s.max, "s"});
+  if (f.speed && f.seeds > 0) {
+    throw InputError("", "--speed", "with --seeds " + std::to_string(f.seeds), "choose one mode");
+  }
+  if (app.count("--seeds") > 0 && f.seeds == 0) {
+    throw InputError("", "--seeds", "0", "must be at least 1");
+  }
+  if (f.repeats < 1) throw InputError("", "--repeats", std::to_string(f.repeats), "must be >= 1");
+  if (settings.threads < 0) {
+    throw InputError("", "--threads", std::to_string(settings.threads), "must be >= 0");
+  }
+  checkPlannerName(settings.planner);
+  if (!std::isfinite(f.budget_s) || f.budget_s < 0.0) {
+    throw InputError("", "--budget", std::to_string(f.budget_s), "must be >= 0 and finite");
+  }
+}
+
+// Each world's best-known return cost, and where it came from.
+struct BestKnown {
+  std::vector<std::optional<double>> cost;
+  std::vector<std::string> source;
+
+  BestKnown() = default;
+  BestKnown(const Settings& settings, const std::vector<std::string>& worlds) {
+    for (const auto& w : worlds) add(settings, w);
+  }
+  void add(const Settings& settings, const std::string& world) {
+    const fs::path file = fs::path(settings.best_dir) / (world + ".json");
+    cost.push_back(readBestKnown(file));
+    source.push_back(cost.back() ? file.string() + " (cost_m)"
+                                 : "none (" + file.string() + " missing)");
+  }
+};
+
+// --merge: the seeds table of earlier runs' CSVs.
+int mergeMode(const Settings& settings, const BenchFlags& f) {
+  const std::vector<Run> runs = readSeedRuns(f.merge_files);
+  std::vector<std::string> worlds;
+  for (const auto& r : runs) {
+    if (std::find(worlds.begin(), worlds.end(), r.world) == worlds.end()) worlds.push_back(r.world);
+  }
+  const BestKnown best(settings, worlds);
+  printSeedsTable(runs, worlds, best.cost, best.source,
+                  std::to_string(runs.size()) + " flights merged from " +
+                      std::to_string(f.merge_files.size()) + " files",
+                  std::cout);
+  return int{kExitOk};
+}
+
+// --budget: no flight starts once it is spent.
+class Budget {
+ public:
+  explicit Budget(double budget_s) : budget_s_(budget_s) {}
+  [[nodiscard]] bool over() const {
+    return budget_s_ > 0.0 &&
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() >=
+               budget_s_;
+  }
+
+ private:
+  double budget_s_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+std::string yamlOf(const Settings& settings, const std::string& name) {
+  const fs::path p = fs::path(settings.worlds_dir) / (name + ".yaml");
+  if (!fs::exists(p)) throw InputError(p.string(), "--worlds", name, "no such scenario file");
+  return p.string();
+}
+
+// --resolutions, largest first, each once ('world' = the scenario's).
+std::vector<double> parseResolutions(const std::string& text, const Scenario& scenario) {
+  std::vector<double> resolutions;
+  for (const auto& t : splitList(text)) {
+    if (t == "world") {
+      resolutions.push_back(scenario.map.resolution_m);
+      continue;
+    }
+    char* end = nullptr;
+    const double v = std::strtod(t.c_str(), &end);
+    if (end == t.c_str() || *end != '\0' || !std::isfinite(v) || v <= 0.0) {
+      throw InputError("", "--resolutions", t, "must be 'world' or a positive number");
+    }
+    checkRange(limits::kMapResolution_m, v, t, "", "--resolutions");
+    resolutions.push_back(v);
+  }
+  if (resolutions.empty()) throw InputError("", "--resolutions", text, "is empty");
+  std::sort(resolutions.begin(), resolutions.end(), std::greater<>());
+  resolutions.erase(std::unique(resolutions.begin(), resolutions.end()), resolutions.end());
+  return resolutions;
+}
+
+// After a flight: its peak memory, the run kept and written to the CSV, the progress moved on.
+void keep(Run r, std::vector<Run>& runs, std::optional<AtomicFile>& csv_file,
+          const Settings& settings, Progress& progress, double& done) {
+  r.rss_mb = trimmedResidentMiB();
+  runs.push_back(std::move(r));
+  if (csv_file) writeCsvLine(csv_file->stream(), runs.back(), settings);
+  done += 1.0;
+  progress.update(done);
+}
+
+// Speed mode: one world at each resolution, --repeats times.
+int speedMode(const Settings& settings, const BenchFlags& f, std::optional<AtomicFile>& csv_file,
+              const Budget& budget) {
+  LoadedScenario loaded = loadScenarioWithWorld(yamlOf(settings, f.speed_world));
+  const std::vector<double> resolutions = parseResolutions(f.resolutions_text, loaded.scenario);
+  try {
+    (void)rope::sim::lidarPreset(f.preset);
+  } catch (const std::exception& e) {
+    throw InputError("", "--preset", f.preset, e.what());
+  }
+  std::vector<Run> runs;
+  Progress progress("rope_bench_fly speed", static_cast<double>(resolutions.size()) * f.repeats);
+  double done = 0.0;
+  int flown_repeats = 0;
+  for (int k = 1; k <= f.repeats && !budget.over(); ++k) {
+    ++flown_repeats;
+    // Resolutions interleaved per repeat, so that machine load affects them alike.
+    for (const double res : resolutions) {
+      Scenario s = loaded.scenario;
+      s.map.resolution_m = res;
+      s.lidar.preset = f.preset;
+      Run r;
+      r.mode = "speed";
+      r.seed = s.planner.seed;
+      r.repeat = k;
+      std::ostringstream dir;
+      dir << f.speed_world << "_res" << res << "_rep" << k;
+      r = flyOnce(settings, s, loaded.world, f.speed_world, r,
+                  (fs::path(settings.out_dir) / dir.str()).string(), progress, done);
+      keep(std::move(r), runs, csv_file, settings, progress, done);
+    }
+  }
+  progress.finish();
+  if (flown_repeats < f.repeats) {
+    std::cout << "budget of " << f.budget_s << " s reached: " << flown_repeats << " of "
+              << f.repeats << " repeats flown\n";
+  }
+  if (csv_file) csv_file->commit();
+  printSpeedTable(runs, resolutions, f.speed_world, std::cout);
+  std::cout << "outputs and renders in " << settings.out_dir << "\n";
+  return int{kExitOk};
+}
+
+// Seeds mode: every world for each seed of this shard.
+int seedsMode(const Settings& settings, const BenchFlags& f,
+              std::pair<std::uint64_t, std::uint64_t> shard, std::optional<AtomicFile>& csv_file,
+              const Budget& budget) {
+  const auto worlds = splitList(f.worlds_text);
+  if (worlds.empty()) throw InputError("", "--worlds", f.worlds_text, "is empty");
+  std::vector<LoadedScenario> loaded;
+  BestKnown best;
+  for (const auto& w : worlds) {
+    loaded.push_back(loadScenarioWithWorld(yamlOf(settings, w)));
+    best.add(settings, w);
+  }
+  std::vector<Run> runs;
+  Progress progress("rope_bench_fly seeds",
+                    static_cast<double>(worlds.size() * (f.seeds + shard.second - 1) / shard.second));
+  double done = 0.0;
+  // Worlds interleaved per seed, so that a budget cut leaves every world the same seeds.
+  const std::uint64_t first = f.first_seed;
+  std::size_t flown_seeds = 0;
+  std::size_t shard_seeds = 0;
+  for (std::uint64_t seed = first; seed < first + f.seeds; ++seed) {
+    shard_seeds += (seed - first) % shard.second == shard.first - 1 ? 1 : 0;
+  }
+  for (std::uint64_t seed = first; seed < first + f.seeds && !budget.over(); ++seed) {
+    if ((seed - first) % shard.second != shard.first - 1) continue;
+    ++flown_seeds;
+    for (std::size_t w = 0; w < worlds.size(); ++w) {
+      Run r;
+      r.mode = "seeds";
+      r.seed = seed;
+      r = flyOnce(settings, loaded[w].scenario, loaded[w].world, worlds[w], r, "", progress, done);
+      keep(std::move(r), runs, csv_file, settings, progress, done);
+    }
+  }
+  progress.finish();
+  if (flown_seeds < shard_seeds) {
+    std::cout << "budget of " << f.budget_s << " s reached: " << flown_seeds << " of "
+              << shard_seeds << " seeds flown\n";
+  }
+  if (csv_file) csv_file->commit();
+  std::string title =
+      "seeds " + std::to_string(first) + ".." + std::to_string(first + f.seeds - 1);
+  if (shard.second > 1) {
+    title += ", shard " + std::to_string(shard.first) + "/" + std::to_string(shard.second) +
+             " (" + std::to_string(flown_seeds) + " seeds)";
+  }
+  printSeedsTable(runs, worlds, best.cost, best.source, title, std::cout);
+  return int{kExitOk};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -561,252 +820,34 @@ int main(int argc, char** argv) {
   settings.worlds_dir = std::string(ROPE_SOURCE_DIR) + "/worlds";
   settings.best_dir = std::string(ROPE_SOURCE_DIR) + "/worlds/best_known";
   settings.out_dir = std::string(ROPE_BINARY_DIR) + "/bench_fly";
-  bool speed = false;
-  std::size_t seeds = 0;
-  std::uint64_t first_seed = 1;
-  std::string worlds_text = "env1,env2,env3";
-  std::string speed_world = "env2";
-  std::string resolutions_text = "world,0.1";
-  std::string preset = "os1-64";
-  int repeats = 3;
-  std::string csv_path;
-  double budget_s = 0.0;
-  std::string names;
-  for (const auto& n : rope::planner::plannerNames()) names += (names.empty() ? "" : ", ") + n;
-  app.add_flag("--speed", speed, "speed mode (the default when --seeds is not given)");
-  app.add_option("--seeds", seeds, "seeds mode: fly every world of --worlds for seeds 1..N");
-  app.add_option("--first-seed", first_seed, "seeds mode: fly seeds FIRST..FIRST+N-1")
-      ->capture_default_str();
-  app.add_option("--worlds", worlds_text, "seeds mode: comma-separated world names")
-      ->capture_default_str();
-  app.add_option("--speed-world", speed_world, "speed mode: the world")->capture_default_str();
-  app.add_option("--resolutions", resolutions_text,
-                 "speed mode: map resolutions in metres, 'world' = the scenario's")
-      ->capture_default_str();
-  app.add_option("--repeats", repeats, "speed mode: flights per resolution")->capture_default_str();
-  app.add_option("--preset", preset, "speed mode: lidar preset (os1-64, os1-128, vlp-16)")
-      ->capture_default_str();
-  app.add_option("--worlds-dir", settings.worlds_dir, "directory of the scenario files")
-      ->capture_default_str();
-  app.add_option("--best-known-dir", settings.best_dir, "directory of <world>.json best-known costs")
-      ->capture_default_str();
-  app.add_option("--planner", settings.planner, "one of: " + names)->capture_default_str();
-  app.add_option("--threads", settings.threads, "lidar and mapping threads, 0 = all cores")
-      ->capture_default_str();
-  app.add_option("--out", settings.out_dir,
-                 "speed mode: outputs and renders, OUT/<world>_res<r>_rep<k>/")
-      ->capture_default_str();
-  std::string shard_text;
-  std::vector<std::string> merge_files;
-  app.add_option("--shard", shard_text,
-                 "seeds mode: fly only the K-th of N slices of the seeds (seed - FIRST = K-1 mod "
-                 "N), so that N processes or cluster jobs share a soak; merge their --csv files "
-                 "with --merge");
-  app.add_option("--merge", merge_files,
-                 "print the seeds table of the --csv files of earlier seeds runs (the shards of "
-                 "one soak) instead of flying")
-      ->expected(1, -1);
-  app.add_option("--csv", csv_path, "write one line per run here");
-  app.add_option("--budget", budget_s,
-                 "wall-clock budget in seconds: no flight starts after it (0 = none); the tables "
-                 "cover the flights flown and say so")
-      ->capture_default_str();
+  BenchFlags f;
+  addFlags(app, settings, f);
   if (const auto code = parseCommandLine(app, argc, argv, "rope_bench_fly")) return *code;
 
   return runMain("rope_bench_fly", [&]() {
     // An earlier run's CSV goes first: a run that fails leaves none.
-    if (!csv_path.empty()) {
-      removeStaleOutputs(fs::path(csv_path).parent_path(), {fs::path(csv_path).filename().c_str()});
+    if (!f.csv_path.empty()) {
+      removeStaleOutputs(fs::path(f.csv_path).parent_path(), {fs::path(f.csv_path).filename().c_str()});
     }
-    checkUnsignedFlag(app, "--seeds", 1'000'000);
-    checkUnsignedFlag(app, "--first-seed",
-                      std::numeric_limits<std::uint64_t>::max() - std::max<std::size_t>(seeds, 1));
-    checkFlag(app, "--repeats", repeats, Range{1.0, 1000.0, ""});
-    checkFlag(app, "--threads", settings.threads, limits::kThreads);
-    checkFlag(app, "--budget", budget_s, Range{0.0, limits::kTimeLimit_s.max, "s"});
-    if (speed && seeds > 0) {
-      throw InputError("", "--speed", "with --seeds " + std::to_string(seeds),
-                       "choose one mode");
-    }
-    if (app.count("--seeds") > 0 && seeds == 0) {
-      throw InputError("", "--seeds", "0", "must be at least 1");
-    }
-    if (repeats < 1) throw InputError("", "--repeats", std::to_string(repeats), "must be >= 1");
-    if (settings.threads < 0) {
-      throw InputError("", "--threads", std::to_string(settings.threads), "must be >= 0");
-    }
-    {
-      const auto known = rope::planner::plannerNames();
-      if (std::find(known.begin(), known.end(), settings.planner) == known.end()) {
-        throw InputError("", "--planner", settings.planner, "unknown planner (known: " + names + ")");
-      }
-    }
-    if (!std::isfinite(budget_s) || budget_s < 0.0) {
-      throw InputError("", "--budget", std::to_string(budget_s), "must be >= 0 and finite");
-    }
-    if (!merge_files.empty()) {
-      const std::vector<Run> runs = readSeedRuns(merge_files);
-      std::vector<std::string> worlds;
-      for (const auto& r : runs) {
-        if (std::find(worlds.begin(), worlds.end(), r.world) == worlds.end()) {
-          worlds.push_back(r.world);
-        }
-      }
-      std::vector<std::optional<double>> best;
-      std::vector<std::string> best_source;
-      for (const auto& w : worlds) {
-        const fs::path file = fs::path(settings.best_dir) / (w + ".json");
-        best.push_back(readBestKnown(file));
-        best_source.push_back(best.back() ? file.string() + " (cost_m)"
-                                          : "none (" + file.string() + " missing)");
-      }
-      printSeedsTable(runs, worlds, best, best_source,
-                      std::to_string(runs.size()) + " flights merged from " +
-                          std::to_string(merge_files.size()) + " files",
-                      std::cout);
-      return int{kExitOk};
-    }
-    if (seeds > 0 && first_seed > std::numeric_limits<std::uint64_t>::max() - seeds) {
-      throw InputError("", "--first-seed", std::to_string(first_seed),
-                       "with --seeds " + std::to_string(seeds) + " runs past the largest seed");
+    checkFlags(app, settings, f);
+    if (!f.merge_files.empty()) return mergeMode(settings, f);
+    if (f.seeds > 0 && f.first_seed > std::numeric_limits<std::uint64_t>::max() - f.seeds) {
+      throw InputError("", "--first-seed", std::to_string(f.first_seed),
+                       "with --seeds " + std::to_string(f.seeds) + " runs past the largest seed");
     }
     std::pair<std::uint64_t, std::uint64_t> shard{1, 1};
-    if (!shard_text.empty()) {
-      if (seeds == 0) throw InputError("", "--shard", shard_text, "needs --seeds");
-      shard = parseShard(shard_text);
+    if (!f.shard_text.empty()) {
+      if (f.seeds == 0) throw InputError("", "--shard", f.shard_text, "needs --seeds");
+      shard = parseShard(f.shard_text);
     }
-    const bool speed_mode = seeds == 0;
-    const auto bench_start = std::chrono::steady_clock::now();
-    const auto overBudget = [&] {
-      return budget_s > 0.0 &&
-             std::chrono::duration<double>(std::chrono::steady_clock::now() - bench_start).count() >=
-                 budget_s;
-    };
-
+    const Budget budget(f.budget_s);
     // Written whole at the end (atomic_file.h): a run cut short leaves no half CSV.
     std::optional<AtomicFile> csv_file;
-    if (!csv_path.empty()) {
-      csv_file.emplace(csv_path);
+    if (!f.csv_path.empty()) {
+      csv_file.emplace(f.csv_path);
       writeCsvHeader(csv_file->stream());
     }
-    const auto yamlOf = [&](const std::string& name) {
-      const fs::path p = fs::path(settings.worlds_dir) / (name + ".yaml");
-      if (!fs::exists(p)) throw InputError(p.string(), "--worlds", name, "no such scenario file");
-      return p.string();
-    };
-
-    if (speed_mode) {
-      LoadedScenario loaded = loadScenarioWithWorld(yamlOf(speed_world));
-      std::vector<double> resolutions;
-      for (const auto& t : splitList(resolutions_text)) {
-        if (t == "world") {
-          resolutions.push_back(loaded.scenario.map.resolution_m);
-          continue;
-        }
-        char* end = nullptr;
-        const double v = std::strtod(t.c_str(), &end);
-        if (end == t.c_str() || *end != '\0' || !std::isfinite(v) || v <= 0.0) {
-          throw InputError("", "--resolutions", t, "must be 'world' or a positive number");
-        }
-        checkRange(limits::kMapResolution_m, v, t, "", "--resolutions");
-        resolutions.push_back(v);
-      }
-      if (resolutions.empty()) throw InputError("", "--resolutions", resolutions_text, "is empty");
-      std::sort(resolutions.begin(), resolutions.end(), std::greater<>());
-      resolutions.erase(std::unique(resolutions.begin(), resolutions.end()), resolutions.end());
-      try {
-        (void)rope::sim::lidarPreset(preset);
-      } catch (const std::exception& e) {
-        throw InputError("", "--preset", preset, e.what());
-      }
-
-      std::vector<Run> runs;
-      Progress progress("rope_bench_fly speed", static_cast<double>(resolutions.size()) * repeats);
-      double done = 0.0;
-      int flown_repeats = 0;
-      for (int k = 1; k <= repeats && !overBudget(); ++k) {
-        ++flown_repeats;
-        // Resolutions interleaved per repeat, so that machine load affects them alike.
-        for (const double res : resolutions) {
-          Scenario s = loaded.scenario;
-          s.map.resolution_m = res;
-          s.lidar.preset = preset;
-          Run r;
-          r.mode = "speed";
-          r.seed = s.planner.seed;
-          r.repeat = k;
-          std::ostringstream dir;
-          dir << speed_world << "_res" << res << "_rep" << k;
-          r = flyOnce(settings, s, loaded.world, speed_world, r,
-                      (fs::path(settings.out_dir) / dir.str()).string(), progress, done);
-          r.rss_mb = trimmedResidentMiB();
-          runs.push_back(r);
-          if (csv_file) writeCsvLine(csv_file->stream(), r, settings);
-          done += 1.0;
-          progress.update(done);
-        }
-      }
-      progress.finish();
-      if (flown_repeats < repeats) {
-        std::cout << "budget of " << budget_s << " s reached: " << flown_repeats << " of "
-                  << repeats << " repeats flown\n";
-      }
-      if (csv_file) csv_file->commit();
-      printSpeedTable(runs, resolutions, speed_world, std::cout);
-      std::cout << "outputs and renders in " << settings.out_dir << "\n";
-      return int{kExitOk};
-    }
-
-    const auto worlds = splitList(worlds_text);
-    if (worlds.empty()) throw InputError("", "--worlds", worlds_text, "is empty");
-    std::vector<LoadedScenario> loaded;
-    std::vector<std::optional<double>> best;
-    std::vector<std::string> best_source;
-    for (const auto& w : worlds) {
-      loaded.push_back(loadScenarioWithWorld(yamlOf(w)));
-      const fs::path file = fs::path(settings.best_dir) / (w + ".json");
-      best.push_back(readBestKnown(file));
-      best_source.push_back(best.back() ? file.string() + " (cost_m)" : "none (" + file.string() + " missing)");
-    }
-    std::vector<Run> runs;
-    Progress progress("rope_bench_fly seeds",
-                      static_cast<double>(worlds.size() * (seeds + shard.second - 1) /
-                                          shard.second));
-    double done = 0.0;
-    // Worlds interleaved per seed, so that a budget cut leaves every world the same seeds.
-    std::size_t flown_seeds = 0;
-    std::size_t shard_seeds = 0;
-    for (std::uint64_t seed = first_seed; seed < first_seed + seeds; ++seed) {
-      shard_seeds += (seed - first_seed) % shard.second == shard.first - 1 ? 1 : 0;
-    }
-    for (std::uint64_t seed = first_seed; seed < first_seed + seeds && !overBudget(); ++seed) {
-      if ((seed - first_seed) % shard.second != shard.first - 1) continue;
-      ++flown_seeds;
-      for (std::size_t w = 0; w < worlds.size(); ++w) {
-        Run r;
-        r.mode = "seeds";
-        r.seed = seed;
-        r = flyOnce(settings, loaded[w].scenario, loaded[w].world, worlds[w], r, "", progress, done);
-        r.rss_mb = trimmedResidentMiB();
-        runs.push_back(r);
-        if (csv_file) writeCsvLine(csv_file->stream(), r, settings);
-        done += 1.0;
-        progress.update(done);
-      }
-    }
-    progress.finish();
-    if (flown_seeds < shard_seeds) {
-      std::cout << "budget of " << budget_s << " s reached: " << flown_seeds << " of "
-                << shard_seeds << " seeds flown\n";
-    }
-    if (csv_file) csv_file->commit();
-    std::string title = "seeds " + std::to_string(first_seed) + ".." +
-                        std::to_string(first_seed + seeds - 1);
-    if (shard.second > 1) {
-      title += ", shard " + std::to_string(shard.first) + "/" + std::to_string(shard.second) +
-               " (" + std::to_string(flown_seeds) + " seeds)";
-    }
-    printSeedsTable(runs, worlds, best, best_source, title, std::cout);
-    return int{kExitOk};
+    if (f.seeds == 0) return speedMode(settings, f, csv_file, budget);
+    return seedsMode(settings, f, shard, csv_file, budget);
   });
 }

@@ -3,6 +3,7 @@
 // metrics.json, path.csv, trajectory.csv, map.bt, cloud.pcd, the renders and report.png in DIR.
 #include "cli_parse.h"
 #include "fly_outputs.h"
+#include "planner_flags.h"
 
 #include "rope/planner/planner_registry.h"
 #include "rope/sim/atomic_file.h"
@@ -24,13 +25,12 @@
 #include <stdexcept>
 #include <string>
 
-int main(int argc, char** argv) {
-  using namespace rope::sim;
-  CLI::App app{
-      "Flies a stope scenario in closed loop: explore from home to mission_end while the lidar "
-      "maps, plan home on the live map, fly home while scanning (replanning when the map blocks "
-      "the path), every step checked against the true mesh. Writes metrics.json, path.csv, "
-      "trajectory.csv, map.bt, cloud.pcd, render_*.png and report.png in --out."};
+namespace {
+
+using namespace rope::sim;
+
+// The command line.
+struct Flags {
   std::string world_path;
   std::string out_dir;
   std::optional<std::uint64_t> seed;
@@ -41,139 +41,157 @@ int main(int argc, char** argv) {
   int threads = 0;
   bool no_render = false;
   double dt_s = 0.05;
-  std::string names;
-  for (const auto& n : rope::planner::plannerNames()) names += (names.empty() ? "" : ", ") + n;
-  app.add_option("--world", world_path, "scenario file (worlds/*.yaml)")->required();
-  app.add_option("--out", out_dir,
+  MeshFlags mesh_flags;
+};
+
+void addFlags(CLI::App& app, Flags& f) {
+  app.add_option("--world", f.world_path, "scenario file (worlds/*.yaml)")->required();
+  app.add_option("--out", f.out_dir,
                  "output directory (the outputs of an earlier run there are replaced, or removed "
                  "when this run fails)")
       ->required();
-  app.add_option("--seed", seed,
+  app.add_option("--seed", f.seed,
                  "seed of the planner and the lidar noise, an integer in [0, 2^64 - 1] (default: "
                  "scenario's)");
-  app.add_option("--planner", planner_name, "one of: " + names)->capture_default_str();
-  app.add_option("--delta", delta_text,
+  app.add_option("--planner", f.planner_name, "one of: " + plannerList())->capture_default_str();
+  app.add_option("--delta", f.delta_text,
                  ranged("RRT-Rope node spacing (default: scenario's)", limits::kDelta_m) +
                      ", or auto: RRT-Rope at a few candidate deltas at every query, the "
                      "shortest path kept (planner/README.md)")
       ->check(numberOrAuto());
-  app.add_option("--time-limit", time_limit_s,
+  app.add_option("--time-limit", f.time_limit_s,
                  ranged("planning deadline per query (default: scenario's)", limits::kTimeLimit_s));
-  app.add_option("--home", home_text,
+  app.add_option("--home", f.home_text,
                  "return to x,y,z instead of the scenario's home (take-off stays at home)");
-  app.add_option("--threads", threads,
+  app.add_option("--threads", f.threads,
                  ranged("lidar and mapping threads, 0 = all cores", limits::kThreads))
       ->capture_default_str();
-  app.add_option("--dt", dt_s, ranged("control step in simulated seconds", limits::kControlDt_s))
+  app.add_option("--dt", f.dt_s, ranged("control step in simulated seconds", limits::kControlDt_s))
       ->capture_default_str();
-  app.add_flag("--no-render", no_render, "skip the renders and report.png");
-  MeshFlags mesh_flags;
-  mesh_flags.add(app);
+  app.add_flag("--no-render", f.no_render, "skip the renders and report.png");
+  f.mesh_flags.add(app);
+}
+
+// The flags that override the scenario (--seed, --delta, --time-limit), and the return goal of
+// --home.
+std::optional<Eigen::Vector3d> applyFlags(CLI::App& app, const Flags& f, LoadedScenario& loaded) {
+  const std::optional<double> delta_m =
+      f.delta_text.empty() ? std::nullopt
+                           : numberOrAutoValue(app, "--delta", f.delta_text, limits::kDelta_m);
+  Scenario& scenario = loaded.scenario;
+  if (f.seed) scenario.planner.seed = *f.seed;
+  if (!f.delta_text.empty()) {  // the flag overrides the scenario's number or auto
+    scenario.planner.delta_auto = !delta_m;
+    scenario.planner.delta_m = delta_m.value_or(PlannerOptions::kAutoFallbackDelta_m);
+  }
+  if (f.time_limit_s) scenario.planner.time_limit_s = *f.time_limit_s;
+  std::optional<Eigen::Vector3d> return_goal;
+  if (!f.home_text.empty()) {
+    return_goal = parseVec3(f.home_text, "--home");
+    checkHomeOverride(loaded.world, scenario, *return_goal);
+  }
+  return return_goal;
+}
+
+// The planner of --planner with the scenario's settings; a usage error names the flag or the
+// scenario field that is wrong.
+std::unique_ptr<rope::planner::Planner> plannerOf(const Flags& f, const Scenario& scenario) {
+  rope::planner::PlannerConfig config{scenario.planner.delta_m, scenario.planner.seed};
+  config.delta_auto = scenario.planner.delta_auto;
+  config.speed_mps = scenario.uav.max_speed_mps;  // the return leg's speed
+  const bool from_flag = !f.delta_text.empty();
+  return makeFlagPlanner(f.planner_name, config, from_flag ? "" : scenario.file,
+                         from_flag ? "--delta" : "planner.delta_m");
+}
+
+// Flies the mission with a progress bar (exploration its first half, the return the second),
+// accumulating every mapped sweep into the cloud.
+FlightReport flyWithProgress(Flight& flight, const std::string& world_path, CloudAccumulator& cloud) {
+  Progress progress("rope_fly " + std::filesystem::path(world_path).stem().string(), 1.0);
+  return flight.run([&](const FlightProgress& p) {
+    const double overall = p.phase == "explore" ? 0.5 * p.fraction
+                           : p.phase == "return" ? 0.5 + 0.5 * p.fraction
+                           : p.phase == "done"   ? 1.0
+                                                 : 0.5;
+    char note[96];
+    std::snprintf(note, sizeof note, "%s, t = %.1f s simulated", p.phase.c_str(), p.sim_time_s);
+    progress.update(overall, note);
+  }, [&](const Sweep& sweep) { cloud.add(sweep); });
+}
+
+// Writes the flight's outputs; when one cannot be written, the flight's metrics.json says so
+// (when it still can) and the error goes on.
+void writeOutputs(const FlyRun& run, bool render_images) {
+  try {
+    writeFlightOutputs(run, render_images);
+  } catch (const std::exception& e) {
+    nlohmann::json metrics = flightMetrics(run);
+    metrics["success"] = false;
+    metrics["failure"] = e.what();
+    metrics["exit_code"] = int{kExitOutput};
+    try {
+      writeFileAtomically((std::filesystem::path(run.out_dir) / "metrics.json").string(),
+                          [&](std::ostream& out) { out << metrics.dump(2) << '\n'; });
+    } catch (const std::exception&) {
+      // metrics.json itself is what failed: the error line is all there is.
+    }
+    throw;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Flies a stope scenario in closed loop: explore from home to mission_end while the lidar "
+      "maps, plan home on the live map, fly home while scanning (replanning when the map blocks "
+      "the path), every step checked against the true mesh. Writes metrics.json, path.csv, "
+      "trajectory.csv, map.bt, cloud.pcd, render_*.png and report.png in --out."};
+  Flags f;
+  addFlags(app, f);
   if (const auto code = parseCommandLine(app, argc, argv, "rope_fly")) return *code;
 
   // A run that fails before its flight ends leaves a metrics.json saying why.
   bool flown = false;
   const auto on_failure = [&](const std::string& message, int code) {
-    if (!flown) writeFailureMetrics(out_dir, world_path, message, code);
+    if (!flown) writeFailureMetrics(f.out_dir, f.world_path, message, code);
   };
 
   return runMain("rope_fly", [&]() {
-    removeFlightOutputs(out_dir);
+    removeFlightOutputs(f.out_dir);
     checkUnsignedFlag(app, "--seed");
-    const std::optional<double> delta_m =
-        delta_text.empty() ? std::nullopt
-                           : numberOrAutoValue(app, "--delta", delta_text, limits::kDelta_m);
-    checkFlag(app, "--time-limit", time_limit_s.value_or(0.0), limits::kTimeLimit_s);
-    checkFlag(app, "--threads", threads, limits::kThreads);
-    checkFlag(app, "--dt", dt_s, limits::kControlDt_s);
+    if (!f.delta_text.empty()) (void)numberOrAutoValue(app, "--delta", f.delta_text, limits::kDelta_m);
+    checkFlag(app, "--time-limit", f.time_limit_s.value_or(0.0), limits::kTimeLimit_s);
+    checkFlag(app, "--threads", f.threads, limits::kThreads);
+    checkFlag(app, "--dt", f.dt_s, limits::kControlDt_s);
     LoadedScenario loaded = [&] {
-      const Activity loading("loading the scenario " + world_path + " and its mesh");
-      return loadScenarioWithWorld(world_path, [&](Scenario& s) { mesh_flags.apply(s); });
+      const Activity loading("loading the scenario " + f.world_path + " and its mesh");
+      return loadScenarioWithWorld(f.world_path, [&](Scenario& s) { f.mesh_flags.apply(s); });
     }();
     printMeshWarnings("rope_fly", loaded);
-    Scenario& scenario = loaded.scenario;
+    const std::optional<Eigen::Vector3d> return_goal = applyFlags(app, f, loaded);
+    const Scenario& scenario = loaded.scenario;
     const MeshWorld& world = loaded.world;
-    if (seed) scenario.planner.seed = *seed;
-    if (!delta_text.empty()) {  // the flag overrides the scenario's number or auto
-      scenario.planner.delta_auto = !delta_m;
-      scenario.planner.delta_m = delta_m.value_or(PlannerOptions::kAutoFallbackDelta_m);
-    }
-    if (time_limit_s) scenario.planner.time_limit_s = *time_limit_s;
-    std::optional<Eigen::Vector3d> return_goal;
-    if (!home_text.empty()) {
-      return_goal = parseVec3(home_text, "--home");
-      checkHomeOverride(world, scenario, *return_goal);
-    }
-    std::unique_ptr<rope::planner::Planner> planner;
-    try {
-      rope::planner::PlannerConfig config{scenario.planner.delta_m, scenario.planner.seed};
-      config.delta_auto = scenario.planner.delta_auto;
-      config.speed_mps = scenario.uav.max_speed_mps;  // the return leg's speed
-      planner = rope::planner::makePlanner(planner_name, config);
-    } catch (const std::invalid_argument&) {
-      const auto known = rope::planner::plannerNames();
-      if (std::find(known.begin(), known.end(), planner_name) == known.end()) {
-        throw InputError("", "--planner", planner_name, "unknown planner (known: " + names + ")");
-      }
-      if (!scenario.planner.delta_auto) throw;
-      // A known planner that cannot choose its delta.
-      const bool from_flag = !delta_text.empty();
-      throw InputError(from_flag ? "" : scenario.file, from_flag ? "--delta" : "planner.delta_m",
-                       "auto",
-                       "auto needs --planner rrt-rope, rrt-rope-paper, rrt-rope-informed or "
-                       "rrt-rope-eps, not " + planner_name);
-    }
-    createOutputDir(out_dir);
+    const std::unique_ptr<rope::planner::Planner> planner = plannerOf(f, scenario);
+    createOutputDir(f.out_dir);
 
     FlightOptions options;
     options.seed = scenario.planner.seed;
     options.plan_time_limit_s = scenario.planner.time_limit_s;
-    options.control_dt_s = dt_s;
-    options.threads = threads;
+    options.control_dt_s = f.dt_s;
+    options.threads = f.threads;
     options.return_goal = return_goal;
     Flight flight(scenario, world, *planner, options);
-
-    FlightReport report;
     CloudAccumulator cloud(scenario.map.resolution_m);
-    {
-      Progress progress("rope_fly " + std::filesystem::path(world_path).stem().string(), 1.0);
-      std::string phase;
-      report = flight.run([&](const FlightProgress& p) {
-        // Exploration is the first half of the bar, the return the second.
-        const double overall = p.phase == "explore" ? 0.5 * p.fraction
-                               : p.phase == "return" ? 0.5 + 0.5 * p.fraction
-                               : p.phase == "done"   ? 1.0
-                                                     : 0.5;
-        char note[96];
-        std::snprintf(note, sizeof note, "%s, t = %.1f s simulated", p.phase.c_str(), p.sim_time_s);
-        progress.update(overall, note);
-      }, [&](const Sweep& sweep) { cloud.add(sweep); });
-    }
+    const FlightReport report = flyWithProgress(flight, f.world_path, cloud);
 
     const LidarCloud accumulated = cloud.result();
     FlyRun run{scenario, world,  *planner,    flight,
-               report,   accumulated, out_dir, planner_name, world_path};
+               report,   accumulated, f.out_dir, f.planner_name, f.world_path};
     flown = true;  // from here on metrics.json is the flight's own
-    try {
-      writeFlightOutputs(run, !no_render);
-    } catch (const std::exception& e) {
-      // An output could not be written: the flight's metrics.json says so when it still can.
-      nlohmann::json metrics = flightMetrics(run);
-      metrics["success"] = false;
-      metrics["failure"] = e.what();
-      metrics["exit_code"] = int{kExitOutput};
-      try {
-        writeFileAtomically((std::filesystem::path(out_dir) / "metrics.json").string(),
-                            [&](std::ostream& out) { out << metrics.dump(2) << '\n'; });
-      } catch (const std::exception&) {
-        // metrics.json itself is what failed: the error line is all there is.
-      }
-      throw;
-    }
+    writeOutputs(run, !f.no_render);
     printSummary(run, std::cout);
-    if (!report.success) {
-      std::cerr << "rope_fly: error: " << report.failure << '\n';
-    }
+    if (!report.success) std::cerr << "rope_fly: error: " << report.failure << '\n';
     return report.exit_code;
   }, on_failure);
 }

@@ -19,6 +19,52 @@
 #include <filesystem>
 #include <string>
 
+namespace {
+
+using namespace rope::sim;
+
+// map.json's figures of the exploration.
+nlohmann::json mapJson(const Scenario& scenario, const ExplorerOptions& options,
+                       const ExplorationStats& stats, const MapVolumes& volumes,
+                       std::size_t cloud_points, double write_s, int threads) {
+  nlohmann::json j;
+  j["world"] = scenario.file;
+  j["lidar"] = options.lidar.name;
+  j["resolution_m"] = scenario.map.resolution_m;
+  j["occupied_m3"] = volumes.occupied_m3;
+  j["free_m3"] = volumes.free_m3;
+  j["sweeps"] = stats.sweeps;
+  j["rays"] = stats.rays;
+  j["returns"] = stats.returns;
+  j["route_length_m"] = stats.route_length_m;
+  j["sim_time_s"] = stats.sim_time_s;
+  j["wall_time_s"] = stats.wall_time_s;
+  j["scan_wall_s"] = stats.scan_wall_s;
+  j["map_wall_s"] = stats.map_wall_s;
+  j["real_time_factor"] = stats.sim_time_s / stats.wall_time_s;
+  j["write_wall_s"] = write_s;
+  j["cloud_points"] = cloud_points;
+  j["threads"] = threads;
+  return j;
+}
+
+// The audit of the map against the true mesh (auditMap), into map.json.
+void addAudit(nlohmann::json& j, const MapAudit& a) {
+  j["unknown_m3"] = a.unknown_m3;
+  j["cavity_m3"] = a.cavity_m3;
+  j["surface_coverage"] = a.surface_coverage;
+  j["surface_samples"] = a.surface_samples;
+  j["free_in_rock_m3"] = a.free_in_rock_m3;
+  j["free_in_rock_fraction"] = a.free_in_rock_fraction;
+  j["free_outside_region_m3"] = a.free_outside_region_m3;
+  j["free_leaves"] = a.free_leaves;
+  j["free_leaves_crossing_wall"] = a.free_leaves_crossing_wall;
+  j["free_leaves_crossing_wall_fraction"] =
+      a.free_leaves > 0 ? static_cast<double>(a.free_leaves_crossing_wall) / a.free_leaves : 0.0;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace rope::sim;
   CLI::App app{"Flies a scenario's exploration route (home -> route -> mission_end) at its speed, "
@@ -97,37 +143,10 @@ int main(int argc, char** argv) {
     savePcd(filtered, (dir / "cloud.pcd").string());
     const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-    nlohmann::json j;
-    j["world"] = scenario.file;
-    j["lidar"] = options.lidar.name;
-    j["resolution_m"] = scenario.map.resolution_m;
-    j["occupied_m3"] = volumes.occupied_m3;
-    j["free_m3"] = volumes.free_m3;
-    j["sweeps"] = stats.sweeps;
-    j["rays"] = stats.rays;
-    j["returns"] = stats.returns;
-    j["route_length_m"] = stats.route_length_m;
-    j["sim_time_s"] = stats.sim_time_s;
-    j["wall_time_s"] = stats.wall_time_s;
-    j["scan_wall_s"] = stats.scan_wall_s;
-    j["map_wall_s"] = stats.map_wall_s;
-    j["real_time_factor"] = stats.sim_time_s / stats.wall_time_s;
-    j["write_wall_s"] = write_s;
-    j["cloud_points"] = filtered.size();
-    j["threads"] = threads;
+    nlohmann::json j =
+        mapJson(scenario, options, stats, volumes, filtered.size(), write_s, threads);
     if (audit) {
-      const MapAudit a = auditMap(explorer.mapper().tree(), loaded.world, samples, 1);
-      j["unknown_m3"] = a.unknown_m3;
-      j["cavity_m3"] = a.cavity_m3;
-      j["surface_coverage"] = a.surface_coverage;
-      j["surface_samples"] = a.surface_samples;
-      j["free_in_rock_m3"] = a.free_in_rock_m3;
-      j["free_in_rock_fraction"] = a.free_in_rock_fraction;
-      j["free_outside_region_m3"] = a.free_outside_region_m3;
-      j["free_leaves"] = a.free_leaves;
-      j["free_leaves_crossing_wall"] = a.free_leaves_crossing_wall;
-      j["free_leaves_crossing_wall_fraction"] =
-          a.free_leaves > 0 ? static_cast<double>(a.free_leaves_crossing_wall) / a.free_leaves : 0.0;
+      addAudit(j, auditMap(explorer.mapper().tree(), loaded.world, samples, 1));
     } else {
       j["unknown_m3"] = nullptr;
       j["surface_coverage"] = nullptr;

@@ -338,14 +338,8 @@ void writeFig9(const std::string& path, const std::string& world, const std::vec
 }
 #endif
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  using namespace rope::sim;
-  CLI::App app{
-      "Benchmarks RRT-Rope (several delta) against OMPL peers on the same PlanningMap checker, "
-      "for the return flight mission_end -> home of each world. Maps are read from "
-      "MAP_DIR/<world>/map.bt; a missing map is built by running rope_map (next to this binary)."};
+// The command line.
+struct Settings {
   std::string worlds_text = "env1,env2,env3";
   std::string worlds_dir = std::string(ROPE_SOURCE_DIR) + "/worlds";
   std::string map_dir = std::string(ROPE_SOURCE_DIR) + "/worlds/maps";
@@ -353,6 +347,7 @@ int main(int argc, char** argv) {
   std::size_t seeds = 50;
   std::string deltas_text = "0.3,0.6,1.0";
   std::string rope_variants_text;
+  std::string departures_text;
   std::string peers_text =
       "ompl-rrtconnect-simplifymax,ompl-rrtconnect-shortcut,ompl-rrtconnect-rope,"
       "ompl-informedrrtstar,ompl-bitstar";
@@ -369,403 +364,481 @@ int main(int argc, char** argv) {
   double long_budget_s = 30.0;
   bool growth = false;
   std::string growth_text = "stope-depth-30,stope-depth-60,stope-depth-120,stope-depth-200";
-  app.add_option("--worlds", worlds_text, "comma-separated world names")->capture_default_str();
-  app.add_option("--worlds-dir", worlds_dir, "directory of the scenario files")->capture_default_str();
-  app.add_option("--map-dir", map_dir, "directory of the maps, MAP_DIR/<world>/map.bt")->capture_default_str();
-  app.add_option("--best-known-dir", best_dir, "directory of <world>.json best-known costs")->capture_default_str();
-  app.add_option("--seeds", seeds, "seeds per method and world (1..N)")->capture_default_str();
-  app.add_option("--deltas", deltas_text, "RRT-Rope delta values, metres")->capture_default_str();
-  app.add_option("--rope-variants", rope_variants_text,
+
+  [[nodiscard]] std::vector<std::string> worldNames() const {
+    return splitList(growth ? growth_text : worlds_text);
+  }
+};
+
+void addFlags(CLI::App& app, Settings& s) {
+  app.add_option("--worlds", s.worlds_text, "comma-separated world names")->capture_default_str();
+  app.add_option("--worlds-dir", s.worlds_dir, "directory of the scenario files")->capture_default_str();
+  app.add_option("--map-dir", s.map_dir, "directory of the maps, MAP_DIR/<world>/map.bt")->capture_default_str();
+  app.add_option("--best-known-dir", s.best_dir, "directory of <world>.json best-known costs")->capture_default_str();
+  app.add_option("--seeds", s.seeds, "seeds per method and world (1..N)")->capture_default_str();
+  app.add_option("--deltas", s.deltas_text, "RRT-Rope delta values, metres")->capture_default_str();
+  app.add_option("--rope-variants", s.rope_variants_text,
                  "more RRT-Rope settings at the first delta: R (that many restarts, "
                  "RrtRopeOptions::restarts), R+taut (and taut corners), R+informed (and the "
                  "paper's Sec. VI informed continuation) or R+taut+informed, comma-separated")
       ->capture_default_str();
-  std::string departures_text;
-  app.add_option("--rope-departures", departures_text,
+  app.add_option("--rope-departures", s.departures_text,
                  "RRT-Rope at the first delta with one departure from the paper toggled: "
                  "restart, no-gain, no-refine, no-shift (the default with it off) or "
                  "paper+continue, paper+gain, paper+refine, paper+shift (the paper-exact preset "
                  "with it on), comma-separated")
       ->capture_default_str();
-  app.add_option("--peers", peers_text, "other planners (see rope_plan --help); empty for none")->capture_default_str();
-  app.add_option("--time-limit", time_limit_s, "deadline of each non-anytime run, seconds")->capture_default_str();
-  app.add_option("--anytime-budget", anytime_budget_s, "budget of InformedRRT* and BIT*, seconds")->capture_default_str();
-  app.add_option("--csv", csv_path, "write one line per run here");
-  app.add_option("--anytime-csv", anytime_csv_path,
+  app.add_option("--peers", s.peers_text, "other planners (see rope_plan --help); empty for none")->capture_default_str();
+  app.add_option("--time-limit", s.time_limit_s, "deadline of each non-anytime run, seconds")->capture_default_str();
+  app.add_option("--anytime-budget", s.anytime_budget_s, "budget of InformedRRT* and BIT*, seconds")->capture_default_str();
+  app.add_option("--csv", s.csv_path, "write one line per run here");
+  app.add_option("--anytime-csv", s.anytime_csv_path,
                  "write the best cost over time here: world,method,seed,t_s,cost_m, one line per "
                  "improvement (RRT-Rope with restarts)");
-  app.add_option("--ompl-log", ompl_log_path,
+  app.add_option("--ompl-log", s.ompl_log_path,
                  "write the runs in OMPL's benchmark log format here (ompl_benchmark_statistics.py "
                  "makes Planner Arena's database of it), stamped with the commit, host, CPU, date "
                  "and command; with several worlds, one file per world: FILE with .<world> before "
                  "its extension");
-  app.add_option("--fig9", fig9_path,
+  app.add_option("--fig9", s.fig9_path,
                  "draw the paper's Fig. 9 (processing time, path cost, and cost against time over "
                  "delta, moving average with the standard deviation shaded) from the plain "
                  "RRT-Rope runs, as PNG; with several worlds, FILE with .<world> before its "
                  "extension");
-  app.add_option("--fig9-window", fig9_window,
+  app.add_option("--fig9-window", s.fig9_window,
                  "runs in each moving average of --fig9, ordered by delta (0: 3 x --seeds)")
       ->capture_default_str();
-  app.add_option("--delta-sweep", delta_sweep_text,
+  app.add_option("--delta-sweep", s.delta_sweep_text,
                  "FROM:TO:N, N evenly spaced RRT-Rope delta values from FROM to TO metres "
                  "(instead of --deltas), e.g. 0.05:2.05:41 as in the paper");
-  app.add_flag("--update-best-known", update_best,
+  app.add_flag("--update-best-known", s.update_best,
                "lower BEST_KNOWN_DIR/<world>.json to the best cost of this run");
-  app.add_option("--long-runs", long_runs, "extra InformedRRT* runs per world for the best-known")->capture_default_str();
-  app.add_option("--long-budget", long_budget_s, "budget of each extra InformedRRT* run, seconds")->capture_default_str();
-  app.add_flag("--growth", growth, "growth mode: RRT-Rope over the depth worlds, fitted exponents");
-  app.add_option("--growth-worlds", growth_text, "worlds of the growth mode")->capture_default_str();
+  app.add_option("--long-runs", s.long_runs, "extra InformedRRT* runs per world for the best-known")->capture_default_str();
+  app.add_option("--long-budget", s.long_budget_s, "budget of each extra InformedRRT* run, seconds")->capture_default_str();
+  app.add_flag("--growth", s.growth, "growth mode: RRT-Rope over the depth worlds, fitted exponents");
+  app.add_option("--growth-worlds", s.growth_text, "worlds of the growth mode")->capture_default_str();
+}
+
+// The ranges of the numeric flags.
+void checkSettings(CLI::App& app, const Settings& s) {
+  using namespace rope::sim;
+  checkUnsignedFlag(app, "--seeds", 1'000'000);
+  checkUnsignedFlag(app, "--fig9-window", 1'000'000);
+  checkUnsignedFlag(app, "--long-runs", 1'000'000);
+  if (s.seeds == 0) throw InputError("", "--seeds", "0", "must be at least 1");
+  checkFlag(app, "--time-limit", s.time_limit_s, limits::kTimeLimit_s);
+  checkFlag(app, "--anytime-budget", s.anytime_budget_s, limits::kTimeLimit_s);
+  checkFlag(app, "--long-budget", s.long_budget_s, limits::kTimeLimit_s);
+}
+
+// --deltas, or the FROM:TO:N of --delta-sweep in its place.
+std::vector<double> parseDeltas(const Settings& s) {
+  using namespace rope::sim;
+  std::vector<double> deltas;
+  for (const auto& d : splitList(s.deltas_text)) {
+    char* end = nullptr;
+    const double v = std::strtod(d.c_str(), &end);
+    if (end == d.c_str() || *end != '\0') throw InputError("", "--deltas", d, "expected numbers");
+    checkRange(limits::kDelta_m, v, d, "", "--deltas");
+    deltas.push_back(v);
+  }
+  const std::string& sweep = s.delta_sweep_text;
+  if (sweep.empty()) return deltas;
+  const auto colon1 = sweep.find(':');
+  const auto colon2 = colon1 == std::string::npos ? colon1 : sweep.find(':', colon1 + 1);
+  if (colon2 == std::string::npos) throw InputError("", "--delta-sweep", sweep, "expected FROM:TO:N");
+  const std::string a = sweep.substr(0, colon1);
+  const std::string b = sweep.substr(colon1 + 1, colon2 - colon1 - 1);
+  const std::string c = sweep.substr(colon2 + 1);
+  char* end = nullptr;
+  const double from = std::strtod(a.c_str(), &end);
+  if (a.empty() || *end != '\0') throw InputError("", "--delta-sweep", sweep, "FROM is not a number");
+  const double to = std::strtod(b.c_str(), &end);
+  if (b.empty() || *end != '\0') throw InputError("", "--delta-sweep", sweep, "TO is not a number");
+  const unsigned long n = std::strtoul(c.c_str(), &end, 10);
+  if (c.empty() || *end != '\0' || n < 2 || n > 10'000) {
+    throw InputError("", "--delta-sweep", sweep, "N must be an integer in [2, 10000]");
+  }
+  checkRange(limits::kDelta_m, from, a, "", "--delta-sweep");
+  checkRange(limits::kDelta_m, to, b, "", "--delta-sweep");
+  if (!(from < to)) throw InputError("", "--delta-sweep", sweep, "FROM must be below TO");
+  deltas.clear();
+  for (unsigned long k = 0; k < n; ++k) {
+    // Rounded to 1e-6 m so that the labels read as typed (0.1, not 0.10000000000000001).
+    const double d = from + (to - from) * static_cast<double>(k) / static_cast<double>(n - 1);
+    deltas.push_back(std::round(d * 1e6) / 1e6);
+  }
+  return deltas;
+}
+
+// The methods of the run, in table order: RRT-Rope at each delta, its variants and departures
+// at the first delta, then the peers.
+std::vector<Method> buildMethods(const Settings& s, const std::vector<double>& deltas) {
+  std::vector<Method> methods;
+  for (const double d : deltas) {
+    std::ostringstream label;
+    label << "rrt-rope d=" << d;
+    methods.push_back({label.str(), "rrt-rope", d, false});
+  }
+  // More RRT-Rope settings at the first delta: "R" restarts (escape from local minima),
+  // "R+taut" restarts and taut corners on the kept path; "0+taut" taut corners alone.
+  for (const auto& v : splitList(s.rope_variants_text)) {
+    if (deltas.empty()) break;
+    std::string r = v;
+    auto suffix = [&r](const std::string& tail) {
+      if (r.size() <= tail.size() || r.compare(r.size() - tail.size(), tail.size(), tail) != 0) {
+        return false;
+      }
+      r.resize(r.size() - tail.size());
+      return true;
+    };
+    const bool informed = suffix("+informed");
+    const bool taut = suffix("+taut");
+    char* end = nullptr;
+    const unsigned long n = std::strtoul(r.c_str(), &end, 10);
+    if (r.empty() || end == r.c_str() || *end != '\0' || n > 1000) {
+      throw InputError("", "--rope-variants", v,
+                       "expected R, R+taut, R+informed or R+taut+informed with R in [0, 1000]");
+    }
+    std::ostringstream label;
+    label << "rrt-rope d=" << deltas.front() << " r=" << n << (taut ? " taut" : "")
+          << (informed ? " informed" : "");
+    Method m{label.str(), "rrt-rope", deltas.front(), false, static_cast<std::uint32_t>(n), taut};
+    m.informed = informed;
+    methods.push_back(m);
+  }
+  for (const auto& v : splitList(s.departures_text)) {
+    if (deltas.empty()) break;
+    const auto& tokens = departureTokens();
+    if (std::find(tokens.begin(), tokens.end(), v) == tokens.end()) {
+      throw InputError("", "--rope-departures", v,
+                       "expected restart, no-gain, no-refine, no-shift, paper+continue, "
+                       "paper+gain, paper+refine or paper+shift");
+    }
+    std::ostringstream label;
+    label << "rrt-rope d=" << deltas.front() << " " << v;
+    Method m{label.str(), "rrt-rope", deltas.front(), false};
+    m.departure = v;
+    methods.push_back(m);
+  }
+  std::vector<std::string> peers = splitList(s.peers_text);
+  if (s.growth) peers.clear();
+  const auto known = rope::planner::plannerNames();
+  for (const auto& p : peers) {
+    if (std::find(known.begin(), known.end(), p) == known.end()) {
+      throw InputError("", "--peers", p, "unknown planner");
+    }
+    methods.push_back({p, p, 0.6, rope::planner::isAnytimePlanner(p)});
+  }
+  return methods;
+}
+
+// The output files, opened before the runs (an earlier run's go first: a run that fails leaves
+// none) and committed after them, each whole or not at all.
+struct Outputs {
+  std::optional<rope::sim::AtomicFile> csv;
+  std::optional<rope::sim::AtomicFile> anytime;
+  std::map<std::string, std::unique_ptr<rope::sim::AtomicFile>> ompl;  // per world
+
+  explicit Outputs(const Settings& s) {
+    using rope::sim::removeStaleOutputs;
+    if (!s.csv_path.empty()) {
+      removeStaleOutputs(fs::path(s.csv_path).parent_path(), {fs::path(s.csv_path).filename().c_str()});
+    }
+    if (!s.anytime_csv_path.empty()) {
+      removeStaleOutputs(fs::path(s.anytime_csv_path).parent_path(),
+                         {fs::path(s.anytime_csv_path).filename().c_str()});
+    }
+    const auto names = s.worldNames();
+    if (!s.ompl_log_path.empty()) {
+      for (const auto& name : names) {
+        const fs::path p = omplLogPath(s.ompl_log_path, name, names.size());
+        removeStaleOutputs(p.parent_path(), {p.filename().c_str()});
+      }
+      for (const auto& name : names) {
+        ompl[name] = std::make_unique<rope::sim::AtomicFile>(
+            omplLogPath(s.ompl_log_path, name, names.size()));
+      }
+    }
+    if (!s.fig9_path.empty()) {
+#ifndef ROPE_HAVE_CHARTS
+      throw InputError("", "--fig9", s.fig9_path, "this build has no charts (ROPE_BUILD_CHARTS=OFF)");
+#endif
+      for (const auto& name : names) {
+        const fs::path p = omplLogPath(s.fig9_path, name, names.size());
+        removeStaleOutputs(p.parent_path(), {p.filename().c_str()});
+      }
+    }
+  }
+
+  // The headers of the CSVs; after the flags are checked, so that a usage error writes none.
+  void open(const Settings& s) {
+    if (!s.csv_path.empty()) {
+      csv.emplace(s.csv_path);
+      csv->stream() << "world,method,planner,delta_m,seed,status,cost_m,cost_found_m,find_s,"
+                       "shorten_s,total_s,segment_checks,shorten_segment_checks,point_checks,"
+                       "samples,waypoints_found,waypoints,nodes_a_found,nodes_b_found,nodes_a,"
+                       "nodes_b,shortcuts,passes\n"
+                    << std::setprecision(10);
+    }
+    if (!s.anytime_csv_path.empty()) {
+      anytime.emplace(s.anytime_csv_path);
+      anytime->stream() << "world,method,seed,t_s,cost_m\n" << std::setprecision(10);
+    }
+  }
+
+  void write(const Run& r, const Method& m) {
+    const auto& st = r.stats;
+    if (csv) {
+      csv->stream() << r.world << "," << m.label << "," << m.planner << "," << m.delta_m << ","
+                    << r.seed << "," << rope::planner::toString(r.status) << "," << st.cost_m
+                    << "," << st.cost_found_m << "," << st.find_s << "," << st.shorten_s << ","
+                    << st.find_s + st.shorten_s << "," << st.segment_checks << ","
+                    << st.shorten_segment_checks << "," << st.point_checks << "," << st.samples
+                    << "," << st.waypoints_found << "," << st.waypoints << ","
+                    << st.nodes_a_found << "," << st.nodes_b_found << "," << st.nodes_a << ","
+                    << st.nodes_b << "," << st.shortcuts << "," << st.shorten_passes << "\n";
+    }
+    if (anytime && r.status == PlannerStatus::kExact) {
+      for (const auto& p : st.cost_over_time) {
+        anytime->stream() << r.world << "," << m.label << "," << r.seed << "," << p.t_s << ","
+                          << p.cost_m << "\n";
+      }
+    }
+  }
+
+  void commit() {
+    if (csv) csv->commit();
+    if (anytime) anytime->commit();
+    for (auto& [name, file] : ompl) file->commit();
+  }
+};
+
+// What the runs found, per world.
+struct Results {
+  std::vector<Run> runs;
+  std::map<std::string, double> best_cost;
+  std::map<std::string, std::string> best_how;
+  std::map<std::string, double> prior_best;
+  std::map<std::string, Vec3> start;
+  std::map<std::string, Vec3> goal;
+  std::map<std::string, std::string> map_hash;
+  std::map<std::string, double> seconds;  // wall time of each world's runs
+
+  void offer(const std::string& world, const rope::planner::PlanResult& r, const std::string& how) {
+    if (r.status == PlannerStatus::kExact && r.stats.cost_m < best_cost[world]) {
+      best_cost[world] = r.stats.cost_m;
+      best_how[world] = how;
+    }
+  }
+};
+
+// Every method and seed on every world, then the long InformedRRT* runs of the best-known.
+Results runWorlds(const Settings& s, const std::vector<Method>& methods,
+                  const std::vector<std::string>& world_names, Outputs& out) {
+  const fs::path bin_dir = fs::canonical("/proc/self/exe").parent_path();
+  Results res;
+  const double total_runs =
+      static_cast<double>(world_names.size() * (s.seeds * methods.size() + s.long_runs));
+  rope::sim::Progress progress("rope_bench_planner", total_runs);
+  double done = 0;
+  for (const auto& name : world_names) {
+    const auto world0 = std::chrono::steady_clock::now();
+    const rope::sim::BenchWorld w =
+        rope::sim::loadBenchWorld(name, s.worlds_dir, s.map_dir, bin_dir / "rope_map", std::cout);
+    res.start[name] = w.start;
+    res.goal[name] = w.goal;
+    res.map_hash[name] = w.map_hash;
+    if (auto b = readBestKnown(fs::path(s.best_dir) / (name + ".json"), w.map_hash)) {
+      res.prior_best[name] = *b;
+    }
+    res.best_cost[name] = std::numeric_limits<double>::infinity();
+    // The sub-millisecond methods first, interleaved per seed so that machine load affects
+    // all of them alike; then the anytime ones. An anytime run in between changes what the next
+    // runs find in the caches and the heap: with 0.2 s InformedRRT* runs interleaved on env2,
+    // RRT-Rope's search took 3.5x as long and simplifyMax 1.3x.
+    for (const bool anytime_group : {false, true}) {
+      for (std::uint64_t seed = 1; seed <= s.seeds; ++seed) {
+        for (const auto& m : methods) {
+          if (m.anytime != anytime_group) continue;
+          const auto r = runOne(w, m, seed, s.time_limit_s, s.anytime_budget_s);
+          res.runs.push_back({name, m.label, seed, r.status, r.stats});
+          res.offer(name, r, m.label + " seed " + std::to_string(seed));
+          out.write(res.runs.back(), m);
+          progress.update(++done, name + " " + m.label);
+        }
+      }
+    }
+    for (std::size_t k = 0; k < s.long_runs; ++k) {
+      const Method m{"ompl-informedrrtstar long", "ompl-informedrrtstar", 0.6, true};
+      const auto r = runOne(w, m, 1000 + k, s.time_limit_s, s.long_budget_s);
+      std::ostringstream how;
+      how << "ompl-informedrrtstar " << s.long_budget_s << " s run " << k;
+      res.offer(name, r, how.str());
+      progress.update(++done, name + " long InformedRRT*");
+    }
+    res.seconds[name] =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - world0).count();
+  }
+  progress.finish();
+  return res;
+}
+
+// The medians of one method's exact runs on one world, for the growth fit.
+struct Medians {
+  double cost = 0.0;
+  double total_ms = 0.0;
+  double segment_checks = 0.0;
+};
+
+// One world's table: a line per method (medians and quartiles), then each RRT-Rope setting
+// against RRTConnect + simplifyMax. Returns the first method's medians.
+Medians printWorldTable(const std::string& name, const std::vector<Method>& methods,
+                        const Results& res, std::size_t seeds) {
+  double best = res.best_cost.at(name);
+  std::string how = res.best_how.count(name) != 0 ? res.best_how.at(name) : "";
+  if (res.prior_best.count(name) != 0 && res.prior_best.at(name) < best) {
+    best = res.prior_best.at(name);
+    how = "worlds/best_known/" + name + ".json";
+  }
+  std::cout << "\n== " << name << ": best-known cost " << std::setprecision(4) << best << " m ("
+            << how << "), " << seeds << " seeds ==\n";
+  std::cout << std::left << std::setw(30) << "method" << std::right << std::setw(6) << "ok"
+            << std::setw(25) << "cost m [q1,q3]" << std::setw(20) << "above best % [q3]"
+            << std::setw(12) << "find ms" << std::setw(12) << "short ms" << std::setw(30)
+            << "total ms [q1,q3]" << std::setw(11) << "seg chk" << std::setw(11) << "pt chk"
+            << "\n";
+  std::map<std::string, double> median_total, median_above;
+  Medians first;
+  for (const auto& m : methods) {
+    std::vector<double> cost, above, find, shorten, total, seg, pt;
+    std::size_t ok = 0;
+    for (const auto& r : res.runs) {
+      if (r.world != name || r.method != m.label) continue;
+      if (r.status != PlannerStatus::kExact) continue;
+      ++ok;
+      cost.push_back(r.stats.cost_m);
+      above.push_back(100.0 * (r.stats.cost_m / best - 1.0));
+      find.push_back(1e3 * r.stats.find_s);
+      shorten.push_back(1e3 * r.stats.shorten_s);
+      total.push_back(1e3 * (r.stats.find_s + r.stats.shorten_s));
+      seg.push_back(static_cast<double>(r.stats.segment_checks));
+      pt.push_back(static_cast<double>(r.stats.point_checks));
+    }
+    std::ostringstream c, a, t;
+    c << std::fixed << std::setprecision(3) << quantile(cost, 0.5) << " [" << quantile(cost, 0.25)
+      << "," << quantile(cost, 0.75) << "]";
+    a << std::fixed << std::setprecision(3) << quantile(above, 0.5) << " [" << quantile(above, 0.75) << "]";
+    t << std::fixed << std::setprecision(3) << quantile(total, 0.5) << " [" << quantile(total, 0.25)
+      << "," << quantile(total, 0.75) << "]";
+    std::cout << std::left << std::setw(30) << m.label << std::right << std::setw(3) << ok << "/"
+              << std::left << std::setw(3) << seeds << std::right << std::setw(25) << c.str() << std::setw(20) << a.str()
+              << std::setw(12) << std::setprecision(3) << quantile(find, 0.5) << std::setw(12)
+              << quantile(shorten, 0.5) << std::setw(30) << t.str() << std::setw(11)
+              << std::setprecision(0) << quantile(seg, 0.5) << std::setw(11) << quantile(pt, 0.5)
+              << "\n";
+    median_total[m.label] = quantile(total, 0.5);
+    median_above[m.label] = quantile(above, 0.5);
+    if (&m == &methods.front()) {
+      first = {quantile(cost, 0.5), quantile(total, 0.5), quantile(seg, 0.5)};
+    }
+  }
+  // The side-by-side figures: each RRT-Rope setting against RRTConnect + simplifyMax.
+  const std::string peer = "ompl-rrtconnect-simplifymax";
+  if (median_total.count(peer) != 0) {
+    for (const auto& m : methods) {
+      if (m.planner != "rrt-rope") continue;
+      std::cout << std::setprecision(3) << m.label << ": median cost " << median_above[m.label]
+                << "% above the best-known, median total time "
+                << median_total[m.label] / median_total[peer] << "x that of " << peer << "\n";
+    }
+  }
+  return first;
+}
+
+// Lowers BEST_KNOWN_DIR/<world>.json to this run's best when it is lower (or there is none).
+void updateBestKnown(const std::string& name, const Settings& s, const Results& res) {
+  const double cost = res.best_cost.at(name);
+  if (!std::isfinite(cost) || (res.prior_best.count(name) != 0 && cost >= res.prior_best.at(name))) {
+    return;
+  }
+  // The map as the source tree names it, when it lies in the source tree.
+  const fs::path map_file = fs::absolute(fs::path(s.map_dir) / name / "map.bt");
+  const fs::path rel = map_file.lexically_relative(fs::absolute(ROPE_SOURCE_DIR));
+  const std::string map_name = !rel.empty() && *rel.begin() != ".." ? rel.string() : map_file.string();
+  nlohmann::json j;
+  j["world"] = name;
+  j["cost_m"] = cost;
+  std::ostringstream how;
+  how << "minimum over all methods of one rope_bench_planner run (" << s.seeds << " seeds; plus "
+      << s.long_runs << " InformedRRT* runs of " << s.long_budget_s << " s; map " << map_name
+      << ", PlanningMap with the scenario's radius + margin); best: " << res.best_how.at(name);
+  j["how"] = how.str();
+  const Vec3& start = res.start.at(name);
+  const Vec3& goal = res.goal.at(name);
+  j["start"] = {start.x(), start.y(), start.z()};
+  j["goal"] = {goal.x(), goal.y(), goal.z()};
+  j["query"] = "mission_end -> home";
+  j["map"] = map_name;
+  j["map_fnv1a64"] = res.map_hash.at(name);
+  fs::create_directories(s.best_dir);
+  const std::string file = (fs::path(s.best_dir) / (name + ".json")).string();
+  rope::sim::writeFileAtomically(file, [&](std::ostream& out) { out << j.dump(2) << "\n"; });
+  std::cout << "best-known updated: " << file << "\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace rope::sim;
+  CLI::App app{
+      "Benchmarks RRT-Rope (several delta) against OMPL peers on the same PlanningMap checker, "
+      "for the return flight mission_end -> home of each world. Maps are read from "
+      "MAP_DIR/<world>/map.bt; a missing map is built by running rope_map (next to this binary)."};
+  Settings s;
+  addFlags(app, s);
   if (const auto code = parseCommandLine(app, argc, argv, "rope_bench_planner")) return *code;
 
   return runMain("rope_bench_planner", [&]() {
-    // An earlier run's CSV goes first: a run that fails leaves none.
-    if (!csv_path.empty()) {
-      removeStaleOutputs(fs::path(csv_path).parent_path(), {fs::path(csv_path).filename().c_str()});
-    }
-    if (!anytime_csv_path.empty()) {
-      removeStaleOutputs(fs::path(anytime_csv_path).parent_path(),
-                         {fs::path(anytime_csv_path).filename().c_str()});
-    }
-    // The OMPL logs likewise, one per world.
-    const rope::sim::RunStamp stamp =
-        rope::sim::RunStamp::now(rope::buildCommit(), std::vector<std::string>(argv, argv + argc));
-    std::map<std::string, std::unique_ptr<AtomicFile>> ompl_files;
-    if (!ompl_log_path.empty()) {
-      const auto names = splitList(growth ? growth_text : worlds_text);
-      for (const auto& name : names) {
-        const fs::path p = omplLogPath(ompl_log_path, name, names.size());
-        removeStaleOutputs(p.parent_path(), {p.filename().c_str()});
-      }
-      for (const auto& name : names) {
-        ompl_files[name] =
-            std::make_unique<AtomicFile>(omplLogPath(ompl_log_path, name, names.size()));
-      }
-    }
-    if (!fig9_path.empty()) {
-#ifndef ROPE_HAVE_CHARTS
-      throw InputError("", "--fig9", fig9_path, "this build has no charts (ROPE_BUILD_CHARTS=OFF)");
-#endif
-      const auto names = splitList(growth ? growth_text : worlds_text);
-      for (const auto& name : names) {
-        const fs::path p = omplLogPath(fig9_path, name, names.size());
-        removeStaleOutputs(p.parent_path(), {p.filename().c_str()});
-      }
-    }
-    checkUnsignedFlag(app, "--seeds", 1'000'000);
-    checkUnsignedFlag(app, "--fig9-window", 1'000'000);
-    checkUnsignedFlag(app, "--long-runs", 1'000'000);
-    if (seeds == 0) throw InputError("", "--seeds", "0", "must be at least 1");
-    checkFlag(app, "--time-limit", time_limit_s, limits::kTimeLimit_s);
-    checkFlag(app, "--anytime-budget", anytime_budget_s, limits::kTimeLimit_s);
-    checkFlag(app, "--long-budget", long_budget_s, limits::kTimeLimit_s);
-    std::vector<Method> methods;
-    std::vector<double> deltas;
-    for (const auto& d : splitList(deltas_text)) {
-      char* end = nullptr;
-      const double v = std::strtod(d.c_str(), &end);
-      if (end == d.c_str() || *end != '\0') throw InputError("", "--deltas", d, "expected numbers");
-      checkRange(limits::kDelta_m, v, d, "", "--deltas");
-      deltas.push_back(v);
-    }
-    if (!delta_sweep_text.empty()) {
-      // FROM:TO:N
-      const auto colon1 = delta_sweep_text.find(':');
-      const auto colon2 = colon1 == std::string::npos ? colon1 : delta_sweep_text.find(':', colon1 + 1);
-      if (colon2 == std::string::npos) {
-        throw InputError("", "--delta-sweep", delta_sweep_text, "expected FROM:TO:N");
-      }
-      const std::string a = delta_sweep_text.substr(0, colon1);
-      const std::string b = delta_sweep_text.substr(colon1 + 1, colon2 - colon1 - 1);
-      const std::string c = delta_sweep_text.substr(colon2 + 1);
-      char* end = nullptr;
-      const double from = std::strtod(a.c_str(), &end);
-      if (a.empty() || *end != '\0') throw InputError("", "--delta-sweep", delta_sweep_text, "FROM is not a number");
-      const double to = std::strtod(b.c_str(), &end);
-      if (b.empty() || *end != '\0') throw InputError("", "--delta-sweep", delta_sweep_text, "TO is not a number");
-      const unsigned long n = std::strtoul(c.c_str(), &end, 10);
-      if (c.empty() || *end != '\0' || n < 2 || n > 10'000) {
-        throw InputError("", "--delta-sweep", delta_sweep_text, "N must be an integer in [2, 10000]");
-      }
-      checkRange(limits::kDelta_m, from, a, "", "--delta-sweep");
-      checkRange(limits::kDelta_m, to, b, "", "--delta-sweep");
-      if (!(from < to)) throw InputError("", "--delta-sweep", delta_sweep_text, "FROM must be below TO");
-      deltas.clear();
-      for (unsigned long k = 0; k < n; ++k) {
-        // Rounded to 1e-6 m so that the labels read as typed (0.1, not 0.10000000000000001).
-        const double d = from + (to - from) * static_cast<double>(k) / static_cast<double>(n - 1);
-        deltas.push_back(std::round(d * 1e6) / 1e6);
-      }
-    }
-    std::vector<std::string> peers = splitList(peers_text);
-    if (growth) peers.clear();
-    const auto known = rope::planner::plannerNames();
-    for (const double d : deltas) {
-      std::ostringstream label;
-      label << "rrt-rope d=" << d;
-      methods.push_back({label.str(), "rrt-rope", d, false});
-    }
-    // More RRT-Rope settings at the first delta: "R" restarts (escape from local minima),
-    // "R+taut" restarts and taut corners on the kept path; "0+taut" taut corners alone.
-    for (const auto& v : splitList(rope_variants_text)) {
-      if (deltas.empty()) break;
-      std::string r = v;
-      auto suffix = [&r](const std::string& tail) {
-        if (r.size() <= tail.size() || r.compare(r.size() - tail.size(), tail.size(), tail) != 0) {
-          return false;
-        }
-        r.resize(r.size() - tail.size());
-        return true;
-      };
-      const bool informed = suffix("+informed");
-      const bool taut = suffix("+taut");
-      char* end = nullptr;
-      const unsigned long n = std::strtoul(r.c_str(), &end, 10);
-      if (r.empty() || end == r.c_str() || *end != '\0' || n > 1000) {
-        throw InputError("", "--rope-variants", v,
-                         "expected R, R+taut, R+informed or R+taut+informed with R in [0, 1000]");
-      }
-      std::ostringstream label;
-      label << "rrt-rope d=" << deltas.front() << " r=" << n << (taut ? " taut" : "")
-            << (informed ? " informed" : "");
-      Method m{label.str(), "rrt-rope", deltas.front(), false, static_cast<std::uint32_t>(n), taut};
-      m.informed = informed;
-      methods.push_back(m);
-    }
-    for (const auto& v : splitList(departures_text)) {
-      if (deltas.empty()) break;
-      const auto& tokens = departureTokens();
-      if (std::find(tokens.begin(), tokens.end(), v) == tokens.end()) {
-        throw InputError("", "--rope-departures", v,
-                         "expected restart, no-gain, no-refine, no-shift, paper+continue, "
-                         "paper+gain, paper+refine or paper+shift");
-      }
-      std::ostringstream label;
-      label << "rrt-rope d=" << deltas.front() << " " << v;
-      Method m{label.str(), "rrt-rope", deltas.front(), false};
-      m.departure = v;
-      methods.push_back(m);
-    }
-    for (const auto& p : peers) {
-      if (std::find(known.begin(), known.end(), p) == known.end()) {
-        throw InputError("", "--peers", p, "unknown planner");
-      }
-      const bool anytime = rope::planner::isAnytimePlanner(p);
-      methods.push_back({p, p, 0.6, anytime});
-    }
-    const fs::path bin_dir = fs::canonical("/proc/self/exe").parent_path();
-    const auto world_names = splitList(growth ? growth_text : worlds_text);
-
-    std::optional<AtomicFile> csv_file;
-    if (!csv_path.empty()) csv_file.emplace(csv_path);
-    std::ostream& csv = csv_file ? csv_file->stream() : std::cout;
-    if (csv_file) {
-      csv << "world,method,planner,delta_m,seed,status,cost_m,cost_found_m,find_s,shorten_s,"
-             "total_s,segment_checks,shorten_segment_checks,point_checks,samples,waypoints_found,"
-             "waypoints,nodes_a_found,nodes_b_found,nodes_a,nodes_b,shortcuts,passes\n";
-      csv << std::setprecision(10);
-    }
-
-    std::optional<AtomicFile> anytime_file;
-    if (!anytime_csv_path.empty()) {
-      anytime_file.emplace(anytime_csv_path);
-      anytime_file->stream() << "world,method,seed,t_s,cost_m\n" << std::setprecision(10);
-    }
-
-    std::vector<Run> runs;
-    std::map<std::string, double> best_cost;
-    std::map<std::string, std::string> best_how;
-    std::map<std::string, double> prior_best;
-    std::map<std::string, double> median_cost_growth;
-    std::map<std::string, Vec3> w_start;
-    std::map<std::string, Vec3> w_goal;
-    std::map<std::string, std::string> w_hash;
-    std::map<std::string, double> w_seconds;  // wall time of each world's runs
-    const double total_runs =
-        static_cast<double>(world_names.size() * (seeds * methods.size() + long_runs));
-    Progress progress("rope_bench_planner", total_runs);
-    double done = 0;
-    for (const auto& name : world_names) {
-      const auto world0 = std::chrono::steady_clock::now();
-      const rope::sim::BenchWorld w =
-          rope::sim::loadBenchWorld(name, worlds_dir, map_dir, bin_dir / "rope_map", std::cout);
-      w_start[name] = w.start;
-      w_goal[name] = w.goal;
-      w_hash[name] = w.map_hash;
-      if (auto b = readBestKnown(fs::path(best_dir) / (name + ".json"), w.map_hash)) prior_best[name] = *b;
-      best_cost[name] = std::numeric_limits<double>::infinity();
-      // The sub-millisecond methods first, interleaved per seed so that machine load affects
-      // all of them alike; then the anytime ones. An anytime run in between changes what the next
-      // runs find in the caches and the heap: with 0.2 s InformedRRT* runs interleaved on env2,
-      // RRT-Rope's search took 3.5x as long and simplifyMax 1.3x.
-      for (const bool anytime_group : {false, true}) {
-        for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
-          for (const auto& m : methods) {
-            if (m.anytime != anytime_group) continue;
-            const auto r = runOne(w, m, seed, time_limit_s, anytime_budget_s);
-            runs.push_back({name, m.label, seed, r.status, r.stats});
-            const auto& s = r.stats;
-            if (r.status == PlannerStatus::kExact && s.cost_m < best_cost[name]) {
-              best_cost[name] = s.cost_m;
-              std::ostringstream how;
-              how << m.label << " seed " << seed;
-              best_how[name] = how.str();
-            }
-            if (csv_file) {
-              csv << name << "," << m.label << "," << m.planner << "," << m.delta_m << "," << seed
-                  << "," << rope::planner::toString(r.status) << "," << s.cost_m << ","
-                  << s.cost_found_m << "," << s.find_s << "," << s.shorten_s << ","
-                  << s.find_s + s.shorten_s << "," << s.segment_checks << ","
-                  << s.shorten_segment_checks << "," << s.point_checks << "," << s.samples << ","
-                  << s.waypoints_found << "," << s.waypoints << "," << s.nodes_a_found << ","
-                  << s.nodes_b_found << "," << s.nodes_a << "," << s.nodes_b << "," << s.shortcuts
-                  << "," << s.shorten_passes << "\n";
-            }
-            if (anytime_file && r.status == PlannerStatus::kExact) {
-              for (const auto& p : s.cost_over_time) {
-                anytime_file->stream() << name << "," << m.label << "," << seed << "," << p.t_s
-                                       << "," << p.cost_m << "\n";
-              }
-            }
-            progress.update(++done, name + " " + m.label);
-          }
-        }
-      }
-      for (std::size_t k = 0; k < long_runs; ++k) {
-        const Method m{"ompl-informedrrtstar long", "ompl-informedrrtstar", 0.6, true};
-        const auto r = runOne(w, m, 1000 + k, time_limit_s, long_budget_s);
-        if (r.status == PlannerStatus::kExact && r.stats.cost_m < best_cost[name]) {
-          best_cost[name] = r.stats.cost_m;
-          std::ostringstream how;
-          how << "ompl-informedrrtstar " << long_budget_s << " s run " << k;
-          best_how[name] = how.str();
-        }
-        progress.update(++done, name + " long InformedRRT*");
-      }
-      w_seconds[name] =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - world0).count();
-    }
-    progress.finish();
-    for (auto& [name, file] : ompl_files) {
+    Outputs out(s);
+    const RunStamp stamp = RunStamp::now(rope::buildCommit(), std::vector<std::string>(argv, argv + argc));
+    checkSettings(app, s);
+    const std::vector<Method> methods = buildMethods(s, parseDeltas(s));
+    const auto world_names = s.worldNames();
+    out.open(s);
+    const Results res = runWorlds(s, methods, world_names, out);
+    for (auto& [name, file] : out.ompl) {
       writeOmplBenchmarkLog(file->stream(),
-                            omplLog(name, methods, runs, stamp,
-                                    (fs::path(map_dir) / name / "map.bt").string(), w_hash[name],
-                                    w_start[name], w_goal[name], seeds, time_limit_s,
-                                    anytime_budget_s, w_seconds[name]));
+                            omplLog(name, methods, res.runs, stamp,
+                                    (fs::path(s.map_dir) / name / "map.bt").string(),
+                                    res.map_hash.at(name), res.start.at(name), res.goal.at(name),
+                                    s.seeds, s.time_limit_s, s.anytime_budget_s,
+                                    res.seconds.at(name)));
     }
-
-    // The table.
     std::cout << std::fixed;
+    std::vector<double> len, tot, seg;
     for (const auto& name : world_names) {
-      double best = best_cost[name];
-      std::string how = best_how[name];
-      if (prior_best.count(name) != 0 && prior_best[name] < best) {
-        best = prior_best[name];
-        how = "worlds/best_known/" + name + ".json";
-      }
-      std::cout << "\n== " << name << ": best-known cost " << std::setprecision(4) << best
-                << " m (" << how << "), " << seeds << " seeds ==\n";
-      std::cout << std::left << std::setw(30) << "method" << std::right << std::setw(6) << "ok"
-                << std::setw(25) << "cost m [q1,q3]" << std::setw(20) << "above best % [q3]"
-                << std::setw(12) << "find ms" << std::setw(12) << "short ms" << std::setw(30)
-                << "total ms [q1,q3]" << std::setw(11) << "seg chk" << std::setw(11) << "pt chk"
-                << "\n";
-      std::map<std::string, double> median_total, median_above;
-      for (const auto& m : methods) {
-        std::vector<double> cost, above, find, shorten, total, seg, pt;
-        std::size_t ok = 0;
-        for (const auto& r : runs) {
-          if (r.world != name || r.method != m.label) continue;
-          if (r.status != PlannerStatus::kExact) continue;
-          ++ok;
-          cost.push_back(r.stats.cost_m);
-          above.push_back(100.0 * (r.stats.cost_m / best - 1.0));
-          find.push_back(1e3 * r.stats.find_s);
-          shorten.push_back(1e3 * r.stats.shorten_s);
-          total.push_back(1e3 * (r.stats.find_s + r.stats.shorten_s));
-          seg.push_back(static_cast<double>(r.stats.segment_checks));
-          pt.push_back(static_cast<double>(r.stats.point_checks));
-        }
-        std::ostringstream c, a, t;
-        c << std::fixed << std::setprecision(3) << quantile(cost, 0.5) << " [" << quantile(cost, 0.25)
-          << "," << quantile(cost, 0.75) << "]";
-        a << std::fixed << std::setprecision(3) << quantile(above, 0.5) << " [" << quantile(above, 0.75) << "]";
-        t << std::fixed << std::setprecision(3) << quantile(total, 0.5) << " [" << quantile(total, 0.25)
-          << "," << quantile(total, 0.75) << "]";
-        std::cout << std::left << std::setw(30) << m.label << std::right << std::setw(3) << ok << "/"
-                  << std::left << std::setw(3) << seeds << std::right << std::setw(25) << c.str() << std::setw(20) << a.str()
-                  << std::setw(12) << std::setprecision(3) << quantile(find, 0.5) << std::setw(12)
-                  << quantile(shorten, 0.5) << std::setw(30) << t.str() << std::setw(11)
-                  << std::setprecision(0) << quantile(seg, 0.5) << std::setw(11) << quantile(pt, 0.5)
-                  << "\n";
-        median_total[m.label] = quantile(total, 0.5);
-        median_above[m.label] = quantile(above, 0.5);
-        if (growth && &m == &methods.front()) {
-          median_cost_growth[name + "|cost"] = quantile(cost, 0.5);
-          median_cost_growth[name + "|total"] = quantile(total, 0.5);
-          median_cost_growth[name + "|seg"] = quantile(seg, 0.5);
-        }
-      }
-      // The side-by-side figures: each RRT-Rope setting against RRTConnect + simplifyMax.
-      const std::string peer = "ompl-rrtconnect-simplifymax";
-      if (median_total.count(peer) != 0) {
-        for (const auto& m : methods) {
-          if (m.planner != "rrt-rope") continue;
-          std::cout << std::setprecision(3) << m.label << ": median cost " << median_above[m.label]
-                    << "% above the best-known, median total time "
-                    << median_total[m.label] / median_total[peer] << "x that of " << peer << "\n";
-        }
-      }
-      if (update_best && std::isfinite(best_cost[name]) &&
-          (prior_best.count(name) == 0 || best_cost[name] < prior_best[name])) {
-        // The map as the source tree names it, when it lies in the source tree.
-        const fs::path map_file = fs::absolute(fs::path(map_dir) / name / "map.bt");
-        const fs::path rel = map_file.lexically_relative(fs::absolute(ROPE_SOURCE_DIR));
-        const std::string map_name =
-            !rel.empty() && *rel.begin() != ".." ? rel.string() : map_file.string();
-        nlohmann::json j;
-        j["world"] = name;
-        j["cost_m"] = best_cost[name];
-        std::ostringstream how;
-        how << "minimum over all methods of one rope_bench_planner run (" << seeds
-            << " seeds; plus " << long_runs << " InformedRRT* runs of " << long_budget_s
-            << " s; map " << map_name
-            << ", PlanningMap with the scenario's radius + margin); best: " << best_how[name];
-        j["how"] = how.str();
-        j["start"] = {w_start[name].x(), w_start[name].y(), w_start[name].z()};
-        j["goal"] = {w_goal[name].x(), w_goal[name].y(), w_goal[name].z()};
-        j["query"] = "mission_end -> home";
-        j["map"] = map_name;
-        j["map_fnv1a64"] = w_hash[name];
-        fs::create_directories(best_dir);
-        writeFileAtomically((fs::path(best_dir) / (name + ".json")).string(),
-                            [&](std::ostream& out) { out << j.dump(2) << "\n"; });
-        std::cout << "best-known updated: " << (fs::path(best_dir) / (name + ".json")).string() << "\n";
-      }
+      const Medians first = printWorldTable(name, methods, res, s.seeds);
+      len.push_back(first.cost);
+      tot.push_back(first.total_ms);
+      seg.push_back(first.segment_checks);
+      if (s.update_best) updateBestKnown(name, s, res);
     }
-    if (growth && world_names.size() >= 2) {
-      std::vector<double> len, tot, seg;
-      for (const auto& name : world_names) {
-        len.push_back(median_cost_growth[name + "|cost"]);
-        tot.push_back(median_cost_growth[name + "|total"]);
-        seg.push_back(median_cost_growth[name + "|seg"]);
-      }
+    if (s.growth && world_names.size() >= 2 && !methods.empty()) {
       std::cout << std::setprecision(3) << "\ngrowth (" << methods.front().label
                 << ", medians): total time ~ length^" << logLogSlope(len, tot)
                 << ", segment checks ~ length^" << logLogSlope(len, seg) << "\n";
     }
 #ifdef ROPE_HAVE_CHARTS
-    if (!fig9_path.empty()) {
+    if (!s.fig9_path.empty()) {
       for (const auto& name : world_names) {
-        const std::string p = omplLogPath(fig9_path, name, world_names.size());
-        writeFig9(p, name, methods, runs, seeds, fig9_window, stamp);
+        const std::string p = omplLogPath(s.fig9_path, name, world_names.size());
+        writeFig9(p, name, methods, res.runs, s.seeds, s.fig9_window, stamp);
         std::cout << "Fig. 9 of " << name << ": " << p << "\n";
       }
     }
 #endif
-    if (csv_file) csv_file->commit();
-    if (anytime_file) anytime_file->commit();
-    for (auto& [name, file] : ompl_files) file->commit();
+    out.commit();
     return int{kExitOk};
   });
 }

@@ -138,6 +138,263 @@ rope::sim::OmplBenchmarkLog omplLog(const std::string& world, const std::vector<
   return log;
 }
 
+// The command line.
+struct Flags {
+  std::string out_dir;
+  bool quick = false;
+  std::string worlds_text;
+  std::string worlds_dir = std::string(ROPE_SOURCE_DIR) + "/worlds";
+  std::string map_dir = std::string(ROPE_SOURCE_DIR) + "/worlds/maps";
+  std::size_t seeds = 0;
+  std::string shard_text;
+  std::vector<std::string> merge_dirs;
+  std::string config_file, budgets_text, iterations_text, deltas_text, speeds_text;
+  double time_limit_s = 0.0;
+};
+
+void addFlags(CLI::App& app, Flags& f) {
+  app.add_option("--out", f.out_dir, "output directory (created)")->required();
+  app.add_flag("--quick", f.quick,
+               "few seeds and sweep points (minutes on 2 cores) instead of the paper's sample "
+               "counts (hours: use --shard on a cluster)");
+  app.add_option("--worlds", f.worlds_text, "comma-separated world names (default env1,env2,env3)");
+  app.add_option("--worlds-dir", f.worlds_dir, "directory of the scenario files")->capture_default_str();
+  app.add_option("--map-dir", f.map_dir, "directory of the maps, MAP_DIR/<world>/map.bt")
+      ->capture_default_str();
+  app.add_option("--seeds", f.seeds, "seeds of every experiment (0: the mode's counts)")
+      ->capture_default_str();
+  app.add_option("--config", f.config_file,
+                 "YAML file of experiment settings over the mode's (keys as in verdicts.json's "
+                 "config: worlds, fig6_seeds, fig6_budgets_s, fig7_seeds, fig7_iterations, "
+                 "delta_seeds, deltas_m, speeds_mps, delta_m, time_limit_s); flags override it");
+  app.add_option("--fig6-budgets", f.budgets_text,
+                 "Fig. 6's budgets, seconds, comma-separated (0: Informed RRT*'s first path)");
+  app.add_option("--fig7-iterations", f.iterations_text,
+                 "Fig. 7's iteration counts of every shortener, comma-separated");
+  app.add_option("--deltas", f.deltas_text, "the delta values of Figs. 8-11, metres, comma-separated");
+  app.add_option("--speeds", f.speeds_text, "the UAV speeds of Figs. 10-11, m/s, comma-separated");
+  app.add_option("--time-limit", f.time_limit_s, "deadline of every non-anytime run, seconds");
+  app.add_option("--shard", f.shard_text,
+                 "K/N: run only the jobs whose index is K-1 modulo N (K in 1..N) and write "
+                 "OUT/runs.csv and OUT/shard.json; combine the N outputs with --merge");
+  app.add_option("--merge", f.merge_dirs,
+                 "shard output directories to combine into OUT's outputs (no run is made)");
+}
+
+// The mode's settings, then the YAML file's, then the flags'.
+PaperConfig configOf(CLI::App& app, const Flags& f) {
+  using rope::sim::parseDoubles;
+  PaperConfig cfg = f.quick ? PaperConfig::quick() : PaperConfig::full();
+  if (!f.config_file.empty()) cfg.applyYaml(f.config_file);
+  if (!f.worlds_text.empty()) cfg.worlds = rope::sim::bench::splitList(f.worlds_text);
+  if (cfg.worlds.empty()) throw InputError("", "--worlds", f.worlds_text, "no world named");
+  if (f.seeds > 0) cfg.fig6_seeds = cfg.fig7_seeds = cfg.delta_seeds = f.seeds;
+  if (!f.budgets_text.empty()) cfg.fig6_budgets_s = parseDoubles(f.budgets_text, "--fig6-budgets", 1, 1000);
+  if (!f.deltas_text.empty()) cfg.deltas = parseDoubles(f.deltas_text, "--deltas", 1, 10'000);
+  if (!f.speeds_text.empty()) cfg.speeds_mps = parseDoubles(f.speeds_text, "--speeds", 1, 1000);
+  if (!f.iterations_text.empty()) {
+    cfg.fig7_iterations.clear();
+    for (const double v : parseDoubles(f.iterations_text, "--fig7-iterations", 1, 1000)) {
+      if (!(v >= 1.0 && v <= 1e7) || v != std::floor(v)) {
+        throw InputError("", "--fig7-iterations", f.iterations_text,
+                         "expected integers in [1, 10000000]");
+      }
+      cfg.fig7_iterations.push_back(static_cast<std::uint64_t>(v));
+    }
+  }
+  rope::sim::checkFlag(app, "--time-limit", f.time_limit_s, rope::sim::limits::kTimeLimit_s);
+  if (app.count("--time-limit")) cfg.time_limit_s = f.time_limit_s;
+  // Flags are checked against the same ranges as the file (the field named as in the file).
+  cfg.validate(f.config_file.empty() ? "command line" : f.config_file + " and the command line");
+  return cfg;
+}
+
+// --shard K/N as {K, N}; {0, 0} without it.
+std::pair<std::size_t, std::size_t> shardOf(const Flags& f) {
+  if (f.shard_text.empty()) return {0, 0};
+  const std::string& t = f.shard_text;
+  const auto slash = t.find('/');
+  char* end = nullptr;
+  const std::string a = t.substr(0, slash);
+  const std::string b = slash == std::string::npos ? "" : t.substr(slash + 1);
+  const std::size_t k = std::strtoul(a.c_str(), &end, 10);
+  const bool ok_a = !a.empty() && *end == '\0' && a.find_first_not_of("0123456789") == std::string::npos;
+  const std::size_t n = std::strtoul(b.c_str(), &end, 10);
+  const bool ok_b = !b.empty() && *end == '\0' && b.find_first_not_of("0123456789") == std::string::npos;
+  if (!ok_a || !ok_b || n < 1 || n > 100'000 || k < 1 || k > n) {
+    throw InputError("", "--shard", t, "expected K/N with 1 <= K <= N <= 100000");
+  }
+  if (!f.merge_dirs.empty()) throw InputError("", "--shard", t, "not with --merge");
+  return {k, n};
+}
+
+// An earlier run's outputs go first, so that a failed run leaves none of them behind.
+void removeEarlierOutputs(const fs::path& out) {
+  using namespace rope::sim;
+  removeStaleOutputs(out, {"runs.csv", "shard.json", "verdicts.json", "paper.png", "fig6.png",
+                           "fig7.png", "fig8.png", "fig9.png", "fig10.png", "fig11.png"});
+  // The OMPL logs likewise (one per world, in OUT/ompl).
+  if (std::error_code ec; fs::is_directory(out / "ompl", ec)) {
+    for (const auto& entry : fs::directory_iterator(out / "ompl", ec)) {
+      if (entry.path().extension() != ".log" || !fs::is_regular_file(entry.symlink_status())) continue;
+      fs::remove(entry.path(), ec);
+      if (ec) throw OutputError(entry.path().string(), "cannot remove the output of an earlier run: " + ec.message());
+    }
+  }
+}
+
+// --merge: the runs of every shard, which must come from one experiment and together hold every
+// job once; `cfg` and `quick` become that experiment's.
+std::vector<rope::sim::RunRecord> mergeShards(const std::vector<std::string>& merge_dirs,
+                                              PaperConfig& cfg, bool& quick, json& shards) {
+  std::vector<rope::sim::RunRecord> runs;
+  json expected;
+  std::set<std::size_t> seen;
+  std::size_t n = 0;
+  for (const auto& d : merge_dirs) {
+    const fs::path sj = fs::path(d) / "shard.json";
+    std::ifstream in(sj);
+    if (!in) throw InputError(sj.string(), "", "", "cannot be read (not a --shard output?)");
+    json s;
+    try {
+      s = json::parse(in);
+    } catch (const json::exception& e) {
+      throw InputError(sj.string(), "", "", std::string("unreadable: ") + e.what());
+    }
+    if (!s.contains("config") || !s.contains("shard") || !s.contains("of")) {
+      throw InputError(sj.string(), "config", "", "missing config, shard or of");
+    }
+    std::size_t k = 0, of = 0;
+    try {
+      k = s["shard"].get<std::size_t>();
+      of = s["of"].get<std::size_t>();
+    } catch (const json::exception& e) {
+      throw InputError(sj.string(), "shard", "", std::string("not a number: ") + e.what());
+    }
+    if (expected.is_null()) {
+      expected = s["config"];
+      n = of;
+    } else if (s["config"] != expected || of != n) {
+      throw InputError(sj.string(), "config", "", "another experiment than " + merge_dirs.front() + "'s");
+    }
+    if (!seen.insert(k).second) throw InputError(sj.string(), "shard", std::to_string(k), "given twice");
+    shards.push_back(s);
+    const fs::path csv = fs::path(d) / "runs.csv";
+    std::ifstream cin(csv);
+    if (!cin) throw InputError(csv.string(), "", "", "cannot be read");
+    auto part = rope::sim::readRunsCsv(cin, csv.string());
+    runs.insert(runs.end(), part.begin(), part.end());
+  }
+  if (seen.size() != n) {
+    throw InputError("", "--merge", std::to_string(seen.size()) + " shards",
+                     "the experiment has " + std::to_string(n) + " shards");
+  }
+  try {
+    cfg.worlds = expected.at("worlds").get<std::vector<std::string>>();
+    cfg.delta_m = expected.at("delta_m").get<double>();
+    cfg.fig6_seeds = expected.at("fig6_seeds").get<std::size_t>();
+    cfg.fig6_budgets_s = expected.at("fig6_budgets_s").get<std::vector<double>>();
+    cfg.fig7_seeds = expected.at("fig7_seeds").get<std::size_t>();
+    cfg.fig7_iterations = expected.at("fig7_iterations").get<std::vector<std::uint64_t>>();
+    cfg.delta_seeds = expected.at("delta_seeds").get<std::size_t>();
+    cfg.deltas = expected.at("deltas_m").get<std::vector<double>>();
+    cfg.speeds_mps = expected.at("speeds_mps").get<std::vector<double>>();
+    cfg.time_limit_s = expected.at("time_limit_s").get<double>();
+    quick = expected.at("mode").get<std::string>() == "quick";
+  } catch (const json::exception& e) {
+    throw InputError((fs::path(merge_dirs.front()) / "shard.json").string(), "config", "",
+                     std::string("incomplete: ") + e.what());
+  }
+  return runs;
+}
+
+// The jobs of this process (all of them, or this shard's), one at a time, with progress and the
+// time left.
+std::vector<rope::sim::RunRecord> runJobs(const PaperConfig& cfg, const Flags& f,
+                                          std::pair<std::size_t, std::size_t> shard,
+                                          std::chrono::steady_clock::time_point t0) {
+  using namespace rope::sim;
+  const auto [shard_k, shard_n] = shard;
+  auto jobs = rope::paper::paperJobs(cfg);
+  std::vector<rope::paper::Job> mine;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (shard_n == 0 || i % shard_n == shard_k - 1) mine.push_back(std::move(jobs[i]));
+  }
+  double total_weight = 0.0;
+  for (const auto& j : mine) total_weight += j.weight;
+  std::cout << "rope_paper: " << mine.size() << " jobs"
+            << (shard_n ? " (shard " + f.shard_text + ")" : std::string()) << " on "
+            << cfg.worlds.size() << " worlds, " << (f.quick ? "quick" : "full") << " mode\n";
+  std::vector<RunRecord> runs;
+  std::map<std::string, BenchWorld> worlds;
+  Progress progress("rope_paper", total_weight);
+  double done_weight = 0.0;
+  for (const auto& j : mine) {
+    auto it = worlds.find(j.world);
+    if (it == worlds.end()) {
+      const fs::path bin_dir = fs::canonical("/proc/self/exe").parent_path();
+      it = worlds.emplace(j.world, loadBenchWorld(j.world, f.worlds_dir, f.map_dir,
+                                                  bin_dir / "rope_map", std::cout))
+               .first;
+    }
+    auto recs = j.run(it->second);
+    runs.insert(runs.end(), recs.begin(), recs.end());
+    done_weight += j.weight;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double left = done_weight > 0 ? elapsed * (total_weight - done_weight) / done_weight : 0;
+    std::ostringstream note;
+    note << j.experiment << " " << j.world << ", about " << std::fixed << std::setprecision(0)
+         << left << " s left";
+    progress.update(done_weight, note.str());
+  }
+  progress.finish();
+  return runs;
+}
+
+// The report of a whole experiment: the verdicts, an OMPL log per world, the figures, and a
+// summary on stdout.
+void writeReport(const fs::path& out, const std::vector<rope::sim::RunRecord>& runs,
+                 const PaperConfig& cfg, bool quick, const Flags& f, const json& shards,
+                 const rope::sim::RunStamp& stamp, double total_s) {
+  using namespace rope::sim;
+  // The queries' straight distances (claim (e)), from the scenarios.
+  std::vector<double> start_goal_m;
+  for (const auto& w : cfg.worlds) {
+    const Scenario sc = parseScenario((fs::path(f.worlds_dir) / (w + ".yaml")).string());
+    start_goal_m.push_back((sc.home - sc.mission_end).norm());
+  }
+  json verdicts = rope::paper::computeVerdicts(runs, cfg, start_goal_m);
+  verdicts["stamp"] = stampJson(stamp);
+  verdicts["config"] = configJson(cfg, quick);
+  verdicts["runs"] = runs.size();
+  verdicts["wall_s"] = total_s;  // of this process: the merge alone after --merge
+  if (!shards.empty()) verdicts["merged_shards"] = shards;
+  fs::create_directories(out / "ompl");
+  for (const auto& w : cfg.worlds) {
+    const auto log = omplLog(w, runs, stamp, (fs::path(f.worlds_dir) / (w + ".yaml")).string(), total_s);
+    writeFileAtomically((out / "ompl" / (w + ".log")).string(),
+                        [&](std::ostream& o) { writeOmplBenchmarkLog(o, log); });
+  }
+  rope::paper::writeFigures(out.string(), runs, cfg, verdicts, stamp);
+  writeFileAtomically((out / "verdicts.json").string(),
+                      [&](std::ostream& o) { o << verdicts.dump(2) << "\n"; });
+  for (const auto& c : verdicts["claims"]) {
+    std::cout << "(" << c["id"].get<std::string>() << ") " << c["verdict"].get<std::string>()
+              << ": " << c["claim"].get<std::string>() << "\n    ours: "
+              << c["ours"].get<std::string>() << "\n";
+  }
+  if (shards.empty()) {
+    std::cout << "rope_paper: " << runs.size() << " runs in " << std::fixed << std::setprecision(1)
+              << total_s << " s; outputs in " << out.string() << "\n";
+  } else {
+    double shard_s = 0.0;
+    for (const auto& sh : shards) shard_s += sh.value("wall_s", 0.0);
+    std::cout << "rope_paper: " << runs.size() << " runs merged from " << shards.size()
+              << " shards (" << std::fixed << std::setprecision(1) << shard_s
+              << " s of shard wall time); outputs in " << out.string() << "\n";
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -150,246 +407,35 @@ int main(int argc, char** argv) {
       "charts and the verdicts) and verdicts.json (each claim (a)-(f): the paper's statement, "
       "our numbers, holds / holds partly / does not hold). Runs one job at a time (their "
       "timings are what is charted)."};
-  std::string out_dir;
-  bool quick = false;
-  std::string worlds_text;
-  std::string worlds_dir = std::string(ROPE_SOURCE_DIR) + "/worlds";
-  std::string map_dir = std::string(ROPE_SOURCE_DIR) + "/worlds/maps";
-  std::size_t seeds = 0;
-  std::string shard_text;
-  std::vector<std::string> merge_dirs;
-  app.add_option("--out", out_dir, "output directory (created)")->required();
-  app.add_flag("--quick", quick,
-               "few seeds and sweep points (minutes on 2 cores) instead of the paper's sample "
-               "counts (hours: use --shard on a cluster)");
-  app.add_option("--worlds", worlds_text, "comma-separated world names (default env1,env2,env3)");
-  app.add_option("--worlds-dir", worlds_dir, "directory of the scenario files")->capture_default_str();
-  app.add_option("--map-dir", map_dir, "directory of the maps, MAP_DIR/<world>/map.bt")
-      ->capture_default_str();
-  app.add_option("--seeds", seeds, "seeds of every experiment (0: the mode's counts)")
-      ->capture_default_str();
-  std::string config_file, budgets_text, iterations_text, deltas_text, speeds_text;
-  double time_limit_s = 0.0;
-  app.add_option("--config", config_file,
-                 "YAML file of experiment settings over the mode's (keys as in verdicts.json's "
-                 "config: worlds, fig6_seeds, fig6_budgets_s, fig7_seeds, fig7_iterations, "
-                 "delta_seeds, deltas_m, speeds_mps, delta_m, time_limit_s); flags override it");
-  app.add_option("--fig6-budgets", budgets_text,
-                 "Fig. 6's budgets, seconds, comma-separated (0: Informed RRT*'s first path)");
-  app.add_option("--fig7-iterations", iterations_text,
-                 "Fig. 7's iteration counts of every shortener, comma-separated");
-  app.add_option("--deltas", deltas_text, "the delta values of Figs. 8-11, metres, comma-separated");
-  app.add_option("--speeds", speeds_text, "the UAV speeds of Figs. 10-11, m/s, comma-separated");
-  app.add_option("--time-limit", time_limit_s, "deadline of every non-anytime run, seconds");
-  app.add_option("--shard", shard_text,
-                 "K/N: run only the jobs whose index is K-1 modulo N (K in 1..N) and write "
-                 "OUT/runs.csv and OUT/shard.json; combine the N outputs with --merge");
-  app.add_option("--merge", merge_dirs,
-                 "shard output directories to combine into OUT's outputs (no run is made)");
+  Flags f;
+  addFlags(app, f);
   if (const auto code = parseCommandLine(app, argc, argv, "rope_paper")) return *code;
 
   return runMain("rope_paper", [&]() {
     checkUnsignedFlag(app, "--seeds", 100'000);
-    createOutputDir(out_dir);
-    const fs::path out(out_dir);
+    createOutputDir(f.out_dir);
+    const fs::path out(f.out_dir);
     const RunStamp stamp = RunStamp::now(rope::buildCommit(), std::vector<std::string>(argv, argv + argc));
-    PaperConfig cfg = quick ? PaperConfig::quick() : PaperConfig::full();
-    if (!config_file.empty()) cfg.applyYaml(config_file);
-    if (!worlds_text.empty()) cfg.worlds = rope::sim::bench::splitList(worlds_text);
-    if (cfg.worlds.empty()) throw InputError("", "--worlds", worlds_text, "no world named");
-    if (seeds > 0) cfg.fig6_seeds = cfg.fig7_seeds = cfg.delta_seeds = seeds;
-    if (!budgets_text.empty()) cfg.fig6_budgets_s = parseDoubles(budgets_text, "--fig6-budgets", 1, 1000);
-    if (!deltas_text.empty()) cfg.deltas = parseDoubles(deltas_text, "--deltas", 1, 10'000);
-    if (!speeds_text.empty()) cfg.speeds_mps = parseDoubles(speeds_text, "--speeds", 1, 1000);
-    if (!iterations_text.empty()) {
-      cfg.fig7_iterations.clear();
-      for (const double v : parseDoubles(iterations_text, "--fig7-iterations", 1, 1000)) {
-        if (!(v >= 1.0 && v <= 1e7) || v != std::floor(v)) {
-          throw InputError("", "--fig7-iterations", iterations_text,
-                           "expected integers in [1, 10000000]");
-        }
-        cfg.fig7_iterations.push_back(static_cast<std::uint64_t>(v));
-      }
-    }
-    checkFlag(app, "--time-limit", time_limit_s, limits::kTimeLimit_s);
-    if (app.count("--time-limit")) cfg.time_limit_s = time_limit_s;
-    // Flags are checked against the same ranges as the file (the field named as in the file).
-    cfg.validate(config_file.empty() ? "command line" : config_file + " and the command line");
-    std::size_t shard_k = 0, shard_n = 0;
-    if (!shard_text.empty()) {
-      const auto slash = shard_text.find('/');
-      char* end = nullptr;
-      const std::string a = shard_text.substr(0, slash);
-      const std::string b = slash == std::string::npos ? "" : shard_text.substr(slash + 1);
-      shard_k = std::strtoul(a.c_str(), &end, 10);
-      const bool ok_a = !a.empty() && *end == '\0' && a.find_first_not_of("0123456789") == std::string::npos;
-      shard_n = std::strtoul(b.c_str(), &end, 10);
-      const bool ok_b = !b.empty() && *end == '\0' && b.find_first_not_of("0123456789") == std::string::npos;
-      if (!ok_a || !ok_b || shard_n < 1 || shard_n > 100'000 || shard_k < 1 || shard_k > shard_n) {
-        throw InputError("", "--shard", shard_text, "expected K/N with 1 <= K <= N <= 100000");
-      }
-      if (!merge_dirs.empty()) throw InputError("", "--shard", shard_text, "not with --merge");
-    }
-    removeStaleOutputs(out, {"runs.csv", "shard.json", "verdicts.json", "paper.png", "fig6.png",
-                             "fig7.png", "fig8.png", "fig9.png", "fig10.png", "fig11.png"});
-    // The OMPL logs of an earlier run likewise (one per world, in OUT/ompl).
-    if (std::error_code ec; fs::is_directory(out / "ompl", ec)) {
-      for (const auto& entry : fs::directory_iterator(out / "ompl", ec)) {
-        if (entry.path().extension() != ".log" || !fs::is_regular_file(entry.symlink_status())) continue;
-        fs::remove(entry.path(), ec);
-        if (ec) throw OutputError(entry.path().string(), "cannot remove the output of an earlier run: " + ec.message());
-      }
-    }
+    PaperConfig cfg = configOf(app, f);
+    const auto shard = shardOf(f);
+    removeEarlierOutputs(out);
     const auto t0 = std::chrono::steady_clock::now();
-    std::vector<RunRecord> runs;
+    bool quick = f.quick;
     json shards = json::array();
-    if (!merge_dirs.empty()) {
-      // Every shard must come from the same experiment, and together hold every job once.
-      json expected;
-      std::set<std::size_t> seen;
-      std::size_t n = 0;
-      for (const auto& d : merge_dirs) {
-        const fs::path sj = fs::path(d) / "shard.json";
-        std::ifstream in(sj);
-        if (!in) throw InputError(sj.string(), "", "", "cannot be read (not a --shard output?)");
-        json s;
-        try {
-          s = json::parse(in);
-        } catch (const json::exception& e) {
-          throw InputError(sj.string(), "", "", std::string("unreadable: ") + e.what());
-        }
-        if (!s.contains("config") || !s.contains("shard") || !s.contains("of")) {
-          throw InputError(sj.string(), "config", "", "missing config, shard or of");
-        }
-        std::size_t k = 0, of = 0;
-        try {
-          k = s["shard"].get<std::size_t>();
-          of = s["of"].get<std::size_t>();
-        } catch (const json::exception& e) {
-          throw InputError(sj.string(), "shard", "", std::string("not a number: ") + e.what());
-        }
-        if (expected.is_null()) {
-          expected = s["config"];
-          n = of;
-        } else if (s["config"] != expected || of != n) {
-          throw InputError(sj.string(), "config", "",
-                           "another experiment than " + merge_dirs.front() + "'s");
-        }
-        if (!seen.insert(k).second) {
-          throw InputError(sj.string(), "shard", std::to_string(k), "given twice");
-        }
-        shards.push_back(s);
-        const fs::path csv = fs::path(d) / "runs.csv";
-        std::ifstream cin(csv);
-        if (!cin) throw InputError(csv.string(), "", "", "cannot be read");
-        auto part = readRunsCsv(cin, csv.string());
-        runs.insert(runs.end(), part.begin(), part.end());
-      }
-      if (seen.size() != n) {
-        throw InputError("", "--merge", std::to_string(seen.size()) + " shards",
-                         "the experiment has " + std::to_string(n) + " shards");
-      }
-      try {
-        cfg.worlds = expected.at("worlds").get<std::vector<std::string>>();
-        cfg.delta_m = expected.at("delta_m").get<double>();
-        cfg.fig6_seeds = expected.at("fig6_seeds").get<std::size_t>();
-        cfg.fig6_budgets_s = expected.at("fig6_budgets_s").get<std::vector<double>>();
-        cfg.fig7_seeds = expected.at("fig7_seeds").get<std::size_t>();
-        cfg.fig7_iterations = expected.at("fig7_iterations").get<std::vector<std::uint64_t>>();
-        cfg.delta_seeds = expected.at("delta_seeds").get<std::size_t>();
-        cfg.deltas = expected.at("deltas_m").get<std::vector<double>>();
-        cfg.speeds_mps = expected.at("speeds_mps").get<std::vector<double>>();
-        cfg.time_limit_s = expected.at("time_limit_s").get<double>();
-        quick = expected.at("mode").get<std::string>() == "quick";
-      } catch (const json::exception& e) {
-        throw InputError((fs::path(merge_dirs.front()) / "shard.json").string(), "config", "",
-                         std::string("incomplete: ") + e.what());
-      }
-    } else {
-      auto jobs = rope::paper::paperJobs(cfg);
-      std::vector<rope::paper::Job> mine;
-      for (std::size_t i = 0; i < jobs.size(); ++i) {
-        if (shard_n == 0 || i % shard_n == shard_k - 1) mine.push_back(std::move(jobs[i]));
-      }
-      double total_weight = 0.0;
-      for (const auto& j : mine) total_weight += j.weight;
-      std::cout << "rope_paper: " << mine.size() << " jobs"
-                << (shard_n ? " (shard " + shard_text + ")" : std::string()) << " on "
-                << cfg.worlds.size() << " worlds, " << (quick ? "quick" : "full") << " mode\n";
-      std::map<std::string, BenchWorld> worlds;
-      Progress progress("rope_paper", total_weight);
-      double done_weight = 0.0;
-      for (const auto& j : mine) {
-        auto it = worlds.find(j.world);
-        if (it == worlds.end()) {
-          const fs::path bin_dir = fs::canonical("/proc/self/exe").parent_path();
-          it = worlds.emplace(j.world, loadBenchWorld(j.world, worlds_dir, map_dir,
-                                                      bin_dir / "rope_map", std::cout))
-                   .first;
-        }
-        auto recs = j.run(it->second);
-        runs.insert(runs.end(), recs.begin(), recs.end());
-        done_weight += j.weight;
-        const double elapsed =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const double left = done_weight > 0 ? elapsed * (total_weight - done_weight) / done_weight : 0;
-        std::ostringstream note;
-        note << j.experiment << " " << j.world << ", about " << std::fixed << std::setprecision(0)
-             << left << " s left";
-        progress.update(done_weight, note.str());
-      }
-      progress.finish();
-    }
+    std::vector<RunRecord> runs = f.merge_dirs.empty() ? runJobs(cfg, f, shard, t0)
+                                                       : mergeShards(f.merge_dirs, cfg, quick, shards);
     sortRecords(runs, cfg.worlds);
-    writeFileAtomically((out / "runs.csv").string(),
-                        [&](std::ostream& o) { writeRunsCsv(o, runs); });
-    const double total_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (shard_n > 0) {
-      const json s = {{"shard", shard_k}, {"of", shard_n}, {"config", configJson(cfg, quick)},
+    writeFileAtomically((out / "runs.csv").string(), [&](std::ostream& o) { writeRunsCsv(o, runs); });
+    const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (shard.second > 0) {
+      const json s = {{"shard", shard.first}, {"of", shard.second}, {"config", configJson(cfg, quick)},
                       {"stamp", stampJson(stamp)}, {"wall_s", total_s}};
-      writeFileAtomically((out / "shard.json").string(),
-                          [&](std::ostream& o) { o << s.dump(2) << "\n"; });
-      std::cout << "rope_paper: shard " << shard_text << ": " << runs.size() << " runs in "
+      writeFileAtomically((out / "shard.json").string(), [&](std::ostream& o) { o << s.dump(2) << "\n"; });
+      std::cout << "rope_paper: shard " << f.shard_text << ": " << runs.size() << " runs in "
                 << total_s << " s -> " << (out / "runs.csv").string() << "\n";
       return 0;
     }
-    // The queries' straight distances (claim (e)), from the scenarios.
-    std::vector<double> start_goal_m;
-    for (const auto& w : cfg.worlds) {
-      const Scenario sc = parseScenario((fs::path(worlds_dir) / (w + ".yaml")).string());
-      start_goal_m.push_back((sc.home - sc.mission_end).norm());
-    }
-    json verdicts = rope::paper::computeVerdicts(runs, cfg, start_goal_m);
-    verdicts["stamp"] = stampJson(stamp);
-    verdicts["config"] = configJson(cfg, quick);
-    verdicts["runs"] = runs.size();
-    verdicts["wall_s"] = total_s;  // of this process: the merge alone after --merge
-    if (!shards.empty()) verdicts["merged_shards"] = shards;
-    fs::create_directories(out / "ompl");
-    for (const auto& w : cfg.worlds) {
-      const auto log = omplLog(w, runs, stamp, (fs::path(worlds_dir) / (w + ".yaml")).string(), total_s);
-      writeFileAtomically((out / "ompl" / (w + ".log")).string(),
-                          [&](std::ostream& o) { writeOmplBenchmarkLog(o, log); });
-    }
-    rope::paper::writeFigures(out.string(), runs, cfg, verdicts, stamp);
-    writeFileAtomically((out / "verdicts.json").string(),
-                        [&](std::ostream& o) { o << verdicts.dump(2) << "\n"; });
-    for (const auto& c : verdicts["claims"]) {
-      std::cout << "(" << c["id"].get<std::string>() << ") " << c["verdict"].get<std::string>()
-                << ": " << c["claim"].get<std::string>() << "\n    ours: "
-                << c["ours"].get<std::string>() << "\n";
-    }
-    if (shards.empty()) {
-      std::cout << "rope_paper: " << runs.size() << " runs in " << std::fixed
-                << std::setprecision(1) << total_s << " s; outputs in " << out.string() << "\n";
-    } else {
-      double shard_s = 0.0;
-      for (const auto& sh : shards) shard_s += sh.value("wall_s", 0.0);
-      std::cout << "rope_paper: " << runs.size() << " runs merged from " << shards.size()
-                << " shards (" << std::fixed << std::setprecision(1) << shard_s
-                << " s of shard wall time); outputs in " << out.string() << "\n";
-    }
+    writeReport(out, runs, cfg, quick, f, shards, stamp, total_s);
     return 0;
   });
 }

@@ -2,6 +2,7 @@
 // DIR/path.csv (x,y,z) and DIR/plan.json.
 #include "cli_parse.h"
 #include "delta_json.h"
+#include "planner_flags.h"
 
 #include "rope/planner/ompl_peer.h"
 #include "rope/planner/planner_registry.h"
@@ -51,13 +52,8 @@ std::string whyInvalid(const rope::planner::CollisionChecker& map, const Vec3& p
   return "is in collision (within radius + margin of an obstacle, or in unknown space)";
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  using namespace rope::sim;
-  CLI::App app{
-      "Plans a collision-free path for a point UAV (obstacles inflated by radius + margin) on a "
-      "binary OctoMap. Writes DIR/path.csv and DIR/plan.json; prints the figures on stdout."};
+// The command line.
+struct Flags {
   std::string map_path;
   std::string start_text;
   std::string goal_text;
@@ -70,42 +66,122 @@ int main(int argc, char** argv) {
   double time_limit_s = 5.0;
   std::string out_dir;
   bool unknown_free = false;
-  std::string names;
-  for (const auto& n : rope::planner::plannerNames()) names += (names.empty() ? "" : ", ") + n;
-  app.add_option("--map", map_path, "binary OctoMap (.bt)")->required();
-  app.add_option("--start", start_text, "start x,y,z in metres")->required();
-  app.add_option("--goal", goal_text, "goal x,y,z in metres")->required();
-  app.add_option("--radius", radius_m, ranged("UAV radius", limits::kRadius_m))
+};
+
+void addFlags(CLI::App& app, Flags& f) {
+  using namespace rope::sim;
+  app.add_option("--map", f.map_path, "binary OctoMap (.bt)")->required();
+  app.add_option("--start", f.start_text, "start x,y,z in metres")->required();
+  app.add_option("--goal", f.goal_text, "goal x,y,z in metres")->required();
+  app.add_option("--radius", f.radius_m, ranged("UAV radius", limits::kRadius_m))
       ->capture_default_str();
-  app.add_option("--margin", margin_m, ranged("safety margin", limits::kMargin_m))
+  app.add_option("--margin", f.margin_m, ranged("safety margin", limits::kMargin_m))
       ->capture_default_str();
-  app.add_option("--delta", delta_text,
+  app.add_option("--delta", f.delta_text,
                  ranged("RRT-Rope intermediate node spacing", limits::kDelta_m) +
                      ", or auto: RRT-Rope at a few candidate deltas, the shortest path kept "
                      "(planner/README.md)")
       ->check(numberOrAuto())
       ->capture_default_str();
-  app.add_option("--speed", speed_mps,
+  app.add_option("--speed", f.speed_mps,
                  ranged("UAV speed v of g_t = c / v + t in plan.json", limits::kSpeed_mps))
       ->capture_default_str();
-  app.add_option("--seed", seed, "planner seed, an integer in [0, 2^64 - 1]")->capture_default_str();
-  app.add_option("--planner", planner_name, "one of: " + names)->capture_default_str();
-  app.add_option("--time-limit", time_limit_s,
+  app.add_option("--seed", f.seed, "planner seed, an integer in [0, 2^64 - 1]")->capture_default_str();
+  app.add_option("--planner", f.planner_name, "one of: " + rope::sim::plannerList())->capture_default_str();
+  app.add_option("--time-limit", f.time_limit_s,
                  ranged("deadline of the whole query from start-up, reading the map included "
                         "(the budget of the anytime OMPL planners)",
                         limits::kTimeLimit_s))
       ->capture_default_str();
-  app.add_flag("--unknown-free", unknown_free, "treat unknown map space as free");
-  app.add_option("--out", out_dir,
+  app.add_flag("--unknown-free", f.unknown_free, "treat unknown map space as free");
+  app.add_option("--out", f.out_dir,
                  "output directory (path.csv and plan.json of an earlier run are replaced, or "
                  "removed when this run fails)")
       ->required();
+}
+
+// plan.json's figures of the query.
+void addResult(nlohmann::json& j, const rope::planner::PlanResult& r, const rope::sim::PlanningMap& map,
+               const rope::planner::RrtRopeAuto* chooser, double speed_mps) {
+  const auto& s = r.stats;
+  j["status"] = rope::planner::toString(r.status);
+  j["cost_m"] = r.status == PlannerStatus::kExact ? s.cost_m : 0.0;
+  j["cost_found_m"] = s.cost_found_m;
+  j["find_s"] = s.find_s;
+  j["shorten_s"] = s.shorten_s;
+  j["total_s"] = s.find_s + s.shorten_s;
+  j["waypoints"] = s.waypoints;
+  j["waypoints_found"] = s.waypoints_found;
+  j["nodes_a"] = s.nodes_a;
+  j["nodes_b"] = s.nodes_b;
+  j["nodes_a_found"] = s.nodes_a_found;
+  j["nodes_b_found"] = s.nodes_b_found;
+  j["segment_checks"] = s.segment_checks;
+  j["shorten_segment_checks"] = s.shorten_segment_checks;
+  j["point_checks"] = s.point_checks;
+  j["samples"] = s.samples;
+  j["iterations"] = s.iterations;
+  j["shortcuts"] = s.shortcuts;
+  j["shorten_passes"] = s.shorten_passes;
+  j["map_resolution_m"] = map.resolution_m();
+  if (chooser != nullptr) {
+    const rope::planner::DeltaSelection& sel = chooser->lastSelection();
+    j["delta_m"] = sel.chosen >= 0 ? nlohmann::json(sel.chosen_delta_m) : nlohmann::json();
+    j["delta_search"] = rope::sim::deltaSelectionJson(sel);
+  }
+  // g_t = c / v + t (Petit & Lussier Desbiens, SMC 2021, eq. 7), t = find_s + shorten_s.
+  j["speed_mps"] = speed_mps;
+  j["g_t_s"] = r.status == PlannerStatus::kExact
+                   ? nlohmann::json(s.cost_m / speed_mps + s.find_s + s.shorten_s)
+                   : nlohmann::json();
+  if (const auto ompl_seed = rope::planner::fixedOmplSeed()) j["ompl_global_seed"] = *ompl_seed;
+}
+
+// The exit code of a query's status and, when it failed, why (naming the flag).
+std::pair<int, std::string> outcome(CLI::App& app, const Flags& f,
+                                    const rope::planner::PlanResult& r,
+                                    const rope::planner::CollisionChecker& checker,
+                                    const Vec3& start, const Vec3& goal) {
+  using namespace rope::sim;
+  switch (r.status) {
+    case PlannerStatus::kExact: break;
+    case PlannerStatus::kInvalidStart:
+      return {kExitInvalidStart, "--start " + text(start) + " " + whyInvalid(checker, start)};
+    case PlannerStatus::kInvalidGoal:
+      return {kExitInvalidGoal, "--goal " + text(goal) + " " + whyInvalid(checker, goal)};
+    case PlannerStatus::kTimeout:
+      return {kExitNoPath, "no path found within --time-limit " +
+                               (app.count("--time-limit") > 0 ? written(app, "--time-limit")
+                                                              : numberText(f.time_limit_s)) +
+                               " s"};
+    case PlannerStatus::kUncertified:
+      return {kExitFailure, "the path found failed the exact segment re-check"};
+  }
+  return {kExitOk, ""};
+}
+
+void writePathCsv(const std::string& file, const std::vector<Vec3>& path) {
+  rope::sim::writeFileAtomically(file, [&](std::ostream& csv) {
+    csv << "x,y,z\n" << std::setprecision(std::numeric_limits<double>::max_digits10);
+    for (const auto& p : path) csv << p.x() << "," << p.y() << "," << p.z() << "\n";
+  });
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace rope::sim;
+  CLI::App app{
+      "Plans a collision-free path for a point UAV (obstacles inflated by radius + margin) on a "
+      "binary OctoMap. Writes DIR/path.csv and DIR/plan.json; prints the figures on stdout."};
+  Flags f;
+  addFlags(app, f);
   if (const auto code = parseCommandLine(app, argc, argv, "rope_plan")) return *code;
 
   bool out_ready = false;
   nlohmann::json j;  // plan.json, filled as the run goes
   const auto write_plan = [&](const nlohmann::json& doc) {
-    writeFileAtomically((std::filesystem::path(out_dir) / "plan.json").string(),
+    writeFileAtomically((std::filesystem::path(f.out_dir) / "plan.json").string(),
                         [&](std::ostream& out) { out << doc.dump(2) << "\n"; });
   };
   // A run that fails after the output folder exists leaves a plan.json saying why.
@@ -121,59 +197,48 @@ int main(int argc, char** argv) {
   const auto started = std::chrono::steady_clock::now();
   return runMain("rope_plan", [&]() {
     // An earlier run's outputs go first, so that whatever fails below leaves none of them.
-    if (std::error_code ec; std::filesystem::is_directory(out_dir, ec)) {
-      removeStaleOutputs(out_dir, {"path.csv", "plan.json"});
+    if (std::error_code ec; std::filesystem::is_directory(f.out_dir, ec)) {
+      removeStaleOutputs(f.out_dir, {"path.csv", "plan.json"});
       out_ready = true;
     }
-    const Vec3 start = parseVec3(start_text, "--start");
-    const Vec3 goal = parseVec3(goal_text, "--goal");
+    const Vec3 start = parseVec3(f.start_text, "--start");
+    const Vec3 goal = parseVec3(f.goal_text, "--goal");
     const std::optional<double> delta_number =
-        numberOrAutoValue(app, "--delta", delta_text, limits::kDelta_m);
+        numberOrAutoValue(app, "--delta", f.delta_text, limits::kDelta_m);
     const bool delta_auto = !delta_number;
     const double delta_m = delta_number.value_or(0.6);
-    checkFlag(app, "--speed", speed_mps, limits::kSpeed_mps);
-    checkFlag(app, "--time-limit", time_limit_s, limits::kTimeLimit_s);
-    checkFlag(app, "--radius", radius_m, limits::kRadius_m);
-    checkFlag(app, "--margin", margin_m, limits::kMargin_m);
+    checkFlag(app, "--speed", f.speed_mps, limits::kSpeed_mps);
+    checkFlag(app, "--time-limit", f.time_limit_s, limits::kTimeLimit_s);
+    checkFlag(app, "--radius", f.radius_m, limits::kRadius_m);
+    checkFlag(app, "--margin", f.margin_m, limits::kMargin_m);
     checkUnsignedFlag(app, "--seed");
-    std::unique_ptr<rope::planner::Planner> planner;
-    try {
-      rope::planner::PlannerConfig config{delta_m, seed};
-      config.delta_auto = delta_auto;
-      config.speed_mps = speed_mps;
-      planner = rope::planner::makePlanner(planner_name, config);
-    } catch (const std::invalid_argument&) {
-      const auto known = rope::planner::plannerNames();
-      if (std::find(known.begin(), known.end(), planner_name) == known.end()) {
-        throw InputError("", "--planner", planner_name, "unknown planner (known: " + names + ")");
-      }
-      if (!delta_auto) throw;
-      throw InputError("", "--delta", "auto",
-                       "auto needs --planner rrt-rope, rrt-rope-paper, rrt-rope-informed or "
-                       "rrt-rope-eps, not " + planner_name);
-    }
-    createOutputDir(out_dir);
-    removeStaleOutputs(out_dir, {"path.csv", "plan.json"});
+    rope::planner::PlannerConfig config{delta_m, f.seed};
+    config.delta_auto = delta_auto;
+    config.speed_mps = f.speed_mps;
+    const std::unique_ptr<rope::planner::Planner> planner =
+        makeFlagPlanner(f.planner_name, config, "", "--delta");
+    createOutputDir(f.out_dir);
+    removeStaleOutputs(f.out_dir, {"path.csv", "plan.json"});
     out_ready = true;
-    j["planner"] = planner_name;
-    j["map"] = map_path;
+    j["planner"] = f.planner_name;
+    j["map"] = f.map_path;
     j["start"] = vec(start);
     j["goal"] = vec(goal);
-    j["radius_m"] = radius_m;
-    j["margin_m"] = margin_m;
+    j["radius_m"] = f.radius_m;
+    j["margin_m"] = f.margin_m;
     // With --delta auto: the chosen delta, set after the query.
     j["delta_m"] = delta_auto ? nlohmann::json() : nlohmann::json(delta_m);
     j["delta_auto"] = delta_auto;
-    j["seed"] = seed;
-    j["time_limit_s"] = time_limit_s;
+    j["seed"] = f.seed;
+    j["time_limit_s"] = f.time_limit_s;
 
     PlanningMapOptions map_options;
-    map_options.radius_m = radius_m;
-    map_options.margin_m = margin_m;
-    map_options.unknown_is_blocked = !unknown_free;
+    map_options.radius_m = f.radius_m;
+    map_options.margin_m = f.margin_m;
+    map_options.unknown_is_blocked = !f.unknown_free;
     const auto map = [&] {
-      const Activity loading("loading the OctoMap " + map_path + " into the planning map");
-      return PlanningMap::load(map_path, map_options);
+      const Activity loading("loading the OctoMap " + f.map_path + " into the planning map");
+      return PlanningMap::load(f.map_path, map_options);
     }();
     const rope::planner::CollisionChecker& checker = *map;
 
@@ -181,44 +246,13 @@ int main(int argc, char** argv) {
     const double used_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     const auto termination =
-        rope::planner::TerminationCondition::afterSeconds(std::max(time_limit_s - used_s, 1e-9));
+        rope::planner::TerminationCondition::afterSeconds(std::max(f.time_limit_s - used_s, 1e-9));
     const rope::planner::PlanResult r = planner->solve(checker, start, goal, termination);
     const auto& s = r.stats;
-
-    j["status"] = rope::planner::toString(r.status);
-    j["cost_m"] = r.status == PlannerStatus::kExact ? s.cost_m : 0.0;
-    j["cost_found_m"] = s.cost_found_m;
-    j["find_s"] = s.find_s;
-    j["shorten_s"] = s.shorten_s;
-    j["total_s"] = s.find_s + s.shorten_s;
-    j["waypoints"] = s.waypoints;
-    j["waypoints_found"] = s.waypoints_found;
-    j["nodes_a"] = s.nodes_a;
-    j["nodes_b"] = s.nodes_b;
-    j["nodes_a_found"] = s.nodes_a_found;
-    j["nodes_b_found"] = s.nodes_b_found;
-    j["segment_checks"] = s.segment_checks;
-    j["shorten_segment_checks"] = s.shorten_segment_checks;
-    j["point_checks"] = s.point_checks;
-    j["samples"] = s.samples;
-    j["iterations"] = s.iterations;
-    j["shortcuts"] = s.shortcuts;
-    j["shorten_passes"] = s.shorten_passes;
-    j["map_resolution_m"] = map->resolution_m();
     const auto* chooser = dynamic_cast<const rope::planner::RrtRopeAuto*>(planner.get());
-    if (chooser != nullptr) {
-      const rope::planner::DeltaSelection& sel = chooser->lastSelection();
-      j["delta_m"] = sel.chosen >= 0 ? nlohmann::json(sel.chosen_delta_m) : nlohmann::json();
-      j["delta_search"] = deltaSelectionJson(sel);
-    }
-    // g_t = c / v + t (Petit & Lussier Desbiens, SMC 2021, eq. 7), t = find_s + shorten_s.
-    j["speed_mps"] = speed_mps;
-    j["g_t_s"] = r.status == PlannerStatus::kExact
-                     ? nlohmann::json(s.cost_m / speed_mps + s.find_s + s.shorten_s)
-                     : nlohmann::json();
-    if (const auto ompl_seed = rope::planner::fixedOmplSeed()) j["ompl_global_seed"] = *ompl_seed;
+    addResult(j, r, *map, chooser, f.speed_mps);
 
-    std::cout << "planner: " << planner_name << "\nstatus: " << j["status"].get<std::string>()
+    std::cout << "planner: " << f.planner_name << "\nstatus: " << j["status"].get<std::string>()
               << "\n";
     if (chooser != nullptr) {
       std::cout << "delta: auto, chose "
@@ -228,30 +262,7 @@ int main(int argc, char** argv) {
       for (const auto& c : chooser->lastSelection().candidates) std::cout << ' ' << c.delta_m;
       std::cout << "\n";
     }
-    std::string error;
-    int code = kExitOk;
-    switch (r.status) {
-      case PlannerStatus::kExact: break;
-      case PlannerStatus::kInvalidStart:
-        error = "--start " + text(start) + " " + whyInvalid(checker, start);
-        code = kExitInvalidStart;
-        break;
-      case PlannerStatus::kInvalidGoal:
-        error = "--goal " + text(goal) + " " + whyInvalid(checker, goal);
-        code = kExitInvalidGoal;
-        break;
-      case PlannerStatus::kTimeout:
-        error = "no path found within --time-limit " +
-                (app.count("--time-limit") > 0 ? written(app, "--time-limit")
-                                               : numberText(time_limit_s)) +
-                " s";
-        code = kExitNoPath;
-        break;
-      case PlannerStatus::kUncertified:
-        error = "the path found failed the exact segment re-check";
-        code = kExitFailure;
-        break;
-    }
+    const auto [code, error] = outcome(app, f, r, checker, start, goal);
     j["exit_code"] = code;
     if (code != kExitOk) {
       j["error"] = error;
@@ -259,21 +270,14 @@ int main(int argc, char** argv) {
       std::cerr << "rope_plan: error: " << error << "\n";
       return code;
     }
-    writeFileAtomically((std::filesystem::path(out_dir) / "path.csv").string(),
-                        [&](std::ostream& csv) {
-                          csv << "x,y,z\n"
-                              << std::setprecision(std::numeric_limits<double>::max_digits10);
-                          for (const auto& p : r.path) {
-                            csv << p.x() << "," << p.y() << "," << p.z() << "\n";
-                          }
-                        });
+    writePathCsv((std::filesystem::path(f.out_dir) / "path.csv").string(), r.path);
     write_plan(j);
     std::cout << std::setprecision(6) << "cost_m: " << s.cost_m << "\ncost_found_m: "
               << s.cost_found_m << "\nfind_s: " << s.find_s << "\nshorten_s: " << s.shorten_s
               << "\nwaypoints: " << s.waypoints << "\nwaypoints_found: " << s.waypoints_found
               << "\nnodes_a: " << s.nodes_a << "\nnodes_b: " << s.nodes_b
               << "\nsegment_checks: " << s.segment_checks << "\npoint_checks: " << s.point_checks
-              << "\nout: " << out_dir << "\n";
+              << "\nout: " << f.out_dir << "\n";
     return int{kExitOk};
   }, on_failure);
 }

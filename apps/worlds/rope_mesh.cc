@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -152,6 +153,93 @@ void printText(const MeshInspection& r, const MeshOptionsReport* applied) {
   if (!yaml.empty()) std::printf("suggested scenario options:\n%s", yaml.c_str());
 }
 
+// The flags of `slice`.
+struct SliceFlags {
+  double z = 0.0;
+  double step = 1.0;
+  double clearance = 0.6;
+  bool winding = false;
+};
+
+// `rope_mesh slice`: one row of text per cell row of a horizontal slice of the free space.
+int sliceCommand(const std::string& file, const std::function<MeshOptions()>& options_of,
+                 const SliceFlags& f) {
+  if (!(f.step > 0.0) || !std::isfinite(f.step)) {
+    throw InputError("", "--step", std::to_string(f.step), "must be positive");
+  }
+  const MeshOptions options = options_of();
+  TriangleMesh mesh = applyMeshOptions(loadMesh(file), options, {}, nullptr, file);
+  const MeshWorld world(std::move(mesh), std::nullopt, options.encloses);
+  const Eigen::AlignedBox3d b = world.bounds();
+  const int nx = static_cast<int>(std::ceil(b.sizes().x() / f.step));
+  const int ny = static_cast<int>(std::ceil(b.sizes().y() / f.step));
+  if (static_cast<double>(nx) * ny > 4e6) {
+    throw InputError("", "--step", std::to_string(f.step), "more than 4e6 cells: coarser");
+  }
+  std::printf("slice z = %.2f m, x from %.2f (column 0) to %.2f, y from %.2f (last row) to "
+              "%.2f, %.2f m per cell\n",
+              f.z, b.min().x(), b.max().x(), b.min().y(), b.max().y(), f.step);
+  for (int j = ny - 1; j >= 0; --j) {
+    std::string row;
+    for (int i = 0; i < nx; ++i) {
+      const Eigen::Vector3d p(b.min().x() + (i + 0.5) * f.step, b.min().y() + (j + 0.5) * f.step, f.z);
+      if (f.winding) {
+        const int digit = static_cast<int>(std::floor(10.0 * std::abs(world.windingNumber(p))));
+        row += static_cast<char>('0' + std::clamp(digit, 0, 9));
+      } else if (!world.inFreeSpace(p)) {
+        row += '#';
+      } else {
+        row += world.clearance_m(p, f.clearance) >= f.clearance ? 'o' : '.';
+      }
+    }
+    std::printf("%6.1f %s\n", b.min().y() + (j + 0.5) * f.step, row.c_str());
+  }
+  return static_cast<int>(kExitOk);
+}
+
+// `rope_mesh inspect`: the inspection (after the mesh options, when any), and the --point checks.
+int inspectCommand(const std::string& file, const std::function<MeshOptions()>& options_of,
+                   const std::vector<std::string>& points, bool json) {
+  TriangleMesh mesh = loadMesh(file);
+  const MeshOptions options = options_of();
+  std::vector<Eigen::Vector3d> where;
+  for (const auto& p : points) where.push_back(parseVec3(p, "--point"));
+  MeshOptionsReport report;
+  const bool apply = !options.identity();
+  if (apply) mesh = applyMeshOptions(std::move(mesh), options, where, &report, file);
+  MeshInspection r = inspectMesh(mesh, file);
+  nlohmann::json checked = nlohmann::json::array();
+  if (!where.empty()) {
+    const MeshWorld world(mesh, std::nullopt, options.encloses);
+    for (const auto& p : where) {
+      checked.push_back({{"point", vec(p)},
+                         {"winding_number", world.windingNumber(p)},
+                         {"free", world.inFreeSpace(p)},
+                         {"clearance_m", world.clearance_m(p)}});
+    }
+  }
+  bool any_free = false;
+  for (const auto& c : checked) any_free = any_free || c["free"].get<bool>();
+  if (!where.empty() && !any_free && options.encloses == MeshEncloses::kFreeSpace) {
+    r.findings.push_back(file + ": none of the --point points is enclosed by the mesh: if it "
+                         "models solid rock bodies standing in open space (pillars, walls, a "
+                         "floor slab), set mesh_options.encloses: rock and a region");
+  }
+  if (json) {
+    nlohmann::json j = toJson(r, apply ? &report : nullptr);
+    j["points"] = checked;
+    std::cout << j.dump(2) << '\n';
+  } else {
+    printText(r, apply ? &report : nullptr);
+    for (const auto& c : checked) {
+      std::printf("point %s: winding number %.3f, %s, clearance %.2f m\n",
+                  c["point"].dump().c_str(), c["winding_number"].get<double>(),
+                  c["free"].get<bool>() ? "free" : "rock", c["clearance_m"].get<double>());
+    }
+  }
+  return static_cast<int>(kExitOk);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -218,81 +306,16 @@ int main(int argc, char** argv) {
     const auto encloses_flag = [&](Scenario& sc) {
       if (!encloses.empty()) sc.mesh_options.encloses = parseMeshEncloses(encloses, "", "--encloses");
     };
-    if (slice->parsed()) {
-      if (!(slice_step > 0.0) || !std::isfinite(slice_step)) {
-        throw InputError("", "--step", std::to_string(slice_step), "must be positive");
-      }
+    // The mesh options of the flags (a scenario holds them).
+    const auto options = [&] {
       Scenario s;
       flags.apply(s);
       encloses_flag(s);
-      TriangleMesh mesh = applyMeshOptions(loadMesh(file), s.mesh_options, {}, nullptr, file);
-      const MeshWorld world(std::move(mesh), std::nullopt, s.mesh_options.encloses);
-      const Eigen::AlignedBox3d b = world.bounds();
-      const int nx = static_cast<int>(std::ceil(b.sizes().x() / slice_step));
-      const int ny = static_cast<int>(std::ceil(b.sizes().y() / slice_step));
-      if (static_cast<double>(nx) * ny > 4e6) {
-        throw InputError("", "--step", std::to_string(slice_step), "more than 4e6 cells: coarser");
-      }
-      std::printf("slice z = %.2f m, x from %.2f (column 0) to %.2f, y from %.2f (last row) to "
-                  "%.2f, %.2f m per cell\n",
-                  slice_z, b.min().x(), b.max().x(), b.min().y(), b.max().y(), slice_step);
-      for (int j = ny - 1; j >= 0; --j) {
-        std::string row;
-        for (int i = 0; i < nx; ++i) {
-          const Eigen::Vector3d p(b.min().x() + (i + 0.5) * slice_step,
-                                  b.min().y() + (j + 0.5) * slice_step, slice_z);
-          if (slice_winding) {
-            const int digit = static_cast<int>(std::floor(10.0 * std::abs(world.windingNumber(p))));
-            row += static_cast<char>('0' + std::clamp(digit, 0, 9));
-          } else if (!world.inFreeSpace(p)) {
-            row += '#';
-          } else {
-            row += world.clearance_m(p, slice_clearance) >= slice_clearance ? 'o' : '.';
-          }
-        }
-        std::printf("%6.1f %s\n", b.min().y() + (j + 0.5) * slice_step, row.c_str());
-      }
-      return static_cast<int>(kExitOk);
+      return s.mesh_options;
+    };
+    if (slice->parsed()) {
+      return sliceCommand(file, options, SliceFlags{slice_z, slice_step, slice_clearance, slice_winding});
     }
-    TriangleMesh mesh = loadMesh(file);
-    Scenario s;  // only its mesh options
-    flags.apply(s);
-    encloses_flag(s);
-    std::vector<Eigen::Vector3d> where;
-    for (const auto& p : points) where.push_back(parseVec3(p, "--point"));
-    MeshOptionsReport report;
-    const bool apply = !s.mesh_options.identity();
-    if (apply) mesh = applyMeshOptions(std::move(mesh), s.mesh_options, where, &report, file);
-    MeshInspection r = inspectMesh(mesh, file);
-    nlohmann::json checked = nlohmann::json::array();
-    if (!where.empty()) {
-      const MeshWorld world(mesh, std::nullopt, s.mesh_options.encloses);
-      for (const auto& p : where) {
-        checked.push_back({{"point", vec(p)},
-                           {"winding_number", world.windingNumber(p)},
-                           {"free", world.inFreeSpace(p)},
-                           {"clearance_m", world.clearance_m(p)}});
-      }
-    }
-    bool any_free = false;
-    for (const auto& c : checked) any_free = any_free || c["free"].get<bool>();
-    if (!where.empty() && !any_free && s.mesh_options.encloses == MeshEncloses::kFreeSpace) {
-      r.findings.push_back(file + ": none of the --point points is enclosed by the mesh: if it "
-                           "models solid rock bodies standing in open space (pillars, walls, a "
-                           "floor slab), set mesh_options.encloses: rock and a region");
-    }
-    if (json) {
-      nlohmann::json j = toJson(r, apply ? &report : nullptr);
-      j["points"] = checked;
-      std::cout << j.dump(2) << '\n';
-    } else {
-      printText(r, apply ? &report : nullptr);
-      for (const auto& c : checked) {
-        std::printf("point %s: winding number %.3f, %s, clearance %.2f m\n",
-                    c["point"].dump().c_str(), c["winding_number"].get<double>(),
-                    c["free"].get<bool>() ? "free" : "rock", c["clearance_m"].get<double>());
-      }
-    }
-    return static_cast<int>(kExitOk);
+    return inspectCommand(file, options, points, json);
   });
 }

@@ -1,0 +1,49 @@
+// The --planner flag of the binaries: the registry's names, and a planner made from them with a
+// usage error that names what is wrong (header-only; the binaries that include it link
+// rope::planner_ompl, which holds the registry).
+#pragma once
+
+#include "rope/planner/planner_registry.h"
+#include "rope/sim/errors.h"
+
+#include <algorithm>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace rope::sim {
+
+/// The registry's planner names, comma-separated, for --help and errors.
+inline std::string plannerList() {
+  std::string names;
+  for (const auto& n : planner::plannerNames()) names += (names.empty() ? "" : ", ") + n;
+  return names;
+}
+
+/// @throws InputError naming --planner when `name` is not in the registry.
+inline void checkPlannerName(const std::string& name) {
+  const auto known = planner::plannerNames();
+  if (std::find(known.begin(), known.end(), name) == known.end()) {
+    throw InputError("", "--planner", name, "unknown planner (known: " + plannerList() + ")");
+  }
+}
+
+/// The planner `name` of the registry with `config`. A name the registry does not know is an
+/// error of --planner; delta auto with a planner that cannot choose its delta is an error of
+/// where the auto came from (`delta_file`, `delta_field`: "" and "--delta" for the flag).
+inline std::unique_ptr<planner::Planner> makeFlagPlanner(const std::string& name,
+                                                         const planner::PlannerConfig& config,
+                                                         const std::string& delta_file,
+                                                         const std::string& delta_field) {
+  try {
+    return planner::makePlanner(name, config);
+  } catch (const std::invalid_argument&) {
+    checkPlannerName(name);
+    if (!config.delta_auto) throw;
+    throw InputError(delta_file, delta_field, "auto",
+                     "auto needs --planner rrt-rope, rrt-rope-paper, rrt-rope-informed or "
+                     "rrt-rope-eps, not " + name);
+  }
+}
+
+}  // namespace rope::sim
