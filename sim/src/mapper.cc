@@ -410,27 +410,29 @@ std::size_t Mapper::markOccupied(const Eigen::Vector3d& centre, double radius_m)
   return updated;
 }
 
-InsertStats Mapper::insert(const Sweep& sweep) {
-  const std::uint64_t stamp = ++inserts_;
-  InsertStats stats;
-  stats.rays = sweep.rays();
-  const octomap::OcTree& tree = *tree_;
-  const double margin = options_.end_margin_m < 0.0 ? options_.resolution_m : options_.end_margin_m;
-  constexpr std::uint64_t kNone = ~0ull;
-  const std::size_t n = sweep.rays();
-  auto parallel = [&](std::size_t count, std::size_t grain, const auto& body) {
-    const tbb::blocked_range<std::size_t> all(0, count, grain);
-    if (options_.threads > 0) {
-      tbb::task_arena arena(options_.threads);
-      arena.execute([&] { tbb::parallel_for(all, body); });
-    } else {
-      tbb::parallel_for(all, body);
-    }
-  };
+namespace {
 
-  // End voxel of every return.
-  std::vector<std::uint64_t> end_key(n, kNone);
-  parallel(n, 2048, [&](const tbb::blocked_range<std::size_t>& r) {
+// The phases of Mapper::insert, in order.
+
+constexpr std::uint64_t kNoKey = ~0ull;
+
+// Runs body(range) over [0, count) in grains of `grain`, on `threads` threads (0: all cores).
+template <class Body>
+void parallelFor(int threads, std::size_t count, std::size_t grain, const Body& body) {
+  const tbb::blocked_range<std::size_t> all(0, count, grain);
+  if (threads > 0) {
+    tbb::task_arena arena(threads);
+    arena.execute([&] { tbb::parallel_for(all, body); });
+  } else {
+    tbb::parallel_for(all, body);
+  }
+}
+
+// End voxel of every return (kNoKey: no return, or a return outside the key range).
+std::vector<std::uint64_t> endKeys(const Sweep& sweep, const octomap::OcTree& tree, int threads) {
+  const std::size_t n = sweep.rays();
+  std::vector<std::uint64_t> end_key(n, kNoKey);
+  parallelFor(threads, n, 2048, [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
       if (!sweep.hasReturn(i)) continue;
       const Eigen::Vector3f p = sweep.point(i);
@@ -438,54 +440,99 @@ InsertStats Mapper::insert(const Sweep& sweep) {
       if (tree.coordToKeyChecked(octomap::point3d(p.x(), p.y(), p.z()), k)) end_key[i] = morton(k);
     }
   });
+  return end_key;
+}
 
-  // Hits, sorted and distinct; and the rays that clear free space: every ray without a return,
-  // and every return (or, with discretize, the first return of each end voxel).
+// Hits, sorted and distinct; and the rays that clear free space: every ray without a return,
+// and every return (or, with discretize, the first return of each end voxel).
+struct RaySplit {
+  std::vector<std::uint64_t> hits;
+  std::vector<std::uint32_t> casts;
+};
+
+RaySplit splitRays(const Sweep& sweep, const std::vector<std::uint64_t>& end_key, bool discretize) {
+  const std::size_t n = sweep.rays();
+  RaySplit split;
   std::vector<std::pair<std::uint64_t, std::uint32_t>> by_key;
   by_key.reserve(n);
-  std::vector<std::uint32_t> casts;
   for (std::size_t i = 0; i < n; ++i) {
-    if (end_key[i] != kNone) {
+    if (end_key[i] != kNoKey) {
       by_key.emplace_back(end_key[i], static_cast<std::uint32_t>(i));
     } else if (!sweep.hasReturn(i)) {
-      casts.push_back(static_cast<std::uint32_t>(i));
+      split.casts.push_back(static_cast<std::uint32_t>(i));
     }
   }
   tbb::parallel_sort(by_key.begin(), by_key.end());  // pairs are distinct: one order only
-  std::vector<std::uint64_t> hits;
   for (std::size_t j = 0; j < by_key.size(); ++j) {
     const bool first = j == 0 || by_key[j].first != by_key[j - 1].first;
-    if (first) hits.push_back(by_key[j].first);
-    if (first || !options_.discretize) casts.push_back(by_key[j].second);
+    if (first) split.hits.push_back(by_key[j].first);
+    if (first || !discretize) split.casts.push_back(by_key[j].second);
   }
+  return split;
+}
 
-  // Free space only inside the region, shrunk by half a voxel.
-  const bool clip = options_.clear_region.has_value();
+// The free voxels of a sweep: blocks in ascending key order.
+struct FreeBlocks {
+  std::vector<std::uint64_t> keys;
+  std::vector<Block> blocks;
+
+  Block* find(std::uint64_t key) {
+    const auto it = std::lower_bound(keys.begin(), keys.end(), key);
+    if (it == keys.end() || *it != key) return nullptr;
+    return &blocks[static_cast<std::size_t>(it - keys.begin())];
+  }
+};
+
+// Free blocks of every thread, merged by OR in ascending block order.
+FreeBlocks mergeBlocks(const tbb::enumerable_thread_specific<BlockSet>& locals) {
+  std::vector<std::pair<std::uint64_t, const Block*>> parts;
+  for (const BlockSet& local : locals) {
+    for (std::size_t b = 0; b < local.keys.size(); ++b) parts.emplace_back(local.keys[b], &local.blocks[b]);
+  }
+  std::sort(parts.begin(), parts.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  FreeBlocks merged;
+  for (const auto& [key, block] : parts) {
+    if (merged.keys.empty() || merged.keys.back() != key) {
+      merged.keys.push_back(key);
+      merged.blocks.push_back(*block);
+    } else {
+      for (int w = 0; w < 64; ++w) merged.blocks.back().bits[w] |= block->bits[w];
+    }
+  }
+  return merged;
+}
+
+// Casts the rays that clear free space, in parallel: each from its origin to the margin before
+// its end voxel (a ray without a return: to max_clear_range_m), clipped to the region shrunk by
+// half a voxel, not through the cells of `skip` (null: none) wholly at the free clamp.
+template <class Cells>  // Mapper::SaturatedCells, private to the Mapper
+FreeBlocks castFreeRays(const Sweep& sweep, const octomap::OcTree& tree, const MapperOptions& options,
+                        const std::vector<std::uint64_t>& end_key,
+                        const std::vector<std::uint32_t>& casts, const Cells* skip) {
+  const double margin = options.end_margin_m < 0.0 ? options.resolution_m : options.end_margin_m;
+  const bool clip = options.clear_region.has_value();
   Eigen::Vector3f clip_lo = Eigen::Vector3f::Zero(), clip_hi = Eigen::Vector3f::Zero();
   if (clip) {
-    const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * options_.resolution_m);
-    clip_lo = (options_.clear_region->min().cwiseMax(-1e30) + half).cast<float>();
-    clip_hi = (options_.clear_region->max().cwiseMin(1e30) - half).cast<float>();
+    const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * options.resolution_m);
+    clip_lo = (options.clear_region->min().cwiseMax(-1e30) + half).cast<float>();
+    clip_hi = (options.clear_region->max().cwiseMin(1e30) - half).cast<float>();
   }
-
-  // Cells wholly at the free clamp, skipped by the rays (read only while the rays are cast).
-  const SaturatedCells* skip =
-      options_.skip_saturated && !saturated_->empty() ? saturated_.get() : nullptr;
-  const double inv_res = 1.0 / options_.resolution_m;
+  const double inv_res = 1.0 / options.resolution_m;
 
   tbb::enumerable_thread_specific<BlockSet> locals;
-  parallel(casts.size(), 256, [&](const tbb::blocked_range<std::size_t>& r) {
+  parallelFor(options.threads, casts.size(), 256, [&](const tbb::blocked_range<std::size_t>& r) {
     BlockSet& local = locals.local();
     std::vector<std::pair<float, float>> runs;
     for (std::size_t c = r.begin(); c != r.end(); ++c) {
       const std::size_t i = casts[c];
       const Eigen::Vector3f& o = sweep.origin(i);
       Eigen::Vector3f e;
-      if (end_key[i] == kNone) {
-        e = o + static_cast<float>(options_.max_clear_range_m) * sweep.directions[i];
+      if (end_key[i] == kNoKey) {
+        e = o + static_cast<float>(options.max_clear_range_m) * sweep.directions[i];
       } else {
         Eigen::Vector3f target = sweep.point(i);
-        if (options_.discretize) {
+        if (options.discretize) {
           const octomap::point3d centre = tree.keyToCoord(unmorton(end_key[i]));
           target = Eigen::Vector3f(centre.x(), centre.y(), centre.z());
         }
@@ -527,33 +574,12 @@ InsertStats Mapper::insert(const Sweep& sweep) {
       }
     }
   });
+  return mergeBlocks(locals);
+}
 
-  // Free blocks of every thread, merged by OR in ascending block order.
-  std::vector<std::pair<std::uint64_t, const Block*>> parts;
-  for (const BlockSet& local : locals) {
-    for (std::size_t b = 0; b < local.keys.size(); ++b) parts.emplace_back(local.keys[b], &local.blocks[b]);
-  }
-  std::sort(parts.begin(), parts.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
-  std::vector<std::uint64_t> block_keys;
-  std::vector<Block> merged;
-  for (const auto& [key, block] : parts) {
-    if (block_keys.empty() || block_keys.back() != key) {
-      block_keys.push_back(key);
-      merged.push_back(*block);
-    } else {
-      for (int w = 0; w < 64; ++w) merged.back().bits[w] |= block->bits[w];
-    }
-  }
-  auto find_block = [&](std::uint64_t key) -> Block* {
-    const auto it = std::lower_bound(block_keys.begin(), block_keys.end(), key);
-    if (it == block_keys.end() || *it != key) return nullptr;
-    return &merged[static_cast<std::size_t>(it - block_keys.begin())];
-  };
-
-  // A hit voxel is never a miss; with protect_voxels, neither are its neighbours.
-  const int p = options_.protect_voxels;
-  std::uint64_t cached_key = kNone;
+// A hit voxel is never a miss; with protect_voxels = p, neither are its neighbours within p.
+void guardHits(FreeBlocks& free, const std::vector<std::uint64_t>& hits, int p) {
+  std::uint64_t cached_key = kNoKey;
   Block* cached = nullptr;
   for (const std::uint64_t m : hits) {
     const octomap::OcTreeKey k = unmorton(m);
@@ -566,31 +592,36 @@ InsertStats Mapper::insert(const Sweep& sweep) {
           const std::uint64_t nm = morton(n);
           if ((nm >> 12) != cached_key) {
             cached_key = nm >> 12;
-            cached = find_block(cached_key);
+            cached = free.find(cached_key);
           }
           if (cached != nullptr) cached->bits[(nm & 0xFFF) >> 6] &= ~(1ull << (nm & 63));
         }
       }
     }
   }
+}
 
-  // The blocks this insert updates (a superset: some of the misses' blocks lost all their misses
-  // to the guards above).
-  std::vector<std::uint64_t> touched = block_keys;
+// The blocks an insert updates (a superset: some of the misses' blocks lost all their misses to
+// guardHits).
+std::vector<std::uint64_t> touchedBlocks(const FreeBlocks& free, const std::vector<std::uint64_t>& hits) {
+  std::vector<std::uint64_t> touched = free.keys;
   for (std::size_t j = 0; j < hits.size(); ++j) {
     if (j == 0 || (hits[j] >> 12) != (hits[j - 1] >> 12)) touched.push_back(hits[j] >> 12);
   }
-  for (const std::uint64_t key : touched) block_stamps_[key] = stamp;
+  return touched;
+}
 
-  // One ordered pass over the union of hits and misses.
-  OrderedUpdater updater(*static_cast<MapTree*>(tree_.get()));
+// One ordered pass over the union of hits and misses.
+void orderedPass(MapTree& tree, const FreeBlocks& free, const std::vector<std::uint64_t>& hits,
+                 InsertStats& stats) {
+  OrderedUpdater updater(tree);
   const float hit = tree.getProbHitLog();
   const float miss = tree.getProbMissLog();
   std::size_t h = 0;
-  for (std::size_t b = 0; b < block_keys.size(); ++b) {
-    const std::uint64_t base = block_keys[b] << 12;
+  for (std::size_t b = 0; b < free.keys.size(); ++b) {
+    const std::uint64_t base = free.keys[b] << 12;
     for (int w = 0; w < 64; ++w) {
-      std::uint64_t bits = merged[b].bits[w];
+      std::uint64_t bits = free.blocks[b].bits[w];
       while (bits != 0) {
         const std::uint64_t m = base | (static_cast<std::uint64_t>(w) << 6) |
                                 static_cast<std::uint64_t>(std::countr_zero(bits));
@@ -609,45 +640,66 @@ InsertStats Mapper::insert(const Sweep& sweep) {
     ++stats.occupied_updates;
   }
   updater.close();
+}
 
-  // Which of the cells this insert touched are now wholly at the free clamp.
-  if (options_.skip_saturated) {
-    const float lo = tree.getClampingThresMinLog();
-    constexpr int kCellDepth = 16 - kCellBits;
-    // Walks the block's subtree down to the cells: a missing node is unknown space, a leaf
-    // above the cells' depth holds all the cells under it.
-    auto mark = [&](auto&& self, const octomap::OcTreeNode* node, int depth,
-                    const octomap::OcTreeKey& first) -> void {
-      const bool leaf = node == nullptr || !tree.nodeHasChildren(node);
-      if (leaf || depth == kCellDepth) {
-        const bool saturated = node != nullptr && leaf && node->getLogOdds() <= lo;
-        const int n = 1 << (kCellDepth - depth);  // cells per side under this node
-        for (int z = 0; z < n; ++z) {
-          for (int y = 0; y < n; ++y) {
-            for (int x = 0; x < n; ++x) {
-              saturated_->set((first[0] >> kCellBits) + x, (first[1] >> kCellBits) + y,
-                              (first[2] >> kCellBits) + z, saturated);
-            }
+// Records which cells of the touched blocks are now wholly at the free clamp.
+template <class Cells>  // Mapper::SaturatedCells
+void markSaturated(const octomap::OcTree& tree, Cells& saturated,
+                   const std::vector<std::uint64_t>& touched) {
+  const float lo = tree.getClampingThresMinLog();
+  constexpr int kCellDepth = 16 - kCellBits;
+  // Walks the block's subtree down to the cells: a missing node is unknown space, a leaf above
+  // the cells' depth holds all the cells under it.
+  auto mark = [&](auto&& self, const octomap::OcTreeNode* node, int depth,
+                  const octomap::OcTreeKey& first) -> void {
+    const bool leaf = node == nullptr || !tree.nodeHasChildren(node);
+    if (leaf || depth == kCellDepth) {
+      const bool is_saturated = node != nullptr && leaf && node->getLogOdds() <= lo;
+      const int n = 1 << (kCellDepth - depth);  // cells per side under this node
+      for (int z = 0; z < n; ++z) {
+        for (int y = 0; y < n; ++y) {
+          for (int x = 0; x < n; ++x) {
+            saturated.set((first[0] >> kCellBits) + x, (first[1] >> kCellBits) + y,
+                          (first[2] >> kCellBits) + z, is_saturated);
           }
         }
-        return;
       }
-      const int half = 1 << (15 - depth);  // voxels per side of a child
-      for (unsigned c = 0; c < 8; ++c) {
-        const octomap::OcTreeKey k(static_cast<std::uint16_t>(first[0] + ((c & 1u) ? half : 0)),
-                                   static_cast<std::uint16_t>(first[1] + ((c & 2u) ? half : 0)),
-                                   static_cast<std::uint16_t>(first[2] + ((c & 4u) ? half : 0)));
-        self(self, tree.nodeChildExists(node, c) ? tree.getNodeChild(node, c) : nullptr,
-             depth + 1, k);
-      }
-    };
-    for (const std::uint64_t key : touched) {
-      const octomap::OcTreeKey first = unmorton(key << 12);
-      const octomap::OcTreeNode* node = tree.search(first, 12);
-      // search() stops at a leaf above depth 12: that leaf holds the whole block.
-      mark(mark, node, 12, first);
+      return;
     }
+    const int half = 1 << (15 - depth);  // voxels per side of a child
+    for (unsigned c = 0; c < 8; ++c) {
+      const octomap::OcTreeKey k(static_cast<std::uint16_t>(first[0] + ((c & 1u) ? half : 0)),
+                                 static_cast<std::uint16_t>(first[1] + ((c & 2u) ? half : 0)),
+                                 static_cast<std::uint16_t>(first[2] + ((c & 4u) ? half : 0)));
+      self(self, tree.nodeChildExists(node, c) ? tree.getNodeChild(node, c) : nullptr, depth + 1,
+           k);
+    }
+  };
+  for (const std::uint64_t key : touched) {
+    const octomap::OcTreeKey first = unmorton(key << 12);
+    const octomap::OcTreeNode* node = tree.search(first, 12);
+    // search() stops at a leaf above depth 12: that leaf holds the whole block.
+    mark(mark, node, 12, first);
   }
+}
+
+}  // namespace
+
+InsertStats Mapper::insert(const Sweep& sweep) {
+  const std::uint64_t stamp = ++inserts_;
+  InsertStats stats;
+  stats.rays = sweep.rays();
+  const std::vector<std::uint64_t> end_key = endKeys(sweep, *tree_, options_.threads);
+  const RaySplit split = splitRays(sweep, end_key, options_.discretize);
+  // Cells wholly at the free clamp, skipped by the rays (read only while the rays are cast).
+  const SaturatedCells* skip =
+      options_.skip_saturated && !saturated_->empty() ? saturated_.get() : nullptr;
+  FreeBlocks free_blocks = castFreeRays(sweep, *tree_, options_, end_key, split.casts, skip);
+  guardHits(free_blocks, split.hits, options_.protect_voxels);
+  const std::vector<std::uint64_t> touched = touchedBlocks(free_blocks, split.hits);
+  for (const std::uint64_t key : touched) block_stamps_[key] = stamp;
+  orderedPass(*static_cast<MapTree*>(tree_.get()), free_blocks, split.hits, stats);
+  if (options_.skip_saturated) markSaturated(*tree_, *saturated_, touched);
   return stats;
 }
 
