@@ -92,12 +92,18 @@ void boxDistanceTransform1d(const float* f, int n, float* d, int lo, int hi, Lin
 }
 
 // A cluster's transform: scratch of one thread.
-struct ClusterScratch {
+// Blocks and clusters in z, y, x order.
+bool zyxLess(const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
+  return std::tie(a.z(), a.y(), a.x()) < std::tie(b.z(), b.y(), b.x());
+}
+
+}  // namespace
+
+/// One thread's buffers for transformCluster.
+struct PlanningMap::ClusterScratch {
   std::vector<float> d1, d2, line;
   LineScratch fh;
 };
-
-}  // namespace
 
 /// The voxel states of one block: bit localIndex(x, y, z) set where the voxel is blocked.
 struct PlanningMap::Mask {
@@ -365,10 +371,7 @@ BlockRead readBlock(const octomap::OcTree& tree, const Eigen::Vector3i& base, Ma
 }  // namespace
 
 void PlanningMap::refresh(const octomap::OcTree& tree, std::vector<Eigen::Vector3i> blocks) {
-  const auto order = [](const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
-    return std::tie(a.z(), a.y(), a.x()) < std::tie(b.z(), b.y(), b.x());
-  };
-  std::sort(blocks.begin(), blocks.end(), order);
+  std::sort(blocks.begin(), blocks.end(), zyxLess);
   blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
   stats_.blocks_read = blocks.size();
   stats_.blocks_changed = 0;
@@ -380,8 +383,39 @@ void PlanningMap::refresh(const octomap::OcTree& tree, std::vector<Eigen::Vector
     hi = hi.cwiseMax(b);
   }
   reserveBlocks(lo, hi);
+  const std::vector<Eigen::Vector3i> changed = readBlocks(tree, blocks);
+  updateBounds();
+  if (changed.empty()) {
+    updateStats();
+    return;
+  }
+  const std::vector<Eigen::Vector3i> clusters = clustersInReach(changed);
+  stats_.clusters_computed = clusters.size();
 
-  // Read the blocks in batches (in parallel), keep those whose state changed.
+  // Transform the clusters in batches (in parallel), then store their blocks.
+  const std::size_t cluster_cells = static_cast<std::size_t>(kC) * kC * kC;
+  constexpr std::size_t kClusterBatch = 16;
+  std::vector<float> out(kClusterBatch * cluster_cells);
+  tbb::enumerable_thread_specific<ClusterScratch> scratch;
+  for (std::size_t first = 0; first < clusters.size(); first += kClusterBatch) {
+    const std::size_t count = std::min(kClusterBatch, clusters.size() - first);
+    std::array<unsigned char, kClusterBatch> skipped{};
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1), [&](const tbb::blocked_range<std::size_t>& rr) {
+      ClusterScratch& s = scratch.local();
+      for (std::size_t c = rr.begin(); c != rr.end(); ++c) {
+        skipped[c] = transformCluster(clusters[first + c], s, out.data() + c * cluster_cells) ? 0 : 1;
+      }
+    });
+    for (std::size_t c = 0; c < count; ++c) {
+      storeCluster(clusters[first + c], out.data() + c * cluster_cells, skipped[c] != 0);
+    }
+  }
+  updateStats();
+}
+
+std::vector<Eigen::Vector3i> PlanningMap::readBlocks(const octomap::OcTree& tree,
+                                                     const std::vector<Eigen::Vector3i>& blocks) {
+  // Read in batches (in parallel), keep those whose state changed.
   const Mask* mask_default = options_.unknown_is_blocked ? all_blocked_.get() : all_free_.get();
   std::vector<Eigen::Vector3i> changed;
   std::vector<Mask> read_masks;
@@ -431,13 +465,11 @@ void PlanningMap::refresh(const octomap::OcTree& tree, std::vector<Eigen::Vector
       }
     }
   }
-  updateBounds();
-  if (changed.empty()) {
-    updateStats();
-    return;
-  }
+  return changed;
+}
 
-  // Clusters (2 x 2 x 2 aligned blocks) with a block within reach of a changed block.
+std::vector<Eigen::Vector3i> PlanningMap::clustersInReach(
+    const std::vector<Eigen::Vector3i>& changed) const {
   std::vector<Eigen::Vector3i> clusters;
   const int r = reach_blocks_;
   for (const Eigen::Vector3i& b : changed) {
@@ -449,158 +481,148 @@ void PlanningMap::refresh(const octomap::OcTree& tree, std::vector<Eigen::Vector
       }
     }
   }
-  std::sort(clusters.begin(), clusters.end(), order);
+  std::sort(clusters.begin(), clusters.end(), zyxLess);
   clusters.erase(std::unique(clusters.begin(), clusters.end()), clusters.end());
-  stats_.clusters_computed = clusters.size();
+  return clusters;
+}
 
-  // Transform the clusters in batches (in parallel), then store their blocks.
+bool PlanningMap::transformCluster(const Eigen::Vector3i& cluster, ClusterScratch& s,
+                                   float* result) const {
+  const Mask* mask_default = options_.unknown_is_blocked ? all_blocked_.get() : all_free_.get();
   const int P = pad_cells_, L = kC + 2 * P;
-  const std::size_t cluster_cells = static_cast<std::size_t>(kC) * kC * kC;
-  constexpr std::size_t kClusterBatch = 16;
-  std::vector<float> out(kClusterBatch * cluster_cells);
-  tbb::enumerable_thread_specific<ClusterScratch> scratch;
-  for (std::size_t first = 0; first < clusters.size(); first += kClusterBatch) {
-    const std::size_t count = std::min(kClusterBatch, clusters.size() - first);
-    std::array<unsigned char, kClusterBatch> skipped{};
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1), [&](const tbb::blocked_range<std::size_t>& rr) {
-      ClusterScratch& s = scratch.local();
-      for (std::size_t c = rr.begin(); c != rr.end(); ++c) {
-        const Eigen::Vector3i k0 = clusters[first + c] * kC;  // key of the core's first voxel
-        float* result = out.data() + c * cluster_cells;
-        // With unknown blocked, a cluster without a free voxel is 0 throughout.
-        skipped[c] = 1;
-        for (int i = 0; i < 8 && skipped[c] != 0; ++i) {
-          const std::ptrdiff_t sl = slot(clusters[first + c] * 2 + Eigen::Vector3i(i & 1, (i >> 1) & 1, i >> 2));
-          if (!options_.unknown_is_blocked || (sl >= 0 && masks_[sl] != all_blocked_.get())) skipped[c] = 0;
+  const Eigen::Vector3i k0 = cluster * kC;  // key of the core's first voxel
+  // With unknown blocked, a cluster without a free voxel is 0 throughout.
+  bool skip = true;
+  for (int i = 0; i < 8 && skip; ++i) {
+    const std::ptrdiff_t sl = slot(cluster * 2 + Eigen::Vector3i(i & 1, (i >> 1) & 1, i >> 2));
+    if (!options_.unknown_is_blocked || (sl >= 0 && masks_[sl] != all_blocked_.get())) skip = false;
+  }
+  if (skip) return false;
+  // Pass 1, along x: the distance to the nearest blocked voxel box on the line, for the
+  // core's x, on every padded (y, z) line. Layout d1[y + L (x + kC z)].
+  s.d1.resize(static_cast<std::size_t>(L) * kC * L);
+  // Values above the cap may as well be infinite: a line's output is at least its input, and
+  // every output above the cap is stored as the cap.
+  const auto capped = [&](double d2) { return d2 <= cap_cells2_ ? static_cast<float>(d2) : kFar; };
+  for (int z = 0; z < L; ++z) {
+    for (int y = 0; y < L; ++y) {
+      const Eigen::Vector3i kl(k0.x() - P, k0.y() - P + y, k0.z() - P + z);
+      // Bit x of the row: the padded line's voxel x is blocked; 16 voxels per block at once.
+      std::array<std::uint64_t, 4> row{};
+      bool any = false;
+      const int base = localIndex(0, kl.y() % kB, kl.z() % kB);  // a multiple of 16
+      for (int x = 0; x < L;) {
+        const int kx = kl.x() + x;
+        const int run = std::min(L - x, kB - kx % kB);
+        const std::ptrdiff_t sl = slot(Eigen::Vector3i(kx / kB, kl.y() / kB, kl.z() / kB));
+        const Mask* m = sl >= 0 ? masks_[sl] : mask_default;
+        std::uint64_t bits = (m->bits[base >> 6] >> (base & 63)) & 0xFFFFu;
+        bits = (bits >> (kx % kB)) & ((std::uint64_t{1} << run) - 1);
+        if (bits != 0) {
+          any = true;
+          row[x >> 6] |= bits << (x & 63);
+          if ((x & 63) + run > 64) row[(x >> 6) + 1] |= bits >> (64 - (x & 63));
         }
-        if (skipped[c] != 0) continue;
-        // Pass 1, along x: the distance to the nearest blocked voxel box on the line, for the
-        // core's x, on every padded (y, z) line. Layout d1[y + L (x + kC z)].
-        s.d1.resize(static_cast<std::size_t>(L) * kC * L);
-        // Values above the cap may as well be infinite: a line's output is at least its input, and
-        // every output above the cap is stored as the cap.
-        const auto capped = [&](double d2) { return d2 <= cap_cells2_ ? static_cast<float>(d2) : kFar; };
-        for (int z = 0; z < L; ++z) {
-          for (int y = 0; y < L; ++y) {
-            const Eigen::Vector3i kl(k0.x() - P, k0.y() - P + y, k0.z() - P + z);
-            // Bit x of the row: the padded line's voxel x is blocked; 16 voxels per block at once.
-            std::array<std::uint64_t, 4> row{};
-            bool any = false;
-            const int base = localIndex(0, kl.y() % kB, kl.z() % kB);  // a multiple of 16
-            for (int x = 0; x < L;) {
-              const int kx = kl.x() + x;
-              const int run = std::min(L - x, kB - kx % kB);
-              const std::ptrdiff_t sl = slot(Eigen::Vector3i(kx / kB, kl.y() / kB, kl.z() / kB));
-              const Mask* m = sl >= 0 ? masks_[sl] : mask_default;
-              std::uint64_t bits = (m->bits[base >> 6] >> (base & 63)) & 0xFFFFu;
-              bits = (bits >> (kx % kB)) & ((std::uint64_t{1} << run) - 1);
-              if (bits != 0) {
-                any = true;
-                row[x >> 6] |= bits << (x & 63);
-                if ((x & 63) + run > 64) row[(x >> 6) + 1] |= bits >> (64 - (x & 63));
-              }
-              x += run;
-            }
-            float* col = s.d1.data() + y;
-            if (!any) {
-              for (int x = 0; x < kC; ++x) col[static_cast<std::size_t>(L) * (x + kC * z)] = kFar;
-              continue;
-            }
-            const auto blocked = [&](int x) { return ((row[x >> 6] >> (x & 63)) & 1u) != 0; };
-            // Nearest blocked voxel at or before / at or after each x.
-            int last = -1;
-            for (int x = 0; x < P + kC; ++x) {
-              if (blocked(x)) last = x;
-              if (x >= P) {
-                float v = kFar;
-                if (last >= 0) v = last == x ? 0.0f : capped((x - last - 0.5) * (x - last - 0.5));
-                col[static_cast<std::size_t>(L) * (x - P + kC * z)] = v;
-              }
-            }
-            int next = -1;
-            for (int x = L - 1; x >= P; --x) {
-              if (blocked(x)) next = x;
-              if (x < P + kC && next >= 0) {
-                const float v = next == x ? 0.0f : capped((next - x - 0.5) * (next - x - 0.5));
-                float& d = col[static_cast<std::size_t>(L) * (x - P + kC * z)];
-                d = std::min(d, v);
-              }
-            }
-          }
-        }
-        // Pass 2, along y, for the core's x and every padded z. Layout d2[z + L (x + kC y)].
-        s.d2.resize(static_cast<std::size_t>(L) * kC * kC);
-        s.line.resize(kC);
-        for (int z = 0; z < L; ++z) {
-          for (int x = 0; x < kC; ++x) {
-            boxDistanceTransform1d(s.d1.data() + static_cast<std::size_t>(L) * (x + kC * z), L,
-                                   s.line.data(), P, P + kC, s.fh);
-            for (int y = 0; y < kC; ++y) {
-              s.d2[z + static_cast<std::size_t>(L) * (x + kC * y)] = s.line[y] <= cap_cells2_ ? s.line[y] : kFar;
-            }
-          }
-        }
-        // Pass 3, along z, for the core. Layout result[x + kC (y + kC z)], squared voxels.
-        for (int y = 0; y < kC; ++y) {
-          for (int x = 0; x < kC; ++x) {
-            boxDistanceTransform1d(s.d2.data() + static_cast<std::size_t>(L) * (x + kC * y), L,
-                                   s.line.data(), P, P + kC, s.fh);
-            for (int z = 0; z < kC; ++z) result[x + kC * (y + kC * z)] = s.line[z];
-          }
+        x += run;
+      }
+      float* col = s.d1.data() + y;
+      if (!any) {
+        for (int x = 0; x < kC; ++x) col[static_cast<std::size_t>(L) * (x + kC * z)] = kFar;
+        continue;
+      }
+      const auto blocked = [&](int x) { return ((row[x >> 6] >> (x & 63)) & 1u) != 0; };
+      // Nearest blocked voxel at or before / at or after each x.
+      int last = -1;
+      for (int x = 0; x < P + kC; ++x) {
+        if (blocked(x)) last = x;
+        if (x >= P) {
+          float v = kFar;
+          if (last >= 0) v = last == x ? 0.0f : capped((x - last - 0.5) * (x - last - 0.5));
+          col[static_cast<std::size_t>(L) * (x - P + kC * z)] = v;
         }
       }
-    });
-    // Store: metres rounded down (every stored value stays a lower bound despite float rounding),
-    // the cap beyond it; uniform blocks share one array.
-    const double h = resolution_m_;
-    for (std::size_t c = 0; c < count; ++c) {
-      const float* result = out.data() + c * cluster_cells;
-      for (int bz = 0; bz < 2; ++bz) {
-        for (int by = 0; by < 2; ++by) {
-          for (int bx = 0; bx < 2; ++bx) {
-            const Eigen::Vector3i b = clusters[first + c] * 2 + Eigen::Vector3i(bx, by, bz);
-            const std::ptrdiff_t s = slot(b);
-            if (s < 0) continue;  // beyond the table: nothing known within reach
-            Distances block;
-            bool all_zero = true, all_cap = true;
-            for (int z = 0; z < kB && skipped[c] == 0; ++z) {
-              for (int y = 0; y < kB; ++y) {
-                for (int x = 0; x < kB; ++x) {
-                  const float d2 = result[(bx * kB + x) + kC * ((by * kB + y) + kC * (bz * kB + z))];
-                  const float v = d2 <= cap_cells2_
-                                      ? static_cast<float>(std::sqrt(static_cast<double>(d2)) * h * (1.0 - 1e-6))
-                                      : static_cast<float>(cap_m_);
-                  block[localIndex(x, y, z)] = v;
-                  all_zero = all_zero && v == 0.0f;
-                  all_cap = all_cap && v == static_cast<float>(cap_m_);
-                }
-              }
-            }
-            float* current = distances_[s];
-            const bool owned = current != all_zero_->data() && current != all_cap_->data();
-            if (all_zero || all_cap) {
-              if (owned) free_distances_.push_back(current);
-              distances_[s] = all_zero ? all_zero_->data() : all_cap_->data();
-              continue;
-            }
-            float* dst = nullptr;
-            if (owned) {
-              dst = current;
-            } else if (!free_distances_.empty()) {
-              dst = free_distances_.back();
-              free_distances_.pop_back();
-            } else {
-              dst = distance_pool_.emplace_back().data();
-            }
-            std::copy(block.begin(), block.end(), dst);
-            distances_[s] = dst;
-          }
+      int next = -1;
+      for (int x = L - 1; x >= P; --x) {
+        if (blocked(x)) next = x;
+        if (x < P + kC && next >= 0) {
+          const float v = next == x ? 0.0f : capped((next - x - 0.5) * (next - x - 0.5));
+          float& d = col[static_cast<std::size_t>(L) * (x - P + kC * z)];
+          d = std::min(d, v);
         }
       }
     }
   }
-  updateStats();
+  // Pass 2, along y, for the core's x and every padded z. Layout d2[z + L (x + kC y)].
+  s.d2.resize(static_cast<std::size_t>(L) * kC * kC);
+  s.line.resize(kC);
+  for (int z = 0; z < L; ++z) {
+    for (int x = 0; x < kC; ++x) {
+      boxDistanceTransform1d(s.d1.data() + static_cast<std::size_t>(L) * (x + kC * z), L,
+                             s.line.data(), P, P + kC, s.fh);
+      for (int y = 0; y < kC; ++y) {
+        s.d2[z + static_cast<std::size_t>(L) * (x + kC * y)] = s.line[y] <= cap_cells2_ ? s.line[y] : kFar;
+      }
+    }
+  }
+  // Pass 3, along z, for the core. Layout result[x + kC (y + kC z)], squared voxels.
+  for (int y = 0; y < kC; ++y) {
+    for (int x = 0; x < kC; ++x) {
+      boxDistanceTransform1d(s.d2.data() + static_cast<std::size_t>(L) * (x + kC * y), L,
+                             s.line.data(), P, P + kC, s.fh);
+      for (int z = 0; z < kC; ++z) result[x + kC * (y + kC * z)] = s.line[z];
+    }
+  }
+  return true;
 }
+
+// Store: metres rounded down (every stored value stays a lower bound despite float rounding),
+// the cap beyond it; uniform blocks share one array.
+void PlanningMap::storeCluster(const Eigen::Vector3i& cluster, const float* result, bool skipped) {
+  const double h = resolution_m_;
+  for (int bz = 0; bz < 2; ++bz) {
+    for (int by = 0; by < 2; ++by) {
+      for (int bx = 0; bx < 2; ++bx) {
+        const Eigen::Vector3i b = cluster * 2 + Eigen::Vector3i(bx, by, bz);
+        const std::ptrdiff_t s = slot(b);
+        if (s < 0) continue;  // beyond the table: nothing known within reach
+        Distances block;
+        bool all_zero = true, all_cap = true;
+        for (int z = 0; z < kB && !skipped; ++z) {
+          for (int y = 0; y < kB; ++y) {
+            for (int x = 0; x < kB; ++x) {
+              const float d2 = result[(bx * kB + x) + kC * ((by * kB + y) + kC * (bz * kB + z))];
+              const float v = d2 <= cap_cells2_
+                                  ? static_cast<float>(std::sqrt(static_cast<double>(d2)) * h * (1.0 - 1e-6))
+                                  : static_cast<float>(cap_m_);
+              block[localIndex(x, y, z)] = v;
+              all_zero = all_zero && v == 0.0f;
+              all_cap = all_cap && v == static_cast<float>(cap_m_);
+            }
+          }
+        }
+        float* current = distances_[s];
+        const bool owned = current != all_zero_->data() && current != all_cap_->data();
+        if (all_zero || all_cap) {
+          if (owned) free_distances_.push_back(current);
+          distances_[s] = all_zero ? all_zero_->data() : all_cap_->data();
+          continue;
+        }
+        float* dst = nullptr;
+        if (owned) {
+          dst = current;
+        } else if (!free_distances_.empty()) {
+          dst = free_distances_.back();
+          free_distances_.pop_back();
+        } else {
+          dst = distance_pool_.emplace_back().data();
+        }
+        std::copy(block.begin(), block.end(), dst);
+        distances_[s] = dst;
+      }
+    }
+  }
+}
+
 
 void PlanningMap::updateStats() {
   stats_.known_blocks = mask_pool_.size() - free_masks_.size();

@@ -167,6 +167,21 @@ class PlanningMap final : public planner::CollisionChecker {
   void reserveBlocks(const Eigen::Vector3i& lo, const Eigen::Vector3i& hi);
   /// Reads the named blocks, recomputes the clusters their changes reach, updates the bounds.
   void refresh(const octomap::OcTree& tree, std::vector<Eigen::Vector3i> blocks);
+  // The phases of refresh (planning_map.cc).
+  struct ClusterScratch;
+  /// Reads the blocks (sorted, distinct) from the tree and stores the masks that changed; grows
+  /// the known keys' span. Returns the blocks that changed.
+  std::vector<Eigen::Vector3i> readBlocks(const octomap::OcTree& tree,
+                                          const std::vector<Eigen::Vector3i>& blocks);
+  /// The clusters (2 x 2 x 2 aligned blocks) with a block within reach of a changed block,
+  /// sorted and distinct.
+  [[nodiscard]] std::vector<Eigen::Vector3i> clustersInReach(
+      const std::vector<Eigen::Vector3i>& changed) const;
+  /// The squared distance transform of a cluster's core into `result` (kC^3 floats); false,
+  /// leaving `result` as it was, for a cluster with nothing free when unknown is blocked.
+  bool transformCluster(const Eigen::Vector3i& cluster, ClusterScratch& s, float* result) const;
+  /// Stores a transformed cluster's blocks (all 0 when `skipped`).
+  void storeCluster(const Eigen::Vector3i& cluster, const float* result, bool skipped);
   void updateBounds();
   void updateStats();
 
