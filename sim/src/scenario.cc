@@ -100,6 +100,220 @@ class Reader {
   std::string file_;
 };
 
+// The sections of a scenario file, each checked as it is read (parseScenario).
+
+std::string parseMeshPath(const Reader& r, const YAML::Node& root, const fs::path& path) {
+  std::error_code ec;
+  const YAML::Node n = r.get(root, "mesh", "mesh");
+  if (!n.IsScalar() || n.Scalar().empty()) r.fail("mesh", dump(n), "expected a file name");
+  fs::path mesh = n.Scalar();
+  if (mesh.is_relative()) mesh = path.parent_path() / mesh;
+  mesh = mesh.lexically_normal();
+  if (!fs::exists(mesh, ec) || fs::is_directory(mesh, ec)) {
+    r.fail("mesh", n.Scalar(), "mesh file not found (looked for " + mesh.string() + ")");
+  }
+  return mesh.string();
+}
+
+std::vector<Eigen::Vector3d> parseRoute(const Reader& r, const YAML::Node& route) {
+  std::vector<Eigen::Vector3d> points;
+  if (!route.IsSequence()) r.fail("route", dump(route), "expected a list of [x, y, z]");
+  if (route.size() > limits::kMaxRoutePoints) {
+    r.fail("route", std::to_string(route.size()) + " points",
+           "more than the limit of " + std::to_string(limits::kMaxRoutePoints) + " points");
+  }
+  for (std::size_t i = 0; i < route.size(); ++i) {
+    points.push_back(r.point(route[i], "route[" + std::to_string(i) + "]"));
+  }
+  return points;
+}
+
+LidarOptions parseLidar(const Reader& r, const YAML::Node& root) {
+  LidarOptions o;
+  const YAML::Node lidar = r.get(root, "lidar", "lidar");
+  r.requireMap(lidar, "lidar");
+  r.onlyKeys(lidar, "lidar", {"preset", "mount_tilt_deg", "mount_spin_rate_hz", "noise_sigma_m",
+                              "dropout_probability"});
+  const YAML::Node preset = r.get(lidar, "preset", "lidar.preset");
+  const std::vector<std::string> names = {"os1-64", "os1-128", "vlp-16"};  // lidar.h presets
+  if (!preset.IsScalar() ||
+      std::find(names.begin(), names.end(), preset.Scalar()) == names.end()) {
+    std::string list;
+    for (const auto& p : names) list += (list.empty() ? "" : ", ") + p;
+    r.fail("lidar.preset", dump(preset), "unknown lidar preset (expected one of: " + list + ")");
+  }
+  o.preset = preset.Scalar();
+  const YAML::Node tilt = r.get(lidar, "mount_tilt_deg", "lidar.mount_tilt_deg");
+  o.mount_tilt_deg = r.number(tilt, "lidar.mount_tilt_deg");
+  if (o.mount_tilt_deg < 0.0 || o.mount_tilt_deg > 90.0) {
+    r.fail("lidar.mount_tilt_deg", dump(tilt), "must be in [0, 90] degrees");
+  }
+  if (lidar["mount_spin_rate_hz"].IsDefined()) {
+    o.mount_spin_rate_hz =
+        r.ranged(lidar, "mount_spin_rate_hz", "lidar", limits::kSpinRate_hz);
+  }
+  o.noise_sigma_m = r.ranged(lidar, "noise_sigma_m", "lidar", limits::kNoiseSigma_m);
+  const YAML::Node drop = r.get(lidar, "dropout_probability", "lidar.dropout_probability");
+  o.dropout_probability = r.number(drop, "lidar.dropout_probability");
+  if (o.dropout_probability < 0.0 || o.dropout_probability > 1.0) {
+    r.fail("lidar.dropout_probability", dump(drop), "must be a probability in [0, 1]");
+  }
+  return o;
+}
+
+UavOptions parseUav(const Reader& r, const YAML::Node& root) {
+  UavOptions o;
+  const YAML::Node uav = r.get(root, "uav", "uav");
+  r.requireMap(uav, "uav");
+  r.onlyKeys(uav, "uav", {"radius_m", "safety_margin_m", "speed_mps", "max_speed_mps",
+                          "max_accel_mps2"});
+  o.radius_m = r.ranged(uav, "radius_m", "uav", limits::kRadius_m);
+  o.safety_margin_m = r.ranged(uav, "safety_margin_m", "uav", limits::kMargin_m);
+  o.speed_mps = r.ranged(uav, "speed_mps", "uav", limits::kSpeed_mps);
+  o.max_speed_mps = r.ranged(uav, "max_speed_mps", "uav", limits::kSpeed_mps);
+  if (o.max_speed_mps < o.speed_mps) {
+    r.fail("uav.max_speed_mps", dump(uav["max_speed_mps"]),
+           "must not be below uav.speed_mps (" + dump(uav["speed_mps"]) + ")");
+  }
+  o.max_accel_mps2 = r.ranged(uav, "max_accel_mps2", "uav", limits::kAccel_mps2);
+  return o;
+}
+
+MapOptions parseMap(const Reader& r, const YAML::Node& root) {
+  MapOptions o;
+  const YAML::Node map = r.get(root, "map", "map");
+  r.requireMap(map, "map");
+  r.onlyKeys(map, "map", {"resolution_m", "unknown_is_blocked", "max_clear_range_m"});
+  o.resolution_m = r.ranged(map, "resolution_m", "map", limits::kMapResolution_m);
+  const YAML::Node blocked = r.get(map, "unknown_is_blocked", "map.unknown_is_blocked");
+  try {
+    if (!blocked.IsScalar()) throw YAML::Exception(YAML::Mark::null_mark(), "not a scalar");
+    o.unknown_is_blocked = blocked.as<bool>();
+  } catch (const YAML::Exception&) {
+    r.fail("map.unknown_is_blocked", dump(blocked), "expected true or false");
+  }
+  o.max_clear_range_m = r.ranged(map, "max_clear_range_m", "map", limits::kClearRange_m);
+  return o;
+}
+
+PlannerOptions parsePlanner(const Reader& r, const YAML::Node& root) {
+  PlannerOptions o;
+  const YAML::Node planner = r.get(root, "planner", "planner");
+  r.requireMap(planner, "planner");
+  r.onlyKeys(planner, "planner", {"delta_m", "seed", "time_limit_s"});
+  // A number, or `auto`: RRT-Rope picks delta at each query (PlannerOptions::delta_auto).
+  const YAML::Node delta = r.get(planner, "delta_m", "planner.delta_m");
+  if (delta.IsScalar() && delta.Scalar() == "auto") {
+    o.delta_auto = true;
+    o.delta_m = PlannerOptions::kAutoFallbackDelta_m;
+  } else {
+    if (!delta.IsScalar()) r.fail("planner.delta_m", dump(delta), "expected a number or auto");
+    double v = 0.0;
+    try {
+      v = delta.as<double>();
+    } catch (const YAML::Exception&) {
+      r.fail("planner.delta_m", dump(delta), "expected a number in " +
+                                                 limits::kDelta_m.text() + " or auto");
+    }
+    if (!std::isfinite(v)) r.fail("planner.delta_m", dump(delta), "must be finite");
+    checkRange(limits::kDelta_m, v, dump(delta), r.file(), "planner.delta_m");
+    o.delta_m = v;
+  }
+  const YAML::Node seed = r.get(planner, "seed", "planner.seed");
+  try {
+    if (!seed.IsScalar() || seed.Scalar().find_first_not_of("0123456789") != std::string::npos) {
+      throw YAML::Exception(YAML::Mark::null_mark(), "not an unsigned integer");
+    }
+    o.seed = seed.as<std::uint64_t>();
+  } catch (const YAML::Exception&) {
+    r.fail("planner.seed", dump(seed), "expected a non-negative integer");
+  }
+  o.time_limit_s = r.ranged(planner, "time_limit_s", "planner", limits::kTimeLimit_s);
+  return o;
+}
+
+BestKnown parseBestKnown(const Reader& r, const YAML::Node& best) {
+  r.requireMap(best, "best_known");
+  r.onlyKeys(best, "best_known", {"cost_m", "how"});
+  BestKnown b;
+  b.cost_m = r.ranged(best, "cost_m", "best_known", limits::kCost_m);
+  const YAML::Node how = r.get(best, "how", "best_known.how");
+  if (!how.IsScalar()) r.fail("best_known.how", dump(how), "expected text");
+  b.how = how.Scalar();
+  return b;
+}
+
+MeshOptions parseMeshOptions(const Reader& r, const YAML::Node& mo) {
+  MeshOptions options;
+  r.requireMap(mo, "mesh_options");
+  r.onlyKeys(mo, "mesh_options", {"up_axis", "flip_winding", "scale", "transform",
+                                  "min_component_triangles", "min_component_size_m", "encloses"});
+  MeshOptions& o = options;
+  if (const YAML::Node n = mo["up_axis"]; n.IsDefined()) {
+    if (!n.IsScalar()) r.fail("mesh_options.up_axis", dump(n), "expected x, y, z, -x, -y or -z");
+    o.up_axis = parseUpAxis(n.Scalar(), r.file(), "mesh_options.up_axis");
+  }
+  if (const YAML::Node n = mo["flip_winding"]; n.IsDefined()) {
+    if (!n.IsScalar()) r.fail("mesh_options.flip_winding", dump(n), "expected auto, true or false");
+    o.flip_winding = parseFlipWinding(n.Scalar(), r.file(), "mesh_options.flip_winding");
+  }
+  if (mo["scale"].IsDefined()) o.scale = r.ranged(mo, "scale", "mesh_options", limits::kMeshScale);
+  if (const YAML::Node t = mo["transform"]; t.IsDefined() && !t.IsNull()) {
+    r.requireMap(t, "mesh_options.transform");
+    r.onlyKeys(t, "mesh_options.transform", {"rotation_rpy_deg", "translation_m"});
+    if (t["rotation_rpy_deg"].IsDefined()) {
+      o.rotation_rpy_deg = r.point(t["rotation_rpy_deg"], "mesh_options.transform.rotation_rpy_deg");
+    }
+    if (t["translation_m"].IsDefined()) {
+      o.translation_m = r.point(t["translation_m"], "mesh_options.transform.translation_m");
+    }
+  }
+  if (const YAML::Node n = mo["min_component_triangles"]; n.IsDefined()) {
+    const std::string field = "mesh_options.min_component_triangles";
+    if (!n.IsScalar() || n.Scalar().empty() ||
+        n.Scalar().find_first_not_of("0123456789") != std::string::npos ||
+        n.Scalar().size() > 12) {
+      r.fail(field, dump(n), "expected a non-negative integer");
+    }
+    o.min_component_triangles = std::stoull(n.Scalar());
+  }
+  if (const YAML::Node n = mo["encloses"]; n.IsDefined()) {
+    if (!n.IsScalar()) r.fail("mesh_options.encloses", dump(n), "expected free_space or rock");
+    o.encloses = parseMeshEncloses(n.Scalar(), r.file(), "mesh_options.encloses");
+  }
+  if (mo["min_component_size_m"].IsDefined()) {
+    o.min_component_size_m =
+        r.ranged(mo, "min_component_size_m", "mesh_options", limits::kComponentSize_m);
+  }
+  o.validate(r.file());
+  return options;
+}
+
+Eigen::AlignedBox3d parseRegion(const Reader& r, const YAML::Node& reg) {
+  r.requireMap(reg, "region");
+  r.onlyKeys(reg, "region", {"min", "max", "floor_z", "ceiling_z"});
+  const double inf = std::numeric_limits<double>::infinity();
+  Eigen::AlignedBox3d box(Eigen::Vector3d::Constant(-inf), Eigen::Vector3d::Constant(inf));
+  if (reg["min"].IsDefined()) box.min() = r.point(reg["min"], "region.min");
+  if (reg["max"].IsDefined()) box.max() = r.point(reg["max"], "region.max");
+  if (reg["floor_z"].IsDefined()) {
+    box.min().z() = std::max(box.min().z(), r.number(reg["floor_z"], "region.floor_z"));
+  }
+  if (reg["ceiling_z"].IsDefined()) {
+    box.max().z() = std::min(box.max().z(), r.number(reg["ceiling_z"], "region.ceiling_z"));
+  }
+  if (reg.size() == 0) r.fail("region", dump(reg), "expected min, max, floor_z or ceiling_z");
+  for (int k = 0; k < 3; ++k) {
+    if (!(box.min()[k] < box.max()[k])) {
+      r.fail("region", dump(reg), std::string("the region is empty along ") +
+                                      static_cast<char>('x' + k) + " (min " +
+                                      numberText(box.min()[k]) + " >= max " +
+                                      numberText(box.max()[k]) + ")");
+    }
+  }
+  return box;
+}
+
 }  // namespace
 
 Scenario parseScenario(const std::string& yaml_path) {
@@ -122,198 +336,24 @@ Scenario parseScenario(const std::string& yaml_path) {
 
   Scenario s;
   s.file = path.lexically_normal().string();
-  {
-    const YAML::Node n = r.get(root, "mesh", "mesh");
-    if (!n.IsScalar() || n.Scalar().empty()) r.fail("mesh", dump(n), "expected a file name");
-    fs::path mesh = n.Scalar();
-    if (mesh.is_relative()) mesh = path.parent_path() / mesh;
-    mesh = mesh.lexically_normal();
-    if (!fs::exists(mesh, ec) || fs::is_directory(mesh, ec)) {
-      r.fail("mesh", n.Scalar(), "mesh file not found (looked for " + mesh.string() + ")");
-    }
-    s.mesh = mesh.string();
-  }
+  s.mesh = parseMeshPath(r, root, path);
   s.home = r.point(r.get(root, "home", "home"), "home");
   s.mission_end = r.point(r.get(root, "mission_end", "mission_end"), "mission_end");
   if (const YAML::Node route = root["route"]; route.IsDefined() && !route.IsNull()) {
-    if (!route.IsSequence()) r.fail("route", dump(route), "expected a list of [x, y, z]");
-    if (route.size() > limits::kMaxRoutePoints) {
-      r.fail("route", std::to_string(route.size()) + " points",
-             "more than the limit of " + std::to_string(limits::kMaxRoutePoints) + " points");
-    }
-    for (std::size_t i = 0; i < route.size(); ++i) {
-      s.route.push_back(r.point(route[i], "route[" + std::to_string(i) + "]"));
-    }
+    s.route = parseRoute(r, route);
   }
-
-  {
-    const YAML::Node lidar = r.get(root, "lidar", "lidar");
-    r.requireMap(lidar, "lidar");
-    r.onlyKeys(lidar, "lidar", {"preset", "mount_tilt_deg", "mount_spin_rate_hz", "noise_sigma_m",
-                                "dropout_probability"});
-    const YAML::Node preset = r.get(lidar, "preset", "lidar.preset");
-    const std::vector<std::string> names = {"os1-64", "os1-128", "vlp-16"};  // lidar.h presets
-    if (!preset.IsScalar() ||
-        std::find(names.begin(), names.end(), preset.Scalar()) == names.end()) {
-      std::string list;
-      for (const auto& p : names) list += (list.empty() ? "" : ", ") + p;
-      r.fail("lidar.preset", dump(preset), "unknown lidar preset (expected one of: " + list + ")");
-    }
-    s.lidar.preset = preset.Scalar();
-    const YAML::Node tilt = r.get(lidar, "mount_tilt_deg", "lidar.mount_tilt_deg");
-    s.lidar.mount_tilt_deg = r.number(tilt, "lidar.mount_tilt_deg");
-    if (s.lidar.mount_tilt_deg < 0.0 || s.lidar.mount_tilt_deg > 90.0) {
-      r.fail("lidar.mount_tilt_deg", dump(tilt), "must be in [0, 90] degrees");
-    }
-    if (lidar["mount_spin_rate_hz"].IsDefined()) {
-      s.lidar.mount_spin_rate_hz =
-          r.ranged(lidar, "mount_spin_rate_hz", "lidar", limits::kSpinRate_hz);
-    }
-    s.lidar.noise_sigma_m = r.ranged(lidar, "noise_sigma_m", "lidar", limits::kNoiseSigma_m);
-    const YAML::Node drop = r.get(lidar, "dropout_probability", "lidar.dropout_probability");
-    s.lidar.dropout_probability = r.number(drop, "lidar.dropout_probability");
-    if (s.lidar.dropout_probability < 0.0 || s.lidar.dropout_probability > 1.0) {
-      r.fail("lidar.dropout_probability", dump(drop), "must be a probability in [0, 1]");
-    }
-  }
-  {
-    const YAML::Node uav = r.get(root, "uav", "uav");
-    r.requireMap(uav, "uav");
-    r.onlyKeys(uav, "uav", {"radius_m", "safety_margin_m", "speed_mps", "max_speed_mps",
-                            "max_accel_mps2"});
-    s.uav.radius_m = r.ranged(uav, "radius_m", "uav", limits::kRadius_m);
-    s.uav.safety_margin_m = r.ranged(uav, "safety_margin_m", "uav", limits::kMargin_m);
-    s.uav.speed_mps = r.ranged(uav, "speed_mps", "uav", limits::kSpeed_mps);
-    s.uav.max_speed_mps = r.ranged(uav, "max_speed_mps", "uav", limits::kSpeed_mps);
-    if (s.uav.max_speed_mps < s.uav.speed_mps) {
-      r.fail("uav.max_speed_mps", dump(uav["max_speed_mps"]),
-             "must not be below uav.speed_mps (" + dump(uav["speed_mps"]) + ")");
-    }
-    s.uav.max_accel_mps2 = r.ranged(uav, "max_accel_mps2", "uav", limits::kAccel_mps2);
-  }
-  {
-    const YAML::Node map = r.get(root, "map", "map");
-    r.requireMap(map, "map");
-    r.onlyKeys(map, "map", {"resolution_m", "unknown_is_blocked", "max_clear_range_m"});
-    s.map.resolution_m = r.ranged(map, "resolution_m", "map", limits::kMapResolution_m);
-    const YAML::Node blocked = r.get(map, "unknown_is_blocked", "map.unknown_is_blocked");
-    try {
-      if (!blocked.IsScalar()) throw YAML::Exception(YAML::Mark::null_mark(), "not a scalar");
-      s.map.unknown_is_blocked = blocked.as<bool>();
-    } catch (const YAML::Exception&) {
-      r.fail("map.unknown_is_blocked", dump(blocked), "expected true or false");
-    }
-    s.map.max_clear_range_m = r.ranged(map, "max_clear_range_m", "map", limits::kClearRange_m);
-  }
-  {
-    const YAML::Node planner = r.get(root, "planner", "planner");
-    r.requireMap(planner, "planner");
-    r.onlyKeys(planner, "planner", {"delta_m", "seed", "time_limit_s"});
-    // A number, or `auto`: RRT-Rope picks delta at each query (PlannerOptions::delta_auto).
-    const YAML::Node delta = r.get(planner, "delta_m", "planner.delta_m");
-    if (delta.IsScalar() && delta.Scalar() == "auto") {
-      s.planner.delta_auto = true;
-      s.planner.delta_m = PlannerOptions::kAutoFallbackDelta_m;
-    } else {
-      if (!delta.IsScalar()) r.fail("planner.delta_m", dump(delta), "expected a number or auto");
-      double v = 0.0;
-      try {
-        v = delta.as<double>();
-      } catch (const YAML::Exception&) {
-        r.fail("planner.delta_m", dump(delta), "expected a number in " +
-                                                   limits::kDelta_m.text() + " or auto");
-      }
-      if (!std::isfinite(v)) r.fail("planner.delta_m", dump(delta), "must be finite");
-      checkRange(limits::kDelta_m, v, dump(delta), r.file(), "planner.delta_m");
-      s.planner.delta_m = v;
-    }
-    const YAML::Node seed = r.get(planner, "seed", "planner.seed");
-    try {
-      if (!seed.IsScalar() || seed.Scalar().find_first_not_of("0123456789") != std::string::npos) {
-        throw YAML::Exception(YAML::Mark::null_mark(), "not an unsigned integer");
-      }
-      s.planner.seed = seed.as<std::uint64_t>();
-    } catch (const YAML::Exception&) {
-      r.fail("planner.seed", dump(seed), "expected a non-negative integer");
-    }
-    s.planner.time_limit_s = r.ranged(planner, "time_limit_s", "planner", limits::kTimeLimit_s);
-  }
+  s.lidar = parseLidar(r, root);
+  s.uav = parseUav(r, root);
+  s.map = parseMap(r, root);
+  s.planner = parsePlanner(r, root);
   if (const YAML::Node best = root["best_known"]; best.IsDefined() && !best.IsNull()) {
-    r.requireMap(best, "best_known");
-    r.onlyKeys(best, "best_known", {"cost_m", "how"});
-    BestKnown b;
-    b.cost_m = r.ranged(best, "cost_m", "best_known", limits::kCost_m);
-    const YAML::Node how = r.get(best, "how", "best_known.how");
-    if (!how.IsScalar()) r.fail("best_known.how", dump(how), "expected text");
-    b.how = how.Scalar();
-    s.best_known = b;
+    s.best_known = parseBestKnown(r, best);
   }
   if (const YAML::Node mo = root["mesh_options"]; mo.IsDefined() && !mo.IsNull()) {
-    r.requireMap(mo, "mesh_options");
-    r.onlyKeys(mo, "mesh_options", {"up_axis", "flip_winding", "scale", "transform",
-                                    "min_component_triangles", "min_component_size_m", "encloses"});
-    MeshOptions& o = s.mesh_options;
-    if (const YAML::Node n = mo["up_axis"]; n.IsDefined()) {
-      if (!n.IsScalar()) r.fail("mesh_options.up_axis", dump(n), "expected x, y, z, -x, -y or -z");
-      o.up_axis = parseUpAxis(n.Scalar(), r.file(), "mesh_options.up_axis");
-    }
-    if (const YAML::Node n = mo["flip_winding"]; n.IsDefined()) {
-      if (!n.IsScalar()) r.fail("mesh_options.flip_winding", dump(n), "expected auto, true or false");
-      o.flip_winding = parseFlipWinding(n.Scalar(), r.file(), "mesh_options.flip_winding");
-    }
-    if (mo["scale"].IsDefined()) o.scale = r.ranged(mo, "scale", "mesh_options", limits::kMeshScale);
-    if (const YAML::Node t = mo["transform"]; t.IsDefined() && !t.IsNull()) {
-      r.requireMap(t, "mesh_options.transform");
-      r.onlyKeys(t, "mesh_options.transform", {"rotation_rpy_deg", "translation_m"});
-      if (t["rotation_rpy_deg"].IsDefined()) {
-        o.rotation_rpy_deg = r.point(t["rotation_rpy_deg"], "mesh_options.transform.rotation_rpy_deg");
-      }
-      if (t["translation_m"].IsDefined()) {
-        o.translation_m = r.point(t["translation_m"], "mesh_options.transform.translation_m");
-      }
-    }
-    if (const YAML::Node n = mo["min_component_triangles"]; n.IsDefined()) {
-      const std::string field = "mesh_options.min_component_triangles";
-      if (!n.IsScalar() || n.Scalar().empty() ||
-          n.Scalar().find_first_not_of("0123456789") != std::string::npos ||
-          n.Scalar().size() > 12) {
-        r.fail(field, dump(n), "expected a non-negative integer");
-      }
-      o.min_component_triangles = std::stoull(n.Scalar());
-    }
-    if (const YAML::Node n = mo["encloses"]; n.IsDefined()) {
-      if (!n.IsScalar()) r.fail("mesh_options.encloses", dump(n), "expected free_space or rock");
-      o.encloses = parseMeshEncloses(n.Scalar(), r.file(), "mesh_options.encloses");
-    }
-    if (mo["min_component_size_m"].IsDefined()) {
-      o.min_component_size_m =
-          r.ranged(mo, "min_component_size_m", "mesh_options", limits::kComponentSize_m);
-    }
-    o.validate(r.file());
+    s.mesh_options = parseMeshOptions(r, mo);
   }
   if (const YAML::Node reg = root["region"]; reg.IsDefined() && !reg.IsNull()) {
-    r.requireMap(reg, "region");
-    r.onlyKeys(reg, "region", {"min", "max", "floor_z", "ceiling_z"});
-    const double inf = std::numeric_limits<double>::infinity();
-    Eigen::AlignedBox3d box(Eigen::Vector3d::Constant(-inf), Eigen::Vector3d::Constant(inf));
-    if (reg["min"].IsDefined()) box.min() = r.point(reg["min"], "region.min");
-    if (reg["max"].IsDefined()) box.max() = r.point(reg["max"], "region.max");
-    if (reg["floor_z"].IsDefined()) {
-      box.min().z() = std::max(box.min().z(), r.number(reg["floor_z"], "region.floor_z"));
-    }
-    if (reg["ceiling_z"].IsDefined()) {
-      box.max().z() = std::min(box.max().z(), r.number(reg["ceiling_z"], "region.ceiling_z"));
-    }
-    if (reg.size() == 0) r.fail("region", dump(reg), "expected min, max, floor_z or ceiling_z");
-    for (int k = 0; k < 3; ++k) {
-      if (!(box.min()[k] < box.max()[k])) {
-        r.fail("region", dump(reg), std::string("the region is empty along ") +
-                                        static_cast<char>('x' + k) + " (min " +
-                                        numberText(box.min()[k]) + " >= max " +
-                                        numberText(box.max()[k]) + ")");
-      }
-    }
-    s.region = box;
+    s.region = parseRegion(r, reg);
   }
   return s;
 }
