@@ -145,21 +145,12 @@ const char* toString(MeshOrientation orientation) {
   return "undetermined";
 }
 
-MeshInspection inspectMesh(const TriangleMesh& loaded, const std::string& file) {
-  MeshInspection r;
-  r.file = file;
-  r.triangles = loaded.triangles.size();
-  r.vertices = loaded.vertices.size();
-  TriangleMesh mesh = loaded;
-  weldVertices(mesh);
-  r.welded_vertices = mesh.vertices.size();
-  r.bounds = mesh.bounds();
-  if (!r.bounds.isEmpty()) r.extents_m = r.bounds.sizes();
-  r.topology = analyseTopology(mesh);
-  r.closed = r.topology.closed();
-  const std::string name = file.empty() ? "the mesh" : file;
+namespace {
 
-  // Components, with their own topology and volume.
+// The phases of inspectMesh.
+
+// Components, with their own topology and volume, largest first as triangleComponents numbers them.
+void inspectComponents(const TriangleMesh& mesh, MeshInspection& r) {
   int count = 0;
   const std::vector<int> comp = triangleComponents(mesh, count);
   std::vector<TriangleMesh> parts(static_cast<std::size_t>(count));
@@ -194,9 +185,11 @@ MeshInspection inspectMesh(const TriangleMesh& loaded, const std::string& file) 
     r.components.push_back(c);
     part = TriangleMesh{};
   }
+}
 
-  // Orientation: the signed volume about two references; for a closed mesh they agree exactly,
-  // for an open one they differ by the flux through the holes.
+// Orientation: the signed volume about two references; for a closed mesh they agree exactly,
+// for an open one they differ by the flux through the holes.
+void judgeOrientation(const TriangleMesh& mesh, MeshInspection& r) {
   if (!r.bounds.isEmpty()) {
     r.signed_volume_m3 = signedVolume_m3(mesh, r.bounds.center());
     r.signed_volume_corner_m3 = signedVolume_m3(mesh, r.bounds.min());
@@ -207,8 +200,10 @@ MeshInspection inspectMesh(const TriangleMesh& loaded, const std::string& file) 
   if (same_sign && spread < 0.5 * std::min(std::abs(v0), std::abs(v1))) {
     r.orientation = v0 > 0.0 ? MeshOrientation::kFacesFreeSpace : MeshOrientation::kFacesRock;
   }
+}
 
-  // Up axis: a flat mine's thinnest extent is vertical.
+// Up axis: a flat mine's thinnest extent is vertical.
+void hintUpAxis(MeshInspection& r) {
   if (!r.bounds.isEmpty()) {
     std::array<int, 3> axes = {0, 1, 2};
     std::sort(axes.begin(), axes.end(),
@@ -218,11 +213,18 @@ MeshInspection inspectMesh(const TriangleMesh& loaded, const std::string& file) 
       r.up_axis_disagrees = axes[0] != 2;
     }
   }
+}
 
-  // Stray components: under 1% of the largest one's triangles, or under a tenth of its size.
+// What separates the stray components from the kept ones, for the option that drops them.
+struct StraySizes {
   std::size_t smallest_kept_triangles = static_cast<std::size_t>(-1);
   double largest_stray_diagonal = 0.0;
   double smallest_kept_diagonal = std::numeric_limits<double>::infinity();
+};
+
+// Stray components: under 1% of the largest one's triangles, or under a tenth of its size.
+StraySizes findStrays(MeshInspection& r) {
+  StraySizes z;
   if (!r.components.empty()) {
     const double largest = static_cast<double>(r.components.front().triangles);
     const double size = r.components.front().bounds.diagonal().norm();
@@ -233,15 +235,18 @@ MeshInspection inspectMesh(const TriangleMesh& loaded, const std::string& file) 
         ++r.stray_components;
         r.stray_triangles += c.triangles;
         r.largest_stray_triangles = std::max(r.largest_stray_triangles, c.triangles);
-        largest_stray_diagonal = std::max(largest_stray_diagonal, diagonal);
+        z.largest_stray_diagonal = std::max(z.largest_stray_diagonal, diagonal);
       } else {
-        smallest_kept_triangles = std::min(smallest_kept_triangles, c.triangles);
-        smallest_kept_diagonal = std::min(smallest_kept_diagonal, diagonal);
+        z.smallest_kept_triangles = std::min(z.smallest_kept_triangles, c.triangles);
+        z.smallest_kept_diagonal = std::min(z.smallest_kept_diagonal, diagonal);
       }
     }
   }
+  return z;
+}
 
-  // Findings and the options that fix them.
+// The findings, each with the option that fixes it (into r.suggested).
+void upAxisFinding(MeshInspection& r, const std::string& name, const std::string& file) {
   if (r.up_axis_disagrees) {
     const char axis = *r.thinnest_axis;
     const bool collada = isCollada(file);
@@ -263,6 +268,10 @@ MeshInspection inspectMesh(const TriangleMesh& loaded, const std::string& file) 
     }
     r.suggested.up_axis = parseUpAxis(up);
   }
+}
+
+void orientationFindings(MeshInspection& r, const std::string& name) {
+  const double v0 = r.signed_volume_m3, v1 = r.signed_volume_corner_m3;
   const bool inconsistent = r.topology.inconsistent_edges > 0;
   if (r.orientation == MeshOrientation::kFacesRock) {
     r.findings.push_back(name + ": the triangles face the rock (inside-out: signed volume " +
@@ -283,18 +292,21 @@ MeshInspection inspectMesh(const TriangleMesh& loaded, const std::string& file) 
                          "mesh_options.flip_winding: auto to orient them consistently");
     r.suggested.flip_winding = FlipWinding::kAuto;
   }
+}
+
+void strayFinding(MeshInspection& r, const std::string& name, const StraySizes& z) {
   if (r.stray_components > 0) {
     // Drop them by triangle count when that separates them from every kept component, else by
     // size.
     std::string option;
-    if (r.largest_stray_triangles < smallest_kept_triangles) {
+    if (r.largest_stray_triangles < z.smallest_kept_triangles) {
       r.suggested.min_component_triangles = r.largest_stray_triangles + 1;
       option = "mesh_options.min_component_triangles: " +
                std::to_string(r.suggested.min_component_triangles);
     } else {
-      const double cut = std::isfinite(smallest_kept_diagonal)
-                             ? 0.5 * (largest_stray_diagonal + smallest_kept_diagonal)
-                             : largest_stray_diagonal * 1.1 + 0.01;
+      const double cut = std::isfinite(z.smallest_kept_diagonal)
+                             ? 0.5 * (z.largest_stray_diagonal + z.smallest_kept_diagonal)
+                             : z.largest_stray_diagonal * 1.1 + 0.01;
       r.suggested.min_component_size_m = std::ceil(cut * 100.0) / 100.0;
       option = "mesh_options.min_component_size_m: " + fmt(r.suggested.min_component_size_m);
     }
@@ -304,6 +316,9 @@ MeshInspection inspectMesh(const TriangleMesh& loaded, const std::string& file) 
                          std::to_string(r.components.front().triangles) +
                          " triangles or a tenth of its size); set " + option + " to drop them");
   }
+}
+
+void openFinding(MeshInspection& r, const std::string& name) {
   if (!r.closed) {
     r.findings.push_back(
         name + ": the mesh is open (" + std::to_string(r.topology.boundary_edges) +
@@ -316,6 +331,31 @@ MeshInspection inspectMesh(const TriangleMesh& loaded, const std::string& file) 
     const Eigen::Vector3d hi = (r.bounds.max() / 0.1).array().ceil() * 0.1;
     r.suggested_region = Eigen::AlignedBox3d(lo, hi);
   }
+}
+
+}  // namespace
+
+MeshInspection inspectMesh(const TriangleMesh& loaded, const std::string& file) {
+  MeshInspection r;
+  r.file = file;
+  r.triangles = loaded.triangles.size();
+  r.vertices = loaded.vertices.size();
+  TriangleMesh mesh = loaded;
+  weldVertices(mesh);
+  r.welded_vertices = mesh.vertices.size();
+  r.bounds = mesh.bounds();
+  if (!r.bounds.isEmpty()) r.extents_m = r.bounds.sizes();
+  r.topology = analyseTopology(mesh);
+  r.closed = r.topology.closed();
+  const std::string name = file.empty() ? "the mesh" : file;
+  inspectComponents(mesh, r);
+  judgeOrientation(mesh, r);
+  hintUpAxis(r);
+  const StraySizes strays = findStrays(r);
+  upAxisFinding(r, name, file);
+  orientationFindings(r, name);
+  strayFinding(r, name, strays);
+  openFinding(r, name);
   return r;
 }
 
