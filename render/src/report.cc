@@ -111,9 +111,119 @@ ReportLayout reportLayout(const Report& report, const ReportOptions& o) {
   return l;
 }
 
+namespace {
+
+// The parts of composeReport, drawn in this order on the sheet.
+
+void drawTitle(cairo_t* cr, const Report& report, const ReportLayout& l, const ReportOptions& o) {
+  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
+  cairo_set_font_size(cr, o.title_size_px);
+  setColor(cr, colors::kText);
+  cairo_move_to(cr, l.title.x, l.title.y + 0.5 * l.title.height + 0.35 * o.title_size_px);
+  cairo_show_text(cr, report.title.c_str());
+}
+
+// Views, scaled to fit their cell, centred, each with a caption in its top-left corner.
+void drawViews(cairo_t* cr, const Report& report, const ReportLayout& l, const ReportOptions& o) {
+  const std::vector<ReportView>& views = report.views;
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    const ReportLayout::Rect& c = l.cells[i];
+    const Image& img = views[i].image;
+    std::vector<std::uint32_t> storage;
+    Surface src = toSurface(img, storage);
+    const double scale = std::min(static_cast<double>(c.width) / img.width(),
+                                  static_cast<double>(c.height) / img.height());
+    const double w = img.width() * scale;
+    const double h = img.height() * scale;
+    cairo_save(cr);
+    cairo_rectangle(cr, c.x, c.y, c.width, c.height);
+    cairo_clip(cr);
+    cairo_translate(cr, c.x + 0.5 * (c.width - w), c.y + 0.5 * (c.height - h));
+    cairo_scale(cr, scale, scale);
+    cairo_set_source_surface(cr, src.get(), 0.0, 0.0);
+    cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_GOOD);
+    cairo_paint(cr);
+    cairo_restore(cr);
+    if (!views[i].caption.empty()) {
+      cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+                             CAIRO_FONT_WEIGHT_BOLD);
+      cairo_set_font_size(cr, o.caption_size_px);
+      cairo_text_extents_t ext;
+      cairo_text_extents(cr, views[i].caption.c_str(), &ext);
+      const double pad = 0.4 * o.caption_size_px;
+      cairo_set_source_rgba(cr, 0.0, 0.0, 0.0, 0.6);
+      cairo_rectangle(cr, c.x, c.y, ext.x_advance + 2 * pad, o.caption_size_px + 2 * pad);
+      cairo_fill(cr);
+      setColor(cr, colors::kText);
+      cairo_move_to(cr, c.x + pad, c.y + pad + 0.85 * o.caption_size_px);
+      cairo_show_text(cr, views[i].caption.c_str());
+    }
+  }
+}
+
+// Text panel: labels on the left, values right-aligned; then the legend, a swatch (a thick
+// stroke, like the lines it stands for) and the label.
+void drawPanel(cairo_t* cr, const Report& report, const ReportLayout& l, const ReportOptions& o) {
+  const std::vector<ReportLine>& lines = report.lines;
+  const ReportLayout::Rect& p = l.panel;
+  setColor(cr, kPanel);
+  cairo_rectangle(cr, p.x, p.y, p.width, p.height);
+  cairo_fill(cr);
+  const double pad = o.text_size_px;
+  cairo_set_font_size(cr, o.text_size_px);
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const double baseline = l.row_baselines[i];
+    cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+                           CAIRO_FONT_WEIGHT_NORMAL);
+    setColor(cr, kLabel);
+    cairo_move_to(cr, p.x + pad, baseline);
+    cairo_show_text(cr, lines[i].label.c_str());
+    cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+                           CAIRO_FONT_WEIGHT_BOLD);
+    cairo_text_extents_t ext;
+    cairo_text_extents(cr, lines[i].value.c_str(), &ext);
+    setColor(cr, colors::kText);
+    cairo_move_to(cr, p.x + p.width - pad - ext.x_advance, baseline);
+    cairo_show_text(cr, lines[i].value.c_str());
+  }
+  // Legend.
+  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+                         CAIRO_FONT_WEIGHT_NORMAL);
+  for (std::size_t i = 0; i < report.legend.size(); ++i) {
+    const double baseline = l.row_baselines[lines.size() + i];
+    const double mid = baseline - 0.35 * o.text_size_px;
+    setColor(cr, report.legend[i].color);
+    cairo_rectangle(cr, p.x + pad, mid - 0.25 * o.text_size_px, 2.0 * o.text_size_px,
+                    0.5 * o.text_size_px);
+    cairo_fill(cr);
+    setColor(cr, colors::kText);
+    cairo_move_to(cr, p.x + pad + 2.6 * o.text_size_px, baseline);
+    cairo_show_text(cr, report.legend[i].label.c_str());
+  }
+}
+
+// The sheet's pixels (cairo's ARGB32, native endian) as an RGB image.
+Image sheetImage(cairo_surface_t* sheet, const ReportLayout& l) {
+  Image out(l.width_px, l.height_px, 3);
+  const unsigned char* data = cairo_image_surface_get_data(sheet);
+  const int stride = cairo_image_surface_get_stride(sheet);
+  for (int y = 0; y < l.height_px; ++y) {
+    for (int x = 0; x < l.width_px; ++x) {
+      std::uint32_t px;
+      std::memcpy(&px, data + static_cast<std::size_t>(y) * stride + 4 * x, sizeof(px));
+      std::uint8_t* dst = out.at(x, y);
+      dst[0] = static_cast<std::uint8_t>((px >> 16) & 0xFF);
+      dst[1] = static_cast<std::uint8_t>((px >> 8) & 0xFF);
+      dst[2] = static_cast<std::uint8_t>(px & 0xFF);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 Image composeReport(const Report& report, const ReportOptions& o) {
   const std::vector<ReportView>& views = report.views;
-  const std::vector<ReportLine>& lines = report.lines;
   for (std::size_t i = 0; i < views.size(); ++i) {
     if (views[i].image.empty()) {
       throw InputError("", "views[" + std::to_string(i) + "]", views[i].caption,
@@ -134,108 +244,17 @@ Image composeReport(const Report& report, const ReportOptions& o) {
   cairo_font_options_set_hint_style(fo.get(), CAIRO_HINT_STYLE_NONE);
   cairo_font_options_set_hint_metrics(fo.get(), CAIRO_HINT_METRICS_OFF);
   cairo_set_font_options(cr.get(), fo.get());
-
   setColor(cr.get(), kSheet);
   cairo_paint(cr.get());
-
-  // Title.
-  cairo_select_font_face(cr.get(), "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
-  cairo_set_font_size(cr.get(), o.title_size_px);
-  setColor(cr.get(), colors::kText);
-  cairo_move_to(cr.get(), l.title.x, l.title.y + 0.5 * l.title.height + 0.35 * o.title_size_px);
-  cairo_show_text(cr.get(), report.title.c_str());
-
-  // Views, scaled to fit their cell, centred, each with a caption in its top-left corner.
-  for (std::size_t i = 0; i < views.size(); ++i) {
-    const ReportLayout::Rect& c = l.cells[i];
-    const Image& img = views[i].image;
-    std::vector<std::uint32_t> storage;
-    Surface src = toSurface(img, storage);
-    const double scale = std::min(static_cast<double>(c.width) / img.width(),
-                                  static_cast<double>(c.height) / img.height());
-    const double w = img.width() * scale;
-    const double h = img.height() * scale;
-    cairo_save(cr.get());
-    cairo_rectangle(cr.get(), c.x, c.y, c.width, c.height);
-    cairo_clip(cr.get());
-    cairo_translate(cr.get(), c.x + 0.5 * (c.width - w), c.y + 0.5 * (c.height - h));
-    cairo_scale(cr.get(), scale, scale);
-    cairo_set_source_surface(cr.get(), src.get(), 0.0, 0.0);
-    cairo_pattern_set_filter(cairo_get_source(cr.get()), CAIRO_FILTER_GOOD);
-    cairo_paint(cr.get());
-    cairo_restore(cr.get());
-    if (!views[i].caption.empty()) {
-      cairo_select_font_face(cr.get(), "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
-                             CAIRO_FONT_WEIGHT_BOLD);
-      cairo_set_font_size(cr.get(), o.caption_size_px);
-      cairo_text_extents_t ext;
-      cairo_text_extents(cr.get(), views[i].caption.c_str(), &ext);
-      const double pad = 0.4 * o.caption_size_px;
-      cairo_set_source_rgba(cr.get(), 0.0, 0.0, 0.0, 0.6);
-      cairo_rectangle(cr.get(), c.x, c.y, ext.x_advance + 2 * pad, o.caption_size_px + 2 * pad);
-      cairo_fill(cr.get());
-      setColor(cr.get(), colors::kText);
-      cairo_move_to(cr.get(), c.x + pad, c.y + pad + 0.85 * o.caption_size_px);
-      cairo_show_text(cr.get(), views[i].caption.c_str());
-    }
-  }
-
-  // Text panel: labels on the left, values right-aligned.
-  const ReportLayout::Rect& p = l.panel;
-  setColor(cr.get(), kPanel);
-  cairo_rectangle(cr.get(), p.x, p.y, p.width, p.height);
-  cairo_fill(cr.get());
-  const double pad = o.text_size_px;
-  cairo_set_font_size(cr.get(), o.text_size_px);
-  for (std::size_t i = 0; i < lines.size(); ++i) {
-    const double baseline = l.row_baselines[i];
-    cairo_select_font_face(cr.get(), "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
-                           CAIRO_FONT_WEIGHT_NORMAL);
-    setColor(cr.get(), kLabel);
-    cairo_move_to(cr.get(), p.x + pad, baseline);
-    cairo_show_text(cr.get(), lines[i].label.c_str());
-    cairo_select_font_face(cr.get(), "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
-                           CAIRO_FONT_WEIGHT_BOLD);
-    cairo_text_extents_t ext;
-    cairo_text_extents(cr.get(), lines[i].value.c_str(), &ext);
-    setColor(cr.get(), colors::kText);
-    cairo_move_to(cr.get(), p.x + p.width - pad - ext.x_advance, baseline);
-    cairo_show_text(cr.get(), lines[i].value.c_str());
-  }
-  // Legend: a swatch (a thick stroke, like the lines it stands for) and the label.
-  cairo_select_font_face(cr.get(), "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
-                         CAIRO_FONT_WEIGHT_NORMAL);
-  for (std::size_t i = 0; i < report.legend.size(); ++i) {
-    const double baseline = l.row_baselines[lines.size() + i];
-    const double mid = baseline - 0.35 * o.text_size_px;
-    setColor(cr.get(), report.legend[i].color);
-    cairo_rectangle(cr.get(), p.x + pad, mid - 0.25 * o.text_size_px, 2.0 * o.text_size_px,
-                    0.5 * o.text_size_px);
-    cairo_fill(cr.get());
-    setColor(cr.get(), colors::kText);
-    cairo_move_to(cr.get(), p.x + pad + 2.6 * o.text_size_px, baseline);
-    cairo_show_text(cr.get(), report.legend[i].label.c_str());
-  }
-
+  drawTitle(cr.get(), report, l, o);
+  drawViews(cr.get(), report, l, o);
+  drawPanel(cr.get(), report, l, o);
   cairo_surface_flush(sheet.get());
   if (cairo_status(cr.get()) != CAIRO_STATUS_SUCCESS) {
     throw RenderError(std::string("cairo failed: ") +
                       cairo_status_to_string(cairo_status(cr.get())));
   }
-  Image out(l.width_px, l.height_px, 3);
-  const unsigned char* data = cairo_image_surface_get_data(sheet.get());
-  const int stride = cairo_image_surface_get_stride(sheet.get());
-  for (int y = 0; y < l.height_px; ++y) {
-    for (int x = 0; x < l.width_px; ++x) {
-      std::uint32_t px;
-      std::memcpy(&px, data + static_cast<std::size_t>(y) * stride + 4 * x, sizeof(px));
-      std::uint8_t* dst = out.at(x, y);
-      dst[0] = static_cast<std::uint8_t>((px >> 16) & 0xFF);
-      dst[1] = static_cast<std::uint8_t>((px >> 8) & 0xFF);
-      dst[2] = static_cast<std::uint8_t>(px & 0xFF);
-    }
-  }
-  return out;
+  return sheetImage(sheet.get(), l);
 }
 
 }  // namespace rope::render
