@@ -288,29 +288,34 @@ ob::PlannerStatus RRTRope::solve(const ob::PlannerTerminationCondition& ptc) {
   }
   si_->freeState(sample);
 
-  if (connection_.first == nullptr) {
-    // No connection by the deadline: the start-tree path to the state nearest the goal.
-    const ob::Goal& g = *pdef_->getGoal();
-    const Motion* best = nullptr;
-    double best_distance = std::numeric_limits<double>::infinity();
-    for (const Motion* m : motions_) {
-      if (!m->start_tree || m->pruned) continue;
-      double distance = 0.0;
-      g.isSatisfied(m->state, &distance);
-      if (distance < best_distance) {
-        best_distance = distance;
-        best = m;
-      }
-    }
-    if (best == nullptr || best->parent == nullptr) return ob::PlannerStatus::TIMEOUT;
-    auto path = std::make_shared<og::PathGeometric>(si_);
-    std::vector<const Motion*> chain;
-    for (const Motion* m = best; m != nullptr; m = m->parent) chain.push_back(m);
-    for (auto it = chain.rbegin(); it != chain.rend(); ++it) path->append((*it)->state);
-    pdef_->addSolutionPath(path, true, best_distance, getName());
-    return ob::PlannerStatus::APPROXIMATE_SOLUTION;
-  }
+  if (connection_.first == nullptr) return addApproximateSolution();
+  return addExactSolution(found, ptc);
+}
 
+ob::PlannerStatus RRTRope::addApproximateSolution() {
+  const ob::Goal& g = *pdef_->getGoal();
+  const Motion* best = nullptr;
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (const Motion* m : motions_) {
+    if (!m->start_tree || m->pruned) continue;
+    double distance = 0.0;
+    g.isSatisfied(m->state, &distance);
+    if (distance < best_distance) {
+      best_distance = distance;
+      best = m;
+    }
+  }
+  if (best == nullptr || best->parent == nullptr) return ob::PlannerStatus::TIMEOUT;
+  auto path = std::make_shared<og::PathGeometric>(si_);
+  std::vector<const Motion*> chain;
+  for (const Motion* m = best; m != nullptr; m = m->parent) chain.push_back(m);
+  for (auto it = chain.rbegin(); it != chain.rend(); ++it) path->append((*it)->state);
+  pdef_->addSolutionPath(path, true, best_distance, getName());
+  return ob::PlannerStatus::APPROXIMATE_SOLUTION;
+}
+
+ob::PlannerStatus RRTRope::addExactSolution(const std::vector<const Motion*>& found,
+                                            const ob::PlannerTerminationCondition& ptc) {
   auto path = std::make_shared<og::PathGeometric>(si_);
   for (const Motion* m : found) path->append(m->state);
   raw_cost_ = path->length();

@@ -120,6 +120,12 @@ class RRTRope : public ompl::base::Planner {
   // Start root to goal root through the two leaves at the same state.
   [[nodiscard]] std::vector<const Motion*> connectedPath(const Motion* start_leaf,
                                                          const Motion* goal_leaf) const;
+  /// solve() without a connection by the deadline: the start-tree path to the state nearest the
+  /// goal, as an approximate solution (TIMEOUT when there is none).
+  ompl::base::PlannerStatus addApproximateSolution();
+  /// solve() with the certified connection `found`: the path, rope-shortened unless disabled.
+  ompl::base::PlannerStatus addExactSolution(const std::vector<const Motion*>& found,
+                                             const ompl::base::PlannerTerminationCondition& ptc);
 
   ompl::base::StateSamplerPtr sampler_;
   std::unique_ptr<detail::MotionChecker> checker_;  // made by solve()
