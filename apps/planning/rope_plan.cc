@@ -160,6 +160,30 @@ std::pair<int, std::string> outcome(CLI::App& app, const Flags& f,
   return {kExitOk, ""};
 }
 
+// stdout: the planner, the status and, with delta auto, the candidates and the choice.
+void printStatus(const std::string& planner_name, const nlohmann::json& j,
+                 const rope::planner::RrtRopeAuto* chooser) {
+  std::cout << "planner: " << planner_name << "\nstatus: " << j["status"].get<std::string>()
+            << "\n";
+  if (chooser == nullptr) return;
+  std::cout << "delta: auto, chose "
+            << (j["delta_m"].is_null() ? std::string("none")
+                                       : std::to_string(j["delta_m"].get<double>()))
+            << " m of";
+  for (const auto& c : chooser->lastSelection().candidates) std::cout << ' ' << c.delta_m;
+  std::cout << "\n";
+}
+
+// stdout: the figures of an exact query.
+void printFigures(const rope::planner::PlannerStats& s, const std::string& out_dir) {
+  std::cout << std::setprecision(6) << "cost_m: " << s.cost_m << "\ncost_found_m: "
+            << s.cost_found_m << "\nfind_s: " << s.find_s << "\nshorten_s: " << s.shorten_s
+            << "\nwaypoints: " << s.waypoints << "\nwaypoints_found: " << s.waypoints_found
+            << "\nnodes_a: " << s.nodes_a << "\nnodes_b: " << s.nodes_b
+            << "\nsegment_checks: " << s.segment_checks << "\npoint_checks: " << s.point_checks
+            << "\nout: " << out_dir << "\n";
+}
+
 void writePathCsv(const std::string& file, const std::vector<Vec3>& path) {
   rope::sim::writeFileAtomically(file, [&](std::ostream& csv) {
     csv << "x,y,z\n" << std::setprecision(std::numeric_limits<double>::max_digits10);
@@ -248,20 +272,10 @@ int main(int argc, char** argv) {
     const auto termination =
         rope::planner::TerminationCondition::afterSeconds(std::max(f.time_limit_s - used_s, 1e-9));
     const rope::planner::PlanResult r = planner->solve(checker, start, goal, termination);
-    const auto& s = r.stats;
     const auto* chooser = dynamic_cast<const rope::planner::RrtRopeAuto*>(planner.get());
     addResult(j, r, *map, chooser, f.speed_mps);
 
-    std::cout << "planner: " << f.planner_name << "\nstatus: " << j["status"].get<std::string>()
-              << "\n";
-    if (chooser != nullptr) {
-      std::cout << "delta: auto, chose "
-                << (j["delta_m"].is_null() ? std::string("none")
-                                           : std::to_string(j["delta_m"].get<double>()))
-                << " m of";
-      for (const auto& c : chooser->lastSelection().candidates) std::cout << ' ' << c.delta_m;
-      std::cout << "\n";
-    }
+    printStatus(f.planner_name, j, chooser);
     const auto [code, error] = outcome(app, f, r, checker, start, goal);
     j["exit_code"] = code;
     if (code != kExitOk) {
@@ -272,12 +286,7 @@ int main(int argc, char** argv) {
     }
     writePathCsv((std::filesystem::path(f.out_dir) / "path.csv").string(), r.path);
     write_plan(j);
-    std::cout << std::setprecision(6) << "cost_m: " << s.cost_m << "\ncost_found_m: "
-              << s.cost_found_m << "\nfind_s: " << s.find_s << "\nshorten_s: " << s.shorten_s
-              << "\nwaypoints: " << s.waypoints << "\nwaypoints_found: " << s.waypoints_found
-              << "\nnodes_a: " << s.nodes_a << "\nnodes_b: " << s.nodes_b
-              << "\nsegment_checks: " << s.segment_checks << "\npoint_checks: " << s.point_checks
-              << "\nout: " << f.out_dir << "\n";
+    printFigures(r.stats, f.out_dir);
     return int{kExitOk};
   }, on_failure);
 }
