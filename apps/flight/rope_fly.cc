@@ -74,10 +74,9 @@ void addFlags(CLI::App& app, Flags& f) {
 
 // The flags that override the scenario (--seed, --delta, --time-limit), and the return goal of
 // --home.
-std::optional<Eigen::Vector3d> applyFlags(CLI::App& app, const Flags& f, LoadedScenario& loaded) {
-  const std::optional<double> delta_m =
-      f.delta_text.empty() ? std::nullopt
-                           : numberOrAutoValue(app, "--delta", f.delta_text, limits::kDelta_m);
+// `delta_m`: --delta's number, or nothing for auto (read only when --delta was given).
+std::optional<Eigen::Vector3d> applyFlags(const Flags& f, const std::optional<double>& delta_m,
+                                          LoadedScenario& loaded) {
   Scenario& scenario = loaded.scenario;
   if (f.seed) scenario.planner.seed = *f.seed;
   if (!f.delta_text.empty()) {  // the flag overrides the scenario's number or auto
@@ -160,7 +159,9 @@ int main(int argc, char** argv) {
   return runMain("rope_fly", [&]() {
     removeFlightOutputs(f.out_dir);
     checkUnsignedFlag(app, "--seed");
-    if (!f.delta_text.empty()) (void)numberOrAutoValue(app, "--delta", f.delta_text, limits::kDelta_m);
+    const std::optional<double> delta_m =
+        f.delta_text.empty() ? std::nullopt
+                             : numberOrAutoValue(app, "--delta", f.delta_text, limits::kDelta_m);
     checkFlag(app, "--time-limit", f.time_limit_s.value_or(0.0), limits::kTimeLimit_s);
     checkFlag(app, "--threads", f.threads, limits::kThreads);
     checkFlag(app, "--dt", f.dt_s, limits::kControlDt_s);
@@ -169,7 +170,7 @@ int main(int argc, char** argv) {
       return loadScenarioWithWorld(f.world_path, [&](Scenario& s) { f.mesh_flags.apply(s); });
     }();
     printMeshWarnings("rope_fly", loaded);
-    const std::optional<Eigen::Vector3d> return_goal = applyFlags(app, f, loaded);
+    const std::optional<Eigen::Vector3d> return_goal = applyFlags(f, delta_m, loaded);
     const Scenario& scenario = loaded.scenario;
     const MeshWorld& world = loaded.world;
     const std::unique_ptr<rope::planner::Planner> planner = plannerOf(f, scenario);
