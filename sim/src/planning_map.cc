@@ -30,6 +30,17 @@ constexpr std::size_t kBatch = 4096;                              // blocks read
 
 int localIndex(int x, int y, int z) { return x | (y << 4) | (z << 8); }
 
+// Below this excess clearance a point counts as blocked: keeps isSegmentFree's steps finite.
+double minStep(double resolution_m) { return 0.05 * resolution_m; }
+
+// isFree's verdict on a cell, from the cell's stored distance alone (PlanningMap::storeVerdicts).
+enum Verdict : std::uint8_t { kVerdictBlocked = 0, kVerdictFree = 1, kVerdictUnsure = 2 };
+
+Verdict verdictAt(const float* block, int index) {
+  const auto* tail = reinterpret_cast<const std::uint8_t*>(block + kBlockCells);
+  return static_cast<Verdict>((tail[index >> 2] >> (2 * (index & 3))) & 3u);
+}
+
 // One line of the separable squared distance transform from cell centres to blocked voxel *boxes*
 // (half-size 1/2 in grid units): d[x] = min_q f[q] + g(x - q) with g(0) = 0 and
 // g(n) = (|n| - 1/2)^2. For q < x, g(x - q) = (y - q)^2 at y = x - 1/2, and for q > x at
@@ -155,6 +166,7 @@ PlanningMap::PlanningMap(const octomap::OcTree& tree, PlanningMapOptions options
   reach_blocks_ = (pad_cells_ + kB - 1) / kB;
   inv_resolution_ = 1.0 / h;
   half_diagonal_m_ = 0.5 * std::sqrt(3.0) * h;
+  free_threshold_m_ = inflation_m_ + minStep(h);
   pad_ = options_.unknown_is_blocked ? 1 : 0;
 
   all_blocked_ = std::make_unique<Mask>();
@@ -164,6 +176,8 @@ PlanningMap::PlanningMap(const octomap::OcTree& tree, PlanningMapOptions options
   all_zero_->fill(0.0f);
   all_cap_ = std::make_unique<Distances>();
   all_cap_->fill(static_cast<float>(cap_m_));
+  storeVerdicts(all_zero_->data());
+  storeVerdicts(all_cap_->data());
 
   // Every block holding a leaf, in the leaf iterator's depth-first order, without neighbours'
   // repeats; a pruned leaf larger than a block names all its blocks.
@@ -616,6 +630,7 @@ void PlanningMap::storeCluster(const Eigen::Vector3i& cluster, const float* resu
         } else {
           dst = distance_pool_.emplace_back().data();
         }
+        storeVerdicts(block.data());
         std::copy(block.begin(), block.end(), dst);
         distances_[s] = dst;
       }
@@ -623,6 +638,25 @@ void PlanningMap::storeCluster(const Eigen::Vector3i& cluster, const float* resu
   }
 }
 
+
+// lowerBound(p, t, t) > t for t = free_threshold_m_, decided from e, the distance stored at p's
+// cell, where lowerBound's first three tests decide it (the same arithmetic): blocked when
+// e <= 0 or e + 2 half-diagonals <= t, free when e - half-diagonal > t; unsure otherwise.
+void PlanningMap::storeVerdicts(float* block) const {
+  auto* tail = reinterpret_cast<std::uint8_t*>(block + kBlockCells);
+  std::fill(tail, tail + kBlockCells / 4, std::uint8_t{0});
+  const double t = free_threshold_m_;
+  for (int i = 0; i < kBlockCells; ++i) {
+    const double e = block[i];
+    Verdict v = kVerdictUnsure;
+    if (e <= 0.0 || e + 2.0 * half_diagonal_m_ <= t) {
+      v = kVerdictBlocked;
+    } else if (e - half_diagonal_m_ > t) {
+      v = kVerdictFree;
+    }
+    tail[i >> 2] = static_cast<std::uint8_t>(tail[i >> 2] | (v << (2 * (i & 3))));
+  }
+}
 
 void PlanningMap::updateStats() {
   stats_.known_blocks = mask_pool_.size() - free_masks_.size();
@@ -649,10 +683,20 @@ void PlanningMap::updateBounds() {
 
 planner::Bounds PlanningMap::bounds() const { return bounds_; }
 
+const float* PlanningMap::blockAtKey(const Eigen::Vector3i& key) const {
+  // Keys are >= 0: key >> 4 is key / kB.
+  const int bx = (key.x() >> 4) - table_lo_.x(), by = (key.y() >> 4) - table_lo_.y();
+  const int bz = (key.z() >> 4) - table_lo_.z();
+  return distances_[bx + static_cast<std::size_t>(table_n_.x()) *
+                             (by + static_cast<std::size_t>(table_n_.y()) * bz)];
+}
+
+int PlanningMap::indexInBlock(const Eigen::Vector3i& key) {
+  return localIndex(key.x() & (kB - 1), key.y() & (kB - 1), key.z() & (kB - 1));
+}
+
 float PlanningMap::distanceAtKey(const Eigen::Vector3i& key) const {
-  const Eigen::Vector3i b = key / kB - table_lo_;  // keys >= 0
-  const std::size_t s = b.x() + static_cast<std::size_t>(table_n_.x()) * (b.y() + static_cast<std::size_t>(table_n_.y()) * b.z());
-  return distances_[s][localIndex(key.x() % kB, key.y() % kB, key.z() % kB)];
+  return blockAtKey(key)[indexInBlock(key)];
 }
 
 float PlanningMap::cellDistance_m(const octomap::OcTreeKey& key) const {
@@ -719,12 +763,9 @@ double PlanningMap::lowerBound(const planner::Vec3& p, double enough_m, double f
   }
   const Eigen::Vector3i k = grid_key0_ + l;
   double v000, v100, v010, v110, v001, v101, v011, v111;
-  if (k.x() % kB != kB - 1 && k.y() % kB != kB - 1 && k.z() % kB != kB - 1) {
+  if ((k.x() & (kB - 1)) != kB - 1 && (k.y() & (kB - 1)) != kB - 1 && (k.z() & (kB - 1)) != kB - 1) {
     // The 8 centres lie in one block.
-    const Eigen::Vector3i b = k / kB - table_lo_;
-    const float* v = distances_[b.x() + static_cast<std::size_t>(table_n_.x()) *
-                                            (b.y() + static_cast<std::size_t>(table_n_.y()) * b.z())] +
-                     localIndex(k.x() % kB, k.y() % kB, k.z() % kB);
+    const float* v = blockAtKey(k) + indexInBlock(k);
     constexpr int sy = kB, sz = kB * kB;
     v000 = v[0], v100 = v[1], v010 = v[sy], v110 = v[sy + 1];
     v001 = v[sz], v101 = v[sz + 1], v011 = v[sz + sy], v111 = v[sz + sy + 1];
@@ -752,15 +793,13 @@ double PlanningMap::obstacleDistance_m(const planner::Vec3& p) const {
   return lowerBound(p, std::numeric_limits<double>::infinity(), 0.0);
 }
 
-namespace {
-// Below this excess clearance a point counts as blocked: keeps isSegmentFree's steps finite.
-double minStep(double resolution_m) { return 0.05 * resolution_m; }
-}  // namespace
-
 bool PlanningMap::isFree(const planner::Vec3& p) const {
   if (!p.allFinite() || !bounds_.contains(p)) return false;
-  const double threshold = inflation_m_ + minStep(resolution_m_);
-  return lowerBound(p, threshold, threshold) > threshold;
+  // The cell's verdict settles most points without reading its distance (storeVerdicts).
+  const Eigen::Vector3i key = cellKey((p - grid_min_m_) * inv_resolution_, nullptr);
+  const Verdict v = verdictAt(blockAtKey(key), indexInBlock(key));
+  if (v != kVerdictUnsure) return v == kVerdictFree;
+  return lowerBound(p, free_threshold_m_, free_threshold_m_) > free_threshold_m_;
 }
 
 bool PlanningMap::isSegmentFree(const planner::Vec3& a, const planner::Vec3& b) const {

@@ -150,10 +150,19 @@ class PlanningMap final : public planner::CollisionChecker {
 
  private:
   struct Mask;
-  using Distances = std::array<float, kBlockVoxels * kBlockVoxels * kBlockVoxels>;
+  /// A block's stored distances, one float per voxel (localIndex order), followed by isFree's
+  /// verdict on each voxel's cell, 2 bits a cell packed into the tail's bytes (see
+  /// storeVerdicts): isFree reads those 1 KiB instead of the 16 KiB of floats where the verdict
+  /// does not need the cell's position.
+  static constexpr int kVerdictFloats = kBlockVoxels * kBlockVoxels * kBlockVoxels / 16;
+  using Distances = std::array<float, kBlockVoxels * kBlockVoxels * kBlockVoxels + kVerdictFloats>;
 
   /// Table slot of a block (block coordinates: key / kBlockVoxels), or -1 outside the table.
   [[nodiscard]] std::ptrdiff_t slot(const Eigen::Vector3i& block) const;
+  /// The stored block holding the cell whose key is `key` (inside the table), and the cell's
+  /// index in it.
+  [[nodiscard]] const float* blockAtKey(const Eigen::Vector3i& key) const;
+  [[nodiscard]] static int indexInBlock(const Eigen::Vector3i& key);
   /// Stored distance at the cell whose key is `key`.
   [[nodiscard]] float distanceAtKey(const Eigen::Vector3i& key) const;
   /// Grid cell of p's coordinates g ((p - grid_min_m_) / resolution, >= 0 inside bounds()),
@@ -182,6 +191,8 @@ class PlanningMap final : public planner::CollisionChecker {
   bool transformCluster(const Eigen::Vector3i& cluster, ClusterScratch& s, float* result) const;
   /// Stores a transformed cluster's blocks (all 0 when `skipped`).
   void storeCluster(const Eigen::Vector3i& cluster, const float* result, bool skipped);
+  /// Writes the verdicts of a block whose distances are final into its tail.
+  void storeVerdicts(float* block) const;
   void updateBounds();
   void updateStats();
 
@@ -194,6 +205,7 @@ class PlanningMap final : public planner::CollisionChecker {
   int reach_blocks_ = 0;      ///< blocks a change reaches: ceil(pad / 16)
   double inv_resolution_ = 0.0;
   double half_diagonal_m_ = 0.0;
+  double free_threshold_m_ = 0.0;  ///< isFree: free when the lower bound exceeds this
 
   // Bounds: the keys of the known voxels span [key_min_, key_max_]; the query grid's cell (0,0,0)
   // is the voxel of key key_min_ - pad (pad 1 with unknown_is_blocked, else 0), its corner at
