@@ -257,6 +257,38 @@ TEST_F(FlyCli, DeltaAuto) {
   EXPECT_NE(lastLine(file.err).find("room_auto.yaml"), std::string::npos) << file.err;
 }
 
+// The scenario's planner.name chooses the flight's planner (metrics.json's "planner"), --planner
+// overrides it, and a name the registry does not know names the file and the field.
+TEST_F(FlyCli, ScenarioPlannerName) {
+  writeScenario();
+  const auto named = [&](const std::string& file, const std::string& name) {
+    std::string text = slurp(dir_ / "room.yaml");
+    text.replace(text.find("  delta_m: 0.3"), 14, "  name: " + name + "\n  delta_m: 0.3");
+    std::ofstream(dir_ / file) << text;
+    return (dir_ / file).string();
+  };
+  const std::string informed = named("room_informed.yaml", "rrt-rope-informed");
+  {
+    const fs::path out = dir_ / "informed";
+    const FlyResult r = fly("--world " + informed + " --no-render --out " + out.string());
+    ASSERT_EQ(r.exit_code, rope::sim::kExitOk) << r.err;
+    EXPECT_EQ(metrics(out)["planner"], "rrt-rope-informed");
+  }
+  {
+    const fs::path out = dir_ / "flag";
+    const FlyResult r =
+        fly("--world " + informed + " --planner rrt-connect --no-render --out " + out.string());
+    ASSERT_EQ(r.exit_code, rope::sim::kExitOk) << r.err;
+    EXPECT_EQ(metrics(out)["planner"], "rrt-connect");
+  }
+  const std::string unknown = named("room_unknown.yaml", "rrt-rapid");
+  const FlyResult bad = fly("--world " + unknown + " --no-render --out " + (dir_ / "o").string());
+  EXPECT_EQ(bad.exit_code, rope::sim::kExitBadInput) << bad.err;
+  EXPECT_NE(lastLine(bad.err).find("room_unknown.yaml"), std::string::npos) << bad.err;
+  EXPECT_NE(lastLine(bad.err).find("planner.name"), std::string::npos) << bad.err;
+  EXPECT_NE(lastLine(bad.err).find("rrt-rapid"), std::string::npos) << bad.err;
+}
+
 TEST_F(FlyCli, BadFlagsAreRejected) {
   writeScenario();
   const std::string world = (dir_ / "room.yaml").string();

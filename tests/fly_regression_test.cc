@@ -61,7 +61,8 @@ TEST_P(FlyRegression, FliesHomeWithoutContactNearTheBestKnownCost) {
   LoadedScenario loaded = loadScenarioWithWorld(yaml);
   Scenario& scenario = loaded.scenario;
   scenario.planner.seed = c.seed;
-  auto planner = planner::makePlanner("rrt-rope", {scenario.planner.delta_m, c.seed});
+  // The scenario's planner (planner.name): env3 names the informed continuation.
+  auto planner = planner::makePlanner(scenario.planner.name, {scenario.planner.delta_m, c.seed});
   FlightOptions options;
   options.seed = c.seed;
   options.plan_time_limit_s = scenario.planner.time_limit_s;
@@ -91,7 +92,8 @@ TEST_P(FlyRegression, FliesHomeWithoutContactNearTheBestKnownCost) {
   const std::string out =
       std::string(ROPE_BINARY_DIR) + "/test_output/fly_regression/" + c.name;
   std::filesystem::create_directories(out);
-  FlyRun run{scenario, loaded.world, *planner, flight, report, accumulated, out, "rrt-rope", yaml};
+  FlyRun run{scenario, loaded.world, *planner, flight, report, accumulated, out,
+             scenario.planner.name, yaml};
   writeFlightOutputs(run, false);
   for (const char* f : {"metrics.json", "path.csv", "trajectory.csv", "map.bt", "cloud.pcd"}) {
     EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
@@ -129,12 +131,13 @@ TEST_P(FlyRegression, FliesHomeWithoutContactNearTheBestKnownCost) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Worlds, FlyRegression,
-                         // env3's doors give two corridors home; on the flight's own map most
-                         // seeds take the longer one: seeds 1-6 gave 46.92, 46.94, 47.08, 46.87,
-                         // 45.53, 46.93 m against the committed map's best-known 45.10 m.
+                         // env3's doors give two corridors home; on the flight's own map plain
+                         // rrt-rope mostly took the longer one (seeds 1-6: 45.53-47.08 m, 4.5%
+                         // allowed); env3.yaml's rrt-rope-informed gave 45.19-45.69 m against
+                         // the committed map's best-known 45.10 m (at most 1.32% above).
                          ::testing::Values(WorldCase{"env1", 30.0, 40.0, 1, 1.03},
                                            WorldCase{"env2", 20.0, 30.0, 1, 1.03},
-                                           WorldCase{"env3", 40.0, 50.0, 2, 1.045}),
+                                           WorldCase{"env3", 40.0, 50.0, 2, 1.015}),
                          [](const auto& info) { return info.param.name; });
 
 }  // namespace

@@ -20,28 +20,33 @@ inline std::string plannerList() {
   return names;
 }
 
-/// @throws InputError naming --planner when `name` is not in the registry.
-inline void checkPlannerName(const std::string& name) {
+/// @throws InputError naming where the name came from (--planner, or a scenario file's
+/// planner.name) when `name` is not in the registry.
+inline void checkPlannerName(const std::string& name, const std::string& file = "",
+                             const std::string& field = "--planner") {
   const auto known = planner::plannerNames();
   if (std::find(known.begin(), known.end(), name) == known.end()) {
-    throw InputError("", "--planner", name, "unknown planner (known: " + plannerList() + ")");
+    throw InputError(file, field, name, "unknown planner (known: " + plannerList() + ")");
   }
 }
 
 /// The planner `name` of the registry with `config`. A name the registry does not know is an
 /// error of --planner; delta auto with a planner that cannot choose its delta is an error of
-/// where the auto came from (`delta_file`, `delta_field`: "" and "--delta" for the flag).
+/// where the auto came from (`delta_file`, `delta_field`: "" and "--delta" for the flag), and
+/// an unknown name an error of where the name came from (`name_file`, `name_field`).
 inline std::unique_ptr<planner::Planner> makeFlagPlanner(const std::string& name,
                                                          const planner::PlannerConfig& config,
                                                          const std::string& delta_file,
-                                                         const std::string& delta_field) {
+                                                         const std::string& delta_field,
+                                                         const std::string& name_file = "",
+                                                         const std::string& name_field = "--planner") {
   try {
     return planner::makePlanner(name, config);
   } catch (const std::invalid_argument&) {
-    checkPlannerName(name);
+    checkPlannerName(name, name_file, name_field);
     if (!config.delta_auto) throw;
     throw InputError(delta_file, delta_field, "auto",
-                     "auto needs --planner rrt-rope, rrt-rope-paper, rrt-rope-informed or "
+                     "auto needs the planner rrt-rope, rrt-rope-paper, rrt-rope-informed or "
                      "rrt-rope-eps, not " + name);
   }
 }

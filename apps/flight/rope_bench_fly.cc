@@ -52,7 +52,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 struct Settings {
   std::string worlds_dir;
   std::string best_dir;
-  std::string planner = "rrt-rope";
+  std::string planner;  // empty: each scenario's planner.name
   int threads = 0;
   std::string out_dir;  // speed mode: outputs and renders, one subdirectory per run
 };
@@ -61,6 +61,7 @@ struct Settings {
 struct Run {
   std::string mode;  // "speed" or "seeds"
   std::string world;
+  std::string planner;
   double resolution_m = 0.0;
   std::uint64_t seed = 0;
   int repeat = 0;
@@ -151,12 +152,15 @@ Run flyOnce(const Settings& settings, rope::sim::Scenario scenario,
   run.tilt_deg = scenario.lidar.mount_tilt_deg;
   run.spin_rate_hz = scenario.lidar.mount_spin_rate_hz;
   run.world = world_name;
+  const bool name_flag = !settings.planner.empty();
+  run.planner = name_flag ? settings.planner : scenario.planner.name;
 
   std::unique_ptr<rope::planner::Planner> planner;
   try {
-    planner = rope::planner::makePlanner(settings.planner, {scenario.planner.delta_m, run.seed});
+    planner = rope::planner::makePlanner(run.planner, {scenario.planner.delta_m, run.seed});
   } catch (const std::invalid_argument&) {
-    throw InputError("", "--planner", settings.planner, "unknown planner");
+    checkPlannerName(run.planner, name_flag ? "" : scenario.file, name_flag ? "--planner" : "planner.name");
+    throw;
   }
   FlightOptions options;
   options.seed = run.seed;
@@ -222,7 +226,7 @@ Run flyOnce(const Settings& settings, rope::sim::Scenario scenario,
     const std::string world_path = (fs::path(settings.worlds_dir) / (world_name + ".yaml")).string();
     const LidarCloud accumulated = cloud.result();
     FlyRun fly{scenario, world,   *planner, flight,          report,
-               accumulated, out_dir, settings.planner, world_path};
+               accumulated, out_dir, run.planner, world_path};
     const auto t0 = std::chrono::steady_clock::now();
     writeFlightOutputs(fly, true);
     run.outputs_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -245,7 +249,7 @@ void writeCsvHeader(std::ostream& csv) {
 
 void writeCsvLine(std::ostream& csv, const Run& r, const Settings& s) {
   const auto num = [](double v) { return std::isfinite(v) ? fmt(v, 6) : std::string(); };
-  csv << r.mode << ',' << r.world << ',' << s.planner << ',' << r.preset << ',' << r.tilt_deg << ','
+  csv << r.mode << ',' << r.world << ',' << r.planner << ',' << r.preset << ',' << r.tilt_deg << ','
       << r.spin_rate_hz << ',' << r.resolution_m << ',' << r.delta_m << ',' << r.time_limit_s << ','
       << s.threads << ',' << r.seed << ',' << r.repeat << ',' << (r.success ? 1 : 0) << ','
       << r.exit_code << ',' << r.collisions << ',' << num(r.min_clearance_m) << ','
@@ -584,7 +588,9 @@ void addFlags(CLI::App& app, Settings& settings, BenchFlags& f) {
       ->capture_default_str();
   app.add_option("--best-known-dir", settings.best_dir, "directory of <world>.json best-known costs")
       ->capture_default_str();
-  app.add_option("--planner", settings.planner, "one of: " + plannerList())->capture_default_str();
+  app.add_option("--planner", settings.planner,
+                 "the planner (default: each scenario's planner.name, rrt-rope when it names "
+                 "none), one of: " + plannerList());
   app.add_option("--threads", settings.threads, "lidar and mapping threads, 0 = all cores")
       ->capture_default_str();
   app.add_option("--out", settings.out_dir,
@@ -622,7 +628,7 @@ void checkFlags(CLI::App& app, const Settings& settings, const BenchFlags& f) {
   if (settings.threads < 0) {
     throw InputError("", "--threads", std::to_string(settings.threads), "must be >= 0");
   }
-  checkPlannerName(settings.planner);
+  if (!settings.planner.empty()) checkPlannerName(settings.planner);
   if (!std::isfinite(f.budget_s) || f.budget_s < 0.0) {
     throw InputError("", "--budget", std::to_string(f.budget_s), "must be >= 0 and finite");
   }

@@ -34,7 +34,7 @@ struct Flags {
   std::string world_path;
   std::string out_dir;
   std::optional<std::uint64_t> seed;
-  std::string planner_name = "rrt-rope";
+  std::string planner_name;  // empty: the scenario's planner.name
   std::string delta_text;  // a number or auto
   std::optional<double> time_limit_s;
   std::string home_text;
@@ -53,7 +53,9 @@ void addFlags(CLI::App& app, Flags& f) {
   app.add_option("--seed", f.seed,
                  "seed of the planner and the lidar noise, an integer in [0, 2^64 - 1] (default: "
                  "scenario's)");
-  app.add_option("--planner", f.planner_name, "one of: " + plannerList())->capture_default_str();
+  app.add_option("--planner", f.planner_name,
+                 "the planner (default: the scenario's planner.name, rrt-rope when it names none), "
+                 "one of: " + plannerList());
   app.add_option("--delta", f.delta_text,
                  ranged("RRT-Rope node spacing (default: scenario's)", limits::kDelta_m) +
                      ", or auto: RRT-Rope at a few candidate deltas at every query, the "
@@ -72,13 +74,14 @@ void addFlags(CLI::App& app, Flags& f) {
   f.mesh_flags.add(app);
 }
 
-// The flags that override the scenario (--seed, --delta, --time-limit), and the return goal of
-// --home.
+// The flags that override the scenario (--seed, --planner, --delta, --time-limit), and the
+// return goal of --home.
 // `delta_m`: --delta's number, or nothing for auto (read only when --delta was given).
 std::optional<Eigen::Vector3d> applyFlags(const Flags& f, const std::optional<double>& delta_m,
                                           LoadedScenario& loaded) {
   Scenario& scenario = loaded.scenario;
   if (f.seed) scenario.planner.seed = *f.seed;
+  if (!f.planner_name.empty()) scenario.planner.name = f.planner_name;
   if (!f.delta_text.empty()) {  // the flag overrides the scenario's number or auto
     scenario.planner.delta_auto = !delta_m;
     scenario.planner.delta_m = delta_m.value_or(PlannerOptions::kAutoFallbackDelta_m);
@@ -98,9 +101,11 @@ std::unique_ptr<rope::planner::Planner> plannerOf(const Flags& f, const Scenario
   rope::planner::PlannerConfig config{scenario.planner.delta_m, scenario.planner.seed};
   config.delta_auto = scenario.planner.delta_auto;
   config.speed_mps = scenario.uav.max_speed_mps;  // the return leg's speed
-  const bool from_flag = !f.delta_text.empty();
-  return makeFlagPlanner(f.planner_name, config, from_flag ? "" : scenario.file,
-                         from_flag ? "--delta" : "planner.delta_m");
+  const bool delta_flag = !f.delta_text.empty();
+  const bool name_flag = !f.planner_name.empty();
+  return makeFlagPlanner(scenario.planner.name, config, delta_flag ? "" : scenario.file,
+                         delta_flag ? "--delta" : "planner.delta_m", name_flag ? "" : scenario.file,
+                         name_flag ? "--planner" : "planner.name");
 }
 
 // Flies the mission with a progress bar (exploration its first half, the return the second),
@@ -188,7 +193,7 @@ int main(int argc, char** argv) {
 
     const LidarCloud accumulated = cloud.result();
     FlyRun run{scenario, world,  *planner,    flight,
-               report,   accumulated, f.out_dir, f.planner_name, f.world_path};
+               report,   accumulated, f.out_dir, scenario.planner.name, f.world_path};
     flown = true;  // from here on metrics.json is the flight's own
     writeOutputs(run, !f.no_render);
     printSummary(run, std::cout);

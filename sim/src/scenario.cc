@@ -200,7 +200,7 @@ PlannerOptions parsePlanner(const Reader& r, const YAML::Node& root) {
   PlannerOptions o;
   const YAML::Node planner = r.get(root, "planner", "planner");
   r.requireMap(planner, "planner");
-  r.onlyKeys(planner, "planner", {"delta_m", "seed", "time_limit_s"});
+  r.onlyKeys(planner, "planner", {"delta_m", "seed", "time_limit_s", "name"});
   // A number, or `auto`: RRT-Rope picks delta at each query (PlannerOptions::delta_auto).
   const YAML::Node delta = r.get(planner, "delta_m", "planner.delta_m");
   if (delta.IsScalar() && delta.Scalar() == "auto") {
@@ -229,6 +229,16 @@ PlannerOptions parsePlanner(const Reader& r, const YAML::Node& root) {
     r.fail("planner.seed", dump(seed), "expected a non-negative integer");
   }
   o.time_limit_s = r.ranged(planner, "time_limit_s", "planner", limits::kTimeLimit_s);
+  // The name's shape only: whether the registry knows it is the binaries' check (rope::sim does
+  // not link the registry).
+  const YAML::Node name = planner["name"];
+  if (name.IsDefined()) {
+    if (!name.IsScalar() || name.Scalar().empty() ||
+        name.Scalar().find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-") != std::string::npos) {
+      r.fail("planner.name", dump(name), "expected a planner name such as rrt-rope (rope_fly --help lists them)");
+    }
+    o.name = name.Scalar();
+  }
   return o;
 }
 

@@ -153,6 +153,23 @@ TEST(Scenario, DeltaAutoAndBadDeltas) {
               "must be in [0.0001, 100] m");
 }
 
+// `planner.name` (optional): the flights' planner; rrt-rope when absent. Only its shape is
+// checked here (the binaries check it against the registry, FlyCli.ScenarioPlannerName).
+TEST(Scenario, PlannerName) {
+  const Scenario plain = loadScenario(write("name_absent.yaml", baseYaml()), env2());
+  EXPECT_EQ(plain.planner.name, "rrt-rope");
+  const Scenario named = loadScenario(
+      write("name_informed.yaml", edit("  delta_m: 0.6\n", "  delta_m: 0.6\n  name: rrt-rope-informed\n")),
+      env2());
+  EXPECT_EQ(named.planner.name, "rrt-rope-informed");
+  expectError("name_empty", edit("  delta_m: 0.6\n", "  delta_m: 0.6\n  name: \"\"\n"),
+              "planner.name", "", "expected a planner name");
+  expectError("name_list", edit("  delta_m: 0.6\n", "  delta_m: 0.6\n  name: [rrt]\n"),
+              "planner.name", "[rrt]", "expected a planner name");
+  expectError("name_caps", edit("  delta_m: 0.6\n", "  delta_m: 0.6\n  name: RRT Rope\n"),
+              "planner.name", "RRT Rope", "expected a planner name");
+}
+
 TEST(Scenario, OptionalFieldsAndRelativeMesh) {
   std::filesystem::create_directories("sub/meshes");
   std::filesystem::copy_file(kMesh, "sub/meshes/w.ply",

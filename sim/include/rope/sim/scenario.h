@@ -92,6 +92,11 @@ struct PlannerOptions {
   bool delta_auto = false;
   std::uint64_t seed = 0;     ///< planner random seed
   double time_limit_s = 0.0;  ///< > 0
+  /// `planner.name` (optional): the planner the scenario's flights use, a name of the planner
+  /// registry (rope/planner/planner_registry.h; the binaries check it, naming this field). For
+  /// a world where the rope's first corridor is often not the shortest (env3's doors),
+  /// `rrt-rope-informed` (the paper's Sec. VI continuation). --planner overrides it.
+  std::string name = "rrt-rope";
 };
 
 struct BestKnown {
