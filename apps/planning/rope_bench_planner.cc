@@ -691,6 +691,49 @@ struct Medians {
   double segment_checks = 0.0;
 };
 
+// The anytime methods (InformedRRT*, BIT*, RRT*) against each RRT-Rope setting: the time at
+// which each seed's best cost first reaches the setting's median cost (from cost_over_time; a
+// seed that never does within its budget counts as later than every other), and its median.
+void printTimeToReach(const std::string& name, const std::vector<Method>& methods,
+                      const Results& res, const std::map<std::string, double>& median_cost,
+                      const std::map<std::string, double>& median_total) {
+  for (const auto& rope : methods) {
+    if (rope.planner != "rrt-rope" || !std::isfinite(median_cost.at(rope.label))) continue;
+    const double target = median_cost.at(rope.label);
+    for (const auto& m : methods) {
+      if (!m.anytime) continue;
+      std::vector<double> reach_ms;
+      std::size_t reached = 0;
+      for (const auto& r : res.runs) {
+        if (r.world != name || r.method != m.label) continue;
+        double t = std::numeric_limits<double>::infinity();
+        for (const auto& p : r.stats.cost_over_time) {
+          if (p.cost_m <= target) {
+            t = 1e3 * p.t_s;
+            break;
+          }
+        }
+        if (std::isfinite(t)) ++reached;
+        reach_ms.push_back(t);
+      }
+      if (reach_ms.empty()) continue;
+      std::sort(reach_ms.begin(), reach_ms.end());  // quantile() would drop the infinities
+      const std::size_t n = reach_ms.size();
+      const double median = n % 2 == 1 ? reach_ms[n / 2] : 0.5 * (reach_ms[n / 2 - 1] + reach_ms[n / 2]);
+      std::cout << std::setprecision(4) << m.label << " reaches " << rope.label
+                << "'s median cost " << target << " m in " << reached << "/" << reach_ms.size()
+                << " seeds, at a median ";
+      if (std::isfinite(median)) {
+        std::cout << median << " ms";
+      } else {
+        std::cout << "beyond its budget";
+      }
+      std::cout << " (" << rope.label << ": median total " << median_total.at(rope.label)
+                << " ms)\n";
+    }
+  }
+}
+
 // One world's table: a line per method (medians and quartiles), then each RRT-Rope setting
 // against RRTConnect + simplifyMax. Returns the first method's medians.
 Medians printWorldTable(const std::string& name, const std::vector<Method>& methods,
@@ -708,7 +751,7 @@ Medians printWorldTable(const std::string& name, const std::vector<Method>& meth
             << std::setw(12) << "find ms" << std::setw(12) << "short ms" << std::setw(30)
             << "total ms [q1,q3]" << std::setw(11) << "seg chk" << std::setw(11) << "pt chk"
             << "\n";
-  std::map<std::string, double> median_total, median_above;
+  std::map<std::string, double> median_total, median_above, median_cost;
   Medians first;
   for (const auto& m : methods) {
     std::vector<double> cost, above, find, shorten, total, seg, pt;
@@ -739,6 +782,7 @@ Medians printWorldTable(const std::string& name, const std::vector<Method>& meth
               << "\n";
     median_total[m.label] = quantile(total, 0.5);
     median_above[m.label] = quantile(above, 0.5);
+    median_cost[m.label] = quantile(cost, 0.5);
     if (&m == &methods.front()) {
       first = {quantile(cost, 0.5), quantile(total, 0.5), quantile(seg, 0.5)};
     }
@@ -753,6 +797,7 @@ Medians printWorldTable(const std::string& name, const std::vector<Method>& meth
                 << median_total[m.label] / median_total[peer] << "x that of " << peer << "\n";
     }
   }
+  printTimeToReach(name, methods, res, median_cost, median_total);
   return first;
 }
 

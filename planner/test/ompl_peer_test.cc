@@ -33,6 +33,31 @@ TEST(OmplPeer, EveryPeerSolvesThePillarWithACertifiedPath) {
   EXPECT_EQ(*fixedOmplSeed(), 3u);
 }
 
+// The anytime peers record their best cost over time (OMPL's intermediate solutions): times
+// and costs in order, the costs falling, the last one the returned path's length.
+TEST(OmplPeer, AnytimePeersRecordTheirCostOverTime) {
+  const test::Scene s = test::pillar();
+  for (const std::string name : {"ompl-informedrrtstar", "ompl-bitstar"}) {
+    auto planner = makePlanner(name, PlannerConfig{0.3, 3});
+    const PlanResult r =
+        planner->solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(3000));
+    ASSERT_EQ(r.status, PlannerStatus::kExact) << name;
+    const auto& c = r.stats.cost_over_time;
+    ASSERT_FALSE(c.empty()) << name;
+    for (std::size_t k = 1; k < c.size(); ++k) {
+      EXPECT_GE(c[k].t_s, c[k - 1].t_s) << name;
+      EXPECT_LE(c[k].cost_m, c[k - 1].cost_m + 1e-9) << name;
+    }
+    EXPECT_NEAR(c.back().cost_m, r.stats.cost_found_m, 1e-6 * r.stats.cost_found_m) << name;
+    EXPECT_NEAR(c.back().cost_m, r.stats.cost_m, 1e-6 * r.stats.cost_m) << name;
+    EXPECT_GE(c.back().cost_m, s.optimum_m - 1e-9) << name;
+  }
+  // The one-shot peers record none.
+  auto connect = makePlanner("ompl-rrtconnect-simplifymax", PlannerConfig{0.3, 3});
+  EXPECT_TRUE(connect->solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(200000))
+                  .stats.cost_over_time.empty());
+}
+
 TEST(OmplPeer, InvalidEndpointsAndUnknownNames) {
   const test::Scene s = test::pillar();
   auto planner = makePlanner("ompl-rrtconnect-simplifymax", PlannerConfig{});
@@ -48,7 +73,8 @@ TEST(OmplPeer, InvalidEndpointsAndUnknownNames) {
 
 TEST(PlannerRegistry, DeltaAutoWrapsTheRopeVariantsOnly) {
   const test::Scene s = test::pillar();
-  for (const std::string name : {"rrt-rope", "rrt-rope-paper", "rrt-rope-informed", "rrt-rope-eps"}) {
+  for (const std::string name :
+       {"rrt-rope", "rrt-rope-paper", "rrt-rope-informed", "rrt-rope-escape", "rrt-rope-eps"}) {
     PlannerConfig config{0.6, 3};
     config.delta_auto = true;
     config.speed_mps = 1.5;

@@ -202,6 +202,15 @@ PlanResult OmplPeer::solve(const CollisionChecker& checker, const Vec3& start, c
   const ob::PlannerTerminationCondition ptc(
       [&] { return termination.shouldStop(iterations++); });
   const auto t0 = std::chrono::steady_clock::now();
+  if (options_.kind == OmplPeerKind::kInformedRrtStar || options_.kind == OmplPeerKind::kBitStar) {
+    // The anytime peers' best cost over time: OMPL reports each improved solution (its path
+    // length; valid by the same checker's motion validator, while only the final path is
+    // certified below).
+    pdef->setIntermediateSolutionCallback(
+        [&](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost& cost) {
+          result.stats.cost_over_time.push_back({secondsSince(t0), cost.value()});
+        });
+  }
   const ob::PlannerStatus status = planner->solve(ptc);
   result.stats.find_s = secondsSince(t0);
   result.stats.iterations = iterations;
