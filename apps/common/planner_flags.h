@@ -46,8 +46,8 @@ inline std::unique_ptr<planner::Planner> makeFlagPlanner(const std::string& name
     checkPlannerName(name, name_file, name_field);
     if (!config.delta_auto) throw;
     throw InputError(delta_file, delta_field, "auto",
-                     "auto needs the planner rrt-rope, rrt-rope-paper, rrt-rope-informed or "
-                     "rrt-rope-eps, not " + name);
+                     "auto needs the planner rrt-rope, rrt-rope-paper, rrt-rope-informed, "
+                     "rrt-rope-escape or rrt-rope-eps, not " + name);
   }
 }
 

@@ -83,7 +83,10 @@ PlanResult RrtRope::solve(const CollisionChecker& checker, const Vec3& start, co
   if (options_.shorten) {
     ShortenStats shorten_stats;
     const std::uint64_t before = counted.segment_checks;
-    path = shortenTrees(counted, forest, options_.shortening, termination, &shorten_stats);
+    // With the continuation the taut step runs once, at its end (tautAfterContinuation).
+    ShortenOptions first = options_.shortening;
+    if (options_.informed_continuation) first.taut_corners = false;
+    path = shortenTrees(counted, forest, first, termination, &shorten_stats);
     result.stats.shorten_segment_checks = counted.segment_checks - before;
     result.stats.stopped_shortening = shorten_stats.stopped;
     result.stats.node_limit_reached = shorten_stats.node_limit_reached;
@@ -97,6 +100,9 @@ PlanResult RrtRope::solve(const CollisionChecker& checker, const Vec3& start, co
   if (options_.informed_continuation && options_.shorten && result.status == PlannerStatus::kExact) {
     result.stats.cost_over_time.push_back({detail::secondsSince(t0), result.stats.cost_m});
     continueInformed(counted, checker, start, goal, termination, t0, result);
+    const std::uint64_t before = counted.segment_checks;
+    tautAfterContinuation(counted, checker, termination, t0, result);
+    result.stats.shorten_segment_checks += counted.segment_checks - before;
     result.stats.shorten_s = detail::secondsSince(t1);
   }
   return finish();
@@ -171,7 +177,10 @@ PlanResult RrtRope::solveWithRestarts(const CollisionChecker& checker, const Vec
     result.stats.shorten_s = detail::secondsSince(t0) - find_s;
     return finish();
   }
-  if (options_.shortening.taut_corners && !termination.shouldStop(result.stats.iterations)) {
+  // With the continuation, the taut step waits for its end (below): it polishes the corridor
+  // finally kept, once, instead of every join's.
+  if (options_.shortening.taut_corners && !options_.informed_continuation &&
+      !termination.shouldStop(result.stats.iterations)) {
     ShortenStats taut_stats;
     const std::uint64_t before = counted.segment_checks;
     std::vector<Vec3> taut =
@@ -192,10 +201,33 @@ PlanResult RrtRope::solveWithRestarts(const CollisionChecker& checker, const Vec
   result.path = std::move(best);
   if (options_.informed_continuation) {
     continueInformed(counted, checker, start, goal, termination, t0, result);
+    const std::uint64_t before = counted.segment_checks;
+    tautAfterContinuation(counted, checker, termination, t0, result);
+    result.stats.shorten_segment_checks += counted.segment_checks - before;
   }
   result.stats.find_s = find_s;
   result.stats.shorten_s = detail::secondsSince(t0) - find_s;
   return finish();
+}
+
+void RrtRope::tautAfterContinuation(const CollisionChecker& counted, const CollisionChecker& checker,
+                                    const TerminationCondition& termination,
+                                    std::chrono::steady_clock::time_point t0, PlanResult& result) {
+  if (!options_.shortening.taut_corners || result.path.size() < 2 ||
+      termination.shouldStop(result.stats.iterations)) {
+    return;
+  }
+  ShortenStats taut_stats;
+  std::vector<Vec3> taut =
+      shortenPath(counted, result.path, options_.shortening, termination, &taut_stats);
+  TerminationPoll poll(termination, &result.stats.iterations);
+  if (pathCost_m(taut) < result.stats.cost_m &&
+      (!options_.certify || certifyPathRepairing(checker, taut, poll))) {
+    result.path = std::move(taut);
+    result.stats.cost_m = pathCost_m(result.path);
+    result.stats.waypoints = result.path.size();
+    result.stats.cost_over_time.push_back({detail::secondsSince(t0), result.stats.cost_m});
+  }
 }
 
 void RrtRope::continueInformed(const CollisionChecker& counted, const CollisionChecker& checker,
@@ -251,6 +283,10 @@ void RrtRope::continueInformed(const CollisionChecker& counted, const CollisionC
     return std::max(gamma * std::cbrt(std::log(n) / n), options_.delta_m);
   };
 
+  // Joins are rope-shortened without the taut step, which runs once on the path kept at the end
+  // (solveWithRestarts).
+  ShortenOptions join_shortening = options_.shortening;
+  join_shortening.taut_corners = false;
   TerminationPoll poll(termination, &result.stats.iterations);
   std::uint64_t stall = 0;
   std::uint64_t since_join = options_.continuation_join_interval;  // a join may come at once
@@ -301,7 +337,7 @@ void RrtRope::continueInformed(const CollisionChecker& counted, const CollisionC
     }
     ShortenStats shorten_stats;
     std::vector<Vec3> shortened =
-        shortenPath(counted, path, options_.shortening, termination, &shorten_stats);
+        shortenPath(counted, path, join_shortening, termination, &shorten_stats);
     result.stats.stopped_shortening |= shorten_stats.stopped;
     const double cost = pathCost_m(shortened);
     if (!(cost < best_cost * keep_below)) continue;

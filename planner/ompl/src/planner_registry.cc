@@ -17,6 +17,7 @@ std::vector<std::string> plannerNames() {
   return {"rrt-rope",
           "rrt-rope-paper",
           "rrt-rope-informed",
+          "rrt-rope-escape",
           "rrt-rope-eps",
           "rrt-connect",
           "rrt-connect-eps",
@@ -56,6 +57,13 @@ std::optional<RrtRopeOptions> ropeOptions(const std::string& name, double delta_
     o.informed_continuation = true;
     return o;
   }
+  if (name == "rrt-rope-escape") {  // every way out of a local minimum, then taut corners
+    o.restarts = 3;
+    o.informed_continuation = true;
+    o.shortening.taut_corners = true;
+    o.shortening.taut_clearance_m = 0.1;
+    return o;
+  }
   if (name == "rrt-rope-eps") {
     o.use_epsilon = true;
     return o;
@@ -71,7 +79,8 @@ std::unique_ptr<Planner> makePlanner(const std::string& name, const PlannerConfi
     const std::optional<RrtRopeOptions> rope = ropeOptions(name, 0.6, config.seed);
     if (!rope) {
       throw std::invalid_argument("planner: delta auto needs rrt-rope, rrt-rope-paper, "
-                                  "rrt-rope-informed or rrt-rope-eps (got '" + name + "')");
+                                  "rrt-rope-informed, rrt-rope-escape or rrt-rope-eps (got '" +
+                                  name + "')");
     }
     RrtRopeAutoOptions a;
     a.rope = *rope;

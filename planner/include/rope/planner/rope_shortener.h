@@ -146,7 +146,8 @@ struct ShortenOptions {
   /// median cost (env2 0.251% above the best-known against 0.356%, env3 1.396% against 2.104%)
   /// but costs 33 times the median total time on env2 (7.26 against 0.22 ms) and 20 times on
   /// env3 (68.3 against 3.4 ms): the planning map's clearance and segment queries of the moves
-  /// dominate. RrtRopeOptions::restarts runs it once, on the best of the restarts.
+  /// dominate. RrtRopeOptions::restarts runs it once, on the best of the restarts (after the
+  /// informed continuation, when that is on: RrtRope::tautAfterContinuation).
   bool taut_corners = false;
   /// When the corners have converged, give each leg that grazes an obstacle inside it (its
   /// clearance there below half its ends') a corner at the contact, and go on.

@@ -31,7 +31,7 @@ struct RrtRopeOptions {
   /// Escape from local minima (issue #13, item 1): this many more independent searches after
   /// the first, each from its own seed (derived from `seed`) and each rope-shortened and
   /// certified, the shortest kept; the taut-corner step (shortening.taut_corners) then runs
-  /// once, on the kept one. A rope settles in the homotopy class (the corridor) of its first
+  /// once, on the kept one (after the informed continuation, when that is on). A rope settles in the homotopy class (the corridor) of its first
   /// path and no shortcut changes classes; independent searches sample classes in proportion
   /// to how easily RRT-Connect finds them, so the best of n+1 misses the better class only
   /// when every search does (on env3 about half of the seeds take the longer corridor). This
@@ -95,6 +95,11 @@ class RrtRope final : public Planner {
  private:
   PlanResult solveWithRestarts(const CollisionChecker& checker, const Vec3& start,
                                const Vec3& goal, const TerminationCondition& termination);
+  /// With informed_continuation and shortening.taut_corners: the taut step, once, on the path
+  /// the continuation kept (the joins are shortened without it); kept when shorter and certified.
+  void tautAfterContinuation(const CollisionChecker& counted, const CollisionChecker& checker,
+                             const TerminationCondition& termination,
+                             std::chrono::steady_clock::time_point t0, PlanResult& result);
   /// The informed continuation (informed_continuation) on last_forest_, from the certified
   /// result.path; replaces it with each certified new best.
   void continueInformed(const CollisionChecker& counted, const CollisionChecker& checker,

@@ -19,8 +19,8 @@ struct PlannerConfig {
   double delta_m = 0.6;    ///< RRT-Rope delta (and the rope shortener's); unused with delta_auto
   std::uint64_t seed = 1;  ///< each planner's seed
   /// "delta: auto" (rrt_rope_auto.h): the RRT-Rope variants ("rrt-rope", "rrt-rope-paper",
-  /// "rrt-rope-informed", "rrt-rope-eps") run at each of RrtRopeAutoOptions' default candidate
-  /// deltas and keep the best path; the planner is an RrtRopeAuto named "<name>-auto". Any other
+  /// "rrt-rope-informed", "rrt-rope-escape", "rrt-rope-eps") run at each of RrtRopeAutoOptions'
+  /// default candidate deltas and keep the best path; the planner is an RrtRopeAuto named "<name>-auto". Any other
   /// name with delta_auto is an error.
   bool delta_auto = false;
   double speed_mps = 2.0;  ///< with delta_auto: v of g_t = c / v + t, > 0
