@@ -156,18 +156,21 @@ TEST(Scenario, DeltaAutoAndBadDeltas) {
 // `planner.name` (optional): the flights' planner; rrt-rope when absent. Only its shape is
 // checked here (the binaries check it against the registry, FlyCli.ScenarioPlannerName).
 TEST(Scenario, PlannerName) {
-  const Scenario plain = loadScenario(write("name_absent.yaml", baseYaml()), env2());
-  EXPECT_EQ(plain.planner.name, "rrt-rope");
-  const Scenario named = loadScenario(
-      write("name_informed.yaml", edit("  delta_m: 0.6\n", "  delta_m: 0.6\n  name: rrt-rope-informed\n")),
-      env2());
-  EXPECT_EQ(named.planner.name, "rrt-rope-informed");
-  expectError("name_empty", edit("  delta_m: 0.6\n", "  delta_m: 0.6\n  name: \"\"\n"),
-              "planner.name", "", "expected a planner name");
-  expectError("name_list", edit("  delta_m: 0.6\n", "  delta_m: 0.6\n  name: [rrt]\n"),
-              "planner.name", "[rrt]", "expected a planner name");
-  expectError("name_caps", edit("  delta_m: 0.6\n", "  delta_m: 0.6\n  name: RRT Rope\n"),
-              "planner.name", "RRT Rope", "expected a planner name");
+  const auto named = [](const std::string& name) {
+    return edit("  delta_m: 0.6\n", "  delta_m: 0.6\n  name: " + name + "\n");
+  };
+  EXPECT_EQ(loadScenario(write("name_absent.yaml", baseYaml()), env2()).planner.name, "rrt-rope");
+  EXPECT_EQ(loadScenario(write("name_escape.yaml", named("rrt-rope-escape")), env2()).planner.name,
+            "rrt-rope-escape");
+  const struct {
+    const char* file;
+    const char* yaml;
+    const char* quoted;
+  } bad[] = {{"name_empty", "\"\"", ""}, {"name_list", "[rrt]", "[rrt]"},
+             {"name_caps", "RRT Rope", "RRT Rope"}};
+  for (const auto& b : bad) {
+    expectError(b.file, named(b.yaml), "planner.name", b.quoted, "expected a planner name");
+  }
 }
 
 TEST(Scenario, OptionalFieldsAndRelativeMesh) {
