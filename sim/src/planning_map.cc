@@ -264,6 +264,12 @@ void PlanningMap::setInflation(double radius_m, double margin_m) {
   options_.radius_m = radius_m;
   options_.margin_m = margin_m;
   inflation_m_ = radius_m + margin_m;
+  // isFree's verdicts depend on the inflation: every block's are recomputed (a few ms for
+  // hundreds of blocks; the blocks on the free list are refilled whole when reused).
+  free_threshold_m_ = inflation_m_ + minStep(resolution_m_);
+  storeVerdicts(all_zero_->data());
+  storeVerdicts(all_cap_->data());
+  for (Distances& block : distance_pool_) storeVerdicts(block.data());
 }
 
 std::ptrdiff_t PlanningMap::slot(const Eigen::Vector3i& block) const {

@@ -542,6 +542,42 @@ TEST(PlanningMapOptions, CapAndInflation) {
   EXPECT_DOUBLE_EQ(changing.options().radius_m, 0.4);  // a refused change changes nothing
 }
 
+// isFree answers most points from a verdict per cell stored with the distances; it must agree
+// with the distance bound at every inflation, including after setInflation (the flight's margin
+// fallback) and back.
+TEST(PlanningMap, IsFreeFollowsTheInflation) {
+  octomap::OcTree tree(0.1);
+  for (double x = -1.95; x < 2.0; x += 0.1) {  // voxel centres
+    for (double y = -1.95; y < 2.0; y += 0.1) {
+      for (double z = -1.95; z < 2.0; z += 0.1) {
+        const bool wall = std::abs(x - 0.35) < 0.01 && y < 0.4;
+        tree.updateNode(x, y, z, wall, true);
+      }
+    }
+  }
+  tree.updateInnerOccupancy();
+  PlanningMap map(tree, {});
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.9, 1.9);
+  const auto agree = [&](double radius_m, double margin_m) {
+    map.setInflation(radius_m, margin_m);
+    const double threshold = radius_m + margin_m + 0.05 * 0.1;  // isFree's minimum excess
+    std::size_t free = 0, blocked = 0;
+    for (int k = 0; k < 20000; ++k) {
+      const Eigen::Vector3d p(u(rng), u(rng), u(rng));
+      const bool expect = map.obstacleDistance_m(p) > threshold;
+      ASSERT_EQ(map.isFree(p), expect) << p.transpose() << " at inflation " << radius_m + margin_m;
+      ++(expect ? free : blocked);
+    }
+    EXPECT_GT(free, 1000U);
+    EXPECT_GT(blocked, 1000U);
+  };
+  agree(0.4, 0.2);
+  agree(0.4, 0.0);
+  agree(0.1, 0.05);
+  agree(0.4, 0.2);
+}
+
 }  // namespace
 }  // namespace rope::sim
 
