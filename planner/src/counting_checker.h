@@ -20,6 +20,9 @@ class CountingChecker final : public CollisionChecker {
     return inner_.isSegmentFree(a, b);
   }
   [[nodiscard]] double clearance_m(const Vec3& p) const override { return inner_.clearance_m(p); }
+  [[nodiscard]] double blockedRadius_m(const Vec3& p) const override {
+    return inner_.blockedRadius_m(p);
+  }
 
   mutable std::uint64_t point_checks = 0;
   mutable std::uint64_t segment_checks = 0;

@@ -39,6 +39,10 @@ void ShortenOptions::validate() const {
     throw std::invalid_argument("ShortenOptions: wrap_gap_m: must be positive and finite (got " +
                                 std::to_string(wrap_gap_m) + ")");
   }
+  if (witnesses > 1024) {
+    throw std::invalid_argument("ShortenOptions: witnesses: must be in [0, 1024] (got " +
+                                std::to_string(witnesses) + ")");
+  }
   if (taut_max_rounds == 0) throw std::invalid_argument("ShortenOptions: taut_max_rounds: must be >= 1");
   if (taut_halvings < 1) {
     throw std::invalid_argument("ShortenOptions: taut_halvings: must be >= 1 (got " +
@@ -227,14 +231,51 @@ class Shortener {
   bool probedBlocked(const Vec3& a, const Vec3& b) {
     if (!opt_.probe_blocked) return false;
     if (tick()) return true;  // blocked as far as a stopping caller cares
+    if (witnessBlocks(a, b)) {
+      ++stats_.witness_hits;
+      return true;
+    }
     const double length = (b - a).norm();
     for (int level = 1; level <= 4; ++level) {
       const int n = 1 << level;
       if (level > 1 && length / n < 0.25) break;
       for (int k = 1; k < n; k += 2) {
         ++stats_.probe_points;
-        if (!checker_.isFree(a + (b - a) * (static_cast<double>(k) / n))) return true;
+        const Vec3 q = a + (b - a) * (static_cast<double>(k) / n);
+        if (!checker_.isFree(q)) {
+          rememberWitness(q);
+          return true;
+        }
       }
+    }
+    return false;
+  }
+
+  // A blocked point and the radius around it that is blocked (ShortenOptions::witnesses).
+  struct Witness {
+    Vec3 p;
+    double radius_m;
+  };
+
+  void rememberWitness(const Vec3& q) {
+    if (opt_.witnesses == 0) return;
+    const double r = checker_.blockedRadius_m(q);
+    if (!(r > 0.0)) return;
+    if (witnesses_.size() < opt_.witnesses) {
+      witnesses_.push_back({q, r});
+    } else {
+      witnesses_[next_witness_] = {q, r};
+    }
+    next_witness_ = (next_witness_ + 1) % opt_.witnesses;
+  }
+
+  // Whether [a, b] passes strictly within a witness's radius of it (then it is blocked).
+  bool witnessBlocks(const Vec3& a, const Vec3& b) const {
+    const Vec3 ab = b - a;
+    const double len2 = ab.squaredNorm();
+    for (const Witness& w : witnesses_) {
+      const double t = len2 > 0.0 ? std::clamp((w.p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+      if ((a + t * ab - w.p).squaredNorm() < w.radius_m * w.radius_m) return true;
     }
     return false;
   }
@@ -1015,6 +1056,8 @@ class Shortener {
   std::vector<Elem> path_;
   std::vector<double> len_;
   std::unordered_set<std::uint64_t> blocked_;
+  std::vector<Witness> witnesses_;
+  std::size_t next_witness_ = 0;
   std::vector<Vec3> between_;
   std::uint32_t uid_ = 0;
   double reference_length_m_;

@@ -40,6 +40,7 @@ struct ConformanceOptions {
   double sample_step_m = 0.01;     ///< spacing of the samples along a free segment
   double short_segment_m = 1.0;    ///< longest of the short segments
   bool exact_clearance = false;    ///< property 4 applies
+  bool blocked_radius = false;     ///< the checker gives blocked radii: property 6 must find some
   std::uint32_t seed = 1;          ///< test-local engine
 };
 
@@ -216,6 +217,38 @@ inline Verdict answersAreThreadSafe(const CollisionChecker& c, const Conformance
   return v;
 }
 
+/// Property 6: within blockedRadius_m(p) of p nothing is free, and no segment through such a
+/// point is free. v.cases counts the points with a positive radius.
+inline Verdict blockedBallsAreBlocked(const CollisionChecker& c, const ConformanceOptions& o) {
+  std::mt19937 rng(o.seed + 4);
+  const Bounds b = c.bounds();
+  Verdict v;
+  for (std::size_t k = 0; k < o.points; ++k) {
+    const Vec3 p = conformance::uniformIn(rng, b.min_m, b.max_m);
+    const double radius = c.blockedRadius_m(p);
+    if (!(radius > 0.0)) continue;
+    ++v.cases;
+    for (int j = 0; j < 4; ++j) {
+      const double r = std::uniform_real_distribution<double>(0.0, 0.999)(rng) * radius;
+      const Vec3 q = p + r * conformance::unitVector(rng);
+      const Vec3 u = conformance::unitVector(rng);
+      const double half = std::uniform_real_distribution<double>(0.0, o.short_segment_m)(rng);
+      const Vec3 from = q - half * u, to = q + half * u;
+      const bool segment = b.contains(from) && b.contains(to) && c.isSegmentFree(from, to);
+      if (c.isFree(q) || segment) {
+        v.ok = false;
+        v.failure = "blockedRadius_m" + conformance::str(p) + " = " + std::to_string(radius) +
+                    ", but " + conformance::str(q) + " at " + std::to_string(r) + " m is free" +
+                    (segment ? " on the free segment " + conformance::str(from) + " - " +
+                                   conformance::str(to)
+                             : std::string());
+        return v;
+      }
+    }
+  }
+  return v;
+}
+
 /// One instance of the suite: a name, a factory (called once per test) and the options.
 struct CheckerCase {
   std::string name;
@@ -256,6 +289,16 @@ TEST_P(CheckerConformance, EveryPointWithinTheClearanceIsFree) {
   const Verdict v = clearanceBallsAreFree(checker(), options());
   EXPECT_TRUE(v.ok) << v.failure;
   EXPECT_GT(v.cases, 0U) << "no point with a positive clearance was drawn";
+}
+
+TEST_P(CheckerConformance, NothingWithinTheBlockedRadiusIsFree) {
+  const Verdict v = blockedBallsAreBlocked(checker(), options());
+  EXPECT_TRUE(v.ok) << v.failure;
+  if (options().blocked_radius) {
+    EXPECT_GT(v.cases, 0U) << "no point with a positive blocked radius was drawn";
+  } else {
+    EXPECT_EQ(v.cases, 0U) << "the checker gives blocked radii: set blocked_radius";
+  }
 }
 
 TEST_P(CheckerConformance, AnswersAreTheSameFromTwoThreads) {

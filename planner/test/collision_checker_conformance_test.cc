@@ -89,6 +89,7 @@ struct BrokenChecker final : CollisionChecker {
   bool samples_segments = false;
   bool overstates_clearance = false;
   bool free_outside = false;
+  bool claims_blocked_radius = false;  // a blocked radius of 0.5 m everywhere
   std::unique_ptr<AnalyticWorld> world = wallWithHole().world;
 
   [[nodiscard]] Bounds bounds() const override { return world->bounds(); }
@@ -107,6 +108,9 @@ struct BrokenChecker final : CollisionChecker {
   [[nodiscard]] double clearance_m(const Vec3& p) const override {
     return world->clearance_m(p) + (overstates_clearance ? 0.3 : 0.0);
   }
+  [[nodiscard]] double blockedRadius_m(const Vec3& /*p*/) const override {
+    return claims_blocked_radius ? 0.5 : 0.0;
+  }
 };
 
 TEST(CheckerConformanceSuite, AcceptsTheUnbrokenChecker) {
@@ -116,6 +120,15 @@ TEST(CheckerConformanceSuite, AcceptsTheUnbrokenChecker) {
   EXPECT_TRUE(freeSegmentsAreFreeEverywhere(fine, o).ok);
   EXPECT_TRUE(clearanceBallsAreFree(fine, o).ok);
   EXPECT_TRUE(answersAreThreadSafe(fine, o).ok);
+  EXPECT_TRUE(blockedBallsAreBlocked(fine, o).ok);
+}
+
+TEST(CheckerConformanceSuite, CatchesAnOverstatedBlockedRadius) {
+  BrokenChecker broken;
+  broken.claims_blocked_radius = true;
+  const Verdict v = blockedBallsAreBlocked(broken, exact());
+  EXPECT_FALSE(v.ok);
+  EXPECT_NE(v.failure.find("blockedRadius_m"), std::string::npos) << v.failure;
 }
 
 TEST(CheckerConformanceSuite, CatchesSegmentsCheckedBySampling) {

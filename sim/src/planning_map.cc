@@ -808,6 +808,21 @@ bool PlanningMap::isFree(const planner::Vec3& p) const {
   return lowerBound(p, free_threshold_m_, free_threshold_m_) > free_threshold_m_;
 }
 
+// D(c) at the cell centre c is at most e / (1 - 1e-6), as storeCluster rounded it down (and to
+// a float), and D is 1-Lipschitz: D(p) <= D(c) + |p - c|. Every point y closer to p than
+// inflation - D(p) has D(y) < inflation, so isFree(y) is false (lowerBound <= D) and no segment
+// through y is free (isSegmentFree's steps certify D > inflation along what they pass).
+double PlanningMap::blockedRadius_m(const planner::Vec3& p) const {
+  if (!p.allFinite() || !bounds_.contains(p)) return 0.0;
+  const Eigen::Vector3d g = (p - grid_min_m_) * inv_resolution_;
+  Eigen::Vector3i c;
+  const double e = distanceAtKey(cellKey(g, &c));
+  if (e >= static_cast<float>(cap_m_)) return 0.0;  // at the cap: no upper bound
+  const double offset_m = (g - c.cast<double>() - Eigen::Vector3d::Constant(0.5)).norm() * resolution_m_;
+  const double upper_m = e * (1.0 + 1e-5) + 1e-9 + offset_m;
+  return std::max(0.0, inflation_m_ - upper_m);
+}
+
 bool PlanningMap::isSegmentFree(const planner::Vec3& a, const planner::Vec3& b) const {
   if (!a.allFinite() || !b.allFinite() || !bounds_.contains(a) || !bounds_.contains(b)) return false;
   const double length = (b - a).norm();

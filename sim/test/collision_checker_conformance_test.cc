@@ -97,6 +97,7 @@ std::vector<CheckerCase> simCheckers() {
   mesh.sample_step_m = 0.02;
   ConformanceOptions map;
   map.segments = 1000;
+  map.blocked_radius = true;
   return {{"mesh_world_room", meshRoom, mesh},
           {"planning_map", [] { return planningMap(true); }, map},
           {"planning_map_unknown_free", [] { return planningMap(false); }, map}};

@@ -4,6 +4,8 @@
 #include "rope/sim/errors.h"
 #include "rope/sim/experiment.h"
 
+#include "rope/planner/rrt_rope.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -132,6 +134,31 @@ TEST(Experiment, AWorldWithoutItsMapNamesTheMap) {
     EXPECT_NE(std::string(e.what()).find("nowhere.yaml"), std::string::npos) << e.what();
   }
   EXPECT_THROW((void)fileFnv1a64(dir / "absent.bt"), InputError);
+}
+
+// The rope's witnesses (ShortenOptions::witnesses, blocked radii of the planning map) only
+// prove blocked what is blocked: on the committed env2 map RRT-Rope returns the same path with
+// and without them, for every seed, with fewer point checks.
+TEST(Experiment, WitnessesChangeNoPath) {
+  std::ostringstream log;
+  const std::filesystem::path worlds = std::filesystem::path(ROPE_SOURCE_DIR) / "worlds";
+  const BenchWorld w = loadBenchWorld("env2", worlds, worlds / "maps", "", log);
+  std::uint64_t checks_on = 0, checks_off = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    rope::planner::RrtRopeOptions on;
+    on.delta_m = 0.6;
+    on.seed = seed;
+    rope::planner::RrtRopeOptions off = on;
+    off.shortening.witnesses = 0;
+    const auto limit = rope::planner::TerminationCondition::afterIterations(1000000);
+    const auto a = rope::planner::RrtRope(on).solve(w.checker(), w.start, w.goal, limit);
+    const auto b = rope::planner::RrtRope(off).solve(w.checker(), w.start, w.goal, limit);
+    ASSERT_EQ(a.status, rope::planner::PlannerStatus::kExact) << seed;
+    ASSERT_EQ(a.path, b.path) << "seed " << seed;
+    checks_on += a.stats.point_checks;
+    checks_off += b.stats.point_checks;
+  }
+  EXPECT_LT(checks_on, checks_off);
 }
 
 }  // namespace

@@ -49,6 +49,11 @@ class CollisionChecker {
   [[nodiscard]] virtual double clearance_m(const Vec3& /*p*/) const {
     return std::numeric_limits<double>::quiet_NaN();
   }
+
+  /// A radius r >= 0 such that every point within r of p is blocked: not free, and no free
+  /// segment passes within r of p. 0 when the checker cannot say (the default) or p is free.
+  /// The rope shortening uses it to prove candidate shortcuts blocked without probing them.
+  [[nodiscard]] virtual double blockedRadius_m(const Vec3& /*p*/) const { return 0.0; }
 };
 
 /// A checker assembled from functions, for tests and small analytic worlds.

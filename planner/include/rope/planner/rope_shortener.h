@@ -92,6 +92,12 @@ struct ShortenOptions {
   /// isFree: one blocked point proves the segment blocked, at the cost of a few lookups instead
   /// of a clearance walk. Exact either way; only speed changes.
   bool probe_blocked = true;
+  /// With probe_blocked: a blocked probe point whose checker gives it a blocked radius
+  /// (CollisionChecker::blockedRadius_m) is remembered, the last `witnesses` of them, and a
+  /// candidate segment that passes within a witness's radius is blocked without a lookup.
+  /// Such a segment is truly blocked, so the exact checks would refuse it too: only speed
+  /// changes. 0 turns it off.
+  std::uint32_t witnesses = 8;
   /// Take a shortcut only if each piece it leaves (between consecutive intermediate nodes) is
   /// also certified on its own by certifySegmentByClearance (when the checker offers a
   /// clearance). A checker's clearance is a lower bound that need not be continuous, so a piece
@@ -191,6 +197,7 @@ struct ShortenOptions {
 struct ShortenStats {
   std::uint64_t segment_checks = 0;        ///< isSegmentFree calls
   std::uint64_t probe_points = 0;          ///< isFree calls of the blocked-segment probe
+  std::uint64_t witness_hits = 0;          ///< segments proven blocked by a remembered witness
   std::uint64_t piece_certifications = 0;  ///< clearance walks over pieces of shortcuts
   std::uint64_t cached_blocked_hits = 0;   ///< blocked pairs answered from memory
   std::uint64_t shortcuts = 0;             ///< shortcuts applied

@@ -117,6 +117,10 @@ class PlanningMap final : public planner::CollisionChecker {
   [[nodiscard]] planner::Bounds bounds() const override;
   [[nodiscard]] bool isFree(const planner::Vec3& p) const override;
   [[nodiscard]] bool isSegmentFree(const planner::Vec3& a, const planner::Vec3& b) const override;
+  /// From an upper bound on the distance to the blocked voxels (the cell's stored distance,
+  /// undone of its rounding, plus p's offset from the cell's centre): radius + margin less
+  /// that bound, where positive; 0 in capped cells and outside bounds().
+  [[nodiscard]] double blockedRadius_m(const planner::Vec3& p) const override;
   /// Lower bound (metres) on the distance from p to the inflated obstacles: obstacleDistance_m(p)
   /// minus radius + margin; at most 0 where p is blocked (and outside bounds()).
   [[nodiscard]] double clearance_m(const planner::Vec3& p) const override;
