@@ -31,23 +31,20 @@ inline void checkPlannerName(const std::string& name, const std::string& file = 
 }
 
 /// The planner `name` of the registry with `config`. A name the registry does not know is an
-/// error of --planner; delta auto with a planner that cannot choose its delta is an error of
-/// where the auto came from (`delta_file`, `delta_field`: "" and "--delta" for the flag), and
-/// an unknown name an error of where the name came from (`name_file`, `name_field`).
-inline std::unique_ptr<planner::Planner> makeFlagPlanner(const std::string& name,
-                                                         const planner::PlannerConfig& config,
-                                                         const std::string& delta_file,
-                                                         const std::string& delta_field,
-                                                         const std::string& name_file = "",
-                                                         const std::string& name_field = "--planner") {
+/// error of where the name came from (`name_file`, `name_field`: "" and "--planner" for the
+/// flag); delta auto with a planner that cannot choose its delta is an error of where the auto
+/// came from (`delta_file`, `delta_field`: "" and "--delta" for the flag).
+inline std::unique_ptr<planner::Planner> makeFlagPlanner(
+    const std::string& name, const planner::PlannerConfig& config, const std::string& delta_file,
+    const std::string& delta_field, const std::string& name_file = "",
+    const std::string& name_field = "--planner") {
   try {
     return planner::makePlanner(name, config);
   } catch (const std::invalid_argument&) {
     checkPlannerName(name, name_file, name_field);
     if (!config.delta_auto) throw;
     throw InputError(delta_file, delta_field, "auto",
-                     "auto needs the planner rrt-rope, rrt-rope-paper, rrt-rope-informed, "
-                     "rrt-rope-escape or rrt-rope-eps, not " + name);
+                     "auto needs the planner " + planner::ropePlannerList() + ", not " + name);
   }
 }
 

@@ -159,7 +159,8 @@ Run flyOnce(const Settings& settings, rope::sim::Scenario scenario,
   try {
     planner = rope::planner::makePlanner(run.planner, {scenario.planner.delta_m, run.seed});
   } catch (const std::invalid_argument&) {
-    checkPlannerName(run.planner, name_flag ? "" : scenario.file, name_flag ? "--planner" : "planner.name");
+    checkPlannerName(run.planner, name_flag ? "" : scenario.file,
+                     name_flag ? "--planner" : "planner.name");
     throw;
   }
   FlightOptions options;

@@ -719,7 +719,8 @@ void printTimeToReach(const std::string& name, const std::vector<Method>& method
       if (reach_ms.empty()) continue;
       std::sort(reach_ms.begin(), reach_ms.end());  // quantile() would drop the infinities
       const std::size_t n = reach_ms.size();
-      const double median = n % 2 == 1 ? reach_ms[n / 2] : 0.5 * (reach_ms[n / 2 - 1] + reach_ms[n / 2]);
+      const double median =
+          n % 2 == 1 ? reach_ms[n / 2] : 0.5 * (reach_ms[n / 2 - 1] + reach_ms[n / 2]);
       std::cout << std::setprecision(4) << m.label << " reaches " << rope.label
                 << "'s median cost " << target << " m in " << reached << "/" << reach_ms.size()
                 << " seeds, at a median ";

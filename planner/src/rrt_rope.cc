@@ -210,7 +210,8 @@ PlanResult RrtRope::solveWithRestarts(const CollisionChecker& checker, const Vec
   return finish();
 }
 
-void RrtRope::tautAfterContinuation(const CollisionChecker& counted, const CollisionChecker& checker,
+void RrtRope::tautAfterContinuation(const CollisionChecker& counted,
+                                    const CollisionChecker& checker,
                                     const TerminationCondition& termination,
                                     std::chrono::steady_clock::time_point t0, PlanResult& result) {
   if (!options_.shortening.taut_corners || result.path.size() < 2 ||

@@ -54,8 +54,8 @@ TEST(OmplPeer, AnytimePeersRecordTheirCostOverTime) {
   }
   // The one-shot peers record none.
   auto connect = makePlanner("ompl-rrtconnect-simplifymax", PlannerConfig{0.3, 3});
-  EXPECT_TRUE(connect->solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(200000))
-                  .stats.cost_over_time.empty());
+  const auto limit = TerminationCondition::afterIterations(200000);
+  EXPECT_TRUE(connect->solve(*s.world, s.start, s.goal, limit).stats.cost_over_time.empty());
 }
 
 TEST(OmplPeer, InvalidEndpointsAndUnknownNames) {

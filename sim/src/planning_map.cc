@@ -769,7 +769,8 @@ double PlanningMap::lowerBound(const planner::Vec3& p, double enough_m, double f
   }
   const Eigen::Vector3i k = grid_key0_ + l;
   double v000, v100, v010, v110, v001, v101, v011, v111;
-  if ((k.x() & (kB - 1)) != kB - 1 && (k.y() & (kB - 1)) != kB - 1 && (k.z() & (kB - 1)) != kB - 1) {
+  constexpr int kLast = kB - 1;  // a block's last cell along an axis
+  if ((k.x() & kLast) != kLast && (k.y() & kLast) != kLast && (k.z() & kLast) != kLast) {
     // The 8 centres lie in one block.
     const float* v = blockAtKey(k) + indexInBlock(k);
     constexpr int sy = kB, sz = kB * kB;
@@ -818,7 +819,8 @@ double PlanningMap::blockedRadius_m(const planner::Vec3& p) const {
   Eigen::Vector3i c;
   const double e = distanceAtKey(cellKey(g, &c));
   if (e >= static_cast<float>(cap_m_)) return 0.0;  // at the cap: no upper bound
-  const double offset_m = (g - c.cast<double>() - Eigen::Vector3d::Constant(0.5)).norm() * resolution_m_;
+  const double offset_m =
+      (g - c.cast<double>() - Eigen::Vector3d::Constant(0.5)).norm() * resolution_m_;
   const double upper_m = e * (1.0 + 1e-5) + 1e-9 + offset_m;
   return std::max(0.0, inflation_m_ - upper_m);
 }

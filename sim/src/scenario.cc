@@ -233,9 +233,11 @@ PlannerOptions parsePlanner(const Reader& r, const YAML::Node& root) {
   // not link the registry).
   const YAML::Node name = planner["name"];
   if (name.IsDefined()) {
+    constexpr const char* kNameChars = "abcdefghijklmnopqrstuvwxyz0123456789-";
     if (!name.IsScalar() || name.Scalar().empty() ||
-        name.Scalar().find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-") != std::string::npos) {
-      r.fail("planner.name", dump(name), "expected a planner name such as rrt-rope (rope_fly --help lists them)");
+        name.Scalar().find_first_not_of(kNameChars) != std::string::npos) {
+      r.fail("planner.name", dump(name),
+             "expected a planner name such as rrt-rope (rope_fly --help lists them)");
     }
     o.name = name.Scalar();
   }

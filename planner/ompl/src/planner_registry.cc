@@ -73,13 +73,24 @@ std::optional<RrtRopeOptions> ropeOptions(const std::string& name, double delta_
 
 }  // namespace
 
+std::string ropePlannerList() {
+  std::vector<std::string> rope;
+  for (const auto& n : plannerNames()) {
+    if (ropeOptions(n, 0.6, 1)) rope.push_back(n);
+  }
+  std::string list;
+  for (std::size_t k = 0; k < rope.size(); ++k) {
+    list += (k == 0 ? "" : k + 1 == rope.size() ? " or " : ", ") + rope[k];
+  }
+  return list;
+}
+
 std::unique_ptr<Planner> makePlanner(const std::string& name, const PlannerConfig& config) {
   if (config.delta_auto) {
     // The candidates' own deltas replace config.delta_m.
     const std::optional<RrtRopeOptions> rope = ropeOptions(name, 0.6, config.seed);
     if (!rope) {
-      throw std::invalid_argument("planner: delta auto needs rrt-rope, rrt-rope-paper, "
-                                  "rrt-rope-informed, rrt-rope-escape or rrt-rope-eps (got '" +
+      throw std::invalid_argument("planner: delta auto needs " + ropePlannerList() + " (got '" +
                                   name + "')");
     }
     RrtRopeAutoOptions a;

@@ -31,8 +31,8 @@ struct RrtRopeOptions {
   /// Escape from local minima (issue #13, item 1): this many more independent searches after
   /// the first, each from its own seed (derived from `seed`) and each rope-shortened and
   /// certified, the shortest kept; the taut-corner step (shortening.taut_corners) then runs
-  /// once, on the kept one (after the informed continuation, when that is on). A rope settles in the homotopy class (the corridor) of its first
-  /// path and no shortcut changes classes; independent searches sample classes in proportion
+  /// once, on the kept one (after the informed continuation, when that is on). A rope settles
+  /// in the homotopy class (the corridor) of its first path and no shortcut changes classes; independent searches sample classes in proportion
   /// to how easily RRT-Connect finds them, so the best of n+1 misses the better class only
   /// when every search does (on env3 about half of the seeds take the longer corridor). This
   /// is the cheaper alternative to the paper's Section VI proposal (continuing with Informed

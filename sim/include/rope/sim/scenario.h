@@ -95,7 +95,8 @@ struct PlannerOptions {
   /// `planner.name` (optional): the planner the scenario's flights use, a name of the planner
   /// registry (rope/planner/planner_registry.h; the binaries check it, naming this field). For
   /// a world where the rope's first corridor is often not the shortest (env3's doors),
-  /// `rrt-rope-informed` (the paper's Sec. VI continuation). --planner overrides it.
+  /// `rrt-rope-escape` (restarts, the paper's Sec. VI continuation, taut corners). --planner
+  /// overrides it.
   std::string name = "rrt-rope";
 };
 

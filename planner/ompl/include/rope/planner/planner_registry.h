@@ -18,15 +18,16 @@ namespace rope::planner {
 struct PlannerConfig {
   double delta_m = 0.6;    ///< RRT-Rope delta (and the rope shortener's); unused with delta_auto
   std::uint64_t seed = 1;  ///< each planner's seed
-  /// "delta: auto" (rrt_rope_auto.h): the RRT-Rope variants ("rrt-rope", "rrt-rope-paper",
-  /// "rrt-rope-informed", "rrt-rope-escape", "rrt-rope-eps") run at each of RrtRopeAutoOptions'
-  /// default candidate deltas and keep the best path; the planner is an RrtRopeAuto named "<name>-auto". Any other
-  /// name with delta_auto is an error.
+  /// "delta: auto" (rrt_rope_auto.h): the RRT-Rope variants (ropePlannerList()) run at each of
+  /// RrtRopeAutoOptions' default candidate deltas and keep the best path; the planner is an
+  /// RrtRopeAuto named "<name>-auto". Any other name with delta_auto is an error.
   bool delta_auto = false;
   double speed_mps = 2.0;  ///< with delta_auto: v of g_t = c / v + t, > 0
 };
 
-/// Every name makePlanner accepts: "rrt-rope" (default), "rrt-rope-eps" (classic epsilon
+/// Every name makePlanner accepts: "rrt-rope" (default), "rrt-rope-paper" (Algorithms 1-2 as
+/// published), "rrt-rope-informed" (then the paper's Sec. VI continuation), "rrt-rope-escape"
+/// (3 restarts, the continuation, then taut corners), "rrt-rope-eps" (classic epsilon
 /// search, then rope shortening), "rrt-connect" (our search without epsilon, no shortening),
 /// "rrt-connect-eps" (classic, no shortening); the baselines of rope::planner, all with
 /// epsilon_m = delta_m: "rrt" (rrt.h), "rrt-star", "informed-rrt-star",
@@ -34,6 +35,9 @@ struct PlannerConfig {
 /// "rrt-connect-partial-shortcut", "rrt-connect-node-pruning", "rrt-connect-elastic-strips"
 /// (path_shorteners.h: our search without epsilon, then that shortener); and the OMPL peers.
 [[nodiscard]] std::vector<std::string> plannerNames();
+/// The RRT-Rope variants, the names delta_auto can wrap, as a list for messages:
+/// "rrt-rope, rrt-rope-paper, ... or rrt-rope-eps".
+[[nodiscard]] std::string ropePlannerList();
 /// True for the anytime planners, which run until their termination condition and so should be
 /// given a time budget rather than a deadline: "ompl-informedrrtstar", "ompl-bitstar",
 /// "rrt-star", "informed-rrt-star", "informed-rrt-star-noeps".
