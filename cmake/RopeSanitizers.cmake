@@ -32,8 +32,13 @@ if(ROPE_SANITIZE)
     -fsanitize=address,undefined,float-cast-overflow
     -fno-sanitize-recover=all
     -fno-omit-frame-pointer)
-  # Line tables only: file:line in every report at a fraction of -g's build time.
-  set(ROPE_SANITIZER_COMPILE_FLAGS -g1)
+  # Line tables only: file:line in every report at a fraction of -g's build time. The optimisation
+  # level overrides the build type's (target options come after CMAKE_CXX_FLAGS_<CONFIG>): -O1,
+  # ASan's own advice, compiles in half the time of Release's -O3 (apps/worlds/rope_mesh.cc, CPU
+  # seconds: g++ 12 44 s at -O3 and 22 s at -O1, clang 14 17 s at -O1).
+  set(ROPE_SANITIZE_OPTIMIZE "-O1" CACHE STRING
+    "Optimisation flag of the sanitizer and fuzzer builds (overrides the build type's)")
+  set(ROPE_SANITIZER_COMPILE_FLAGS -g1 ${ROPE_SANITIZE_OPTIMIZE})
   # Default runtime options of every sanitized executable (the sanitizers call these functions at
   # start-up; the environment's ASAN_OPTIONS etc. still override them).
   configure_file(${ROPE_SANITIZER_DIR}/sanitizer_options.cc.in

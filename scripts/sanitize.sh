@@ -5,21 +5,50 @@
 # with ctest. The suppressions of tests/sanitizers/ (third-party leaks only) are compiled into
 # every binary, so a plain `ctest --test-dir build-sanitize` in that directory behaves the same.
 #
-# Usage: scripts/sanitize.sh [--unit] [extra ctest arguments, e.g. -R Scenario]
-#   --unit   the module unit tests only (ctest label `unit`: planner/, sim/, render/ test/), not the
-#            scenario regressions of tests/ (what CI runs, to fit its time); builds only the
-#            target rope_unit_tests (those tests and the binaries they run)
-# Build directory: build-sanitize/, or $ROPE_SANITIZE_BUILD_DIR. Compiler: $CXX, else g++.
+# Usage: scripts/sanitize.sh [--unit] [--fuzzers] [extra ctest arguments, e.g. -R Scenario]
+#   --unit     the module unit tests only (ctest label `unit`: planner/, sim/, render/ test/), not
+#              the scenario regressions of tests/ (what CI runs, to fit its time); builds only the
+#              target rope_unit_tests (those tests and the binaries they run)
+#   --fuzzers  the same build also gives libFuzzer's coverage to rope's code (-DROPE_FUZZ=ON, clang
+#              only) and builds the harnesses of fuzz/, so that `ROPE_FUZZ_BUILD_DIR=<this build>
+#              scripts/fuzz.sh --no-build` runs them without a build of its own (what CI does)
+# Build directory: build-sanitize/, or $ROPE_SANITIZE_BUILD_DIR. Compiler: $CXX, else clang++-14
+# when it is installed (it compiles a sanitized file in about three quarters of g++'s time), else g++.
+# Optimisation: -O1 (ROPE_SANITIZE_OPTIMIZE in cmake/RopeSanitizers.cmake).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 build=${ROPE_SANITIZE_BUILD_DIR:-build-sanitize}
 select=()
 target=()
-if [ "${1:-}" = "--unit" ]; then
-  shift
-  select=(-L '^unit$')
-  target=(--target rope_unit_tests)  # those tests and the binaries they run, nothing else
+fuzz=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --unit)
+      select=(-L '^unit$')
+      target+=(--target rope_unit_tests)  # those tests and the binaries they run, nothing else
+      shift ;;
+    --fuzzers)
+      fuzz=(-DROPE_FUZZ=ON)
+      shift ;;
+    *) break ;;
+  esac
+done
+if [ ${#fuzz[@]} -gt 0 ] && [ ${#target[@]} -gt 0 ]; then
+  target+=(--target rope_fuzzers)
+fi
+compiler=()
+cxx=${CXX:-}
+if [ -z "$cxx" ] && command -v clang++-14 > /dev/null; then cxx=clang++-14; fi
+if [ -n "$cxx" ] && [ ! -f "$build/CMakeCache.txt" ]; then
+  cc=${CC:-}
+  case "$cxx" in
+    *clang++-14) cc=${cc:-clang-14} ;;
+    *clang++) cc=${cc:-clang} ;;
+    *g++) cc=${cc:-gcc} ;;
+  esac
+  compiler=(-DCMAKE_CXX_COMPILER="$cxx")
+  if [ -n "$cc" ]; then compiler+=(-DCMAKE_C_COMPILER="$cc"); fi
 fi
 launcher=()
 if command -v ccache > /dev/null; then
@@ -27,7 +56,7 @@ if command -v ccache > /dev/null; then
 fi
 start=$(date +%s)
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DROPE_WERROR=ON -DROPE_SANITIZE=ON \
-  -DROPE_BUILD_BENCHMARKS=OFF "${launcher[@]}" > /dev/null
+  -DROPE_BUILD_BENCHMARKS=OFF "${fuzz[@]}" "${compiler[@]}" "${launcher[@]}" > /dev/null
 cmake --build "$build" -j2 "${target[@]}"
 built=$(date +%s)
 # The sanitizers' default options are compiled in; these only make sure a report is readable.
