@@ -5,37 +5,34 @@
 # with ctest. The suppressions of tests/sanitizers/ (third-party leaks only) are compiled into
 # every binary, so a plain `ctest --test-dir build-sanitize` in that directory behaves the same.
 #
-# Usage: scripts/sanitize.sh [--unit] [--fuzzers] [extra ctest arguments, e.g. -R Scenario]
-#   --unit     the module unit tests only (ctest label `unit`: planner/, sim/, render/ test/), not
-#              the scenario regressions of tests/ (what CI runs, to fit its time); builds only the
-#              target rope_unit_tests (those tests and the binaries they run)
-#   --fuzzers  the same build also gives libFuzzer's coverage to rope's code (-DROPE_FUZZ=ON, clang
-#              only) and builds the harnesses of fuzz/, so that `ROPE_FUZZ_BUILD_DIR=<this build>
-#              scripts/fuzz.sh --no-build` runs them without a build of its own (what CI does)
+# Usage: scripts/sanitize.sh [--unit] [extra ctest arguments, e.g. -R Scenario]
+#   --unit   the module unit tests only (ctest label `unit`: planner/, sim/, render/ test/), not the
+#            scenario regressions of tests/ (what CI runs, to fit its time); builds only the
+#            target rope_unit_tests (those tests and the binaries they run). It leaves out the
+#            unit tests of $ROPE_SANITIZE_EXCLUDE (a ctest -E regex; set it empty to run them):
+#            by default the seven longest, each a larger run of code that a shorter test of the
+#            same suite runs under the sanitizers too (flights in a room with heavy noise, round a
+#            U; the lidar's exact ranges on a sphere and a cylinder; the deeper stopes' scenario
+#            points); in one measured run they were about half of the tests' time. Release runs
+#            them all.
 # Build directory: build-sanitize/, or $ROPE_SANITIZE_BUILD_DIR. Compiler: $CXX, else clang++-14
-# when it is installed (it compiles a sanitized file in about three quarters of g++'s time), else g++.
-# Optimisation: -O1 (ROPE_SANITIZE_OPTIMIZE in cmake/RopeSanitizers.cmake).
+# when it is installed (it compiles a sanitized file in about three quarters of g++'s time), else
+# g++. Optimisation: -O1 (ROPE_SANITIZE_OPTIMIZE in cmake/RopeSanitizers.cmake).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 build=${ROPE_SANITIZE_BUILD_DIR:-build-sanitize}
 select=()
 target=()
-fuzz=()
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --unit)
-      select=(-L '^unit$')
-      target+=(--target rope_unit_tests)  # those tests and the binaries they run, nothing else
-      shift ;;
-    --fuzzers)
-      fuzz=(-DROPE_FUZZ=ON)
-      shift ;;
-    *) break ;;
-  esac
-done
-if [ ${#fuzz[@]} -gt 0 ] && [ ${#target[@]} -gt 0 ]; then
-  target+=(--target rope_fuzzers)
+if [ "${1:-}" = "--unit" ]; then
+  shift
+  select=(-L '^unit$')
+  target=(--target rope_unit_tests)  # those tests and the binaries they run, nothing else
+  long='FlightFaults\.HeavyNoiseAndRayDropout|FlightLeftRegion\.TheScenarioAsWrittenFliesRoundTheU'
+  long+='|LidarOracle\.(SphereRangesExact|CylinderRangesExactAndNearAnalytic)'
+  long+='|Committed/Worlds\.ScenarioPointsRouteAndShortestReturn/stope_depth_(60|120|200)'
+  exclude=${ROPE_SANITIZE_EXCLUDE-$long}
+  if [ -n "$exclude" ]; then select+=(-E "$exclude"); fi
 fi
 compiler=()
 cxx=${CXX:-}
@@ -56,7 +53,7 @@ if command -v ccache > /dev/null; then
 fi
 start=$(date +%s)
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DROPE_WERROR=ON -DROPE_SANITIZE=ON \
-  -DROPE_BUILD_BENCHMARKS=OFF "${fuzz[@]}" "${compiler[@]}" "${launcher[@]}" > /dev/null
+  -DROPE_BUILD_BENCHMARKS=OFF "${compiler[@]}" "${launcher[@]}" > /dev/null
 cmake --build "$build" -j2 "${target[@]}"
 built=$(date +%s)
 # The sanitizers' default options are compiled in; these only make sure a report is readable.

@@ -1,7 +1,10 @@
 #include "rope/planner/nearest_neighbors.h"
 
 // nanoflann 1.4 copies a KDTree whose root_bbox is not yet set (in init()); GCC 12 flags it.
+// clang has no such warning (and would flag the unknown name).
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <nanoflann.hpp>
 
 #include <algorithm>

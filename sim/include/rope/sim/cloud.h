@@ -19,12 +19,21 @@ namespace rope::sim {
 
 /// A lidar return in the world frame: position (metres), measured range (metres), beam index
 /// ("ring", 0 = lowest beam, as the Ouster and Velodyne drivers number them).
+// PCL_ADD_POINT4D is PCL's anonymous union of anonymous structs: clang's -Wpedantic names both.
+#if defined(__clang__)
+#pragma clang diagnostic push
+#pragma clang diagnostic ignored "-Wgnu-anonymous-struct"
+#pragma clang diagnostic ignored "-Wnested-anon-types"
+#endif
 struct EIGEN_ALIGN16 LidarPoint {
   PCL_ADD_POINT4D;
   float range;
   std::uint16_t ring;
   PCL_MAKE_ALIGNED_OPERATOR_NEW
 };
+#if defined(__clang__)
+#pragma clang diagnostic pop
+#endif
 
 using LidarCloud = pcl::PointCloud<LidarPoint>;
 
