@@ -1,5 +1,6 @@
 #include "rope/planner/certify.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace rope::planner {
@@ -100,6 +101,24 @@ Certification certifySegmentByClearance(const CollisionChecker& checker, const V
                                         const Vec3& b, TerminationPoll& poll,
                                         double min_clearance_m, std::size_t max_steps) {
   return walk(checker, a, b, &poll, min_clearance_m, max_steps);
+}
+
+FoundPathCertification certifyFoundPath(const CollisionChecker& checker, std::vector<Vec3>& path,
+                                        TerminationPoll& poll, std::uint32_t* grace_units) {
+  if (grace_units != nullptr) *grace_units = 0;
+  if (repair(checker, path, &poll)) return FoundPathCertification::kCertified;
+  if (!poll.fired()) return FoundPathCertification::kFailed;
+  // The grace: a poll of its own, evaluated at every unit, that fires after kCertifyGraceUnits.
+  // A partly repaired path only lost waypoints whose merged segments certified, so the run
+  // starts again on it.
+  std::uint32_t used = 0;
+  const TerminationCondition grace = TerminationCondition::fromFunction(
+      [&used](std::uint64_t) { return ++used > kCertifyGraceUnits; });
+  TerminationPoll grace_poll(grace, nullptr, 1);
+  const bool certified = repair(checker, path, &grace_poll);
+  if (grace_units != nullptr) *grace_units = std::min(used, kCertifyGraceUnits);
+  if (certified) return FoundPathCertification::kCertifiedAfterStop;
+  return grace_poll.fired() ? FoundPathCertification::kStopped : FoundPathCertification::kFailed;
 }
 
 long firstUncertifiedSegment(const CollisionChecker& checker, const std::vector<Vec3>& path) {

@@ -157,13 +157,19 @@ PlanResult RrtRope::solveWithRestarts(const CollisionChecker& checker, const Vec
     if (!(cost < best_cost)) continue;
     // Certified now, so that a condition firing in a later search still leaves a path.
     TerminationPoll poll(termination, &result.stats.iterations);
-    if (options_.certify && !certifyPathRepairing(checker, path, poll)) {
-      if (poll.fired()) {
+    if (options_.certify) {
+      std::uint32_t grace = 0;
+      const FoundPathCertification c = certifyFoundPath(checker, path, poll, &grace);
+      result.stats.certify_grace_units += grace;
+      if (c == FoundPathCertification::kStopped) {
         last_status = PlannerStatus::kTimeout;
         break;
       }
-      last_status = PlannerStatus::kUncertified;
-      continue;
+      if (c == FoundPathCertification::kFailed) {
+        last_status = PlannerStatus::kUncertified;
+        continue;
+      }
+      result.stats.certified_after_stop |= c == FoundPathCertification::kCertifiedAfterStop;
     }
     last_status = PlannerStatus::kExact;
     best = std::move(path);

@@ -22,15 +22,23 @@ inline PlanResult finishCounted(PlanResult& result, const CountingChecker& count
   return result;
 }
 
-// Certifies `path` when asked (certify.h; a failure gives kUncertified and no path; the
-// termination condition firing first gives kTimeout and no path), then records it in the
-// result: shorten_s from t1 (certification counts as shortening), waypoints, cost_m.
+// Certifies `path` when asked (certify.h's certifyFoundPath: a failure gives kUncertified and no
+// path; the termination condition firing first leaves the grace, and past it kTimeout and no
+// path), then records it in the result: shorten_s from t1 (certification counts as
+// shortening), waypoints, cost_m.
 inline void recordPath(const CollisionChecker& checker, bool certify, std::vector<Vec3> path,
                        std::chrono::steady_clock::time_point t1, PlanResult& result,
                        TerminationPoll& poll) {
-  if (certify && !certifyPathRepairing(checker, path, poll)) {
-    result.status = poll.fired() ? PlannerStatus::kTimeout : PlannerStatus::kUncertified;
-    path.clear();
+  if (certify) {
+    std::uint32_t grace = 0;
+    const FoundPathCertification c = certifyFoundPath(checker, path, poll, &grace);
+    result.stats.certified_after_stop = c == FoundPathCertification::kCertifiedAfterStop;
+    result.stats.certify_grace_units += grace;
+    if (c == FoundPathCertification::kStopped || c == FoundPathCertification::kFailed) {
+      result.status = c == FoundPathCertification::kStopped ? PlannerStatus::kTimeout
+                                                            : PlannerStatus::kUncertified;
+      path.clear();
+    }
   }
   result.stats.shorten_s = secondsSince(t1);
   result.stats.waypoints = path.size();

@@ -223,17 +223,33 @@ TEST(TerminationCondition, EveryPlannerStopsWithinABoundOfFurtherChecksInEveryPh
     const std::uint64_t total = free_world.calls;
     ASSERT_GT(total, 10u);
     std::uint64_t worst_overshoot = 0;
+    std::uint64_t worst_grace_overshoot = 0;
     int exact = 0;
     int timeouts = 0;
     int stopped_shortening = 0;
+    int certified_after_stop = 0;
     const std::uint64_t step = std::max<std::uint64_t>(1, total / 100);
     for (std::uint64_t limit = 1; limit <= total + step; limit += step) {
       CountedWorld world(*s.world);
       const auto at_limit = TerminationCondition::fromFunction(
           [&world, limit](std::uint64_t) { return world.calls >= limit; });
       const PlanResult r = p.make()->solve(world, s.start, s.goal, at_limit || budget);
-      if (world.calls > limit) worst_overshoot = std::max(worst_overshoot, world.calls - limit);
-      EXPECT_LE(world.calls, limit + kSlack) << "limit " << limit;
+      const std::uint64_t overshoot = world.calls > limit ? world.calls - limit : 0;
+      // A path found in time may still be certified within the grace (certify.h): its units, at
+      // most two queries each, come on top of the slack, and never more than the grace.
+      const std::uint32_t grace = r.stats.certify_grace_units;
+      EXPECT_LE(grace, kCertifyGraceUnits);
+      EXPECT_LE(overshoot, kSlack + 2ULL * grace) << "limit " << limit << ", grace " << grace;
+      if (grace == 0) {
+        worst_overshoot = std::max(worst_overshoot, overshoot);
+        EXPECT_FALSE(r.stats.certified_after_stop);
+      } else {
+        worst_grace_overshoot = std::max(worst_grace_overshoot, overshoot);
+      }
+      if (r.stats.certified_after_stop) {
+        ASSERT_EQ(r.status, PlannerStatus::kExact);
+        ++certified_after_stop;
+      }
       if (r.status == PlannerStatus::kExact) {
         ++exact;
         ASSERT_GE(r.path.size(), 2u);
@@ -252,10 +268,14 @@ TEST(TerminationCondition, EveryPlannerStopsWithinABoundOfFurtherChecksInEveryPh
     EXPECT_GT(exact, 0);
     if (p.name.rfind("rrt-rope", 0) == 0) {
       EXPECT_GT(stopped_shortening, 0);
+      // A deadline in the first shortening leaves the path shortened so far, certified.
+      EXPECT_GT(certified_after_stop, 0);
     }
-    std::printf("%-32s free run %8llu queries, worst overshoot %4llu, %d exact, %d timeout\n",
+    std::printf("%-32s free run %8llu queries, worst overshoot %4llu, %d exact (%d certified "
+                "after the stop; with a grace, worst overshoot %5llu), %d timeout\n",
                 p.name.c_str(), static_cast<unsigned long long>(total),
-                static_cast<unsigned long long>(worst_overshoot), exact, timeouts);
+                static_cast<unsigned long long>(worst_overshoot), exact, certified_after_stop,
+                static_cast<unsigned long long>(worst_grace_overshoot), timeouts);
   }
 }
 

@@ -7,6 +7,7 @@
 #include "rope/planner/termination.h"
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace rope::planner {
@@ -57,5 +58,28 @@ Certification certifySegmentByClearance(const CollisionChecker& checker, const V
 /// path is then partly repaired and must not be used as certified).
 [[nodiscard]] bool certifyPathRepairing(const CollisionChecker& checker, std::vector<Vec3>& path,
                                         TerminationPoll& poll);
+
+/// How much certification a path found before the termination condition fired may still do
+/// once it has fired: units of work of certifyPathRepairing's poll (a clearance step or a check,
+/// one or two checker queries each).
+inline constexpr std::uint32_t kCertifyGraceUnits = 16384;
+
+/// What certifyFoundPath did.
+enum class [[nodiscard]] FoundPathCertification {
+  kCertified,           ///< certified before the condition fired
+  kCertifiedAfterStop,  ///< the condition fired first; certified within the grace
+  kStopped,             ///< the condition fired and the grace did not suffice (no path)
+  kFailed,              ///< a segment could not be certified (kUncertified)
+};
+
+/// certifyPathRepairing for a path the planner found before the condition fired (a search that
+/// ended, a shortening that a deadline cut short: every piece of it was checked). When `poll`
+/// fires before the certification is done, it runs again from the start under a budget of its
+/// own, kCertifyGraceUnits, so that a deadline during the shortening or the certification does
+/// not throw away a path found in time; the overrun past the condition is bounded by that budget.
+/// @param grace_units when not null, set to the units the grace used (0 when none was needed).
+FoundPathCertification certifyFoundPath(const CollisionChecker& checker, std::vector<Vec3>& path,
+                                        TerminationPoll& poll,
+                                        std::uint32_t* grace_units = nullptr);
 
 }  // namespace rope::planner

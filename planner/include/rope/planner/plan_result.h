@@ -55,6 +55,11 @@ struct PlannerStats {
   double shorten_s = 0.0;            ///< wall-clock time to shorten it (and certify it)
   bool node_limit_reached = false;   ///< a node cap (max_tree_nodes, max_new_nodes) stopped it
   bool stopped_shortening = false;   ///< the termination condition cut the shortening short
+  /// The condition fired before the path was certified, and certify.h's grace certified it.
+  bool certified_after_stop = false;
+  /// Units of work the certification did after the condition fired (certify.h's grace, at most
+  /// kCertifyGraceUnits; 0 when it finished in time), whether or not it certified the path.
+  std::uint32_t certify_grace_units = 0;
   /// The best certified cost over time, one point per improvement (anytime planners; RRT-Rope
   /// with restarts: each kept restart and the taut step). Empty when not recorded.
   std::vector<CostAtTime> cost_over_time;

@@ -72,10 +72,11 @@ struct RrtRopeOptions {
 /// The RRT-Rope planner. Stats: find_s covers the search, shorten_s the shortening and the
 /// certification; waypoints_found is m (eq. 3), waypoints m_rope (eq. 4).
 ///
-/// The termination condition bounds every phase: the search (kTimeout), the shortening (cut
-/// short, the path as it stands goes to certification) and the certification (kTimeout when it
-/// fires first: a path is returned only certified). A node cap met in the search gives kTimeout
-/// with stats.node_limit_reached; in the shortening, the path as it stands.
+/// The termination condition bounds every phase: the search (kTimeout), the shortening (cut short,
+/// the path as it stands goes to certification) and the certification (a path is returned only
+/// certified; once the condition has fired, the certification of a path found in time goes on
+/// within certify.h's grace, and past it gives kTimeout). A node cap met in the search gives
+/// kTimeout with stats.node_limit_reached; in the shortening, the path as it stands.
 class RrtRope final : public Planner {
  public:
   /// @throws std::invalid_argument on bad options (e.g. delta_m <= 0).
