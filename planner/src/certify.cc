@@ -51,7 +51,11 @@ bool certified(const CollisionChecker& checker, bool has_clearance, const Vec3& 
   return has_clearance ? walkEitherWay(checker, a, b, 3, poll) : checker.isSegmentFree(a, b);
 }
 
-bool repair(const CollisionChecker& checker, std::vector<Vec3>& path, TerminationPoll* poll) {
+// Every segment before waypoint `*from` (0 when null) is taken as certified: a run that the
+// poll stopped sets it to where it stopped (the segments before it are certified), so that a
+// later run resumes there.
+bool repair(const CollisionChecker& checker, std::vector<Vec3>& path, TerminationPoll* poll,
+            std::size_t* from = nullptr) {
   if (path.empty()) return false;
   const bool has_clearance = !std::isnan(checker.clearance_m(path.front()));
   if (!checker.isFree(path.front()) || !checker.isFree(path.back())) return false;
@@ -61,8 +65,12 @@ bool repair(const CollisionChecker& checker, std::vector<Vec3>& path, Terminatio
   const auto erase = [&](std::size_t i, std::size_t n) {
     path.erase(path.begin() + static_cast<long>(i), path.begin() + static_cast<long>(i + n));
   };
-  const auto stopped = [&] { return poll != nullptr && poll->fired(); };
-  std::size_t k = 0;
+  std::size_t k = from != nullptr ? *from : 0;
+  const auto stopped = [&] {
+    if (poll == nullptr || !poll->fired()) return false;
+    if (from != nullptr) *from = k;
+    return true;
+  };
   while (k + 1 < path.size()) {
     if (ok(k, k + 1)) {
       ++k;
@@ -106,16 +114,17 @@ Certification certifySegmentByClearance(const CollisionChecker& checker, const V
 FoundPathCertification certifyFoundPath(const CollisionChecker& checker, std::vector<Vec3>& path,
                                         TerminationPoll& poll, std::uint32_t* grace_units) {
   if (grace_units != nullptr) *grace_units = 0;
-  if (repair(checker, path, &poll)) return FoundPathCertification::kCertified;
+  std::size_t from = 0;
+  if (repair(checker, path, &poll, &from)) return FoundPathCertification::kCertified;
   if (!poll.fired()) return FoundPathCertification::kFailed;
   // The grace: a poll of its own, evaluated at every unit, that fires after kCertifyGraceUnits.
-  // A partly repaired path only lost waypoints whose merged segments certified, so the run
-  // starts again on it.
+  // It resumes at the segment where the first run stopped: the segments before it are
+  // certified, and a repair only dropped waypoints whose merged segment certified.
   std::uint32_t used = 0;
   const TerminationCondition grace = TerminationCondition::fromFunction(
       [&used](std::uint64_t) { return ++used > kCertifyGraceUnits; });
   TerminationPoll grace_poll(grace, nullptr, 1);
-  const bool certified = repair(checker, path, &grace_poll);
+  const bool certified = repair(checker, path, &grace_poll, &from);
   if (grace_units != nullptr) *grace_units = std::min(used, kCertifyGraceUnits);
   if (certified) return FoundPathCertification::kCertifiedAfterStop;
   return grace_poll.fired() ? FoundPathCertification::kStopped : FoundPathCertification::kFailed;

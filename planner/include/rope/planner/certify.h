@@ -74,9 +74,10 @@ enum class [[nodiscard]] FoundPathCertification {
 
 /// certifyPathRepairing for a path the planner found before the condition fired (a search that
 /// ended, a shortening that a deadline cut short: every piece of it was checked). When `poll`
-/// fires before the certification is done, it runs again from the start under a budget of its
-/// own, kCertifyGraceUnits, so that a deadline during the shortening or the certification does
-/// not throw away a path found in time; the overrun past the condition is bounded by that budget.
+/// fires before the certification is done, it resumes at the segment where it stopped, under a
+/// budget of its own, kCertifyGraceUnits, so that a deadline during the shortening or the
+/// certification does not throw away a path found in time; the overrun past the condition is
+/// bounded by that budget.
 /// @param grace_units when not null, set to the units the grace used (0 when none was needed).
 FoundPathCertification certifyFoundPath(const CollisionChecker& checker, std::vector<Vec3>& path,
                                         TerminationPoll& poll,
