@@ -38,14 +38,9 @@ compiler=()
 cxx=${CXX:-}
 if [ -z "$cxx" ] && command -v clang++-14 > /dev/null; then cxx=clang++-14; fi
 if [ -n "$cxx" ] && [ ! -f "$build/CMakeCache.txt" ]; then
-  cc=${CC:-}
-  case "$cxx" in
-    *clang++-14) cc=${cc:-clang-14} ;;
-    *clang++) cc=${cc:-clang} ;;
-    *g++) cc=${cc:-gcc} ;;
-  esac
   compiler=(-DCMAKE_CXX_COMPILER="$cxx")
-  if [ -n "$cc" ]; then compiler+=(-DCMAKE_C_COMPILER="$cc"); fi
+  # clang's C compiler beside clang++ (cmake reads $CC itself otherwise).
+  case "$cxx" in *clang++*) compiler+=(-DCMAKE_C_COMPILER="${CC:-${cxx/clang++/clang}}") ;; esac
 fi
 launcher=()
 if command -v ccache > /dev/null; then

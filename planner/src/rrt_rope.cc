@@ -158,9 +158,7 @@ PlanResult RrtRope::solveWithRestarts(const CollisionChecker& checker, const Vec
     // Certified now, so that a condition firing in a later search still leaves a path.
     TerminationPoll poll(termination, &result.stats.iterations);
     if (options_.certify) {
-      std::uint32_t grace = 0;
-      const FoundPathCertification c = certifyFoundPath(checker, path, poll, &grace);
-      result.stats.certify_grace_units += grace;
+      const FoundPathCertification c = detail::certifyFound(checker, path, poll, result.stats);
       if (c == FoundPathCertification::kStopped) {
         last_status = PlannerStatus::kTimeout;
         break;
@@ -169,7 +167,6 @@ PlanResult RrtRope::solveWithRestarts(const CollisionChecker& checker, const Vec
         last_status = PlannerStatus::kUncertified;
         continue;
       }
-      result.stats.certified_after_stop |= c == FoundPathCertification::kCertifiedAfterStop;
     }
     last_status = PlannerStatus::kExact;
     best = std::move(path);

@@ -22,6 +22,17 @@ inline PlanResult finishCounted(PlanResult& result, const CountingChecker& count
   return result;
 }
 
+// certify.h's certifyFoundPath on a path found, its grace recorded in `stats`.
+inline FoundPathCertification certifyFound(const CollisionChecker& checker,
+                                           std::vector<Vec3>& path, TerminationPoll& poll,
+                                           PlannerStats& stats) {
+  std::uint32_t grace = 0;
+  const FoundPathCertification c = certifyFoundPath(checker, path, poll, &grace);
+  stats.certify_grace_units += grace;
+  stats.certified_after_stop |= c == FoundPathCertification::kCertifiedAfterStop;
+  return c;
+}
+
 // Certifies `path` when asked (certify.h's certifyFoundPath: a failure gives kUncertified and no
 // path; the termination condition firing first leaves the grace, and past it kTimeout and no
 // path), then records it in the result: shorten_s from t1 (certification counts as
@@ -30,10 +41,7 @@ inline void recordPath(const CollisionChecker& checker, bool certify, std::vecto
                        std::chrono::steady_clock::time_point t1, PlanResult& result,
                        TerminationPoll& poll) {
   if (certify) {
-    std::uint32_t grace = 0;
-    const FoundPathCertification c = certifyFoundPath(checker, path, poll, &grace);
-    result.stats.certified_after_stop = c == FoundPathCertification::kCertifiedAfterStop;
-    result.stats.certify_grace_units += grace;
+    const FoundPathCertification c = certifyFound(checker, path, poll, result.stats);
     if (c == FoundPathCertification::kStopped || c == FoundPathCertification::kFailed) {
       result.status = c == FoundPathCertification::kStopped ? PlannerStatus::kTimeout
                                                             : PlannerStatus::kUncertified;
