@@ -11,11 +11,13 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <tuple>
 #include <unordered_map>
 #include <utility>
@@ -97,46 +99,59 @@ class MapTree final : public octomap::OcTree {
     }
     return root;
   }
+  // A worker's node operations (createNodeChild, expandNode, pruneNode) change the nodes they are
+  // given but count the change on the tree object they are called on. Workers that update
+  // disjoint subtrees of this tree call them on a counter of their own, a MapTree that holds no
+  // nodes; this adds a counter's count to this tree's and clears it.
+  void absorbCount(MapTree& counter) {
+    tree_size += counter.tree_size;  // unsigned: a counter that lost nodes wrapped, the sum is right
+    size_changed = size_changed || counter.size_changed;
+    counter.tree_size = 0;
+    counter.size_changed = false;
+  }
 };
 
-// Applies one log-odds change per key, keys in ascending Morton order, walking the tree once.
-// Like OccupancyOcTreeBase::updateNode, a change that clamping would undo (a miss on a voxel, or a
+// Applies one log-odds change per key, keys in ascending Morton order, walking the subtree under
+// `top` (a node at depth `top_depth`; `top_created`: made empty for this pass) once. Like
+// OccupancyOcTreeBase::updateNode, a change that clamping would undo (a miss on a voxel, or a
 // pruned leaf, already at the lower clamp; a hit at the upper one) is skipped without expanding
 // anything. Inner nodes are updated, and pruned when their children are equal leaves, as the walk
-// leaves them.
+// leaves them, `top` last. Nodes are made and deleted through `ops`, which counts them.
 class OrderedUpdater {
  public:
-  explicit OrderedUpdater(MapTree& tree)
-      : tree_(tree), lo_(tree.getClampingThresMinLog()), hi_(tree.getClampingThresMaxLog()) {}
+  OrderedUpdater(MapTree& ops, float lo, float hi, octomap::OcTreeNode* top, int top_depth,
+                 bool top_created)
+      : ops_(ops), lo_(lo), hi_(hi), top_(top_depth), depth_(top_depth - 1) {
+    nodes_[top_] = top;
+    created_[top_] = top_created;
+  }
 
   void apply(std::uint64_t m, float delta) {
-    int from = 0;
-    if (depth_ >= 0) {
+    int from = top_;
+    if (depth_ >= top_) {
       const std::uint64_t x = m ^ prev_;
       const int level = (63 - std::countl_zero(x)) / 3;  // highest level where the paths split
       from = std::min(15 - level, depth_);
       for (int d = depth_ - 1; d > from; --d) finish(nodes_[d]);
-    } else {
-      nodes_[0] = tree_.ensureRoot(created_[0]);
     }
     prev_ = m;
     for (int d = from; d < 16; ++d) {
       octomap::OcTreeNode* node = nodes_[d];
       const unsigned pos = static_cast<unsigned>((m >> (3 * (15 - d))) & 7u);
       created_[d + 1] = false;
-      if (!tree_.nodeChildExists(node, pos)) {
-        if (!tree_.nodeHasChildren(node) && !created_[d]) {
+      if (!ops_.nodeChildExists(node, pos)) {
+        if (!ops_.nodeHasChildren(node) && !created_[d]) {
           if (saturated(node, delta)) {  // a pruned leaf the change cannot alter
             depth_ = d;
             return;
           }
-          tree_.expandNode(node);  // split the pruned leaf into eight equal children
+          ops_.expandNode(node);  // split the pruned leaf into eight equal children
         } else {
-          tree_.createNodeChild(node, pos);
+          ops_.createNodeChild(node, pos);
           created_[d + 1] = true;
         }
       }
-      nodes_[d + 1] = tree_.getNodeChild(node, pos);
+      nodes_[d + 1] = ops_.getNodeChild(node, pos);
     }
     depth_ = 16;
     octomap::OcTreeNode* leaf = nodes_[16];
@@ -145,8 +160,8 @@ class OrderedUpdater {
   }
 
   void close() {
-    for (int d = depth_ - 1; d >= 0; --d) finish(nodes_[d]);
-    depth_ = -1;
+    for (int d = depth_ - 1; d >= top_; --d) finish(nodes_[d]);
+    depth_ = top_ - 1;
   }
 
  private:
@@ -154,15 +169,16 @@ class OrderedUpdater {
     return (delta < 0.0f && node->getLogOdds() <= lo_) || (delta > 0.0f && node->getLogOdds() >= hi_);
   }
   void finish(octomap::OcTreeNode* node) {
-    if (!tree_.pruneNode(node)) node->updateOccupancyChildren();
+    if (!ops_.pruneNode(node)) node->updateOccupancyChildren();
   }
 
-  MapTree& tree_;
+  MapTree& ops_;
   float lo_, hi_;
+  int top_;
   std::array<octomap::OcTreeNode*, 17> nodes_{};
   std::array<bool, 17> created_{};
   std::uint64_t prev_ = 0;
-  int depth_ = -1;  // nodes_[0..depth_] hold the path of the previous key; -1 before the first
+  int depth_;  // nodes_[top_..depth_] hold the path of the previous key; top_ - 1 before the first
 };
 
 // Clips the segment [a, b] to the box [lo, hi] (slab test); false when nothing is left.
@@ -577,28 +593,37 @@ FreeBlocks castFreeRays(const Sweep& sweep, const octomap::OcTree& tree, const M
   return mergeBlocks(locals);
 }
 
-// A hit voxel is never a miss; with protect_voxels = p, neither are its neighbours within p.
-void guardHits(FreeBlocks& free, const std::vector<std::uint64_t>& hits, int p) {
-  std::uint64_t cached_key = kNoKey;
-  Block* cached = nullptr;
-  for (const std::uint64_t m : hits) {
-    const octomap::OcTreeKey k = unmorton(m);
-    for (int dz = -p; dz <= p; ++dz) {
-      for (int dy = -p; dy <= p; ++dy) {
-        for (int dx = -p; dx <= p; ++dx) {
-          const octomap::OcTreeKey n(static_cast<std::uint16_t>(k[0] + dx),
-                                     static_cast<std::uint16_t>(k[1] + dy),
-                                     static_cast<std::uint16_t>(k[2] + dz));
-          const std::uint64_t nm = morton(n);
-          if ((nm >> 12) != cached_key) {
-            cached_key = nm >> 12;
-            cached = free.find(cached_key);
+// A hit voxel is never a miss; with protect_voxels = p, neither are its neighbours within p. The
+// hits are split among the threads; a bit is cleared with an atomic AND, so the result does not
+// depend on which thread clears it.
+void guardHits(FreeBlocks& free, const std::vector<std::uint64_t>& hits, int p, int threads) {
+  parallelFor(threads, hits.size(), 1024, [&](const tbb::blocked_range<std::size_t>& r) {
+    std::uint64_t cached_key = kNoKey;
+    Block* cached = nullptr;
+    for (std::size_t j = r.begin(); j != r.end(); ++j) {
+      const octomap::OcTreeKey k = unmorton(hits[j]);
+      for (int dz = -p; dz <= p; ++dz) {
+        for (int dy = -p; dy <= p; ++dy) {
+          for (int dx = -p; dx <= p; ++dx) {
+            const octomap::OcTreeKey n(static_cast<std::uint16_t>(k[0] + dx),
+                                       static_cast<std::uint16_t>(k[1] + dy),
+                                       static_cast<std::uint16_t>(k[2] + dz));
+            const std::uint64_t nm = morton(n);
+            if ((nm >> 12) != cached_key) {
+              cached_key = nm >> 12;
+              cached = free.find(cached_key);
+            }
+            if (cached == nullptr) continue;
+            std::uint64_t& word = cached->bits[(nm & 0xFFF) >> 6];
+            const std::uint64_t bit = 1ull << (nm & 63);
+            if ((std::atomic_ref<std::uint64_t>(word).load(std::memory_order_relaxed) & bit) != 0) {
+              std::atomic_ref<std::uint64_t>(word).fetch_and(~bit, std::memory_order_relaxed);
+            }
           }
-          if (cached != nullptr) cached->bits[(nm & 0xFFF) >> 6] &= ~(1ull << (nm & 63));
         }
       }
     }
-  }
+  });
 }
 
 // The blocks an insert updates (a superset: some of the misses' blocks lost all their misses to
@@ -611,35 +636,126 @@ std::vector<std::uint64_t> touchedBlocks(const FreeBlocks& free, const std::vect
   return touched;
 }
 
-// One ordered pass over the union of hits and misses.
+// Depth of the subtrees that the ordered pass updates in parallel: 32^3 voxels each (6.4 m at
+// 0.2 m), 8 blocks. At most 12, so that a block lies in one subtree.
+constexpr int kGroupDepth = 11;
+constexpr int kGroupShift = 3 * (16 - kGroupDepth);  // a voxel's Morton code >> this: its group
+
+// The updates under one subtree of depth kGroupDepth: free blocks [block_begin, block_end) and
+// hits [hit_begin, hit_end), with their counts, and where the pass found the subtree's top.
+struct UpdateGroup {
+  std::uint64_t key = 0;
+  std::size_t block_begin = 0, block_end = 0, hit_begin = 0, hit_end = 0;
+  std::size_t misses = 0;
+  octomap::OcTreeNode* top = nullptr;  // null: nothing to do (empty, or under a pruned leaf that
+                                       // none of its changes can alter)
+  bool top_created = false;
+};
+
+std::vector<UpdateGroup> updateGroups(const FreeBlocks& free, const std::vector<std::uint64_t>& hits) {
+  std::vector<UpdateGroup> groups;
+  std::size_t b = 0, h = 0;
+  constexpr int kBlockShift = kGroupShift - 12;
+  while (b < free.keys.size() || h < hits.size()) {
+    const std::uint64_t kb = b < free.keys.size() ? free.keys[b] >> kBlockShift : kNoKey;
+    const std::uint64_t kh = h < hits.size() ? hits[h] >> kGroupShift : kNoKey;
+    UpdateGroup g;
+    g.key = std::min(kb, kh);
+    g.block_begin = b;
+    while (b < free.keys.size() && (free.keys[b] >> kBlockShift) == g.key) {
+      for (const std::uint64_t w : free.blocks[b].bits) g.misses += static_cast<std::size_t>(std::popcount(w));
+      ++b;
+    }
+    g.block_end = b;
+    g.hit_begin = h;
+    while (h < hits.size() && (hits[h] >> kGroupShift) == g.key) ++h;
+    g.hit_end = h;
+    groups.push_back(g);
+  }
+  return groups;
+}
+
+// One ordered pass over the union of hits and misses, as if one walk applied them all in
+// ascending Morton order. A serial descent finds (or makes) the top of every group's subtree, the
+// groups' subtrees are updated in parallel (each one walk, as OrderedUpdater), and the inner nodes
+// above them are finished last, deepest first. Each node is changed by one thread only, and each
+// subtree's result depends on its own changes only: the map is the same for any thread count.
 void orderedPass(MapTree& tree, const FreeBlocks& free, const std::vector<std::uint64_t>& hits,
-                 InsertStats& stats) {
-  OrderedUpdater updater(tree);
+                 int threads, InsertStats& stats) {
   const float hit = tree.getProbHitLog();
   const float miss = tree.getProbMissLog();
-  std::size_t h = 0;
-  for (std::size_t b = 0; b < free.keys.size(); ++b) {
-    const std::uint64_t base = free.keys[b] << 12;
-    for (int w = 0; w < 64; ++w) {
-      std::uint64_t bits = free.blocks[b].bits[w];
-      while (bits != 0) {
-        const std::uint64_t m = base | (static_cast<std::uint64_t>(w) << 6) |
-                                static_cast<std::uint64_t>(std::countr_zero(bits));
-        bits &= bits - 1;
-        while (h < hits.size() && hits[h] < m) {
-          updater.apply(hits[h++], hit);
-          ++stats.occupied_updates;
+  const float lo = tree.getClampingThresMinLog();
+  const float hi = tree.getClampingThresMaxLog();
+  std::vector<UpdateGroup> groups = updateGroups(free, hits);
+
+  // The descent to each group's top, in ascending order, with OrderedUpdater's rules: a missing
+  // child is made, a pruned leaf is split unless none of the group's changes can alter it.
+  std::array<std::vector<octomap::OcTreeNode*>, kGroupDepth> above;  // inner nodes to finish
+  for (UpdateGroup& g : groups) {
+    stats.free_updates += g.misses;
+    stats.occupied_updates += g.hit_end - g.hit_begin;
+    if (g.misses == 0 && g.hit_end == g.hit_begin) continue;
+    bool created = false;
+    octomap::OcTreeNode* node = tree.ensureRoot(created);
+    for (int d = 0; d < kGroupDepth && node != nullptr; ++d) {
+      const unsigned pos = static_cast<unsigned>((g.key >> (3 * (kGroupDepth - 1 - d))) & 7u);
+      bool child_created = false;
+      if (!tree.nodeChildExists(node, pos)) {
+        if (!tree.nodeHasChildren(node) && !created) {
+          const float v = node->getLogOdds();
+          const bool unaltered = (g.hit_end == g.hit_begin && v <= lo) || (g.misses == 0 && v >= hi);
+          if (unaltered) {
+            node = nullptr;  // a pruned leaf none of the group's changes can alter
+            break;
+          }
+          tree.expandNode(node);
+        } else {
+          tree.createNodeChild(node, pos);
+          child_created = true;
         }
-        updater.apply(m, miss);
-        ++stats.free_updates;
       }
+      if (above[d].empty() || above[d].back() != node) above[d].push_back(node);
+      node = tree.getNodeChild(node, pos);
+      created = child_created;
+    }
+    g.top = node;
+    g.top_created = created;
+  }
+
+  tbb::enumerable_thread_specific<std::unique_ptr<MapTree>> counters;
+  parallelFor(threads, groups.size(), 1, [&](const tbb::blocked_range<std::size_t>& r) {
+    std::unique_ptr<MapTree>& counter = counters.local();
+    if (!counter) counter = std::make_unique<MapTree>(tree.getResolution());
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      const UpdateGroup& g = groups[i];
+      if (g.top == nullptr) continue;
+      OrderedUpdater updater(*counter, lo, hi, g.top, kGroupDepth, g.top_created);
+      std::size_t h = g.hit_begin;
+      for (std::size_t b = g.block_begin; b < g.block_end; ++b) {
+        const std::uint64_t base = free.keys[b] << 12;
+        for (int w = 0; w < 64; ++w) {
+          std::uint64_t bits = free.blocks[b].bits[w];
+          while (bits != 0) {
+            const std::uint64_t m = base | (static_cast<std::uint64_t>(w) << 6) |
+                                    static_cast<std::uint64_t>(std::countr_zero(bits));
+            bits &= bits - 1;
+            while (h < g.hit_end && hits[h] < m) updater.apply(hits[h++], hit);
+            updater.apply(m, miss);
+          }
+        }
+      }
+      while (h < g.hit_end) updater.apply(hits[h++], hit);
+      updater.close();
+    }
+  });
+  for (std::unique_ptr<MapTree>& counter : counters) {
+    if (counter) tree.absorbCount(*counter);
+  }
+  for (int d = kGroupDepth - 1; d >= 0; --d) {
+    for (octomap::OcTreeNode* node : above[d]) {
+      if (!tree.pruneNode(node)) node->updateOccupancyChildren();
     }
   }
-  while (h < hits.size()) {
-    updater.apply(hits[h++], hit);
-    ++stats.occupied_updates;
-  }
-  updater.close();
 }
 
 // Records which cells of the touched blocks are now wholly at the free clamp.
@@ -695,10 +811,10 @@ InsertStats Mapper::insert(const Sweep& sweep) {
   const SaturatedCells* skip =
       options_.skip_saturated && !saturated_->empty() ? saturated_.get() : nullptr;
   FreeBlocks free_blocks = castFreeRays(sweep, *tree_, options_, end_key, split.casts, skip);
-  guardHits(free_blocks, split.hits, options_.protect_voxels);
+  guardHits(free_blocks, split.hits, options_.protect_voxels, options_.threads);
   const std::vector<std::uint64_t> touched = touchedBlocks(free_blocks, split.hits);
   for (const std::uint64_t key : touched) block_stamps_[key] = stamp;
-  orderedPass(*static_cast<MapTree*>(tree_.get()), free_blocks, split.hits, stats);
+  orderedPass(*static_cast<MapTree*>(tree_.get()), free_blocks, split.hits, options_.threads, stats);
   if (options_.skip_saturated) markSaturated(*tree_, *saturated_, touched);
   return stats;
 }
