@@ -250,6 +250,8 @@ void PlanningMap::update(const octomap::OcTree& tree, const std::vector<octomap:
 }
 
 void PlanningMap::setInflation(double radius_m, double margin_m) {
+  // The same inflation leaves every verdict as it is (they were checked when they were set).
+  if (radius_m == options_.radius_m && margin_m == options_.margin_m) return;
   PlanningMapOptions o = options_;
   o.radius_m = radius_m;
   o.margin_m = margin_m;
@@ -416,19 +418,19 @@ void PlanningMap::refresh(const octomap::OcTree& tree, std::vector<Eigen::Vector
   const std::size_t cluster_cells = static_cast<std::size_t>(kC) * kC * kC;
   constexpr std::size_t kClusterBatch = 16;
   std::vector<float> out(kClusterBatch * cluster_cells);
+  std::vector<ConvertedCluster> converted(std::min(kClusterBatch, clusters.size()));
   tbb::enumerable_thread_specific<ClusterScratch> scratch;
   for (std::size_t first = 0; first < clusters.size(); first += kClusterBatch) {
     const std::size_t count = std::min(kClusterBatch, clusters.size() - first);
-    std::array<unsigned char, kClusterBatch> skipped{};
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1), [&](const tbb::blocked_range<std::size_t>& rr) {
       ClusterScratch& s = scratch.local();
       for (std::size_t c = rr.begin(); c != rr.end(); ++c) {
-        skipped[c] = transformCluster(clusters[first + c], s, out.data() + c * cluster_cells) ? 0 : 1;
+        float* result = out.data() + c * cluster_cells;
+        const bool skipped = !transformCluster(clusters[first + c], s, result);
+        convertCluster(result, skipped, converted[c]);
       }
     });
-    for (std::size_t c = 0; c < count; ++c) {
-      storeCluster(clusters[first + c], out.data() + c * cluster_cells, skipped[c] != 0);
-    }
+    for (std::size_t c = 0; c < count; ++c) storeCluster(clusters[first + c], converted[c]);
   }
   updateStats();
 }
@@ -597,15 +599,19 @@ bool PlanningMap::transformCluster(const Eigen::Vector3i& cluster, ClusterScratc
 
 // Store: metres rounded down (every stored value stays a lower bound despite float rounding),
 // the cap beyond it; uniform blocks share one array.
-void PlanningMap::storeCluster(const Eigen::Vector3i& cluster, const float* result, bool skipped) {
+struct PlanningMap::ConvertedCluster {
+  enum class Kind : unsigned char { kOwn, kAllZero, kAllCap };
+  std::array<Distances, 8> blocks;  // bx + 2 (by + 2 bz)
+  std::array<Kind, 8> kind{};
+};
+
+void PlanningMap::convertCluster(const float* result, bool skipped, ConvertedCluster& out) const {
   const double h = resolution_m_;
   for (int bz = 0; bz < 2; ++bz) {
     for (int by = 0; by < 2; ++by) {
       for (int bx = 0; bx < 2; ++bx) {
-        const Eigen::Vector3i b = cluster * 2 + Eigen::Vector3i(bx, by, bz);
-        const std::ptrdiff_t s = slot(b);
-        if (s < 0) continue;  // beyond the table: nothing known within reach
-        Distances block;
+        const int i = bx + 2 * (by + 2 * bz);
+        Distances& block = out.blocks[i];
         bool all_zero = true, all_cap = true;
         for (int z = 0; z < kB && !skipped; ++z) {
           for (int y = 0; y < kB; ++y) {
@@ -620,30 +626,40 @@ void PlanningMap::storeCluster(const Eigen::Vector3i& cluster, const float* resu
             }
           }
         }
-        float* current = distances_[s];
-        const bool owned = current != all_zero_->data() && current != all_cap_->data();
-        if (all_zero || all_cap) {
-          if (owned) free_distances_.push_back(current);
-          distances_[s] = all_zero ? all_zero_->data() : all_cap_->data();
-          continue;
-        }
-        float* dst = nullptr;
-        if (owned) {
-          dst = current;
-        } else if (!free_distances_.empty()) {
-          dst = free_distances_.back();
-          free_distances_.pop_back();
-        } else {
-          dst = distance_pool_.emplace_back().data();
-        }
-        storeVerdicts(block.data());
-        std::copy(block.begin(), block.end(), dst);
-        distances_[s] = dst;
+        using Kind = ConvertedCluster::Kind;
+        out.kind[i] = all_zero ? Kind::kAllZero : all_cap ? Kind::kAllCap : Kind::kOwn;
+        if (out.kind[i] == Kind::kOwn) storeVerdicts(block.data());
       }
     }
   }
 }
 
+void PlanningMap::storeCluster(const Eigen::Vector3i& cluster, const ConvertedCluster& in) {
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3i b = cluster * 2 + Eigen::Vector3i(i & 1, (i >> 1) & 1, i >> 2);
+    const std::ptrdiff_t s = slot(b);
+    if (s < 0) continue;  // beyond the table: nothing known within reach
+    float* current = distances_[s];
+    const bool owned = current != all_zero_->data() && current != all_cap_->data();
+    if (in.kind[i] != ConvertedCluster::Kind::kOwn) {
+      if (owned) free_distances_.push_back(current);
+      distances_[s] = in.kind[i] == ConvertedCluster::Kind::kAllZero ? all_zero_->data()
+                                                                      : all_cap_->data();
+      continue;
+    }
+    float* dst = nullptr;
+    if (owned) {
+      dst = current;
+    } else if (!free_distances_.empty()) {
+      dst = free_distances_.back();
+      free_distances_.pop_back();
+    } else {
+      dst = distance_pool_.emplace_back().data();
+    }
+    std::copy(in.blocks[i].begin(), in.blocks[i].end(), dst);
+    distances_[s] = dst;
+  }
+}
 
 // lowerBound(p, t, t) > t for t = free_threshold_m_, decided from e, the distance stored at p's
 // cell, where lowerBound's first three tests decide it (the same arithmetic): blocked when

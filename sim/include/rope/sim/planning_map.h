@@ -193,8 +193,13 @@ class PlanningMap final : public planner::CollisionChecker {
   /// The squared distance transform of a cluster's core into `result` (kC^3 floats); false,
   /// leaving `result` as it was, for a cluster with nothing free when unknown is blocked.
   bool transformCluster(const Eigen::Vector3i& cluster, ClusterScratch& s, float* result) const;
-  /// Stores a transformed cluster's blocks (all 0 when `skipped`).
-  void storeCluster(const Eigen::Vector3i& cluster, const float* result, bool skipped);
+  /// A transformed cluster's eight blocks in metres, with their verdicts, ready to store.
+  struct ConvertedCluster;
+  /// Converts a cluster's squared distances (all 0 when `skipped`) to its blocks' stored form
+  /// (thread-safe: it writes only `out`).
+  void convertCluster(const float* result, bool skipped, ConvertedCluster& out) const;
+  /// Stores a converted cluster's blocks in the table.
+  void storeCluster(const Eigen::Vector3i& cluster, const ConvertedCluster& in);
   /// Writes the verdicts of a block whose distances are final into its tail.
   void storeVerdicts(float* block) const;
   void updateBounds();
