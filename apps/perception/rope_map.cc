@@ -124,8 +124,8 @@ int main(int argc, char** argv) {
     ExplorationStats stats;
     {
       Progress progress("rope_map", 1.0);
-      stats = explorer.run([&](const Sweep& s) { cloud.add(s); },
-                           [&](double f) { progress.update(f, "flying"); }, max_sweeps);
+      stats = explorer.run({}, [&](double f) { progress.update(f, "flying"); }, max_sweeps,
+                           [&](const Sweep& s) { cloud.add(s); });
       progress.finish();
     }
     const MapVolumes volumes = mapVolumes(explorer.mapper().tree());

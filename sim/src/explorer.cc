@@ -5,6 +5,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <chrono>
@@ -79,9 +80,18 @@ Sweep Explorer::scan(const PoseAtTime& body_pose, double start_time_s) {
   return sweep;
 }
 
-void Explorer::map(const Sweep& sweep) {
+void Explorer::map(const Sweep& sweep, const SweepCallback& alongside) {
   const auto t0 = std::chrono::steady_clock::now();
-  mapper_.insert(sweep);
+  if (alongside) {
+    // The callback (often serial, such as the cloud's accumulation) fills the cores that the
+    // mapper's serial steps leave idle. Neither writes what the other reads.
+    tbb::task_group group;
+    group.run([&] { alongside(sweep); });
+    mapper_.insert(sweep);
+    group.wait();
+  } else {
+    mapper_.insert(sweep);
+  }
   map_wall_s_ += seconds(std::chrono::steady_clock::now() - t0);
 }
 
@@ -90,7 +100,7 @@ void Explorer::addPhantom(const Eigen::Vector3d& centre, double radius_m) {
 }
 
 ExplorationStats Explorer::run(const SweepCallback& on_sweep, const ProgressCallback& progress,
-                               std::size_t max_sweeps) {
+                               std::size_t max_sweeps, const SweepCallback& alongside) {
   const auto start = std::chrono::steady_clock::now();
   const double scan0 = scan_wall_s_, map0 = map_wall_s_;
   ExplorationStats stats;
@@ -124,7 +134,8 @@ ExplorationStats Explorer::run(const SweepCallback& on_sweep, const ProgressCall
       body.linear() = Eigen::AngleAxisd(yaw0 + f * turn, Eigen::Vector3d::UnitZ()).toRotationMatrix();
       return body;
     };
-    const Sweep sweep = scanAndMap(pose, t_before);
+    const Sweep sweep = scan(pose, t_before);
+    map(sweep, alongside);
     ++stats.sweeps;
     stats.rays += sweep.rays();
     stats.returns += sweep.returns();

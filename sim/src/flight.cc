@@ -9,6 +9,8 @@
 #include "rope/sim/planning_map.h"
 #include "random_hash.h"
 
+#include <tbb/task_group.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -209,11 +211,33 @@ struct Flight::Impl {
       pending.push_back({next_sweep_start + f.sweep_delay_s, std::move(sweep)});
     }
     while (!pending.empty() && pending.front().first <= t + 1e-12) {
-      explorer.map(pending.front().second);
-      if (on_sweep) on_sweep(pending.front().second);
+      if (options.map_alongside) {
+        mapAlongside(std::move(pending.front().second));
+      } else {
+        explorer.map(pending.front().second, on_sweep);
+        report.timing.mapping_s = explorer.mapWall_s() - map_wall0;
+      }
       pending.pop_front();
     }
     report.timing.lidar_s = explorer.scanWall_s() - scan_wall0;
+  }
+
+  // FlightOptions::map_alongside: the insert of `sweep` (and on_sweep) starts on another thread
+  // once the previous insert is done, so that the inserts keep their order.
+  void mapAlongside(Sweep sweep) {
+    settleMap();
+    mapping_sweep = std::move(sweep);
+    mapping_busy = true;
+    mapping.run([this] { explorer.map(mapping_sweep, on_sweep); });
+  }
+
+  // Waits for the insert under way, if any (and rethrows what it threw). Everything that reads
+  // or writes the map calls this first. Not inlined: inlined into plan(), its exception path
+  // sets off g++ 12's false -Wmaybe-uninitialized on PlanAttempt's optional members.
+  [[gnu::noinline]] void settleMap() {
+    if (!mapping_busy) return;
+    mapping_busy = false;
+    mapping.wait();
     report.timing.mapping_s = explorer.mapWall_s() - map_wall0;
   }
 
@@ -298,6 +322,7 @@ struct Flight::Impl {
   // the blocks the mapper updated since the last query (PlanningMap::update: the same map as one
   // rebuilt from scratch, at the cost of what changed), inflated as `o` says.
   const PlanningMap& liveMap(const PlanningMapOptions& o) {
+    settleMap();
     const Mapper& mapper = explorer.mapper();
     if (!live_map) {
       live_map = std::make_unique<PlanningMap>(mapper.tree(), o);
@@ -491,6 +516,7 @@ struct Flight::Impl {
     const auto ahead =
         subPath(follower.path(), st.arc_m + f.phantom_ahead_m, st.arc_m + f.phantom_ahead_m);
     if (ahead.empty()) return false;
+    settleMap();
     explorer.addPhantom(ahead.front(), f.phantom_radius_m);
     ++report.phantoms;
     return true;
@@ -580,6 +606,17 @@ struct Flight::Impl {
   std::deque<std::pair<double, Sweep>> pending;  // cast sweeps and when they reach the map
   int drop_left = 0;                             // sweeps still to lose in the current burst
   bool flown = false;
+  // The insert under way (FlightOptions::map_alongside); last, so that it goes first.
+  Sweep mapping_sweep;
+  bool mapping_busy = false;
+  tbb::task_group mapping;
+
+  ~Impl() {
+    try {
+      settleMap();
+    } catch (...) {  // NOLINT(bugprone-empty-catch): the flight already failed; nothing to report to
+    }
+  }
 };
 
 Flight::Flight(const Scenario& scenario, const MeshWorld& world, planner::Planner& planner,
@@ -590,7 +627,10 @@ Flight::Flight(const Scenario& scenario, const MeshWorld& world, planner::Planne
 
 Flight::~Flight() = default;
 
-const Mapper& Flight::mapper() const { return impl_->explorer.mapper(); }
+const Mapper& Flight::mapper() const {
+  impl_->settleMap();  // after a run that threw, an insert may still be under way
+  return impl_->explorer.mapper();
+}
 
 FlightReport Flight::run(const std::function<void(const FlightProgress&)>& progress,
                          const std::function<void(const Sweep&)>& on_sweep) {
@@ -618,6 +658,7 @@ FlightReport Flight::run(const std::function<void(const FlightProgress&)>& progr
     m.report.flight_time_s = m.t;
     m.judge(landed);
   }
+  m.settleMap();
   m.notify("done", 1.0);
   m.report.timing.wall_s = secondsSince(wall0);
   return m.report;

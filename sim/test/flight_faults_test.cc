@@ -3,6 +3,7 @@
 // safely (brake, hover, say why); the ground-truth monitor checks every step.
 #include "rope/sim/flight.h"
 
+#include "rope/planner/rrt_rope.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/errors.h"
 #include "rope/sim/mesh.h"
@@ -15,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <string>
 
 namespace rope::sim {
@@ -110,6 +112,57 @@ TEST(FlightFaults, MapUpdateThatBlocksEveryWayStopsAndHovers) {
   // It stopped where it says, and stayed there.
   ASSERT_FALSE(r.trajectory.empty());
   EXPECT_LT((r.trajectory.back().position - r.stopped_at).norm(), 1e-9);
+}
+
+// FlightOptions::map_alongside: inserting each sweep on another thread while the flight goes on
+// flies the same flight as inserting it at once: same trajectory, plans and map. The faults make
+// the map matter mid-flight (late sweeps, a phantom written into the map, the replans it causes).
+TEST(FlightFaults, MappingAlongsideFliesTheSameFlight) {
+  FaultOptions f;
+  f.sweep_delay_s = 0.3;
+  f.phantom_at_s = 0.0;
+  f.phantom_radius_m = 0.4;
+  f.phantom_ahead_m = 2.5;
+  struct Flown {
+    FlightReport report;
+    std::string map;
+  };
+  const auto flyWith = [&](bool alongside, int threads) {
+    const Scenario& scenario = room().scenario;
+    planner::RrtRopeOptions o;
+    o.delta_m = scenario.planner.delta_m;
+    o.seed = scenario.planner.seed;
+    planner::RrtRope rope(o);
+    FlightOptions options;
+    options.seed = 5;
+    options.threads = threads;
+    options.faults = f;
+    options.map_alongside = alongside;
+    Flight flight(scenario, room().world, rope, options);
+    Flown out{flight.run(), {}};
+    std::ostringstream bt;
+    flight.mapper().tree().writeBinaryConst(bt);
+    out.map = bt.str();
+    return out;
+  };
+  const Flown at_once = flyWith(false, 1);
+  const Flown alongside = flyWith(true, 2);
+  expectSafe(alongside.report);
+  EXPECT_TRUE(alongside.report.success) << alongside.report.failure;
+  EXPECT_GE(alongside.report.replans, 1);
+  EXPECT_EQ(alongside.report.sweeps, at_once.report.sweeps);
+  EXPECT_EQ(alongside.report.replans, at_once.report.replans);
+  EXPECT_EQ(alongside.report.min_clearance_m, at_once.report.min_clearance_m);
+  ASSERT_EQ(alongside.report.trajectory.size(), at_once.report.trajectory.size());
+  for (std::size_t i = 0; i < at_once.report.trajectory.size(); ++i) {
+    ASSERT_EQ(alongside.report.trajectory[i].position, at_once.report.trajectory[i].position) << i;
+  }
+  ASSERT_EQ(alongside.report.plans.size(), at_once.report.plans.size());
+  for (std::size_t i = 0; i < at_once.report.plans.size(); ++i) {
+    EXPECT_EQ(alongside.report.plans[i].result.path, at_once.report.plans[i].result.path) << i;
+  }
+  EXPECT_FALSE(at_once.map.empty());
+  EXPECT_TRUE(alongside.map == at_once.map) << "the maps differ";
 }
 
 TEST(FlightFaults, OptionsAreChecked) {

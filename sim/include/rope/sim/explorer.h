@@ -57,14 +57,17 @@ class Explorer {
   Explorer(const Explorer&) = delete;
   Explorer& operator=(const Explorer&) = delete;
 
-  /// Called after each sweep is mapped.
+  /// Called with a sweep: after it was mapped (run's on_sweep), or while the mapper inserts it,
+  /// on another thread (run's and map's `alongside`: it may read the sweep and its own state,
+  /// not the map).
   using SweepCallback = std::function<void(const Sweep&)>;
   /// Called with the fraction of the route flown.
   using ProgressCallback = std::function<void(double fraction)>;
 
   /// Flies the whole route. @param max_sweeps stop after this many sweeps (0: no limit).
+  /// `alongside` sees each sweep while it is mapped (e.g. to accumulate the cloud).
   ExplorationStats run(const SweepCallback& on_sweep = {}, const ProgressCallback& progress = {},
-                       std::size_t max_sweeps = 0);
+                       std::size_t max_sweeps = 0, const SweepCallback& alongside = {});
 
   /// One sweep from the given body poses starting at start_time_s, mapped; for callers that fly
   /// their own way (closed-loop flight). The sweep counter advances.
@@ -72,7 +75,9 @@ class Explorer {
   /// scanAndMap in two steps, for a flight whose sweeps reach the map late or not at all
   /// (FaultOptions): scan() casts one sweep (the counter advances), map() inserts it.
   Sweep scan(const PoseAtTime& body_pose, double start_time_s);
-  void map(const Sweep& sweep);
+  /// Inserts the sweep; `alongside` (if set) is called with it meanwhile, on another thread (see
+  /// SweepCallback).
+  void map(const Sweep& sweep, const SweepCallback& alongside = {});
   /// Marks the voxels within radius_m of centre occupied (a phantom obstacle, as a sensor
   /// glitch would leave), as one more map update.
   void addPhantom(const Eigen::Vector3d& centre, double radius_m);

@@ -58,6 +58,11 @@ struct FlightOptions {
   int max_replans = 20;                ///< more than this many replans fails the mission
   double max_mission_time_s = 3600.0;  ///< simulated-time guard against a flight that never ends
   int threads = 0;                     ///< lidar and mapping threads, 0 = all cores
+  /// Each sweep is inserted into the map on another thread while the flight goes on and casts
+  /// the next: the lidar and the ground truth never read the map, and whatever does (the path
+  /// checks, the planner, a phantom, the end of the flight) waits for the inserts first. The
+  /// inserts keep their order, so the flight is the same either way; false: insert at once.
+  bool map_alongside = true;
   /// Where the return leg goes; unset: the scenario's home. The UAV always takes off at home.
   std::optional<Eigen::Vector3d> return_goal;
   FaultOptions faults;  ///< injected faults (none by default)
@@ -164,7 +169,9 @@ class Flight {
   /// Flies the mission, once per Flight (the map it builds persists for mapper()). A failure
   /// (contact, no path, too many replans) is reported, not thrown.
   /// @throws std::logic_error when called a second time.
-  /// `on_sweep` sees every lidar sweep after it was mapped (e.g. to accumulate the cloud).
+  /// `on_sweep` sees every lidar sweep that reaches the map (e.g. to accumulate the cloud), in
+  /// order, on another thread while the mapper inserts it and the flight goes on: it must not
+  /// read the flight's map.
   FlightReport run(const std::function<void(const FlightProgress&)>& progress = {},
                    const std::function<void(const Sweep&)>& on_sweep = {});
 
