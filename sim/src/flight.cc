@@ -211,7 +211,7 @@ struct Flight::Impl {
       pending.push_back({next_sweep_start + f.sweep_delay_s, std::move(sweep)});
     }
     while (!pending.empty() && pending.front().first <= t + 1e-12) {
-      if (options.map_alongside) {
+      if (options.map_alongside && options.threads != 1) {
         mapAlongside(std::move(pending.front().second));
       } else {
         explorer.map(pending.front().second, on_sweep);

@@ -61,7 +61,8 @@ struct FlightOptions {
   /// Each sweep is inserted into the map on another thread while the flight goes on and casts
   /// the next: the lidar and the ground truth never read the map, and whatever does (the path
   /// checks, the planner, a phantom, the end of the flight) waits for the inserts first. The
-  /// inserts keep their order, so the flight is the same either way; false: insert at once.
+  /// inserts keep their order, so the flight is the same either way; false (or threads = 1):
+  /// insert at once, on the calling thread.
   bool map_alongside = true;
   /// Where the return leg goes; unset: the scenario's home. The UAV always takes off at home.
   std::optional<Eigen::Vector3d> return_goal;
