@@ -600,8 +600,33 @@ void guardHits(FreeBlocks& free, const std::vector<std::uint64_t>& hits, int p, 
   parallelFor(threads, hits.size(), 1024, [&](const tbb::blocked_range<std::size_t>& r) {
     std::uint64_t cached_key = kNoKey;
     Block* cached = nullptr;
+    const auto clear = [](Block& block, std::uint64_t local) {
+      std::uint64_t& word = block.bits[local >> 6];
+      const std::uint64_t bit = 1ull << (local & 63);
+      if ((std::atomic_ref<std::uint64_t>(word).load(std::memory_order_relaxed) & bit) != 0) {
+        std::atomic_ref<std::uint64_t>(word).fetch_and(~bit, std::memory_order_relaxed);
+      }
+    };
     for (std::size_t j = r.begin(); j != r.end(); ++j) {
       const octomap::OcTreeKey k = unmorton(hits[j]);
+      const int lx = k[0] & 15, ly = k[1] & 15, lz = k[2] & 15;
+      if (std::min({lx, ly, lz}) >= p && std::max({lx, ly, lz}) <= 15 - p) {
+        // The neighbourhood lies in the hit's own block: one look-up, local Morton codes.
+        if ((hits[j] >> 12) != cached_key) {
+          cached_key = hits[j] >> 12;
+          cached = free.find(cached_key);
+        }
+        if (cached == nullptr) continue;
+        for (int dz = -p; dz <= p; ++dz) {
+          for (int dy = -p; dy <= p; ++dy) {
+            for (int dx = -p; dx <= p; ++dx) {
+              clear(*cached, kMorton.spread[lx + dx] | (kMorton.spread[ly + dy] << 1) |
+                                 (kMorton.spread[lz + dz] << 2));
+            }
+          }
+        }
+        continue;
+      }
       for (int dz = -p; dz <= p; ++dz) {
         for (int dy = -p; dy <= p; ++dy) {
           for (int dx = -p; dx <= p; ++dx) {
@@ -613,12 +638,7 @@ void guardHits(FreeBlocks& free, const std::vector<std::uint64_t>& hits, int p, 
               cached_key = nm >> 12;
               cached = free.find(cached_key);
             }
-            if (cached == nullptr) continue;
-            std::uint64_t& word = cached->bits[(nm & 0xFFF) >> 6];
-            const std::uint64_t bit = 1ull << (nm & 63);
-            if ((std::atomic_ref<std::uint64_t>(word).load(std::memory_order_relaxed) & bit) != 0) {
-              std::atomic_ref<std::uint64_t>(word).fetch_and(~bit, std::memory_order_relaxed);
-            }
+            if (cached != nullptr) clear(*cached, nm & 0xFFF);
           }
         }
       }
