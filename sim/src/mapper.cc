@@ -68,7 +68,6 @@ struct BlockSet {
   std::vector<std::uint64_t> keys;
   std::uint64_t cached_key = ~0ull;
   Block* cached = nullptr;
-  octomap::KeyRay ray;
 
   void set(std::uint64_t m) {
     const std::uint64_t bk = m >> 12;
@@ -519,6 +518,55 @@ FreeBlocks mergeBlocks(const tbb::enumerable_thread_specific<BlockSet>& locals) 
   return merged;
 }
 
+// The voxels of the segment [origin, end], as octomap's OcTree::computeRayKeys lists them (the
+// same 3-D DDA of Amanatides and Woo, the same float and double arithmetic step by step, so the
+// same keys), handed to `f` one by one instead of stored. False when an end is outside the tree.
+template <class F>
+bool forEachRayKey(const octomap::OcTree& tree, const octomap::point3d& origin,
+                   const octomap::point3d& end, F&& f) {
+  octomap::OcTreeKey key_origin, key_end;
+  if (!tree.coordToKeyChecked(origin, key_origin) || !tree.coordToKeyChecked(end, key_end)) {
+    return false;
+  }
+  if (key_origin == key_end) return true;
+  f(key_origin);
+  octomap::point3d direction = end - origin;
+  const float length = static_cast<float>(direction.norm());
+  direction /= length;
+  const double resolution = tree.getResolution();
+  int step[3];
+  double t_max[3];
+  double t_delta[3];
+  octomap::OcTreeKey current = key_origin;
+  for (unsigned i = 0; i < 3; ++i) {
+    step[i] = direction(i) > 0.0 ? 1 : direction(i) < 0.0 ? -1 : 0;
+    if (step[i] != 0) {
+      double border = tree.keyToCoord(current[i]);
+      border += static_cast<float>(step[i] * resolution * 0.5);
+      t_max[i] = (border - origin(i)) / direction(i);
+      t_delta[i] = resolution / std::fabs(direction(i));
+    } else {
+      t_max[i] = std::numeric_limits<double>::max();
+      t_delta[i] = std::numeric_limits<double>::max();
+    }
+  }
+  while (true) {
+    unsigned dim = 0;
+    if (t_max[0] < t_max[1]) {
+      dim = t_max[0] < t_max[2] ? 0 : 2;
+    } else {
+      dim = t_max[1] < t_max[2] ? 1 : 2;
+    }
+    current[dim] = static_cast<octomap::key_type>(current[dim] + step[dim]);
+    t_max[dim] += t_delta[dim];
+    if (current == key_end) break;
+    // Past the end without meeting its voxel (rounding): stop, as octomap does.
+    if (std::min(std::min(t_max[0], t_max[1]), t_max[2]) > length) break;
+    f(current);
+  }
+  return true;
+}
+
 // Casts the rays that clear free space, in parallel: each from its origin to the margin before
 // its end voxel (a ray without a return: to max_clear_range_m), clipped to the region shrunk by
 // half a voxel, not through the cells of `skip` (null: none) wholly at the free clamp.
@@ -565,11 +613,9 @@ FreeBlocks castFreeRays(const Sweep& sweep, const octomap::OcTree& tree, const M
         if (runs.empty()) continue;
       }
       if (skip == nullptr || (runs.size() == 1 && runs[0].first == 0.0f && runs[0].second == 1.0f)) {
-        if (!tree.computeRayKeys(octomap::point3d(from.x(), from.y(), from.z()),
-                                 octomap::point3d(e.x(), e.y(), e.z()), local.ray)) {
-          continue;
-        }
-        for (const octomap::OcTreeKey& k : local.ray) local.set(morton(k));
+        (void)forEachRayKey(tree, octomap::point3d(from.x(), from.y(), from.z()),
+                            octomap::point3d(e.x(), e.y(), e.z()),
+                            [&](const octomap::OcTreeKey& k) { local.set(morton(k)); });
         continue;
       }
       // The ray crosses saturated cells: trace only the parts between them, and drop the voxels
@@ -578,15 +624,12 @@ FreeBlocks castFreeRays(const Sweep& sweep, const octomap::OcTree& tree, const M
       for (const auto& [t0, t1] : runs) {
         const Eigen::Vector3f a = t0 == 0.0f ? from : Eigen::Vector3f(from + t0 * span);
         const Eigen::Vector3f b = t1 == 1.0f ? e : Eigen::Vector3f(from + t1 * span);
-        if (!tree.computeRayKeys(octomap::point3d(a.x(), a.y(), a.z()),
-                                 octomap::point3d(b.x(), b.y(), b.z()), local.ray)) {
-          continue;
-        }
-        for (const octomap::OcTreeKey& k : local.ray) {
-          if (!skip->test(k[0] >> kCellBits, k[1] >> kCellBits, k[2] >> kCellBits)) {
-            local.set(morton(k));
-          }
-        }
+        (void)forEachRayKey(tree, octomap::point3d(a.x(), a.y(), a.z()),
+                            octomap::point3d(b.x(), b.y(), b.z()), [&](const octomap::OcTreeKey& k) {
+                              if (!skip->test(k[0] >> kCellBits, k[1] >> kCellBits, k[2] >> kCellBits)) {
+                                local.set(morton(k));
+                              }
+                            });
       }
     }
   });
