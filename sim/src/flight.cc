@@ -21,6 +21,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 namespace rope::sim {
 namespace {
@@ -319,31 +320,70 @@ struct Flight::Impl {
   }
 
   // The planning map of the live OcTree: built at the first query, then brought up to date with
-  // the blocks the mapper updated since the last query (PlanningMap::update: the same map as one
-  // rebuilt from scratch, at the cost of what changed), inflated as `o` says.
-  const PlanningMap& liveMap(const PlanningMapOptions& o) {
+  // the blocks the mapper updated since (PlanningMap::update: the same map as one rebuilt from
+  // scratch, at the cost of what changed), inflated as `o` says. With `near` (a polyline), only
+  // the updated blocks that can change what a check of that polyline reads are brought in; the
+  // others wait in `deferred` for a later call (FlightOptions::defer_far_map_updates).
+  const PlanningMap& liveMap(const PlanningMapOptions& o,
+                             const std::vector<Eigen::Vector3d>* near = nullptr) {
     settleMap();
     const Mapper& mapper = explorer.mapper();
     if (!live_map) {
       live_map = std::make_unique<PlanningMap>(mapper.tree(), o);
+      deferred.clear();
     } else {
-      live_map->update(mapper.tree(), mapper.blocksUpdatedSince(live_map_inserts));
+      std::vector<octomap::OcTreeKey> updated = mapper.blocksUpdatedSince(live_map_inserts);
+      deferred.insert(deferred.end(), updated.begin(), updated.end());
+      const auto zyx = [](const octomap::OcTreeKey& a, const octomap::OcTreeKey& b) {
+        return std::tie(a[2], a[1], a[0]) < std::tie(b[2], b[1], b[0]);
+      };
+      std::sort(deferred.begin(), deferred.end(), zyx);
+      deferred.erase(std::unique(deferred.begin(), deferred.end()), deferred.end());
+      if (near != nullptr && options.defer_far_map_updates) {
+        std::vector<octomap::OcTreeKey> now, later;
+        for (const octomap::OcTreeKey& k : deferred) (blockNear(k, *near) ? now : later).push_back(k);
+        live_map->update(mapper.tree(), now);
+        deferred = std::move(later);
+      } else {
+        live_map->update(mapper.tree(), deferred);
+        deferred.clear();
+      }
       live_map->setInflation(o.radius_m, o.margin_m);
     }
     live_map_inserts = mapper.inserts();
     return *live_map;
   }
 
+  // Whether a change in the block of 16^3 voxels whose first key is `k` can change what a check
+  // of the polyline reads: the cells within a voxel of its segments, each of whose stored
+  // distances depends only on the voxels within the map's distance cap of it. Three voxels of
+  // slack; a block counts by its bounding sphere.
+  bool blockNear(const octomap::OcTreeKey& k, const std::vector<Eigen::Vector3d>& polyline) const {
+    const double h = live_map->resolution_m();
+    const double side = 16.0 * h;
+    const octomap::point3d first = explorer.mapper().tree().keyToCoord(k);  // first voxel's centre
+    const Eigen::Vector3d centre = Eigen::Vector3d(first.x(), first.y(), first.z()) +
+                                   Eigen::Vector3d::Constant(0.5 * side - 0.5 * h);
+    const double reach = 0.5 * std::sqrt(3.0) * side + live_map->max_distance_m() + 3.0 * h;
+    for (std::size_t i = 0; i + 1 < polyline.size(); ++i) {
+      const Eigen::Vector3d a = polyline[i], ab = polyline[i + 1] - a;
+      const double len2 = ab.squaredNorm();
+      const double u = len2 > 0.0 ? std::clamp((centre - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+      if ((a + u * ab - centre).norm() <= reach) return true;
+    }
+    return polyline.size() == 1 && (polyline.front() - centre).norm() <= reach;
+  }
+
   // Whether the rest of the path, from the UAV's position, is still free in the live map.
   bool restIsFree(const PathFollower& follower) {
     const auto t0 = Clock::now();
-    const PlanningMap& map = liveMap(planningMapOptions());
-    report.timing.planning_map_s += secondsSince(t0);
     const auto& path = follower.path();
-    Eigen::Vector3d from = follower.state().position;
-    for (std::size_t k = follower.segment() + 1; k < path.size(); ++k) {
-      if (!map.isSegmentFree(from, path[k])) return false;
-      from = path[k];
+    std::vector<Eigen::Vector3d> rest{follower.state().position};
+    for (std::size_t k = follower.segment() + 1; k < path.size(); ++k) rest.push_back(path[k]);
+    const PlanningMap& map = liveMap(planningMapOptions(), &rest);
+    report.timing.planning_map_s += secondsSince(t0);
+    for (std::size_t k = 0; k + 1 < rest.size(); ++k) {
+      if (!map.isSegmentFree(rest[k], rest[k + 1])) return false;
     }
     return true;
   }
@@ -594,6 +634,7 @@ struct Flight::Impl {
   FlightReport report;
   std::unique_ptr<PlanningMap> live_map;
   std::uint64_t live_map_inserts = 0;  ///< mapper inserts the live map has seen
+  std::vector<octomap::OcTreeKey> deferred;  ///< updated blocks the live map has not read yet
   bool in_contact = false;
   bool out_of_region = false;
   double next_sweep_start = 0.0;

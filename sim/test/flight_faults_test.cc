@@ -114,9 +114,11 @@ TEST(FlightFaults, MapUpdateThatBlocksEveryWayStopsAndHovers) {
   EXPECT_LT((r.trajectory.back().position - r.stopped_at).norm(), 1e-9);
 }
 
-// FlightOptions::map_alongside: inserting each sweep on another thread while the flight goes on
-// flies the same flight as inserting it at once: same trajectory, plans and map. The faults make
-// the map matter mid-flight (late sweeps, a phantom written into the map, the replans it causes).
+// FlightOptions::map_alongside and defer_far_map_updates: inserting each sweep on another thread
+// while the flight goes on, and checking the path with only the updates within its reach, fly the
+// same flight as inserting each sweep at once and reading every update at every check: same
+// trajectory, plans and map. The faults make the map matter mid-flight (late sweeps, a phantom
+// written into the map, the replans it causes).
 TEST(FlightFaults, MappingAlongsideFliesTheSameFlight) {
   FaultOptions f;
   f.sweep_delay_s = 0.3;
@@ -138,6 +140,7 @@ TEST(FlightFaults, MappingAlongsideFliesTheSameFlight) {
     options.threads = threads;
     options.faults = f;
     options.map_alongside = alongside;
+    options.defer_far_map_updates = alongside;
     Flight flight(scenario, room().world, rope, options);
     Flown out{flight.run(), {}};
     std::ostringstream bt;

@@ -64,6 +64,11 @@ struct FlightOptions {
   /// inserts keep their order, so the flight is the same either way; false (or threads = 1):
   /// insert at once, on the calling thread.
   bool map_alongside = true;
+  /// A path check brings into the planning map only the updated blocks within reach of the
+  /// rest of the path (the check reads nothing else); the others wait for the next check that
+  /// reaches them or the next plan, which reads all. The checks' answers are the same; false:
+  /// every check reads every updated block.
+  bool defer_far_map_updates = true;
   /// Where the return leg goes; unset: the scenario's home. The UAV always takes off at home.
   std::optional<Eigen::Vector3d> return_goal;
   FaultOptions faults;  ///< injected faults (none by default)
@@ -100,8 +105,10 @@ struct PlanAttempt {
 
 /// Where the wall-clock time of a mission went.
 struct FlightTiming {
+  /// Wall time of each step. With FlightOptions::map_alongside the insertion (and on_sweep)
+  /// runs beside the rest, so lidar_s and mapping_s overlap and may add up to more than wall_s.
   double lidar_s = 0.0;         ///< ray casting
-  double mapping_s = 0.0;       ///< OctoMap insertion
+  double mapping_s = 0.0;       ///< OctoMap insertion (and on_sweep, which runs beside it)
   double planning_map_s = 0.0;  ///< building the inflated planning map (EDT)
   double planning_s = 0.0;      ///< path finding and shortening
   double truth_s = 0.0;         ///< ground-truth clearance checks
