@@ -588,6 +588,9 @@ struct Flight::Impl {
 
   // The verdict. The ground-truth monitor's come first in the failure, before the planner's or
   // the mission's own (often a consequence: no path home from where the UAV strayed to).
+  // The mission: take-off survey, exploration, survey, return, verdict (Flight::run).
+  void fly();
+
   void judge(bool landed) {
     std::string verdict;
     if (report.collisions > 0) {
@@ -680,6 +683,24 @@ FlightReport Flight::run(const std::function<void(const FlightProgress&)>& progr
   m.flown = true;
   const auto wall0 = Clock::now();
   m.begin(progress, on_sweep);
+  try {
+    m.fly();
+  } catch (...) {
+    // No insert (nor on_sweep, whose state the caller may be about to destroy) outlives run().
+    try {
+      m.settleMap();
+    } catch (...) {  // NOLINT(bugprone-empty-catch): the first exception is the one to report
+    }
+    throw;
+  }
+  m.settleMap();
+  m.notify("done", 1.0);
+  m.report.timing.wall_s = secondsSince(wall0);
+  return m.report;
+}
+
+void Flight::Impl::fly() {
+  Impl& m = *this;
   bool landed = false;
   bool timed_out = false;
   if (m.missionFits()) {
@@ -699,10 +720,6 @@ FlightReport Flight::run(const std::function<void(const FlightProgress&)>& progr
     m.report.flight_time_s = m.t;
     m.judge(landed);
   }
-  m.settleMap();
-  m.notify("done", 1.0);
-  m.report.timing.wall_s = secondsSince(wall0);
-  return m.report;
 }
 
 }  // namespace rope::sim
