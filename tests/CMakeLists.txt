@@ -28,6 +28,23 @@ if(ROPE_BUILD_SIM)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/committed_map.cmake)
   set_tests_properties(committed_map_env2 PROPERTIES TIMEOUT 300)
 
+  # The two public mine meshes, as published, flown with only their scenarios' options (issue #9):
+  # GM-KUM's STL is open and inside out, the Pittsburgh mine's COLLADA file is open and tagged
+  # with the wrong up axis.
+  foreach(shared "gm-kum|GM-KUM.stl|inside-out" "pittsburgh|pittsburgh_mine.dae|up_axis")
+    string(REPLACE "|" ";" shared "${shared}")
+    list(GET shared 0 world)
+    list(GET shared 1 mesh)
+    list(GET shared 2 finding)
+    add_test(NAME shared_mesh_${world}
+      COMMAND ${CMAKE_COMMAND} -DROPE_MESH=$<TARGET_FILE:rope_mesh>
+        -DROPE_SCENARIO=$<TARGET_FILE:rope_scenario> -DROPE_FLY=$<TARGET_FILE:rope_fly>
+        -DMESH=${PROJECT_SOURCE_DIR}/meshes/${mesh} -DWORLD=${PROJECT_SOURCE_DIR}/worlds/${world}.yaml
+        -DOUT=${PROJECT_BINARY_DIR}/test_output/shared_mesh/${world} "-DFINDING=${finding}"
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/shared_mesh.cmake)
+    set_tests_properties(shared_mesh_${world} PROPERTIES TIMEOUT 600 LABELS scenario)
+  endforeach()
+
   # Issue #10 through every binary: damaged meshes and maps, ranges, usage errors, /dev/full, stale
   # outputs.
   rope_add_test(bad_input_cli_test SOURCES bad_input_cli_test.cc

@@ -8,6 +8,7 @@
 #include "rope/render/report.h"
 #include "rope/sim/atomic_file.h"
 #include "rope/sim/errors.h"
+#include "rope/sim/explorer.h"
 
 #include <octomap/OcTree.h>
 
@@ -193,6 +194,7 @@ nlohmann::json flightMetrics(const FlyRun& run) {
   j["map"] = {{"resolution_m", tree.getResolution()},
               {"occupied_m3", vol.occupied_m3},
               {"free_m3", vol.free_m3},
+              {"free_outside_region_m3", freeOutsideRegion_m3(tree, run.world)},
               {"leaves", tree.getNumLeafNodes()},
               {"sweeps", r.sweeps},
               {"rays", r.rays}};

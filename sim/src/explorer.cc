@@ -241,14 +241,23 @@ MapAudit auditMap(const octomap::OcTree& tree, const MeshWorld& world,
     const double v = std::pow(free_leaves[i].size, 3);
     a.free_m3 += v;
     if (in_rock[i] != 0) a.free_in_rock_m3 += v;
-    if (world.hasRegion() && !world.freeRegion().contains(free_leaves[i].centre)) {
-      a.free_outside_region_m3 += v;
-    }
     a.free_leaves_crossing_wall += crossing[i];
   }
+  a.free_outside_region_m3 = freeOutsideRegion_m3(tree, world);
   a.free_in_rock_fraction = a.free_m3 > 0.0 ? a.free_in_rock_m3 / a.free_m3 : 0.0;
   a.unknown_m3 = std::max(0.0, a.cavity_m3 - (a.free_m3 - a.free_in_rock_m3));
   return a;
+}
+
+double freeOutsideRegion_m3(const octomap::OcTree& tree, const MeshWorld& world) {
+  if (!world.hasRegion()) return 0.0;
+  double v = 0.0;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (tree.isNodeOccupied(*it)) continue;
+    const octomap::point3d c = it.getCoordinate();
+    if (!world.freeRegion().contains(Eigen::Vector3d(c.x(), c.y(), c.z()))) v += std::pow(it.getSize(), 3);
+  }
+  return v;
 }
 
 }  // namespace rope::sim

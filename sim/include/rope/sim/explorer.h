@@ -117,6 +117,10 @@ struct MapAudit {
   double unknown_m3 = 0.0;          ///< cavity volume not covered by free leaves inside it
 };
 
+/// Volume of the free leaves whose centre lies outside the world's region (0 when it has none):
+/// space cleared outside the mine (MapAudit::free_outside_region_m3).
+double freeOutsideRegion_m3(const octomap::OcTree& tree, const MeshWorld& world);
+
 /// Samples the mesh surface (area-weighted, counter-based generator keyed by seed) and checks the
 /// free leaves against MeshWorld::inFreeSpace and MeshWorld::clearance_m, in parallel.
 MapAudit auditMap(const octomap::OcTree& tree, const MeshWorld& world,
