@@ -586,11 +586,11 @@ struct Flight::Impl {
     report.failure += " (the UAV braked and is hovering at [" + pointText(report.stopped_at) + "])";
   }
 
-  // The verdict. The ground-truth monitor's come first in the failure, before the planner's or
-  // the mission's own (often a consequence: no path home from where the UAV strayed to).
   // The mission: take-off survey, exploration, survey, return, verdict (Flight::run).
   void fly();
 
+  // The verdict. The ground-truth monitor's come first in the failure, before the planner's or
+  // the mission's own (often a consequence: no path home from where the UAV strayed to).
   void judge(bool landed) {
     std::string verdict;
     if (report.collisions > 0) {
