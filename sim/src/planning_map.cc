@@ -116,6 +116,13 @@ struct PlanningMap::ClusterScratch {
   LineScratch fh;
 };
 
+/// A transformed cluster's blocks as they will be stored (convertCluster, storeCluster).
+struct PlanningMap::ConvertedCluster {
+  enum class Kind : unsigned char { kOwn, kAllZero, kAllCap };
+  std::array<Distances, 8> blocks;  // bx + 2 (by + 2 bz)
+  std::array<Kind, 8> kind{};
+};
+
 /// The voxel states of one block: bit localIndex(x, y, z) set where the voxel is blocked.
 struct PlanningMap::Mask {
   std::array<std::uint64_t, kBlockCells / 64> bits{};
@@ -599,12 +606,6 @@ bool PlanningMap::transformCluster(const Eigen::Vector3i& cluster, ClusterScratc
 
 // Store: metres rounded down (every stored value stays a lower bound despite float rounding),
 // the cap beyond it; uniform blocks share one array.
-struct PlanningMap::ConvertedCluster {
-  enum class Kind : unsigned char { kOwn, kAllZero, kAllCap };
-  std::array<Distances, 8> blocks;  // bx + 2 (by + 2 bz)
-  std::array<Kind, 8> kind{};
-};
-
 void PlanningMap::convertCluster(const float* result, bool skipped, ConvertedCluster& out) const {
   const double h = resolution_m_;
   for (int bz = 0; bz < 2; ++bz) {

@@ -3,7 +3,6 @@
 // safely (brake, hover, say why); the ground-truth monitor checks every step.
 #include "rope/sim/flight.h"
 
-#include "rope/planner/rrt_rope.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/errors.h"
 #include "rope/sim/mesh.h"
@@ -130,22 +129,19 @@ TEST(FlightFaults, MappingAlongsideFliesTheSameFlight) {
     std::string map;
   };
   const auto flyWith = [&](bool alongside, int threads) {
-    const Scenario& scenario = room().scenario;
-    planner::RrtRopeOptions o;
-    o.delta_m = scenario.planner.delta_m;
-    o.seed = scenario.planner.seed;
-    planner::RrtRope rope(o);
-    FlightOptions options;
-    options.seed = 5;
-    options.threads = threads;
-    options.faults = f;
-    options.map_alongside = alongside;
-    options.defer_far_map_updates = alongside;
-    Flight flight(scenario, room().world, rope, options);
-    Flown out{flight.run(), {}};
-    std::ostringstream bt;
-    flight.mapper().tree().writeBinaryConst(bt);
-    out.map = bt.str();
+    Flown out;
+    out.report = test::flyRoom(
+        room().scenario, room().world, f,
+        [&](FlightOptions& o) {
+          o.threads = threads;
+          o.map_alongside = alongside;
+          o.defer_far_map_updates = alongside;
+        },
+        [&](const Flight& flight) {
+          std::ostringstream bt;
+          flight.mapper().tree().writeBinaryConst(bt);
+          out.map = bt.str();
+        });
     return out;
   };
   const Flown at_once = flyWith(false, 1);

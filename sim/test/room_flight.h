@@ -7,6 +7,7 @@
 #include "rope/sim/flight.h"
 #include "rope/sim/scenario.h"
 
+#include <functional>
 #include <string>
 
 namespace rope::sim::test {
@@ -23,9 +24,12 @@ inline std::string roomFlightSettingsYaml() {
 }
 
 // Flies `scenario` in `world` with RRT-Rope (the scenario's delta and seed), flight seed 5, one
-// thread, and the given faults.
+// thread (unless `tweak` changes the options), and the given faults; `after` sees the flight once
+// it has flown (e.g. its map).
 inline FlightReport flyRoom(const Scenario& scenario, const MeshWorld& world,
-                            const FaultOptions& faults = {}) {
+                            const FaultOptions& faults = {},
+                            const std::function<void(FlightOptions&)>& tweak = {},
+                            const std::function<void(const Flight&)>& after = {}) {
   planner::RrtRopeOptions o;
   o.delta_m = scenario.planner.delta_m;
   o.seed = scenario.planner.seed;
@@ -34,8 +38,11 @@ inline FlightReport flyRoom(const Scenario& scenario, const MeshWorld& world,
   options.seed = 5;
   options.threads = 1;
   options.faults = faults;
+  if (tweak) tweak(options);
   Flight flight(scenario, world, rope, options);
-  return flight.run();
+  FlightReport report = flight.run();
+  if (after) after(flight);
+  return report;
 }
 
 }  // namespace rope::sim::test
