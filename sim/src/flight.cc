@@ -216,11 +216,9 @@ struct Flight::Impl {
         mapAlongside(std::move(pending.front().second));
       } else {
         explorer.map(pending.front().second, on_sweep);
-        report.timing.mapping_s = explorer.mapWall_s() - map_wall0;
       }
       pending.pop_front();
     }
-    report.timing.lidar_s = explorer.scanWall_s() - scan_wall0;
   }
 
   // FlightOptions::map_alongside: the insert of `sweep` (and on_sweep) starts on another thread
@@ -239,7 +237,6 @@ struct Flight::Impl {
     if (!mapping_busy) return;
     mapping_busy = false;
     mapping.wait();
-    report.timing.mapping_s = explorer.mapWall_s() - map_wall0;
   }
 
   // One planning query on the live map from `start` to home. When the UAV's own position lies
@@ -371,7 +368,7 @@ struct Flight::Impl {
       const double u = len2 > 0.0 ? std::clamp((centre - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
       if ((a + u * ab - centre).norm() <= reach) return true;
     }
-    return polyline.size() == 1 && (polyline.front() - centre).norm() <= reach;
+    return false;
   }
 
   // Whether the rest of the path, from the UAV's position, is still free in the live map.
@@ -695,6 +692,8 @@ FlightReport Flight::run(const std::function<void(const FlightProgress&)>& progr
   }
   m.settleMap();
   m.notify("done", 1.0);
+  m.report.timing.lidar_s = m.explorer.scanWall_s() - m.scan_wall0;
+  m.report.timing.mapping_s = m.explorer.mapWall_s() - m.map_wall0;  // all inserts settled
   m.report.timing.wall_s = secondsSince(wall0);
   return m.report;
 }
