@@ -8,6 +8,7 @@
 #include <nanoflann.hpp>
 
 #include <algorithm>
+#include <limits>
 
 namespace rope::planner {
 
@@ -30,6 +31,11 @@ struct NearestNeighbors::Impl {
   Cloud cloud;
   // At most 2^24 points (16.7 M), far more than any tree here.
   Index index{3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10), std::size_t{1} << 24};
+  // Points [0, indexed) are in the k-d tree; the newest ones, fewer than kTail, are scanned:
+  // a search of a few dozen nodes (env2's return) spent a tenth of its time in nanoflann's
+  // insertions, which rebuild its sub-trees.
+  std::size_t indexed = 0;
+  static constexpr std::size_t kTail = 32;
 };
 
 NearestNeighbors::NearestNeighbors() : impl_(std::make_unique<Impl>()) {}
@@ -40,28 +46,50 @@ NearestNeighbors& NearestNeighbors::operator=(NearestNeighbors&&) noexcept = def
 std::size_t NearestNeighbors::add(const Vec3& p) {
   impl_->cloud.points.push_back(p);
   const std::size_t i = impl_->cloud.points.size() - 1;
-  impl_->index.addPoints(i, i);
+  if (i + 1 - impl_->indexed >= Impl::kTail) {
+    impl_->index.addPoints(impl_->indexed, i);
+    impl_->indexed = i + 1;
+  }
   return i;
 }
 
 std::size_t NearestNeighbors::size() const { return impl_->cloud.points.size(); }
 
 std::size_t NearestNeighbors::nearest(const Vec3& q) const {
-  std::size_t index = 0;
-  double d2 = 0.0;
-  nanoflann::KNNResultSet<double, std::size_t> result(1);
-  result.init(&index, &d2);
-  impl_->index.findNeighbors(result, q.data(), nanoflann::SearchParams());
-  return index;
+  std::size_t best = 0;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  if (impl_->indexed > 0) {
+    nanoflann::KNNResultSet<double, std::size_t> result(1);
+    result.init(&best, &best_d2);
+    impl_->index.findNeighbors(result, q.data(), nanoflann::SearchParams());
+  }
+  // The tail after the tree: a tie keeps the earlier point.
+  const auto& points = impl_->cloud.points;
+  for (std::size_t i = impl_->indexed; i < points.size(); ++i) {
+    const double d2 = (points[i] - q).squaredNorm();
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best = i;
+    }
+  }
+  return best;
 }
 
 std::vector<std::size_t> NearestNeighbors::withinRadius(const Vec3& q, double radius_m) const {
-  std::vector<std::pair<std::size_t, double>> matches;
-  nanoflann::RadiusResultSet<double, std::size_t> result(radius_m * radius_m, matches);
-  impl_->index.findNeighbors(result, q.data(), nanoflann::SearchParams());
   std::vector<std::size_t> out;
-  out.reserve(matches.size());
-  for (const auto& m : matches) out.push_back(m.first);
+  const double r2 = radius_m * radius_m;
+  if (impl_->indexed > 0) {
+    std::vector<std::pair<std::size_t, double>> matches;
+    nanoflann::RadiusResultSet<double, std::size_t> result(r2, matches);
+    impl_->index.findNeighbors(result, q.data(), nanoflann::SearchParams());
+    out.reserve(matches.size());
+    for (const auto& m : matches) out.push_back(m.first);
+  }
+  // nanoflann's radius set keeps distances below r^2 (strictly): the tail does the same.
+  const auto& points = impl_->cloud.points;
+  for (std::size_t i = impl_->indexed; i < points.size(); ++i) {
+    if ((points[i] - q).squaredNorm() < r2) out.push_back(i);
+  }
   std::sort(out.begin(), out.end());
   return out;
 }
