@@ -10,10 +10,13 @@ namespace {
 Certification walk(const CollisionChecker& checker, const Vec3& a, const Vec3& b,
                    TerminationPoll* poll, double min_clearance_m, std::size_t max_steps) {
   if (!a.allFinite() || !b.allFinite()) return Certification::kBlocked;
-  const double c0 = checker.clearance_m(a);
-  if (std::isnan(c0)) return Certification::kUnavailable;
   const Vec3 d = b - a;
   const double length = d.norm();
+  // Each clearance is asked only as far as the rest of the walk (clearanceAtLeast_m): a bound
+  // above that ends the walk as the exact clearance would, and below it the two are equal, so
+  // the walk is the one clearance_m would make.
+  const double c0 = checker.clearanceAtLeast_m(a, length);
+  if (std::isnan(c0)) return Certification::kUnavailable;
   // Walk from a: the ball of radius c around the current point is free, so [t - c, t + c] is.
   double t = 0.0;
   double c = c0;
@@ -23,10 +26,11 @@ Certification walk(const CollisionChecker& checker, const Vec3& a, const Vec3& b
     t += c;
     if (t >= length) {
       // The last ball covers b; b itself still must be free.
-      return checker.clearance_m(b) > min_clearance_m ? Certification::kFree
-                                                      : Certification::kBlocked;
+      return checker.clearanceAtLeast_m(b, min_clearance_m) > min_clearance_m
+                 ? Certification::kFree
+                 : Certification::kBlocked;
     }
-    c = checker.clearance_m(a + d * (t / length));
+    c = checker.clearanceAtLeast_m(a + d * (t / length), length - t);
   }
   return Certification::kBlocked;
 }

@@ -12,10 +12,6 @@ bool Bounds::valid() const {
   return min_m.allFinite() && max_m.allFinite() && (max_m.array() > min_m.array()).all();
 }
 
-bool Bounds::contains(const Vec3& p) const {
-  return (p.array() >= min_m.array()).all() && (p.array() <= max_m.array()).all();
-}
-
 LambdaChecker::LambdaChecker(Bounds bounds, PointFn is_free, SegmentFn segment_free,
                              ClearanceFn clearance)
     : bounds_(bounds),

@@ -13,7 +13,11 @@
 //      sampling at a resolution;
 //   4. (for checkers whose clearance is exact, such as the analytic worlds and the mesh) every
 //      point within clearance_m(p) of p is free by isFree;
-//   5. answers from two threads at once are the answers of one thread.
+//   5. answers from two threads at once are the answers of one thread;
+//   6. nothing within blockedRadius_m(p) of p is free, nor any segment through it;
+//   7. blockedBall(p) is such a ball, and holds p's own when that is not empty;
+//   8. checkSegment answers as isSegmentFree, and a refusal it locates is a blocked point of
+//      the segment.
 // Each property is a function returning a Verdict (ok, and the first counter-example), so that
 // a test can also show that the suite rejects a broken checker. Instantiate the suite with
 // INSTANTIATE_TEST_SUITE_P(Name, CheckerConformance, ::testing::Values(CheckerCase{...}, ...)).
@@ -22,6 +26,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -249,6 +254,73 @@ inline Verdict blockedBallsAreBlocked(const CollisionChecker& c, const Conforman
   return v;
 }
 
+/// Property 7: blockedBall(p) is a ball of blocked space (as property 6) that holds p's own
+/// ball when that has a positive radius. v.cases counts the balls with a positive radius.
+inline Verdict blockedBallsHoldTheirPoint(const CollisionChecker& c, const ConformanceOptions& o) {
+  std::mt19937 rng(o.seed + 5);
+  const Bounds b = c.bounds();
+  Verdict v;
+  for (std::size_t k = 0; k < o.points; ++k) {
+    const Vec3 p = conformance::uniformIn(rng, b.min_m, b.max_m);
+    const CollisionChecker::BlockedBall ball = c.blockedBall(p);
+    if (!(ball.radius_m > 0.0)) continue;
+    ++v.cases;
+    const double own = c.blockedRadius_m(p);
+    if (own > 0.0 && (p - ball.centre).norm() + own > ball.radius_m * (1.0 + 1e-9) + 1e-12) {
+      v.ok = false;
+      v.failure = "blockedBall" + conformance::str(p) + " = " + conformance::str(ball.centre) +
+                  ", " + std::to_string(ball.radius_m) + " does not hold the point's own ball (" +
+                  std::to_string(own) + ")";
+      return v;
+    }
+    for (int j = 0; j < 4; ++j) {
+      const double r = std::uniform_real_distribution<double>(0.0, 0.999)(rng) * ball.radius_m;
+      const Vec3 q = ball.centre + r * conformance::unitVector(rng);
+      const Vec3 u = conformance::unitVector(rng);
+      const double half = std::uniform_real_distribution<double>(0.0, o.short_segment_m)(rng);
+      const Vec3 from = q - half * u, to = q + half * u;
+      const bool segment = b.contains(from) && b.contains(to) && c.isSegmentFree(from, to);
+      if (c.isFree(q) || segment) {
+        v.ok = false;
+        v.failure = "blockedBall" + conformance::str(p) + " = " + conformance::str(ball.centre) +
+                    ", " + std::to_string(ball.radius_m) + ", but " + conformance::str(q) +
+                    " in it is free" + (segment ? " on a free segment" : "");
+        return v;
+      }
+    }
+  }
+  return v;
+}
+
+/// Property 8: checkSegment answers as isSegmentFree, and a refusal it locates is a point of
+/// the segment that isFree refuses. v.cases counts the located refusals.
+inline Verdict segmentRefusalsAreLocatedOnTheSegment(const CollisionChecker& c,
+                                                     const ConformanceOptions& o) {
+  Verdict v;
+  for (const auto& [a, e] : conformance::segments(c, o)) {
+    const CollisionChecker::SegmentVerdict s = c.checkSegment(a, e);
+    if (s.free != c.isSegmentFree(a, e)) {
+      v.ok = false;
+      v.failure = "checkSegment" + conformance::str(a) + conformance::str(e) +
+                  " disagrees with isSegmentFree";
+      return v;
+    }
+    if (s.free || !s.located) continue;
+    ++v.cases;
+    const Vec3 ab = e - a;
+    const double len2 = ab.squaredNorm();
+    const double t = len2 > 0.0 ? std::clamp((s.blocked_at - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    const double off = (a + t * ab - s.blocked_at).norm();
+    if (off > 1e-9 * (1.0 + std::sqrt(len2)) || c.isFree(s.blocked_at)) {
+      v.ok = false;
+      v.failure = "checkSegment" + conformance::str(a) + conformance::str(e) + " located " +
+                  conformance::str(s.blocked_at) + (off > 1e-9 ? " off the segment" : ", which is free");
+      return v;
+    }
+  }
+  return v;
+}
+
 /// One instance of the suite: a name, a factory (called once per test) and the options.
 struct CheckerCase {
   std::string name;
@@ -298,6 +370,22 @@ TEST_P(CheckerConformance, NothingWithinTheBlockedRadiusIsFree) {
     EXPECT_GT(v.cases, 0U) << "no point with a positive blocked radius was drawn";
   } else {
     EXPECT_EQ(v.cases, 0U) << "the checker gives blocked radii: set blocked_radius";
+  }
+}
+
+TEST_P(CheckerConformance, ABlockedBallHoldsItsPointAndNothingFree) {
+  const Verdict v = blockedBallsHoldTheirPoint(checker(), options());
+  EXPECT_TRUE(v.ok) << v.failure;
+  if (options().blocked_radius) {
+    EXPECT_GT(v.cases, 0U) << "no blocked ball was drawn";
+  }
+}
+
+TEST_P(CheckerConformance, ALocatedSegmentRefusalIsABlockedPointOfTheSegment) {
+  const Verdict v = segmentRefusalsAreLocatedOnTheSegment(checker(), options());
+  EXPECT_TRUE(v.ok) << v.failure;
+  if (options().blocked_radius) {
+    EXPECT_GT(v.cases, 0U) << "no refusal was located";
   }
 }
 

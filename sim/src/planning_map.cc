@@ -16,6 +16,10 @@
 #include <limits>
 #include <tuple>
 
+// The cell lookups of the point queries, inlined into them: g++ 12 at -O3 kept them as calls
+// from lowerBound and isFree, about a sixth of a rope shortening's time on the env2 map.
+#define ROPE_HOT_INLINE [[gnu::always_inline]] inline
+
 namespace rope::sim {
 namespace {
 
@@ -706,7 +710,7 @@ void PlanningMap::updateBounds() {
 
 planner::Bounds PlanningMap::bounds() const { return bounds_; }
 
-const float* PlanningMap::blockAtKey(const Eigen::Vector3i& key) const {
+ROPE_HOT_INLINE const float* PlanningMap::blockAtKey(const Eigen::Vector3i& key) const {
   // Keys are >= 0: key >> 4 is key / kB.
   const int bx = (key.x() >> 4) - table_lo_.x(), by = (key.y() >> 4) - table_lo_.y();
   const int bz = (key.z() >> 4) - table_lo_.z();
@@ -714,11 +718,11 @@ const float* PlanningMap::blockAtKey(const Eigen::Vector3i& key) const {
                              (by + static_cast<std::size_t>(table_n_.y()) * bz)];
 }
 
-int PlanningMap::indexInBlock(const Eigen::Vector3i& key) {
+ROPE_HOT_INLINE int PlanningMap::indexInBlock(const Eigen::Vector3i& key) {
   return localIndex(key.x() & (kB - 1), key.y() & (kB - 1), key.z() & (kB - 1));
 }
 
-float PlanningMap::distanceAtKey(const Eigen::Vector3i& key) const {
+ROPE_HOT_INLINE float PlanningMap::distanceAtKey(const Eigen::Vector3i& key) const {
   return blockAtKey(key)[indexInBlock(key)];
 }
 
@@ -729,7 +733,7 @@ float PlanningMap::cellDistance_m(const octomap::OcTreeKey& key) const {
   return distances_[s][localIndex(k.x() % kB, k.y() % kB, k.z() % kB)];
 }
 
-Eigen::Vector3i PlanningMap::cellKey(const planner::Vec3& g, Eigen::Vector3i* cell) const {
+ROPE_HOT_INLINE Eigen::Vector3i PlanningMap::cellKey(const planner::Vec3& g, Eigen::Vector3i* cell) const {
   Eigen::Vector3i c;
   for (int a = 0; a < 3; ++a) {
     c[a] = std::clamp(static_cast<int>(g[a]), pad_, dims_[a] - 1 - pad_);  // g >= 0: floor
@@ -745,6 +749,12 @@ bool PlanningMap::cellBlocked(const planner::Vec3& p) const {
 
 double PlanningMap::clearance_m(const planner::Vec3& p) const {
   return obstacleDistance_m(p) - inflation_m_;
+}
+
+double PlanningMap::clearanceAtLeast_m(const planner::Vec3& p, double enough_m) const {
+  if (!p.allFinite() || !bounds_.contains(p)) return -inflation_m_;  // clearance_m's value there
+  // lowerBound with floor 0 returns obstacleDistance_m or a smaller bound above its enough_m.
+  return lowerBound(p, enough_m + inflation_m_, 0.0) - inflation_m_;
 }
 
 // D(p) denotes the distance from p to the union of blocked voxel boxes, and E the stored D at the
@@ -842,7 +852,52 @@ double PlanningMap::blockedRadius_m(const planner::Vec3& p) const {
   return std::max(0.0, inflation_m_ - upper_m);
 }
 
+planner::CollisionChecker::BlockedBall PlanningMap::blockedBall(const planner::Vec3& p) const {
+  if (!p.allFinite() || !bounds_.contains(p)) return {p, 0.0};
+  Eigen::Vector3i c;
+  const double e = distanceAtKey(cellKey((p - grid_min_m_) * inv_resolution_, &c));
+  if (e >= static_cast<float>(cap_m_)) return {p, 0.0};
+  // blockedRadius_m at the centre, where the offset is 0 (the same bound: D(c) <= e (1 + 1e-5)).
+  const planner::Vec3 centre = grid_min_m_ + (c.cast<double>() + Eigen::Vector3d::Constant(0.5)) * resolution_m_;
+  const double radius = inflation_m_ - (e * (1.0 + 1e-5) + 1e-9);
+  if (!(radius > 0.0)) return {p, 0.0};
+  return {centre, radius};
+}
+
 bool PlanningMap::isSegmentFree(const planner::Vec3& a, const planner::Vec3& b) const {
+  return walkSegment(a, b, nullptr);
+}
+
+planner::CollisionChecker::SegmentVerdict PlanningMap::checkSegment(const planner::Vec3& a,
+                                                                     const planner::Vec3& b) const {
+  SegmentVerdict v;
+  double stop = 0.0;
+  v.free = walkSegment(a, b, &stop);
+  if (v.free || !std::isfinite(stop)) return v;
+  const double length = (b - a).norm();
+  const planner::Vec3 u = length > 0.0 ? planner::Vec3((b - a) / length) : planner::Vec3::Zero();
+  // The walk stopped where the segment meets the inflated obstacles; a few voxels on it is
+  // usually deeper inside, with a blocked radius that proves neighbouring segments blocked.
+  v.located = true;
+  v.blocked_at = a + stop * u;
+  double deepest = blockedRadius_m(v.blocked_at);
+  for (int k = 1; k <= 5; ++k) {
+    const double t = stop + k * resolution_m_;
+    if (t > length) break;
+    const planner::Vec3 q = a + t * u;
+    const double r = blockedRadius_m(q);
+    if (r > deepest) {
+      deepest = r;
+      v.blocked_at = q;
+    }
+  }
+  return v;
+}
+
+// The walk of isSegmentFree; when it refuses the segment for a point of it, *stop_t (if given)
+// is that point's distance from a (NaN when an end is out of bounds or not finite).
+bool PlanningMap::walkSegment(const planner::Vec3& a, const planner::Vec3& b, double* stop_t) const {
+  if (stop_t != nullptr) *stop_t = std::numeric_limits<double>::quiet_NaN();
   if (!a.allFinite() || !b.allFinite() || !bounds_.contains(a) || !bounds_.contains(b)) return false;
   const double length = (b - a).norm();
   const planner::Vec3 u = length > 0.0 ? planner::Vec3((b - a) / length) : planner::Vec3::Zero();
@@ -853,7 +908,10 @@ bool PlanningMap::isSegmentFree(const planner::Vec3& a, const planner::Vec3& b) 
   while (true) {
     // Inside bounds_ (a box) like both ends.
     const double excess = lowerBound(a + t * u, enough, inflation_m_ + eps) - inflation_m_;
-    if (excess <= eps) return false;
+    if (excess <= eps) {
+      if (stop_t != nullptr) *stop_t = t;
+      return false;
+    }
     if (t >= length) return true;
     // Every point within `excess` of a + t u keeps a clearance above the inflation.
     t = std::min(length, t + excess);

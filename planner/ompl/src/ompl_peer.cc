@@ -263,7 +263,12 @@ PlanResult OmplPeer::solve(const CollisionChecker& checker, const Vec3& start, c
     result.stats.shortcuts = ss.shortcuts;
     result.stats.shorten_passes = ss.passes;
   }
-  if (firstUncertifiedSegment(checker, out) >= 0) {
+  // The rope's output is certified as RrtRope's is (certifyPathRepairing): the shortening
+  // leaves the pieces of its shortcuts to this step (ShortenOptions::defer_piece_certification).
+  const bool certified = options_.kind == OmplPeerKind::kRrtConnectRope
+                             ? certifyPathRepairing(checker, out)
+                             : firstUncertifiedSegment(checker, out) < 0;
+  if (!certified) {
     result.status = PlannerStatus::kUncertified;
     out.clear();
   } else {

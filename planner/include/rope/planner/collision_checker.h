@@ -22,7 +22,11 @@ struct Bounds {
 
   /// True when every side is positive and every coordinate finite.
   [[nodiscard]] bool valid() const;
-  [[nodiscard]] bool contains(const Vec3& p) const;
+  /// True when p lies in the closed box (false for a NaN coordinate). Inline: every point
+  /// query of a checker asks it.
+  [[nodiscard]] bool contains(const Vec3& p) const {
+    return (p.array() >= min_m.array()).all() && (p.array() <= max_m.array()).all();
+  }
   [[nodiscard]] Vec3 size_m() const { return max_m - min_m; }
 };
 
@@ -50,10 +54,47 @@ class CollisionChecker {
     return std::numeric_limits<double>::quiet_NaN();
   }
 
+  /// clearance_m(p), or a smaller lower bound that still exceeds enough_m: what a walk needs
+  /// when a step of enough_m ends it (certifySegmentByClearance), for checkers that can stop
+  /// early. Never below min(clearance_m(p), enough_m), strictly above enough_m when below
+  /// clearance_m(p); NaN when the checker offers no clearance. The default is clearance_m(p).
+  [[nodiscard]] virtual double clearanceAtLeast_m(const Vec3& p, double /*enough_m*/) const {
+    return clearance_m(p);
+  }
+
   /// A radius r >= 0 such that every point within r of p is blocked: not free, and no free
   /// segment passes within r of p. 0 when the checker cannot say (the default) or p is free.
   /// The rope shortening uses it to prove candidate shortcuts blocked without probing them.
   [[nodiscard]] virtual double blockedRadius_m(const Vec3& /*p*/) const { return 0.0; }
+
+  /// A ball of blocked space near p, as blockedRadius_m describes one but as large as the
+  /// checker can make it: nothing within radius_m of centre is free, and no free segment passes
+  /// within it; when blockedRadius_m(p) > 0 the ball holds p's own. radius_m is 0 when the
+  /// checker cannot say. The default is p's own ball.
+  struct BlockedBall {
+    Vec3 centre = Vec3::Zero();
+    double radius_m = 0.0;
+  };
+  [[nodiscard]] virtual BlockedBall blockedBall(const Vec3& p) const {
+    return {p, blockedRadius_m(p)};
+  }
+
+  /// isSegmentFree's answer with its evidence (checkSegment).
+  struct SegmentVerdict {
+    bool free = false;      ///< isSegmentFree(a, b)
+    bool located = false;   ///< when not free: blocked_at is set
+    Vec3 blocked_at = Vec3::Zero();  ///< a point of [a, b] that isFree refuses
+  };
+
+  /// isSegmentFree(a, b), and when that is false and the checker can tell where, a point of the
+  /// segment that isFree refuses (the default tells nothing). The rope shortening probes the
+  /// next candidate shortcuts there first, and keeps the point as a witness when it has a
+  /// blocked radius.
+  [[nodiscard]] virtual SegmentVerdict checkSegment(const Vec3& a, const Vec3& b) const {
+    SegmentVerdict v;
+    v.free = isSegmentFree(a, b);
+    return v;
+  }
 };
 
 /// A checker assembled from functions, for tests and small analytic worlds.
@@ -97,6 +138,9 @@ class ClearanceOffsetChecker final : public CollisionChecker {
   }
   [[nodiscard]] double clearance_m(const Vec3& p) const override {
     return inner_.clearance_m(p) - offset_m_;
+  }
+  [[nodiscard]] double clearanceAtLeast_m(const Vec3& p, double enough_m) const override {
+    return inner_.clearanceAtLeast_m(p, enough_m + offset_m_) - offset_m_;
   }
 
  private:

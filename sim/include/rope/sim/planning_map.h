@@ -117,10 +117,19 @@ class PlanningMap final : public planner::CollisionChecker {
   [[nodiscard]] planner::Bounds bounds() const override;
   [[nodiscard]] bool isFree(const planner::Vec3& p) const override;
   [[nodiscard]] bool isSegmentFree(const planner::Vec3& a, const planner::Vec3& b) const override;
+  /// isSegmentFree's walk; a refused segment is located where the walk stopped, or up to 5 voxels
+  /// further along it at the point deepest in the inflated obstacles (largest blockedRadius_m).
+  [[nodiscard]] SegmentVerdict checkSegment(const planner::Vec3& a,
+                                            const planner::Vec3& b) const override;
   /// From an upper bound on the distance to the blocked voxels (the cell's stored distance,
   /// undone of its rounding, plus p's offset from the cell's centre): radius + margin less
   /// that bound, where positive; 0 in capped cells and outside bounds().
+  /// The interpolation is skipped when the cone bound already exceeds enough_m.
+  [[nodiscard]] double clearanceAtLeast_m(const planner::Vec3& p, double enough_m) const override;
   [[nodiscard]] double blockedRadius_m(const planner::Vec3& p) const override;
+  /// The ball of p's cell centre: p's offset from the centre is what blockedRadius_m(p) gives up,
+  /// so that ball holds p's (when p has one) and is larger by the offset.
+  [[nodiscard]] BlockedBall blockedBall(const planner::Vec3& p) const override;
   /// Lower bound (metres) on the distance from p to the inflated obstacles: obstacleDistance_m(p)
   /// minus radius + margin; at most 0 where p is blocked (and outside bounds()).
   [[nodiscard]] double clearance_m(const planner::Vec3& p) const override;
@@ -176,6 +185,9 @@ class PlanningMap final : public planner::CollisionChecker {
   /// exceeds enough_m (cheaper: the interpolation is skipped when a cone bound suffices), or 0
   /// when the bound is known to be at most floor_m.
   [[nodiscard]] double lowerBound(const planner::Vec3& p, double enough_m, double floor_m) const;
+  /// isSegmentFree's walk; *stop_t: where it refused the segment (see planning_map.cc).
+  [[nodiscard]] bool walkSegment(const planner::Vec3& a, const planner::Vec3& b,
+                                 double* stop_t) const;
   /// Grows the block table to hold the blocks [lo, hi] and a ring of reach_blocks_ around them.
   void reserveBlocks(const Eigen::Vector3i& lo, const Eigen::Vector3i& hi);
   /// Reads the named blocks, recomputes the clusters their changes reach, updates the bounds.
