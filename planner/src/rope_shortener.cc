@@ -69,6 +69,10 @@ void ShortenOptions::validate() const {
     throw std::invalid_argument("ShortenOptions: min_gain_m: must be >= 0 and finite (got " +
                                 std::to_string(min_gain_m) + ")");
   }
+  if (!(min_gain_ratio >= 0.0 && min_gain_ratio < 1.0)) {
+    throw std::invalid_argument("ShortenOptions: min_gain_ratio: must be in [0, 1) (got " +
+                                std::to_string(min_gain_ratio) + ")");
+  }
 }
 
 ShortenOptions ShortenOptions::paperExact(double delta_m) {
@@ -77,6 +81,8 @@ ShortenOptions ShortenOptions::paperExact(double delta_m) {
   o.converge = false;
   o.max_passes = 1;
   o.min_gain_m = 0.0;
+  o.min_gain_ratio = 0.0;
+  o.defer_piece_certification = false;
   o.refine_corners = false;
   o.slide_corners = false;
   o.shift_wraps_m = 0.0;
@@ -93,6 +99,14 @@ constexpr std::int8_t kNoTree = -1;
 // paper's bypass, with a rounding margin; see ShortenOptions::paperExact). Far below any
 // min_gain_m > 0 on paths shorter than a million kilometres, so it only matters at 0.
 constexpr double kStraightRatio = 1e-9;
+// A span given to probedBlocked when the segment's ends are not path elements.
+constexpr std::size_t kNoSpan = static_cast<std::size_t>(-1);
+// Cap on the turning elements whose nearest chord points are probed first (cornersBlock).
+constexpr int kCornerProbes = 8;
+// The exact refusals remembered as probe hints, and how near a chord must pass one to be probed
+// there (hintsBlock).
+constexpr std::size_t kHints = 4;
+constexpr double kHintReach_m = 1.0;
 
 struct Elem {
   Vec3 p;
@@ -223,61 +237,157 @@ class Shortener {
     return (static_cast<std::uint64_t>(a.uid) << 32) | b.uid;
   }
 
-  // Early exit for blocked segments: isFree at the midpoint, then the quarter points, the eighths
-  // and the sixteenths (at most 15 points, no closer than 0.25 m). One blocked point proves the
-  // segment blocked, for a few lookups instead of a clearance walk; when all are free the exact
-  // check decides. (On the env2 map, 15 points were faster than 7: many blocked pairs pass the
-  // coarser probe and cost a walk.)
-  bool probedBlocked(const Vec3& a, const Vec3& b) {
+  // Early exit for blocked segments. First the witnesses (no lookup), then isFree where the
+  // segment passes the hints of the last exact refusals (hintsBlock) and, for a chord between
+  // path elements i < j, the turning elements between them (cornersBlock); then at the
+  // midpoint, the quarter points, the eighths and the sixteenths (at most 15 points, no closer
+  // than 0.25 m). One blocked point proves the segment blocked, for a few lookups instead of a
+  // clearance walk; when all are free the exact check decides. (On the env2 map, 15 points
+  // were faster than 7: many blocked pairs pass the coarser probe and cost a walk.) A segment
+  // longer than 4 m that passes them is probed near its ends too, at 1/8, 1/4, 1/2, 1, ... m
+  // from each end up to a sixteenth of its length: a long candidate to a rope corner on a wall
+  // is blocked just before the corner, and the exact walk from the far end took 20-120 us on
+  // stope-depth-200 to get there.
+  bool probedBlocked(const Vec3& a, const Vec3& b, std::size_t i = kNoSpan,
+                     std::size_t j = kNoSpan) {
+    witness_refused_ = false;
     if (!opt_.probe_blocked) return false;
     if (tick()) return true;  // blocked as far as a stopping caller cares
     if (witnessBlocks(a, b)) {
       ++stats_.witness_hits;
       return true;
     }
+    if (hintsBlock(a, b)) return true;
+    if (i != kNoSpan && cornersBlock(a, b, i, j)) return true;
     const double length = (b - a).norm();
     for (int level = 1; level <= 4; ++level) {
       const int n = 1 << level;
       if (level > 1 && length / n < 0.25) break;
       for (int k = 1; k < n; k += 2) {
-        ++stats_.probe_points;
-        const Vec3 q = a + (b - a) * (static_cast<double>(k) / n);
-        if (!checker_.isFree(q)) {
-          rememberWitness(q);
-          return true;
-        }
+        if (probeBlocked(a + (b - a) * (static_cast<double>(k) / n))) return true;
+      }
+    }
+    if (length > 4.0) {
+      const Vec3 u = (b - a) / length;
+      for (double s = 0.125; s < length / 16.0; s *= 2.0) {
+        if (probeBlocked(b - s * u) || probeBlocked(a + s * u)) return true;
       }
     }
     return false;
   }
 
-  // A blocked point and the radius around it that is blocked (ShortenOptions::witnesses).
+  // Where an exact check refused a segment (CollisionChecker::checkSegment): a witness when it
+  // has a blocked radius, and a hint either way.
+  void rememberBlock(const Vec3& q) {
+    rememberWitness(q);
+    if (hints_.size() < kHints) {
+      hints_.push_back(q);
+    } else {
+      hints_[next_hint_] = q;
+    }
+    next_hint_ = (next_hint_ + 1) % kHints;
+  }
+
+  // The chord [a, b] probed first at its points nearest to the hints that it passes within
+  // kHintReach_m of: the candidates of a pass run in fans from one element, and a chord the
+  // exact walk refused is usually refused at about the same place as its neighbours. On
+  // stope-depth-200 the exact refusals were most of the shortening's time (600 walks of some
+  // 100 m each per solve).
+  bool hintsBlock(const Vec3& a, const Vec3& b) {
+    const Vec3 ab = b - a;
+    const double len2 = ab.squaredNorm();
+    if (!(len2 > 0.0)) return false;
+    for (const Vec3& h : hints_) {
+      const double t = (h - a).dot(ab) / len2;
+      if (!(t > 0.0 && t < 1.0)) continue;
+      const Vec3 q = a + t * ab;
+      if ((q - h).squaredNorm() < kHintReach_m * kHintReach_m && probeBlocked(q)) return true;
+    }
+    return false;
+  }
+
+  // One probe point: whether isFree refuses it (then its blocked ball becomes a witness).
+  // Each lookup is a unit of work: a candidate may take a few dozen.
+  bool probeBlocked(const Vec3& q) {
+    if (tick()) return true;  // blocked as far as a stopping caller cares
+    ++stats_.probe_points;
+    if (checker_.isFree(q)) return false;
+    rememberWitness(q);
+    return true;
+  }
+
+  // The chord [a, b] of path elements i < j, probed first where it passes the turning elements
+  // between them (the points of the chord nearest to them, at most kCornerProbes, from i on): a
+  // rope bends round what holds it, so a chord across a bend meets the obstacle there. On the
+  // env2 map, after the first pass, these points prove blocked nearly every chord that the
+  // witnesses do not, in one or two lookups where the midpoint-first probe took about eight.
+  bool cornersBlock(const Vec3& a, const Vec3& b, std::size_t i, std::size_t j) {
+    if (turns_dirty_) {
+      turns_.clear();
+      for (std::size_t k = 1; k + 1 < path_.size(); ++k) {
+        if (turnsAt(k)) turns_.push_back(k);
+      }
+      turns_dirty_ = false;
+    }
+    const Vec3 ab = b - a;
+    const double len2 = ab.squaredNorm();
+    if (!(len2 > 0.0)) return false;
+    auto it = std::upper_bound(turns_.begin(), turns_.end(), i);
+    for (int n = 0; it != turns_.end() && *it < j && n < kCornerProbes; ++it, ++n) {
+      const double t = (path_[*it].p - a).dot(ab) / len2;
+      if (t > 0.0 && t < 1.0 && probeBlocked(a + t * ab)) return true;
+    }
+    return false;
+  }
+
+  // A ball of blocked space (CollisionChecker::blockedBall) by its centre and squared radius
+  // (ShortenOptions::witnesses).
   struct Witness {
     Vec3 p;
-    double radius_m;
+    double radius2_m2;
   };
 
   void rememberWitness(const Vec3& q) {
     if (opt_.witnesses == 0) return;
-    const double r = checker_.blockedRadius_m(q);
+    const auto [centre, r] = checker_.blockedBall(q);
     if (!(r > 0.0)) return;
-    if (witnesses_.size() < opt_.witnesses) {
-      witnesses_.push_back({q, r});
-    } else {
-      witnesses_[next_witness_] = {q, r};
-    }
+    if (witnesses_.size() < opt_.witnesses) witnesses_.emplace_back();
+    witnesses_[next_witness_].p = centre;
+    witnesses_[next_witness_].radius2_m2 = r * r;
+    last_hit_ = next_witness_;  // the newest is the likeliest to block the next candidates
     next_witness_ = (next_witness_ + 1) % opt_.witnesses;
   }
 
-  // Whether [a, b] passes strictly within a witness's radius of it (then it is blocked).
-  bool witnessBlocks(const Vec3& a, const Vec3& b) const {
+  // Whether [a, b] passes strictly within a witness's radius of it (then it is blocked). The
+  // witness that proved the last candidate blocked is tried first: a pass's candidates from one
+  // node run along the path, and one obstacle hides many of them in a row.
+  bool witnessBlocks(const Vec3& a, const Vec3& b) {
+    witness_refused_ = false;
+    if (witnesses_.empty()) return false;
     const Vec3 ab = b - a;
     const double len2 = ab.squaredNorm();
-    for (const Witness& w : witnesses_) {
-      const double t = len2 > 0.0 ? std::clamp((w.p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-      if ((a + t * ab - w.p).squaredNorm() < w.radius_m * w.radius_m) return true;
+    if (!blocks(witnesses_[last_hit_], a, b, ab, len2)) {
+      std::size_t k = 0;
+      for (; k < witnesses_.size(); ++k) {
+        if (k != last_hit_ && blocks(witnesses_[k], a, b, ab, len2)) break;
+      }
+      if (k == witnesses_.size()) return false;
+      last_hit_ = k;
     }
-    return false;
+    witness_refused_ = true;
+    return true;
+  }
+
+  // Whether [a, b] (ab = b - a, len2 = |ab|^2) passes strictly within w's radius of it. The
+  // nearest point of the segment is a, b, or the foot of the perpendicular, whose squared
+  // distance is |d x ab|^2 / |ab|^2 (no cancellation, unlike |d|^2 - s^2 / |ab|^2).
+  static bool blocks(const Witness& w, const Vec3& a, const Vec3& b, const Vec3& ab,
+                     double len2) {
+    const Vec3 d = w.p - a;
+    const double s = d.dot(ab);
+    if (s <= 0.0 || !(len2 > 0.0)) return d.squaredNorm() < w.radius2_m2;
+    if (s >= len2) return (w.p - b).squaredNorm() < w.radius2_m2;
+    return d.cross(ab).squaredNorm() < w.radius2_m2 * len2;
   }
 
   bool segmentFree(const Vec3& a, const Vec3& b) {
@@ -287,7 +397,8 @@ class Shortener {
   }
 
   // The pieces a shortcut will leave in the path, each certified on its own (see
-  // ShortenOptions::certify_pieces).
+  // ShortenOptions::certify_pieces) unless that is left to the certification of the returned
+  // path (ShortenOptions::defer_piece_certification).
   bool piecesCertified(const Vec3& from, const std::vector<Vec3>& via, const Vec3& to) {
     // Cheap guard first: every intermediate node must itself be free.
     for (const auto& p : via) {
@@ -295,7 +406,7 @@ class Shortener {
       ++stats_.probe_points;
       if (!checker_.isFree(p)) return false;
     }
-    if (!opt_.certify_pieces || via.empty()) return true;
+    if (!opt_.certify_pieces || opt_.defer_piece_certification || via.empty()) return true;
     Vec3 prev = from;
     for (std::size_t k = 0; k <= via.size(); ++k) {
       const Vec3& next = k < via.size() ? via[k] : to;
@@ -312,8 +423,10 @@ class Shortener {
   // remembered: node positions never move).
   // The probe runs first: it is about as cheap as the memory lookup and settles most pairs;
   // only pairs that needed the exact check are remembered.
-  bool shortcutFree(const Elem& a, const Elem& b, std::vector<Vec3>& between) {
-    if (probedBlocked(a.p, b.p)) return false;
+  bool shortcutFree(std::size_t i, std::size_t j, std::vector<Vec3>& between) {
+    const Elem& a = path_[i];
+    const Elem& b = path_[j];
+    if (probedBlocked(a.p, b.p, i, j)) return false;
     const std::uint64_t k = key(a, b);
     if (blocked_.count(k) != 0) {
       ++stats_.cached_blocked_hits;
@@ -323,7 +436,9 @@ class Shortener {
     const auto pieces = piecesWithin((b.p - a.p).norm());
     if (!pieces) return false;
     ++stats_.segment_checks;
-    if (checker_.isSegmentFree(a.p, b.p)) {
+    const CollisionChecker::SegmentVerdict verdict = checker_.checkSegment(a.p, b.p);
+    if (verdict.located) rememberBlock(verdict.blocked_at);
+    if (verdict.free) {
       between.clear();
       const auto count = static_cast<double>(*pieces);
       for (std::uint64_t n = 1; n < *pieces; ++n) {
@@ -337,13 +452,14 @@ class Shortener {
     return false;
   }
 
-  // Every piece of from -> via... -> to.
+  // Every piece of from -> via... -> to (and each certified, as piecesCertified).
   bool chainFree(const Vec3& from, const std::vector<Vec3>& via, const Vec3& to) {
     Vec3 prev = from;
     for (std::size_t k = 0; k <= via.size(); ++k) {
       const Vec3& next = k < via.size() ? via[k] : to;
       if (!segmentFree(prev, next)) return false;
-      if (opt_.certify_pieces && !std::isnan(checker_.clearance_m(prev)) &&
+      if (opt_.certify_pieces && !opt_.defer_piece_certification &&
+          !std::isnan(checker_.clearance_m(prev)) &&
           certifySegmentByClearance(checker_, prev, next, budget_.poll) ==
               Certification::kBlocked) {
         return false;
@@ -362,12 +478,29 @@ class Shortener {
       bool cut = false;
       for (std::size_t j = path_.size() - 1; j >= i + 2; --j) {
         if (tick()) return improved;
-        const double dist = (path_[j].p - path_[i].p).norm();
         // The gain is non-decreasing in j (triangle inequality): once the subpath from i is
-        // straight up to j, it is straight for every nearer j too.
+        // straight up to j, it is straight for every nearer j too. Compared squared: the
+        // chord's length is never taken (gain <= g  <=>  dist >= sub - g).
         const double sub = len_[j] - len_[i];
-        if (sub - dist <= std::max(opt_.min_gain_m, kStraightRatio * sub)) break;
-        if (!shortcutFree(path_[i], path_[j], between_)) continue;
+        const double dist2 = (path_[j].p - path_[i].p).squaredNorm();
+        const double keep = sub - std::max(opt_.min_gain_m, kStraightRatio * sub);
+        if (!(keep > 0.0) || dist2 >= keep * keep) break;
+        // Too little for its span (min_gain_ratio): go on to nearer j, whose gain may pass.
+        const double keep_ratio = sub * (1.0 - opt_.min_gain_ratio);
+        if (dist2 >= keep_ratio * keep_ratio) continue;
+        if (!shortcutFree(i, j, between_)) {
+          // The witnesses that refused j usually hide a run of nearer j as well: those are
+          // passed over on the witness test alone (each is refused, whatever its gain; a break
+          // due within the run is taken at its end, the gain being monotone in j).
+          if (witness_refused_) {
+            while (j > i + 2 && witnessBlocks(path_[i].p, path_[j - 1].p)) {
+              --j;
+              ++stats_.witness_hits;
+              if (tick()) return improved;
+            }
+          }
+          continue;
+        }
         const std::vector<Vec3> between = between_;
         splice(i, j, between);
         improved = true;
@@ -939,7 +1072,10 @@ class Shortener {
             std::vector<Vec3> trial{path_[a].p};
             for (std::size_t m = p; m <= q; ++m) trial.push_back(path_[m].p + s * e);
             trial.push_back(path_[b].p);
-            if (!trialFree(trial)) continue;
+            // The trial is not checked: only its re-shortening is, piece by piece (chainFree),
+            // before it is kept. A blocked leg that the re-shortening keeps is refused there;
+            // one it cuts away costs nothing. (Checking each trial first was about 4% of the
+            // env2 map's whole shortening, and left the median costs of env1-3 as they are.)
             ShortenStats sub_stats;
             Shortener sub(checker_, nullptr, sub_options, sub_stats, budget_, len_.back());
             sub.initFromPath(trial);
@@ -979,14 +1115,6 @@ class Shortener {
 
   // Nodes this shortener has taken from the budget.
   [[nodiscard]] std::uint64_t nodesTaken() const { return taken_; }
-
-  // Whether every segment of a trial polyline is free.
-  bool trialFree(const std::vector<Vec3>& pts) {
-    for (std::size_t m = 0; m + 1 < pts.size(); ++m) {
-      if (!segmentFree(pts[m], pts[m + 1])) return false;
-    }
-    return true;
-  }
 
   // The interior points of `pts` with every segment split into pieces of at most delta;
   // nullopt (the shortening stops) when they would not fit the node budget.
@@ -1039,6 +1167,7 @@ class Shortener {
         forest_->connect_b = forest_->b.add(ei.p, last);
       }
     }
+    turns_dirty_ = true;
     path_.erase(path_.begin() + static_cast<long>(i) + 1, path_.begin() + static_cast<long>(j));
     path_.insert(path_.begin() + static_cast<long>(i) + 1, fresh.begin(), fresh.end());
     recomputeLengths(i + 1);
@@ -1058,6 +1187,12 @@ class Shortener {
   std::unordered_set<std::uint64_t> blocked_;
   std::vector<Witness> witnesses_;
   std::size_t next_witness_ = 0;
+  std::size_t last_hit_ = 0;  // the witness tried first (witnessBlocks)
+  bool witness_refused_ = false;  // the last witnessBlocks was true
+  std::vector<std::size_t> turns_;  // the turning elements, ascending (cornersBlock)
+  std::vector<Vec3> hints_;         // the last exact refusals (rememberBlock), a ring
+  std::size_t next_hint_ = 0;
+  bool turns_dirty_ = true;         // path_ changed since turns_ was built
   std::vector<Vec3> between_;
   std::uint32_t uid_ = 0;
   double reference_length_m_;

@@ -76,6 +76,16 @@ struct ShortenOptions {
   /// env2 map, 1e-9 m gave a 0.09% shorter median path (27.360 against 27.384 m) for 2.7 times
   /// the time (micro-cuts multiply the corners that later passes re-check).
   double min_gain_m = 5e-3;
+  /// A rope-pass shortcut must also shorten its subpath by more than this share of the
+  /// subpath's length, in [0, 1) (it matters where the subpath is longer than min_gain_m /
+  /// min_gain_ratio). On a long rope lying along a wall, the chords between its far-apart nodes
+  /// gain millimetres and are refused by the exact check after a walk along the wall. Off by
+  /// default: since the shortening probes where the last exact checks refused (see
+  /// probe_blocked), such chords are cheap, and on stope-depth-200 (delta 0.3, 50 seeds) 3e-4
+  /// lowered the median total time from 1.81 to 1.61 ms at the same median cost, while at
+  /// delta 1 it lengthened 76 of 100 stope-depth-120 paths (by 3 mm on average). 0 in
+  /// paperExact().
+  double min_gain_ratio = 0.0;
   /// Passes (and refinement rounds) stop once one gains at most this fraction of the cost of the
   /// path given to the shortener, in [0, 1).
   double convergence_ratio = 1e-3;
@@ -88,13 +98,16 @@ struct ShortenOptions {
   /// Off by default: on the env2 map it cost time and did not lower the median cost.
   bool slide_corners = false;
   std::uint32_t max_refine_rounds = 64;  ///< cap on corner-refinement rounds
-  /// Before the exact isSegmentFree, probe up to 15 points of the segment (midpoint first) with
-  /// isFree: one blocked point proves the segment blocked, at the cost of a few lookups instead
-  /// of a clearance walk. Exact either way; only speed changes.
+  /// Before the exact isSegmentFree, probe points of the segment with isFree (where it passes
+  /// the last exact refusals and the turning elements it cuts across, then up to 15 points
+  /// midpoint first, then near the ends of a long one): a point that isFree refuses makes the
+  /// segment blocked (as a node there would be), for a few lookups instead of a clearance walk.
+  /// On a checker whose isFree and isSegmentFree agree, only speed changes.
   bool probe_blocked = true;
-  /// With probe_blocked: a blocked probe point whose checker gives it a blocked radius
-  /// (CollisionChecker::blockedRadius_m) is remembered, the last `witnesses` of them, and a
-  /// candidate segment that passes within a witness's radius is blocked without a lookup.
+  /// With probe_blocked: the blocked ball of a blocked probe point (CollisionChecker::blockedBall,
+  /// when its radius is positive) is remembered, the last `witnesses` of them, and a candidate
+  /// segment that passes within a witness's radius is blocked without a lookup (as is, in a
+  /// pass, the run of nearer candidates from the same element that the same witness hides).
   /// Such a segment is truly blocked, so the exact checks would refuse it too: only speed
   /// changes. 0 turns it off.
   std::uint32_t witnesses = 8;
@@ -103,8 +116,20 @@ struct ShortenOptions {
   /// clearance). A checker's clearance is a lower bound that need not be continuous, so a piece
   /// of a segment proven free as a whole is not always provable by itself; this keeps the
   /// returned path certifiable segment by segment. Costs a short walk per piece of each
-  /// accepted shortcut.
+  /// accepted shortcut, unless defer_piece_certification leaves the walks to the certification
+  /// of the returned path.
   bool certify_pieces = true;
+  /// With certify_pieces: the rope passes' shortcuts, the corner cuts and the wrap shifts leave
+  /// their pieces to the certification of the returned path (RrtRope's `certify`:
+  /// certifyFoundPath walks every piece of the path once and repairs what it cannot prove by
+  /// dropping waypoints) instead of walking each piece when it is made. Most pieces a pass
+  /// makes are cut away again by its next shortcuts: on the env2 map the walks were a fifth of
+  /// the passes' time, and on env1, env2, env3 and stope-depth-60 (200 seeds each, delta 0.6)
+  /// not one walk of a shortcut's pieces failed. Taut moves still certify theirs. Off in
+  /// paperExact(), whose result certifies piece by piece by itself; a caller of shortenPath who
+  /// needs certified pieces certifies the result (certifyPathRepairing, as RrtRope and the
+  /// ompl-rrtconnect-rope peer do) or turns it off.
+  bool defer_piece_certification = true;
   /// After the first pass (with converge), each wrap (a run of corners whose gaps are below
   /// wrap_gap_m) is moved rigidly by +shift_wraps_m and -shift_wraps_m (then half of it, ... up
   /// to max_shift_trials trials) along the normal of the plane of its two legs, re-shortened by
