@@ -99,6 +99,26 @@ inline std::vector<std::pair<Vec3, Vec3>> segments(const CollisionChecker& c,
   return out;
 }
 
+// Four random points of the ball (centre, radius) and a random short segment through each: ""
+// when none of them is free, else what was free.
+inline std::string freeInBall(const CollisionChecker& c, const ConformanceOptions& o,
+                              std::mt19937& rng, const Vec3& centre, double radius) {
+  const Bounds b = c.bounds();
+  for (int j = 0; j < 4; ++j) {
+    const double r = std::uniform_real_distribution<double>(0.0, 0.999)(rng) * radius;
+    const Vec3 q = centre + r * unitVector(rng);
+    const Vec3 u = unitVector(rng);
+    const double half = std::uniform_real_distribution<double>(0.0, o.short_segment_m)(rng);
+    const Vec3 from = q - half * u, to = q + half * u;
+    const bool segment = b.contains(from) && b.contains(to) && c.isSegmentFree(from, to);
+    if (c.isFree(q) || segment) {
+      return str(q) + " at " + std::to_string(r) + " m is free" +
+             (segment ? " on the free segment " + str(from) + " - " + str(to) : std::string());
+    }
+  }
+  return {};
+}
+
 }  // namespace conformance
 
 /// Property 1.
@@ -233,22 +253,12 @@ inline Verdict blockedBallsAreBlocked(const CollisionChecker& c, const Conforman
     const double radius = c.blockedRadius_m(p);
     if (!(radius > 0.0)) continue;
     ++v.cases;
-    for (int j = 0; j < 4; ++j) {
-      const double r = std::uniform_real_distribution<double>(0.0, 0.999)(rng) * radius;
-      const Vec3 q = p + r * conformance::unitVector(rng);
-      const Vec3 u = conformance::unitVector(rng);
-      const double half = std::uniform_real_distribution<double>(0.0, o.short_segment_m)(rng);
-      const Vec3 from = q - half * u, to = q + half * u;
-      const bool segment = b.contains(from) && b.contains(to) && c.isSegmentFree(from, to);
-      if (c.isFree(q) || segment) {
-        v.ok = false;
-        v.failure = "blockedRadius_m" + conformance::str(p) + " = " + std::to_string(radius) +
-                    ", but " + conformance::str(q) + " at " + std::to_string(r) + " m is free" +
-                    (segment ? " on the free segment " + conformance::str(from) + " - " +
-                                   conformance::str(to)
-                             : std::string());
-        return v;
-      }
+    const std::string free = conformance::freeInBall(c, o, rng, p, radius);
+    if (!free.empty()) {
+      v.ok = false;
+      v.failure = "blockedRadius_m" + conformance::str(p) + " = " + std::to_string(radius) +
+                  ", but " + free;
+      return v;
     }
   }
   return v;
@@ -273,20 +283,12 @@ inline Verdict blockedBallsHoldTheirPoint(const CollisionChecker& c, const Confo
                   std::to_string(own) + ")";
       return v;
     }
-    for (int j = 0; j < 4; ++j) {
-      const double r = std::uniform_real_distribution<double>(0.0, 0.999)(rng) * ball.radius_m;
-      const Vec3 q = ball.centre + r * conformance::unitVector(rng);
-      const Vec3 u = conformance::unitVector(rng);
-      const double half = std::uniform_real_distribution<double>(0.0, o.short_segment_m)(rng);
-      const Vec3 from = q - half * u, to = q + half * u;
-      const bool segment = b.contains(from) && b.contains(to) && c.isSegmentFree(from, to);
-      if (c.isFree(q) || segment) {
-        v.ok = false;
-        v.failure = "blockedBall" + conformance::str(p) + " = " + conformance::str(ball.centre) +
-                    ", " + std::to_string(ball.radius_m) + ", but " + conformance::str(q) +
-                    " in it is free" + (segment ? " on a free segment" : "");
-        return v;
-      }
+    const std::string free = conformance::freeInBall(c, o, rng, ball.centre, ball.radius_m);
+    if (!free.empty()) {
+      v.ok = false;
+      v.failure = "blockedBall" + conformance::str(p) + " = " + conformance::str(ball.centre) +
+                  ", " + std::to_string(ball.radius_m) + ", but " + free;
+      return v;
     }
   }
   return v;
