@@ -316,7 +316,8 @@ inline Verdict segmentRefusalsAreLocatedOnTheSegment(const CollisionChecker& c,
     if (off > 1e-9 * (1.0 + std::sqrt(len2)) || c.isFree(s.blocked_at)) {
       v.ok = false;
       v.failure = "checkSegment" + conformance::str(a) + conformance::str(e) + " located " +
-                  conformance::str(s.blocked_at) + (off > 1e-9 ? " off the segment" : ", which is free");
+                  conformance::str(s.blocked_at) +
+                  (off > 1e-9 ? " off the segment" : ", which is free");
       return v;
     }
   }

@@ -17,7 +17,7 @@
 #include <tuple>
 
 // The cell lookups of the point queries, inlined into them: g++ 12 at -O3 kept them as calls
-// from lowerBound and isFree, about a sixth of a rope shortening's time on the env2 map.
+// from lowerBound and isFree, about a sixth of the samples of env2's planning benchmark.
 #define ROPE_HOT_INLINE [[gnu::always_inline]] inline
 
 namespace rope::sim {
@@ -733,7 +733,8 @@ float PlanningMap::cellDistance_m(const octomap::OcTreeKey& key) const {
   return distances_[s][localIndex(k.x() % kB, k.y() % kB, k.z() % kB)];
 }
 
-ROPE_HOT_INLINE Eigen::Vector3i PlanningMap::cellKey(const planner::Vec3& g, Eigen::Vector3i* cell) const {
+ROPE_HOT_INLINE Eigen::Vector3i PlanningMap::cellKey(const planner::Vec3& g,
+                                                     Eigen::Vector3i* cell) const {
   Eigen::Vector3i c;
   for (int a = 0; a < 3; ++a) {
     c[a] = std::clamp(static_cast<int>(g[a]), pad_, dims_[a] - 1 - pad_);  // g >= 0: floor
@@ -858,7 +859,8 @@ planner::CollisionChecker::BlockedBall PlanningMap::blockedBall(const planner::V
   const double e = distanceAtKey(cellKey((p - grid_min_m_) * inv_resolution_, &c));
   if (e >= static_cast<float>(cap_m_)) return {p, 0.0};
   // blockedRadius_m at the centre, where the offset is 0 (the same bound: D(c) <= e (1 + 1e-5)).
-  const planner::Vec3 centre = grid_min_m_ + (c.cast<double>() + Eigen::Vector3d::Constant(0.5)) * resolution_m_;
+  const planner::Vec3 centre =
+      grid_min_m_ + (c.cast<double>() + Eigen::Vector3d::Constant(0.5)) * resolution_m_;
   const double radius = inflation_m_ - (e * (1.0 + 1e-5) + 1e-9);
   if (!(radius > 0.0)) return {p, 0.0};
   return {centre, radius};
@@ -896,7 +898,8 @@ planner::CollisionChecker::SegmentVerdict PlanningMap::checkSegment(const planne
 
 // The walk of isSegmentFree; when it refuses the segment for a point of it, *stop_t (if given)
 // is that point's distance from a (NaN when an end is out of bounds or not finite).
-bool PlanningMap::walkSegment(const planner::Vec3& a, const planner::Vec3& b, double* stop_t) const {
+bool PlanningMap::walkSegment(const planner::Vec3& a, const planner::Vec3& b,
+                              double* stop_t) const {
   if (stop_t != nullptr) *stop_t = std::numeric_limits<double>::quiet_NaN();
   if (!a.allFinite() || !b.allFinite() || !bounds_.contains(a) || !bounds_.contains(b)) return false;
   const double length = (b - a).norm();
