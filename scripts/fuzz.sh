@@ -7,7 +7,8 @@
 # found a crash, a leak, undefined behaviour, an input slower than 25 s, a single allocation above 1 GB or 2 GB in all.
 #
 # Usage: scripts/fuzz.sh [--no-build] [seconds per fuzzer, default 60] [fuzzer ...]
-#   fuzzers: fuzz_scenario fuzz_mesh_ply fuzz_mesh_stl fuzz_mesh_obj fuzz_octomap fuzz_cli fuzz_runs_csv (all)
+#   fuzzers: fuzz_scenario fuzz_mesh_ply fuzz_mesh_stl fuzz_mesh_obj fuzz_octomap fuzz_cli fuzz_runs_csv
+#            fuzz_delta_model (all)
 #   ROPE_FUZZ_RUNS=N   also stop a fuzzer after N executions (default: time only)
 #   ROPE_FUZZ_KEEP_GOING=1  do not stop at the first finding: libFuzzer's fork mode, counting
 #                      crashes, timeouts and OOMs until the time is up (for the long runs)
@@ -23,13 +24,15 @@ if [ "${1:-}" = "--no-build" ]; then
 fi
 seconds=${1:-60}
 shift || true
-all=(fuzz_scenario fuzz_mesh_ply fuzz_mesh_stl fuzz_mesh_obj fuzz_octomap fuzz_cli fuzz_runs_csv)
+all=(fuzz_scenario fuzz_mesh_ply fuzz_mesh_stl fuzz_mesh_obj fuzz_octomap fuzz_cli fuzz_runs_csv
+     fuzz_delta_model)
 if [ $# -gt 0 ]; then fuzzers=("$@"); else fuzzers=("${all[@]}"); fi
 runs=${ROPE_FUZZ_RUNS:--1}
 build=${ROPE_FUZZ_BUILD_DIR:-build-fuzz}
 
 declare -A dict=([fuzz_scenario]=scenario [fuzz_mesh_ply]=ply [fuzz_mesh_stl]=stl
-                 [fuzz_mesh_obj]=obj [fuzz_octomap]=octomap [fuzz_cli]=cli [fuzz_runs_csv]=runs_csv)
+                 [fuzz_mesh_obj]=obj [fuzz_octomap]=octomap [fuzz_cli]=cli [fuzz_runs_csv]=runs_csv
+                 [fuzz_delta_model]=delta_model)
 for f in "${fuzzers[@]}"; do
   if [ -z "${dict[$f]:-}" ]; then
     echo "fuzz: unknown fuzzer '$f' (expected one of: ${all[*]})" >&2

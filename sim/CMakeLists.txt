@@ -27,6 +27,7 @@ list(APPEND ROPE_SIM_SOURCES
   src/clearance_grid.cc
   src/grid_path.cc
   src/scenario.cc
+  src/delta_model.cc
   src/scenario_check.cc
   src/scenario_proposal.cc
 )

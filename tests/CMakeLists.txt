@@ -82,7 +82,7 @@ if(ROPE_BUILD_SIM AND ROPE_BUILD_BENCHMARKS)
   if(ROPE_BUILD_CHARTS)
     # rope_paper: the quick experiment's charts, verdicts, CSV and OMPL log; shards and merge.
     rope_add_test(paper_outputs_test SOURCES paper_outputs_test.cc
-      DEPS rope_dep::octomap PNG::PNG nlohmann_json::nlohmann_json TIMEOUT 600)
+      DEPS rope::sim rope_dep::octomap PNG::PNG nlohmann_json::nlohmann_json TIMEOUT 600)
     target_compile_definitions(paper_outputs_test PRIVATE
       ROPE_OMPL_BENCHMARK_STATISTICS="${ROPE_OMPL_BENCHMARK_STATISTICS}"
       ROPE_PYTHON3="${ROPE_PYTHON3}")

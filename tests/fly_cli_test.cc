@@ -219,6 +219,8 @@ TEST_F(FlyCli, DeltaAuto) {
     ASSERT_TRUE(m["plans"].is_array());
     ASSERT_GE(m["plans"].size(), 1u);
     const auto& search = m["plans"][0]["delta_search"];
+    EXPECT_EQ(search["by"], "search");  // no delta_model.json beside the scenario
+    EXPECT_TRUE(m["delta_model"].is_null());
     ASSERT_EQ(search["candidates"].size(), 5u);
     double best = 1e300;
     for (const auto& c : search["candidates"]) {
@@ -233,6 +235,34 @@ TEST_F(FlyCli, DeltaAuto) {
                 best / m["g_t_speed_mps"].get<double>() + m["plan_solve_s"].get<double>(), 1e-9);
     EXPECT_GE(m["plan_solve_s"].get<double>(), search["total_s"].get<double>());
   }
+  // A delta model beside the scenario: one query per plan at the model's delta (one point: the
+  // same delta at every distance and speed); --delta-model search brings the search back, and a
+  // model file that is not one names the file.
+  std::ofstream(dir_ / "delta_model.json")
+      << R"({"format": "rope-delta-model", "version": 1, "points": [)"
+      << R"({"distance_m": 10, "speed_mps": 2, "delta_m": 0.45}]})";
+  {
+    const fs::path out = dir_ / "model";
+    const FlyResult r = fly("--world " + auto_world + " --no-render --out " + out.string());
+    ASSERT_EQ(r.exit_code, rope::sim::kExitOk) << r.err;
+    const auto m = metrics(out);
+    EXPECT_EQ(m["delta_model"], (dir_ / "delta_model.json").lexically_normal().string());
+    const auto& search = m["plans"][0]["delta_search"];
+    EXPECT_EQ(search["by"], "model");
+    ASSERT_EQ(search["candidates"].size(), 1u);
+    EXPECT_EQ(m["delta_m"].get<double>(), 0.45);
+    const FlyResult s =
+        fly("--world " + auto_world + " --delta-model search --no-render --out " + out.string());
+    ASSERT_EQ(s.exit_code, rope::sim::kExitOk) << s.err;
+    EXPECT_EQ(metrics(out)["plans"][0]["delta_search"]["candidates"].size(), 5u);
+    std::ofstream(dir_ / "bad_model.json") << R"({"format": "rope-delta-model", "version": 1})";
+    const FlyResult bad = fly("--world " + auto_world + " --delta-model " +
+                              (dir_ / "bad_model.json").string() + " --out " + out.string());
+    EXPECT_EQ(bad.exit_code, rope::sim::kExitBadInput) << bad.err;
+    EXPECT_NE(lastLine(bad.err).find("bad_model.json"), std::string::npos) << bad.err;
+    EXPECT_NE(lastLine(bad.err).find("points"), std::string::npos) << bad.err;
+  }
+  fs::remove(dir_ / "delta_model.json");
   // A number overrides the scenario's auto; the fixed flight reports no search.
   {
     const fs::path out = dir_ / "fixed";

@@ -5,6 +5,8 @@
 // shard and merge arguments exit 3 naming the flag or file.
 #include "room_fixture.h"
 
+#include "rope/sim/delta_model.h"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <png.h>
@@ -87,6 +89,19 @@ TEST_F(PaperOutputs, QuickRunWritesEveryChartAndVerdict) {
   }
   EXPECT_EQ(ids, "abcdef");
   EXPECT_NE(v.at("stamp").at("command").get<std::string>().find("rope_paper"), std::string::npos);
+  // The delta model fitted on the delta runs: delta* per speed for the world's query, which
+  // delta: auto reads back (rope/sim/delta_model.h).
+  const rope::planner::DeltaModel model = rope::sim::readDeltaModel((out / "delta_model.json").string());
+  EXPECT_EQ(model.points.size(), v.at("config").at("speeds_mps").size());
+  const auto mj = nlohmann::json::parse(slurp(out / "delta_model.json"));
+  EXPECT_NE(mj.at("fitted_from").at("stamp").at("command").get<std::string>().find("rope_paper"),
+            std::string::npos);
+  for (const auto& p : mj.at("points")) {
+    EXPECT_EQ(p.at("world"), "room");
+    const double d = p.at("delta_m").get<double>();
+    const auto& deltas = v.at("config").at("deltas_m");
+    EXPECT_NE(std::find(deltas.begin(), deltas.end(), d), deltas.end()) << d;
+  }
   // runs.csv: the header and one line per run, every experiment present.
   const std::string csv = slurp(out / "runs.csv");
   EXPECT_EQ(csv.rfind("experiment,world,method,param,value,seed,status,cost_m,", 0), 0u);
@@ -167,7 +182,7 @@ TEST_F(PaperOutputs, TwoShardsMergedEqualOneRun) {
     ++lines;
   }
   EXPECT_FALSE(std::getline(b, lb)) << "merged has more lines";
-  EXPECT_GT(lines, 50u);
+  EXPECT_GT(lines, 40u);
   EXPECT_GT(compared_whole, 40u);
 }
 

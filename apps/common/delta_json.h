@@ -9,8 +9,9 @@
 
 namespace rope::sim {
 
-/// {chosen_delta_m, speed_mps, total_s, g_s, candidates: [{delta_m, ran, status, cost_m, time_s,
-/// g_s}]}; an infinite cost or g (no path) is null.
+/// {chosen_delta_m, by ("model": the delta model's delta, one candidate; "search"), speed_mps,
+/// total_s, g_s, candidates: [{delta_m, ran, status, cost_m, time_s, g_s}]}; an infinite cost
+/// or g (no path) is null.
 inline nlohmann::json deltaSelectionJson(const planner::DeltaSelection& sel) {
   const auto finite = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
   nlohmann::json candidates = nlohmann::json::array();
@@ -23,6 +24,7 @@ inline nlohmann::json deltaSelectionJson(const planner::DeltaSelection& sel) {
                           {"g_s", finite(c.g_s)}});
   }
   return {{"chosen_delta_m", sel.chosen >= 0 ? nlohmann::json(sel.chosen_delta_m) : nlohmann::json()},
+          {"by", sel.by_model ? "model" : "search"},
           {"speed_mps", sel.speed_mps},
           {"total_s", sel.total_s},
           {"g_s", finite(sel.g_s)},

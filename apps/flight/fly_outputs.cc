@@ -146,6 +146,10 @@ nlohmann::json flightMetrics(const FlyRun& run) {
   const double first_delta_m = plannedDelta_m(run, plan);
   j["delta_m"] = first_delta_m > 0.0 ? nlohmann::json(first_delta_m) : nlohmann::json(nullptr);
   j["delta_auto"] = delta_auto;
+  // With delta auto: the delta model file it used (null: the search at plan time).
+  j["delta_model"] = delta_auto && !run.scenario.planner.delta_model_file.empty()
+                         ? nlohmann::json(run.scenario.planner.delta_model_file)
+                         : nlohmann::json(nullptr);
   // g_t = c / v + t (Petit & Lussier Desbiens, SMC 2021, eq. 7) of the first plan: c its cost,
   // v the speed the return is flown at (uav.max_speed_mps), t the wall-clock time of its
   // solve() (with delta auto, every candidate's run; the planning map's update is not in it).

@@ -9,6 +9,7 @@
 #include "rope/sim/atomic_file.h"
 #include "mesh_flags.h"
 #include "rope/sim/cli.h"
+#include "rope/sim/delta_model.h"
 #include "rope/sim/errors.h"
 #include "rope/sim/flight.h"
 #include "rope/sim/limits.h"
@@ -36,6 +37,7 @@ struct Flags {
   std::optional<std::uint64_t> seed;
   std::string planner_name;  // empty: the scenario's planner.name
   std::string delta_text;  // a number or auto
+  std::string delta_model;  // a file or search; empty: the scenario's
   std::optional<double> time_limit_s;
   std::string home_text;
   int threads = 0;
@@ -58,9 +60,14 @@ void addFlags(CLI::App& app, Flags& f) {
                  "one of: " + plannerList());
   app.add_option("--delta", f.delta_text,
                  ranged("RRT-Rope node spacing (default: scenario's)", limits::kDelta_m) +
-                     ", or auto: RRT-Rope at a few candidate deltas at every query, the "
-                     "shortest path kept (planner/README.md)")
+                     ", or auto: RRT-Rope at the delta model's delta for each query's distance "
+                     "and the return speed, or without a model at a few candidate deltas, the "
+                     "shortest path kept (README.md, delta: auto)")
       ->check(numberOrAuto());
+  app.add_option("--delta-model", f.delta_model,
+                 "with auto: the delta model file (rope_paper's delta_model.json), or search "
+                 "(default: the scenario's planner.delta_model, else delta_model.json beside the "
+                 "scenario, else search)");
   app.add_option("--time-limit", f.time_limit_s,
                  ranged("planning deadline per query (default: scenario's)", limits::kTimeLimit_s));
   app.add_option("--home", f.home_text,
@@ -87,6 +94,9 @@ std::optional<Eigen::Vector3d> applyFlags(const Flags& f, const std::optional<do
     scenario.planner.delta_m = delta_m.value_or(PlannerOptions::kAutoFallbackDelta_m);
   }
   if (f.time_limit_s) scenario.planner.time_limit_s = *f.time_limit_s;
+  if (!f.delta_model.empty()) {
+    scenario.planner.delta_model_file = f.delta_model == "search" ? "" : f.delta_model;
+  }
   std::optional<Eigen::Vector3d> return_goal;
   if (!f.home_text.empty()) {
     return_goal = parseVec3(f.home_text, "--home");
@@ -101,6 +111,9 @@ std::unique_ptr<rope::planner::Planner> plannerOf(const Flags& f, const Scenario
   rope::planner::PlannerConfig config{scenario.planner.delta_m, scenario.planner.seed};
   config.delta_auto = scenario.planner.delta_auto;
   config.speed_mps = scenario.uav.max_speed_mps;  // the return leg's speed
+  if (config.delta_auto && !scenario.planner.delta_model_file.empty()) {
+    config.delta_model = readDeltaModel(scenario.planner.delta_model_file);
+  }
   const bool delta_flag = !f.delta_text.empty();
   const bool name_flag = !f.planner_name.empty();
   return makeFlagPlanner(scenario.planner.name, config, delta_flag ? "" : scenario.file,

@@ -91,37 +91,23 @@ void ropeShortenInto(const BenchWorld& w, const rope::planner::ShortenOptions& o
   r.stats.waypoints = r.path.size();
 }
 
-// Fig. 6, RRT-Rope on Informed RRT*'s path taken at `budget_s` (0: when first found).
-std::vector<RunRecord> ropeOnInformed(const PaperConfig& c, const BenchWorld& w,
-                                      std::uint64_t seed, double budget_s) {
-  rope::planner::RrtStarOptions o;
-  o.epsilon_m = c.delta_m;  // branches of delta: the paper's "with intermediate nodes"
-  o.informed = true;
-  o.seed = seed;
-  o.stop_at_first_path = budget_s <= 0.0;
-  rope::planner::RrtStar finder(o, "informed-rrt-star");
-  PlanResult r = finder.solve(
-      w.checker(), w.start, w.goal,
-      TerminationCondition::afterSeconds(budget_s > 0.0 ? budget_s : c.time_limit_s));
-  if (r.status == PlannerStatus::kExact) {
-    rope::planner::ShortenOptions so;
-    so.delta_m = c.delta_m;
-    ropeShortenInto(w, so, c.time_limit_s, r);
+// Fig. 6: the positive budgets up to `run_budget_s`, ascending.
+std::vector<double> budgetsUpTo(const PaperConfig& c, double run_budget_s) {
+  std::vector<double> b;
+  for (const double x : c.fig6_budgets_s) {
+    if (x > 0.0 && x <= run_budget_s) b.push_back(x);
   }
-  return {record("fig6", w, "rrt-rope on informed-rrt-star", "budget_s", budget_s, seed, r)};
+  std::sort(b.begin(), b.end());
+  return b;
 }
 
-// Fig. 6, an anytime planner run for the largest budget; its best cost at each budget.
-std::vector<RunRecord> anytimeAtBudgets(const PaperConfig& c, const BenchWorld& w,
-                                        const std::string& planner, std::uint64_t seed) {
-  double max_budget = 0.0;
-  for (const double b : c.fig6_budgets_s) max_budget = std::max(max_budget, b);
-  auto p = rope::planner::makePlanner(planner, {c.delta_m, seed});
-  const PlanResult r =
-      p->solve(w.checker(), w.start, w.goal, TerminationCondition::afterSeconds(max_budget));
+// Fig. 6, an anytime planner's best cost at each budget up to its run's, from the cost it had
+// certified by then (r.stats.cost_over_time).
+std::vector<RunRecord> atBudgets(const BenchWorld& w, const std::string& planner,
+                                 std::uint64_t seed, const std::vector<double>& budgets,
+                                 const PlanResult& r) {
   std::vector<RunRecord> out;
-  for (const double b : c.fig6_budgets_s) {
-    if (b <= 0.0) continue;
+  for (const double b : budgets) {
     PlanResult at;
     at.status = PlannerStatus::kTimeout;
     at.stats = r.stats;
@@ -135,6 +121,68 @@ std::vector<RunRecord> anytimeAtBudgets(const PaperConfig& c, const BenchWorld& 
     rec.total_s = b;
     out.push_back(std::move(rec));
   }
+  return out;
+}
+
+// Fig. 6, an anytime planner run for `run_budget_s`; its best cost at each budget up to that.
+std::vector<RunRecord> anytimeAtBudgets(const PaperConfig& c, const BenchWorld& w,
+                                        const std::string& planner, std::uint64_t seed,
+                                        double run_budget_s) {
+  auto p = rope::planner::makePlanner(planner, {c.delta_m, seed});
+  const PlanResult r =
+      p->solve(w.checker(), w.start, w.goal, TerminationCondition::afterSeconds(run_budget_s));
+  return atBudgets(w, planner, seed, budgetsUpTo(c, run_budget_s), r);
+}
+
+// Fig. 6, one Informed RRT* run (epsilon delta: the paper's "with intermediate nodes") for
+// `run_budget_s`, which gives two methods: Informed RRT*'s best cost at each budget up to that,
+// and RRT-Rope applied to the path Informed RRT* held when it first found one (budget 0, charged
+// the time of that moment) and at each budget b (charged b), each path shortened after the run
+// ends. The rope's records carry the finder's time and the rope's counters only (the tree's size
+// at the moment a path was taken is not kept).
+std::vector<RunRecord> informedAndRope(const PaperConfig& c, const BenchWorld& w,
+                                       std::uint64_t seed, double run_budget_s) {
+  const std::vector<double> budgets = budgetsUpTo(c, run_budget_s);
+  struct Held {
+    double t_s = 0.0;
+    std::vector<Vec3> path;
+  };
+  Held first, current;
+  std::vector<Held> at_budget;  // at_budget[k]: the path held at budgets[k]
+  rope::planner::RrtStarOptions o;
+  o.epsilon_m = c.delta_m;
+  o.informed = true;
+  o.seed = seed;
+  o.stop_at_first_path = budgets.empty();  // no budget: the first path is all it is run for
+  o.on_improved = [&](double t_s, const std::vector<Vec3>& path) {
+    if (first.path.empty()) first = {t_s, path};
+    while (at_budget.size() < budgets.size() && budgets[at_budget.size()] < t_s) {
+      at_budget.push_back(current);
+    }
+    current = {t_s, path};
+  };
+  rope::planner::RrtStar finder(o, "informed-rrt-star");
+  const PlanResult r = finder.solve(w.checker(), w.start, w.goal,
+                                    TerminationCondition::afterSeconds(run_budget_s));
+  while (at_budget.size() < budgets.size()) at_budget.push_back(current);
+
+  std::vector<RunRecord> out = atBudgets(w, "informed-rrt-star", seed, budgets, r);
+  const auto rope = [&](double budget_s, const Held& h, double charged_s) {
+    PlanResult q;
+    q.status = h.path.empty() ? PlannerStatus::kTimeout : PlannerStatus::kExact;
+    q.stats.find_s = charged_s;
+    if (!h.path.empty()) {
+      q.path = h.path;
+      q.stats.cost_m = rope::planner::pathCost_m(q.path);
+      q.stats.waypoints = q.path.size();
+      rope::planner::ShortenOptions so;
+      so.delta_m = c.delta_m;
+      ropeShortenInto(w, so, c.time_limit_s, q);
+    }
+    out.push_back(record("fig6", w, "rrt-rope on informed-rrt-star", "budget_s", budget_s, seed, q));
+  };
+  rope(0.0, first, first.t_s);
+  for (std::size_t k = 0; k < budgets.size(); ++k) rope(budgets[k], at_budget[k], budgets[k]);
   return out;
 }
 
@@ -347,22 +395,35 @@ void PaperConfig::applyYaml(const std::string& file) {
 
 std::vector<Job> paperJobs(const PaperConfig& c) {
   std::vector<Job> jobs;
-  double budget_max = 0.0;
-  for (const double b : c.fig6_budgets_s) budget_max = std::max(budget_max, b);
   for (const auto& world : c.worlds) {
     const auto add = [&](const std::string& experiment, std::string name, double weight,
                          auto fn) {
       jobs.push_back({experiment, world, std::move(name), weight, fn});
     };
+    // Each seed's anytime runs end at one budget, the seeds cycling through the positive
+    // budgets, and record every budget up to theirs: fig6_seeds runs per method, spread over
+    // the processing times as the paper's samples are (their moving average is Fig. 6).
+    std::vector<double> positive;
+    for (const double b : c.fig6_budgets_s) {
+      if (b > 0.0) positive.push_back(b);
+    }
+    std::sort(positive.begin(), positive.end());
     for (std::uint64_t seed = 1; seed <= c.fig6_seeds; ++seed) {
       const std::string s = " seed " + std::to_string(seed);
-      for (const double b : c.fig6_budgets_s) {
-        add("fig6", label("rrt-rope on informed-rrt-star budget ", b) + s, b + 0.1,
-            [c, seed, b](const BenchWorld& w) { return ropeOnInformed(c, w, seed, b); });
-      }
-      for (const char* p : {"rrt-star", "informed-rrt-star", "informed-rrt-star-noeps"}) {
-        add("fig6", std::string(p) + s, budget_max,
-            [c, seed, p](const BenchWorld& w) { return anytimeAtBudgets(c, w, p, seed); });
+      // With no positive budget, Informed RRT* runs until its first path (time_limit_s).
+      const double run_s = positive.empty() ? 0.0 : positive[(seed - 1) % positive.size()];
+      const std::string run = label(" to ", run_s) + " s";
+      add("fig6", "informed-rrt-star and rrt-rope on it" + run + s, run_s + 0.1,
+          [c, seed, run_s](const BenchWorld& w) {
+            return informedAndRope(c, w, seed, run_s > 0.0 ? run_s : c.time_limit_s);
+          });
+      if (run_s > 0.0) {
+        for (const char* p : {"rrt-star", "informed-rrt-star-noeps"}) {
+          add("fig6", std::string(p) + run + s, run_s,
+              [c, seed, p, run_s](const BenchWorld& w) {
+                return anytimeAtBudgets(c, w, p, seed, run_s);
+              });
+        }
       }
       for (const char* p : {"rrt", "rrt-connect-eps"}) {
         add("fig6", std::string(p) + s, 0.2,

@@ -999,6 +999,35 @@ json computeVerdicts(const Runs& runs, const PaperConfig& config,
   return {{"claims", claims}};
 }
 
+json deltaModelJson(const Runs& runs, const PaperConfig& config,
+                    const std::vector<double>& start_goal_m) {
+  json points = json::array();
+  for (std::size_t wi = 0; wi < config.worlds.size() && wi < start_goal_m.size(); ++wi) {
+    const std::string& w = config.worlds[wi];
+    const auto rows = deltaRows(runs, w, "rrt-rope");
+    if (rows.empty()) continue;
+    for (const double v : config.speeds_mps) {
+      const GCurve g = gCurve(rows, v);
+      if (!std::isfinite(g.delta_star)) continue;
+      points.push_back({{"world", w},
+                        {"distance_m", start_goal_m[wi]},
+                        {"speed_mps", v},
+                        {"delta_m", g.delta_star},
+                        {"g_t_s", g.g_star}});
+    }
+  }
+  return {{"format", "rope-delta-model"},
+          {"version", 1},
+          {"fitted_from",
+           {{"experiment", "delta"},
+            {"method", "rrt-rope"},
+            {"seeds", config.delta_seeds},
+            {"deltas_m", config.deltas},
+            {"statistic", "per world and speed, the delta of least mean g_t = c / v + t over the "
+                          "seeds' exact runs (eq. 7; t the run's find + shorten time)"}}},
+          {"points", points}};
+}
+
 void writeFigures(const std::string& dir, const Runs& runs, const PaperConfig& cfg,
                   const json& verdicts, const rope::sim::RunStamp& stamp) {
   const fs::path d(dir);

@@ -232,7 +232,8 @@ std::pair<std::size_t, std::size_t> shardOf(const Flags& f) {
 void removeEarlierOutputs(const fs::path& out) {
   using namespace rope::sim;
   removeStaleOutputs(out, {"runs.csv", "shard.json", "verdicts.json", "paper.png", "fig6.png",
-                           "fig7.png", "fig8.png", "fig9.png", "fig10.png", "fig11.png"});
+                           "fig7.png", "fig8.png", "fig9.png", "fig10.png", "fig11.png",
+                           "delta_model.json"});
   // The OMPL logs likewise (one per world, in OUT/ompl).
   if (std::error_code ec; fs::is_directory(out / "ompl", ec)) {
     for (const auto& entry : fs::directory_iterator(out / "ompl", ec)) {
@@ -376,6 +377,12 @@ void writeReport(const fs::path& out, const std::vector<rope::sim::RunRecord>& r
                         [&](std::ostream& o) { writeOmplBenchmarkLog(o, log); });
   }
   rope::paper::writeFigures(out.string(), runs, cfg, verdicts, stamp);
+  json model = rope::paper::deltaModelJson(runs, cfg, start_goal_m);
+  if (!model["points"].empty()) {
+    model["fitted_from"]["stamp"] = stampJson(stamp);
+    writeFileAtomically((out / "delta_model.json").string(),
+                        [&](std::ostream& o) { o << model.dump(2) << "\n"; });
+  }
   writeFileAtomically((out / "verdicts.json").string(),
                       [&](std::ostream& o) { o << verdicts.dump(2) << "\n"; });
   for (const auto& c : verdicts["claims"]) {
@@ -404,9 +411,10 @@ int main(int argc, char** argv) {
       "runs the experiments of Figs. 6-11 on the worlds' committed maps and writes, in OUT: "
       "runs.csv (one line per run), ompl/<world>.log (OMPL's benchmark log, for "
       "ompl_benchmark_statistics.py and Planner Arena), fig6.png ... fig11.png, paper.png (the "
-      "charts and the verdicts) and verdicts.json (each claim (a)-(f): the paper's statement, "
-      "our numbers, holds / holds partly / does not hold). Runs one job at a time (their "
-      "timings are what is charted)."};
+      "charts and the verdicts), verdicts.json (each claim (a)-(f): the paper's statement, "
+      "our numbers, holds / holds partly / does not hold) and delta_model.json (delta* per "
+      "query distance and speed, for delta: auto; worlds/delta_model.json is a copy). Runs "
+      "one job at a time (their timings are what is charted)."};
   Flags f;
   addFlags(app, f);
   if (const auto code = parseCommandLine(app, argc, argv, "rope_paper")) return *code;

@@ -9,6 +9,7 @@
 #include "rope/planner/rrt_rope_auto.h"
 #include "rope/sim/atomic_file.h"
 #include "rope/sim/cli.h"
+#include "rope/sim/delta_model.h"
 #include "rope/sim/errors.h"
 #include "rope/sim/limits.h"
 #include "rope/sim/planning_map.h"
@@ -60,6 +61,7 @@ struct Flags {
   double radius_m = 0.4;
   double margin_m = 0.2;
   std::string delta_text = "0.6";  // a number or auto
+  std::string delta_model;         // with auto: a delta model file; empty: the search
   double speed_mps = 2.0;
   std::uint64_t seed = 1;
   std::string planner_name = "rrt-rope";
@@ -79,10 +81,14 @@ void addFlags(CLI::App& app, Flags& f) {
       ->capture_default_str();
   app.add_option("--delta", f.delta_text,
                  ranged("RRT-Rope intermediate node spacing", limits::kDelta_m) +
-                     ", or auto: RRT-Rope at a few candidate deltas, the shortest path kept "
-                     "(planner/README.md)")
+                     ", or auto: RRT-Rope at the delta of --delta-model for the query's "
+                     "distance and --speed, or without one at a few candidate deltas, the "
+                     "shortest path kept (README.md, delta: auto)")
       ->check(numberOrAuto())
       ->capture_default_str();
+  app.add_option("--delta-model", f.delta_model,
+                 "with --delta auto: a delta model file (rope_paper's delta_model.json, e.g. "
+                 "worlds/delta_model.json); without it auto searches");
   app.add_option("--speed", f.speed_mps,
                  ranged("UAV speed v of g_t = c / v + t in plan.json", limits::kSpeed_mps))
       ->capture_default_str();
@@ -239,6 +245,12 @@ int main(int argc, char** argv) {
     rope::planner::PlannerConfig config{delta_m, f.seed};
     config.delta_auto = delta_auto;
     config.speed_mps = f.speed_mps;
+    if (!f.delta_model.empty()) {
+      if (!delta_auto) {
+        throw InputError("", "--delta-model", f.delta_model, "needs --delta auto");
+      }
+      config.delta_model = readDeltaModel(f.delta_model);
+    }
     const std::unique_ptr<rope::planner::Planner> planner =
         makeFlagPlanner(f.planner_name, config, "", "--delta");
     createOutputDir(f.out_dir);
@@ -253,6 +265,7 @@ int main(int argc, char** argv) {
     // With --delta auto: the chosen delta, set after the query.
     j["delta_m"] = delta_auto ? nlohmann::json() : nlohmann::json(delta_m);
     j["delta_auto"] = delta_auto;
+    j["delta_model"] = f.delta_model.empty() ? nlohmann::json() : nlohmann::json(f.delta_model);
     j["seed"] = f.seed;
     j["time_limit_s"] = f.time_limit_s;
 

@@ -2,8 +2,11 @@
 
 #include "solve_steps.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
+#include <utility>
 #include <stdexcept>
 #include <string>
 
@@ -29,6 +32,58 @@ void RrtRopeAutoOptions::validate() const {
   if (!(std::isfinite(speed_mps) && speed_mps > 0.0)) {
     bad("speed_mps", "must be finite and > 0 (got " + std::to_string(speed_mps) + ")");
   }
+  model.validate();
+}
+
+void DeltaModel::validate() const {
+  const auto bad = [](std::size_t i, const std::string& field, double v, const char* problem) {
+    throw std::invalid_argument("DeltaModel: points[" + std::to_string(i) + "]." + field + ": " +
+                                problem + " (got " + std::to_string(v) + ")");
+  };
+  std::map<std::pair<double, double>, std::size_t> seen;  // (distance, speed) -> point
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Point& p = points[i];
+    if (!(std::isfinite(p.distance_m) && p.distance_m > 0.0)) {
+      bad(i, "distance_m", p.distance_m, "must be finite and > 0");
+    }
+    if (!(std::isfinite(p.speed_mps) && p.speed_mps > 0.0)) {
+      bad(i, "speed_mps", p.speed_mps, "must be finite and > 0");
+    }
+    if (!(std::isfinite(p.delta_m) && p.delta_m >= 1e-4 && p.delta_m <= 100.0)) {
+      bad(i, "delta_m", p.delta_m, "must be in [1e-4, 100] m");
+    }
+    if (!seen.emplace(std::pair{p.distance_m, p.speed_mps}, i).second) {
+      bad(i, "speed_mps", p.speed_mps, "repeats a (distance, speed) of an earlier point");
+    }
+  }
+}
+
+namespace {
+// y at x on the polyline through (xs, ys) (xs ascending), held beyond its ends.
+double interpolate(const std::vector<std::pair<double, double>>& xy, double x) {
+  if (x <= xy.front().first) return xy.front().second;
+  if (x >= xy.back().first) return xy.back().second;
+  for (std::size_t k = 1; k < xy.size(); ++k) {
+    if (x <= xy[k].first) {
+      const auto& [x0, y0] = xy[k - 1];
+      const auto& [x1, y1] = xy[k];
+      return y0 + (y1 - y0) * (x - x0) / (x1 - x0);
+    }
+  }
+  return xy.back().second;
+}
+}  // namespace
+
+double DeltaModel::deltaFor(double distance_m, double speed_mps) const {
+  std::map<double, std::vector<std::pair<double, double>>> by_distance;  // log v -> delta*
+  for (const Point& p : points) by_distance[p.distance_m].emplace_back(std::log(p.speed_mps), p.delta_m);
+  std::vector<std::pair<double, double>> at_distance;  // distance -> delta* at this speed
+  const double lv = std::log(speed_mps);
+  for (auto& [d, curve] : by_distance) {
+    std::sort(curve.begin(), curve.end());
+    at_distance.emplace_back(d, interpolate(curve, lv));
+  }
+  return interpolate(at_distance, distance_m);
 }
 
 RrtRopeAuto::RrtRopeAuto(RrtRopeAutoOptions options, std::string name)
@@ -51,9 +106,14 @@ PlanResult RrtRopeAuto::solve(const CollisionChecker& checker, const Vec3& start
   const TerminationCondition shared = TerminationCondition::fromFunction(
       [&termination, &offset](std::uint64_t it) { return termination.shouldStop(offset + it); });
 
-  for (std::size_t i = 0; i < options_.candidates_m.size(); ++i) {
+  selection_.by_model = !options_.model.empty();
+  const std::vector<double> candidates =
+      selection_.by_model
+          ? std::vector<double>{options_.model.deltaFor((goal - start).norm(), options_.speed_mps)}
+          : options_.candidates_m;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
     DeltaCandidate c;
-    c.delta_m = options_.candidates_m[i];
+    c.delta_m = candidates[i];
     if (i > 0 && termination.shouldStop(offset)) {
       selection_.candidates.push_back(c);  // not run
       continue;
@@ -99,7 +159,7 @@ PlanResult RrtRopeAuto::solve(const CollisionChecker& checker, const Vec3& start
   PlanResult result;
   if (selection_.chosen >= 0) {
     result = std::move(best);
-    selection_.chosen_delta_m = options_.candidates_m[static_cast<std::size_t>(selection_.chosen)];
+    selection_.chosen_delta_m = candidates[static_cast<std::size_t>(selection_.chosen)];
   } else {
     result.status = last_status;
     result.stats = best.stats;

@@ -122,7 +122,9 @@ PlanResult RrtStar::solve(const CollisionChecker& checker, const Vec3& start, co
     std::vector<Vec3> path = tree.pathTo(goal_node);
     if (certifyPathRepairing(checker, path, poll)) {
       certified = std::move(path);
-      result.stats.cost_over_time.push_back({detail::secondsSince(t0), pathCost_m(certified)});
+      const double t_s = detail::secondsSince(t0);
+      result.stats.cost_over_time.push_back({t_s, pathCost_m(certified)});
+      if (options_.on_improved) options_.on_improved(t_s, certified);
     } else if (!poll.fired()) {
       uncertified = true;
     }

@@ -235,6 +235,58 @@ TEST(RrtRopeAuto, BadOptionsNameTheField) {
   expectField(o, "speed_mps");
   o.speed_mps = std::nan("");
   expectField(o, "speed_mps");
+  o.speed_mps = 2.0;
+  o.model.points = {{10.0, 2.0, 0.0}};
+  expectField(o, "points[0].delta_m");
+  o.model.points = {{-1.0, 2.0, 0.6}};
+  expectField(o, "points[0].distance_m");
+  o.model.points = {{10.0, std::nan(""), 0.6}};
+  expectField(o, "points[0].speed_mps");
+  o.model.points = {{10.0, 2.0, 0.6}, {10.0, 2.0, 0.9}};
+  expectField(o, "points[1].speed_mps");
+}
+
+// delta* of the model: linear in log(speed) at each distance, then linear in distance, held
+// beyond the ends of both.
+TEST(DeltaModel, InterpolatesInLogSpeedThenDistance) {
+  DeltaModel m;
+  m.points = {{20.0, 1.0, 0.4}, {20.0, 4.0, 0.8}, {40.0, 1.0, 1.0}, {40.0, 4.0, 1.4}};
+  EXPECT_NO_THROW(m.validate());
+  EXPECT_DOUBLE_EQ(m.deltaFor(20.0, 1.0), 0.4);
+  EXPECT_DOUBLE_EQ(m.deltaFor(40.0, 4.0), 1.4);
+  EXPECT_DOUBLE_EQ(m.deltaFor(20.0, 2.0), 0.6);  // log 2 is halfway between log 1 and log 4
+  EXPECT_DOUBLE_EQ(m.deltaFor(30.0, 1.0), 0.7);
+  EXPECT_DOUBLE_EQ(m.deltaFor(30.0, 2.0), 0.9);
+  EXPECT_DOUBLE_EQ(m.deltaFor(5.0, 0.1), 0.4);    // held below both ranges
+  EXPECT_DOUBLE_EQ(m.deltaFor(500.0, 50.0), 1.4);  // and above
+  DeltaModel one;
+  one.points = {{33.0, 2.0, 0.75}};
+  EXPECT_DOUBLE_EQ(one.deltaFor(1.0, 8.0), 0.75);
+}
+
+// With a model there is no search: one RRT-Rope query at the model's delta for the query's
+// distance and speed, the same path as plain RRT-Rope at that delta with the same seed.
+TEST(RrtRopeAuto, AModelRunsOneQueryAtItsDelta) {
+  const test::Scene s = test::wallWithHole();
+  const double distance = (s.goal - s.start).norm();
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    RrtRopeAutoOptions o = autoOptions(seed);
+    o.speed_mps = 2.0;
+    o.model.points = {{distance / 2, 2.0, 0.3}, {distance * 2, 2.0, 1.2}};
+    const double expected = 0.3 + (1.2 - 0.3) * (distance - distance / 2) / (distance * 1.5);
+    RrtRopeAuto planner(o);
+    const PlanResult r =
+        planner.solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(kIterations));
+    ASSERT_EQ(r.status, PlannerStatus::kExact);
+    const DeltaSelection& sel = planner.lastSelection();
+    EXPECT_TRUE(sel.by_model);
+    ASSERT_EQ(sel.candidates.size(), 1u);
+    EXPECT_DOUBLE_EQ(sel.chosen_delta_m, expected);
+    const PlanResult plain = plainRope(s, sel.chosen_delta_m, seed);
+    ASSERT_EQ(plain.status, PlannerStatus::kExact);
+    EXPECT_EQ(r.path, plain.path) << "seed " << seed;
+    EXPECT_EQ(firstUncertifiedSegment(*s.world, r.path), -1) << "seed " << seed;
+  }
 }
 
 }  // namespace

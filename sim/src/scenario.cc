@@ -1,5 +1,7 @@
 #include "rope/sim/scenario.h"
 
+#include "rope/sim/delta_model.h"
+
 #include "rope/sim/errors.h"
 #include "rope/sim/limits.h"
 #include "rope/sim/scenario_check.h"
@@ -196,11 +198,11 @@ MapOptions parseMap(const Reader& r, const YAML::Node& root) {
   return o;
 }
 
-PlannerOptions parsePlanner(const Reader& r, const YAML::Node& root) {
+PlannerOptions parsePlanner(const Reader& r, const YAML::Node& root, const fs::path& scenario_path) {
   PlannerOptions o;
   const YAML::Node planner = r.get(root, "planner", "planner");
   r.requireMap(planner, "planner");
-  r.onlyKeys(planner, "planner", {"delta_m", "seed", "time_limit_s", "name"});
+  r.onlyKeys(planner, "planner", {"delta_m", "seed", "time_limit_s", "name", "delta_model"});
   // A number, or `auto`: RRT-Rope picks delta at each query (PlannerOptions::delta_auto).
   const YAML::Node delta = r.get(planner, "delta_m", "planner.delta_m");
   if (delta.IsScalar() && delta.Scalar() == "auto") {
@@ -240,6 +242,29 @@ PlannerOptions parsePlanner(const Reader& r, const YAML::Node& root) {
              "expected a planner name such as rrt-rope (rope_fly --help lists them)");
     }
     o.name = name.Scalar();
+  }
+  // The model of delta auto: planner.delta_model (a file, relative to the scenario, or
+  // `search`), else delta_model.json beside the scenario when there is one, else the search.
+  // Its contents are read when a query chooses its delta (readDeltaModel names this file).
+  const YAML::Node model = planner["delta_model"];
+  std::error_code ec;
+  if (model.IsDefined() && !model.IsNull()) {
+    if (!model.IsScalar() || model.Scalar().empty()) {
+      r.fail("planner.delta_model", dump(model), "expected a file name or search");
+    }
+    if (model.Scalar() != "search") {
+      fs::path f = model.Scalar();
+      if (f.is_relative()) f = scenario_path.parent_path() / f;
+      f = f.lexically_normal();
+      if (!fs::exists(f, ec) || fs::is_directory(f, ec)) {
+        r.fail("planner.delta_model", model.Scalar(),
+               "delta model file not found (looked for " + f.string() + ")");
+      }
+      o.delta_model_file = f.string();
+    }
+  } else if (const fs::path beside = scenario_path.parent_path() / kDeltaModelFileName;
+             fs::exists(beside, ec) && !fs::is_directory(beside, ec)) {
+    o.delta_model_file = beside.lexically_normal().string();
   }
   return o;
 }
@@ -357,7 +382,7 @@ Scenario parseScenario(const std::string& yaml_path) {
   s.lidar = parseLidar(r, root);
   s.uav = parseUav(r, root);
   s.map = parseMap(r, root);
-  s.planner = parsePlanner(r, root);
+  s.planner = parsePlanner(r, root, path);
   if (const YAML::Node best = root["best_known"]; best.IsDefined() && !best.IsNull()) {
     s.best_known = parseBestKnown(r, best);
   }

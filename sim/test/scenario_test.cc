@@ -1,5 +1,6 @@
 #include "rope/sim/scenario.h"
 
+#include "rope/sim/delta_model.h"
 #include "rope/sim/errors.h"
 
 #include <gtest/gtest.h>
@@ -151,6 +152,81 @@ TEST(Scenario, DeltaAutoAndBadDeltas) {
               "must be finite");
   expectError("delta_zero", edit("delta_m: 0.6", "delta_m: 0"), "planner.delta_m", "'0'",
               "must be in [0.0001, 100] m");
+}
+
+// The delta model of delta auto: planner.delta_model (relative to the scenario, or search),
+// else delta_model.json beside the scenario, else none (the search); readDeltaModel reads the
+// file and names the file and the field of what is wrong in it.
+TEST(Scenario, DeltaModelFile) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::absolute("delta_model_dir");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string model = R"({"format": "rope-delta-model", "version": 1, "fitted_from": {},
+ "points": [{"world": "a", "distance_m": 20, "speed_mps": 2, "delta_m": 0.5, "g_t_s": 10.1},
+            {"world": "b", "distance_m": 40, "speed_mps": 2, "delta_m": 0.9}]})";
+  const std::string none = (dir / "none.yaml").string();
+  EXPECT_EQ(loadScenario(write(none, baseYaml()), env2()).planner.delta_model_file, "");
+  write((dir / "delta_model.json").string(), model);
+  const Scenario beside = loadScenario(none, env2());
+  EXPECT_EQ(beside.planner.delta_model_file, (dir / "delta_model.json").string());
+  const planner::DeltaModel m = readDeltaModel(beside.planner.delta_model_file);
+  ASSERT_EQ(m.points.size(), 2u);
+  EXPECT_DOUBLE_EQ(m.points[1].distance_m, 40.0);
+  EXPECT_DOUBLE_EQ(m.deltaFor(30.0, 2.0), 0.7);
+  const auto with = [](const std::string& value) {
+    return edit("  delta_m: 0.6\n", "  delta_m: auto\n  delta_model: " + value + "\n");
+  };
+  write((dir / "other.json").string(), model);
+  EXPECT_EQ(loadScenario(write((dir / "named.yaml").string(), with("other.json")), env2())
+                .planner.delta_model_file,
+            (dir / "other.json").string());
+  EXPECT_EQ(loadScenario(write((dir / "search.yaml").string(), with("search")), env2())
+                .planner.delta_model_file,
+            "");
+  expectError((dir / "missing").string(), with("gone.json"), "planner.delta_model", "gone.json",
+              "delta model file not found");
+  expectError((dir / "list").string(), with("[a]"), "planner.delta_model", "[a]",
+              "expected a file name or search");
+
+  // The file's own errors name it and the field.
+  const auto expectModelError = [&](const std::string& name, const std::string& text,
+                                    const std::string& field, const std::string& problem) {
+    const std::string file = (dir / name).string();
+    if (!text.empty()) write(file, text);
+    try {
+      (void)readDeltaModel(file);
+      ADD_FAILURE() << name << ": no error";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), file) << e.what();
+      EXPECT_EQ(e.field(), field) << e.what();
+      EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << e.what();
+    }
+  };
+  const auto point = [](const std::string& p) {
+    return R"({"format": "rope-delta-model", "version": 1, "points": [)" + p + "]}";
+  };
+  expectModelError("absent.json", "", "", "not found");
+  expectModelError("garbage.json", "{\"format\": [", "", "not valid JSON");
+  expectModelError("list.json", "[1, 2]", "", "JSON object");
+  expectModelError("format.json", R"({"format": "csv", "version": 1, "points": []})", "format",
+                   "rope-delta-model");
+  expectModelError("version.json", R"({"format": "rope-delta-model", "version": 2})", "version",
+                   "expected 1");
+  expectModelError("empty.json", point(""), "points", "non-empty");
+  expectModelError("nan.json", point(R"({"distance_m": .nan, "speed_mps": 2, "delta_m": 1})"),
+                   "points[0].distance_m", "finite number > 0");
+  expectModelError("text.json", point(R"({"distance_m": 3, "speed_mps": "fast", "delta_m": 1})"),
+                   "points[0].speed_mps", "finite number > 0");
+  expectModelError("nodelta.json", point(R"({"distance_m": 3, "speed_mps": 2})"),
+                   "points[0].delta_m", "missing field");
+  expectModelError("huge.json", point(R"({"distance_m": 3, "speed_mps": 2, "delta_m": 1e9})"),
+                   "points[0].delta_m", "[1e-4, 100]");
+  expectModelError("twice.json",
+                   point(R"({"distance_m": 3, "speed_mps": 2, "delta_m": 1},
+                            {"distance_m": 3, "speed_mps": 2, "delta_m": 2})"),
+                   "points[1]", "the same distance_m and speed_mps");
+  fs::remove_all(dir);
 }
 
 // `planner.name` (optional): the flights' planner; rrt-rope when absent. Only its shape is

@@ -96,6 +96,7 @@ std::unique_ptr<Planner> makePlanner(const std::string& name, const PlannerConfi
     RrtRopeAutoOptions a;
     a.rope = *rope;
     a.speed_mps = config.speed_mps;
+    a.model = config.delta_model;
     return std::make_unique<RrtRopeAuto>(a, name + "-auto");
   }
   if (const auto kind = omplPeerKind(name)) {

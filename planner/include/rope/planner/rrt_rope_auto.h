@@ -1,8 +1,9 @@
 #pragma once
 /// @file
-/// RRT-Rope with delta chosen at plan time (issue #11, item 6, "delta: auto"): a short search
-/// over a few candidate deltas, one RRT-Rope query each on the same checker with the same seed,
-/// keeping the path that minimises the query's g_t (Petit & Lussier Desbiens, SMC 2021, eq. 7:
+/// RRT-Rope with delta chosen at plan time (issue #11, item 6, "delta: auto"): from a model
+/// fitted offline (DeltaModel), or by a short search over a few candidate deltas, one RRT-Rope
+/// query each on the same checker with the same seed, keeping the path that minimises the
+/// query's g_t (Petit & Lussier Desbiens, SMC 2021, eq. 7:
 /// g_t = c / v + t, c the path cost, v the UAV speed, t the processing time).
 ///
 /// Which t. Once the candidates have run, the query has spent the time of all of them whichever
@@ -31,6 +32,28 @@ enum class DeltaScore {
   kOwnTime,   ///< least c_i / v + t_i, t_i the candidate's own wall-clock time
 };
 
+/// delta* fitted offline (issue #11, item 6): the delta that minimised the mean g_t of the
+/// experiment's seeds, for queries of a given start-goal distance flown at a given speed
+/// (rope_paper writes one, `delta_model.json`, from its delta experiment; the committed
+/// `worlds/delta_model.json` is read by sim/delta_model.h).
+struct DeltaModel {
+  struct Point {
+    double distance_m = 0.0;  ///< the query's start-goal distance, > 0
+    double speed_mps = 0.0;   ///< v of g_t, > 0
+    double delta_m = 0.0;     ///< delta* there
+  };
+  std::vector<Point> points;  ///< empty: no model
+  [[nodiscard]] bool empty() const { return points.empty(); }
+  /// delta* for a query: at each distance of the model, delta* interpolated linearly in
+  /// log(speed) between the two nearest speeds (held beyond the first and last); then
+  /// linearly in distance between the two nearest distances (held beyond them).
+  /// Deterministic; needs a valid, non-empty model.
+  [[nodiscard]] double deltaFor(double distance_m, double speed_mps) const;
+  /// @throws std::invalid_argument naming the point and field: a value not finite or <= 0, a
+  ///         delta outside RRT-Rope's range, two points at one (distance, speed).
+  void validate() const;
+};
+
 /// Options of RrtRopeAuto.
 struct RrtRopeAutoOptions {
   /// The candidate deltas, run in this order, > 0 each, 1 to 32 of them, no repeats. The
@@ -41,6 +64,9 @@ struct RrtRopeAutoOptions {
   std::vector<double> candidates_m = {0.6, 0.3, 0.9, 1.2, 1.5};
   double speed_mps = 2.0;  ///< v of g_t, > 0 (the speed the path is flown at)
   DeltaScore score = DeltaScore::kShortest;
+  /// Not empty: no search; each query runs RRT-Rope once, at model.deltaFor(|goal - start|,
+  /// speed_mps) (candidates_m unused), and its g_t is that delta's own.
+  DeltaModel model{};
   /// Every candidate's RRT-Rope options; delta_m and epsilon_m are set to the candidate's
   /// delta, the seed is the same for every candidate.
   RrtRopeOptions rope;
@@ -63,6 +89,7 @@ struct DeltaSelection {
   std::vector<DeltaCandidate> candidates;  ///< in the order run
   int chosen = -1;                         ///< index into candidates; -1: no certified path
   double chosen_delta_m = 0.0;             ///< 0 when chosen < 0
+  bool by_model = false;  ///< the delta came from RrtRopeAutoOptions::model (one candidate)
   double speed_mps = 0.0;                  ///< v used for g
   double total_s = 0.0;  ///< wall-clock time of the whole query, every candidate included
   /// The query's real g_t: the chosen cost / v + total_s (+inf without a path).

@@ -7,7 +7,9 @@
 #include "rope/planner/rng.h"
 
 #include <cstdint>
+#include <functional>
 #include <string>
+#include <vector>
 
 namespace rope::planner {
 
@@ -34,6 +36,11 @@ struct RrtStarOptions {
   /// Return as soon as the first path is found and certified, instead of refining it until
   /// `termination` (the paper's Fig. 6 takes Informed RRT*'s path at the moment it is found).
   bool stop_at_first_path = false;
+  /// Called with each newly certified best path and the seconds since solve() began (the time
+  /// of its cost_over_time point), on the solving thread, before the search goes on: an anytime
+  /// caller keeps the paths it wants (the paper's Fig. 6 ropes the path held at each budget).
+  /// Its time counts against the termination condition. Empty: not called.
+  std::function<void(double elapsed_s, const std::vector<Vec3>& path)> on_improved;
   /// @throws std::invalid_argument naming the field and value.
   void validate() const;
 };

@@ -86,10 +86,15 @@ struct PlannerOptions {
   /// fixed delta (rope_bench_fly, the regressions); rope_fly and rope_plan choose instead.
   static constexpr double kAutoFallbackDelta_m = 0.6;
   double delta_m = 0.0;       ///< RRT-Rope intermediate node spacing, > 0
-  /// `delta_m: auto` (issue #11, item 6): RRT-Rope runs at a few candidate deltas at every
-  /// planning query and keeps the path of least g_t (planner/include/rope/planner/
-  /// rrt_rope_auto.h); delta_m then holds kAutoFallbackDelta_m.
+  /// `delta_m: auto` (issue #11, item 6): RRT-Rope chooses delta at every planning query, from
+  /// the delta model (delta_model_file) or, without one, by running at a few candidate deltas
+  /// and keeping the shortest path (planner/include/rope/planner/rrt_rope_auto.h); delta_m
+  /// then holds kAutoFallbackDelta_m.
   bool delta_auto = false;
+  /// The delta model that delta auto uses (rope/sim/delta_model.h), an existing file:
+  /// `planner.delta_model` (relative to the scenario; `search`: none), else delta_model.json
+  /// beside the scenario if there is one. Empty: delta auto searches at plan time.
+  std::string delta_model_file;
   std::uint64_t seed = 0;     ///< planner random seed
   double time_limit_s = 0.0;  ///< > 0
   /// `planner.name` (optional): the planner the scenario's flights use, a name of the planner

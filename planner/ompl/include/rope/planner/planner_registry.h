@@ -6,6 +6,7 @@
 /// (ompl_peer.h) too.
 
 #include "rope/planner/planner.h"
+#include "rope/planner/rrt_rope_auto.h"
 
 #include <cstdint>
 #include <memory>
@@ -18,11 +19,15 @@ namespace rope::planner {
 struct PlannerConfig {
   double delta_m = 0.6;    ///< RRT-Rope delta (and the rope shortener's); unused with delta_auto
   std::uint64_t seed = 1;  ///< each planner's seed
-  /// "delta: auto" (rrt_rope_auto.h): the RRT-Rope variants (ropePlannerList()) run at each of
-  /// RrtRopeAutoOptions' default candidate deltas and keep the best path; the planner is an
+  /// "delta: auto" (rrt_rope_auto.h): the RRT-Rope variants (ropePlannerList()) run at the delta
+  /// of delta_model or, without one, at each of RrtRopeAutoOptions' default candidate deltas,
+  /// keeping the best path; the planner is an
   /// RrtRopeAuto named "<name>-auto". Any other name with delta_auto is an error.
   bool delta_auto = false;
   double speed_mps = 2.0;  ///< with delta_auto: v of g_t = c / v + t, > 0
+  /// With delta_auto: not empty, delta comes from this model (RrtRopeAutoOptions::model), one
+  /// RRT-Rope query at the model's delta for the query's distance and speed_mps.
+  DeltaModel delta_model{};
 };
 
 /// Every name makePlanner accepts: "rrt-rope" (default), "rrt-rope-paper" (Algorithms 1-2 as

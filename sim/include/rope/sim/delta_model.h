@@ -1,0 +1,30 @@
+#pragma once
+/// @file
+/// The delta model of `delta: auto` (issue #11, item 6) on disk: delta* fitted offline, per
+/// query distance and UAV speed (planner::DeltaModel). rope_paper writes one from its delta
+/// experiment (`DIR/delta_model.json`); `worlds/delta_model.json` is the committed one, which
+/// the committed scenarios use.
+///
+/// The file is JSON (read with yaml-cpp, of which JSON is a subset):
+///   {"format": "rope-delta-model", "version": 1,
+///    "points": [{"distance_m": D, "speed_mps": V, "delta_m": X, ...}, ...], ...}
+/// Other keys (the fit's provenance, a point's world and g_t) are kept for readers and ignored.
+
+#include "rope/planner/rrt_rope_auto.h"
+
+#include <string>
+
+namespace rope::sim {
+
+/// The file name that a scenario's `delta_m: auto` looks for beside the scenario when its
+/// `planner.delta_model` names none.
+inline constexpr const char* kDeltaModelFileName = "delta_model.json";
+
+/// Reads and validates a delta model.
+/// @throws InputError naming `file` and the field (`points[3].delta_m`): a missing or unreadable
+///         file, not JSON, another format or version, no points or more than 10,000, a value
+///         not a positive finite number, a delta outside [1e-4, 100] m, two points at one
+///         (distance, speed).
+[[nodiscard]] planner::DeltaModel readDeltaModel(const std::string& file);
+
+}  // namespace rope::sim
