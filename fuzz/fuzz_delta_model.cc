@@ -1,6 +1,7 @@
 // libFuzzer harness: rope::sim::readDeltaModel (the delta model file of `delta: auto`,
-// worlds/delta_model.json or rope_paper's) on arbitrary bytes. Contract checked: it returns a
-// model that validates, whose delta for any query distance and speed is finite and within the
+// worlds/delta_model.json or rope_paper's) on arbitrary bytes, keeping rrt-rope's points.
+// Contract checked: it returns a model (empty when every point is another planner's) that
+// validates, whose delta for any query distance and speed is finite and within the
 // model's own deltas, or throws rope::sim::InputError; any other exception, crash, leak or
 // undefined behaviour is a finding.
 
@@ -18,11 +19,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string file = rope::fuzz::writeInput("delta_model.json", data, size);
   rope::planner::DeltaModel model;
   try {
-    model = rope::sim::readDeltaModel(file);
+    model = rope::sim::readDeltaModel(file, "rrt-rope").model;
   } catch (const rope::sim::InputError&) {
     return 0;  // the documented outcome for a bad file
   }
-  ROPE_FUZZ_CHECK(!model.empty());
+  if (model.empty()) return 0;  // points of other planners only
   try {
     model.validate();
   } catch (const std::invalid_argument&) {

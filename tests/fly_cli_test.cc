@@ -196,9 +196,10 @@ TEST_F(FlyCli, DeadlineTooShortIsNoPath) {
   EXPECT_FALSE(fs::exists(out / "path.csv"));
 }
 
-// delta: auto (issue #11, item 6), from the scenario and from --delta: every plan runs the five
-// candidate deltas and reports them; the chosen delta is the first plan's delta_m, the shortest
-// candidate; a planner that cannot choose, or a word other than auto, is refused.
+// delta: auto (issue #11, item 6), from the scenario and from --delta: without a delta model
+// every plan runs the five candidate deltas and reports them; the chosen delta is the first
+// plan's delta_m, the shortest candidate; with a model beside the scenario each plan runs once at
+// its delta; a planner that cannot choose, or a word other than auto, is refused.
 TEST_F(FlyCli, DeltaAuto) {
   writeScenario();
   const std::string world = (dir_ / "room.yaml").string();
@@ -245,6 +246,7 @@ TEST_F(FlyCli, DeltaAuto) {
     const fs::path out = dir_ / "model";
     const FlyResult r = fly("--world " + auto_world + " --no-render --out " + out.string());
     ASSERT_EQ(r.exit_code, rope::sim::kExitOk) << r.err;
+    EXPECT_NE(r.out.find("delta model at t = "), std::string::npos) << r.out;
     const auto m = metrics(out);
     EXPECT_EQ(m["delta_model"], (dir_ / "delta_model.json").lexically_normal().string());
     const auto& search = m["plans"][0]["delta_search"];

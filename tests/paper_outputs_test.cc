@@ -90,9 +90,12 @@ TEST_F(PaperOutputs, QuickRunWritesEveryChartAndVerdict) {
   EXPECT_EQ(ids, "abcdef");
   EXPECT_NE(v.at("stamp").at("command").get<std::string>().find("rope_paper"), std::string::npos);
   // The delta model fitted on the delta runs: delta* per speed for the world's query, which
-  // delta: auto reads back (rope/sim/delta_model.h).
-  const rope::planner::DeltaModel model = rope::sim::readDeltaModel((out / "delta_model.json").string());
-  EXPECT_EQ(model.points.size(), v.at("config").at("speeds_mps").size());
+  // delta: auto reads back (rope/sim/delta_model.h), for each planner of the delta experiment.
+  for (const char* planner : {"rrt-rope", "rrt-rope-escape"}) {
+    const auto model = rope::sim::readDeltaModel((out / "delta_model.json").string(), planner);
+    EXPECT_EQ(model.model.points.size(), v.at("config").at("speeds_mps").size()) << planner;
+    EXPECT_EQ(model.planners, "rrt-rope, rrt-rope-escape");
+  }
   const auto mj = nlohmann::json::parse(slurp(out / "delta_model.json"));
   EXPECT_NE(mj.at("fitted_from").at("stamp").at("command").get<std::string>().find("rope_paper"),
             std::string::npos);

@@ -436,7 +436,8 @@ void printSummary(const FlyRun& run, std::ostream& out) {
       << run.scenario.planner.seed << ", delta " << deltaText(run, firstPlan(r)) << '\n';
   for (const PlanAttempt& a : r.plans) {
     if (!a.delta_selection) continue;
-    out << "delta search at t = " << fixed(a.sim_time_s, 1) << " s:";
+    out << (a.delta_selection->by_model ? "delta model at t = " : "delta search at t = ")
+        << fixed(a.sim_time_s, 1) << " s:";
     for (const planner::DeltaCandidate& c : a.delta_selection->candidates) {
       out << ' ' << fixed(c.delta_m, 2) << " m ";
       if (!c.ran) {

@@ -105,15 +105,30 @@ std::optional<Eigen::Vector3d> applyFlags(const Flags& f, const std::optional<do
   return return_goal;
 }
 
+// With delta auto, the delta model's points for the scenario's planner. A model without any for
+// that planner is not used (it was fitted on another planner's times): the query searches, which
+// is said on stderr, and the scenario no longer names the file (metrics.json's delta_model).
+rope::planner::DeltaModel deltaModelOf(Scenario& scenario) {
+  if (!scenario.planner.delta_auto || scenario.planner.delta_model_file.empty()) return {};
+  const auto [model, fitted] =
+      readDeltaModel(scenario.planner.delta_model_file, scenario.planner.name);
+  if (model.empty()) {
+    std::cerr << "rope_fly: delta auto: " << scenario.planner.delta_model_file
+              << " has no points for the planner " << scenario.planner.name << " (it has: "
+              << fitted << "); searching at each query instead\n";
+    scenario.planner.delta_model_file.clear();
+  }
+  return model;
+}
+
 // The planner of --planner with the scenario's settings; a usage error names the flag or the
 // scenario field that is wrong.
-std::unique_ptr<rope::planner::Planner> plannerOf(const Flags& f, const Scenario& scenario) {
+std::unique_ptr<rope::planner::Planner> plannerOf(const Flags& f, const Scenario& scenario,
+                                                  const rope::planner::DeltaModel& model) {
   rope::planner::PlannerConfig config{scenario.planner.delta_m, scenario.planner.seed};
   config.delta_auto = scenario.planner.delta_auto;
   config.speed_mps = scenario.uav.max_speed_mps;  // the return leg's speed
-  if (config.delta_auto && !scenario.planner.delta_model_file.empty()) {
-    config.delta_model = readDeltaModel(scenario.planner.delta_model_file);
-  }
+  config.delta_model = model;
   const bool delta_flag = !f.delta_text.empty();
   const bool name_flag = !f.planner_name.empty();
   return makeFlagPlanner(scenario.planner.name, config, delta_flag ? "" : scenario.file,
@@ -189,9 +204,10 @@ int main(int argc, char** argv) {
     }();
     printMeshWarnings("rope_fly", loaded);
     const std::optional<Eigen::Vector3d> return_goal = applyFlags(f, delta_m, loaded);
+    const rope::planner::DeltaModel model = deltaModelOf(loaded.scenario);
     const Scenario& scenario = loaded.scenario;
     const MeshWorld& world = loaded.world;
-    const std::unique_ptr<rope::planner::Planner> planner = plannerOf(f, scenario);
+    const std::unique_ptr<rope::planner::Planner> planner = plannerOf(f, scenario, model);
     createOutputDir(f.out_dir);
 
     FlightOptions options;

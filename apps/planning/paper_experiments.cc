@@ -446,9 +446,11 @@ std::vector<Job> paperJobs(const PaperConfig& c) {
         });
       }
     }
+    // Figs. 8-11 chart the default and the paper-exact presets; the delta model (delta: auto)
+    // is fitted on the default and on rrt-rope-escape (the planner env3's scenario flies).
     for (std::uint64_t seed = 1; seed <= c.delta_seeds; ++seed) {
       for (const double d : c.deltas) {
-        for (const char* p : {"rrt-rope", "rrt-rope-paper"}) {
+        for (const char* p : {"rrt-rope", "rrt-rope-paper", "rrt-rope-escape"}) {
           add("delta", label(std::string(p) + " d=", d) + " seed " + std::to_string(seed),
               0.05 + 0.01 / d, [c, seed, p, d](const BenchWorld& w) {
                 return ropeRun(c, w, "delta", p, "delta_m", d, seed);

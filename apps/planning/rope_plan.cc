@@ -249,7 +249,12 @@ int main(int argc, char** argv) {
       if (!delta_auto) {
         throw InputError("", "--delta-model", f.delta_model, "needs --delta auto");
       }
-      config.delta_model = readDeltaModel(f.delta_model);
+      auto [model, fitted] = readDeltaModel(f.delta_model, f.planner_name);
+      if (model.empty()) {
+        throw InputError(f.delta_model, "points", f.planner_name,
+                         "no point for this planner (the model has: " + fitted + ")");
+      }
+      config.delta_model = std::move(model);
     }
     const std::unique_ptr<rope::planner::Planner> planner =
         makeFlagPlanner(f.planner_name, config, "", "--delta");

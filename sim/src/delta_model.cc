@@ -7,8 +7,10 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <utility>
 
 namespace rope::sim {
@@ -24,7 +26,7 @@ std::string text(const YAML::Node& n) {
 
 }  // namespace
 
-planner::DeltaModel readDeltaModel(const std::string& file) {
+DeltaModelFile readDeltaModel(const std::string& file, const std::string& planner_name) {
   const auto fail = [&file](const std::string& field, const std::string& value,
                             const std::string& problem) -> void {
     throw InputError(file, field, value, problem);
@@ -56,8 +58,10 @@ planner::DeltaModel readDeltaModel(const std::string& file) {
   if (points.size() > 10'000) {
     fail("points", std::to_string(points.size()) + " points", "more than 10000 points");
   }
-  planner::DeltaModel model;
-  std::map<std::pair<double, double>, std::size_t> seen;  // (distance, speed) -> point
+  DeltaModelFile out;
+  std::set<std::string> planners;
+  // (planner, distance, speed) -> point
+  std::map<std::tuple<std::string, double, double>, std::size_t> seen;
   for (std::size_t i = 0; i < points.size(); ++i) {
     const std::string at = "points[" + std::to_string(i) + "]";
     const YAML::Node p = points[i];
@@ -74,6 +78,14 @@ planner::DeltaModel readDeltaModel(const std::string& file) {
       if (!(std::isfinite(v) && v > 0.0)) fail(field, text(n), "expected a finite number > 0");
       return v;
     };
+    std::string planner = "rrt-rope";
+    if (const YAML::Node n = p["planner"]; n.IsDefined()) {
+      if (!n.IsScalar() || n.Scalar().empty()) {
+        fail(at + ".planner", text(n), "expected a planner name");
+      }
+      planner = n.Scalar();
+    }
+    planners.insert(planner);
     planner::DeltaModel::Point q;
     q.distance_m = number("distance_m");
     q.speed_mps = number("speed_mps");
@@ -81,14 +93,16 @@ planner::DeltaModel readDeltaModel(const std::string& file) {
     if (q.delta_m < 1e-4 || q.delta_m > 100.0) {
       fail(at + ".delta_m", text(p["delta_m"]), "must be in [1e-4, 100] m");
     }
-    if (const auto [it, fresh] = seen.emplace(std::pair{q.distance_m, q.speed_mps}, i); !fresh) {
-      fail(at, text(p), "the same distance_m and speed_mps as points[" +
+    if (const auto [it, fresh] = seen.emplace(std::tuple{planner, q.distance_m, q.speed_mps}, i);
+        !fresh) {
+      fail(at, text(p), "the same planner, distance_m and speed_mps as points[" +
                             std::to_string(it->second) + "]");
     }
-    model.points.push_back(q);
+    if (planner == planner_name) out.model.points.push_back(q);
   }
-  model.validate();  // the planner's own check (the same rules)
-  return model;
+  out.model.validate();  // the planner's own check (the same rules)
+  for (const auto& name : planners) out.planners += (out.planners.empty() ? "" : ", ") + name;
+  return out;
 }
 
 }  // namespace rope::sim

@@ -97,6 +97,35 @@ TEST_F(RopePlanCli, WritesPathAndPlan) {
   EXPECT_EQ(slurp(outDir("again") + "/path.csv"), csv);
 }
 
+// --delta auto --delta-model FILE: one query at the model's delta (plan.json's delta_search says
+// "model"); --delta-model without auto, or a file that is no model, exits 3 naming it.
+TEST_F(RopePlanCli, DeltaModel) {
+  const std::string model = prefix() + "model.json";
+  std::ofstream(model) << R"({"format": "rope-delta-model", "version": 1, "points": [)"
+                       << R"({"distance_m": 5, "speed_mps": 2, "delta_m": 0.4},)"
+                       << R"({"distance_m": 9, "speed_mps": 2, "delta_m": 0.8}]})";
+  fs::remove_all(outDir("model"));
+  ASSERT_EQ(run(args("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --delta auto "
+                     "--delta-model " + model + " --out model")),
+            0)
+      << err();
+  const auto j = nlohmann::json::parse(slurp(outDir("model") + "/plan.json"));
+  EXPECT_EQ(j["status"], "exact");
+  EXPECT_EQ(j["delta_model"], model);
+  EXPECT_EQ(j["delta_search"]["by"], "model");
+  ASSERT_EQ(j["delta_search"]["candidates"].size(), 1u);
+  EXPECT_DOUBLE_EQ(j["delta_m"].get<double>(), 0.6);  // the straight 7 m: halfway from 5 to 9 m
+  EXPECT_EQ(run(args("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --delta-model " + model +
+                     " --out bad")),
+            3);
+  EXPECT_NE(err().find("--delta-model"), std::string::npos) << err();
+  std::ofstream(prefix() + "no_model.json") << "[1, 2]";
+  EXPECT_EQ(run(args("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --delta auto --delta-model " +
+                     prefix() + "no_model.json --out bad")),
+            3);
+  EXPECT_NE(err().find("no_model.json"), std::string::npos) << err();
+}
+
 TEST_F(RopePlanCli, OmplPeerByName) {
   fs::remove_all(outDir("peer"));
   ASSERT_EQ(run(args("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 "

@@ -170,7 +170,8 @@ TEST(Scenario, DeltaModelFile) {
   write((dir / "delta_model.json").string(), model);
   const Scenario beside = loadScenario(none, env2());
   EXPECT_EQ(beside.planner.delta_model_file, (dir / "delta_model.json").string());
-  const planner::DeltaModel m = readDeltaModel(beside.planner.delta_model_file);
+  // Points without a planner are rrt-rope's.
+  const planner::DeltaModel m = readDeltaModel(beside.planner.delta_model_file, "rrt-rope").model;
   ASSERT_EQ(m.points.size(), 2u);
   EXPECT_DOUBLE_EQ(m.points[1].distance_m, 40.0);
   EXPECT_DOUBLE_EQ(m.deltaFor(30.0, 2.0), 0.7);
@@ -195,7 +196,7 @@ TEST(Scenario, DeltaModelFile) {
     const std::string file = (dir / name).string();
     if (!text.empty()) write(file, text);
     try {
-      (void)readDeltaModel(file);
+      (void)readDeltaModel(file, "rrt-rope");
       ADD_FAILURE() << name << ": no error";
     } catch (const InputError& e) {
       EXPECT_EQ(e.file(), file) << e.what();
@@ -225,7 +226,21 @@ TEST(Scenario, DeltaModelFile) {
   expectModelError("twice.json",
                    point(R"({"distance_m": 3, "speed_mps": 2, "delta_m": 1},
                             {"distance_m": 3, "speed_mps": 2, "delta_m": 2})"),
-                   "points[1]", "the same distance_m and speed_mps");
+                   "points[1]", "the same planner, distance_m and speed_mps");
+  expectModelError("planner.json", point(R"({"planner": [1], "distance_m": 3, "speed_mps": 2, "delta_m": 1})"),
+                   "points[0].planner", "expected a planner name");
+  // Each planner's points apart: two planners may share a (distance, speed); a planner with no
+  // point gets an empty model and the list of those the file has.
+  write((dir / "two.json").string(),
+        point(R"({"planner": "rrt-rope-escape", "distance_m": 3, "speed_mps": 2, "delta_m": 1},
+                 {"distance_m": 3, "speed_mps": 2, "delta_m": 0.2})"));
+  const auto escape = readDeltaModel((dir / "two.json").string(), "rrt-rope-escape");
+  ASSERT_EQ(escape.model.points.size(), 1u);
+  EXPECT_DOUBLE_EQ(escape.model.points[0].delta_m, 1.0);
+  EXPECT_DOUBLE_EQ(readDeltaModel((dir / "two.json").string(), "rrt-rope").model.points[0].delta_m, 0.2);
+  const auto other = readDeltaModel((dir / "two.json").string(), "rrt-rope-informed");
+  EXPECT_TRUE(other.model.empty());
+  EXPECT_EQ(other.planners, "rrt-rope, rrt-rope-escape");
   fs::remove_all(dir);
 }
 

@@ -7,7 +7,7 @@
 ///
 /// The file is JSON (read with yaml-cpp, of which JSON is a subset):
 ///   {"format": "rope-delta-model", "version": 1,
-///    "points": [{"distance_m": D, "speed_mps": V, "delta_m": X, ...}, ...], ...}
+///    "points": [{"planner": P, "distance_m": D, "speed_mps": V, "delta_m": X, ...}, ...], ...}
 /// Other keys (the fit's provenance, a point's world and g_t) are kept for readers and ignored.
 
 #include "rope/planner/rrt_rope_auto.h"
@@ -20,11 +20,19 @@ namespace rope::sim {
 /// `planner.delta_model` names none.
 inline constexpr const char* kDeltaModelFileName = "delta_model.json";
 
-/// Reads and validates a delta model.
+/// A delta model's points for one planner, and the planners it has points for.
+struct DeltaModelFile {
+  planner::DeltaModel model;  ///< empty when the file has no point for the planner asked
+  std::string planners;       ///< every planner of the file, comma-separated, for messages
+};
+
+/// Reads and validates a delta model, keeping the points of `planner` (a point's "planner",
+/// "rrt-rope" when it names none: delta* depends on the planner's times, so one fitted on a
+/// planner says nothing of another).
 /// @throws InputError naming `file` and the field (`points[3].delta_m`): a missing or unreadable
 ///         file, not JSON, another format or version, no points or more than 10,000, a value
-///         not a positive finite number, a delta outside [1e-4, 100] m, two points at one
-///         (distance, speed).
-[[nodiscard]] planner::DeltaModel readDeltaModel(const std::string& file);
+///         not a positive finite number, a delta outside [1e-4, 100] m, a planner that is not a
+///         non-empty string, two points of one planner at one (distance, speed).
+[[nodiscard]] DeltaModelFile readDeltaModel(const std::string& file, const std::string& planner);
 
 }  // namespace rope::sim
