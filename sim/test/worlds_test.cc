@@ -1,5 +1,6 @@
 // Checks every committed world: the mesh, the scenario's points and route, and the shortest
 // return path measured on the true mesh.
+#include "rope/sim/delta_model.h"
 #include "rope/sim/grid_path.h"
 #include "rope/sim/mesh.h"
 #include "rope/sim/mesh_world.h"
@@ -8,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -73,6 +75,22 @@ TEST_P(Worlds, ScenarioPointsRouteAndShortestReturn) {
   EXPECT_GE(path.length_m, (s.home - s.mission_end).norm() - 1e-9);
   EXPECT_GE(path.length_m, c.min_return_m);
   EXPECT_LE(path.length_m, c.max_return_m);
+}
+
+// Every committed scenario finds worlds/delta_model.json beside it, and the model has points for
+// the planner the scenario flies (delta: auto uses them).
+TEST_P(Worlds, TheDeltaModelCoversTheScenariosPlanner) {
+  const Scenario s = parseScenario(yamlPath(GetParam().name));
+  ASSERT_EQ(s.planner.delta_model_file,
+            std::filesystem::path(std::string(ROPE_SOURCE_DIR) + "/worlds/delta_model.json")
+                .lexically_normal()
+                .string());
+  const DeltaModelFile m = readDeltaModel(s.planner.delta_model_file, s.planner.name);
+  EXPECT_FALSE(m.model.empty()) << s.planner.name << " (the model has: " << m.planners << ")";
+  for (const auto& p : m.model.points) {
+    EXPECT_GE(p.delta_m, 0.05) << s.planner.name;
+    EXPECT_LE(p.delta_m, 2.05) << s.planner.name;
+  }
 }
 
 // Ranges: the paper's Sec. V-A for env1-3; the depth worlds grow with their depth.
