@@ -37,7 +37,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (const double d : {1e-3, 1.0, 30.0, 1e6}) {
     for (const double v : {0.01, 2.0, 100.0}) {
       const double delta = model.deltaFor(d, v);
-      ROPE_FUZZ_CHECK(std::isfinite(delta) && delta >= lo * (1 - 1e-12) && delta <= hi * (1 + 1e-12));
+      ROPE_FUZZ_CHECK(std::isfinite(delta) && delta >= lo * (1 - 1e-12) &&
+                      delta <= hi * (1 + 1e-12));
     }
   }
   return 0;

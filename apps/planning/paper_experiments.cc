@@ -179,7 +179,8 @@ std::vector<RunRecord> informedAndRope(const PaperConfig& c, const BenchWorld& w
       so.delta_m = c.delta_m;
       ropeShortenInto(w, so, c.time_limit_s, q);
     }
-    out.push_back(record("fig6", w, "rrt-rope on informed-rrt-star", "budget_s", budget_s, seed, q));
+    out.push_back(
+        record("fig6", w, "rrt-rope on informed-rrt-star", "budget_s", budget_s, seed, q));
   };
   rope(0.0, first, first.t_s);
   for (std::size_t k = 0; k < budgets.size(); ++k) rope(budgets[k], at_budget[k], budgets[k]);

@@ -21,6 +21,8 @@ struct PaperConfig {
   double delta_m = 0.6;  ///< RRT-Rope's delta in Figs. 6-7 (the paper's)
   // Fig. 6: RRT-Rope applied to Informed RRT*'s path taken at each budget (0: the moment its
   // first path is found); the anytime planners' best cost at each budget; the one-shot planners.
+  // One run per seed and method: seed k's anytime runs end at the k-th positive budget (in
+  // turn) and record every budget up to it.
   std::size_t fig6_seeds = 200;
   std::vector<double> fig6_budgets_s{0.0, 0.5, 1.0, 2.0, 3.5, 5.0};
   // Fig. 7: each shortener at each iteration count on the first path of its search.

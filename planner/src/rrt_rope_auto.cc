@@ -76,7 +76,9 @@ double interpolate(const std::vector<std::pair<double, double>>& xy, double x) {
 
 double DeltaModel::deltaFor(double distance_m, double speed_mps) const {
   std::map<double, std::vector<std::pair<double, double>>> by_distance;  // log v -> delta*
-  for (const Point& p : points) by_distance[p.distance_m].emplace_back(std::log(p.speed_mps), p.delta_m);
+  for (const Point& p : points) {
+    by_distance[p.distance_m].emplace_back(std::log(p.speed_mps), p.delta_m);
+  }
   std::vector<std::pair<double, double>> at_distance;  // distance -> delta* at this speed
   const double lv = std::log(speed_mps);
   for (auto& [d, curve] : by_distance) {

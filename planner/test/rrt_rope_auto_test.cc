@@ -275,8 +275,8 @@ TEST(RrtRopeAuto, AModelRunsOneQueryAtItsDelta) {
     o.model.points = {{distance / 2, 2.0, 0.3}, {distance * 2, 2.0, 1.2}};
     const double expected = 0.3 + (1.2 - 0.3) * (distance - distance / 2) / (distance * 1.5);
     RrtRopeAuto planner(o);
-    const PlanResult r =
-        planner.solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(kIterations));
+    const PlanResult r = planner.solve(*s.world, s.start, s.goal,
+                                       TerminationCondition::afterIterations(kIterations));
     ASSERT_EQ(r.status, PlannerStatus::kExact);
     const DeltaSelection& sel = planner.lastSelection();
     EXPECT_TRUE(sel.by_model);

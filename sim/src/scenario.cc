@@ -198,7 +198,8 @@ MapOptions parseMap(const Reader& r, const YAML::Node& root) {
   return o;
 }
 
-PlannerOptions parsePlanner(const Reader& r, const YAML::Node& root, const fs::path& scenario_path) {
+PlannerOptions parsePlanner(const Reader& r, const YAML::Node& root,
+                            const fs::path& scenario_path) {
   PlannerOptions o;
   const YAML::Node planner = r.get(root, "planner", "planner");
   r.requireMap(planner, "planner");

@@ -120,8 +120,8 @@ TEST_F(RopePlanCli, DeltaModel) {
             3);
   EXPECT_NE(err().find("--delta-model"), std::string::npos) << err();
   std::ofstream(prefix() + "no_model.json") << "[1, 2]";
-  EXPECT_EQ(run(args("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --delta auto --delta-model " +
-                     prefix() + "no_model.json --out bad")),
+  EXPECT_EQ(run(args("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --delta auto "
+                     "--delta-model " + prefix() + "no_model.json --out bad")),
             3);
   EXPECT_NE(err().find("no_model.json"), std::string::npos) << err();
 }

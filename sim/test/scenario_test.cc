@@ -227,7 +227,8 @@ TEST(Scenario, DeltaModelFile) {
                    point(R"({"distance_m": 3, "speed_mps": 2, "delta_m": 1},
                             {"distance_m": 3, "speed_mps": 2, "delta_m": 2})"),
                    "points[1]", "the same planner, distance_m and speed_mps");
-  expectModelError("planner.json", point(R"({"planner": [1], "distance_m": 3, "speed_mps": 2, "delta_m": 1})"),
+  expectModelError("planner.json",
+                   point(R"({"planner": [1], "distance_m": 3, "speed_mps": 2, "delta_m": 1})"),
                    "points[0].planner", "expected a planner name");
   // Each planner's points apart: two planners may share a (distance, speed); a planner with no
   // point gets an empty model and the list of those the file has.
@@ -237,7 +238,9 @@ TEST(Scenario, DeltaModelFile) {
   const auto escape = readDeltaModel((dir / "two.json").string(), "rrt-rope-escape");
   ASSERT_EQ(escape.model.points.size(), 1u);
   EXPECT_DOUBLE_EQ(escape.model.points[0].delta_m, 1.0);
-  EXPECT_DOUBLE_EQ(readDeltaModel((dir / "two.json").string(), "rrt-rope").model.points[0].delta_m, 0.2);
+  const auto rope = readDeltaModel((dir / "two.json").string(), "rrt-rope");
+  ASSERT_EQ(rope.model.points.size(), 1u);
+  EXPECT_DOUBLE_EQ(rope.model.points[0].delta_m, 0.2);
   const auto other = readDeltaModel((dir / "two.json").string(), "rrt-rope-informed");
   EXPECT_TRUE(other.model.empty());
   EXPECT_EQ(other.planners, "rrt-rope, rrt-rope-escape");
