@@ -264,6 +264,21 @@ TEST_F(FlyCli, DeltaAuto) {
     EXPECT_NE(lastLine(bad.err).find("bad_model.json"), std::string::npos) << bad.err;
     EXPECT_NE(lastLine(bad.err).find("points"), std::string::npos) << bad.err;
   }
+  // A model fitted on another planner only is not used: the flight searches and says so.
+  std::ofstream(dir_ / "delta_model.json")
+      << R"({"format": "rope-delta-model", "version": 1, "points": [)"
+      << R"({"planner": "rrt-rope-escape", "distance_m": 10, "speed_mps": 2, "delta_m": 0.45}]})";
+  {
+    const fs::path out = dir_ / "other_planner";
+    const FlyResult r = fly("--world " + auto_world + " --no-render --out " + out.string());
+    ASSERT_EQ(r.exit_code, rope::sim::kExitOk) << r.err;
+    EXPECT_NE(r.err.find("has no points for the planner rrt-rope (it has: rrt-rope-escape)"),
+              std::string::npos)
+        << r.err;
+    const auto m = metrics(out);
+    EXPECT_TRUE(m["delta_model"].is_null());
+    EXPECT_EQ(m["plans"][0]["delta_search"]["by"], "search");
+  }
   fs::remove(dir_ / "delta_model.json");
   // A number overrides the scenario's auto; the fixed flight reports no search.
   {

@@ -204,10 +204,14 @@ int main(int argc, char** argv) {
     }();
     printMeshWarnings("rope_fly", loaded);
     const std::optional<Eigen::Vector3d> return_goal = applyFlags(f, delta_m, loaded);
-    const rope::planner::DeltaModel model = deltaModelOf(loaded.scenario);
+    // The planner without a model first: a planner that cannot choose its delta is refused
+    // before the model is read.
+    std::unique_ptr<rope::planner::Planner> planner = plannerOf(f, loaded.scenario, {});
+    if (const rope::planner::DeltaModel model = deltaModelOf(loaded.scenario); !model.empty()) {
+      planner = plannerOf(f, loaded.scenario, model);
+    }
     const Scenario& scenario = loaded.scenario;
     const MeshWorld& world = loaded.world;
-    const std::unique_ptr<rope::planner::Planner> planner = plannerOf(f, scenario, model);
     createOutputDir(f.out_dir);
 
     FlightOptions options;
