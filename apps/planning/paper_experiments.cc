@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -404,11 +405,8 @@ std::vector<Job> paperJobs(const PaperConfig& c) {
     // Each seed's anytime runs end at one budget, the seeds cycling through the positive
     // budgets, and record every budget up to theirs: fig6_seeds runs per method, spread over
     // the processing times as the paper's samples are (their moving average is Fig. 6).
-    std::vector<double> positive;
-    for (const double b : c.fig6_budgets_s) {
-      if (b > 0.0) positive.push_back(b);
-    }
-    std::sort(positive.begin(), positive.end());
+    const std::vector<double> positive =
+        budgetsUpTo(c, std::numeric_limits<double>::infinity());
     for (std::uint64_t seed = 1; seed <= c.fig6_seeds; ++seed) {
       const std::string s = " seed " + std::to_string(seed);
       // With no positive budget, Informed RRT* runs until its first path (time_limit_s).

@@ -1,6 +1,7 @@
 #include "rope/sim/delta_model.h"
 
 #include "rope/sim/errors.h"
+#include "rope/sim/limits.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -90,9 +91,7 @@ DeltaModelFile readDeltaModel(const std::string& file, const std::string& planne
     q.distance_m = number("distance_m");
     q.speed_mps = number("speed_mps");
     q.delta_m = number("delta_m");
-    if (q.delta_m < 1e-4 || q.delta_m > 100.0) {
-      fail(at + ".delta_m", text(p["delta_m"]), "must be in [1e-4, 100] m");
-    }
+    checkRange(limits::kDelta_m, q.delta_m, text(p["delta_m"]), file, at + ".delta_m");
     if (const auto [it, fresh] = seen.emplace(std::tuple{planner, q.distance_m, q.speed_mps}, i);
         !fresh) {
       fail(at, text(p), "the same planner, distance_m and speed_mps as points[" +

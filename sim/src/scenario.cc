@@ -1,7 +1,6 @@
 #include "rope/sim/scenario.h"
 
 #include "rope/sim/delta_model.h"
-
 #include "rope/sim/errors.h"
 #include "rope/sim/limits.h"
 #include "rope/sim/scenario_check.h"

@@ -222,7 +222,7 @@ TEST(Scenario, DeltaModelFile) {
   expectModelError("nodelta.json", point(R"({"distance_m": 3, "speed_mps": 2})"),
                    "points[0].delta_m", "missing field");
   expectModelError("huge.json", point(R"({"distance_m": 3, "speed_mps": 2, "delta_m": 1e9})"),
-                   "points[0].delta_m", "[1e-4, 100]");
+                   "points[0].delta_m", "must be in [0.0001, 100] m");
   expectModelError("twice.json",
                    point(R"({"distance_m": 3, "speed_mps": 2, "delta_m": 1},
                             {"distance_m": 3, "speed_mps": 2, "delta_m": 2})"),

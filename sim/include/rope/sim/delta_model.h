@@ -31,8 +31,9 @@ struct DeltaModelFile {
 /// planner says nothing of another).
 /// @throws InputError naming `file` and the field (`points[3].delta_m`): a missing or unreadable
 ///         file, not JSON, another format or version, no points or more than 10,000, a value
-///         not a positive finite number, a delta outside [1e-4, 100] m, a planner that is not a
-///         non-empty string, two points of one planner at one (distance, speed).
+///         not a positive finite number, a delta outside limits::kDelta_m (as --delta), a
+///         planner that is not a non-empty string, two points of one planner at one (distance,
+///         speed).
 [[nodiscard]] DeltaModelFile readDeltaModel(const std::string& file, const std::string& planner);
 
 }  // namespace rope::sim
