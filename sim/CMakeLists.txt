@@ -23,6 +23,7 @@ list(APPEND ROPE_SIM_SOURCES
   src/mesh_inspection.cc
   src/mesh_options.cc
   src/mesh_repair_cgal.cc
+  src/mesh_defects.cc
   src/triangle_bvh.cc
   src/clearance_grid.cc
   src/grid_path.cc

@@ -1,4 +1,5 @@
-// rope_world: generates a stope world mesh (binary PLY, metres, Z up) from its name and a seed.
+// rope_world: generates a stope world mesh (binary PLY, metres, Z up) from its name and a seed;
+// `rope_world defect` turns one into the defective meshes of the defect zoo (mesh_defects.h).
 #include "cli_parse.h"
 
 #include "rope/sim/atomic_file.h"
@@ -6,6 +7,7 @@
 #include "rope/sim/errors.h"
 #include "rope/sim/limits.h"
 #include "rope/sim/mesh.h"
+#include "rope/sim/mesh_defects.h"
 #include "rope/sim/world_generator.h"
 
 #include <CLI/CLI.hpp>
@@ -14,13 +16,117 @@
 #include <cstdint>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 #include <string>
+#include <vector>
+
+namespace {
+
+using namespace rope::sim;
+
+// The defect kinds of a --kind value: a comma-separated list of names, or `all`.
+std::vector<DefectKind> defectKinds(const std::string& text) {
+  if (text.empty()) throw InputError("", "--kind", "", "missing defect kind (see --list-kinds)");
+  if (text == "all") return allDefectKinds();
+  std::vector<DefectKind> kinds;
+  std::stringstream in(text);
+  std::string name;
+  while (std::getline(in, name, ',')) kinds.push_back(parseDefectKind(name, "--kind"));
+  if (kinds.empty()) throw InputError("", "--kind", text, "missing defect kind (see --list-kinds)");
+  return kinds;
+}
+
+struct DefectFlags {
+  std::string env;
+  std::string kinds;
+  std::uint64_t seed = 1;
+  std::uint64_t world_seed = 1;
+  double resolution_m = 0.0;
+  std::string out_dir;
+  std::string name;
+  bool list_kinds = false;
+};
+
+int runDefect(CLI::App& sub, const DefectFlags& f) {
+  checkUnsignedFlag(sub, "--seed");
+  checkUnsignedFlag(sub, "--world-seed");
+  if (f.resolution_m != 0.0) {
+    checkFlag(sub, "--resolution", f.resolution_m, limits::kWorldResolution_m);
+  }
+  if (f.list_kinds) {
+    for (const DefectKind k : allDefectKinds()) {
+      std::cout << toString(k) << "\t" << describe(k) << "\n";
+    }
+    return int{kExitOk};
+  }
+  if (f.env.empty()) throw InputError("", "--env", "", "missing world name (see rope_world --list)");
+  const std::vector<DefectKind> kinds = defectKinds(f.kinds);
+  if (f.out_dir.empty()) throw InputError("", "--out-dir", "", "missing output folder");
+  if (!std::filesystem::is_directory(f.out_dir)) {
+    throw InputError("", "--out-dir", f.out_dir, "the folder does not exist");
+  }
+  if (!f.name.empty() && kinds.size() > 1) {
+    throw InputError("", "--name", f.name, "takes one --kind, not " + std::to_string(kinds.size()));
+  }
+  if (f.name.find('/') != std::string::npos) {
+    throw InputError("", "--name", f.name, "must be a file name without a folder");
+  }
+  TriangleMesh world;
+  {
+    Progress progress("rope_world defect " + f.env, 1.0);
+    progress.update(0.0, "meshing");
+    world = generateWorld(f.env, f.world_seed, f.resolution_m);
+    progress.update(1.0);
+  }
+  double resolution_m = f.resolution_m;
+  for (const WorldInfo& w : worldCatalogue()) {
+    if (resolution_m == 0.0 && w.name == f.env) resolution_m = w.default_resolution_m;
+  }
+  const DefectSource source{f.env, f.world_seed, resolution_m};
+  for (const DefectKind k : kinds) {
+    const std::string name = f.name.empty() ? f.env + "-" + toString(k) : f.name;
+    const MeshDefect d = makeDefect(world, k, f.seed);
+    const DefectFiles files = writeDefect(d, source, f.out_dir, name);
+    std::cout << toString(k) << ": " << files.mesh << " (" << d.mesh.triangles.size()
+              << " triangles), " << files.sidecar << "\n  " << d.summary << "\n";
+  }
+  return int{kExitOk};
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  using namespace rope::sim;
   CLI::App app{
       "Generates a stope world as a closed triangle mesh facing the cavity (binary PLY, metres, "
-      "Z up). The same name, seed and resolution give the same bytes."};
+      "Z up). The same name, seed and resolution give the same bytes. `rope_world defect` makes "
+      "the defect zoo's meshes from a world (rope_world defect --help)."};
+  app.require_subcommand(0, 1);
+  CLI::App* defect = app.add_subcommand(
+      "defect",
+      "turns a world into a defective mesh as users bring them (roofless, open ends, a floor hole, "
+      "inside out, Y up, centimetres, stray parts, duplicate names, quads), written as "
+      "<out-dir>/<env>-<kind>.<ply|obj|dae> with a sidecar <env>-<kind>.defect.json: kind, seed, "
+      "source world, the mesh options that undo it and the region that closes its openings. "
+      "The same world, kind and seed give the same bytes.");
+  DefectFlags df;
+  defect->add_option("--env", df.env, "source world name (see rope_world --list)");
+  defect->add_option("--kind", df.kinds,
+                     "defect kind, a comma-separated list of kinds, or all (see --list-kinds)");
+  defect->add_option("--seed", df.seed,
+                     "defect seed (where holes and stray parts go), an integer in [0, 2^64 - 1]")
+      ->capture_default_str();
+  defect->add_option("--world-seed", df.world_seed,
+                     "the world's noise seed, an integer in [0, 2^64 - 1] (the committed meshes use 1)")
+      ->capture_default_str();
+  defect->add_option("--resolution", df.resolution_m,
+                     ranged("the world's marching-cubes grid step, 0 = the world's default",
+                            limits::kWorldResolution_m))
+      ->capture_default_str();
+  defect->add_option("--out-dir", df.out_dir, "folder for the mesh and its sidecar (must exist)");
+  defect->add_option("--name", df.name,
+                     "base name of the files (default <env>-<kind>; one --kind only)");
+  defect->add_flag("--list-kinds", df.list_kinds, "list the defect kinds and exit");
+  defect->footer(exitCodesHelp());
   std::string env;
   std::uint64_t seed = 1;
   std::string out;
@@ -38,6 +144,7 @@ int main(int argc, char** argv) {
   if (const auto code = parseCommandLine(app, argc, argv, "rope_world")) return *code;
 
   return runMain("rope_world", [&]() {
+    if (defect->parsed()) return runDefect(*defect, df);
     checkUnsignedFlag(app, "--seed");
     if (resolution_m != 0.0) checkFlag(app, "--resolution", resolution_m, limits::kWorldResolution_m);
     if (list) {

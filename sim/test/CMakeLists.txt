@@ -20,6 +20,9 @@ rope_add_test(sim_scenario_proposal_test SOURCES scenario_proposal_test.cc DEPS 
 rope_add_test(sim_grid_path_test SOURCES grid_path_test.cc DEPS rope::sim)
 rope_add_test(sim_world_generator_test SOURCES world_generator_test.cc DEPS rope::sim_worldgen)
 add_dependencies(sim_world_generator_test rope_world)
+rope_add_test(sim_mesh_defects_test SOURCES mesh_defects_test.cc
+  DEPS rope::sim_worldgen nlohmann_json::nlohmann_json)
+add_dependencies(sim_mesh_defects_test rope_world)
 
 # --- perception --------------------------------------------------------------------------------
 rope_add_test(sim_lidar_test SOURCES lidar_test.cc DEPS rope::sim rope_dep::bullet TIMEOUT 120)
