@@ -28,9 +28,18 @@ if(ROPE_BUILD_SIM)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/committed_map.cmake)
   set_tests_properties(committed_map_env2 PROPERTIES TIMEOUT 300)
 
+  # Public meshes are read, not copied: they live in ROPE_SHARED_DIR/meshes (../shared beside the
+  # source tree, as CI lays it out, read only), with their licences and README. A test of one runs
+  # shared_mesh.cmake, which reports "skipped: ../shared/meshes not present" (ctest: skipped)
+  # where that folder is missing; the environment variable ROPE_SHARED_DIR overrides the cache
+  # when ctest or the script is run by hand (ROPE_SHARED_DIR=/nowhere ctest -R shared_mesh).
+  set(ROPE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
+    "folder that holds the shared public meshes (meshes/, meshes/subt-tiles/)")
+  set(rope_shared_mesh_skip "skipped: \\.\\./shared/meshes not present")
+
   # The two public mine meshes, as published, flown with only their scenarios' options (issue #9):
   # GM-KUM's STL is open and inside out, the Pittsburgh mine's COLLADA file is open and tagged
-  # with the wrong up axis.
+  # with the wrong up axis. Each entry: world|file under meshes/|what the inspection must find.
   foreach(shared "gm-kum|GM-KUM.stl|inside-out" "pittsburgh|pittsburgh_mine.dae|up_axis")
     string(REPLACE "|" ";" shared "${shared}")
     list(GET shared 0 world)
@@ -39,11 +48,27 @@ if(ROPE_BUILD_SIM)
     add_test(NAME shared_mesh_${world}
       COMMAND ${CMAKE_COMMAND} -DROPE_MESH=$<TARGET_FILE:rope_mesh>
         -DROPE_SCENARIO=$<TARGET_FILE:rope_scenario> -DROPE_FLY=$<TARGET_FILE:rope_fly>
-        -DMESH=${PROJECT_SOURCE_DIR}/meshes/${mesh} -DWORLD=${PROJECT_SOURCE_DIR}/worlds/${world}.yaml
+        -DSHARED_DIR=${ROPE_SHARED_DIR} -DSCENARIO_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared
+        -DMESH_NAME=${mesh} -DWORLD=${PROJECT_SOURCE_DIR}/worlds/${world}.yaml
         -DOUT=${PROJECT_BINARY_DIR}/test_output/shared_mesh/${world} "-DFINDING=${finding}"
         -P ${CMAKE_CURRENT_SOURCE_DIR}/shared_mesh.cmake)
-    set_tests_properties(shared_mesh_${world} PROPERTIES TIMEOUT 600 LABELS scenario)
+    set_tests_properties(shared_mesh_${world} PROPERTIES TIMEOUT 600 LABELS scenario
+      SKIP_REGULAR_EXPRESSION "${rope_shared_mesh_skip}")
   endforeach()
+
+  # The DARPA SubT cave tiles in ROPE_SHARED_DIR/meshes/subt-tiles (their README and licence
+  # there; credited in meshes/README.md). No regression flies them yet: they wait for the new
+  # free-space model. A test of one loops over this list, as the mines above, with
+  # -DMESH_NAME=subt-tiles/<file>, its scenario and the same SKIP_REGULAR_EXPRESSION:
+  #   foreach(tile IN LISTS ROPE_SHARED_SUBT_TILES)
+  #     get_filename_component(name ${tile} NAME_WE)
+  #     add_test(NAME shared_tile_${name} COMMAND ${CMAKE_COMMAND} ... -DMESH_NAME=subt-tiles/${tile}
+  #       ... -P ${CMAKE_CURRENT_SOURCE_DIR}/shared_mesh.cmake)
+  #     set_tests_properties(shared_tile_${name} PROPERTIES
+  #       SKIP_REGULAR_EXPRESSION "${rope_shared_mesh_skip}")
+  #   endforeach()
+  set(ROPE_SHARED_SUBT_TILES 3way.obj cavecap.obj caveelevation.obj cavestraight02.obj
+    cavecorner02.dae)
 
   # Issue #10 through every binary: damaged meshes and maps, ranges, usage errors, /dev/full, stale
   # outputs.

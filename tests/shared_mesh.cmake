@@ -1,16 +1,63 @@
-# A public mine mesh as published (meshes/README.md), flown with only the options of its scenario
-# (issue #9): `rope_mesh inspect` names what is wrong with the file, `rope_scenario check` passes
-# the scenario, and `rope_fly` lands home with no contact with the true mesh, no exit through an
-# opening, and no free space mapped outside the scenario's region.
-#   cmake -DROPE_MESH=... -DROPE_SCENARIO=... -DROPE_FLY=... -DMESH=... -DWORLD=... -DOUT=...
-#         -DFINDING=<text the inspection must contain> -P shared_mesh.cmake
-foreach(v ROPE_MESH ROPE_SCENARIO ROPE_FLY MESH WORLD OUT FINDING)
+# A public mine mesh as published (meshes/README.md), read from the shared meshes beside the
+# project (never copied into it), flown with only the options of its scenario (issue #9):
+# `rope_mesh inspect` names what is wrong with the file, `rope_scenario check` passes the scenario,
+# and `rope_fly` lands home with no contact with the true mesh, no exit through an opening, and no
+# free space mapped outside the scenario's region.
+#   cmake -DROPE_MESH=... -DROPE_SCENARIO=... -DROPE_FLY=... -DSHARED_DIR=... -DMESH_NAME=...
+#         -DWORLD=... -DOUT=... -DFINDING=<text the inspection must contain>
+#         [-DSCENARIO_SHARED_DIR=...] -P shared_mesh.cmake
+# SHARED_DIR is the folder that holds meshes/ (ROPE_SHARED_DIR, by default ../shared beside the
+# source tree); the environment variable ROPE_SHARED_DIR, when set, wins, so that a run by hand
+# can point it elsewhere (ROPE_SHARED_DIR=/nowhere ctest -R shared_mesh shows the skip). MESH_NAME
+# is the file's path under meshes/. Without SHARED_DIR/meshes the script prints
+# "skipped: ../shared/meshes not present" (the test's SKIP_REGULAR_EXPRESSION) and stops. The
+# committed scenario names the mesh relative to itself; it is flown as it is when SHARED_DIR is
+# SCENARIO_SHARED_DIR (where the committed scenarios look, and then it must name that very file),
+# else as a copy in OUT whose `mesh:` is the file in SHARED_DIR.
+foreach(v ROPE_MESH ROPE_SCENARIO ROPE_FLY SHARED_DIR MESH_NAME WORLD OUT FINDING)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "shared_mesh.cmake: -D${v}=... is required")
   endif()
 endforeach()
+if(NOT "$ENV{ROPE_SHARED_DIR}" STREQUAL "")
+  set(SHARED_DIR "$ENV{ROPE_SHARED_DIR}")
+endif()
+get_filename_component(SHARED_DIR "${SHARED_DIR}" ABSOLUTE)
+if(NOT IS_DIRECTORY "${SHARED_DIR}/meshes")
+  message("skipped: ../shared/meshes not present")
+  message("  (no ${SHARED_DIR}/meshes: ROPE_SHARED_DIR, in the CMake cache or the environment, "
+          "names the folder that holds meshes/${MESH_NAME})")
+  return()
+endif()
+set(MESH "${SHARED_DIR}/meshes/${MESH_NAME}")
+if(NOT EXISTS "${MESH}" OR IS_DIRECTORY "${MESH}")
+  message(FATAL_ERROR "${SHARED_DIR}/meshes is there but holds no ${MESH_NAME}")
+endif()
+
+# The mesh the committed scenario names, resolved as rope::sim::loadScenario does (relative to
+# the scenario file).
+file(STRINGS "${WORLD}" mesh_line REGEX "^mesh:")
+string(REGEX REPLACE "^mesh:[ ]*([^ #]+).*$" "\\1" named "${mesh_line}")
+get_filename_component(world_dir "${WORLD}" DIRECTORY)
+get_filename_component(named "${named}" ABSOLUTE BASE_DIR "${world_dir}")
+set(scenario_shared "")
+if(DEFINED SCENARIO_SHARED_DIR)
+  get_filename_component(scenario_shared "${SCENARIO_SHARED_DIR}" ABSOLUTE)
+endif()
 file(REMOVE_RECURSE "${OUT}")
 file(MAKE_DIRECTORY "${OUT}")
+if(SHARED_DIR STREQUAL scenario_shared)
+  if(NOT named STREQUAL MESH)
+    message(FATAL_ERROR "${WORLD} names the mesh ${named}, not ${MESH}")
+  endif()
+elseif(NOT named STREQUAL MESH)
+  file(READ "${WORLD}" text)
+  string(REGEX REPLACE "\nmesh:[^\n]*" "\nmesh: ${MESH}" text "${text}")
+  get_filename_component(world_name "${WORLD}" NAME)
+  set(WORLD "${OUT}/${world_name}")
+  file(WRITE "${WORLD}" "${text}")
+  message(STATUS "flying ${WORLD}: the scenario with mesh ${MESH}")
+endif()
 
 execute_process(COMMAND "${ROPE_MESH}" inspect "${MESH}" --json
   RESULT_VARIABLE rc OUTPUT_VARIABLE inspection ERROR_VARIABLE err)

@@ -1,10 +1,11 @@
 # GM-KUM: a magnesite mine's drifts (about 110 x 36 x 8 m), as published by LTU-RAI's
-# PERSEPHONE-WORLDS (CC BY 4.0; source and credit in meshes/README.md). The file is an STL soup:
+# PERSEPHONE-WORLDS (CC BY 4.0; source and credit in meshes/README.md), read from the shared
+# meshes beside the project (../shared/meshes/, not committed here). The file is an STL soup:
 # open (258 boundary and 7 non-manifold edges once its corners are welded) and inside out (its
-# triangles face the rock). `rope_mesh inspect meshes/GM-KUM.stl` says so and proposes the blocks
-# below. Home is at the west end of the main drift; the route follows the drift east, rising, then
-# turns north up the branch at x = 80 m to mission_end.
-mesh: ../meshes/GM-KUM.stl
+# triangles face the rock). `rope_mesh inspect ../shared/meshes/GM-KUM.stl` says so and proposes
+# the blocks below. Home is at the west end of the main drift; the route follows the drift east,
+# rising, then turns north up the branch at x = 80 m to mission_end.
+mesh: ../../shared/meshes/GM-KUM.stl   # relative to this file
 mesh_options:
   flip_winding: auto   # inside out: turned round, decided by the winding number at the points below
 region:                # the mesh bounds: rays out of the open drift ends clear nothing beyond them

@@ -1,11 +1,12 @@
 # Pittsburgh: an experimental mine's level (about 250 x 330 m), the Gazebo model of ntnu-arl's
-# gbplanner_ros (BSD 3-Clause; notice in meshes/LICENSE-gbplanner_ros-BSD-3-Clause.txt, source in
-# meshes/README.md). `rope_mesh inspect meshes/pittsburgh_mine.dae` finds its COLLADA tag (Y_UP)
-# wrong for its data (Z up: the level comes out 2.75 m thin along y), 4638 triangles stored twice
-# (double-sided walls, 6978 non-manifold edges) and no roof. The model is solid walls on a floor
-# slab in open space, not a cavity: free space is outside the walls, between the slab (z = 0.17 m)
-# and the top of the walls (2.75 m), which the region closes.
-mesh: ../meshes/pittsburgh_mine.dae
+# gbplanner_ros (BSD 3-Clause; notice in ../shared/meshes/LICENSE-gbplanner_ros-BSD-3-Clause.txt,
+# source in meshes/README.md), read from the shared meshes beside the project (../shared/meshes/,
+# not committed here). `rope_mesh inspect ../shared/meshes/pittsburgh_mine.dae` finds its COLLADA
+# tag (Y_UP) wrong for its data (Z up: the level comes out 2.75 m thin along y), 4638 triangles
+# stored twice (double-sided walls, 6978 non-manifold edges) and no roof. The model is solid walls
+# on a floor slab in open space, not a cavity: free space is outside the walls, between the slab
+# (z = 0.17 m) and the top of the walls (2.75 m), which the region closes.
+mesh: ../../shared/meshes/pittsburgh_mine.dae   # relative to this file
 mesh_options:
   up_axis: -y           # undo the Y-up turn of the COLLADA loader: the data is Z up
   flip_winding: auto    # removes the duplicate (double-sided) triangles and orients the rest
