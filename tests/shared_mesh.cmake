@@ -2,7 +2,7 @@
 # project (never copied into it), flown with only the options of its scenario (issue #9):
 # `rope_mesh inspect` names what is wrong with the file, `rope_scenario check` passes the scenario,
 # and `rope_fly` lands home with no contact with the true mesh, no exit through an opening, and no
-# free space mapped outside the scenario's region.
+# free space mapped outside the scenario's region, crediting the mesh (metrics.json's mesh_credit).
 #   cmake -DROPE_MESH=... -DROPE_SCENARIO=... -DROPE_FLY=... -DSHARED_DIR=... -DMESH_NAME=...
 #         -DWORLD=... -DOUT=... -DFINDING=<text the inspection must contain>
 #         [-DSCENARIO_SHARED_DIR=...] -P shared_mesh.cmake
@@ -98,3 +98,9 @@ endif()
 if(NOT outside EQUAL 0)
   message(FATAL_ERROR "${WORLD}: ${outside} m^3 of free space mapped outside the region")
 endif()
+# The credit its renders carry (meshes/README.md's credits table): the row of this very file.
+string(JSON credit ERROR_VARIABLE json_err GET "${metrics}" mesh_credit)
+if(json_err OR NOT credit MATCHES "\\(${MESH_NAME}\\), .+, .+$")
+  message(FATAL_ERROR "${WORLD}: metrics.json has no mesh_credit for ${MESH_NAME} (${json_err})")
+endif()
+message(STATUS "credited: ${credit}")

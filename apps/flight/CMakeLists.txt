@@ -6,6 +6,12 @@ target_include_directories(rope_fly_outputs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rope_fly_outputs
   PUBLIC rope::sim rope::sim_cloud rope::render rope_apps_common nlohmann_json::nlohmann_json
   PRIVATE rope_dep::octomap)
+# meshes/README.md compiled in: its credits table is how the renders credit a public mesh.
+set(rope_meshes_readme ${PROJECT_SOURCE_DIR}/meshes/README.md)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${rope_meshes_readme})
+file(READ ${rope_meshes_readme} ROPE_MESHES_README)
+configure_file(meshes_readme.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/meshes_readme.h @ONLY)
+target_include_directories(rope_fly_outputs PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 rope_add_executable(rope_fly SOURCES rope_fly.cc
   DEPS rope_fly_outputs rope::planner_ompl rope_apps_common CLI11::CLI11)
 if(ROPE_BUILD_BENCHMARKS)

@@ -1,6 +1,7 @@
 #include "fly_outputs.h"
 
 #include "delta_json.h"
+#include "meshes_readme.h"
 
 #include "rope/render/camera.h"
 #include "rope/render/image.h"
@@ -12,6 +13,7 @@
 
 #include <octomap/OcTree.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -19,6 +21,8 @@
 #include <map>
 #include <iomanip>
 #include <sstream>
+#include <string_view>
+#include <vector>
 
 namespace rope::sim {
 namespace {
@@ -35,6 +39,32 @@ std::string fixed(double v, int digits) {
 
 std::string xyz(const Eigen::Vector3d& p) {
   return fixed(p.x(), 2) + ", " + fixed(p.y(), 2) + ", " + fixed(p.z(), 2);
+}
+
+// The cells of a Markdown table row, trimmed ("| a | `b` |" -> {"a", "`b`"}).
+std::vector<std::string> tableCells(std::string_view row) {
+  std::vector<std::string> cells;
+  const auto trim = [](std::string_view c) {
+    const auto b = c.find_first_not_of(' ');
+    if (b == std::string_view::npos) return std::string();
+    return std::string(c.substr(b, c.find_last_not_of(' ') - b + 1));
+  };
+  row.remove_prefix(1);
+  while (!row.empty()) {
+    const auto bar = row.find('|');
+    if (bar == std::string_view::npos) break;
+    cells.push_back(trim(row.substr(0, bar)));
+    row.remove_prefix(bar + 1);
+  }
+  return cells;
+}
+
+// Whether `path`'s last components are `tail`'s ("a/b/c.stl" ends with "b/c.stl", not "/c.stl").
+bool pathEndsWith(const std::filesystem::path& path, const std::filesystem::path& tail) {
+  std::vector<std::filesystem::path> p(path.begin(), path.end());
+  std::vector<std::filesystem::path> t(tail.begin(), tail.end());
+  if (t.empty() || t.size() > p.size()) return false;
+  return std::equal(t.rbegin(), t.rend(), p.rbegin());
 }
 
 void writeCsv(const std::string& path, const std::string& header,
@@ -99,6 +129,39 @@ void checkHomeOverride(const MeshWorld& world, const Scenario& scenario,
                      "is " + fixed(c, 3) + " m from the mesh, closer than the UAV radius plus "
                      "margin (" + fixed(scenario.clearance_m(), 3) + " m)");
   }
+}
+
+std::string meshCredit(const std::string& mesh_path, std::string_view readme) {
+  const std::filesystem::path mesh = std::filesystem::path(mesh_path).lexically_normal();
+  bool in_table = false;
+  std::string_view text = readme;
+  while (!text.empty()) {
+    const auto eol = text.find('\n');
+    const std::string_view line = text.substr(0, eol);
+    text.remove_prefix(eol == std::string_view::npos ? text.size() : eol + 1);
+    if (line.empty() || line.front() != '|') {
+      in_table = false;
+      continue;
+    }
+    const std::vector<std::string> cells = tableCells(line);
+    if (!in_table) {
+      in_table = cells == std::vector<std::string>{"file", "mesh", "author", "licence"};
+      continue;
+    }
+    if (cells.size() != 4 || cells[0].rfind("---", 0) == 0) continue;
+    std::string file = cells[0];
+    if (file.size() >= 2 && file.front() == '`' && file.back() == '`') {
+      file = file.substr(1, file.size() - 2);
+    }
+    if (pathEndsWith(mesh, std::filesystem::path(file).lexically_normal())) {
+      return cells[1] + " (" + file + "), " + cells[2] + ", " + cells[3];
+    }
+  }
+  return "";
+}
+
+std::string meshCredit(const std::string& mesh_path) {
+  return meshCredit(mesh_path, generated::kMeshesReadme);
 }
 
 nlohmann::json flightMetrics(const FlyRun& run) {
@@ -175,6 +238,9 @@ nlohmann::json flightMetrics(const FlyRun& run) {
   j["planner"] = run.planner_name;
   j["world"] = std::filesystem::path(run.world_path).stem().string();
   j["world_file"] = run.scenario.file;
+  if (const std::string credit = meshCredit(run.scenario.mesh); !credit.empty()) {
+    j["mesh_credit"] = credit;
+  }
   j["uav_radius_m"] = run.scenario.uav.radius_m;
   j["safety_margin_m"] = run.scenario.uav.safety_margin_m;
   if (run.scenario.best_known) {
@@ -349,12 +415,16 @@ void writeFlightOutputs(const FlyRun& run, bool render_images) {
   std::vector<render::ReportView> views;
   const FlightViews fv = flightViews(run, static_cast<double>(renderer.options().width_px) /
                                               renderer.options().height_px);
+  // A public mesh is credited on every image that shows it (meshes/README.md).
+  const std::string credit = meshCredit(run.scenario.mesh);
   for (const render::PlannedView& v : fv.plan.views) {
     render::Image image = renderer.render(fv.scene, v.camera);
+    render::stampCredit(image, credit);
     savePngAtomically(image, join(run.out_dir, "render_" + v.slot + ".png"));
     views.push_back({v.caption, std::move(image)});
   }
   render::Image map_image = renderer.render(fv.map_scene, fv.plan.map.camera);
+  render::stampCredit(map_image, credit);
   savePngAtomically(map_image, join(run.out_dir, "render_map.png"));
   views.push_back({fv.plan.map.caption, std::move(map_image)});
 
@@ -400,7 +470,8 @@ void writeFlightOutputs(const FlyRun& run, bool render_images) {
   sheet.lines = std::move(lines);
   sheet.legend = render::fig4Legend();
   sheet.legend.push_back({"flown trajectory", render::colors::kTrajectory});
-  const render::Image report = render::composeReport(sheet);
+  render::Image report = render::composeReport(sheet);
+  render::stampCredit(report, credit, 22.0);
   savePngAtomically(report, join(run.out_dir, "report.png"));
   metrics["timing_s"]["render"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -434,6 +505,9 @@ void printSummary(const FlyRun& run, std::ostream& out) {
   const nlohmann::json j = flightMetrics(run);
   out << "world " << j["world"].get<std::string>() << ", planner " << run.planner_name << ", seed "
       << run.scenario.planner.seed << ", delta " << deltaText(run, firstPlan(r)) << '\n';
+  if (const std::string credit = meshCredit(run.scenario.mesh); !credit.empty()) {
+    out << "mesh " << credit << '\n';
+  }
   for (const PlanAttempt& a : r.plans) {
     if (!a.delta_selection) continue;
     out << (a.delta_selection->by_model ? "delta model at t = " : "delta search at t = ")

@@ -14,6 +14,7 @@
 
 #include <ostream>
 #include <string>
+#include <string_view>
 
 namespace rope::sim {
 
@@ -34,7 +35,14 @@ struct FlyRun {
 /// the UAV radius plus margin (field "--home").
 void checkHomeOverride(const MeshWorld& world, const Scenario& scenario, const Eigen::Vector3d& home);
 
-/// The metrics.json document.
+/// How a render credits the public mesh at `mesh_path`: "mesh (file), author, licence" from the
+/// row of meshes/README.md's credits table (header `| file | mesh | author | licence |`, compiled
+/// in) whose file `mesh_path` ends with, whole path components; empty when no row names it.
+[[nodiscard]] std::string meshCredit(const std::string& mesh_path);
+/// The same, from the Markdown text `readme` instead of the compiled-in meshes/README.md.
+[[nodiscard]] std::string meshCredit(const std::string& mesh_path, std::string_view readme);
+
+/// The metrics.json document (with `mesh_credit` when meshCredit names the scenario's mesh).
 [[nodiscard]] nlohmann::json flightMetrics(const FlyRun& run);
 
 /// The scene of the paper's Fig. 4: the stope, tree A (green), tree B (pink), the flown trajectory

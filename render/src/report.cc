@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <cstring>
 #include <memory>
+#include <string>
+#include <vector>
 
 namespace rope::render {
 namespace {
@@ -255,6 +257,55 @@ Image composeReport(const Report& report, const ReportOptions& o) {
                       cairo_status_to_string(cairo_status(cr.get())));
   }
   return sheetImage(sheet.get(), l);
+}
+
+void stampCredit(Image& image, const std::string& text, double size_px) {
+  if (text.empty()) return;
+  if (image.empty()) throw InputError("", "image", "0x0", "cannot stamp an empty image");
+  checkPositive("size_px", size_px);
+  std::vector<std::uint32_t> storage;
+  Surface surface = toSurface(image, storage);
+  Context cr(cairo_create(surface.get()));
+  FontOptions fo(cairo_font_options_create());
+  cairo_font_options_set_antialias(fo.get(), CAIRO_ANTIALIAS_GRAY);
+  cairo_font_options_set_hint_style(fo.get(), CAIRO_HINT_STYLE_NONE);
+  cairo_font_options_set_hint_metrics(fo.get(), CAIRO_HINT_METRICS_OFF);
+  cairo_set_font_options(cr.get(), fo.get());
+  cairo_select_font_face(cr.get(), "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+                         CAIRO_FONT_WEIGHT_NORMAL);
+  const double w = image.width();
+  const double h = image.height();
+  double size = std::min(size_px, 0.5 * h);
+  cairo_set_font_size(cr.get(), size);
+  cairo_text_extents_t ext;
+  cairo_text_extents(cr.get(), text.c_str(), &ext);
+  const double room = w - size;  // half a size of margin each side
+  if (ext.x_advance > room && ext.x_advance > 0.0) {
+    size *= std::max(room, 1.0) / ext.x_advance;
+    cairo_set_font_size(cr.get(), size);
+  }
+  const double strip = std::ceil(1.6 * size);
+  cairo_set_source_rgba(cr.get(), kSheet.r, kSheet.g, kSheet.b, 0.8);
+  cairo_rectangle(cr.get(), 0.0, h - strip, w, strip);
+  cairo_fill(cr.get());
+  setColor(cr.get(), kLabel);
+  cairo_move_to(cr.get(), 0.5 * size, h - 0.45 * strip + 0.35 * size);
+  cairo_show_text(cr.get(), text.c_str());
+  cairo_surface_flush(surface.get());
+  if (cairo_status(cr.get()) != CAIRO_STATUS_SUCCESS) {
+    throw RenderError(std::string("cairo failed: ") +
+                      cairo_status_to_string(cairo_status(cr.get())));
+  }
+  const int width = image.width();
+  for (int y = 0; y < image.height(); ++y) {
+    for (int x = 0; x < width; ++x) {
+      const std::uint32_t px = storage[static_cast<std::size_t>(y) * width + x];
+      std::uint8_t* dst = image.at(x, y);
+      dst[0] = static_cast<std::uint8_t>((px >> 16) & 0xFF);
+      dst[1] = static_cast<std::uint8_t>((px >> 8) & 0xFF);
+      dst[2] = static_cast<std::uint8_t>(px & 0xFF);
+    }
+  }
 }
 
 }  // namespace rope::render

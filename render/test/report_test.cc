@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 namespace rope::render {
 namespace {
 
@@ -191,6 +193,41 @@ TEST(RenderReport, BadInputNamesTheField) {
   o.text_size_px = 0.0;
   EXPECT_EQ(expectInputError([&] { (void)reportLayout(sampleReport(), o); }).field(),
             "text_size_px");
+}
+
+// A render's credit line: text pixels in a strip along the bottom edge, the rest untouched; long
+// text shrinks to the width; no text, no change.
+TEST(RenderReport, StampCreditWritesOneLineAlongTheBottom) {
+  const Image plain = solid(400, 300, 200, 30, 30);
+  Image stamped = plain;
+  stampCredit(stamped, "GM-KUM magnesite mine (GM-KUM.stl), LTU-RAI/PERSEPHONE-WORLDS, CC BY 4.0");
+  int changed_below = 0;
+  int changed_above = 0;
+  for (int y = 0; y < stamped.height(); ++y) {
+    for (int x = 0; x < stamped.width(); ++x) {
+      const bool same = std::equal(stamped.at(x, y), stamped.at(x, y) + 3, plain.at(x, y));
+      if (!same) (y >= stamped.height() - 32 ? changed_below : changed_above) += 1;
+    }
+  }
+  EXPECT_EQ(changed_above, 0);
+  EXPECT_GT(changed_below, 400);
+  // Text pixels (light) near both ends of the line: it was shrunk to fit, not cut off.
+  const auto light_in = [&](int x0, int x1) {
+    for (int y = stamped.height() - 32; y < stamped.height(); ++y) {
+      for (int x = x0; x < x1; ++x) {
+        if (stamped.at(x, y)[1] > 100) return true;
+      }
+    }
+    return false;
+  };
+  EXPECT_TRUE(light_in(0, 40));
+  EXPECT_TRUE(light_in(340, 400));
+  Image untouched = plain;
+  stampCredit(untouched, "");
+  EXPECT_EQ(untouched, plain);
+  Image empty;
+  EXPECT_EQ(expectInputError([&] { stampCredit(empty, "x"); }).field(), "image");
+  EXPECT_EQ(expectInputError([&] { stampCredit(untouched, "x", 0.0); }).field(), "size_px");
 }
 
 }  // namespace

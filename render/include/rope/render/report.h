@@ -66,6 +66,13 @@ struct Report {
 ///         to show, or a field of `options`; RenderError when cairo fails.
 [[nodiscard]] Image composeReport(const Report& report, const ReportOptions& options = {});
 
+/// Writes `text` in one line on a dark strip along the bottom edge of `image` (light DejaVu Sans,
+/// `size_px` high, smaller when the line would be wider than the image): how a render credits the
+/// mesh it shows (name, author, licence). An empty text leaves the image as it is.
+/// @throws InputError for an empty image or a size that is not positive; RenderError when cairo
+///         fails.
+void stampCredit(Image& image, const std::string& text, double size_px = 20.0);
+
 /// Where composeReport puts things, for callers and tests: pixel rectangles in the sheet.
 struct ReportLayout {
   struct Rect {
