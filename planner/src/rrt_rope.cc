@@ -242,6 +242,12 @@ void RrtRope::continueInformed(const CollisionChecker& counted, const CollisionC
   const Forest& forest = *last_forest_;
   double best_cost = pathCost_m(result.path);
   const double keep_below = 1.0 - options_.continuation_min_gain;
+  const double c_min = (goal - start).norm();
+  // No path is shorter than the segment from start to goal, so a rope within the gain of it
+  // (straight, as in open space) cannot be beaten. Such a rope is the segment cut into collinear
+  // pieces every delta, whose lengths can sum to less than c_min by rounding: every node then
+  // fails the bound below, the start included.
+  if (!(c_min < best_cost * keep_below)) return;
 
   // RRT*'s tree: the rope's start tree, breadth first from the root, without the subtrees whose
   // nodes cannot beat the rope (cost to come plus distance to the goal only grows down a tree).
@@ -258,7 +264,8 @@ void RrtRope::continueInformed(const CollisionChecker& counted, const CollisionC
       const auto [i, par] = queue[q];
       const Vec3& p = a.node(static_cast<std::size_t>(i)).position_m;
       const double g = par < 0 ? 0.0 : star.costOf(par) + (p - star.at(par)).norm();
-      if (g + (goal - p).norm() > best_cost) continue;
+      // The root stays whatever the bound says: it is RRT*'s root, every sample's last resort.
+      if (par >= 0 && g + (goal - p).norm() > best_cost) continue;
       const std::int32_t s = star.add(p, par);
       for (const std::int32_t k : kids[static_cast<std::size_t>(i)]) queue.emplace_back(k, s);
     }
@@ -277,7 +284,6 @@ void RrtRope::continueInformed(const CollisionChecker& counted, const CollisionC
 
   const Bounds bounds = counted.bounds();
   const double volume = bounds.size_m().prod();
-  const double c_min = (goal - start).norm();
   // The shrinking radius of RRT* (1.1 gamma*, Karaman & Frazzoli 2011) on the informed set's
   // measure when it is the smaller (Gammell et al. 2018), as RrtStar computes it.
   auto radius = [&] {

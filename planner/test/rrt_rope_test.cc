@@ -368,5 +368,50 @@ TEST(RrtRope, RestartsStopAtTheConditionWithTheBestCertifiedPath) {
   EXPECT_TRUE(none.path.empty());
 }
 
+
+// In a large open cavern the rope pulls taut onto the segment from start to goal, cut every delta
+// into collinear pieces whose lengths can sum to less than |goal - start| by rounding. The
+// informed continuation then bounded every node of the start tree, its root included, by a cost
+// below the segment's length, and sampled an empty RRT* tree (a user's cave-shaft OctoMap at
+// deltas 0.5-0.55: SIGSEGV in continueInformed). The same endpoints and deltas in an analytic
+// cave: both variants with the continuation return the straight rope, certified.
+TEST(RrtRope, ContinuationAfterAStraightRopeInAnOpenCavern) {
+  const test::Scene s = test::caveShaft();
+  const double c_min = (s.goal - s.start).norm();
+  const auto t = TerminationCondition::afterIterations(20000);
+  int rounded_below = 0;
+  for (const double delta : {0.5, 0.52, 0.55}) {
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      RrtRopeOptions o;
+      o.delta_m = delta;
+      o.seed = seed;
+      const PlanResult plain = RrtRope(o).solve(*s.world, s.start, s.goal, t);
+      ASSERT_EQ(plain.status, PlannerStatus::kExact) << delta << " seed " << seed;
+      EXPECT_NEAR(plain.stats.cost_m, c_min, 1e-9);
+      if (plain.stats.cost_m < c_min) ++rounded_below;
+      RrtRopeOptions informed = o;
+      informed.informed_continuation = true;
+      RrtRopeOptions no_gain = informed;  // keeps any shorter path: the bound is the rope itself
+      no_gain.continuation_min_gain = 0.0;
+      RrtRopeOptions escape = informed;  // rrt-rope-escape
+      escape.restarts = 3;
+      escape.shortening.taut_corners = true;
+      escape.shortening.taut_clearance_m = 0.1;
+      for (const RrtRopeOptions& v : {informed, no_gain, escape}) {
+        const PlanResult r = RrtRope(v).solve(*s.world, s.start, s.goal, t);
+        ASSERT_EQ(r.status, PlannerStatus::kExact) << delta << " seed " << seed;
+        ASSERT_GE(r.path.size(), 2U);
+        EXPECT_EQ(r.path.front(), s.start);
+        EXPECT_EQ(r.path.back(), s.goal);
+        EXPECT_EQ(firstUncertifiedSegment(*s.world, r.path), -1);
+        EXPECT_NEAR(r.stats.cost_m, c_min, 1e-9) << delta << " seed " << seed;
+        EXPECT_DOUBLE_EQ(r.stats.cost_m, pathCost_m(r.path));
+      }
+    }
+  }
+  // The geometry reproduces the rounding (measured: all 9 ropes).
+  EXPECT_GT(rounded_below, 0);
+}
+
 }  // namespace
 }  // namespace rope::planner

@@ -159,4 +159,36 @@ inline Scene sphere() {
   return s;
 }
 
+
+// A cave of the kind of a mine's vertical shaft: a large open cavern (24 x 60 x 86 m) reached
+// from two drifts 6 m wide, the start's low at one end and the goal's high at the other, with a
+// narrow dead-end shaft (2 x 2 x 4 m) in its floor. The segment from start to goal runs through
+// both drifts and the cavern, so it is the shortest path.
+inline Scene caveShaft() {
+  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(-15, -40, 0), Vec3(15, 40, 95)}),
+          Vec3(0, 34, 8), Vec3(0, -34, 78), 0.0};
+  AnalyticWorld& w = *s.world;
+  // The start's drift, y in [30, 40]: x in [-3, 3], z in [5, 14].
+  w.addBox(Vec3(-16, 30, -1), Vec3(-3, 41, 96));
+  w.addBox(Vec3(3, 30, -1), Vec3(16, 41, 96));
+  w.addBox(Vec3(-3, 30, -1), Vec3(3, 41, 5));
+  w.addBox(Vec3(-3, 30, 14), Vec3(3, 41, 96));
+  // The goal's drift, y in [-40, -30]: x in [-3, 3], z in [72, 82].
+  w.addBox(Vec3(-16, -41, -1), Vec3(-3, -30, 96));
+  w.addBox(Vec3(3, -41, -1), Vec3(16, -30, 96));
+  w.addBox(Vec3(-3, -41, -1), Vec3(3, -30, 72));
+  w.addBox(Vec3(-3, -41, 82), Vec3(3, -30, 96));
+  // The cavern, x in [-12, 12], y in [-30, 30], z in [4, 90]: walls, ceiling, and a floor with
+  // the shaft's mouth x, y in [-1, 1].
+  w.addBox(Vec3(-16, -30, -1), Vec3(-12, 30, 96));
+  w.addBox(Vec3(12, -30, -1), Vec3(16, 30, 96));
+  w.addBox(Vec3(-12, -30, 90), Vec3(12, 30, 96));
+  w.addBox(Vec3(-12, -30, -1), Vec3(-1, 30, 4));
+  w.addBox(Vec3(1, -30, -1), Vec3(12, 30, 4));
+  w.addBox(Vec3(-1, -30, -1), Vec3(1, -1, 4));
+  w.addBox(Vec3(-1, 1, -1), Vec3(1, 30, 4));
+  s.optimum_m = (s.goal - s.start).norm();
+  return s;
+}
+
 }  // namespace rope::planner::test
