@@ -15,6 +15,9 @@ rope_add_test(planner_rrt_test SOURCES rrt_test.cc DEPS rope::planner)
 rope_add_test(planner_rrt_star_test SOURCES rrt_star_test.cc DEPS rope::planner)
 rope_add_test(planner_a_star_test SOURCES a_star_test.cc DEPS rope::planner)
 rope_add_test(planner_path_shorteners_test SOURCES path_shorteners_test.cc DEPS rope::planner)
+# Every planner of rope::planner on drawn worlds, endpoints, deltas and seeds: a certified path or
+# a documented failure, never a crash (planner_property_test.cc).
+rope_add_test(planner_property_test SOURCES planner_property_test.cc DEPS rope::planner TIMEOUT 300)
 # The conformance suite of the collision-checker interface (checker_conformance.h), on the
 # planner's checkers and a broken one it must reject; sim/test instantiates it for its checkers.
 rope_add_test(planner_collision_checker_conformance_test
