@@ -13,15 +13,20 @@
 #include <csignal>
 
 #include <algorithm>
+#include <array>
 #include <bit>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <new>
 #include <sstream>
 #include <string>
+#include <unordered_map>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -283,21 +288,356 @@ void checkPlyHeader(const std::string& path, std::uintmax_t file_bytes) {
   throw InputError(path, "header", "", "PLY header without an end_header line");
 }
 
+// ---- Leniency about what is not geometry -------------------------------------------------------
+// assimp's data-structure validation refuses files that every viewer shows (two cameras named
+// "Camera", a camera whose node name is shared); rope needs the validation for the geometry only
+// (a face index out of range crashes the post-processing steps otherwise). What follows makes such
+// files pass it. It runs on the scene as read, before the validation: every pointer is checked,
+// and whatever looks damaged is left for the validation to report.
+
+// A name as assimp stores it, read without trusting its length field.
+std::string nameOf(const aiString& s) { return std::string(s.data, strnlen(s.data, sizeof s.data)); }
+
+// A name fit for a warning line: printable ASCII, not too long.
+std::string shown(const std::string& name) {
+  std::string out;
+  for (const char c : name.substr(0, 80)) out += c >= 0x20 && c < 0x7f ? c : '?';
+  if (name.size() > 80) out += "...";
+  return "'" + out + "'";
+}
+
+std::string shownList(const std::vector<std::string>& names) {
+  std::string out;
+  for (std::size_t k = 0; k < names.size() && k < 5; ++k) out += (k > 0 ? ", " : "") + shown(names[k]);
+  if (names.size() > 5) out += ", ...";
+  return out;
+}
+
+// Unique names: "base.1", "base.2", ... none of which is in `used` (then added to it).
+struct NamePool {
+  std::unordered_set<std::string> used;
+  std::string fresh(const std::string& base) {
+    const std::string stem = base.substr(0, 900);  // aiString::Set ignores names over 1023 bytes
+    for (unsigned k = 1;; ++k) {
+      std::string name = stem + "." + std::to_string(k);
+      if (used.insert(name).second) return name;
+    }
+  }
+};
+
+// The scene's nodes in pre-order (the order assimp's COLLADA reader makes cameras and lights in),
+// each visited once.
+std::vector<aiNode*> nodesInOrder(aiNode* root) {
+  std::vector<aiNode*> out;
+  std::unordered_set<const aiNode*> seen;
+  std::vector<aiNode*> stack{root};
+  while (!stack.empty()) {
+    aiNode* node = stack.back();
+    stack.pop_back();
+    if (node == nullptr || !seen.insert(node).second) continue;
+    out.push_back(node);
+    if (node->mChildren == nullptr) continue;
+    for (unsigned c = node->mNumChildren; c-- > 0;) stack.push_back(node->mChildren[c]);
+  }
+  return out;
+}
+
+// Entries sharing one name, in index order, grouped in the order of their first appearance.
+template <typename T>
+std::vector<std::pair<std::string, std::vector<unsigned>>> byName(T* const* items, unsigned count) {
+  std::vector<std::pair<std::string, std::vector<unsigned>>> groups;
+  std::unordered_map<std::string, std::size_t> at;
+  for (unsigned i = 0; i < count; ++i) {
+    if (items[i] == nullptr) continue;
+    const std::string name = nameOf(items[i]->mName);
+    const auto [it, added] = at.emplace(name, groups.size());
+    if (added) groups.push_back({name, {}});
+    groups[it->second].second.push_back(i);
+  }
+  return groups;
+}
+
+template <typename T>
+void deleteAll(T**& items, unsigned& count) {
+  if (items != nullptr) {
+    for (unsigned i = 0; i < count; ++i) delete items[i];
+    delete[] items;
+  }
+  items = nullptr;
+  count = 0;
+}
+
+// assimp's validation wants the cameras' names unique, and each the name of exactly one node (the
+// node that places it); the same of the lights. The k-th camera (or light) named N goes with the
+// k-th node named N; when there are more of them than nodes (one node with two cameras), the extra
+// ones get an empty child node of the last node named N, so they stay where they were.
+template <typename T>
+void nameAfterNodes(T**& items, unsigned& count, const char* one, const char* many,
+                    std::unordered_map<std::string, std::vector<aiNode*>>& nodes_by_name,
+                    NamePool& pool, std::vector<std::string>& warnings) {
+  if (items == nullptr || count == 0) return;
+  std::vector<bool> drop(count, false);
+  for (const auto& [name, indices] : byName(items, count)) {
+    const auto found = nodes_by_name.find(name);
+    if (found == nodes_by_name.end() || found->second.empty()) {
+      for (const unsigned i : indices) drop[i] = true;
+      warnings.push_back(std::to_string(indices.size()) + " " + (indices.size() == 1 ? one : many) +
+                         " named " + shown(name) +
+                         " without a scene node of that name ignored");
+      continue;
+    }
+    if (indices.size() == 1) continue;
+    std::vector<aiNode*>& nodes = found->second;
+    std::vector<std::string> names{name};
+    for (std::size_t k = 1; k < indices.size(); ++k) {
+      if (k >= nodes.size()) {
+        auto* child = new aiNode(pool.fresh(name));
+        nodes.back()->addChildren(1, &child);
+        nodes.push_back(child);
+      }
+      names.push_back(nameOf(nodes[k]->mName));
+      items[indices[k]]->mName.Set(names.back());
+    }
+    warnings.push_back(std::to_string(indices.size()) + " " + many + " named " + shown(name) +
+                       " renamed " + shownList(names));
+  }
+  unsigned kept = 0;
+  for (unsigned i = 0; i < count; ++i) {
+    if (drop[i]) {
+      delete items[i];
+    } else {
+      items[kept++] = items[i];
+    }
+  }
+  count = kept;
+  if (count == 0) deleteAll(items, count);
+}
+
+void makeNamesUnique(aiScene& scene, std::vector<std::string>& warnings) {
+  const bool cameras = scene.mCameras != nullptr && scene.mNumCameras > 0;
+  const bool lights = scene.mLights != nullptr && scene.mNumLights > 0;
+  if (cameras || lights) {
+    const std::vector<aiNode*> nodes = nodesInOrder(scene.mRootNode);
+    NamePool pool;
+    std::unordered_map<std::string, std::vector<aiNode*>> nodes_by_name;
+    for (aiNode* n : nodes) {
+      const std::string name = nameOf(n->mName);
+      pool.used.insert(name);
+      nodes_by_name[name].push_back(n);
+    }
+    std::vector<std::string> placed;  // names of cameras and lights, in order of appearance
+    std::unordered_set<std::string> placed_set;
+    const auto note = [&](const std::string& name) {
+      pool.used.insert(name);
+      if (placed_set.insert(name).second) placed.push_back(name);
+    };
+    for (unsigned i = 0; cameras && i < scene.mNumCameras; ++i) {
+      if (scene.mCameras[i] != nullptr) note(nameOf(scene.mCameras[i]->mName));
+    }
+    for (unsigned i = 0; lights && i < scene.mNumLights; ++i) {
+      if (scene.mLights[i] != nullptr) note(nameOf(scene.mLights[i]->mName));
+    }
+    // A camera's or light's name carried by several nodes: the first keeps it.
+    for (const std::string& name : placed) {
+      const auto found = nodes_by_name.find(name);
+      if (found == nodes_by_name.end() || found->second.size() < 2) continue;
+      std::vector<std::string> names{name};
+      for (std::size_t k = 1; k < found->second.size(); ++k) {
+        names.push_back(pool.fresh(name));
+        found->second[k]->mName.Set(names.back());
+      }
+      warnings.push_back(std::to_string(names.size()) + " nodes named " + shown(name) +
+                         " renamed " + shownList(names));
+    }
+    if (cameras) {
+      nameAfterNodes(scene.mCameras, scene.mNumCameras, "camera", "cameras", nodes_by_name, pool,
+                     warnings);
+    }
+    if (lights) {
+      nameAfterNodes(scene.mLights, scene.mNumLights, "light", "lights", nodes_by_name, pool,
+                     warnings);
+    }
+  }
+  // Bones sharing a name in one mesh (assimp's validation refuses them; rope uses no bones).
+  for (unsigned m = 0; scene.mMeshes != nullptr && m < scene.mNumMeshes; ++m) {
+    aiMesh* mesh = scene.mMeshes[m];
+    if (mesh == nullptr || mesh->mBones == nullptr) continue;
+    NamePool pool;
+    for (unsigned b = 0; b < mesh->mNumBones; ++b) {
+      if (mesh->mBones[b] != nullptr) pool.used.insert(nameOf(mesh->mBones[b]->mName));
+    }
+    for (const auto& [name, indices] : byName(mesh->mBones, mesh->mNumBones)) {
+      if (indices.size() < 2) continue;
+      std::vector<std::string> names{name};
+      for (std::size_t k = 1; k < indices.size(); ++k) {
+        names.push_back(pool.fresh(name));
+        mesh->mBones[indices[k]]->mName.Set(names.back());
+      }
+      warnings.push_back(std::to_string(indices.size()) + " bones named " + shown(name) +
+                         " in mesh " + shown(nameOf(mesh->mName)) + " renamed " +
+                         shownList(names));
+    }
+  }
+}
+
+// What rope does not use and assimp's validation may still refuse a file for (a camera's clip
+// planes, an animation without channels, an embedded texture's format hint, a material's texture
+// list): when the validation names one of these, the file is read again without them.
+enum Extra : unsigned {
+  kCameras = 1U << 0,
+  kLights = 1U << 1,
+  kAnimations = 1U << 2,
+  kBones = 1U << 3,
+  kTextures = 1U << 4,
+  kMaterials = 1U << 5,
+};
+
+struct ExtraKind {
+  Extra bit;
+  const char* what;
+  std::vector<const char*> marks;  // what the validation's messages about it contain
+};
+
+const std::vector<ExtraKind>& extraKinds() {
+  static const std::vector<ExtraKind> kinds = {
+      {kCameras, "cameras", {"aiCamera", "mCameras"}},
+      {kLights, "lights", {"aiLight", "mLights"}},
+      {kAnimations, "animations",
+       {"aiAnimation", "mAnimations", "aiNodeAnim", "aiMeshMorphAnim", "animation channel"}},
+      {kBones, "bones", {"aiBone", "mBones", "Bone "}},
+      {kTextures, "embedded textures", {"aiTexture", "mTextures"}},
+      {kMaterials, "materials",
+       {"aiMaterial", "mMaterials", "Material property", "texture property", "textures of type",
+        "is set, but there are only", "mMaterialIndex"}},
+  };
+  return kinds;
+}
+
+const ExtraKind* extraNamedIn(const std::string& error) {
+  for (const ExtraKind& kind : extraKinds()) {
+    for (const char* mark : kind.marks) {
+      if (error.find(mark) != std::string::npos) return &kind;
+    }
+  }
+  return nullptr;
+}
+
+void dropExtras(aiScene& scene, unsigned drop) {
+  if ((drop & kCameras) != 0) deleteAll(scene.mCameras, scene.mNumCameras);
+  if ((drop & kLights) != 0) deleteAll(scene.mLights, scene.mNumLights);
+  if ((drop & kAnimations) != 0) deleteAll(scene.mAnimations, scene.mNumAnimations);
+  if ((drop & kTextures) != 0) deleteAll(scene.mTextures, scene.mNumTextures);
+  for (unsigned m = 0; scene.mMeshes != nullptr && m < scene.mNumMeshes; ++m) {
+    aiMesh* mesh = scene.mMeshes[m];
+    if (mesh == nullptr) continue;
+    if ((drop & kBones) != 0) deleteAll(mesh->mBones, mesh->mNumBones);
+    if ((drop & kMaterials) != 0) mesh->mMaterialIndex = 0;
+  }
+  if ((drop & kMaterials) != 0) {
+    deleteAll(scene.mMaterials, scene.mNumMaterials);
+    scene.mMaterials = new aiMaterial*[1]{new aiMaterial()};
+    scene.mNumMaterials = 1;
+  }
+}
+
+// assimp reads an OBJ whose material library (`mtllib`) is missing without its materials and says
+// so only in its log: the warning says it here. assimp looks for the library beside the OBJ, then
+// for the OBJ's own name with `.mtl`. Lines are read 4 KiB at most (a file without line ends
+// costs no memory).
+void objMaterialWarnings(const std::string& path, std::vector<std::string>& warnings) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".obj") return;
+  std::ifstream in(path, std::ios::binary);
+  std::array<char, 4096> buf{};
+  std::unordered_set<std::string> said;
+  while (in) {
+    in.getline(buf.data(), buf.size());
+    const bool cut = in.fail() && !in.eof();  // the line is longer than the buffer
+    std::string line(buf.data(), strnlen(buf.data(), buf.size()));
+    if (cut) {
+      in.clear();
+      in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+    }
+    const auto first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line.compare(first, 6, "mtllib") != 0) continue;
+    std::string name = line.substr(first + 6);
+    if (name.empty() || (name[0] != ' ' && name[0] != '\t')) continue;
+    const auto b = name.find_first_not_of(" \t");
+    const auto e = name.find_last_not_of(" \t\r");
+    if (b == std::string::npos) continue;
+    name = name.substr(b, e - b + 1);
+    if (!said.insert(name).second) continue;
+    std::error_code ec;
+    const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+    if (std::filesystem::is_regular_file(dir / name, ec)) continue;
+    const std::string fallback = path.substr(0, path.size() - 3) + "mtl";
+    if (std::filesystem::is_regular_file(fallback, ec)) {
+      warnings.push_back("material file " + shown(name) + " not found: " +
+                         shown(std::filesystem::path(fallback).filename().string()) +
+                         " read instead");
+    } else {
+      warnings.push_back("material file " + shown(name) + " not found: materials ignored");
+    }
+  }
+}
+
 // assimp's import and rope's walk of the scene it returns: every index checked, the frame made
 // metres and Z up.
-TriangleMesh importWithAssimp(const std::string& path) {
+TriangleMesh importWithAssimp(const std::string& path, std::vector<std::string>& warnings) {
+  warnings.clear();
   Assimp::Importer importer;
   // Keep only triangles; COLLADA's unit is applied by assimp (not ignored).
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  // ValidateDataStructure runs before every other step (assimp's Importer::ReadFile): a face index
-  // out of range (a damaged file) fails the import here instead of crashing the post-processing.
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_ValidateDataStructure | aiProcess_Triangulate |
-                aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
-  if (scene == nullptr || scene->mRootNode == nullptr) {
-    throw InputError(path, "", "", std::string("mesh file cannot be read: ") +
-                                       importer.GetErrorString());
+  constexpr unsigned kSteps = aiProcess_ValidateDataStructure | aiProcess_Triangulate |
+                              aiProcess_JoinIdenticalVertices | aiProcess_SortByPType;
+  // ValidateDataStructure runs before every other step (assimp's Importer::ReadFile and
+  // ApplyPostProcessing): a face index out of range (a damaged file) fails the import here instead
+  // of crashing the post-processing.
+  const aiScene* scene = importer.ReadFile(path, kSteps);
+  std::vector<std::string> renamed;
+  std::vector<std::string> ignored;  // what an earlier read's validation made us drop
+  if (scene == nullptr) {
+    std::string error = importer.GetErrorString();
+    if (extraNamedIn(error) == nullptr) {
+      throw InputError(path, "", "", "mesh file cannot be read: " + error);
+    }
+    // Refused for what is not geometry: read again with no post-processing, make the names
+    // unique, then validate and post-process as above; when the validation still refuses one kind
+    // of what is not geometry, drop that kind and read again. The geometry's checks are the same
+    // (and run after assimp's scene preprocessing here, which adds the checks of face sizes).
+    unsigned dropped = 0;
+    for (;;) {
+      renamed.clear();
+      const aiScene* read = importer.ReadFile(path, 0);
+      if (read == nullptr || read->mRootNode == nullptr) {
+        throw InputError(path, "", "", std::string("mesh file cannot be read: ") +
+                                           importer.GetErrorString());
+      }
+      // The scene is the importer's, made by assimp as a mutable object.
+      aiScene& editable = *const_cast<aiScene*>(read);
+      dropExtras(editable, dropped);
+      makeNamesUnique(editable, renamed);
+      scene = importer.ApplyPostProcessing(kSteps);
+      if (scene != nullptr) break;
+      error = importer.GetErrorString();
+      const ExtraKind* extra = extraNamedIn(error);
+      if (extra == nullptr || (dropped & extra->bit) != 0) {
+        throw InputError(path, "", "", "mesh file cannot be read: " + error);
+      }
+      dropped |= extra->bit;
+      const std::string prefix = "Validation failed: ";
+      if (error.rfind(prefix, 0) == 0) error.erase(0, prefix.size());
+      ignored.push_back(std::string("the file's ") + extra->what + " ignored (assimp refused them: " +
+                        error + ")");
+    }
   }
+  if (scene->mRootNode == nullptr) {
+    throw InputError(path, "", "", "mesh file cannot be read: the scene has no root node");
+  }
+  warnings = renamed;
+  warnings.insert(warnings.end(), ignored.begin(), ignored.end());
+  objMaterialWarnings(path, warnings);
   if (scene->mNumMeshes > 0 && scene->mMeshes == nullptr) {
     throw InputError(path, "", "", "mesh file has no mesh data");
   }
@@ -347,7 +687,11 @@ TriangleMesh importWithAssimp(const std::string& path) {
 }
 
 
-// The child's answer: 'M' and the mesh, or 'E' and the four parts of an InputError.
+// The child's answer: 'M', the mesh and the import's warnings, or 'E' and the four parts of an
+// InputError.
+// At most this many warning lines cross from the child (the last says how many more there were).
+constexpr std::size_t kMaxImportWarnings = 1000;
+
 void putString(std::string& out, const std::string& s) {
   const std::uint64_t n = s.size();
   out.append(reinterpret_cast<const char*>(&n), sizeof n);
@@ -368,7 +712,8 @@ bool getString(const std::string& in, std::size_t& at, std::string& s) {
 std::string encodeImport(const std::string& path) {
   std::string out;
   try {
-    const TriangleMesh mesh = importWithAssimp(path);
+    std::vector<std::string> warnings;
+    const TriangleMesh mesh = importWithAssimp(path, warnings);
     const std::uint64_t nv = mesh.vertices.size();
     const std::uint64_t nt = mesh.triangles.size();
     out.reserve(1 + 16 + nv * 12 + nt * 12);
@@ -377,6 +722,14 @@ std::string encodeImport(const std::string& path) {
     out.append(reinterpret_cast<const char*>(&nt), sizeof nt);
     for (const auto& v : mesh.vertices) out.append(reinterpret_cast<const char*>(v.data()), 12);
     for (const auto& t : mesh.triangles) out.append(reinterpret_cast<const char*>(t.data()), 12);
+    if (warnings.size() > kMaxImportWarnings) {
+      const std::size_t more = warnings.size() - kMaxImportWarnings + 1;
+      warnings.resize(kMaxImportWarnings - 1);
+      warnings.push_back("and " + std::to_string(more) + " more warnings");
+    }
+    const std::uint64_t nw = warnings.size();
+    out.append(reinterpret_cast<const char*>(&nw), sizeof nw);
+    for (const std::string& w : warnings) putString(out, w);
   } catch (const InputError& e) {
     out = "E";
     for (const std::string* s : {&e.file(), &e.field(), &e.value(), &e.problem()}) putString(out, *s);
@@ -393,7 +746,8 @@ std::string encodeImport(const std::string& path) {
   return out;
 }
 
-TriangleMesh decodeImport(const std::string& path, const std::string& in) {
+TriangleMesh decodeImport(const std::string& path, const std::string& in,
+                          std::vector<std::string>& warnings) {
   const auto broken = [&] {
     return InputError(path, "", "", "the mesh importer process returned a malformed answer");
   };
@@ -416,7 +770,7 @@ TriangleMesh decodeImport(const std::string& path, const std::string& in) {
   std::memcpy(&nv, in.data() + 1, 8);
   std::memcpy(&nt, in.data() + 9, 8);
   if (nv > limits::kMaxMeshVertices || nt > limits::kMaxMeshTriangles ||
-      in.size() != 17 + (nv + nt) * 12) {
+      in.size() < 17 + (nv + nt) * 12 + 8) {
     throw broken();
   }
   TriangleMesh mesh;
@@ -431,6 +785,15 @@ TriangleMesh decodeImport(const std::string& path, const std::string& in) {
     std::memcpy(t.data(), in.data() + at, 12);
     at += 12;
   }
+  std::uint64_t nw = 0;
+  std::memcpy(&nw, in.data() + at, 8);
+  at += 8;
+  if (nw > kMaxImportWarnings) throw broken();
+  warnings.assign(nw, std::string());
+  for (std::string& w : warnings) {
+    if (!getString(in, at, w)) throw broken();
+  }
+  if (at != in.size()) throw broken();
   // The parent checks again what the child checked: the mesh crossed a process boundary.
   for (const auto& t : mesh.triangles) {
     for (int c = 0; c < 3; ++c) {
@@ -455,7 +818,7 @@ std::string signalName(int sig) {
   }
 }
 
-TriangleMesh readMesh(const std::string& path) {
+TriangleMesh readMesh(const std::string& path, std::vector<std::string>& warnings) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path, "", "", "mesh file not found");
   if (std::filesystem::is_directory(path, ec)) {
@@ -481,8 +844,9 @@ TriangleMesh readMesh(const std::string& path) {
   using Status = detail::IsolatedResult::Status;
   const std::string said = r.stderr_tail.empty() ? "" : " (it said: " + r.stderr_tail + ")";
   switch (r.status) {
-    case Status::kDone: return decodeImport(path, r.output);
-    case Status::kNoProcess: return importWithAssimp(path);  // no process to spare: read here
+    case Status::kDone: return decodeImport(path, r.output, warnings);
+    case Status::kNoProcess:  // no process to spare: read here
+      return importWithAssimp(path, warnings);
     case Status::kSignal:
       throw InputError(path, "", "",
                        "the mesh importer (assimp) crashed on this file with " +
@@ -505,9 +869,13 @@ TriangleMesh readMesh(const std::string& path) {
 
 }  // namespace
 
-TriangleMesh loadMesh(const std::string& path) {
+TriangleMesh loadMesh(const std::string& path, std::vector<std::string>* warnings) {
+  if (warnings != nullptr) warnings->clear();
   try {
-    return readMesh(path);
+    std::vector<std::string> said;
+    TriangleMesh mesh = readMesh(path, said);
+    if (warnings != nullptr) *warnings = std::move(said);
+    return mesh;
   } catch (const InputError&) {
     throw;
   } catch (const std::bad_alloc&) {
