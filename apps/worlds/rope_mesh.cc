@@ -200,7 +200,8 @@ int sliceCommand(const std::string& file, const std::function<MeshOptions()>& op
 // `rope_mesh inspect`: the inspection (after the mesh options, when any), and the --point checks.
 int inspectCommand(const std::string& file, const std::function<MeshOptions()>& options_of,
                    const std::vector<std::string>& points, bool json) {
-  TriangleMesh mesh = loadMesh(file);
+  std::vector<std::string> import_warnings;  // what the import renamed or ignored
+  TriangleMesh mesh = loadMesh(file, &import_warnings);
   const MeshOptions options = options_of();
   std::vector<Eigen::Vector3d> where;
   for (const auto& p : points) where.push_back(parseVec3(p, "--point"));
@@ -228,8 +229,10 @@ int inspectCommand(const std::string& file, const std::function<MeshOptions()>& 
   if (json) {
     nlohmann::json j = toJson(r, apply ? &report : nullptr);
     j["points"] = checked;
+    j["import_warnings"] = import_warnings;
     std::cout << j.dump(2) << '\n';
   } else {
+    for (const auto& w : import_warnings) std::printf("warning: %s\n", w.c_str());
     printText(r, apply ? &report : nullptr);
     for (const auto& c : checked) {
       std::printf("point %s: winding number %.3f, %s, clearance %.2f m\n",
