@@ -7,6 +7,9 @@ rope_add_test(sim_experiment_test SOURCES experiment_test.cc DEPS rope::sim)
 # --- worlds ------------------------------------------------------------------------------------
 rope_add_test(sim_mesh_world_test SOURCES mesh_world_test.cc DEPS rope::sim)
 rope_add_test(sim_mesh_test SOURCES mesh_test.cc DEPS rope::sim)
+rope_add_test(sim_mesh_import_test SOURCES mesh_import_test.cc
+  DEPS rope::sim nlohmann_json::nlohmann_json)
+add_dependencies(sim_mesh_import_test rope_mesh)
 rope_add_test(sim_isolated_call_test SOURCES isolated_call_test.cc DEPS rope::sim)
 rope_add_test(sim_winding_number_test SOURCES winding_number_test.cc DEPS rope::sim)
 rope_add_test(sim_mesh_options_test SOURCES mesh_options_test.cc DEPS rope::sim)
