@@ -85,7 +85,15 @@ int runDefect(CLI::App& sub, const DefectFlags& f) {
   const DefectSource source{f.env, f.world_seed, resolution_m};
   for (const DefectKind k : kinds) {
     const std::string name = f.name.empty() ? f.env + "-" + toString(k) : f.name;
-    const MeshDefect d = makeDefect(world, k, f.seed);
+    MeshDefect d;
+    try {
+      d = makeDefect(world, k, f.seed);
+    } catch (const InputError& e) {
+      if (f.kinds != "all") throw;
+      // `all` is every kind the world has: one it has nothing for (env3 has no drift) is skipped.
+      std::cerr << "rope_world: warning: " << toString(k) << " skipped: " << e.problem() << "\n";
+      continue;
+    }
     const DefectFiles files = writeDefect(d, source, f.out_dir, name);
     std::cout << toString(k) << ": " << files.mesh << " (" << d.mesh.triangles.size()
               << " triangles), " << files.sidecar << "\n  " << d.summary << "\n";
@@ -111,7 +119,8 @@ int main(int argc, char** argv) {
   DefectFlags df;
   defect->add_option("--env", df.env, "source world name (see rope_world --list)");
   defect->add_option("--kind", df.kinds,
-                     "defect kind, a comma-separated list of kinds, or all (see --list-kinds)");
+                     "defect kind, a comma-separated list of kinds, or all (see --list-kinds; all "
+                     "skips, with a warning, a kind the world has nothing for)");
   defect->add_option("--seed", df.seed,
                      "defect seed (where holes and stray parts go), an integer in [0, 2^64 - 1]")
       ->capture_default_str();

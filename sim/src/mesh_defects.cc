@@ -153,6 +153,38 @@ TriangleMesh withoutTriangles(const TriangleMesh& m, const std::vector<char>& re
   return out;
 }
 
+// Marks, in addition, every triangle outside the largest edge-connected piece of what is left:
+// the fragments a cut leaves (a generated world is one piece, so they are the cut's doing).
+void markFragments(const TriangleMesh& m, std::vector<char>& remove) {
+  const auto nb = edgeNeighbours(m);
+  std::vector<int> piece(m.triangles.size(), -1);
+  std::vector<std::size_t> sizes;
+  for (std::size_t s = 0; s < m.triangles.size(); ++s) {
+    if (remove[s] != 0 || piece[s] >= 0) continue;
+    const int id = static_cast<int>(sizes.size());
+    std::vector<std::size_t> stack{s};
+    piece[s] = id;
+    std::size_t size = 0;
+    while (!stack.empty()) {
+      const std::size_t t = stack.back();
+      stack.pop_back();
+      ++size;
+      for (const std::size_t u : nb[t]) {
+        if (remove[u] == 0 && piece[u] < 0) {
+          piece[u] = id;
+          stack.push_back(u);
+        }
+      }
+    }
+    sizes.push_back(size);
+  }
+  if (sizes.empty()) return;
+  const auto largest = static_cast<int>(std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
+  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+    if (remove[t] == 0 && piece[t] != largest) remove[t] = 1;
+  }
+}
+
 std::size_t countMarked(const std::vector<char>& marks) {
   return static_cast<std::size_t>(std::count(marks.begin(), marks.end(), char{1}));
 }
@@ -244,6 +276,7 @@ MeshDefect roofless(const TriangleMesh& src, MeshDefect d) {
   for (std::size_t i = 0; i < n; ++i) {
     if (down[i] != 0 && minZ(src, src.triangles[i]) >= ceiling) remove[i] = 1;
   }
+  markFragments(src, remove);
   d.removed_triangles = countMarked(remove);
   d.mesh = withoutTriangles(src, remove);
   DefectRegion r;
@@ -251,7 +284,7 @@ MeshDefect roofless(const TriangleMesh& src, MeshDefect d) {
   d.region = r;
   d.summary = "removed " + std::to_string(patches) + " roof patches and the overhangs above z " +
               fmt(roundDown(ceiling)) + " m (" + withCommas(d.removed_triangles) +
-              " triangles facing down): floor and walls, open at the top";
+              " triangles, with the wall fragments they cut off): floor and walls, open at the top";
   return d;
 }
 
@@ -297,6 +330,7 @@ MeshDefect openEnds(const TriangleMesh& src, MeshDefect d) {
     names += std::string(names.empty() ? "" : ", ") + (e.sign > 0 ? "+" : "-") +
              static_cast<char>('x' + e.axis);
   }
+  markFragments(src, remove);
   d.removed_triangles = countMarked(remove);
   d.mesh = withoutTriangles(src, remove);
   // Each end's rim: the region's side goes 0.1 m inside its innermost vertex.

@@ -143,6 +143,7 @@ TEST(MeshDefects, RooflessHasNoRoofAboveItsCeiling) {
     EXPECT_GT(analyseTopology(d.mesh).boundary_edges, 0U) << w;
     EXPECT_GT(d.removed_triangles, 0U);
     EXPECT_EQ(d.mesh.triangles.size() + d.removed_triangles, src.triangles.size());
+    EXPECT_EQ(componentCount(d.mesh), 1) << w;  // no fragment of wall left floating
     const Boundary b = boundary(d.mesh);
     for (const auto& [u, v] : b.edges) {
       EXPECT_GT(d.mesh.vertices[u].z(), ceiling) << w;
@@ -181,6 +182,7 @@ TEST(MeshDefects, OpenEndsLeaveALoopAtEachDriftEndOutsideTheRegion) {
       EXPECT_LT(lb.sizes().x(), 10.0);
     }
   }
+  EXPECT_EQ(componentCount(d.mesh), 1);
   EXPECT_EQ(at_x, 1);
   EXPECT_EQ(at_y, 1);
   EXPECT_LT(d.mesh.bounds().max().x(), sb.max().x() - 0.5);
@@ -466,6 +468,16 @@ TEST(MeshDefects, RopeWorldDefectWritesTheSameBytesTwiceAndNamesBadFlags) {
   EXPECT_NE(readBytes("err.txt").find("--name"), std::string::npos) << readBytes("err.txt");
   EXPECT_EQ(run("defect --env env2 --kind roofless --out-dir cli_a --seed -1"), 3);
   EXPECT_EQ(run("defect --env env2 --kind roofless --out-dir cli_a --bogus"), 2);
+  // `all` skips what the world has nothing for (env3's hall has no drift end); naming it fails.
+  std::filesystem::create_directories("cli_c");
+  EXPECT_EQ(run("defect --env env3 --resolution 0.5 --kind all --out-dir cli_c"), 0)
+      << readBytes("err.txt");
+  EXPECT_NE(readBytes("err.txt").find("open-ends skipped"), std::string::npos) << readBytes("err.txt");
+  EXPECT_TRUE(std::filesystem::exists("cli_c/env3-quads.obj"));
+  EXPECT_TRUE(std::filesystem::exists("cli_c/env3-roofless.defect.json"));
+  EXPECT_FALSE(std::filesystem::exists("cli_c/env3-open-ends.ply"));
+  EXPECT_EQ(run("defect --env env3 --resolution 0.5 --kind open-ends --out-dir cli_c"), 3);
+  EXPECT_NE(readBytes("err.txt").find("drift end"), std::string::npos) << readBytes("err.txt");
   // The world generator still works without the subcommand.
   EXPECT_EQ(run("--env env3 --resolution 0.5 --out cli_a/env3.ply"), 0) << readBytes("err.txt");
 }

@@ -27,16 +27,27 @@ namespace rope::sim {
 
 /// The kinds of defect.
 enum class DefectKind {
-  kRoofless,        ///< down-facing roof patches removed: floor and walls, open at the top (PLY)
-  kOpenEnds,        ///< the drifts cut off short of their end caps: open tunnel ends (PLY)
-  kFloorHole,       ///< a round hole cut in the floor, the only opening (PLY)
+  /// Roof removed (PLY): every edge-connected patch of 4 m^2 or more of triangles facing down
+  /// (normal within 60 deg of -z, more than 1 m above the lowest point), every such triangle
+  /// wholly above the lowest of them, and the wall fragments that leaves: floor and walls, open
+  /// at the top, as a 2-D mine plan extruded for Gazebo. Region: ceiling_z below the rim.
+  kRoofless,
+  /// Drift ends cut open (PLY): at each horizontal extreme (+-x, +-y) whose last 1.2 m is
+  /// narrower than 10 m (a drift, not a stope wall), the triangles there removed. Region: a box,
+  /// its sides at the cut ends 0.1 m inside the open rims.
+  kOpenEnds,
+  /// A hole of radius 1.2 m in the lowest floor, away from the walls, where the seed says (PLY).
+  /// Region: floor_z above the hole's rim.
+  kFloorHole,
   kInsideOut,       ///< every triangle reversed: faces the rock (PLY)
   kYUp,             ///< turned so that +Y is up, nothing in the file says so (OBJ)
   kCentimetres,     ///< scaled x100, nothing in the file says so (PLY)
   kCentimetresDae,  ///< scaled x100 in a COLLADA file that says <unit meter="0.01"> (DAE)
   kStrayParts,      ///< small disconnected rock chunks and boxes in, under and past the stope (PLY)
   kDupNames,        ///< COLLADA with two cameras, two lights and two materials sharing names (DAE)
-  kQuads,           ///< OBJ of quads and a few pentagons, naming a .mtl that does not exist
+  /// OBJ of quads (adjacent triangles with normals within 10 deg making a convex quad, merged)
+  /// and a few pentagons (a quad grown by such a triangle), naming a .mtl that does not exist
+  kQuads,
 };
 
 /// Every kind, in a fixed order.
