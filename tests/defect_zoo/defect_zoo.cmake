@@ -4,12 +4,15 @@
 # propose` writes a scenario with those options and the sidecar's region, `rope_scenario check`
 # passes it, and `rope_fly --no-render` lands home with no contact and no exit through an opening.
 #   cmake -DROPE_WORLD=... -DROPE_MESH=... -DROPE_SCENARIO=... -DROPE_FLY=... -DENV=env2
-#         -DKIND=roofless [-DSEED=1] -DOUT=<folder> -P defect_zoo.cmake
+#         -DKIND=roofless [-DSEED=1] [-DOPTIONS=sidecar|inspect] -DOUT=<folder> -P defect_zoo.cmake
 #
-# Where inspect's recommendation and the sidecar disagree, the sidecar's option is used (inspect
-# cannot see an untagged unit, for one) and the disagreement is printed; it does not fail the run.
+# OPTIONS=sidecar (the default): where inspect's recommendation and the sidecar disagree, the
+# sidecar's option is used (inspect cannot see an untagged unit, for one) and the disagreement is
+# printed; it does not fail the run. OPTIONS=inspect: only inspect's options, as a user who
+# follows its advice would fly (the region is still the sidecar's).
 # Out of the default ctest run: without the environment variable ROPE_DEFECT_ZOO=1 the script
 # prints "skipped: set ROPE_DEFECT_ZOO=1" and ctest reports the test as skipped.
+cmake_minimum_required(VERSION 3.19)  # string(JSON); if() does not dereference quoted words
 foreach(v ROPE_WORLD ROPE_MESH ROPE_SCENARIO ROPE_FLY ENV KIND OUT)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "defect_zoo.cmake: -D${v}=... is required")
@@ -22,8 +25,17 @@ endif()
 if(NOT DEFINED SEED)
   set(SEED 1)
 endif()
+if(NOT DEFINED OPTIONS)
+  set(OPTIONS sidecar)
+endif()
+if(NOT OPTIONS MATCHES "^(sidecar|inspect)$")
+  message(FATAL_ERROR "defect_zoo.cmake: -DOPTIONS=${OPTIONS}: expected sidecar or inspect")
+endif()
 set(name "${ENV}-${KIND}")
 set(tag "defect zoo ${name}")
+if(OPTIONS STREQUAL "inspect")
+  string(APPEND tag " (inspect's options only)")
+endif()
 file(REMOVE_RECURSE "${OUT}")
 file(MAKE_DIRECTORY "${OUT}")
 
@@ -57,6 +69,9 @@ if(findings_n GREATER 0)
     string(APPEND findings "\n    ${f}")
   endforeach()
 endif()
+if(findings STREQUAL "")
+  set(findings " none")
+endif()
 message(STATUS "${tag}: inspect findings:${findings}")
 string(JSON suggested ERROR_VARIABLE no_suggestion GET "${inspection}" suggested mesh_options)
 if(no_suggestion)
@@ -79,7 +94,9 @@ foreach(pair "up_axis|--up-axis" "flip_winding|--flip-winding" "scale|--mesh-sca
   endif()
   if(no_got)
     string(APPEND disagreements " ${key}: inspect none, sidecar ${want};")
-    list(APPEND flags ${flag} ${want})
+    if(OPTIONS STREQUAL "sidecar")
+      list(APPEND flags ${flag} ${want})
+    endif()
   elseif(no_want)
     string(APPEND disagreements " ${key}: inspect ${got}, sidecar none;")
     list(APPEND flags ${flag} ${got})
@@ -87,7 +104,11 @@ foreach(pair "up_axis|--up-axis" "flip_winding|--flip-winding" "scale|--mesh-sca
     if(NOT "${got}" STREQUAL "${want}")
       string(APPEND disagreements " ${key}: inspect ${got}, sidecar ${want};")
     endif()
-    list(APPEND flags ${flag} ${want})
+    if(OPTIONS STREQUAL "sidecar")
+      list(APPEND flags ${flag} ${want})
+    else()
+      list(APPEND flags ${flag} ${got})
+    endif()
   endif()
 endforeach()
 string(JSON size ERROR_VARIABLE no_size GET "${suggested}" min_component_size_m)
@@ -133,8 +154,9 @@ string(JSON success GET "${metrics}" success)
 string(JSON contacts GET "${metrics}" collisions)
 string(JSON left GET "${metrics}" left_region)
 string(JSON cost ERROR_VARIABLE no_cost GET "${metrics}" path_cost_m)
+string(JSON outside ERROR_VARIABLE no_outside GET "${metrics}" map free_outside_region_m3)
 message(STATUS "${tag}: success ${success}, contacts ${contacts}, left_region ${left}, "
-               "path_cost_m ${cost}")
+               "path_cost_m ${cost}, free space mapped outside the region ${outside} m^3")
 if(NOT fly_rc EQUAL 0 OR NOT success OR NOT contacts EQUAL 0 OR NOT left EQUAL 0)
   message(FATAL_ERROR "${tag}: FAIL at fly (exit ${fly_rc}): success ${success}, contacts "
                       "${contacts}, left_region ${left}: ${err}")
