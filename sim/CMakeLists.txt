@@ -19,6 +19,7 @@ list(APPEND ROPE_SIM_SOURCES
   src/isolated_call.cc
   src/mesh.cc
   src/mesh_world.cc
+  src/free_space_grid.cc
   src/winding_number.cc
   src/mesh_inspection.cc
   src/mesh_options.cc

@@ -11,7 +11,8 @@ namespace rope::sim {
 
 Grid rasterise(const MeshWorld& world, double clearance_m, double cell_m, std::size_t max_cells) {
   using V3 = Eigen::Vector3d;
-  const auto box = world.bounds();
+  // The free region: its faces are walls as much as the mesh is.
+  const auto box = world.freeRegion();
   Grid g;
   g.cell = cell_m;
   g.origin = box.min() + V3::Constant(cell_m / 2.0);
@@ -51,6 +52,11 @@ Grid rasterise(const MeshWorld& world, double clearance_m, double cell_m, std::s
           if (detail::pointTriangleDistanceSquared(p, a, b, c) < r2) g.blocked[i] = 1;
         }
       }
+    }
+  }
+  if (world.hasRegion()) {
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      if (!g.blocked[i] && world.regionClearance_m(g.centre(i)) < clearance_m) g.blocked[i] = 1;
     }
   }
   return g;

@@ -38,8 +38,8 @@ struct Grid {
   }
 };
 
-/// Cells of cell_m over world.bounds(), blocked where the centre is strictly closer than
-/// clearance_m to a triangle (found by rasterising every triangle into the cells of its box grown
+/// Cells of cell_m over world.freeRegion(), blocked where the centre is strictly closer than
+/// clearance_m to a triangle or (with a region) to a face of the region (found by rasterising every triangle into the cells of its box grown
 /// by clearance_m, with exact point-triangle distances).
 /// @throws InputError when the grid would have more than max_cells cells.
 [[nodiscard]] Grid rasterise(const MeshWorld& world, double clearance_m, double cell_m,

@@ -1,6 +1,7 @@
 #include "rope/sim/mesh_world.h"
 
 #include "rope/sim/errors.h"
+#include "free_space_grid.h"
 #include "triangle_bvh.h"
 
 #include <btBulletCollisionCommon.h>
@@ -9,7 +10,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace rope::sim {
 namespace {
@@ -47,11 +51,19 @@ struct MeshWorld::Impl {
   std::unique_ptr<btCollisionWorld> world;
   std::unique_ptr<detail::TriangleBvh> bvh;
   std::unique_ptr<FastWindingNumber> winding;
+  std::unique_ptr<detail::FreeSpaceGrid> grid;
   Eigen::AlignedBox3d region;
   bool has_region = false;
   MeshEncloses encloses = MeshEncloses::kFreeSpace;
 
   Eigen::Vector3d vertex(int i) const { return mesh.vertices[i].cast<double>(); }
+
+  // The winding number's answer at p (file comment of free_space_grid.h: where the votes of the
+  // surfaces cannot call a component).
+  bool wrappedFree(const Eigen::Vector3d& p) const {
+    const bool wrapped = std::abs((*winding)(p)) > 0.5;
+    return encloses == MeshEncloses::kRock ? !wrapped : wrapped;
+  }
 };
 
 MeshWorld::MeshWorld(TriangleMesh mesh, std::optional<Eigen::AlignedBox3d> region,
@@ -111,6 +123,11 @@ MeshWorld::MeshWorld(TriangleMesh mesh, std::optional<Eigen::AlignedBox3d> regio
   m.world->updateAabbs();
   m.bvh = std::make_unique<detail::TriangleBvh>(m.mesh);
   m.winding = std::make_unique<FastWindingNumber>(m.mesh);
+  if (!m.region.isEmpty()) {
+    detail::FreeSpaceGrid::Options go;
+    go.encloses_rock = encloses == MeshEncloses::kRock;
+    m.grid = std::make_unique<detail::FreeSpaceGrid>(m.mesh, m.region, *m.winding, go);
+  }
 }
 
 MeshWorld::~MeshWorld() = default;
@@ -176,8 +193,49 @@ double MeshWorld::windingNumber(const Eigen::Vector3d& p) const { return (*impl_
 bool MeshWorld::inFreeSpace(const Eigen::Vector3d& p) const {
   const Impl& m = *impl_;
   if (!p.allFinite() || m.region.isEmpty() || !m.region.contains(p)) return false;
-  const bool wrapped = std::abs((*m.winding)(p)) > 0.5;
-  return m.encloses == MeshEncloses::kRock ? !wrapped : wrapped;
+  using Cell = detail::FreeSpaceGrid::Cell;
+  switch (m.grid->at(p)) {
+    case Cell::kFree:
+      return true;
+    case Cell::kRock:
+      return false;
+    case Cell::kLeaky:
+      return m.wrappedFree(p);
+    case Cell::kSurface:
+      break;
+  }
+  // Within a voxel of the surface: free when p sees the centre of a neighbouring voxel of the
+  // free space without crossing a triangle (p is on that voxel's side of the surface).
+  thread_local std::vector<std::pair<Eigen::Vector3d, Cell>> around;
+  m.grid->neighbours(p, around);
+  for (const auto& [centre, cell] : around) {
+    if (cell == Cell::kRock) continue;
+    if (cell == Cell::kLeaky && !m.wrappedFree(p)) continue;
+    if (!castRay(p, centre)) return true;
+  }
+  return false;
+}
+
+double MeshWorld::regionClearance_m(const Eigen::Vector3d& p) const {
+  const Impl& m = *impl_;
+  if (!m.has_region) return std::numeric_limits<double>::infinity();
+  if (!p.allFinite() || !m.region.contains(p)) return 0.0;
+  return std::min((p - m.region.min()).minCoeff(), (m.region.max() - p).minCoeff());
+}
+
+MeshWorld::FreeSpaceModel MeshWorld::freeSpaceModel() const {
+  FreeSpaceModel out;
+  const Impl& m = *impl_;
+  if (!m.grid) return out;
+  const auto& st = m.grid->stats();
+  out.resolution_m = m.grid->resolution_m();
+  out.components = st.components;
+  out.free_components = st.free_components;
+  out.rock_components = st.rock_components;
+  out.leaky_components = st.leaky_components;
+  out.free_volume_m3 = st.free_volume_m3;
+  out.leaky_volume_m3 = st.leaky_volume_m3;
+  return out;
 }
 
 double MeshWorld::freeRayLength(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double end_m,
@@ -197,6 +255,17 @@ double MeshWorld::freeRayLength(const Eigen::Vector3d& o, const Eigen::Vector3d&
       if (d[k] < 0.0) exit = std::min(exit, (m.region.min()[k] - o[k]) / d[k]);
     }
     if (exit < end) end = std::max(0.0, exit - 1e-6);
+  }
+  // The free-space grid answers, but in a component it cannot call (an opening the region does
+  // not close): there the winding number's crossing is found below.
+  {
+    using Cell = detail::FreeSpaceGrid::Cell;
+    const Cell origin = m.grid->at(o);
+    if (origin == Cell::kRock) return end;  // the origin is not free: nothing to bound
+    if (origin != Cell::kLeaky) {
+      const auto walk = m.grid->firstRockAlong(o, d, end);
+      if (!walk.leaky) return std::min(end, walk.t);
+    }
   }
   // Inside the region, free means margin(t) > 0. Up to the end the ray crosses no triangle (it
   // stops short of the first one it met), so the winding number is smooth along it and the

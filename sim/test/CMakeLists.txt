@@ -6,6 +6,7 @@ rope_add_test(sim_experiment_test SOURCES experiment_test.cc DEPS rope::sim)
 
 # --- worlds ------------------------------------------------------------------------------------
 rope_add_test(sim_mesh_world_test SOURCES mesh_world_test.cc DEPS rope::sim)
+rope_add_test(sim_free_space_test SOURCES free_space_test.cc DEPS rope::sim)
 rope_add_test(sim_mesh_test SOURCES mesh_test.cc DEPS rope::sim)
 rope_add_test(sim_mesh_import_test SOURCES mesh_import_test.cc
   DEPS rope::sim nlohmann_json::nlohmann_json)

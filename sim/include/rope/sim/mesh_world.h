@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <cstddef>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -29,9 +30,14 @@ struct RayHit {
 };
 
 /// A triangle mesh (the stope) in a Bullet `btCollisionWorld`, as a `btBvhTriangleMeshShape`, with
-/// its free space: the points inside the mine's region whose generalised winding number has a
-/// magnitude above one half (winding_number.h). The mesh may be open (tunnel ends, a missing
-/// roof), non-manifold or wound either way; a region closes what the mesh leaves open.
+/// its free space: what the mesh and the region's faces enclose together. The mesh may be open
+/// (tunnel ends, a missing roof, a hole in the floor), non-manifold or wound either way; the
+/// region closes what the mesh leaves open. The free space is a voxel grid over the region
+/// (0.1 m, coarser only for regions too large to hold): the voxels off the surface fall into
+/// connected components that the surface band and the region's faces bound, and each is called
+/// free or rock by the surfaces around it (the side rope's winding says they face), with the
+/// generalised winding number (winding_number.h) for an inside-out cavity and, point by point,
+/// for a component the region leaves open to the outside (sim/src/free_space_grid.h says how).
 ///
 /// Every query is const and safe to call from many threads at once. Not copyable; movable (the
 /// mesh and the Bullet objects live behind a pointer, so references from shape() and mesh() stay
@@ -83,22 +89,40 @@ class MeshWorld {
   /// in between near the holes of an open mesh). Thread-safe.
   [[nodiscard]] double windingNumber(const Eigen::Vector3d& p) const;
 
-  /// Whether p lies in the free space (inside the cavity): inside freeRegion() and
-  /// |windingNumber(p)| > 1/2 (Jacobson et al. 2013, section 3: the winding number's
-  /// magnitude, so that a mesh wound the wrong way round, or a component wound apart from the
-  /// others, still bounds its cavity; holes and non-manifold edges move w smoothly instead of
-  /// flipping the answer). Points outside freeRegion() are rock. For a mesh of solid bodies
-  /// (MeshEncloses::kRock) the free space is inside freeRegion() with |w| < 1/2. Thread-safe.
+  /// Whether p lies in the free space: inside freeRegion() and in a free component of the
+  /// free-space grid (class comment). Within a voxel of the surface, p is free when it sees the
+  /// centre of a neighbouring free voxel without crossing a triangle. In a component the
+  /// surfaces face from both sides (an opening that no region closes) the winding number
+  /// answers: |w| > 1/2 (Jacobson et al. 2013, section 3; |w| < 1/2 for a mesh of solid bodies,
+  /// MeshEncloses::kRock). Points outside freeRegion() are rock. Thread-safe.
   [[nodiscard]] bool inFreeSpace(const Eigen::Vector3d& p) const;
+
+  /// Distance (metres) from p to the nearest face of freeRegion() when a region was given (its
+  /// faces are walls of the free space), 0 outside it; +infinity without a region.
+  [[nodiscard]] double regionClearance_m(const Eigen::Vector3d& p) const;
+
+  /// The free-space model's figures: the voxel grid that the surfaces and the region bound
+  /// (inFreeSpace), and how its components were called.
+  struct FreeSpaceModel {
+    double resolution_m = 0.0;          ///< voxel edge
+    std::size_t components = 0;         ///< connected components off the surface band
+    std::size_t free_components = 0;    ///< faced by the surfaces (or wrapped, inside out)
+    std::size_t rock_components = 0;    ///< turned away from
+    std::size_t leaky_components = 0;   ///< faced from both sides: an opening the region leaves
+    double free_volume_m3 = 0.0;
+    double leaky_volume_m3 = 0.0;       ///< answered by the winding number, point by point
+  };
+  [[nodiscard]] FreeSpaceModel freeSpaceModel() const;
 
   /// How far the ray o + t d (d a unit vector, o in the free space) stays in the free space up to
   /// end_m, for a lidar beam that must not leave the mine through a hole in its mesh
   /// (Lidar::scan's RayBound). For a mesh of solid bodies (MeshEncloses::kRock) a ray that met
   /// no triangle cannot have entered a body: end_m (no cut). Otherwise the ray is first cut where
-  /// it leaves freeRegion() (exact, slab test), and when the (cut) end is not inFreeSpace, the
-  /// last free point of a bracket of 1 cm around where |w| crosses 1/2 (regula falsi, Illinois).
-  /// Returns a value in [0, end_m].
-  /// Thread-safe.
+  /// it leaves freeRegion() (exact, slab test), then where it first enters a rock voxel of the
+  /// free-space grid (a walk that crosses open space block by block): a ray that leaves through
+  /// an opening stops there, and does not come back in through another. In a component the grid
+  /// cannot call, the last free point of a bracket of 1 cm around where |w| crosses 1/2 (regula
+  /// falsi, Illinois). Returns a value in [0, end_m]. Thread-safe.
   [[nodiscard]] double freeRayLength(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                                      double end_m, bool met_triangle) const;
 
