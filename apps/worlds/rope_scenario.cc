@@ -49,12 +49,26 @@ int runCheck(const std::string& file, bool json) {
     j["file"] = parsed.file;
     j["ok"] = check.ok();
     j["required_clearance_m"] = check.required_clearance_m;
+    j["required_point_clearance_m"] = check.required_point_clearance_m;
+    const auto model = world.freeSpaceModel();
+    j["free_space"] = {{"resolution_m", model.resolution_m},
+                       {"components", model.components},
+                       {"free_components", model.free_components},
+                       {"rock_components", model.rock_components},
+                       {"leaky_components", model.leaky_components},
+                       {"free_volume_m3", model.free_volume_m3},
+                       {"leaky_volume_m3", model.leaky_volume_m3}};
     for (const auto& p : check.points) {
-      j["points"].push_back({{"field", p.field},
-                             {"point", {p.point.x(), p.point.y(), p.point.z()}},
-                             {"in_bounds", p.in_bounds},
-                             {"in_free_space", p.in_free_space},
-                             {"clearance_m", p.clearance_m}});
+      nlohmann::json jp = {{"field", p.field},
+                           {"point", {p.point.x(), p.point.y(), p.point.z()}},
+                           {"in_bounds", p.in_bounds},
+                           {"in_free_space", p.in_free_space},
+                           {"clearance_m", p.clearance_m}};
+      // null without a region (the distance is infinite)
+      jp["region_clearance_m"] = std::isfinite(p.region_clearance_m)
+                                     ? nlohmann::json(p.region_clearance_m)
+                                     : nlohmann::json(nullptr);
+      j["points"].push_back(jp);
     }
     for (const auto& s : check.segments) {
       j["segments"].push_back(
@@ -68,17 +82,33 @@ int runCheck(const std::string& file, bool json) {
   } else {
     std::cout << "scenario: " << parsed.file << "\nmesh: " << parsed.mesh
               << "\nrequired clearance (uav.radius_m + uav.safety_margin_m): "
-              << check.required_clearance_m << " m\n\npoints:\n";
+              << check.required_clearance_m << " m; home and mission_end need "
+              << check.required_point_clearance_m
+              << " m from the mesh and the region's faces (the map's voxels added)\n";
+    const auto model = world.freeSpaceModel();
+    std::cout << "free space: " << model.free_components << " free component(s), "
+              << std::lround(model.free_volume_m3) << " m^3 at " << model.resolution_m
+              << " m voxels";
+    if (model.leaky_components > 0) {
+      std::cout << "; " << std::lround(model.leaky_volume_m3)
+                << " m^3 open to the outside through openings no region closes (the winding "
+                   "number answers there)";
+    }
+    std::cout << "\n\npoints:\n";
     for (const auto& p : check.points) {
       std::cout << "  " << std::left << std::setw(14) << p.field << vec(p.point) << "  clearance "
-                << clearance(p.clearance_m, check.required_clearance_m)
+                << clearance(p.clearance_m, check.required_point_clearance_m)
+                << (std::isfinite(p.region_clearance_m)
+                        ? ", region " + clearance(p.region_clearance_m,
+                                                  check.required_point_clearance_m)
+                        : std::string())
                 << (p.in_bounds ? "" : ", outside the mesh bounds")
                 << (p.in_free_space ? "" : ", in rock") << "\n";
     }
     std::cout << "\nroute legs:\n";
     for (const auto& s : check.segments) {
       std::cout << "  " << s.from << " -> " << s.to << "  clearance "
-                << clearance(s.clearance_m, check.required_clearance_m)
+                << clearance(s.clearance_m, check.required_point_clearance_m)
                 << (s.free ? "" : "  BLOCKED")
                 << "\n";
     }
@@ -169,6 +199,7 @@ int runPropose(const std::string& mesh_path, const std::string& out, ProposalOpt
     throw InputError("", "--margin", std::to_string(margin_m), "must be >= 0 and finite");
   }
   options.clearance_m = radius_m + margin_m;
+  options.map_resolution_m = resolution_m;
   // The mesh as a scenario would load it, with the mesh option and region flags.
   Scenario scenario;
   scenario.mesh = fs::absolute(mesh_path).lexically_normal().string();

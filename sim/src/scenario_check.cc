@@ -3,6 +3,8 @@
 #include "rope/sim/errors.h"
 
 #include <algorithm>
+#include <cmath>
+#include <optional>
 #include <sstream>
 
 namespace rope::sim {
@@ -20,15 +22,57 @@ std::string num(double v) {
   return s.str();
 }
 
+// The clearance of p from the walls of the free space: the mesh and the region's faces.
+double wallClearance(const MeshWorld& world, const Eigen::Vector3d& p, double cap) {
+  return std::min(world.clearance_m(p, cap), world.regionClearance_m(p));
+}
+
+// The nearest point found within 3 m of p that is free and keeps `need` from the walls: lattice
+// shells of 0.1 m round p, the first shell with such a point, the nearest point of that shell.
+std::optional<Eigen::Vector3d> nearestFit(const MeshWorld& world, const Eigen::Vector3d& p,
+                                          double need) {
+  constexpr double kStep = 0.1;
+  constexpr int kShells = 30;
+  for (int k = 1; k <= kShells; ++k) {
+    std::optional<Eigen::Vector3d> best;
+    double best_d = 0.0;
+    for (int z = -k; z <= k; ++z) {
+      for (int y = -k; y <= k; ++y) {
+        for (int x = -k; x <= k; ++x) {
+          if (std::max({std::abs(x), std::abs(y), std::abs(z)}) != k) continue;
+          const Eigen::Vector3d q = p + kStep * Eigen::Vector3d(x, y, z);
+          const double d = (q - p).norm();
+          if (best && d >= best_d) continue;
+          if (!world.inFreeSpace(q) || wallClearance(world, q, need + 0.01) < need + 0.01) continue;
+          best = q;
+          best_d = d;
+        }
+      }
+    }
+    if (best) return best;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
+
+double mapPointClearance_m(double clearance_m, double resolution_m) {
+  return clearance_m + (std::sqrt(3.0) + 0.05) * resolution_m;
+}
 
 ScenarioCheck checkScenario(const Scenario& s, const MeshWorld& world) {
   ScenarioCheck check;
   const double clearance = s.clearance_m();
   check.required_clearance_m = clearance;
-  const double cap = 4.0 * clearance;
+  const double point_need = mapPointClearance_m(clearance, s.map.resolution_m);
+  check.required_point_clearance_m = point_need;
+  const double cap = 4.0 * point_need;
   const auto box = world.bounds();
   const std::string need = "uav.radius_m + uav.safety_margin_m = " + num(clearance) + " m";
+  const std::string point_needs =
+      num(point_need) + " m (uav.radius_m + uav.safety_margin_m = " + num(clearance) +
+      " m, plus " + num(point_need - clearance) + " m for the map's voxels of map.resolution_m = " +
+      num(s.map.resolution_m) + " m, so that the UAV's map holds it free)";
 
   std::vector<std::pair<std::string, Eigen::Vector3d>> flight{{"home", s.home}};
   for (std::size_t i = 0; i < s.route.size(); ++i) {
@@ -43,6 +87,7 @@ ScenarioCheck checkScenario(const Scenario& s, const MeshWorld& world) {
     pc.in_bounds = box.contains(p);
     pc.in_free_space = world.inFreeSpace(p);
     pc.clearance_m = world.clearance_m(p, cap);
+    pc.region_clearance_m = world.regionClearance_m(p);
     if (!pc.in_bounds) {
       check.problems.push_back({field, str(p), "point outside the mesh bounds " + str(box.min()) +
                                                    " - " + str(box.max())});
@@ -55,11 +100,28 @@ ScenarioCheck checkScenario(const Scenario& s, const MeshWorld& world) {
           {field, str(p),
            "point is inside the rock (winding number " + num(world.windingNumber(p)) +
                (s.mesh_options.encloses == MeshEncloses::kRock
-                    ? "; free space needs |w| < 0.5 with mesh_options.encloses: rock)"
-                    : "; free space needs |w| > 0.5; if the mesh models solid rock bodies in "
-                      "open space, set mesh_options.encloses: rock)")});
+                    ? "; with mesh_options.encloses: rock the free space is outside the bodies)"
+                    : "; the surfaces round it face away from it: if the mesh models solid rock "
+                      "bodies in open space, set mesh_options.encloses: rock; if it is inside "
+                      "out, mesh_options.flip_winding: auto)")});
     }
-    if (pc.clearance_m < clearance) {
+    // home and mission_end are where the return's plan starts and ends, in the UAV's map; the
+    // route is flown as written, against the mesh.
+    const bool planned = field == "home" || field == "mission_end";
+    const double needed = planned ? point_need : clearance;
+    if (pc.in_free_space && std::min(pc.clearance_m, pc.region_clearance_m) < needed) {
+      const bool by_region = pc.region_clearance_m < pc.clearance_m;
+      std::string problem =
+          "point is " + num(std::min(pc.clearance_m, pc.region_clearance_m)) + " m from " +
+          (by_region ? "a face of the region (a wall of the free space)" : "the mesh") +
+          ", closer than the " + (planned ? point_needs : need);
+      if (const auto fit = nearestFit(world, p, needed)) {
+        problem += "; it fits at " + str(*fit) + ", " + num((*fit - p).norm()) + " m away";
+      } else {
+        problem += "; no point within 3 m keeps that clearance";
+      }
+      check.problems.push_back({field, str(p), problem});
+    } else if (!pc.in_free_space && pc.clearance_m < clearance) {
       check.problems.push_back({field, str(p), "point is " + num(pc.clearance_m) +
                                                    " m from the mesh, closer than " + need});
     }

@@ -2,6 +2,7 @@
 
 #include "clearance_grid.h"
 #include "rope/sim/errors.h"
+#include "rope/sim/scenario_check.h"
 
 #include <algorithm>
 #include <array>
@@ -134,6 +135,9 @@ void ProposalOptions::validate() const {
     throw InputError("", "proposal.extra_clearance_m", num(extra_clearance_m), "must be >= 0");
   }
   requirePositive(cell_m, "cell_m");
+  if (!std::isfinite(map_resolution_m) || map_resolution_m < 0.0) {
+    throw InputError("", "proposal.map_resolution_m", num(map_resolution_m), "must be >= 0");
+  }
   if (max_cells < 1000) {
     throw InputError("", "proposal.max_cells", std::to_string(max_cells), "must be >= 1000");
   }
@@ -148,10 +152,14 @@ MissionProposal proposeMission(const MeshWorld& world, const ProposalOptions& op
   const std::function<bool(const V3&)> inside =
       inside_in ? inside_in : [&world](const V3& p) { return world.inFreeSpace(p); };
   MissionProposal out;
-  const double keep = options.clearance_m + options.extra_clearance_m;
+  // The points must be free in the UAV's map too: the clearance the scenario check asks of them.
+  const double keep = (options.map_resolution_m > 0.0
+                           ? mapPointClearance_m(options.clearance_m, options.map_resolution_m)
+                           : options.clearance_m) +
+                      options.extra_clearance_m;
 
   // Coarsen the cell until the grid fits.
-  const V3 size = world.bounds().sizes();
+  const V3 size = world.freeRegion().sizes();
   double cell = options.cell_m;
   auto cellsAt = [&](double h) {
     double n = 1.0;

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <string>
 
@@ -24,6 +25,8 @@ TEST(ScenarioCheck, CommittedWorldPassesWithEveryPointAndLeg) {
   const ScenarioCheck c = checkScenario(s, env2());
   EXPECT_TRUE(c.ok()) << (c.problems.empty() ? "" : c.problems.front().problem);
   EXPECT_DOUBLE_EQ(c.required_clearance_m, 0.6);
+  // home and mission_end keep the map's voxels more: sqrt(3) + 0.05 of 0.2 m.
+  EXPECT_NEAR(c.required_point_clearance_m, 0.6 + (std::sqrt(3.0) + 0.05) * 0.2, 1e-12);
   ASSERT_EQ(c.points.size(), s.route.size() + 2);
   EXPECT_EQ(c.points.front().field, "home");
   EXPECT_EQ(c.points.back().field, "mission_end");
@@ -31,7 +34,9 @@ TEST(ScenarioCheck, CommittedWorldPassesWithEveryPointAndLeg) {
   for (const auto& p : c.points) {
     EXPECT_TRUE(p.in_bounds && p.in_free_space) << p.field;
     EXPECT_GE(p.clearance_m, 0.6) << p.field;
-    EXPECT_NEAR(p.clearance_m, std::min(env2().clearance_m(p.point), 2.4), 1e-9) << p.field;
+    EXPECT_NEAR(p.clearance_m,
+                std::min(env2().clearance_m(p.point), 4.0 * c.required_point_clearance_m), 1e-9)
+        << p.field;
   }
   for (const auto& g : c.segments) {
     EXPECT_TRUE(g.free) << g.from << " -> " << g.to;

@@ -36,12 +36,13 @@ TEST(ScenarioProposal, LongBoxEndsAreFarthestApart) {
 
 TEST(ScenarioProposal, ProposalOnACommittedWorldPassesTheCheck) {
   const MeshWorld world = MeshWorld::load(std::string(ROPE_SOURCE_DIR) + "/meshes/env2.ply");
+  Scenario s = parseScenario(std::string(ROPE_SOURCE_DIR) + "/worlds/env2.yaml");
   ProposalOptions o;
   o.clearance_m = 0.6;
+  o.map_resolution_m = s.map.resolution_m;
   const MissionProposal p = proposeMission(world, o);
   EXPECT_GT(p.free_fraction, 0.9);
   EXPECT_GT((p.home - p.mission_end).norm(), 15.0);  // env2 is a 30 m stope
-  Scenario s = parseScenario(std::string(ROPE_SOURCE_DIR) + "/worlds/env2.yaml");
   s.home = p.home;
   s.mission_end = p.mission_end;
   s.route = p.route;

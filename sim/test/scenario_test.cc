@@ -440,7 +440,7 @@ TEST(Scenario, PointsAgainstTheMesh) {
   std::ostringstream p;
   p << "[" << low.x() << ", " << low.y() << ", " << low.z() << "]";
   expectError("end_close", edit("mission_end: [0.5, -0.5, 3.5]", "mission_end: " + p.str()),
-              "mission_end", p.str(), "closer than uav.radius_m + uav.safety_margin_m");
+              "mission_end", p.str(), "closer than the 0.956");
   expectError("route_rock", edit("  - [2, 0, 24]\n", "  - [15, 6, 5]\n"), "route[1]",
               "[15, 6, 5]", "inside the rock");
   // Both ends are fine, the straight segment from the drift down into the stope cuts the rock.

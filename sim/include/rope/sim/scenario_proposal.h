@@ -20,6 +20,9 @@ struct ProposalOptions {
   /// Extra distance kept from the rock by the proposed points and route legs, so that the
   /// proposal validates with some room (the route is flown while mapping).
   double extra_clearance_m = 0.3;
+  /// map.resolution_m the scenario will use (0: none): the points then keep the clearance the
+  /// scenario check asks of them (mapPointClearance_m), so that the UAV's map holds them free.
+  double map_resolution_m = 0.0;
   double cell_m = 0.5;             ///< grid cell of the free-space search, metres
   std::size_t max_cells = 30'000'000;  ///< a larger grid is coarsened (cell_m grows) to fit
   /// Cells sampled per component to tell free space (inside the mine) from rock.
@@ -44,8 +47,9 @@ struct MissionProposal {
   std::vector<std::string> warnings;   ///< what the user should look at
 };
 
-/// Finds the largest connected region of cells whose centres keep clearance_m +
-/// extra_clearance_m from the mesh and lie in free space (`inside`, default
+/// Finds the largest connected region of cells, over the free region (MeshWorld::freeRegion),
+/// whose centres keep clearance_m (or mapPointClearance_m with a map resolution) +
+/// extra_clearance_m from the mesh and from the region's faces and lie in free space (`inside`, default
 /// MeshWorld::inFreeSpace, sampled per region), then the two cells of it farthest apart along the
 /// 26-connected grid (a double Dijkstra sweep), and a route between them: the grid path pulled
 /// taut by greedy shortcuts, every leg swept by a sphere of clearance_m + extra_clearance_m.
