@@ -1,5 +1,5 @@
 # rope::render: OSMesa off-screen renders written as PNG, and the report figures.
-# Draws plain geometry handed to it; depends on no other rope module.
+# Draws plain geometry handed to it (and writes it as glTF); depends on no other rope module.
 rope_add_library(render
   SOURCES
     src/errors.cc
@@ -9,6 +9,7 @@ rope_add_library(render
     src/renderer.cc
     src/report.cc
     src/view_plan.cc
+    src/gltf_scene.cc
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS rope_dep::osmesa PNG::PNG rope_dep::cairo)
 
