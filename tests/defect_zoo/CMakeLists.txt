@@ -11,6 +11,8 @@ set(ROPE_DEFECT_ZOO_VARIANTS
   sidecar:env2:y-up sidecar:env2:centimetres sidecar:env2:centimetres-dae
   sidecar:env2:stray-parts sidecar:env2:dup-names sidecar:env2:quads
   sidecar:env1:roofless sidecar:env1:open-ends sidecar:env1:floor-hole
+  sidecar:env3:roofless sidecar:env3:floor-hole
+  sidecar:stope-depth-60:roofless sidecar:stope-depth-60:open-ends
   inspect:env2:y-up inspect:env2:centimetres)
 foreach(variant IN LISTS ROPE_DEFECT_ZOO_VARIANTS)
   string(REPLACE ":" ";" parts "${variant}")

@@ -2,7 +2,8 @@
 # its sidecar (<name>.defect.json: the mesh options that undo the defect and the region that
 # closes its openings), `rope_mesh inspect` says which options it recommends, `rope_scenario
 # propose` writes a scenario with those options and the sidecar's region, `rope_scenario check`
-# passes it, and `rope_fly --no-render` lands home with no contact and no exit through an opening.
+# passes it, and `rope_fly --no-render` lands home with no contact, no exit through an opening and
+# no free space mapped outside the region.
 #   cmake -DROPE_WORLD=... -DROPE_MESH=... -DROPE_SCENARIO=... -DROPE_FLY=... -DENV=env2
 #         -DKIND=roofless [-DSEED=1] [-DOPTIONS=sidecar|inspect] -DOUT=<folder> -P defect_zoo.cmake
 #
@@ -160,5 +161,9 @@ message(STATUS "${tag}: success ${success}, contacts ${contacts}, left_region ${
 if(NOT fly_rc EQUAL 0 OR NOT success OR NOT contacts EQUAL 0 OR NOT left EQUAL 0)
   message(FATAL_ERROR "${tag}: FAIL at fly (exit ${fly_rc}): success ${success}, contacts "
                       "${contacts}, left_region ${left}: ${err}")
+endif()
+# As tests/shared_mesh.cmake: the mapper clears no free space outside the region.
+if(NOT no_outside AND NOT outside EQUAL 0)
+  message(FATAL_ERROR "${tag}: FAIL at fly: ${outside} m^3 of free space mapped outside the region")
 endif()
 message(STATUS "${tag}: PASS")
