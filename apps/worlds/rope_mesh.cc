@@ -54,6 +54,50 @@ nlohmann::json toJson(const MeshInspection& r, const MeshOptionsReport* applied)
   j["thinnest_axis"] = r.thinnest_axis ? nlohmann::json(std::string(1, *r.thinnest_axis))
                                        : nlohmann::json(nullptr);
   j["up_axis_disagrees"] = r.up_axis_disagrees;
+  j["file_tag"] = {{"format", r.file_tag.format},
+                   {"can_tag", r.file_tag.can_tag},
+                   {"up_axis", r.file_tag.up_axis.empty() ? nlohmann::json(nullptr)
+                                                          : nlohmann::json(r.file_tag.up_axis)},
+                   {"unit_m", r.file_tag.unit_m ? nlohmann::json(*r.file_tag.unit_m)
+                                                : nlohmann::json(nullptr)},
+                   {"unit_name", r.file_tag.unit_name}};
+  const UpAxisHint& h = r.up_axis_hint;
+  nlohmann::json axes = nlohmann::json::array();
+  for (const UpAxisEvidence& e : h.axes) {
+    axes.push_back({{"axis", toString(e.axis)},
+                    {"up_facing_m2", e.up_facing_m2},
+                    {"up_facing_height", e.up_facing_height},
+                    {"level_m2", e.level_m2},
+                    {"largest_patch_m2", e.largest_patch_m2},
+                    {"largest_patch_height", e.largest_patch_height},
+                    {"floor_over_roof", e.floor_over_roof},
+                    {"patch_floor_over_roof", e.patch_floor_over_roof},
+                    {"level_floor_over_roof", e.level_floor_over_roof},
+                    {"sign", e.sign},
+                    {"floor_low", e.floor_low},
+                    {"score", e.score}});
+  }
+  nlohmann::json pairs = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i) {
+    pairs.push_back({{"axis", std::string(1, static_cast<char>('x' + i))},
+                     {"horizontal_share", h.horizontal_share[i]},
+                     {"normal_moment", h.normal_moment[i]},
+                     {"level_share", h.level_share[i]},
+                     {"thinnest", h.thinnest[i]},
+                     {"openings_across", h.openings_across[i]},
+                     {"score", h.pair_score[i]}});
+  }
+  j["up_axis_hint"] = {
+      {"axis", h.axis ? nlohmann::json(toString(*h.axis)) : nlohmann::json(nullptr)},
+      {"vertical", h.vertical ? nlohmann::json(std::string(1, static_cast<char>('x' + *h.vertical)))
+                              : nlohmann::json(nullptr)},
+      {"confidence", h.confidence},
+      {"inside_out", h.inside_out},
+      {"inside_out_inferred", h.inside_out_inferred},
+      {"opening_loops", h.opening_loops},
+      {"reason", h.reason},
+      {"axes", axes},
+      {"pairs", pairs}};
   j["stray_components"] = r.stray_components;
   j["stray_triangles"] = r.stray_triangles;
   nlohmann::json comps = nlohmann::json::array();
@@ -71,6 +115,7 @@ nlohmann::json toJson(const MeshInspection& r, const MeshOptionsReport* applied)
   nlohmann::json s;
   const MeshOptions& o = r.suggested;
   if (o.up_axis != UpAxis::kZ) s["mesh_options"]["up_axis"] = toString(o.up_axis);
+  if (o.scale != 1.0) s["mesh_options"]["scale"] = o.scale;
   if (o.flip_winding != FlipWinding::kFalse) {
     s["mesh_options"]["flip_winding"] = toString(o.flip_winding);
   }
@@ -80,9 +125,17 @@ nlohmann::json toJson(const MeshInspection& r, const MeshOptionsReport* applied)
   if (o.min_component_size_m > 0.0) {
     s["mesh_options"]["min_component_size_m"] = o.min_component_size_m;
   }
+  if (o.encloses != MeshEncloses::kFreeSpace) s["mesh_options"]["encloses"] = toString(o.encloses);
   j["suggested_yaml"] = suggestedYaml(r);
+  j["suggested_flags"] = suggestedFlags(r);
   if (r.suggest_region) {
-    s["region"] = {{"min", vec(r.suggested_region.min())}, {"max", vec(r.suggested_region.max())}};
+    // Unbounded sides are null.
+    const auto side = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    const Eigen::AlignedBox3d& b = r.suggested_region;
+    s["region"] = {{"min", {side(b.min().x()), side(b.min().y()), side(b.min().z())}},
+                   {"max", {side(b.max().x()), side(b.max().y()), side(b.max().z())}}};
+    if (r.region_floor_z) s["region"]["floor_z"] = b.min().z();
+    if (r.region_ceiling_z) s["region"]["ceiling_z"] = b.max().z();
   }
   j["suggested"] = s.is_null() ? nlohmann::json::object() : s;
   if (applied != nullptr) {
@@ -113,12 +166,40 @@ void printText(const MeshInspection& r, const MeshOptionsReport* applied) {
   std::printf("signed_volume_m3: %.1f (about the bounds centre), %.1f (about the lowest corner)\n",
               r.signed_volume_m3, r.signed_volume_corner_m3);
   std::printf("orientation: %s\n", toString(r.orientation));
-  if (r.thinnest_axis) {
-    std::printf("up_axis_hint: %c (flat: the thinnest extent is vertical)%s\n", *r.thinnest_axis,
-                r.up_axis_disagrees ? ", disagrees with the file's up axis" : "");
+  const MeshFileTag& tag = r.file_tag;
+  if (!tag.can_tag) {
+    std::printf("file_tag: none (%s has no up-axis tag)\n",
+                tag.format.empty() ? "a mesh in memory" : tag.format.c_str());
   } else {
-    std::printf("up_axis_hint: none (not flat)\n");
+    std::string unit = tag.unit_m ? ", unit " + std::to_string(*tag.unit_m) + " m" : "";
+    if (!tag.unit_name.empty()) unit += " (" + tag.unit_name + ")";
+    std::printf("file_tag: %s up axis %s%s\n", tag.format.c_str(),
+                tag.up_axis.empty() ? "not given" : tag.up_axis.c_str(), unit.c_str());
   }
+  const UpAxisHint& h = r.up_axis_hint;
+  std::printf("up_axis_hint: %s (confidence %.2f%s): %s\n",
+              h.axis ? toString(*h.axis).c_str() : "cannot tell", h.confidence,
+              h.inside_out ? (h.inside_out_inferred ? ", taken inside out from where its floor lies"
+                                                    : ", inside out")
+                           : "",
+              h.reason.c_str());
+  std::printf("  pair  horizontal  level   normal moment  thinnest  openings across  score\n");
+  for (int i = 0; i < 3; ++i) {
+    std::printf("  %c     %5.1f%%      %5.1f%%  %5.3f          %-3s       %5.1f%%          %5.2f\n",
+                'x' + i, 100.0 * h.horizontal_share[i], 100.0 * h.level_share[i],
+                h.normal_moment[i], h.thinnest[i] ? "yes" : "no",
+                100.0 * h.openings_across[i], h.pair_score[i]);
+  }
+  std::printf("  axis  up-facing m2 (height)  level m2  largest patch m2 (height)  floor/roof: "
+              "area patch level  floor low  sign   score\n");
+  for (const UpAxisEvidence& e : h.axes) {
+    std::printf("  %-3s   %10.1f (%.2f)  %9.1f   %10.1f (%.2f)             %+5.2f %+5.2f %+5.2f  "
+                "%+5.2f      %+5.2f  %5.2f\n",
+                toString(e.axis).c_str(), e.up_facing_m2, e.up_facing_height, e.level_m2,
+                e.largest_patch_m2, e.largest_patch_height, e.floor_over_roof,
+                e.patch_floor_over_roof, e.level_floor_over_roof, e.floor_low, e.sign, e.score);
+  }
+  std::printf("  openings: %zu boundary loops\n", h.opening_loops);
   std::printf("components: %zu\n", r.components.size());
   const std::size_t shown = std::min<std::size_t>(r.components.size(), 10);
   for (std::size_t k = 0; k < shown; ++k) {
@@ -150,7 +231,10 @@ void printText(const MeshInspection& r, const MeshOptionsReport* applied) {
     for (const auto& f : r.findings) std::printf("  - %s\n", f.c_str());
   }
   const std::string yaml = suggestedYaml(r);
-  if (!yaml.empty()) std::printf("suggested scenario options:\n%s", yaml.c_str());
+  if (!yaml.empty()) {
+    std::printf("suggested scenario options:\n%s", yaml.c_str());
+    std::printf("as flags: %s\n", suggestedFlags(r).c_str());
+  }
 }
 
 // The flags of `slice`.
@@ -198,20 +282,27 @@ int sliceCommand(const std::string& file, const std::function<MeshOptions()>& op
 }
 
 // `rope_mesh inspect`: the inspection (after the mesh options, when any), and the --point checks.
-int inspectCommand(const std::string& file, const std::function<MeshOptions()>& options_of,
-                   const std::vector<std::string>& points, bool json) {
+int inspectCommand(const std::string& file, const std::function<Scenario()>& scenario_of,
+                   const MeshFlags& flags, const std::vector<std::string>& points, bool json) {
   std::vector<std::string> import_warnings;  // what the import renamed or ignored
   TriangleMesh mesh = loadMesh(file, &import_warnings);
-  const MeshOptions options = options_of();
+  const Scenario given = scenario_of();
+  const MeshOptions& options = given.mesh_options;
+  InspectionGiven what;
+  what.options = options;
+  if (!flags.region_min.empty()) what.region_min = parseVec3(flags.region_min, "--region-min");
+  if (!flags.region_max.empty()) what.region_max = parseVec3(flags.region_max, "--region-max");
+  what.floor_z = flags.floor_z;
+  what.ceiling_z = flags.ceiling_z;
   std::vector<Eigen::Vector3d> where;
   for (const auto& p : points) where.push_back(parseVec3(p, "--point"));
   MeshOptionsReport report;
   const bool apply = !options.identity();
   if (apply) mesh = applyMeshOptions(std::move(mesh), options, where, &report, file);
-  MeshInspection r = inspectMesh(mesh, file);
+  MeshInspection r = inspectMesh(mesh, file, what);
   nlohmann::json checked = nlohmann::json::array();
   if (!where.empty()) {
-    const MeshWorld world(mesh, std::nullopt, options.encloses);
+    const MeshWorld world(mesh, given.region, options.encloses);
     for (const auto& p : where) {
       checked.push_back({{"point", vec(p)},
                          {"winding_number", world.windingNumber(p)},
@@ -281,7 +372,7 @@ int main(int argc, char** argv) {
                   "10 |w|, 9 at most; free space is |w| > 0.5)");
   MeshFlags flags;
   std::string encloses;
-  for (CLI::App* sub : {slice, inspect}) {
+  for (CLI::App* sub : {slice}) {
     sub->add_option("--encloses", encloses,
                     "free_space (a cavity, the default) or rock (solid bodies in open space): "
                     "which side is free (mesh_options.encloses)");
@@ -291,12 +382,9 @@ int main(int argc, char** argv) {
     sub->add_option("--flip-winding", flags.flip_winding, "apply mesh_options.flip_winding first");
     sub->add_option("--mesh-scale", flags.scale, "apply mesh_options.scale first");
   }
-  inspect->add_option("--up-axis", flags.up_axis, "apply mesh_options.up_axis first");
-  inspect->add_option("--flip-winding", flags.flip_winding,
-                      "apply mesh_options.flip_winding first (auto uses the --point points)");
-  inspect->add_option("--mesh-scale", flags.scale, "apply mesh_options.scale first");
-  inspect->add_option("--min-component-triangles", flags.min_component_triangles,
-                      "apply mesh_options.min_component_triangles first");
+  // inspect takes every mesh-option and region flag of the scenario binaries, and repeats them in
+  // its suggestion.
+  flags.add(*inspect);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -319,6 +407,11 @@ int main(int argc, char** argv) {
     if (slice->parsed()) {
       return sliceCommand(file, options, SliceFlags{slice_z, slice_step, slice_clearance, slice_winding});
     }
-    return inspectCommand(file, options, points, json);
+    const auto scenario = [&] {
+      Scenario s;
+      flags.apply(s);
+      return s;
+    };
+    return inspectCommand(file, scenario, flags, points, json);
   });
 }

@@ -5,8 +5,11 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <sstream>
 #include <utility>
@@ -36,12 +39,6 @@ std::string vec(const Eigen::Vector3d& v, int precision = 2) {
   s.precision(precision);
   s << '[' << v.x() << ", " << v.y() << ", " << v.z() << ']';
   return s.str();
-}
-
-bool isCollada(const std::string& file) {
-  std::string ext = std::filesystem::path(file).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext == ".dae";
 }
 
 }  // namespace
@@ -147,6 +144,425 @@ const char* toString(MeshOrientation orientation) {
 
 namespace {
 
+std::string lower(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return text;
+}
+
+std::string trimmed(const std::string& text) {
+  const auto b = text.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return {};
+  const auto e = text.find_last_not_of(" \t\r\n");
+  return text.substr(b, e - b + 1);
+}
+
+// An XML attribute's value inside one tag's text (`name="value"` or `name='value'`).
+std::optional<std::string> xmlAttribute(const std::string& tag, const std::string& name) {
+  for (std::size_t at = tag.find(name); at != std::string::npos; at = tag.find(name, at + 1)) {
+    if (at > 0 && !std::isspace(static_cast<unsigned char>(tag[at - 1]))) continue;
+    std::size_t k = at + name.size();
+    while (k < tag.size() && std::isspace(static_cast<unsigned char>(tag[k]))) ++k;
+    if (k >= tag.size() || tag[k] != '=') continue;
+    ++k;
+    while (k < tag.size() && std::isspace(static_cast<unsigned char>(tag[k]))) ++k;
+    if (k >= tag.size() || (tag[k] != '"' && tag[k] != '\'')) continue;
+    const auto end = tag.find(tag[k], k + 1);
+    if (end == std::string::npos) return std::nullopt;
+    return tag.substr(k + 1, end - k - 1);
+  }
+  return std::nullopt;
+}
+
+std::optional<double> number(const std::string& text) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(trimmed(text), &used);
+    if (used == 0 || !std::isfinite(v)) return std::nullopt;
+    return v;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+// COLLADA: the <asset> element's <up_axis> and <unit>, read from the text.
+void readColladaTag(const std::string& head, MeshFileTag& tag) {
+  const auto asset = head.find("<asset");
+  if (asset == std::string::npos) return;
+  auto asset_end = head.find("</asset>", asset);
+  if (asset_end == std::string::npos) asset_end = head.size();
+  const std::string a = head.substr(asset, asset_end - asset);
+  const auto up = a.find("<up_axis>");
+  if (up != std::string::npos) {
+    const auto end = a.find('<', up + 9);
+    if (end != std::string::npos) tag.up_axis = trimmed(a.substr(up + 9, end - up - 9));
+  }
+  const auto unit = a.find("<unit");
+  if (unit != std::string::npos) {
+    const auto end = a.find('>', unit);
+    const std::string u = a.substr(unit, end == std::string::npos ? std::string::npos : end - unit);
+    if (const auto meter = xmlAttribute(u, "meter")) {
+      if (const auto v = number(*meter); v && *v > 0.0) tag.unit_m = *v;
+    }
+    if (const auto name = xmlAttribute(u, "name")) tag.unit_name = *name;
+  }
+}
+
+// FBX, ASCII: `P: "UpAxis", "int", "Integer", "",1`; binary: the same property record, its
+// strings each 'S' + uint32 length + bytes and the value 'I' int32, 'L' int64 or 'D' double.
+std::optional<double> fbxProperty(const std::string& head, const std::string& name, bool binary) {
+  if (!binary) {
+    const std::string key = "\"" + name + "\"";
+    const auto at = head.find(key);
+    if (at == std::string::npos) return std::nullopt;
+    const auto eol = head.find('\n', at);
+    const std::string line = head.substr(at, eol == std::string::npos ? std::string::npos : eol - at);
+    const auto comma = line.rfind(',');
+    if (comma == std::string::npos) return std::nullopt;
+    return number(line.substr(comma + 1));
+  }
+  std::string key(1, 'S');
+  const auto len = static_cast<std::uint32_t>(name.size());
+  key.append(reinterpret_cast<const char*>(&len), 4);
+  key += name;
+  const auto at = head.find(key);
+  if (at == std::string::npos) return std::nullopt;
+  std::size_t k = at + key.size();
+  for (int field = 0; field < 8 && k < head.size(); ++field) {
+    const char type = head[k++];
+    if (type == 'S') {
+      if (head.size() - k < 4) return std::nullopt;
+      std::uint32_t n = 0;
+      std::memcpy(&n, head.data() + k, 4);
+      k += 4 + n;
+    } else if (type == 'I' && head.size() - k >= 4) {
+      std::int32_t v = 0;
+      std::memcpy(&v, head.data() + k, 4);
+      return v;
+    } else if (type == 'L' && head.size() - k >= 8) {
+      std::int64_t v = 0;
+      std::memcpy(&v, head.data() + k, 8);
+      return static_cast<double>(v);
+    } else if (type == 'D' && head.size() - k >= 8) {
+      double v = 0.0;
+      std::memcpy(&v, head.data() + k, 8);
+      return std::isfinite(v) ? std::optional<double>(v) : std::nullopt;
+    } else {
+      return std::nullopt;
+    }
+  }
+  return std::nullopt;
+}
+
+void readFbxTag(const std::string& head, MeshFileTag& tag) {
+  const bool binary = head.rfind("Kaydara FBX Binary", 0) == 0;
+  const auto axis = fbxProperty(head, "UpAxis", binary);
+  if (axis && (*axis == 0.0 || *axis == 1.0 || *axis == 2.0)) {
+    const auto sign = fbxProperty(head, "UpAxisSign", binary);
+    tag.up_axis = std::string(sign && *sign < 0.0 ? "-" : "+") +
+                  static_cast<char>('X' + static_cast<int>(*axis));
+  }
+  if (const auto unit = fbxProperty(head, "UnitScaleFactor", binary); unit && *unit > 0.0) {
+    tag.unit_m = *unit / 100.0;  // centimetres per file unit
+  }
+}
+
+}  // namespace
+
+MeshFileTag readMeshFileTag(const std::string& file) {
+  MeshFileTag tag;
+  const std::string ext = lower(std::filesystem::path(file).extension().string());
+  if (ext == ".dae") {
+    tag.format = "COLLADA";
+  } else if (ext == ".fbx") {
+    tag.format = "FBX";
+  } else if (ext.size() > 1) {
+    tag.format = ext.substr(1);
+    std::transform(tag.format.begin(), tag.format.end(), tag.format.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
+  }
+  tag.can_tag = tag.format == "COLLADA" || tag.format == "FBX";
+  if (!tag.can_tag) return tag;
+  std::ifstream in(file, std::ios::binary);
+  std::string head(std::size_t{1} << 20, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0)));
+  if (tag.format == "COLLADA") {
+    readColladaTag(head, tag);
+  } else {
+    readFbxTag(head, tag);
+  }
+  return tag;
+}
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// Faces within this of an axis count as floors or roofs for it.
+const double kHorizontalCos = std::cos(25.0 * kPi / 180.0);
+// Faces within this of an axis are level ground (or a flat back) for it.
+const double kLevelCos = std::cos(10.0 * kPi / 180.0);
+
+int pairOf(UpAxis a) { return static_cast<int>(a) % 3; }
+bool isMinus(UpAxis a) { return static_cast<int>(a) >= 3; }
+UpAxis axisOf(int pair, bool minus) { return static_cast<UpAxis>(pair + (minus ? 3 : 0)); }
+UpAxis opposite(UpAxis a) { return axisOf(pairOf(a), !isMinus(a)); }
+Eigen::Vector3d unit(UpAxis a) {
+  Eigen::Vector3d u = Eigen::Vector3d::Zero();
+  u[pairOf(a)] = isMinus(a) ? -1.0 : 1.0;
+  return u;
+}
+// The axis a unit vector along a coordinate axis is (the largest component's).
+UpAxis axisAlong(const Eigen::Vector3d& v) {
+  Eigen::Index i = 0;
+  v.cwiseAbs().maxCoeff(&i);
+  return axisOf(static_cast<int>(i), v[i] < 0.0);
+}
+
+// Boundary loops: the boundary edges (used by one triangle) chained head to tail in the
+// direction their triangle runs them. Returns each loop's vector area.
+std::vector<Eigen::Vector3d> openingVectorAreas(const TriangleMesh& mesh) {
+  std::map<std::pair<int, int>, int> uses;  // undirected edge -> uses
+  for (const auto& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      if (a != b) ++uses[{std::min(a, b), std::max(a, b)}];
+    }
+  }
+  std::multimap<int, int> next;  // boundary edge a -> b, as its triangle runs it
+  for (const auto& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      if (a != b && uses[{std::min(a, b), std::max(a, b)}] == 1) next.emplace(a, b);
+    }
+  }
+  std::vector<Eigen::Vector3d> loops;
+  while (!next.empty()) {
+    auto it = next.begin();
+    const int start = it->first;
+    int at = start;
+    const Eigen::Vector3d origin = mesh.vertices[start].cast<double>();
+    Eigen::Vector3d s = Eigen::Vector3d::Zero();
+    while (it != next.end()) {
+      const int b = it->second;
+      next.erase(it);
+      const Eigen::Vector3d p = mesh.vertices[at].cast<double>() - origin;
+      const Eigen::Vector3d q = mesh.vertices[b].cast<double>() - origin;
+      s += 0.5 * p.cross(q);
+      at = b;
+      if (at == start) break;
+      it = next.find(at);
+    }
+    loops.push_back(s);
+  }
+  return loops;
+}
+
+}  // namespace
+
+UpAxisHint hintUpAxis(const TriangleMesh& mesh, MeshOrientation orientation) {
+  UpAxisHint h;
+  const std::size_t n = mesh.triangles.size();
+  const Eigen::AlignedBox3d box = mesh.bounds();
+  if (n == 0 || box.isEmpty()) {
+    h.reason = "the mesh is empty";
+    return h;
+  }
+  const Eigen::Vector3d lo = box.min();
+  const Eigen::Vector3d ext = box.sizes().cwiseMax(1e-9);
+  std::vector<Eigen::Vector3d> normal(n), centre(n);
+  std::vector<double> area(n);
+  double total = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& t = mesh.triangles[i];
+    const Eigen::Vector3d a = mesh.vertices[t[0]].cast<double>();
+    const Eigen::Vector3d b = mesh.vertices[t[1]].cast<double>();
+    const Eigen::Vector3d c = mesh.vertices[t[2]].cast<double>();
+    const Eigen::Vector3d x = (b - a).cross(c - a);
+    const double norm = x.norm();
+    area[i] = 0.5 * norm;
+    normal[i] = norm > 0.0 ? Eigen::Vector3d(x / norm) : Eigen::Vector3d::Zero();
+    centre[i] = (a + b + c) / 3.0;
+    total += area[i];
+  }
+  if (!(total > 0.0)) {
+    h.reason = "the mesh has no area";
+    return h;
+  }
+  // Pairs of triangles that share an edge, for the patches.
+  std::vector<std::pair<std::uint64_t, int>> edges;
+  edges.reserve(3 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& t = mesh.triangles[i];
+    for (int k = 0; k < 3; ++k) {
+      const auto a = static_cast<std::uint32_t>(t[k]);
+      const auto b = static_cast<std::uint32_t>(t[(k + 1) % 3]);
+      if (a == b) continue;
+      edges.emplace_back((static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b),
+                         static_cast<int>(i));
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  // Heights along an axis: 0 at the bounds' lowest point, 1 at the highest.
+  const auto height = [&](UpAxis a, const Eigen::Vector3d& p) {
+    const int i = pairOf(a);
+    const double t = (p[i] - lo[i]) / ext[i];
+    return isMinus(a) ? 1.0 - t : t;
+  };
+  for (int k = 0; k < 6; ++k) {
+    UpAxisEvidence& e = h.axes[static_cast<std::size_t>(k)];
+    e.axis = static_cast<UpAxis>(k);
+    const Eigen::Vector3d u = unit(e.axis);
+    std::vector<char> in(n, 0);
+    double weighted = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (normal[i].dot(u) >= kLevelCos) e.level_m2 += area[i];
+      if (normal[i].dot(u) < kHorizontalCos) continue;
+      in[i] = 1;
+      e.up_facing_m2 += area[i];
+      weighted += area[i] * height(e.axis, centre[i]);
+    }
+    if (e.up_facing_m2 > 0.0) e.up_facing_height = weighted / e.up_facing_m2;
+    std::vector<int> parent(n);
+    std::iota(parent.begin(), parent.end(), 0);
+    for (std::size_t j = 1; j < edges.size(); ++j) {
+      if (edges[j].first != edges[j - 1].first) continue;
+      const int p = edges[j].second, q = edges[j - 1].second;
+      if (!in[p] || !in[q]) continue;
+      const int rp = findRoot(parent, p), rq = findRoot(parent, q);
+      if (rp != rq) parent[std::max(rp, rq)] = std::min(rp, rq);
+    }
+    std::vector<double> patch(n, 0.0), patch_h(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!in[i]) continue;
+      const int r = findRoot(parent, static_cast<int>(i));
+      patch[r] += area[i];
+      patch_h[r] += area[i] * height(e.axis, centre[i]);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (patch[i] > e.largest_patch_m2) {
+        e.largest_patch_m2 = patch[i];
+        e.largest_patch_height = patch_h[i] / patch[i];
+      }
+    }
+  }
+  // The vertical pair.
+  const std::vector<Eigen::Vector3d> loops = openingVectorAreas(mesh);
+  h.opening_loops = loops.size();
+  double opening_area = 0.0;
+  for (const auto& s : loops) opening_area += s.norm();
+  std::array<int, 3> order = {0, 1, 2};
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return ext[a] < ext[b]; });
+  const bool flat = ext[order[0]] < 0.5 * ext[order[1]];
+  double best_share = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    h.horizontal_share[i] = (h.axes[i].up_facing_m2 + h.axes[i + 3].up_facing_m2) / total;
+    for (std::size_t f = 0; f < n; ++f) h.normal_moment[i] += area[f] * normal[f][i] * normal[f][i];
+    h.normal_moment[i] /= total;
+    best_share = std::max(best_share, h.horizontal_share[i]);
+    h.thinnest[i] = flat && order[0] == i;
+    if (opening_area > 0.0) {
+      double across = 0.0;
+      for (const auto& s : loops) {
+        const double norm = s.norm();
+        if (norm > 0.0) across += s[i] * s[i] / norm;
+      }
+      h.openings_across[i] = across / opening_area;
+    }
+  }
+  // How much of the mesh the openings are: a tile's ends weigh, a few small holes do not.
+  const double opening_weight = std::min(1.0, 4.0 * opening_area / total);
+  std::array<double, 3> distinct{};
+  double best_level = 0.0, best_distinct = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    h.level_share[i] = (h.axes[i].level_m2 + h.axes[i + 3].level_m2) / total;
+    best_level = std::max(best_level, h.level_share[i]);
+    const double others = 0.5 * (h.normal_moment[(i + 1) % 3] + h.normal_moment[(i + 2) % 3]);
+    distinct[i] = std::abs(h.normal_moment[i] - others);
+    best_distinct = std::max(best_distinct, distinct[i]);
+  }
+  for (int i = 0; i < 3; ++i) {
+    // Floors without roofs along the axis (a roofless mine, a tile whose backs are arched): the
+    // axis is vertical, and an opening across it is the open top, not a tile end.
+    const double up = h.axes[i].up_facing_m2, down = h.axes[i + 3].up_facing_m2;
+    const double lopsided = up + down > 0.0 ? std::abs(up - down) / (up + down) : 0.0;
+    h.pair_score[i] = (best_share > 0.0 ? h.horizontal_share[i] / best_share : 0.0) +
+                      (best_level > 0.0 ? h.level_share[i] / best_level : 0.0) +
+                      (best_distinct > 0.0 ? distinct[i] / best_distinct : 0.0) + lopsided +
+                      (h.thinnest[i] ? 0.5 : 0.0) -
+                      opening_weight * h.openings_across[i] * (1.0 - lopsided);
+  }
+  // The sign, with the orientation: the floors are the faces that face up.
+  bool inside_out = orientation == MeshOrientation::kFacesRock;
+  const auto ratio = [](double a, double b) { return a + b > 0.0 ? (a - b) / (a + b) : 0.0; };
+  const auto fill = [&](bool io) {
+    for (int k = 0; k < 6; ++k) {
+      UpAxisEvidence& e = h.axes[static_cast<std::size_t>(k)];
+      const UpAxisEvidence& f = h.axes[static_cast<std::size_t>(io ? opposite(e.axis) : e.axis)];
+      const UpAxisEvidence& r = h.axes[static_cast<std::size_t>(io ? e.axis : opposite(e.axis))];
+      e.floor_over_roof = ratio(f.up_facing_m2, r.up_facing_m2);
+      e.patch_floor_over_roof = ratio(f.largest_patch_m2, r.largest_patch_m2);
+      e.level_floor_over_roof = ratio(f.level_m2, r.level_m2);
+      const double floor_h = io ? 1.0 - f.largest_patch_height : f.largest_patch_height;
+      e.floor_low = f.largest_patch_m2 > 0.0 ? 1.0 - 2.0 * floor_h : 0.0;
+    }
+    for (int k = 0; k < 6; ++k) {
+      UpAxisEvidence& e = h.axes[static_cast<std::size_t>(k)];
+      const UpAxisEvidence& o = h.axes[static_cast<std::size_t>(opposite(e.axis))];
+      e.sign = 0.25 * (e.floor_over_roof + e.patch_floor_over_roof + e.level_floor_over_roof) +
+               0.125 * (e.floor_low - o.floor_low);
+      e.score = h.pair_score[pairOf(e.axis)] + e.sign;
+    }
+  };
+  fill(inside_out);
+  std::array<int, 3> pairs = {0, 1, 2};
+  std::sort(pairs.begin(), pairs.end(),
+            [&](int a, int b) { return h.pair_score[a] > h.pair_score[b]; });
+  const int v = pairs[0];
+  const double pair_margin = h.pair_score[v] - h.pair_score[pairs[1]];
+  // The sign within the vertical pair.
+  const auto signOf = [&](int pair) { return h.axes[static_cast<std::size_t>(pair)].sign; };
+  if (orientation == MeshOrientation::kUndetermined) {
+    // The dominant near-horizontal surface is the floor: if, taken as it faces, it lies at the
+    // top (the walls hanging from it), the mesh is inside out.
+    const bool plus = signOf(v) >= 0.0;
+    const UpAxisEvidence& facing = h.axes[static_cast<std::size_t>(axisOf(v, !plus))];
+    if (facing.largest_patch_m2 > 0.0 && facing.largest_patch_height > 0.5) {
+      inside_out = true;
+      h.inside_out_inferred = true;
+      fill(true);
+    }
+  }
+  h.inside_out = inside_out;
+  const double sign = signOf(v);
+  const UpAxis best = axisOf(v, sign < 0.0);
+  const double pair_conf = std::clamp(pair_margin / 0.3, 0.0, 1.0);
+  const double sign_conf = std::clamp(std::abs(sign) / 0.1, 0.0, 1.0);
+  h.confidence = std::min(pair_conf, sign_conf);
+  const std::string name = std::string(1, static_cast<char>('x' + v));
+  if (pair_conf >= 0.5) h.vertical = v;
+  if (pair_conf < 0.5) {
+    h.reason = "the vertical axis is not clear: " + std::string(1, static_cast<char>('x' + v)) +
+               " scores " + fmt(h.pair_score[v]) + ", " +
+               std::string(1, static_cast<char>('x' + pairs[1])) + " " +
+               fmt(h.pair_score[pairs[1]]) +
+               " (near-horizontal and level area, normal moment, flatness, openings)";
+  } else if (sign_conf < 0.5) {
+    h.reason = name + " is vertical, but which way is up cannot be told: floors and roofs along " +
+               name + " are alike (floor against roof " + fmt(sign) + ")";
+  } else {
+    h.axis = best;
+    h.reason = "floors face " + toString(best) + " (" + name + " vertical: near-horizontal area " +
+               fmt(100.0 * h.horizontal_share[v], 0) + "% of the mesh, level " +
+               fmt(100.0 * h.level_share[v], 0) + "%, pair score " + fmt(h.pair_score[v]) +
+               " against " + fmt(h.pair_score[pairs[1]]) + "; floor against roof " +
+               fmt(std::abs(sign)) + ")" + (inside_out ? ", the mesh taken inside out" : "");
+  }
+  return h;
+}
+
+namespace {
+
 // The phases of inspectMesh.
 
 // Components, with their own topology and volume, largest first as triangleComponents numbers them.
@@ -202,15 +618,14 @@ void judgeOrientation(const TriangleMesh& mesh, MeshInspection& r) {
   }
 }
 
-// Up axis: a flat mine's thinnest extent is vertical.
-void hintUpAxis(MeshInspection& r) {
+// The flatness rule, kept on its own in the report: a flat mine's thinnest extent is vertical.
+void flatnessRule(MeshInspection& r) {
   if (!r.bounds.isEmpty()) {
     std::array<int, 3> axes = {0, 1, 2};
     std::sort(axes.begin(), axes.end(),
               [&](int a, int b) { return r.extents_m[a] < r.extents_m[b]; });
     if (r.extents_m[axes[0]] < 0.5 * r.extents_m[axes[1]]) {
       r.thinnest_axis = static_cast<char>('x' + axes[0]);
-      r.up_axis_disagrees = axes[0] != 2;
     }
   }
 }
@@ -245,70 +660,103 @@ StraySizes findStrays(MeshInspection& r) {
   return z;
 }
 
-// The findings, each with the option that fixes it (into r.suggested).
-void upAxisFinding(MeshInspection& r, const std::string& name, const std::string& file) {
-  if (r.up_axis_disagrees) {
-    const char axis = *r.thinnest_axis;
-    const bool collada = isCollada(file);
-    std::string up;
-    if (collada && axis == 'y') {
-      up = "-y";
-      r.findings.push_back(
-          name + ": the mine is flat along its y axis (" + fmt(r.extents_m.y()) + " m of " +
-          vec(r.extents_m) + "): the file's COLLADA <up_axis> tag (Y_UP, which loadMesh turns to "
-          "Z up) disagrees with its data, which is Z up; set mesh_options.up_axis: -y to undo the "
-          "turn");
-    } else {
-      up = std::string(1, axis);
-      r.findings.push_back(
-          name + ": the mine is flat along its " + std::string(1, axis) + " axis (" +
-          fmt(r.extents_m[axis - 'x']) + " m of " + vec(r.extents_m) +
-          "), so that axis is vertical, not z; set mesh_options.up_axis: " + up +
-          " (or -" + up + " if the mine then comes out upside down)");
-    }
-    r.suggested.up_axis = parseUpAxis(up);
+// What the file's tag says, in words, and what loadMesh made of it.
+std::string tagWords(const MeshFileTag& tag) {
+  if (tag.format.empty()) return "the file";
+  if (!tag.can_tag) {
+    return "the " + tag.format + " file says nothing of its up axis (the format has no tag; "
+           "loadMesh takes z as up)";
+  }
+  if (tag.format == "COLLADA") {
+    const std::string said = tag.up_axis.empty() ? "no <up_axis> (COLLADA's default, Y_UP)"
+                                                 : "<up_axis>" + tag.up_axis + "</up_axis>";
+    return "the COLLADA file says " + said + ", which loadMesh follows to make the data Z up";
+  }
+  return tag.up_axis.empty()
+             ? "the " + tag.format + " file says nothing of its up axis (loadMesh takes z)"
+             : "the " + tag.format + " file says its up axis is " + tag.up_axis +
+                   ", which loadMesh follows to make the data Z up";
+}
+
+// The findings, each with the option that fixes it (into `fix`, relative to the mesh as
+// inspected; mergeSuggestion makes them options of the file).
+void upAxisFinding(MeshInspection& r, const std::string& name, MeshOptions& fix) {
+  const UpAxisHint& h = r.up_axis_hint;
+  const bool given = r.given.options.up_axis != UpAxis::kZ;
+  const std::string frame =
+      given ? "after the given up_axis " + toString(r.given.options.up_axis) + ", "
+            : tagWords(r.file_tag) + "; ";
+  if (h.axis && *h.axis != UpAxis::kZ) {
+    r.up_axis_disagrees = true;
+    const std::string a = toString(*h.axis);
+    r.findings.push_back(
+        name + ": " + frame + "but its floors face " + a + ", not z (" + h.reason +
+        ", confidence " + fmt(h.confidence) + "): the mesh is not Z up; set "
+        "mesh_options.up_axis: " + a + (given ? " applied after it (composed below)" : ""));
+    fix.up_axis = *h.axis;
+  } else if (!h.axis && h.vertical && *h.vertical != 2) {
+    const std::string v(1, static_cast<char>('x' + *h.vertical));
+    r.up_axis_disagrees = true;
+    r.findings.push_back(name + ": " + frame + "but " + h.reason +
+                         ": set mesh_options.up_axis: " + v + " or -" + v +
+                         " (whichever puts the floor at the bottom: look at a slice)");
+  } else if (!h.axis && !h.vertical) {
+    r.findings.push_back(name + ": the up axis cannot be told from the mesh (" + h.reason +
+                         "); if z is not up, set mesh_options.up_axis");
+  } else if (!h.axis && h.vertical && *h.vertical == 2) {
+    r.findings.push_back(name + ": " + h.reason + "; if the mesh is upside down, set "
+                         "mesh_options.up_axis: -z");
   }
 }
 
-void orientationFindings(MeshInspection& r, const std::string& name) {
+void orientationFindings(MeshInspection& r, const std::string& name, MeshOptions& fix) {
   const double v0 = r.signed_volume_m3, v1 = r.signed_volume_corner_m3;
   const bool inconsistent = r.topology.inconsistent_edges > 0;
   if (r.orientation == MeshOrientation::kFacesRock) {
     r.findings.push_back(name + ": the triangles face the rock (inside-out: signed volume " +
                          fmt(v0, 1) + " m^3, rope wants them to face the free space); set "
                          "mesh_options.flip_winding: " + (r.closed ? "true" : "auto"));
-    r.suggested.flip_winding = r.closed ? FlipWinding::kTrue : FlipWinding::kAuto;
+    fix.flip_winding = r.closed ? FlipWinding::kTrue : FlipWinding::kAuto;
+  } else if (r.orientation == MeshOrientation::kUndetermined && r.up_axis_hint.inside_out_inferred &&
+             r.up_axis_hint.axis) {
+    r.findings.push_back(name + ": the orientation cannot be told from the signed volume (" +
+                         fmt(v0, 1) + " m^3 about the centre, " + fmt(v1, 1) +
+                         " m^3 about the lowest corner: the mesh is open), but its floor faces "
+                         "down into the rock, with the walls rising above it: inside-out; set "
+                         "mesh_options.flip_winding: true");
+    fix.flip_winding = FlipWinding::kTrue;
   } else if (r.orientation == MeshOrientation::kUndetermined) {
     r.findings.push_back(name + ": the orientation cannot be told from the signed volume (" +
                          fmt(v0, 1) + " m^3 about the centre, " + fmt(v1, 1) +
                          " m^3 about the lowest corner: the mesh is too open); set "
                          "mesh_options.flip_winding: auto to orient it by the winding number at "
                          "the scenario's home, route and mission_end");
-    r.suggested.flip_winding = FlipWinding::kAuto;
+    fix.flip_winding = FlipWinding::kAuto;
   }
   if (inconsistent) {
     r.findings.push_back(name + ": " + std::to_string(r.topology.inconsistent_edges) +
                          " edges join triangles wound in opposite directions; set "
                          "mesh_options.flip_winding: auto to orient them consistently");
-    r.suggested.flip_winding = FlipWinding::kAuto;
+    fix.flip_winding = FlipWinding::kAuto;
   }
 }
 
-void strayFinding(MeshInspection& r, const std::string& name, const StraySizes& z) {
+void strayFinding(MeshInspection& r, const std::string& name, const StraySizes& z,
+                  MeshOptions& fix) {
   if (r.stray_components > 0) {
     // Drop them by triangle count when that separates them from every kept component, else by
     // size.
     std::string option;
     if (r.largest_stray_triangles < z.smallest_kept_triangles) {
-      r.suggested.min_component_triangles = r.largest_stray_triangles + 1;
+      fix.min_component_triangles = r.largest_stray_triangles + 1;
       option = "mesh_options.min_component_triangles: " +
-               std::to_string(r.suggested.min_component_triangles);
+               std::to_string(fix.min_component_triangles);
     } else {
       const double cut = std::isfinite(z.smallest_kept_diagonal)
                              ? 0.5 * (z.largest_stray_diagonal + z.smallest_kept_diagonal)
                              : z.largest_stray_diagonal * 1.1 + 0.01;
-      r.suggested.min_component_size_m = std::ceil(cut * 100.0) / 100.0;
-      option = "mesh_options.min_component_size_m: " + fmt(r.suggested.min_component_size_m);
+      fix.min_component_size_m = std::ceil(cut * 100.0) / 100.0;
+      option = "mesh_options.min_component_size_m: " + fmt(fix.min_component_size_m);
     }
     r.findings.push_back(name + ": " + std::to_string(r.stray_components) +
                          " stray components (" + std::to_string(r.stray_triangles) +
@@ -326,18 +774,84 @@ void openFinding(MeshInspection& r, const std::string& name) {
         " non-manifold edges): rope's free space is |winding number| > 1/2, which holds across "
         "small holes; set region: {min: [...], max: [...]} (or floor_z / ceiling_z) to close "
         "what the mesh leaves open, so that rays and flights through an opening stop at it");
-    r.suggest_region = true;
-    const Eigen::Vector3d lo = (r.bounds.min() / 0.1).array().floor() * 0.1;
-    const Eigen::Vector3d hi = (r.bounds.max() / 0.1).array().ceil() * 0.1;
-    r.suggested_region = Eigen::AlignedBox3d(lo, hi);
+  }
+}
+
+const double kInf = std::numeric_limits<double>::infinity();
+
+// A box through a signed permutation matrix (the up-axis rotations are), unbounded sides kept.
+Eigen::AlignedBox3d turned(const Eigen::Matrix3d& m, const Eigen::AlignedBox3d& box) {
+  Eigen::AlignedBox3d out(Eigen::Vector3d::Constant(-kInf), Eigen::Vector3d::Constant(kInf));
+  for (int j = 0; j < 3; ++j) {
+    for (int i = 0; i < 3; ++i) {
+      if (m(j, i) > 0.5) {
+        out.min()[j] = box.min()[i];
+        out.max()[j] = box.max()[i];
+      } else if (m(j, i) < -0.5) {
+        out.min()[j] = -box.max()[i];
+        out.max()[j] = -box.min()[i];
+      }
+    }
+  }
+  return out;
+}
+
+// The suggestion for the file: the given options merged with the fixes found on the mesh as
+// inspected (after the given options), and the region in the frame after the merged options.
+void mergeSuggestion(MeshInspection& r, const MeshOptions& fix) {
+  const MeshOptions& g = r.given.options;
+  MeshOptions& o = r.suggested;
+  o = g;
+  // The up axis: the file's axis that the fix's axis (of the turned mesh) came from.
+  const Eigen::Matrix3d given_rot = upAxisRotation(g.up_axis);
+  if (fix.up_axis != UpAxis::kZ) {
+    o.up_axis = axisAlong(given_rot.transpose() * unit(fix.up_axis));
+  }
+  // The winding: a flip fixed on top of a given flip undoes it; auto stays auto.
+  if (fix.flip_winding == FlipWinding::kAuto) {
+    o.flip_winding = FlipWinding::kAuto;
+  } else if (fix.flip_winding == FlipWinding::kTrue) {
+    o.flip_winding = g.flip_winding == FlipWinding::kTrue   ? FlipWinding::kFalse
+                     : g.flip_winding == FlipWinding::kAuto ? FlipWinding::kAuto
+                                                            : FlipWinding::kTrue;
+  }
+  o.min_component_triangles = std::max(g.min_component_triangles, fix.min_component_triangles);
+  o.min_component_size_m = std::max(g.min_component_size_m, fix.min_component_size_m);
+  // The region, first in the inspected frame: the flags' sides, the bounds on the others when the
+  // mesh is open.
+  Eigen::AlignedBox3d box(Eigen::Vector3d::Constant(-kInf), Eigen::Vector3d::Constant(kInf));
+  if (!r.closed && !r.bounds.isEmpty()) {
+    box.min() = (r.bounds.min() / 0.1).array().floor() * 0.1;
+    box.max() = (r.bounds.max() / 0.1).array().ceil() * 0.1;
+  }
+  const InspectionGiven& gv = r.given;
+  if (gv.region_min) box.min() = *gv.region_min;
+  if (gv.region_max) box.max() = *gv.region_max;
+  if (gv.floor_z) box.min().z() = *gv.floor_z;
+  if (gv.ceiling_z) box.max().z() = *gv.ceiling_z;
+  r.suggest_region = !r.closed || gv.anyRegion();
+  // Then into the frame after the merged options: from the inspected frame (s R_given p) to the
+  // merged one (s R_merged p).
+  const Eigen::Matrix3d m = upAxisRotation(o.up_axis) * given_rot.transpose();
+  r.suggested_region = turned(m, box);
+  const bool z_kept = m(2, 2) > 0.5;
+  r.region_floor_z = z_kept && gv.floor_z.has_value();
+  r.region_ceiling_z = z_kept && gv.ceiling_z.has_value();
+  if (r.suggest_region && !m.isIdentity(1e-9) && gv.anyRegion()) {
+    r.findings.push_back(
+        "the given region is turned with the up axis (" + toString(g.up_axis) + " -> " +
+        toString(o.up_axis) + "): check it in the new frame");
   }
 }
 
 }  // namespace
 
-MeshInspection inspectMesh(const TriangleMesh& loaded, const std::string& file) {
+MeshInspection inspectMesh(const TriangleMesh& loaded, const std::string& file,
+                           const InspectionGiven& given) {
   MeshInspection r;
   r.file = file;
+  r.given = given;
+  if (!file.empty()) r.file_tag = readMeshFileTag(file);
   r.triangles = loaded.triangles.size();
   r.vertices = loaded.vertices.size();
   TriangleMesh mesh = loaded;
@@ -350,14 +864,31 @@ MeshInspection inspectMesh(const TriangleMesh& loaded, const std::string& file) 
   const std::string name = file.empty() ? "the mesh" : file;
   inspectComponents(mesh, r);
   judgeOrientation(mesh, r);
-  hintUpAxis(r);
+  flatnessRule(r);
+  r.up_axis_hint = hintUpAxis(mesh, r.orientation);
   const StraySizes strays = findStrays(r);
-  upAxisFinding(r, name, file);
-  orientationFindings(r, name);
-  strayFinding(r, name, strays);
+  MeshOptions fix;
+  upAxisFinding(r, name, fix);
+  orientationFindings(r, name, fix);
+  strayFinding(r, name, strays, fix);
   openFinding(r, name);
+  mergeSuggestion(r, fix);
   return r;
 }
+
+namespace {
+
+// A region's corner as YAML, its unbounded coordinates filled from `fill`; empty when all are.
+std::string corner(const Eigen::Vector3d& c, const Eigen::Vector3d& fill) {
+  if (!c.array().isFinite().any()) return {};
+  Eigen::Vector3d v = c;
+  for (int k = 0; k < 3; ++k) {
+    if (!std::isfinite(v[k])) v[k] = fill[k];
+  }
+  return vec(v, 1);
+}
+
+}  // namespace
 
 std::string suggestedYaml(const MeshInspection& r) {
   std::ostringstream y;
@@ -365,6 +896,7 @@ std::string suggestedYaml(const MeshInspection& r) {
   if (!o.identity()) {
     y << "mesh_options:\n";
     if (o.up_axis != UpAxis::kZ) y << "  up_axis: " << toString(o.up_axis) << "\n";
+    if (o.scale != 1.0) y << "  scale: " << o.scale << "\n";
     if (o.flip_winding != FlipWinding::kFalse) {
       y << "  flip_winding: " << toString(o.flip_winding) << "\n";
     }
@@ -374,17 +906,64 @@ std::string suggestedYaml(const MeshInspection& r) {
     if (o.min_component_size_m > 0.0) {
       y << "  min_component_size_m: " << fmt(o.min_component_size_m) << "\n";
     }
+    if (o.encloses != MeshEncloses::kFreeSpace) y << "  encloses: " << toString(o.encloses) << "\n";
   }
   if (r.suggest_region) {
-    // The region is in the frame after the options: turn the bounds with the up axis.
-    Eigen::AlignedBox3d box;
-    const Eigen::Matrix3d rot = upAxisRotation(o.up_axis);
-    for (int c = 0; c < 8; ++c) {
-      box.extend(rot * r.suggested_region.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)));
+    const Eigen::AlignedBox3d& b = r.suggested_region;
+    // Unbounded coordinates of a written corner come from the mesh bounds in the same frame.
+    Eigen::AlignedBox3d bounds;
+    if (!r.bounds.isEmpty()) {
+      const Eigen::Matrix3d m =
+          upAxisRotation(o.up_axis) * upAxisRotation(r.given.options.up_axis).transpose();
+      bounds = turned(m, Eigen::AlignedBox3d((r.bounds.min() / 0.1).array().floor() * 0.1,
+                                             (r.bounds.max() / 0.1).array().ceil() * 0.1));
+    } else {
+      bounds = Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
     }
-    y << "region:\n  min: " << vec(box.min(), 1) << "\n  max: " << vec(box.max(), 1) << "\n";
+    const bool sides = std::isfinite(b.min().x()) || std::isfinite(b.min().y()) ||
+                       std::isfinite(b.max().x()) || std::isfinite(b.max().y());
+    std::string lines;
+    if (sides) {
+      const std::string lo = corner(b.min(), bounds.min());
+      const std::string hi = corner(b.max(), bounds.max());
+      if (!lo.empty()) lines += "  min: " + lo + "\n";
+      if (!hi.empty()) lines += "  max: " + hi + "\n";
+    }
+    if ((!sides || r.region_floor_z) && std::isfinite(b.min().z())) {
+      lines += "  floor_z: " + fmt(b.min().z(), 2) + "\n";
+    }
+    if ((!sides || r.region_ceiling_z) && std::isfinite(b.max().z())) {
+      lines += "  ceiling_z: " + fmt(b.max().z(), 2) + "\n";
+    }
+    if (!lines.empty()) y << "region:\n" << lines;
   }
   return y.str();
+}
+
+std::string suggestedFlags(const MeshInspection& r) {
+  std::ostringstream f;
+  const MeshOptions& o = r.suggested;
+  if (o.up_axis != UpAxis::kZ) f << " --up-axis " << toString(o.up_axis);
+  if (o.scale != 1.0) f << " --mesh-scale " << o.scale;
+  if (o.flip_winding != FlipWinding::kFalse) f << " --flip-winding " << toString(o.flip_winding);
+  if (o.min_component_triangles > 0) f << " --min-component-triangles " << o.min_component_triangles;
+  if (o.encloses != MeshEncloses::kFreeSpace) f << " --encloses " << toString(o.encloses);
+  if (r.suggest_region) {
+    const Eigen::AlignedBox3d& b = r.suggested_region;
+    const auto flag = [&](const char* name, const Eigen::Vector3d& c) {
+      if (!c.allFinite()) return;
+      f << ' ' << name << ' ' << fmt(c.x(), 1) << ',' << fmt(c.y(), 1) << ',' << fmt(c.z(), 1);
+    };
+    const bool sides = std::isfinite(b.min().x()) || std::isfinite(b.max().x());
+    if (sides) {
+      flag("--region-min", b.min());
+      flag("--region-max", b.max());
+    }
+    if ((!sides || r.region_floor_z) && std::isfinite(b.min().z())) f << " --floor-z " << fmt(b.min().z());
+    if ((!sides || r.region_ceiling_z) && std::isfinite(b.max().z())) f << " --ceiling-z " << fmt(b.max().z());
+  }
+  const std::string s = f.str();
+  return s.empty() ? s : s.substr(1);
 }
 
 }  // namespace rope::sim
