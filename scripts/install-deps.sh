@@ -16,6 +16,9 @@ packages=(
   # scripts/fuzz.sh and scripts/sanitize.sh: clang 14 with libFuzzer and its sanitizer runtimes,
   # llvm-symbolizer for readable reports (g++'s ASan/UBSan runtimes come with g++).
   clang-14 libfuzzer-14-dev libclang-rt-14-dev llvm-14
+  # rope_fly's viewer.html embeds three.js r111 (libjs-three, MIT); the browser test opens it in
+  # headless Chromium and reads scene.glb with assimp info (assimp-utils).
+  libjs-three chromium assimp-utils
 )
 
 missing=()

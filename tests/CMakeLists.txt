@@ -17,6 +17,19 @@ if(ROPE_BUILD_SIM)
     DEPS rope_fly_outputs rope::planner_ompl TIMEOUT 900)
   target_include_directories(fly_regression_test PRIVATE ${PROJECT_SOURCE_DIR}/render/test)
 
+  # rope_fly's scene.glb and viewer.html (the room of fly_cli_test): the page opened from file://
+  # in headless Chromium, its screenshots' colours per layer and timeline state (label browser;
+  # skipped, exit 77, where there is no chromium).
+  find_program(ROPE_PYTHON3 python3)
+  if(ROPE_PYTHON3)
+    add_test(NAME viewer_browser_test
+      COMMAND ${ROPE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/viewer_browser_test.py
+        --rope-fly $<TARGET_FILE:rope_fly>
+        --out ${PROJECT_BINARY_DIR}/test_output/viewer_browser_test)
+    set_tests_properties(viewer_browser_test PROPERTIES LABELS browser SKIP_RETURN_CODE 77
+      TIMEOUT 600)
+  endif()
+
   # The benchmark's committed maps (worlds/maps) are rope_map's output at this commit: env2's is
   # rebuilt and compared byte for byte, so that a lidar or mapper change comes with new maps and new
   # best-known costs (worlds/best_known/README.md).

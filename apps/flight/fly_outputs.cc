@@ -3,7 +3,10 @@
 #include "delta_json.h"
 #include "meshes_readme.h"
 
+#include "viewer_assets.h"
+
 #include "rope/render/camera.h"
+#include "rope/render/gltf_scene.h"
 #include "rope/render/image.h"
 #include "rope/render/renderer.h"
 #include "rope/render/report.h"
@@ -20,6 +23,7 @@
 #include <fstream>
 #include <map>
 #include <iomanip>
+#include <iostream>
 #include <sstream>
 #include <string_view>
 #include <vector>
@@ -113,6 +117,53 @@ render::TriangleMesh renderMesh(const TriangleMesh& mesh) {
   m.computeNormals();
   return m;
 }
+
+
+// The colour of the replans' paths in scene.glb and the viewer (not in the renders).
+constexpr render::Color kReplan{1.00F, 0.55F, 0.10F};
+
+std::string base64(const std::vector<std::uint8_t>& bytes) {
+  static constexpr char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const std::uint32_t v = static_cast<std::uint32_t>(bytes[i]) << 16 |
+                            static_cast<std::uint32_t>(bytes[i + 1]) << 8 | bytes[i + 2];
+    out += kAlphabet[(v >> 18) & 63U];
+    out += kAlphabet[(v >> 12) & 63U];
+    out += kAlphabet[(v >> 6) & 63U];
+    out += kAlphabet[v & 63U];
+  }
+  if (i < bytes.size()) {
+    std::uint32_t v = static_cast<std::uint32_t>(bytes[i]) << 16;
+    if (i + 1 < bytes.size()) v |= static_cast<std::uint32_t>(bytes[i + 1]) << 8;
+    out += kAlphabet[(v >> 18) & 63U];
+    out += kAlphabet[(v >> 12) & 63U];
+    out += i + 1 < bytes.size() ? kAlphabet[(v >> 6) & 63U] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+// Text that may sit inside a <script> element: "</" cannot close it ("<\/" means the same in JSON
+// strings and JavaScript string literals).
+std::string scriptSafe(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '<' && i + 1 < text.size() && text[i + 1] == '/') {
+      out += "<\\/";
+      ++i;
+    } else {
+      out += text[i];
+    }
+  }
+  return out;
+}
+
+nlohmann::json vec3Json(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
 
 }  // namespace
 
@@ -381,6 +432,101 @@ FlightViews flightViews(const FlyRun& run, double aspect) {
   return v;
 }
 
+
+std::vector<std::uint8_t> flightGlb(const FlyRun& run) {
+  render::Scene scene = flightScene(run, true);
+  // The names the glTF file and the viewer use.
+  for (auto& m : scene.meshes) {
+    if (m.name == "stope") m.name = "mesh";
+  }
+  for (auto& p : scene.polylines) {
+    if (p.name == "raw_path") p.name = "first_path";
+  }
+  const FlightReport& r = run.report;
+  for (std::size_t i = 1; i < r.plans.size(); ++i) {
+    if (r.plans[i].result.path.size() < 2) continue;
+    render::Polyline replan;
+    replan.name = "replan_" + std::to_string(i);
+    replan.points = r.plans[i].result.path;
+    replan.color = kReplan;
+    scene.polylines.push_back(std::move(replan));
+  }
+  render::GltfOptions options;
+  options.generator = "rope_fly (rope::render glTF writer)";
+  if (r.trajectory.size() >= 2) {
+    render::GltfAttribute time{"trajectory", "_TIME", {}};
+    render::GltfAttribute clearance{"trajectory", "_CLEARANCE", {}};
+    time.values.reserve(r.trajectory.size());
+    clearance.values.reserve(r.trajectory.size());
+    for (const TrajectorySample& t : r.trajectory) {
+      time.values.push_back(static_cast<float>(t.time_s));
+      // Capped at 1 km: a sample that far from every wall is free all the same.
+      clearance.values.push_back(static_cast<float>(run.world.clearance_m(t.position, 1000.0)));
+    }
+    options.attributes = {std::move(time), std::move(clearance)};
+  }
+  nlohmann::json events = nlohmann::json::array();
+  if (r.explore_time_s > 0.0) {
+    events.push_back({{"t", r.explore_time_s}, {"what", "reached mission_end"}});
+  }
+  for (std::size_t i = 0; i < r.plans.size(); ++i) {
+    const PlanAttempt& a = r.plans[i];
+    const bool exact = a.result.status == planner::PlannerStatus::kExact;
+    nlohmann::json e = {{"t", a.sim_time_s},
+                        {"what", i == 0 ? std::string("plan home")
+                                        : "replan " + std::to_string(i)},
+                        {"status", planner::toString(a.result.status)},
+                        {"cost_m", exact ? nlohmann::json(a.result.stats.cost_m)
+                                         : nlohmann::json(nullptr)},
+                        {"start", vec3Json(a.start)},
+                        {"goal", vec3Json(a.goal)}};
+    if (i > 0 && a.result.path.size() >= 2) e["node"] = "replan_" + std::to_string(i);
+    events.push_back(std::move(e));
+  }
+  if (r.stopped) {
+    events.push_back({{"t", r.flight_time_s}, {"what", "stopped, hovering"},
+                      {"at", vec3Json(r.stopped_at)}});
+  } else {
+    events.push_back({{"t", r.flight_time_s},
+                      {"what", r.success ? "landed at home" : "mission ended: " + r.failure}});
+  }
+  const PlanAttempt* first = firstPlan(r);
+  nlohmann::json extras = {
+      {"rope_flight", 1},
+      {"world", std::filesystem::path(run.world_path).stem().string()},
+      {"home", vec3Json(first != nullptr ? first->goal : run.scenario.home)},
+      {"mission_end", vec3Json(run.scenario.mission_end)},
+      {"explore_time_s", r.explore_time_s},
+      {"flight_time_s", r.flight_time_s},
+      {"min_clearance_m", r.min_clearance_m},
+      {"min_clearance_at", vec3Json(r.min_clearance_at)},
+      {"uav_radius_m", run.scenario.uav.radius_m},
+      {"safety_margin_m", run.scenario.uav.safety_margin_m},
+      {"map_resolution_m", run.flight.mapper().tree().getResolution()},
+      {"events", std::move(events)}};
+  options.scene_extras_json = extras.dump();
+  return render::encodeGlb(scene, options);
+}
+
+std::string viewerHtml(const std::vector<std::uint8_t>& glb, const nlohmann::json& metrics) {
+  if (!viewer_assets::available()) return {};
+  std::string page(viewer_assets::pageTemplate());
+  const auto put = [&](std::string_view marker, std::string_view text) {
+    const auto at = page.find(marker);
+    if (at == std::string::npos) {
+      throw std::logic_error("viewer.html template lacks " + std::string(marker));
+    }
+    page.replace(at, marker.size(), text);
+  };
+  // In page order, each marker once, so that no inserted text is searched again.
+  put("@@ROPE_THREE_JS@@", scriptSafe(viewer_assets::threeJs()));
+  put("@@ROPE_GLTF_LOADER_JS@@", scriptSafe(viewer_assets::gltfLoaderJs()));
+  put("@@ROPE_ORBIT_CONTROLS_JS@@", scriptSafe(viewer_assets::orbitControlsJs()));
+  put("@@ROPE_SCENE_GLB_BASE64@@", base64(glb));
+  put("@@ROPE_METRICS_JSON@@", scriptSafe(metrics.dump()));
+  return page;
+}
+
 void writeFlightOutputs(const FlyRun& run, bool render_images) {
   const FlightReport& r = run.report;
   writeCsv(join(run.out_dir, "trajectory.csv"), "t,x,y,z", [&](std::ostream& out) {
@@ -408,6 +554,17 @@ void writeFlightOutputs(const FlyRun& run, bool render_images) {
                         [&](std::ostream& out) { out << metrics.dump(2) << '\n'; });
   };
   write_metrics();
+
+  const std::vector<std::uint8_t> glb = flightGlb(run);
+  writeFileAtomically(join(run.out_dir, "scene.glb"), [&](std::ostream& out) {
+    out.write(reinterpret_cast<const char*>(glb.data()), static_cast<std::streamsize>(glb.size()));
+  });
+  if (const std::string page = viewerHtml(glb, metrics); !page.empty()) {
+    writeFileAtomically(join(run.out_dir, "viewer.html"), [&](std::ostream& out) { out << page; });
+  } else {
+    removeStaleOutputs(run.out_dir, {"viewer.html"});
+    std::cerr << "rope_fly: warning: no viewer.html: this build found no three.js (libjs-three)\n";
+  }
   if (!render_images) return;
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -483,7 +640,7 @@ void removeFlightOutputs(const std::string& dir) {
   if (!std::filesystem::is_directory(dir, ec)) return;
   removeStaleOutputs(dir, {"metrics.json", "path.csv", "trajectory.csv", "map.bt", "cloud.pcd",
                            "render_side.png", "render_top.png", "render_oblique.png",
-                           "render_map.png", "report.png"});
+                           "render_map.png", "report.png", "scene.glb", "viewer.html"});
 }
 
 void writeFailureMetrics(const std::string& dir, const std::string& world_path,

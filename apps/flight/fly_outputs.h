@@ -12,9 +12,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <ostream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace rope::sim {
 
@@ -62,9 +64,25 @@ struct FlightViews {
 /// @param aspect the images' width / height
 [[nodiscard]] FlightViews flightViews(const FlyRun& run, double aspect);
 
+/// The flight as one glTF 2.0 binary (scene.glb; render::encodeGlb): nodes `mesh` (the true mesh),
+/// `map` (the occupied OctoMap cells as one merged surface), `tree_a`, `tree_b`, `first_path`,
+/// `rope_path`, `trajectory` (with the per-sample attributes `_TIME`, simulated seconds, and
+/// `_CLEARANCE`, metres from the UAV centre to the true mesh), `replan_<i>` (the path of plans[i],
+/// i >= 1, when it has one), `home`, `mission_end`; in the renders' colours (replans orange). The
+/// scene's extras hold the plan events (`events`: time, query, status, cost) and the mission's
+/// figures the viewer shows. The same flight gives the same bytes.
+[[nodiscard]] std::vector<std::uint8_t> flightGlb(const FlyRun& run);
+
+/// viewer.html: one self-contained page (three.js r111 from libjs-three, the scene.glb bytes and
+/// `metrics` inlined) that opens from file:// with no network; apps/flight/viewer.html. Empty when
+/// the build had no libjs-three.
+[[nodiscard]] std::string viewerHtml(const std::vector<std::uint8_t>& glb,
+                                     const nlohmann::json& metrics);
+
 /// Writes trajectory.csv, path.csv (when a plan succeeded), map.bt, cloud.pcd, metrics.json and,
 /// with `render`, render_{side,top,oblique,map}.png and report.png, in run.out_dir (the views of
 /// flightViews: on a flat world render_side.png holds the side view raised above the horizon).
+/// scene.glb and viewer.html are written with or without `render`.
 /// Every file that can be written is written, also for a failed mission.
 void writeFlightOutputs(const FlyRun& run, bool render);
 

@@ -347,7 +347,7 @@ std::vector<std::uint8_t> encodeGlb(const Scene& scene, const GltfOptions& optio
     Prim p;
     p.mode = 4;
     p.position = b.vec3(positions, true);
-    if (normals.size() == positions.size()) p.normal = b.vec3(normals, false);
+    if (!normals.empty() && normals.size() == positions.size()) p.normal = b.vec3(normals, false);
     std::vector<std::uint32_t> idx;
     idx.reserve(faces.size() * 3);
     for (const auto& f : faces) {
@@ -376,17 +376,25 @@ std::vector<std::uint8_t> encodeGlb(const Scene& scene, const GltfOptions& optio
       std::vector<Eigen::Vector3f> positions;
       std::vector<Eigen::Vector3f> normals;
       std::vector<Eigen::Vector3i> faces;
+      std::map<std::tuple<float, float, float>, int> corner_ids;
       Color color;
       bool visible = false;
       for (const VoxelSet& v : scene.voxels) {
         if (v.name != name) continue;
         color = v.color;
         visible = visible || v.visible;
+        // Corners shared by the rectangles, no NORMAL: glTF viewers shade such a primitive flat
+        // (the specification asks for flat normals where none are given). A third of the bytes.
         const TriangleMesh surface = voxelSurface(v);
-        const int base = static_cast<int>(positions.size());
-        for (const auto& p : surface.vertices) positions.push_back(rel(p.cast<double>()));
-        normals.insert(normals.end(), surface.normals.begin(), surface.normals.end());
-        for (const auto& f : surface.triangles) faces.emplace_back((f.array() + base).matrix());
+        std::vector<int> id(surface.vertices.size());
+        for (std::size_t k = 0; k < surface.vertices.size(); ++k) {
+          const Eigen::Vector3f p = rel(surface.vertices[k].cast<double>());
+          const auto [it, added] = corner_ids.try_emplace(std::make_tuple(p.x(), p.y(), p.z()),
+                                                          static_cast<int>(positions.size()));
+          if (added) positions.push_back(p);
+          id[k] = it->second;
+        }
+        for (const auto& f : surface.triangles) faces.emplace_back(id[f[0]], id[f[1]], id[f[2]]);
       }
       Node& n = node(name, "voxels");
       n.visible = n.visible || visible;

@@ -12,7 +12,9 @@
 ///   not applied: the whole mesh is written.
 /// - VoxelSet: the surface of the union of its cubes: faces shared by two cubes of one set are
 ///   dropped and the coplanar faces left are merged into rectangles (voxelSurface below), so a
-///   wall of cells costs a few quads, not six faces per cell. Per-voxel colours are not written.
+///   wall of cells costs a few quads, not six faces per cell; the rectangles share their corners
+///   and no NORMAL is written (viewers shade it flat, as the glTF specification asks). Per-voxel
+///   colours are not written.
 /// - LineSet: LINES (mode 1), two vertices per segment; Polyline: LINE_STRIP (mode 3). Both carry
 ///   the KHR_materials_unlit extension (a line has no normal to shade).
 /// - MarkerSet: an icosphere of radius_m around each point (triangles; min_radius_px is a
