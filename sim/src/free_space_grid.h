@@ -47,7 +47,12 @@ class FreeSpaceGrid {
   struct Options {
     double resolution_m = 0.1;  ///< voxel edge; grown by 1.25x steps until the grid fits
     std::size_t max_blocks = std::size_t{1} << 23;  ///< 8^3-voxel blocks at most
+    std::size_t max_bytes = std::size_t{160} << 20;  ///< estimated memory at most
     bool encloses_rock = false;  ///< MeshEncloses::kRock: free space is outside the bodies
+    /// The surface band is every voxel within this many voxels of a triangle (a box test, so up
+    /// to sqrt(3) times more along a diagonal): gaps narrower than about twice it plus a voxel,
+    /// too narrow for any UAV, are sealed, as published meshes have them between their parts.
+    double band_voxels = 1.5;
   };
 
   /// @pre box is not empty and finite; the mesh's indices are in range.
@@ -66,10 +71,12 @@ class FreeSpaceGrid {
   [[nodiscard]] Walk firstRockAlong(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                                     double end_m) const;
 
-  /// Centres of the 26 voxels around p's voxel that are not surface and lie in the grid, nearest
-  /// first (faces, then edges, then corners), with their cells.
-  void neighbours(const Eigen::Vector3d& p,
+  /// Centres of the voxels on the cube of Chebyshev radius `ring` (in voxels) round p's voxel
+  /// that are not surface and lie in the grid, nearest first, with their cells.
+  void neighbours(const Eigen::Vector3d& p, int ring,
                   std::vector<std::pair<Eigen::Vector3d, Cell>>& out) const;
+  /// The rings that reach past the surface band from any voxel in it.
+  [[nodiscard]] int bandRings() const { return band_rings_; }
 
   [[nodiscard]] double resolution_m() const { return h_; }
   [[nodiscard]] const Eigen::AlignedBox3d& box() const { return box_; }
@@ -90,6 +97,7 @@ class FreeSpaceGrid {
   static constexpr int kB = 8;          // voxels per block edge
   static constexpr int kBV = kB * kB * kB;
   static constexpr std::uint8_t kMixed = 0xFF;
+  struct Builder;
 
   [[nodiscard]] bool voxelOf(const Eigen::Vector3d& p, std::array<long, 3>& v) const;
   [[nodiscard]] Cell cellAt(long x, long y, long z) const;
@@ -101,6 +109,7 @@ class FreeSpaceGrid {
 
   Eigen::AlignedBox3d box_;
   double h_ = 0.1;
+  int band_rings_ = 1;
   std::array<long, 3> nv_{};  // voxels per axis
   std::array<long, 3> nb_{};  // blocks per axis
   std::vector<std::uint8_t> block_state_;          // a Cell, or kMixed

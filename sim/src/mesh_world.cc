@@ -206,12 +206,17 @@ bool MeshWorld::inFreeSpace(const Eigen::Vector3d& p) const {
   }
   // Within a voxel of the surface: free when p sees the centre of a neighbouring voxel of the
   // free space without crossing a triangle (p is on that voxel's side of the surface).
+  // Rings of voxels outward, past the band's thickness, nearest first; at most 32 casts.
   thread_local std::vector<std::pair<Eigen::Vector3d, Cell>> around;
-  m.grid->neighbours(p, around);
-  for (const auto& [centre, cell] : around) {
-    if (cell == Cell::kRock) continue;
-    if (cell == Cell::kLeaky && !m.wrappedFree(p)) continue;
-    if (!castRay(p, centre)) return true;
+  int casts = 0;
+  for (int ring = 1; ring <= m.grid->bandRings() && casts < 32; ++ring) {
+    m.grid->neighbours(p, ring, around);
+    for (const auto& [centre, cell] : around) {
+      if (cell == Cell::kRock) continue;
+      if (cell == Cell::kLeaky && !m.wrappedFree(p)) continue;
+      if (!castRay(p, centre)) return true;
+      if (++casts >= 32) break;
+    }
   }
   return false;
 }

@@ -166,7 +166,7 @@ TEST(FreeSpace, ABeamThroughACrackStopsAtTheRoof) {
   ASSERT_TRUE(hit.has_value());
   ASSERT_NEAR(hit->point.z(), 6.0, 1e-3);  // through the crack
   const double free = world.freeRayLength(o, V3(0, 0, 1), hit->distance_m, true);
-  EXPECT_GT(free, 1.8);  // within a voxel (0.1 m) of the roof, never past it
+  EXPECT_GT(free, 1.7);  // within the surface band (0.25 m) of the roof, never past it
   EXPECT_LT(free, 2.0);
   EXPECT_FALSE(world.inFreeSpace(V3(5.02, 5, 5)));  // the rock between the rooms
   EXPECT_TRUE(world.inFreeSpace(V3(5, 5, 8)));      // the upper room
