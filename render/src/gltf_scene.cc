@@ -224,7 +224,10 @@ TriangleMesh voxelSurface(const VoxelSet& voxels) {
     }
   }
   for (auto& [key, open] : planes) {
-    const auto [axis, side, layer] = key;
+    // Plain variables, not structured bindings: the corner lambda captures them (clang 14).
+    const int axis = std::get<0>(key);
+    const int side = std::get<1>(key);
+    const long long layer = std::get<2>(key);
     const int ua = (axis + 1) % 3;
     const int va = (axis + 2) % 3;
     while (!open.empty()) {
