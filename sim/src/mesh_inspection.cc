@@ -694,18 +694,14 @@ void upAxisFinding(MeshInspection& r, const std::string& name, MeshOptions& fix)
         ", confidence " + fmt(h.confidence) + "): the mesh is not Z up; set "
         "mesh_options.up_axis: " + a + (given ? " applied after it (composed below)" : ""));
     fix.up_axis = *h.axis;
-  } else if (!h.axis && h.vertical && *h.vertical != 2) {
+  } else if (!h.axis && h.vertical && *h.vertical != 2 && h.thinnest[*h.vertical]) {
+    // The vertical is clear and the flatness rule agrees, the sign is not: a finding without a
+    // suggestion. (A box that is merely not flat, with the sign unclear, is left to the hint.)
     const std::string v(1, static_cast<char>('x' + *h.vertical));
     r.up_axis_disagrees = true;
     r.findings.push_back(name + ": " + frame + "but " + h.reason +
                          ": set mesh_options.up_axis: " + v + " or -" + v +
                          " (whichever puts the floor at the bottom: look at a slice)");
-  } else if (!h.axis && !h.vertical) {
-    r.findings.push_back(name + ": the up axis cannot be told from the mesh (" + h.reason +
-                         "); if z is not up, set mesh_options.up_axis");
-  } else if (!h.axis && h.vertical && *h.vertical == 2) {
-    r.findings.push_back(name + ": " + h.reason + "; if the mesh is upside down, set "
-                         "mesh_options.up_axis: -z");
   }
 }
 

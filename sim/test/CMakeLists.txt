@@ -17,6 +17,9 @@ rope_add_test(sim_mesh_options_test SOURCES mesh_options_test.cc DEPS rope::sim)
 rope_add_test(sim_mesh_inspection_test SOURCES mesh_inspection_test.cc
   DEPS rope::sim nlohmann_json::nlohmann_json)
 add_dependencies(sim_mesh_inspection_test rope_mesh)
+rope_add_test(sim_mesh_up_axis_test SOURCES mesh_up_axis_test.cc
+  DEPS rope::sim_worldgen nlohmann_json::nlohmann_json)
+add_dependencies(sim_mesh_up_axis_test rope_mesh)
 rope_add_test(sim_worlds_test SOURCES worlds_test.cc DEPS rope::sim)
 rope_add_test(sim_scenario_test SOURCES scenario_test.cc DEPS rope::sim)
 rope_add_test(sim_scenario_check_test SOURCES scenario_check_test.cc DEPS rope::sim)

@@ -76,13 +76,15 @@ TEST(MeshInspection, FindsInsideOutStrayComponentsAndAWrongUpAxis) {
   EXPECT_NE(yaml.find("flip_winding: true"), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("min_component_triangles: 13"), std::string::npos) << yaml;
 
-  // Stood on its side (the thin axis now y): up_axis is suggested; for a COLLADA file, -y.
+  // Stood on its side (the thin axis now y): a closed box is the same either way up, so the
+  // vertical is named and the sign left open (mesh_up_axis_test.cc has meshes that tell it).
   TriangleMesh side = test::gridBoxRoom(Vector3d(0, 0, 0), Vector3d(20, 4, 10), 2);
   r = inspectMesh(side, "mine.stl");
   EXPECT_TRUE(r.up_axis_disagrees);
-  EXPECT_EQ(r.suggested.up_axis, UpAxis::kY);
-  r = inspectMesh(side, "mine.dae");
-  EXPECT_EQ(r.suggested.up_axis, UpAxis::kMinusY);
+  EXPECT_EQ(r.suggested.up_axis, UpAxis::kZ);
+  ASSERT_TRUE(r.up_axis_hint.vertical.has_value());
+  EXPECT_EQ(*r.up_axis_hint.vertical, 1);
+  EXPECT_FALSE(r.up_axis_hint.axis.has_value());
 }
 
 TEST(MeshInspection, AnOpenMeshGetsARegionAndAutoWinding) {
