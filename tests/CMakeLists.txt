@@ -95,6 +95,9 @@ if(ROPE_BUILD_SIM)
       add_dependencies(bad_input_cli_test ${bench})
     endif()
   endforeach()
+
+  # The defect zoo (tests/defect_zoo): label zoo, skipped unless ROPE_DEFECT_ZOO=1.
+  add_subdirectory(defect_zoo)
 endif()
 
 if(ROPE_BUILD_SIM AND ROPE_BUILD_BENCHMARKS)
