@@ -22,6 +22,7 @@ list(APPEND ROPE_SIM_SOURCES
   src/free_space_grid.cc
   src/winding_number.cc
   src/mesh_inspection.cc
+  src/passage_width.cc
   src/mesh_options.cc
   src/mesh_repair_cgal.cc
   src/mesh_defects.cc

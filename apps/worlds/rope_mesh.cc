@@ -49,6 +49,8 @@ nlohmann::json toJson(const MeshInspection& r, const MeshOptionsReport* applied)
   j["closed"] = r.closed;
   j["signed_volume_m3"] = r.signed_volume_m3;
   j["signed_volume_corner_m3"] = r.signed_volume_corner_m3;
+  // null when no ray from a wall met another
+  j["passage_width"] = r.passage_width ? nlohmann::json(*r.passage_width) : nlohmann::json(nullptr);
   j["orientation"] = toString(r.orientation);
   j["inside_out"] = r.orientation == MeshOrientation::kFacesRock;
   j["thinnest_axis"] = r.thinnest_axis ? nlohmann::json(std::string(1, *r.thinnest_axis))
@@ -165,6 +167,10 @@ void printText(const MeshInspection& r, const MeshOptionsReport* applied) {
   std::printf("closed: %s\n", r.closed ? "yes" : "no");
   std::printf("signed_volume_m3: %.1f (about the bounds centre), %.1f (about the lowest corner)\n",
               r.signed_volume_m3, r.signed_volume_corner_m3);
+  if (r.passage_width) {
+    std::printf("passage_width: %.2f (median distance across, in the mesh's units)\n",
+                *r.passage_width);
+  }
   std::printf("orientation: %s\n", toString(r.orientation));
   const MeshFileTag& tag = r.file_tag;
   if (!tag.can_tag) {

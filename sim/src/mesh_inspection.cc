@@ -1,5 +1,7 @@
 #include "rope/sim/mesh_inspection.h"
 
+#include "passage_width.h"
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -762,6 +764,25 @@ void strayFinding(MeshInspection& r, const std::string& name, const StraySizes& 
   }
 }
 
+// A mine whose passages are hundreds or thousands of units wide is in centimetres or millimetres
+// (drifts and stopes are 2-30 m wide); the file's own unit, when it has one, is already applied.
+void unitFinding(MeshInspection& r, const std::string& name, MeshOptions& fix) {
+  if (!r.passage_width || r.given.options.scale != 1.0 || r.file_tag.unit_m) return;
+  const double w = *r.passage_width;
+  const char* unit = nullptr;
+  if (w >= 150.0 && w < 2500.0) {
+    fix.scale = 0.01;
+    unit = "centimetres";
+  } else if (w >= 2500.0 && w < 40000.0) {
+    fix.scale = 0.001;
+    unit = "millimetres";
+  }
+  if (unit == nullptr) return;
+  r.findings.push_back(name + ": the passages are about " + fmt(w) + " units wide, as a mine in " +
+                       unit + " would be (drifts are 2-30 m wide) and the file names no unit; "
+                       "set mesh_options.scale: " + fmt(fix.scale));
+}
+
 void openFinding(MeshInspection& r, const std::string& name) {
   if (!r.closed) {
     r.findings.push_back(
@@ -811,8 +832,9 @@ void mergeSuggestion(MeshInspection& r, const MeshOptions& fix) {
                      : g.flip_winding == FlipWinding::kAuto ? FlipWinding::kAuto
                                                             : FlipWinding::kTrue;
   }
+  o.scale = g.scale * fix.scale;
   o.min_component_triangles = std::max(g.min_component_triangles, fix.min_component_triangles);
-  o.min_component_size_m = std::max(g.min_component_size_m, fix.min_component_size_m);
+  o.min_component_size_m = std::max(g.min_component_size_m, fix.min_component_size_m * fix.scale);
   // The region, first in the inspected frame: the flags' sides, the bounds on the others when the
   // mesh is open.
   Eigen::AlignedBox3d box(Eigen::Vector3d::Constant(-kInf), Eigen::Vector3d::Constant(kInf));
@@ -825,6 +847,8 @@ void mergeSuggestion(MeshInspection& r, const MeshOptions& fix) {
   if (gv.region_max) box.max() = *gv.region_max;
   if (gv.floor_z) box.min().z() = *gv.floor_z;
   if (gv.ceiling_z) box.max().z() = *gv.ceiling_z;
+  // A unit fix scales the mesh, and so the region round it (scale and up-axis turn commute).
+  box = Eigen::AlignedBox3d(box.min() * fix.scale, box.max() * fix.scale);
   r.suggest_region = !r.closed || gv.anyRegion();
   // Then into the frame after the merged options: from the inspected frame (s R_given p) to the
   // merged one (s R_merged p).
@@ -867,6 +891,8 @@ MeshInspection inspectMesh(const TriangleMesh& loaded, const std::string& file,
   upAxisFinding(r, name, fix);
   orientationFindings(r, name, fix);
   strayFinding(r, name, strays, fix);
+  r.passage_width = detail::typicalPassageWidth(mesh);
+  unitFinding(r, name, fix);
   openFinding(r, name);
   mergeSuggestion(r, fix);
   return r;

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <sys/wait.h>
 
 namespace rope::sim {
@@ -57,6 +58,34 @@ TEST(MeshInspection, ClosedGoodRoomHasNoFindings) {
   EXPECT_FALSE(r.thinnest_axis.has_value());  // not flat
   EXPECT_TRUE(r.findings.empty());
   EXPECT_TRUE(suggestedYaml(r).empty());
+}
+
+// A mine drawn in centimetres or millimetres, with nothing in the file to say so: its passages are
+// hundreds or thousands of units wide, and inspect suggests the scale (and scales its region).
+TEST(MeshInspection, PassagesHundredsOfUnitsWideSuggestAScale) {
+  const TriangleMesh room = test::gridBoxRoom(Vector3d(0, 0, 0), Vector3d(20, 6, 4), 4, 32u);
+  const MeshInspection metres = inspectMesh(room);
+  ASSERT_TRUE(metres.passage_width.has_value());
+  EXPECT_GE(*metres.passage_width, 4.0 - 1e-6);
+  EXPECT_LE(*metres.passage_width, 20.0 + 1e-6);
+  EXPECT_EQ(metres.suggested.scale, 1.0);
+  for (const auto& [factor, scale] : {std::pair{100.0, 0.01}, std::pair{1000.0, 0.001}}) {
+    TriangleMesh big = room;
+    for (auto& v : big.vertices) v *= static_cast<float>(factor);
+    const MeshInspection r = inspectMesh(big);
+    ASSERT_TRUE(r.passage_width.has_value());
+    EXPECT_NEAR(*r.passage_width, *metres.passage_width * factor, 1e-3 * factor);
+    EXPECT_EQ(r.suggested.scale, scale) << factor;
+    // The suggested region (the mesh is open) is in metres again.
+    ASSERT_TRUE(r.suggest_region);
+    EXPECT_NEAR(r.suggested_region.max().x(), 20.0, 0.2) << factor;
+    EXPECT_NE(suggestedFlags(r).find("--mesh-scale"), std::string::npos);
+  }
+  // Given a scale, inspect does not suggest another.
+  InspectionGiven given;
+  given.options.scale = 0.01;
+  TriangleMesh scaled = room;  // as applyMeshOptions returns it: already in metres
+  EXPECT_EQ(inspectMesh(scaled, {}, given).suggested.scale, 0.01);
 }
 
 TEST(MeshInspection, FindsInsideOutStrayComponentsAndAWrongUpAxis) {

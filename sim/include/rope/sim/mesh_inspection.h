@@ -179,6 +179,10 @@ struct MeshInspection {
   std::size_t stray_components = 0;
   std::size_t stray_triangles = 0;
   std::size_t largest_stray_triangles = 0;
+  /// The typical width of the passages in the mesh's units as inspected (the median distance
+  /// from a wall across to the next; nothing when no ray meets a wall). Drifts and stopes are
+  /// 2-30 m wide, so a width of hundreds or thousands says centimetres or millimetres.
+  std::optional<double> passage_width;
   /// What is wrong, one sentence each, with the option that fixes it.
   std::vector<std::string> findings;
   /// What the mesh was inspected after (the command line's options and region).
