@@ -190,7 +190,6 @@ void FreeSpaceGrid::Builder::markSurface() {
     g.mixed_.emplace_back();
     g.mixed_.back().fill(kUnset);
   }
-  g.stats_.surface_blocks = g.mixed_.size();
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 16),
                     [&](const tbb::blocked_range<std::size_t>& r) {
     const V3 half = V3::Constant(0.5 * h * (1.0 + 1e-6) + band);
@@ -549,6 +548,7 @@ FreeSpaceGrid::FreeSpaceGrid(const TriangleMesh& mesh, const Eigen::AlignedBox3d
   b.placeProbes();
   b.classify();
   b.freeDistances();
+  stats_.resolution_m = h_;
 }
 
 bool FreeSpaceGrid::voxelOf(const V3& p, std::array<long, 3>& v) const {

@@ -22,6 +22,7 @@
 // Immutable after construction; every query is safe from many threads.
 
 #include "rope/sim/mesh.h"
+#include "rope/sim/mesh_world.h"
 #include "rope/sim/winding_number.h"
 
 #include <Eigen/Core>
@@ -81,16 +82,8 @@ class FreeSpaceGrid {
   [[nodiscard]] double resolution_m() const { return h_; }
   [[nodiscard]] const Eigen::AlignedBox3d& box() const { return box_; }
 
-  /// Figures of the construction, for rope_mesh and the tests.
-  struct Stats {
-    std::size_t components = 0;
-    std::size_t free_components = 0;
-    std::size_t rock_components = 0;
-    std::size_t leaky_components = 0;
-    std::size_t surface_blocks = 0;
-    double free_volume_m3 = 0.0;
-    double leaky_volume_m3 = 0.0;
-  };
+  /// Figures of the construction (MeshWorld::freeSpaceModel; resolution_m set once built).
+  using Stats = MeshWorld::FreeSpaceModel;
   [[nodiscard]] const Stats& stats() const { return stats_; }
 
  private:

@@ -229,18 +229,7 @@ double MeshWorld::regionClearance_m(const Eigen::Vector3d& p) const {
 }
 
 MeshWorld::FreeSpaceModel MeshWorld::freeSpaceModel() const {
-  FreeSpaceModel out;
-  const Impl& m = *impl_;
-  if (!m.grid) return out;
-  const auto& st = m.grid->stats();
-  out.resolution_m = m.grid->resolution_m();
-  out.components = st.components;
-  out.free_components = st.free_components;
-  out.rock_components = st.rock_components;
-  out.leaky_components = st.leaky_components;
-  out.free_volume_m3 = st.free_volume_m3;
-  out.leaky_volume_m3 = st.leaky_volume_m3;
-  return out;
+  return impl_->grid ? impl_->grid->stats() : FreeSpaceModel{};
 }
 
 double MeshWorld::freeRayLength(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double end_m,
