@@ -48,7 +48,7 @@ class FreeSpaceGrid {
   struct Options {
     double resolution_m = 0.1;  ///< voxel edge; grown by 1.25x steps until the grid fits
     std::size_t max_blocks = std::size_t{1} << 23;  ///< 8^3-voxel blocks at most
-    std::size_t max_bytes = std::size_t{160} << 20;  ///< estimated memory at most
+    std::size_t max_bytes = std::size_t{96} << 20;  ///< estimated memory at most
     bool encloses_rock = false;  ///< MeshEncloses::kRock: free space is outside the bodies
     /// The surface band is every voxel within this many voxels of a triangle (a box test, so up
     /// to sqrt(3) times more along a diagonal): gaps narrower than about twice it plus a voxel,
