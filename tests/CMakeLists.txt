@@ -70,18 +70,11 @@ if(ROPE_BUILD_SIM)
   endforeach()
 
   # The DARPA SubT cave tiles in ROPE_SHARED_DIR/meshes/subt-tiles (their README and licence
-  # there; credited in meshes/README.md). No regression flies them yet: they wait for the new
-  # free-space model. A test of one loops over this list, as the mines above, with
-  # -DMESH_NAME=subt-tiles/<file>, its scenario and the same SKIP_REGULAR_EXPRESSION:
-  #   foreach(tile IN LISTS ROPE_SHARED_SUBT_TILES)
-  #     get_filename_component(name ${tile} NAME_WE)
-  #     add_test(NAME shared_tile_${name} COMMAND ${CMAKE_COMMAND} ... -DMESH_NAME=subt-tiles/${tile}
-  #       ... -P ${CMAKE_CURRENT_SOURCE_DIR}/shared_mesh.cmake)
-  #     set_tests_properties(shared_tile_${name} PROPERTIES
-  #       SKIP_REGULAR_EXPRESSION "${rope_shared_mesh_skip}")
-  #   endforeach()
+  # there; credited in meshes/README.md), each flown with inspect's suggestion by tests/tiles
+  # (shared_tile_<name>, labels tiles and shared).
   set(ROPE_SHARED_SUBT_TILES 3way.obj cavecap.obj caveelevation.obj cavestraight02.obj
     cavecorner02.dae)
+  add_subdirectory(tiles)
 
   # Issue #10 through every binary: damaged meshes and maps, ranges, usage errors, /dev/full, stale
   # outputs.

@@ -19,20 +19,8 @@ foreach(v ROPE_MESH ROPE_SCENARIO ROPE_FLY SHARED_DIR MESH_NAME WORLD OUT FINDIN
     message(FATAL_ERROR "shared_mesh.cmake: -D${v}=... is required")
   endif()
 endforeach()
-if(NOT "$ENV{ROPE_SHARED_DIR}" STREQUAL "")
-  set(SHARED_DIR "$ENV{ROPE_SHARED_DIR}")
-endif()
-get_filename_component(SHARED_DIR "${SHARED_DIR}" ABSOLUTE)
-if(NOT IS_DIRECTORY "${SHARED_DIR}/meshes")
-  message("skipped: ../shared/meshes not present")
-  message("  (no ${SHARED_DIR}/meshes: ROPE_SHARED_DIR, in the CMake cache or the environment, "
-          "names the folder that holds meshes/${MESH_NAME})")
-  return()
-endif()
-set(MESH "${SHARED_DIR}/meshes/${MESH_NAME}")
-if(NOT EXISTS "${MESH}" OR IS_DIRECTORY "${MESH}")
-  message(FATAL_ERROR "${SHARED_DIR}/meshes is there but holds no ${MESH_NAME}")
-endif()
+include("${CMAKE_CURRENT_LIST_DIR}/mesh_flight.cmake")  # rope_shared_mesh_or_skip
+rope_shared_mesh_or_skip("${MESH_NAME}")
 
 # The mesh the committed scenario names, resolved as rope::sim::loadScenario does (relative to
 # the scenario file).
