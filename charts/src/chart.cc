@@ -2,7 +2,10 @@
 
 #include <plplot.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -45,6 +48,17 @@ bool hasPngCairo() {
   return false;
 }
 
+// A file name of its own for a page drawn only to measure or to place things.
+std::string scratchPath() {
+  static std::atomic<unsigned> counter{0};
+  std::error_code ec;
+  auto dir = std::filesystem::temp_directory_path(ec);
+  if (ec) dir = ".";
+  return (dir / ("rope_charts_scratch_" + std::to_string(::getpid()) + "_" +
+                 std::to_string(counter++) + ".png"))
+      .string();
+}
+
 }  // namespace
 
 Rgb paletteColor(std::size_t i) {
@@ -58,6 +72,98 @@ Rgb paletteColor(std::size_t i) {
                                                   {240, 228, 66},
                                                   {0, 0, 0}}};
   return kColors[i % kColors.size()];
+}
+
+bool overlaps(const PlotRect& b, const PlotShape& s) {
+  const std::size_t n = std::min(s.x.size(), s.y.size());
+  const auto inside = [&](double x, double y) {
+    return x >= b.x0 && x <= b.x1 && y >= b.y0 && y <= b.y1;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (inside(s.x[i], s.y[i])) return true;
+  }
+  if (s.kind == PlotShape::Kind::kPoints || n < 2) return false;
+  // A segment crossing the box with neither end inside (Liang-Barsky clipping).
+  const auto crosses = [&](double ax, double ay, double bx, double by) {
+    double t0 = 0.0, t1 = 1.0;
+    const double dx = bx - ax, dy = by - ay;
+    const std::array<double, 4> p{-dx, dx, -dy, dy};
+    const std::array<double, 4> q{ax - b.x0, b.x1 - ax, ay - b.y0, b.y1 - ay};
+    for (std::size_t k = 0; k < 4; ++k) {
+      if (p[k] == 0.0) {
+        if (q[k] < 0.0) return false;
+        continue;
+      }
+      const double t = q[k] / p[k];
+      if (p[k] < 0.0) {
+        t0 = std::max(t0, t);
+      } else {
+        t1 = std::min(t1, t);
+      }
+      if (t0 > t1) return false;
+    }
+    return true;
+  };
+  const bool closed = s.kind == PlotShape::Kind::kPolygon;
+  for (std::size_t i = 0; i + 1 < n + (closed ? 1 : 0); ++i) {
+    const std::size_t j = (i + 1) % n;
+    if (crosses(s.x[i], s.y[i], s.x[j], s.y[j])) return true;
+  }
+  if (!closed) return false;
+  // The box inside the polygon: its centre inside (even-odd rule).
+  const double cx = 0.5 * (b.x0 + b.x1), cy = 0.5 * (b.y0 + b.y1);
+  bool in = false;
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+    if ((s.y[i] > cy) != (s.y[j] > cy) &&
+        cx < (s.x[j] - s.x[i]) * (cy - s.y[i]) / (s.y[j] - s.y[i]) + s.x[i]) {
+      in = !in;
+    }
+  }
+  return in;
+}
+
+PlotRect legendBox(LegendPosition corner, double w, double h, double inset_x, double inset_y) {
+  switch (corner) {
+    case LegendPosition::kTopRight: return {1.0 - inset_x - w, 1.0 - inset_y - h, 1.0 - inset_x, 1.0 - inset_y};
+    case LegendPosition::kTopLeft: return {inset_x, 1.0 - inset_y - h, inset_x + w, 1.0 - inset_y};
+    case LegendPosition::kBottomRight: return {1.0 - inset_x - w, inset_y, 1.0 - inset_x, inset_y + h};
+    case LegendPosition::kBottomLeft: return {inset_x, inset_y, inset_x + w, inset_y + h};
+    default: break;
+  }
+  throw ChartError("chart: legendBox: not a corner");
+}
+
+LegendPosition chooseLegendCorner(const std::vector<PlotShape>& shapes, double w, double h,
+                                  double inset_x, double inset_y, double pad) {
+  for (const auto corner : {LegendPosition::kTopRight, LegendPosition::kTopLeft,
+                            LegendPosition::kBottomRight, LegendPosition::kBottomLeft}) {
+    PlotRect b = legendBox(corner, w, h, inset_x, inset_y);
+    // A legend wider or taller than the plot area cannot sit inside it.
+    if (b.x0 < 0.0 || b.y0 < 0.0 || b.x1 > 1.0 || b.y1 > 1.0) continue;
+    b = {b.x0 - pad, b.y0 - pad, b.x1 + pad, b.y1 + pad};
+    const bool clear = std::none_of(shapes.begin(), shapes.end(),
+                                    [&](const PlotShape& s) { return overlaps(b, s); });
+    if (clear) return corner;
+  }
+  return LegendPosition::kBelow;
+}
+
+std::vector<std::string> wrapWords(const std::string& text, double max_width,
+                                   const std::function<double(const std::string&)>& width_of) {
+  std::vector<std::string> lines;
+  std::istringstream words(text);
+  std::string word, line;
+  while (words >> word) {
+    const std::string longer = line.empty() ? word : line + " " + word;
+    if (line.empty() || width_of(longer) <= max_width) {
+      line = longer;
+    } else {
+      lines.push_back(line);
+      line = word;
+    }
+  }
+  if (!line.empty()) lines.push_back(line);
+  return lines;
 }
 
 void ChartOptions::validate() const {
@@ -78,6 +184,18 @@ void ChartOptions::validate() const {
 
 Chart::Chart(ChartOptions options) : options_(std::move(options)) { options_.validate(); }
 
+void Chart::requirePlot(const std::string& what) const {
+  if (options_.text_panel) fail(what, options_.title, "a text panel takes paragraphs only");
+}
+
+void Chart::addParagraph(std::string text, Rgb color, double space_before) {
+  if (!options_.text_panel) fail("paragraph", text, "only a text panel takes paragraphs");
+  if (!(space_before >= 0.0 && space_before <= 10.0)) {
+    fail("paragraph space_before", num(space_before), "must be in [0, 10]");
+  }
+  items_.push_back({Item::Kind::kParagraph, "", {}, {}, {}, color, space_before, 1.0, std::move(text)});
+}
+
 void Chart::check(const std::string& what, const std::vector<double>& x,
                   const std::vector<double>& y, std::size_t min_size) const {
   if (x.size() != y.size()) {
@@ -97,6 +215,7 @@ void Chart::check(const std::string& what, const std::vector<double>& x,
 
 void Chart::addLine(std::string label, std::vector<double> x, std::vector<double> y, Rgb color,
                     double width) {
+  requirePlot("line '" + label + "'");
   check("line '" + label + "'", x, y, 2);
   if (!(width > 0.0 && width <= 20.0)) fail("line '" + label + "' width", num(width), "must be in (0, 20]");
   items_.push_back({Item::Kind::kLine, std::move(label), std::move(x), std::move(y), {}, color, width, 1.0, ""});
@@ -104,6 +223,7 @@ void Chart::addLine(std::string label, std::vector<double> x, std::vector<double
 
 void Chart::addPoints(std::string label, std::vector<double> x, std::vector<double> y, Rgb color,
                       double size) {
+  requirePlot("points '" + label + "'");
   check("points '" + label + "'", x, y, 1);
   if (!(size > 0.0 && size <= 10.0)) fail("points '" + label + "' size", num(size), "must be in (0, 10]");
   items_.push_back({Item::Kind::kPoints, std::move(label), std::move(x), std::move(y), {}, color, size, 1.0, ""});
@@ -111,6 +231,7 @@ void Chart::addPoints(std::string label, std::vector<double> x, std::vector<doub
 
 void Chart::addBand(std::string label, std::vector<double> x, std::vector<double> lo,
                     std::vector<double> hi, Rgb color, double alpha) {
+  requirePlot("band '" + label + "'");
   check("band '" + label + "'", x, lo, 2);
   check("band '" + label + "'", x, hi, 2);
   for (std::size_t i = 0; i < x.size(); ++i) {
@@ -122,6 +243,7 @@ void Chart::addBand(std::string label, std::vector<double> x, std::vector<double
 
 void Chart::addEllipse(std::string label, double cx, double cy, double a, double b,
                        double angle_rad, Rgb color, std::string text, double alpha) {
+  requirePlot("ellipse '" + label + "'");
   for (const double v : {cx, cy, a, b, angle_rad}) {
     if (!std::isfinite(v)) fail("ellipse '" + label + "'", num(v), "must be finite");
   }
@@ -140,6 +262,7 @@ void Chart::addEllipse(std::string label, double cx, double cy, double a, double
 }
 
 void Chart::addText(double x, double y, std::string text, Rgb color) {
+  requirePlot("text '" + text + "'");
   check("text '" + text + "'", {x}, {y}, 1);
   items_.push_back({Item::Kind::kText, "", {x}, {y}, {}, color, 1.0, 1.0, std::move(text)});
 }
@@ -215,8 +338,101 @@ void setTextPx(double px, int page_h_px) { plschr(0.0, textScale(px, page_h_px))
 
 }  // namespace
 
+namespace {
+
+// The width of `text` at the current character height, in mm, as PLplot's device measures it.
+// PLplot's own string length is not exported: this is the width pllegend gives a one-entry
+// legend of `text` (no sample, no offset, drawn far right of the page: nothing reaches the PNG)
+// less its border, 0.4 character heights each side (taken, as pllegend does, in the subpage's
+// normalised y units and used across). Needs a viewport set.
+double stringMm(const std::string& text) {
+  if (text.empty()) return 0.0;  // the device measures nothing and PLplot keeps the last length
+  PLFLT def = 0, ht = 0;
+  plgchr(&def, &ht);
+  PLFLT vx0 = 0, vx1 = 0, vy0 = 0, vy1 = 0;
+  plgvpd(&vx0, &vx1, &vy0, &vy1);
+  PLFLT sx0 = 0, sx1 = 0, sy0 = 0, sy1 = 0;
+  plgspa(&sx0, &sx1, &sy0, &sy1);
+  const PLINT none = PL_LEGEND_NONE, black = 1;
+  const char* t = text.c_str();
+  PLFLT w = 0, h = 0;
+  pllegend(&w, &h, 0, PL_POSITION_OUTSIDE | PL_POSITION_RIGHT, 1000.0, 0.0, 0.0, 0, 1, 1, 1, 1,
+           1, &none, 0.0, ht / def, 2.0, 0.0, &black, &t, nullptr, nullptr, nullptr, nullptr,
+           nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr);
+  const double border = 0.8 * ht / (sy1 - sy0);  // normalised subpage units
+  return std::max(0.0, (w * (vx1 - vx0) - border) * (sx1 - sx0));
+}
+
+// The paragraphs' lines at the current character height, wrapped to `width_mm`.
+std::vector<std::string> wrapMm(const std::string& text, double width_mm) {
+  return wrapWords(text, width_mm, stringMm);
+}
+
+}  // namespace
+
+void Chart::drawTextPanel(double bx0, double bx1, double by0, double by1, int page_w_px,
+                          int page_h_px) const {
+  plscmap0n(static_cast<PLINT>(3 + items_.size()));
+  plscol0a(0, 255, 255, 255, 1.0);
+  plscol0a(1, 0, 0, 0, 1.0);
+  plscol0a(2, 215, 215, 215, 1.0);
+  for (std::size_t i = 0; i < items_.size(); ++i) {
+    const auto& c = items_[i].color;
+    plscol0a(static_cast<PLINT>(3 + i), c.r, c.g, c.b, 1.0);
+  }
+  const double text_px = 0.026 * options_.font_scale *
+                         std::sqrt((bx1 - bx0) * page_w_px * (by1 - by0) * page_h_px);
+  const auto text = [&](double k) { setTextPx(k * text_px, page_h_px); };
+  text(1.0);
+  double ch = 0, pw = 0, ph = 0;
+  pageMetrics(ch, pw, ph);
+  const double vx0 = bx0 + 1.2 * ch / pw, vx1 = bx1 - 1.2 * ch / pw;
+  const double vy0 = by0 + 0.8 * ch / ph;
+  const double vy1 = by1 - (options_.title.empty() ? 0.8 : 2.8) * ch / ph;
+  plvpor(vx0, vx1, vy0, vy1);
+  plwind(0.0, 1.0, 0.0, 1.0);
+  plcol0(1);
+  if (!options_.title.empty()) {
+    text(1.15);
+    plmtex("t", 1.0, 0.5, 0.5, options_.title.c_str());
+  }
+  const double width_mm = (vx1 - vx0) * pw, height_mm = (vy1 - vy0) * ph;
+  // The largest text, down to a third of the panel's size, at which every paragraph fits.
+  double k = 1.0;
+  std::vector<std::vector<std::string>> lines;
+  double line_mm = 0.0;
+  for (;; k *= 0.94) {
+    text(k);
+    double c = 0, w = 0, h = 0;
+    pageMetrics(c, w, h);
+    line_mm = 1.45 * c;
+    lines.clear();
+    double total = 0.0;
+    for (const auto& it : items_) {
+      lines.push_back(wrapMm(it.text, width_mm));
+      total += (it.width + static_cast<double>(lines.back().size())) * line_mm;
+    }
+    if (total <= height_mm || k < 0.34) break;
+  }
+  double y_mm = 0.0;
+  for (std::size_t i = 0; i < items_.size(); ++i) {
+    y_mm += items_[i].width * line_mm;
+    plcol0(static_cast<PLINT>(3 + i));
+    for (const auto& line : lines[i]) {
+      // plptex's reference point is the middle of the text's height.
+      plptex(0.0, 1.0 - (y_mm + 0.5 * line_mm) / height_mm, 1.0, 0.0, 0.0, line.c_str());
+      y_mm += line_mm;
+    }
+  }
+}
+
 void Chart::draw(double bx0, double bx1, double by0, double by1, int page_w_px,
-                 int page_h_px) const {
+                 int page_h_px, LegendLayout* legend_out) const {
+  if (options_.text_panel) {
+    drawTextPanel(bx0, bx1, by0, by1, page_w_px, page_h_px);
+    if (legend_out != nullptr) *legend_out = {};
+    return;
+  }
   const bool lx = options_.x.log, ly = options_.y.log;
   const auto tx = [lx](double v) { return lx ? std::log10(v) : v; };
   const auto ty = [ly](double v) { return ly ? std::log10(v) : v; };
@@ -273,8 +489,9 @@ void Chart::draw(double bx0, double bx1, double by0, double by1, int page_w_px,
   double ch = 0, pw = 0, ph = 0;
   pageMetrics(ch, pw, ph);
   // Margins in character heights: y tick labels and label on the left, x ticks and label below.
-  plvpor(bx0 + 7.0 * ch / pw, bx1 - 1.5 * ch / pw, by0 + 4.2 * ch / ph,
-         by1 - (options_.title.empty() ? 1.0 : 2.8) * ch / ph);
+  double vx0 = bx0 + 7.0 * ch / pw, vx1 = bx1 - 1.5 * ch / pw, vy0 = by0 + 4.2 * ch / ph;
+  const double vy1 = by1 - (options_.title.empty() ? 1.0 : 2.8) * ch / ph;
+  plvpor(vx0, vx1, vy0, vy1);
   plwind(x0, x1, y0, y1);
 
   const auto pts = [&](const std::vector<double>& v, bool is_x) {
@@ -282,6 +499,142 @@ void Chart::draw(double bx0, double bx1, double by0, double by1, int page_w_px,
     for (std::size_t i = 0; i < v.size(); ++i) out[i] = is_x ? tx(v[i]) : ty(v[i]);
     return out;
   };
+
+  // The legend: one entry per labelled item, in the order they were added.
+  std::vector<PLINT> opt, text_colors, box_colors, box_patterns, line_colors, line_styles,
+      symbol_colors, symbol_numbers;
+  std::vector<PLFLT> box_scales, box_line_widths, line_widths, symbol_scales;
+  std::vector<const char*> texts, symbols;
+  for (std::size_t i = 0; i < items_.size(); ++i) {
+    const auto& it = items_[i];
+    if (it.label.empty()) continue;
+    const auto c = static_cast<PLINT>(3 + i);
+    opt.push_back(it.kind == Item::Kind::kBand     ? PL_LEGEND_COLOR_BOX
+                  : it.kind == Item::Kind::kPoints ? PL_LEGEND_SYMBOL
+                                                   : PL_LEGEND_LINE);
+    text_colors.push_back(1);
+    texts.push_back(it.label.c_str());
+    box_colors.push_back(c);
+    box_patterns.push_back(0);
+    box_scales.push_back(0.9);
+    box_line_widths.push_back(1.0);
+    line_colors.push_back(c);
+    line_styles.push_back(1);
+    line_widths.push_back(it.kind == Item::Kind::kLine ? it.width : 1.5);
+    symbol_colors.push_back(c);
+    symbol_scales.push_back(it.kind == Item::Kind::kPoints ? 2.0 * it.width : 1.0);
+    symbol_numbers.push_back(1);
+    symbols.push_back("•");
+  }
+  // pllegend sets its text height itself, as a scale of the default.
+  const double legend_scale = textScale(0.9 * text_px, page_h_px);
+  for (auto& v : symbol_scales) v *= legend_scale;
+  const auto n_legend = static_cast<PLINT>(opt.size());
+  const double sample_mm = 3.0 * ch;  // the legend's line, box or symbol
+  // The legend drawn at `position` (PLplot's bits) with `x`, `y` offsets in viewport fractions,
+  // in `columns` columns; `background` false draws nothing but text, to measure it off the page.
+  const auto legend = [&](PLINT flags, PLINT position, double x, double y, int columns,
+                          double& w, double& h) {
+    const double vpw_mm = (vx1 - vx0) * pw;
+    const PLINT rows = (n_legend + columns - 1) / columns;
+    pllegend(&w, &h, flags, position, x, y, sample_mm / vpw_mm, 0, 1, 1, rows, columns,
+             n_legend, opt.data(), 1.0, legend_scale, 2.0, 0.0, text_colors.data(), texts.data(),
+             box_colors.data(), box_patterns.data(), box_scales.data(), box_line_widths.data(),
+             line_colors.data(), line_styles.data(), line_widths.data(), symbol_colors.data(),
+             symbol_scales.data(), symbol_numbers.data(), symbols.data());
+  };
+  // Its size in mm, measured by drawing it far right of the page (nothing reaches the PNG).
+  const auto legendMm = [&](int columns, double& w_mm, double& h_mm) {
+    double w = 0, h = 0;
+    legend(0, PL_POSITION_OUTSIDE | PL_POSITION_RIGHT, 1000.0, 0.0, columns, w, h);
+    w_mm = w * (vx1 - vx0) * pw;
+    h_mm = h * (vy1 - vy0) * ph;
+  };
+  LegendLayout placed;
+  // What is drawn, in fractions of the plot area, as the legend is placed against it.
+  const auto fx = [&](double v) { return (tx(v) - x0) / (x1 - x0); };
+  const auto fy = [&](double v) { return (ty(v) - y0) / (y1 - y0); };
+  for (const auto& it : items_) {
+    PlotShape s;
+    if (it.kind == Item::Kind::kText) {
+      text(0.8);
+      const double w = stringMm(it.text) / ((vx1 - vx0) * pw);
+      const double h = 0.5 * ch / ((vy1 - vy0) * ph);
+      text(1.0);
+      const double x = fx(it.x[0]), y = fy(it.y[0]);
+      placed.shapes.push_back({PlotShape::Kind::kPolygon, {x, x + w, x + w, x}, {y - h, y - h, y + h, y + h}});
+      continue;
+    }
+    s.kind = it.kind == Item::Kind::kPoints   ? PlotShape::Kind::kPoints
+             : it.kind == Item::Kind::kLine   ? PlotShape::Kind::kPolyline
+                                              : PlotShape::Kind::kPolygon;
+    for (std::size_t i = 0; i < it.x.size(); ++i) {
+      s.x.push_back(fx(it.x[i]));
+      s.y.push_back(fy(it.y[i]));
+    }
+    if (it.kind == Item::Kind::kBand) {  // back along the upper edge
+      for (std::size_t i = it.x.size(); i-- > 0;) {
+        s.x.push_back(fx(it.x[i]));
+        s.y.push_back(fy(it.y2[i]));
+      }
+    }
+    placed.shapes.push_back(std::move(s));
+  }
+  const double inset_x_mm = 0.6 * ch, inset_y_mm = 0.6 * ch;
+  // Below the x axis: under its tick labels and its label.
+  const double below_mm = 3.9 * ch;
+  const double gap_mm = 0.8 * ch;
+  if (n_legend > 0 && options_.legend != LegendPosition::kNone) {
+    double w_mm = 0, h_mm = 0;
+    legendMm(1, w_mm, h_mm);
+    const double vpw = (vx1 - vx0) * pw, vph = (vy1 - vy0) * ph;
+    placed.position = options_.legend;
+    if (placed.position == LegendPosition::kAuto) {
+      placed.position = chooseLegendCorner(placed.shapes, w_mm / vpw, h_mm / vph,
+                                           inset_x_mm / vpw, inset_y_mm / vph, 0.3 * ch / vph);
+    }
+    if (placed.position == LegendPosition::kBelow) {
+      // As many columns as the panel's width holds; right of the plot instead when below
+      // leaves it less than 45% of the panel's height.
+      const double panel_w_mm = (bx1 - bx0) * pw - 2.0 * ch;
+      int columns = n_legend;
+      for (; columns > 1; --columns) {
+        legendMm(columns, w_mm, h_mm);
+        if (w_mm <= panel_w_mm) break;
+      }
+      if (columns == 1) legendMm(1, w_mm, h_mm);
+      const double new_vy0 = vy0 + (h_mm + 0.5 * ch) / ph;
+      if ((vy1 - new_vy0) >= 0.45 * (by1 - by0) && w_mm <= panel_w_mm) {
+        vy0 = new_vy0;
+        placed.columns = columns;
+      } else {
+        placed.position = LegendPosition::kRight;
+      }
+    }
+    if (placed.position == LegendPosition::kRight) {
+      legendMm(1, w_mm, h_mm);
+      placed.columns = 1;
+      vx1 = std::max(vx0 + 0.3 * (bx1 - bx0), vx1 - (w_mm + gap_mm) / pw);
+    }
+    const double new_vpw = (vx1 - vx0) * pw, new_vph = (vy1 - vy0) * ph;
+    const double w = w_mm / new_vpw, h = h_mm / new_vph;
+    switch (placed.position) {
+      case LegendPosition::kBelow: {
+        const double top = -below_mm / new_vph;
+        placed.box = {0.5 - 0.5 * w, top - h, 0.5 + 0.5 * w, top};
+        break;
+      }
+      case LegendPosition::kRight: {
+        const double left = 1.0 + gap_mm / new_vpw;
+        placed.box = {left, 0.5 - 0.5 * h, left + w, 0.5 + 0.5 * h};
+        break;
+      }
+      default:
+        placed.box = legendBox(placed.position, w, h, inset_x_mm / new_vpw, inset_y_mm / new_vph);
+    }
+    plvpor(vx0, vx1, vy0, vy1);
+    plwind(x0, x1, y0, y1);
+  }
   // Bands first, under everything.
   for (std::size_t i = 0; i < items_.size(); ++i) {
     const auto& it = items_[i];
@@ -352,59 +705,86 @@ void Chart::draw(double bx0, double bx1, double by0, double by1, int page_w_px,
       }
     }
   }
-  // The legend: one entry per labelled item, in the order they were added.
-  std::vector<PLINT> opt, text_colors, box_colors, box_patterns, line_colors, line_styles,
-      symbol_colors, symbol_numbers;
-  std::vector<PLFLT> box_scales, box_line_widths, line_widths, symbol_scales;
-  std::vector<const char*> texts, symbols;
-  for (std::size_t i = 0; i < items_.size(); ++i) {
-    const auto& it = items_[i];
-    if (it.label.empty()) continue;
-    const auto c = static_cast<PLINT>(3 + i);
-    opt.push_back(it.kind == Item::Kind::kBand     ? PL_LEGEND_COLOR_BOX
-                  : it.kind == Item::Kind::kPoints ? PL_LEGEND_SYMBOL
-                                                   : PL_LEGEND_LINE);
-    text_colors.push_back(1);
-    texts.push_back(it.label.c_str());
-    box_colors.push_back(c);
-    box_patterns.push_back(0);
-    box_scales.push_back(0.9);
-    box_line_widths.push_back(1.0);
-    line_colors.push_back(c);
-    line_styles.push_back(1);
-    line_widths.push_back(it.kind == Item::Kind::kLine ? it.width : 1.5);
-    symbol_colors.push_back(c);
-    symbol_scales.push_back(it.kind == Item::Kind::kPoints ? 2.0 * it.width : 1.0);
-    symbol_numbers.push_back(1);
-    symbols.push_back("•");
-  }
-  if (!opt.empty() && options_.legend != LegendPosition::kNone) {
+  if (placed.position != LegendPosition::kNone) {
     PLINT position = PL_POSITION_INSIDE;
-    switch (options_.legend) {
+    double x = inset_x_mm / ((vx1 - vx0) * pw), y = inset_y_mm / ((vy1 - vy0) * ph);
+    switch (placed.position) {
       case LegendPosition::kTopRight: position |= PL_POSITION_TOP | PL_POSITION_RIGHT; break;
       case LegendPosition::kTopLeft: position |= PL_POSITION_TOP | PL_POSITION_LEFT; break;
       case LegendPosition::kBottomRight: position |= PL_POSITION_BOTTOM | PL_POSITION_RIGHT; break;
       case LegendPosition::kBottomLeft: position |= PL_POSITION_BOTTOM | PL_POSITION_LEFT; break;
-      case LegendPosition::kNone: break;
+      case LegendPosition::kBelow:
+        position = PL_POSITION_OUTSIDE | PL_POSITION_BOTTOM;
+        x = 0.0;
+        y = below_mm / ((vy1 - vy0) * ph);
+        break;
+      case LegendPosition::kRight:
+        position = PL_POSITION_OUTSIDE | PL_POSITION_RIGHT;
+        x = gap_mm / ((vx1 - vx0) * pw);
+        y = 0.0;
+        break;
+      default: break;
     }
-    PLFLT lw = 0.0, lh = 0.0;
-    // pllegend sets its text height itself, as a scale of the default.
-    const double legend_scale = textScale(0.9 * text_px, page_h_px);
-    for (auto& v : symbol_scales) v *= legend_scale;
-    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, position, 0.015, 0.02, 0.06,
-             0, 1, 1, 0, 0, static_cast<PLINT>(opt.size()), opt.data(), 1.0, legend_scale, 2.0,
-             0.0,
-             text_colors.data(), texts.data(), box_colors.data(), box_patterns.data(),
-             box_scales.data(), box_line_widths.data(), line_colors.data(), line_styles.data(),
-             line_widths.data(), symbol_colors.data(), symbol_scales.data(),
-             symbol_numbers.data(), symbols.data());
+    double w = 0, h = 0;
+    legend(PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, position, x, y, placed.columns, w, h);
   }
+  if (legend_out != nullptr) *legend_out = std::move(placed);
 }
 
 void Chart::writePng(const std::string& path) const {
   const std::lock_guard<std::mutex> lock(plplotMutex());
   drawPage(path, options_.width_px, options_.height_px,
            [&] { draw(0.0, 1.0, 0.0, 1.0, options_.width_px, options_.height_px); });
+}
+
+LegendLayout Chart::legendLayout() const {
+  const std::lock_guard<std::mutex> lock(plplotMutex());
+  const std::string path = scratchPath();
+  LegendLayout out;
+  drawPage(path, options_.width_px, options_.height_px,
+           [&] { draw(0.0, 1.0, 0.0, 1.0, options_.width_px, options_.height_px, &out); });
+  std::error_code ec;
+  std::filesystem::remove(path, ec);
+  return out;
+}
+
+namespace {
+
+// Calls `measure` (widths in mm at text `text_px` high) on a scratch pngcairo page; the
+// caller holds plplotMutex(). Returns the page's pixels per mm across.
+template <typename Measure>
+void onScratchPage(double text_px, const Measure& measure) {
+  const std::string path = scratchPath();
+  constexpr int kW = 1000, kH = 1000;
+  drawPage(path, kW, kH, [&] {
+    plvpor(0.0, 1.0, 0.0, 1.0);
+    plwind(0.0, 1.0, 0.0, 1.0);
+    setTextPx(text_px, kH);
+    double ch = 0, pw = 0, ph = 0;
+    pageMetrics(ch, pw, ph);
+    measure(kW / pw);
+  });
+  std::error_code ec;
+  std::filesystem::remove(path, ec);
+}
+
+}  // namespace
+
+double textWidthPx(const std::string& text, double text_px) {
+  if (!(text_px > 0.0 && text_px <= 1000.0)) fail("text_px", num(text_px), "must be in (0, 1000]");
+  const std::lock_guard<std::mutex> lock(plplotMutex());
+  double out = 0.0;
+  onScratchPage(text_px, [&](double px_per_mm) { out = stringMm(text) * px_per_mm; });
+  return out;
+}
+
+std::vector<std::string> wrapTextPx(const std::string& text, double width_px, double text_px) {
+  if (!(text_px > 0.0 && text_px <= 1000.0)) fail("text_px", num(text_px), "must be in (0, 1000]");
+  if (!(width_px > 0.0)) fail("width_px", num(width_px), "must be > 0");
+  const std::lock_guard<std::mutex> lock(plplotMutex());
+  std::vector<std::string> out;
+  onScratchPage(text_px, [&](double px_per_mm) { out = wrapMm(text, width_px / px_per_mm); });
+  return out;
 }
 
 void FigureOptions::validate() const {

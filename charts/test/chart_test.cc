@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <png.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -212,6 +213,210 @@ TEST(Chart, RefusesBadDataAndOptions) {
   lg.x.log = true;
   Chart l(lg);
   expectError([&] { l.addPoints("p", {0.0}, {1.0}, paletteColor(0)); }, "log axis");
+}
+
+// ---- the legend's placement -------------------------------------------------------------------
+
+// A cloud of points filling the square [x0, x1] x [y0, y1] (fractions of a [0, 1] axis).
+void addCloud(std::vector<double>& x, std::vector<double>& y, double x0, double x1, double y0,
+              double y1) {
+  for (int i = 0; i <= 10; ++i) {
+    for (int j = 0; j <= 10; ++j) {
+      x.push_back(x0 + (x1 - x0) * i / 10.0);
+      y.push_back(y0 + (y1 - y0) * j / 10.0);
+    }
+  }
+}
+
+bool insideBox(const PlotRect& b, double x, double y) {
+  return x >= b.x0 && x <= b.x1 && y >= b.y0 && y <= b.y1;
+}
+
+TEST(LegendPlacement, OverlapsSeesVerticesSegmentsAndInsides) {
+  const PlotRect b{0.4, 0.4, 0.6, 0.6};
+  EXPECT_TRUE(overlaps(b, {PlotShape::Kind::kPoints, {0.5}, {0.5}}));
+  EXPECT_FALSE(overlaps(b, {PlotShape::Kind::kPoints, {0.1, 0.9}, {0.5, 0.5}}));
+  // A segment across the box with both ends outside it.
+  EXPECT_TRUE(overlaps(b, {PlotShape::Kind::kPolyline, {0.1, 0.9}, {0.5, 0.5}}));
+  EXPECT_FALSE(overlaps(b, {PlotShape::Kind::kPolyline, {0.1, 0.9}, {0.1, 0.1}}));
+  // A polygon around the box.
+  EXPECT_TRUE(overlaps(b, {PlotShape::Kind::kPolygon, {0.0, 1.0, 1.0, 0.0}, {0.0, 0.0, 1.0, 1.0}}));
+  EXPECT_FALSE(overlaps(b, {PlotShape::Kind::kPolygon, {0.0, 0.2, 0.2, 0.0}, {0.0, 0.0, 0.2, 0.2}}));
+}
+
+TEST(LegendPlacement, ChoosesTheFirstCornerClearOfDataElseBelow) {
+  const double w = 0.3, h = 0.2, inset = 0.02;
+  std::vector<PlotShape> shapes;
+  // A line through the top right corner (no vertex in it), points in the top left.
+  shapes.push_back({PlotShape::Kind::kPolyline, {0.5, 1.0}, {0.7, 1.0}});
+  shapes.push_back({PlotShape::Kind::kPoints, {0.1, 0.2}, {0.9, 0.85}});
+  EXPECT_EQ(chooseLegendCorner(shapes, w, h, inset, inset), LegendPosition::kBottomRight);
+  shapes.push_back({PlotShape::Kind::kPolygon, {0.6, 1.0, 1.0, 0.6}, {0.0, 0.0, 0.3, 0.3}});
+  EXPECT_EQ(chooseLegendCorner(shapes, w, h, inset, inset), LegendPosition::kBottomLeft);
+  shapes.push_back({PlotShape::Kind::kPoints, {0.1}, {0.1}});
+  EXPECT_EQ(chooseLegendCorner(shapes, w, h, inset, inset), LegendPosition::kBelow);
+  // A legend larger than the plot area never goes inside it.
+  EXPECT_EQ(chooseLegendCorner({}, 1.2, h, inset, inset), LegendPosition::kBelow);
+}
+
+// A chart built for the purpose: data in three corners, the bottom left empty.
+TEST(LegendPlacement, ChartPutsItsLegendWhereNoDataIs) {
+  ChartOptions o;
+  o.width_px = 900;
+  o.height_px = 600;
+  o.title = "three corners full";
+  o.x = {"x (m)", 0.0, 1.0, false};
+  o.y = {"y (m)", 0.0, 1.0, false};
+  Chart c(o);
+  std::vector<double> ax, ay, bx, by, cx, cy;
+  addCloud(ax, ay, 0.55, 1.0, 0.55, 1.0);  // top right
+  addCloud(bx, by, 0.0, 0.45, 0.55, 1.0);  // top left
+  addCloud(cx, cy, 0.55, 1.0, 0.0, 0.45);  // bottom right
+  c.addPoints("top right cloud", ax, ay, paletteColor(0));
+  c.addPoints("top left cloud", bx, by, paletteColor(1));
+  c.addLine("bottom right zig-zag", cx, cy, paletteColor(2));
+  const LegendLayout l = c.legendLayout();
+  EXPECT_EQ(l.position, LegendPosition::kBottomLeft);
+  EXPECT_GT(l.box.x1 - l.box.x0, 0.05);
+  EXPECT_GT(l.box.y1 - l.box.y0, 0.05);
+  // No data point in the legend's box (the axes run over [0, 1]: data units are fractions).
+  for (const auto* xy : {&ax, &bx, &cx}) {
+    const auto& xs = *xy;
+    const auto& ys = xy == &ax ? ay : xy == &bx ? by : cy;
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      EXPECT_FALSE(insideBox(l.box, xs[i], ys[i])) << xs[i] << ", " << ys[i];
+    }
+  }
+  for (const auto& s : l.shapes) EXPECT_FALSE(overlaps(l.box, s));
+}
+
+TEST(LegendPlacement, ChartFullEverywherePutsItsLegendOutside) {
+  ChartOptions o;
+  o.width_px = 900;
+  o.height_px = 600;
+  o.x = {"x (m)", 0.0, 1.0, false};
+  o.y = {"y (m)", 0.0, 1.0, false};
+  Chart c(o);
+  std::vector<double> x, y;
+  addCloud(x, y, 0.0, 1.0, 0.0, 1.0);
+  c.addPoints("everywhere", x, y, paletteColor(0));
+  c.addLine("diagonal", {0.0, 1.0}, {0.0, 1.0}, paletteColor(1));
+  const LegendLayout l = c.legendLayout();
+  ASSERT_TRUE(l.position == LegendPosition::kBelow || l.position == LegendPosition::kRight);
+  // Outside the plot area: below it or right of it.
+  EXPECT_TRUE(l.box.y1 < 0.0 || l.box.x0 > 1.0)
+      << l.box.x0 << " " << l.box.y0 << " " << l.box.x1 << " " << l.box.y1;
+  for (std::size_t i = 0; i < x.size(); ++i) EXPECT_FALSE(insideBox(l.box, x[i], y[i]));
+}
+
+TEST_F(ChartPng, LegendOutsideStillDrawsEveryItem) {
+  ChartOptions o;
+  o.width_px = 900;
+  o.height_px = 600;
+  o.x = {"x (m)", 0.0, 1.0, false};
+  o.y = {"y (m)", 0.0, 1.0, false};
+  Chart c(o);
+  std::vector<double> x, y;
+  addCloud(x, y, 0.0, 1.0, 0.0, 1.0);
+  c.addPoints("everywhere", x, y, paletteColor(1), 1.0);
+  const auto p = dir_ / "outside.png";
+  c.writePng(p.string());
+  const Decoded d = decode(p);
+  ASSERT_TRUE(d.ok);
+  EXPECT_GT(countColour(d, paletteColor(1)), 500U);
+}
+
+// ---- text panels and wrapping -------------------------------------------------------------------
+
+const std::string kLongClaim =
+    "RRT-Rope's final cost hardly depends on the initial path (rope on Informed RRT*'s path taken "
+    "from its first solution to the last budget), and is shorter than RRT, RRT*, RRT-Connect, "
+    "Informed RRT* with and without epsilon and A* at the same processing time";
+
+std::vector<std::string> words(const std::string& s) {
+  std::istringstream in(s);
+  std::vector<std::string> out;
+  for (std::string w; in >> w;) out.push_back(w);
+  return out;
+}
+
+TEST(WrapWords, KeepsEveryWordAndNoLineIsWiderThanTheWidth) {
+  const auto chars = [](const std::string& s) { return static_cast<double>(s.size()); };
+  const auto lines = wrapWords(kLongClaim, 40.0, chars);
+  ASSERT_GT(lines.size(), 4U);
+  std::vector<std::string> kept;
+  for (const auto& l : lines) {
+    EXPECT_LE(l.size(), 40U) << l;
+    for (const auto& w : words(l)) kept.push_back(w);
+  }
+  EXPECT_EQ(kept, words(kLongClaim));
+  // Greedy: the next line's first word would not have fitted on the line before.
+  for (std::size_t i = 0; i + 1 < lines.size(); ++i) {
+    EXPECT_GT(lines[i].size() + 1 + words(lines[i + 1]).front().size(), 40U);
+  }
+  // A word longer than the width stands alone, whole.
+  EXPECT_EQ(wrapWords("a bbbbbbbbbb c", 4.0, chars),
+            (std::vector<std::string>{"a", "bbbbbbbbbb", "c"}));
+  EXPECT_TRUE(wrapWords("   ", 4.0, chars).empty());
+}
+
+TEST(WrapWords, PlplotMeasuredLinesFitTheWidth) {
+  const double text_px = 12.0, width_px = 420.0;
+  ASSERT_GT(textWidthPx(kLongClaim, text_px), 2.0 * width_px);
+  EXPECT_GT(textWidthPx("WWWW", text_px), textWidthPx("iiii", text_px));
+  const auto lines = wrapTextPx(kLongClaim, width_px, text_px);
+  ASSERT_GE(lines.size(), 3U);
+  std::vector<std::string> kept;
+  for (const auto& l : lines) {
+    EXPECT_LE(textWidthPx(l, text_px), width_px) << l;
+    for (const auto& w : words(l)) kept.push_back(w);
+  }
+  EXPECT_EQ(kept, words(kLongClaim));
+  for (std::size_t i = 0; i + 1 < lines.size(); ++i) {
+    EXPECT_GT(textWidthPx(lines[i] + " " + words(lines[i + 1]).front(), text_px), width_px);
+  }
+}
+
+TEST_F(ChartPng, TextPanelHasNoAxesAndShowsItsParagraphs) {
+  ChartOptions o;
+  o.width_px = 800;
+  o.height_px = 500;
+  o.title = "claims";
+  o.text_panel = true;
+  Chart c(o);
+  const Rgb green{0, 158, 115}, red{213, 94, 0};
+  c.addParagraph("(a) holds", green);
+  c.addParagraph(kLongClaim);
+  c.addParagraph("(b) does not hold", red, 0.6);
+  c.addParagraph(kLongClaim);
+  const auto p = dir_ / "panel.png";
+  c.writePng(p.string());
+  const Decoded d = decode(p);
+  ASSERT_TRUE(d.ok);
+  EXPECT_GT(countColour(d, green, 40), 20U);
+  EXPECT_GT(countColour(d, red, 40), 20U);
+  // No frame, axis or grid: no run of dark pixels along a row or a column longer than a glyph.
+  const auto dark = [&](unsigned x, unsigned y) {
+    const png_byte* px = &d.rgb[3 * (static_cast<std::size_t>(y) * d.width + x)];
+    return px[0] < 220 && px[1] < 220 && px[2] < 220;
+  };
+  std::size_t longest = 0;
+  for (unsigned x = 0; x < d.width; ++x) {
+    for (std::size_t y = 0, run = 0; y < d.height; ++y) {
+      run = dark(x, static_cast<unsigned>(y)) ? run + 1 : 0;
+      longest = std::max(longest, run);
+    }
+  }
+  for (unsigned y = 0; y < d.height; ++y) {
+    for (std::size_t x = 0, run = 0; x < d.width; ++x) {
+      run = dark(static_cast<unsigned>(x), y) ? run + 1 : 0;
+      longest = std::max(longest, run);
+    }
+  }
+  EXPECT_LT(longest, 40U);
+  expectError([&] { c.addLine("l", {0, 1}, {0, 1}, paletteColor(0)); }, "text panel");
+  Chart plot{ChartOptions{}};
+  expectError([&] { plot.addParagraph("words"); }, "text panel");
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 /// holds a process-wide lock, so charts may be written from several threads, one at a time.
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -40,7 +41,21 @@ struct Axis {
   bool log = false;  ///< logarithmic (base 10): every value on it must be > 0
 };
 
-enum class LegendPosition { kTopRight, kTopLeft, kBottomRight, kBottomLeft, kNone };
+/// Where the legend goes. kAuto (the default): the first corner, in the order top right, top
+/// left, bottom right, bottom left, whose legend box touches no item drawn (chooseLegendCorner);
+/// when every corner holds data, outside the plot area, below it (in as many columns as the
+/// panel's width holds) or, when that leaves the plot too little height, right of it. A corner
+/// named explicitly is used whatever lies under it.
+enum class LegendPosition {
+  kAuto,
+  kTopRight,
+  kTopLeft,
+  kBottomRight,
+  kBottomLeft,
+  kBelow,  ///< outside, under the x axis's label
+  kRight,  ///< outside, right of the plot area
+  kNone
+};
 
 /// @throws ChartError from validate() when a size is outside [100, 8000] px, a font scale outside
 ///         (0, 10], or an axis range is empty or not finite.
@@ -50,12 +65,67 @@ struct ChartOptions {
   std::string title;
   Axis x;
   Axis y;
-  LegendPosition legend = LegendPosition::kTopRight;
+  LegendPosition legend = LegendPosition::kAuto;
   double font_scale = 1.0;  ///< text size relative to the default (readable at the given size)
+  /// A text panel: no axes, ticks or grid, only the title and the paragraphs (addParagraph).
+  bool text_panel = false;
   void validate() const;
 };
 
 struct FigureOptions;
+
+/// A rectangle in fractions of the plot area: x from 0 (left) to 1 (right), y from 0 (bottom)
+/// to 1 (top).
+struct PlotRect {
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
+/// Something drawn in the plot area, in fractions of it: points (each vertex), a polyline (its
+/// segments) or a filled polygon (its outline and inside).
+struct PlotShape {
+  enum class Kind { kPoints, kPolyline, kPolygon } kind = Kind::kPoints;
+  std::vector<double> x, y;
+};
+
+/// Whether `shape` has a vertex inside `box`, a segment crossing it or (a polygon) holds it.
+[[nodiscard]] bool overlaps(const PlotRect& box, const PlotShape& shape);
+
+/// The box of a legend `w` x `h` (fractions of the plot area) in `corner` (kTopRight, kTopLeft,
+/// kBottomRight or kBottomLeft), `inset_x` and `inset_y` in from the plot area's edges.
+/// @throws ChartError for another position.
+[[nodiscard]] PlotRect legendBox(LegendPosition corner, double w, double h, double inset_x,
+                                 double inset_y);
+
+/// The legend placement of LegendPosition::kAuto: the first of top right, top left, bottom right
+/// and bottom left whose legendBox, grown by `pad` on each side, overlaps none of `shapes`;
+/// kBelow when there is none (the legend then goes outside the plot area).
+[[nodiscard]] LegendPosition chooseLegendCorner(const std::vector<PlotShape>& shapes, double w,
+                                                double h, double inset_x, double inset_y,
+                                                double pad = 0.0);
+
+/// The words of `text` (split at spaces) in lines no wider than `max_width` as `width_of`
+/// measures them, greedily; every word is kept whole and in order (a word wider than max_width
+/// alone on its line).
+[[nodiscard]] std::vector<std::string> wrapWords(
+    const std::string& text, double max_width,
+    const std::function<double(const std::string&)>& width_of);
+
+/// The width in pixels of `text` drawn `text_px` high by PLplot's pngcairo device, as charts
+/// draw it. @throws ChartError when the device is missing.
+[[nodiscard]] double textWidthPx(const std::string& text, double text_px);
+
+/// `text` wrapped (wrapWords) to `width_px` as PLplot's pngcairo device measures text `text_px`
+/// high: how a text panel lays out a paragraph. @throws ChartError when the device is missing.
+[[nodiscard]] std::vector<std::string> wrapTextPx(const std::string& text, double width_px,
+                                                  double text_px);
+
+/// What a chart's drawing decided about its legend (Chart::legendLayout).
+struct LegendLayout {
+  LegendPosition position = LegendPosition::kNone;  ///< never kAuto
+  PlotRect box;  ///< in fractions of the plot area (outside [0, 1] when outside it)
+  std::vector<PlotShape> shapes;  ///< the items drawn, as the placement tested them
+  int columns = 1;
+};
 
 /// A chart under construction. Items are drawn in this order whatever the order of the add
 /// calls: bands, grid and axes, ellipses, points, lines, texts, legend. Items with an empty
@@ -87,27 +157,42 @@ class Chart {
   /// non-finite point.
   void addText(double x, double y, std::string text, Rgb color = {0, 0, 0});
 
+  /// A paragraph of a text panel (ChartOptions::text_panel), below the ones added before it with
+  /// `space_before` line heights between: wrapped at spaces to the panel's width, every word
+  /// kept. When the paragraphs do not fit the panel's height their text is made smaller until
+  /// they do. @throws ChartError on a chart that is not a text panel.
+  void addParagraph(std::string text, Rgb color = {0, 0, 0}, double space_before = 0.0);
+
   /// Draws the chart into the PNG file `path` (width_px x height_px, 8-bit RGB or RGBA).
   /// The file is written by PLplot under that name: to write an output whole or not at all, pass
   /// a temporary (rope::sim::writeFileAtomicallyByName).
   /// @throws ChartError when the pngcairo device is missing or nothing was written.
   void writePng(const std::string& path) const;
 
+  /// Where writePng puts the legend (drawn on a scratch page of the chart's size) and the items
+  /// it was placed against. @throws ChartError as writePng.
+  [[nodiscard]] LegendLayout legendLayout() const;
+
   [[nodiscard]] const ChartOptions& options() const { return options_; }
 
  private:
   friend void writeFigurePng(const std::string& path, const std::vector<Chart>& panels,
                              const FigureOptions& options);
-  // Draws into the box [bx0, bx1] x [by0, by1] of the open PLplot page (fractions of it).
-  void draw(double bx0, double bx1, double by0, double by1, int page_w_px, int page_h_px) const;
+  // Draws into the box [bx0, bx1] x [by0, by1] of the open PLplot page (fractions of it); the
+  // legend's placement into `legend` when given.
+  void draw(double bx0, double bx1, double by0, double by1, int page_w_px, int page_h_px,
+            LegendLayout* legend = nullptr) const;
+  void drawTextPanel(double bx0, double bx1, double by0, double by1, int page_w_px,
+                     int page_h_px) const;
+  void requirePlot(const std::string& what) const;
   struct Item {
-    enum class Kind { kLine, kPoints, kBand, kEllipse, kText } kind;
+    enum class Kind { kLine, kPoints, kBand, kEllipse, kText, kParagraph } kind;
     std::string label;
     std::vector<double> x, y, y2;  // band: y = lo, y2 = hi; ellipse: its outline in x, y
     Rgb color;
-    double width = 2.0;  // line width, point size
+    double width = 2.0;  // line width, point size; a paragraph's space before (line heights)
     double alpha = 1.0;
-    std::string text;    // ellipse label
+    std::string text;    // ellipse label, text, paragraph
   };
   void check(const std::string& what, const std::vector<double>& x,
              const std::vector<double>& y, std::size_t min_size) const;
