@@ -310,10 +310,9 @@ std::vector<rope::sim::RunRecord> mergeShards(const std::vector<std::string>& me
 }
 
 // The jobs of this process (all of them, or this shard's), one at a time, with progress and the
-// time left.
+// time left (Progress's, from the jobs' weights).
 std::vector<rope::sim::RunRecord> runJobs(const PaperConfig& cfg, const Flags& f,
-                                          std::pair<std::size_t, std::size_t> shard,
-                                          std::chrono::steady_clock::time_point t0) {
+                                          std::pair<std::size_t, std::size_t> shard) {
   using namespace rope::sim;
   const auto [shard_k, shard_n] = shard;
   auto jobs = rope::paper::paperJobs(cfg);
@@ -341,12 +340,7 @@ std::vector<rope::sim::RunRecord> runJobs(const PaperConfig& cfg, const Flags& f
     auto recs = j.run(it->second);
     runs.insert(runs.end(), recs.begin(), recs.end());
     done_weight += j.weight;
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double left = done_weight > 0 ? elapsed * (total_weight - done_weight) / done_weight : 0;
-    std::ostringstream note;
-    note << j.experiment << " " << j.world << ", about " << std::fixed << std::setprecision(0)
-         << left << " s left";
-    progress.update(done_weight, note.str());
+    progress.update(done_weight, j.experiment + " " + j.world);  // with the time left
   }
   progress.finish();
   return runs;
@@ -430,7 +424,7 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     bool quick = f.quick;
     json shards = json::array();
-    std::vector<RunRecord> runs = f.merge_dirs.empty() ? runJobs(cfg, f, shard, t0)
+    std::vector<RunRecord> runs = f.merge_dirs.empty() ? runJobs(cfg, f, shard)
                                                        : mergeShards(f.merge_dirs, cfg, quick, shards);
     sortRecords(runs, cfg.worlds);
     writeFileAtomically((out / "runs.csv").string(), [&](std::ostream& o) { writeRunsCsv(o, runs); });

@@ -133,24 +133,50 @@ int runMain(const std::string& prog, const std::function<int()>& body,
   return code;
 }
 
-Progress::Progress(std::string label, double total)
+Progress::Progress(std::string label, double total) : Progress(std::move(label), total, {}) {}
+
+Progress::Progress(std::string label, double total, Sink sink)
     : label_(std::move(label)),
       total_(total > 0.0 ? total : 1.0),
-      tty_(::isatty(STDERR_FILENO) == 1),
+      sink_(std::move(sink)),
+      tty_(!sink_ && ::isatty(STDERR_FILENO) == 1),
       start_(std::chrono::steady_clock::now()),
       last_draw_(start_) {}
 
 Progress::~Progress() { finish(); }
 
+std::string durationText(double seconds) {
+  const double s = std::max(0.0, seconds);
+  char text[48];
+  if (s < 99.5) {
+    std::snprintf(text, sizeof text, "%.0f s", s);
+  } else if (s < 99.5 * 60.0) {
+    std::snprintf(text, sizeof text, "%.0f min", s / 60.0);
+  } else {
+    const long minutes = std::lround(s / 60.0);
+    std::snprintf(text, sizeof text, "%ld h %02ld min", minutes / 60, minutes % 60);
+  }
+  return text;
+}
+
 void Progress::update(double done, const std::string& note) {
   if (finished_) return;
-  const double frac = std::clamp(done / total_, 0.0, 1.0);
+  const double raw = std::isfinite(done) ? std::clamp(done / total_, 0.0, 1.0) : 0.0;
+  const double frac = std::max(raw, fraction_);  // forward only
+  fraction_ = frac;
   const auto now = std::chrono::steady_clock::now();
   const double elapsed = std::chrono::duration<double>(now - start_).count();
-  char line[256];
-  std::snprintf(line, sizeof line, "%s: %5.1f%% (%.1f s)%s%s", label_.c_str(), 100.0 * frac,
-                elapsed, note.empty() ? "" : " ", note.c_str());
-  if (tty_) {
+  const double left = frac >= 1.0 ? 0.0 : frac > 0.0 ? elapsed * (1.0 - frac) / frac : -1.0;
+  // The pace of the first second says little: the estimate is shown from then on.
+  const std::string left_text = left >= 0.0 && frac < 1.0 && elapsed >= 1.0
+                                    ? ", about " + durationText(left) + " left"
+                                    : std::string();
+  char line[512];
+  std::snprintf(line, sizeof line, "%s: %5.1f%% (%.1f s%s)%s%s", label_.c_str(), 100.0 * frac,
+                elapsed, left_text.c_str(), note.empty() ? "" : " ", note.c_str());
+  if (sink_) {
+    sink_(ProgressReport{frac, elapsed, left, line});
+  } else if (tty_) {
     if (now - last_draw_ < std::chrono::milliseconds(100) && frac < 1.0) return;
     last_draw_ = now;
     std::fprintf(stderr, "\r\033[K%s", line);

@@ -84,11 +84,25 @@ class Activity {
   int uncaught_;
 };
 
+/// What a progress line says at one update (what Progress::Sink is given).
+struct ProgressReport {
+  double fraction = 0.0;   ///< of the total, never less than at the previous update
+  double elapsed_s = 0.0;  ///< wall time since the Progress was made
+  double left_s = -1.0;    ///< wall time left, estimated from the pace so far; < 0: not known yet
+  std::string line;        ///< the text written
+};
+
 /// A progress line for long runs: rewritten in place on a terminal, a line per 10% otherwise.
-/// Writes to stderr, so stdout stays clean for figures.
+/// Writes to stderr, so stdout stays clean for figures. The fraction only moves forward (an
+/// update below the last one reports the last one), and once it has moved (and a second has
+/// passed) the line says about how much wall time is left (elapsed x (1 - fraction) / fraction).
 class Progress {
  public:
+  /// Sees every update instead of stderr (tests, or a caller that logs progress itself).
+  using Sink = std::function<void(const ProgressReport&)>;
+
   Progress(std::string label, double total);
+  Progress(std::string label, double total, Sink sink);
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
   ~Progress();
@@ -97,15 +111,22 @@ class Progress {
   void update(double done, const std::string& note = {});
   /// Ends the line (called by the destructor if not done before).
   void finish();
+  /// The fraction reported last (0 before the first update).
+  [[nodiscard]] double fraction() const { return fraction_; }
 
  private:
   std::string label_;
   double total_;
+  Sink sink_;
   bool tty_;
   bool finished_ = false;
   int last_decile_ = -1;
+  double fraction_ = 0.0;
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_draw_;
 };
+
+/// A duration for a progress line: "42 s", "17 min", "3 h 05 min".
+[[nodiscard]] std::string durationText(double seconds);
 
 }  // namespace rope::sim
