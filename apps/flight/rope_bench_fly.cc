@@ -176,14 +176,11 @@ Run flyOnce(const Settings& settings, rope::sim::Scenario scenario,
   if (!out_dir.empty()) on_sweep = [&](const Sweep& sweep) { cloud.add(sweep); };
   try {
     report = flight.run([&](const FlightProgress& p) {
-      const double f = p.phase == "explore"  ? 0.5 * p.fraction
-                       : p.phase == "return" ? 0.5 + 0.5 * p.fraction
-                       : p.phase == "done"   ? 1.0
-                                             : 0.5;
       std::ostringstream note;
       note << world_name << " res " << scenario.map.resolution_m << " seed " << run.seed << ": "
-           << p.phase << ", t = " << std::fixed << std::setprecision(1) << p.sim_time_s << " s";
-      progress.update(progress_base + f, note.str());
+           << p.phase << ", t = " << std::fixed << std::setprecision(1) << p.sim_time_s
+           << " of about " << p.sim_time_s + p.remaining_s << " s";
+      progress.update(progress_base + p.mission_fraction, note.str());
     }, on_sweep);
   } catch (const InputError&) {
     throw;

@@ -136,18 +136,15 @@ std::unique_ptr<rope::planner::Planner> plannerOf(const Flags& f, const Scenario
                          name_flag ? "--planner" : "planner.name");
 }
 
-// Flies the mission with a progress bar (exploration its first half, the return the second),
-// accumulating every mapped sweep into the cloud.
+// Flies the mission with a progress bar (the mission's fraction: simulated time over its
+// planned time, forward only), accumulating every mapped sweep into the cloud.
 FlightReport flyWithProgress(Flight& flight, const std::string& world_path, CloudAccumulator& cloud) {
   Progress progress("rope_fly " + std::filesystem::path(world_path).stem().string(), 1.0);
   return flight.run([&](const FlightProgress& p) {
-    const double overall = p.phase == "explore" ? 0.5 * p.fraction
-                           : p.phase == "return" ? 0.5 + 0.5 * p.fraction
-                           : p.phase == "done"   ? 1.0
-                                                 : 0.5;
-    char note[96];
-    std::snprintf(note, sizeof note, "%s, t = %.1f s simulated", p.phase.c_str(), p.sim_time_s);
-    progress.update(overall, note);
+    char note[128];
+    std::snprintf(note, sizeof note, "%s, t = %.1f of about %.1f s simulated", p.phase.c_str(),
+                  p.sim_time_s, p.sim_time_s + p.remaining_s);
+    progress.update(p.mission_fraction, note);
   }, [&](const Sweep& sweep) { cloud.add(sweep); });
 }
 

@@ -70,6 +70,25 @@ std::vector<Eigen::Vector3d> subPath(const std::vector<Eigen::Vector3d>& path, d
   return out;
 }
 
+// The time to fly a path of `length_m` from rest to rest at `limits` (a trapezoid, or a
+// triangle when the path is too short to reach the speed): the plan for a leg, corners aside.
+double followTime_s(double length_m, const UavLimits& limits) {
+  const double v = limits.max_speed_mps;
+  const double a = limits.max_accel_mps2;
+  if (!(length_m > 0.0) || !(v > 0.0) || !(a > 0.0)) return 0.0;
+  if (length_m >= v * v / a) return length_m / v + v / a;
+  return 2.0 * std::sqrt(length_m / a);
+}
+
+// The planned time left on a leg flown by `follower` since `started_s` (now `now_s`): the
+// plan's rest, or the distance left at full speed once the leg runs late.
+double legLeft_s(const PathFollower& follower, const UavLimits& limits, double started_s,
+                 double now_s) {
+  const double planned = followTime_s(follower.length_m(), limits) - (now_s - started_s);
+  const double at_speed = (follower.length_m() - follower.state().arc_m) / limits.max_speed_mps;
+  return std::max({planned, at_speed, 0.0});
+}
+
 void requireRange(double v, double lo, double hi, const char* field) {
   if (!std::isfinite(v) || v < lo || v > hi) {
     std::ostringstream s;
@@ -407,10 +426,47 @@ struct Flight::Impl {
                               scenario.lidar.mount_spin_rate_hz > 0.0
                                   ? 1.0 / scenario.lidar.mount_spin_rate_hz
                                   : 0.0);
+    // The mission's first plan: the route out at the exploration's speed, and the same way
+    // back at the return's (a path the UAV has flown; the planner's is usually shorter).
+    const double route_m = routeLength_m();
+    explore_plan_s = followTime_s(
+        route_m, UavLimits{scenario.uav.speed_mps, scenario.uav.max_accel_mps2});
+    return_plan_s = followTime_s(route_m, returnLimits());
+    mission_fraction = 0.0;
+    fraction_t = 0.0;
+    after_s = 0.0;
   }
 
-  void notify(const char* phase, double fraction) const {
-    if (progress) progress(FlightProgress{t, phase, fraction});
+  // The exploration route's length, home to mission_end.
+  [[nodiscard]] double routeLength_m() const {
+    double route_m = 0.0;
+    Eigen::Vector3d prev = scenario.home;
+    for (const auto& p : scenario.route) {
+      route_m += (p - prev).norm();
+      prev = p;
+    }
+    return route_m + (scenario.mission_end - prev).norm();
+  }
+
+  // Tells the progress callback where the flight is. `leg_left_s` is the planned time left of
+  // the current leg or hover; after_s holds the legs planned after it. The mission fraction
+  // moves on by the share of the remaining time that the time since the last report took, so
+  // that it is t / (planned time) while the plan holds and never goes back when it grows.
+  void notify(const char* phase, double fraction, double leg_left_s) {
+    const double left = std::max(0.0, leg_left_s) + after_s;
+    const double dt = std::max(0.0, t - fraction_t);
+    if (dt + left > 0.0) {
+      mission_fraction += (1.0 - mission_fraction) * dt / (dt + left);
+      mission_fraction = std::min(1.0, mission_fraction);
+    }
+    fraction_t = t;
+    if (progress) progress(FlightProgress{t, phase, fraction, mission_fraction, left});
+  }
+
+  void notifyDone() {
+    mission_fraction = 1.0;
+    fraction_t = t;
+    if (progress) progress(FlightProgress{t, "done", 1.0, 1.0, 0.0});
   }
 
   // The simulated time is capped (max_mission_time_s) in every loop of the flight; a mission
@@ -418,13 +474,7 @@ struct Flight::Impl {
   // before flying.
   bool missionFits() {
     const Scenario& s = scenario;
-    double route_m = 0.0;
-    Eigen::Vector3d prev = s.home;
-    for (const auto& p : s.route) {
-      route_m += (p - prev).norm();
-      prev = p;
-    }
-    route_m += (s.mission_end - prev).norm();
+    const double route_m = routeLength_m();
     const double at_least_s = route_m / s.uav.speed_mps + 2.0 * survey_s;
     if (at_least_s <= options.max_mission_time_s) return true;
     std::ostringstream why;
@@ -444,7 +494,7 @@ struct Flight::Impl {
       t += options.control_dt_s;
       record(t, p);
       scanUntil(t);
-      notify(phase, 0.0);
+      notify(phase, 0.0, until - t);
     }
   }
 
@@ -457,7 +507,9 @@ struct Flight::Impl {
     route = distinctPoints(route);
     bool in_time = true;
     if (route.size() >= 2) {
-      PathFollower follower(route, UavLimits{s.uav.speed_mps, s.uav.max_accel_mps2});
+      const UavLimits limits{s.uav.speed_mps, s.uav.max_accel_mps2};
+      PathFollower follower(route, limits);
+      const double started = t;
       while (!follower.finished()) {
         if (t > options.max_mission_time_s) {
           in_time = false;
@@ -467,7 +519,8 @@ struct Flight::Impl {
         t += options.control_dt_s;
         record(t, st.position);
         scanUntil(t);
-        notify("explore", st.arc_m / follower.length_m());
+        notify("explore", st.arc_m / follower.length_m(),
+               legLeft_s(follower, limits, started, t));
       }
       report.explore_length_m = follower.state().arc_m;
     }
@@ -483,7 +536,8 @@ struct Flight::Impl {
   // live map and replanning when an update blocks it. True when the UAV landed; `timed_out`
   // when the mission cap ran out on the way.
   bool returnHome(bool& timed_out) {
-    notify("plan", 0.0);
+    after_s = 0.0;
+    notify("plan", 0.0, return_plan_s);
     auto path = plan(report.trajectory.back().position, t);
     if (!path) {
       // No return plan: the UAV is hovering at mission_end after its survey, and stays there.
@@ -494,6 +548,7 @@ struct Flight::Impl {
     }
     if (path->size() < 2) return true;  // mission_end is home
     auto follower = std::make_unique<PathFollower>(*path, returnLimits());
+    double leg_started = t;
     double next_check = t + options.replan_check_period_s;
     double flown_before = 0.0;
     bool phantom_done = options.faults.phantom_at_s < 0.0;
@@ -507,7 +562,8 @@ struct Flight::Impl {
       t += options.control_dt_s;
       record(t, st.position);
       scanUntil(t);
-      notify("return", st.arc_m / follower->length_m());
+      notify("return", st.arc_m / follower->length_m(),
+             legLeft_s(*follower, returnLimits(), leg_started, t));
       if (follower->finished()) {
         landed = true;
         break;
@@ -541,6 +597,7 @@ struct Flight::Impl {
       const Eigen::Vector3d dir = ((*replanned)[1] - (*replanned)[0]).normalized();
       follower = std::make_unique<PathFollower>(*replanned, returnLimits(),
                                                 std::max(0.0, v.dot(dir)));
+      leg_started = t;
     }
     report.return_length_m = flown_before + follower->state().arc_m;
     return landed;
@@ -642,6 +699,11 @@ struct Flight::Impl {
   double map_wall0 = 0.0;
   std::function<void(const Sweep&)> on_sweep;
   std::function<void(const FlightProgress&)> progress;
+  double explore_plan_s = 0.0;    ///< the exploration route's planned time
+  double return_plan_s = 0.0;     ///< the return's planned time before it is planned
+  double after_s = 0.0;           ///< planned time of the legs after the current one
+  double mission_fraction = 0.0;  ///< FlightProgress::mission_fraction, last reported
+  double fraction_t = 0.0;        ///< the simulated time of that report
   double t = 0.0;         ///< simulated time of the flight
   double survey_s = 0.0;  ///< hover time of a survey (home, mission_end, a stop)
   std::deque<std::pair<double, Sweep>> pending;  // cast sweeps and when they reach the map
@@ -691,7 +753,7 @@ FlightReport Flight::run(const std::function<void(const FlightProgress&)>& progr
     throw;
   }
   m.settleMap();
-  m.notify("done", 1.0);
+  m.notifyDone();
   m.report.timing.lidar_s = m.explorer.scanWall_s() - m.scan_wall0;
   m.report.timing.mapping_s = m.explorer.mapWall_s() - m.map_wall0;  // all inserts settled
   m.report.timing.wall_s = secondsSince(wall0);
@@ -704,10 +766,13 @@ void Flight::Impl::fly() {
   bool timed_out = false;
   if (m.missionFits()) {
     // Take off: hover while the mount turns once at home, then fly the exploration route.
+    m.after_s = m.explore_plan_s + m.survey_s + m.return_plan_s;
     m.hover(m.scenario.home, "explore");
+    m.after_s = m.survey_s + m.return_plan_s;
     timed_out = !m.explore();
     // Survey at mission_end, then plan home on the map the UAV built and fly it.
     if (!timed_out) {
+      m.after_s = m.return_plan_s;
       m.hover(m.report.trajectory.back().position, "survey");
       landed = m.returnHome(timed_out);
     }

@@ -52,6 +52,7 @@ add_dependencies(sim_perception_cli_test rope_scan rope_map)
 rope_add_test(sim_path_follower_test SOURCES path_follower_test.cc DEPS rope::sim)
 rope_add_test(sim_flight_faults_test SOURCES flight_faults_test.cc DEPS rope::sim TIMEOUT 900)
 rope_add_test(sim_flight_left_region_test SOURCES flight_left_region_test.cc DEPS rope::sim TIMEOUT 600)
+rope_add_test(sim_flight_progress_test SOURCES flight_progress_test.cc DEPS rope::sim TIMEOUT 600)
 
 # --- planning ----------------------------------------------------------------------------------
 rope_add_test(sim_rope_plan_test SOURCES rope_plan_test.cc

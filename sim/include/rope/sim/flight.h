@@ -154,8 +154,18 @@ struct FlightReport {
 /// What a progress callback is told.
 struct FlightProgress {
   double sim_time_s = 0.0;
-  std::string phase;       ///< "explore", "plan", "return", "done"
-  double fraction = 0.0;   ///< of the current phase's path
+  std::string phase;       ///< "explore", "survey", "plan", "return", "done"
+  double fraction = 0.0;   ///< of the current phase's path (starts again at 0 on a replan)
+  /// Of the whole mission, one fraction per run: simulated time over the mission's planned time
+  /// (sim_time_s + remaining_s), revised without going back. Each report advances it by the
+  /// share of what remained that the simulated time since the last report took, so it never
+  /// decreases, follows sim_time_s / planned time exactly while the plan holds, slows down when
+  /// the plan grows (a replan, a longer path home), and is 1 at "done".
+  double mission_fraction = 0.0;
+  /// The simulated time the mission still plans (the rest of the current leg or hover and the
+  /// legs after it: surveys, and before the first plan home the way back along the route). May
+  /// grow from one report to the next.
+  double remaining_s = 0.0;
 };
 
 /// Runs one mission. Not copyable; holds the map, which callers read afterwards.
