@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -70,6 +71,15 @@ void ReportOptions::validate() const {
   checkPositive("title_size_px", title_size_px);
   checkPositive("caption_size_px", caption_size_px);
   checkPositive("text_size_px", text_size_px);
+}
+
+ReportLine lidarMapWallLine(double lidar_s, double mapping_s) {
+  const auto seconds = [](double s) {
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%.1f s", s);
+    return std::string(buf);
+  };
+  return {"wall", "lidar " + seconds(lidar_s) + ", map " + seconds(mapping_s) + ", overlapped"};
 }
 
 std::vector<LegendEntry> fig4Legend() {

@@ -230,5 +230,34 @@ TEST(RenderReport, StampCreditWritesOneLineAlongTheBottom) {
   EXPECT_EQ(expectInputError([&] { stampCredit(untouched, "x", 0.0); }).field(), "size_px");
 }
 
+TEST(RenderReport, WallLineSaysLidarAndMapOverlappedAndFitsThePanel) {
+  const ReportLine line = lidarMapWallLine(12.44, 7.5);
+  EXPECT_NE(line.value.find("overlapped"), std::string::npos) << line.value;
+  EXPECT_NE(line.value.find("lidar 12.4 s"), std::string::npos) << line.value;
+  EXPECT_NE(line.value.find("map 7.5 s"), std::string::npos) << line.value;
+  // On the default panel the label and the right-aligned value stay apart: along the line's row
+  // the widest run of columns without text is wider than a text height (a word space is not).
+  Report r;
+  r.lines = {lidarMapWallLine(1234.5, 987.6)};
+  const ReportOptions o;
+  const Image sheet = composeReport(r, o);
+  const ReportLayout l = reportLayout(r, o);
+  const int top = l.row_baselines[0] - static_cast<int>(o.text_size_px);
+  const int h = static_cast<int>(1.4 * o.text_size_px);
+  int gap = 0, widest = 0;
+  bool seen = false;
+  for (int x = l.panel.x; x < l.panel.x + l.panel.width; ++x) {
+    const bool text = brightPixels(sheet, {x, top, 1, h}) > 0;
+    if (text) {
+      if (seen) widest = std::max(widest, gap);
+      seen = true;
+      gap = 0;
+    } else {
+      ++gap;
+    }
+  }
+  EXPECT_GT(widest, static_cast<int>(o.text_size_px));
+}
+
 }  // namespace
 }  // namespace rope::render

@@ -18,6 +18,11 @@ struct ReportLine {
   std::string value;
 };
 
+/// The panel's line of the wall-clock times of ray casting and of map insertion. The map
+/// insertion runs beside the ray casting, so the two overlap (their sum may exceed the flight's
+/// wall time) and the line says so: {"wall", "lidar 12.4 s, map 7.5 s, overlapped"}, one decimal.
+[[nodiscard]] ReportLine lidarMapWallLine(double lidar_s, double mapping_s);
+
 /// One view of the grid with its caption, e.g. {"oblique", renderer.render(...)}.
 struct ReportView {
   std::string caption;
