@@ -459,7 +459,7 @@ ch::Chart fig10Panel(const Runs& runs, const PaperConfig& cfg, const std::string
   o.font_scale = kPanelFont;
   o.title = world;
   o.x.label = "delta (m)";
-  o.y.label = "standardised g = (g_t - mean) / s.d. over delta";
+  o.y.label = "standardised g_t = (g_t - mean) / s.d. over delta (s.d.)";
   const auto rows = deltaRows(runs, world, "rrt-rope");
   if (rows.empty()) {
     ch::Chart c(emptyRange(o));
@@ -491,7 +491,6 @@ ch::Chart fig11Panel(const Runs& runs, const PaperConfig& cfg) {
   o.title = "delta* against UAV speed";
   o.x.label = "UAV speed v (m/s)";
   o.y.label = "delta* (m)";
-  o.legend = ch::LegendPosition::kTopLeft;
   ch::Chart c(o);
   bool any = false;
   for (std::size_t w = 0; w < cfg.worlds.size(); ++w) {
@@ -849,29 +848,27 @@ json claimF(const Runs& runs, const PaperConfig& cfg) {
           {"numbers", numbers}};
 }
 
+// The verdicts as a text panel: per claim its id and verdict in the verdict's colour (green
+// holds, orange holds partly, vermillion does not hold, grey not measured), then the claim
+// whole, wrapped to the panel's width.
 ch::Chart verdictPanel(const json& verdicts) {
   ch::ChartOptions o;
   o.font_scale = kPanelFont;
   o.title = "The paper's claims and our verdicts";
-  o.x.label = " ";
-  o.y.label = " ";
-  o.x.min = 0.0;
-  o.x.max = 1.0;
-  o.y.min = 0.0;
-  o.y.max = 1.0;
+  o.text_panel = true;
   o.legend = ch::LegendPosition::kNone;
   ch::Chart c(o);
-  double y = 0.92;
+  bool first = true;
   for (const auto& cl : verdicts.at("claims")) {
     const std::string v = cl.at("verdict").get<std::string>();
     const ch::Rgb col = v == "holds" ? ch::paletteColor(2)
-                        : v == "holds partly" ? ch::paletteColor(4)
-                        : v == "does not hold" ? ch::paletteColor(5) : ch::Rgb{90, 90, 90};
-    std::string claim = cl.at("claim").get<std::string>();
-    if (claim.size() > 60) claim = claim.substr(0, 57) + "...";
-    c.addText(0.02, y, "(" + cl.at("id").get<std::string>() + ") " + v, col);
-    c.addText(0.02, y - 0.06, claim, ch::Rgb{0, 0, 0});
-    y -= 0.15;
+                        : v == "holds partly" ? ch::paletteColor(3)
+                        : v == "does not hold" ? ch::paletteColor(1) : ch::Rgb{110, 110, 110};
+    c.addParagraph("(" + cl.at("id").get<std::string>() + ") " + v + " \u2014 " +
+                       cl.at("figure").get<std::string>(),
+                   col, first ? 0.0 : 0.5);
+    c.addParagraph(cl.at("claim").get<std::string>(), ch::Rgb{40, 40, 40});
+    first = false;
   }
   return c;
 }
@@ -947,7 +944,6 @@ std::vector<ch::Chart> fig9Panels(const Fig9Data& data, std::size_t window) {
   cost_o.title = data.world + ": path cost";
   cost_o.x.label = "delta (m)";
   cost_o.y.label = "path cost (m)";
-  cost_o.legend = ch::LegendPosition::kTopLeft;
   ch::Chart cost_c(cost_o);
   const auto ma_cost = band(cost_c, cost, ch::paletteColor(2), "path cost (moving average)", false);
 
