@@ -596,7 +596,9 @@ void Chart::draw(double bx0, double bx1, double by0, double by1, int page_w_px,
     if (placed.position == LegendPosition::kBelow) {
       // As many columns as the panel's width holds; right of the plot instead when below
       // leaves it less than 45% of the panel's height.
-      const double panel_w_mm = (bx1 - bx0) * pw - 2.0 * ch;
+      // pllegend centres it under the plot area, which sits right of the panel's centre.
+      const double centre = 0.5 * (vx0 + vx1);
+      const double panel_w_mm = 2.0 * std::min(centre - bx0, bx1 - centre) * pw - 1.0 * ch;
       int columns = n_legend;
       for (; columns > 1; --columns) {
         legendMm(columns, w_mm, h_mm);
