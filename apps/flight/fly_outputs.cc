@@ -616,8 +616,8 @@ void writeFlightOutputs(const FlyRun& run, bool render_images) {
                                       fixed(world_size.z(), 0) + " m"});
   const double render_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  lines.push_back({"wall: lidar / map", fixed(r.timing.lidar_s, 1) + " / " +
-                                            fixed(r.timing.mapping_s, 1) + " s"});
+  // The map insertion runs beside the lidar: the line says the two times overlap.
+  lines.push_back(render::lidarMapWallLine(r.timing.lidar_s, r.timing.mapping_s));
   lines.push_back({"wall: plan / render",
                    fixed(r.timing.planning_s + r.timing.planning_map_s, 2) + " / " +
                        fixed(render_s, 1) + " s"});

@@ -836,11 +836,12 @@ void mergeSuggestion(MeshInspection& r, const MeshOptions& fix) {
   o.min_component_triangles = std::max(g.min_component_triangles, fix.min_component_triangles);
   o.min_component_size_m = std::max(g.min_component_size_m, fix.min_component_size_m * fix.scale);
   // The region, first in the inspected frame: the flags' sides, the bounds on the others when the
-  // mesh is open.
+  // mesh is open, rounded inwards to 0.1 m and at least 5 cm inside: an opening on a face of the
+  // bounds (a tile's end) is then closed by the region's face, not left a slit round it.
   Eigen::AlignedBox3d box(Eigen::Vector3d::Constant(-kInf), Eigen::Vector3d::Constant(kInf));
   if (!r.closed && !r.bounds.isEmpty()) {
-    box.min() = (r.bounds.min() / 0.1).array().floor() * 0.1;
-    box.max() = (r.bounds.max() / 0.1).array().ceil() * 0.1;
+    box.min() = ((r.bounds.min().array() + 0.05) / 0.1).ceil() * 0.1;
+    box.max() = ((r.bounds.max().array() - 0.05) / 0.1).floor() * 0.1;
   }
   const InspectionGiven& gv = r.given;
   if (gv.region_min) box.min() = *gv.region_min;

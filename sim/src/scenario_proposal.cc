@@ -4,6 +4,9 @@
 #include "rope/sim/errors.h"
 #include "rope/sim/scenario_check.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -173,11 +176,28 @@ MissionProposal proposeMission(const MeshWorld& world, const ProposalOptions& op
                            " cells; narrow drifts may be missed");
   }
   out.cell_m = cell;
-  const Grid g = rasterise(world, keep, cell, options.max_cells);
+  Grid g = rasterise(world, keep, cell, options.max_cells);
+  const auto clear_cells = static_cast<std::size_t>(std::count(g.blocked.begin(), g.blocked.end(),
+                                                               std::uint8_t{0}));
+  // Only cells in the free space: every point and leg proposed is one the check accepts.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g.size(), 4096),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      if (!g.blocked[i] && !inside(g.centre(i))) g.blocked[i] = 1;
+    }
+  });
   const Neighbours nb(cell);
   std::vector<std::uint32_t> id;
   const std::vector<std::size_t> sizes = label(g, nb, id);
   out.components = sizes.size();
+  if (sizes.empty() && clear_cells > 0) {
+    throw InputError("", "mesh", "",
+                     "none of the " + std::to_string(clear_cells) + " grid cells that keep " +
+                         num(keep) + " m from the mesh lies in the mesh's free space: the mesh "
+                         "may model solid rock bodies in open space (mesh_options.encloses: "
+                         "rock), face the rock (mesh_options.flip_winding: auto) or leak "
+                         "through openings no region closes; see rope_mesh inspect");
+  }
   if (sizes.empty()) {
     throw InputError("", "mesh", "",
                      "no grid cell keeps " + num(keep) + " m from the mesh: the mine is narrower "

@@ -122,7 +122,12 @@ TEST(MeshInspection, AnOpenMeshGetsARegionAndAutoWinding) {
   EXPECT_FALSE(r.closed);
   EXPECT_EQ(r.topology.boundary_edges, 32u);
   EXPECT_TRUE(r.suggest_region);
-  EXPECT_TRUE(r.suggested_region.contains(r.bounds));
+  // The bounds rounded inwards, 5 to 15 cm inside, so that the open ends lie outside the region.
+  EXPECT_TRUE(r.bounds.contains(r.suggested_region));
+  EXPECT_TRUE(r.suggested_region.contains(Eigen::AlignedBox3d(
+      r.bounds.min() + Vector3d::Constant(0.151), r.bounds.max() - Vector3d::Constant(0.151))));
+  EXPECT_GT(r.suggested_region.min().x(), r.bounds.min().x() + 0.049);
+  EXPECT_LT(r.suggested_region.max().x(), r.bounds.max().x() - 0.049);
   // A straight tube's area vectors sum to zero, so its signed volume (pi r^2 L) does not depend
   // on the reference point: the orientation is told although the ends are open.
   EXPECT_EQ(r.orientation, MeshOrientation::kFacesFreeSpace);

@@ -191,7 +191,7 @@ struct MeshInspection {
   /// findings (the up axis composed with the given one, the winding's flip with the given flip).
   MeshOptions suggested;
   /// The region to write: the given region flags, and for an open mesh its bounds rounded
-  /// outwards to 0.1 m on the sides the flags leave open; in the frame after `suggested`,
+  /// inwards to 0.1 m, at least 5 cm inside (an opening on a face of the bounds is closed), on the sides the flags leave open; in the frame after `suggested`,
   /// unbounded sides infinite.
   bool suggest_region = false;
   Eigen::AlignedBox3d suggested_region;

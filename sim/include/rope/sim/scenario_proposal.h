@@ -49,8 +49,9 @@ struct MissionProposal {
 
 /// Finds the largest connected region of cells, over the free region (MeshWorld::freeRegion),
 /// whose centres keep clearance_m (or mapPointClearance_m with a map resolution) +
-/// extra_clearance_m from the mesh and from the region's faces and lie in free space (`inside`, default
-/// MeshWorld::inFreeSpace, sampled per region), then the two cells of it farthest apart along the
+/// extra_clearance_m from the mesh and from the region's faces and lie in free space (`inside`,
+/// default MeshWorld::inFreeSpace, asked of every cell; called from several threads at once),
+/// then the two cells of it farthest apart along the
 /// 26-connected grid (a double Dijkstra sweep), and a route between them: the grid path pulled
 /// taut by greedy shortcuts, every leg swept by a sphere of clearance_m + extra_clearance_m.
 /// The higher of the two ends is home (a mine's entrance is usually above its workings).
