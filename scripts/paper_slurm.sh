@@ -1,48 +1,91 @@
 #!/usr/bin/env bash
 # rope_paper's experiment in shards: on a Slurm cluster as a job array followed by a merge job
-# that waits for it, or here (--local) as background processes followed by the merge.
-# Usage: scripts/paper_slurm.sh [--shards N] [--out DIR] [--local [--jobs J]] [rope_paper flags...]
+# that waits for it (afterok), or here (--local) as background processes followed by the merge.
+# Usage: scripts/paper_slurm.sh [--shards N] [--out DIR] [--local [--jobs J]] [--bin PATH]
+#                               [rope_paper flags...]
 #   e.g. scripts/paper_slurm.sh --shards 32 --out paper            (the paper's sample counts)
 #        scripts/paper_slurm.sh --local --jobs 2 --shards 4 --out p --quick
-# Needs build/bin/rope_paper (./scripts/test.sh or cmake --build build) on a file system the
+# Needs build/bin/rope_paper (or --bin; ./scripts/test.sh or cmake --build build) on a file system the
 # nodes share. Shards run one job at a time each (their timings are what is charted): give each
-# one CPU of its own.
+# one CPU of its own. Run again with the same arguments after a failed shard: only the shards
+# without outputs (DIR/shards/K/shard.json) run again, then the merge. sbatch's own settings
+# (partition, time limit, account) come from its environment: SBATCH_PARTITION,
+# SBATCH_TIMELIMIT, SBATCH_ACCOUNT (docs/cluster.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+usage() { sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; }
+die() { echo "paper_slurm: $*" >&2; exit 2; }
+# Job $1's record from scontrol (empty once the controller has forgotten it).
+jobInfo() { scontrol show job "$1" 2> /dev/null || true; }
+# "1-3,5,7-9" from sorted numbers: an --array list.
+ranges() {
+  local out="" lo="" hi="" n
+  for n in "$@"; do
+    if [ -n "$hi" ] && [ "$n" = $((hi + 1)) ]; then hi=$n; continue; fi
+    [ -z "$lo" ] || out+="${out:+,}$lo$([ "$hi" = "$lo" ] || echo "-$hi")"
+    lo=$n
+    hi=$n
+  done
+  [ -z "$lo" ] || out+="${out:+,}$lo$([ "$hi" = "$lo" ] || echo "-$hi")"
+  echo "$out"
+}
 shards=16
 out=paper
 local_run=0
 jobs=2
+bin=build/bin/rope_paper
 extra=()
 while [ $# -gt 0 ]; do
   case "$1" in
-    --shards) shards=$2; shift 2 ;;
-    --out) out=$2; shift 2 ;;
+    --shards|--out|--jobs|--bin)
+      [ $# -ge 2 ] || die "$1 needs a value (see --help)"
+      case "$1" in --shards) shards=$2 ;; --out) out=$2 ;; --jobs) jobs=$2 ;; --bin) bin=$2 ;; esac
+      shift 2 ;;
     --local) local_run=1; shift ;;
-    --jobs) jobs=$2; shift 2 ;;
-    -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
+    --shard|--shard=*|--merge|--merge=*|--out=*|--shards=*)
+      die "'$1' is this script's to set: give --shards N and --out DIR (see --help)" ;;
+    -h|--help) usage; exit 0 ;;
     *) extra+=("$1"); shift ;;
   esac
 done
-case "$shards" in ''|*[!0-9]*) echo "paper_slurm: --shards must be a positive integer (got '$shards')" >&2; exit 2 ;; esac
-case "$jobs" in ''|*[!0-9]*) echo "paper_slurm: --jobs must be a positive integer (got '$jobs')" >&2; exit 2 ;; esac
+case "$shards" in ''|*[!0-9]*) die "--shards must be a positive integer (got '$shards')" ;; esac
+case "$jobs" in ''|*[!0-9]*) die "--jobs must be a positive integer (got '$jobs')" ;; esac
 if [ "$shards" -lt 1 ] || [ "$jobs" -lt 1 ]; then
-  echo "paper_slurm: --shards and --jobs must be at least 1" >&2
-  exit 2
+  die "--shards and --jobs must be at least 1"
 fi
-bin=$PWD/build/bin/rope_paper
-if [ ! -x "$bin" ]; then
-  echo "paper_slurm: $bin is not built (./scripts/test.sh, or cmake --build build)" >&2
-  exit 2
+[ -n "$out" ] || die "--out must name a folder"
+[ -x "$bin" ] || die "$bin is not built (./scripts/test.sh, or cmake --build build)"
+bin=$(cd "$(dirname "$bin")" && pwd)/$(basename "$bin")
+if [ "$local_run" = 0 ] && ! command -v sbatch > /dev/null; then
+  die "sbatch not found: run this on a Slurm login node, or here with --local"
 fi
-mkdir -p "$out/shards"
+mkdir -p "$out/shards" || die "cannot create $out/shards"
 out=$(cd "$out" && pwd)
+
+# The experiment these shards belong to: a folder holds one. Shard outputs from other settings
+# would be refused by the merge; say so now, before anything runs.
+quoted=""
+for a in "${extra[@]}"; do quoted+=" $(printf '%q' "$a")"; done
+experiment="shards=$shards flags=$quoted"
+if [ -f "$out/shards/experiment" ] && [ "$(cat "$out/shards/experiment")" != "$experiment" ]; then
+  die "$out/shards holds the shards of another experiment ($(cat "$out/shards/experiment")); give another --out, or remove it"
+fi
+printf '%s\n' "$experiment" > "$out/shards/experiment"
+
+# The shards still to run: those without a shard.json (rope_paper writes it last).
+todo=()
+for k in $(seq 1 "$shards"); do
+  [ -s "$out/shards/$k/shard.json" ] || todo+=("$k")
+done
+dirs=()
+for k in $(seq 1 "$shards"); do dirs+=("$out/shards/$k"); done
 
 if [ "$local_run" = 1 ]; then
   # At most $jobs shards at once; any failure fails the run before the merge.
   pids=()
   failed=0
-  for k in $(seq 1 "$shards"); do
+  echo "paper_slurm: ${#todo[@]} of $shards shards to run here, $jobs at a time; outputs in $out"
+  for k in "${todo[@]}"; do
     "$bin" --shard "$k/$shards" --out "$out/shards/$k" "${extra[@]}" > "$out/shards/$k.log" 2>&1 &
     pids+=($!)
     if [ "${#pids[@]}" -ge "$jobs" ]; then
@@ -52,25 +95,53 @@ if [ "$local_run" = 1 ]; then
   done
   for p in "${pids[@]}"; do wait "$p" || failed=1; done
   if [ "$failed" = 1 ]; then
-    echo "paper_slurm: a shard failed (see $out/shards/*.log)" >&2
+    echo "paper_slurm: a shard failed (see $out/shards/*.log); run the same command again to rerun it" >&2
     exit 1
   fi
-  dirs=()
-  for k in $(seq 1 "$shards"); do dirs+=("$out/shards/$k"); done
   exec "$bin" --merge "${dirs[@]}" --out "$out"
 fi
 
-if ! command -v sbatch > /dev/null; then
-  echo "paper_slurm: sbatch not found: run this on a Slurm login node, or here with --local" >&2
-  exit 2
+# A submission of this folder still queued or running would race this one.
+if [ -f "$out/shards/jobs" ]; then
+  read -r old_array old_merge < "$out/shards/jobs" || true
+  [ "${old_array:-}" != - ] || old_array=""
+  for j in $old_array ${old_merge:-}; do
+    if grep -Eq 'JobState=(RUNNING|CONFIGURING|COMPLETING)' <<< "$(jobInfo "$j")"; then
+      die "job $j of an earlier submission to $out is still running: wait for it, or scancel $j"
+    fi
+  done
+  for j in $old_array; do
+    if grep -q 'JobState=PENDING' <<< "$(jobInfo "$j")"; then
+      die "job $j of an earlier submission to $out is still queued: wait for it, or scancel $j"
+    fi
+  done
+  # The merge of an earlier submission whose shards failed waits for ever (afterok cannot be met).
+  if [ -n "${old_merge:-}" ] && grep -q 'JobState=PENDING' <<< "$(jobInfo "$old_merge")"; then
+    scancel "$old_merge"
+    echo "paper_slurm: cancelled the earlier merge job $old_merge (its shards did not all finish)"
+  fi
 fi
-quoted=""
-for a in "${extra[@]}"; do quoted+=" $(printf '%q' "$a")"; done
-array=$(sbatch --parsable --array=1-"$shards" --cpus-per-task=1 --job-name=rope_paper \
-  --output="$out/shards/%a.log" \
-  --wrap="$bin --shard \${SLURM_ARRAY_TASK_ID}/$shards --out $out/shards/\${SLURM_ARRAY_TASK_ID}$quoted")
+
 merge_dirs=""
-for k in $(seq 1 "$shards"); do merge_dirs+=" $out/shards/$k"; done
-merge=$(sbatch --parsable --dependency=afterok:"$array" --job-name=rope_paper_merge \
-  --output="$out/merge.log" --wrap="$bin --merge$merge_dirs --out $out")
-echo "paper_slurm: shards in job array $array, merge in job $merge; outputs in $out"
+for d in "${dirs[@]}"; do merge_dirs+=" $(printf '%q' "$d")"; done
+qbin=$(printf '%q' "$bin")
+qout=$(printf '%q' "$out")
+dependency=()
+array=""
+if [ "${#todo[@]}" -gt 0 ]; then
+  list=$(ranges "${todo[@]}")
+  array=$(sbatch --parsable --array="$list" --cpus-per-task=1 --job-name=rope_paper \
+    --output="$out/shards/%a.log" \
+    --wrap="$qbin --shard \${SLURM_ARRAY_TASK_ID}/$shards --out $qout/shards/\${SLURM_ARRAY_TASK_ID}$quoted")
+  array=${array%%;*}
+  dependency=(--dependency=afterok:"$array")
+fi
+merge=$(sbatch --parsable "${dependency[@]}" --job-name=rope_paper_merge --cpus-per-task=1 \
+  --output="$out/merge.log" --wrap="$qbin --merge$merge_dirs --out $qout")
+merge=${merge%%;*}
+printf '%s %s\n' "${array:--}" "$merge" > "$out/shards/jobs"  # "-": no array this time
+if [ -n "$array" ]; then
+  echo "paper_slurm: job array $array: ${#todo[@]} of $shards shards (tasks $list); merge job $merge after it; outputs in $out"
+else
+  echo "paper_slurm: all $shards shards have outputs; merge job $merge; outputs in $out"
+fi
