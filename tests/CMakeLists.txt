@@ -121,6 +121,15 @@ if(ROPE_BUILD_SIM AND ROPE_BUILD_BENCHMARKS)
       ROPE_OMPL_BENCHMARK_STATISTICS="${ROPE_OMPL_BENCHMARK_STATISTICS}"
       ROPE_PYTHON3="${ROPE_PYTHON3}")
     add_dependencies(paper_outputs_test rope_paper)
+
+    # scripts/paper_slurm.sh and scripts/soak.sh --slurm on a one-node Slurm cluster that the test
+    # starts in a temporary folder (label cluster; skipped, exit 77, without Debian's slurm-wlm
+    # and munge, scripts/install-cluster-deps.sh, or without root).
+    add_test(NAME cluster_slurm_test
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster_slurm_test.sh ${PROJECT_SOURCE_DIR}
+        $<TARGET_FILE_DIR:rope_paper>)
+    set_tests_properties(cluster_slurm_test PROPERTIES LABELS cluster SKIP_RETURN_CODE 77
+      TIMEOUT 1800)
   endif()
 endif()
 
