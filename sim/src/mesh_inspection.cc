@@ -815,6 +815,18 @@ Eigen::AlignedBox3d turned(const Eigen::Matrix3d& m, const Eigen::AlignedBox3d& 
 
 // The suggestion for the file: the given options merged with the fixes found on the mesh as
 // inspected (after the given options), and the region in the frame after the merged options.
+// The bounds of the components whose area is at least a quarter of the largest one's (the cave's
+// shell and its like, not the rock parts standing on it); the mesh bounds without components.
+Eigen::AlignedBox3d mainBounds(const MeshInspection& r) {
+  double largest = 0.0;
+  for (const MeshComponent& c : r.components) largest = std::max(largest, c.area_m2);
+  Eigen::AlignedBox3d box;
+  for (const MeshComponent& c : r.components) {
+    if (c.area_m2 >= 0.25 * largest && !c.bounds.isEmpty()) box.extend(c.bounds);
+  }
+  return box.isEmpty() ? r.bounds : box;
+}
+
 void mergeSuggestion(MeshInspection& r, const MeshOptions& fix) {
   const MeshOptions& g = r.given.options;
   MeshOptions& o = r.suggested;
@@ -837,11 +849,14 @@ void mergeSuggestion(MeshInspection& r, const MeshOptions& fix) {
   o.min_component_size_m = std::max(g.min_component_size_m, fix.min_component_size_m * fix.scale);
   // The region, first in the inspected frame: the flags' sides, the bounds on the others when the
   // mesh is open, rounded inwards to 0.1 m and at least 5 cm inside: an opening on a face of the
-  // bounds (a tile's end) is then closed by the region's face, not left a slit round it.
+  // bounds (a tile's end) is then closed by the region's face, not left a slit round it. The
+  // bounds are those of the components with a quarter of the largest one's area or more: rock
+  // parts that stick out past a tile's open ends would otherwise leave the ends inside the box.
   Eigen::AlignedBox3d box(Eigen::Vector3d::Constant(-kInf), Eigen::Vector3d::Constant(kInf));
   if (!r.closed && !r.bounds.isEmpty()) {
-    box.min() = ((r.bounds.min().array() + 0.05) / 0.1).ceil() * 0.1;
-    box.max() = ((r.bounds.max().array() - 0.05) / 0.1).floor() * 0.1;
+    const Eigen::AlignedBox3d main = mainBounds(r);
+    box.min() = ((main.min().array() + 0.05) / 0.1).ceil() * 0.1;
+    box.max() = ((main.max().array() - 0.05) / 0.1).floor() * 0.1;
   }
   const InspectionGiven& gv = r.given;
   if (gv.region_min) box.min() = *gv.region_min;

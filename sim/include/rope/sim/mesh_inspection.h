@@ -190,9 +190,11 @@ struct MeshInspection {
   /// The scenario options for the file as loaded: the given ones merged with what fixes the
   /// findings (the up axis composed with the given one, the winding's flip with the given flip).
   MeshOptions suggested;
-  /// The region to write: the given region flags, and for an open mesh its bounds rounded
-  /// inwards to 0.1 m, at least 5 cm inside (an opening on a face of the bounds is closed), on the sides the flags leave open; in the frame after `suggested`,
-  /// unbounded sides infinite.
+  /// The region to write: the given region flags, and for an open mesh the bounds of its main
+  /// components (a quarter of the largest one's area or more: not the rock parts that stick out
+  /// past a tile's ends) rounded inwards to 0.1 m, at least 5 cm inside, so that an opening on a
+  /// face of those bounds is closed, on the sides the flags leave open; in the frame after
+  /// `suggested`, unbounded sides infinite.
   bool suggest_region = false;
   Eigen::AlignedBox3d suggested_region;
   /// Which sides of suggested_region came from the flags as floor_z / ceiling_z (written so).
