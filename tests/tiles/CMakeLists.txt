@@ -6,14 +6,21 @@ find_program(ROPE_GNU_TIME time PATHS /usr/bin NO_DEFAULT_PATH)  # peak RSS of e
 if(NOT ROPE_GNU_TIME)
   set(ROPE_GNU_TIME "")
 endif()
+# The 3-way tile (206 x 261 x 59 m, a 260 m route) is large: 8 minutes and 2 GB of flight on two
+# cores, out of the default run (ROPE_LARGE_TILES=1 flies it).
+set(rope_large_tiles 3way)
 foreach(tile IN LISTS ROPE_SHARED_SUBT_TILES)
   get_filename_component(name ${tile} NAME_WE)
+  set(large 0)
+  if(name IN_LIST rope_large_tiles)
+    set(large 1)
+  endif()
   add_test(NAME shared_tile_${name}
     COMMAND ${CMAKE_COMMAND} -DROPE_MESH=$<TARGET_FILE:rope_mesh>
       -DROPE_SCENARIO=$<TARGET_FILE:rope_scenario> -DROPE_FLY=$<TARGET_FILE:rope_fly>
-      -DSHARED_DIR=${ROPE_SHARED_DIR} -DTILE=${tile} -DROPE_TIME=${ROPE_GNU_TIME}
+      -DSHARED_DIR=${ROPE_SHARED_DIR} -DTILE=${tile} -DROPE_TIME=${ROPE_GNU_TIME} -DLARGE=${large}
       -DOUT=${PROJECT_BINARY_DIR}/test_output/tiles/${name}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/tile_flight.cmake)
   set_tests_properties(shared_tile_${name} PROPERTIES TIMEOUT 1800 LABELS "tiles;shared"
-    SKIP_REGULAR_EXPRESSION "${rope_shared_mesh_skip}")
+    SKIP_REGULAR_EXPRESSION "${rope_shared_mesh_skip};skipped: a large tile")
 endforeach()

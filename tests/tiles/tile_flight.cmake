@@ -6,7 +6,7 @@
 # the route, the free space mapped outside the region, the real-time factor and (with ROPE_TIME,
 # GNU time) the flight's peak RSS. Each step's log is in OUT/<step>.log.
 #   cmake -DROPE_MESH=... -DROPE_SCENARIO=... -DROPE_FLY=... -DSHARED_DIR=... -DTILE=3way.obj
-#         -DOUT=<folder> [-DROPE_TIME=/usr/bin/time] -P tile_flight.cmake
+#         -DOUT=<folder> [-DROPE_TIME=/usr/bin/time] [-DLARGE=1] -P tile_flight.cmake
 # Without SHARED_DIR/meshes (ROPE_SHARED_DIR in the environment wins) it prints
 # "skipped: ../shared/meshes not present" and stops.
 cmake_minimum_required(VERSION 3.19)  # string(JSON)
@@ -17,6 +17,11 @@ foreach(v ROPE_MESH ROPE_SCENARIO ROPE_FLY SHARED_DIR TILE OUT)
 endforeach()
 include("${CMAKE_CURRENT_LIST_DIR}/../mesh_flight.cmake")
 rope_shared_mesh_or_skip("subt-tiles/${TILE}")
+# A large tile (-DLARGE=1: minutes of flight and gigabytes of map) flies only when asked.
+if(LARGE AND NOT "$ENV{ROPE_LARGE_TILES}" STREQUAL "1")
+  message(STATUS "skipped: a large tile; set ROPE_LARGE_TILES=1 to fly it")
+  return()
+endif()
 set(tag "SubT tile ${TILE}")
 file(REMOVE_RECURSE "${OUT}")
 file(MAKE_DIRECTORY "${OUT}")
