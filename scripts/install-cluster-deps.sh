@@ -7,23 +7,5 @@
 # (.ci/run) installs them so that the test runs there.
 set -euo pipefail
 
-packages=(slurm-wlm munge)
-missing=()
-for p in "${packages[@]}"; do
-  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
-    missing+=("$p")
-  fi
-done
-if [ ${#missing[@]} -eq 0 ]; then
-  echo "install-cluster-deps: all ${#packages[@]} packages present"
-  exit 0
-fi
-echo "install-cluster-deps: installing ${missing[*]}"
-if [ "$(id -u)" -ne 0 ]; then
-  echo "install-cluster-deps: need root to install packages (run as root or with sudo)" >&2
-  exit 1
-fi
-export DEBIAN_FRONTEND=noninteractive
-apt-get update -qq
-apt-get install -y -qq --no-install-recommends "${missing[@]}"
-echo "install-cluster-deps: done"
+source "$(dirname "${BASH_SOURCE[0]}")/lib/apt.sh"
+installMissingPackages install-cluster-deps slurm-wlm munge

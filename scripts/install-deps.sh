@@ -21,24 +21,5 @@ packages=(
   libjs-three chromium assimp-utils
 )
 
-missing=()
-for p in "${packages[@]}"; do
-  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
-    missing+=("$p")
-  fi
-done
-
-if [ ${#missing[@]} -eq 0 ]; then
-  echo "install-deps: all ${#packages[@]} packages present"
-  exit 0
-fi
-
-echo "install-deps: installing ${#missing[@]} missing packages: ${missing[*]}"
-if [ "$(id -u)" -ne 0 ]; then
-  echo "install-deps: need root to install packages (run as root or with sudo)" >&2
-  exit 1
-fi
-export DEBIAN_FRONTEND=noninteractive
-apt-get update -qq
-apt-get install -y -qq --no-install-recommends "${missing[@]}"
-echo "install-deps: done"
+source "$(dirname "${BASH_SOURCE[0]}")/lib/apt.sh"
+installMissingPackages install-deps "${packages[@]}"

@@ -15,20 +15,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 usage() { sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; }
 die() { echo "paper_slurm: $*" >&2; exit 2; }
-# Job $1's record from scontrol (empty once the controller has forgotten it).
-jobInfo() { scontrol show job "$1" 2> /dev/null || true; }
-# "1-3,5,7-9" from sorted numbers: an --array list.
-ranges() {
-  local out="" lo="" hi="" n
-  for n in "$@"; do
-    if [ -n "$hi" ] && [ "$n" = $((hi + 1)) ]; then hi=$n; continue; fi
-    [ -z "$lo" ] || out+="${out:+,}$lo$([ "$hi" = "$lo" ] || echo "-$hi")"
-    lo=$n
-    hi=$n
-  done
-  [ -z "$lo" ] || out+="${out:+,}$lo$([ "$hi" = "$lo" ] || echo "-$hi")"
-  echo "$out"
-}
+# jobInfo, ranges, settleEarlierSubmission
+source "$(dirname "${BASH_SOURCE[0]}")/lib/slurm.sh"
 shards=16
 out=paper
 local_run=0
@@ -101,26 +89,8 @@ if [ "$local_run" = 1 ]; then
   exec "$bin" --merge "${dirs[@]}" --out "$out"
 fi
 
-# A submission of this folder still queued or running would race this one.
-if [ -f "$out/shards/jobs" ]; then
-  read -r old_array old_merge < "$out/shards/jobs" || true
-  [ "${old_array:-}" != - ] || old_array=""
-  for j in $old_array ${old_merge:-}; do
-    if grep -Eq 'JobState=(RUNNING|CONFIGURING|COMPLETING)' <<< "$(jobInfo "$j")"; then
-      die "job $j of an earlier submission to $out is still running: wait for it, or scancel $j"
-    fi
-  done
-  for j in $old_array; do
-    if grep -q 'JobState=PENDING' <<< "$(jobInfo "$j")"; then
-      die "job $j of an earlier submission to $out is still queued: wait for it, or scancel $j"
-    fi
-  done
-  # The merge of an earlier submission whose shards failed waits for ever (afterok cannot be met).
-  if [ -n "${old_merge:-}" ] && grep -q 'JobState=PENDING' <<< "$(jobInfo "$old_merge")"; then
-    scancel "$old_merge"
-    echo "paper_slurm: cancelled the earlier merge job $old_merge (its shards did not all finish)"
-  fi
-fi
+# An earlier submission to this folder: refused while it runs, its stuck merge cancelled.
+settleEarlierSubmission "$out/shards/jobs" "$out" paper_slurm shards
 
 merge_dirs=""
 for d in "${dirs[@]}"; do merge_dirs+=" $(printf '%q' "$d")"; done

@@ -29,20 +29,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 script=$PWD/scripts/soak.sh
 die() { echo "soak.sh: $*" >&2; exit 2; }
-# Job $1's record from scontrol (empty once the controller has forgotten it).
-jobInfo() { scontrol show job "$1" 2> /dev/null || true; }
-# "1-3,5,7-9" from sorted numbers: an --array list.
-ranges() {
-  local out="" lo="" hi="" n
-  for n in "$@"; do
-    if [ -n "$hi" ] && [ "$n" = $((hi + 1)) ]; then hi=$n; continue; fi
-    [ -z "$lo" ] || out+="${out:+,}$lo$([ "$hi" = "$lo" ] || echo "-$hi")"
-    lo=$n
-    hi=$n
-  done
-  [ -z "$lo" ] || out+="${out:+,}$lo$([ "$hi" = "$lo" ] || echo "-$hi")"
-  echo "$out"
-}
+# jobInfo, ranges, settleEarlierSubmission
+source "$(dirname "${BASH_SOURCE[0]}")/lib/slurm.sh"
 budget=3600
 budget_given=0
 workers=2
@@ -166,26 +154,8 @@ case "$mode" in
     fi
     printf '%s\n' "$settings" > "$out/soak.settings"
     printf '%s\n' "${jobs[@]}" > "$out/batches.txt"
-    # A submission to this folder still queued or running would race this one; the merge of one
-    # whose batches failed waits for ever (afterok cannot be met) and is cancelled.
-    if [ -f "$out/slurm.jobs" ]; then
-      read -r old_array old_merge < "$out/slurm.jobs" || true
-      [ "${old_array:-}" != - ] || old_array=""
-      for j in $old_array ${old_merge:-}; do
-        if grep -Eq 'JobState=(RUNNING|CONFIGURING|COMPLETING)' <<< "$(jobInfo "$j")"; then
-          die "job $j of an earlier submission to $out is still running: wait for it, or scancel $j"
-        fi
-      done
-      for j in $old_array; do
-        if grep -q 'JobState=PENDING' <<< "$(jobInfo "$j")"; then
-          die "job $j of an earlier submission to $out is still queued: wait for it, or scancel $j"
-        fi
-      done
-      if [ -n "${old_merge:-}" ] && grep -q 'JobState=PENDING' <<< "$(jobInfo "$old_merge")"; then
-        scancel "$old_merge"
-        echo "soak: cancelled the earlier merge job $old_merge (its batches did not all finish)"
-      fi
-    fi
+    # An earlier submission to this folder: refused while it runs, its stuck merge cancelled.
+    settleEarlierSubmission "$out/slurm.jobs" "$out" soak batches
     todo=()
     for ((i = 0; i < ${#jobs[@]}; ++i)); do
       [ -s "$(csvOf "${jobs[$i]}")" ] || todo+=($((i + 1)))
