@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -204,16 +205,20 @@ bool MeshWorld::inFreeSpace(const Eigen::Vector3d& p) const {
     case Cell::kSurface:
       break;
   }
-  // Within a voxel of the surface: free when p sees the centre of a neighbouring voxel of the
-  // free space without crossing a triangle (p is on that voxel's side of the surface).
-  // Rings of voxels outward, past the band's thickness, nearest first; at most 32 casts.
+  // In the surface band: free when p sees the centre of a voxel of the free space off the band
+  // without crossing a triangle (p is on that voxel's side of the surface). Rings of voxels
+  // outward, past the band's thickness, nearest first; at most 32 casts.
   thread_local std::vector<std::pair<Eigen::Vector3d, Cell>> around;
+  std::optional<bool> wrapped;  // the winding number's answer at p, asked once if at all
   int casts = 0;
   for (int ring = 1; ring <= m.grid->bandRings() && casts < 32; ++ring) {
     m.grid->neighbours(p, ring, around);
     for (const auto& [centre, cell] : around) {
       if (cell == Cell::kRock) continue;
-      if (cell == Cell::kLeaky && !m.wrappedFree(p)) continue;
+      if (cell == Cell::kLeaky) {
+        if (!wrapped) wrapped = m.wrappedFree(p);
+        if (!*wrapped) continue;
+      }
       if (!castRay(p, centre)) return true;
       if (++casts >= 32) break;
     }
@@ -252,7 +257,7 @@ double MeshWorld::freeRayLength(const Eigen::Vector3d& o, const Eigen::Vector3d&
   }
   // The free-space grid answers, but in a component it cannot call (an opening the region does
   // not close): there the winding number's crossing is found below.
-  {
+  if (m.grid) {
     using Cell = detail::FreeSpaceGrid::Cell;
     const Cell origin = m.grid->at(o);
     if (origin == Cell::kRock) return end;  // the origin is not free: nothing to bound

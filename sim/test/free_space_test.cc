@@ -172,5 +172,17 @@ TEST(FreeSpace, ABeamThroughACrackStopsAtTheRoof) {
   EXPECT_TRUE(world.inFreeSpace(V3(5, 5, 8)));      // the upper room
 }
 
+// A region that misses the mesh leaves no free space, and asking of it is no crash.
+TEST(FreeSpace, ARegionThatMissesTheMeshHasNoFreeSpace) {
+  const MeshWorld world(test::gridBoxRoom(V3(0, 0, 0), V3(10, 8, 4), 4),
+                        Eigen::AlignedBox3d(V3(20, 20, 20), V3(30, 30, 30)));
+  EXPECT_FALSE(world.inFreeSpace(V3(5, 4, 2)));
+  EXPECT_FALSE(world.inFreeSpace(V3(25, 25, 25)));
+  EXPECT_EQ(world.freeSpaceModel().components, 0u);
+  const double t = world.freeRayLength(V3(5, 4, 2), V3(1, 0, 0), 3.0, true);
+  EXPECT_GE(t, 0.0);
+  EXPECT_LE(t, 3.0);
+}
+
 }  // namespace
 }  // namespace rope::sim
