@@ -140,9 +140,12 @@ void FreeSpaceGrid::Builder::chooseResolution() {
     const double mixed = std::min(blocks, 2.0 * area / (bh * bh));
     return blocks * 8.0 + mixed * (kBV + 64.0 + 32.0);
   };
+  // Voxel coordinates are packed in 21 bits each (packVoxel).
+  constexpr double kMaxVoxelsPerAxis = double((1 << 21) - 1);
+  auto fitsAxes = [&](double h) { return (size / h).maxCoeff() <= kMaxVoxelsPerAxis; };
   g.h_ = options.resolution_m;
   while (blocksAt(g.h_) > static_cast<double>(options.max_blocks) ||
-         bytesAt(g.h_) > static_cast<double>(options.max_bytes)) {
+         bytesAt(g.h_) > static_cast<double>(options.max_bytes) || !fitsAxes(g.h_)) {
     g.h_ *= 1.25;
   }
   band = options.band_voxels * g.h_;

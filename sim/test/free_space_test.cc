@@ -184,5 +184,21 @@ TEST(FreeSpace, ARegionThatMissesTheMeshHasNoFreeSpace) {
   EXPECT_LE(t, 3.0);
 }
 
+// A mesh 300 km long and 0.2 m across (one long strip): at 0.1 m its voxels would number more
+// along it than a voxel coordinate holds (2^21), so the grid coarsens until they fit, and answers.
+TEST(FreeSpace, AVeryLongThinWorldStillFits) {
+  TriangleMesh strip;
+  strip.vertices = {{0, 0, 0}, {300000, 0, 0}, {300000, 0.2F, 0.2F}, {0, 0.2F, 0.2F}};
+  strip.triangles = {{0, 1, 2}, {0, 2, 3}};
+  const MeshWorld world(strip);
+  const auto model = world.freeSpaceModel();
+  EXPECT_GT(model.resolution_m, 300000.0 / double((1 << 21) - 1));
+  EXPECT_LT(model.resolution_m, 0.2);
+  EXPECT_FALSE(world.inFreeSpace(V3(-1, 0.1, 0.1)));
+  const double t = world.freeRayLength(V3(150000, 0.1, 0.05), V3(1, 0, 0), 10.0, false);
+  EXPECT_GE(t, 0.0);
+  EXPECT_LE(t, 10.0);
+}
+
 }  // namespace
 }  // namespace rope::sim
