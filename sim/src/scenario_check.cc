@@ -80,6 +80,7 @@ ScenarioCheck checkScenario(const Scenario& s, const MeshWorld& world) {
   }
   flight.emplace_back("mission_end", s.mission_end);
 
+  int fits_searched = 0;
   for (const auto& [field, p] : flight) {
     PointCheck pc;
     pc.field = field;
@@ -115,7 +116,11 @@ ScenarioCheck checkScenario(const Scenario& s, const MeshWorld& world) {
           "point is " + num(std::min(pc.clearance_m, pc.region_clearance_m)) + " m from " +
           (by_region ? "a face of the region (a wall of the free space)" : "the mesh") +
           ", closer than the " + (planned ? point_needs : need);
-      if (const auto fit = nearestFit(world, p, needed)) {
+      // The search for a fit costs up to a second: the first few points get one.
+      constexpr int kFitsSearched = 8;
+      if (fits_searched++ >= kFitsSearched) {
+        problem += "; move it into the open";
+      } else if (const auto fit = nearestFit(world, p, needed)) {
         problem += "; it fits at " + str(*fit) + ", " + num((*fit - p).norm()) + " m away";
       } else {
         problem += "; no point within 3 m keeps that clearance";

@@ -66,7 +66,7 @@ struct ScenarioCheck {
 /// map holds them free) and every leg of the exploration flight (swept by a sphere of uav.radius_m +
 /// uav.safety_margin_m without touching the mesh or leaving the free space), collecting every
 /// problem. A point that fails for its clearance is given a fix: the nearest point found that
-/// fits (a lattice search within 3 m).
+/// fits (a lattice search within 3 m; for the first 8 such points).
 [[nodiscard]] ScenarioCheck checkScenario(const Scenario& scenario, const MeshWorld& world);
 
 /// An InputError for the problems of a check: the first problem's field and value, and the
