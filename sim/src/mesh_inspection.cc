@@ -788,9 +788,9 @@ void openFinding(MeshInspection& r, const std::string& name) {
     r.findings.push_back(
         name + ": the mesh is open (" + std::to_string(r.topology.boundary_edges) +
         " boundary edges, " + std::to_string(r.topology.nonmanifold_edges) +
-        " non-manifold edges): rope's free space is |winding number| > 1/2, which holds across "
-        "small holes; set region: {min: [...], max: [...]} (or floor_z / ceiling_z) to close "
-        "what the mesh leaves open, so that rays and flights through an opening stop at it");
+        " non-manifold edges): rope's free space is what the mesh and the region enclose "
+        "together; set region: {min: [...], max: [...]} (or floor_z / ceiling_z) with its faces "
+        "across the openings, so that rays and flights through an opening stop at it");
   }
 }
 
