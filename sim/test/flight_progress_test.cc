@@ -3,7 +3,6 @@
 // longer; and the progress line (Progress), which only moves forward and says how long is left.
 #include "rope/sim/flight.h"
 
-#include "rope/planner/rrt_rope.h"
 #include "rope/sim/cli.h"
 #include "rope/sim/mesh.h"
 #include "rope/sim/scenario.h"
@@ -59,22 +58,13 @@ struct Observed {
 // Flies the room with RRT-Rope on one thread, feeding the mission fraction to a Progress whose
 // sink records every line, as rope_fly does with its own.
 Observed flyObserved(const FaultOptions& faults) {
-  const Scenario& scenario = room().scenario;
-  planner::RrtRopeOptions o;
-  o.delta_m = scenario.planner.delta_m;
-  o.seed = scenario.planner.seed;
-  planner::RrtRope rope(o);
-  FlightOptions options;
-  options.seed = 5;
-  options.threads = 1;
-  options.faults = faults;
-  Flight flight(scenario, room().world, rope, options);
   Observed out;
   Progress progress("flight", 1.0, [&](const ProgressReport& r) { out.lines.push_back(r); });
-  out.report = flight.run([&](const FlightProgress& p) {
-    out.reports.push_back(p);
-    progress.update(p.mission_fraction, p.phase);
-  });
+  out.report = test::flyRoom(room().scenario, room().world, faults, {}, {},
+                             [&](const FlightProgress& p) {
+                               out.reports.push_back(p);
+                               progress.update(p.mission_fraction, p.phase);
+                             });
   return out;
 }
 

@@ -24,12 +24,13 @@ inline std::string roomFlightSettingsYaml() {
 }
 
 // Flies `scenario` in `world` with RRT-Rope (the scenario's delta and seed), flight seed 5, one
-// thread (unless `tweak` changes the options), and the given faults; `after` sees the flight once
-// it has flown (e.g. its map).
+// thread (unless `tweak` changes the options), and the given faults; `progress` gets the flight's
+// progress reports; `after` sees the flight once it has flown (e.g. its map).
 inline FlightReport flyRoom(const Scenario& scenario, const MeshWorld& world,
                             const FaultOptions& faults = {},
                             const std::function<void(FlightOptions&)>& tweak = {},
-                            const std::function<void(const Flight&)>& after = {}) {
+                            const std::function<void(const Flight&)>& after = {},
+                            const std::function<void(const FlightProgress&)>& progress = {}) {
   planner::RrtRopeOptions o;
   o.delta_m = scenario.planner.delta_m;
   o.seed = scenario.planner.seed;
@@ -40,7 +41,7 @@ inline FlightReport flyRoom(const Scenario& scenario, const MeshWorld& world,
   options.faults = faults;
   if (tweak) tweak(options);
   Flight flight(scenario, world, rope, options);
-  FlightReport report = flight.run();
+  FlightReport report = flight.run(progress);
   if (after) after(flight);
   return report;
 }
