@@ -183,6 +183,8 @@ void writeScenario(const std::string& out, const std::string& mesh_path,
     << "\n  speed_mps: 1.5\n  max_speed_mps: 2.0\n  max_accel_mps2: 1.0\n"
     << "map:\n  resolution_m: " << resolution_m
     << "\n  unknown_is_blocked: true\n  max_clear_range_m: 20\n"
+    << "  # returns farther than this are not mapped: the map follows the flown corridor\n"
+    << "  max_range_m: 30\n"
     << "planner:\n  delta_m: 0.6\n  seed: 1\n  time_limit_s: 5\n";
   writeFileAtomically(out, [&](std::ostream& f) { f << y.str(); });
 }

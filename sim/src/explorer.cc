@@ -35,6 +35,7 @@ ExplorerOptions explorerOptions(const Scenario& scenario) {
   o.seed = scenario.planner.seed;
   o.map.resolution_m = scenario.map.resolution_m;
   o.map.max_clear_range_m = scenario.map.max_clear_range_m;
+  o.map.max_range_m = scenario.map.max_range_m;
   o.limits.max_speed_mps = scenario.uav.speed_mps;
   o.limits.max_accel_mps2 = scenario.uav.max_accel_mps2;
   o.waypoints.push_back(scenario.home);

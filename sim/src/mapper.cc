@@ -369,6 +369,10 @@ void MapperOptions::validate(const std::string& where) const {
     throw InputError(where, "map.max_clear_range_m", std::to_string(max_clear_range_m),
                      "must be positive");
   }
+  if (!std::isfinite(max_range_m) || max_range_m < 0.0) {
+    throw InputError(where, "map.max_range_m", std::to_string(max_range_m),
+                     "must be >= 0 (0: no cap)");
+  }
   if (!std::isfinite(end_margin_m)) {
     throw InputError(where, "map.end_margin_m", std::to_string(end_margin_m), "must be finite");
   }
@@ -430,6 +434,8 @@ namespace {
 // The phases of Mapper::insert, in order.
 
 constexpr std::uint64_t kNoKey = ~0ull;
+// A return beyond max_range_m: no hit, its ray clears up to max_range_m.
+constexpr std::uint64_t kFarKey = ~0ull - 1;
 
 // Runs body(range) over [0, count) in grains of `grain`, on `threads` threads (0: all cores).
 template <class Body>
@@ -443,14 +449,21 @@ void parallelFor(int threads, std::size_t count, std::size_t grain, const Body& 
   }
 }
 
-// End voxel of every return (kNoKey: no return, or a return outside the key range).
-std::vector<std::uint64_t> endKeys(const Sweep& sweep, const octomap::OcTree& tree, int threads) {
+// End voxel of every return (kNoKey: no return, or a return outside the key range; kFarKey: a
+// return beyond max_range_m, when it is positive).
+std::vector<std::uint64_t> endKeys(const Sweep& sweep, const octomap::OcTree& tree,
+                                   double max_range_m, int threads) {
   const std::size_t n = sweep.rays();
   std::vector<std::uint64_t> end_key(n, kNoKey);
+  const float max_range = static_cast<float>(max_range_m);
   parallelFor(threads, n, 2048, [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
       if (!sweep.hasReturn(i)) continue;
       const Eigen::Vector3f p = sweep.point(i);
+      if (max_range > 0.0f && (p - sweep.origin(i)).norm() > max_range) {
+        end_key[i] = kFarKey;
+        continue;
+      }
       octomap::OcTreeKey k;
       if (tree.coordToKeyChecked(octomap::point3d(p.x(), p.y(), p.z()), k)) end_key[i] = morton(k);
     }
@@ -471,7 +484,9 @@ RaySplit splitRays(const Sweep& sweep, const std::vector<std::uint64_t>& end_key
   std::vector<std::pair<std::uint64_t, std::uint32_t>> by_key;
   by_key.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
-    if (end_key[i] != kNoKey) {
+    if (end_key[i] == kFarKey) {
+      split.casts.push_back(static_cast<std::uint32_t>(i));
+    } else if (end_key[i] != kNoKey) {
       by_key.emplace_back(end_key[i], static_cast<std::uint32_t>(i));
     } else if (!sweep.hasReturn(i)) {
       split.casts.push_back(static_cast<std::uint32_t>(i));
@@ -583,6 +598,9 @@ FreeBlocks castFreeRays(const Sweep& sweep, const octomap::OcTree& tree, const M
     clip_hi = (options.clear_region->max().cwiseMin(1e30) - half).cast<float>();
   }
   const double inv_res = 1.0 / options.resolution_m;
+  const double clear_range_m = options.max_range_m > 0.0
+                                   ? std::min(options.max_clear_range_m, options.max_range_m)
+                                   : options.max_clear_range_m;
 
   tbb::enumerable_thread_specific<BlockSet> locals;
   parallelFor(options.threads, casts.size(), 256, [&](const tbb::blocked_range<std::size_t>& r) {
@@ -592,8 +610,10 @@ FreeBlocks castFreeRays(const Sweep& sweep, const octomap::OcTree& tree, const M
       const std::size_t i = casts[c];
       const Eigen::Vector3f& o = sweep.origin(i);
       Eigen::Vector3f e;
-      if (end_key[i] == kNoKey) {
-        e = o + static_cast<float>(options.max_clear_range_m) * sweep.directions[i];
+      if (end_key[i] == kFarKey) {
+        e = o + static_cast<float>(options.max_range_m) * sweep.directions[i];
+      } else if (end_key[i] == kNoKey) {
+        e = o + static_cast<float>(clear_range_m) * sweep.directions[i];
       } else {
         Eigen::Vector3f target = sweep.point(i);
         if (options.discretize) {
@@ -868,7 +888,7 @@ InsertStats Mapper::insert(const Sweep& sweep) {
   const std::uint64_t stamp = ++inserts_;
   InsertStats stats;
   stats.rays = sweep.rays();
-  const std::vector<std::uint64_t> end_key = endKeys(sweep, *tree_, options_.threads);
+  const std::vector<std::uint64_t> end_key = endKeys(sweep, *tree_, options_.max_range_m, options_.threads);
   const RaySplit split = splitRays(sweep, end_key, options_.discretize);
   // Cells wholly at the free clamp, skipped by the rays (read only while the rays are cast).
   const SaturatedCells* skip =

@@ -184,7 +184,7 @@ MapOptions parseMap(const Reader& r, const YAML::Node& root) {
   MapOptions o;
   const YAML::Node map = r.get(root, "map", "map");
   r.requireMap(map, "map");
-  r.onlyKeys(map, "map", {"resolution_m", "unknown_is_blocked", "max_clear_range_m"});
+  r.onlyKeys(map, "map", {"resolution_m", "unknown_is_blocked", "max_clear_range_m", "max_range_m"});
   o.resolution_m = r.ranged(map, "resolution_m", "map", limits::kMapResolution_m);
   const YAML::Node blocked = r.get(map, "unknown_is_blocked", "map.unknown_is_blocked");
   try {
@@ -194,6 +194,9 @@ MapOptions parseMap(const Reader& r, const YAML::Node& root) {
     r.fail("map.unknown_is_blocked", dump(blocked), "expected true or false");
   }
   o.max_clear_range_m = r.ranged(map, "max_clear_range_m", "map", limits::kClearRange_m);
+  if (map["max_range_m"].IsDefined()) {
+    o.max_range_m = r.ranged(map, "max_range_m", "map", limits::kMaxRange_m);
+  }
   return o;
 }
 

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -376,6 +378,50 @@ TEST(Mapper, SaveWritesAReadableBinaryOctoMap) {
   EXPECT_THROW(mapper.save("no_such_dir/x.bt"), OutputError);
 }
 
+TEST(Mapper, ReturnsBeyondTheMaxRangeClearUpToItAndAreNotHits) {
+  // A floor 2 m below: returns from 2 m (straight down) to far along the shallow beams.
+  test::Scene floor;
+  const int a = floor.addVertex({-200, -200, -2}), b = floor.addVertex({200, -200, -2}),
+            c = floor.addVertex({200, 200, -2}), d = floor.addVertex({-200, 200, -2});
+  floor.addQuad(a, b, c, d);
+  floor.build();
+  LidarSpec spec = lidarPreset("os1-64");
+  spec.columns = 128;
+  const Sweep s = Lidar(spec, {}, 1).scan(floor.target(), fixedPose({0, 0, 0}), 0, 0);
+  // The bottom beam (-16.6 deg) of column 0 meets the floor at 7 m; the one above it farther.
+  std::size_t far = s.rays();
+  for (std::size_t i = 0; i < static_cast<std::size_t>(s.beams); ++i) {
+    if (s.hasReturn(i) && s.ranges_m[i] > 12.0f) {
+      far = i;
+      break;
+    }
+  }
+  ASSERT_LT(far, s.rays());
+  const double range_m = s.ranges_m[far];
+  MapperOptions o;
+  o.resolution_m = 0.2;
+  o.max_range_m = 6.0;
+  Mapper capped(o);
+  capped.insert(s);
+  o.max_range_m = 0.0;
+  Mapper full(o);
+  full.insert(s);
+  const Eigen::Vector3f dir = s.directions[far];
+  auto at = [&](const Mapper& m, double r) {
+    const Eigen::Vector3f p = static_cast<float>(r) * dir;
+    return m.tree().search(p.x(), p.y(), p.z());
+  };
+  ASSERT_NE(at(capped, 5.0), nullptr);
+  EXPECT_FALSE(capped.tree().isNodeOccupied(at(capped, 5.0)));
+  EXPECT_EQ(at(capped, 0.5 * (6.0 + range_m)), nullptr);  // beyond the cap: unknown
+  ASSERT_NE(at(full, 0.5 * (6.0 + range_m)), nullptr);    // without it: cleared
+  // No voxel beyond the cap is known; every hit of the capped map lies within it.
+  for (auto it = capped.tree().begin_leafs(), end = capped.tree().end_leafs(); it != end; ++it) {
+    EXPECT_LE(it.getCoordinate().norm(), 6.0 + std::sqrt(3.0) * it.getSize());
+  }
+  EXPECT_LT(capped.tree().getNumLeafNodes(), full.tree().getNumLeafNodes());
+}
+
 TEST(Mapper, BadOptionsThrow) {
   MapperOptions o;
   o.resolution_m = 0.0;
@@ -389,6 +435,11 @@ TEST(Mapper, BadOptionsThrow) {
   EXPECT_THROW(Mapper{o}, InputError);
   o = {};
   o.protect_voxels = -1;
+  EXPECT_THROW(Mapper{o}, InputError);
+  o = {};
+  o.max_range_m = -1.0;
+  EXPECT_THROW(Mapper{o}, InputError);
+  o.max_range_m = std::numeric_limits<double>::infinity();
   EXPECT_THROW(Mapper{o}, InputError);
 }
 

@@ -285,6 +285,19 @@ TEST(Scenario, OptionalFieldsAndRelativeMesh) {
   EXPECT_TRUE(s.route.empty());
   EXPECT_DOUBLE_EQ(s.lidar.mount_spin_rate_hz, 0.0);
   EXPECT_FALSE(s.best_known.has_value());
+  EXPECT_DOUBLE_EQ(s.map.max_range_m, 0.0);  // absent: no cap
+}
+
+TEST(Scenario, MapMaxRange) {
+  const std::string capped =
+      edit("max_clear_range_m: 20", "max_clear_range_m: 20\n  max_range_m: 30");
+  EXPECT_DOUBLE_EQ(loadScenario(write("max_range.yaml", capped)).map.max_range_m, 30.0);
+  expectError("max_range_negative",
+              edit("max_clear_range_m: 20", "max_clear_range_m: 20\n  max_range_m: -1"),
+              "map.max_range_m", "-1", "must be in");
+  expectError("max_range_inf",
+              edit("max_clear_range_m: 20", "max_clear_range_m: 20\n  max_range_m: .inf"),
+              "map.max_range_m", ".inf", "must be finite");
 }
 
 TEST(Scenario, FileErrors) {

@@ -52,6 +52,8 @@ inline constexpr Range kAccel_mps2{0.01, 1000.0, "m/s^2"};
 inline constexpr Range kMapResolution_m{0.01, 10.0, "m"};
 /// Range up to which a lidar ray clears free space (map.max_clear_range_m).
 inline constexpr Range kClearRange_m{0.0, 1000.0, "m", true};
+/// Range beyond which returns are not mapped (map.max_range_m; 0: no cap).
+inline constexpr Range kMaxRange_m{0.0, 1000.0, "m"};
 /// Lidar range noise (lidar.noise_sigma_m).
 inline constexpr Range kNoiseSigma_m{0.0, 1.0, "m"};
 /// Spin rate of the lidar mount (lidar.mount_spin_rate_hz).

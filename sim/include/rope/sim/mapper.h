@@ -25,6 +25,11 @@ namespace rope::sim {
 struct MapperOptions {
   double resolution_m = 0.1;        ///< leaf size, metres
   double max_clear_range_m = 10.0;  ///< rays without a return clear free space up to this distance
+  /// Returns farther than this (metres) from their origin are not inserted as hits; their rays
+  /// clear free space up to this distance only, as OcTree::insertPointCloud's maxrange does. The
+  /// map then grows with the flown corridor, not with everything a long-range lidar sees across
+  /// a cavern. 0: no cap.
+  double max_range_m = 0.0;
   /// Free space is not cleared within this distance (metres) before a hit; negative: one voxel.
   double end_margin_m = -1.0;
   /// Voxels within this many voxels (Chebyshev) of a hit of the same sweep are not cleared: rays
@@ -48,7 +53,7 @@ struct MapperOptions {
   std::optional<Eigen::AlignedBox3d> clear_region;
 
   /// @throws InputError (file `where`, field "map.<name>") on a non-positive resolution or clear
-  ///         range, or a negative protect_voxels.
+  ///         range, a negative or non-finite max_range_m, or a negative protect_voxels.
   void validate(const std::string& where = {}) const;
 };
 

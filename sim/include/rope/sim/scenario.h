@@ -18,6 +18,7 @@
 ///   dropout_probability: 0.0     # in [0, 1]
 /// uav: {radius_m: 0.4, safety_margin_m: 0.2, speed_mps: 1.5, max_speed_mps: 2.0, max_accel_mps2: 1.0}
 /// map: {resolution_m: 0.2, unknown_is_blocked: true, max_clear_range_m: 20}
+///   # optional max_range_m: 30: returns farther than this are not mapped (0, absent: no cap)
 /// planner: {delta_m: 0.6, seed: 1, time_limit_s: 5}   # delta_m: a number, or auto
 /// best_known: {cost_m: 27.3, how: "..."}   # optional
 /// mesh_options:                  # optional: how to turn the mesh as published into rope's world
@@ -79,6 +80,9 @@ struct MapOptions {
   double resolution_m = 0.0;       ///< OctoMap leaf size, > 0
   bool unknown_is_blocked = true;  ///< unknown space counts as an obstacle for planning
   double max_clear_range_m = 0.0;  ///< no-return rays clear free space up to this range, > 0
+  /// Returns beyond this range are not mapped (their rays clear up to it): the map follows the
+  /// flown corridor in a cavern the lidar sees across. 0 (the field absent): no cap.
+  double max_range_m = 0.0;
 };
 
 struct PlannerOptions {
