@@ -17,6 +17,7 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -122,45 +123,94 @@ render::TriangleMesh renderMesh(const TriangleMesh& mesh) {
 // The colour of the replans' paths in scene.glb and the viewer (not in the renders).
 constexpr render::Color kReplan{1.00F, 0.55F, 0.10F};
 
-std::string base64(const std::vector<std::uint8_t>& bytes) {
+// The base64 of `bytes` (padded), written in chunks: the whole text never exists at once.
+void writeBase64(std::ostream& out, const std::vector<std::uint8_t>& bytes) {
   static constexpr char kAlphabet[] =
       "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
+  std::array<char, 16384> buf;  // a multiple of 4
+  std::size_t n = 0;
+  const auto flush = [&] {
+    out.write(buf.data(), static_cast<std::streamsize>(n));
+    n = 0;
+  };
   std::size_t i = 0;
   for (; i + 2 < bytes.size(); i += 3) {
+    if (n == buf.size()) flush();
     const std::uint32_t v = static_cast<std::uint32_t>(bytes[i]) << 16 |
                             static_cast<std::uint32_t>(bytes[i + 1]) << 8 | bytes[i + 2];
-    out += kAlphabet[(v >> 18) & 63U];
-    out += kAlphabet[(v >> 12) & 63U];
-    out += kAlphabet[(v >> 6) & 63U];
-    out += kAlphabet[v & 63U];
+    buf[n++] = kAlphabet[(v >> 18) & 63U];
+    buf[n++] = kAlphabet[(v >> 12) & 63U];
+    buf[n++] = kAlphabet[(v >> 6) & 63U];
+    buf[n++] = kAlphabet[v & 63U];
   }
   if (i < bytes.size()) {
+    if (n == buf.size()) flush();
     std::uint32_t v = static_cast<std::uint32_t>(bytes[i]) << 16;
     if (i + 1 < bytes.size()) v |= static_cast<std::uint32_t>(bytes[i + 1]) << 8;
-    out += kAlphabet[(v >> 18) & 63U];
-    out += kAlphabet[(v >> 12) & 63U];
-    out += i + 1 < bytes.size() ? kAlphabet[(v >> 6) & 63U] : '=';
-    out += '=';
+    buf[n++] = kAlphabet[(v >> 18) & 63U];
+    buf[n++] = kAlphabet[(v >> 12) & 63U];
+    buf[n++] = i + 1 < bytes.size() ? kAlphabet[(v >> 6) & 63U] : '=';
+    buf[n++] = '=';
   }
-  return out;
+  flush();
 }
 
 // Text that may sit inside a <script> element: "</" cannot close it ("<\/" means the same in JSON
-// strings and JavaScript string literals).
-std::string scriptSafe(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    if (text[i] == '<' && i + 1 < text.size() && text[i + 1] == '/') {
-      out += "<\\/";
-      ++i;
-    } else {
-      out += text[i];
-    }
+// strings and JavaScript string literals). Written as it goes, not copied.
+void writeScriptSafe(std::ostream& out, std::string_view text) {
+  for (auto at = text.find("</"); at != std::string_view::npos; at = text.find("</")) {
+    out.write(text.data(), static_cast<std::streamsize>(at));
+    out.write("<\\/", 3);
+    text.remove_prefix(at + 2);
   }
-  return out;
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+}
+
+// The viewer template's markers, in page order.
+constexpr std::array<std::string_view, 5> kViewerMarkers = {
+    "@@ROPE_THREE_JS@@", "@@ROPE_GLTF_LOADER_JS@@", "@@ROPE_ORBIT_CONTROLS_JS@@",
+    "@@ROPE_SCENE_GLB_BASE64@@", "@@ROPE_METRICS_JSON@@"};
+
+// The template cut at its markers: text[i] comes before kViewerMarkers[i], text.back() after the
+// last.
+using ViewerPieces = std::array<std::string_view, kViewerMarkers.size() + 1>;
+
+// The template's pieces; each marker is the first one after the marker before it.
+// @throws std::logic_error when the template lacks a marker.
+ViewerPieces viewerTemplate() {
+  const std::string_view page = viewer_assets::pageTemplate();
+  ViewerPieces text;
+  std::size_t from = 0;
+  for (std::size_t i = 0; i < kViewerMarkers.size(); ++i) {
+    const auto at = page.find(kViewerMarkers[i], from);
+    if (at == std::string_view::npos) {
+      throw std::logic_error("viewer.html template lacks " + std::string(kViewerMarkers[i]));
+    }
+    text[i] = page.substr(from, at - from);
+    from = at + kViewerMarkers[i].size();
+  }
+  text.back() = page.substr(from);
+  return text;
+}
+
+// viewer.html streamed into `out`: the template's pieces and what goes at each marker, so that
+// neither the page nor the base64 of the glb is held whole in memory.
+void writeViewerHtml(std::ostream& out, const ViewerPieces& text,
+                     const std::vector<std::uint8_t>& glb, const nlohmann::json& metrics) {
+  const auto piece = [&](std::size_t i) {
+    out.write(text[i].data(), static_cast<std::streamsize>(text[i].size()));
+  };
+  piece(0);
+  writeScriptSafe(out, viewer_assets::threeJs());
+  piece(1);
+  writeScriptSafe(out, viewer_assets::gltfLoaderJs());
+  piece(2);
+  writeScriptSafe(out, viewer_assets::orbitControlsJs());
+  piece(3);
+  writeBase64(out, glb);
+  piece(4);
+  writeScriptSafe(out, metrics.dump());
+  piece(5);
 }
 
 nlohmann::json vec3Json(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
@@ -510,21 +560,10 @@ std::vector<std::uint8_t> flightGlb(const FlyRun& run) {
 
 std::string viewerHtml(const std::vector<std::uint8_t>& glb, const nlohmann::json& metrics) {
   if (!viewer_assets::available()) return {};
-  std::string page(viewer_assets::pageTemplate());
-  const auto put = [&](std::string_view marker, std::string_view text) {
-    const auto at = page.find(marker);
-    if (at == std::string::npos) {
-      throw std::logic_error("viewer.html template lacks " + std::string(marker));
-    }
-    page.replace(at, marker.size(), text);
-  };
-  // In page order, each marker once, so that no inserted text is searched again.
-  put("@@ROPE_THREE_JS@@", scriptSafe(viewer_assets::threeJs()));
-  put("@@ROPE_GLTF_LOADER_JS@@", scriptSafe(viewer_assets::gltfLoaderJs()));
-  put("@@ROPE_ORBIT_CONTROLS_JS@@", scriptSafe(viewer_assets::orbitControlsJs()));
-  put("@@ROPE_SCENE_GLB_BASE64@@", base64(glb));
-  put("@@ROPE_METRICS_JSON@@", scriptSafe(metrics.dump()));
-  return page;
+  const auto text = viewerTemplate();
+  std::ostringstream page;
+  writeViewerHtml(page, text, glb, metrics);
+  return std::move(page).str();
 }
 
 void writeFlightOutputs(const FlyRun& run, bool render_images) {
@@ -555,15 +594,23 @@ void writeFlightOutputs(const FlyRun& run, bool render_images) {
   };
   write_metrics();
 
-  const std::vector<std::uint8_t> glb = flightGlb(run);
-  writeFileAtomically(join(run.out_dir, "scene.glb"), [&](std::ostream& out) {
-    out.write(reinterpret_cast<const char*>(glb.data()), static_cast<std::streamsize>(glb.size()));
-  });
-  if (const std::string page = viewerHtml(glb, metrics); !page.empty()) {
-    writeFileAtomically(join(run.out_dir, "viewer.html"), [&](std::ostream& out) { out << page; });
-  } else {
-    removeStaleOutputs(run.out_dir, {"viewer.html"});
-    std::cerr << "rope_fly: warning: no viewer.html: this build found no three.js (libjs-three)\n";
+  {
+    // In a scope of its own: the glb is freed before the renders.
+    const std::vector<std::uint8_t> glb = flightGlb(run);
+    writeFileAtomically(join(run.out_dir, "scene.glb"), [&](std::ostream& out) {
+      out.write(reinterpret_cast<const char*>(glb.data()),
+                static_cast<std::streamsize>(glb.size()));
+    });
+    if (viewer_assets::available()) {
+      // Cut before the file is opened: a template lacking a marker leaves no viewer.html.
+      const auto text = viewerTemplate();
+      writeFileAtomically(join(run.out_dir, "viewer.html"),
+                          [&](std::ostream& out) { writeViewerHtml(out, text, glb, metrics); });
+    } else {
+      removeStaleOutputs(run.out_dir, {"viewer.html"});
+      std::cerr << "rope_fly: warning: no viewer.html: this build found no three.js "
+                   "(libjs-three)\n";
+    }
   }
   if (!render_images) return;
 

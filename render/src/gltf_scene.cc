@@ -99,16 +99,22 @@ class Builder {
     return static_cast<int>(accessors_.size()) - 1;
   }
 
-  int indices(const std::vector<std::uint32_t>& v) {
-    const std::size_t offset = append(v.data(), v.size() * sizeof(std::uint32_t));
-    const int view = addView(offset, v.size() * 4, kElementArrayBuffer);
+  // The triangles' vertex indices, straight from the faces (no uint32 copy): they are
+  // non-negative int32s (checked by the callers), whose bytes are those of the same uint32s.
+  int indices(const std::vector<Eigen::Vector3i>& faces) {
+    static_assert(sizeof(Eigen::Vector3i) == 3 * sizeof(std::uint32_t));
+    const std::size_t count = faces.size() * 3;
+    const std::size_t offset = append(faces.data(), count * sizeof(std::uint32_t));
+    const int view = addView(offset, count * 4, kElementArrayBuffer);
     accessors_.push_back("{\"bufferView\":" + std::to_string(view) + ",\"componentType\":" +
-                         std::to_string(kUint32) + ",\"count\":" + num(v.size()) +
+                         std::to_string(kUint32) + ",\"count\":" + num(count) +
                          ",\"type\":\"SCALAR\"}");
     return static_cast<int>(accessors_.size()) - 1;
   }
 
   [[nodiscard]] const std::vector<std::uint8_t>& bin() const { return bin_; }
+  /// Moves the binary buffer out: bin() is empty after.
+  [[nodiscard]] std::vector<std::uint8_t> takeBin() { return std::move(bin_); }
   [[nodiscard]] const std::vector<std::string>& views() const { return views_; }
   [[nodiscard]] const std::vector<std::string>& accessors() const { return accessors_; }
 
@@ -351,12 +357,7 @@ std::vector<std::uint8_t> encodeGlb(const Scene& scene, const GltfOptions& optio
     p.mode = 4;
     p.position = b.vec3(positions, true);
     if (!normals.empty() && normals.size() == positions.size()) p.normal = b.vec3(normals, false);
-    std::vector<std::uint32_t> idx;
-    idx.reserve(faces.size() * 3);
-    for (const auto& f : faces) {
-      for (int k = 0; k < 3; ++k) idx.push_back(static_cast<std::uint32_t>(f[k]));
-    }
-    p.indices = b.indices(idx);
+    p.indices = b.indices(faces);
     p.material = mat;
     n.prims.push_back(std::move(p));
   };
@@ -510,22 +511,27 @@ std::vector<std::uint8_t> encodeGlb(const Scene& scene, const GltfOptions& optio
   while (j.size() % 4 != 0) j += ' ';
 
   // ---- GLB: header, JSON chunk, BIN chunk (little-endian words) ----
-  std::vector<std::uint8_t> glb;
+  // The header, the JSON chunk and the BIN chunk's header are put in front of the binary buffer in
+  // its own storage: no second whole copy of the buffer (none at all when its capacity has room).
+  const std::size_t bin_size = b.bin().size();
+  const std::size_t total = 12 + 8 + j.size() + (bin_size == 0 ? 0 : 8 + bin_size);
+  std::vector<std::uint8_t> head;
+  head.reserve(total - bin_size);
   const auto word = [&](std::uint32_t v) {
-    for (int k = 0; k < 4; ++k) glb.push_back(static_cast<std::uint8_t>((v >> (8 * k)) & 0xFFU));
+    for (int k = 0; k < 4; ++k) head.push_back(static_cast<std::uint8_t>((v >> (8 * k)) & 0xFFU));
   };
-  const std::size_t total = 12 + 8 + j.size() + (b.bin().empty() ? 0 : 8 + b.bin().size());
   word(0x46546C67U);  // "glTF"
   word(2);
   word(static_cast<std::uint32_t>(total));
   word(static_cast<std::uint32_t>(j.size()));
   word(0x4E4F534AU);  // "JSON"
-  glb.insert(glb.end(), j.begin(), j.end());
-  if (!b.bin().empty()) {
-    word(static_cast<std::uint32_t>(b.bin().size()));
+  head.insert(head.end(), j.begin(), j.end());
+  if (bin_size != 0) {
+    word(static_cast<std::uint32_t>(bin_size));
     word(0x004E4942U);  // "BIN"
-    glb.insert(glb.end(), b.bin().begin(), b.bin().end());
   }
+  std::vector<std::uint8_t> glb = b.takeBin();
+  glb.insert(glb.begin(), head.begin(), head.end());
   return glb;
 }
 
