@@ -1,6 +1,7 @@
 # The rope_* binaries, grouped by what they compose (apps/README.md). Every one lands in
 # <build>/bin; their names, flags and outputs are a contract (README.md).
 #   common/      command-line helpers shared by the binaries, and the build's commit stamp
+#   records/     experiment records, run stamps and OMPL benchmark logs (rope::records)
 #   ompl/        rope::planner_ompl alone: RRT-Rope as an OMPL planner (demo, benchmark)
 #   render/      rope::render alone
 #   worlds/      rope::sim's meshes, generated worlds and scenarios
@@ -15,6 +16,7 @@ if(ROPE_BUILD_RENDER)
 endif()
 if(ROPE_BUILD_SIM)
   add_subdirectory(common)
+  add_subdirectory(records)
   add_subdirectory(worlds)
   add_subdirectory(perception)
   add_subdirectory(planning)

@@ -43,7 +43,7 @@ function(rope_install_package)
   endif()
   if(ROPE_BUILD_SIM)
     rope_install_component(sim TARGETS rope_sim rope_sim_worldgen rope_sim_cloud
-      HEADER_DIRS ${PROJECT_SOURCE_DIR}/sim/include)
+      HEADER_DIRS ${ROPE_SIM_INCLUDE_DIRS})
   endif()
 
   get_property(ROPE_INSTALLED_COMPONENTS GLOBAL PROPERTY ROPE_INSTALLED_COMPONENTS)

@@ -25,6 +25,7 @@ rope_add_fuzzer(fuzz_mesh_obj SOURCES fuzz_mesh.cc DEFINITIONS ROPE_FUZZ_MESH_EX
 rope_add_fuzzer(fuzz_octomap SOURCES fuzz_octomap.cc)
 rope_add_fuzzer(fuzz_cli SOURCES fuzz_cli.cc)
 rope_add_fuzzer(fuzz_runs_csv SOURCES fuzz_runs_csv.cc)
+target_link_libraries(fuzz_runs_csv PRIVATE rope::records)
 rope_add_fuzzer(fuzz_delta_model SOURCES fuzz_delta_model.cc)
 
 # Writes the .bt seeds of corpus/fuzz_octomap/ with OctoMap itself (run by hand, see README.md).

@@ -9,8 +9,8 @@
 // for parseVec3) or throw rope::sim::InputError whose message names the flag.
 
 #include "fuzz_input_file.h"
-#include "rope/sim/cli.h"
-#include "rope/sim/errors.h"
+#include "rope/sim/core/cli.h"
+#include "rope/sim/core/errors.h"
 
 #include <cmath>
 #include <cstddef>

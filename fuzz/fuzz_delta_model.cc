@@ -6,8 +6,8 @@
 // undefined behaviour is a finding.
 
 #include "fuzz_input_file.h"
-#include "rope/sim/delta_model.h"
-#include "rope/sim/errors.h"
+#include "rope/sim/scenario/delta_model.h"
+#include "rope/sim/core/errors.h"
 
 #include <algorithm>
 #include <cmath>

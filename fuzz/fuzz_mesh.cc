@@ -7,8 +7,8 @@
 // other exception, crash, leak or undefined behaviour (in rope or in assimp) is a finding.
 
 #include "fuzz_input_file.h"
-#include "rope/sim/errors.h"
-#include "rope/sim/mesh.h"
+#include "rope/sim/core/errors.h"
+#include "rope/sim/mesh/mesh.h"
 
 #include <cstddef>
 #include <cstdint>

@@ -7,8 +7,8 @@
 // behaviour or an allocation above libFuzzer's -malloc_limit_mb is a finding.
 
 #include "fuzz_input_file.h"
-#include "rope/sim/errors.h"
-#include "rope/sim/planning_map.h"
+#include "rope/sim/core/errors.h"
+#include "rope/sim/map/planning_map.h"
 
 #include <cmath>
 #include <cstddef>

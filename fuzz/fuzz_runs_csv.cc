@@ -4,8 +4,8 @@
 // behaviour is a finding.
 
 #include "fuzz_input_file.h"
-#include "rope/sim/errors.h"
-#include "rope/sim/experiment.h"
+#include "rope/sim/core/errors.h"
+#include "rope/records/experiment.h"
 
 #include <cstddef>
 #include <cstdint>

@@ -7,8 +7,8 @@
 // behaviour is a finding.
 
 #include "fuzz_input_file.h"
-#include "rope/sim/errors.h"
-#include "rope/sim/scenario.h"
+#include "rope/sim/core/errors.h"
+#include "rope/sim/scenario/scenario.h"
 
 #include <cmath>
 #include <cstddef>

@@ -3,7 +3,7 @@
 // Each seed is a valid map PlanningMap::load accepts, a few hundred bytes at most, so that the
 // fuzzer starts from OctoMap's real format (header lines, then the node bits). In the regression
 // dir it writes huge_extent.bt: two voxels 1200 cells apart on every axis, a few hundred bytes that
-// make the planning map rasterise 1.7e9 cells (issue #10: a small .bt must not make rope allocate
+// make the planning map rasterise 1.7e9 cells (a small .bt must not make rope allocate
 // gigabytes).
 
 #include <octomap/OcTree.h>

@@ -19,6 +19,8 @@ packages=(
   # rope_fly's viewer.html embeds three.js r111 (libjs-three, MIT); the browser test opens it in
   # headless Chromium and reads scene.glb with assimp info (assimp-utils).
   libjs-three chromium assimp-utils
+  # scripts/check_house.sh: the format (clang-format 14) and function sizes (universal-ctags).
+  clang-format-14 universal-ctags
 )
 
 source "$(dirname "${BASH_SOURCE[0]}")/lib/apt.sh"

@@ -1,8 +1,8 @@
-// Issue #10 through the binaries: damaged meshes and maps, out-of-range values, usage errors, full
+// Bad input through the binaries: damaged meshes and maps, out-of-range values, usage errors, full
 // disks and stale outputs. Each case ends with its documented exit code and one clear line, never
 // a signal.
 #include "room_fixture.h"
-#include "rope/sim/cli.h"
+#include "rope/sim/core/cli.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

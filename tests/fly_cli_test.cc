@@ -2,7 +2,7 @@
 // its bad-input cases: each ends with one clear line, a distinct non-zero exit code, and the
 // outputs that were complete.
 #include "room_fixture.h"
-#include "rope/sim/cli.h"
+#include "rope/sim/core/cli.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -196,7 +196,7 @@ TEST_F(FlyCli, DeadlineTooShortIsNoPath) {
   EXPECT_FALSE(fs::exists(out / "path.csv"));
 }
 
-// delta: auto (issue #11, item 6), from the scenario and from --delta: without a delta model
+// delta: auto, from the scenario and from --delta: without a delta model
 // every plan runs the five candidate deltas and reports them; the chosen delta is the first
 // plan's delta_m, the shortest candidate; with a model beside the scenario each plan runs once at
 // its delta; a planner that cannot choose, or a word other than auto, is refused.

@@ -5,8 +5,8 @@
 #include "golden.h"
 #include "rope/planner/planner_registry.h"
 #include "rope/render/renderer.h"
-#include "rope/sim/flight.h"
-#include "rope/sim/scenario.h"
+#include "rope/sim/flight/flight.h"
+#include "rope/sim/scenario/scenario.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

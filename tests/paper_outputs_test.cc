@@ -1,11 +1,11 @@
-// rope_paper (issue #11): the quick experiment on one world writes every chart (decoded whole
+// rope_paper: the quick experiment on one world writes every chart (decoded whole
 // by libpng), every verdict, runs.csv and an OMPL log that OMPL's ompl_benchmark_statistics.py
 // reads (skipped with a message only where the script or python3 is absent); two shards merged
 // give the records of one run (timings, and the costs that depend on a time budget, aside); bad
 // shard and merge arguments exit 3 naming the flag or file.
 #include "room_fixture.h"
 
-#include "rope/sim/delta_model.h"
+#include "rope/sim/scenario/delta_model.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -90,7 +90,7 @@ TEST_F(PaperOutputs, QuickRunWritesEveryChartAndVerdict) {
   EXPECT_EQ(ids, "abcdef");
   EXPECT_NE(v.at("stamp").at("command").get<std::string>().find("rope_paper"), std::string::npos);
   // The delta model fitted on the delta runs: delta* per speed for the world's query, which
-  // delta: auto reads back (rope/sim/delta_model.h), for each planner of the delta experiment.
+  // delta: auto reads back (rope/sim/scenario/delta_model.h), for each planner of the delta experiment.
   for (const char* planner : {"rrt-rope", "rrt-rope-escape"}) {
     const auto model = rope::sim::readDeltaModel((out / "delta_model.json").string(), planner);
     EXPECT_EQ(model.model.points.size(), v.at("config").at("speeds_mps").size()) << planner;

@@ -1,5 +1,5 @@
 # A public mine mesh as published (meshes/README.md), read from the shared meshes beside the
-# project (never copied into it), flown with only the options of its scenario (issue #9):
+# project (never copied into it), flown with only the options of its scenario:
 # `rope_mesh inspect` names what is wrong with the file, `rope_scenario check` passes the scenario,
 # and `rope_fly` lands home with no contact with the true mesh, no exit through an opening, and no
 # free space mapped outside the scenario's region, crediting the mesh (metrics.json's mesh_credit).

@@ -3,9 +3,9 @@
 // code kExitUsage (not CLI11's own 104-114), --help ends with the exit codes, and ranged or
 // unsigned flags are checked after parsing with the text the user wrote (InputError naming the
 // flag, exit code kExitBadInput).
-#include "rope/sim/cli.h"
-#include "rope/sim/errors.h"
-#include "rope/sim/limits.h"
+#include "rope/sim/core/cli.h"
+#include "rope/sim/core/errors.h"
+#include "rope/sim/core/limits.h"
 
 #include <CLI/CLI.hpp>
 

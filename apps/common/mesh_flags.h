@@ -3,9 +3,9 @@
 // shared by the binaries that load scenarios: --up-axis, --flip-winding, --mesh-scale,
 // --min-component-triangles, --region-min, --region-max, --floor-z, --ceiling-z.
 
-#include "rope/sim/cli.h"
-#include "rope/sim/errors.h"
-#include "rope/sim/scenario.h"
+#include "rope/sim/core/cli.h"
+#include "rope/sim/core/errors.h"
+#include "rope/sim/scenario/scenario.h"
 
 #include <CLI/CLI.hpp>
 

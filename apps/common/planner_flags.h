@@ -4,7 +4,7 @@
 #pragma once
 
 #include "rope/planner/planner_registry.h"
-#include "rope/sim/errors.h"
+#include "rope/sim/core/errors.h"
 
 #include <algorithm>
 #include <memory>

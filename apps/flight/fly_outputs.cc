@@ -10,9 +10,9 @@
 #include "rope/render/image.h"
 #include "rope/render/renderer.h"
 #include "rope/render/report.h"
-#include "rope/sim/atomic_file.h"
-#include "rope/sim/errors.h"
-#include "rope/sim/explorer.h"
+#include "rope/sim/core/atomic_file.h"
+#include "rope/sim/core/errors.h"
+#include "rope/sim/flight/explorer.h"
 
 #include <octomap/OcTree.h>
 

@@ -5,10 +5,10 @@
 #include "rope/planner/planner.h"
 #include "rope/render/scene.h"
 #include "rope/render/view_plan.h"
-#include "rope/sim/cloud.h"
-#include "rope/sim/flight.h"
-#include "rope/sim/mesh_world.h"
-#include "rope/sim/scenario.h"
+#include "rope/sim/perception/cloud.h"
+#include "rope/sim/flight/flight.h"
+#include "rope/sim/mesh/mesh_world.h"
+#include "rope/sim/scenario/scenario.h"
 
 #include <nlohmann/json.hpp>
 

@@ -11,13 +11,13 @@
 #include "rope/planner/planner_registry.h"
 #include "bench_stats.h"
 #include "cli_parse.h"
-#include "rope/sim/atomic_file.h"
-#include "rope/sim/cli.h"
-#include "rope/sim/errors.h"
-#include "rope/sim/flight.h"
-#include "rope/sim/lidar.h"
-#include "rope/sim/limits.h"
-#include "rope/sim/scenario.h"
+#include "rope/sim/core/atomic_file.h"
+#include "rope/sim/core/cli.h"
+#include "rope/sim/core/errors.h"
+#include "rope/sim/flight/flight.h"
+#include "rope/sim/perception/lidar.h"
+#include "rope/sim/core/limits.h"
+#include "rope/sim/scenario/scenario.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>

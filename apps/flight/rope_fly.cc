@@ -6,14 +6,14 @@
 #include "planner_flags.h"
 
 #include "rope/planner/planner_registry.h"
-#include "rope/sim/atomic_file.h"
+#include "rope/sim/core/atomic_file.h"
 #include "mesh_flags.h"
-#include "rope/sim/cli.h"
-#include "rope/sim/delta_model.h"
-#include "rope/sim/errors.h"
-#include "rope/sim/flight.h"
-#include "rope/sim/limits.h"
-#include "rope/sim/scenario.h"
+#include "rope/sim/core/cli.h"
+#include "rope/sim/scenario/delta_model.h"
+#include "rope/sim/core/errors.h"
+#include "rope/sim/flight/flight.h"
+#include "rope/sim/core/limits.h"
+#include "rope/sim/scenario/scenario.h"
 
 #include <CLI/CLI.hpp>
 

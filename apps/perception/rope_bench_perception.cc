@@ -7,10 +7,10 @@
 //   (c) the rope_map flight: wall time over simulated time.
 // Ends with one JSON log line holding the parameters and the figures.
 #include "cli_parse.h"
-#include "rope/sim/cli.h"
-#include "rope/sim/errors.h"
-#include "rope/sim/explorer.h"
-#include "rope/sim/scenario.h"
+#include "rope/sim/core/cli.h"
+#include "rope/sim/core/errors.h"
+#include "rope/sim/flight/explorer.h"
+#include "rope/sim/scenario/scenario.h"
 
 #include <BulletCollision/CollisionDispatch/btCollisionWorld.h>
 #include <CLI/CLI.hpp>

@@ -2,14 +2,14 @@
 // ray count, the returns and the rays per second.
 #include "cli_parse.h"
 
-#include "rope/sim/atomic_file.h"
+#include "rope/sim/core/atomic_file.h"
 #include "mesh_flags.h"
-#include "rope/sim/cli.h"
-#include "rope/sim/cloud.h"
-#include "rope/sim/errors.h"
-#include "rope/sim/explorer.h"
-#include "rope/sim/limits.h"
-#include "rope/sim/scenario.h"
+#include "rope/sim/core/cli.h"
+#include "rope/sim/perception/cloud.h"
+#include "rope/sim/core/errors.h"
+#include "rope/sim/flight/explorer.h"
+#include "rope/sim/core/limits.h"
+#include "rope/sim/scenario/scenario.h"
 
 #include <CLI/CLI.hpp>
 

@@ -9,7 +9,7 @@ if(ROPE_BUILD_BENCHMARKS AND ROPE_BUILD_CHARTS)
   rope_target_defaults(rope_paper_lib)
   target_include_directories(rope_paper_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(rope_paper_lib
-    PUBLIC rope::sim rope::planner_ompl rope::charts rope_apps_common nlohmann_json::nlohmann_json
+    PUBLIC rope::sim rope::records rope::planner_ompl rope::charts rope_apps_common nlohmann_json::nlohmann_json
     PRIVATE yaml-cpp)
   rope_add_executable(rope_paper SOURCES rope_paper.cc
     DEPS rope_paper_lib rope_build_info rope_apps_common CLI11::CLI11 nlohmann_json::nlohmann_json)
@@ -17,7 +17,7 @@ if(ROPE_BUILD_BENCHMARKS AND ROPE_BUILD_CHARTS)
 endif()
 if(ROPE_BUILD_BENCHMARKS)
   rope_add_executable(rope_bench_planner SOURCES rope_bench_planner.cc
-    DEPS rope::sim rope::planner_ompl rope_build_info rope_apps_common CLI11::CLI11
+    DEPS rope::sim rope::records rope::planner_ompl rope_build_info rope_apps_common CLI11::CLI11
       nlohmann_json::nlohmann_json)
   target_compile_definitions(rope_bench_planner PRIVATE ROPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(ROPE_BUILD_CHARTS)

@@ -6,8 +6,8 @@
 #include "rope/planner/rope_shortener.h"
 #include "rope/planner/rrt_star.h"
 #include "rope/planner/termination.h"
-#include "rope/sim/errors.h"
-#include "rope/sim/limits.h"
+#include "rope/sim/core/errors.h"
+#include "rope/sim/core/limits.h"
 
 #include <yaml-cpp/yaml.h>
 

@@ -1,11 +1,11 @@
 #pragma once
 // The experiments behind the paper's Figs. 6-11 and claim (f) (issue #11), as jobs over the
-// experiment library (rope/sim/experiment.h): each job is one (experiment, world, method,
+// experiment library (rope/records/experiment.h): each job is one (experiment, world, method,
 // seed[, value]) and yields its run records. A job's records depend only on its name (every
 // planner and shortener is seeded by the job's seed), so any order or any shard gives the same
 // records, timings aside. Jobs run one at a time: their timings are what the figures chart.
 
-#include "rope/sim/experiment.h"
+#include "rope/records/experiment.h"
 
 #include <cstdint>
 #include <functional>

@@ -1,7 +1,7 @@
 #include "paper_report.h"
 
 #include "rope/charts/series_statistics.h"
-#include "rope/sim/atomic_file.h"
+#include "rope/sim/core/atomic_file.h"
 
 #include <algorithm>
 #include <array>

@@ -5,8 +5,8 @@
 
 #include "paper_experiments.h"
 #include "rope/charts/chart.h"
-#include "rope/sim/experiment.h"
-#include "rope/sim/run_stamp.h"
+#include "rope/records/experiment.h"
+#include "rope/records/run_stamp.h"
 
 #include <nlohmann/json.hpp>
 
@@ -44,7 +44,7 @@ void writeFigure(const std::string& path, const std::vector<rope::charts::Chart>
                                              const PaperConfig& config,
                                              const std::vector<double>& start_goal_m);
 
-/// The delta model of `delta: auto` (rope/sim/delta_model.h) fitted on the delta experiment:
+/// The delta model of `delta: auto` (rope/sim/scenario/delta_model.h) fitted on the delta experiment:
 /// per planner (rrt-rope, rrt-rope-escape), world (its query's straight distance,
 /// `start_goal_m`) and speed of config.speeds_mps, delta* = the delta of least mean g_t over the
 /// seeds, as Figs. 10-11 show it for rrt-rope.

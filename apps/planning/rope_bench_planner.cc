@@ -6,19 +6,19 @@
 #include "bench_stats.h"
 #include "build_info.h"
 #include "cli_parse.h"
-#include "rope/sim/atomic_file.h"
-#include "rope/sim/cli.h"
-#include "rope/sim/limits.h"
-#include "rope/sim/ompl_benchmark_log.h"
-#include "rope/sim/run_stamp.h"
+#include "rope/sim/core/atomic_file.h"
+#include "rope/sim/core/cli.h"
+#include "rope/sim/core/limits.h"
+#include "rope/records/ompl_benchmark_log.h"
+#include "rope/records/run_stamp.h"
 #ifdef ROPE_HAVE_CHARTS
 #include "rope/charts/chart.h"
 #include "paper_report.h"
 #endif
-#include "rope/sim/errors.h"
-#include "rope/sim/experiment.h"
-#include "rope/sim/planning_map.h"
-#include "rope/sim/scenario.h"
+#include "rope/sim/core/errors.h"
+#include "rope/records/experiment.h"
+#include "rope/sim/map/planning_map.h"
+#include "rope/sim/scenario/scenario.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -185,7 +185,7 @@ std::string vecText(const Vec3& v) {
   return out.str();
 }
 
-// One world's runs as an OMPL benchmark log (rope/sim/ompl_benchmark_log.h): one planner per
+// One world's runs as an OMPL benchmark log (rope/records/ompl_benchmark_log.h): one planner per
 // method, one row per seed, the best cost over time as progress data when a method records it.
 rope::sim::OmplBenchmarkLog omplLog(const std::string& world, const std::vector<Method>& methods,
                                     const std::vector<Run>& runs,

@@ -8,14 +8,14 @@
 #include "cli_parse.h"
 #include "paper_experiments.h"
 #include "paper_report.h"
-#include "rope/sim/atomic_file.h"
-#include "rope/sim/cli.h"
-#include "rope/sim/errors.h"
-#include "rope/sim/experiment.h"
-#include "rope/sim/limits.h"
-#include "rope/sim/ompl_benchmark_log.h"
-#include "rope/sim/run_stamp.h"
-#include "rope/sim/scenario.h"
+#include "rope/sim/core/atomic_file.h"
+#include "rope/sim/core/cli.h"
+#include "rope/sim/core/errors.h"
+#include "rope/records/experiment.h"
+#include "rope/sim/core/limits.h"
+#include "rope/records/ompl_benchmark_log.h"
+#include "rope/records/run_stamp.h"
+#include "rope/sim/scenario/scenario.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>

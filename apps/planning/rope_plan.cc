@@ -7,12 +7,12 @@
 #include "rope/planner/ompl_peer.h"
 #include "rope/planner/planner_registry.h"
 #include "rope/planner/rrt_rope_auto.h"
-#include "rope/sim/atomic_file.h"
-#include "rope/sim/cli.h"
-#include "rope/sim/delta_model.h"
-#include "rope/sim/errors.h"
-#include "rope/sim/limits.h"
-#include "rope/sim/planning_map.h"
+#include "rope/sim/core/atomic_file.h"
+#include "rope/sim/core/cli.h"
+#include "rope/sim/scenario/delta_model.h"
+#include "rope/sim/core/errors.h"
+#include "rope/sim/core/limits.h"
+#include "rope/sim/map/planning_map.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>

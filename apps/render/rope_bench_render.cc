@@ -149,7 +149,7 @@ int main(int argc, char** argv) {
   app.add_option("--supersample", supersamples, "supersampling factors to time")
       ->capture_default_str();
   app.add_option("--save", out_png, "write the last full-scene frame to this PNG");
-  // Usage errors exit 2 with one line (rope's exit-code contract, sim/include/rope/sim/cli.h),
+  // Usage errors exit 2 with one line (rope's exit-code contract, sim/core/include/rope/sim/core/cli.h),
   // not CLI11's own codes.
   app.footer("Exit codes: 0 done; 2 bad command line; 3 invalid value; 7 an output could not be written; 70 internal error.");
   try {

@@ -2,12 +2,12 @@
 // components, holes, non-manifold edges, orientation, up axis) and the scenario options that fix
 // what is wrong; --json for scripts, --point to check points (winding number, free, clearance).
 #include "mesh_flags.h"
-#include "rope/sim/cli.h"
-#include "rope/sim/errors.h"
-#include "rope/sim/mesh.h"
-#include "rope/sim/mesh_inspection.h"
-#include "rope/sim/mesh_options.h"
-#include "rope/sim/mesh_world.h"
+#include "rope/sim/core/cli.h"
+#include "rope/sim/core/errors.h"
+#include "rope/sim/mesh/mesh.h"
+#include "rope/sim/mesh/mesh_inspection.h"
+#include "rope/sim/mesh/mesh_options.h"
+#include "rope/sim/mesh/mesh_world.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>

@@ -2,13 +2,13 @@
 // points and route against its mesh at once; `propose` writes a scenario for a mesh (home,
 // mission_end and an exploration route in its largest free region) for the user to edit.
 #include "mesh_flags.h"
-#include "rope/sim/atomic_file.h"
-#include "rope/sim/cli.h"
-#include "rope/sim/errors.h"
-#include "rope/sim/mesh_world.h"
-#include "rope/sim/scenario.h"
-#include "rope/sim/scenario_check.h"
-#include "rope/sim/scenario_proposal.h"
+#include "rope/sim/core/atomic_file.h"
+#include "rope/sim/core/cli.h"
+#include "rope/sim/core/errors.h"
+#include "rope/sim/mesh/mesh_world.h"
+#include "rope/sim/scenario/scenario.h"
+#include "rope/sim/scenario/scenario_check.h"
+#include "rope/sim/scenario/scenario_proposal.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>

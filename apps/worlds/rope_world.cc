@@ -2,13 +2,13 @@
 // `rope_world defect` turns one into the defective meshes of the defect zoo (mesh_defects.h).
 #include "cli_parse.h"
 
-#include "rope/sim/atomic_file.h"
-#include "rope/sim/cli.h"
-#include "rope/sim/errors.h"
-#include "rope/sim/limits.h"
-#include "rope/sim/mesh.h"
-#include "rope/sim/mesh_defects.h"
-#include "rope/sim/world_generator.h"
+#include "rope/sim/core/atomic_file.h"
+#include "rope/sim/core/cli.h"
+#include "rope/sim/core/errors.h"
+#include "rope/sim/core/limits.h"
+#include "rope/sim/mesh/mesh.h"
+#include "rope/sim/scenario/mesh_defects.h"
+#include "rope/sim/scenario/world_generator.h"
 
 #include <CLI/CLI.hpp>
 

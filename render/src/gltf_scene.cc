@@ -282,8 +282,10 @@ TriangleMesh voxelSurface(const VoxelSet& voxels) {
   return out;
 }
 
-std::vector<std::uint8_t> encodeGlb(const Scene& scene, const GltfOptions& options) {
-  scene.validate();
+namespace {
+
+// The attributes name polylines of the scene, one finite value per point, under a valid semantic.
+void checkGltfOptions(const Scene& scene, const GltfOptions& options) {
   if (options.marker_subdivisions < 0 || options.marker_subdivisions > 5) {
     throw InputError("", "marker_subdivisions", std::to_string(options.marker_subdivisions),
                      "must be in [0, 5]");
@@ -307,8 +309,10 @@ std::vector<std::uint8_t> encodeGlb(const Scene& scene, const GltfOptions& optio
       if (!std::isfinite(v)) throw InputError("", "attributes.values", num(v), "must be finite");
     }
   }
+}
 
-  // The origin: the centre of every layer's bounds, visible or not, in whole metres.
+// The origin: the centre of every layer's bounds, visible or not, in whole metres.
+Eigen::Vector3d sceneOrigin(const Scene& scene) {
   Box all;
   for (const auto& m : scene.meshes) {
     for (const auto& v : m.vertices) all.extend(v.cast<double>().eval());
@@ -319,14 +323,156 @@ std::vector<std::uint8_t> encodeGlb(const Scene& scene, const GltfOptions& optio
   for (const auto& l : scene.markers) all.extend(l.bounds());
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   if (!all.empty()) origin = all.center().array().round().matrix();
-  const auto rel = [&](const Eigen::Vector3d& p) { return (p - origin).cast<float>().eval(); };
+  return origin;
+}
 
-  Builder b;
-  std::vector<std::string> materials;
-  std::map<std::tuple<std::string, float, float, float, bool>, int> material_ids;
-  const auto material = [&](const std::string& name, const Color& c, bool unlit, bool two_sided) {
+// Items joined by commas, as a JSON array's contents.
+std::string commaList(const std::vector<std::string>& items) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? "," : "") + items[i];
+  return out;
+}
+
+// One primitive's JSON: its attributes, indices, material and mode.
+std::string primitiveJson(const Prim& p) {
+  std::string out = std::string("{\"attributes\":{\"POSITION\":") + std::to_string(p.position);
+  if (p.normal >= 0) out += ",\"NORMAL\":" + std::to_string(p.normal);
+  for (const auto& [semantic, accessor] : p.extra_attributes) {
+    out += ',';
+    out += jsonString(semantic);
+    out += ':';
+    out += std::to_string(accessor);
+  }
+  out += "}";
+  if (p.indices >= 0) out += ",\"indices\":" + std::to_string(p.indices);
+  out += ",\"material\":" + std::to_string(p.material) + ",\"mode\":" + std::to_string(p.mode) +
+         "}";
+  return out;
+}
+
+// The scene's layers as glTF nodes (one a layer name), their primitives over one binary buffer,
+// and the materials they use, positions relative to `origin`.
+class GlbScene {
+ public:
+  explicit GlbScene(const Eigen::Vector3d& origin) : origin_(origin) {}
+
+  void addMeshes(const std::vector<TriangleMesh>& meshes) {
+    for (const TriangleMesh& m : meshes) {
+      Node& n = node(m.name, "mesh");
+      n.visible = n.visible || m.visible;
+      std::vector<Eigen::Vector3f> positions;
+      positions.reserve(m.vertices.size());
+      for (const auto& v : m.vertices) positions.push_back(rel(v.cast<double>()));
+      triangles(n, positions, m.normals, m.triangles, material(m.name, m.color, false, false));
+    }
+  }
+
+  // Voxel sets of one name (one per leaf size) go into one primitive.
+  void addVoxels(const std::vector<VoxelSet>& voxels) {
+    std::vector<std::string> names;
+    for (const auto& v : voxels) {
+      if (std::find(names.begin(), names.end(), v.name) == names.end()) names.push_back(v.name);
+    }
+    for (const std::string& name : names) addVoxelLayer(voxels, name);
+  }
+
+  void addLines(const std::vector<LineSet>& lines) {
+    for (const LineSet& l : lines) {
+      Node& n = node(l.name, "lines");
+      n.visible = n.visible || l.visible;
+      if (l.segments.empty()) continue;
+      std::vector<Eigen::Vector3f> positions;
+      positions.reserve(l.segments.size() * 2);
+      for (const auto& [a, c] : l.segments) {
+        positions.push_back(rel(a));
+        positions.push_back(rel(c));
+      }
+      Prim p;
+      p.mode = 1;
+      p.position = b_.vec3(positions, true);
+      p.material = material(l.name, l.color, true, false);
+      any_unlit_ = true;
+      n.prims.push_back(std::move(p));
+    }
+  }
+
+  void addPolylines(const std::vector<Polyline>& polylines,
+                    const std::vector<GltfAttribute>& attributes) {
+    for (const Polyline& l : polylines) {
+      Node& n = node(l.name, "polyline");
+      n.visible = n.visible || l.visible;
+      if (l.points.size() < 2) continue;
+      std::vector<Eigen::Vector3f> positions;
+      positions.reserve(l.points.size());
+      for (const auto& q : l.points) positions.push_back(rel(q));
+      Prim p;
+      p.mode = 3;
+      p.position = b_.vec3(positions, true);
+      for (const GltfAttribute& a : attributes) {
+        if (a.layer == l.name) p.extra_attributes.emplace_back(a.semantic, b_.scalars(a.values));
+      }
+      p.material = material(l.name, l.color, true, false);
+      any_unlit_ = true;
+      n.prims.push_back(std::move(p));
+    }
+  }
+
+  // Each marker an icosphere refined `subdivisions` times, with its own normals.
+  void addMarkers(const std::vector<MarkerSet>& markers, int subdivisions) {
+    std::vector<Eigen::Vector3f> sphere;
+    std::vector<Eigen::Vector3i> sphere_faces;
+    icosphere(subdivisions, sphere, sphere_faces);
+    for (const MarkerSet& m : markers) {
+      Node& n = node(m.name, "markers");
+      n.visible = n.visible || m.visible;
+      std::vector<Eigen::Vector3f> positions;
+      std::vector<Eigen::Vector3f> normals;
+      std::vector<Eigen::Vector3i> faces;
+      for (const auto& c : m.points) {
+        const int base = static_cast<int>(positions.size());
+        for (const auto& v : sphere) {
+          positions.push_back(rel(c + m.radius_m * v.cast<double>()));
+          normals.push_back(v);
+        }
+        for (const auto& f : sphere_faces) faces.emplace_back((f.array() + base).matrix());
+      }
+      triangles(n, positions, normals, faces, material(m.name, m.color, false, false));
+    }
+  }
+
+  // The JSON chunk, padded with spaces to a multiple of 4 bytes.
+  [[nodiscard]] std::string json(const GltfOptions& options) const {
+    std::string j = "{\"asset\":{\"version\":\"2.0\",\"generator\":" +
+                    jsonString(options.generator) + "}";
+    if (any_unlit_) j += ",\"extensionsUsed\":[\"KHR_materials_unlit\"]";
+    j += ",\"scene\":0,\"scenes\":[{\"name\":\"scene\",\"nodes\":[";
+    for (std::size_t i = 0; i < nodes_.size(); ++i) j += (i ? "," : "") + std::to_string(i);
+    j += "]";
+    if (!options.scene_extras_json.empty()) j += ",\"extras\":" + options.scene_extras_json;
+    j += "}],\"nodes\":[";
+    std::string meshes;
+    nodesJson(j, meshes);
+    j += "],\"meshes\":[" + meshes + "],\"materials\":[" + commaList(materials_);
+    j += "],\"accessors\":[" + commaList(b_.accessors());
+    j += "],\"bufferViews\":[" + commaList(b_.views());
+    j += "]";
+    if (!b_.bin().empty()) j += ",\"buffers\":[{\"byteLength\":" + num(b_.bin().size()) + "}]";
+    j += "}";
+    while (j.size() % 4 != 0) j += ' ';
+    return j;
+  }
+
+  [[nodiscard]] Builder& builder() { return b_; }
+
+ private:
+  [[nodiscard]] Eigen::Vector3f rel(const Eigen::Vector3d& p) const {
+    return (p - origin_).cast<float>().eval();
+  }
+
+  // The material of a layer, one per name, colour and shading.
+  int material(const std::string& name, const Color& c, bool unlit, bool two_sided) {
     const auto key = std::make_tuple(name, c.r, c.g, c.b, unlit);
-    if (const auto it = material_ids.find(key); it != material_ids.end()) return it->second;
+    if (const auto it = material_ids_.find(key); it != material_ids_.end()) return it->second;
     std::string m = "{\"name\":" + jsonString(name) +
                     ",\"pbrMetallicRoughness\":{\"baseColorFactor\":[" + num(srgbToLinear(c.r)) +
                     "," + num(srgbToLinear(c.g)) + "," + num(srgbToLinear(c.b)) +
@@ -334,185 +480,96 @@ std::vector<std::uint8_t> encodeGlb(const Scene& scene, const GltfOptions& optio
     if (two_sided) m += ",\"doubleSided\":true";
     if (unlit) m += ",\"extensions\":{\"KHR_materials_unlit\":{}}";
     m += ",\"extras\":{\"srgb\":[" + num(c.r) + "," + num(c.g) + "," + num(c.b) + "]}}";
-    materials.push_back(std::move(m));
-    const int id = static_cast<int>(materials.size()) - 1;
-    material_ids.emplace(key, id);
+    materials_.push_back(std::move(m));
+    const int id = static_cast<int>(materials_.size()) - 1;
+    material_ids_.emplace(key, id);
     return id;
-  };
-  bool any_unlit = false;
+  }
 
-  std::vector<Node> nodes;
-  const auto node = [&](const std::string& name, const std::string& kind) -> Node& {
-    for (Node& n : nodes) {
+  // The node named `name`, added (of `kind`) when there is none yet.
+  Node& node(const std::string& name, const std::string& kind) {
+    for (Node& n : nodes_) {
       if (n.name == name) return n;
     }
-    nodes.push_back({name, kind, false, {}});
-    return nodes.back();
-  };
-  const auto triangles = [&](Node& n, const std::vector<Eigen::Vector3f>& positions,
-                             const std::vector<Eigen::Vector3f>& normals,
-                             const std::vector<Eigen::Vector3i>& faces, int mat) {
+    nodes_.push_back({name, kind, false, {}});
+    return nodes_.back();
+  }
+
+  void triangles(Node& n, const std::vector<Eigen::Vector3f>& positions,
+                 const std::vector<Eigen::Vector3f>& normals,
+                 const std::vector<Eigen::Vector3i>& faces, int mat) {
     if (positions.empty() || faces.empty()) return;
     Prim p;
     p.mode = 4;
-    p.position = b.vec3(positions, true);
-    if (!normals.empty() && normals.size() == positions.size()) p.normal = b.vec3(normals, false);
-    p.indices = b.indices(faces);
+    p.position = b_.vec3(positions, true);
+    if (!normals.empty() && normals.size() == positions.size()) p.normal = b_.vec3(normals, false);
+    p.indices = b_.indices(faces);
     p.material = mat;
     n.prims.push_back(std::move(p));
-  };
+  }
 
-  for (const TriangleMesh& m : scene.meshes) {
-    Node& n = node(m.name, "mesh");
-    n.visible = n.visible || m.visible;
-    std::vector<Eigen::Vector3f> positions;
-    positions.reserve(m.vertices.size());
-    for (const auto& v : m.vertices) positions.push_back(rel(v.cast<double>()));
-    triangles(n, positions, m.normals, m.triangles, material(m.name, m.color, false, false));
-  }
-  {
-    // Voxel sets of one name (one per leaf size) go into one primitive.
-    std::vector<std::string> names;
-    for (const auto& v : scene.voxels) {
-      if (std::find(names.begin(), names.end(), v.name) == names.end()) names.push_back(v.name);
-    }
-    for (const std::string& name : names) {
-      std::vector<Eigen::Vector3f> positions;
-      std::vector<Eigen::Vector3f> normals;
-      std::vector<Eigen::Vector3i> faces;
-      std::map<std::tuple<float, float, float>, int> corner_ids;
-      Color color;
-      bool visible = false;
-      for (const VoxelSet& v : scene.voxels) {
-        if (v.name != name) continue;
-        color = v.color;
-        visible = visible || v.visible;
-        // Corners shared by the rectangles, no NORMAL: glTF viewers shade such a primitive flat
-        // (the specification asks for flat normals where none are given). A third of the bytes.
-        const TriangleMesh surface = voxelSurface(v);
-        std::vector<int> id(surface.vertices.size());
-        for (std::size_t k = 0; k < surface.vertices.size(); ++k) {
-          const Eigen::Vector3f p = rel(surface.vertices[k].cast<double>());
-          const auto [it, added] = corner_ids.try_emplace(std::make_tuple(p.x(), p.y(), p.z()),
-                                                          static_cast<int>(positions.size()));
-          if (added) positions.push_back(p);
-          id[k] = it->second;
-        }
-        for (const auto& f : surface.triangles) faces.emplace_back(id[f[0]], id[f[1]], id[f[2]]);
-      }
-      Node& n = node(name, "voxels");
-      n.visible = n.visible || visible;
-      triangles(n, positions, normals, faces, material(name, color, false, false));
-    }
-  }
-  for (const LineSet& l : scene.lines) {
-    Node& n = node(l.name, "lines");
-    n.visible = n.visible || l.visible;
-    if (l.segments.empty()) continue;
-    std::vector<Eigen::Vector3f> positions;
-    positions.reserve(l.segments.size() * 2);
-    for (const auto& [a, c] : l.segments) {
-      positions.push_back(rel(a));
-      positions.push_back(rel(c));
-    }
-    Prim p;
-    p.mode = 1;
-    p.position = b.vec3(positions, true);
-    p.material = material(l.name, l.color, true, false);
-    any_unlit = true;
-    n.prims.push_back(std::move(p));
-  }
-  for (const Polyline& l : scene.polylines) {
-    Node& n = node(l.name, "polyline");
-    n.visible = n.visible || l.visible;
-    if (l.points.size() < 2) continue;
-    std::vector<Eigen::Vector3f> positions;
-    positions.reserve(l.points.size());
-    for (const auto& q : l.points) positions.push_back(rel(q));
-    Prim p;
-    p.mode = 3;
-    p.position = b.vec3(positions, true);
-    for (const GltfAttribute& a : options.attributes) {
-      if (a.layer == l.name) p.extra_attributes.emplace_back(a.semantic, b.scalars(a.values));
-    }
-    p.material = material(l.name, l.color, true, false);
-    any_unlit = true;
-    n.prims.push_back(std::move(p));
-  }
-  std::vector<Eigen::Vector3f> sphere;
-  std::vector<Eigen::Vector3i> sphere_faces;
-  icosphere(options.marker_subdivisions, sphere, sphere_faces);
-  for (const MarkerSet& m : scene.markers) {
-    Node& n = node(m.name, "markers");
-    n.visible = n.visible || m.visible;
+  void addVoxelLayer(const std::vector<VoxelSet>& voxels, const std::string& name) {
     std::vector<Eigen::Vector3f> positions;
     std::vector<Eigen::Vector3f> normals;
     std::vector<Eigen::Vector3i> faces;
-    for (const auto& c : m.points) {
-      const int base = static_cast<int>(positions.size());
-      for (const auto& v : sphere) {
-        positions.push_back(rel(c + m.radius_m * v.cast<double>()));
-        normals.push_back(v);
+    std::map<std::tuple<float, float, float>, int> corner_ids;
+    Color color;
+    bool visible = false;
+    for (const VoxelSet& v : voxels) {
+      if (v.name != name) continue;
+      color = v.color;
+      visible = visible || v.visible;
+      // Corners shared by the rectangles, no NORMAL: glTF viewers shade such a primitive flat
+      // (the specification asks for flat normals where none are given). A third of the bytes.
+      const TriangleMesh surface = voxelSurface(v);
+      std::vector<int> id(surface.vertices.size());
+      for (std::size_t k = 0; k < surface.vertices.size(); ++k) {
+        const Eigen::Vector3f p = rel(surface.vertices[k].cast<double>());
+        const auto [it, added] = corner_ids.try_emplace(std::make_tuple(p.x(), p.y(), p.z()),
+                                                        static_cast<int>(positions.size()));
+        if (added) positions.push_back(p);
+        id[k] = it->second;
       }
-      for (const auto& f : sphere_faces) faces.emplace_back((f.array() + base).matrix());
+      for (const auto& f : surface.triangles) faces.emplace_back(id[f[0]], id[f[1]], id[f[2]]);
     }
-    triangles(n, positions, normals, faces, material(m.name, m.color, false, false));
+    Node& n = node(name, "voxels");
+    n.visible = n.visible || visible;
+    triangles(n, positions, normals, faces, material(name, color, false, false));
   }
 
-  // ---- the JSON chunk ----
-  std::string j = "{\"asset\":{\"version\":\"2.0\",\"generator\":" +
-                  jsonString(options.generator) + "}";
-  if (any_unlit) j += ",\"extensionsUsed\":[\"KHR_materials_unlit\"]";
-  j += ",\"scene\":0,\"scenes\":[{\"name\":\"scene\",\"nodes\":[";
-  for (std::size_t i = 0; i < nodes.size(); ++i) j += (i ? "," : "") + std::to_string(i);
-  j += "]";
-  if (!options.scene_extras_json.empty()) j += ",\"extras\":" + options.scene_extras_json;
-  j += "}],\"nodes\":[";
-  std::string meshes;
-  int mesh_count = 0;
-  for (std::size_t i = 0; i < nodes.size(); ++i) {
-    const Node& n = nodes[i];
-    j += (i ? "," : "") + std::string("{\"name\":") + jsonString(n.name);
-    if (!n.prims.empty()) {
-      j += ",\"mesh\":" + std::to_string(mesh_count++);
-      meshes += (meshes.empty() ? "" : ",") + std::string("{\"name\":") + jsonString(n.name) +
-                ",\"primitives\":[";
-      for (std::size_t k = 0; k < n.prims.size(); ++k) {
-        const Prim& p = n.prims[k];
-        meshes += (k ? "," : "") + std::string("{\"attributes\":{\"POSITION\":") +
-                  std::to_string(p.position);
-        if (p.normal >= 0) meshes += ",\"NORMAL\":" + std::to_string(p.normal);
-        for (const auto& [semantic, accessor] : p.extra_attributes) {
-          meshes += ',';
-          meshes += jsonString(semantic);
-          meshes += ':';
-          meshes += std::to_string(accessor);
+  // The nodes' JSON into `j`, the meshes of those with primitives into `meshes`.
+  void nodesJson(std::string& j, std::string& meshes) const {
+    int mesh_count = 0;
+    for (std::size_t i = 0; i < nodes_.size(); ++i) {
+      const Node& n = nodes_[i];
+      j += (i ? "," : "") + std::string("{\"name\":") + jsonString(n.name);
+      if (!n.prims.empty()) {
+        j += ",\"mesh\":" + std::to_string(mesh_count++);
+        meshes += (meshes.empty() ? "" : ",") + std::string("{\"name\":") + jsonString(n.name) +
+                  ",\"primitives\":[";
+        for (std::size_t k = 0; k < n.prims.size(); ++k) {
+          meshes += (k ? "," : "") + primitiveJson(n.prims[k]);
         }
-        meshes += "}";
-        if (p.indices >= 0) meshes += ",\"indices\":" + std::to_string(p.indices);
-        meshes += ",\"material\":" + std::to_string(p.material) + ",\"mode\":" +
-                  std::to_string(p.mode) + "}";
+        meshes += "]}";
       }
-      meshes += "]}";
+      j += ",\"translation\":[" + num(origin_.x()) + "," + num(origin_.y()) + "," +
+           num(origin_.z()) + "],\"extras\":{\"kind\":" + jsonString(n.kind) + ",\"visible\":" +
+           (n.visible ? "true" : "false") + "}}";
     }
-    j += ",\"translation\":[" + num(origin.x()) + "," + num(origin.y()) + "," + num(origin.z()) +
-         "],\"extras\":{\"kind\":" + jsonString(n.kind) + ",\"visible\":" +
-         (n.visible ? "true" : "false") + "}}";
   }
-  j += "],\"meshes\":[" + meshes + "],\"materials\":[";
-  for (std::size_t i = 0; i < materials.size(); ++i) j += (i ? "," : "") + materials[i];
-  j += "],\"accessors\":[";
-  for (std::size_t i = 0; i < b.accessors().size(); ++i) j += (i ? "," : "") + b.accessors()[i];
-  j += "],\"bufferViews\":[";
-  for (std::size_t i = 0; i < b.views().size(); ++i) j += (i ? "," : "") + b.views()[i];
-  j += "]";
-  if (!b.bin().empty()) j += ",\"buffers\":[{\"byteLength\":" + num(b.bin().size()) + "}]";
-  j += "}";
-  while (j.size() % 4 != 0) j += ' ';
 
-  // ---- GLB: header, JSON chunk, BIN chunk (little-endian words) ----
-  // The header, the JSON chunk and the BIN chunk's header are put in front of the binary buffer in
-  // its own storage: no second whole copy of the buffer (none at all when its capacity has room).
+  Eigen::Vector3d origin_;
+  Builder b_;
+  std::vector<std::string> materials_;
+  std::map<std::tuple<std::string, float, float, float, bool>, int> material_ids_;
+  bool any_unlit_ = false;
+  std::vector<Node> nodes_;
+};
+
+// GLB: header, JSON chunk, BIN chunk (little-endian words). The header, the JSON chunk and the BIN
+// chunk's header are put in front of the binary buffer in its own storage: no second whole copy
+// of the buffer (none at all when its capacity has room).
+std::vector<std::uint8_t> glbBytes(const std::string& j, Builder& b) {
   const std::size_t bin_size = b.bin().size();
   const std::size_t total = 12 + 8 + j.size() + (bin_size == 0 ? 0 : 8 + bin_size);
   std::vector<std::uint8_t> head;
@@ -533,6 +590,20 @@ std::vector<std::uint8_t> encodeGlb(const Scene& scene, const GltfOptions& optio
   std::vector<std::uint8_t> glb = b.takeBin();
   glb.insert(glb.begin(), head.begin(), head.end());
   return glb;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> encodeGlb(const Scene& scene, const GltfOptions& options) {
+  scene.validate();
+  checkGltfOptions(scene, options);
+  GlbScene glb(sceneOrigin(scene));
+  glb.addMeshes(scene.meshes);
+  glb.addVoxels(scene.voxels);
+  glb.addLines(scene.lines);
+  glb.addPolylines(scene.polylines, options.attributes);
+  glb.addMarkers(scene.markers, options.marker_subdivisions);
+  return glbBytes(glb.json(options), glb.builder());
 }
 
 }  // namespace rope::render

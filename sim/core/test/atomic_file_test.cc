@@ -1,0 +1,121 @@
+// Outputs whole or not at all: the temporary, the checks, the rename, /dev/full, stale outputs.
+#include "rope/sim/core/atomic_file.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace rope::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path freshDir() {
+  const fs::path d = fs::path(::testing::TempDir()) /
+                     ("atomic_" + std::string(::testing::UnitTest::GetInstance()
+                                                  ->current_test_info()
+                                                  ->name()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Nothing but the expected files: no temporary is left behind.
+std::size_t entries(const fs::path& d) {
+  std::size_t n = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(d)) ++n;
+  return n;
+}
+
+TEST(AtomicFile, WritesWholeAndReplaces) {
+  const fs::path d = freshDir();
+  const std::string p = (d / "a.json").string();
+  writeFileAtomically(p, [](std::ostream& out) { out << "first\n"; });
+  EXPECT_EQ(slurp(p), "first\n");
+  writeFileAtomically(p, [](std::ostream& out) { out << "second\n"; });
+  EXPECT_EQ(slurp(p), "second\n");
+  EXPECT_EQ(entries(d), 1u);
+}
+
+TEST(AtomicFile, AFailedWriterLeavesTheOldFileAndNoTemporary) {
+  const fs::path d = freshDir();
+  const std::string p = (d / "a.csv").string();
+  writeFileAtomically(p, [](std::ostream& out) { out << "old\n"; });
+  EXPECT_THROW(writeFileAtomically(p,
+                                   [](std::ostream& out) {
+                                     out << "half";
+                                     throw std::runtime_error("writer failed");
+                                   }),
+               std::runtime_error);
+  EXPECT_EQ(slurp(p), "old\n");
+  EXPECT_EQ(entries(d), 1u);
+}
+
+TEST(AtomicFile, DevFullThroughASymlinkIsAnOutputError) {
+  const fs::path d = freshDir();
+  fs::create_symlink("/dev/full", d / "metrics.json");
+  try {
+    writeFileAtomically((d / "metrics.json").string(),
+                        [](std::ostream& out) { out << std::string(1 << 16, 'x'); });
+    FAIL() << "a write into /dev/full succeeded";
+  } catch (const OutputError& e) {
+    EXPECT_NE(std::string(e.what()).find("metrics.json"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("No space left"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::is_symlink(d / "metrics.json"));  // the user's link stays
+  EXPECT_EQ(entries(d), 1u);
+  // A library writing by name (PCL, libpng) goes through the same checks.
+  EXPECT_THROW(writeFileAtomicallyByName((d / "metrics.json").string(),
+                                         [](const std::string& temp) {
+                                           std::ofstream(temp) << "x";
+                                           return true;
+                                         }),
+               OutputError);
+}
+
+TEST(AtomicFile, ASymlinkToAFileReplacesTheTarget) {
+  const fs::path d = freshDir();
+  std::ofstream(d / "real.txt") << "old";
+  fs::create_symlink(d / "real.txt", d / "link.txt");
+  writeFileAtomically((d / "link.txt").string(), [](std::ostream& out) { out << "new"; });
+  EXPECT_TRUE(fs::is_symlink(d / "link.txt"));
+  EXPECT_EQ(slurp(d / "real.txt"), "new");
+}
+
+TEST(AtomicFile, MissingFolderAndDirectoryAreOutputErrors) {
+  const fs::path d = freshDir();
+  EXPECT_THROW(writeFileAtomically((d / "no" / "x.txt").string(), [](std::ostream&) {}),
+               OutputError);
+  EXPECT_THROW(writeFileAtomically(d.string(), [](std::ostream&) {}), OutputError);
+  EXPECT_THROW(writeFileAtomicallyByName((d / "y.txt").string(),
+                                         [](const std::string&) { return false; }),
+               OutputError);
+  EXPECT_EQ(entries(d), 0u);
+}
+
+TEST(AtomicFile, DevNullIsWrittenStraightThrough) {
+  writeFileAtomically("/dev/null", [](std::ostream& out) { out << "fine"; });
+}
+
+TEST(RemoveStaleOutputs, RemovesFilesKeepsLinksAndMissingIsFine) {
+  const fs::path d = freshDir();
+  std::ofstream(d / "path.csv") << "x";
+  fs::create_symlink("/dev/full", d / "plan.json");
+  removeStaleOutputs(d, {"path.csv", "plan.json", "absent.csv"});
+  EXPECT_FALSE(fs::exists(d / "path.csv"));
+  EXPECT_TRUE(fs::is_symlink(d / "plan.json"));
+}
+
+}  // namespace
+}  // namespace rope::sim
