@@ -10,6 +10,11 @@ rope_add_library(planner
     src/path_shorteners.cc
     src/plan_result.cc
     src/rope_shortener.cc
+    src/shortener_blocked.cc
+    src/shortener_corners.cc
+    src/shortener_passes.cc
+    src/shortener_taut.cc
+    src/shortener_wraps.cc
     src/rrt.cc
     src/rrt_connect.cc
     src/rrt_rope.cc

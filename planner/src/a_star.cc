@@ -101,78 +101,44 @@ std::int64_t attach(Lattice& lattice, const CollisionChecker& checker, const Vec
   return -1;
 }
 
-}  // namespace
-
-void AStarOptions::validate() const {
-  if (!std::isfinite(resolution_m) || resolution_m <= 0.0) {
-    throw std::invalid_argument("AStarOptions: resolution_m: must be positive and finite (got " +
-                                std::to_string(resolution_m) + ")");
-  }
-  if (max_cells == 0 || max_cells > kMaxIndexable) {
-    throw std::invalid_argument("AStarOptions: max_cells: must be in [1, " +
-                                std::to_string(kMaxIndexable) + "] (got " +
-                                std::to_string(max_cells) + ")");
-  }
-}
-
-AStar::AStar(AStarOptions options, std::string name)
-    : options_(options), name_(std::move(name)) {
-  options_.validate();
-}
-
-PlanResult AStar::solve(const CollisionChecker& checker, const Vec3& start, const Vec3& goal,
-                        const TerminationCondition& termination) {
-  PlanResult result;
-  detail::CountingChecker counted(checker);
-  result.status = checkEndpoints(counted, start, goal);
-  auto finish = [&] { return detail::finishCounted(result, counted); };
-  if (result.status != PlannerStatus::kExact) return finish();
-
-  const Bounds bounds = counted.bounds();
-  double res = options_.resolution_m;
+// The lattice's spacing and node counts over `bounds`: options.resolution_m, coarsened by
+// steps of 1.25 while it has more than max_cells nodes when options.coarsen_to_fit.
+struct LatticeSize {
+  double res = 0.0;
   std::array<std::int64_t, 3> n{};
-  double cells = 1.0;
+  double cells = 1.0;  // the node count, as a double (it may exceed every integer type)
+};
+
+LatticeSize fitLattice(const Bounds& bounds, const AStarOptions& options) {
+  LatticeSize size;
+  size.res = options.resolution_m;
   const auto count = [&] {
-    cells = 1.0;
+    size.cells = 1.0;
     for (int d = 0; d < 3; ++d) {
-      const double c = std::floor(bounds.size_m()[d] / res + 1e-9) + 1.0;
-      cells *= c;
-      n[d] = static_cast<std::int64_t>(std::min(c, 1e12));
+      const double c = std::floor(bounds.size_m()[d] / size.res + 1e-9) + 1.0;
+      size.cells *= c;
+      size.n[d] = static_cast<std::int64_t>(std::min(c, 1e12));
     }
   };
   count();
   // Each step divides the node count by about 1.95; a few hundred steps reach any finite box.
-  for (int step = 0; options_.coarsen_to_fit && step < 2000 &&
-                     cells > static_cast<double>(options_.max_cells);
+  for (int step = 0; options.coarsen_to_fit && step < 2000 &&
+                     size.cells > static_cast<double>(options.max_cells);
        ++step) {
-    res *= 1.25;
+    size.res *= 1.25;
     count();
   }
-  resolution_used_m_ = res;
-  if (cells > static_cast<double>(options_.max_cells)) {
-    throw std::invalid_argument("AStar: max_cells: the lattice over the bounds at resolution_m " +
-                                std::to_string(res) + " has " + std::to_string(cells) +
-                                " nodes, more than max_cells " +
-                                std::to_string(options_.max_cells));
-  }
+  return size;
+}
 
-  const auto t0 = std::chrono::steady_clock::now();
-  Lattice lattice(counted, res, n);
-  TerminationPoll poll(termination, &result.stats.iterations);
-  const std::int64_t source = attach(lattice, counted, start, poll);
-  const std::int64_t target = source < 0 ? -1 : attach(lattice, counted, goal, poll);
-  auto fail = [&] {
-    result.stats.find_s = detail::secondsSince(t0);
-    result.status = PlannerStatus::kTimeout;
-    return finish();
-  };
-  if (target < 0) return fail();
+// One of the 26 moves between neighbouring lattice nodes, with its length.
+struct Move {
+  std::array<std::int64_t, 3> d;
+  double length_m;
+};
 
-  // The 26 moves in a fixed order, with their lengths.
-  struct Move {
-    std::array<std::int64_t, 3> d;
-    double length_m;
-  };
+// The 26 moves in a fixed order.
+std::vector<Move> latticeMoves(double res) {
   std::vector<Move> moves;
   for (std::int64_t dz = -1; dz <= 1; ++dz) {
     for (std::int64_t dy = -1; dy <= 1; ++dy) {
@@ -183,10 +149,27 @@ PlanResult AStar::solve(const CollisionChecker& checker, const Vec3& start, cons
       }
     }
   }
+  return moves;
+}
 
+// What A* over the lattice left: each node's parent, the nodes reached, whether the target was
+// closed.
+struct LatticeSearch {
+  std::vector<std::int32_t> parent;
+  std::uint64_t reached = 1;
+  bool found = false;
+};
+
+// A* from source to target over the usable nodes, through free segments; ties broken by the
+// largest g, then the lowest index. Counts its iterations in stats; stops when `poll` fires.
+LatticeSearch searchLattice(Lattice& lattice, const CollisionChecker& checker,
+                            std::int64_t source, std::int64_t target, TerminationPoll& poll,
+                            PlannerStats& stats) {
+  const std::vector<Move> moves = latticeMoves(lattice.resolution());
   const auto total = static_cast<std::size_t>(lattice.size());
+  LatticeSearch out;
+  out.parent.assign(total, -1);
   std::vector<double> g(total, std::numeric_limits<double>::infinity());
-  std::vector<std::int32_t> parent(total, -1);
   std::vector<bool> closed(total, false);
   const Vec3 target_p = lattice.position(target);
   // (f, -g, index): smallest f, then largest g, then lowest index.
@@ -194,8 +177,6 @@ PlanResult AStar::solve(const CollisionChecker& checker, const Vec3& start, cons
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
   g[static_cast<std::size_t>(source)] = 0.0;
   open.emplace((lattice.position(source) - target_p).norm(), -0.0, source);
-  std::uint64_t reached = 1;
-  bool found = false;
   while (!open.empty()) {
     if (poll.stopNow()) break;
     const auto [f, neg_g, u] = open.top();
@@ -203,9 +184,9 @@ PlanResult AStar::solve(const CollisionChecker& checker, const Vec3& start, cons
     const auto us = static_cast<std::size_t>(u);
     if (closed[us] || -neg_g > g[us]) continue;
     closed[us] = true;
-    ++result.stats.iterations;
+    ++stats.iterations;
     if (u == target) {
-      found = true;
+      out.found = true;
       break;
     }
     const auto c = lattice.coords(u);
@@ -221,19 +202,21 @@ PlanResult AStar::solve(const CollisionChecker& checker, const Vec3& start, cons
       if (closed[vs] || gv >= g[vs]) continue;
       if (!lattice.usable(v)) continue;
       const Vec3 vp = lattice.position(v);
-      if (!counted.isSegmentFree(up, vp)) continue;
-      if (std::isinf(g[vs])) ++reached;
+      if (!checker.isSegmentFree(up, vp)) continue;
+      if (std::isinf(g[vs])) ++out.reached;
       g[vs] = gv;
-      parent[vs] = static_cast<std::int32_t>(u);
+      out.parent[vs] = static_cast<std::int32_t>(u);
       open.emplace(gv + (vp - target_p).norm(), -gv, v);
     }
   }
-  result.stats.find_s = detail::secondsSince(t0);
-  result.stats.nodes_a_found = reached;
-  result.stats.nodes_a = reached;
-  if (!found) return fail();
+  return out;
+}
 
-  const auto t1 = std::chrono::steady_clock::now();
+// The path start, source ... target (the lattice nodes where the move direction changes),
+// goal, without repeated points.
+std::vector<Vec3> latticePath(const Lattice& lattice, const std::vector<std::int32_t>& parent,
+                              std::int64_t source, std::int64_t target, const Vec3& start,
+                              const Vec3& goal) {
   std::vector<std::int64_t> chain;
   for (std::int64_t v = target; v >= 0; v = parent[static_cast<std::size_t>(v)]) {
     chain.push_back(v);
@@ -258,11 +241,68 @@ PlanResult AStar::solve(const CollisionChecker& checker, const Vec3& start, cons
   }
   push(goal);
   if (path.size() == 1) path.push_back(goal);  // start == goal
+  return path;
+}
+
+}  // namespace
+
+void AStarOptions::validate() const {
+  if (!std::isfinite(resolution_m) || resolution_m <= 0.0) {
+    throw std::invalid_argument("AStarOptions: resolution_m: must be positive and finite (got " +
+                                std::to_string(resolution_m) + ")");
+  }
+  if (max_cells == 0 || max_cells > kMaxIndexable) {
+    throw std::invalid_argument("AStarOptions: max_cells: must be in [1, " +
+                                std::to_string(kMaxIndexable) + "] (got " +
+                                std::to_string(max_cells) + ")");
+  }
+}
+
+AStar::AStar(AStarOptions options, std::string name)
+    : options_(options), name_(std::move(name)) {
+  options_.validate();
+}
+
+PlanResult AStar::solve(const CollisionChecker& checker, const Vec3& start, const Vec3& goal,
+                        const TerminationCondition& termination) {
+  detail::SolveRun run = detail::beginSolve(checker, start, goal);
+  if (!run.endpointsValid()) return run.finish();
+  PlanResult& result = run.result;
+  const detail::CountingChecker& counted = run.counted;
+
+  const LatticeSize size = fitLattice(counted.bounds(), options_);
+  resolution_used_m_ = size.res;
+  if (size.cells > static_cast<double>(options_.max_cells)) {
+    throw std::invalid_argument("AStar: max_cells: the lattice over the bounds at resolution_m " +
+                                std::to_string(size.res) + " has " + std::to_string(size.cells) +
+                                " nodes, more than max_cells " +
+                                std::to_string(options_.max_cells));
+  }
+
+  const auto t0 = std::chrono::steady_clock::now();
+  Lattice lattice(counted, size.res, size.n);
+  TerminationPoll poll(termination, &result.stats.iterations);
+  const std::int64_t source = attach(lattice, counted, start, poll);
+  const std::int64_t target = source < 0 ? -1 : attach(lattice, counted, goal, poll);
+  auto fail = [&] {
+    result.stats.find_s = detail::secondsSince(t0);
+    result.status = PlannerStatus::kTimeout;
+    return run.finish();
+  };
+  if (target < 0) return fail();
+  const LatticeSearch found = searchLattice(lattice, counted, source, target, poll, result.stats);
+  result.stats.find_s = detail::secondsSince(t0);
+  result.stats.nodes_a_found = found.reached;
+  result.stats.nodes_a = found.reached;
+  if (!found.found) return fail();
+
+  const auto t1 = std::chrono::steady_clock::now();
+  std::vector<Vec3> path = latticePath(lattice, found.parent, source, target, start, goal);
   result.stats.waypoints_found = path.size();
   result.stats.cost_found_m = pathCost_m(path);
   TerminationPoll certify_poll(termination);
   detail::recordPath(checker, options_.certify, std::move(path), t1, result, certify_poll);
-  return finish();
+  return run.finish();
 }
 
 }  // namespace rope::planner

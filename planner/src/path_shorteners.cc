@@ -288,12 +288,10 @@ ShortenedRrtConnect::ShortenedRrtConnect(ShortenedRrtConnectOptions options, std
 
 PlanResult ShortenedRrtConnect::solve(const CollisionChecker& checker, const Vec3& start,
                                       const Vec3& goal, const TerminationCondition& termination) {
-  PlanResult result;
-  rng_ = SplitMix64(options_.seed);
-  detail::CountingChecker counted(checker);
-  result.status = checkEndpoints(counted, start, goal);
-  auto finish = [&] { return detail::finishCounted(result, counted); };
-  if (result.status != PlannerStatus::kExact) return finish();
+  detail::SolveRun run = detail::beginSolve(checker, start, goal, rng_, options_.seed);
+  if (!run.endpointsValid()) return run.finish();
+  PlanResult& result = run.result;
+  const detail::CountingChecker& counted = run.counted;
 
   const auto t0 = std::chrono::steady_clock::now();
   Forest forest(start, goal);
@@ -304,7 +302,7 @@ PlanResult ShortenedRrtConnect::solve(const CollisionChecker& checker, const Vec
   result.stats.find_s = detail::secondsSince(t0);
   result.stats.nodes_a_found = result.stats.nodes_a = forest.a.size();
   result.stats.nodes_b_found = result.stats.nodes_b = forest.b.size();
-  if (result.status != PlannerStatus::kExact) return finish();
+  if (result.status != PlannerStatus::kExact) return run.finish();
 
   const auto t1 = std::chrono::steady_clock::now();
   std::vector<Vec3> path = rawPath(forest);
@@ -329,7 +327,7 @@ PlanResult ShortenedRrtConnect::solve(const CollisionChecker& checker, const Vec
   TerminationPoll poll(termination);
   result.stats.stopped_shortening = poll.stopNow();
   detail::recordPath(checker, options_.certify, std::move(path), t1, result, poll);
-  return finish();
+  return run.finish();
 }
 
 }  // namespace rope::planner

@@ -42,12 +42,10 @@ Rrt::Rrt(RrtOptions options, std::string name)
 
 PlanResult Rrt::solve(const CollisionChecker& checker, const Vec3& start, const Vec3& goal,
                       const TerminationCondition& termination) {
-  PlanResult result;
-  rng_ = SplitMix64(options_.seed);
-  detail::CountingChecker counted(checker);
-  result.status = checkEndpoints(counted, start, goal);
-  auto finish = [&] { return detail::finishCounted(result, counted); };
-  if (result.status != PlannerStatus::kExact) return finish();
+  detail::SolveRun run = detail::beginSolve(checker, start, goal, rng_, options_.seed);
+  if (!run.endpointsValid()) return run.finish();
+  PlanResult& result = run.result;
+  const detail::CountingChecker& counted = run.counted;
 
   const auto t0 = std::chrono::steady_clock::now();
   const Bounds bounds = counted.bounds();
@@ -87,7 +85,7 @@ PlanResult Rrt::solve(const CollisionChecker& checker, const Vec3& start, const 
   result.stats.nodes_a = tree.size();
   if (reached < 0) {
     result.status = PlannerStatus::kTimeout;
-    return finish();
+    return run.finish();
   }
   const auto t1 = std::chrono::steady_clock::now();
   std::vector<Vec3> path = treePath(tree, reached);
@@ -95,7 +93,7 @@ PlanResult Rrt::solve(const CollisionChecker& checker, const Vec3& start, const 
   result.stats.cost_found_m = pathCost_m(path);
   TerminationPoll poll(termination);
   detail::recordPath(checker, options_.certify, std::move(path), t1, result, poll);
-  return finish();
+  return run.finish();
 }
 
 }  // namespace rope::planner

@@ -6,13 +6,165 @@
 #include "rope/planner/nearest_neighbors.h"
 #include "rope/planner/rrt_star.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 namespace rope::planner {
+namespace {
+
+// RRT*'s tree for the informed continuation: the rope's start tree `a`, breadth first from the
+// root, without the subtrees whose nodes cannot beat `best_cost` (cost to come plus distance to
+// the goal only grows down a tree).
+detail::StarTree prunedStartTree(const Tree& a, const Vec3& goal, double best_cost) {
+  detail::StarTree star;
+  std::vector<std::vector<std::int32_t>> kids(a.size());
+  for (std::size_t i = 1; i < a.size(); ++i) {
+    const std::int32_t p = a.node(i).parent;
+    if (p >= 0) kids[static_cast<std::size_t>(p)].push_back(static_cast<std::int32_t>(i));
+  }
+  std::vector<std::pair<std::int32_t, std::int32_t>> queue{{0, -1}};  // (node of a, parent)
+  for (std::size_t q = 0; q < queue.size(); ++q) {
+    const auto [i, par] = queue[q];
+    const Vec3& p = a.node(static_cast<std::size_t>(i)).position_m;
+    const double g = par < 0 ? 0.0 : star.costOf(par) + (p - star.at(par)).norm();
+    // The root stays whatever the bound says: it is RRT*'s root, every sample's last resort.
+    if (par >= 0 && g + (goal - p).norm() > best_cost) continue;
+    const std::int32_t s = star.add(p, par);
+    for (const std::int32_t k : kids[static_cast<std::size_t>(i)]) queue.emplace_back(k, s);
+  }
+  return star;
+}
+
+// A sample of the informed set (the prolate hyperspheroid with foci start and goal and
+// transverse diameter best_cost) inside the bounds, in 100 draws at most (each counted in
+// stats.samples); nullopt when every draw fell outside.
+std::optional<Vec3> sampleInformedSet(const Vec3& start, const Vec3& goal, double best_cost,
+                                      const Bounds& bounds, SplitMix64& rng,
+                                      PlannerStats& stats) {
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    ++stats.samples;
+    const Vec3 q = sampleProlateHyperspheroid(start, goal, best_cost, rng);
+    if (bounds.contains(q)) return q;
+  }
+  return std::nullopt;
+}
+
+// The shrinking radius of RRT* (1.1 gamma*, Karaman & Frazzoli 2011) for a tree of `nodes`
+// nodes, on the informed set's measure when it is the smaller (Gammell et al. 2018), as RrtStar
+// computes it; delta_m at least.
+double continuationRadius(double volume, double best_cost, double c_min, std::size_t nodes,
+                          double delta_m) {
+  const double gamma =
+      detail::rrtStarGamma(std::min(volume, detail::informedSetVolume(best_cost, c_min)));
+  const double n = static_cast<double>(nodes + 1);
+  return std::max(gamma * std::cbrt(std::log(n) / n), delta_m);
+}
+
+// The path from the start to star's node `added`, then from the goal tree's node `joined` to
+// the goal.
+std::vector<Vec3> joinedPath(const detail::StarTree& star, std::int32_t added, const Tree& b,
+                             std::int32_t joined) {
+  std::vector<Vec3> path = star.pathTo(added);
+  for (const std::int32_t k : b.pathToRoot(joined)) {
+    path.push_back(b.node(static_cast<std::size_t>(k)).position_m);
+  }
+  return path;
+}
+
+// The goal tree's nodes through which a path could still beat the rope, as join targets.
+struct JoinTargets {
+  NearestNeighbors index;
+  std::vector<std::int32_t> node;  // the goal-tree node of each point of `index`
+};
+
+JoinTargets joinTargets(const Tree& b, const Vec3& start, double best_cost) {
+  JoinTargets targets;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const TreeNode& n = b.node(i);
+    if (n.cost_m + (n.position_m - start).norm() > best_cost) continue;
+    targets.index.add(n.position_m);
+    targets.node.push_back(static_cast<std::int32_t>(i));
+  }
+  return targets;
+}
+
+// The goal-tree node that the new node `added` of `star`, at q, joins: the cheapest visible target
+// within radius r (the nearest when none is within it) whose joined path is below join_below
+// (a path through another corridor can be longer than the rope before its own rope pulls it
+// taut); -1 when none, or when `poll` fires.
+std::int32_t joinNode(const detail::StarTree& star, std::int32_t added, const Vec3& q, double r,
+                      const JoinTargets& targets, const Tree& b, double join_below,
+                      const CollisionChecker& checker, TerminationPoll& poll) {
+  std::vector<std::size_t> hood = targets.index.withinRadius(q, r);
+  if (hood.empty()) hood.push_back(targets.index.nearest(q));
+  std::vector<std::pair<double, std::int32_t>> by_total;
+  for (const std::size_t h : hood) {
+    const TreeNode& n = b.node(static_cast<std::size_t>(targets.node[h]));
+    by_total.emplace_back(star.costOf(added) + (q - n.position_m).norm() + n.cost_m,
+                          targets.node[h]);
+  }
+  std::sort(by_total.begin(), by_total.end());
+  for (const auto& [total, y] : by_total) {
+    if (!(total < join_below) || poll.stop()) break;
+    if (checker.isSegmentFree(q, b.node(static_cast<std::size_t>(y)).position_m)) return y;
+  }
+  return -1;
+}
+
+// The rope (shortenTrees) on `forest`, its work added to stats: segment checks, shortcuts,
+// passes, and whether a node cap or the condition cut it short.
+std::vector<Vec3> ropeOnTrees(const detail::CountingChecker& counted, Forest& forest,
+                              const ShortenOptions& options,
+                              const TerminationCondition& termination, PlannerStats& stats) {
+  ShortenStats shorten_stats;
+  const std::uint64_t before = counted.segment_checks;
+  std::vector<Vec3> path = shortenTrees(counted, forest, options, termination, &shorten_stats);
+  stats.shorten_segment_checks += counted.segment_checks - before;
+  stats.shortcuts += shorten_stats.shortcuts;
+  stats.shorten_passes += shorten_stats.passes;
+  stats.node_limit_reached |= shorten_stats.node_limit_reached;
+  stats.stopped_shortening |= shorten_stats.stopped;
+  return path;
+}
+
+// With `certify`, certifies a restart's path (certifyFound, which may repair it): kTimeout when
+// the condition cut it short, kUncertified when it failed; else (and without certify) kExact.
+PlannerStatus certifiedNow(bool certify, const CollisionChecker& checker, std::vector<Vec3>& path,
+                           const TerminationCondition& termination, PlannerStats& stats) {
+  if (!certify) return PlannerStatus::kExact;
+  TerminationPoll poll(termination, &stats.iterations);
+  const FoundPathCertification c = detail::certifyFound(checker, path, poll, stats);
+  if (c == FoundPathCertification::kStopped) return PlannerStatus::kTimeout;
+  if (c == FoundPathCertification::kFailed) return PlannerStatus::kUncertified;
+  return PlannerStatus::kExact;
+}
+
+// After the restarts, the taut step (options.shortening.taut_corners) on the kept `forest`:
+// its path replaces `best` when shorter than best_cost and certified.
+void tautOnKept(const detail::CountingChecker& counted, const CollisionChecker& checker,
+                Forest& forest, const RrtRopeOptions& options,
+                const TerminationCondition& termination, std::chrono::steady_clock::time_point t0,
+                std::vector<Vec3>& best, double best_cost, PlannerStats& stats) {
+  ShortenStats taut_stats;
+  const std::uint64_t before = counted.segment_checks;
+  std::vector<Vec3> taut = shortenTrees(counted, forest, options.shortening, termination,
+                                        &taut_stats);
+  stats.shorten_segment_checks += counted.segment_checks - before;
+  TerminationPoll poll(termination, &stats.iterations);
+  if (pathCost_m(taut) < best_cost &&
+      (!options.certify || certifyPathRepairing(checker, taut, poll))) {
+    best = std::move(taut);
+    stats.cost_over_time.push_back({detail::secondsSince(t0), pathCost_m(best)});
+  }
+}
+
+}  // namespace
+
 void RrtRopeOptions::validate() const {
   RrtConnectOptions{delta_m, use_epsilon, epsilon_m, max_tree_nodes}.validate();
   ShortenOptions s = shortening;
@@ -52,14 +204,12 @@ PlanResult RrtRope::solve(const CollisionChecker& checker, const Vec3& start, co
   if (options_.restarts > 0 && options_.shorten) {
     return solveWithRestarts(checker, start, goal, termination);
   }
-  PlanResult result;
-  rng_ = SplitMix64(options_.seed);
   last_forest_.reset();
   last_raw_path_.clear();
-  detail::CountingChecker counted(checker);
-  result.status = checkEndpoints(counted, start, goal);
-  auto finish = [&] { return detail::finishCounted(result, counted); };
-  if (result.status != PlannerStatus::kExact) return finish();
+  detail::SolveRun run = detail::beginSolve(checker, start, goal, rng_, options_.seed);
+  if (!run.endpointsValid()) return run.finish();
+  PlanResult& result = run.result;
+  const detail::CountingChecker& counted = run.counted;
 
   const auto t0 = std::chrono::steady_clock::now();
   last_forest_ = std::make_unique<Forest>(start, goal);
@@ -73,7 +223,7 @@ PlanResult RrtRope::solve(const CollisionChecker& checker, const Vec3& start, co
   if (result.status != PlannerStatus::kExact) {
     result.stats.nodes_a = forest.a.size();
     result.stats.nodes_b = forest.b.size();
-    return finish();
+    return run.finish();
   }
   const auto t1 = std::chrono::steady_clock::now();
   std::vector<Vec3> path = rawPath(forest);
@@ -81,17 +231,10 @@ PlanResult RrtRope::solve(const CollisionChecker& checker, const Vec3& start, co
   result.stats.waypoints_found = path.size();
   result.stats.cost_found_m = pathCost_m(path);
   if (options_.shorten) {
-    ShortenStats shorten_stats;
-    const std::uint64_t before = counted.segment_checks;
     // With the continuation the taut step runs once, at its end (tautAfterContinuation).
     ShortenOptions first = options_.shortening;
     if (options_.informed_continuation) first.taut_corners = false;
-    path = shortenTrees(counted, forest, first, termination, &shorten_stats);
-    result.stats.shorten_segment_checks = counted.segment_checks - before;
-    result.stats.stopped_shortening = shorten_stats.stopped;
-    result.stats.node_limit_reached = shorten_stats.node_limit_reached;
-    result.stats.shortcuts = shorten_stats.shortcuts;
-    result.stats.shorten_passes = shorten_stats.passes;
+    path = ropeOnTrees(counted, forest, first, termination, result.stats);
   }
   result.stats.nodes_a = forest.a.size();
   result.stats.nodes_b = forest.b.size();
@@ -105,18 +248,18 @@ PlanResult RrtRope::solve(const CollisionChecker& checker, const Vec3& start, co
     result.stats.shorten_segment_checks += counted.segment_checks - before;
     result.stats.shorten_s = detail::secondsSince(t1);
   }
-  return finish();
+  return run.finish();
 }
 
 PlanResult RrtRope::solveWithRestarts(const CollisionChecker& checker, const Vec3& start,
                                       const Vec3& goal, const TerminationCondition& termination) {
-  PlanResult result;
   last_forest_.reset();
   last_raw_path_.clear();
-  detail::CountingChecker counted(checker);
-  result.status = checkEndpoints(counted, start, goal);
-  auto finish = [&] { return detail::finishCounted(result, counted); };
-  if (result.status != PlannerStatus::kExact) return finish();
+  // Not re-seeded here: each search seeds the engine itself (below).
+  detail::SolveRun run = detail::beginSolve(checker, start, goal);
+  if (!run.endpointsValid()) return run.finish();
+  PlanResult& result = run.result;
+  const detail::CountingChecker& counted = run.counted;
 
   const auto t0 = std::chrono::steady_clock::now();
   ShortenOptions each = options_.shortening;
@@ -145,30 +288,13 @@ PlanResult RrtRope::solveWithRestarts(const CollisionChecker& checker, const Vec
       result.stats.nodes_a_found = forest->a.size();
       result.stats.nodes_b_found = forest->b.size();
     }
-    ShortenStats shorten_stats;
-    const std::uint64_t before = counted.segment_checks;
-    path = shortenTrees(counted, *forest, each, termination, &shorten_stats);
-    result.stats.shorten_segment_checks += counted.segment_checks - before;
-    result.stats.shortcuts += shorten_stats.shortcuts;
-    result.stats.shorten_passes += shorten_stats.passes;
-    result.stats.node_limit_reached |= shorten_stats.node_limit_reached;
-    result.stats.stopped_shortening |= shorten_stats.stopped;
+    path = ropeOnTrees(counted, *forest, each, termination, result.stats);
     const double cost = pathCost_m(path);
     if (!(cost < best_cost)) continue;
     // Certified now, so that a condition firing in a later search still leaves a path.
-    TerminationPoll poll(termination, &result.stats.iterations);
-    if (options_.certify) {
-      const FoundPathCertification c = detail::certifyFound(checker, path, poll, result.stats);
-      if (c == FoundPathCertification::kStopped) {
-        last_status = PlannerStatus::kTimeout;
-        break;
-      }
-      if (c == FoundPathCertification::kFailed) {
-        last_status = PlannerStatus::kUncertified;
-        continue;
-      }
-    }
-    last_status = PlannerStatus::kExact;
+    last_status = certifiedNow(options_.certify, checker, path, termination, result.stats);
+    if (last_status == PlannerStatus::kTimeout) break;
+    if (last_status == PlannerStatus::kUncertified) continue;
     best = std::move(path);
     best_cost = pathCost_m(best);
     result.stats.cost_over_time.push_back({detail::secondsSince(t0), best_cost});
@@ -178,23 +304,14 @@ PlanResult RrtRope::solveWithRestarts(const CollisionChecker& checker, const Vec
     result.status = last_status;
     result.stats.find_s = find_s;
     result.stats.shorten_s = detail::secondsSince(t0) - find_s;
-    return finish();
+    return run.finish();
   }
   // With the continuation, the taut step waits for its end (below): it polishes the corridor
   // finally kept, once, instead of every join's.
   if (options_.shortening.taut_corners && !options_.informed_continuation &&
       !termination.shouldStop(result.stats.iterations)) {
-    ShortenStats taut_stats;
-    const std::uint64_t before = counted.segment_checks;
-    std::vector<Vec3> taut =
-        shortenTrees(counted, *last_forest_, options_.shortening, termination, &taut_stats);
-    result.stats.shorten_segment_checks += counted.segment_checks - before;
-    TerminationPoll poll(termination, &result.stats.iterations);
-    if (pathCost_m(taut) < best_cost &&
-        (!options_.certify || certifyPathRepairing(checker, taut, poll))) {
-      best = std::move(taut);
-      result.stats.cost_over_time.push_back({detail::secondsSince(t0), pathCost_m(best)});
-    }
+    tautOnKept(counted, checker, *last_forest_, options_, termination, t0, best, best_cost,
+               result.stats);
   }
   result.status = PlannerStatus::kExact;
   result.stats.nodes_a = last_forest_->a.size();
@@ -210,7 +327,7 @@ PlanResult RrtRope::solveWithRestarts(const CollisionChecker& checker, const Vec
   }
   result.stats.find_s = find_s;
   result.stats.shorten_s = detail::secondsSince(t0) - find_s;
-  return finish();
+  return run.finish();
 }
 
 void RrtRope::tautAfterContinuation(const CollisionChecker& counted,
@@ -248,51 +365,12 @@ void RrtRope::continueInformed(const CollisionChecker& counted, const CollisionC
   // pieces every delta, whose lengths can sum to less than c_min by rounding: every node then
   // fails the bound below, the start included.
   if (!(c_min < best_cost * keep_below)) return;
-
-  // RRT*'s tree: the rope's start tree, breadth first from the root, without the subtrees whose
-  // nodes cannot beat the rope (cost to come plus distance to the goal only grows down a tree).
-  detail::StarTree star;
-  {
-    const Tree& a = forest.a;
-    std::vector<std::vector<std::int32_t>> kids(a.size());
-    for (std::size_t i = 1; i < a.size(); ++i) {
-      const std::int32_t p = a.node(i).parent;
-      if (p >= 0) kids[static_cast<std::size_t>(p)].push_back(static_cast<std::int32_t>(i));
-    }
-    std::vector<std::pair<std::int32_t, std::int32_t>> queue{{0, -1}};  // (node of a, parent)
-    for (std::size_t q = 0; q < queue.size(); ++q) {
-      const auto [i, par] = queue[q];
-      const Vec3& p = a.node(static_cast<std::size_t>(i)).position_m;
-      const double g = par < 0 ? 0.0 : star.costOf(par) + (p - star.at(par)).norm();
-      // The root stays whatever the bound says: it is RRT*'s root, every sample's last resort.
-      if (par >= 0 && g + (goal - p).norm() > best_cost) continue;
-      const std::int32_t s = star.add(p, par);
-      for (const std::int32_t k : kids[static_cast<std::size_t>(i)]) queue.emplace_back(k, s);
-    }
-  }
-  // The goal tree's nodes through which a path could still beat the rope, as join targets.
-  const Tree& b = forest.b;
-  NearestNeighbors targets;
-  std::vector<std::int32_t> target_node;
-  for (std::size_t i = 0; i < b.size(); ++i) {
-    const TreeNode& n = b.node(i);
-    if (n.cost_m + (n.position_m - start).norm() > best_cost) continue;
-    targets.add(n.position_m);
-    target_node.push_back(static_cast<std::int32_t>(i));
-  }
-  if (target_node.empty()) return;
+  detail::StarTree star = prunedStartTree(forest.a, goal, best_cost);
+  const JoinTargets targets = joinTargets(forest.b, start, best_cost);
+  if (targets.node.empty()) return;
 
   const Bounds bounds = counted.bounds();
   const double volume = bounds.size_m().prod();
-  // The shrinking radius of RRT* (1.1 gamma*, Karaman & Frazzoli 2011) on the informed set's
-  // measure when it is the smaller (Gammell et al. 2018), as RrtStar computes it.
-  auto radius = [&] {
-    const double gamma =
-        detail::rrtStarGamma(std::min(volume, detail::informedSetVolume(best_cost, c_min)));
-    const double n = static_cast<double>(star.size() + 1);
-    return std::max(gamma * std::cbrt(std::log(n) / n), options_.delta_m);
-  };
-
   // Joins are rope-shortened without the taut step, which runs once on the path kept at the end
   // (solveWithRestarts).
   ShortenOptions join_shortening = options_.shortening;
@@ -304,50 +382,24 @@ void RrtRope::continueInformed(const CollisionChecker& counted, const CollisionC
     ++result.stats.iterations;
     ++stall;
     ++since_join;
-    Vec3 q;
-    bool inside = false;
-    for (int attempt = 0; attempt < 100 && !inside; ++attempt) {
-      ++result.stats.samples;
-      q = sampleProlateHyperspheroid(start, goal, best_cost, rng_);
-      inside = bounds.contains(q);
-    }
-    if (!inside) continue;
+    const std::optional<Vec3> sample =
+        sampleInformedSet(start, goal, best_cost, bounds, rng_, result.stats);
+    if (!sample) continue;
+    const Vec3 q = *sample;
     const auto near = static_cast<std::int32_t>(star.index.nearest(q));
     if ((q - star.at(near)).norm() <= 0.0 || !counted.isSegmentFree(star.at(near), q)) continue;
-    const double r = radius();
+    const double r = continuationRadius(volume, best_cost, c_min, star.size(), options_.delta_m);
     const std::int32_t added =
         detail::insertWithRewiring(star, q, near, r, counted, poll, goal, best_cost);
     if (added < 0 || since_join < options_.continuation_join_interval) continue;
-    // Join the new node to the goal tree: the cheapest visible target within the radius, when
-    // the joined path is at most join_slack above the best (a path through another corridor
-    // can be longer than the rope before its own rope pulls it taut).
-    std::vector<std::size_t> hood = targets.withinRadius(q, r);
-    if (hood.empty()) hood.push_back(targets.nearest(q));
-    std::vector<std::pair<double, std::int32_t>> by_total;
-    for (const std::size_t h : hood) {
-      const TreeNode& n = b.node(static_cast<std::size_t>(target_node[h]));
-      by_total.emplace_back(star.costOf(added) + (q - n.position_m).norm() + n.cost_m,
-                            target_node[h]);
-    }
-    std::sort(by_total.begin(), by_total.end());
-    std::int32_t joined = -1;
     const double join_below = best_cost * (1.0 + options_.continuation_join_slack);
-    for (const auto& [total, y] : by_total) {
-      if (!(total < join_below) || poll.stop()) break;
-      if (counted.isSegmentFree(q, b.node(static_cast<std::size_t>(y)).position_m)) {
-        joined = y;
-        break;
-      }
-    }
+    const std::int32_t joined =
+        joinNode(star, added, q, r, targets, forest.b, join_below, counted, poll);
     if (joined < 0) continue;
     since_join = 0;
-    std::vector<Vec3> path = star.pathTo(added);
-    for (const std::int32_t k : b.pathToRoot(joined)) {
-      path.push_back(b.node(static_cast<std::size_t>(k)).position_m);
-    }
     ShortenStats shorten_stats;
-    std::vector<Vec3> shortened =
-        shortenPath(counted, path, join_shortening, termination, &shorten_stats);
+    std::vector<Vec3> shortened = shortenPath(counted, joinedPath(star, added, forest.b, joined),
+                                              join_shortening, termination, &shorten_stats);
     result.stats.stopped_shortening |= shorten_stats.stopped;
     const double cost = pathCost_m(shortened);
     if (!(cost < best_cost * keep_below)) continue;

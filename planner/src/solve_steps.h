@@ -4,8 +4,11 @@
 #include "counting_checker.h"
 #include "rope/planner/certify.h"
 #include "rope/planner/plan_result.h"
+#include "rope/planner/planner.h"
+#include "rope/planner/rng.h"
 
 #include <chrono>
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -20,6 +23,39 @@ inline PlanResult finishCounted(PlanResult& result, const CountingChecker& count
   result.stats.point_checks = counted.point_checks;
   result.stats.segment_checks = counted.segment_checks;
   return result;
+}
+
+// What every solve() begins with: the checker wrapped to count its calls (for PlannerStats)
+// and the endpoints checked through it (result.status: kExact when both are valid, else
+// kInvalidStart or kInvalidGoal). finish() copies the counts into the result and returns it.
+class SolveRun {
+ public:
+  SolveRun(const CollisionChecker& checker, const Vec3& start, const Vec3& goal)
+      : counted(checker) {
+    result.status = checkEndpoints(counted, start, goal);
+  }
+  SolveRun(const SolveRun&) = delete;
+  SolveRun& operator=(const SolveRun&) = delete;
+
+  [[nodiscard]] bool endpointsValid() const { return result.status == PlannerStatus::kExact; }
+  [[nodiscard]] PlanResult finish() { return finishCounted(result, counted); }
+
+  CountingChecker counted;
+  PlanResult result;
+};
+
+// The prologue of a solve(): SolveRun on the query.
+inline SolveRun beginSolve(const CollisionChecker& checker, const Vec3& start,
+                           const Vec3& goal) {
+  return SolveRun(checker, start, goal);
+}
+
+// The same for a seeded planner, whose engine starts again from `seed` (one query with one seed
+// always gives the same path).
+inline SolveRun beginSolve(const CollisionChecker& checker, const Vec3& start, const Vec3& goal,
+                           SplitMix64& rng, std::uint64_t seed) {
+  rng = SplitMix64(seed);
+  return SolveRun(checker, start, goal);
 }
 
 // certify.h's certifyFoundPath on a path found, its grace recorded in `stats`.

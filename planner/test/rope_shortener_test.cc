@@ -169,7 +169,7 @@ TEST(ShortenOptions, RejectsBadValues) {
   EXPECT_THROW((void)shortenPath(*s.world, p, o), std::invalid_argument);
 }
 
-// ---- The paper-exact preset (issue #11, item 5) against a literal reference --------------------
+// ---- The paper-exact preset against a literal reference -------------------------------------
 
 // Algorithms 1-2 of Petit & Lussier Desbiens (SMC 2021) written out plainly on a path (the
 // "simplified version on a given path" of Sec. III-B), sharing no code with the shortener: i

@@ -132,11 +132,11 @@ TEST(RrtRope, EpsilonBaselineAndUnshortenedModes) {
   EXPECT_EQ(eps.name(), "rrt-rope-eps");
 }
 
-// Issue #13, item 2 (taut within a corridor), on the analytic worlds with straight edges and
-// an exact optimum: with the taut-corner step, every one of 20 seeds is within 0.5% of the
-// optimum at delta 0.6 and within 0.2% at delta 0.1 (the issue's bar), never below it, never
-// longer than without the step, and certified segment by segment. The sphere stays where it
-// was (no seed longer than without the step, within 0.1%).
+// Taut within a corridor, on the analytic worlds with straight edges and an exact optimum: with the
+// taut-corner step, every one of 20 seeds is within 0.5% of the optimum at delta 0.6 and within
+// 0.2% at delta 0.1 (the bar), never below it, never longer than without the step, and certified
+// segment by segment. The sphere stays where it was (no seed longer than without the step, within
+// 0.1%).
 struct TautCase {
   const char* name;
   test::Scene (*make)();
@@ -240,10 +240,10 @@ EscapeCounts solveTwoHoleWall(const Escape& escape, double far_factor, const Mor
   return counts;
 }
 
-// Issue #13, item 1 (escape from local minima), the cheaper alternative: restarts. On the wall
-// with a small hole by the straight line and a large one farther off, most first paths take the
-// large one and the rope cannot leave it (16 of 20 seeds 3% or more above the optimum); with 7
-// restarts (8 searches, the shortest kept) 3 of 20 are, and no seed is longer than without.
+// Escape from local minima, the cheaper alternative: restarts. On the wall with a small hole by the
+// straight line and a large one farther off, most first paths take the large one and the rope
+// cannot leave it (16 of 20 seeds 3% or more above the optimum); with 7 restarts (8 searches, the
+// shortest kept) 3 of 20 are, and no seed is longer than without.
 TEST(RrtRope, RestartsEscapeTheLongerCorridor) {
   const EscapeCounts n = solveTwoHoleWall([](RrtRopeOptions& o) { o.restarts = 7; }, 1.03,
                                           [](const RrtRopeOptions&, const PlanResult&,

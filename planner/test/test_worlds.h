@@ -64,7 +64,7 @@ inline Scene sealedWall() {
 }
 
 
-// ---- Straight-edge worlds with an exact optimum (issue #13: taut within a corridor) --------
+// ---- Straight-edge worlds with an exact optimum (taut within a corridor) ---------------------
 // When every edge the shortest path wraps is parallel to one axis and the obstacles span the
 // world along it, the path's projection across that axis is the 2D shortest path (length L2)
 // and the coordinate along it varies linearly with arc length: the optimum is
@@ -129,7 +129,7 @@ inline Scene zCorridor() {
   return s;
 }
 
-// Two corridors (issue #13, item 1: local minima): a wall x in [-0.1, 0.1] with a small hole
+// Two corridors (local minima): a wall x in [-0.1, 0.1] with a small hole
 // y in [1, 2.2], z in [-0.8, 0.8] next to the straight line and a large one y in [-5.5, -2],
 // z in [-2.5, 2.5] farther off, which the first path of RRT-Connect often takes. The optimum
 // crosses the small hole's lower edge (y = 1, z = 0); through the large one it is 5.7% longer.

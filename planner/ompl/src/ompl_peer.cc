@@ -100,6 +100,112 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// The state space of R^3 over `bounds`, its states and motions checked by `checker` (the calls
+// counted in point_checks and segment_checks).
+ob::SpaceInformationPtr makeSpaceInformation(const CollisionChecker& checker,
+                                             const Bounds& bounds, std::uint64_t& point_checks,
+                                             std::uint64_t& segment_checks) {
+  auto space = std::make_shared<ob::RealVectorStateSpace>(3);
+  ob::RealVectorBounds rb(3);
+  for (int k = 0; k < 3; ++k) {
+    rb.setLow(static_cast<unsigned>(k), bounds.min_m[k]);
+    rb.setHigh(static_cast<unsigned>(k), bounds.max_m[k]);
+  }
+  space->setBounds(rb);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker(std::make_shared<Validity>(si, checker, point_checks));
+  si->setMotionValidator(std::make_shared<Motion>(si, checker, segment_checks));
+  si->setup();
+  return si;
+}
+
+// The query from start to goal, for the shortest path.
+ob::ProblemDefinitionPtr makeProblem(const ob::SpaceInformationPtr& si, const Vec3& start,
+                                     const Vec3& goal) {
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<> s(si->getStateSpace());
+  ob::ScopedState<> g(si->getStateSpace());
+  for (unsigned k = 0; k < 3; ++k) {
+    s[k] = start[k];
+    g[k] = goal[k];
+  }
+  pdef->setStartAndGoalStates(s, g);
+  pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+  return pdef;
+}
+
+// The OMPL planner of the peer, set up on the query.
+ob::PlannerPtr makePlanner(const OmplPeerOptions& options, const ob::SpaceInformationPtr& si,
+                           const ob::ProblemDefinitionPtr& pdef) {
+  ob::PlannerPtr planner;
+  switch (options.kind) {
+    case OmplPeerKind::kRrtConnectSimplifyMax:
+    case OmplPeerKind::kRrtConnectShortcut:
+    case OmplPeerKind::kRrtConnectRope: {
+      auto p = std::make_shared<og::RRTConnect>(si);
+      if (options.range_m > 0.0) p->setRange(options.range_m);
+      planner = p;
+      break;
+    }
+    case OmplPeerKind::kInformedRrtStar: {
+      auto p = std::make_shared<og::InformedRRTstar>(si);
+      if (options.range_m > 0.0) p->setRange(options.range_m);
+      planner = p;
+      break;
+    }
+    case OmplPeerKind::kBitStar: planner = std::make_shared<og::BITstar>(si); break;
+  }
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  return planner;
+}
+
+// `path` with intermediate nodes every delta_m at most, as the rope needs them (eq. 2).
+std::vector<Vec3> densified(const std::vector<Vec3>& path, double delta_m) {
+  std::vector<Vec3> dense{path.front()};
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    const double len = (path[k] - path[k - 1]).norm();
+    const auto pieces = std::max<long>(1, static_cast<long>(std::ceil(len / delta_m)));
+    for (long j = 1; j <= pieces; ++j) {
+      dense.push_back(j == pieces ? path[k]
+                                  : Vec3(path[k - 1] + (path[k] - path[k - 1]) *
+                                                           (static_cast<double>(j) / pieces)));
+    }
+  }
+  return dense;
+}
+
+// The peer's path after its shortener: OMPL's simplifyMax or shortcutPath, or the rope
+// (shortenPath, on the path with nodes every delta; its segment checks added to
+// segment_checks, its shortcuts and passes to stats), or as found.
+std::vector<Vec3> shortenedPath(const OmplPeerOptions& options, const ob::SpaceInformationPtr& si,
+                                const ob::ProblemDefinitionPtr& pdef, og::PathGeometric& path,
+                                const CollisionChecker& checker,
+                                const TerminationCondition& termination,
+                                std::uint64_t& segment_checks, PlannerStats& stats) {
+  if (options.kind == OmplPeerKind::kRrtConnectSimplifyMax ||
+      options.kind == OmplPeerKind::kRrtConnectShortcut) {
+    og::PathSimplifier simplifier(si, pdef->getGoal());
+    if (options.kind == OmplPeerKind::kRrtConnectSimplifyMax) {
+      simplifier.simplifyMax(path);
+    } else {
+      simplifier.shortcutPath(path);
+    }
+  }
+  std::vector<Vec3> out;
+  for (std::size_t k = 0; k < path.getStateCount(); ++k) out.push_back(toVec(path.getState(k)));
+  if (options.kind == OmplPeerKind::kRrtConnectRope) {
+    ShortenOptions so;
+    so.delta_m = options.delta_m;
+    ShortenStats ss;
+    out = shortenPath(checker, densified(out, so.delta_m), so, termination, &ss);
+    segment_checks += ss.segment_checks;
+    stats.shortcuts = ss.shortcuts;
+    stats.shorten_passes = ss.passes;
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string toString(OmplPeerKind kind) {
@@ -152,51 +258,14 @@ PlanResult OmplPeer::solve(const CollisionChecker& checker, const Vec3& start, c
     g_seed = options_.seed;
   });
 
-  const Bounds bounds = checker.bounds();
-  auto space = std::make_shared<ob::RealVectorStateSpace>(3);
-  ob::RealVectorBounds rb(3);
-  for (int k = 0; k < 3; ++k) {
-    rb.setLow(static_cast<unsigned>(k), bounds.min_m[k]);
-    rb.setHigh(static_cast<unsigned>(k), bounds.max_m[k]);
-  }
-  space->setBounds(rb);
-  auto si = std::make_shared<ob::SpaceInformation>(space);
+  // Made in this order (space, problem, planner): OMPL's engines draw their seeds as they are
+  // made.
   std::uint64_t point_checks = 0;
   std::uint64_t segment_checks = 0;
-  si->setStateValidityChecker(std::make_shared<Validity>(si, checker, point_checks));
-  si->setMotionValidator(std::make_shared<Motion>(si, checker, segment_checks));
-  si->setup();
-
-  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  ob::ScopedState<> s(space);
-  ob::ScopedState<> g(space);
-  for (unsigned k = 0; k < 3; ++k) {
-    s[k] = start[k];
-    g[k] = goal[k];
-  }
-  pdef->setStartAndGoalStates(s, g);
-  pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
-
-  ob::PlannerPtr planner;
-  switch (options_.kind) {
-    case OmplPeerKind::kRrtConnectSimplifyMax:
-    case OmplPeerKind::kRrtConnectShortcut:
-    case OmplPeerKind::kRrtConnectRope: {
-      auto p = std::make_shared<og::RRTConnect>(si);
-      if (options_.range_m > 0.0) p->setRange(options_.range_m);
-      planner = p;
-      break;
-    }
-    case OmplPeerKind::kInformedRrtStar: {
-      auto p = std::make_shared<og::InformedRRTstar>(si);
-      if (options_.range_m > 0.0) p->setRange(options_.range_m);
-      planner = p;
-      break;
-    }
-    case OmplPeerKind::kBitStar: planner = std::make_shared<og::BITstar>(si); break;
-  }
-  planner->setProblemDefinition(pdef);
-  planner->setup();
+  const ob::SpaceInformationPtr si =
+      makeSpaceInformation(checker, checker.bounds(), point_checks, segment_checks);
+  const ob::ProblemDefinitionPtr pdef = makeProblem(si, start, goal);
+  const ob::PlannerPtr planner = makePlanner(options_, si, pdef);
 
   std::uint64_t iterations = 0;
   const ob::PlannerTerminationCondition ptc(
@@ -232,37 +301,8 @@ PlanResult OmplPeer::solve(const CollisionChecker& checker, const Vec3& start, c
 
   const auto t1 = std::chrono::steady_clock::now();
   const std::uint64_t before = segment_checks;
-  std::vector<Vec3> out;
-  if (options_.kind == OmplPeerKind::kRrtConnectSimplifyMax ||
-      options_.kind == OmplPeerKind::kRrtConnectShortcut) {
-    og::PathSimplifier simplifier(si, pdef->getGoal());
-    if (options_.kind == OmplPeerKind::kRrtConnectSimplifyMax) {
-      simplifier.simplifyMax(path);
-    } else {
-      simplifier.shortcutPath(path);
-    }
-  }
-  for (std::size_t k = 0; k < path.getStateCount(); ++k) out.push_back(toVec(path.getState(k)));
-  if (options_.kind == OmplPeerKind::kRrtConnectRope) {
-    ShortenOptions so;
-    so.delta_m = options_.delta_m;
-    // Intermediate nodes every delta on the input, as the rope needs them (eq. 2).
-    std::vector<Vec3> dense{out.front()};
-    for (std::size_t k = 1; k < out.size(); ++k) {
-      const double len = (out[k] - out[k - 1]).norm();
-      const auto pieces = std::max<long>(1, static_cast<long>(std::ceil(len / so.delta_m)));
-      for (long j = 1; j <= pieces; ++j) {
-        dense.push_back(j == pieces ? out[k]
-                                    : Vec3(out[k - 1] + (out[k] - out[k - 1]) *
-                                                            (static_cast<double>(j) / pieces)));
-      }
-    }
-    ShortenStats ss;
-    out = shortenPath(checker, dense, so, termination, &ss);
-    segment_checks += ss.segment_checks;
-    result.stats.shortcuts = ss.shortcuts;
-    result.stats.shorten_passes = ss.passes;
-  }
+  std::vector<Vec3> out = shortenedPath(options_, si, pdef, path, checker, termination,
+                                        segment_checks, result.stats);
   // The rope's output is certified as RrtRope's is (certifyPathRepairing): the shortening
   // leaves the pieces of its shortcuts to this step (ShortenOptions::defer_piece_certification).
   const bool certified = options_.kind == OmplPeerKind::kRrtConnectRope

@@ -26,13 +26,20 @@
 ///   Here (unless options.restart_after_shortcut) the scan continues at i + 1 (as the paper's
 ///   text says), and whole passes are repeated (options.converge) in rounds: options.max_passes
 ///   passes in a row (1 by default), then corner refinement (below), and again while a round
-///   gains more than options.convergence_ratio of the cost. Blocked pairs are remembered (node positions never move), so a later pass
-///   re-checks only pairs with a new node. (Against passes to convergence in each round, one
-///   pass per round gave, with a 3 mm minimum gain, a 0.02% longer median path in 15% less time
-///   on the env2 map, and the same median in 22% less time on env1.)
+///   gains more than options.convergence_ratio of the cost. Blocked pairs are remembered (node
+///   positions never move), so a later pass re-checks only pairs with a new node.
 /// - A published port of this shortener reads a stale index after erasing states and misses the
 ///   final shortcut into the goal; here indices are recomputed after each splice and j runs to
 ///   the last node.
+/// - Before the exact check, a candidate is probed (options.probe_blocked) with isFree where it
+///   passes the last exact refusals and the turning elements it cuts across, then at up to 15
+///   points midpoint first, then near the ends of a long one: one blocked point proves it
+///   blocked, for a few lookups instead of a clearance walk. The blocked ball of each refused
+///   point (CollisionChecker::blockedBall) is kept as a witness (options.witnesses), and a
+///   candidate passing within one is blocked without a lookup, as is the run of nearer
+///   candidates from the same element that it hides. Both only prove truly blocked segments
+///   blocked, so only speed changes. options.min_gain_ratio refuses chords that gain little for
+///   their span (on a rope along a wall, chords between far-apart nodes gain millimetres).
 /// - Optional corner refinement (options.refine_corners) runs after each series of passes: each
 ///   remaining corner k is cut by the chord between points of its two segments, the largest of the
 ///   fractions 1/2, 1/4, ... of the shorter neighbouring segment whose chord is free; repeated
@@ -43,14 +50,30 @@
 ///   along it, which shortcuts between existing nodes cannot do. Rope passes then run again, and
 ///   so on until nothing improves. All of this only ever lowers the cost.
 /// - Wrap shifts (options.shift_wraps_m), after the first pass (or after convergence, with
-///   options.shift_when_converged): a rope pulled over a rounded edge
-///   settles where the first path happened to cross it, and shortcuts between its nodes only
-///   tighten it there; on a stope's brow the crossing decides most of what separates one seed's
-///   cost from another's. Each run of corners is moved rigidly sideways (along the normal of the
-///   plane of its two legs), both ways, re-shortened by rope passes between the far ends of its
-///   legs, and the shift is kept when the result is shorter and every new piece is free.
+///   options.shift_when_converged): a rope pulled over a rounded edge settles where the first
+///   path happened to cross it, and shortcuts between its nodes only tighten it there. Each run
+///   of corners closer than options.wrap_gap_m is moved rigidly sideways (along the normal of
+///   the plane of its two legs) by +-shift_wraps_m, then half of it (options.max_shift_trials
+///   trials at most), re-shortened by rope passes between the far ends of its legs, and the
+///   shift is kept when the result is shorter and every new piece is free.
+/// - Taut corners (options.taut_corners), after the rounds: the path is reduced to its corners,
+///   and in rounds each corner (and each pair joined by a leg shorter than both outer legs: the
+///   two rims of a thin wall) moves to lower the length of its two legs along the best of a few
+///   lines (the pull of the legs, each leg, the pull in the tangent plane of the nearest
+///   obstacle, the obstacle's edge); along a line the length is convex, its minimum in closed
+///   form, and the largest feasible step towards it is found by bisection. A corner keeps a
+///   clearance above taut_clearance_m and both legs stay free by the exact isSegmentFree.
+///   Straight corners go, corners that close on one edge merge, each round's displacement is
+///   extrapolated (coordinate moves converge only linearly), and with taut_contacts a leg that
+///   grazes an obstacle gets a corner there. The changed span is resampled every delta and
+///   spliced in only when shorter and every piece is free and certified.
 /// ShortenOptions::paperExact() turns every one of these departures off (planner
-/// `rrt-rope-paper`; what each buys is measured in planner/README.md).
+/// `rrt-rope-paper`).
+/// With certify_pieces, the pieces a shortcut leaves are each certified by a clearance walk (a
+/// checker's clearance is a lower bound that need not be continuous, so a piece of a segment
+/// proven free as a whole is not always provable by itself), unless defer_piece_certification
+/// leaves them to the certification of the returned path, which repairs what it cannot prove.
+/// A caller of shortenPath who needs certified pieces certifies the result or turns it off.
 /// Every accepted segment was checked with isSegmentFree, so the output is free whenever the
 /// checker is exact or conservative; the cost never increases.
 
@@ -63,141 +86,58 @@
 
 namespace rope::planner {
 
-/// Options of the shortener.
+/// Options of the shortener. What each departure from the paper does is in the file comment;
+/// what it buys is measured by the benchmarks (rope_bench_planner, planner/README.md).
 struct ShortenOptions {
   /// Upper bound of max_new_nodes.
   static constexpr std::uint64_t kMaxNewNodes = 1'000'000'000;
   double delta_m = 0.6;           ///< spacing of intermediate nodes on new segments, > 0
   bool converge = true;           ///< repeat rounds of passes and refinement (see file comment)
-  /// Rope passes in a row before each corner refinement (>= 1); without refine_corners, the cap
-  /// on passes until one gains no more than convergence_ratio.
+  /// Rope passes in a row before each corner refinement, >= 1 (the cap on passes without it).
   std::uint32_t max_passes = 1;
-  /// A shortcut, corner cut or shift must shorten the path by more than this (>= 0). 5 mm: on the
-  /// env2 map, 1e-9 m gave a 0.09% shorter median path (27.360 against 27.384 m) for 2.7 times
-  /// the time (micro-cuts multiply the corners that later passes re-check).
+  /// A shortcut, corner cut or shift must shorten the path by more than this, >= 0.
   double min_gain_m = 5e-3;
-  /// A rope-pass shortcut must also shorten its subpath by more than this share of the
-  /// subpath's length, in [0, 1) (it matters where the subpath is longer than min_gain_m /
-  /// min_gain_ratio). On a long rope lying along a wall, the chords between its far-apart nodes
-  /// gain millimetres and are refused by the exact check after a walk along the wall. Off by
-  /// default: since the shortening probes where the last exact checks refused (see
-  /// probe_blocked), such chords are cheap, and on stope-depth-200 (delta 0.3, 50 seeds) 3e-4
-  /// lowered the median total time from 1.81 to 1.61 ms at the same median cost, while at
-  /// delta 1 it lengthened 76 of 100 stope-depth-120 paths (by 3 mm on average). 0 in
-  /// paperExact().
+  /// A rope-pass shortcut must also gain more than this share of its subpath, in [0, 1).
   double min_gain_ratio = 0.0;
-  /// Passes (and refinement rounds) stop once one gains at most this fraction of the cost of the
-  /// path given to the shortener, in [0, 1).
+  /// Passes and rounds stop once one gains at most this share of the given path's cost, [0, 1).
   double convergence_ratio = 1e-3;
-  /// The same for the rounds of corner refinement, which are local and cheap, in [0, 1).
+  /// The same for the rounds of corner refinement (local and cheap), in [0, 1).
   double refine_convergence_ratio = 1e-4;
-  /// Cap on corner-refinement rounds between two series of rope passes (>= 1).
+  /// Cap on corner-refinement rounds between two series of rope passes, >= 1.
   std::uint32_t refine_rounds_per_pass = 4;
-  bool refine_corners = true;     ///< final corner cutting (see file comment)
-  /// In corner refinement, first try sliding the corner along the obstacle (needs clearance_m).
-  /// Off by default: on the env2 map it cost time and did not lower the median cost.
+  bool refine_corners = true;     ///< corner cutting after each series of passes (file comment)
+  /// In corner refinement, first slide the corner along the obstacle (needs clearance_m).
   bool slide_corners = false;
-  std::uint32_t max_refine_rounds = 64;  ///< cap on corner-refinement rounds
-  /// Before the exact isSegmentFree, probe points of the segment with isFree (where it passes
-  /// the last exact refusals and the turning elements it cuts across, then up to 15 points
-  /// midpoint first, then near the ends of a long one): a point that isFree refuses makes the
-  /// segment blocked (as a node there would be), for a few lookups instead of a clearance walk.
-  /// On a checker whose isFree and isSegmentFree agree, only speed changes.
+  std::uint32_t max_refine_rounds = 64;  ///< cap on rounds of passes and refinement
+  /// Probe a segment with isFree before the exact check (file comment); only speed changes.
   bool probe_blocked = true;
-  /// With probe_blocked: the blocked ball of a blocked probe point (CollisionChecker::blockedBall,
-  /// when its radius is positive) is remembered, the last `witnesses` of them, and a candidate
-  /// segment that passes within a witness's radius is blocked without a lookup (as is, in a
-  /// pass, the run of nearer candidates from the same element that the same witness hides).
-  /// Such a segment is truly blocked, so the exact checks would refuse it too: only speed
-  /// changes. 0 turns it off.
+  /// Blocked balls of refused probe points remembered as witnesses (file comment); 0: none.
   std::uint32_t witnesses = 8;
-  /// Take a shortcut only if each piece it leaves (between consecutive intermediate nodes) is
-  /// also certified on its own by certifySegmentByClearance (when the checker offers a
-  /// clearance). A checker's clearance is a lower bound that need not be continuous, so a piece
-  /// of a segment proven free as a whole is not always provable by itself; this keeps the
-  /// returned path certifiable segment by segment. Costs a short walk per piece of each
-  /// accepted shortcut, unless defer_piece_certification leaves the walks to the certification
-  /// of the returned path.
+  /// Each piece a shortcut leaves must be certified on its own (certifySegmentByClearance).
   bool certify_pieces = true;
-  /// With certify_pieces: the rope passes' shortcuts, the corner cuts and the wrap shifts leave
-  /// their pieces to the certification of the returned path (RrtRope's `certify`:
-  /// certifyFoundPath walks every piece of the path once and repairs what it cannot prove by
-  /// dropping waypoints) instead of walking each piece when it is made. Most pieces a pass
-  /// makes are cut away again by its next shortcuts: on the env2 map the walks were a fifth of
-  /// the passes' time, and on env1, env2, env3 and stope-depth-60 (200 seeds each, delta 0.6)
-  /// not one walk of a shortcut's pieces failed. Taut moves still certify theirs. Off in
-  /// paperExact(), whose result certifies piece by piece by itself; a caller of shortenPath who
-  /// needs certified pieces certifies the result (certifyPathRepairing, as RrtRope and the
-  /// ompl-rrtconnect-rope peer do) or turns it off.
+  /// With certify_pieces, leave the pieces of passes, cuts and shifts to the certification of
+  /// the returned path (certifyPathRepairing, as RrtRope does); taut moves certify their own.
   bool defer_piece_certification = true;
-  /// After the first pass (with converge), each wrap (a run of corners whose gaps are below
-  /// wrap_gap_m) is moved rigidly by +shift_wraps_m and -shift_wraps_m (then half of it, ... up
-  /// to max_shift_trials trials) along the normal of the plane of its two legs, re-shortened by
-  /// rope passes between the legs' far ends, and kept when shorter (see file comment). 0 turns
-  /// it off.
+  /// Lateral shift of each wrap, tried both ways and halved (file comment); 0 turns it off.
   double shift_wraps_m = 0.8;
   double wrap_gap_m = 1.0;             ///< corners closer than this along the path form one wrap
   std::uint32_t max_shift_trials = 2;  ///< cap on shift trials per wrap (0: none)
-  /// Shift the wraps after full convergence instead, each trial re-shortened with corner
-  /// refinement too: on the env2 map the median cost drops further (about 0.1%) but the
-  /// shortening takes about twice as long, so it is off by default.
+  /// Shift the wraps after full convergence (re-shortened with refinement) instead of after
+  /// the first pass.
   bool shift_when_converged = false;
-  /// Taut corners (issue #13, item 2), after the rounds of passes and refinement (with
-  /// converge): the path is reduced to its corners, and in rounds each corner (and each pair
-  /// joined by a leg shorter than both outer legs: the two rims of a thin wall, which hold each
-  /// other) moves to lower the length of its two legs along the best of a few lines: the pull
-  /// of the legs; each leg (the corner slides along it); the pull in the tangent plane of the
-  /// nearest obstacle (normal: the clearance gradient); and the obstacle's edge, whose
-  /// direction is where the clearance gradient turns as the corner moves round it (the cross
-  /// product of the gradients). Along a line the length is convex and its minimum is in closed
-  /// form; when that point is not feasible, the largest feasible step towards it is found by
-  /// bisection (taut_halvings steps). Feasible: the corner keeps a clearance above
-  /// taut_clearance_m and both legs are free by the exact isSegmentFree (no margin on the legs,
-  /// which a clearance walk would only sample; such a margin made the feasibility of a leg on
-  /// a face depend on where the walk landed, and froze corners). Corners whose neighbours see
-  /// each other go when they are straight or have a leg under 10 taut_clearance_m; two corners
-  /// that close on one edge, neither of which can go alone, become one pushed off the edge.
-  /// After each round the round's displacement is extrapolated (x1, 2, 4, ... 32 while it
-  /// shortens and stays feasible): coordinate moves along a chain of corners converge only
-  /// linearly. With taut_contacts, once converged, a leg that grazes an obstacle gets a corner
-  /// where it touches (pushed off to twice the clearance), as long as each series of insertions
-  /// pays. Rounds stop when one gains at most taut_convergence_ratio of the length. The changed
-  /// span is resampled every delta and spliced in only when shorter and every piece is free and
-  /// certified (chainFree), so it never lengthens the path; it honours the termination
-  /// condition and the node cap.
-  /// Measured with RrtRope, 20 seeds, delta 0.6 / 0.1 (rrt_rope_test asserts the bar): worst
-  /// seed over the exact optimum side-gap wall 0.06% / 0.05%, over-under 0.05% / 0.05%, slot
-  /// 0.00% / 0.00%, tilted L 0.0005%, Z corridor 0.19% / 0.04%, wall with hole 0.03% / 0.04%,
-  /// pillar 0.006% / 0.001%, sphere 0.0005% (0.26% / 0.06% without the step). It costs a few
-  /// milliseconds on those worlds (mean shortening 0.1-7 ms against 0.01-0.2 ms without).
-  /// The splice checks each leg whole with isSegmentFree and each of its pieces by a clearance
-  /// walk (not chainFree, whose isSegmentFree per piece refused nearly every env3 result: the
-  /// planning map's isSegmentFree can refuse a piece of a segment it accepts whole).
-  /// Off by default: on the lidar maps (rope_bench_planner, 50 seeds, delta 0.6) it lowers the
-  /// median cost (env2 0.251% above the best-known against 0.356%, env3 1.396% against 2.104%)
-  /// but costs 33 times the median total time on env2 (7.26 against 0.22 ms) and 20 times on
-  /// env3 (68.3 against 3.4 ms): the planning map's clearance and segment queries of the moves
-  /// dominate. RrtRopeOptions::restarts runs it once, on the best of the restarts (after the
-  /// informed continuation, when that is on: RrtRope::tautAfterContinuation).
+  /// After the rounds (with converge), pull the path's corners taut (file comment).
   bool taut_corners = false;
-  /// When the corners have converged, give each leg that grazes an obstacle inside it (its
-  /// clearance there below half its ends') a corner at the contact, and go on.
+  /// Once the taut corners converge, give each leg that grazes an obstacle a corner there.
   bool taut_contacts = true;
   std::uint32_t taut_max_rounds = 200;    ///< cap on taut rounds (>= 1)
   double taut_convergence_ratio = 1e-6;   ///< stop once a round gains at most this share, [0, 1)
   double taut_min_move_gain_m = 1e-7;     ///< a move must gain more than this (>= 0)
   double taut_clearance_m = 1e-4;         ///< a moved corner keeps this clearance (> 0)
   int taut_halvings = 20;                 ///< bisection steps towards the line minimum (>= 1)
-  /// Algorithm 1, line 16: after every shortcut the scan starts again at i = 0 (the paper's
-  /// pseudo-code) instead of going on at i + 1 (its text, and the default). On its own it makes
-  /// one pass a full convergence, at O(m^2) candidate pairs per shortcut (blocked pairs are
-  /// answered from memory). On in paperExact().
+  /// Algorithm 1, line 16: restart the scan at i = 0 after every shortcut (file comment).
   bool restart_after_shortcut = false;
-  /// Cap on the nodes one shortening may insert (intermediate nodes of shortcuts, cut and slid
-  /// corners, shifted wraps), in [1, kMaxNewNodes]. A shortcut that would go past it stops the
-  /// shortening (ShortenStats::node_limit_reached) with the path as it stands, which is free:
-  /// a delta tiny next to the path's length would otherwise insert millions of nodes. About
-  /// 100 bytes a node, so the default caps the shortening near 100 MB.
+  /// Cap on the nodes one shortening may insert, in [1, kMaxNewNodes]; reaching it stops the
+  /// shortening with the path as it stands (ShortenStats::node_limit_reached).
   std::uint64_t max_new_nodes = 1'000'000;
   /// @throws std::invalid_argument naming the field and value on a bad value.
   void validate() const;

@@ -28,38 +28,15 @@ struct RrtRopeOptions {
   /// Cap on each search tree's nodes (RrtConnectOptions::max_tree_nodes); the shortening's
   /// own cap is shortening.max_new_nodes.
   std::uint64_t max_tree_nodes = 1'000'000;
-  /// Escape from local minima (issue #13, item 1): this many more independent searches after
-  /// the first, each from its own seed (derived from `seed`) and each rope-shortened and
-  /// certified, the shortest kept; the taut-corner step (shortening.taut_corners) then runs
-  /// once, on the kept one (after the informed continuation, when that is on). A rope settles
-  /// in the homotopy class (the corridor) of its first path and no shortcut changes classes; independent searches sample classes in proportion
-  /// to how easily RRT-Connect finds them, so the best of n+1 misses the better class only
-  /// when every search does (on env3 about half of the seeds take the longer corridor). This
-  /// is the cheaper alternative to the paper's Section VI proposal (continuing with Informed
-  /// RRT* from the rope's trees: Petit & Lussier Desbiens, SMC 2021, Sec. VI; Gammell et al.,
-  /// IROS 2014), measured in planner/README.md. Every restart shares the termination condition
-  /// (its iteration count runs on across searches): when it fires, the best certified path so
-  /// far is returned. 0 (the default): one search, as in Algorithm 1.
+  /// More independent searches after the first, each from its own seed and each rope-shortened
+  /// and certified, the shortest kept (escape from a poor corridor); 0: one search.
   std::uint32_t restarts = 0;
-  /// Escape from local minima as the paper proposes it (Petit & Lussier Desbiens, SMC 2021,
-  /// Sec. VI): after the rope (and the restarts), continue with Informed RRT* (Gammell et al.,
-  /// IROS 2014) from the rope's start tree, the rope's cost as the bound of the informed set. An
-  /// iteration draws a sample in the prolate hyperspheroid with foci start and goal and transverse
-  /// diameter the best cost, adds it (without epsilon) under its cheapest free neighbour and
-  /// rewires the neighbours (RRT*; nodes that cannot beat the bound are not added), then tries to
-  /// join it to the rope's goal tree (the cheapest visible goal-tree node within the rewire
-  /// radius). A joined path at most `continuation_join_slack` above the best cost (one every
-  /// `continuation_join_interval` iterations at most) is rope-shortened (shortenPath, the same
-  /// `shortening`) and, when it beats the best by `continuation_min_gain`, certified and kept: a
-  /// better corridor. The slack lets a path through another corridor, longer than the rope
-  /// until its own rope pulls it taut, be tried; keeping only joins shorter than every earlier
-  /// one (the RRT* solution improving) missed most of them (env3: median 0.70% against 0.32%
-  /// above the best-known with 3 restarts). Stops when the termination condition fires or
-  /// after `continuation_patience` iterations without a new best. Off by default.
+  /// After the rope (and the restarts), continue with Informed RRT* from the rope's trees, the
+  /// paper's Section VI proposal (see RrtRope); off by default.
   bool informed_continuation = false;
   std::uint64_t continuation_patience = 3000;    ///< iterations without a new best, >= 1
   double continuation_min_gain = 1e-3;           ///< relative gain of a new best, in [0, 1)
-  double continuation_join_slack = 0.05;         ///< in [0, 10]
+  double continuation_join_slack = 0.05;  ///< share above the best cost a join may be, [0, 10]
   std::uint64_t continuation_join_interval = 20; ///< iterations between two joins tried
   /// @throws std::invalid_argument naming the field and value.
   void validate() const;
@@ -71,6 +48,26 @@ struct RrtRopeOptions {
 
 /// The RRT-Rope planner. Stats: find_s covers the search, shorten_s the shortening and the
 /// certification; waypoints_found is m (eq. 3), waypoints m_rope (eq. 4).
+///
+/// @par Escape from local minima
+/// A rope settles in the homotopy class (the corridor) of its first path, and no shortcut
+/// changes classes. With `restarts`, independent searches sample classes in proportion to how
+/// easily RRT-Connect finds them, so the best of n + 1 misses the better class only when every
+/// search does; the taut step (shortening.taut_corners) then runs once, on the kept path (after
+/// the informed continuation, when that is on). Every restart shares the termination condition
+/// (its iteration count runs on across searches): when it fires, the best certified path so
+/// far is returned.
+/// With `informed_continuation` (Petit & Lussier Desbiens, SMC 2021, Sec. VI; Gammell et al.,
+/// IROS 2014), the rope's start tree becomes RRT*'s, the rope's cost bounding the informed set.
+/// An iteration draws a sample in the prolate hyperspheroid with foci start and goal and
+/// transverse diameter the best cost, adds it under its cheapest free neighbour and rewires
+/// (nodes that cannot beat the bound are not added), then tries to join it to the rope's goal
+/// tree (the cheapest visible goal-tree node within the rewire radius). A joined path at most
+/// continuation_join_slack above the best cost (one every continuation_join_interval
+/// iterations at most) is rope-shortened and, when it beats the best by
+/// continuation_min_gain, certified and kept. The slack lets a path through another corridor,
+/// longer than the rope until its own rope pulls it taut, be tried. It stops when the
+/// termination condition fires or after continuation_patience iterations without a new best.
 ///
 /// The termination condition bounds every phase: the search (kTimeout), the shortening (cut short,
 /// the path as it stands goes to certification) and the certification (a path is returned only

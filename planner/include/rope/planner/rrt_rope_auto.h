@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// RRT-Rope with delta chosen at plan time (issue #11, item 6, "delta: auto"): from a model
+/// RRT-Rope with delta chosen at plan time ("delta: auto"): from a model
 /// fitted offline (DeltaModel), or by a short search over a few candidate deltas, one RRT-Rope
 /// query each on the same checker with the same seed, keeping the path that minimises the
 /// query's g_t (Petit & Lussier Desbiens, SMC 2021, eq. 7:
@@ -9,8 +9,8 @@
 /// Which t. Once the candidates have run, the query has spent the time of all of them whichever
 /// path it keeps, so its real g_t = c_k / v + sum_i t_i is least for the shortest path: the
 /// default selection (kShortest) keeps the shortest certified path (ties within a micrometre:
-/// the earlier candidate), and does not depend on the clock, so a query is deterministic by seed unless the
-/// termination condition fires. kOwnTime instead minimises each candidate's own g_t,
+/// the earlier candidate), and does not depend on the clock, so a query is deterministic by
+/// seed unless the termination condition fires. kOwnTime instead minimises each candidate's own g_t,
 /// c_i / v + t_i (what delta i would have given as a fixed delta, the figure a model fitted
 /// offline would minimise); it weighs measured wall-clock times, so near ties may go either way
 /// from run to run. Every candidate's figures are kept (DeltaSelection) either way.
@@ -32,7 +32,7 @@ enum class DeltaScore {
   kOwnTime,   ///< least c_i / v + t_i, t_i the candidate's own wall-clock time
 };
 
-/// delta* fitted offline (issue #11, item 6): the delta that minimised the mean g_t of the
+/// delta* fitted offline: the delta that minimised the mean g_t of the
 /// experiment's seeds, for queries of a given start-goal distance flown at a given speed
 /// (rope_paper writes one, `delta_model.json`, from its delta experiment; the committed
 /// `worlds/delta_model.json` is read by sim/delta_model.h).
@@ -56,11 +56,8 @@ struct DeltaModel {
 
 /// Options of RrtRopeAuto.
 struct RrtRopeAutoOptions {
-  /// The candidate deltas, run in this order, > 0 each, 1 to 32 of them, no repeats. The
-  /// default runs the usual 0.6 m first (a deadline that fires during the search then leaves
-  /// the plain rrt-rope answer) and spans the paper's useful range (Fig. 9: below about 0.3 m
-  /// the time grows steeply for little cost, above 1.5 m the cost rises); planner/README.md
-  /// gives the measurements behind it.
+  /// The candidate deltas, run in this order, > 0 each, 1 to 32 of them, no repeats; the usual
+  /// 0.6 m first, so that a deadline during the search leaves the plain rrt-rope answer.
   std::vector<double> candidates_m = {0.6, 0.3, 0.9, 1.2, 1.5};
   double speed_mps = 2.0;  ///< v of g_t, > 0 (the speed the path is flown at)
   DeltaScore score = DeltaScore::kShortest;

@@ -1,0 +1,504 @@
+// The rope shortener's taut corners (ShortenOptions::taut_corners).
+
+#include "shortener.h"
+
+#include "rope/planner/certify.h"
+#include "rope/planner/plan_result.h"
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace rope::planner::detail {
+
+// Whether corner y between a and b may be taken: y keeps a clearance above taut_clearance_m
+// and both legs are free (isSegmentFree, exact: no margin on the legs, whose clearance a walk
+// would only sample; the pieces are certified once, when the result is spliced in).
+bool Shortener::tautFeasible(const Vec3& a, const Vec3& y, const Vec3& b,
+                             bool has_clearance) {
+  if (heavyTick()) return false;
+  if (has_clearance && !(checker_.clearance_m(y) > opt_.taut_clearance_m)) return false;
+  if (!checker_.isFree(y)) return false;
+  return segmentFree(a, y) && segmentFree(y, b);
+}
+
+// Whether the leg [p, q] is free (isSegmentFree) and, with certify_pieces and a clearance,
+// each of the pieces it will be resampled into (every delta) is certified from its start.
+bool Shortener::tautLegFree(const Vec3& p, const Vec3& q, bool has_clearance) {
+  if (!segmentFree(p, q)) return false;
+  if (!opt_.certify_pieces || !has_clearance) return true;
+  const auto pieces = detail::piecesOf((q - p).norm(), opt_.delta_m, budget_.nodes_left + 1);
+  if (!pieces) return false;
+  const auto count = static_cast<double>(*pieces);
+  Vec3 prev = p;
+  for (std::uint64_t n = 1; n <= *pieces; ++n) {
+    const Vec3 next = n == *pieces ? q : Vec3(p + (q - p) * (static_cast<double>(n) / count));
+    ++stats_.piece_certifications;
+    if (certifySegmentByClearance(checker_, prev, next, budget_.poll) == Certification::kBlocked) {
+      return false;
+    }
+    prev = next;
+  }
+  return !stopped();
+}
+
+// The clearance gradient at x by central differences (zero when flat or unavailable).
+Vec3 Shortener::clearanceGradient(const Vec3& x, double clr) {
+  const double h = std::clamp(0.5 * clr, 1e-7, 1e-2);
+  Vec3 n;
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 e = Vec3::Unit(i) * h;
+    n[i] = checker_.clearance_m(x + e) - checker_.clearance_m(x - e);
+  }
+  if (!n.allFinite() || n.norm() < 1e-12) return Vec3::Zero();
+  return n.normalized();
+}
+
+// Whether the corners c[k..m] moved by v may be taken (the corners keep the clearance, every
+// leg from c[k - 1] to c[m + 1] is free).
+bool Shortener::tautGroupFeasible(const std::vector<Vec3>& c, std::size_t k, std::size_t m,
+                                  const Vec3& v, bool has_clearance) {
+  if (k == m) return tautFeasible(c[k - 1], c[k] + v, c[k + 1], has_clearance);
+  for (std::size_t i = k; i <= m; ++i) {
+    if (heavyTick()) return false;
+    const Vec3 y = c[i] + v;
+    if (has_clearance && !(checker_.clearance_m(y) > opt_.taut_clearance_m)) return false;
+    if (!checker_.isFree(y)) return false;
+  }
+  for (std::size_t i = k - 1; i <= m; ++i) {
+    const Vec3 p = i < k ? c[i] : Vec3(c[i] + v);
+    const Vec3 q = i + 1 > m ? c[i + 1] : Vec3(c[i + 1] + v);
+    if (!segmentFree(p, q)) return false;
+  }
+  return true;
+}
+
+// The direction of the obstacle's edge nearest x, when x is near one: the clearance gradient
+// at four points around x in its tangent plane (oriented by `along`) turns about the edge,
+// and the largest cross product with the gradient at x lies along it. Zero when there is no
+// turn (a face, or no obstacle near).
+Vec3 Shortener::edgeDirection(const Vec3& x, const Vec3& n, const Vec3& along, double clr) {
+  const Vec3 tangent = along - along.dot(n) * n;
+  if (tangent.norm() < 1e-12) return Vec3::Zero();
+  const Vec3 u = tangent.normalized();
+  const Vec3 w = n.cross(u);
+  // At two scales, so that a corner beside an edge (on a face, near its rim) finds it too.
+  // (On a convex obstacle the tangent plane keeps at least the clearance of x.)
+  Vec3 e = Vec3::Zero();
+  for (const double scale : {2.0, 16.0}) {
+    const double s = std::clamp(scale * clr, 1e-6, 1e-2);
+    for (const Vec3& step : {u, Vec3(-u), w, Vec3(-w)}) {
+      const Vec3 x2 = x + s * step;
+      const Vec3 cross = n.cross(clearanceGradient(x2, checker_.clearance_m(x2)));
+      if (cross.norm() > e.norm()) e = cross;
+    }
+    if (e.norm() > 1e-3) break;
+  }
+  return e.norm() > 1e-3 ? Vec3(e.normalized()) : Vec3::Zero();
+}
+
+// Moves the corners c[k..m] (one, or two joined by a short leg, which move as one: the two
+// rims of a thin wall) rigidly to lower the length of the outer legs (to c[k - 1] and
+// c[m + 1]), along the best of a few directions: the pull of the legs, each outer leg (the
+// corner slides along it: always a descent direction), the pull in the tangent plane of the
+// nearest obstacle, and the obstacle's edge (see edgeDirection); the pull alone when its
+// minimum is feasible. Along each the length is convex: its minimum t* is in closed form, then
+// the largest feasible step in [0, t*] is found by bisection on tautGroupFeasible. Returns the
+// gain.
+double Shortener::tautMove(std::vector<Vec3>& c, std::size_t k, std::size_t m,
+                           bool has_clearance) {
+  const Vec3 a = c[k - 1];
+  const Vec3 xa = c[k];
+  const Vec3 xb = c[m];
+  const Vec3 b = c[m + 1];
+  const double la = (xa - a).norm();
+  const double lb = (b - xb).norm();
+  if (la < 1e-12 || lb < 1e-12) return 0.0;
+  const Vec3 pull = -((xa - a) / la + (xb - b) / lb);
+  if (pull.norm() < 1e-12) return 0.0;
+  const double f0 = la + lb;
+  const auto f = [&](double t, const Vec3& d) {
+    return (xa + t * d - a).norm() + (b - xb - t * d).norm();
+  };
+  double best_gain = 0.0;
+  Vec3 best = Vec3::Zero();
+  // Tries the line x + t d, t in [0, t_max]; returns whether its free minimum was feasible.
+  const auto tryLine = [&](const Vec3& d, double t_max) {
+    // The minimum of |xa + t d - a| + |b - xb - t d| over the line, in closed form: with
+    // a and b at parameters ta, tb and distances ha, hb from the line, the two legs make
+    // equal angles with it at (ta hb + tb ha) / (ha + hb). The length is convex in t, so
+    // clamping to [0, t_max] gives the minimum there.
+    const Vec3 pa = a - xa;
+    const Vec3 pb = b - xb;
+    const double ta = pa.dot(d);
+    const double tb = pb.dot(d);
+    const double ha = (pa - ta * d).norm();
+    const double hb = (pb - tb * d).norm();
+    const double t_free = ha + hb > 1e-15 ? (ta * hb + tb * ha) / (ha + hb) : std::min(ta, tb);
+    const double t_star = std::clamp(t_free, 0.0, t_max);
+    const double floor = std::max(best_gain, opt_.taut_min_move_gain_m);
+    if (f0 - f(t_star, d) <= floor) return false;
+    double t = t_star;
+    const bool free_minimum = tautGroupFeasible(c, k, m, t * d, has_clearance);
+    if (!free_minimum) {
+      // Bisection between the feasible 0 and the infeasible t*.
+      double ok = 0.0;
+      double bad = t_star;
+      for (int it = 0; it < opt_.taut_halvings && !stopped(); ++it) {
+        if (f0 - f(bad, d) <= floor || f(ok, d) - f(bad, d) <= opt_.taut_min_move_gain_m) break;
+        const double mid = 0.5 * (ok + bad);
+        if (tautGroupFeasible(c, k, m, mid * d, has_clearance)) {
+          ok = mid;
+        } else {
+          bad = mid;
+        }
+      }
+      t = ok;
+    }
+    const double gain = f0 - f(t, d);
+    if (t > 0.0 && gain > floor) {
+      best_gain = gain;
+      best = t * d;
+    }
+    return free_minimum;
+  };
+  // The pull first: when its minimum is free, the corner goes there.
+  if (tryLine(pull.normalized(), la + lb)) {
+    for (std::size_t i = k; i <= m; ++i) c[i] += best;
+    return best_gain;
+  }
+  // (Half way at most: a corner slid onto its neighbour would be lost, not moved.)
+  tryLine((a - xa) / la, 0.5 * la);
+  tryLine((b - xb) / lb, 0.5 * lb);
+  if (has_clearance) {
+    for (const Vec3& x : {xa, xb}) {
+      if (stopped()) break;
+      const double clr = checker_.clearance_m(x);
+      if (!(clr < 0.25 * std::min(la, lb))) continue;  // no obstacle near enough to hold it
+      const Vec3 n = clearanceGradient(x, clr);
+      if (n.norm() < 0.5) continue;
+      const Vec3 tangent = pull - pull.dot(n) * n;
+      if (tangent.norm() > 1e-9 * pull.norm()) tryLine(tangent.normalized(), la + lb);
+      Vec3 e = edgeDirection(x, n, pull, clr);
+      if (e.dot(pull) < 0.0) e = -e;
+      if (e.dot(pull) > 1e-9 * pull.norm()) tryLine(e, la + lb);
+      if (k == m) break;
+    }
+  }
+  if (best_gain > 0.0) {
+    for (std::size_t i = k; i <= m; ++i) c[i] += best;
+  }
+  return best_gain;
+}
+
+// Where the leg [p, q] comes nearest to the obstacles, when that is inside the leg and well
+// below its ends' clearance: the point where a new corner lets the leg bend around the
+// obstacle (the leg, not its ends, is what holds the corners back). Clearance sampled at 16
+// interior points, then refined by golden section around the lowest.
+std::optional<Vec3> Shortener::legContact(const Vec3& p, const Vec3& q) {
+  const double cp = checker_.clearance_m(p);
+  const double cq = checker_.clearance_m(q);
+  constexpr int kSamples = 16;
+  double best_t = 0.0;
+  double best_c = std::numeric_limits<double>::infinity();
+  for (int k = 1; k <= kSamples; ++k) {
+    const double t = static_cast<double>(k) / (kSamples + 1);
+    const double c = checker_.clearance_m(p + t * (q - p));
+    if (c < best_c) {
+      best_c = c;
+      best_t = t;
+    }
+  }
+  double lo = std::max(0.0, best_t - 1.0 / (kSamples + 1));
+  double hi = std::min(1.0, best_t + 1.0 / (kSamples + 1));
+  for (int it = 0; it < 30; ++it) {
+    const double t1 = lo + (hi - lo) / 3.0;
+    const double t2 = hi - (hi - lo) / 3.0;
+    if (checker_.clearance_m(p + t1 * (q - p)) < checker_.clearance_m(p + t2 * (q - p))) {
+      hi = t2;
+    } else {
+      lo = t1;
+    }
+  }
+  const double t = 0.5 * (lo + hi);
+  Vec3 x = p + t * (q - p);
+  double c = checker_.clearance_m(x);
+  const double from_ends = std::min(t, 1.0 - t) * (q - p).norm();
+  if (!(c < 0.5 * std::min(cp, cq)) || t < 1e-3 || t > 1.0 - 1e-3 ||
+      from_ends < 20.0 * opt_.taut_clearance_m) {
+    return std::nullopt;
+  }
+  // The new corner is pushed off the obstacle, so that it and its legs can move afterwards.
+  const auto y = pushedOff(x, true);
+  if (!y || !tautFeasible(p, *y, q, true)) return std::nullopt;
+  return y;
+}
+
+// x pushed off the obstacle to twice the corners' clearance, along `away` when it is not
+// zero, else along the clearance gradient (x itself without a clearance); nullopt when that
+// fails.
+std::optional<Vec3> Shortener::pushedOff(Vec3 x, bool has_clearance, const Vec3& away) {
+  if (!has_clearance) return x;
+  const double want = 2.0 * opt_.taut_clearance_m;
+  double c = checker_.clearance_m(x);
+  for (int it = 0; it < 8 && c < want; ++it) {
+    const Vec3 n = away.norm() > 0.1 ? Vec3(away.normalized())
+                                     : clearanceGradient(x, std::max(c, opt_.taut_clearance_m));
+    if (n.norm() < 0.5) break;
+    x += (want - c) * n;
+    c = checker_.clearance_m(x);
+  }
+  if (!(c > opt_.taut_clearance_m)) return std::nullopt;
+  return x;
+}
+
+// Moves the corners c to c + s (c - prev) for the largest s of 1, 2, 4, ... 32 that keeps
+// shortening, every moved corner keeping the clearance and every leg free; returns the gain.
+double Shortener::extrapolate(std::vector<Vec3>& c, const std::vector<Vec3>& prev,
+                              bool has_clearance) {
+  std::vector<Vec3> step(c.size());
+  for (std::size_t k = 0; k < c.size(); ++k) step[k] = c[k] - prev[k];
+  double length = pathCost_m(c);
+  const double start = length;
+  std::vector<Vec3> trial(c.size());
+  for (double s = 1.0; s <= 32.0 && !stopped(); s *= 2.0) {
+    if (heavyTick()) break;
+    for (std::size_t k = 0; k < c.size(); ++k) trial[k] = c[k] + s * step[k];
+    const double trial_length = pathCost_m(trial);
+    if (!(trial_length < length - opt_.taut_min_move_gain_m)) break;
+    bool ok = true;
+    for (std::size_t k = 1; k + 1 < c.size() && ok; ++k) {
+      if (step[k].squaredNorm() == 0.0) continue;
+      ok = checker_.isFree(trial[k]) &&
+           (!has_clearance || checker_.clearance_m(trial[k]) > opt_.taut_clearance_m);
+    }
+    for (std::size_t k = 0; k + 1 < c.size() && ok; ++k) {
+      if (step[k].squaredNorm() == 0.0 && step[k + 1].squaredNorm() == 0.0) continue;
+      ok = segmentFree(trial[k], trial[k + 1]);
+    }
+    if (!ok) break;
+    c = trial;
+    length = trial_length;
+  }
+  return start - length;
+}
+
+// Pulls the corners of the path taut (see ShortenOptions::taut_corners) and splices the
+// result in when it is shorter and every new piece is free and certified. Returns whether it
+// changed the path.
+bool Shortener::tautCorners() {
+  TautCorners t;
+  if (!tautCollect(t)) return false;
+  const double before = pathCost_m(t.c);
+  const double tol = opt_.taut_convergence_ratio * before;
+  bool inserted_last = false;
+  double length_at_insertion = std::numeric_limits<double>::infinity();
+  for (std::uint32_t round = 0; round < opt_.taut_max_rounds && !stopped(); ++round) {
+    double gain = 0.0;
+    bool merged = false;
+    const std::vector<Vec3> before_round = t.c;
+    tautRound(t, round, gain, merged);
+    tautPairs(t, gain);
+    // Coordinate moves converge linearly along a chain of corners (each held by its
+    // neighbours): the round's displacement is extrapolated, doubling while it shortens.
+    if (t.c.size() == before_round.size() && gain > tol) {
+      gain += extrapolate(t.c, before_round, t.has_clearance);
+    }
+    if (gain > tol || merged) {
+      inserted_last = false;
+      continue;
+    }
+    // Converged for these corners: give the legs that graze an obstacle a corner where they
+    // touch it, and go on; stop when that adds nothing (or just did, to no avail).
+    // Each series of insertions must pay: the corners, converged again, must be shorter than
+    // before the last one (on a curved surface a sagging leg always has a contact).
+    if (!t.has_clearance || !opt_.taut_contacts || inserted_last) break;
+    const double now = pathCost_m(t.c);
+    if (!(now < length_at_insertion - tol)) break;
+    length_at_insertion = now;
+    if (!tautInsertContacts(t)) break;
+    inserted_last = true;
+  }
+  if (stopped()) return false;
+  return tautSplice(t, before);
+}
+
+// The path reduced to its corners (its turning elements and its ends); false when it has none.
+bool Shortener::tautCollect(TautCorners& t) {
+  t.at.push_back(0);
+  for (std::size_t k = 1; k + 1 < path_.size(); ++k) {
+    if (len_[k + 1] - len_[k - 1] - (path_[k + 1].p - path_[k - 1].p).norm() > 1e-12) {
+      t.at.push_back(k);
+    }
+  }
+  t.at.push_back(path_.size() - 1);
+  if (t.at.size() < 3) return false;
+  for (const auto k : t.at) t.c.push_back(path_[k].p);
+  t.original = t.at;
+  t.fresh.assign(t.c.size(), false);
+  t.lossy_merges_left = t.c.size();
+  t.has_clearance = !std::isnan(checker_.clearance_m(path_[0].p));
+  return true;
+}
+
+// One round over the single corners: each is dropped, merged with its neighbour or moved
+// (tautMove); the gains are added to `gain`, and `merged` is set by a merge that cost length.
+void Shortener::tautRound(TautCorners& t, std::uint32_t round, double& gain, bool& merged) {
+  for (std::size_t k = 1; k + 1 < t.c.size() && !stopped(); ++k) {
+    if (tautDrop(t, k, round, gain)) {
+      --k;
+      continue;
+    }
+    if (tautMerge(t, k, round, gain, merged)) continue;
+    if (t.fresh[k]) {  // its neighbours move first
+      t.fresh[k] = false;
+      continue;
+    }
+    if (heavyTick()) break;
+    const double g = tautMove(t.c, k, k, t.has_clearance);
+    if (g > 0.0) {
+      gain += g;
+      t.at[k] = TautCorners::kMoved;
+    }
+  }
+}
+
+// A slight corner whose neighbours see each other goes (any in the first round). So does one
+// with a leg far shorter than the other, which only couples it to its neighbour (two corners
+// on one edge): dropping a corner always shortens the path. A corner just put at a contact is
+// straight; it stays until it has moved once. Returns whether corner k went.
+bool Shortener::tautDrop(TautCorners& t, std::size_t k, std::uint32_t round, double& gain) {
+  auto& c = t.c;
+  const double bend =
+      (c[k] - c[k - 1]).norm() + (c[k + 1] - c[k]).norm() - (c[k + 1] - c[k - 1]).norm();
+  const double short_leg = std::min((c[k] - c[k - 1]).norm(), (c[k + 1] - c[k]).norm());
+  if (t.fresh[k] ||
+      !(round == 0 ? bend < opt_.min_gain_m
+                   : (bend < 1e-6 || short_leg < 10.0 * opt_.taut_clearance_m)) ||
+      !segmentFree(c[k - 1], c[k + 1])) {
+    return false;
+  }
+  gain += bend;
+  c.erase(c.begin() + static_cast<long>(k));
+  t.at.erase(t.at.begin() + static_cast<long>(k));
+  t.fresh.erase(t.fresh.begin() + static_cast<long>(k));
+  return true;
+}
+
+// Two corners closer than 10 taut_clearance_m on one edge, neither of which can go alone: one
+// corner in their stead, at their midpoint pushed off the obstacle to twice the clearance.
+// Not in the first round. Returns whether corners k and k + 1 became one.
+bool Shortener::tautMerge(TautCorners& t, std::size_t k, std::uint32_t round, double& gain,
+                          bool& merged) {
+  auto& c = t.c;
+  if (t.fresh[k] || round == 0 || k + 2 >= c.size() ||
+      !((c[k + 1] - c[k]).norm() < 10.0 * opt_.taut_clearance_m)) {
+    return false;
+  }
+  const double old_length =
+      (c[k] - c[k - 1]).norm() + (c[k + 1] - c[k]).norm() + (c[k + 2] - c[k + 1]).norm();
+  // Pushed along the sum of the two corners' clearance gradients (on the two faces of an edge:
+  // its bisector).
+  Vec3 away = Vec3::Zero();
+  if (t.has_clearance) {
+    away = clearanceGradient(c[k], checker_.clearance_m(c[k])) +
+           clearanceGradient(c[k + 1], checker_.clearance_m(c[k + 1]));
+  }
+  const auto y = pushedOff(0.5 * (c[k] + c[k + 1]), t.has_clearance, away);
+  if (!y) return false;
+  const double new_length = (*y - c[k - 1]).norm() + (c[k + 2] - *y).norm();
+  // It may cost a little (the new corner is farther off the edge): corners only merge, so this
+  // happens a bounded number of times, and it frees them to move.
+  const bool lossy = !(new_length < old_length);
+  if (!(!lossy || (t.lossy_merges_left > 0 &&
+                   new_length < old_length + 10.0 * opt_.taut_clearance_m)) ||
+      !tautFeasible(c[k - 1], *y, c[k + 2], t.has_clearance)) {
+    return false;
+  }
+  gain += std::max(0.0, old_length - new_length);
+  if (lossy) {
+    --t.lossy_merges_left;
+    merged = true;
+  }
+  c[k] = *y;
+  t.at[k] = TautCorners::kMoved;
+  c.erase(c.begin() + static_cast<long>(k) + 1);
+  t.at.erase(t.at.begin() + static_cast<long>(k) + 1);
+  t.fresh.erase(t.fresh.begin() + static_cast<long>(k) + 1);
+  return true;
+}
+
+// Pairs joined by a leg shorter than both outer legs move as one: coordinate moves of either
+// alone are held by the other (the rims of a thin wall). Their gains are added to `gain`.
+void Shortener::tautPairs(TautCorners& t, double& gain) {
+  auto& c = t.c;
+  for (std::size_t k = 1; k + 2 < c.size() && !stopped(); ++k) {
+    const double mid = (c[k + 1] - c[k]).norm();
+    if (mid >= (c[k] - c[k - 1]).norm() || mid >= (c[k + 2] - c[k + 1]).norm()) continue;
+    if (heavyTick()) break;
+    const double g = tautMove(c, k, k + 1, t.has_clearance);
+    if (g > 0.0) {
+      gain += g;
+      t.at[k] = TautCorners::kMoved;
+      t.at[k + 1] = TautCorners::kMoved;
+    }
+  }
+}
+
+// A new corner (legContact) on each leg that grazes an obstacle; returns whether any was put.
+bool Shortener::tautInsertContacts(TautCorners& t) {
+  bool inserted = false;
+  for (std::size_t k = 0; k + 1 < t.c.size() && !stopped(); ++k) {
+    if (heavyTick()) break;
+    if (const auto x = legContact(t.c[k], t.c[k + 1])) {
+      t.c.insert(t.c.begin() + static_cast<long>(k) + 1, *x);
+      t.at.insert(t.at.begin() + static_cast<long>(k) + 1, TautCorners::kMoved);
+      t.fresh.insert(t.fresh.begin() + static_cast<long>(k) + 1, true);
+      ++k;
+      inserted = true;
+    }
+  }
+  return inserted;
+}
+
+// Splices the corners' changed span into the path when it is shorter than the path there (and
+// than `before`, the corners' first length, by taut_min_move_gain_m) and every leg is free.
+bool Shortener::tautSplice(const TautCorners& t, double before) {
+  const auto& c = t.c;
+  const auto& at = t.at;
+  const double after = pathCost_m(c);
+  if (!(after < before - opt_.taut_min_move_gain_m)) return false;
+  // The changed span: from the last unchanged corner before the first change to the first
+  // unchanged one after the last (removed corners change the legs around them).
+  auto unchangedPair = [&](std::size_t s) {  // slots s and s + 1 and the leg between unchanged
+    if (at[s] == TautCorners::kMoved || at[s + 1] == TautCorners::kMoved) return false;
+    const auto pos = std::find(t.original.begin(), t.original.end(), at[s]);
+    return pos + 1 != t.original.end() && *(pos + 1) == at[s + 1];
+  };
+  std::size_t lo = 0;
+  while (lo + 1 < c.size() && unchangedPair(lo)) ++lo;
+  std::size_t hi = c.size() - 1;
+  while (hi > lo && unchangedPair(hi - 1)) --hi;
+  if (lo >= hi) return false;
+  const std::vector<Vec3> span(c.begin() + static_cast<long>(lo),
+                               c.begin() + static_cast<long>(hi) + 1);
+  std::optional<std::vector<Vec3>> between = resampled(span);
+  if (!between) return false;
+  const std::size_t i = at[lo];
+  const std::size_t j = at[hi];
+  const double old_length = len_[j] - len_[i];
+  if (!(pathCost_m(span) < old_length - opt_.taut_min_move_gain_m)) return false;
+  // Every leg free (as the moves required) and each of its pieces certified by a clearance
+  // walk. Not chainFree, which also asks isSegmentFree of every piece: a planning map's
+  // isSegmentFree, a walk on a lower-bound clearance, can refuse a piece of a leg it accepts
+  // whole (on env3 it threw away nearly every result); the certified pieces are the proof
+  // that counts (and RrtRope certifies the returned path again).
+  for (std::size_t q = 0; q + 1 < span.size(); ++q) {
+    if (!tautLegFree(span[q], span[q + 1], t.has_clearance)) return false;
+  }
+  if (!takeNodes(between->size() + 1)) return false;
+  splice(i, j, *between);
+  ++stats_.taut_splices;
+  return true;
+}
+
+}  // namespace rope::planner::detail
