@@ -50,7 +50,7 @@ if(ROPE_BUILD_SIM)
     "folder that holds the shared public meshes (meshes/, meshes/subt-tiles/)")
   set(rope_shared_mesh_skip "skipped: \\.\\./shared/meshes not present")
 
-  # The two public mine meshes, as published, flown with only their scenarios' options (issue #9):
+  # The two public mine meshes, as published, flown with only their scenarios' options:
   # GM-KUM's STL is open and inside out, the Pittsburgh mine's COLLADA file is open and tagged
   # with the wrong up axis. Each entry: world|file under meshes/|what the inspection must find.
   foreach(shared "gm-kum|GM-KUM.stl|inside-out" "pittsburgh|pittsburgh_mine.dae|up_axis")
@@ -76,7 +76,7 @@ if(ROPE_BUILD_SIM)
     cavecorner02.dae)
   add_subdirectory(tiles)
 
-  # Issue #10 through every binary: damaged meshes and maps, ranges, usage errors, /dev/full, stale
+  # Bad input through every binary: damaged meshes and maps, ranges, usage errors, /dev/full, stale
   # outputs.
   rope_add_test(bad_input_cli_test SOURCES bad_input_cli_test.cc
     DEPS rope::sim nlohmann_json::nlohmann_json TIMEOUT 300)

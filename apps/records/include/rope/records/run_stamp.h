@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// What every benchmark output is stamped with: the commit the binary was built from, the host,
-/// its CPU, the date and the exact command line (issue #11, item 2).
+/// its CPU, the date and the exact command line.
 
 #include <string>
 #include <vector>
@@ -13,7 +13,7 @@ struct RunStamp {
   std::string commit;    ///< `git describe --always --dirty` of the source at build time
   std::string host;      ///< gethostname(), "unknown" when it fails
   std::string cpu;       ///< "<model name> (<N> logical CPUs)" from /proc/cpuinfo
-  std::string date_utc;  ///< ISO 8601, UTC, seconds: "2026-12-15T14:07:03Z"
+  std::string date_utc;  ///< ISO 8601, UTC, seconds: "2024-05-17T14:07:03Z"
   std::string command;   ///< the command line, each argument quoted for a POSIX shell if needed
 
   /// The stamp of this process now.
