@@ -36,6 +36,10 @@ set(ROPE_SIM_SOURCES
   mesh/src/grid_path.cc
 
   scenario/src/mesh_defects.cc
+  scenario/src/defect_tools.cc
+  scenario/src/defect_cuts.cc
+  scenario/src/defect_additions.cc
+  scenario/src/defect_writers.cc
   scenario/src/scenario.cc
   scenario/src/delta_model.cc
   scenario/src/scenario_check.cc
@@ -44,12 +48,17 @@ set(ROPE_SIM_SOURCES
   perception/src/lidar.cc
 
   map/src/mapper.cc
+  map/src/ordered_pass.cc
   map/src/planning_map.cc
+  map/src/planning_map_distance.cc
+  map/src/planning_map_queries.cc
   map/src/octree_file.cc
 
   flight/src/explorer.cc
   flight/src/path_follower.cc
   flight/src/flight.cc
+  flight/src/flight_options.cc
+  flight/src/flight_paths.cc
 )
 # mesh_world.h exposes Bullet types (collisionWorld(), shape()); mapper.h exposes octomap::OcTree.
 set(ROPE_SIM_PUBLIC_DEPS rope::planner Eigen3::Eigen rope_dep::bullet rope_dep::octomap)

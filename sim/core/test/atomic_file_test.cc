@@ -104,8 +104,22 @@ TEST(AtomicFile, MissingFolderAndDirectoryAreOutputErrors) {
   EXPECT_EQ(entries(d), 0u);
 }
 
+// /dev/null is not a regular file: the bytes go to a temporary outside /dev, are copied into the
+// device, and the temporary goes; the device itself is never renamed over.
 TEST(AtomicFile, DevNullIsWrittenStraightThrough) {
-  writeFileAtomically("/dev/null", [](std::ostream& out) { out << "fine"; });
+  std::string temp;
+  {
+    AtomicFile file("/dev/null");
+    temp = file.tempPath();
+    file.stream() << "fine";
+    EXPECT_TRUE(fs::is_regular_file(temp));
+    EXPECT_NO_THROW(file.commit());
+  }
+  EXPECT_NE(fs::path(temp).parent_path(), fs::path("/dev"));
+  EXPECT_FALSE(fs::exists(temp));
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  EXPECT_NO_THROW(writeFileAtomically("/dev/null", [](std::ostream& out) { out << "fine"; }));
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
 }
 
 TEST(RemoveStaleOutputs, RemovesFilesKeepsLinksAndMissingIsFine) {

@@ -7,6 +7,7 @@
 #include "rope/sim/flight/explorer.h"
 #include "rope/sim/flight/path_follower.h"
 #include "rope/sim/map/planning_map.h"
+#include "flight_paths.h"
 #include "random_hash.h"
 
 #include <tbb/task_group.h>
@@ -32,104 +33,12 @@ double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-void requirePositive(double v, const char* field) {
-  if (!std::isfinite(v) || v <= 0.0) {
-    throw InputError("", field, std::to_string(v), "must be a positive finite number");
-  }
-}
-
-// Removes consecutive duplicates so that the follower gets distinct waypoints.
-std::vector<Eigen::Vector3d> distinctPoints(const std::vector<Eigen::Vector3d>& points) {
-  std::vector<Eigen::Vector3d> out;
-  for (const auto& p : points) {
-    if (out.empty() || (p - out.back()).norm() > 1e-9) out.push_back(p);
-  }
-  return out;
-}
-
-// The polyline `path` from arc length `from_m` to `to_m` (clamped to its length).
-std::vector<Eigen::Vector3d> subPath(const std::vector<Eigen::Vector3d>& path, double from_m,
-                                     double to_m) {
-  std::vector<Eigen::Vector3d> out;
-  double at = 0.0;
-  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
-    const double len = (path[k + 1] - path[k]).norm();
-    const double a = std::clamp(from_m - at, 0.0, len);
-    const double b = std::clamp(to_m - at, 0.0, len);
-    if (b > a || (out.empty() && b >= a && at + len >= from_m)) {
-      const Eigen::Vector3d dir = len > 0.0 ? Eigen::Vector3d((path[k + 1] - path[k]) / len)
-                                            : Eigen::Vector3d::Zero();
-      const Eigen::Vector3d pa = path[k] + a * dir;
-      if (out.empty() || (pa - out.back()).norm() > 1e-9) out.push_back(pa);
-      const Eigen::Vector3d pb = path[k] + b * dir;
-      if ((pb - out.back()).norm() > 1e-9) out.push_back(pb);
-    }
-    at += len;
-    if (at >= to_m) break;
-  }
-  return out;
-}
-
-// The time to fly a path of `length_m` from rest to rest at `limits` (a trapezoid, or a
-// triangle when the path is too short to reach the speed): the plan for a leg, corners aside.
-double followTime_s(double length_m, const UavLimits& limits) {
-  const double v = limits.max_speed_mps;
-  const double a = limits.max_accel_mps2;
-  if (!(length_m > 0.0) || !(v > 0.0) || !(a > 0.0)) return 0.0;
-  if (length_m >= v * v / a) return length_m / v + v / a;
-  return 2.0 * std::sqrt(length_m / a);
-}
-
-// The planned time left on a leg flown by `follower` since `started_s` (now `now_s`): the
-// plan's rest, or the distance left at full speed once the leg runs late.
-double legLeft_s(const PathFollower& follower, const UavLimits& limits, double started_s,
-                 double now_s) {
-  const double planned = followTime_s(follower.length_m(), limits) - (now_s - started_s);
-  const double at_speed = (follower.length_m() - follower.state().arc_m) / limits.max_speed_mps;
-  return std::max({planned, at_speed, 0.0});
-}
-
-void requireRange(double v, double lo, double hi, const char* field) {
-  if (!std::isfinite(v) || v < lo || v > hi) {
-    std::ostringstream s;
-    s << "must be in [" << lo << ", " << hi << "]";
-    std::ostringstream got;
-    got << v;
-    throw InputError("", std::string("faults.") + field, got.str(), s.str());
-  }
-}
-
 }  // namespace
 
-void FaultOptions::validate() const {
-  requireRange(sweep_drop_probability, 0.0, 1.0, "sweep_drop_probability");
-  if (sweep_drop_burst < 1 || sweep_drop_burst > 1000) {
-    throw InputError("", "faults.sweep_drop_burst", std::to_string(sweep_drop_burst),
-                     "must be in [1, 1000]");
-  }
-  requireRange(sweep_delay_s, 0.0, 60.0, "sweep_delay_s");
-  if (!std::isfinite(phantom_at_s)) {
-    throw InputError("", "faults.phantom_at_s", "nan", "must be finite (negative: never)");
-  }
-  requireRange(phantom_radius_m, 1e-3, 10.0, "phantom_radius_m");
-  requireRange(phantom_ahead_m, 1e-3, 100.0, "phantom_ahead_m");
-}
-
-void FlightOptions::validate() const {
-  faults.validate();
-  requirePositive(control_dt_s, "control_dt_s");
-  requirePositive(replan_check_period_s, "replan_check_period_s");
-  requirePositive(plan_time_limit_s, "time_limit_s");
-  requirePositive(max_mission_time_s, "max_mission_time_s");
-  if (return_goal && !return_goal->allFinite()) {
-    throw InputError("", "return_goal", "", "coordinates must be finite");
-  }
-  if (!std::isfinite(survey_s)) throw InputError("", "survey_s", "nan", "must be finite");
-  if (max_replans < 0) {
-    throw InputError("", "max_replans", std::to_string(max_replans), "must be >= 0");
-  }
-  if (threads < 0) throw InputError("", "threads", std::to_string(threads), "must be >= 0");
-}
+using flight_paths::distinctPoints;
+using flight_paths::followTime_s;
+using flight_paths::legLeft_s;
+using flight_paths::subPath;
 
 struct Flight::Impl {
   Impl(const Scenario& s, const MeshWorld& w, planner::Planner& p, FlightOptions o)

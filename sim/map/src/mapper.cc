@@ -3,6 +3,8 @@
 #include "rope/sim/core/atomic_file.h"
 #include "rope/sim/core/errors.h"
 
+#include "map_blocks.h"
+
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -26,159 +28,7 @@
 namespace rope::sim {
 namespace {
 
-// Morton code of an octomap key: bit 3i holds bit i of k[0], 3i+1 of k[1], 3i+2 of k[2], so the
-// three bits of level i are octomap's child index at that level and ascending codes visit the tree
-// depth first.
-struct MortonTable {
-  std::array<std::uint64_t, 256> spread{};
-  MortonTable() {
-    for (std::uint64_t v = 0; v < 256; ++v) {
-      std::uint64_t s = 0;
-      for (int b = 0; b < 8; ++b) s |= ((v >> b) & 1u) << (3 * b);
-      spread[v] = s;
-    }
-  }
-};
-const MortonTable kMorton;
-
-inline std::uint64_t spread16(std::uint16_t v) {
-  return kMorton.spread[v & 0xFF] | (kMorton.spread[v >> 8] << 24);
-}
-inline std::uint64_t morton(const octomap::OcTreeKey& k) {
-  return spread16(k[0]) | (spread16(k[1]) << 1) | (spread16(k[2]) << 2);
-}
-inline std::uint16_t compact16(std::uint64_t m) {
-  std::uint16_t v = 0;
-  for (int b = 0; b < 16; ++b) v |= static_cast<std::uint16_t>(((m >> (3 * b)) & 1u) << b);
-  return v;
-}
-inline octomap::OcTreeKey unmorton(std::uint64_t m) {
-  return octomap::OcTreeKey(compact16(m), compact16(m >> 1), compact16(m >> 2));
-}
-
-// 16^3 voxels, one bit each, indexed by the low 12 Morton bits: an aligned subtree of depth 4.
-struct Block {
-  std::array<std::uint64_t, 64> bits{};
-};
-
-// The free voxels one thread found: blocks keyed by the Morton code's upper 36 bits.
-struct BlockSet {
-  std::unordered_map<std::uint64_t, std::uint32_t> index;
-  std::vector<Block> blocks;
-  std::vector<std::uint64_t> keys;
-  std::uint64_t cached_key = ~0ull;
-  Block* cached = nullptr;
-
-  void set(std::uint64_t m) {
-    const std::uint64_t bk = m >> 12;
-    if (bk != cached_key) {
-      auto [it, fresh] = index.try_emplace(bk, static_cast<std::uint32_t>(blocks.size()));
-      if (fresh) {
-        blocks.emplace_back();
-        keys.push_back(bk);
-      }
-      cached_key = bk;
-      cached = &blocks[it->second];
-    }
-    const std::uint64_t local = m & 0xFFF;
-    cached->bits[local >> 6] |= 1ull << (local & 63);
-  }
-};
-
-// Grants the mapper the one protected step octomap lacks in its public API: creating the root.
-class MapTree final : public octomap::OcTree {
- public:
-  using octomap::OcTree::OcTree;
-  octomap::OcTreeNode* ensureRoot(bool& created) {
-    created = root == nullptr;
-    if (created) {
-      root = new octomap::OcTreeNode();
-      ++tree_size;
-      size_changed = true;
-    }
-    return root;
-  }
-  // A worker's node operations (createNodeChild, expandNode, pruneNode) change the nodes they are
-  // given but count the change on the tree object they are called on. Workers that update
-  // disjoint subtrees of this tree call them on a counter of their own, a MapTree that holds no
-  // nodes; this adds a counter's count to this tree's and clears it.
-  void absorbCount(MapTree& counter) {
-    tree_size += counter.tree_size;  // unsigned: a counter that lost nodes wrapped, the sum is right
-    size_changed = size_changed || counter.size_changed;
-    counter.tree_size = 0;
-    counter.size_changed = false;
-  }
-};
-
-// Applies one log-odds change per key, keys in ascending Morton order, walking the subtree under
-// `top` (a node at depth `top_depth`; `top_created`: made empty for this pass) once. Like
-// OccupancyOcTreeBase::updateNode, a change that clamping would undo (a miss on a voxel, or a
-// pruned leaf, already at the lower clamp; a hit at the upper one) is skipped without expanding
-// anything. Inner nodes are updated, and pruned when their children are equal leaves, as the walk
-// leaves them, `top` last. Nodes are made and deleted through `ops`, which counts them.
-class OrderedUpdater {
- public:
-  OrderedUpdater(MapTree& ops, float lo, float hi, octomap::OcTreeNode* top, int top_depth,
-                 bool top_created)
-      : ops_(ops), lo_(lo), hi_(hi), top_(top_depth), depth_(top_depth - 1) {
-    nodes_[top_] = top;
-    created_[top_] = top_created;
-  }
-
-  void apply(std::uint64_t m, float delta) {
-    int from = top_;
-    if (depth_ >= top_) {
-      const std::uint64_t x = m ^ prev_;
-      const int level = (63 - std::countl_zero(x)) / 3;  // highest level where the paths split
-      from = std::min(15 - level, depth_);
-      for (int d = depth_ - 1; d > from; --d) finish(nodes_[d]);
-    }
-    prev_ = m;
-    for (int d = from; d < 16; ++d) {
-      octomap::OcTreeNode* node = nodes_[d];
-      const unsigned pos = static_cast<unsigned>((m >> (3 * (15 - d))) & 7u);
-      created_[d + 1] = false;
-      if (!ops_.nodeChildExists(node, pos)) {
-        if (!ops_.nodeHasChildren(node) && !created_[d]) {
-          if (saturated(node, delta)) {  // a pruned leaf the change cannot alter
-            depth_ = d;
-            return;
-          }
-          ops_.expandNode(node);  // split the pruned leaf into eight equal children
-        } else {
-          ops_.createNodeChild(node, pos);
-          created_[d + 1] = true;
-        }
-      }
-      nodes_[d + 1] = ops_.getNodeChild(node, pos);
-    }
-    depth_ = 16;
-    octomap::OcTreeNode* leaf = nodes_[16];
-    if (!created_[16] && saturated(leaf, delta)) return;
-    leaf->setLogOdds(std::clamp(leaf->getLogOdds() + delta, lo_, hi_));
-  }
-
-  void close() {
-    for (int d = depth_ - 1; d >= top_; --d) finish(nodes_[d]);
-    depth_ = top_ - 1;
-  }
-
- private:
-  [[nodiscard]] bool saturated(const octomap::OcTreeNode* node, float delta) const {
-    return (delta < 0.0f && node->getLogOdds() <= lo_) || (delta > 0.0f && node->getLogOdds() >= hi_);
-  }
-  void finish(octomap::OcTreeNode* node) {
-    if (!ops_.pruneNode(node)) node->updateOccupancyChildren();
-  }
-
-  MapTree& ops_;
-  float lo_, hi_;
-  int top_;
-  std::array<octomap::OcTreeNode*, 17> nodes_{};
-  std::array<bool, 17> created_{};
-  std::uint64_t prev_ = 0;
-  int depth_;  // nodes_[top_..depth_] hold the path of the previous key; top_ - 1 before the first
-};
+using namespace mapping;  // NOLINT(google-build-using-namespace): the mapper's own helpers
 
 // Clips the segment [a, b] to the box [lo, hi] (slab test); false when nothing is left.
 bool clipToBox(Eigen::Vector3f& a, Eigen::Vector3f& b, const Eigen::Vector3f& lo,
@@ -202,10 +52,6 @@ bool clipToBox(Eigen::Vector3f& a, Eigen::Vector3f& b, const Eigen::Vector3f& lo
   if (t1 < 1.0f) b = start + t1 * d;
   return true;
 }
-
-// Key coordinates of the cells of 8^3 voxels (a voxel key >> kCellBits on each axis).
-constexpr int kCellBits = 3;
-constexpr double kCellVoxels = 1 << kCellBits;
 
 }  // namespace
 
@@ -433,22 +279,6 @@ namespace {
 
 // The phases of Mapper::insert, in order.
 
-constexpr std::uint64_t kNoKey = ~0ull;
-// A return beyond max_range_m: no hit, its ray clears up to max_range_m.
-constexpr std::uint64_t kFarKey = ~0ull - 1;
-
-// Runs body(range) over [0, count) in grains of `grain`, on `threads` threads (0: all cores).
-template <class Body>
-void parallelFor(int threads, std::size_t count, std::size_t grain, const Body& body) {
-  const tbb::blocked_range<std::size_t> all(0, count, grain);
-  if (threads > 0) {
-    tbb::task_arena arena(threads);
-    arena.execute([&] { tbb::parallel_for(all, body); });
-  } else {
-    tbb::parallel_for(all, body);
-  }
-}
-
 // End voxel of every return (kNoKey: no return, or a return outside the key range; kFarKey: a
 // return beyond max_range_m, when it is positive).
 std::vector<std::uint64_t> endKeys(const Sweep& sweep, const octomap::OcTree& tree,
@@ -500,18 +330,6 @@ RaySplit splitRays(const Sweep& sweep, const std::vector<std::uint64_t>& end_key
   }
   return split;
 }
-
-// The free voxels of a sweep: blocks in ascending key order.
-struct FreeBlocks {
-  std::vector<std::uint64_t> keys;
-  std::vector<Block> blocks;
-
-  Block* find(std::uint64_t key) {
-    const auto it = std::lower_bound(keys.begin(), keys.end(), key);
-    if (it == keys.end() || *it != key) return nullptr;
-    return &blocks[static_cast<std::size_t>(it - keys.begin())];
-  }
-};
 
 // Free blocks of every thread, merged by OR in ascending block order.
 FreeBlocks mergeBlocks(const tbb::enumerable_thread_specific<BlockSet>& locals) {
@@ -717,128 +535,6 @@ std::vector<std::uint64_t> touchedBlocks(const FreeBlocks& free, const std::vect
     if (j == 0 || (hits[j] >> 12) != (hits[j - 1] >> 12)) touched.push_back(hits[j] >> 12);
   }
   return touched;
-}
-
-// Depth of the subtrees that the ordered pass updates in parallel: 32^3 voxels each (6.4 m at
-// 0.2 m), 8 blocks. At most 12, so that a block lies in one subtree.
-constexpr int kGroupDepth = 11;
-constexpr int kGroupShift = 3 * (16 - kGroupDepth);  // a voxel's Morton code >> this: its group
-
-// The updates under one subtree of depth kGroupDepth: free blocks [block_begin, block_end) and
-// hits [hit_begin, hit_end), with their counts, and where the pass found the subtree's top.
-struct UpdateGroup {
-  std::uint64_t key = 0;
-  std::size_t block_begin = 0, block_end = 0, hit_begin = 0, hit_end = 0;
-  std::size_t misses = 0;
-  octomap::OcTreeNode* top = nullptr;  // null: nothing to do (empty, or under a pruned leaf that
-                                       // none of its changes can alter)
-  bool top_created = false;
-};
-
-std::vector<UpdateGroup> updateGroups(const FreeBlocks& free, const std::vector<std::uint64_t>& hits) {
-  std::vector<UpdateGroup> groups;
-  std::size_t b = 0, h = 0;
-  constexpr int kBlockShift = kGroupShift - 12;
-  while (b < free.keys.size() || h < hits.size()) {
-    const std::uint64_t kb = b < free.keys.size() ? free.keys[b] >> kBlockShift : kNoKey;
-    const std::uint64_t kh = h < hits.size() ? hits[h] >> kGroupShift : kNoKey;
-    UpdateGroup g;
-    g.key = std::min(kb, kh);
-    g.block_begin = b;
-    while (b < free.keys.size() && (free.keys[b] >> kBlockShift) == g.key) {
-      for (const std::uint64_t w : free.blocks[b].bits) g.misses += static_cast<std::size_t>(std::popcount(w));
-      ++b;
-    }
-    g.block_end = b;
-    g.hit_begin = h;
-    while (h < hits.size() && (hits[h] >> kGroupShift) == g.key) ++h;
-    g.hit_end = h;
-    groups.push_back(g);
-  }
-  return groups;
-}
-
-// One ordered pass over the union of hits and misses, as if one walk applied them all in
-// ascending Morton order. A serial descent finds (or makes) the top of every group's subtree, the
-// groups' subtrees are updated in parallel (each one walk, as OrderedUpdater), and the inner nodes
-// above them are finished last, deepest first. Each node is changed by one thread only, and each
-// subtree's result depends on its own changes only: the map is the same for any thread count.
-void orderedPass(MapTree& tree, const FreeBlocks& free, const std::vector<std::uint64_t>& hits,
-                 int threads, InsertStats& stats) {
-  const float hit = tree.getProbHitLog();
-  const float miss = tree.getProbMissLog();
-  const float lo = tree.getClampingThresMinLog();
-  const float hi = tree.getClampingThresMaxLog();
-  std::vector<UpdateGroup> groups = updateGroups(free, hits);
-
-  // The descent to each group's top, in ascending order, with OrderedUpdater's rules: a missing
-  // child is made, a pruned leaf is split unless none of the group's changes can alter it.
-  std::array<std::vector<octomap::OcTreeNode*>, kGroupDepth> above;  // inner nodes to finish
-  for (UpdateGroup& g : groups) {
-    stats.free_updates += g.misses;
-    stats.occupied_updates += g.hit_end - g.hit_begin;
-    if (g.misses == 0 && g.hit_end == g.hit_begin) continue;
-    bool created = false;
-    octomap::OcTreeNode* node = tree.ensureRoot(created);
-    for (int d = 0; d < kGroupDepth && node != nullptr; ++d) {
-      const unsigned pos = static_cast<unsigned>((g.key >> (3 * (kGroupDepth - 1 - d))) & 7u);
-      bool child_created = false;
-      if (!tree.nodeChildExists(node, pos)) {
-        if (!tree.nodeHasChildren(node) && !created) {
-          const float v = node->getLogOdds();
-          const bool unaltered = (g.hit_end == g.hit_begin && v <= lo) || (g.misses == 0 && v >= hi);
-          if (unaltered) {
-            node = nullptr;  // a pruned leaf none of the group's changes can alter
-            break;
-          }
-          tree.expandNode(node);
-        } else {
-          tree.createNodeChild(node, pos);
-          child_created = true;
-        }
-      }
-      if (above[d].empty() || above[d].back() != node) above[d].push_back(node);
-      node = tree.getNodeChild(node, pos);
-      created = child_created;
-    }
-    g.top = node;
-    g.top_created = created;
-  }
-
-  tbb::enumerable_thread_specific<std::unique_ptr<MapTree>> counters;
-  parallelFor(threads, groups.size(), 1, [&](const tbb::blocked_range<std::size_t>& r) {
-    std::unique_ptr<MapTree>& counter = counters.local();
-    if (!counter) counter = std::make_unique<MapTree>(tree.getResolution());
-    for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      const UpdateGroup& g = groups[i];
-      if (g.top == nullptr) continue;
-      OrderedUpdater updater(*counter, lo, hi, g.top, kGroupDepth, g.top_created);
-      std::size_t h = g.hit_begin;
-      for (std::size_t b = g.block_begin; b < g.block_end; ++b) {
-        const std::uint64_t base = free.keys[b] << 12;
-        for (int w = 0; w < 64; ++w) {
-          std::uint64_t bits = free.blocks[b].bits[w];
-          while (bits != 0) {
-            const std::uint64_t m = base | (static_cast<std::uint64_t>(w) << 6) |
-                                    static_cast<std::uint64_t>(std::countr_zero(bits));
-            bits &= bits - 1;
-            while (h < g.hit_end && hits[h] < m) updater.apply(hits[h++], hit);
-            updater.apply(m, miss);
-          }
-        }
-      }
-      while (h < g.hit_end) updater.apply(hits[h++], hit);
-      updater.close();
-    }
-  });
-  for (std::unique_ptr<MapTree>& counter : counters) {
-    if (counter) tree.absorbCount(*counter);
-  }
-  for (int d = kGroupDepth - 1; d >= 0; --d) {
-    for (octomap::OcTreeNode* node : above[d]) {
-      if (!tree.pruneNode(node)) node->updateOccupancyChildren();
-    }
-  }
 }
 
 // Records which cells of the touched blocks are now wholly at the free clamp.

@@ -78,9 +78,9 @@ std::uint64_t walkTree(const std::string& path, const std::string& data, std::si
   return nodes;
 }
 
-}  // namespace
 
-std::unique_ptr<octomap::OcTree> readOcTreeFile(const std::string& path) {
+// The whole file, after checking that it is a regular file within the size limit.
+std::string readWholeFile(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw InputError(path, "map", path, "no such OctoMap file");
@@ -98,10 +98,21 @@ std::unique_ptr<octomap::OcTree> readOcTreeFile(const std::string& path) {
     data.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
     if (in.bad()) throw InputError(path, "map", path, "cannot read the OctoMap file");
   }
+  return data;
+}
 
-  // Header: the magic first line, then "id", "size", "res" lines (and # comments) up to "data".
+// The header's fields: the magic first line, then "id", "size", "res" lines (and # comments) up
+// to "data". `pos` ends at the first byte after the "data" line.
+struct OcTreeHeader {
+  std::string id;
+  std::string size_text;
+  std::string res_text;
+  std::uint64_t size = 0;
+  double res = 0.0;
+};
+
+OcTreeHeader readHeaderLines(const std::string& path, const std::string& data, std::size_t& pos) {
   const std::string magic = "# Octomap OcTree binary file";
-  std::size_t pos = 0;
   auto nextLine = [&](std::string& line) {
     if (pos >= data.size()) return false;
     const std::size_t nl = data.find('\n', pos);
@@ -116,9 +127,10 @@ std::unique_ptr<octomap::OcTree> readOcTreeFile(const std::string& path) {
     throw InputError(path, "map", "", "not a binary OctoMap OcTree (.bt): the first line is not '" +
                                           magic + "'");
   }
-  std::string id;
-  std::string size_text;
-  std::string res_text;
+  OcTreeHeader h;
+  std::string& id = h.id;
+  std::string& size_text = h.size_text;
+  std::string& res_text = h.res_text;
   bool data_seen = false;
   while (!data_seen && nextLine(line)) {
     if (line.empty() || line[0] == '#') continue;
@@ -140,10 +152,19 @@ std::unique_ptr<octomap::OcTree> readOcTreeFile(const std::string& path) {
     }
   }
   if (!data_seen) throw InputError(path, "data", "", "OctoMap header without a 'data' line");
+  return h;
+}
+
+// Reads and checks the header: an OcTree, its node count and resolution within the limits.
+OcTreeHeader readHeader(const std::string& path, const std::string& data, std::size_t& pos) {
+  OcTreeHeader h = readHeaderLines(path, data, pos);
+  const std::string& id = h.id;
+  const std::string& size_text = h.size_text;
+  const std::string& res_text = h.res_text;
   if (id != "OcTree") {
     throw InputError(path, "id", id, "not an OcTree (a binary .bt file of octomap::OcTree)");
   }
-  std::uint64_t size = 0;
+  std::uint64_t& size = h.size;
   {
     const char* end = size_text.data() + size_text.size();
     const auto [ptr, err] = std::from_chars(size_text.data(), end, size);
@@ -155,7 +176,7 @@ std::unique_ptr<octomap::OcTree> readOcTreeFile(const std::string& path) {
     throw InputError(path, "size", size_text,
                      "more than the limit of " + std::to_string(limits::kMaxOctreeNodes) + " nodes");
   }
-  double res = 0.0;
+  double& res = h.res;
   {
     const char* end = res_text.data() + res_text.size();
     const auto [ptr, err] = std::from_chars(res_text.data(), end, res);
@@ -165,16 +186,25 @@ std::unique_ptr<octomap::OcTree> readOcTreeFile(const std::string& path) {
   }
   checkRange(limits::kMapResolution_m, res, res_text, path, "res");
   if (size == 0) throw InputError(path, "size", size_text, "the OctoMap is empty");
+  return h;
+}
 
+}  // namespace
+
+std::unique_ptr<octomap::OcTree> readOcTreeFile(const std::string& path) {
+  const std::string data = readWholeFile(path);
+  std::size_t pos = 0;
+  const OcTreeHeader h = readHeader(path, data, pos);
+  const std::uint64_t size = h.size;
+  const std::string& size_text = h.size_text;
   const std::size_t data_begin = pos;
   const std::uint64_t nodes = walkTree(path, data, pos);
   if (nodes != size) {
     throw InputError(path, "size", size_text,
                      "the tree holds " + std::to_string(nodes) + " nodes, not the header's count");
   }
-
   try {
-    auto tree = std::make_unique<octomap::OcTree>(res);
+    auto tree = std::make_unique<octomap::OcTree>(h.res);
     MemoryBuffer buffer(data.data() + data_begin, data.data() + pos);
     std::istream in(&buffer);
     tree->readBinaryData(in);

@@ -116,6 +116,17 @@ struct FreeSpaceGrid::Builder {
   void markSurface();
   void placeProbes();
   void classify();
+  // Moves every node reachable from (x0, y0, z0) through cells of value `from` to value `to`;
+  // on_node(node key, voxels, centre) for each.
+  template <class OnNode>
+  void flood(long x0, long y0, long z0, std::uint8_t from, std::uint8_t to, const OnNode& on_node);
+  void floodVisit(long x, long y, long z, std::uint8_t from, std::uint8_t to);
+  void floodAcrossFaces(const long (&at)[3], const long (&base)[3], std::uint8_t from,
+                        std::uint8_t to);
+  void classifyComponent(long x0, long y0, long z0);
+  void addProbedArea(std::uint64_t key, Component& comp) const;
+  Cell judgeComponent(const Component& comp);
+  std::vector<std::uint64_t> flood_stack;  // flood()'s nodes to expand
   void freeDistances();
 };
 
@@ -313,160 +324,177 @@ void FreeSpaceGrid::Builder::placeProbes() {
   }
 }
 
-void FreeSpaceGrid::Builder::classify() {
+void FreeSpaceGrid::Builder::floodVisit(long x, long y, long z, std::uint8_t from, std::uint8_t to) {
+  if (x < 0 || y < 0 || z < 0 || x >= g.nv_[0] || y >= g.nv_[1] || z >= g.nv_[2]) return;
+  const std::size_t bi = g.blockIndex(x / kB, y / kB, z / kB);
+  const std::int32_t mi = g.block_mixed_[bi];
+  std::uint8_t& c = mi < 0 ? g.block_state_[bi]
+                           : g.mixed_[static_cast<std::size_t>(mi)][local(x, y, z)];
+  if (c != from) return;
+  c = to;
+  flood_stack.push_back(mi < 0 ? (kWhole | bi) : packVoxel(x, y, z));
+}
+
+// The six faces of the whole block at block key `at` (first voxel `base`): a neighbour block the
+// surface misses takes one visit, a mixed one a visit of each voxel just across the face.
+void FreeSpaceGrid::Builder::floodAcrossFaces(const long (&at)[3], const long (&base)[3],
+                                              std::uint8_t from, std::uint8_t to) {
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int side = -1; side <= 1; side += 2) {
+      long nbc[3] = {at[0], at[1], at[2]};
+      nbc[axis] += side;
+      if (nbc[axis] < 0 || nbc[axis] >= g.nb_[axis]) continue;
+      const long across = side < 0 ? base[axis] - 1 : base[axis] + kB;
+      long q[3] = {base[0], base[1], base[2]};
+      q[axis] = across;
+      if (g.block_mixed_[g.blockIndex(nbc[0], nbc[1], nbc[2])] < 0) {
+        floodVisit(q[0], q[1], q[2], from, to);
+        continue;
+      }
+      const int ua = (axis + 1) % 3, va = (axis + 2) % 3;
+      for (long u = 0; u < kB; ++u) {
+        for (long w = 0; w < kB; ++w) {
+          q[ua] = base[ua] + u;
+          q[va] = base[va] + w;
+          floodVisit(q[0], q[1], q[2], from, to);
+        }
+      }
+    }
+  }
+}
+
+template <class OnNode>
+void FreeSpaceGrid::Builder::flood(long x0, long y0, long z0, std::uint8_t from, std::uint8_t to,
+                                   const OnNode& on_node) {
   const double h = g.h_;
   const double bh = kB * h;
-  std::vector<std::uint64_t> stack;
-  // Moves every node reachable from (x0, y0, z0) through cells of value `from` to value `to`;
-  // on_node(node key, voxels, centre) for each.
-  auto flood = [&](long x0, long y0, long z0, std::uint8_t from, std::uint8_t to,
-                   const auto& on_node) {
-    auto visit = [&](long x, long y, long z) {
-      if (x < 0 || y < 0 || z < 0 || x >= g.nv_[0] || y >= g.nv_[1] || z >= g.nv_[2]) return;
-      const std::size_t bi = g.blockIndex(x / kB, y / kB, z / kB);
-      const std::int32_t mi = g.block_mixed_[bi];
-      std::uint8_t& c = mi < 0 ? g.block_state_[bi]
-                               : g.mixed_[static_cast<std::size_t>(mi)][local(x, y, z)];
-      if (c != from) return;
-      c = to;
-      stack.push_back(mi < 0 ? (kWhole | bi) : packVoxel(x, y, z));
-    };
-    stack.clear();
-    visit(x0, y0, z0);
-    while (!stack.empty()) {
-      const std::uint64_t node = stack.back();
-      stack.pop_back();
-      if (node & kWhole) {
-        const std::size_t bi = node & ~kWhole;
-        const long bx = static_cast<long>(bi % static_cast<std::size_t>(g.nb_[0]));
-        const long by = static_cast<long>((bi / static_cast<std::size_t>(g.nb_[0])) %
-                                          static_cast<std::size_t>(g.nb_[1]));
-        const long bz = static_cast<long>(bi / static_cast<std::size_t>(g.nb_[0] * g.nb_[1]));
-        const long base[3] = {bx * kB, by * kB, bz * kB};
-        // Voxels of a block at the grid's far end may lie past it: count the ones inside.
-        std::size_t voxels = 1;
-        for (int k = 0; k < 3; ++k) {
-          voxels *= static_cast<std::size_t>(std::min<long>(kB, g.nv_[k] - base[k]));
-        }
-        on_node(node, voxels, V3(lo + bh * V3(bx + 0.5, by + 0.5, bz + 0.5)));
-        // The six faces: a neighbour block the surface misses takes one visit, a mixed one a
-        // visit of each voxel just across the face.
-        const long at[3] = {bx, by, bz};
-        for (int axis = 0; axis < 3; ++axis) {
-          for (int side = -1; side <= 1; side += 2) {
-            long nbc[3] = {at[0], at[1], at[2]};
-            nbc[axis] += side;
-            if (nbc[axis] < 0 || nbc[axis] >= g.nb_[axis]) continue;
-            const long across = side < 0 ? base[axis] - 1 : base[axis] + kB;
-            long q[3] = {base[0], base[1], base[2]};
-            q[axis] = across;
-            if (g.block_mixed_[g.blockIndex(nbc[0], nbc[1], nbc[2])] < 0) {
-              visit(q[0], q[1], q[2]);
-              continue;
-            }
-            const int ua = (axis + 1) % 3, va = (axis + 2) % 3;
-            for (long u = 0; u < kB; ++u) {
-              for (long w = 0; w < kB; ++w) {
-                q[ua] = base[ua] + u;
-                q[va] = base[va] + w;
-                visit(q[0], q[1], q[2]);
-              }
-            }
-          }
-        }
-      } else {
-        const long x = static_cast<long>(node & 0x1FFFFF);
-        const long y = static_cast<long>((node >> 21) & 0x1FFFFF);
-        const long z = static_cast<long>((node >> 42) & 0x1FFFFF);
-        on_node(node, 1, V3(lo + h * V3(x + 0.5, y + 0.5, z + 0.5)));
-        visit(x - 1, y, z);
-        visit(x + 1, y, z);
-        visit(x, y - 1, z);
-        visit(x, y + 1, z);
-        visit(x, y, z - 1);
-        visit(x, y, z + 1);
+  flood_stack.clear();
+  floodVisit(x0, y0, z0, from, to);
+  while (!flood_stack.empty()) {
+    const std::uint64_t node = flood_stack.back();
+    flood_stack.pop_back();
+    if (node & kWhole) {
+      const std::size_t bi = node & ~kWhole;
+      const long bx = static_cast<long>(bi % static_cast<std::size_t>(g.nb_[0]));
+      const long by = static_cast<long>((bi / static_cast<std::size_t>(g.nb_[0])) %
+                                        static_cast<std::size_t>(g.nb_[1]));
+      const long bz = static_cast<long>(bi / static_cast<std::size_t>(g.nb_[0] * g.nb_[1]));
+      const long base[3] = {bx * kB, by * kB, bz * kB};
+      // Voxels of a block at the grid's far end may lie past it: count the ones inside.
+      std::size_t voxels = 1;
+      for (int k = 0; k < 3; ++k) {
+        voxels *= static_cast<std::size_t>(std::min<long>(kB, g.nv_[k] - base[k]));
       }
+      on_node(node, voxels, V3(lo + bh * V3(bx + 0.5, by + 0.5, bz + 0.5)));
+      const long at[3] = {bx, by, bz};
+      floodAcrossFaces(at, base, from, to);
+    } else {
+      const long x = static_cast<long>(node & 0x1FFFFF);
+      const long y = static_cast<long>((node >> 21) & 0x1FFFFF);
+      const long z = static_cast<long>((node >> 42) & 0x1FFFFF);
+      on_node(node, 1, V3(lo + h * V3(x + 0.5, y + 0.5, z + 0.5)));
+      floodVisit(x - 1, y, z, from, to);
+      floodVisit(x + 1, y, z, from, to);
+      floodVisit(x, y - 1, z, from, to);
+      floodVisit(x, y + 1, z, from, to);
+      floodVisit(x, y, z - 1, from, to);
+      floodVisit(x, y, z + 1, from, to);
     }
-  };
+  }
+}
 
-  // Pockets smaller than a UAV could ever fill, sealed off inside the surface band, count as
-  // free, so that a beam passing one before it meets the wall is not cut. A component is called
-  // free or rock only when the surfaces round it nearly all face one way: a cavity open to the
-  // rock through an opening sees fronts and backs both, and goes to the winding number, as does
-  // one bounded by a mesh too noisy to say.
-  constexpr std::size_t kPocketVoxels = 64;
-  constexpr double kOneSided = 0.02;
-  constexpr std::size_t kSamples = 16;
+// Pockets smaller than a UAV could ever fill, sealed off inside the surface band, count as
+// free, so that a beam passing one before it meets the wall is not cut. A component is called
+// free or rock only when the surfaces round it nearly all face one way: a cavity open to the
+// rock through an opening sees fronts and backs both, and goes to the winding number, as does
+// one bounded by a mesh too noisy to say.
+constexpr std::size_t kPocketVoxels = 64;
+constexpr double kOneSided = 0.02;
+constexpr std::size_t kSamples = 16;
+
+// The probes' facing areas at node `key` of a component, added to its front and back.
+void FreeSpaceGrid::Builder::addProbedArea(std::uint64_t key, Component& comp) const {
+  bool probed = false;
+  if (key & kWhole) {
+    probed = block_probed[key & ~kWhole] != 0;
+  } else {
+    const long x = static_cast<long>(key & 0x1FFFFF);
+    const long y = static_cast<long>((key >> 21) & 0x1FFFFF);
+    const long z = static_cast<long>((key >> 42) & 0x1FFFFF);
+    const auto mi = static_cast<std::size_t>(g.block_mixed_[g.blockIndex(x / kB, y / kB,
+                                                                          z / kB)]);
+    const int l = local(x, y, z);
+    probed = (voxel_probed[mi][static_cast<std::size_t>(l / 64)] >> (l % 64)) & 1U;
+  }
+  if (!probed) return;
+  const auto [first, last] = std::equal_range(probes.begin(), probes.end(),
+                                              Probe{key, 0.0F, 0});
+  for (auto it = first; it != last; ++it) (it->side > 0 ? comp.front : comp.back) += it->area;
+}
+
+FreeSpaceGrid::Cell FreeSpaceGrid::Builder::judgeComponent(const Component& comp) {
+  Cell c = Cell::kRock;
+  if (comp.voxels < kPocketVoxels) {
+    c = Cell::kFree;
+  } else {
+    double w = 0.0;
+    for (const V3& p : comp.samples) w += std::abs(winding(p));
+    w /= static_cast<double>(std::max<std::size_t>(1, comp.samples.size()));
+    const double total = comp.front + comp.back;
+    if (options.encloses_rock) {
+      c = w < 0.5 ? Cell::kFree : Cell::kRock;
+    } else if (comp.front > 0.0 && comp.back <= kOneSided * total) {
+      c = w >= 0.05 ? Cell::kFree : Cell::kRock;  // faced, and wrapped at least a little
+    } else if (comp.back > 0.0 && comp.front <= kOneSided * total) {
+      c = w > 0.5 ? Cell::kFree : Cell::kRock;    // an inside-out cavity is still wrapped
+    } else {
+      c = Cell::kLeaky;
+    }
+  }
+  return c;
+}
+
+void FreeSpaceGrid::Builder::classifyComponent(long x0, long y0, long z0) {
+  const double h = g.h_;
   const double voxel_m3 = h * h * h;
-  auto component = [&](long x0, long y0, long z0) {
-    Component comp;
-    // splitmix64: a cheap, fixed sequence per component.
-    std::uint64_t state = 0x9E3779B97F4A7C15ULL ^ g.stats_.components;
-    auto rng = [&state] {
-      std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
-      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-      z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-      return z ^ (z >> 31);
-    };
-    std::size_t nodes = 0;
-    flood(x0, y0, z0, kUnset, kReached, [&](std::uint64_t key, std::size_t voxels, const V3& p) {
-      comp.voxels += voxels;
-      // Reservoir sample of the component's nodes, for the winding number.
-      if (comp.samples.size() < kSamples) {
-        comp.samples.push_back(p);
-      } else if (const std::size_t j = rng() % (nodes + 1); j < kSamples) {
-        comp.samples[j] = p;
-      }
-      ++nodes;
-      bool probed = false;
-      if (key & kWhole) {
-        probed = block_probed[key & ~kWhole] != 0;
-      } else {
-        const long x = static_cast<long>(key & 0x1FFFFF);
-        const long y = static_cast<long>((key >> 21) & 0x1FFFFF);
-        const long z = static_cast<long>((key >> 42) & 0x1FFFFF);
-        const auto mi = static_cast<std::size_t>(g.block_mixed_[g.blockIndex(x / kB, y / kB,
-                                                                              z / kB)]);
-        const int l = local(x, y, z);
-        probed = (voxel_probed[mi][static_cast<std::size_t>(l / 64)] >> (l % 64)) & 1U;
-      }
-      if (!probed) return;
-      const auto [first, last] = std::equal_range(probes.begin(), probes.end(),
-                                                  Probe{key, 0.0F, 0});
-      for (auto it = first; it != last; ++it) (it->side > 0 ? comp.front : comp.back) += it->area;
-    });
-    Cell c = Cell::kRock;
-    if (comp.voxels < kPocketVoxels) {
-      c = Cell::kFree;
-    } else {
-      double w = 0.0;
-      for (const V3& p : comp.samples) w += std::abs(winding(p));
-      w /= static_cast<double>(std::max<std::size_t>(1, comp.samples.size()));
-      const double total = comp.front + comp.back;
-      if (options.encloses_rock) {
-        c = w < 0.5 ? Cell::kFree : Cell::kRock;
-      } else if (comp.front > 0.0 && comp.back <= kOneSided * total) {
-        c = w >= 0.05 ? Cell::kFree : Cell::kRock;  // faced, and wrapped at least a little
-      } else if (comp.back > 0.0 && comp.front <= kOneSided * total) {
-        c = w > 0.5 ? Cell::kFree : Cell::kRock;    // an inside-out cavity is still wrapped
-      } else {
-        c = Cell::kLeaky;
-      }
-    }
-    flood(x0, y0, z0, kReached, static_cast<std::uint8_t>(c),
-          [](std::uint64_t, std::size_t, const V3&) {});
-    ++g.stats_.components;
-    const double volume = static_cast<double>(comp.voxels) * voxel_m3;
-    if (c == Cell::kFree) {
-      ++g.stats_.free_components;
-      g.stats_.free_volume_m3 += volume;
-    } else if (c == Cell::kRock) {
-      ++g.stats_.rock_components;
-    } else {
-      ++g.stats_.leaky_components;
-      g.stats_.leaky_volume_m3 += volume;
-    }
+  Component comp;
+  // splitmix64: a cheap, fixed sequence per component.
+  std::uint64_t state = 0x9E3779B97F4A7C15ULL ^ g.stats_.components;
+  auto rng = [&state] {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
   };
+  std::size_t nodes = 0;
+  flood(x0, y0, z0, kUnset, kReached, [&](std::uint64_t key, std::size_t voxels, const V3& p) {
+    comp.voxels += voxels;
+    // Reservoir sample of the component's nodes, for the winding number.
+    if (comp.samples.size() < kSamples) {
+      comp.samples.push_back(p);
+    } else if (const std::size_t j = rng() % (nodes + 1); j < kSamples) {
+      comp.samples[j] = p;
+    }
+    ++nodes;
+    addProbedArea(key, comp);
+  });
+  const Cell c = judgeComponent(comp);
+  flood(x0, y0, z0, kReached, static_cast<std::uint8_t>(c),
+        [](std::uint64_t, std::size_t, const V3&) {});
+  ++g.stats_.components;
+  const double volume = static_cast<double>(comp.voxels) * voxel_m3;
+  if (c == Cell::kFree) {
+    ++g.stats_.free_components;
+    g.stats_.free_volume_m3 += volume;
+  } else if (c == Cell::kRock) {
+    ++g.stats_.rock_components;
+  } else {
+    ++g.stats_.leaky_components;
+    g.stats_.leaky_volume_m3 += volume;
+  }
+}
+
+void FreeSpaceGrid::Builder::classify() {
   // Components in scan order, so that the result does not depend on threads.
   for (long bz = 0; bz < g.nb_[2]; ++bz) {
     for (long by = 0; by < g.nb_[1]; ++by) {
@@ -474,7 +502,7 @@ void FreeSpaceGrid::Builder::classify() {
         const std::size_t bi = g.blockIndex(bx, by, bz);
         const std::int32_t mi = g.block_mixed_[bi];
         if (mi < 0) {
-          if (g.block_state_[bi] == kUnset) component(bx * kB, by * kB, bz * kB);
+          if (g.block_state_[bi] == kUnset) classifyComponent(bx * kB, by * kB, bz * kB);
           continue;
         }
         auto& cells = g.mixed_[static_cast<std::size_t>(mi)];
@@ -487,7 +515,7 @@ void FreeSpaceGrid::Builder::classify() {
             cells[static_cast<std::size_t>(l)] = static_cast<std::uint8_t>(Cell::kRock);
             continue;  // past the grid's far end
           }
-          component(x, y, z);
+          classifyComponent(x, y, z);
         }
       }
     }
@@ -545,7 +573,7 @@ void FreeSpaceGrid::Builder::freeDistances() {
 FreeSpaceGrid::FreeSpaceGrid(const TriangleMesh& mesh, const Eigen::AlignedBox3d& box,
                              const FastWindingNumber& winding, const Options& options)
     : box_(box) {
-  Builder b{*this, mesh, winding, options, box.min(), 0.0, {}, {}, {}};
+  Builder b{*this, mesh, winding, options, box.min(), 0.0, {}, {}, {}, {}};
   b.chooseResolution();
   b.markSurface();
   b.placeProbes();

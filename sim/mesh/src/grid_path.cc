@@ -96,10 +96,10 @@ std::vector<V3> densify(const std::vector<V3>& pts, double step_m) {
   return out;
 }
 
-}  // namespace
-
-GridPath shortestPath(const MeshWorld& world, const V3& start, const V3& goal, double clearance_m,
-                      double cell_m) {
+// Throws unless the cell size and the clearance are positive and both ends are in the free space
+// with the clearance round them.
+void checkEnds(const MeshWorld& world, const V3& start, const V3& goal, double clearance_m,
+               double cell_m) {
   if (!std::isfinite(cell_m) || cell_m <= 0.0) {
     throw InputError("", "cell_m", std::to_string(cell_m), "grid cell must be positive");
   }
@@ -117,111 +117,120 @@ GridPath shortestPath(const MeshWorld& world, const V3& start, const V3& goal, d
                            std::to_string(clearance_m) + " m");
     }
   }
-  GridPath result;
-  if (world.sphereSweepFree(start, goal, clearance_m)) {
-    result.found = true;
-    result.points = {start, goal};
-    result.length_m = result.grid_length_m = (goal - start).norm();
-    return result;
-  }
-  const Grid g = rasterise(world, clearance_m, cell_m);
-  result.free_cells = static_cast<std::size_t>(std::count(g.blocked.begin(), g.blocked.end(), 0));
-  const std::size_t s = attach(world, g, start, clearance_m);
-  const std::size_t t = attach(world, g, goal, clearance_m);
-  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
-  if (s == kNone || t == kNone) return result;
+}
 
-  // A* over 26-connected usable cells.
-  const std::size_t total = g.blocked.size();
-  std::vector<float> cost(total, std::numeric_limits<float>::infinity());
-  std::vector<std::uint32_t> parent(total, std::numeric_limits<std::uint32_t>::max());
-  std::vector<std::uint8_t> closed(total, 0);
-  std::vector<std::uint8_t> dead(total, 0);  // closed, but no sweep-free step reaches it
-  using Item = std::pair<double, std::size_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-  const V3 tc = g.centre(t);
-  auto h = [&](std::size_t i) { return (g.centre(i) - tc).norm(); };
-  cost[s] = 0.0F;
-  open.emplace(h(s), s);
-  std::array<std::array<int, 3>, 26> nb{};
-  std::array<double, 26> step{};
-  {
+constexpr std::uint32_t kNoParent = std::numeric_limits<std::uint32_t>::max();
+
+// A* over the 26-connected usable cells of `g` from cell s to cell t, each step checked lazily
+// against the true mesh.
+class GridSearch {
+ public:
+  GridSearch(const MeshWorld& world, const Grid& g, double clearance_m, double cell_m)
+      : world_(world), g_(g), clearance_m_(clearance_m), cost_(g.blocked.size(),
+                                                              std::numeric_limits<float>::infinity()),
+        parent_(g.blocked.size(), kNoParent), closed_(g.blocked.size(), 0), dead_(g.blocked.size(), 0) {
     int k = 0;
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
           if (dx == 0 && dy == 0 && dz == 0) continue;
-          nb[k] = {dx, dy, dz};
-          step[k] = cell_m * std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz));
+          nb_[k] = {dx, dy, dz};
+          step_[k] = cell_m * std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz));
           ++k;
         }
   }
-  while (!open.empty()) {
-    const auto [f, i] = open.top();
-    open.pop();
-    if (closed[i]) continue;
-    closed[i] = 1;
-    ++result.expanded_cells;
-    const auto x = static_cast<int>(i % g.n[0]);
-    const auto y = static_cast<int>((i / g.n[0]) % g.n[1]);
-    const auto z = static_cast<int>(i / (static_cast<std::size_t>(g.n[0]) * g.n[1]));
-    // Lazy edge check: the step from the parent must be sweep-free on the true mesh (both cell
-    // centres have the clearance, the segment between them need not). Otherwise take the best
-    // closed neighbour that reaches this cell sweep-free, or drop the cell.
-    if (i != s && !world.sphereSweepFree(g.centre(parent[i]), g.centre(i), clearance_m)) {
-      double best = std::numeric_limits<double>::infinity();
-      std::uint32_t best_parent = std::numeric_limits<std::uint32_t>::max();
-      for (int k = 0; k < 26; ++k) {
-        const int xx = x + nb[k][0];
-        const int yy = y + nb[k][1];
-        const int zz = z + nb[k][2];
-        if (xx < 0 || yy < 0 || zz < 0 || xx >= g.n[0] || yy >= g.n[1] || zz >= g.n[2]) continue;
-        const std::size_t j = g.index(xx, yy, zz);
-        if (!closed[j] || dead[j] || j == parent[i]) continue;
-        const double c = cost[j] + step[k];
-        if (c < best && world.sphereSweepFree(g.centre(j), g.centre(i), clearance_m)) {
-          best = c;
-          best_parent = static_cast<std::uint32_t>(j);
-        }
-      }
-      if (best_parent == std::numeric_limits<std::uint32_t>::max()) {
-        dead[i] = 1;
+
+  // Searches; true when t was reached. Counts the cells it expanded in `expanded`.
+  bool run(std::size_t s, std::size_t t, std::size_t& expanded) {
+    using Item = std::pair<double, std::size_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+    const V3 tc = g_.centre(t);
+    auto h = [&](std::size_t i) { return (g_.centre(i) - tc).norm(); };
+    cost_[s] = 0.0F;
+    open.emplace(h(s), s);
+    while (!open.empty()) {
+      const auto [f, i] = open.top();
+      open.pop();
+      if (closed_[i]) continue;
+      closed_[i] = 1;
+      ++expanded;
+      const auto x = static_cast<int>(i % g_.n[0]);
+      const auto y = static_cast<int>((i / g_.n[0]) % g_.n[1]);
+      const auto z = static_cast<int>(i / (static_cast<std::size_t>(g_.n[0]) * g_.n[1]));
+      // Lazy edge check: the step from the parent must be sweep-free on the true mesh (both cell
+      // centres have the clearance, the segment between them need not).
+      if (i != s && !world_.sphereSweepFree(g_.centre(parent_[i]), g_.centre(i), clearance_m_) &&
+          !reparent(i, x, y, z)) {
+        dead_[i] = 1;
         continue;
       }
-      parent[i] = best_parent;
-      cost[i] = static_cast<float>(best);
-    }
-    if (i == t) break;
-    for (int k = 0; k < 26; ++k) {
-      const int xx = x + nb[k][0];
-      const int yy = y + nb[k][1];
-      const int zz = z + nb[k][2];
-      if (xx < 0 || yy < 0 || zz < 0 || xx >= g.n[0] || yy >= g.n[1] || zz >= g.n[2]) continue;
-      const std::size_t j = g.index(xx, yy, zz);
-      if (g.blocked[j] || closed[j]) continue;
-      const double c = cost[i] + step[k];
-      if (c < cost[j]) {
-        cost[j] = static_cast<float>(c);
-        parent[j] = static_cast<std::uint32_t>(i);
-        open.emplace(c + h(j), j);
+      if (i == t) break;
+      for (int k = 0; k < 26; ++k) {
+        const std::size_t j = neighbour(x, y, z, k);
+        if (j == kOutside || g_.blocked[j] || closed_[j]) continue;
+        const double c = cost_[i] + step_[k];
+        if (c < cost_[j]) {
+          cost_[j] = static_cast<float>(c);
+          parent_[j] = static_cast<std::uint32_t>(i);
+          open.emplace(c + h(j), j);
+        }
       }
     }
+    return closed_[t] && !dead_[t];
   }
-  if (!closed[t] || dead[t]) return result;
 
-  std::vector<V3> pts{goal};
-  for (std::size_t i = t;; i = parent[i]) {
-    pts.push_back(g.centre(i));
-    if (i == s) break;
+  [[nodiscard]] std::size_t parent(std::size_t i) const { return parent_[i]; }
+
+ private:
+  static constexpr std::size_t kOutside = std::numeric_limits<std::size_t>::max();
+
+  std::size_t neighbour(int x, int y, int z, int k) const {
+    const int xx = x + nb_[k][0];
+    const int yy = y + nb_[k][1];
+    const int zz = z + nb_[k][2];
+    if (xx < 0 || yy < 0 || zz < 0 || xx >= g_.n[0] || yy >= g_.n[1] || zz >= g_.n[2]) return kOutside;
+    return g_.index(xx, yy, zz);
   }
-  pts.push_back(start);
-  std::reverse(pts.begin(), pts.end());
-  result.grid_length_m = pathLength(pts);
 
-  // Pull the path taut; every kept segment is sweep-free on the true mesh. Each round densifies
-  // the path (finer and finer) and shortcuts it again; a round never lengthens the path.
+  // Cell i's step from its parent is not sweep-free: takes the best closed neighbour that
+  // reaches it sweep-free instead. False when there is none (the cell is dropped).
+  bool reparent(std::size_t i, int x, int y, int z) {
+    double best = std::numeric_limits<double>::infinity();
+    std::uint32_t best_parent = kNoParent;
+    for (int k = 0; k < 26; ++k) {
+      const std::size_t j = neighbour(x, y, z, k);
+      if (j == kOutside) continue;
+      if (!closed_[j] || dead_[j] || j == parent_[i]) continue;
+      const double c = cost_[j] + step_[k];
+      if (c < best && world_.sphereSweepFree(g_.centre(j), g_.centre(i), clearance_m_)) {
+        best = c;
+        best_parent = static_cast<std::uint32_t>(j);
+      }
+    }
+    if (best_parent == kNoParent) return false;
+    parent_[i] = best_parent;
+    cost_[i] = static_cast<float>(best);
+    return true;
+  }
+
+  const MeshWorld& world_;
+  const Grid& g_;
+  double clearance_m_;
+  std::vector<float> cost_;
+  std::vector<std::uint32_t> parent_;
+  std::vector<std::uint8_t> closed_;
+  std::vector<std::uint8_t> dead_;  // closed, but no sweep-free step reaches it
+  std::array<std::array<int, 3>, 26> nb_{};
+  std::array<double, 26> step_{};
+};
+
+// Pulls the path taut; every kept segment is sweep-free on the true mesh. Each round densifies
+// the path (finer and finer) and shortcuts it again; a round never lengthens the path. Then
+// rounds off the corners against curved clearance surfaces, re-pulling after each pass.
+std::vector<V3> tighten(const MeshWorld& world, const std::vector<V3>& pts, double clearance_m,
+                        double cell_m, double& best_len) {
   std::vector<V3> best = pullTaut(world, pts, clearance_m);
-  double best_len = pathLength(best);
+  best_len = pathLength(best);
   double spacing = cell_m / 2.0;
   for (int round = 0; round < 12; ++round) {
     std::vector<V3> next = pullTaut(world, densify(best, spacing), clearance_m);
@@ -236,7 +245,6 @@ GridPath shortestPath(const MeshWorld& world, const V3& start, const V3& goal, d
       spacing /= 2.0;
     }
   }
-  // Then round off the corners against curved clearance surfaces, re-pulling after each pass.
   for (int pass = 0; pass < 8; ++pass) {
     std::vector<V3> next = pullTaut(world, cutCorners(world, best, clearance_m), clearance_m);
     const double len = pathLength(next);
@@ -244,11 +252,45 @@ GridPath shortestPath(const MeshWorld& world, const V3& start, const V3& goal, d
     best = std::move(next);
     best_len = len;
   }
+  return best;
+}
+
+}  // namespace
+
+GridPath shortestPath(const MeshWorld& world, const V3& start, const V3& goal, double clearance_m,
+                      double cell_m) {
+  checkEnds(world, start, goal, clearance_m, cell_m);
+  GridPath result;
+  if (world.sphereSweepFree(start, goal, clearance_m)) {
+    result.found = true;
+    result.points = {start, goal};
+    result.length_m = result.grid_length_m = (goal - start).norm();
+    return result;
+  }
+  const Grid g = rasterise(world, clearance_m, cell_m);
+  result.free_cells = static_cast<std::size_t>(std::count(g.blocked.begin(), g.blocked.end(), 0));
+  const std::size_t s = attach(world, g, start, clearance_m);
+  const std::size_t t = attach(world, g, goal, clearance_m);
+  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  if (s == kNone || t == kNone) return result;
+  GridSearch search(world, g, clearance_m, cell_m);
+  if (!search.run(s, t, result.expanded_cells)) return result;
+
+  std::vector<V3> pts{goal};
+  for (std::size_t i = t;; i = search.parent(i)) {
+    pts.push_back(g.centre(i));
+    if (i == s) break;
+  }
+  pts.push_back(start);
+  std::reverse(pts.begin(), pts.end());
+  result.grid_length_m = pathLength(pts);
+  double best_len = 0.0;
+  result.points = tighten(world, pts, clearance_m, cell_m, best_len);
   result.found = true;
-  result.points = std::move(best);
   result.length_m = best_len;
   return result;
 }
+
 
 double shortestPathLength(const MeshWorld& world, const V3& start, const V3& goal,
                           double clearance_m, double cell_m, std::vector<V3>* path) {

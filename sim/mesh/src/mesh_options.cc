@@ -124,82 +124,59 @@ Eigen::Affine3d MeshOptions::transform() const {
   return a;
 }
 
-TriangleMesh applyMeshOptions(TriangleMesh mesh, const MeshOptions& options,
-                              const std::vector<Eigen::Vector3d>& free_points,
-                              MeshOptionsReport* report, const std::string& where) {
-  options.validate(where);
-  MeshOptionsReport local;
-  MeshOptionsReport& r = report != nullptr ? *report : local;
-  r = MeshOptionsReport{};
+namespace {
 
-  // Geometry. Identity options leave the float coordinates untouched (byte-identical worlds).
-  const Eigen::Affine3d a = options.transform();
-  if (options.up_axis != UpAxis::kZ || options.scale != 1.0 ||
-      !options.rotation_rpy_deg.isZero(0.0) || !options.translation_m.isZero(0.0)) {
-    for (auto& v : mesh.vertices) v = (a * v.cast<double>()).cast<float>();
+// Drops the components (all but the largest) with fewer triangles or a smaller bounding-box
+// diagonal than the options ask, and the vertices no kept triangle uses (in their order).
+void dropStrayComponents(TriangleMesh& mesh, const MeshOptions& options, MeshOptionsReport& r) {
+  int count = 0;
+  const std::vector<int> comp = triangleComponents(mesh, count);
+  r.components = static_cast<std::size_t>(count);
+  std::vector<std::size_t> size(static_cast<std::size_t>(count), 0);
+  std::vector<Eigen::AlignedBox3d> box(static_cast<std::size_t>(count));
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+    ++size[comp[i]];
+    for (int k = 0; k < 3; ++k) box[comp[i]].extend(mesh.vertices[mesh.triangles[i][k]].cast<double>());
   }
-
-  // Topology is by position: corners an STL file or assimp kept apart are the same vertex.
-  if (!options.identity()) weldVertices(mesh);
-
-  // Stray components.
-  if (options.min_component_triangles > 0 || options.min_component_size_m > 0.0) {
-    int count = 0;
-    const std::vector<int> comp = triangleComponents(mesh, count);
-    r.components = static_cast<std::size_t>(count);
-    std::vector<std::size_t> size(static_cast<std::size_t>(count), 0);
-    std::vector<Eigen::AlignedBox3d> box(static_cast<std::size_t>(count));
+  std::vector<bool> keep(static_cast<std::size_t>(count), true);
+  for (int c = 1; c < count; ++c) {  // component 0, the largest, stays
+    if (size[c] < options.min_component_triangles ||
+        box[c].diagonal().norm() < options.min_component_size_m) {
+      keep[c] = false;
+      ++r.dropped_components;
+      r.dropped_triangles += size[c];
+    }
+  }
+  if (r.dropped_components > 0) {
+    std::vector<Eigen::Vector3i> kept;
+    kept.reserve(mesh.triangles.size() - r.dropped_triangles);
     for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
-      ++size[comp[i]];
-      for (int k = 0; k < 3; ++k) box[comp[i]].extend(mesh.vertices[mesh.triangles[i][k]].cast<double>());
+      if (keep[comp[i]]) kept.push_back(mesh.triangles[i]);
     }
-    std::vector<bool> keep(static_cast<std::size_t>(count), true);
-    for (int c = 1; c < count; ++c) {  // component 0, the largest, stays
-      if (size[c] < options.min_component_triangles ||
-          box[c].diagonal().norm() < options.min_component_size_m) {
-        keep[c] = false;
-        ++r.dropped_components;
-        r.dropped_triangles += size[c];
+    mesh.triangles = std::move(kept);
+    // Drop the vertices no kept triangle uses, keeping their order.
+    std::vector<int> remap(mesh.vertices.size(), -1);
+    for (const auto& t : mesh.triangles) {
+      for (int k = 0; k < 3; ++k) remap[t[k]] = 0;
+    }
+    std::vector<Eigen::Vector3f> vertices;
+    for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+      if (remap[v] == 0) {
+        remap[v] = static_cast<int>(vertices.size());
+        vertices.push_back(mesh.vertices[v]);
       }
     }
-    if (r.dropped_components > 0) {
-      std::vector<Eigen::Vector3i> kept;
-      kept.reserve(mesh.triangles.size() - r.dropped_triangles);
-      for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
-        if (keep[comp[i]]) kept.push_back(mesh.triangles[i]);
-      }
-      mesh.triangles = std::move(kept);
-      // Drop the vertices no kept triangle uses, keeping their order.
-      std::vector<int> remap(mesh.vertices.size(), -1);
-      for (const auto& t : mesh.triangles) {
-        for (int k = 0; k < 3; ++k) remap[t[k]] = 0;
-      }
-      std::vector<Eigen::Vector3f> vertices;
-      for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
-        if (remap[v] == 0) {
-          remap[v] = static_cast<int>(vertices.size());
-          vertices.push_back(mesh.vertices[v]);
-        }
-      }
-      for (auto& t : mesh.triangles) t = Eigen::Vector3i(remap[t[0]], remap[t[1]], remap[t[2]]);
-      mesh.vertices = std::move(vertices);
-    }
+    for (auto& t : mesh.triangles) t = Eigen::Vector3i(remap[t[0]], remap[t[1]], remap[t[2]]);
+    mesh.vertices = std::move(vertices);
   }
+}
 
-  // Winding: consistent first (auto), then the global decision.
-  if (options.flip_winding == FlipWinding::kAuto) {
-    const detail::SoupRepair repair = detail::repairAndOrientSoup(mesh);
-    r.repaired = true;
-    r.removed_triangles = repair.triangles_before - repair.triangles_after;
-    r.reoriented_triangles = repair.reversed_triangles;
-  }
-  if (mesh.triangles.empty()) {
-    throw InputError(where, "mesh_options", "", "no triangles are left after the mesh options");
-  }
-  // Which way the mesh faces: the winding number at the free points it encloses (exact, a few
-  // points), else the signed volume when it does not depend on where it is measured.
-  // Solid bodies face the free space with outward normals: the opposite signs, and free points
-  // lie outside them (they cannot vote).
+// Which way the mesh faces: +1 the rock, -1 the free space, 0 unknown. From the winding number
+// at the free points it encloses (exact, a few points), else the signed volume when it does not
+// depend on where it is measured. Solid bodies face the free space with outward normals: the
+// opposite signs, and free points lie outside them (they cannot vote).
+int facesRock(const TriangleMesh& mesh, const MeshOptions& options,
+              const std::vector<Eigen::Vector3d>& free_points, MeshOptionsReport& r) {
   const bool solid = options.encloses == MeshEncloses::kRock;
   int enclosed = 0;
   for (const Eigen::Vector3d& p : solid ? std::vector<Eigen::Vector3d>{} : free_points) {
@@ -209,7 +186,7 @@ TriangleMesh applyMeshOptions(TriangleMesh mesh, const MeshOptions& options,
       r.free_point_votes += w > 0.0 ? 1 : -1;
     }
   }
-  int faces_rock = 0;  // +1 faces the rock, -1 faces the free space, 0 unknown
+  int faces_rock = 0;
   if (r.free_point_votes != 0) {
     faces_rock = r.free_point_votes < 0 ? 1 : -1;
     r.orientation_basis = "the winding number at " + std::to_string(enclosed) + " of " +
@@ -228,6 +205,12 @@ TriangleMesh applyMeshOptions(TriangleMesh mesh, const MeshOptions& options,
                             "the reference point";
     }
   }
+  return faces_rock;
+}
+
+// Flips the winding as flip_winding says (auto: when the mesh faces the rock), with a warning
+// when auto cannot tell or the given choice turns the mesh to face the rock.
+void applyFlip(TriangleMesh& mesh, const MeshOptions& options, int faces_rock, MeshOptionsReport& r) {
   bool flip = options.flip_winding == FlipWinding::kTrue;
   if (options.flip_winding == FlipWinding::kAuto) {
     flip = faces_rock > 0;
@@ -248,8 +231,10 @@ TriangleMesh applyMeshOptions(TriangleMesh mesh, const MeshOptions& options,
     for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
     r.flipped = true;
   }
+}
 
-  // Up axis: a flat mine's thinnest extent is vertical.
+// Up axis: a flat mine's thinnest extent is vertical; warns when that is not z.
+void warnIfFlatSideways(const TriangleMesh& mesh, MeshOptionsReport& r) {
   const Eigen::Vector3d e = mesh.bounds().sizes();
   int thin = 0;
   e.minCoeff(&thin);
@@ -264,6 +249,46 @@ TriangleMesh applyMeshOptions(TriangleMesh mesh, const MeshOptions& options,
                          " is vertical, not z: set mesh_options.up_axis (rope_mesh inspect "
                          "says which)");
   }
+}
+
+}  // namespace
+
+TriangleMesh applyMeshOptions(TriangleMesh mesh, const MeshOptions& options,
+                              const std::vector<Eigen::Vector3d>& free_points,
+                              MeshOptionsReport* report, const std::string& where) {
+  options.validate(where);
+  MeshOptionsReport local;
+  MeshOptionsReport& r = report != nullptr ? *report : local;
+  r = MeshOptionsReport{};
+
+  // Geometry. Identity options leave the float coordinates untouched (byte-identical worlds).
+  const Eigen::Affine3d a = options.transform();
+  if (options.up_axis != UpAxis::kZ || options.scale != 1.0 ||
+      !options.rotation_rpy_deg.isZero(0.0) || !options.translation_m.isZero(0.0)) {
+    for (auto& v : mesh.vertices) v = (a * v.cast<double>()).cast<float>();
+  }
+
+  // Topology is by position: corners an STL file or assimp kept apart are the same vertex.
+  if (!options.identity()) weldVertices(mesh);
+
+  // Stray components.
+  if (options.min_component_triangles > 0 || options.min_component_size_m > 0.0) {
+    dropStrayComponents(mesh, options, r);
+  }
+
+  // Winding: consistent first (auto), then the global decision.
+  if (options.flip_winding == FlipWinding::kAuto) {
+    const detail::SoupRepair repair = detail::repairAndOrientSoup(mesh);
+    r.repaired = true;
+    r.removed_triangles = repair.triangles_before - repair.triangles_after;
+    r.reoriented_triangles = repair.reversed_triangles;
+  }
+  if (mesh.triangles.empty()) {
+    throw InputError(where, "mesh_options", "", "no triangles are left after the mesh options");
+  }
+  const int faces_rock = facesRock(mesh, options, free_points, r);
+  applyFlip(mesh, options, faces_rock, r);
+  warnIfFlatSideways(mesh, r);
   return mesh;
 }
 

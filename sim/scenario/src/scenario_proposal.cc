@@ -130,38 +130,8 @@ std::size_t farthest(const Grid& g, const Neighbours& nb, std::size_t source,
   return best;
 }
 
-}  // namespace
-
-void ProposalOptions::validate() const {
-  requirePositive(clearance_m, "clearance_m");
-  if (!std::isfinite(extra_clearance_m) || extra_clearance_m < 0.0) {
-    throw InputError("", "proposal.extra_clearance_m", num(extra_clearance_m), "must be >= 0");
-  }
-  requirePositive(cell_m, "cell_m");
-  if (!std::isfinite(map_resolution_m) || map_resolution_m < 0.0) {
-    throw InputError("", "proposal.map_resolution_m", num(map_resolution_m), "must be >= 0");
-  }
-  if (max_cells < 1000) {
-    throw InputError("", "proposal.max_cells", std::to_string(max_cells), "must be >= 1000");
-  }
-  if (free_samples < 1) {
-    throw InputError("", "proposal.free_samples", std::to_string(free_samples), "must be >= 1");
-  }
-}
-
-MissionProposal proposeMission(const MeshWorld& world, const ProposalOptions& options,
-                               const std::function<bool(const V3&)>& inside_in) {
-  options.validate();
-  const std::function<bool(const V3&)> inside =
-      inside_in ? inside_in : [&world](const V3& p) { return world.inFreeSpace(p); };
-  MissionProposal out;
-  // The points must be free in the UAV's map too: the clearance the scenario check asks of them.
-  const double keep = (options.map_resolution_m > 0.0
-                           ? mapPointClearance_m(options.clearance_m, options.map_resolution_m)
-                           : options.clearance_m) +
-                      options.extra_clearance_m;
-
-  // Coarsen the cell until the grid fits.
+// The grid cell: options.cell_m, coarsened until the grid fits options.max_cells.
+double fittingCell(const MeshWorld& world, const ProposalOptions& options, MissionProposal& out) {
   const V3 size = world.freeRegion().sizes();
   double cell = options.cell_m;
   auto cellsAt = [&](double h) {
@@ -175,21 +145,12 @@ MissionProposal proposeMission(const MeshWorld& world, const ProposalOptions& op
                            num(cell) + " m cells to fit " + std::to_string(options.max_cells) +
                            " cells; narrow drifts may be missed");
   }
-  out.cell_m = cell;
-  Grid g = rasterise(world, keep, cell, options.max_cells);
-  const auto clear_cells = static_cast<std::size_t>(std::count(g.blocked.begin(), g.blocked.end(),
-                                                               std::uint8_t{0}));
-  // Only cells in the free space: every point and leg proposed is one the check accepts.
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g.size(), 4096),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      if (!g.blocked[i] && !inside(g.centre(i))) g.blocked[i] = 1;
-    }
-  });
-  const Neighbours nb(cell);
-  std::vector<std::uint32_t> id;
-  const std::vector<std::size_t> sizes = label(g, nb, id);
-  out.components = sizes.size();
+  return cell;
+}
+
+// Throws when no component is left: the reason depends on whether any cell kept the clearance.
+void requireComponents(const std::vector<std::size_t>& sizes, std::size_t clear_cells, double keep,
+                       double cell) {
   if (sizes.empty() && clear_cells > 0) {
     throw InputError("", "mesh", "",
                      "none of the " + std::to_string(clear_cells) + " grid cells that keep " +
@@ -203,8 +164,14 @@ MissionProposal proposeMission(const MeshWorld& world, const ProposalOptions& op
                      "no grid cell keeps " + num(keep) + " m from the mesh: the mine is narrower "
                      "than the UAV's clearance, or the grid (" + num(cell) + " m) is too coarse");
   }
+}
 
-  // The largest components, each sampled evenly (by rank in scan order) for free space.
+// The largest components, each sampled evenly (by rank in scan order) for free space: the first
+// that lies mostly in it. `first_cell` gets each candidate's first cell in scan order.
+std::uint32_t chooseComponent(const Grid& g, const std::vector<std::uint32_t>& id,
+                              const std::vector<std::size_t>& sizes, const ProposalOptions& options,
+                              const std::function<bool(const V3&)>& inside, MissionProposal& out,
+                              std::vector<std::size_t>& first_cell) {
   std::vector<std::uint32_t> order(sizes.size());
   for (std::uint32_t c = 0; c < order.size(); ++c) order[c] = c;
   std::stable_sort(order.begin(), order.end(),
@@ -214,7 +181,7 @@ MissionProposal proposeMission(const MeshWorld& world, const ProposalOptions& op
   std::vector<std::size_t> rank(sizes.size(), 0);
   std::vector<int> sampled(sizes.size(), 0);
   std::vector<int> free_votes(sizes.size(), 0);
-  std::vector<std::size_t> first_cell(sizes.size(), 0);
+  first_cell.assign(sizes.size(), 0);
   std::vector<char> is_candidate(sizes.size(), 0);
   for (std::size_t k = 0; k < candidates; ++k) is_candidate[order[k]] = 1;
   for (std::size_t i = 0; i < g.size(); ++i) {
@@ -252,13 +219,16 @@ MissionProposal proposeMission(const MeshWorld& world, const ProposalOptions& op
         "only " + num(100.0 * out.free_fraction) + "% of the chosen region lies in free space: "
         "it leaks out of the mine through an opening; close the mine with a region");
   }
-  out.component_cells = sizes[chosen];
-  out.component_volume_m3 = static_cast<double>(sizes[chosen]) * cell * cell * cell;
+  return chosen;
+}
 
-  // Double sweep: the farthest cell from any cell of the component, then the farthest from it.
+// Double sweep: the farthest cell from any cell of the component, then the farthest from it; the
+// chain between them, pulled taut, is the route, home at its higher end.
+void routeThrough(const MeshWorld& world, const Grid& g, const Neighbours& nb, std::size_t from,
+                  const ProposalOptions& options, double cell, MissionProposal& out) {
   std::vector<double> dist;
   std::vector<std::uint32_t> parent;
-  const std::size_t a = farthest(g, nb, first_cell[chosen], dist, parent);
+  const std::size_t a = farthest(g, nb, from, dist, parent);
   const std::size_t b = farthest(g, nb, a, dist, parent);
   out.grid_path_m = dist[b];
   std::vector<V3> chain;  // b -> a
@@ -281,7 +251,62 @@ MissionProposal proposeMission(const MeshWorld& world, const ProposalOptions& op
     out.warnings.push_back("the free region is tiny: home and mission_end are " +
                            num((out.home - out.mission_end).norm()) + " m apart");
   }
+}
+
+}  // namespace
+
+void ProposalOptions::validate() const {
+  requirePositive(clearance_m, "clearance_m");
+  if (!std::isfinite(extra_clearance_m) || extra_clearance_m < 0.0) {
+    throw InputError("", "proposal.extra_clearance_m", num(extra_clearance_m), "must be >= 0");
+  }
+  requirePositive(cell_m, "cell_m");
+  if (!std::isfinite(map_resolution_m) || map_resolution_m < 0.0) {
+    throw InputError("", "proposal.map_resolution_m", num(map_resolution_m), "must be >= 0");
+  }
+  if (max_cells < 1000) {
+    throw InputError("", "proposal.max_cells", std::to_string(max_cells), "must be >= 1000");
+  }
+  if (free_samples < 1) {
+    throw InputError("", "proposal.free_samples", std::to_string(free_samples), "must be >= 1");
+  }
+}
+MissionProposal proposeMission(const MeshWorld& world, const ProposalOptions& options,
+                               const std::function<bool(const V3&)>& inside_in) {
+  options.validate();
+  const std::function<bool(const V3&)> inside =
+      inside_in ? inside_in : [&world](const V3& p) { return world.inFreeSpace(p); };
+  MissionProposal out;
+  // The points must be free in the UAV's map too: the clearance the scenario check asks of them.
+  const double keep = (options.map_resolution_m > 0.0
+                           ? mapPointClearance_m(options.clearance_m, options.map_resolution_m)
+                           : options.clearance_m) +
+                      options.extra_clearance_m;
+
+  const double cell = fittingCell(world, options, out);
+  out.cell_m = cell;
+  Grid g = rasterise(world, keep, cell, options.max_cells);
+  const auto clear_cells = static_cast<std::size_t>(std::count(g.blocked.begin(), g.blocked.end(),
+                                                               std::uint8_t{0}));
+  // Only cells in the free space: every point and leg proposed is one the check accepts.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g.size(), 4096),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      if (!g.blocked[i] && !inside(g.centre(i))) g.blocked[i] = 1;
+    }
+  });
+  const Neighbours nb(cell);
+  std::vector<std::uint32_t> id;
+  const std::vector<std::size_t> sizes = label(g, nb, id);
+  out.components = sizes.size();
+  requireComponents(sizes, clear_cells, keep, cell);
+  std::vector<std::size_t> first_cell;
+  const std::uint32_t chosen = chooseComponent(g, id, sizes, options, inside, out, first_cell);
+  out.component_cells = sizes[chosen];
+  out.component_volume_m3 = static_cast<double>(sizes[chosen]) * cell * cell * cell;
+  routeThrough(world, g, nb, first_cell[chosen], options, cell, out);
   return out;
 }
+
 
 }  // namespace rope::sim

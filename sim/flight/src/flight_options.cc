@@ -1,0 +1,62 @@
+#include "rope/sim/flight/flight.h"
+
+#include "rope/sim/core/errors.h"
+
+#include <cmath>
+#include <sstream>
+#include <string>
+
+// The checks of the flight's options and faults.
+
+namespace rope::sim {
+namespace {
+
+void requirePositive(double v, const char* field) {
+  if (!std::isfinite(v) || v <= 0.0) {
+    throw InputError("", field, std::to_string(v), "must be a positive finite number");
+  }
+}
+
+void requireRange(double v, double lo, double hi, const char* field) {
+  if (!std::isfinite(v) || v < lo || v > hi) {
+    std::ostringstream s;
+    s << "must be in [" << lo << ", " << hi << "]";
+    std::ostringstream got;
+    got << v;
+    throw InputError("", std::string("faults.") + field, got.str(), s.str());
+  }
+}
+
+}  // namespace
+
+void FaultOptions::validate() const {
+  requireRange(sweep_drop_probability, 0.0, 1.0, "sweep_drop_probability");
+  if (sweep_drop_burst < 1 || sweep_drop_burst > 1000) {
+    throw InputError("", "faults.sweep_drop_burst", std::to_string(sweep_drop_burst),
+                     "must be in [1, 1000]");
+  }
+  requireRange(sweep_delay_s, 0.0, 60.0, "sweep_delay_s");
+  if (!std::isfinite(phantom_at_s)) {
+    throw InputError("", "faults.phantom_at_s", "nan", "must be finite (negative: never)");
+  }
+  requireRange(phantom_radius_m, 1e-3, 10.0, "phantom_radius_m");
+  requireRange(phantom_ahead_m, 1e-3, 100.0, "phantom_ahead_m");
+}
+
+void FlightOptions::validate() const {
+  faults.validate();
+  requirePositive(control_dt_s, "control_dt_s");
+  requirePositive(replan_check_period_s, "replan_check_period_s");
+  requirePositive(plan_time_limit_s, "time_limit_s");
+  requirePositive(max_mission_time_s, "max_mission_time_s");
+  if (return_goal && !return_goal->allFinite()) {
+    throw InputError("", "return_goal", "", "coordinates must be finite");
+  }
+  if (!std::isfinite(survey_s)) throw InputError("", "survey_s", "nan", "must be finite");
+  if (max_replans < 0) {
+    throw InputError("", "max_replans", std::to_string(max_replans), "must be >= 0");
+  }
+  if (threads < 0) throw InputError("", "threads", std::to_string(threads), "must be >= 0");
+}
+
+}  // namespace rope::sim
