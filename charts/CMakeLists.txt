@@ -4,6 +4,8 @@
 rope_add_library(charts
   SOURCES
     src/chart.cc
+    src/chart_draw.cc
+    src/plplot_page.cc
     src/series_statistics.cc
   PRIVATE_DEPS PkgConfig::PLPLOT)
 

@@ -1,6 +1,7 @@
 # The closed loop: a mission flown in rope::sim with a rope::planner planner, reported with
 # rope::render. rope_fly and its output writer (shared with tests/), and the flight benchmark.
-add_library(rope_fly_outputs STATIC fly_outputs.cc viewer_assets.cc)
+add_library(rope_fly_outputs STATIC fly_outputs.cc flight_metrics.cc flight_scene.cc fly_format.cc
+  mesh_credit.cc viewer_page.cc viewer_assets.cc)
 rope_target_defaults(rope_fly_outputs)
 target_include_directories(rope_fly_outputs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rope_fly_outputs
@@ -35,7 +36,8 @@ set_source_files_properties(viewer_assets.cc PROPERTIES OBJECT_DEPENDS "${rope_v
 rope_add_executable(rope_fly SOURCES rope_fly.cc
   DEPS rope_fly_outputs rope::planner_ompl rope_apps_common CLI11::CLI11)
 if(ROPE_BUILD_BENCHMARKS)
-  rope_add_executable(rope_bench_fly SOURCES rope_bench_fly.cc
+  rope_add_executable(rope_bench_fly SOURCES rope_bench_fly.cc bench_fly_flags.cc bench_fly_run.cc
+    bench_fly_report.cc
     DEPS rope_fly_outputs rope::planner_ompl rope_apps_common CLI11::CLI11
       nlohmann_json::nlohmann_json)
   target_compile_definitions(rope_bench_fly PRIVATE ROPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -24,7 +24,9 @@ namespace {
 
 using namespace rope::sim;
 
-nlohmann::json vec(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+nlohmann::json vec(const Eigen::Vector3d& v) {
+  return nlohmann::json::array({v.x(), v.y(), v.z()});
+}
 
 std::string text(const Eigen::Vector3d& v) {
   char buf[128];
@@ -32,38 +34,19 @@ std::string text(const Eigen::Vector3d& v) {
   return buf;
 }
 
-nlohmann::json toJson(const MeshInspection& r, const MeshOptionsReport* applied) {
-  nlohmann::json j;
-  j["file"] = r.file;
-  j["triangles"] = r.triangles;
-  j["vertices"] = r.vertices;
-  j["welded_vertices"] = r.welded_vertices;
-  j["bounds_m"] = {{"min", vec(r.bounds.min())}, {"max", vec(r.bounds.max())}};
-  j["extents_m"] = vec(r.extents_m);
-  j["area_m2"] = r.area_m2;
-  j["edges"] = r.topology.edges;
-  j["boundary_edges"] = r.topology.boundary_edges;
-  j["nonmanifold_edges"] = r.topology.nonmanifold_edges;
-  j["inconsistent_edges"] = r.topology.inconsistent_edges;
-  j["degenerate_triangles"] = r.topology.degenerate_triangles;
-  j["closed"] = r.closed;
-  j["signed_volume_m3"] = r.signed_volume_m3;
-  j["signed_volume_corner_m3"] = r.signed_volume_corner_m3;
-  // null when no ray from a wall met another
-  j["passage_width"] = r.passage_width ? nlohmann::json(*r.passage_width) : nlohmann::json(nullptr);
-  j["orientation"] = toString(r.orientation);
-  j["inside_out"] = r.orientation == MeshOrientation::kFacesRock;
-  j["thinnest_axis"] = r.thinnest_axis ? nlohmann::json(std::string(1, *r.thinnest_axis))
-                                       : nlohmann::json(nullptr);
-  j["up_axis_disagrees"] = r.up_axis_disagrees;
-  j["file_tag"] = {{"format", r.file_tag.format},
-                   {"can_tag", r.file_tag.can_tag},
-                   {"up_axis", r.file_tag.up_axis.empty() ? nlohmann::json(nullptr)
-                                                          : nlohmann::json(r.file_tag.up_axis)},
-                   {"unit_m", r.file_tag.unit_m ? nlohmann::json(*r.file_tag.unit_m)
-                                                : nlohmann::json(nullptr)},
-                   {"unit_name", r.file_tag.unit_name}};
-  const UpAxisHint& h = r.up_axis_hint;
+// The file's own tags: its format, whether it can be tagged, its up axis and unit.
+nlohmann::json fileTagJson(const MeshInspection& r) {
+  return {
+      {"format", r.file_tag.format},
+      {"can_tag", r.file_tag.can_tag},
+      {"up_axis",
+       r.file_tag.up_axis.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.file_tag.up_axis)},
+      {"unit_m", r.file_tag.unit_m ? nlohmann::json(*r.file_tag.unit_m) : nlohmann::json(nullptr)},
+      {"unit_name", r.file_tag.unit_name}};
+}
+
+// The up-axis hint: its choice, and the evidence of each signed axis and each axis pair.
+nlohmann::json upAxisHintJson(const UpAxisHint& h) {
   nlohmann::json axes = nlohmann::json::array();
   for (const UpAxisEvidence& e : h.axes) {
     axes.push_back({{"axis", toString(e.axis)},
@@ -89,7 +72,7 @@ nlohmann::json toJson(const MeshInspection& r, const MeshOptionsReport* applied)
                      {"openings_across", h.openings_across[i]},
                      {"score", h.pair_score[i]}});
   }
-  j["up_axis_hint"] = {
+  return {
       {"axis", h.axis ? nlohmann::json(toString(*h.axis)) : nlohmann::json(nullptr)},
       {"vertical", h.vertical ? nlohmann::json(std::string(1, static_cast<char>('x' + *h.vertical)))
                               : nlohmann::json(nullptr)},
@@ -100,8 +83,10 @@ nlohmann::json toJson(const MeshInspection& r, const MeshOptionsReport* applied)
       {"reason", h.reason},
       {"axes", axes},
       {"pairs", pairs}};
-  j["stray_components"] = r.stray_components;
-  j["stray_triangles"] = r.stray_triangles;
+}
+
+// Each connected component's size, bounds, volume and openness.
+nlohmann::json componentsJson(const MeshInspection& r) {
   nlohmann::json comps = nlohmann::json::array();
   for (const MeshComponent& c : r.components) {
     comps.push_back({{"triangles", c.triangles},
@@ -111,9 +96,11 @@ nlohmann::json toJson(const MeshInspection& r, const MeshOptionsReport* applied)
                      {"boundary_edges", c.boundary_edges},
                      {"closed", c.closed}});
   }
-  j["component_count"] = r.components.size();
-  j["components"] = comps;
-  j["findings"] = r.findings;
+  return comps;
+}
+
+// The scenario options that fix what the inspection found: mesh_options and a region.
+nlohmann::json suggestedJson(const MeshInspection& r) {
   nlohmann::json s;
   const MeshOptions& o = r.suggested;
   if (o.up_axis != UpAxis::kZ) s["mesh_options"]["up_axis"] = toString(o.up_axis);
@@ -128,28 +115,67 @@ nlohmann::json toJson(const MeshInspection& r, const MeshOptionsReport* applied)
     s["mesh_options"]["min_component_size_m"] = o.min_component_size_m;
   }
   if (o.encloses != MeshEncloses::kFreeSpace) s["mesh_options"]["encloses"] = toString(o.encloses);
-  j["suggested_yaml"] = suggestedYaml(r);
-  j["suggested_flags"] = suggestedFlags(r);
   if (r.suggest_region) {
     // Unbounded sides are null.
-    const auto side = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    const auto side = [](double v) {
+      return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+    };
     const Eigen::AlignedBox3d& b = r.suggested_region;
     s["region"] = {{"min", {side(b.min().x()), side(b.min().y()), side(b.min().z())}},
                    {"max", {side(b.max().x()), side(b.max().y()), side(b.max().z())}}};
     if (r.region_floor_z) s["region"]["floor_z"] = b.min().z();
     if (r.region_ceiling_z) s["region"]["ceiling_z"] = b.max().z();
   }
-  j["suggested"] = s.is_null() ? nlohmann::json::object() : s;
-  if (applied != nullptr) {
-    j["options_applied"] = {{"dropped_components", applied->dropped_components},
-                            {"dropped_triangles", applied->dropped_triangles},
-                            {"repaired", applied->repaired},
-                            {"removed_triangles", applied->removed_triangles},
-                            {"reoriented_triangles", applied->reoriented_triangles},
-                            {"flipped", applied->flipped},
-                            {"orientation_basis", applied->orientation_basis},
-                            {"warnings", applied->warnings}};
-  }
+  return s.is_null() ? nlohmann::json::object() : s;
+}
+
+// What applying the scenario's mesh options did.
+nlohmann::json optionsAppliedJson(const MeshOptionsReport& applied) {
+  return {{"dropped_components", applied.dropped_components},
+          {"dropped_triangles", applied.dropped_triangles},
+          {"repaired", applied.repaired},
+          {"removed_triangles", applied.removed_triangles},
+          {"reoriented_triangles", applied.reoriented_triangles},
+          {"flipped", applied.flipped},
+          {"orientation_basis", applied.orientation_basis},
+          {"warnings", applied.warnings}};
+}
+
+nlohmann::json toJson(const MeshInspection& r, const MeshOptionsReport* applied) {
+  nlohmann::json j;
+  j["file"] = r.file;
+  j["triangles"] = r.triangles;
+  j["vertices"] = r.vertices;
+  j["welded_vertices"] = r.welded_vertices;
+  j["bounds_m"] = {{"min", vec(r.bounds.min())}, {"max", vec(r.bounds.max())}};
+  j["extents_m"] = vec(r.extents_m);
+  j["area_m2"] = r.area_m2;
+  j["edges"] = r.topology.edges;
+  j["boundary_edges"] = r.topology.boundary_edges;
+  j["nonmanifold_edges"] = r.topology.nonmanifold_edges;
+  j["inconsistent_edges"] = r.topology.inconsistent_edges;
+  j["degenerate_triangles"] = r.topology.degenerate_triangles;
+  j["closed"] = r.closed;
+  j["signed_volume_m3"] = r.signed_volume_m3;
+  j["signed_volume_corner_m3"] = r.signed_volume_corner_m3;
+  // null when no ray from a wall met another
+  j["passage_width"] = r.passage_width ? nlohmann::json(*r.passage_width) : nlohmann::json(nullptr);
+  j["orientation"] = toString(r.orientation);
+  j["inside_out"] = r.orientation == MeshOrientation::kFacesRock;
+  j["thinnest_axis"] =
+      r.thinnest_axis ? nlohmann::json(std::string(1, *r.thinnest_axis)) : nlohmann::json(nullptr);
+  j["up_axis_disagrees"] = r.up_axis_disagrees;
+  j["file_tag"] = fileTagJson(r);
+  j["up_axis_hint"] = upAxisHintJson(r.up_axis_hint);
+  j["stray_components"] = r.stray_components;
+  j["stray_triangles"] = r.stray_triangles;
+  j["component_count"] = r.components.size();
+  j["components"] = componentsJson(r);
+  j["findings"] = r.findings;
+  j["suggested_yaml"] = suggestedYaml(r);
+  j["suggested_flags"] = suggestedFlags(r);
+  j["suggested"] = suggestedJson(r);
+  if (applied != nullptr) j["options_applied"] = optionsAppliedJson(*applied);
   return j;
 }
 
@@ -160,10 +186,11 @@ void printText(const MeshInspection& r, const MeshOptionsReport* applied) {
   std::printf("bounds_m: %s - %s\n", text(r.bounds.min()).c_str(), text(r.bounds.max()).c_str());
   std::printf("extents_m: %s\n", text(r.extents_m).c_str());
   std::printf("area_m2: %.1f\n", r.area_m2);
-  std::printf("edges: %zu (boundary %zu, non-manifold %zu, inconsistently wound %zu), degenerate "
-              "triangles %zu\n",
-              r.topology.edges, r.topology.boundary_edges, r.topology.nonmanifold_edges,
-              r.topology.inconsistent_edges, r.topology.degenerate_triangles);
+  std::printf(
+      "edges: %zu (boundary %zu, non-manifold %zu, inconsistently wound %zu), degenerate "
+      "triangles %zu\n",
+      r.topology.edges, r.topology.boundary_edges, r.topology.nonmanifold_edges,
+      r.topology.inconsistent_edges, r.topology.degenerate_triangles);
   std::printf("closed: %s\n", r.closed ? "yes" : "no");
   std::printf("signed_volume_m3: %.1f (about the bounds centre), %.1f (about the lowest corner)\n",
               r.signed_volume_m3, r.signed_volume_corner_m3);
@@ -193,17 +220,19 @@ void printText(const MeshInspection& r, const MeshOptionsReport* applied) {
   for (int i = 0; i < 3; ++i) {
     std::printf("  %c     %5.1f%%      %5.1f%%  %5.3f          %-3s       %5.1f%%          %5.2f\n",
                 'x' + i, 100.0 * h.horizontal_share[i], 100.0 * h.level_share[i],
-                h.normal_moment[i], h.thinnest[i] ? "yes" : "no",
-                100.0 * h.openings_across[i], h.pair_score[i]);
+                h.normal_moment[i], h.thinnest[i] ? "yes" : "no", 100.0 * h.openings_across[i],
+                h.pair_score[i]);
   }
-  std::printf("  axis  up-facing m2 (height)  level m2  largest patch m2 (height)  floor/roof: "
-              "area patch level  floor low  sign   score\n");
+  std::printf(
+      "  axis  up-facing m2 (height)  level m2  largest patch m2 (height)  floor/roof: "
+      "area patch level  floor low  sign   score\n");
   for (const UpAxisEvidence& e : h.axes) {
-    std::printf("  %-3s   %10.1f (%.2f)  %9.1f   %10.1f (%.2f)             %+5.2f %+5.2f %+5.2f  "
-                "%+5.2f      %+5.2f  %5.2f\n",
-                toString(e.axis).c_str(), e.up_facing_m2, e.up_facing_height, e.level_m2,
-                e.largest_patch_m2, e.largest_patch_height, e.floor_over_roof,
-                e.patch_floor_over_roof, e.level_floor_over_roof, e.floor_low, e.sign, e.score);
+    std::printf(
+        "  %-3s   %10.1f (%.2f)  %9.1f   %10.1f (%.2f)             %+5.2f %+5.2f %+5.2f  "
+        "%+5.2f      %+5.2f  %5.2f\n",
+        toString(e.axis).c_str(), e.up_facing_m2, e.up_facing_height, e.level_m2,
+        e.largest_patch_m2, e.largest_patch_height, e.floor_over_roof, e.patch_floor_over_roof,
+        e.level_floor_over_roof, e.floor_low, e.sign, e.score);
   }
   std::printf("  openings: %zu boundary loops\n", h.opening_loops);
   std::printf("components: %zu\n", r.components.size());
@@ -212,8 +241,9 @@ void printText(const MeshInspection& r, const MeshOptionsReport* applied) {
     const MeshComponent& c = r.components[k];
     std::printf("  #%zu: %zu triangles, %.1f m2, bounds %s - %s, %s\n", k, c.triangles, c.area_m2,
                 text(c.bounds.min()).c_str(), text(c.bounds.max()).c_str(),
-                c.closed ? "closed" : ("open, " + std::to_string(c.boundary_edges) +
-                                       " boundary edges").c_str());
+                c.closed
+                    ? "closed"
+                    : ("open, " + std::to_string(c.boundary_edges) + " boundary edges").c_str());
   }
   if (r.components.size() > shown) {
     std::size_t rest = 0;
@@ -221,13 +251,15 @@ void printText(const MeshInspection& r, const MeshOptionsReport* applied) {
     std::printf("  ... and %zu more (%zu triangles)\n", r.components.size() - shown, rest);
   }
   if (applied != nullptr) {
-    std::printf("options applied: dropped %zu components (%zu triangles), %s%s, orientation by %s\n",
-                applied->dropped_components, applied->dropped_triangles,
-                applied->repaired ? ("repaired and oriented (" +
-                                     std::to_string(applied->reoriented_triangles) +
-                                     " triangles turned round), ").c_str()
-                                  : "",
-                applied->flipped ? "flipped" : "not flipped", applied->orientation_basis.c_str());
+    std::printf(
+        "options applied: dropped %zu components (%zu triangles), %s%s, orientation by %s\n",
+        applied->dropped_components, applied->dropped_triangles,
+        applied->repaired
+            ? ("repaired and oriented (" + std::to_string(applied->reoriented_triangles) +
+               " triangles turned round), ")
+                  .c_str()
+            : "",
+        applied->flipped ? "flipped" : "not flipped", applied->orientation_basis.c_str());
     for (const auto& w : applied->warnings) std::printf("  warning: %s\n", w.c_str());
   }
   if (r.findings.empty()) {
@@ -266,13 +298,15 @@ int sliceCommand(const std::string& file, const std::function<MeshOptions()>& op
   if (static_cast<double>(nx) * ny > 4e6) {
     throw InputError("", "--step", std::to_string(f.step), "more than 4e6 cells: coarser");
   }
-  std::printf("slice z = %.2f m, x from %.2f (column 0) to %.2f, y from %.2f (last row) to "
-              "%.2f, %.2f m per cell\n",
-              f.z, b.min().x(), b.max().x(), b.min().y(), b.max().y(), f.step);
+  std::printf(
+      "slice z = %.2f m, x from %.2f (column 0) to %.2f, y from %.2f (last row) to "
+      "%.2f, %.2f m per cell\n",
+      f.z, b.min().x(), b.max().x(), b.min().y(), b.max().y(), f.step);
   for (int j = ny - 1; j >= 0; --j) {
     std::string row;
     for (int i = 0; i < nx; ++i) {
-      const Eigen::Vector3d p(b.min().x() + (i + 0.5) * f.step, b.min().y() + (j + 0.5) * f.step, f.z);
+      const Eigen::Vector3d p(b.min().x() + (i + 0.5) * f.step, b.min().y() + (j + 0.5) * f.step,
+                              f.z);
       if (f.winding) {
         const int digit = static_cast<int>(std::floor(10.0 * std::abs(world.windingNumber(p))));
         row += static_cast<char>('0' + std::clamp(digit, 0, 9));
@@ -319,7 +353,8 @@ int inspectCommand(const std::string& file, const std::function<Scenario()>& sce
   bool any_free = false;
   for (const auto& c : checked) any_free = any_free || c["free"].get<bool>();
   if (!where.empty() && !any_free && options.encloses == MeshEncloses::kFreeSpace) {
-    r.findings.push_back(file + ": none of the --point points is enclosed by the mesh: if it "
+    r.findings.push_back(file +
+                         ": none of the --point points is enclosed by the mesh: if it "
                          "models solid rock bodies standing in open space (pillars, walls, a "
                          "floor slab), set mesh_options.encloses: rock and a region");
   }
@@ -401,7 +436,8 @@ int main(int argc, char** argv) {
 
   return runMain("rope_mesh", [&] {
     const auto encloses_flag = [&](Scenario& sc) {
-      if (!encloses.empty()) sc.mesh_options.encloses = parseMeshEncloses(encloses, "", "--encloses");
+      if (!encloses.empty())
+        sc.mesh_options.encloses = parseMeshEncloses(encloses, "", "--encloses");
     };
     // The mesh options of the flags (a scenario holds them).
     const auto options = [&] {
@@ -411,7 +447,8 @@ int main(int argc, char** argv) {
       return s.mesh_options;
     };
     if (slice->parsed()) {
-      return sliceCommand(file, options, SliceFlags{slice_z, slice_step, slice_clearance, slice_winding});
+      return sliceCommand(file, options,
+                          SliceFlags{slice_z, slice_step, slice_clearance, slice_winding});
     }
     const auto scenario = [&] {
       Scenario s;

@@ -23,10 +23,18 @@ std::string jsonString(std::string_view s) {
   std::string out = "\"";
   for (const char c : s) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           char buf[8];
@@ -72,8 +80,9 @@ class Builder {
   int vec3(const std::vector<Eigen::Vector3f>& v, bool with_bounds) {
     const std::size_t offset = append(v.data(), v.size() * sizeof(float) * 3);
     const int view = addView(offset, v.size() * 12, kArrayBuffer);
-    std::string a = "{\"bufferView\":" + std::to_string(view) + ",\"componentType\":" +
-                    std::to_string(kFloat) + ",\"count\":" + num(v.size()) + ",\"type\":\"VEC3\"";
+    std::string a = "{\"bufferView\":" + std::to_string(view) +
+                    ",\"componentType\":" + std::to_string(kFloat) + ",\"count\":" + num(v.size()) +
+                    ",\"type\":\"VEC3\"";
     if (with_bounds && !v.empty()) {
       Eigen::Vector3f lo = v.front();
       Eigen::Vector3f hi = v.front();
@@ -92,10 +101,10 @@ class Builder {
     const std::size_t offset = append(v.data(), v.size() * sizeof(float));
     const int view = addView(offset, v.size() * 4, kArrayBuffer);
     const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-    accessors_.push_back("{\"bufferView\":" + std::to_string(view) + ",\"componentType\":" +
-                         std::to_string(kFloat) + ",\"count\":" + num(v.size()) +
-                         ",\"type\":\"SCALAR\",\"min\":[" + num(*lo) + "],\"max\":[" + num(*hi) +
-                         "]}");
+    accessors_.push_back("{\"bufferView\":" + std::to_string(view) +
+                         ",\"componentType\":" + std::to_string(kFloat) +
+                         ",\"count\":" + num(v.size()) + ",\"type\":\"SCALAR\",\"min\":[" +
+                         num(*lo) + "],\"max\":[" + num(*hi) + "]}");
     return static_cast<int>(accessors_.size()) - 1;
   }
 
@@ -106,9 +115,9 @@ class Builder {
     const std::size_t count = faces.size() * 3;
     const std::size_t offset = append(faces.data(), count * sizeof(std::uint32_t));
     const int view = addView(offset, count * 4, kElementArrayBuffer);
-    accessors_.push_back("{\"bufferView\":" + std::to_string(view) + ",\"componentType\":" +
-                         std::to_string(kUint32) + ",\"count\":" + num(count) +
-                         ",\"type\":\"SCALAR\"}");
+    accessors_.push_back("{\"bufferView\":" + std::to_string(view) +
+                         ",\"componentType\":" + std::to_string(kUint32) +
+                         ",\"count\":" + num(count) + ",\"type\":\"SCALAR\"}");
     return static_cast<int>(accessors_.size()) - 1;
   }
 
@@ -143,12 +152,11 @@ class Builder {
 void icosphere(int subdivisions, std::vector<Eigen::Vector3f>& vertices,
                std::vector<Eigen::Vector3i>& triangles) {
   const float t = (1.0F + std::sqrt(5.0F)) / 2.0F;
-  vertices = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-              {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-               {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-               {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-               {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  vertices = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+              {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  triangles = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+               {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+               {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   for (auto& v : vertices) v.normalize();
   for (int s = 0; s < subdivisions; ++s) {
     std::map<std::pair<int, int>, int> midpoints;
@@ -301,9 +309,9 @@ void checkGltfOptions(const Scene& scene, const GltfOptions& options) {
                        "must be '_' then upper-case letters, digits or '_'");
     }
     if (a.values.size() != it->points.size()) {
-      throw InputError("", "attributes.values", std::to_string(a.values.size()),
-                       "must be one per point of '" + a.layer + "' (" +
-                           std::to_string(it->points.size()) + ")");
+      throw InputError(
+          "", "attributes.values", std::to_string(a.values.size()),
+          "must be one per point of '" + a.layer + "' (" + std::to_string(it->points.size()) + ")");
     }
     for (const float v : a.values) {
       if (!std::isfinite(v)) throw InputError("", "attributes.values", num(v), "must be finite");
@@ -329,7 +337,10 @@ Eigen::Vector3d sceneOrigin(const Scene& scene) {
 // Items joined by commas, as a JSON array's contents.
 std::string commaList(const std::vector<std::string>& items) {
   std::string out;
-  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? "," : "") + items[i];
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i) out += ',';
+    out += items[i];
+  }
   return out;
 }
 
@@ -345,8 +356,8 @@ std::string primitiveJson(const Prim& p) {
   }
   out += "}";
   if (p.indices >= 0) out += ",\"indices\":" + std::to_string(p.indices);
-  out += ",\"material\":" + std::to_string(p.material) + ",\"mode\":" + std::to_string(p.mode) +
-         "}";
+  out +=
+      ",\"material\":" + std::to_string(p.material) + ",\"mode\":" + std::to_string(p.mode) + "}";
   return out;
 }
 
@@ -442,11 +453,14 @@ class GlbScene {
 
   // The JSON chunk, padded with spaces to a multiple of 4 bytes.
   [[nodiscard]] std::string json(const GltfOptions& options) const {
-    std::string j = "{\"asset\":{\"version\":\"2.0\",\"generator\":" +
-                    jsonString(options.generator) + "}";
+    std::string j =
+        "{\"asset\":{\"version\":\"2.0\",\"generator\":" + jsonString(options.generator) + "}";
     if (any_unlit_) j += ",\"extensionsUsed\":[\"KHR_materials_unlit\"]";
     j += ",\"scene\":0,\"scenes\":[{\"name\":\"scene\",\"nodes\":[";
-    for (std::size_t i = 0; i < nodes_.size(); ++i) j += (i ? "," : "") + std::to_string(i);
+    for (std::size_t i = 0; i < nodes_.size(); ++i) {
+      if (i) j += ',';
+      j += std::to_string(i);
+    }
     j += "]";
     if (!options.scene_extras_json.empty()) j += ",\"extras\":" + options.scene_extras_json;
     j += "}],\"nodes\":[";
@@ -542,19 +556,21 @@ class GlbScene {
     int mesh_count = 0;
     for (std::size_t i = 0; i < nodes_.size(); ++i) {
       const Node& n = nodes_[i];
-      j += (i ? "," : "") + std::string("{\"name\":") + jsonString(n.name);
+      if (i) j += ',';
+      j += "{\"name\":" + jsonString(n.name);
       if (!n.prims.empty()) {
         j += ",\"mesh\":" + std::to_string(mesh_count++);
-        meshes += (meshes.empty() ? "" : ",") + std::string("{\"name\":") + jsonString(n.name) +
-                  ",\"primitives\":[";
+        if (!meshes.empty()) meshes += ',';
+        meshes += "{\"name\":" + jsonString(n.name) + ",\"primitives\":[";
         for (std::size_t k = 0; k < n.prims.size(); ++k) {
-          meshes += (k ? "," : "") + primitiveJson(n.prims[k]);
+          if (k) meshes += ',';
+          meshes += primitiveJson(n.prims[k]);
         }
         meshes += "]}";
       }
       j += ",\"translation\":[" + num(origin_.x()) + "," + num(origin_.y()) + "," +
-           num(origin_.z()) + "],\"extras\":{\"kind\":" + jsonString(n.kind) + ",\"visible\":" +
-           (n.visible ? "true" : "false") + "}}";
+           num(origin_.z()) + "],\"extras\":{\"kind\":" + jsonString(n.kind) +
+           ",\"visible\":" + (n.visible ? "true" : "false") + "}}";
     }
   }
 

@@ -176,6 +176,7 @@ class Chart {
   [[nodiscard]] const ChartOptions& options() const { return options_; }
 
  private:
+  friend class PlotDrawing;  // draws a plot panel's items (charts/src/chart_draw.h)
   friend void writeFigurePng(const std::string& path, const std::vector<Chart>& panels,
                              const FigureOptions& options);
   // Draws into the box [bx0, bx1] x [by0, by1] of the open PLplot page (fractions of it); the
@@ -192,10 +193,10 @@ class Chart {
     Rgb color;
     double width = 2.0;  // line width, point size; a paragraph's space before (line heights)
     double alpha = 1.0;
-    std::string text;    // ellipse label, text, paragraph
+    std::string text;  // ellipse label, text, paragraph
   };
-  void check(const std::string& what, const std::vector<double>& x,
-             const std::vector<double>& y, std::size_t min_size) const;
+  void check(const std::string& what, const std::vector<double>& x, const std::vector<double>& y,
+             std::size_t min_size) const;
   ChartOptions options_;
   std::vector<Item> items_;
 };
