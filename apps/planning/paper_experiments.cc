@@ -43,8 +43,7 @@ std::vector<double> evenly(double from, double to, std::size_t n) {
 }
 
 RunRecord record(const std::string& experiment, const BenchWorld& w, const std::string& method,
-                 const std::string& param, double value, std::uint64_t seed,
-                 const PlanResult& r) {
+                 const std::string& param, double value, std::uint64_t seed, const PlanResult& r) {
   RunRecord rec;
   rec.experiment = experiment;
   rec.world = w.name;
@@ -163,8 +162,8 @@ std::vector<RunRecord> informedAndRope(const PaperConfig& c, const BenchWorld& w
     current = {t_s, path};
   };
   rope::planner::RrtStar finder(o, "informed-rrt-star");
-  const PlanResult r = finder.solve(w.checker(), w.start, w.goal,
-                                    TerminationCondition::afterSeconds(run_budget_s));
+  const PlanResult r =
+      finder.solve(w.checker(), w.start, w.goal, TerminationCondition::afterSeconds(run_budget_s));
   while (at_budget.size() < budgets.size()) at_budget.push_back(current);
 
   std::vector<RunRecord> out = atBudgets(w, "informed-rrt-star", seed, budgets, r);
@@ -196,6 +195,50 @@ std::vector<RunRecord> oneShot(const PaperConfig& c, const BenchWorld& w,
   return {record("fig6", w, planner, "", 0.0, seed, r)};
 }
 
+// Fig. 7's shorteners.
+enum class ShortenerKind { kPartial, kPruning, kElastic };
+
+// One shortener of `kind` at `it` iterations on the search's result `found`: the search's
+// figures with the shortener's time, shortcuts and (when the result certifies) cost and
+// waypoints; a search that found no path is returned as it is.
+PlanResult shortenFound(const PaperConfig& c, const BenchWorld& w, const PlanResult& found,
+                        ShortenerKind kind, std::uint64_t it, std::uint64_t seed) {
+  PlanResult r = found;
+  if (found.status != PlannerStatus::kExact) return r;
+  rope::planner::SplitMix64 rng(seed);
+  rope::planner::PlannerStats st;
+  const auto termination = TerminationCondition::afterSeconds(c.time_limit_s);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<Vec3> path;
+  if (kind == ShortenerKind::kPartial) {
+    rope::planner::PartialShortcutOptions o;
+    o.attempts = it;
+    path = rope::planner::partialShortcut(w.checker(), found.path, o, rng, termination, &st);
+  } else if (kind == ShortenerKind::kPruning) {
+    rope::planner::NodePruningOptions o;
+    o.attempts = it;
+    path = rope::planner::randomNodePruning(w.checker(), found.path, o, rng, termination, &st);
+  } else {
+    rope::planner::ElasticStripsOptions o;
+    o.iterations = it;
+    path = rope::planner::elasticStrips(w.checker(), found.path, o, termination, &st);
+  }
+  const bool certified = rope::planner::certifyPathRepairing(w.checker(), path);
+  r.stats.cost_found_m = found.stats.cost_m;
+  r.stats.waypoints_found = found.path.size();
+  r.stats.find_s = found.stats.find_s + found.stats.shorten_s;
+  r.stats.shorten_s = since(t0);
+  r.stats.shortcuts = st.shortcuts;
+  r.stats.shorten_passes = st.shorten_passes;
+  if (certified) {
+    r.stats.cost_m = rope::planner::pathCost_m(path);
+    r.stats.waypoints = path.size();
+  } else {
+    r.status = PlannerStatus::kUncertified;
+  }
+  return r;
+}
+
 // Fig. 7: one search's first path, then every shortener that the figure applies to it, at every
 // iteration count. `search` is a registry name; the records' methods are the figure's legend.
 std::vector<RunRecord> shortenersOnSearch(const PaperConfig& c, const BenchWorld& w,
@@ -205,55 +248,19 @@ std::vector<RunRecord> shortenersOnSearch(const PaperConfig& c, const BenchWorld
       p->solve(w.checker(), w.start, w.goal, TerminationCondition::afterSeconds(c.time_limit_s));
   std::vector<RunRecord> out;
   out.push_back(record("fig7", w, "search " + search, "", 0.0, seed, found));
-  enum class Kind { kPartial, kPruning, kElastic };
-  std::vector<std::pair<std::string, Kind>> shorteners;
+  std::vector<std::pair<std::string, ShortenerKind>> shorteners;
   if (search == "rrt-connect-eps") {
-    shorteners = {{"partial-shortcut", Kind::kPartial},
-                  {"node-pruning", Kind::kPruning},
-                  {"elastic-strips", Kind::kElastic}};
+    shorteners = {{"partial-shortcut", ShortenerKind::kPartial},
+                  {"node-pruning", ShortenerKind::kPruning},
+                  {"elastic-strips", ShortenerKind::kElastic}};
   } else if (search == "rrt-connect") {
-    shorteners = {{"partial-shortcut-noeps", Kind::kPartial}};
+    shorteners = {{"partial-shortcut-noeps", ShortenerKind::kPartial}};
   } else {
-    shorteners = {{"partial-shortcut-rrt", Kind::kPartial}};
+    shorteners = {{"partial-shortcut-rrt", ShortenerKind::kPartial}};
   }
   for (const auto& [method, kind] : shorteners) {
     for (const std::uint64_t it : c.fig7_iterations) {
-      PlanResult r = found;
-      if (found.status == PlannerStatus::kExact) {
-        rope::planner::SplitMix64 rng(seed);
-        rope::planner::PlannerStats st;
-        const auto termination = TerminationCondition::afterSeconds(c.time_limit_s);
-        const auto t0 = std::chrono::steady_clock::now();
-        std::vector<Vec3> path;
-        if (kind == Kind::kPartial) {
-          rope::planner::PartialShortcutOptions o;
-          o.attempts = it;
-          path = rope::planner::partialShortcut(w.checker(), found.path, o, rng, termination,
-                                                &st);
-        } else if (kind == Kind::kPruning) {
-          rope::planner::NodePruningOptions o;
-          o.attempts = it;
-          path = rope::planner::randomNodePruning(w.checker(), found.path, o, rng, termination,
-                                                  &st);
-        } else {
-          rope::planner::ElasticStripsOptions o;
-          o.iterations = it;
-          path = rope::planner::elasticStrips(w.checker(), found.path, o, termination, &st);
-        }
-        const bool certified = rope::planner::certifyPathRepairing(w.checker(), path);
-        r.stats.cost_found_m = found.stats.cost_m;
-        r.stats.waypoints_found = found.path.size();
-        r.stats.find_s = found.stats.find_s + found.stats.shorten_s;
-        r.stats.shorten_s = since(t0);
-        r.stats.shortcuts = st.shortcuts;
-        r.stats.shorten_passes = st.shorten_passes;
-        if (certified) {
-          r.stats.cost_m = rope::planner::pathCost_m(path);
-          r.stats.waypoints = path.size();
-        } else {
-          r.status = PlannerStatus::kUncertified;
-        }
-      }
+      const PlanResult r = shortenFound(c, w, found, kind, it, seed);
       out.push_back(record("fig7", w, method, "iterations", static_cast<double>(it), seed, r));
     }
   }
@@ -303,7 +310,8 @@ void PaperConfig::validate(const std::string& file) const {
   rope::sim::checkRange(limits::kTimeLimit_s, time_limit_s, rope::sim::numberText(time_limit_s),
                         file, "time_limit_s");
   for (const auto& [field, n] : {std::pair<const char*, std::size_t>{"fig6_seeds", fig6_seeds},
-                                 {"fig7_seeds", fig7_seeds}, {"delta_seeds", delta_seeds}}) {
+                                 {"fig7_seeds", fig7_seeds},
+                                 {"delta_seeds", delta_seeds}}) {
     if (n < 1 || n > 100'000) {
       throw InputError(file, field, std::to_string(n), "must be in [1, 100000]");
     }
@@ -326,7 +334,11 @@ void PaperConfig::validate(const std::string& file) const {
   values("fig7_iterations", its, rope::sim::Range{1.0, 1e7, ""});
 }
 
-void PaperConfig::applyYaml(const std::string& file) {
+namespace {
+
+// The YAML file of experiment settings: null when empty, else a mapping of known keys.
+// @throws rope::sim::InputError naming the file (and an unknown key).
+YAML::Node settingsYaml(const std::string& file) {
   using rope::sim::InputError;
   YAML::Node root;
   try {
@@ -336,15 +348,24 @@ void PaperConfig::applyYaml(const std::string& file) {
   } catch (const YAML::Exception& e) {
     throw InputError(file, "", "", std::string("not valid YAML: ") + e.what());
   }
-  if (root.IsNull()) return validate(file);
+  if (root.IsNull()) return root;
   if (!root.IsMap()) throw InputError(file, "", "", "expected a mapping of experiment settings");
   static const std::set<std::string> known{
-      "worlds", "delta_m", "fig6_seeds", "fig6_budgets_s", "fig7_seeds", "fig7_iterations",
-      "delta_seeds", "deltas_m", "speeds_mps", "time_limit_s"};
+      "worlds",          "delta_m",     "fig6_seeds", "fig6_budgets_s", "fig7_seeds",
+      "fig7_iterations", "delta_seeds", "deltas_m",   "speeds_mps",     "time_limit_s"};
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>("");
     if (!known.count(key)) throw InputError(file, key, "", "unknown setting");
   }
+  return root;
+}
+
+}  // namespace
+
+void PaperConfig::applyYaml(const std::string& file) {
+  using rope::sim::InputError;
+  YAML::Node root = settingsYaml(file);
+  if (root.IsNull()) return validate(file);
   const auto scalarText = [](const YAML::Node& n) {
     return n.IsScalar() ? n.Scalar() : std::string("<not a scalar>");
   };
@@ -390,73 +411,97 @@ void PaperConfig::applyYaml(const std::string& file) {
   numbers("speeds_mps", speeds_mps);
   if (root["fig7_iterations"]) {
     fig7_iterations.clear();
-    for (const auto& v : list("fig7_iterations")) fig7_iterations.push_back(count(v, "fig7_iterations"));
+    for (const auto& v : list("fig7_iterations"))
+      fig7_iterations.push_back(count(v, "fig7_iterations"));
   }
   validate(file);
 }
 
+namespace {
+
+using JobFn = std::function<std::vector<RunRecord>(const BenchWorld&)>;
+
+void addJob(std::vector<Job>& jobs, const std::string& experiment, const std::string& world,
+            std::string name, double weight, JobFn fn) {
+  jobs.push_back({experiment, world, std::move(name), weight, std::move(fn)});
+}
+
+// Fig. 6's jobs on `world`. Each seed's anytime runs end at one budget, the seeds cycling
+// through the positive budgets, and record every budget up to theirs: fig6_seeds runs per
+// method, spread over the processing times as the paper's samples are (their moving average is
+// Fig. 6).
+void fig6Jobs(const PaperConfig& c, const std::string& world, std::vector<Job>& jobs) {
+  const std::vector<double> positive = budgetsUpTo(c, std::numeric_limits<double>::infinity());
+  for (std::uint64_t seed = 1; seed <= c.fig6_seeds; ++seed) {
+    const std::string s = " seed " + std::to_string(seed);
+    // With no positive budget, Informed RRT* runs until its first path (time_limit_s).
+    const double run_s = positive.empty() ? 0.0 : positive[(seed - 1) % positive.size()];
+    const std::string run = label(" to ", run_s) + " s";
+    addJob(jobs, "fig6", world, "informed-rrt-star and rrt-rope on it" + run + s, run_s + 0.1,
+           [c, seed, run_s](const BenchWorld& w) {
+             return informedAndRope(c, w, seed, run_s > 0.0 ? run_s : c.time_limit_s);
+           });
+    if (run_s > 0.0) {
+      for (const char* p : {"rrt-star", "informed-rrt-star-noeps"}) {
+        addJob(jobs, "fig6", world, std::string(p) + run + s, run_s,
+               [c, seed, p, run_s](const BenchWorld& w) {
+                 return anytimeAtBudgets(c, w, p, seed, run_s);
+               });
+      }
+    }
+    for (const char* p : {"rrt", "rrt-connect-eps"}) {
+      addJob(jobs, "fig6", world, std::string(p) + s, 0.2,
+             [c, seed, p](const BenchWorld& w) { return oneShot(c, w, p, seed); });
+    }
+  }
+  // A* draws no random numbers: one run is its every sample.
+  addJob(jobs, "fig6", world, "a-star", 2.0,
+         [c](const BenchWorld& w) { return oneShot(c, w, "a-star", 1); });
+}
+
+// Fig. 7's jobs on `world`: the shorteners on each search's path, and RRT-Rope's presets.
+void fig7Jobs(const PaperConfig& c, const std::string& world, std::vector<Job>& jobs) {
+  for (std::uint64_t seed = 1; seed <= c.fig7_seeds; ++seed) {
+    const std::string s = " seed " + std::to_string(seed);
+    for (const char* search : {"rrt-connect-eps", "rrt-connect", "rrt"}) {
+      addJob(jobs, "fig7", world, std::string("shorteners on ") + search + s, 1.0,
+             [c, seed, search](const BenchWorld& w) {
+               return shortenersOnSearch(c, w, search, seed);
+             });
+    }
+    for (const char* p : {"rrt-rope", "rrt-rope-paper"}) {
+      addJob(jobs, "fig7", world, std::string(p) + s, 0.1, [c, seed, p](const BenchWorld& w) {
+        return ropeRun(c, w, "fig7", p, "", c.delta_m, seed);
+      });
+    }
+  }
+}
+
+// The delta experiment's jobs on `world`. Figs. 8-11 chart the default and the paper-exact
+// presets; the delta model (delta: auto) is fitted on the default and on rrt-rope-escape (the
+// planner env3's scenario flies).
+void deltaJobs(const PaperConfig& c, const std::string& world, std::vector<Job>& jobs) {
+  for (std::uint64_t seed = 1; seed <= c.delta_seeds; ++seed) {
+    for (const double d : c.deltas) {
+      for (const char* p : {"rrt-rope", "rrt-rope-paper", "rrt-rope-escape"}) {
+        addJob(jobs, "delta", world,
+               label(std::string(p) + " d=", d) + " seed " + std::to_string(seed), 0.05 + 0.01 / d,
+               [c, seed, p, d](const BenchWorld& w) {
+                 return ropeRun(c, w, "delta", p, "delta_m", d, seed);
+               });
+      }
+    }
+  }
+}
+
+}  // namespace
+
 std::vector<Job> paperJobs(const PaperConfig& c) {
   std::vector<Job> jobs;
   for (const auto& world : c.worlds) {
-    const auto add = [&](const std::string& experiment, std::string name, double weight,
-                         auto fn) {
-      jobs.push_back({experiment, world, std::move(name), weight, fn});
-    };
-    // Each seed's anytime runs end at one budget, the seeds cycling through the positive
-    // budgets, and record every budget up to theirs: fig6_seeds runs per method, spread over
-    // the processing times as the paper's samples are (their moving average is Fig. 6).
-    const std::vector<double> positive =
-        budgetsUpTo(c, std::numeric_limits<double>::infinity());
-    for (std::uint64_t seed = 1; seed <= c.fig6_seeds; ++seed) {
-      const std::string s = " seed " + std::to_string(seed);
-      // With no positive budget, Informed RRT* runs until its first path (time_limit_s).
-      const double run_s = positive.empty() ? 0.0 : positive[(seed - 1) % positive.size()];
-      const std::string run = label(" to ", run_s) + " s";
-      add("fig6", "informed-rrt-star and rrt-rope on it" + run + s, run_s + 0.1,
-          [c, seed, run_s](const BenchWorld& w) {
-            return informedAndRope(c, w, seed, run_s > 0.0 ? run_s : c.time_limit_s);
-          });
-      if (run_s > 0.0) {
-        for (const char* p : {"rrt-star", "informed-rrt-star-noeps"}) {
-          add("fig6", std::string(p) + run + s, run_s,
-              [c, seed, p, run_s](const BenchWorld& w) {
-                return anytimeAtBudgets(c, w, p, seed, run_s);
-              });
-        }
-      }
-      for (const char* p : {"rrt", "rrt-connect-eps"}) {
-        add("fig6", std::string(p) + s, 0.2,
-            [c, seed, p](const BenchWorld& w) { return oneShot(c, w, p, seed); });
-      }
-    }
-    // A* draws no random numbers: one run is its every sample.
-    add("fig6", "a-star", 2.0, [c](const BenchWorld& w) { return oneShot(c, w, "a-star", 1); });
-    for (std::uint64_t seed = 1; seed <= c.fig7_seeds; ++seed) {
-      const std::string s = " seed " + std::to_string(seed);
-      for (const char* search : {"rrt-connect-eps", "rrt-connect", "rrt"}) {
-        add("fig7", std::string("shorteners on ") + search + s, 1.0,
-            [c, seed, search](const BenchWorld& w) {
-              return shortenersOnSearch(c, w, search, seed);
-            });
-      }
-      for (const char* p : {"rrt-rope", "rrt-rope-paper"}) {
-        add("fig7", std::string(p) + s, 0.1, [c, seed, p](const BenchWorld& w) {
-          return ropeRun(c, w, "fig7", p, "", c.delta_m, seed);
-        });
-      }
-    }
-    // Figs. 8-11 chart the default and the paper-exact presets; the delta model (delta: auto)
-    // is fitted on the default and on rrt-rope-escape (the planner env3's scenario flies).
-    for (std::uint64_t seed = 1; seed <= c.delta_seeds; ++seed) {
-      for (const double d : c.deltas) {
-        for (const char* p : {"rrt-rope", "rrt-rope-paper", "rrt-rope-escape"}) {
-          add("delta", label(std::string(p) + " d=", d) + " seed " + std::to_string(seed),
-              0.05 + 0.01 / d, [c, seed, p, d](const BenchWorld& w) {
-                return ropeRun(c, w, "delta", p, "delta_m", d, seed);
-              });
-        }
-      }
-    }
+    fig6Jobs(c, world, jobs);
+    fig7Jobs(c, world, jobs);
+    deltaJobs(c, world, jobs);
   }
   return jobs;
 }

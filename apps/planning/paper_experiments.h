@@ -1,5 +1,5 @@
 #pragma once
-// The experiments behind the paper's Figs. 6-11 and claim (f) (issue #11), as jobs over the
+// The experiments behind the paper's Figs. 6-11 and claim (f), as jobs over the
 // experiment library (rope/records/experiment.h): each job is one (experiment, world, method,
 // seed[, value]) and yields its run records. A job's records depend only on its name (every
 // planner and shortener is seeded by the job's seed), so any order or any shard gives the same
@@ -32,7 +32,7 @@ struct PaperConfig {
   std::size_t delta_seeds = 20;
   std::vector<double> deltas;  ///< full: 0.05 to 2.05 m in 41 steps (the paper's range)
   std::vector<double> speeds_mps{0.5, 1.0, 2.0, 4.0, 8.0};  ///< Figs. 10-11's UAV speeds
-  double time_limit_s = 10.0;  ///< deadline of every non-anytime run
+  double time_limit_s = 10.0;                               ///< deadline of every non-anytime run
   [[nodiscard]] static PaperConfig full();
   [[nodiscard]] static PaperConfig quick();
   /// Overrides the fields that the YAML file sets (the keys of verdicts.json's "config":
@@ -50,8 +50,8 @@ struct PaperConfig {
 struct Job {
   std::string experiment;
   std::string world;
-  std::string name;    ///< unique within an experiment and world, e.g. "rrt-rope d=0.6 seed 3"
-  double weight = 1.0; ///< expected seconds, for the progress line's estimate
+  std::string name;     ///< unique within an experiment and world, e.g. "rrt-rope d=0.6 seed 3"
+  double weight = 1.0;  ///< expected seconds, for the progress line's estimate
   std::function<std::vector<rope::sim::RunRecord>(const rope::sim::BenchWorld&)> run;
 };
 

@@ -1,4 +1,4 @@
-// rope_paper: the paper's evaluation in one command (issue #11). Runs the experiments behind
+// rope_paper: the paper's evaluation in one command. Runs the experiments behind
 // Figs. 6-11 and claim (f) on the committed maps, then writes DIR/runs.csv (one line per run),
 // DIR/ompl/<world>.log (OMPL's benchmark log format), DIR/fig6.png ... fig11.png,
 // DIR/paper.png and DIR/verdicts.json. --shard K/N runs a slice of the jobs (runs.csv and
@@ -74,9 +74,30 @@ json configJson(const PaperConfig& c, bool quick) {
 }
 
 json stampJson(const rope::sim::RunStamp& s) {
-  return {{"commit", s.commit}, {"host", s.host}, {"cpu", s.cpu}, {"date_utc", s.date_utc},
+  return {{"commit", s.commit},
+          {"host", s.host},
+          {"cpu", s.cpu},
+          {"date_utc", s.date_utc},
           {"command", s.command}};
 }
+
+// The OMPL log's properties of each run, in the order of omplLog's rows.
+const std::vector<std::string> kRunProperties{"time REAL",
+                                              "solved BOOLEAN",
+                                              "status ENUM",
+                                              "approximate solution BOOLEAN",
+                                              "solution length REAL",
+                                              "first solution length REAL",
+                                              "find time REAL",
+                                              "shorten time REAL",
+                                              "seed INTEGER",
+                                              "iterations INTEGER",
+                                              "tree nodes found INTEGER",
+                                              "tree nodes INTEGER",
+                                              "first solution waypoints INTEGER",
+                                              "waypoints INTEGER",
+                                              "segment checks INTEGER",
+                                              "point checks INTEGER"};
 
 // One world's runs as an OMPL benchmark log: one planner per (experiment, method, value).
 rope::sim::OmplBenchmarkLog omplLog(const std::string& world, const std::vector<RunRecord>& runs,
@@ -92,10 +113,13 @@ rope::sim::OmplBenchmarkLog omplLog(const std::string& world, const std::vector<
                     {"rope_scenario", "TEXT", scenario}};
   log.host = stamp.host;
   log.date = stamp.date_utc;
-  log.setup = "rope_paper: the paper's experiments (Figs. 6-11) on the return query "
-              "mission_end -> home of world " + world + ", one PlanningMap checker for every "
-              "planner; one planner entry per experiment, method and swept value\ncommit: " +
-              stamp.commit + "\ncommand: " + stamp.command + "\n";
+  log.setup =
+      "rope_paper: the paper's experiments (Figs. 6-11) on the return query "
+      "mission_end -> home of world " +
+      world +
+      ", one PlanningMap checker for every "
+      "planner; one planner entry per experiment, method and swept value\ncommit: " +
+      stamp.commit + "\ncommand: " + stamp.command + "\n";
   log.cpu_info = stamp.cpu + "\n";
   log.seed = 1;
   log.total_time_s = total_s;
@@ -113,24 +137,20 @@ rope::sim::OmplBenchmarkLog omplLog(const std::string& world, const std::vector<
     if (added) {
       order.push_back(name.str());
       p.name = name.str();
-      p.common = {{"experiment", r.experiment}, {"method", r.method}, {"param", r.param},
+      p.common = {{"experiment", r.experiment},
+                  {"method", r.method},
+                  {"param", r.param},
                   {"value", omplReal(r.value)}};
-      p.run_properties = {"time REAL", "solved BOOLEAN", "status ENUM",
-                          "approximate solution BOOLEAN", "solution length REAL",
-                          "first solution length REAL", "find time REAL", "shorten time REAL",
-                          "seed INTEGER", "iterations INTEGER", "tree nodes found INTEGER",
-                          "tree nodes INTEGER", "first solution waypoints INTEGER",
-                          "waypoints INTEGER", "segment checks INTEGER", "point checks INTEGER"};
+      p.run_properties = kRunProperties;
     }
     const auto& s = r.stats;
     const bool exact = r.status == rope::planner::PlannerStatus::kExact;
-    p.runs.push_back({omplReal(r.total_s), exact ? "1" : "0",
-                      std::to_string(rope::sim::omplStatusIndex(r.status)), "0",
-                      exact ? omplReal(s.cost_m) : "", exact ? omplReal(s.cost_found_m) : "",
-                      omplReal(s.find_s), omplReal(s.shorten_s), u(r.seed), u(s.iterations),
-                      u(s.nodes_a_found + s.nodes_b_found), u(s.nodes_a + s.nodes_b),
-                      u(s.waypoints_found), u(s.waypoints), u(s.segment_checks),
-                      u(s.point_checks)});
+    p.runs.push_back(
+        {omplReal(r.total_s), exact ? "1" : "0",
+         std::to_string(rope::sim::omplStatusIndex(r.status)), "0", exact ? omplReal(s.cost_m) : "",
+         exact ? omplReal(s.cost_found_m) : "", omplReal(s.find_s), omplReal(s.shorten_s),
+         u(r.seed), u(s.iterations), u(s.nodes_a_found + s.nodes_b_found), u(s.nodes_a + s.nodes_b),
+         u(s.waypoints_found), u(s.waypoints), u(s.segment_checks), u(s.point_checks)});
     most = std::max(most, p.runs.size());
   }
   log.runs_per_planner = most;
@@ -158,7 +178,8 @@ void addFlags(CLI::App& app, Flags& f) {
                "few seeds and sweep points (minutes on 2 cores) instead of the paper's sample "
                "counts (hours: use --shard on a cluster)");
   app.add_option("--worlds", f.worlds_text, "comma-separated world names (default env1,env2,env3)");
-  app.add_option("--worlds-dir", f.worlds_dir, "directory of the scenario files")->capture_default_str();
+  app.add_option("--worlds-dir", f.worlds_dir, "directory of the scenario files")
+      ->capture_default_str();
   app.add_option("--map-dir", f.map_dir, "directory of the maps, MAP_DIR/<world>/map.bt")
       ->capture_default_str();
   app.add_option("--seeds", f.seeds, "seeds of every experiment (0: the mode's counts)")
@@ -171,7 +192,8 @@ void addFlags(CLI::App& app, Flags& f) {
                  "Fig. 6's budgets, seconds, comma-separated (0: Informed RRT*'s first path)");
   app.add_option("--fig7-iterations", f.iterations_text,
                  "Fig. 7's iteration counts of every shortener, comma-separated");
-  app.add_option("--deltas", f.deltas_text, "the delta values of Figs. 8-11, metres, comma-separated");
+  app.add_option("--deltas", f.deltas_text,
+                 "the delta values of Figs. 8-11, metres, comma-separated");
   app.add_option("--speeds", f.speeds_text, "the UAV speeds of Figs. 10-11, m/s, comma-separated");
   app.add_option("--time-limit", f.time_limit_s, "deadline of every non-anytime run, seconds");
   app.add_option("--shard", f.shard_text,
@@ -189,7 +211,8 @@ PaperConfig configOf(CLI::App& app, const Flags& f) {
   if (!f.worlds_text.empty()) cfg.worlds = rope::sim::bench::splitList(f.worlds_text);
   if (cfg.worlds.empty()) throw InputError("", "--worlds", f.worlds_text, "no world named");
   if (f.seeds > 0) cfg.fig6_seeds = cfg.fig7_seeds = cfg.delta_seeds = f.seeds;
-  if (!f.budgets_text.empty()) cfg.fig6_budgets_s = parseDoubles(f.budgets_text, "--fig6-budgets", 1, 1000);
+  if (!f.budgets_text.empty())
+    cfg.fig6_budgets_s = parseDoubles(f.budgets_text, "--fig6-budgets", 1, 1000);
   if (!f.deltas_text.empty()) cfg.deltas = parseDoubles(f.deltas_text, "--deltas", 1, 10'000);
   if (!f.speeds_text.empty()) cfg.speeds_mps = parseDoubles(f.speeds_text, "--speeds", 1, 1000);
   if (!f.iterations_text.empty()) {
@@ -218,9 +241,11 @@ std::pair<std::size_t, std::size_t> shardOf(const Flags& f) {
   const std::string a = t.substr(0, slash);
   const std::string b = slash == std::string::npos ? "" : t.substr(slash + 1);
   const std::size_t k = std::strtoul(a.c_str(), &end, 10);
-  const bool ok_a = !a.empty() && *end == '\0' && a.find_first_not_of("0123456789") == std::string::npos;
+  const bool ok_a =
+      !a.empty() && *end == '\0' && a.find_first_not_of("0123456789") == std::string::npos;
   const std::size_t n = std::strtoul(b.c_str(), &end, 10);
-  const bool ok_b = !b.empty() && *end == '\0' && b.find_first_not_of("0123456789") == std::string::npos;
+  const bool ok_b =
+      !b.empty() && *end == '\0' && b.find_first_not_of("0123456789") == std::string::npos;
   if (!ok_a || !ok_b || n < 1 || n > 100'000 || k < 1 || k > n) {
     throw InputError("", "--shard", t, "expected K/N with 1 <= K <= N <= 100000");
   }
@@ -231,16 +256,38 @@ std::pair<std::size_t, std::size_t> shardOf(const Flags& f) {
 // An earlier run's outputs go first, so that a failed run leaves none of them behind.
 void removeEarlierOutputs(const fs::path& out) {
   using namespace rope::sim;
-  removeStaleOutputs(out, {"runs.csv", "shard.json", "verdicts.json", "paper.png", "fig6.png",
-                           "fig7.png", "fig8.png", "fig9.png", "fig10.png", "fig11.png",
-                           "delta_model.json"});
+  removeStaleOutputs(
+      out, {"runs.csv", "shard.json", "verdicts.json", "paper.png", "fig6.png", "fig7.png",
+            "fig8.png", "fig9.png", "fig10.png", "fig11.png", "delta_model.json"});
   // The OMPL logs likewise (one per world, in OUT/ompl).
   if (std::error_code ec; fs::is_directory(out / "ompl", ec)) {
     for (const auto& entry : fs::directory_iterator(out / "ompl", ec)) {
-      if (entry.path().extension() != ".log" || !fs::is_regular_file(entry.symlink_status())) continue;
+      if (entry.path().extension() != ".log" || !fs::is_regular_file(entry.symlink_status()))
+        continue;
       fs::remove(entry.path(), ec);
-      if (ec) throw OutputError(entry.path().string(), "cannot remove the output of an earlier run: " + ec.message());
+      if (ec)
+        throw OutputError(entry.path().string(),
+                          "cannot remove the output of an earlier run: " + ec.message());
     }
+  }
+}
+
+// The experiment of the shards (their shard.json's "config", `expected`) into `cfg` and `quick`.
+void configOfShards(const json& expected, const std::string& file, PaperConfig& cfg, bool& quick) {
+  try {
+    cfg.worlds = expected.at("worlds").get<std::vector<std::string>>();
+    cfg.delta_m = expected.at("delta_m").get<double>();
+    cfg.fig6_seeds = expected.at("fig6_seeds").get<std::size_t>();
+    cfg.fig6_budgets_s = expected.at("fig6_budgets_s").get<std::vector<double>>();
+    cfg.fig7_seeds = expected.at("fig7_seeds").get<std::size_t>();
+    cfg.fig7_iterations = expected.at("fig7_iterations").get<std::vector<std::uint64_t>>();
+    cfg.delta_seeds = expected.at("delta_seeds").get<std::size_t>();
+    cfg.deltas = expected.at("deltas_m").get<std::vector<double>>();
+    cfg.speeds_mps = expected.at("speeds_mps").get<std::vector<double>>();
+    cfg.time_limit_s = expected.at("time_limit_s").get<double>();
+    quick = expected.at("mode").get<std::string>() == "quick";
+  } catch (const json::exception& e) {
+    throw InputError(file, "config", "", std::string("incomplete: ") + e.what());
   }
 }
 
@@ -276,9 +323,11 @@ std::vector<rope::sim::RunRecord> mergeShards(const std::vector<std::string>& me
       expected = s["config"];
       n = of;
     } else if (s["config"] != expected || of != n) {
-      throw InputError(sj.string(), "config", "", "another experiment than " + merge_dirs.front() + "'s");
+      throw InputError(sj.string(), "config", "",
+                       "another experiment than " + merge_dirs.front() + "'s");
     }
-    if (!seen.insert(k).second) throw InputError(sj.string(), "shard", std::to_string(k), "given twice");
+    if (!seen.insert(k).second)
+      throw InputError(sj.string(), "shard", std::to_string(k), "given twice");
     shards.push_back(s);
     const fs::path csv = fs::path(d) / "runs.csv";
     std::ifstream cin(csv);
@@ -290,22 +339,7 @@ std::vector<rope::sim::RunRecord> mergeShards(const std::vector<std::string>& me
     throw InputError("", "--merge", std::to_string(seen.size()) + " shards",
                      "the experiment has " + std::to_string(n) + " shards");
   }
-  try {
-    cfg.worlds = expected.at("worlds").get<std::vector<std::string>>();
-    cfg.delta_m = expected.at("delta_m").get<double>();
-    cfg.fig6_seeds = expected.at("fig6_seeds").get<std::size_t>();
-    cfg.fig6_budgets_s = expected.at("fig6_budgets_s").get<std::vector<double>>();
-    cfg.fig7_seeds = expected.at("fig7_seeds").get<std::size_t>();
-    cfg.fig7_iterations = expected.at("fig7_iterations").get<std::vector<std::uint64_t>>();
-    cfg.delta_seeds = expected.at("delta_seeds").get<std::size_t>();
-    cfg.deltas = expected.at("deltas_m").get<std::vector<double>>();
-    cfg.speeds_mps = expected.at("speeds_mps").get<std::vector<double>>();
-    cfg.time_limit_s = expected.at("time_limit_s").get<double>();
-    quick = expected.at("mode").get<std::string>() == "quick";
-  } catch (const json::exception& e) {
-    throw InputError((fs::path(merge_dirs.front()) / "shard.json").string(), "config", "",
-                     std::string("incomplete: ") + e.what());
-  }
+  configOfShards(expected, (fs::path(merge_dirs.front()) / "shard.json").string(), cfg, quick);
   return runs;
 }
 
@@ -333,8 +367,9 @@ std::vector<rope::sim::RunRecord> runJobs(const PaperConfig& cfg, const Flags& f
     auto it = worlds.find(j.world);
     if (it == worlds.end()) {
       const fs::path bin_dir = fs::canonical("/proc/self/exe").parent_path();
-      it = worlds.emplace(j.world, loadBenchWorld(j.world, f.worlds_dir, f.map_dir,
-                                                  bin_dir / "rope_map", std::cout))
+      it = worlds
+               .emplace(j.world, loadBenchWorld(j.world, f.worlds_dir, f.map_dir,
+                                                bin_dir / "rope_map", std::cout))
                .first;
     }
     auto recs = j.run(it->second);
@@ -366,7 +401,8 @@ void writeReport(const fs::path& out, const std::vector<rope::sim::RunRecord>& r
   if (!shards.empty()) verdicts["merged_shards"] = shards;
   fs::create_directories(out / "ompl");
   for (const auto& w : cfg.worlds) {
-    const auto log = omplLog(w, runs, stamp, (fs::path(f.worlds_dir) / (w + ".yaml")).string(), total_s);
+    const auto log =
+        omplLog(w, runs, stamp, (fs::path(f.worlds_dir) / (w + ".yaml")).string(), total_s);
     writeFileAtomically((out / "ompl" / (w + ".log")).string(),
                         [&](std::ostream& o) { writeOmplBenchmarkLog(o, log); });
   }
@@ -381,8 +417,8 @@ void writeReport(const fs::path& out, const std::vector<rope::sim::RunRecord>& r
                       [&](std::ostream& o) { o << verdicts.dump(2) << "\n"; });
   for (const auto& c : verdicts["claims"]) {
     std::cout << "(" << c["id"].get<std::string>() << ") " << c["verdict"].get<std::string>()
-              << ": " << c["claim"].get<std::string>() << "\n    ours: "
-              << c["ours"].get<std::string>() << "\n";
+              << ": " << c["claim"].get<std::string>()
+              << "\n    ours: " << c["ours"].get<std::string>() << "\n";
   }
   if (shards.empty()) {
     std::cout << "rope_paper: " << runs.size() << " runs in " << std::fixed << std::setprecision(1)
@@ -417,22 +453,30 @@ int main(int argc, char** argv) {
     checkUnsignedFlag(app, "--seeds", 100'000);
     createOutputDir(f.out_dir);
     const fs::path out(f.out_dir);
-    const RunStamp stamp = RunStamp::now(rope::buildCommit(), std::vector<std::string>(argv, argv + argc));
+    const RunStamp stamp =
+        RunStamp::now(rope::buildCommit(), std::vector<std::string>(argv, argv + argc));
     PaperConfig cfg = configOf(app, f);
     const auto shard = shardOf(f);
     removeEarlierOutputs(out);
     const auto t0 = std::chrono::steady_clock::now();
     bool quick = f.quick;
     json shards = json::array();
-    std::vector<RunRecord> runs = f.merge_dirs.empty() ? runJobs(cfg, f, shard)
-                                                       : mergeShards(f.merge_dirs, cfg, quick, shards);
+    std::vector<RunRecord> runs = f.merge_dirs.empty()
+                                      ? runJobs(cfg, f, shard)
+                                      : mergeShards(f.merge_dirs, cfg, quick, shards);
     sortRecords(runs, cfg.worlds);
-    writeFileAtomically((out / "runs.csv").string(), [&](std::ostream& o) { writeRunsCsv(o, runs); });
-    const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    writeFileAtomically((out / "runs.csv").string(),
+                        [&](std::ostream& o) { writeRunsCsv(o, runs); });
+    const double total_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (shard.second > 0) {
-      const json s = {{"shard", shard.first}, {"of", shard.second}, {"config", configJson(cfg, quick)},
-                      {"stamp", stampJson(stamp)}, {"wall_s", total_s}};
-      writeFileAtomically((out / "shard.json").string(), [&](std::ostream& o) { o << s.dump(2) << "\n"; });
+      const json s = {{"shard", shard.first},
+                      {"of", shard.second},
+                      {"config", configJson(cfg, quick)},
+                      {"stamp", stampJson(stamp)},
+                      {"wall_s", total_s}};
+      writeFileAtomically((out / "shard.json").string(),
+                          [&](std::ostream& o) { o << s.dump(2) << "\n"; });
       std::cout << "rope_paper: shard " << f.shard_text << ": " << runs.size() << " runs in "
                 << total_s << " s -> " << (out / "runs.csv").string() << "\n";
       return 0;

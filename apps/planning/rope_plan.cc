@@ -2,6 +2,7 @@
 // DIR/path.csv (x,y,z) and DIR/plan.json.
 #include "cli_parse.h"
 #include "delta_json.h"
+#include "number_format.h"
 #include "planner_flags.h"
 
 #include "rope/planner/ompl_peer.h"
@@ -37,9 +38,8 @@ using rope::planner::Vec3;
 using rope::sim::InputError;
 
 std::string text(const Vec3& p) {
-  std::ostringstream s;
-  s << p.x() << "," << p.y() << "," << p.z();
-  return s.str();
+  using rope::sim::bench::streamed;
+  return streamed(p.x()) + "," + streamed(p.y()) + "," + streamed(p.z());
 }
 
 nlohmann::json vec(const Vec3& p) { return {p.x(), p.y(), p.z()}; }
@@ -83,7 +83,7 @@ void addFlags(CLI::App& app, Flags& f) {
                  ranged("RRT-Rope intermediate node spacing", limits::kDelta_m) +
                      ", or auto: RRT-Rope at the delta of --delta-model for the query's "
                      "distance and --speed, or without one at a few candidate deltas, the "
-                     "shortest path kept (README.md, delta: auto)")
+                     "shortest path kept (docs/planners.md, delta: auto)")
       ->check(numberOrAuto())
       ->capture_default_str();
   app.add_option("--delta-model", f.delta_model,
@@ -92,8 +92,10 @@ void addFlags(CLI::App& app, Flags& f) {
   app.add_option("--speed", f.speed_mps,
                  ranged("UAV speed v of g_t = c / v + t in plan.json", limits::kSpeed_mps))
       ->capture_default_str();
-  app.add_option("--seed", f.seed, "planner seed, an integer in [0, 2^64 - 1]")->capture_default_str();
-  app.add_option("--planner", f.planner_name, "one of: " + rope::sim::plannerList())->capture_default_str();
+  app.add_option("--seed", f.seed, "planner seed, an integer in [0, 2^64 - 1]")
+      ->capture_default_str();
+  app.add_option("--planner", f.planner_name, "one of: " + rope::sim::plannerList())
+      ->capture_default_str();
   app.add_option("--time-limit", f.time_limit_s,
                  ranged("deadline of the whole query from start-up, reading the map included "
                         "(the budget of the anytime OMPL planners)",
@@ -107,8 +109,9 @@ void addFlags(CLI::App& app, Flags& f) {
 }
 
 // plan.json's figures of the query.
-void addResult(nlohmann::json& j, const rope::planner::PlanResult& r, const rope::sim::PlanningMap& map,
-               const rope::planner::RrtRopeAuto* chooser, double speed_mps) {
+void addResult(nlohmann::json& j, const rope::planner::PlanResult& r,
+               const rope::sim::PlanningMap& map, const rope::planner::RrtRopeAuto* chooser,
+               double speed_mps) {
   const auto& s = r.stats;
   j["status"] = rope::planner::toString(r.status);
   j["cost_m"] = r.status == PlannerStatus::kExact ? s.cost_m : 0.0;
@@ -150,7 +153,8 @@ std::pair<int, std::string> outcome(CLI::App& app, const Flags& f,
                                     const Vec3& start, const Vec3& goal) {
   using namespace rope::sim;
   switch (r.status) {
-    case PlannerStatus::kExact: break;
+    case PlannerStatus::kExact:
+      break;
     case PlannerStatus::kInvalidStart:
       return {kExitInvalidStart, "--start " + text(start) + " " + whyInvalid(checker, start)};
     case PlannerStatus::kInvalidGoal:
@@ -182,12 +186,12 @@ void printStatus(const std::string& planner_name, const nlohmann::json& j,
 
 // stdout: the figures of an exact query.
 void printFigures(const rope::planner::PlannerStats& s, const std::string& out_dir) {
-  std::cout << std::setprecision(6) << "cost_m: " << s.cost_m << "\ncost_found_m: "
-            << s.cost_found_m << "\nfind_s: " << s.find_s << "\nshorten_s: " << s.shorten_s
-            << "\nwaypoints: " << s.waypoints << "\nwaypoints_found: " << s.waypoints_found
-            << "\nnodes_a: " << s.nodes_a << "\nnodes_b: " << s.nodes_b
-            << "\nsegment_checks: " << s.segment_checks << "\npoint_checks: " << s.point_checks
-            << "\nout: " << out_dir << "\n";
+  std::cout << std::setprecision(6) << "cost_m: " << s.cost_m
+            << "\ncost_found_m: " << s.cost_found_m << "\nfind_s: " << s.find_s
+            << "\nshorten_s: " << s.shorten_s << "\nwaypoints: " << s.waypoints
+            << "\nwaypoints_found: " << s.waypoints_found << "\nnodes_a: " << s.nodes_a
+            << "\nnodes_b: " << s.nodes_b << "\nsegment_checks: " << s.segment_checks
+            << "\npoint_checks: " << s.point_checks << "\nout: " << out_dir << "\n";
 }
 
 void writePathCsv(const std::string& file, const std::vector<Vec3>& path) {
@@ -195,6 +199,124 @@ void writePathCsv(const std::string& file, const std::vector<Vec3>& path) {
     csv << "x,y,z\n" << std::setprecision(std::numeric_limits<double>::max_digits10);
     for (const auto& p : path) csv << p.x() << "," << p.y() << "," << p.z() << "\n";
   });
+}
+
+// --delta: a number, or auto (the number then 0.6, unused).
+struct DeltaFlag {
+  bool automatic = false;
+  double delta_m = 0.6;
+};
+DeltaFlag deltaOf(CLI::App& app, const Flags& f) {
+  const std::optional<double> number =
+      rope::sim::numberOrAutoValue(app, "--delta", f.delta_text, rope::sim::limits::kDelta_m);
+  return {!number, number.value_or(0.6)};
+}
+
+// The planner of the flags, the ranges of the numeric flags checked first; with --delta auto
+// and --delta-model, the model's points for the planner.
+std::unique_ptr<rope::planner::Planner> plannerOf(CLI::App& app, const Flags& f,
+                                                  const DeltaFlag& d) {
+  using namespace rope::sim;
+  checkFlag(app, "--speed", f.speed_mps, limits::kSpeed_mps);
+  checkFlag(app, "--time-limit", f.time_limit_s, limits::kTimeLimit_s);
+  checkFlag(app, "--radius", f.radius_m, limits::kRadius_m);
+  checkFlag(app, "--margin", f.margin_m, limits::kMargin_m);
+  checkUnsignedFlag(app, "--seed");
+  rope::planner::PlannerConfig config{d.delta_m, f.seed};
+  config.delta_auto = d.automatic;
+  config.speed_mps = f.speed_mps;
+  if (!f.delta_model.empty()) {
+    if (!d.automatic) {
+      throw InputError("", "--delta-model", f.delta_model, "needs --delta auto");
+    }
+    auto [model, fitted] = readDeltaModel(f.delta_model, f.planner_name);
+    if (model.empty()) {
+      throw InputError(f.delta_model, "points", f.planner_name,
+                       "no point for this planner (the model has: " + fitted + ")");
+    }
+    config.delta_model = std::move(model);
+  }
+  return makeFlagPlanner(f.planner_name, config, "", "--delta");
+}
+
+// plan.json's figures of the query as asked, before it runs.
+nlohmann::json queryJson(const Flags& f, const Vec3& start, const Vec3& goal, const DeltaFlag& d) {
+  nlohmann::json j;
+  j["planner"] = f.planner_name;
+  j["map"] = f.map_path;
+  j["start"] = vec(start);
+  j["goal"] = vec(goal);
+  j["radius_m"] = f.radius_m;
+  j["margin_m"] = f.margin_m;
+  // With --delta auto: the chosen delta, set after the query.
+  j["delta_m"] = d.automatic ? nlohmann::json() : nlohmann::json(d.delta_m);
+  j["delta_auto"] = d.automatic;
+  j["delta_model"] = f.delta_model.empty() ? nlohmann::json() : nlohmann::json(f.delta_model);
+  j["seed"] = f.seed;
+  j["time_limit_s"] = f.time_limit_s;
+  return j;
+}
+
+// The planning map of --map, obstacles inflated by --radius + --margin.
+std::unique_ptr<rope::sim::PlanningMap> loadMap(const Flags& f) {
+  rope::sim::PlanningMapOptions map_options;
+  map_options.radius_m = f.radius_m;
+  map_options.margin_m = f.margin_m;
+  map_options.unknown_is_blocked = !f.unknown_free;
+  const rope::sim::Activity loading("loading the OctoMap " + f.map_path + " into the planning map");
+  return rope::sim::PlanningMap::load(f.map_path, map_options);
+}
+
+// plan.json in `out_dir`, whole or not at all.
+void writePlan(const std::string& out_dir, const nlohmann::json& doc) {
+  rope::sim::writeFileAtomically((std::filesystem::path(out_dir) / "plan.json").string(),
+                                 [&](std::ostream& out) { out << doc.dump(2) << "\n"; });
+}
+
+// The query of the flags, from the flags' checks to the outputs: fills `j` (plan.json) as it
+// goes and sets `out_ready` once the output folder holds no earlier run's files. Returns the
+// exit code.
+int runQuery(CLI::App& app, const Flags& f, nlohmann::json& j, bool& out_ready,
+             std::chrono::steady_clock::time_point started) {
+  using namespace rope::sim;
+  // An earlier run's outputs go first, so that whatever fails below leaves none of them.
+  if (std::error_code ec; std::filesystem::is_directory(f.out_dir, ec)) {
+    removeStaleOutputs(f.out_dir, {"path.csv", "plan.json"});
+    out_ready = true;
+  }
+  const Vec3 start = parseVec3(f.start_text, "--start");
+  const Vec3 goal = parseVec3(f.goal_text, "--goal");
+  const DeltaFlag delta = deltaOf(app, f);
+  const std::unique_ptr<rope::planner::Planner> planner = plannerOf(app, f, delta);
+  createOutputDir(f.out_dir);
+  removeStaleOutputs(f.out_dir, {"path.csv", "plan.json"});
+  out_ready = true;
+  j = queryJson(f, start, goal, delta);
+  const auto map = loadMap(f);
+  const rope::planner::CollisionChecker& checker = *map;
+
+  // The deadline counts from start-up: what reading the map took is not the planner's.
+  const double used_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const auto termination =
+      rope::planner::TerminationCondition::afterSeconds(std::max(f.time_limit_s - used_s, 1e-9));
+  const rope::planner::PlanResult r = planner->solve(checker, start, goal, termination);
+  const auto* chooser = dynamic_cast<const rope::planner::RrtRopeAuto*>(planner.get());
+  addResult(j, r, *map, chooser, f.speed_mps);
+
+  printStatus(f.planner_name, j, chooser);
+  const auto [code, error] = outcome(app, f, r, checker, start, goal);
+  j["exit_code"] = code;
+  if (code != kExitOk) {
+    j["error"] = error;
+    writePlan(f.out_dir, j);
+    std::cerr << "rope_plan: error: " << error << "\n";
+    return code;
+  }
+  writePathCsv((std::filesystem::path(f.out_dir) / "path.csv").string(), r.path);
+  writePlan(f.out_dir, j);
+  printFigures(r.stats, f.out_dir);
+  return int{kExitOk};
 }
 
 }  // namespace
@@ -210,10 +332,6 @@ int main(int argc, char** argv) {
 
   bool out_ready = false;
   nlohmann::json j;  // plan.json, filled as the run goes
-  const auto write_plan = [&](const nlohmann::json& doc) {
-    writeFileAtomically((std::filesystem::path(f.out_dir) / "plan.json").string(),
-                        [&](std::ostream& out) { out << doc.dump(2) << "\n"; });
-  };
   // A run that fails after the output folder exists leaves a plan.json saying why.
   const auto on_failure = [&](const std::string& message, int code) {
     if (!out_ready) return;
@@ -221,90 +339,9 @@ int main(int argc, char** argv) {
     doc["status"] = "error";
     doc["error"] = message;
     doc["exit_code"] = code;
-    write_plan(doc);
+    writePlan(f.out_dir, doc);
   };
-
   const auto started = std::chrono::steady_clock::now();
-  return runMain("rope_plan", [&]() {
-    // An earlier run's outputs go first, so that whatever fails below leaves none of them.
-    if (std::error_code ec; std::filesystem::is_directory(f.out_dir, ec)) {
-      removeStaleOutputs(f.out_dir, {"path.csv", "plan.json"});
-      out_ready = true;
-    }
-    const Vec3 start = parseVec3(f.start_text, "--start");
-    const Vec3 goal = parseVec3(f.goal_text, "--goal");
-    const std::optional<double> delta_number =
-        numberOrAutoValue(app, "--delta", f.delta_text, limits::kDelta_m);
-    const bool delta_auto = !delta_number;
-    const double delta_m = delta_number.value_or(0.6);
-    checkFlag(app, "--speed", f.speed_mps, limits::kSpeed_mps);
-    checkFlag(app, "--time-limit", f.time_limit_s, limits::kTimeLimit_s);
-    checkFlag(app, "--radius", f.radius_m, limits::kRadius_m);
-    checkFlag(app, "--margin", f.margin_m, limits::kMargin_m);
-    checkUnsignedFlag(app, "--seed");
-    rope::planner::PlannerConfig config{delta_m, f.seed};
-    config.delta_auto = delta_auto;
-    config.speed_mps = f.speed_mps;
-    if (!f.delta_model.empty()) {
-      if (!delta_auto) {
-        throw InputError("", "--delta-model", f.delta_model, "needs --delta auto");
-      }
-      auto [model, fitted] = readDeltaModel(f.delta_model, f.planner_name);
-      if (model.empty()) {
-        throw InputError(f.delta_model, "points", f.planner_name,
-                         "no point for this planner (the model has: " + fitted + ")");
-      }
-      config.delta_model = std::move(model);
-    }
-    const std::unique_ptr<rope::planner::Planner> planner =
-        makeFlagPlanner(f.planner_name, config, "", "--delta");
-    createOutputDir(f.out_dir);
-    removeStaleOutputs(f.out_dir, {"path.csv", "plan.json"});
-    out_ready = true;
-    j["planner"] = f.planner_name;
-    j["map"] = f.map_path;
-    j["start"] = vec(start);
-    j["goal"] = vec(goal);
-    j["radius_m"] = f.radius_m;
-    j["margin_m"] = f.margin_m;
-    // With --delta auto: the chosen delta, set after the query.
-    j["delta_m"] = delta_auto ? nlohmann::json() : nlohmann::json(delta_m);
-    j["delta_auto"] = delta_auto;
-    j["delta_model"] = f.delta_model.empty() ? nlohmann::json() : nlohmann::json(f.delta_model);
-    j["seed"] = f.seed;
-    j["time_limit_s"] = f.time_limit_s;
-
-    PlanningMapOptions map_options;
-    map_options.radius_m = f.radius_m;
-    map_options.margin_m = f.margin_m;
-    map_options.unknown_is_blocked = !f.unknown_free;
-    const auto map = [&] {
-      const Activity loading("loading the OctoMap " + f.map_path + " into the planning map");
-      return PlanningMap::load(f.map_path, map_options);
-    }();
-    const rope::planner::CollisionChecker& checker = *map;
-
-    // The deadline counts from start-up: what reading the map took is not the planner's.
-    const double used_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    const auto termination =
-        rope::planner::TerminationCondition::afterSeconds(std::max(f.time_limit_s - used_s, 1e-9));
-    const rope::planner::PlanResult r = planner->solve(checker, start, goal, termination);
-    const auto* chooser = dynamic_cast<const rope::planner::RrtRopeAuto*>(planner.get());
-    addResult(j, r, *map, chooser, f.speed_mps);
-
-    printStatus(f.planner_name, j, chooser);
-    const auto [code, error] = outcome(app, f, r, checker, start, goal);
-    j["exit_code"] = code;
-    if (code != kExitOk) {
-      j["error"] = error;
-      write_plan(j);
-      std::cerr << "rope_plan: error: " << error << "\n";
-      return code;
-    }
-    writePathCsv((std::filesystem::path(f.out_dir) / "path.csv").string(), r.path);
-    write_plan(j);
-    printFigures(r.stats, f.out_dir);
-    return int{kExitOk};
-  }, on_failure);
+  return runMain(
+      "rope_plan", [&]() { return runQuery(app, f, j, out_ready, started); }, on_failure);
 }

@@ -72,8 +72,8 @@ BenchWorld loadBenchWorld(const std::string& name, const fs::path& worlds_dir,
                        "map missing and no rope_map binary next to this one to build it");
     }
     log << name << ": building " << bt << " with rope_map\n";
-    const std::string cmd = rope_map_binary.string() + " --world '" + yaml.string() +
-                            "' --out '" + (map_dir / name).string() + "' >/dev/null";
+    const std::string cmd = rope_map_binary.string() + " --world '" + yaml.string() + "' --out '" +
+                            (map_dir / name).string() + "' >/dev/null";
     if (std::system(cmd.c_str()) != 0 || !fs::exists(bt)) {
       throw InputError(bt.string(), "--map-dir", map_dir.string(), "rope_map failed");
     }
@@ -122,12 +122,33 @@ PlannerStatus plannerStatusFromString(const std::string& name) {
 
 namespace {
 
-constexpr const char* kColumns[] = {
-    "experiment", "world", "method", "param", "value", "seed", "status", "cost_m",
-    "cost_found_m", "find_s", "shorten_s", "total_s", "iterations", "samples", "point_checks",
-    "segment_checks", "shorten_segment_checks", "nodes_a_found", "nodes_b_found", "nodes_a",
-    "nodes_b", "waypoints_found", "waypoints", "shortcuts", "shorten_passes",
-    "node_limit_reached", "stopped_shortening"};
+constexpr const char* kColumns[] = {"experiment",
+                                    "world",
+                                    "method",
+                                    "param",
+                                    "value",
+                                    "seed",
+                                    "status",
+                                    "cost_m",
+                                    "cost_found_m",
+                                    "find_s",
+                                    "shorten_s",
+                                    "total_s",
+                                    "iterations",
+                                    "samples",
+                                    "point_checks",
+                                    "segment_checks",
+                                    "shorten_segment_checks",
+                                    "nodes_a_found",
+                                    "nodes_b_found",
+                                    "nodes_a",
+                                    "nodes_b",
+                                    "waypoints_found",
+                                    "waypoints",
+                                    "shortcuts",
+                                    "shorten_passes",
+                                    "node_limit_reached",
+                                    "stopped_shortening"};
 constexpr std::size_t kColumnCount = sizeof kColumns / sizeof kColumns[0];
 
 std::string real(double v) {
@@ -165,14 +186,105 @@ void writeRunsCsv(std::ostream& out, const std::vector<RunRecord>& runs) {
     out << r.experiment << ',' << r.world << ',' << r.method << ',' << r.param << ','
         << real(r.value) << ',' << r.seed << ',' << rope::planner::toString(r.status) << ','
         << real(s.cost_m) << ',' << real(s.cost_found_m) << ',' << real(s.find_s) << ','
-        << real(s.shorten_s) << ',' << real(r.total_s) << ',' << s.iterations << ','
-        << s.samples << ',' << s.point_checks << ',' << s.segment_checks << ','
-        << s.shorten_segment_checks << ',' << s.nodes_a_found << ',' << s.nodes_b_found << ','
-        << s.nodes_a << ',' << s.nodes_b << ',' << s.waypoints_found << ',' << s.waypoints << ','
-        << s.shortcuts << ',' << s.shorten_passes << ',' << (s.node_limit_reached ? 1 : 0) << ','
+        << real(s.shorten_s) << ',' << real(r.total_s) << ',' << s.iterations << ',' << s.samples
+        << ',' << s.point_checks << ',' << s.segment_checks << ',' << s.shorten_segment_checks
+        << ',' << s.nodes_a_found << ',' << s.nodes_b_found << ',' << s.nodes_a << ',' << s.nodes_b
+        << ',' << s.waypoints_found << ',' << s.waypoints << ',' << s.shortcuts << ','
+        << s.shorten_passes << ',' << (s.node_limit_reached ? 1 : 0) << ','
         << (s.stopped_shortening ? 1 : 0) << "\n";
   }
 }
+
+namespace {
+
+// The comma-separated fields of a CSV line (no quoting: writeRunsCsv writes none).
+std::vector<std::string> splitFields(const std::string& line) {
+  std::vector<std::string> f;
+  std::size_t pos = 0;
+  while (true) {
+    const auto comma = line.find(',', pos);
+    f.push_back(line.substr(pos, comma - pos));
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  return f;
+}
+
+// Reads one line's fields in column order, naming the file, line and column of a bad value.
+struct FieldReader {
+  const std::vector<std::string>& f;
+  const std::string& file;
+  const std::string& where;
+  std::size_t col = 0;
+
+  std::string field() const { return where + ", column " + kColumns[col]; }
+  double num() {
+    const std::string& v = f[col];
+    const std::string name = field();
+    ++col;
+    char* end = nullptr;
+    const double d = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end != '\0') throw InputError(file, name, v, "expected a number");
+    return d;
+  }
+  std::uint64_t u64() {
+    const std::string& v = f[col];
+    const std::string name = field();
+    ++col;
+    char* end = nullptr;
+    errno = 0;
+    const unsigned long long u = std::strtoull(v.c_str(), &end, 10);
+    if (v.empty() || *end != '\0' || errno != 0 || v[0] == '-') {
+      throw InputError(file, name, v, "expected a non-negative integer");
+    }
+    return static_cast<std::uint64_t>(u);
+  }
+};
+
+// The record of one line (line_no counts from 1, the header).
+RunRecord parseRunLine(const std::string& line, const std::string& file, std::size_t line_no) {
+  const std::vector<std::string> f = splitFields(line);
+  const std::string where = "line " + std::to_string(line_no);
+  if (f.size() != kColumnCount) {
+    throw InputError(file, where, std::to_string(f.size()) + " columns",
+                     "expected " + std::to_string(kColumnCount));
+  }
+  FieldReader in{f, file, where};
+  RunRecord r;
+  for (std::string* name : {&r.experiment, &r.world, &r.method, &r.param}) {
+    // What writeRunsCsv refuses to write is refused here too ('\r' and '"'; ',' and '\n'
+    // cannot be in a field).
+    if (f[in.col].find_first_of("\"\r") != std::string::npos) {
+      throw InputError(file, in.field(), f[in.col], "holds a quote or a carriage return");
+    }
+    *name = f[in.col++];
+  }
+  r.value = in.num();
+  r.seed = in.u64();
+  try {
+    r.status = plannerStatusFromString(f[in.col]);
+  } catch (const std::invalid_argument&) {
+    throw InputError(file, where + ", column status", f[in.col], "unknown status");
+  }
+  ++in.col;
+  auto& s = r.stats;
+  s.cost_m = in.num();
+  s.cost_found_m = in.num();
+  s.find_s = in.num();
+  s.shorten_s = in.num();
+  r.total_s = in.num();
+  for (std::uint64_t* u :
+       {&s.iterations, &s.samples, &s.point_checks, &s.segment_checks, &s.shorten_segment_checks,
+        &s.nodes_a_found, &s.nodes_b_found, &s.nodes_a, &s.nodes_b, &s.waypoints_found,
+        &s.waypoints, &s.shortcuts, &s.shorten_passes}) {
+    *u = in.u64();
+  }
+  s.node_limit_reached = in.u64() != 0;
+  s.stopped_shortening = in.u64() != 0;
+  return r;
+}
+
+}  // namespace
 
 std::vector<RunRecord> readRunsCsv(std::istream& in, const std::string& file) {
   std::string line;
@@ -185,81 +297,7 @@ std::vector<RunRecord> readRunsCsv(std::istream& in, const std::string& file) {
   while (std::getline(in, line)) {
     ++line_no;
     if (line.empty()) continue;
-    std::vector<std::string> f;
-    std::size_t pos = 0;
-    while (true) {
-      const auto comma = line.find(',', pos);
-      f.push_back(line.substr(pos, comma - pos));
-      if (comma == std::string::npos) break;
-      pos = comma + 1;
-    }
-    const std::string where = "line " + std::to_string(line_no);
-    if (f.size() != kColumnCount) {
-      throw InputError(file, where, std::to_string(f.size()) + " columns",
-                       "expected " + std::to_string(kColumnCount));
-    }
-    std::size_t col = 0;
-    auto num = [&]() {
-      const std::string& v = f[col];
-      const std::string field = where + ", column " + kColumns[col];
-      ++col;
-      char* end = nullptr;
-      const double d = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0') throw InputError(file, field, v, "expected a number");
-      return d;
-    };
-    auto u64 = [&]() {
-      const std::string& v = f[col];
-      const std::string field = where + ", column " + kColumns[col];
-      ++col;
-      char* end = nullptr;
-      errno = 0;
-      const unsigned long long u = std::strtoull(v.c_str(), &end, 10);
-      if (v.empty() || *end != '\0' || errno != 0 || v[0] == '-') {
-        throw InputError(file, field, v, "expected a non-negative integer");
-      }
-      return static_cast<std::uint64_t>(u);
-    };
-    RunRecord r;
-    for (std::string* name : {&r.experiment, &r.world, &r.method, &r.param}) {
-      // What writeRunsCsv refuses to write is refused here too ('\r' and '"'; ',' and '\n'
-      // cannot be in a field).
-      if (f[col].find_first_of("\"\r") != std::string::npos) {
-        throw InputError(file, where + ", column " + kColumns[col], f[col],
-                         "holds a quote or a carriage return");
-      }
-      *name = f[col++];
-    }
-    r.value = num();
-    r.seed = u64();
-    try {
-      r.status = plannerStatusFromString(f[col]);
-    } catch (const std::invalid_argument&) {
-      throw InputError(file, where + ", column status", f[col], "unknown status");
-    }
-    ++col;
-    auto& s = r.stats;
-    s.cost_m = num();
-    s.cost_found_m = num();
-    s.find_s = num();
-    s.shorten_s = num();
-    r.total_s = num();
-    s.iterations = u64();
-    s.samples = u64();
-    s.point_checks = u64();
-    s.segment_checks = u64();
-    s.shorten_segment_checks = u64();
-    s.nodes_a_found = u64();
-    s.nodes_b_found = u64();
-    s.nodes_a = u64();
-    s.nodes_b = u64();
-    s.waypoints_found = u64();
-    s.waypoints = u64();
-    s.shortcuts = u64();
-    s.shorten_passes = u64();
-    s.node_limit_reached = u64() != 0;
-    s.stopped_shortening = u64() != 0;
-    runs.push_back(std::move(r));
+    runs.push_back(parseRunLine(line, file, line_no));
   }
   return runs;
 }

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The experiment library of the benchmark binaries (issue #11, item 1): the worlds a benchmark
+/// The experiment library of the benchmark binaries: the worlds a benchmark
 /// plans in (a scenario's return query, mission_end -> home, on the world's lidar-built map),
 /// one record per run, and the runs as CSV (one line per run, read back by a merge).
 ///
@@ -29,7 +29,7 @@ struct BenchWorld {
   std::string name;
   std::string scenario_file;
   std::string map_file;
-  std::string map_hash;  ///< fileFnv1a64 of the map
+  std::string map_hash;       ///< fileFnv1a64 of the map
   rope::planner::Vec3 start;  ///< mission_end, or the nearest free point of the map to it
   rope::planner::Vec3 goal;   ///< home, likewise
   Scenario scenario;
@@ -63,9 +63,9 @@ struct BenchWorld {
 struct RunRecord {
   std::string experiment;  ///< e.g. "fig6", "fig7", "delta"
   std::string world;
-  std::string method;   ///< as charted, e.g. "rrt-rope", "partial-shortcut"
-  std::string param;    ///< the swept parameter's name ("delta_m", "budget_s", ...), or ""
-  double value = 0.0;   ///< its value
+  std::string method;  ///< as charted, e.g. "rrt-rope", "partial-shortcut"
+  std::string param;   ///< the swept parameter's name ("delta_m", "budget_s", ...), or ""
+  double value = 0.0;  ///< its value
   std::uint64_t seed = 0;
   rope::planner::PlannerStatus status = rope::planner::PlannerStatus::kTimeout;
   /// cost_m, find_s, shorten_s, counters (cost_over_time is not kept in the CSV).
