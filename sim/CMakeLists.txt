@@ -57,6 +57,7 @@ set(ROPE_SIM_SOURCES
   flight/src/explorer.cc
   flight/src/path_follower.cc
   flight/src/flight.cc
+  flight/src/flight_phases.cc
   flight/src/flight_options.cc
   flight/src/flight_paths.cc
 )

@@ -1,5 +1,6 @@
 // Outputs whole or not at all: the temporary, the checks, the rename, /dev/full, stale outputs.
 #include "rope/sim/core/atomic_file.h"
+#include "rope/sim/testing/run_and_read.h"
 
 #include <gtest/gtest.h>
 
@@ -12,6 +13,8 @@
 namespace rope::sim {
 namespace {
 
+using test::slurp;
+
 namespace fs = std::filesystem;
 
 fs::path freshDir() {
@@ -22,13 +25,6 @@ fs::path freshDir() {
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // Nothing but the expected files: no temporary is left behind.

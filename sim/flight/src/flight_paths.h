@@ -5,9 +5,16 @@
 
 #include <Eigen/Core>
 
+#include <chrono>
 #include <vector>
 
 namespace rope::sim::flight_paths {
+
+using Clock = std::chrono::steady_clock;
+
+inline double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 // Removes consecutive duplicates so that the follower gets distinct waypoints.
 std::vector<Eigen::Vector3d> distinctPoints(const std::vector<Eigen::Vector3d>& points);

@@ -4,6 +4,7 @@
 
 #include "rope/sim/core/errors.h"
 #include "rope/sim/map/planning_map.h"
+#include "rope/sim/testing/run_and_read.h"
 
 #include <gtest/gtest.h>
 
@@ -15,16 +16,11 @@
 namespace rope::sim {
 namespace {
 
+using test::slurp;
+
 namespace fs = std::filesystem;
 
 std::string path(const std::string& name) { return (fs::path(::testing::TempDir()) / name).string(); }
-
-std::string slurp(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 void write(const std::string& p, const std::string& bytes) {
   std::ofstream(p, std::ios::binary) << bytes;

@@ -1,5 +1,6 @@
 // rope_plan end to end on a small OctoMap: outputs, exit codes, determinism.
 #include "rope/sim/core/cli.h"
+#include "rope/sim/testing/run_and_read.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -14,6 +15,8 @@
 #include <sys/wait.h>
 
 namespace {
+
+using rope::sim::test::slurp;
 
 namespace fs = std::filesystem;
 
@@ -42,15 +45,7 @@ std::string prefix() {
 int run(const std::string& args) {
   const std::string cmd = std::string(ROPE_BINARY_DIR) + "/bin/rope_plan " + args + " >" +
                           prefix() + "out.txt 2>" + prefix() + "err.txt";
-  const int raw = std::system(cmd.c_str());
-  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return rope::sim::test::run(cmd);
 }
 
 class RopePlanCli : public ::testing::Test {

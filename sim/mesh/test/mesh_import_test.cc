@@ -5,6 +5,7 @@
 
 #include "rope/sim/core/cli.h"
 #include "rope/sim/core/errors.h"
+#include "rope/sim/testing/run_and_read.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -25,6 +26,9 @@
 namespace rope::sim {
 namespace {
 
+using test::run;
+using test::slurp;
+
 namespace fs = std::filesystem;
 
 // A folder of this test's own, emptied first.
@@ -39,13 +43,6 @@ std::string write(const std::string& dir, const std::string& name, const std::st
   const std::string p = (fs::path(dir) / name).string();
   std::ofstream(p, std::ios::binary) << bytes;
   return p;
-}
-
-std::string slurp(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // A COLLADA 1.4.1 document, Z up, with the given <unit>, libraries and visual-scene nodes.
@@ -198,11 +195,6 @@ InputError loadError(const std::string& path) {
   }
   ADD_FAILURE() << path << " loaded";
   return InputError(path, "", "", "loaded");
-}
-
-int run(const std::string& command) {
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 TEST(MeshImport, DuplicateCameraLightMaterialAndNodeNamesLoadWithWarnings) {

@@ -3,6 +3,7 @@
 
 #include "rope/sim/testing/mesh_shapes.h"
 #include "rope/sim/core/cli.h"
+#include "rope/sim/testing/run_and_read.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -17,6 +18,9 @@
 namespace rope::sim {
 namespace {
 
+using test::run;
+using test::slurp;
+
 using Eigen::Vector3d;
 
 const std::string kBin = std::string(ROPE_BINARY_DIR) + "/bin/";
@@ -29,18 +33,6 @@ TriangleMesh insideOutRoomWithStray() {
   m.vertices.insert(m.vertices.end(), cube.vertices.begin(), cube.vertices.end());
   for (const auto& t : cube.triangles) m.triangles.push_back(t + Eigen::Vector3i::Constant(base));
   return m;
-}
-
-int run(const std::string& command) {
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 TEST(MeshInspection, ClosedGoodRoomHasNoFindings) {

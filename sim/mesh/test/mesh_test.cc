@@ -3,6 +3,7 @@
 
 #include "rope/sim/core/errors.h"
 #include "rope/sim/core/limits.h"
+#include "rope/sim/testing/run_and_read.h"
 
 #include <gtest/gtest.h>
 
@@ -15,14 +16,9 @@
 namespace rope::sim {
 namespace {
 
-namespace fs = std::filesystem;
+using test::slurp;
 
-std::string slurp(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+namespace fs = std::filesystem;
 
 std::string write(const std::string& name, const std::string& bytes) {
   const std::string p = (fs::path(::testing::TempDir()) / name).string();
@@ -32,7 +28,7 @@ std::string write(const std::string& name, const std::string& bytes) {
 
 // Byte offsets in meshes/env2.ply's face list (41660 vertices, 83316 faces) whose byte, XORed with
 // 0xFF, crashed every mesh-loading binary with SIGSEGV inside assimp's post-processing before the
-// loader validated the data structure (issue #10: 16 of the crashing mutants).
+// loader validated the data structure (16 of the crashing mutants).
 constexpr std::array<std::size_t, 16> kCrashingFlips = {
     1473757, 1230937, 1485158, 851311, 1337274, 773148, 1387327, 926117,
     1115516, 947108,  1278717, 908030, 507041,  728418, 1016191, 1124030};

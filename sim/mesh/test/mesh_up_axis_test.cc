@@ -8,6 +8,7 @@
 
 #include "rope/sim/testing/mesh_shapes.h"
 #include "rope/sim/core/cli.h"
+#include "rope/sim/testing/run_and_read.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -24,6 +25,9 @@
 namespace rope::sim {
 namespace {
 
+using test::run;
+using test::slurp;
+
 using Eigen::Vector3d;
 
 const std::string kBin = std::string(ROPE_BINARY_DIR) + "/bin/";
@@ -31,18 +35,6 @@ const std::string kSubtTiles = std::string(ROPE_SOURCE_DIR) + "/../shared/meshes
 
 const UpAxis kAxes[] = {UpAxis::kX, UpAxis::kY, UpAxis::kZ,
                         UpAxis::kMinusX, UpAxis::kMinusY, UpAxis::kMinusZ};
-
-int run(const std::string& command) {
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 const TriangleMesh& stope(const std::string& name) {
   static std::map<std::string, TriangleMesh> cache;

@@ -3,6 +3,7 @@
 #include "rope/sim/core/cli.h"
 #include "rope/sim/mesh/mesh_world.h"
 #include "rope/sim/scenario/scenario.h"
+#include "rope/sim/testing/run_and_read.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -27,13 +28,9 @@ struct Outcome {
 
 Outcome run(const std::string& args, const std::string& tag) {
   const std::string err_file = tag + ".stderr";
-  const int status = std::system((args + " > " + tag + ".stdout 2> " + err_file).c_str());
   Outcome r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  r.err = ss.str();
+  r.code = test::run(args + " > " + tag + ".stdout 2> " + err_file);
+  r.err = test::slurp(err_file);
   return r;
 }
 

@@ -54,24 +54,122 @@ std::optional<Eigen::Vector3d> nearestFit(const MeshWorld& world, const Eigen::V
   return std::nullopt;
 }
 
+// What checkScenario asks of every point and leg: the clearances, as numbers and as words.
+struct Needs {
+  double clearance = 0.0;   // of the UAV: radius and safety margin
+  double point_need = 0.0;  // of home and mission_end, in the UAV's map
+  double cap = 0.0;         // clearance queries stop here
+  std::string need;         // the clearance, as the problems say it
+  std::string point_needs;  // the point clearance, as the problems say it
+};
+
+// One point of the flight: where it lies, its clearances, and its problems.
+PointCheck checkPoint(const Scenario& s, const MeshWorld& world, const std::string& field,
+                      const Eigen::Vector3d& p, const Needs& n, int& fits_searched,
+                      ScenarioCheck& check) {
+  const double clearance = n.clearance;
+  const auto box = world.bounds();
+  PointCheck pc;
+  pc.field = field;
+  pc.point = p;
+  pc.in_bounds = box.contains(p);
+  pc.in_free_space = world.inFreeSpace(p);
+  pc.clearance_m = world.clearance_m(p, n.cap);
+  pc.region_clearance_m = world.regionClearance_m(p);
+  if (!pc.in_bounds) {
+    check.problems.push_back({field, str(p), "point outside the mesh bounds " + str(box.min()) +
+                                                 " - " + str(box.max())});
+  } else if (!world.freeRegion().contains(p)) {
+    check.problems.push_back({field, str(p), "point outside the region " +
+                                                 str(world.freeRegion().min()) + " - " +
+                                                 str(world.freeRegion().max())});
+  } else if (!pc.in_free_space) {
+    check.problems.push_back(
+        {field, str(p),
+         "point is inside the rock (winding number " + num(world.windingNumber(p)) +
+             (s.mesh_options.encloses == MeshEncloses::kRock
+                  ? "; with mesh_options.encloses: rock the free space is outside the bodies)"
+                  : "; the surfaces round it face away from it: if the mesh models solid rock "
+                    "bodies in open space, set mesh_options.encloses: rock; if it is inside "
+                    "out, mesh_options.flip_winding: auto)")});
+  }
+  // home and mission_end are where the return's plan starts and ends, in the UAV's map; the
+  // route is flown as written, against the mesh.
+  const bool planned = field == "home" || field == "mission_end";
+  const double needed = planned ? n.point_need : clearance;
+  if (pc.in_free_space && std::min(pc.clearance_m, pc.region_clearance_m) < needed) {
+    const bool by_region = pc.region_clearance_m < pc.clearance_m;
+    std::string problem =
+        "point is " + num(std::min(pc.clearance_m, pc.region_clearance_m)) + " m from " +
+        (by_region ? "a face of the region (a wall of the free space)" : "the mesh") +
+        ", closer than the " + (planned ? n.point_needs : n.need);
+    // The search for a fit costs up to a second: the first few points get one.
+    constexpr int kFitsSearched = 8;
+    if (fits_searched++ >= kFitsSearched) {
+      problem += "; move it into the open";
+    } else if (const auto fit = nearestFit(world, p, needed)) {
+      problem += "; it fits at " + str(*fit) + ", " + num((*fit - p).norm()) + " m away";
+    } else {
+      problem += "; no point within 3 m keeps that clearance";
+    }
+    check.problems.push_back({field, str(p), problem});
+  } else if (!pc.in_free_space && pc.clearance_m < clearance) {
+    check.problems.push_back({field, str(p), "point is " + num(pc.clearance_m) +
+                                                 " m from the mesh, closer than " + n.need});
+  }
+  return pc;
+}
+
+// One leg of the flight, from point `from` at a to point `to` at b, and its problems.
+SegmentCheck checkSegment(const MeshWorld& world, const std::string& from, const Eigen::Vector3d& a,
+                          const std::string& to, const Eigen::Vector3d& b, const Needs& n,
+                          ScenarioCheck& check) {
+  const double clearance = n.clearance;
+  const double cap = n.cap;
+  const std::string& need = n.need;
+  SegmentCheck sc;
+  sc.from = from;
+  sc.to = to;
+  sc.clearance_m = world.segmentClearance_m(a, b, cap);
+  sc.free = world.sphereSweepFree(a, b, clearance);
+  // A leg between two points that already failed says nothing new unless the points are fine.
+  if (!sc.free && sc.clearance_m >= clearance) {
+    // Clear of the mesh, yet not free: it leaves the free space without crossing a triangle.
+    const auto out = world.firstPointOutside(a, b, std::clamp(0.5 * clearance, 0.02, 0.25));
+    if (out && world.inFreeSpace(a)) {
+      check.problems.push_back(
+          {to, str(b),
+           "the segment " + from + " -> " + to + " leaves the free space at " + str(*out) +
+               " (winding number " + num(world.windingNumber(*out)) +
+               ") without touching the mesh: through an opening of the mesh, or out of the "
+               "region"});
+    }
+  } else if (!sc.free) {
+    check.problems.push_back(
+        {to, str(b),
+         "the segment " + from + " -> " + to + " is not collision-free for a sphere of " + need +
+             " (it comes within " + num(sc.clearance_m) + " m of the mesh)"});
+  }
+  return sc;
+}
+
 }  // namespace
 
 double mapPointClearance_m(double clearance_m, double resolution_m) {
   return clearance_m + (std::sqrt(3.0) + 0.05) * resolution_m;
 }
-
 ScenarioCheck checkScenario(const Scenario& s, const MeshWorld& world) {
   ScenarioCheck check;
-  const double clearance = s.clearance_m();
-  check.required_clearance_m = clearance;
-  const double point_need = mapPointClearance_m(clearance, s.map.resolution_m);
-  check.required_point_clearance_m = point_need;
-  const double cap = 4.0 * point_need;
-  const auto box = world.bounds();
-  const std::string need = "uav.radius_m + uav.safety_margin_m = " + num(clearance) + " m";
-  const std::string point_needs =
-      num(point_need) + " m (uav.radius_m + uav.safety_margin_m = " + num(clearance) +
-      " m, plus " + num(point_need - clearance) + " m for the map's voxels of map.resolution_m = " +
+  Needs n;
+  n.clearance = s.clearance_m();
+  check.required_clearance_m = n.clearance;
+  n.point_need = mapPointClearance_m(n.clearance, s.map.resolution_m);
+  check.required_point_clearance_m = n.point_need;
+  n.cap = 4.0 * n.point_need;
+  n.need = "uav.radius_m + uav.safety_margin_m = " + num(n.clearance) + " m";
+  n.point_needs =
+      num(n.point_need) + " m (uav.radius_m + uav.safety_margin_m = " + num(n.clearance) +
+      " m, plus " + num(n.point_need - n.clearance) + " m for the map's voxels of map.resolution_m = " +
       num(s.map.resolution_m) + " m, so that the UAV's map holds it free)";
 
   std::vector<std::pair<std::string, Eigen::Vector3d>> flight{{"home", s.home}};
@@ -82,83 +180,12 @@ ScenarioCheck checkScenario(const Scenario& s, const MeshWorld& world) {
 
   int fits_searched = 0;
   for (const auto& [field, p] : flight) {
-    PointCheck pc;
-    pc.field = field;
-    pc.point = p;
-    pc.in_bounds = box.contains(p);
-    pc.in_free_space = world.inFreeSpace(p);
-    pc.clearance_m = world.clearance_m(p, cap);
-    pc.region_clearance_m = world.regionClearance_m(p);
-    if (!pc.in_bounds) {
-      check.problems.push_back({field, str(p), "point outside the mesh bounds " + str(box.min()) +
-                                                   " - " + str(box.max())});
-    } else if (!world.freeRegion().contains(p)) {
-      check.problems.push_back({field, str(p), "point outside the region " +
-                                                   str(world.freeRegion().min()) + " - " +
-                                                   str(world.freeRegion().max())});
-    } else if (!pc.in_free_space) {
-      check.problems.push_back(
-          {field, str(p),
-           "point is inside the rock (winding number " + num(world.windingNumber(p)) +
-               (s.mesh_options.encloses == MeshEncloses::kRock
-                    ? "; with mesh_options.encloses: rock the free space is outside the bodies)"
-                    : "; the surfaces round it face away from it: if the mesh models solid rock "
-                      "bodies in open space, set mesh_options.encloses: rock; if it is inside "
-                      "out, mesh_options.flip_winding: auto)")});
-    }
-    // home and mission_end are where the return's plan starts and ends, in the UAV's map; the
-    // route is flown as written, against the mesh.
-    const bool planned = field == "home" || field == "mission_end";
-    const double needed = planned ? point_need : clearance;
-    if (pc.in_free_space && std::min(pc.clearance_m, pc.region_clearance_m) < needed) {
-      const bool by_region = pc.region_clearance_m < pc.clearance_m;
-      std::string problem =
-          "point is " + num(std::min(pc.clearance_m, pc.region_clearance_m)) + " m from " +
-          (by_region ? "a face of the region (a wall of the free space)" : "the mesh") +
-          ", closer than the " + (planned ? point_needs : need);
-      // The search for a fit costs up to a second: the first few points get one.
-      constexpr int kFitsSearched = 8;
-      if (fits_searched++ >= kFitsSearched) {
-        problem += "; move it into the open";
-      } else if (const auto fit = nearestFit(world, p, needed)) {
-        problem += "; it fits at " + str(*fit) + ", " + num((*fit - p).norm()) + " m away";
-      } else {
-        problem += "; no point within 3 m keeps that clearance";
-      }
-      check.problems.push_back({field, str(p), problem});
-    } else if (!pc.in_free_space && pc.clearance_m < clearance) {
-      check.problems.push_back({field, str(p), "point is " + num(pc.clearance_m) +
-                                                   " m from the mesh, closer than " + need});
-    }
-    check.points.push_back(pc);
+    check.points.push_back(checkPoint(s, world, field, p, n, fits_searched, check));
   }
   for (std::size_t i = 0; i + 1 < flight.size(); ++i) {
     const auto& [from, a] = flight[i];
     const auto& [to, b] = flight[i + 1];
-    SegmentCheck sc;
-    sc.from = from;
-    sc.to = to;
-    sc.clearance_m = world.segmentClearance_m(a, b, cap);
-    sc.free = world.sphereSweepFree(a, b, clearance);
-    // A leg between two points that already failed says nothing new unless the points are fine.
-    if (!sc.free && sc.clearance_m >= clearance) {
-      // Clear of the mesh, yet not free: it leaves the free space without crossing a triangle.
-      const auto out = world.firstPointOutside(a, b, std::clamp(0.5 * clearance, 0.02, 0.25));
-      if (out && world.inFreeSpace(a)) {
-        check.problems.push_back(
-            {to, str(b),
-             "the segment " + from + " -> " + to + " leaves the free space at " + str(*out) +
-                 " (winding number " + num(world.windingNumber(*out)) +
-                 ") without touching the mesh: through an opening of the mesh, or out of the "
-                 "region"});
-      }
-    } else if (!sc.free) {
-      check.problems.push_back(
-          {to, str(b),
-           "the segment " + from + " -> " + to + " is not collision-free for a sphere of " + need +
-               " (it comes within " + num(sc.clearance_m) + " m of the mesh)"});
-    }
-    check.segments.push_back(sc);
+    check.segments.push_back(checkSegment(world, from, a, to, b, n, check));
   }
   return check;
 }

@@ -7,6 +7,7 @@
 #include "rope/sim/mesh/mesh_inspection.h"
 #include "rope/sim/mesh/mesh_options.h"
 #include "rope/sim/scenario/world_generator.h"
+#include "rope/sim/testing/run_and_read.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -434,8 +435,7 @@ TEST(MeshDefects, SameWorldKindAndSeedGiveTheSameBytes) {
 int run(const std::string& args) {
   const std::string cmd =
       std::string(ROPE_BINARY_DIR) + "/bin/rope_world " + args + " > out.txt 2> err.txt";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return test::run(cmd);
 }
 
 TEST(MeshDefects, RopeWorldDefectWritesTheSameBytesTwiceAndNamesBadFlags) {

@@ -122,7 +122,7 @@ TEST(Scenario, LoadsEveryField) {
   EXPECT_EQ(both.world.mesh().triangles.size(), env2().mesh().triangles.size());
 }
 
-// `delta_m: auto` (issue #11, item 6): the planner chooses delta at each query; numbers still
+// `delta_m: auto`: the planner chooses delta at each query; numbers still
 // parse as before, and anything else names the field.
 TEST(Scenario, DeltaAutoAndBadDeltas) {
   const Scenario fixed = loadScenario(write("delta_fixed.yaml", baseYaml()), env2());

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The delta model of `delta: auto` (issue #11, item 6) on disk: delta* fitted offline, per
+/// The delta model of `delta: auto` on disk: delta* fitted offline, per
 /// query distance and UAV speed (planner::DeltaModel). rope_paper writes one from its delta
 /// experiment (`DIR/delta_model.json`); `worlds/delta_model.json` is the committed one, which
 /// the committed scenarios use.

@@ -90,7 +90,7 @@ struct PlannerOptions {
   /// fixed delta (rope_bench_fly, the regressions); rope_fly and rope_plan choose instead.
   static constexpr double kAutoFallbackDelta_m = 0.6;
   double delta_m = 0.0;       ///< RRT-Rope intermediate node spacing, > 0
-  /// `delta_m: auto` (issue #11, item 6): RRT-Rope chooses delta at every planning query, from
+  /// `delta_m: auto`: RRT-Rope chooses delta at every planning query, from
   /// the delta model (delta_model_file) or, without one, by running at a few candidate deltas
   /// and keeping the shortest path (planner/include/rope/planner/rrt_rope_auto.h); delta_m
   /// then holds kAutoFallbackDelta_m.
