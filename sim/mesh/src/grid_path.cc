@@ -126,9 +126,13 @@ constexpr std::uint32_t kNoParent = std::numeric_limits<std::uint32_t>::max();
 class GridSearch {
  public:
   GridSearch(const MeshWorld& world, const Grid& g, double clearance_m, double cell_m)
-      : world_(world), g_(g), clearance_m_(clearance_m), cost_(g.blocked.size(),
-                                                              std::numeric_limits<float>::infinity()),
-        parent_(g.blocked.size(), kNoParent), closed_(g.blocked.size(), 0), dead_(g.blocked.size(), 0) {
+      : world_(world),
+        g_(g),
+        clearance_m_(clearance_m),
+        cost_(g.blocked.size(), std::numeric_limits<float>::infinity()),
+        parent_(g.blocked.size(), kNoParent),
+        closed_(g.blocked.size(), 0),
+        dead_(g.blocked.size(), 0) {
     int k = 0;
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
