@@ -62,7 +62,7 @@ void addFlags(CLI::App& app, Flags& f) {
                  ranged("RRT-Rope node spacing (default: scenario's)", limits::kDelta_m) +
                      ", or auto: RRT-Rope at the delta model's delta for each query's distance "
                      "and the return speed, or without a model at a few candidate deltas, the "
-                     "shortest path kept (README.md, delta: auto)")
+                     "shortest path kept (docs/planners.md, delta: auto)")
       ->check(numberOrAuto());
   app.add_option("--delta-model", f.delta_model,
                  "with auto: the delta model file (rope_paper's delta_model.json), or search "

@@ -87,7 +87,7 @@
 namespace rope::planner {
 
 /// Options of the shortener. What each departure from the paper does is in the file comment;
-/// what it buys is measured by the benchmarks (rope_bench_planner, planner/README.md).
+/// what it buys is measured by the benchmarks (rope_bench_planner, docs/benchmarks.md).
 struct ShortenOptions {
   /// Upper bound of max_new_nodes.
   static constexpr std::uint64_t kMaxNewNodes = 1'000'000'000;
