@@ -20,8 +20,8 @@ namespace rope::fuzz {
 inline const std::filesystem::path& scratchDir() {
   static const std::filesystem::path dir = [] {
     const char* tmp = std::getenv("TMPDIR");
-    std::string pattern = std::string(tmp != nullptr && *tmp != '\0' ? tmp : "/tmp") +
-                          "/rope-fuzz-XXXXXX";
+    std::string pattern =
+        std::string(tmp != nullptr && *tmp != '\0' ? tmp : "/tmp") + "/rope-fuzz-XXXXXX";
     if (::mkdtemp(pattern.data()) == nullptr) {
       std::perror("rope fuzz: mkdtemp");
       std::abort();
@@ -36,12 +36,10 @@ inline const std::filesystem::path& scratchDir() {
 }
 
 /// Writes data (all of it, or aborts) to scratchDir()/name and returns the file's path.
-inline std::string writeInput(const std::string& name, const std::uint8_t* data,
-                              std::size_t size) {
+inline std::string writeInput(const std::string& name, const std::uint8_t* data, std::size_t size) {
   const std::string path = (scratchDir() / name).string();
   std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (f == nullptr || (size > 0 && std::fwrite(data, 1, size, f) != size) ||
-      std::fclose(f) != 0) {
+  if (f == nullptr || (size > 0 && std::fwrite(data, 1, size, f) != size) || std::fclose(f) != 0) {
     std::perror("rope fuzz: writing the input file");
     std::abort();
   }
@@ -49,12 +47,12 @@ inline std::string writeInput(const std::string& name, const std::uint8_t* data,
 }
 
 /// Aborts (a crash the fuzzer reports and keeps) when a loader's promise does not hold.
-#define ROPE_FUZZ_CHECK(cond)                                                             \
-  do {                                                                                    \
-    if (!(cond)) {                                                                        \
+#define ROPE_FUZZ_CHECK(cond)                                                                 \
+  do {                                                                                        \
+    if (!(cond)) {                                                                            \
       std::fprintf(stderr, "%s:%d: rope fuzz check failed: %s\n", __FILE__, __LINE__, #cond); \
-      std::abort();                                                                       \
-    }                                                                                     \
+      std::abort();                                                                           \
+    }                                                                                         \
   } while (false)
 
 }  // namespace rope::fuzz

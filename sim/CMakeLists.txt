@@ -24,6 +24,7 @@ set(ROPE_SIM_SOURCES
   mesh/src/assimp_scene_fixes.cc
   mesh/src/mesh_world.cc
   mesh/src/free_space_grid.cc
+  mesh/src/free_space_grid_queries.cc
   mesh/src/winding_number.cc
   mesh/src/mesh_inspection.cc
   mesh/src/mesh_file_tag.cc

@@ -95,9 +95,9 @@ class BadInputCli : public ::testing::Test {
 const std::vector<std::string>& allBinaries() {
   static const std::vector<std::string> all = [] {
     std::vector<std::string> v;
-    for (const char* b : {"rope_world", "rope_scan", "rope_map", "rope_plan", "rope_fly",
-                          "rope_bench_planner", "rope_bench_fly", "rope_bench_perception",
-                          "rope_bench_render", "rope_paper"}) {
+    for (const char* b :
+         {"rope_world", "rope_scan", "rope_map", "rope_plan", "rope_fly", "rope_bench_planner",
+          "rope_bench_fly", "rope_bench_perception", "rope_bench_render", "rope_paper"}) {
       if (hasBinary(b)) v.push_back(b);
     }
     return v;
@@ -125,20 +125,21 @@ TEST_F(BadInputCli, UsageErrorsExitTwoAndHelpListsTheExitCodes) {
 
 TEST_F(BadInputCli, ValuesOutOfRangeNameTheFlagAndQuoteTheText) {
   const std::string map = room();
-  const std::string base = "--map " + map + " --start 1.5,1.5,2 --goal 8.5,1.5,2 --out " +
-                           (dir_ / "out").string() + " ";
+  const std::string base =
+      "--map " + map + " --start 1.5,1.5,2 --goal 8.5,1.5,2 --out " + (dir_ / "out").string() + " ";
   struct Case {
     std::string args, flag, text;
   };
-  for (const Case& c : std::vector<Case>{{"--delta 1e-30", "--delta", "'1e-30'"},
-                                         {"--delta 1e300", "--delta", "'1e300'"},
-                                         {"--delta nan", "--delta", "'nan'"},
-                                         {"--time-limit 1e10", "--time-limit", "'1e10'"},
-                                         {"--time-limit 0", "--time-limit", "'0'"},
-                                         {"--seed -1", "--seed", "'-1'"},
-                                         {"--seed 18446744073709551616", "--seed", "'18446744073709551616'"},
-                                         {"--radius -0.5", "--radius", "'-0.5'"},
-                                         {"--margin inf", "--margin", "'inf'"}}) {
+  for (const Case& c :
+       std::vector<Case>{{"--delta 1e-30", "--delta", "'1e-30'"},
+                         {"--delta 1e300", "--delta", "'1e300'"},
+                         {"--delta nan", "--delta", "'nan'"},
+                         {"--time-limit 1e10", "--time-limit", "'1e10'"},
+                         {"--time-limit 0", "--time-limit", "'0'"},
+                         {"--seed -1", "--seed", "'-1'"},
+                         {"--seed 18446744073709551616", "--seed", "'18446744073709551616'"},
+                         {"--radius -0.5", "--radius", "'-0.5'"},
+                         {"--margin inf", "--margin", "'inf'"}}) {
     const Result r = run("rope_plan", base + c.args);
     EXPECT_EQ(r.code, kExitBadInput) << c.args << ": " << r.err;
     EXPECT_NE(r.err.find(c.flag), std::string::npos) << r.err;
@@ -175,9 +176,9 @@ TEST_F(BadInputCli, ValuesOutOfRangeNameTheFlagAndQuoteTheText) {
   }
   EXPECT_EQ(run("rope_world", "--env env2 --seed -1 --out " + (dir_ / "w.ply").string()).code,
             kExitBadInput);
-  EXPECT_EQ(run("rope_world", "--env env2 --resolution 1e300 --out " + (dir_ / "w.ply").string())
-                .code,
-            kExitBadInput);
+  EXPECT_EQ(
+      run("rope_world", "--env env2 --resolution 1e300 --out " + (dir_ / "w.ply").string()).code,
+      kExitBadInput);
 }
 
 TEST_F(BadInputCli, DamagedAndHugeMapsAreOneLineAndExitThree) {
@@ -192,16 +193,17 @@ TEST_F(BadInputCli, DamagedAndHugeMapsAreOneLineAndExitThree) {
   const std::string good = slurp(room());
   std::ofstream(dir_ / "truncated.bt", std::ios::binary) << good.substr(0, good.size() / 2);
   std::ofstream(dir_ / "text.bt") << "hello\n";
-  for (const std::string& bt : {far_bt, (dir_ / "truncated.bt").string(), (dir_ / "text.bt").string()}) {
+  for (const std::string& bt :
+       {far_bt, (dir_ / "truncated.bt").string(), (dir_ / "text.bt").string()}) {
     const Result r = run("rope_plan", "--map " + bt + " --start 1,1,1 --goal 2,2,2 --out " +
                                           (dir_ / "out").string());
     EXPECT_EQ(r.code, kExitBadInput) << bt << ": " << r.err;
     EXPECT_NE(r.err.find(bt), std::string::npos) << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "OctoMap's own lines leaked: "
-                                                                << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1)
+        << "OctoMap's own lines leaked: " << r.err;
   }
-  EXPECT_NE(run("rope_plan", "--map " + far_bt + " --start 1,1,1 --goal 2,2,2 --out " +
-                                 (dir_ / "out").string())
+  EXPECT_NE(run("rope_plan",
+                "--map " + far_bt + " --start 1,1,1 --goal 2,2,2 --out " + (dir_ / "out").string())
                 .err.find("limit"),
             std::string::npos);
 }
@@ -213,16 +215,17 @@ TEST_F(BadInputCli, ByteFlippedMeshesExitThreeFromEveryMeshLoadingBinary) {
   std::string yaml = slurp(std::string(ROPE_SOURCE_DIR) + "/worlds/env2.yaml");
   const std::string mesh_line = "mesh: ../meshes/env2.ply";
   ASSERT_NE(yaml.find(mesh_line), std::string::npos);
-  for (const std::size_t at : {1473757, 1230937, 1485158, 851311, 1337274, 773148, 1387327, 926117,
-                               1115516, 947108, 1278717, 908030, 507041, 728418, 1016191, 1124030}) {
+  for (const std::size_t at :
+       {1473757, 1230937, 1485158, 851311, 1337274, 773148, 1387327, 926117, 1115516, 947108,
+        1278717, 908030, 507041, 728418, 1016191, 1124030}) {
     std::string bytes = ply;
     bytes[at] = static_cast<char>(bytes[at] ^ 0xFF);
     std::ofstream(dir_ / "flipped.ply", std::ios::binary) << bytes;
     std::string y = yaml;
     y.replace(y.find(mesh_line), mesh_line.size(), "mesh: flipped.ply");
     std::ofstream(dir_ / "flipped.yaml") << y;
-    const std::string args = "--world " + (dir_ / "flipped.yaml").string() + " --out " +
-                             (dir_ / "out").string();
+    const std::string args =
+        "--world " + (dir_ / "flipped.yaml").string() + " --out " + (dir_ / "out").string();
     // All 16 through rope_scan; rope_map and rope_fly share the loader, two flips each keep the
     // test short (mesh_test.cc runs all 16 through loadMesh in process).
     for (const std::string b : {"rope_scan", "rope_map", "rope_fly"}) {
@@ -257,8 +260,8 @@ TEST_F(BadInputCli, AnOutputOnDevFullFailsEveryBinary) {
     EXPECT_EQ(r.code, kExitOutput) << file << ": " << r.err;
   }
   for (const char* file : {"metrics.json", "trajectory.csv"}) {
-    r = run("rope_fly", "--world " + world + " --no-render --out " +
-                            outDir(std::string("fly_") + file, file));
+    r = run("rope_fly",
+            "--world " + world + " --no-render --out " + outDir(std::string("fly_") + file, file));
     EXPECT_EQ(r.code, kExitOutput) << file << ": " << r.err;
   }
   fs::create_symlink("/dev/full", dir_ / "world.ply");
@@ -272,8 +275,8 @@ TEST_F(BadInputCli, AnOutputOnDevFullFailsEveryBinary) {
   }
   // The benchmarks' CSVs and images, the proposed scenario.
   if (hasBinary("rope_bench_fly")) {
-    r = run("rope_bench_fly", "--seeds 1 --worlds room --worlds-dir " + dir_.string() +
-                                  " --csv /dev/full");
+    r = run("rope_bench_fly",
+            "--seeds 1 --worlds room --worlds-dir " + dir_.string() + " --csv /dev/full");
     EXPECT_EQ(r.code, kExitOutput) << r.err;
   }
   fs::create_directories(dir_ / "maps" / "room");

@@ -52,8 +52,8 @@ TEST_F(BenchPlannerOutputs, OmplBenchmarkStatisticsReadsEveryRun) {
                            (dir_ / "maps").string() + " --best-known-dir " +
                            (dir_ / "best").string() +
                            " --seeds 3 --deltas 0.3,0.6 --rope-variants 2"
-                           " --peers ompl-rrtconnect-simplifymax --csv " + csv.string() +
-                           " --ompl-log " + log.string();
+                           " --peers ompl-rrtconnect-simplifymax --csv " +
+                           csv.string() + " --ompl-log " + log.string();
   ASSERT_EQ(shell(bench + args + " >" + (dir_ / "bench.txt").string() + " 2>&1"), 0)
       << slurp(dir_ / "bench.txt");
   ASSERT_TRUE(fs::exists(log));
@@ -127,8 +127,8 @@ TEST_F(BenchPlannerOutputs, Fig9FromADeltaSweep) {
       << slurp(dir_ / "bench.txt");
   // The sweep: 0.2, 0.4, 0.6, 0.8, 1 m, three seeds each.
   const std::string csv_text = slurp(csv);
-  for (const char* d : {",rrt-rope d=0.2,", ",rrt-rope d=0.4,", ",rrt-rope d=0.6,", ",rrt-rope d=0.8,",
-                        ",rrt-rope d=1,"}) {
+  for (const char* d : {",rrt-rope d=0.2,", ",rrt-rope d=0.4,", ",rrt-rope d=0.6,",
+                        ",rrt-rope d=0.8,", ",rrt-rope d=1,"}) {
     EXPECT_NE(csv_text.find(d), std::string::npos) << d;
   }
   EXPECT_EQ(std::count(csv_text.begin(), csv_text.end(), '\n'), 1 + 5 * 3);

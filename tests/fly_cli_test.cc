@@ -48,7 +48,9 @@ class FlyCli : public ::testing::Test {
     std::ofstream y(dir_ / "room.yaml");
     y << "mesh: room.obj\n"
          "home: [1, 4, 2]\n"
-         "mission_end: " << mission_end << "\n"
+         "mission_end: "
+      << mission_end
+      << "\n"
          "route:\n  - [3, 1, 2]\n  - [9, 1, 2]\n"
          "lidar:\n  preset: vlp-16\n  mount_tilt_deg: 90\n  mount_spin_rate_hz: 1.0\n"
          "  noise_sigma_m: 0.0\n  dropout_probability: 0.0\n"
@@ -136,19 +138,19 @@ TEST_F(FlyCli, FliesTheRoomHome) {
 TEST_F(FlyCli, SameSeedSameFlight) {
   writeScenario();
   const std::string world = (dir_ / "room.yaml").string();
-  ASSERT_EQ(fly("--world " + world + " --no-render --threads 1 --out " + (dir_ / "a").string())
-                .exit_code,
-            0);
-  ASSERT_EQ(fly("--world " + world + " --no-render --threads 2 --out " + (dir_ / "b").string())
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      fly("--world " + world + " --no-render --threads 1 --out " + (dir_ / "a").string()).exit_code,
+      0);
+  ASSERT_EQ(
+      fly("--world " + world + " --no-render --threads 2 --out " + (dir_ / "b").string()).exit_code,
+      0);
   EXPECT_EQ(slurp(dir_ / "a" / "trajectory.csv"), slurp(dir_ / "b" / "trajectory.csv"));
   EXPECT_EQ(slurp(dir_ / "a" / "path.csv"), slurp(dir_ / "b" / "path.csv"));
 }
 
 TEST_F(FlyCli, UnknownWorldIsOneClearLine) {
-  const FlyResult r = fly("--world " + (dir_ / "nope.yaml").string() + " --out " +
-                    (dir_ / "out").string());
+  const FlyResult r =
+      fly("--world " + (dir_ / "nope.yaml").string() + " --out " + (dir_ / "out").string());
   EXPECT_EQ(r.exit_code, rope::sim::kExitBadInput);
   EXPECT_NE(r.err.find("nope.yaml"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("terminate"), std::string::npos) << r.err;
@@ -156,8 +158,8 @@ TEST_F(FlyCli, UnknownWorldIsOneClearLine) {
 
 TEST_F(FlyCli, MissionEndInRockIsRejected) {
   writeScenario("[6, 4, 2]");  // inside the pillar
-  const FlyResult r = fly("--world " + (dir_ / "room.yaml").string() + " --out " +
-                    (dir_ / "out").string());
+  const FlyResult r =
+      fly("--world " + (dir_ / "room.yaml").string() + " --out " + (dir_ / "out").string());
   EXPECT_EQ(r.exit_code, rope::sim::kExitBadInput);
   EXPECT_NE(lastLine(r.err).find("mission_end"), std::string::npos) << r.err;
 }
@@ -167,7 +169,7 @@ TEST_F(FlyCli, UnreachableHomeFailsWithOutputsSoFar) {
   const fs::path out = dir_ / "out";
   // Free space, with clearance, but in the sealed chamber: never seen, never reachable.
   const FlyResult r = fly("--world " + (dir_ / "room.yaml").string() +
-                    " --home 21.5,1.5,1.5 --no-render --out " + out.string());
+                          " --home 21.5,1.5,1.5 --no-render --out " + out.string());
   EXPECT_EQ(r.exit_code, rope::sim::kExitInvalidGoal) << r.err;
   EXPECT_NE(lastLine(r.err).find("home"), std::string::npos) << r.err;
   const auto m = metrics(out);
@@ -180,7 +182,7 @@ TEST_F(FlyCli, UnreachableHomeFailsWithOutputsSoFar) {
 TEST_F(FlyCli, HomeOverrideInRockIsRejected) {
   writeScenario();
   const FlyResult r = fly("--world " + (dir_ / "room.yaml").string() + " --home 6,4,2 --out " +
-                    (dir_ / "out").string());
+                          (dir_ / "out").string());
   EXPECT_EQ(r.exit_code, rope::sim::kExitBadInput);
   EXPECT_NE(lastLine(r.err).find("--home"), std::string::npos) << r.err;
 }
@@ -189,7 +191,7 @@ TEST_F(FlyCli, DeadlineTooShortIsNoPath) {
   writeScenario();
   const fs::path out = dir_ / "out";
   const FlyResult r = fly("--world " + (dir_ / "room.yaml").string() +
-                    " --time-limit 1e-7 --no-render --out " + out.string());
+                          " --time-limit 1e-7 --no-render --out " + out.string());
   EXPECT_EQ(r.exit_code, rope::sim::kExitNoPath) << r.err;
   EXPECT_NE(lastLine(r.err).find("deadline"), std::string::npos) << r.err;
   EXPECT_FALSE(metrics(out)["success"].get<bool>());
@@ -283,8 +285,8 @@ TEST_F(FlyCli, DeltaAuto) {
   // A number overrides the scenario's auto; the fixed flight reports no search.
   {
     const fs::path out = dir_ / "fixed";
-    const FlyResult r = fly("--world " + auto_world + " --delta 0.3 --no-render --out " +
-                            out.string());
+    const FlyResult r =
+        fly("--world " + auto_world + " --delta 0.3 --no-render --out " + out.string());
     ASSERT_EQ(r.exit_code, rope::sim::kExitOk) << r.err;
     const auto m = metrics(out);
     EXPECT_FALSE(m["delta_auto"].get<bool>());
@@ -293,12 +295,12 @@ TEST_F(FlyCli, DeltaAuto) {
   }
   EXPECT_EQ(fly("--world " + world + " --delta fast --out " + (dir_ / "o").string()).exit_code,
             rope::sim::kExitUsage);
-  const FlyResult flag = fly("--world " + world + " --delta auto --planner rrt-star --out " +
-                             (dir_ / "o").string());
+  const FlyResult flag =
+      fly("--world " + world + " --delta auto --planner rrt-star --out " + (dir_ / "o").string());
   EXPECT_EQ(flag.exit_code, rope::sim::kExitBadInput) << flag.err;
   EXPECT_NE(lastLine(flag.err).find("--delta"), std::string::npos) << flag.err;
-  const FlyResult file = fly("--world " + auto_world + " --planner a-star --out " +
-                             (dir_ / "o").string());
+  const FlyResult file =
+      fly("--world " + auto_world + " --planner a-star --out " + (dir_ / "o").string());
   EXPECT_EQ(file.exit_code, rope::sim::kExitBadInput) << file.err;
   EXPECT_NE(lastLine(file.err).find("planner.delta_m"), std::string::npos) << file.err;
   EXPECT_NE(lastLine(file.err).find("room_auto.yaml"), std::string::npos) << file.err;
@@ -339,8 +341,8 @@ TEST_F(FlyCli, ScenarioPlannerName) {
 TEST_F(FlyCli, BadFlagsAreRejected) {
   writeScenario();
   const std::string world = (dir_ / "room.yaml").string();
-  for (const std::string bad : {"--delta 0", "--delta -1", "--time-limit 0", "--home 1,2",
-                                "--planner nonsense"}) {
+  for (const std::string bad :
+       {"--delta 0", "--delta -1", "--time-limit 0", "--home 1,2", "--planner nonsense"}) {
     const FlyResult r = fly("--world " + world + " " + bad + " --out " + (dir_ / "out").string());
     EXPECT_NE(r.exit_code, 0) << bad;
     EXPECT_NE(r.exit_code, rope::sim::kExitInternal) << bad << ": " << r.err;
@@ -372,16 +374,15 @@ TEST_F(FlyCli, SoakShardsMerge) {
     while (std::getline(in, line)) {
       std::stringstream fields(line);
       std::string f;
-      for (int k = 0; k < 11 && std::getline(fields, f, ','); ++k) {
-      }
+      for (int k = 0; k < 11 && std::getline(fields, f, ','); ++k) {}
       seeds.push_back(f);
     }
     return seeds;
   };
   EXPECT_EQ(seedsOf(a), std::vector<std::string>{"1"});
   EXPECT_EQ(seedsOf(b), std::vector<std::string>{"2"});
-  const FlyResult merged = bench("--merge " + a.string() + " " + b.string() + " --best-known-dir " +
-                                 dir_.string());
+  const FlyResult merged =
+      bench("--merge " + a.string() + " " + b.string() + " --best-known-dir " + dir_.string());
   ASSERT_EQ(merged.exit_code, 0) << merged.err;
   EXPECT_NE(merged.out.find("2 flights merged from 2 files"), std::string::npos) << merged.out;
   EXPECT_NE(merged.out.find("2/2"), std::string::npos) << merged.out;  // both flew home
@@ -409,7 +410,8 @@ TEST_F(FlyCli, ProposeTakesMeshOptionsAndRegion) {
   const std::string out = (dir_ / "proposed.yaml").string();
   const FlyResult r = runBinary("rope_scenario", "propose " + (dir_ / "inside_out.obj").string() +
                                                      " --flip-winding auto --ceiling-z 3.5 "
-                                                     "--radius 0.2 --margin 0.15 --out " + out);
+                                                     "--radius 0.2 --margin 0.15 --out " +
+                                                     out);
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   const std::string yaml = slurp(out);
   EXPECT_NE(yaml.find("mesh_options:\n  flip_winding: auto\n"), std::string::npos) << yaml;
@@ -418,8 +420,8 @@ TEST_F(FlyCli, ProposeTakesMeshOptionsAndRegion) {
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
   // The same mesh without the flags is a proposal too (rope's free space is |w| > 1/2), but it
   // carries no mesh options.
-  const FlyResult plain = runBinary("rope_scenario", "propose " + (dir_ / "inside_out.obj").string() +
-                                                         " --out " + out);
+  const FlyResult plain =
+      runBinary("rope_scenario", "propose " + (dir_ / "inside_out.obj").string() + " --out " + out);
   ASSERT_EQ(plain.exit_code, 0) << plain.err;
   EXPECT_EQ(slurp(out).find("mesh_options:"), std::string::npos);
 }

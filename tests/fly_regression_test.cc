@@ -3,7 +3,7 @@
 #include "fly_outputs.h"
 
 #include "golden.h"
-#include "rope/planner/planner_registry.h"
+#include "rope/planner_ompl/planner_registry.h"
 #include "rope/render/renderer.h"
 #include "rope/sim/flight/flight.h"
 #include "rope/sim/scenario/scenario.h"
@@ -89,11 +89,10 @@ TEST_P(FlyRegression, FliesHomeWithoutContactNearTheBestKnownCost) {
                                   "--update-best-known (worlds/best_known/README.md)";
 
   // The outputs, written under the build tree.
-  const std::string out =
-      std::string(ROPE_BINARY_DIR) + "/test_output/fly_regression/" + c.name;
+  const std::string out = std::string(ROPE_BINARY_DIR) + "/test_output/fly_regression/" + c.name;
   std::filesystem::create_directories(out);
-  FlyRun run{scenario, loaded.world, *planner, flight, report, accumulated, out,
-             scenario.planner.name, yaml};
+  FlyRun run{scenario, loaded.world,          *planner, flight, report, accumulated,
+             out,      scenario.planner.name, yaml};
   writeFlightOutputs(run, false);
   for (const char* f : {"metrics.json", "path.csv", "trajectory.csv", "map.bt", "cloud.pcd"}) {
     EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
@@ -119,9 +118,10 @@ TEST_P(FlyRegression, FliesHomeWithoutContactNearTheBestKnownCost) {
   const struct {
     const char* layer;
     render::Color color;
-  } layers[] = {{"tree_a", render::colors::kTreeA},       {"tree_b", render::colors::kTreeB},
-                {"raw_path", render::colors::kRawPath},   {"rope_path", render::colors::kRopePath},
-                {"home", render::colors::kHome},          {"mission_end", render::colors::kMissionEnd}};
+  } layers[] = {
+      {"tree_a", render::colors::kTreeA},     {"tree_b", render::colors::kTreeB},
+      {"raw_path", render::colors::kRawPath}, {"rope_path", render::colors::kRopePath},
+      {"home", render::colors::kHome},        {"mission_end", render::colors::kMissionEnd}};
   for (const auto& l : layers) {
     render::Scene alone = scene;
     for (const auto& other : layers) alone.setVisible(other.layer, other.layer == l.layer);

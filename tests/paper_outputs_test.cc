@@ -59,8 +59,8 @@ class PaperOutputs : public ::testing::Test {
 TEST_F(PaperOutputs, QuickRunWritesEveryChartAndVerdict) {
   const fs::path out = dir_ / "out";
   ASSERT_EQ(paper("--quick --seeds 2 --out " + out.string()), 0) << slurp(dir_ / "paper.txt");
-  for (const char* f : {"fig6.png", "fig7.png", "fig8.png", "fig9.png", "fig10.png", "fig11.png",
-                        "paper.png"}) {
+  for (const char* f :
+       {"fig6.png", "fig7.png", "fig8.png", "fig9.png", "fig10.png", "fig11.png", "paper.png"}) {
     const fs::path p = out / f;
     png_image image{};
     image.version = PNG_IMAGE_VERSION;
@@ -72,7 +72,8 @@ TEST_F(PaperOutputs, QuickRunWritesEveryChartAndVerdict) {
     EXPECT_GE(image.height, 700u) << p;
     // Not a blank page: a good share of the pixels are not white.
     std::size_t inked = 0;
-    for (std::size_t i = 0; i + 2 < rgb.size(); i += 3) inked += rgb[i] < 200 || rgb[i + 1] < 200 || rgb[i + 2] < 200;
+    for (std::size_t i = 0; i + 2 < rgb.size(); i += 3)
+      inked += rgb[i] < 200 || rgb[i + 1] < 200 || rgb[i + 2] < 200;
     EXPECT_GT(inked, rgb.size() / 3 / 200) << p;
   }
   // Six claims, each with a computed verdict, our numbers and the test applied.
@@ -206,9 +207,7 @@ TEST_F(PaperOutputs, BadShardsAndMergesExit3) {
       << slurp(dir_ / "paper.txt");
   EXPECT_FALSE(fs::exists(dir_ / "o" / "verdicts.json"));
   // A corrupted runs.csv names the file and the line.
-  {
-    std::ofstream(dir_ / "s1" / "runs.csv", std::ios::app) << "fig6,room,x,,1,2\n";
-  }
+  { std::ofstream(dir_ / "s1" / "runs.csv", std::ios::app) << "fig6,room,x,,1,2\n"; }
   ASSERT_EQ(paper("--quick --seeds 1 --shard 2/3 --out " + (dir_ / "s2").string(), "s2.txt"), 0);
   ASSERT_EQ(paper("--quick --seeds 1 --shard 3/3 --out " + (dir_ / "s3").string(), "s3.txt"), 0);
   EXPECT_EQ(paper("--merge " + (dir_ / "s1").string() + " " + (dir_ / "s2").string() + " " +
@@ -219,9 +218,11 @@ TEST_F(PaperOutputs, BadShardsAndMergesExit3) {
   // An unknown world names its scenario file; the OMPL logs of an earlier run are gone.
   fs::create_directories(dir_ / "o" / "ompl");
   std::ofstream(dir_ / "o" / "ompl" / "room.log") << "an earlier run's log\n";
-  EXPECT_EQ(shell(std::string(ROPE_BINARY_DIR) + "/bin/rope_paper --quick --worlds nowhere "
-                  "--worlds-dir " + dir_.string() + " --map-dir " + (dir_ / "maps").string() +
-                  " --out " + (dir_ / "o").string() + " >" + (dir_ / "w.txt").string() + " 2>&1"),
+  EXPECT_EQ(shell(std::string(ROPE_BINARY_DIR) +
+                  "/bin/rope_paper --quick --worlds nowhere "
+                  "--worlds-dir " +
+                  dir_.string() + " --map-dir " + (dir_ / "maps").string() + " --out " +
+                  (dir_ / "o").string() + " >" + (dir_ / "w.txt").string() + " 2>&1"),
             3);
   EXPECT_NE(slurp(dir_ / "w.txt").find("nowhere"), std::string::npos) << slurp(dir_ / "w.txt");
   EXPECT_FALSE(fs::exists(dir_ / "o" / "ompl" / "room.log"));
@@ -253,8 +254,10 @@ TEST_F(PaperOutputs, BadSettingsNameTheFileAndTheField) {
     EXPECT_EQ(err.find("jobs"), std::string::npos) << "ran anyway: " << err;
   }
   for (const auto& [flag, field] : std::vector<std::pair<std::string, std::string>>{
-           {"--deltas 0", "deltas_m"}, {"--speeds 1,nan", "--speeds"},
-           {"--fig7-iterations 0", "--fig7-iterations"}, {"--time-limit 0", "--time-limit"}}) {
+           {"--deltas 0", "deltas_m"},
+           {"--speeds 1,nan", "--speeds"},
+           {"--fig7-iterations 0", "--fig7-iterations"},
+           {"--time-limit 0", "--time-limit"}}) {
     EXPECT_EQ(paper("--quick " + flag + " --out " + (dir_ / "o").string()), 3) << flag;
     EXPECT_NE(slurp(dir_ / "paper.txt").find(field), std::string::npos)
         << flag << slurp(dir_ / "paper.txt");

@@ -75,7 +75,9 @@ inline void writeRoomScenario(const std::filesystem::path& dir,
   std::ofstream(dir / "room.yaml")
       << "mesh: room.obj\nhome: [1, 3, 2]\nmission_end: [7, 3, 2]\n"
          "lidar:\n  preset: vlp-16\n  mount_tilt_deg: 90\n  mount_spin_rate_hz: 1.0\n"
-         "  noise_sigma_m: 0.0\n  " << lidar_extra << "\n"
+         "  noise_sigma_m: 0.0\n  "
+      << lidar_extra
+      << "\n"
          "uav:\n  radius_m: 0.2\n  safety_margin_m: 0.15\n  speed_mps: 2.0\n"
          "  max_speed_mps: 2.0\n  max_accel_mps2: 2.0\n"
          "map:\n  resolution_m: 0.2\n  unknown_is_blocked: true\n  max_clear_range_m: 15\n"

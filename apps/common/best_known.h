@@ -17,11 +17,12 @@ namespace rope::sim::bench {
 
 /// The stored best-known cost of `file`, when it was measured on the map with this FNV-1a 64
 /// hash: a cost on another map (another lidar run, mapper or checker) is not comparable, and is
-/// left out with a line on stdout saying so. Nothing when the file cannot be opened.
+/// left out with a line on stdout saying so. No hash (a flight, which maps the world itself):
+/// the cost whatever map it was measured on. Nothing when the file cannot be opened.
 /// @throws rope::sim::InputError naming the file when it is not JSON, has no cost_m, or its
 ///         cost is not positive.
 inline std::optional<double> readBestKnown(const std::filesystem::path& file,
-                                           const std::string& map_hash) {
+                                           const std::optional<std::string>& map_hash) {
   std::ifstream in(file);
   if (!in) return std::nullopt;
   try {
@@ -31,9 +32,9 @@ inline std::optional<double> readBestKnown(const std::filesystem::path& file,
       throw InputError(file.string(), "cost_m", std::to_string(c), "must be positive");
     }
     const std::string stored = j.value("map_fnv1a64", std::string());
-    if (stored != map_hash) {
+    if (map_hash && stored != *map_hash) {
       std::cout << file.string() << ": measured on another map (map_fnv1a64 '" << stored
-                << "', this map " << map_hash << "): not used; this run's best is the reference\n";
+                << "', this map " << *map_hash << "): not used; this run's best is the reference\n";
       return std::nullopt;
     }
     return c;

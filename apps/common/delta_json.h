@@ -13,7 +13,9 @@ namespace rope::sim {
 /// total_s, g_s, candidates: [{delta_m, ran, status, cost_m, time_s, g_s}]}; an infinite cost
 /// or g (no path) is null.
 inline nlohmann::json deltaSelectionJson(const planner::DeltaSelection& sel) {
-  const auto finite = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  const auto finite = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+  };
   nlohmann::json candidates = nlohmann::json::array();
   for (const planner::DeltaCandidate& c : sel.candidates) {
     candidates.push_back({{"delta_m", c.delta_m},
@@ -23,12 +25,13 @@ inline nlohmann::json deltaSelectionJson(const planner::DeltaSelection& sel) {
                           {"time_s", c.time_s},
                           {"g_s", finite(c.g_s)}});
   }
-  return {{"chosen_delta_m", sel.chosen >= 0 ? nlohmann::json(sel.chosen_delta_m) : nlohmann::json()},
-          {"by", sel.by_model ? "model" : "search"},
-          {"speed_mps", sel.speed_mps},
-          {"total_s", sel.total_s},
-          {"g_s", finite(sel.g_s)},
-          {"candidates", std::move(candidates)}};
+  return {
+      {"chosen_delta_m", sel.chosen >= 0 ? nlohmann::json(sel.chosen_delta_m) : nlohmann::json()},
+      {"by", sel.by_model ? "model" : "search"},
+      {"speed_mps", sel.speed_mps},
+      {"total_s", sel.total_s},
+      {"g_s", finite(sel.g_s)},
+      {"candidates", std::move(candidates)}};
 }
 
 }  // namespace rope::sim

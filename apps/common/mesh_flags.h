@@ -30,8 +30,9 @@ struct MeshFlags {
   std::string encloses;
 
   void add(CLI::App& app) {
-    app.add_option("--up-axis", up_axis,
-                   "the mesh's axis that is up: x, y, z, -x, -y, -z (overrides mesh_options.up_axis)");
+    app.add_option(
+        "--up-axis", up_axis,
+        "the mesh's axis that is up: x, y, z, -x, -y, -z (overrides mesh_options.up_axis)");
     app.add_option("--flip-winding", flip_winding,
                    "auto, true or false (overrides mesh_options.flip_winding)");
     app.add_option("--mesh-scale", scale, "metres per mesh unit (overrides mesh_options.scale)");
@@ -67,7 +68,8 @@ struct MeshFlags {
         Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-inf), Eigen::Vector3d::Constant(inf)));
     if (!region_min.empty()) box.min() = parseVec3(region_min, "--region-min");
     if (!region_max.empty()) box.max() = parseVec3(region_max, "--region-max");
-    for (const auto& [value, flag] : {std::pair{floor_z, "--floor-z"}, {ceiling_z, "--ceiling-z"}}) {
+    for (const auto& [value, flag] :
+         {std::pair{floor_z, "--floor-z"}, {ceiling_z, "--ceiling-z"}}) {
       if (value && !std::isfinite(*value)) {
         throw InputError("", flag, std::to_string(*value), "must be finite");
       }

@@ -3,7 +3,7 @@
 // rope::planner_ompl, which holds the registry).
 #pragma once
 
-#include "rope/planner/planner_registry.h"
+#include "rope/planner_ompl/planner_registry.h"
 #include "rope/sim/core/errors.h"
 
 #include <algorithm>

@@ -1,9 +1,11 @@
 #include "bench_fly_run.h"
 
+#include "best_known.h"
+
 #include "fly_outputs.h"
 #include "planner_flags.h"
 
-#include "rope/planner/planner_registry.h"
+#include "rope/planner_ompl/planner_registry.h"
 #include "rope/sim/core/errors.h"
 
 #include <nlohmann/json.hpp>
@@ -150,29 +152,15 @@ double trimmedResidentMiB() {
   return residentMiB();
 }
 
-std::optional<double> readBestKnown(const fs::path& file) {
-  if (!fs::exists(file)) return std::nullopt;
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string(), "", "", "cannot read the best-known file");
-  try {
-    const auto j = nlohmann::json::parse(in);
-    const double c = j.at("cost_m").get<double>();
-    if (!std::isfinite(c) || c <= 0.0) {
-      throw InputError(file.string(), "cost_m", std::to_string(c), "must be positive and finite");
-    }
-    return c;
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(file.string(), "cost_m", "", std::string("unreadable: ") + e.what());
-  }
-}
-
 BestKnownCosts::BestKnownCosts(const Settings& settings, const std::vector<std::string>& worlds) {
   for (const auto& w : worlds) add(settings, w);
 }
 
 void BestKnownCosts::add(const Settings& settings, const std::string& world) {
   const fs::path file = fs::path(settings.best_dir) / (world + ".json");
-  cost.push_back(readBestKnown(file));
+  // The flights map the world themselves: the best-known cost counts whatever map it was
+  // measured on.
+  cost.push_back(bench::readBestKnown(file, std::nullopt));
   source.push_back(cost.back() ? file.string() + " (cost_m)"
                                : "none (" + file.string() + " missing)");
 }

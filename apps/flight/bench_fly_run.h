@@ -75,10 +75,6 @@ struct Run {
 /// unreadable).
 [[nodiscard]] double trimmedResidentMiB();
 
-/// The cost_m of a best-known file, nothing when there is no such file.
-/// @throws InputError when the file is unreadable or its cost not positive and finite.
-[[nodiscard]] std::optional<double> readBestKnown(const std::filesystem::path& file);
-
 /// Each world's best-known return cost (<best_dir>/<world>.json), and where it came from.
 struct BestKnownCosts {
   std::vector<std::optional<double>> cost;

@@ -5,7 +5,7 @@
 #include "fly_outputs.h"
 #include "planner_flags.h"
 
-#include "rope/planner/planner_registry.h"
+#include "rope/planner_ompl/planner_registry.h"
 #include "rope/sim/core/atomic_file.h"
 #include "mesh_flags.h"
 #include "rope/sim/core/cli.h"
@@ -36,8 +36,8 @@ struct Flags {
   std::string out_dir;
   std::optional<std::uint64_t> seed;
   std::string planner_name;  // empty: the scenario's planner.name
-  std::string delta_text;  // a number or auto
-  std::string delta_model;  // a file or search; empty: the scenario's
+  std::string delta_text;    // a number or auto
+  std::string delta_model;   // a file or search; empty: the scenario's
   std::optional<double> time_limit_s;
   std::string home_text;
   int threads = 0;
@@ -57,7 +57,8 @@ void addFlags(CLI::App& app, Flags& f) {
                  "scenario's)");
   app.add_option("--planner", f.planner_name,
                  "the planner (default: the scenario's planner.name, rrt-rope when it names none), "
-                 "one of: " + plannerList());
+                 "one of: " +
+                     plannerList());
   app.add_option("--delta", f.delta_text,
                  ranged("RRT-Rope node spacing (default: scenario's)", limits::kDelta_m) +
                      ", or auto: RRT-Rope at the delta model's delta for each query's distance "
@@ -114,8 +115,8 @@ rope::planner::DeltaModel deltaModelOf(Scenario& scenario) {
       readDeltaModel(scenario.planner.delta_model_file, scenario.planner.name);
   if (model.empty()) {
     std::cerr << "rope_fly: delta auto: " << scenario.planner.delta_model_file
-              << " has no points for the planner " << scenario.planner.name << " (it has: "
-              << fitted << "); searching at each query instead\n";
+              << " has no points for the planner " << scenario.planner.name
+              << " (it has: " << fitted << "); searching at each query instead\n";
     scenario.planner.delta_model_file.clear();
   }
   return model;
@@ -138,14 +139,17 @@ std::unique_ptr<rope::planner::Planner> plannerOf(const Flags& f, const Scenario
 
 // Flies the mission with a progress bar (the mission's fraction: simulated time over its
 // planned time, forward only), accumulating every mapped sweep into the cloud.
-FlightReport flyWithProgress(Flight& flight, const std::string& world_path, CloudAccumulator& cloud) {
+FlightReport flyWithProgress(Flight& flight, const std::string& world_path,
+                             CloudAccumulator& cloud) {
   Progress progress("rope_fly " + std::filesystem::path(world_path).stem().string(), 1.0);
-  return flight.run([&](const FlightProgress& p) {
-    char note[128];
-    std::snprintf(note, sizeof note, "%s, t = %.1f of about %.1f s simulated", p.phase.c_str(),
-                  p.sim_time_s, p.sim_time_s + p.remaining_s);
-    progress.update(p.mission_fraction, note);
-  }, [&](const Sweep& sweep) { cloud.add(sweep); });
+  return flight.run(
+      [&](const FlightProgress& p) {
+        char note[128];
+        std::snprintf(note, sizeof note, "%s, t = %.1f of about %.1f s simulated", p.phase.c_str(),
+                      p.sim_time_s, p.sim_time_s + p.remaining_s);
+        progress.update(p.mission_fraction, note);
+      },
+      [&](const Sweep& sweep) { cloud.add(sweep); });
 }
 
 // Writes the flight's outputs; when one cannot be written, the flight's metrics.json says so
@@ -186,48 +190,53 @@ int main(int argc, char** argv) {
     if (!flown) writeFailureMetrics(f.out_dir, f.world_path, message, code);
   };
 
-  return runMain("rope_fly", [&]() {
-    removeFlightOutputs(f.out_dir);
-    checkUnsignedFlag(app, "--seed");
-    const std::optional<double> delta_m =
-        f.delta_text.empty() ? std::nullopt
-                             : numberOrAutoValue(app, "--delta", f.delta_text, limits::kDelta_m);
-    checkFlag(app, "--time-limit", f.time_limit_s.value_or(0.0), limits::kTimeLimit_s);
-    checkFlag(app, "--threads", f.threads, limits::kThreads);
-    checkFlag(app, "--dt", f.dt_s, limits::kControlDt_s);
-    LoadedScenario loaded = [&] {
-      const Activity loading("loading the scenario " + f.world_path + " and its mesh");
-      return loadScenarioWithWorld(f.world_path, [&](Scenario& s) { f.mesh_flags.apply(s); });
-    }();
-    printMeshWarnings("rope_fly", loaded);
-    const std::optional<Eigen::Vector3d> return_goal = applyFlags(f, delta_m, loaded);
-    // The planner without a model first: a planner that cannot choose its delta is refused
-    // before the model is read.
-    std::unique_ptr<rope::planner::Planner> planner = plannerOf(f, loaded.scenario, {});
-    if (const rope::planner::DeltaModel model = deltaModelOf(loaded.scenario); !model.empty()) {
-      planner = plannerOf(f, loaded.scenario, model);
-    }
-    const Scenario& scenario = loaded.scenario;
-    const MeshWorld& world = loaded.world;
-    createOutputDir(f.out_dir);
+  return runMain(
+      "rope_fly",
+      [&]() {
+        removeFlightOutputs(f.out_dir);
+        checkUnsignedFlag(app, "--seed");
+        const std::optional<double> delta_m =
+            f.delta_text.empty()
+                ? std::nullopt
+                : numberOrAutoValue(app, "--delta", f.delta_text, limits::kDelta_m);
+        checkFlag(app, "--time-limit", f.time_limit_s.value_or(0.0), limits::kTimeLimit_s);
+        checkFlag(app, "--threads", f.threads, limits::kThreads);
+        checkFlag(app, "--dt", f.dt_s, limits::kControlDt_s);
+        LoadedScenario loaded = [&] {
+          const Activity loading("loading the scenario " + f.world_path + " and its mesh");
+          return loadScenarioWithWorld(f.world_path, [&](Scenario& s) { f.mesh_flags.apply(s); });
+        }();
+        printMeshWarnings("rope_fly", loaded);
+        const std::optional<Eigen::Vector3d> return_goal = applyFlags(f, delta_m, loaded);
+        // The planner without a model first: a planner that cannot choose its delta is refused
+        // before the model is read.
+        std::unique_ptr<rope::planner::Planner> planner = plannerOf(f, loaded.scenario, {});
+        if (const rope::planner::DeltaModel model = deltaModelOf(loaded.scenario); !model.empty()) {
+          planner = plannerOf(f, loaded.scenario, model);
+        }
+        const Scenario& scenario = loaded.scenario;
+        const MeshWorld& world = loaded.world;
+        createOutputDir(f.out_dir);
 
-    FlightOptions options;
-    options.seed = scenario.planner.seed;
-    options.plan_time_limit_s = scenario.planner.time_limit_s;
-    options.control_dt_s = f.dt_s;
-    options.threads = f.threads;
-    options.return_goal = return_goal;
-    Flight flight(scenario, world, *planner, options);
-    CloudAccumulator cloud(scenario.map.resolution_m);
-    const FlightReport report = flyWithProgress(flight, f.world_path, cloud);
+        FlightOptions options;
+        options.seed = scenario.planner.seed;
+        options.plan_time_limit_s = scenario.planner.time_limit_s;
+        options.control_dt_s = f.dt_s;
+        options.threads = f.threads;
+        options.return_goal = return_goal;
+        Flight flight(scenario, world, *planner, options);
+        CloudAccumulator cloud(scenario.map.resolution_m);
+        const FlightReport report = flyWithProgress(flight, f.world_path, cloud);
 
-    const LidarCloud accumulated = cloud.result();
-    FlyRun run{scenario, world,  *planner,    flight,
-               report,   accumulated, f.out_dir, scenario.planner.name, f.world_path};
-    flown = true;  // from here on metrics.json is the flight's own
-    writeOutputs(run, !f.no_render);
-    printSummary(run, std::cout);
-    if (!report.success) std::cerr << "rope_fly: error: " << report.failure << '\n';
-    return report.exit_code;
-  }, on_failure);
+        const LidarCloud accumulated = cloud.result();
+        FlyRun run{scenario,    world,       *planner,  flight,
+                   report,      accumulated, f.out_dir, scenario.planner.name,
+                   f.world_path};
+        flown = true;  // from here on metrics.json is the flight's own
+        writeOutputs(run, !f.no_render);
+        printSummary(run, std::cout);
+        if (!report.success) std::cerr << "rope_fly: error: " << report.failure << '\n';
+        return report.exit_code;
+      },
+      on_failure);
 }

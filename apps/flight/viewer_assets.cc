@@ -3,20 +3,26 @@
 // Each file is put in .rodata by the assembler's .incbin (the paths are compile definitions set
 // by apps/flight/CMakeLists.txt), between a begin and an end symbol: no generated source, no
 // string-literal limits, and the bytes exactly as installed.
-#define ROPE_INCBIN(name, file)                                                            \
-  __asm__(".pushsection .rodata\n"                                                         \
-          ".balign 16\n"                                                                   \
-          ".local rope_asset_" #name "_begin\n"                                            \
-          "rope_asset_" #name "_begin:\n"                                                  \
-          ".incbin \"" file "\"\n"                                                         \
-          ".local rope_asset_" #name "_end\n"                                              \
-          "rope_asset_" #name "_end:\n"                                                    \
-          ".byte 0\n"                                                                      \
-          ".popsection\n");                                                                \
-  extern "C" __attribute__((visibility("hidden"))) const char rope_asset_##name##_begin[];                                       \
-  extern "C" __attribute__((visibility("hidden"))) const char rope_asset_##name##_end[];                                       \
-  std::string_view name##View() {                                                          \
-    return {rope_asset_##name##_begin,                                                     \
+#define ROPE_INCBIN(name, file)                                                             \
+  __asm__(                                                                                  \
+      ".pushsection .rodata\n"                                                              \
+      ".balign 16\n"                                                                        \
+      ".local rope_asset_" #name                                                            \
+      "_begin\n"                                                                            \
+      "rope_asset_" #name                                                                   \
+      "_begin:\n"                                                                           \
+      ".incbin \"" file                                                                     \
+      "\"\n"                                                                                \
+      ".local rope_asset_" #name                                                            \
+      "_end\n"                                                                              \
+      "rope_asset_" #name                                                                   \
+      "_end:\n"                                                                             \
+      ".byte 0\n"                                                                           \
+      ".popsection\n");                                                                     \
+  extern "C" __attribute__((visibility("hidden"))) const char rope_asset_##name##_begin[];  \
+  extern "C" __attribute__((visibility("hidden"))) const char rope_asset_##name##_end[];    \
+  std::string_view name##View() {                                                           \
+    return {rope_asset_##name##_begin,                                                      \
             static_cast<std::size_t>(rope_asset_##name##_end - rope_asset_##name##_begin)}; \
   }
 

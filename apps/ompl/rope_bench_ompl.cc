@@ -68,8 +68,11 @@ struct Run {
 
 // The reference is RRTConnect + simplifyMax: ratios are against it.
 const std::string kReference = "rrtconnect-simplifymax";
-const std::vector<std::string> kMethods = {"rrtrope", kReference, "rrtconnect-rope",
-                                           "rrtrope-noshorten", "rrtrope-wholebranch",
+const std::vector<std::string> kMethods = {"rrtrope",
+                                           kReference,
+                                           "rrtconnect-rope",
+                                           "rrtrope-noshorten",
+                                           "rrtrope-wholebranch",
                                            "rrtrope-wholebranch-noshorten"};
 
 // CPU time of this thread: the machine may be shared, and wall time would then measure the
@@ -91,7 +94,6 @@ ob::PlannerTerminationCondition cpuLimit(double limit_s) {
     return *fired;
   });
 }
-
 
 Run runOnce(const std::string& world, const std::string& method, int index, double limit_s,
             double delta_fraction, const rope::geometric::RopeSimplifierOptions& rope_options) {
@@ -270,7 +272,8 @@ std::optional<std::string> parseArgs(int argc, char** argv, BenchOptions& o) {
       }
     } else if (a == "--rope-rounds") {
       const long n = std::strtol(v.c_str(), &end, 10);
-      if (*end != '\0' || n < 1 || n > 1000) return "--rope-rounds: expected 1..1000, got '" + v + "'";
+      if (*end != '\0' || n < 1 || n > 1000)
+        return "--rope-rounds: expected 1..1000, got '" + v + "'";
       o.rope_options.max_rounds = static_cast<std::uint32_t>(n);
     } else if (a == "--rope-convergence") {
       const double r = std::strtod(v.c_str(), &end);
@@ -310,8 +313,8 @@ void printHeader(const BenchOptions& o) {
   std::cout << std::left << std::setw(10) << "world" << std::setw(24) << "method" << std::right
             << std::setw(10) << "valid" << std::setw(13) << "med. cost" << std::setw(12)
             << "med. cpu s" << std::setw(12) << "med. wall s" << std::setw(12) << "med. checks"
-            << std::setw(12) << "cost ratio"
-            << std::setw(12) << "cpu ratio" << "\n";
+            << std::setw(12) << "cost ratio" << std::setw(12) << "cpu ratio"
+            << "\n";
 }
 
 // Medians of one method's runs (the cost over the valid runs only).
@@ -358,8 +361,8 @@ void benchWorld(const std::string& w, const BenchOptions& o, std::vector<Run>& a
   }
   std::vector<Summary> med;
   for (const auto& runs : per) med.push_back(summarise(runs));
-  const auto ref = static_cast<std::size_t>(
-      std::find(methods.begin(), methods.end(), kReference) - methods.begin());
+  const auto ref = static_cast<std::size_t>(std::find(methods.begin(), methods.end(), kReference) -
+                                            methods.begin());
   for (std::size_t m = 0; m < methods.size(); ++m) {
     std::cout << std::left << std::setw(10) << w << std::setw(24) << methods[m] << std::right
               << std::setw(6) << med[m].valid << '/' << std::setw(3) << o.runs << std::fixed

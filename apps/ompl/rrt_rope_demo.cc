@@ -57,8 +57,7 @@ bool ropeAfterRrtConnect(double time_s, bool quiet) {
   og::PathGeometric path = ss.getSolutionPath();
   const double before = path.length();
   rope::geometric::RopeSimplifierStats stats;
-  rope::geometric::ropeShortcutPath(path, ob::timedPlannerTerminationCondition(time_s), {},
-                                    &stats);
+  rope::geometric::ropeShortcutPath(path, ob::timedPlannerTerminationCondition(time_s), {}, &stats);
   std::cout << "RRTConnect + ropeShortcutPath: " << before << " -> " << path.length() << " ("
             << stats.shortcuts << " shortcuts, " << stats.corner_cuts << " corner cuts)\n";
   if (!quiet) path.printAsMatrix(std::cout);

@@ -117,8 +117,9 @@ void benchRays(const MeshWorld& world, const ExplorerOptions& base, const PoseAt
           const btVector3 from(o.x(), o.y(), o.z()), to(e.x(), e.y(), e.z());
           btCollisionWorld::ClosestRayResultCallback cb(from, to);
           cw.rayTest(from, to, cb);
-          base_range[i] = cb.hasHit() ? cb.m_closestHitFraction * static_cast<float>(spec.max_range_m)
-                                      : std::nanf("");
+          base_range[i] = cb.hasHit()
+                              ? cb.m_closestHitFraction * static_cast<float>(spec.max_range_m)
+                              : std::nanf("");
         }
       }));
       c_base.push_back(threadCpu_s() - cpu0);
@@ -138,11 +139,12 @@ void benchRays(const MeshWorld& world, const ExplorerOptions& base, const PoseAt
                 1e9 * median(c_base) / rays, 1e9 * median(c_one) / rays);
     log["cpu_ns_per_ray"][preset] = {{"raytest", 1e9 * median(c_base) / rays},
                                      {"ours", 1e9 * median(c_one) / rays}};
-    log["rays_per_s"][preset] = {{"raytest_1_thread", base_rps}, {"ours", ours_rps},
+    log["rays_per_s"][preset] = {{"raytest_1_thread", base_rps},
+                                 {"ours", ours_rps},
                                  {"ours_1_thread", one_rps},
-                                 {"speedup", ours_rps / base_rps}, {"max_range_diff_m", worst}};
+                                 {"speedup", ours_rps / base_rps},
+                                 {"max_range_diff_m", worst}};
   }
-
 }
 
 // (b) Map insertion of one OS1-64 sweep (with the scenario's noise) into an empty map, against
@@ -164,8 +166,9 @@ void benchInsertion(const MeshWorld& world, const ExplorerOptions& base, const P
     cloud.push_back(p.x(), p.y(), p.z());
   }
   const octomap::point3d origin(sweep.origins[0].x(), sweep.origins[0].y(), sweep.origins[0].z());
-  std::printf("\n(b) map insertion, one OS1-64 sweep (%zu returns) into an empty map (median of %d)\n",
-              cloud.size(), repeats);
+  std::printf(
+      "\n(b) map insertion, one OS1-64 sweep (%zu returns) into an empty map (median of %d)\n",
+      cloud.size(), repeats);
   std::printf("  %-6s %22s %14s %8s %18s %18s\n", "res m", "insertPointCloud ms", "ours ms",
               "speedup", "occupied agree %", "CPU ms base/ours");
   for (const double res : {0.1, 0.2}) {
@@ -189,8 +192,8 @@ void benchInsertion(const MeshWorld& world, const ExplorerOptions& base, const P
     for (const auto& k : a) common += b.count(k);
     const double agree = 100.0 * common / static_cast<double>(a.size() + b.size() - common);
     std::printf("  %-6.1f %22.1f %14.1f %7.2fx %18.2f %9.0f / %.0f\n", res, 1e3 * median(t_base),
-                1e3 * median(t_ours), median(t_base) / median(t_ours), agree,
-                1e3 * median(c_base), 1e3 * median(c_ours));
+                1e3 * median(t_ours), median(t_base) / median(t_ours), agree, 1e3 * median(c_base),
+                1e3 * median(c_ours));
     char key[16];
     std::snprintf(key, sizeof key, "%.1f", res);
     log["insert_ms"][key] = {{"insertPointCloud", 1e3 * median(t_base)},
@@ -202,7 +205,6 @@ void benchInsertion(const MeshWorld& world, const ExplorerOptions& base, const P
                              {"occupied_voxels_plain", a.size()},
                              {"occupied_voxels_ours", b.size()}};
   }
-
 }
 
 // (c) The mapping flight of rope_map (its first 40 sweeps with --quick).
@@ -216,25 +218,29 @@ void benchFlight(const MeshWorld& world, const Scenario& scenario, const Explore
   const double flight_cpu0 = processCpu_s();
   {
     Progress progress("flight", 1.0);
-    s = explorer.run({}, [&](double f) { progress.update(f); }, max_sweeps);
+    s = explorer.run(
+        {}, [&](double f) { progress.update(f); }, max_sweeps);
   }
   const double flight_cpu = processCpu_s() - flight_cpu0;
-  std::printf("  sweeps %zu, simulated %.1f s, wall %.1f s (scan %.1f s, map %.1f s): %.2fx real time\n",
-              s.sweeps, s.sim_time_s, s.wall_time_s, s.scan_wall_s, s.map_wall_s,
-              s.sim_time_s / s.wall_time_s);
+  std::printf(
+      "  sweeps %zu, simulated %.1f s, wall %.1f s (scan %.1f s, map %.1f s): %.2fx real time\n",
+      s.sweeps, s.sim_time_s, s.wall_time_s, s.scan_wall_s, s.map_wall_s,
+      s.sim_time_s / s.wall_time_s);
   std::printf("  CPU time %.1f s (all threads): simulated time over CPU time %.2f\n", flight_cpu,
               s.sim_time_s / flight_cpu);
-  log["flight"] = {{"sweeps", s.sweeps},          {"sim_time_s", s.sim_time_s},
-                   {"wall_time_s", s.wall_time_s}, {"scan_wall_s", s.scan_wall_s},
-                   {"map_wall_s", s.map_wall_s},   {"real_time_factor", s.sim_time_s / s.wall_time_s},
-                   {"cpu_s", flight_cpu}};
+  log["flight"] = {
+      {"sweeps", s.sweeps},           {"sim_time_s", s.sim_time_s},
+      {"wall_time_s", s.wall_time_s}, {"scan_wall_s", s.scan_wall_s},
+      {"map_wall_s", s.map_wall_s},   {"real_time_factor", s.sim_time_s / s.wall_time_s},
+      {"cpu_s", flight_cpu}};
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Perception benchmark: lidar rays/s, map insertion ms/sweep and the mapping "
-               "flight's real-time factor, each against its baseline (medians)."};
+  CLI::App app{
+      "Perception benchmark: lidar rays/s, map insertion ms/sweep and the mapping "
+      "flight's real-time factor, each against its baseline (medians)."};
   std::string world_path = std::string(ROPE_SOURCE_DIR) + "/worlds/env2.yaml";
   bool quick = false;
   int repeats = 7;
@@ -261,9 +267,8 @@ int main(int argc, char** argv) {
     const MeshWorld& world = loaded.world;
     const ExplorerOptions base = explorerOptions(scenario);
     // A pose in the middle of the route, level, facing +x.
-    const Eigen::Vector3d at = scenario.route.empty()
-                                   ? 0.5 * (scenario.home + scenario.mission_end)
-                                   : scenario.route[scenario.route.size() / 2];
+    const Eigen::Vector3d at = scenario.route.empty() ? 0.5 * (scenario.home + scenario.mission_end)
+                                                      : scenario.route[scenario.route.size() / 2];
     Eigen::Isometry3d body = Eigen::Isometry3d::Identity();
     body.translation() = at;
     const PoseAtTime still = [&](double) { return body; };

@@ -65,11 +65,28 @@ void addAudit(nlohmann::json& j, const MapAudit& a) {
 
 }  // namespace
 
+namespace {
+
+// An empty map is no map: nothing was seen (a route outside the cavity, a lidar that never
+// returns); say so rather than report 0 m^3 as a success.
+void requireSomethingMapped(const rope::sim::MapVolumes& volumes, std::size_t cloud_points,
+                            std::size_t sweeps) {
+  using namespace rope::sim;
+  if (!(volumes.occupied_m3 + volumes.free_m3 > 0.0) || cloud_points == 0) {
+    throw JobFailure("the map is empty (" + numberText(volumes.occupied_m3) + " m^3 occupied, " +
+                     numberText(volumes.free_m3) + " m^3 free, " + std::to_string(cloud_points) +
+                     " cloud points after " + std::to_string(sweeps) + " sweeps)");
+  }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace rope::sim;
-  CLI::App app{"Flies a scenario's exploration route (home -> route -> mission_end) at its speed, "
-               "scans at the lidar's rate and maps every sweep. Writes DIR/map.bt, DIR/cloud.pcd "
-               "and DIR/map.json; prints the figures on stdout."};
+  CLI::App app{
+      "Flies a scenario's exploration route (home -> route -> mission_end) at its speed, "
+      "scans at the lidar's rate and maps every sweep. Writes DIR/map.bt, DIR/cloud.pcd "
+      "and DIR/map.json; prints the figures on stdout."};
   std::string world_path, out_dir;
   int threads = 0;
   std::size_t max_sweeps = 0;
@@ -96,66 +113,65 @@ int main(int argc, char** argv) {
   // A run that fails after the output folder exists leaves a map.json saying why.
   const auto on_failure = [&](const std::string& message, int code) {
     if (!out_ready) return;
-    write_json({{"world", world_path}, {"success", false}, {"error", message}, {"exit_code", code}});
+    write_json(
+        {{"world", world_path}, {"success", false}, {"error", message}, {"exit_code", code}});
   };
 
-  return runMain("rope_map", [&] {
-    const auto prepare = [&] {
-      removeStaleOutputs(out_dir, {"map.bt", "cloud.pcd", "map.json"});
-      out_ready = true;
-    };
-    if (std::error_code ec; std::filesystem::is_directory(out_dir, ec)) prepare();
-    checkFlag(app, "--threads", threads, limits::kThreads);
-    checkUnsignedFlag(app, "--max-sweeps");
-    checkUnsignedFlag(app, "--surface-samples", limits::kMaxSurfaceSamples);
-    LoadedScenario loaded = [&] {
-      const Activity loading("loading the scenario " + world_path + " and its mesh");
-      return loadScenarioWithWorld(world_path, [&](Scenario& s) { mesh_flags.apply(s); });
-    }();
-    printMeshWarnings("rope_map", loaded);
-    const Scenario& scenario = loaded.scenario;
-    ExplorerOptions options = explorerOptions(scenario);
-    options.threads = threads;
-    createOutputDir(out_dir);
-    prepare();
-    const std::filesystem::path dir(out_dir);
-    Explorer explorer(loaded.world, options);
-    CloudAccumulator cloud(scenario.map.resolution_m);
-    ExplorationStats stats;
-    {
-      Progress progress("rope_map", 1.0);
-      stats = explorer.run({}, [&](double f) { progress.update(f, "flying"); }, max_sweeps,
-                           [&](const Sweep& s) { cloud.add(s); });
-      progress.finish();
-    }
-    const MapVolumes volumes = mapVolumes(explorer.mapper().tree());
-    const LidarCloud filtered = cloud.result();
-    // An empty map is no map: nothing was seen (a route outside the cavity, a lidar that never
-    // returns); say so rather than report 0 m^3 as a success.
-    if (!(volumes.occupied_m3 + volumes.free_m3 > 0.0) || filtered.empty()) {
-      throw JobFailure("the map is empty (" + numberText(volumes.occupied_m3) +
-                               " m^3 occupied, " + numberText(volumes.free_m3) + " m^3 free, " +
-                               std::to_string(filtered.size()) + " cloud points after " +
-                               std::to_string(stats.sweeps) + " sweeps)");
-    }
-    const auto t0 = std::chrono::steady_clock::now();
-    explorer.mapper().save((dir / "map.bt").string());
-    savePcd(filtered, (dir / "cloud.pcd").string());
-    const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return runMain(
+      "rope_map",
+      [&] {
+        const auto prepare = [&] {
+          removeStaleOutputs(out_dir, {"map.bt", "cloud.pcd", "map.json"});
+          out_ready = true;
+        };
+        if (std::error_code ec; std::filesystem::is_directory(out_dir, ec)) prepare();
+        checkFlag(app, "--threads", threads, limits::kThreads);
+        checkUnsignedFlag(app, "--max-sweeps");
+        checkUnsignedFlag(app, "--surface-samples", limits::kMaxSurfaceSamples);
+        LoadedScenario loaded = [&] {
+          const Activity loading("loading the scenario " + world_path + " and its mesh");
+          return loadScenarioWithWorld(world_path, [&](Scenario& s) { mesh_flags.apply(s); });
+        }();
+        printMeshWarnings("rope_map", loaded);
+        const Scenario& scenario = loaded.scenario;
+        ExplorerOptions options = explorerOptions(scenario);
+        options.threads = threads;
+        createOutputDir(out_dir);
+        prepare();
+        const std::filesystem::path dir(out_dir);
+        Explorer explorer(loaded.world, options);
+        CloudAccumulator cloud(scenario.map.resolution_m);
+        ExplorationStats stats;
+        {
+          Progress progress("rope_map", 1.0);
+          stats = explorer.run(
+              {}, [&](double f) { progress.update(f, "flying"); }, max_sweeps,
+              [&](const Sweep& s) { cloud.add(s); });
+          progress.finish();
+        }
+        const MapVolumes volumes = mapVolumes(explorer.mapper().tree());
+        const LidarCloud filtered = cloud.result();
+        requireSomethingMapped(volumes, filtered.size(), stats.sweeps);
+        const auto t0 = std::chrono::steady_clock::now();
+        explorer.mapper().save((dir / "map.bt").string());
+        savePcd(filtered, (dir / "cloud.pcd").string());
+        const double write_s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-    nlohmann::json j =
-        mapJson(scenario, options, stats, volumes, filtered.size(), write_s, threads);
-    if (audit) {
-      addAudit(j, auditMap(explorer.mapper().tree(), loaded.world, samples, 1));
-    } else {
-      j["unknown_m3"] = nullptr;
-      j["surface_coverage"] = nullptr;
-    }
-    j["success"] = true;
-    write_json(j);
-    for (const auto& [key, value] : j.items()) {
-      std::printf("%s: %s\n", key.c_str(), value.dump().c_str());
-    }
-    return static_cast<int>(kExitOk);
-  }, on_failure);
+        nlohmann::json j =
+            mapJson(scenario, options, stats, volumes, filtered.size(), write_s, threads);
+        if (audit) {
+          addAudit(j, auditMap(explorer.mapper().tree(), loaded.world, samples, 1));
+        } else {
+          j["unknown_m3"] = nullptr;
+          j["surface_coverage"] = nullptr;
+        }
+        j["success"] = true;
+        write_json(j);
+        for (const auto& [key, value] : j.items()) {
+          std::printf("%s: %s\n", key.c_str(), value.dump().c_str());
+        }
+        return static_cast<int>(kExitOk);
+      },
+      on_failure);
 }

@@ -22,13 +22,15 @@
 
 int main(int argc, char** argv) {
   using namespace rope::sim;
-  CLI::App app{"Casts one lidar sweep in a scenario's world and writes DIR/scan.pcd (x, y, z, range, "
-               "ring; world frame, binary PCD)."};
+  CLI::App app{
+      "Casts one lidar sweep in a scenario's world and writes DIR/scan.pcd (x, y, z, range, "
+      "ring; world frame, binary PCD)."};
   std::string world_path, pose_text, preset, out_dir;
   int threads = 0;
   app.add_option("--world", world_path, "scenario file (worlds/*.yaml)")->required();
   app.add_option("--pose", pose_text, "UAV position x,y,z[,yaw_deg] in metres (default: home)");
-  app.add_option("--lidar", preset, "lidar preset: os1-64, os1-128, vlp-16 (default: the scenario's)");
+  app.add_option("--lidar", preset,
+                 "lidar preset: os1-64, os1-128, vlp-16 (default: the scenario's)");
   app.add_option("--out", out_dir, "output directory")->required();
   app.add_option("--threads", threads, ranged("worker threads (0: all cores)", limits::kThreads));
   MeshFlags mesh_flags;
@@ -82,12 +84,12 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     // As in a flight: no ray leaves the mine through a hole in its mesh.
     const RayBound bound = [&world](const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                                    double end_m, bool met) {
-      return world.freeRayLength(o, d, end_m, met);
-    };
-    const Sweep sweep =
-        lidar.scan(world.shape(), [&](double) { return body; }, 0.0, 0, threads, bound);
-    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                                    double end_m,
+                                    bool met) { return world.freeRayLength(o, d, end_m, met); };
+    const Sweep sweep = lidar.scan(
+        world.shape(), [&](double) { return body; }, 0.0, 0, threads, bound);
+    const double wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::string pcd = (std::filesystem::path(out_dir) / "scan.pcd").string();
     savePcd(toCloud(sweep), pcd);
     std::printf("lidar: %s (%d beams x %d columns)\n", lidar.spec().name.c_str(), sweep.beams,

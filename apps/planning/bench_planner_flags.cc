@@ -2,7 +2,7 @@
 
 #include "cli_parse.h"
 #include "number_format.h"
-#include "rope/planner/planner_registry.h"
+#include "rope/planner_ompl/planner_registry.h"
 #include "rope/sim/core/cli.h"
 #include "rope/sim/core/errors.h"
 #include "rope/sim/core/limits.h"

@@ -1,7 +1,7 @@
 #include "bench_planner_runs.h"
 
 #include "best_known.h"
-#include "rope/planner/planner_registry.h"
+#include "rope/planner_ompl/planner_registry.h"
 #include "rope/planner/rrt_rope.h"
 #include "rope/sim/core/cli.h"
 #include "rope/sim/core/errors.h"

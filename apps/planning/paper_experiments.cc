@@ -2,7 +2,7 @@
 
 #include "rope/planner/certify.h"
 #include "rope/planner/path_shorteners.h"
-#include "rope/planner/planner_registry.h"
+#include "rope/planner_ompl/planner_registry.h"
 #include "rope/planner/rope_shortener.h"
 #include "rope/planner/rrt_star.h"
 #include "rope/planner/termination.h"

@@ -5,8 +5,8 @@
 #include "number_format.h"
 #include "planner_flags.h"
 
-#include "rope/planner/ompl_peer.h"
-#include "rope/planner/planner_registry.h"
+#include "rope/planner_ompl/ompl_peer.h"
+#include "rope/planner_ompl/planner_registry.h"
 #include "rope/planner/rrt_rope_auto.h"
 #include "rope/sim/core/atomic_file.h"
 #include "rope/sim/core/cli.h"

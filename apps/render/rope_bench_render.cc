@@ -126,6 +126,20 @@ double median(std::vector<double> v) {
 
 }  // namespace
 
+// Writes the frame to `path`. The image is encoded in memory first, so what fails here is the
+// write: false (exit 7), and no partial file left behind.
+bool saveFrame(const rope::render::Image& frame, const std::string& path) {
+  try {
+    rope::render::savePng(frame, path);
+    return true;
+  } catch (const rope::render::InputError& e) {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(path, ec)) std::filesystem::remove(path, ec);
+    std::cerr << "rope_bench_render: error: " << e.what() << "\n";
+    return false;
+  }
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"Times OSMesa renders of a stope-like scene; prints medians in ms."};
   int width = 1600;
@@ -151,7 +165,9 @@ int main(int argc, char** argv) {
   app.add_option("--save", out_png, "write the last full-scene frame to this PNG");
   // Usage errors exit 2 with one line (rope's exit-code contract, sim/core/include/rope/sim/core/cli.h),
   // not CLI11's own codes.
-  app.footer("Exit codes: 0 done; 2 bad command line; 3 invalid value; 7 an output could not be written; 70 internal error.");
+  app.footer(
+      "Exit codes: 0 done; 2 bad command line; 3 invalid value; 7 an output could not be written; "
+      "70 internal error.");
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
@@ -190,15 +206,17 @@ int main(int argc, char** argv) {
           last = renderer.render(c.scene, rope::render::CameraPreset::kOblique);
           const auto t1 = std::chrono::steady_clock::now();
           ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-          std::printf("run case=%s width=%d height=%d supersample=%d triangles=%zu voxels=%zu "
-                      "run=%d ms=%.1f\n",
-                      c.name.c_str(), width, height, ss, c.scene.meshes.empty() ? 0 : tri_count,
-                      c.scene.voxels.empty() ? 0 : voxel_count, r, ms.back());
+          std::printf(
+              "run case=%s width=%d height=%d supersample=%d triangles=%zu voxels=%zu "
+              "run=%d ms=%.1f\n",
+              c.name.c_str(), width, height, ss, c.scene.meshes.empty() ? 0 : tri_count,
+              c.scene.voxels.empty() ? 0 : voxel_count, r, ms.back());
         }
-        std::printf("median case=%s width=%d height=%d supersample=%d triangles=%zu voxels=%zu "
-                    "runs=%d ms=%.1f\n",
-                    c.name.c_str(), width, height, ss, c.scene.meshes.empty() ? 0 : tri_count,
-                    c.scene.voxels.empty() ? 0 : voxel_count, runs, median(ms));
+        std::printf(
+            "median case=%s width=%d height=%d supersample=%d triangles=%zu voxels=%zu "
+            "runs=%d ms=%.1f\n",
+            c.name.c_str(), width, height, ss, c.scene.meshes.empty() ? 0 : tri_count,
+            c.scene.voxels.empty() ? 0 : voxel_count, runs, median(ms));
         std::fflush(stdout);
       }
     }
@@ -207,18 +225,7 @@ int main(int argc, char** argv) {
       std::cerr << "rope_bench_render: error: standard output: write failed\n";
       return 7;
     }
-    if (!out_png.empty()) {
-      // The image is encoded in memory first, so what fails here is the write: exit 7, and no
-      // partial file left behind.
-      try {
-        rope::render::savePng(last, out_png);
-      } catch (const rope::render::InputError& e) {
-        std::error_code ec;
-        if (std::filesystem::is_regular_file(out_png, ec)) std::filesystem::remove(out_png, ec);
-        std::cerr << "rope_bench_render: error: " << e.what() << "\n";
-        return 7;
-      }
-    }
+    if (!out_png.empty() && !saveFrame(last, out_png)) return 7;
   } catch (const std::exception& e) {
     std::cerr << "rope_bench_render: error: " << e.what() << "\n";
     return dynamic_cast<const rope::render::InputError*>(&e) != nullptr ? 3 : 70;

@@ -28,8 +28,7 @@ namespace fs = std::filesystem;
 
 std::string vec(const Eigen::Vector3d& p) {
   std::ostringstream s;
-  s << std::fixed << std::setprecision(3) << "[" << p.x() << ", " << p.y() << ", " << p.z()
-    << "]";
+  s << std::fixed << std::setprecision(3) << "[" << p.x() << ", " << p.y() << ", " << p.z() << "]";
   return s.str();
 }
 
@@ -51,13 +50,11 @@ int runCheck(const std::string& file, bool json) {
     j["required_clearance_m"] = check.required_clearance_m;
     j["required_point_clearance_m"] = check.required_point_clearance_m;
     const auto model = world.freeSpaceModel();
-    j["free_space"] = {{"resolution_m", model.resolution_m},
-                       {"components", model.components},
-                       {"free_components", model.free_components},
-                       {"rock_components", model.rock_components},
-                       {"leaky_components", model.leaky_components},
-                       {"free_volume_m3", model.free_volume_m3},
-                       {"leaky_volume_m3", model.leaky_volume_m3}};
+    j["free_space"] = {
+        {"resolution_m", model.resolution_m},         {"components", model.components},
+        {"free_components", model.free_components},   {"rock_components", model.rock_components},
+        {"leaky_components", model.leaky_components}, {"free_volume_m3", model.free_volume_m3},
+        {"leaky_volume_m3", model.leaky_volume_m3}};
     for (const auto& p : check.points) {
       nlohmann::json jp = {{"field", p.field},
                            {"point", {p.point.x(), p.point.y(), p.point.z()}},
@@ -99,8 +96,8 @@ int runCheck(const std::string& file, bool json) {
       std::cout << "  " << std::left << std::setw(14) << p.field << vec(p.point) << "  clearance "
                 << clearance(p.clearance_m, check.required_point_clearance_m)
                 << (std::isfinite(p.region_clearance_m)
-                        ? ", region " + clearance(p.region_clearance_m,
-                                                  check.required_point_clearance_m)
+                        ? ", region " +
+                              clearance(p.region_clearance_m, check.required_point_clearance_m)
                         : std::string())
                 << (p.in_bounds ? "" : ", outside the mesh bounds")
                 << (p.in_free_space ? "" : ", in rock") << "\n";
@@ -109,8 +106,7 @@ int runCheck(const std::string& file, bool json) {
     for (const auto& s : check.segments) {
       std::cout << "  " << s.from << " -> " << s.to << "  clearance "
                 << clearance(s.clearance_m, check.required_point_clearance_m)
-                << (s.free ? "" : "  BLOCKED")
-                << "\n";
+                << (s.free ? "" : "  BLOCKED") << "\n";
     }
     std::cout << "\n" << check.problems.size() << " problem(s)\n";
     for (const auto& p : check.problems) {
@@ -155,9 +151,9 @@ std::string meshBlocks(const Scenario& s) {
   return y.str();
 }
 
-void writeScenario(const std::string& out, const std::string& mesh_path,
-                   const MissionProposal& m, double radius_m, double margin_m,
-                   double resolution_m, const std::string& mesh_blocks) {
+void writeScenario(const std::string& out, const std::string& mesh_path, const MissionProposal& m,
+                   double radius_m, double margin_m, double resolution_m,
+                   const std::string& mesh_blocks) {
   const fs::path out_abs = fs::absolute(out).lexically_normal();
   const fs::path mesh_rel =
       fs::absolute(mesh_path).lexically_normal().lexically_relative(out_abs.parent_path());
@@ -167,10 +163,11 @@ void writeScenario(const std::string& out, const std::string& mesh_path,
     << " m, about " << std::lround(m.component_volume_m3) << " m^3), its two ends farthest apart\n"
     << "# along the grid (" << std::fixed << std::setprecision(1) << m.grid_path_m
     << " m) as home and mission_end, and a route between them (" << m.route_length_m
-    << " m). Edit freely;\n# `rope_scenario check` lists every problem of the points and the route.\n";
+    << " m). Edit freely;\n# `rope_scenario check` lists every problem of the points and the "
+       "route.\n";
   for (const auto& w : m.warnings) y << "# warning: " << w << "\n";
-  y << "mesh: " << mesh_rel.string() << "\n" << mesh_blocks
-    << "home: " << vec(m.home) << "\n"
+  y << "mesh: " << mesh_rel.string() << "\n"
+    << mesh_blocks << "home: " << vec(m.home) << "\n"
     << "mission_end: " << vec(m.mission_end) << "\n";
   if (!m.route.empty()) {
     y << "route:\n";
@@ -191,8 +188,8 @@ void writeScenario(const std::string& out, const std::string& mesh_path,
 
 int runPropose(const std::string& mesh_path, const std::string& out, ProposalOptions options,
                double radius_m, double margin_m, double resolution_m, const MeshFlags& flags) {
-  for (const auto& [v, flag] : {std::pair{radius_m, "--radius"}, std::pair{resolution_m,
-                                                                            "--resolution"}}) {
+  for (const auto& [v, flag] :
+       {std::pair{radius_m, "--radius"}, std::pair{resolution_m, "--resolution"}}) {
     if (!std::isfinite(v) || v <= 0.0) {
       throw InputError("", flag, std::to_string(v), "must be a positive finite number");
     }
@@ -217,10 +214,10 @@ int runPropose(const std::string& mesh_path, const std::string& out, ProposalOpt
     progress.update(1.0);
   }
   writeScenario(out, mesh_path, m, radius_m, margin_m, resolution_m, meshBlocks(scenario));
-  std::cout << "wrote " << out << "\nhome: " << vec(m.home) << "\nmission_end: "
-            << vec(m.mission_end) << "\nroute: " << m.route.size() << " waypoints, "
-            << m.route_length_m << " m\nregion: " << m.component_cells << " cells of " << m.cell_m
-            << " m (" << m.components << " regions in all), "
+  std::cout << "wrote " << out << "\nhome: " << vec(m.home)
+            << "\nmission_end: " << vec(m.mission_end) << "\nroute: " << m.route.size()
+            << " waypoints, " << m.route_length_m << " m\nregion: " << m.component_cells
+            << " cells of " << m.cell_m << " m (" << m.components << " regions in all), "
             << 100.0 * m.free_fraction << "% sampled in free space\n";
   for (const auto& w : m.warnings) std::cout << "warning: " << w << "\n";
   // The proposal must pass the same check as any scenario.
@@ -258,8 +255,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   propose->add_option("--cell", options.cell_m, "free-space search grid cell, metres")
       ->capture_default_str();
-  propose->add_option("--extra-clearance", options.extra_clearance_m,
-                      "room kept beyond radius + margin by the proposed points and legs, metres")
+  propose
+      ->add_option("--extra-clearance", options.extra_clearance_m,
+                   "room kept beyond radius + margin by the proposed points and legs, metres")
       ->capture_default_str();
   MeshFlags mesh_flags;
   mesh_flags.add(*propose);

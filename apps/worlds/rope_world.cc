@@ -59,7 +59,8 @@ int runDefect(CLI::App& sub, const DefectFlags& f) {
     }
     return int{kExitOk};
   }
-  if (f.env.empty()) throw InputError("", "--env", "", "missing world name (see rope_world --list)");
+  if (f.env.empty())
+    throw InputError("", "--env", "", "missing world name (see rope_world --list)");
   const std::vector<DefectKind> kinds = defectKinds(f.kinds);
   if (f.out_dir.empty()) throw InputError("", "--out-dir", "", "missing output folder");
   if (!std::filesystem::is_directory(f.out_dir)) {
@@ -103,12 +104,8 @@ int runDefect(CLI::App& sub, const DefectFlags& f) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  CLI::App app{
-      "Generates a stope world as a closed triangle mesh facing the cavity (binary PLY, metres, "
-      "Z up). The same name, seed and resolution give the same bytes. `rope_world defect` makes "
-      "the defect zoo's meshes from a world (rope_world defect --help)."};
-  app.require_subcommand(0, 1);
+// The `defect` subcommand and its flags, read into df.
+CLI::App* addDefectCommand(CLI::App& app, DefectFlags& df) {
   CLI::App* defect = app.add_subcommand(
       "defect",
       "turns a world into a defective mesh as users bring them (roofless, open ends, a floor hole, "
@@ -116,38 +113,53 @@ int main(int argc, char** argv) {
       "<out-dir>/<env>-<kind>.<ply|obj|dae> with a sidecar <env>-<kind>.defect.json: kind, seed, "
       "source world, the mesh options that undo it and the region that closes its openings. "
       "The same world, kind and seed give the same bytes.");
-  DefectFlags df;
   defect->add_option("--env", df.env, "source world name (see rope_world --list)");
   defect->add_option("--kind", df.kinds,
                      "defect kind, a comma-separated list of kinds, or all (see --list-kinds; all "
                      "skips, with a warning, a kind the world has nothing for)");
-  defect->add_option("--seed", df.seed,
-                     "defect seed (where holes and stray parts go), an integer in [0, 2^64 - 1]")
+  defect
+      ->add_option("--seed", df.seed,
+                   "defect seed (where holes and stray parts go), an integer in [0, 2^64 - 1]")
       ->capture_default_str();
-  defect->add_option("--world-seed", df.world_seed,
-                     "the world's noise seed, an integer in [0, 2^64 - 1] (the committed meshes use 1)")
+  defect
+      ->add_option(
+          "--world-seed", df.world_seed,
+          "the world's noise seed, an integer in [0, 2^64 - 1] (the committed meshes use 1)")
       ->capture_default_str();
-  defect->add_option("--resolution", df.resolution_m,
-                     ranged("the world's marching-cubes grid step, 0 = the world's default",
-                            limits::kWorldResolution_m))
+  defect
+      ->add_option("--resolution", df.resolution_m,
+                   ranged("the world's marching-cubes grid step, 0 = the world's default",
+                          limits::kWorldResolution_m))
       ->capture_default_str();
   defect->add_option("--out-dir", df.out_dir, "folder for the mesh and its sidecar (must exist)");
   defect->add_option("--name", df.name,
                      "base name of the files (default <env>-<kind>; one --kind only)");
   defect->add_flag("--list-kinds", df.list_kinds, "list the defect kinds and exit");
   defect->footer(exitCodesHelp());
+  return defect;
+}
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Generates a stope world as a closed triangle mesh facing the cavity (binary PLY, metres, "
+      "Z up). The same name, seed and resolution give the same bytes. `rope_world defect` makes "
+      "the defect zoo's meshes from a world (rope_world defect --help)."};
+  app.require_subcommand(0, 1);
+  DefectFlags df;
+  CLI::App* defect = addDefectCommand(app, df);
   std::string env;
   std::uint64_t seed = 1;
   std::string out;
   double resolution_m = 0.0;
   bool list = false;
   app.add_option("--env", env, "world name (see --list)");
-  app.add_option("--seed", seed, "noise seed, an integer in [0, 2^64 - 1] (the committed meshes use 1)")
+  app.add_option("--seed", seed,
+                 "noise seed, an integer in [0, 2^64 - 1] (the committed meshes use 1)")
       ->capture_default_str();
   app.add_option("--out", out, "output PLY file (written whole or not at all)");
-  app.add_option("--resolution", resolution_m,
-                 ranged("marching-cubes grid step, 0 = the world's default",
-                        limits::kWorldResolution_m))
+  app.add_option(
+         "--resolution", resolution_m,
+         ranged("marching-cubes grid step, 0 = the world's default", limits::kWorldResolution_m))
       ->capture_default_str();
   app.add_flag("--list", list, "list the worlds and exit");
   if (const auto code = parseCommandLine(app, argc, argv, "rope_world")) return *code;
@@ -155,7 +167,8 @@ int main(int argc, char** argv) {
   return runMain("rope_world", [&]() {
     if (defect->parsed()) return runDefect(*defect, df);
     checkUnsignedFlag(app, "--seed");
-    if (resolution_m != 0.0) checkFlag(app, "--resolution", resolution_m, limits::kWorldResolution_m);
+    if (resolution_m != 0.0)
+      checkFlag(app, "--resolution", resolution_m, limits::kWorldResolution_m);
     if (list) {
       for (const auto& w : worldCatalogue()) {
         std::cout << w.name << "\t" << w.default_resolution_m << " m\t" << w.description << "\n";
@@ -185,13 +198,15 @@ int main(int argc, char** argv) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const auto box = mesh.bounds();
     std::error_code ec;
-    const auto bytes = std::filesystem::file_size(out, ec);  // none for a device such as /dev/stdout
+    const auto bytes =
+        std::filesystem::file_size(out, ec);  // none for a device such as /dev/stdout
     const MeshTopology topo = analyseTopology(mesh);
     std::cout << "world: " << env << " seed " << seed << "\n"
               << "file: " << out << " (" << (ec ? 0 : bytes) << " bytes)\n"
               << "vertices: " << mesh.vertices.size() << "\ntriangles: " << mesh.triangles.size()
-              << "\nbounds_min_m: " << box.min().transpose() << "\nbounds_max_m: "
-              << box.max().transpose() << "\ncavity_volume_m3: " << enclosedVolume_m3(mesh)
+              << "\nbounds_min_m: " << box.min().transpose()
+              << "\nbounds_max_m: " << box.max().transpose()
+              << "\ncavity_volume_m3: " << enclosedVolume_m3(mesh)
               << "\nclosed: " << (topo.closed() ? "yes" : "no") << "\ntime_s: " << seconds << "\n";
     return int{topo.closed() ? kExitOk : kExitFailure};
   });

@@ -12,7 +12,8 @@ MovingStats movingAverage(const std::vector<double>& x, const std::vector<double
                           std::size_t window) {
   if (x.size() != y.size()) {
     throw std::invalid_argument("movingAverage: x and y differ in size (" +
-                                std::to_string(x.size()) + " and " + std::to_string(y.size()) + ")");
+                                std::to_string(x.size()) + " and " + std::to_string(y.size()) +
+                                ")");
   }
   if (window == 0) throw std::invalid_argument("movingAverage: window must be at least 1 (got 0)");
   for (std::size_t i = 0; i < x.size(); ++i) {
@@ -22,7 +23,8 @@ MovingStats movingAverage(const std::vector<double>& x, const std::vector<double
   }
   std::vector<std::size_t> order(x.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return x[a] < x[b]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return x[a] < x[b]; });
   const std::size_t n = order.size();
   const std::size_t w = std::min(window, n);
   MovingStats out;
@@ -50,17 +52,20 @@ MovingStats movingAverage(const std::vector<double>& x, const std::vector<double
 
 Ellipse standardErrorEllipse(const std::vector<double>& x, const std::vector<double>& y, double k) {
   if (x.size() != y.size() || x.size() < 2) {
-    throw std::invalid_argument("standardErrorEllipse: needs at least 2 samples with x and y (got " +
-                                std::to_string(x.size()) + " and " + std::to_string(y.size()) + ")");
+    throw std::invalid_argument(
+        "standardErrorEllipse: needs at least 2 samples with x and y (got " +
+        std::to_string(x.size()) + " and " + std::to_string(y.size()) + ")");
   }
   if (!(k > 0.0) || !std::isfinite(k)) {
-    throw std::invalid_argument("standardErrorEllipse: k must be positive (got " + std::to_string(k) + ")");
+    throw std::invalid_argument("standardErrorEllipse: k must be positive (got " +
+                                std::to_string(k) + ")");
   }
   const double n = static_cast<double>(x.size());
   double mx = 0, my = 0;
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (!std::isfinite(x[i]) || !std::isfinite(y[i])) {
-      throw std::invalid_argument("standardErrorEllipse: sample " + std::to_string(i) + " is not finite");
+      throw std::invalid_argument("standardErrorEllipse: sample " + std::to_string(i) +
+                                  " is not finite");
     }
     mx += x[i];
     my += y[i];

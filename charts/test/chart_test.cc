@@ -127,7 +127,9 @@ TEST_F(ChartPng, DrawsItsItemsInTheirColours) {
   EXPECT_GT(countColour(d, paletteColor(2)), 200u);
   // The band: blue at 25% over white.
   const Rgb c = paletteColor(0);
-  const auto mix = [](int v) { return static_cast<std::uint8_t>(std::lround(0.25 * v + 0.75 * 255)); };
+  const auto mix = [](int v) {
+    return static_cast<std::uint8_t>(std::lround(0.25 * v + 0.75 * 255));
+  };
   EXPECT_GT(countColour(d, {mix(c.r), mix(c.g), mix(c.b)}, 6), 5000u);
 }
 
@@ -241,7 +243,8 @@ TEST(LegendPlacement, OverlapsSeesVerticesSegmentsAndInsides) {
   EXPECT_FALSE(overlaps(b, {PlotShape::Kind::kPolyline, {0.1, 0.9}, {0.1, 0.1}}));
   // A polygon around the box.
   EXPECT_TRUE(overlaps(b, {PlotShape::Kind::kPolygon, {0.0, 1.0, 1.0, 0.0}, {0.0, 0.0, 1.0, 1.0}}));
-  EXPECT_FALSE(overlaps(b, {PlotShape::Kind::kPolygon, {0.0, 0.2, 0.2, 0.0}, {0.0, 0.0, 0.2, 0.2}}));
+  EXPECT_FALSE(
+      overlaps(b, {PlotShape::Kind::kPolygon, {0.0, 0.2, 0.2, 0.0}, {0.0, 0.0, 0.2, 0.2}}));
 }
 
 TEST(LegendPlacement, ChoosesTheFirstCornerClearOfDataElseBelow) {

@@ -122,8 +122,8 @@ LatticeSize fitLattice(const Bounds& bounds, const AStarOptions& options) {
   };
   count();
   // Each step divides the node count by about 1.95; a few hundred steps reach any finite box.
-  for (int step = 0; options.coarsen_to_fit && step < 2000 &&
-                     size.cells > static_cast<double>(options.max_cells);
+  for (int step = 0;
+       options.coarsen_to_fit && step < 2000 && size.cells > static_cast<double>(options.max_cells);
        ++step) {
     size.res *= 1.25;
     count();
@@ -144,8 +144,8 @@ std::vector<Move> latticeMoves(double res) {
     for (std::int64_t dy = -1; dy <= 1; ++dy) {
       for (std::int64_t dx = -1; dx <= 1; ++dx) {
         if (dx == 0 && dy == 0 && dz == 0) continue;
-        moves.push_back({{dx, dy, dz},
-                         res * std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz))});
+        moves.push_back(
+            {{dx, dy, dz}, res * std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz))});
       }
     }
   }
@@ -162,9 +162,8 @@ struct LatticeSearch {
 
 // A* from source to target over the usable nodes, through free segments; ties broken by the
 // largest g, then the lowest index. Counts its iterations in stats; stops when `poll` fires.
-LatticeSearch searchLattice(Lattice& lattice, const CollisionChecker& checker,
-                            std::int64_t source, std::int64_t target, TerminationPoll& poll,
-                            PlannerStats& stats) {
+LatticeSearch searchLattice(Lattice& lattice, const CollisionChecker& checker, std::int64_t source,
+                            std::int64_t target, TerminationPoll& poll, PlannerStats& stats) {
   const std::vector<Move> moves = latticeMoves(lattice.resolution());
   const auto total = static_cast<std::size_t>(lattice.size());
   LatticeSearch out;
@@ -258,8 +257,7 @@ void AStarOptions::validate() const {
   }
 }
 
-AStar::AStar(AStarOptions options, std::string name)
-    : options_(options), name_(std::move(name)) {
+AStar::AStar(AStarOptions options, std::string name) : options_(options), name_(std::move(name)) {
   options_.validate();
 }
 

@@ -86,8 +86,7 @@ double AnalyticWorld::clearance_m(const Vec3& p) const {
   if (!p.allFinite()) return 0.0;
   double c = std::min((p - bounds_.min_m).minCoeff(), (bounds_.max_m - p).minCoeff());
   for (const auto& box : boxes_) {
-    const Vec3 outside =
-        (box.min_m - p).cwiseMax(Vec3::Zero()).cwiseMax(p - box.max_m);
+    const Vec3 outside = (box.min_m - p).cwiseMax(Vec3::Zero()).cwiseMax(p - box.max_m);
     c = std::min(c, outside.norm());
   }
   for (const auto& s : spheres_) c = std::min(c, (p - s.center_m).norm() - s.radius_m);

@@ -25,8 +25,9 @@ struct NearestNeighbors::Impl {
       return false;
     }
   };
-  using Index = nanoflann::KDTreeSingleIndexDynamicAdaptor<
-      nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 3, std::size_t>;
+  using Index =
+      nanoflann::KDTreeSingleIndexDynamicAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud,
+                                                 3, std::size_t>;
 
   Cloud cloud;
   // At most 2^24 points (16.7 M), far more than any tree here.

@@ -20,11 +20,13 @@ namespace {
 }
 
 void requirePositive(const char* where, const char* field, double v) {
-  if (!std::isfinite(v) || v <= 0.0) fail(where, field, "must be positive and finite", std::to_string(v));
+  if (!std::isfinite(v) || v <= 0.0)
+    fail(where, field, "must be positive and finite", std::to_string(v));
 }
 
 void requireNonNegative(const char* where, const char* field, double v) {
-  if (!std::isfinite(v) || v < 0.0) fail(where, field, "must be finite and >= 0", std::to_string(v));
+  if (!std::isfinite(v) || v < 0.0)
+    fail(where, field, "must be finite and >= 0", std::to_string(v));
 }
 
 std::vector<double> arcLengths(const std::vector<Vec3>& path) {
@@ -118,7 +120,8 @@ std::vector<Vec3> partialShortcut(const CollisionChecker& checker, std::vector<V
       piece.push_back(m);
     }
     piece.push_back(pb);
-    const double old_length = (path[ia + 1] - pa).norm() + (s[ib] - s[ia + 1]) + (pb - path[ib]).norm();
+    const double old_length =
+        (path[ia + 1] - pa).norm() + (s[ib] - s[ia + 1]) + (pb - path[ib]).norm();
     if (!(pathCost_m(piece) < old_length - 1e-12)) continue;
     if (!polylineFree(checker, piece, poll)) continue;
     // pa and pb split two old segments; their halves are re-checked too.
@@ -147,8 +150,7 @@ std::vector<Vec3> randomNodePruning(const CollisionChecker& checker, std::vector
 
 std::vector<Vec3> randomNodePruning(const CollisionChecker& checker, std::vector<Vec3> path,
                                     const NodePruningOptions& options, SplitMix64& rng,
-                                    const TerminationCondition& termination,
-                                    PlannerStats* stats) {
+                                    const TerminationCondition& termination, PlannerStats* stats) {
   options.validate();
   TerminationPoll poll(termination);
   auto tryRemove = [&](std::size_t i) {
@@ -191,9 +193,9 @@ std::vector<Vec3> elasticStrips(const CollisionChecker& checker, std::vector<Vec
   std::vector<Vec3> strip{path.front()};
   for (std::size_t k = 1; k < path.size(); ++k) {
     const Vec3 from = path[k - 1];
-    const auto pieces = detail::piecesOf((path[k] - from).norm(), options.delta_m,
-                                         options.max_waypoints - std::min(options.max_waypoints,
-                                                                          strip.size()));
+    const auto pieces =
+        detail::piecesOf((path[k] - from).norm(), options.delta_m,
+                         options.max_waypoints - std::min(options.max_waypoints, strip.size()));
     if (!pieces) {
       if (stats != nullptr) stats->node_limit_reached = true;
       return path;
@@ -264,9 +266,12 @@ std::vector<Vec3> elasticStrips(const CollisionChecker& checker, std::vector<Vec
 
 std::string toString(PathShortener shortener) {
   switch (shortener) {
-    case PathShortener::kPartialShortcut: return "rrt-connect-partial-shortcut";
-    case PathShortener::kNodePruning: return "rrt-connect-node-pruning";
-    case PathShortener::kElasticStrips: return "rrt-connect-elastic-strips";
+    case PathShortener::kPartialShortcut:
+      return "rrt-connect-partial-shortcut";
+    case PathShortener::kNodePruning:
+      return "rrt-connect-node-pruning";
+    case PathShortener::kElasticStrips:
+      return "rrt-connect-elastic-strips";
   }
   return "rrt-connect-unknown-shortener";
 }
@@ -295,10 +300,9 @@ PlanResult ShortenedRrtConnect::solve(const CollisionChecker& checker, const Vec
 
   const auto t0 = std::chrono::steady_clock::now();
   Forest forest(start, goal);
-  result.status = growRrtConnect(counted,
-                                 {options_.delta_m, false, options_.delta_m,
-                                  options_.max_tree_nodes},
-                                 termination, rng_, forest, result.stats);
+  result.status =
+      growRrtConnect(counted, {options_.delta_m, false, options_.delta_m, options_.max_tree_nodes},
+                     termination, rng_, forest, result.stats);
   result.stats.find_s = detail::secondsSince(t0);
   result.stats.nodes_a_found = result.stats.nodes_a = forest.a.size();
   result.stats.nodes_b_found = result.stats.nodes_b = forest.b.size();
@@ -311,12 +315,12 @@ PlanResult ShortenedRrtConnect::solve(const CollisionChecker& checker, const Vec
   const std::uint64_t before = counted.segment_checks;
   switch (options_.shortener) {
     case PathShortener::kPartialShortcut:
-      path = partialShortcut(counted, std::move(path), options_.partial_shortcut, rng_,
-                             termination, &result.stats);
+      path = partialShortcut(counted, std::move(path), options_.partial_shortcut, rng_, termination,
+                             &result.stats);
       break;
     case PathShortener::kNodePruning:
-      path = randomNodePruning(counted, std::move(path), options_.node_pruning, rng_,
-                               termination, &result.stats);
+      path = randomNodePruning(counted, std::move(path), options_.node_pruning, rng_, termination,
+                               &result.stats);
       break;
     case PathShortener::kElasticStrips:
       path = elasticStrips(counted, std::move(path), options_.elastic_strips, termination,

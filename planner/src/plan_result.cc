@@ -4,11 +4,16 @@ namespace rope::planner {
 
 const char* toString(PlannerStatus status) {
   switch (status) {
-    case PlannerStatus::kExact: return "exact";
-    case PlannerStatus::kTimeout: return "timeout";
-    case PlannerStatus::kInvalidStart: return "invalid_start";
-    case PlannerStatus::kInvalidGoal: return "invalid_goal";
-    case PlannerStatus::kUncertified: return "uncertified";
+    case PlannerStatus::kExact:
+      return "exact";
+    case PlannerStatus::kTimeout:
+      return "timeout";
+    case PlannerStatus::kInvalidStart:
+      return "invalid_start";
+    case PlannerStatus::kInvalidGoal:
+      return "invalid_goal";
+    case PlannerStatus::kUncertified:
+      return "uncertified";
   }
   return "unknown";
 }

@@ -21,8 +21,9 @@ void ShortenOptions::validate() const {
     throw std::invalid_argument("ShortenOptions: refine_rounds_per_pass: must be >= 1");
   }
   if (!(refine_convergence_ratio >= 0.0 && refine_convergence_ratio < 1.0)) {
-    throw std::invalid_argument("ShortenOptions: refine_convergence_ratio: must be in [0, 1) (got " +
-                                std::to_string(refine_convergence_ratio) + ")");
+    throw std::invalid_argument(
+        "ShortenOptions: refine_convergence_ratio: must be in [0, 1) (got " +
+        std::to_string(refine_convergence_ratio) + ")");
   }
   if (!(convergence_ratio >= 0.0 && convergence_ratio < 1.0)) {
     throw std::invalid_argument("ShortenOptions: convergence_ratio: must be in [0, 1) (got " +
@@ -40,7 +41,8 @@ void ShortenOptions::validate() const {
     throw std::invalid_argument("ShortenOptions: witnesses: must be in [0, 1024] (got " +
                                 std::to_string(witnesses) + ")");
   }
-  if (taut_max_rounds == 0) throw std::invalid_argument("ShortenOptions: taut_max_rounds: must be >= 1");
+  if (taut_max_rounds == 0)
+    throw std::invalid_argument("ShortenOptions: taut_max_rounds: must be >= 1");
   if (taut_halvings < 1) {
     throw std::invalid_argument("ShortenOptions: taut_halvings: must be >= 1 (got " +
                                 std::to_string(taut_halvings) + ")");
@@ -50,12 +52,14 @@ void ShortenOptions::validate() const {
                                 std::to_string(taut_convergence_ratio) + ")");
   }
   if (!std::isfinite(taut_min_move_gain_m) || taut_min_move_gain_m < 0.0) {
-    throw std::invalid_argument("ShortenOptions: taut_min_move_gain_m: must be >= 0 and finite (got " +
-                                std::to_string(taut_min_move_gain_m) + ")");
+    throw std::invalid_argument(
+        "ShortenOptions: taut_min_move_gain_m: must be >= 0 and finite (got " +
+        std::to_string(taut_min_move_gain_m) + ")");
   }
   if (!std::isfinite(taut_clearance_m) || taut_clearance_m <= 0.0) {
-    throw std::invalid_argument("ShortenOptions: taut_clearance_m: must be positive and finite (got " +
-                                std::to_string(taut_clearance_m) + ")");
+    throw std::invalid_argument(
+        "ShortenOptions: taut_clearance_m: must be positive and finite (got " +
+        std::to_string(taut_clearance_m) + ")");
   }
   if (max_new_nodes == 0 || max_new_nodes > kMaxNewNodes) {
     throw std::invalid_argument("ShortenOptions: max_new_nodes: must be in [1, " +

@@ -62,8 +62,7 @@ void RrtConnectOptions::validate() const {
   }
 }
 
-PlannerStatus checkEndpoints(const CollisionChecker& checker, const Vec3& start,
-                             const Vec3& goal) {
+PlannerStatus checkEndpoints(const CollisionChecker& checker, const Vec3& start, const Vec3& goal) {
   const Bounds b = checker.bounds();
   if (!start.allFinite() || !b.contains(start) || !checker.isFree(start)) {
     return PlannerStatus::kInvalidStart;
@@ -89,10 +88,15 @@ PlannerStatus growRrtConnect(const CollisionChecker& checker, const RrtConnectOp
     std::uint64_t pieces = 0;
     switch (branchFree(checker, tree, tree.node(static_cast<std::size_t>(near)).position_m, to,
                        delta, cap, poll, pieces)) {
-      case Branch::kFree: break;
-      case Branch::kBlocked: return -1;
-      case Branch::kTooMany: stats.node_limit_reached = true; return -2;
-      case Branch::kStopped: return -2;
+      case Branch::kFree:
+        break;
+      case Branch::kBlocked:
+        return -1;
+      case Branch::kTooMany:
+        stats.node_limit_reached = true;
+        return -2;
+      case Branch::kStopped:
+        return -2;
     }
     const std::int32_t added = tree.addBranch(near, to, pieces, poll);
     return added < 0 ? -2 : added;

@@ -44,8 +44,7 @@ detail::StarTree prunedStartTree(const Tree& a, const Vec3& goal, double best_co
 // transverse diameter best_cost) inside the bounds, in 100 draws at most (each counted in
 // stats.samples); nullopt when every draw fell outside.
 std::optional<Vec3> sampleInformedSet(const Vec3& start, const Vec3& goal, double best_cost,
-                                      const Bounds& bounds, SplitMix64& rng,
-                                      PlannerStats& stats) {
+                                      const Bounds& bounds, SplitMix64& rng, PlannerStats& stats) {
   for (int attempt = 0; attempt < 100; ++attempt) {
     ++stats.samples;
     const Vec3 q = sampleProlateHyperspheroid(start, goal, best_cost, rng);
@@ -152,8 +151,8 @@ void tautOnKept(const detail::CountingChecker& counted, const CollisionChecker& 
                 std::vector<Vec3>& best, double best_cost, PlannerStats& stats) {
   ShortenStats taut_stats;
   const std::uint64_t before = counted.segment_checks;
-  std::vector<Vec3> taut = shortenTrees(counted, forest, options.shortening, termination,
-                                        &taut_stats);
+  std::vector<Vec3> taut =
+      shortenTrees(counted, forest, options.shortening, termination, &taut_stats);
   stats.shorten_segment_checks += counted.segment_checks - before;
   TerminationPoll poll(termination, &stats.iterations);
   if (pathCost_m(taut) < best_cost &&
@@ -174,8 +173,9 @@ void RrtRopeOptions::validate() const {
     throw std::invalid_argument("RrtRopeOptions: continuation_patience: must be >= 1 (got 0)");
   }
   if (!(continuation_join_slack >= 0.0 && continuation_join_slack <= 10.0)) {
-    throw std::invalid_argument("RrtRopeOptions: continuation_join_slack: must be in [0, 10] (got " +
-                                std::to_string(continuation_join_slack) + ")");
+    throw std::invalid_argument(
+        "RrtRopeOptions: continuation_join_slack: must be in [0, 10] (got " +
+        std::to_string(continuation_join_slack) + ")");
   }
   if (!(continuation_min_gain >= 0.0 && continuation_min_gain < 1.0)) {
     throw std::invalid_argument("RrtRopeOptions: continuation_min_gain: must be in [0, 1) (got " +
@@ -214,9 +214,10 @@ PlanResult RrtRope::solve(const CollisionChecker& checker, const Vec3& start, co
   const auto t0 = std::chrono::steady_clock::now();
   last_forest_ = std::make_unique<Forest>(start, goal);
   Forest& forest = *last_forest_;
-  result.status = growRrtConnect(counted, {options_.delta_m, options_.use_epsilon,
-                                           options_.epsilon_m, options_.max_tree_nodes},
-                                 termination, rng_, forest, result.stats);
+  result.status = growRrtConnect(
+      counted,
+      {options_.delta_m, options_.use_epsilon, options_.epsilon_m, options_.max_tree_nodes},
+      termination, rng_, forest, result.stats);
   result.stats.find_s = detail::secondsSince(t0);
   result.stats.nodes_a_found = forest.a.size();
   result.stats.nodes_b_found = forest.b.size();
@@ -240,7 +241,8 @@ PlanResult RrtRope::solve(const CollisionChecker& checker, const Vec3& start, co
   result.stats.nodes_b = forest.b.size();
   TerminationPoll poll(termination);
   detail::recordPath(checker, options_.certify, std::move(path), t1, result, poll);
-  if (options_.informed_continuation && options_.shorten && result.status == PlannerStatus::kExact) {
+  if (options_.informed_continuation && options_.shorten &&
+      result.status == PlannerStatus::kExact) {
     result.stats.cost_over_time.push_back({detail::secondsSince(t0), result.stats.cost_m});
     continueInformed(counted, checker, start, goal, termination, t0, result);
     const std::uint64_t before = counted.segment_checks;
@@ -275,9 +277,10 @@ PlanResult RrtRope::solveWithRestarts(const CollisionChecker& checker, const Vec
     if (k > 0 && termination.shouldStop(result.stats.iterations)) break;
     auto forest = std::make_unique<Forest>(start, goal);
     const auto ts = std::chrono::steady_clock::now();
-    last_status = growRrtConnect(counted, {options_.delta_m, options_.use_epsilon,
-                                           options_.epsilon_m, options_.max_tree_nodes},
-                                 termination, rng_, *forest, result.stats);
+    last_status = growRrtConnect(
+        counted,
+        {options_.delta_m, options_.use_epsilon, options_.epsilon_m, options_.max_tree_nodes},
+        termination, rng_, *forest, result.stats);
     find_s += detail::secondsSince(ts);
     if (last_status != PlannerStatus::kExact) break;  // the condition or a node cap fired
     std::vector<Vec3> path = rawPath(*forest);

@@ -93,8 +93,8 @@ RrtRopeAuto::RrtRopeAuto(RrtRopeAutoOptions options, std::string name)
   options_.validate();
 }
 
-PlanResult RrtRopeAuto::solve(const CollisionChecker& checker, const Vec3& start,
-                              const Vec3& goal, const TerminationCondition& termination) {
+PlanResult RrtRopeAuto::solve(const CollisionChecker& checker, const Vec3& start, const Vec3& goal,
+                              const TerminationCondition& termination) {
   const auto t0 = std::chrono::steady_clock::now();
   selection_ = DeltaSelection{};
   selection_.speed_mps = options_.speed_mps;

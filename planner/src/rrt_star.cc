@@ -32,7 +32,10 @@ class StarSearch {
  public:
   StarSearch(const RrtStarOptions& options, const Bounds& bounds, const Vec3& start,
              const Vec3& goal)
-      : options_(options), bounds_(bounds), start_(start), goal_(goal),
+      : options_(options),
+        bounds_(bounds),
+        start_(start),
+        goal_(goal),
         volume_(bounds.size_m().prod()),
         gamma_(options.gamma_m > 0.0 ? options.gamma_m : detail::rrtStarGamma(volume_)),
         c_min_((goal - start).norm()) {}
@@ -160,8 +163,7 @@ void RrtStarOptions::validate() const {
   }
 }
 
-Vec3 sampleProlateHyperspheroid(const Vec3& a, const Vec3& b, double diameter_m,
-                                SplitMix64& rng) {
+Vec3 sampleProlateHyperspheroid(const Vec3& a, const Vec3& b, double diameter_m, SplitMix64& rng) {
   const double c_min = (b - a).norm();
   const double c = std::max(diameter_m, c_min);
   // Uniform in the unit ball by rejection from the cube (fixed draw order, portable).
@@ -172,9 +174,9 @@ Vec3 sampleProlateHyperspheroid(const Vec3& a, const Vec3& b, double diameter_m,
   const double conjugate = std::sqrt(std::max(0.0, c * c - c_min * c_min)) / 2.0;
   const Vec3 scaled(ball.x() * c / 2.0, ball.y() * conjugate, ball.z() * conjugate);
   const Eigen::Matrix3d rotation =
-      c_min > 0.0 ? Eigen::Quaterniond::FromTwoVectors(Vec3::UnitX(), (b - a) / c_min)
-                        .toRotationMatrix()
-                  : Eigen::Matrix3d::Identity();
+      c_min > 0.0
+          ? Eigen::Quaterniond::FromTwoVectors(Vec3::UnitX(), (b - a) / c_min).toRotationMatrix()
+          : Eigen::Matrix3d::Identity();
   return (a + b) / 2.0 + rotation * scaled;
 }
 

@@ -33,9 +33,9 @@ constexpr double kHintReach_m = 1.0;
 
 struct Elem {
   Vec3 p;
-  std::int8_t tree;  // kNoTree, 0 (A) or 1 (B)
-  std::int32_t idx;  // node index in its tree
-  std::uint32_t uid; // unique per path element ever created, for the blocked-pair memory
+  std::int8_t tree;   // kNoTree, 0 (A) or 1 (B)
+  std::int32_t idx;   // node index in its tree
+  std::uint32_t uid;  // unique per path element ever created, for the blocked-pair memory
 };
 
 // What a shortening may still spend: the poll of the termination condition and the nodes it may
@@ -52,7 +52,11 @@ class Shortener {
   // reference_length_m: the length the convergence ratios refer to (0: the given path's).
   Shortener(const CollisionChecker& checker, Forest* forest, const ShortenOptions& options,
             ShortenStats& stats, Budget& budget, double reference_length_m = 0.0)
-      : checker_(checker), forest_(forest), opt_(options), stats_(stats), budget_(budget),
+      : checker_(checker),
+        forest_(forest),
+        opt_(options),
+        stats_(stats),
+        budget_(budget),
         reference_length_m_(reference_length_m) {}
 
   // The path to shorten: the forest's (its elements are tree nodes, rewired by the splices), or
@@ -118,8 +122,7 @@ class Shortener {
   // Whether [a, b] (ab = b - a, len2 = |ab|^2) passes strictly within w's radius of it. The
   // nearest point of the segment is a, b, or the foot of the perpendicular, whose squared
   // distance is |d x ab|^2 / |ab|^2 (no cancellation, unlike |d|^2 - s^2 / |ab|^2).
-  static bool blocks(const Witness& w, const Vec3& a, const Vec3& b, const Vec3& ab,
-                     double len2) {
+  static bool blocks(const Witness& w, const Vec3& a, const Vec3& b, const Vec3& ab, double len2) {
     const Vec3 d = w.p - a;
     const double s = d.dot(ab);
     if (s <= 0.0 || !(len2 > 0.0)) return d.squaredNorm() < w.radius2_m2;
@@ -185,12 +188,12 @@ class Shortener {
   std::unordered_set<std::uint64_t> blocked_;
   std::vector<Witness> witnesses_;
   std::size_t next_witness_ = 0;
-  std::size_t last_hit_ = 0;  // the witness tried first (witnessBlocks)
-  bool witness_refused_ = false;  // the last witnessBlocks was true
+  std::size_t last_hit_ = 0;        // the witness tried first (witnessBlocks)
+  bool witness_refused_ = false;    // the last witnessBlocks was true
   std::vector<std::size_t> turns_;  // the turning elements, ascending (cornersBlock)
   std::vector<Vec3> hints_;         // the last exact refusals (rememberBlock), a ring
   std::size_t next_hint_ = 0;
-  bool turns_dirty_ = true;         // path_ changed since turns_ was built
+  bool turns_dirty_ = true;  // path_ changed since turns_ was built
   std::vector<Vec3> between_;
   std::uint32_t uid_ = 0;
   double reference_length_m_;

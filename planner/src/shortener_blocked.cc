@@ -151,8 +151,7 @@ bool Shortener::segmentFree(const Vec3& a, const Vec3& b) {
 // The pieces a shortcut will leave in the path, each certified on its own (see
 // ShortenOptions::certify_pieces) unless that is left to the certification of the returned
 // path (ShortenOptions::defer_piece_certification).
-bool Shortener::piecesCertified(const Vec3& from, const std::vector<Vec3>& via,
-                                const Vec3& to) {
+bool Shortener::piecesCertified(const Vec3& from, const std::vector<Vec3>& via, const Vec3& to) {
   // Cheap guard first: every intermediate node must itself be free.
   for (const auto& p : via) {
     if (tick()) return false;
@@ -213,8 +212,7 @@ bool Shortener::chainFree(const Vec3& from, const std::vector<Vec3>& via, const 
     if (!segmentFree(prev, next)) return false;
     if (opt_.certify_pieces && !opt_.defer_piece_certification &&
         !std::isnan(checker_.clearance_m(prev)) &&
-        certifySegmentByClearance(checker_, prev, next, budget_.poll) ==
-            Certification::kBlocked) {
+        certifySegmentByClearance(checker_, prev, next, budget_.poll) == Certification::kBlocked) {
       return false;
     }
     prev = next;

@@ -13,8 +13,7 @@ void Shortener::initFromForest() {
   }
   const auto b = forest_->b.pathToRoot(forest_->connect_b);
   for (std::size_t k = 1; k < b.size(); ++k) {
-    path_.push_back(
-        {forest_->b.node(static_cast<std::size_t>(b[k])).position_m, 1, b[k], uid_++});
+    path_.push_back({forest_->b.node(static_cast<std::size_t>(b[k])).position_m, 1, b[k], uid_++});
   }
 }
 

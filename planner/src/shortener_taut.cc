@@ -13,8 +13,7 @@ namespace rope::planner::detail {
 // Whether corner y between a and b may be taken: y keeps a clearance above taut_clearance_m
 // and both legs are free (isSegmentFree, exact: no margin on the legs, whose clearance a walk
 // would only sample; the pieces are certified once, when the result is spliced in).
-bool Shortener::tautFeasible(const Vec3& a, const Vec3& y, const Vec3& b,
-                             bool has_clearance) {
+bool Shortener::tautFeasible(const Vec3& a, const Vec3& y, const Vec3& b, bool has_clearance) {
   if (heavyTick()) return false;
   if (has_clearance && !(checker_.clearance_m(y) > opt_.taut_clearance_m)) return false;
   if (!checker_.isFree(y)) return false;
@@ -104,8 +103,7 @@ Vec3 Shortener::edgeDirection(const Vec3& x, const Vec3& n, const Vec3& along, d
 // minimum is feasible. Along each the length is convex: its minimum t* is in closed form, then
 // the largest feasible step in [0, t*] is found by bisection on tautGroupFeasible. Returns the
 // gain.
-double Shortener::tautMove(std::vector<Vec3>& c, std::size_t k, std::size_t m,
-                           bool has_clearance) {
+double Shortener::tautMove(std::vector<Vec3>& c, std::size_t k, std::size_t m, bool has_clearance) {
   const Vec3 a = c[k - 1];
   const Vec3 xa = c[k];
   const Vec3 xb = c[m];
@@ -409,8 +407,8 @@ bool Shortener::tautMerge(TautCorners& t, std::size_t k, std::uint32_t round, do
   // It may cost a little (the new corner is farther off the edge): corners only merge, so this
   // happens a bounded number of times, and it frees them to move.
   const bool lossy = !(new_length < old_length);
-  if (!(!lossy || (t.lossy_merges_left > 0 &&
-                   new_length < old_length + 10.0 * opt_.taut_clearance_m)) ||
+  if (!(!lossy ||
+        (t.lossy_merges_left > 0 && new_length < old_length + 10.0 * opt_.taut_clearance_m)) ||
       !tautFeasible(c[k - 1], *y, c[k + 2], t.has_clearance)) {
     return false;
   }

@@ -45,8 +45,7 @@ class SolveRun {
 };
 
 // The prologue of a solve(): SolveRun on the query.
-inline SolveRun beginSolve(const CollisionChecker& checker, const Vec3& start,
-                           const Vec3& goal) {
+inline SolveRun beginSolve(const CollisionChecker& checker, const Vec3& start, const Vec3& goal) {
   return SolveRun(checker, start, goal);
 }
 
@@ -59,9 +58,8 @@ inline SolveRun beginSolve(const CollisionChecker& checker, const Vec3& start, c
 }
 
 // certify.h's certifyFoundPath on a path found, its grace recorded in `stats`.
-inline FoundPathCertification certifyFound(const CollisionChecker& checker,
-                                           std::vector<Vec3>& path, TerminationPoll& poll,
-                                           PlannerStats& stats) {
+inline FoundPathCertification certifyFound(const CollisionChecker& checker, std::vector<Vec3>& path,
+                                           TerminationPoll& poll, PlannerStats& stats) {
   std::uint32_t grace = 0;
   const FoundPathCertification c = certifyFoundPath(checker, path, poll, &grace);
   stats.certify_grace_units += grace;

@@ -47,7 +47,9 @@ struct StarTree {
     return i;
   }
   [[nodiscard]] std::size_t size() const { return position.size(); }
-  [[nodiscard]] const Vec3& at(std::int32_t i) const { return position[static_cast<std::size_t>(i)]; }
+  [[nodiscard]] const Vec3& at(std::int32_t i) const {
+    return position[static_cast<std::size_t>(i)];
+  }
   [[nodiscard]] double costOf(std::int32_t i) const { return cost[static_cast<std::size_t>(i)]; }
 
   void reparent(std::int32_t i, std::int32_t par) {

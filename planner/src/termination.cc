@@ -26,8 +26,7 @@ TerminationCondition TerminationCondition::afterSeconds(double seconds) {
   const auto now = Clock::now();
   // The room left on the clock's integer tick count, in seconds; a limit at or beyond it (less a
   // margin for the double's rounding) saturates instead of overflowing the conversion.
-  const double room_s =
-      std::chrono::duration<double>(Clock::time_point::max() - now).count() * 0.5;
+  const double room_s = std::chrono::duration<double>(Clock::time_point::max() - now).count() * 0.5;
   if (!(seconds < room_s)) {
     return TerminationCondition([](std::uint64_t) { return false; });
   }

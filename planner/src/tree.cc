@@ -8,9 +8,7 @@
 
 namespace rope::planner {
 
-Tree::Tree(TreeId id, const Vec3& root_m) : id_(id) {
-  nodes_.push_back({root_m, -1, 0.0});
-}
+Tree::Tree(TreeId id, const Vec3& root_m) : id_(id) { nodes_.push_back({root_m, -1, 0.0}); }
 
 std::int32_t Tree::add(const Vec3& p, std::int32_t parent) {
   const double cost = nodes_[static_cast<std::size_t>(parent)].cost_m +

@@ -74,9 +74,9 @@ TEST(AStar, FindsCertifiedPathsAroundObstacles) {
     test::Scene (*make)();
     double slack;  // relative, lattice paths are not taut
   };
-  for (const Case c : {Case{"wall-with-hole", test::wallWithHole, 1.10},
-                       Case{"l-corridor", test::lCorridor, 1.10},
-                       Case{"pillar", test::pillar, 1.10}}) {
+  for (const Case c :
+       {Case{"wall-with-hole", test::wallWithHole, 1.10}, Case{"l-corridor", test::lCorridor, 1.10},
+        Case{"pillar", test::pillar, 1.10}}) {
     const test::Scene s = c.make();
     const PlanResult r = plan(s, 0.2, s.start, s.goal);
     ASSERT_EQ(r.status, PlannerStatus::kExact) << c.name;
@@ -159,9 +159,9 @@ TEST(AStar, BadOptionsAndOversizedLatticesThrowNamingTheField) {
   }
   o.max_cells = 132651;
   AStar exact(o);
-  EXPECT_EQ(exact.solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(10))
-                .status,
-            PlannerStatus::kTimeout);
+  EXPECT_EQ(
+      exact.solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(10)).status,
+      PlannerStatus::kTimeout);
   EXPECT_DOUBLE_EQ(exact.resolutionUsed_m(), 0.2);
 }
 

@@ -54,11 +54,10 @@ TEST(CertifySegment, CatchesAThinWallAndReportsMissingClearance) {
   w.addBox(Vec3(-0.01, -3, -3), Vec3(0.01, 3, 3));
   EXPECT_EQ(certifySegmentByClearance(w, Vec3(-1.3, 0, 0), Vec3(1.2, 0, 0)),
             Certification::kBlocked);
-  EXPECT_EQ(certifySegmentByClearance(w, Vec3(-1.3, 0, 0), Vec3(-0.2, 1, 0)),
-            Certification::kFree);
+  EXPECT_EQ(certifySegmentByClearance(w, Vec3(-1.3, 0, 0), Vec3(-0.2, 1, 0)), Certification::kFree);
   const LambdaChecker no_clearance(
-      w.bounds(), [](const Vec3&) { return true; },
-      [](const Vec3&, const Vec3&) { return true; }, nullptr);
+      w.bounds(), [](const Vec3&) { return true; }, [](const Vec3&, const Vec3&) { return true; },
+      nullptr);
   EXPECT_EQ(certifySegmentByClearance(no_clearance, Vec3(0, 0, 0), Vec3(1, 0, 0)),
             Certification::kUnavailable);
 }

@@ -40,18 +40,18 @@
 namespace rope::planner::test {
 
 struct ConformanceOptions {
-  std::size_t points = 2000;       ///< random points (properties 2 and 4)
-  std::size_t segments = 1500;     ///< random segments (property 3), half long, half short
-  double sample_step_m = 0.01;     ///< spacing of the samples along a free segment
-  double short_segment_m = 1.0;    ///< longest of the short segments
-  bool exact_clearance = false;    ///< property 4 applies
-  bool blocked_radius = false;     ///< the checker gives blocked radii: property 6 must find some
-  std::uint32_t seed = 1;          ///< test-local engine
+  std::size_t points = 2000;     ///< random points (properties 2 and 4)
+  std::size_t segments = 1500;   ///< random segments (property 3), half long, half short
+  double sample_step_m = 0.01;   ///< spacing of the samples along a free segment
+  double short_segment_m = 1.0;  ///< longest of the short segments
+  bool exact_clearance = false;  ///< property 4 applies
+  bool blocked_radius = false;   ///< the checker gives blocked radii: property 6 must find some
+  std::uint32_t seed = 1;        ///< test-local engine
 };
 
 struct Verdict {
   bool ok = true;
-  std::string failure;  ///< the first counter-example
+  std::string failure;    ///< the first counter-example
   std::size_t cases = 0;  ///< how many cases were exercised (e.g. free segments)
 };
 
@@ -204,8 +204,7 @@ inline Verdict clearanceBallsAreFree(const CollisionChecker& c, const Conformanc
       if (!c.isFree(q)) {
         v.ok = false;
         v.failure = "clearance_m" + conformance::str(p) + " = " + std::to_string(clearance) +
-                    ", but " + conformance::str(q) + " at " + std::to_string(r) +
-                    " m is not free";
+                    ", but " + conformance::str(q) + " at " + std::to_string(r) + " m is not free";
         return v;
       }
     }

@@ -26,10 +26,7 @@ ConformanceOptions exact() {
 }
 
 CheckerCase scene(const std::string& name, Scene (*make)()) {
-  return {name,
-          [make] {
-            return std::shared_ptr<const CollisionChecker>(make().world.release());
-          },
+  return {name, [make] { return std::shared_ptr<const CollisionChecker>(make().world.release()); },
           exact()};
 }
 

@@ -55,7 +55,8 @@ TEST(LambdaChecker, RejectsMissingFunctions) {
   EXPECT_THROW(LambdaChecker(b, yes, nullptr, nullptr), std::invalid_argument);
   EXPECT_THROW(LambdaChecker(Bounds{}, yes, nullptr, [](const Vec3&) { return 1.0; }),
                std::invalid_argument);
-  const LambdaChecker no_clearance(b, yes, [](const Vec3&, const Vec3&) { return true; }, nullptr);
+  const LambdaChecker no_clearance(
+      b, yes, [](const Vec3&, const Vec3&) { return true; }, nullptr);
   EXPECT_TRUE(std::isnan(no_clearance.clearance_m(Vec3(0.5, 0.5, 0.5))));
 }
 
@@ -68,7 +69,8 @@ namespace {
 TEST(ClearanceOffsetChecker, SubtractsTheInflation) {
   const Bounds b{Vec3(0, 0, 0), Vec3(4, 4, 4)};
   const auto raw = [](const Vec3& p) { return p.x(); };  // distance to the plane x = 0
-  const LambdaChecker inner(b, [](const Vec3& p) { return p.x() > 0.5; }, nullptr, raw);
+  const LambdaChecker inner(
+      b, [](const Vec3& p) { return p.x() > 0.5; }, nullptr, raw);
   const ClearanceOffsetChecker view(inner, 0.5);
   EXPECT_NEAR(view.clearance_m(Vec3(2, 1, 1)), 1.5, 1e-12);
   EXPECT_EQ(view.isFree(Vec3(0.4, 1, 1)), inner.isFree(Vec3(0.4, 1, 1)));

@@ -1,5 +1,5 @@
-#include "rope/planner/ompl_peer.h"
-#include "rope/planner/planner_registry.h"
+#include "rope/planner_ompl/ompl_peer.h"
+#include "rope/planner_ompl/planner_registry.h"
 
 #include "rope/planner/certify.h"
 #include "rope/planner/rrt_rope_auto.h"

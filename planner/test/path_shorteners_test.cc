@@ -30,9 +30,9 @@ std::vector<Vec3> rawRrtConnectPath(const test::Scene& s, std::uint64_t seed) {
   SplitMix64 rng(seed);
   Forest forest(s.start, s.goal);
   PlannerStats stats;
-  const PlannerStatus st = growRrtConnect(*s.world, RrtConnectOptions{},
-                                          TerminationCondition::afterIterations(50000), rng,
-                                          forest, stats);
+  const PlannerStatus st =
+      growRrtConnect(*s.world, RrtConnectOptions{}, TerminationCondition::afterIterations(50000),
+                     rng, forest, stats);
   EXPECT_EQ(st, PlannerStatus::kExact);
   return rawPath(forest);
 }
@@ -43,18 +43,24 @@ std::vector<Vec3> run(Which w, const CollisionChecker& checker, const std::vecto
                       std::uint64_t seed, PlannerStats* stats = nullptr) {
   SplitMix64 rng(seed);
   switch (w) {
-    case Which::kPartial: return partialShortcut(checker, path, PartialShortcutOptions{}, rng, stats);
-    case Which::kPruning: return randomNodePruning(checker, path, NodePruningOptions{}, rng, stats);
-    case Which::kElastic: return elasticStrips(checker, path, ElasticStripsOptions{}, stats);
+    case Which::kPartial:
+      return partialShortcut(checker, path, PartialShortcutOptions{}, rng, stats);
+    case Which::kPruning:
+      return randomNodePruning(checker, path, NodePruningOptions{}, rng, stats);
+    case Which::kElastic:
+      return elasticStrips(checker, path, ElasticStripsOptions{}, stats);
   }
   return {};
 }
 
 const char* nameOf(Which w) {
   switch (w) {
-    case Which::kPartial: return "partial-shortcut";
-    case Which::kPruning: return "node-pruning";
-    case Which::kElastic: return "elastic-strips";
+    case Which::kPartial:
+      return "partial-shortcut";
+    case Which::kPruning:
+      return "node-pruning";
+    case Which::kElastic:
+      return "elastic-strips";
   }
   return "";
 }
@@ -64,8 +70,8 @@ TEST(PathShorteners, NeverLongerAlwaysCertifiedEndpointsKept) {
     const char* name;
     test::Scene (*make)();
   };
-  for (const Case c : {Case{"wall-with-hole", test::wallWithHole}, Case{"l-corridor", test::lCorridor},
-                       Case{"pillar", test::pillar}}) {
+  for (const Case c : {Case{"wall-with-hole", test::wallWithHole},
+                       Case{"l-corridor", test::lCorridor}, Case{"pillar", test::pillar}}) {
     const test::Scene s = c.make();
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
       const std::vector<Vec3> raw = rawRrtConnectPath(s, seed);
@@ -127,9 +133,9 @@ TEST(PathShorteners, ElasticStripsWithoutClearanceAndWithRepulsion) {
   const std::vector<Vec3> raw = rawRrtConnectPath(s, 4);
   // A checker with no clearance: contraction only.
   const AnalyticWorld& world = *s.world;
-  LambdaChecker blind(world.bounds(), [&](const Vec3& p) { return world.isFree(p); },
-                      [&](const Vec3& a, const Vec3& b) { return world.isSegmentFree(a, b); },
-                      nullptr);
+  LambdaChecker blind(
+      world.bounds(), [&](const Vec3& p) { return world.isFree(p); },
+      [&](const Vec3& a, const Vec3& b) { return world.isSegmentFree(a, b); }, nullptr);
   ASSERT_TRUE(std::isnan(blind.clearance_m(s.start)));
   const auto contracted = elasticStrips(blind, raw, ElasticStripsOptions{}, nullptr);
   EXPECT_EQ(firstUncertifiedSegment(world, contracted), -1);
@@ -166,8 +172,11 @@ TEST(PathShorteners, BadOptionsThrowNamingTheField) {
   };
   expectField([&] { (void)partialShortcut(*s.world, path, PartialShortcutOptions{0}, rng); },
               "attempts");
-  expectField([&] { (void)randomNodePruning(*s.world, path, NodePruningOptions{0, true}, rng); },
-              "attempts");
+  expectField(
+      [&] {
+        (void)randomNodePruning(*s.world, path, NodePruningOptions{0, true}, rng);
+      },
+      "attempts");
   auto elastic = [&](auto edit, const char* field) {
     ElasticStripsOptions o;
     edit(o);
@@ -220,7 +229,8 @@ TEST(ShortenedRrtConnect, EveryShortenerPlansCertifiedPaths) {
 TEST(ShortenedRrtConnect, SealedWallTimesOut) {
   const test::Scene s = test::sealedWall();
   ShortenedRrtConnect planner(ShortenedRrtConnectOptions{});
-  const PlanResult r = planner.solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(2000));
+  const PlanResult r =
+      planner.solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(2000));
   EXPECT_EQ(r.status, PlannerStatus::kTimeout);
   EXPECT_TRUE(r.path.empty());
 }

@@ -204,7 +204,7 @@ Endpoints drawEndpoints(const World& w, SplitMix64& rng) {
   const std::uint64_t mode = below(rng, 20);
   if (mode < 12) return {freeIn(c, w.start_region, rng), freeIn(c, w.goal_region, rng)};
   if (mode < 14) return {uniformIn(b, rng), uniformIn(b, rng)};  // possibly blocked
-  if (mode < 15) {                                                // the same point
+  if (mode < 15) {                                               // the same point
     const Vec3 p = freeIn(c, b, rng);
     return {p, p};
   }
@@ -240,12 +240,10 @@ std::vector<PlannerCase> plannerCases() {
             }};
   };
   out.push_back(rope("rrt-rope", [](RrtRopeOptions&) {}));
-  out.push_back(rope("rrt-rope-paper", [](RrtRopeOptions& o) {
-    o = RrtRopeOptions::paper(o.delta_m, o.seed);
-  }));
-  out.push_back(rope("rrt-rope-informed", [](RrtRopeOptions& o) {
-    o.informed_continuation = true;
-  }));
+  out.push_back(rope("rrt-rope-paper",
+                     [](RrtRopeOptions& o) { o = RrtRopeOptions::paper(o.delta_m, o.seed); }));
+  out.push_back(
+      rope("rrt-rope-informed", [](RrtRopeOptions& o) { o.informed_continuation = true; }));
   out.push_back(rope("rrt-rope-escape", [](RrtRopeOptions& o) {
     o.restarts = 3;
     o.informed_continuation = true;
@@ -360,10 +358,14 @@ TEST(PlannerProperty, EveryPlannerCertifiesOrFailsAsDocumentedOnDrawnWorlds) {
   for (std::uint64_t trial = 0; trial < n; ++trial) {
     World w = [&] {
       switch (trial % 4) {
-        case 0: return boxesAndWalls(rng);
-        case 1: return cavern(rng);
-        case 2: return narrowShaft(rng);
-        default: return ballField(rng);
+        case 0:
+          return boxesAndWalls(rng);
+        case 1:
+          return cavern(rng);
+        case 2:
+          return narrowShaft(rng);
+        default:
+          return ballField(rng);
       }
     }();
     const Endpoints e = drawEndpoints(w, rng);
@@ -372,9 +374,8 @@ TEST(PlannerProperty, EveryPlannerCertifiesOrFailsAsDocumentedOnDrawnWorlds) {
     for (const PlannerCase& pc : planners) {
       SCOPED_TRACE("trial " + std::to_string(trial) + " " + w.kind + " " + pc.name + " delta " +
                    std::to_string(delta) + " seed " + std::to_string(seed));
-      const auto termination =
-          TerminationCondition::afterIterations(pc.anytime ? 400 : 5000) ||
-          TerminationCondition::afterSeconds(0.03);
+      const auto termination = TerminationCondition::afterIterations(pc.anytime ? 400 : 5000) ||
+                               TerminationCondition::afterSeconds(0.03);
       PlanResult r;
       try {
         std::unique_ptr<Planner> planner = pc.make(delta, seed);

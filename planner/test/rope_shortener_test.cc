@@ -226,10 +226,14 @@ struct NamedScene {
 };
 
 std::vector<NamedScene> paperScenes() {
-  return {{"emptyBox", test::emptyBox},       {"wallWithHole", test::wallWithHole},
-          {"lCorridor", test::lCorridor},     {"pillar", test::pillar},
-          {"sideGapWall", test::sideGapWall}, {"overUnderWalls", test::overUnderWalls},
-          {"zCorridor", test::zCorridor},     {"twoHoleWall", test::twoHoleWall},
+  return {{"emptyBox", test::emptyBox},
+          {"wallWithHole", test::wallWithHole},
+          {"lCorridor", test::lCorridor},
+          {"pillar", test::pillar},
+          {"sideGapWall", test::sideGapWall},
+          {"overUnderWalls", test::overUnderWalls},
+          {"zCorridor", test::zCorridor},
+          {"twoHoleWall", test::twoHoleWall},
           {"sphere", test::sphere}};
 }
 
@@ -256,8 +260,8 @@ TEST(PaperExact, PresetTurnsEveryDepartureOff) {
 
 TEST(PaperExact, PathFormMatchesTheReferenceNodeForNode) {
   const test::Scene s = test::pillar();
-  const std::vector<Vec3> detour{s.start, Vec3(-5, 5, 2.5), Vec3(0, 5, 0.5), Vec3(5, 5, 2.5),
-                                 Vec3(4, -3, 1), s.goal};
+  const std::vector<Vec3> detour{s.start,         Vec3(-5, 5, 2.5), Vec3(0, 5, 0.5),
+                                 Vec3(5, 5, 2.5), Vec3(4, -3, 1),   s.goal};
   for (const double delta : {0.1, 0.3, 0.8}) {
     std::vector<Vec3> sampled{detour.front()};  // the detour with nodes every delta, as a search
     for (std::size_t k = 0; k + 1 < detour.size(); ++k) {
@@ -305,9 +309,9 @@ TEST(PaperExact, TreeFormMatchesTheReferenceNodeForNode) {
         PlannerStats stats;
         RrtConnectOptions search;
         search.delta_m = delta;
-        ASSERT_EQ(growRrtConnect(*s.world, search, TerminationCondition::never(), rng, forest,
-                                 stats),
-                  PlannerStatus::kExact)
+        ASSERT_EQ(
+            growRrtConnect(*s.world, search, TerminationCondition::never(), rng, forest, stats),
+            PlannerStatus::kExact)
             << what;
         expectSameNodes(rawPath(forest), raw, what + " (raw path)");
         const auto trees = shortenTrees(*s.world, forest, ShortenOptions::paperExact(delta));

@@ -59,8 +59,8 @@ TEST(RrtConnect, SealedWallTimesOutByIterations) {
   Forest forest(s.start, s.goal);
   SplitMix64 rng(1);
   PlannerStats stats;
-  EXPECT_EQ(growRrtConnect(*s.world, RrtConnectOptions{}, TerminationCondition::afterIterations(3000),
-                           rng, forest, stats),
+  EXPECT_EQ(growRrtConnect(*s.world, RrtConnectOptions{},
+                           TerminationCondition::afterIterations(3000), rng, forest, stats),
             PlannerStatus::kTimeout);
   EXPECT_EQ(stats.iterations, 3000u);
 }

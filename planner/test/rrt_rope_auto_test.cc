@@ -28,7 +28,8 @@ PlanResult plainRope(const test::Scene& s, double delta_m, std::uint64_t seed) {
   o.epsilon_m = delta_m;
   o.seed = seed;
   RrtRope planner(o);
-  return planner.solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(kIterations));
+  return planner.solve(*s.world, s.start, s.goal,
+                       TerminationCondition::afterIterations(kIterations));
 }
 
 RrtRopeAutoOptions autoOptions(std::uint64_t seed) {
@@ -257,7 +258,7 @@ TEST(DeltaModel, InterpolatesInLogSpeedThenDistance) {
   EXPECT_DOUBLE_EQ(m.deltaFor(20.0, 2.0), 0.6);  // log 2 is halfway between log 1 and log 4
   EXPECT_DOUBLE_EQ(m.deltaFor(30.0, 1.0), 0.7);
   EXPECT_DOUBLE_EQ(m.deltaFor(30.0, 2.0), 0.9);
-  EXPECT_DOUBLE_EQ(m.deltaFor(5.0, 0.1), 0.4);    // held below both ranges
+  EXPECT_DOUBLE_EQ(m.deltaFor(5.0, 0.1), 0.4);     // held below both ranges
   EXPECT_DOUBLE_EQ(m.deltaFor(500.0, 50.0), 1.4);  // and above
   DeltaModel one;
   one.points = {{33.0, 2.0, 0.75}};

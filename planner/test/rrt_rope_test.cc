@@ -20,7 +20,8 @@ PlanResult plan(const test::Scene& s, double delta_m, std::uint64_t seed,
   o.delta_m = delta_m;
   o.seed = seed;
   RrtRope planner(o);
-  return planner.solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(iterations));
+  return planner.solve(*s.world, s.start, s.goal,
+                       TerminationCondition::afterIterations(iterations));
 }
 
 TEST(RrtRope, EmptyBoxGivesTheStraightLine) {
@@ -40,8 +41,8 @@ TEST(RrtRope, WithinOnePercentOfTheAnalyticOptimumAtDeltaOneTenth) {
     const char* name;
     test::Scene (*make)();
   };
-  for (const Case c : {Case{"wall-with-hole", test::wallWithHole}, Case{"l-corridor", test::lCorridor},
-                       Case{"pillar", test::pillar}}) {
+  for (const Case c : {Case{"wall-with-hole", test::wallWithHole},
+                       Case{"l-corridor", test::lCorridor}, Case{"pillar", test::pillar}}) {
     const test::Scene s = c.make();
     for (std::uint64_t seed = 1; seed <= 5; ++seed) {
       const PlanResult r = plan(s, 0.1, seed);
@@ -85,11 +86,16 @@ TEST(RrtRope, InvalidStartAndGoal) {
   RrtRope planner(RrtRopeOptions{});
   const auto t = TerminationCondition::afterIterations(100);
   const double nan = std::nan("");
-  EXPECT_EQ(planner.solve(*s.world, Vec3(nan, 0, 1), s.goal, t).status, PlannerStatus::kInvalidStart);
-  EXPECT_EQ(planner.solve(*s.world, Vec3(-50, 0, 1), s.goal, t).status, PlannerStatus::kInvalidStart);
-  EXPECT_EQ(planner.solve(*s.world, Vec3(0, 0, 1.5), s.goal, t).status, PlannerStatus::kInvalidStart);
-  EXPECT_EQ(planner.solve(*s.world, s.start, Vec3(0, nan, 1), t).status, PlannerStatus::kInvalidGoal);
-  EXPECT_EQ(planner.solve(*s.world, s.start, Vec3(5, 0, 30), t).status, PlannerStatus::kInvalidGoal);
+  EXPECT_EQ(planner.solve(*s.world, Vec3(nan, 0, 1), s.goal, t).status,
+            PlannerStatus::kInvalidStart);
+  EXPECT_EQ(planner.solve(*s.world, Vec3(-50, 0, 1), s.goal, t).status,
+            PlannerStatus::kInvalidStart);
+  EXPECT_EQ(planner.solve(*s.world, Vec3(0, 0, 1.5), s.goal, t).status,
+            PlannerStatus::kInvalidStart);
+  EXPECT_EQ(planner.solve(*s.world, s.start, Vec3(0, nan, 1), t).status,
+            PlannerStatus::kInvalidGoal);
+  EXPECT_EQ(planner.solve(*s.world, s.start, Vec3(5, 0, 30), t).status,
+            PlannerStatus::kInvalidGoal);
   const PlanResult r = planner.solve(*s.world, s.start, Vec3(0.2, 0.2, 1), t);
   EXPECT_EQ(r.status, PlannerStatus::kInvalidGoal);
   EXPECT_TRUE(r.path.empty());
@@ -120,13 +126,15 @@ TEST(RrtRope, EpsilonBaselineAndUnshortenedModes) {
   o.epsilon_m = 0.5;
   o.seed = 2;
   RrtRope eps(o, "rrt-rope-eps");
-  const PlanResult r = eps.solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(50000));
+  const PlanResult r =
+      eps.solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(50000));
   ASSERT_EQ(r.status, PlannerStatus::kExact);
   EXPECT_LE(r.stats.cost_m, s.optimum_m * 1.02);
   o.shorten = false;
   o.use_epsilon = false;
   RrtRope raw(o, "rrt-connect-noeps");
-  const PlanResult q = raw.solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(50000));
+  const PlanResult q =
+      raw.solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(50000));
   ASSERT_EQ(q.status, PlannerStatus::kExact);
   EXPECT_DOUBLE_EQ(q.stats.cost_m, q.stats.cost_found_m);
   EXPECT_EQ(eps.name(), "rrt-rope-eps");
@@ -168,11 +176,14 @@ void expectTautBar(const TautCase& c, double delta_m, double bar) {
   }
 }
 
-constexpr TautCase kStraightEdgeWorlds[] = {
-    {"side-gap-wall", test::sideGapWall}, {"over-under", test::overUnderWalls},
-    {"slot", test::slotWall},             {"l-tilted", test::lCorridorTilted},
-    {"z-corridor", test::zCorridor},      {"wall-with-hole", test::wallWithHole},
-    {"l-corridor", test::lCorridor},      {"pillar", test::pillar}};
+constexpr TautCase kStraightEdgeWorlds[] = {{"side-gap-wall", test::sideGapWall},
+                                            {"over-under", test::overUnderWalls},
+                                            {"slot", test::slotWall},
+                                            {"l-tilted", test::lCorridorTilted},
+                                            {"z-corridor", test::zCorridor},
+                                            {"wall-with-hole", test::wallWithHole},
+                                            {"l-corridor", test::lCorridor},
+                                            {"pillar", test::pillar}};
 
 TEST(RrtRope, TautCornersWithinHalfAPercentOfTheOptimumOnEverySeedAtDelta06) {
   for (const TautCase& c : kStraightEdgeWorlds) expectTautBar(c, 0.6, 0.005);
@@ -234,8 +245,7 @@ EscapeCounts solveTwoHoleWall(const Escape& escape, double far_factor, const Mor
     counts.far_plain += a.stats.cost_m > 1.03 * s.optimum_m ? 1 : 0;
     counts.far_escape += b.stats.cost_m > far_factor * s.optimum_m ? 1 : 0;
     std::printf("seed %2llu: plain %.4f, escaping %.4f (optimum %.4f)\n",
-                static_cast<unsigned long long>(seed), a.stats.cost_m, b.stats.cost_m,
-                s.optimum_m);
+                static_cast<unsigned long long>(seed), a.stats.cost_m, b.stats.cost_m, s.optimum_m);
   }
   return counts;
 }
@@ -245,9 +255,9 @@ EscapeCounts solveTwoHoleWall(const Escape& escape, double far_factor, const Mor
 // cannot leave it (16 of 20 seeds 3% or more above the optimum); with 7 restarts (8 searches, the
 // shortest kept) 3 of 20 are, and no seed is longer than without.
 TEST(RrtRope, RestartsEscapeTheLongerCorridor) {
-  const EscapeCounts n = solveTwoHoleWall([](RrtRopeOptions& o) { o.restarts = 7; }, 1.03,
-                                          [](const RrtRopeOptions&, const PlanResult&,
-                                             const PlanResult&) {});
+  const EscapeCounts n =
+      solveTwoHoleWall([](RrtRopeOptions& o) { o.restarts = 7; }, 1.03,
+                       [](const RrtRopeOptions&, const PlanResult&, const PlanResult&) {});
   EXPECT_GE(n.far_plain, 12);  // the world has the local minimum it is meant to have
   EXPECT_LE(n.far_escape, 4);
 }
@@ -349,8 +359,8 @@ TEST(RrtRope, RestartsStopAtTheConditionWithTheBestCertifiedPath) {
   o.delta_m = 0.6;
   o.seed = 2;
   RrtRope plain(o);
-  const PlanResult first = plain.solve(*s.world, s.start, s.goal,
-                                       TerminationCondition::afterIterations(200000));
+  const PlanResult first =
+      plain.solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(200000));
   ASSERT_EQ(first.status, PlannerStatus::kExact);
   o.restarts = 50;
   RrtRope restarts(o);
@@ -362,12 +372,11 @@ TEST(RrtRope, RestartsStopAtTheConditionWithTheBestCertifiedPath) {
   EXPECT_LE(r.stats.cost_m, first.stats.cost_m + 1e-9);
   EXPECT_EQ(firstUncertifiedSegment(*s.world, r.path), -1);
   // A limit below the first search's need gives no path, as without restarts.
-  const PlanResult none = restarts.solve(*s.world, s.start, s.goal,
-                                         TerminationCondition::afterIterations(1));
+  const PlanResult none =
+      restarts.solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(1));
   EXPECT_EQ(none.status, PlannerStatus::kTimeout);
   EXPECT_TRUE(none.path.empty());
 }
-
 
 // In a large open cavern the rope pulls taut onto the segment from start to goal, cut every delta
 // into collinear pieces whose lengths can sum to less than |goal - start| by rounding. The

@@ -68,12 +68,13 @@ TEST(RrtStar, FindsCertifiedPathsAroundObstacles) {
     const char* name;
     test::Scene (*make)();
   };
-  for (const Case c : {Case{"wall-with-hole", test::wallWithHole}, Case{"l-corridor", test::lCorridor}}) {
+  for (const Case c :
+       {Case{"wall-with-hole", test::wallWithHole}, Case{"l-corridor", test::lCorridor}}) {
     const test::Scene s = c.make();
     for (const bool informed : {false, true}) {
       for (const bool eps : {true, false}) {
-        const std::string name = std::string(c.name) + (informed ? " informed" : "") +
-                                 (eps ? "" : " noeps");
+        const std::string name =
+            std::string(c.name) + (informed ? " informed" : "") + (eps ? "" : " noeps");
         RrtStarOptions o = options(informed, eps, 3);
         o.epsilon_m = 1.0;
         const PlanResult r = plan(s, o, 10000);

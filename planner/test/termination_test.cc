@@ -48,7 +48,8 @@ TEST(TerminationCondition, RejectsBadLimits) {
 
 TEST(TerminationCondition, WallClockLimitCombinesWithIterations) {
   // No timing is asserted: a one-hour limit has not fired, the iteration limit decides.
-  const auto t = TerminationCondition::afterSeconds(3600.0) || TerminationCondition::afterIterations(3);
+  const auto t =
+      TerminationCondition::afterSeconds(3600.0) || TerminationCondition::afterIterations(3);
   EXPECT_FALSE(t.shouldStop(2));
   EXPECT_TRUE(t.shouldStop(3));
 }
@@ -161,10 +162,9 @@ std::vector<Named> planners() {
                    o.continuation_patience = 200;  // so that the sweep crosses every phase
                    return std::make_unique<RrtRope>(o);
                  }});
-  out.push_back({"rrt-rope-paper", [] {
-                   return std::make_unique<RrtRope>(RrtRopeOptions::paper(0.3, 3),
-                                                    "rrt-rope-paper");
-                 }});
+  out.push_back(
+      {"rrt-rope-paper",
+       [] { return std::make_unique<RrtRope>(RrtRopeOptions::paper(0.3, 3), "rrt-rope-paper"); }});
   out.push_back({"rrt-rope-eps", [=] { return rope(true, true, false); }});
   out.push_back({"rrt-connect", [=] { return rope(false, false, false); }});
   out.push_back({"rrt", [] {
@@ -215,8 +215,8 @@ TEST(TerminationCondition, EveryPlannerStopsWithinABoundOfFurtherChecksInEveryPh
   for (const Named& p : planners()) {
     SCOPED_TRACE(p.name);
     // Anytime planners run to the condition: give the free run an iteration budget.
-    const auto budget = p.anytime ? TerminationCondition::afterIterations(1500)
-                                  : TerminationCondition::never();
+    const auto budget =
+        p.anytime ? TerminationCondition::afterIterations(1500) : TerminationCondition::never();
     CountedWorld free_world(*s.world);
     const PlanResult free_run = p.make()->solve(free_world, s.start, s.goal, budget);
     ASSERT_EQ(free_run.status, PlannerStatus::kExact);
@@ -271,11 +271,12 @@ TEST(TerminationCondition, EveryPlannerStopsWithinABoundOfFurtherChecksInEveryPh
       // A deadline in the first shortening leaves the path shortened so far, certified.
       EXPECT_GT(certified_after_stop, 0);
     }
-    std::printf("%-32s free run %8llu queries, worst overshoot %4llu, %d exact (%d certified "
-                "after the stop; with a grace, worst overshoot %5llu), %d timeout\n",
-                p.name.c_str(), static_cast<unsigned long long>(total),
-                static_cast<unsigned long long>(worst_overshoot), exact, certified_after_stop,
-                static_cast<unsigned long long>(worst_grace_overshoot), timeouts);
+    std::printf(
+        "%-32s free run %8llu queries, worst overshoot %4llu, %d exact (%d certified "
+        "after the stop; with a grace, worst overshoot %5llu), %d timeout\n",
+        p.name.c_str(), static_cast<unsigned long long>(total),
+        static_cast<unsigned long long>(worst_overshoot), exact, certified_after_stop,
+        static_cast<unsigned long long>(worst_grace_overshoot), timeouts);
   }
 }
 
@@ -337,8 +338,8 @@ TEST(NodeCaps, ATinyDeltaStopsTheSearchCleanlyInsteadOfAllocating) {
     RrtRopeOptions o;
     o.delta_m = delta;
     RrtRope planner(o);
-    const PlanResult r = planner.solve(*s.world, s.start, s.goal,
-                                       TerminationCondition::afterIterations(1000));
+    const PlanResult r =
+        planner.solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(1000));
     EXPECT_EQ(r.status, PlannerStatus::kTimeout) << delta;
     EXPECT_TRUE(r.stats.node_limit_reached) << delta;
     EXPECT_LE(r.stats.nodes_a, o.max_tree_nodes);
@@ -349,8 +350,8 @@ TEST(NodeCaps, ATinyDeltaStopsTheSearchCleanlyInsteadOfAllocating) {
   o.delta_m = 1e-3;
   o.max_tree_nodes = 5000;
   RrtRope planner(o);
-  const PlanResult r = planner.solve(*s.world, s.start, s.goal,
-                                     TerminationCondition::afterIterations(100000));
+  const PlanResult r =
+      planner.solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(100000));
   EXPECT_EQ(r.status, PlannerStatus::kTimeout);
   EXPECT_TRUE(r.stats.node_limit_reached);
   EXPECT_LE(r.stats.nodes_a, 5000u);
@@ -363,8 +364,8 @@ TEST(NodeCaps, TheShorteningStopsAtItsCapWithACertifiedPath) {
   o.delta_m = 0.01;
   o.shortening.max_new_nodes = 50;  // less than one shortcut across the scene
   RrtRope planner(o);
-  const PlanResult r = planner.solve(*s.world, s.start, s.goal,
-                                     TerminationCondition::afterIterations(20000));
+  const PlanResult r =
+      planner.solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(20000));
   ASSERT_EQ(r.status, PlannerStatus::kExact);
   EXPECT_TRUE(r.stats.node_limit_reached);
   EXPECT_LE(r.stats.nodes_a + r.stats.nodes_b,

@@ -16,8 +16,8 @@ struct Scene {
 };
 
 inline Scene emptyBox() {
-  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(0, 0, 0), Vec3(10, 10, 10)}),
-          Vec3(1, 1, 1), Vec3(9, 8, 7), 0.0};
+  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(0, 0, 0), Vec3(10, 10, 10)}), Vec3(1, 1, 1),
+          Vec3(9, 8, 7), 0.0};
   s.optimum_m = (s.goal - s.start).norm();
   return s;
 }
@@ -25,8 +25,8 @@ inline Scene emptyBox() {
 // A wall x in [-0.1, 0.1] with one hole y in [2, 4], z in [-1, 1]; start and goal on the axis
 // y = z = 0, so the shortest path crosses at the hole's lower edge y = 2, z = 0.
 inline Scene wallWithHole() {
-  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(-6, -6, -3), Vec3(6, 6, 3)}),
-          Vec3(-5, 0, 0), Vec3(5, 0, 0), 0.0};
+  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(-6, -6, -3), Vec3(6, 6, 3)}), Vec3(-5, 0, 0),
+          Vec3(5, 0, 0), 0.0};
   s.world->addBox(Vec3(-0.1, -7, -4), Vec3(0.1, 2, 4));
   s.world->addBox(Vec3(-0.1, 4, -4), Vec3(0.1, 7, 4));
   s.world->addBox(Vec3(-0.1, 2, -4), Vec3(0.1, 4, -1));
@@ -38,8 +38,8 @@ inline Scene wallWithHole() {
 // An L-shaped corridor: free space is [0,2]x[0,10] union [0,10]x[0,2] (z in [0, 2]); the
 // shortest path bends at the inner corner (2, 2).
 inline Scene lCorridor() {
-  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(0, 0, 0), Vec3(10, 10, 2)}),
-          Vec3(1, 9, 1), Vec3(9, 1, 1), 0.0};
+  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(0, 0, 0), Vec3(10, 10, 2)}), Vec3(1, 9, 1),
+          Vec3(9, 1, 1), 0.0};
   s.world->addBox(Vec3(2, 2, -1), Vec3(11, 11, 3));
   s.optimum_m = 2.0 * std::hypot(1.0, 7.0);
   return s;
@@ -48,8 +48,8 @@ inline Scene lCorridor() {
 // A square pillar of half-width 0.5 between start and goal; the shortest path wraps two of its
 // vertical edges.
 inline Scene pillar() {
-  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(-6, -6, 0), Vec3(6, 6, 3)}),
-          Vec3(-5, 0, 1.5), Vec3(5, 0, 1.5), 0.0};
+  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(-6, -6, 0), Vec3(6, 6, 3)}), Vec3(-5, 0, 1.5),
+          Vec3(5, 0, 1.5), 0.0};
   s.world->addBox(Vec3(-0.5, -0.5, -1), Vec3(0.5, 0.5, 4));
   s.optimum_m = 2.0 * std::hypot(4.5, 0.5) + 1.0;
   return s;
@@ -57,12 +57,11 @@ inline Scene pillar() {
 
 // A wall that seals the box: no path exists.
 inline Scene sealedWall() {
-  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(-6, -6, -3), Vec3(6, 6, 3)}),
-          Vec3(-5, 0, 0), Vec3(5, 0, 0), 0.0};
+  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(-6, -6, -3), Vec3(6, 6, 3)}), Vec3(-5, 0, 0),
+          Vec3(5, 0, 0), 0.0};
   s.world->addBox(Vec3(-0.1, -7, -4), Vec3(0.1, 7, 4));
   return s;
 }
-
 
 // ---- Straight-edge worlds with an exact optimum (taut within a corridor) ---------------------
 // When every edge the shortest path wraps is parallel to one axis and the obstacles span the
@@ -85,8 +84,8 @@ inline Scene sideGapWall() {
 // A wall to pass over (x in [-2.1, -1.9], top z = 1) and then one to pass under (x in
 // [1.9, 2.1], bottom z = -1), both spanning y; start and goal offset in y.
 inline Scene overUnderWalls() {
-  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(-6, -3, -3), Vec3(6, 3, 3)}),
-          Vec3(-5, -2, 0), Vec3(5, 1.5, 0), 0.0};
+  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(-6, -3, -3), Vec3(6, 3, 3)}), Vec3(-5, -2, 0),
+          Vec3(5, 1.5, 0), 0.0};
   s.world->addBox(Vec3(-2.1, -4, -4), Vec3(-1.9, 4, 1));
   s.world->addBox(Vec3(1.9, -4, -1), Vec3(2.1, 4, 4));
   const double l2 = std::hypot(2.9, 1.0) + 0.2 + std::hypot(3.8, 2.0) + 0.2 + std::hypot(2.9, 1.0);
@@ -109,8 +108,8 @@ inline Scene slotWall() {
 
 // The L corridor with a climb: free space [0,2]x[0,10] union [0,10]x[0,2], z in [0, 2].
 inline Scene lCorridorTilted() {
-  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(0, 0, 0), Vec3(10, 10, 2)}),
-          Vec3(1, 9, 0.2), Vec3(9, 1, 1.8), 0.0};
+  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(0, 0, 0), Vec3(10, 10, 2)}), Vec3(1, 9, 0.2),
+          Vec3(9, 1, 1.8), 0.0};
   s.world->addBox(Vec3(2, 2, -1), Vec3(11, 11, 3));
   s.optimum_m = std::hypot(2.0 * std::hypot(1.0, 7.0), 1.6);
   return s;
@@ -120,8 +119,8 @@ inline Scene lCorridorTilted() {
 // [6.6, 7] from x = 3 to 10; the path wraps the first wall's right end and the second's left
 // end, climbing.
 inline Scene zCorridor() {
-  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(0, 0, 0), Vec3(10, 10, 3)}),
-          Vec3(1, 1, 0.3), Vec3(9, 9, 2.5), 0.0};
+  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(0, 0, 0), Vec3(10, 10, 3)}), Vec3(1, 1, 0.3),
+          Vec3(9, 9, 2.5), 0.0};
   s.world->addBox(Vec3(-1, 3, -1), Vec3(7, 3.4, 4));
   s.world->addBox(Vec3(3, 6.6, -1), Vec3(11, 7, 4));
   const double l2 = std::hypot(6.0, 2.0) + 0.4 + std::hypot(4.0, 3.2) + 0.4 + std::hypot(6.0, 2.0);
@@ -134,16 +133,16 @@ inline Scene zCorridor() {
 // z in [-2.5, 2.5] farther off, which the first path of RRT-Connect often takes. The optimum
 // crosses the small hole's lower edge (y = 1, z = 0); through the large one it is 5.7% longer.
 inline Scene twoHoleWall() {
-  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(-6, -6, -3), Vec3(6, 6, 3)}),
-          Vec3(-5, 0, 0), Vec3(5, 0, 0), 0.0};
+  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(-6, -6, -3), Vec3(6, 6, 3)}), Vec3(-5, 0, 0),
+          Vec3(5, 0, 0), 0.0};
   // The wall as boxes around the two holes.
-  s.world->addBox(Vec3(-0.1, 2.2, -4), Vec3(0.1, 7, 4));      // beside the small hole
-  s.world->addBox(Vec3(-0.1, -2, -4), Vec3(0.1, 1, 4));       // between the holes
-  s.world->addBox(Vec3(-0.1, 1, -4), Vec3(0.1, 2.2, -0.8));   // under and over the small
-  s.world->addBox(Vec3(-0.1, 1, 0.8), Vec3(0.1, 2.2, 4));     //   hole
-  s.world->addBox(Vec3(-0.1, -7, -4), Vec3(0.1, -5.5, 4));    // beyond the large hole
-  s.world->addBox(Vec3(-0.1, -5.5, -4), Vec3(0.1, -2, -2.5)); // under and over the large
-  s.world->addBox(Vec3(-0.1, -5.5, 2.5), Vec3(0.1, -2, 4));   //   hole
+  s.world->addBox(Vec3(-0.1, 2.2, -4), Vec3(0.1, 7, 4));       // beside the small hole
+  s.world->addBox(Vec3(-0.1, -2, -4), Vec3(0.1, 1, 4));        // between the holes
+  s.world->addBox(Vec3(-0.1, 1, -4), Vec3(0.1, 2.2, -0.8));    // under and over the small
+  s.world->addBox(Vec3(-0.1, 1, 0.8), Vec3(0.1, 2.2, 4));      //   hole
+  s.world->addBox(Vec3(-0.1, -7, -4), Vec3(0.1, -5.5, 4));     // beyond the large hole
+  s.world->addBox(Vec3(-0.1, -5.5, -4), Vec3(0.1, -2, -2.5));  // under and over the large
+  s.world->addBox(Vec3(-0.1, -5.5, 2.5), Vec3(0.1, -2, 4));    //   hole
   s.optimum_m = 2.0 * std::hypot(4.9, 1.0) + 0.2;
   return s;
 }
@@ -151,14 +150,13 @@ inline Scene twoHoleWall() {
 // A ball of radius 1 between start and goal on a line through its centre: the shortest path is
 // two tangents and a great-circle arc.
 inline Scene sphere() {
-  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(-5, -3, -3), Vec3(5, 3, 3)}),
-          Vec3(-4, 0, 0), Vec3(4, 0, 0), 0.0};
+  Scene s{std::make_unique<AnalyticWorld>(Bounds{Vec3(-5, -3, -3), Vec3(5, 3, 3)}), Vec3(-4, 0, 0),
+          Vec3(4, 0, 0), 0.0};
   s.world->addSphere(Vec3::Zero(), 1.0);
   const double tangent = std::sqrt(16.0 - 1.0);
   s.optimum_m = 2.0 * tangent + (M_PI - 2.0 * std::acos(0.25));
   return s;
 }
-
 
 // A cave of the kind of a mine's vertical shaft: a large open cavern (24 x 60 x 86 m) reached
 // from two drifts 6 m wide, the start's low at one end and the goal's high at the other, with a

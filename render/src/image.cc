@@ -55,13 +55,15 @@ void savePng(const Image& image, const std::string& path) {
   }
   errno = 0;
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (out) out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(size));
+  if (out)
+    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(size));
   if (out) out.flush();
   if (out) out.close();
   if (!out) {
     const int e = errno;
-    throw InputError(path, "path", path,
-                     std::string("cannot write PNG: ") + (e != 0 ? std::strerror(e) : "write failed"));
+    throw InputError(
+        path, "path", path,
+        std::string("cannot write PNG: ") + (e != 0 ? std::strerror(e) : "write failed"));
   }
 }
 

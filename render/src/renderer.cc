@@ -18,14 +18,17 @@ namespace {
 
 // The GL entry points, fetched from OSMesa itself: if another libGL is linked into the process
 // (e.g. through VTK's rendering modules), the gl* symbols would dispatch to it instead.
-#define ROPE_GL_FUNCTIONS(X)                                                                    \
-  X(Clear) X(ClearColor) X(ClearDepth) X(ClipPlane) X(Color3f) X(ColorMaterial)                 \
-  X(ColorPointer) X(CullFace) X(DepthFunc) X(DepthMask) X(Disable) X(DisableClientState)        \
-  X(DrawArrays) X(DrawElements) X(Enable) X(EnableClientState) X(Finish) X(Fogf) X(Fogfv)       \
-  X(Fogi) X(FrontFace) X(GetError) X(GetFloatv) X(GetString) X(Hint) X(LightModelfv)            \
-  X(LightModeli) X(Lightfv) X(LineWidth) X(LoadIdentity) X(LoadMatrixd) X(Materialfv)           \
-  X(MatrixMode) X(NormalPointer) X(PointSize) X(PolygonOffset) X(PopMatrix) X(PushMatrix)       \
-  X(Scaled) X(ShadeModel) X(Translated) X(VertexPointer) X(Viewport)
+// The macro is laid out by hand: clang-format 14 does not settle on its backslashes.
+// clang-format off
+#define ROPE_GL_FUNCTIONS(X) \
+  X(Clear) X(ClearColor) X(ClearDepth) X(ClipPlane) X(Color3f) X(ColorMaterial) X(ColorPointer) \
+  X(CullFace) X(DepthFunc) X(DepthMask) X(Disable) X(DisableClientState) X(DrawArrays) \
+  X(DrawElements) X(Enable) X(EnableClientState) X(Finish) X(Fogf) X(Fogfv) X(Fogi) X(FrontFace) \
+  X(GetError) X(GetFloatv) X(GetString) X(Hint) X(LightModelfv) X(LightModeli) X(Lightfv) \
+  X(LineWidth) X(LoadIdentity) X(LoadMatrixd) X(Materialfv) X(MatrixMode) X(NormalPointer) \
+  X(PointSize) X(PolygonOffset) X(PopMatrix) X(PushMatrix) X(Scaled) X(ShadeModel) X(Translated) \
+  X(VertexPointer) X(Viewport)
+// clang-format on
 
 struct Gl {
 #define ROPE_GL_DECLARE(name) decltype(&::gl##name) name = nullptr;
@@ -33,7 +36,7 @@ struct Gl {
 #undef ROPE_GL_DECLARE
 
   void load() {
-#define ROPE_GL_LOAD(name)                                                              \
+#define ROPE_GL_LOAD(name)                                                          \
   name = reinterpret_cast<decltype(&::gl##name)>(OSMesaGetProcAddress("gl" #name)); \
   if (name == nullptr) throw RenderError("OSMesaGetProcAddress found no gl" #name);
     ROPE_GL_FUNCTIONS(ROPE_GL_LOAD)
@@ -274,8 +277,8 @@ struct Renderer::Impl {
   }
 
   void makeCurrent() {
-    if (OSMesaMakeCurrent(context, buffer.data(), GL_UNSIGNED_BYTE, buffer_width,
-                          buffer_height) == 0) {
+    if (OSMesaMakeCurrent(context, buffer.data(), GL_UNSIGNED_BYTE, buffer_width, buffer_height) ==
+        0) {
       throw RenderError("OSMesaMakeCurrent failed for a " + std::to_string(buffer_width) + "x" +
                         std::to_string(buffer_height) + " buffer");
     }
@@ -302,9 +305,17 @@ Renderer::Renderer(const RenderOptions& options) : impl_(std::make_unique<Impl>(
   impl_->options = options;
   impl_->buffer_width = options.width_px * options.supersample;
   impl_->buffer_height = options.height_px * options.supersample;
-  const int attribs[] = {OSMESA_FORMAT,     OSMESA_RGBA,           OSMESA_DEPTH_BITS, 24,
-                         OSMESA_STENCIL_BITS, 0,                   OSMESA_ACCUM_BITS, 0,
-                         OSMESA_PROFILE,    OSMESA_COMPAT_PROFILE, 0};
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS,
+                         24,
+                         OSMESA_STENCIL_BITS,
+                         0,
+                         OSMESA_ACCUM_BITS,
+                         0,
+                         OSMESA_PROFILE,
+                         OSMESA_COMPAT_PROFILE,
+                         0};
   impl_->context = OSMesaCreateContextAttribs(attribs, nullptr);
   if (impl_->context == nullptr) {
     throw RenderError("OSMesaCreateContextAttribs failed (compat profile, RGBA, 24-bit depth)");
@@ -357,8 +368,8 @@ std::string Renderer::glRenderer() {
 
 Image Renderer::render(const Scene& scene, CameraPreset preset) {
   const RenderOptions& o = impl_->options;
-  return render(scene, fitCamera(preset, scene.bounds(),
-                                 static_cast<double>(o.width_px) / o.height_px));
+  return render(scene,
+                fitCamera(preset, scene.bounds(), static_cast<double>(o.width_px) / o.height_px));
 }
 
 void Renderer::Impl::drawMesh(const TriangleMesh& mesh, bool cull, bool clip) const {
@@ -405,7 +416,7 @@ void Renderer::Impl::drawMesh(const TriangleMesh& mesh, bool cull, bool clip) co
   gl.NormalPointer(GL_FLOAT, sizeof(Eigen::Vector3f), normals->data());
   static_assert(sizeof(Eigen::Vector3i) == 3 * sizeof(GLuint));
   gl.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.triangles.size() * 3), GL_UNSIGNED_INT,
-                 mesh.triangles.data());
+                  mesh.triangles.data());
   gl.DisableClientState(GL_NORMAL_ARRAY);
   gl.DisableClientState(GL_VERTEX_ARRAY);
   gl.Disable(GL_POLYGON_OFFSET_FILL);
@@ -496,13 +507,12 @@ void Renderer::Impl::drawMarkers(const MarkerSet& set, const Camera& camera) con
   gl.NormalPointer(GL_FLOAT, 0, sphere.vertices.data());
   for (const Eigen::Vector3d& p : set.points) {
     const double depth = std::max((p - camera.eye).dot(fwd), 0.0);
-    const double radius =
-        std::max(set.radius_m, set.min_radius_px * depth * pixel_at_unit_depth);
+    const double radius = std::max(set.radius_m, set.min_radius_px * depth * pixel_at_unit_depth);
     gl.PushMatrix();
     gl.Translated(p.x(), p.y(), p.z());
     gl.Scaled(radius, radius, radius);
     gl.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(sphere.indices.size()), GL_UNSIGNED_INT,
-                   sphere.indices.data());
+                    sphere.indices.data());
     gl.PopMatrix();
   }
   gl.DisableClientState(GL_NORMAL_ARRAY);
@@ -618,7 +628,7 @@ Eigen::Vector4d Renderer::Impl::cutAwayAndFog(const Scene& scene, const Camera& 
       gl.Fogfv(GL_FOG_COLOR, fog_color);
       gl.Fogf(GL_FOG_START, static_cast<GLfloat>(near_depth));
       gl.Fogf(GL_FOG_END, static_cast<GLfloat>(near_depth + std::max(far_depth - near_depth, 1e-6) /
-                                                                  o.depth_cue));
+                                                                o.depth_cue));
       gl.Hint(GL_FOG_HINT, GL_NICEST);
     }
     clip_plane = Eigen::Vector4d(fwd.x(), fwd.y(), fwd.z(), -(fwd.dot(camera.eye) + depth));

@@ -83,8 +83,8 @@ ReportLine lidarMapWallLine(double lidar_s, double mapping_s) {
 }
 
 std::vector<LegendEntry> fig4Legend() {
-  return {{"tree A", colors::kTreeA},          {"tree A rope shortcuts", colors::kTreeAShortcut},
-          {"tree B", colors::kTreeB},          {"first path", colors::kRawPath},
+  return {{"tree A", colors::kTreeA},           {"tree A rope shortcuts", colors::kTreeAShortcut},
+          {"tree B", colors::kTreeB},           {"first path", colors::kRawPath},
           {"RRT-Rope path", colors::kRopePath}, {"home", colors::kHome},
           {"mission end", colors::kMissionEnd}};
 }
@@ -157,8 +157,7 @@ void drawViews(cairo_t* cr, const Report& report, const ReportLayout& l, const R
     cairo_paint(cr);
     cairo_restore(cr);
     if (!views[i].caption.empty()) {
-      cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
-                             CAIRO_FONT_WEIGHT_BOLD);
+      cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
       cairo_set_font_size(cr, o.caption_size_px);
       cairo_text_extents_t ext;
       cairo_text_extents(cr, views[i].caption.c_str(), &ext);
@@ -185,13 +184,11 @@ void drawPanel(cairo_t* cr, const Report& report, const ReportLayout& l, const R
   cairo_set_font_size(cr, o.text_size_px);
   for (std::size_t i = 0; i < lines.size(); ++i) {
     const double baseline = l.row_baselines[i];
-    cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
-                           CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
     setColor(cr, kLabel);
     cairo_move_to(cr, p.x + pad, baseline);
     cairo_show_text(cr, lines[i].label.c_str());
-    cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
-                           CAIRO_FONT_WEIGHT_BOLD);
+    cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
     cairo_text_extents_t ext;
     cairo_text_extents(cr, lines[i].value.c_str(), &ext);
     setColor(cr, colors::kText);
@@ -199,8 +196,7 @@ void drawPanel(cairo_t* cr, const Report& report, const ReportLayout& l, const R
     cairo_show_text(cr, lines[i].value.c_str());
   }
   // Legend.
-  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
-                         CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
   for (std::size_t i = 0; i < report.legend.size(); ++i) {
     const double baseline = l.row_baselines[lines.size() + i];
     const double mid = baseline - 0.35 * o.text_size_px;

@@ -113,8 +113,8 @@ void TriangleMesh::computeNormals() {
   normals.resize(vertices.size());
   for (std::size_t i = 0; i < sum.size(); ++i) {
     const double len = sum[i].norm();
-    normals[i] = len > 0.0 ? Eigen::Vector3f((sum[i] / len).cast<float>())
-                           : Eigen::Vector3f::UnitZ();
+    normals[i] =
+        len > 0.0 ? Eigen::Vector3f((sum[i] / len).cast<float>()) : Eigen::Vector3f::UnitZ();
   }
 }
 
@@ -167,8 +167,7 @@ void VoxelSet::colorByHeight(const Color& low, const Color& high) {
   colorByHeight(low, high, z_min, z_max);
 }
 
-void VoxelSet::colorByHeight(const Color& low, const Color& high, double z_low_m,
-                             double z_high_m) {
+void VoxelSet::colorByHeight(const Color& low, const Color& high, double z_low_m, double z_high_m) {
   colors.resize(centers.size());
   for (std::size_t i = 0; i < centers.size(); ++i) {
     const auto t = z_high_m > z_low_m
@@ -257,11 +256,16 @@ void Scene::validate() const {
 
 Box Scene::bounds() const {
   Box b;
-  for (const auto& l : meshes) if (l.visible) b.extend(l.bounds());
-  for (const auto& l : voxels) if (l.visible) b.extend(l.bounds());
-  for (const auto& l : lines) if (l.visible) b.extend(l.bounds());
-  for (const auto& l : polylines) if (l.visible) b.extend(l.bounds());
-  for (const auto& l : markers) if (l.visible) b.extend(l.bounds());
+  for (const auto& l : meshes)
+    if (l.visible) b.extend(l.bounds());
+  for (const auto& l : voxels)
+    if (l.visible) b.extend(l.bounds());
+  for (const auto& l : lines)
+    if (l.visible) b.extend(l.bounds());
+  for (const auto& l : polylines)
+    if (l.visible) b.extend(l.bounds());
+  for (const auto& l : markers)
+    if (l.visible) b.extend(l.bounds());
   return b;
 }
 

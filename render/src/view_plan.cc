@@ -36,8 +36,8 @@ void checkRange(const char* field, double v, double lo, double hi, bool lo_open,
   const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
   if (!ok) {
     throw InputError("", field, num(v),
-                     std::string("must be in ") + (lo_open ? "(" : "[") + num(lo) + ", " +
-                         num(hi) + (hi_open ? ")" : "]"));
+                     std::string("must be in ") + (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) +
+                         (hi_open ? ")" : "]"));
   }
 }
 
@@ -54,13 +54,17 @@ struct Orientation {
 
 Orientation orient(const Box& b) {
   if (b.size().x() >= b.size().y()) {
-    return {Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitY(), "from -y", "",
-            Eigen::Vector3d::UnitX(), "from +x"};
+    return {Eigen::Vector3d::UnitY(),
+            -Eigen::Vector3d::UnitY(),
+            "from -y",
+            "",
+            Eigen::Vector3d::UnitX(),
+            "from +x"};
   }
   // Long along y: look from +x (y runs to the right), and turn the top view so that y runs to
   // the right too (-x up on the image).
-  return {-Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitX(), "from +x", " (+y to the right)",
-          -Eigen::Vector3d::UnitY(), "from -y"};
+  return {-Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitX(),  "from +x",
+          " (+y to the right)",      -Eigen::Vector3d::UnitY(), "from -y"};
 }
 
 }  // namespace
@@ -171,8 +175,8 @@ ViewPlan planViews(const Box& world, const Box& mission, const Box& mapped,
                     map_orientation.top_up, m);
     plan.map_cut_plane = Eigen::Vector4d(0.0, 0.0, -1.0, z_cut);
   } else {
-    plan.map = view("map", "OctoMap built in flight (occupied cells)", directionFrom(-135.0, 35.0),
-                    z, m);
+    plan.map =
+        view("map", "OctoMap built in flight (occupied cells)", directionFrom(-135.0, 35.0), z, m);
   }
   return plan;
 }

@@ -72,12 +72,15 @@ Scene missionScene() {
   a.name = "map";
   a.size_m = 0.5;
   // A 2 x 2 x 2 block: its surface is six squares.
-  for (int i = 0; i < 8; ++i) a.centers.emplace_back(0.25 + 0.5 * (i & 1), 0.25 + 0.5 * ((i >> 1) & 1), 0.25 + 0.5 * (i >> 2));
+  for (int i = 0; i < 8; ++i)
+    a.centers.emplace_back(0.25 + 0.5 * (i & 1), 0.25 + 0.5 * ((i >> 1) & 1),
+                           0.25 + 0.5 * (i >> 2));
   VoxelSet big = a;
   big.size_m = 1.0;
   big.centers = {{5.5, 5.5, 0.5}};
   s.voxels = {a, big};
-  s.lines.push_back({"tree_a", {{{1, 1, 1}, {2, 2, 2}}, {{2, 2, 2}, {3, 1, 1}}}, colors::kTreeA, 2.0F});
+  s.lines.push_back(
+      {"tree_a", {{{1, 1, 1}, {2, 2, 2}}, {{2, 2, 2}, {3, 1, 1}}}, colors::kTreeA, 2.0F});
   Polyline traj;
   traj.name = "trajectory";
   traj.color = colors::kTrajectory;
@@ -118,7 +121,8 @@ TEST(RenderVoxelSurface, KeepsAnLShapeClosed) {
   // Area of the surface: 3 cubes share 2 faces: 18 - 4 = 14 unit squares.
   double area = 0.0;
   for (const auto& t : m.triangles) {
-    area += 0.5 * (m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]).norm();
+    area += 0.5 *
+            (m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]).norm();
   }
   EXPECT_NEAR(area, 14.0, 1e-5);
   // Top and bottom are L-shaped: two rectangles each; the four sides of the L's outline: six
@@ -176,7 +180,8 @@ TEST(RenderGltfScene, NamedNodesMaterialsAndModes) {
   // Every buffer view lies in the BIN chunk and starts 4-aligned.
   for (const auto& v : j["bufferViews"]) {
     EXPECT_EQ(v["byteOffset"].get<std::size_t>() % 4, 0U);
-    EXPECT_LE(v["byteOffset"].get<std::size_t>() + v["byteLength"].get<std::size_t>(), g.bin.size());
+    EXPECT_LE(v["byteOffset"].get<std::size_t>() + v["byteLength"].get<std::size_t>(),
+              g.bin.size());
   }
   // Same scene, same bytes.
   EXPECT_EQ(encodeGlb(s, o), bytes);

@@ -24,8 +24,8 @@
 namespace rope::render::test {
 
 struct GoldenTolerance {
-  double max_mean_abs_diff = 1.5;       // mean |actual - golden| per channel, in levels (0-255)
-  int level_threshold = 24;             // a pixel "differs" when a channel is off by more
+  double max_mean_abs_diff = 1.5;         // mean |actual - golden| per channel, in levels (0-255)
+  int level_threshold = 24;               // a pixel "differs" when a channel is off by more
   double max_differing_fraction = 0.005;  // fraction of such pixels allowed
 };
 

@@ -34,8 +34,7 @@ RenderOptions smallOptions(CutAway cut = CutAway::kBackFaces) {
 
 // The side camera framed on the whole room scene, used for every layer so positions agree.
 Camera sideCamera() {
-  return fitCamera(CameraPreset::kSide, test::roomScene().bounds(),
-                   static_cast<double>(kW) / kH);
+  return fitCamera(CameraPreset::kSide, test::roomScene().bounds(), static_cast<double>(kW) / kH);
 }
 
 Eigen::Vector2d at(const Camera& c, const Eigen::Vector3d& p) {
@@ -51,8 +50,8 @@ Color pixelAt(const Image& im, const Eigen::Vector2d& px) {
 double distanceToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
                          const Eigen::Vector2d& b) {
   const Eigen::Vector2d ab = b - a;
-  const double t = ab.squaredNorm() > 0.0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0)
-                                          : 0.0;
+  const double t =
+      ab.squaredNorm() > 0.0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
   return (p - (a + t * ab)).norm();
 }
 
@@ -180,8 +179,8 @@ TEST(Renderer, RopePathIsThickerThanRawPath) {
     s.showOnly(name);
     const Image im = r.render(s, cam);
     // raw path: the horizontal (6,5,4)-(14,5,4) piece; rope path: crossing x = 12.
-    const Eigen::Vector3d crossing = name == "raw_path" ? Eigen::Vector3d(10, 5, 4)
-                                                        : Eigen::Vector3d(12, 5, 1.5 + 5 * 0.625);
+    const Eigen::Vector3d crossing =
+        name == "raw_path" ? Eigen::Vector3d(10, 5, 4) : Eigen::Vector3d(12, 5, 1.5 + 5 * 0.625);
     const Eigen::Vector2d p = at(cam, crossing);
     int n = 0;
     for (int y = 0; y < kH; ++y) {
@@ -250,8 +249,7 @@ TEST(Renderer, OnTopLayersShowThroughClosedWalls) {
   EXPECT_LE(colorDistance(pixelAt(im, at(cam, s.markers[1].points[0])), colors::kHome), 0.1F);
   // The others stay behind the near wall.
   EXPECT_EQ(countNear(im, colors::kTreeA, 0.05F), 0);
-  EXPECT_GT(colorDistance(pixelAt(im, at(cam, s.markers[0].points[0])), colors::kMissionEnd),
-            0.3F);
+  EXPECT_GT(colorDistance(pixelAt(im, at(cam, s.markers[0].points[0])), colors::kMissionEnd), 0.3F);
 }
 
 TEST(Renderer, CutAwayWorksWhateverTheWindingWithTheClipPlane) {
@@ -415,8 +413,7 @@ TEST(Renderer, BadOptionsNameTheField) {
   EXPECT_EQ(fieldOf([](RenderOptions& o) { o.height_px = -5; }), "height_px");
   EXPECT_EQ(fieldOf([](RenderOptions& o) { o.supersample = 0; }), "supersample");
   EXPECT_EQ(fieldOf([](RenderOptions& o) { o.supersample = 5; }), "supersample");
-  EXPECT_EQ(fieldOf([](RenderOptions& o) { o.clip_depth_fraction = 1.5; }),
-            "clip_depth_fraction");
+  EXPECT_EQ(fieldOf([](RenderOptions& o) { o.clip_depth_fraction = 1.5; }), "clip_depth_fraction");
   EXPECT_EQ(fieldOf([](RenderOptions& o) { o.ambient = std::nanf(""); }), "ambient");
   EXPECT_EQ(fieldOf([](RenderOptions& o) { o.depth_cue = 1.0F; }), "depth_cue");
   EXPECT_EQ(fieldOf([](RenderOptions& o) { o.headlight = -1.0F; }), "headlight");

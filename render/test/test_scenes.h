@@ -112,8 +112,8 @@ inline Scene roomScene() {
   b.name = "tree_b";
   b.color = colors::kTreeB;
   b.width_px = 3.0F;
-  b.segments = {{{18, 5, 6.5}, {14, 5, 6.5}}, {{14, 5, 6.5}, {14, 5, 4.0}},
-                {{14, 5, 6.5}, {11, 5, 7.0}}};
+  b.segments = {
+      {{18, 5, 6.5}, {14, 5, 6.5}}, {{14, 5, 6.5}, {14, 5, 4.0}}, {{14, 5, 6.5}, {11, 5, 7.0}}};
   s.lines.push_back(b);
   Polyline raw;
   raw.name = "raw_path";

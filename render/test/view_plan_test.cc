@@ -130,8 +130,8 @@ class CellCavity {
 
 // A mission drawn into a world: trees, paths, trajectory and markers, as rope_fly draws them.
 struct Mine {
-  Scene scene;      // mesh + mission layers
-  VoxelSet map;     // the mapped walls
+  Scene scene;   // mesh + mission layers
+  VoxelSet map;  // the mapped walls
   Box world;
   Box mission;
 };
@@ -207,7 +207,12 @@ Mine tallStope() {
   test::addVoxelShell(mine.map, {0, 0, 0}, {20, 20, 120});
   mine.world = mine.scene.meshes[0].bounds();
   addMission(mine, {{10, 10, 112}, {12, 8, 70}, {8, 12, 30}, {10, 10, 3}},
-             {{10, 10, 3}, {8, 12, 30}, {12, 8, 70}, {10, 10, 112}, {12, 8, 70}, {8, 12, 30},
+             {{10, 10, 3},
+              {8, 12, 30},
+              {12, 8, 70},
+              {10, 10, 112},
+              {12, 8, 70},
+              {8, 12, 30},
               {10, 10, 3}});
   return mine;
 }
@@ -302,7 +307,9 @@ TEST(RenderClassifyShape, FlatTallAndCompact) {
   EXPECT_EQ(classifyShape(box({0, 0, 0}, {200, 6, 60})), WorldShape::kCompact);
   EXPECT_EQ(toString(WorldShape::kFlat), "flat");
   EXPECT_EQ(expectInputError([] { (void)classifyShape(Box{}); }).field(), "box");
-  EXPECT_EQ(expectInputError([] { (void)classifyShape(box({0, 0, 0}, {1, 1, 1}), 1.5); }).field(),
+  EXPECT_EQ(expectInputError([] {
+              (void)classifyShape(box({0, 0, 0}, {1, 1, 1}), 1.5);
+            }).field(),
             "ratio");
 }
 

@@ -35,8 +35,7 @@ int main() {
     std::cerr << "cmake_consumer_ompl: RRTRope found no valid path\n";
     return 1;
   }
-  std::cout << "cmake_consumer_ompl: RRTRope path length " << ss.getSolutionPath().length()
-            << "\n";
+  std::cout << "cmake_consumer_ompl: RRTRope path length " << ss.getSolutionPath().length() << "\n";
 
   ss.setPlanner(std::make_shared<og::RRTConnect>(ss.getSpaceInformation()));
   ss.clear();

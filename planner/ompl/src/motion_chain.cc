@@ -22,8 +22,8 @@ std::vector<ob::State*> innerStates(const ob::SpaceInformation& si, const ob::St
   inner.reserve(pieces > 0 ? pieces - 1 : 0);
   for (std::size_t k = 1; k < pieces; ++k) {
     ob::State* s = si.allocState();
-    si.getStateSpace()->interpolate(from, to,
-                                    static_cast<double>(k) / static_cast<double>(pieces), s);
+    si.getStateSpace()->interpolate(from, to, static_cast<double>(k) / static_cast<double>(pieces),
+                                    s);
     inner.push_back(s);
   }
   return inner;
@@ -89,8 +89,7 @@ const ob::State* MotionChecker::node(std::size_t k) {
   return pool_[k - 1];
 }
 
-ChainCheck MotionChecker::checkChain(const ob::State* from, const ob::State* to,
-                                     std::size_t pieces,
+ChainCheck MotionChecker::checkChain(const ob::State* from, const ob::State* to, std::size_t pieces,
                                      const ob::PlannerTerminationCondition& ptc,
                                      std::uint64_t& motion_checks) {
   if (ptc()) return ChainCheck::kStopped;
@@ -138,8 +137,7 @@ ChainCheck MotionChecker::checkChainExact(const ob::PlannerTerminationCondition&
       if (poll()) return ChainCheck::kStopped;
       const std::size_t mid = (r.lo + r.hi) / 2;
       space_.interpolate(node(r.piece), node(r.piece + 1),
-                         static_cast<double>(mid) / static_cast<double>(counts_[r.piece]),
-                         test_);
+                         static_cast<double>(mid) / static_cast<double>(counts_[r.piece]), test_);
       if (!si_.isValid(test_)) return ChainCheck::kInvalid;
       if (r.lo < mid) next_.push_back({r.piece, r.lo, mid - 1});
       if (r.hi > mid) next_.push_back({r.piece, mid + 1, r.hi});

@@ -1,4 +1,4 @@
-#include "rope/planner/ompl_peer.h"
+#include "rope/planner_ompl/ompl_peer.h"
 
 #include "rope/planner/certify.h"
 #include "rope/planner/rope_shortener.h"
@@ -37,8 +37,7 @@ Vec3 toVec(const ob::State* s) {
 
 class Validity final : public ob::StateValidityChecker {
  public:
-  Validity(const ob::SpaceInformationPtr& si, const CollisionChecker& checker,
-           std::uint64_t& count)
+  Validity(const ob::SpaceInformationPtr& si, const CollisionChecker& checker, std::uint64_t& count)
       : ob::StateValidityChecker(si), checker_(checker), count_(count) {}
   bool isValid(const ob::State* s) const override {
     ++count_;
@@ -82,7 +81,8 @@ class Motion final : public ob::MotionValidator {
         hi = mid;
       }
     }
-    if (last_valid.first != nullptr) si_->getStateSpace()->interpolate(s1, s2, lo, last_valid.first);
+    if (last_valid.first != nullptr)
+      si_->getStateSpace()->interpolate(s1, s2, lo, last_valid.first);
     last_valid.second = lo;
     return false;
   }
@@ -102,8 +102,8 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 
 // The state space of R^3 over `bounds`, its states and motions checked by `checker` (the calls
 // counted in point_checks and segment_checks).
-ob::SpaceInformationPtr makeSpaceInformation(const CollisionChecker& checker,
-                                             const Bounds& bounds, std::uint64_t& point_checks,
+ob::SpaceInformationPtr makeSpaceInformation(const CollisionChecker& checker, const Bounds& bounds,
+                                             std::uint64_t& point_checks,
                                              std::uint64_t& segment_checks) {
   auto space = std::make_shared<ob::RealVectorStateSpace>(3);
   ob::RealVectorBounds rb(3);
@@ -153,7 +153,9 @@ ob::PlannerPtr makePlanner(const OmplPeerOptions& options, const ob::SpaceInform
       planner = p;
       break;
     }
-    case OmplPeerKind::kBitStar: planner = std::make_shared<og::BITstar>(si); break;
+    case OmplPeerKind::kBitStar:
+      planner = std::make_shared<og::BITstar>(si);
+      break;
   }
   planner->setProblemDefinition(pdef);
   planner->setup();
@@ -210,19 +212,24 @@ std::vector<Vec3> shortenedPath(const OmplPeerOptions& options, const ob::SpaceI
 
 std::string toString(OmplPeerKind kind) {
   switch (kind) {
-    case OmplPeerKind::kRrtConnectSimplifyMax: return "ompl-rrtconnect-simplifymax";
-    case OmplPeerKind::kRrtConnectShortcut: return "ompl-rrtconnect-shortcut";
-    case OmplPeerKind::kRrtConnectRope: return "ompl-rrtconnect-rope";
-    case OmplPeerKind::kInformedRrtStar: return "ompl-informedrrtstar";
-    case OmplPeerKind::kBitStar: return "ompl-bitstar";
+    case OmplPeerKind::kRrtConnectSimplifyMax:
+      return "ompl-rrtconnect-simplifymax";
+    case OmplPeerKind::kRrtConnectShortcut:
+      return "ompl-rrtconnect-shortcut";
+    case OmplPeerKind::kRrtConnectRope:
+      return "ompl-rrtconnect-rope";
+    case OmplPeerKind::kInformedRrtStar:
+      return "ompl-informedrrtstar";
+    case OmplPeerKind::kBitStar:
+      return "ompl-bitstar";
   }
   return "ompl-unknown";
 }
 
 std::optional<OmplPeerKind> omplPeerKind(const std::string& name) {
-  for (const auto k : {OmplPeerKind::kRrtConnectSimplifyMax, OmplPeerKind::kRrtConnectShortcut,
-                       OmplPeerKind::kRrtConnectRope, OmplPeerKind::kInformedRrtStar,
-                       OmplPeerKind::kBitStar}) {
+  for (const auto k :
+       {OmplPeerKind::kRrtConnectSimplifyMax, OmplPeerKind::kRrtConnectShortcut,
+        OmplPeerKind::kRrtConnectRope, OmplPeerKind::kInformedRrtStar, OmplPeerKind::kBitStar}) {
     if (toString(k) == name) return k;
   }
   return std::nullopt;
@@ -268,8 +275,7 @@ PlanResult OmplPeer::solve(const CollisionChecker& checker, const Vec3& start, c
   const ob::PlannerPtr planner = makePlanner(options_, si, pdef);
 
   std::uint64_t iterations = 0;
-  const ob::PlannerTerminationCondition ptc(
-      [&] { return termination.shouldStop(iterations++); });
+  const ob::PlannerTerminationCondition ptc([&] { return termination.shouldStop(iterations++); });
   const auto t0 = std::chrono::steady_clock::now();
   if (options_.kind == OmplPeerKind::kInformedRrtStar || options_.kind == OmplPeerKind::kBitStar) {
     // The anytime peers' best cost over time: OMPL reports each improved solution (its path
@@ -301,8 +307,8 @@ PlanResult OmplPeer::solve(const CollisionChecker& checker, const Vec3& start, c
 
   const auto t1 = std::chrono::steady_clock::now();
   const std::uint64_t before = segment_checks;
-  std::vector<Vec3> out = shortenedPath(options_, si, pdef, path, checker, termination,
-                                        segment_checks, result.stats);
+  std::vector<Vec3> out =
+      shortenedPath(options_, si, pdef, path, checker, termination, segment_checks, result.stats);
   // The rope's output is certified as RrtRope's is (certifyPathRepairing): the shortening
   // leaves the pieces of its shortcuts to this step (ShortenOptions::defer_piece_certification).
   const bool certified = options_.kind == OmplPeerKind::kRrtConnectRope

@@ -1,7 +1,7 @@
-#include "rope/planner/planner_registry.h"
+#include "rope/planner_ompl/planner_registry.h"
 
 #include "rope/planner/a_star.h"
-#include "rope/planner/ompl_peer.h"
+#include "rope/planner_ompl/ompl_peer.h"
 #include "rope/planner/path_shorteners.h"
 #include "rope/planner/rrt.h"
 #include "rope/planner/rrt_rope.h"

@@ -35,8 +35,7 @@ RRTRope::RRTRope(const ob::SpaceInformationPtr& si) : ob::Planner(si, "RRTRope")
   specs_.directed = true;
   Planner::declareParam<double>("delta", this, &RRTRope::setDelta, &RRTRope::getDelta,
                                 "0.:1.:10000.");
-  Planner::declareParam<bool>("shorten", this, &RRTRope::setShorten, &RRTRope::getShorten,
-                              "0,1");
+  Planner::declareParam<bool>("shorten", this, &RRTRope::setShorten, &RRTRope::getShorten, "0,1");
   Planner::declareParam<bool>("extend_to_obstacle", this, &RRTRope::setExtendToObstacle,
                               &RRTRope::getExtendToObstacle, "0,1");
   Planner::declareParam<bool>("refine_corners", this, &RRTRope::setRefineCorners,
@@ -156,8 +155,8 @@ RRTRope::Motion* RRTRope::growTo(Tree& tree, const ob::State* target,
                                            : checker_->checkMotion(target, nearest->state);
     if (!valid) return nullptr;
   }
-  std::vector<ob::State*> inner = detail::innerStates(*si_, nearest->state, end,
-                                                      detail::pieceCount(reach, used_delta_));
+  std::vector<ob::State*> inner =
+      detail::innerStates(*si_, nearest->state, end, detail::pieceCount(reach, used_delta_));
   inner.push_back(prefix_end != nullptr ? prefix_end : si_->cloneState(target));
   Motion* parent = nearest;
   for (ob::State* s : inner) {
@@ -342,10 +341,12 @@ void RRTRope::getPlannerData(ob::PlannerData& data) const {
         data.addGoalVertex(ob::PlannerDataVertex(m->state, tag));
       }
     } else if (m->start_tree) {
-      data.addEdge(ob::PlannerDataVertex(m->parent->state, tag), ob::PlannerDataVertex(m->state, tag));
+      data.addEdge(ob::PlannerDataVertex(m->parent->state, tag),
+                   ob::PlannerDataVertex(m->state, tag));
     } else {
       // Goal-tree motions run towards the goal root.
-      data.addEdge(ob::PlannerDataVertex(m->state, tag), ob::PlannerDataVertex(m->parent->state, tag));
+      data.addEdge(ob::PlannerDataVertex(m->state, tag),
+                   ob::PlannerDataVertex(m->parent->state, tag));
     }
   }
   if (connection_.first != nullptr) {

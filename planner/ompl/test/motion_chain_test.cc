@@ -69,8 +69,7 @@ std::size_t expectSameAnswers(const ob::SpaceInformationPtr& si, std::size_t pai
     for (std::size_t p = 0; p + 1 < nodes.size() && every_piece; ++p) {
       every_piece = si->checkMotion(nodes[p], nodes[p + 1]);
     }
-    EXPECT_EQ(c == ChainCheck::kValid, every_piece)
-        << "chain " << k << ", " << pieces << " pieces";
+    EXPECT_EQ(c == ChainCheck::kValid, every_piece) << "chain " << k << ", " << pieces << " pieces";
     EXPECT_NE(c, ChainCheck::kStopped);
     EXPECT_GE(checks, 1U);
     if (c == ChainCheck::kValid) {

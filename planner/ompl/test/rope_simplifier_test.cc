@@ -114,8 +114,8 @@ TEST(RopeShortcutPath, ShortensRrtConnectPathsOnEveryBoxWorld) {
     ss.setPlanner(std::make_shared<og::RRTConnect>(ss.getSpaceInformation()));
     ss.setup();
     std::uint64_t calls = 0;
-    ASSERT_EQ(ss.getPlanner()->solve(ob::PlannerTerminationCondition(
-                  [&calls] { return ++calls > 50'000'000; })),
+    ASSERT_EQ(ss.getPlanner()->solve(
+                  ob::PlannerTerminationCondition([&calls] { return ++calls > 50'000'000; })),
               ob::PlannerStatus::EXACT_SOLUTION);
     og::PathGeometric path = ss.getSolutionPath();
     ASSERT_TRUE(path.check());

@@ -47,8 +47,7 @@ TEST_P(RrtRopeTest, SolvesWithAValidShortenedPath) {
   og::PathGeometric& path = ss.getSolutionPath();
   EXPECT_TRUE(path.check());
   const auto& si = *ss.getSpaceInformation();
-  EXPECT_DOUBLE_EQ(si.distance(path.getState(0), ss.getProblemDefinition()->getStartState(0)),
-                   0.0);
+  EXPECT_DOUBLE_EQ(si.distance(path.getState(0), ss.getProblemDefinition()->getStartState(0)), 0.0);
   EXPECT_TRUE(ss.getGoal()->isSatisfied(path.getStates().back()));
   EXPECT_GT(planner->lastRawCost(), 0.0);
   EXPECT_LE(path.length(), planner->lastRawCost() + 1e-9);
@@ -170,8 +169,7 @@ TEST(RrtRope, RejectsAnInvalidStart) {
   problem.setup->setStartState(start);
   problem.setup->setPlanner(std::make_shared<RRTRope>(problem.setup->getSpaceInformation()));
   problem.setup->setup();
-  EXPECT_EQ(problem.setup->getPlanner()->solve(afterCalls(1000)),
-            ob::PlannerStatus::INVALID_START);
+  EXPECT_EQ(problem.setup->getPlanner()->solve(afterCalls(1000)), ob::PlannerStatus::INVALID_START);
 }
 
 TEST(RrtRope, ParametersAreSetByName) {

@@ -127,7 +127,8 @@ void removeStaleOutputs(const fs::path& dir, std::initializer_list<const char*> 
     // A symlink or a device stays: it is where the user wants the output to go.
     if (!fs::is_regular_file(st)) continue;
     fs::remove(p, ec);
-    if (ec) throw OutputError(p.string(), "cannot remove the output of an earlier run: " + ec.message());
+    if (ec)
+      throw OutputError(p.string(), "cannot remove the output of an earlier run: " + ec.message());
   }
 }
 

@@ -73,7 +73,8 @@ bool drain(int& out_fd, int& err_fd, double timeout_s, std::string& raw, std::st
       break;
     }
     std::array<pollfd, 2> fds{pollfd{out_fd, POLLIN, 0}, pollfd{err_fd, POLLIN, 0}};
-    const int ready = ::poll(fds.data(), fds.size(), static_cast<int>(std::min<long long>(left, 1000)));
+    const int ready =
+        ::poll(fds.data(), fds.size(), static_cast<int>(std::min<long long>(left, 1000)));
     if (ready < 0 && errno != EINTR) break;
     if (ready <= 0) continue;
     for (std::size_t k = 0; k < 2; ++k) {
@@ -153,8 +154,7 @@ IsolatedResult runIsolated(const std::function<std::string()>& work, double time
   const bool timed_out = drain(out[0], err[0], timeout_s, raw, errors);
   if (timed_out) ::kill(pid, SIGKILL);
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
   result.stderr_tail = lastLine(std::move(errors));
   judgeChild(timed_out, status, std::move(raw), result);
   return result;

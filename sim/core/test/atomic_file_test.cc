@@ -18,10 +18,9 @@ using test::slurp;
 namespace fs = std::filesystem;
 
 fs::path freshDir() {
-  const fs::path d = fs::path(::testing::TempDir()) /
-                     ("atomic_" + std::string(::testing::UnitTest::GetInstance()
-                                                  ->current_test_info()
-                                                  ->name()));
+  const fs::path d =
+      fs::path(::testing::TempDir()) /
+      ("atomic_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -94,9 +93,9 @@ TEST(AtomicFile, MissingFolderAndDirectoryAreOutputErrors) {
   EXPECT_THROW(writeFileAtomically((d / "no" / "x.txt").string(), [](std::ostream&) {}),
                OutputError);
   EXPECT_THROW(writeFileAtomically(d.string(), [](std::ostream&) {}), OutputError);
-  EXPECT_THROW(writeFileAtomicallyByName((d / "y.txt").string(),
-                                         [](const std::string&) { return false; }),
-               OutputError);
+  EXPECT_THROW(
+      writeFileAtomicallyByName((d / "y.txt").string(), [](const std::string&) { return false; }),
+      OutputError);
   EXPECT_EQ(entries(d), 0u);
 }
 

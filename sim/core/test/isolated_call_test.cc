@@ -50,11 +50,7 @@ TEST(RunIsolated, AnExceptionOrExitBeforeTheEndIsAnExit) {
       runIsolated([]() -> std::string { throw std::runtime_error("no"); }, 60.0);
   EXPECT_EQ(thrown.status, Status::kExit);
   EXPECT_EQ(thrown.exit_code, 70);
-  const IsolatedResult exited = runIsolated(
-      []() -> std::string {
-        std::_Exit(5);
-      },
-      60.0);
+  const IsolatedResult exited = runIsolated([]() -> std::string { std::_Exit(5); }, 60.0);
   EXPECT_EQ(exited.status, Status::kExit);
   EXPECT_EQ(exited.exit_code, 5);
 }

@@ -71,12 +71,10 @@ Sweep Explorer::scan(const PoseAtTime& body_pose, double start_time_s) {
   const auto t0 = std::chrono::steady_clock::now();
   // The world's free space bounds every ray: none leaves the mine through a hole in its mesh.
   const MeshWorld& world = world_;
-  const RayBound bound = [&world](const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                                  double end_m, bool met) {
-    return world.freeRayLength(o, d, end_m, met);
-  };
-  Sweep sweep = lidar_.scan(world_.shape(), body_pose, start_time_s, sweep_index_++,
-                            options_.threads, bound);
+  const RayBound bound = [&world](const Eigen::Vector3d& o, const Eigen::Vector3d& d, double end_m,
+                                  bool met) { return world.freeRayLength(o, d, end_m, met); };
+  Sweep sweep =
+      lidar_.scan(world_.shape(), body_pose, start_time_s, sweep_index_++, options_.threads, bound);
   scan_wall_s_ += seconds(std::chrono::steady_clock::now() - t0);
   return sweep;
 }
@@ -119,11 +117,13 @@ ExplorationStats Explorer::run(const SweepCallback& on_sweep, const ProgressCall
   const double period = lidar_.period_s();
   UavState before = follower.state();
   const Eigen::Vector3d first = path[1] - path[0];
-  double yaw_before = std::hypot(first.x(), first.y()) > 1e-9 ? std::atan2(first.y(), first.x()) : 0.0;
+  double yaw_before =
+      std::hypot(first.x(), first.y()) > 1e-9 ? std::atan2(first.y(), first.x()) : 0.0;
   while (!follower.finished() && (max_sweeps == 0 || stats.sweeps < max_sweeps)) {
     const UavState after = follower.step(period);
     const Eigen::Vector3d v = after.velocity;
-    const double yaw_after = std::hypot(v.x(), v.y()) > 1e-3 ? std::atan2(v.y(), v.x()) : yaw_before;
+    const double yaw_after =
+        std::hypot(v.x(), v.y()) > 1e-3 ? std::atan2(v.y(), v.x()) : yaw_before;
     const double turn = std::remainder(yaw_after - yaw_before, 2.0 * std::numbers::pi);
     const double t_before = before.time_s, span = std::max(after.time_s - before.time_s, 1e-9);
     const Eigen::Vector3d p_before = before.position, p_after = after.position;
@@ -132,7 +132,8 @@ ExplorationStats Explorer::run(const SweepCallback& on_sweep, const ProgressCall
       const double f = std::clamp((t - t_before) / span, 0.0, 1.0);
       Eigen::Isometry3d body = Eigen::Isometry3d::Identity();
       body.translation() = p_before + f * (p_after - p_before);
-      body.linear() = Eigen::AngleAxisd(yaw0 + f * turn, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      body.linear() =
+          Eigen::AngleAxisd(yaw0 + f * turn, Eigen::Vector3d::UnitZ()).toRotationMatrix();
       return body;
     };
     const Sweep sweep = scan(pose, t_before);
@@ -152,8 +153,8 @@ ExplorationStats Explorer::run(const SweepCallback& on_sweep, const ProgressCall
   return stats;
 }
 
-MapAudit auditMap(const octomap::OcTree& tree, const MeshWorld& world,
-                  std::size_t surface_samples, std::uint64_t seed) {
+MapAudit auditMap(const octomap::OcTree& tree, const MeshWorld& world, std::size_t surface_samples,
+                  std::uint64_t seed) {
   MapAudit a;
   const TriangleMesh& mesh = world.mesh();
   const double h = tree.getResolution();
@@ -172,42 +173,43 @@ MapAudit auditMap(const octomap::OcTree& tree, const MeshWorld& world,
   a.cavity_m3 = std::abs(volume6) / 6.0;
   a.surface_samples = surface_samples;
   std::vector<unsigned char> covered(surface_samples, 0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, surface_samples, 1024),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      const std::uint64_t key = detail::rayKey(seed, 0x5u, static_cast<int>(i >> 31),
-                                               static_cast<int>(i & 0x7FFFFFFF));
-      const double pick = detail::uniform01(key, 0) * area;
-      const std::size_t t = static_cast<std::size_t>(
-          std::min<std::ptrdiff_t>(std::upper_bound(cumulative.begin(), cumulative.end(), pick) -
-                                       cumulative.begin(),
-                                   static_cast<std::ptrdiff_t>(cumulative.size()) - 1));
-      const double s = std::sqrt(detail::uniform01(key, 1)), u = detail::uniform01(key, 2);
-      const Eigen::Vector3d p0 = mesh.vertices[mesh.triangles[t][0]].cast<double>();
-      const Eigen::Vector3d p1 = mesh.vertices[mesh.triangles[t][1]].cast<double>();
-      const Eigen::Vector3d p2 = mesh.vertices[mesh.triangles[t][2]].cast<double>();
-      const Eigen::Vector3d p = (1.0 - s) * p0 + s * (1.0 - u) * p1 + s * u * p2;
-      octomap::OcTreeKey k;
-      if (!tree.coordToKeyChecked(octomap::point3d(p.x(), p.y(), p.z()), k)) continue;
-      bool hit = false;
-      for (int dz = -1; dz <= 1 && !hit; ++dz) {
-        for (int dy = -1; dy <= 1 && !hit; ++dy) {
-          for (int dx = -1; dx <= 1 && !hit; ++dx) {
-            const octomap::OcTreeKey n(static_cast<std::uint16_t>(k[0] + dx),
-                                       static_cast<std::uint16_t>(k[1] + dy),
-                                       static_cast<std::uint16_t>(k[2] + dz));
-            const octomap::OcTreeNode* node = tree.search(n);
-            if (node == nullptr || !tree.isNodeOccupied(node)) continue;
-            const octomap::point3d c = tree.keyToCoord(n);
-            const Eigen::Vector3d lo = Eigen::Vector3d(c.x(), c.y(), c.z()) - Eigen::Vector3d::Constant(0.5 * h);
-            const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(h);
-            hit = (p - p.cwiseMax(lo).cwiseMin(hi)).norm() <= h;
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, surface_samples, 1024),
+      [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+          const std::uint64_t key = detail::rayKey(seed, 0x5u, static_cast<int>(i >> 31),
+                                                   static_cast<int>(i & 0x7FFFFFFF));
+          const double pick = detail::uniform01(key, 0) * area;
+          const std::size_t t = static_cast<std::size_t>(std::min<std::ptrdiff_t>(
+              std::upper_bound(cumulative.begin(), cumulative.end(), pick) - cumulative.begin(),
+              static_cast<std::ptrdiff_t>(cumulative.size()) - 1));
+          const double s = std::sqrt(detail::uniform01(key, 1)), u = detail::uniform01(key, 2);
+          const Eigen::Vector3d p0 = mesh.vertices[mesh.triangles[t][0]].cast<double>();
+          const Eigen::Vector3d p1 = mesh.vertices[mesh.triangles[t][1]].cast<double>();
+          const Eigen::Vector3d p2 = mesh.vertices[mesh.triangles[t][2]].cast<double>();
+          const Eigen::Vector3d p = (1.0 - s) * p0 + s * (1.0 - u) * p1 + s * u * p2;
+          octomap::OcTreeKey k;
+          if (!tree.coordToKeyChecked(octomap::point3d(p.x(), p.y(), p.z()), k)) continue;
+          bool hit = false;
+          for (int dz = -1; dz <= 1 && !hit; ++dz) {
+            for (int dy = -1; dy <= 1 && !hit; ++dy) {
+              for (int dx = -1; dx <= 1 && !hit; ++dx) {
+                const octomap::OcTreeKey n(static_cast<std::uint16_t>(k[0] + dx),
+                                           static_cast<std::uint16_t>(k[1] + dy),
+                                           static_cast<std::uint16_t>(k[2] + dz));
+                const octomap::OcTreeNode* node = tree.search(n);
+                if (node == nullptr || !tree.isNodeOccupied(node)) continue;
+                const octomap::point3d c = tree.keyToCoord(n);
+                const Eigen::Vector3d lo =
+                    Eigen::Vector3d(c.x(), c.y(), c.z()) - Eigen::Vector3d::Constant(0.5 * h);
+                const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(h);
+                hit = (p - p.cwiseMax(lo).cwiseMin(hi)).norm() <= h;
+              }
+            }
           }
+          covered[i] = hit ? 1 : 0;
         }
-      }
-      covered[i] = hit ? 1 : 0;
-    }
-  });
+      });
   std::size_t n_covered = 0;
   for (unsigned char c : covered) n_covered += c;
   a.surface_coverage = surface_samples > 0 ? static_cast<double>(n_covered) / surface_samples : 0.0;
@@ -230,13 +232,14 @@ MapAudit auditMap(const octomap::OcTree& tree, const MeshWorld& world,
   std::vector<unsigned char> in_rock(free_leaves.size()), crossing(free_leaves.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, free_leaves.size(), 256),
                     [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      const Leaf& l = free_leaves[i];
-      const double half_diagonal = 0.5 * std::sqrt(3.0) * l.size;
-      in_rock[i] = world.inFreeSpace(l.centre) ? 0 : 1;
-      crossing[i] = world.clearance_m(l.centre, half_diagonal) < half_diagonal ? 1 : 0;
-    }
-  });
+                      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                        const Leaf& l = free_leaves[i];
+                        const double half_diagonal = 0.5 * std::sqrt(3.0) * l.size;
+                        in_rock[i] = world.inFreeSpace(l.centre) ? 0 : 1;
+                        crossing[i] =
+                            world.clearance_m(l.centre, half_diagonal) < half_diagonal ? 1 : 0;
+                      }
+                    });
   a.free_leaves = free_leaves.size();
   for (std::size_t i = 0; i < free_leaves.size(); ++i) {
     const double v = std::pow(free_leaves[i].size, 3);
@@ -256,7 +259,8 @@ double freeOutsideRegion_m3(const octomap::OcTree& tree, const MeshWorld& world)
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
     if (tree.isNodeOccupied(*it)) continue;
     const octomap::point3d c = it.getCoordinate();
-    if (!world.freeRegion().contains(Eigen::Vector3d(c.x(), c.y(), c.z()))) v += std::pow(it.getSize(), 3);
+    if (!world.freeRegion().contains(Eigen::Vector3d(c.x(), c.y(), c.z())))
+      v += std::pow(it.getSize(), 3);
   }
   return v;
 }

@@ -9,10 +9,10 @@
 
 namespace rope::sim {
 
+using flight_paths::Clock;
 using flight_paths::distinctPoints;
 using flight_paths::followTime_s;
 using flight_paths::legLeft_s;
-using flight_paths::Clock;
 using flight_paths::secondsSince;
 using flight_paths::subPath;
 
@@ -259,17 +259,16 @@ void Flight::Impl::begin(const std::function<void(const FlightProgress&)>& on_pr
   out_of_region = false;
   t = 0.0;
   record(t, scenario.home);
-  survey_s = options.survey_s >= 0.0
-                 ? options.survey_s
-                 : std::max(explorer.lidar().period_s(),
-                            scenario.lidar.mount_spin_rate_hz > 0.0
-                                ? 1.0 / scenario.lidar.mount_spin_rate_hz
-                                : 0.0);
+  survey_s = options.survey_s >= 0.0 ? options.survey_s
+                                     : std::max(explorer.lidar().period_s(),
+                                                scenario.lidar.mount_spin_rate_hz > 0.0
+                                                    ? 1.0 / scenario.lidar.mount_spin_rate_hz
+                                                    : 0.0);
   // The mission's first plan: the route out at the exploration's speed, and the same way
   // back at the return's (a path the UAV has flown; the planner's is usually shorter).
   const double route_m = routeLength_m();
-  explore_plan_s = followTime_s(
-      route_m, UavLimits{scenario.uav.speed_mps, scenario.uav.max_accel_mps2});
+  explore_plan_s =
+      followTime_s(route_m, UavLimits{scenario.uav.speed_mps, scenario.uav.max_accel_mps2});
   return_plan_s = followTime_s(route_m, returnLimits());
   mission_fraction = 0.0;
   fraction_t = 0.0;
@@ -296,7 +295,6 @@ void Flight::Impl::notify(const char* phase, double fraction, double leg_left_s)
   fraction_t = t;
   if (progress) progress(FlightProgress{t, phase, fraction, mission_fraction, left});
 }
-
 
 Flight::Flight(const Scenario& scenario, const MeshWorld& world, planner::Planner& planner,
                FlightOptions options) {

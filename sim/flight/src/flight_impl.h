@@ -169,7 +169,7 @@ struct Flight::Impl {
   Explorer explorer;
   FlightReport report;
   std::unique_ptr<PlanningMap> live_map;
-  std::uint64_t live_map_inserts = 0;  ///< mapper inserts the live map has seen
+  std::uint64_t live_map_inserts = 0;        ///< mapper inserts the live map has seen
   std::vector<octomap::OcTreeKey> deferred;  ///< updated blocks the live map has not read yet
   bool in_contact = false;
   bool out_of_region = false;
@@ -183,8 +183,8 @@ struct Flight::Impl {
   double after_s = 0.0;           ///< planned time of the legs after the current one
   double mission_fraction = 0.0;  ///< FlightProgress::mission_fraction, last reported
   double fraction_t = 0.0;        ///< the simulated time of that report
-  double t = 0.0;         ///< simulated time of the flight
-  double survey_s = 0.0;  ///< hover time of a survey (home, mission_end, a stop)
+  double t = 0.0;                 ///< simulated time of the flight
+  double survey_s = 0.0;          ///< hover time of a survey (home, mission_end, a stop)
   std::deque<std::pair<double, Sweep>> pending;  // cast sweeps and when they reach the map
   int drop_left = 0;                             // sweeps still to lose in the current burst
   bool flown = false;
@@ -196,7 +196,8 @@ struct Flight::Impl {
   ~Impl() {
     try {
       settleMap();
-    } catch (...) {  // NOLINT(bugprone-empty-catch): the flight already failed; nothing to report to
+    } catch (
+        ...) {  // NOLINT(bugprone-empty-catch): the flight already failed; nothing to report to
     }
   }
 };

@@ -24,8 +24,8 @@ std::vector<Eigen::Vector3d> subPath(const std::vector<Eigen::Vector3d>& path, d
     const double a = std::clamp(from_m - at, 0.0, len);
     const double b = std::clamp(to_m - at, 0.0, len);
     if (b > a || (out.empty() && b >= a && at + len >= from_m)) {
-      const Eigen::Vector3d dir = len > 0.0 ? Eigen::Vector3d((path[k + 1] - path[k]) / len)
-                                            : Eigen::Vector3d::Zero();
+      const Eigen::Vector3d dir =
+          len > 0.0 ? Eigen::Vector3d((path[k + 1] - path[k]) / len) : Eigen::Vector3d::Zero();
       const Eigen::Vector3d pa = path[k] + a * dir;
       if (out.empty() || (pa - out.back()).norm() > 1e-9) out.push_back(pa);
       const Eigen::Vector3d pb = path[k] + b * dir;

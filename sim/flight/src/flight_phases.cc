@@ -23,8 +23,7 @@ bool Flight::Impl::missionFits() {
   std::ostringstream why;
   why << "the exploration alone takes at least " << at_least_s << " s of simulated time ("
       << route_m << " m at uav.speed_mps = " << s.uav.speed_mps << " m/s and two surveys of "
-      << survey_s << " s), more than the mission cap of " << options.max_mission_time_s
-      << " s";
+      << survey_s << " s), more than the mission cap of " << options.max_mission_time_s << " s";
   fail(kExitFailure, why.str());
   return false;
 }
@@ -59,8 +58,7 @@ bool Flight::Impl::explore() {
       t += options.control_dt_s;
       record(t, st.position);
       scanUntil(t);
-      notify("explore", st.arc_m / follower.length_m(),
-             legLeft_s(follower, limits, started, t));
+      notify("explore", st.arc_m / follower.length_m(), legLeft_s(follower, limits, started, t));
     }
     report.explore_length_m = follower.state().arc_m;
   }
@@ -128,8 +126,8 @@ bool Flight::Impl::returnHome(bool& timed_out) {
       break;
     }
     const Eigen::Vector3d dir = ((*replanned)[1] - (*replanned)[0]).normalized();
-    follower = std::make_unique<PathFollower>(*replanned, returnLimits(),
-                                              std::max(0.0, v.dot(dir)));
+    follower =
+        std::make_unique<PathFollower>(*replanned, returnLimits(), std::max(0.0, v.dot(dir)));
     leg_started = t;
   }
   report.return_length_m = flown_before + follower->state().arc_m;
@@ -147,7 +145,8 @@ bool Flight::Impl::addPhantomAhead(const PathFollower& follower, const UavState&
   return true;
 }
 
-void Flight::Impl::brakeAndHover(const PathFollower& follower, double& flown_before, const UavState& st) {
+void Flight::Impl::brakeAndHover(const PathFollower& follower, double& flown_before,
+                                 const UavState& st) {
   const UavLimits limits = returnLimits();
   const double v = follower.speed_mps();
   const double stop_m = v * v / (2.0 * limits.max_accel_mps2);

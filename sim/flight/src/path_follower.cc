@@ -27,7 +27,8 @@ PathFollower::PathFollower(std::vector<Eigen::Vector3d> path, UavLimits limits,
                            double initial_speed_mps)
     : path_(std::move(path)), limits_(limits) {
   limits_.validate();
-  if (path_.size() < 2) throw InputError("", "path", std::to_string(path_.size()), "needs 2 points");
+  if (path_.size() < 2)
+    throw InputError("", "path", std::to_string(path_.size()), "needs 2 points");
   for (std::size_t k = 0; k < path_.size(); ++k) {
     if (!path_[k].allFinite()) {
       throw InputError("", "path[" + std::to_string(k) + "]", "", "coordinates must be finite");
@@ -58,12 +59,12 @@ PathFollower::PathFollower(std::vector<Eigen::Vector3d> path, UavLimits limits,
   vertex_speed_[n - 1] = 0.0;
   for (std::size_t k = n - 1; k-- > 0;) {
     const double len = cumulative_m_[k + 1] - cumulative_m_[k];
-    vertex_speed_[k] =
-        std::min(vertex_speed_[k], std::sqrt(vertex_speed_[k + 1] * vertex_speed_[k + 1] + 2 * a * len));
+    vertex_speed_[k] = std::min(
+        vertex_speed_[k], std::sqrt(vertex_speed_[k + 1] * vertex_speed_[k + 1] + 2 * a * len));
   }
 
-  speed_ = std::clamp(std::isfinite(initial_speed_mps) ? initial_speed_mps : 0.0, 0.0,
-                      vertex_speed_[0]);
+  speed_ =
+      std::clamp(std::isfinite(initial_speed_mps) ? initial_speed_mps : 0.0, 0.0, vertex_speed_[0]);
   state_.position = path_.front();
   state_.velocity = speed_ * (path_[1] - path_[0]).normalized();
 }
@@ -80,7 +81,8 @@ double PathFollower::speedLimitAt(double arc_m) const {
 
 Eigen::Vector3d PathFollower::positionAt(double arc_m, std::size_t* segment) const {
   const auto it = std::upper_bound(cumulative_m_.begin(), cumulative_m_.end(), arc_m);
-  std::size_t k = it == cumulative_m_.begin() ? 0 : static_cast<std::size_t>(it - cumulative_m_.begin()) - 1;
+  std::size_t k =
+      it == cumulative_m_.begin() ? 0 : static_cast<std::size_t>(it - cumulative_m_.begin()) - 1;
   k = std::min(k, path_.size() - 2);
   *segment = k;
   const double len = cumulative_m_[k + 1] - cumulative_m_[k];

@@ -31,12 +31,13 @@ TEST(Explorer, Env2MapCoversTheSurfaceAndKeepsFreeSpaceOutOfTheRock) {
   EXPECT_GT(stats.sweeps, 50u);
   EXPECT_NEAR(stats.sim_time_s, stats.sweeps * 0.1, 0.1 + 1e-9);
   const MapAudit a = auditMap(explorer.mapper().tree(), s.world, 100'000, 1);
-  std::printf("env2 at %.2f m: %zu sweeps, surface coverage %.2f%%, free volume in rock %.3f%% "
-              "(%.2f of %.1f m3), free leaves crossing the wall %.2f%% (%zu of %zu)\n",
-              s.scenario.map.resolution_m, stats.sweeps, 100 * a.surface_coverage,
-              100 * a.free_in_rock_fraction, a.free_in_rock_m3, a.free_m3,
-              100.0 * a.free_leaves_crossing_wall / a.free_leaves, a.free_leaves_crossing_wall,
-              a.free_leaves);
+  std::printf(
+      "env2 at %.2f m: %zu sweeps, surface coverage %.2f%%, free volume in rock %.3f%% "
+      "(%.2f of %.1f m3), free leaves crossing the wall %.2f%% (%zu of %zu)\n",
+      s.scenario.map.resolution_m, stats.sweeps, 100 * a.surface_coverage,
+      100 * a.free_in_rock_fraction, a.free_in_rock_m3, a.free_m3,
+      100.0 * a.free_leaves_crossing_wall / a.free_leaves, a.free_leaves_crossing_wall,
+      a.free_leaves);
   EXPECT_GE(a.surface_coverage, 0.95);
   EXPECT_LE(a.free_in_rock_fraction, 0.005);
   EXPECT_GT(a.free_m3, 0.5 * a.cavity_m3);
@@ -88,8 +89,10 @@ void expectPlanningMapSafe(const std::string& name, std::size_t max_sweeps) {
     ASSERT_GE(s.world.clearance_m(q), po.radius_m) << name << " at " << q.transpose();
     ASSERT_TRUE(s.world.inFreeSpace(q)) << name << " at " << q.transpose();
   }
-  std::printf("%s: %zu of %zu near-wall samples free (closest to the mesh %.3f m), %zu uniform "
-              "samples free\n", name.c_str(), free_near_wall, near_wall, closest, free_uniform);
+  std::printf(
+      "%s: %zu of %zu near-wall samples free (closest to the mesh %.3f m), %zu uniform "
+      "samples free\n",
+      name.c_str(), free_near_wall, near_wall, closest, free_uniform);
   EXPECT_GT(free_near_wall, near_wall / 50);  // not vacuous
   EXPECT_GT(free_uniform, 100u);
 }
@@ -129,13 +132,16 @@ TEST(Explorer, PlanningMapUpdatedFromTheMapperMatchesARebuild) {
     const octomap::OcTree& tree = mapper.tree();
     const double h = tree.getResolution();
     const planner::Bounds b = scratch.bounds();
-    const octomap::OcTreeKey lo = tree.coordToKey(b.min_m.x() + 0.5 * h, b.min_m.y() + 0.5 * h, b.min_m.z() + 0.5 * h);
-    const octomap::OcTreeKey hi = tree.coordToKey(b.max_m.x() - 0.5 * h, b.max_m.y() - 0.5 * h, b.max_m.z() - 0.5 * h);
+    const octomap::OcTreeKey lo =
+        tree.coordToKey(b.min_m.x() + 0.5 * h, b.min_m.y() + 0.5 * h, b.min_m.z() + 0.5 * h);
+    const octomap::OcTreeKey hi =
+        tree.coordToKey(b.max_m.x() - 0.5 * h, b.max_m.y() - 0.5 * h, b.max_m.z() - 0.5 * h);
     for (int z = lo[2] - 1; z <= hi[2] + 1; ++z) {
       for (int y = lo[1] - 1; y <= hi[1] + 1; ++y) {
         for (int x = lo[0] - 1; x <= hi[0] + 1; ++x) {
           const octomap::OcTreeKey k(x, y, z);
-          ASSERT_EQ(live->cellDistance_m(k), scratch.cellDistance_m(k)) << x << " " << y << " " << z;
+          ASSERT_EQ(live->cellDistance_m(k), scratch.cellDistance_m(k))
+              << x << " " << y << " " << z;
         }
       }
     }
@@ -143,7 +149,8 @@ TEST(Explorer, PlanningMapUpdatedFromTheMapperMatchesARebuild) {
   };
   (void)explorer.run(compare, {}, 48);
   EXPECT_EQ(compared, 6);
-  std::printf("env1, 48 sweeps: the updates read %zu blocks, of which %zu changed\n", read, changed);
+  std::printf("env1, 48 sweeps: the updates read %zu blocks, of which %zu changed\n", read,
+              changed);
   EXPECT_GT(changed, 0u);
 }
 

@@ -93,7 +93,7 @@ TEST(FlightFaults, MapUpdateBlocksThePathMidSegment) {
   const FlightReport r = fly(room().scenario, f);
   expectSafe(r);
   EXPECT_EQ(r.phantoms, 1);
-  EXPECT_GE(r.replans, 1);  // the update blocked the path the UAV was on
+  EXPECT_GE(r.replans, 1);              // the update blocked the path the UAV was on
   EXPECT_TRUE(r.success) << r.failure;  // the room has space around a 0.4 m ball
 }
 

@@ -51,8 +51,8 @@ const LoadedScenario& room() {
 
 struct Observed {
   FlightReport report;
-  std::vector<FlightProgress> reports;   // what the flight told its callback
-  std::vector<ProgressReport> lines;     // what a Progress fed with it reported
+  std::vector<FlightProgress> reports;  // what the flight told its callback
+  std::vector<ProgressReport> lines;    // what a Progress fed with it reported
 };
 
 // Flies the room with RRT-Rope on one thread, feeding the mission fraction to a Progress whose
@@ -60,11 +60,11 @@ struct Observed {
 Observed flyObserved(const FaultOptions& faults) {
   Observed out;
   Progress progress("flight", 1.0, [&](const ProgressReport& r) { out.lines.push_back(r); });
-  out.report = test::flyRoom(room().scenario, room().world, faults, {}, {},
-                             [&](const FlightProgress& p) {
-                               out.reports.push_back(p);
-                               progress.update(p.mission_fraction, p.phase);
-                             });
+  out.report =
+      test::flyRoom(room().scenario, room().world, faults, {}, {}, [&](const FlightProgress& p) {
+        out.reports.push_back(p);
+        progress.update(p.mission_fraction, p.phase);
+      });
   return out;
 }
 
@@ -75,8 +75,8 @@ void expectForwardOnly(const Observed& o) {
   double last = 0.0;
   for (std::size_t k = 0; k < o.reports.size(); ++k) {
     const FlightProgress& p = o.reports[k];
-    ASSERT_GE(p.mission_fraction, last) << "report " << k << " (" << p.phase << ", t = "
-                                        << p.sim_time_s << " s) went back";
+    ASSERT_GE(p.mission_fraction, last)
+        << "report " << k << " (" << p.phase << ", t = " << p.sim_time_s << " s) went back";
     ASSERT_LE(p.mission_fraction, 1.0);
     ASSERT_GE(p.remaining_s, 0.0);
     last = p.mission_fraction;
@@ -87,8 +87,9 @@ void expectForwardOnly(const Observed& o) {
   // Halfway through the flight's simulated time the fraction is well inside (0, 1): it follows
   // the time, not one phase at a time.
   const double end_s = o.reports.back().sim_time_s;
-  const auto mid = std::find_if(o.reports.begin(), o.reports.end(),
-                                [&](const FlightProgress& p) { return p.sim_time_s >= 0.5 * end_s; });
+  const auto mid = std::find_if(o.reports.begin(), o.reports.end(), [&](const FlightProgress& p) {
+    return p.sim_time_s >= 0.5 * end_s;
+  });
   ASSERT_NE(mid, o.reports.end());
   EXPECT_GT(mid->mission_fraction, 0.25);
   EXPECT_LT(mid->mission_fraction, 0.75);

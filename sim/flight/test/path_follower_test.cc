@@ -45,7 +45,8 @@ TEST(PathFollower, StraightLineTrapezoid) {
 TEST(PathFollower, StaysOnThePathAndSlowsAtSharpCorners) {
   UavLimits lim{2.0, 1.0, 0.5};
   const std::vector<Eigen::Vector3d> path = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(10, 0, 0),
-                                             Eigen::Vector3d(10, 10, 0), Eigen::Vector3d(10, 10, 5)};
+                                             Eigen::Vector3d(10, 10, 0),
+                                             Eigen::Vector3d(10, 10, 5)};
   PathFollower f(path, lim);
   const double corner_cap = 1.0 * 0.5 / (2.0 * std::sin(M_PI / 4));  // 90 degree turn
   while (!f.finished()) {
@@ -89,16 +90,17 @@ TEST(PathFollower, RejectsBadInput) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(PathFollower({Eigen::Vector3d(0, 0, 0)}, ok), InputError);
   EXPECT_THROW(PathFollower({Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, 0, 0)}, ok), InputError);
-  EXPECT_THROW(PathFollower({Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(nan, 0, 0)}, ok), InputError);
+  EXPECT_THROW(PathFollower({Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(nan, 0, 0)}, ok),
+               InputError);
   try {
     PathFollower({Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0)}, UavLimits{0.0, 1.0, 0.5});
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "uav.max_speed_mps");
   }
-  EXPECT_THROW(PathFollower({Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0)},
-                            UavLimits{1.0, -1.0, 0.5}),
-               InputError);
+  EXPECT_THROW(
+      PathFollower({Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0)}, UavLimits{1.0, -1.0, 0.5}),
+      InputError);
   PathFollower f({Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0)}, ok);
   EXPECT_THROW(f.step(0.0), InputError);
   EXPECT_THROW(f.step(nan), InputError);

@@ -95,7 +95,8 @@ class MapTree final : public octomap::OcTree {
   // disjoint subtrees of this tree call them on a counter of their own, a MapTree that holds no
   // nodes; this adds a counter's count to this tree's and clears it.
   void absorbCount(MapTree& counter) {
-    tree_size += counter.tree_size;  // unsigned: a counter that lost nodes wrapped, the sum is right
+    tree_size +=
+        counter.tree_size;  // unsigned: a counter that lost nodes wrapped, the sum is right
     size_changed = size_changed || counter.size_changed;
     counter.tree_size = 0;
     counter.size_changed = false;
@@ -133,7 +134,6 @@ struct FreeBlocks {
     return &blocks[static_cast<std::size_t>(it - keys.begin())];
   }
 };
-
 
 // One ordered pass over the union of hits and misses, as if one walk applied them all in
 // ascending Morton order. A serial descent finds (or makes) the top of every group's subtree, the

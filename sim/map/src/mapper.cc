@@ -65,7 +65,8 @@ class Mapper::SaturatedCells {
   [[nodiscard]] bool empty() const { return count_ == 0; }
   [[nodiscard]] bool test(int x, int y, int z) const {
     const int ix = x - lo_[0], iy = y - lo_[1], iz = z - lo_[2];
-    if (ix < 0 || iy < 0 || iz < 0 || ix >= dims_[0] || iy >= dims_[1] || iz >= dims_[2]) return false;
+    if (ix < 0 || iy < 0 || iz < 0 || ix >= dims_[0] || iy >= dims_[1] || iz >= dims_[2])
+      return false;
     return flags_[index(ix, iy, iz)] != 0;
   }
   void set(int x, int y, int z, bool saturated) {
@@ -88,7 +89,8 @@ class Mapper::SaturatedCells {
   }
   [[nodiscard]] std::size_t index(int ix, int iy, int iz) const {
     return (static_cast<std::size_t>(iz) * static_cast<std::size_t>(dims_[1]) +
-            static_cast<std::size_t>(iy)) * static_cast<std::size_t>(dims_[0]) +
+            static_cast<std::size_t>(iy)) *
+               static_cast<std::size_t>(dims_[0]) +
            static_cast<std::size_t>(ix);
   }
   // Widens the box to hold (x, y, z), with a margin of 16 cells on the side it grows.
@@ -118,7 +120,8 @@ class Mapper::SaturatedCells {
       for (int iy = 0; iy < dims_[1]; ++iy) {
         for (int ix = 0; ix < dims_[0]; ++ix) {
           const std::size_t to = (static_cast<std::size_t>(iz + lo_[2] - lo[2]) * dims[1] +
-                                  static_cast<std::size_t>(iy + lo_[1] - lo[1])) * dims[0] +
+                                  static_cast<std::size_t>(iy + lo_[1] - lo[1])) *
+                                     dims[0] +
                                  static_cast<std::size_t>(ix + lo_[0] - lo[0]);
           flags[to] = flags_[index(ix, iy, iz)];
         }
@@ -143,9 +146,8 @@ namespace {
 // whole ray crosses in those cells) and merged; a part that reaches an end of the segment keeps
 // that end exactly.
 template <class Cells>  // Mapper::SaturatedCells, private to the Mapper
-void unsaturatedRuns(const Cells& cells, const Eigen::Vector3f& a,
-                     const Eigen::Vector3f& b, double inv_res,
-                     std::vector<std::pair<float, float>>& runs) {
+void unsaturatedRuns(const Cells& cells, const Eigen::Vector3f& a, const Eigen::Vector3f& b,
+                     double inv_res, std::vector<std::pair<float, float>>& runs) {
   runs.clear();
   constexpr double kKeyOffset = 32768.0;
   std::array<double, 3> p{}, dir{}, t_max{}, t_delta{};
@@ -196,7 +198,8 @@ void unsaturatedRuns(const Cells& cells, const Eigen::Vector3f& a,
       open = false;
       push(start - pad, t + pad);
     }
-    const int dim = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    const int dim =
+        t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
     if (t_max[dim] >= 1.0 || cell == last || --steps_left <= 0) break;
     t = t_max[dim];
     cell[dim] += step[dim];
@@ -222,8 +225,8 @@ void MapperOptions::validate(const std::string& where) const {
   if (!std::isfinite(end_margin_m)) {
     throw InputError(where, "map.end_margin_m", std::to_string(end_margin_m), "must be finite");
   }
-  if (clear_region && (clear_region->isEmpty() || clear_region->min().hasNaN() ||
-                       clear_region->max().hasNaN())) {
+  if (clear_region &&
+      (clear_region->isEmpty() || clear_region->min().hasNaN() || clear_region->max().hasNaN())) {
     throw InputError(where, "map.clear_region", "", "must be a non-empty box");
   }
   if (protect_voxels < 0 || protect_voxels > 4) {
@@ -335,7 +338,8 @@ RaySplit splitRays(const Sweep& sweep, const std::vector<std::uint64_t>& end_key
 FreeBlocks mergeBlocks(const tbb::enumerable_thread_specific<BlockSet>& locals) {
   std::vector<std::pair<std::uint64_t, const Block*>> parts;
   for (const BlockSet& local : locals) {
-    for (std::size_t b = 0; b < local.keys.size(); ++b) parts.emplace_back(local.keys[b], &local.blocks[b]);
+    for (std::size_t b = 0; b < local.keys.size(); ++b)
+      parts.emplace_back(local.keys[b], &local.blocks[b]);
   }
   std::sort(parts.begin(), parts.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -404,8 +408,8 @@ bool forEachRayKey(const octomap::OcTree& tree, const octomap::point3d& origin,
 // its end voxel (a ray without a return: to max_clear_range_m), clipped to the region shrunk by
 // half a voxel, not through the cells of `skip` (null: none) wholly at the free clamp.
 template <class Cells>  // Mapper::SaturatedCells, private to the Mapper
-FreeBlocks castFreeRays(const Sweep& sweep, const octomap::OcTree& tree, const MapperOptions& options,
-                        const std::vector<std::uint64_t>& end_key,
+FreeBlocks castFreeRays(const Sweep& sweep, const octomap::OcTree& tree,
+                        const MapperOptions& options, const std::vector<std::uint64_t>& end_key,
                         const std::vector<std::uint32_t>& casts, const Cells* skip) {
   const double margin = options.end_margin_m < 0.0 ? options.resolution_m : options.end_margin_m;
   const bool clip = options.clear_region.has_value();
@@ -450,7 +454,8 @@ FreeBlocks castFreeRays(const Sweep& sweep, const octomap::OcTree& tree, const M
         unsaturatedRuns(*skip, from, e, inv_res, runs);
         if (runs.empty()) continue;
       }
-      if (skip == nullptr || (runs.size() == 1 && runs[0].first == 0.0f && runs[0].second == 1.0f)) {
+      if (skip == nullptr ||
+          (runs.size() == 1 && runs[0].first == 0.0f && runs[0].second == 1.0f)) {
         (void)forEachRayKey(tree, octomap::point3d(from.x(), from.y(), from.z()),
                             octomap::point3d(e.x(), e.y(), e.z()),
                             [&](const octomap::OcTreeKey& k) { local.set(morton(k)); });
@@ -462,12 +467,13 @@ FreeBlocks castFreeRays(const Sweep& sweep, const octomap::OcTree& tree, const M
       for (const auto& [t0, t1] : runs) {
         const Eigen::Vector3f a = t0 == 0.0f ? from : Eigen::Vector3f(from + t0 * span);
         const Eigen::Vector3f b = t1 == 1.0f ? e : Eigen::Vector3f(from + t1 * span);
-        (void)forEachRayKey(tree, octomap::point3d(a.x(), a.y(), a.z()),
-                            octomap::point3d(b.x(), b.y(), b.z()), [&](const octomap::OcTreeKey& k) {
-                              if (!skip->test(k[0] >> kCellBits, k[1] >> kCellBits, k[2] >> kCellBits)) {
-                                local.set(morton(k));
-                              }
-                            });
+        (void)forEachRayKey(
+            tree, octomap::point3d(a.x(), a.y(), a.z()), octomap::point3d(b.x(), b.y(), b.z()),
+            [&](const octomap::OcTreeKey& k) {
+              if (!skip->test(k[0] >> kCellBits, k[1] >> kCellBits, k[2] >> kCellBits)) {
+                local.set(morton(k));
+              }
+            });
       }
     }
   });
@@ -529,7 +535,8 @@ void guardHits(FreeBlocks& free, const std::vector<std::uint64_t>& hits, int p, 
 
 // The blocks an insert updates (a superset: some of the misses' blocks lost all their misses to
 // guardHits).
-std::vector<std::uint64_t> touchedBlocks(const FreeBlocks& free, const std::vector<std::uint64_t>& hits) {
+std::vector<std::uint64_t> touchedBlocks(const FreeBlocks& free,
+                                         const std::vector<std::uint64_t>& hits) {
   std::vector<std::uint64_t> touched = free.keys;
   for (std::size_t j = 0; j < hits.size(); ++j) {
     if (j == 0 || (hits[j] >> 12) != (hits[j - 1] >> 12)) touched.push_back(hits[j] >> 12);
@@ -584,7 +591,8 @@ InsertStats Mapper::insert(const Sweep& sweep) {
   const std::uint64_t stamp = ++inserts_;
   InsertStats stats;
   stats.rays = sweep.rays();
-  const std::vector<std::uint64_t> end_key = endKeys(sweep, *tree_, options_.max_range_m, options_.threads);
+  const std::vector<std::uint64_t> end_key =
+      endKeys(sweep, *tree_, options_.max_range_m, options_.threads);
   const RaySplit split = splitRays(sweep, end_key, options_.discretize);
   // Cells wholly at the free clamp, skipped by the rays (read only while the rays are cast).
   const SaturatedCells* skip =
@@ -593,7 +601,8 @@ InsertStats Mapper::insert(const Sweep& sweep) {
   guardHits(free_blocks, split.hits, options_.protect_voxels, options_.threads);
   const std::vector<std::uint64_t> touched = touchedBlocks(free_blocks, split.hits);
   for (const std::uint64_t key : touched) block_stamps_[key] = stamp;
-  orderedPass(*static_cast<MapTree*>(tree_.get()), free_blocks, split.hits, options_.threads, stats);
+  orderedPass(*static_cast<MapTree*>(tree_.get()), free_blocks, split.hits, options_.threads,
+              stats);
   if (options_.skip_saturated) markSaturated(*tree_, *saturated_, touched);
   return stats;
 }

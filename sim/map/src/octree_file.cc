@@ -56,7 +56,8 @@ std::uint64_t walkTree(const std::string& path, const std::string& data, std::si
       }
     }
     if (inner > 0 && depth + 1 >= kTreeDepth) {
-      throw InputError(path, "data", "", "corrupt OctoMap file (the tree is deeper than 16 levels)");
+      throw InputError(path, "data", "",
+                       "corrupt OctoMap file (the tree is deeper than 16 levels)");
     }
     if (nodes > limits::kMaxOctreeNodes) {
       throw InputError(path, "data", "",
@@ -78,7 +79,6 @@ std::uint64_t walkTree(const std::string& path, const std::string& data, std::si
   return nodes;
 }
 
-
 // The whole file, after checking that it is a regular file within the size limit.
 std::string readWholeFile(const std::string& path) {
   namespace fs = std::filesystem;
@@ -87,9 +87,9 @@ std::string readWholeFile(const std::string& path) {
   const std::uintmax_t bytes = fs::file_size(path, ec);
   if (ec) throw InputError(path, "map", path, "cannot read the OctoMap file: " + ec.message());
   if (bytes > kMaxFileBytes) {
-    throw InputError(path, "map", std::to_string(bytes) + " bytes",
-                     "OctoMap file larger than the limit of " + std::to_string(kMaxFileBytes) +
-                         " bytes");
+    throw InputError(
+        path, "map", std::to_string(bytes) + " bytes",
+        "OctoMap file larger than the limit of " + std::to_string(kMaxFileBytes) + " bytes");
   }
   std::string data;
   {
@@ -124,8 +124,8 @@ OcTreeHeader readHeaderLines(const std::string& path, const std::string& data, s
   };
   std::string line;
   if (!nextLine(line) || line.compare(0, magic.size(), magic) != 0) {
-    throw InputError(path, "map", "", "not a binary OctoMap OcTree (.bt): the first line is not '" +
-                                          magic + "'");
+    throw InputError(path, "map", "",
+                     "not a binary OctoMap OcTree (.bt): the first line is not '" + magic + "'");
   }
   OcTreeHeader h;
   std::string& id = h.id;
@@ -173,8 +173,9 @@ OcTreeHeader readHeader(const std::string& path, const std::string& data, std::s
     }
   }
   if (size > limits::kMaxOctreeNodes) {
-    throw InputError(path, "size", size_text,
-                     "more than the limit of " + std::to_string(limits::kMaxOctreeNodes) + " nodes");
+    throw InputError(
+        path, "size", size_text,
+        "more than the limit of " + std::to_string(limits::kMaxOctreeNodes) + " nodes");
   }
   double& res = h.res;
   {

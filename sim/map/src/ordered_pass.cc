@@ -70,7 +70,8 @@ class OrderedUpdater {
 
  private:
   [[nodiscard]] bool saturated(const octomap::OcTreeNode* node, float delta) const {
-    return (delta < 0.0f && node->getLogOdds() <= lo_) || (delta > 0.0f && node->getLogOdds() >= hi_);
+    return (delta < 0.0f && node->getLogOdds() <= lo_) ||
+           (delta > 0.0f && node->getLogOdds() >= hi_);
   }
   void finish(octomap::OcTreeNode* node) {
     if (!ops_.pruneNode(node)) node->updateOccupancyChildren();
@@ -101,7 +102,8 @@ struct UpdateGroup {
   bool top_created = false;
 };
 
-std::vector<UpdateGroup> updateGroups(const FreeBlocks& free, const std::vector<std::uint64_t>& hits) {
+std::vector<UpdateGroup> updateGroups(const FreeBlocks& free,
+                                      const std::vector<std::uint64_t>& hits) {
   std::vector<UpdateGroup> groups;
   std::size_t b = 0, h = 0;
   constexpr int kBlockShift = kGroupShift - 12;
@@ -112,7 +114,8 @@ std::vector<UpdateGroup> updateGroups(const FreeBlocks& free, const std::vector<
     g.key = std::min(kb, kh);
     g.block_begin = b;
     while (b < free.keys.size() && (free.keys[b] >> kBlockShift) == g.key) {
-      for (const std::uint64_t w : free.blocks[b].bits) g.misses += static_cast<std::size_t>(std::popcount(w));
+      for (const std::uint64_t w : free.blocks[b].bits)
+        g.misses += static_cast<std::size_t>(std::popcount(w));
       ++b;
     }
     g.block_end = b;
@@ -149,7 +152,8 @@ void orderedPass(MapTree& tree, const FreeBlocks& free, const std::vector<std::u
       if (!tree.nodeChildExists(node, pos)) {
         if (!tree.nodeHasChildren(node) && !created) {
           const float v = node->getLogOdds();
-          const bool unaltered = (g.hit_end == g.hit_begin && v <= lo) || (g.misses == 0 && v >= hi);
+          const bool unaltered =
+              (g.hit_end == g.hit_begin && v <= lo) || (g.misses == 0 && v >= hi);
           if (unaltered) {
             node = nullptr;  // a pruned leaf none of the group's changes can alter
             break;

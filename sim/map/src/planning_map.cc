@@ -107,7 +107,8 @@ PlanningMap::PlanningMap(const octomap::OcTree& tree, PlanningMapOptions options
             throw InputError("", "map",
                              "more than " + std::to_string(options_.max_known_blocks) + " blocks",
                              "too much known space for the planning map at this resolution "
-                             "(limit " + std::to_string(options_.max_known_blocks) +
+                             "(limit " +
+                                 std::to_string(options_.max_known_blocks) +
                                  " blocks of 16^3 voxels, PlanningMapOptions::max_known_blocks)");
           }
           blocks.push_back(b);
@@ -134,7 +135,8 @@ std::unique_ptr<PlanningMap> PlanningMap::load(const std::string& bt_path,
   }
 }
 
-void PlanningMap::update(const octomap::OcTree& tree, const std::vector<octomap::OcTreeKey>& blocks) {
+void PlanningMap::update(const octomap::OcTree& tree,
+                         const std::vector<octomap::OcTreeKey>& blocks) {
   if (tree.getResolution() != resolution_m_ ||
       tree.getTreeDepth() != static_cast<unsigned>(kTreeDepth)) {
     throw InputError("", "map", std::to_string(tree.getResolution()),
@@ -155,9 +157,9 @@ void PlanningMap::setInflation(double radius_m, double margin_m) {
   o.max_distance_m = cap_m_;
   if (!std::isfinite(radius_m) || !std::isfinite(margin_m) || radius_m + margin_m >= cap_m_) {
     o.validate();  // names the field
-    throw InputError("", "planning_map.radius_m", std::to_string(radius_m + margin_m),
-                     "radius + margin must stay below the map's distance cap " +
-                         std::to_string(cap_m_));
+    throw InputError(
+        "", "planning_map.radius_m", std::to_string(radius_m + margin_m),
+        "radius + margin must stay below the map's distance cap " + std::to_string(cap_m_));
   }
   o.validate();
   options_.radius_m = radius_m;
@@ -174,7 +176,8 @@ void PlanningMap::setInflation(double radius_m, double margin_m) {
 std::ptrdiff_t PlanningMap::slot(const Eigen::Vector3i& block) const {
   const Eigen::Vector3i b = block - table_lo_;
   if ((b.array() < 0).any() || (b.array() >= table_n_.array()).any()) return -1;
-  return b.x() + static_cast<std::ptrdiff_t>(table_n_.x()) * (b.y() + static_cast<std::ptrdiff_t>(table_n_.y()) * b.z());
+  return b.x() + static_cast<std::ptrdiff_t>(table_n_.x()) *
+                     (b.y() + static_cast<std::ptrdiff_t>(table_n_.y()) * b.z());
 }
 
 void PlanningMap::reserveBlocks(const Eigen::Vector3i& lo_in, const Eigen::Vector3i& hi_in) {
@@ -199,8 +202,10 @@ void PlanningMap::reserveBlocks(const Eigen::Vector3i& lo_in, const Eigen::Vecto
   if (entries > static_cast<double>(kMaxTableBlocks)) {
     throw InputError("", "map", numberText(entries) + " blocks",
                      "bounding box too large for the planning map's block table at this "
-                     "resolution (limit " + std::to_string(kMaxTableBlocks) + " blocks of 16^3 "
-                     "voxels)");
+                     "resolution (limit " +
+                         std::to_string(kMaxTableBlocks) +
+                         " blocks of 16^3 "
+                         "voxels)");
   }
   Mask* mask_default = options_.unknown_is_blocked ? all_blocked_.get() : all_free_.get();
   float* dist_default = options_.unknown_is_blocked ? all_zero_->data() : all_cap_->data();
@@ -210,8 +215,10 @@ void PlanningMap::reserveBlocks(const Eigen::Vector3i& lo_in, const Eigen::Vecto
     for (int y = 0; y < table_n_.y(); ++y) {
       for (int x = 0; x < table_n_.x(); ++x) {
         const Eigen::Vector3i b = table_lo_ + Eigen::Vector3i(x, y, z) - lo;
-        const std::size_t to = b.x() + static_cast<std::size_t>(n.x()) * (b.y() + static_cast<std::size_t>(n.y()) * b.z());
-        const std::size_t from = x + static_cast<std::size_t>(table_n_.x()) * (y + static_cast<std::size_t>(table_n_.y()) * z);
+        const std::size_t to = b.x() + static_cast<std::size_t>(n.x()) *
+                                           (b.y() + static_cast<std::size_t>(n.y()) * b.z());
+        const std::size_t from = x + static_cast<std::size_t>(table_n_.x()) *
+                                         (y + static_cast<std::size_t>(table_n_.y()) * z);
         masks[to] = masks_[from];
         distances[to] = distances_[from];
       }
@@ -252,8 +259,8 @@ void fillBox(MaskT& mask, BlockRead& read, const Eigen::Vector3i& off, int size,
 }
 
 template <typename MaskT>
-void walkBlock(const octomap::OcTree& tree, const octomap::OcTreeNode* node, const Eigen::Vector3i& off,
-               int size, MaskT& mask, BlockRead& read) {
+void walkBlock(const octomap::OcTree& tree, const octomap::OcTreeNode* node,
+               const Eigen::Vector3i& off, int size, MaskT& mask, BlockRead& read) {
   if (!tree.nodeHasChildren(node)) {
     fillBox(mask, read, off, size, tree.isNodeOccupied(node));
     return;
@@ -278,8 +285,8 @@ BlockRead readBlock(const octomap::OcTree& tree, const Eigen::Vector3i& base, Ma
       return read;
     }
     const int bit = kTreeDepth - 1 - d;
-    const unsigned pos = ((base.x() >> bit) & 1) | (((base.y() >> bit) & 1) << 1) |
-                         (((base.z() >> bit) & 1) << 2);
+    const unsigned pos =
+        ((base.x() >> bit) & 1) | (((base.y() >> bit) & 1) << 1) | (((base.z() >> bit) & 1) << 2);
     if (!tree.nodeChildExists(node, pos)) return read;  // unknown
     node = tree.getNodeChild(node, pos);
   }
@@ -319,14 +326,15 @@ void PlanningMap::refresh(const octomap::OcTree& tree, std::vector<Eigen::Vector
   tbb::enumerable_thread_specific<ClusterScratch> scratch;
   for (std::size_t first = 0; first < clusters.size(); first += kClusterBatch) {
     const std::size_t count = std::min(kClusterBatch, clusters.size() - first);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1), [&](const tbb::blocked_range<std::size_t>& rr) {
-      ClusterScratch& s = scratch.local();
-      for (std::size_t c = rr.begin(); c != rr.end(); ++c) {
-        float* result = out.data() + c * cluster_cells;
-        const bool skipped = !transformCluster(clusters[first + c], s, result);
-        convertCluster(result, skipped, converted[c]);
-      }
-    });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1),
+                      [&](const tbb::blocked_range<std::size_t>& rr) {
+                        ClusterScratch& s = scratch.local();
+                        for (std::size_t c = rr.begin(); c != rr.end(); ++c) {
+                          float* result = out.data() + c * cluster_cells;
+                          const bool skipped = !transformCluster(clusters[first + c], s, result);
+                          convertCluster(result, skipped, converted[c]);
+                        }
+                      });
     for (std::size_t c = 0; c < count; ++c) storeCluster(clusters[first + c], converted[c]);
   }
   updateStats();
@@ -400,7 +408,8 @@ void PlanningMap::updateBounds() {
   // octomap's keyToCoord: the centre of the key's voxel, as a float, as the tree reports it.
   Eigen::Vector3d first_centre;
   for (int a = 0; a < 3; ++a) {
-    first_centre[a] = static_cast<float>((static_cast<double>(key_min_[a] - (1 << (kTreeDepth - 1))) + 0.5) * h);
+    first_centre[a] =
+        static_cast<float>((static_cast<double>(key_min_[a] - (1 << (kTreeDepth - 1))) + 0.5) * h);
   }
   const Eigen::Vector3i inner = key_max_ - key_min_ + Eigen::Vector3i::Ones();
   dims_ = inner + Eigen::Vector3i::Constant(2 * pad_);

@@ -158,7 +158,8 @@ bool PlanningMap::transformCluster(const Eigen::Vector3i& cluster, ClusterScratc
       boxDistanceTransform1d(s.d1.data() + static_cast<std::size_t>(L) * (x + kC * z), L,
                              s.line.data(), P, P + kC, s.fh);
       for (int y = 0; y < kC; ++y) {
-        s.d2[z + static_cast<std::size_t>(L) * (x + kC * y)] = s.line[y] <= cap_cells2_ ? s.line[y] : kFar;
+        s.d2[z + static_cast<std::size_t>(L) * (x + kC * y)] =
+            s.line[y] <= cap_cells2_ ? s.line[y] : kFar;
       }
     }
   }
@@ -187,9 +188,10 @@ void PlanningMap::convertCluster(const float* result, bool skipped, ConvertedClu
           for (int y = 0; y < kB; ++y) {
             for (int x = 0; x < kB; ++x) {
               const float d2 = result[(bx * kB + x) + kC * ((by * kB + y) + kC * (bz * kB + z))];
-              const float v = d2 <= cap_cells2_
-                                  ? static_cast<float>(std::sqrt(static_cast<double>(d2)) * h * (1.0 - 1e-6))
-                                  : static_cast<float>(cap_m_);
+              const float v =
+                  d2 <= cap_cells2_
+                      ? static_cast<float>(std::sqrt(static_cast<double>(d2)) * h * (1.0 - 1e-6))
+                      : static_cast<float>(cap_m_);
               block[localIndex(x, y, z)] = v;
               all_zero = all_zero && v == 0.0f;
               all_cap = all_cap && v == static_cast<float>(cap_m_);
@@ -213,8 +215,8 @@ void PlanningMap::storeCluster(const Eigen::Vector3i& cluster, const ConvertedCl
     const bool owned = current != all_zero_->data() && current != all_cap_->data();
     if (in.kind[i] != ConvertedCluster::Kind::kOwn) {
       if (owned) free_distances_.push_back(current);
-      distances_[s] = in.kind[i] == ConvertedCluster::Kind::kAllZero ? all_zero_->data()
-                                                                      : all_cap_->data();
+      distances_[s] =
+          in.kind[i] == ConvertedCluster::Kind::kAllZero ? all_zero_->data() : all_cap_->data();
       continue;
     }
     float* dst = nullptr;

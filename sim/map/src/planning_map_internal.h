@@ -18,11 +18,11 @@ namespace rope::sim::planning_map_detail {
 constexpr float kFar = std::numeric_limits<float>::infinity();
 constexpr int kB = PlanningMap::kBlockVoxels;  // block edge, voxels
 constexpr int kBlockCells = kB * kB * kB;
-constexpr int kC = 2 * kB;                     // cluster edge, voxels (2 x 2 x 2 blocks)
-constexpr int kTreeDepth = 16;                 // octomap's key depth
-constexpr int kBlockDepth = 12;                // tree depth of a block's node (16^3 voxels)
+constexpr int kC = 2 * kB;       // cluster edge, voxels (2 x 2 x 2 blocks)
+constexpr int kTreeDepth = 16;   // octomap's key depth
+constexpr int kBlockDepth = 12;  // tree depth of a block's node (16^3 voxels)
 constexpr std::size_t kMaxTableBlocks = std::size_t{1} << 25;  // 512 MiB of block table
-constexpr std::size_t kBatch = 4096;                              // blocks read per batch
+constexpr std::size_t kBatch = 4096;                           // blocks read per batch
 
 inline int localIndex(int x, int y, int z) { return x | (y << 4) | (z << 8); }
 
@@ -80,7 +80,9 @@ struct PlanningMap::ConvertedCluster {
 /// The voxel states of one block: bit localIndex(x, y, z) set where the voxel is blocked.
 struct PlanningMap::Mask {
   std::array<std::uint64_t, planning_map_detail::kBlockCells / 64> bits{};
-  [[nodiscard]] bool blocked(int local) const { return ((bits[local >> 6] >> (local & 63)) & 1u) != 0; }
+  [[nodiscard]] bool blocked(int local) const {
+    return ((bits[local >> 6] >> (local & 63)) & 1u) != 0;
+  }
   void set(int local) { bits[local >> 6] |= std::uint64_t{1} << (local & 63); }
   void clear(int local) { bits[local >> 6] &= ~(std::uint64_t{1} << (local & 63)); }
   bool operator==(const Mask& o) const { return bits == o.bits; }

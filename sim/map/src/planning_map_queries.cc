@@ -87,7 +87,8 @@ double PlanningMap::clearanceAtLeast_m(const planner::Vec3& p, double enough_m) 
 double PlanningMap::lowerBound(const planner::Vec3& p, double enough_m, double floor_m) const {
   const Eigen::Vector3d g = (p - grid_min_m_) * inv_resolution_;  // >= 0 inside bounds_
   Eigen::Vector3i c;
-  const double e = distanceAtKey(cellKey(g, &c));  // 0 exactly in blocked cells, >= h / 2 in the others
+  const double e =
+      distanceAtKey(cellKey(g, &c));  // 0 exactly in blocked cells, >= h / 2 in the others
   if (e <= 0.0) return 0.0;
   // Both bounds are at most e + sqrt(3) h: the cone at most e, the interpolation at most its
   // largest corner, a centre within sqrt(3) h of this one (E is 1-Lipschitz).
@@ -98,7 +99,7 @@ double PlanningMap::lowerBound(const planner::Vec3& p, double enough_m, double f
   Eigen::Vector3i l;
   Eigen::Vector3d t;
   for (int a = 0; a < 3; ++a) {
-    const double u = g[a] - 0.5;  // >= -0.5
+    const double u = g[a] - 0.5;           // >= -0.5
     l[a] = static_cast<int>(u + 1.0) - 1;  // floor
     t[a] = u - l[a];
     if (l[a] < 0 || l[a] + 1 >= dims_[a]) return std::max(0.0, best);
@@ -179,7 +180,7 @@ bool PlanningMap::isSegmentFree(const planner::Vec3& a, const planner::Vec3& b) 
 }
 
 planner::CollisionChecker::SegmentVerdict PlanningMap::checkSegment(const planner::Vec3& a,
-                                                                     const planner::Vec3& b) const {
+                                                                    const planner::Vec3& b) const {
   SegmentVerdict v;
   double stop = 0.0;
   v.free = walkSegment(a, b, &stop);
@@ -209,7 +210,8 @@ planner::CollisionChecker::SegmentVerdict PlanningMap::checkSegment(const planne
 bool PlanningMap::walkSegment(const planner::Vec3& a, const planner::Vec3& b,
                               double* stop_t) const {
   if (stop_t != nullptr) *stop_t = std::numeric_limits<double>::quiet_NaN();
-  if (!a.allFinite() || !b.allFinite() || !bounds_.contains(a) || !bounds_.contains(b)) return false;
+  if (!a.allFinite() || !b.allFinite() || !bounds_.contains(a) || !bounds_.contains(b))
+    return false;
   const double length = (b - a).norm();
   const planner::Vec3 u = length > 0.0 ? planner::Vec3((b - a) / length) : planner::Vec3::Zero();
   const double eps = minStep(resolution_m_);

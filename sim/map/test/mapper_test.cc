@@ -47,8 +47,9 @@ std::set<std::tuple<int, int, int>> occupiedKeys(const octomap::OcTree& t) {
   for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it) {
     if (!t.isNodeOccupied(*it)) continue;
     const int span = 1 << (t.getTreeDepth() - it.getDepth());
-    const octomap::OcTreeKey k = t.coordToKey(it.getCoordinate() -
-                                              octomap::point3d(1, 1, 1) * (0.5f * it.getSize() - 0.5f * t.getResolution()));
+    const octomap::OcTreeKey k =
+        t.coordToKey(it.getCoordinate() -
+                     octomap::point3d(1, 1, 1) * (0.5f * it.getSize() - 0.5f * t.getResolution()));
     for (int z = 0; z < span; ++z)
       for (int y = 0; y < span; ++y)
         for (int x = 0; x < span; ++x) s.insert({k[0] + x, k[1] + y, k[2] + z});
@@ -181,14 +182,17 @@ TEST(Mapper, GrazingGuardsKeepFreeSpaceOutOfTheRock) {
       const Sweep s = lidar.scan(scene->target(), fixedPose(stops[k]), 0.1 * k, k);
       mapper.insert(s);
       octomap::Pointcloud cloud;
-      for (std::size_t i = 0; i < s.rays(); ++i) cloud.push_back(s.point(i).x(), s.point(i).y(), s.point(i).z());
-      plain.insertPointCloud(cloud, octomap::point3d(s.origins[0].x(), s.origins[0].y(), s.origins[0].z()));
+      for (std::size_t i = 0; i < s.rays(); ++i)
+        cloud.push_back(s.point(i).x(), s.point(i).y(), s.point(i).z());
+      plain.insertPointCloud(
+          cloud, octomap::point3d(s.origins[0].x(), s.origins[0].y(), s.origins[0].z()));
       if (k == 0) {
         const auto a = occupiedKeys(mapper.tree());
         const auto b = occupiedKeys(plain);
         std::size_t common = 0;
         for (const auto& key : a) common += b.count(key);
-        EXPECT_GT(static_cast<double>(common) / static_cast<double>(a.size() + b.size() - common), 0.99);
+        EXPECT_GT(static_cast<double>(common) / static_cast<double>(a.size() + b.size() - common),
+                  0.99);
       }
     }
     auto rock_fraction = [&](const octomap::OcTree& t) {
@@ -208,8 +212,8 @@ TEST(Mapper, GrazingGuardsKeepFreeSpaceOutOfTheRock) {
     const double theirs = rock_fraction(plain);
     EXPECT_LT(ours, 0.005) << "resolution " << res;
     EXPECT_LT(ours, theirs) << "resolution " << res;
-    std::printf("resolution %.1f: free volume in rock %.3f%% (plain insertPointCloud %.3f%%)\n", res,
-                100 * ours, 100 * theirs);
+    std::printf("resolution %.1f: free volume in rock %.3f%% (plain insertPointCloud %.3f%%)\n",
+                res, 100 * ours, 100 * theirs);
     const MapVolumes v = mapVolumes(mapper.tree());
     EXPECT_GT(v.free_m3, 0.3 * 10 * 8 * 6);
     EXPECT_LT(v.free_m3, 10 * 8 * 6);
@@ -233,7 +237,8 @@ TEST(Mapper, BlocksUpdatedSinceCoverEveryChangedVoxel) {
       const int off = span > 1 ? span / 2 : 0;
       for (int z = 0; z < span; ++z)
         for (int y = 0; y < span; ++y)
-          for (int x = 0; x < span; ++x) m[{k[0] - off + x, k[1] - off + y, k[2] - off + z}] = t.isNodeOccupied(*it);
+          for (int x = 0; x < span; ++x)
+            m[{k[0] - off + x, k[1] - off + y, k[2] - off + z}] = t.isNodeOccupied(*it);
     }
     return m;
   };
@@ -350,7 +355,8 @@ TEST(Mapper, FreeSpaceIsClearedOnlyInsideTheRegion) {
   std::size_t outside = 0;
   for (auto it = open.tree().begin_leafs(), end = open.tree().end_leafs(); it != end; ++it) {
     const octomap::point3d p = it.getCoordinate();
-    if (!open.tree().isNodeOccupied(*it) && !region.contains(Eigen::Vector3d(p.x(), p.y(), p.z()))) {
+    if (!open.tree().isNodeOccupied(*it) &&
+        !region.contains(Eigen::Vector3d(p.x(), p.y(), p.z()))) {
       ++outside;
     }
   }

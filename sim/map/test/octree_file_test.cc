@@ -20,7 +20,9 @@ using test::slurp;
 
 namespace fs = std::filesystem;
 
-std::string path(const std::string& name) { return (fs::path(::testing::TempDir()) / name).string(); }
+std::string path(const std::string& name) {
+  return (fs::path(::testing::TempDir()) / name).string();
+}
 
 void write(const std::string& p, const std::string& bytes) {
   std::ofstream(p, std::ios::binary) << bytes;

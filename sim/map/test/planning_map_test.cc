@@ -53,9 +53,10 @@ struct RandomMap {
     for (int i = 0; i < 2; ++i) {  // an aligned 2x2x2 cluster, pruned to one 0.4 m leaf
       const int b = 4 + 10 * i;
       for (int d = 0; d < 8; ++d) {
-        tree.updateNode(octomap::point3d(0.2 * (b + (d & 1)) + 0.1, 0.2 * (b + ((d >> 1) & 1)) + 0.1,
-                                         0.2 * (b + (d >> 2)) + 0.1),
-                        true, false);
+        tree.updateNode(
+            octomap::point3d(0.2 * (b + (d & 1)) + 0.1, 0.2 * (b + ((d >> 1) & 1)) + 0.1,
+                             0.2 * (b + (d >> 2)) + 0.1),
+            true, false);
       }
     }
     double x0, y0, z0, x1, y1, z1;
@@ -69,7 +70,9 @@ struct RandomMap {
           const Eigen::Vector3d c(0.2 * i + 0.1, 0.2 * j + 0.1, 0.2 * k + 0.1);
           const octomap::OcTreeNode* node = tree.search(c.x(), c.y(), c.z());
           const bool b = node == nullptr ? unknown_is_blocked : tree.isNodeOccupied(node);
-          if (b) blocked.push_back({c - Eigen::Vector3d::Constant(0.1), c + Eigen::Vector3d::Constant(0.1)});
+          if (b)
+            blocked.push_back(
+                {c - Eigen::Vector3d::Constant(0.1), c + Eigen::Vector3d::Constant(0.1)});
         }
       }
     }
@@ -103,8 +106,8 @@ TEST_P(PlanningMapProperty, NeverFreeNearBlockedSpace) {
   std::mt19937 rng(seed + 100);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   auto sample = [&] {
-    return Eigen::Vector3d(b.min_m + (b.max_m - b.min_m).cwiseProduct(
-                                         Eigen::Vector3d(u(rng), u(rng), u(rng))));
+    return Eigen::Vector3d(
+        b.min_m + (b.max_m - b.min_m).cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng))));
   };
   int free = 0;
   for (int t = 0; t < 3000; ++t) {
@@ -112,7 +115,8 @@ TEST_P(PlanningMapProperty, NeverFreeNearBlockedSpace) {
     const double truth = m.distance(p, unknown_blocked);
     ASSERT_LE(map.obstacleDistance_m(p), truth + 1e-9) << p.transpose();
     // CollisionChecker's contract: the clearance is measured to the inflated obstacles.
-    ASSERT_DOUBLE_EQ(map.clearance_m(p), map.obstacleDistance_m(p) - (o.radius_m + o.margin_m)) << p.transpose();
+    ASSERT_DOUBLE_EQ(map.clearance_m(p), map.obstacleDistance_m(p) - (o.radius_m + o.margin_m))
+        << p.transpose();
     if (map.isFree(p)) {
       ++free;
       ASSERT_GE(truth, 0.2) << p.transpose();
@@ -128,15 +132,15 @@ TEST_P(PlanningMapProperty, NeverFreeNearBlockedSpace) {
     const int steps = static_cast<int>((c - a).norm() / 0.002) + 1;
     for (int s = 0; s <= steps; ++s) {
       const Eigen::Vector3d p = a + (c - a) * (static_cast<double>(s) / steps);
-      ASSERT_GE(m.distance(p, unknown_blocked), 0.2 - 1e-9) << a.transpose() << " / " << c.transpose();
+      ASSERT_GE(m.distance(p, unknown_blocked), 0.2 - 1e-9)
+          << a.transpose() << " / " << c.transpose();
     }
   }
   EXPECT_GT(free_segments, 10);
 }
 
 INSTANTIATE_TEST_SUITE_P(RandomTrees, PlanningMapProperty,
-                         ::testing::Combine(::testing::Values(1u, 2u, 3u),
-                                            ::testing::Bool()));
+                         ::testing::Combine(::testing::Values(1u, 2u, 3u), ::testing::Bool()));
 
 // One occupied voxel in a known free cube.
 octomap::OcTree singleVoxelMap(const Eigen::Vector3d& centre) {
@@ -167,8 +171,8 @@ TEST(PlanningMapSegments, GrazingAnInflatedCornerIsRejected) {
   EXPECT_FALSE(map.isSegmentFree(mid - 2.5 * along, mid + 2.5 * along));
   EXPECT_FALSE(map.isSegmentFree(mid + 2.5 * along, mid - 2.5 * along));
   // Along an edge direction too: (0, 0, 1) past the edge x = y = 0.1.
-  const Eigen::Vector3d e = Eigen::Vector3d(0.1, 0.1, 0.05) +
-                            (0.6 - 1e-3) * Eigen::Vector3d(1, 1, 0).normalized();
+  const Eigen::Vector3d e =
+      Eigen::Vector3d(0.1, 0.1, 0.05) + (0.6 - 1e-3) * Eigen::Vector3d(1, 1, 0).normalized();
   EXPECT_FALSE(map.isSegmentFree(e - Eigen::Vector3d(0, 0, 2.5), e + Eigen::Vector3d(0, 0, 2.5)));
   // Well clear of the conservative band (two half-diagonals), the same segments are free.
   const Eigen::Vector3d far = corner + (0.6 + 0.2) * out;
@@ -303,7 +307,6 @@ TEST(PlanningMapLoad, RoundTripAndBadFiles) {
   EXPECT_THROW(PlanningMap(tree, bad), InputError);
 }
 
-
 // --- The sparse grid against the dense exact transform it replaced ---------------------------
 
 // The dense exact transform over the whole bounding box (padded by one blocked cell when unknown
@@ -373,8 +376,9 @@ struct DenseReference {
     metres.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       const float f = static_cast<float>(d2[i]);
-      metres[i] = std::isfinite(f) ? static_cast<float>(std::sqrt(static_cast<double>(f)) * h * (1.0 - 1e-6))
-                                   : std::numeric_limits<float>::infinity();
+      metres[i] = std::isfinite(f)
+                      ? static_cast<float>(std::sqrt(static_cast<double>(f)) * h * (1.0 - 1e-6))
+                      : std::numeric_limits<float>::infinity();
     }
   }
   [[nodiscard]] std::size_t index(int x, int y, int z) const {
@@ -394,17 +398,21 @@ void randomFill(octomap::OcTree& tree, std::uint32_t seed, const Eigen::Vector3i
       for (int i = lo.x(); i < hi.x(); ++i) {
         const double r = u(rng);
         if (r < 0.01 || (i > 30 && i < 34)) continue;  // unknown
-        tree.updateNode(octomap::point3d((i + 0.5) * h, (j + 0.5) * h, (k + 0.5) * h), r < 0.03, false);
+        tree.updateNode(octomap::point3d((i + 0.5) * h, (j + 0.5) * h, (k + 0.5) * h), r < 0.03,
+                        false);
       }
     }
   }
 }
 
-std::vector<Eigen::Vector3i> keysAround(const PlanningMap& map, const octomap::OcTree& tree, int ring) {
+std::vector<Eigen::Vector3i> keysAround(const PlanningMap& map, const octomap::OcTree& tree,
+                                        int ring) {
   const double h = map.resolution_m();
   const planner::Bounds b = map.bounds();
-  const octomap::OcTreeKey lo = tree.coordToKey(b.min_m.x() + 0.5 * h, b.min_m.y() + 0.5 * h, b.min_m.z() + 0.5 * h);
-  const octomap::OcTreeKey hi = tree.coordToKey(b.max_m.x() - 0.5 * h, b.max_m.y() - 0.5 * h, b.max_m.z() - 0.5 * h);
+  const octomap::OcTreeKey lo =
+      tree.coordToKey(b.min_m.x() + 0.5 * h, b.min_m.y() + 0.5 * h, b.min_m.z() + 0.5 * h);
+  const octomap::OcTreeKey hi =
+      tree.coordToKey(b.max_m.x() - 0.5 * h, b.max_m.y() - 0.5 * h, b.max_m.z() - 0.5 * h);
   std::vector<Eigen::Vector3i> keys;
   for (int z = lo[2] - ring; z <= hi[2] + ring; ++z) {
     for (int y = lo[1] - ring; y <= hi[1] + ring; ++y) {
@@ -468,15 +476,16 @@ TEST(PlanningMapUpdate, IncrementalEqualsFromScratch) {
           for (int i = x0; i < x0 + 12; ++i) {
             const double r = u(rng);
             if (r < 0.02) continue;
-            const octomap::OcTreeKey key = tree.coordToKey((i + 0.5) * 0.2, (j + 0.5) * 0.2, (k + 0.5) * 0.2);
+            const octomap::OcTreeKey key =
+                tree.coordToKey((i + 0.5) * 0.2, (j + 0.5) * 0.2, (k + 0.5) * 0.2);
             tree.updateNode(key, r < 0.04, false);
             touched.push_back(key);
           }
         }
       }
       for (int f = 0; f < 400; ++f) {
-        const octomap::OcTreeKey key = tree.coordToKey((-20 + 30 * u(rng)) * 0.2, (-10 + 30 * u(rng)) * 0.2,
-                                                       (-6 + 20 * u(rng)) * 0.2);
+        const octomap::OcTreeKey key = tree.coordToKey(
+            (-20 + 30 * u(rng)) * 0.2, (-10 + 30 * u(rng)) * 0.2, (-6 + 20 * u(rng)) * 0.2);
         tree.updateNode(key, static_cast<float>(u(rng) < 0.5 ? -4.0 : 4.0), false);
         touched.push_back(key);
       }
@@ -486,14 +495,18 @@ TEST(PlanningMapUpdate, IncrementalEqualsFromScratch) {
       ASSERT_EQ(live.bounds().max_m, scratch.bounds().max_m);
       EXPECT_GT(live.stats().blocks_changed, 0u);
       for (const Eigen::Vector3i& k : keysAround(scratch, tree, 3)) {
-        ASSERT_EQ(cellAt(live, k), cellAt(scratch, k)) << "stage " << stage << " key " << k.transpose();
+        ASSERT_EQ(cellAt(live, k), cellAt(scratch, k))
+            << "stage " << stage << " key " << k.transpose();
       }
       const planner::Bounds b = scratch.bounds();
       for (int t = 0; t < 3000; ++t) {
-        const Eigen::Vector3d p = b.min_m + b.size_m().cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng)));
-        const Eigen::Vector3d q = b.min_m + b.size_m().cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng)));
+        const Eigen::Vector3d p =
+            b.min_m + b.size_m().cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng)));
+        const Eigen::Vector3d q =
+            b.min_m + b.size_m().cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng)));
         ASSERT_EQ(live.obstacleDistance_m(p), scratch.obstacleDistance_m(p));
-        ASSERT_EQ(live.isSegmentFree(p, p + 0.2 * (q - p)), scratch.isSegmentFree(p, p + 0.2 * (q - p)));
+        ASSERT_EQ(live.isSegmentFree(p, p + 0.2 * (q - p)),
+                  scratch.isSegmentFree(p, p + 0.2 * (q - p)));
       }
     }
     // Nothing changed: nothing recomputed.

@@ -82,8 +82,8 @@ TEST_F(RopePlanCli, WritesPathAndPlan) {
   // Through the door: longer than the straight 7 m.
   EXPECT_GT(j["cost_m"].get<double>(), 7.5);
   EXPECT_LT(j["cost_m"].get<double>(), 11.0);
-  for (const char* k : {"find_s", "shorten_s", "waypoints", "nodes_a", "nodes_b",
-                        "segment_checks", "point_checks"}) {
+  for (const char* k : {"find_s", "shorten_s", "waypoints", "nodes_a", "nodes_b", "segment_checks",
+                        "point_checks"}) {
     EXPECT_TRUE(j.contains(k)) << k;
   }
   // Same seed, same bytes.
@@ -101,7 +101,8 @@ TEST_F(RopePlanCli, DeltaModel) {
                        << R"({"distance_m": 9, "speed_mps": 2, "delta_m": 0.8}]})";
   fs::remove_all(outDir("model"));
   ASSERT_EQ(run(args("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --delta auto "
-                     "--delta-model " + model + " --out model")),
+                     "--delta-model " +
+                     model + " --out model")),
             0)
       << err();
   const auto j = nlohmann::json::parse(slurp(outDir("model") + "/plan.json"));
@@ -116,7 +117,8 @@ TEST_F(RopePlanCli, DeltaModel) {
   EXPECT_NE(err().find("--delta-model"), std::string::npos) << err();
   std::ofstream(prefix() + "no_model.json") << "[1, 2]";
   EXPECT_EQ(run(args("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --delta auto "
-                     "--delta-model " + prefix() + "no_model.json --out bad")),
+                     "--delta-model " +
+                     prefix() + "no_model.json --out bad")),
             3);
   EXPECT_NE(err().find("no_model.json"), std::string::npos) << err();
 }
@@ -133,12 +135,15 @@ TEST_F(RopePlanCli, OmplPeerByName) {
 TEST_F(RopePlanCli, DistinctExitCodesAndNoPathFile) {
   using namespace rope::sim;
   fs::remove_all(outDir("bad"));
-  EXPECT_EQ(run(args("--map room.bt --start 5,1.5,2 --goal 8.5,1.5,2 --out bad")), kExitInvalidStart);
+  EXPECT_EQ(run(args("--map room.bt --start 5,1.5,2 --goal 8.5,1.5,2 --out bad")),
+            kExitInvalidStart);
   EXPECT_NE(err().find("--start"), std::string::npos);
   EXPECT_FALSE(fs::exists(outDir("bad") + "/path.csv"));
-  EXPECT_EQ(run(args("--map room.bt --start 1.5,1.5,2 --goal 50,1.5,2 --out bad")), kExitInvalidGoal);
+  EXPECT_EQ(run(args("--map room.bt --start 1.5,1.5,2 --goal 50,1.5,2 --out bad")),
+            kExitInvalidGoal);
   EXPECT_NE(err().find("outside"), std::string::npos);
-  EXPECT_EQ(run(args("--map missing.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --out bad")), kExitBadInput);
+  EXPECT_EQ(run(args("--map missing.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --out bad")),
+            kExitBadInput);
   EXPECT_NE(err().find("missing.bt"), std::string::npos);
   EXPECT_EQ(run(args("--map room.bt --start 1.5,nan,2 --goal 8.5,1.5,2 --out bad")), kExitBadInput);
   EXPECT_EQ(run(args("--map room.bt --start 1.5,1.5,2 --goal 8.5,1.5,2 --delta 0 --out bad")),

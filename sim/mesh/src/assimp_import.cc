@@ -31,11 +31,20 @@ bool metaNumber(const aiMetadata* meta, const char* key, double& out) {
     if (std::string(meta->mKeys[i].C_Str()) != key) continue;
     const aiMetadataEntry& e = meta->mValues[i];
     switch (e.mType) {
-      case AI_INT32: out = *static_cast<const int32_t*>(e.mData); return true;
-      case AI_UINT64: out = static_cast<double>(*static_cast<const uint64_t*>(e.mData)); return true;
-      case AI_FLOAT: out = *static_cast<const float*>(e.mData); return true;
-      case AI_DOUBLE: out = *static_cast<const double*>(e.mData); return true;
-      default: return false;
+      case AI_INT32:
+        out = *static_cast<const int32_t*>(e.mData);
+        return true;
+      case AI_UINT64:
+        out = static_cast<double>(*static_cast<const uint64_t*>(e.mData));
+        return true;
+      case AI_FLOAT:
+        out = *static_cast<const float*>(e.mData);
+        return true;
+      case AI_DOUBLE:
+        out = *static_cast<const double*>(e.mData);
+        return true;
+      default:
+        return false;
     }
   }
   return false;
@@ -64,16 +73,17 @@ void collect(const aiScene& scene, const aiMatrix4x4& fix, const std::string& pa
     stack.pop_back();
     if (item.node == nullptr) throw InputError(path, "node", "", "mesh file has a null scene node");
     if (++visited > limits::kMaxMeshTriangles) {
-      throw InputError(path, "nodes", std::to_string(visited), "mesh file has too many scene nodes");
+      throw InputError(path, "nodes", std::to_string(visited),
+                       "mesh file has too many scene nodes");
     }
     const aiNode& node = *item.node;
     const aiMatrix4x4 m = item.parent * node.mTransformation;
     for (unsigned k = 0; k < node.mNumMeshes; ++k) {
       const unsigned id = node.mMeshes[k];
       if (id >= scene.mNumMeshes || scene.mMeshes[id] == nullptr) {
-        throw InputError(path, "node mesh index", std::to_string(id),
-                         "out of range (the file has " + std::to_string(scene.mNumMeshes) +
-                             " meshes)");
+        throw InputError(
+            path, "node mesh index", std::to_string(id),
+            "out of range (the file has " + std::to_string(scene.mNumMeshes) + " meshes)");
       }
       const aiMesh& mesh = *scene.mMeshes[id];
       const std::size_t nv = mesh.mNumVertices;
@@ -81,14 +91,14 @@ void collect(const aiScene& scene, const aiMatrix4x4& fix, const std::string& pa
         throw InputError(path, "vertices", "", "mesh file has a mesh without vertex data");
       }
       if (out.vertices.size() + nv > limits::kMaxMeshVertices) {
-        throw InputError(path, "vertices", std::to_string(out.vertices.size() + nv),
-                         "more than the limit of " + std::to_string(limits::kMaxMeshVertices) +
-                             " vertices");
+        throw InputError(
+            path, "vertices", std::to_string(out.vertices.size() + nv),
+            "more than the limit of " + std::to_string(limits::kMaxMeshVertices) + " vertices");
       }
       if (out.triangles.size() + mesh.mNumFaces > limits::kMaxMeshTriangles) {
-        throw InputError(path, "faces", std::to_string(out.triangles.size() + mesh.mNumFaces),
-                         "more than the limit of " + std::to_string(limits::kMaxMeshTriangles) +
-                             " triangles");
+        throw InputError(
+            path, "faces", std::to_string(out.triangles.size() + mesh.mNumFaces),
+            "more than the limit of " + std::to_string(limits::kMaxMeshTriangles) + " triangles");
       }
       const int base = static_cast<int>(out.vertices.size());
       out.vertices.reserve(out.vertices.size() + nv);
@@ -109,9 +119,9 @@ void collect(const aiScene& scene, const aiMatrix4x4& fix, const std::string& pa
         for (int c = 0; c < 3; ++c) {
           const unsigned index = face.mIndices[c];
           if (index >= nv) {
-            throw InputError(path, "face " + std::to_string(f), std::to_string(index),
-                             "vertex index out of range (the mesh has " + std::to_string(nv) +
-                                 " vertices)");
+            throw InputError(
+                path, "face " + std::to_string(f), std::to_string(index),
+                "vertex index out of range (the mesh has " + std::to_string(nv) + " vertices)");
           }
           t[c] = base + static_cast<int>(index);
         }
@@ -139,7 +149,8 @@ constexpr unsigned kSteps = aiProcess_ValidateDataStructure | aiProcess_Triangul
 // here, which adds the checks of face sizes). `warnings` gets the renames, then the dropped kinds.
 const aiScene& readScene(Assimp::Importer& importer, const std::string& path,
                          std::vector<std::string>& warnings) {
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
+                              aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const aiScene* scene = importer.ReadFile(path, kSteps);
   std::vector<std::string> renamed;
   std::vector<std::string> ignored;  // what an earlier read's validation made us drop
@@ -153,8 +164,8 @@ const aiScene& readScene(Assimp::Importer& importer, const std::string& path,
       renamed.clear();
       const aiScene* read = importer.ReadFile(path, 0);
       if (read == nullptr || read->mRootNode == nullptr) {
-        throw InputError(path, "", "", std::string("mesh file cannot be read: ") +
-                                           importer.GetErrorString());
+        throw InputError(path, "", "",
+                         std::string("mesh file cannot be read: ") + importer.GetErrorString());
       }
       // The scene is the importer's, made by assimp as a mutable object.
       aiScene& editable = *const_cast<aiScene*>(read);
@@ -170,8 +181,8 @@ const aiScene& readScene(Assimp::Importer& importer, const std::string& path,
       dropped |= extra->bit;
       const std::string prefix = "Validation failed: ";
       if (error.rfind(prefix, 0) == 0) error.erase(0, prefix.size());
-      ignored.push_back(std::string("the file's ") + extra->what + " ignored (assimp refused them: " +
-                        error + ")");
+      ignored.push_back(std::string("the file's ") + extra->what +
+                        " ignored (assimp refused them: " + error + ")");
     }
   }
   if (scene->mRootNode == nullptr) {
@@ -208,8 +219,8 @@ aiMatrix4x4 frameFix(const aiScene& scene, const std::string& path) {
     }
     double unit = 0.0;
     // FBX: UnitScaleFactor is centimetres per file unit.
-    if (metaNumber(scene.mMetaData, "UnitScaleFactor", unit) && std::isfinite(unit) &&
-        unit > 0.0 && format.find("FBX") != std::string::npos) {
+    if (metaNumber(scene.mMetaData, "UnitScaleFactor", unit) && std::isfinite(unit) && unit > 0.0 &&
+        format.find("FBX") != std::string::npos) {
       aiMatrix4x4 scale;
       aiMatrix4x4::Scaling(aiVector3D(static_cast<float>(unit / 100.0)), scale);
       fix = fix * scale;

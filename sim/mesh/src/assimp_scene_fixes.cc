@@ -25,7 +25,9 @@ namespace {
 // and whatever looks damaged is left for the validation to report.
 
 // A name as assimp stores it, read without trusting its length field.
-std::string nameOf(const aiString& s) { return std::string(s.data, strnlen(s.data, sizeof s.data)); }
+std::string nameOf(const aiString& s) {
+  return std::string(s.data, strnlen(s.data, sizeof s.data));
+}
 
 // A name fit for a warning line: printable ASCII, not too long.
 std::string shown(const std::string& name) {
@@ -37,7 +39,8 @@ std::string shown(const std::string& name) {
 
 std::string shownList(const std::vector<std::string>& names) {
   std::string out;
-  for (std::size_t k = 0; k < names.size() && k < 5; ++k) out += (k > 0 ? ", " : "") + shown(names[k]);
+  for (std::size_t k = 0; k < names.size() && k < 5; ++k)
+    out += (k > 0 ? ", " : "") + shown(names[k]);
   if (names.size() > 5) out += ", ...";
   return out;
 }
@@ -111,8 +114,7 @@ void nameAfterNodes(T**& items, unsigned& count, const char* one, const char* ma
     if (found == nodes_by_name.end() || found->second.empty()) {
       for (const unsigned i : indices) drop[i] = true;
       warnings.push_back(std::to_string(indices.size()) + " " + (indices.size() == 1 ? one : many) +
-                         " named " + shown(name) +
-                         " without a scene node of that name ignored");
+                         " named " + shown(name) + " without a scene node of that name ignored");
       continue;
     }
     if (indices.size() == 1) continue;
@@ -205,8 +207,7 @@ void makeNamesUnique(aiScene& scene, std::vector<std::string>& warnings) {
         mesh->mBones[indices[k]]->mName.Set(names.back());
       }
       warnings.push_back(std::to_string(indices.size()) + " bones named " + shown(name) +
-                         " in mesh " + shown(nameOf(mesh->mName)) + " renamed " +
-                         shownList(names));
+                         " in mesh " + shown(nameOf(mesh->mName)) + " renamed " + shownList(names));
     }
   }
 }
@@ -217,11 +218,13 @@ const std::vector<ExtraKind>& extraKinds() {
   static const std::vector<ExtraKind> kinds = {
       {kCameras, "cameras", {"aiCamera", "mCameras"}},
       {kLights, "lights", {"aiLight", "mLights"}},
-      {kAnimations, "animations",
+      {kAnimations,
+       "animations",
        {"aiAnimation", "mAnimations", "aiNodeAnim", "aiMeshMorphAnim", "animation channel"}},
       {kBones, "bones", {"aiBone", "mBones", "Bone "}},
       {kTextures, "embedded textures", {"aiTexture", "mTextures"}},
-      {kMaterials, "materials",
+      {kMaterials,
+       "materials",
        {"aiMaterial", "mMaterials", "Material property", "texture property", "textures of type",
         "is set, but there are only", "mMaterialIndex"}},
   };
@@ -252,7 +255,7 @@ void dropExtras(aiScene& scene, unsigned drop) {
   }
   if ((drop & kMaterials) != 0) {
     deleteAll(scene.mMaterials, scene.mNumMaterials);
-    scene.mMaterials = new aiMaterial*[1]{new aiMaterial()};
+    scene.mMaterials = new aiMaterial* [1] { new aiMaterial() };
     scene.mNumMaterials = 1;
   }
 }

@@ -28,9 +28,10 @@ struct Grid {
                 static_cast<std::size_t>(n[1]) * static_cast<std::size_t>(z));
   }
   [[nodiscard]] std::array<int, 3> coords(std::size_t i) const {
-    return {static_cast<int>(i % static_cast<std::size_t>(n[0])),
-            static_cast<int>((i / static_cast<std::size_t>(n[0])) % static_cast<std::size_t>(n[1])),
-            static_cast<int>(i / (static_cast<std::size_t>(n[0]) * static_cast<std::size_t>(n[1])))};
+    return {
+        static_cast<int>(i % static_cast<std::size_t>(n[0])),
+        static_cast<int>((i / static_cast<std::size_t>(n[0])) % static_cast<std::size_t>(n[1])),
+        static_cast<int>(i / (static_cast<std::size_t>(n[0]) * static_cast<std::size_t>(n[1])))};
   }
   [[nodiscard]] Eigen::Vector3d centre(std::size_t i) const {
     const auto c = coords(i);

@@ -74,7 +74,7 @@ struct FreeSpaceGrid::Builder {
   V3 lo;
   double band = 0.0;
   std::vector<Probe> probes;
-  std::vector<std::uint8_t> block_probed;                // a probe lies in the (uniform) block
+  std::vector<std::uint8_t> block_probed;                  // a probe lies in the (uniform) block
   std::vector<std::array<std::uint64_t, 8>> voxel_probed;  // per mixed block, per voxel
 
   struct Component {
@@ -114,6 +114,8 @@ struct FreeSpaceGrid::Builder {
 
   void chooseResolution();
   void markSurface();
+  void markMixedBlocks();
+  void markSurfaceVoxels();
   void placeProbes();
   void classify();
   // Moves every node reachable from (x0, y0, z0) through cells of value `from` to value `to`;
@@ -167,105 +169,119 @@ void FreeSpaceGrid::Builder::chooseResolution() {
   }
 }
 
+// Blocks first (the triangle against each block of its box), then voxels in those blocks.
 void FreeSpaceGrid::Builder::markSurface() {
   const std::size_t blocks = static_cast<std::size_t>(g.nb_[0] * g.nb_[1] * g.nb_[2]);
   g.block_state_.assign(blocks, kUnset);
   g.block_mixed_.assign(blocks, -1);
-  const double h = g.h_;
-  const double bh = kB * h;
-  const std::size_t n = mesh.triangles.size();
-  // Blocks first (the triangle against each block of its box), then voxels in those blocks.
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-    const V3 half = V3::Constant(0.5 * bh * (1.0 + 1e-6) + band);
-    for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      V3 a, b, c;
-      corners(i, a, b, c);
-      std::array<long, 3> f{}, l{};
-      if (!range(a, b, c, bh, g.nb_, f, l)) continue;
-      for (long z = f[2]; z <= l[2]; ++z) {
-        for (long y = f[1]; y <= l[1]; ++y) {
-          for (long x = f[0]; x <= l[0]; ++x) {
-            std::atomic_ref<std::uint8_t> state(g.block_state_[g.blockIndex(x, y, z)]);
-            if (state.load(std::memory_order_relaxed) == kMixed) continue;
-            if (triangleMeetsBox(lo + bh * V3(x + 0.5, y + 0.5, z + 0.5), half, a, b, c)) {
-              state.store(kMixed, std::memory_order_relaxed);
-            }
-          }
-        }
-      }
-    }
-  });
-  g.mixed_.reserve(static_cast<std::size_t>(
-      std::count(g.block_state_.begin(), g.block_state_.end(), kMixed)));
+  markMixedBlocks();
+  g.mixed_.reserve(
+      static_cast<std::size_t>(std::count(g.block_state_.begin(), g.block_state_.end(), kMixed)));
   for (std::size_t bi = 0; bi < blocks; ++bi) {
     if (g.block_state_[bi] != kMixed) continue;
     g.block_mixed_[bi] = static_cast<std::int32_t>(g.mixed_.size());
     g.mixed_.emplace_back();
     g.mixed_.back().fill(kUnset);
   }
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 16),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-    const V3 half = V3::Constant(0.5 * h * (1.0 + 1e-6) + band);
-    const V3 block_half = V3::Constant(0.5 * bh * (1.0 + 1e-6) + band);
-    for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      V3 a, b, c;
-      corners(i, a, b, c);
-      std::array<long, 3> fb{}, lb{}, fv{}, lv{};
-      if (!range(a, b, c, bh, g.nb_, fb, lb) || !range(a, b, c, h, g.nv_, fv, lv)) continue;
-      const V3 n = (b - a).cross(c - a);
-      int k = 0;
-      n.cwiseAbs().maxCoeff(&k);
-      if (!(std::abs(n[k]) > 0.0)) continue;  // degenerate: no area, no voxel
-      const double plane_d = n.dot(a);
-      const double reach = half.cwiseProduct(n.cwiseAbs()).sum() * (1.0 + 1e-9);
-      for (long bz = fb[2]; bz <= lb[2]; ++bz) {
-        for (long by = fb[1]; by <= lb[1]; ++by) {
-          for (long bx = fb[0]; bx <= lb[0]; ++bx) {
-            const std::int32_t mi = g.block_mixed_[g.blockIndex(bx, by, bz)];
-            if (mi < 0) continue;
-            if (!triangleMeetsBox(lo + bh * V3(bx + 0.5, by + 0.5, bz + 0.5), block_half, a, b,
-                                  c)) {
-              continue;
+  markSurfaceVoxels();
+}
+
+// The blocks that a triangle's band meets are mixed.
+void FreeSpaceGrid::Builder::markMixedBlocks() {
+  const double bh = kB * g.h_;
+  const std::size_t n = mesh.triangles.size();
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& r) {
+        const V3 half = V3::Constant(0.5 * bh * (1.0 + 1e-6) + band);
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+          V3 a, b, c;
+          corners(i, a, b, c);
+          std::array<long, 3> f{}, l{};
+          if (!range(a, b, c, bh, g.nb_, f, l)) continue;
+          for (long z = f[2]; z <= l[2]; ++z) {
+            for (long y = f[1]; y <= l[1]; ++y) {
+              for (long x = f[0]; x <= l[0]; ++x) {
+                std::atomic_ref<std::uint8_t> state(g.block_state_[g.blockIndex(x, y, z)]);
+                if (state.load(std::memory_order_relaxed) == kMixed) continue;
+                if (triangleMeetsBox(lo + bh * V3(x + 0.5, y + 0.5, z + 0.5), half, a, b, c)) {
+                  state.store(kMixed, std::memory_order_relaxed);
+                }
+              }
             }
-            auto& cells = g.mixed_[static_cast<std::size_t>(mi)];
-            // Columns along the normal's largest axis k: only the voxels whose box the plane
-            // can meet, |n . (centre - a)| <= half . |n|, are tested in full.
-            const long bb[3] = {bx, by, bz};
-            std::array<long, 3> from{}, to{};
-            for (int j = 0; j < 3; ++j) {
-              from[j] = std::max(fv[j], bb[j] * kB);
-              to[j] = std::min(lv[j], bb[j] * kB + kB - 1);
-            }
-            const int ua = (k + 1) % 3, va = (k + 2) % 3;
-            std::array<long, 3> q{};
-            for (q[ua] = from[ua]; q[ua] <= to[ua]; ++q[ua]) {
-              for (q[va] = from[va]; q[va] <= to[va]; ++q[va]) {
-                // n_k (lo_k + h (q_k + 1/2)) in [d - r - rest, d + r - rest]
-                const double rest = n[ua] * (lo[ua] + h * (q[ua] + 0.5)) +
-                                    n[va] * (lo[va] + h * (q[va] + 0.5));
-                const double t0 = (plane_d - reach - rest) / n[k];
-                const double t1 = (plane_d + reach - rest) / n[k];
-                const long k0 = std::max(from[k], static_cast<long>(std::floor(
-                                             (std::min(t0, t1) - lo[k]) / h - 0.5 - 1e-6)));
-                const long k1 = std::min(to[k], static_cast<long>(std::ceil(
-                                             (std::max(t0, t1) - lo[k]) / h - 0.5 + 1e-6)));
-                for (q[k] = k0; q[k] <= k1; ++q[k]) {
-                  std::atomic_ref<std::uint8_t> cell(cells[local(q[0], q[1], q[2])]);
-                  constexpr auto kSurface = static_cast<std::uint8_t>(Cell::kSurface);
-                  if (cell.load(std::memory_order_relaxed) == kSurface) continue;
-                  if (triangleMeetsBox(lo + h * V3(q[0] + 0.5, q[1] + 0.5, q[2] + 0.5), half, a,
-                                       b, c)) {
-                    cell.store(kSurface, std::memory_order_relaxed);
+          }
+        }
+      });
+}
+
+// In the mixed blocks, the voxels that a triangle's band meets are surface.
+void FreeSpaceGrid::Builder::markSurfaceVoxels() {
+  const double h = g.h_;
+  const double bh = kB * h;
+  const std::size_t n = mesh.triangles.size();
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, n, 16), [&](const tbb::blocked_range<std::size_t>& r) {
+        const V3 half = V3::Constant(0.5 * h * (1.0 + 1e-6) + band);
+        const V3 block_half = V3::Constant(0.5 * bh * (1.0 + 1e-6) + band);
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+          V3 a, b, c;
+          corners(i, a, b, c);
+          std::array<long, 3> fb{}, lb{}, fv{}, lv{};
+          if (!range(a, b, c, bh, g.nb_, fb, lb) || !range(a, b, c, h, g.nv_, fv, lv)) continue;
+          const V3 n = (b - a).cross(c - a);
+          int k = 0;
+          n.cwiseAbs().maxCoeff(&k);
+          if (!(std::abs(n[k]) > 0.0)) continue;  // degenerate: no area, no voxel
+          const double plane_d = n.dot(a);
+          const double reach = half.cwiseProduct(n.cwiseAbs()).sum() * (1.0 + 1e-9);
+          for (long bz = fb[2]; bz <= lb[2]; ++bz) {
+            for (long by = fb[1]; by <= lb[1]; ++by) {
+              for (long bx = fb[0]; bx <= lb[0]; ++bx) {
+                const std::int32_t mi = g.block_mixed_[g.blockIndex(bx, by, bz)];
+                if (mi < 0) continue;
+                if (!triangleMeetsBox(lo + bh * V3(bx + 0.5, by + 0.5, bz + 0.5), block_half, a, b,
+                                      c)) {
+                  continue;
+                }
+                auto& cells = g.mixed_[static_cast<std::size_t>(mi)];
+                // Columns along the normal's largest axis k: only the voxels whose box the plane
+                // can meet, |n . (centre - a)| <= half . |n|, are tested in full.
+                const long bb[3] = {bx, by, bz};
+                std::array<long, 3> from{}, to{};
+                for (int j = 0; j < 3; ++j) {
+                  from[j] = std::max(fv[j], bb[j] * kB);
+                  to[j] = std::min(lv[j], bb[j] * kB + kB - 1);
+                }
+                const int ua = (k + 1) % 3, va = (k + 2) % 3;
+                std::array<long, 3> q{};
+                for (q[ua] = from[ua]; q[ua] <= to[ua]; ++q[ua]) {
+                  for (q[va] = from[va]; q[va] <= to[va]; ++q[va]) {
+                    // n_k (lo_k + h (q_k + 1/2)) in [d - r - rest, d + r - rest]
+                    const double rest =
+                        n[ua] * (lo[ua] + h * (q[ua] + 0.5)) + n[va] * (lo[va] + h * (q[va] + 0.5));
+                    const double t0 = (plane_d - reach - rest) / n[k];
+                    const double t1 = (plane_d + reach - rest) / n[k];
+                    const long k0 = std::max(
+                        from[k],
+                        static_cast<long>(std::floor((std::min(t0, t1) - lo[k]) / h - 0.5 - 1e-6)));
+                    const long k1 = std::min(
+                        to[k],
+                        static_cast<long>(std::ceil((std::max(t0, t1) - lo[k]) / h - 0.5 + 1e-6)));
+                    for (q[k] = k0; q[k] <= k1; ++q[k]) {
+                      std::atomic_ref<std::uint8_t> cell(cells[local(q[0], q[1], q[2])]);
+                      constexpr auto kSurface = static_cast<std::uint8_t>(Cell::kSurface);
+                      if (cell.load(std::memory_order_relaxed) == kSurface) continue;
+                      if (triangleMeetsBox(lo + h * V3(q[0] + 0.5, q[1] + 0.5, q[2] + 0.5), half, a,
+                                           b, c)) {
+                        cell.store(kSurface, std::memory_order_relaxed);
+                      }
+                    }
                   }
                 }
               }
             }
           }
         }
-      }
-    }
-  });
+      });
 }
 
 void FreeSpaceGrid::Builder::placeProbes() {
@@ -324,12 +340,13 @@ void FreeSpaceGrid::Builder::placeProbes() {
   }
 }
 
-void FreeSpaceGrid::Builder::floodVisit(long x, long y, long z, std::uint8_t from, std::uint8_t to) {
+void FreeSpaceGrid::Builder::floodVisit(long x, long y, long z, std::uint8_t from,
+                                        std::uint8_t to) {
   if (x < 0 || y < 0 || z < 0 || x >= g.nv_[0] || y >= g.nv_[1] || z >= g.nv_[2]) return;
   const std::size_t bi = g.blockIndex(x / kB, y / kB, z / kB);
   const std::int32_t mi = g.block_mixed_[bi];
-  std::uint8_t& c = mi < 0 ? g.block_state_[bi]
-                           : g.mixed_[static_cast<std::size_t>(mi)][local(x, y, z)];
+  std::uint8_t& c =
+      mi < 0 ? g.block_state_[bi] : g.mixed_[static_cast<std::size_t>(mi)][local(x, y, z)];
   if (c != from) return;
   c = to;
   flood_stack.push_back(mi < 0 ? (kWhole | bi) : packVoxel(x, y, z));
@@ -421,14 +438,12 @@ void FreeSpaceGrid::Builder::addProbedArea(std::uint64_t key, Component& comp) c
     const long x = static_cast<long>(key & 0x1FFFFF);
     const long y = static_cast<long>((key >> 21) & 0x1FFFFF);
     const long z = static_cast<long>((key >> 42) & 0x1FFFFF);
-    const auto mi = static_cast<std::size_t>(g.block_mixed_[g.blockIndex(x / kB, y / kB,
-                                                                          z / kB)]);
+    const auto mi = static_cast<std::size_t>(g.block_mixed_[g.blockIndex(x / kB, y / kB, z / kB)]);
     const int l = local(x, y, z);
     probed = (voxel_probed[mi][static_cast<std::size_t>(l / 64)] >> (l % 64)) & 1U;
   }
   if (!probed) return;
-  const auto [first, last] = std::equal_range(probes.begin(), probes.end(),
-                                              Probe{key, 0.0F, 0});
+  const auto [first, last] = std::equal_range(probes.begin(), probes.end(), Probe{key, 0.0F, 0});
   for (auto it = first; it != last; ++it) (it->side > 0 ? comp.front : comp.back) += it->area;
 }
 
@@ -446,7 +461,7 @@ FreeSpaceGrid::Cell FreeSpaceGrid::Builder::judgeComponent(const Component& comp
     } else if (comp.front > 0.0 && comp.back <= kOneSided * total) {
       c = w >= 0.05 ? Cell::kFree : Cell::kRock;  // faced, and wrapped at least a little
     } else if (comp.back > 0.0 && comp.front <= kOneSided * total) {
-      c = w > 0.5 ? Cell::kFree : Cell::kRock;    // an inside-out cavity is still wrapped
+      c = w > 0.5 ? Cell::kFree : Cell::kRock;  // an inside-out cavity is still wrapped
     } else {
       c = Cell::kLeaky;
     }
@@ -580,116 +595,6 @@ FreeSpaceGrid::FreeSpaceGrid(const TriangleMesh& mesh, const Eigen::AlignedBox3d
   b.classify();
   b.freeDistances();
   stats_.resolution_m = h_;
-}
-
-bool FreeSpaceGrid::voxelOf(const V3& p, std::array<long, 3>& v) const {
-  if (!p.allFinite() || !box_.contains(p)) return false;
-  for (int k = 0; k < 3; ++k) {
-    v[k] = std::clamp(static_cast<long>(std::floor((p[k] - box_.min()[k]) / h_)), 0L, nv_[k] - 1);
-  }
-  return true;
-}
-
-FreeSpaceGrid::Cell FreeSpaceGrid::cellAt(long x, long y, long z) const {
-  const std::size_t bi = blockIndex(x / kB, y / kB, z / kB);
-  const std::int32_t mi = block_mixed_[bi];
-  if (mi < 0) return static_cast<Cell>(block_state_[bi]);
-  return static_cast<Cell>(
-      mixed_[static_cast<std::size_t>(mi)][((z % kB) * kB + (y % kB)) * kB + (x % kB)]);
-}
-
-FreeSpaceGrid::Cell FreeSpaceGrid::at(const V3& p) const {
-  std::array<long, 3> v{};
-  if (!voxelOf(p, v)) return Cell::kRock;
-  return cellAt(v[0], v[1], v[2]);
-}
-
-FreeSpaceGrid::Walk FreeSpaceGrid::firstRockAlong(const V3& o, const V3& d, double end_m) const {
-  Walk out;
-  out.t = end_m;
-  if (!(end_m > 0.0) || !o.allFinite() || !d.allFinite()) {
-    out.t = 0.0;
-    return out;
-  }
-  const V3 lo = box_.min();
-  const double bh = kB * h_;
-  const double eps = 1e-6 * h_;
-  // The time to leave the cell [cell_lo, cell_lo + size] from p along d.
-  auto exitTime = [&](const V3& p, const V3& cell_lo, double size) {
-    double t = std::numeric_limits<double>::infinity();
-    for (int k = 0; k < 3; ++k) {
-      if (d[k] > 0.0) t = std::min(t, (cell_lo[k] + size - p[k]) / d[k]);
-      if (d[k] < 0.0) t = std::min(t, (cell_lo[k] - p[k]) / d[k]);
-    }
-    return std::max(0.0, t);
-  };
-  double t = 0.0;
-  // Where the walk entered the surface band it is in (-1: not in one). A ray that reaches rock
-  // through the band crossed no triangle (it would have ended there): it left the free space
-  // through a crack narrower than a voxel, at the band's entry at the latest.
-  double band_entry = -1.0;
-  const long max_steps = 4 * (nv_[0] + nv_[1] + nv_[2]) + 64;
-  for (long step = 0; step < max_steps && t < end_m; ++step) {
-    const V3 p = o + t * d;
-    std::array<long, 3> v{};
-    for (int k = 0; k < 3; ++k) {
-      v[k] = std::clamp(static_cast<long>(std::floor((p[k] - lo[k]) / h_)), 0L, nv_[k] - 1);
-    }
-    const long bx = v[0] / kB, by = v[1] / kB, bz = v[2] / kB;
-    const std::size_t bi = blockIndex(bx, by, bz);
-    const std::uint8_t state = block_state_[bi];
-    Cell cell;
-    if (block_mixed_[bi] < 0) {
-      cell = static_cast<Cell>(state);
-      if (cell == Cell::kFree) {
-        band_entry = -1.0;
-        const int dist = block_free_distance_[bi];
-        if (dist >= 2) {
-          t += (dist - 1) * bh;
-        } else {
-          t += exitTime(p, lo + bh * V3(bx, by, bz), bh) + eps;
-        }
-        continue;
-      }
-    } else {
-      cell = cellAt(v[0], v[1], v[2]);
-      if (cell == Cell::kFree || cell == Cell::kSurface) {
-        if (cell == Cell::kFree) {
-          band_entry = -1.0;
-        } else if (band_entry < 0.0) {
-          band_entry = t;
-        }
-        t += exitTime(p, lo + h_ * V3(v[0], v[1], v[2]), h_) + eps;
-        continue;
-      }
-    }
-    out.t = std::max(0.0, (band_entry >= 0.0 ? band_entry : t) - 2.0 * eps);
-    out.leaky = cell == Cell::kLeaky;
-    return out;
-  }
-  return out;
-}
-
-void FreeSpaceGrid::neighbours(const V3& p, int ring,
-                               std::vector<std::pair<V3, Cell>>& out) const {
-  out.clear();
-  std::array<long, 3> v{};
-  if (!voxelOf(p, v)) return;
-  for (long dz = -ring; dz <= ring; ++dz) {
-    for (long dy = -ring; dy <= ring; ++dy) {
-      for (long dx = -ring; dx <= ring; ++dx) {
-        if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) != ring) continue;
-        const long x = v[0] + dx, y = v[1] + dy, z = v[2] + dz;
-        if (x < 0 || y < 0 || z < 0 || x >= nv_[0] || y >= nv_[1] || z >= nv_[2]) continue;
-        const Cell c = cellAt(x, y, z);
-        if (c == Cell::kSurface) continue;
-        out.emplace_back(box_.min() + h_ * V3(x + 0.5, y + 0.5, z + 0.5), c);
-      }
-    }
-  }
-  std::stable_sort(out.begin(), out.end(), [&](const auto& a, const auto& b) {
-    return (a.first - p).squaredNorm() < (b.first - p).squaredNorm();
-  });
 }
 
 }  // namespace rope::sim::detail

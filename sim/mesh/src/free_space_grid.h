@@ -87,7 +87,7 @@ class FreeSpaceGrid {
   [[nodiscard]] const Stats& stats() const { return stats_; }
 
  private:
-  static constexpr int kB = 8;          // voxels per block edge
+  static constexpr int kB = 8;  // voxels per block edge
   static constexpr int kBV = kB * kB * kB;
   static constexpr std::uint8_t kMixed = 0xFF;
   struct Builder;
@@ -96,19 +96,20 @@ class FreeSpaceGrid {
   [[nodiscard]] Cell cellAt(long x, long y, long z) const;
   [[nodiscard]] std::size_t blockIndex(long bx, long by, long bz) const {
     return (static_cast<std::size_t>(bz) * static_cast<std::size_t>(nb_[1]) +
-            static_cast<std::size_t>(by)) * static_cast<std::size_t>(nb_[0]) +
+            static_cast<std::size_t>(by)) *
+               static_cast<std::size_t>(nb_[0]) +
            static_cast<std::size_t>(bx);
   }
 
   Eigen::AlignedBox3d box_;
   double h_ = 0.1;
   int band_rings_ = 1;
-  std::array<long, 3> nv_{};  // voxels per axis
-  std::array<long, 3> nb_{};  // blocks per axis
-  std::vector<std::uint8_t> block_state_;          // a Cell, or kMixed
-  std::vector<std::int32_t> block_mixed_;          // index into mixed_, or -1
+  std::array<long, 3> nv_{};                          // voxels per axis
+  std::array<long, 3> nb_{};                          // blocks per axis
+  std::vector<std::uint8_t> block_state_;             // a Cell, or kMixed
+  std::vector<std::int32_t> block_mixed_;             // index into mixed_, or -1
   std::vector<std::array<std::uint8_t, kBV>> mixed_;  // per-voxel Cells of the mixed blocks
-  std::vector<std::uint8_t> block_free_distance_;  // Chebyshev blocks to one not wholly free
+  std::vector<std::uint8_t> block_free_distance_;     // Chebyshev blocks to one not wholly free
   Stats stats_;
 };
 

@@ -113,7 +113,8 @@ void checkEnds(const MeshWorld& world, const V3& start, const V3& goal, double c
     const double c = world.clearance_m(p, clearance_m);
     if (c < clearance_m) {
       throw InputError("", name, str(p),
-                       "point is " + std::to_string(c) + " m from the mesh, closer than the clearance " +
+                       "point is " + std::to_string(c) +
+                           " m from the mesh, closer than the clearance " +
                            std::to_string(clearance_m) + " m");
     }
   }
@@ -192,7 +193,8 @@ class GridSearch {
     const int xx = x + nb_[k][0];
     const int yy = y + nb_[k][1];
     const int zz = z + nb_[k][2];
-    if (xx < 0 || yy < 0 || zz < 0 || xx >= g_.n[0] || yy >= g_.n[1] || zz >= g_.n[2]) return kOutside;
+    if (xx < 0 || yy < 0 || zz < 0 || xx >= g_.n[0] || yy >= g_.n[1] || zz >= g_.n[2])
+      return kOutside;
     return g_.index(xx, yy, zz);
   }
 
@@ -294,7 +296,6 @@ GridPath shortestPath(const MeshWorld& world, const V3& start, const V3& goal, d
   result.length_m = best_len;
   return result;
 }
-
 
 double shortestPathLength(const MeshWorld& world, const V3& start, const V3& goal,
                           double clearance_m, double cell_m, std::vector<V3>* path) {

@@ -7,7 +7,6 @@
 #include "assimp_import.h"
 #include "isolated_call.h"
 
-
 #include <csignal>
 
 #include <algorithm>
@@ -89,7 +88,8 @@ namespace {
 std::size_t plyTypeBytes(const std::string& t) {
   if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
   if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-  if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32") {
+  if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" ||
+      t == "float32") {
     return 4;
   }
   if (t == "double" || t == "float64") return 8;
@@ -140,8 +140,9 @@ void checkPlyHeader(const std::string& path, std::uintmax_t file_bytes) {
         need += e.count * per;
       }
       if (need > left) {
-        throw InputError(path, "header", "", "the PLY header declares more data than the file's " +
-                                                 std::to_string(left) + " bytes hold");
+        throw InputError(path, "header", "",
+                         "the PLY header declares more data than the file's " +
+                             std::to_string(left) + " bytes hold");
       }
       return;
     }
@@ -184,7 +185,6 @@ void checkPlyHeader(const std::string& path, std::uintmax_t file_bytes) {
 }
 
 using detail::importWithAssimp;
-
 
 // The child's answer: 'M', the mesh and the import's warnings, or 'E' and the four parts of an
 // InputError.
@@ -231,10 +231,12 @@ std::string encodeImport(const std::string& path) {
     for (const std::string& w : warnings) putString(out, w);
   } catch (const InputError& e) {
     out = "E";
-    for (const std::string* s : {&e.file(), &e.field(), &e.value(), &e.problem()}) putString(out, *s);
+    for (const std::string* s : {&e.file(), &e.field(), &e.value(), &e.problem()})
+      putString(out, *s);
   } catch (const std::bad_alloc&) {
     out = "E";
-    for (const char* s : {path.c_str(), "", "", "out of memory while loading the mesh"}) putString(out, s);
+    for (const char* s : {path.c_str(), "", "", "out of memory while loading the mesh"})
+      putString(out, s);
   } catch (const std::exception& e) {
     out = "E";
     putString(out, path);
@@ -307,13 +309,20 @@ TriangleMesh decodeImport(const std::string& path, const std::string& in,
 
 std::string signalName(int sig) {
   switch (sig) {
-    case SIGSEGV: return "SIGSEGV";
-    case SIGABRT: return "SIGABRT";
-    case SIGBUS: return "SIGBUS";
-    case SIGFPE: return "SIGFPE";
-    case SIGILL: return "SIGILL";
-    case SIGKILL: return "SIGKILL";
-    default: return "signal " + std::to_string(sig);
+    case SIGSEGV:
+      return "SIGSEGV";
+    case SIGABRT:
+      return "SIGABRT";
+    case SIGBUS:
+      return "SIGBUS";
+    case SIGFPE:
+      return "SIGFPE";
+    case SIGILL:
+      return "SIGILL";
+    case SIGKILL:
+      return "SIGKILL";
+    default:
+      return "signal " + std::to_string(sig);
   }
 }
 
@@ -343,7 +352,8 @@ TriangleMesh readMesh(const std::string& path, std::vector<std::string>& warning
   using Status = detail::IsolatedResult::Status;
   const std::string said = r.stderr_tail.empty() ? "" : " (it said: " + r.stderr_tail + ")";
   switch (r.status) {
-    case Status::kDone: return decodeImport(path, r.output, warnings);
+    case Status::kDone:
+      return decodeImport(path, r.output, warnings);
     case Status::kNoProcess:  // no process to spare: read here
       return importWithAssimp(path, warnings);
     case Status::kSignal:
@@ -361,9 +371,9 @@ TriangleMesh readMesh(const std::string& path, std::vector<std::string>& warning
     case Status::kExit:
       break;
   }
-  throw InputError(path, "", "",
-                   "the mesh importer (assimp) stopped with exit code " +
-                       std::to_string(r.exit_code) + said);
+  throw InputError(
+      path, "", "",
+      "the mesh importer (assimp) stopped with exit code " + std::to_string(r.exit_code) + said);
 }
 
 }  // namespace

@@ -87,7 +87,8 @@ std::optional<double> fbxProperty(const std::string& head, const std::string& na
     const auto at = head.find(key);
     if (at == std::string::npos) return std::nullopt;
     const auto eol = head.find('\n', at);
-    const std::string line = head.substr(at, eol == std::string::npos ? std::string::npos : eol - at);
+    const std::string line =
+        head.substr(at, eol == std::string::npos ? std::string::npos : eol - at);
     const auto comma = line.rfind(',');
     if (comma == std::string::npos) return std::nullopt;
     return number(line.substr(comma + 1));

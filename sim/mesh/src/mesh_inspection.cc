@@ -117,9 +117,12 @@ double signedVolume_m3(const TriangleMesh& mesh, const Eigen::Vector3d& referenc
 
 const char* toString(MeshOrientation orientation) {
   switch (orientation) {
-    case MeshOrientation::kFacesFreeSpace: return "faces-free-space";
-    case MeshOrientation::kFacesRock: return "faces-rock";
-    case MeshOrientation::kUndetermined: return "undetermined";
+    case MeshOrientation::kFacesFreeSpace:
+      return "faces-free-space";
+    case MeshOrientation::kFacesRock:
+      return "faces-rock";
+    case MeshOrientation::kUndetermined:
+      return "undetermined";
   }
   return "undetermined";
 }
@@ -227,7 +230,8 @@ StraySizes findStrays(MeshInspection& r) {
 std::string tagWords(const MeshFileTag& tag) {
   if (tag.format.empty()) return "the file";
   if (!tag.can_tag) {
-    return "the " + tag.format + " file says nothing of its up axis (the format has no tag; "
+    return "the " + tag.format +
+           " file says nothing of its up axis (the format has no tag; "
            "loadMesh takes z as up)";
   }
   if (tag.format == "COLLADA") {
@@ -252,10 +256,11 @@ void upAxisFinding(MeshInspection& r, const std::string& name, MeshOptions& fix)
   if (h.axis && *h.axis != UpAxis::kZ) {
     r.up_axis_disagrees = true;
     const std::string a = toString(*h.axis);
-    r.findings.push_back(
-        name + ": " + frame + "but its floors face " + a + ", not z (" + h.reason +
-        ", confidence " + fmt(h.confidence) + "): the mesh is not Z up; set "
-        "mesh_options.up_axis: " + a + (given ? " applied after it (composed below)" : ""));
+    r.findings.push_back(name + ": " + frame + "but its floors face " + a + ", not z (" + h.reason +
+                         ", confidence " + fmt(h.confidence) +
+                         "): the mesh is not Z up; set "
+                         "mesh_options.up_axis: " +
+                         a + (given ? " applied after it (composed below)" : ""));
     fix.up_axis = *h.axis;
   } else if (!h.axis && h.vertical && *h.vertical != 2 && h.thinnest[*h.vertical]) {
     // The vertical is clear and the flatness rule agrees, the sign is not: a finding without a
@@ -273,11 +278,13 @@ void orientationFindings(MeshInspection& r, const std::string& name, MeshOptions
   const bool inconsistent = r.topology.inconsistent_edges > 0;
   if (r.orientation == MeshOrientation::kFacesRock) {
     r.findings.push_back(name + ": the triangles face the rock (inside-out: signed volume " +
-                         fmt(v0, 1) + " m^3, rope wants them to face the free space); set "
-                         "mesh_options.flip_winding: " + (r.closed ? "true" : "auto"));
+                         fmt(v0, 1) +
+                         " m^3, rope wants them to face the free space); set "
+                         "mesh_options.flip_winding: " +
+                         (r.closed ? "true" : "auto"));
     fix.flip_winding = r.closed ? FlipWinding::kTrue : FlipWinding::kAuto;
-  } else if (r.orientation == MeshOrientation::kUndetermined && r.up_axis_hint.inside_out_inferred &&
-             r.up_axis_hint.axis) {
+  } else if (r.orientation == MeshOrientation::kUndetermined &&
+             r.up_axis_hint.inside_out_inferred && r.up_axis_hint.axis) {
     r.findings.push_back(name + ": the orientation cannot be told from the signed volume (" +
                          fmt(v0, 1) + " m^3 about the centre, " + fmt(v1, 1) +
                          " m^3 about the lowest corner: the mesh is open), but its floor faces "
@@ -308,8 +315,8 @@ void strayFinding(MeshInspection& r, const std::string& name, const StraySizes& 
     std::string option;
     if (r.largest_stray_triangles < z.smallest_kept_triangles) {
       fix.min_component_triangles = r.largest_stray_triangles + 1;
-      option = "mesh_options.min_component_triangles: " +
-               std::to_string(fix.min_component_triangles);
+      option =
+          "mesh_options.min_component_triangles: " + std::to_string(fix.min_component_triangles);
     } else {
       const double cut = std::isfinite(z.smallest_kept_diagonal)
                              ? 0.5 * (z.largest_stray_diagonal + z.smallest_kept_diagonal)
@@ -317,8 +324,8 @@ void strayFinding(MeshInspection& r, const std::string& name, const StraySizes& 
       fix.min_component_size_m = std::ceil(cut * 100.0) / 100.0;
       option = "mesh_options.min_component_size_m: " + fmt(fix.min_component_size_m);
     }
-    r.findings.push_back(name + ": " + std::to_string(r.stray_components) +
-                         " stray components (" + std::to_string(r.stray_triangles) +
+    r.findings.push_back(name + ": " + std::to_string(r.stray_components) + " stray components (" +
+                         std::to_string(r.stray_triangles) +
                          " triangles, each under 1% of the largest component's " +
                          std::to_string(r.components.front().triangles) +
                          " triangles or a tenth of its size); set " + option + " to drop them");
@@ -340,8 +347,10 @@ void unitFinding(MeshInspection& r, const std::string& name, MeshOptions& fix) {
   }
   if (unit == nullptr) return;
   r.findings.push_back(name + ": the passages are about " + fmt(w) + " units wide, as a mine in " +
-                       unit + " would be (drifts are 2-30 m wide) and the file names no unit; "
-                       "set mesh_options.scale: " + fmt(fix.scale));
+                       unit +
+                       " would be (drifts are 2-30 m wide) and the file names no unit; "
+                       "set mesh_options.scale: " +
+                       fmt(fix.scale));
 }
 
 void openFinding(MeshInspection& r, const std::string& name) {
@@ -435,9 +444,8 @@ void mergeSuggestion(MeshInspection& r, const MeshOptions& fix) {
   r.region_floor_z = z_kept && gv.floor_z.has_value();
   r.region_ceiling_z = z_kept && gv.ceiling_z.has_value();
   if (r.suggest_region && !m.isIdentity(1e-9) && gv.anyRegion()) {
-    r.findings.push_back(
-        "the given region is turned with the up axis (" + toString(g.up_axis) + " -> " +
-        toString(o.up_axis) + "): check it in the new frame");
+    r.findings.push_back("the given region is turned with the up axis (" + toString(g.up_axis) +
+                         " -> " + toString(o.up_axis) + "): check it in the new frame");
   }
 }
 
@@ -545,7 +553,8 @@ std::string suggestedFlags(const MeshInspection& r) {
   if (o.up_axis != UpAxis::kZ) f << " --up-axis " << toString(o.up_axis);
   if (o.scale != 1.0) f << " --mesh-scale " << o.scale;
   if (o.flip_winding != FlipWinding::kFalse) f << " --flip-winding " << toString(o.flip_winding);
-  if (o.min_component_triangles > 0) f << " --min-component-triangles " << o.min_component_triangles;
+  if (o.min_component_triangles > 0)
+    f << " --min-component-triangles " << o.min_component_triangles;
   if (o.encloses != MeshEncloses::kFreeSpace) f << " --encloses " << toString(o.encloses);
   if (r.suggest_region) {
     const Eigen::AlignedBox3d& b = r.suggested_region;
@@ -558,8 +567,10 @@ std::string suggestedFlags(const MeshInspection& r) {
       flag("--region-min", b.min());
       flag("--region-max", b.max());
     }
-    if ((!sides || r.region_floor_z) && std::isfinite(b.min().z())) f << " --floor-z " << fmt(b.min().z());
-    if ((!sides || r.region_ceiling_z) && std::isfinite(b.max().z())) f << " --ceiling-z " << fmt(b.max().z());
+    if ((!sides || r.region_floor_z) && std::isfinite(b.min().z()))
+      f << " --floor-z " << fmt(b.min().z());
+    if ((!sides || r.region_ceiling_z) && std::isfinite(b.max().z()))
+      f << " --ceiling-z " << fmt(b.max().z());
   }
   const std::string s = f.str();
   return s.empty() ? s : s.substr(1);

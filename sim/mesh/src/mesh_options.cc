@@ -27,12 +27,18 @@ std::string fmt(double v, int precision = 2) {
 
 std::string toString(UpAxis axis) {
   switch (axis) {
-    case UpAxis::kX: return "x";
-    case UpAxis::kY: return "y";
-    case UpAxis::kZ: return "z";
-    case UpAxis::kMinusX: return "-x";
-    case UpAxis::kMinusY: return "-y";
-    case UpAxis::kMinusZ: return "-z";
+    case UpAxis::kX:
+      return "x";
+    case UpAxis::kY:
+      return "y";
+    case UpAxis::kZ:
+      return "z";
+    case UpAxis::kMinusX:
+      return "-x";
+    case UpAxis::kMinusY:
+      return "-y";
+    case UpAxis::kMinusZ:
+      return "-z";
   }
   return "z";
 }
@@ -40,8 +46,8 @@ std::string toString(UpAxis axis) {
 UpAxis parseUpAxis(const std::string& text, const std::string& file, const std::string& field) {
   std::string t = text;
   if (!t.empty() && t[0] == '+') t = t.substr(1);
-  for (UpAxis a : {UpAxis::kX, UpAxis::kY, UpAxis::kZ, UpAxis::kMinusX, UpAxis::kMinusY,
-                   UpAxis::kMinusZ}) {
+  for (UpAxis a :
+       {UpAxis::kX, UpAxis::kY, UpAxis::kZ, UpAxis::kMinusX, UpAxis::kMinusY, UpAxis::kMinusZ}) {
     if (t == toString(a)) return a;
   }
   throw InputError(file, field, text, "expected one of x, y, z, -x, -y, -z");
@@ -50,21 +56,36 @@ UpAxis parseUpAxis(const std::string& text, const std::string& file, const std::
 Eigen::Matrix3d upAxisRotation(UpAxis axis) {
   Eigen::Matrix3d r;
   switch (axis) {
-    case UpAxis::kX: r << 0, 0, -1, 0, 1, 0, 1, 0, 0; break;   // -90 deg about Y
-    case UpAxis::kMinusX: r << 0, 0, 1, 0, 1, 0, -1, 0, 0; break;  // +90 deg about Y
-    case UpAxis::kY: r << 1, 0, 0, 0, 0, -1, 0, 1, 0; break;   // +90 deg about X
-    case UpAxis::kMinusY: r << 1, 0, 0, 0, 0, 1, 0, -1, 0; break;  // -90 deg about X
-    case UpAxis::kZ: r.setIdentity(); break;
-    case UpAxis::kMinusZ: r << 1, 0, 0, 0, -1, 0, 0, 0, -1; break;  // 180 deg about X
+    case UpAxis::kX:
+      r << 0, 0, -1, 0, 1, 0, 1, 0, 0;
+      break;  // -90 deg about Y
+    case UpAxis::kMinusX:
+      r << 0, 0, 1, 0, 1, 0, -1, 0, 0;
+      break;  // +90 deg about Y
+    case UpAxis::kY:
+      r << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+      break;  // +90 deg about X
+    case UpAxis::kMinusY:
+      r << 1, 0, 0, 0, 0, 1, 0, -1, 0;
+      break;  // -90 deg about X
+    case UpAxis::kZ:
+      r.setIdentity();
+      break;
+    case UpAxis::kMinusZ:
+      r << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+      break;  // 180 deg about X
   }
   return r;
 }
 
 std::string toString(FlipWinding flip) {
   switch (flip) {
-    case FlipWinding::kFalse: return "false";
-    case FlipWinding::kTrue: return "true";
-    case FlipWinding::kAuto: return "auto";
+    case FlipWinding::kFalse:
+      return "false";
+    case FlipWinding::kTrue:
+      return "true";
+    case FlipWinding::kAuto:
+      return "auto";
   }
   return "false";
 }
@@ -136,7 +157,8 @@ void dropStrayComponents(TriangleMesh& mesh, const MeshOptions& options, MeshOpt
   std::vector<Eigen::AlignedBox3d> box(static_cast<std::size_t>(count));
   for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
     ++size[comp[i]];
-    for (int k = 0; k < 3; ++k) box[comp[i]].extend(mesh.vertices[mesh.triangles[i][k]].cast<double>());
+    for (int k = 0; k < 3; ++k)
+      box[comp[i]].extend(mesh.vertices[mesh.triangles[i][k]].cast<double>());
   }
   std::vector<bool> keep(static_cast<std::size_t>(count), true);
   for (int c = 1; c < count; ++c) {  // component 0, the largest, stays
@@ -201,8 +223,9 @@ int facesRock(const TriangleMesh& mesh, const MeshOptions& options,
       faces_rock = (v0 < 0.0) != solid ? 1 : -1;
       r.orientation_basis = "the signed volume (" + fmt(v0, 1) + " m^3)";
     } else {
-      r.orientation_basis = "nothing: no free point is enclosed and the signed volume depends on "
-                            "the reference point";
+      r.orientation_basis =
+          "nothing: no free point is enclosed and the signed volume depends on "
+          "the reference point";
     }
   }
   return faces_rock;
@@ -210,13 +233,15 @@ int facesRock(const TriangleMesh& mesh, const MeshOptions& options,
 
 // Flips the winding as flip_winding says (auto: when the mesh faces the rock), with a warning
 // when auto cannot tell or the given choice turns the mesh to face the rock.
-void applyFlip(TriangleMesh& mesh, const MeshOptions& options, int faces_rock, MeshOptionsReport& r) {
+void applyFlip(TriangleMesh& mesh, const MeshOptions& options, int faces_rock,
+               MeshOptionsReport& r) {
   bool flip = options.flip_winding == FlipWinding::kTrue;
   if (options.flip_winding == FlipWinding::kAuto) {
     flip = faces_rock > 0;
     if (faces_rock == 0) {
       r.warnings.push_back("flip_winding: auto could not tell which way the mesh faces (" +
-                           r.orientation_basis + "); kept its winding, set "
+                           r.orientation_basis +
+                           "); kept its winding, set "
                            "mesh_options.flip_winding: true or false to choose");
     }
   } else if (faces_rock != 0 && (faces_rock > 0) != flip) {
@@ -224,8 +249,9 @@ void applyFlip(TriangleMesh& mesh, const MeshOptions& options, int faces_rock, M
                          (flip ? "faces the free space as loaded, and flip_winding: true turns "
                                  "it to face the rock"
                                : "faces the rock (inside-out)") +
-                         ", judged by " + r.orientation_basis + "; set mesh_options.flip_winding: " +
-                         (flip ? "false" : "auto") + " to turn its triangles towards the free space");
+                         ", judged by " + r.orientation_basis +
+                         "; set mesh_options.flip_winding: " + (flip ? "false" : "auto") +
+                         " to turn its triangles towards the free space");
   }
   if (flip) {
     for (auto& t : mesh.triangles) std::swap(t[1], t[2]);

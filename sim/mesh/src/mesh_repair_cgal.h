@@ -10,11 +10,11 @@ namespace rope::sim::detail {
 
 struct SoupRepair {
   std::size_t triangles_before = 0;
-  std::size_t triangles_after = 0;    // after removing degenerate and duplicate triangles
+  std::size_t triangles_after = 0;  // after removing degenerate and duplicate triangles
   std::size_t vertices_before = 0;
-  std::size_t vertices_after = 0;     // after merging duplicates and splitting singular vertices
-  std::size_t reversed_triangles = 0; // triangles orient_polygon_soup turned round
-  bool manifold = true;               // false when singular vertices had to be duplicated
+  std::size_t vertices_after = 0;      // after merging duplicates and splitting singular vertices
+  std::size_t reversed_triangles = 0;  // triangles orient_polygon_soup turned round
+  bool manifold = true;                // false when singular vertices had to be duplicated
 };
 
 // CGAL::Polygon_mesh_processing::repair_polygon_soup (merges duplicate points, removes

@@ -117,7 +117,8 @@ MeshWorld::MeshWorld(TriangleMesh mesh, std::optional<Eigen::AlignedBox3d> regio
   part.m_indexType = PHY_INTEGER;
   part.m_vertexType = PHY_FLOAT;
   m.array.addIndexedMesh(part, PHY_INTEGER);
-  m.shape = std::make_unique<btBvhTriangleMeshShape>(&m.array, /*useQuantizedAabbCompression=*/true);
+  m.shape =
+      std::make_unique<btBvhTriangleMeshShape>(&m.array, /*useQuantizedAabbCompression=*/true);
   m.world = std::make_unique<btCollisionWorld>(&m.dispatcher, &m.broadphase, &m.config);
   m.object.setCollisionShape(m.shape.get());
   m.world->addCollisionObject(&m.object);

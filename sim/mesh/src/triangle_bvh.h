@@ -33,8 +33,9 @@ class TriangleBvh {
   struct Node {
     Eigen::Vector3d lo = Eigen::Vector3d::Zero();
     Eigen::Vector3d hi = Eigen::Vector3d::Zero();
-    std::int32_t left = 0;   // child index, or first triangle slot for a leaf
-    std::int32_t count = 0;  // 0 for an inner node (children left, left + 1), else triangles in the leaf
+    std::int32_t left = 0;  // child index, or first triangle slot for a leaf
+    std::int32_t count =
+        0;  // 0 for an inner node (children left, left + 1), else triangles in the leaf
   };
   struct Tri {
     Eigen::Vector3d a, b, c;

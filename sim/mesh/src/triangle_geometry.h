@@ -113,8 +113,8 @@ inline bool segmentIntersectsTriangle(const V3& p, const V3& q, const V3& a, con
 inline double segmentTriangleDistanceSquared(const V3& p, const V3& q, const V3& a, const V3& b,
                                              const V3& c) {
   if (segmentIntersectsTriangle(p, q, a, b, c)) return 0.0;
-  double d = std::min(pointTriangleDistanceSquared(p, a, b, c),
-                      pointTriangleDistanceSquared(q, a, b, c));
+  double d =
+      std::min(pointTriangleDistanceSquared(p, a, b, c), pointTriangleDistanceSquared(q, a, b, c));
   d = std::min(d, segmentSegmentDistanceSquared(p, q, a, b));
   d = std::min(d, segmentSegmentDistanceSquared(p, q, b, c));
   d = std::min(d, segmentSegmentDistanceSquared(p, q, c, a));

@@ -172,7 +172,8 @@ void gatherEvidence(UpAxisEvidence& e, const Faces& f, const EdgeList& edges, co
 
 // The vertical pair: each pair's horizontal and level share, normal moment, flatness and
 // openings across it, and the score made of them.
-void scorePairs(UpAxisHint& h, const TriangleMesh& mesh, const Faces& f, const Eigen::Vector3d& ext) {
+void scorePairs(UpAxisHint& h, const TriangleMesh& mesh, const Faces& f,
+                const Eigen::Vector3d& ext) {
   const std::size_t n = f.area.size();
   const double total = f.total;
   const std::vector<Eigen::Vector3d> loops = openingVectorAreas(mesh);

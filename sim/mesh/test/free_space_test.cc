@@ -90,8 +90,7 @@ TEST(FreeSpace, ARooflessRoomUnderItsCeilingIsFree) {
   // A beam that meets a wall is not cut.
   const auto hit = world.castRay(p, p + V3(-30, 0, 0));
   ASSERT_TRUE(hit.has_value());
-  EXPECT_NEAR(world.freeRayLength(p, V3(-1, 0, 0), hit->distance_m, true), hit->distance_m,
-              1e-9);
+  EXPECT_NEAR(world.freeRayLength(p, V3(-1, 0, 0), hit->distance_m, true), hit->distance_m, 1e-9);
   // Up at a slant, over where the pillar's walls end: stopped at the ceiling, not inside it.
   const V3 d = V3(1, 0, 0.1).normalized();
   EXPECT_NEAR(world.freeRayLength(p, d, 40.0, false), 0.2 / d.z(), 1e-3);
@@ -137,10 +136,10 @@ TEST(FreeSpace, ABeamOutThroughAnOpeningStopsWhereItLeaves) {
   // into the rock, which the region's box bounds, and A's component is faced from both sides.
   TriangleMesh a = test::gridBoxRoom(V3(0, 0, 0), V3(10, 10, 4), 4, 2u);
   const V3 X(10, 0, 0);
-  test::addGrid(a, X, V3(0, 0, 4), V3(0, 4, 0), 2);                  // y 0..4
-  test::addGrid(a, X + V3(0, 6, 0), V3(0, 0, 4), V3(0, 4, 0), 2);    // y 6..10
-  test::addGrid(a, X + V3(0, 4, 0), V3(0, 0, 1), V3(0, 2, 0), 1);    // below the window
-  test::addGrid(a, X + V3(0, 4, 3), V3(0, 0, 1), V3(0, 2, 0), 1);    // above it
+  test::addGrid(a, X, V3(0, 0, 4), V3(0, 4, 0), 2);                // y 0..4
+  test::addGrid(a, X + V3(0, 6, 0), V3(0, 0, 4), V3(0, 4, 0), 2);  // y 6..10
+  test::addGrid(a, X + V3(0, 4, 0), V3(0, 0, 1), V3(0, 2, 0), 1);  // below the window
+  test::addGrid(a, X + V3(0, 4, 3), V3(0, 0, 1), V3(0, 2, 0), 1);  // above it
   const TriangleMesh mesh = merged(a, test::gridBoxRoom(V3(12, 0, 0), V3(22, 10, 4), 4));
   // The region ends at room A's window wall: the window is closed by the region's face.
   const MeshWorld world(mesh, Eigen::AlignedBox3d(V3::Constant(-1e9), V3(10.0, 1e9, 1e9)));

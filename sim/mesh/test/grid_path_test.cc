@@ -17,14 +17,13 @@ using Eigen::Vector3d;
 // A closed prism room: a counter-clockwise polygon (given with its triangulation) from z = 0 to
 // z = height, every triangle facing the inside.
 TriangleMesh prism(const std::vector<Eigen::Vector2d>& poly,
-                   const std::vector<Eigen::Vector3i>& fan, double height,
-                   TriangleMesh mesh = {}) {
+                   const std::vector<Eigen::Vector3i>& fan, double height, TriangleMesh mesh = {}) {
   const int base = static_cast<int>(mesh.vertices.size());
   const int n = static_cast<int>(poly.size());
   for (const auto& p : poly) mesh.vertices.emplace_back(p.x(), p.y(), 0.0F);
   for (const auto& p : poly) mesh.vertices.emplace_back(p.x(), p.y(), static_cast<float>(height));
   for (const auto& t : fan) {
-    mesh.triangles.emplace_back(base + t[0], base + t[1], base + t[2]);          // floor, up
+    mesh.triangles.emplace_back(base + t[0], base + t[1], base + t[2]);              // floor, up
     mesh.triangles.emplace_back(base + n + t[0], base + n + t[2], base + n + t[1]);  // roof, down
   }
   for (int i = 0; i < n; ++i) {
@@ -109,8 +108,8 @@ TEST(GridPath, BadInput) {
     }
     return std::string("no error");
   };
-  EXPECT_EQ(field({6, 6, 1.5}, {2, 9, 1.5}, 0.5, 0.25), "start");   // in rock
-  EXPECT_EQ(field({9, 2, 1.5}, {2, 9, 0.2}, 0.5, 0.25), "goal");    // too close to the floor
+  EXPECT_EQ(field({6, 6, 1.5}, {2, 9, 1.5}, 0.5, 0.25), "start");  // in rock
+  EXPECT_EQ(field({9, 2, 1.5}, {2, 9, 0.2}, 0.5, 0.25), "goal");   // too close to the floor
   EXPECT_EQ(field({9, 2, 1.5}, {2, 9, 1.5}, 0.5, 0.0), "cell_m");
   EXPECT_EQ(field({9, 2, 1.5}, {2, 9, 1.5}, -1.0, 0.25), "clearance_m");
   EXPECT_EQ(field({std::nan(""), 2, 1.5}, {2, 9, 1.5}, 0.5, 0.25), "start");

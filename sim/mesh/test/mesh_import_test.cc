@@ -50,10 +50,13 @@ std::string collada(const std::string& libraries, const std::string& nodes,
                     const std::string& unit = R"(<unit meter="1" name="meter"/>)") {
   return R"(<?xml version="1.0" encoding="utf-8"?>
 <COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
-  <asset>)" + unit + R"(<up_axis>Z_UP</up_axis></asset>
-)" + libraries + R"(
+  <asset>)" +
+         unit + R"(<up_axis>Z_UP</up_axis></asset>
+)" + libraries +
+         R"(
   <library_visual_scenes><visual_scene id="Scene" name="Scene">
-)" + nodes + R"(
+)" + nodes +
+         R"(
   </visual_scene></library_visual_scenes>
   <scene><instance_visual_scene url="#Scene"/></scene>
 </COLLADA>
@@ -63,16 +66,17 @@ std::string collada(const std::string& libraries, const std::string& nodes,
 // One <geometry> with the given positions (x y z ...) and one <triangles> per entry of `groups`
 // (material symbol, vertex indices).
 std::string geometry(const std::string& id, const std::string& name, const std::string& positions,
-                     int vertices,
-                     const std::vector<std::pair<std::string, std::string>>& groups) {
+                     int vertices, const std::vector<std::pair<std::string, std::string>>& groups) {
   std::string g = R"(<geometry id=")" + id + R"(" name=")" + name + R"("><mesh>
-  <source id=")" + id + R"(-pos"><float_array id=")" + id + R"(-pos-array" count=")" +
+  <source id=")" + id +
+                  R"(-pos"><float_array id=")" + id + R"(-pos-array" count=")" +
                   std::to_string(3 * vertices) + R"(">)" + positions + R"(</float_array>
-    <technique_common><accessor source="#)" + id + R"(-pos-array" count=")" +
-                  std::to_string(vertices) + R"(" stride="3">
+    <technique_common><accessor source="#)" +
+                  id + R"(-pos-array" count=")" + std::to_string(vertices) + R"(" stride="3">
       <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
     </accessor></technique_common></source>
-  <vertices id=")" + id + R"(-vtx"><input semantic="POSITION" source="#)" + id + R"(-pos"/></vertices>
+  <vertices id=")" +
+                  id + R"(-vtx"><input semantic="POSITION" source="#)" + id + R"(-pos"/></vertices>
 )";
   for (const auto& [material, indices] : groups) {
     const auto count = std::count(indices.begin(), indices.end(), ' ') / 3 + 1;
@@ -104,7 +108,8 @@ std::string camera(const std::string& id, const std::string& name, const std::st
   return R"(<camera id=")" + id + R"(" name=")" + name +
          R"("><optics><technique_common><perspective><xfov>60</xfov>)"
          R"(<aspect_ratio>1.5</aspect_ratio><znear>)" +
-         znear + "</znear><zfar>" + zfar + "</zfar></perspective></technique_common></optics></camera>";
+         znear + "</znear><zfar>" + zfar +
+         "</zfar></perspective></technique_common></optics></camera>";
 }
 
 std::string lightLibrary() {
@@ -159,8 +164,8 @@ std::multiset<std::set<Corner>> trianglesAsCorners(const TriangleMesh& mesh) {
     std::set<Corner> corners;
     for (int k = 0; k < 3; ++k) {
       const Eigen::Vector3f& v = mesh.vertices[t[k]];
-      corners.insert({std::lround(v.x() * 1000), std::lround(v.y() * 1000),
-                      std::lround(v.z() * 1000)});
+      corners.insert(
+          {std::lround(v.x() * 1000), std::lround(v.y() * 1000), std::lround(v.z() * 1000)});
     }
     out.insert(corners);
   }
@@ -228,13 +233,13 @@ TEST(MeshImport, DuplicateCameraLightMaterialAndNodeNamesLoadWithWarnings) {
 TEST(MeshImport, ACameraAssimpRefusesIsIgnoredWithTheReason) {
   const std::string dir = folder("bad_camera");
   // The far clip plane before the near one: assimp's validation refuses the file for it.
-  const std::string path = write(
-      dir, "backwards_camera.dae",
-      collada("<library_cameras>" + camera("cam1", "Camera", "10", "1") + "</library_cameras>\n" +
-                  "<library_geometries>\n" +
-                  geometry("tri", "tri", "0 0 0 1 0 0 0 1 0", 3, {{"m", "0 1 2"}}) +
-                  "</library_geometries>\n",
-              R"(<node id="Camera"><instance_camera url="#cam1"/></node>
+  const std::string path =
+      write(dir, "backwards_camera.dae",
+            collada("<library_cameras>" + camera("cam1", "Camera", "10", "1") +
+                        "</library_cameras>\n" + "<library_geometries>\n" +
+                        geometry("tri", "tri", "0 0 0 1 0 0 0 1 0", 3, {{"m", "0 1 2"}}) +
+                        "</library_geometries>\n",
+                    R"(<node id="Camera"><instance_camera url="#cam1"/></node>
 <node id="Tri"><instance_geometry url="#tri"/></node>)"));
   std::vector<std::string> warnings;
   const TriangleMesh mesh = loadMesh(path, &warnings);
@@ -250,10 +255,11 @@ TEST(MeshImport, InstancedGeometryAppearsOncePerNodeWithItsTransform) {
   // (90 degrees about z, then moved to (0, 20, 5)).
   const std::string path = write(
       dir, "instanced.dae",
-      collada("<library_geometries>\n" +
-                  geometry("tri", "tri", "0 0 0 1 0 0 0 1 0", 3, {{"m", "0 1 2"}}) +
-                  "</library_geometries>\n",
-              R"(<node id="A"><matrix>1 0 0 10 0 1 0 0 0 0 1 0 0 0 0 1</matrix><instance_geometry url="#tri"/></node>
+      collada(
+          "<library_geometries>\n" +
+              geometry("tri", "tri", "0 0 0 1 0 0 0 1 0", 3, {{"m", "0 1 2"}}) +
+              "</library_geometries>\n",
+          R"(<node id="A"><matrix>1 0 0 10 0 1 0 0 0 0 1 0 0 0 0 1</matrix><instance_geometry url="#tri"/></node>
 <node id="B"><translate>0 20 5</translate><rotate>0 0 1 90</rotate><instance_geometry url="#tri"/></node>)"));
   std::vector<std::string> warnings;
   const TriangleMesh mesh = loadMesh(path, &warnings);
@@ -273,9 +279,9 @@ TEST(MeshImport, ColladaUnitScalesToMetres) {
       geometry("tri", "tri", "100 0 0 0 200 0 0 0 300", 3, {{"m", "0 1 2"}}) +
       "</library_geometries>\n";
   const std::string nodes = R"(<node id="Tri"><instance_geometry url="#tri"/></node>)";
-  const TriangleMesh cm = loadMesh(
-      write(dir, "centimetres.dae",
-            collada(libraries, nodes, R"(<unit meter="0.01" name="centimeter"/>)")));
+  const TriangleMesh cm =
+      loadMesh(write(dir, "centimetres.dae",
+                     collada(libraries, nodes, R"(<unit meter="0.01" name="centimeter"/>)")));
   ASSERT_EQ(cm.triangles.size(), 1U);
   EXPECT_EQ(trianglesAsCorners(cm),
             (std::multiset<std::set<Corner>>{corners({{1, 0, 0}, {0, 2, 0}, {0, 0, 3}})}));
@@ -328,8 +334,8 @@ TEST(MeshImport, DamagedFilesAreOneInputErrorNamingTheFile) {
            {"index.dae", dae_bad_index},
            {"truncated.dae", dae.substr(0, dae.size() / 2)},
            // The cameras that share a name take the lenient path; the bad index still fails it.
-           {"names_and_index.dae", std::string(dae).replace(dae.find("<p>1 3 2</p>"), 12,
-                                                             "<p>1 3 9</p>")},
+           {"names_and_index.dae",
+            std::string(dae).replace(dae.find("<p>1 3 2</p>"), 12, "<p>1 3 9</p>")},
            {"garbage.dae", std::string("\x01\x02\x7f garbage \xff\xfe <not xml")},
            {"garbage.ply", std::string("ply\nformat binary_little_endian 1.0\n\x01\x02")},
        }) {

@@ -85,8 +85,8 @@ TEST(MeshInspection, FindsInsideOutStrayComponentsAndAWrongUpAxis) {
   ASSERT_EQ(r.components.size(), 2u);
   EXPECT_EQ(r.components[0].triangles, 192u);
   EXPECT_EQ(r.components[1].triangles, 12u);
-  EXPECT_TRUE(r.components[1].bounds.isApprox(
-      Eigen::AlignedBox3d(Vector3d(30, 0, 0), Vector3d(31, 1, 1))));
+  EXPECT_TRUE(
+      r.components[1].bounds.isApprox(Eigen::AlignedBox3d(Vector3d(30, 0, 0), Vector3d(31, 1, 1))));
   EXPECT_EQ(r.orientation, MeshOrientation::kFacesRock);
   EXPECT_EQ(r.stray_components, 1u);
   EXPECT_EQ(r.suggested.flip_winding, FlipWinding::kTrue);

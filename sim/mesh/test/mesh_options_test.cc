@@ -85,7 +85,8 @@ TEST(MeshOptions, InvalidOptionsNameTheField) {
 
 TEST(MeshOptions, SmallComponentsAreDroppedAndTheLargestKept) {
   TriangleMesh m = test::gridBoxRoom(Vector3d(0, 0, 0), Vector3d(20, 10, 5), 4);  // 192 triangles
-  const TriangleMesh cube = test::flipped(test::gridBoxRoom(Vector3d(3, 3, 1), Vector3d(5, 5, 3), 1));
+  const TriangleMesh cube =
+      test::flipped(test::gridBoxRoom(Vector3d(3, 3, 1), Vector3d(5, 5, 3), 1));
   const int base = static_cast<int>(m.vertices.size());
   m.vertices.insert(m.vertices.end(), cube.vertices.begin(), cube.vertices.end());
   for (const auto& t : cube.triangles) m.triangles.push_back(t + Eigen::Vector3i::Constant(base));

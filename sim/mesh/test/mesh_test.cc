@@ -70,7 +70,8 @@ TEST(LoadMesh, DamagedHeadersAreInputErrors) {
   }
   // assimp would size its arrays from the promised count first (30 s and 1.5 GB for this one).
   try {
-    (void)loadMesh(write("faces_more.ply", replaced("element face 83316", "element face 99999999")));
+    (void)loadMesh(
+        write("faces_more.ply", replaced("element face 83316", "element face 99999999")));
     FAIL() << "accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("element face"), std::string::npos) << e.what();

@@ -33,14 +33,15 @@ using Eigen::Vector3d;
 const std::string kBin = std::string(ROPE_BINARY_DIR) + "/bin/";
 const std::string kSubtTiles = std::string(ROPE_SOURCE_DIR) + "/../shared/meshes/subt-tiles/";
 
-const UpAxis kAxes[] = {UpAxis::kX, UpAxis::kY, UpAxis::kZ,
+const UpAxis kAxes[] = {UpAxis::kX,      UpAxis::kY,      UpAxis::kZ,
                         UpAxis::kMinusX, UpAxis::kMinusY, UpAxis::kMinusZ};
 
 const TriangleMesh& stope(const std::string& name) {
   static std::map<std::string, TriangleMesh> cache;
   auto it = cache.find(name);
   if (it == cache.end()) {
-    it = cache.emplace(name, loadMesh(std::string(ROPE_SOURCE_DIR) + "/meshes/" + name + ".ply")).first;
+    it = cache.emplace(name, loadMesh(std::string(ROPE_SOURCE_DIR) + "/meshes/" + name + ".ply"))
+             .first;
   }
   return it->second;
 }
@@ -60,7 +61,8 @@ TEST(MeshUpAxis, StopesTurnedToEveryAxisAreCalledRight) {
     const TriangleMesh& closed = stope(env);
     const TriangleMesh roofless = makeDefect(closed, DefectKind::kRoofless, 1).mesh;
     for (const auto& [variant, source] :
-         {std::pair<std::string, const TriangleMesh*>{"closed", &closed}, {"roofless", &roofless}}) {
+         {std::pair<std::string, const TriangleMesh*>{"closed", &closed},
+          {"roofless", &roofless}}) {
       for (const bool inside_out : {false, true}) {
         const TriangleMesh base = inside_out ? test::flipped(*source) : *source;
         for (const UpAxis up : kAxes) {
@@ -106,7 +108,8 @@ TEST(MeshUpAxis, ASymmetricBoxSaysItCannotTellTheSign) {
   EXPECT_FALSE(r.up_axis_hint.axis.has_value()) << r.up_axis_hint.reason;
   ASSERT_TRUE(r.up_axis_hint.vertical.has_value());
   EXPECT_EQ(*r.up_axis_hint.vertical, 1);
-  EXPECT_NE(r.up_axis_hint.reason.find("cannot be told"), std::string::npos) << r.up_axis_hint.reason;
+  EXPECT_NE(r.up_axis_hint.reason.find("cannot be told"), std::string::npos)
+      << r.up_axis_hint.reason;
   EXPECT_EQ(r.suggested.up_axis, UpAxis::kZ);
   bool said = false;
   for (const auto& f : r.findings) said = said || f.find("up_axis: y or -y") != std::string::npos;
@@ -133,8 +136,8 @@ void writeRooflessDae(const std::string& path, char up, const std::string& tag) 
       << "  <asset>\n    <unit name=\"meter\" meter=\"1\"/>\n"
       << (tag.empty() ? "" : "    <up_axis>" + tag + "</up_axis>\n") << "  </asset>\n"
       << "  <library_geometries><geometry id=\"g\" name=\"g\"><mesh>\n"
-      << "    <source id=\"p\"><float_array id=\"pa\" count=\"" << 3 * room.vertices.size()
-      << "\">" << pos.str() << "</float_array>\n"
+      << "    <source id=\"p\"><float_array id=\"pa\" count=\"" << 3 * room.vertices.size() << "\">"
+      << pos.str() << "</float_array>\n"
       << "      <technique_common><accessor source=\"#pa\" count=\"" << room.vertices.size()
       << "\" stride=\"3\"><param name=\"X\" type=\"float\"/><param name=\"Y\" type=\"float\"/>"
       << "<param name=\"Z\" type=\"float\"/></accessor></technique_common></source>\n"

@@ -284,7 +284,8 @@ TEST(MeshWorld, SphereSweepFree) {
     const Vector3d a(v(rng), v(rng), v(rng));
     const Vector3d b(v(rng), v(rng), v(rng));
     double min_c = std::numeric_limits<double>::infinity();
-    for (int k = 0; k <= 2000; ++k) min_c = std::min(min_c, s.clearance_m(a + (b - a) * k / 2000.0));
+    for (int k = 0; k <= 2000; ++k)
+      min_c = std::min(min_c, s.clearance_m(a + (b - a) * k / 2000.0));
     const double seg = s.segmentClearance_m(a, b);
     EXPECT_LE(seg, min_c + 1e-9);
     EXPECT_GE(seg, min_c - 0.01 * (b - a).norm());
@@ -317,7 +318,8 @@ TEST(MeshWorld, ASegmentThroughAnOpeningIsNotFree) {
   EXPECT_TRUE(u.sphereSweepFree({1, 6.5, 2}, {11, 6.5, 2}, 0.5));
   EXPECT_FALSE(u.firstPointOutside(a, {1, 6.5, 2}, 0.1).has_value());
   // Out of a region's box without meeting the mesh: both ends are asked.
-  const MeshWorld capped(boxRoom(kRoom), Eigen::AlignedBox3d(Vector3d(-1, -1, -1), Vector3d(20, 20, 3)));
+  const MeshWorld capped(boxRoom(kRoom),
+                         Eigen::AlignedBox3d(Vector3d(-1, -1, -1), Vector3d(20, 20, 3)));
   EXPECT_TRUE(capped.sphereSweepFree({5, 3, 1}, {5, 3, 2.4}, 0.5));
   EXPECT_FALSE(capped.sphereSweepFree({5, 3, 1}, {5, 3, 3.2}, 0.3));
   const auto up = capped.firstPointOutside({5, 3, 1}, {5, 3, 3.2}, 0.05);
@@ -565,13 +567,14 @@ TEST(MeshWorld, SweepTouchesMeshIsTheContactTestAlone) {
 
 TEST(MeshWorld, SolidBodiesInOpenSpaceWithARegion) {
   // A pillar standing on nothing, wound outwards (facing the free space around it), in a region.
-  const TriangleMesh pillar = test::flipped(test::gridBoxRoom(Vector3d(4, 4, 0), Vector3d(6, 6, 3), 2));
+  const TriangleMesh pillar =
+      test::flipped(test::gridBoxRoom(Vector3d(4, 4, 0), Vector3d(6, 6, 3), 2));
   const Eigen::AlignedBox3d region(Vector3d(0, 0, 0), Vector3d(10, 10, 3));
   const MeshWorld world(pillar, region, MeshEncloses::kRock);
   EXPECT_TRUE(world.freeRegion().isApprox(region));
   EXPECT_TRUE(world.inFreeSpace(Vector3d(2, 2, 1.5)));
-  EXPECT_FALSE(world.inFreeSpace(Vector3d(5, 5, 1.5)));   // in the pillar
-  EXPECT_FALSE(world.inFreeSpace(Vector3d(2, 2, 3.5)));   // above the region
+  EXPECT_FALSE(world.inFreeSpace(Vector3d(5, 5, 1.5)));  // in the pillar
+  EXPECT_FALSE(world.inFreeSpace(Vector3d(2, 2, 3.5)));  // above the region
   // The same mesh read as a cavity is free only inside the pillar.
   const MeshWorld cavity(pillar);
   EXPECT_TRUE(cavity.inFreeSpace(Vector3d(5, 5, 1.5)));

@@ -33,14 +33,15 @@ std::vector<Vector3d> randomPoints(const Vector3d& lo, const Vector3d& hi, int n
 double maxError(const TriangleMesh& mesh, const std::vector<Vector3d>& points, double beta) {
   const FastWindingNumber fast(mesh, beta);
   double worst = 0.0;
-  for (const auto& p : points) worst = std::max(worst, std::abs(fast(p) - windingNumberExact(mesh, p)));
+  for (const auto& p : points)
+    worst = std::max(worst, std::abs(fast(p) - windingNumberExact(mesh, p)));
   return worst;
 }
 
 TEST(WindingNumber, SolidAngleOfAnOctantIsHalfPi) {
   // The triangle (1,0,0) (0,1,0) (0,0,1) covers one octant seen from the origin: 4 pi / 8.
-  const double omega = solidAngle(Vector3d(1, 0, 0), Vector3d(0, 1, 0), Vector3d(0, 0, 1),
-                                  Vector3d::Zero());
+  const double omega =
+      solidAngle(Vector3d(1, 0, 0), Vector3d(0, 1, 0), Vector3d(0, 0, 1), Vector3d::Zero());
   EXPECT_NEAR(std::abs(omega), std::numbers::pi / 2.0, 1e-12);
   // Its normal (1,1,1) points away from the origin: the origin sees its back, positive.
   EXPECT_GT(omega, 0.0);

@@ -64,8 +64,7 @@ class ClosestHit final : public btTriangleCallback {
 };
 
 btVector3 bt(const Eigen::Vector3d& v) {
-  return {static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()),
-          static_cast<btScalar>(v.z())};
+  return {static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z())};
 }
 
 // First hit within [0, max_m], trying the short segment [0, guess_m] first, then a little farther,
@@ -115,15 +114,18 @@ void LidarSpec::validate(const std::string& where) const {
   };
   if (beam_elevation_deg.empty()) bad("beams", 0, "needs at least one beam");
   for (double e : beam_elevation_deg) {
-    if (!std::isfinite(e) || e < -90.0 || e > 90.0) bad("beam_elevation_deg", e, "must be in [-90, 90]");
+    if (!std::isfinite(e) || e < -90.0 || e > 90.0)
+      bad("beam_elevation_deg", e, "must be in [-90, 90]");
   }
   if (columns <= 0) bad("columns", columns, "must be positive");
   if (!std::isfinite(rate_hz) || rate_hz <= 0.0) bad("rate_hz", rate_hz, "must be positive");
-  if (!std::isfinite(min_range_m) || min_range_m < 0.0) bad("min_range_m", min_range_m, "must be >= 0");
+  if (!std::isfinite(min_range_m) || min_range_m < 0.0)
+    bad("min_range_m", min_range_m, "must be >= 0");
   if (!std::isfinite(max_range_m) || max_range_m <= min_range_m) {
     bad("max_range_m", max_range_m, "must be finite and above min_range_m");
   }
-  if (!std::isfinite(noise_sigma_m) || noise_sigma_m < 0.0) bad("noise_sigma_m", noise_sigma_m, "must be >= 0");
+  if (!std::isfinite(noise_sigma_m) || noise_sigma_m < 0.0)
+    bad("noise_sigma_m", noise_sigma_m, "must be >= 0");
   if (!(dropout_probability >= 0.0 && dropout_probability <= 1.0)) {
     bad("dropout_probability", dropout_probability, "must be in [0, 1]");
   }

@@ -21,7 +21,9 @@ Sweep sphereSweep() {
   spec.dropout_probability = 0.1;
   Eigen::Isometry3d body = Eigen::Isometry3d::Identity();
   body.translation() = Eigen::Vector3d(0.5, 0.2, -0.3);
-  return Lidar(spec, {}, 3).scan(scene->target(), [&](double) { return body; }, 0, 0);
+  return Lidar(spec, {}, 3)
+      .scan(
+          scene->target(), [&](double) { return body; }, 0, 0);
 }
 
 TEST(Cloud, ReturnsBecomePointsWithRangeAndRing) {
@@ -78,7 +80,8 @@ TEST(Cloud, VoxelFilterKeepsOnePointPerLeaf) {
   const LidarCloud f2 = voxelFilter(all, 0.5);
   ASSERT_EQ(f2.size(), r.size());
   auto key = [](const LidarPoint& p) {
-    return std::make_tuple(static_cast<int>(std::floor(p.x / 0.5)), static_cast<int>(std::floor(p.y / 0.5)),
+    return std::make_tuple(static_cast<int>(std::floor(p.x / 0.5)),
+                           static_cast<int>(std::floor(p.y / 0.5)),
                            static_cast<int>(std::floor(p.z / 0.5)));
   };
   std::map<std::tuple<int, int, int>, LidarPoint> by_leaf;

@@ -130,8 +130,8 @@ TEST(LidarOracle, MaxAndMinRange) {
   const Sweep s = Lidar(spec, {}, 1).scan(scene->target(), fixedPose({0, 0, 0}), 0.0, 0);
   std::size_t seen = 0;
   for (std::size_t i = 0; i < s.rays(); ++i) {
-    const double truth = test::bruteForceRange(*scene, s.origin(i).cast<double>(),
-                                               s.directions[i].cast<double>());
+    const double truth =
+        test::bruteForceRange(*scene, s.origin(i).cast<double>(), s.directions[i].cast<double>());
     EXPECT_EQ(s.hasReturn(i), truth <= 6.5) << i;
     seen += s.hasReturn(i);
   }
@@ -257,8 +257,12 @@ TriangleMesh openRoomAndFarWall() {
   const auto corner = [&](int i) {
     return V(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
   };
-  for (const auto& q : {std::array<int, 4>{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                        {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}}) {
+  for (const auto& q : {std::array<int, 4>{0, 2, 3, 1},
+                        {4, 5, 7, 6},
+                        {0, 1, 5, 4},
+                        {2, 6, 7, 3},
+                        {0, 4, 6, 2},
+                        {1, 3, 7, 5}}) {
     quad(corner(q[0]), corner(q[3]), corner(q[2]), corner(q[1]));  // reversed: facing inwards
   }
   return m;
@@ -276,11 +280,10 @@ TEST(LidarFreeSpace, RaysDoNotLeaveThroughAnOpening) {
   const Lidar lidar(spec, {}, 1);
   const auto pose = fixedPose({2, 3, 2});
   const Sweep open = lidar.scan(world.shape(), pose, 0.0, 0);
-  const Sweep bounded = lidar.scan(world.shape(), pose, 0.0, 0, 0,
-                                   [&world](const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                                            double end_m, bool met) {
-                                     return world.freeRayLength(o, d, end_m, met);
-                                   });
+  const Sweep bounded =
+      lidar.scan(world.shape(), pose, 0.0, 0, 0,
+                 [&world](const Eigen::Vector3d& o, const Eigen::Vector3d& d, double end_m,
+                          bool met) { return world.freeRayLength(o, d, end_m, met); });
   ASSERT_EQ(open.rays(), bounded.rays());
   std::size_t cut = 0;
   std::size_t beyond_without = 0;

@@ -51,14 +51,16 @@ std::string scenarioWith(const std::string& name, const std::string& key, const 
   while (std::getline(in, l)) {
     if (l.rfind("mesh:", 0) == 0) l = "mesh: " + std::string(ROPE_SOURCE_DIR) + "/meshes/env2.ply";
     const std::size_t start = l.find_first_not_of(' ');
-    if (!key.empty() && start != std::string::npos && l.compare(start, key.size(), key) == 0) l = line;
+    if (!key.empty() && start != std::string::npos && l.compare(start, key.size(), key) == 0)
+      l = line;
     out << l << '\n';
   }
   return name;
 }
 
 TEST(PerceptionCli, ScanWritesACloud) {
-  const Outcome r = run(kBin + "rope_scan --world " + kEnv2 + " --lidar vlp-16 --out scan_ok", "scan_ok");
+  const Outcome r =
+      run(kBin + "rope_scan --world " + kEnv2 + " --lidar vlp-16 --out scan_ok", "scan_ok");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(std::filesystem::file_size("scan_ok/scan.pcd") > 1000);
   std::ifstream out("scan_ok.stdout");
@@ -69,7 +71,8 @@ TEST(PerceptionCli, ScanWritesACloud) {
 }
 
 TEST(PerceptionCli, ScanRejectsBadInput) {
-  expectBadInput(run(kBin + "rope_scan --world missing.yaml --out x", "missing_world"), "missing.yaml");
+  expectBadInput(run(kBin + "rope_scan --world missing.yaml --out x", "missing_world"),
+                 "missing.yaml");
   expectBadInput(run(kBin + "rope_scan --world " + kEnv2 + " --lidar hdl-64 --out x", "preset"),
                  "hdl-64");
   expectBadInput(run(kBin + "rope_scan --world " + kEnv2 + " --pose 1000,0,0 --out x", "outside"),
@@ -79,8 +82,8 @@ TEST(PerceptionCli, ScanRejectsBadInput) {
   ASSERT_FALSE(world.inFreeSpace(rock));
   std::ostringstream pose;
   pose << rock.x() << ',' << rock.y() << ',' << rock.z();
-  const Outcome in_rock = run(kBin + "rope_scan --world " + kEnv2 + " --pose " + pose.str() + " --out x",
-                          "in_rock");
+  const Outcome in_rock =
+      run(kBin + "rope_scan --world " + kEnv2 + " --pose " + pose.str() + " --out x", "in_rock");
   expectBadInput(in_rock, "rock");
   expectBadInput(run(kBin + "rope_scan --world " + kEnv2 + " --pose 1,nan,2 --out x", "nan"),
                  "--pose");
@@ -93,20 +96,21 @@ TEST(PerceptionCli, MapRejectsBadInput) {
   expectBadInput(run(kBin + "rope_map --world " + zero + " --out x", "zero_res"), "resolution_m");
   const std::string preset = scenarioWith("bad_preset.yaml", "preset:", "  preset: os9");
   expectBadInput(run(kBin + "rope_map --world " + preset + " --out x", "bad_preset"), "os9");
-  expectBadInput(run(kBin + "rope_map --world missing.yaml --out x", "map_missing"), "missing.yaml");
+  expectBadInput(run(kBin + "rope_map --world missing.yaml --out x", "map_missing"),
+                 "missing.yaml");
 }
 
 TEST(PerceptionCli, MapWritesMapCloudAndJson) {
-  const Outcome r = run(kBin + "rope_map --world " + kEnv2 +
-                        " --out map_ok --max-sweeps 6 --surface-samples 2000",
-                    "map_ok");
+  const Outcome r = run(
+      kBin + "rope_map --world " + kEnv2 + " --out map_ok --max-sweeps 6 --surface-samples 2000",
+      "map_ok");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_GT(std::filesystem::file_size("map_ok/map.bt"), 1000u);
   EXPECT_GT(std::filesystem::file_size("map_ok/cloud.pcd"), 1000u);
   std::ifstream in("map_ok/map.json");
   const nlohmann::json j = nlohmann::json::parse(in);
-  for (const char* key : {"resolution_m", "occupied_m3", "free_m3", "unknown_m3", "surface_coverage",
-                          "sweeps", "sim_time_s", "wall_time_s"}) {
+  for (const char* key : {"resolution_m", "occupied_m3", "free_m3", "unknown_m3",
+                          "surface_coverage", "sweeps", "sim_time_s", "wall_time_s"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["sweeps"].get<int>(), 6);

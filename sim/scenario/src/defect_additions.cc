@@ -14,7 +14,8 @@ namespace rope::sim::defects {
 namespace {
 
 // A closed body of rock standing in free space: its triangles face outwards.
-void appendBody(TriangleMesh& m, const std::vector<V3>& verts, const std::vector<Eigen::Vector3i>& tris) {
+void appendBody(TriangleMesh& m, const std::vector<V3>& verts,
+                const std::vector<Eigen::Vector3i>& tris) {
   const int base = static_cast<int>(m.vertices.size());
   V3 centre = V3::Zero();
   for (const V3& v : verts) centre += v;
@@ -22,8 +23,10 @@ void appendBody(TriangleMesh& m, const std::vector<V3>& verts, const std::vector
   for (const V3& v : verts) m.vertices.push_back(v.cast<float>());
   for (const auto& t : tris) {
     const V3 a = verts[static_cast<std::size_t>(t[0])];
-    const V3 nrm = (verts[static_cast<std::size_t>(t[1])] - a).cross(verts[static_cast<std::size_t>(t[2])] - a);
-    const V3 mid = (a + verts[static_cast<std::size_t>(t[1])] + verts[static_cast<std::size_t>(t[2])]) / 3.0;
+    const V3 nrm = (verts[static_cast<std::size_t>(t[1])] - a)
+                       .cross(verts[static_cast<std::size_t>(t[2])] - a);
+    const V3 mid =
+        (a + verts[static_cast<std::size_t>(t[1])] + verts[static_cast<std::size_t>(t[2])]) / 3.0;
     if (nrm.dot(mid - centre) >= 0.0) {
       m.triangles.emplace_back(base + t[0], base + t[1], base + t[2]);
     } else {
@@ -38,16 +41,17 @@ void appendBox(TriangleMesh& m, const V3& centre, const V3& half) {
     v.push_back(centre + V3((i & 1) ? half.x() : -half.x(), (i & 2) ? half.y() : -half.y(),
                             (i & 4) ? half.z() : -half.z()));
   }
-  const std::vector<Eigen::Vector3i> t = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-                                          {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  const std::vector<Eigen::Vector3i> t = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6},
+                                          {0, 1, 4}, {1, 5, 4}, {2, 6, 3}, {3, 6, 7},
+                                          {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
   appendBody(m, v, t);
 }
 
 // An icosahedron split once (80 triangles), each corner's radius jittered by up to 25%.
 void appendChunk(TriangleMesh& m, const V3& centre, double radius, Rng& rng) {
   const double p = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<V3> v = {{-1, p, 0}, {1, p, 0}, {-1, -p, 0}, {1, -p, 0}, {0, -1, p}, {0, 1, p},
-                       {0, -1, -p}, {0, 1, -p}, {p, 0, -1}, {p, 0, 1}, {-p, 0, -1}, {-p, 0, 1}};
+  std::vector<V3> v = {{-1, p, 0},  {1, p, 0},  {-1, -p, 0}, {1, -p, 0}, {0, -1, p},  {0, 1, p},
+                       {0, -1, -p}, {0, 1, -p}, {p, 0, -1},  {p, 0, 1},  {-p, 0, -1}, {-p, 0, 1}};
   std::vector<Eigen::Vector3i> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
                                     {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
                                     {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
@@ -108,9 +112,10 @@ class EdgeIndex {
     for (std::size_t i = 0; i < n; ++i) {
       const auto& t = m.triangles[i];
       for (int k = 0; k < 3; ++k) {
-        directed_.emplace_back((static_cast<std::uint64_t>(static_cast<std::uint32_t>(t[k])) << 32) |
-                                   static_cast<std::uint32_t>(t[(k + 1) % 3]),
-                               i);
+        directed_.emplace_back(
+            (static_cast<std::uint64_t>(static_cast<std::uint32_t>(t[k])) << 32) |
+                static_cast<std::uint32_t>(t[(k + 1) % 3]),
+            i);
       }
     }
     std::sort(directed_.begin(), directed_.end());
@@ -120,7 +125,8 @@ class EdgeIndex {
   std::optional<std::size_t> across(int a, int b) const {
     const std::uint64_t key = (static_cast<std::uint64_t>(static_cast<std::uint32_t>(b)) << 32) |
                               static_cast<std::uint32_t>(a);
-    auto it = std::lower_bound(directed_.begin(), directed_.end(), std::make_pair(key, std::size_t{0}));
+    auto it =
+        std::lower_bound(directed_.begin(), directed_.end(), std::make_pair(key, std::size_t{0}));
     if (it == directed_.end() || it->first != key) return std::nullopt;
     auto next = it + 1;
     if (next != directed_.end() && next->first == key) return std::nullopt;  // non-manifold
@@ -260,10 +266,10 @@ MeshDefect strayParts(const TriangleMesh& src, MeshDefect d) {
   d.added_components = chunks + boxes + beams;
   // 80 triangles a chunk, 12 a box: the smallest count that drops every stray part.
   d.options.min_component_triangles = 81;
-  d.summary = "added " + std::to_string(d.added_components) + " stray parts: " +
-              std::to_string(chunks) + " rock chunks on the floor, " + std::to_string(boxes) +
-              " boxes in the rock under it, " + std::to_string(beams) + " beams sticking out past " +
-              "both ends along " + static_cast<char>('x' + axis);
+  d.summary = "added " + std::to_string(d.added_components) +
+              " stray parts: " + std::to_string(chunks) + " rock chunks on the floor, " +
+              std::to_string(boxes) + " boxes in the rock under it, " + std::to_string(beams) +
+              " beams sticking out past " + "both ends along " + static_cast<char>('x' + axis);
   return d;
 }
 
@@ -273,7 +279,8 @@ MeshDefect dupNames(const TriangleMesh& src, MeshDefect d) {
   std::vector<double> z(n);
   for (std::size_t i = 0; i < n; ++i) z[i] = centroid(src, src.triangles[i]).z();
   std::vector<double> sorted = z;
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(n / 2), sorted.end());
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(n / 2),
+                   sorted.end());
   const double median = sorted[n / 2];
   d.mesh.vertices = src.vertices;
   for (std::size_t i = 0; i < n; ++i) {
@@ -283,8 +290,9 @@ MeshDefect dupNames(const TriangleMesh& src, MeshDefect d) {
   for (std::size_t i = 0; i < n; ++i) {
     if (!(z[i] < median)) d.mesh.triangles.push_back(src.triangles[i]);
   }
-  d.summary = "COLLADA with two cameras named Camera, two lights named Light and two materials "
-              "named Rock (distinct ids, as Blender and Gazebo write them)";
+  d.summary =
+      "COLLADA with two cameras named Camera, two lights named Light and two materials "
+      "named Rock (distinct ids, as Blender and Gazebo write them)";
   return d;
 }
 

@@ -11,7 +11,9 @@
 
 namespace rope::sim::defects {
 
-V3 vertex(const TriangleMesh& m, int i) { return m.vertices[static_cast<std::size_t>(i)].cast<double>(); }
+V3 vertex(const TriangleMesh& m, int i) {
+  return m.vertices[static_cast<std::size_t>(i)].cast<double>();
+}
 
 V3 centroid(const TriangleMesh& m, const Eigen::Vector3i& t) {
   return (vertex(m, t[0]) + vertex(m, t[1]) + vertex(m, t[2])) / 3.0;
@@ -105,7 +107,8 @@ TriangleMesh withoutTriangles(const TriangleMesh& m, const std::vector<char>& re
   for (std::size_t i = 0; i < m.triangles.size(); ++i) {
     if (remove[i] != 0) continue;
     const auto& t = m.triangles[i];
-    out.triangles.emplace_back(map[static_cast<std::size_t>(t[0])], map[static_cast<std::size_t>(t[1])],
+    out.triangles.emplace_back(map[static_cast<std::size_t>(t[0])],
+                               map[static_cast<std::size_t>(t[1])],
                                map[static_cast<std::size_t>(t[2])]);
   }
   return out;
@@ -137,7 +140,8 @@ void markFragments(const TriangleMesh& m, std::vector<char>& remove) {
     sizes.push_back(size);
   }
   if (sizes.empty()) return;
-  const auto largest = static_cast<int>(std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
+  const auto largest =
+      static_cast<int>(std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
   for (std::size_t t = 0; t < m.triangles.size(); ++t) {
     if (remove[t] == 0 && piece[t] != largest) remove[t] = 1;
   }
@@ -156,7 +160,8 @@ double roundUp(double v) { return std::ceil(v * 10.0) / 10.0; }
 DefectRegion paddedBox(const TriangleMesh& m) {
   const Eigen::AlignedBox3d b = m.bounds();
   DefectRegion r;
-  r.min = V3(roundDown(b.min().x() - 1.0), roundDown(b.min().y() - 1.0), roundDown(b.min().z() - 1.0));
+  r.min =
+      V3(roundDown(b.min().x() - 1.0), roundDown(b.min().y() - 1.0), roundDown(b.min().z() - 1.0));
   r.max = V3(roundUp(b.max().x() + 1.0), roundUp(b.max().y() + 1.0), roundUp(b.max().z() + 1.0));
   return r;
 }

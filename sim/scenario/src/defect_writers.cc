@@ -42,8 +42,8 @@ std::string plyBytes(const TriangleMesh& m) {
   return s;
 }
 
-std::string objBytes(const TriangleMesh& m, const std::vector<Polygon>& polys, const std::string& name,
-                     bool with_mtl) {
+std::string objBytes(const TriangleMesh& m, const std::vector<Polygon>& polys,
+                     const std::string& name, bool with_mtl) {
   std::string s = "# rope mesh defect zoo\n";
   if (with_mtl) s += "mtllib " + name + ".mtl\n";
   s += "o " + name + "\n";
@@ -74,7 +74,8 @@ void daeLibraries(std::string& s, bool dup, const std::vector<std::string>& suff
   if (dup) {
     s += "  <library_cameras>\n";
     for (const auto& x : suffixes) {
-      s += "    <camera id=\"Camera" + x + "-camera\" name=\"Camera\">\n"
+      s += "    <camera id=\"Camera" + x +
+           "-camera\" name=\"Camera\">\n"
            "      <optics><technique_common><perspective><xfov sid=\"xfov\">39.6</xfov>"
            "<aspect_ratio>1.778</aspect_ratio><znear sid=\"znear\">0.1</znear>"
            "<zfar sid=\"zfar\">100</zfar></perspective></technique_common></optics>\n"
@@ -82,24 +83,27 @@ void daeLibraries(std::string& s, bool dup, const std::vector<std::string>& suff
     }
     s += "  </library_cameras>\n  <library_lights>\n";
     for (const auto& x : suffixes) {
-      s += "    <light id=\"Light" + x + "-light\" name=\"Light\">\n"
-           "      <technique_common><point><color sid=\"color\">1 1 1</color>"
-           "<constant_attenuation>1</constant_attenuation><linear_attenuation>0</linear_attenuation>"
-           "<quadratic_attenuation>0</quadratic_attenuation></point></technique_common>\n"
-           "    </light>\n";
+      s +=
+          "    <light id=\"Light" + x +
+          "-light\" name=\"Light\">\n"
+          "      <technique_common><point><color sid=\"color\">1 1 1</color>"
+          "<constant_attenuation>1</constant_attenuation><linear_attenuation>0</linear_attenuation>"
+          "<quadratic_attenuation>0</quadratic_attenuation></point></technique_common>\n"
+          "    </light>\n";
     }
     s += "  </library_lights>\n";
   }
   s += "  <library_effects>\n";
   for (const auto& x : suffixes) {
-    s += "    <effect id=\"Rock" + x + "-effect\"><profile_COMMON><technique sid=\"common\"><lambert>"
+    s += "    <effect id=\"Rock" + x +
+         "-effect\"><profile_COMMON><technique sid=\"common\"><lambert>"
          "<diffuse><color sid=\"diffuse\">0.5 0.45 0.4 1</color></diffuse></lambert></technique>"
          "</profile_COMMON></effect>\n";
   }
   s += "  </library_effects>\n  <library_materials>\n";
   for (const auto& x : suffixes) {
-    s += "    <material id=\"Rock" + x + "-material\" name=\"Rock\"><instance_effect url=\"#Rock" + x +
-         "-effect\"/></material>\n";
+    s += "    <material id=\"Rock" + x + "-material\" name=\"Rock\"><instance_effect url=\"#Rock" +
+         x + "-effect\"/></material>\n";
   }
   s += "  </library_materials>\n";
 }
@@ -147,12 +151,14 @@ void daeScene(std::string& s, const MeshDefect& d, const std::string& name, bool
               const std::vector<std::string>& suffixes) {
   const std::string g = name + "-mesh";
   s += "  <library_visual_scenes>\n    <visual_scene id=\"Scene\" name=\"Scene\">\n";
-  s += "      <node id=\"" + name + "\" name=\"" + name + "\" type=\"NODE\">\n"
+  s += "      <node id=\"" + name + "\" name=\"" + name +
+       "\" type=\"NODE\">\n"
        "        <matrix sid=\"transform\">1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1</matrix>\n"
-       "        <instance_geometry url=\"#" + g + "\" name=\"" + name +
-       "\"><bind_material><technique_common>";
+       "        <instance_geometry url=\"#" +
+       g + "\" name=\"" + name + "\"><bind_material><technique_common>";
   for (const auto& x : suffixes) {
-    s += "<instance_material symbol=\"Rock" + x + "-material\" target=\"#Rock" + x + "-material\"/>";
+    s +=
+        "<instance_material symbol=\"Rock" + x + "-material\" target=\"#Rock" + x + "-material\"/>";
   }
   s += "</technique_common></bind_material></instance_geometry>\n      </node>\n";
   if (dup) {
@@ -160,14 +166,16 @@ void daeScene(std::string& s, const MeshDefect& d, const std::string& name, bool
     const V3 c = b.center();
     for (std::size_t k = 0; k < suffixes.size(); ++k) {
       const double x = k == 0 ? b.min().x() : b.max().x();
-      const std::string m = "1 0 0 " + fmt(x) + " 0 1 0 " + fmt(c.y()) + " 0 0 1 " + fmt(c.z()) +
-                            " 0 0 0 1";
-      s += "      <node id=\"Camera" + suffixes[k] + "\" name=\"Camera\" type=\"NODE\">"
-           "<matrix sid=\"transform\">" + m + "</matrix><instance_camera url=\"#Camera" +
-           suffixes[k] + "-camera\"/></node>\n";
-      s += "      <node id=\"Light" + suffixes[k] + "\" name=\"Light\" type=\"NODE\">"
-           "<matrix sid=\"transform\">" + m + "</matrix><instance_light url=\"#Light" +
-           suffixes[k] + "-light\"/></node>\n";
+      const std::string m =
+          "1 0 0 " + fmt(x) + " 0 1 0 " + fmt(c.y()) + " 0 0 1 " + fmt(c.z()) + " 0 0 0 1";
+      s += "      <node id=\"Camera" + suffixes[k] +
+           "\" name=\"Camera\" type=\"NODE\">"
+           "<matrix sid=\"transform\">" +
+           m + "</matrix><instance_camera url=\"#Camera" + suffixes[k] + "-camera\"/></node>\n";
+      s += "      <node id=\"Light" + suffixes[k] +
+           "\" name=\"Light\" type=\"NODE\">"
+           "<matrix sid=\"transform\">" +
+           m + "</matrix><instance_light url=\"#Light" + suffixes[k] + "-light\"/></node>\n";
     }
   }
   s += "    </visual_scene>\n  </library_visual_scenes>\n"
@@ -180,12 +188,13 @@ std::string daeBytes(const MeshDefect& d, const std::string& name) {
   std::string s =
       "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
       "<COLLADA xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" version=\"1.4.1\">\n"
-      "  <asset>\n    <contributor><authoring_tool>rope mesh defect zoo</authoring_tool></contributor>\n";
+      "  <asset>\n    <contributor><authoring_tool>rope mesh defect "
+      "zoo</authoring_tool></contributor>\n";
   s += unit == 1.0 ? "    <unit name=\"meter\" meter=\"1\"/>\n"
                    : "    <unit name=\"centimeter\" meter=\"0.01\"/>\n";
   s += "    <up_axis>Z_UP</up_axis>\n  </asset>\n";
-  const std::vector<std::string> suffixes = dup ? std::vector<std::string>{"", "_001"}
-                                                : std::vector<std::string>{""};
+  const std::vector<std::string> suffixes =
+      dup ? std::vector<std::string>{"", "_001"} : std::vector<std::string>{""};
   daeLibraries(s, dup, suffixes);
   daeGeometry(s, d, name, dup, suffixes);
   daeScene(s, d, name, dup, suffixes);
@@ -239,7 +248,8 @@ std::string defectSidecarJson(const MeshDefect& d, const DefectSource& source,
   }
   if (o.min_component_triangles > 0) {
     opts.emplace_back("min_component_triangles", std::to_string(o.min_component_triangles));
-    flags.insert(flags.end(), {"--min-component-triangles", std::to_string(o.min_component_triangles)});
+    flags.insert(flags.end(),
+                 {"--min-component-triangles", std::to_string(o.min_component_triangles)});
   }
   std::string s = "{\n";
   s += "  \"kind\": " + jsonString(toString(d.kind)) + ",\n";
@@ -291,11 +301,15 @@ std::string defectSidecarJson(const MeshDefect& d, const DefectSource& source,
 
 std::string defectMeshBytes(const MeshDefect& d, const std::string& name) {
   switch (d.kind) {
-    case DefectKind::kYUp: return objBytes(d.mesh, {}, name, false);
-    case DefectKind::kQuads: return objBytes(d.mesh, d.polygons, name, true);
+    case DefectKind::kYUp:
+      return objBytes(d.mesh, {}, name, false);
+    case DefectKind::kQuads:
+      return objBytes(d.mesh, d.polygons, name, true);
     case DefectKind::kCentimetresDae:
-    case DefectKind::kDupNames: return daeBytes(d, name);
-    default: return plyBytes(d.mesh);
+    case DefectKind::kDupNames:
+      return daeBytes(d, name);
+    default:
+      return plyBytes(d.mesh);
   }
 }
 

@@ -74,8 +74,7 @@ DeltaModelFile readDeltaModel(const std::string& file, const std::string& planne
       double v = std::nan("");
       try {
         if (n.IsScalar()) v = n.as<double>();
-      } catch (const YAML::Exception&) {
-      }
+      } catch (const YAML::Exception&) {}
       if (!(std::isfinite(v) && v > 0.0)) fail(field, text(n), "expected a finite number > 0");
       return v;
     };
@@ -94,8 +93,9 @@ DeltaModelFile readDeltaModel(const std::string& file, const std::string& planne
     checkRange(limits::kDelta_m, q.delta_m, text(p["delta_m"]), file, at + ".delta_m");
     if (const auto [it, fresh] = seen.emplace(std::tuple{planner, q.distance_m, q.speed_mps}, i);
         !fresh) {
-      fail(at, text(p), "the same planner, distance_m and speed_mps as points[" +
-                            std::to_string(it->second) + "]");
+      fail(at, text(p),
+           "the same planner, distance_m and speed_mps as points[" + std::to_string(it->second) +
+               "]");
     }
     if (planner == planner_name) out.model.points.push_back(q);
   }

@@ -133,12 +133,12 @@ LidarOptions parseLidar(const Reader& r, const YAML::Node& root) {
   LidarOptions o;
   const YAML::Node lidar = r.get(root, "lidar", "lidar");
   r.requireMap(lidar, "lidar");
-  r.onlyKeys(lidar, "lidar", {"preset", "mount_tilt_deg", "mount_spin_rate_hz", "noise_sigma_m",
-                              "dropout_probability"});
+  r.onlyKeys(
+      lidar, "lidar",
+      {"preset", "mount_tilt_deg", "mount_spin_rate_hz", "noise_sigma_m", "dropout_probability"});
   const YAML::Node preset = r.get(lidar, "preset", "lidar.preset");
   const std::vector<std::string> names = {"os1-64", "os1-128", "vlp-16"};  // lidar.h presets
-  if (!preset.IsScalar() ||
-      std::find(names.begin(), names.end(), preset.Scalar()) == names.end()) {
+  if (!preset.IsScalar() || std::find(names.begin(), names.end(), preset.Scalar()) == names.end()) {
     std::string list;
     for (const auto& p : names) list += (list.empty() ? "" : ", ") + p;
     r.fail("lidar.preset", dump(preset), "unknown lidar preset (expected one of: " + list + ")");
@@ -150,8 +150,7 @@ LidarOptions parseLidar(const Reader& r, const YAML::Node& root) {
     r.fail("lidar.mount_tilt_deg", dump(tilt), "must be in [0, 90] degrees");
   }
   if (lidar["mount_spin_rate_hz"].IsDefined()) {
-    o.mount_spin_rate_hz =
-        r.ranged(lidar, "mount_spin_rate_hz", "lidar", limits::kSpinRate_hz);
+    o.mount_spin_rate_hz = r.ranged(lidar, "mount_spin_rate_hz", "lidar", limits::kSpinRate_hz);
   }
   o.noise_sigma_m = r.ranged(lidar, "noise_sigma_m", "lidar", limits::kNoiseSigma_m);
   const YAML::Node drop = r.get(lidar, "dropout_probability", "lidar.dropout_probability");
@@ -166,8 +165,8 @@ UavOptions parseUav(const Reader& r, const YAML::Node& root) {
   UavOptions o;
   const YAML::Node uav = r.get(root, "uav", "uav");
   r.requireMap(uav, "uav");
-  r.onlyKeys(uav, "uav", {"radius_m", "safety_margin_m", "speed_mps", "max_speed_mps",
-                          "max_accel_mps2"});
+  r.onlyKeys(uav, "uav",
+             {"radius_m", "safety_margin_m", "speed_mps", "max_speed_mps", "max_accel_mps2"});
   o.radius_m = r.ranged(uav, "radius_m", "uav", limits::kRadius_m);
   o.safety_margin_m = r.ranged(uav, "safety_margin_m", "uav", limits::kMargin_m);
   o.speed_mps = r.ranged(uav, "speed_mps", "uav", limits::kSpeed_mps);
@@ -184,7 +183,8 @@ MapOptions parseMap(const Reader& r, const YAML::Node& root) {
   MapOptions o;
   const YAML::Node map = r.get(root, "map", "map");
   r.requireMap(map, "map");
-  r.onlyKeys(map, "map", {"resolution_m", "unknown_is_blocked", "max_clear_range_m", "max_range_m"});
+  r.onlyKeys(map, "map",
+             {"resolution_m", "unknown_is_blocked", "max_clear_range_m", "max_range_m"});
   o.resolution_m = r.ranged(map, "resolution_m", "map", limits::kMapResolution_m);
   const YAML::Node blocked = r.get(map, "unknown_is_blocked", "map.unknown_is_blocked");
   try {
@@ -217,8 +217,8 @@ PlannerOptions parsePlanner(const Reader& r, const YAML::Node& root,
     try {
       v = delta.as<double>();
     } catch (const YAML::Exception&) {
-      r.fail("planner.delta_m", dump(delta), "expected a number in " +
-                                                 limits::kDelta_m.text() + " or auto");
+      r.fail("planner.delta_m", dump(delta),
+             "expected a number in " + limits::kDelta_m.text() + " or auto");
     }
     if (!std::isfinite(v)) r.fail("planner.delta_m", dump(delta), "must be finite");
     checkRange(limits::kDelta_m, v, dump(delta), r.file(), "planner.delta_m");
@@ -286,8 +286,9 @@ BestKnown parseBestKnown(const Reader& r, const YAML::Node& best) {
 MeshOptions parseMeshOptions(const Reader& r, const YAML::Node& mo) {
   MeshOptions options;
   r.requireMap(mo, "mesh_options");
-  r.onlyKeys(mo, "mesh_options", {"up_axis", "flip_winding", "scale", "transform",
-                                  "min_component_triangles", "min_component_size_m", "encloses"});
+  r.onlyKeys(mo, "mesh_options",
+             {"up_axis", "flip_winding", "scale", "transform", "min_component_triangles",
+              "min_component_size_m", "encloses"});
   MeshOptions& o = options;
   if (const YAML::Node n = mo["up_axis"]; n.IsDefined()) {
     if (!n.IsScalar()) r.fail("mesh_options.up_axis", dump(n), "expected x, y, z, -x, -y or -z");
@@ -302,7 +303,8 @@ MeshOptions parseMeshOptions(const Reader& r, const YAML::Node& mo) {
     r.requireMap(t, "mesh_options.transform");
     r.onlyKeys(t, "mesh_options.transform", {"rotation_rpy_deg", "translation_m"});
     if (t["rotation_rpy_deg"].IsDefined()) {
-      o.rotation_rpy_deg = r.point(t["rotation_rpy_deg"], "mesh_options.transform.rotation_rpy_deg");
+      o.rotation_rpy_deg =
+          r.point(t["rotation_rpy_deg"], "mesh_options.transform.rotation_rpy_deg");
     }
     if (t["translation_m"].IsDefined()) {
       o.translation_m = r.point(t["translation_m"], "mesh_options.transform.translation_m");
@@ -311,8 +313,7 @@ MeshOptions parseMeshOptions(const Reader& r, const YAML::Node& mo) {
   if (const YAML::Node n = mo["min_component_triangles"]; n.IsDefined()) {
     const std::string field = "mesh_options.min_component_triangles";
     if (!n.IsScalar() || n.Scalar().empty() ||
-        n.Scalar().find_first_not_of("0123456789") != std::string::npos ||
-        n.Scalar().size() > 12) {
+        n.Scalar().find_first_not_of("0123456789") != std::string::npos || n.Scalar().size() > 12) {
       r.fail(field, dump(n), "expected a non-negative integer");
     }
     o.min_component_triangles = std::stoull(n.Scalar());
@@ -345,10 +346,9 @@ Eigen::AlignedBox3d parseRegion(const Reader& r, const YAML::Node& reg) {
   if (reg.size() == 0) r.fail("region", dump(reg), "expected min, max, floor_z or ceiling_z");
   for (int k = 0; k < 3; ++k) {
     if (!(box.min()[k] < box.max()[k])) {
-      r.fail("region", dump(reg), std::string("the region is empty along ") +
-                                      static_cast<char>('x' + k) + " (min " +
-                                      numberText(box.min()[k]) + " >= max " +
-                                      numberText(box.max()[k]) + ")");
+      r.fail("region", dump(reg),
+             std::string("the region is empty along ") + static_cast<char>('x' + k) + " (min " +
+                 numberText(box.min()[k]) + " >= max " + numberText(box.max()[k]) + ")");
     }
   }
   return box;
@@ -371,8 +371,9 @@ Scenario parseScenario(const std::string& yaml_path) {
     r.fail("", "", std::string("not valid YAML: ") + e.what());
   }
   if (!root.IsMap()) r.fail("", dump(root), "expected a mapping at the top level");
-  r.onlyKeys(root, "", {"mesh", "home", "mission_end", "route", "lidar", "uav", "map", "planner",
-                        "best_known", "mesh_options", "region"});
+  r.onlyKeys(root, "",
+             {"mesh", "home", "mission_end", "route", "lidar", "uav", "map", "planner",
+              "best_known", "mesh_options", "region"});
 
   Scenario s;
   s.file = path.lexically_normal().string();

@@ -77,12 +77,13 @@ PointCheck checkPoint(const Scenario& s, const MeshWorld& world, const std::stri
   pc.clearance_m = world.clearance_m(p, n.cap);
   pc.region_clearance_m = world.regionClearance_m(p);
   if (!pc.in_bounds) {
-    check.problems.push_back({field, str(p), "point outside the mesh bounds " + str(box.min()) +
-                                                 " - " + str(box.max())});
+    check.problems.push_back(
+        {field, str(p),
+         "point outside the mesh bounds " + str(box.min()) + " - " + str(box.max())});
   } else if (!world.freeRegion().contains(p)) {
-    check.problems.push_back({field, str(p), "point outside the region " +
-                                                 str(world.freeRegion().min()) + " - " +
-                                                 str(world.freeRegion().max())});
+    check.problems.push_back({field, str(p),
+                              "point outside the region " + str(world.freeRegion().min()) + " - " +
+                                  str(world.freeRegion().max())});
   } else if (!pc.in_free_space) {
     check.problems.push_back(
         {field, str(p),
@@ -114,8 +115,9 @@ PointCheck checkPoint(const Scenario& s, const MeshWorld& world, const std::stri
     }
     check.problems.push_back({field, str(p), problem});
   } else if (!pc.in_free_space && pc.clearance_m < clearance) {
-    check.problems.push_back({field, str(p), "point is " + num(pc.clearance_m) +
-                                                 " m from the mesh, closer than " + n.need});
+    check.problems.push_back(
+        {field, str(p),
+         "point is " + num(pc.clearance_m) + " m from the mesh, closer than " + n.need});
   }
   return pc;
 }
@@ -145,10 +147,10 @@ SegmentCheck checkSegment(const MeshWorld& world, const std::string& from, const
                "region"});
     }
   } else if (!sc.free) {
-    check.problems.push_back(
-        {to, str(b),
-         "the segment " + from + " -> " + to + " is not collision-free for a sphere of " + need +
-             " (it comes within " + num(sc.clearance_m) + " m of the mesh)"});
+    check.problems.push_back({to, str(b),
+                              "the segment " + from + " -> " + to +
+                                  " is not collision-free for a sphere of " + need +
+                                  " (it comes within " + num(sc.clearance_m) + " m of the mesh)"});
   }
   return sc;
 }
@@ -167,10 +169,11 @@ ScenarioCheck checkScenario(const Scenario& s, const MeshWorld& world) {
   check.required_point_clearance_m = n.point_need;
   n.cap = 4.0 * n.point_need;
   n.need = "uav.radius_m + uav.safety_margin_m = " + num(n.clearance) + " m";
-  n.point_needs =
-      num(n.point_need) + " m (uav.radius_m + uav.safety_margin_m = " + num(n.clearance) +
-      " m, plus " + num(n.point_need - n.clearance) + " m for the map's voxels of map.resolution_m = " +
-      num(s.map.resolution_m) + " m, so that the UAV's map holds it free)";
+  n.point_needs = num(n.point_need) +
+                  " m (uav.radius_m + uav.safety_margin_m = " + num(n.clearance) + " m, plus " +
+                  num(n.point_need - n.clearance) +
+                  " m for the map's voxels of map.resolution_m = " + num(s.map.resolution_m) +
+                  " m, so that the UAV's map holds it free)";
 
   std::vector<std::pair<std::string, Eigen::Vector3d>> flight{{"home", s.home}};
   for (std::size_t i = 0; i < s.route.size(); ++i) {

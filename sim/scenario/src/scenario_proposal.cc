@@ -70,7 +70,8 @@ void forNeighbours(const Grid& g, const Neighbours& nb, std::size_t i, F&& f) {
 }
 
 // Labels the 26-connected groups of usable cells in scan order; returns each group's size.
-std::vector<std::size_t> label(const Grid& g, const Neighbours& nb, std::vector<std::uint32_t>& id) {
+std::vector<std::size_t> label(const Grid& g, const Neighbours& nb,
+                               std::vector<std::uint32_t>& id) {
   id.assign(g.size(), kNone);
   std::vector<std::size_t> sizes;
   std::vector<std::size_t> stack;
@@ -154,15 +155,18 @@ void requireComponents(const std::vector<std::size_t>& sizes, std::size_t clear_
   if (sizes.empty() && clear_cells > 0) {
     throw InputError("", "mesh", "",
                      "none of the " + std::to_string(clear_cells) + " grid cells that keep " +
-                         num(keep) + " m from the mesh lies in the mesh's free space: the mesh "
+                         num(keep) +
+                         " m from the mesh lies in the mesh's free space: the mesh "
                          "may model solid rock bodies in open space (mesh_options.encloses: "
                          "rock), face the rock (mesh_options.flip_winding: auto) or leak "
                          "through openings no region closes; see rope_mesh inspect");
   }
   if (sizes.empty()) {
     throw InputError("", "mesh", "",
-                     "no grid cell keeps " + num(keep) + " m from the mesh: the mine is narrower "
-                     "than the UAV's clearance, or the grid (" + num(cell) + " m) is too coarse");
+                     "no grid cell keeps " + num(keep) +
+                         " m from the mesh: the mine is narrower "
+                         "than the UAV's clearance, or the grid (" +
+                         num(cell) + " m) is too coarse");
   }
 }
 
@@ -209,14 +213,16 @@ std::uint32_t chooseComponent(const Grid& g, const std::vector<std::uint32_t>& i
   }
   if (chosen == kNone) {
     throw InputError("", "mesh", "",
-                     "none of the " + std::to_string(candidates) + " largest open regions lies in "
-                     "the mesh's free space: the mesh may model solid rock bodies in open "
-                     "space (mesh_options.encloses: rock) or leak through openings (a region); "
-                     "see rope_mesh inspect");
+                     "none of the " + std::to_string(candidates) +
+                         " largest open regions lies in "
+                         "the mesh's free space: the mesh may model solid rock bodies in open "
+                         "space (mesh_options.encloses: rock) or leak through openings (a region); "
+                         "see rope_mesh inspect");
   }
   if (out.free_fraction < 0.9) {
     out.warnings.push_back(
-        "only " + num(100.0 * out.free_fraction) + "% of the chosen region lies in free space: "
+        "only " + num(100.0 * out.free_fraction) +
+        "% of the chosen region lies in free space: "
         "it leaks out of the mine through an opening; close the mine with a region");
   }
   return chosen;
@@ -239,14 +245,15 @@ void routeThrough(const MeshWorld& world, const Grid& g, const Neighbours& nb, s
   // The chain runs from b to a; home is the higher end.
   if (g.centre(a).z() > g.centre(b).z()) std::reverse(chain.begin(), chain.end());
 
-  std::vector<V3> route = chain.size() > 1
-                              ? pullTaut(world, chain, options.clearance_m +
-                                                           0.5 * options.extra_clearance_m)
-                              : chain;
+  std::vector<V3> route =
+      chain.size() > 1
+          ? pullTaut(world, chain, options.clearance_m + 0.5 * options.extra_clearance_m)
+          : chain;
   out.home = route.front();
   out.mission_end = route.back();
   out.route.assign(route.begin() + 1, route.end() - (route.size() > 1 ? 1 : 0));
-  for (std::size_t i = 1; i < route.size(); ++i) out.route_length_m += (route[i] - route[i - 1]).norm();
+  for (std::size_t i = 1; i < route.size(); ++i)
+    out.route_length_m += (route[i] - route[i - 1]).norm();
   if (route.size() < 2 || (out.home - out.mission_end).norm() < 2.0 * cell) {
     out.warnings.push_back("the free region is tiny: home and mission_end are " +
                            num((out.home - out.mission_end).norm()) + " m apart");
@@ -286,15 +293,15 @@ MissionProposal proposeMission(const MeshWorld& world, const ProposalOptions& op
   const double cell = fittingCell(world, options, out);
   out.cell_m = cell;
   Grid g = rasterise(world, keep, cell, options.max_cells);
-  const auto clear_cells = static_cast<std::size_t>(std::count(g.blocked.begin(), g.blocked.end(),
-                                                               std::uint8_t{0}));
+  const auto clear_cells =
+      static_cast<std::size_t>(std::count(g.blocked.begin(), g.blocked.end(), std::uint8_t{0}));
   // Only cells in the free space: every point and leg proposed is one the check accepts.
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g.size(), 4096),
                     [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      if (!g.blocked[i] && !inside(g.centre(i))) g.blocked[i] = 1;
-    }
-  });
+                      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                        if (!g.blocked[i] && !inside(g.centre(i))) g.blocked[i] = 1;
+                      }
+                    });
   const Neighbours nb(cell);
   std::vector<std::uint32_t> id;
   const std::vector<std::size_t> sizes = label(g, nb, id);
@@ -307,6 +314,5 @@ MissionProposal proposeMission(const MeshWorld& world, const ProposalOptions& op
   routeThrough(world, g, nb, first_cell[chosen], options, cell, out);
   return out;
 }
-
 
 }  // namespace rope::sim

@@ -187,14 +187,14 @@ WorldField env3(std::uint64_t seed) {
   auto doorY = [&](double x_mid, double y_wall) {  // through a wall normal to y
     return Box{V3(x_mid, y_wall, door_h / 2), V3(door_w / 2, wall, door_h / 2)};
   };
-  const double wx1 = room_x + wall / 2;          // wall between columns 0 and 1
-  const double wx2 = 2 * room_x + 1.5 * wall;    // wall between columns 1 and 2
-  const double wy = room_y + wall / 2;           // wall between rows 0 and 1
-  cavities.push_back(doorX(wx1, 7.4));           // room (0,0) -> (1,0), high side
-  cavities.push_back(doorY(13.6, wy));           // room (1,0) -> (1,1), left side
-  cavities.push_back(doorX(wx2, 17.6));          // room (1,1) -> (2,1), far side
-  cavities.push_back(doorY(32.6, wy));           // room (2,1) -> (2,0), right side
-  cavities.push_back(doorY(3.0, wy));            // room (0,0) -> (0,1), a dead-end side room
+  const double wx1 = room_x + wall / 2;        // wall between columns 0 and 1
+  const double wx2 = 2 * room_x + 1.5 * wall;  // wall between columns 1 and 2
+  const double wy = room_y + wall / 2;         // wall between rows 0 and 1
+  cavities.push_back(doorX(wx1, 7.4));         // room (0,0) -> (1,0), high side
+  cavities.push_back(doorY(13.6, wy));         // room (1,0) -> (1,1), left side
+  cavities.push_back(doorX(wx2, 17.6));        // room (1,1) -> (2,1), far side
+  cavities.push_back(doorY(32.6, wy));         // room (2,1) -> (2,0), right side
+  cavities.push_back(doorY(3.0, wy));          // room (0,0) -> (0,1), a dead-end side room
   const std::vector<Box> columns = {
       {V3(6.0, 4.5, 2.0), V3(0.4, 0.4, 2.5)},   {V3(17.5, 3.5, 2.0), V3(0.4, 0.4, 2.5)},
       {V3(18.0, 14.0, 2.0), V3(0.4, 0.4, 2.5)}, {V3(28.5, 15.0, 2.0), V3(0.4, 0.4, 2.5)},
@@ -239,7 +239,8 @@ WorldField worldField(const std::string& name, std::uint64_t seed) {
 
 // Keeps the cavity that holds the seed point (6-connected free cells) and the rock connected to
 // the grid border; every other pocket changes sides. Values are mirrored, so the field stays smooth.
-void keepMainComponents(std::vector<float>& f, const std::array<int, 3>& n, std::size_t seed_index) {
+void keepMainComponents(std::vector<float>& f, const std::array<int, 3>& n,
+                        std::size_t seed_index) {
   const std::size_t total = f.size();
   std::vector<std::uint8_t> seen(total, 0);
   std::vector<std::size_t> stack;
@@ -250,14 +251,19 @@ void keepMainComponents(std::vector<float>& f, const std::array<int, 3>& n, std:
       const int x = static_cast<int>(i % n[0]);
       const int y = static_cast<int>((i / n[0]) % n[1]);
       const int z = static_cast<int>(i / (static_cast<std::size_t>(n[0]) * n[1]));
-      const std::array<std::array<int, 3>, 6> nb = {{{x - 1, y, z}, {x + 1, y, z}, {x, y - 1, z},
-                                                      {x, y + 1, z}, {x, y, z - 1}, {x, y, z + 1}}};
+      const std::array<std::array<int, 3>, 6> nb = {{{x - 1, y, z},
+                                                     {x + 1, y, z},
+                                                     {x, y - 1, z},
+                                                     {x, y + 1, z},
+                                                     {x, y, z - 1},
+                                                     {x, y, z + 1}}};
       for (const auto& c : nb) {
         if (c[0] < 0 || c[1] < 0 || c[2] < 0 || c[0] >= n[0] || c[1] >= n[1] || c[2] >= n[2]) {
           continue;
         }
-        const std::size_t j = static_cast<std::size_t>(c[0]) +
-                              static_cast<std::size_t>(n[0]) * (c[1] + static_cast<std::size_t>(n[1]) * c[2]);
+        const std::size_t j =
+            static_cast<std::size_t>(c[0]) +
+            static_cast<std::size_t>(n[0]) * (c[1] + static_cast<std::size_t>(n[1]) * c[2]);
         if (seen[j] || ((f[j] > 0.0F) != free_side)) continue;
         seen[j] = 1;
         stack.push_back(j);
@@ -310,10 +316,11 @@ TriangleMesh generateWorld(const std::string& name, std::uint64_t seed, double r
   for (int z = 0; z < n[2]; ++z) {
     for (int y = 0; y < n[1]; ++y) {
       for (int x = 0; x < n[0]; ++x) {
-        const std::size_t i = static_cast<std::size_t>(x) +
-                              static_cast<std::size_t>(n[0]) * (y + static_cast<std::size_t>(n[1]) * z);
-        const bool border = x == 0 || y == 0 || z == 0 || x == n[0] - 1 || y == n[1] - 1 ||
-                            z == n[2] - 1;
+        const std::size_t i =
+            static_cast<std::size_t>(x) +
+            static_cast<std::size_t>(n[0]) * (y + static_cast<std::size_t>(n[1]) * z);
+        const bool border =
+            x == 0 || y == 0 || z == 0 || x == n[0] - 1 || y == n[1] - 1 || z == n[2] - 1;
         if (border) {
           f[i] = -1.0F;
           continue;
@@ -330,7 +337,8 @@ TriangleMesh generateWorld(const std::string& name, std::uint64_t seed, double r
   const std::size_t seed_index =
       static_cast<std::size_t>(s.x()) +
       static_cast<std::size_t>(n[0]) *
-          (static_cast<std::size_t>(s.y()) + static_cast<std::size_t>(n[1]) * static_cast<std::size_t>(s.z()));
+          (static_cast<std::size_t>(s.y()) +
+           static_cast<std::size_t>(n[1]) * static_cast<std::size_t>(s.z()));
   keepMainComponents(f, n, seed_index);
 
   // Sequential SMP backend: the output order must not depend on threads.

@@ -49,7 +49,9 @@ std::string readBytes(const std::string& path) {
 
 Vector3d unitNormal(const TriangleMesh& m, const Eigen::Vector3i& t) {
   const Vector3d a = m.vertices[t[0]].cast<double>();
-  return (m.vertices[t[1]].cast<double>() - a).cross(m.vertices[t[2]].cast<double>() - a).normalized();
+  return (m.vertices[t[1]].cast<double>() - a)
+      .cross(m.vertices[t[2]].cast<double>() - a)
+      .normalized();
 }
 
 double minZ(const TriangleMesh& m, const Eigen::Vector3i& t) {
@@ -275,10 +277,11 @@ TEST(MeshDefects, CentimetresScaleTheBoundsAndTheColladaUnitTakesThemBack) {
   const std::string text = readBytes(file);
   EXPECT_NE(text.find("<unit name=\"centimeter\" meter=\"0.01\"/>"), std::string::npos);
   EXPECT_NE(text.find("<up_axis>Z_UP</up_axis>"), std::string::npos);
-  EXPECT_TRUE(boxesNear(dae.mesh.bounds(), Eigen::AlignedBox3d(100.0 * s.min(), 100.0 * s.max()), 1e-2));
+  EXPECT_TRUE(
+      boxesNear(dae.mesh.bounds(), Eigen::AlignedBox3d(100.0 * s.min(), 100.0 * s.max()), 1e-2));
   const TriangleMesh metres = loadMesh(file);  // assimp applies <unit>
-  EXPECT_TRUE(boxesNear(metres.bounds(), s, 1e-3)) << metres.bounds().min().transpose() << " / "
-                                                   << metres.bounds().max().transpose();
+  EXPECT_TRUE(boxesNear(metres.bounds(), s, 1e-3))
+      << metres.bounds().min().transpose() << " / " << metres.bounds().max().transpose();
   EXPECT_EQ(metres.triangles.size(), src.triangles.size());
 }
 
@@ -301,7 +304,8 @@ TEST(MeshDefects, StrayPartsAddSmallComponentsInUnderAndPastTheStope) {
   for (std::size_t i = 0; i < d.mesh.triangles.size(); ++i) {
     const auto c = static_cast<std::size_t>(comp[i]);
     ++sizes[c];
-    for (int k = 0; k < 3; ++k) boxes[c].extend(d.mesh.vertices[d.mesh.triangles[i][k]].cast<double>());
+    for (int k = 0; k < 3; ++k)
+      boxes[c].extend(d.mesh.vertices[d.mesh.triangles[i][k]].cast<double>());
   }
   int inside = 0;
   int outside = 0;
@@ -330,7 +334,8 @@ TEST(MeshDefects, DupNamesColladaSharesNamesAndLoadsWhole) {
   const std::string text = readBytes(file);
   auto count = [&](const std::string& what) {
     std::size_t n = 0;
-    for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1))
+      ++n;
     return n;
   };
   EXPECT_EQ(count("<camera id="), 2U);
@@ -345,8 +350,8 @@ TEST(MeshDefects, DupNamesColladaSharesNamesAndLoadsWhole) {
   std::set<std::string> ids;
   const std::regex id_re("\\bid=\"([^\"]+)\"");
   std::size_t n_ids = 0;
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), id_re); it != std::sregex_iterator();
-       ++it) {
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), id_re);
+       it != std::sregex_iterator(); ++it) {
     ids.insert((*it)[1].str());
     ++n_ids;
   }
@@ -401,8 +406,8 @@ TEST(MeshDefects, SidecarSaysKindSeedSourceOptionsAndRegion) {
     EXPECT_EQ(j.at("region").is_null(), !d.region.has_value()) << toString(k);
     EXPECT_EQ(j.at("mesh_options").empty(), d.options.identity()) << toString(k);
   }
-  const auto roofless = nlohmann::json::parse(
-      defectSidecarJson(makeDefect(src, DefectKind::kRoofless, 1), DefectSource{"env2", 1, 0.5}, "m"));
+  const auto roofless = nlohmann::json::parse(defectSidecarJson(
+      makeDefect(src, DefectKind::kRoofless, 1), DefectSource{"env2", 1, 0.5}, "m"));
   EXPECT_TRUE(roofless.at("region").contains("ceiling_z"));
   EXPECT_EQ(roofless.at("propose_flags").at(0), "--ceiling-z");
   const auto yup = nlohmann::json::parse(
@@ -416,10 +421,12 @@ TEST(MeshDefects, SameWorldKindAndSeedGiveTheSameBytes) {
   const TriangleMesh again = generateWorld("env2", 1, 0.5);
   for (const DefectKind k : allDefectKinds()) {
     const std::string name = "env2-" + toString(k);
-    const DefectFiles a = writeDefect(makeDefect(once, k, 3), DefectSource{"env2", 1, 0.5},
-                                      (std::filesystem::create_directories("det_a"), "det_a"), name);
-    const DefectFiles b = writeDefect(makeDefect(again, k, 3), DefectSource{"env2", 1, 0.5},
-                                      (std::filesystem::create_directories("det_b"), "det_b"), name);
+    const DefectFiles a =
+        writeDefect(makeDefect(once, k, 3), DefectSource{"env2", 1, 0.5},
+                    (std::filesystem::create_directories("det_a"), "det_a"), name);
+    const DefectFiles b =
+        writeDefect(makeDefect(again, k, 3), DefectSource{"env2", 1, 0.5},
+                    (std::filesystem::create_directories("det_b"), "det_b"), name);
     const std::string mesh = readBytes(a.mesh);
     ASSERT_FALSE(mesh.empty()) << name;
     EXPECT_TRUE(mesh == readBytes(b.mesh)) << name;
@@ -427,7 +434,8 @@ TEST(MeshDefects, SameWorldKindAndSeedGiveTheSameBytes) {
   }
   // Another seed moves what is seeded.
   for (const DefectKind k : {DefectKind::kFloorHole, DefectKind::kStrayParts, DefectKind::kQuads}) {
-    EXPECT_NE(defectMeshBytes(makeDefect(once, k, 3), "x"), defectMeshBytes(makeDefect(once, k, 4), "x"))
+    EXPECT_NE(defectMeshBytes(makeDefect(once, k, 3), "x"),
+              defectMeshBytes(makeDefect(once, k, 4), "x"))
         << toString(k);
   }
 }
@@ -442,7 +450,8 @@ TEST(MeshDefects, RopeWorldDefectWritesTheSameBytesTwiceAndNamesBadFlags) {
   for (const char* dir : {"cli_a", "cli_b"}) {
     std::filesystem::create_directories(dir);
     ASSERT_EQ(run(std::string("defect --env env2 --resolution 0.5 --kind floor-hole,quads --seed 5 "
-                              "--out-dir ") + dir),
+                              "--out-dir ") +
+                  dir),
               0)
         << readBytes("err.txt");
   }
@@ -472,7 +481,8 @@ TEST(MeshDefects, RopeWorldDefectWritesTheSameBytesTwiceAndNamesBadFlags) {
   std::filesystem::create_directories("cli_c");
   EXPECT_EQ(run("defect --env env3 --resolution 0.5 --kind all --out-dir cli_c"), 0)
       << readBytes("err.txt");
-  EXPECT_NE(readBytes("err.txt").find("open-ends skipped"), std::string::npos) << readBytes("err.txt");
+  EXPECT_NE(readBytes("err.txt").find("open-ends skipped"), std::string::npos)
+      << readBytes("err.txt");
   EXPECT_TRUE(std::filesystem::exists("cli_c/env3-quads.obj"));
   EXPECT_TRUE(std::filesystem::exists("cli_c/env3-roofless.defect.json"));
   EXPECT_FALSE(std::filesystem::exists("cli_c/env3-open-ends.ply"));

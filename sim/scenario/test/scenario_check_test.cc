@@ -46,8 +46,8 @@ TEST(ScenarioCheck, CommittedWorldPassesWithEveryPointAndLeg) {
 
 TEST(ScenarioCheck, ListsEveryProblemAtOnce) {
   Scenario s = parseScenario(kWorld);
-  s.home = {100, 0, 0};          // outside the bounds (and too close: the distance is capped)
-  s.route[1] = {0, 0, -50};      // outside, below the stope
+  s.home = {100, 0, 0};      // outside the bounds (and too close: the distance is capped)
+  s.route[1] = {0, 0, -50};  // outside, below the stope
   s.mission_end = {0.5, -0.5, 3.5};
   const ScenarioCheck c = checkScenario(s, env2());
   ASSERT_FALSE(c.ok());

@@ -140,10 +140,10 @@ TEST(Scenario, DeltaAutoAndBadDeltas) {
 
   expectError("delta_fast", edit("delta_m: 0.6", "delta_m: fast"), "planner.delta_m", "'fast'",
               "expected a number in [0.0001, 100] m or auto");
-  expectError("delta_auto_caps", edit("delta_m: 0.6", "delta_m: AUTO"), "planner.delta_m",
-              "'AUTO'", "or auto");
-  expectError("delta_quoted_empty", edit("delta_m: 0.6", "delta_m: \"\""), "planner.delta_m",
-              "", "or auto");
+  expectError("delta_auto_caps", edit("delta_m: 0.6", "delta_m: AUTO"), "planner.delta_m", "'AUTO'",
+              "or auto");
+  expectError("delta_quoted_empty", edit("delta_m: 0.6", "delta_m: \"\""), "planner.delta_m", "",
+              "or auto");
   expectError("delta_list", edit("delta_m: 0.6", "delta_m: [auto]"), "planner.delta_m", "[auto]",
               "expected a number or auto");
   expectError("delta_missing", edit("  delta_m: 0.6\n", ""), "planner.delta_m", "",
@@ -223,8 +223,7 @@ TEST(Scenario, DeltaModelFile) {
                    "points[0].delta_m", "missing field");
   expectModelError("huge.json", point(R"({"distance_m": 3, "speed_mps": 2, "delta_m": 1e9})"),
                    "points[0].delta_m", "must be in [0.0001, 100] m");
-  expectModelError("twice.json",
-                   point(R"({"distance_m": 3, "speed_mps": 2, "delta_m": 1},
+  expectModelError("twice.json", point(R"({"distance_m": 3, "speed_mps": 2, "delta_m": 1},
                             {"distance_m": 3, "speed_mps": 2, "delta_m": 2})"),
                    "points[1]", "the same planner, distance_m and speed_mps");
   expectModelError("planner.json",
@@ -260,7 +259,8 @@ TEST(Scenario, PlannerName) {
     const char* file;
     const char* yaml;
     const char* quoted;
-  } bad[] = {{"name_empty", "\"\"", ""}, {"name_list", "[rrt]", "[rrt]"},
+  } bad[] = {{"name_empty", "\"\"", ""},
+             {"name_list", "[rrt]", "[rrt]"},
              {"name_caps", "RRT Rope", "RRT Rope"}};
   for (const auto& b : bad) {
     expectError(b.file, named(b.yaml), "planner.name", b.quoted, "expected a planner name");
@@ -275,8 +275,8 @@ TEST(Scenario, OptionalFieldsAndRelativeMesh) {
   text = text.substr(0, text.find("best_known:"));
   // Without a route the UAV flies home -> mission_end straight: pick a mission end in sight.
   text.replace(text.find("mission_end: [0.5, -0.5, 3.5]"), 29, "mission_end: [5, 0, 25]");
-  for (const std::string cut : {"  mount_spin_rate_hz: 0.5\n",
-                                "route:\n  - [8, 0, 25.5]\n  - [2, 0, 24]\n"}) {
+  for (const std::string cut :
+       {"  mount_spin_rate_hz: 0.5\n", "route:\n  - [8, 0, 25.5]\n  - [2, 0, 24]\n"}) {
     text.erase(text.find(cut), cut.size());
   }
   const std::string file = write("sub/relative.yaml", text);
@@ -395,14 +395,14 @@ TEST(Scenario, OutOfRangeValues) {
               "must be in");
   expectError("max_below_cruise", edit("max_speed_mps: 2.0", "max_speed_mps: 1.0"),
               "uav.max_speed_mps", "1", "must not be below uav.speed_mps");
-  expectError("accel_zero", edit("max_accel_mps2: 1.0", "max_accel_mps2: 0"),
-              "uav.max_accel_mps2", "0", "must be in");
-  expectError("resolution_zero", edit("resolution_m: 0.2", "resolution_m: 0"),
-              "map.resolution_m", "0", "must be in");
-  expectError("delta_negative", edit("delta_m: 0.6", "delta_m: -0.6"), "planner.delta_m",
-              "-0.6", "must be in");
-  expectError("time_zero", edit("time_limit_s: 5", "time_limit_s: 0"), "planner.time_limit_s",
+  expectError("accel_zero", edit("max_accel_mps2: 1.0", "max_accel_mps2: 0"), "uav.max_accel_mps2",
               "0", "must be in");
+  expectError("resolution_zero", edit("resolution_m: 0.2", "resolution_m: 0"), "map.resolution_m",
+              "0", "must be in");
+  expectError("delta_negative", edit("delta_m: 0.6", "delta_m: -0.6"), "planner.delta_m", "-0.6",
+              "must be in");
+  expectError("time_zero", edit("time_limit_s: 5", "time_limit_s: 0"), "planner.time_limit_s", "0",
+              "must be in");
   expectError("dropout_high", edit("dropout_probability: 0.0", "dropout_probability: 1.5"),
               "lidar.dropout_probability", "1.5", "probability in [0, 1]");
   expectError("dropout_low", edit("dropout_probability: 0.0", "dropout_probability: -0.1"),
@@ -443,8 +443,8 @@ TEST(Scenario, OutOfRangeValues) {
 TEST(Scenario, PointsAgainstTheMesh) {
   expectError("home_outside", edit("home: [12.5, 0, 25.5]", "home: [12.5, 0, 95]"), "home",
               "[12.5, 0, 95]", "outside the mesh bounds");
-  expectError("home_rock", edit("home: [12.5, 0, 25.5]", "home: [15, 6, 5]"), "home",
-              "[15, 6, 5]", "inside the rock");
+  expectError("home_rock", edit("home: [12.5, 0, 25.5]", "home: [15, 6, 5]"), "home", "[15, 6, 5]",
+              "inside the rock");
   // A free point 0.3 m above the floor: closer than radius + margin = 0.6 m.
   const auto hit = env2().castRay({0.5, -0.5, 3.5}, {0.5, -0.5, -5.0});
   ASSERT_TRUE(hit);
@@ -454,8 +454,8 @@ TEST(Scenario, PointsAgainstTheMesh) {
   p << "[" << low.x() << ", " << low.y() << ", " << low.z() << "]";
   expectError("end_close", edit("mission_end: [0.5, -0.5, 3.5]", "mission_end: " + p.str()),
               "mission_end", p.str(), "closer than the 0.956");
-  expectError("route_rock", edit("  - [2, 0, 24]\n", "  - [15, 6, 5]\n"), "route[1]",
-              "[15, 6, 5]", "inside the rock");
+  expectError("route_rock", edit("  - [2, 0, 24]\n", "  - [15, 6, 5]\n"), "route[1]", "[15, 6, 5]",
+              "inside the rock");
   // Both ends are fine, the straight segment from the drift down into the stope cuts the rock.
   expectError("route_segment", edit("  - [8, 0, 25.5]\n  - [2, 0, 24]\n", "  - [0, 0, 10]\n"),
               "route[0]", "[0, 0, 10]", "segment home -> route[0] is not collision-free");
@@ -531,14 +531,14 @@ TEST(Scenario, TheWorldGetsTheRegionAndTheOptions) {
   }
   // The command-line edit hook: flip the winding; free space holds either way (|w| > 1/2), and
   // the report says the mesh was flipped.
-  const LoadedScenario flipped = loadScenarioWithWorld(
-      write("flip.yaml", baseYaml()),
-      [](Scenario& s) { s.mesh_options.flip_winding = FlipWinding::kTrue; });
+  const LoadedScenario flipped =
+      loadScenarioWithWorld(write("flip.yaml", baseYaml()),
+                            [](Scenario& s) { s.mesh_options.flip_winding = FlipWinding::kTrue; });
   EXPECT_TRUE(flipped.mesh_report.flipped);
   EXPECT_FALSE(flipped.mesh_report.warnings.empty());  // it faced the free space before
   EXPECT_LT(flipped.world.windingNumber(flipped.scenario.home), -0.5);
-  const LoadedScenario region = loadScenarioWithWorld(
-      write("region.yaml", baseYaml() + "region: {floor_z: 2}\n"));
+  const LoadedScenario region =
+      loadScenarioWithWorld(write("region.yaml", baseYaml() + "region: {floor_z: 2}\n"));
   EXPECT_TRUE(region.world.hasRegion());
   EXPECT_FALSE(region.world.inFreeSpace(Eigen::Vector3d(0.5, -0.5, 1.5)));
 }

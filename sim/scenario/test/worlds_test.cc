@@ -20,7 +20,7 @@ struct WorldCase {
   std::string name;
   double min_return_m;  // expected range of the shortest return path (paper's Env. 1-3)
   double max_return_m;
-  double cell_m;        // grid cell of the shortest-path search
+  double cell_m;  // grid cell of the shortest-path search
 };
 
 std::string yamlPath(const std::string& name) {
@@ -64,10 +64,11 @@ TEST_P(Worlds, ScenarioPointsRouteAndShortestReturn) {
 
   const GridPath path = shortestPath(world, s.mission_end, s.home, clearance, c.cell_m);
   ASSERT_TRUE(path.found);
-  std::printf("[ world    ] %s: shortest return %.2f m (grid %.2f m, cell %.2f m, %zu points, "
-              "straight line %.2f m, %zu cells expanded)\n",
-              c.name.c_str(), path.length_m, path.grid_length_m, c.cell_m, path.points.size(),
-              (s.home - s.mission_end).norm(), path.expanded_cells);
+  std::printf(
+      "[ world    ] %s: shortest return %.2f m (grid %.2f m, cell %.2f m, %zu points, "
+      "straight line %.2f m, %zu cells expanded)\n",
+      c.name.c_str(), path.length_m, path.grid_length_m, c.cell_m, path.points.size(),
+      (s.home - s.mission_end).norm(), path.expanded_cells);
   for (std::size_t i = 0; i + 1 < path.points.size(); ++i) {
     ASSERT_TRUE(world.sphereSweepFree(path.points[i], path.points[i + 1], clearance)) << i;
   }
@@ -94,21 +95,21 @@ TEST_P(Worlds, TheDeltaModelCoversTheScenariosPlanner) {
 }
 
 // Ranges: the paper's Sec. V-A for env1-3; the depth worlds grow with their depth.
-INSTANTIATE_TEST_SUITE_P(
-    Committed, Worlds,
-    ::testing::Values(WorldCase{"env1", 30.0, 40.0, 0.25}, WorldCase{"env2", 20.0, 30.0, 0.25},
-                      WorldCase{"env3", 40.0, 50.0, 0.25},
-                      WorldCase{"stope-depth-30", 20.0, 30.0, 0.25},
-                      WorldCase{"stope-depth-60", 50.0, 60.0, 0.3},
-                      WorldCase{"stope-depth-120", 110.0, 125.0, 0.4},
-                      WorldCase{"stope-depth-200", 190.0, 205.0, 0.5}),
-    [](const auto& info) {
-      std::string n = info.param.name;
-      for (auto& ch : n) {
-        if (ch == '-') ch = '_';
-      }
-      return n;
-    });
+INSTANTIATE_TEST_SUITE_P(Committed, Worlds,
+                         ::testing::Values(WorldCase{"env1", 30.0, 40.0, 0.25},
+                                           WorldCase{"env2", 20.0, 30.0, 0.25},
+                                           WorldCase{"env3", 40.0, 50.0, 0.25},
+                                           WorldCase{"stope-depth-30", 20.0, 30.0, 0.25},
+                                           WorldCase{"stope-depth-60", 50.0, 60.0, 0.3},
+                                           WorldCase{"stope-depth-120", 110.0, 125.0, 0.4},
+                                           WorldCase{"stope-depth-200", 190.0, 205.0, 0.5}),
+                         [](const auto& info) {
+                           std::string n = info.param.name;
+                           for (auto& ch : n) {
+                             if (ch == '-') ch = '_';
+                           }
+                           return n;
+                         });
 
 }  // namespace
 }  // namespace rope::sim

@@ -14,7 +14,7 @@ namespace rope::charts {
 struct MovingStats {
   std::vector<double> x;
   std::vector<double> mean;
-  std::vector<double> sd;  ///< 0 when the window holds one sample
+  std::vector<double> sd;      ///< 0 when the window holds one sample
   std::vector<std::size_t> n;  ///< samples in each window
 };
 

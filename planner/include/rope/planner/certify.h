@@ -13,10 +13,10 @@
 namespace rope::planner {
 
 /// Outcome of a certification.
-enum class [[nodiscard]] Certification {
-  kFree,         ///< every point of the closed segment is proven free
-  kBlocked,      ///< a point is blocked, or freedom could not be proven (clearance too small)
-  kUnavailable,  ///< the checker offers no clearance (clearance_m returned NaN)
+enum class [[nodiscard]] Certification{
+    kFree,         ///< every point of the closed segment is proven free
+    kBlocked,      ///< a point is blocked, or freedom could not be proven (clearance too small)
+    kUnavailable,  ///< the checker offers no clearance (clearance_m returned NaN)
 };
 
 /// Certifies the closed segment [a, b] by stepping along it by the clearance: at a point p with
@@ -65,11 +65,11 @@ Certification certifySegmentByClearance(const CollisionChecker& checker, const V
 inline constexpr std::uint32_t kCertifyGraceUnits = 16384;
 
 /// What certifyFoundPath did.
-enum class [[nodiscard]] FoundPathCertification {
-  kCertified,           ///< certified before the condition fired
-  kCertifiedAfterStop,  ///< the condition fired first; certified within the grace
-  kStopped,             ///< the condition fired and the grace did not suffice (no path)
-  kFailed,              ///< a segment could not be certified (kUncertified)
+enum class [[nodiscard]] FoundPathCertification{
+    kCertified,           ///< certified before the condition fired
+    kCertifiedAfterStop,  ///< the condition fired first; certified within the grace
+    kStopped,             ///< the condition fired and the grace did not suffice (no path)
+    kFailed,              ///< a segment could not be certified (kUncertified)
 };
 
 /// certifyPathRepairing for a path the planner found before the condition fired (a search that

@@ -81,8 +81,8 @@ class CollisionChecker {
 
   /// isSegmentFree's answer with its evidence (checkSegment).
   struct SegmentVerdict {
-    bool free = false;      ///< isSegmentFree(a, b)
-    bool located = false;   ///< when not free: blocked_at is set
+    bool free = false;               ///< isSegmentFree(a, b)
+    bool located = false;            ///< when not free: blocked_at is set
     Vec3 blocked_at = Vec3::Zero();  ///< a point of [a, b] that isFree refuses
   };
 

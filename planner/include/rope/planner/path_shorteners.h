@@ -44,12 +44,9 @@ struct PartialShortcutOptions {
                                                 const PartialShortcutOptions& options,
                                                 SplitMix64& rng, PlannerStats* stats = nullptr);
 /// partialShortcut honouring `termination`.
-[[nodiscard]] std::vector<Vec3> partialShortcut(const CollisionChecker& checker,
-                                                std::vector<Vec3> path,
-                                                const PartialShortcutOptions& options,
-                                                SplitMix64& rng,
-                                                const TerminationCondition& termination,
-                                                PlannerStats* stats = nullptr);
+[[nodiscard]] std::vector<Vec3> partialShortcut(
+    const CollisionChecker& checker, std::vector<Vec3> path, const PartialShortcutOptions& options,
+    SplitMix64& rng, const TerminationCondition& termination, PlannerStats* stats = nullptr);
 
 /// Options of randomNodePruning.
 struct NodePruningOptions {
@@ -69,22 +66,19 @@ struct NodePruningOptions {
                                                   const NodePruningOptions& options,
                                                   SplitMix64& rng, PlannerStats* stats = nullptr);
 /// randomNodePruning honouring `termination`.
-[[nodiscard]] std::vector<Vec3> randomNodePruning(const CollisionChecker& checker,
-                                                  std::vector<Vec3> path,
-                                                  const NodePruningOptions& options,
-                                                  SplitMix64& rng,
-                                                  const TerminationCondition& termination,
-                                                  PlannerStats* stats = nullptr);
+[[nodiscard]] std::vector<Vec3> randomNodePruning(
+    const CollisionChecker& checker, std::vector<Vec3> path, const NodePruningOptions& options,
+    SplitMix64& rng, const TerminationCondition& termination, PlannerStats* stats = nullptr);
 
 /// Options of elasticStrips.
 struct ElasticStripsOptions {
-  double delta_m = 0.2;               ///< waypoint spacing after resampling, > 0
-  std::uint64_t iterations = 300;     ///< maximum iterations, > 0
-  double contraction_gain = 0.5;      ///< share of the way to the neighbours' midpoint, (0, 1]
-  double repulsion_gain = 0.5;        ///< >= 0; times (clearance_threshold_m - clearance)
-  double clearance_threshold_m = 0.3; ///< repulsion acts below this clearance, >= 0
-  double gradient_step_m = 0.01;      ///< finite-difference step of the clearance gradient, > 0
-  double min_drop_m = 1e-4;           ///< stop once an iteration shortens the path less, >= 0
+  double delta_m = 0.2;                ///< waypoint spacing after resampling, > 0
+  std::uint64_t iterations = 300;      ///< maximum iterations, > 0
+  double contraction_gain = 0.5;       ///< share of the way to the neighbours' midpoint, (0, 1]
+  double repulsion_gain = 0.5;         ///< >= 0; times (clearance_threshold_m - clearance)
+  double clearance_threshold_m = 0.3;  ///< repulsion acts below this clearance, >= 0
+  double gradient_step_m = 0.01;       ///< finite-difference step of the clearance gradient, > 0
+  double min_drop_m = 1e-4;            ///< stop once an iteration shortens the path less, >= 0
   /// Cap on the resampled strip's waypoints (>= 2): a longer strip leaves the path unchanged
   /// (stats->node_limit_reached), so a tiny delta_m is a clean refusal, not an allocation.
   std::uint64_t max_waypoints = 1'000'000;
@@ -125,9 +119,9 @@ enum class PathShortener {
 /// Options of ShortenedRrtConnect.
 struct ShortenedRrtConnectOptions {
   PathShortener shortener = PathShortener::kPartialShortcut;
-  double delta_m = 0.6;     ///< intermediate-node spacing of the search (as RRT-Rope's), > 0
-  std::uint64_t seed = 1;   ///< seeds the search and the shortener (re-seeded every solve)
-  bool certify = true;      ///< re-check the returned path (certify.h)
+  double delta_m = 0.6;    ///< intermediate-node spacing of the search (as RRT-Rope's), > 0
+  std::uint64_t seed = 1;  ///< seeds the search and the shortener (re-seeded every solve)
+  bool certify = true;     ///< re-check the returned path (certify.h)
   std::uint64_t max_tree_nodes = 1'000'000;  ///< RrtConnectOptions::max_tree_nodes
   PartialShortcutOptions partial_shortcut;
   NodePruningOptions node_pruning;

@@ -91,8 +91,8 @@ namespace rope::planner {
 struct ShortenOptions {
   /// Upper bound of max_new_nodes.
   static constexpr std::uint64_t kMaxNewNodes = 1'000'000'000;
-  double delta_m = 0.6;           ///< spacing of intermediate nodes on new segments, > 0
-  bool converge = true;           ///< repeat rounds of passes and refinement (see file comment)
+  double delta_m = 0.6;  ///< spacing of intermediate nodes on new segments, > 0
+  bool converge = true;  ///< repeat rounds of passes and refinement (see file comment)
   /// Rope passes in a row before each corner refinement, >= 1 (the cap on passes without it).
   std::uint32_t max_passes = 1;
   /// A shortcut, corner cut or shift must shorten the path by more than this, >= 0.
@@ -105,7 +105,7 @@ struct ShortenOptions {
   double refine_convergence_ratio = 1e-4;
   /// Cap on corner-refinement rounds between two series of rope passes, >= 1.
   std::uint32_t refine_rounds_per_pass = 4;
-  bool refine_corners = true;     ///< corner cutting after each series of passes (file comment)
+  bool refine_corners = true;  ///< corner cutting after each series of passes (file comment)
   /// In corner refinement, first slide the corner along the obstacle (needs clearance_m).
   bool slide_corners = false;
   std::uint32_t max_refine_rounds = 64;  ///< cap on rounds of passes and refinement
@@ -129,11 +129,11 @@ struct ShortenOptions {
   bool taut_corners = false;
   /// Once the taut corners converge, give each leg that grazes an obstacle a corner there.
   bool taut_contacts = true;
-  std::uint32_t taut_max_rounds = 200;    ///< cap on taut rounds (>= 1)
-  double taut_convergence_ratio = 1e-6;   ///< stop once a round gains at most this share, [0, 1)
-  double taut_min_move_gain_m = 1e-7;     ///< a move must gain more than this (>= 0)
-  double taut_clearance_m = 1e-4;         ///< a moved corner keeps this clearance (> 0)
-  int taut_halvings = 20;                 ///< bisection steps towards the line minimum (>= 1)
+  std::uint32_t taut_max_rounds = 200;   ///< cap on taut rounds (>= 1)
+  double taut_convergence_ratio = 1e-6;  ///< stop once a round gains at most this share, [0, 1)
+  double taut_min_move_gain_m = 1e-7;    ///< a move must gain more than this (>= 0)
+  double taut_clearance_m = 1e-4;        ///< a moved corner keeps this clearance (> 0)
+  int taut_halvings = 20;                ///< bisection steps towards the line minimum (>= 1)
   /// Algorithm 1, line 16: restart the scan at i = 0 after every shortcut (file comment).
   bool restart_after_shortcut = false;
   /// Cap on the nodes one shortening may insert, in [1, kMaxNewNodes]; reaching it stops the
@@ -170,8 +170,8 @@ struct ShortenStats {
   std::uint64_t wrap_shifts = 0;           ///< lateral wrap shifts kept
   std::uint64_t taut_splices = 0;          ///< taut-corner results spliced in
   std::vector<double> cost_after_pass_m;   ///< cost after each pass, then after refinement
-  bool stopped = false;             ///< the termination condition cut the shortening short
-  bool node_limit_reached = false;  ///< max_new_nodes cut it short
+  bool stopped = false;                    ///< the termination condition cut the shortening short
+  bool node_limit_reached = false;         ///< max_new_nodes cut it short
 };
 
 /// Shortens the path of `forest` (Algorithm 1, lines 2-18) and rewires the trees as it goes;

@@ -13,10 +13,10 @@ namespace rope::planner {
 
 /// Options of RRT.
 struct RrtOptions {
-  double epsilon_m = 0.6;         ///< maximum extension per step, > 0
-  double goal_bias = 0.05;        ///< probability in [0, 1] that a sample is the goal itself
-  std::uint64_t seed = 1;         ///< seed of the planner's own engine (re-seeded every solve)
-  bool certify = true;            ///< re-check the returned path (certify.h)
+  double epsilon_m = 0.6;   ///< maximum extension per step, > 0
+  double goal_bias = 0.05;  ///< probability in [0, 1] that a sample is the goal itself
+  std::uint64_t seed = 1;   ///< seed of the planner's own engine (re-seeded every solve)
+  bool certify = true;      ///< re-check the returned path (certify.h)
   /// @throws std::invalid_argument naming the field and value.
   void validate() const;
 };

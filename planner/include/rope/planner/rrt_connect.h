@@ -53,8 +53,8 @@ struct RrtConnectOptions {
 ///         then end in a partly added branch).
 [[nodiscard]] PlannerStatus growRrtConnect(const CollisionChecker& checker,
                                            const RrtConnectOptions& options,
-                                           const TerminationCondition& termination,
-                                           SplitMix64& rng, Forest& forest, PlannerStats& stats);
+                                           const TerminationCondition& termination, SplitMix64& rng,
+                                           Forest& forest, PlannerStats& stats);
 
 /// The raw path tau_raw of Algorithm 1, lines 2-3: root of A to connect_a, then connect_b's
 /// parent down to the root of B (connect_b is at connect_a's position and is not repeated).

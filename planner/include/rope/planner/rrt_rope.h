@@ -34,10 +34,10 @@ struct RrtRopeOptions {
   /// After the rope (and the restarts), continue with Informed RRT* from the rope's trees, the
   /// paper's Section VI proposal (see RrtRope); off by default.
   bool informed_continuation = false;
-  std::uint64_t continuation_patience = 3000;    ///< iterations without a new best, >= 1
-  double continuation_min_gain = 1e-3;           ///< relative gain of a new best, in [0, 1)
-  double continuation_join_slack = 0.05;  ///< share above the best cost a join may be, [0, 10]
-  std::uint64_t continuation_join_interval = 20; ///< iterations between two joins tried
+  std::uint64_t continuation_patience = 3000;  ///< iterations without a new best, >= 1
+  double continuation_min_gain = 1e-3;         ///< relative gain of a new best, in [0, 1)
+  double continuation_join_slack = 0.05;       ///< share above the best cost a join may be, [0, 10]
+  std::uint64_t continuation_join_interval = 20;  ///< iterations between two joins tried
   /// @throws std::invalid_argument naming the field and value.
   void validate() const;
 
@@ -91,8 +91,8 @@ class RrtRope final : public Planner {
   [[nodiscard]] const std::vector<Vec3>& lastRawPath() const { return last_raw_path_; }
 
  private:
-  PlanResult solveWithRestarts(const CollisionChecker& checker, const Vec3& start,
-                               const Vec3& goal, const TerminationCondition& termination);
+  PlanResult solveWithRestarts(const CollisionChecker& checker, const Vec3& start, const Vec3& goal,
+                               const TerminationCondition& termination);
   /// With informed_continuation and shortening.taut_corners: the taut step, once, on the path
   /// the continuation kept (the joins are shortened without it); kept when shorter and certified.
   void tautAfterContinuation(const CollisionChecker& counted, const CollisionChecker& checker,

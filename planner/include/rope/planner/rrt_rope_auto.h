@@ -77,7 +77,7 @@ struct DeltaCandidate {
   bool ran = false;  ///< false: the termination condition fired before its turn
   PlannerStatus status = PlannerStatus::kTimeout;
   double cost_m = std::numeric_limits<double>::infinity();  ///< +inf unless kExact
-  double time_s = 0.0;   ///< wall-clock time of its RRT-Rope query
+  double time_s = 0.0;                                   ///< wall-clock time of its RRT-Rope query
   double g_s = std::numeric_limits<double>::infinity();  ///< cost_m / v + time_s
 };
 
@@ -86,9 +86,9 @@ struct DeltaSelection {
   std::vector<DeltaCandidate> candidates;  ///< in the order run
   int chosen = -1;                         ///< index into candidates; -1: no certified path
   double chosen_delta_m = 0.0;             ///< 0 when chosen < 0
-  bool by_model = false;  ///< the delta came from RrtRopeAutoOptions::model (one candidate)
-  double speed_mps = 0.0;                  ///< v used for g
-  double total_s = 0.0;  ///< wall-clock time of the whole query, every candidate included
+  bool by_model = false;   ///< the delta came from RrtRopeAutoOptions::model (one candidate)
+  double speed_mps = 0.0;  ///< v used for g
+  double total_s = 0.0;    ///< wall-clock time of the whole query, every candidate included
   /// The query's real g_t: the chosen cost / v + total_s (+inf without a path).
   double g_s = std::numeric_limits<double>::infinity();
 };

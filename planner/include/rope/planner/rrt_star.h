@@ -15,11 +15,11 @@ namespace rope::planner {
 
 /// Options of RRT* / Informed RRT*.
 struct RrtStarOptions {
-  double epsilon_m = 0.6;      ///< maximum extension per step, > 0; also caps the rewire radius
+  double epsilon_m = 0.6;  ///< maximum extension per step, > 0; also caps the rewire radius
   /// false: the sample itself becomes the new node when the segment from its nearest node is
   /// free (the paper's "Informed RRT* without epsilon"); the rewire radius is then not capped.
   bool use_epsilon = true;
-  double goal_bias = 0.05;     ///< probability in [0, 1] that a sample is the goal itself
+  double goal_bias = 0.05;  ///< probability in [0, 1] that a sample is the goal itself
   /// > 0: a fixed rewire radius (metres); 0: the shrinking radius
   /// gamma_m * (log n / n)^(1/3), capped by epsilon_m when use_epsilon.
   double rewire_radius_m = 0.0;
@@ -31,8 +31,8 @@ struct RrtStarOptions {
   /// hyperspheroid with foci start and goal and transverse diameter c, intersected with the
   /// bounds.
   bool informed = false;
-  std::uint64_t seed = 1;      ///< seed of the planner's own engine (re-seeded every solve)
-  bool certify = true;         ///< re-check the returned path (certify.h)
+  std::uint64_t seed = 1;  ///< seed of the planner's own engine (re-seeded every solve)
+  bool certify = true;     ///< re-check the returned path (certify.h)
   /// Return as soon as the first path is found and certified, instead of refining it until
   /// `termination` (the paper's Fig. 6 takes Informed RRT*'s path at the moment it is found).
   bool stop_at_first_path = false;

@@ -40,8 +40,8 @@ namespace rope::render {
 /// Per-vertex values of one Polyline layer written as an application-specific attribute
 /// (glTF: a semantic that starts with '_'), e.g. "_TIME" for the time of each trajectory sample.
 struct GltfAttribute {
-  std::string layer;     ///< the Polyline's name
-  std::string semantic;  ///< "_NAME": '_' then upper-case letters, digits or '_'
+  std::string layer;          ///< the Polyline's name
+  std::string semantic;       ///< "_NAME": '_' then upper-case letters, digits or '_'
   std::vector<float> values;  ///< one per point of the polyline
 };
 

@@ -60,8 +60,8 @@ struct LegendEntry {
 /// What goes on the sheet.
 struct Report {
   std::string title;
-  std::vector<ReportView> views;  ///< in the grid, row-major
-  std::vector<ReportLine> lines;  ///< key figures, in the panel
+  std::vector<ReportView> views;    ///< in the grid, row-major
+  std::vector<ReportLine> lines;    ///< key figures, in the panel
   std::vector<LegendEntry> legend;  ///< below the figures; may be empty
 };
 

@@ -25,18 +25,18 @@ struct Color {
 
 /// The named colours of the paper's Fig. 4 and of our report.
 namespace colors {
-inline constexpr Color kBackground{0.07F, 0.08F, 0.11F};  ///< dark blue-black
-inline constexpr Color kStope{0.66F, 0.60F, 0.52F};       ///< rock, shaded by the headlight
-inline constexpr Color kVoxel{0.42F, 0.56F, 0.78F};       ///< OctoMap occupied cells
-inline constexpr Color kTreeA{0.10F, 0.80F, 0.20F};       ///< tree A edges (green)
+inline constexpr Color kBackground{0.07F, 0.08F, 0.11F};     ///< dark blue-black
+inline constexpr Color kStope{0.66F, 0.60F, 0.52F};          ///< rock, shaded by the headlight
+inline constexpr Color kVoxel{0.42F, 0.56F, 0.78F};          ///< OctoMap occupied cells
+inline constexpr Color kTreeA{0.10F, 0.80F, 0.20F};          ///< tree A edges (green)
 inline constexpr Color kTreeAShortcut{0.62F, 1.00F, 0.55F};  ///< rope shortcuts of tree A
-inline constexpr Color kTreeB{1.00F, 0.35F, 0.70F};       ///< tree B edges (pink)
-inline constexpr Color kRawPath{0.62F, 0.62F, 0.62F};     ///< first feasible path (dim white)
-inline constexpr Color kRopePath{1.00F, 1.00F, 1.00F};    ///< RRT-Rope shortened path (white)
-inline constexpr Color kHome{1.00F, 0.82F, 0.00F};        ///< home, the goal q_G (yellow)
-inline constexpr Color kMissionEnd{0.70F, 0.05F, 0.20F};  ///< mission end, the start q_I
-inline constexpr Color kTrajectory{0.20F, 0.75F, 0.95F};  ///< the flown trajectory (cyan)
-inline constexpr Color kText{0.92F, 0.92F, 0.92F};        ///< report text
+inline constexpr Color kTreeB{1.00F, 0.35F, 0.70F};          ///< tree B edges (pink)
+inline constexpr Color kRawPath{0.62F, 0.62F, 0.62F};        ///< first feasible path (dim white)
+inline constexpr Color kRopePath{1.00F, 1.00F, 1.00F};       ///< RRT-Rope shortened path (white)
+inline constexpr Color kHome{1.00F, 0.82F, 0.00F};           ///< home, the goal q_G (yellow)
+inline constexpr Color kMissionEnd{0.70F, 0.05F, 0.20F};     ///< mission end, the start q_I
+inline constexpr Color kTrajectory{0.20F, 0.75F, 0.95F};     ///< the flown trajectory (cyan)
+inline constexpr Color kText{0.92F, 0.92F, 0.92F};           ///< report text
 }  // namespace colors
 
 /// An axis-aligned box in metres. Empty when min > max on any axis.
@@ -86,7 +86,7 @@ struct Box {
 ///      flipWinding() on a mesh wound the other way.
 struct TriangleMesh {
   std::string name = "mesh";
-  std::vector<Eigen::Vector3f> vertices;  ///< metres
+  std::vector<Eigen::Vector3f> vertices;   ///< metres
   std::vector<Eigen::Vector3i> triangles;  ///< indices into vertices
   /// Per-vertex unit normals for smooth shading; computed by computeNormals() (or by the
   /// renderer when left empty).

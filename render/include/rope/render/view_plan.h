@@ -43,8 +43,8 @@ struct ViewPlanOptions {
   /// largest extent) of it, so that a small mission is not lost in its surroundings.
   double context_m = 6.0;
   double context_fraction = 0.25;
-  double pad_m = 1.0;        ///< added on every side of the framed box
-  double crop_pad_m = 1.5;   ///< the mesh is cropped to the frame grown by this
+  double pad_m = 1.0;         ///< added on every side of the framed box
+  double crop_pad_m = 1.5;    ///< the mesh is cropped to the frame grown by this
   double shape_ratio = 0.25;  ///< see classifyShape
   /// Elevation of the view that replaces the level side view of a flat world, degrees.
   double raised_side_elevation_deg = 50.0;
@@ -54,7 +54,7 @@ struct ViewPlanOptions {
 
   /// @throws InputError naming the field for a non-finite value, aspect, fov_y_deg outside
   ///         (0, 180), negative distances, context_fraction or shape_ratio outside (0, 1), the
-///         elevation outside
+  ///         elevation outside
   ///         (0, 90) or map_cut_fraction outside (0, 1].
   void validate() const;
 };

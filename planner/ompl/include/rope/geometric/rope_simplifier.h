@@ -46,7 +46,7 @@ struct RopeSimplifierOptions {
   /// Passes (and refinement rounds) stop once one gains at most this fraction of the path's
   /// length, in [0, 1).
   double convergence_ratio = 1e-3;
-  bool refine_corners = true;        ///< cut the remaining corners (see file comment)
+  bool refine_corners = true;  ///< cut the remaining corners (see file comment)
   /// Before the rope passes, one pass that tries only the path's corners as shortcut ends (the
   /// states between are intermediate states on straight runs): removes most detours of a raw
   /// path for a fraction of the motion checks.
@@ -56,7 +56,7 @@ struct RopeSimplifierOptions {
   /// refinement moved, at a fraction of a full pass's checks (rope_bench_ompl
   /// --rope-full-passes turns this off; see planner/README.md for the figures).
   bool later_rounds_corners_only = true;
-  std::uint32_t max_rounds = 32;     ///< cap on rounds of passes + refinement (>= 1)
+  std::uint32_t max_rounds = 32;  ///< cap on rounds of passes + refinement (>= 1)
   /// @throws std::invalid_argument naming the field and value on a NaN or out-of-range value.
   void validate() const;
 };
@@ -65,10 +65,10 @@ struct RopeSimplifierOptions {
 struct RopeSimplifierStats {
   /// Motions checked (a shortcut and its pieces count once with OMPL's DiscreteMotionValidator).
   std::uint64_t motion_checks = 0;
-  std::uint64_t shortcuts = 0;      ///< rope shortcuts applied
-  std::uint64_t corner_cuts = 0;    ///< corners cut by refinement
-  std::uint64_t passes = 0;         ///< rope passes run
-  bool terminated = false;          ///< the termination condition fired before convergence
+  std::uint64_t shortcuts = 0;    ///< rope shortcuts applied
+  std::uint64_t corner_cuts = 0;  ///< corners cut by refinement
+  std::uint64_t passes = 0;       ///< rope passes run
+  bool terminated = false;        ///< the termination condition fired before convergence
 };
 
 /// The default delta of a space: 5% of its maximum extent. (rope_bench_ompl, 31-201 runs: on

@@ -129,7 +129,7 @@ class RRTRope : public ompl::base::Planner {
 
   ompl::base::StateSamplerPtr sampler_;
   std::unique_ptr<detail::MotionChecker> checker_;  // made by solve()
-  ompl::base::State* spare_ = nullptr;  // scratch end state of a branch's valid prefix
+  ompl::base::State* spare_ = nullptr;              // scratch end state of a branch's valid prefix
   Tree start_tree_;
   Tree goal_tree_;
   std::vector<Motion*> motions_;  // every motion of both trees, owned here

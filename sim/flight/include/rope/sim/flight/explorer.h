@@ -22,7 +22,7 @@ namespace rope::sim {
 struct ExplorerOptions {
   LidarSpec lidar = lidarPreset("os1-64");
   LidarMount mount;
-  std::uint64_t seed = 1;                  ///< lidar noise and dropout seed
+  std::uint64_t seed = 1;  ///< lidar noise and dropout seed
   MapperOptions map;
   UavLimits limits;                        ///< max_speed_mps is the cruise speed
   std::vector<Eigen::Vector3d> waypoints;  ///< flown in order, at least two
@@ -39,10 +39,10 @@ struct ExplorationStats {
   std::size_t sweeps = 0;
   std::size_t rays = 0;
   std::size_t returns = 0;
-  double sim_time_s = 0.0;     ///< simulated flight time
-  double wall_time_s = 0.0;    ///< wall time of run()
-  double scan_wall_s = 0.0;    ///< of which ray casting
-  double map_wall_s = 0.0;     ///< of which map insertion
+  double sim_time_s = 0.0;   ///< simulated flight time
+  double wall_time_s = 0.0;  ///< wall time of run()
+  double scan_wall_s = 0.0;  ///< of which ray casting
+  double map_wall_s = 0.0;   ///< of which map insertion
   double route_length_m = 0.0;
 };
 
@@ -101,10 +101,11 @@ class Explorer {
 
 /// How well a map matches the true mesh.
 struct MapAudit {
-  double surface_coverage = 0.0;    ///< fraction of surface samples within one voxel of an occupied voxel
+  double surface_coverage =
+      0.0;  ///< fraction of surface samples within one voxel of an occupied voxel
   std::size_t surface_samples = 0;
-  double free_m3 = 0.0;             ///< volume of the free leaves
-  double free_in_rock_m3 = 0.0;     ///< volume of free leaves whose centre is in the rock
+  double free_m3 = 0.0;          ///< volume of the free leaves
+  double free_in_rock_m3 = 0.0;  ///< volume of free leaves whose centre is in the rock
   double free_in_rock_fraction = 0.0;
   std::size_t free_leaves = 0;
   std::size_t free_leaves_crossing_wall = 0;  ///< free leaves with the wall closer than their
@@ -113,8 +114,8 @@ struct MapAudit {
   /// only when it has one): space cleared outside the mine.
   double free_outside_region_m3 = 0.0;
   double occupied_m3 = 0.0;
-  double cavity_m3 = 0.0;           ///< volume enclosed by the closed mesh
-  double unknown_m3 = 0.0;          ///< cavity volume not covered by free leaves inside it
+  double cavity_m3 = 0.0;   ///< volume enclosed by the closed mesh
+  double unknown_m3 = 0.0;  ///< cavity volume not covered by free leaves inside it
 };
 
 /// Volume of the free leaves whose centre lies outside the world's region (0 when it has none):

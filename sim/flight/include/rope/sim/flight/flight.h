@@ -118,17 +118,17 @@ struct FlightTiming {
 /// The outcome of a mission.
 struct FlightReport {
   bool success = false;
-  std::string failure;          ///< why the mission failed; empty on success
-  int exit_code = 0;            ///< the rope_* exit code that fits the failure (cli.h)
-  int collisions = 0;           ///< contact episodes: the UAV's sphere met the true mesh or
-                                ///< crossed it between two control steps
+  std::string failure;  ///< why the mission failed; empty on success
+  int exit_code = 0;    ///< the rope_* exit code that fits the failure (cli.h)
+  int collisions = 0;   ///< contact episodes: the UAV's sphere met the true mesh or
+                        ///< crossed it between two control steps
   /// Episodes of the UAV's centre outside the mine's free space (MeshWorld::inFreeSpace: out of
   /// the region, or |winding number| <= 1/2) without touching the mesh: it left through an
   /// opening of an open mesh. A failure of its own (not a contact).
   int left_region = 0;
   std::optional<Eigen::Vector3d> left_region_at;  ///< where the first such episode began
   double left_region_time_s = 0.0;                ///< when (simulated), if left_region > 0
-  double min_clearance_m = 0.0; ///< minimum distance of the UAV centre to the true mesh
+  double min_clearance_m = 0.0;  ///< minimum distance of the UAV centre to the true mesh
   Eigen::Vector3d min_clearance_at = Eigen::Vector3d::Zero();
   std::vector<TrajectorySample> trajectory;
   std::vector<PlanAttempt> plans;  ///< the first is the return plan from mission_end
@@ -154,8 +154,8 @@ struct FlightReport {
 /// What a progress callback is told.
 struct FlightProgress {
   double sim_time_s = 0.0;
-  std::string phase;       ///< "explore", "survey", "plan", "return", "done"
-  double fraction = 0.0;   ///< of the current phase's path (starts again at 0 on a replan)
+  std::string phase;      ///< "explore", "survey", "plan", "return", "done"
+  double fraction = 0.0;  ///< of the current phase's path (starts again at 0 on a replan)
   /// Of the whole mission, one fraction per run: simulated time over the mission's planned time
   /// (sim_time_s + remaining_s), revised without going back. Each report advances it by the
   /// share of what remained that the simulated time since the last report took, so it never

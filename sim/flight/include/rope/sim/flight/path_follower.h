@@ -59,8 +59,8 @@ class PathFollower {
   [[nodiscard]] Eigen::Vector3d positionAt(double arc_m, std::size_t* segment) const;
 
   std::vector<Eigen::Vector3d> path_;
-  std::vector<double> cumulative_m_;   ///< arc length at each waypoint
-  std::vector<double> vertex_speed_;   ///< speed cap at each waypoint after the backward pass
+  std::vector<double> cumulative_m_;  ///< arc length at each waypoint
+  std::vector<double> vertex_speed_;  ///< speed cap at each waypoint after the backward pass
   UavLimits limits_;
   UavState state_;
   double speed_ = 0.0;

@@ -26,8 +26,8 @@ namespace rope::sim {
 
 /// Options of the PlanningMap.
 struct PlanningMapOptions {
-  double radius_m = 0.4;          ///< UAV radius
-  double margin_m = 0.2;          ///< safety margin added to the radius
+  double radius_m = 0.4;           ///< UAV radius
+  double margin_m = 0.2;           ///< safety margin added to the radius
   bool unknown_is_blocked = true;  ///< unknown space counts as an obstacle
   /// Distances are computed exactly up to this cap (metres; rounded up to (n + 1/2) voxels) and
   /// stored as the cap beyond it, which is still a lower bound. A segment check in open space
@@ -157,7 +157,8 @@ class PlanningMap final : public planner::CollisionChecker {
     std::size_t bytes = 0;            ///< heap memory of the grid
     std::size_t blocks_read = 0;      ///< by the last build or update
     std::size_t blocks_changed = 0;   ///< of those, blocks whose blocked voxels changed
-    std::size_t clusters_computed = 0;  ///< 32^3-voxel clusters it recomputed (or found all blocked)
+    std::size_t clusters_computed =
+        0;  ///< 32^3-voxel clusters it recomputed (or found all blocked)
   };
   [[nodiscard]] const Stats& stats() const { return stats_; }
 
@@ -220,10 +221,10 @@ class PlanningMap final : public planner::CollisionChecker {
   PlanningMapOptions options_;
   double resolution_m_ = 0.0;
   double inflation_m_ = 0.0;
-  double cap_m_ = 0.0;        ///< stored distance of every cell beyond the cap
-  double cap_cells2_ = 0.0;   ///< the cap in squared voxels, (pad - 1/2)^2
-  int pad_cells_ = 0;         ///< padding of a cluster's transform
-  int reach_blocks_ = 0;      ///< blocks a change reaches: ceil(pad / 16)
+  double cap_m_ = 0.0;       ///< stored distance of every cell beyond the cap
+  double cap_cells2_ = 0.0;  ///< the cap in squared voxels, (pad - 1/2)^2
+  int pad_cells_ = 0;        ///< padding of a cluster's transform
+  int reach_blocks_ = 0;     ///< blocks a change reaches: ceil(pad / 16)
   double inv_resolution_ = 0.0;
   double half_diagonal_m_ = 0.0;
   double free_threshold_m_ = 0.0;  ///< isFree: free when the lower bound exceeds this

@@ -13,12 +13,12 @@ namespace rope::sim {
 
 /// A path found by shortestPath().
 struct GridPath {
-  bool found = false;                 ///< false when start and goal are not connected
-  double length_m = 0.0;              ///< length of `points` (an upper bound on the optimum)
-  double grid_length_m = 0.0;         ///< length of the 26-connected grid path before shortcuts
+  bool found = false;                   ///< false when start and goal are not connected
+  double length_m = 0.0;                ///< length of `points` (an upper bound on the optimum)
+  double grid_length_m = 0.0;           ///< length of the 26-connected grid path before shortcuts
   std::vector<Eigen::Vector3d> points;  ///< start, ..., goal; every segment sweep-free
-  std::size_t free_cells = 0;         ///< grid cells whose centre has the clearance
-  std::size_t expanded_cells = 0;     ///< cells expanded by the grid search
+  std::size_t free_cells = 0;           ///< grid cells whose centre has the clearance
+  std::size_t expanded_cells = 0;       ///< cells expanded by the grid search
 };
 
 /// Shortest path for a sphere of radius clearance_m from start to goal on the true mesh.

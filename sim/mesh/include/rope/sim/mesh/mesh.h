@@ -13,9 +13,10 @@ namespace rope::sim {
 
 /// An indexed triangle mesh in the world frame: metres, Z up.
 struct TriangleMesh {
-  std::vector<Eigen::Vector3f> vertices;   ///< metres, world frame, Z up
-  std::vector<Eigen::Vector3i> triangles;  ///< vertex indices, wound counter-clockwise seen from the
-                                           ///< free space, so (b-a)x(c-a) faces the free space
+  std::vector<Eigen::Vector3f> vertices;  ///< metres, world frame, Z up
+  std::vector<Eigen::Vector3i>
+      triangles;  ///< vertex indices, wound counter-clockwise seen from the
+                  ///< free space, so (b-a)x(c-a) faces the free space
 
   /// Axis-aligned bounds of the vertices (empty box when there are none).
   [[nodiscard]] Eigen::AlignedBox3d bounds() const;
@@ -24,16 +25,16 @@ struct TriangleMesh {
 /// Edge statistics of a triangle mesh: a closed, consistently wound surface has every (undirected)
 /// edge in exactly two triangles, once in each direction.
 struct MeshTopology {
-  std::size_t edges = 0;                ///< distinct undirected edges
-  std::size_t boundary_edges = 0;       ///< edges in one triangle only (holes)
-  std::size_t nonmanifold_edges = 0;    ///< edges in three or more triangles
-  std::size_t inconsistent_edges = 0;   ///< edges in two triangles that run the same direction
-  std::size_t degenerate_triangles = 0; ///< triangles with a repeated vertex index
+  std::size_t edges = 0;                 ///< distinct undirected edges
+  std::size_t boundary_edges = 0;        ///< edges in one triangle only (holes)
+  std::size_t nonmanifold_edges = 0;     ///< edges in three or more triangles
+  std::size_t inconsistent_edges = 0;    ///< edges in two triangles that run the same direction
+  std::size_t degenerate_triangles = 0;  ///< triangles with a repeated vertex index
 
   /// Closed and consistently wound.
   [[nodiscard]] bool closed() const {
-    return edges > 0 && boundary_edges == 0 && nonmanifold_edges == 0 &&
-           inconsistent_edges == 0 && degenerate_triangles == 0;
+    return edges > 0 && boundary_edges == 0 && nonmanifold_edges == 0 && inconsistent_edges == 0 &&
+           degenerate_triangles == 0;
   }
 };
 

@@ -118,10 +118,10 @@ struct UpAxisHint {
   /// mesh it leaves undetermined, by where the floors lie.
   bool inside_out = false;
   bool inside_out_inferred = false;  ///< inside_out came from the floors, not the signed volume
-  std::optional<int> vertical;  ///< the vertical axis pair (0 x, 1 y, 2 z), when clear
-  std::optional<UpAxis> axis;   ///< the recommendation, when the evidence is clear
-  double confidence = 0.0;      ///< in [0, 1]
-  std::string reason;           ///< why this axis, or why it cannot tell
+  std::optional<int> vertical;       ///< the vertical axis pair (0 x, 1 y, 2 z), when clear
+  std::optional<UpAxis> axis;        ///< the recommendation, when the evidence is clear
+  double confidence = 0.0;           ///< in [0, 1]
+  std::string reason;                ///< why this axis, or why it cannot tell
 };
 
 /// Computes the hint on a (welded) mesh; `orientation` is the signed volume's verdict on it.
@@ -147,7 +147,7 @@ struct MeshComponent {
   double area_m2 = 0.0;
   double signed_volume_m3 = 0.0;  ///< about the component's bounds centre
   std::size_t boundary_edges = 0;
-  bool closed = false;            ///< no boundary, non-manifold or inconsistently wound edge
+  bool closed = false;  ///< no boundary, non-manifold or inconsistently wound edge
 };
 
 /// The inspection of a mesh.
@@ -160,7 +160,7 @@ struct MeshInspection {
   Eigen::Vector3d extents_m = Eigen::Vector3d::Zero();
   double area_m2 = 0.0;
   MeshTopology topology;
-  bool closed = false;  ///< MeshTopology::closed()
+  bool closed = false;                    ///< MeshTopology::closed()
   std::vector<MeshComponent> components;  ///< largest first (triangleComponents' order)
   /// Signed volume about the bounds centre, and about the bounds' lowest corner: equal for a
   /// closed mesh; their relative difference measures how open the mesh is.

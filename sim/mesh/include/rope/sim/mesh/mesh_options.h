@@ -93,13 +93,13 @@ struct MeshOptions {
 
 /// What applyMeshOptions did and what it found.
 struct MeshOptionsReport {
-  std::size_t components = 0;          ///< edge-connected components before dropping
+  std::size_t components = 0;  ///< edge-connected components before dropping
   std::size_t dropped_components = 0;
   std::size_t dropped_triangles = 0;
-  bool repaired = false;               ///< CGAL repair and orientation ran (flip_winding: auto)
-  std::size_t removed_triangles = 0;   ///< degenerate or duplicate triangles the repair removed
-  std::size_t reoriented_triangles = 0;///< triangles the consistent orientation turned round
-  bool flipped = false;                ///< every triangle was reversed
+  bool repaired = false;                 ///< CGAL repair and orientation ran (flip_winding: auto)
+  std::size_t removed_triangles = 0;     ///< degenerate or duplicate triangles the repair removed
+  std::size_t reoriented_triangles = 0;  ///< triangles the consistent orientation turned round
+  bool flipped = false;                  ///< every triangle was reversed
   /// How the orientation was decided ("winding number at 3 of 3 free points", "signed volume",
   /// ...), for the messages.
   std::string orientation_basis;

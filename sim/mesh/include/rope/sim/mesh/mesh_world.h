@@ -104,13 +104,13 @@ class MeshWorld {
   /// The free-space model's figures: the voxel grid that the surfaces and the region bound
   /// (inFreeSpace), and how its components were called.
   struct FreeSpaceModel {
-    double resolution_m = 0.0;          ///< voxel edge
-    std::size_t components = 0;         ///< connected components off the surface band
-    std::size_t free_components = 0;    ///< faced by the surfaces (or wrapped, inside out)
-    std::size_t rock_components = 0;    ///< turned away from
-    std::size_t leaky_components = 0;   ///< faced from both sides: an opening the region leaves
+    double resolution_m = 0.0;         ///< voxel edge
+    std::size_t components = 0;        ///< connected components off the surface band
+    std::size_t free_components = 0;   ///< faced by the surfaces (or wrapped, inside out)
+    std::size_t rock_components = 0;   ///< turned away from
+    std::size_t leaky_components = 0;  ///< faced from both sides: an opening the region leaves
     double free_volume_m3 = 0.0;
-    double leaky_volume_m3 = 0.0;       ///< answered by the winding number, point by point
+    double leaky_volume_m3 = 0.0;  ///< answered by the winding number, point by point
   };
   [[nodiscard]] FreeSpaceModel freeSpaceModel() const;
 

@@ -57,7 +57,7 @@ class FastWindingNumber {
     Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // sum of area * unit normal
     Eigen::Matrix3d second = Eigen::Matrix3d::Zero();  // sum of area * (c_t - centre) n_t^T
     double radius = 0.0;                               // farthest vertex from centre
-    std::int32_t left = 0;   // first child, or first triangle of a leaf
+    std::int32_t left = 0;                             // first child, or first triangle of a leaf
     std::int32_t count = 0;  // 0 for an inner node (children left, left + 1)
   };
   struct Tri {

@@ -77,5 +77,6 @@ class CloudAccumulator {
 }  // namespace rope::sim
 
 POINT_CLOUD_REGISTER_POINT_STRUCT(rope::sim::LidarPoint,
-                                  (float, x, x)(float, y, y)(float, z, z)(float, range, range)(
-                                      std::uint16_t, ring, ring))
+                                  (float, x, x)(float, y, y)(float, z, z)(float, range,
+                                                                          range)(std::uint16_t,
+                                                                                 ring, ring))

@@ -21,13 +21,14 @@ namespace rope::sim {
 /// axis, column 0 looking along sensor +x, azimuth growing counter-clockwise.
 struct LidarSpec {
   std::string name;
-  std::vector<double> beam_elevation_deg;  ///< one entry per beam, degrees above the sensor x-y plane
-  int columns = 1024;                      ///< firings per revolution
-  double rate_hz = 10.0;                   ///< revolutions per second
-  double min_range_m = 0.3;                ///< returns closer than this are dropped
-  double max_range_m = 120.0;              ///< nothing is seen farther than this
-  double noise_sigma_m = 0.0;              ///< standard deviation of Gaussian range noise
-  double dropout_probability = 0.0;        ///< chance that a ray returns nothing, in [0, 1]
+  std::vector<double>
+      beam_elevation_deg;            ///< one entry per beam, degrees above the sensor x-y plane
+  int columns = 1024;                ///< firings per revolution
+  double rate_hz = 10.0;             ///< revolutions per second
+  double min_range_m = 0.3;          ///< returns closer than this are dropped
+  double max_range_m = 120.0;        ///< nothing is seen farther than this
+  double noise_sigma_m = 0.0;        ///< standard deviation of Gaussian range noise
+  double dropout_probability = 0.0;  ///< chance that a ray returns nothing, in [0, 1]
 
   [[nodiscard]] int beams() const { return static_cast<int>(beam_elevation_deg.size()); }
   /// Sets `beams` elevations spread evenly over [-fov/2, +fov/2] degrees (one beam: 0).

@@ -16,12 +16,12 @@ namespace rope::sim {
 /// A ray without a return (dropout, nothing within range, hit closer than the minimum range) has a
 /// NaN range; its direction is still set, so mappers can clear free space along it.
 struct Sweep {
-  std::uint64_t index = 0;     ///< sweep counter (keys the noise generator)
-  double start_time_s = 0.0;   ///< time of column 0, seconds
-  double duration_s = 0.0;     ///< one revolution, seconds
+  std::uint64_t index = 0;    ///< sweep counter (keys the noise generator)
+  double start_time_s = 0.0;  ///< time of column 0, seconds
+  double duration_s = 0.0;    ///< one revolution, seconds
   int beams = 0;
   int columns = 0;
-  double max_range_m = 0.0;    ///< the sensor's maximum range
+  double max_range_m = 0.0;                 ///< the sensor's maximum range
   std::vector<Eigen::Vector3f> origins;     ///< per column: sensor origin, metres, world frame
   std::vector<Eigen::Vector3f> directions;  ///< per ray: unit direction, world frame
   std::vector<float> ranges_m;              ///< per ray: measured range (noise included) or NaN

@@ -89,7 +89,7 @@ struct PlannerOptions {
   /// The delta_m of a scenario that says `delta_m: auto`, for the tools that plan at one
   /// fixed delta (rope_bench_fly, the regressions); rope_fly and rope_plan choose instead.
   static constexpr double kAutoFallbackDelta_m = 0.6;
-  double delta_m = 0.0;       ///< RRT-Rope intermediate node spacing, > 0
+  double delta_m = 0.0;  ///< RRT-Rope intermediate node spacing, > 0
   /// `delta_m: auto`: RRT-Rope chooses delta at every planning query, from
   /// the delta model (delta_model_file) or, without one, by running at a few candidate deltas
   /// and keeping the shortest path (planner/include/rope/planner/rrt_rope_auto.h); delta_m
@@ -102,7 +102,7 @@ struct PlannerOptions {
   std::uint64_t seed = 0;     ///< planner random seed
   double time_limit_s = 0.0;  ///< > 0
   /// `planner.name` (optional): the planner the scenario's flights use, a name of the planner
-  /// registry (rope/planner/planner_registry.h; the binaries check it, naming this field). For
+  /// registry (rope/planner_ompl/planner_registry.h; the binaries check it, naming this field). For
   /// a world where the rope's first corridor is often not the shortest (env3's doors),
   /// `rrt-rope-escape` (restarts, the paper's Sec. VI continuation, taut corners). --planner
   /// overrides it.
@@ -126,7 +126,7 @@ struct Scenario {
   MapOptions map;
   PlannerOptions planner;
   std::optional<BestKnown> best_known;
-  MeshOptions mesh_options;                 ///< identity when the file has no mesh_options
+  MeshOptions mesh_options;                   ///< identity when the file has no mesh_options
   std::optional<Eigen::AlignedBox3d> region;  ///< unbounded sides are +-infinity
 
   /// Distance the UAV centre keeps from the rock: uav.radius_m + uav.safety_margin_m.
@@ -165,7 +165,7 @@ struct LoadedScenario {
 };
 /// parseScenario, then `edit` (command-line overrides of the mesh options or the region), then
 /// loadScenarioWorld and checkScenario.
-[[nodiscard]] LoadedScenario loadScenarioWithWorld(
-    const std::string& yaml_path, const std::function<void(Scenario&)>& edit = {});
+[[nodiscard]] LoadedScenario loadScenarioWithWorld(const std::string& yaml_path,
+                                                   const std::function<void(Scenario&)>& edit = {});
 
 }  // namespace rope::sim

@@ -16,14 +16,14 @@ namespace rope::sim {
 
 /// Options of proposeMission().
 struct ProposalOptions {
-  double clearance_m = 0.6;        ///< uav.radius_m + uav.safety_margin_m the scenario will use
+  double clearance_m = 0.6;  ///< uav.radius_m + uav.safety_margin_m the scenario will use
   /// Extra distance kept from the rock by the proposed points and route legs, so that the
   /// proposal validates with some room (the route is flown while mapping).
   double extra_clearance_m = 0.3;
   /// map.resolution_m the scenario will use (0: none): the points then keep the clearance the
   /// scenario check asks of them (mapPointClearance_m), so that the UAV's map holds them free.
   double map_resolution_m = 0.0;
-  double cell_m = 0.5;             ///< grid cell of the free-space search, metres
+  double cell_m = 0.5;                 ///< grid cell of the free-space search, metres
   std::size_t max_cells = 30'000'000;  ///< a larger grid is coarsened (cell_m grows) to fit
   /// Cells sampled per component to tell free space (inside the mine) from rock.
   int free_samples = 64;

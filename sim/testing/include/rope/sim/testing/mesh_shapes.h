@@ -40,12 +40,12 @@ inline TriangleMesh gridBoxRoom(const Eigen::Vector3d& lo, const Eigen::Vector3d
   const Eigen::Vector3d d = hi - lo;
   const Eigen::Vector3d X(d.x(), 0, 0), Y(0, d.y(), 0), Z(0, 0, d.z());
   // Normal u x v must point inwards.
-  if (!(skip & 1u)) addGrid(m, lo, Y, Z, n);                 // -x face, normal +x
-  if (!(skip & 2u)) addGrid(m, lo + X, Z, Y, n);             // +x face, normal -x
-  if (!(skip & 4u)) addGrid(m, lo, Z, X, n);                 // -y face, normal +y
-  if (!(skip & 8u)) addGrid(m, lo + Y, X, Z, n);             // +y face, normal -y
-  if (!(skip & 16u)) addGrid(m, lo, X, Y, n);                // -z face, normal +z
-  if (!(skip & 32u)) addGrid(m, lo + Z, Y, X, n);            // +z face, normal -z
+  if (!(skip & 1u)) addGrid(m, lo, Y, Z, n);       // -x face, normal +x
+  if (!(skip & 2u)) addGrid(m, lo + X, Z, Y, n);   // +x face, normal -x
+  if (!(skip & 4u)) addGrid(m, lo, Z, X, n);       // -y face, normal +y
+  if (!(skip & 8u)) addGrid(m, lo + Y, X, Z, n);   // +y face, normal -y
+  if (!(skip & 16u)) addGrid(m, lo, X, Y, n);      // -z face, normal +z
+  if (!(skip & 32u)) addGrid(m, lo + Z, Y, X, n);  // +z face, normal -z
   return m;
 }
 

@@ -38,9 +38,7 @@ struct Scene {
     vertices.push_back(static_cast<float>(v.z()));
     return static_cast<int>(vertices.size() / 3 - 1);
   }
-  void addTriangle(int a, int b, int c) {
-    indices.insert(indices.end(), {a, b, c});
-  }
+  void addTriangle(int a, int b, int c) { indices.insert(indices.end(), {a, b, c}); }
   void addQuad(int a, int b, int c, int d) {
     addTriangle(a, b, c);
     addTriangle(a, c, d);
@@ -59,14 +57,16 @@ struct Scene {
   void build() {
     array = std::make_unique<btTriangleIndexVertexArray>(
         static_cast<int>(indices.size() / 3), indices.data(), 3 * static_cast<int>(sizeof(int)),
-        static_cast<int>(vertices.size() / 3), vertices.data(), 3 * static_cast<int>(sizeof(float)));
+        static_cast<int>(vertices.size() / 3), vertices.data(),
+        3 * static_cast<int>(sizeof(float)));
     shape = std::make_unique<btBvhTriangleMeshShape>(array.get(), true);
   }
 };
 
 // Closed box [-h, h] with each face split into n x n quads, turned by yaw_rad about z.
 inline std::unique_ptr<Scene> boxRoom(const Eigen::Vector3d& h, int n = 4, double yaw_rad = 0.0) {
-  const Eigen::Matrix3d turn = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d turn =
+      Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   auto s = std::make_unique<Scene>();
   for (int axis = 0; axis < 3; ++axis) {
     for (int side = -1; side <= 1; side += 2) {
@@ -153,7 +153,8 @@ inline double bruteForceRange(const Scene& s, const Eigen::Vector3d& o, const Ei
     return Eigen::Vector3d(s.vertices[3 * i], s.vertices[3 * i + 1], s.vertices[3 * i + 2]);
   };
   for (std::size_t t = 0; t < s.indices.size(); t += 3) {
-    const Eigen::Vector3d a = vtx(s.indices[t]), b = vtx(s.indices[t + 1]), c = vtx(s.indices[t + 2]);
+    const Eigen::Vector3d a = vtx(s.indices[t]), b = vtx(s.indices[t + 1]),
+                          c = vtx(s.indices[t + 2]);
     const Eigen::Vector3d n = (b - a).cross(c - a);
     const double den = n.dot(d);
     if (std::abs(den) < 1e-15) continue;

@@ -11,14 +11,19 @@ namespace rope::sim {
 
 // Faces of addBox, for its `faces` mask.
 enum BoxFace : unsigned {
-  kBoxZLo = 1U << 0, kBoxZHi = 1U << 1, kBoxYLo = 1U << 2,
-  kBoxYHi = 1U << 3, kBoxXLo = 1U << 4, kBoxXHi = 1U << 5, kBoxAllFaces = 0x3FU
+  kBoxZLo = 1U << 0,
+  kBoxZHi = 1U << 1,
+  kBoxYLo = 1U << 2,
+  kBoxYHi = 1U << 3,
+  kBoxXLo = 1U << 4,
+  kBoxXHi = 1U << 5,
+  kBoxAllFaces = 0x3FU
 };
 
 // A box [lo, hi] whose triangles face `towards` (inwards for a room, outwards for a pillar);
 // only the faces in `faces` (an open box without them).
-inline void addBox(TriangleMesh& m, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, bool inwards,
-                   unsigned faces = kBoxAllFaces) {
+inline void addBox(TriangleMesh& m, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                   bool inwards, unsigned faces = kBoxAllFaces) {
   const int base = static_cast<int>(m.vertices.size());
   for (int i = 0; i < 8; ++i) {
     m.vertices.emplace_back((i & 1) ? hi.x() : lo.x(), (i & 2) ? hi.y() : lo.y(),
