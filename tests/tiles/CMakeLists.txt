@@ -6,9 +6,10 @@ find_program(ROPE_GNU_TIME time PATHS /usr/bin NO_DEFAULT_PATH)  # peak RSS of e
 if(NOT ROPE_GNU_TIME)
   set(ROPE_GNU_TIME "")
 endif()
-# The 3-way tile (206 x 261 x 59 m, a 260 m route) is large: 8 minutes and 2 GB of flight on two
-# cores, out of the default run (ROPE_LARGE_TILES=1 flies it).
-set(rope_large_tiles 3way)
+# A tile listed here flies only with ROPE_LARGE_TILES=1. None is now: the 3-way tile (206 x 261
+# x 59 m, a 260 m route) flies in about 2 minutes and under 1 GB on two cores with the map range
+# that propose writes (map.max_range_m).
+set(rope_large_tiles "")
 foreach(tile IN LISTS ROPE_SHARED_SUBT_TILES)
   get_filename_component(name ${tile} NAME_WE)
   set(large 0)
