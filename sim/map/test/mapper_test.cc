@@ -275,16 +275,22 @@ TEST(Mapper, BlocksUpdatedSinceCoverEveryChangedVoxel) {
   EXPECT_TRUE(mapper.blocksUpdatedSince(4).empty());
 }
 
-TEST(Mapper, RaysWithoutReturnClearUpToTheConfiguredRange) {
-  // A floor only: upward rays return nothing.
+// One OS1-64 sweep (128 columns) from the origin over a square floor 2 m below, `half` metres
+// either side.
+Sweep floorSweep(double half) {
   test::Scene floor;
-  const int a = floor.addVertex({-50, -50, -2}), b = floor.addVertex({50, -50, -2}),
-            c = floor.addVertex({50, 50, -2}), d = floor.addVertex({-50, 50, -2});
+  const int a = floor.addVertex({-half, -half, -2}), b = floor.addVertex({half, -half, -2}),
+            c = floor.addVertex({half, half, -2}), d = floor.addVertex({-half, half, -2});
   floor.addQuad(a, b, c, d);
   floor.build();
   LidarSpec spec = lidarPreset("os1-64");
   spec.columns = 128;
-  const Sweep s = Lidar(spec, {}, 1).scan(floor.target(), fixedPose({0, 0, 0}), 0, 0);
+  return Lidar(spec, {}, 1).scan(floor.target(), fixedPose({0, 0, 0}), 0, 0);
+}
+
+TEST(Mapper, RaysWithoutReturnClearUpToTheConfiguredRange) {
+  // A floor only: upward rays return nothing.
+  const Sweep s = floorSweep(50.0);
   ASSERT_GT(s.returns(), 0u);
   ASSERT_LT(s.returns(), s.rays());
   MapperOptions o;
@@ -386,14 +392,7 @@ TEST(Mapper, SaveWritesAReadableBinaryOctoMap) {
 
 TEST(Mapper, ReturnsBeyondTheMaxRangeClearUpToItAndAreNotHits) {
   // A floor 2 m below: returns from 2 m (straight down) to far along the shallow beams.
-  test::Scene floor;
-  const int a = floor.addVertex({-200, -200, -2}), b = floor.addVertex({200, -200, -2}),
-            c = floor.addVertex({200, 200, -2}), d = floor.addVertex({-200, 200, -2});
-  floor.addQuad(a, b, c, d);
-  floor.build();
-  LidarSpec spec = lidarPreset("os1-64");
-  spec.columns = 128;
-  const Sweep s = Lidar(spec, {}, 1).scan(floor.target(), fixedPose({0, 0, 0}), 0, 0);
+  const Sweep s = floorSweep(200.0);
   // The bottom beam (-16.6 deg) of column 0 meets the floor at 7 m; the one above it farther.
   std::size_t far = s.rays();
   for (std::size_t i = 0; i < static_cast<std::size_t>(s.beams); ++i) {
