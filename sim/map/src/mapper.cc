@@ -405,8 +405,9 @@ bool forEachRayKey(const octomap::OcTree& tree, const octomap::point3d& origin,
 }
 
 // Casts the rays that clear free space, in parallel: each from its origin to the margin before
-// its end voxel (a ray without a return: to max_clear_range_m), clipped to the region shrunk by
-// half a voxel, not through the cells of `skip` (null: none) wholly at the free clamp.
+// its end voxel (a ray without a return: to max_clear_range_m; a return beyond max_range_m: to
+// max_range_m), clipped to the region shrunk by half a voxel, not through the cells of `skip`
+// (null: none) wholly at the free clamp.
 template <class Cells>  // Mapper::SaturatedCells, private to the Mapper
 FreeBlocks castFreeRays(const Sweep& sweep, const octomap::OcTree& tree,
                         const MapperOptions& options, const std::vector<std::uint64_t>& end_key,
