@@ -83,8 +83,20 @@ class Shortener {
     std::vector<Vec3> c;                // the corners, the path's ends included
     std::vector<std::size_t> original;  // `at` before any change
     std::vector<bool> fresh;            // put at a contact, not yet moved
+    // When each corner last changed (moved, put, or a neighbour dropped), and when its single and
+    // pair moves (with the corner after it) last found nothing, on one clock: a move is tried
+    // again only once a corner it depends on has changed since (a tight corner costs nothing).
+    std::vector<std::uint64_t> changed_at, single_tried_at, pair_tried_at;
+    std::uint64_t clock = 1;
     std::size_t lossy_merges_left = 0;  // bounds the merges that cost length
     bool has_clearance = false;         // the checker offers clearance_m
+    void touch(std::size_t k) {
+      if (k < c.size()) changed_at[k] = ++clock;
+    }
+    void erase(std::size_t k);                                 // drops corner k
+    void insert(std::size_t k, const Vec3& x, bool is_fresh);  // puts x before slot k
+    [[nodiscard]] bool singleStale(std::size_t k) const;       // nothing it depends on changed
+    [[nodiscard]] bool pairStale(std::size_t k) const;
   };
 
   [[nodiscard]] bool stopped() const { return budget_.exhausted(); }

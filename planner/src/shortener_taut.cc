@@ -299,7 +299,13 @@ bool Shortener::tautCorners() {
     // Coordinate moves converge linearly along a chain of corners (each held by its
     // neighbours): the round's displacement is extrapolated, doubling while it shortens.
     if (t.c.size() == before_round.size() && gain > tol) {
-      gain += extrapolate(t.c, before_round, t.has_clearance);
+      const double g = extrapolate(t.c, before_round, t.has_clearance);
+      gain += g;
+      if (g > 0.0) {
+        for (std::size_t k = 1; k + 1 < t.c.size(); ++k) {
+          if (t.c[k] != before_round[k]) t.touch(k);
+        }
+      }
     }
     if (gain > tol || merged) {
       inserted_last = false;
@@ -320,6 +326,40 @@ bool Shortener::tautCorners() {
   return tautSplice(t, before);
 }
 
+void Shortener::TautCorners::erase(std::size_t k) {
+  const auto at_k = [k](auto& v) { v.erase(v.begin() + static_cast<long>(k)); };
+  at_k(c);
+  at_k(at);
+  at_k(fresh);
+  at_k(changed_at);
+  at_k(single_tried_at);
+  at_k(pair_tried_at);
+  // The corners on either side now share a leg.
+  touch(k - 1);
+  touch(k);
+}
+
+void Shortener::TautCorners::insert(std::size_t k, const Vec3& x, bool is_fresh) {
+  const long i = static_cast<long>(k);
+  c.insert(c.begin() + i, x);
+  at.insert(at.begin() + i, kMoved);
+  fresh.insert(fresh.begin() + i, is_fresh);
+  changed_at.insert(changed_at.begin() + i, ++clock);
+  single_tried_at.insert(single_tried_at.begin() + i, 0);
+  pair_tried_at.insert(pair_tried_at.begin() + i, 0);
+  touch(k - 1);
+  touch(k + 1);
+}
+
+bool Shortener::TautCorners::singleStale(std::size_t k) const {
+  return single_tried_at[k] > std::max({changed_at[k - 1], changed_at[k], changed_at[k + 1]});
+}
+
+bool Shortener::TautCorners::pairStale(std::size_t k) const {
+  return pair_tried_at[k] >
+         std::max({changed_at[k - 1], changed_at[k], changed_at[k + 1], changed_at[k + 2]});
+}
+
 // The path reduced to its corners (its turning elements and its ends); false when it has none.
 bool Shortener::tautCollect(TautCorners& t) {
   t.at.push_back(0);
@@ -333,6 +373,9 @@ bool Shortener::tautCollect(TautCorners& t) {
   for (const auto k : t.at) t.c.push_back(path_[k].p);
   t.original = t.at;
   t.fresh.assign(t.c.size(), false);
+  t.changed_at.assign(t.c.size(), 1);
+  t.single_tried_at.assign(t.c.size(), 0);
+  t.pair_tried_at.assign(t.c.size(), 0);
   t.lossy_merges_left = t.c.size();
   t.has_clearance = !std::isnan(checker_.clearance_m(path_[0].p));
   return true;
@@ -351,11 +394,15 @@ void Shortener::tautRound(TautCorners& t, std::uint32_t round, double& gain, boo
       t.fresh[k] = false;
       continue;
     }
+    if (t.singleStale(k)) continue;
     if (heavyTick()) break;
     const double g = tautMove(t.c, k, k, t.has_clearance);
     if (g > 0.0) {
       gain += g;
       t.at[k] = TautCorners::kMoved;
+      t.touch(k);
+    } else {
+      t.single_tried_at[k] = ++t.clock;
     }
   }
 }
@@ -376,9 +423,7 @@ bool Shortener::tautDrop(TautCorners& t, std::size_t k, std::uint32_t round, dou
     return false;
   }
   gain += bend;
-  c.erase(c.begin() + static_cast<long>(k));
-  t.at.erase(t.at.begin() + static_cast<long>(k));
-  t.fresh.erase(t.fresh.begin() + static_cast<long>(k));
+  t.erase(k);
   return true;
 }
 
@@ -419,9 +464,8 @@ bool Shortener::tautMerge(TautCorners& t, std::size_t k, std::uint32_t round, do
   }
   c[k] = *y;
   t.at[k] = TautCorners::kMoved;
-  c.erase(c.begin() + static_cast<long>(k) + 1);
-  t.at.erase(t.at.begin() + static_cast<long>(k) + 1);
-  t.fresh.erase(t.fresh.begin() + static_cast<long>(k) + 1);
+  t.erase(k + 1);
+  t.touch(k);
   return true;
 }
 
@@ -432,12 +476,17 @@ void Shortener::tautPairs(TautCorners& t, double& gain) {
   for (std::size_t k = 1; k + 2 < c.size() && !stopped(); ++k) {
     const double mid = (c[k + 1] - c[k]).norm();
     if (mid >= (c[k] - c[k - 1]).norm() || mid >= (c[k + 2] - c[k + 1]).norm()) continue;
+    if (t.pairStale(k)) continue;
     if (heavyTick()) break;
     const double g = tautMove(c, k, k + 1, t.has_clearance);
     if (g > 0.0) {
       gain += g;
       t.at[k] = TautCorners::kMoved;
       t.at[k + 1] = TautCorners::kMoved;
+      t.touch(k);
+      t.touch(k + 1);
+    } else {
+      t.pair_tried_at[k] = ++t.clock;
     }
   }
 }
@@ -448,9 +497,7 @@ bool Shortener::tautInsertContacts(TautCorners& t) {
   for (std::size_t k = 0; k + 1 < t.c.size() && !stopped(); ++k) {
     if (heavyTick()) break;
     if (const auto x = legContact(t.c[k], t.c[k + 1])) {
-      t.c.insert(t.c.begin() + static_cast<long>(k) + 1, *x);
-      t.at.insert(t.at.begin() + static_cast<long>(k) + 1, TautCorners::kMoved);
-      t.fresh.insert(t.fresh.begin() + static_cast<long>(k) + 1, true);
+      t.insert(k + 1, *x, true);
       ++k;
       inserted = true;
     }

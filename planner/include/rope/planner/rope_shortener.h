@@ -130,10 +130,10 @@ struct ShortenOptions {
   /// Once the taut corners converge, give each leg that grazes an obstacle a corner there.
   bool taut_contacts = true;
   std::uint32_t taut_max_rounds = 200;   ///< cap on taut rounds (>= 1)
-  double taut_convergence_ratio = 1e-6;  ///< stop once a round gains at most this share, [0, 1)
+  double taut_convergence_ratio = 1e-4;  ///< stop once a round gains at most this share, [0, 1)
   double taut_min_move_gain_m = 1e-7;    ///< a move must gain more than this (>= 0)
   double taut_clearance_m = 1e-4;        ///< a moved corner keeps this clearance (> 0)
-  int taut_halvings = 20;                ///< bisection steps towards the line minimum (>= 1)
+  int taut_halvings = 4;                 ///< bisection steps towards the line minimum (>= 1)
   /// Algorithm 1, line 16: restart the scan at i = 0 after every shortcut (file comment).
   bool restart_after_shortcut = false;
   /// Cap on the nodes one shortening may insert, in [1, kMaxNewNodes]; reaching it stops the
