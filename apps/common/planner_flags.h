@@ -25,7 +25,7 @@ inline std::string plannerList() {
 inline void checkPlannerName(const std::string& name, const std::string& file = "",
                              const std::string& field = "--planner") {
   const auto known = planner::plannerNames();
-  if (std::find(known.begin(), known.end(), name) == known.end()) {
+  if (std::find(known.begin(), known.end(), planner::canonicalPlannerName(name)) == known.end()) {
     throw InputError(file, field, name, "unknown planner (known: " + plannerList() + ")");
   }
 }

@@ -53,30 +53,40 @@ std::vector<double> deltaSweep(const std::string& sweep) {
   return deltas;
 }
 
-// A --rope-variants value at `delta`: "R" restarts (escape from local minima), "R+taut"
-// restarts and taut corners on the kept path ("0+taut" taut corners alone), "+informed" the
-// paper's informed continuation.
+// A --rope-variants value at `delta`: R[+TOKEN...], R restarts of the fast preset
+// (RrtRopeOptions::fast, planner rrt-rope-fast) and, in any order, each at most once: taut (the
+// taut step), informed (the paper's Sec. VI informed continuation), gate (restarts and the
+// continuation only when the first rope could escape, RrtRopeOptions::escape_when_promising).
+// "0" is rrt-rope-fast itself; "3+taut+informed+gate" is the default rrt-rope.
 Method ropeVariant(const std::string& v, double delta) {
-  std::string r = v;
-  auto suffix = [&r](const std::string& tail) {
-    if (r.size() <= tail.size() || r.compare(r.size() - tail.size(), tail.size(), tail) != 0) {
-      return false;
-    }
-    r.resize(r.size() - tail.size());
-    return true;
-  };
-  const bool informed = suffix("+informed");
-  const bool taut = suffix("+taut");
+  const std::string grammar =
+      "expected R[+taut][+informed][+gate] (tokens in any order, each once) with R in [0, 1000]";
+  const std::size_t plus = v.find('+');
+  const std::string r = v.substr(0, plus);
   char* end = nullptr;
   const unsigned long n = std::strtoul(r.c_str(), &end, 10);
-  if (r.empty() || end == r.c_str() || *end != '\0' || n > 1000) {
-    throw InputError("", "--rope-variants", v,
-                     "expected R, R+taut, R+informed or R+taut+informed with R in [0, 1000]");
+  if (r.empty() || r[0] == '-' || end == r.c_str() || *end != '\0' || n > 1000) {
+    throw InputError("", "--rope-variants", v, grammar);
+  }
+  bool taut = false, informed = false, gate = false;
+  for (std::size_t at = plus; at != std::string::npos;) {
+    const std::size_t next = v.find('+', at + 1);
+    const std::string token = v.substr(at + 1, next == std::string::npos ? next : next - at - 1);
+    bool* flag = token == "taut"       ? &taut
+                 : token == "informed" ? &informed
+                 : token == "gate"     ? &gate
+                                       : nullptr;
+    if (flag == nullptr || *flag) throw InputError("", "--rope-variants", v, grammar);
+    *flag = true;
+    at = next;
   }
   const std::string label = "rrt-rope d=" + streamed(delta) + " r=" + std::to_string(n) +
-                            (taut ? " taut" : "") + (informed ? " informed" : "");
+                            (taut ? " taut" : "") + (informed ? " informed" : "") +
+                            (gate ? " gate" : "");
   Method m{label, "rrt-rope", delta, false, static_cast<std::uint32_t>(n), taut};
   m.informed = informed;
+  m.gate = gate;
+  m.variant = true;
   return m;
 }
 
@@ -134,9 +144,12 @@ void addFlags(CLI::App& app, Settings& s) {
   app.add_option("--seeds", s.seeds, "seeds per method and world (1..N)")->capture_default_str();
   app.add_option("--deltas", s.deltas_text, "RRT-Rope delta values, metres")->capture_default_str();
   app.add_option("--rope-variants", s.rope_variants_text,
-                 "more RRT-Rope settings at the first delta: R (that many restarts, "
-                 "RrtRopeOptions::restarts), R+taut (and taut corners), R+informed (and the "
-                 "paper's Sec. VI informed continuation) or R+taut+informed, comma-separated")
+                 "more RRT-Rope settings at the first delta, comma-separated, each "
+                 "R[+taut][+informed][+gate]: the fast preset (rrt-rope-fast) with R restarts "
+                 "(RrtRopeOptions::restarts) and, in any order, taut (the taut step), informed "
+                 "(the paper's Sec. VI informed continuation), gate (restarts and continuation "
+                 "only when the first rope could escape); 0 is rrt-rope-fast, "
+                 "3+taut+informed+gate the default rrt-rope")
       ->capture_default_str();
   app.add_option("--rope-departures", s.departures_text,
                  "RRT-Rope at the first delta with one departure from the paper toggled: "
@@ -232,7 +245,8 @@ std::vector<Method> buildMethods(const Settings& s, const std::vector<double>& d
   if (s.growth) peers.clear();
   const auto known = rope::planner::plannerNames();
   for (const auto& p : peers) {
-    if (std::find(known.begin(), known.end(), p) == known.end()) {
+    if (std::find(known.begin(), known.end(), rope::planner::canonicalPlannerName(p)) ==
+        known.end()) {
       throw InputError("", "--peers", p, "unknown planner");
     }
     methods.push_back({p, p, 0.6, rope::planner::isAnytimePlanner(p)});

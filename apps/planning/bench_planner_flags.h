@@ -23,6 +23,8 @@ struct Method {
   std::uint32_t restarts = 0;  // RrtRopeOptions::restarts (rrt-rope only)
   bool taut = false;           // ShortenOptions::taut_corners (rrt-rope only)
   bool informed = false;       // RrtRopeOptions::informed_continuation (rrt-rope only)
+  bool gate = false;           // RrtRopeOptions::escape_when_promising (rrt-rope only)
+  bool variant = false;        // a --rope-variants value: built on RrtRopeOptions::fast
   std::string departure{};     // --rope-departures token (rrt-rope only), empty for none
 };
 

@@ -128,8 +128,7 @@ rope::paper::Fig9Data fig9DataOf(const std::string& world, const std::vector<Met
     if (r.world != world) continue;
     const auto m = std::find_if(methods.begin(), methods.end(),
                                 [&](const Method& x) { return x.label == r.method; });
-    if (m == methods.end() || m->planner != "rrt-rope" || m->restarts != 0 || m->taut ||
-        m->informed) {
+    if (m == methods.end() || m->planner != "rrt-rope" || m->variant || !m->departure.empty()) {
       continue;
     }
     if (r.status != PlannerStatus::kExact) {

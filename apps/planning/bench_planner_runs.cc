@@ -32,13 +32,12 @@ rope::planner::PlanResult runOne(const rope::sim::BenchWorld& w, const Method& m
     o.seed = seed;
     o.shortening = withDeparture(m.departure, m.delta_m);
     planner = std::make_unique<rope::planner::RrtRope>(o, m.planner);
-  } else if (m.planner == "rrt-rope" && (m.restarts > 0 || m.taut || m.informed)) {
-    rope::planner::RrtRopeOptions o;
-    o.delta_m = m.delta_m;
-    o.seed = seed;
+  } else if (m.variant) {
+    rope::planner::RrtRopeOptions o = rope::planner::RrtRopeOptions::fast(m.delta_m, seed);
     o.restarts = m.restarts;
     o.shortening.taut_corners = m.taut;
     o.informed_continuation = m.informed;
+    o.escape_when_promising = m.gate;
     planner = std::make_unique<rope::planner::RrtRope>(o, m.planner);
   } else {
     planner = rope::planner::makePlanner(m.planner, {m.delta_m, seed});

@@ -1,5 +1,6 @@
 #include "rope/planner/rrt_rope.h"
 
+#include "escape_gate.h"
 #include "solve_steps.h"
 #include "star_tree.h"
 #include "rope/planner/certify.h"
@@ -16,6 +17,11 @@
 
 namespace rope::planner {
 namespace {
+
+// A join of the informed continuation is shortened in full only when one rope pass leaves it
+// within this share of the best cost (on env3 it took a quarter off the continuation's time and
+// changed no median; 0.5% lost paths).
+constexpr double kQuickJoinSlack = 0.01;
 
 // RRT*'s tree for the informed continuation: the rope's start tree `a`, breadth first from the
 // root, without the subtrees whose nodes cannot beat `best_cost` (cost to come plus distance to
@@ -143,8 +149,8 @@ PlannerStatus certifiedNow(bool certify, const CollisionChecker& checker, std::v
   return PlannerStatus::kExact;
 }
 
-// After the restarts, the taut step (options.shortening.taut_corners) on the kept `forest`:
-// its path replaces `best` when shorter than best_cost and certified.
+// The taut step (options.shortening.taut_corners) on a kept rope's `forest`: its path replaces
+// `best` when shorter than best_cost and certified (recorded in stats.cost_over_time).
 void tautOnKept(const detail::CountingChecker& counted, const CollisionChecker& checker,
                 Forest& forest, const RrtRopeOptions& options,
                 const TerminationCondition& termination, std::chrono::steady_clock::time_point t0,
@@ -158,7 +164,7 @@ void tautOnKept(const detail::CountingChecker& counted, const CollisionChecker& 
   if (pathCost_m(taut) < best_cost &&
       (!options.certify || certifyPathRepairing(checker, taut, poll))) {
     best = std::move(taut);
-    stats.cost_over_time.push_back({detail::secondsSince(t0), pathCost_m(best)});
+    detail::recordBest(stats, detail::secondsSince(t0), pathCost_m(best));
   }
 }
 
@@ -193,6 +199,26 @@ RrtRopeOptions RrtRopeOptions::paper(double delta_m, std::uint64_t seed) {
   return o;
 }
 
+RrtRopeOptions RrtRopeOptions::fast(double delta_m, std::uint64_t seed) {
+  RrtRopeOptions o;
+  o.delta_m = delta_m;
+  o.epsilon_m = delta_m;
+  o.seed = seed;
+  return o;
+}
+
+RrtRopeOptions RrtRopeOptions::standard(double delta_m, std::uint64_t seed) {
+  RrtRopeOptions o = fast(delta_m, seed);
+  o.shortening.taut_corners = true;
+  // Corners off the inflated obstacles, so that the next map update of a flight does not block
+  // the path at once (docs/planners.md, rrt-rope-escape).
+  o.shortening.taut_clearance_m = 0.1;
+  o.escape_when_promising = true;
+  o.restarts = 3;
+  o.informed_continuation = true;
+  return o;
+}
+
 RrtRope::RrtRope(RrtRopeOptions options, std::string name)
     : options_(options), name_(std::move(name)), rng_(options.seed) {
   options_.validate();
@@ -201,7 +227,7 @@ RrtRope::RrtRope(RrtRopeOptions options, std::string name)
 
 PlanResult RrtRope::solve(const CollisionChecker& checker, const Vec3& start, const Vec3& goal,
                           const TerminationCondition& termination) {
-  if (options_.restarts > 0 && options_.shorten) {
+  if ((options_.restarts > 0 || options_.escape_when_promising) && options_.shorten) {
     return solveWithRestarts(checker, start, goal, termination);
   }
   last_forest_.reset();
@@ -243,8 +269,12 @@ PlanResult RrtRope::solve(const CollisionChecker& checker, const Vec3& start, co
   detail::recordPath(checker, options_.certify, std::move(path), t1, result, poll);
   if (options_.informed_continuation && options_.shorten &&
       result.status == PlannerStatus::kExact) {
-    result.stats.cost_over_time.push_back({detail::secondsSince(t0), result.stats.cost_m});
-    continueInformed(counted, checker, start, goal, termination, t0, result);
+    detail::recordBest(result.stats, detail::secondsSince(t0), result.stats.cost_m);
+    double record_below = result.stats.cost_m;
+    continueInformed(counted, checker, start, goal, termination, t0, result.path, record_below,
+                     result.stats);
+    result.stats.cost_m = pathCost_m(result.path);
+    result.stats.waypoints = result.path.size();
     const std::uint64_t before = counted.segment_checks;
     tautAfterContinuation(counted, checker, termination, t0, result);
     result.stats.shorten_segment_checks += counted.segment_checks - before;
@@ -265,11 +295,17 @@ PlanResult RrtRope::solveWithRestarts(const CollisionChecker& checker, const Vec
 
   const auto t0 = std::chrono::steady_clock::now();
   ShortenOptions each = options_.shortening;
-  each.taut_corners = false;  // once, on the kept path
+  each.taut_corners = false;  // on the first rope and on the corridor kept at the end (below)
+  const bool taut = options_.shortening.taut_corners;
+  // The best path so far (the first rope, taut) and the best corridor's certified rope (the
+  // restarts and the continuation compare ropes with ropes).
   std::vector<Vec3> best;
-  double best_cost = std::numeric_limits<double>::infinity();
+  std::vector<Vec3> rope;
+  double rope_cost = std::numeric_limits<double>::infinity();
+  bool rope_is_first = true;
   PlannerStatus last_status = PlannerStatus::kTimeout;
   double find_s = 0.0;
+  bool escape = true;  // restarts and the continuation run (escape_when_promising may say no)
   SplitMix64 seeds(options_.seed);
   for (std::uint32_t k = 0; k <= options_.restarts; ++k) {
     // The first search is the plain one (seed as given); the others draw their seeds.
@@ -292,16 +328,31 @@ PlanResult RrtRope::solveWithRestarts(const CollisionChecker& checker, const Vec
       result.stats.nodes_b_found = forest->b.size();
     }
     path = ropeOnTrees(counted, *forest, each, termination, result.stats);
-    const double cost = pathCost_m(path);
-    if (!(cost < best_cost)) continue;
+    if (!(pathCost_m(path) < rope_cost)) continue;
     // Certified now, so that a condition firing in a later search still leaves a path.
     last_status = certifiedNow(options_.certify, checker, path, termination, result.stats);
     if (last_status == PlannerStatus::kTimeout) break;
     if (last_status == PlannerStatus::kUncertified) continue;
-    best = std::move(path);
-    best_cost = pathCost_m(best);
-    result.stats.cost_over_time.push_back({detail::secondsSince(t0), best_cost});
+    rope = path;
+    rope_cost = pathCost_m(rope);
+    rope_is_first = best.empty();
+    detail::recordBest(result.stats, detail::secondsSince(t0), rope_cost);
+    if (best.empty()) {
+      // The first path, then at once (anytime) the taut step on it.
+      best = std::move(path);
+      if (taut && !termination.shouldStop(result.stats.iterations)) {
+        tautOnKept(counted, checker, *forest, options_, termination, t0, best, rope_cost,
+                   result.stats);
+      }
+    } else if (!taut && rope_cost < pathCost_m(best)) {
+      best = std::move(path);
+    }
     last_forest_ = std::move(forest);
+    if (k == 0 && options_.escape_when_promising) {
+      TerminationPoll gate_poll(termination, &result.stats.iterations);
+      escape = detail::escapeCanPay(counted, best, gate_poll);
+      if (!escape) break;
+    }
   }
   if (best.empty()) {
     result.status = last_status;
@@ -309,28 +360,47 @@ PlanResult RrtRope::solveWithRestarts(const CollisionChecker& checker, const Vec
     result.stats.shorten_s = detail::secondsSince(t0) - find_s;
     return run.finish();
   }
-  // With the continuation, the taut step waits for its end (below): it polishes the corridor
-  // finally kept, once, instead of every join's.
-  if (options_.shortening.taut_corners && !options_.informed_continuation &&
-      !termination.shouldStop(result.stats.iterations)) {
-    tautOnKept(counted, checker, *last_forest_, options_, termination, t0, best, best_cost,
-               result.stats);
+  if (options_.informed_continuation && escape) {
+    double record_below = pathCost_m(best);
+    if (continueInformed(counted, checker, start, goal, termination, t0, rope, record_below,
+                         result.stats)) {
+      rope_is_first = false;
+      if (!taut && pathCost_m(rope) < pathCost_m(best)) best = rope;
+    }
   }
+  // The taut step on a better corridor than the first (from a restart or the continuation).
+  if (taut && !rope_is_first)
+    tautBetterCorridor(counted, checker, termination, t0, rope, best, result.stats);
   result.status = PlannerStatus::kExact;
   result.stats.nodes_a = last_forest_->a.size();
   result.stats.nodes_b = last_forest_->b.size();
   result.stats.waypoints = best.size();
   result.stats.cost_m = pathCost_m(best);
   result.path = std::move(best);
-  if (options_.informed_continuation) {
-    continueInformed(counted, checker, start, goal, termination, t0, result);
-    const std::uint64_t before = counted.segment_checks;
-    tautAfterContinuation(counted, checker, termination, t0, result);
-    result.stats.shorten_segment_checks += counted.segment_checks - before;
-  }
   result.stats.find_s = find_s;
   result.stats.shorten_s = detail::secondsSince(t0) - find_s;
   return run.finish();
+}
+
+void RrtRope::tautBetterCorridor(const CollisionChecker& counted, const CollisionChecker& checker,
+                                 const TerminationCondition& termination,
+                                 std::chrono::steady_clock::time_point t0,
+                                 const std::vector<Vec3>& rope, std::vector<Vec3>& best,
+                                 PlannerStats& stats) {
+  PlanResult corridor;
+  corridor.path = rope;
+  corridor.stats.cost_m = pathCost_m(rope);
+  corridor.stats.iterations = stats.iterations;
+  // `counted` is the solve's CountingChecker (the header cannot name the private type).
+  const auto& counting = static_cast<const detail::CountingChecker&>(counted);
+  const std::uint64_t before = counting.segment_checks;
+  tautAfterContinuation(counted, checker, termination, t0, corridor);
+  stats.shorten_segment_checks += counting.segment_checks - before;
+  stats.iterations = corridor.stats.iterations;
+  if (corridor.stats.cost_m < pathCost_m(best)) {
+    best = std::move(corridor.path);
+    detail::recordBest(stats, detail::secondsSince(t0), pathCost_m(best));
+  }
 }
 
 void RrtRope::tautAfterContinuation(const CollisionChecker& counted,
@@ -350,43 +420,48 @@ void RrtRope::tautAfterContinuation(const CollisionChecker& counted,
     result.path = std::move(taut);
     result.stats.cost_m = pathCost_m(result.path);
     result.stats.waypoints = result.path.size();
-    result.stats.cost_over_time.push_back({detail::secondsSince(t0), result.stats.cost_m});
+    detail::recordBest(result.stats, detail::secondsSince(t0), result.stats.cost_m);
   }
 }
 
-void RrtRope::continueInformed(const CollisionChecker& counted, const CollisionChecker& checker,
+bool RrtRope::continueInformed(const CollisionChecker& counted, const CollisionChecker& checker,
                                const Vec3& start, const Vec3& goal,
                                const TerminationCondition& termination,
-                               std::chrono::steady_clock::time_point t0, PlanResult& result) {
-  if (last_forest_ == nullptr || result.path.size() < 2) return;
+                               std::chrono::steady_clock::time_point t0, std::vector<Vec3>& path,
+                               double& record_below, PlannerStats& stats) {
+  if (last_forest_ == nullptr || path.size() < 2) return false;
   const Forest& forest = *last_forest_;
-  double best_cost = pathCost_m(result.path);
+  double best_cost = pathCost_m(path);
+  bool improved = false;
   const double keep_below = 1.0 - options_.continuation_min_gain;
   const double c_min = (goal - start).norm();
   // No path is shorter than the segment from start to goal, so a rope within the gain of it
   // (straight, as in open space) cannot be beaten. Such a rope is the segment cut into collinear
   // pieces every delta, whose lengths can sum to less than c_min by rounding: every node then
   // fails the bound below, the start included.
-  if (!(c_min < best_cost * keep_below)) return;
+  if (!(c_min < best_cost * keep_below)) return false;
   detail::StarTree star = prunedStartTree(forest.a, goal, best_cost);
   const JoinTargets targets = joinTargets(forest.b, start, best_cost);
-  if (targets.node.empty()) return;
+  if (targets.node.empty()) return false;
 
   const Bounds bounds = counted.bounds();
   const double volume = bounds.size_m().prod();
-  // Joins are rope-shortened without the taut step, which runs once on the path kept at the end
-  // (solveWithRestarts).
+  // Joins are rope-shortened without the taut step, which the caller runs on the path kept.
   ShortenOptions join_shortening = options_.shortening;
   join_shortening.taut_corners = false;
-  TerminationPoll poll(termination, &result.stats.iterations);
+  ShortenOptions quick_shortening = join_shortening;
+  quick_shortening.converge = false;
+  quick_shortening.refine_corners = false;
+  quick_shortening.shift_wraps_m = 0.0;
+  TerminationPoll poll(termination, &stats.iterations);
   std::uint64_t stall = 0;
   std::uint64_t since_join = options_.continuation_join_interval;  // a join may come at once
   while (stall < options_.continuation_patience && !poll.stopNow()) {
-    ++result.stats.iterations;
+    ++stats.iterations;
     ++stall;
     ++since_join;
     const std::optional<Vec3> sample =
-        sampleInformedSet(start, goal, best_cost, bounds, rng_, result.stats);
+        sampleInformedSet(start, goal, best_cost, bounds, rng_, stats);
     if (!sample) continue;
     const Vec3 q = *sample;
     const auto near = static_cast<std::int32_t>(star.index.nearest(q));
@@ -401,23 +476,31 @@ void RrtRope::continueInformed(const CollisionChecker& counted, const CollisionC
     if (joined < 0) continue;
     since_join = 0;
     ShortenStats shorten_stats;
+    // One rope pass first: most joins cannot beat the best even pulled taut, and one pass tells
+    // (it takes most of what the rounds would); only a join within kQuickJoinSlack of the best
+    // gets the full shortening.
     std::vector<Vec3> shortened = shortenPath(counted, joinedPath(star, added, forest.b, joined),
-                                              join_shortening, termination, &shorten_stats);
-    result.stats.stopped_shortening |= shorten_stats.stopped;
+                                              quick_shortening, termination, &shorten_stats);
+    if (!(pathCost_m(shortened) < best_cost * (1.0 + kQuickJoinSlack))) continue;
+    shortened = shortenPath(counted, shortened, join_shortening, termination, &shorten_stats);
+    stats.stopped_shortening |= shorten_stats.stopped;
     const double cost = pathCost_m(shortened);
     if (!(cost < best_cost * keep_below)) continue;
-    TerminationPoll certify_poll(termination, &result.stats.iterations);
+    TerminationPoll certify_poll(termination, &stats.iterations);
     if (options_.certify && !certifyPathRepairing(checker, shortened, certify_poll)) {
       if (certify_poll.fired()) break;
       continue;
     }
     best_cost = pathCost_m(shortened);
-    result.path = std::move(shortened);
-    result.stats.cost_over_time.push_back({detail::secondsSince(t0), best_cost});
+    path = std::move(shortened);
+    improved = true;
     stall = 0;
+    if (best_cost < record_below) {
+      record_below = best_cost;
+      detail::recordBest(stats, detail::secondsSince(t0), best_cost);
+    }
   }
-  result.stats.cost_m = pathCost_m(result.path);
-  result.stats.waypoints = result.path.size();
+  return improved;
 }
 
 }  // namespace rope::planner

@@ -18,6 +18,14 @@ inline double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Appends (t_s, cost_m) to stats.cost_over_time when it is below the last point (anytime curves
+// only go down; a phase that keeps the path as it was records nothing).
+inline void recordBest(PlannerStats& stats, double t_s, double cost_m) {
+  if (stats.cost_over_time.empty() || cost_m < stats.cost_over_time.back().cost_m) {
+    stats.cost_over_time.push_back({t_s, cost_m});
+  }
+}
+
 // Copies the counted checks into the result's stats and returns the result.
 inline PlanResult finishCounted(PlanResult& result, const CountingChecker& counted) {
   result.stats.point_checks = counted.point_checks;

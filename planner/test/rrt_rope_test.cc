@@ -193,6 +193,52 @@ TEST(RrtRope, TautCornersWithinAFifthOfAPercentOfTheOptimumOnEverySeedAtDelta01)
   for (const TautCase& c : kStraightEdgeWorlds) expectTautBar(c, 0.1, 0.002);
 }
 
+// The default planner rrt-rope (RrtRopeOptions::standard, taut and escaping when it can pay) on
+// the straight-edge worlds at delta 0.6, every one of 20 seeds: within `bar` of the exact optimum
+// (never below it), certified, and its anytime curve going only down to the path's cost. Returns
+// the worst excess.
+double expectDefaultBar(const RrtRopeOptions& preset, double bar) {
+  double worst = 0.0;
+  for (const TautCase& c : kStraightEdgeWorlds) {
+    const test::Scene s = c.make();
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+      RrtRopeOptions o = preset;
+      o.seed = seed;
+      RrtRope planner(o);
+      const PlanResult r =
+          planner.solve(*s.world, s.start, s.goal, TerminationCondition::afterIterations(200000));
+      EXPECT_EQ(r.status, PlannerStatus::kExact) << c.name << " seed " << seed;
+      if (r.status != PlannerStatus::kExact) continue;
+      const double excess = r.stats.cost_m / s.optimum_m - 1.0;
+      worst = std::max(worst, excess);
+      EXPECT_GE(excess, -1e-9) << c.name << " seed " << seed;
+      EXPECT_LE(excess, bar) << c.name << " seed " << seed;
+      EXPECT_EQ(firstUncertifiedSegment(*s.world, r.path), -1) << c.name << " seed " << seed;
+      EXPECT_FALSE(r.stats.cost_over_time.empty()) << c.name << " seed " << seed;
+      for (std::size_t k = 1; k < r.stats.cost_over_time.size(); ++k) {
+        EXPECT_LT(r.stats.cost_over_time[k].cost_m, r.stats.cost_over_time[k - 1].cost_m);
+      }
+      if (!r.stats.cost_over_time.empty()) {
+        EXPECT_DOUBLE_EQ(r.stats.cost_over_time.back().cost_m, r.stats.cost_m);
+      }
+    }
+  }
+  return worst;
+}
+
+// Its corners kept 0.1 m off the obstacles (for flights on changing maps) cost up to about 1.6%
+// on these worlds, whose optimum touches the edges; with the corners on the edges
+// (taut_clearance_m 1e-4, the optimum's own setting) every seed is within 0.5%.
+TEST(RrtRope, TheDefaultIsNearTheOptimumOnEverySeedAtDelta06) {
+  const double worst = expectDefaultBar(RrtRopeOptions::standard(0.6), 0.02);
+  std::printf("default: worst seed %.3f%% above the optimum\n", 100.0 * worst);
+  RrtRopeOptions touching = RrtRopeOptions::standard(0.6);
+  touching.shortening.taut_clearance_m = 1e-4;
+  const double worst_touching = expectDefaultBar(touching, 0.005);
+  std::printf("corners on the edges: worst seed %.3f%% above the optimum\n",
+              100.0 * worst_touching);
+}
+
 TEST(RrtRope, TautCornersLeaveTheSphereWhereItWas) {
   for (const double delta : {0.6, 0.1}) expectTautBar({"sphere", test::sphere}, delta, 0.001);
 }

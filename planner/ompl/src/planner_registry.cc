@@ -15,6 +15,7 @@ namespace rope::planner {
 
 std::vector<std::string> plannerNames() {
   return {"rrt-rope",
+          "rrt-rope-fast",
           "rrt-rope-paper",
           "rrt-rope-informed",
           "rrt-rope-escape",
@@ -36,10 +37,21 @@ std::vector<std::string> plannerNames() {
           toString(OmplPeerKind::kBitStar)};
 }
 
-bool isAnytimePlanner(const std::string& name) {
+bool isAnytimePlanner(const std::string& given) {
+  const std::string name = canonicalPlannerName(given);
   return name == toString(OmplPeerKind::kInformedRrtStar) ||
          name == toString(OmplPeerKind::kBitStar) || name == "rrt-star" ||
          name == "informed-rrt-star" || name == "informed-rrt-star-noeps";
+}
+
+std::string canonicalPlannerName(const std::string& name) {
+  // "-eps" and "-noeps" name both settings of the epsilon step, whichever is a planner's own.
+  if (name == "rrt-rope-fast-eps") return "rrt-rope-eps";
+  if (name == "rrt-connect-noeps") return "rrt-connect";
+  if (name == "informed-rrt-star-eps") return "informed-rrt-star";
+  if (name == "rrt-star-eps") return "rrt-star";
+  if (name == "rrt-eps") return "rrt";
+  return name;
 }
 
 namespace {
@@ -47,11 +59,9 @@ namespace {
 // The options of the RRT-Rope variants by name; nullopt for any other planner.
 std::optional<RrtRopeOptions> ropeOptions(const std::string& name, double delta_m,
                                           std::uint64_t seed) {
-  RrtRopeOptions o;
-  o.delta_m = delta_m;
-  o.seed = seed;
-  o.epsilon_m = delta_m;
-  if (name == "rrt-rope") return o;
+  RrtRopeOptions o = RrtRopeOptions::fast(delta_m, seed);
+  if (name == "rrt-rope") return RrtRopeOptions::standard(delta_m, seed);
+  if (name == "rrt-rope-fast") return o;
   if (name == "rrt-rope-paper") return RrtRopeOptions::paper(delta_m, seed);
   if (name == "rrt-rope-informed") {  // the paper's Sec. VI continuation
     o.informed_continuation = true;
@@ -85,7 +95,8 @@ std::string ropePlannerList() {
   return list;
 }
 
-std::unique_ptr<Planner> makePlanner(const std::string& name, const PlannerConfig& config) {
+std::unique_ptr<Planner> makePlanner(const std::string& given, const PlannerConfig& config) {
+  const std::string name = canonicalPlannerName(given);
   if (config.delta_auto) {
     // The candidates' own deltas replace config.delta_m.
     const std::optional<RrtRopeOptions> rope = ropeOptions(name, 0.6, config.seed);
@@ -149,7 +160,7 @@ std::unique_ptr<Planner> makePlanner(const std::string& name, const PlannerConfi
   }
   std::string known;
   for (const auto& n : plannerNames()) known += (known.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("planner: unknown name '" + name + "' (known: " + known + ")");
+  throw std::invalid_argument("planner: unknown name '" + given + "' (known: " + known + ")");
 }
 
 }  // namespace rope::planner

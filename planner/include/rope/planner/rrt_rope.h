@@ -17,6 +17,9 @@
 namespace rope::planner {
 
 /// Options of RRT-Rope. delta_m is used both by the search and by the shortener.
+/// RrtRopeOptions{} is the fast preset (planner `rrt-rope-fast`: the rope alone); the default
+/// planner `rrt-rope` is standard() (the rope pulled taut, then an escape from its corridor when
+/// one can pay); paper() is Algorithms 1-2 as published.
 struct RrtRopeOptions {
   double delta_m = 0.6;       ///< delta: intermediate-node spacing, > 0
   std::uint64_t seed = 1;     ///< seed of the planner's own engine
@@ -34,6 +37,9 @@ struct RrtRopeOptions {
   /// After the rope (and the restarts), continue with Informed RRT* from the rope's trees, the
   /// paper's Section VI proposal (see RrtRope); off by default.
   bool informed_continuation = false;
+  /// Restarts and the informed continuation run only when the first rope's path wraps an
+  /// obstacle whose far side is near enough to pay (see RrtRope, Escape from local minima).
+  bool escape_when_promising = false;
   std::uint64_t continuation_patience = 3000;  ///< iterations without a new best, >= 1
   double continuation_min_gain = 1e-3;         ///< relative gain of a new best, in [0, 1)
   double continuation_join_slack = 0.05;       ///< share above the best cost a join may be, [0, 10]
@@ -44,6 +50,12 @@ struct RrtRopeOptions {
   /// RRT-Rope as published (planner `rrt-rope-paper`): the default search, shortening by
   /// ShortenOptions::paperExact(delta_m), no restarts, certified.
   [[nodiscard]] static RrtRopeOptions paper(double delta_m = 0.6, std::uint64_t seed = 1);
+  /// The rope alone (planner `rrt-rope-fast`): RrtRopeOptions{} at delta_m and seed.
+  [[nodiscard]] static RrtRopeOptions fast(double delta_m = 0.6, std::uint64_t seed = 1);
+  /// The default planner `rrt-rope`: fast() with the taut step (shortening.taut_corners) and,
+  /// when escapeCanPay says another corridor could be shorter (escape_when_promising), 3
+  /// restarts and the informed continuation.
+  [[nodiscard]] static RrtRopeOptions standard(double delta_m = 0.6, std::uint64_t seed = 1);
 };
 
 /// The RRT-Rope planner. Stats: find_s covers the search, shorten_s the shortening and the
@@ -53,10 +65,17 @@ struct RrtRopeOptions {
 /// A rope settles in the homotopy class (the corridor) of its first path, and no shortcut
 /// changes classes. With `restarts`, independent searches sample classes in proportion to how
 /// easily RRT-Connect finds them, so the best of n + 1 misses the better class only when every
-/// search does; the taut step (shortening.taut_corners) then runs once, on the kept path (after
-/// the informed continuation, when that is on). Every restart shares the termination condition
-/// (its iteration count runs on across searches): when it fires, the best certified path so
-/// far is returned.
+/// search does. The order is anytime: the first rope, certified; then the taut step
+/// (shortening.taut_corners) on it; then the restarts, each roped, a rope shorter than the
+/// best rope so far pulled taut and kept when shorter than the best path; then the informed
+/// continuation, and the taut step again on what it kept. Each new best is certified and
+/// recorded in stats.cost_over_time, so a deadline that fires returns the best so far (every
+/// restart shares the termination condition; its iteration count runs on across searches).
+/// With escape_when_promising, the restarts and the continuation run only when the taut first
+/// path wraps an obstacle whose far side could pay: for some run of up to four of its corners,
+/// free space across the obstacle within the distance from the chord at which a corner could
+/// still make the run shorter (a test of point lookups; a rope held by walls or by obstacles
+/// wider than any gain says no, and the solve ends with the taut path).
 /// With `informed_continuation` (Petit & Lussier Desbiens, SMC 2021, Sec. VI; Gammell et al.,
 /// IROS 2014), the rope's start tree becomes RRT*'s, the rope's cost bounding the informed set.
 /// An iteration draws a sample in the prolate hyperspheroid with foci start and goal and
@@ -98,12 +117,20 @@ class RrtRope final : public Planner {
   void tautAfterContinuation(const CollisionChecker& counted, const CollisionChecker& checker,
                              const TerminationCondition& termination,
                              std::chrono::steady_clock::time_point t0, PlanResult& result);
+  /// The taut step on `rope`, a better corridor's certified rope than the first path's (from a
+  /// restart or the continuation): replaces `best` when shorter and certified.
+  void tautBetterCorridor(const CollisionChecker& counted, const CollisionChecker& checker,
+                          const TerminationCondition& termination,
+                          std::chrono::steady_clock::time_point t0, const std::vector<Vec3>& rope,
+                          std::vector<Vec3>& best, PlannerStats& stats);
   /// The informed continuation (informed_continuation) on last_forest_, from the certified
-  /// result.path; replaces it with each certified new best.
-  void continueInformed(const CollisionChecker& counted, const CollisionChecker& checker,
+  /// `path` (its corridor's rope): replaces it with each certified new best and returns whether
+  /// there was one; a best below record_below is recorded in stats.cost_over_time (and lowers it).
+  bool continueInformed(const CollisionChecker& counted, const CollisionChecker& checker,
                         const Vec3& start, const Vec3& goal,
                         const TerminationCondition& termination,
-                        std::chrono::steady_clock::time_point t0, PlanResult& result);
+                        std::chrono::steady_clock::time_point t0, std::vector<Vec3>& path,
+                        double& record_below, PlannerStats& stats);
   RrtRopeOptions options_;
   std::string name_;
   SplitMix64 rng_;

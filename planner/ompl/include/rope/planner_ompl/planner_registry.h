@@ -30,16 +30,25 @@ struct PlannerConfig {
   DeltaModel delta_model{};
 };
 
-/// Every name makePlanner accepts: "rrt-rope" (default), "rrt-rope-paper" (Algorithms 1-2 as
-/// published), "rrt-rope-informed" (then the paper's Sec. VI continuation), "rrt-rope-escape"
-/// (3 restarts, the continuation, then taut corners), "rrt-rope-eps" (classic epsilon
-/// search, then rope shortening), "rrt-connect" (our search without epsilon, no shortening),
+/// Every name makePlanner accepts: "rrt-rope" (default: RrtRopeOptions::standard, the rope
+/// pulled taut, then 3 restarts and the paper's Sec. VI continuation when the first rope could
+/// escape its corridor), "rrt-rope-fast" (the rope alone: RrtRopeOptions::fast),
+/// "rrt-rope-paper" (Algorithms 1-2 as published), "rrt-rope-informed" (the fast rope, then the
+/// continuation), "rrt-rope-escape" (3 restarts, the continuation and taut corners, always),
+/// "rrt-rope-eps" (classic epsilon search, then the fast rope), "rrt-connect" (our search without epsilon, no shortening),
 /// "rrt-connect-eps" (classic, no shortening); the baselines of rope::planner, all with
 /// epsilon_m = delta_m: "rrt" (rrt.h), "rrt-star", "informed-rrt-star",
 /// "informed-rrt-star-noeps" (rrt_star.h), "a-star" (a_star.h, default 0.2 m lattice),
 /// "rrt-connect-partial-shortcut", "rrt-connect-node-pruning", "rrt-connect-elastic-strips"
 /// (path_shorteners.h: our search without epsilon, then that shortener); and the OMPL peers.
+/// Aliases (canonicalPlannerName) are accepted too and not listed.
 [[nodiscard]] std::vector<std::string> plannerNames();
+/// The registry's name for `name`: the name itself, or the planner an alias stands for. A suffix
+/// "-eps" turns the epsilon step of the search on and "-noeps" off, whichever is the planner's
+/// own default, so both spellings are accepted: "rrt-rope-fast-eps" (= "rrt-rope-eps"),
+/// "rrt-connect-noeps" (= "rrt-connect"), "informed-rrt-star-eps" (= "informed-rrt-star"),
+/// "rrt-star-eps" (= "rrt-star"), "rrt-eps" (= "rrt").
+[[nodiscard]] std::string canonicalPlannerName(const std::string& name);
 /// The RRT-Rope variants, the names delta_auto can wrap, as a list for messages:
 /// "rrt-rope, rrt-rope-paper, ... or rrt-rope-eps".
 [[nodiscard]] std::string ropePlannerList();
