@@ -61,7 +61,7 @@ TEST_P(FlyRegression, FliesHomeWithoutContactNearTheBestKnownCost) {
   LoadedScenario loaded = loadScenarioWithWorld(yaml);
   Scenario& scenario = loaded.scenario;
   scenario.planner.seed = c.seed;
-  // The scenario's planner (planner.name): env3 names rrt-rope-escape.
+  // The scenario's planner (planner.name): each committed world names the default rrt-rope.
   auto planner = planner::makePlanner(scenario.planner.name, {scenario.planner.delta_m, c.seed});
   FlightOptions options;
   options.seed = c.seed;
@@ -131,10 +131,10 @@ TEST_P(FlyRegression, FliesHomeWithoutContactNearTheBestKnownCost) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Worlds, FlyRegression,
-                         // env3's doors give two corridors home; on the flight's own map plain
-                         // rrt-rope mostly took the longer one (seeds 1-6: 45.53-47.08 m, 4.5%
-                         // allowed). env3.yaml's rrt-rope-escape gave 45.01-45.54 m against the
-                         // committed map's best-known 44.889 m (0.27-1.46% above; seed 2 0.35%).
+                         // env3's doors and columns give several corridors home; on the flight's
+                         // own map rrt-rope-fast mostly took a longer one (seeds 1-6: 45.53-47.08
+                         // m). The default rrt-rope gave 45.05-45.54 m against the committed
+                         // map's best-known 44.889 m (0.36-1.46% above; seed 2 0.36%).
                          ::testing::Values(WorldCase{"env1", 30.0, 40.0, 1, 1.03},
                                            WorldCase{"env2", 20.0, 30.0, 1, 1.03},
                                            WorldCase{"env3", 40.0, 50.0, 2, 1.015}),

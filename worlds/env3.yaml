@@ -36,11 +36,11 @@ map:
   unknown_is_blocked: true
   max_clear_range_m: 20
 planner:
-  # The doors give two corridors home, and the rope keeps the one its first path took:
-  # rrt-rope-escape adds 3 restarts, the paper's Sec. VI continuation (Informed RRT* on the
-  # rope's trees) and taut corners (planner/README.md). Flights, seeds 1-6, first return plan:
-  # 45.01-45.54 m with it, 45.19-45.69 m with rrt-rope-informed, 45.53-47.08 m with rrt-rope.
-  name: rrt-rope-escape
+  # The doors and columns give several corridors home, and a rope keeps the one its first path
+  # took: the default rrt-rope sees the columns its taut path wraps and then runs 3 restarts and
+  # the paper's Sec. VI continuation (docs/planners.md). Flights, seeds 1-6, first return plan:
+  # 45.05-45.54 m, every one landed with 0 contacts.
+  name: rrt-rope
   delta_m: 0.6
   seed: 1
   time_limit_s: 5

@@ -157,8 +157,9 @@ void tautOnKept(const detail::CountingChecker& counted, const CollisionChecker& 
                 std::vector<Vec3>& best, double best_cost, PlannerStats& stats) {
   ShortenStats taut_stats;
   const std::uint64_t before = counted.segment_checks;
-  std::vector<Vec3> taut =
-      shortenTrees(counted, forest, options.shortening, termination, &taut_stats);
+  ShortenOptions taut_only = options.shortening;
+  taut_only.taut_only = true;
+  std::vector<Vec3> taut = shortenTrees(counted, forest, taut_only, termination, &taut_stats);
   stats.shorten_segment_checks += counted.segment_checks - before;
   TerminationPoll poll(termination, &stats.iterations);
   if (pathCost_m(taut) < best_cost &&
@@ -412,8 +413,9 @@ void RrtRope::tautAfterContinuation(const CollisionChecker& counted,
     return;
   }
   ShortenStats taut_stats;
-  std::vector<Vec3> taut =
-      shortenPath(counted, result.path, options_.shortening, termination, &taut_stats);
+  ShortenOptions taut_only = options_.shortening;
+  taut_only.taut_only = true;
+  std::vector<Vec3> taut = shortenPath(counted, result.path, taut_only, termination, &taut_stats);
   TerminationPoll poll(termination, &result.stats.iterations);
   if (pathCost_m(taut) < result.stats.cost_m &&
       (!options_.certify || certifyPathRepairing(checker, taut, poll))) {

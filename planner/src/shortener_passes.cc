@@ -27,7 +27,9 @@ std::vector<Vec3> Shortener::run() {
   const double reference = reference_length_m_ > 0.0 ? reference_length_m_ : len_.back();
   const double tol = opt_.convergence_ratio * reference;
   const double refine_tol = opt_.refine_convergence_ratio * reference;
-  for (std::uint32_t round = 0; round <= opt_.max_refine_rounds && !stopped(); ++round) {
+  // With taut_only the path is a rope already: straight to the taut step.
+  const bool rounds = !(opt_.taut_only && opt_.taut_corners);
+  for (std::uint32_t round = 0; rounds && round <= opt_.max_refine_rounds && !stopped(); ++round) {
     const double before_round = len_.back();
     for (std::uint32_t pass = 0; pass < opt_.max_passes && !stopped(); ++pass) {
       ++stats_.passes;
@@ -56,7 +58,8 @@ std::vector<Vec3> Shortener::run() {
   if (opt_.taut_corners && opt_.converge && !stopped()) {
     if (tautCorners()) stats_.cost_after_pass_m.push_back(len_.back());
   }
-  if (opt_.shift_when_converged && opt_.shift_wraps_m > 0.0 && opt_.converge && !stopped()) {
+  if (rounds && opt_.shift_when_converged && opt_.shift_wraps_m > 0.0 && opt_.converge &&
+      !stopped()) {
     shiftWraps();
     stats_.cost_after_pass_m.push_back(len_.back());
   }

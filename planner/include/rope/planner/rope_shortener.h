@@ -127,6 +127,9 @@ struct ShortenOptions {
   bool shift_when_converged = false;
   /// After the rounds (with converge), pull the path's corners taut (file comment).
   bool taut_corners = false;
+  /// With taut_corners: the taut step alone, no rope rounds before it (for a path that is a
+  /// converged rope already, as RrtRope's kept paths are).
+  bool taut_only = false;
   /// Once the taut corners converge, give each leg that grazes an obstacle a corner there.
   bool taut_contacts = true;
   std::uint32_t taut_max_rounds = 200;   ///< cap on taut rounds (>= 1)
