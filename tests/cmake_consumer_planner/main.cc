@@ -9,10 +9,8 @@ int main() {
   using namespace rope::planner;
   AnalyticWorld world(Bounds{Vec3(0, 0, 0), Vec3(10, 10, 10)});
   world.addBox(Vec3(4, 0, 0), Vec3(6, 8, 10));
-  RrtRopeOptions options;
-  options.delta_m = 0.3;
-  options.seed = 5;
-  RrtRope planner(options);
+  // The default planner rrt-rope at delta 0.3 m, seed 5 (RrtRopeOptions::fast: the rope alone).
+  RrtRope planner(RrtRopeOptions::standard(0.3, 5));
   const PlanResult r = planner.solve(world, Vec3(1, 1, 5), Vec3(9, 1, 5),
                                      TerminationCondition::afterIterations(200000));
   if (r.status != PlannerStatus::kExact || firstUncertifiedSegment(world, r.path) >= 0) {
