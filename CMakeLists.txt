@@ -66,6 +66,13 @@ if(ROPE_BUILD_TESTS)
   get_property(rope_unit_test_targets GLOBAL PROPERTY ROPE_UNIT_TEST_TARGETS)
   add_custom_target(rope_unit_tests)
   add_dependencies(rope_unit_tests ${rope_unit_test_targets})
+  # The binaries of the tests labelled `concurrency` (rope_add_test's CONCURRENCY) and what they
+  # run: what scripts/sanitize.sh --thread builds under ThreadSanitizer.
+  get_property(rope_concurrency_test_targets GLOBAL PROPERTY ROPE_CONCURRENCY_TEST_TARGETS)
+  add_custom_target(rope_concurrency_tests)
+  if(rope_concurrency_test_targets)
+    add_dependencies(rope_concurrency_tests ${rope_concurrency_test_targets})
+  endif()
 endif()
 if(ROPE_INSTALL)
   rope_install_package()

@@ -3,12 +3,28 @@
 
 if(ROPE_BUILD_SIM)
   # rope_fly on a small analytic room: the happy path and every bad-input case, through the binary.
+  # Its flights on 2 and 4 threads are labelled concurrency (scripts/sanitize.sh --thread).
   rope_add_test(fly_cli_test SOURCES fly_cli_test.cc DEPS rope::sim nlohmann_json::nlohmann_json
-    TIMEOUT 300)
+    TIMEOUT 300 CONCURRENCY FlyCli.SameSeedSameFlight FlyCli.FourThreadsFlyTheFlightOfTwo)
   add_dependencies(fly_cli_test rope_fly rope_scenario)
   if(ROPE_BUILD_BENCHMARKS)
     add_dependencies(fly_cli_test rope_bench_fly)
     target_compile_definitions(fly_cli_test PRIVATE ROPE_HAVE_BENCH_FLY=1)
+  endif()
+
+  # In the ThreadSanitizer build (scripts/sanitize.sh --thread) only, env1 flown whole by rope_fly
+  # on 2 and 4 threads (label concurrency): a mine's map, sweeps and replan beside the room's
+  # flights. It lands without contact (exit 0) or the test fails; a Release build flies env1 in
+  # fly_regression_test.
+  if(ROPE_TSAN)
+    foreach(threads 2 4)
+      add_test(NAME fly_env1_threads_${threads}
+        COMMAND rope_fly --world ${PROJECT_SOURCE_DIR}/worlds/env1.yaml --no-render
+          --threads ${threads} --out ${PROJECT_BINARY_DIR}/test_output/fly_env1_threads_${threads})
+      set_tests_properties(fly_env1_threads_${threads} PROPERTIES LABELS "scenario;concurrency"
+        TIMEOUT 900)
+    endforeach()
+    set_property(GLOBAL APPEND PROPERTY ROPE_CONCURRENCY_TEST_TARGETS rope_fly)
   endif()
 
   # env1-3 flown home with fixed seeds: no contact, return cost near the best known, golden renders

@@ -148,6 +148,22 @@ TEST_F(FlyCli, SameSeedSameFlight) {
   EXPECT_EQ(slurp(dir_ / "a" / "path.csv"), slurp(dir_ / "b" / "path.csv"));
 }
 
+// Four threads fly the flight of two (the lidar, the mapper and the map inserted alongside the
+// next sweep all split their work differently): label concurrency, run under ThreadSanitizer.
+TEST_F(FlyCli, FourThreadsFlyTheFlightOfTwo) {
+  writeScenario();
+  const std::string world = (dir_ / "room.yaml").string();
+  for (const char* threads : {"2", "4"}) {
+    const fs::path out = dir_ / threads;
+    const FlyResult r =
+        fly("--world " + world + " --no-render --threads " + threads + " --out " + out.string());
+    ASSERT_EQ(r.exit_code, 0) << "--threads " << threads << ": " << r.err;
+  }
+  for (const char* f : {"trajectory.csv", "path.csv", "map.bt"}) {
+    EXPECT_EQ(slurp(dir_ / "2" / f), slurp(dir_ / "4" / f)) << f;
+  }
+}
+
 TEST_F(FlyCli, UnknownWorldIsOneClearLine) {
   const FlyResult r =
       fly("--world " + (dir_ / "nope.yaml").string() + " --out " + (dir_ / "out").string());

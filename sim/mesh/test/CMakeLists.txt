@@ -1,5 +1,6 @@
 # Tests of rope::sim mesh.
-rope_add_test(sim_mesh_world_test SOURCES mesh_world_test.cc DEPS rope::sim rope_sim_testing)
+rope_add_test(sim_mesh_world_test SOURCES mesh_world_test.cc DEPS rope::sim rope_sim_testing
+  CONCURRENCY MeshWorld.ConcurrentQueriesMatchSerial)
 rope_add_test(sim_free_space_test SOURCES free_space_test.cc DEPS rope::sim rope_sim_testing)
 rope_add_test(sim_mesh_test SOURCES mesh_test.cc DEPS rope::sim rope_sim_testing)
 rope_add_test(sim_mesh_import_test SOURCES mesh_import_test.cc
