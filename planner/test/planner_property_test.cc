@@ -239,7 +239,9 @@ std::vector<PlannerCase> plannerCases() {
               return std::unique_ptr<Planner>(std::make_unique<RrtRope>(o, name));
             }};
   };
-  out.push_back(rope("rrt-rope", [](RrtRopeOptions&) {}));
+  out.push_back(
+      rope("rrt-rope", [](RrtRopeOptions& o) { o = RrtRopeOptions::standard(o.delta_m, o.seed); }));
+  out.push_back(rope("rrt-rope-fast", [](RrtRopeOptions&) {}));
   out.push_back(rope("rrt-rope-paper",
                      [](RrtRopeOptions& o) { o = RrtRopeOptions::paper(o.delta_m, o.seed); }));
   out.push_back(
