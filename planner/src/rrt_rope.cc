@@ -19,8 +19,9 @@ namespace rope::planner {
 namespace {
 
 // A join of the informed continuation is shortened in full only when one rope pass leaves it
-// within this share of the best cost (on env3 it took a quarter off the continuation's time and
-// changed no median; 0.5% lost paths).
+// within this share of the best cost: most joins cannot win, and the full rounds are most of a
+// join's cost; a tighter share drops joins that the rounds would have made the best
+// (docs/benchmarks.md has what it saves).
 constexpr double kQuickJoinSlack = 0.01;
 
 // RRT*'s tree for the informed continuation: the rope's start tree `a`, breadth first from the
