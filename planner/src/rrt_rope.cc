@@ -170,6 +170,46 @@ void tautOnKept(const detail::CountingChecker& counted, const CollisionChecker& 
   }
 }
 
+// The taut step alone (ShortenOptions::taut_only) on `path`, a converged rope: the taut path
+// when it is shorter and certified, else nullopt. Its segment checks are added to stats.
+std::optional<std::vector<Vec3>> tautOf(const detail::CountingChecker& counted,
+                                        const CollisionChecker& checker,
+                                        const RrtRopeOptions& options,
+                                        const TerminationCondition& termination,
+                                        const std::vector<Vec3>& path, PlannerStats& stats) {
+  if (!options.shortening.taut_corners || path.size() < 2 ||
+      termination.shouldStop(stats.iterations)) {
+    return std::nullopt;
+  }
+  ShortenStats taut_stats;
+  ShortenOptions taut_only = options.shortening;
+  taut_only.taut_only = true;
+  const std::uint64_t before = counted.segment_checks;
+  std::vector<Vec3> taut = shortenPath(counted, path, taut_only, termination, &taut_stats);
+  stats.shorten_segment_checks += counted.segment_checks - before;
+  TerminationPoll poll(termination, &stats.iterations);
+  if (pathCost_m(taut) < pathCost_m(path) &&
+      (!options.certify || certifyPathRepairing(checker, taut, poll))) {
+    return taut;
+  }
+  return std::nullopt;
+}
+
+// `rope`, a better corridor's certified rope than the first path's (from a restart or the
+// continuation), pulled taut when it can be: it replaces `best` when shorter.
+void keepBetterCorridor(const detail::CountingChecker& counted, const CollisionChecker& checker,
+                        const RrtRopeOptions& options, const TerminationCondition& termination,
+                        std::chrono::steady_clock::time_point t0, const std::vector<Vec3>& rope,
+                        std::vector<Vec3>& best, PlannerStats& stats) {
+  std::optional<std::vector<Vec3>> taut =
+      tautOf(counted, checker, options, termination, rope, stats);
+  const std::vector<Vec3>& corridor = taut ? *taut : rope;
+  if (pathCost_m(corridor) < pathCost_m(best)) {
+    best = corridor;
+    detail::recordBest(stats, detail::secondsSince(t0), pathCost_m(best));
+  }
+}
+
 }  // namespace
 
 void RrtRopeOptions::validate() const {
@@ -260,7 +300,7 @@ PlanResult RrtRope::solve(const CollisionChecker& checker, const Vec3& start, co
   result.stats.waypoints_found = path.size();
   result.stats.cost_found_m = pathCost_m(path);
   if (options_.shorten) {
-    // With the continuation the taut step runs once, at its end (tautAfterContinuation).
+    // With the continuation the taut step runs once, at its end (tautOf).
     ShortenOptions first = options_.shortening;
     if (options_.informed_continuation) first.taut_corners = false;
     path = ropeOnTrees(counted, forest, first, termination, result.stats);
@@ -275,11 +315,12 @@ PlanResult RrtRope::solve(const CollisionChecker& checker, const Vec3& start, co
     double record_below = result.stats.cost_m;
     continueInformed(counted, checker, start, goal, termination, t0, result.path, record_below,
                      result.stats);
+    if (auto taut = tautOf(counted, checker, options_, termination, result.path, result.stats)) {
+      result.path = std::move(*taut);
+      detail::recordBest(result.stats, detail::secondsSince(t0), pathCost_m(result.path));
+    }
     result.stats.cost_m = pathCost_m(result.path);
     result.stats.waypoints = result.path.size();
-    const std::uint64_t before = counted.segment_checks;
-    tautAfterContinuation(counted, checker, termination, t0, result);
-    result.stats.shorten_segment_checks += counted.segment_checks - before;
     result.stats.shorten_s = detail::secondsSince(t1);
   }
   return run.finish();
@@ -371,8 +412,9 @@ PlanResult RrtRope::solveWithRestarts(const CollisionChecker& checker, const Vec
     }
   }
   // The taut step on a better corridor than the first (from a restart or the continuation).
-  if (taut && !rope_is_first)
-    tautBetterCorridor(counted, checker, termination, t0, rope, best, result.stats);
+  if (taut && !rope_is_first) {
+    keepBetterCorridor(counted, checker, options_, termination, t0, rope, best, result.stats);
+  }
   result.status = PlannerStatus::kExact;
   result.stats.nodes_a = last_forest_->a.size();
   result.stats.nodes_b = last_forest_->b.size();
@@ -382,49 +424,6 @@ PlanResult RrtRope::solveWithRestarts(const CollisionChecker& checker, const Vec
   result.stats.find_s = find_s;
   result.stats.shorten_s = detail::secondsSince(t0) - find_s;
   return run.finish();
-}
-
-void RrtRope::tautBetterCorridor(const CollisionChecker& counted, const CollisionChecker& checker,
-                                 const TerminationCondition& termination,
-                                 std::chrono::steady_clock::time_point t0,
-                                 const std::vector<Vec3>& rope, std::vector<Vec3>& best,
-                                 PlannerStats& stats) {
-  PlanResult corridor;
-  corridor.path = rope;
-  corridor.stats.cost_m = pathCost_m(rope);
-  corridor.stats.iterations = stats.iterations;
-  // `counted` is the solve's CountingChecker (the header cannot name the private type).
-  const auto& counting = static_cast<const detail::CountingChecker&>(counted);
-  const std::uint64_t before = counting.segment_checks;
-  tautAfterContinuation(counted, checker, termination, t0, corridor);
-  stats.shorten_segment_checks += counting.segment_checks - before;
-  stats.iterations = corridor.stats.iterations;
-  if (corridor.stats.cost_m < pathCost_m(best)) {
-    best = std::move(corridor.path);
-    detail::recordBest(stats, detail::secondsSince(t0), pathCost_m(best));
-  }
-}
-
-void RrtRope::tautAfterContinuation(const CollisionChecker& counted,
-                                    const CollisionChecker& checker,
-                                    const TerminationCondition& termination,
-                                    std::chrono::steady_clock::time_point t0, PlanResult& result) {
-  if (!options_.shortening.taut_corners || result.path.size() < 2 ||
-      termination.shouldStop(result.stats.iterations)) {
-    return;
-  }
-  ShortenStats taut_stats;
-  ShortenOptions taut_only = options_.shortening;
-  taut_only.taut_only = true;
-  std::vector<Vec3> taut = shortenPath(counted, result.path, taut_only, termination, &taut_stats);
-  TerminationPoll poll(termination, &result.stats.iterations);
-  if (pathCost_m(taut) < result.stats.cost_m &&
-      (!options_.certify || certifyPathRepairing(checker, taut, poll))) {
-    result.path = std::move(taut);
-    result.stats.cost_m = pathCost_m(result.path);
-    result.stats.waypoints = result.path.size();
-    detail::recordBest(result.stats, detail::secondsSince(t0), result.stats.cost_m);
-  }
 }
 
 bool RrtRope::continueInformed(const CollisionChecker& counted, const CollisionChecker& checker,

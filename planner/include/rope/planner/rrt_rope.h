@@ -112,17 +112,6 @@ class RrtRope final : public Planner {
  private:
   PlanResult solveWithRestarts(const CollisionChecker& checker, const Vec3& start, const Vec3& goal,
                                const TerminationCondition& termination);
-  /// With informed_continuation and shortening.taut_corners: the taut step, once, on the path
-  /// the continuation kept (the joins are shortened without it); kept when shorter and certified.
-  void tautAfterContinuation(const CollisionChecker& counted, const CollisionChecker& checker,
-                             const TerminationCondition& termination,
-                             std::chrono::steady_clock::time_point t0, PlanResult& result);
-  /// The taut step on `rope`, a better corridor's certified rope than the first path's (from a
-  /// restart or the continuation): replaces `best` when shorter and certified.
-  void tautBetterCorridor(const CollisionChecker& counted, const CollisionChecker& checker,
-                          const TerminationCondition& termination,
-                          std::chrono::steady_clock::time_point t0, const std::vector<Vec3>& rope,
-                          std::vector<Vec3>& best, PlannerStats& stats);
   /// The informed continuation (informed_continuation) on last_forest_, from the certified
   /// `path` (its corridor's rope): replaces it with each certified new best and returns whether
   /// there was one; a best below record_below is recorded in stats.cost_over_time (and lowers it).
