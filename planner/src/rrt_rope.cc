@@ -150,28 +150,47 @@ PlannerStatus certifiedNow(bool certify, const CollisionChecker& checker, std::v
   return PlannerStatus::kExact;
 }
 
-// The taut step (options.shortening.taut_corners) on a kept rope's `forest`: its path replaces
-// `best` when shorter than best_cost and certified (recorded in stats.cost_over_time).
+// The taut step alone on a converged rope (options.shortening with taut_only).
+ShortenOptions tautOnly(const RrtRopeOptions& options) {
+  ShortenOptions o = options.shortening;
+  o.taut_only = true;
+  return o;
+}
+
+// `taut` when it is shorter than `than_m` and certifies (with options.certify), else nullopt.
+std::optional<std::vector<Vec3>> ifShorterAndCertified(std::vector<Vec3> taut, double than_m,
+                                                       const CollisionChecker& checker,
+                                                       const RrtRopeOptions& options,
+                                                       const TerminationCondition& termination,
+                                                       PlannerStats& stats) {
+  TerminationPoll poll(termination, &stats.iterations);
+  if (pathCost_m(taut) < than_m &&
+      (!options.certify || certifyPathRepairing(checker, taut, poll))) {
+    return taut;
+  }
+  return std::nullopt;
+}
+
+// The taut step on a kept rope's `forest` (rewiring its trees): its path replaces `best` when
+// shorter than best_cost and certified (recorded in stats.cost_over_time).
 void tautOnKept(const detail::CountingChecker& counted, const CollisionChecker& checker,
                 Forest& forest, const RrtRopeOptions& options,
                 const TerminationCondition& termination, std::chrono::steady_clock::time_point t0,
                 std::vector<Vec3>& best, double best_cost, PlannerStats& stats) {
   ShortenStats taut_stats;
   const std::uint64_t before = counted.segment_checks;
-  ShortenOptions taut_only = options.shortening;
-  taut_only.taut_only = true;
-  std::vector<Vec3> taut = shortenTrees(counted, forest, taut_only, termination, &taut_stats);
+  std::vector<Vec3> taut =
+      shortenTrees(counted, forest, tautOnly(options), termination, &taut_stats);
   stats.shorten_segment_checks += counted.segment_checks - before;
-  TerminationPoll poll(termination, &stats.iterations);
-  if (pathCost_m(taut) < best_cost &&
-      (!options.certify || certifyPathRepairing(checker, taut, poll))) {
-    best = std::move(taut);
+  if (auto kept =
+          ifShorterAndCertified(std::move(taut), best_cost, checker, options, termination, stats)) {
+    best = std::move(*kept);
     detail::recordBest(stats, detail::secondsSince(t0), pathCost_m(best));
   }
 }
 
-// The taut step alone (ShortenOptions::taut_only) on `path`, a converged rope: the taut path
-// when it is shorter and certified, else nullopt. Its segment checks are added to stats.
+// The taut step alone on `path`, a converged rope: the taut path when it is shorter and
+// certified, else nullopt. Its segment checks are added to stats.
 std::optional<std::vector<Vec3>> tautOf(const detail::CountingChecker& counted,
                                         const CollisionChecker& checker,
                                         const RrtRopeOptions& options,
@@ -182,17 +201,11 @@ std::optional<std::vector<Vec3>> tautOf(const detail::CountingChecker& counted,
     return std::nullopt;
   }
   ShortenStats taut_stats;
-  ShortenOptions taut_only = options.shortening;
-  taut_only.taut_only = true;
   const std::uint64_t before = counted.segment_checks;
-  std::vector<Vec3> taut = shortenPath(counted, path, taut_only, termination, &taut_stats);
+  std::vector<Vec3> taut = shortenPath(counted, path, tautOnly(options), termination, &taut_stats);
   stats.shorten_segment_checks += counted.segment_checks - before;
-  TerminationPoll poll(termination, &stats.iterations);
-  if (pathCost_m(taut) < pathCost_m(path) &&
-      (!options.certify || certifyPathRepairing(checker, taut, poll))) {
-    return taut;
-  }
-  return std::nullopt;
+  return ifShorterAndCertified(std::move(taut), pathCost_m(path), checker, options, termination,
+                               stats);
 }
 
 // `rope`, a better corridor's certified rope than the first path's (from a restart or the
