@@ -10,7 +10,8 @@
 #   --workers  parallel rope_bench_fly processes, each with one lidar/mapping thread (default 2)
 #   --batch    seeds per batch (default 5)
 #   --seeds    seeds per world at most (default 200; with the 7 default worlds, 1,400 flights)
-#   --worlds   default env1,env2,env3,stope-depth-30,stope-depth-60,stope-depth-120,stope-depth-200
+#   --worlds   default env1,env2,env3,stope-depth-30,stope-depth-60,stope-depth-120,stope-depth-200;
+#              name:N flies N seeds of that world instead of --seeds (env1:250,stope-depth-200:20)
 #   --out      directory of the batch CSVs, their logs and merged.txt (default build/soak)
 #   --bin      rope_bench_fly to run (default build/bin/rope_bench_fly, built if missing)
 #   --slurm    submit the batches to Slurm as a job array (one CPU each; --workers N, when given,
@@ -59,7 +60,7 @@ while [ $# -gt 0 ]; do
       shift 2 ;;
     --slurm) mode=slurm; shift ;;
     --merge-only) mode=merge; shift ;;
-    -h|--help) sed -n '2,27p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,28p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
 done
@@ -72,9 +73,19 @@ fi
 [ -n "$out" ] || die "--out must name a folder"
 IFS=, read -r -a world_list <<< "$worlds"
 [ "${#world_list[@]}" -gt 0 ] || die "--worlds is empty"
+# "name" flies --seeds seeds, "name:N" N seeds (at most 100000).
+declare -A seeds_of=()
+names=()
 for w in "${world_list[@]}"; do
-  [[ "$w" =~ ^[A-Za-z0-9._-]+$ ]] || die "--worlds: '$w' is not a world name (worlds/<name>.yaml)"
-  [ -f "worlds/$w.yaml" ] || die "--worlds: no scenario worlds/$w.yaml"
+  [[ "$w" =~ ^([A-Za-z0-9._-]+)(:([0-9]{1,6}))?$ ]] ||
+    die "--worlds: '$w' is not a world name (worlds/<name>.yaml), or name:SEEDS"
+  name=${BASH_REMATCH[1]}
+  n=${BASH_REMATCH[3]:-$per_world}
+  [ -f "worlds/$name.yaml" ] || die "--worlds: no scenario worlds/$name.yaml"
+  [ -z "${seeds_of[$name]:-}" ] || die "--worlds: $name is named twice"
+  [ "$((10#$n))" -ge 1 ] && [ "$((10#$n))" -le 100000 ] || die "--worlds: $w: seeds must be in 1..100000"
+  seeds_of[$name]=$((10#$n))
+  names+=("$name")
 done
 if [ "$mode" = slurm ] && [ "$budget_given" = 1 ]; then
   die "--budget is for a soak here: a cluster's jobs stop at its time limit (SBATCH_TIMELIMIT)"
@@ -91,9 +102,14 @@ out=$(cd "$out" && pwd)
 
 # The batch list, seed block by seed block: "world first_seed seeds", batch I on line I.
 jobs=()
-for ((first = 1; first <= per_world; first += batch)); do
-  n=$(( per_world - first + 1 < batch ? per_world - first + 1 : batch ))
-  for w in "${world_list[@]}"; do jobs+=("$w $first $n"); done
+most=0
+for w in "${names[@]}"; do [ "${seeds_of[$w]}" -le "$most" ] || most=${seeds_of[$w]}; done
+for ((first = 1; first <= most; first += batch)); do
+  for w in "${names[@]}"; do
+    [ "$first" -le "${seeds_of[$w]}" ] || continue
+    n=$(( seeds_of[$w] - first + 1 < batch ? seeds_of[$w] - first + 1 : batch ))
+    jobs+=("$w $first $n")
+  done
 done
 csvOf() { local w first n; read -r w first n <<< "$1"; echo "$out/${w}_seed${first}.csv"; }
 logOf() { local w first n; read -r w first n <<< "$1"; echo "$out/${w}_seed${first}.log"; }

@@ -23,7 +23,6 @@ done
 start=$(date +%s)
 say() { echo "[$(( $(date +%s) - start )) s] $*"; }
 tmp=$(mktemp -d /tmp/rope_cluster.XXXXXX)
-chmod 755 "$tmp"  # munged wants its socket's folders open to all (execute)
 pids=()   # what this test started, stopped in reverse order at the end
 job_ids=()   # the jobs it submitted, cancelled first
 cleanup() {
@@ -47,64 +46,10 @@ trap cleanup EXIT
 trap 'exit 143' TERM INT  # through cleanup
 fail() { echo "FAIL: $*"; exit 1; }
 
-# --- munge ----------------------------------------------------------------------------------
-mkdir -p "$tmp/munge" "$tmp/key" "$tmp/log" "$tmp/state" "$tmp/spool"
-chmod 755 "$tmp/munge"
-chmod 700 "$tmp/key"
-dd if=/dev/urandom of="$tmp/key/munge.key" bs=1024 count=1 status=none
-chmod 400 "$tmp/key/munge.key"
-sock=$tmp/munge/munge.socket
-munged -F --key-file="$tmp/key/munge.key" --socket="$sock" --pid-file="$tmp/munge/munged.pid" \
-  --log-file="$tmp/log/munged.log" --seed-file="$tmp/munge/munged.seed" > "$tmp/log/munged.out" 2>&1 &
-pids+=($!)
-for _ in $(seq 100); do [ -S "$sock" ] && break; sleep 0.1; done
-munge -S "$sock" -n | unmunge -S "$sock" > /dev/null || fail "munged does not answer on $sock"
-
-# --- slurmctld and slurmd on 127.0.0.1 ------------------------------------------------------------
+# --- munged, slurmctld and slurmd on 127.0.0.1 ---------------------------------------------------
+source "$src/scripts/lib/one_node_cluster.sh"
 port=$(( 21000 + ($$ % 1000) * 8 ))
-export SLURM_CONF=$tmp/slurm.conf
-cat > "$SLURM_CONF" << EOF
-ClusterName=ropetest
-SlurmctldHost=localhost(127.0.0.1)
-SlurmUser=root
-SlurmdUser=root
-SlurmctldPort=$port
-SlurmdPort=$(( port + 1 ))
-SrunPortRange=$(( port + 2 ))-$(( port + 7 ))
-AuthType=auth/munge
-AuthInfo=socket=$sock
-CredType=cred/munge
-StateSaveLocation=$tmp/state
-SlurmdSpoolDir=$tmp/spool
-SlurmctldPidFile=$tmp/slurmctld.pid
-SlurmdPidFile=$tmp/slurmd.pid
-SlurmctldLogFile=$tmp/log/slurmctld.log
-SlurmdLogFile=$tmp/log/slurmd.log
-ProctrackType=proctrack/linuxproc
-TaskPlugin=task/none
-SelectType=select/cons_tres
-SelectTypeParameters=CR_CPU
-SchedulerType=sched/backfill
-ReturnToService=2
-MpiDefault=none
-JobAcctGatherType=jobacct_gather/none
-AccountingStorageType=accounting_storage/none
-JobCompType=jobcomp/none
-MinJobAge=3600
-NodeName=localhost NodeAddr=127.0.0.1 NodeHostname=localhost CPUs=2 RealMemory=1000 State=UNKNOWN
-PartitionName=rope Nodes=localhost Default=YES MaxTime=INFINITE State=UP
-EOF
-slurmctld -D -c -f "$SLURM_CONF" > "$tmp/log/slurmctld.out" 2>&1 &
-pids+=($!)
-slurmd -D -N localhost -f "$SLURM_CONF" > "$tmp/log/slurmd.out" 2>&1 &
-pids+=($!)
-state=""
-for _ in $(seq 120); do
-  state=$(sinfo -h -N -o %t 2> /dev/null || true)
-  [ "$state" = idle ] && break
-  sleep 0.5
-done
-[ "$state" = idle ] || fail "the node is not idle after 60 s (sinfo: '$state')"
+startOneNodeCluster "$tmp" "$port" 2 0
 say "one-node cluster up (slurmctld port $port)"
 
 # Job $1's record (empty if the controller does not know it), captured whole before any grep.
