@@ -9,7 +9,12 @@ rope_add_library(planner_ompl
     src/planner_registry.cc
     src/rope_simplifier.cc
     src/rrt_rope.cc
+    src/space_checker.cc
+    src/taut_path.cc
   PUBLIC_DEPS rope::planner rope_dep::ompl)
+# RRTRope's escape test is the planner library's (planner/src/escape_gate.h, private there):
+# one implementation for both planners.
+target_include_directories(rope_planner_ompl PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)
 
 if(ROPE_BUILD_TESTS)
   add_subdirectory(test)

@@ -2,6 +2,8 @@
 
 #include "flat_nearest_neighbors.h"
 #include "motion_chain.h"
+#include "space_checker.h"
+#include "taut_path.h"
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/goals/GoalSampleableRegion.h>
@@ -40,6 +42,13 @@ RRTRope::RRTRope(const ob::SpaceInformationPtr& si) : ob::Planner(si, "RRTRope")
                               &RRTRope::getExtendToObstacle, "0,1");
   Planner::declareParam<bool>("refine_corners", this, &RRTRope::setRefineCorners,
                               &RRTRope::getRefineCorners, "0,1");
+  Planner::declareParam<bool>("taut", this, &RRTRope::setTaut, &RRTRope::getTaut, "0,1");
+  Planner::declareParam<double>("taut_clearance", this, &RRTRope::setTautClearance,
+                                &RRTRope::getTautClearance, "0.:0.01:100.");
+  Planner::declareParam<unsigned int>("restarts", this, &RRTRope::setRestarts,
+                                      &RRTRope::getRestarts, "0:1:10");
+  Planner::declareParam<bool>("escape_gate", this, &RRTRope::setEscapeGate, &RRTRope::getEscapeGate,
+                              "0,1");
   addPlannerProgressProperty("iterations INTEGER",
                              [this] { return std::to_string(iterations_.load()); });
   addPlannerProgressProperty("best cost REAL",
@@ -58,6 +67,22 @@ void RRTRope::setDelta(double delta) {
   }
   delta_ = delta;
   if (setup_) used_delta_ = delta_ > 0.0 ? delta_ : defaultDelta(*si_->getStateSpace());
+}
+
+void RRTRope::setTautClearance(double clearance) {
+  if (!std::isfinite(clearance) || clearance < 0.0) {
+    throw std::invalid_argument("RRTRope: taut_clearance: must be finite and >= 0 (got " +
+                                std::to_string(clearance) + ")");
+  }
+  taut_clearance_ = clearance;
+}
+
+void RRTRope::setRestarts(unsigned int restarts) {
+  if (restarts > 1000) {
+    throw std::invalid_argument("RRTRope: restarts: must be at most 1000 (got " +
+                                std::to_string(restarts) + ")");
+  }
+  restarts_ = restarts;
 }
 
 void RRTRope::setSimplifierOptions(const RopeSimplifierOptions& options) {
@@ -112,6 +137,15 @@ void RRTRope::clear() {
   best_cost_ = std::numeric_limits<double>::infinity();
   raw_cost_ = 0.0;
   last_stats_ = RopeSimplifierStats{};
+  steps_ = RRTRopeSteps{};
+}
+
+void RRTRope::resetTrees() {
+  freeMemory();
+  start_tree_->clear();
+  goal_tree_->clear();
+  connection_ = {nullptr, nullptr};
+  pis_.restart();
 }
 
 RRTRope::Motion* RRTRope::addRoot(Tree& tree, const ob::State* state, bool start_tree) {
@@ -239,12 +273,36 @@ ob::PlannerStatus RRTRope::solve(const ob::PlannerTerminationCondition& ptc) {
   // Made afresh: the motion validator may have been replaced since the last solve().
   checker_ = std::make_unique<detail::MotionChecker>(*si_);
   last_stats_ = RopeSimplifierStats{};
+  steps_ = RRTRopeSteps{};
+  best_cost_ = std::numeric_limits<double>::infinity();
   // A second solve() continues on the same trees (clear() starts afresh).
   connection_ = {nullptr, nullptr};
 
+  std::vector<const Motion*> found;
+  const Search first = search(ptc, found);
+  if (first == Search::kNoGoal) {
+    OMPL_ERROR("%s: no valid goal state could be sampled", getName().c_str());
+    return ob::PlannerStatus::INVALID_GOAL;
+  }
+  if (first == Search::kStopped) return addApproximateSolution();
+  steps_.searches = 1;
+  std::shared_ptr<og::PathGeometric> best = ropeOf(found, ptc, &last_stats_);
+  steps_.rope_cost = best->length();
+  best_cost_ = steps_.rope_cost;
+  if (shorten_ && pullTaut(*best, ptc)) best_cost_ = best->length();
+  steps_.taut_cost = best->length();
+  if (shorten_ && restarts_ > 0 && !ptc()) escape(best, steps_.rope_cost, ptc);
+  pdef_->addSolutionPath(best, false, 0.0, getName());
+  return ob::PlannerStatus::EXACT_SOLUTION;
+}
+
+RRTRope::Search RRTRope::search(const ob::PlannerTerminationCondition& ptc,
+                                std::vector<const Motion*>& found) {
+  // The start states of a restart (resetTrees) come again.
+  while (const ob::State* st = pis_.nextStart()) addRoot(start_tree_, st, true);
   ob::State* sample = si_->allocState();
   bool start_turn = true;
-  std::vector<const Motion*> found;
+  found.clear();
   auto certified = [&] {
     found = connectedPath(connection_.first, connection_.second);
     bool stopped = false;
@@ -267,8 +325,7 @@ ob::PlannerStatus RRTRope::solve(const ob::PlannerTerminationCondition& ptc) {
       }
       if (goal_tree_->size() == 0) {
         si_->freeState(sample);
-        OMPL_ERROR("%s: no valid goal state could be sampled", getName().c_str());
-        return ob::PlannerStatus::INVALID_GOAL;
+        return Search::kNoGoal;
       }
     }
     sampler_->sampleUniform(sample);
@@ -286,9 +343,7 @@ ob::PlannerStatus RRTRope::solve(const ob::PlannerTerminationCondition& ptc) {
     if (certified()) break;
   }
   si_->freeState(sample);
-
-  if (connection_.first == nullptr) return addApproximateSolution();
-  return addExactSolution(found, ptc);
+  return connection_.first != nullptr ? Search::kConnected : Search::kStopped;
 }
 
 ob::PlannerStatus RRTRope::addApproximateSolution() {
@@ -313,20 +368,75 @@ ob::PlannerStatus RRTRope::addApproximateSolution() {
   return ob::PlannerStatus::APPROXIMATE_SOLUTION;
 }
 
-ob::PlannerStatus RRTRope::addExactSolution(const std::vector<const Motion*>& found,
-                                            const ob::PlannerTerminationCondition& ptc) {
+std::shared_ptr<og::PathGeometric> RRTRope::ropeOf(const std::vector<const Motion*>& found,
+                                                   const ob::PlannerTerminationCondition& ptc,
+                                                   RopeSimplifierStats* stats) {
   auto path = std::make_shared<og::PathGeometric>(si_);
   for (const Motion* m : found) path->append(m->state);
-  raw_cost_ = path->length();
-  best_cost_ = raw_cost_;
+  if (steps_.searches == 1) {
+    raw_cost_ = path->length();
+    best_cost_ = raw_cost_;
+  }
   if (shorten_) {
     RopeSimplifierOptions o = options_;
     o.delta = used_delta_;
-    ropeShortcutPath(*path, ptc, o, &last_stats_);
-    best_cost_ = path->length();
+    ropeShortcutPath(*path, ptc, o, stats);
   }
-  pdef_->addSolutionPath(path, false, 0.0, getName());
-  return ob::PlannerStatus::EXACT_SOLUTION;
+  return path;
+}
+
+bool RRTRope::pullTaut(og::PathGeometric& path, const ob::PlannerTerminationCondition& ptc) {
+  if (!taut_ || ptc()) return false;
+  const double extent = si_->getMaximumExtent();
+  detail::TautOptions o;
+  o.delta = used_delta_;
+  o.min_gain = options_.min_gain >= 0.0 ? options_.min_gain : 1e-4 * extent;
+  o.clearance = taut_clearance_ > 0.0 ? taut_clearance_ : 1e-4 * extent;
+  detail::TautStats stats;
+  bool shorter = false;
+  RopeSimplifierOptions rope = options_;
+  rope.delta = used_delta_;
+  // Twice when the first gains more than 0.1%, with the rope between: the taut legs, split
+  // every delta, give the rope new shortcuts and corners (on the analytic worlds of
+  // rrt_rope_default_test, the worst seed went from 1.08% to 0.26% above the optimum).
+  constexpr int kTautRuns = 2;
+  for (int k = 0; k < kTautRuns && !ptc(); ++k) {
+    const double before = path.length();
+    if (!detail::pullTaut(path, ptc, o, stats)) break;
+    shorter = true;
+    if (k + 1 == kTautRuns || !(before - path.length() > 1e-3 * before)) break;
+    ropeShortcutPath(path, ptc, rope);
+  }
+  steps_.taut_library = stats.library;
+  return shorter;
+}
+
+void RRTRope::escape(std::shared_ptr<og::PathGeometric>& best, double rope_cost,
+                     const ob::PlannerTerminationCondition& ptc) {
+  if (escape_gate_) {
+    // The test needs point lookups in R^3; elsewhere the gate stays shut (no restart).
+    if (!detail::isPlainR3(*si_)) return;
+    steps_.escape_asked = true;
+    steps_.escape_pays = detail::escapeCanPay(*best, ptc);
+    if (!steps_.escape_pays) return;
+  } else {
+    steps_.escape_pays = true;
+  }
+  std::vector<const Motion*> found;
+  for (unsigned int r = 0; r < restarts_ && !ptc(); ++r) {
+    resetTrees();
+    if (search(ptc, found) != Search::kConnected) break;
+    ++steps_.searches;
+    std::shared_ptr<og::PathGeometric> path = ropeOf(found, ptc, nullptr);
+    // Ropes compete with ropes: only a shorter corridor is worth its taut step.
+    if (!(path->length() < rope_cost)) continue;
+    rope_cost = path->length();
+    pullTaut(*path, ptc);
+    if (path->length() < best->length()) {
+      best = path;
+      best_cost_ = best->length();
+    }
+  }
 }
 
 void RRTRope::getPlannerData(ob::PlannerData& data) const {

@@ -1,6 +1,12 @@
 # RRTRope and ropeShortcutPath on OMPL's own spaces and checkers (box_worlds.h).
 rope_add_test(planner_ompl_rrt_rope_test SOURCES rrt_rope_test.cc
   DEPS rope::planner_ompl Eigen3::Eigen TIMEOUT 300)
+# RRTRope's default against its fast settings on the planner library's analytic worlds
+# (planner/test/test_worlds.h).
+rope_add_test(planner_ompl_rrt_rope_default_test SOURCES rrt_rope_default_test.cc
+  DEPS rope::planner_ompl Eigen3::Eigen TIMEOUT 600)
+target_include_directories(planner_ompl_rrt_rope_default_test PRIVATE
+  ${PROJECT_SOURCE_DIR}/apps/ompl ${PROJECT_SOURCE_DIR}/planner/test)
 rope_add_test(planner_ompl_rope_simplifier_test SOURCES rope_simplifier_test.cc
   DEPS rope::planner_ompl Eigen3::Eigen TIMEOUT 300)
 # The internal motion checks and nearest neighbours of rope::planner_ompl (src/).
