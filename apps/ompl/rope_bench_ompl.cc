@@ -13,8 +13,10 @@
 //                        [--runs N] [--time-limit S] [--seed N] [--delta-fraction F]
 //                        [--rope-rounds N] [--rope-convergence R] [--rope-full-passes 0|1]
 //                        [--csv FILE]
-// Methods: rrtrope, rrtconnect-simplifymax (the reference of the ratios), rrtconnect-rope
-// (RRTConnect + ropeShortcutPath), rrtrope-noshorten (the search alone), rrtrope-wholebranch
+// Methods: rrtrope (the default: rope, taut step, restarts when the escape test says they can
+// pay), rrtrope-fast (taut 0, restarts 0: the rope alone), rrtconnect-simplifymax (the
+// reference of the ratios), rrtconnect-rope (RRTConnect + ropeShortcutPath), rrtrope-noshorten
+// (the search alone), rrtrope-wholebranch
 // and rrtrope-wholebranch-noshorten (extend_to_obstacle off: the paper's all-or-nothing
 // branches). --delta-fraction sets
 // the rope's delta to that fraction of the space's maximum extent (default: defaultDelta).
@@ -69,6 +71,7 @@ struct Run {
 // The reference is RRTConnect + simplifyMax: ratios are against it.
 const std::string kReference = "rrtconnect-simplifymax";
 const std::vector<std::string> kMethods = {"rrtrope",
+                                           "rrtrope-fast",
                                            kReference,
                                            "rrtconnect-rope",
                                            "rrtrope-noshorten",
@@ -114,6 +117,10 @@ Run runOnce(const std::string& world, const std::string& method, int index, doub
     auto p = std::make_shared<rope::geometric::RRTRope>(si);
     p->setShorten(method.find("noshorten") == std::string::npos);
     p->setExtendToObstacle(method.find("wholebranch") == std::string::npos);
+    if (method != "rrtrope") {  // the other variants are the rope alone (the fast settings)
+      p->setTaut(false);
+      p->setRestarts(0);
+    }
     p->setSimplifierOptions(rope_options);
     if (delta_fraction > 0.0) p->setDelta(delta_fraction * si->getMaximumExtent());
     ss.setPlanner(p);
@@ -221,7 +228,8 @@ int help() {
          "RRTConnect + ropeShortcutPath) on OMPL's own spaces and checkers (box worlds point2d, "
          "point3d, se2, se3): median cost, CPU time and validity over many runs.\n"
       << kUsage
-      << "Methods: rrtrope, rrtconnect-simplifymax, rrtconnect-rope, rrtrope-noshorten, "
+      << "Methods: rrtrope, rrtrope-fast, rrtconnect-simplifymax, rrtconnect-rope, "
+         "rrtrope-noshorten, "
          "rrtrope-wholebranch, rrtrope-wholebranch-noshorten.\n"
          "Exit codes: 0 done; 1 a run failed; 2 bad command line; 7 an output could not be "
          "written.\n";
