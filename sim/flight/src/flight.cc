@@ -84,6 +84,7 @@ void Flight::Impl::scanUntil(double t) {
   const FaultOptions& f = options.faults;
   while (next_sweep_start + period <= t + 1e-12) {
     Sweep sweep = explorer.scan([this](double tt) { return poseAt(tt); }, next_sweep_start);
+    blindSector(sweep);
     report.rays += sweep.rays();
     const std::uint64_t index = report.sweeps++;
     next_sweep_start += period;
@@ -111,6 +112,20 @@ void Flight::Impl::scanUntil(double t) {
   }
 }
 
+void Flight::Impl::blindSector(Sweep& sweep) const {
+  const FaultOptions& f = options.faults;
+  if (f.blind_sector_deg <= 0.0) return;
+  const auto nan = std::numeric_limits<float>::quiet_NaN();
+  for (int c = 0; c < sweep.columns; ++c) {
+    // The column's azimuth in the sensor frame (Lidar::sensorDirection), past the sector's start.
+    const double past =
+        std::fmod(360.0 * c / sweep.columns - f.blind_sector_from_deg + 360.0, 360.0);
+    if (past >= f.blind_sector_deg) continue;
+    const auto first = sweep.ranges_m.begin() + static_cast<std::ptrdiff_t>(c) * sweep.beams;
+    std::fill(first, first + sweep.beams, nan);
+  }
+}
+
 void Flight::Impl::mapAlongside(Sweep sweep) {
   settleMap();
   mapping_sweep = std::move(sweep);
@@ -130,8 +145,13 @@ std::optional<std::vector<Eigen::Vector3d>> Flight::Impl::plan(const Eigen::Vect
     const PlanningMap& map = liveMap(map_options);
     report.timing.planning_map_s += secondsSince(t0);
     t0 = Clock::now();
+    // FaultOptions::plan_timeouts: a deadline that has already passed.
+    const bool fault = !report.plans.empty() && timeouts_given < options.faults.plan_timeouts;
+    if (fault) ++timeouts_given;
     attempt.result = planner.solve(
-        map, start, goal(), planner::TerminationCondition::afterSeconds(options.plan_time_limit_s));
+        map, start, goal(),
+        fault ? planner::TerminationCondition::fromFunction([](std::uint64_t) { return true; })
+              : planner::TerminationCondition::afterSeconds(options.plan_time_limit_s));
     const double solve_s = secondsSince(t0);
     attempt.solve_s += solve_s;
     report.timing.planning_s += solve_s;

@@ -55,6 +55,9 @@ struct Flight::Impl {
   // then (at once, unless FaultOptions delay or drop it).
   void scanUntil(double t);
 
+  // FaultOptions' blinded sector: its columns' rays return nothing.
+  void blindSector(Sweep& sweep) const;
+
   // FlightOptions::map_alongside: the insert of `sweep` (and on_sweep) starts on another thread
   // once the previous insert is done, so that the inserts keep their order.
   void mapAlongside(Sweep sweep);
@@ -145,9 +148,21 @@ struct Flight::Impl {
   // was placed.
   bool addPhantomAhead(const PathFollower& follower, const UavState& st);
 
-  // Abandoning the return: brake along the current path (free in the map at the last check) at
-  // the deceleration limit, then hover where the UAV stopped, still scanning.
-  void brakeAndHover(const PathFollower& follower, double& flown_before, const UavState& st);
+  // FaultOptions::home_blocked_at_s: a phantom obstacle on home. True when it was placed.
+  bool addPhantomAtHome();
+
+  // After a failed query (the UAV braked and hovers at stopped_at, the failure said why):
+  // hovers for a survey and asks again from there, at most max_plan_retries times. The path,
+  // with the stop and the failure cleared; none when every retry failed (the last failure is
+  // kept, and the UAV hovers).
+  std::optional<std::vector<Eigen::Vector3d>> planAfterStop(int& retries_left);
+
+  // Abandoning the path: brake along it (free in the map at the last check) at the
+  // deceleration limit, still scanning; the UAV is then stopped at stopped_at.
+  void brake(const PathFollower& follower, double& flown_before, const UavState& st);
+
+  // ", after N retries" when the return asked again after a failed query; else empty.
+  [[nodiscard]] std::string retriesText() const;
 
   // The mission: take-off survey, exploration, survey, return, verdict (Flight::run).
   void fly();
@@ -187,6 +202,7 @@ struct Flight::Impl {
   double survey_s = 0.0;          ///< hover time of a survey (home, mission_end, a stop)
   std::deque<std::pair<double, Sweep>> pending;  // cast sweeps and when they reach the map
   int drop_left = 0;                             // sweeps still to lose in the current burst
+  int timeouts_given = 0;                        // FaultOptions::plan_timeouts spent so far
   bool flown = false;
   // The insert under way (FlightOptions::map_alongside); last, so that it goes first.
   Sweep mapping_sweep;

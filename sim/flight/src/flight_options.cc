@@ -41,6 +41,18 @@ void FaultOptions::validate() const {
   }
   requireRange(phantom_radius_m, 1e-3, 10.0, "phantom_radius_m");
   requireRange(phantom_ahead_m, 1e-3, 100.0, "phantom_ahead_m");
+  requireRange(blind_sector_deg, 0.0, 360.0, "blind_sector_deg");
+  if (!(blind_sector_from_deg >= 0.0 && blind_sector_from_deg < 360.0)) {
+    throw InputError("", "faults.blind_sector_from_deg", std::to_string(blind_sector_from_deg),
+                     "must be in [0, 360)");
+  }
+  if (plan_timeouts < 0 || plan_timeouts > 1000) {
+    throw InputError("", "faults.plan_timeouts", std::to_string(plan_timeouts),
+                     "must be in [0, 1000]");
+  }
+  if (!std::isfinite(home_blocked_at_s)) {
+    throw InputError("", "faults.home_blocked_at_s", "nan", "must be finite (negative: never)");
+  }
 }
 
 void FlightOptions::validate() const {
@@ -55,6 +67,10 @@ void FlightOptions::validate() const {
   if (!std::isfinite(survey_s)) throw InputError("", "survey_s", "nan", "must be finite");
   if (max_replans < 0) {
     throw InputError("", "max_replans", std::to_string(max_replans), "must be >= 0");
+  }
+  if (max_plan_retries < 0 || max_plan_retries > 100) {
+    throw InputError("", "max_plan_retries", std::to_string(max_plan_retries),
+                     "must be in [0, 100]");
   }
   if (threads < 0) throw InputError("", "threads", std::to_string(threads), "must be >= 0");
 }

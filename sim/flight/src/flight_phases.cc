@@ -69,13 +69,18 @@ bool Flight::Impl::explore() {
 bool Flight::Impl::returnHome(bool& timed_out) {
   after_s = 0.0;
   notify("plan", 0.0, return_plan_s);
+  int retries_left = options.max_plan_retries;
   auto path = plan(report.trajectory.back().position, t);
   if (!path) {
-    // No return plan: the UAV is hovering at mission_end after its survey, and stays there.
+    // No return plan: the UAV is hovering at mission_end after its survey, and asks again.
     report.stopped = true;
     report.stopped_at = report.trajectory.back().position;
-    report.failure += " (the UAV is hovering at [" + pointText(report.stopped_at) + "])";
-    return false;
+    path = planAfterStop(retries_left);
+    if (!path) {
+      report.failure +=
+          " (the UAV is hovering at [" + pointText(report.stopped_at) + "]" + retriesText() + ")";
+      return false;
+    }
   }
   if (path->size() < 2) return true;  // mission_end is home
   auto follower = std::make_unique<PathFollower>(*path, returnLimits());
@@ -83,6 +88,7 @@ bool Flight::Impl::returnHome(bool& timed_out) {
   double next_check = t + options.replan_check_period_s;
   double flown_before = 0.0;
   bool phantom_done = options.faults.phantom_at_s < 0.0;
+  bool home_fault_done = options.faults.home_blocked_at_s < 0.0;
   bool landed = false;
   while (true) {
     if (t > options.max_mission_time_s) {
@@ -103,22 +109,34 @@ bool Flight::Impl::returnHome(bool& timed_out) {
       phantom_done = true;
       if (addPhantomAhead(*follower, st)) next_check = t;  // seen at once, as a real update
     }
+    if (!home_fault_done && t >= options.faults.home_blocked_at_s) {
+      home_fault_done = true;
+      if (addPhantomAtHome()) next_check = t;
+    }
     if (t < next_check) continue;
     next_check = t + options.replan_check_period_s;
     if (restIsFree(*follower)) continue;
     if (report.replans >= options.max_replans) {
       fail(kExitNoPath, "more than " + std::to_string(options.max_replans) +
                             " replans: the map keeps blocking the path");
-      brakeAndHover(*follower, flown_before, st);
+      brake(*follower, flown_before, st);
+      hover(report.stopped_at, "return");
+      report.failure +=
+          " (the UAV braked and is hovering at [" + pointText(report.stopped_at) + "])";
       break;
     }
     ++report.replans;
-    const Eigen::Vector3d here = st.position;
-    const Eigen::Vector3d v = st.velocity;
-    auto replanned = plan(here, t);
+    bool from_hover = false;
+    auto replanned = plan(st.position, t);
     if (!replanned) {
-      brakeAndHover(*follower, flown_before, st);
-      break;
+      brake(*follower, flown_before, st);
+      replanned = planAfterStop(retries_left);
+      if (!replanned) {
+        report.failure += " (the UAV braked and is hovering at [" + pointText(report.stopped_at) +
+                          "]" + retriesText() + ")";
+        break;
+      }
+      from_hover = true;
     }
     flown_before += follower->state().arc_m;
     if (replanned->size() < 2) {
@@ -126,12 +144,41 @@ bool Flight::Impl::returnHome(bool& timed_out) {
       break;
     }
     const Eigen::Vector3d dir = ((*replanned)[1] - (*replanned)[0]).normalized();
-    follower =
-        std::make_unique<PathFollower>(*replanned, returnLimits(), std::max(0.0, v.dot(dir)));
+    const double speed = from_hover ? 0.0 : std::max(0.0, st.velocity.dot(dir));
+    follower = std::make_unique<PathFollower>(*replanned, returnLimits(), speed);
     leg_started = t;
   }
   report.return_length_m = flown_before + follower->state().arc_m;
   return landed;
+}
+
+std::optional<std::vector<Eigen::Vector3d>> Flight::Impl::planAfterStop(int& retries_left) {
+  while (true) {
+    hover(report.stopped_at, "return");
+    if (retries_left <= 0 || t > options.max_mission_time_s) return std::nullopt;
+    --retries_left;
+    ++report.plan_retries;
+    report.failure.clear();
+    auto path = plan(report.stopped_at, t);
+    if (path) {
+      report.stopped = false;
+      report.exit_code = kExitOk;
+      return path;
+    }
+  }
+}
+
+std::string Flight::Impl::retriesText() const {
+  if (report.plan_retries == 0) return "";
+  return ", after " + std::to_string(report.plan_retries) +
+         (report.plan_retries == 1 ? " retry" : " retries");
+}
+
+bool Flight::Impl::addPhantomAtHome() {
+  settleMap();
+  explorer.addPhantom(goal(), options.faults.phantom_radius_m);
+  ++report.phantoms;
+  return true;
 }
 
 bool Flight::Impl::addPhantomAhead(const PathFollower& follower, const UavState& st) {
@@ -145,8 +192,7 @@ bool Flight::Impl::addPhantomAhead(const PathFollower& follower, const UavState&
   return true;
 }
 
-void Flight::Impl::brakeAndHover(const PathFollower& follower, double& flown_before,
-                                 const UavState& st) {
+void Flight::Impl::brake(const PathFollower& follower, double& flown_before, const UavState& st) {
   const UavLimits limits = returnLimits();
   const double v = follower.speed_mps();
   const double stop_m = v * v / (2.0 * limits.max_accel_mps2);
@@ -164,8 +210,6 @@ void Flight::Impl::brakeAndHover(const PathFollower& follower, double& flown_bef
   }
   report.stopped = true;
   report.stopped_at = report.trajectory.empty() ? st.position : report.trajectory.back().position;
-  hover(report.stopped_at, "return");
-  report.failure += " (the UAV braked and is hovering at [" + pointText(report.stopped_at) + "])";
 }
 
 void Flight::Impl::judge(bool landed) {

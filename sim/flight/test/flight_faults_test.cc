@@ -1,5 +1,6 @@
-// Faults in flight (FaultOptions): lost sweeps in bursts, heavy noise, late sweeps, and a map
-// update that blocks the path mid-segment. Each flight must land without contact or stop
+// Faults in flight (FaultOptions): lost sweeps in bursts, heavy noise, late sweeps, a blinded
+// sector of the lidar, a map update that blocks the path mid-segment, a planner that times out
+// mid-return, and home blocked. Each flight must land without contact or stop
 // safely (brake, hover, say why); the ground-truth monitor checks every step.
 #include "rope/sim/flight/flight.h"
 
@@ -12,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -113,6 +115,72 @@ TEST(FlightFaults, MapUpdateThatBlocksEveryWayStopsAndHovers) {
   EXPECT_LT((r.trajectory.back().position - r.stopped_at).norm(), 1e-9);
 }
 
+// A sector of the lidar's window blinded for the whole flight: a quarter of every sweep's columns
+// return nothing. The mount's turn still brings every direction into the other columns.
+TEST(FlightFaults, BlindedSector) {
+  FaultOptions f;
+  f.blind_sector_deg = 90.0;
+  f.blind_sector_from_deg = 300.0;  // wraps past 360
+  const FlightReport r = fly(room().scenario, f);
+  expectSafe(r);
+  EXPECT_TRUE(r.success) << r.failure;
+}
+
+// The planner times out twice mid-return: the replan the phantom causes and the first retry
+// from the hover. The UAV brakes, hovers, asks again, and lands.
+TEST(FlightFaults, PlannerTimesOutMidReturn) {
+  FaultOptions f;
+  f.phantom_at_s = 0.0;
+  f.phantom_radius_m = 0.4;
+  f.phantom_ahead_m = 2.5;
+  f.plan_timeouts = 2;
+  const FlightReport r = fly(room().scenario, f);
+  expectSafe(r);
+  EXPECT_TRUE(r.success) << r.failure;
+  EXPECT_GE(r.replans, 1);
+  EXPECT_EQ(r.plan_retries, 2);
+  ASSERT_GE(r.plans.size(), 4U);  // the first plan, the timed-out replan and retry, the path
+  EXPECT_EQ(r.plans[1].result.status, planner::PlannerStatus::kTimeout);
+  EXPECT_EQ(r.plans[2].result.status, planner::PlannerStatus::kTimeout);
+  EXPECT_EQ(r.plans[3].result.status, planner::PlannerStatus::kExact);
+  EXPECT_FALSE(r.stopped);
+}
+
+// The planner never answers mid-return: after max_plan_retries the UAV stays where it braked,
+// hovering, and the failure names the timeout.
+TEST(FlightFaults, PlannerThatNeverAnswersLeavesTheUavHovering) {
+  FaultOptions f;
+  f.phantom_at_s = 0.0;
+  f.phantom_radius_m = 0.4;
+  f.phantom_ahead_m = 2.5;
+  f.plan_timeouts = 1000;
+  const FlightReport r = fly(room().scenario, f);
+  expectSafe(r);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.plan_retries, FlightOptions{}.max_plan_retries);
+  EXPECT_EQ(r.exit_code, kExitNoPath);
+  EXPECT_NE(r.failure.find("planning deadline"), std::string::npos) << r.failure;
+  EXPECT_NE(r.failure.find("after 3 retries"), std::string::npos) << r.failure;
+  ASSERT_FALSE(r.trajectory.empty());
+  EXPECT_LT((r.trajectory.back().position - r.stopped_at).norm(), 1e-9);
+}
+
+// Home becomes blocked in the map mid-return: the UAV stops short of it and hovers, and says
+// that home is blocked.
+TEST(FlightFaults, HomeBlockedMidReturn) {
+  FaultOptions f;
+  f.home_blocked_at_s = 1.0;
+  f.phantom_radius_m = 0.5;
+  const FlightReport r = fly(room().scenario, f);
+  expectSafe(r);
+  EXPECT_FALSE(r.success);
+  EXPECT_TRUE(r.stopped);
+  EXPECT_EQ(r.phantoms, 1);
+  EXPECT_EQ(r.exit_code, kExitInvalidGoal);
+  EXPECT_NE(r.failure.find("home is not free"), std::string::npos) << r.failure;
+  EXPECT_GT((r.stopped_at - room().scenario.home).norm(), 0.5 + 0.4);  // outside the phantom
+}
+
 // FlightOptions::map_alongside and defer_far_map_updates: inserting each sweep on another thread
 // while the flight goes on, and checking the path with only the updates within its reach, fly the
 // same flight as inserting each sweep at once and reading every update at every check: same
@@ -177,6 +245,21 @@ TEST(FlightFaults, OptionsAreChecked) {
   f = {};
   f.phantom_radius_m = 0.0;
   EXPECT_THROW(f.validate(), InputError);
+  f = {};
+  f.blind_sector_deg = 361.0;
+  EXPECT_THROW(f.validate(), InputError);
+  f = {};
+  f.blind_sector_from_deg = 360.0;
+  EXPECT_THROW(f.validate(), InputError);
+  f = {};
+  f.plan_timeouts = -1;
+  EXPECT_THROW(f.validate(), InputError);
+  f = {};
+  f.home_blocked_at_s = std::nan("");
+  EXPECT_THROW(f.validate(), InputError);
+  FlightOptions o;
+  o.max_plan_retries = -1;
+  EXPECT_THROW(o.validate(), InputError);
 }
 
 }  // namespace

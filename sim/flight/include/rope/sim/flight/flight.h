@@ -40,6 +40,17 @@ struct FaultOptions {
   double phantom_at_s = -1.0;
   double phantom_radius_m = 0.5;  ///< in (0, 10]
   double phantom_ahead_m = 3.0;   ///< in (0, 100]
+  /// A blinded sector of the lidar: the columns whose azimuth in the sensor frame lies in
+  /// [blind_sector_from_deg, blind_sector_from_deg + blind_sector_deg) return nothing, as behind
+  /// mud on the window or a bent guard. 0: none; in [0, 360].
+  double blind_sector_deg = 0.0;
+  double blind_sector_from_deg = 0.0;  ///< in [0, 360)
+  /// The planner times out: the first this many queries after the return's first plan are
+  /// given a deadline that has already passed. In [0, 1000].
+  int plan_timeouts = 0;
+  /// At this simulated time of the return leg (< 0: never), home becomes blocked in the map: a
+  /// phantom obstacle of phantom_radius_m appears on it (a vehicle parked on the pad).
+  double home_blocked_at_s = -1.0;
 
   /// @throws InputError (field "faults.<name>") when a value is out of range.
   void validate() const;
@@ -54,8 +65,12 @@ struct FlightOptions {
   /// completes its coverage around the UAV. Negative: one turn of the mount (one lidar revolution
   /// for a fixed mount).
   double survey_s = -1.0;
-  double plan_time_limit_s = 5.0;      ///< wall-clock budget of each planning query
-  int max_replans = 20;                ///< more than this many replans fails the mission
+  double plan_time_limit_s = 5.0;  ///< wall-clock budget of each planning query
+  int max_replans = 20;            ///< more than this many replans fails the mission
+  /// After a planning query that fails during the return (a timeout, the UAV's position or home
+  /// blocked in the map), the UAV brakes, hovers for a survey (the map keeps growing) and asks
+  /// again from where it hovers, this many times at most before it stays there. In [0, 100].
+  int max_plan_retries = 3;
   double max_mission_time_s = 3600.0;  ///< simulated-time guard against a flight that never ends
   int threads = 0;                     ///< lidar and mapping threads, 0 = all cores
   /// Each sweep is inserted into the map on another thread while the flight goes on and casts
@@ -142,7 +157,10 @@ struct FlightReport {
   bool stopped = false;
   Eigen::Vector3d stopped_at = Eigen::Vector3d::Zero();
   std::size_t sweeps_dropped = 0;  ///< sweeps lost by FaultOptions::sweep_drop_probability
-  int phantoms = 0;                ///< phantom obstacles injected (FaultOptions::phantom_at_s)
+  int phantoms = 0;  ///< phantom obstacles injected (FaultOptions::phantom_at_s, home_blocked_at_s)
+  /// Queries asked again after a failed one, from where the UAV hovered
+  /// (FlightOptions::max_plan_retries).
+  int plan_retries = 0;
   /// Replans whose start lay within the safety margin in the map and that were planned with the
   /// UAV radius alone (the ground-truth check still applies).
   int margin_fallbacks = 0;
