@@ -309,7 +309,7 @@ TEST(RrtRopeDefault, ParametersRestoreTheFastSettingsAndRefuseBadValues) {
 // step is the one on OMPL's abstractions, and no restart runs unless the gate is off.
 TEST(RrtRopeDefault, OnOtherSpacesTheGateStaysShutUnlessTurnedOff) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-  for (const std::string world : {"point2d", "se2"}) {
+  for (const std::string world : {"point2d", "se2", "se3"}) {
     for (const bool gate : {true, false}) {
       auto problem = worlds::makeProblem(world);
       auto planner = std::make_shared<RRTRope>(problem.setup->getSpaceInformation());
@@ -325,6 +325,8 @@ TEST(RrtRopeDefault, OnOtherSpacesTheGateStaysShutUnlessTurnedOff) {
       EXPECT_EQ(st.searches, gate ? 1u : 4u) << world;
       EXPECT_LE(st.taut_cost, st.rope_cost + 1e-9) << world;
       EXPECT_LE(path.length(), st.taut_cost + 1e-9) << world;
+      std::printf("%s, gate %d: rope %.4f, taut %.4f, returned %.4f\n", world.c_str(), gate ? 1 : 0,
+                  st.rope_cost, st.taut_cost, path.length());
     }
   }
 }

@@ -109,8 +109,9 @@ class RRTRope : public ompl::base::Planner {
       const ompl::base::PlannerTerminationCondition& ptc) override;
   void clear() override;
   void setup() override;
-  /// Both trees: start-tree vertices tagged 1, goal-tree vertices tagged 2, the roots marked as
-  /// start and goal vertices; the connection as an edge between the trees.
+  /// Both trees of the last search (after restarts, the last restart's): start-tree vertices
+  /// tagged 1, goal-tree vertices tagged 2, the roots marked as start and goal vertices; the
+  /// connection as an edge between the trees.
   void getPlannerData(ompl::base::PlannerData& data) const override;
 
   /// Spacing of intermediate states (space units); 0 picks defaultDelta at setup().
@@ -149,7 +150,7 @@ class RRTRope : public ompl::base::Planner {
   void setEscapeGate(bool on) { escape_gate_ = on; }
   [[nodiscard]] bool getEscapeGate() const { return escape_gate_; }
 
-  /// Counters of the last solve().
+  /// Counters of the last solve(): the iterations of every search, the first rope's shortening.
   [[nodiscard]] std::uint64_t iterations() const { return iterations_; }
   [[nodiscard]] const RopeSimplifierStats& lastSimplifierStats() const { return last_stats_; }
   /// Length of the first path found by the last solve() (before shortening); 0 if none.
