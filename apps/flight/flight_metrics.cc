@@ -61,6 +61,7 @@ void addPlanAndFlight(nlohmann::json& j, const FlightReport& r, const PlanAttemp
   j["sweeps_dropped"] = r.sweeps_dropped;
   j["phantoms"] = r.phantoms;
   j["margin_fallbacks"] = r.margin_fallbacks;
+  j["start_escapes"] = r.start_escapes;
   // Queries asked again from a hover after a failed one (FlightOptions::max_plan_retries).
   j["plan_retries"] = r.plan_retries;
 }

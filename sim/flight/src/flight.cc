@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -126,6 +127,49 @@ void Flight::Impl::blindSector(Sweep& sweep) const {
   }
 }
 
+std::optional<Eigen::Vector3d> Flight::Impl::escapePoint(const PlanningMap& map,
+                                                         const Eigen::Vector3d& p) const {
+  // 64 directions spread over the sphere (a Fibonacci lattice), in a fixed order.
+  static const std::vector<Eigen::Vector3d> directions = [] {
+    std::vector<Eigen::Vector3d> d;
+    constexpr int kCount = 64;
+    const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
+    for (int i = 0; i < kCount; ++i) {
+      const double z = 1.0 - (2.0 * i + 1.0) / kCount;
+      const double r = std::sqrt(1.0 - z * z);
+      d.emplace_back(r * std::cos(golden * i), r * std::sin(golden * i), z);
+    }
+    return d;
+  }();
+  const double step = 0.25 * scenario.map.resolution_m;
+  const double reach = scenario.uav.radius_m + scenario.uav.safety_margin_m;
+  const double here = map.obstacleDistance_m(p);
+  // The move must not bring the UAV nearer the mapped obstacles than it already is.
+  const auto moveKeepsDistance = [&](const Eigen::Vector3d& q) {
+    const double length = (q - p).norm();
+    const int n = std::max(1, static_cast<int>(std::ceil(length / step)));
+    for (int k = 1; k <= n; ++k) {
+      if (map.obstacleDistance_m(p + (q - p) * (static_cast<double>(k) / n)) < here) return false;
+    }
+    return true;
+  };
+  for (double s = step; s <= reach + 1e-9; s += step) {
+    std::optional<Eigen::Vector3d> best;
+    double best_clearance = 0.0;
+    for (const Eigen::Vector3d& d : directions) {
+      const Eigen::Vector3d q = p + s * d;
+      if (!map.isFree(q)) continue;
+      const double c = map.clearance_m(q);
+      if (best && c <= best_clearance) continue;
+      if (!moveKeepsDistance(q)) continue;
+      best = q;
+      best_clearance = c;
+    }
+    if (best) return best;
+  }
+  return std::nullopt;
+}
+
 void Flight::Impl::mapAlongside(Sweep sweep) {
   settleMap();
   mapping_sweep = std::move(sweep);
@@ -140,7 +184,9 @@ std::optional<std::vector<Eigen::Vector3d>> Flight::Impl::plan(const Eigen::Vect
   attempt.start = start;
   attempt.goal = goal();
   PlanningMapOptions map_options = planningMapOptions();
-  for (int tries = 0; tries < 2; ++tries) {
+  Eigen::Vector3d from = start;
+  bool escaped = false;
+  while (true) {
     auto t0 = Clock::now();
     const PlanningMap& map = liveMap(map_options);
     report.timing.planning_map_s += secondsSince(t0);
@@ -149,18 +195,26 @@ std::optional<std::vector<Eigen::Vector3d>> Flight::Impl::plan(const Eigen::Vect
     const bool fault = !report.plans.empty() && timeouts_given < options.faults.plan_timeouts;
     if (fault) ++timeouts_given;
     attempt.result = planner.solve(
-        map, start, goal(),
+        map, from, goal(),
         fault ? planner::TerminationCondition::fromFunction([](std::uint64_t) { return true; })
               : planner::TerminationCondition::afterSeconds(options.plan_time_limit_s));
     const double solve_s = secondsSince(t0);
     attempt.solve_s += solve_s;
     report.timing.planning_s += solve_s;
-    if (attempt.result.status != planner::PlannerStatus::kInvalidStart ||
-        map_options.margin_m <= 0.0 || report.plans.empty()) {
+    if (attempt.result.status != planner::PlannerStatus::kInvalidStart || report.plans.empty()) {
       break;
     }
-    map_options.margin_m = 0.0;
-    ++report.margin_fallbacks;
+    if (map_options.margin_m > 0.0) {
+      map_options.margin_m = 0.0;
+      ++report.margin_fallbacks;
+      continue;
+    }
+    if (escaped) break;
+    const std::optional<Eigen::Vector3d> out = escapePoint(map, start);
+    if (!out) break;
+    from = *out;
+    escaped = true;
+    ++report.start_escapes;
   }
   attempt.margin_m = map_options.margin_m;
   if (const auto* rope = dynamic_cast<const planner::RrtRope*>(&planner)) {
@@ -174,6 +228,8 @@ std::optional<std::vector<Eigen::Vector3d>> Flight::Impl::plan(const Eigen::Vect
   report.plans.push_back(std::move(attempt));
   switch (status) {
     case planner::PlannerStatus::kExact:
+      if (escaped) path.insert(path.begin(), start);
+      escape_pending = escaped;
       return distinctPoints(path);
     case planner::PlannerStatus::kInvalidStart:
       fail(kExitInvalidStart, "the UAV's position is not free in its own map (start blocked)");
@@ -256,8 +312,13 @@ bool Flight::Impl::blockNear(const octomap::OcTreeKey& k,
 bool Flight::Impl::restIsFree(const PathFollower& follower) {
   const auto t0 = Clock::now();
   const auto& path = follower.path();
-  std::vector<Eigen::Vector3d> rest{follower.state().position};
-  for (std::size_t k = follower.segment() + 1; k < path.size(); ++k) rest.push_back(path[k]);
+  // On the move out of the inflation (escapePoint), the check starts where that move ends.
+  const bool escaping = escape_active && follower.segment() == 0;
+  std::vector<Eigen::Vector3d> rest{escaping ? path[1] : follower.state().position};
+  for (std::size_t k = follower.segment() + 1 + (escaping ? 1 : 0); k < path.size(); ++k) {
+    rest.push_back(path[k]);
+  }
+  if (rest.size() < 2) return true;
   const PlanningMap& map = liveMap(planningMapOptions(), &rest);
   report.timing.planning_map_s += secondsSince(t0);
   for (std::size_t k = 0; k + 1 < rest.size(); ++k) {

@@ -73,8 +73,17 @@ struct Flight::Impl {
 
   // One planning query on the live map from `start` to home. When the UAV's own position lies
   // within the safety margin of the map's obstacles (a map update grew a wall next to it), the
-  // query is repeated once with the margin dropped, the UAV radius still kept, and counted.
+  // query is repeated once with the margin dropped, the UAV radius still kept, and counted;
+  // when the position is blocked even so, from escapePoint.
   std::optional<std::vector<Eigen::Vector3d>> plan(const Eigen::Vector3d& start, double t);
+
+  // When the UAV's position is blocked in the map even with the margin dropped (a map update put
+  // an obstacle within the UAV's radius of it): the nearest point, within radius + margin, that
+  // is free with the margin dropped and that a straight move reaches without coming nearer the
+  // mapped obstacles than the UAV is. The query is then planned from there, and the path starts
+  // with that move (the ground truth still checks it).
+  std::optional<Eigen::Vector3d> escapePoint(const PlanningMap& map,
+                                             const Eigen::Vector3d& p) const;
 
   // The trees and the first path of an RRT-Rope query, for the renders.
   static void captureTrees(const planner::RrtRope& rope, PlanAttempt& attempt);
@@ -203,6 +212,8 @@ struct Flight::Impl {
   std::deque<std::pair<double, Sweep>> pending;  // cast sweeps and when they reach the map
   int drop_left = 0;                             // sweeps still to lose in the current burst
   int timeouts_given = 0;                        // FaultOptions::plan_timeouts spent so far
+  bool escape_pending = false;  // the last plan starts with a move out of the inflation
+  bool escape_active = false;   // the path flown does (its first segment is not re-checked)
   bool flown = false;
   // The insert under way (FlightOptions::map_alongside); last, so that it goes first.
   Sweep mapping_sweep;

@@ -84,6 +84,7 @@ bool Flight::Impl::returnHome(bool& timed_out) {
   }
   if (path->size() < 2) return true;  // mission_end is home
   auto follower = std::make_unique<PathFollower>(*path, returnLimits());
+  escape_active = escape_pending;
   double leg_started = t;
   double next_check = t + options.replan_check_period_s;
   double flown_before = 0.0;
@@ -146,6 +147,7 @@ bool Flight::Impl::returnHome(bool& timed_out) {
     const Eigen::Vector3d dir = ((*replanned)[1] - (*replanned)[0]).normalized();
     const double speed = from_hover ? 0.0 : std::max(0.0, st.velocity.dot(dir));
     follower = std::make_unique<PathFollower>(*replanned, returnLimits(), speed);
+    escape_active = escape_pending;
     leg_started = t;
   }
   report.return_length_m = flown_before + follower->state().arc_m;

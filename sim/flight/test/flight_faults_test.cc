@@ -115,6 +115,22 @@ TEST(FlightFaults, MapUpdateThatBlocksEveryWayStopsAndHovers) {
   EXPECT_LT((r.trajectory.back().position - r.stopped_at).norm(), 1e-9);
 }
 
+// A map update puts an obstacle within the UAV's radius of it: its position is blocked in the map
+// even with the margin dropped. It moves to the nearest point out of the inflation and replans
+// from there.
+TEST(FlightFaults, MapUpdateOnTheUavItselfIsFlownOutOf) {
+  FaultOptions f;
+  f.phantom_at_s = 0.0;
+  f.phantom_radius_m = 0.35;
+  f.phantom_ahead_m = 0.6;  // its surface 0.25 m from the UAV's centre, inside its 0.4 m radius
+  const FlightReport r = fly(room().scenario, f);
+  expectSafe(r);
+  EXPECT_TRUE(r.success) << r.failure;
+  EXPECT_EQ(r.phantoms, 1);
+  EXPECT_GE(r.start_escapes, 1);
+  EXPECT_EQ(r.plan_retries, 0);
+}
+
 // A sector of the lidar's window blinded for the whole flight: a quarter of every sweep's columns
 // return nothing. The mount's turn still brings every direction into the other columns.
 TEST(FlightFaults, BlindedSector) {

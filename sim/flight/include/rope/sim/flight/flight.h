@@ -164,6 +164,9 @@ struct FlightReport {
   /// Replans whose start lay within the safety margin in the map and that were planned with the
   /// UAV radius alone (the ground-truth check still applies).
   int margin_fallbacks = 0;
+  /// Replans whose start was blocked in the map even with the margin dropped, planned from the
+  /// nearest point out of the inflation instead, with the move there first.
+  int start_escapes = 0;
   std::size_t sweeps = 0;
   std::size_t rays = 0;
   FlightTiming timing;
