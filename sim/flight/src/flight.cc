@@ -319,7 +319,9 @@ bool Flight::Impl::restIsFree(const PathFollower& follower) {
     rest.push_back(path[k]);
   }
   if (rest.size() < 2) return true;
-  const PlanningMap& map = liveMap(planningMapOptions(), &rest);
+  PlanningMapOptions recheck = planningMapOptions();
+  recheck.margin_m *= options.recheck_margin_fraction;
+  const PlanningMap& map = liveMap(recheck, &rest);
   report.timing.planning_map_s += secondsSince(t0);
   for (std::size_t k = 0; k + 1 < rest.size(); ++k) {
     if (!map.isSegmentFree(rest[k], rest[k + 1])) return false;

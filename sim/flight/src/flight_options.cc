@@ -59,6 +59,10 @@ void FlightOptions::validate() const {
   faults.validate();
   requirePositive(control_dt_s, "control_dt_s");
   requirePositive(replan_check_period_s, "replan_check_period_s");
+  if (!(recheck_margin_fraction >= 0.0 && recheck_margin_fraction <= 1.0)) {
+    throw InputError("", "recheck_margin_fraction", std::to_string(recheck_margin_fraction),
+                     "must be in [0, 1]");
+  }
   requirePositive(plan_time_limit_s, "time_limit_s");
   requirePositive(max_mission_time_s, "max_mission_time_s");
   if (return_goal && !return_goal->allFinite()) {

@@ -276,6 +276,9 @@ TEST(FlightFaults, OptionsAreChecked) {
   FlightOptions o;
   o.max_plan_retries = -1;
   EXPECT_THROW(o.validate(), InputError);
+  o = {};
+  o.recheck_margin_fraction = 1.5;
+  EXPECT_THROW(o.validate(), InputError);
 }
 
 }  // namespace

@@ -61,6 +61,10 @@ struct FlightOptions {
   std::uint64_t seed = 1;              ///< seeds the lidar noise (the planner has its own seed)
   double control_dt_s = 0.05;          ///< control and ground-truth step, simulated seconds
   double replan_check_period_s = 1.0;  ///< how often the rest of the path is re-checked
+  /// The re-check keeps this fraction of the safety margin (the plans keep all of it): an update
+  /// that only narrows the margin round the path does not turn the UAV away from it; one that
+  /// takes more does. In [0, 1].
+  double recheck_margin_fraction = 0.5;
   /// Hover time at take-off and at mission_end before planning, so that the spinning mount
   /// completes its coverage around the UAV. Negative: one turn of the mount (one lidar revolution
   /// for a fixed mount).
