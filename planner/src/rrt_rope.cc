@@ -265,9 +265,6 @@ RrtRopeOptions RrtRopeOptions::fast(double delta_m, std::uint64_t seed) {
 RrtRopeOptions RrtRopeOptions::standard(double delta_m, std::uint64_t seed) {
   RrtRopeOptions o = fast(delta_m, seed);
   o.shortening.taut_corners = true;
-  // Corners off the inflated obstacles, so that the next map update of a flight does not block
-  // the path at once (docs/planners.md, rrt-rope-escape).
-  o.shortening.taut_clearance_m = 0.1;
   o.escape_when_promising = true;
   o.restarts = 3;
   o.informed_continuation = true;

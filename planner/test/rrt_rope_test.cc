@@ -226,17 +226,16 @@ double expectDefaultBar(const RrtRopeOptions& preset, double bar) {
   return worst;
 }
 
-// Its corners kept 0.1 m off the obstacles (for flights on changing maps) cost up to about 1.6%
-// on these worlds, whose optimum touches the edges; with the corners on the edges
-// (taut_clearance_m 1e-4, the optimum's own setting) every seed is within 0.5%.
+// The default's taut corners touch the inflated obstacles (taut_clearance_m 1e-4), as the
+// optimum of these worlds touches the edges: every seed within 0.5%. With corners kept 0.1 m
+// off (rrt-rope-escape's setting) the same steps cost up to about 1.6%.
 TEST(RrtRope, TheDefaultIsNearTheOptimumOnEverySeedAtDelta06) {
-  const double worst = expectDefaultBar(RrtRopeOptions::standard(0.6), 0.02);
+  const double worst = expectDefaultBar(RrtRopeOptions::standard(0.6), 0.005);
   std::printf("default: worst seed %.3f%% above the optimum\n", 100.0 * worst);
-  RrtRopeOptions touching = RrtRopeOptions::standard(0.6);
-  touching.shortening.taut_clearance_m = 1e-4;
-  const double worst_touching = expectDefaultBar(touching, 0.005);
-  std::printf("corners on the edges: worst seed %.3f%% above the optimum\n",
-              100.0 * worst_touching);
+  RrtRopeOptions off = RrtRopeOptions::standard(0.6);
+  off.shortening.taut_clearance_m = 0.1;
+  const double worst_off = expectDefaultBar(off, 0.02);
+  std::printf("corners 0.1 m off: worst seed %.3f%% above the optimum\n", 100.0 * worst_off);
 }
 
 TEST(RrtRope, TautCornersLeaveTheSphereWhereItWas) {
