@@ -48,7 +48,15 @@ fail() { echo "FAIL: $*"; exit 1; }
 
 # --- munged, slurmctld and slurmd on 127.0.0.1 ---------------------------------------------------
 source "$src/scripts/lib/one_node_cluster.sh"
+# Eight ports from one drawn by the pid, past any range that something here already listens on
+# (another test's cluster, scripts/local_cluster.sh).
 port=$(( 21000 + ($$ % 1000) * 8 ))
+if command -v ss > /dev/null; then
+  for _ in $(seq 100); do
+    [ -z "$(ss -Hltn "sport >= :$port and sport <= :$(( port + 7 ))")" ] && break
+    port=$(( port + 8 > 28992 ? 21000 : port + 8 ))
+  done
+fi
 startOneNodeCluster "$tmp" "$port" 2 0
 say "one-node cluster up (slurmctld port $port)"
 
