@@ -13,7 +13,10 @@
 #   --port  the controller's port; slurmd and srun use the next 7 (default 22000)
 #   --cpus  CPUs the node offers to jobs (default: this machine's)
 #   --nice  OS niceness of the daemons and so of every job (default 0; 19 lets the jobs use only
-#           what the machine's other work leaves)
+#           what the machine's other work leaves). Each job is a session of its own, which the
+#           kernel's autogroup (kernel.sched_autogroup_enabled) gives a fair share whatever its
+#           nice; soak.sh's tasks pass their nice to their session, other jobs should do the same
+#           (echo 19 > /proc/self/autogroup) or run with the autogroup off
 # Exit: 0 on success, 1 when a daemon does not come up, 2 for bad arguments.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,7 +28,7 @@ action=$1
 shift
 case "$action" in
   start|stop|status) ;;
-  -h|--help) sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+  -h|--help) sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
   *) die "unknown action '$action': start, stop or status" ;;
 esac
 dir=build/cluster
@@ -43,7 +46,7 @@ while [ $# -gt 0 ]; do
         --nice) niceness=$2 ;;
       esac
       shift 2 ;;
-    -h|--help) sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
 done

@@ -143,6 +143,11 @@ mergeAndJudge() {
 
 case "$mode" in
   task)
+    # A Slurm job is a session of its own, and with the kernel's autogroup each session gets a
+    # fair share of the CPUs whatever its processes' nice: the task's nice (a niced slurmd,
+    # scripts/local_cluster.sh --nice) is given to its session too.
+    n=$(nice)
+    if [ "$n" -gt 0 ] && [ -w /proc/self/autogroup ]; then echo "$n" > /proc/self/autogroup 2> /dev/null || true; fi
     [[ "$task" =~ ^[0-9]+$ ]] && [ "$task" -ge 1 ] && [ "$task" -le "${#jobs[@]}" ] ||
       die "--task must be a batch number from 1 to ${#jobs[@]} (got '$task')"
     runBatch "${jobs[$((task - 1))]}"
