@@ -55,8 +55,8 @@ done
 [[ "$cpus" =~ ^[0-9]+$ ]] && [ "$cpus" -ge 1 ] || die "--cpus: '$cpus' is not a count of CPUs"
 [[ "$niceness" =~ ^[0-9]+$ ]] && [ "$niceness" -le 19 ] || die "--nice: '$niceness' is not in 0..19"
 [ -n "$dir" ] || die "--dir must name a folder"
-mkdir -p "$dir"
-dir=$(cd "$dir" && pwd)
+[ "$action" != start ] || mkdir -p "$dir"
+[ -d "$dir" ] && dir=$(cd "$dir" && pwd)
 export SLURM_CONF=$dir/slurm.conf
 running() {
   local p
