@@ -170,8 +170,9 @@ struct Flight::Impl {
   // deceleration limit, still scanning; the UAV is then stopped at stopped_at.
   void brake(const PathFollower& follower, double& flown_before, const UavState& st);
 
-  // ", after N retries" when the return asked again after a failed query; else empty.
-  [[nodiscard]] std::string retriesText() const;
+  // What the failure says of the stop: " (the UAV <how> at [x, y, z])", with the retries the
+  // return made after a failed query, if any.
+  [[nodiscard]] std::string stopText(const char* how) const;
 
   // The mission: take-off survey, exploration, survey, return, verdict (Flight::run).
   void fly();

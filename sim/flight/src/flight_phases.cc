@@ -77,8 +77,7 @@ bool Flight::Impl::returnHome(bool& timed_out) {
     report.stopped_at = report.trajectory.back().position;
     path = planAfterStop(retries_left);
     if (!path) {
-      report.failure +=
-          " (the UAV is hovering at [" + pointText(report.stopped_at) + "]" + retriesText() + ")";
+      report.failure += stopText("is hovering");
       return false;
     }
   }
@@ -122,8 +121,7 @@ bool Flight::Impl::returnHome(bool& timed_out) {
                             " replans: the map keeps blocking the path");
       brake(*follower, flown_before, st);
       hover(report.stopped_at, "return");
-      report.failure +=
-          " (the UAV braked and is hovering at [" + pointText(report.stopped_at) + "])";
+      report.failure += stopText("braked and is hovering");
       break;
     }
     ++report.replans;
@@ -133,8 +131,7 @@ bool Flight::Impl::returnHome(bool& timed_out) {
       brake(*follower, flown_before, st);
       replanned = planAfterStop(retries_left);
       if (!replanned) {
-        report.failure += " (the UAV braked and is hovering at [" + pointText(report.stopped_at) +
-                          "]" + retriesText() + ")";
+        report.failure += stopText("braked and is hovering");
         break;
       }
       from_hover = true;
@@ -170,10 +167,13 @@ std::optional<std::vector<Eigen::Vector3d>> Flight::Impl::planAfterStop(int& ret
   }
 }
 
-std::string Flight::Impl::retriesText() const {
-  if (report.plan_retries == 0) return "";
-  return ", after " + std::to_string(report.plan_retries) +
-         (report.plan_retries == 1 ? " retry" : " retries");
+std::string Flight::Impl::stopText(const char* how) const {
+  std::string text = std::string(" (the UAV ") + how + " at [" + pointText(report.stopped_at) + "]";
+  if (report.plan_retries > 0) {
+    text += ", after " + std::to_string(report.plan_retries) +
+            (report.plan_retries == 1 ? " retry" : " retries");
+  }
+  return text + ")";
 }
 
 bool Flight::Impl::addPhantomAtHome() {

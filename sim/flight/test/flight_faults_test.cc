@@ -47,6 +47,13 @@ FlightReport fly(const Scenario& scenario, const FaultOptions& faults) {
   return test::flyRoom(scenario, room().world, faults);
 }
 
+// At the first step of the return, a 0.4 m phantom on the path 2.5 m ahead: room to fly round it.
+void phantomOnThePath(FaultOptions& f) {
+  f.phantom_at_s = 0.0;
+  f.phantom_radius_m = 0.4;
+  f.phantom_ahead_m = 2.5;
+}
+
 // Landed home, or stopped safely with a reason; never a contact.
 void expectSafe(const FlightReport& r) {
   std::cout << (r.success ? "landed" : "stopped: " + r.failure) << "; replans " << r.replans
@@ -89,9 +96,7 @@ TEST(FlightFaults, LateSweeps) {
 
 TEST(FlightFaults, MapUpdateBlocksThePathMidSegment) {
   FaultOptions f;
-  f.phantom_at_s = 0.0;  // the first step of the return
-  f.phantom_radius_m = 0.4;
-  f.phantom_ahead_m = 2.5;
+  phantomOnThePath(f);
   const FlightReport r = fly(room().scenario, f);
   expectSafe(r);
   EXPECT_EQ(r.phantoms, 1);
@@ -146,9 +151,7 @@ TEST(FlightFaults, BlindedSector) {
 // from the hover. The UAV brakes, hovers, asks again, and lands.
 TEST(FlightFaults, PlannerTimesOutMidReturn) {
   FaultOptions f;
-  f.phantom_at_s = 0.0;
-  f.phantom_radius_m = 0.4;
-  f.phantom_ahead_m = 2.5;
+  phantomOnThePath(f);
   f.plan_timeouts = 2;
   const FlightReport r = fly(room().scenario, f);
   expectSafe(r);
@@ -166,9 +169,7 @@ TEST(FlightFaults, PlannerTimesOutMidReturn) {
 // hovering, and the failure names the timeout.
 TEST(FlightFaults, PlannerThatNeverAnswersLeavesTheUavHovering) {
   FaultOptions f;
-  f.phantom_at_s = 0.0;
-  f.phantom_radius_m = 0.4;
-  f.phantom_ahead_m = 2.5;
+  phantomOnThePath(f);
   f.plan_timeouts = 1000;
   const FlightReport r = fly(room().scenario, f);
   expectSafe(r);
@@ -205,9 +206,7 @@ TEST(FlightFaults, HomeBlockedMidReturn) {
 TEST(FlightFaults, MappingAlongsideFliesTheSameFlight) {
   FaultOptions f;
   f.sweep_delay_s = 0.3;
-  f.phantom_at_s = 0.0;
-  f.phantom_radius_m = 0.4;
-  f.phantom_ahead_m = 2.5;
+  phantomOnThePath(f);
   struct Flown {
     FlightReport report;
     std::string map;
