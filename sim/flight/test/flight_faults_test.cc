@@ -69,6 +69,12 @@ void expectSafe(const FlightReport& r) {
   }
 }
 
+// It stopped where the report says, and stayed there: the flight ends at stopped_at.
+void expectStayedWhereItStopped(const FlightReport& r) {
+  ASSERT_FALSE(r.trajectory.empty());
+  EXPECT_LT((r.trajectory.back().position - r.stopped_at).norm(), 1e-9);
+}
+
 TEST(FlightFaults, SweepsLostInBursts) {
   FaultOptions f;
   f.sweep_drop_probability = 0.3;
@@ -115,9 +121,7 @@ TEST(FlightFaults, MapUpdateThatBlocksEveryWayStopsAndHovers) {
   EXPECT_TRUE(r.stopped);
   EXPECT_NE(r.exit_code, kExitOk);
   EXPECT_NE(r.failure.find("hovering"), std::string::npos) << r.failure;
-  // It stopped where it says, and stayed there.
-  ASSERT_FALSE(r.trajectory.empty());
-  EXPECT_LT((r.trajectory.back().position - r.stopped_at).norm(), 1e-9);
+  expectStayedWhereItStopped(r);
 }
 
 // A map update puts an obstacle within the UAV's radius of it: its position is blocked in the map
@@ -178,8 +182,7 @@ TEST(FlightFaults, PlannerThatNeverAnswersLeavesTheUavHovering) {
   EXPECT_EQ(r.exit_code, kExitNoPath);
   EXPECT_NE(r.failure.find("planning deadline"), std::string::npos) << r.failure;
   EXPECT_NE(r.failure.find("after 3 retries"), std::string::npos) << r.failure;
-  ASSERT_FALSE(r.trajectory.empty());
-  EXPECT_LT((r.trajectory.back().position - r.stopped_at).norm(), 1e-9);
+  expectStayedWhereItStopped(r);
 }
 
 // Home becomes blocked in the map mid-return: the UAV stops short of it and hovers, and says
