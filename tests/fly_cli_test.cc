@@ -16,6 +16,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -363,6 +364,69 @@ TEST_F(FlyCli, BadFlagsAreRejected) {
     EXPECT_NE(r.exit_code, 0) << bad;
     EXPECT_NE(r.exit_code, rope::sim::kExitInternal) << bad << ": " << r.err;
   }
+}
+
+// Faults from the command line: a phantom on the path mid-return forces a replan, and the
+// planner's first query after the first plan times out; the UAV hovers, asks again and lands, and
+// metrics.json says what it was flown with.
+TEST_F(FlyCli, FaultsFromTheCommandLine) {
+  writeScenario();
+  const fs::path out = dir_ / "out";
+  const FlyResult r = fly("--world " + (dir_ / "room.yaml").string() + " --no-render --out " +
+                          out.string() +
+                          " --fault phantom_at_s=0 --fault phantom_radius_m=0.4"
+                          " --fault phantom_ahead_m=2.5 --fault plan_timeouts=1");
+  ASSERT_EQ(r.exit_code, rope::sim::kExitOk) << r.err;
+  const auto m = metrics(out);
+  EXPECT_TRUE(m["success"].get<bool>());
+  EXPECT_EQ(m["collisions"].get<int>(), 0);
+  EXPECT_GE(m["min_clearance_m"].get<double>(), 0.2);
+  EXPECT_EQ(m["phantoms"].get<int>(), 1);
+  EXPECT_GE(m["replans"].get<int>(), 1);
+  EXPECT_EQ(m["plan_retries"].get<int>(), 1);
+  const auto& plans = m["plans"];
+  ASSERT_GE(plans.size(), 3U);
+  EXPECT_EQ(plans[1]["status"], "timeout");
+  const auto& faults = m["faults"];
+  EXPECT_DOUBLE_EQ(faults["phantom_at_s"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(faults["phantom_radius_m"].get<double>(), 0.4);
+  EXPECT_EQ(faults["plan_timeouts"].get<int>(), 1);
+  EXPECT_DOUBLE_EQ(faults["sweep_drop_probability"].get<double>(), 0.0);
+  // Without --fault every field is there, at its default: nothing injected.
+  const fs::path plain = dir_ / "plain";
+  ASSERT_EQ(fly("--world " + (dir_ / "room.yaml").string() + " --no-render --out " +
+                plain.string()).exit_code,
+            0);
+  EXPECT_EQ(metrics(plain)["faults"]["plan_timeouts"].get<int>(), 0);
+  EXPECT_LT(metrics(plain)["faults"]["phantom_at_s"].get<double>(), 0.0);
+}
+
+// A bad --fault is one line naming the flag and the fault, exit code kExitBadInput, before the
+// scenario is flown.
+TEST_F(FlyCli, BadFaultsAreRejected) {
+  writeScenario();
+  const std::string world = (dir_ / "room.yaml").string();
+  const std::pair<const char*, const char*> cases[] = {
+      {"plan_timeouts", "expected NAME=VALUE"},
+      {"no_such_fault=1", "unknown fault 'no_such_fault'"},
+      {"plan_timeouts=1.5", "--fault plan_timeouts: must be an integer"},
+      {"plan_timeouts=-1", "--fault plan_timeouts: must be in [0, 1000]"},
+      {"sweep_drop_probability=1.5", "--fault sweep_drop_probability: must be in [0, 1]"},
+      {"blind_sector_deg=wide", "--fault blind_sector_deg: must be a finite number"},
+      {"phantom_at_s=inf", "--fault phantom_at_s: must be a finite number"}};
+  for (const auto& [spec, message] : cases) {
+    const FlyResult r = fly("--world " + world + " --fault " + spec + " --out " +
+                            (dir_ / "out").string());
+    EXPECT_EQ(r.exit_code, rope::sim::kExitBadInput) << spec << ": " << r.err;
+    EXPECT_NE(lastLine(r.err).find(message), std::string::npos) << spec << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "out" / "metrics.json")) << spec;
+  }
+#ifdef ROPE_HAVE_BENCH_FLY
+  const FlyResult bench = runBinary("rope_bench_fly", "--seeds 1 --fault sweep_drop_burst=0");
+  EXPECT_EQ(bench.exit_code, rope::sim::kExitBadInput) << bench.err;
+  EXPECT_NE(bench.err.find("--fault sweep_drop_burst: must be in [1, 1000]"), std::string::npos)
+      << bench.err;
+#endif
 }
 
 // The soak's shards: two shards of two seeds fly one seed each, and merging their CSVs gives

@@ -1,11 +1,12 @@
 # The closed loop: a mission flown in rope::sim with a rope::planner planner, reported with
 # rope::render. rope_fly and its output writer (shared with tests/), and the flight benchmark.
 add_library(rope_fly_outputs STATIC fly_outputs.cc flight_metrics.cc flight_scene.cc fly_format.cc
-  mesh_credit.cc viewer_page.cc viewer_assets.cc)
+  mesh_credit.cc viewer_page.cc viewer_assets.cc fault_flags.cc)
 rope_target_defaults(rope_fly_outputs)
 target_include_directories(rope_fly_outputs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rope_fly_outputs
   PUBLIC rope::sim rope::sim_cloud rope::render rope_apps_common nlohmann_json::nlohmann_json
+    CLI11::CLI11
   PRIVATE rope_dep::octomap)
 # meshes/README.md compiled in: its credits table is how the renders credit a public mesh.
 set(rope_meshes_readme ${PROJECT_SOURCE_DIR}/meshes/README.md)

@@ -2,6 +2,7 @@
 
 #include "bench_stats.h"
 #include "cli_parse.h"
+#include "fault_flags.h"
 #include "planner_flags.h"
 
 #include "rope/sim/core/errors.h"
@@ -58,6 +59,7 @@ void addFlags(CLI::App& app, Settings& settings, BenchFlags& f) {
                  "wall-clock budget in seconds: no flight starts after it (0 = none); the tables "
                  "cover the flights flown and say so")
       ->capture_default_str();
+  addFaultFlag(app, f.fault_specs);
 }
 
 void checkFlags(CLI::App& app, const Settings& settings, const BenchFlags& f) {

@@ -27,6 +27,7 @@ struct BenchFlags {
   double budget_s = 0.0;
   std::string shard_text;
   std::vector<std::string> merge_files;
+  std::vector<std::string> fault_specs;  // --fault NAME=VALUE
 };
 
 /// Adds every flag to `app`, bound to `settings` (the flights') and `f` (the modes').

@@ -110,6 +110,7 @@ Run flyOnce(const Settings& settings, Scenario scenario, const MeshWorld& world,
   options.seed = run.seed;
   options.plan_time_limit_s = scenario.planner.time_limit_s;
   options.threads = settings.threads;
+  options.faults = settings.faults;
   Flight flight(scenario, world, *planner, options);
 
   FlightReport report;

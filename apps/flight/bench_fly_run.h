@@ -25,6 +25,7 @@ struct Settings {
   std::string planner;  // empty: each scenario's planner.name
   int threads = 0;
   std::string out_dir;  // speed mode: outputs and renders, one subdirectory per run
+  FaultOptions faults;  // --fault: every flight's
 };
 
 // One flight and what the benchmark keeps of it.

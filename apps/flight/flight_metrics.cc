@@ -1,6 +1,7 @@
 #include "flight_metrics.h"
 
 #include "delta_json.h"
+#include "fault_flags.h"
 #include "fly_format.h"
 #include "fly_outputs.h"
 #include "mesh_credit.h"
@@ -156,6 +157,8 @@ nlohmann::json flightMetrics(const FlyRun& run) {
   nlohmann::json j;
   addOutcome(j, r);
   addPlanAndFlight(j, r, plan, planned);
+  // The faults it was flown with (--fault), every field, injected or not.
+  j["faults"] = faultsJson(run.faults);
   j["seed"] = run.scenario.planner.seed;
   addDeltaAndGt(j, run, plan, planned);
   j["plans"] = plansJson(run);

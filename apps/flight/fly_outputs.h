@@ -36,6 +36,7 @@ struct FlyRun {
   std::string out_dir;
   std::string planner_name;
   std::string world_path;
+  FaultOptions faults{};  ///< the faults it was flown with (metrics.json's "faults")
 };
 
 /// @throws InputError when `home` is outside the mesh bounds, in rock, or closer to the mesh than

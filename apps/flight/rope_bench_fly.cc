@@ -13,6 +13,7 @@
 
 #include "bench_stats.h"
 #include "cli_parse.h"
+#include "fault_flags.h"
 #include "rope/sim/core/atomic_file.h"
 #include "rope/sim/core/cli.h"
 #include "rope/sim/core/errors.h"
@@ -125,6 +126,9 @@ int speedMode(const Settings& settings, const BenchFlags& f, std::optional<Atomi
   }
   if (csv_file) csv_file->commit();
   printSpeedTable(runs, resolutions, f.speed_world, std::cout);
+  if (const std::string faults = faultsText(settings.faults); !faults.empty()) {
+    std::cout << "every flight with the faults " << faults << "\n";
+  }
   std::cout << "outputs and renders in " << settings.out_dir << "\n";
   return int{kExitOk};
 }
@@ -175,6 +179,9 @@ int seedsMode(const Settings& settings, const BenchFlags& f,
     title += ", shard " + std::to_string(shard.first) + "/" + std::to_string(shard.second) + " (" +
              std::to_string(flown_seeds) + " seeds)";
   }
+  if (const std::string faults = faultsText(settings.faults); !faults.empty()) {
+    title += ", faults " + faults;
+  }
   printSeedsTable(runs, worlds, best.cost, best.source, title, std::cout);
   return int{kExitOk};
 }
@@ -204,6 +211,7 @@ int main(int argc, char** argv) {
                          {fs::path(f.csv_path).filename().c_str()});
     }
     checkFlags(app, settings, f);
+    settings.faults = parseFaults(f.fault_specs);
     if (!f.merge_files.empty()) return mergeMode(settings, f);
     if (f.seeds > 0 && f.first_seed > std::numeric_limits<std::uint64_t>::max() - f.seeds) {
       throw InputError("", "--first-seed", std::to_string(f.first_seed),

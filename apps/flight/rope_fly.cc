@@ -2,6 +2,7 @@
 // the live map, flies home while scanning, checks every step against the true mesh, and writes
 // metrics.json, path.csv, trajectory.csv, map.bt, cloud.pcd, the renders and report.png in DIR.
 #include "cli_parse.h"
+#include "fault_flags.h"
 #include "fly_outputs.h"
 #include "planner_flags.h"
 
@@ -43,6 +44,7 @@ struct Flags {
   int threads = 0;
   bool no_render = false;
   double dt_s = 0.05;
+  std::vector<std::string> fault_specs;  // --fault NAME=VALUE
   MeshFlags mesh_flags;
 };
 
@@ -79,6 +81,7 @@ void addFlags(CLI::App& app, Flags& f) {
   app.add_option("--dt", f.dt_s, ranged("control step in simulated seconds", limits::kControlDt_s))
       ->capture_default_str();
   app.add_flag("--no-render", f.no_render, "skip the renders and report.png");
+  addFaultFlag(app, f.fault_specs);
   f.mesh_flags.add(app);
 }
 
@@ -202,6 +205,7 @@ int main(int argc, char** argv) {
         checkFlag(app, "--time-limit", f.time_limit_s.value_or(0.0), limits::kTimeLimit_s);
         checkFlag(app, "--threads", f.threads, limits::kThreads);
         checkFlag(app, "--dt", f.dt_s, limits::kControlDt_s);
+        const FaultOptions faults = parseFaults(f.fault_specs);
         LoadedScenario loaded = [&] {
           const Activity loading("loading the scenario " + f.world_path + " and its mesh");
           return loadScenarioWithWorld(f.world_path, [&](Scenario& s) { f.mesh_flags.apply(s); });
@@ -224,6 +228,7 @@ int main(int argc, char** argv) {
         options.control_dt_s = f.dt_s;
         options.threads = f.threads;
         options.return_goal = return_goal;
+        options.faults = faults;
         Flight flight(scenario, world, *planner, options);
         CloudAccumulator cloud(scenario.map.resolution_m);
         const FlightReport report = flyWithProgress(flight, f.world_path, cloud);
@@ -232,6 +237,7 @@ int main(int argc, char** argv) {
         FlyRun run{scenario,    world,       *planner,  flight,
                    report,      accumulated, f.out_dir, scenario.planner.name,
                    f.world_path};
+        run.faults = faults;
         flown = true;  // from here on metrics.json is the flight's own
         writeOutputs(run, !f.no_render);
         printSummary(run, std::cout);
