@@ -372,10 +372,10 @@ TEST_F(FlyCli, BadFlagsAreRejected) {
 TEST_F(FlyCli, FaultsFromTheCommandLine) {
   writeScenario();
   const fs::path out = dir_ / "out";
-  const FlyResult r = fly("--world " + (dir_ / "room.yaml").string() + " --no-render --out " +
-                          out.string() +
-                          " --fault phantom_at_s=0 --fault phantom_radius_m=0.4"
-                          " --fault phantom_ahead_m=2.5 --fault plan_timeouts=1");
+  const FlyResult r =
+      fly("--world " + (dir_ / "room.yaml").string() + " --no-render --out " + out.string() +
+          " --fault phantom_at_s=0 --fault phantom_radius_m=0.4"
+          " --fault phantom_ahead_m=2.5 --fault plan_timeouts=1");
   ASSERT_EQ(r.exit_code, rope::sim::kExitOk) << r.err;
   const auto m = metrics(out);
   EXPECT_TRUE(m["success"].get<bool>());
@@ -394,8 +394,8 @@ TEST_F(FlyCli, FaultsFromTheCommandLine) {
   EXPECT_DOUBLE_EQ(faults["sweep_drop_probability"].get<double>(), 0.0);
   // Without --fault every field is there, at its default: nothing injected.
   const fs::path plain = dir_ / "plain";
-  ASSERT_EQ(fly("--world " + (dir_ / "room.yaml").string() + " --no-render --out " +
-                plain.string()).exit_code,
+  ASSERT_EQ(fly("--world " + (dir_ / "room.yaml").string() + " --no-render --out " + plain.string())
+                .exit_code,
             0);
   EXPECT_EQ(metrics(plain)["faults"]["plan_timeouts"].get<int>(), 0);
   EXPECT_LT(metrics(plain)["faults"]["phantom_at_s"].get<double>(), 0.0);
@@ -415,8 +415,8 @@ TEST_F(FlyCli, BadFaultsAreRejected) {
       {"blind_sector_deg=wide", "--fault blind_sector_deg: must be a finite number"},
       {"phantom_at_s=inf", "--fault phantom_at_s: must be a finite number"}};
   for (const auto& [spec, message] : cases) {
-    const FlyResult r = fly("--world " + world + " --fault " + spec + " --out " +
-                            (dir_ / "out").string());
+    const FlyResult r =
+        fly("--world " + world + " --fault " + spec + " --out " + (dir_ / "out").string());
     EXPECT_EQ(r.exit_code, rope::sim::kExitBadInput) << spec << ": " << r.err;
     EXPECT_NE(lastLine(r.err).find(message), std::string::npos) << spec << ": " << r.err;
     EXPECT_FALSE(fs::exists(dir_ / "out" / "metrics.json")) << spec;

@@ -73,7 +73,8 @@ FaultOptions parseFaults(const std::vector<std::string>& specs) {
   for (const std::string& spec : specs) {
     const std::size_t eq = spec.find('=');
     if (eq == std::string::npos) {
-      throw InputError("", "--fault", spec, "expected NAME=VALUE with NAME one of: " + fieldNames());
+      throw InputError("", "--fault", spec,
+                       "expected NAME=VALUE with NAME one of: " + fieldNames());
     }
     const std::string name = spec.substr(0, eq);
     const std::string value = spec.substr(eq + 1);
@@ -82,12 +83,12 @@ FaultOptions parseFaults(const std::vector<std::string>& specs) {
       if (name == f.name) field = &f;
     }
     if (field == nullptr) {
-      throw InputError("", "--fault", spec, "unknown fault '" + name + "'; one of: " + fieldNames());
+      throw InputError("", "--fault", spec,
+                       "unknown fault '" + name + "'; one of: " + fieldNames());
     }
     const bool integer = std::holds_alternative<int FaultOptions::*>(field->member);
     double v = 0.0;
-    if (!parseNumber(value, integer, v) ||
-        (integer && (v < -2147483648.0 || v > 2147483647.0))) {
+    if (!parseNumber(value, integer, v) || (integer && (v < -2147483648.0 || v > 2147483647.0))) {
       throw InputError("", "--fault " + name, value,
                        integer ? "must be an integer" : "must be a finite number");
     }
