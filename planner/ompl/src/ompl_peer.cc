@@ -2,6 +2,7 @@
 
 #include "rope/planner/certify.h"
 #include "rope/planner/rope_shortener.h"
+#include "rope/geometric/rrt_rope.h"
 
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerData.h>
@@ -156,6 +157,12 @@ ob::PlannerPtr makePlanner(const OmplPeerOptions& options, const ob::SpaceInform
     case OmplPeerKind::kBitStar:
       planner = std::make_shared<og::BITstar>(si);
       break;
+    case OmplPeerKind::kRrtRope: {
+      auto p = std::make_shared<rope::geometric::RRTRope>(si);
+      p->setDelta(options.delta_m);
+      planner = p;
+      break;
+    }
   }
   planner->setProblemDefinition(pdef);
   planner->setup();
@@ -222,14 +229,16 @@ std::string toString(OmplPeerKind kind) {
       return "ompl-informedrrtstar";
     case OmplPeerKind::kBitStar:
       return "ompl-bitstar";
+    case OmplPeerKind::kRrtRope:
+      return "ompl-rrtrope";
   }
   return "ompl-unknown";
 }
 
 std::optional<OmplPeerKind> omplPeerKind(const std::string& name) {
-  for (const auto k :
-       {OmplPeerKind::kRrtConnectSimplifyMax, OmplPeerKind::kRrtConnectShortcut,
-        OmplPeerKind::kRrtConnectRope, OmplPeerKind::kInformedRrtStar, OmplPeerKind::kBitStar}) {
+  for (const auto k : {OmplPeerKind::kRrtConnectSimplifyMax, OmplPeerKind::kRrtConnectShortcut,
+                       OmplPeerKind::kRrtConnectRope, OmplPeerKind::kInformedRrtStar,
+                       OmplPeerKind::kBitStar, OmplPeerKind::kRrtRope}) {
     if (toString(k) == name) return k;
   }
   return std::nullopt;
@@ -309,11 +318,12 @@ PlanResult OmplPeer::solve(const CollisionChecker& checker, const Vec3& start, c
   const std::uint64_t before = segment_checks;
   std::vector<Vec3> out =
       shortenedPath(options_, si, pdef, path, checker, termination, segment_checks, result.stats);
-  // The rope's output is certified as RrtRope's is (certifyPathRepairing): the shortening
+  // The ropes' outputs are certified as RrtRope's are (certifyPathRepairing): the shortening
   // leaves the pieces of its shortcuts to this step (ShortenOptions::defer_piece_certification).
-  const bool certified = options_.kind == OmplPeerKind::kRrtConnectRope
-                             ? certifyPathRepairing(checker, out)
-                             : firstUncertifiedSegment(checker, out) < 0;
+  const bool certified =
+      options_.kind == OmplPeerKind::kRrtConnectRope || options_.kind == OmplPeerKind::kRrtRope
+          ? certifyPathRepairing(checker, out)
+          : firstUncertifiedSegment(checker, out) < 0;
   if (!certified) {
     result.status = PlannerStatus::kUncertified;
     out.clear();

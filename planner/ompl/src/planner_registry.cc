@@ -34,7 +34,8 @@ std::vector<std::string> plannerNames() {
           toString(OmplPeerKind::kRrtConnectShortcut),
           toString(OmplPeerKind::kRrtConnectRope),
           toString(OmplPeerKind::kInformedRrtStar),
-          toString(OmplPeerKind::kBitStar)};
+          toString(OmplPeerKind::kBitStar),
+          toString(OmplPeerKind::kRrtRope)};
 }
 
 bool isAnytimePlanner(const std::string& given) {

@@ -31,13 +31,16 @@ enum class OmplPeerKind {
   kRrtConnectRope,         ///< "ompl-rrtconnect-rope": RRTConnect + our path-only rope shortener
   kInformedRrtStar,        ///< "ompl-informedrrtstar": runs until the termination condition
   kBitStar,                ///< "ompl-bitstar": runs until the termination condition
+  /// "ompl-rrtrope": rope::geometric::RRTRope, RRT-Rope as an OMPL planner, with its default
+  /// (the rope, the taut step, restarts when they can pay) at delta_m
+  kRrtRope,
 };
 
 /// Options of an OMPL peer.
 struct OmplPeerOptions {
   OmplPeerKind kind = OmplPeerKind::kRrtConnectSimplifyMax;
   std::uint64_t seed = 1;  ///< see the file comment: fixed once per process
-  double delta_m = 0.6;    ///< node spacing for kRrtConnectRope
+  double delta_m = 0.6;    ///< node spacing for kRrtConnectRope and kRrtRope
   /// RRTConnect / InformedRRTstar range (max extension), metres; <= 0 keeps OMPL's default
   /// (a fifth of the space's longest extent).
   double range_m = 0.0;
