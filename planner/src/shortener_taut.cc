@@ -294,6 +294,9 @@ bool Shortener::tautCorners() {
     double gain = 0.0;
     bool merged = false;
     const std::vector<Vec3> before_round = t.c;
+    // Corners just put at contacts wait a round for their neighbours (tautRound): a round that
+    // starts with one has not converged, whatever it gained.
+    const bool had_fresh = std::find(t.fresh.begin(), t.fresh.end(), true) != t.fresh.end();
     tautRound(t, round, gain, merged);
     tautPairs(t, gain);
     // Coordinate moves converge linearly along a chain of corners (each held by its
@@ -311,6 +314,7 @@ bool Shortener::tautCorners() {
       inserted_last = false;
       continue;
     }
+    if (had_fresh) continue;
     // Converged for these corners: give the legs that graze an obstacle a corner where they
     // touch it, and go on; stop when that adds nothing (or just did, to no avail).
     // Each series of insertions must pay: the corners, converged again, must be shorter than

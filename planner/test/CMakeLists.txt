@@ -22,3 +22,8 @@ rope_add_test(planner_property_test SOURCES planner_property_test.cc DEPS rope::
 # planner's checkers and a broken one it must reject; sim/test instantiates it for its checkers.
 rope_add_test(planner_collision_checker_conformance_test
   SOURCES collision_checker_conformance_test.cc DEPS rope::planner TIMEOUT 300)
+# The default rrt-rope on drawn straight-edge worlds with an exact optimum, 20 seeds each: within
+# 0.5% on every seed in one-corridor worlds, the median within 0.5% where pillars and two-gap
+# walls make several corridors.
+rope_add_test(planner_drawn_straight_edge_test SOURCES drawn_straight_edge_test.cc
+  DEPS rope::planner TIMEOUT 300)
