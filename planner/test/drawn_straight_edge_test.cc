@@ -125,88 +125,96 @@ DrawnWorld drawWorld(std::uint64_t seed, bool several) {
     p[axis] = w;
     return p;
   };
-  std::vector<Rect> rects;
-  std::string what;
-  const int walls = 1 + static_cast<int>(rng.next() % 3);
-  const bool chicane = walls >= 2 && rng.uniform01() < 0.4;
-  for (int i = 0; i < walls; ++i) {
-    const double u = 2.5 + (i + rng.uniform(0.15, 0.85)) * (7.0 / walls);
-    const double t = rng.uniform(0.2, 0.6);  // thickness
-    const Vec2 lo(u - t / 2, -1.0);
-    const Vec2 hi(u + t / 2, size.y() + 1.0);
-    if (chicane) {  // from alternate sides, leaving a passage of 1.5-3 m
-      const double gap = rng.uniform(1.5, 3.0);
-      if (i % 2 == 0) {
-        rects.push_back({lo, Vec2(hi.x(), size.y() - gap)});
-      } else {
-        rects.push_back({Vec2(lo.x(), gap), hi});
+  for (;;) {
+    std::vector<Rect> rects;
+    std::string what;
+    const int walls = 1 + static_cast<int>(rng.next() % 3);
+    const bool chicane = walls >= 2 && rng.uniform01() < 0.4;
+    for (int i = 0; i < walls; ++i) {
+      const double u = 2.5 + (i + rng.uniform(0.15, 0.85)) * (7.0 / walls);
+      // A wall 0.2-0.6 m thick, or a block up to the walls' spacing (an L corridor round it),
+      // inside u in [2, 10], clear of the endpoints' ends.
+      const bool block = rng.uniform01() < 0.25;
+      const double t = std::min(
+          block ? rng.uniform(1.0, std::max(1.2, 7.0 / walls - 0.3)) : rng.uniform(0.2, 0.6),
+          2.0 * std::min(u - 2.0, 10.0 - u));
+      if (block) what += "block:";
+      const Vec2 lo(u - t / 2, -1.0);
+      const Vec2 hi(u + t / 2, size.y() + 1.0);
+      if (chicane) {  // from alternate sides, leaving a passage of 1.5-3 m
+        const double gap = rng.uniform(1.5, 3.0);
+        if (i % 2 == 0) {
+          rects.push_back({lo, Vec2(hi.x(), size.y() - gap)});
+        } else {
+          rects.push_back({Vec2(lo.x(), gap), hi});
+        }
+        what += "stagger ";
+        continue;
       }
-      what += "stagger ";
-      continue;
-    }
-    // One corridor: a gap at one side or a slot; several: also two gaps.
-    const double kind = several ? rng.uniform01() : 0.8 * rng.uniform01();
-    const double width = rng.uniform(0.8, 2.5);
-    if (kind < 0.4) {  // a gap at one side
-      if (rng.uniform01() < 0.5) {
-        rects.push_back({lo, Vec2(hi.x(), size.y() - width)});
-      } else {
-        rects.push_back({Vec2(lo.x(), width), hi});
+      // One corridor: a gap at one side or a slot; several: also two gaps.
+      const double kind = several ? rng.uniform01() : 0.8 * rng.uniform01();
+      const double width = rng.uniform(0.8, 2.5);
+      if (kind < 0.4) {  // a gap at one side
+        if (rng.uniform01() < 0.5) {
+          rects.push_back({lo, Vec2(hi.x(), size.y() - width)});
+        } else {
+          rects.push_back({Vec2(lo.x(), width), hi});
+        }
+        what += "side-gap ";
+      } else if (kind < 0.8) {  // a gap anywhere: a slot through the wall
+        const double c = rng.uniform(width / 2 + 0.3, size.y() - width / 2 - 0.3);
+        rects.push_back({lo, Vec2(hi.x(), c - width / 2)});
+        rects.push_back({Vec2(lo.x(), c + width / 2), hi});
+        what += "slot ";
+      } else {  // two gaps
+        const double w2 = rng.uniform(0.8, 1.5);
+        const double c1 = rng.uniform(1.0, 3.5);
+        const double c2 = rng.uniform(c1 + w2 + 0.5, 7.0);
+        rects.push_back({lo, Vec2(hi.x(), c1 - w2 / 2)});
+        rects.push_back({Vec2(lo.x(), c1 + w2 / 2), Vec2(hi.x(), c2 - w2 / 2)});
+        rects.push_back({Vec2(lo.x(), c2 + w2 / 2), hi});
+        what += "two-gaps ";
       }
-      what += "side-gap ";
-    } else if (kind < 0.8) {  // a gap anywhere: a slot through the wall
-      const double c = rng.uniform(width / 2 + 0.3, size.y() - width / 2 - 0.3);
-      rects.push_back({lo, Vec2(hi.x(), c - width / 2)});
-      rects.push_back({Vec2(lo.x(), c + width / 2), hi});
-      what += "slot ";
-    } else {  // two gaps
-      const double w2 = rng.uniform(0.8, 1.5);
-      const double c1 = rng.uniform(1.0, 3.5);
-      const double c2 = rng.uniform(c1 + w2 + 0.5, 7.0);
-      rects.push_back({lo, Vec2(hi.x(), c1 - w2 / 2)});
-      rects.push_back({Vec2(lo.x(), c1 + w2 / 2), Vec2(hi.x(), c2 - w2 / 2)});
-      rects.push_back({Vec2(lo.x(), c2 + w2 / 2), hi});
-      what += "two-gaps ";
     }
-  }
-  // Pillars make several corridors (either side of each); in one-corridor worlds, none.
-  const int pillars = several ? 1 + static_cast<int>(rng.next() % 2) : 0;
-  for (int i = 0; i < pillars; ++i) {
-    const Vec2 c(rng.uniform(2.0, 10.0), rng.uniform(1.5, 6.5));
-    const double h = rng.uniform(0.2, 0.6);
-    rects.push_back({c.array() - h, c.array() + h});
-    what += "pillar ";
-  }
-  // Endpoints in free space, clear of every rectangle by 0.3 m.
-  const auto freeAt = [&](const Vec2& p) {
-    return std::none_of(rects.begin(), rects.end(), [&](const Rect& r) {
-      return (p.array() > r.lo.array() - 0.3).all() && (p.array() < r.hi.array() + 0.3).all();
-    });
-  };
-  Vec2 s2;
-  Vec2 g2;
-  do {
-    s2 = Vec2(rng.uniform(0.4, 1.6), rng.uniform(0.5, 7.5));
-  } while (!freeAt(s2));
-  do {
-    g2 = Vec2(rng.uniform(10.4, 11.6), rng.uniform(0.5, 7.5));
-  } while (!freeAt(g2));
-  const double sw = rng.uniform(0.2, 3.8);
-  const double gw = rng.uniform(0.2, 3.8);
+    // Pillars make several corridors (either side of each); in one-corridor worlds, none.
+    const int pillars = several ? 1 + static_cast<int>(rng.next() % 2) : 0;
+    for (int i = 0; i < pillars; ++i) {
+      const Vec2 c(rng.uniform(2.0, 10.0), rng.uniform(1.5, 6.5));
+      const double h = rng.uniform(0.2, 0.6);
+      rects.push_back({c.array() - h, c.array() + h});
+      what += "pillar ";
+    }
+    // Endpoints in free space, clear of every rectangle by 0.3 m.
+    const auto freeAt = [&](const Vec2& p) {
+      return std::none_of(rects.begin(), rects.end(), [&](const Rect& r) {
+        return (p.array() > r.lo.array() - 0.3).all() && (p.array() < r.hi.array() + 0.3).all();
+      });
+    };
+    Vec2 s2(rng.uniform(0.4, 1.6), rng.uniform(0.5, 7.5));
+    Vec2 g2(rng.uniform(10.4, 11.6), rng.uniform(0.5, 7.5));
+    for (int k = 0; k < 100 && !freeAt(s2); ++k)
+      s2 = Vec2(rng.uniform(0.4, 1.6), rng.uniform(0.5, 7.5));
+    for (int k = 0; k < 100 && !freeAt(g2); ++k)
+      g2 = Vec2(rng.uniform(10.4, 11.6), rng.uniform(0.5, 7.5));
+    if (!freeAt(s2) || !freeAt(g2)) continue;  // drawn again
+    const double sw = rng.uniform(0.2, 3.8);
+    const double gw = rng.uniform(0.2, 3.8);
 
-  DrawnWorld d;
-  Vec3 lo3 = to3(0.0, 0.0, 0.0);
-  Vec3 hi3 = to3(size.x(), size.y(), depth);
-  d.world = std::make_unique<AnalyticWorld>(Bounds{lo3, hi3});
-  for (const Rect& r : rects) {
-    // Past the bounds along w, as the worlds of test_worlds.h: the boxes span the world whole.
-    d.world->addBox(to3(r.lo.x(), r.lo.y(), -1.0), to3(r.hi.x(), r.hi.y(), depth + 1.0));
+    DrawnWorld d;
+    Vec3 lo3 = to3(0.0, 0.0, 0.0);
+    Vec3 hi3 = to3(size.x(), size.y(), depth);
+    d.world = std::make_unique<AnalyticWorld>(Bounds{lo3, hi3});
+    for (const Rect& r : rects) {
+      // Past the bounds along w, as the worlds of test_worlds.h: the boxes span the world whole.
+      d.world->addBox(to3(r.lo.x(), r.lo.y(), -1.0), to3(r.hi.x(), r.hi.y(), depth + 1.0));
+    }
+    d.start = to3(s2.x(), s2.y(), sw);
+    d.goal = to3(g2.x(), g2.y(), gw);
+    d.optimum_m = std::hypot(shortest2d(s2, g2, rects, size), gw - sw);
+    d.what = std::string("axis ") + "xyz"[axis] + ": " + what;
+    // Blocks that overlap can close the section: then the world is drawn again.
+    if (std::isfinite(d.optimum_m)) return d;
   }
-  d.start = to3(s2.x(), s2.y(), sw);
-  d.goal = to3(g2.x(), g2.y(), gw);
-  d.optimum_m = std::hypot(shortest2d(s2, g2, rects, size), gw - sw);
-  d.what = std::string("axis ") + "xyz"[axis] + ": " + what;
-  return d;
 }
 
 int drawnWorlds(int by_default) {
