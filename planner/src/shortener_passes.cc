@@ -56,7 +56,19 @@ std::vector<Vec3> Shortener::run() {
     if (before_round - len_.back() <= tol) break;
   }
   if (opt_.taut_corners && opt_.converge && !stopped()) {
-    if (tautCorners()) stats_.cost_after_pass_m.push_back(len_.back());
+    // A taut step that moved the path a long way is run again on its own result (at most
+    // kTautRuns in all): its rounds stop on the first round that gains little, and after long
+    // moves that is often a round in which most corners wait for a neighbour to change, which a
+    // fresh run moves again (a slot, side gap, slot world: 0.74% above the optimum after one
+    // run, 0.01% after two).
+    constexpr int kTautRuns = 3;
+    constexpr double kTautRerunGain = 0.01;  // share of the length gained
+    for (int run = 0; run < kTautRuns && !stopped(); ++run) {
+      const double before_taut = len_.back();
+      if (!tautCorners()) break;
+      stats_.cost_after_pass_m.push_back(len_.back());
+      if (before_taut - len_.back() <= kTautRerunGain * before_taut) break;
+    }
   }
   if (rounds && opt_.shift_when_converged && opt_.shift_wraps_m > 0.0 && opt_.converge &&
       !stopped()) {
