@@ -9,8 +9,9 @@
 #   --budget   no batch starts after this many seconds (default 3600; 0 = none)
 #   --workers  parallel rope_bench_fly processes, each with one lidar/mapping thread (default 2)
 #   --batch    seeds per batch (default 5)
-#   --seeds    seeds per world at most (default 200; with the 7 default worlds, 1,400 flights)
-#   --worlds   default env1,env2,env3,stope-depth-30,stope-depth-60,stope-depth-120,stope-depth-200;
+#   --seeds    seeds per world at most (default 200; with the 6 default worlds, 1,200 flights)
+#   --worlds   default env1,env2,env3,stope-depth-60,stope-depth-120,stope-depth-200 (not
+#              stope-depth-30: it is env2's world, mesh and scenario, so its flights are env2's);
 #              name:N flies N seeds of that world instead of --seeds (env1:250,stope-depth-200:20)
 #   --out      directory of the batch CSVs, their logs and merged.txt (default build/soak)
 #   --bin      rope_bench_fly to run (default build/bin/rope_bench_fly, built if missing)
@@ -38,7 +39,7 @@ workers=2
 workers_given=0
 batch=5
 per_world=200
-worlds=env1,env2,env3,stope-depth-30,stope-depth-60,stope-depth-120,stope-depth-200
+worlds=env1,env2,env3,stope-depth-60,stope-depth-120,stope-depth-200
 out=build/soak
 bin=build/bin/rope_bench_fly
 mode=local
