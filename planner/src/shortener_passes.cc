@@ -59,8 +59,7 @@ std::vector<Vec3> Shortener::run() {
     // A taut step that moved the path a long way is run again on its own result (at most
     // kTautRuns in all): its rounds stop on the first round that gains little, and after long
     // moves that is often a round in which most corners wait for a neighbour to change, which a
-    // fresh run moves again (a slot, side gap, slot world: 0.74% above the optimum after one
-    // run, 0.01% after two).
+    // fresh run moves again (planner_drawn_straight_edge_test has such a world).
     constexpr int kTautRuns = 3;
     constexpr double kTautRerunGain = 0.01;  // share of the length gained
     for (int run = 0; run < kTautRuns && !stopped(); ++run) {
