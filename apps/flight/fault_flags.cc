@@ -43,18 +43,12 @@ std::string fieldNames() {
   return names;
 }
 
-// The whole of `text` as a number (an integer when `integer`); false when it is not one.
-bool parseNumber(std::string_view text, bool integer, double& out) {
+// The whole of `text` as a T (an int or a double); false when it is not one, or out of T's range.
+template <class T>
+bool parseWhole(std::string_view text, T& out) {
   const char* end = text.data() + text.size();
-  if (integer) {
-    long long v = 0;
-    const auto [ptr, ec] = std::from_chars(text.data(), end, v);
-    if (text.empty() || ec != std::errc() || ptr != end) return false;
-    out = static_cast<double>(v);
-    return true;
-  }
   const auto [ptr, ec] = std::from_chars(text.data(), end, out);
-  return !text.empty() && ec == std::errc() && ptr == end && std::isfinite(out);
+  return !text.empty() && ec == std::errc() && ptr == end;
 }
 
 }  // namespace
@@ -86,16 +80,15 @@ FaultOptions parseFaults(const std::vector<std::string>& specs) {
       throw InputError("", "--fault", spec,
                        "unknown fault '" + name + "'; one of: " + fieldNames());
     }
-    const bool integer = std::holds_alternative<int FaultOptions::*>(field->member);
-    double v = 0.0;
-    if (!parseNumber(value, integer, v) || (integer && (v < -2147483648.0 || v > 2147483647.0))) {
-      throw InputError("", "--fault " + name, value,
-                       integer ? "must be an integer" : "must be a finite number");
-    }
-    if (integer) {
-      faults.*std::get<int FaultOptions::*>(field->member) = static_cast<int>(v);
+    if (const auto* integer = std::get_if<int FaultOptions::*>(&field->member)) {
+      if (!parseWhole(value, faults.**integer)) {
+        throw InputError("", "--fault " + name, value, "must be an integer");
+      }
     } else {
-      faults.*std::get<double FaultOptions::*>(field->member) = v;
+      double& v = faults.*std::get<double FaultOptions::*>(field->member);
+      if (!parseWhole(value, v) || !std::isfinite(v)) {
+        throw InputError("", "--fault " + name, value, "must be a finite number");
+      }
     }
   }
   try {
