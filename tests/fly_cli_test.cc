@@ -474,6 +474,17 @@ TEST_F(FlyCli, SoakShardsMerge) {
   EXPECT_EQ(overlap.exit_code, rope::sim::kExitBadInput) << overlap.err;
   EXPECT_NE(overlap.err.find("another merged file"), std::string::npos) << overlap.err;
   EXPECT_EQ(bench(common + " --shard 3/2").exit_code, rope::sim::kExitBadInput);
+  // --merge flies nothing: a flag of the flights is refused by name, and an existing file named
+  // by --csv is left as it was (the merge writes no CSV).
+  for (const std::string& flag : {"--csv " + b.string(), std::string("--fault dropout=0.5"),
+                                  std::string("--seeds 3"), std::string("--threads 2")}) {
+    const FlyResult refused = bench("--merge " + a.string() + " " + flag);
+    EXPECT_EQ(refused.exit_code, rope::sim::kExitBadInput) << flag;
+    EXPECT_NE(refused.err.find(flag.substr(0, flag.find(' ')) + ": has no effect with --merge"),
+              std::string::npos)
+        << refused.err;
+  }
+  EXPECT_EQ(seedsOf(b), std::vector<std::string>{"2"});
 }
 
 }  // namespace

@@ -62,6 +62,21 @@ void addFlags(CLI::App& app, Settings& settings, BenchFlags& f) {
   addFaultFlag(app, f.fault_specs);
 }
 
+void checkMergeFlags(CLI::App& app, const BenchFlags& f) {
+  if (f.merge_files.empty()) return;
+  // --merge only reads CSVs and prints their table: a flag of the flights would be ignored.
+  for (const char* flag : {"--speed", "--seeds", "--first-seed", "--worlds", "--speed-world",
+                           "--resolutions", "--repeats", "--preset", "--planner", "--threads",
+                           "--out", "--shard", "--csv", "--budget", "--fault"}) {
+    const CLI::Option* option = app.get_option(flag);
+    if (option->count() == 0) continue;
+    const std::string value = option->results().empty() ? "" : option->results().front();
+    throw InputError("", flag, value,
+                     "has no effect with --merge, which flies nothing and prints only the seeds "
+                     "table");
+  }
+}
+
 void checkFlags(CLI::App& app, const Settings& settings, const BenchFlags& f) {
   checkUnsignedFlag(app, "--seeds", 1'000'000);
   checkUnsignedFlag(app, "--first-seed",

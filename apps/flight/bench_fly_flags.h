@@ -33,6 +33,10 @@ struct BenchFlags {
 /// Adds every flag to `app`, bound to `settings` (the flights') and `f` (the modes').
 void addFlags(CLI::App& app, Settings& settings, BenchFlags& f);
 
+/// With --merge, refuses every flag of the flights (it would be ignored).
+/// @throws InputError naming the first such flag.
+void checkMergeFlags(CLI::App& app, const BenchFlags& f);
+
 /// The parsed flags' ranges and combinations. @throws InputError naming the flag.
 void checkFlags(CLI::App& app, const Settings& settings, const BenchFlags& f);
 

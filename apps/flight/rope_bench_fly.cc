@@ -205,6 +205,8 @@ int main(int argc, char** argv) {
   if (const auto code = parseCommandLine(app, argc, argv, "rope_bench_fly")) return *code;
 
   return runMain("rope_bench_fly", [&]() {
+    // Before anything is removed: --merge writes nothing, so --csv with it is refused.
+    checkMergeFlags(app, f);
     // An earlier run's CSV goes first: a run that fails leaves none.
     if (!f.csv_path.empty()) {
       removeStaleOutputs(fs::path(f.csv_path).parent_path(),
