@@ -182,10 +182,65 @@ double Shortener::tautMove(std::vector<Vec3>& c, std::size_t k, std::size_t m, b
       if (k == m) break;
     }
   }
+  // Nothing moved: a leg that grazes an obstacle's edge may be what holds the corner (every line
+  // above turns the leg into it at once). A move along that edge slides the leg along it.
+  if (best_gain == 0.0 && has_clearance) {
+    for (const auto& [x, end] : {std::pair{xa, a}, std::pair{xb, b}}) {
+      if (stopped()) break;
+      const auto q = legGraze(x, end);
+      if (!q) continue;
+      const double clr = checker_.clearance_m(*q);
+      const Vec3 n = clearanceGradient(*q, clr);
+      if (n.norm() < 0.5) continue;
+      Vec3 e = edgeDirection(*q, n, pull, clr);
+      if (e.dot(pull) < 0.0) e = -e;
+      if (e.dot(pull) > 1e-9 * pull.norm()) tryLine(e, la + lb);
+    }
+  }
   if (best_gain > 0.0) {
     for (std::size_t i = k; i <= m; ++i) c[i] += best;
   }
   return best_gain;
+}
+
+// Where the leg from corner x to `end` comes nearest to the obstacles, when that is well below
+// x's own clearance (the leg, not x, touches): the clearance sampled at distances from x that
+// double from x's clearance (a small move of x turns the leg most near x), then refined by
+// golden section between the lowest sample's neighbours.
+std::optional<Vec3> Shortener::legGraze(const Vec3& x, const Vec3& end) {
+  const double length = (end - x).norm();
+  const double cx = checker_.clearance_m(x);
+  if (!(length > 0.0) || !(cx > 0.0)) return std::nullopt;
+  const Vec3 u = (end - x) / length;
+  const auto at = [&](double s) { return checker_.clearance_m(x + s * u); };
+  std::vector<double> s{0.0};
+  for (double d = std::max(cx, 1e-3 * length); d < 0.5 * length; d *= 2.0) s.push_back(d);
+  for (int k = 1; k <= 4; ++k) s.push_back((0.5 + 0.1 * k) * length);
+  s.push_back(length);
+  std::size_t best = 1;
+  double best_c = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 1; k + 1 < s.size(); ++k) {
+    const double c = at(s[k]);
+    if (c < best_c) {
+      best_c = c;
+      best = k;
+    }
+  }
+  if (!(best_c < cx)) return std::nullopt;  // the leg keeps x's clearance: x holds itself
+  double lo = s[best - 1];
+  double hi = s[best + 1];
+  for (int it = 0; it < 10; ++it) {  // the bracket to 2% (a graze is flat along the leg)
+    const double s1 = lo + (hi - lo) / 3.0;
+    const double s2 = hi - (hi - lo) / 3.0;
+    if (at(s1) < at(s2)) {
+      hi = s2;
+    } else {
+      lo = s1;
+    }
+  }
+  const Vec3 q = x + 0.5 * (lo + hi) * u;
+  if (!(checker_.clearance_m(q) < 0.5 * cx)) return std::nullopt;
+  return q;
 }
 
 // Where the leg [p, q] comes nearest to the obstacles, when that is inside the leg and well

@@ -217,18 +217,22 @@ DrawnWorld drawWorld(std::uint64_t seed, bool several) {
   }
 }
 
-int drawnWorlds(int by_default) {
-  const char* n = std::getenv("ROPE_DRAWN_WORLDS");
-  return n != nullptr ? std::max(1, std::atoi(n)) : by_default;
+// Worlds 1..n, n = by_default unless ROPE_DRAWN_WORLDS says otherwise.
+std::vector<int> drawnWorlds(int by_default) {
+  const char* env = std::getenv("ROPE_DRAWN_WORLDS");
+  const int n = env != nullptr ? std::max(1, std::atoi(env)) : by_default;
+  std::vector<int> worlds(static_cast<std::size_t>(n));
+  for (int w = 1; w <= n; ++w) worlds[static_cast<std::size_t>(w - 1)] = w;
+  return worlds;
 }
 
 // The default at delta 0.6 on `worlds` worlds of a kind, 20 seeds each: every run exact,
 // certified, from start to goal, never below the optimum nor longer than rrt-rope-fast's path on
 // the same seed (the default starts from that rope and keeps only shorter paths). Returns every
 // run's excess over the optimum, and prints each world's median and worst.
-std::vector<double> excessesOver(bool several, int worlds) {
+std::vector<double> excessesOver(bool several, const std::vector<int>& worlds) {
   std::vector<double> all;
-  for (int w = 1; w <= worlds; ++w) {
+  for (const int w : worlds) {
     const DrawnWorld d = drawWorld(static_cast<std::uint64_t>(w), several);
     EXPECT_TRUE(std::isfinite(d.optimum_m)) << "world " << w << " (" << d.what << ")";
     EXPECT_TRUE(d.world->isFree(d.start) && d.world->isFree(d.goal)) << "world " << w;
@@ -281,6 +285,18 @@ TEST(DrawnStraightEdge, OneCorridorEverySeedWithinHalfAPercent) {
   ASSERT_FALSE(e.empty());
   std::printf("one corridor, %zu runs: worst %.3f%% above the optimum\n", e.size(),
               100.0 * e.back());
+  EXPECT_LE(e.back(), 0.005);
+}
+
+// Corners that only a leg holds: a corner just off an obstacle, whose leg grazes an edge a few
+// centimetres from it, where every move the corner's own obstacle suggests turns the leg into
+// the edge (worlds 54 and 70 of the one-corridor kind, beyond the default count: a slot in a thin
+// wall, then one through a block, approached at a slant). Sliding the corner along the grazed
+// edge frees it. Without that, one seed of world 70 ends 0.68% above the optimum; with the edge
+// found from samples along the leg too sparse near the corner, one of world 54 ends 2.8% above.
+TEST(DrawnStraightEdge, CornersHeldByALegThatGrazesAnEdge) {
+  const std::vector<double> e = excessesOver(false, {54, 70});
+  ASSERT_EQ(e.size(), 40u);
   EXPECT_LE(e.back(), 0.005);
 }
 
