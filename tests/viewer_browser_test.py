@@ -245,7 +245,10 @@ def main():
 
     if full["mesh"] < 2000:
         fail("the mesh's colour covers %d pixels of the default view" % full["mesh"])
-    if full["rope_path"] < 60 or full["trajectory"] < 60:
+    # In the default view the rope path runs along the trajectory, behind the map and the trees
+    # in places, so how much of it shows depends on the planner's path (a small part of it); the
+    # whole of it is checked with layers=paths,trajectory below.
+    if full["rope_path"] < 20 or full["trajectory"] < 60:
         fail("the rope path (%d px) or the trajectory (%d px) is not drawn" %
              (full["rope_path"], full["trajectory"]))
     if mesh_only["rope_path"] > 5 or mesh_only["trajectory"] > 5 or mesh_only["tree_b"] > 5:

@@ -95,6 +95,9 @@ Vec3 Shortener::edgeDirection(const Vec3& x, const Vec3& n, const Vec3& along, d
   return e.norm() > 1e-3 ? Vec3(e.normalized()) : Vec3::Zero();
 }
 
+// Further halvings of an edge line whose first ones all failed (tautMove's last resort).
+constexpr int kDeeperHalvings = 4;
+
 // Moves the corners c[k..m] (one, or two joined by a short leg, which move as one: the two
 // rims of a thin wall) rigidly to lower the length of the outer legs (to c[k - 1] and
 // c[m + 1]), along the best of a few directions: the pull of the legs, each outer leg (the
@@ -119,8 +122,10 @@ double Shortener::tautMove(std::vector<Vec3>& c, std::size_t k, std::size_t m, b
   };
   double best_gain = 0.0;
   Vec3 best = Vec3::Zero();
+  std::vector<Vec3> edges;  // the edge lines tried
   // Tries the line x + t d, t in [0, t_max]; returns whether its free minimum was feasible.
-  const auto tryLine = [&](const Vec3& d, double t_max) {
+  // `deeper`: the line again after its halvings all failed, halved further from the last.
+  const auto tryLine = [&](const Vec3& d, double t_max, bool deeper = false) {
     // The minimum of |xa + t d - a| + |b - xb - t d| over the line, in closed form: with
     // a and b at parameters ta, tb and distances ha, hb from the line, the two legs make
     // equal angles with it at (ta hb + tb ha) / (ha + hb). The length is convex in t, so
@@ -136,12 +141,13 @@ double Shortener::tautMove(std::vector<Vec3>& c, std::size_t k, std::size_t m, b
     const double floor = std::max(best_gain, opt_.taut_min_move_gain_m);
     if (f0 - f(t_star, d) <= floor) return false;
     double t = t_star;
-    const bool free_minimum = tautGroupFeasible(c, k, m, t * d, has_clearance);
+    const bool free_minimum = !deeper && tautGroupFeasible(c, k, m, t * d, has_clearance);
     if (!free_minimum) {
       // Bisection between the feasible 0 and the infeasible t*.
       double ok = 0.0;
-      double bad = t_star;
-      for (int it = 0; it < opt_.taut_halvings && !stopped(); ++it) {
+      double bad = deeper ? std::ldexp(t_star, -opt_.taut_halvings) : t_star;
+      const int halvings = deeper ? kDeeperHalvings : opt_.taut_halvings;
+      for (int it = 0; it < halvings && !stopped(); ++it) {
         if (f0 - f(bad, d) <= floor || f(ok, d) - f(bad, d) <= opt_.taut_min_move_gain_m) break;
         const double mid = 0.5 * (ok + bad);
         if (tautGroupFeasible(c, k, m, mid * d, has_clearance)) {
@@ -178,7 +184,10 @@ double Shortener::tautMove(std::vector<Vec3>& c, std::size_t k, std::size_t m, b
       if (tangent.norm() > 1e-9 * pull.norm()) tryLine(tangent.normalized(), la + lb);
       Vec3 e = edgeDirection(x, n, pull, clr);
       if (e.dot(pull) < 0.0) e = -e;
-      if (e.dot(pull) > 1e-9 * pull.norm()) tryLine(e, la + lb);
+      if (e.dot(pull) > 1e-9 * pull.norm()) {
+        tryLine(e, la + lb);
+        edges.push_back(e);
+      }
       if (k == m) break;
     }
   }
@@ -194,7 +203,17 @@ double Shortener::tautMove(std::vector<Vec3>& c, std::size_t k, std::size_t m, b
       if (n.norm() < 0.5) continue;
       Vec3 e = edgeDirection(*q, n, pull, clr);
       if (e.dot(pull) < 0.0) e = -e;
-      if (e.dot(pull) > 1e-9 * pull.norm()) tryLine(e, la + lb);
+      if (e.dot(pull) > 1e-9 * pull.norm()) {
+        tryLine(e, la + lb);
+        edges.push_back(e);
+      }
+    }
+    // Still nothing: along an edge, the free minimum can be far beyond the first obstacle that
+    // a leg meets (a corner on a window's far rim, its leg through the near one), past every
+    // halving; the edges again, halved further.
+    for (const Vec3& e : edges) {
+      if (best_gain > 0.0 || stopped()) break;
+      tryLine(e, la + lb, true);
     }
   }
   if (best_gain > 0.0) {
@@ -276,8 +295,9 @@ std::optional<Vec3> Shortener::legContact(const Vec3& p, const Vec3& q) {
   Vec3 x = p + t * (q - p);
   double c = checker_.clearance_m(x);
   const double from_ends = std::min(t, 1.0 - t) * (q - p).norm();
-  if (!(c < 0.5 * std::min(cp, cq)) || t < 1e-3 || t > 1.0 - 1e-3 ||
-      from_ends < 20.0 * opt_.taut_clearance_m) {
+  // Well below the ends' clearance, or touching (a leg from a tight corner across a rim).
+  if (!(c < std::max(0.5 * std::min(cp, cq), 10.0 * opt_.taut_clearance_m)) || t < 1e-3 ||
+      t > 1.0 - 1e-3 || from_ends < 20.0 * opt_.taut_clearance_m) {
     return std::nullopt;
   }
   // The new corner is pushed off the obstacle, so that it and its legs can move afterwards.

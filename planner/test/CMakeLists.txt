@@ -27,3 +27,7 @@ rope_add_test(planner_collision_checker_conformance_test
 # walls make several corridors.
 rope_add_test(planner_drawn_straight_edge_test SOURCES drawn_straight_edge_test.cc
   DEPS rope::planner TIMEOUT 300)
+# The default rrt-rope on drawn walls with windows (3-D rims), an exact optimum by convex
+# minimisation over the windows' faces: within 0.5% on every seed.
+rope_add_test(planner_drawn_windows_test SOURCES drawn_windows_test.cc DEPS rope::planner
+  TIMEOUT 300)
