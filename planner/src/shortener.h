@@ -171,6 +171,7 @@ class Shortener {
   bool tautGroupFeasible(const std::vector<Vec3>& c, std::size_t k, std::size_t m, const Vec3& v,
                          bool has_clearance);
   Vec3 edgeDirection(const Vec3& x, const Vec3& n, const Vec3& along, double clr);
+  std::optional<Vec3> pulledEdge(const Vec3& x, const Vec3& n, const Vec3& pull, double clr);
   double tautMove(std::vector<Vec3>& c, std::size_t k, std::size_t m, bool has_clearance);
   std::optional<Vec3> legContact(const Vec3& p, const Vec3& q);
   std::optional<Vec3> legGraze(const Vec3& x, const Vec3& end);

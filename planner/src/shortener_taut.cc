@@ -95,6 +95,32 @@ Vec3 Shortener::edgeDirection(const Vec3& x, const Vec3& n, const Vec3& along, d
   return e.norm() > 1e-3 ? Vec3(e.normalized()) : Vec3::Zero();
 }
 
+// The direction of the obstacle's edge near x (edgeDirection, n the clearance gradient there),
+// oriented along `pull`; nullopt when there is no edge or it is across the pull.
+std::optional<Vec3> Shortener::pulledEdge(const Vec3& x, const Vec3& n, const Vec3& pull,
+                                          double clr) {
+  if (n.norm() < 0.5) return std::nullopt;
+  Vec3 e = edgeDirection(x, n, pull, clr);
+  if (e.dot(pull) < 0.0) e = -e;
+  if (!(e.dot(pull) > 1e-9 * pull.norm())) return std::nullopt;
+  return e;
+}
+
+// The t minimising |xa + t d - a| + |b - xb - t d| (d a unit vector), in closed form: with a and
+// b at parameters ta, tb and distances ha, hb from the line, the two legs make equal angles with
+// it at (ta hb + tb ha) / (ha + hb).
+namespace {
+double lineMinimum(const Vec3& a, const Vec3& xa, const Vec3& xb, const Vec3& b, const Vec3& d) {
+  const Vec3 pa = a - xa;
+  const Vec3 pb = b - xb;
+  const double ta = pa.dot(d);
+  const double tb = pb.dot(d);
+  const double ha = (pa - ta * d).norm();
+  const double hb = (pb - tb * d).norm();
+  return ha + hb > 1e-15 ? (ta * hb + tb * ha) / (ha + hb) : std::min(ta, tb);
+}
+}  // namespace
+
 // Further halvings of an edge line whose first ones all failed (tautMove's last resort).
 constexpr int kDeeperHalvings = 4;
 
@@ -126,18 +152,8 @@ double Shortener::tautMove(std::vector<Vec3>& c, std::size_t k, std::size_t m, b
   // Tries the line x + t d, t in [0, t_max]; returns whether its free minimum was feasible.
   // `deeper`: the line again after its halvings all failed, halved further from the last.
   const auto tryLine = [&](const Vec3& d, double t_max, bool deeper = false) {
-    // The minimum of |xa + t d - a| + |b - xb - t d| over the line, in closed form: with
-    // a and b at parameters ta, tb and distances ha, hb from the line, the two legs make
-    // equal angles with it at (ta hb + tb ha) / (ha + hb). The length is convex in t, so
-    // clamping to [0, t_max] gives the minimum there.
-    const Vec3 pa = a - xa;
-    const Vec3 pb = b - xb;
-    const double ta = pa.dot(d);
-    const double tb = pb.dot(d);
-    const double ha = (pa - ta * d).norm();
-    const double hb = (pb - tb * d).norm();
-    const double t_free = ha + hb > 1e-15 ? (ta * hb + tb * ha) / (ha + hb) : std::min(ta, tb);
-    const double t_star = std::clamp(t_free, 0.0, t_max);
+    // The length is convex in t, so clamping to [0, t_max] gives the minimum there.
+    const double t_star = std::clamp(lineMinimum(a, xa, xb, b, d), 0.0, t_max);
     const double floor = std::max(best_gain, opt_.taut_min_move_gain_m);
     if (f0 - f(t_star, d) <= floor) return false;
     double t = t_star;
@@ -165,6 +181,11 @@ double Shortener::tautMove(std::vector<Vec3>& c, std::size_t k, std::size_t m, b
     }
     return free_minimum;
   };
+  // An edge's line, remembered for the last resort below.
+  const auto tryEdge = [&](const Vec3& e) {
+    tryLine(e, la + lb);
+    edges.push_back(e);
+  };
   // The pull first: when its minimum is free, the corner goes there.
   if (tryLine(pull.normalized(), la + lb)) {
     for (std::size_t i = k; i <= m; ++i) c[i] += best;
@@ -182,12 +203,7 @@ double Shortener::tautMove(std::vector<Vec3>& c, std::size_t k, std::size_t m, b
       if (n.norm() < 0.5) continue;
       const Vec3 tangent = pull - pull.dot(n) * n;
       if (tangent.norm() > 1e-9 * pull.norm()) tryLine(tangent.normalized(), la + lb);
-      Vec3 e = edgeDirection(x, n, pull, clr);
-      if (e.dot(pull) < 0.0) e = -e;
-      if (e.dot(pull) > 1e-9 * pull.norm()) {
-        tryLine(e, la + lb);
-        edges.push_back(e);
-      }
+      if (const auto e = pulledEdge(x, n, pull, clr)) tryEdge(*e);
       if (k == m) break;
     }
   }
@@ -199,14 +215,7 @@ double Shortener::tautMove(std::vector<Vec3>& c, std::size_t k, std::size_t m, b
       const auto q = legGraze(x, end);
       if (!q) continue;
       const double clr = checker_.clearance_m(*q);
-      const Vec3 n = clearanceGradient(*q, clr);
-      if (n.norm() < 0.5) continue;
-      Vec3 e = edgeDirection(*q, n, pull, clr);
-      if (e.dot(pull) < 0.0) e = -e;
-      if (e.dot(pull) > 1e-9 * pull.norm()) {
-        tryLine(e, la + lb);
-        edges.push_back(e);
-      }
+      if (const auto e = pulledEdge(*q, clearanceGradient(*q, clr), pull, clr)) tryEdge(*e);
     }
     // Still nothing: along an edge, the free minimum can be far beyond the first obstacle that
     // a leg meets (a corner on a window's far rim, its leg through the near one), past every
