@@ -166,10 +166,13 @@ void RrtStarOptions::validate() const {
 Vec3 sampleProlateHyperspheroid(const Vec3& a, const Vec3& b, double diameter_m, SplitMix64& rng) {
   const double c_min = (b - a).norm();
   const double c = std::max(diameter_m, c_min);
-  // Uniform in the unit ball by rejection from the cube (fixed draw order, portable).
+  // Uniform in the unit ball by rejection from the cube, drawn z, y, x in statements of their
+  // own (a constructor's argument order is unspecified: every compiler draws the same points).
   Vec3 ball;
   do {
-    ball = Vec3(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
+    const double z = rng.uniform(-1.0, 1.0);
+    const double y = rng.uniform(-1.0, 1.0);
+    ball = Vec3(rng.uniform(-1.0, 1.0), y, z);
   } while (ball.squaredNorm() > 1.0);
   const double conjugate = std::sqrt(std::max(0.0, c * c - c_min * c_min)) / 2.0;
   const Vec3 scaled(ball.x() * c / 2.0, ball.y() * conjugate, ball.z() * conjugate);

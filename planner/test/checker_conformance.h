@@ -70,15 +70,25 @@ inline bool certifiedFree(const CollisionChecker& c, const Vec3& p) {
   return std::isfinite(clearance) && clearance > 0.0;
 }
 
+// Three draws z, y, x in statements of their own (a constructor's argument order is
+// unspecified): every compiler draws the same points.
+template <class Draw>
+Vec3 drawZyx(Draw&& draw) {
+  const double z = draw();
+  const double y = draw();
+  return {draw(), y, z};
+}
+
 inline Vec3 uniformIn(std::mt19937& rng, const Vec3& lo, const Vec3& hi) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  return lo + Vec3(u(rng), u(rng), u(rng)).cwiseProduct(hi - lo);
+  return lo + drawZyx([&] { return u(rng); }).cwiseProduct(hi - lo);
 }
 
 inline Vec3 unitVector(std::mt19937& rng) {
   std::normal_distribution<double> n(0.0, 1.0);
-  Vec3 v(n(rng), n(rng), n(rng));
-  while (v.norm() < 1e-9) v = Vec3(n(rng), n(rng), n(rng));
+  const auto draw = [&] { return n(rng); };
+  Vec3 v = drawZyx(draw);
+  while (v.norm() < 1e-9) v = drawZyx(draw);
   return v.normalized();
 }
 

@@ -99,6 +99,13 @@ double shortest2d(const Vec2& s, const Vec2& g, const std::vector<Rect>& rects, 
   return dist[1];
 }
 
+// A point of the cross-section, u in [u_lo, u_hi] and v in [0.5, 7.5], v drawn first (so that
+// every compiler draws the same worlds: the order of a constructor's arguments is unspecified).
+Vec2 drawPoint(SplitMix64& rng, double u_lo, double u_hi) {
+  const double v = rng.uniform(0.5, 7.5);
+  return {rng.uniform(u_lo, u_hi), v};
+}
+
 struct DrawnWorld {
   std::unique_ptr<AnalyticWorld> world;
   Vec3 start;
@@ -179,7 +186,8 @@ DrawnWorld drawWorld(std::uint64_t seed, bool several) {
     // Pillars make several corridors (either side of each); in one-corridor worlds, none.
     const int pillars = several ? 1 + static_cast<int>(rng.next() % 2) : 0;
     for (int i = 0; i < pillars; ++i) {
-      const Vec2 c(rng.uniform(2.0, 10.0), rng.uniform(1.5, 6.5));
+      const double cv = rng.uniform(1.5, 6.5);  // drawn first, as drawPoint
+      const Vec2 c(rng.uniform(2.0, 10.0), cv);
       const double h = rng.uniform(0.2, 0.6);
       rects.push_back({c.array() - h, c.array() + h});
       what += "pillar ";
@@ -190,12 +198,10 @@ DrawnWorld drawWorld(std::uint64_t seed, bool several) {
         return (p.array() > r.lo.array() - 0.3).all() && (p.array() < r.hi.array() + 0.3).all();
       });
     };
-    Vec2 s2(rng.uniform(0.4, 1.6), rng.uniform(0.5, 7.5));
-    Vec2 g2(rng.uniform(10.4, 11.6), rng.uniform(0.5, 7.5));
-    for (int k = 0; k < 100 && !freeAt(s2); ++k)
-      s2 = Vec2(rng.uniform(0.4, 1.6), rng.uniform(0.5, 7.5));
-    for (int k = 0; k < 100 && !freeAt(g2); ++k)
-      g2 = Vec2(rng.uniform(10.4, 11.6), rng.uniform(0.5, 7.5));
+    Vec2 s2 = drawPoint(rng, 0.4, 1.6);
+    Vec2 g2 = drawPoint(rng, 10.4, 11.6);
+    for (int k = 0; k < 100 && !freeAt(s2); ++k) s2 = drawPoint(rng, 0.4, 1.6);
+    for (int k = 0; k < 100 && !freeAt(g2); ++k) g2 = drawPoint(rng, 10.4, 11.6);
     if (!freeAt(s2) || !freeAt(g2)) continue;  // drawn again
     const double sw = rng.uniform(0.2, 3.8);
     const double gw = rng.uniform(0.2, 3.8);

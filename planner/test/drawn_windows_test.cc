@@ -91,6 +91,14 @@ double shortestThrough(const Vec3& s, const Vec3& g, const std::vector<Face>& fa
   return last;
 }
 
+// An endpoint, x in [x_lo, x_hi], z drawn first, then y, then x (so that every compiler draws
+// the same worlds: the order of a constructor's arguments is unspecified).
+Vec3 drawPoint(SplitMix64& rng, double x_lo, double x_hi) {
+  const double z = rng.uniform(0.3, 3.7);
+  const double y = rng.uniform(0.4, 7.6);
+  return {rng.uniform(x_lo, x_hi), y, z};
+}
+
 struct WindowWorld {
   std::unique_ptr<AnalyticWorld> world;
   Vec3 start;
@@ -130,8 +138,8 @@ WindowWorld drawWindows(std::uint64_t seed) {
     std::snprintf(what, sizeof(what), "wall %.2f m, window %.1f x %.1f; ", t, wy, wz);
     d.what += what;
   }
-  d.start = Vec3(rng.uniform(0.4, 1.6), rng.uniform(0.4, 7.6), rng.uniform(0.3, 3.7));
-  d.goal = Vec3(rng.uniform(10.4, 11.6), rng.uniform(0.4, 7.6), rng.uniform(0.3, 3.7));
+  d.start = drawPoint(rng, 0.4, 1.6);
+  d.goal = drawPoint(rng, 10.4, 11.6);
   d.optimum_m = shortestThrough(d.start, d.goal, faces);
   return d;
 }

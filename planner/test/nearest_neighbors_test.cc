@@ -12,12 +12,12 @@ TEST(NearestNeighbors, MatchesBruteForceWhileGrowing) {
   NearestNeighbors nn;
   std::vector<Vec3> points;
   for (int n = 0; n < 3000; ++n) {
-    const Vec3 p(rng.uniform(-10, 10), rng.uniform(-10, 10), rng.uniform(-2, 2));
+    const Vec3 p{rng.uniform(-10, 10), rng.uniform(-10, 10), rng.uniform(-2, 2)};
     points.push_back(p);
     EXPECT_EQ(nn.add(p), points.size() - 1);
     if (n % 50 != 0) continue;
     for (int q = 0; q < 20; ++q) {
-      const Vec3 query(rng.uniform(-12, 12), rng.uniform(-12, 12), rng.uniform(-3, 3));
+      const Vec3 query{rng.uniform(-12, 12), rng.uniform(-12, 12), rng.uniform(-3, 3)};
       double best = 1e300;
       for (const auto& x : points) best = std::min(best, (x - query).squaredNorm());
       const std::size_t got = nn.nearest(query);

@@ -101,7 +101,7 @@ void addWallWithHole(AnalyticWorld& w, const Bounds& b, int axis, double at, dou
 }
 
 World boxesAndWalls(SplitMix64& rng) {
-  const Vec3 size(rng.uniform(3, 30), rng.uniform(3, 30), rng.uniform(3, 30));
+  const Vec3 size{rng.uniform(3, 30), rng.uniform(3, 30), rng.uniform(3, 30)};
   const Bounds b{Vec3::Zero(), size};
   auto w = std::make_unique<AnalyticWorld>(b);
   const std::uint64_t boxes = below(rng, 13);
@@ -132,7 +132,7 @@ World cavern(SplitMix64& rng) {
     const Bounds b = s.world->bounds();
     return {"cave-shaft", std::move(s.world), b, b};
   }
-  const Vec3 size(rng.uniform(40, 120), rng.uniform(40, 120), rng.uniform(30, 100));
+  const Vec3 size{rng.uniform(40, 120), rng.uniform(40, 120), rng.uniform(30, 100)};
   const Bounds b{Vec3::Zero(), size};
   auto w = std::make_unique<AnalyticWorld>(b);
   const std::uint64_t pillars = below(rng, 5);
@@ -159,7 +159,7 @@ World narrowShaft(SplitMix64& rng) {
   auto w = std::make_unique<AnalyticWorld>(b);
   auto slab = [&](double z0, double z1) {
     const double shaft = logUniform(rng, 0.02, 1.5);
-    const Vec3 at(rng.uniform(0, width - shaft), rng.uniform(0, width - shaft), 0);
+    const Vec3 at{rng.uniform(0, width - shaft), rng.uniform(0, width - shaft), 0.0};
     addWallWithHole(*w, b, 2, z0, z1 - z0, at, at + Vec3(shaft, shaft, 0));
   };
   slab(lower, lower + rock);
@@ -172,7 +172,7 @@ World narrowShaft(SplitMix64& rng) {
 // Balls behind a LambdaChecker whose segments are checked by stepping along the exact clearance
 // (no isSegmentFree of its own, no blocked balls).
 World ballField(SplitMix64& rng) {
-  const Vec3 size(rng.uniform(5, 25), rng.uniform(5, 25), rng.uniform(5, 25));
+  const Vec3 size{rng.uniform(5, 25), rng.uniform(5, 25), rng.uniform(5, 25)};
   const Bounds b{Vec3::Zero(), size};
   struct Ball {
     Vec3 c;
@@ -213,7 +213,7 @@ Endpoints drawEndpoints(const World& w, SplitMix64& rng) {
   }
   // Close to each other (1 mm to 1 m), both free.
   const Vec3 s = freeIn(c, b, rng);
-  Vec3 g = s + Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)).normalized() *
+  Vec3 g = s + Vec3{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)}.normalized() *
                    logUniform(rng, 1e-3, 1.0);
   return {s, g};
 }

@@ -107,7 +107,7 @@ TEST_P(PlanningMapProperty, NeverFreeNearBlockedSpace) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   auto sample = [&] {
     return Eigen::Vector3d(
-        b.min_m + (b.max_m - b.min_m).cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng))));
+        b.min_m + (b.max_m - b.min_m).cwiseProduct(Eigen::Vector3d{u(rng), u(rng), u(rng)}));
   };
   int free = 0;
   for (int t = 0; t < 3000; ++t) {
@@ -201,7 +201,7 @@ TEST(PlanningMapBound, TightAndSmoothNearAVoxel) {
   int tested = 0;
   double worst = 0.0;
   for (int t = 0; t < 20000; ++t) {
-    const Eigen::Vector3d p(u(rng), u(rng), u(rng));
+    const Eigen::Vector3d p{u(rng), u(rng), u(rng)};
     const double truth = boxDistance(p, voxel);
     if (truth < 0.3 || truth > 1.5) continue;
     ++tested;
@@ -484,8 +484,10 @@ TEST(PlanningMapUpdate, IncrementalEqualsFromScratch) {
         }
       }
       for (int f = 0; f < 400; ++f) {
-        const octomap::OcTreeKey key = tree.coordToKey(
-            (-20 + 30 * u(rng)) * 0.2, (-10 + 30 * u(rng)) * 0.2, (-6 + 20 * u(rng)) * 0.2);
+        const octomap::point3d at{static_cast<float>((-20 + 30 * u(rng)) * 0.2),
+                                  static_cast<float>((-10 + 30 * u(rng)) * 0.2),
+                                  static_cast<float>((-6 + 20 * u(rng)) * 0.2)};
+        const octomap::OcTreeKey key = tree.coordToKey(at);
         tree.updateNode(key, static_cast<float>(u(rng) < 0.5 ? -4.0 : 4.0), false);
         touched.push_back(key);
       }
@@ -501,9 +503,9 @@ TEST(PlanningMapUpdate, IncrementalEqualsFromScratch) {
       const planner::Bounds b = scratch.bounds();
       for (int t = 0; t < 3000; ++t) {
         const Eigen::Vector3d p =
-            b.min_m + b.size_m().cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng)));
+            b.min_m + b.size_m().cwiseProduct(Eigen::Vector3d{u(rng), u(rng), u(rng)});
         const Eigen::Vector3d q =
-            b.min_m + b.size_m().cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng)));
+            b.min_m + b.size_m().cwiseProduct(Eigen::Vector3d{u(rng), u(rng), u(rng)});
         ASSERT_EQ(live.obstacleDistance_m(p), scratch.obstacleDistance_m(p));
         ASSERT_EQ(live.isSegmentFree(p, p + 0.2 * (q - p)),
                   scratch.isSegmentFree(p, p + 0.2 * (q - p)));
@@ -577,7 +579,7 @@ TEST(PlanningMap, IsFreeFollowsTheInflation) {
     const double threshold = radius_m + margin_m + 0.05 * 0.1;  // isFree's minimum excess
     std::size_t free = 0, blocked = 0;
     for (int k = 0; k < 20000; ++k) {
-      const Eigen::Vector3d p(u(rng), u(rng), u(rng));
+      const Eigen::Vector3d p{u(rng), u(rng), u(rng)};
       const bool expect = map.obstacleDistance_m(p) > threshold;
       ASSERT_EQ(map.isFree(p), expect) << p.transpose() << " at inflation " << radius_m + margin_m;
       ++(expect ? free : blocked);

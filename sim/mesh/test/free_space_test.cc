@@ -32,7 +32,7 @@ TEST(FreeSpace, ClosedRoomAgreesWithTheWindingNumberAwayFromTheSurface) {
   std::uniform_real_distribution<double> ux(0.0, 10.0), uy(0.0, 8.0), uz(0.0, 4.0);
   int checked = 0;
   for (int i = 0; i < 2000; ++i) {
-    const V3 p(ux(rng), uy(rng), uz(rng));
+    const V3 p{ux(rng), uy(rng), uz(rng)};
     if (world.clearance_m(p) < 0.2) continue;
     const bool wrapped = std::abs(world.windingNumber(p)) > 0.5;
     EXPECT_EQ(world.inFreeSpace(p), wrapped) << p.transpose();

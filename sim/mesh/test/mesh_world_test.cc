@@ -186,8 +186,8 @@ TEST(MeshWorld, CastRayBoxExactDistanceAndInwardNormal) {
   std::uniform_real_distribution<double> u(0.2, 0.8);
   std::normal_distribution<double> g(0.0, 1.0);
   for (int i = 0; i < 500; ++i) {
-    const Vector3d p(u(rng) * kRoom.x(), u(rng) * kRoom.y(), u(rng) * kRoom.z());
-    const Vector3d d = Vector3d(g(rng), g(rng), g(rng)).normalized();
+    const Vector3d p{u(rng) * kRoom.x(), u(rng) * kRoom.y(), u(rng) * kRoom.z()};
+    const Vector3d d = Vector3d{g(rng), g(rng), g(rng)}.normalized();
     double exact = std::numeric_limits<double>::infinity();
     for (int k = 0; k < 3; ++k) {
       if (d[k] > 0) exact = std::min(exact, (kRoom[k] - p[k]) / d[k]);
@@ -207,8 +207,8 @@ TEST(MeshWorld, CastRaySphereMatchesBruteForce) {
   std::uniform_real_distribution<double> u(-3.0, 3.0);
   std::normal_distribution<double> g(0.0, 1.0);
   for (int i = 0; i < 300; ++i) {
-    const Vector3d p(u(rng), u(rng), u(rng));
-    const Vector3d d = Vector3d(g(rng), g(rng), g(rng)).normalized();
+    const Vector3d p{u(rng), u(rng), u(rng)};
+    const Vector3d d = Vector3d{g(rng), g(rng), g(rng)}.normalized();
     const auto hit = w.castRay(p, p + 20.0 * d);
     ASSERT_TRUE(hit) << i;
     EXPECT_NEAR(hit->distance_m, bruteRay(mesh, p, p + 20.0 * d), 1e-4) << i;
@@ -221,7 +221,7 @@ TEST(MeshWorld, ClearanceExactInBoxAndSphere) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-0.3, 1.3);
   for (int i = 0; i < 1000; ++i) {
-    const Vector3d p(u(rng) * kRoom.x(), u(rng) * kRoom.y(), u(rng) * kRoom.z());
+    const Vector3d p{u(rng) * kRoom.x(), u(rng) * kRoom.y(), u(rng) * kRoom.z()};
     EXPECT_NEAR(box.clearance_m(p), boxDistance(kRoom, p), 1e-9) << p.transpose();
   }
   EXPECT_DOUBLE_EQ(box.clearance_m(Vector3d(5, 3, 2), 0.5), 0.5);  // nothing within 0.5 m
@@ -231,7 +231,7 @@ TEST(MeshWorld, ClearanceExactInBoxAndSphere) {
   const MeshWorld sphere(mesh);
   std::uniform_real_distribution<double> v(-7.0, 7.0);
   for (int i = 0; i < 300; ++i) {
-    const Vector3d p(v(rng), v(rng), v(rng));
+    const Vector3d p{v(rng), v(rng), v(rng)};
     EXPECT_NEAR(sphere.clearance_m(p), bruteClearance(mesh, p), 1e-9) << p.transpose();
   }
 }
@@ -249,7 +249,7 @@ TEST(MeshWorld, InFreeSpace) {
   std::uniform_real_distribution<double> v(-5.0, 5.0);
   int checked = 0;
   for (int i = 0; i < 2000; ++i) {
-    const Vector3d p(v(rng), v(rng), v(rng));
+    const Vector3d p{v(rng), v(rng), v(rng)};
     const double r = p.norm();
     if (r > 4.85 && r < 5.05) continue;  // between the facets and the true sphere
     ++checked;
@@ -281,8 +281,8 @@ TEST(MeshWorld, SphereSweepFree) {
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> v(-4.0, 4.0);
   for (int i = 0; i < 100; ++i) {
-    const Vector3d a(v(rng), v(rng), v(rng));
-    const Vector3d b(v(rng), v(rng), v(rng));
+    const Vector3d a{v(rng), v(rng), v(rng)};
+    const Vector3d b{v(rng), v(rng), v(rng)};
     double min_c = std::numeric_limits<double>::infinity();
     for (int k = 0; k <= 2000; ++k)
       min_c = std::min(min_c, s.clearance_m(a + (b - a) * k / 2000.0));
@@ -336,7 +336,7 @@ TEST(MeshWorld, ConcurrentQueriesMatchSerial) {
   std::vector<Vector3d> origins;
   std::mt19937 rng(13);
   std::uniform_real_distribution<double> v(-3.0, 3.0);
-  for (int i = 0; i < 2000; ++i) origins.emplace_back(v(rng), v(rng), v(rng));
+  for (int i = 0; i < 2000; ++i) origins.push_back(Vector3d{v(rng), v(rng), v(rng)});
   auto run = [&](std::size_t begin, std::size_t end, std::vector<double>& out) {
     for (std::size_t i = begin; i < end; ++i) {
       const auto hit = w.castRay(origins[i], origins[i] * 10.0 + Vector3d(0.1, 0.2, 0.3));

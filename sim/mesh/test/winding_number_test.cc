@@ -24,7 +24,7 @@ std::vector<Vector3d> randomPoints(const Vector3d& lo, const Vector3d& hi, int n
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<Vector3d> out;
   for (int i = 0; i < n; ++i) {
-    out.push_back(lo + (hi - lo).cwiseProduct(Vector3d(u(rng), u(rng), u(rng))));
+    out.push_back(lo + (hi - lo).cwiseProduct(Vector3d{u(rng), u(rng), u(rng)}));
   }
   return out;
 }

@@ -238,7 +238,10 @@ MeshDefect strayParts(const TriangleMesh& src, MeshDefect d) {
   // Boxes buried in the rock under the floor.
   for (int k = 0; k < 3; ++k) {
     const std::size_t t = floor[rng.index(floor.size())];
-    const V3 half(rng.uniform(0.3, 0.8), rng.uniform(0.3, 0.8), rng.uniform(0.3, 0.8));
+    // z, y, x in statements of their own: a constructor's argument order is unspecified.
+    const double hz = rng.uniform(0.3, 0.8);
+    const double hy = rng.uniform(0.3, 0.8);
+    const V3 half(rng.uniform(0.3, 0.8), hy, hz);
     appendBox(d.mesh, centroid(src, src.triangles[t]) - V3(0, 0, 2.0 + half.z()), half);
     ++boxes;
   }
