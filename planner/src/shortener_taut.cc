@@ -304,9 +304,11 @@ std::optional<Vec3> Shortener::legContact(const Vec3& p, const Vec3& q) {
   Vec3 x = p + t * (q - p);
   double c = checker_.clearance_m(x);
   const double from_ends = std::min(t, 1.0 - t) * (q - p).norm();
-  // Well below the ends' clearance, or touching (a leg from a tight corner across a rim).
-  if (!(c < std::max(0.5 * std::min(cp, cq), 10.0 * opt_.taut_clearance_m)) || t < 1e-3 ||
-      t > 1.0 - 1e-3 || from_ends < 20.0 * opt_.taut_clearance_m) {
+  // Well below the ends' clearance, or touching, within 10 taut_clearance_m and a millimetre (a
+  // leg from a tight corner across a rim).
+  const double touching = std::min(10.0 * opt_.taut_clearance_m, 1e-3);
+  if (!(c < std::max(0.5 * std::min(cp, cq), touching)) || t < 1e-3 || t > 1.0 - 1e-3 ||
+      from_ends < 20.0 * opt_.taut_clearance_m) {
     return std::nullopt;
   }
   // The new corner is pushed off the obstacle, so that it and its legs can move afterwards.
