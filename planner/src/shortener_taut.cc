@@ -119,6 +119,22 @@ double lineMinimum(const Vec3& a, const Vec3& xa, const Vec3& xb, const Vec3& b,
   const double hb = (pb - tb * d).norm();
   return ha + hb > 1e-15 ? (ta * hb + tb * ha) / (ha + hb) : std::min(ta, tb);
 }
+
+// The minimum of f (unimodal on [lo, hi]) by ternary section, `iterations` times: the midpoint
+// of the last bracket.
+template <class F>
+double lowestIn(const F& f, double lo, double hi, int iterations) {
+  for (int it = 0; it < iterations; ++it) {
+    const double s1 = lo + (hi - lo) / 3.0;
+    const double s2 = hi - (hi - lo) / 3.0;
+    if (f(s1) < f(s2)) {
+      hi = s2;
+    } else {
+      lo = s1;
+    }
+  }
+  return 0.5 * (lo + hi);
+}
 }  // namespace
 
 // Further halvings of an edge line whose first ones all failed (tautMove's last resort).
@@ -255,18 +271,8 @@ std::optional<Vec3> Shortener::legGraze(const Vec3& x, const Vec3& end) {
     }
   }
   if (!(best_c < cx)) return std::nullopt;  // the leg keeps x's clearance: x holds itself
-  double lo = s[best - 1];
-  double hi = s[best + 1];
-  for (int it = 0; it < 10; ++it) {  // the bracket to 2% (a graze is flat along the leg)
-    const double s1 = lo + (hi - lo) / 3.0;
-    const double s2 = hi - (hi - lo) / 3.0;
-    if (at(s1) < at(s2)) {
-      hi = s2;
-    } else {
-      lo = s1;
-    }
-  }
-  const Vec3 q = x + 0.5 * (lo + hi) * u;
+  // The bracket to 2% (a graze is flat along the leg).
+  const Vec3 q = x + lowestIn(at, s[best - 1], s[best + 1], 10) * u;
   if (!(checker_.clearance_m(q) < 0.5 * cx)) return std::nullopt;
   return q;
 }
@@ -289,18 +295,9 @@ std::optional<Vec3> Shortener::legContact(const Vec3& p, const Vec3& q) {
       best_t = t;
     }
   }
-  double lo = std::max(0.0, best_t - 1.0 / (kSamples + 1));
-  double hi = std::min(1.0, best_t + 1.0 / (kSamples + 1));
-  for (int it = 0; it < 30; ++it) {
-    const double t1 = lo + (hi - lo) / 3.0;
-    const double t2 = hi - (hi - lo) / 3.0;
-    if (checker_.clearance_m(p + t1 * (q - p)) < checker_.clearance_m(p + t2 * (q - p))) {
-      hi = t2;
-    } else {
-      lo = t1;
-    }
-  }
-  const double t = 0.5 * (lo + hi);
+  const double t = lowestIn([&](double s) { return checker_.clearance_m(p + s * (q - p)); },
+                            std::max(0.0, best_t - 1.0 / (kSamples + 1)),
+                            std::min(1.0, best_t + 1.0 / (kSamples + 1)), 30);
   Vec3 x = p + t * (q - p);
   double c = checker_.clearance_m(x);
   const double from_ends = std::min(t, 1.0 - t) * (q - p).norm();
