@@ -12,6 +12,8 @@
 // Each world is drawn from its own seed; the planner runs with 20 seeds on each.
 // ROPE_DRAWN_WORLDS=<n> in the environment draws n worlds of each kind instead of the default.
 
+#include "drawn_worlds.h"
+
 #include "rope/planner/analytic_world.h"
 #include "rope/planner/certify.h"
 #include "rope/planner/rng.h"
@@ -28,6 +30,7 @@
 #include <memory>
 #include <queue>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace rope::planner {
@@ -223,15 +226,6 @@ DrawnWorld drawWorld(std::uint64_t seed, bool several) {
   }
 }
 
-// Worlds 1..n, n = by_default unless ROPE_DRAWN_WORLDS says otherwise.
-std::vector<int> drawnWorlds(int by_default) {
-  const char* env = std::getenv("ROPE_DRAWN_WORLDS");
-  const int n = env != nullptr ? std::max(1, std::atoi(env)) : by_default;
-  std::vector<int> worlds(static_cast<std::size_t>(n));
-  for (int w = 1; w <= n; ++w) worlds[static_cast<std::size_t>(w - 1)] = w;
-  return worlds;
-}
-
 // The default at delta 0.6 on `worlds` worlds of a kind, 20 seeds each: every run exact,
 // certified, from start to goal, never below the optimum nor longer than rrt-rope-fast's path on
 // the same seed (the default starts from that rope and keeps only shorter paths). Returns every
@@ -263,11 +257,7 @@ std::vector<double> excessesOver(bool several, const std::vector<int>& worlds) {
       EXPECT_EQ(r.path.back(), d.goal) << at;
       world.push_back(excess);
     }
-    if (world.empty()) continue;
-    all.insert(all.end(), world.begin(), world.end());
-    std::sort(world.begin(), world.end());
-    std::printf("world %2d (%s): optimum %.3f m; median %.3f%%, worst %.3f%% above it\n", w,
-                d.what.c_str(), d.optimum_m, 100.0 * world[world.size() / 2], 100.0 * world.back());
+    drawn::keepWorld(w, d.what, d.optimum_m, std::move(world), all);
   }
   std::sort(all.begin(), all.end());
   return all;
@@ -287,7 +277,7 @@ TEST(DrawnStraightEdge, TheVisibilityGraphGivesTheOptimumOfAKnownWorld) {
 
 // One corridor: every run of the default within 0.5% of the optimum.
 TEST(DrawnStraightEdge, OneCorridorEverySeedWithinHalfAPercent) {
-  const std::vector<double> e = excessesOver(false, drawnWorlds(24));
+  const std::vector<double> e = excessesOver(false, drawn::drawnWorlds(24));
   ASSERT_FALSE(e.empty());
   std::printf("one corridor, %zu runs: worst %.3f%% above the optimum\n", e.size(),
               100.0 * e.back());
@@ -310,7 +300,7 @@ TEST(DrawnStraightEdge, CornersHeldByALegThatGrazesAnEdge) {
 // within 1% (the escape finds the best corridor on most seeds of most worlds; the worlds whose
 // median is above are printed).
 TEST(DrawnStraightEdge, SeveralCorridorsMedianWithinHalfAPercent) {
-  const std::vector<double> e = excessesOver(true, drawnWorlds(16));
+  const std::vector<double> e = excessesOver(true, drawn::drawnWorlds(16));
   ASSERT_FALSE(e.empty());
   const double median = e[e.size() / 2];
   const double q3 = e[(3 * e.size()) / 4];

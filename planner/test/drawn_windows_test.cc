@@ -8,6 +8,8 @@
 // nothing moves (block coordinate descent on a smooth convex function).
 // ROPE_DRAWN_WORLDS=<n> in the environment draws n worlds instead of the default.
 
+#include "drawn_worlds.h"
+
 #include "rope/planner/analytic_world.h"
 #include "rope/planner/certify.h"
 #include "rope/planner/rng.h"
@@ -21,6 +23,7 @@
 #include <cstdlib>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace rope::planner {
@@ -144,14 +147,6 @@ WindowWorld drawWindows(std::uint64_t seed) {
   return d;
 }
 
-std::vector<int> drawnWorlds(int by_default) {
-  const char* env = std::getenv("ROPE_DRAWN_WORLDS");
-  const int n = env != nullptr ? std::max(1, std::atoi(env)) : by_default;
-  std::vector<int> worlds(static_cast<std::size_t>(n));
-  for (int w = 1; w <= n; ++w) worlds[static_cast<std::size_t>(w - 1)] = w;
-  return worlds;
-}
-
 // The generator's optimum where it is known by hand: one thin wall, endpoints level with the
 // window's lower edge and beside it, so that the path bends once over the middle of that edge.
 TEST(DrawnWindows, TheOptimumOfAKnownWorld) {
@@ -192,17 +187,14 @@ std::vector<double> excessesOver(const std::vector<int>& worlds) {
       EXPECT_LE(excess, 0.005) << at;
       world.push_back(excess);
     }
-    all.insert(all.end(), world.begin(), world.end());
-    std::sort(world.begin(), world.end());
-    std::printf("world %2d (%s): optimum %.3f m; median %.3f%%, worst %.3f%% above it\n", w,
-                d.what.c_str(), d.optimum_m, 100.0 * world[world.size() / 2], 100.0 * world.back());
+    drawn::keepWorld(w, d.what, d.optimum_m, std::move(world), all);
   }
   std::sort(all.begin(), all.end());
   return all;
 }
 
 TEST(DrawnWindows, EverySeedWithinHalfAPercent) {
-  const std::vector<double> all = excessesOver(drawnWorlds(16));
+  const std::vector<double> all = excessesOver(drawn::drawnWorlds(16));
   ASSERT_FALSE(all.empty());
   std::printf("windows, %zu runs: median %.3f%%, worst %.3f%% above the optimum\n", all.size(),
               100.0 * all[all.size() / 2], 100.0 * all.back());
