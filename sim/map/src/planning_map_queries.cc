@@ -5,6 +5,7 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -98,29 +99,32 @@ double PlanningMap::lowerBound(const planner::Vec3& p, double enough_m, double f
   if (best > enough_m) return best;
   Eigen::Vector3i l;
   Eigen::Vector3d t;
+  bool inside = true;
   for (int a = 0; a < 3; ++a) {
     const double u = g[a] - 0.5;           // >= -0.5
     l[a] = static_cast<int>(u + 1.0) - 1;  // floor
     t[a] = u - l[a];
-    if (l[a] < 0 || l[a] + 1 >= dims_[a]) return std::max(0.0, best);
+    if (l[a] < 0 || l[a] + 1 >= dims_[a]) inside = false;
   }
+  // The 8 centres around p, v[dx + 2 dy + 4 dz].
+  std::array<double, 8> v;
   const Eigen::Vector3i k = grid_key0_ + l;
-  double v000, v100, v010, v110, v001, v101, v011, v111;
   constexpr int kLast = kB - 1;  // a block's last cell along an axis
-  if ((k.x() & kLast) != kLast && (k.y() & kLast) != kLast && (k.z() & kLast) != kLast) {
+  if (!inside) {
+    edgeCorners(l, v);
+  } else if ((k.x() & kLast) != kLast && (k.y() & kLast) != kLast && (k.z() & kLast) != kLast) {
     // The 8 centres lie in one block.
-    const float* v = blockAtKey(k) + indexInBlock(k);
+    const float* b = blockAtKey(k) + indexInBlock(k);
     constexpr int sy = kB, sz = kB * kB;
-    v000 = v[0], v100 = v[1], v010 = v[sy], v110 = v[sy + 1];
-    v001 = v[sz], v101 = v[sz + 1], v011 = v[sz + sy], v111 = v[sz + sy + 1];
+    v = {b[0], b[1], b[sy], b[sy + 1], b[sz], b[sz + 1], b[sz + sy], b[sz + sy + 1]};
   } else {
-    const auto at = [&](int dx, int dy, int dz) {
-      return static_cast<double>(distanceAtKey(k + Eigen::Vector3i(dx, dy, dz)));
-    };
-    v000 = at(0, 0, 0), v100 = at(1, 0, 0), v010 = at(0, 1, 0), v110 = at(1, 1, 0);
-    v001 = at(0, 0, 1), v101 = at(1, 0, 1), v011 = at(0, 1, 1), v111 = at(1, 1, 1);
+    for (int i = 0; i < 8; ++i) {
+      v[i] = distanceAtKey(k + Eigen::Vector3i(i & 1, (i >> 1) & 1, i >> 2));
+    }
   }
-  const double r = std::min({v000, v100, v010, v110, v001, v101, v011, v111}) - half_diagonal_m_;
+  const double v000 = v[0], v100 = v[1], v010 = v[2], v110 = v[3];
+  const double v001 = v[4], v101 = v[5], v011 = v[6], v111 = v[7];
+  const double r = *std::min_element(v.begin(), v.end()) - half_diagonal_m_;
   if (r > 0.0) {
     const double x00 = v000 + t.x() * (v100 - v000), x10 = v010 + t.x() * (v110 - v010);
     const double x01 = v001 + t.x() * (v101 - v001), x11 = v011 + t.x() * (v111 - v011);
@@ -130,6 +134,21 @@ double PlanningMap::lowerBound(const planner::Vec3& p, double enough_m, double f
     best = std::max(best, interp - resolution_m_ * resolution_m_ / (2.0 * r) * spread);
   }
   return std::max(0.0, best);
+}
+
+// Near a face of a map whose outside is free (pad_ 0), some of the 8 centres around a point
+// lie outside the grid. Each takes the value of its nearest grid centre, which is its mirror
+// image across the faces it lies beyond: every blocked box lies inside the grid, on the mirror's
+// side, so none is nearer to the outside centre than to its mirror, and E there is a lower bound
+// of D. Without them the bound would fall back to the cone within half a cell of the face, up
+// to a half-diagonal below the interpolation a cell in.
+void PlanningMap::edgeCorners(const Eigen::Vector3i& l, std::array<double, 8>& v) const {
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3i want = l + Eigen::Vector3i(i & 1, (i >> 1) & 1, i >> 2);
+    Eigen::Vector3i mirror;
+    for (int a = 0; a < 3; ++a) mirror[a] = std::clamp(want[a], 0, dims_[a] - 1);
+    v[i] = distanceAtKey(grid_key0_ + mirror);
+  }
 }
 
 double PlanningMap::obstacleDistance_m(const planner::Vec3& p) const {

@@ -223,6 +223,65 @@ TEST(PlanningMapBound, TightAndSmoothNearAVoxel) {
   EXPECT_LT(worst, 0.03);
 }
 
+// A map whose outside is free (unknown_is_blocked false) has no padding: within half a cell of
+// its faces, some of the centres the interpolation reads lie outside the grid. The bound there
+// stays as tight as a cell in, and so agrees with the segments a walk passes through the band.
+TEST(PlanningMapBound, TightAtTheFacesOfAMapWhoseOutsideIsFree) {
+  octomap::OcTree tree(0.2);
+  for (int k = 0; k < 32; ++k) {
+    for (int j = 0; j < 32; ++j) {
+      for (int i = 0; i < 32; ++i) {  // a wall across x in [3, 3.2]
+        tree.updateNode(0.2 * i + 0.1, 0.2 * j + 0.1, 0.2 * k + 0.1, i == 15, false);
+      }
+    }
+  }
+  PlanningMapOptions o;
+  o.radius_m = 0.3;
+  o.margin_m = 0.35;
+  o.unknown_is_blocked = false;
+  const PlanningMap map(tree, o);
+  const auto truth = [](const Eigen::Vector3d& p) {
+    return p.x() > 3.2 ? p.x() - 3.2 : std::max(0.0, 3.0 - p.x());
+  };
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> along(0.0, 6.4), band(0.0, 0.1), off(0.45, 1.1);
+  // A point within half a cell of a face y or z, and its twin 16 cells in, where the wall's
+  // distances (constant along y and z) are the same: the bound there is the interior's.
+  const auto inBand = [&](double x, Eigen::Vector3d* twin) {
+    const int face = static_cast<int>(band(rng) * 40.0);  // 0..3
+    const double depth = band(rng), a = along(rng);
+    const double w = face % 2 == 0 ? depth : 6.4 - depth;
+    const double w_in = face % 2 == 0 ? w + 3.2 : w - 3.2;
+    if (twin != nullptr)
+      *twin = face < 2 ? Eigen::Vector3d(x, w_in, a) : Eigen::Vector3d(x, a, w_in);
+    return face < 2 ? Eigen::Vector3d(x, w, a) : Eigen::Vector3d(x, a, w);
+  };
+  double worst = 0.0;
+  int segments = 0;
+  for (int n = 0; n < 4000; ++n) {
+    const double x = 3.2 + off(rng);
+    Eigen::Vector3d twin;
+    const Eigen::Vector3d p = inBand(x, &twin);
+    const double bound = map.obstacleDistance_m(p);
+    ASSERT_LE(bound, truth(p) + 1e-9) << p.transpose();
+    worst = std::max(worst, map.obstacleDistance_m(twin) - bound);
+    // A segment in the band, free by the walk: every point of it is free.
+    // From the band, or from up to two cells in, which the walk can step over it from.
+    Eigen::Vector3d q = inBand(x + 0.1 * (band(rng) - 0.05), &twin);
+    if (n % 2 == 1) q += (twin - q).normalized() * 4.0 * band(rng);
+    if (!map.isSegmentFree(q, p)) continue;
+    ++segments;
+    for (int k = 0; k <= 50; ++k) {
+      const Eigen::Vector3d y = p + (q - p) * (k / 50.0);
+      ASSERT_TRUE(map.isFree(y) || map.clearance_m(y) > 0.0)
+          << "free segment " << p.transpose() << " - " << q.transpose() << " has a blocked point "
+          << y.transpose();
+    }
+  }
+  EXPECT_GT(segments, 100);
+  EXPECT_LT(worst, 1e-6) << "the bound within half a cell of a face is below the interior's";
+}
+
 TEST(PlanningMapSegments, OutsideBoundsIsBlocked) {
   const octomap::OcTree tree = singleVoxelMap({0.05, 0.05, 0.05});
   const PlanningMap map(tree, {});
