@@ -14,6 +14,7 @@ rope_add_library(planner
     src/shortener_corners.cc
     src/shortener_passes.cc
     src/shortener_taut.cc
+    src/shortener_taut_contacts.cc
     src/escape_gate.cc
     src/shortener_wraps.cc
     src/rrt.cc

@@ -174,7 +174,8 @@ class Shortener {
   std::optional<Vec3> pulledEdge(const Vec3& x, const Vec3& n, const Vec3& pull, double clr);
   double tautMove(std::vector<Vec3>& c, std::size_t k, std::size_t m, bool has_clearance);
   std::optional<Vec3> legContact(const Vec3& p, const Vec3& q);
-  std::optional<Vec3> legGraze(const Vec3& x, const Vec3& end);
+  bool tautReseat(std::vector<Vec3>& c, std::size_t k, double& gain);
+  std::optional<Vec3> legGraze(const Vec3& x, const Vec3& end, double* lowest_s = nullptr);
   std::optional<Vec3> pushedOff(Vec3 x, bool has_clearance, const Vec3& away = Vec3::Zero());
   double extrapolate(std::vector<Vec3>& c, const std::vector<Vec3>& prev, bool has_clearance);
   bool tautCorners();

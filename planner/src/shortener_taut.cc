@@ -5,6 +5,7 @@
 #include "rope/planner/certify.h"
 #include "rope/planner/plan_result.h"
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -120,20 +121,23 @@ double lineMinimum(const Vec3& a, const Vec3& xa, const Vec3& xb, const Vec3& b,
   return ha + hb > 1e-15 ? (ta * hb + tb * ha) / (ha + hb) : std::min(ta, tb);
 }
 
-// The minimum of f (unimodal on [lo, hi]) by ternary section, `iterations` times: the midpoint
-// of the last bracket.
-template <class F>
-double lowestIn(const F& f, double lo, double hi, int iterations) {
-  for (int it = 0; it < iterations; ++it) {
-    const double s1 = lo + (hi - lo) / 3.0;
-    const double s2 = hi - (hi - lo) / 3.0;
-    if (f(s1) < f(s2)) {
-      hi = s2;
+// The largest step found feasible by bisection between the feasible 0 and the infeasible
+// `bad`, `halvings` times at most; it stops early when the gain left at `bad` is at most
+// `floor`, or the bracket's span of gain at most `min_gain`.
+template <class Gain, class Feasible, class Stopped>
+double bisectStep(double bad, int halvings, const Gain& gain, double floor, double min_gain,
+                  const Feasible& feasible, const Stopped& stopped) {
+  double ok = 0.0;
+  for (int it = 0; it < halvings && !stopped(); ++it) {
+    if (gain(bad) <= floor || gain(bad) - gain(ok) <= min_gain) break;
+    const double mid = 0.5 * (ok + bad);
+    if (feasible(mid)) {
+      ok = mid;
     } else {
-      lo = s1;
+      bad = mid;
     }
   }
-  return 0.5 * (lo + hi);
+  return ok;
 }
 }  // namespace
 
@@ -175,20 +179,12 @@ double Shortener::tautMove(std::vector<Vec3>& c, std::size_t k, std::size_t m, b
     double t = t_star;
     const bool free_minimum = !deeper && tautGroupFeasible(c, k, m, t * d, has_clearance);
     if (!free_minimum) {
-      // Bisection between the feasible 0 and the infeasible t*.
-      double ok = 0.0;
-      double bad = deeper ? std::ldexp(t_star, -opt_.taut_halvings) : t_star;
-      const int halvings = deeper ? kDeeperHalvings : opt_.taut_halvings;
-      for (int it = 0; it < halvings && !stopped(); ++it) {
-        if (f0 - f(bad, d) <= floor || f(ok, d) - f(bad, d) <= opt_.taut_min_move_gain_m) break;
-        const double mid = 0.5 * (ok + bad);
-        if (tautGroupFeasible(c, k, m, mid * d, has_clearance)) {
-          ok = mid;
-        } else {
-          bad = mid;
-        }
-      }
-      t = ok;
+      t = bisectStep(
+          deeper ? std::ldexp(t_star, -opt_.taut_halvings) : t_star,
+          deeper ? kDeeperHalvings : opt_.taut_halvings, [&](double s) { return f0 - f(s, d); },
+          floor, opt_.taut_min_move_gain_m,
+          [&](double s) { return tautGroupFeasible(c, k, m, s * d, has_clearance); },
+          [&] { return stopped(); });
     }
     const double gain = f0 - f(t, d);
     if (t > 0.0 && gain > floor) {
@@ -226,110 +222,34 @@ double Shortener::tautMove(std::vector<Vec3>& c, std::size_t k, std::size_t m, b
   // Nothing moved: a leg that grazes an obstacle's edge may be what holds the corner (every line
   // above turns the leg into it at once). A move along that edge slides the leg along it.
   if (best_gain == 0.0 && has_clearance) {
-    for (const auto& [x, end] : {std::pair{xa, a}, std::pair{xb, b}}) {
-      if (stopped()) break;
-      const auto q = legGraze(x, end);
+    std::array<double, 2> lowest_s{0.0, 0.0};  // where each leg comes nearest, from its corner
+    for (int i = 0; i < 2 && !stopped(); ++i) {
+      const auto q = i == 0 ? legGraze(xa, a, &lowest_s[0]) : legGraze(xb, b, &lowest_s[1]);
       if (!q) continue;
       const double clr = checker_.clearance_m(*q);
       if (const auto e = pulledEdge(*q, clearanceGradient(*q, clr), pull, clr)) tryEdge(*e);
     }
-    // Still nothing: along an edge, the free minimum can be far beyond the first obstacle that
-    // a leg meets (a corner on a window's far rim, its leg through the near one), past every
-    // halving; the edges again, halved further.
-    for (const Vec3& e : edges) {
-      if (best_gain > 0.0 || stopped()) break;
-      tryLine(e, la + lb, true);
+    // Still nothing: two last resorts, the best of them taken.
+    // - Along an edge, the free minimum can be far beyond the first obstacle that a leg meets
+    //   (a corner on a window's far rim, its leg through the near one), past every halving:
+    //   the edges again, halved further.
+    // - The corner slid along a leg up to where that leg comes nearest (a corner just short of
+    //   a rim its leg grazes: the slide's halvings from half the leg all overshoot it).
+    if (best_gain == 0.0) {
+      for (const Vec3& e : edges) {
+        if (best_gain > 0.0 || stopped()) break;
+        tryLine(e, la + lb, true);
+      }
+      if (lowest_s[0] > 0.0 && lowest_s[0] < 0.25 * la)
+        tryLine((a - xa) / la, std::min(lowest_s[0], 0.5 * la));
+      if (lowest_s[1] > 0.0 && lowest_s[1] < 0.25 * lb)
+        tryLine((b - xb) / lb, std::min(lowest_s[1], 0.5 * lb));
     }
   }
   if (best_gain > 0.0) {
     for (std::size_t i = k; i <= m; ++i) c[i] += best;
   }
   return best_gain;
-}
-
-// Where the leg from corner x to `end` comes nearest to the obstacles, when that is well below
-// x's own clearance (the leg, not x, touches): the clearance sampled at distances from x that
-// double from x's clearance (a small move of x turns the leg most near x), then refined by
-// golden section between the lowest sample's neighbours.
-std::optional<Vec3> Shortener::legGraze(const Vec3& x, const Vec3& end) {
-  const double length = (end - x).norm();
-  const double cx = checker_.clearance_m(x);
-  if (!(length > 0.0) || !(cx > 0.0)) return std::nullopt;
-  const Vec3 u = (end - x) / length;
-  const auto at = [&](double s) { return checker_.clearance_m(x + s * u); };
-  std::vector<double> s{0.0};
-  for (double d = std::max(cx, 1e-3 * length); d < 0.5 * length; d *= 2.0) s.push_back(d);
-  for (int k = 1; k <= 4; ++k) s.push_back((0.5 + 0.1 * k) * length);
-  s.push_back(length);
-  std::size_t best = 1;
-  double best_c = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 1; k + 1 < s.size(); ++k) {
-    const double c = at(s[k]);
-    if (c < best_c) {
-      best_c = c;
-      best = k;
-    }
-  }
-  if (!(best_c < cx)) return std::nullopt;  // the leg keeps x's clearance: x holds itself
-  // The bracket to 2% (a graze is flat along the leg).
-  const Vec3 q = x + lowestIn(at, s[best - 1], s[best + 1], 10) * u;
-  if (!(checker_.clearance_m(q) < 0.5 * cx)) return std::nullopt;
-  return q;
-}
-
-// Where the leg [p, q] comes nearest to the obstacles, when that is inside the leg and well
-// below its ends' clearance: the point where a new corner lets the leg bend around the
-// obstacle (the leg, not its ends, is what holds the corners back). Clearance sampled at 16
-// interior points, then refined by golden section around the lowest.
-std::optional<Vec3> Shortener::legContact(const Vec3& p, const Vec3& q) {
-  const double cp = checker_.clearance_m(p);
-  const double cq = checker_.clearance_m(q);
-  constexpr int kSamples = 16;
-  double best_t = 0.0;
-  double best_c = std::numeric_limits<double>::infinity();
-  for (int k = 1; k <= kSamples; ++k) {
-    const double t = static_cast<double>(k) / (kSamples + 1);
-    const double c = checker_.clearance_m(p + t * (q - p));
-    if (c < best_c) {
-      best_c = c;
-      best_t = t;
-    }
-  }
-  const double t = lowestIn([&](double s) { return checker_.clearance_m(p + s * (q - p)); },
-                            std::max(0.0, best_t - 1.0 / (kSamples + 1)),
-                            std::min(1.0, best_t + 1.0 / (kSamples + 1)), 30);
-  Vec3 x = p + t * (q - p);
-  double c = checker_.clearance_m(x);
-  const double from_ends = std::min(t, 1.0 - t) * (q - p).norm();
-  // Well below the ends' clearance, or touching, within 10 taut_clearance_m and a millimetre (a
-  // leg from a tight corner across a rim).
-  const double touching = std::min(10.0 * opt_.taut_clearance_m, 1e-3);
-  if (!(c < std::max(0.5 * std::min(cp, cq), touching)) || t < 1e-3 || t > 1.0 - 1e-3 ||
-      from_ends < 20.0 * opt_.taut_clearance_m) {
-    return std::nullopt;
-  }
-  // The new corner is pushed off the obstacle, so that it and its legs can move afterwards.
-  const auto y = pushedOff(x, true);
-  if (!y || !tautFeasible(p, *y, q, true)) return std::nullopt;
-  return y;
-}
-
-// x pushed off the obstacle to twice the corners' clearance, along `away` when it is not
-// zero, else along the clearance gradient (x itself without a clearance); nullopt when that
-// fails.
-std::optional<Vec3> Shortener::pushedOff(Vec3 x, bool has_clearance, const Vec3& away) {
-  if (!has_clearance) return x;
-  const double want = 2.0 * opt_.taut_clearance_m;
-  double c = checker_.clearance_m(x);
-  for (int it = 0; it < 8 && c < want; ++it) {
-    const Vec3 n = away.norm() > 0.1 ? Vec3(away.normalized())
-                                     : clearanceGradient(x, std::max(c, opt_.taut_clearance_m));
-    if (n.norm() < 0.5) break;
-    x += (want - c) * n;
-    c = checker_.clearance_m(x);
-  }
-  if (!(c > opt_.taut_clearance_m)) return std::nullopt;
-  return x;
 }
 
 // Moves the corners c to c + s (c - prev) for the largest s of 1, 2, 4, ... 32 that keeps
@@ -484,8 +404,8 @@ void Shortener::tautRound(TautCorners& t, std::uint32_t round, double& gain, boo
     if (t.singleStale(k)) continue;
     if (heavyTick()) break;
     const double g = tautMove(t.c, k, k, t.has_clearance);
-    if (g > 0.0) {
-      gain += g;
+    if (g > 0.0 || (t.has_clearance && tautReseat(t.c, k, gain))) {
+      gain += std::max(g, 0.0);
       t.at[k] = TautCorners::kMoved;
       t.touch(k);
     } else {
@@ -576,20 +496,6 @@ void Shortener::tautPairs(TautCorners& t, double& gain) {
       t.pair_tried_at[k] = ++t.clock;
     }
   }
-}
-
-// A new corner (legContact) on each leg that grazes an obstacle; returns whether any was put.
-bool Shortener::tautInsertContacts(TautCorners& t) {
-  bool inserted = false;
-  for (std::size_t k = 0; k + 1 < t.c.size() && !stopped(); ++k) {
-    if (heavyTick()) break;
-    if (const auto x = legContact(t.c[k], t.c[k + 1])) {
-      t.insert(k + 1, *x, true);
-      ++k;
-      inserted = true;
-    }
-  }
-  return inserted;
 }
 
 // Splices the corners' changed span into the path when it is shorter than the path there (and

@@ -208,5 +208,16 @@ TEST(DrawnWindows, ACornerSlidesAlongItsRimUpToTheFarSide) {
   ASSERT_EQ(all.size(), 20u);
 }
 
+// Corners held by a rim their leg crosses or by each other: a leg from the start straight to a
+// corner on the far rim, through the near rim a centimetre clear (world 41 seed 19, world 86
+// seed 15: no contact was put there, as the leg passes nearer still just before its corner), a
+// corner just short of the near rim that its leg grazes (world 41 seed 10), and two corners on
+// the two rims each pinning the other's leg. Before, those seeds ended 1.4% to 4.1% above the
+// optimum.
+TEST(DrawnWindows, CornersAtANearRimThatTheLegCrosses) {
+  const std::vector<double> all = excessesOver({41, 86});
+  ASSERT_EQ(all.size(), 40u);
+}
+
 }  // namespace
 }  // namespace rope::planner
