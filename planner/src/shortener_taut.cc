@@ -303,8 +303,11 @@ bool Shortener::tautCorners() {
     tautRound(t, round, gain, merged);
     tautPairs(t, gain);
     // Coordinate moves converge linearly along a chain of corners (each held by its
-    // neighbours): the round's displacement is extrapolated, doubling while it shortens.
-    if (t.c.size() == before_round.size() && gain > tol) {
+    // neighbours): the round's displacement is extrapolated, doubling while it shortens. Also
+    // after a round that gained less than the convergence test asks: two corners on the rims
+    // of a window, each pinning the other's leg, crawl by a fraction of a millimetre a round,
+    // centimetres short of their place.
+    if (t.c.size() == before_round.size() && gain > 0.0) {
       const double g = extrapolate(t.c, before_round, t.has_clearance);
       gain += g;
       if (g > 0.0) {

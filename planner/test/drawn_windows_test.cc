@@ -219,5 +219,13 @@ TEST(DrawnWindows, CornersAtANearRimThatTheLegCrosses) {
   ASSERT_EQ(all.size(), 40u);
 }
 
+// Two corners on the rims of the middle of three windows, each pinning the other's leg: a
+// round moved them a fraction of a millimetre, less than the convergence test asks, and the
+// step stopped 0.64% above the optimum (world 148 seed 14) until small rounds were extrapolated.
+TEST(DrawnWindows, PinnedCornersDoNotCrawl) {
+  const std::vector<double> all = excessesOver({148});
+  ASSERT_EQ(all.size(), 20u);
+}
+
 }  // namespace
 }  // namespace rope::planner
