@@ -119,9 +119,8 @@ std::optional<Vec3> Shortener::legContact(const Vec3& p, const Vec3& q) {
     contact = inside(t) && c < 0.25 * line(t);
   }
   if (!contact) return std::nullopt;
-  const std::optional<Vec3> x = p + t * (q - p);
   // The new corner is pushed off the obstacle, so that it and its legs can move afterwards.
-  const auto y = pushedOff(*x, true);
+  const auto y = pushedOff(p + t * (q - p), true);
   if (!y || !tautFeasible(p, *y, q, true)) return std::nullopt;
   return y;
 }
@@ -158,11 +157,12 @@ bool Shortener::tautInsertContacts(TautCorners& t) {
   return inserted;
 }
 
-// A corner that cannot move, pinned at an edge or a vertex on the side its legs are pulled
-// towards (a bisection left it where a leg just clears the edge): its neighbours' moves turn
-// that leg into the edge at once, so two corners hold each other. The corner is moved against
-// its pull by its clearance and twice the least, which seats it on the far side of the edge,
-// where both legs clear it and its neighbours can move. The length grows by less than a
+// A corner that cannot move and lies within twice the least clearance of the obstacles may be
+// pinned at an edge or a vertex, on the side its legs are pulled towards (a bisection left it
+// where a leg just clears the edge): its neighbours' moves turn that leg into the edge at once,
+// so two corners hold each other. The corner is moved against its pull by its clearance and
+// twice the least, which seats it on the far side of the edge, where both legs clear it and its
+// neighbours can move (on a face it only steps off). The length grows by less than a
 // millimetre, added (negative) to `gain`. Returns whether the corner moved.
 bool Shortener::tautReseat(std::vector<Vec3>& c, std::size_t k, double& gain) {
   const Vec3 x = c[k];
