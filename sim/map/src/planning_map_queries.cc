@@ -110,17 +110,13 @@ double PlanningMap::lowerBound(const planner::Vec3& p, double enough_m, double f
   std::array<double, 8> v;
   const Eigen::Vector3i k = grid_key0_ + l;
   constexpr int kLast = kB - 1;  // a block's last cell along an axis
-  if (!inside) {
-    edgeCorners(l, v);
-  } else if ((k.x() & kLast) != kLast && (k.y() & kLast) != kLast && (k.z() & kLast) != kLast) {
+  if (inside && (k.x() & kLast) != kLast && (k.y() & kLast) != kLast && (k.z() & kLast) != kLast) {
     // The 8 centres lie in one block.
     const float* b = blockAtKey(k) + indexInBlock(k);
     constexpr int sy = kB, sz = kB * kB;
     v = {b[0], b[1], b[sy], b[sy + 1], b[sz], b[sz + 1], b[sz + sy], b[sz + sy + 1]};
   } else {
-    for (int i = 0; i < 8; ++i) {
-      v[i] = distanceAtKey(k + Eigen::Vector3i(i & 1, (i >> 1) & 1, i >> 2));
-    }
+    cornersAround(l, v);
   }
   const double v000 = v[0], v100 = v[1], v010 = v[2], v110 = v[3];
   const double v001 = v[4], v101 = v[5], v011 = v[6], v111 = v[7];
@@ -136,13 +132,14 @@ double PlanningMap::lowerBound(const planner::Vec3& p, double enough_m, double f
   return std::max(0.0, best);
 }
 
-// Near a face of a map whose outside is free (pad_ 0), some of the 8 centres around a point
-// lie outside the grid. Each takes the value of its nearest grid centre, which is its mirror
-// image across the faces it lies beyond: every blocked box lies inside the grid, on the mirror's
-// side, so none is nearer to the outside centre than to its mirror, and E there is a lower bound
-// of D. Without them the bound would fall back to the cone within half a cell of the face, up
-// to a half-diagonal below the interpolation a cell in.
-void PlanningMap::edgeCorners(const Eigen::Vector3i& l, std::array<double, 8>& v) const {
+// The 8 centres around a point, one at a time (they span blocks), v[dx + 2 dy + 4 dz]. Near a
+// face of a map whose outside is free (pad_ 0), some lie outside the grid: each takes the value
+// of its nearest grid centre, which is its mirror image across the faces it lies beyond. Every
+// blocked box lies inside the grid, on the mirror's side, so none is nearer to the outside
+// centre than to its mirror, and E there is a lower bound of D. Without them the bound would
+// fall back to the cone within half a cell of the face, up to a half-diagonal below the
+// interpolation a cell in.
+void PlanningMap::cornersAround(const Eigen::Vector3i& l, std::array<double, 8>& v) const {
   for (int i = 0; i < 8; ++i) {
     const Eigen::Vector3i want = l + Eigen::Vector3i(i & 1, (i >> 1) & 1, i >> 2);
     Eigen::Vector3i mirror;

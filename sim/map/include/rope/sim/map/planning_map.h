@@ -117,9 +117,6 @@ class PlanningMap final : public planner::CollisionChecker {
   [[nodiscard]] planner::Bounds bounds() const override;
   [[nodiscard]] bool isFree(const planner::Vec3& p) const override;
   [[nodiscard]] bool isSegmentFree(const planner::Vec3& a, const planner::Vec3& b) const override;
-  /// lowerBound's 8 centres around a point near a face of the grid, outside ones bounded
-  /// from their nearest grid centre (planning_map_queries.cc).
-  void edgeCorners(const Eigen::Vector3i& l, std::array<double, 8>& v) const;
   /// isSegmentFree's walk; a refused segment is located where the walk stopped, or up to 5 voxels
   /// further along it at the point deepest in the inflated obstacles (largest blockedRadius_m).
   [[nodiscard]] SegmentVerdict checkSegment(const planner::Vec3& a,
@@ -189,6 +186,9 @@ class PlanningMap final : public planner::CollisionChecker {
   /// exceeds enough_m (cheaper: the interpolation is skipped when a cone bound suffices), or 0
   /// when the bound is known to be at most floor_m.
   [[nodiscard]] double lowerBound(const planner::Vec3& p, double enough_m, double floor_m) const;
+  /// lowerBound's 8 centres around a point, outside ones read from their mirrors inside the
+  /// grid (planning_map_queries.cc).
+  void cornersAround(const Eigen::Vector3i& l, std::array<double, 8>& v) const;
   /// isSegmentFree's walk; *stop_t: where it refused the segment (see planning_map.cc).
   [[nodiscard]] bool walkSegment(const planner::Vec3& a, const planner::Vec3& b,
                                  double* stop_t) const;
