@@ -222,28 +222,29 @@ double Shortener::tautMove(std::vector<Vec3>& c, std::size_t k, std::size_t m, b
   // Nothing moved: a leg that grazes an obstacle's edge may be what holds the corner (every line
   // above turns the leg into it at once). A move along that edge slides the leg along it.
   if (best_gain == 0.0 && has_clearance) {
-    std::array<double, 2> lowest_s{0.0, 0.0};  // where each leg comes nearest, from its corner
+    const std::array<Vec3, 2> from{xa, xb}, to{a, b};  // the outer legs
+    const std::array<double, 2> length{la, lb};
+    std::array<double, 2> lowest_s{0.0, 0.0};  // where each comes nearest, from its corner
     for (int i = 0; i < 2 && !stopped(); ++i) {
-      const auto q = i == 0 ? legGraze(xa, a, &lowest_s[0]) : legGraze(xb, b, &lowest_s[1]);
+      const auto q = legGraze(from[i], to[i], &lowest_s[i]);
       if (!q) continue;
       const double clr = checker_.clearance_m(*q);
       if (const auto e = pulledEdge(*q, clearanceGradient(*q, clr), pull, clr)) tryEdge(*e);
     }
-    // Still nothing: two last resorts, the best of them taken.
-    // - Along an edge, the free minimum can be far beyond the first obstacle that a leg meets
-    //   (a corner on a window's far rim, its leg through the near one), past every halving:
-    //   the edges again, halved further.
-    // - The corner slid along a leg up to where that leg comes nearest (a corner just short of
-    //   a rim its leg grazes: the slide's halvings from half the leg all overshoot it).
+    // Still nothing: two last resorts, the best of them taken. Along an edge, the free minimum
+    // can be far beyond the first obstacle that a leg meets (a corner on a window's far rim,
+    // its leg through the near one), past every halving: the edges again, halved further. And
+    // the corner slid along a leg up to where that leg comes nearest (a corner just short of a
+    // rim its leg grazes: the slide's halvings from half the leg all overshoot it).
     if (best_gain == 0.0) {
       for (const Vec3& e : edges) {
         if (best_gain > 0.0 || stopped()) break;
         tryLine(e, la + lb, true);
       }
-      if (lowest_s[0] > 0.0 && lowest_s[0] < 0.25 * la)
-        tryLine((a - xa) / la, std::min(lowest_s[0], 0.5 * la));
-      if (lowest_s[1] > 0.0 && lowest_s[1] < 0.25 * lb)
-        tryLine((b - xb) / lb, std::min(lowest_s[1], 0.5 * lb));
+      for (int i = 0; i < 2; ++i) {
+        if (!(lowest_s[i] > 0.0 && lowest_s[i] < 0.25 * length[i])) continue;
+        tryLine((to[i] - from[i]) / length[i], std::min(lowest_s[i], 0.5 * length[i]));
+      }
     }
   }
   if (best_gain > 0.0) {
@@ -408,7 +409,7 @@ void Shortener::tautRound(TautCorners& t, std::uint32_t round, double& gain, boo
     if (heavyTick()) break;
     const double g = tautMove(t.c, k, k, t.has_clearance);
     if (g > 0.0 || (t.has_clearance && tautReseat(t.c, k, gain))) {
-      gain += std::max(g, 0.0);
+      gain += g;  // 0 after a seating, which adds its own change
       t.at[k] = TautCorners::kMoved;
       t.touch(k);
     } else {
