@@ -68,54 +68,88 @@ std::optional<Vec3> Shortener::legGraze(const Vec3& x, const Vec3& end, double* 
 // Where the leg [p, q] comes nearest to the obstacles, when that is inside the leg and well
 // below its ends' clearance: the point where a new corner lets the leg bend around the
 // obstacle (the leg, not its ends, is what holds the corners back). Clearance sampled at 16
-// interior points, then refined by golden section around the lowest. When the lowest is not
-// such a point (a leg that runs close under a ceiling to a tight end), the sample lowest
-// relative to the ends' clearance interpolated along the leg is the second candidate: a dip
-// well below that line, as where a leg crosses a near rim on its way to a corner on a far one.
+// even interior points and at distances doubling from each end, then refined by section
+// between the neighbours of the lowest. When the lowest is not such a point (a leg that runs
+// close under a ceiling to a tight end), the other samples below both their neighbours are the
+// next candidates (a rim grazed just before a tight end), and the last is the sample lowest
+// relative to the ends' clearance interpolated along the leg: a dip well below that line, as
+// where a leg crosses a near rim on its way to a corner on a far one.
 std::optional<Vec3> Shortener::legContact(const Vec3& p, const Vec3& q) {
   const double cp = checker_.clearance_m(p);
   const double cq = checker_.clearance_m(q);
+  const double length = (q - p).norm();
   const auto line = [&](double t) { return (1.0 - t) * cp + t * cq; };
   constexpr int kSamples = 16;
   constexpr double kGap = 1.0 / (kSamples + 1);
-  double best_t = 0.0;
-  double best_c = std::numeric_limits<double>::infinity();
-  double dip_t = 0.0;
-  double dip_ratio = std::numeric_limits<double>::infinity();
-  for (int k = 1; k <= kSamples; ++k) {
-    const double t = static_cast<double>(k) * kGap;
-    const double c = checker_.clearance_m(p + t * (q - p));
-    if (c < best_c) {
-      best_c = c;
-      best_t = t;
+  // The even samples, and distances doubling from each end's clearance up to the first even
+  // sample: a leg that grazes a rim just before a tight end does so between even samples.
+  std::vector<double> ts{0.0};
+  for (int k = 1; k <= kSamples; ++k) ts.push_back(static_cast<double>(k) * kGap);
+  if (length > 0.0) {
+    for (double d = std::max(cp, 1e-3 * length); d < kGap * length; d *= 2.0) {
+      ts.push_back(d / length);
     }
-    if (line(t) > 0.0 && c / line(t) < dip_ratio) {
-      dip_ratio = c / line(t);
-      dip_t = t;
+    for (double d = std::max(cq, 1e-3 * length); d < kGap * length; d *= 2.0) {
+      ts.push_back(1.0 - d / length);
     }
   }
-  const double length = (q - p).norm();
+  ts.push_back(1.0);
+  std::sort(ts.begin(), ts.end());
+  std::vector<double> cs(ts.size(), std::numeric_limits<double>::infinity());
+  std::size_t best = 1;
+  std::size_t dip = 1;
+  double dip_ratio = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 1; k + 1 < ts.size(); ++k) {
+    cs[k] = checker_.clearance_m(p + ts[k] * (q - p));
+    if (cs[k] < cs[best]) best = k;
+    if (line(ts[k]) > 0.0 && cs[k] / line(ts[k]) < dip_ratio) {
+      dip_ratio = cs[k] / line(ts[k]);
+      dip = k;
+    }
+  }
   // Well below the ends' clearance, or touching, within 10 taut_clearance_m and a millimetre (a
   // leg from a tight corner across a rim).
   const double touching = std::min(10.0 * opt_.taut_clearance_m, 1e-3);
-  // The point of the leg near sample t0 lowest by `score` (of the parameter and clearance):
-  // its parameter and clearance.
-  const auto lowestNear = [&](double t0, double margin, const auto& score) {
+  // The point of the leg between the neighbours of sample k lowest by `score` (of the
+  // parameter and clearance): its parameter and clearance.
+  const auto lowestNear = [&](std::size_t k, double margin, const auto& score) {
     const auto clr = [&](double s) { return checker_.clearance_m(p + s * (q - p)); };
     const double t = lowestIn([&](double s) { return score(s, clr(s)); },
-                              std::max(margin, t0 - kGap), std::min(1.0 - margin, t0 + kGap), 30);
+                              std::max(margin, ts[k - 1]), std::min(1.0 - margin, ts[k + 1]), 30);
     return std::pair{t, clr(t)};
   };
   const auto inside = [&](double t) {
     return t >= 1e-3 && t <= 1.0 - 1e-3 &&
            std::min(t, 1.0 - t) * length >= 20.0 * opt_.taut_clearance_m;
   };
-  auto [t, c] = lowestNear(best_t, 0.0, [](double, double c) { return c; });
-  bool contact = inside(t) && c < std::max(0.5 * std::min(cp, cq), touching);
+  const auto lowest = [](double, double c) { return c; };
+  auto [t, c] = lowestNear(best, 0.0, lowest);
+  const double low = std::max(0.5 * std::min(cp, cq), touching);
+  const auto touches = [&] { return inside(t) && c < low; };
+  bool contact = touches();
+  // Then the other samples below both neighbours, lowest first (the lowest can be the run-up
+  // to a tight end, and a graze of a rim just before it a dip of its own). Skipped when the
+  // clearance, were it 1-Lipschitz, could not fall that low between the neighbours.
+  const auto canTouch = [&](std::size_t a, std::size_t b) {
+    return 0.5 * (cs[a] + cs[b] - (ts[b] - ts[a]) * length) < low;
+  };
+  std::vector<std::size_t> dips;
+  for (std::size_t k = 2; !contact && k + 2 < ts.size(); ++k) {
+    if (k != best && cs[k] < cs[k - 1] && cs[k] < cs[k + 1] &&
+        (canTouch(k - 1, k) || canTouch(k, k + 1))) {
+      dips.push_back(k);
+    }
+  }
+  std::sort(dips.begin(), dips.end(), [&](std::size_t a, std::size_t b) { return cs[a] < cs[b]; });
+  for (std::size_t i = 0; !contact && i < std::min<std::size_t>(dips.size(), 3); ++i) {
+    std::tie(t, c) = lowestNear(dips[i], 0.0, lowest);
+    contact = touches();
+  }
   if (!contact && dip_ratio < 0.25) {
-    // Refined by the same ratio, and half a sample spacing from the ends: a leg can pass
-    // nearer still just before a tight end, a second minimum the section would run off to.
-    std::tie(t, c) = lowestNear(dip_t, 0.5 * kGap, [&](double s, double c) { return c / line(s); });
+    // Refined by the same ratio, and away from the ends: a leg can pass nearer still just
+    // before a tight end, a second minimum the section would run off to.
+    const double margin = std::min(0.5 * kGap, 0.5 * std::min(ts[dip], 1.0 - ts[dip]));
+    std::tie(t, c) = lowestNear(dip, margin, [&](double s, double c) { return c / line(s); });
     contact = inside(t) && c < 0.25 * line(t);
   }
   if (!contact) return std::nullopt;

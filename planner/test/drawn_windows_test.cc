@@ -227,5 +227,14 @@ TEST(DrawnWindows, PinnedCornersDoNotCrawl) {
   ASSERT_EQ(all.size(), 20u);
 }
 
+// A leg from a corner on the first window to a tight corner on the far rim of the second,
+// grazing the second's near rim 15 cm before its end: between the even samples, and not the
+// lowest of them (the run-up to the tight end is lower), so no corner was put there and the far
+// corner stayed 6 cm along its rim from the vertex (world 121 seed 2, 0.51% above the optimum).
+TEST(DrawnWindows, AGrazeJustBeforeATightEnd) {
+  const std::vector<double> all = excessesOver({121});
+  ASSERT_EQ(all.size(), 20u);
+}
+
 }  // namespace
 }  // namespace rope::planner
