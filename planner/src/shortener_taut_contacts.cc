@@ -123,7 +123,10 @@ std::optional<Vec3> Shortener::legContact(const Vec3& p, const Vec3& q) {
            std::min(t, 1.0 - t) * length >= 20.0 * opt_.taut_clearance_m;
   };
   const auto lowest = [](double, double c) { return c; };
-  auto [t, c] = lowestNear(best, 0.0, lowest);
+  // Not a structured binding: the lambdas below read t and c (clang 14 refuses to capture one).
+  double t = 0.0;
+  double c = 0.0;
+  std::tie(t, c) = lowestNear(best, 0.0, lowest);
   const double low = std::max(0.5 * std::min(cp, cq), touching);
   const auto touches = [&] { return inside(t) && c < low; };
   bool contact = touches();
