@@ -130,9 +130,11 @@ std::optional<Vec3> Shortener::legContact(const Vec3& p, const Vec3& q) {
   const double low = std::max(0.5 * std::min(cp, cq), touching);
   const auto touches = [&] { return inside(t) && c < low; };
   bool contact = touches();
-  // Then the other samples below both neighbours, lowest first (the lowest can be the run-up
-  // to a tight end, and a graze of a rim just before it a dip of its own). Skipped when the
-  // clearance, were it 1-Lipschitz, could not fall that low between the neighbours.
+  // Then the other samples below both neighbours, lowest first and 3 at most, each a section
+  // of its own (the lowest can be the run-up to a tight end, and a graze of a rim just before
+  // it a dip of its own). Only samples whose neighbours are samples too (the ends are not
+  // sampled), and none where the clearance, were it 1-Lipschitz, could not fall that low
+  // between the neighbours.
   const auto canTouch = [&](std::size_t a, std::size_t b) {
     return 0.5 * (cs[a] + cs[b] - (ts[b] - ts[a]) * length) < low;
   };
